@@ -1,0 +1,96 @@
+//! Aerodynamic models: from the air-relative state to force and moment coefficients.
+//!
+//! [`AeroModel`] is the interface between aerodynamics and flight mechanics. The linear
+//! stability-derivative model ([`derivatives::LinearDerivatives`]) is one implementation;
+//! table-based or solver-backed models plug in behind the same trait.
+//!
+//! The α̇ dependence is returned separately ([`AeroEvaluation::per_alphadot_hat`]) because α̇
+//! depends on the accelerations, which depend on the forces: the equations of motion are
+//! implicit in α̇. Keeping the model affine in α̇̂ lets the dynamics solve that implicit equation
+//! exactly (see `dynamics::rigid_body`).
+
+pub mod derivatives;
+
+pub use derivatives::{DERIVATIVE_NAMES, DragModel, LinearDerivatives};
+
+/// Control-surface deflections (rad) and thrust change (N).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Controls {
+    /// δe, positive trailing edge down (nose-down moment for a conventional tail).
+    pub elevator: f64,
+    /// δa, positive right aileron trailing edge down (left roll, Cl_da < 0).
+    pub aileron: f64,
+    /// δr, positive trailing edge left (nose-left moment, Cn_dr < 0).
+    pub rudder: f64,
+    /// Thrust added to the reference thrust, N.
+    pub thrust_change: f64,
+}
+
+/// The air-relative state an aerodynamic model sees, nondimensional rates.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AeroInput {
+    /// Angle of attack α = atan2(w, u), rad.
+    pub alpha: f64,
+    /// Sideslip β = asin(v/V), rad.
+    pub beta: f64,
+    /// p̂ = p b / 2V.
+    pub p_hat: f64,
+    /// q̂ = q c / 2V.
+    pub q_hat: f64,
+    /// r̂ = r b / 2V.
+    pub r_hat: f64,
+    /// û = (V − V0)/V0.
+    pub u_hat: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Control deflections.
+    pub controls: Controls,
+}
+
+/// Force and moment coefficients. Lift and drag in stability axes, side force along body y,
+/// moments about body axes at the CG (Cl right wing down, Cm nose up, Cn nose right).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Coefficients {
+    /// CL.
+    pub lift: f64,
+    /// CD.
+    pub drag: f64,
+    /// CY.
+    pub side: f64,
+    /// Cl (rolling moment, reference length b).
+    pub roll: f64,
+    /// Cm (pitching moment, reference length c).
+    pub pitch: f64,
+    /// Cn (yawing moment, reference length b).
+    pub yaw: f64,
+}
+
+impl Coefficients {
+    /// `self + k·other`, component-wise.
+    pub fn add_scaled(&self, other: &Coefficients, k: f64) -> Coefficients {
+        Coefficients {
+            lift: self.lift + k * other.lift,
+            drag: self.drag + k * other.drag,
+            side: self.side + k * other.side,
+            roll: self.roll + k * other.roll,
+            pitch: self.pitch + k * other.pitch,
+            yaw: self.yaw + k * other.yaw,
+        }
+    }
+}
+
+/// What a model returns: coefficients at α̇̂ = 0 and their sensitivity to α̇̂.
+/// The total is `base + α̇̂ · per_alphadot_hat`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AeroEvaluation {
+    /// Coefficients with α̇̂ = 0.
+    pub base: Coefficients,
+    /// ∂C/∂α̇̂.
+    pub per_alphadot_hat: Coefficients,
+}
+
+/// An aerodynamic model of a whole aircraft.
+pub trait AeroModel: Send + Sync + std::fmt::Debug {
+    /// Coefficients at the given air-relative state.
+    fn evaluate(&self, input: &AeroInput) -> AeroEvaluation;
+}

@@ -1,0 +1,35 @@
+//! `dynstab` command-line interface: a thin layer over the library. Each subcommand lives in
+//! its own module with its arguments (`clap` derive) and a `run` function.
+
+use clap::{Parser, Subcommand};
+
+mod conventions;
+
+/// Stability derivatives and flight dynamics of aircraft.
+#[derive(Parser)]
+#[command(name = "dynstab", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the axis, sign and unit conventions every command uses.
+    Conventions,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Conventions => conventions::run(),
+    };
+    if let Err(err) = outcome {
+        // One plain line per cause, no backtrace: the messages carry the file, line and field.
+        eprintln!("error: {err}");
+        for cause in err.chain().skip(1) {
+            eprintln!("  caused by: {cause}");
+        }
+        std::process::exit(1);
+    }
+}

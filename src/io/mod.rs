@@ -1,0 +1,3 @@
+//! File formats: reading and writing the files users bring and take away.
+
+pub mod table;

@@ -1,0 +1,22 @@
+//! # dynstab — stability derivatives and flight dynamics
+//!
+//! The library is organised as the problem is (geometry → aerodynamics → flight mechanics):
+//!
+//! | module | what |
+//! |---|---|
+//! | [`atmosphere`] | ISA 1976 standard atmosphere |
+//! | [`aircraft`] | aircraft description (reference geometry, mass, flight condition) and its TOML file |
+//! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
+//! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
+//! | [`trim`] | steady-flight trim |
+//! | [`report`] | plots and tables |
+//!
+//! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
+//! SI and radians internally.
+
+pub mod aero;
+pub mod error;
+pub mod io;
+pub mod report;
+
+pub use error::{Error, Result};

@@ -1,0 +1,3 @@
+//! Output for people: figures and text tables.
+
+pub mod plot;
