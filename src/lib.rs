@@ -7,6 +7,7 @@
 //! | [`atmosphere`] | ISA 1976 standard atmosphere |
 //! | [`aircraft`] | aircraft description (reference geometry, mass, flight condition) and its TOML file |
 //! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
+//! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice (AVL files via [`io::avl`]) |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
 //! | [`report`] | plots and tables |
@@ -16,6 +17,7 @@
 
 pub mod aero;
 pub mod error;
+pub mod geometry;
 pub mod io;
 pub mod report;
 

@@ -1,0 +1,471 @@
+//! The vortex lattice: panels with their horseshoe bound legs, control points and normals.
+//!
+//! The lattice is pure geometry, built once from a [`Geometry`] in body axes. It knows nothing
+//! about the wake or the flow: the steady solver attaches semi-infinite trailing legs, an
+//! unsteady solver can instead move the lattice with a [`Pose`] and shed its own wake.
+//!
+//! Panel layout follows the classical horseshoe lattice (Katz & Plotkin, *Low-Speed
+//! Aerodynamics*, §12.3; AVL): each surface strip is divided chordwise; on each panel the bound
+//! leg lies on the panel's quarter-chord line and the control point at the three-quarter chord
+//! point of the strip's mid-span. Incidence and camber rotate the normals, not the geometry
+//! (as in AVL), which is the consistent small-angle thin-surface model.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{Geometry, Surface};
+use crate::{Error, Result};
+
+/// A 3-vector in body axes.
+pub type Vec3 = Vector3<f64>;
+
+/// A rigid-body pose: a point `p` of the body maps to `origin + rotation · p`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Translation, m.
+    pub origin: Vec3,
+    /// Rotation matrix (orthonormal, det +1).
+    pub rotation: Matrix3<f64>,
+}
+
+impl Pose {
+    /// The identity pose.
+    pub fn identity() -> Pose {
+        Pose {
+            origin: Vec3::zeros(),
+            rotation: Matrix3::identity(),
+        }
+    }
+
+    /// Rotation by `angle` (rad) about the unit `axis` through `centre`.
+    pub fn rotation_about(centre: Vec3, axis: Vec3, angle: f64) -> Pose {
+        let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+        let rotation = *r.matrix();
+        Pose {
+            origin: centre - rotation * centre,
+            rotation,
+        }
+    }
+
+    fn point(&self, p: &Vec3) -> Vec3 {
+        self.origin + self.rotation * p
+    }
+
+    fn vector(&self, v: &Vec3) -> Vec3 {
+        self.rotation * v
+    }
+}
+
+/// A control's effect on one panel: the normal's change per radian of control deflection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlEffect {
+    /// Index into [`Lattice::controls`].
+    pub control: usize,
+    /// ∂n/∂δ, 1/rad (gain × hinge axis × normal).
+    pub d_normal: Vec3,
+    /// Rotation axis of this panel's deflection per unit δ (gain × signed unit hinge axis).
+    pub rotation: Vec3,
+}
+
+/// One panel (one horseshoe vortex).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Start of the bound leg (quarter-chord line), m.
+    pub a: Vec3,
+    /// End of the bound leg, m.
+    pub b: Vec3,
+    /// Control point (three-quarter chord, strip mid-span), m.
+    pub control_point: Vec3,
+    /// Unit normal including incidence and camber slope.
+    pub normal: Vec3,
+    /// Panel area, m².
+    pub area: f64,
+    /// Index of its strip.
+    pub strip: usize,
+    /// Controls that move this panel.
+    pub controls: Vec<ControlEffect>,
+}
+
+/// A spanwise strip: the panels between two spanwise lattice lines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Strip {
+    /// Index of the lattice surface it belongs to.
+    pub surface: usize,
+    /// Quarter-chord point at the strip's first edge, m.
+    pub a: Vec3,
+    /// Quarter-chord point at the strip's second edge, m.
+    pub b: Vec3,
+    /// Mid-span chord, m.
+    pub chord: f64,
+    /// Strip area, m².
+    pub area: f64,
+    /// Panels `first_panel .. first_panel + n_panels`, leading edge first.
+    pub first_panel: usize,
+    /// Number of chordwise panels.
+    pub n_panels: usize,
+}
+
+/// A surface of the lattice (a mirrored input surface gives two).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LatticeSurface {
+    /// Name; the mirror image gets " (mirror)" appended.
+    pub name: String,
+    /// Strips `first_strip .. first_strip + n_strips`.
+    pub first_strip: usize,
+    /// Number of strips.
+    pub n_strips: usize,
+    /// No trailing wake: each strip's total circulation is constrained to zero.
+    pub no_wake: bool,
+    /// Loads excluded from the totals.
+    pub no_load: bool,
+}
+
+/// The whole lattice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lattice {
+    /// Panels (one unknown circulation each).
+    pub panels: Vec<Panel>,
+    /// Strips.
+    pub strips: Vec<Strip>,
+    /// Surfaces.
+    pub surfaces: Vec<LatticeSurface>,
+    /// Control names in order of first appearance.
+    pub controls: Vec<String>,
+    /// A length typical of the panels (mean strip width), m: the scale of geometric tolerances.
+    pub typical_width: f64,
+}
+
+fn v(p: &[f64; 3]) -> Vec3 {
+    Vec3::new(p[0], p[1], p[2])
+}
+
+fn mirror(p: &Vec3) -> Vec3 {
+    Vec3::new(p.x, -p.y, p.z)
+}
+
+/// Rotates `vec` about the unit `axis` by `angle` (Rodrigues' formula).
+fn rotate(vec: &Vec3, axis: &Vec3, angle: f64) -> Vec3 {
+    let (s, c) = angle.sin_cos();
+    vec * c + axis.cross(vec) * s + axis * axis.dot(vec) * (1.0 - c)
+}
+
+/// Spanwise node positions for a surface: (section interval, fraction within it) pairs.
+fn span_nodes(surface: &Surface) -> Vec<(usize, f64)> {
+    let secs = &surface.sections;
+    let lengths: Vec<f64> = secs
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (&w[0].leading_edge, &w[1].leading_edge);
+            ((b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+        })
+        .collect();
+    let mut nodes = Vec::new();
+    match surface.n_span {
+        None => {
+            for (k, s) in secs.iter().enumerate().take(secs.len() - 1) {
+                // validate() guarantees a count here.
+                let n = s.n_span.unwrap_or(1);
+                let fr = s.span_spacing.nodes(n);
+                for (i, f) in fr.iter().enumerate() {
+                    if i == 0 && k > 0 {
+                        continue;
+                    }
+                    nodes.push((k, *f));
+                }
+            }
+        }
+        Some(n) => {
+            // Spacing over the whole surface, then the node nearest to each section break is
+            // moved onto it (AVL does the same) so that every strip lies within one interval.
+            let total: f64 = lengths.iter().sum();
+            let mut cum = vec![0.0];
+            for l in &lengths {
+                cum.push(cum.last().copied().unwrap_or(0.0) + l / total);
+            }
+            let mut t = surface.span_spacing.nodes(n);
+            let mut snapped = vec![false; t.len()];
+            snapped[0] = true;
+            snapped[n] = true;
+            for &c in &cum[1..cum.len() - 1] {
+                let best = (0..t.len())
+                    .filter(|&i| !snapped[i])
+                    .min_by(|&i, &j| (t[i] - c).abs().total_cmp(&(t[j] - c).abs()));
+                match best {
+                    Some(i) => {
+                        t[i] = c;
+                        snapped[i] = true;
+                    }
+                    None => {
+                        t.push(c);
+                        snapped.push(true);
+                    }
+                }
+            }
+            let mut pairs: Vec<(f64, bool)> = t.into_iter().zip(snapped).collect();
+            pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+            pairs.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+            for (tt, _) in pairs {
+                // Interval containing tt.
+                let k = (0..lengths.len())
+                    .find(|&k| tt <= cum[k + 1] + 1e-12)
+                    .unwrap_or(lengths.len() - 1);
+                let f = ((tt - cum[k]) / (cum[k + 1] - cum[k])).clamp(0.0, 1.0);
+                nodes.push((k, f));
+            }
+        }
+    }
+    // Express interior breaks as the start of the next interval: a strip then always runs
+    // from (k, f0) to either (k, f1) or the break (k + 1, 0).
+    let last = lengths.len() - 1;
+    nodes
+        .into_iter()
+        .map(|(k, f)| if f >= 1.0 - 1e-12 && k < last { (k + 1, 0.0) } else { (k, f) })
+        .collect::<Vec<_>>()
+}
+
+/// Aft unit vector: chord lines are parallel to the body x axis, leading edge forward.
+fn aft() -> Vec3 {
+    Vec3::new(-1.0, 0.0, 0.0)
+}
+
+impl Lattice {
+    /// Builds the lattice of a geometry (validating it first).
+    pub fn build(geometry: &Geometry) -> Result<Lattice> {
+        geometry.validate()?;
+        let mut lattice = Lattice {
+            panels: Vec::new(),
+            strips: Vec::new(),
+            surfaces: Vec::new(),
+            controls: Vec::new(),
+            typical_width: 0.0,
+        };
+        for surface in &geometry.surfaces {
+            for sec in &surface.sections {
+                for c in &sec.controls {
+                    if !lattice.controls.contains(&c.name) {
+                        lattice.controls.push(c.name.clone());
+                    }
+                }
+            }
+        }
+        for surface in &geometry.surfaces {
+            let first_panel = lattice.panels.len();
+            let first_strip = lattice.strips.len();
+            lattice.add_surface(surface)?;
+            if surface.mirror_y.is_some() {
+                lattice.add_mirror(surface, first_panel, first_strip);
+            }
+        }
+        let widths: f64 = lattice.strips.iter().map(|s| (s.b - s.a).norm()).sum();
+        lattice.typical_width = widths / lattice.strips.len().max(1) as f64;
+        Ok(lattice)
+    }
+
+    fn add_surface(&mut self, surface: &Surface) -> Result<()> {
+        let secs = &surface.sections;
+        let nodes = span_nodes(surface);
+        let chord_nodes = surface.chord_spacing.nodes(surface.n_chord);
+        let first_strip = self.strips.len();
+        let surface_index = self.surfaces.len();
+        for w in nodes.windows(2) {
+            let (k0, f0) = w[0];
+            let (k1, f1) = w[1];
+            // A strip lies in one interval: (k, f0)..(k, f1), or ends exactly at the next break.
+            let (k, u0, u1) = if k1 == k0 {
+                (k0, f0, f1)
+            } else {
+                (k0, f0, 1.0)
+            };
+            if u1 <= u0 {
+                continue;
+            }
+            let (s0, s1) = (&secs[k], &secs[k + 1]);
+            let le = |u: f64| v(&s0.leading_edge) * (1.0 - u) + v(&s1.leading_edge) * u;
+            let chord = |u: f64| s0.chord * (1.0 - u) + s1.chord * u;
+            let um = 0.5 * (u0 + u1);
+            let (le0, le1, lem) = (le(u0), le(u1), le(um));
+            let (c0, c1, cm) = (chord(u0), chord(u1), chord(um));
+            let span_vec = le1 - le0;
+            let mut axis = span_vec - Vec3::x() * span_vec.x;
+            let axis_len = axis.norm();
+            if axis_len <= 0.0 {
+                return Err(Error::InvalidInput(format!(
+                    "surface '{}': a strip has zero width",
+                    surface.name
+                )));
+            }
+            axis /= axis_len;
+            let n0 = aft().cross(&axis).normalize();
+            let incidence = s0.incidence * (1.0 - um) + s1.incidence * um;
+            let strip_index = self.strips.len();
+            let first_panel = self.panels.len();
+            // Controls active on this strip: declared on both bounding sections.
+            let mut active = Vec::new();
+            for c0d in &s0.controls {
+                if let Some(c1d) = s1.controls.iter().find(|c| c.name == c0d.name) {
+                    let idx = self.controls.iter().position(|n| *n == c0d.name).unwrap_or(0); // collected in build()
+                    let xh = c0d.x_hinge * (1.0 - um) + c1d.x_hinge * um;
+                    let gain = c0d.gain * (1.0 - um) + c1d.gain * um;
+                    let hinge = match c0d.hinge_axis {
+                        Some(h) if v(&h).norm() > 0.0 => v(&h).normalize(),
+                        _ => {
+                            let h0 = v(&s0.leading_edge) + aft() * (c0d.x_hinge * s0.chord);
+                            let h1 = v(&s1.leading_edge) + aft() * (c1d.x_hinge * s1.chord);
+                            let d = h1 - h0;
+                            if d.norm() <= 0.0 {
+                                return Err(Error::InvalidInput(format!(
+                                    "surface '{}', control '{}': hinge line has zero length",
+                                    surface.name, c0d.name
+                                )));
+                            }
+                            d.normalize()
+                        }
+                    };
+                    active.push((idx, xh, gain, hinge));
+                }
+            }
+            for i in 0..surface.n_chord {
+                let (x0, x1) = (chord_nodes[i], chord_nodes[i + 1]);
+                let xq = x0 + 0.25 * (x1 - x0);
+                let xc = x0 + 0.75 * (x1 - x0);
+                let a = le0 + aft() * (xq * c0);
+                let b = le1 + aft() * (xq * c1);
+                let cp = lem + aft() * (xc * cm);
+                // Camber slope interpolated between the sections (as AVL), applied as a
+                // leading-edge-down rotation by atan(dz/dx).
+                let slope = s0.camber.slope(xc) * (1.0 - um) + s1.camber.slope(xc) * um;
+                let angle = incidence - slope.atan();
+                let normal = rotate(&n0, &axis, angle);
+                let area = 0.5 * (c0 + c1) * (x1 - x0) * axis_len;
+                let mut controls = Vec::new();
+                for &(idx, xh, gain, hinge) in &active {
+                    if xc > xh {
+                        let rotation = hinge * gain;
+                        controls.push(ControlEffect {
+                            control: idx,
+                            d_normal: rotation.cross(&normal),
+                            rotation,
+                        });
+                    }
+                }
+                self.panels.push(Panel {
+                    a,
+                    b,
+                    control_point: cp,
+                    normal,
+                    area,
+                    strip: strip_index,
+                    controls,
+                });
+            }
+            let qa = le0 + aft() * (0.25 * c0);
+            let qb = le1 + aft() * (0.25 * c1);
+            self.strips.push(Strip {
+                surface: surface_index,
+                a: qa,
+                b: qb,
+                chord: cm,
+                area: 0.5 * (c0 + c1) * axis_len,
+                first_panel,
+                n_panels: surface.n_chord,
+            });
+        }
+        self.surfaces.push(LatticeSurface {
+            name: surface.name.clone(),
+            first_strip,
+            n_strips: self.strips.len() - first_strip,
+            no_wake: surface.no_wake,
+            no_load: surface.no_load,
+        });
+        Ok(())
+    }
+
+    /// Appends the mirror image about y = 0 of the surface just added. Positions and normals
+    /// mirror as polar vectors; a control's normal change mirrors too and is multiplied by
+    /// the section's duplicate sign (AVL's SgnDup), so SgnDup = +1 deflects both sides alike.
+    fn add_mirror(&mut self, surface: &Surface, first_panel: usize, first_strip: usize) {
+        let n_panels = self.panels.len() - first_panel;
+        let n_strips = self.strips.len() - first_strip;
+        let sgn: std::collections::HashMap<&str, f64> = surface
+            .sections
+            .iter()
+            .flat_map(|s| s.controls.iter())
+            .map(|c| (c.name.as_str(), c.sign_duplicate))
+            .collect();
+        let surface_index = self.surfaces.len();
+        let strip_offset = n_strips;
+        for k in 0..n_strips {
+            let s = self.strips[first_strip + k].clone();
+            self.strips.push(Strip {
+                surface: surface_index,
+                a: mirror(&s.a),
+                b: mirror(&s.b),
+                first_panel: s.first_panel + n_panels,
+                ..s
+            });
+        }
+        for i in 0..n_panels {
+            let p = self.panels[first_panel + i].clone();
+            let controls = p
+                .controls
+                .iter()
+                .map(|c| {
+                    let g = sgn.get(self.controls[c.control].as_str()).copied().unwrap_or(1.0);
+                    // A mirrored rotation is the rotation about the mirrored axis (as a polar
+                    // vector) by the opposite angle: hence the minus sign on `rotation`.
+                    ControlEffect {
+                        control: c.control,
+                        d_normal: mirror(&c.d_normal) * g,
+                        rotation: -mirror(&c.rotation) * g,
+                    }
+                })
+                .collect();
+            self.panels.push(Panel {
+                a: mirror(&p.a),
+                b: mirror(&p.b),
+                control_point: mirror(&p.control_point),
+                normal: mirror(&p.normal),
+                area: p.area,
+                strip: p.strip + strip_offset,
+                controls,
+            });
+        }
+        self.surfaces.push(LatticeSurface {
+            name: format!("{} (mirror)", surface.name),
+            first_strip: first_strip + n_strips,
+            n_strips,
+            no_wake: surface.no_wake,
+            no_load: surface.no_load,
+        });
+    }
+
+    /// Number of vortices (unknowns).
+    pub fn len(&self) -> usize {
+        self.panels.len()
+    }
+
+    /// True when the lattice has no panels.
+    pub fn is_empty(&self) -> bool {
+        self.panels.is_empty()
+    }
+
+    /// The lattice moved rigidly by `pose` (for a body moving in time). Normals and control
+    /// effects rotate with the body.
+    pub fn transformed(&self, pose: &Pose) -> Lattice {
+        let mut out = self.clone();
+        for p in &mut out.panels {
+            p.a = pose.point(&p.a);
+            p.b = pose.point(&p.b);
+            p.control_point = pose.point(&p.control_point);
+            p.normal = pose.vector(&p.normal);
+            for c in &mut p.controls {
+                c.d_normal = pose.vector(&c.d_normal);
+                c.rotation = pose.vector(&c.rotation);
+            }
+        }
+        for s in &mut out.strips {
+            s.a = pose.point(&s.a);
+            s.b = pose.point(&s.b);
+        }
+        out
+    }
+}

@@ -1,0 +1,169 @@
+//! Aircraft geometry for the aerodynamic solvers: lifting surfaces, sections, camber, controls,
+//! panel spacing, and the vortex lattice built from them.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`surface`] | surfaces made of sections, control surfaces |
+//! | [`camber`] | mean lines: flat, NACA 4-digit, airfoil coordinate files |
+//! | [`spacing`] | uniform / cosine / sine panel spacing (AVL's parameter) |
+//! | [`lattice`] | the horseshoe lattice (geometry only, movable with a [`lattice::Pose`]) |
+//! | [`toml_form`] | dynstab's own TOML geometry file |
+//! | [`examples`] | built-in example geometries |
+//!
+//! Everything is in body axes (x forward, y right, z down), metres and radians. AVL files (x aft,
+//! z up) are converted on reading by [`crate::io::avl`].
+
+pub mod camber;
+pub mod examples;
+pub mod lattice;
+pub mod spacing;
+pub mod surface;
+pub mod toml_form;
+
+use std::path::Path;
+
+pub use camber::Camber;
+pub use lattice::{Lattice, Pose};
+pub use spacing::Spacing;
+pub use surface::{ControlDef, Section, Surface};
+
+use crate::{Error, Result};
+
+/// Reference quantities for the coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reference {
+    /// Reference area S, m².
+    pub area: f64,
+    /// Reference chord c (for Cm and q̂), m.
+    pub chord: f64,
+    /// Reference span b (for Cl, Cn, p̂, r̂), m.
+    pub span: f64,
+    /// Moment reference point (CG), body axes, m.
+    pub point: [f64; 3],
+}
+
+/// A whole aircraft geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Geometry {
+    /// Name (AVL title).
+    pub name: String,
+    /// Default Mach number for the analysis.
+    pub mach: f64,
+    /// Profile drag coefficient added to the induced drag (AVL CDp), reported as CD0.
+    pub cd_profile: f64,
+    /// Reference values.
+    pub reference: Reference,
+    /// Lifting surfaces.
+    pub surfaces: Vec<Surface>,
+    /// Remarks from reading (inputs that were read but are not used), shown to the user.
+    pub notes: Vec<String>,
+}
+
+impl Geometry {
+    /// Checks every value is usable before a lattice is built.
+    pub fn validate(&self) -> Result<()> {
+        let r = &self.reference;
+        for (name, value) in [
+            ("reference area", r.area),
+            ("reference chord", r.chord),
+            ("reference span", r.span),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidInput(format!(
+                    "{name} must be a positive number, got {value}"
+                )));
+            }
+        }
+        if r.point.iter().any(|x| !x.is_finite()) {
+            return Err(Error::InvalidInput(format!(
+                "moment reference point must be finite, got {:?}",
+                r.point
+            )));
+        }
+        if !(self.mach.is_finite() && (0.0..1.0).contains(&self.mach)) {
+            return Err(Error::Physics(format!(
+                "Mach {} is outside the subsonic range [0, 1) of the Prandtl–Glauert vortex lattice",
+                self.mach
+            )));
+        }
+        if !self.cd_profile.is_finite() {
+            return Err(Error::InvalidInput(format!(
+                "profile drag CDp must be finite, got {}",
+                self.cd_profile
+            )));
+        }
+        if self.surfaces.is_empty() {
+            return Err(Error::InvalidInput(format!(
+                "geometry '{}' has no lifting surfaces",
+                self.name
+            )));
+        }
+        for s in &self.surfaces {
+            s.validate()?;
+        }
+        Ok(())
+    }
+
+    /// Reads a geometry: an `.avl` file, a dynstab geometry `.toml`, or the name of a built-in
+    /// example (see [`examples::NAMES`]).
+    pub fn load(spec: &str) -> Result<Geometry> {
+        if let Some(g) = examples::by_name(spec) {
+            return g;
+        }
+        let path = Path::new(spec);
+        if !path.exists() {
+            return Err(Error::InvalidInput(format!(
+                "'{spec}' is neither a file nor a built-in geometry (built-in: {})",
+                examples::NAMES.join(", ")
+            )));
+        }
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("avl") => crate::io::avl::read_avl(path),
+            Some(e) if e.eq_ignore_ascii_case("toml") => toml_form::read(path),
+            _ => Err(Error::InvalidInput(format!(
+                "{spec}: unknown geometry file type (expected .avl or .toml)"
+            ))),
+        }
+    }
+
+    /// The same geometry with every length multiplied by `k` (areas by k²).
+    pub fn scaled(&self, k: f64) -> Geometry {
+        let mut g = self.clone();
+        g.reference.area *= k * k;
+        g.reference.chord *= k;
+        g.reference.span *= k;
+        g.reference.point = g.reference.point.map(|x| x * k);
+        for s in &mut g.surfaces {
+            s.mirror_y = s.mirror_y.map(|y| y * k);
+            for sec in &mut s.sections {
+                sec.leading_edge = sec.leading_edge.map(|x| x * k);
+                sec.chord *= k;
+            }
+        }
+        g
+    }
+
+    /// The mirror image about the plane y = 0 (left and right exchanged).
+    pub fn mirrored(&self) -> Geometry {
+        let mut g = self.clone();
+        g.reference.point[1] = -g.reference.point[1];
+        for s in &mut g.surfaces {
+            for sec in &mut s.sections {
+                sec.leading_edge[1] = -sec.leading_edge[1];
+                // Incidence is a right-handed rotation about the section-order span direction
+                // s. The image of a rotation by θ about s is a rotation by −θ about the image
+                // direction M·s, which is the new section-order direction: negate θ.
+                sec.incidence = -sec.incidence;
+                for c in &mut sec.controls {
+                    match c.hinge_axis {
+                        // Explicit axis h: the image rotation is about −M·h = (−hx, hy, −hz).
+                        Some(h) => c.hinge_axis = Some([-h[0], h[1], -h[2]]),
+                        // Axis along the (mirrored) hinge line: same argument as incidence.
+                        None => c.gain = -c.gain,
+                    }
+                }
+            }
+        }
+        g
+    }
+}
