@@ -15,8 +15,12 @@
 //! SI and radians internally.
 
 pub mod aero;
+pub mod aircraft;
+pub mod atmosphere;
+pub mod dynamics;
 pub mod error;
 pub mod io;
 pub mod report;
+pub mod trim;
 
 pub use error::{Error, Result};

@@ -1,0 +1,339 @@
+//! The aircraft: reference geometry, mass properties, default flight condition, propulsion and
+//! the aerodynamic model — what an aircraft TOML file holds (see `docs/aircraft-format.md`).
+//!
+//! An [`Aircraft`] is always validated: positive mass, a physically possible inertia tensor,
+//! positive reference lengths, a flight condition inside the atmosphere model. Construct one with
+//! [`Aircraft::from_toml_str`], [`Aircraft::load`] or [`builtin::get`].
+
+pub mod builtin;
+mod file;
+
+use serde::{Deserialize, Serialize};
+
+use crate::aero::LinearDerivatives;
+use crate::atmosphere;
+use crate::error::{Error, Result, require_finite, require_non_negative, require_positive};
+
+/// Reference geometry for nondimensional coefficients.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reference {
+    /// Reference (wing) area S, m².
+    pub area: f64,
+    /// Span b, m: reference length of Cl, Cn and of p̂, r̂.
+    pub span: f64,
+    /// Mean aerodynamic chord c, m: reference length of Cm and of q̂, α̇̂.
+    pub chord: f64,
+}
+
+/// Mass and inertia about the CG in body axes. Ixz is the product of inertia
+/// ∫ x z dm (positive for a nose-down principal axis, as in most textbooks).
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassProperties {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Roll inertia, kg·m².
+    pub Ixx: f64,
+    /// Pitch inertia, kg·m².
+    pub Iyy: f64,
+    /// Yaw inertia, kg·m².
+    pub Izz: f64,
+    /// Product of inertia, kg·m².
+    #[serde(default)]
+    pub Ixz: f64,
+}
+
+/// The default (reference) flight condition: the derivatives are taken to hold about it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlightCondition {
+    /// True airspeed V0, m/s.
+    pub speed: f64,
+    /// Geometric altitude, m.
+    pub altitude: f64,
+    /// Constant density override, kg/m³; without it, density follows ISA with altitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+}
+
+/// Optional initial state for simulations. Missing values: u = V0, altitude = the condition's,
+/// everything else zero. Velocities m/s, rates rad/s, angles rad.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// Body forward velocity, m/s.
+    pub u: Option<f64>,
+    /// Body side velocity, m/s.
+    pub v: Option<f64>,
+    /// Body vertical velocity, m/s.
+    pub w: Option<f64>,
+    /// Roll rate, rad/s.
+    pub p: Option<f64>,
+    /// Pitch rate, rad/s.
+    pub q: Option<f64>,
+    /// Yaw rate, rad/s.
+    pub r: Option<f64>,
+    /// Bank angle φ, rad.
+    pub phi: Option<f64>,
+    /// Pitch angle θ, rad.
+    pub theta: Option<f64>,
+    /// Heading ψ, rad.
+    pub psi: Option<f64>,
+    /// Geometric altitude, m.
+    pub altitude: Option<f64>,
+}
+
+/// How thrust is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Thrust {
+    /// Constant thrust along body x, N.
+    Constant(f64),
+    /// Thrust that trims the aircraft at the initial condition.
+    Trim,
+}
+
+/// Propulsion: a thrust force along the body x axis through the CG.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Propulsion {
+    /// The thrust setting.
+    pub thrust: Thrust,
+}
+
+/// Deflection limits, rad (file keys in degrees: `elevator_deg = [min, max]`).
+/// A commanded deflection outside them is an error, never clamped.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ControlLimits {
+    /// Elevator (min, max), rad.
+    pub elevator: Option<(f64, f64)>,
+    /// Aileron (min, max), rad.
+    pub aileron: Option<(f64, f64)>,
+    /// Rudder (min, max), rad.
+    pub rudder: Option<(f64, f64)>,
+}
+
+/// MIL-F-8785C airplane class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AircraftClass {
+    /// Small, light.
+    I,
+    /// Medium weight, low-to-medium manoeuvrability.
+    II,
+    /// Large, heavy, low-to-medium manoeuvrability.
+    III,
+    /// High manoeuvrability.
+    IV,
+}
+
+/// MIL-F-8785C flight-phase category.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FlightPhase {
+    /// Non-terminal, rapid manoeuvring or precision tracking.
+    A,
+    /// Non-terminal, gradual manoeuvres.
+    B,
+    /// Terminal: take-off, approach, landing.
+    C,
+}
+
+/// Flying-qualities classification of the aircraft, if the file gives it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlyingQualitiesSpec {
+    /// Airplane class.
+    pub class: Option<AircraftClass>,
+    /// Flight-phase category.
+    pub category: Option<FlightPhase>,
+}
+
+/// A complete, validated aircraft description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Aircraft {
+    /// Name shown in outputs.
+    pub name: String,
+    /// Reference geometry.
+    pub reference: Reference,
+    /// Mass properties.
+    pub mass: MassProperties,
+    /// Reference flight condition.
+    pub condition: FlightCondition,
+    /// Initial state for simulations.
+    pub initial: InitialState,
+    /// Propulsion.
+    pub propulsion: Propulsion,
+    /// Linear aerodynamic derivatives.
+    pub aero: LinearDerivatives,
+    /// Control deflection limits.
+    pub limits: ControlLimits,
+    /// Flying-qualities class and category.
+    pub flying_qualities: FlyingQualitiesSpec,
+}
+
+impl Aircraft {
+    /// Parses and validates an aircraft TOML document; `source` names it in errors.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Aircraft> {
+        file::parse(text, source)
+    }
+
+    /// Loads an aircraft from a TOML file.
+    pub fn load(path: &std::path::Path) -> Result<Aircraft> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Aircraft::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Loads a built-in example by name, or else a file by path.
+    pub fn load_named_or_file(name_or_path: &str) -> Result<Aircraft> {
+        if let Some(text) = builtin::get(name_or_path) {
+            return Aircraft::from_toml_str(text, &format!("built-in example '{name_or_path}'"));
+        }
+        let path = std::path::Path::new(name_or_path);
+        if !path.exists() {
+            return Err(Error::InvalidInput(format!(
+                "'{name_or_path}' is neither a file nor a built-in example (built-ins: {})",
+                builtin::names().join(", ")
+            )));
+        }
+        Aircraft::load(path)
+    }
+
+    /// The aircraft as an aircraft TOML document (the inverse of [`Aircraft::from_toml_str`]).
+    pub fn to_toml_string(&self) -> Result<String> {
+        file::write(self)
+    }
+
+    /// Checks every physical requirement; called by all constructors.
+    pub fn validate(&self) -> Result<()> {
+        let r = &self.reference;
+        require_positive("reference.area", r.area)?;
+        require_positive("reference.span", r.span)?;
+        require_positive("reference.chord", r.chord)?;
+        let m = &self.mass;
+        require_positive("mass.mass", m.mass)?;
+        require_positive("mass.Ixx", m.Ixx)?;
+        require_positive("mass.Iyy", m.Iyy)?;
+        require_positive("mass.Izz", m.Izz)?;
+        require_finite("mass.Ixz", m.Ixz)?;
+        if m.Ixx * m.Izz - m.Ixz * m.Ixz <= 0.0 {
+            return Err(Error::Physics(format!(
+                "inertia tensor is not positive definite: Ixx·Izz − Ixz² = {} ≤ 0",
+                m.Ixx * m.Izz - m.Ixz * m.Ixz
+            )));
+        }
+        // Principal moments of a real body obey the triangle inequality (e.g. Ixx + Iyy ≥ Izz,
+        // since Ixx + Iyy − Izz = 2∫z² dm ≥ 0). Allow 1 % slack for rounded published data.
+        for (a, b, c, names) in [
+            (m.Ixx, m.Iyy, m.Izz, "Ixx + Iyy ≥ Izz"),
+            (m.Iyy, m.Izz, m.Ixx, "Iyy + Izz ≥ Ixx"),
+            (m.Izz, m.Ixx, m.Iyy, "Izz + Ixx ≥ Iyy"),
+        ] {
+            if a + b < 0.99 * c {
+                return Err(Error::Physics(format!(
+                    "inertias violate {names} ({a} + {b} < {c}): no rigid body has them"
+                )));
+            }
+        }
+        let c = &self.condition;
+        require_positive("condition.speed (airspeed)", c.speed)?;
+        atmosphere::isa(c.altitude)?;
+        if let Some(rho) = c.density {
+            require_positive("condition.density", rho)?;
+        }
+        let i = &self.initial;
+        for (name, v) in [
+            ("initial.u", i.u),
+            ("initial.v", i.v),
+            ("initial.w", i.w),
+            ("initial.p", i.p),
+            ("initial.q", i.q),
+            ("initial.r", i.r),
+            ("initial.phi", i.phi),
+            ("initial.theta", i.theta),
+            ("initial.psi", i.psi),
+        ] {
+            if let Some(v) = v {
+                require_finite(name, v)?;
+            }
+        }
+        if let Some(h) = i.altitude {
+            atmosphere::isa(h)?;
+        }
+        if let Some(theta) = i.theta
+            && theta.abs() >= std::f64::consts::FRAC_PI_2
+        {
+            return Err(Error::Physics(format!(
+                "initial.theta = {theta} rad: |θ| must be below π/2 for Euler angles"
+            )));
+        }
+        if let Thrust::Constant(t) = self.propulsion.thrust {
+            require_non_negative("propulsion.thrust", t)?;
+        }
+        for name in crate::aero::DERIVATIVE_NAMES {
+            // Invariant: every name in DERIVATIVE_NAMES is a field of LinearDerivatives.
+            let v = self.aero.get(name).unwrap_or(0.0);
+            require_finite(&format!("aero.{name}"), v)?;
+        }
+        match (self.aero.oswald, self.aero.aspect_ratio) {
+            (Some(e), Some(ar)) => {
+                require_positive("aero.oswald", e)?;
+                require_positive("aero.aspect_ratio", ar)?;
+                if self.aero.CD_alpha != 0.0 || self.aero.CD_u != 0.0 || self.aero.CD_de != 0.0 {
+                    return Err(Error::InvalidInput(
+                        "aero: give either the polar (oswald, aspect_ratio) or CD_alpha/CD_u/CD_de, not both"
+                            .into(),
+                    ));
+                }
+            }
+            (None, None) => {}
+            _ => {
+                return Err(Error::InvalidInput(
+                    "aero: the drag polar needs both 'oswald' and 'aspect_ratio'".into(),
+                ));
+            }
+        }
+        for (name, lim) in [
+            ("elevator", self.limits.elevator),
+            ("aileron", self.limits.aileron),
+            ("rudder", self.limits.rudder),
+        ] {
+            if let Some((lo, hi)) = lim
+                && !(lo.is_finite() && hi.is_finite() && lo < hi)
+            {
+                return Err(Error::InvalidInput(format!(
+                    "limits.{name}_deg must be [min, max] with min < max"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Air density at geometric altitude `h`: the constant override if the file gives one,
+    /// else ISA.
+    pub fn density_at(&self, h: f64) -> f64 {
+        match self.condition.density {
+            Some(rho) => rho,
+            None => atmosphere::isa_unchecked(h).density,
+        }
+    }
+
+    /// Weight m·g0, N.
+    pub fn weight(&self) -> f64 {
+        self.mass.mass * atmosphere::G0
+    }
+
+    /// The same aircraft at another reference speed and/or altitude (re-validated).
+    pub fn at_condition(&self, speed: Option<f64>, altitude: Option<f64>) -> Result<Aircraft> {
+        let mut a = self.clone();
+        if let Some(v) = speed {
+            a.condition.speed = v;
+            // An explicit new speed also moves the default initial forward speed.
+            a.initial.u = None;
+        }
+        if let Some(h) = altitude {
+            a.condition.altitude = h;
+            a.initial.altitude = None;
+        }
+        a.validate()?;
+        Ok(a)
+    }
+}

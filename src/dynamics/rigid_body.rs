@@ -1,0 +1,223 @@
+//! Flat-earth 6-DOF rigid-body equations of motion in body axes.
+//!
+//! Force equations (body axes, x forward, y right, z down; Stevens & Lewis, *Aircraft Control
+//! and Simulation*, eq. 1.7-18):
+//!   u̇ = r v − q w + X/m + g_x,  v̇ = p w − r u + Y/m + g_y,  ẇ = q u − p v + Z/m + g_z
+//! with X = q̄S(CL sinα − CD cosα) + T, Y = q̄S·CY, Z = q̄S(−CL cosα − CD sinα) and g_b the
+//! gravity vector in body axes. Moment equations with the Ixz product of inertia
+//! (Γ = Ixx Izz − Ixz²):
+//!   ṗ = [Izz L + Ixz N + Ixz(Ixx − Iyy + Izz) p q − (Izz(Izz − Iyy) + Ixz²) q r] / Γ
+//!   q̇ = [M + (Izz − Ixx) p r − Ixz (p² − r²)] / Iyy
+//!   ṙ = [Ixz L + Ixx N + (Ixx(Ixx − Iyy) + Ixz²) p q − Ixz(Ixx − Iyy + Izz) q r] / Γ
+//!
+//! Air data (V, α, β, q̄) are recomputed from the air-relative velocity at every evaluation.
+//! The α̇ terms make the equations implicit in α̇; because every [`AeroModel`] is affine in α̇̂,
+//! the implicit equation α̇ = f(α̇) is solved exactly (see [`RigidBody::body_accelerations`]).
+
+use crate::aero::{AeroInput, AeroModel, Coefficients, Controls};
+use crate::aircraft::Aircraft;
+use crate::atmosphere;
+
+/// Constants of one aircraft needed by the equations of motion, precomputed once.
+#[derive(Debug, Clone)]
+pub struct RigidBody<M: AeroModel> {
+    /// The aerodynamic model.
+    pub aero: M,
+    /// Mass, kg.
+    pub mass: f64,
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    ixz: f64,
+    gamma: f64,
+    /// Reference area, m².
+    pub area: f64,
+    /// Span, m.
+    pub span: f64,
+    /// Chord, m.
+    pub chord: f64,
+    /// Reference airspeed V0 for û, m/s.
+    pub reference_speed: f64,
+    /// Constant density override, kg/m³.
+    pub density: Option<f64>,
+    /// Thrust with zero throttle input, N.
+    pub base_thrust: f64,
+}
+
+/// Air-relative quantities at one instant, for outputs.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AirData {
+    /// Airspeed, m/s.
+    pub airspeed: f64,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Sideslip, rad.
+    pub beta: f64,
+    /// Dynamic pressure, Pa.
+    pub dynamic_pressure: f64,
+}
+
+/// Time derivatives of body velocity and body rates.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BodyAccelerations {
+    /// (u̇, v̇, ẇ), m/s².
+    pub velocity: [f64; 3],
+    /// (ṗ, q̇, ṙ), rad/s².
+    pub rates: [f64; 3],
+}
+
+impl<M: AeroModel> RigidBody<M> {
+    /// Builds the equations for `aircraft` with the given aerodynamic model and thrust at zero
+    /// throttle input.
+    pub fn new(aircraft: &Aircraft, aero: M, base_thrust: f64) -> Self {
+        let m = &aircraft.mass;
+        RigidBody {
+            aero,
+            mass: m.mass,
+            ixx: m.Ixx,
+            iyy: m.Iyy,
+            izz: m.Izz,
+            ixz: m.Ixz,
+            gamma: m.Ixx * m.Izz - m.Ixz * m.Ixz,
+            area: aircraft.reference.area,
+            span: aircraft.reference.span,
+            chord: aircraft.reference.chord,
+            reference_speed: aircraft.condition.speed,
+            density: aircraft.condition.density,
+            base_thrust,
+        }
+    }
+
+    /// Density at geometric altitude `h`.
+    #[inline]
+    pub fn density(&self, h: f64) -> f64 {
+        match self.density {
+            Some(rho) => rho,
+            None => atmosphere::isa_unchecked(h).density,
+        }
+    }
+
+    /// Air data from the air-relative body velocity.
+    #[inline]
+    pub fn air_data(&self, air_velocity: [f64; 3], altitude: f64) -> AirData {
+        let [u, v, w] = air_velocity;
+        let airspeed = (u * u + v * v + w * w).sqrt();
+        AirData {
+            airspeed,
+            alpha: w.atan2(u),
+            beta: (v / airspeed).asin(),
+            dynamic_pressure: 0.5 * self.density(altitude) * airspeed * airspeed,
+        }
+    }
+
+    /// Accelerations produced by aerodynamic coefficients `c` (no gravity, thrust or inertial
+    /// coupling): the part of the equations that is linear in the coefficients.
+    #[inline]
+    fn coefficient_accelerations(&self, c: &Coefficients, air: &AirData) -> BodyAccelerations {
+        let qs = air.dynamic_pressure * self.area;
+        let (sa, ca) = air.alpha.sin_cos();
+        let x = qs * (c.lift * sa - c.drag * ca);
+        let y = qs * c.side;
+        let z = qs * (-c.lift * ca - c.drag * sa);
+        let l = qs * self.span * c.roll;
+        let m = qs * self.chord * c.pitch;
+        let n = qs * self.span * c.yaw;
+        BodyAccelerations {
+            velocity: [x / self.mass, y / self.mass, z / self.mass],
+            rates: [
+                (self.izz * l + self.ixz * n) / self.gamma,
+                m / self.iyy,
+                (self.ixz * l + self.ixx * n) / self.gamma,
+            ],
+        }
+    }
+
+    /// u̇, v̇, ẇ, ṗ, q̇, ṙ at one instant.
+    ///
+    /// `velocity` is the inertial body velocity (u, v, w), `air_velocity` the air-relative one
+    /// (equal without wind), `rates` (p, q, r), `gravity_body` the gravity vector in body axes.
+    /// α̇ is taken from the body-axis accelerations (the rate of change of the wind seen in
+    /// body axes is left out of α̇; the wind itself enters through α and β).
+    #[inline]
+    pub fn body_accelerations(
+        &self,
+        velocity: [f64; 3],
+        air_velocity: [f64; 3],
+        rates: [f64; 3],
+        gravity_body: [f64; 3],
+        altitude: f64,
+        controls: &Controls,
+    ) -> (BodyAccelerations, AirData) {
+        let [u, v, w] = velocity;
+        let [p, q, r] = rates;
+        let air = self.air_data(air_velocity, altitude);
+        let two_v = 2.0 * air.airspeed;
+        let input = AeroInput {
+            alpha: air.alpha,
+            beta: air.beta,
+            p_hat: p * self.span / two_v,
+            q_hat: q * self.chord / two_v,
+            r_hat: r * self.span / two_v,
+            u_hat: (air.airspeed - self.reference_speed) / self.reference_speed,
+            mach: air.airspeed / atmosphere::speed_of_sound_unchecked(altitude),
+            controls: *controls,
+        };
+        let eval = self.aero.evaluate(&input);
+        let aero0 = self.coefficient_accelerations(&eval.base, &air);
+        let thrust = self.base_thrust + controls.thrust_change;
+
+        let (ixx, iyy, izz, ixz) = (self.ixx, self.iyy, self.izz, self.ixz);
+        let mut acc = BodyAccelerations {
+            velocity: [
+                r * v - q * w + aero0.velocity[0] + thrust / self.mass + gravity_body[0],
+                p * w - r * u + aero0.velocity[1] + gravity_body[1],
+                q * u - p * v + aero0.velocity[2] + gravity_body[2],
+            ],
+            rates: [
+                aero0.rates[0]
+                    + (ixz * (ixx - iyy + izz) * p * q - (izz * (izz - iyy) + ixz * ixz) * q * r)
+                        / self.gamma,
+                aero0.rates[1] + ((izz - ixx) * p * r - ixz * (p * p - r * r)) / iyy,
+                aero0.rates[2]
+                    + ((ixx * (ixx - iyy) + ixz * ixz) * p * q - ixz * (ixx - iyy + izz) * q * r)
+                        / self.gamma,
+            ],
+        };
+
+        let d = &eval.per_alphadot_hat;
+        let has_alphadot = d.lift != 0.0
+            || d.drag != 0.0
+            || d.side != 0.0
+            || d.roll != 0.0
+            || d.pitch != 0.0
+            || d.yaw != 0.0;
+        if has_alphadot {
+            // With a = α̇̂ the accelerations are acc0 + a·acc1, and
+            // α̇ = (u_a ẇ − w_a u̇)/(u_a² + w_a²) = A0 + A1·a. Requiring a = k α̇ with k = c/2V
+            // gives a = k A0 / (1 − k A1): the exact solution of the implicit equation.
+            let acc1 = self.coefficient_accelerations(d, &air);
+            let [ua, _, wa] = air_velocity;
+            let den = ua * ua + wa * wa;
+            let a0 = (ua * acc.velocity[2] - wa * acc.velocity[0]) / den;
+            let a1 = (ua * acc1.velocity[2] - wa * acc1.velocity[0]) / den;
+            let k = self.chord / two_v;
+            let a = k * a0 / (1.0 - k * a1);
+            for i in 0..3 {
+                acc.velocity[i] += a * acc1.velocity[i];
+                acc.rates[i] += a * acc1.rates[i];
+            }
+        }
+        (acc, air)
+    }
+}
+
+/// Gravity in body axes from Euler angles: g·(−sinθ, sinφ cosθ, cosφ cosθ).
+#[inline]
+pub fn gravity_from_euler(sin_phi: f64, cos_phi: f64, sin_theta: f64, cos_theta: f64) -> [f64; 3] {
+    let g = atmosphere::G0;
+    [
+        -g * sin_theta,
+        g * sin_phi * cos_theta,
+        g * cos_phi * cos_theta,
+    ]
+}

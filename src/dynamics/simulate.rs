@@ -1,0 +1,347 @@
+//! Time simulation: integrates the 6-DOF equations under a control schedule and a wind field,
+//! sampling the state every `dt`.
+
+use nalgebra::SVector;
+
+use super::equations::{euler_derivative, quaternion_derivative};
+use super::inputs::ControlSchedule;
+use super::integrate::{Dopri5, Tolerance, rk4_step};
+use super::rigid_body::{AirData, RigidBody};
+use super::state::{State, index};
+use super::wind::WindField;
+use crate::aero::{AeroModel, Controls};
+use crate::error::{Error, Result};
+
+/// Integration method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classic fixed-step RK4 with step `dt` (split at control switches).
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) with the given tolerance.
+    Dopri5(Tolerance),
+}
+
+/// Which motions are free.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DegreesOfFreedom {
+    /// All six.
+    Full,
+    /// Longitudinal only: v, p, r, φ, ψ and east are held at zero.
+    Longitudinal,
+    /// Lateral-directional only: u, w, q, θ and altitude are held at their initial values.
+    Lateral,
+}
+
+/// Attitude representation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Attitude {
+    /// Euler angles ψ, θ, φ (singular at θ = ±90°).
+    Euler,
+    /// Attitude quaternion (no singularity); outputs still give Euler angles.
+    Quaternion,
+}
+
+/// Settings of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationOptions {
+    /// End time, s.
+    pub duration: f64,
+    /// Output interval (and RK4 step), s.
+    pub dt: f64,
+    /// Integration method.
+    pub integrator: Integrator,
+    /// Free motions.
+    pub dof: DegreesOfFreedom,
+    /// Attitude representation.
+    pub attitude: Attitude,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            duration: 20.0,
+            dt: 0.01,
+            integrator: Integrator::Rk4,
+            dof: DegreesOfFreedom::Full,
+            attitude: Attitude::Euler,
+        }
+    }
+}
+
+/// One output row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// State.
+    pub state: State,
+    /// Air data.
+    pub air: AirData,
+    /// Controls in force from `t` on.
+    pub controls: Controls,
+    /// Thrust, N.
+    pub thrust: f64,
+}
+
+/// A simulated time history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Rows every `dt` from 0 to the duration inclusive.
+    pub samples: Vec<Sample>,
+}
+
+impl Trajectory {
+    /// Times, s.
+    pub fn times(&self) -> Vec<f64> {
+        self.samples.iter().map(|s| s.t).collect()
+    }
+
+    /// Any per-sample quantity as a series.
+    pub fn series(&self, f: impl Fn(&Sample) -> f64) -> Vec<f64> {
+        self.samples.iter().map(f).collect()
+    }
+}
+
+/// Simulates `body` from `initial` under `schedule` and `wind`.
+///
+/// Errors: invalid options, Euler singularity (|θ| reaching 90°), and divergence (a non-finite
+/// state, airspeed outside (0.05·V0, 20·V0), or a rate above 100 rad/s), reported with the time.
+pub fn simulate<M: AeroModel>(
+    body: &RigidBody<M>,
+    initial: &State,
+    schedule: &ControlSchedule,
+    wind: &dyn WindField,
+    options: &SimulationOptions,
+) -> Result<Trajectory> {
+    let opts = options;
+    if !(opts.dt.is_finite() && opts.dt > 0.0) {
+        return Err(Error::InvalidInput(format!(
+            "dt must be positive, got {} s",
+            opts.dt
+        )));
+    }
+    if !(opts.duration.is_finite() && opts.duration > 0.0) {
+        return Err(Error::InvalidInput(format!(
+            "duration must be positive, got {} s",
+            opts.duration
+        )));
+    }
+    let steps = (opts.duration / opts.dt).round();
+    if (steps * opts.dt - opts.duration).abs() > 1e-9 * opts.duration {
+        return Err(Error::InvalidInput(format!(
+            "duration {} s is not a whole number of dt = {} s",
+            opts.duration, opts.dt
+        )));
+    }
+    if steps > 1e8 {
+        return Err(Error::InvalidInput(format!(
+            "{steps} output rows is too many"
+        )));
+    }
+    let steps = steps as usize;
+    if opts.attitude == Attitude::Quaternion && opts.dof == DegreesOfFreedom::Lateral {
+        return Err(Error::InvalidInput(
+            "lateral-only runs hold θ fixed, which needs Euler attitude (use --attitude euler)"
+                .into(),
+        ));
+    }
+    let airspeed0 = (initial.u * initial.u + initial.v * initial.v + initial.w * initial.w).sqrt();
+    if !(airspeed0 > 0.0) {
+        return Err(Error::Physics(format!(
+            "initial airspeed must be positive, got {airspeed0} m/s"
+        )));
+    }
+    // A longitudinal run starts with the lateral states at zero (they are held there).
+    let mut initial = *initial;
+    if opts.dof == DegreesOfFreedom::Longitudinal {
+        initial.v = 0.0;
+        initial.p = 0.0;
+        initial.r = 0.0;
+        initial.phi = 0.0;
+        initial.psi = 0.0;
+        initial.east = 0.0;
+    }
+    match opts.attitude {
+        Attitude::Euler => {
+            let frozen = frozen_indices(opts.dof, &index_map_euler());
+            run(
+                body,
+                initial.to_vector(),
+                State::from_vector,
+                |x| [x[index::NORTH], x[index::EAST], -x[index::ALTITUDE]],
+                |x, c, w| euler_derivative(body, x, c, w),
+                &frozen,
+                schedule,
+                wind,
+                opts,
+                steps,
+            )
+        }
+        Attitude::Quaternion => {
+            let frozen = frozen_indices(opts.dof, &index_map_quaternion());
+            run(
+                body,
+                initial.to_quaternion_vector(),
+                |x| State::from_quaternion_vector(x),
+                |x| [x[10], x[11], -x[12]],
+                |x, c, w| quaternion_derivative(body, x, c, w),
+                &frozen,
+                schedule,
+                wind,
+                opts,
+                steps,
+            )
+        }
+    }
+}
+
+/// Where each named state sits in the vector (None: not a component, e.g. φ in a quaternion).
+struct IndexMap {
+    longitudinal: Vec<usize>,
+    lateral: Vec<usize>,
+}
+
+fn index_map_euler() -> IndexMap {
+    IndexMap {
+        longitudinal: index::LONGITUDINAL.to_vec(),
+        lateral: index::LATERAL.to_vec(),
+    }
+}
+
+fn index_map_quaternion() -> IndexMap {
+    // [u v w p q r q0 q1 q2 q3 n e h]: with p = r = 0 and a wings-level, zero-heading start,
+    // the quaternion stays a pure pitch rotation, so only v, p, r and east need freezing.
+    IndexMap {
+        longitudinal: vec![0, 2, 4, 12],
+        lateral: vec![1, 3, 5, 11],
+    }
+}
+
+fn frozen_indices(dof: DegreesOfFreedom, map: &IndexMap) -> Vec<usize> {
+    match dof {
+        DegreesOfFreedom::Full => Vec::new(),
+        DegreesOfFreedom::Longitudinal => map.lateral.clone(),
+        DegreesOfFreedom::Lateral => map.longitudinal.clone(),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run<const N: usize, M: AeroModel>(
+    body: &RigidBody<M>,
+    x0: SVector<f64, N>,
+    to_state: impl Fn(&SVector<f64, N>) -> State,
+    position: impl Fn(&SVector<f64, N>) -> [f64; 3],
+    derivative: impl Fn(&SVector<f64, N>, &Controls, [f64; 3]) -> (SVector<f64, N>, AirData),
+    frozen: &[usize],
+    schedule: &ControlSchedule,
+    wind: &dyn WindField,
+    opts: &SimulationOptions,
+    steps: usize,
+) -> Result<Trajectory> {
+    let mut switches = schedule.breakpoints();
+    switches.extend(wind.breakpoints());
+    switches.sort_by(f64::total_cmp);
+    let mut next_switch = 0;
+
+    // In a restricted run the frozen states must not move: their derivatives are zeroed.
+    let rhs = |t: f64, x: &SVector<f64, N>, mid: f64| {
+        let controls = schedule.controls(t, mid);
+        let (mut dx, _) = derivative(x, &controls, wind.velocity_ned(t, position(x)));
+        for &i in frozen {
+            dx[i] = 0.0;
+        }
+        dx
+    };
+    let sample = |t: f64, x: &SVector<f64, N>| -> Sample {
+        // Controls in force just after t (right-continuous at a switch).
+        let controls = schedule.controls(t, t + 1e-9 * opts.dt);
+        let (_, air) = derivative(x, &controls, wind.velocity_ned(t, position(x)));
+        Sample {
+            t,
+            state: to_state(x),
+            air,
+            controls,
+            thrust: body.base_thrust + controls.thrust_change,
+        }
+    };
+
+    let mut x = x0;
+    let mut samples = Vec::with_capacity(steps + 1);
+    samples.push(sample(0.0, &x));
+    let mut dopri = match opts.integrator {
+        Integrator::Dopri5(tol) => Some(Dopri5::new(tol, opts.dt)),
+        Integrator::Rk4 => None,
+    };
+    let mut t = 0.0;
+    for k in 1..=steps {
+        let target = k as f64 * opts.dt;
+        while target - t > 1e-12 * opts.dt {
+            while next_switch < switches.len() && switches[next_switch] <= t + 1e-12 * opts.dt {
+                next_switch += 1;
+            }
+            let end = match switches.get(next_switch) {
+                Some(&s) if s < target - 1e-12 * opts.dt => s,
+                _ => target,
+            };
+            let mid = 0.5 * (t + end);
+            let f = |tt: f64, xx: &SVector<f64, N>| rhs(tt, xx, mid);
+            x = match dopri.as_mut() {
+                None => rk4_step(&f, t, &x, end - t),
+                Some(solver) => solver.advance(&f, t, end, &x).map_err(|e| {
+                    Error::Numerical(format!("simulation failed near t = {t:.4} s: {e}"))
+                })?,
+            };
+            t = end;
+        }
+        t = target;
+        let s = sample(t, &x);
+        check_divergence(&s, body.reference_speed, opts.attitude)?;
+        samples.push(s);
+    }
+    Ok(Trajectory { samples })
+}
+
+fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
+    let st = &s.state;
+    let values = [
+        st.u,
+        st.v,
+        st.w,
+        st.p,
+        st.q,
+        st.r,
+        st.phi,
+        st.theta,
+        st.psi,
+        st.north,
+        st.east,
+        st.altitude,
+    ];
+    let t = s.t;
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Numerical(format!(
+            "simulation diverged at t = {t:.3} s: the state is no longer finite"
+        )));
+    }
+    let v = s.air.airspeed;
+    if !(v > 0.05 * v0 && v < 20.0 * v0) {
+        return Err(Error::Numerical(format!(
+            "simulation diverged at t = {t:.3} s: airspeed {v:.3} m/s is outside 0.05–20 × V0 \
+             ({v0} m/s); the linear aerodynamic model is meaningless there"
+        )));
+    }
+    let rate = st.p.abs().max(st.q.abs()).max(st.r.abs());
+    if rate > 100.0 {
+        return Err(Error::Numerical(format!(
+            "simulation diverged at t = {t:.3} s: body rate {rate:.1} rad/s exceeds 100 rad/s"
+        )));
+    }
+    if attitude == Attitude::Euler && st.theta.abs() > 89.9f64.to_radians() {
+        return Err(Error::Numerical(format!(
+            "pitch angle reached {:.2}° at t = {t:.3} s: Euler angles are singular at ±90° \
+             (use --attitude quaternion)",
+            st.theta.to_degrees()
+        )));
+    }
+    Ok(())
+}
