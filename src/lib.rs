@@ -16,9 +16,13 @@
 //! SI and radians internally.
 
 pub mod aero;
+pub mod aircraft;
+pub mod atmosphere;
+pub mod dynamics;
 pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod report;
+pub mod trim;
 
 pub use error::{Error, Result};
