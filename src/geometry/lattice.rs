@@ -46,11 +46,13 @@ impl Pose {
         }
     }
 
-    fn point(&self, p: &Vec3) -> Vec3 {
+    /// The image of the body point `p`.
+    pub fn point(&self, p: &Vec3) -> Vec3 {
         self.origin + self.rotation * p
     }
 
-    fn vector(&self, v: &Vec3) -> Vec3 {
+    /// The image of the body vector `v` (rotation only).
+    pub fn vector(&self, v: &Vec3) -> Vec3 {
         self.rotation * v
     }
 }

@@ -71,6 +71,39 @@ pub struct Options {
     pub memory_limit: Option<u128>,
     /// Wake model.
     pub wake: Wake,
+    /// How the air velocity due to body rotation is formed.
+    pub rates: RateModel,
+}
+
+/// The air velocity that a body rotation rate ω produces at a body point r.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum RateModel {
+    /// V = −ω × (r − r_ref): the rigid-body kinematics.
+    #[default]
+    CrossProduct,
+    /// V = −(R(+ε)r − R(−ε)r)/(2ε): the central difference of actually rotating the whole
+    /// lattice by ±ε about the reference point with [`crate::geometry::Pose`]. Equal to the cross
+    /// product to O(ε²); used to check it.
+    FiniteRotation {
+        /// Rotation angle ε, rad.
+        angle: f64,
+    },
+}
+
+impl RateModel {
+    /// Air velocity relative to the body point `r` for a unit rate about body `axis` (0, 1, 2).
+    fn velocity(&self, axis: usize, r: &Vec3, r_ref: &Vec3) -> Vec3 {
+        let mut e = Vec3::zeros();
+        e[axis] = 1.0;
+        match *self {
+            RateModel::CrossProduct => -e.cross(&(r - r_ref)),
+            RateModel::FiniteRotation { angle } => {
+                let plus = crate::geometry::Pose::rotation_about(*r_ref, e, angle);
+                let minus = crate::geometry::Pose::rotation_about(*r_ref, e, -angle);
+                -(plus.point(r) - minus.point(r)) / (2.0 * angle)
+            }
+        }
+    }
 }
 
 /// Wall-clock time of each stage, seconds.
@@ -225,12 +258,12 @@ pub fn analyse_lattice(
     // Air velocity relative to a body point: V_rel = −(u, v, w) − ω × (r − r_ref).
     let mut g = solve::try_zeroed(n * k, "right-hand sides")?;
     for (i, p) in lattice.panels.iter().enumerate() {
-        let r = p.control_point - r_ref;
         for c in 0..3 {
             g[c * n + i] = p.normal[c];
-            let mut e = Vec3::zeros();
-            e[c] = 1.0;
-            g[(3 + c) * n + i] = cross(&e, &r).dot(&p.normal);
+            g[(3 + c) * n + i] = -options
+                .rates
+                .velocity(c, &p.control_point, &r_ref)
+                .dot(&p.normal);
         }
         for eff in &p.controls {
             // Linearised tangency with the deflected normal: b = −V_rel(α, β)·∂n/∂δ.
@@ -275,9 +308,7 @@ pub fn analyse_lattice(
                 e[c] = -1.0;
                 e
             } else if c < 6 {
-                let mut e = Vec3::zeros();
-                e[c - 3] = 1.0;
-                -cross(&e, &arm)
+                options.rates.velocity(c - 3, &mid, &r_ref)
             } else {
                 Vec3::zeros()
             }

@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod conventions;
+mod derivatives;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -17,12 +18,15 @@ struct Cli {
 enum Command {
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
+    /// Stability and control derivatives of a geometry (AVL file, TOML or built-in) by the vortex lattice.
+    Derivatives(derivatives::DerivativesArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Conventions => conventions::run(),
+        Command::Derivatives(args) => derivatives::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
