@@ -144,25 +144,33 @@ impl Geometry {
     }
 
     /// The mirror image about the plane y = 0 (left and right exchanged).
+    ///
+    /// Incidence, camber and default hinge axes are defined relative to the section order
+    /// (AVL's rule), so the image lists each surface's sections in reverse order: the
+    /// section-order direction of the image is then −M·s for the original direction s, which
+    /// is exactly what maps a right-handed rotation onto its mirror image (a rotation by θ about
+    /// s mirrors to a rotation by θ about −M·s). Per-interval panel counts move with their
+    /// intervals and spacing laws are reversed (parameter −s).
     pub fn mirrored(&self) -> Geometry {
         let mut g = self.clone();
         g.reference.point[1] = -g.reference.point[1];
         for s in &mut g.surfaces {
-            for sec in &mut s.sections {
+            let n = s.sections.len();
+            let counts: Vec<(Option<usize>, Spacing)> =
+                s.sections.iter().map(|x| (x.n_span, x.span_spacing)).collect();
+            s.sections.reverse();
+            for (j, sec) in s.sections.iter_mut().enumerate() {
                 sec.leading_edge[1] = -sec.leading_edge[1];
-                // Incidence is a right-handed rotation about the section-order span direction
-                // s. The image of a rotation by θ about s is a rotation by −θ about the image
-                // direction M·s, which is the new section-order direction: negate θ.
-                sec.incidence = -sec.incidence;
+                // Interval j → j+1 of the image is the original interval n−2−j → n−1−j.
+                let (count, spacing) = if j + 1 < n { counts[n - 2 - j] } else { (None, Spacing::COSINE) };
+                sec.n_span = count;
+                sec.span_spacing = Spacing(-spacing.0);
                 for c in &mut sec.controls {
-                    match c.hinge_axis {
-                        // Explicit axis h: the image rotation is about −M·h = (−hx, hy, −hz).
-                        Some(h) => c.hinge_axis = Some([-h[0], h[1], -h[2]]),
-                        // Axis along the (mirrored) hinge line: same argument as incidence.
-                        None => c.gain = -c.gain,
-                    }
+                    // An explicit axis h maps to −M·h = (−hx, hy, −hz).
+                    c.hinge_axis = c.hinge_axis.map(|h| [-h[0], h[1], -h[2]]);
                 }
             }
+            s.span_spacing = Spacing(-s.span_spacing.0);
         }
         g
     }
