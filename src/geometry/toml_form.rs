@@ -107,7 +107,7 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
     let file: FileGeometry = toml::from_str(text).map_err(|e| {
         let line = e
             .span()
-            .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
         Error::parse(source, line, None, e.message().to_string())
     })?;
     let mut surfaces = Vec::new();

@@ -180,7 +180,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
         }
     }
     let g = Geometry {
-        name: title.trim().to_string(),
+        name: strip(title).to_string(),
         mach: mach[0],
         cd_profile: cdp,
         reference: Reference { area: refs[0], chord: refs[1], span: refs[2], point: to_body([xref[0], xref[1], xref[2]]) },
