@@ -114,7 +114,16 @@ fn a_realistic_avl_file_parses_and_solves() {
     assert_eq!(e.hinge_axis.map(|h| h[1]), Some(1.0));
     assert!(g.surfaces[2].no_wake);
     assert!(g.notes.iter().any(|n| n.contains("CDCL")));
-    let a = analyse(&g, &Condition { alpha: 0.05, beta: 0.0, mach: 0.1 }, &Options::default()).unwrap();
+    let a = analyse(
+        &g,
+        &Condition {
+            alpha: 0.05,
+            beta: 0.0,
+            mach: 0.1,
+        },
+        &Options::default(),
+    )
+    .unwrap();
     assert!(a.totals.CL > 0.3 && a.body_axes.get("Cm_alpha") < 0.0);
     assert!(a.body_axes.get("Cl_da") < 0.0 && a.body_axes.get("Cm_de") < 0.0);
     // The NOWAKE fuselage side carries no trailing vorticity: zero net circulation per strip
@@ -165,7 +174,11 @@ sign_duplicate = -1.0
 "#;
     let ga = parse_avl(avl, "wing.avl", None).unwrap();
     let gt = toml_form::parse(toml, "wing.toml", None).unwrap();
-    let c = Condition { alpha: 0.07, beta: 0.03, mach: 0.0 };
+    let c = Condition {
+        alpha: 0.07,
+        beta: 0.03,
+        mach: 0.0,
+    };
     let a = analyse(&ga, &c, &Options::default()).unwrap();
     let t = analyse(&gt, &c, &Options::default()).unwrap();
     for (n, v) in a.body_axes.entries() {
@@ -181,24 +194,44 @@ const HEADER: &str = "Bad\n0.0\n0 0 0\n1.0 0.25 4.0\n0 0 0\n";
 
 #[test]
 fn bad_avl_input_names_file_line_and_field() {
-    let wing = |sec2: &str| format!("{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0 0.25 0\nSECTION\n{sec2}\n");
+    let wing = |sec2: &str| {
+        format!("{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0 0.25 0\nSECTION\n{sec2}\n")
+    };
     // Zero chord: line 12 is the second SECTION's data line.
     let e = avl_error(&wing("0 2 0 0.0 0"));
-    assert!(e.contains("bad.avl, line 12") && e.contains("Chord") && e.contains("positive"), "{e}");
+    assert!(
+        e.contains("bad.avl, line 12") && e.contains("Chord") && e.contains("positive"),
+        "{e}"
+    );
     // NaN.
     let e = avl_error(&wing("0 2 0 nan 0"));
-    assert!(e.contains("line 12") && e.contains("Chord") && e.contains("finite"), "{e}");
+    assert!(
+        e.contains("line 12") && e.contains("Chord") && e.contains("finite"),
+        "{e}"
+    );
     // Unsupported keyword with its line number.
-    let e = avl_error(&format!("{HEADER}SURFACE\nW\n4 1.0 8 1.0\nHINGEFOO\nSECTION\n0 0 0 0.25 0\n"));
-    assert!(e.contains("line 9") && e.contains("unsupported keyword 'HINGEFOO'"), "{e}");
+    let e = avl_error(&format!(
+        "{HEADER}SURFACE\nW\n4 1.0 8 1.0\nHINGEFOO\nSECTION\n0 0 0 0.25 0\n"
+    ));
+    assert!(
+        e.contains("line 9") && e.contains("unsupported keyword 'HINGEFOO'"),
+        "{e}"
+    );
     // BODY refused.
     let e = avl_error(&format!("{HEADER}BODY\nFuse\n12 1.0\nBFILE\nfuse.dat\n"));
-    assert!(e.contains("line 6") && e.contains("BODY") && e.contains("not supported"), "{e}");
+    assert!(
+        e.contains("line 6") && e.contains("BODY") && e.contains("not supported"),
+        "{e}"
+    );
     // Crossed sections: the third section folds back over the second.
-    let e = avl_error(&format!("{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0 0.25 0\nSECTION\n0 2 0 0.25 0\nSECTION\n0 1 0 0.25 0\n"));
+    let e = avl_error(&format!(
+        "{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0 0.25 0\nSECTION\n0 2 0 0.25 0\nSECTION\n0 1 0 0.25 0\n"
+    ));
     assert!(e.contains("crossed"), "{e}");
     // Missing data.
-    let e = avl_error(&format!("{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0\n"));
+    let e = avl_error(&format!(
+        "{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0\n"
+    ));
     assert!(e.contains("line 10") && e.contains("Chord"), "{e}");
     // Symmetry flags that would silently change the physics.
     let e = avl_error("Bad\n0.0\n1 0 0\n1.0 0.25 4.0\n0 0 0\n");
@@ -213,39 +246,104 @@ fn a_control_point_on_a_vortex_is_refused() {
 SURFACE\nTail\n2 0.0 1 0.0\nYDUPLICATE\n0\nSECTION\n1 0 0 0.2 0\nSECTION\n1 1 0 0.2 0\n"
     );
     let g = parse_avl(&text, "bad.avl", None).unwrap();
-    let e = analyse(&g, &Condition { alpha: 0.0, beta: 0.0, mach: 0.0 }, &Options::default())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("control point") && e.contains("lies on the trailing vortex") && e.contains("Wing"), "{e}");
+    let e = analyse(
+        &g,
+        &Condition {
+            alpha: 0.0,
+            beta: 0.0,
+            mach: 0.0,
+        },
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("control point")
+            && e.contains("lies on the trailing vortex")
+            && e.contains("Wing"),
+        "{e}"
+    );
 }
 
 #[test]
 fn impossible_conditions_and_oversized_lattices_are_refused() {
     let g = Geometry::load("uav").unwrap();
-    let e = analyse(&g, &Condition { alpha: 0.0, beta: 0.0, mach: 1.2 }, &Options::default()).unwrap_err();
+    let e = analyse(
+        &g,
+        &Condition {
+            alpha: 0.0,
+            beta: 0.0,
+            mach: 1.2,
+        },
+        &Options::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("Mach 1.2"), "{e}");
-    let e = analyse(&g, &Condition { alpha: f64::NAN, beta: 0.0, mach: 0.0 }, &Options::default()).unwrap_err();
+    let e = analyse(
+        &g,
+        &Condition {
+            alpha: f64::NAN,
+            beta: 0.0,
+            mach: 0.0,
+        },
+        &Options::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("alpha"), "{e}");
     // Memory: the estimate is checked before anything large is allocated.
-    let small = Options { memory_limit: Some(1 << 20), ..Options::default() };
-    let e = analyse(&g, &Condition { alpha: 0.0, beta: 0.0, mach: 0.0 }, &small).unwrap_err().to_string();
-    assert!(e.contains("552 vortices") && e.contains("GiB") && e.contains("reduce the panel counts"), "{e}");
-    // A lattice far beyond any memory (10⁶ vortices ≈ 8 TB) is refused by the real check too.
+    let small = Options {
+        memory_limit: Some(1 << 20),
+        ..Options::default()
+    };
+    let e = analyse(
+        &g,
+        &Condition {
+            alpha: 0.0,
+            beta: 0.0,
+            mach: 0.0,
+        },
+        &small,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("552 vortices") && e.contains("GiB") && e.contains("reduce the panel counts"),
+        "{e}"
+    );
+    // A lattice beyond this machine's memory (10⁵ vortices: 80 GB) is refused by the real
+    // check too, before the matrix is allocated.
     let mut big = g.clone();
-    big.surfaces[0].n_chord = 2000;
-    big.surfaces[0].n_span = Some(250);
-    let e = analyse(&big, &Condition { alpha: 0.0, beta: 0.0, mach: 0.0 }, &Options::default()).unwrap_err().to_string();
+    big.surfaces[0].n_chord = 400;
+    big.surfaces[0].n_span = Some(125);
+    let e = analyse(
+        &big,
+        &Condition {
+            alpha: 0.0,
+            beta: 0.0,
+            mach: 0.0,
+        },
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("GiB"), "{e}");
 }
 
 #[test]
 fn toml_geometry_errors_have_line_numbers() {
     let text = "name = \"x\"\n[reference]\narea = 1.0\nchord = 0.25\nspan = 4.0\nwingspan = 3\n[[surface]]\n";
-    let e = toml_form::parse(text, "g.toml", None).unwrap_err().to_string();
-    assert!(e.starts_with("g.toml, line 6") && e.contains("wingspan"), "{e}");
+    let e = toml_form::parse(text, "g.toml", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("g.toml, line 6") && e.contains("wingspan"),
+        "{e}"
+    );
     let text = "name = \"x\"\n[reference]\narea = 1.0\nchord = 0.25\nspan = 4.0\n[[surface]]\nname = \"w\"\nn_chord = 4\nn_span = 4\n\
 [[surface.section]]\nleading_edge = [0.0, 0.0, 0.0]\nchord = -1.0\n[[surface.section]]\nleading_edge = [0.0, 1.0, 0.0]\nchord = 1.0\n";
-    let e = toml_form::parse(text, "g.toml", None).unwrap_err().to_string();
+    let e = toml_form::parse(text, "g.toml", None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("chord must be positive"), "{e}");
 }
 
@@ -267,7 +365,9 @@ fn mass_file_totals_cg_and_inertia() {
     assert!((m.izz - 2.0 * l * l).abs() < 1e-15);
     // Ixz = Σ m x z about the CG: (−1)(1) + (1)(−1) = −2 (in AVL and body axes alike).
     assert!((m.ixz + 2.0 * l * l).abs() < 1e-15);
-    let e = parse_mass("Lunit = 1 ft\n1 0 0 0\n", "t.mass").unwrap_err().to_string();
+    let e = parse_mass("Lunit = 1 ft\n1 0 0 0\n", "t.mass")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("line 1") && e.contains("Lunit"), "{e}");
     let e = parse_mass("1 0 x 0\n", "t.mass").unwrap_err().to_string();
     assert!(e.contains("line 1") && e.contains("column 3"), "{e}");

@@ -54,7 +54,10 @@ fn symmetric_aircraft_has_no_lateral_coupling_at_zero_sideslip() {
             }
         }
         let t = &a.totals;
-        assert!(t.CY.abs() < tol && t.Cl.abs() < tol && t.Cn.abs() < tol, "{name}: {t:?}");
+        assert!(
+            t.CY.abs() < tol && t.Cl.abs() < tol && t.Cn.abs() < tol,
+            "{name}: {t:?}"
+        );
     }
 }
 
@@ -75,7 +78,10 @@ fn mirrored_geometry_gives_mirrored_results() {
     let a = run(&g, 4.0, 3.0);
     let b = run(&m, 4.0, -3.0);
     let tol = 1e-9 * scale(&a);
-    for (table_a, table_b) in [(&a.body_axes, &b.body_axes), (&a.stability_axes, &b.stability_axes)] {
+    for (table_a, table_b) in [
+        (&a.body_axes, &b.body_axes),
+        (&a.stability_axes, &b.stability_axes),
+    ] {
         for (n, va) in table_a.entries() {
             let (coef, var) = split(n);
             // A derivative changes sign when exactly one of coefficient and variable is
@@ -88,7 +94,9 @@ fn mirrored_geometry_gives_mirrored_results() {
     }
     let (ta, tb) = (&a.totals, &b.totals);
     assert!((ta.CL - tb.CL).abs() < tol && (ta.Cm - tb.Cm).abs() < tol);
-    assert!((ta.CY + tb.CY).abs() < tol && (ta.Cl + tb.Cl).abs() < tol && (ta.Cn + tb.Cn).abs() < tol);
+    assert!(
+        (ta.CY + tb.CY).abs() < tol && (ta.Cl + tb.Cl).abs() < tol && (ta.Cn + tb.Cn).abs() < tol
+    );
     assert!((ta.CDi - tb.CDi).abs() < tol);
 }
 
@@ -101,7 +109,10 @@ fn results_do_not_depend_on_the_unit_of_length() {
         // Nondimensional: equal to rounding (1e-9 relative).
         for (n, va) in a.body_axes.entries() {
             let vb = b.body_axes.get(n);
-            assert!((va - vb).abs() <= 1e-9 * va.abs().max(1e-3), "k = {k}, {n}: {va} vs {vb}");
+            assert!(
+                (va - vb).abs() <= 1e-9 * va.abs().max(1e-3),
+                "k = {k}, {n}: {va} vs {vb}"
+            );
         }
         assert!((a.static_margin - b.static_margin).abs() < 1e-9);
         assert!((a.neutral_point_x * k - b.neutral_point_x).abs() < 1e-9 * k);
@@ -130,7 +141,10 @@ fn rate_derivatives_equal_finite_rotation_of_the_whole_aircraft() {
             let (_, var) = split(n);
             if matches!(var, "p" | "q" | "r") {
                 let vb = tb.get(n);
-                assert!((va - vb).abs() < 1e-6 * va.abs().max(1e-2), "{table} {n}: {va} vs {vb}");
+                assert!(
+                    (va - vb).abs() < 1e-6 * va.abs().max(1e-2),
+                    "{table} {n}: {va} vs {vb}"
+                );
             }
         }
     }
@@ -159,7 +173,10 @@ fn static_derivatives_equal_finite_differences_of_the_totals() {
         for (coef, f) in pairs {
             let fd = (f(&p) - f(&m)) / (2.0 * rad);
             let an = a.body_axes.get(&format!("{coef}_{var}"));
-            assert!((fd - an).abs() < 1e-5 * an.abs().max(0.05), "{coef}_{var}: analytic {an}, finite difference {fd}");
+            assert!(
+                (fd - an).abs() < 1e-5 * an.abs().max(0.05),
+                "{coef}_{var}: analytic {an}, finite difference {fd}"
+            );
         }
     }
 }
@@ -188,12 +205,18 @@ fn all_moving_tail_control_equals_incidence_change() {
     }
     let p = run(&plus, 2.0, 0.0).totals;
     let m = run(&minus, 2.0, 0.0).totals;
-    for (name, fd) in [("CL_de", (p.CL - m.CL) / (2.0 * h)), ("Cm_de", (p.Cm - m.Cm) / (2.0 * h))] {
+    for (name, fd) in [
+        ("CL_de", (p.CL - m.CL) / (2.0 * h)),
+        ("Cm_de", (p.Cm - m.Cm) / (2.0 * h)),
+    ] {
         let an = a.body_axes.get(name);
         // Small-angle normal rotation vs exact rotation differ by O(α·h): 1e-3 relative.
         assert!((an - fd).abs() < 1e-3 * an.abs(), "{name}: {an} vs {fd}");
     }
-    assert!(a.body_axes.get("Cm_de") < 0.0, "trailing edge down must pitch nose down");
+    assert!(
+        a.body_axes.get("Cm_de") < 0.0,
+        "trailing edge down must pitch nose down"
+    );
 }
 
 #[test]
@@ -207,12 +230,26 @@ fn v_tail_dihedral_trends() {
         .map(|d| run(&load(&format!("uav-vtail{d}")), 2.0, 0.0))
         .collect();
     let get = |k: &str| -> Vec<f64> { v.iter().map(|a| a.body_axes.get(k)).collect() };
-    let (cnb, clb, cyb, cma) = (get("Cn_beta"), get("Cl_beta"), get("CY_beta"), get("Cm_alpha"));
+    let (cnb, clb, cyb, cma) = (
+        get("Cn_beta"),
+        get("Cl_beta"),
+        get("CY_beta"),
+        get("Cm_alpha"),
+    );
     eprintln!("Cn_beta {cnb:?}\nCl_beta {clb:?}\nCY_beta {cyb:?}\nCm_alpha {cma:?}");
-    assert!(cnb[0] < cnb[1] && cnb[1] < cnb[2] && cnb[0] > 0.0, "Cn_beta {cnb:?}");
-    assert!(clb[0] > clb[1] && clb[1] > clb[2] && clb[2] < 0.0, "Cl_beta {clb:?}");
+    assert!(
+        cnb[0] < cnb[1] && cnb[1] < cnb[2] && cnb[0] > 0.0,
+        "Cn_beta {cnb:?}"
+    );
+    assert!(
+        clb[0] > clb[1] && clb[1] > clb[2] && clb[2] < 0.0,
+        "Cl_beta {clb:?}"
+    );
     assert!(cyb[0] > cyb[1] && cyb[1] > cyb[2], "CY_beta {cyb:?}");
-    assert!(cma[0] < cma[1] && cma[1] < cma[2] && cma[2] < 0.0, "Cm_alpha {cma:?}");
+    assert!(
+        cma[0] < cma[1] && cma[1] < cma[2] && cma[2] < 0.0,
+        "Cm_alpha {cma:?}"
+    );
     // Ruddervators mapped to dynstab's rudder sign: trailing edge left gives nose left.
     for a in &v {
         assert!(a.body_axes.get("Cn_dr") < 0.0 && a.body_axes.get("Cm_de") < 0.0);
@@ -240,7 +277,10 @@ fn conventional_aircraft_signs_follow_the_conventions() {
             ("CY_dr", false),
         ] {
             let v = t.get(k);
-            assert!(if negative { v < 0.0 } else { v > 0.0 }, "{name}: {k} = {v}");
+            assert!(
+                if negative { v < 0.0 } else { v > 0.0 },
+                "{name}: {k} = {v}"
+            );
         }
         assert!(a.static_margin > 0.0);
     }

@@ -35,16 +35,29 @@ fn elliptic_wing_converges_with_refinement() {
     let mut e_errors = Vec::new();
     for n in [8, 16, 32, 64] {
         let a = run(&elliptic_wing(ar, n, 2), 4.0, 0.0);
-        slopes.push(run(&elliptic_wing(ar, n, 2), 0.0, 0.0).body_axes.get("CL_alpha"));
+        slopes.push(
+            run(&elliptic_wing(ar, n, 2), 0.0, 0.0)
+                .body_axes
+                .get("CL_alpha"),
+        );
         // CDi/(CL²/πAR) at α = 4°: 1 for elliptic loading.
         let ratio = a.totals.CDi / (a.totals.CL * a.totals.CL / (PI * ar));
         e_errors.push((ratio - 1.0).abs());
     }
     let d: Vec<f64> = slopes.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-    assert!(d.windows(2).all(|w| w[1] < w[0]), "lift slope not converging: {slopes:?}");
-    assert!(e_errors.windows(2).all(|w| w[1] < w[0]), "CDi not converging: {e_errors:?}");
+    assert!(
+        d.windows(2).all(|w| w[1] < w[0]),
+        "lift slope not converging: {slopes:?}"
+    );
+    assert!(
+        e_errors.windows(2).all(|w| w[1] < w[0]),
+        "CDi not converging: {e_errors:?}"
+    );
     // 64 strips per half: induced drag within 1 % of CL²/(πAR).
-    assert!(*e_errors.last().unwrap() < 0.01, "CDi ratio errors {e_errors:?}");
+    assert!(
+        *e_errors.last().unwrap() < 0.01,
+        "CDi ratio errors {e_errors:?}"
+    );
 }
 
 #[test]
@@ -58,7 +71,11 @@ fn elliptic_wing_tends_to_lifting_line_as_aspect_ratio_grows() {
         let err = a.body_axes.get("CL_alpha") / lifting_line_slope(ar) - 1.0;
         // Span efficiency of the α-loading: 1 for the elliptic planform, within the 100-strip
         // discretisation error (≲ 1 %).
-        assert!((a.span_efficiency - 1.0).abs() < 0.01, "AR {ar}: e = {}", a.span_efficiency);
+        assert!(
+            (a.span_efficiency - 1.0).abs() < 0.01,
+            "AR {ar}: e = {}",
+            a.span_efficiency
+        );
         errs.push(err.abs());
     }
     assert!(errs.windows(2).all(|w| w[1] < w[0]), "{errs:?}");
@@ -121,7 +138,11 @@ fn prandtl_glauert_follows_gothert() {
     stretched.reference.chord /= beta;
     let inc = run(&stretched, 0.0, 0.0).body_axes.get("CL_alpha");
     // Same discrete system in both: agreement to rounding.
-    assert!(((comp - inc / beta) / comp).abs() < 1e-9, "{comp} vs {}", inc / beta);
+    assert!(
+        ((comp - inc / beta) / comp).abs() < 1e-9,
+        "{comp} vs {}",
+        inc / beta
+    );
     // And the compressibility gain is the one Helmbold–Prandtl–Glauert predicts within 2 %.
     let inc0 = run(&g, 0.0, 0.0).body_axes.get("CL_alpha");
     let gain = comp / inc0;

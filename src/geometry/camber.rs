@@ -165,7 +165,8 @@ impl Camber {
             let (dx, dz) = (x - xle, z - zle);
             ((dx * cx + dz * cz) / chord, (-dx * cz + dz * cx) / chord)
         };
-        let mut upper: Vec<(f64, f64)> = points[..=ile].iter().rev().map(|&p| to_chord(p)).collect();
+        let mut upper: Vec<(f64, f64)> =
+            points[..=ile].iter().rev().map(|&p| to_chord(p)).collect();
         let mut lower: Vec<(f64, f64)> = points[ile..].iter().map(|&p| to_chord(p)).collect();
         for (name, surface) in [("upper", &mut upper), ("lower", &mut lower)] {
             if surface.windows(2).any(|w| w[1].0 < w[0].0) {
@@ -178,10 +179,18 @@ impl Camber {
             }
         }
         let interp = |s: &[(f64, f64)], x: f64| -> f64 {
-            let k = s.iter().position(|p| p.0 >= x).unwrap_or(s.len() - 1).max(1);
+            let k = s
+                .iter()
+                .position(|p| p.0 >= x)
+                .unwrap_or(s.len() - 1)
+                .max(1);
             let (x0, z0) = s[k - 1];
             let (x1, z1) = s[k];
-            if x1 > x0 { z0 + (x - x0) / (x1 - x0) * (z1 - z0) } else { z1 }
+            if x1 > x0 {
+                z0 + (x - x0) / (x1 - x0) * (z1 - z0)
+            } else {
+                z1
+            }
         };
         // Cosine-spaced chord stations resolve the leading-edge region.
         let n = 60;

@@ -6,14 +6,29 @@ use crate::Result;
 /// (name, AVL text) of every built-in geometry.
 const EXAMPLES: [(&str, &str); 5] = [
     ("uav", include_str!("../../examples/uav.avl")),
-    ("uav-vtail35", include_str!("../../examples/uav-vtail35.avl")),
-    ("uav-vtail47", include_str!("../../examples/uav-vtail47.avl")),
-    ("uav-vtail55", include_str!("../../examples/uav-vtail55.avl")),
+    (
+        "uav-vtail35",
+        include_str!("../../examples/uav-vtail35.avl"),
+    ),
+    (
+        "uav-vtail47",
+        include_str!("../../examples/uav-vtail47.avl"),
+    ),
+    (
+        "uav-vtail55",
+        include_str!("../../examples/uav-vtail55.avl"),
+    ),
     ("transport", include_str!("../../examples/transport.avl")),
 ];
 
 /// Names of the built-in geometries.
-pub const NAMES: [&str; 5] = ["uav", "uav-vtail35", "uav-vtail47", "uav-vtail55", "transport"];
+pub const NAMES: [&str; 5] = [
+    "uav",
+    "uav-vtail35",
+    "uav-vtail47",
+    "uav-vtail55",
+    "transport",
+];
 
 /// The AVL text of a built-in geometry.
 pub fn text(name: &str) -> Option<&'static str> {
@@ -73,7 +88,13 @@ pub fn rectangular_wing(aspect_ratio: f64, n_half: usize, n_chord: usize) -> Geo
     g
 }
 
-fn one_surface(name: &str, area: f64, span: f64, sections: Vec<Section>, n_chord: usize) -> Geometry {
+fn one_surface(
+    name: &str,
+    area: f64,
+    span: f64,
+    sections: Vec<Section>,
+    n_chord: usize,
+) -> Geometry {
     Geometry {
         name: name.into(),
         mach: 0.0,

@@ -220,7 +220,13 @@ fn span_nodes(surface: &Surface) -> Vec<(usize, f64)> {
     let last = lengths.len() - 1;
     nodes
         .into_iter()
-        .map(|(k, f)| if f >= 1.0 - 1e-12 && k < last { (k + 1, 0.0) } else { (k, f) })
+        .map(|(k, f)| {
+            if f >= 1.0 - 1e-12 && k < last {
+                (k + 1, 0.0)
+            } else {
+                (k, f)
+            }
+        })
         .collect::<Vec<_>>()
 }
 
@@ -304,7 +310,11 @@ impl Lattice {
             let mut active = Vec::new();
             for c0d in &s0.controls {
                 if let Some(c1d) = s1.controls.iter().find(|c| c.name == c0d.name) {
-                    let idx = self.controls.iter().position(|n| *n == c0d.name).unwrap_or(0); // collected in build()
+                    let idx = self
+                        .controls
+                        .iter()
+                        .position(|n| *n == c0d.name)
+                        .unwrap_or(0); // collected in build()
                     let xh = c0d.x_hinge * (1.0 - um) + c1d.x_hinge * um;
                     let gain = c0d.gain * (1.0 - um) + c1d.gain * um;
                     let hinge = match c0d.hinge_axis {
@@ -411,7 +421,10 @@ impl Lattice {
                 .controls
                 .iter()
                 .map(|c| {
-                    let g = sgn.get(self.controls[c.control].as_str()).copied().unwrap_or(1.0);
+                    let g = sgn
+                        .get(self.controls[c.control].as_str())
+                        .copied()
+                        .unwrap_or(1.0);
                     // A mirrored rotation is the rotation about the mirrored axis (as a polar
                     // vector) by the opposite angle: hence the minus sign on `rotation`.
                     ControlEffect {

@@ -156,13 +156,20 @@ impl Geometry {
         g.reference.point[1] = -g.reference.point[1];
         for s in &mut g.surfaces {
             let n = s.sections.len();
-            let counts: Vec<(Option<usize>, Spacing)> =
-                s.sections.iter().map(|x| (x.n_span, x.span_spacing)).collect();
+            let counts: Vec<(Option<usize>, Spacing)> = s
+                .sections
+                .iter()
+                .map(|x| (x.n_span, x.span_spacing))
+                .collect();
             s.sections.reverse();
             for (j, sec) in s.sections.iter_mut().enumerate() {
                 sec.leading_edge[1] = -sec.leading_edge[1];
                 // Interval j → j+1 of the image is the original interval n−2−j → n−1−j.
-                let (count, spacing) = if j + 1 < n { counts[n - 2 - j] } else { (None, Spacing::COSINE) };
+                let (count, spacing) = if j + 1 < n {
+                    counts[n - 2 - j]
+                } else {
+                    (None, Spacing::COSINE)
+                };
                 sec.n_span = count;
                 sec.span_spacing = Spacing(-spacing.0);
                 for c in &mut sec.controls {

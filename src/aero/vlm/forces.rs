@@ -79,7 +79,9 @@ impl Trefftz {
             .iter()
             .map(|&s| {
                 let st = &lattice.strips[s];
-                gamma[st.first_panel..st.first_panel + st.n_panels].iter().sum()
+                gamma[st.first_panel..st.first_panel + st.n_panels]
+                    .iter()
+                    .sum()
             })
             .collect()
     }

@@ -189,7 +189,13 @@ pub struct Analysis {
 /// Analyses a geometry at a condition.
 pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) -> Result<Analysis> {
     let lattice = Lattice::build(geometry)?;
-    let mut a = analyse_lattice(&lattice, &geometry.reference, geometry.cd_profile, condition, options)?;
+    let mut a = analyse_lattice(
+        &lattice,
+        &geometry.reference,
+        geometry.cd_profile,
+        condition,
+        options,
+    )?;
     let mut notes = geometry.notes.clone();
     notes.append(&mut a.notes);
     a.notes = notes;
@@ -416,7 +422,9 @@ fn trefftz_loading(lattice: &Lattice, gamma: &[f64], c_ref: f64) -> Vec<StripLoa
         .strips
         .iter()
         .map(|st| {
-            let g: f64 = gamma[st.first_panel..st.first_panel + st.n_panels].iter().sum();
+            let g: f64 = gamma[st.first_panel..st.first_panel + st.n_panels]
+                .iter()
+                .sum();
             let mid = (st.a + st.b) * 0.5;
             // Sign: positive for lift-producing circulation whichever way the strip runs
             // (Γ along +y on the right wing, along −y on its mirror image).

@@ -54,7 +54,11 @@ pub fn influence_matrix(
     let n = lattice.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let cps: Vec<Vec3> = lattice.panels.iter().map(|p| comp.stretch(&p.control_point)).collect();
+    let cps: Vec<Vec3> = lattice
+        .panels
+        .iter()
+        .map(|p| comp.stretch(&p.control_point))
+        .collect();
     let normals: Vec<Vec3> = lattice.panels.iter().map(|p| p.normal).collect();
     let bad = data
         .par_chunks_mut(n)
@@ -115,7 +119,11 @@ pub struct Factored {
 }
 
 fn par_for(threads: usize) -> Par {
-    if threads == 1 { Par::Seq } else { Par::rayon(threads) }
+    if threads == 1 {
+        Par::Seq
+    } else {
+        Par::rayon(threads)
+    }
 }
 
 impl Factored {

@@ -44,7 +44,10 @@ impl DerivativeTable {
 
     /// A derivative by name, if present.
     pub fn value(&self, name: &str) -> Option<f64> {
-        self.entries.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+        self.entries
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
     }
 
     /// A derivative by name; NaN if the table has no such entry (e.g. an absent control).
@@ -193,7 +196,12 @@ pub fn stability_table(body: &DerivativeTable, alpha: f64, suffixes: &[String]) 
 /// (right trailing edge down) and rudder (trailing edge left). Other controls keep the file's
 /// sign. The test is geometric: a trailing-edge-down rotation is a positive rotation about body
 /// +y, a trailing-edge-left one about body +z.
-pub fn control_sense(lattice: &Lattice, control: usize, name: &str, notes: &mut Vec<String>) -> f64 {
+pub fn control_sense(
+    lattice: &Lattice,
+    control: usize,
+    name: &str,
+    notes: &mut Vec<String>,
+) -> f64 {
     let lower = name.to_ascii_lowercase();
     let (mut s, mut mag) = (0.0, 0.0);
     for p in &lattice.panels {
@@ -236,8 +244,10 @@ pub fn control_sense(lattice: &Lattice, control: usize, name: &str, notes: &mut 
 
 impl Analysis {
     /// The aircraft file's `[aero]` set from the body-axis table: CL0 and Cm0 extrapolated
-    /// linearly to α = 0, CD0 = CDp, the induced-drag polar from the span efficiency, zeros for
-    /// what a steady lattice cannot give (α̇ and speed derivatives).
+    /// linearly to α = 0, CD0 = CDp, the induced-drag polar CD = CD0 + CL²/(π e AR) from the
+    /// span efficiency (then CD_alpha and CD_de are left out, as the file allows one drag model
+    /// only; without a valid e the linear drag terms are written instead), zeros for what a
+    /// steady lattice cannot give (α̇ and speed derivatives).
     pub fn linear_derivatives(&self) -> LinearDerivatives {
         let t = &self.body_axes;
         let g = |n: &str| t.value(n).unwrap_or(0.0);
@@ -252,8 +262,9 @@ impl Analysis {
             CD0: self.cd_profile,
             oswald: polar.then_some(self.span_efficiency),
             aspect_ratio: polar.then_some(ar),
-            CD_alpha: g("CD_alpha"),
-            CD_de: g("CD_de"),
+            // The aircraft file takes either the polar or the linear drag terms, not both.
+            CD_alpha: if polar { 0.0 } else { g("CD_alpha") },
+            CD_de: if polar { 0.0 } else { g("CD_de") },
             Cm0: self.totals.Cm - g("Cm_alpha") * a,
             Cm_alpha: g("Cm_alpha"),
             Cm_q: g("Cm_q"),

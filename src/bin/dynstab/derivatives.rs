@@ -74,7 +74,9 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         None => None,
     };
     let unit = match (&mass, args.length_unit) {
-        (Some(_), Some(_)) => bail!("give either --mass-file (its Lunit) or --length-unit, not both"),
+        (Some(_), Some(_)) => {
+            bail!("give either --mass-file (its Lunit) or --length-unit, not both")
+        }
         (Some(m), None) => m.length_unit,
         (None, Some(u)) => dynstab::error::require_positive("--length-unit", u)?,
         (None, None) => 1.0,
@@ -100,7 +102,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     };
     let analysis = vlm::analyse(&geometry, &condition, &options)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&geometry, &analysis))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(&geometry, &analysis))?
+        );
     } else {
         print_tables(&geometry, &analysis);
     }
@@ -123,8 +128,12 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 Izz: izz,
                 Ixz: args.ixz,
             },
-            (Some(_), ..) => bail!("give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"),
-            _ => bail!("--write-aero needs the mass: --mass-file FILE.mass, or all of --mass --ixx --iyy --izz"),
+            (Some(_), ..) => bail!(
+                "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"
+            ),
+            _ => bail!(
+                "--write-aero needs the mass: --mass-file FILE.mass, or all of --mass --ixx --iyy --izz"
+            ),
         };
         let Some(speed) = args.speed else {
             bail!("--write-aero needs the reference speed --speed (m/s)");
@@ -195,7 +204,10 @@ fn to_json(geometry: &Geometry, a: &Analysis) -> serde_json::Value {
 
 fn print_tables(geometry: &Geometry, a: &Analysis) {
     let c = &a.condition;
-    println!("{} — vortex lattice, {} vortices", geometry.name, a.n_vortices);
+    println!(
+        "{} — vortex lattice, {} vortices",
+        geometry.name, a.n_vortices
+    );
     println!(
         "alpha = {:.3} deg, beta = {:.3} deg, Mach = {:.3}; body axes x forward, y right, z down; per radian; p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V",
         c.alpha.to_degrees(),
@@ -211,7 +223,10 @@ fn print_tables(geometry: &Geometry, a: &Analysis) {
         "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",
         a.neutral_point_x, a.static_margin, a.span_efficiency
     );
-    for (title, table) in [("stability axes", &a.stability_axes), ("body axes", &a.body_axes)] {
+    for (title, table) in [
+        ("stability axes", &a.stability_axes),
+        ("body axes", &a.body_axes),
+    ] {
         println!("\n{title}:");
         let vars: Vec<String> = table
             .entries()
@@ -243,7 +258,9 @@ fn print_tables(geometry: &Geometry, a: &Analysis) {
 }
 
 fn write_loading(path: &PathBuf, a: &Analysis) -> anyhow::Result<()> {
-    let mut s = String::from("# span loading; y, z body axes in geometry length units; c_cl_over_cref = c·cl/c_ref; cl = section lift coefficient\nsurface,y,z,chord,c_cl_over_cref,cl\n");
+    let mut s = String::from(
+        "# span loading; y, z body axes in geometry length units; c_cl_over_cref = c·cl/c_ref; cl = section lift coefficient\nsurface,y,z,chord,c_cl_over_cref,cl\n",
+    );
     for l in &a.span_loading {
         s.push_str(&format!(
             "{},{},{},{},{},{}\n",

@@ -1,0 +1,136 @@
+//! `dynstab derivatives` end to end: text, JSON, aircraft file written and read back.
+
+use assert_cmd::Command;
+use dynstab::aircraft::Aircraft;
+
+fn dynstab() -> Command {
+    Command::cargo_bin("dynstab").unwrap()
+}
+
+#[test]
+fn json_output_has_the_documented_shape() {
+    let out = dynstab()
+        .args([
+            "derivatives",
+            "uav",
+            "--alpha",
+            "3",
+            "--beta",
+            "1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "condition",
+        "totals",
+        "stability_axes",
+        "body_axes",
+        "neutral_point_x",
+        "static_margin",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    for key in ["CL", "CDi", "CY", "Cl", "Cm", "Cn"] {
+        assert!(v["totals"][key].is_f64(), "totals.{key}");
+    }
+    assert!((v["condition"]["alpha_deg"].as_f64().unwrap() - 3.0).abs() < 1e-12);
+    for key in [
+        "CL_alpha", "Cm_q", "Cl_p", "CY_dr", "Cl_da", "Cm_de", "Cn_beta", "Cn_r",
+    ] {
+        assert!(
+            v["body_axes"][key].is_f64() && v["stability_axes"][key].is_f64(),
+            "{key}"
+        );
+    }
+    // Static margin = −Cm_alpha/CL_alpha, printed consistently.
+    let sm = v["static_margin"].as_f64().unwrap();
+    let ratio = -v["body_axes"]["Cm_alpha"].as_f64().unwrap()
+        / v["body_axes"]["CL_alpha"].as_f64().unwrap();
+    assert!((sm - ratio).abs() < 1e-12);
+}
+
+#[test]
+fn write_aero_produces_a_loadable_aircraft_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let mass = dir.path().join("uav.mass");
+    // 3 kg UAV in metres/kilograms: two lumps and a wing with its own inertia (AVL axes).
+    std::fs::write(&mass, "Lunit = 1.0 m\nMunit = 1.0 kg\nTunit = 1.0 s\n1.5 0.05 0 0 0.3 0.05 0.35\n1.0 0.10 0 0 0.01 0.02 0.02\n0.5 0.60 0 0.05\n").unwrap();
+    let file = dir.path().join("uav.toml");
+    let out = dynstab()
+        .args([
+            "derivatives",
+            "uav",
+            "--alpha",
+            "2",
+            "--speed",
+            "18",
+            "--altitude",
+            "100",
+        ])
+        .arg("--mass-file")
+        .arg(&mass)
+        .arg("--write-aero")
+        .arg(&file)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = Aircraft::load(&file).expect("the written file loads with the aircraft loader");
+    assert!((a.mass.mass - 3.0).abs() < 1e-12);
+    assert!(
+        (a.condition.speed - 18.0).abs() < 1e-12 && (a.condition.altitude - 100.0).abs() < 1e-12
+    );
+    assert!((a.reference.area - 0.48).abs() < 1e-12 && (a.reference.span - 2.0).abs() < 1e-12);
+    // The [aero] table is the body-axis table of the same run (moments about the mass file's CG).
+    for key in [
+        "CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r", "CY_beta", "Cl_da", "Cn_dr", "Cm_de",
+    ] {
+        let written = a.aero.get(key).unwrap();
+        let printed = v["body_axes"][key].as_f64().unwrap();
+        // TOML stores shortest round-trip decimals: equal to the bit.
+        assert_eq!(written, printed, "{key}");
+    }
+    // CL0 = CL − CL_alpha·α: the linear model reproduces the analysed CL.
+    let cl = v["totals"]["CL"].as_f64().unwrap();
+    assert!((a.aero.CL0 + a.aero.CL_alpha * 2f64.to_radians() - cl).abs() < 1e-12);
+    assert!(a.aero.oswald.is_some() && a.aero.aspect_ratio.is_some());
+}
+
+#[test]
+fn clear_errors_for_bad_use() {
+    let out = dynstab()
+        .args(["derivatives", "no-such-geometry"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("neither a file nor a built-in geometry") && err.contains("uav"),
+        "{err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dynstab()
+        .args(["derivatives", "uav", "--write-aero"])
+        .arg(dir.path().join("x.toml"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("needs the mass"));
+    let out = dynstab()
+        .args(["derivatives", "uav", "--mach", "1.5"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("Mach 1.5"));
+}
