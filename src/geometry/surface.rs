@@ -99,12 +99,12 @@ impl Surface {
                 "{who}: spanwise panel count must be at least 1"
             )));
         }
-        if let Some(y) = self.mirror_y {
-            if y != 0.0 {
-                return Err(Error::InvalidInput(format!(
-                    "{who}: YDUPLICATE about y = {y} is not supported; dynstab mirrors about y = 0 only"
-                )));
-            }
+        if let Some(y) = self.mirror_y
+            && y != 0.0
+        {
+            return Err(Error::InvalidInput(format!(
+                "{who}: YDUPLICATE about y = {y} is not supported; dynstab mirrors about y = 0 only"
+            )));
         }
         for (k, s) in self.sections.iter().enumerate() {
             let sec = format!("{who}, section {}", k + 1);
@@ -158,16 +158,16 @@ impl Surface {
                     k + 2
                 )));
             }
-            if let Some(p) = prev_dir {
-                if p[0] * d[0] + p[1] * d[1] < 0.0 {
-                    return Err(Error::InvalidInput(format!(
-                        "{who}: sections {} to {} fold back on sections {} to {} (crossed sections): the span direction reverses",
-                        k + 1,
-                        k + 2,
-                        k,
-                        k + 1
-                    )));
-                }
+            if let Some(p) = prev_dir
+                && p[0] * d[0] + p[1] * d[1] < 0.0
+            {
+                return Err(Error::InvalidInput(format!(
+                    "{who}: sections {} to {} fold back on sections {} to {} (crossed sections): the span direction reverses",
+                    k + 1,
+                    k + 2,
+                    k,
+                    k + 1
+                )));
             }
             prev_dir = Some([d[0] / len, d[1] / len]);
         }

@@ -203,10 +203,10 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
     let (_, refs) = r.numbers(&["Sref", "Cref", "Bref"], 3, "header reference line")?;
     let (_, xref) = r.numbers(&["Xref", "Yref", "Zref"], 3, "header reference point line")?;
     let mut cdp = 0.0;
-    if let Some(l) = r.peek() {
-        if keyword(l.text).is_none() {
-            cdp = r.numbers(&["CDp"], 1, "header CDp line")?.1[0];
-        }
+    if let Some(l) = r.peek()
+        && keyword(l.text).is_none()
+    {
+        cdp = r.numbers(&["CDp"], 1, "header CDp line")?.1[0];
     }
     let mut notes = Vec::new();
     let mut surfaces = Vec::new();
@@ -463,10 +463,10 @@ fn read_surface(r: &mut Reader, notes: &mut Vec<String>) -> Result<Surface> {
                         None
                     }
                 };
-                if let Some(c) = camber_or_control {
-                    if let Some(sec) = sections.last_mut() {
-                        sec.camber = c;
-                    }
+                if let Some(c) = camber_or_control
+                    && let Some(sec) = sections.last_mut()
+                {
+                    sec.camber = c;
                 }
             }
             _ => return Err(r.err(no, Some(&word), format!("unsupported keyword '{word}'"))),
@@ -657,7 +657,7 @@ pub fn parse_mass(text: &str, source: &str) -> Result<MassProperties> {
         }
     }
     let mass: f64 = items.iter().map(|it| it[0]).sum();
-    if !(mass > 0.0) {
+    if mass.is_nan() || mass <= 0.0 {
         return Err(Error::parse(
             source,
             None,

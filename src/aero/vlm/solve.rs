@@ -29,15 +29,15 @@ pub fn available_memory() -> Option<u128> {
 pub fn check_memory(n: usize, k: usize, limit: Option<u128>) -> Result<()> {
     let need = memory_estimate(n, k);
     let have = limit.or_else(available_memory);
-    if let Some(have) = have {
-        if need > have {
-            return Err(Error::InvalidInput(format!(
-                "a lattice of {n} vortices needs about {:.2} GiB for its dense influence matrix and solutions, \
+    if let Some(have) = have
+        && need > have
+    {
+        return Err(Error::InvalidInput(format!(
+            "a lattice of {n} vortices needs about {:.2} GiB for its dense influence matrix and solutions, \
                  but only {:.2} GiB is available; reduce the panel counts (Nchord, Nspan)",
-                need as f64 / 1073741824.0,
-                have as f64 / 1073741824.0
-            )));
-        }
+            need as f64 / 1073741824.0,
+            have as f64 / 1073741824.0
+        )));
     }
     Ok(())
 }
