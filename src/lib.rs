@@ -9,6 +9,8 @@
 //! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
+//! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -21,6 +23,8 @@ pub mod dynamics;
 pub mod error;
 pub mod io;
 pub mod report;
+pub mod scenario;
+pub mod sweep;
 pub mod trim;
 
 pub use error::{Error, Result};

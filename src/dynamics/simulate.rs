@@ -146,7 +146,7 @@ pub fn simulate<M: AeroModel>(
         ));
     }
     let airspeed0 = (initial.u * initial.u + initial.v * initial.v + initial.w * initial.w).sqrt();
-    if !(airspeed0 > 0.0) {
+    if airspeed0.is_nan() || airspeed0 <= 0.0 {
         return Err(Error::Physics(format!(
             "initial airspeed must be positive, got {airspeed0} m/s"
         )));
@@ -182,7 +182,7 @@ pub fn simulate<M: AeroModel>(
             run(
                 body,
                 initial.to_quaternion_vector(),
-                |x| State::from_quaternion_vector(x),
+                State::from_quaternion_vector,
                 |x| [x[10], x[11], -x[12]],
                 |x, c, w| quaternion_derivative(body, x, c, w),
                 &frozen,

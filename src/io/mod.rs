@@ -1,3 +1,4 @@
 //! File formats: reading and writing the files users bring and take away.
 
 pub mod table;
+pub mod trajectory;

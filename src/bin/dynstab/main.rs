@@ -4,6 +4,10 @@
 use clap::{Parser, Subcommand};
 
 mod conventions;
+mod list;
+mod simulate;
+mod sweep;
+mod trim;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -15,6 +19,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// List the built-in example aircraft.
+    List,
+    /// Trim for steady straight flight (α, elevator, thrust).
+    Trim(trim::TrimArgs),
+    /// Simulate the 6-DOF response to control inputs and wind.
+    Simulate(simulate::SimulateArgs),
+    /// Vary one derivative and classify each simulated response.
+    Sweep(sweep::SweepArgs),
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
 }
@@ -22,6 +34,10 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
+        Command::List => list::run(),
+        Command::Trim(args) => trim::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
     };
     if let Err(err) = outcome {

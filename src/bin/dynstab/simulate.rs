@@ -1,0 +1,204 @@
+//! `dynstab simulate` and the run options it shares with `dynstab sweep`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use dynstab::aircraft::Aircraft;
+use dynstab::dynamics::integrate::Tolerance;
+use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
+use dynstab::io::trajectory::save_csv;
+use dynstab::report::time_history;
+use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
+
+/// Options that define a run (shared by `simulate` and `sweep`).
+#[derive(Args, Clone)]
+pub struct RunArgs {
+    /// Aircraft TOML file or built-in example name (see `dynstab list`).
+    pub aircraft: String,
+    /// Control input SURFACE:SHAPE:AMPLITUDE_DEG[:UNIT_S[:START_S]], repeatable. SURFACE is
+    /// elevator, aileron, rudder or throttle (amplitude in N); SHAPE is step, pulse, doublet,
+    /// 3211 or multisine. Example: elevator:3211:6:1.
+    #[arg(long = "input", value_name = "SPEC", allow_hyphen_values = true)]
+    pub inputs: Vec<String>,
+    /// Scenario TOML file (duration, dt, integrator, dof, trim, [[input]], inputs_csv, wind).
+    /// Flags given on the command line override it.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// CSV of deflections: columns t, and any of elevator_deg, aileron_deg, rudder_deg, throttle_N.
+    #[arg(long)]
+    pub inputs_csv: Option<PathBuf>,
+    /// Wind or gust specification, repeatable (see docs/disturbances.md), e.g. steady:0,5,0.
+    #[arg(long = "wind", value_name = "SPEC", allow_hyphen_values = true)]
+    pub winds: Vec<String>,
+    /// End time, s [default: 20].
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Output interval and RK4 step, s [default: 0.01].
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// rk4 (fixed step) or dopri5 (adaptive) [default: rk4].
+    #[arg(long)]
+    pub integrator: Option<String>,
+    /// Relative tolerance of dopri5 [default: 1e-8].
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// full, longitudinal or lateral [default: full].
+    #[arg(long)]
+    pub dof: Option<String>,
+    /// euler or quaternion attitude [default: euler].
+    #[arg(long)]
+    pub attitude: Option<String>,
+    /// Start from trim at the aircraft's condition instead of the file's initial state.
+    #[arg(long)]
+    pub trim: bool,
+}
+
+impl RunArgs {
+    /// Builds the scenario: scenario file first, then command-line flags on top.
+    pub fn scenario(&self) -> anyhow::Result<Scenario> {
+        let aircraft = Aircraft::load_named_or_file(&self.aircraft)?;
+        let mut scenario = Scenario::new(aircraft);
+        let file = match &self.scenario {
+            Some(path) => Some((ScenarioFile::load(path)?, path.clone())),
+            None => None,
+        };
+        let mut wind_specs = Vec::new();
+        if let Some((f, path)) = &file {
+            let base = path.parent().map(PathBuf::from).unwrap_or_default();
+            scenario.schedule = f.schedule(&base)?;
+            if let Some(v) = f.duration {
+                scenario.options.duration = v;
+            }
+            if let Some(v) = f.dt {
+                scenario.options.dt = v;
+            }
+            if let Some(v) = &f.integrator {
+                scenario.options.integrator = parse_integrator(v)?;
+            }
+            if let Some(v) = &f.dof {
+                scenario.options.dof = parse_dof(v)?;
+            }
+            if let Some(v) = &f.attitude {
+                scenario.options.attitude = parse_attitude(v)?;
+            }
+            scenario.start_from_trim = f.trim.unwrap_or(false);
+            wind_specs.extend(f.wind.iter().cloned());
+        }
+        for spec in &self.inputs {
+            scenario
+                .schedule
+                .signals
+                .push(InputSignal::parse_short(spec)?);
+        }
+        if let Some(path) = &self.inputs_csv {
+            scenario
+                .schedule
+                .tables
+                .extend(TabulatedInput::read_csv(path)?);
+        }
+        if let Some(v) = self.duration {
+            scenario.options.duration = v;
+        }
+        if let Some(v) = self.dt {
+            scenario.options.dt = v;
+        }
+        if let Some(v) = &self.integrator {
+            scenario.options.integrator = parse_integrator(v)?;
+        }
+        if let Some(rtol) = self.rtol {
+            if !(rtol.is_finite() && rtol > 0.0) {
+                anyhow::bail!("--rtol must be positive, got {rtol}");
+            }
+            scenario.options.integrator = Integrator::Dopri5(Tolerance {
+                relative: rtol,
+                absolute: rtol * 1e-2,
+            });
+        }
+        if let Some(v) = &self.dof {
+            scenario.options.dof = parse_dof(v)?;
+        }
+        if let Some(v) = &self.attitude {
+            scenario.options.attitude = parse_attitude(v)?;
+        }
+        scenario.start_from_trim |= self.trim;
+        wind_specs.extend(self.winds.iter().cloned());
+        if !wind_specs.is_empty() {
+            let parts = wind_specs
+                .iter()
+                .map(|s| parse_wind(s))
+                .collect::<Result<Vec<_>, _>>()?;
+            scenario.wind = Box::new(CombinedWind { parts });
+        }
+        Ok(scenario)
+    }
+}
+
+/// Simulate the 6-DOF response to control inputs and wind.
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Write the time history as CSV (SI units, radians; columns in docs/simulate.md).
+    #[arg(short = 'o', long = "output")]
+    output: Option<PathBuf>,
+    /// Draw the response (α β; u v w; p q r; φ θ ψ; deflections; altitude) to .svg or .png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
+    let scenario = args.run.scenario()?;
+    let result = scenario
+        .run()
+        .with_context(|| format!("simulating {}", scenario.aircraft.name))?;
+    let traj = &result.trajectory;
+    if let Some(path) = &args.output {
+        save_csv(traj, path)?;
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{}: 6-DOF response", scenario.aircraft.name);
+        time_history::figure(&title, traj).save(path)?;
+    }
+    let last = traj.samples.last().context("empty trajectory")?;
+    let peak = |f: fn(&dynstab::dynamics::Sample) -> f64| {
+        traj.samples.iter().fold(0.0f64, |m, s| m.max(f(s).abs()))
+    };
+    println!(
+        "Simulated {} for {} s ({} rows{}{})",
+        scenario.aircraft.name,
+        last.t,
+        traj.samples.len(),
+        args.output
+            .as_ref()
+            .map_or(String::new(), |p| format!(", CSV {}", p.display())),
+        args.plot
+            .as_ref()
+            .map_or(String::new(), |p| format!(", plot {}", p.display())),
+    );
+    if let Some(t) = &result.trim {
+        println!(
+            "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
+            t.alpha.to_degrees(),
+            t.elevator.to_degrees(),
+            t.thrust
+        );
+    }
+    println!(
+        "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {:.3}, |q| {:.3}, |r| {:.3} deg/s",
+        peak(|s| s.air.alpha).to_degrees(),
+        peak(|s| s.air.beta).to_degrees(),
+        peak(|s| s.state.p).to_degrees(),
+        peak(|s| s.state.q).to_degrees(),
+        peak(|s| s.state.r).to_degrees()
+    );
+    println!(
+        "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {:.3} deg, theta {:.3} deg, psi {:.3} deg",
+        last.air.airspeed,
+        last.state.altitude,
+        last.state.phi.to_degrees(),
+        last.state.theta.to_degrees(),
+        last.state.psi.to_degrees()
+    );
+    Ok(())
+}
