@@ -157,6 +157,33 @@ pub fn response_signals(t: &Trajectory) -> Vec<(&'static str, Vec<f64>)> {
     ]
 }
 
+/// Largest |α| or |β| (deg) a response may reach before it counts as a departure: beyond it
+/// a linear derivative model no longer describes the aircraft, so the run has diverged from the
+/// flight condition the derivatives belong to, whatever the later history looks like.
+pub const DEPARTURE_ANGLE_DEG: f64 = 30.0;
+
+fn departure(t: &Trajectory) -> Option<(Classification, String)> {
+    let limit = DEPARTURE_ANGLE_DEG.to_radians();
+    for s in &t.samples {
+        for (name, v) in [("alpha", s.air.alpha), ("beta", s.air.beta)] {
+            if v.abs() > limit {
+                return Some((
+                    Classification {
+                        class: ResponseClass::Diverging,
+                        signal: name.into(),
+                        growth_ratio: f64::INFINITY,
+                    },
+                    format!(
+                        "departed: |{name}| passed {DEPARTURE_ANGLE_DEG}° at t = {:.2} s",
+                        s.t
+                    ),
+                ));
+            }
+        }
+    }
+    None
+}
+
 /// Runs `scenario` once per value of `spec`, in parallel (rayon), and classifies each.
 pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>> {
     let after = scenario.schedule.end_time();
@@ -185,6 +212,14 @@ pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>>
             match scenario.run_aircraft(&ac) {
                 Ok(result) => {
                     let t = result.trajectory;
+                    if let Some(departure) = departure(&t) {
+                        return SweepRun {
+                            value,
+                            trajectory: Some(t),
+                            classification: Some(departure.0),
+                            message: Some(departure.1),
+                        };
+                    }
                     let verdict = classify(&t.times(), &response_signals(&t), after);
                     match verdict {
                         Ok(c) => SweepRun {

@@ -296,6 +296,15 @@ fn run<const N: usize, M: AeroModel>(
         t = target;
         let s = sample(t, &x);
         check_divergence(&s, body.reference_speed, opts.attitude)?;
+        if body.density.is_none()
+            && !(crate::atmosphere::MIN_ALTITUDE..=crate::atmosphere::MAX_ALTITUDE)
+                .contains(&s.state.altitude)
+        {
+            return Err(Error::Physics(format!(
+                "altitude {:.1} m at t = {t:.3} s is outside the standard atmosphere",
+                s.state.altitude
+            )));
+        }
         samples.push(s);
     }
     Ok(Trajectory { samples })
@@ -328,6 +337,16 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
         return Err(Error::Numerical(format!(
             "simulation diverged at t = {t:.3} s: airspeed {v:.3} m/s is outside 0.05–20 × V0 \
              ({v0} m/s); the linear aerodynamic model is meaningless there"
+        )));
+    }
+    // Flow from behind or from the side: the aircraft has departed, and a derivative model
+    // describes nothing there.
+    let (alpha, beta) = (s.air.alpha.abs(), s.air.beta.abs());
+    if alpha > std::f64::consts::FRAC_PI_2 || beta > std::f64::consts::FRAC_PI_2 * 0.999 {
+        return Err(Error::Numerical(format!(
+            "simulation diverged at t = {t:.3} s: the aircraft departed (α = {:.1}°, β = {:.1}°)",
+            s.air.alpha.to_degrees(),
+            s.air.beta.to_degrees()
         )));
     }
     let rate = st.p.abs().max(st.q.abs()).max(st.r.abs());
