@@ -290,3 +290,158 @@ mod tests {
         assert!(dive.unwrap_err().to_string().contains("negative thrust"));
     }
 }
+
+/// A steady, level, banked turn.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TurnTrim {
+    /// Airspeed, m/s.
+    pub speed: f64,
+    /// Altitude, m.
+    pub altitude: f64,
+    /// Bank angle φ, rad.
+    pub bank: f64,
+    /// Turn rate Ω = g tanφ / V, rad/s (positive turning right).
+    pub turn_rate: f64,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Sideslip, rad.
+    pub beta: f64,
+    /// Pitch angle, rad.
+    pub theta: f64,
+    /// Elevator, aileron, rudder, rad.
+    pub controls: [f64; 3],
+    /// Thrust, N.
+    pub thrust: f64,
+    /// Residuals: u̇ v̇ ẇ (m/s²), ṗ q̇ ṙ (rad/s²), climb rate (m/s).
+    pub residuals: [f64; 7],
+}
+
+impl TurnTrim {
+    /// The trimmed state at heading 0.
+    pub fn state(&self) -> State {
+        turn_state(
+            self.speed,
+            self.altitude,
+            self.bank,
+            self.turn_rate,
+            self.alpha,
+            self.beta,
+            self.theta,
+        )
+    }
+}
+
+fn turn_state(v: f64, h: f64, phi: f64, omega: f64, alpha: f64, beta: f64, theta: f64) -> State {
+    // Body rates of a steady turn about the vertical: ω_b = Ω (−sinθ, sinφ cosθ, cosφ cosθ).
+    State {
+        u: v * alpha.cos() * beta.cos(),
+        v: v * beta.sin(),
+        w: v * alpha.sin() * beta.cos(),
+        p: -omega * theta.sin(),
+        q: omega * phi.sin() * theta.cos(),
+        r: omega * phi.cos() * theta.cos(),
+        phi,
+        theta,
+        altitude: h,
+        ..State::default()
+    }
+}
+
+/// Trims a steady, level turn at bank angle `bank` (rad) with turn rate g·tanφ/V.
+///
+/// Seven unknowns (α, β, θ, δe, δa, δr, T) from seven equations: the six body accelerations
+/// and zero climb rate. Needs roll and yaw control power (Cl_da, Cn_dr or their cross terms).
+pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> Result<TurnTrim> {
+    crate::error::require_positive("trim speed", speed)?;
+    atmosphere::isa(altitude)?;
+    if !(bank.is_finite() && bank.abs() < 80f64.to_radians()) {
+        return Err(Error::InvalidInput(format!(
+            "bank angle {:.1}° must be within ±80°",
+            bank.to_degrees()
+        )));
+    }
+    let level = trim(
+        aircraft,
+        &TrimTarget {
+            speed,
+            altitude,
+            flight_path_angle: 0.0,
+        },
+    )?;
+    let mut ac = aircraft.clone();
+    ac.condition.speed = speed;
+    ac.condition.altitude = altitude;
+    let body = RigidBody::new(&ac, ac.aero, 0.0);
+    let omega = atmosphere::G0 * bank.tan() / speed;
+    let residual = |x: &nalgebra::SVector<f64, 7>| -> nalgebra::SVector<f64, 7> {
+        let s = turn_state(speed, altitude, bank, omega, x[0], x[1], x[2]);
+        let controls = Controls {
+            elevator: x[3],
+            aileron: x[4],
+            rudder: x[5],
+            thrust_change: x[6],
+        };
+        let (dx, _) = euler_derivative(&body, &s.to_vector(), &controls, [0.0; 3]);
+        nalgebra::SVector::<f64, 7>::from([dx[0], dx[1], dx[2], dx[3], dx[4], dx[5], dx[11]])
+    };
+    let mut x = nalgebra::SVector::<f64, 7>::from([
+        level.alpha,
+        0.0,
+        level.theta,
+        level.elevator,
+        0.0,
+        0.0,
+        level.thrust,
+    ]);
+    for iteration in 0.. {
+        let r = residual(&x);
+        if r.norm() < 1e-11 {
+            break;
+        }
+        if iteration >= 50 || !r.norm().is_finite() {
+            return Err(Error::Physics(format!(
+                "no steady turn found at {speed} m/s, bank {:.1}° (residual {:.3e})",
+                bank.to_degrees(),
+                r.norm()
+            )));
+        }
+        let mut jac = nalgebra::SMatrix::<f64, 7, 7>::zeros();
+        for j in 0..7 {
+            let step = if j == 6 {
+                1e-6 * x[6].abs().max(1.0)
+            } else {
+                1e-7
+            };
+            let (mut xp, mut xm) = (x, x);
+            xp[j] += step;
+            xm[j] -= step;
+            jac.set_column(j, &((residual(&xp) - residual(&xm)) / (2.0 * step)));
+        }
+        let Some(delta) = jac.lu().solve(&(-r)) else {
+            return Err(Error::Physics(
+                "no steady turn: the turn equations are singular (no roll or yaw control power?)"
+                    .into(),
+            ));
+        };
+        x += delta;
+    }
+    if x[6] < 0.0 {
+        return Err(Error::Physics(format!(
+            "no steady turn: it would need negative thrust ({:.1} N)",
+            x[6]
+        )));
+    }
+    let r = residual(&x);
+    Ok(TurnTrim {
+        speed,
+        altitude,
+        bank,
+        turn_rate: omega,
+        alpha: x[0],
+        beta: x[1],
+        theta: x[2],
+        controls: [x[3], x[4], x[5]],
+        thrust: x[6],
+        residuals: [r[0], r[1], r[2], r[3], r[4], r[5], r[6]],
+    })
+}

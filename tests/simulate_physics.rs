@@ -348,3 +348,56 @@ fn trim_residuals_are_below_1e_8() {
         assert!(t.max_residual() < 1e-8, "{name}: {:?}", t.residuals);
     }
 }
+
+#[test]
+fn a_steady_turn_holds() {
+    // Trim a 30° level turn, then fly it: body rates, attitude and air data stay put, heading
+    // grows at Ω = g tanφ / V and the ground track is a circle of radius V cosγ/Ω (γ = 0).
+    let ac = seed2();
+    let turn = dynstab::trim::trim_turn(&ac, 296.0, 2400.0, 30f64.to_radians()).unwrap();
+    assert!(
+        turn.residuals.iter().all(|r| r.abs() < 1e-9),
+        "{:?}",
+        turn.residuals
+    );
+    let body = RigidBody::new(&ac, ac.aero, turn.thrust);
+    let sched = ControlSchedule {
+        offset: dynstab::aero::Controls {
+            elevator: turn.controls[0],
+            aileron: turn.controls[1],
+            rudder: turn.controls[2],
+            thrust_change: 0.0,
+        },
+        ..Default::default()
+    };
+    let opts = SimulationOptions {
+        duration: 30.0,
+        ..Default::default()
+    };
+    let traj = simulate(&body, &turn.state(), &sched, &Calm, &opts).unwrap();
+    let s0 = turn.state();
+    // Horizontal velocity at ψ = 0 (NED = C_nb·(u, v, w)); the centre of the circle lies to
+    // its right at R = |v_h|/Ω.
+    let (sf, cf) = s0.phi.sin_cos();
+    let (st, ct) = s0.theta.sin_cos();
+    let vn = s0.u * ct + s0.v * sf * st + s0.w * cf * st;
+    let ve = s0.v * cf - s0.w * sf;
+    let speed_h = (vn * vn + ve * ve).sqrt();
+    let radius = speed_h / turn.turn_rate;
+    let (cn, ce) = (-ve / speed_h * radius, vn / speed_h * radius);
+    for s in &traj.samples {
+        let x = &s.state;
+        assert!(
+            (x.p - s0.p).abs() < 1e-9 && (x.q - s0.q).abs() < 1e-9 && (x.r - s0.r).abs() < 1e-9
+        );
+        assert!((x.phi - s0.phi).abs() < 1e-8 && (x.theta - s0.theta).abs() < 1e-8);
+        assert!((x.psi - turn.turn_rate * s.t).abs() < 1e-7);
+        assert!((x.altitude - 2400.0).abs() < 1e-5);
+        let d = ((x.north - cn).powi(2) + (x.east - ce).powi(2)).sqrt();
+        assert!(
+            (d - radius).abs() < 1e-6 * radius,
+            "t {}: {d} vs {radius}",
+            s.t
+        );
+    }
+}

@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 use dynstab::aircraft::Aircraft;
-use dynstab::trim::{TrimTarget, trim};
+use dynstab::trim::{TrimTarget, trim, trim_turn};
 
 /// Trim for steady, straight, wings-level flight.
 #[derive(Args)]
@@ -19,6 +19,9 @@ pub struct TrimArgs {
     /// Flight-path angle, degrees (positive climbing).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     gamma: f64,
+    /// Bank angle of a steady level turn, degrees (solves α, β, θ, δe, δa, δr and T).
+    #[arg(long, allow_negative_numbers = true)]
+    bank: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -27,6 +30,9 @@ pub struct TrimArgs {
 pub fn run(args: TrimArgs) -> anyhow::Result<()> {
     let aircraft = Aircraft::load_named_or_file(&args.aircraft)?;
     let aircraft = aircraft.at_condition(args.speed, args.altitude)?;
+    if let Some(bank) = args.bank {
+        return run_turn(&aircraft, bank.to_radians(), args.json);
+    }
     let target = TrimTarget {
         flight_path_angle: args.gamma.to_radians(),
         ..TrimTarget::level(&aircraft)
@@ -79,5 +85,48 @@ pub fn run(args: TrimArgs) -> anyhow::Result<()> {
             t.iterations
         );
     }
+    Ok(())
+}
+
+fn run_turn(aircraft: &Aircraft, bank: f64, json: bool) -> anyhow::Result<()> {
+    let c = &aircraft.condition;
+    let t = trim_turn(aircraft, c.speed, c.altitude, bank)
+        .with_context(|| format!("trimming {} in a turn", aircraft.name))?;
+    if json {
+        let mut value = serde_json::to_value(t)?;
+        value["units"] =
+            "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad".into();
+        value["aircraft"] = aircraft.name.clone().into();
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    println!("Steady level turn of {}", aircraft.name);
+    println!(
+        "  airspeed, altitude  {:.3} m/s, {:.1} m",
+        t.speed, t.altitude
+    );
+    println!(
+        "  bank, turn rate     {:.3} deg, {:.4} deg/s (radius {:.1} m)",
+        t.bank.to_degrees(),
+        t.turn_rate.to_degrees(),
+        t.speed / t.turn_rate
+    );
+    println!(
+        "  alpha, beta, theta  {:.4}, {:.4}, {:.4} deg",
+        t.alpha.to_degrees(),
+        t.beta.to_degrees(),
+        t.theta.to_degrees()
+    );
+    println!(
+        "  elevator, aileron, rudder  {:.4}, {:.4}, {:.4} deg",
+        t.controls[0].to_degrees(),
+        t.controls[1].to_degrees(),
+        t.controls[2].to_degrees()
+    );
+    println!("  thrust              {:.2} N", t.thrust);
+    println!(
+        "  largest residual    {:.2e}",
+        t.residuals.iter().fold(0.0f64, |m, r| m.max(r.abs()))
+    );
     Ok(())
 }
