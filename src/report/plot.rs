@@ -221,6 +221,21 @@ fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)> {
     Some((lo - pad, hi + pad))
 }
 
+/// Decimals that show tick labels of an axis spanning `span` without clutter.
+fn decimals_for(span: f64) -> usize {
+    let span = span.abs();
+    if !span.is_finite() || span >= 50.0 {
+        0
+    } else if span >= 5.0 {
+        1
+    } else if span >= 0.5 {
+        2
+    } else {
+        // One more decimal per decade below 0.5, capped at 8.
+        (2.0 - span.log10().floor()).clamp(3.0, 8.0) as usize
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| Error::Plot(err.to_string());
     let tx = |x: f64| if panel.log_x { x.log10() } else { x };
@@ -270,18 +285,23 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
     let log_x = panel.log_x;
+    let x_decimals = decimals_for(x1 - x0);
+    let y_decimals = decimals_for(y1 - y0);
     let x_fmt = move |v: &f64| {
         if log_x {
-            format!("{:.3}", 10f64.powf(*v))
+            let value = 10f64.powf(*v);
+            format!("{value:.*}", decimals_for(value))
         } else {
-            format!("{v:.3}")
+            format!("{v:.x_decimals$}")
         }
     };
+    let y_fmt = move |v: &f64| format!("{v:.y_decimals$}");
     chart
         .configure_mesh()
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
         .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .label_style(("sans-serif", 12))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
