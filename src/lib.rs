@@ -10,6 +10,8 @@
 //! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice (AVL files via [`io::avl`]) |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
+//! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -23,6 +25,8 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod report;
+pub mod scenario;
+pub mod sweep;
 pub mod trim;
 
 pub use error::{Error, Result};

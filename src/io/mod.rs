@@ -2,3 +2,4 @@
 
 pub mod avl;
 pub mod table;
+pub mod trajectory;

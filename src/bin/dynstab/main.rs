@@ -5,6 +5,10 @@ use clap::{Parser, Subcommand};
 
 mod conventions;
 mod derivatives;
+mod list;
+mod simulate;
+mod sweep;
+mod trim;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -16,6 +20,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// List the built-in example aircraft.
+    List,
+    /// Trim for steady straight flight (α, elevator, thrust).
+    Trim(trim::TrimArgs),
+    /// Simulate the 6-DOF response to control inputs and wind.
+    Simulate(simulate::SimulateArgs),
+    /// Vary one derivative and classify each simulated response.
+    Sweep(sweep::SweepArgs),
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
     /// Stability and control derivatives of a geometry (AVL file, TOML or built-in) by the vortex lattice.
@@ -25,6 +37,10 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
+        Command::List => list::run(),
+        Command::Trim(args) => trim::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
         Command::Derivatives(args) => derivatives::run(args),
     };
