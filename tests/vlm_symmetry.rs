@@ -150,6 +150,9 @@ fn rate_derivatives_equal_finite_rotation_of_the_whole_aircraft() {
     }
 }
 
+/// Picks one total coefficient.
+type Pick = fn(&dynstab::aero::vlm::Totals) -> f64;
+
 #[test]
 fn static_derivatives_equal_finite_differences_of_the_totals() {
     // The analytic derivatives (product rule through Γ and the induced velocities, axis
@@ -159,7 +162,7 @@ fn static_derivatives_equal_finite_differences_of_the_totals() {
     let (al, be, h): (f64, f64, f64) = (4.0, 2.0, 0.01);
     let a = run(&g, al, be);
     let rad = h.to_radians();
-    let pairs: [(&str, fn(&dynstab::aero::vlm::Totals) -> f64); 6] = [
+    let pairs: [(&str, Pick); 6] = [
         ("CL", |t| t.CL),
         ("CD", |t| t.CDi),
         ("CY", |t| t.CY),
