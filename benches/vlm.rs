@@ -1,0 +1,113 @@
+//! Vortex-lattice benchmark: the full derivative table of a wing + tail + fin aircraft (the
+//! built-in `uav`, panel counts scaled) at about 1,000, 2,000 and 4,000 vortices, with the time
+//! split into influence build, LU and solves, the LU's GFLOP/s (2n³/3 flops), and faer's own
+//! dense LU on a matrix of the same size as the yardstick.
+//!
+//! Run: `cargo bench --bench vlm` (threads: `DYNSTAB_THREADS`, default 1; 0 = all).
+
+use dynstab::aero::vlm::{Condition, Options, analyse};
+use dynstab::geometry::{Geometry, Lattice};
+
+fn threads() -> usize {
+    std::env::var("DYNSTAB_THREADS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1)
+}
+
+/// The uav with chordwise and spanwise counts scaled by `k` (552 vortices at k = 1).
+fn aircraft(target: usize) -> Geometry {
+    let mut g = Geometry::load("uav").expect("built-in");
+    let k = (target as f64 / 552.0).sqrt();
+    for s in &mut g.surfaces {
+        s.n_chord = ((s.n_chord as f64) * k).round() as usize;
+        s.n_span = s.n_span.map(|n| ((n as f64) * k).round() as usize);
+    }
+    g
+}
+
+fn condition() -> Condition {
+    Condition {
+        alpha: 4f64.to_radians(),
+        beta: 2f64.to_radians(),
+        mach: 0.2,
+    }
+}
+
+fn options() -> Options {
+    Options {
+        threads: threads(),
+        ..Options::default()
+    }
+}
+
+fn main() {
+    let threads = threads();
+    if threads == 1 {
+        // faer's high-level LU (the yardstick below) uses the global parallelism setting.
+        faer::set_global_parallelism(faer::Par::Seq);
+    }
+    println!("vortex-lattice derivative table, threads = {threads} (0 = all)");
+    println!("{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}", "vortices", "influence", "LU", "solves", "forces", "total", "LU GFLOP/s");
+    for target in [1000, 2000, 4000] {
+        let g = aircraft(target);
+        // Best of three runs (the machine is shared).
+        let mut best: Option<dynstab::aero::vlm::Analysis> = None;
+        for _ in 0..3 {
+            let a = analyse(&g, &condition(), &options()).expect("analysis");
+            let total = |a: &dynstab::aero::vlm::Analysis| {
+                a.timing.influence + a.timing.lu + a.timing.solves + a.timing.forces
+            };
+            if best.as_ref().is_none_or(|b| total(&a) < total(b)) {
+                best = Some(a);
+            }
+        }
+        let a = best.expect("three runs");
+        let t = a.timing;
+        let n = a.n_vortices as f64;
+        println!(
+            "{:>8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.1}",
+            a.n_vortices,
+            t.influence,
+            t.lu,
+            t.solves,
+            t.forces,
+            t.influence + t.lu + t.solves + t.forces,
+            2.0 * n * n * n / 3.0 / t.lu / 1e9
+        );
+        // Yardstick: faer's own LU of a dense matrix of the same size.
+        let m = a.n_vortices;
+        let mat = faer::Mat::<f64>::from_fn(m, m, |i, j| {
+            let x = ((i * 7919 + j * 104729) % 1000) as f64 / 1000.0;
+            if i == j { x + m as f64 } else { x }
+        });
+        let mut tbest = f64::INFINITY;
+        for _ in 0..3 {
+            let t0 = std::time::Instant::now();
+            let lu = mat.partial_piv_lu();
+            tbest = tbest.min(t0.elapsed().as_secs_f64());
+            std::hint::black_box(&lu);
+        }
+        println!(
+            "{:>8} faer PartialPivLu::new (copy + LU): {:.4} s, {:.1} GFLOP/s",
+            m,
+            tbest,
+            2.0 * n * n * n / 3.0 / tbest / 1e9
+        );
+    }
+    divan::main();
+}
+
+/// The whole table (lattice, influence, LU, solves, forces, Trefftz) at each size.
+#[divan::bench(args = [1000, 2000, 4000], sample_count = 3, sample_size = 1)]
+fn full_table(bencher: divan::Bencher, target: usize) {
+    let g = aircraft(target);
+    bencher.bench(|| analyse(&g, &condition(), &options()).expect("analysis"));
+}
+
+/// Lattice construction alone.
+#[divan::bench(args = [4000], sample_count = 5, sample_size = 1)]
+fn lattice_build(bencher: divan::Bencher, target: usize) {
+    let g = aircraft(target);
+    bencher.bench(|| Lattice::build(&g).expect("lattice"));
+}
