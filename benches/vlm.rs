@@ -48,7 +48,10 @@ fn main() {
         faer::set_global_parallelism(faer::Par::Seq);
     }
     println!("vortex-lattice derivative table, threads = {threads} (0 = all)");
-    println!("{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}", "vortices", "influence", "LU", "solves", "forces", "total", "LU GFLOP/s");
+    println!(
+        "{:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "vortices", "influence", "LU", "solves", "forces", "total", "LU GFLOP/s"
+    );
     for target in [1000, 2000, 4000] {
         let g = aircraft(target);
         // Best of three runs (the machine is shared).

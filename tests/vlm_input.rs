@@ -129,6 +129,37 @@ fn a_realistic_avl_file_parses_and_solves() {
     // The NOWAKE fuselage side carries no trailing vorticity: zero net circulation per strip
     // shows as (near) zero side force at zero sideslip and a finite one in sideslip.
     assert!(a.totals.CY.abs() < 1e-10);
+    // The symmetric split (with the no-wake centre-line surface as self-images) agrees with
+    // the full system.
+    let full = analyse(
+        &g,
+        &Condition {
+            alpha: 0.05,
+            beta: 0.04,
+            mach: 0.1,
+        },
+        &Options {
+            no_symmetry: true,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let half = analyse(
+        &g,
+        &Condition {
+            alpha: 0.05,
+            beta: 0.04,
+            mach: 0.1,
+        },
+        &Options::default(),
+    )
+    .unwrap();
+    for (n, v) in full.body_axes.entries() {
+        assert!(
+            (v - half.body_axes.get(n)).abs() < 1e-9 * v.abs().max(1.0),
+            "{n}"
+        );
+    }
 }
 
 #[test]

@@ -288,3 +288,32 @@ fn conventional_aircraft_signs_follow_the_conventions() {
         assert!(a.static_margin > 0.0);
     }
 }
+
+#[test]
+fn symmetric_half_systems_equal_the_full_system() {
+    // Splitting a mirror-symmetric lattice into symmetric and antisymmetric halves is exact:
+    // both paths must agree to rounding at any condition (here with sideslip, so both halves
+    // carry load), including the centre-line fin (self-image panels).
+    for name in ["uav", "uav-vtail55", "transport"] {
+        let g = load(name);
+        let half = run(&g, 3.0, 4.0);
+        let full = run_with(
+            &g,
+            3.0,
+            4.0,
+            &Options {
+                no_symmetry: true,
+                ..Options::default()
+            },
+        );
+        let tol = 1e-9 * scale(&full);
+        for (n, v) in full.body_axes.entries() {
+            assert!(
+                (v - half.body_axes.get(n)).abs() < tol,
+                "{name} {n}: {v} vs {}",
+                half.body_axes.get(n)
+            );
+        }
+        assert!((full.totals.CDi - half.totals.CDi).abs() < 1e-12);
+    }
+}

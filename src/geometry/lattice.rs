@@ -134,6 +134,11 @@ pub struct Lattice {
     pub controls: Vec<String>,
     /// A length typical of the panels (mean strip width), m: the scale of geometric tolerances.
     pub typical_width: f64,
+    /// Mirror partner of each panel about y = 0, when the whole lattice is mirror-symmetric:
+    /// `partner[i]` is the image of panel i (with end points in the same order), or i itself
+    /// for a panel lying in the plane y = 0 with its normal along y (a centre-line fin).
+    /// `None` if some panel has no image.
+    pub mirror_partners: Option<Vec<usize>>,
 }
 
 fn v(p: &[f64; 3]) -> Vec3 {
@@ -245,7 +250,9 @@ impl Lattice {
             surfaces: Vec::new(),
             controls: Vec::new(),
             typical_width: 0.0,
+            mirror_partners: None,
         };
+        let mut partner: Vec<Option<usize>> = Vec::new();
         for surface in &geometry.surfaces {
             for sec in &surface.sections {
                 for c in &sec.controls {
@@ -259,12 +266,31 @@ impl Lattice {
             let first_panel = lattice.panels.len();
             let first_strip = lattice.strips.len();
             lattice.add_surface(surface)?;
+            let n_new = lattice.panels.len() - first_panel;
             if surface.mirror_y.is_some() {
                 lattice.add_mirror(surface, first_panel, first_strip);
+                partner.extend((0..n_new).map(|i| Some(first_panel + n_new + i)));
+                partner.extend((0..n_new).map(|i| Some(first_panel + i)));
+            } else {
+                partner.extend((first_panel..first_panel + n_new).map(|_| None));
             }
         }
         let widths: f64 = lattice.strips.iter().map(|s| (s.b - s.a).norm()).sum();
         lattice.typical_width = widths / lattice.strips.len().max(1) as f64;
+        // Unmirrored panels are their own image if they lie in y = 0 with a normal along y.
+        let tol = 1e-12 * lattice.typical_width;
+        for (i, p) in lattice.panels.iter().enumerate() {
+            if partner[i].is_none()
+                && p.a.y.abs() <= tol
+                && p.b.y.abs() <= tol
+                && p.control_point.y.abs() <= tol
+                && p.normal.x.abs() <= 1e-12
+                && p.normal.z.abs() <= 1e-12
+            {
+                partner[i] = Some(i);
+            }
+        }
+        lattice.mirror_partners = partner.into_iter().collect();
         Ok(lattice)
     }
 
@@ -467,6 +493,8 @@ impl Lattice {
     /// effects rotate with the body.
     pub fn transformed(&self, pose: &Pose) -> Lattice {
         let mut out = self.clone();
+        // A general pose breaks the mirror symmetry about the body's y = 0 plane.
+        out.mirror_partners = None;
         for p in &mut out.panels {
             p.a = pose.point(&p.a);
             p.b = pose.point(&p.b);

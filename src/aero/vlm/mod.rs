@@ -73,6 +73,9 @@ pub struct Options {
     pub wake: Wake,
     /// How the air velocity due to body rotation is formed.
     pub rates: RateModel,
+    /// Solve the full system even when the lattice is mirror-symmetric (by default a
+    /// symmetric lattice is solved as a symmetric and an antisymmetric half system).
+    pub no_symmetry: bool,
 }
 
 /// The air velocity that a body rotation rate ω produces at a body point r.
@@ -231,7 +234,6 @@ pub fn analyse_lattice(
     let n = lattice.len();
     let nc = lattice.controls.len();
     let k = 6 + nc;
-    solve::check_memory(n, k, options.memory_limit)?;
     let comp = Compressibility::new(condition.mach);
     let Wake::Fixed { direction } = options.wake;
     let wake = Vec3::new(direction[0], direction[1], direction[2]).normalize();
@@ -242,22 +244,57 @@ pub fn analyse_lattice(
     let d0 = Vec3::new(ca * cb, sb, sa * cb);
 
     let t0 = Instant::now();
-    let mut a = solve::try_zeroed(n * n, "influence matrix")?;
-    solve::influence_matrix(lattice, &wake, comp, &mut a)?;
-    // No-wake strips: the last chordwise equation becomes Σ Γ(strip) = 0 (no trailing vorticity).
-    let mut constrained = Vec::new();
-    for surf in lattice.surfaces.iter().filter(|s| s.no_wake) {
-        for st in &lattice.strips[surf.first_strip..surf.first_strip + surf.n_strips] {
-            let row = st.first_panel + st.n_panels - 1;
-            for j in 0..n {
-                let inside = (st.first_panel..=row).contains(&j);
-                a[j * n + row] = if inside { 1.0 } else { 0.0 };
-            }
-            constrained.push(row);
-        }
+    // No-wake strips: their last chordwise equation becomes Σ Γ(strip) = 0.
+    let constrained: Vec<(usize, usize)> = lattice
+        .surfaces
+        .iter()
+        .filter(|s| s.no_wake)
+        .flat_map(|surf| &lattice.strips[surf.first_strip..surf.first_strip + surf.n_strips])
+        .map(|st| (st.first_panel, st.first_panel + st.n_panels - 1))
+        .collect();
+    let halves = if options.no_symmetry {
+        None
+    } else {
+        solve::Halves::new(lattice)
+    };
+    let matrix_entries = match &halves {
+        Some(h) => h.reps.len().pow(2) + (h.reps.len() + h.selfs.len()).pow(2),
+        None => n * n,
+    };
+    solve::check_memory(n, k, matrix_entries, options.memory_limit)?;
+    enum System {
+        Full(solve::Factored),
+        Half(solve::Halves, Option<solve::Factored>, solve::Factored),
     }
-    let t1 = Instant::now();
-    let lu = solve::Factored::new(a, n, options.threads)?;
+    let (system, t1) = match halves {
+        None => {
+            let mut a = solve::try_zeroed(n * n, "influence matrix")?;
+            solve::influence_matrix(lattice, &wake, comp, &mut a)?;
+            for &(first, row) in &constrained {
+                for j in 0..n {
+                    a[j * n + row] = if (first..=row).contains(&j) { 1.0 } else { 0.0 };
+                }
+            }
+            let t1 = Instant::now();
+            (
+                System::Full(solve::Factored::new(a, n, options.threads)?),
+                t1,
+            )
+        }
+        Some(h) => {
+            let (sym, anti) = solve::half_systems(lattice, &h, &wake, comp, &constrained)?;
+            let t1 = Instant::now();
+            let p = h.reps.len();
+            let q = p + h.selfs.len();
+            let fs = if p > 0 {
+                Some(solve::Factored::new(sym, p, options.threads)?)
+            } else {
+                None
+            };
+            let fa = solve::Factored::new(anti, q, options.threads)?;
+            (System::Half(h, fs, fa), t1)
+        }
+    };
     let t2 = Instant::now();
 
     // Right-hand sides b = −V_rel·n for unit u, v, w, p, q, r and each control.
@@ -276,12 +313,22 @@ pub fn analyse_lattice(
             g[(6 + eff.control) * n + i] += d0.dot(&eff.d_normal);
         }
     }
-    for &row in &constrained {
+    for &(_, row) in &constrained {
         for c in 0..k {
             g[c * n + row] = 0.0;
         }
     }
-    lu.solve(&mut g, k);
+    match &system {
+        System::Full(lu) => lu.solve(&mut g, k),
+        System::Half(h, fs, fa) => {
+            let (mut bs, mut ba) = solve::split_rhs(h, &g, n, k);
+            if let Some(fs) = fs {
+                fs.solve(&mut bs, k);
+            }
+            fa.solve(&mut ba, k);
+            solve::join_solutions(h, &bs, &ba, &mut g, n, k);
+        }
+    }
     let t3 = Instant::now();
 
     // Base state vector s0 and its circulation.

@@ -10,11 +10,12 @@ use super::influence::{Compressibility, Horseshoe, Leg};
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::{Error, Result};
 
-/// Bytes the solver needs for `n` vortices and `k` right-hand sides: the n×n matrix (factored in
-/// place), the right-hand sides and solutions, and the 3-component velocities at the bound legs.
-pub fn memory_estimate(n: usize, k: usize) -> u128 {
+/// Bytes the solver needs for `n` vortices, `k` right-hand sides and `matrix_entries` influence
+/// coefficients (n² for the full system, less for the symmetric halves): the matrices (factored
+/// in place), the right-hand sides and solutions, and the 3-component velocities at the bound legs.
+pub fn memory_estimate(n: usize, k: usize, matrix_entries: usize) -> u128 {
     let (n, k) = (n as u128, k as u128);
-    8 * n * n + 8 * n * k * 5 + 64 * n
+    8 * matrix_entries as u128 + 8 * n * k * 6 + 512 * n
 }
 
 /// Memory currently available to this process (Linux `MemAvailable`), bytes.
@@ -26,8 +27,8 @@ pub fn available_memory() -> Option<u128> {
 }
 
 /// Refuses a lattice whose system would not fit in `limit` bytes (or the available memory).
-pub fn check_memory(n: usize, k: usize, limit: Option<u128>) -> Result<()> {
-    let need = memory_estimate(n, k);
+pub fn check_memory(n: usize, k: usize, matrix_entries: usize, limit: Option<u128>) -> Result<()> {
+    let need = memory_estimate(n, k, matrix_entries);
     let have = limit.or_else(available_memory);
     if let Some(have) = have
         && need > have
@@ -83,30 +84,35 @@ pub fn influence_matrix(
         })
         .reduce(|| None, |a, b| a.or(b));
     if let Some((i, j, leg)) = bad {
-        let name = |k: usize| {
-            let s = &lattice.strips[lattice.panels[k].strip];
-            format!(
-                "panel {} of surface '{}'",
-                k + 1,
-                lattice.surfaces[s.surface].name
-            )
-        };
-        let which = match leg {
-            Leg::Bound => "bound",
-            Leg::Trailing => "trailing",
-        };
-        let cp = lattice.panels[i].control_point;
-        return Err(Error::InvalidInput(format!(
-            "the control point of {} at ({:.6}, {:.6}, {:.6}) lies on the {which} vortex of {}: \
-             offset the surfaces or change the spanwise panel counts",
-            name(i),
-            cp.x,
-            cp.y,
-            cp.z,
-            name(j)
-        )));
+        return Err(on_vortex_error(lattice, i, j, leg));
     }
     Ok(())
+}
+
+/// The error for control point `i` found on a vortex leg of panel `j`.
+fn on_vortex_error(lattice: &Lattice, i: usize, j: usize, leg: Leg) -> Error {
+    let name = |k: usize| {
+        let s = &lattice.strips[lattice.panels[k].strip];
+        format!(
+            "panel {} of surface '{}'",
+            k + 1,
+            lattice.surfaces[s.surface].name
+        )
+    };
+    let which = match leg {
+        Leg::Bound => "bound",
+        Leg::Trailing => "trailing",
+    };
+    let cp = lattice.panels[i].control_point;
+    Error::InvalidInput(format!(
+        "the control point of {} at ({:.6}, {:.6}, {:.6}) lies on the {which} vortex of {}: \
+         offset the surfaces or change the spanwise panel counts",
+        name(i),
+        cp.x,
+        cp.y,
+        cp.z,
+        name(j)
+    ))
 }
 
 /// An LU factorisation with partial pivoting, computed in place.
@@ -205,4 +211,175 @@ pub fn try_zeroed(len: usize, what: &str) -> Result<Vec<f64>> {
     })?;
     v.resize(len, 0.0);
     Ok(v)
+}
+
+/// The split of a mirror-symmetric lattice into representatives of image pairs and panels that
+/// are their own image (centre-line fins).
+///
+/// For image pairs (j, j′) with end points mirrored in the same order, the field of j′ is the
+/// reflected field of j with the opposite sense (a reflection reverses handedness), so a flow
+/// symmetric about y = 0 has Γ_j′ = −Γ_j and no load on self-images, and an antisymmetric one has
+/// Γ_j′ = +Γ_j. The full n×n system then splits exactly into a symmetric system of size P (pairs)
+/// and an antisymmetric one of size P + F (pairs and self-images): one quarter of the LU work
+/// and half the influence evaluations. Any right-hand side splits into its two parts by
+/// b^S = (b_i + b_i′)/2, b^A = (b_i − b_i′)/2 on pairs, b^A = b on self-images.
+pub struct Halves {
+    /// Pair representatives (full panel indices).
+    pub reps: Vec<usize>,
+    /// Image of each representative.
+    pub images: Vec<usize>,
+    /// Self-image panels.
+    pub selfs: Vec<usize>,
+}
+
+impl Halves {
+    /// From the lattice's mirror partners (`None` if the lattice is not symmetric).
+    pub fn new(lattice: &Lattice) -> Option<Halves> {
+        let partner = lattice.mirror_partners.as_ref()?;
+        let mut h = Halves {
+            reps: Vec::new(),
+            images: Vec::new(),
+            selfs: Vec::new(),
+        };
+        for (i, &p) in partner.iter().enumerate() {
+            if p == i {
+                h.selfs.push(i);
+            } else if i < p {
+                h.reps.push(i);
+                h.images.push(p);
+            }
+        }
+        Some(h)
+    }
+
+    /// Columns (and rows) of the antisymmetric system: representatives, then self-images.
+    fn anti_index(&self) -> Vec<usize> {
+        self.reps.iter().chain(&self.selfs).copied().collect()
+    }
+}
+
+/// The symmetric (P×P) and antisymmetric (Q×Q) half systems, column-major, with rows
+/// `constrained` (full indices of no-wake strip equations) replaced by Σ Γ(strip) = 0.
+pub fn half_systems(
+    lattice: &Lattice,
+    halves: &Halves,
+    wake: &Vec3,
+    comp: Compressibility,
+    constrained: &[(usize, usize)],
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let p = halves.reps.len();
+    let rows = halves.anti_index();
+    let q = rows.len();
+    let tol = 1e-7 * lattice.typical_width;
+    let tol2 = tol * tol;
+    let cps: Vec<Vec3> = rows
+        .iter()
+        .map(|&i| comp.stretch(&lattice.panels[i].control_point))
+        .collect();
+    let normals: Vec<Vec3> = rows.iter().map(|&i| lattice.panels[i].normal).collect();
+    let shoe = |j: usize| Horseshoe {
+        a: comp.stretch(&lattice.panels[j].a),
+        b: comp.stretch(&lattice.panels[j].b),
+    };
+    let mut sym = try_zeroed(p * p, "symmetric influence matrix")?;
+    let mut anti = try_zeroed(q * q, "antisymmetric influence matrix")?;
+    let (anti_rep, anti_self) = anti.split_at_mut(p * q);
+    let eval = |hs: &Horseshoe, r: usize| {
+        hs.velocity(&cps[r], wake, tol2, true)
+            .map(|v| comp.velocity(v).dot(&normals[r]))
+    };
+    let bad_rep = anti_rep
+        .par_chunks_mut(q)
+        .zip(sym.par_chunks_mut(p.max(1)))
+        .enumerate()
+        .map(|(c, (acol, scol))| {
+            let (h, hi) = (shoe(halves.reps[c]), shoe(halves.images[c]));
+            let mut bad = None;
+            for r in 0..q {
+                match (eval(&h, r), eval(&hi, r)) {
+                    (Ok(a), Ok(ai)) => {
+                        acol[r] = a + ai;
+                        if r < p {
+                            scol[r] = a - ai;
+                        }
+                    }
+                    (Err(leg), _) => {
+                        bad.get_or_insert((rows[r], halves.reps[c], leg));
+                    }
+                    (_, Err(leg)) => {
+                        bad.get_or_insert((rows[r], halves.images[c], leg));
+                    }
+                }
+            }
+            bad
+        })
+        .reduce(|| None, |a, b| a.or(b));
+    let bad_self = anti_self
+        .par_chunks_mut(q)
+        .enumerate()
+        .map(|(c, acol)| {
+            let h = shoe(halves.selfs[c]);
+            let mut bad = None;
+            for r in 0..q {
+                match eval(&h, r) {
+                    Ok(a) => acol[r] = a,
+                    Err(leg) => {
+                        bad.get_or_insert((rows[r], halves.selfs[c], leg));
+                    }
+                }
+            }
+            bad
+        })
+        .reduce(|| None, |a, b| a.or(b));
+    if let Some((i, j, leg)) = bad_rep.or(bad_self) {
+        return Err(on_vortex_error(lattice, i, j, leg));
+    }
+    // No-wake constraints: a strip's equation Σ Γ = 0 holds in both halves (for a pair strip
+    // the image strip's constraint is then implied).
+    for &(first, last) in constrained {
+        let inside = |full: usize| (first..=last).contains(&full);
+        if let Some(r) = rows.iter().position(|&i| i == last) {
+            for (c, &full) in rows.iter().enumerate() {
+                anti[c * q + r] = if inside(full) { 1.0 } else { 0.0 };
+                if r < p && c < p {
+                    sym[c * p + r] = if inside(full) { 1.0 } else { 0.0 };
+                }
+            }
+        }
+    }
+    Ok((sym, anti))
+}
+
+/// Splits full right-hand sides (n × k) into the symmetric (P × k) and antisymmetric (Q × k)
+/// parts.
+pub fn split_rhs(halves: &Halves, g: &[f64], n: usize, k: usize) -> (Vec<f64>, Vec<f64>) {
+    let p = halves.reps.len();
+    let q = p + halves.selfs.len();
+    let mut s = vec![0.0; p * k];
+    let mut a = vec![0.0; q * k];
+    for c in 0..k {
+        for (r, (&i, &ii)) in halves.reps.iter().zip(&halves.images).enumerate() {
+            s[c * p + r] = 0.5 * (g[c * n + i] + g[c * n + ii]);
+            a[c * q + r] = 0.5 * (g[c * n + i] - g[c * n + ii]);
+        }
+        for (r, &i) in halves.selfs.iter().enumerate() {
+            a[c * q + p + r] = g[c * n + i];
+        }
+    }
+    (s, a)
+}
+
+/// Reassembles full circulations (n × k) from the two half solutions.
+pub fn join_solutions(halves: &Halves, s: &[f64], a: &[f64], g: &mut [f64], n: usize, k: usize) {
+    let p = halves.reps.len();
+    let q = p + halves.selfs.len();
+    for c in 0..k {
+        for (r, (&i, &ii)) in halves.reps.iter().zip(&halves.images).enumerate() {
+            g[c * n + i] = s[c * p + r] + a[c * q + r];
+            g[c * n + ii] = -s[c * p + r] + a[c * q + r];
+        }
+        for (r, &i) in halves.selfs.iter().enumerate() {
+            g[c * n + i] = a[c * q + p + r];
+        }
+    }
 }
