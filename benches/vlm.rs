@@ -26,6 +26,11 @@ fn aircraft(target: usize) -> Geometry {
     g
 }
 
+/// Flops of dense LU factorisations of the given sizes, 2m³/3 each.
+fn lu_flops(sizes: &[usize]) -> f64 {
+    sizes.iter().map(|&m| 2.0 * (m as f64).powi(3) / 3.0).sum()
+}
+
 fn condition() -> Condition {
     Condition {
         alpha: 4f64.to_radians(),
@@ -76,10 +81,12 @@ fn main() {
             t.solves,
             t.forces,
             t.influence + t.lu + t.solves + t.forces,
-            2.0 * n * n * n / 3.0 / t.lu / 1e9
+            lu_flops(&a.system_sizes) / t.lu / 1e9
         );
-        // Yardstick: faer's own LU of a dense matrix of the same size.
-        let m = a.n_vortices;
+        println!("{:>8} systems factored: {:?}", a.n_vortices, a.system_sizes);
+        // Yardstick: faer's own LU of a dense matrix of the largest size factored.
+        let m = *a.system_sizes.iter().max().expect("one system");
+        let n = m as f64;
         let mat = faer::Mat::<f64>::from_fn(m, m, |i, j| {
             let x = ((i * 7919 + j * 104729) % 1000) as f64 / 1000.0;
             if i == j { x + m as f64 } else { x }
@@ -92,7 +99,7 @@ fn main() {
             std::hint::black_box(&lu);
         }
         println!(
-            "{:>8} faer PartialPivLu::new (copy + LU): {:.4} s, {:.1} GFLOP/s",
+            "{:>8} faer Mat::partial_piv_lu (copy + LU) of one {m}×{m} matrix: {:.4} s, {:.1} GFLOP/s",
             m,
             tbest,
             2.0 * n * n * n / 3.0 / tbest / 1e9

@@ -3,6 +3,7 @@
 use rayon::prelude::*;
 
 use super::influence::{Compressibility, Horseshoe};
+use super::solve::Halves;
 use crate::geometry::lattice::{Lattice, Vec3};
 
 /// Induced velocity at every bound-leg midpoint for each of `k` circulation columns
@@ -123,4 +124,77 @@ impl Trefftz {
         let w = self.normal_wash(g);
         0.5 * g.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>()
     }
+}
+
+/// [`bound_velocities`] for a mirror-symmetric lattice from the half solutions `sym` (P × k)
+/// and `anti` (Q × k): velocities are evaluated at the representatives' and self-images'
+/// midpoints only, half the work. A symmetric field satisfies v(Mx) = M v(x), an antisymmetric
+/// one v(Mx) = −M v(x), so an image midpoint gets M(v^S − v^A).
+pub fn bound_velocities_symmetric(
+    lattice: &Lattice,
+    halves: &Halves,
+    wake: &Vec3,
+    comp: Compressibility,
+    sym: &[f64],
+    anti: &[f64],
+    k: usize,
+) -> Vec<Vec3> {
+    let n = lattice.len();
+    let p = halves.reps.len();
+    let q = p + halves.selfs.len();
+    let tol = 1e-7 * lattice.typical_width;
+    let tol2 = tol * tol;
+    let shoe = |j: usize| Horseshoe {
+        a: comp.stretch(&lattice.panels[j].a),
+        b: comp.stretch(&lattice.panels[j].b),
+    };
+    let reps: Vec<(Horseshoe, Horseshoe)> = halves
+        .reps
+        .iter()
+        .zip(&halves.images)
+        .map(|(&j, &ji)| (shoe(j), shoe(ji)))
+        .collect();
+    let selfs: Vec<Horseshoe> = halves.selfs.iter().map(|&j| shoe(j)).collect();
+    let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
+    // For each point: k symmetric then k antisymmetric velocities.
+    let mut both = vec![Vec3::zeros(); q * 2 * k];
+    both.par_chunks_mut(2 * k).enumerate().for_each(|(r, row)| {
+        let own = points[r];
+        let pj = &lattice.panels[own];
+        let m = comp.stretch(&((pj.a + pj.b) * 0.5));
+        let (vs, va) = row.split_at_mut(k);
+        for (c, (h, hi)) in reps.iter().enumerate() {
+            let v = h
+                .velocity(&m, wake, tol2, halves.reps[c] != own)
+                .map(|v| comp.velocity(v));
+            let vi = hi.velocity(&m, wake, tol2, true).map(|v| comp.velocity(v));
+            let (v, vi) = (v.unwrap_or_default(), vi.unwrap_or_default());
+            let (d, s) = (v - vi, v + vi);
+            for col in 0..k {
+                vs[col] += d * sym[col * p + c];
+                va[col] += s * anti[col * q + c];
+            }
+        }
+        for (c, h) in selfs.iter().enumerate() {
+            if let Ok(v) = h.velocity(&m, wake, tol2, halves.selfs[c] != own) {
+                let v = comp.velocity(v);
+                for col in 0..k {
+                    va[col] += v * anti[col * q + p + c];
+                }
+            }
+        }
+    });
+    let mirror = |v: Vec3| Vec3::new(v.x, -v.y, v.z);
+    let mut out = vec![Vec3::zeros(); n * k];
+    for (r, &i) in points.iter().enumerate() {
+        let row = &both[r * 2 * k..(r + 1) * 2 * k];
+        for col in 0..k {
+            let (vs, va) = (row[col], row[k + col]);
+            out[i * k + col] = vs + va;
+            if r < p {
+                out[halves.images[r] * k + col] = mirror(vs - va);
+            }
+        }
+    }
+    out
 }

@@ -167,6 +167,9 @@ pub struct Analysis {
     pub reference: Reference,
     /// Number of vortices (unknowns).
     pub n_vortices: usize,
+    /// Sizes of the linear systems factored: `[n]`, or `[P, P + F]` for the symmetric and
+    /// antisymmetric halves of a mirror-symmetric lattice.
+    pub system_sizes: Vec<usize>,
     /// Totals at the condition.
     pub totals: Totals,
     /// Profile drag from the geometry (CDp).
@@ -318,8 +321,11 @@ pub fn analyse_lattice(
             g[c * n + row] = 0.0;
         }
     }
-    match &system {
-        System::Full(lu) => lu.solve(&mut g, k),
+    let halves_solution = match &system {
+        System::Full(lu) => {
+            lu.solve(&mut g, k);
+            None
+        }
         System::Half(h, fs, fa) => {
             let (mut bs, mut ba) = solve::split_rhs(h, &g, n, k);
             if let Some(fs) = fs {
@@ -327,8 +333,13 @@ pub fn analyse_lattice(
             }
             fa.solve(&mut ba, k);
             solve::join_solutions(h, &bs, &ba, &mut g, n, k);
+            Some((h, bs, ba))
         }
-    }
+    };
+    let system_sizes = match &system {
+        System::Full(_) => vec![n],
+        System::Half(h, _, _) => vec![h.reps.len(), h.reps.len() + h.selfs.len()],
+    };
     let t3 = Instant::now();
 
     // Base state vector s0 and its circulation.
@@ -339,7 +350,10 @@ pub fn analyse_lattice(
     let gamma0: Vec<f64> = (0..n)
         .map(|i| (0..3).map(|c| s0[c] * g[c * n + i]).sum())
         .collect();
-    let ub = forces::bound_velocities(lattice, &wake, comp, &g, k);
+    let ub = match &halves_solution {
+        Some((h, bs, ba)) => forces::bound_velocities_symmetric(lattice, h, &wake, comp, bs, ba, k),
+        None => forces::bound_velocities(lattice, &wake, comp, &g, k),
+    };
 
     // Kutta–Joukowski: F = Γ (V_loc × l), V_loc = V_rel + induced; dF/ds_c by the product rule.
     let mut f0 = Vec3::zeros();
@@ -446,6 +460,7 @@ pub fn analyse_lattice(
         condition: *condition,
         reference: *reference,
         n_vortices: n,
+        system_sizes,
         totals,
         cd_profile,
         stability_axes: stab,
