@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::influence::{Compressibility, Horseshoe};
+use super::influence::Compressibility;
 use super::solve::Halves;
 use crate::geometry::lattice::{Lattice, Vec3};
 
@@ -22,28 +22,23 @@ pub fn bound_velocities(
     let n = lattice.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let shoes: Vec<Horseshoe> = lattice
-        .panels
-        .iter()
-        .map(|p| Horseshoe {
-            a: comp.stretch(&p.a),
-            b: comp.stretch(&p.b),
-        })
-        .collect();
+    let nodes = super::solve::nodes_of(lattice, comp);
     let mut out = vec![Vec3::zeros(); n * k];
-    out.par_chunks_mut(k).enumerate().for_each(|(j, row)| {
-        let pj = &lattice.panels[j];
-        let m = comp.stretch(&((pj.a + pj.b) * 0.5));
-        for (i, hs) in shoes.iter().enumerate() {
-            let v = match hs.velocity(&m, wake, tol2, i != j) {
-                Ok(v) => comp.velocity(v),
-                Err(_) => continue,
-            };
-            for (c, slot) in row.iter_mut().enumerate() {
-                *slot += v * gamma[c * n + i];
+    out.par_chunks_mut(k)
+        .enumerate()
+        .for_each_init(Vec::new, |terms, (j, row)| {
+            let pj = &lattice.panels[j];
+            nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+            for i in 0..n {
+                let v = match nodes.velocity(terms, i, i != j, tol2) {
+                    Ok(v) => comp.velocity(v),
+                    Err(_) => continue,
+                };
+                for (c, slot) in row.iter_mut().enumerate() {
+                    *slot += v * gamma[c * n + i];
+                }
             }
-        }
-    });
+        });
     out
 }
 
@@ -144,46 +139,38 @@ pub fn bound_velocities_symmetric(
     let q = p + halves.selfs.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let shoe = |j: usize| Horseshoe {
-        a: comp.stretch(&lattice.panels[j].a),
-        b: comp.stretch(&lattice.panels[j].b),
-    };
-    let reps: Vec<(Horseshoe, Horseshoe)> = halves
-        .reps
-        .iter()
-        .zip(&halves.images)
-        .map(|(&j, &ji)| (shoe(j), shoe(ji)))
-        .collect();
-    let selfs: Vec<Horseshoe> = halves.selfs.iter().map(|&j| shoe(j)).collect();
+    let nodes = super::solve::nodes_of(lattice, comp);
     let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
     // For each point: k symmetric then k antisymmetric velocities.
     let mut both = vec![Vec3::zeros(); q * 2 * k];
-    both.par_chunks_mut(2 * k).enumerate().for_each(|(r, row)| {
-        let own = points[r];
-        let pj = &lattice.panels[own];
-        let m = comp.stretch(&((pj.a + pj.b) * 0.5));
-        let (vs, va) = row.split_at_mut(k);
-        for (c, (h, hi)) in reps.iter().enumerate() {
-            let v = h
-                .velocity(&m, wake, tol2, halves.reps[c] != own)
-                .map(|v| comp.velocity(v));
-            let vi = hi.velocity(&m, wake, tol2, true).map(|v| comp.velocity(v));
-            let (v, vi) = (v.unwrap_or_default(), vi.unwrap_or_default());
-            let (d, s) = (v - vi, v + vi);
-            for col in 0..k {
-                vs[col] += d * sym[col * p + c];
-                va[col] += s * anti[col * q + c];
+    both.par_chunks_mut(2 * k)
+        .enumerate()
+        .for_each_init(Vec::new, |terms, (r, row)| {
+            let own = points[r];
+            let pj = &lattice.panels[own];
+            nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+            let (vs, va) = row.split_at_mut(k);
+            let vel = |j: usize| {
+                nodes
+                    .velocity(terms, j, j != own, tol2)
+                    .map(|v| comp.velocity(v))
+                    .unwrap_or_default()
+            };
+            for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
+                let (v, vi) = (vel(j), vel(ji));
+                let (d, s) = (v - vi, v + vi);
+                for col in 0..k {
+                    vs[col] += d * sym[col * p + c];
+                    va[col] += s * anti[col * q + c];
+                }
             }
-        }
-        for (c, h) in selfs.iter().enumerate() {
-            if let Ok(v) = h.velocity(&m, wake, tol2, halves.selfs[c] != own) {
-                let v = comp.velocity(v);
+            for (c, &j) in halves.selfs.iter().enumerate() {
+                let v = vel(j);
                 for col in 0..k {
                     va[col] += v * anti[col * q + p + c];
                 }
             }
-        }
-    });
+        });
     let mirror = |v: Vec3| Vec3::new(v.x, -v.y, v.z);
     let mut out = vec![Vec3::zeros(); n * k];
     for (r, &i) in points.iter().enumerate() {

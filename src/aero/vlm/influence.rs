@@ -163,6 +163,43 @@ mod tests {
     }
 
     #[test]
+    fn shared_node_evaluation_equals_direct_horseshoes() {
+        // Two neighbouring horseshoes sharing a node, evaluated at scattered points (and at a
+        // point on a trailing leg): the node-sharing kernel is the same arithmetic reordered.
+        let wake = Vec3::new(-1.0, 0.0, 0.0);
+        let shoes = [
+            Horseshoe {
+                a: Vec3::new(0.0, 0.0, 0.0),
+                b: Vec3::new(0.1, 0.5, 0.02),
+            },
+            Horseshoe {
+                a: Vec3::new(0.1, 0.5, 0.02),
+                b: Vec3::new(0.15, 1.0, 0.05),
+            },
+        ];
+        let nodes = Nodes::new(shoes.iter().map(|h| (h.a, h.b)));
+        assert_eq!(nodes.points.len(), 3);
+        let tol2 = 1e-18;
+        let mut terms = Vec::new();
+        for p in [
+            Vec3::new(-0.3, 0.2, 0.1),
+            Vec3::new(0.4, -0.7, -0.2),
+            Vec3::new(-2.0, 0.5, 0.02),
+        ] {
+            nodes.prepare(&p, &wake, tol2, &mut terms);
+            for (j, h) in shoes.iter().enumerate() {
+                let direct = h.velocity(&p, &wake, tol2, true);
+                let shared = nodes.velocity(&terms, j, true, tol2);
+                match (direct, shared) {
+                    (Ok(d), Ok(s)) => assert!((d - s).norm() <= 1e-14 * d.norm().max(1.0)),
+                    (Err(a), Err(b)) => assert_eq!(a, b),
+                    other => panic!("{other:?}"),
+                }
+            }
+        }
+    }
+
+    #[test]
     fn points_on_a_vortex_are_singular() {
         let a = Vec3::zeros();
         let b = Vec3::new(0.0, 1.0, 0.0);
@@ -177,5 +214,113 @@ mod tests {
             semi_infinite(&Vec3::new(3.0, 0.0, 0.0), &a, &d, 1e-18),
             Some(Vec3::zeros())
         );
+    }
+}
+
+/// The lattice's vortex end points, shared between neighbouring horseshoes, for fast
+/// evaluation of every horseshoe's velocity at one point: each node's trailing leg and distance
+/// are computed once and reused by the (up to four) horseshoes meeting there, and the bound leg
+/// reuses the distances of its two end points.
+pub struct Nodes {
+    points: Vec<Vec3>,
+    /// Node indices (a, b) and |b − a|² of each horseshoe.
+    shoes: Vec<(usize, usize, f64)>,
+}
+
+/// Per-node terms at the evaluation point.
+#[derive(Clone, Copy, Default)]
+pub struct NodeTerm {
+    r: Vec3,
+    len: f64,
+    leg: Vec3,
+    singular: bool,
+}
+
+impl Nodes {
+    /// From horseshoe end points already stretched for compressibility.
+    pub fn new(ends: impl Iterator<Item = (Vec3, Vec3)>) -> Nodes {
+        let mut index = std::collections::HashMap::new();
+        let mut points = Vec::new();
+        let mut id = |p: Vec3| -> usize {
+            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+            *index.entry(key).or_insert_with(|| {
+                points.push(p);
+                points.len() - 1
+            })
+        };
+        let shoes = ends
+            .map(|(a, b)| (id(a), id(b), (b - a).norm_squared()))
+            .collect();
+        Nodes { points, shoes }
+    }
+
+    /// Number of horseshoes.
+    pub fn len(&self) -> usize {
+        self.shoes.len()
+    }
+
+    /// True when there are no horseshoes.
+    pub fn is_empty(&self) -> bool {
+        self.shoes.is_empty()
+    }
+
+    /// Fills `scratch` with the node terms at the stretched point `p`.
+    pub fn prepare(&self, p: &Vec3, wake: &Vec3, tol2: f64, scratch: &mut Vec<NodeTerm>) {
+        scratch.clear();
+        scratch.extend(self.points.iter().map(|node| {
+            let r = p - node;
+            let len = r.norm();
+            let along = wake.dot(&r);
+            let cross = wake.cross(&r);
+            let c2 = cross.norm_squared();
+            if c2 <= tol2 {
+                // On the leg's line: singular ahead of its start, zero behind it.
+                return NodeTerm {
+                    r,
+                    len,
+                    leg: Vec3::zeros(),
+                    singular: along > -tol2.sqrt(),
+                };
+            }
+            NodeTerm {
+                r,
+                len,
+                leg: cross * (FOUR_PI_INV / (len * (len - along))),
+                singular: false,
+            }
+        }));
+    }
+
+    /// Stretched-space velocity of unit horseshoe `j` at the prepared point (prepared with the
+    /// same `tol2`), its bound leg included if `bound`. `Err` names the leg the point lies on.
+    #[inline]
+    pub fn velocity(
+        &self,
+        terms: &[NodeTerm],
+        j: usize,
+        bound: bool,
+        tol2: f64,
+    ) -> Result<Vec3, Leg> {
+        let (ia, ib, len2) = self.shoes[j];
+        let (ta, tb) = (&terms[ia], &terms[ib]);
+        if ta.singular || tb.singular {
+            return Err(Leg::Trailing);
+        }
+        let mut v = tb.leg - ta.leg;
+        if bound {
+            let cross = ta.r.cross(&tb.r);
+            let c2 = cross.norm_squared();
+            let dot = ta.r.dot(&tb.r);
+            let (l1, l2) = (ta.len, tb.len);
+            // Same rule as `segment`: on the line, singular inside or at an end, zero outside.
+            if c2 <= tol2 * len2 {
+                if dot < 0.0 || l1 * l1 <= tol2 || l2 * l2 <= tol2 {
+                    return Err(Leg::Bound);
+                }
+            } else {
+                v += cross * (FOUR_PI_INV * (l1 + l2) / (l1 * l2 * (l1 * l2 + dot)));
+            }
+        }
+        Ok(v)
     }
 }

@@ -273,14 +273,15 @@ pub fn analyse_lattice(
         None => {
             let mut a = solve::try_zeroed(n * n, "influence matrix")?;
             solve::influence_matrix(lattice, &wake, comp, &mut a)?;
+            // Aᵀ is stored: equation `row` is column `row`.
             for &(first, row) in &constrained {
                 for j in 0..n {
-                    a[j * n + row] = if (first..=row).contains(&j) { 1.0 } else { 0.0 };
+                    a[row * n + j] = if (first..=row).contains(&j) { 1.0 } else { 0.0 };
                 }
             }
             let t1 = Instant::now();
             (
-                System::Full(solve::Factored::new(a, n, options.threads)?),
+                System::Full(solve::Factored::new(a, n, options.threads, true)?),
                 t1,
             )
         }
@@ -290,11 +291,11 @@ pub fn analyse_lattice(
             let p = h.reps.len();
             let q = p + h.selfs.len();
             let fs = if p > 0 {
-                Some(solve::Factored::new(sym, p, options.threads)?)
+                Some(solve::Factored::new(sym, p, options.threads, true)?)
             } else {
                 None
             };
-            let fa = solve::Factored::new(anti, q, options.threads)?;
+            let fa = solve::Factored::new(anti, q, options.threads, true)?;
             (System::Half(h, fs, fa), t1)
         }
     };

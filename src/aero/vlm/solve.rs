@@ -6,7 +6,7 @@ use faer::perm::PermRef;
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-use super::influence::{Compressibility, Horseshoe, Leg};
+use super::influence::{Compressibility, Leg, Nodes};
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::{Error, Result};
 
@@ -43,9 +43,10 @@ pub fn check_memory(n: usize, k: usize, matrix_entries: usize, limit: Option<u12
     Ok(())
 }
 
-/// Fills an `n × n` column-major buffer with the normal-wash influence coefficients
-/// A_ij = v_j(cp_i)·n_i of unit horseshoe j at control point i, in parallel over columns.
-/// Returns an error naming the panels if a control point lies on a vortex.
+/// Fills an `n × n` buffer with the normal-wash influence coefficients
+/// A_ij = v_j(cp_i)·n_i of unit horseshoe j at control point i, stored as Aᵀ in column-major
+/// order (one contiguous column per control point, built in parallel; factor with
+/// `transposed = true`). Returns an error naming the panels if a control point lies on a vortex.
 pub fn influence_matrix(
     lattice: &Lattice,
     wake: &Vec3,
@@ -55,25 +56,17 @@ pub fn influence_matrix(
     let n = lattice.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let cps: Vec<Vec3> = lattice
-        .panels
-        .iter()
-        .map(|p| comp.stretch(&p.control_point))
-        .collect();
-    let normals: Vec<Vec3> = lattice.panels.iter().map(|p| p.normal).collect();
+    let nodes = nodes_of(lattice, comp);
     let bad = data
         .par_chunks_mut(n)
         .enumerate()
-        .map(|(j, col)| {
-            let pj = &lattice.panels[j];
-            let hs = Horseshoe {
-                a: comp.stretch(&pj.a),
-                b: comp.stretch(&pj.b),
-            };
+        .map_init(Vec::new, |terms, (i, col)| {
+            let pi = &lattice.panels[i];
+            nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
             let mut bad = None;
-            for (i, out) in col.iter_mut().enumerate() {
-                match hs.velocity(&cps[i], wake, tol2, true) {
-                    Ok(v) => *out = comp.velocity(v).dot(&normals[i]),
+            for (j, out) in col.iter_mut().enumerate() {
+                match nodes.velocity(terms, j, true, tol2) {
+                    Ok(v) => *out = comp.velocity(v).dot(&pi.normal),
                     Err(leg) => {
                         *out = 0.0;
                         bad.get_or_insert((i, j, leg));
@@ -87,6 +80,16 @@ pub fn influence_matrix(
         return Err(on_vortex_error(lattice, i, j, leg));
     }
     Ok(())
+}
+
+/// The shared-node form of the lattice's horseshoes, stretched for compressibility.
+pub fn nodes_of(lattice: &Lattice, comp: Compressibility) -> Nodes {
+    Nodes::new(
+        lattice
+            .panels
+            .iter()
+            .map(|p| (comp.stretch(&p.a), comp.stretch(&p.b))),
+    )
 }
 
 /// The error for control point `i` found on a vortex leg of panel `j`.
@@ -122,6 +125,7 @@ pub struct Factored {
     fwd: Vec<usize>,
     bwd: Vec<usize>,
     par: Par,
+    transposed: bool,
 }
 
 fn par_for(threads: usize) -> Par {
@@ -134,8 +138,9 @@ fn par_for(threads: usize) -> Par {
 
 impl Factored {
     /// Factors the `n × n` column-major matrix `data` in place (faer's blocked partial-pivoting
-    /// LU). `threads` = 0 uses every rayon thread, 1 runs sequentially.
-    pub fn new(mut data: Vec<f64>, n: usize, threads: usize) -> Result<Factored> {
+    /// LU). With `transposed`, `data` holds Aᵀ and [`Factored::solve`] solves A x = b through
+    /// the transposed factors. `threads` = 0 uses every rayon thread, 1 runs sequentially.
+    pub fn new(mut data: Vec<f64>, n: usize, threads: usize, transposed: bool) -> Result<Factored> {
         let par = par_for(threads);
         let mut fwd = vec![0usize; n];
         let mut bwd = vec![0usize; n];
@@ -177,6 +182,7 @@ impl Factored {
             fwd,
             bwd,
             par,
+            transposed,
         })
     }
 
@@ -187,16 +193,33 @@ impl Factored {
         // fwd/bwd come from lu_in_place: a valid permutation pair.
         let perm = PermRef::new_checked(&self.fwd, &self.bwd, n);
         let b = MatMut::from_column_major_slice_mut(rhs, n, k);
-        let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, k, self.par));
-        solve::solve_in_place_with_conj(
-            lu,
-            lu,
-            perm,
-            faer::Conj::No,
-            b,
-            self.par,
-            MemStack::new(&mut mem),
-        );
+        if self.transposed {
+            // The stored factors are of Aᵀ = P⁻¹LU: A x = b is the transposed solve.
+            let mut mem = MemBuffer::new(solve::solve_transpose_in_place_scratch::<usize, f64>(
+                n, k, self.par,
+            ));
+            solve::solve_transpose_in_place_with_conj(
+                lu,
+                lu,
+                perm,
+                faer::Conj::No,
+                b,
+                self.par,
+                MemStack::new(&mut mem),
+            );
+        } else {
+            let mut mem =
+                MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, k, self.par));
+            solve::solve_in_place_with_conj(
+                lu,
+                lu,
+                perm,
+                faer::Conj::No,
+                b,
+                self.par,
+                MemStack::new(&mut mem),
+            );
+        }
     }
 }
 
@@ -258,8 +281,9 @@ impl Halves {
     }
 }
 
-/// The symmetric (P×P) and antisymmetric (Q×Q) half systems, column-major, with rows
-/// `constrained` (full indices of no-wake strip equations) replaced by Σ Γ(strip) = 0.
+/// The symmetric (P×P) and antisymmetric (Q×Q) half systems, stored transposed (column r =
+/// equation r; factor with `transposed = true`), with the equations of `constrained`
+/// (first, last) no-wake strips replaced by Σ Γ(strip) = 0.
 pub fn half_systems(
     lattice: &Lattice,
     halves: &Halves,
@@ -272,66 +296,46 @@ pub fn half_systems(
     let q = rows.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let cps: Vec<Vec3> = rows
-        .iter()
-        .map(|&i| comp.stretch(&lattice.panels[i].control_point))
-        .collect();
-    let normals: Vec<Vec3> = rows.iter().map(|&i| lattice.panels[i].normal).collect();
-    let shoe = |j: usize| Horseshoe {
-        a: comp.stretch(&lattice.panels[j].a),
-        b: comp.stretch(&lattice.panels[j].b),
-    };
+    let nodes = nodes_of(lattice, comp);
     let mut sym = try_zeroed(p * p, "symmetric influence matrix")?;
     let mut anti = try_zeroed(q * q, "antisymmetric influence matrix")?;
-    let (anti_rep, anti_self) = anti.split_at_mut(p * q);
-    let eval = |hs: &Horseshoe, r: usize| {
-        hs.velocity(&cps[r], wake, tol2, true)
-            .map(|v| comp.velocity(v).dot(&normals[r]))
+    // One equation (control point) per column: velocities of every horseshoe there, combined
+    // pairwise as A_ij ∓ A_ij′.
+    let fill = |r: usize, terms: &mut Vec<_>, acol: &mut [f64], mut scol: Option<&mut [f64]>| {
+        let i = rows[r];
+        let pi = &lattice.panels[i];
+        nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
+        let wash = |j: usize| {
+            nodes
+                .velocity(terms, j, true, tol2)
+                .map(|v| comp.velocity(v).dot(&pi.normal))
+                .map_err(|leg| (i, j, leg))
+        };
+        for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
+            let (a, ai) = (wash(j)?, wash(ji)?);
+            acol[c] = a + ai;
+            if let Some(s) = scol.as_deref_mut() {
+                s[c] = a - ai;
+            }
+        }
+        for (c, &j) in halves.selfs.iter().enumerate() {
+            acol[p + c] = wash(j)?;
+        }
+        Ok(())
     };
-    let bad_rep = anti_rep
+    let (anti_rep, anti_self) = anti.split_at_mut(p * q);
+    let r1: Result<(), (usize, usize, Leg)> = anti_rep
         .par_chunks_mut(q)
         .zip(sym.par_chunks_mut(p.max(1)))
         .enumerate()
-        .map(|(c, (acol, scol))| {
-            let (h, hi) = (shoe(halves.reps[c]), shoe(halves.images[c]));
-            let mut bad = None;
-            for r in 0..q {
-                match (eval(&h, r), eval(&hi, r)) {
-                    (Ok(a), Ok(ai)) => {
-                        acol[r] = a + ai;
-                        if r < p {
-                            scol[r] = a - ai;
-                        }
-                    }
-                    (Err(leg), _) => {
-                        bad.get_or_insert((rows[r], halves.reps[c], leg));
-                    }
-                    (_, Err(leg)) => {
-                        bad.get_or_insert((rows[r], halves.images[c], leg));
-                    }
-                }
-            }
-            bad
-        })
-        .reduce(|| None, |a, b| a.or(b));
-    let bad_self = anti_self
+        .try_for_each_init(Vec::new, |terms, (r, (acol, scol))| {
+            fill(r, terms, acol, Some(scol))
+        });
+    let r2: Result<(), (usize, usize, Leg)> = anti_self
         .par_chunks_mut(q)
         .enumerate()
-        .map(|(c, acol)| {
-            let h = shoe(halves.selfs[c]);
-            let mut bad = None;
-            for r in 0..q {
-                match eval(&h, r) {
-                    Ok(a) => acol[r] = a,
-                    Err(leg) => {
-                        bad.get_or_insert((rows[r], halves.selfs[c], leg));
-                    }
-                }
-            }
-            bad
-        })
-        .reduce(|| None, |a, b| a.or(b));
-    if let Some((i, j, leg)) = bad_rep.or(bad_self) {
+        .try_for_each_init(Vec::new, |terms, (r, acol)| fill(p + r, terms, acol, None));
+    if let Err((i, j, leg)) = r1.and(r2) {
         return Err(on_vortex_error(lattice, i, j, leg));
     }
     // No-wake constraints: a strip's equation Σ Γ = 0 holds in both halves (for a pair strip
@@ -340,9 +344,9 @@ pub fn half_systems(
         let inside = |full: usize| (first..=last).contains(&full);
         if let Some(r) = rows.iter().position(|&i| i == last) {
             for (c, &full) in rows.iter().enumerate() {
-                anti[c * q + r] = if inside(full) { 1.0 } else { 0.0 };
+                anti[r * q + c] = if inside(full) { 1.0 } else { 0.0 };
                 if r < p && c < p {
-                    sym[c * p + r] = if inside(full) { 1.0 } else { 0.0 };
+                    sym[r * p + c] = if inside(full) { 1.0 } else { 0.0 };
                 }
             }
         }
