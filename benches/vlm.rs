@@ -72,7 +72,6 @@ fn main() {
         }
         let a = best.expect("three runs");
         let t = a.timing;
-        let n = a.n_vortices as f64;
         println!(
             "{:>8} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.1}",
             a.n_vortices,
