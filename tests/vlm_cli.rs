@@ -106,6 +106,57 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     let cl = v["totals"]["CL"].as_f64().unwrap();
     assert!((a.aero.CL0 + a.aero.CL_alpha * 2f64.to_radians() - cl).abs() < 1e-12);
     assert!(a.aero.oswald.is_some() && a.aero.aspect_ratio.is_some());
+    // Geometry → derivatives → flight dynamics in one pipeline: the file trims.
+    let out = dynstab().arg("trim").arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn span_loading_csv_is_written_with_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("loading.csv");
+    let out = dynstab()
+        .args(["derivatives", "uav", "--alpha", "4", "--loading"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("# span loading; y, z body axes")
+    );
+    assert_eq!(lines.next().unwrap(), "surface,y,z,chord,c_cl_over_cref,cl");
+    // 24 + 24 wing strips, 10 + 10 tail strips, 8 fin strips.
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 76);
+    // The wing's loading is positive and symmetric at zero sideslip.
+    let wing: Vec<Vec<f64>> = rows
+        .iter()
+        .filter(|r| r.starts_with("Wing"))
+        .map(|r| r.split(',').skip(1).map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(wing.len(), 48);
+    assert!(wing.iter().all(|r| r[4] > 0.0));
+    let (right, left): (Vec<_>, Vec<_>) = wing.iter().partition(|r| r[0] > 0.0);
+    for r in &right {
+        let m = left
+            .iter()
+            .find(|l| (l[0] + r[0]).abs() < 1e-12)
+            .expect("mirror strip");
+        assert!((m[4] - r[4]).abs() < 1e-12);
+    }
 }
 
 #[test]
