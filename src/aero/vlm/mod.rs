@@ -290,12 +290,20 @@ pub fn analyse_lattice(
             let t1 = Instant::now();
             let p = h.reps.len();
             let q = p + h.selfs.len();
-            let fs = if p > 0 {
-                Some(solve::Factored::new(sym, p, options.threads, true)?)
-            } else {
-                None
+            // The two factorisations are independent: with more than one thread, run them side
+            // by side, each sequential (better use of a few cores than splitting each LU).
+            let factor_sym = |threads| {
+                (p > 0)
+                    .then(|| solve::Factored::new(sym, p, threads, true))
+                    .transpose()
             };
-            let fa = solve::Factored::new(anti, q, options.threads, true)?;
+            let (fs, fa) = if options.threads == 1 {
+                (factor_sym(1)?, solve::Factored::new(anti, q, 1, true)?)
+            } else {
+                let (fs, fa) =
+                    rayon::join(|| factor_sym(1), || solve::Factored::new(anti, q, 1, true));
+                (fs?, fa?)
+            };
             (System::Half(h, fs, fa), t1)
         }
     };
