@@ -9,6 +9,7 @@
 //! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -16,6 +17,7 @@
 
 pub mod aero;
 pub mod error;
+pub mod estimate;
 pub mod io;
 pub mod report;
 
