@@ -37,6 +37,10 @@ use crate::io::table::Table;
 /// Number of harmonics measured for the nonlinearity figure (fundamental included).
 pub const HARMONICS: usize = 5;
 
+/// Times closer than this fraction of the sampling step are the same instant (cycle ends that
+/// coincide with samples up to rounding).
+const TIME_EPS: f64 = 1e-3;
+
 /// The body axis the model oscillates about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -377,6 +381,10 @@ pub struct ForcedFit {
     /// Start and end of the fitted window, s (for plots).
     #[serde(skip)]
     pub window: (f64, f64),
+    /// Ω such that out_of_phase = Q/(A·Ω): ω (rad/s) for a dimensional rate, k for a
+    /// nondimensional one (for plots).
+    #[serde(skip)]
+    pub rate_factor: f64,
 }
 
 /// The motion evaluated on the samples: angle (rad) and rate (rad/s).
@@ -492,41 +500,42 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
         cycles.starts[n_avail - 1] + period,
     );
     let omega = 2.0 * PI / period;
-    let eps = 1e-6 * dt;
+    let eps = TIME_EPS * dt;
 
     // Output scaling of the regressors.
     let angle_scale = 1.0 / opts.units.radians();
     let k = opts.reference.map(|r| omega * r.length / (2.0 * r.speed));
-    let (rate_scale, rate_factor, rate_unit, out_unit) = match (opts.units, opts.reference) {
-        (AngleUnit::Rad, Some(r)) => {
-            let hat = match opts.axis {
-                Axis::Pitch => "qc/2V",
-                Axis::Roll => "pb/2V",
-                Axis::Yaw => "rb/2V",
-            };
-            (
-                r.length / (2.0 * r.speed),
-                k.unwrap_or(omega),
-                format!("rad ({hat})"),
-                format!("1/rad of {hat} (nondimensional)"),
-            )
-        }
-        (u, r) => {
-            if r.is_some() {
-                notes.push(
+    let (rate_scale, rate_factor, rate_unit, out_unit): (f64, f64, String, String) =
+        match (opts.units, opts.reference) {
+            (AngleUnit::Rad, Some(r)) => {
+                let hat = match opts.axis {
+                    Axis::Pitch => "qc/2V",
+                    Axis::Roll => "pb/2V",
+                    Axis::Yaw => "rb/2V",
+                };
+                (
+                    r.length / (2.0 * r.speed),
+                    k.unwrap_or(omega),
+                    format!("rad ({hat})"),
+                    format!("1/rad of {hat} (nondimensional)"),
+                )
+            }
+            (u, r) => {
+                if r.is_some() {
+                    notes.push(
                     "with --units deg the rate stays dimensional (deg/s); nondimensional rates \
                      are per radian, use --units rad"
                         .to_string(),
                 );
+                }
+                (
+                    angle_scale,
+                    omega,
+                    format!("{}/s", u.symbol()),
+                    format!("s/{}", u.symbol()),
+                )
             }
-            (
-                angle_scale,
-                omega,
-                format!("{}/s", u.symbol()),
-                format!("s/{}", u.symbol()),
-            )
-        }
-    };
+        };
 
     let series: Vec<&[f64]> = record.coefficients.iter().map(|(_, c)| *c).collect();
     let motion_is_column = matches!(record.motion, Motion::Column { .. });
@@ -695,12 +704,103 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
         coefficients,
         notes,
         window,
+        rate_factor,
     })
+}
+
+/// Angle of the record's motion at every sample, rad (the column, or the prescribed sine).
+pub fn motion_angle(record: &ForcedRecord<'_>) -> Vec<f64> {
+    match &record.motion {
+        Motion::Column { angle, .. } => angle.clone(),
+        Motion::Prescribed(p) => {
+            let w = 2.0 * PI * p.frequency_hz;
+            record
+                .t
+                .iter()
+                .map(|&ti| p.amplitude * (w * ti + p.phase).sin())
+                .collect()
+        }
+    }
+}
+
+/// Hysteresis loops: each coefficient against the angle, the earlier cycles faint, the fitted
+/// cycles solid, and the fitted linear model's ellipse over one cycle.
+pub fn loops_figure(record: &ForcedRecord<'_>, fit: &ForcedFit) -> crate::report::plot::Figure {
+    use crate::report::plot::{Figure, Panel, Series, SeriesStyle};
+    let angle_scale = if fit.units.angle == "deg" {
+        180.0 / PI
+    } else {
+        1.0
+    };
+    let angle: Vec<f64> = motion_angle(record)
+        .iter()
+        .map(|a| a * angle_scale)
+        .collect();
+    let t = record.t;
+    let i0 = t.partition_point(|&x| x < fit.window.0);
+    let i1 = t.partition_point(|&x| x < fit.window.1);
+    // At most ~3000 points per series keeps a million-sample record's SVG small.
+    let pick = |a: usize, b: usize, s: &[f64]| -> Vec<f64> {
+        let stride = ((b - a) / 3000).max(1);
+        (a..b).step_by(stride).map(|i| s[i]).collect()
+    };
+    let amp = fit.amplitude_deg.to_radians() * angle_scale;
+    let mut panels = Vec::new();
+    for (name, col) in &record.coefficients {
+        let Some(c) = fit.coefficients.get(name) else {
+            continue;
+        };
+        let mut panel = Panel::new(
+            format!("{name}: {} / {}", c.in_phase_name, c.out_of_phase_name),
+            format!("{} ({})", record_angle_label(fit.axis), fit.units.angle),
+            name.clone(),
+        );
+        if i0 > 0 {
+            panel = panel.with(
+                Series::line("earlier cycles", pick(0, i0, &angle), pick(0, i0, col))
+                    .with_style(SeriesStyle::Faint),
+            );
+        }
+        panel = panel.with(Series::line(
+            format!("fitted cycles ({})", fit.cycles_used),
+            pick(i0, i1, &angle),
+            pick(i0, i1, col),
+        ));
+        let (mut ex, mut ey) = (Vec::new(), Vec::new());
+        for k in 0..=200 {
+            let psi = 2.0 * PI * k as f64 / 200.0;
+            let a = amp * psi.sin();
+            let r = amp * fit.rate_factor * psi.cos();
+            ex.push(a);
+            ey.push(c.c0 + c.in_phase * a + c.out_of_phase * r);
+        }
+        panel = panel.with(Series::line("linear fit", ex, ey));
+        panels.push(panel);
+    }
+    let columns = if panels.len() > 1 { 2 } else { 1 };
+    Figure::new(
+        format!(
+            "forced {} oscillation, {:.4} Hz, {:.3} deg",
+            fit.axis.name(),
+            fit.frequency_hz,
+            fit.amplitude_deg
+        ),
+        panels,
+        columns,
+    )
+}
+
+fn record_angle_label(axis: Axis) -> &'static str {
+    match axis {
+        Axis::Pitch => "θ",
+        Axis::Roll => "φ",
+        Axis::Yaw => "ψ",
+    }
 }
 
 /// Start times of the complete cycles `first + k·period` inside the record.
 fn cycle_starts(t: &[f64], dt: f64, first: f64, period: f64) -> Vec<f64> {
-    let eps = 1e-6 * dt;
+    let eps = TIME_EPS * dt;
     let t_end = t[t.len() - 1];
     let mut starts = Vec::new();
     let mut k = 0usize;
@@ -787,7 +887,7 @@ fn column_cycles(
             )));
         }
     }
-    let back = ((t_ref - t[0]) / period).floor();
+    let back = ((t_ref - t[0] + TIME_EPS * dt) / period).floor();
     Ok(Cycles {
         starts: cycle_starts(t, dt, t_ref - back * period, period),
         period,

@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod conventions;
+mod fit;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -17,12 +18,15 @@ struct Cli {
 enum Command {
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
+    /// Estimate derivatives from forced/free-oscillation records and static sweeps.
+    Fit(fit::FitArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Conventions => conventions::run(),
+        Command::Fit(args) => fit::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
