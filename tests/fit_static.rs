@@ -97,17 +97,28 @@ fn angles_in_radians_give_the_same_region() {
 #[test]
 fn bad_sweeps_are_refused_plainly() {
     let tab = table("beta,Cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Psi, true, 0.02, None).unwrap_err().to_string();
+    let e = fit_static(&tab, SweepAngle::Psi, true, 0.02, None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("psi") && e.contains("missing column"), "{e}");
     let tab = table("beta,cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None).unwrap_err().to_string();
-    assert!(e.contains("no coefficient column") && e.contains("beta, cn"), "{e}");
+    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no coefficient column") && e.contains("beta, cn"),
+        "{e}"
+    );
     let tab = table("beta,Cn", (0..2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None).unwrap_err().to_string();
+    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("at least 3 points"), "{e}");
     let tab = table("beta,Cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
     assert!(fit_static(&tab, SweepAngle::Beta, true, 1.5, None).is_err());
     let tab = table("beta,CY", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, Some(0.1)).unwrap_err().to_string();
+    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, Some(0.1))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("'Cn' column"), "{e}");
 }

@@ -173,7 +173,7 @@ mod tests {
         // For a straight line the slope's standard error is s/√Σ(x−x̄)²; residuals ±1 alternate.
         let n = 10;
         let x = |i: usize| [i as f64];
-        let y = |i: usize| 1.0 + 2.0 * i as f64 + if i % 2 == 0 { 1.0 } else { -1.0 };
+        let y = |i: usize| 1.0 + 2.0 * i as f64 + if i.is_multiple_of(2) { 1.0 } else { -1.0 };
         let f = AffineFit::<1>::fit(n, x, y).unwrap();
         let sxx: f64 = (0..n).map(|i| (i as f64 - 4.5).powi(2)).sum();
         let mut rss = 0.0;

@@ -114,8 +114,8 @@ mod tests {
     #[test]
     fn uniform_time_accepts_small_jitter_and_refuses_gaps() {
         // 0.1 % jitter is inside the 1 % tolerance.
-        let t: Vec<f64> = (0..100)
-            .map(|i| i as f64 * 0.01 + if i % 2 == 0 { 1e-5 } else { 0.0 })
+        let t: Vec<f64> = (0..100usize)
+            .map(|i| i as f64 * 0.01 + if i.is_multiple_of(2) { 1e-5 } else { 0.0 })
             .collect();
         let dt = uniform_step(&t, "f.csv", "t").unwrap();
         assert!((dt - 0.01).abs() < 1e-6);

@@ -53,6 +53,7 @@ enum SweepAngleArg {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct ForcedArgs {
     /// CSV with a header: `t` (s), the motion column `theta`/`phi`/`psi` (optional), and any of
     /// CL, CD, CY, Cl, Cm, Cn, CX, CZ.
@@ -71,7 +72,7 @@ struct ForcedArgs {
     #[arg(long, value_name = "DEG", default_value_t = 0.0)]
     phase: f64,
     /// Mean angle of attack α0, deg: also derives Cl_beta, Cn_beta, ... (roll, yaw).
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEG")]
     alpha0: Option<f64>,
     /// Complete cycles to fit: `last`, a number N (the last N) or `all`.
     #[arg(long, default_value = "last")]
@@ -100,6 +101,7 @@ struct ForcedArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct FreeArgs {
     /// Wind-on record: CSV with `t` (s) and `psi` (deg unless --angles rad).
     wind_on: PathBuf,
@@ -125,7 +127,7 @@ struct FreeArgs {
     #[arg(long, value_name = "FILE")]
     pivot2: Option<PathBuf>,
     /// Distance of the second pivot aft of the first, m (negative when forward).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    #[arg(long, value_name = "M")]
     pivot_offset: Option<f64>,
     /// Yaw inertia about the second pivot, kg·m².
     #[arg(long, value_name = "KG_M2")]
@@ -139,6 +141,7 @@ struct FreeArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct StaticArgs {
     /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ.
     sweep: PathBuf,
@@ -152,12 +155,7 @@ struct StaticArgs {
     #[arg(long, default_value_t = static_sweep::DEFAULT_TOLERANCE)]
     tolerance: f64,
     /// Dynamic Cn_beta (per rad) for the amplification factor.
-    #[arg(
-        long,
-        value_name = "X",
-        allow_hyphen_values = true,
-        conflicts_with = "dynamic_json"
-    )]
+    #[arg(long, value_name = "X", conflicts_with = "dynamic_json")]
     dynamic_cn_beta: Option<f64>,
     /// JSON written by `dynstab fit free --json`, whose Cn_beta is the dynamic value.
     #[arg(long, value_name = "FILE")]
