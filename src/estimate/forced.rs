@@ -27,6 +27,7 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::lsq::AffineFit;
@@ -544,22 +545,28 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
         Motion::Column { .. } => None,
     };
 
-    // Window-wide Fourier coefficients of the angle and of every coefficient.
-    let motion_fundamental = |a: f64, b: f64| -> Result<(f64, f64)> {
+    // Fourier coefficients over a window of the angle (for a measured motion: its amplitude
+    // and phase lead δ) and of every coefficient, in one pass over the samples.
+    let mut all_series: Vec<&[f64]> = Vec::with_capacity(series.len() + 1);
+    if prescribed_amplitude.is_none() {
+        all_series.push(&kin.angle);
+    }
+    all_series.extend_from_slice(&series);
+    let window_fourier = |a: f64, b: f64| -> Result<(f64, f64, Vec<Fourier>)> {
+        let mut f = fourier(t, &all_series, a, b, omega, eps);
         match prescribed_amplitude {
-            Some(amp) => Ok((amp, 0.0)),
+            Some(amp) => Ok((amp, 0.0, f)),
             None => {
-                let f = fourier(t, &[&kin.angle], a, b, omega, eps);
-                let amp = f[0].sin[0].hypot(f[0].cos[0]);
+                let m = f.remove(0);
+                let amp = m.sin[0].hypot(m.cos[0]);
                 if amp <= 0.0 {
                     return Err(Error::Data(format!("{src}: the motion has zero amplitude")));
                 }
-                Ok((amp, f[0].cos[0].atan2(f[0].sin[0])))
+                Ok((amp, m.cos[0].atan2(m.sin[0]), f))
             }
         }
     };
-    let (amp_w, delta_w) = motion_fundamental(window.0, window.1)?;
-    let fw = fourier(t, &series, window.0, window.1, omega, eps);
+    let (amp_w, delta_w, fw) = window_fourier(window.0, window.1)?;
     let rotate = |sin1: f64, cos1: f64, amp: f64, delta: f64| -> (f64, f64) {
         let i = sin1 * delta.cos() + cos1 * delta.sin();
         let q = -sin1 * delta.sin() + cos1 * delta.cos();
@@ -568,18 +575,21 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
             q / (amp * angle_scale * rate_factor),
         )
     };
-    // Per-cycle Fourier.
+    // Per-cycle Fourier, cycles in parallel (they are independent).
+    let cycle_results: Vec<Result<(f64, f64, Vec<Fourier>)>> = cycles
+        .starts
+        .par_iter()
+        .map(|&start| window_fourier(start, start + period))
+        .collect();
     let mut per_cycle: Vec<Vec<CycleEstimate>> = vec![Vec::with_capacity(n_avail); series.len()];
-    for (ci, &start) in cycles.starts.iter().enumerate() {
-        let end = start + period;
-        let (amp, delta) = motion_fundamental(start, end)?;
-        let fc = fourier(t, &series, start, end, omega, eps);
+    for (ci, (&start, res)) in cycles.starts.iter().zip(cycle_results).enumerate() {
+        let (amp, delta, fc) = res?;
         for (j, f) in fc.iter().enumerate() {
             let (ip, op) = rotate(f.sin[0], f.cos[0], amp, delta);
             per_cycle[j].push(CycleEstimate {
                 cycle: ci + 1,
                 t_start: start,
-                t_end: end,
+                t_end: start + period,
                 c0: f.mean,
                 in_phase: ip,
                 out_of_phase: op,
@@ -945,7 +955,7 @@ struct Fourier {
 /// samples. Exact for trigonometric polynomials of degree < N when the window spans an integer
 /// number N of samples per period; O(h²) otherwise. ψ = ω(t − a).
 fn fourier(t: &[f64], series: &[&[f64]], a: f64, b: f64, omega: f64, eps: f64) -> Vec<Fourier> {
-    // Nodes (time, sample index, interpolation weight toward the next sample).
+    // A node is (time, sample index, interpolation weight toward the next sample).
     let node = |x: f64| -> (f64, usize, f64) {
         let j = t.partition_point(|&v| v < x - eps);
         if j < t.len() && (t[j] - x).abs() <= eps {
@@ -959,39 +969,36 @@ fn fourier(t: &[f64], series: &[&[f64]], a: f64, b: f64, omega: f64, eps: f64) -
     };
     let start = node(a);
     let end = node(b);
-    let mut acc = vec![[0.0f64; 2 * HARMONICS + 1]; series.len()];
-    let value = |s: &[f64], (_, i, w): (f64, usize, f64)| -> f64 {
-        if w == 0.0 {
-            s[i]
-        } else {
-            s[i] * (1.0 - w) + s[i + 1] * w
-        }
-    };
-    let mut prev_t = start.0;
-    let mut prev: Vec<[f64; 2 * HARMONICS + 1]> = series
-        .iter()
-        .map(|s| integrand(value(s, start), omega * (start.0 - a)))
-        .collect();
-    let mut step = |tn: f64, vals: &mut dyn FnMut(usize) -> f64| {
-        let half = 0.5 * (tn - prev_t);
-        let psi = omega * (tn - a);
-        for (j, acc_j) in acc.iter_mut().enumerate() {
-            let cur = integrand(vals(j), psi);
-            for m in 0..2 * HARMONICS + 1 {
-                acc_j[m] += half * (prev[j][m] + cur[m]);
-            }
-            prev[j] = cur;
-        }
-        prev_t = tn;
-    };
+    let mut nodes = Vec::with_capacity(((b - a) / (t[1] - t[0])).max(0.0) as usize + 3);
+    nodes.push(start);
     // Interior samples: strictly between the end nodes.
-    for i in start.1 + 1..t.len() {
-        if t[i] >= end.0 - eps {
+    for (i, &ti) in t.iter().enumerate().skip(start.1 + 1) {
+        if ti >= end.0 - eps {
             break;
         }
-        step(t[i], &mut |j| series[j][i]);
+        nodes.push((ti, i, 0.0));
     }
-    step(end.0, &mut |j| value(series[j], end));
+    nodes.push(end);
+    let mut acc = vec![[0.0f64; 2 * HARMONICS + 1]; series.len()];
+    let last = nodes.len() - 1;
+    for (k, &(tk, i, w)) in nodes.iter().enumerate() {
+        // Trapezoid weight: half of each adjacent interval.
+        let left = if k > 0 { tk - nodes[k - 1].0 } else { 0.0 };
+        let right = if k < last { nodes[k + 1].0 - tk } else { 0.0 };
+        let weight = 0.5 * (left + right);
+        let basis = harmonics(omega * (tk - a));
+        for (s, acc_j) in series.iter().zip(acc.iter_mut()) {
+            let v = if w == 0.0 {
+                s[i]
+            } else {
+                s[i] * (1.0 - w) + s[i + 1] * w
+            };
+            let f = weight * v;
+            for (m, bm) in basis.iter().enumerate() {
+                acc_j[m] += f * bm;
+            }
+        }
+    }
     let len = b - a;
     acc.iter()
         .map(|s| {
@@ -1009,15 +1016,15 @@ fn fourier(t: &[f64], series: &[&[f64]], a: f64, b: f64, omega: f64, eps: f64) -
         .collect()
 }
 
-/// `[c, c sin ψ, c cos ψ, c sin 2ψ, c cos 2ψ, ...]`, multiples by the angle-addition recurrence.
-fn integrand(c: f64, psi: f64) -> [f64; 2 * HARMONICS + 1] {
+/// `[1, sin ψ, cos ψ, sin 2ψ, cos 2ψ, ...]`, multiples by the angle-addition recurrence.
+fn harmonics(psi: f64) -> [f64; 2 * HARMONICS + 1] {
     let (s1, c1) = psi.sin_cos();
     let mut out = [0.0; 2 * HARMONICS + 1];
-    out[0] = c;
+    out[0] = 1.0;
     let (mut s, mut co) = (s1, c1);
     for h in 0..HARMONICS {
-        out[1 + 2 * h] = c * s;
-        out[2 + 2 * h] = c * co;
+        out[1 + 2 * h] = s;
+        out[2 + 2 * h] = co;
         let ns = s * c1 + co * s1;
         let nc = co * c1 - s * s1;
         s = ns;
