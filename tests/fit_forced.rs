@@ -62,12 +62,19 @@ fn clean_pitch_record_reproduces_001_table5_units() {
             0.02 - 0.054 * th - 0.765 * thd
         })
         .collect();
-    let rec = record(&t, prescribed(a_deg, f), &[("Cm", &cm)]);
+    // A coefficient that does not respond (constant CD) fits with zero slopes, R² = 1 and no
+    // harmonic content rather than a ratio of rounding errors.
+    let cd = vec![0.021; t.len()];
+    let rec = record(&t, prescribed(a_deg, f), &[("Cm", &cm), ("CD", &cd)]);
     let fit = fit_forced(
         &rec,
         &opts(Axis::Pitch, AngleUnit::Deg, CycleSelection::Last),
     )
     .unwrap();
+    let d = &fit.coefficients["CD"];
+    assert!(d.in_phase.abs() < 1e-15 && d.out_of_phase.abs() < 1e-15);
+    assert!(d.r_squared == 1.0 && d.higher_harmonic_ratio == 0.0);
+    assert!((d.c0 - 0.021).abs() < 1e-15);
     let c = &fit.coefficients["Cm"];
     // Exact data on an aligned grid: both estimators are exact to rounding (1e-10 relative).
     assert!(rel(c.in_phase, -0.054) < 1e-10, "{}", c.in_phase);

@@ -626,8 +626,14 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
             .map(|h| h * h)
             .sum::<f64>()
             .sqrt();
-        let higher_harmonic_ratio = if harmonic_amplitudes[0] > 0.0 {
+        // A coefficient that does not respond at all (constant column) has no harmonics: 0.
+        // Harmonics without a fundamental have no finite ratio (null in JSON).
+        // Amplitudes at rounding level (1e-12 of the coefficient's size) count as zero.
+        let tiny = 1e-12 * (fw[j].mean.abs() + harmonic_amplitudes.iter().sum::<f64>());
+        let higher_harmonic_ratio = if harmonic_amplitudes[0] > tiny {
             higher / harmonic_amplitudes[0]
+        } else if higher <= tiny {
+            0.0
         } else {
             f64::INFINITY
         };

@@ -126,7 +126,12 @@ impl<const K: usize> AffineFit<K> {
         // Var(c0) = s²/n + x̄ᵀ Cov(a) x̄ for the centred parametrisation.
         let xv = SVector::<f64, K>::from_column_slice(&xm);
         let var_c0 = s2 / nf + s2 * (xv.transpose() * inv * xv)[(0, 0)];
-        let r_squared = if tss > 0.0 {
+        // A response constant to rounding (TSS at the 1e-12-relative level) that the fit
+        // reproduces counts as fully explained.
+        let flat = (1e-12 * ym.abs()).powi(2) * nf;
+        let r_squared = if tss <= flat && rss <= flat {
+            1.0
+        } else if tss > 0.0 {
             1.0 - rss / tss
         } else if rss == 0.0 {
             1.0
