@@ -134,25 +134,27 @@ fn motion_column_with_measured_frequency() {
         &opts(Axis::Pitch, AngleUnit::Deg, CycleSelection::LastN(3)),
     )
     .unwrap();
-    // Crossing times by linear interpolation at the zero of a sine: frequency to 1e-6.
-    assert!(rel(fit.frequency_hz, f) < 1e-6, "{}", fit.frequency_hz);
+    // Crossing times by linear interpolation at the zero of a sine (curvature-free there):
+    // frequency to 1e-7 (observed 6e-9); amplitude from the trapezoid Fourier, 1e-5 (9e-7).
+    assert!(rel(fit.frequency_hz, f) < 1e-7, "{}", fit.frequency_hz);
     assert!(
-        rel(fit.amplitude_deg, a_deg) < 1e-4,
+        rel(fit.amplitude_deg, a_deg) < 1e-5,
         "{}",
         fit.amplitude_deg
     );
     let c = &fit.coefficients["CL"];
-    // Least squares: limited by the 4th-order rate, (ωh)⁴/30 ≈ 2e-8.
+    // Least squares: limited by the 4th-order rate, (ωh)⁴/30 ≈ 1.5e-7 with ωh = 2π/137.3 (observed 1.5e-7 on the
+    // out-of-phase term, 1e-15 in phase).
     assert!(rel(c.in_phase, 0.08) < 1e-6, "{}", c.in_phase);
     assert!(rel(c.out_of_phase, 0.004) < 1e-6, "{}", c.out_of_phase);
-    // Fourier: window ends between samples, trapezoid O(h²): 5e-4 relative.
+    // Fourier: window ends between samples, trapezoid O(h²): 2e-5 relative (observed 2e-6).
     assert!(
-        rel(c.fourier_in_phase, 0.08) < 5e-4,
+        rel(c.fourier_in_phase, 0.08) < 2e-5,
         "{}",
         c.fourier_in_phase
     );
     assert!(
-        rel(c.fourier_out_of_phase, 0.004) < 5e-4,
+        rel(c.fourier_out_of_phase, 0.004) < 2e-5,
         "{}",
         c.fourier_out_of_phase
     );
