@@ -268,14 +268,20 @@ fn run_forced(a: ForcedArgs) -> anyhow::Result<()> {
         "derivative", "least squares", "std err", "Fourier", "R²", "harmonics"
     );
     for c in fit.coefficients.values() {
+        // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
+        let harmonics = if c.higher_harmonic_ratio.is_finite() {
+            format!("{:.3}%", 100.0 * c.higher_harmonic_ratio)
+        } else {
+            "no fund.".to_string()
+        };
         println!(
-            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>8.3}%",
+            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",
             c.in_phase_name,
             c.in_phase,
             c.stderr_in_phase,
             c.fourier_in_phase,
             c.r_squared,
-            100.0 * c.higher_harmonic_ratio
+            harmonics
         );
         println!(
             "{:<34} {:>14.6e} {:>11.3e} {:>14.6e}",
