@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod conventions;
+mod fit;
 mod list;
 mod simulate;
 mod sweep;
@@ -29,6 +30,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
+    /// Estimate derivatives from forced/free-oscillation records and static sweeps.
+    Fit(fit::FitArgs),
 }
 
 fn main() {
@@ -39,6 +42,7 @@ fn main() {
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
+        Command::Fit(args) => fit::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
