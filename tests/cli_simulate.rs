@@ -69,6 +69,8 @@ fn trim_json_reports_tiny_residuals() {
 
 #[test]
 fn sweep_classifies_stable_and_unstable_derivatives() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("sweep.svg");
     let out = dynstab()
         .args([
             "sweep",
@@ -81,9 +83,12 @@ fn sweep_classifies_stable_and_unstable_derivatives() {
             "--duration",
             "60",
             "--json",
+            "--plot",
         ])
+        .arg(&plot)
         .output()
         .unwrap();
+    assert!(std::fs::read_to_string(&plot).unwrap().contains("Cn_beta=-0.05"));
     assert!(
         out.status.success(),
         "{}",
