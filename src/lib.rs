@@ -12,6 +12,7 @@
 //! | [`trim`] | steady-flight trim |
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
+//! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -22,6 +23,7 @@ pub mod aircraft;
 pub mod atmosphere;
 pub mod dynamics;
 pub mod error;
+pub mod estimate;
 pub mod geometry;
 pub mod io;
 pub mod report;

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 
 mod conventions;
 mod derivatives;
+mod fit;
 mod list;
 mod simulate;
 mod sweep;
@@ -32,6 +33,8 @@ enum Command {
     Conventions,
     /// Stability and control derivatives of a geometry (AVL file, TOML or built-in) by the vortex lattice.
     Derivatives(derivatives::DerivativesArgs),
+    /// Estimate derivatives from forced/free-oscillation records and static sweeps.
+    Fit(fit::FitArgs),
 }
 
 fn main() {
@@ -43,6 +46,7 @@ fn main() {
         Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
         Command::Derivatives(args) => derivatives::run(args),
+        Command::Fit(args) => fit::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
