@@ -3,7 +3,8 @@
 //! split into influence build, LU and solves, the LU's GFLOP/s (2n³/3 flops), and faer's own
 //! dense LU on a matrix of the same size as the yardstick.
 //!
-//! Run: `cargo bench --bench vlm` (threads: `DYNSTAB_THREADS`, default 1; 0 = all).
+//! Run: `cargo bench --bench vlm` (threads: `DYNSTAB_THREADS`, default 1; 0 = all;
+//! `DYNSTAB_NO_SYMMETRY=1` for the full system instead of the two mirror-symmetric halves).
 
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::{Geometry, Lattice};
@@ -42,6 +43,8 @@ fn condition() -> Condition {
 fn options() -> Options {
     Options {
         threads: threads(),
+        // DYNSTAB_NO_SYMMETRY=1 solves the full system (for comparison with the halves).
+        no_symmetry: std::env::var("DYNSTAB_NO_SYMMETRY").is_ok_and(|v| v == "1"),
         ..Options::default()
     }
 }
