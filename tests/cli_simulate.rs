@@ -88,7 +88,11 @@ fn sweep_classifies_stable_and_unstable_derivatives() {
         .arg(&plot)
         .output()
         .unwrap();
-    assert!(std::fs::read_to_string(&plot).unwrap().contains("Cn_beta=-0.05"));
+    assert!(
+        std::fs::read_to_string(&plot)
+            .unwrap()
+            .contains("Cn_beta=-0.05")
+    );
     assert!(
         out.status.success(),
         "{}",

@@ -149,3 +149,21 @@ fn prandtl_glauert_follows_gothert() {
     let h = helmbold(ar, beta) / helmbold(ar, 1.0);
     assert!(((gain - h) / h).abs() < 0.02, "gain {gain} vs {h}");
 }
+
+#[test]
+fn swept_wing_matches_the_classic_horseshoe_example() {
+    // Bertin & Smith, Aerodynamics for Engineers (VLM chapter, worked example): untapered wing,
+    // AR 5, 45° sweep, one chordwise and four spanwise horseshoes per semispan, trailing legs
+    // parallel to the x axis: CL_alpha = 3.443 per radian (their hand calculation, rounded to
+    // four figures: tolerance 0.1 %).
+    let mut g = rectangular_wing(5.0, 4, 1);
+    g.surfaces[0].sections[1].leading_edge[0] = -0.5; // tip moved aft by (b/2)·tan 45°
+    for s in &mut g.surfaces[0].sections {
+        s.span_spacing = dynstab::geometry::Spacing::UNIFORM;
+    }
+    g.surfaces[0].chord_spacing = dynstab::geometry::Spacing::UNIFORM;
+    let a = run(&g, 0.0, 0.0);
+    assert_eq!(a.n_vortices, 8);
+    let cla = a.body_axes.get("CL_alpha");
+    assert!((cla / 3.443 - 1.0).abs() < 1e-3, "{cla}");
+}
