@@ -346,6 +346,22 @@ fn impossible_conditions_and_oversized_lattices_are_refused() {
     let mut big = g.clone();
     big.surfaces[0].n_chord = 400;
     big.surfaces[0].n_span = Some(125);
+    assert_eq!(big.vortex_count(), 100_000 + 120 + 48);
+    // Absurd counts are refused before anything is built (no overflow, no allocation).
+    let mut absurd = g.clone();
+    absurd.surfaces[0].n_chord = 1 << 40;
+    let e = analyse(
+        &absurd,
+        &Condition {
+            alpha: 0.0,
+            beta: 0.0,
+            mach: 0.0,
+        },
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("GiB"), "{e}");
     let e = analyse(
         &big,
         &Condition {

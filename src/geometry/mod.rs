@@ -126,6 +126,24 @@ impl Geometry {
         }
     }
 
+    /// The number of vortices the lattice will have (within a few: spanwise nodes snapped to
+    /// section breaks can add strips), computed without building it.
+    pub fn vortex_count(&self) -> usize {
+        self.surfaces
+            .iter()
+            .map(|s| {
+                let span = s.n_span.unwrap_or_else(|| {
+                    s.sections[..s.sections.len().saturating_sub(1)]
+                        .iter()
+                        .map(|x| x.n_span.unwrap_or(1))
+                        .fold(0usize, usize::saturating_add)
+                });
+                let copies = if s.mirror_y.is_some() { 2 } else { 1 };
+                s.n_chord.saturating_mul(span).saturating_mul(copies)
+            })
+            .fold(0usize, usize::saturating_add)
+    }
+
     /// The same geometry with every length multiplied by `k` (areas by k²).
     pub fn scaled(&self, k: f64) -> Geometry {
         let mut g = self.clone();

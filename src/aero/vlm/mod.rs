@@ -194,6 +194,25 @@ pub struct Analysis {
 
 /// Analyses a geometry at a condition.
 pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) -> Result<Analysis> {
+    geometry.validate()?;
+    // Refuse an impossible lattice before building it: even the symmetric halves need
+    // about n²/2 coefficients (the exact check follows once the lattice is known).
+    let n = geometry.vortex_count();
+    let mut names: Vec<&str> = geometry
+        .surfaces
+        .iter()
+        .flat_map(|s| &s.sections)
+        .flat_map(|s| &s.controls)
+        .map(|c| c.name.as_str())
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    solve::check_memory(
+        n,
+        6 + names.len(),
+        (n / 2).saturating_mul(n),
+        options.memory_limit,
+    )?;
     let lattice = Lattice::build(geometry)?;
     let mut a = analyse_lattice(
         &lattice,

@@ -15,6 +15,8 @@ use crate::{Error, Result};
 /// in place), the right-hand sides and solutions, and the 3-component velocities at the bound legs.
 pub fn memory_estimate(n: usize, k: usize, matrix_entries: usize) -> u128 {
     let (n, k) = (n as u128, k as u128);
+    // Matrices, k right-hand sides (solutions, halves, 3-component velocities ≈ 6 copies),
+    // and the lattice itself (panels, strips, nodes: ≈ 512 bytes per vortex).
     8 * matrix_entries as u128 + 8 * n * k * 6 + 512 * n
 }
 
