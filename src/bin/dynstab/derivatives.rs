@@ -102,12 +102,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     };
     let analysis = vlm::analyse(&geometry, &condition, &options)?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&to_json(&geometry, &analysis))?
-        );
+        let json = serde_json::to_string_pretty(&to_json(&geometry, &analysis))?;
+        emit(&format!("{json}\n"))?;
     } else {
-        print_tables(&geometry, &analysis);
+        emit(&tables(&geometry, &analysis))?;
     }
     if let Some(path) = &args.loading {
         write_loading(path, &analysis)?;
@@ -202,24 +200,30 @@ fn to_json(geometry: &Geometry, a: &Analysis) -> serde_json::Value {
     })
 }
 
-fn print_tables(geometry: &Geometry, a: &Analysis) {
+fn tables(geometry: &Geometry, a: &Analysis) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let c = &a.condition;
-    println!(
+    let _ = writeln!(
+        o,
         "{} — vortex lattice, {} vortices",
         geometry.name, a.n_vortices
     );
-    println!(
+    let _ = writeln!(
+        o,
         "alpha = {:.3} deg, beta = {:.3} deg, Mach = {:.3}; body axes x forward, y right, z down; per radian; p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V",
         c.alpha.to_degrees(),
         c.beta.to_degrees(),
         c.mach
     );
     let t = &a.totals;
-    println!(
+    let _ = writeln!(
+        o,
         "CL = {:.5}  CDi = {:.6}  CY = {:.5}  Cl = {:.5}  Cm = {:.5}  Cn = {:.5}",
         t.CL, t.CDi, t.CY, t.Cl, t.Cm, t.Cn
     );
-    println!(
+    let _ = writeln!(
+        o,
         "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",
         a.neutral_point_x, a.static_margin, a.span_efficiency
     );
@@ -227,33 +231,45 @@ fn print_tables(geometry: &Geometry, a: &Analysis) {
         ("stability axes", &a.stability_axes),
         ("body axes", &a.body_axes),
     ] {
-        println!("\n{title}:");
+        writeln!(o, "\n{title}:").ok();
         let vars: Vec<String> = table
             .entries()
             .iter()
             .filter(|(n, _)| n.starts_with("CL_"))
             .map(|(n, _)| n[3..].to_string())
             .collect();
-        print!("{:>6}", "");
+        write!(o, "{:>6}", "").ok();
         for v in &vars {
-            print!("{v:>12}");
+            write!(o, "{v:>12}").ok();
         }
-        println!();
+        writeln!(o).ok();
         for coef in vlm::table::COEFFICIENTS {
-            print!("{coef:>6}");
+            write!(o, "{coef:>6}").ok();
             for v in &vars {
-                print!("{:>12.5}", table.get(&format!("{coef}_{v}")));
+                write!(o, "{:>12.5}", table.get(&format!("{coef}_{v}"))).ok();
             }
-            println!();
+            writeln!(o).ok();
         }
     }
     let tm = &a.timing;
-    println!(
+    let _ = writeln!(
+        o,
         "\ntime: influence {:.3} s, LU {:.3} s, solves {:.3} s, forces {:.3} s",
         tm.influence, tm.lu, tm.solves, tm.forces
     );
     for n in &a.notes {
-        println!("note: {n}");
+        writeln!(o, "note: {n}").ok();
+    }
+    o
+}
+
+/// Writes to stdout; a closed pipe (e.g. `| head`) ends the output quietly instead of panicking.
+fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
 }
 
