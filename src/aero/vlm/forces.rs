@@ -1,5 +1,7 @@
 //! Forces from a solved lattice: Kutta–Joukowski on the bound legs and Trefftz-plane drag.
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
 use rayon::prelude::*;
 
 use super::influence::Compressibility;
@@ -141,33 +143,65 @@ pub fn bound_velocities_symmetric(
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp);
     let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
-    // For each point: k symmetric then k antisymmetric velocities.
+    let sym_m = MatRef::from_column_major_slice(sym, p, k);
+    let anti_m = MatRef::from_column_major_slice(anti, q, k);
+    // For each point: k symmetric then k antisymmetric velocities. Points are processed in
+    // blocks: the velocity components of every horseshoe pair at a block's points form two
+    // matrices (rows: point × component), and one matrix product with the half solutions
+    // gives all k columns at once.
+    const BLOCK: usize = 64;
     let mut both = vec![Vec3::zeros(); q * 2 * k];
-    both.par_chunks_mut(2 * k)
+    both.par_chunks_mut(BLOCK * 2 * k)
         .enumerate()
-        .for_each_init(Vec::new, |terms, (r, row)| {
-            let own = points[r];
-            let pj = &lattice.panels[own];
-            nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
-            let (vs, va) = row.split_at_mut(k);
-            let vel = |j: usize| {
-                nodes
-                    .velocity(terms, j, j != own, tol2)
-                    .map(|v| comp.velocity(v))
-                    .unwrap_or_default()
-            };
-            for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
-                let (v, vi) = (vel(j), vel(ji));
-                let (d, s) = (v - vi, v + vi);
-                for col in 0..k {
-                    vs[col] += d * sym[col * p + c];
-                    va[col] += s * anti[col * q + c];
+        .for_each_init(Vec::new, |terms, (blk, out)| {
+            let nr = out.len() / (2 * k);
+            let rows = 3 * nr;
+            // Stored transposed (column = one point component, contiguous over horseshoes).
+            let mut ls = vec![0.0; p * rows];
+            let mut la = vec![0.0; q * rows];
+            for rr in 0..nr {
+                let own = points[blk * BLOCK + rr];
+                let pj = &lattice.panels[own];
+                nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+                let vel = |j: usize| {
+                    nodes
+                        .velocity(terms, j, j != own, tol2)
+                        .map(|v| comp.velocity(v))
+                        .unwrap_or_default()
+                };
+                for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
+                    let (v, vi) = (vel(j), vel(ji));
+                    for d in 0..3 {
+                        ls[(3 * rr + d) * p + c] = v[d] - vi[d];
+                        la[(3 * rr + d) * q + c] = v[d] + vi[d];
+                    }
+                }
+                for (c, &j) in halves.selfs.iter().enumerate() {
+                    let v = vel(j);
+                    for d in 0..3 {
+                        la[(3 * rr + d) * q + p + c] = v[d];
+                    }
                 }
             }
-            for (c, &j) in halves.selfs.iter().enumerate() {
-                let v = vel(j);
+            let mut ps = Mat::<f64>::zeros(rows, k);
+            let mut pa = Mat::<f64>::zeros(rows, k);
+            let lsm = MatRef::from_column_major_slice(&ls, p, rows).transpose();
+            let lam = MatRef::from_column_major_slice(&la, q, rows).transpose();
+            // Sequential: this already runs inside a rayon task (never nest the two).
+            matmul(ps.as_mut(), Accum::Replace, lsm, sym_m, 1.0, Par::Seq);
+            matmul(pa.as_mut(), Accum::Replace, lam, anti_m, 1.0, Par::Seq);
+            for rr in 0..nr {
                 for col in 0..k {
-                    va[col] += v * anti[col * q + p + c];
+                    out[rr * 2 * k + col] = Vec3::new(
+                        ps[(3 * rr, col)],
+                        ps[(3 * rr + 1, col)],
+                        ps[(3 * rr + 2, col)],
+                    );
+                    out[rr * 2 * k + k + col] = Vec3::new(
+                        pa[(3 * rr, col)],
+                        pa[(3 * rr + 1, col)],
+                        pa[(3 * rr + 2, col)],
+                    );
                 }
             }
         });
