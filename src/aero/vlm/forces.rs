@@ -25,19 +25,41 @@ pub fn bound_velocities(
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp);
+    let gm = MatRef::from_column_major_slice(gamma, n, k);
+    // Blocks of points: velocity components of every horseshoe at the block's points form a
+    // matrix (rows: point × component), one product with Γ gives all k columns.
+    const BLOCK: usize = 64;
     let mut out = vec![Vec3::zeros(); n * k];
-    out.par_chunks_mut(k)
+    out.par_chunks_mut(BLOCK * k)
         .enumerate()
-        .for_each_init(Vec::new, |terms, (j, row)| {
-            let pj = &lattice.panels[j];
-            nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
-            for i in 0..n {
-                let v = match nodes.velocity(terms, i, i != j, tol2) {
-                    Ok(v) => comp.velocity(v),
-                    Err(_) => continue,
-                };
-                for (c, slot) in row.iter_mut().enumerate() {
-                    *slot += v * gamma[c * n + i];
+        .for_each_init(Vec::new, |terms, (blk, out)| {
+            let nr = out.len() / k;
+            let rows = 3 * nr;
+            let mut l = vec![0.0; n * rows];
+            for rr in 0..nr {
+                let j = blk * BLOCK + rr;
+                let pj = &lattice.panels[j];
+                nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+                for i in 0..n {
+                    if let Ok(v) = nodes.velocity(terms, i, i != j, tol2) {
+                        let v = comp.velocity(v);
+                        for d in 0..3 {
+                            l[(3 * rr + d) * n + i] = v[d];
+                        }
+                    }
+                }
+            }
+            let mut prod = Mat::<f64>::zeros(rows, k);
+            let lm = MatRef::from_column_major_slice(&l, n, rows).transpose();
+            // Sequential: this already runs inside a rayon task (never nest the two).
+            matmul(prod.as_mut(), Accum::Replace, lm, gm, 1.0, Par::Seq);
+            for rr in 0..nr {
+                for col in 0..k {
+                    out[rr * k + col] = Vec3::new(
+                        prod[(3 * rr, col)],
+                        prod[(3 * rr + 1, col)],
+                        prod[(3 * rr + 2, col)],
+                    );
                 }
             }
         });
