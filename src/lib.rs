@@ -9,6 +9,8 @@
 //! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
+//! | [`flying_qualities`] | MIL-F-8785C levels from the modes |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -19,7 +21,9 @@ pub mod aircraft;
 pub mod atmosphere;
 pub mod dynamics;
 pub mod error;
+pub mod flying_qualities;
 pub mod io;
+pub mod linear;
 pub mod report;
 pub mod trim;
 

@@ -12,6 +12,7 @@ pub mod integrate;
 pub mod rigid_body;
 pub mod simulate;
 pub mod state;
+pub mod turbulence;
 pub mod wind;
 
 pub use inputs::{Channel, ControlSchedule, InputSignal, Shape, TabulatedInput};
@@ -20,4 +21,7 @@ pub use simulate::{
     Attitude, DegreesOfFreedom, Integrator, Sample, SimulationOptions, Trajectory, simulate,
 };
 pub use state::State;
-pub use wind::{Calm, CombinedWind, SteadyWind, WindField, parse_wind};
+pub use wind::{
+    Calm, CombinedWind, CrosswindPulse, CrosswindStep, OneMinusCosine, SineGust, SteadyWind,
+    WindField, parse_wind,
+};

@@ -1,5 +1,13 @@
 //! Wind fields seen by the simulation: the air's velocity in NED axes as a function of time and
 //! position. Aerodynamic forces come from the air-relative velocity (body velocity minus wind).
+//!
+//! Sign convention: a wind field gives the velocity *of the air*. A positive east component
+//! moves the air toward the right wing of an aircraft heading north (ψ = 0), so the
+//! air-relative side velocity v − v_wind is negative and β < 0: positive β is wind *from* the
+//! right, i.e. a negative east wind. The lateral disturbances below (crosswind steps and pulses,
+//! sinusoidal, 1 − cos and Dryden gusts) all act along east. See `docs/disturbances.md`.
+
+use super::turbulence::DrydenLateral;
 
 /// A wind field. Discontinuous fields (steps, pulses) list their switch times in
 /// [`WindField::breakpoints`] so the integrator steps exactly onto them.
@@ -62,34 +70,221 @@ impl WindField for CombinedWind {
     }
 }
 
-/// Parses a `--wind` specification. Forms:
-/// - `steady:NORTH,EAST,DOWN` — a steady wind, m/s, NED (the velocity of the air).
+/// A crosswind (east wind) that switches on at `start` and stays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrosswindStep {
+    /// East wind speed after the step, m/s.
+    pub speed: f64,
+    /// Switch-on time, s.
+    pub start: f64,
+}
+
+impl WindField for CrosswindStep {
+    fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
+        [0.0, if t >= self.start { self.speed } else { 0.0 }, 0.0]
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![self.start]
+    }
+}
+
+/// A rectangular crosswind pulse on [start, start + duration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrosswindPulse {
+    /// East wind speed during the pulse, m/s.
+    pub speed: f64,
+    /// Start time, s.
+    pub start: f64,
+    /// Duration, s.
+    pub duration: f64,
+}
+
+impl WindField for CrosswindPulse {
+    fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
+        let on = t >= self.start && t < self.start + self.duration;
+        [0.0, if on { self.speed } else { 0.0 }, 0.0]
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![self.start, self.start + self.duration]
+    }
+}
+
+/// A sinusoidal lateral gust v = A sin(2π f (t − start)) from `start`, for `cycles` whole
+/// cycles (or indefinitely).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineGust {
+    /// Amplitude, m/s (east).
+    pub amplitude: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Start time, s.
+    pub start: f64,
+    /// Number of cycles; `None` = no end.
+    pub cycles: Option<f64>,
+}
+
+impl WindField for SineGust {
+    fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
+        let tau = t - self.start;
+        let end = self.cycles.map_or(f64::INFINITY, |c| c / self.frequency_hz);
+        let v = if tau >= 0.0 && tau < end {
+            self.amplitude * (2.0 * std::f64::consts::PI * self.frequency_hz * tau).sin()
+        } else {
+            0.0
+        };
+        [0.0, v, 0.0]
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        match self.cycles {
+            Some(c) => vec![self.start, self.start + c / self.frequency_hz],
+            None => vec![self.start],
+        }
+    }
+}
+
+/// The discrete "1 − cos" lateral gust (MIL-F-8785C 3.7.5):
+/// v = (A/2)(1 − cos(2π (t − start)/T)) for start ≤ t ≤ start + T, zero elsewhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OneMinusCosine {
+    /// Peak gust speed A, m/s (east).
+    pub amplitude: f64,
+    /// Gust duration T (gust length over airspeed), s.
+    pub duration: f64,
+    /// Start time, s.
+    pub start: f64,
+}
+
+impl WindField for OneMinusCosine {
+    fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
+        let tau = t - self.start;
+        let v = if (0.0..=self.duration).contains(&tau) {
+            0.5 * self.amplitude
+                * (1.0 - (2.0 * std::f64::consts::PI * tau / self.duration).cos())
+        } else {
+            0.0
+        };
+        [0.0, v, 0.0]
+    }
+}
+
+impl WindField for DrydenLateral {
+    fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
+        [0.0, self.sample(t), 0.0]
+    }
+}
+
+/// Parses a `--wind` specification (the air's velocity; several may be added together):
+///
+/// | spec | meaning |
+/// |---|---|
+/// | `steady:NORTH,EAST,DOWN` | steady wind, m/s, NED |
+/// | `crosswind-step:SPEED[,START]` | east wind SPEED m/s from START s (default 0) |
+/// | `crosswind-pulse:SPEED,START,DURATION` | east wind SPEED m/s on [START, START+DURATION) |
+/// | `sine-gust:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]` | v = A sin 2πf(t − START), east |
+/// | `1-cos:AMPLITUDE,DURATION[,START]` | discrete gust (A/2)(1 − cos 2π(t − START)/T), east |
+/// | `dryden:SIGMA,LENGTH,SPEED[,SEED[,DT]]` | Dryden lateral turbulence, σ m/s, scale L m, airspeed m/s, seed (default 1), sample step s (default 0.01) |
+///
+/// Positive east wind gives negative sideslip for heading 0 (wind from the left).
 pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
     let (kind, rest) = spec.split_once(':').unwrap_or((spec, ""));
+    let bad = |what: &str| {
+        crate::Error::InvalidInput(format!("wind '{spec}': expected {kind}:{what}"))
+    };
+    let values: Vec<f64> = if rest.trim().is_empty() {
+        Vec::new()
+    } else {
+        rest.split(',')
+            .map(|s| s.trim().parse::<f64>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| {
+                crate::Error::InvalidInput(format!(
+                    "wind '{spec}': the values after '{kind}:' must be comma-separated numbers"
+                ))
+            })?
+    };
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(crate::Error::InvalidInput(format!(
+            "wind '{spec}': values must be finite"
+        )));
+    }
+    let positive = |name: &str, v: f64| -> crate::Result<f64> {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(crate::Error::InvalidInput(format!(
+                "wind '{spec}': {name} must be positive, got {v}"
+            )))
+        }
+    };
     match kind {
-        "steady" => {
-            let values: Vec<f64> = rest
-                .split(',')
-                .map(|s| s.trim().parse::<f64>())
-                .collect::<std::result::Result<_, _>>()
-                .map_err(|_| {
-                    crate::Error::InvalidInput(format!(
-                        "wind '{spec}': expected steady:NORTH,EAST,DOWN in m/s"
-                    ))
-                })?;
-            match values.as_slice() {
-                &[n, e, d] if n.is_finite() && e.is_finite() && d.is_finite() => {
-                    Ok(Box::new(SteadyWind {
-                        velocity: [n, e, d],
-                    }))
-                }
-                _ => Err(crate::Error::InvalidInput(format!(
-                    "wind '{spec}': expected three finite numbers NORTH,EAST,DOWN in m/s"
-                ))),
+        "steady" => match values.as_slice() {
+            &[n, e, d] => Ok(Box::new(SteadyWind {
+                velocity: [n, e, d],
+            })),
+            _ => Err(bad("NORTH,EAST,DOWN (three numbers, m/s)")),
+        },
+        "crosswind-step" => match values.as_slice() {
+            &[speed] => Ok(Box::new(CrosswindStep { speed, start: 0.0 })),
+            &[speed, start] => Ok(Box::new(CrosswindStep { speed, start })),
+            _ => Err(bad("SPEED[,START] (m/s, s)")),
+        },
+        "crosswind-pulse" => match values.as_slice() {
+            &[speed, start, duration] => Ok(Box::new(CrosswindPulse {
+                speed,
+                start,
+                duration: positive("DURATION", duration)?,
+            })),
+            _ => Err(bad("SPEED,START,DURATION (m/s, s, s)")),
+        },
+        "sine-gust" => {
+            let (amplitude, f, start, cycles) = match values.as_slice() {
+                &[a, f] => (a, f, 0.0, None),
+                &[a, f, s0] => (a, f, s0, None),
+                &[a, f, s0, c] => (a, f, s0, Some(positive("CYCLES", c)?)),
+                _ => return Err(bad("AMPLITUDE,FREQ_HZ[,START[,CYCLES]]")),
+            };
+            Ok(Box::new(SineGust {
+                amplitude,
+                frequency_hz: positive("FREQ_HZ", f)?,
+                start,
+                cycles,
+            }))
+        }
+        "1-cos" => {
+            let (amplitude, duration, start) = match values.as_slice() {
+                &[a, d] => (a, d, 0.0),
+                &[a, d, s0] => (a, d, s0),
+                _ => return Err(bad("AMPLITUDE,DURATION[,START] (m/s, s, s)")),
+            };
+            Ok(Box::new(OneMinusCosine {
+                amplitude,
+                duration: positive("DURATION", duration)?,
+                start,
+            }))
+        }
+        "dryden" => {
+            let (sigma, length, speed, seed, dt) = match values.as_slice() {
+                &[s, l, v] => (s, l, v, 1.0, 0.01),
+                &[s, l, v, seed] => (s, l, v, seed, 0.01),
+                &[s, l, v, seed, dt] => (s, l, v, seed, dt),
+                _ => return Err(bad("SIGMA,LENGTH,SPEED[,SEED[,DT]] (m/s, m, m/s, integer, s)")),
+            };
+            if sigma < 0.0 || seed < 0.0 || seed.fract() != 0.0 {
+                return Err(crate::Error::InvalidInput(format!(
+                    "wind '{spec}': SIGMA must be ≥ 0 and SEED a non-negative integer"
+                )));
             }
+            Ok(Box::new(DrydenLateral::new(
+                sigma,
+                positive("LENGTH", length)?,
+                positive("SPEED", speed)?,
+                seed as u64,
+                positive("DT", dt)?,
+            )?))
         }
         other => Err(crate::Error::InvalidInput(format!(
-            "unknown wind kind '{other}' in '{spec}' (expected steady)"
+            "unknown wind kind '{other}' in '{spec}' (expected steady, crosswind-step, \
+             crosswind-pulse, sine-gust, 1-cos or dryden)"
         ))),
     }
 }

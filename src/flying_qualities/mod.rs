@@ -1,0 +1,459 @@
+//! MIL-F-8785C (5 November 1980) flying-qualities levels from the linear modes.
+//!
+//! Tables used (see `docs/flying-qualities.md` for the full transcription and the disputed
+//! entries): 3.2.1.2 phugoid; 3.2.2.1.1 with Figures 1–3 short-period frequency as CAP;
+//! Table IV short-period damping; Table VI Dutch roll; Table VII roll-mode time constant;
+//! Table VIII spiral time to double; 3.3.1.4 coupled roll-spiral. Limits are inclusive: a value
+//! exactly on a Level-1 limit is Level 1. Level 4 in outputs means "worse than Level 3".
+//!
+//! Class II is treated as land-based (II-L) where Cat C limits distinguish II-C and II-L.
+
+use serde::Serialize;
+
+use crate::aircraft::{AircraftClass, FlightPhase};
+use crate::linear::modes::{ModalAnalysis, Mode, ModeName};
+use crate::linear::linearize::Linearization;
+
+/// "Worse than Level 3".
+pub const BEYOND_LEVEL_3: u8 = 4;
+
+/// The bounds of one level of one criterion (inclusive; `None` = unbounded).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LevelLimit {
+    /// Level 1, 2 or 3.
+    pub level: u8,
+    /// Lower bound.
+    pub min: Option<f64>,
+    /// Upper bound.
+    pub max: Option<f64>,
+}
+
+/// One criterion of one mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Criterion {
+    /// Quantity, e.g. `damping_ratio`, `cap_per_g_s2`.
+    pub quantity: String,
+    /// Its value (units in the name).
+    pub value: f64,
+    /// Level reached: the best level whose limits contain the value (4 = worse than 3).
+    pub level: u8,
+    /// Limits for Levels 1–3.
+    pub limits: Vec<LevelLimit>,
+    /// The spec paragraph or table.
+    pub source: String,
+}
+
+/// Levels of one mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeQualities {
+    /// Mode name.
+    pub mode: String,
+    /// Worst level over the criteria.
+    pub level: u8,
+    /// The criteria.
+    pub criteria: Vec<Criterion>,
+    /// Remarks (e.g. adjustments applied).
+    pub notes: Vec<String>,
+}
+
+/// Flying-qualities assessment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlyingQualities {
+    /// Airplane class used.
+    pub class: AircraftClass,
+    /// Flight-phase category used.
+    pub category: FlightPhase,
+    /// Per mode.
+    pub modes: Vec<ModeQualities>,
+}
+
+/// The best level whose inclusive bounds contain `value`; [`BEYOND_LEVEL_3`] otherwise.
+pub fn level_of(value: f64, limits: &[LevelLimit]) -> u8 {
+    for l in limits {
+        let above = l.min.is_none_or(|m| value >= m);
+        let below = l.max.is_none_or(|m| value <= m);
+        if above && below && value.is_finite() {
+            return l.level;
+        }
+    }
+    BEYOND_LEVEL_3
+}
+
+fn lim(level: u8, min: Option<f64>, max: Option<f64>) -> LevelLimit {
+    LevelLimit { level, min, max }
+}
+
+fn criterion(quantity: &str, value: f64, limits: Vec<LevelLimit>, source: &str) -> Criterion {
+    Criterion {
+        quantity: quantity.to_string(),
+        value,
+        level: level_of(value, &limits),
+        limits,
+        source: source.to_string(),
+    }
+}
+
+/// Class groups used by the tables: "I, II-C, IV" against "II-L, III".
+fn light_or_agile(class: AircraftClass) -> bool {
+    matches!(class, AircraftClass::I | AircraftClass::IV)
+}
+
+/// Table IV: short-period damping-ratio limits.
+pub fn short_period_damping_limits(cat: FlightPhase) -> Vec<LevelLimit> {
+    match cat {
+        FlightPhase::A | FlightPhase::C => vec![
+            lim(1, Some(0.35), Some(1.30)),
+            lim(2, Some(0.25), Some(2.00)),
+            lim(3, Some(0.15), None),
+        ],
+        FlightPhase::B => vec![
+            lim(1, Some(0.30), Some(2.00)),
+            lim(2, Some(0.20), Some(2.00)),
+            lim(3, Some(0.15), None),
+        ],
+    }
+}
+
+/// Figures 1–3 (3.2.2.1.1): CAP = ωn²/(n/α) limits, 1/(g s²). Level 3 is unbounded (the
+/// figures give no Level-3 boundary).
+pub fn cap_limits(cat: FlightPhase) -> Vec<LevelLimit> {
+    let (l1, l2) = match cat {
+        FlightPhase::A => ((0.28, 3.6), (0.16, 10.0)),
+        FlightPhase::B => ((0.085, 3.6), (0.038, 10.0)),
+        FlightPhase::C => ((0.16, 3.6), (0.096, 10.0)),
+    };
+    vec![
+        lim(1, Some(l1.0), Some(l1.1)),
+        lim(2, Some(l2.0), Some(l2.1)),
+        lim(3, None, None),
+    ]
+}
+
+/// Figures 1 and 3: minimum short-period ωn (rad/s); Category B has none.
+pub fn short_period_frequency_limits(
+    class: AircraftClass,
+    cat: FlightPhase,
+) -> Option<Vec<LevelLimit>> {
+    let (l1, l2) = match cat {
+        FlightPhase::A => (1.0, 0.6),
+        FlightPhase::B => return None,
+        FlightPhase::C if light_or_agile(class) => (0.87, 0.6),
+        FlightPhase::C => (0.7, 0.4),
+    };
+    Some(vec![
+        lim(1, Some(l1), None),
+        lim(2, Some(l2), None),
+        lim(3, None, None),
+    ])
+}
+
+/// 3.2.1.2: phugoid damping ratio (Levels 1, 2).
+pub fn phugoid_damping_limits() -> Vec<LevelLimit> {
+    vec![lim(1, Some(0.04), None), lim(2, Some(0.0), None)]
+}
+
+/// 3.2.1.2: Level 3 of an unstable phugoid: time to double ≥ 55 s.
+pub fn phugoid_time_to_double_limits() -> Vec<LevelLimit> {
+    vec![lim(3, Some(55.0), None)]
+}
+
+/// Table VI: Dutch-roll minima (ζ, ζωn rad/s, ωn rad/s) for Levels 1, 2, 3.
+pub fn dutch_roll_minima(class: AircraftClass, cat: FlightPhase) -> [[Option<f64>; 3]; 3] {
+    let level1 = match cat {
+        FlightPhase::A if light_or_agile(class) => [0.19, 0.35, 1.0],
+        FlightPhase::A => [0.19, 0.35, 0.4],
+        FlightPhase::B => [0.08, 0.15, 0.4],
+        FlightPhase::C if light_or_agile(class) => [0.08, 0.15, 1.0],
+        FlightPhase::C => [0.08, 0.10, 0.4],
+    };
+    [
+        level1.map(Some),
+        [Some(0.02), Some(0.05), Some(0.4)],
+        [Some(0.0), None, Some(0.4)],
+    ]
+}
+
+/// Table VII: maximum roll-mode time constant, s, for Levels 1, 2, 3.
+pub fn roll_time_constant_max(class: AircraftClass, cat: FlightPhase) -> [f64; 3] {
+    match cat {
+        FlightPhase::A | FlightPhase::C if light_or_agile(class) => [1.0, 1.4, 10.0],
+        _ => [1.4, 3.0, 10.0],
+    }
+}
+
+/// Table VIII: minimum spiral time to double amplitude, s, for Levels 1, 2, 3.
+pub fn spiral_time_to_double_min(class: AircraftClass, cat: FlightPhase) -> [f64; 3] {
+    match (class, cat) {
+        (AircraftClass::I | AircraftClass::IV, FlightPhase::A) => [12.0, 8.0, 4.0],
+        _ => [20.0, 8.0, 4.0],
+    }
+}
+
+/// 3.3.1.4: coupled roll-spiral minimum ζ_RS ω_RS, rad/s, for Levels 1, 2, 3.
+pub const ROLL_SPIRAL_MIN: [f64; 3] = [0.5, 0.3, 0.15];
+
+fn worst(criteria: &[Criterion]) -> u8 {
+    criteria.iter().map(|c| c.level).max().unwrap_or(1)
+}
+
+fn short_period(m: &Mode, n_alpha: f64, class: AircraftClass, cat: FlightPhase) -> ModeQualities {
+    let mut criteria = Vec::new();
+    let mut notes = Vec::new();
+    match (m.natural_frequency_rad_s, m.damping_ratio) {
+        (Some(wn), Some(zeta)) => {
+            criteria.push(criterion(
+                "damping_ratio",
+                zeta,
+                short_period_damping_limits(cat),
+                "MIL-F-8785C 3.2.2.1.2, Table IV",
+            ));
+            criteria.push(criterion(
+                "cap_per_g_s2",
+                wn * wn / n_alpha,
+                cap_limits(cat),
+                "MIL-F-8785C 3.2.2.1.1, Figures 1-3 (CAP = ωn²/(n/α))",
+            ));
+            if let Some(l) = short_period_frequency_limits(class, cat) {
+                criteria.push(criterion(
+                    "natural_frequency_rad_s",
+                    wn,
+                    l,
+                    "MIL-F-8785C 3.2.2.1.1, Figures 1 and 3 (minimum ωn)",
+                ));
+            }
+        }
+        _ => notes.push("short period is divergent (real roots of opposite sign)".into()),
+    }
+    let level = if criteria.is_empty() {
+        BEYOND_LEVEL_3
+    } else {
+        worst(&criteria)
+    };
+    ModeQualities {
+        mode: m.name.as_str().into(),
+        level,
+        criteria,
+        notes,
+    }
+}
+
+fn phugoid(m: &Mode) -> ModeQualities {
+    let mut criteria = Vec::new();
+    let mut notes = Vec::new();
+    if let Some(zeta) = m.damping_ratio {
+        criteria.push(criterion(
+            "damping_ratio",
+            zeta,
+            phugoid_damping_limits(),
+            "MIL-F-8785C 3.2.1.2",
+        ));
+    }
+    if let Some(t2) = m.time_to_double_s {
+        // Unstable: Level 3 requires T2 ≥ 55 s; the damping criterion already fails.
+        criteria.push(criterion(
+            "time_to_double_s",
+            t2,
+            phugoid_time_to_double_limits(),
+            "MIL-F-8785C 3.2.1.2",
+        ));
+        criteria.retain(|c| c.quantity == "time_to_double_s");
+        notes.push("unstable phugoid: judged by time to double".into());
+    }
+    let level = if criteria.is_empty() {
+        BEYOND_LEVEL_3
+    } else {
+        worst(&criteria)
+    };
+    ModeQualities {
+        mode: m.name.as_str().into(),
+        level,
+        criteria,
+        notes,
+    }
+}
+
+/// Dutch-roll levels; `phi_beta` is |φ/β| of the Dutch-roll eigenvector.
+pub fn dutch_roll_qualities(
+    wn: f64,
+    zeta: f64,
+    phi_beta: Option<f64>,
+    class: AircraftClass,
+    cat: FlightPhase,
+) -> ModeQualities {
+    let minima = dutch_roll_minima(class, cat);
+    let mut notes = Vec::new();
+    // Table VI footnote: when ωn²|φ/β| > 20 (rad/s)², raise the ζωn minimum by
+    // k·(ωn²|φ/β| − 20) with k = 0.014, 0.009, 0.005 for Levels 1, 2, 3.
+    let excess = phi_beta.map(|r| wn * wn * r - 20.0).filter(|&x| x > 0.0);
+    let bump = [0.014, 0.009, 0.005];
+    let mut zw_limits = Vec::new();
+    let mut z_limits = Vec::new();
+    let mut w_limits = Vec::new();
+    for (k, row) in minima.iter().enumerate() {
+        let level = k as u8 + 1;
+        let zw_min = match (row[1], excess) {
+            (Some(v), Some(x)) => Some(v + bump[k] * x),
+            (None, Some(x)) => Some(bump[k] * x),
+            (v, None) => v,
+        };
+        z_limits.push(lim(level, row[0], None));
+        zw_limits.push(lim(level, zw_min, None));
+        w_limits.push(lim(level, row[2], None));
+    }
+    if let Some(x) = excess {
+        notes.push(format!(
+            "ωn²|φ/β| = {:.2} (rad/s)² > 20: ζωn minima raised per Table VI footnote",
+            x + 20.0
+        ));
+    }
+    let criteria = vec![
+        criterion("damping_ratio", zeta, z_limits, "MIL-F-8785C 3.3.1.1, Table VI"),
+        criterion(
+            "damping_times_frequency_rad_s",
+            zeta * wn,
+            zw_limits,
+            "MIL-F-8785C 3.3.1.1, Table VI",
+        ),
+        criterion(
+            "natural_frequency_rad_s",
+            wn,
+            w_limits,
+            "MIL-F-8785C 3.3.1.1, Table VI",
+        ),
+    ];
+    ModeQualities {
+        mode: "dutch_roll".into(),
+        level: worst(&criteria),
+        criteria,
+        notes,
+    }
+}
+
+/// Roll-mode level from its time constant (s); `None` for a divergent roll mode.
+pub fn roll_qualities(tau: Option<f64>, class: AircraftClass, cat: FlightPhase) -> ModeQualities {
+    let max = roll_time_constant_max(class, cat);
+    let limits: Vec<LevelLimit> = (0..3).map(|k| lim(k as u8 + 1, None, Some(max[k]))).collect();
+    match tau {
+        Some(t) => {
+            let c = criterion(
+                "time_constant_s",
+                t,
+                limits,
+                "MIL-F-8785C 3.3.1.2, Table VII",
+            );
+            ModeQualities {
+                mode: "roll".into(),
+                level: c.level,
+                criteria: vec![c],
+                notes: vec![],
+            }
+        }
+        None => ModeQualities {
+            mode: "roll".into(),
+            level: BEYOND_LEVEL_3,
+            criteria: vec![],
+            notes: vec!["divergent roll mode".into()],
+        },
+    }
+}
+
+/// Spiral level from its time to double amplitude (s); `None` for a stable spiral (Level 1).
+pub fn spiral_qualities(
+    time_to_double: Option<f64>,
+    class: AircraftClass,
+    cat: FlightPhase,
+) -> ModeQualities {
+    let min = spiral_time_to_double_min(class, cat);
+    let limits: Vec<LevelLimit> = (0..3).map(|k| lim(k as u8 + 1, Some(min[k]), None)).collect();
+    match time_to_double {
+        Some(t2) => {
+            let c = criterion(
+                "time_to_double_s",
+                t2,
+                limits,
+                "MIL-F-8785C 3.3.1.3, Table VIII",
+            );
+            ModeQualities {
+                mode: "spiral".into(),
+                level: c.level,
+                criteria: vec![c],
+                notes: vec![],
+            }
+        }
+        None => ModeQualities {
+            mode: "spiral".into(),
+            level: 1,
+            criteria: vec![],
+            notes: vec!["stable spiral: meets every level".into()],
+        },
+    }
+}
+
+/// Coupled roll-spiral level from ζ_RS ω_RS (rad/s).
+pub fn roll_spiral_qualities(zeta_omega: f64, cat: FlightPhase) -> ModeQualities {
+    let limits: Vec<LevelLimit> = (0..3)
+        .map(|k| lim(k as u8 + 1, Some(ROLL_SPIRAL_MIN[k]), None))
+        .collect();
+    let mut c = criterion(
+        "damping_times_frequency_rad_s",
+        zeta_omega,
+        limits,
+        "MIL-F-8785C 3.3.1.4",
+    );
+    let mut notes = Vec::new();
+    if cat == FlightPhase::A && c.level < 3 {
+        // 3.3.1.4: a coupled roll-spiral oscillation is not permitted in Category A at
+        // Levels 1 and 2.
+        c.level = 3;
+        notes.push("coupled roll-spiral oscillation is not permitted in Category A (Levels 1–2)".into());
+    }
+    ModeQualities {
+        mode: "roll_spiral".into(),
+        level: c.level,
+        criteria: vec![c],
+        notes,
+    }
+}
+
+/// Levels of every mode of `analysis` for the given class and category.
+pub fn assess(
+    lin: &Linearization,
+    analysis: &ModalAnalysis,
+    class: AircraftClass,
+    category: FlightPhase,
+) -> FlyingQualities {
+    let mut modes = Vec::new();
+    for m in &analysis.modes {
+        let q = match m.name {
+            ModeName::ShortPeriod => short_period(m, lin.reference.n_alpha, class, category),
+            ModeName::Phugoid => phugoid(m),
+            ModeName::DutchRoll => match (m.natural_frequency_rad_s, m.damping_ratio) {
+                (Some(wn), Some(z)) => {
+                    dutch_roll_qualities(wn, z, m.amplitude_ratio("phi", "beta"), class, category)
+                }
+                _ => ModeQualities {
+                    mode: "dutch_roll".into(),
+                    level: BEYOND_LEVEL_3,
+                    criteria: vec![],
+                    notes: vec!["directional divergence (real roots of opposite sign)".into()],
+                },
+            },
+            ModeName::Roll => roll_qualities(
+                m.stable.then(|| m.time_constant_s).flatten(),
+                class,
+                category,
+            ),
+            ModeName::Spiral => spiral_qualities(m.time_to_double_s, class, category),
+            ModeName::RollSpiral => {
+                let l = m.eigenvalue();
+                roll_spiral_qualities(-l.re, category)
+            }
+        };
+        modes.push(q);
+    }
+    FlyingQualities {
+        class,
+        category,
+        modes,
+    }
+}
