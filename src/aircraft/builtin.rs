@@ -1,7 +1,7 @@
 //! Built-in example aircraft, embedded in the binary and also shipped as files in `examples/`.
 
 /// (name, one-line description, TOML text).
-const EXAMPLES: [(&str, &str, &str); 2] = [
+const EXAMPLES: [(&str, &str, &str); 3] = [
     (
         "seed2-fighter",
         "appendix aircraft of seed 002 (6-DOF 3-2-1-1 study), 296 m/s at 2400 m",
@@ -11,6 +11,11 @@ const EXAMPLES: [(&str, &str, &str); 2] = [
         "navion",
         "Ryan Navion, sea level, 53.6 m/s (Nelson's textbook example with published modes)",
         include_str!("../../examples/navion.toml"),
+    ),
+    (
+        "roll-spiral-demo",
+        "synthetic Navion variant with a coupled roll-spiral oscillation (mode-naming example)",
+        include_str!("../../examples/roll-spiral-demo.toml"),
     ),
 ];
 

@@ -56,7 +56,13 @@ impl Linearization {
         }
         match (long_in, long_out, lat_in, lat_out) {
             (true, true, _, _) => self.longitudinal.siso(input, output),
-            (_, _, true, true) => self.lateral.siso(input, output),
+            // ψ neither feeds back nor is seen by the other outputs: drop it (and its pole at
+            // the origin) unless ψ itself is wanted, so the realisation is minimal.
+            (_, _, true, true) if output == "psi" => self.lateral.siso(input, output),
+            (_, _, true, true) => self
+                .lateral
+                .sub_states(&["v", "p", "r", "phi"])?
+                .siso(input, output),
             _ => Err(Error::InvalidInput(format!(
                 "'{input}' is a {} input and '{output}' a {} output: about a symmetric \
                  (wings-level) trim the longitudinal and lateral motions decouple, so this \

@@ -417,17 +417,29 @@ fn quadratic(b: f64, c: f64) -> Vec<Complex<f64>> {
     vec![(-b + disc) / 2.0, (-b - disc) / 2.0]
 }
 
+/// Named modes of a longitudinal matrix on (u, w, q, θ) and a lateral matrix on (v, p, r, φ),
+/// velocities in any unit consistent with `v0` (eigenvectors are reported with velocities
+/// divided by `v0`: û, α ≈ w/V0, β ≈ v/V0).
+pub fn name_modes(long: &DMatrix<f64>, lat: &DMatrix<f64>, v0: f64) -> Result<Vec<Mode>> {
+    if long.shape() != (4, 4) || lat.shape() != (4, 4) {
+        return Err(Error::InvalidInput(format!(
+            "mode naming needs 4×4 longitudinal and lateral matrices, got {:?} and {:?}",
+            long.shape(),
+            lat.shape()
+        )));
+    }
+    let mut modes = name_longitudinal(scaled(eigen(long)?, &[0, 1], v0))?;
+    modes.extend(name_lateral(scaled(eigen(lat)?, &[0], v0))?);
+    Ok(modes)
+}
+
 /// Eigenmodes and approximations of a linearization.
 pub fn analyse(lin: &Linearization) -> Result<ModalAnalysis> {
     let v0 = lin.reference.speed;
     let long = &lin.longitudinal.a;
-    // Longitudinal in (u, w, q, θ); eigenvectors scaled to (û, α ≈ w/V0, q, θ).
-    let long_eigs = scaled(eigen(long)?, &[0, 1], v0);
-    let mut modes = name_longitudinal(long_eigs)?;
     // Lateral 4×4 on (v, p, r, φ): ψ does not feed back and only adds a root at 0.
     let lat4 = lin.lateral.a.view((0, 0), (4, 4)).into_owned();
-    let lat_eigs = scaled(eigen(&lat4)?, &[0], v0);
-    modes.extend(name_lateral(lat_eigs)?);
+    let modes = name_modes(long, &lat4, v0)?;
 
     let find = |n: ModeName| modes.iter().find(|m| m.name == n);
     let d = &lin.derivatives;

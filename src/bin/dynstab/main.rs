@@ -3,7 +3,10 @@
 
 use clap::{Parser, Subcommand};
 
+mod bode;
 mod conventions;
+mod dutch_roll;
+mod modes;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -17,12 +20,21 @@ struct Cli {
 enum Command {
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
+    /// Trim, linearize and name the eigenmodes; MIL-F-8785C flying-qualities levels.
+    Modes(modes::ModesArgs),
+    /// Transfer function and Bode response from one input to one output.
+    Bode(bode::BodeArgs),
+    /// 2-DOF Dutch-roll response to crosswind and lateral gusts.
+    DutchRoll(dutch_roll::DutchRollArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Conventions => conventions::run(),
+        Command::Modes(args) => modes::run(args),
+        Command::Bode(args) => bode::run(args),
+        Command::DutchRoll(args) => dutch_roll::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
