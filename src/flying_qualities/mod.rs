@@ -457,3 +457,127 @@ pub fn assess(
         modes,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use AircraftClass::*;
+    use FlightPhase::*;
+
+    /// The next representable f64 below / above `x`: the tightest possible boundary test.
+    fn below(x: f64) -> f64 {
+        f64::from_bits(x.to_bits() - 1)
+    }
+    fn above(x: f64) -> f64 {
+        f64::from_bits(x.to_bits() + 1)
+    }
+
+    #[test]
+    fn short_period_damping_flips_exactly_at_table_iv_limits() {
+        let a = short_period_damping_limits(A);
+        assert_eq!(level_of(0.35, &a), 1);
+        assert_eq!(level_of(below(0.35), &a), 2);
+        assert_eq!(level_of(1.30, &a), 1);
+        assert_eq!(level_of(above(1.30), &a), 2);
+        assert_eq!(level_of(0.25, &a), 2);
+        assert_eq!(level_of(below(0.25), &a), 3);
+        assert_eq!(level_of(2.0, &a), 2);
+        assert_eq!(level_of(above(2.0), &a), 3);
+        assert_eq!(level_of(0.15, &a), 3);
+        assert_eq!(level_of(below(0.15), &a), BEYOND_LEVEL_3);
+        let b = short_period_damping_limits(B);
+        assert_eq!(level_of(0.30, &b), 1);
+        assert_eq!(level_of(below(0.30), &b), 2);
+        assert_eq!(level_of(below(0.20), &b), 3);
+        assert_eq!(short_period_damping_limits(C), a);
+    }
+
+    #[test]
+    fn cap_and_frequency_limits_flip_at_the_figure_values() {
+        let a = cap_limits(A);
+        assert_eq!(level_of(0.28, &a), 1);
+        assert_eq!(level_of(below(0.28), &a), 2);
+        assert_eq!(level_of(3.6, &a), 1);
+        assert_eq!(level_of(above(3.6), &a), 2);
+        assert_eq!(level_of(above(10.0), &a), 3);
+        assert_eq!(level_of(below(0.16), &a), 3);
+        assert_eq!(level_of(below(0.085), &cap_limits(B)), 2);
+        assert_eq!(level_of(below(0.096), &cap_limits(C)), 3);
+        let w = short_period_frequency_limits(I, C).unwrap();
+        assert_eq!(level_of(0.87, &w), 1);
+        assert_eq!(level_of(below(0.87), &w), 2);
+        let w3 = short_period_frequency_limits(III, C).unwrap();
+        assert_eq!(level_of(0.7, &w3), 1);
+        assert_eq!(level_of(below(0.4), &w3), 3);
+        assert!(short_period_frequency_limits(I, B).is_none());
+    }
+
+    #[test]
+    fn phugoid_dutch_roll_roll_and_spiral_flip_at_their_limits() {
+        let p = phugoid_damping_limits();
+        assert_eq!(level_of(0.04, &p), 1);
+        assert_eq!(level_of(below(0.04), &p), 2);
+        assert_eq!(level_of(0.0, &p), 2);
+        assert_eq!(level_of(-1e-300, &p), BEYOND_LEVEL_3);
+        assert_eq!(level_of(55.0, &phugoid_time_to_double_limits()), 3);
+        assert_eq!(level_of(below(55.0), &phugoid_time_to_double_limits()), 4);
+
+        // Dutch roll, Class I Cat A Level 1: ζ ≥ 0.19, ζωn ≥ 0.35, ωn ≥ 1.0 (no φ/β bump).
+        let dr = |wn: f64, z: f64| dutch_roll_qualities(wn, z, None, I, A).level;
+        assert_eq!(dr(2.0, 0.19), 1);
+        assert_eq!(dr(2.0, below(0.19)), 2);
+        assert_eq!(dr(1.0, 0.35), 1); // ζωn = 0.35 exactly, ωn = 1.0 exactly
+        assert_eq!(dr(below(1.0), 0.4), 2);
+        assert_eq!(dr(5.0, 0.02), 2);
+        assert_eq!(dr(5.0, below(0.02)), 3);
+        assert_eq!(dr(0.4, 0.0), 3);
+        assert_eq!(dr(below(0.4), 0.5), BEYOND_LEVEL_3);
+        // Class II-L/III Cat C: ζωn ≥ 0.10, ωn ≥ 0.4.
+        assert_eq!(dutch_roll_qualities(0.5, 0.2, None, III, C).level, 1);
+        assert_eq!(dutch_roll_qualities(0.5, below(0.2), None, III, C).level, 2);
+        // Footnote: ωn²|φ/β| = 40 raises the Level-1 ζωn minimum by 0.014·20 = 0.28.
+        let q = dutch_roll_qualities(2.0, 0.3, Some(10.0), I, A);
+        assert!((q.criteria[1].limits[0].min.unwrap() - 0.63).abs() < 1e-12);
+        assert_eq!(q.criteria[1].level, 2); // ζωn = 0.6 < 0.63, ≥ 0.05 + 0.009·20
+
+        let roll = |t: f64| roll_qualities(Some(t), I, A).level;
+        assert_eq!(roll(1.0), 1);
+        assert_eq!(roll(above(1.0)), 2);
+        assert_eq!(roll(1.4), 2);
+        assert_eq!(roll(above(1.4)), 3);
+        assert_eq!(roll(10.0), 3);
+        assert_eq!(roll(above(10.0)), BEYOND_LEVEL_3);
+        assert_eq!(roll_qualities(Some(above(1.4)), II, B).level, 2);
+        assert_eq!(roll_qualities(None, I, A).level, BEYOND_LEVEL_3);
+
+        let spiral = |c, k, t: f64| spiral_qualities(Some(t), c, k).level;
+        assert_eq!(spiral(I, A, 12.0), 1);
+        assert_eq!(spiral(I, A, below(12.0)), 2);
+        assert_eq!(spiral(IV, B, below(20.0)), 2);
+        assert_eq!(spiral(II, A, below(20.0)), 2);
+        assert_eq!(spiral(I, C, 8.0), 2);
+        assert_eq!(spiral(I, C, below(8.0)), 3);
+        assert_eq!(spiral(I, C, below(4.0)), BEYOND_LEVEL_3);
+        assert_eq!(spiral_qualities(None, I, A).level, 1);
+
+        assert_eq!(roll_spiral_qualities(0.5, B).level, 1);
+        assert_eq!(roll_spiral_qualities(below(0.5), B).level, 2);
+        assert_eq!(roll_spiral_qualities(0.5, A).level, 3);
+        assert_eq!(roll_spiral_qualities(below(0.15), C).level, BEYOND_LEVEL_3);
+    }
+
+    #[test]
+    fn navion_is_level_1_in_class_i_category_b() {
+        let ac = crate::aircraft::Aircraft::load_named_or_file("navion").unwrap();
+        let lin =
+            crate::linear::linearize(&ac, &crate::trim::TrimTarget::level(&ac)).unwrap();
+        let modes = crate::linear::analyse(&lin).unwrap();
+        let fq = assess(&lin, &modes, I, B);
+        assert!(fq.modes.iter().all(|m| m.level == 1), "{fq:?}");
+        // CAP = ωn²/(n/α) with n/α = q̄ S CLα / W.
+        let sp = &fq.modes[0];
+        let wn = modes.modes[0].natural_frequency_rad_s.unwrap();
+        let cap = sp.criteria.iter().find(|c| c.quantity == "cap_per_g_s2").unwrap();
+        assert!((cap.value - wn * wn / lin.reference.n_alpha).abs() < 1e-12);
+    }
+}

@@ -99,9 +99,11 @@ impl DutchRollModel {
             out.yaw_rate.push(x[1]);
             out.beta_g.push(bg);
             out.beta_air.push(x[0] - bg);
-            // RK4 with the disturbance sampled at t, t + dt/2, t + dt.
+            // RK4 with the disturbance sampled at t (right limit), t + dt/2 and just before
+            // t + dt (left limit), so a step or pulse edge on a sample time is integrated
+            // exactly rather than smeared into the preceding step.
             let bm = beta_g(t + 0.5 * dt);
-            let be = beta_g(t + dt);
+            let be = beta_g(t + dt * (1.0 - 1e-9));
             let add = |x: [f64; 2], k: [f64; 2], h: f64| [x[0] + h * k[0], x[1] + h * k[1]];
             let k1 = self.derivative(x, rudder, bg);
             let k2 = self.derivative(add(x, k1, 0.5 * dt), rudder, bm);
