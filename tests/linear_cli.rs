@@ -131,7 +131,10 @@ fn bode_csv_and_summary() {
 #[test]
 fn bode_bad_names_give_clear_errors() {
     let e = stderr_of_failure(&["bode", "navion", "--from", "rudder", "--to", "yaw"]);
-    assert!(e.contains("unknown output 'yaw'") && e.contains("psi"), "{e}");
+    assert!(
+        e.contains("unknown output 'yaw'") && e.contains("psi"),
+        "{e}"
+    );
     let e = stderr_of_failure(&["bode", "navion", "--from", "spoiler", "--to", "beta"]);
     assert!(e.contains("unknown input 'spoiler'"), "{e}");
     let e = stderr_of_failure(&["bode", "no-such-plane", "--from", "rudder", "--to", "beta"]);
@@ -164,7 +167,11 @@ fn dutch_roll_reports_peaks_and_writes_plots() {
     assert!((peak - (5.0f64 / 53.64).atan()).abs() < 1e-3, "{peak}");
     assert!(v["metrics"]["peak_yaw_rate_rad_s"].as_f64().unwrap() > 0.0);
     assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
-    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("t_s,beta_rad"));
+    assert!(
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .starts_with("t_s,beta_rad")
+    );
     let text = stdout(&["dutch-roll", "navion", "--gust", "dryden:1.5,533,3"]);
     assert!(text.contains("peak sideslip"));
     let e = stderr_of_failure(&["dutch-roll", "navion", "--gust", "gusty:1"]);

@@ -105,7 +105,11 @@ fn the_same_crosswind_drives_the_nonlinear_6dof_like_the_linear_model() {
     let mut first_sign = 0.0;
     for s in &traj.samples {
         if s.t < 1.0 - 1e-9 {
-            assert!(s.air.beta.abs() < 1e-9, "sideslip before the gust at {}", s.t);
+            assert!(
+                s.air.beta.abs() < 1e-9,
+                "sideslip before the gust at {}",
+                s.t
+            );
             continue;
         }
         let k = ((s.t - 1.0) / 0.005).round() as usize;

@@ -76,7 +76,12 @@ fn published_navion_matrices_give_the_published_modes_within_1_percent() {
         assert!(rel(mwn, wn) < 0.01, "{name:?} ωn {mwn} vs {wn}");
         assert!(rel(mz, z) < 0.01, "{name:?} ζ {mz} vs {z}");
     }
-    assert!(rel(get(ModeName::Roll).time_constant_s.unwrap(), NELSON_ROLL_TAU) < 0.01);
+    assert!(
+        rel(
+            get(ModeName::Roll).time_constant_s.unwrap(),
+            NELSON_ROLL_TAU
+        ) < 0.01
+    );
     assert!(rel(get(ModeName::Spiral).eigenvalue().re, NELSON_SPIRAL) < 0.01);
 }
 
@@ -169,7 +174,11 @@ fn direct(a: &DMatrix<f64>, b: &[f64], c: &[f64], d: f64, w: f64) -> Complex<f64
         .map(|i| {
             let mut row: Vec<Complex<f64>> = (0..n)
                 .map(|j| {
-                    let diag = if i == j { Complex::new(0.0, w) } else { Complex::new(0.0, 0.0) };
+                    let diag = if i == j {
+                        Complex::new(0.0, w)
+                    } else {
+                        Complex::new(0.0, 0.0)
+                    };
                     diag - a[(i, j)]
                 })
                 .collect();
@@ -178,13 +187,15 @@ fn direct(a: &DMatrix<f64>, b: &[f64], c: &[f64], d: f64, w: f64) -> Complex<f64
         })
         .collect();
     for k in 0..n {
-        let p = (k..n).max_by(|&x, &y| m[x][k].norm().total_cmp(&m[y][k].norm())).unwrap();
+        let p = (k..n)
+            .max_by(|&x, &y| m[x][k].norm().total_cmp(&m[y][k].norm()))
+            .unwrap();
         m.swap(k, p);
-        for i in k + 1..n {
-            let f = m[i][k] / m[k][k];
-            for j in k..=n {
-                let v = m[k][j];
-                m[i][j] -= f * v;
+        let pivot = m[k].clone();
+        for row in m.iter_mut().skip(k + 1) {
+            let f = row[k] / pivot[k];
+            for (x, p) in row.iter_mut().zip(&pivot).skip(k) {
+                *x -= f * p;
             }
         }
     }
@@ -196,7 +207,11 @@ fn direct(a: &DMatrix<f64>, b: &[f64], c: &[f64], d: f64, w: f64) -> Complex<f64
         }
         x[i] = s / m[i][i];
     }
-    x.iter().zip(c).map(|(xi, ci)| xi * *ci).sum::<Complex<f64>>() + d
+    x.iter()
+        .zip(c)
+        .map(|(xi, ci)| xi * *ci)
+        .sum::<Complex<f64>>()
+        + d
 }
 
 #[test]
@@ -232,7 +247,11 @@ fn bode_matches_a_direct_evaluation_of_the_state_space() {
                 p.magnitude_db
             );
             let dphi = (p.phase_deg - phase).rem_euclid(360.0);
-            assert!(dphi.min(360.0 - dphi) < 1e-5, "{input}→{output} phase {} vs {phase}", p.phase_deg);
+            assert!(
+                dphi.min(360.0 - dphi) < 1e-5,
+                "{input}→{output} phase {} vs {phase}",
+                p.phase_deg
+            );
         }
         // Unwrapped phase is continuous: no jumps near 360° between neighbours.
         for w in bode.windows(2) {
@@ -259,7 +278,10 @@ fn step_response_settles_on_the_dc_gain_and_impulse_decays() {
         let b = nalgebra::DVector::from_column_slice(&sys.b);
         let c = nalgebra::DVector::from_column_slice(&sys.c);
         let direct_dc = -(c.transpose() * a_inv * b)[(0, 0)] + sys.d;
-        assert!((dc - direct_dc).abs() <= 1e-8 * direct_dc.abs(), "{dc} vs {direct_dc}");
+        assert!(
+            (dc - direct_dc).abs() <= 1e-8 * direct_dc.abs(),
+            "{dc} vs {direct_dc}"
+        );
         let step = time_response(&sys, ResponseKind::Step, t_end, 0.05).unwrap();
         let last = *step.y.last().unwrap();
         // The slowest root (phugoid σ = −0.0167, spiral −0.0084) has decayed by e^{−10} or
@@ -292,14 +314,20 @@ fn modes_are_named_on_three_aircraft_including_an_unstable_spiral() {
     assert!(sp.amplitude_ratio("alpha", "u/V0").unwrap() > 1.0);
     assert!(ph.amplitude_ratio("u/V0", "alpha").unwrap() > 1.0);
 
-    let fighter = expect("seed2-fighter", &[ShortPeriod, Phugoid, DutchRoll, Roll, Spiral]);
+    let fighter = expect(
+        "seed2-fighter",
+        &[ShortPeriod, Phugoid, DutchRoll, Roll, Spiral],
+    );
     let spiral = fighter.mode(Spiral).unwrap();
     assert!(!spiral.stable, "seed2-fighter spiral should diverge");
     let l = spiral.eigenvalue().re;
     assert!(spiral.time_to_half_s.is_none());
     assert!((spiral.time_to_double_s.unwrap() - std::f64::consts::LN_2 / l).abs() < 1e-12);
 
-    let rs = expect("roll-spiral-demo", &[ShortPeriod, Phugoid, DutchRoll, RollSpiral]);
+    let rs = expect(
+        "roll-spiral-demo",
+        &[ShortPeriod, Phugoid, DutchRoll, RollSpiral],
+    );
     let m = rs.mode(RollSpiral).unwrap();
     let dr = rs.mode(DutchRoll).unwrap();
     assert!(m.natural_frequency_rad_s.unwrap() < dr.natural_frequency_rad_s.unwrap());
@@ -326,7 +354,10 @@ fn mode_figures_follow_from_the_eigenvalues() {
         lat[(0, j)] /= v0;
         lat[(j, 0)] *= v0;
     }
-    let v: Vec<Complex<f64>> = dr.eigenvectors[0].iter().map(|c| Complex::new(c[0], c[1])).collect();
+    let v: Vec<Complex<f64>> = dr.eigenvectors[0]
+        .iter()
+        .map(|c| Complex::new(c[0], c[1]))
+        .collect();
     for i in 0..4 {
         let av: Complex<f64> = (0..4).map(|j| v[j] * lat[(i, j)]).sum();
         assert!((av - l * v[i]).norm() < 1e-9, "row {i}");
@@ -347,10 +378,16 @@ fn bad_input_gives_clear_errors() {
             ..TrimTarget::level(&ac)
         },
     );
-    assert!(matches!(slow, Err(Error::Physics(ref m)) if m.contains("no trim")), "{slow:?}");
+    assert!(
+        matches!(slow, Err(Error::Physics(ref m)) if m.contains("no trim")),
+        "{slow:?}"
+    );
     let l = lin("navion");
     let e = l.channel("rudder", "sideslip").unwrap_err().to_string();
-    assert!(e.contains("unknown output 'sideslip'") && e.contains("beta"), "{e}");
+    assert!(
+        e.contains("unknown output 'sideslip'") && e.contains("beta"),
+        "{e}"
+    );
     let e = l.channel("flaps", "beta").unwrap_err().to_string();
     assert!(e.contains("unknown input 'flaps'"), "{e}");
     let e = l.channel("elevator", "beta").unwrap_err().to_string();

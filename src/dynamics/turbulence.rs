@@ -133,7 +133,7 @@ impl DrydenLateral {
 
     /// Gust velocity at time `t` (s; zero for t ≤ 0), m/s.
     pub fn sample(&self, t: f64) -> f64 {
-        if !(t > 0.0) {
+        if t.is_nan() || t <= 0.0 {
             return 0.0;
         }
         let pos = t / self.dt;

@@ -158,8 +158,7 @@ impl WindField for OneMinusCosine {
     fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
         let tau = t - self.start;
         let v = if (0.0..=self.duration).contains(&tau) {
-            0.5 * self.amplitude
-                * (1.0 - (2.0 * std::f64::consts::PI * tau / self.duration).cos())
+            0.5 * self.amplitude * (1.0 - (2.0 * std::f64::consts::PI * tau / self.duration).cos())
         } else {
             0.0
         };
@@ -187,9 +186,8 @@ impl WindField for DrydenLateral {
 /// Positive east wind gives negative sideslip for heading 0 (wind from the left).
 pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
     let (kind, rest) = spec.split_once(':').unwrap_or((spec, ""));
-    let bad = |what: &str| {
-        crate::Error::InvalidInput(format!("wind '{spec}': expected {kind}:{what}"))
-    };
+    let bad =
+        |what: &str| crate::Error::InvalidInput(format!("wind '{spec}': expected {kind}:{what}"));
     let values: Vec<f64> = if rest.trim().is_empty() {
         Vec::new()
     } else {
@@ -217,19 +215,19 @@ pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
         }
     };
     match kind {
-        "steady" => match values.as_slice() {
-            &[n, e, d] => Ok(Box::new(SteadyWind {
+        "steady" => match *values.as_slice() {
+            [n, e, d] => Ok(Box::new(SteadyWind {
                 velocity: [n, e, d],
             })),
             _ => Err(bad("NORTH,EAST,DOWN (three numbers, m/s)")),
         },
-        "crosswind-step" => match values.as_slice() {
-            &[speed] => Ok(Box::new(CrosswindStep { speed, start: 0.0 })),
-            &[speed, start] => Ok(Box::new(CrosswindStep { speed, start })),
+        "crosswind-step" => match *values.as_slice() {
+            [speed] => Ok(Box::new(CrosswindStep { speed, start: 0.0 })),
+            [speed, start] => Ok(Box::new(CrosswindStep { speed, start })),
             _ => Err(bad("SPEED[,START] (m/s, s)")),
         },
-        "crosswind-pulse" => match values.as_slice() {
-            &[speed, start, duration] => Ok(Box::new(CrosswindPulse {
+        "crosswind-pulse" => match *values.as_slice() {
+            [speed, start, duration] => Ok(Box::new(CrosswindPulse {
                 speed,
                 start,
                 duration: positive("DURATION", duration)?,
@@ -237,10 +235,10 @@ pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
             _ => Err(bad("SPEED,START,DURATION (m/s, s, s)")),
         },
         "sine-gust" => {
-            let (amplitude, f, start, cycles) = match values.as_slice() {
-                &[a, f] => (a, f, 0.0, None),
-                &[a, f, s0] => (a, f, s0, None),
-                &[a, f, s0, c] => (a, f, s0, Some(positive("CYCLES", c)?)),
+            let (amplitude, f, start, cycles) = match *values.as_slice() {
+                [a, f] => (a, f, 0.0, None),
+                [a, f, s0] => (a, f, s0, None),
+                [a, f, s0, c] => (a, f, s0, Some(positive("CYCLES", c)?)),
                 _ => return Err(bad("AMPLITUDE,FREQ_HZ[,START[,CYCLES]]")),
             };
             Ok(Box::new(SineGust {
@@ -251,9 +249,9 @@ pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
             }))
         }
         "1-cos" => {
-            let (amplitude, duration, start) = match values.as_slice() {
-                &[a, d] => (a, d, 0.0),
-                &[a, d, s0] => (a, d, s0),
+            let (amplitude, duration, start) = match *values.as_slice() {
+                [a, d] => (a, d, 0.0),
+                [a, d, s0] => (a, d, s0),
                 _ => return Err(bad("AMPLITUDE,DURATION[,START] (m/s, s, s)")),
             };
             Ok(Box::new(OneMinusCosine {
@@ -263,11 +261,15 @@ pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
             }))
         }
         "dryden" => {
-            let (sigma, length, speed, seed, dt) = match values.as_slice() {
-                &[s, l, v] => (s, l, v, 1.0, 0.01),
-                &[s, l, v, seed] => (s, l, v, seed, 0.01),
-                &[s, l, v, seed, dt] => (s, l, v, seed, dt),
-                _ => return Err(bad("SIGMA,LENGTH,SPEED[,SEED[,DT]] (m/s, m, m/s, integer, s)")),
+            let (sigma, length, speed, seed, dt) = match *values.as_slice() {
+                [s, l, v] => (s, l, v, 1.0, 0.01),
+                [s, l, v, seed] => (s, l, v, seed, 0.01),
+                [s, l, v, seed, dt] => (s, l, v, seed, dt),
+                _ => {
+                    return Err(bad(
+                        "SIGMA,LENGTH,SPEED[,SEED[,DT]] (m/s, m, m/s, integer, s)",
+                    ));
+                }
             };
             if sigma < 0.0 || seed < 0.0 || seed.fract() != 0.0 {
                 return Err(crate::Error::InvalidInput(format!(

@@ -11,8 +11,8 @@
 use serde::Serialize;
 
 use crate::aircraft::{AircraftClass, FlightPhase};
-use crate::linear::modes::{ModalAnalysis, Mode, ModeName};
 use crate::linear::linearize::Linearization;
+use crate::linear::modes::{ModalAnalysis, Mode, ModeName};
 
 /// "Worse than Level 3".
 pub const BEYOND_LEVEL_3: u8 = 4;
@@ -307,7 +307,12 @@ pub fn dutch_roll_qualities(
         ));
     }
     let criteria = vec![
-        criterion("damping_ratio", zeta, z_limits, "MIL-F-8785C 3.3.1.1, Table VI"),
+        criterion(
+            "damping_ratio",
+            zeta,
+            z_limits,
+            "MIL-F-8785C 3.3.1.1, Table VI",
+        ),
         criterion(
             "damping_times_frequency_rad_s",
             zeta * wn,
@@ -332,7 +337,9 @@ pub fn dutch_roll_qualities(
 /// Roll-mode level from its time constant (s); `None` for a divergent roll mode.
 pub fn roll_qualities(tau: Option<f64>, class: AircraftClass, cat: FlightPhase) -> ModeQualities {
     let max = roll_time_constant_max(class, cat);
-    let limits: Vec<LevelLimit> = (0..3).map(|k| lim(k as u8 + 1, None, Some(max[k]))).collect();
+    let limits: Vec<LevelLimit> = (0..3)
+        .map(|k| lim(k as u8 + 1, None, Some(max[k])))
+        .collect();
     match tau {
         Some(t) => {
             let c = criterion(
@@ -364,7 +371,9 @@ pub fn spiral_qualities(
     cat: FlightPhase,
 ) -> ModeQualities {
     let min = spiral_time_to_double_min(class, cat);
-    let limits: Vec<LevelLimit> = (0..3).map(|k| lim(k as u8 + 1, Some(min[k]), None)).collect();
+    let limits: Vec<LevelLimit> = (0..3)
+        .map(|k| lim(k as u8 + 1, Some(min[k]), None))
+        .collect();
     match time_to_double {
         Some(t2) => {
             let c = criterion(
@@ -405,7 +414,9 @@ pub fn roll_spiral_qualities(zeta_omega: f64, cat: FlightPhase) -> ModeQualities
         // 3.3.1.4: a coupled roll-spiral oscillation is not permitted in Category A at
         // Levels 1 and 2.
         c.level = 3;
-        notes.push("coupled roll-spiral oscillation is not permitted in Category A (Levels 1–2)".into());
+        notes.push(
+            "coupled roll-spiral oscillation is not permitted in Category A (Levels 1–2)".into(),
+        );
     }
     ModeQualities {
         mode: "roll_spiral".into(),
@@ -439,7 +450,7 @@ pub fn assess(
                 },
             },
             ModeName::Roll => roll_qualities(
-                m.stable.then(|| m.time_constant_s).flatten(),
+                m.stable.then_some(m.time_constant_s).flatten(),
                 class,
                 category,
             ),
@@ -569,15 +580,18 @@ mod tests {
     #[test]
     fn navion_is_level_1_in_class_i_category_b() {
         let ac = crate::aircraft::Aircraft::load_named_or_file("navion").unwrap();
-        let lin =
-            crate::linear::linearize(&ac, &crate::trim::TrimTarget::level(&ac)).unwrap();
+        let lin = crate::linear::linearize(&ac, &crate::trim::TrimTarget::level(&ac)).unwrap();
         let modes = crate::linear::analyse(&lin).unwrap();
         let fq = assess(&lin, &modes, I, B);
         assert!(fq.modes.iter().all(|m| m.level == 1), "{fq:?}");
         // CAP = ωn²/(n/α) with n/α = q̄ S CLα / W.
         let sp = &fq.modes[0];
         let wn = modes.modes[0].natural_frequency_rad_s.unwrap();
-        let cap = sp.criteria.iter().find(|c| c.quantity == "cap_per_g_s2").unwrap();
+        let cap = sp
+            .criteria
+            .iter()
+            .find(|c| c.quantity == "cap_per_g_s2")
+            .unwrap();
         assert!((cap.value - wn * wn / lin.reference.n_alpha).abs() < 1e-12);
     }
 }

@@ -63,8 +63,14 @@ impl DutchRollModel {
     fn derivative(&self, x: [f64; 2], rudder: f64, beta_g: f64) -> [f64; 2] {
         let a = &self.a;
         [
-            a[0][0] * x[0] + a[0][1] * x[1] + self.b_rudder[0] * rudder + self.b_disturbance[0] * beta_g,
-            a[1][0] * x[0] + a[1][1] * x[1] + self.b_rudder[1] * rudder + self.b_disturbance[1] * beta_g,
+            a[0][0] * x[0]
+                + a[0][1] * x[1]
+                + self.b_rudder[0] * rudder
+                + self.b_disturbance[0] * beta_g,
+            a[1][0] * x[0]
+                + a[1][1] * x[1]
+                + self.b_rudder[1] * rudder
+                + self.b_disturbance[1] * beta_g,
         ]
     }
 

@@ -359,8 +359,7 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
         5,
         3,
         &[
-            yda, ydr, -yv, lp[3], lp[4], -lp[0], np[3], np[4], -np[0], 0.0, 0.0, 0.0, 0.0, 0.0,
-            0.0,
+            yda, ydr, -yv, lp[3], lp[4], -lp[0], np[3], np[4], -np[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         ],
     );
     let reference = FlightReference {
@@ -479,7 +478,15 @@ pub fn lateral_model(a: DMatrix<f64>, b: DMatrix<f64>, r: &FlightReference) -> R
     for k in 1..5 {
         c[(k + 1, k)] = 1.0;
     }
-    StateSpace::new(a, b, c, d, &LATERAL_STATES, &LATERAL_INPUTS, &LATERAL_OUTPUTS)
+    StateSpace::new(
+        a,
+        b,
+        c,
+        d,
+        &LATERAL_STATES,
+        &LATERAL_INPUTS,
+        &LATERAL_OUTPUTS,
+    )
 }
 
 /// Inputs of the full 6-DOF Jacobian, in order: elevator, aileron, rudder (rad), thrust change
@@ -511,7 +518,11 @@ pub struct SixDofJacobian {
 /// optimum h ≈ ε^{1/3}·scale ≈ 6e-6·scale. Steps are 1e-5 of each variable's natural scale
 /// (V0 for velocities and winds, 1 rad/s for rates, 1 rad for angles and controls, the larger
 /// of thrust and weight for thrust, 100 m for position), so errors stay below ~1e-9 relative.
-pub fn jacobian_6dof<M: AeroModel>(aircraft: &Aircraft, aero: M, t: &Trim) -> Result<SixDofJacobian> {
+pub fn jacobian_6dof<M: AeroModel>(
+    aircraft: &Aircraft,
+    aero: M,
+    t: &Trim,
+) -> Result<SixDofJacobian> {
     let ac = at_trim(aircraft, t);
     let body = RigidBody::new(&ac, aero, t.thrust);
     let x0 = t.state().to_vector();

@@ -20,8 +20,11 @@ use crate::error::{Error, Result};
 /// Maximum QR iterations in the Schur and SVD decompositions.
 const MAX_ITERATIONS: usize = 10_000;
 
+/// An eigenvalue and its (unit-norm) eigenvector.
+pub type EigenPair = (Complex<f64>, DVector<Complex<f64>>);
+
 /// Eigenvalues and unit eigenvectors of a real square matrix.
-pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<(Complex<f64>, DVector<Complex<f64>>)>> {
+pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<EigenPair>> {
     let n = a.nrows();
     if a.iter().any(|v| !v.is_finite()) {
         return Err(Error::Numerical("matrix has non-finite entries".into()));
@@ -154,12 +157,11 @@ impl Mode {
         let eigenvectors = eigs
             .iter()
             .map(|e| {
-                let big = e
-                    .1
-                    .iter()
-                    .copied()
-                    .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-                    .unwrap_or(Complex::new(1.0, 0.0));
+                let big =
+                    e.1.iter()
+                        .copied()
+                        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                        .unwrap_or(Complex::new(1.0, 0.0));
                 e.1.iter()
                     .map(|c| {
                         let z = c / big;
@@ -238,7 +240,7 @@ impl ModalAnalysis {
     }
 }
 
-type Eig = (Complex<f64>, DVector<Complex<f64>>);
+type Eig = EigenPair;
 
 /// Splits eigenpairs into complex pairs (upper-half-plane member first) and real roots.
 fn split(eigs: Vec<Eig>) -> (Vec<[Eig; 2]>, Vec<Eig>) {
@@ -247,12 +249,11 @@ fn split(eigs: Vec<Eig>) -> (Vec<[Eig; 2]>, Vec<Eig>) {
     for e in eigs {
         if e.0.im.abs() <= 1e-12 * (1.0 + e.0.norm()) {
             // A real eigenvalue's null vector is real up to a phase: remove the phase.
-            let phase = e
-                .1
-                .iter()
-                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-                .map(|c| c / c.norm())
-                .unwrap_or(Complex::new(1.0, 0.0));
+            let phase =
+                e.1.iter()
+                    .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                    .map(|c| c / c.norm())
+                    .unwrap_or(Complex::new(1.0, 0.0));
             reals.push((Complex::new(e.0.re, 0.0), e.1.map(|c| c / phase)));
         } else if e.0.im > 0.0 {
             // Partner: the conjugate eigenvector of the conjugate eigenvalue.

@@ -51,7 +51,10 @@ pub struct Siso {
 }
 
 /// Serialises a matrix as an array of rows.
-pub fn serialize_rows<S: serde::Serializer>(m: &DMatrix<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+pub fn serialize_rows<S: serde::Serializer>(
+    m: &DMatrix<f64>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
     use serde::ser::SerializeSeq;
     let mut seq = s.serialize_seq(Some(m.nrows()))?;
     for i in 0..m.nrows() {

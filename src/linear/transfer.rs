@@ -104,8 +104,9 @@ impl TransferFunction {
         }
         let zeros = roots(&num)?;
         let gain = num[0];
-        let dc_gain = (den[n] != 0.0 && den[n].abs() > 1e-14 * den.iter().map(|v| v.abs()).fold(0.0, f64::max))
-            .then(|| num[num.len() - 1] / den[n]);
+        let dc_gain = (den[n] != 0.0
+            && den[n].abs() > 1e-14 * den.iter().map(|v| v.abs()).fold(0.0, f64::max))
+        .then(|| num[num.len() - 1] / den[n]);
         Ok(TransferFunction {
             input: sys.input.clone(),
             output: sys.output.clone(),

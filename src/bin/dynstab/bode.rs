@@ -121,7 +121,11 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    writeln!(out, "{}: {} → {} (SI units, rad)", ac.name, args.from, args.to)?;
+    writeln!(
+        out,
+        "{}: {} → {} (SI units, rad)",
+        ac.name, args.from, args.to
+    )?;
     writeln!(out, "poles:  {}", fmt(&tf.poles))?;
     writeln!(out, "zeros:  {}", fmt(&tf.zeros))?;
     writeln!(out, "gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain)?;

@@ -109,9 +109,21 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
         let beta = Panel::new("sideslip", "t (s)", "angle (deg)")
-            .with(Series::line("β (inertial)", resp.t.clone(), deg(&resp.beta)))
-            .with(Series::line("β_air = β − β_g", resp.t.clone(), deg(&resp.beta_air)))
-            .with(Series::line("β_g = atan(v_g/U)", resp.t.clone(), deg(&resp.beta_g)));
+            .with(Series::line(
+                "β (inertial)",
+                resp.t.clone(),
+                deg(&resp.beta),
+            ))
+            .with(Series::line(
+                "β_air = β − β_g",
+                resp.t.clone(),
+                deg(&resp.beta_air),
+            ))
+            .with(Series::line(
+                "β_g = atan(v_g/U)",
+                resp.t.clone(),
+                deg(&resp.beta_g),
+            ));
         let r = Panel::new("yaw rate", "t (s)", "r (deg/s)").with(Series::line(
             "r",
             resp.t.clone(),
@@ -132,7 +144,10 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.4}"));
-    println!("{}: 2-DOF Dutch roll (β, r), U0 = {:.2} m/s", ac.name, model.u0);
+    println!(
+        "{}: 2-DOF Dutch roll (β, r), U0 = {:.2} m/s",
+        ac.name, model.u0
+    );
     println!(
         "model: ωn = {} rad/s, ζ = {}",
         opt(model.natural_frequency_rad_s),
