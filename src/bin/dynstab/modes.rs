@@ -231,17 +231,14 @@ fn s_plane(analysis: &ModalAnalysis, name: &str) -> Figure {
         let ys = m.eigenvalues.iter().map(|e| e[1]).collect();
         panel = panel.with(Series::line(m.name.as_str(), xs, ys).with_style(SeriesStyle::Markers));
     }
-    panel.x_range = Some((
-        -radius,
-        (0.15 * radius).max(
-            analysis
-                .modes
-                .iter()
-                .flat_map(|m| m.eigenvalues.iter())
-                .map(|e| e[0] * 1.2)
-                .fold(0.0, f64::max),
-        ),
-    ));
+    // Room on the right (where the legend sits) so it does not hide roots near the origin.
+    let right = analysis
+        .modes
+        .iter()
+        .flat_map(|m| m.eigenvalues.iter())
+        .map(|e| e[0] * 1.2)
+        .fold(0.0, f64::max);
+    panel.x_range = Some((-radius, (0.6 * radius).max(right + 0.45 * radius)));
     panel.y_range = Some((-radius, radius));
     Figure::new(format!("{name}: s-plane"), vec![panel], 1)
 }
