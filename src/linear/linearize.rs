@@ -60,49 +60,93 @@ pub const LATERAL_OUTPUTS: [&str; 6] = ["v", "beta", "p", "r", "phi", "psi"];
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DimensionalDerivatives {
+    /// ∂(X/m)/∂u.
     pub Xu: f64,
+    /// ∂(X/m)/∂w.
     pub Xw: f64,
+    /// ∂(X/m)/∂q.
     pub Xq: f64,
+    /// ∂(X/m)/∂ẇ (α̇ effect).
     pub Xwdot: f64,
+    /// ∂(X/m)/∂u̇ (α̇ effect, non-zero for α0 ≠ 0).
     pub Xudot: f64,
+    /// ∂(X/m)/∂δe.
     pub Xde: f64,
+    /// ∂(X/m)/∂thrust.
     pub Xdt: f64,
+    /// ∂(Z/m)/∂u.
     pub Zu: f64,
+    /// ∂(Z/m)/∂w.
     pub Zw: f64,
+    /// ∂(Z/m)/∂q.
     pub Zq: f64,
+    /// ∂(Z/m)/∂ẇ (α̇ effect).
     pub Zwdot: f64,
+    /// ∂(Z/m)/∂u̇ (α̇ effect, non-zero for α0 ≠ 0).
     pub Zudot: f64,
+    /// ∂(Z/m)/∂δe.
     pub Zde: f64,
+    /// ∂(M/Iyy)/∂u.
     pub Mu: f64,
+    /// ∂(M/Iyy)/∂w.
     pub Mw: f64,
+    /// ∂(M/Iyy)/∂q.
     pub Mq: f64,
+    /// ∂(M/Iyy)/∂ẇ (α̇ effect).
     pub Mwdot: f64,
+    /// ∂(M/Iyy)/∂u̇ (α̇ effect, non-zero for α0 ≠ 0).
     pub Mudot: f64,
+    /// ∂(M/Iyy)/∂δe.
     pub Mde: f64,
+    /// ∂(Y/m)/∂v.
     pub Yv: f64,
+    /// ∂(Y/m)/∂p.
     pub Yp: f64,
+    /// ∂(Y/m)/∂r.
     pub Yr: f64,
+    /// ∂(Y/m)/∂δa.
     pub Yda: f64,
+    /// ∂(Y/m)/∂δr.
     pub Ydr: f64,
+    /// ∂(L/Ixx)/∂v.
     pub Lv: f64,
+    /// ∂(L/Ixx)/∂p.
     pub Lp: f64,
+    /// ∂(L/Ixx)/∂r.
     pub Lr: f64,
+    /// ∂(L/Ixx)/∂δa.
     pub Lda: f64,
+    /// ∂(L/Ixx)/∂δr.
     pub Ldr: f64,
+    /// ∂(N/Izz)/∂v.
     pub Nv: f64,
+    /// ∂(N/Izz)/∂p.
     pub Np: f64,
+    /// ∂(N/Izz)/∂r.
     pub Nr: f64,
+    /// ∂(N/Izz)/∂δa.
     pub Nda: f64,
+    /// ∂(N/Izz)/∂δr.
     pub Ndr: f64,
+    /// ∂L' (Ixz-coupled)/∂v.
     pub Lv_primed: f64,
+    /// ∂L' (Ixz-coupled)/∂p.
     pub Lp_primed: f64,
+    /// ∂L' (Ixz-coupled)/∂r.
     pub Lr_primed: f64,
+    /// ∂L' (Ixz-coupled)/∂δa.
     pub Lda_primed: f64,
+    /// ∂L' (Ixz-coupled)/∂δr.
     pub Ldr_primed: f64,
+    /// ∂N' (Ixz-coupled)/∂v.
     pub Nv_primed: f64,
+    /// ∂N' (Ixz-coupled)/∂p.
     pub Np_primed: f64,
+    /// ∂N' (Ixz-coupled)/∂r.
     pub Nr_primed: f64,
+    /// ∂N' (Ixz-coupled)/∂δa.
     pub Nda_primed: f64,
+    /// ∂N' (Ixz-coupled)/∂δr.
     pub Ndr_primed: f64,
 }
 
