@@ -11,6 +11,9 @@
 //! | [`trim`] | steady-flight trim |
 //! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
 //! | [`flying_qualities`] | MIL-F-8785C levels from the modes |
+//! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
+//! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
+//! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -21,10 +24,13 @@ pub mod aircraft;
 pub mod atmosphere;
 pub mod dynamics;
 pub mod error;
+pub mod estimate;
 pub mod flying_qualities;
 pub mod io;
 pub mod linear;
 pub mod report;
+pub mod scenario;
+pub mod sweep;
 pub mod trim;
 
 pub use error::{Error, Result};

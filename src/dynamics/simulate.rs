@@ -146,7 +146,7 @@ pub fn simulate<M: AeroModel>(
         ));
     }
     let airspeed0 = (initial.u * initial.u + initial.v * initial.v + initial.w * initial.w).sqrt();
-    if !(airspeed0 > 0.0) {
+    if airspeed0.is_nan() || airspeed0 <= 0.0 {
         return Err(Error::Physics(format!(
             "initial airspeed must be positive, got {airspeed0} m/s"
         )));
@@ -182,7 +182,7 @@ pub fn simulate<M: AeroModel>(
             run(
                 body,
                 initial.to_quaternion_vector(),
-                |x| State::from_quaternion_vector(x),
+                State::from_quaternion_vector,
                 |x| [x[10], x[11], -x[12]],
                 |x, c, w| quaternion_derivative(body, x, c, w),
                 &frozen,
@@ -296,6 +296,15 @@ fn run<const N: usize, M: AeroModel>(
         t = target;
         let s = sample(t, &x);
         check_divergence(&s, body.reference_speed, opts.attitude)?;
+        if body.density.is_none()
+            && !(crate::atmosphere::MIN_ALTITUDE..=crate::atmosphere::MAX_ALTITUDE)
+                .contains(&s.state.altitude)
+        {
+            return Err(Error::Physics(format!(
+                "altitude {:.1} m at t = {t:.3} s is outside the standard atmosphere",
+                s.state.altitude
+            )));
+        }
         samples.push(s);
     }
     Ok(Trajectory { samples })
@@ -328,6 +337,16 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
         return Err(Error::Numerical(format!(
             "simulation diverged at t = {t:.3} s: airspeed {v:.3} m/s is outside 0.05–20 × V0 \
              ({v0} m/s); the linear aerodynamic model is meaningless there"
+        )));
+    }
+    // Flow from behind or from the side: the aircraft has departed, and a derivative model
+    // describes nothing there.
+    let (alpha, beta) = (s.air.alpha.abs(), s.air.beta.abs());
+    if alpha > std::f64::consts::FRAC_PI_2 || beta > std::f64::consts::FRAC_PI_2 * 0.999 {
+        return Err(Error::Numerical(format!(
+            "simulation diverged at t = {t:.3} s: the aircraft departed (α = {:.1}°, β = {:.1}°)",
+            s.air.alpha.to_degrees(),
+            s.air.beta.to_degrees()
         )));
     }
     let rate = st.p.abs().max(st.q.abs()).max(st.r.abs());

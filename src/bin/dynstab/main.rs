@@ -6,7 +6,12 @@ use clap::{Parser, Subcommand};
 mod bode;
 mod conventions;
 mod dutch_roll;
+mod fit;
+mod list;
 mod modes;
+mod simulate;
+mod sweep;
+mod trim;
 
 /// Stability derivatives and flight dynamics of aircraft.
 #[derive(Parser)]
@@ -18,6 +23,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// List the built-in example aircraft.
+    List,
+    /// Trim for steady straight flight (α, elevator, thrust).
+    Trim(trim::TrimArgs),
+    /// Simulate the 6-DOF response to control inputs and wind.
+    Simulate(simulate::SimulateArgs),
+    /// Vary one derivative and classify each simulated response.
+    Sweep(sweep::SweepArgs),
     /// Print the axis, sign and unit conventions every command uses.
     Conventions,
     /// Trim, linearize and name the eigenmodes; MIL-F-8785C flying-qualities levels.
@@ -26,15 +39,22 @@ enum Command {
     Bode(bode::BodeArgs),
     /// 2-DOF Dutch-roll response to crosswind and lateral gusts.
     DutchRoll(dutch_roll::DutchRollArgs),
+    /// Estimate derivatives from forced/free-oscillation records and static sweeps.
+    Fit(fit::FitArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let outcome = match cli.command {
+        Command::List => list::run(),
+        Command::Trim(args) => trim::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
         Command::Modes(args) => modes::run(args),
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
+        Command::Fit(args) => fit::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
