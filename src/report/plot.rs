@@ -289,8 +289,10 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
     let y_decimals = decimals_for(y1 - y0);
     let x_fmt = move |v: &f64| {
         if log_x {
+            // Three significant figures, shortest form: 0.001, 0.05, 1, 20, 300.
             let value = 10f64.powf(*v);
-            format!("{value:.*}", decimals_for(value))
+            let magnitude = 10f64.powf(value.log10().floor() - 2.0);
+            format!("{}", (value / magnitude).round() * magnitude)
         } else {
             format!("{v:.x_decimals$}")
         }
