@@ -29,13 +29,74 @@ fn body_to_ned(c: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// Body-from-NED direction cosine matrix.
+pub type Dcm = [[f64; 3]; 3];
+
+/// Air-relative body velocity: body velocity minus the wind expressed in body axes.
 #[inline]
-fn relative(velocity: [f64; 3], wind_body: [f64; 3]) -> [f64; 3] {
+fn air_relative(c: &Dcm, velocity: [f64; 3], wind: WindNed) -> [f64; 3] {
+    if wind == [0.0; 3] {
+        return velocity;
+    }
+    let w = ned_to_body(c, wind);
+    [velocity[0] - w[0], velocity[1] - w[1], velocity[2] - w[2]]
+}
+
+/// DCM of the 3-2-1 rotation ψ, θ, φ of an Euler state vector (Stevens & Lewis eq. 1.3-20).
+#[inline]
+pub fn euler_dcm(x: &EulerVector) -> Dcm {
+    let (sf, cf) = x[6].sin_cos();
+    let (st, ct) = x[7].sin_cos();
+    let (sp, cp) = x[8].sin_cos();
     [
-        velocity[0] - wind_body[0],
-        velocity[1] - wind_body[1],
-        velocity[2] - wind_body[2],
+        [ct * cp, ct * sp, -st],
+        [sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct],
+        [cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct],
     ]
+}
+
+/// DCM of the (normalised) attitude quaternion of a quaternion state vector.
+#[inline]
+pub fn quaternion_dcm(x: &QuaternionVector) -> Dcm {
+    let norm = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
+    let (q0, q1, q2, q3) = (x[6] / norm, x[7] / norm, x[8] / norm, x[9] / norm);
+    [
+        [
+            q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
+            2.0 * (q1 * q2 + q0 * q3),
+            2.0 * (q1 * q3 - q0 * q2),
+        ],
+        [
+            2.0 * (q1 * q2 - q0 * q3),
+            q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+            2.0 * (q2 * q3 + q0 * q1),
+        ],
+        [
+            2.0 * (q1 * q3 + q0 * q2),
+            2.0 * (q2 * q3 - q0 * q1),
+            q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
+        ],
+    ]
+}
+
+/// Air data of an Euler state in a wind (for outputs; cheaper than a full derivative).
+pub fn euler_air_data<M: AeroModel>(
+    body: &RigidBody<M>,
+    x: &EulerVector,
+    wind: WindNed,
+) -> AirData {
+    let v = air_relative(&euler_dcm(x), [x[0], x[1], x[2]], wind);
+    body.air_data(v, x[11])
+}
+
+/// Air data of a quaternion state in a wind.
+pub fn quaternion_air_data<M: AeroModel>(
+    body: &RigidBody<M>,
+    x: &QuaternionVector,
+    wind: WindNed,
+) -> AirData {
+    let v = air_relative(&quaternion_dcm(x), [x[0], x[1], x[2]], wind);
+    body.air_data(v, x[12])
 }
 
 /// Derivative of the Euler-angle state `[u v w p q r φ θ ψ north east altitude]`.
@@ -51,20 +112,10 @@ pub fn euler_derivative<M: AeroModel>(
 ) -> (EulerVector, AirData) {
     let (sf, cf) = x[6].sin_cos();
     let (st, ct) = x[7].sin_cos();
-    let (sp, cp) = x[8].sin_cos();
-    // Body-from-NED DCM of the 3-2-1 rotation (Stevens & Lewis eq. 1.3-20).
-    let c = [
-        [ct * cp, ct * sp, -st],
-        [sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct],
-        [cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct],
-    ];
+    let c = euler_dcm(x);
     let velocity = [x[0], x[1], x[2]];
     let rates = [x[3], x[4], x[5]];
-    let air_velocity = if wind == [0.0; 3] {
-        velocity
-    } else {
-        relative(velocity, ned_to_body(&c, wind))
-    };
+    let air_velocity = air_relative(&c, velocity, wind);
     let gravity = gravity_from_euler(sf, cf, st, ct);
     let (acc, air) =
         body.body_accelerations(velocity, air_velocity, rates, gravity, x[11], controls);
@@ -100,32 +151,10 @@ pub fn quaternion_derivative<M: AeroModel>(
     wind: WindNed,
 ) -> (QuaternionVector, AirData) {
     let (q0r, q1r, q2r, q3r) = (x[6], x[7], x[8], x[9]);
-    let norm = (q0r * q0r + q1r * q1r + q2r * q2r + q3r * q3r).sqrt();
-    let (q0, q1, q2, q3) = (q0r / norm, q1r / norm, q2r / norm, q3r / norm);
-    let c = [
-        [
-            q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
-            2.0 * (q1 * q2 + q0 * q3),
-            2.0 * (q1 * q3 - q0 * q2),
-        ],
-        [
-            2.0 * (q1 * q2 - q0 * q3),
-            q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
-            2.0 * (q2 * q3 + q0 * q1),
-        ],
-        [
-            2.0 * (q1 * q3 + q0 * q2),
-            2.0 * (q2 * q3 - q0 * q1),
-            q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
-        ],
-    ];
+    let c = quaternion_dcm(x);
     let velocity = [x[0], x[1], x[2]];
     let rates = [x[3], x[4], x[5]];
-    let air_velocity = if wind == [0.0; 3] {
-        velocity
-    } else {
-        relative(velocity, ned_to_body(&c, wind))
-    };
+    let air_velocity = air_relative(&c, velocity, wind);
     let gravity = [G0 * c[0][2], G0 * c[1][2], G0 * c[2][2]];
     let (acc, air) =
         body.body_accelerations(velocity, air_velocity, rates, gravity, x[12], controls);

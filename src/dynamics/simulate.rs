@@ -3,7 +3,9 @@
 
 use nalgebra::SVector;
 
-use super::equations::{euler_derivative, quaternion_derivative};
+use super::equations::{
+    euler_air_data, euler_derivative, quaternion_air_data, quaternion_derivative,
+};
 use super::inputs::ControlSchedule;
 use super::integrate::{Dopri5, Tolerance, rk4_step};
 use super::rigid_body::{AirData, RigidBody};
@@ -169,7 +171,8 @@ pub fn simulate<M: AeroModel>(
                 initial.to_vector(),
                 State::from_vector,
                 |x| [x[index::NORTH], x[index::EAST], -x[index::ALTITUDE]],
-                |x, c, w| euler_derivative(body, x, c, w),
+                |x, c, w| euler_derivative(body, x, c, w).0,
+                |x, w| euler_air_data(body, x, w),
                 &frozen,
                 schedule,
                 wind,
@@ -184,7 +187,8 @@ pub fn simulate<M: AeroModel>(
                 initial.to_quaternion_vector(),
                 State::from_quaternion_vector,
                 |x| [x[10], x[11], -x[12]],
-                |x, c, w| quaternion_derivative(body, x, c, w),
+                |x, c, w| quaternion_derivative(body, x, c, w).0,
+                |x, w| quaternion_air_data(body, x, w),
                 &frozen,
                 schedule,
                 wind,
@@ -231,7 +235,8 @@ fn run<const N: usize, M: AeroModel>(
     x0: SVector<f64, N>,
     to_state: impl Fn(&SVector<f64, N>) -> State,
     position: impl Fn(&SVector<f64, N>) -> [f64; 3],
-    derivative: impl Fn(&SVector<f64, N>, &Controls, [f64; 3]) -> (SVector<f64, N>, AirData),
+    derivative: impl Fn(&SVector<f64, N>, &Controls, [f64; 3]) -> SVector<f64, N>,
+    air_data: impl Fn(&SVector<f64, N>, [f64; 3]) -> AirData,
     frozen: &[usize],
     schedule: &ControlSchedule,
     wind: &dyn WindField,
@@ -246,7 +251,7 @@ fn run<const N: usize, M: AeroModel>(
     // In a restricted run the frozen states must not move: their derivatives are zeroed.
     let rhs = |t: f64, x: &SVector<f64, N>, mid: f64| {
         let controls = schedule.controls(t, mid);
-        let (mut dx, _) = derivative(x, &controls, wind.velocity_ned(t, position(x)));
+        let mut dx = derivative(x, &controls, wind.velocity_ned(t, position(x)));
         for &i in frozen {
             dx[i] = 0.0;
         }
@@ -255,7 +260,7 @@ fn run<const N: usize, M: AeroModel>(
     let sample = |t: f64, x: &SVector<f64, N>| -> Sample {
         // Controls in force just after t (right-continuous at a switch).
         let controls = schedule.controls(t, t + 1e-9 * opts.dt);
-        let (_, air) = derivative(x, &controls, wind.velocity_ned(t, position(x)));
+        let air = air_data(x, wind.velocity_ned(t, position(x)));
         Sample {
             t,
             state: to_state(x),
