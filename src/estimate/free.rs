@@ -28,6 +28,7 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix5, Vector5};
 use serde::Serialize;
 
+use super::lsq::line_slope;
 use super::uniform_step;
 use crate::error::{Error, Result, require_positive};
 
@@ -149,7 +150,7 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
             crossings.len()
         )));
     }
-    let half_period = slope(
+    let half_period = line_slope(
         &(0..crossings.len()).map(|k| k as f64).collect::<Vec<_>>(),
         &crossings,
     );
@@ -171,7 +172,7 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
         }
     }
     let sigma0 = if peak_t.len() >= 2 {
-        -slope(&peak_t, &peak_ln)
+        -line_slope(&peak_t, &peak_ln)
     } else {
         0.0
     };
@@ -226,19 +227,6 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
         log_decrement,
         damping_ratio_log_decrement: zeta_ld,
     })
-}
-
-/// Least-squares slope of y on x.
-fn slope(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let xm = x.iter().sum::<f64>() / n;
-    let ym = y.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (a, b) in x.iter().zip(y) {
-        sxy += (a - xm) * (b - ym);
-        sxx += (a - xm) * (a - xm);
-    }
-    sxy / sxx
 }
 
 /// With σ and ωd fixed the model is linear in B, C, D: solve that 3×3 problem for a start.
@@ -380,7 +368,7 @@ fn log_decrement(t: &[f64], y: &[f64], d: f64, wd: f64, phase: f64, rms: f64) ->
         return None;
     }
     // ln|peak| falls by δ/2 per half cycle.
-    Some(-2.0 * slope(&ks, &lns))
+    Some(-2.0 * line_slope(&ks, &lns))
 }
 
 /// Tunnel flow and model reference geometry.

@@ -18,7 +18,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::COEFFICIENT_COLUMNS;
-use super::lsq::AffineFit;
+use super::lsq::{AffineFit, line_slope};
 use crate::error::{Error, Result};
 use crate::io::table::Table;
 
@@ -290,18 +290,6 @@ pub fn fit_coefficient(
         residual_limit,
         large_amplitude_slope_per_deg: large,
     })
-}
-
-fn line_slope(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let xm = x.iter().sum::<f64>() / n;
-    let ym = y.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (a, b) in x.iter().zip(y) {
-        sxy += (a - xm) * (b - ym);
-        sxx += (a - xm) * (a - xm);
-    }
-    sxy / sxx
 }
 
 #[cfg(test)]
