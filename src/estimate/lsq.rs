@@ -150,6 +150,19 @@ impl<const K: usize> AffineFit<K> {
     }
 }
 
+/// Least-squares slope of `y` on `x` (a straight-line fit's slope).
+pub(crate) fn line_slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let xm = x.iter().sum::<f64>() / n;
+    let ym = y.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - xm) * (b - ym);
+        sxx += (a - xm) * (a - xm);
+    }
+    sxy / sxx
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,17 +211,4 @@ mod tests {
         assert!(e.to_string().contains("constant"), "{e}");
         assert!(AffineFit::<2>::fit(3, |i| [i as f64, 1.0], |i| i as f64).is_err());
     }
-}
-
-/// Least-squares slope of `y` on `x` (a straight-line fit's slope).
-pub(crate) fn line_slope(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let xm = x.iter().sum::<f64>() / n;
-    let ym = y.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (a, b) in x.iter().zip(y) {
-        sxy += (a - xm) * (b - ym);
-        sxx += (a - xm) * (a - xm);
-    }
-    sxy / sxx
 }
