@@ -10,6 +10,8 @@
 //! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice (AVL files via [`io::avl`]) |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
+//! | [`flying_qualities`] | MIL-F-8785C levels from the modes |
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
@@ -24,8 +26,10 @@ pub mod atmosphere;
 pub mod dynamics;
 pub mod error;
 pub mod estimate;
+pub mod flying_qualities;
 pub mod geometry;
 pub mod io;
+pub mod linear;
 pub mod report;
 pub mod scenario;
 pub mod sweep;

@@ -3,10 +3,13 @@
 
 use clap::{Parser, Subcommand};
 
+mod bode;
 mod conventions;
 mod derivatives;
+mod dutch_roll;
 mod fit;
 mod list;
+mod modes;
 mod simulate;
 mod sweep;
 mod trim;
@@ -33,6 +36,12 @@ enum Command {
     Conventions,
     /// Stability and control derivatives of a geometry (AVL file, TOML or built-in) by the vortex lattice.
     Derivatives(derivatives::DerivativesArgs),
+    /// Trim, linearize and name the eigenmodes; MIL-F-8785C flying-qualities levels.
+    Modes(modes::ModesArgs),
+    /// Transfer function and Bode response from one input to one output.
+    Bode(bode::BodeArgs),
+    /// 2-DOF Dutch-roll response to crosswind and lateral gusts.
+    DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
 }
@@ -46,6 +55,9 @@ fn main() {
         Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
         Command::Derivatives(args) => derivatives::run(args),
+        Command::Modes(args) => modes::run(args),
+        Command::Bode(args) => bode::run(args),
+        Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
     };
     if let Err(err) = outcome {
