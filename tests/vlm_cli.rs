@@ -106,12 +106,24 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     let cl = v["totals"]["CL"].as_f64().unwrap();
     assert!((a.aero.CL0 + a.aero.CL_alpha * 2f64.to_radians() - cl).abs() < 1e-12);
     assert!(a.aero.oswald.is_some() && a.aero.aspect_ratio.is_some());
-    // Geometry → derivatives → flight dynamics in one pipeline: the file trims.
+    // Geometry → derivatives → flight dynamics in one pipeline: the file trims and its modes
+    // come out (a conventional UAV: short period and Dutch roll are found).
     let out = dynstab().arg("trim").arg(&file).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    let out = dynstab().arg("modes").arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("short_period") && text.contains("dutch_roll"),
+        "{text}"
     );
 }
 
