@@ -369,15 +369,29 @@ impl Lattice {
                 let b = le1 + aft() * (xq * c1);
                 let cp = lem + aft() * (xc * cm);
                 // Camber slope interpolated between the sections (as AVL), applied as a
-                // leading-edge-down rotation by atan(dz/dx).
+                // leading-edge-down rotation by atan(dz/dx) of the local camber-line direction.
                 let slope = s0.camber.slope(xc) * (1.0 - um) + s1.camber.slope(xc) * um;
                 let angle = incidence - slope.atan();
-                let normal = rotate(&n0, &axis, angle);
+                // The (thin) surface contains both the rotated camber-line direction and the
+                // bound leg, so its normal is their cross product (AVL's construction). Rotating
+                // the unswept strip normal n0 instead ignores the bound leg's sweep: on a swept
+                // or tapered cambered/twisted strip that normal is not perpendicular to the bound
+                // leg and tilts sideways, which changed Cl_beta by 4–12 % against AVL.
+                let camber_dir = rotate(&aft(), &axis, angle);
+                let normal = match camber_dir.cross(&(b - a)).try_normalize(0.0) {
+                    Some(n) => n,
+                    None => rotate(&n0, &axis, angle),
+                };
                 let area = 0.5 * (c0 + c1) * (x1 - x0) * axis_len;
                 let mut controls = Vec::new();
                 for &(idx, xh, gain, hinge) in &active {
-                    if xc > xh {
-                        let rotation = hinge * gain;
+                    // Fraction of the panel's chord behind the hinge line (AVL weights the panel
+                    // the hinge crosses the same way), so that control derivatives vary
+                    // continuously with the hinge position instead of jumping when the hinge
+                    // passes a control point.
+                    let behind = ((x1 - xh) / (x1 - x0)).clamp(0.0, 1.0);
+                    if behind > 0.0 {
+                        let rotation = hinge * (gain * behind);
                         controls.push(ControlEffect {
                             control: idx,
                             d_normal: rotation.cross(&normal),
