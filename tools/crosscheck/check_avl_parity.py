@@ -92,11 +92,21 @@ def import_optvl():
     /tmp: the temp folder must therefore be /tmp, /tmp must not be on sys.path (else the copy's
     name is "found" and refused), and a dangling /tmp/optvl.libs link left by a removed install
     must go (OptVL only creates the link when it does not exist)."""
+    import importlib.util
+
     tempfile.tempdir = "/tmp"
     sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != "/tmp"]
+    spec = importlib.util.find_spec("optvl")
+    if spec is None or not spec.submodule_search_locations:
+        raise SystemExit("optvl is not installed: pip install -r tools/crosscheck/requirements.txt")
+    libs = os.path.realpath(os.path.join(spec.submodule_search_locations[0], "..", "optvl.libs"))
     link = "/tmp/optvl.libs"
-    if os.path.islink(link) and not os.path.exists(link):
-        os.unlink(link)
+    # A link left by another (or a removed) OptVL install would load the wrong gfortran copy:
+    # point it at this install's libraries (atomically, via a temporary link and rename).
+    if os.path.islink(link) and os.path.realpath(link) != libs:
+        tmp_link = f"{link}.{os.getpid()}"
+        os.symlink(libs, tmp_link)
+        os.replace(tmp_link, link)
     import optvl  # noqa: E402  (after the path fix above)
 
     return optvl
