@@ -236,13 +236,14 @@ def dyn_key(name):
 # ---------------------------------------------------------------------------------------------
 
 
-def run_avl(optvl, path, alpha, beta):
+def run_avl(optvl, path, alpha, beta, core=False):
     s = optvl.OVLSolver(geo_file=str(path))
     assert s.get_avl_fort_arr("CASE_L", "LNASA_SA") and s.get_avl_fort_arr("CASE_L", "LSA_RATES"), (
         "OptVL stability-axis convention flags changed; the sign mapping must be re-derived"
     )
-    s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
-    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
+    if not core:
+        s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
+        s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
     # CDp (file header) is applied by AVL as a drag along the free stream, which has a side-force
     # component in sideslip (-CDp sin(beta)); dynstab reports CDp separately: remove it here.
     s.set_parameter("CD0", 0.0)
@@ -308,6 +309,10 @@ def main():
         return 2
     binary = os.path.abspath(sys.argv[1])
     verbose = "--verbose" in sys.argv
+    # --as-is: the example files unchanged and AVL's default vortex core, to show how far the
+    # remaining modelling differences (spacing laws, strip allocation, incidence interpolation,
+    # core) move the numbers. Informational: never fails.
+    as_is = "--as-is" in sys.argv
     optvl = import_optvl()
     t0 = time.perf_counter()
     worst = {}  # name -> (rel error, case, dyn, avl)
@@ -317,10 +322,10 @@ def main():
         for ex in EXAMPLES:
             src = (REPO / "examples" / f"{ex}.avl").read_text()
             path = pathlib.Path(tmp) / f"{ex}-canonical.avl"
-            path.write_text(canonical(src))
+            path.write_text(src if as_is else canonical(src))
             signs = control_signs(src)
             for alpha, beta in CONDITIONS:
-                avl = run_avl(optvl, path, alpha, beta)
+                avl = run_avl(optvl, path, alpha, beta, core=as_is)
                 dyn = run_dynstab(binary, path, alpha, beta)
                 case = f"{ex} a={alpha:g} b={beta:g}"
                 if avl["nvor"] != dyn["vortices"]:
@@ -349,6 +354,9 @@ def main():
     for name, (err, case, d, a) in worst.items():
         print(f"{name:20s} {err:14.2e}  {case:28s} {d:14.7g} {a:14.7g}")
     print(f"time {time.perf_counter() - t0:.1f} s")
+    if as_is:
+        print(f"--as-is: files unchanged, AVL's default vortex core; {len(failures)} quantities beyond the tolerance (informational)")
+        return 0
     if failures:
         print("DISAGREEMENT:")
         for f in failures:
