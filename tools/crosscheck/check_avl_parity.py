@@ -2,7 +2,8 @@
 """AVL parity: `dynstab derivatives` against AVL itself (OptVL, the AVL Fortran solver as a
 Python extension, `pip install optvl`), on the same .avl files and the same lattice.
 
-Usage: check_avl_parity.py PATH_TO_DYNSTAB [--verbose]. Exit status 1 on any disagreement.
+Usage: check_avl_parity.py PATH_TO_DYNSTAB [--verbose] [--as-is]. Exit status 1 on any
+disagreement (--as-is: the files unchanged and AVL's default core, a report that never fails).
 
 What is compared
 ----------------
@@ -24,12 +25,11 @@ that both programs turn into the identical horseshoe lattice (written to a tempo
     interpolation cannot differ.
 
 AVL is run with its vortex core switched off (VRCOREC = VRCOREW = 0; AVL's defaults, 0 and 2,
-give every horseshoe a finite core about twice the strip width, which changes Cm_alpha by ~1 %
-on these lattices; dynstab uses the exact singular Biot-Savart kernel). With that, the two
-programs solve the same discrete problem, so agreement is expected to rounding plus AVL's
-single formulation details; the tolerances below (relative to the largest |value| of that
-derivative family, see TOL) are set well above the observed differences and far below any
-modelling change (a one-strip change of lattice moves CL_alpha by ~1e-3).
+give every horseshoe a finite core scaled by the strip width, which changes Cm_alpha by 1 % on
+the canonical uav and 8 % on the uav as written; dynstab uses the exact singular Biot-Savart
+kernel) and with CDp = 0 (see the mapping). With that, the two programs solve the same discrete
+problem and agree to 1e-8..1e-6 (the tolerance TOL below is per quantity, relative to that
+quantity's largest |AVL value| over all cases).
 
 Sign and axis mapping AVL (OptVL 2.x, AVL 3.4x) -> dynstab (each checked on these files):
 
@@ -38,8 +38,9 @@ Sign and axis mapping AVL (OptVL 2.x, AVL 3.4x) -> dynstab (each checked on thes
     like dynstab's stability-axis p, q, r (OptVL flags LSA_RATES = LNASA_SA = True, asserted
     below: "NASA" stability axes X forward, Z down). No sign change.
   * Stability-axis moments: AVL's Cl', Cm, Cn' (NASA stability axes) = dynstab's stability-axis
-    Cl, Cm, Cn. No sign change. CL, CY: same. (Classic AVL's *geometry-axis* listing, X aft,
-    Z up, flips Cl, Cn, p, r; OptVL's body-axis outputs CXBAX...CNBAX, C*TOT_U_BA are already
+    Cl, Cm, Cn. No sign change, except that AVL's alpha-derivatives of Cl', Cn' include the
+    turning of the stability axes with alpha (+Cn', -Cl'), dynstab's are at fixed axes.
+    CL, CY: same. (Classic AVL's *geometry-axis* listing, X aft, Z up, flips Cl, Cn, p, r; OptVL's body-axis outputs CXBAX...CNBAX, C*TOT_U_BA are already
     in standard body axes X forward, Y right, Z down: CZ = -CL at beta = 0, dCl/dp < 0.)
   * Body-axis rate derivatives: AVL's d()/dp, d()/dr (C*TOT_U_BA index 3, 5) are per unit
     pb/2V, rb/2V in body axes -> dynstab body_axes *_p, *_r directly.
@@ -53,8 +54,10 @@ Sign and axis mapping AVL (OptVL 2.x, AVL 3.4x) -> dynstab (each checked on thes
     (AVL axes (X, Y, Z) -> body (-X, Y, -Z)), independently of dynstab's own rule; e.g. the
     uav's fin listed bottom to top with hinge (0,0,0) has its hinge along +Z (up) = body -z,
     so s = -1 for its rudder. A duplicated surface's image follows SgnDup in both programs.
-  * AVL also adds CDp (file header) to CD; dynstab's CDi excludes it (CD derivatives are not
-    compared: AVL's come from the near-field drag, dynstab's from the Trefftz plane).
+  * AVL also adds CDp (file header) to CD, as a drag along the free stream, so in sideslip it
+    adds -CDp sin(beta) to CY; dynstab reports CDp separately: CDp is set to 0 in AVL here.
+    CD derivatives are not compared (AVL's come from its near-field drag, dynstab's from the
+    Trefftz plane).
 """
 import json
 import math
