@@ -15,6 +15,7 @@
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
+//! | [`io`] | file formats: numeric CSV tables, trajectory CSV, AVL `.avl`/`.mass` |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is

@@ -27,7 +27,7 @@ pub fn rk4_step<const N: usize>(
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 
-/// Error-control settings of [`dopri5`].
+/// Error-control settings of [`Dopri5`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerance {
     /// Relative tolerance per component.

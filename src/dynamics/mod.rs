@@ -2,7 +2,7 @@
 //!
 //! The pipeline is split as JSBSim splits it: the aerodynamic model ([`crate::aero`]) gives
 //! coefficients, [`rigid_body`] turns them into accelerations, [`equations`] adds the attitude
-//! and position kinematics, [`integrate`] advances the state, [`simulate`] drives a run with
+//! and position kinematics, [`integrate`] advances the state, [`mod@simulate`] drives a run with
 //! [`inputs`] and [`wind`], and [`classify`] judges a response.
 
 pub mod classify;
