@@ -61,6 +61,8 @@ impl Scenario {
 
     /// Runs the scenario's inputs, wind and options on another aircraft (parameter sweeps).
     pub fn run_aircraft(&self, ac: &Aircraft) -> Result<RunResult> {
+        // Options first: the limit check below samples the inputs at dt.
+        self.options.validate()?;
         let needs_trim = self.start_from_trim || matches!(ac.propulsion.thrust, Thrust::Trim);
         let trimmed = if needs_trim {
             Some(trim(ac, &TrimTarget::level(ac))?)

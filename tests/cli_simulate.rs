@@ -178,6 +178,20 @@ fn bad_inputs_give_clear_messages() {
 
     let msg = stderr_of(&["simulate", "navion", "--duration", "1.005", "--dt", "0.01"]);
     assert!(msg.contains("whole number of dt"), "{msg}");
+    // dt and duration are checked before anything samples the inputs at dt.
+    let msg = stderr_of(&[
+        "simulate",
+        "navion",
+        "--dt",
+        "0",
+        "--input",
+        "elevator:step:1",
+    ]);
+    assert!(msg.contains("dt must be positive"), "{msg}");
+    let msg = stderr_of(&["simulate", "navion", "--duration", "-1"]);
+    assert!(msg.contains("duration must be positive"), "{msg}");
+    let msg = stderr_of(&["simulate", "navion", "--duration", "1e9"]);
+    assert!(msg.contains("too many"), "{msg}");
     let msg = stderr_of(&["simulate", "navion", "--dof", "sideways"]);
     assert!(msg.contains("unknown dof"), "{msg}");
     let msg = stderr_of(&["trim", "navion", "--speed", "8"]);

@@ -377,18 +377,23 @@ impl ControlSchedule {
     /// breakpoint; used to check the aircraft's deflection limits before a run.
     pub fn extremes(&self, duration: f64, dt: f64) -> [(f64, f64); 3] {
         let mut ext = [(f64::INFINITY, f64::NEG_INFINITY); 3];
-        let mut times: Vec<f64> = self.breakpoints();
-        let n = (duration / (0.25 * dt)).ceil() as usize;
-        times.extend((0..=n).map(|i| i as f64 * 0.25 * dt));
-        for &t in &times {
+        let mut visit = |t: f64| {
             if t > duration {
-                continue;
+                return;
             }
             let c = self.controls(t, t + 1e-9);
             for (k, v) in [c.elevator, c.aileron, c.rudder].into_iter().enumerate() {
                 ext[k].0 = ext[k].0.min(v);
                 ext[k].1 = ext[k].1.max(v);
             }
+        };
+        for t in self.breakpoints() {
+            visit(t);
+        }
+        // Sampled without collecting the times: long runs must not allocate here.
+        let n = (duration / (0.25 * dt)).ceil() as usize;
+        for i in 0..=n {
+            visit(i as f64 * 0.25 * dt);
         }
         ext
     }

@@ -58,6 +58,37 @@ pub struct SimulationOptions {
     pub attitude: Attitude,
 }
 
+impl SimulationOptions {
+    /// Checks dt and duration and returns the number of output steps.
+    pub fn validate(&self) -> Result<usize> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "dt must be positive, got {} s",
+                self.dt
+            )));
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "duration must be positive, got {} s",
+                self.duration
+            )));
+        }
+        let steps = (self.duration / self.dt).round();
+        if (steps * self.dt - self.duration).abs() > 1e-9 * self.duration {
+            return Err(Error::InvalidInput(format!(
+                "duration {} s is not a whole number of dt = {} s",
+                self.duration, self.dt
+            )));
+        }
+        if steps > 1e8 {
+            return Err(Error::InvalidInput(format!(
+                "{steps} output rows is too many (at most 1e8)"
+            )));
+        }
+        Ok(steps as usize)
+    }
+}
+
 impl Default for SimulationOptions {
     fn default() -> Self {
         SimulationOptions {
@@ -116,31 +147,7 @@ pub fn simulate<M: AeroModel>(
     options: &SimulationOptions,
 ) -> Result<Trajectory> {
     let opts = options;
-    if !(opts.dt.is_finite() && opts.dt > 0.0) {
-        return Err(Error::InvalidInput(format!(
-            "dt must be positive, got {} s",
-            opts.dt
-        )));
-    }
-    if !(opts.duration.is_finite() && opts.duration > 0.0) {
-        return Err(Error::InvalidInput(format!(
-            "duration must be positive, got {} s",
-            opts.duration
-        )));
-    }
-    let steps = (opts.duration / opts.dt).round();
-    if (steps * opts.dt - opts.duration).abs() > 1e-9 * opts.duration {
-        return Err(Error::InvalidInput(format!(
-            "duration {} s is not a whole number of dt = {} s",
-            opts.duration, opts.dt
-        )));
-    }
-    if steps > 1e8 {
-        return Err(Error::InvalidInput(format!(
-            "{steps} output rows is too many"
-        )));
-    }
-    let steps = steps as usize;
+    let steps = opts.validate()?;
     if opts.attitude == Attitude::Quaternion && opts.dof == DegreesOfFreedom::Lateral {
         return Err(Error::InvalidInput(
             "lateral-only runs hold θ fixed, which needs Euler attitude (use --attitude euler)"

@@ -32,16 +32,16 @@ pub struct RunArgs {
     #[arg(long = "wind", value_name = "SPEC", allow_hyphen_values = true)]
     pub winds: Vec<String>,
     /// End time, s [default: 20].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Output interval and RK4 step, s [default: 0.01].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// rk4 (fixed step) or dopri5 (adaptive) [default: rk4].
     #[arg(long)]
     pub integrator: Option<String>,
     /// Relative tolerance of dopri5 [default: 1e-8].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rtol: Option<f64>,
     /// full, longitudinal or lateral [default: full].
     #[arg(long)]
