@@ -252,17 +252,7 @@ impl<'a> ForcedRecord<'a> {
             }
         }
         if coefficients.is_empty() {
-            return Err(Error::parse(
-                &table.source,
-                Some(1),
-                None,
-                format!(
-                    "no coefficient column found; expected one or more of {} (case-sensitive), \
-                     the header has: {}",
-                    COEFFICIENT_COLUMNS.join(", "),
-                    table.names.join(", ")
-                ),
-            ));
+            return Err(super::no_coefficient_columns(table));
         }
         Ok(ForcedRecord {
             source: table.source.clone(),

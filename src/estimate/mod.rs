@@ -29,6 +29,21 @@ pub const COEFFICIENT_COLUMNS: [&str; 8] = ["CL", "CD", "CY", "Cl", "Cm", "Cn", 
 /// cannot be required; a 1 % wobble still leaves the quadrature and the numerical rate accurate.
 pub const UNIFORM_STEP_TOLERANCE: f64 = 0.01;
 
+/// The error for a table without any [`COEFFICIENT_COLUMNS`] column.
+pub(crate) fn no_coefficient_columns(table: &crate::io::table::Table) -> Error {
+    Error::parse(
+        &table.source,
+        Some(1),
+        None,
+        format!(
+            "no coefficient column found; expected one or more of {} (case-sensitive), the \
+             header has: {}",
+            COEFFICIENT_COLUMNS.join(", "),
+            table.names.join(", ")
+        ),
+    )
+}
+
 /// Checks that `t` is strictly increasing and uniformly sampled; returns the mean step (s).
 ///
 /// `source` and `column` name the file and the time column in error messages.

@@ -132,17 +132,7 @@ pub fn fit_static(
         }
     }
     if coefficients.is_empty() {
-        return Err(Error::parse(
-            &table.source,
-            Some(1),
-            None,
-            format!(
-                "no coefficient column found; expected one or more of {} (case-sensitive), the \
-                 header has: {}",
-                COEFFICIENT_COLUMNS.join(", "),
-                table.names.join(", ")
-            ),
-        ));
+        return Err(super::no_coefficient_columns(table));
     }
     let sign = match angle {
         SweepAngle::Beta => 1.0,
