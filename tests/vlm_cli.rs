@@ -99,11 +99,10 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     ] {
         let written = a.aero.get(key).unwrap();
         let printed = v["body_axes"][key].as_f64().unwrap();
-        // The file holds the printed shortest round-trip decimal (checked by eye: the same
-        // digits), but reading it back through the TOML parser is not always correctly rounded
-        // (1 ulp off for Cm_de = -1.9591359832970914 seen), so allow 4 ulp.
+        // Both sides are shortest round-trip decimals read by correctly rounded parsers (std for
+        // TOML; serde_json with `float_roundtrip`), so they must be bit-identical.
         assert!(
-            (written - printed).abs() <= 4.0 * f64::EPSILON * printed.abs(),
+            written == printed,
             "{key}: written {written} vs printed {printed}"
         );
     }
