@@ -147,40 +147,72 @@ impl Default for LinearDerivatives {
     }
 }
 
-/// Every `[aero]` key, in file order. Used for `--param` lookups and for writing files.
-pub const DERIVATIVE_NAMES: [&str; 31] = [
-    "CL0",
-    "CL_alpha",
-    "CL_alphadot",
-    "CL_q",
-    "CL_u",
-    "CL_de",
-    "CD0",
-    "CD_alpha",
-    "CD_u",
-    "CD_de",
-    "Cm0",
-    "Cm_alpha",
-    "Cm_alphadot",
-    "Cm_q",
-    "Cm_u",
-    "Cm_de",
-    "CY_beta",
-    "CY_p",
-    "CY_r",
-    "CY_da",
-    "CY_dr",
-    "Cl_beta",
-    "Cl_p",
-    "Cl_r",
-    "Cl_da",
-    "Cl_dr",
-    "Cn_beta",
-    "Cn_p",
-    "Cn_r",
-    "Cn_da",
-    "Cn_dr",
-];
+/// Lists the derivative fields once and derives from that list the key table and the
+/// by-name accessors, so the three can never disagree.
+macro_rules! derivative_fields {
+    ($($field:ident),* $(,)?) => {
+        /// Every `[aero]` derivative key, in file order (`oswald` and `aspect_ratio`, the polar's
+        /// parameters, are keys too but not derivatives).
+        pub const DERIVATIVE_NAMES: &[&str] = &[$(stringify!($field)),*];
+
+        impl LinearDerivatives {
+            /// Mutable access to a derivative by its `[aero]` key (also `oswald`,
+            /// `aspect_ratio`, which are created at 0 if absent).
+            pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+                match name {
+                    $(stringify!($field) => Some(&mut self.$field),)*
+                    "oswald" => Some(self.oswald.get_or_insert(0.0)),
+                    "aspect_ratio" => Some(self.aspect_ratio.get_or_insert(0.0)),
+                    _ => None,
+                }
+            }
+
+            /// A derivative by its `[aero]` key (also `oswald`, `aspect_ratio` if present).
+            pub fn get(&self, name: &str) -> Option<f64> {
+                match name {
+                    $(stringify!($field) => Some(self.$field),)*
+                    "oswald" => self.oswald,
+                    "aspect_ratio" => self.aspect_ratio,
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+derivative_fields!(
+    CL0,
+    CL_alpha,
+    CL_alphadot,
+    CL_q,
+    CL_u,
+    CL_de,
+    CD0,
+    CD_alpha,
+    CD_u,
+    CD_de,
+    Cm0,
+    Cm_alpha,
+    Cm_alphadot,
+    Cm_q,
+    Cm_u,
+    Cm_de,
+    CY_beta,
+    CY_p,
+    CY_r,
+    CY_da,
+    CY_dr,
+    Cl_beta,
+    Cl_p,
+    Cl_r,
+    Cl_da,
+    Cl_dr,
+    Cn_beta,
+    Cn_p,
+    Cn_r,
+    Cn_da,
+    Cn_dr,
+);
 
 impl LinearDerivatives {
     /// The drag model implied by the keys present: a polar when both `oswald` and
@@ -193,58 +225,6 @@ impl LinearDerivatives {
             },
             _ => DragModel::Linear,
         }
-    }
-
-    /// Mutable access to a derivative by its `[aero]` key (also `oswald`, `aspect_ratio`).
-    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "CL0" => &mut self.CL0,
-            "CL_alpha" => &mut self.CL_alpha,
-            "CL_alphadot" => &mut self.CL_alphadot,
-            "CL_q" => &mut self.CL_q,
-            "CL_u" => &mut self.CL_u,
-            "CL_de" => &mut self.CL_de,
-            "CD0" => &mut self.CD0,
-            "CD_alpha" => &mut self.CD_alpha,
-            "CD_u" => &mut self.CD_u,
-            "CD_de" => &mut self.CD_de,
-            "Cm0" => &mut self.Cm0,
-            "Cm_alpha" => &mut self.Cm_alpha,
-            "Cm_alphadot" => &mut self.Cm_alphadot,
-            "Cm_q" => &mut self.Cm_q,
-            "Cm_u" => &mut self.Cm_u,
-            "Cm_de" => &mut self.Cm_de,
-            "CY_beta" => &mut self.CY_beta,
-            "CY_p" => &mut self.CY_p,
-            "CY_r" => &mut self.CY_r,
-            "CY_da" => &mut self.CY_da,
-            "CY_dr" => &mut self.CY_dr,
-            "Cl_beta" => &mut self.Cl_beta,
-            "Cl_p" => &mut self.Cl_p,
-            "Cl_r" => &mut self.Cl_r,
-            "Cl_da" => &mut self.Cl_da,
-            "Cl_dr" => &mut self.Cl_dr,
-            "Cn_beta" => &mut self.Cn_beta,
-            "Cn_p" => &mut self.Cn_p,
-            "Cn_r" => &mut self.Cn_r,
-            "Cn_da" => &mut self.Cn_da,
-            "Cn_dr" => &mut self.Cn_dr,
-            "oswald" => self.oswald.get_or_insert(0.0),
-            "aspect_ratio" => self.aspect_ratio.get_or_insert(0.0),
-            _ => return None,
-        })
-    }
-
-    /// A derivative by its `[aero]` key.
-    pub fn get(&self, name: &str) -> Option<f64> {
-        let mut copy = *self;
-        if matches!(name, "oswald" | "aspect_ratio") {
-            return match name {
-                "oswald" => self.oswald,
-                _ => self.aspect_ratio,
-            };
-        }
-        copy.get_mut(name).map(|v| *v)
     }
 
     /// Quasi-steady lift coefficient (everything but the α̇ term).
@@ -305,5 +285,28 @@ impl AeroModel for LinearDerivatives {
                 ..Coefficients::default()
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_key_is_a_file_key_and_reachable_by_name() {
+        for (i, name) in DERIVATIVE_NAMES.iter().enumerate() {
+            let mut d = LinearDerivatives::default();
+            let value = 1.0 + i as f64;
+            *d.get_mut(name).unwrap() = value;
+            assert_eq!(d.get(name), Some(value));
+            // The accessor's name is the serialised key, so files and --param agree.
+            let text = toml::to_string(&d).unwrap();
+            assert!(
+                text.contains(&format!("{name} = {value:?}")),
+                "{name}: {text}"
+            );
+        }
+        assert_eq!(DERIVATIVE_NAMES.len(), 31);
+        assert!(LinearDerivatives::default().get("Cm_alfa").is_none());
     }
 }
