@@ -89,7 +89,7 @@ def main() -> int:
             if not ok:
                 failures.append(name)
 
-        # 3. Static sweep: 003-style yaw sweep with a break at 10 deg and balance noise.
+        # 3. Static sweep: V-tail-thesis-style yaw sweep with a break at 10 deg and balance noise.
         a = np.arange(-25, 26, 5.0)
         cn = np.where(np.abs(a) <= 10, -0.0015 * a,
                       np.sign(a) * (0.015 + 0.0003 * (np.abs(a) - 10)) * -1)

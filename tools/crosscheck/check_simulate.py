@@ -7,7 +7,7 @@ Aircraft Control and Simulation, eqs. 1.7-18 to 1.7-24) without reusing any dyns
 integrated with scipy's DOP853 at tight tolerance, piece by piece between control switches.
 
 Usage: check_simulate.py DYNSTAB_BINARY [--write-reference DIR]
-Compares `dynstab simulate seed2-fighter` under seed 002's 3-2-1-1 cases with the scipy solution:
+Compares `dynstab simulate seed2-fighter` under Khandey et al.'s 3-2-1-1 cases with the scipy solution:
 every state must agree to 1e-4 of its range over the run (dt = 0.01 s, RK4).
 """
 import csv

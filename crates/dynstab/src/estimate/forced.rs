@@ -1,0 +1,1093 @@
+//! Forced simple-harmonic oscillation (Bottigliero, Rossano & De Stefano 2025; Klein & Morelli, *Aircraft System
+//! Identification*, ch. 8 forced-oscillation analysis).
+//!
+//! The model is driven about one body axis, θ(t) = A sin(ωt + φ) (Bottigliero et al. 2025 Table 1), and every
+//! coefficient is modelled over whole cycles as
+//!
+//! ```text
+//! C(t) = C0 + a·angle(t) + b·rate(t)            (Bottigliero et al. 2025 eqs. 2–4)
+//! ```
+//!
+//! with `a` the in-phase and `b` the out-of-phase derivative (Bottigliero et al. 2025 Table 2 names them, e.g.
+//! Cm_theta and Cm_q + Cm_thetadot). Two estimators are computed and must agree on clean data:
+//!
+//! * least squares on the regressors `[1, angle, rate]` over the selected cycles, with standard
+//!   errors, R² and residual RMS;
+//! * the Fourier in-phase and quadrature integrals over whole cycles: with ψ = ω(t − t_start),
+//!   `a₁ = (2/L)∫C sin ψ dt`, `b₁ = (2/L)∫C cos ψ dt` (trapezoidal rule, L the window length),
+//!   so that `a = a₁/A` and `b = b₁/(A·Ω)` where Ω = ω for a dimensional rate and Ω = k for a
+//!   nondimensional one. When the motion comes from a column its own fundamental
+//!   `A sin(ψ + δ)` is measured over the same window and the coefficient's components are
+//!   rotated by δ.
+//!
+//! The residual's higher-harmonic content (harmonics 2–5 of C relative to the fundamental) is
+//! reported as a nonlinearity measure: for C = a·θ + c₃θ³ the third harmonic is c₃A³/4 while
+//! the fundamental's in-phase part is a + ¾c₃A² (the describing-function derivative).
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::lsq::AffineFit;
+use super::{AngleUnit, COEFFICIENT_COLUMNS, uniform_step};
+use crate::error::{Error, Result, require_positive};
+use crate::io::table::Table;
+
+/// Number of harmonics measured for the nonlinearity figure (fundamental included).
+pub const HARMONICS: usize = 5;
+
+/// Times closer than this fraction of the sampling step are the same instant (cycle ends that
+/// coincide with samples up to rounding).
+const TIME_EPS: f64 = 1e-3;
+
+/// The body axis the model oscillates about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// About y: θ, q; reference length the chord c.
+    Pitch,
+    /// About x: φ, p; reference length the span b.
+    Roll,
+    /// About z: ψ, r; reference length the span b.
+    Yaw,
+}
+
+impl Axis {
+    /// Lower-case name as on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Pitch => "pitch",
+            Axis::Roll => "roll",
+            Axis::Yaw => "yaw",
+        }
+    }
+
+    /// Name of the motion column (and of the angle in derivative names).
+    pub fn angle_name(self) -> &'static str {
+        match self {
+            Axis::Pitch => "theta",
+            Axis::Roll => "phi",
+            Axis::Yaw => "psi",
+        }
+    }
+
+    /// Name of the angular rate.
+    pub fn rate_name(self) -> &'static str {
+        match self {
+            Axis::Pitch => "q",
+            Axis::Roll => "p",
+            Axis::Yaw => "r",
+        }
+    }
+
+    /// Name of the reference length for the nondimensional rate.
+    pub fn length_name(self) -> &'static str {
+        match self {
+            Axis::Pitch => "chord c",
+            Axis::Roll | Axis::Yaw => "span b",
+        }
+    }
+
+    /// The in-phase derivative's name for coefficient `c` (Bottigliero et al. 2025 Table 2).
+    pub fn in_phase_name(self, c: &str) -> String {
+        format!("{c}_{}", self.angle_name())
+    }
+
+    /// The out-of-phase (combined damping) derivative's name for coefficient `c` (Bottigliero et al. 2025 Table 2).
+    pub fn out_of_phase_name(self, c: &str) -> String {
+        match self {
+            Axis::Pitch => format!("{c}_q+{c}_thetadot"),
+            Axis::Roll => format!("{c}_p+{c}_betadot*sin(alpha0)"),
+            Axis::Yaw => format!("{c}_r-{c}_betadot*cos(alpha0)"),
+        }
+    }
+}
+
+/// A motion prescribed by flags: θ = A sin(2πf t + φ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrescribedMotion {
+    /// Amplitude A, rad.
+    pub amplitude: f64,
+    /// Frequency f, Hz.
+    pub frequency_hz: f64,
+    /// Phase φ, rad.
+    pub phase: f64,
+}
+
+/// Where the angle and rate come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// A measured angle column (rad); the rate is its numerical derivative (fourth-order
+    /// central differences).
+    Column {
+        /// Column name, for messages.
+        name: String,
+        /// Angle samples, rad.
+        angle: Vec<f64>,
+    },
+    /// An analytic motion; the rate is its exact derivative.
+    Prescribed(PrescribedMotion),
+}
+
+/// Which complete cycles are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CycleSelection {
+    /// The last complete cycle only (Bottigliero et al.'s filtering of the start-up transient).
+    Last,
+    /// The last N complete cycles.
+    LastN(usize),
+    /// Every complete cycle.
+    All,
+}
+
+impl std::str::FromStr for CycleSelection {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "last" => Ok(CycleSelection::Last),
+            "all" => Ok(CycleSelection::All),
+            _ => match s.parse::<usize>() {
+                Ok(0) | Err(_) => Err(Error::InvalidInput(format!(
+                    "--cycles must be 'last', 'all' or a positive number of cycles, got '{s}'"
+                ))),
+                Ok(n) => Ok(CycleSelection::LastN(n)),
+            },
+        }
+    }
+}
+
+/// Speed and reference length for nondimensional rates and the reduced frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceFlow {
+    /// Free-stream speed V, m/s.
+    pub speed: f64,
+    /// Reference length (c for pitch, b for roll and yaw), m.
+    pub length: f64,
+}
+
+/// Options of a forced-oscillation fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedOptions {
+    /// Oscillation axis.
+    pub axis: Axis,
+    /// Mean angle of attack α0, rad, when known (names the derived Cl_beta, Cn_beta, ...).
+    pub alpha0: Option<f64>,
+    /// Cycles to fit.
+    pub cycles: CycleSelection,
+    /// Angle unit of the reported derivatives.
+    pub units: AngleUnit,
+    /// Speed and reference length, for k and (with radians) nondimensional rates.
+    pub reference: Option<ReferenceFlow>,
+    /// Frequency, Hz, when a motion column is used but the frequency is known exactly.
+    pub frequency_hz: Option<f64>,
+}
+
+/// A forced-oscillation record ready to fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedRecord<'a> {
+    /// File name for messages.
+    pub source: String,
+    /// Time, s, uniformly sampled.
+    pub t: &'a [f64],
+    /// The motion.
+    pub motion: Motion,
+    /// Coefficient columns (name, samples).
+    pub coefficients: Vec<(String, &'a [f64])>,
+    /// Columns present but neither time, motion nor a known coefficient.
+    pub ignored: Vec<String>,
+}
+
+impl<'a> ForcedRecord<'a> {
+    /// Picks the time column `t`, the motion column of `axis` (or the prescribed motion when the
+    /// column is absent) and every recognised coefficient column from `table`.
+    pub fn from_table(
+        table: &'a Table,
+        axis: Axis,
+        angles_in_degrees: bool,
+        prescribed: Option<PrescribedMotion>,
+    ) -> Result<Self> {
+        let t = table.require("t")?;
+        let angle_col = axis.angle_name();
+        let motion = match (table.column(angle_col), prescribed) {
+            (Some(a), _) => Motion::Column {
+                name: angle_col.to_string(),
+                angle: super::to_radians(a, angles_in_degrees),
+            },
+            (None, Some(p)) => Motion::Prescribed(p),
+            (None, None) => {
+                let others: Vec<&str> = ["theta", "phi", "psi"]
+                    .into_iter()
+                    .filter(|n| *n != angle_col && table.column(n).is_some())
+                    .collect();
+                let hint = if others.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " (the file has '{}': is --axis right?)",
+                        others.join("', '")
+                    )
+                };
+                return Err(Error::parse(
+                    &table.source,
+                    Some(1),
+                    Some(angle_col),
+                    format!(
+                        "no motion column '{angle_col}' for --axis {} and no --amplitude and \
+                         --frequency flags to prescribe it; the header has: {}{hint}",
+                        axis.name(),
+                        table.names.join(", ")
+                    ),
+                ));
+            }
+        };
+        let mut coefficients = Vec::new();
+        let mut ignored = Vec::new();
+        for (name, col) in table.names.iter().zip(&table.columns) {
+            if COEFFICIENT_COLUMNS.contains(&name.as_str()) {
+                coefficients.push((name.clone(), col.as_slice()));
+            } else if name != "t" && name != angle_col {
+                ignored.push(name.clone());
+            }
+        }
+        if coefficients.is_empty() {
+            return Err(super::no_coefficient_columns(table));
+        }
+        Ok(ForcedRecord {
+            source: table.source.clone(),
+            t,
+            motion,
+            coefficients,
+            ignored,
+        })
+    }
+}
+
+/// Units of the reported numbers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForcedUnits {
+    /// Unit of the angle regressor (`deg` or `rad`).
+    pub angle: String,
+    /// Unit of the rate regressor.
+    pub rate: String,
+    /// Unit of `in_phase`.
+    pub in_phase: String,
+    /// Unit of `out_of_phase`.
+    pub out_of_phase: String,
+}
+
+/// The Fourier estimate of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleEstimate {
+    /// 1-based index among the complete cycles of the record.
+    pub cycle: usize,
+    /// Cycle start, s.
+    pub t_start: f64,
+    /// Cycle end, s.
+    pub t_end: f64,
+    /// Cycle mean of the coefficient.
+    #[serde(rename = "C0")]
+    pub c0: f64,
+    /// In-phase derivative from this cycle alone.
+    pub in_phase: f64,
+    /// Out-of-phase derivative from this cycle alone.
+    pub out_of_phase: f64,
+    /// Whether the cycle is among those fitted.
+    pub used: bool,
+}
+
+/// A value derived with α0 (Cl_beta = Cl_phi / sin α0, Cn_beta = −Cn_psi / cos α0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DerivedValue {
+    /// The derivative, in the unit of `in_phase`.
+    pub value: f64,
+    /// Its standard error.
+    pub stderr: f64,
+}
+
+/// Everything estimated for one coefficient.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoefficientFit {
+    /// Least-squares C0 (the coefficient at zero angle and rate).
+    #[serde(rename = "C0")]
+    pub c0: f64,
+    /// Least-squares in-phase derivative.
+    pub in_phase: f64,
+    /// Least-squares out-of-phase derivative.
+    pub out_of_phase: f64,
+    /// Bottigliero et al. 2025 Table 2 name of the in-phase derivative.
+    pub in_phase_name: String,
+    /// Bottigliero et al. 2025 Table 2 name of the out-of-phase derivative.
+    pub out_of_phase_name: String,
+    /// Standard error of `in_phase`.
+    pub stderr_in_phase: f64,
+    /// Standard error of `out_of_phase`.
+    pub stderr_out_of_phase: f64,
+    /// R² of the least-squares fit.
+    pub r_squared: f64,
+    /// RMS of the least-squares residual, coefficient units.
+    pub residual_rms: f64,
+    /// Fourier in-phase derivative over the same cycles.
+    pub fourier_in_phase: f64,
+    /// Fourier out-of-phase derivative over the same cycles.
+    pub fourier_out_of_phase: f64,
+    /// Amplitudes of harmonics 1..=5 of the coefficient over the fitted cycles.
+    pub harmonic_amplitudes: Vec<f64>,
+    /// √(Σₙ₌₂..₅ hₙ²)/h₁: the higher-harmonic content, 0 for a linear response.
+    pub higher_harmonic_ratio: f64,
+    /// Derived with α0 (roll and yaw): `{C}_beta`.
+    pub derived: BTreeMap<String, DerivedValue>,
+    /// Fourier estimate of every complete cycle, to judge convergence.
+    pub per_cycle: Vec<CycleEstimate>,
+}
+
+/// Result of a forced-oscillation fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForcedFit {
+    /// Oscillation axis.
+    pub axis: Axis,
+    /// Mean angle of attack, deg, when given.
+    pub alpha0_deg: Option<f64>,
+    /// Oscillation frequency, Hz (given or measured from the motion column).
+    pub frequency_hz: f64,
+    /// Motion amplitude, deg (given or measured).
+    pub amplitude_deg: f64,
+    /// Reduced frequency k = ωl/2V, when the speed and length are known.
+    pub reduced_frequency: Option<f64>,
+    /// What k is based on.
+    pub reduced_frequency_length: Option<String>,
+    /// Number of complete cycles fitted.
+    pub cycles_used: usize,
+    /// Number of complete cycles in the record.
+    pub cycles_available: usize,
+    /// Where the motion came from.
+    pub motion: String,
+    /// Units of the derivatives.
+    pub units: ForcedUnits,
+    /// Per coefficient column, by name.
+    pub coefficients: BTreeMap<String, CoefficientFit>,
+    /// Warnings and remarks (ignored columns, omitted derived values).
+    pub notes: Vec<String>,
+    /// Start and end of the fitted window, s (for plots).
+    #[serde(skip)]
+    pub window: (f64, f64),
+    /// Ω such that out_of_phase = Q/(A·Ω): ω (rad/s) for a dimensional rate, k for a
+    /// nondimensional one (for plots).
+    #[serde(skip)]
+    pub rate_factor: f64,
+}
+
+/// The motion evaluated on the samples: angle (rad) and rate (rad/s).
+struct Kinematics {
+    angle: Vec<f64>,
+    rate: Vec<f64>,
+}
+
+/// Complete cycles: start times and the period.
+struct Cycles {
+    starts: Vec<f64>,
+    period: f64,
+}
+
+/// Fits a forced-oscillation record. See the module documentation for the method.
+pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<ForcedFit> {
+    let t = record.t;
+    let src = record.source.as_str();
+    if t.len() < 8 {
+        return Err(Error::Data(format!(
+            "{src}: {} samples is far too short for a forced-oscillation record",
+            t.len()
+        )));
+    }
+    let dt = uniform_step(t, src, "t")?;
+    let mut notes = Vec::new();
+    if !record.ignored.is_empty() {
+        notes.push(format!(
+            "columns ignored (not a coefficient name): {}",
+            record.ignored.join(", ")
+        ));
+    }
+    if let Some(a0) = opts.alpha0 {
+        crate::error::require_finite("alpha0", a0)?;
+    }
+    if let Some(r) = opts.reference {
+        require_positive("speed", r.speed)?;
+        require_positive("reference length", r.length)?;
+    }
+
+    // Motion, cycles and the motion's own fundamental (amplitude, phase lead δ) per window.
+    let (kin, cycles, motion_desc) = match &record.motion {
+        Motion::Prescribed(p) => {
+            require_positive("oscillation amplitude", p.amplitude).map_err(|_| {
+                Error::InvalidInput(format!(
+                    "the oscillation amplitude must be positive, got {} deg",
+                    p.amplitude.to_degrees()
+                ))
+            })?;
+            require_positive("oscillation frequency (Hz)", p.frequency_hz)?;
+            crate::error::require_finite("phase", p.phase)?;
+            let w = 2.0 * PI * p.frequency_hz;
+            let angle = t
+                .iter()
+                .map(|&ti| p.amplitude * (w * ti + p.phase).sin())
+                .collect();
+            let rate = t
+                .iter()
+                .map(|&ti| p.amplitude * w * (w * ti + p.phase).cos())
+                .collect();
+            // Cycle k starts where ωt + φ = 2πk.
+            let period = 1.0 / p.frequency_hz;
+            let first = ((w * t[0] + p.phase) / (2.0 * PI) - 1e-9).ceil();
+            let starts = cycle_starts(t, dt, (2.0 * PI * first - p.phase) / w, period);
+            (
+                Kinematics { angle, rate },
+                Cycles { starts, period },
+                format!(
+                    "prescribed {:.6} deg sin(2π·{:.6} Hz·t + {:.4} deg)",
+                    p.amplitude.to_degrees(),
+                    p.frequency_hz,
+                    p.phase.to_degrees()
+                ),
+            )
+        }
+        Motion::Column { name, angle } => {
+            let rate = derivative(angle, dt);
+            let cycles = column_cycles(src, name, t, dt, angle, opts.frequency_hz)?;
+            (
+                Kinematics {
+                    angle: angle.clone(),
+                    rate,
+                },
+                cycles,
+                format!("column '{name}', rate by 4th-order central differences"),
+            )
+        }
+    };
+    let period = cycles.period;
+    let n_avail = cycles.starts.len();
+    if n_avail == 0 {
+        return Err(Error::Data(format!(
+            "{src}: the record ({:.6} s to {:.6} s) is shorter than one complete cycle of period \
+             {period:.6} s",
+            t[0],
+            t[t.len() - 1]
+        )));
+    }
+    let n_used = match opts.cycles {
+        CycleSelection::Last => 1,
+        CycleSelection::All => n_avail,
+        CycleSelection::LastN(n) if n <= n_avail => n,
+        CycleSelection::LastN(n) => {
+            return Err(Error::Data(format!(
+                "{src}: --cycles {n} asked for, but the record holds only {n_avail} complete \
+                 cycle(s)"
+            )));
+        }
+    };
+    let first_used = n_avail - n_used;
+    let window = (
+        cycles.starts[first_used],
+        cycles.starts[n_avail - 1] + period,
+    );
+    let omega = 2.0 * PI / period;
+    let eps = TIME_EPS * dt;
+
+    // Output scaling of the regressors.
+    let angle_scale = 1.0 / opts.units.radians();
+    let k = opts.reference.map(|r| omega * r.length / (2.0 * r.speed));
+    let (rate_scale, rate_factor, rate_unit, out_unit): (f64, f64, String, String) =
+        match (opts.units, opts.reference) {
+            (AngleUnit::Rad, Some(r)) => {
+                let hat = match opts.axis {
+                    Axis::Pitch => "qc/2V",
+                    Axis::Roll => "pb/2V",
+                    Axis::Yaw => "rb/2V",
+                };
+                (
+                    r.length / (2.0 * r.speed),
+                    k.unwrap_or(omega),
+                    format!("rad ({hat})"),
+                    format!("1/rad of {hat} (nondimensional)"),
+                )
+            }
+            (u, r) => {
+                if r.is_some() {
+                    notes.push(
+                    "with --units deg the rate stays dimensional (deg/s); nondimensional rates \
+                     are per radian, use --units rad"
+                        .to_string(),
+                );
+                }
+                (
+                    angle_scale,
+                    omega,
+                    format!("{}/s", u.symbol()),
+                    format!("s/{}", u.symbol()),
+                )
+            }
+        };
+
+    let series: Vec<&[f64]> = record.coefficients.iter().map(|(_, c)| *c).collect();
+    let motion_is_column = matches!(record.motion, Motion::Column { .. });
+    let prescribed_amplitude = match record.motion {
+        Motion::Prescribed(p) => Some(p.amplitude),
+        Motion::Column { .. } => None,
+    };
+
+    // Fourier coefficients over a window of the angle (for a measured motion: its amplitude
+    // and phase lead δ) and of every coefficient, in one pass over the samples.
+    let mut all_series: Vec<&[f64]> = Vec::with_capacity(series.len() + 1);
+    if prescribed_amplitude.is_none() {
+        all_series.push(&kin.angle);
+    }
+    all_series.extend_from_slice(&series);
+    let window_fourier = |a: f64, b: f64| -> Result<(f64, f64, Vec<Fourier>)> {
+        let mut f = fourier(t, &all_series, a, b, omega, eps);
+        match prescribed_amplitude {
+            Some(amp) => Ok((amp, 0.0, f)),
+            None => {
+                let m = f.remove(0);
+                let amp = m.sin[0].hypot(m.cos[0]);
+                if amp <= 0.0 {
+                    return Err(Error::Data(format!("{src}: the motion has zero amplitude")));
+                }
+                Ok((amp, m.cos[0].atan2(m.sin[0]), f))
+            }
+        }
+    };
+    let (amp_w, delta_w, fw) = window_fourier(window.0, window.1)?;
+    let rotate = |sin1: f64, cos1: f64, amp: f64, delta: f64| -> (f64, f64) {
+        let i = sin1 * delta.cos() + cos1 * delta.sin();
+        let q = -sin1 * delta.sin() + cos1 * delta.cos();
+        (
+            i / (amp * angle_scale),
+            q / (amp * angle_scale * rate_factor),
+        )
+    };
+    // Per-cycle Fourier, cycles in parallel (they are independent).
+    let cycle_results: Vec<Result<(f64, f64, Vec<Fourier>)>> = cycles
+        .starts
+        .par_iter()
+        .map(|&start| window_fourier(start, start + period))
+        .collect();
+    let mut per_cycle: Vec<Vec<CycleEstimate>> = vec![Vec::with_capacity(n_avail); series.len()];
+    for (ci, (&start, res)) in cycles.starts.iter().zip(cycle_results).enumerate() {
+        let (amp, delta, fc) = res?;
+        for (j, f) in fc.iter().enumerate() {
+            let (ip, op) = rotate(f.sin[0], f.cos[0], amp, delta);
+            per_cycle[j].push(CycleEstimate {
+                cycle: ci + 1,
+                t_start: start,
+                t_end: start + period,
+                c0: f.mean,
+                in_phase: ip,
+                out_of_phase: op,
+                used: ci >= first_used,
+            });
+        }
+    }
+
+    // Least squares over the samples of the window, half-open [start, end).
+    let i0 = t.partition_point(|&x| x < window.0 - eps);
+    let i1 = t.partition_point(|&x| x < window.1 - eps);
+    let n = i1 - i0;
+    let angle_u = |i: usize| kin.angle[i0 + i] * angle_scale;
+    let rate_u = |i: usize| kin.rate[i0 + i] * rate_scale;
+
+    let mut coefficients = BTreeMap::new();
+    for (j, (name, col)) in record.coefficients.iter().enumerate() {
+        let ls =
+            AffineFit::<2>::fit(n, |i| [angle_u(i), rate_u(i)], |i| col[i0 + i]).map_err(|e| {
+                match e {
+                    Error::Numerical(_) => Error::Data(format!(
+                        "{src}: the motion has zero amplitude over the fitted cycles, so '{name}' \
+                     cannot be regressed on angle and rate"
+                    )),
+                    other => other,
+                }
+            })?;
+        let (fip, fop) = rotate(fw[j].sin[0], fw[j].cos[0], amp_w, delta_w);
+        let harmonic_amplitudes: Vec<f64> = (0..HARMONICS)
+            .map(|h| fw[j].sin[h].hypot(fw[j].cos[h]))
+            .collect();
+        let higher: f64 = harmonic_amplitudes[1..]
+            .iter()
+            .map(|h| h * h)
+            .sum::<f64>()
+            .sqrt();
+        // A coefficient that does not respond at all (constant column) has no harmonics: 0.
+        // Harmonics without a fundamental have no finite ratio (null in JSON).
+        // Amplitudes at rounding level (1e-12 of the coefficient's size) count as zero.
+        let tiny = 1e-12 * (fw[j].mean.abs() + harmonic_amplitudes.iter().sum::<f64>());
+        let higher_harmonic_ratio = if harmonic_amplitudes[0] > tiny {
+            higher / harmonic_amplitudes[0]
+        } else if higher <= tiny {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+        let mut derived = BTreeMap::new();
+        if let Some(a0) = opts.alpha0 {
+            let factor = match opts.axis {
+                // Cl_phi = Cl_beta sin α0 (roll about the body x axis at incidence α0).
+                Axis::Roll => Some(a0.sin()),
+                // Cn_psi = −Cn_beta cos α0 (yaw about the body z axis: β = −ψ cos α0).
+                Axis::Yaw => Some(-a0.cos()),
+                Axis::Pitch => None,
+            };
+            if let Some(f) = factor {
+                if f.abs() > 1e-3 {
+                    derived.insert(
+                        format!("{name}_beta"),
+                        DerivedValue {
+                            value: ls.slopes[0] / f,
+                            stderr: ls.stderr_slopes[0] / f.abs(),
+                        },
+                    );
+                } else {
+                    notes.push(format!(
+                        "{name}_beta not derived: the {} factor of alpha0 is {f:.2e}, too small",
+                        if opts.axis == Axis::Roll {
+                            "sin"
+                        } else {
+                            "cos"
+                        }
+                    ));
+                }
+            }
+        }
+        coefficients.insert(
+            name.clone(),
+            CoefficientFit {
+                c0: ls.intercept,
+                in_phase: ls.slopes[0],
+                out_of_phase: ls.slopes[1],
+                in_phase_name: opts.axis.in_phase_name(name),
+                out_of_phase_name: opts.axis.out_of_phase_name(name),
+                stderr_in_phase: ls.stderr_slopes[0],
+                stderr_out_of_phase: ls.stderr_slopes[1],
+                r_squared: ls.r_squared,
+                residual_rms: ls.residual_rms,
+                fourier_in_phase: fip,
+                fourier_out_of_phase: fop,
+                harmonic_amplitudes,
+                higher_harmonic_ratio,
+                derived,
+                per_cycle: std::mem::take(&mut per_cycle[j]),
+            },
+        );
+    }
+    if motion_is_column && opts.frequency_hz.is_none() {
+        notes.push(format!(
+            "frequency measured from the motion's upward crossings: {:.6} Hz",
+            1.0 / period
+        ));
+    }
+    Ok(ForcedFit {
+        axis: opts.axis,
+        alpha0_deg: opts.alpha0.map(f64::to_degrees),
+        frequency_hz: 1.0 / period,
+        amplitude_deg: amp_w.to_degrees(),
+        reduced_frequency: k,
+        reduced_frequency_length: opts.reference.map(|r| {
+            format!(
+                "k = omega*l/(2V) with l = {} = {} m, V = {} m/s",
+                opts.axis.length_name(),
+                r.length,
+                r.speed
+            )
+        }),
+        cycles_used: n_used,
+        cycles_available: n_avail,
+        motion: motion_desc,
+        units: ForcedUnits {
+            angle: opts.units.symbol().to_string(),
+            rate: rate_unit,
+            in_phase: format!("1/{}", opts.units.symbol()),
+            out_of_phase: out_unit,
+        },
+        coefficients,
+        notes,
+        window,
+        rate_factor,
+    })
+}
+
+/// Angle of the record's motion at every sample, rad (the column, or the prescribed sine).
+pub fn motion_angle(record: &ForcedRecord<'_>) -> Vec<f64> {
+    match &record.motion {
+        Motion::Column { angle, .. } => angle.clone(),
+        Motion::Prescribed(p) => {
+            let w = 2.0 * PI * p.frequency_hz;
+            record
+                .t
+                .iter()
+                .map(|&ti| p.amplitude * (w * ti + p.phase).sin())
+                .collect()
+        }
+    }
+}
+
+/// Hysteresis loops: each coefficient against the angle, the earlier cycles faint, the fitted
+/// cycles solid, and the fitted linear model's ellipse over one cycle.
+pub fn loops_figure(record: &ForcedRecord<'_>, fit: &ForcedFit) -> crate::report::figure::Figure {
+    use crate::report::figure::{Figure, Panel, Series, SeriesStyle};
+    let angle_scale = if fit.units.angle == "deg" {
+        180.0 / PI
+    } else {
+        1.0
+    };
+    let angle: Vec<f64> = motion_angle(record)
+        .iter()
+        .map(|a| a * angle_scale)
+        .collect();
+    let t = record.t;
+    let i0 = t.partition_point(|&x| x < fit.window.0);
+    let i1 = t.partition_point(|&x| x < fit.window.1);
+    // At most ~3000 points per series keeps a million-sample record's SVG small.
+    let pick = |a: usize, b: usize, s: &[f64]| -> Vec<f64> {
+        let stride = ((b - a) / 3000).max(1);
+        (a..b).step_by(stride).map(|i| s[i]).collect()
+    };
+    let amp = fit.amplitude_deg.to_radians() * angle_scale;
+    let mut panels = Vec::new();
+    for (name, col) in &record.coefficients {
+        let Some(c) = fit.coefficients.get(name) else {
+            continue;
+        };
+        let mut panel = Panel::new(
+            format!("{name}: {} / {}", c.in_phase_name, c.out_of_phase_name),
+            format!("{} ({})", record_angle_label(fit.axis), fit.units.angle),
+            name.clone(),
+        );
+        if i0 > 0 {
+            panel = panel.with(
+                Series::line("earlier cycles", pick(0, i0, &angle), pick(0, i0, col))
+                    .with_style(SeriesStyle::Faint),
+            );
+        }
+        panel = panel.with(Series::line(
+            format!("fitted cycles ({})", fit.cycles_used),
+            pick(i0, i1, &angle),
+            pick(i0, i1, col),
+        ));
+        let (mut ex, mut ey) = (Vec::new(), Vec::new());
+        for k in 0..=200 {
+            let psi = 2.0 * PI * k as f64 / 200.0;
+            let a = amp * psi.sin();
+            let r = amp * fit.rate_factor * psi.cos();
+            ex.push(a);
+            ey.push(c.c0 + c.in_phase * a + c.out_of_phase * r);
+        }
+        panel = panel.with(Series::line("linear fit", ex, ey));
+        panels.push(panel);
+    }
+    let columns = if panels.len() > 1 { 2 } else { 1 };
+    Figure::new(
+        format!(
+            "forced {} oscillation, {:.4} Hz, {:.3} deg",
+            fit.axis.name(),
+            fit.frequency_hz,
+            fit.amplitude_deg
+        ),
+        panels,
+        columns,
+    )
+}
+
+fn record_angle_label(axis: Axis) -> &'static str {
+    match axis {
+        Axis::Pitch => "θ",
+        Axis::Roll => "φ",
+        Axis::Yaw => "ψ",
+    }
+}
+
+/// Start times of the complete cycles `first + k·period` inside the record.
+fn cycle_starts(t: &[f64], dt: f64, first: f64, period: f64) -> Vec<f64> {
+    let eps = TIME_EPS * dt;
+    let t_end = t[t.len() - 1];
+    let mut starts = Vec::new();
+    let mut k = 0usize;
+    loop {
+        let s = first + k as f64 * period;
+        if s + period > t_end + eps {
+            break;
+        }
+        if s >= t[0] - eps {
+            starts.push(s);
+        }
+        k += 1;
+    }
+    starts
+}
+
+/// Cycles of a measured motion: upward crossings of its mid-level (with hysteresis against
+/// noise), a straight line through the crossing times gives the period and the phase origin.
+fn column_cycles(
+    src: &str,
+    name: &str,
+    t: &[f64],
+    dt: f64,
+    angle: &[f64],
+    frequency_hz: Option<f64>,
+) -> Result<Cycles> {
+    let (lo, hi) = angle
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let half = 0.5 * (hi - lo);
+    if half <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
+        return Err(Error::Data(format!(
+            "{src}: the motion column '{name}' is constant (zero amplitude)"
+        )));
+    }
+    let mid = 0.5 * (hi + lo);
+    let band = 0.25 * half;
+    let mut armed = false;
+    let mut crossings = Vec::new();
+    for i in 0..angle.len() {
+        if angle[i] < mid - band {
+            armed = true;
+        } else if armed && i > 0 && angle[i] >= mid {
+            let (a, b) = (angle[i - 1], angle[i]);
+            let f = if b > a { (mid - a) / (b - a) } else { 0.0 };
+            crossings.push(t[i - 1] + f * (t[i] - t[i - 1]));
+            armed = false;
+        }
+    }
+    let period = match frequency_hz {
+        Some(f) => 1.0 / require_positive("oscillation frequency (Hz)", f)?,
+        None => {
+            if crossings.len() < 2 {
+                return Err(Error::Data(format!(
+                    "{src}: the motion '{name}' completes fewer than one cycle (found {} upward \
+                     crossing(s) of its mid-level); a fit needs at least one complete cycle",
+                    crossings.len()
+                )));
+            }
+            line_slope(&crossings)
+        }
+    };
+    if crossings.is_empty() {
+        return Err(Error::Data(format!(
+            "{src}: the motion '{name}' never crosses its mid-level upward: not an oscillation"
+        )));
+    }
+    // Phase origin: least-squares intercept of t_c = t_ref + k·T.
+    let t_ref = crossings
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| c - k as f64 * period)
+        .sum::<f64>()
+        / crossings.len() as f64;
+    for (k, &c) in crossings.iter().enumerate() {
+        let dev = c - (t_ref + k as f64 * period);
+        if dev.abs() > 0.05 * period {
+            return Err(Error::Data(format!(
+                "{src}: the motion '{name}' is not periodic: crossing {} at {c:.6} s is off the \
+                 regular {period:.6} s spacing by {dev:.3e} s",
+                k + 1
+            )));
+        }
+    }
+    let back = ((t_ref - t[0] + TIME_EPS * dt) / period).floor();
+    Ok(Cycles {
+        starts: cycle_starts(t, dt, t_ref - back * period, period),
+        period,
+    })
+}
+
+/// Least-squares slope of `y_k` against k.
+fn line_slope(y: &[f64]) -> f64 {
+    let n = y.len() as f64;
+    let km = (n - 1.0) / 2.0;
+    let ym = y.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (k, v) in y.iter().enumerate() {
+        let dk = k as f64 - km;
+        sxy += dk * (v - ym);
+        sxx += dk * dk;
+    }
+    sxy / sxx
+}
+
+/// Numerical derivative on a uniform grid: fourth-order central differences inside, second
+/// order next to the ends (error ≈ (ωh)⁴/30 relative for a sinusoid).
+pub fn derivative(f: &[f64], h: f64) -> Vec<f64> {
+    let n = f.len();
+    let mut d = vec![0.0; n];
+    if n < 3 {
+        if n == 2 {
+            d[0] = (f[1] - f[0]) / h;
+            d[1] = d[0];
+        }
+        return d;
+    }
+    for i in 2..n.saturating_sub(2) {
+        d[i] = (f[i - 2] - 8.0 * f[i - 1] + 8.0 * f[i + 1] - f[i + 2]) / (12.0 * h);
+    }
+    d[0] = (-3.0 * f[0] + 4.0 * f[1] - f[2]) / (2.0 * h);
+    d[n - 1] = (3.0 * f[n - 1] - 4.0 * f[n - 2] + f[n - 3]) / (2.0 * h);
+    if n >= 4 {
+        d[1] = (f[2] - f[0]) / (2.0 * h);
+        d[n - 2] = (f[n - 1] - f[n - 3]) / (2.0 * h);
+    }
+    d
+}
+
+/// Fourier coefficients of one series over a window.
+#[derive(Debug, Clone, Copy)]
+struct Fourier {
+    mean: f64,
+    sin: [f64; HARMONICS],
+    cos: [f64; HARMONICS],
+}
+
+/// Fourier integrals over `[a, b]` (a whole number of periods) of each series, by the
+/// trapezoidal rule on the samples, the ends interpolated linearly when they fall between
+/// samples. Exact for trigonometric polynomials of degree < N when the window spans an integer
+/// number N of samples per period; O(h²) otherwise. ψ = ω(t − a).
+fn fourier(t: &[f64], series: &[&[f64]], a: f64, b: f64, omega: f64, eps: f64) -> Vec<Fourier> {
+    // A node is (time, sample index, interpolation weight toward the next sample).
+    let node = |x: f64| -> (f64, usize, f64) {
+        let j = t.partition_point(|&v| v < x - eps);
+        if j < t.len() && (t[j] - x).abs() <= eps {
+            (t[j], j, 0.0)
+        } else {
+            // Invariant: a and b lie inside [t0, t_end] (cycles are complete), so 1 ≤ j < n.
+            let j = j.clamp(1, t.len() - 1);
+            let w = (x - t[j - 1]) / (t[j] - t[j - 1]);
+            (x, j - 1, w)
+        }
+    };
+    let start = node(a);
+    let end = node(b);
+    let mut nodes = Vec::with_capacity(((b - a) / (t[1] - t[0])).max(0.0) as usize + 3);
+    nodes.push(start);
+    // Interior samples: strictly between the end nodes.
+    for (i, &ti) in t.iter().enumerate().skip(start.1 + 1) {
+        if ti >= end.0 - eps {
+            break;
+        }
+        nodes.push((ti, i, 0.0));
+    }
+    nodes.push(end);
+    let mut acc = vec![[0.0f64; 2 * HARMONICS + 1]; series.len()];
+    let last = nodes.len() - 1;
+    for (k, &(tk, i, w)) in nodes.iter().enumerate() {
+        // Trapezoid weight: half of each adjacent interval.
+        let left = if k > 0 { tk - nodes[k - 1].0 } else { 0.0 };
+        let right = if k < last { nodes[k + 1].0 - tk } else { 0.0 };
+        let weight = 0.5 * (left + right);
+        let basis = harmonics(omega * (tk - a));
+        for (s, acc_j) in series.iter().zip(acc.iter_mut()) {
+            let v = if w == 0.0 {
+                s[i]
+            } else {
+                s[i] * (1.0 - w) + s[i + 1] * w
+            };
+            let f = weight * v;
+            for (m, bm) in basis.iter().enumerate() {
+                acc_j[m] += f * bm;
+            }
+        }
+    }
+    let len = b - a;
+    acc.iter()
+        .map(|s| {
+            let mut f = Fourier {
+                mean: s[0] / len,
+                sin: [0.0; HARMONICS],
+                cos: [0.0; HARMONICS],
+            };
+            for h in 0..HARMONICS {
+                f.sin[h] = 2.0 * s[1 + 2 * h] / len;
+                f.cos[h] = 2.0 * s[2 + 2 * h] / len;
+            }
+            f
+        })
+        .collect()
+}
+
+/// `[1, sin ψ, cos ψ, sin 2ψ, cos 2ψ, ...]`, multiples by the angle-addition recurrence.
+fn harmonics(psi: f64) -> [f64; 2 * HARMONICS + 1] {
+    let (s1, c1) = psi.sin_cos();
+    let mut out = [0.0; 2 * HARMONICS + 1];
+    out[0] = 1.0;
+    let (mut s, mut co) = (s1, c1);
+    for h in 0..HARMONICS {
+        out[1 + 2 * h] = s;
+        out[2 + 2 * h] = co;
+        let ns = s * c1 + co * s1;
+        let nc = co * c1 - s * s1;
+        s = ns;
+        co = nc;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fourier_of_exact_harmonics_on_aligned_grid() {
+        // 100 samples per period, 2 periods: trapezoid is exact for harmonics below 100.
+        let t: Vec<f64> = (0..=400).map(|i| i as f64 * 0.01).collect();
+        let w = 2.0 * PI;
+        let s: Vec<f64> = t
+            .iter()
+            .map(|&x| 0.3 + 2.0 * (w * x).sin() - 0.5 * (w * x).cos() + 0.1 * (3.0 * w * x).sin())
+            .collect();
+        let f = fourier(&t, &[&s], 1.0, 3.0, w, 1e-8)[0];
+        assert!((f.mean - 0.3).abs() < 1e-13);
+        assert!((f.sin[0] - 2.0).abs() < 1e-13 && (f.cos[0] + 0.5).abs() < 1e-13);
+        assert!((f.sin[2] - 0.1).abs() < 1e-13 && f.sin[1].abs() < 1e-13);
+    }
+
+    #[test]
+    fn fourier_with_window_between_samples_is_second_order() {
+        // Window ends fall between samples: the error shrinks ~h² (factor ≈4 per halving).
+        let err = |h: f64| {
+            let t: Vec<f64> = (0..=(3.0 / h) as usize).map(|i| i as f64 * h).collect();
+            let w = 2.0 * PI / 0.977;
+            let s: Vec<f64> = t.iter().map(|&x| (w * x).sin()).collect();
+            let f = fourier(&t, &[&s], 0.123_456, 0.123_456 + 2.0 * 0.977, w, 1e-9 * h)[0];
+            let phase = w * 0.123_456;
+            // sin(ψ + wa) has in-phase cos(wa), quadrature sin(wa).
+            (f.sin[0] - phase.cos()).abs() + (f.cos[0] - phase.sin()).abs()
+        };
+        let (e1, e2) = (err(0.01), err(0.005));
+        assert!(e1 < 2e-4, "{e1}");
+        assert!(e2 < e1 / 2.5, "{e1} {e2}");
+    }
+
+    #[test]
+    fn fourth_order_derivative_of_sine() {
+        // (ωh)⁴/30 with ωh = 0.0628: relative error below 1e-6 in the interior.
+        let h = 0.01;
+        let f: Vec<f64> = (0..200).map(|i| (2.0 * PI * i as f64 * h).sin()).collect();
+        let d = derivative(&f, h);
+        for (i, di) in d.iter().enumerate().take(198).skip(2) {
+            let exact = 2.0 * PI * (2.0 * PI * i as f64 * h).cos();
+            assert!((di - exact).abs() < 1e-5 * 2.0 * PI, "{i}");
+        }
+    }
+
+    #[test]
+    fn cycle_selection_parses() {
+        assert_eq!(
+            "last".parse::<CycleSelection>().unwrap(),
+            CycleSelection::Last
+        );
+        assert_eq!(
+            "3".parse::<CycleSelection>().unwrap(),
+            CycleSelection::LastN(3)
+        );
+        assert!("0".parse::<CycleSelection>().is_err());
+        assert!("most".parse::<CycleSelection>().is_err());
+    }
+}

@@ -1,0 +1,122 @@
+//! Built-in example geometries, embedded from `examples/*.avl` so the binary carries them.
+
+use super::Geometry;
+use crate::Result;
+
+/// (name, AVL text) of every built-in geometry.
+const EXAMPLES: [(&str, &str); 5] = [
+    ("uav", include_str!("../../../../examples/uav.avl")),
+    (
+        "uav-vtail35",
+        include_str!("../../../../examples/uav-vtail35.avl"),
+    ),
+    (
+        "uav-vtail47",
+        include_str!("../../../../examples/uav-vtail47.avl"),
+    ),
+    (
+        "uav-vtail55",
+        include_str!("../../../../examples/uav-vtail55.avl"),
+    ),
+    ("transport", include_str!("../../../../examples/transport.avl")),
+];
+
+/// Names of the built-in geometries.
+pub const NAMES: [&str; 5] = [
+    "uav",
+    "uav-vtail35",
+    "uav-vtail47",
+    "uav-vtail55",
+    "transport",
+];
+
+/// The AVL text of a built-in geometry.
+pub fn text(name: &str) -> Option<&'static str> {
+    EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// A built-in geometry by name (`None` if there is none of that name).
+pub fn by_name(name: &str) -> Option<Result<Geometry>> {
+    text(name).map(|t| crate::io::avl::parse_avl(t, &format!("built-in geometry '{name}'"), None))
+}
+
+use super::{Camber, Reference, Section, Spacing, Surface};
+
+fn flat_section(le: [f64; 3], chord: f64, n_span: usize, spacing: Spacing) -> Section {
+    Section {
+        leading_edge: le,
+        chord,
+        incidence: 0.0,
+        camber: Camber::Flat,
+        controls: Vec::new(),
+        n_span: Some(n_span),
+        span_spacing: spacing,
+    }
+}
+
+/// A flat, untwisted wing of unit span with an elliptic chord distribution and a straight
+/// quarter-chord line (x = 0), mirrored about y = 0: the lifting-line reference case.
+/// The half span has `n_half` strips with edges at y = ½ sin θ, θ uniform (cosine spacing in
+/// y, dense at the tip); chords are elliptic at the edges (the tip edge gets 0.1 % of the root
+/// chord, since a chord must be positive), linear in between. Reference area is the exact
+/// elliptic area π b c₀/4, reference chord S/b.
+pub fn elliptic_wing(aspect_ratio: f64, n_half: usize, n_chord: usize) -> Geometry {
+    let b = 1.0;
+    let c0 = 4.0 * b / (std::f64::consts::PI * aspect_ratio);
+    let sections = (0..=n_half)
+        .map(|k| {
+            let th = k as f64 / n_half as f64 * std::f64::consts::FRAC_PI_2;
+            let y = 0.5 * b * th.sin();
+            let c = (c0 * th.cos()).max(1e-3 * c0);
+            flat_section([0.25 * c, y, 0.0], c, 1, Spacing::UNIFORM)
+        })
+        .collect();
+    let area = std::f64::consts::PI * b * c0 / 4.0;
+    one_surface("elliptic wing", area, b, sections, n_chord)
+}
+
+/// A flat rectangular wing of unit span, mirrored about y = 0, `n_half` cosine-spaced strips
+/// per half and `n_chord` cosine-spaced chordwise panels.
+pub fn rectangular_wing(aspect_ratio: f64, n_half: usize, n_chord: usize) -> Geometry {
+    let c = 1.0 / aspect_ratio;
+    let sections = vec![
+        flat_section([0.0, 0.0, 0.0], c, n_half, Spacing::COSINE),
+        flat_section([0.0, 0.5, 0.0], c, n_half, Spacing::COSINE),
+    ];
+    let mut g = one_surface("rectangular wing", c, 1.0, sections, n_chord);
+    g.reference.point = [-0.25 * c, 0.0, 0.0];
+    g
+}
+
+fn one_surface(
+    name: &str,
+    area: f64,
+    span: f64,
+    sections: Vec<Section>,
+    n_chord: usize,
+) -> Geometry {
+    Geometry {
+        name: name.into(),
+        mach: 0.0,
+        cd_profile: 0.0,
+        reference: Reference {
+            area,
+            chord: area / span,
+            span,
+            point: [0.0; 3],
+        },
+        surfaces: vec![Surface {
+            name: name.into(),
+            component: None,
+            n_chord,
+            chord_spacing: Spacing::UNIFORM,
+            n_span: None,
+            span_spacing: Spacing::COSINE,
+            sections,
+            mirror_y: Some(0.0),
+            no_wake: false,
+            no_load: false,
+        }],
+        notes: Vec::new(),
+    }
+}

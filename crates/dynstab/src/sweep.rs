@@ -1,0 +1,260 @@
+//! Derivative sensitivity (Khandey et al.'s "observations"): the same run repeated for several values
+//! of one derivative, in parallel, each response classified from its simulated history.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::aero::DERIVATIVE_NAMES;
+use crate::dynamics::Trajectory;
+use crate::dynamics::classify::{Classification, ResponseClass, classify};
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+
+/// Which derivative to vary and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// An `[aero]` key.
+    pub parameter: String,
+    /// Values to try.
+    pub values: Vec<f64>,
+}
+
+impl SweepSpec {
+    /// Parses `NAME=V1,V2,...` (a list) or `NAME=START:STOP:COUNT` (COUNT evenly spaced values).
+    pub fn parse(text: &str) -> Result<SweepSpec> {
+        let (name, rest) = text.split_once('=').ok_or_else(|| {
+            Error::InvalidInput(format!(
+                "--param '{text}': expected NAME=V1,V2,... or NAME=START:STOP:COUNT"
+            ))
+        })?;
+        let name = name.trim();
+        if !DERIVATIVE_NAMES.contains(&name) && name != "oswald" && name != "aspect_ratio" {
+            return Err(Error::InvalidInput(format!(
+                "--param: '{name}' is not an [aero] key (keys: {})",
+                DERIVATIVE_NAMES.join(", ")
+            )));
+        }
+        let number = |s: &str| -> Result<f64> {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    Error::InvalidInput(format!("--param '{text}': '{s}' is not a number"))
+                })
+        };
+        let values = if rest.contains(':') {
+            let parts: Vec<&str> = rest.split(':').collect();
+            if parts.len() != 3 {
+                return Err(Error::InvalidInput(format!(
+                    "--param '{text}': a range is START:STOP:COUNT"
+                )));
+            }
+            let (a, b) = (number(parts[0])?, number(parts[1])?);
+            let n: usize = parts[2].trim().parse().map_err(|_| {
+                Error::InvalidInput(format!("--param '{text}': COUNT must be a whole number"))
+            })?;
+            if n < 2 {
+                return Err(Error::InvalidInput(format!(
+                    "--param '{text}': COUNT must be ≥ 2"
+                )));
+            }
+            (0..n)
+                .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                .collect()
+        } else {
+            rest.split(',').map(number).collect::<Result<Vec<f64>>>()?
+        };
+        if values.is_empty() {
+            return Err(Error::InvalidInput(format!("--param '{text}': no values")));
+        }
+        Ok(SweepSpec {
+            parameter: name.to_string(),
+            values,
+        })
+    }
+}
+
+/// One run of a sweep.
+#[derive(Debug, Clone)]
+pub struct SweepRun {
+    /// The derivative's value.
+    pub value: f64,
+    /// The history, if the run completed.
+    pub trajectory: Option<Trajectory>,
+    /// The verdict (a diverged simulation is `Diverging`); `None` if the run could not start.
+    pub classification: Option<Classification>,
+    /// Why the run stopped or could not start, if it did.
+    pub message: Option<String>,
+}
+
+/// The row of a sweep table, for JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepRow {
+    /// The derivative's value.
+    pub value: f64,
+    /// `converging`, `neutral`, `oscillating`, `diverging`, or `failed`.
+    pub response: String,
+    /// The signal that decided the verdict.
+    pub deciding_signal: String,
+    /// Later/earlier peak-to-peak ratio.
+    pub growth_ratio: f64,
+    /// Peak |α|, rad.
+    pub peak_alpha_rad: f64,
+    /// Peak |β|, rad.
+    pub peak_beta_rad: f64,
+    /// Peak |p|, |q|, |r|, rad/s.
+    pub peak_rates_rad_s: [f64; 3],
+    /// Note (divergence time, error).
+    pub message: String,
+}
+
+impl SweepRun {
+    /// The table row.
+    pub fn row(&self) -> SweepRow {
+        let peak = |f: fn(&crate::dynamics::Sample) -> f64| {
+            self.trajectory.as_ref().map_or(f64::NAN, |t| {
+                t.samples.iter().fold(0.0f64, |m, s| m.max(f(s).abs()))
+            })
+        };
+        SweepRow {
+            value: self.value,
+            response: self
+                .classification
+                .as_ref()
+                .map_or("failed".into(), |c| c.class.name().to_string()),
+            deciding_signal: self
+                .classification
+                .as_ref()
+                .map_or(String::new(), |c| c.signal.clone()),
+            growth_ratio: self
+                .classification
+                .as_ref()
+                .map_or(f64::NAN, |c| c.growth_ratio),
+            peak_alpha_rad: peak(|s| s.air.alpha),
+            peak_beta_rad: peak(|s| s.air.beta),
+            peak_rates_rad_s: [
+                peak(|s| s.state.p),
+                peak(|s| s.state.q),
+                peak(|s| s.state.r),
+            ],
+            message: self.message.clone().unwrap_or_default(),
+        }
+    }
+}
+
+/// The signals a response is judged by.
+pub fn response_signals(t: &Trajectory) -> Vec<(&'static str, Vec<f64>)> {
+    vec![
+        ("u", t.series(|s| s.state.u)),
+        ("alpha", t.series(|s| s.air.alpha)),
+        ("beta", t.series(|s| s.air.beta)),
+        ("p", t.series(|s| s.state.p)),
+        ("q", t.series(|s| s.state.q)),
+        ("r", t.series(|s| s.state.r)),
+        ("phi", t.series(|s| s.state.phi)),
+        ("theta", t.series(|s| s.state.theta)),
+    ]
+}
+
+/// Largest |α| or |β| (deg) a response may reach before it counts as a departure: beyond it
+/// a linear derivative model no longer describes the aircraft, so the run has diverged from the
+/// flight condition the derivatives belong to, whatever the later history looks like.
+pub const DEPARTURE_ANGLE_DEG: f64 = 30.0;
+
+fn departure(t: &Trajectory) -> Option<(Classification, String)> {
+    let limit = DEPARTURE_ANGLE_DEG.to_radians();
+    for s in &t.samples {
+        for (name, v) in [("alpha", s.air.alpha), ("beta", s.air.beta)] {
+            if v.abs() > limit {
+                return Some((
+                    Classification {
+                        class: ResponseClass::Diverging,
+                        signal: name.into(),
+                        growth_ratio: f64::INFINITY,
+                    },
+                    format!(
+                        "departed: |{name}| passed {DEPARTURE_ANGLE_DEG}° at t = {:.2} s",
+                        s.t
+                    ),
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// Runs `scenario` once per value of `spec`, in parallel (rayon), and classifies each.
+pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>> {
+    let after = scenario.schedule.end_time();
+    scenario
+        .aircraft
+        .aero
+        .get(&spec.parameter)
+        .ok_or_else(|| Error::InvalidInput(format!("unknown parameter {}", spec.parameter)))?;
+    let runs = spec
+        .values
+        .par_iter()
+        .map(|&value| {
+            let mut ac = scenario.aircraft.clone();
+            // Invariant: SweepSpec::parse accepted only [aero] keys, which get_mut knows.
+            if let Some(slot) = ac.aero.get_mut(&spec.parameter) {
+                *slot = value;
+            }
+            if let Err(e) = ac.validate() {
+                return SweepRun {
+                    value,
+                    trajectory: None,
+                    classification: None,
+                    message: Some(e.to_string()),
+                };
+            }
+            match scenario.run_aircraft(&ac) {
+                Ok(result) => {
+                    let t = result.trajectory;
+                    if let Some(departure) = departure(&t) {
+                        return SweepRun {
+                            value,
+                            trajectory: Some(t),
+                            classification: Some(departure.0),
+                            message: Some(departure.1),
+                        };
+                    }
+                    let verdict = classify(&t.times(), &response_signals(&t), after);
+                    match verdict {
+                        Ok(c) => SweepRun {
+                            value,
+                            trajectory: Some(t),
+                            classification: Some(c),
+                            message: None,
+                        },
+                        Err(e) => SweepRun {
+                            value,
+                            trajectory: Some(t),
+                            classification: None,
+                            message: Some(e.to_string()),
+                        },
+                    }
+                }
+                // A run that blew up is the clearest divergence there is.
+                Err(Error::Numerical(m)) => SweepRun {
+                    value,
+                    trajectory: None,
+                    classification: Some(Classification {
+                        class: ResponseClass::Diverging,
+                        signal: "simulation".into(),
+                        growth_ratio: f64::INFINITY,
+                    }),
+                    message: Some(m),
+                },
+                Err(e) => SweepRun {
+                    value,
+                    trajectory: None,
+                    classification: None,
+                    message: Some(e.to_string()),
+                },
+            }
+        })
+        .collect();
+    Ok(runs)
+}
