@@ -14,14 +14,56 @@ use crate::aircraft::{AircraftClass, FlightPhase};
 use crate::linear::linearize::Linearization;
 use crate::linear::modes::{ModalAnalysis, Mode, ModeName};
 
+/// A flying-qualities level (MIL-F-8785C 1.5): 1 is best. Ordered from best to worst, so the
+/// level of a mode is the `max` over its criteria. Serialized and printed as its number (1–4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Level {
+    /// Level 1: clearly adequate for the mission flight phase.
+    One,
+    /// Level 2: adequate, with some increase in pilot workload or degradation in effectiveness.
+    Two,
+    /// Level 3: the airplane can be controlled safely, workload excessive or effectiveness
+    /// inadequate.
+    Three,
+    /// Worse than Level 3 (printed as 4).
+    BeyondThree,
+}
+
+impl Level {
+    /// Levels 1, 2, 3 in the order the spec's tables list their limits.
+    pub const TABLE_ORDER: [Level; 3] = [Level::One, Level::Two, Level::Three];
+
+    /// The level's number: 1, 2, 3, or 4 for "worse than Level 3".
+    pub fn number(self) -> u8 {
+        match self {
+            Level::One => 1,
+            Level::Two => 2,
+            Level::Three => 3,
+            Level::BeyondThree => 4,
+        }
+    }
+}
+
+impl std::fmt::Display for Level {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.number())
+    }
+}
+
+impl Serialize for Level {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_u8(self.number())
+    }
+}
+
 /// "Worse than Level 3".
-pub const BEYOND_LEVEL_3: u8 = 4;
+pub const BEYOND_LEVEL_3: Level = Level::BeyondThree;
 
 /// The bounds of one level of one criterion (inclusive; `None` = unbounded).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LevelLimit {
     /// Level 1, 2 or 3.
-    pub level: u8,
+    pub level: Level,
     /// Lower bound.
     pub min: Option<f64>,
     /// Upper bound.
@@ -36,7 +78,7 @@ pub struct Criterion {
     /// Its value (units in the name).
     pub value: f64,
     /// Level reached: the best level whose limits contain the value (4 = worse than 3).
-    pub level: u8,
+    pub level: Level,
     /// Limits for Levels 1–3.
     pub limits: Vec<LevelLimit>,
     /// The spec paragraph or table.
@@ -49,7 +91,7 @@ pub struct ModeQualities {
     /// Mode name.
     pub mode: String,
     /// Worst level over the criteria.
-    pub level: u8,
+    pub level: Level,
     /// The criteria.
     pub criteria: Vec<Criterion>,
     /// Remarks (e.g. adjustments applied).
@@ -68,7 +110,7 @@ pub struct FlyingQualities {
 }
 
 /// The best level whose inclusive bounds contain `value`; [`BEYOND_LEVEL_3`] otherwise.
-pub fn level_of(value: f64, limits: &[LevelLimit]) -> u8 {
+pub fn level_of(value: f64, limits: &[LevelLimit]) -> Level {
     for l in limits {
         let above = l.min.is_none_or(|m| value >= m);
         let below = l.max.is_none_or(|m| value <= m);
@@ -79,7 +121,7 @@ pub fn level_of(value: f64, limits: &[LevelLimit]) -> u8 {
     BEYOND_LEVEL_3
 }
 
-fn lim(level: u8, min: Option<f64>, max: Option<f64>) -> LevelLimit {
+fn lim(level: Level, min: Option<f64>, max: Option<f64>) -> LevelLimit {
     LevelLimit { level, min, max }
 }
 
@@ -102,14 +144,14 @@ fn light_or_agile(class: AircraftClass) -> bool {
 pub fn short_period_damping_limits(cat: FlightPhase) -> Vec<LevelLimit> {
     match cat {
         FlightPhase::A | FlightPhase::C => vec![
-            lim(1, Some(0.35), Some(1.30)),
-            lim(2, Some(0.25), Some(2.00)),
-            lim(3, Some(0.15), None),
+            lim(Level::One, Some(0.35), Some(1.30)),
+            lim(Level::Two, Some(0.25), Some(2.00)),
+            lim(Level::Three, Some(0.15), None),
         ],
         FlightPhase::B => vec![
-            lim(1, Some(0.30), Some(2.00)),
-            lim(2, Some(0.20), Some(2.00)),
-            lim(3, Some(0.15), None),
+            lim(Level::One, Some(0.30), Some(2.00)),
+            lim(Level::Two, Some(0.20), Some(2.00)),
+            lim(Level::Three, Some(0.15), None),
         ],
     }
 }
@@ -123,9 +165,9 @@ pub fn cap_limits(cat: FlightPhase) -> Vec<LevelLimit> {
         FlightPhase::C => ((0.16, 3.6), (0.096, 10.0)),
     };
     vec![
-        lim(1, Some(l1.0), Some(l1.1)),
-        lim(2, Some(l2.0), Some(l2.1)),
-        lim(3, None, None),
+        lim(Level::One, Some(l1.0), Some(l1.1)),
+        lim(Level::Two, Some(l2.0), Some(l2.1)),
+        lim(Level::Three, None, None),
     ]
 }
 
@@ -141,20 +183,20 @@ pub fn short_period_frequency_limits(
         FlightPhase::C => (0.7, 0.4),
     };
     Some(vec![
-        lim(1, Some(l1), None),
-        lim(2, Some(l2), None),
-        lim(3, None, None),
+        lim(Level::One, Some(l1), None),
+        lim(Level::Two, Some(l2), None),
+        lim(Level::Three, None, None),
     ])
 }
 
 /// 3.2.1.2: phugoid damping ratio (Levels 1, 2).
 pub fn phugoid_damping_limits() -> Vec<LevelLimit> {
-    vec![lim(1, Some(0.04), None), lim(2, Some(0.0), None)]
+    vec![lim(Level::One, Some(0.04), None), lim(Level::Two, Some(0.0), None)]
 }
 
 /// 3.2.1.2: Level 3 of an unstable phugoid: time to double ≥ 55 s.
 pub fn phugoid_time_to_double_limits() -> Vec<LevelLimit> {
-    vec![lim(3, Some(55.0), None)]
+    vec![lim(Level::Three, Some(55.0), None)]
 }
 
 /// Table VI: Dutch-roll minima (ζ, ζωn rad/s, ωn rad/s) for Levels 1, 2, 3.
@@ -192,8 +234,8 @@ pub fn spiral_time_to_double_min(class: AircraftClass, cat: FlightPhase) -> [f64
 /// 3.3.1.4: coupled roll-spiral minimum ζ_RS ω_RS, rad/s, for Levels 1, 2, 3.
 pub const ROLL_SPIRAL_MIN: [f64; 3] = [0.5, 0.3, 0.15];
 
-fn worst(criteria: &[Criterion]) -> u8 {
-    criteria.iter().map(|c| c.level).max().unwrap_or(1)
+fn worst(criteria: &[Criterion]) -> Level {
+    criteria.iter().map(|c| c.level).max().unwrap_or(Level::One)
 }
 
 fn short_period(m: &Mode, n_alpha: f64, class: AircraftClass, cat: FlightPhase) -> ModeQualities {
@@ -290,7 +332,7 @@ pub fn dutch_roll_qualities(
     let mut z_limits = Vec::new();
     let mut w_limits = Vec::new();
     for (k, row) in minima.iter().enumerate() {
-        let level = k as u8 + 1;
+        let level = Level::TABLE_ORDER[k];
         let zw_min = match (row[1], excess) {
             (Some(v), Some(x)) => Some(v + bump[k] * x),
             (None, Some(x)) => Some(bump[k] * x),
@@ -338,7 +380,7 @@ pub fn dutch_roll_qualities(
 pub fn roll_qualities(tau: Option<f64>, class: AircraftClass, cat: FlightPhase) -> ModeQualities {
     let max = roll_time_constant_max(class, cat);
     let limits: Vec<LevelLimit> = (0..3)
-        .map(|k| lim(k as u8 + 1, None, Some(max[k])))
+        .map(|k| lim(Level::TABLE_ORDER[k], None, Some(max[k])))
         .collect();
     match tau {
         Some(t) => {
@@ -372,7 +414,7 @@ pub fn spiral_qualities(
 ) -> ModeQualities {
     let min = spiral_time_to_double_min(class, cat);
     let limits: Vec<LevelLimit> = (0..3)
-        .map(|k| lim(k as u8 + 1, Some(min[k]), None))
+        .map(|k| lim(Level::TABLE_ORDER[k], Some(min[k]), None))
         .collect();
     match time_to_double {
         Some(t2) => {
@@ -391,7 +433,7 @@ pub fn spiral_qualities(
         }
         None => ModeQualities {
             mode: "spiral".into(),
-            level: 1,
+            level: Level::One,
             criteria: vec![],
             notes: vec!["stable spiral: meets every level".into()],
         },
@@ -401,7 +443,7 @@ pub fn spiral_qualities(
 /// Coupled roll-spiral level from ζ_RS ω_RS (rad/s).
 pub fn roll_spiral_qualities(zeta_omega: f64, cat: FlightPhase) -> ModeQualities {
     let limits: Vec<LevelLimit> = (0..3)
-        .map(|k| lim(k as u8 + 1, Some(ROLL_SPIRAL_MIN[k]), None))
+        .map(|k| lim(Level::TABLE_ORDER[k], Some(ROLL_SPIRAL_MIN[k]), None))
         .collect();
     let mut c = criterion(
         "damping_times_frequency_rad_s",
@@ -410,10 +452,10 @@ pub fn roll_spiral_qualities(zeta_omega: f64, cat: FlightPhase) -> ModeQualities
         "MIL-F-8785C 3.3.1.4",
     );
     let mut notes = Vec::new();
-    if cat == FlightPhase::A && c.level < 3 {
+    if cat == FlightPhase::A && c.level < Level::Three {
         // 3.3.1.4: a coupled roll-spiral oscillation is not permitted in Category A at
         // Levels 1 and 2.
-        c.level = 3;
+        c.level = Level::Three;
         notes.push(
             "coupled roll-spiral oscillation is not permitted in Category A (Levels 1–2)".into(),
         );
@@ -486,94 +528,94 @@ mod tests {
     #[test]
     fn short_period_damping_flips_exactly_at_table_iv_limits() {
         let a = short_period_damping_limits(A);
-        assert_eq!(level_of(0.35, &a), 1);
-        assert_eq!(level_of(below(0.35), &a), 2);
-        assert_eq!(level_of(1.30, &a), 1);
-        assert_eq!(level_of(above(1.30), &a), 2);
-        assert_eq!(level_of(0.25, &a), 2);
-        assert_eq!(level_of(below(0.25), &a), 3);
-        assert_eq!(level_of(2.0, &a), 2);
-        assert_eq!(level_of(above(2.0), &a), 3);
-        assert_eq!(level_of(0.15, &a), 3);
+        assert_eq!(level_of(0.35, &a), Level::One);
+        assert_eq!(level_of(below(0.35), &a), Level::Two);
+        assert_eq!(level_of(1.30, &a), Level::One);
+        assert_eq!(level_of(above(1.30), &a), Level::Two);
+        assert_eq!(level_of(0.25, &a), Level::Two);
+        assert_eq!(level_of(below(0.25), &a), Level::Three);
+        assert_eq!(level_of(2.0, &a), Level::Two);
+        assert_eq!(level_of(above(2.0), &a), Level::Three);
+        assert_eq!(level_of(0.15, &a), Level::Three);
         assert_eq!(level_of(below(0.15), &a), BEYOND_LEVEL_3);
         let b = short_period_damping_limits(B);
-        assert_eq!(level_of(0.30, &b), 1);
-        assert_eq!(level_of(below(0.30), &b), 2);
-        assert_eq!(level_of(below(0.20), &b), 3);
+        assert_eq!(level_of(0.30, &b), Level::One);
+        assert_eq!(level_of(below(0.30), &b), Level::Two);
+        assert_eq!(level_of(below(0.20), &b), Level::Three);
         assert_eq!(short_period_damping_limits(C), a);
     }
 
     #[test]
     fn cap_and_frequency_limits_flip_at_the_figure_values() {
         let a = cap_limits(A);
-        assert_eq!(level_of(0.28, &a), 1);
-        assert_eq!(level_of(below(0.28), &a), 2);
-        assert_eq!(level_of(3.6, &a), 1);
-        assert_eq!(level_of(above(3.6), &a), 2);
-        assert_eq!(level_of(above(10.0), &a), 3);
-        assert_eq!(level_of(below(0.16), &a), 3);
-        assert_eq!(level_of(below(0.085), &cap_limits(B)), 2);
-        assert_eq!(level_of(below(0.096), &cap_limits(C)), 3);
+        assert_eq!(level_of(0.28, &a), Level::One);
+        assert_eq!(level_of(below(0.28), &a), Level::Two);
+        assert_eq!(level_of(3.6, &a), Level::One);
+        assert_eq!(level_of(above(3.6), &a), Level::Two);
+        assert_eq!(level_of(above(10.0), &a), Level::Three);
+        assert_eq!(level_of(below(0.16), &a), Level::Three);
+        assert_eq!(level_of(below(0.085), &cap_limits(B)), Level::Two);
+        assert_eq!(level_of(below(0.096), &cap_limits(C)), Level::Three);
         let w = short_period_frequency_limits(I, C).unwrap();
-        assert_eq!(level_of(0.87, &w), 1);
-        assert_eq!(level_of(below(0.87), &w), 2);
+        assert_eq!(level_of(0.87, &w), Level::One);
+        assert_eq!(level_of(below(0.87), &w), Level::Two);
         let w3 = short_period_frequency_limits(III, C).unwrap();
-        assert_eq!(level_of(0.7, &w3), 1);
-        assert_eq!(level_of(below(0.4), &w3), 3);
+        assert_eq!(level_of(0.7, &w3), Level::One);
+        assert_eq!(level_of(below(0.4), &w3), Level::Three);
         assert!(short_period_frequency_limits(I, B).is_none());
     }
 
     #[test]
     fn phugoid_dutch_roll_roll_and_spiral_flip_at_their_limits() {
         let p = phugoid_damping_limits();
-        assert_eq!(level_of(0.04, &p), 1);
-        assert_eq!(level_of(below(0.04), &p), 2);
-        assert_eq!(level_of(0.0, &p), 2);
+        assert_eq!(level_of(0.04, &p), Level::One);
+        assert_eq!(level_of(below(0.04), &p), Level::Two);
+        assert_eq!(level_of(0.0, &p), Level::Two);
         assert_eq!(level_of(-1e-300, &p), BEYOND_LEVEL_3);
-        assert_eq!(level_of(55.0, &phugoid_time_to_double_limits()), 3);
-        assert_eq!(level_of(below(55.0), &phugoid_time_to_double_limits()), 4);
+        assert_eq!(level_of(55.0, &phugoid_time_to_double_limits()), Level::Three);
+        assert_eq!(level_of(below(55.0), &phugoid_time_to_double_limits()), Level::BeyondThree);
 
         // Dutch roll, Class I Cat A Level 1: ζ ≥ 0.19, ζωn ≥ 0.35, ωn ≥ 1.0 (no φ/β bump).
         let dr = |wn: f64, z: f64| dutch_roll_qualities(wn, z, None, I, A).level;
-        assert_eq!(dr(2.0, 0.19), 1);
-        assert_eq!(dr(2.0, below(0.19)), 2);
-        assert_eq!(dr(1.0, 0.35), 1); // ζωn = 0.35 exactly, ωn = 1.0 exactly
-        assert_eq!(dr(below(1.0), 0.4), 2);
-        assert_eq!(dr(5.0, 0.02), 2);
-        assert_eq!(dr(5.0, below(0.02)), 3);
-        assert_eq!(dr(0.4, 0.0), 3);
+        assert_eq!(dr(2.0, 0.19), Level::One);
+        assert_eq!(dr(2.0, below(0.19)), Level::Two);
+        assert_eq!(dr(1.0, 0.35), Level::One); // ζωn = 0.35 exactly, ωn = 1.0 exactly
+        assert_eq!(dr(below(1.0), 0.4), Level::Two);
+        assert_eq!(dr(5.0, 0.02), Level::Two);
+        assert_eq!(dr(5.0, below(0.02)), Level::Three);
+        assert_eq!(dr(0.4, 0.0), Level::Three);
         assert_eq!(dr(below(0.4), 0.5), BEYOND_LEVEL_3);
         // Class II-L/III Cat C: ζωn ≥ 0.10, ωn ≥ 0.4.
-        assert_eq!(dutch_roll_qualities(0.5, 0.2, None, III, C).level, 1);
-        assert_eq!(dutch_roll_qualities(0.5, below(0.2), None, III, C).level, 2);
+        assert_eq!(dutch_roll_qualities(0.5, 0.2, None, III, C).level, Level::One);
+        assert_eq!(dutch_roll_qualities(0.5, below(0.2), None, III, C).level, Level::Two);
         // Footnote: ωn²|φ/β| = 40 raises the Level-1 ζωn minimum by 0.014·20 = 0.28.
         let q = dutch_roll_qualities(2.0, 0.3, Some(10.0), I, A);
         assert!((q.criteria[1].limits[0].min.unwrap() - 0.63).abs() < 1e-12);
-        assert_eq!(q.criteria[1].level, 2); // ζωn = 0.6 < 0.63, ≥ 0.05 + 0.009·20
+        assert_eq!(q.criteria[1].level, Level::Two); // ζωn = 0.6 < 0.63, ≥ 0.05 + 0.009·20
 
         let roll = |t: f64| roll_qualities(Some(t), I, A).level;
-        assert_eq!(roll(1.0), 1);
-        assert_eq!(roll(above(1.0)), 2);
-        assert_eq!(roll(1.4), 2);
-        assert_eq!(roll(above(1.4)), 3);
-        assert_eq!(roll(10.0), 3);
+        assert_eq!(roll(1.0), Level::One);
+        assert_eq!(roll(above(1.0)), Level::Two);
+        assert_eq!(roll(1.4), Level::Two);
+        assert_eq!(roll(above(1.4)), Level::Three);
+        assert_eq!(roll(10.0), Level::Three);
         assert_eq!(roll(above(10.0)), BEYOND_LEVEL_3);
-        assert_eq!(roll_qualities(Some(above(1.4)), II, B).level, 2);
+        assert_eq!(roll_qualities(Some(above(1.4)), II, B).level, Level::Two);
         assert_eq!(roll_qualities(None, I, A).level, BEYOND_LEVEL_3);
 
         let spiral = |c, k, t: f64| spiral_qualities(Some(t), c, k).level;
-        assert_eq!(spiral(I, A, 12.0), 1);
-        assert_eq!(spiral(I, A, below(12.0)), 2);
-        assert_eq!(spiral(IV, B, below(20.0)), 2);
-        assert_eq!(spiral(II, A, below(20.0)), 2);
-        assert_eq!(spiral(I, C, 8.0), 2);
-        assert_eq!(spiral(I, C, below(8.0)), 3);
+        assert_eq!(spiral(I, A, 12.0), Level::One);
+        assert_eq!(spiral(I, A, below(12.0)), Level::Two);
+        assert_eq!(spiral(IV, B, below(20.0)), Level::Two);
+        assert_eq!(spiral(II, A, below(20.0)), Level::Two);
+        assert_eq!(spiral(I, C, 8.0), Level::Two);
+        assert_eq!(spiral(I, C, below(8.0)), Level::Three);
         assert_eq!(spiral(I, C, below(4.0)), BEYOND_LEVEL_3);
-        assert_eq!(spiral_qualities(None, I, A).level, 1);
+        assert_eq!(spiral_qualities(None, I, A).level, Level::One);
 
-        assert_eq!(roll_spiral_qualities(0.5, B).level, 1);
-        assert_eq!(roll_spiral_qualities(below(0.5), B).level, 2);
-        assert_eq!(roll_spiral_qualities(0.5, A).level, 3);
+        assert_eq!(roll_spiral_qualities(0.5, B).level, Level::One);
+        assert_eq!(roll_spiral_qualities(below(0.5), B).level, Level::Two);
+        assert_eq!(roll_spiral_qualities(0.5, A).level, Level::Three);
         assert_eq!(roll_spiral_qualities(below(0.15), C).level, BEYOND_LEVEL_3);
     }
 
@@ -583,7 +625,7 @@ mod tests {
         let lin = crate::linear::linearize(&ac, &crate::trim::TrimTarget::level(&ac)).unwrap();
         let modes = crate::linear::analyse(&lin).unwrap();
         let fq = assess(&lin, &modes, I, B);
-        assert!(fq.modes.iter().all(|m| m.level == 1), "{fq:?}");
+        assert!(fq.modes.iter().all(|m| m.level == Level::One), "{fq:?}");
         // CAP = ωn²/(n/α) with n/α = q̄ S CLα / W.
         let sp = &fq.modes[0];
         let wn = modes.modes[0].natural_frequency_rad_s.unwrap();
