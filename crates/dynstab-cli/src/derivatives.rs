@@ -232,21 +232,19 @@ fn tables(geometry: &Geometry, a: &Analysis) -> String {
         ("body axes", &a.body_axes),
     ] {
         writeln!(o, "\n{title}:").ok();
-        let vars: Vec<String> = table
-            .entries()
-            .iter()
-            .filter(|(n, _)| n.starts_with("CL_"))
-            .map(|(n, _)| n[3..].to_string())
-            .collect();
+        let vars = table.variables();
         write!(o, "{:>6}", "").ok();
         for v in &vars {
-            write!(o, "{v:>12}").ok();
+            write!(o, "{:>12}", v.name()).ok();
         }
         writeln!(o).ok();
-        for coef in vlm::table::COEFFICIENTS {
-            write!(o, "{coef:>6}").ok();
+        for coef in vlm::Coefficient::ALL {
+            write!(o, "{:>6}", coef.name()).ok();
             for v in &vars {
-                write!(o, "{:>12.5}", table.get(&format!("{coef}_{v}"))).ok();
+                // Every variable of `variables()` has a value for every coefficient.
+                if let Some(value) = table.derivative(coef, v) {
+                    write!(o, "{value:>12.5}").ok();
+                }
             }
             writeln!(o).ok();
         }

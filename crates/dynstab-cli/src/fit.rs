@@ -46,6 +46,15 @@ enum UnitArg {
     Rad,
 }
 
+impl From<UnitArg> for AngleUnit {
+    fn from(u: UnitArg) -> Self {
+        match u {
+            UnitArg::Deg => AngleUnit::Deg,
+            UnitArg::Rad => AngleUnit::Rad,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum SweepAngleArg {
     Beta,
@@ -197,7 +206,7 @@ fn run_forced(a: ForcedArgs) -> anyhow::Result<()> {
         ),
         _ => None,
     };
-    let record = ForcedRecord::from_table(&table, axis, a.angles == UnitArg::Deg, prescribed)?;
+    let record = ForcedRecord::from_table(&table, axis, a.angles.into(), prescribed)?;
     let length = match axis {
         Axis::Pitch => a.chord,
         Axis::Roll | Axis::Yaw => a.span,
@@ -220,10 +229,7 @@ fn run_forced(a: ForcedArgs) -> anyhow::Result<()> {
         axis,
         alpha0: a.alpha0.map(f64::to_radians),
         cycles: a.cycles.parse::<CycleSelection>()?,
-        units: match a.units {
-            UnitArg::Deg => AngleUnit::Deg,
-            UnitArg::Rad => AngleUnit::Rad,
-        },
+        units: a.units.into(),
         reference,
         frequency_hz: if has_column { a.frequency } else { None },
     };
@@ -314,15 +320,15 @@ fn run_forced(a: ForcedArgs) -> anyhow::Result<()> {
 }
 
 /// Reads a `t, psi` record and fits it.
-fn fit_record(path: &Path, degrees: bool) -> anyhow::Result<free::DampedFit> {
+fn fit_record(path: &Path, unit: AngleUnit) -> anyhow::Result<free::DampedFit> {
     let table = Table::read(path)?;
     let t = table.require("t")?;
-    let psi = to_radians(table.require("psi")?, degrees);
+    let psi = to_radians(table.require("psi")?, unit);
     Ok(free::fit_free_oscillation(&table.source, t, &psi)?)
 }
 
 fn run_free(a: FreeArgs) -> anyhow::Result<()> {
-    let degrees = a.angles == UnitArg::Deg;
+    let unit: AngleUnit = a.angles.into();
     let flow = match (a.speed, a.density, a.area, a.span) {
         (Some(speed), Some(density), Some(area), Some(span)) => Some(TunnelFlow {
             speed,
@@ -333,11 +339,11 @@ fn run_free(a: FreeArgs) -> anyhow::Result<()> {
         (None, None, None, None) => None,
         _ => bail!("--speed, --density, --area and --span go together (all four or none)"),
     };
-    let wind_off = fit_record(&a.wind_off, degrees)?;
-    let wind_on = fit_record(&a.wind_on, degrees)?;
+    let wind_off = fit_record(&a.wind_off, unit)?;
+    let wind_on = fit_record(&a.wind_on, unit)?;
     let pivot = match (&a.pivot2, a.pivot_offset, a.inertia2) {
         (Some(p), Some(offset), Some(inertia)) => Some(PivotShiftInput {
-            wind_on: fit_record(p, degrees)?,
+            wind_on: fit_record(p, unit)?,
             inertia,
             offset,
         }),
@@ -439,13 +445,7 @@ fn run_static(a: StaticArgs) -> anyhow::Result<()> {
         SweepAngleArg::Beta => SweepAngle::Beta,
         SweepAngleArg::Psi => SweepAngle::Psi,
     };
-    let fit = static_sweep::fit_static(
-        &table,
-        angle,
-        a.angles == UnitArg::Deg,
-        a.tolerance,
-        dynamic,
-    )?;
+    let fit = static_sweep::fit_static(&table, angle, a.angles.into(), a.tolerance, dynamic)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&fit)?);
         return Ok(());

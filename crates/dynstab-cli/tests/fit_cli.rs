@@ -343,7 +343,11 @@ fn bad_files_give_clear_errors() {
     let lower = w("lower.csv", "t,cm\n0,1\n1,2\n");
     run(&lower, &flags, &["no coefficient column", "case-sensitive"]);
     let phi = w("phi.csv", "t,phi,Cl\n0,0,1\n1,1,2\n");
-    run(&phi, &["--axis", "pitch"], &["'theta'", "is --axis right?"]);
+    run(
+        &phi,
+        &["--axis", "pitch"],
+        &["'theta'", "is the oscillation axis right?"],
+    );
     // Shorter than one cycle, non-monotonic time, zero amplitude.
     let mut short = String::from("t,Cm\n");
     for i in 0..50 {
@@ -385,7 +389,7 @@ fn bad_files_give_clear_errors() {
             .copied()
             .chain(["--cycles", "most"])
             .collect::<Vec<_>>(),
-        &["--cycles"],
+        &["cycle selection", "'most'"],
     );
     run(
         &long,

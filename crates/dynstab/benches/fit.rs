@@ -78,7 +78,8 @@ fn options() -> ForcedOptions {
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn read_and_fit() -> f64 {
     let table = Table::read(record_path()).expect("benchmark record readable");
-    let record = ForcedRecord::from_table(&table, Axis::Pitch, true, None).expect("record");
+    let record =
+        ForcedRecord::from_table(&table, Axis::Pitch, AngleUnit::Deg, None).expect("record");
     let fit = fit_forced(&record, &options()).expect("fit");
     fit.coefficients["Cm"].in_phase
 }
@@ -96,7 +97,8 @@ fn read_only() -> usize {
 fn fit_only(bencher: divan::Bencher) {
     let table = Table::read(record_path()).expect("benchmark record readable");
     bencher.bench_local(|| {
-        let record = ForcedRecord::from_table(&table, Axis::Pitch, true, None).expect("record");
+        let record =
+            ForcedRecord::from_table(&table, Axis::Pitch, AngleUnit::Deg, None).expect("record");
         fit_forced(&record, &options()).expect("fit").cycles_used
     });
 }

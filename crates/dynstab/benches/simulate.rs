@@ -7,11 +7,11 @@
 use divan::counter::ItemsCount;
 use dynstab::aircraft::Aircraft;
 use dynstab::dynamics::equations::euler_derivative;
-use dynstab::dynamics::integrate::rk4_step;
 use dynstab::dynamics::state::EulerVector;
 use dynstab::dynamics::{
     Calm, ControlSchedule, InputSignal, RigidBody, SimulationOptions, State, simulate,
 };
+use dynstab::numerics::ode::rk4_step;
 
 fn main() {
     divan::main();

@@ -11,6 +11,7 @@
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
 //! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
+//! | [`numerics`] | general numerics: matrix exponential, least squares, Levenberg–Marquardt, Fourier, differentiation, ODE integrators |
 //! | [`flying_qualities`] | MIL-F-8785C levels from the modes |
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
@@ -31,6 +32,7 @@ pub mod flying_qualities;
 pub mod geometry;
 pub mod io;
 pub mod linear;
+pub mod numerics;
 pub mod report;
 pub mod scenario;
 pub mod sweep;

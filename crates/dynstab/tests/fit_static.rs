@@ -2,6 +2,7 @@
 
 mod fit_support;
 
+use dynstab::estimate::AngleUnit;
 use dynstab::estimate::static_sweep::{SweepAngle, fit_static};
 use dynstab::io::table::Table;
 use fit_support::Rng;
@@ -32,7 +33,7 @@ fn finds_the_break_point_of_a_003_style_yaw_sweep() {
             vec![a, 0.001 + kinked(a, 10.0, -0.0015, -0.0003), 0.012 * a]
         }),
     );
-    let fit = fit_static(&tab, SweepAngle::Psi, true, 0.02, Some(0.12)).unwrap();
+    let fit = fit_static(&tab, SweepAngle::Psi, AngleUnit::Deg, 0.02, Some(0.12)).unwrap();
     let cn = &fit.coefficients["Cn"];
     assert_eq!(cn.linear_limit_deg, Some(10.0));
     assert_eq!(cn.points_in_linear_region, 5);
@@ -57,7 +58,7 @@ fn fine_sweep_and_noise_locate_the_break_within_two_steps() {
         "beta,Cn",
         (-25..=25).map(|k| vec![k as f64, kinked(k as f64, 12.0, 0.002, 0.0006)]),
     );
-    let fit = fit_static(&tab, SweepAngle::Beta, true, 0.02, None).unwrap();
+    let fit = fit_static(&tab, SweepAngle::Beta, AngleUnit::Deg, 0.02, None).unwrap();
     let l = fit.coefficients["Cn"].linear_limit_deg.unwrap();
     assert!((12.0..=14.0).contains(&l), "{l}");
     // β sweep: static Cn_beta is the slope itself.
@@ -73,7 +74,7 @@ fn fine_sweep_and_noise_locate_the_break_within_two_steps() {
             vec![a, kinked(a, 10.0, -0.0015, -0.0003) + 1e-4 * rng.normal()]
         }),
     );
-    let fit = fit_static(&tab, SweepAngle::Psi, true, 0.02, None).unwrap();
+    let fit = fit_static(&tab, SweepAngle::Psi, AngleUnit::Deg, 0.02, None).unwrap();
     let c = &fit.coefficients["Cn"];
     assert_eq!(c.linear_limit_deg, Some(10.0));
     assert!((c.slope_per_deg.unwrap() + 0.0015).abs() < 4.0 * c.stderr_slope_per_deg.unwrap());
@@ -88,7 +89,7 @@ fn angles_in_radians_give_the_same_region() {
             vec![a.to_radians(), kinked(a, 10.0, -0.0015, -0.0003)]
         }),
     );
-    let fit = fit_static(&tab, SweepAngle::Psi, false, 0.02, None).unwrap();
+    let fit = fit_static(&tab, SweepAngle::Psi, AngleUnit::Rad, 0.02, None).unwrap();
     let c = &fit.coefficients["Cn"];
     assert!((c.linear_limit_deg.unwrap() - 10.0).abs() < 1e-9);
     assert!((c.slope_per_deg.unwrap() + 0.0015).abs() < 1e-13);
@@ -97,12 +98,12 @@ fn angles_in_radians_give_the_same_region() {
 #[test]
 fn bad_sweeps_are_refused_plainly() {
     let tab = table("beta,Cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Psi, true, 0.02, None)
+    let e = fit_static(&tab, SweepAngle::Psi, AngleUnit::Deg, 0.02, None)
         .unwrap_err()
         .to_string();
     assert!(e.contains("psi") && e.contains("missing column"), "{e}");
     let tab = table("beta,cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None)
+    let e = fit_static(&tab, SweepAngle::Beta, AngleUnit::Deg, 0.02, None)
         .unwrap_err()
         .to_string();
     assert!(
@@ -110,14 +111,14 @@ fn bad_sweeps_are_refused_plainly() {
         "{e}"
     );
     let tab = table("beta,Cn", (0..2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, None)
+    let e = fit_static(&tab, SweepAngle::Beta, AngleUnit::Deg, 0.02, None)
         .unwrap_err()
         .to_string();
     assert!(e.contains("at least 3 points"), "{e}");
     let tab = table("beta,Cn", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    assert!(fit_static(&tab, SweepAngle::Beta, true, 1.5, None).is_err());
+    assert!(fit_static(&tab, SweepAngle::Beta, AngleUnit::Deg, 1.5, None).is_err());
     let tab = table("beta,CY", (-2..=2).map(|k| vec![k as f64, 0.1 * k as f64]));
-    let e = fit_static(&tab, SweepAngle::Beta, true, 0.02, Some(0.1))
+    let e = fit_static(&tab, SweepAngle::Beta, AngleUnit::Deg, 0.02, Some(0.1))
         .unwrap_err()
         .to_string();
     assert!(e.contains("'Cn' column"), "{e}");

@@ -72,7 +72,7 @@ fn matches_avl_on_the_same_lattice() {
             "CL" => a.totals.CL,
             "Cl" => a.totals.Cl,
             "Cn" => a.totals.Cn,
-            _ => a.stability_axes.get(name),
+            _ => a.stability_axes.get(name).unwrap(),
         };
         // Same discrete problem: the observed difference is 5.7e-9 relative for every quantity
         // (a common factor, AVL's arithmetic); 1e-7 leaves margin yet is 10⁴× below the errors
@@ -120,6 +120,7 @@ fn control_derivative_is_linear_in_the_hinge_position_within_a_panel() {
             .unwrap()
             .stability_axes
             .get("CL_dflap")
+            .unwrap()
     };
     let (e0, e1) = (cl_de(0.5), cl_de(0.75));
     for t in [0.2, 0.6] {

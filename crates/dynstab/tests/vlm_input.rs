@@ -1,6 +1,6 @@
 //! Geometry input: AVL and TOML files, mass files, and the errors bad input must give.
 
-use dynstab::aero::vlm::{Condition, Options, analyse};
+use dynstab::aero::vlm::{Condition, Options, analyse, table_map};
 use dynstab::geometry::{Camber, Geometry, toml_form};
 use dynstab::io::avl::{parse_avl, parse_mass};
 
@@ -124,8 +124,8 @@ fn a_realistic_avl_file_parses_and_solves() {
         &Options::default(),
     )
     .unwrap();
-    assert!(a.totals.CL > 0.3 && a.body_axes.get("Cm_alpha") < 0.0);
-    assert!(a.body_axes.get("Cl_da") < 0.0 && a.body_axes.get("Cm_de") < 0.0);
+    assert!(a.totals.CL > 0.3 && a.body_axes.get("Cm_alpha").unwrap() < 0.0);
+    assert!(a.body_axes.get("Cl_da").unwrap() < 0.0 && a.body_axes.get("Cm_de").unwrap() < 0.0);
     // The NOWAKE fuselage side carries no trailing vorticity: zero net circulation per strip
     // shows as (near) zero side force at zero sideslip and a finite one in sideslip.
     assert!(a.totals.CY.abs() < 1e-10);
@@ -154,9 +154,9 @@ fn a_realistic_avl_file_parses_and_solves() {
         &Options::default(),
     )
     .unwrap();
-    for (n, v) in full.body_axes.entries() {
+    for (n, v) in &table_map(&full.body_axes) {
         assert!(
-            (v - half.body_axes.get(n)).abs() < 1e-9 * v.abs().max(1.0),
+            (v - half.body_axes.get(n).unwrap()).abs() < 1e-9 * v.abs().max(1.0),
             "{n}"
         );
     }
@@ -212,8 +212,8 @@ sign_duplicate = -1.0
     };
     let a = analyse(&ga, &c, &Options::default()).unwrap();
     let t = analyse(&gt, &c, &Options::default()).unwrap();
-    for (n, v) in a.body_axes.entries() {
-        assert!((v - t.body_axes.get(n)).abs() < 1e-12, "{n}");
+    for (n, v) in &table_map(&a.body_axes) {
+        assert!((v - t.body_axes.get(n).unwrap()).abs() < 1e-12, "{n}");
     }
 }
 

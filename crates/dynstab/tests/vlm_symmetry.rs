@@ -1,6 +1,6 @@
 //! Symmetry, invariance and consistency checks of the vortex-lattice derivatives.
 
-use dynstab::aero::vlm::{Analysis, Condition, Options, RateModel, analyse};
+use dynstab::aero::vlm::{Analysis, Condition, Options, RateModel, analyse, table_map};
 use dynstab::geometry::Geometry;
 
 fn load(name: &str) -> Geometry {
@@ -32,10 +32,9 @@ fn split(name: &str) -> (&str, &str) {
 
 /// Largest magnitude in a table, to scale "zero" tolerances.
 fn scale(a: &Analysis) -> f64 {
-    a.body_axes
-        .entries()
-        .iter()
-        .map(|(_, v)| v.abs())
+    table_map(&a.body_axes)
+        .values()
+        .map(|v| v.abs())
         .fold(0.0, f64::max)
 }
 
@@ -46,7 +45,7 @@ fn symmetric_aircraft_has_no_lateral_coupling_at_zero_sideslip() {
         // Rounding only: the lattice is mirrored exactly. 1e-10 of the largest derivative.
         let tol = 1e-10 * scale(&a);
         for table in [&a.body_axes, &a.stability_axes] {
-            for (n, v) in table.entries() {
+            for (n, v) in &table_map(table) {
                 let (coef, var) = split(n);
                 if LATERAL_COEFS.contains(&coef) != is_lateral_var(var) {
                     assert!(v.abs() < tol, "{name}: {n} = {v} should vanish");
@@ -82,13 +81,13 @@ fn mirrored_geometry_gives_mirrored_results() {
         (&a.body_axes, &b.body_axes),
         (&a.stability_axes, &b.stability_axes),
     ] {
-        for (n, va) in table_a.entries() {
+        for (n, va) in &table_map(table_a) {
             let (coef, var) = split(n);
             // A derivative changes sign when exactly one of coefficient and variable is
             // lateral (both flip under y → −y with dynstab's named-control signs).
             let flip = LATERAL_COEFS.contains(&coef) != is_lateral_var(var);
             let expect = if flip { -va } else { *va };
-            let vb = table_b.get(n);
+            let vb = table_b.get(n).unwrap();
             assert!((vb - expect).abs() < tol, "{n}: {va} vs mirrored {vb}");
         }
     }
@@ -107,8 +106,8 @@ fn results_do_not_depend_on_the_unit_of_length() {
     for k in [0.0254, 1000.0] {
         let b = run(&g.scaled(k), 3.0, 2.0);
         // Nondimensional: equal to rounding (1e-9 relative).
-        for (n, va) in a.body_axes.entries() {
-            let vb = b.body_axes.get(n);
+        for (n, va) in &table_map(&a.body_axes) {
+            let vb = b.body_axes.get(n).unwrap();
             assert!(
                 (va - vb).abs() <= 1e-9 * va.abs().max(1e-3),
                 "k = {k}, {n}: {va} vs {vb}"
@@ -137,10 +136,10 @@ fn rate_derivatives_equal_finite_rotation_of_the_whole_aircraft() {
             "body" => (&a.body_axes, &b.body_axes),
             _ => (&a.stability_axes, &b.stability_axes),
         };
-        for (n, va) in ta.entries() {
+        for (n, va) in &table_map(ta) {
             let (_, var) = split(n);
             if matches!(var, "p" | "q" | "r") {
-                let vb = tb.get(n);
+                let vb = tb.get(n).unwrap();
                 assert!(
                     (va - vb).abs() < 1e-6 * va.abs().max(1e-2),
                     "{table} {n}: {va} vs {vb}"
@@ -175,7 +174,7 @@ fn static_derivatives_equal_finite_differences_of_the_totals() {
         let m = run(&g, al - da, be - db).totals;
         for (coef, f) in pairs {
             let fd = (f(&p) - f(&m)) / (2.0 * rad);
-            let an = a.body_axes.get(&format!("{coef}_{var}"));
+            let an = a.body_axes.get(&format!("{coef}_{var}")).unwrap();
             assert!(
                 (fd - an).abs() < 1e-5 * an.abs().max(0.05),
                 "{coef}_{var}: analytic {an}, finite difference {fd}"
@@ -212,12 +211,12 @@ fn all_moving_tail_control_equals_incidence_change() {
         ("CL_de", (p.CL - m.CL) / (2.0 * h)),
         ("Cm_de", (p.Cm - m.Cm) / (2.0 * h)),
     ] {
-        let an = a.body_axes.get(name);
+        let an = a.body_axes.get(name).unwrap();
         // Small-angle normal rotation vs exact rotation differ by O(α·h): 1e-3 relative.
         assert!((an - fd).abs() < 1e-3 * an.abs(), "{name}: {an} vs {fd}");
     }
     assert!(
-        a.body_axes.get("Cm_de") < 0.0,
+        a.body_axes.get("Cm_de").unwrap() < 0.0,
         "trailing edge down must pitch nose down"
     );
 }
@@ -232,7 +231,7 @@ fn v_tail_dihedral_trends() {
         .iter()
         .map(|d| run(&load(&format!("uav-vtail{d}")), 2.0, 0.0))
         .collect();
-    let get = |k: &str| -> Vec<f64> { v.iter().map(|a| a.body_axes.get(k)).collect() };
+    let get = |k: &str| -> Vec<f64> { v.iter().map(|a| a.body_axes.get(k).unwrap()).collect() };
     let (cnb, clb, cyb, cma) = (
         get("Cn_beta"),
         get("Cl_beta"),
@@ -255,7 +254,7 @@ fn v_tail_dihedral_trends() {
     );
     // Ruddervators mapped to dynstab's rudder sign: trailing edge left gives nose left.
     for a in &v {
-        assert!(a.body_axes.get("Cn_dr") < 0.0 && a.body_axes.get("Cm_de") < 0.0);
+        assert!(a.body_axes.get("Cn_dr").unwrap() < 0.0 && a.body_axes.get("Cm_de").unwrap() < 0.0);
     }
 }
 
@@ -279,7 +278,7 @@ fn conventional_aircraft_signs_follow_the_conventions() {
             ("CL_alpha", false),
             ("CY_dr", false),
         ] {
-            let v = t.get(k);
+            let v = t.get(k).unwrap();
             assert!(
                 if negative { v < 0.0 } else { v > 0.0 },
                 "{name}: {k} = {v}"
@@ -307,11 +306,11 @@ fn symmetric_half_systems_equal_the_full_system() {
             },
         );
         let tol = 1e-9 * scale(&full);
-        for (n, v) in full.body_axes.entries() {
+        for (n, v) in &table_map(&full.body_axes) {
             assert!(
-                (v - half.body_axes.get(n)).abs() < tol,
+                (v - half.body_axes.get(n).unwrap()).abs() < tol,
                 "{name} {n}: {v} vs {}",
-                half.body_axes.get(n)
+                half.body_axes.get(n).unwrap()
             );
         }
         assert!((full.totals.CDi - half.totals.CDi).abs() < 1e-12);

@@ -38,7 +38,8 @@ fn elliptic_wing_converges_with_refinement() {
         slopes.push(
             run(&elliptic_wing(ar, n, 2), 0.0, 0.0)
                 .body_axes
-                .get("CL_alpha"),
+                .get("CL_alpha")
+                .unwrap(),
         );
         // CDi/(CL²/πAR) at α = 4°: 1 for elliptic loading.
         let ratio = a.totals.CDi / (a.totals.CL * a.totals.CL / (PI * ar));
@@ -68,7 +69,7 @@ fn elliptic_wing_tends_to_lifting_line_as_aspect_ratio_grows() {
     let mut errs = Vec::new();
     for ar in [6.0, 12.0, 50.0, 200.0] {
         let a = run(&elliptic_wing(ar, 100, 2), 0.0, 0.0);
-        let err = a.body_axes.get("CL_alpha") / lifting_line_slope(ar) - 1.0;
+        let err = a.body_axes.get("CL_alpha").unwrap() / lifting_line_slope(ar) - 1.0;
         // Span efficiency of the α-loading: 1 for the elliptic planform, within the 100-strip
         // discretisation error (≲ 1 %).
         assert!(
@@ -90,7 +91,7 @@ fn rectangular_wings_match_helmbold() {
     // planforms its elliptic-loading assumption overestimates slightly more as AR grows.
     for (ar, tol) in [(1.0, 0.03), (2.0, 0.04), (4.0, 0.06)] {
         let a = run(&rectangular_wing(ar, 16, 8), 0.0, 0.0);
-        let cla = a.body_axes.get("CL_alpha");
+        let cla = a.body_axes.get("CL_alpha").unwrap();
         let h = helmbold(ar, 1.0);
         eprintln!("AR {ar}: CL_alpha = {cla:.4}, Helmbold {h:.4}");
         assert!(((cla - h) / h).abs() < tol, "AR {ar}: {cla} vs {h}");
@@ -109,7 +110,7 @@ fn elliptic_roll_damping_tends_to_lifting_line() {
     let mut errs = Vec::new();
     for ar in [12.0, 50.0, 200.0] {
         let a = run(&elliptic_wing(ar, 100, 2), 0.0, 0.0);
-        let clp = a.body_axes.get("Cl_p");
+        let clp = a.body_axes.get("Cl_p").unwrap();
         let ll = -PI * ar / (4.0 * (ar + 4.0));
         assert!(clp < 0.0);
         errs.push((clp / ll - 1.0).abs());
@@ -126,7 +127,7 @@ fn prandtl_glauert_follows_gothert() {
     let m: f64 = 0.7;
     let beta = (1.0 - m * m).sqrt();
     let g = rectangular_wing(ar, 12, 6);
-    let comp = run(&g, 0.0, m).body_axes.get("CL_alpha");
+    let comp = run(&g, 0.0, m).body_axes.get("CL_alpha").unwrap();
     let mut stretched = g.clone();
     for s in &mut stretched.surfaces {
         for sec in &mut s.sections {
@@ -136,7 +137,7 @@ fn prandtl_glauert_follows_gothert() {
     }
     stretched.reference.area /= beta;
     stretched.reference.chord /= beta;
-    let inc = run(&stretched, 0.0, 0.0).body_axes.get("CL_alpha");
+    let inc = run(&stretched, 0.0, 0.0).body_axes.get("CL_alpha").unwrap();
     // Same discrete system in both: agreement to rounding.
     assert!(
         ((comp - inc / beta) / comp).abs() < 1e-9,
@@ -144,7 +145,7 @@ fn prandtl_glauert_follows_gothert() {
         inc / beta
     );
     // And the compressibility gain is the one Helmbold–Prandtl–Glauert predicts within 2 %.
-    let inc0 = run(&g, 0.0, 0.0).body_axes.get("CL_alpha");
+    let inc0 = run(&g, 0.0, 0.0).body_axes.get("CL_alpha").unwrap();
     let gain = comp / inc0;
     let h = helmbold(ar, beta) / helmbold(ar, 1.0);
     assert!(((gain - h) / h).abs() < 0.02, "gain {gain} vs {h}");
@@ -164,6 +165,6 @@ fn swept_wing_matches_the_classic_horseshoe_example() {
     g.surfaces[0].chord_spacing = dynstab::geometry::Spacing::UNIFORM;
     let a = run(&g, 0.0, 0.0);
     assert_eq!(a.n_vortices, 8);
-    let cla = a.body_axes.get("CL_alpha");
+    let cla = a.body_axes.get("CL_alpha").unwrap();
     assert!((cla / 3.443 - 1.0).abs() < 1e-3, "{cla}");
 }

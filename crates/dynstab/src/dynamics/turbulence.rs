@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use nalgebra::DMatrix;
 
 use crate::error::Result;
-use crate::linear::transfer::expm;
+use crate::numerics::expm::expm;
 
 /// splitmix64 (Steele, Lea & Flood 2014): used to expand a seed into generator state.
 fn splitmix64(state: &mut u64) -> u64 {

@@ -30,10 +30,12 @@ use std::f64::consts::PI;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::lsq::AffineFit;
 use super::{AngleUnit, COEFFICIENT_COLUMNS, uniform_step};
 use crate::error::{Error, Result, require_positive};
 use crate::io::table::Table;
+use crate::numerics::differentiate::derivative;
+use crate::numerics::fourier::{Fourier, fourier};
+use crate::numerics::least_squares::{AffineFit, index_slope};
 
 /// Number of harmonics measured for the nonlinearity figure (fundamental included).
 pub const HARMONICS: usize = 5;
@@ -150,7 +152,8 @@ impl std::str::FromStr for CycleSelection {
             "all" => Ok(CycleSelection::All),
             _ => match s.parse::<usize>() {
                 Ok(0) | Err(_) => Err(Error::InvalidInput(format!(
-                    "--cycles must be 'last', 'all' or a positive number of cycles, got '{s}'"
+                    "the cycle selection must be 'last', 'all' or a positive number of cycles, \
+                     got '{s}'"
                 ))),
                 Ok(n) => Ok(CycleSelection::LastN(n)),
             },
@@ -201,11 +204,12 @@ pub struct ForcedRecord<'a> {
 
 impl<'a> ForcedRecord<'a> {
     /// Picks the time column `t`, the motion column of `axis` (or the prescribed motion when the
-    /// column is absent) and every recognised coefficient column from `table`.
+    /// column is absent) and every recognised coefficient column from `table`. The motion
+    /// column is in `angle_unit`.
     pub fn from_table(
         table: &'a Table,
         axis: Axis,
-        angles_in_degrees: bool,
+        angle_unit: AngleUnit,
         prescribed: Option<PrescribedMotion>,
     ) -> Result<Self> {
         let t = table.require("t")?;
@@ -213,7 +217,7 @@ impl<'a> ForcedRecord<'a> {
         let motion = match (table.column(angle_col), prescribed) {
             (Some(a), _) => Motion::Column {
                 name: angle_col.to_string(),
-                angle: super::to_radians(a, angles_in_degrees),
+                angle: super::to_radians(a, angle_unit),
             },
             (None, Some(p)) => Motion::Prescribed(p),
             (None, None) => {
@@ -225,7 +229,7 @@ impl<'a> ForcedRecord<'a> {
                     String::new()
                 } else {
                     format!(
-                        " (the file has '{}': is --axis right?)",
+                        " (the file has '{}': is the oscillation axis right?)",
                         others.join("', '")
                     )
                 };
@@ -234,8 +238,8 @@ impl<'a> ForcedRecord<'a> {
                     Some(1),
                     Some(angle_col),
                     format!(
-                        "no motion column '{angle_col}' for --axis {} and no --amplitude and \
-                         --frequency flags to prescribe it; the header has: {}{hint}",
+                        "no motion column '{angle_col}' for the {} axis and no prescribed motion \
+                         (amplitude and frequency); the header has: {}{hint}",
                         axis.name(),
                         table.names.join(", ")
                     ),
@@ -268,7 +272,7 @@ impl<'a> ForcedRecord<'a> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ForcedUnits {
     /// Unit of the angle regressor (`deg` or `rad`).
-    pub angle: String,
+    pub angle: AngleUnit,
     /// Unit of the rate regressor.
     pub rate: String,
     /// Unit of `in_phase`.
@@ -390,17 +394,68 @@ struct Cycles {
     period: f64,
 }
 
+/// Stage 1 output: the motion on the samples, its complete cycles and a description.
+struct MotionData {
+    kinematics: Kinematics,
+    cycles: Cycles,
+    description: String,
+}
+
+/// Stage 2 output: which complete cycles are fitted.
+struct CycleWindow {
+    /// Complete cycles in the record.
+    available: usize,
+    /// Cycles fitted (the last `used` ones).
+    used: usize,
+    /// Index of the first fitted cycle.
+    first_used: usize,
+    /// Start and end of the fitted window, s.
+    span: (f64, f64),
+    /// The window's samples, half-open index range `[start, end)`.
+    samples: (usize, usize),
+}
+
+/// How the regressors are scaled for output and the units that follow.
+struct RegressorScaling {
+    /// Output angle per radian.
+    angle_scale: f64,
+    /// Output rate per rad/s.
+    rate_scale: f64,
+    /// Ω such that out_of_phase = Q/(A·Ω).
+    rate_factor: f64,
+    /// Reduced frequency, when the speed and length are known.
+    reduced_frequency: Option<f64>,
+    rate_unit: String,
+    out_of_phase_unit: String,
+}
+
+/// Fourier content of one window: the motion's fundamental (amplitude A, rad, and phase lead
+/// δ) and the coefficients' harmonics.
+struct WindowFourier {
+    amplitude: f64,
+    phase_lead: f64,
+    coefficients: Vec<Fourier<HARMONICS>>,
+}
+
+/// Computes [`WindowFourier`] over any window of the record, in one pass over its samples.
+struct WindowSpectrum<'a> {
+    source: &'a str,
+    t: &'a [f64],
+    /// The angle first when the motion is measured, then every coefficient.
+    series: Vec<&'a [f64]>,
+    /// The prescribed amplitude, rad; `None` when the motion's own fundamental is measured.
+    prescribed_amplitude: Option<f64>,
+    omega: f64,
+    eps: f64,
+}
+
 /// Fits a forced-oscillation record. See the module documentation for the method.
+///
+/// Stages: read the motion → select the cycles → Fourier of the fitted window and of every
+/// cycle (per-cycle convergence) → least squares, harmonics and derived values per
+/// coefficient → the result.
 pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<ForcedFit> {
-    let t = record.t;
-    let src = record.source.as_str();
-    if t.len() < 8 {
-        return Err(Error::Data(format!(
-            "{src}: {} samples is far too short for a forced-oscillation record",
-            t.len()
-        )));
-    }
-    let dt = uniform_step(t, src, "t")?;
+    let dt = check_inputs(record, opts)?;
     let mut notes = Vec::new();
     if !record.ignored.is_empty() {
         notes.push(format!(
@@ -408,6 +463,77 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
             record.ignored.join(", ")
         ));
     }
+    let motion = read_motion(record, opts, dt)?;
+    let period = motion.cycles.period;
+    let eps = TIME_EPS * dt;
+    let window = select_cycles(record, &motion.cycles, opts.cycles, eps)?;
+    let omega = 2.0 * PI / period;
+    let scaling = RegressorScaling::new(opts, omega, &mut notes);
+    let spectrum = WindowSpectrum::new(record, &motion.kinematics, omega, eps);
+    let fitted = spectrum.over(window.span.0, window.span.1)?;
+    let mut per_cycle = per_cycle_estimates(&spectrum, &motion.cycles, &window, &scaling)?;
+    let mut coefficients = BTreeMap::new();
+    for (j, (name, col)) in record.coefficients.iter().enumerate() {
+        let mut fit = fit_coefficient(
+            record,
+            &motion.kinematics,
+            &window,
+            &scaling,
+            opts.axis,
+            (name, col),
+            (&fitted, j),
+        )?;
+        fit.derived = derived_values(name, opts, &fit, &mut notes);
+        fit.per_cycle = std::mem::take(&mut per_cycle[j]);
+        coefficients.insert(name.clone(), fit);
+    }
+    if matches!(record.motion, Motion::Column { .. }) && opts.frequency_hz.is_none() {
+        notes.push(format!(
+            "frequency measured from the motion's upward crossings: {:.6} Hz",
+            1.0 / period
+        ));
+    }
+    Ok(ForcedFit {
+        axis: opts.axis,
+        alpha0_deg: opts.alpha0.map(f64::to_degrees),
+        frequency_hz: 1.0 / period,
+        amplitude_deg: fitted.amplitude.to_degrees(),
+        reduced_frequency: scaling.reduced_frequency,
+        reduced_frequency_length: opts.reference.map(|r| {
+            format!(
+                "k = omega*l/(2V) with l = {} = {} m, V = {} m/s",
+                opts.axis.length_name(),
+                r.length,
+                r.speed
+            )
+        }),
+        cycles_used: window.used,
+        cycles_available: window.available,
+        motion: motion.description,
+        units: ForcedUnits {
+            angle: opts.units,
+            rate: scaling.rate_unit,
+            in_phase: format!("1/{}", opts.units.symbol()),
+            out_of_phase: scaling.out_of_phase_unit,
+        },
+        coefficients,
+        notes,
+        window: window.span,
+        rate_factor: scaling.rate_factor,
+    })
+}
+
+/// Checks the record length, sampling and options; returns the sampling step, s.
+fn check_inputs(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<f64> {
+    let t = record.t;
+    if t.len() < 8 {
+        return Err(Error::Data(format!(
+            "{}: {} samples is far too short for a forced-oscillation record",
+            record.source,
+            t.len()
+        )));
+    }
+    let dt = uniform_step(t, &record.source, "t")?;
     if let Some(a0) = opts.alpha0 {
         crate::error::require_finite("alpha0", a0)?;
     }
@@ -415,9 +541,13 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
         require_positive("speed", r.speed)?;
         require_positive("reference length", r.length)?;
     }
+    Ok(dt)
+}
 
-    // Motion, cycles and the motion's own fundamental (amplitude, phase lead δ) per window.
-    let (kin, cycles, motion_desc) = match &record.motion {
+/// Stage 1: the motion on the samples (angle, rate), its complete cycles and a description.
+fn read_motion(record: &ForcedRecord<'_>, opts: &ForcedOptions, dt: f64) -> Result<MotionData> {
+    let t = record.t;
+    match &record.motion {
         Motion::Prescribed(p) => {
             require_positive("oscillation amplitude", p.amplitude).map_err(|_| {
                 Error::InvalidInput(format!(
@@ -440,142 +570,205 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
             let period = 1.0 / p.frequency_hz;
             let first = ((w * t[0] + p.phase) / (2.0 * PI) - 1e-9).ceil();
             let starts = cycle_starts(t, dt, (2.0 * PI * first - p.phase) / w, period);
-            (
-                Kinematics { angle, rate },
-                Cycles { starts, period },
-                format!(
+            Ok(MotionData {
+                kinematics: Kinematics { angle, rate },
+                cycles: Cycles { starts, period },
+                description: format!(
                     "prescribed {:.6} deg sin(2π·{:.6} Hz·t + {:.4} deg)",
                     p.amplitude.to_degrees(),
                     p.frequency_hz,
                     p.phase.to_degrees()
                 ),
-            )
+            })
         }
-        Motion::Column { name, angle } => {
-            let rate = derivative(angle, dt);
-            let cycles = column_cycles(src, name, t, dt, angle, opts.frequency_hz)?;
-            (
-                Kinematics {
-                    angle: angle.clone(),
-                    rate,
-                },
-                cycles,
-                format!("column '{name}', rate by 4th-order central differences"),
-            )
-        }
-    };
-    let period = cycles.period;
-    let n_avail = cycles.starts.len();
-    if n_avail == 0 {
+        Motion::Column { name, angle } => Ok(MotionData {
+            kinematics: Kinematics {
+                angle: angle.clone(),
+                rate: derivative(angle, dt),
+            },
+            cycles: column_cycles(&record.source, name, t, dt, angle, opts.frequency_hz)?,
+            description: format!("column '{name}', rate by 4th-order central differences"),
+        }),
+    }
+}
+
+/// Stage 2: the complete cycles to fit and the window they span.
+fn select_cycles(
+    record: &ForcedRecord<'_>,
+    cycles: &Cycles,
+    selection: CycleSelection,
+    eps: f64,
+) -> Result<CycleWindow> {
+    let (t, period) = (record.t, cycles.period);
+    let available = cycles.starts.len();
+    if available == 0 {
         return Err(Error::Data(format!(
-            "{src}: the record ({:.6} s to {:.6} s) is shorter than one complete cycle of period \
+            "{}: the record ({:.6} s to {:.6} s) is shorter than one complete cycle of period \
              {period:.6} s",
+            record.source,
             t[0],
             t[t.len() - 1]
         )));
     }
-    let n_used = match opts.cycles {
+    let used = match selection {
         CycleSelection::Last => 1,
-        CycleSelection::All => n_avail,
-        CycleSelection::LastN(n) if n <= n_avail => n,
+        CycleSelection::All => available,
+        CycleSelection::LastN(n) if n <= available => n,
         CycleSelection::LastN(n) => {
             return Err(Error::Data(format!(
-                "{src}: --cycles {n} asked for, but the record holds only {n_avail} complete \
-                 cycle(s)"
+                "{}: {n} cycles asked for, but the record holds only {available} complete \
+                 cycle(s)",
+                record.source
             )));
         }
     };
-    let first_used = n_avail - n_used;
-    let window = (
+    let first_used = available - used;
+    let span = (
         cycles.starts[first_used],
-        cycles.starts[n_avail - 1] + period,
+        cycles.starts[available - 1] + period,
     );
-    let omega = 2.0 * PI / period;
-    let eps = TIME_EPS * dt;
+    Ok(CycleWindow {
+        available,
+        used,
+        first_used,
+        span,
+        samples: (
+            t.partition_point(|&x| x < span.0 - eps),
+            t.partition_point(|&x| x < span.1 - eps),
+        ),
+    })
+}
 
-    // Output scaling of the regressors.
-    let angle_scale = 1.0 / opts.units.radians();
-    let k = opts.reference.map(|r| omega * r.length / (2.0 * r.speed));
-    let (rate_scale, rate_factor, rate_unit, out_unit): (f64, f64, String, String) =
-        match (opts.units, opts.reference) {
-            (AngleUnit::Rad, Some(r)) => {
-                let hat = match opts.axis {
-                    Axis::Pitch => "qc/2V",
-                    Axis::Roll => "pb/2V",
-                    Axis::Yaw => "rb/2V",
-                };
-                (
-                    r.length / (2.0 * r.speed),
-                    k.unwrap_or(omega),
-                    format!("rad ({hat})"),
-                    format!("1/rad of {hat} (nondimensional)"),
-                )
-            }
-            (u, r) => {
-                if r.is_some() {
-                    notes.push(
-                    "with --units deg the rate stays dimensional (deg/s); nondimensional rates \
-                     are per radian, use --units rad"
-                        .to_string(),
-                );
+impl RegressorScaling {
+    /// Output scaling for the options' angle unit; with radians and a reference flow the rate
+    /// is nondimensional (l/2V), otherwise dimensional (a note says so when a reference flow
+    /// was given with degrees).
+    fn new(opts: &ForcedOptions, omega: f64, notes: &mut Vec<String>) -> Self {
+        let angle_scale = 1.0 / opts.units.radians();
+        let k = opts.reference.map(|r| omega * r.length / (2.0 * r.speed));
+        let (rate_scale, rate_factor, rate_unit, out_of_phase_unit) =
+            match (opts.units, opts.reference) {
+                (AngleUnit::Rad, Some(r)) => {
+                    let hat = match opts.axis {
+                        Axis::Pitch => "qc/2V",
+                        Axis::Roll => "pb/2V",
+                        Axis::Yaw => "rb/2V",
+                    };
+                    (
+                        r.length / (2.0 * r.speed),
+                        k.unwrap_or(omega),
+                        format!("rad ({hat})"),
+                        format!("1/rad of {hat} (nondimensional)"),
+                    )
                 }
-                (
-                    angle_scale,
-                    omega,
-                    format!("{}/s", u.symbol()),
-                    format!("s/{}", u.symbol()),
-                )
-            }
-        };
-
-    let series: Vec<&[f64]> = record.coefficients.iter().map(|(_, c)| *c).collect();
-    let motion_is_column = matches!(record.motion, Motion::Column { .. });
-    let prescribed_amplitude = match record.motion {
-        Motion::Prescribed(p) => Some(p.amplitude),
-        Motion::Column { .. } => None,
-    };
-
-    // Fourier coefficients over a window of the angle (for a measured motion: its amplitude
-    // and phase lead δ) and of every coefficient, in one pass over the samples.
-    let mut all_series: Vec<&[f64]> = Vec::with_capacity(series.len() + 1);
-    if prescribed_amplitude.is_none() {
-        all_series.push(&kin.angle);
-    }
-    all_series.extend_from_slice(&series);
-    let window_fourier = |a: f64, b: f64| -> Result<(f64, f64, Vec<Fourier>)> {
-        let mut f = fourier(t, &all_series, a, b, omega, eps);
-        match prescribed_amplitude {
-            Some(amp) => Ok((amp, 0.0, f)),
-            None => {
-                let m = f.remove(0);
-                let amp = m.sin[0].hypot(m.cos[0]);
-                if amp <= 0.0 {
-                    return Err(Error::Data(format!("{src}: the motion has zero amplitude")));
+                (u, r) => {
+                    if r.is_some() {
+                        notes.push(
+                            "with derivatives in degrees the rate stays dimensional (deg/s); \
+                             nondimensional rates are per radian: report in radians for them"
+                                .to_string(),
+                        );
+                    }
+                    (
+                        angle_scale,
+                        omega,
+                        format!("{}/s", u.symbol()),
+                        format!("s/{}", u.symbol()),
+                    )
                 }
-                Ok((amp, m.cos[0].atan2(m.sin[0]), f))
-            }
+            };
+        RegressorScaling {
+            angle_scale,
+            rate_scale,
+            rate_factor,
+            reduced_frequency: k,
+            rate_unit,
+            out_of_phase_unit,
         }
-    };
-    let (amp_w, delta_w, fw) = window_fourier(window.0, window.1)?;
-    let rotate = |sin1: f64, cos1: f64, amp: f64, delta: f64| -> (f64, f64) {
+    }
+
+    /// In-phase and out-of-phase derivatives from a coefficient's fundamental (sin, cos
+    /// components) rotated by the motion's phase lead δ and divided by its amplitude A.
+    fn derivatives(&self, sin1: f64, cos1: f64, amplitude: f64, delta: f64) -> (f64, f64) {
         let i = sin1 * delta.cos() + cos1 * delta.sin();
         let q = -sin1 * delta.sin() + cos1 * delta.cos();
         (
-            i / (amp * angle_scale),
-            q / (amp * angle_scale * rate_factor),
+            i / (amplitude * self.angle_scale),
+            q / (amplitude * self.angle_scale * self.rate_factor),
         )
-    };
-    // Per-cycle Fourier, cycles in parallel (they are independent).
-    let cycle_results: Vec<Result<(f64, f64, Vec<Fourier>)>> = cycles
+    }
+}
+
+impl<'a> WindowSpectrum<'a> {
+    fn new(record: &'a ForcedRecord<'a>, kinematics: &'a Kinematics, omega: f64, eps: f64) -> Self {
+        let prescribed_amplitude = match record.motion {
+            Motion::Prescribed(p) => Some(p.amplitude),
+            Motion::Column { .. } => None,
+        };
+        let mut series: Vec<&[f64]> = Vec::with_capacity(record.coefficients.len() + 1);
+        if prescribed_amplitude.is_none() {
+            series.push(&kinematics.angle);
+        }
+        series.extend(record.coefficients.iter().map(|(_, c)| *c));
+        WindowSpectrum {
+            source: &record.source,
+            t: record.t,
+            series,
+            prescribed_amplitude,
+            omega,
+            eps,
+        }
+    }
+
+    /// Fourier content over `[a, b]`, a whole number of periods inside the record.
+    fn over(&self, a: f64, b: f64) -> Result<WindowFourier> {
+        let mut f = fourier::<HARMONICS>(self.t, &self.series, a, b, self.omega, self.eps);
+        match self.prescribed_amplitude {
+            Some(amplitude) => Ok(WindowFourier {
+                amplitude,
+                phase_lead: 0.0,
+                coefficients: f,
+            }),
+            None => {
+                let m = f.remove(0);
+                let amplitude = m.sin[0].hypot(m.cos[0]);
+                if amplitude <= 0.0 {
+                    return Err(Error::Data(format!(
+                        "{}: the motion has zero amplitude",
+                        self.source
+                    )));
+                }
+                Ok(WindowFourier {
+                    amplitude,
+                    phase_lead: m.cos[0].atan2(m.sin[0]),
+                    coefficients: f,
+                })
+            }
+        }
+    }
+}
+
+/// Per-cycle convergence: the Fourier estimate of every complete cycle, per coefficient
+/// (cycles in parallel: they are independent).
+fn per_cycle_estimates(
+    spectrum: &WindowSpectrum<'_>,
+    cycles: &Cycles,
+    window: &CycleWindow,
+    scaling: &RegressorScaling,
+) -> Result<Vec<Vec<CycleEstimate>>> {
+    let period = cycles.period;
+    let results: Vec<Result<WindowFourier>> = cycles
         .starts
         .par_iter()
-        .map(|&start| window_fourier(start, start + period))
+        .map(|&start| spectrum.over(start, start + period))
         .collect();
-    let mut per_cycle: Vec<Vec<CycleEstimate>> = vec![Vec::with_capacity(n_avail); series.len()];
-    for (ci, (&start, res)) in cycles.starts.iter().zip(cycle_results).enumerate() {
-        let (amp, delta, fc) = res?;
-        for (j, f) in fc.iter().enumerate() {
-            let (ip, op) = rotate(f.sin[0], f.cos[0], amp, delta);
+    let n_coefficients =
+        spectrum.series.len() - usize::from(spectrum.prescribed_amplitude.is_none());
+    let mut per_cycle = vec![Vec::with_capacity(window.available); n_coefficients];
+    for (ci, (&start, res)) in cycles.starts.iter().zip(results).enumerate() {
+        let wf = res?;
+        for (j, f) in wf.coefficients.iter().enumerate() {
+            let (ip, op) = scaling.derivatives(f.sin[0], f.cos[0], wf.amplitude, wf.phase_lead);
             per_cycle[j].push(CycleEstimate {
                 cycle: ci + 1,
                 t_start: start,
@@ -583,135 +776,111 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
                 c0: f.mean,
                 in_phase: ip,
                 out_of_phase: op,
-                used: ci >= first_used,
+                used: ci >= window.first_used,
             });
         }
     }
+    Ok(per_cycle)
+}
 
-    // Least squares over the samples of the window, half-open [start, end).
-    let i0 = t.partition_point(|&x| x < window.0 - eps);
-    let i1 = t.partition_point(|&x| x < window.1 - eps);
-    let n = i1 - i0;
-    let angle_u = |i: usize| kin.angle[i0 + i] * angle_scale;
-    let rate_u = |i: usize| kin.rate[i0 + i] * rate_scale;
+/// Fits one coefficient: least squares on `[1, angle, rate]` over the window's samples, the
+/// Fourier derivatives and the harmonic content of the
+/// window's Fourier `fitted.0` at index `fitted.1`. `derived` and `per_cycle` are left empty.
+fn fit_coefficient(
+    record: &ForcedRecord<'_>,
+    kin: &Kinematics,
+    window: &CycleWindow,
+    scaling: &RegressorScaling,
+    axis: Axis,
+    (name, col): (&str, &[f64]),
+    (fitted, j): (&WindowFourier, usize),
+) -> Result<CoefficientFit> {
+    let (i0, i1) = window.samples;
+    let angle_u = |i: usize| kin.angle[i0 + i] * scaling.angle_scale;
+    let rate_u = |i: usize| kin.rate[i0 + i] * scaling.rate_scale;
+    let ls = AffineFit::<2>::fit(i1 - i0, |i| [angle_u(i), rate_u(i)], |i| col[i0 + i]).map_err(
+        |e| match e {
+            Error::Numerical(_) => Error::Data(format!(
+                "{}: the motion has zero amplitude over the fitted cycles, so '{name}' cannot \
+                 be regressed on angle and rate",
+                record.source
+            )),
+            other => other,
+        },
+    )?;
+    let f = &fitted.coefficients[j];
+    let (fourier_in_phase, fourier_out_of_phase) =
+        scaling.derivatives(f.sin[0], f.cos[0], fitted.amplitude, fitted.phase_lead);
+    let (harmonic_amplitudes, higher_harmonic_ratio) = harmonic_content(f);
+    Ok(CoefficientFit {
+        c0: ls.intercept,
+        in_phase: ls.slopes[0],
+        out_of_phase: ls.slopes[1],
+        in_phase_name: axis.in_phase_name(name),
+        out_of_phase_name: axis.out_of_phase_name(name),
+        stderr_in_phase: ls.stderr_slopes[0],
+        stderr_out_of_phase: ls.stderr_slopes[1],
+        r_squared: ls.r_squared,
+        residual_rms: ls.residual_rms,
+        fourier_in_phase,
+        fourier_out_of_phase,
+        harmonic_amplitudes,
+        higher_harmonic_ratio,
+        derived: BTreeMap::new(),
+        per_cycle: Vec::new(),
+    })
+}
 
-    let mut coefficients = BTreeMap::new();
-    for (j, (name, col)) in record.coefficients.iter().enumerate() {
-        let ls =
-            AffineFit::<2>::fit(n, |i| [angle_u(i), rate_u(i)], |i| col[i0 + i]).map_err(|e| {
-                match e {
-                    Error::Numerical(_) => Error::Data(format!(
-                        "{src}: the motion has zero amplitude over the fitted cycles, so '{name}' \
-                     cannot be regressed on angle and rate"
-                    )),
-                    other => other,
-                }
-            })?;
-        let (fip, fop) = rotate(fw[j].sin[0], fw[j].cos[0], amp_w, delta_w);
-        let harmonic_amplitudes: Vec<f64> = (0..HARMONICS)
-            .map(|h| fw[j].sin[h].hypot(fw[j].cos[h]))
-            .collect();
-        let higher: f64 = harmonic_amplitudes[1..]
-            .iter()
-            .map(|h| h * h)
-            .sum::<f64>()
-            .sqrt();
-        // A coefficient that does not respond at all (constant column) has no harmonics: 0.
-        // Harmonics without a fundamental have no finite ratio (null in JSON).
-        // Amplitudes at rounding level (1e-12 of the coefficient's size) count as zero.
-        let tiny = 1e-12 * (fw[j].mean.abs() + harmonic_amplitudes.iter().sum::<f64>());
-        let higher_harmonic_ratio = if harmonic_amplitudes[0] > tiny {
-            higher / harmonic_amplitudes[0]
-        } else if higher <= tiny {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-        let mut derived = BTreeMap::new();
-        if let Some(a0) = opts.alpha0 {
-            let factor = match opts.axis {
-                // Cl_phi = Cl_beta sin α0 (roll about the body x axis at incidence α0).
-                Axis::Roll => Some(a0.sin()),
-                // Cn_psi = −Cn_beta cos α0 (yaw about the body z axis: β = −ψ cos α0).
-                Axis::Yaw => Some(-a0.cos()),
-                Axis::Pitch => None,
-            };
-            if let Some(f) = factor {
-                if f.abs() > 1e-3 {
-                    derived.insert(
-                        format!("{name}_beta"),
-                        DerivedValue {
-                            value: ls.slopes[0] / f,
-                            stderr: ls.stderr_slopes[0] / f.abs(),
-                        },
-                    );
-                } else {
-                    notes.push(format!(
-                        "{name}_beta not derived: the {} factor of alpha0 is {f:.2e}, too small",
-                        if opts.axis == Axis::Roll {
-                            "sin"
-                        } else {
-                            "cos"
-                        }
-                    ));
-                }
-            }
-        }
-        coefficients.insert(
-            name.clone(),
-            CoefficientFit {
-                c0: ls.intercept,
-                in_phase: ls.slopes[0],
-                out_of_phase: ls.slopes[1],
-                in_phase_name: opts.axis.in_phase_name(name),
-                out_of_phase_name: opts.axis.out_of_phase_name(name),
-                stderr_in_phase: ls.stderr_slopes[0],
-                stderr_out_of_phase: ls.stderr_slopes[1],
-                r_squared: ls.r_squared,
-                residual_rms: ls.residual_rms,
-                fourier_in_phase: fip,
-                fourier_out_of_phase: fop,
-                harmonic_amplitudes,
-                higher_harmonic_ratio,
-                derived,
-                per_cycle: std::mem::take(&mut per_cycle[j]),
+/// Harmonics: amplitudes of harmonics 1..=5 and √(Σₙ₌₂..₅ hₙ²)/h₁. A coefficient that does not
+/// respond at all (constant column) has no harmonics: ratio 0. Harmonics without a
+/// fundamental have no finite ratio (null in JSON). Amplitudes at rounding level (1e-12 of the
+/// coefficient's size) count as zero.
+fn harmonic_content(f: &Fourier<HARMONICS>) -> (Vec<f64>, f64) {
+    let amplitudes: Vec<f64> = (0..HARMONICS).map(|h| f.sin[h].hypot(f.cos[h])).collect();
+    let higher: f64 = amplitudes[1..].iter().map(|h| h * h).sum::<f64>().sqrt();
+    let tiny = 1e-12 * (f.mean.abs() + amplitudes.iter().sum::<f64>());
+    let ratio = if amplitudes[0] > tiny {
+        higher / amplitudes[0]
+    } else if higher <= tiny {
+        0.0
+    } else {
+        f64::INFINITY
+    };
+    (amplitudes, ratio)
+}
+
+/// Values derived with α0 from the in-phase derivative: Cl_beta = Cl_phi / sin α0 (roll about
+/// the body x axis at incidence α0) and Cn_beta = −Cn_psi / cos α0 (yaw about the body z axis:
+/// β = −ψ cos α0). A note replaces a value whose factor is too small.
+fn derived_values(
+    name: &str,
+    opts: &ForcedOptions,
+    fit: &CoefficientFit,
+    notes: &mut Vec<String>,
+) -> BTreeMap<String, DerivedValue> {
+    let mut derived = BTreeMap::new();
+    let Some(a0) = opts.alpha0 else {
+        return derived;
+    };
+    let (factor, trig) = match opts.axis {
+        Axis::Roll => (a0.sin(), "sin"),
+        Axis::Yaw => (-a0.cos(), "cos"),
+        Axis::Pitch => return derived,
+    };
+    if factor.abs() > 1e-3 {
+        derived.insert(
+            format!("{name}_beta"),
+            DerivedValue {
+                value: fit.in_phase / factor,
+                stderr: fit.stderr_in_phase / factor.abs(),
             },
         );
-    }
-    if motion_is_column && opts.frequency_hz.is_none() {
+    } else {
         notes.push(format!(
-            "frequency measured from the motion's upward crossings: {:.6} Hz",
-            1.0 / period
+            "{name}_beta not derived: the {trig} factor of alpha0 is {factor:.2e}, too small"
         ));
     }
-    Ok(ForcedFit {
-        axis: opts.axis,
-        alpha0_deg: opts.alpha0.map(f64::to_degrees),
-        frequency_hz: 1.0 / period,
-        amplitude_deg: amp_w.to_degrees(),
-        reduced_frequency: k,
-        reduced_frequency_length: opts.reference.map(|r| {
-            format!(
-                "k = omega*l/(2V) with l = {} = {} m, V = {} m/s",
-                opts.axis.length_name(),
-                r.length,
-                r.speed
-            )
-        }),
-        cycles_used: n_used,
-        cycles_available: n_avail,
-        motion: motion_desc,
-        units: ForcedUnits {
-            angle: opts.units.symbol().to_string(),
-            rate: rate_unit,
-            in_phase: format!("1/{}", opts.units.symbol()),
-            out_of_phase: out_unit,
-        },
-        coefficients,
-        notes,
-        window,
-        rate_factor,
-    })
+    derived
 }
 
 /// Angle of the record's motion at every sample, rad (the column, or the prescribed sine).
@@ -733,10 +902,9 @@ pub fn motion_angle(record: &ForcedRecord<'_>) -> Vec<f64> {
 /// cycles solid, and the fitted linear model's ellipse over one cycle.
 pub fn loops_figure(record: &ForcedRecord<'_>, fit: &ForcedFit) -> crate::report::figure::Figure {
     use crate::report::figure::{Figure, Panel, Series, SeriesStyle};
-    let angle_scale = if fit.units.angle == "deg" {
-        180.0 / PI
-    } else {
-        1.0
+    let angle_scale = match fit.units.angle {
+        AngleUnit::Deg => 180.0 / PI,
+        AngleUnit::Rad => 1.0,
     };
     let angle: Vec<f64> = motion_angle(record)
         .iter()
@@ -758,7 +926,11 @@ pub fn loops_figure(record: &ForcedRecord<'_>, fit: &ForcedFit) -> crate::report
         };
         let mut panel = Panel::new(
             format!("{name}: {} / {}", c.in_phase_name, c.out_of_phase_name),
-            format!("{} ({})", record_angle_label(fit.axis), fit.units.angle),
+            format!(
+                "{} ({})",
+                record_angle_label(fit.axis),
+                fit.units.angle.symbol()
+            ),
             name.clone(),
         );
         if i0 > 0 {
@@ -868,7 +1040,7 @@ fn column_cycles(
                     crossings.len()
                 )));
             }
-            line_slope(&crossings)
+            index_slope(&crossings)
         }
     };
     if crossings.is_empty() {
@@ -900,182 +1072,9 @@ fn column_cycles(
     })
 }
 
-/// Least-squares slope of `y_k` against k.
-fn line_slope(y: &[f64]) -> f64 {
-    let n = y.len() as f64;
-    let km = (n - 1.0) / 2.0;
-    let ym = y.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (k, v) in y.iter().enumerate() {
-        let dk = k as f64 - km;
-        sxy += dk * (v - ym);
-        sxx += dk * dk;
-    }
-    sxy / sxx
-}
-
-/// Numerical derivative on a uniform grid: fourth-order central differences inside, second
-/// order next to the ends (error ≈ (ωh)⁴/30 relative for a sinusoid).
-pub fn derivative(f: &[f64], h: f64) -> Vec<f64> {
-    let n = f.len();
-    let mut d = vec![0.0; n];
-    if n < 3 {
-        if n == 2 {
-            d[0] = (f[1] - f[0]) / h;
-            d[1] = d[0];
-        }
-        return d;
-    }
-    for i in 2..n.saturating_sub(2) {
-        d[i] = (f[i - 2] - 8.0 * f[i - 1] + 8.0 * f[i + 1] - f[i + 2]) / (12.0 * h);
-    }
-    d[0] = (-3.0 * f[0] + 4.0 * f[1] - f[2]) / (2.0 * h);
-    d[n - 1] = (3.0 * f[n - 1] - 4.0 * f[n - 2] + f[n - 3]) / (2.0 * h);
-    if n >= 4 {
-        d[1] = (f[2] - f[0]) / (2.0 * h);
-        d[n - 2] = (f[n - 1] - f[n - 3]) / (2.0 * h);
-    }
-    d
-}
-
-/// Fourier coefficients of one series over a window.
-#[derive(Debug, Clone, Copy)]
-struct Fourier {
-    mean: f64,
-    sin: [f64; HARMONICS],
-    cos: [f64; HARMONICS],
-}
-
-/// Fourier integrals over `[a, b]` (a whole number of periods) of each series, by the
-/// trapezoidal rule on the samples, the ends interpolated linearly when they fall between
-/// samples. Exact for trigonometric polynomials of degree < N when the window spans an integer
-/// number N of samples per period; O(h²) otherwise. ψ = ω(t − a).
-fn fourier(t: &[f64], series: &[&[f64]], a: f64, b: f64, omega: f64, eps: f64) -> Vec<Fourier> {
-    // A node is (time, sample index, interpolation weight toward the next sample).
-    let node = |x: f64| -> (f64, usize, f64) {
-        let j = t.partition_point(|&v| v < x - eps);
-        if j < t.len() && (t[j] - x).abs() <= eps {
-            (t[j], j, 0.0)
-        } else {
-            // Invariant: a and b lie inside [t0, t_end] (cycles are complete), so 1 ≤ j < n.
-            let j = j.clamp(1, t.len() - 1);
-            let w = (x - t[j - 1]) / (t[j] - t[j - 1]);
-            (x, j - 1, w)
-        }
-    };
-    let start = node(a);
-    let end = node(b);
-    let mut nodes = Vec::with_capacity(((b - a) / (t[1] - t[0])).max(0.0) as usize + 3);
-    nodes.push(start);
-    // Interior samples: strictly between the end nodes.
-    for (i, &ti) in t.iter().enumerate().skip(start.1 + 1) {
-        if ti >= end.0 - eps {
-            break;
-        }
-        nodes.push((ti, i, 0.0));
-    }
-    nodes.push(end);
-    let mut acc = vec![[0.0f64; 2 * HARMONICS + 1]; series.len()];
-    let last = nodes.len() - 1;
-    for (k, &(tk, i, w)) in nodes.iter().enumerate() {
-        // Trapezoid weight: half of each adjacent interval.
-        let left = if k > 0 { tk - nodes[k - 1].0 } else { 0.0 };
-        let right = if k < last { nodes[k + 1].0 - tk } else { 0.0 };
-        let weight = 0.5 * (left + right);
-        let basis = harmonics(omega * (tk - a));
-        for (s, acc_j) in series.iter().zip(acc.iter_mut()) {
-            let v = if w == 0.0 {
-                s[i]
-            } else {
-                s[i] * (1.0 - w) + s[i + 1] * w
-            };
-            let f = weight * v;
-            for (m, bm) in basis.iter().enumerate() {
-                acc_j[m] += f * bm;
-            }
-        }
-    }
-    let len = b - a;
-    acc.iter()
-        .map(|s| {
-            let mut f = Fourier {
-                mean: s[0] / len,
-                sin: [0.0; HARMONICS],
-                cos: [0.0; HARMONICS],
-            };
-            for h in 0..HARMONICS {
-                f.sin[h] = 2.0 * s[1 + 2 * h] / len;
-                f.cos[h] = 2.0 * s[2 + 2 * h] / len;
-            }
-            f
-        })
-        .collect()
-}
-
-/// `[1, sin ψ, cos ψ, sin 2ψ, cos 2ψ, ...]`, multiples by the angle-addition recurrence.
-fn harmonics(psi: f64) -> [f64; 2 * HARMONICS + 1] {
-    let (s1, c1) = psi.sin_cos();
-    let mut out = [0.0; 2 * HARMONICS + 1];
-    out[0] = 1.0;
-    let (mut s, mut co) = (s1, c1);
-    for h in 0..HARMONICS {
-        out[1 + 2 * h] = s;
-        out[2 + 2 * h] = co;
-        let ns = s * c1 + co * s1;
-        let nc = co * c1 - s * s1;
-        s = ns;
-        co = nc;
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fourier_of_exact_harmonics_on_aligned_grid() {
-        // 100 samples per period, 2 periods: trapezoid is exact for harmonics below 100.
-        let t: Vec<f64> = (0..=400).map(|i| i as f64 * 0.01).collect();
-        let w = 2.0 * PI;
-        let s: Vec<f64> = t
-            .iter()
-            .map(|&x| 0.3 + 2.0 * (w * x).sin() - 0.5 * (w * x).cos() + 0.1 * (3.0 * w * x).sin())
-            .collect();
-        let f = fourier(&t, &[&s], 1.0, 3.0, w, 1e-8)[0];
-        assert!((f.mean - 0.3).abs() < 1e-13);
-        assert!((f.sin[0] - 2.0).abs() < 1e-13 && (f.cos[0] + 0.5).abs() < 1e-13);
-        assert!((f.sin[2] - 0.1).abs() < 1e-13 && f.sin[1].abs() < 1e-13);
-    }
-
-    #[test]
-    fn fourier_with_window_between_samples_is_second_order() {
-        // Window ends fall between samples: the error shrinks ~h² (factor ≈4 per halving).
-        let err = |h: f64| {
-            let t: Vec<f64> = (0..=(3.0 / h) as usize).map(|i| i as f64 * h).collect();
-            let w = 2.0 * PI / 0.977;
-            let s: Vec<f64> = t.iter().map(|&x| (w * x).sin()).collect();
-            let f = fourier(&t, &[&s], 0.123_456, 0.123_456 + 2.0 * 0.977, w, 1e-9 * h)[0];
-            let phase = w * 0.123_456;
-            // sin(ψ + wa) has in-phase cos(wa), quadrature sin(wa).
-            (f.sin[0] - phase.cos()).abs() + (f.cos[0] - phase.sin()).abs()
-        };
-        let (e1, e2) = (err(0.01), err(0.005));
-        assert!(e1 < 2e-4, "{e1}");
-        assert!(e2 < e1 / 2.5, "{e1} {e2}");
-    }
-
-    #[test]
-    fn fourth_order_derivative_of_sine() {
-        // (ωh)⁴/30 with ωh = 0.0628: relative error below 1e-6 in the interior.
-        let h = 0.01;
-        let f: Vec<f64> = (0..200).map(|i| (2.0 * PI * i as f64 * h).sin()).collect();
-        let d = derivative(&f, h);
-        for (i, di) in d.iter().enumerate().take(198).skip(2) {
-            let exact = 2.0 * PI * (2.0 * PI * i as f64 * h).cos();
-            assert!((di - exact).abs() < 1e-5 * 2.0 * PI, "{i}");
-        }
-    }
 
     #[test]
     fn cycle_selection_parses() {

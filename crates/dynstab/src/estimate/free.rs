@@ -25,12 +25,13 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Matrix5, Vector5};
+use nalgebra::Vector5;
 use serde::Serialize;
 
-use super::lsq::line_slope;
 use super::uniform_step;
 use crate::error::{Error, Result, require_positive};
+use crate::numerics::least_squares::{index_slope, line_slope};
+use crate::numerics::levenberg_marquardt::{LmSummary, levenberg_marquardt};
 
 /// Release threshold as a fraction of the record's range (peak to peak): the model has left its
 /// held angle once it moved by more than this (or by six hold-noise standard deviations).
@@ -110,15 +111,71 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
     let t0 = t[i_rel];
     let tt: Vec<f64> = t[i_rel..].iter().map(|v| v - t0).collect();
     let y = &psi[i_rel..];
-    let n = y.len();
+    let (sigma0, omega0) = initial_decay_and_frequency(source, t0, &tt, y, dt)?;
+    let mut p = initial_linear(&tt, y, sigma0, omega0);
+    let lm = levenberg_marquardt(y.len(), |i, p| residual(tt[i], y[i], p), &mut p).map_err(
+        |e| match e {
+            Error::Numerical(m) => Error::Numerical(format!("{source}: damped-sinusoid fit: {m}")),
+            other => other,
+        },
+    )?;
+    damped_fit(source, &tt, y, &p, lm, t0)
+}
 
-    // Initial guess from crossings of the mean level and the half-cycle peaks.
-    let level = y.iter().sum::<f64>() / n as f64;
+/// First estimates of the decay rate σ (1/s) and the damped frequency ωd (rad/s) after the
+/// release at `t0`: the period from the crossings of the mean level (with a ±10 % band
+/// against noise), σ from the straight-line decay of ln|peak| between them.
+fn initial_decay_and_frequency(
+    source: &str,
+    t0: f64,
+    tt: &[f64],
+    y: &[f64],
+    dt: f64,
+) -> Result<(f64, f64)> {
+    let level = y.iter().sum::<f64>() / y.len() as f64;
+    let crossings = level_crossings(tt, y, level, dt);
+    if crossings.len() < 3 {
+        return Err(Error::Data(format!(
+            "{source}: no oscillation found after the release at t = {t0:.4} s (only {} \
+             crossing(s) of the mean angle, at least 3 needed for one cycle): the record is \
+             overdamped, not oscillating, or shorter than one cycle",
+            crossings.len()
+        )));
+    }
+    let omega0 = PI / index_slope(&crossings);
+    let mut peak_t = Vec::new();
+    let mut peak_ln = Vec::new();
+    for w in crossings.windows(2) {
+        let (ia, ib) = (
+            tt.partition_point(|&v| v < w[0]),
+            tt.partition_point(|&v| v < w[1]),
+        );
+        if let Some((i, v)) = (ia..ib)
+            .map(|i| (i, (y[i] - level).abs()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            && v > 0.0
+        {
+            peak_t.push(tt[i]);
+            peak_ln.push(v.ln());
+        }
+    }
+    let sigma0 = if peak_t.len() >= 2 {
+        -line_slope(&peak_t, &peak_ln)
+    } else {
+        0.0
+    };
+    Ok((sigma0, omega0))
+}
+
+/// Times at which `y` crosses `level`, counted only when it passes from one side of a band of
+/// ±10 % of the largest deviation to the other; each time is the linear interpolation of the
+/// last sign change before the band was left.
+fn level_crossings(tt: &[f64], y: &[f64], level: f64, dt: f64) -> Vec<f64> {
     let dev_max = y.iter().map(|v| (v - level).abs()).fold(0.0, f64::max);
     let band = 0.1 * dev_max;
     let mut crossings = Vec::new();
     let mut side = 0i8; // +1 above level + band, −1 below level − band
-    for i in 0..n {
+    for i in 0..y.len() {
         let d = y[i] - level;
         let s = if d > band {
             1
@@ -142,46 +199,20 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
             side = s;
         }
     }
-    if crossings.len() < 3 {
-        return Err(Error::Data(format!(
-            "{source}: no oscillation found after the release at t = {t0:.4} s (only {} \
-             crossing(s) of the mean angle, at least 3 needed for one cycle): the record is \
-             overdamped, not oscillating, or shorter than one cycle",
-            crossings.len()
-        )));
-    }
-    let half_period = line_slope(
-        &(0..crossings.len()).map(|k| k as f64).collect::<Vec<_>>(),
-        &crossings,
-    );
-    let omega0 = PI / half_period;
-    let mut peak_t = Vec::new();
-    let mut peak_ln = Vec::new();
-    for w in crossings.windows(2) {
-        let (ia, ib) = (
-            tt.partition_point(|&v| v < w[0]),
-            tt.partition_point(|&v| v < w[1]),
-        );
-        if let Some((i, v)) = (ia..ib)
-            .map(|i| (i, (y[i] - level).abs()))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            && v > 0.0
-        {
-            peak_t.push(tt[i]);
-            peak_ln.push(v.ln());
-        }
-    }
-    let sigma0 = if peak_t.len() >= 2 {
-        -line_slope(&peak_t, &peak_ln)
-    } else {
-        0.0
-    };
+    crossings
+}
 
-    let mut p = initial_linear(&tt, y, sigma0, omega0);
-    let (iterations, rms) = levenberg_marquardt(&tt, y, &mut p).map_err(|e| match e {
-        Error::Numerical(m) => Error::Numerical(format!("{source}: damped-sinusoid fit: {m}")),
-        other => other,
-    })?;
+/// The damped-sinusoid result from the fitted parameters p = [B, C, σ, ωd, D], refusing a fit
+/// without oscillation or one whose residual is a large part of the amplitude.
+fn damped_fit(
+    source: &str,
+    tt: &[f64],
+    y: &[f64],
+    p: &Vector5<f64>,
+    lm: LmSummary,
+    t0: f64,
+) -> Result<DampedFit> {
+    let rms = lm.rms;
     let (mut b, c, sigma, mut wd, d) = (p[0], p[1], p[2], p[3], p[4]);
     if wd < 0.0 {
         // sin is odd: (B, −ωd) ≡ (−B, ωd).
@@ -204,13 +235,7 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
     }
     let wn = sigma.hypot(wd);
     let phase = c.atan2(b);
-    let (log_decrement, zeta_ld) = match log_decrement(&tt, y, d, wd, phase, rms) {
-        Some(delta) => (
-            Some(delta),
-            Some(delta / (4.0 * PI * PI + delta * delta).sqrt()),
-        ),
-        None => (None, None),
-    };
+    let log_decrement = log_decrement(tt, y, d, wd, phase, rms);
     Ok(DampedFit {
         frequency_hz: wd / (2.0 * PI),
         damped_frequency_rad_s: wd,
@@ -222,10 +247,11 @@ pub fn fit_free_oscillation(source: &str, t: &[f64], psi: &[f64]) -> Result<Damp
         phase_rad: phase,
         offset: d.to_degrees(),
         release_time_s: t0,
-        samples_fitted: n,
-        iterations,
+        samples_fitted: y.len(),
+        iterations: lm.iterations,
         log_decrement,
-        damping_ratio_log_decrement: zeta_ld,
+        damping_ratio_log_decrement: log_decrement
+            .map(|delta| delta / (4.0 * PI * PI + delta * delta).sqrt()),
     })
 }
 
@@ -247,84 +273,23 @@ fn initial_linear(t: &[f64], y: &[f64], sigma: f64, omega: f64) -> Vector5<f64> 
     Vector5::new(sol[0], sol[1], sigma, omega, sol[2])
 }
 
-/// Model value and Jacobian row for parameters p = [B, C, σ, ωd, D].
+/// Residual y − ψ(t) of the model ψ = e^(−σt)(B sin ωd t + C cos ωd t) + D and its gradient
+/// with respect to p = [B, C, σ, ωd, D].
 #[inline]
-fn model(t: f64, p: &Vector5<f64>) -> (f64, Vector5<f64>) {
+fn residual(t: f64, y: f64, p: &Vector5<f64>) -> (f64, Vector5<f64>) {
     let e = (-p[2] * t).exp();
     let (s, c) = (p[3] * t).sin_cos();
     let osc = p[0] * s + p[1] * c;
     let f = e * osc + p[4];
-    let j = Vector5::new(
+    // ∂ψ/∂p; the residual's gradient is its negative.
+    let model_gradient = Vector5::new(
         e * s,
         e * c,
         -t * e * osc,
         t * e * (p[0] * c - p[1] * s),
         1.0,
     );
-    (f, j)
-}
-
-fn cost(t: &[f64], y: &[f64], p: &Vector5<f64>) -> f64 {
-    t.iter()
-        .zip(y)
-        .map(|(&ti, &yi)| {
-            let r = yi - model(ti, p).0;
-            r * r
-        })
-        .sum()
-}
-
-/// Levenberg–Marquardt with Marquardt's diagonal scaling. Returns (iterations, RMS residual).
-fn levenberg_marquardt(t: &[f64], y: &[f64], p: &mut Vector5<f64>) -> Result<(usize, f64)> {
-    let n = t.len() as f64;
-    let mut lambda = 1e-3;
-    let mut current = cost(t, y, p);
-    for iter in 1..=200 {
-        let mut jtj = Matrix5::<f64>::zeros();
-        let mut jtr = Vector5::<f64>::zeros();
-        for (&ti, &yi) in t.iter().zip(y) {
-            let (f, j) = model(ti, p);
-            jtj += j * j.transpose();
-            jtr += j * (yi - f);
-        }
-        loop {
-            let mut a = jtj;
-            for k in 0..5 {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-300);
-            }
-            let Some(ch) = a.cholesky() else {
-                lambda *= 10.0;
-                if lambda > 1e16 {
-                    return Err(Error::Numerical(
-                        "normal equations are singular (no oscillation in the data?)".into(),
-                    ));
-                }
-                continue;
-            };
-            let step = ch.solve(&jtr);
-            let trial = *p + step;
-            let trial_cost = cost(t, y, &trial);
-            if trial_cost.is_finite() && trial_cost <= current {
-                let small = (0..5).all(|k| step[k].abs() <= 1e-12 * (trial[k].abs() + 1e-9));
-                let gain = current - trial_cost;
-                *p = trial;
-                current = trial_cost;
-                lambda = (lambda / 3.0).max(1e-12);
-                if small || gain <= 1e-15 * current || current == 0.0 {
-                    return Ok((iter, (current / n).sqrt()));
-                }
-                break;
-            }
-            lambda *= 4.0;
-            if lambda > 1e16 {
-                // No descent direction left: we are at the minimum to working precision.
-                return Ok((iter, (current / n).sqrt()));
-            }
-        }
-    }
-    Err(Error::Numerical(
-        "Levenberg-Marquardt did not converge in 200 iterations".into(),
-    ))
+    (y - f, -model_gradient)
 }
 
 /// Logarithmic decrement per cycle from the half-cycle extrema of y − D located between the
@@ -502,12 +467,14 @@ pub fn analyse_rig(
             require_positive("yaw inertia about the second pivot", ps.inertia)?;
             let Some(f) = flow else {
                 return Err(Error::InvalidInput(
-                    "the pivot shift needs --speed, --density, --area and --span".into(),
+                    "the pivot shift needs the tunnel flow (speed, density, reference area and \
+                     span)"
+                        .into(),
                 ));
             };
             if !ps.offset.is_finite() || ps.offset == 0.0 {
                 return Err(Error::InvalidInput(format!(
-                    "--pivot-offset must be a non-zero distance in m, got {}",
+                    "the offset of the second pivot must be a non-zero distance in m, got {}",
                     ps.offset
                 )));
             }

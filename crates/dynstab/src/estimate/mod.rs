@@ -14,9 +14,7 @@ pub mod forced;
 pub mod free;
 pub mod static_sweep;
 
-mod lsq;
-
-pub use lsq::AffineFit;
+pub use crate::numerics::least_squares::AffineFit;
 
 use crate::error::{Error, Result};
 
@@ -85,12 +83,11 @@ pub fn uniform_step(t: &[f64], source: &str, column: &str) -> Result<f64> {
     Ok(dt)
 }
 
-/// Converts an angle series to radians, given whether it is in degrees.
-pub fn to_radians(values: &[f64], degrees: bool) -> Vec<f64> {
-    if degrees {
-        values.iter().map(|v| v.to_radians()).collect()
-    } else {
-        values.to_vec()
+/// Converts an angle series given in `unit` to radians.
+pub fn to_radians(values: &[f64], unit: AngleUnit) -> Vec<f64> {
+    match unit {
+        AngleUnit::Deg => values.iter().map(|v| v.to_radians()).collect(),
+        AngleUnit::Rad => values.to_vec(),
     }
 }
 

@@ -17,10 +17,10 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::COEFFICIENT_COLUMNS;
-use super::lsq::{AffineFit, line_slope};
+use super::{AngleUnit, COEFFICIENT_COLUMNS};
 use crate::error::{Error, Result};
 use crate::io::table::Table;
+use crate::numerics::least_squares::{AffineFit, line_slope};
 
 /// Default linearity tolerance: 2 % of the coefficient's range over the sweep.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;
@@ -94,12 +94,12 @@ pub struct StaticFit {
     pub notes: Vec<String>,
 }
 
-/// Fits every coefficient column of a sweep table. `angles_in_degrees` says how the angle
-/// column is given; `dynamic_cn_beta` (per rad) gives the amplification factor.
+/// Fits every coefficient column of a sweep table. `angle_unit` is the unit of the angle
+/// column; `dynamic_cn_beta` (per rad) gives the amplification factor.
 pub fn fit_static(
     table: &Table,
     angle: SweepAngle,
-    angles_in_degrees: bool,
+    angle_unit: AngleUnit,
     tolerance: f64,
     dynamic_cn_beta: Option<f64>,
 ) -> Result<StaticFit> {
@@ -109,10 +109,9 @@ pub fn fit_static(
         )));
     }
     let raw = table.require(angle.name())?;
-    let deg: Vec<f64> = if angles_in_degrees {
-        raw.to_vec()
-    } else {
-        raw.iter().map(|v| v.to_degrees()).collect()
+    let deg: Vec<f64> = match angle_unit {
+        AngleUnit::Deg => raw.to_vec(),
+        AngleUnit::Rad => raw.iter().map(|v| v.to_degrees()).collect(),
     };
     let mut notes = Vec::new();
     let mut coefficients = BTreeMap::new();
@@ -175,6 +174,9 @@ pub fn fit_static(
     })
 }
 
+/// Angles closer than this, deg, are the same sweep point.
+const SAME_ANGLE_DEG: f64 = 1e-9;
+
 /// Linear region and slopes of one coefficient against the angle in degrees.
 pub fn fit_coefficient(
     source: &str,
@@ -195,42 +197,14 @@ pub fn fit_coefficient(
             (l.min(v), h.max(v))
         });
     let residual_limit = tolerance * (hi - lo);
-    // Distinct |angle| values, merged within 1e-9 deg.
-    let mut levels: Vec<f64> = deg.iter().map(|a| a.abs()).collect();
-    levels.sort_by(f64::total_cmp);
-    levels.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let levels = distinct_sorted(deg.iter().map(|a| a.abs()));
     if levels.len() < 2 {
         return Err(Error::Data(format!(
             "{source}: the sweep angle takes fewer than two distinct magnitudes; no slope can be \
              measured"
         )));
     }
-    let mut best: Option<(f64, AffineFit<1>, f64, usize)> = None;
-    for &l in &levels {
-        let idx: Vec<usize> = (0..deg.len())
-            .filter(|&i| deg[i].abs() <= l + 1e-9)
-            .collect();
-        let distinct = {
-            let mut v: Vec<f64> = idx.iter().map(|&i| deg[i]).collect();
-            v.sort_by(f64::total_cmp);
-            v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-            v.len()
-        };
-        if idx.len() < 3 || distinct < 2 {
-            continue;
-        }
-        let fit = AffineFit::<1>::fit(idx.len(), |k| [deg[idx[k]]], |k| c[idx[k]])?;
-        let max_res = idx
-            .iter()
-            .map(|&i| (c[i] - fit.intercept - fit.slopes[0] * deg[i]).abs())
-            .fold(0.0, f64::max);
-        if max_res <= residual_limit {
-            best = Some((l, fit, max_res, idx.len()));
-        } else {
-            break;
-        }
-    }
-    let Some((limit, fit, max_res, npts)) = best else {
+    let Some(region) = linear_region(deg, c, &levels, residual_limit)? else {
         return Ok(SweepCoefficient {
             linear_limit_deg: None,
             points_in_linear_region: 0,
@@ -246,40 +220,95 @@ pub fn fit_coefficient(
         });
     };
     let per_rad = 180.0 / std::f64::consts::PI;
-    // Large amplitude: each side's points with |angle| ≥ limit, mean of the side slopes.
-    let mut side_slopes = Vec::new();
-    for side in [-1.0, 1.0] {
-        let pts: Vec<usize> = (0..deg.len())
-            .filter(|&i| deg[i] * side >= limit - 1e-9 && deg[i] * side > 1e-9)
-            .collect();
-        let mut distinct: Vec<f64> = pts.iter().map(|&i| deg[i]).collect();
-        distinct.sort_by(f64::total_cmp);
-        distinct.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-        if distinct.len() >= 2 {
-            side_slopes.push(line_slope(
-                &pts.iter().map(|&i| deg[i]).collect::<Vec<_>>(),
-                &pts.iter().map(|&i| c[i]).collect::<Vec<_>>(),
-            ));
-        }
-    }
-    let large = if side_slopes.is_empty() {
-        None
-    } else {
-        Some(side_slopes.iter().sum::<f64>() / side_slopes.len() as f64)
-    };
+    let fit = region.fit;
     Ok(SweepCoefficient {
-        linear_limit_deg: Some(limit),
-        points_in_linear_region: npts,
+        linear_limit_deg: Some(region.limit_deg),
+        points_in_linear_region: region.points,
         slope_per_deg: Some(fit.slopes[0]),
         slope_per_rad: Some(fit.slopes[0] * per_rad),
         stderr_slope_per_deg: Some(fit.stderr_slopes[0]),
         stderr_slope_per_rad: Some(fit.stderr_slopes[0] * per_rad),
         intercept: Some(fit.intercept),
         r_squared: Some(fit.r_squared),
-        max_residual: Some(max_res),
+        max_residual: Some(region.max_residual),
         residual_limit,
-        large_amplitude_slope_per_deg: large,
+        large_amplitude_slope_per_deg: large_amplitude_slope(deg, c, region.limit_deg),
     })
+}
+
+/// The accepted linear region |angle| ≤ `limit_deg` and its straight-line fit.
+struct LinearRegion {
+    limit_deg: f64,
+    fit: AffineFit<1>,
+    max_residual: f64,
+    points: usize,
+}
+
+/// The values sorted, those within [`SAME_ANGLE_DEG`] of the previous one dropped.
+fn distinct_sorted(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() < SAME_ANGLE_DEG);
+    v
+}
+
+/// Grows |angle| ≤ L over the magnitude `levels` while the line through the points (at least
+/// three, at two distinct angles) leaves no residual above `residual_limit`; `None` when even
+/// the innermost points fail.
+fn linear_region(
+    deg: &[f64],
+    c: &[f64],
+    levels: &[f64],
+    residual_limit: f64,
+) -> Result<Option<LinearRegion>> {
+    let mut best = None;
+    for &l in levels {
+        let idx: Vec<usize> = (0..deg.len())
+            .filter(|&i| deg[i].abs() <= l + SAME_ANGLE_DEG)
+            .collect();
+        let distinct = distinct_sorted(idx.iter().map(|&i| deg[i])).len();
+        if idx.len() < 3 || distinct < 2 {
+            continue;
+        }
+        let fit = AffineFit::<1>::fit(idx.len(), |k| [deg[idx[k]]], |k| c[idx[k]])?;
+        let max_residual = idx
+            .iter()
+            .map(|&i| (c[i] - fit.intercept - fit.slopes[0] * deg[i]).abs())
+            .fold(0.0, f64::max);
+        if max_residual <= residual_limit {
+            best = Some(LinearRegion {
+                limit_deg: l,
+                fit,
+                max_residual,
+                points: idx.len(),
+            });
+        } else {
+            break;
+        }
+    }
+    Ok(best)
+}
+
+/// Large-amplitude slope: the mean of each side's straight-line slope through its points with
+/// |angle| ≥ `limit` (sides with fewer than two distinct angles are left out).
+fn large_amplitude_slope(deg: &[f64], c: &[f64], limit: f64) -> Option<f64> {
+    let mut side_slopes = Vec::new();
+    for side in [-1.0, 1.0] {
+        let pts: Vec<usize> = (0..deg.len())
+            .filter(|&i| deg[i] * side >= limit - SAME_ANGLE_DEG && deg[i] * side > SAME_ANGLE_DEG)
+            .collect();
+        if distinct_sorted(pts.iter().map(|&i| deg[i])).len() >= 2 {
+            side_slopes.push(line_slope(
+                &pts.iter().map(|&i| deg[i]).collect::<Vec<_>>(),
+                &pts.iter().map(|&i| c[i]).collect::<Vec<_>>(),
+            ));
+        }
+    }
+    if side_slopes.is_empty() {
+        None
+    } else {
+        Some(side_slopes.iter().sum::<f64>() / side_slopes.len() as f64)
+    }
 }
 
 #[cfg(test)]

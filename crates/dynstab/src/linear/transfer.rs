@@ -14,6 +14,7 @@ use serde::Serialize;
 use super::modes::eigen;
 use super::state_space::Siso;
 use crate::error::{Error, Result};
+use crate::numerics::expm::expm;
 
 /// A factored transfer function.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -207,29 +208,6 @@ pub fn log_space(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
     Ok((0..n)
         .map(|k| 10f64.powf(a + (b - a) * k as f64 / (n - 1) as f64))
         .collect())
-}
-
-/// exp(M) by scaling and squaring with a 20-term Taylor series (‖M/2^s‖ ≤ 0.5, so the series
-/// truncation error is below 0.5²⁰/20! ≈ 4e-25 relative).
-pub fn expm(m: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = m.nrows();
-    let norm = m.abs().row_sum().max();
-    let squarings = if norm > 0.5 {
-        (norm / 0.5).log2().ceil() as u32
-    } else {
-        0
-    };
-    let scaled = m / 2f64.powi(squarings as i32);
-    let mut term = DMatrix::identity(n, n);
-    let mut sum = DMatrix::identity(n, n);
-    for k in 1..=20 {
-        term = &term * &scaled / k as f64;
-        sum += &term;
-    }
-    for _ in 0..squarings {
-        sum = &sum * &sum;
-    }
-    sum
 }
 
 /// A time response of a SISO channel.

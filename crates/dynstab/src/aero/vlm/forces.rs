@@ -55,11 +55,7 @@ pub fn bound_velocities(
             matmul(prod.as_mut(), Accum::Replace, lm, gm, 1.0, Par::Seq);
             for rr in 0..nr {
                 for col in 0..k {
-                    out[rr * k + col] = Vec3::new(
-                        prod[(3 * rr, col)],
-                        prod[(3 * rr + 1, col)],
-                        prod[(3 * rr + 2, col)],
-                    );
+                    out[rr * k + col] = point_velocity(&prod, rr, col);
                 }
             }
         });
@@ -214,19 +210,35 @@ pub fn bound_velocities_symmetric(
             matmul(pa.as_mut(), Accum::Replace, lam, anti_m, 1.0, Par::Seq);
             for rr in 0..nr {
                 for col in 0..k {
-                    out[rr * 2 * k + col] = Vec3::new(
-                        ps[(3 * rr, col)],
-                        ps[(3 * rr + 1, col)],
-                        ps[(3 * rr + 2, col)],
-                    );
-                    out[rr * 2 * k + k + col] = Vec3::new(
-                        pa[(3 * rr, col)],
-                        pa[(3 * rr + 1, col)],
-                        pa[(3 * rr + 2, col)],
-                    );
+                    out[rr * 2 * k + col] = point_velocity(&ps, rr, col);
+                    out[rr * 2 * k + k + col] = point_velocity(&pa, rr, col);
                 }
             }
         });
+    unfold_halves(halves, &points, &both, n, k)
+}
+
+/// The velocity at point `rr` of a block product (rows: point × component) for column `col`.
+#[inline]
+fn point_velocity(prod: &Mat<f64>, rr: usize, col: usize) -> Vec3 {
+    Vec3::new(
+        prod[(3 * rr, col)],
+        prod[(3 * rr + 1, col)],
+        prod[(3 * rr + 2, col)],
+    )
+}
+
+/// Full n × k bound-leg velocities from the symmetric and antisymmetric parts `both` at the
+/// representatives and self-images `points` (k symmetric then k antisymmetric per point): a
+/// point gets v^S + v^A, its mirror image M(v^S − v^A) with M the reflection y → −y.
+fn unfold_halves(
+    halves: &Halves,
+    points: &[usize],
+    both: &[Vec3],
+    n: usize,
+    k: usize,
+) -> Vec<Vec3> {
+    let p = halves.reps.len();
     let mirror = |v: Vec3| Vec3::new(v.x, -v.y, v.z);
     let mut out = vec![Vec3::zeros(); n * k];
     for (r, &i) in points.iter().enumerate() {

@@ -12,6 +12,7 @@
 //! |---|---|
 //! | [`influence`] | Biot–Savart kernels for arbitrary segments, Prandtl–Glauert stretch |
 //! | [`solve`] | influence matrix, memory check, LU and solves |
+//! | `stages` | the analysis as named stages: assemble → factor → solve → loads (crate-internal) |
 //! | [`forces`] | bound-leg velocities, Trefftz-plane drag |
 //! | [`table`] | derivative names, stability/body axes, aircraft-file derivatives |
 //!
@@ -21,17 +22,17 @@
 pub mod forces;
 pub mod influence;
 pub mod solve;
+pub(crate) mod stages;
 pub mod table;
 
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+use crate::Result;
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::geometry::{Geometry, Reference};
-use crate::{Error, Result};
 
-use influence::Compressibility;
-pub use table::{DerivativeTable, control_suffix};
+pub use table::{Coefficient, DerivativeName, DerivativeTable, State, Variable, control_suffix};
 
 /// The wake model of a steady solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,11 +228,8 @@ pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) ->
     Ok(a)
 }
 
-fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
-    a.cross(b)
-}
-
-/// Analyses an already built lattice.
+/// Analyses an already built lattice: the stages of [`stages`] in order (assemble → factor →
+/// right-hand sides → solve → loads → induced drag), then the derivative tables.
 pub fn analyse_lattice(
     lattice: &Lattice,
     reference: &Reference,
@@ -239,220 +237,33 @@ pub fn analyse_lattice(
     condition: &Condition,
     options: &Options,
 ) -> Result<Analysis> {
-    for (name, v) in [("alpha", condition.alpha), ("beta", condition.beta)] {
-        if !v.is_finite() || v.abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(Error::InvalidInput(format!(
-                "{name} must be a finite angle within ±90°, got {} rad",
-                v
-            )));
-        }
-    }
-    if !(condition.mach.is_finite() && (0.0..1.0).contains(&condition.mach)) {
-        return Err(Error::Physics(format!(
-            "Mach {} is outside the subsonic range [0, 1) of the Prandtl–Glauert vortex lattice",
-            condition.mach
-        )));
-    }
-    let n = lattice.len();
-    let nc = lattice.controls.len();
-    let k = 6 + nc;
-    let comp = Compressibility::new(condition.mach);
-    let Wake::Fixed { direction } = options.wake;
-    let wake = Vec3::new(direction[0], direction[1], direction[2]).normalize();
-    let r_ref = Vec3::new(reference.point[0], reference.point[1], reference.point[2]);
-    let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
-    let (cb, sb) = (condition.beta.cos(), condition.beta.sin());
-    // Body velocity through the air at V = 1: (u, v, w) = (cos α cos β, sin β, sin α cos β).
-    let d0 = Vec3::new(ca * cb, sb, sa * cb);
-
+    stages::check_condition(condition)?;
     let t0 = Instant::now();
-    // No-wake strips: their last chordwise equation becomes Σ Γ(strip) = 0.
-    let constrained: Vec<(usize, usize)> = lattice
-        .surfaces
-        .iter()
-        .filter(|s| s.no_wake)
-        .flat_map(|surf| &lattice.strips[surf.first_strip..surf.first_strip + surf.n_strips])
-        .map(|st| (st.first_panel, st.first_panel + st.n_panels - 1))
-        .collect();
-    let halves = if options.no_symmetry {
-        None
-    } else {
-        solve::Halves::new(lattice)
-    };
-    let matrix_entries = match &halves {
-        Some(h) => h.reps.len().pow(2) + (h.reps.len() + h.selfs.len()).pow(2),
-        None => n * n,
-    };
-    solve::check_memory(n, k, matrix_entries, options.memory_limit)?;
-    enum System {
-        Full(solve::Factored),
-        Half(solve::Halves, Option<solve::Factored>, solve::Factored),
-    }
-    let (system, t1) = match halves {
-        None => {
-            let mut a = solve::try_zeroed(n * n, "influence matrix")?;
-            solve::influence_matrix(lattice, &wake, comp, &mut a)?;
-            // Aᵀ is stored: equation `row` is column `row`.
-            for &(first, row) in &constrained {
-                for j in 0..n {
-                    a[row * n + j] = if (first..=row).contains(&j) { 1.0 } else { 0.0 };
-                }
-            }
-            let t1 = Instant::now();
-            (
-                System::Full(solve::Factored::new(a, n, options.threads, true)?),
-                t1,
-            )
-        }
-        Some(h) => {
-            let (sym, anti) = solve::half_systems(lattice, &h, &wake, comp, &constrained)?;
-            let t1 = Instant::now();
-            let p = h.reps.len();
-            let q = p + h.selfs.len();
-            // The two factorisations are independent: with more than one thread, run them side
-            // by side, each sequential (better use of a few cores than splitting each LU).
-            let factor_sym = |threads| {
-                (p > 0)
-                    .then(|| solve::Factored::new(sym, p, threads, true))
-                    .transpose()
-            };
-            let (fs, fa) = if options.threads == 1 {
-                (factor_sym(1)?, solve::Factored::new(anti, q, 1, true)?)
-            } else {
-                let (fs, fa) =
-                    rayon::join(|| factor_sym(1), || solve::Factored::new(anti, q, 1, true));
-                (fs?, fa?)
-            };
-            (System::Half(h, fs, fa), t1)
-        }
-    };
+    let setup = stages::Setup::new(lattice, reference, condition, options);
+    let (n, k) = (setup.n, setup.k);
+    let assembled = stages::assemble(lattice, &setup, options)?;
+    let t1 = Instant::now();
+    let factored = stages::factor(assembled, n, options.threads)?;
     let t2 = Instant::now();
-
-    // Right-hand sides b = −V_rel·n for unit u, v, w, p, q, r and each control.
-    // Air velocity relative to a body point: V_rel = −(u, v, w) − ω × (r − r_ref).
-    let mut g = solve::try_zeroed(n * k, "right-hand sides")?;
-    for (i, p) in lattice.panels.iter().enumerate() {
-        for c in 0..3 {
-            g[c * n + i] = p.normal[c];
-            g[(3 + c) * n + i] = -options
-                .rates
-                .velocity(c, &p.control_point, &r_ref)
-                .dot(&p.normal);
-        }
-        for eff in &p.controls {
-            // Linearised tangency with the deflected normal: b = −V_rel(α, β)·∂n/∂δ.
-            g[(6 + eff.control) * n + i] += d0.dot(&eff.d_normal);
-        }
-    }
-    for &(_, row) in &constrained {
-        for c in 0..k {
-            g[c * n + row] = 0.0;
-        }
-    }
-    let halves_solution = match &system {
-        System::Full(lu) => {
-            lu.solve(&mut g, k);
-            None
-        }
-        System::Half(h, fs, fa) => {
-            let (mut bs, mut ba) = solve::split_rhs(h, &g, n, k);
-            if let Some(fs) = fs {
-                fs.solve(&mut bs, k);
-            }
-            fa.solve(&mut ba, k);
-            solve::join_solutions(h, &bs, &ba, &mut g, n, k);
-            Some((h, bs, ba))
-        }
-    };
-    let system_sizes = match &system {
-        System::Full(_) => vec![n],
-        System::Half(h, _, _) => vec![h.reps.len(), h.reps.len() + h.selfs.len()],
-    };
+    let rhs = stages::right_hand_sides(lattice, &setup, options)?;
+    let solution = stages::solve(&factored, rhs, n, k);
     let t3 = Instant::now();
-
-    // Base state vector s0 and its circulation.
-    let mut s0 = vec![0.0; k];
-    s0[0] = d0.x;
-    s0[1] = d0.y;
-    s0[2] = d0.z;
-    let gamma0: Vec<f64> = (0..n)
-        .map(|i| (0..3).map(|c| s0[c] * g[c * n + i]).sum())
-        .collect();
-    let ub = match &halves_solution {
-        Some((h, bs, ba)) => forces::bound_velocities_symmetric(lattice, h, &wake, comp, bs, ba, k),
-        None => forces::bound_velocities(lattice, &wake, comp, &g, k),
-    };
-
-    // Kutta–Joukowski: F = Γ (V_loc × l), V_loc = V_rel + induced; dF/ds_c by the product rule.
-    let mut f0 = Vec3::zeros();
-    let mut m0 = Vec3::zeros();
-    let mut df = vec![Vec3::zeros(); k];
-    let mut dm = vec![Vec3::zeros(); k];
-    for (j, p) in lattice.panels.iter().enumerate() {
-        let surf = &lattice.surfaces[lattice.strips[p.strip].surface];
-        if surf.no_load {
-            continue;
-        }
-        let mid = (p.a + p.b) * 0.5;
-        let arm = mid - r_ref;
-        let l = p.b - p.a;
-        // V_rel for each unit state at the midpoint.
-        let vrel = |c: usize| -> Vec3 {
-            if c < 3 {
-                let mut e = Vec3::zeros();
-                e[c] = -1.0;
-                e
-            } else if c < 6 {
-                options.rates.velocity(c - 3, &mid, &r_ref)
-            } else {
-                Vec3::zeros()
-            }
-        };
-        let mut vloc = Vec3::zeros();
-        for c in 0..3 {
-            vloc += (vrel(c) + ub[j * k + c]) * s0[c];
-        }
-        let vxl = cross(&vloc, &l);
-        let fj = vxl * gamma0[j];
-        f0 += fj;
-        m0 += cross(&arm, &fj);
-        for c in 0..k {
-            let dfj = vxl * g[c * n + j] + cross(&(vrel(c) + ub[j * k + c]), &l) * gamma0[j];
-            df[c] += dfj;
-            dm[c] += cross(&arm, &dfj);
-        }
-    }
-
-    // Trefftz-plane induced drag and its derivatives (quadratic form in Γ).
+    let loads = stages::loads(lattice, &setup, &solution, options);
     let trefftz = forces::Trefftz::new(lattice);
-    let sg0 = trefftz.strip_gamma(lattice, &gamma0);
-    let w0 = trefftz.normal_wash(&sg0);
-    let drag0 = 0.5 * sg0.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>();
-    let mut ddrag = vec![0.0; k];
-    let mut col_strip = Vec::with_capacity(k);
-    for (c, dd) in ddrag.iter_mut().enumerate() {
-        let sgc = trefftz.strip_gamma(lattice, &g[c * n..(c + 1) * n]);
-        let wc = trefftz.normal_wash(&sgc);
-        *dd = 0.5
-            * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
-                + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>());
-        col_strip.push(sgc);
-    }
-
+    let (drag0, d_drag) = stages::induced_drag(lattice, &trefftz, &solution, &loads.gamma0, k);
     let q_s = 0.5 * reference.area;
-    let (b, c_ref) = (reference.span, reference.chord);
     let raw = table::RawDerivatives {
         alpha: condition.alpha,
         beta: condition.beta,
-        force: f0 / q_s,
-        moment: m0,
-        d_force: df.iter().map(|f| f / q_s).collect(),
-        d_moment: dm.clone(),
+        force: loads.force / q_s,
+        moment: loads.moment,
+        d_force: loads.d_force.iter().map(|f| f / q_s).collect(),
+        d_moment: loads.d_moment.clone(),
         drag: drag0 / q_s,
-        d_drag: ddrag.iter().map(|d| d / q_s).collect(),
+        d_drag: d_drag.iter().map(|d| d / q_s).collect(),
         q_s,
-        span: b,
-        chord: c_ref,
+        span: reference.span,
+        chord: reference.chord,
     };
     let mut notes = Vec::new();
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();
@@ -463,38 +274,30 @@ pub fn analyse_lattice(
         .map(|(ci, name)| table::control_sense(lattice, ci, name, &mut notes))
         .collect();
     let body = raw.body_table(&suffixes, &senses);
-    let stab = table::stability_table(&body, condition.alpha, &suffixes);
-    let totals = raw.totals();
-
-    // Span efficiency of the α-loading: CDi(α) ≈ CDi0 + … + ½ CDi_αα Δα², with
-    // ½ CDi_αα = D(Γ_α)/qS for the quadratic form D.
-    let ga: Vec<f64> = (0..n)
-        .map(|i| (-sa * cb) * g[i] + (ca * cb) * g[2 * n + i])
-        .collect();
-    let sga = trefftz.strip_gamma(lattice, &ga);
-    let half_cdaa = trefftz.drag(&sga) / q_s;
-    let ar = b * b / reference.area;
-    let cla = body.get("CL_alpha");
-    let span_efficiency = cla * cla / (std::f64::consts::PI * ar * half_cdaa);
-
-    let cma = body.get("Cm_alpha");
-    let neutral_point_x = r_ref.x + cma / cla * c_ref;
-    let static_margin = -cma / cla;
-
-    let span_loading = trefftz_loading(lattice, &gamma0, c_ref);
+    let stab = table::stability_table(&body, condition.alpha);
+    let span_efficiency = lift_span_efficiency(
+        lattice,
+        &trefftz,
+        &solution.gamma,
+        condition,
+        reference,
+        &body,
+    );
+    let cla = body.state(Coefficient::CL, State::Alpha);
+    let cma = body.state(Coefficient::Cm, State::Alpha);
+    let span_loading = trefftz_loading(lattice, &loads.gamma0, reference.chord);
     let t4 = Instant::now();
-    drop(col_strip);
     Ok(Analysis {
         condition: *condition,
         reference: *reference,
         n_vortices: n,
-        system_sizes,
-        totals,
+        system_sizes: factored.sizes(n),
+        totals: raw.totals(),
         cd_profile,
         stability_axes: stab,
         body_axes: body,
-        neutral_point_x,
-        static_margin,
+        neutral_point_x: setup.r_ref.x + cma / cla * reference.chord,
+        static_margin: -cma / cla,
         span_efficiency,
         span_loading,
         timing: Timing {
@@ -505,6 +308,30 @@ pub fn analyse_lattice(
         },
         notes,
     })
+}
+
+/// Span efficiency of the α-loading: CDi(α) ≈ CDi0 + … + ½ CDi_αα Δα² with ½ CDi_αα = D(Γ_α)/qS
+/// for the Trefftz quadratic form D, and e = CL_α²/(π AR ½ CDi_αα) (Drela, *Flight Vehicle
+/// Aerodynamics*, §5.5).
+fn lift_span_efficiency(
+    lattice: &Lattice,
+    trefftz: &forces::Trefftz,
+    gamma: &[f64],
+    condition: &Condition,
+    reference: &Reference,
+    body: &DerivativeTable,
+) -> f64 {
+    let n = lattice.len();
+    let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
+    let cb = condition.beta.cos();
+    let ga: Vec<f64> = (0..n)
+        .map(|i| (-sa * cb) * gamma[i] + (ca * cb) * gamma[2 * n + i])
+        .collect();
+    let sga = trefftz.strip_gamma(lattice, &ga);
+    let half_cdaa = trefftz.drag(&sga) / (0.5 * reference.area);
+    let ar = reference.span * reference.span / reference.area;
+    let cla = body.state(Coefficient::CL, State::Alpha);
+    cla * cla / (std::f64::consts::PI * ar * half_cdaa)
 }
 
 fn trefftz_loading(lattice: &Lattice, gamma: &[f64], c_ref: f64) -> Vec<StripLoad> {
@@ -533,5 +360,8 @@ fn trefftz_loading(lattice: &Lattice, gamma: &[f64], c_ref: f64) -> Vec<StripLoa
 
 /// Builds a map from the derivative table for output (`NAME → value`).
 pub fn table_map(t: &DerivativeTable) -> BTreeMap<String, f64> {
-    t.entries().iter().cloned().collect()
+    t.entries()
+        .into_iter()
+        .map(|(name, v)| (name.to_string(), v))
+        .collect()
 }

@@ -30,35 +30,221 @@ pub fn control_suffix(name: &str) -> String {
     }
 }
 
-/// An ordered table of named derivatives.
+/// A force or moment coefficient of the table (the names of the literature: `Cl` is the
+/// rolling moment, `CL` the lift).
+#[allow(clippy::upper_case_acronyms)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Coefficient {
+    /// Lift (stability axes).
+    CL,
+    /// Drag (stability axes; induced, Trefftz plane).
+    CD,
+    /// Side force (body y).
+    CY,
+    /// Rolling moment (reference length b).
+    Cl,
+    /// Pitching moment (reference length c).
+    Cm,
+    /// Yawing moment (reference length b).
+    Cn,
+}
+
+impl Coefficient {
+    /// Every coefficient in table order.
+    pub const ALL: [Coefficient; 6] = [
+        Coefficient::CL,
+        Coefficient::CD,
+        Coefficient::CY,
+        Coefficient::Cl,
+        Coefficient::Cm,
+        Coefficient::Cn,
+    ];
+
+    /// The name, as in [`COEFFICIENTS`].
+    pub fn name(self) -> &'static str {
+        COEFFICIENTS[self as usize]
+    }
+
+    /// The coefficient of a name in [`COEFFICIENTS`] (case-sensitive).
+    pub fn from_name(name: &str) -> Option<Coefficient> {
+        COEFFICIENTS
+            .iter()
+            .position(|c| *c == name)
+            .map(|i| Coefficient::ALL[i])
+    }
+}
+
+/// A state variable of the table: α, β (per radian) and the nondimensional rates
+/// p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum State {
+    /// Angle of attack α.
+    Alpha,
+    /// Sideslip β.
+    Beta,
+    /// Roll rate p̂.
+    P,
+    /// Pitch rate q̂.
+    Q,
+    /// Yaw rate r̂.
+    R,
+}
+
+impl State {
+    /// Every state in table order.
+    pub const ALL: [State; 5] = [State::Alpha, State::Beta, State::P, State::Q, State::R];
+
+    /// The name, as in [`STATES`].
+    pub fn name(self) -> &'static str {
+        STATES[self as usize]
+    }
+}
+
+/// What a derivative is taken with respect to: a state or a control (by its name suffix, see
+/// [`control_suffix`]).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Variable {
+    /// A state variable.
+    State(State),
+    /// A control deflection, per radian, by suffix (`de`, `da`, `dr`, `dNAME`).
+    Control(String),
+}
+
+impl Variable {
+    /// The name in derivative names (`alpha`, ..., `de`).
+    pub fn name(&self) -> &str {
+        match self {
+            Variable::State(s) => s.name(),
+            Variable::Control(suffix) => suffix,
+        }
+    }
+
+    /// The variable of a name: a state name, else a control suffix.
+    pub fn from_name(name: &str) -> Variable {
+        match STATES.iter().position(|s| *s == name) {
+            Some(i) => Variable::State(State::ALL[i]),
+            None => Variable::Control(name.to_string()),
+        }
+    }
+}
+
+/// A derivative's name: coefficient and variable, printed `COEF_VAR` (`Cm_alpha`, `Cl_da`).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct DerivativeName {
+    /// The differentiated coefficient.
+    pub coefficient: Coefficient,
+    /// The variable it is differentiated by.
+    pub variable: Variable,
+}
+
+impl DerivativeName {
+    /// Parses `COEF_VAR`; `None` when COEF is not a coefficient of the table or VAR is empty.
+    pub fn parse(name: &str) -> Option<DerivativeName> {
+        let (coef, var) = name.split_once('_')?;
+        if var.is_empty() {
+            return None;
+        }
+        Some(DerivativeName {
+            coefficient: Coefficient::from_name(coef)?,
+            variable: Variable::from_name(var),
+        })
+    }
+}
+
+impl std::fmt::Display for DerivativeName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}_{}", self.coefficient.name(), self.variable.name())
+    }
+}
+
+/// The derivatives of every coefficient with respect to every state and control.
+///
+/// State derivatives are always present (the lookup by [`State`] is total); control
+/// derivatives exist for the controls of the lattice. Lookups by name or by a control return
+/// `None` for a derivative the table does not hold, never a placeholder value.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DerivativeTable {
-    entries: Vec<(String, f64)>,
+    /// `states[state][coefficient]`.
+    states: [[f64; 6]; 5],
+    /// Per control suffix, by coefficient.
+    controls: Vec<(String, [f64; 6])>,
 }
 
 impl DerivativeTable {
-    /// All entries in order.
-    pub fn entries(&self) -> &[(String, f64)] {
-        &self.entries
+    /// ∂coefficient/∂state.
+    pub fn state(&self, coefficient: Coefficient, state: State) -> f64 {
+        self.states[state as usize][coefficient as usize]
     }
 
-    /// A derivative by name, if present.
-    pub fn value(&self, name: &str) -> Option<f64> {
-        self.entries
+    /// ∂coefficient/∂control for the control with name suffix `suffix`, if present.
+    pub fn control(&self, coefficient: Coefficient, suffix: &str) -> Option<f64> {
+        self.controls
             .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| *v)
+            .find(|(s, _)| s == suffix)
+            .map(|(_, v)| v[coefficient as usize])
     }
 
-    /// A derivative by name; NaN if the table has no such entry (e.g. an absent control).
-    pub fn get(&self, name: &str) -> f64 {
-        self.value(name).unwrap_or(f64::NAN)
+    /// A derivative by coefficient and variable, if present.
+    pub fn derivative(&self, coefficient: Coefficient, variable: &Variable) -> Option<f64> {
+        match variable {
+            Variable::State(s) => Some(self.state(coefficient, *s)),
+            Variable::Control(suffix) => self.control(coefficient, suffix),
+        }
     }
 
-    fn set(&mut self, name: String, v: f64) {
-        match self.entries.iter_mut().find(|(n, _)| *n == name) {
-            Some(e) => e.1 = v,
-            None => self.entries.push((name, v)),
+    /// A derivative by its typed name, if present.
+    pub fn value(&self, name: &DerivativeName) -> Option<f64> {
+        self.derivative(name.coefficient, &name.variable)
+    }
+
+    /// A derivative by its printed name (`Cm_alpha`), if present.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.value(&DerivativeName::parse(name)?)
+    }
+
+    /// The variables in table order: the states, then the controls.
+    pub fn variables(&self) -> Vec<Variable> {
+        State::ALL
+            .into_iter()
+            .map(Variable::State)
+            .chain(
+                self.controls
+                    .iter()
+                    .map(|(s, _)| Variable::Control(s.clone())),
+            )
+            .collect()
+    }
+
+    /// Every entry, variable by variable (states, then controls), coefficients in table order.
+    pub fn entries(&self) -> Vec<(DerivativeName, f64)> {
+        let mut out = Vec::with_capacity(6 * (5 + self.controls.len()));
+        for variable in self.variables() {
+            for coefficient in Coefficient::ALL {
+                if let Some(v) = self.derivative(coefficient, &variable) {
+                    out.push((
+                        DerivativeName {
+                            coefficient,
+                            variable: variable.clone(),
+                        },
+                        v,
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// Sets the derivatives of every coefficient (in table order) by `variable`; a control
+    /// already present is replaced.
+    fn set(&mut self, variable: &Variable, values: [f64; 6]) {
+        match variable {
+            Variable::State(s) => self.states[*s as usize] = values,
+            Variable::Control(suffix) => {
+                match self.controls.iter_mut().find(|(s, _)| s == suffix) {
+                    Some(e) => e.1 = values,
+                    None => self.controls.push((suffix.clone(), values)),
+                }
+            }
         }
     }
 }
@@ -134,9 +320,9 @@ impl RawDerivatives {
         let mut t = DerivativeTable::default();
         for (vi, w) in weights.iter().enumerate() {
             let var = if vi < 5 {
-                STATES[vi].to_string()
+                Variable::State(State::ALL[vi])
             } else {
-                suffixes[vi - 5].clone()
+                Variable::Control(suffixes[vi - 5].clone())
             };
             let mut df = Vec3::zeros();
             let mut dm = Vec3::zeros();
@@ -153,40 +339,40 @@ impl RawDerivatives {
                 dcl -= near_cd;
             }
             let m = self.moment_coefficients(&dm);
-            let values = [dcl, dd, df.y, m[0], m[1], m[2]];
-            for (ci, v) in values.iter().enumerate() {
-                t.set(format!("{}_{var}", COEFFICIENTS[ci]), *v);
-            }
+            t.set(&var, [dcl, dd, df.y, m[0], m[1], m[2]]);
         }
         t
     }
 }
 
 /// The stability-axis table from the body-axis table at angle of attack `alpha`.
-pub fn stability_table(body: &DerivativeTable, alpha: f64, suffixes: &[String]) -> DerivativeTable {
+pub fn stability_table(body: &DerivativeTable, alpha: f64) -> DerivativeTable {
+    use Coefficient::{Cl, Cn};
     let (ca, sa) = (alpha.cos(), alpha.sin());
-    let mut vars: Vec<String> = STATES.iter().map(|s| s.to_string()).collect();
-    vars.extend(suffixes.iter().cloned());
     let mut t = DerivativeTable::default();
     // Step 1: rates about stability axes, ∂/∂p_s = cos α ∂/∂p + sin α ∂/∂r,
     // ∂/∂r_s = −sin α ∂/∂p + cos α ∂/∂r (p̂ and r̂ share the reference length b).
-    let d = |coef: &str, var: &str| -> f64 {
+    let d = |coef: Coefficient, var: &Variable| -> f64 {
+        let p = body.state(coef, State::P);
+        let r = body.state(coef, State::R);
         match var {
-            "p" => ca * body.get(&format!("{coef}_p")) + sa * body.get(&format!("{coef}_r")),
-            "r" => -sa * body.get(&format!("{coef}_p")) + ca * body.get(&format!("{coef}_r")),
-            _ => body.get(&format!("{coef}_{var}")),
+            Variable::State(State::P) => ca * p + sa * r,
+            Variable::State(State::R) => -sa * p + ca * r,
+            // A variable of `body.variables()`: always present.
+            other => body.derivative(coef, other).unwrap_or_default(),
         }
     };
-    for coef in COEFFICIENTS {
-        for var in &vars {
+    for var in body.variables() {
+        let mut values = [0.0; 6];
+        for coef in Coefficient::ALL {
             // Step 2: moments about stability axes.
-            let v = match coef {
-                "Cl" => ca * d("Cl", var) + sa * d("Cn", var),
-                "Cn" => -sa * d("Cl", var) + ca * d("Cn", var),
-                _ => d(coef, var),
+            values[coef as usize] = match coef {
+                Cl => ca * d(Cl, &var) + sa * d(Cn, &var),
+                Cn => -sa * d(Cl, &var) + ca * d(Cn, &var),
+                _ => d(coef, &var),
             };
-            t.set(format!("{coef}_{var}"), v);
         }
+        t.set(&var, values);
     }
     t
 }
@@ -250,7 +436,8 @@ impl Analysis {
     /// steady lattice cannot give (α̇ and speed derivatives).
     pub fn linear_derivatives(&self) -> LinearDerivatives {
         let t = &self.body_axes;
-        let g = |n: &str| t.value(n).unwrap_or(0.0);
+        // State derivatives are always in the table; an absent control contributes nothing.
+        let g = |n: &str| t.get(n).unwrap_or(0.0);
         let a = self.condition.alpha;
         let ar = self.reference.span * self.reference.span / self.reference.area;
         let polar = self.span_efficiency.is_finite() && self.span_efficiency > 0.0;
@@ -286,5 +473,76 @@ impl Analysis {
             Cn_dr: g("Cn_dr"),
             ..LinearDerivatives::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> DerivativeTable {
+        let mut t = DerivativeTable::default();
+        for (i, s) in State::ALL.into_iter().enumerate() {
+            let base = 10.0 * i as f64;
+            t.set(
+                &Variable::State(s),
+                [
+                    base,
+                    base + 1.0,
+                    base + 2.0,
+                    base + 3.0,
+                    base + 4.0,
+                    base + 5.0,
+                ],
+            );
+        }
+        t.set(&Variable::Control("de".into()), [0.5; 6]);
+        t
+    }
+
+    #[test]
+    fn names_round_trip_and_misses_are_none() {
+        let t = sample();
+        for (name, v) in t.entries() {
+            let printed = name.to_string();
+            assert_eq!(DerivativeName::parse(&printed), Some(name.clone()));
+            assert_eq!(t.get(&printed), Some(v));
+        }
+        assert_eq!(t.entries().len(), 6 * 6);
+        assert_eq!(t.get("Cm_q"), Some(34.0));
+        assert_eq!(t.get("Cl_de"), Some(0.5));
+        // An absent control, an unknown coefficient, a malformed name: None, never NaN.
+        assert_eq!(t.get("Cl_da"), None);
+        assert_eq!(t.get("Cx_alpha"), None);
+        assert_eq!(t.get("CL"), None);
+        assert_eq!(t.get("CL_"), None);
+        assert_eq!(t.control(Coefficient::Cn, "dr"), None);
+    }
+
+    #[test]
+    fn stability_axes_rotate_rates_and_moments() {
+        // At α the lateral block is R·D·Rᵀ with R the rotation by α about y (Etkin & Reid §4.6):
+        // check Cl_p_s and Cn_r_s against the rotation written out, and that α-independent
+        // rows (CL, Cm by q) are untouched.
+        let t = sample();
+        let a = 0.3f64;
+        let s = stability_table(&t, a);
+        let (c, sn) = (a.cos(), a.sin());
+        let b = |coef, st| t.state(coef, st);
+        let d = |coef, st| match st {
+            State::P => c * b(coef, State::P) + sn * b(coef, State::R),
+            _ => -sn * b(coef, State::P) + c * b(coef, State::R),
+        };
+        let clp = c * d(Coefficient::Cl, State::P) + sn * d(Coefficient::Cn, State::P);
+        let cnr = -sn * d(Coefficient::Cl, State::R) + c * d(Coefficient::Cn, State::R);
+        assert!((s.state(Coefficient::Cl, State::P) - clp).abs() < 1e-12);
+        assert!((s.state(Coefficient::Cn, State::R) - cnr).abs() < 1e-12);
+        assert_eq!(
+            s.state(Coefficient::Cm, State::Q),
+            t.state(Coefficient::Cm, State::Q)
+        );
+        assert_eq!(s.control(Coefficient::CL, "de"), Some(0.5));
+        // At α = 0 the two tables are the same.
+        assert_eq!(stability_table(&t, 0.0), t);
     }
 }
