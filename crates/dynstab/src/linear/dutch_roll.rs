@@ -9,12 +9,13 @@
 //! aerodynamic sideslip is β_air = β − β_g. v_g is the wind along body y (the east wind for
 //! heading 0, see [`crate::dynamics::wind`]); positive v_g gives negative β_air.
 
-use nalgebra::Matrix2;
+use nalgebra::{Matrix2, Vector2};
 use serde::Serialize;
 
 use super::linearize::Linearization;
 use crate::dynamics::WindField;
 use crate::error::{Error, Result};
+use crate::numerics::ode::rk4_step;
 
 /// The 2-DOF Dutch-roll state space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -107,17 +108,22 @@ impl DutchRollModel {
             out.beta_air.push(x[0] - bg);
             // RK4 with the disturbance sampled at t (right limit), t + dt/2 and just before
             // t + dt (left limit), so a step or pulse edge on a sample time is integrated
-            // exactly rather than smeared into the preceding step.
+            // exactly rather than smeared into the preceding step. The stages are told apart
+            // by their time: t, t + dt/2 (twice), t + dt.
             let bm = beta_g(t + 0.5 * dt);
             let be = beta_g(t + dt * (1.0 - 1e-9));
-            let add = |x: [f64; 2], k: [f64; 2], h: f64| [x[0] + h * k[0], x[1] + h * k[1]];
-            let k1 = self.derivative(x, rudder, bg);
-            let k2 = self.derivative(add(x, k1, 0.5 * dt), rudder, bm);
-            let k3 = self.derivative(add(x, k2, 0.5 * dt), rudder, bm);
-            let k4 = self.derivative(add(x, k3, dt), rudder, be);
-            for i in 0..2 {
-                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            let f = |tau: f64, x: &Vector2<f64>| {
+                let disturbance = if tau == t {
+                    bg
+                } else if tau < t + dt {
+                    bm
+                } else {
+                    be
+                };
+                Vector2::from(self.derivative([x[0], x[1]], rudder, disturbance))
+            };
+            let next = rk4_step(&f, t, &Vector2::new(x[0], x[1]), dt);
+            x = [next[0], next[1]];
             if !(x[0].is_finite() && x[1].is_finite()) {
                 return Err(Error::Numerical(format!(
                     "Dutch-roll response diverged at t = {t:.2} s"

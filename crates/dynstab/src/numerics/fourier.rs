@@ -1,6 +1,6 @@
 //! Fourier integrals of sampled series over a window of whole periods: the mean, in-phase
 //! (sine) and quadrature (cosine) components of harmonics 1..=H (Klein & Morelli, *Aircraft
-//! System Identification*, 2006, §8.6 on forced-oscillation data; the trapezoidal rule for
+//! System Identification*, 2006, ch. 8 on forced-oscillation data; the trapezoidal rule for
 //! periodic integrands, Trefethen & Weideman, "The exponentially convergent trapezoidal rule",
 //! SIAM Review 56, 2014).
 //!

@@ -8,7 +8,8 @@
 //!
 //! An unsteady solver reuses [`assemble`] and [`factor`] once per lattice shape and calls
 //! [`solve`] with a new right-hand side each step (Katz & Plotkin, *Low-Speed Aerodynamics*,
-//! 2nd ed., 2001, §13.12: the influence matrix of a rigid lattice does not change in time).
+//! 2nd ed., 2001, ch. 13: the influence matrix of a rigid lattice does not change in time,
+//! only the wake and the kinematic right-hand side do).
 
 use super::influence::Compressibility;
 use super::{Condition, Options, Wake, forces, solve as system};
@@ -253,8 +254,8 @@ pub(crate) fn solve(factored: &Factored, mut rhs: Vec<f64>, n: usize, k: usize) 
 }
 
 /// Loads: Kutta–Joukowski on the bound legs, F = Γ (V_loc × l) with V_loc = V_rel + induced
-/// velocity, and dF/ds per unit state by the product rule (Katz & Plotkin §12.3; Drela,
-/// *Flight Vehicle Aerodynamics*, 2014, §6.5). Surfaces marked no-load carry none.
+/// velocity, and dF/ds per unit state by the product rule (Katz & Plotkin, ch. 12).
+/// Surfaces marked no-load carry none.
 pub(crate) fn loads(
     lattice: &Lattice,
     setup: &Setup,
@@ -339,4 +340,63 @@ pub(crate) fn induced_drag(
         })
         .collect();
     (drag0, d_drag)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Geometry;
+
+    /// The stages as an unsteady solver would use them: assemble and factor once, then solve
+    /// one new right-hand side at a time. Each single-column solve must reproduce the matching
+    /// column of the all-at-once solve (the same LU, so to rounding: 1e-12 relative), for the
+    /// full system and for the symmetric halves, and satisfy A Γ = b on the full matrix.
+    #[test]
+    fn factored_system_is_reused_for_new_right_hand_sides() {
+        let g = Geometry::load("uav").expect("built-in geometry");
+        let lattice = Lattice::build(&g).expect("lattice");
+        let condition = Condition {
+            alpha: 0.05,
+            beta: 0.02,
+            mach: 0.0,
+        };
+        for no_symmetry in [false, true] {
+            let options = Options {
+                no_symmetry,
+                ..Options::default()
+            };
+            let setup = Setup::new(&lattice, &g.reference, &condition, &options);
+            let (n, k) = (setup.n, setup.k);
+            let factored =
+                factor(assemble(&lattice, &setup, &options).unwrap(), n, 1).expect("factor");
+            let rhs = right_hand_sides(&lattice, &setup, &options).unwrap();
+            let all = solve(&factored, rhs.clone(), n, k).gamma;
+            let scale = all.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for c in [2, 4, k - 1] {
+                let one = solve(&factored, rhs[c * n..(c + 1) * n].to_vec(), n, 1).gamma;
+                for i in 0..n {
+                    assert!(
+                        (one[i] - all[c * n + i]).abs() <= 1e-12 * scale,
+                        "no_symmetry {no_symmetry}, column {c}, panel {i}"
+                    );
+                }
+            }
+            if no_symmetry {
+                // Residual of the full system for the w column (Aᵀ stored: row i is column i).
+                let Assembled::Full(a) = assemble(&lattice, &setup, &options).unwrap() else {
+                    panic!("no_symmetry assembles the full matrix");
+                };
+                let gamma = &all[2 * n..3 * n];
+                // Backward-stable LU: the residual is rounding of the sum Σ|a_ij γ_j|.
+                for i in 0..n {
+                    let lhs: f64 = (0..n).map(|j| a[i * n + j] * gamma[j]).sum();
+                    let size: f64 = (0..n).map(|j| (a[i * n + j] * gamma[j]).abs()).sum();
+                    assert!(
+                        (lhs - rhs[2 * n + i]).abs() <= 1e-11 * (size + 1.0),
+                        "equation {i}"
+                    );
+                }
+            }
+        }
+    }
 }
