@@ -112,13 +112,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.write_aero {
         let mass_props = match (&mass, args.mass, args.ixx, args.iyy, args.izz) {
-            (Some(m), None, None, None, None) => MassProperties {
-                mass: m.mass,
-                Ixx: m.ixx,
-                Iyy: m.iyy,
-                Izz: m.izz,
-                Ixz: m.ixz,
-            },
+            (Some(m), None, None, None, None) => m.properties,
             (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
                 mass,
                 Ixx: ixx,

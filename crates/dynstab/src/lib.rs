@@ -7,7 +7,7 @@
 //! | [`atmosphere`] | ISA 1976 standard atmosphere |
 //! | [`aircraft`] | aircraft description (reference geometry, mass, flight condition) and its TOML file |
 //! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
-//! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice (AVL files via [`io::avl`]) |
+//! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
 //! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
@@ -15,7 +15,8 @@
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps (`dynstab fit`) |
-//! | [`io`] | file formats: numeric CSV tables, trajectory CSV, AVL `.avl`/`.mass` |
+//! | [`table`] | named numeric columns (time-history records, sweeps) |
+//! | [`io`] | every file format (AVL, geometry and scenario TOML, CSV records, inputs, trajectories) and the choice of reader for a path |
 //! | [`report`] | plots and tables |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -34,6 +35,7 @@ pub mod linear;
 pub mod report;
 pub mod scenario;
 pub mod sweep;
+pub mod table;
 pub mod trim;
 
 pub use error::{Error, Result};

@@ -1,16 +1,14 @@
 //! A simulation job: aircraft + inputs + wind + options, and how to start it (from the file's
-//! initial state or from trim). Also the scenario TOML file (docs/simulate.md).
-
-use std::path::{Path, PathBuf};
-
-use serde::Deserialize;
+//! initial state or from trim). The scenario TOML file is read by [`crate::io::scenario_toml`].
 
 use crate::aircraft::{Aircraft, Thrust};
 use crate::dynamics::{
-    Attitude, Calm, Channel, ControlSchedule, DegreesOfFreedom, InputSignal, Integrator, RigidBody,
-    Shape, SimulationOptions, State, TabulatedInput, Trajectory, WindField, simulate,
+    Attitude, Calm, ControlSchedule, DegreesOfFreedom, Integrator, RigidBody, SimulationOptions,
+    State, Trajectory, WindField, simulate,
 };
 use crate::error::{Error, Result};
+// The file form of a scenario, re-exported where it used to be defined.
+pub use crate::io::scenario_toml::{ScenarioFile, ScenarioInput};
 use crate::trim::{Trim, TrimTarget, trim};
 
 /// Everything one run needs.
@@ -144,91 +142,6 @@ fn check_limits(ac: &Aircraft, schedule: &ControlSchedule, opts: &SimulationOpti
         }
     }
     Ok(())
-}
-
-/// The scenario TOML file: run settings and inputs, all optional.
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioFile {
-    /// End time, s.
-    pub duration: Option<f64>,
-    /// Output interval, s.
-    pub dt: Option<f64>,
-    /// `rk4` or `dopri5`.
-    pub integrator: Option<String>,
-    /// `full`, `longitudinal` or `lateral`.
-    pub dof: Option<String>,
-    /// `euler` or `quaternion`.
-    pub attitude: Option<String>,
-    /// Start from trim.
-    pub trim: Option<bool>,
-    /// Shaped inputs.
-    #[serde(default)]
-    pub input: Vec<ScenarioInput>,
-    /// CSV time series of deflections (path relative to the scenario file).
-    pub inputs_csv: Option<PathBuf>,
-    /// Wind specifications (as `--wind`).
-    #[serde(default)]
-    pub wind: Vec<String>,
-}
-
-/// One `[[input]]` of a scenario file.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioInput {
-    /// `elevator`, `aileron`, `rudder` or `throttle`.
-    pub surface: String,
-    /// `step`, `pulse`, `doublet`, `3211` or `multisine`.
-    pub shape: String,
-    /// Degrees (newtons for throttle).
-    pub amplitude: f64,
-    /// Time unit, s (default 1).
-    pub unit: Option<f64>,
-    /// Start time, s (default 0).
-    pub start: Option<f64>,
-    /// Harmonics of a multisine (default 5).
-    pub harmonics: Option<usize>,
-}
-
-impl ScenarioFile {
-    /// Reads a scenario file.
-    pub fn load(path: &Path) -> Result<ScenarioFile> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        toml::from_str(&text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            Error::parse(path.display().to_string(), line, None, e.message())
-        })
-    }
-
-    /// The inputs it lists (CSV paths resolved against `base_dir`).
-    pub fn schedule(&self, base_dir: &Path) -> Result<ControlSchedule> {
-        let mut schedule = ControlSchedule::default();
-        for i in &self.input {
-            let channel = Channel::parse(&i.surface)?;
-            let mut shape = Shape::parse(&i.shape)?;
-            if let (Shape::Multisine { harmonics }, Some(n)) = (&mut shape, i.harmonics) {
-                if n == 0 {
-                    return Err(Error::InvalidInput(
-                        "multisine harmonics must be ≥ 1".into(),
-                    ));
-                }
-                *harmonics = n;
-            }
-            schedule.signals.push(InputSignal::new(
-                channel,
-                shape,
-                i.amplitude,
-                i.unit.unwrap_or(1.0),
-                i.start.unwrap_or(0.0),
-            )?);
-        }
-        if let Some(csv) = &self.inputs_csv {
-            schedule.tables = TabulatedInput::read_csv(&base_dir.join(csv))?;
-        }
-        Ok(schedule)
-    }
 }
 
 /// Parses `rk4` / `dopri5`.

@@ -1,8 +1,9 @@
 //! Geometry input: AVL and TOML files, mass files, and the errors bad input must give.
 
 use dynstab::aero::vlm::{Condition, Options, analyse};
-use dynstab::geometry::{Camber, Geometry, toml_form};
+use dynstab::geometry::Camber;
 use dynstab::io::avl::{parse_avl, parse_mass};
+use dynstab::io::geometry_toml;
 
 /// A file written the way AVL users write them: comments of both kinds, header CDp, per-section
 /// spanwise counts, SCALE/TRANSLATE/ANGLE, COMPONENT, NACA, AFILE, inline AIRFOIL, CONTROL
@@ -162,15 +163,12 @@ fn a_realistic_avl_file_parses_and_solves() {
     }
 }
 
-#[test]
-fn avl_and_toml_forms_of_one_wing_agree() {
-    // Same swept, tapered, dihedral, twisted, cambered wing with an aileron, written in AVL
-    // axes (X aft, Z up, degrees) and in dynstab's TOML (body axes): identical results show the
-    // axis conversion and both readers are consistent.
-    let avl = "Wing\n0.0\n0 0 0\n2.0 0.5 4.0\n0.1 0 0\nSURFACE\nW\n6 1.0 12 1.0\nYDUPLICATE\n0\n\
+/// One swept, tapered, dihedral, twisted, cambered wing with an aileron in AVL form.
+const WING_AVL: &str = "Wing\n0.0\n0 0 0\n2.0 0.5 4.0\n0.1 0 0\nSURFACE\nW\n6 1.0 12 1.0\nYDUPLICATE\n0\n\
 SECTION\n0 0 0 0.6 2.0\nNACA\n2412\nCONTROL\naileron 1.0 0.7 0 0 0 -1\n\
 SECTION\n0.3 2.0 0.2 0.4 -1.0\nNACA\n2412\nCONTROL\naileron 1.0 0.7 0 0 0 -1\n";
-    let toml = r#"
+/// The wing of [`WING_AVL`] in dynstab's TOML form (body axes).
+const WING_TOML: &str = r#"
 name = "Wing"
 [reference]
 area = 2.0
@@ -203,8 +201,14 @@ name = "aileron"
 x_hinge = 0.7
 sign_duplicate = -1.0
 "#;
-    let ga = parse_avl(avl, "wing.avl", None).unwrap();
-    let gt = toml_form::parse(toml, "wing.toml", None).unwrap();
+
+#[test]
+fn avl_and_toml_forms_of_one_wing_agree() {
+    // Same swept, tapered, dihedral, twisted, cambered wing with an aileron, written in AVL
+    // axes (X aft, Z up, degrees) and in dynstab's TOML (body axes): identical results show the
+    // axis conversion and both readers are consistent.
+    let ga = parse_avl(WING_AVL, "wing.avl", None).unwrap();
+    let gt = geometry_toml::parse(WING_TOML, "wing.toml", None).unwrap();
     let c = Condition {
         alpha: 0.07,
         beta: 0.03,
@@ -298,7 +302,7 @@ SURFACE\nTail\n2 0.0 1 0.0\nYDUPLICATE\n0\nSECTION\n1 0 0 0.2 0\nSECTION\n1 1 0 
 
 #[test]
 fn impossible_conditions_and_oversized_lattices_are_refused() {
-    let g = Geometry::load("uav").unwrap();
+    let g = dynstab::io::load_geometry("uav").unwrap();
     let e = analyse(
         &g,
         &Condition {
@@ -379,7 +383,7 @@ fn impossible_conditions_and_oversized_lattices_are_refused() {
 #[test]
 fn toml_geometry_errors_have_line_numbers() {
     let text = "name = \"x\"\n[reference]\narea = 1.0\nchord = 0.25\nspan = 4.0\nwingspan = 3\n[[surface]]\n";
-    let e = toml_form::parse(text, "g.toml", None)
+    let e = geometry_toml::parse(text, "g.toml", None)
         .unwrap_err()
         .to_string();
     assert!(
@@ -388,7 +392,7 @@ fn toml_geometry_errors_have_line_numbers() {
     );
     let text = "name = \"x\"\n[reference]\narea = 1.0\nchord = 0.25\nspan = 4.0\n[[surface]]\nname = \"w\"\nn_chord = 4\nn_span = 4\n\
 [[surface.section]]\nleading_edge = [0.0, 0.0, 0.0]\nchord = -1.0\n[[surface.section]]\nleading_edge = [0.0, 1.0, 0.0]\nchord = 1.0\n";
-    let e = toml_form::parse(text, "g.toml", None)
+    let e = geometry_toml::parse(text, "g.toml", None)
         .unwrap_err()
         .to_string();
     assert!(e.contains("chord must be positive"), "{e}");
@@ -403,19 +407,71 @@ fn mass_file_totals_cg_and_inertia() {
 1000  0  0  1   ! nose\n1000  2  0 -1   ! tail\n* 1 1 1 1 1 1 1 1 1 1\n0 0 0 0  5000 0 0 0 0 0\n";
     let m = parse_mass(text, "t.mass").unwrap();
     let l = 0.0254;
-    assert!((m.mass - 2.0).abs() < 1e-12);
+    assert!((m.properties.mass - 2.0).abs() < 1e-12);
     // CG at AVL (1, 0, 0) → body (−1, 0, −0) in inches.
     assert!((m.cg[0] + l).abs() < 1e-15 && m.cg[2].abs() < 1e-15);
     // Ixx = Σ m z² + own = 2·1·l² + 5 kg·in²·l²/… (5000 g·in² = 5 kg·in²).
-    assert!((m.ixx - (2.0 * l * l + 5.0 * l * l)).abs() < 1e-15);
-    assert!((m.iyy - 2.0 * (1.0 + 1.0) * l * l).abs() < 1e-15);
-    assert!((m.izz - 2.0 * l * l).abs() < 1e-15);
+    assert!((m.properties.Ixx - (2.0 * l * l + 5.0 * l * l)).abs() < 1e-15);
+    assert!((m.properties.Iyy - 2.0 * (1.0 + 1.0) * l * l).abs() < 1e-15);
+    assert!((m.properties.Izz - 2.0 * l * l).abs() < 1e-15);
     // Ixz = Σ m x z about the CG: (−1)(1) + (1)(−1) = −2 (in AVL and body axes alike).
-    assert!((m.ixz + 2.0 * l * l).abs() < 1e-15);
+    assert!((m.properties.Ixz + 2.0 * l * l).abs() < 1e-15);
     let e = parse_mass("Lunit = 1 ft\n1 0 0 0\n", "t.mass")
         .unwrap_err()
         .to_string();
     assert!(e.contains("line 1") && e.contains("Lunit"), "{e}");
     let e = parse_mass("1 0 x 0\n", "t.mass").unwrap_err().to_string();
     assert!(e.contains("line 1") && e.contains("column 3"), "{e}");
+}
+
+#[test]
+fn load_geometry_picks_the_reader_by_name_or_extension() {
+    use dynstab::io::{GeometryFormat, builtin_geometry, load_geometry};
+    // Built-in name: the embedded AVL text, parsed.
+    let uav = load_geometry("uav").unwrap();
+    let expected = parse_avl(
+        builtin_geometry::text("uav").unwrap(),
+        "built-in geometry 'uav'",
+        None,
+    )
+    .unwrap();
+    assert_eq!(uav, expected);
+    // Files: by extension, in any case; each gives what its own reader gives.
+    let dir = tempfile::tempdir().unwrap();
+    let avl = dir.path().join("wing.avl");
+    let toml = dir.path().join("wing.TOML");
+    std::fs::write(&avl, WING_AVL).unwrap();
+    std::fs::write(&toml, WING_TOML).unwrap();
+    let from_avl = load_geometry(avl.to_str().unwrap()).unwrap();
+    assert_eq!(
+        from_avl,
+        parse_avl(WING_AVL, &avl.display().to_string(), None).unwrap()
+    );
+    let from_toml = load_geometry(toml.to_str().unwrap()).unwrap();
+    assert_eq!(
+        from_toml,
+        geometry_toml::parse(WING_TOML, "wing.toml", None).unwrap()
+    );
+    assert_eq!(
+        GeometryFormat::of_path(&toml).unwrap(),
+        GeometryFormat::Toml
+    );
+    // The old entry point forwards to the same dispatch.
+    assert_eq!(dynstab::geometry::Geometry::load("uav").unwrap(), uav);
+    // An existing file with another extension: the error names the path and the choices.
+    let odd = dir.path().join("wing.xyz");
+    std::fs::write(&odd, WING_AVL).unwrap();
+    let msg = load_geometry(odd.to_str().unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains(&odd.display().to_string()) && msg.contains(".avl or .toml"),
+        "{msg}"
+    );
+    // Neither a file nor a built-in name: the error lists the built-ins.
+    let msg = load_geometry("no-such-wing").unwrap_err().to_string();
+    assert!(
+        msg.contains("'no-such-wing'") && msg.contains("transport"),
+        "{msg}"
+    );
 }

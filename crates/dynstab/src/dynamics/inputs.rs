@@ -6,11 +6,8 @@
 //! middle of each sub-interval, so a switch is never smeared across Runge–Kutta stages.
 //! Continuous signals (multisine, tabulated) are evaluated at each stage's time.
 
-use std::path::Path;
-
 use crate::aero::Controls;
 use crate::error::{Error, Result};
-use crate::io::table::Table;
 
 /// Which control a signal drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -260,8 +257,8 @@ fn strip(e: &Error) -> String {
         .to_string()
 }
 
-/// A control time series read from a CSV file, linearly interpolated and held at its first and
-/// last values outside its time range.
+/// A control time series (read from CSV by `io::inputs_csv`), linearly interpolated and held at
+/// its first and last values outside its time range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TabulatedInput {
     /// The control it drives.
@@ -285,45 +282,6 @@ impl TabulatedInput {
         let i = ts.partition_point(|&x| x <= t) - 1;
         let w = (t - ts[i]) / (ts[i + 1] - ts[i]);
         self.values[i] + w * (self.values[i + 1] - self.values[i])
-    }
-
-    /// Reads a CSV with a `t` column (s) and any of `elevator_deg`, `aileron_deg`, `rudder_deg`
-    /// (degrees) and `throttle_N` (newtons). Any other column is an error.
-    pub fn read_csv(path: &Path) -> Result<Vec<TabulatedInput>> {
-        let table = Table::read(path)?;
-        let times = table.require_increasing("t")?.to_vec();
-        let mut out = Vec::new();
-        for (name, column) in table.names.iter().zip(&table.columns) {
-            let (channel, scale) = match name.as_str() {
-                "t" => continue,
-                "elevator_deg" => (Channel::Elevator, 1f64.to_radians()),
-                "aileron_deg" => (Channel::Aileron, 1f64.to_radians()),
-                "rudder_deg" => (Channel::Rudder, 1f64.to_radians()),
-                "throttle_N" => (Channel::Throttle, 1.0),
-                other => {
-                    return Err(Error::parse(
-                        &table.source,
-                        Some(1),
-                        Some(other),
-                        "unknown column (expected t, elevator_deg, aileron_deg, rudder_deg, throttle_N)",
-                    ));
-                }
-            };
-            out.push(TabulatedInput {
-                channel,
-                times: times.clone(),
-                values: column.iter().map(|v| v * scale).collect(),
-            });
-        }
-        if out.is_empty() {
-            return Err(Error::parse(
-                &table.source,
-                Some(1),
-                None,
-                "no control columns",
-            ));
-        }
-        Ok(out)
     }
 }
 
@@ -457,25 +415,5 @@ mod tests {
                 assert_eq!(v, 0.0);
             }
         }
-    }
-
-    #[test]
-    fn tabulated_interpolates_and_rejects_unknown_columns() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("in.csv");
-        std::fs::write(&p, "t,elevator_deg,throttle_N\n0,0,0\n1,2,100\n").unwrap();
-        let tabs = TabulatedInput::read_csv(&p).unwrap();
-        let sched = ControlSchedule {
-            tables: tabs,
-            ..Default::default()
-        };
-        let c = sched.controls(0.5, 0.5);
-        assert!((c.elevator - 1f64.to_radians()).abs() < 1e-15);
-        assert!((c.thrust_change - 50.0).abs() < 1e-12);
-        std::fs::write(&p, "t,flap_deg\n0,0\n1,2\n").unwrap();
-        let msg = TabulatedInput::read_csv(&p).unwrap_err().to_string();
-        assert!(msg.contains("flap_deg"), "{msg}");
-        std::fs::write(&p, "t,elevator_deg\n0,0\n1,nan\n").unwrap();
-        assert!(TabulatedInput::read_csv(&p).is_err());
     }
 }

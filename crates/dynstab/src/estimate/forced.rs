@@ -33,7 +33,7 @@ use serde::Serialize;
 use super::lsq::AffineFit;
 use super::{AngleUnit, COEFFICIENT_COLUMNS, uniform_step};
 use crate::error::{Error, Result, require_positive};
-use crate::io::table::Table;
+use crate::table::Table;
 
 /// Number of harmonics measured for the nonlinearity figure (fundamental included).
 pub const HARMONICS: usize = 5;

@@ -30,7 +30,7 @@ pub const COEFFICIENT_COLUMNS: [&str; 8] = ["CL", "CD", "CY", "Cl", "Cm", "Cn", 
 pub const UNIFORM_STEP_TOLERANCE: f64 = 0.01;
 
 /// The error for a table without any [`COEFFICIENT_COLUMNS`] column.
-pub(crate) fn no_coefficient_columns(table: &crate::io::table::Table) -> Error {
+pub(crate) fn no_coefficient_columns(table: &crate::table::Table) -> Error {
     Error::parse(
         &table.source,
         Some(1),

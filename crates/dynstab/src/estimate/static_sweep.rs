@@ -20,7 +20,7 @@ use serde::Serialize;
 use super::COEFFICIENT_COLUMNS;
 use super::lsq::{AffineFit, line_slope};
 use crate::error::{Error, Result};
-use crate::io::table::Table;
+use crate::table::Table;
 
 /// Default linearity tolerance: 2 % of the coefficient's range over the sweep.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;

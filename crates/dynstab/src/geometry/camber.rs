@@ -5,8 +5,6 @@
 //! panel normal (the lattice itself stays on the flat chord surface). Coordinates are fractions
 //! of the chord, x from the leading edge aft, z up from the chord line.
 
-use std::path::Path;
-
 use crate::{Error, Result};
 
 /// A section's mean line.
@@ -202,33 +200,6 @@ impl Camber {
             .map(|&x| 0.5 * (interp(&upper, x) + interp(&lower, x)))
             .collect();
         Ok(Camber::Table { x: xs, z })
-    }
-
-    /// Reads an airfoil coordinate file (Selig format: optional name line, then "x z" pairs).
-    pub fn from_file(path: &Path) -> Result<Camber> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let name = path.display().to_string();
-        let mut points = Vec::new();
-        for (i, line) in text.lines().enumerate() {
-            let fields: Vec<&str> = line.split_whitespace().collect();
-            if fields.is_empty() {
-                continue;
-            }
-            let parsed: Option<Vec<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
-            match parsed {
-                Some(v) if v.len() == 2 => points.push((v[0], v[1])),
-                _ if i == 0 => continue, // the airfoil's name
-                _ => {
-                    return Err(Error::parse(
-                        &name,
-                        Some(i + 1),
-                        None,
-                        format!("expected two numbers 'x z', got '{}'", line.trim()),
-                    ));
-                }
-            }
-        }
-        Camber::from_coordinates(&points, &name)
     }
 }
 

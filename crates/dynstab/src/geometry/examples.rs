@@ -1,46 +1,8 @@
-//! Built-in example geometries, embedded from `examples/*.avl` so the binary carries them.
+//! Example geometries built in code: the analytic reference wings of the lattice tests. The
+//! built-in *named* geometries (`uav`, `transport`, ...) are AVL files, read by
+//! `io::builtin_geometry`.
 
-use super::Geometry;
-use crate::Result;
-
-/// (name, AVL text) of every built-in geometry.
-const EXAMPLES: [(&str, &str); 5] = [
-    ("uav", include_str!("../../../../examples/uav.avl")),
-    (
-        "uav-vtail35",
-        include_str!("../../../../examples/uav-vtail35.avl"),
-    ),
-    (
-        "uav-vtail47",
-        include_str!("../../../../examples/uav-vtail47.avl"),
-    ),
-    (
-        "uav-vtail55",
-        include_str!("../../../../examples/uav-vtail55.avl"),
-    ),
-    ("transport", include_str!("../../../../examples/transport.avl")),
-];
-
-/// Names of the built-in geometries.
-pub const NAMES: [&str; 5] = [
-    "uav",
-    "uav-vtail35",
-    "uav-vtail47",
-    "uav-vtail55",
-    "transport",
-];
-
-/// The AVL text of a built-in geometry.
-pub fn text(name: &str) -> Option<&'static str> {
-    EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
-/// A built-in geometry by name (`None` if there is none of that name).
-pub fn by_name(name: &str) -> Option<Result<Geometry>> {
-    text(name).map(|t| crate::io::avl::parse_avl(t, &format!("built-in geometry '{name}'"), None))
-}
-
-use super::{Camber, Reference, Section, Spacing, Surface};
+use super::{Camber, Geometry, Reference, Section, Spacing, Surface};
 
 fn flat_section(le: [f64; 3], chord: f64, n_span: usize, spacing: Spacing) -> Section {
     Section {

@@ -7,20 +7,18 @@
 //! | [`camber`] | mean lines: flat, NACA 4-digit, airfoil coordinate files |
 //! | [`spacing`] | uniform / cosine / sine panel spacing (AVL's parameter) |
 //! | [`lattice`] | the horseshoe lattice (geometry only, movable with a [`lattice::Pose`]) |
-//! | [`toml_form`] | dynstab's own TOML geometry file |
-//! | [`examples`] | built-in example geometries |
+//! | [`examples`] | analytic example wings built in code |
 //!
-//! Everything is in body axes (x forward, y right, z down), metres and radians. AVL files (x aft,
-//! z up) are converted on reading by [`crate::io::avl`].
+//! Everything is in body axes (x forward, y right, z down), metres and radians. This module
+//! holds no file format: AVL files (x aft, z up), dynstab's geometry TOML, airfoil coordinate
+//! files and the built-in named geometries are read by the `io` module, which builds these
+//! types (`io::load_geometry` picks the reader).
 
 pub mod camber;
 pub mod examples;
 pub mod lattice;
 pub mod spacing;
 pub mod surface;
-pub mod toml_form;
-
-use std::path::Path;
 
 pub use camber::Camber;
 pub use lattice::{Lattice, Pose};
@@ -102,28 +100,6 @@ impl Geometry {
             s.validate()?;
         }
         Ok(())
-    }
-
-    /// Reads a geometry: an `.avl` file, a dynstab geometry `.toml`, or the name of a built-in
-    /// example (see [`examples::NAMES`]).
-    pub fn load(spec: &str) -> Result<Geometry> {
-        if let Some(g) = examples::by_name(spec) {
-            return g;
-        }
-        let path = Path::new(spec);
-        if !path.exists() {
-            return Err(Error::InvalidInput(format!(
-                "'{spec}' is neither a file nor a built-in geometry (built-in: {})",
-                examples::NAMES.join(", ")
-            )));
-        }
-        match path.extension().and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("avl") => crate::io::avl::read_avl(path),
-            Some(e) if e.eq_ignore_ascii_case("toml") => toml_form::read(path),
-            _ => Err(Error::InvalidInput(format!(
-                "{spec}: unknown geometry file type (expected .avl or .toml)"
-            ))),
-        }
     }
 
     /// The number of vortices the lattice will have (within a few: spanwise nodes snapped to

@@ -12,17 +12,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-
-/// A numeric table read column-wise.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Table {
-    /// Where the table came from (file path or description), for error messages.
-    pub source: String,
-    /// Column names as in the header, trimmed.
-    pub names: Vec<String>,
-    /// Column data, `columns[j][i]` is row i of column j.
-    pub columns: Vec<Vec<f64>>,
-}
+pub use crate::table::Table;
 
 impl Table {
     /// Reads a CSV file. Lines starting with `#` are comments.
@@ -82,53 +72,6 @@ impl Table {
             names,
             columns,
         })
-    }
-
-    /// Number of data rows.
-    pub fn rows(&self) -> usize {
-        self.columns.first().map_or(0, Vec::len)
-    }
-
-    /// The column called `name` (exact match), if any.
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names
-            .iter()
-            .position(|n| n == name)
-            .map(|j| self.columns[j].as_slice())
-    }
-
-    /// The column called `name`, or an error naming the file and the columns it has.
-    pub fn require(&self, name: &str) -> Result<&[f64]> {
-        self.column(name).ok_or_else(|| {
-            Error::parse(
-                &self.source,
-                Some(1),
-                Some(name),
-                format!("missing column (the header has: {})", self.names.join(", ")),
-            )
-        })
-    }
-
-    /// Checks that column `name` is strictly increasing (a time base).
-    pub fn require_increasing(&self, name: &str) -> Result<&[f64]> {
-        let t = self.require(name)?;
-        for i in 1..t.len() {
-            if t[i] <= t[i - 1] {
-                // Data row i is on line i + 2 when there are no comment lines (header is line 1).
-                return Err(Error::parse(
-                    &self.source,
-                    None,
-                    Some(name),
-                    format!(
-                        "values must increase strictly, but row {} ({}) follows {}",
-                        i + 1,
-                        t[i],
-                        t[i - 1]
-                    ),
-                ));
-            }
-        }
-        Ok(t)
     }
 }
 
@@ -195,20 +138,9 @@ mod fast {
     /// `None` when the file needs the general reader (quote characters).
     pub(super) fn parse(bytes: &[u8], source: &str) -> Option<Result<Table>> {
         let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-        // Header: the first line that is neither blank nor a comment.
-        let mut pos = 0;
-        let mut line = 0;
-        let header = loop {
-            if pos >= bytes.len() {
-                return Some(Err(Error::parse(source, Some(1), None, "no header row")));
-            }
-            let end = memchr_newline(&bytes[pos..]).map_or(bytes.len(), |e| pos + e);
-            line += 1;
-            let text = trim(&bytes[pos..end]);
-            pos = (end + 1).min(bytes.len());
-            if !text.is_empty() && text[0] != b'#' {
-                break text;
-            }
+        let (header, line, body_start) = match find_header(bytes, source) {
+            Ok(found) => found,
+            Err(e) => return Some(Err(e)),
         };
         if header.contains(&b'"') {
             return None;
@@ -220,8 +152,7 @@ mod fast {
         if let Err(e) = check_names(&names, source, line) {
             return Some(Err(e));
         }
-        let body = &bytes[pos..];
-        let chunks = split_chunks(body);
+        let chunks = split_chunks(&bytes[body_start..]);
         let parsed: Vec<Chunk> = if chunks.len() == 1 {
             vec![parse_chunk(chunks[0], names.len())]
         } else {
@@ -230,10 +161,43 @@ mod fast {
                 .map(|c| parse_chunk(c, names.len()))
                 .collect()
         };
-        // The first failure in file order is reported, with its absolute line number.
-        let mut first_line = line + 1;
+        let total = match first_failure(&parsed, &names, source, line + 1)? {
+            Ok(total) => total,
+            Err(e) => return Some(Err(e)),
+        };
+        Some(assemble(parsed, names, total, source))
+    }
+
+    /// The header: the first line that is neither blank nor a comment, with its 1-based line
+    /// number and the byte offset of the body after it.
+    fn find_header<'b>(bytes: &'b [u8], source: &str) -> Result<(&'b [u8], usize, usize)> {
+        let mut pos = 0;
+        let mut line = 0;
+        loop {
+            if pos >= bytes.len() {
+                return Err(Error::parse(source, Some(1), None, "no header row"));
+            }
+            let end = memchr_newline(&bytes[pos..]).map_or(bytes.len(), |e| pos + e);
+            line += 1;
+            let text = trim(&bytes[pos..end]);
+            pos = (end + 1).min(bytes.len());
+            if !text.is_empty() && text[0] != b'#' {
+                return Ok((text, line, pos));
+            }
+        }
+    }
+
+    /// The first failure in file order, with its absolute line number (`body_line` is the line
+    /// the body starts on), or the total row count. `None`: the general reader must take over.
+    fn first_failure(
+        parsed: &[Chunk],
+        names: &[String],
+        source: &str,
+        body_line: usize,
+    ) -> Option<Result<usize>> {
+        let mut first_line = body_line;
         let mut total = 0;
-        for c in &parsed {
+        for c in parsed {
             if let Some(fail) = &c.failure {
                 let at = first_line + fail.line;
                 return match fail.kind {
@@ -258,13 +222,23 @@ mod fast {
             first_line += c.lines;
             total += c.rows;
         }
+        Some(Ok(total))
+    }
+
+    /// Joins the chunks' columns into one table (at least one row).
+    fn assemble(
+        parsed: Vec<Chunk>,
+        names: Vec<String>,
+        total: usize,
+        source: &str,
+    ) -> Result<Table> {
         if total == 0 {
-            return Some(Err(Error::parse(
+            return Err(Error::parse(
                 source,
                 None,
                 None,
                 "the table has no data rows",
-            )));
+            ));
         }
         let mut columns: Vec<Vec<f64>> = (0..names.len())
             .map(|_| Vec::with_capacity(total))
@@ -274,11 +248,11 @@ mod fast {
                 dst.extend_from_slice(&src);
             }
         }
-        Some(Ok(Table {
+        Ok(Table {
             source: source.to_string(),
             names,
             columns,
-        }))
+        })
     }
 
     enum FailureKind {

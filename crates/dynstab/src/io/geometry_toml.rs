@@ -7,7 +7,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::{Camber, ControlDef, Geometry, Reference, Section, Spacing, Surface};
+use super::{airfoil, toml_error};
+use crate::geometry::{Camber, ControlDef, Geometry, Reference, Section, Spacing, Surface};
 use crate::{Error, Result};
 
 #[derive(Debug, Deserialize)]
@@ -104,69 +105,12 @@ pub fn read(path: &Path) -> Result<Geometry> {
 
 /// Parses TOML geometry text; `source` names it in messages, `dir` resolves airfoil files.
 pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
-    let file: FileGeometry = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-        Error::parse(source, line, None, e.message().to_string())
-    })?;
-    let mut surfaces = Vec::new();
-    for s in file.surfaces {
-        let mut sections = Vec::new();
-        for sec in s.sections {
-            let camber = match (&sec.naca, &sec.airfoil_file) {
-                (Some(_), Some(_)) => {
-                    return Err(Error::parse(
-                        source,
-                        None,
-                        Some("naca"),
-                        format!(
-                            "surface '{}': a section has both naca and airfoil_file",
-                            s.name
-                        ),
-                    ));
-                }
-                (Some(code), None) => Camber::naca4(code)
-                    .map_err(|e| Error::parse(source, None, Some("naca"), e.to_string()))?,
-                (None, Some(f)) => {
-                    let p = dir.map(|d| d.join(f)).unwrap_or_else(|| f.into());
-                    Camber::from_file(&p)?
-                }
-                (None, None) => Camber::Flat,
-            };
-            sections.push(Section {
-                leading_edge: sec.leading_edge,
-                chord: sec.chord,
-                incidence: sec.incidence_deg.to_radians(),
-                camber,
-                controls: sec
-                    .controls
-                    .into_iter()
-                    .map(|c| ControlDef {
-                        name: c.name,
-                        gain: c.gain,
-                        x_hinge: c.x_hinge,
-                        hinge_axis: c.hinge_axis,
-                        sign_duplicate: c.sign_duplicate,
-                    })
-                    .collect(),
-                n_span: sec.n_span,
-                span_spacing: sec.span_spacing,
-            });
-        }
-        surfaces.push(Surface {
-            name: s.name,
-            component: s.component,
-            n_chord: s.n_chord,
-            chord_spacing: s.chord_spacing,
-            n_span: s.n_span,
-            span_spacing: s.span_spacing,
-            sections,
-            mirror_y: s.mirror.then_some(0.0),
-            no_wake: s.no_wake,
-            no_load: s.no_load,
-        });
-    }
+    let file: FileGeometry = toml::from_str(text).map_err(|e| toml_error(text, source, &e))?;
+    let surfaces = file
+        .surfaces
+        .into_iter()
+        .map(|s| surface(s, source, dir))
+        .collect::<Result<Vec<_>>>()?;
     let g = Geometry {
         name: file.name,
         mach: file.mach,
@@ -183,4 +127,61 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
     Ok(g)
+}
+
+fn surface(s: FileSurface, source: &str, dir: Option<&Path>) -> Result<Surface> {
+    let sections = s
+        .sections
+        .into_iter()
+        .map(|sec| section(sec, &s.name, source, dir))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Surface {
+        name: s.name,
+        component: s.component,
+        n_chord: s.n_chord,
+        chord_spacing: s.chord_spacing,
+        n_span: s.n_span,
+        span_spacing: s.span_spacing,
+        sections,
+        mirror_y: s.mirror.then_some(0.0),
+        no_wake: s.no_wake,
+        no_load: s.no_load,
+    })
+}
+
+fn section(sec: FileSection, surface: &str, source: &str, dir: Option<&Path>) -> Result<Section> {
+    let camber = match (&sec.naca, &sec.airfoil_file) {
+        (Some(_), Some(_)) => {
+            return Err(Error::parse(
+                source,
+                None,
+                Some("naca"),
+                format!("surface '{surface}': a section has both naca and airfoil_file"),
+            ));
+        }
+        (Some(code), None) => Camber::naca4(code)
+            .map_err(|e| Error::parse(source, None, Some("naca"), e.to_string()))?,
+        (None, Some(f)) => airfoil::read(&dir.map(|d| d.join(f)).unwrap_or_else(|| f.into()))?,
+        (None, None) => Camber::Flat,
+    };
+    let controls = sec
+        .controls
+        .into_iter()
+        .map(|c| ControlDef {
+            name: c.name,
+            gain: c.gain,
+            x_hinge: c.x_hinge,
+            hinge_axis: c.hinge_axis,
+            sign_duplicate: c.sign_duplicate,
+        })
+        .collect();
+    Ok(Section {
+        leading_edge: sec.leading_edge,
+        chord: sec.chord,
+        incidence: sec.incidence_deg.to_radians(),
+        camber,
+        controls,
+        n_span: sec.n_span,
+        span_spacing: sec.span_spacing,
+    })
 }

@@ -1,0 +1,205 @@
+//! AVL mass files (`.mass`): point masses with their own inertias, summed about the common CG
+//! and converted to SI and dynstab body axes.
+
+use std::path::Path;
+
+use super::{strip, to_body};
+use crate::aircraft::MassProperties;
+use crate::{Error, Result};
+
+/// What an AVL mass file gives: the mass properties about the CG plus where the CG is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassDistribution {
+    /// Mass (kg) and Ixx, Iyy, Izz, Ixz = ∫x z dm (kg·m², Etkin's definition) about the CG in
+    /// body axes.
+    pub properties: MassProperties,
+    /// Centre of gravity in body axes (x forward, y right, z down), m, from the origin of the
+    /// AVL geometry.
+    pub cg: [f64; 3],
+    /// Product of inertia Ixy = ∫x y dm about the CG, body axes, kg·m². The rigid-body model
+    /// assumes an aircraft symmetric about its x–z plane and does not use it.
+    pub ixy: f64,
+    /// Product of inertia Iyz = ∫y z dm about the CG, body axes, kg·m² (not used, as `ixy`).
+    pub iyz: f64,
+    /// Metres per AVL length unit (the file's Lunit).
+    pub length_unit: f64,
+}
+
+/// Reads an AVL mass file.
+pub fn read_mass(path: &Path) -> Result<MassDistribution> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_mass(&text, &path.display().to_string())
+}
+
+/// The columns of a mass line: mass x y z Ixx Iyy Izz Ixy Ixz Iyz.
+const COLUMNS: usize = 10;
+
+/// What the lines read so far have set: units, the `*` factors and `+` offsets applied to the
+/// columns that follow them, and the items (AVL units and axes).
+struct MassFile {
+    length_unit: f64,
+    mass_unit: f64,
+    factor: [f64; COLUMNS],
+    offset: [f64; COLUMNS],
+    items: Vec<[f64; COLUMNS]>,
+}
+
+/// Parses AVL mass-file text. Lines: `Lunit = 0.0254 m`, `Munit = 1 kg`, `Tunit`, `g`, `rho`,
+/// `* factors` and `+ offsets` (applied to the columns that follow), then
+/// `mass x y z [Ixx Iyy Izz [Ixy Ixz Iyz]]` (AVL axes; inertias about the item's own CG).
+pub fn parse_mass(text: &str, source: &str) -> Result<MassDistribution> {
+    let mut file = MassFile {
+        length_unit: 1.0,
+        mass_unit: 1.0,
+        factor: [1.0; COLUMNS],
+        offset: [0.0; COLUMNS],
+        items: Vec::new(),
+    };
+    for (i, raw) in text.lines().enumerate() {
+        let no = i + 1;
+        let line = strip(raw);
+        if line.is_empty() {
+            continue;
+        }
+        match line.split_once('=') {
+            Some((key, value)) => file.setting(key.trim(), value, source, no)?,
+            None => file.columns_line(line, source, no)?,
+        }
+    }
+    file.totals(source)
+}
+
+impl MassFile {
+    /// A `key = value [unit]` line.
+    fn setting(&mut self, key: &str, value: &str, source: &str, no: usize) -> Result<()> {
+        let mut toks = value.split_whitespace();
+        let v: f64 = toks
+            .next()
+            .and_then(|t| t.parse().ok())
+            .filter(|v: &f64| v.is_finite() && *v > 0.0)
+            .ok_or_else(|| {
+                Error::parse(source, Some(no), Some(key), "expected a positive number")
+            })?;
+        let unit = toks.next().unwrap_or("");
+        let (target, name, si_unit) = match key.to_ascii_lowercase().as_str() {
+            "lunit" => (&mut self.length_unit, "Lunit", "m"),
+            "munit" => (&mut self.mass_unit, "Munit", "kg"),
+            "tunit" | "g" | "rho" => return Ok(()),
+            _ => return Err(Error::parse(source, Some(no), Some(key), "unknown setting")),
+        };
+        if !unit.is_empty() && unit != si_unit {
+            return Err(Error::parse(
+                source,
+                Some(no),
+                Some(key),
+                format!("unit '{unit}' not understood; give {name} in {si_unit}"),
+            ));
+        }
+        *target = v;
+        Ok(())
+    }
+
+    /// A `* factors`, `+ offsets` or mass line.
+    fn columns_line(&mut self, line: &str, source: &str, no: usize) -> Result<()> {
+        let (kind, body) = match line.chars().next() {
+            Some(c @ ('*' | '+')) => (Some(c), &line[1..]),
+            _ => (None, line),
+        };
+        let vals = numbers(body, source, no)?;
+        let target = match kind {
+            Some('*') => &mut self.factor,
+            Some(_) => &mut self.offset,
+            None => {
+                if vals.len() < 4 {
+                    return Err(Error::parse(
+                        source,
+                        Some(no),
+                        None,
+                        "a mass line needs at least 'mass x y z'",
+                    ));
+                }
+                let mut item = [0.0; COLUMNS];
+                for (k, v) in vals.iter().enumerate() {
+                    item[k] = v * self.factor[k] + self.offset[k];
+                }
+                self.items.push(item);
+                return Ok(());
+            }
+        };
+        target[..vals.len()].copy_from_slice(&vals);
+        Ok(())
+    }
+
+    /// Total mass, CG and inertia about the CG (parallel-axis theorem), in SI and body axes.
+    fn totals(&self, source: &str) -> Result<MassDistribution> {
+        let items = &self.items;
+        let mass: f64 = items.iter().map(|it| it[0]).sum();
+        if mass.is_nan() || mass <= 0.0 {
+            return Err(Error::parse(
+                source,
+                None,
+                None,
+                format!("total mass must be positive, got {mass}"),
+            ));
+        }
+        let cg: Vec<f64> = (1..4)
+            .map(|k| items.iter().map(|it| it[0] * it[k]).sum::<f64>() / mass)
+            .collect();
+        let (mut ixx, mut iyy, mut izz, mut ixy, mut ixz, mut iyz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for it in items {
+            let (m, x, y, z) = (it[0], it[1] - cg[0], it[2] - cg[1], it[3] - cg[2]);
+            ixx += it[4] + m * (y * y + z * z);
+            iyy += it[5] + m * (x * x + z * z);
+            izz += it[6] + m * (x * x + y * y);
+            ixy += it[7] + m * x * y;
+            ixz += it[8] + m * x * z;
+            iyz += it[9] + m * y * z;
+        }
+        let (lunit, munit) = (self.length_unit, self.mass_unit);
+        let ki = munit * lunit * lunit;
+        // Body axes (−X, Y, −Z): x z keeps its sign, x y and y z change sign.
+        Ok(MassDistribution {
+            properties: MassProperties {
+                mass: mass * munit,
+                Ixx: ixx * ki,
+                Iyy: iyy * ki,
+                Izz: izz * ki,
+                Ixz: ixz * ki,
+            },
+            cg: to_body([cg[0] * lunit, cg[1] * lunit, cg[2] * lunit]),
+            ixy: -ixy * ki,
+            iyz: -iyz * ki,
+            length_unit: lunit,
+        })
+    }
+}
+
+/// Up to ten finite numbers; an error names the line and the column.
+fn numbers(body: &str, source: &str, no: usize) -> Result<Vec<f64>> {
+    let vals: Vec<f64> = body
+        .split_whitespace()
+        .enumerate()
+        .map(|(k, t)| {
+            t.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    Error::parse(
+                        source,
+                        Some(no),
+                        Some(&format!("column {}", k + 1)),
+                        format!("'{t}' is not a finite number"),
+                    )
+                })
+        })
+        .collect::<Result<_>>()?;
+    if vals.len() > COLUMNS {
+        return Err(Error::parse(
+            source,
+            Some(no),
+            None,
+            "more than 10 columns (mass x y z Ixx Iyy Izz Ixy Ixz Iyz)",
+        ));
+    }
+    Ok(vals)
+}

@@ -1,0 +1,272 @@
+//! Reading AVL geometry (`.avl`) and mass (`.mass`, in [`mass`]) files.
+//!
+//! The format is described in Drela & Youngren's AVL user guide (`avl_doc.txt`). AVL's geometry
+//! axes are X aft, Y right, Z up; dynstab's body axes are x forward, y right, z down, so points
+//! and axis vectors map by (x, y, z) = (−X, Y, −Z) — a proper rotation (180° about y), so
+//! right-handed rotation senses (incidence, hinge deflections) are preserved unchanged.
+//!
+//! Supported keywords: SURFACE, SECTION, YDUPLICATE (about Y = 0), SCALE, TRANSLATE, ANGLE,
+//! NACA, AFILE, AIRFOIL, CONTROL, COMPONENT/INDEX, NOWAKE, NOLOAD, CLAF (value 1 only) and
+//! CDCL (read, reported as not applied). BODY, NOALBE, DESIGN, and any other keyword are errors
+//! naming the line. Keywords are recognised by their first four letters, as AVL does.
+
+mod mass;
+mod surface;
+
+use std::path::Path;
+
+pub use mass::{MassDistribution, parse_mass, read_mass};
+
+use crate::geometry::{Geometry, Reference};
+use crate::{Error, Result};
+
+/// A non-blank, comment-stripped line with its 1-based number.
+struct Line<'a> {
+    no: usize,
+    text: &'a str,
+}
+
+fn strip(line: &str) -> &str {
+    let cut = line.find(['!', '#']).unwrap_or(line.len());
+    line[..cut].trim()
+}
+
+const KEYWORDS: [&str; 20] = [
+    "SURF", "SECT", "YDUP", "SCAL", "TRAN", "ANGL", "NACA", "AFIL", "AIRF", "CONT", "COMP", "INDE",
+    "NOWA", "NOAL", "NOLO", "BODY", "CDCL", "CLAF", "DESI", "BFIL",
+];
+
+/// The four-letter keyword of a line, if it starts with a word (not a number).
+fn keyword(text: &str) -> Option<String> {
+    let first = text.split_whitespace().next()?;
+    let c = first.chars().next()?;
+    if c.is_ascii_alphabetic() {
+        Some(
+            first
+                .chars()
+                .take(4)
+                .collect::<String>()
+                .to_ascii_uppercase(),
+        )
+    } else {
+        None
+    }
+}
+
+struct Reader<'a> {
+    file: String,
+    lines: Vec<Line<'a>>,
+    pos: usize,
+    dir: Option<&'a Path>,
+}
+
+impl<'a> Reader<'a> {
+    /// The title (the first line that is not a comment; it may contain any characters) and a
+    /// reader over the non-blank, comment-stripped lines after it.
+    fn new(text: &'a str, source: &str, dir: Option<&'a Path>) -> Result<(&'a str, Reader<'a>)> {
+        let mut raw = text.lines().enumerate().filter(|(_, l)| {
+            let t = l.trim();
+            !t.is_empty() && !t.starts_with('#') && !t.starts_with('!')
+        });
+        let (title_idx, title) = raw
+            .next()
+            .ok_or_else(|| Error::parse(source, None, None, "empty AVL file"))?;
+        let lines: Vec<Line> = text
+            .lines()
+            .enumerate()
+            .skip(title_idx + 1)
+            .map(|(i, l)| Line {
+                no: i + 1,
+                text: strip(l),
+            })
+            .filter(|l| !l.text.is_empty())
+            .collect();
+        let reader = Reader {
+            file: source.to_string(),
+            lines,
+            pos: 0,
+            dir,
+        };
+        Ok((title, reader))
+    }
+
+    fn err(&self, line: usize, field: Option<&str>, msg: impl Into<String>) -> Error {
+        Error::parse(&self.file, Some(line), field, msg)
+    }
+
+    fn peek(&self) -> Option<&Line<'a>> {
+        self.lines.get(self.pos)
+    }
+
+    fn next_line(&mut self, what: &str) -> Result<&Line<'a>> {
+        let last = self.lines.last().map(|l| l.no).unwrap_or(0);
+        let l = self.lines.get(self.pos).ok_or_else(|| {
+            Error::parse(
+                &self.file,
+                Some(last),
+                None,
+                format!("file ends where {what} was expected"),
+            )
+        })?;
+        self.pos += 1;
+        Ok(l)
+    }
+
+    /// Parses `names.len()` numbers (the first `required` mandatory) from the next line.
+    fn numbers(
+        &mut self,
+        names: &[&str],
+        required: usize,
+        what: &str,
+    ) -> Result<(usize, Vec<f64>)> {
+        let file = self.file.clone();
+        let line = self.next_line(what)?;
+        let (no, text) = (line.no, line.text);
+        let tokens: Vec<&str> = text.split_whitespace().collect();
+        if tokens.len() < required {
+            return Err(Error::parse(
+                file,
+                Some(no),
+                names.get(tokens.len()).copied(),
+                format!(
+                    "{what}: expected {} numbers ({}), found {}",
+                    required,
+                    names[..required].join(" "),
+                    tokens.len()
+                ),
+            ));
+        }
+        let mut out = Vec::new();
+        for (i, name) in names.iter().enumerate().take(tokens.len().min(names.len())) {
+            let v: f64 = tokens[i].parse().map_err(|_| {
+                Error::parse(
+                    &file,
+                    Some(no),
+                    Some(name),
+                    format!("{what}: '{}' is not a number", tokens[i]),
+                )
+            })?;
+            if !v.is_finite() {
+                return Err(Error::parse(
+                    &file,
+                    Some(no),
+                    Some(name),
+                    format!("{what}: value must be finite, got {}", tokens[i]),
+                ));
+            }
+            out.push(v);
+        }
+        Ok((no, out))
+    }
+}
+
+fn to_body(p: [f64; 3]) -> [f64; 3] {
+    [-p[0], p[1], -p[2]]
+}
+
+fn count(v: f64, file: &str, line: usize, field: &str) -> Result<usize> {
+    if v >= 1.0 && v.fract() == 0.0 && v < 1e6 {
+        Ok(v as usize)
+    } else {
+        Err(Error::parse(
+            file,
+            Some(line),
+            Some(field),
+            format!("panel count must be a whole number ≥ 1, got {v}"),
+        ))
+    }
+}
+
+/// Reads an AVL geometry file.
+pub fn read_avl(path: &Path) -> Result<Geometry> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_avl(&text, &path.display().to_string(), path.parent())
+}
+
+/// Parses AVL geometry text. `source` names it in messages; `dir` resolves AFILE names.
+pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
+    let (title, mut r) = Reader::new(text, source, dir)?;
+    let header = read_header(&mut r)?;
+    let mut notes = Vec::new();
+    let mut surfaces = Vec::new();
+    while let Some(l) = r.peek() {
+        let (no, text) = (l.no, l.text);
+        let kw = keyword(text).ok_or_else(|| {
+            r.err(
+                no,
+                None,
+                format!("expected a keyword (SURFACE, ...), found '{text}'"),
+            )
+        })?;
+        match kw.as_str() {
+            "SURF" => {
+                r.pos += 1;
+                surfaces.push(surface::read_surface(&mut r, &mut notes)?);
+            }
+            "BODY" | "BFIL" => {
+                return Err(r.err(no, Some("BODY"), "BODY (slender-body fuselage) is not supported by dynstab's vortex lattice; remove it or model the fuselage as a surface"));
+            }
+            _ => {
+                return Err(r.err(
+                    no,
+                    Some(&kw),
+                    format!(
+                        "keyword '{}' is not allowed here (expected SURFACE)",
+                        text.split_whitespace().next().unwrap_or("")
+                    ),
+                ));
+            }
+        }
+    }
+    let g = Geometry {
+        name: strip(title).to_string(),
+        mach: header.mach,
+        cd_profile: header.cd_profile,
+        reference: header.reference,
+        surfaces,
+        notes,
+    };
+    g.validate()
+        .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
+    Ok(g)
+}
+
+/// The header lines after the title: Mach, symmetry, reference values and point, optional CDp.
+struct Header {
+    mach: f64,
+    reference: Reference,
+    cd_profile: f64,
+}
+
+fn read_header(r: &mut Reader) -> Result<Header> {
+    let (_, mach) = r.numbers(&["Mach"], 1, "header Mach line")?;
+    let (sym_line, sym) = r.numbers(&["iYsym", "iZsym", "Zsym"], 3, "header symmetry line")?;
+    if sym[0] != 0.0 {
+        return Err(r.err(sym_line, Some("iYsym"), "iYsym ≠ 0 (flow symmetry about y = 0) is not supported: it cannot represent sideslip, roll or yaw; use iYsym = 0 and YDUPLICATE on the surfaces"));
+    }
+    if sym[1] != 0.0 {
+        return Err(r.err(
+            sym_line,
+            Some("iZsym"),
+            "iZsym ≠ 0 (ground or wall image) is not supported",
+        ));
+    }
+    let (_, refs) = r.numbers(&["Sref", "Cref", "Bref"], 3, "header reference line")?;
+    let (_, xref) = r.numbers(&["Xref", "Yref", "Zref"], 3, "header reference point line")?;
+    let mut cd_profile = 0.0;
+    if let Some(l) = r.peek()
+        && keyword(l.text).is_none()
+    {
+        cd_profile = r.numbers(&["CDp"], 1, "header CDp line")?.1[0];
+    }
+    Ok(Header {
+        mach: mach[0],
+        reference: Reference {
+            area: refs[0],
+            chord: refs[1],
+            span: refs[2],
+            point: to_body([xref[0], xref[1], xref[2]]),
+        },
+        cd_profile,
+    })
+}

@@ -1,0 +1,391 @@
+//! One AVL SURFACE block, read in stages: the header (name and panel line), then one keyword
+//! at a time (placement, profile, SECTION, camber, CONTROL), then the transformation of the
+//! sections into body axes.
+
+use super::{KEYWORDS, Reader, count, keyword, to_body};
+use crate::geometry::{Camber, ControlDef, Section, Spacing, Surface};
+use crate::io::airfoil;
+use crate::{Error, Result};
+
+/// Raw AVL section before SCALE / TRANSLATE / ANGLE (AVL axes, degrees).
+struct RawSection {
+    line: usize,
+    xyz: [f64; 3],
+    chord: f64,
+    ainc_deg: f64,
+    n_span: Option<usize>,
+    s_space: f64,
+    camber: Camber,
+    controls: Vec<ControlDef>,
+}
+
+/// Everything a SURFACE block has said so far (AVL axes and units, angles in degrees).
+struct SurfaceBlock {
+    name: String,
+    /// Line of the panel (Nchord Cspace ...) line, where whole-surface errors are reported.
+    panel_line: usize,
+    n_chord: usize,
+    chord_spacing: Spacing,
+    n_span: Option<usize>,
+    span_spacing: Spacing,
+    sections: Vec<RawSection>,
+    scale: [f64; 3],
+    translate: [f64; 3],
+    angle_deg: f64,
+    mirror_y: Option<f64>,
+    component: Option<i64>,
+    no_wake: bool,
+    no_load: bool,
+}
+
+/// A keyword line inside a SURFACE block.
+struct KeywordLine<'a> {
+    no: usize,
+    /// First four letters, upper case.
+    kw: String,
+    /// The keyword as written.
+    word: String,
+    /// The whole line (keyword and any arguments).
+    text: &'a str,
+}
+
+/// Reads one SURFACE block (the SURFACE line itself has been consumed).
+pub(super) fn read_surface(r: &mut Reader, notes: &mut Vec<String>) -> Result<Surface> {
+    let mut block = read_surface_header(r)?;
+    while let Some(line) = next_keyword(r)? {
+        block.apply(r, &line, notes)?;
+    }
+    block.finish(&r.file)
+}
+
+/// The surface name line and the panel line `Nchord Cspace [Nspan Sspace]`.
+fn read_surface_header(r: &mut Reader) -> Result<SurfaceBlock> {
+    let name = r.next_line("the surface name")?.text.to_string();
+    let (pl, panel) = r.numbers(
+        &["Nchord", "Cspace", "Nspan", "Sspace"],
+        2,
+        "surface panel line",
+    )?;
+    let file = r.file.clone();
+    let n_chord = count(panel[0], &file, pl, "Nchord")?;
+    let chord_spacing = Spacing(panel[1]).validate(&format!("{file}, line {pl}, Cspace"))?;
+    let (n_span, span_spacing) = match panel.len() {
+        4 => (
+            Some(count(panel[2], &file, pl, "Nspan")?),
+            Spacing(panel[3]).validate(&format!("{file}, line {pl}, Sspace"))?,
+        ),
+        3 => return Err(r.err(pl, Some("Sspace"), "Nspan given without Sspace")),
+        _ => (None, Spacing::COSINE),
+    };
+    Ok(SurfaceBlock {
+        name,
+        panel_line: pl,
+        n_chord,
+        chord_spacing,
+        n_span,
+        span_spacing,
+        sections: Vec::new(),
+        scale: [1.0; 3],
+        translate: [0.0; 3],
+        angle_deg: 0.0,
+        mirror_y: None,
+        component: None,
+        no_wake: false,
+        no_load: false,
+    })
+}
+
+/// The next keyword of the block, consumed; `None` at the end of the file or where the next
+/// block (SURFACE, BODY) begins. A line that is not a keyword, or an unknown keyword, is an
+/// error naming the line.
+fn next_keyword<'a>(r: &mut Reader<'a>) -> Result<Option<KeywordLine<'a>>> {
+    let Some(l) = r.peek() else {
+        return Ok(None);
+    };
+    let (no, text) = (l.no, l.text);
+    let Some(kw) = keyword(text) else {
+        return Err(r.err(no, None, format!("expected a keyword, found '{text}'")));
+    };
+    if kw == "SURF" || kw == "BODY" || kw == "BFIL" {
+        return Ok(None);
+    }
+    let word = text.split_whitespace().next().unwrap_or("").to_string();
+    if !KEYWORDS.contains(&kw.as_str()) {
+        return Err(r.err(no, Some(&word), format!("unsupported keyword '{word}'")));
+    }
+    r.pos += 1;
+    Ok(Some(KeywordLine { no, kw, word, text }))
+}
+
+impl SurfaceBlock {
+    /// Applies one keyword (and reads the data lines that follow it).
+    fn apply(&mut self, r: &mut Reader, line: &KeywordLine, notes: &mut Vec<String>) -> Result<()> {
+        let (no, word) = (line.no, line.word.as_str());
+        match line.kw.as_str() {
+            "COMP" | "INDE" => {
+                self.component = Some(r.numbers(&["Lcomp"], 1, "COMPONENT")?.1[0] as i64);
+            }
+            "YDUP" => self.mirror_y = Some(r.numbers(&["Ydupl"], 1, "YDUPLICATE")?.1[0]),
+            "SCAL" | "TRAN" | "ANGL" => self.read_placement(r, &line.kw)?,
+            "NOWA" => self.no_wake = true,
+            "NOLO" => self.no_load = true,
+            "NOAL" => return Err(r.err(no, Some("NOALBE"), "NOALBE is not supported")),
+            "DESI" => return Err(r.err(no, Some("DESIGN"), "DESIGN variables are not supported")),
+            "CLAF" | "CDCL" => read_profile_keyword(r, &line.kw, notes)?,
+            "SECT" => self.sections.push(read_section(r)?),
+            "NACA" | "AFIL" | "AIRF" => {
+                self.require_section(r, line)?;
+                let camber = read_camber(r, line)?;
+                self.last_section()?.camber = camber;
+            }
+            "CONT" => {
+                self.require_section(r, line)?;
+                let control = read_control(r)?;
+                self.last_section()?.controls.push(control);
+            }
+            _ => return Err(r.err(no, Some(word), format!("unsupported keyword '{word}'"))),
+        }
+        Ok(())
+    }
+
+    /// SCALE, TRANSLATE or ANGLE: applied to every section of the surface, wherever it appears.
+    fn read_placement(&mut self, r: &mut Reader, kw: &str) -> Result<()> {
+        match kw {
+            "SCAL" => {
+                let v = r.numbers(&["Xscale", "Yscale", "Zscale"], 3, "SCALE")?.1;
+                self.scale = [v[0], v[1], v[2]];
+            }
+            "TRAN" => {
+                let v = r.numbers(&["dX", "dY", "dZ"], 3, "TRANSLATE")?.1;
+                self.translate = [v[0], v[1], v[2]];
+            }
+            _ => self.angle_deg = r.numbers(&["dAinc"], 1, "ANGLE")?.1[0],
+        }
+        Ok(())
+    }
+
+    /// Checks that a section-level keyword (camber, CONTROL) follows a SECTION and, for the
+    /// camber keywords, carries no chord range.
+    fn require_section(&self, r: &Reader, line: &KeywordLine) -> Result<()> {
+        let word = line.word.as_str();
+        if self.sections.is_empty() {
+            return Err(r.err(line.no, Some(word), format!("{word} must follow a SECTION")));
+        }
+        if line.text.split_whitespace().count() > 1 && line.kw != "CONT" {
+            return Err(r.err(
+                line.no,
+                Some(word),
+                format!("{word} with a chord range (X1 X2) is not supported"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn last_section(&mut self) -> Result<&mut RawSection> {
+        // `require_section` has been called first, so there is a section; the error is for safety.
+        self.sections
+            .last_mut()
+            .ok_or_else(|| Error::InvalidInput("a section keyword precedes any SECTION".into()))
+    }
+
+    /// The surface in body axes. AVL applies SCALE, then TRANSLATE, then ANGLE to every
+    /// section, wherever they appear in the block.
+    fn finish(self, file: &str) -> Result<Surface> {
+        let pl = self.panel_line;
+        if self.sections.len() < 2 {
+            return Err(Error::parse(
+                file,
+                Some(pl),
+                None,
+                format!(
+                    "surface '{}' needs at least two SECTIONs, has {}",
+                    self.name,
+                    self.sections.len()
+                ),
+            ));
+        }
+        let (scale, translate) = (self.scale, self.translate);
+        let mut sections = Vec::with_capacity(self.sections.len());
+        for s in self.sections {
+            let xyz = [
+                s.xyz[0] * scale[0] + translate[0],
+                s.xyz[1] * scale[1] + translate[1],
+                s.xyz[2] * scale[2] + translate[2],
+            ];
+            let spacing =
+                Spacing(s.s_space).validate(&format!("{file}, line {}, Sspace", s.line))?;
+            sections.push(Section {
+                leading_edge: to_body(xyz),
+                chord: s.chord * scale[0],
+                incidence: (s.ainc_deg + self.angle_deg).to_radians(),
+                camber: s.camber,
+                controls: s.controls,
+                n_span: s.n_span,
+                span_spacing: spacing,
+            });
+        }
+        let surface = Surface {
+            name: self.name,
+            component: self.component,
+            n_chord: self.n_chord,
+            chord_spacing: self.chord_spacing,
+            n_span: self.n_span,
+            span_spacing: self.span_spacing,
+            sections,
+            mirror_y: self.mirror_y,
+            no_wake: self.no_wake,
+            no_load: self.no_load,
+        };
+        surface
+            .validate()
+            .map_err(|e| Error::parse(file, Some(pl), None, e.to_string()))?;
+        Ok(surface)
+    }
+}
+
+/// CLAF (only 1 is accepted) or CDCL (read; reported once as not applied).
+fn read_profile_keyword(r: &mut Reader, kw: &str, notes: &mut Vec<String>) -> Result<()> {
+    if kw == "CLAF" {
+        let (cl, v) = r.numbers(&["CLaf"], 1, "CLAF")?;
+        if v[0] != 1.0 {
+            return Err(r.err(
+                cl,
+                Some("CLAF"),
+                format!(
+                    "CLAF = {} (lift-slope scaling) is not supported; only 1 is accepted",
+                    v[0]
+                ),
+            ));
+        }
+        return Ok(());
+    }
+    let (cl, _) = r.numbers(&["CL1", "CD1", "CL2", "CD2", "CL3", "CD3"], 6, "CDCL")?;
+    let note = format!(
+        "{}, line {cl}: CDCL profile-drag polar read but not applied (dynstab reports inviscid CDi plus the header's CDp)",
+        r.file
+    );
+    if !notes.contains(&note) {
+        notes.push(note);
+    }
+    Ok(())
+}
+
+/// The SECTION line `Xle Yle Zle Chord Ainc [Nspan Sspace]`.
+fn read_section(r: &mut Reader) -> Result<RawSection> {
+    let (sl, v) = r.numbers(
+        &["Xle", "Yle", "Zle", "Chord", "Ainc", "Nspan", "Sspace"],
+        5,
+        "SECTION",
+    )?;
+    let (n_span, s_space) = match v.len() {
+        7 => (Some(count(v[5], &r.file, sl, "Nspan")?), v[6]),
+        6 => return Err(r.err(sl, Some("Sspace"), "Nspan given without Sspace")),
+        _ => (None, 1.0),
+    };
+    if v[3] <= 0.0 {
+        return Err(r.err(
+            sl,
+            Some("Chord"),
+            format!("chord must be positive, got {}", v[3]),
+        ));
+    }
+    Ok(RawSection {
+        line: sl,
+        xyz: [v[0], v[1], v[2]],
+        chord: v[3],
+        ainc_deg: v[4],
+        n_span,
+        s_space,
+        camber: Camber::Flat,
+        controls: Vec::new(),
+    })
+}
+
+/// The mean line of a NACA, AFILE or AIRFOIL keyword.
+fn read_camber(r: &mut Reader, line: &KeywordLine) -> Result<Camber> {
+    match line.kw.as_str() {
+        "NACA" => {
+            let l = r.next_line("NACA digits")?;
+            let (ln, t) = (l.no, l.text);
+            Camber::naca4(t.split_whitespace().next().unwrap_or(""))
+                .map_err(|e| r.err(ln, Some("NACA"), e.to_string()))
+        }
+        "AFIL" => {
+            let l = r.next_line("airfoil file name")?;
+            let (ln, t) = (l.no, l.text.trim().trim_matches('"').to_string());
+            let p = r
+                .dir
+                .map(|d| d.join(&t))
+                .unwrap_or_else(|| t.clone().into());
+            airfoil::read(&p).map_err(|e| match e {
+                Error::Io { .. } => r.err(
+                    ln,
+                    Some("AFILE"),
+                    format!("cannot read airfoil file '{}': {e}", p.display()),
+                ),
+                other => other,
+            })
+        }
+        _ => {
+            let mut pts = Vec::new();
+            while let Some(l) = r.peek() {
+                if keyword(l.text).is_some() {
+                    break;
+                }
+                let (_, v) = r.numbers(&["x", "z"], 2, "AIRFOIL coordinates")?;
+                pts.push((v[0], v[1]));
+            }
+            Camber::from_coordinates(&pts, &format!("{}, AIRFOIL at line {}", r.file, line.no))
+        }
+    }
+}
+
+/// The CONTROL data line `name gain Xhinge XYZhvec(3) SgnDup`.
+fn read_control(r: &mut Reader) -> Result<ControlDef> {
+    let l = r.next_line("control definition")?;
+    let (cl, t) = (l.no, l.text);
+    let toks: Vec<&str> = t.split_whitespace().collect();
+    if toks.len() < 7 {
+        return Err(r.err(
+            cl,
+            None,
+            "CONTROL: expected 'name gain Xhinge XYZhvec(3) SgnDup'",
+        ));
+    }
+    let names = ["gain", "Xhinge", "Xhvec", "Yhvec", "Zhvec", "SgnDup"];
+    let mut v = [0.0; 6];
+    for (i, n) in names.iter().enumerate() {
+        v[i] = toks[i + 1]
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                r.err(
+                    cl,
+                    Some(n),
+                    format!("CONTROL: '{}' is not a finite number", toks[i + 1]),
+                )
+            })?;
+    }
+    if !(0.0..1.0).contains(&v[1]) {
+        return Err(r.err(
+            cl,
+            Some("Xhinge"),
+            format!("hinge chord fraction must be in [0, 1), got {}", v[1]),
+        ));
+    }
+    let h = [v[2], v[3], v[4]];
+    // A zero hinge vector means "along the hinge line" (AVL's convention).
+    let axis = if h == [0.0; 3] {
+        None
+    } else {
+        Some(to_body(h))
+    };
+    Ok(ControlDef {
+        name: toks[0].to_string(),
+        gain: v[0],
+        x_hinge: v[1],
+        hinge_axis: axis,
+        sign_duplicate: v[5],
+    })
+}
