@@ -112,84 +112,7 @@ impl Camber {
     /// The chord runs from the point of minimum x to the mean of the two trailing-edge points;
     /// the mean line is the average of the upper and lower surfaces at common chord stations.
     pub fn from_coordinates(points: &[(f64, f64)], source: &str) -> Result<Camber> {
-        if points.len() < 5 {
-            return Err(Error::parse(
-                source,
-                None,
-                None,
-                format!(
-                    "airfoil needs at least 5 coordinate points, got {}",
-                    points.len()
-                ),
-            ));
-        }
-        if let Some((i, _)) = points
-            .iter()
-            .enumerate()
-            .find(|(_, (x, z))| !x.is_finite() || !z.is_finite())
-        {
-            return Err(Error::parse(
-                source,
-                None,
-                None,
-                format!("airfoil coordinate point {} is not a finite number", i + 1),
-            ));
-        }
-        let ile = points
-            .iter()
-            .enumerate()
-            .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
-            .map(|(i, _)| i)
-            .unwrap_or(0); // non-empty: checked above
-        if ile == 0 || ile == points.len() - 1 {
-            return Err(Error::parse(
-                source,
-                None,
-                None,
-                "airfoil coordinates must run trailing edge → upper surface → leading edge → lower surface → trailing edge",
-            ));
-        }
-        let (xle, zle) = points[ile];
-        let first = points[0];
-        let last = points[points.len() - 1];
-        let (xte, zte) = (0.5 * (first.0 + last.0), 0.5 * (first.1 + last.1));
-        let chord = ((xte - xle).powi(2) + (zte - zle).powi(2)).sqrt();
-        if chord <= 0.0 {
-            return Err(Error::parse(source, None, None, "airfoil has zero chord"));
-        }
-        // Rotate into chord axes (x along the chord, normalised to 1).
-        let (cx, cz) = ((xte - xle) / chord, (zte - zle) / chord);
-        let to_chord = |(x, z): (f64, f64)| {
-            let (dx, dz) = (x - xle, z - zle);
-            ((dx * cx + dz * cz) / chord, (-dx * cz + dz * cx) / chord)
-        };
-        let mut upper: Vec<(f64, f64)> =
-            points[..=ile].iter().rev().map(|&p| to_chord(p)).collect();
-        let mut lower: Vec<(f64, f64)> = points[ile..].iter().map(|&p| to_chord(p)).collect();
-        for (name, surface) in [("upper", &mut upper), ("lower", &mut lower)] {
-            if surface.windows(2).any(|w| w[1].0 < w[0].0) {
-                return Err(Error::parse(
-                    source,
-                    None,
-                    None,
-                    format!("airfoil {name} surface is not monotone in x (expected Selig order)"),
-                ));
-            }
-        }
-        let interp = |s: &[(f64, f64)], x: f64| -> f64 {
-            let k = s
-                .iter()
-                .position(|p| p.0 >= x)
-                .unwrap_or(s.len() - 1)
-                .max(1);
-            let (x0, z0) = s[k - 1];
-            let (x1, z1) = s[k];
-            if x1 > x0 {
-                z0 + (x - x0) / (x1 - x0) * (z1 - z0)
-            } else {
-                z1
-            }
-        };
+        let (upper, lower) = chord_surfaces(points, source)?;
         // Cosine-spaced chord stations resolve the leading-edge region.
         let n = 60;
         let xs: Vec<f64> = (0..=n)
@@ -197,9 +120,83 @@ impl Camber {
             .collect();
         let z: Vec<f64> = xs
             .iter()
-            .map(|&x| 0.5 * (interp(&upper, x) + interp(&lower, x)))
+            .map(|&x| 0.5 * (interpolate(&upper, x) + interpolate(&lower, x)))
             .collect();
         Ok(Camber::Table { x: xs, z })
+    }
+}
+
+/// A polyline of (x, z) points, chord fractions.
+type Curve = Vec<(f64, f64)>;
+
+/// The upper and lower surfaces of Selig-ordered airfoil coordinates in chord axes (x along
+/// the chord from the leading edge, normalised to 1), each running leading edge → trailing edge.
+fn chord_surfaces(points: &[(f64, f64)], source: &str) -> Result<(Curve, Curve)> {
+    let fail = |message: String| Error::parse(source, None, None, message);
+    if points.len() < 5 {
+        return Err(fail(format!(
+            "airfoil needs at least 5 coordinate points, got {}",
+            points.len()
+        )));
+    }
+    if let Some((i, _)) = points
+        .iter()
+        .enumerate()
+        .find(|(_, (x, z))| !x.is_finite() || !z.is_finite())
+    {
+        return Err(fail(format!(
+            "airfoil coordinate point {} is not a finite number",
+            i + 1
+        )));
+    }
+    let ile = points
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
+        .map(|(i, _)| i)
+        .unwrap_or(0); // non-empty: checked above
+    if ile == 0 || ile == points.len() - 1 {
+        return Err(fail("airfoil coordinates must run trailing edge → upper surface → leading edge → lower surface → trailing edge".into()));
+    }
+    let (xle, zle) = points[ile];
+    let first = points[0];
+    let last = points[points.len() - 1];
+    let (xte, zte) = (0.5 * (first.0 + last.0), 0.5 * (first.1 + last.1));
+    let chord = ((xte - xle).powi(2) + (zte - zle).powi(2)).sqrt();
+    if chord <= 0.0 {
+        return Err(fail("airfoil has zero chord".into()));
+    }
+    // Rotate into chord axes (x along the chord, normalised to 1).
+    let (cx, cz) = ((xte - xle) / chord, (zte - zle) / chord);
+    let to_chord = |(x, z): (f64, f64)| {
+        let (dx, dz) = (x - xle, z - zle);
+        ((dx * cx + dz * cz) / chord, (-dx * cz + dz * cx) / chord)
+    };
+    let upper: Curve = points[..=ile].iter().rev().map(|&p| to_chord(p)).collect();
+    let lower: Curve = points[ile..].iter().map(|&p| to_chord(p)).collect();
+    for (name, surface) in [("upper", &upper), ("lower", &lower)] {
+        if surface.windows(2).any(|w| w[1].0 < w[0].0) {
+            return Err(fail(format!(
+                "airfoil {name} surface is not monotone in x (expected Selig order)"
+            )));
+        }
+    }
+    Ok((upper, lower))
+}
+
+/// Linear interpolation of z(x) on a surface given as (x, z) points with x non-decreasing.
+fn interpolate(s: &[(f64, f64)], x: f64) -> f64 {
+    let k = s
+        .iter()
+        .position(|p| p.0 >= x)
+        .unwrap_or(s.len() - 1)
+        .max(1);
+    let (x0, z0) = s[k - 1];
+    let (x1, z1) = s[k];
+    if x1 > x0 {
+        z0 + (x - x0) / (x1 - x0) * (z1 - z0)
+    } else {
+        z1
     }
 }
 

@@ -12,7 +12,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Geometry, Surface};
+use super::{Geometry, Section, Surface};
 use crate::{Error, Result};
 
 /// A 3-vector in body axes.
@@ -153,6 +153,105 @@ fn mirror(p: &Vec3) -> Vec3 {
 fn rotate(vec: &Vec3, axis: &Vec3, angle: f64) -> Vec3 {
     let (s, c) = angle.sin_cos();
     vec * c + axis.cross(vec) * s + axis * axis.dot(vec) * (1.0 - c)
+}
+
+/// A control acting on one strip, interpolated to the strip's mid-span.
+struct ActiveControl {
+    /// Index into [`Lattice::controls`].
+    index: usize,
+    /// Hinge position, fraction of the chord.
+    x_hinge: f64,
+    gain: f64,
+    /// Unit hinge axis, body axes.
+    hinge: Vec3,
+}
+
+/// The effects of the strip's controls on a panel spanning chord fractions `x0..x1`.
+fn control_effects(
+    active: &[ActiveControl],
+    x0: f64,
+    x1: f64,
+    normal: &Vec3,
+) -> Vec<ControlEffect> {
+    let mut controls = Vec::new();
+    for c in active {
+        // Fraction of the panel's chord behind the hinge line (AVL weights the panel the hinge
+        // crosses the same way), so that control derivatives vary continuously with the hinge
+        // position instead of jumping when the hinge passes a control point.
+        let behind = ((x1 - c.x_hinge) / (x1 - x0)).clamp(0.0, 1.0);
+        if behind > 0.0 {
+            let rotation = c.hinge * (c.gain * behind);
+            controls.push(ControlEffect {
+                control: c.index,
+                d_normal: rotation.cross(normal),
+                rotation,
+            });
+        }
+    }
+    controls
+}
+
+/// One strip's geometry: the part of a section interval between fractions `u0` and `u1`, with
+/// leading edges, chords at both edges and mid-span, the spanwise axis and the incidence.
+struct StripFrame<'s> {
+    s0: &'s Section,
+    s1: &'s Section,
+    /// Mid-span fraction within the interval.
+    um: f64,
+    le0: Vec3,
+    le1: Vec3,
+    lem: Vec3,
+    c0: f64,
+    c1: f64,
+    cm: f64,
+    /// Unit spanwise axis (the leading-edge direction without its x part).
+    axis: Vec3,
+    /// Strip width normal to x, m.
+    axis_len: f64,
+    /// Unswept strip normal (aft × axis).
+    n0: Vec3,
+    /// Incidence at mid-span, rad.
+    incidence: f64,
+}
+
+impl<'s> StripFrame<'s> {
+    fn new(
+        surface: &Surface,
+        s0: &'s Section,
+        s1: &'s Section,
+        u0: f64,
+        u1: f64,
+    ) -> Result<StripFrame<'s>> {
+        let le = |u: f64| v(&s0.leading_edge) * (1.0 - u) + v(&s1.leading_edge) * u;
+        let chord = |u: f64| s0.chord * (1.0 - u) + s1.chord * u;
+        let um = 0.5 * (u0 + u1);
+        let (le0, le1, lem) = (le(u0), le(u1), le(um));
+        let span_vec = le1 - le0;
+        let mut axis = span_vec - Vec3::x() * span_vec.x;
+        let axis_len = axis.norm();
+        if axis_len <= 0.0 {
+            return Err(Error::InvalidInput(format!(
+                "surface '{}': a strip has zero width",
+                surface.name
+            )));
+        }
+        axis /= axis_len;
+        Ok(StripFrame {
+            s0,
+            s1,
+            um,
+            le0,
+            le1,
+            lem,
+            c0: chord(u0),
+            c1: chord(u1),
+            cm: chord(um),
+            axis,
+            axis_len,
+            n0: aft().cross(&axis).normalize(),
+            incidence: s0.incidence * (1.0 - um) + s1.incidence * um,
+        })
+    }
 }
 
 /// Spanwise node positions for a surface: (section interval, fraction within it) pairs.
@@ -312,111 +411,16 @@ impl Lattice {
             if u1 <= u0 {
                 continue;
             }
-            let (s0, s1) = (&secs[k], &secs[k + 1]);
-            let le = |u: f64| v(&s0.leading_edge) * (1.0 - u) + v(&s1.leading_edge) * u;
-            let chord = |u: f64| s0.chord * (1.0 - u) + s1.chord * u;
-            let um = 0.5 * (u0 + u1);
-            let (le0, le1, lem) = (le(u0), le(u1), le(um));
-            let (c0, c1, cm) = (chord(u0), chord(u1), chord(um));
-            let span_vec = le1 - le0;
-            let mut axis = span_vec - Vec3::x() * span_vec.x;
-            let axis_len = axis.norm();
-            if axis_len <= 0.0 {
-                return Err(Error::InvalidInput(format!(
-                    "surface '{}': a strip has zero width",
-                    surface.name
-                )));
-            }
-            axis /= axis_len;
-            let n0 = aft().cross(&axis).normalize();
-            let incidence = s0.incidence * (1.0 - um) + s1.incidence * um;
-            let strip_index = self.strips.len();
+            let frame = StripFrame::new(surface, &secs[k], &secs[k + 1], u0, u1)?;
+            let active = self.strip_controls(surface, &frame)?;
             let first_panel = self.panels.len();
-            // Controls active on this strip: declared on both bounding sections.
-            let mut active = Vec::new();
-            for c0d in &s0.controls {
-                if let Some(c1d) = s1.controls.iter().find(|c| c.name == c0d.name) {
-                    let idx = self
-                        .controls
-                        .iter()
-                        .position(|n| *n == c0d.name)
-                        .unwrap_or(0); // collected in build()
-                    let xh = c0d.x_hinge * (1.0 - um) + c1d.x_hinge * um;
-                    let gain = c0d.gain * (1.0 - um) + c1d.gain * um;
-                    let hinge = match c0d.hinge_axis {
-                        Some(h) if v(&h).norm() > 0.0 => v(&h).normalize(),
-                        _ => {
-                            let h0 = v(&s0.leading_edge) + aft() * (c0d.x_hinge * s0.chord);
-                            let h1 = v(&s1.leading_edge) + aft() * (c1d.x_hinge * s1.chord);
-                            let d = h1 - h0;
-                            if d.norm() <= 0.0 {
-                                return Err(Error::InvalidInput(format!(
-                                    "surface '{}', control '{}': hinge line has zero length",
-                                    surface.name, c0d.name
-                                )));
-                            }
-                            d.normalize()
-                        }
-                    };
-                    active.push((idx, xh, gain, hinge));
-                }
-            }
-            for i in 0..surface.n_chord {
-                let (x0, x1) = (chord_nodes[i], chord_nodes[i + 1]);
-                let xq = x0 + 0.25 * (x1 - x0);
-                let xc = x0 + 0.75 * (x1 - x0);
-                let a = le0 + aft() * (xq * c0);
-                let b = le1 + aft() * (xq * c1);
-                let cp = lem + aft() * (xc * cm);
-                // Camber slope interpolated between the sections (as AVL), applied as a
-                // leading-edge-down rotation by atan(dz/dx) of the local camber-line direction.
-                let slope = s0.camber.slope(xc) * (1.0 - um) + s1.camber.slope(xc) * um;
-                let angle = incidence - slope.atan();
-                // The (thin) surface contains both the rotated camber-line direction and the
-                // bound leg, so its normal is their cross product (AVL's construction). Rotating
-                // the unswept strip normal n0 instead ignores the bound leg's sweep: on a swept
-                // or tapered cambered/twisted strip that normal is not perpendicular to the bound
-                // leg and tilts sideways, which changed Cl_beta by 4–12 % against AVL.
-                let camber_dir = rotate(&aft(), &axis, angle);
-                let normal = match camber_dir.cross(&(b - a)).try_normalize(0.0) {
-                    Some(n) => n,
-                    None => rotate(&n0, &axis, angle),
-                };
-                let area = 0.5 * (c0 + c1) * (x1 - x0) * axis_len;
-                let mut controls = Vec::new();
-                for &(idx, xh, gain, hinge) in &active {
-                    // Fraction of the panel's chord behind the hinge line (AVL weights the panel
-                    // the hinge crosses the same way), so that control derivatives vary
-                    // continuously with the hinge position instead of jumping when the hinge
-                    // passes a control point.
-                    let behind = ((x1 - xh) / (x1 - x0)).clamp(0.0, 1.0);
-                    if behind > 0.0 {
-                        let rotation = hinge * (gain * behind);
-                        controls.push(ControlEffect {
-                            control: idx,
-                            d_normal: rotation.cross(&normal),
-                            rotation,
-                        });
-                    }
-                }
-                self.panels.push(Panel {
-                    a,
-                    b,
-                    control_point: cp,
-                    normal,
-                    area,
-                    strip: strip_index,
-                    controls,
-                });
-            }
-            let qa = le0 + aft() * (0.25 * c0);
-            let qb = le1 + aft() * (0.25 * c1);
+            self.add_strip_panels(&frame, &chord_nodes, &active);
             self.strips.push(Strip {
                 surface: surface_index,
-                a: qa,
-                b: qb,
-                chord: cm,
-                area: 0.5 * (c0 + c1) * axis_len,
+                a: frame.le0 + aft() * (0.25 * frame.c0),
+                b: frame.le1 + aft() * (0.25 * frame.c1),
+                chord: frame.cm,
+                area: 0.5 * (frame.c0 + frame.c1) * frame.axis_len,
                 first_panel,
                 n_panels: surface.n_chord,
             });
@@ -431,6 +435,83 @@ impl Lattice {
         Ok(())
     }
 
+    /// Controls active on a strip: those declared on both bounding sections, with the hinge
+    /// position, gain and unit hinge axis interpolated to the strip's mid-span.
+    fn strip_controls(&self, surface: &Surface, f: &StripFrame) -> Result<Vec<ActiveControl>> {
+        let (s0, s1, um) = (f.s0, f.s1, f.um);
+        let mut active = Vec::new();
+        for c0d in &s0.controls {
+            let Some(c1d) = s1.controls.iter().find(|c| c.name == c0d.name) else {
+                continue;
+            };
+            let index = self
+                .controls
+                .iter()
+                .position(|n| *n == c0d.name)
+                .unwrap_or(0); // collected in build()
+            let hinge = match c0d.hinge_axis {
+                Some(h) if v(&h).norm() > 0.0 => v(&h).normalize(),
+                _ => {
+                    let h0 = v(&s0.leading_edge) + aft() * (c0d.x_hinge * s0.chord);
+                    let h1 = v(&s1.leading_edge) + aft() * (c1d.x_hinge * s1.chord);
+                    let d = h1 - h0;
+                    if d.norm() <= 0.0 {
+                        return Err(Error::InvalidInput(format!(
+                            "surface '{}', control '{}': hinge line has zero length",
+                            surface.name, c0d.name
+                        )));
+                    }
+                    d.normalize()
+                }
+            };
+            active.push(ActiveControl {
+                index,
+                x_hinge: c0d.x_hinge * (1.0 - um) + c1d.x_hinge * um,
+                gain: c0d.gain * (1.0 - um) + c1d.gain * um,
+                hinge,
+            });
+        }
+        Ok(active)
+    }
+
+    /// The chordwise panels of one strip (the strip itself is pushed next, at index
+    /// `self.strips.len()`).
+    fn add_strip_panels(&mut self, f: &StripFrame, chord_nodes: &[f64], active: &[ActiveControl]) {
+        let (s0, s1, um) = (f.s0, f.s1, f.um);
+        let strip_index = self.strips.len();
+        for i in 0..chord_nodes.len() - 1 {
+            let (x0, x1) = (chord_nodes[i], chord_nodes[i + 1]);
+            let xq = x0 + 0.25 * (x1 - x0);
+            let xc = x0 + 0.75 * (x1 - x0);
+            let a = f.le0 + aft() * (xq * f.c0);
+            let b = f.le1 + aft() * (xq * f.c1);
+            let cp = f.lem + aft() * (xc * f.cm);
+            // Camber slope interpolated between the sections (as AVL), applied as a
+            // leading-edge-down rotation by atan(dz/dx) of the local camber-line direction.
+            let slope = s0.camber.slope(xc) * (1.0 - um) + s1.camber.slope(xc) * um;
+            let angle = f.incidence - slope.atan();
+            // The (thin) surface contains both the rotated camber-line direction and the
+            // bound leg, so its normal is their cross product (AVL's construction). Rotating
+            // the unswept strip normal n0 instead ignores the bound leg's sweep: on a swept
+            // or tapered cambered/twisted strip that normal is not perpendicular to the bound
+            // leg and tilts sideways, which changed Cl_beta by 4–12 % against AVL.
+            let camber_dir = rotate(&aft(), &f.axis, angle);
+            let normal = match camber_dir.cross(&(b - a)).try_normalize(0.0) {
+                Some(n) => n,
+                None => rotate(&f.n0, &f.axis, angle),
+            };
+            let area = 0.5 * (f.c0 + f.c1) * (x1 - x0) * f.axis_len;
+            self.panels.push(Panel {
+                a,
+                b,
+                control_point: cp,
+                normal,
+                area,
+                strip: strip_index,
+                controls: control_effects(active, x0, x1, &normal),
+            });
+        }
+    }
     /// Appends the mirror image about y = 0 of the surface just added. Positions and normals
     /// mirror as polar vectors; a control's normal change mirrors too and is multiplied by
     /// the section's duplicate sign (AVL's SgnDup), so SgnDup = +1 deflects both sides alike.

@@ -106,43 +106,55 @@ impl Surface {
                 "{who}: YDUPLICATE about y = {y} is not supported; dynstab mirrors about y = 0 only"
             )));
         }
-        for (k, s) in self.sections.iter().enumerate() {
-            let sec = format!("{who}, section {}", k + 1);
-            if !finite3(&s.leading_edge) || !s.chord.is_finite() || !s.incidence.is_finite() {
+        for (k, section) in self.sections.iter().enumerate() {
+            self.validate_section(k, section, &who)?;
+        }
+        self.validate_layout(&who)
+    }
+
+    /// One section: finite, positive chord, a spanwise count where one is needed, sane controls.
+    fn validate_section(&self, k: usize, s: &Section, who: &str) -> Result<()> {
+        let sec = format!("{who}, section {}", k + 1);
+        if !finite3(&s.leading_edge) || !s.chord.is_finite() || !s.incidence.is_finite() {
+            return Err(Error::InvalidInput(format!(
+                "{sec}: leading edge, chord and incidence must be finite numbers (got {:?}, chord {}, incidence {})",
+                s.leading_edge, s.chord, s.incidence
+            )));
+        }
+        if s.chord <= 0.0 {
+            return Err(Error::InvalidInput(format!(
+                "{sec}: chord must be positive, got {}",
+                s.chord
+            )));
+        }
+        s.span_spacing.validate(&sec)?;
+        if self.n_span.is_none() && k + 1 < self.sections.len() && s.n_span.unwrap_or(0) == 0 {
+            return Err(Error::InvalidInput(format!(
+                "{sec}: no spanwise panel count (give Nspan on the surface or on each section)"
+            )));
+        }
+        for c in &s.controls {
+            if !(c.gain.is_finite() && c.x_hinge.is_finite() && c.sign_duplicate.is_finite())
+                || c.hinge_axis.is_some_and(|h| !finite3(&h))
+            {
                 return Err(Error::InvalidInput(format!(
-                    "{sec}: leading edge, chord and incidence must be finite numbers (got {:?}, chord {}, incidence {})",
-                    s.leading_edge, s.chord, s.incidence
+                    "{sec}, control '{}': values must be finite",
+                    c.name
                 )));
             }
-            if s.chord <= 0.0 {
+            if !(0.0..1.0).contains(&c.x_hinge) {
                 return Err(Error::InvalidInput(format!(
-                    "{sec}: chord must be positive, got {}",
-                    s.chord
+                    "{sec}, control '{}': hinge chord fraction must be in [0, 1), got {}",
+                    c.name, c.x_hinge
                 )));
-            }
-            s.span_spacing.validate(&sec)?;
-            if self.n_span.is_none() && k + 1 < self.sections.len() && s.n_span.unwrap_or(0) == 0 {
-                return Err(Error::InvalidInput(format!(
-                    "{sec}: no spanwise panel count (give Nspan on the surface or on each section)"
-                )));
-            }
-            for c in &s.controls {
-                if !(c.gain.is_finite() && c.x_hinge.is_finite() && c.sign_duplicate.is_finite())
-                    || c.hinge_axis.is_some_and(|h| !finite3(&h))
-                {
-                    return Err(Error::InvalidInput(format!(
-                        "{sec}, control '{}': values must be finite",
-                        c.name
-                    )));
-                }
-                if !(0.0..1.0).contains(&c.x_hinge) {
-                    return Err(Error::InvalidInput(format!(
-                        "{sec}, control '{}': hinge chord fraction must be in [0, 1), got {}",
-                        c.name, c.x_hinge
-                    )));
-                }
             }
         }
+        Ok(())
+    }
+
+    /// The sections' arrangement: consecutive sections apart, no fold-back, and a mirrored
+    /// surface on one side of y = 0.
+    fn validate_layout(&self, who: &str) -> Result<()> {
         // Consecutive sections must not coincide, and the span direction must not fold back on
         // itself (crossed sections make panels with reversed orientation).
         let mut prev_dir: Option<[f64; 2]> = None;
