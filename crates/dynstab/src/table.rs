@@ -1,6 +1,6 @@
 //! A numeric table: named columns of numbers, such as a time-history record or a sweep.
 //!
-//! The data type only; reading it from CSV is [`crate::io::table`]'s job (`Table::read`,
+//! The data type only; reading it from CSV is the job of `io::table` (`Table::read`,
 //! `Table::parse`), so that the estimators that consume tables do not depend on file formats.
 
 use crate::error::{Error, Result};

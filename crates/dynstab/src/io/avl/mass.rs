@@ -203,3 +203,41 @@ fn numbers(body: &str, source: &str, no: usize) -> Result<Vec<f64>> {
     }
     Ok(vals)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn products_of_inertia_change_sign_as_the_axes_do() {
+        // Two 1 kg points at AVL (1, 1, 1) and (−1, −1, −1): CG at the origin, and in AVL axes
+        // Ixy = Ixz = Iyz = Σ m·(product) = 2 kg·m². Body axes (x, y, z) = (−X, Y, −Z): x·z keeps
+        // its sign, x·y and y·z change sign (exact arithmetic on small integers).
+        let m = parse_mass("1 1 1 1\n1 -1 -1 -1\n", "p.mass").unwrap();
+        assert_eq!(m.cg, [0.0; 3]);
+        assert_eq!(m.properties.Ixz, 2.0);
+        assert_eq!((m.ixy, m.iyz), (-2.0, -2.0));
+        assert_eq!(m.properties.mass, 2.0);
+        // Ixx = Σ m (y² + z²) = 4.
+        assert_eq!(m.properties.Ixx, 4.0);
+        assert_eq!(m.length_unit, 1.0);
+    }
+
+    #[test]
+    fn errors_name_the_setting_or_the_line() {
+        let msg = parse_mass("Munit = 1 lb\n", "p.mass")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("p.mass, line 1") && msg.contains("Munit in kg"),
+            "{msg}"
+        );
+        let msg = parse_mass("1 0 0\n", "p.mass").unwrap_err().to_string();
+        assert!(
+            msg.contains("line 1") && msg.contains("mass x y z"),
+            "{msg}"
+        );
+        let msg = parse_mass("# nothing\n", "p.mass").unwrap_err().to_string();
+        assert!(msg.contains("total mass must be positive"), "{msg}");
+    }
+}
