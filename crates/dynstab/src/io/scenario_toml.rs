@@ -29,9 +29,12 @@ pub struct ScenarioFile {
     pub input: Vec<ScenarioInput>,
     /// CSV time series of deflections (path relative to the scenario file).
     pub inputs_csv: Option<PathBuf>,
-    /// Wind specifications (as `--wind`).
+    /// Wind specifications (the grammar of docs/disturbances.md, e.g. `steady:0,5,0`).
     #[serde(default)]
     pub wind: Vec<String>,
+    /// Where the file came from (path or description), for error messages; not a key.
+    #[serde(skip)]
+    pub source: String,
 }
 
 /// One `[[input]]` of a scenario file.
@@ -61,35 +64,51 @@ impl ScenarioFile {
 
     /// Parses scenario TOML text; `source` names it in messages.
     pub fn parse(text: &str, source: &str) -> Result<ScenarioFile> {
-        toml::from_str(text).map_err(|e| toml_error(text, source, &e))
+        let mut file: ScenarioFile =
+            toml::from_str(text).map_err(|e| toml_error(text, source, &e))?;
+        file.source = source.to_string();
+        Ok(file)
     }
 
     /// The inputs it lists (CSV paths resolved against `base_dir`).
     pub fn schedule(&self, base_dir: &Path) -> Result<ControlSchedule> {
         let mut schedule = ControlSchedule::default();
-        for i in &self.input {
-            let channel = Channel::parse(&i.surface)?;
-            let mut shape = Shape::parse(&i.shape)?;
-            if let (Shape::Multisine { harmonics }, Some(n)) = (&mut shape, i.harmonics) {
-                if n == 0 {
-                    return Err(Error::InvalidInput(
-                        "multisine harmonics must be ≥ 1".into(),
-                    ));
-                }
-                *harmonics = n;
-            }
-            schedule.signals.push(InputSignal::new(
-                channel,
-                shape,
-                i.amplitude,
-                i.unit.unwrap_or(1.0),
-                i.start.unwrap_or(0.0),
-            )?);
+        for (k, i) in self.input.iter().enumerate() {
+            schedule.signals.push(self.signal(k, i)?);
         }
         if let Some(csv) = &self.inputs_csv {
             schedule.tables = inputs_csv::read(&base_dir.join(csv))?;
         }
         Ok(schedule)
+    }
+
+    /// The signal of the `k`-th (0-based) `[[input]]`; errors name the file and the field.
+    fn signal(&self, k: usize, i: &ScenarioInput) -> Result<InputSignal> {
+        let at = |key: &str, e: Error| {
+            let message = match e {
+                Error::InvalidInput(m) => m,
+                other => other.to_string(),
+            };
+            let field = format!("input[{}].{key}", k + 1);
+            Error::parse(&self.source, None, Some(&field), message)
+        };
+        let channel = Channel::parse(&i.surface).map_err(|e| at("surface", e))?;
+        let mut shape = Shape::parse(&i.shape).map_err(|e| at("shape", e))?;
+        if let (Shape::Multisine { harmonics }, Some(n)) = (&mut shape, i.harmonics) {
+            if n == 0 {
+                let e = Error::InvalidInput("multisine harmonics must be ≥ 1".into());
+                return Err(at("harmonics", e));
+            }
+            *harmonics = n;
+        }
+        InputSignal::new(
+            channel,
+            shape,
+            i.amplitude,
+            i.unit.unwrap_or(1.0),
+            i.start.unwrap_or(0.0),
+        )
+        .map_err(|e| at("amplitude, unit or start", e))
     }
 }
 
@@ -119,6 +138,19 @@ mod tests {
             .to_string();
         assert!(
             msg.contains("s.toml") && msg.contains("line 2") && msg.contains("'duraton'"),
+            "{msg}"
+        );
+        let text = "[[input]]\nsurface = \"elevator\"\nshape = \"step\"\namplitude = 1.0\n\
+[[input]]\nsurface = \"flap\"\nshape = \"step\"\namplitude = 1.0\n";
+        let msg = ScenarioFile::parse(text, "s.toml")
+            .unwrap()
+            .schedule(Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("s.toml")
+                && msg.contains("'input[2].surface'")
+                && msg.contains("unknown surface 'flap'"),
             "{msg}"
         );
     }
