@@ -42,3 +42,18 @@ pub fn text(name: &str) -> Option<&'static str> {
 pub fn by_name(name: &str) -> Option<Result<Geometry>> {
     text(name).map(|t| super::avl::parse_avl(t, &format!("built-in geometry '{name}'"), None))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_name_is_an_embedded_geometry_that_parses() {
+        assert_eq!(NAMES.len(), EXAMPLES.len());
+        for name in NAMES {
+            let g = by_name(name).expect("listed name is embedded").unwrap();
+            assert!(!g.surfaces.is_empty(), "{name}");
+        }
+        assert!(by_name("no-such-geometry").is_none());
+    }
+}
