@@ -32,10 +32,10 @@ use serde::Serialize;
 
 use super::{AngleUnit, COEFFICIENT_COLUMNS, uniform_step};
 use crate::error::{Error, Result, require_positive};
-use crate::io::table::Table;
 use crate::numerics::differentiate::derivative;
 use crate::numerics::fourier::{Fourier, fourier};
 use crate::numerics::least_squares::{AffineFit, index_slope};
+use crate::table::Table;
 
 /// Number of harmonics measured for the nonlinearity figure (fundamental included).
 pub const HARMONICS: usize = 5;

@@ -19,8 +19,8 @@ use serde::Serialize;
 
 use super::{AngleUnit, COEFFICIENT_COLUMNS};
 use crate::error::{Error, Result};
-use crate::io::table::Table;
 use crate::numerics::least_squares::{AffineFit, line_slope};
+use crate::table::Table;
 
 /// Default linearity tolerance: 2 % of the coefficient's range over the sweep.
 pub const DEFAULT_TOLERANCE: f64 = 0.02;
