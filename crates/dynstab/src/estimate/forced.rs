@@ -836,7 +836,7 @@ fn fit_coefficient(
 /// fundamental have no finite ratio (null in JSON). Amplitudes at rounding level (1e-12 of the
 /// coefficient's size) count as zero.
 fn harmonic_content(f: &Fourier<HARMONICS>) -> (Vec<f64>, f64) {
-    let amplitudes: Vec<f64> = (0..HARMONICS).map(|h| f.sin[h].hypot(f.cos[h])).collect();
+    let amplitudes: Vec<f64> = (1..=HARMONICS).map(|h| f.amplitude(h)).collect();
     let higher: f64 = amplitudes[1..].iter().map(|h| h * h).sum::<f64>().sqrt();
     let tiny = 1e-12 * (f.mean.abs() + amplitudes.iter().sum::<f64>());
     let ratio = if amplitudes[0] > tiny {
