@@ -1,14 +1,13 @@
 //! `dynstab bode`: transfer function (poles, zeros, gain) and frequency response of one channel.
 
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use dynstab::aircraft::Aircraft;
-use dynstab::linear::transfer::log_space;
-use dynstab::linear::{ResponseKind, linearize, time_response};
-use dynstab::report::figure::{Figure, Panel, Series};
-use dynstab::trim::TrimTarget;
+use dynstab::io::csv_out;
+use dynstab::report::{BodeOptions, BodeReport, bode_report, figures};
+
+use crate::output::{emit, print_json_sorted};
 
 /// Arguments of `dynstab bode`.
 #[derive(clap::Args)]
@@ -31,8 +30,11 @@ pub struct BodeArgs {
     #[arg(long)]
     pub w_max: Option<f64>,
     /// Print the response as CSV on stdout instead of the summary.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "json")]
     pub csv: bool,
+    /// Print the transfer function, state space and response as JSON instead of the summary.
+    #[arg(long)]
+    pub json: bool,
     /// Write a Bode plot (.svg or .png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -49,66 +51,41 @@ pub struct BodeArgs {
 
 pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     let ac = Aircraft::load_named_or_file(&args.aircraft)?;
-    let lin = linearize(&ac, &TrimTarget::level(&ac))
-        .with_context(|| format!("linearizing '{}'", ac.name))?;
-    let siso = lin.channel(&args.from, &args.to)?;
-    let tf = dynstab::linear::TransferFunction::from_siso(&siso)?;
-    let (lo, hi) = tf.default_range();
-    let omegas = log_space(
-        args.w_min.unwrap_or(lo),
-        args.w_max.unwrap_or(hi),
-        args.points,
-    )?;
-    let bode = tf.bode(&omegas)?;
+    let options = BodeOptions {
+        input: args.from.clone(),
+        output: args.to.clone(),
+        points: args.points,
+        omega_min_rad_s: args.w_min,
+        omega_max_rad_s: args.w_max,
+    };
+    let report =
+        bode_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
+    let inputs = [Path::new(&args.aircraft)];
     if let Some(path) = &args.matrices {
-        let json = serde_json::to_string_pretty(&siso)?;
-        std::fs::write(path, json).with_context(|| format!("writing {}", path.display()))?;
+        let json = serde_json::to_string_pretty(&report.state_space)?;
+        csv_out::write_text(path, &inputs, &json)?;
     }
     if let Some(path) = &args.time_response {
-        let dt = args.t_end / 3000.0;
-        let step = time_response(&siso, ResponseKind::Step, args.t_end, dt)?;
-        let imp = time_response(&siso, ResponseKind::Impulse, args.t_end, dt)?;
-        let mut text = format!("t_s,step_{0},impulse_{0}\n", args.to);
-        for i in 0..step.t.len() {
-            text.push_str(&format!("{},{},{}\n", step.t[i], step.y[i], imp.y[i]));
-        }
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        let (step, impulse) = report.step_and_impulse(args.t_end)?;
+        let text = csv_out::step_impulse_csv(&args.to, &step, &impulse)?;
+        csv_out::write_text(path, &inputs, &text)?;
     }
     if let Some(path) = &args.plot {
-        let w: Vec<f64> = bode.iter().map(|b| b.omega_rad_s).collect();
-        let mut mag = Panel::new(
-            format!("{} → {}: magnitude", args.from, args.to),
-            "ω (rad/s)",
-            "|G| (dB)",
-        )
-        .with(Series::line(
-            "",
-            w.clone(),
-            bode.iter().map(|b| b.magnitude_db).collect(),
-        ));
-        mag.log_x = true;
-        let mut ph = Panel::new("phase", "ω (rad/s)", "phase (deg)").with(Series::line(
-            "",
-            w,
-            bode.iter().map(|b| b.phase_deg).collect(),
-        ));
-        ph.log_x = true;
-        Figure::new(format!("{}: Bode", ac.name), vec![mag, ph], 1)
+        figures::bode(&report.aircraft, &args.from, &args.to, &report.response)
             .save(path)
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    let mut out = std::io::stdout().lock();
     if args.csv {
-        writeln!(out, "omega_rad_s,magnitude,magnitude_db,phase_deg")?;
-        for b in &bode {
-            writeln!(
-                out,
-                "{:.17e},{:.17e},{:.17e},{:.17e}",
-                b.omega_rad_s, b.magnitude, b.magnitude_db, b.phase_deg
-            )?;
-        }
-        return Ok(());
+        return emit(&csv_out::bode_csv(&report.response));
     }
+    if args.json {
+        return print_json_sorted(&report);
+    }
+    print_summary(&report);
+    Ok(())
+}
+
+fn print_summary(r: &BodeReport) {
     let fmt = |v: &[[f64; 2]]| -> String {
         v.iter()
             .map(|p| {
@@ -121,24 +98,22 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    writeln!(
-        out,
+    let tf = &r.transfer_function;
+    println!(
         "{}: {} → {} (SI units, rad)",
-        ac.name, args.from, args.to
-    )?;
-    writeln!(out, "poles:  {}", fmt(&tf.poles))?;
-    writeln!(out, "zeros:  {}", fmt(&tf.zeros))?;
-    writeln!(out, "gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain)?;
+        r.aircraft, tf.input, tf.output
+    );
+    println!("poles:  {}", fmt(&tf.poles));
+    println!("zeros:  {}", fmt(&tf.zeros));
+    println!("gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain);
     match tf.dc_gain {
-        Some(g) => writeln!(out, "DC gain: {g:.6e}")?,
-        None => writeln!(out, "DC gain: none (pole at s = 0)")?,
+        Some(g) => println!("DC gain: {g:.6e}"),
+        None => println!("DC gain: none (pole at s = 0)"),
     }
-    let peak = bode
-        .iter()
-        .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
-        .map(|b| (b.omega_rad_s, b.magnitude_db));
-    if let Some((w, db)) = peak {
-        writeln!(out, "peak |G| = {db:.2} dB at ω = {w:.4} rad/s")?;
+    if let Some(p) = &r.peak {
+        println!(
+            "peak |G| = {:.2} dB at ω = {:.4} rad/s",
+            p.magnitude_db, p.omega_rad_s
+        );
     }
-    Ok(())
 }

@@ -2,14 +2,19 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
-use dynstab::aero::vlm::{self, Analysis, Condition, Options};
+use std::path::Path;
+
+use anyhow::bail;
+use dynstab::aero::vlm::{self, Analysis};
 use dynstab::aircraft::{
-    Aircraft, ControlLimits, FlightCondition, FlyingQualitiesSpec, InitialState, MassProperties,
-    Propulsion, Reference, Thrust,
+    FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
 };
+use dynstab::error::require_finite;
 use dynstab::geometry::Geometry;
-use dynstab::io::avl;
+use dynstab::io::{avl, csv_out};
+use dynstab::report::{LatticeOptions, derivatives_report, run_lattice};
+
+use crate::output::{emit, print_json_sorted};
 
 /// Arguments of `dynstab derivatives`.
 #[derive(clap::Args)]
@@ -68,12 +73,12 @@ pub struct DerivativesArgs {
 }
 
 pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
-    let mut geometry = Geometry::load(&args.geometry)?;
-    let mass = match &args.mass_file {
+    let geometry = Geometry::load(&args.geometry)?;
+    let mass_file = match &args.mass_file {
         Some(p) => Some(avl::read_mass(p)?),
         None => None,
     };
-    let unit = match (&mass, args.length_unit) {
+    let length_unit_m = match (&mass_file, args.length_unit) {
         (Some(_), Some(_)) => {
             bail!("give either --mass-file (its Lunit) or --length-unit, not both")
         }
@@ -81,122 +86,79 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         (None, Some(u)) => dynstab::error::require_positive("--length-unit", u)?,
         (None, None) => 1.0,
     };
-    if let Some(m) = &mass {
-        // Moments about the CG of the mass file (converted to geometry units).
-        geometry.reference.point = m.cg.map(|x| x / unit);
-        geometry
-            .notes
-            .push("moment reference point = CG from the mass file".into());
-    }
-    if let Some(m) = args.mach {
-        geometry.mach = m;
-    }
-    let condition = Condition {
-        alpha: dynstab::error::require_finite("--alpha", args.alpha)?.to_radians(),
-        beta: dynstab::error::require_finite("--beta", args.beta)?.to_radians(),
-        mach: geometry.mach,
-    };
-    let options = Options {
+    let options = LatticeOptions {
+        alpha_rad: require_finite("--alpha", args.alpha)?.to_radians(),
+        beta_rad: require_finite("--beta", args.beta)?.to_radians(),
+        mach: args.mach,
         threads: args.threads,
-        ..Options::default()
+        cg_m: mass_file.as_ref().map(|m| m.cg),
+        length_unit_m,
     };
-    let analysis = vlm::analyse(&geometry, &condition, &options)?;
+    let run = run_lattice(geometry, &options)?;
     if args.json {
-        let json = serde_json::to_string_pretty(&to_json(&geometry, &analysis))?;
-        emit(&format!("{json}\n"))?;
+        print_json_sorted(&derivatives_report(&run.geometry.name, &run.analysis))?;
     } else {
-        emit(&tables(&geometry, &analysis))?;
+        emit(&tables(&run.geometry, &run.analysis))?;
     }
+    let mut inputs = vec![Path::new(&args.geometry)];
+    inputs.extend(args.mass_file.as_deref());
     if let Some(path) = &args.loading {
-        write_loading(path, &analysis)?;
+        csv_out::write_text(
+            path,
+            &inputs,
+            &csv_out::span_loading_csv(&run.analysis.span_loading),
+        )?;
     }
     if let Some(path) = &args.write_aero {
-        let mass_props = match (&mass, args.mass, args.ixx, args.iyy, args.izz) {
-            (Some(m), None, None, None, None) => MassProperties {
-                mass: m.mass,
-                Ixx: m.ixx,
-                Iyy: m.iyy,
-                Izz: m.izz,
-                Ixz: m.ixz,
-            },
-            (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
-                mass,
-                Ixx: ixx,
-                Iyy: iyy,
-                Izz: izz,
-                Ixz: args.ixz,
-            },
-            (Some(_), ..) => bail!(
-                "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"
-            ),
-            _ => bail!(
-                "--write-aero needs the mass: --mass-file FILE.mass, or all of --mass --ixx --iyy --izz"
-            ),
-        };
+        let mass = mass_properties(&args, mass_file.as_ref())?;
         let Some(speed) = args.speed else {
             bail!("--write-aero needs the reference speed --speed (m/s)");
         };
-        let r = &geometry.reference;
-        let aircraft = Aircraft {
-            name: geometry.name.clone(),
-            reference: Reference {
-                area: r.area * unit * unit,
-                span: r.span * unit,
-                chord: r.chord * unit,
-            },
-            mass: mass_props,
-            condition: FlightCondition {
-                speed,
-                altitude: args.altitude,
-                density: None,
-            },
-            initial: InitialState::default(),
-            propulsion: Propulsion {
-                thrust: Thrust::Trim,
-            },
-            aero: analysis.linear_derivatives(),
-            limits: ControlLimits::default(),
-            flying_qualities: FlyingQualitiesSpec::default(),
+        let condition = FlightCondition {
+            speed,
+            altitude: args.altitude,
+            density: None,
         };
-        aircraft.validate()?;
-        let header = format!(
-            "# Written by `dynstab derivatives {}` (vortex lattice, {} vortices, alpha = {} deg, beta = {} deg, Mach {}).\n\
-             # Derivatives: body axes, per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V (docs/conventions.md).\n\
-             # CL0/Cm0 are linear extrapolations to alpha = 0; CD0 is the geometry's CDp; alpha-dot and speed derivatives are 0 (steady lattice).\n",
-            args.geometry, analysis.n_vortices, args.alpha, args.beta, condition.mach
-        );
-        let text = format!("{header}{}", aircraft.to_toml_string()?);
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        let aircraft = aircraft_from_lattice(
+            &run.geometry.name,
+            &run.analysis,
+            mass,
+            length_unit_m,
+            condition,
+        )?;
+        let text = lattice_aircraft_toml(&aircraft, &run.analysis, &args.geometry)?;
+        csv_out::write_text(path, &inputs, &text)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
 }
 
-fn to_json(geometry: &Geometry, a: &Analysis) -> serde_json::Value {
-    serde_json::json!({
-        "geometry": geometry.name,
-        "condition": {
-            "alpha_deg": a.condition.alpha.to_degrees(),
-            "beta_deg": a.condition.beta.to_degrees(),
-            "mach": a.condition.mach,
+/// The mass for `--write-aero`: from the mass file or from the flags, never both.
+fn mass_properties(
+    args: &DerivativesArgs,
+    file: Option<&avl::MassProperties>,
+) -> anyhow::Result<MassProperties> {
+    Ok(match (file, args.mass, args.ixx, args.iyy, args.izz) {
+        (Some(m), None, None, None, None) => MassProperties {
+            mass: m.mass,
+            Ixx: m.ixx,
+            Iyy: m.iyy,
+            Izz: m.izz,
+            Ixz: m.ixz,
         },
-        "units": "coefficients nondimensional; derivatives per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; neutral_point_x in geometry length units, body axes (x forward)",
-        "vortices": a.n_vortices,
-        "totals": {
-            "CL": a.totals.CL,
-            "CDi": a.totals.CDi,
-            "CY": a.totals.CY,
-            "Cl": a.totals.Cl,
-            "Cm": a.totals.Cm,
-            "Cn": a.totals.Cn,
+        (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
+            mass,
+            Ixx: ixx,
+            Iyy: iyy,
+            Izz: izz,
+            Ixz: args.ixz,
         },
-        "stability_axes": vlm::table_map(&a.stability_axes),
-        "body_axes": vlm::table_map(&a.body_axes),
-        "neutral_point_x": a.neutral_point_x,
-        "static_margin": a.static_margin,
-        "span_efficiency": a.span_efficiency,
-        "timing_s": a.timing,
-        "notes": a.notes,
+        (Some(_), ..) => bail!(
+            "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"
+        ),
+        _ => bail!(
+            "--write-aero needs the mass: --mass-file FILE.mass, or all of --mass --ixx --iyy --izz"
+        ),
     })
 }
 
@@ -261,32 +223,4 @@ fn tables(geometry: &Geometry, a: &Analysis) -> String {
         writeln!(o, "note: {n}").ok();
     }
     o
-}
-
-/// Writes to stdout; a closed pipe (e.g. `| head`) ends the output quietly instead of panicking.
-fn emit(text: &str) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(()),
-    }
-}
-
-fn write_loading(path: &PathBuf, a: &Analysis) -> anyhow::Result<()> {
-    let mut s = String::from(
-        "# span loading; y, z body axes in geometry length units; c_cl_over_cref = c·cl/c_ref; cl = section lift coefficient\nsurface,y,z,chord,c_cl_over_cref,cl\n",
-    );
-    for l in &a.span_loading {
-        s.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            l.surface.replace(',', " "),
-            l.y,
-            l.z,
-            l.chord,
-            l.c_cl_over_cref,
-            l.cl
-        ));
-    }
-    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
 }

@@ -10,6 +10,7 @@ mod dutch_roll;
 mod fit;
 mod list;
 mod modes;
+mod output;
 mod simulate;
 mod sweep;
 mod trim;

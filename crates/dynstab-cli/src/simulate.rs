@@ -1,14 +1,14 @@
 //! `dynstab simulate` and the run options it shares with `dynstab sweep`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
 use dynstab::aircraft::Aircraft;
 use dynstab::dynamics::integrate::Tolerance;
 use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
-use dynstab::io::trajectory::save_csv;
-use dynstab::report::time_history;
+use dynstab::io::csv_out;
+use dynstab::report::{simulation_summary, time_history};
 use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
 
 /// Options that define a run (shared by `simulate` and `sweep`).
@@ -55,6 +55,14 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
+    /// The files this run reads (an output must not overwrite any of them).
+    pub fn input_files(&self) -> Vec<&Path> {
+        let mut files = vec![Path::new(&self.aircraft)];
+        files.extend(self.scenario.as_deref());
+        files.extend(self.inputs_csv.as_deref());
+        files
+    }
+
     /// Builds the scenario: scenario file first, then command-line flags on top.
     pub fn scenario(&self) -> anyhow::Result<Scenario> {
         let aircraft = Aircraft::load_named_or_file(&self.aircraft)?;
@@ -154,21 +162,19 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         .with_context(|| format!("simulating {}", scenario.aircraft.name))?;
     let traj = &result.trajectory;
     if let Some(path) = &args.output {
-        save_csv(traj, path)?;
+        csv_out::write_trajectory(path, &args.run.input_files(), traj)?;
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: 6-DOF response", scenario.aircraft.name);
         time_history::figure(&title, traj).save(path)?;
     }
-    let last = traj.samples.last().context("empty trajectory")?;
-    let peak = |f: fn(&dynstab::dynamics::Sample) -> f64| {
-        traj.samples.iter().fold(0.0f64, |m, s| m.max(f(s).abs()))
-    };
+    let s = simulation_summary(traj, result.trim)?;
+    let deg = f64::to_degrees;
     println!(
         "Simulated {} for {} s ({} rows{}{})",
         scenario.aircraft.name,
-        last.t,
-        traj.samples.len(),
+        s.duration_s,
+        s.samples,
         args.output
             .as_ref()
             .map_or(String::new(), |p| format!(", CSV {}", p.display())),
@@ -176,29 +182,24 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
             .as_ref()
             .map_or(String::new(), |p| format!(", plot {}", p.display())),
     );
-    if let Some(t) = &result.trim {
+    if let Some(t) = &s.trim {
         println!(
             "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
-            t.alpha.to_degrees(),
-            t.elevator.to_degrees(),
+            deg(t.alpha),
+            deg(t.elevator),
             t.thrust
         );
     }
+    let [p, q, r] = s.peak_rates_rad_s.map(deg);
     println!(
-        "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {:.3}, |q| {:.3}, |r| {:.3} deg/s",
-        peak(|s| s.air.alpha).to_degrees(),
-        peak(|s| s.air.beta).to_degrees(),
-        peak(|s| s.state.p).to_degrees(),
-        peak(|s| s.state.q).to_degrees(),
-        peak(|s| s.state.r).to_degrees()
+        "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {p:.3}, |q| {q:.3}, |r| {r:.3} deg/s",
+        deg(s.peak_alpha_rad),
+        deg(s.peak_beta_rad),
     );
+    let [phi, theta, psi] = s.final_euler_rad.map(deg);
     println!(
-        "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {:.3} deg, theta {:.3} deg, psi {:.3} deg",
-        last.air.airspeed,
-        last.state.altitude,
-        last.state.phi.to_degrees(),
-        last.state.theta.to_degrees(),
-        last.state.psi.to_degrees()
+        "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {phi:.3} deg, theta {theta:.3} deg, psi {psi:.3} deg",
+        s.final_airspeed_m_s, s.final_altitude_m,
     );
     Ok(())
 }

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use dynstab::report::time_history;
-use dynstab::sweep::{SweepSpec, run_sweep};
+use dynstab::report::{SweepReport, figures, sweep_report};
+use dynstab::sweep::SweepSpec;
 
+use crate::output::print_json_sorted;
 use crate::simulate::RunArgs;
 
 /// Vary one derivative and classify each response (converging, oscillating, neutral, diverging).
@@ -24,41 +25,31 @@ pub struct SweepArgs {
     json: bool,
 }
 
+/// Run length when neither --duration nor a scenario gives one: long enough for the faster
+/// modes after a typical 7 s 3-2-1-1.
+const DEFAULT_SWEEP_DURATION_S: f64 = 30.0;
+
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let spec = SweepSpec::parse(&args.param)?;
     let mut scenario = args.run.scenario()?;
     if args.run.duration.is_none() && args.run.scenario.is_none() {
-        // Long enough for the faster modes after a typical 7 s 3-2-1-1.
-        scenario.options.duration = 30.0;
+        scenario.options.duration = DEFAULT_SWEEP_DURATION_S;
     }
-    let runs = run_sweep(&scenario, &spec)?;
+    let outcome = sweep_report(&scenario, &spec)?;
     if let Some(path) = &args.plot {
-        let labelled: Vec<(String, Option<&dynstab::dynamics::Trajectory>)> = runs
-            .iter()
-            .map(|r| {
-                (
-                    format!("{}={}", spec.parameter, r.value),
-                    r.trajectory.as_ref(),
-                )
-            })
-            .collect();
-        let title = format!("{}: sweep of {}", scenario.aircraft.name, spec.parameter);
-        time_history::sweep_figure(&title, &labelled).save(path)?;
+        figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs).save(path)?;
     }
-    let rows: Vec<_> = runs.iter().map(|r| r.row()).collect();
     if args.json {
-        let value = serde_json::json!({
-            "aircraft": scenario.aircraft.name,
-            "parameter": spec.parameter,
-            "units": "peaks in rad and rad/s",
-            "runs": rows,
-        });
-        println!("{}", serde_json::to_string_pretty(&value)?);
-        return Ok(());
+        return print_json_sorted(&outcome.report);
     }
+    print_table(&outcome.report, scenario.options.duration);
+    Ok(())
+}
+
+fn print_table(report: &SweepReport, duration_s: f64) {
     println!(
         "Sweep of {} on {} ({} s runs)",
-        spec.parameter, scenario.aircraft.name, scenario.options.duration
+        report.parameter, report.aircraft, duration_s
     );
     println!(
         "{:>12}  {:<12} {:>8} {:<8} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
@@ -72,7 +63,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         "|q| deg/s",
         "|r| deg/s"
     );
-    for r in rows {
+    for r in &report.runs {
         println!(
             "{:>12.5}  {:<12} {:>8.3} {:<8} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}  {}",
             r.value,
@@ -87,5 +78,4 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             r.message
         );
     }
-    Ok(())
 }

@@ -7,6 +7,9 @@
 
 pub mod builtin;
 mod file;
+mod from_lattice;
+
+pub use from_lattice::{aircraft_from_lattice, lattice_aircraft_toml};
 
 use serde::{Deserialize, Serialize};
 

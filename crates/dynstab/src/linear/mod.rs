@@ -3,6 +3,7 @@
 //! transfer functions, frequency and time responses, and the V-tail thesis's 2-DOF Dutch-roll model under
 //! crosswind and gusts. See `docs/linear.md`.
 
+pub mod crosscheck;
 pub mod dutch_roll;
 pub mod linearize;
 pub mod modes;

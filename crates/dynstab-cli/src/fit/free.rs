@@ -1,0 +1,157 @@
+//! `dynstab fit free`: free oscillation in yaw on a spring rig (the V-tail UAV thesis (UTM)).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+use clap::Args;
+use dynstab::estimate::free::{self, PivotShiftInput, TunnelFlow};
+use dynstab::estimate::to_radians;
+use dynstab::io::table::Table;
+
+use super::UnitArg;
+use crate::output::print_json;
+
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+pub struct FreeArgs {
+    /// Wind-on record: CSV with `t` (s) and `psi` (deg unless --angles rad).
+    wind_on: PathBuf,
+    /// Wind-off record of the same rig.
+    #[arg(long, value_name = "FILE")]
+    wind_off: PathBuf,
+    /// Yaw moment of inertia about the pivot, kg·m².
+    #[arg(long, value_name = "KG_M2")]
+    inertia: f64,
+    /// Wind speed U, m/s.
+    #[arg(long, value_name = "M_PER_S")]
+    speed: Option<f64>,
+    /// Air density ρ, kg/m³.
+    #[arg(long, value_name = "KG_PER_M3")]
+    density: Option<f64>,
+    /// Reference area S, m².
+    #[arg(long, value_name = "M2")]
+    area: Option<f64>,
+    /// Reference span b, m.
+    #[arg(long, value_name = "M")]
+    span: Option<f64>,
+    /// Wind-on record with the pivot moved (pivot-shift method for Cy_beta, Cy_r).
+    #[arg(long, value_name = "FILE")]
+    pivot2: Option<PathBuf>,
+    /// Distance of the second pivot aft of the first, m (negative when forward).
+    #[arg(long, value_name = "M")]
+    pivot_offset: Option<f64>,
+    /// Yaw inertia about the second pivot, kg·m².
+    #[arg(long, value_name = "KG_M2")]
+    inertia2: Option<f64>,
+    /// Unit of the `psi` column.
+    #[arg(long, value_enum, default_value = "deg")]
+    angles: UnitArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Reads a `t, psi` record and fits it.
+fn fit_record(path: &Path, degrees: bool) -> anyhow::Result<free::DampedFit> {
+    let table = Table::read(path)?;
+    let t = table.require("t")?;
+    let psi = to_radians(table.require("psi")?, degrees);
+    Ok(free::fit_free_oscillation(&table.source, t, &psi)?)
+}
+
+pub fn run(a: FreeArgs) -> anyhow::Result<()> {
+    let degrees = a.angles == UnitArg::Deg;
+    let flow = match (a.speed, a.density, a.area, a.span) {
+        (Some(speed), Some(density), Some(area), Some(span)) => Some(TunnelFlow {
+            speed,
+            density,
+            area,
+            span,
+        }),
+        (None, None, None, None) => None,
+        _ => bail!("--speed, --density, --area and --span go together (all four or none)"),
+    };
+    let wind_off = fit_record(&a.wind_off, degrees)?;
+    let wind_on = fit_record(&a.wind_on, degrees)?;
+    let pivot = match (&a.pivot2, a.pivot_offset, a.inertia2) {
+        (Some(p), Some(offset), Some(inertia)) => Some(PivotShiftInput {
+            wind_on: fit_record(p, degrees)?,
+            inertia,
+            offset,
+        }),
+        (None, None, None) => None,
+        _ => bail!("the pivot shift needs --pivot2, --pivot-offset and --inertia2 together"),
+    };
+    let r = free::analyse_rig(wind_off, wind_on, a.inertia, flow, pivot)?;
+    if a.json {
+        return print_json(&r);
+    }
+    print_table(&r);
+    Ok(())
+}
+
+fn print_table(r: &free::FreeOscillationResult) {
+    println!(
+        "{:<10} {:>12} {:>14} {:>14} {:>12} {:>12} {:>11} {:>12}",
+        "record",
+        "f_d (Hz)",
+        "omega_d rad/s",
+        "omega_n rad/s",
+        "zeta",
+        "zeta (δ)",
+        "A (deg)",
+        "rms (deg)"
+    );
+    let row = |name: &str, f: &free::DampedFit| {
+        println!(
+            "{:<10} {:>12.6} {:>14.6} {:>14.6} {:>12.6e} {:>12} {:>11.4} {:>12.3e}",
+            name,
+            f.frequency_hz,
+            f.damped_frequency_rad_s,
+            f.natural_frequency_rad_s,
+            f.damping_ratio,
+            f.damping_ratio_log_decrement
+                .map_or("-".to_string(), |z| format!("{z:.6e}")),
+            f.amplitude,
+            f.fit_rms
+        );
+    };
+    row("wind-off", &r.wind_off);
+    row("wind-on", &r.wind_on);
+    if let Some(ps) = &r.pivot_shift {
+        row("pivot 2", &ps.wind_on_pivot2);
+    }
+    println!();
+    println!("frequency ratio f_on/f_off     {:.6}", r.frequency_ratio);
+    println!(
+        "rig stiffness k                {:.6e} N·m/rad",
+        r.mechanical_stiffness_nm_per_rad
+    );
+    println!(
+        "rig damping c                  {:.6e} N·m·s/rad",
+        r.mechanical_damping_nms_per_rad
+    );
+    println!(
+        "aerodynamic stiffness N_beta   {:.6e} N·m/rad",
+        r.aerodynamic_stiffness_nm_per_rad
+    );
+    println!(
+        "aerodynamic damping N_r        {:.6e} N·m·s/rad",
+        r.aerodynamic_damping_nms_per_rad
+    );
+    if let (Some(cnb), Some(cnr)) = (r.cn_beta, r.cn_r) {
+        println!("Cn_beta                        {cnb:.6e} /rad");
+        println!("Cn_r                           {cnr:.6e} /rad of rb/2U");
+    } else {
+        println!("(give --speed, --density, --area and --span for Cn_beta and Cn_r)");
+    }
+    if let (Some(k), Some(def)) = (r.reduced_frequency, &r.reduced_frequency_length) {
+        println!("reduced frequency              {k:.6} ({def})");
+    }
+    if let Some(ps) = &r.pivot_shift {
+        println!(
+            "pivot shift d = {} m: Cy_beta = {:.6e} /rad, Cy_r = {:.6e} /rad of rb/2U",
+            ps.pivot_offset_m, ps.cy_beta, ps.cy_r
+        );
+    }
+}

@@ -1,0 +1,31 @@
+//! Printing: JSON documents and text on stdout, a closed pipe ending the output quietly.
+
+use std::io::Write as _;
+
+use serde::Serialize;
+
+/// Prints a document as pretty JSON with its keys sorted at every level (the order of the
+/// pre-refactor `json!` documents, independent of struct field order).
+pub fn print_json_sorted(document: &impl Serialize) -> anyhow::Result<()> {
+    let value = serde_json::to_value(document)?;
+    emit(&format!("{}\n", serde_json::to_string_pretty(&value)?))
+}
+
+/// Prints a document as pretty JSON in its fields' declaration order.
+pub fn print_json(document: &impl Serialize) -> anyhow::Result<()> {
+    emit(&format!("{}\n", serde_json::to_string_pretty(document)?))
+}
+
+/// Writes to stdout; a closed pipe (e.g. `| head`) ends the output quietly instead of panicking.
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+/// `v` with `digits` decimals, or a dash when absent.
+pub fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}

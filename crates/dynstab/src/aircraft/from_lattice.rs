@@ -1,0 +1,138 @@
+//! An [`Aircraft`] from a vortex-lattice analysis and mass properties: the body-axis
+//! derivatives of the lattice become the aircraft's linear [aero] table (`dynstab derivatives
+//! --write-aero`).
+
+use super::{
+    Aircraft, ControlLimits, FlightCondition, FlyingQualitiesSpec, InitialState, MassProperties,
+    Propulsion, Reference, Thrust,
+};
+use crate::aero::vlm::Analysis;
+use crate::error::{Result, require_positive};
+
+/// Builds and validates the aircraft named `name` whose aerodynamics are the linear
+/// derivatives of `analysis` ([`Analysis::linear_derivatives`]).
+///
+/// `length_unit_m` is the number of metres per geometry length unit (AVL files carry no unit;
+/// an AVL mass file's `Lunit` gives it): the lattice's reference area, span and chord are
+/// converted to m², m, m with it. `mass` is about the CG in SI units, and the analysis is
+/// expected to have taken its moments about that CG. Thrust is left to trim; no initial state,
+/// limits or flying-qualities class is set.
+pub fn aircraft_from_lattice(
+    name: &str,
+    analysis: &Analysis,
+    mass: MassProperties,
+    length_unit_m: f64,
+    condition: FlightCondition,
+) -> Result<Aircraft> {
+    let unit = require_positive("length unit (metres per geometry unit)", length_unit_m)?;
+    let r = &analysis.reference;
+    let aircraft = Aircraft {
+        name: name.to_string(),
+        reference: Reference {
+            area: r.area * unit * unit,
+            span: r.span * unit,
+            chord: r.chord * unit,
+        },
+        mass,
+        condition,
+        initial: InitialState::default(),
+        propulsion: Propulsion {
+            thrust: Thrust::Trim,
+        },
+        aero: analysis.linear_derivatives(),
+        limits: ControlLimits::default(),
+        flying_qualities: FlyingQualitiesSpec::default(),
+    };
+    aircraft.validate()?;
+    Ok(aircraft)
+}
+
+/// The aircraft TOML document of an aircraft built by [`aircraft_from_lattice`], with a header
+/// saying where the derivatives came from (`source` names the geometry, e.g. the command's
+/// argument).
+pub fn lattice_aircraft_toml(
+    aircraft: &Aircraft,
+    analysis: &Analysis,
+    source: &str,
+) -> Result<String> {
+    let c = &analysis.condition;
+    let header = format!(
+        "# Written by `dynstab derivatives {source}` (vortex lattice, {} vortices, alpha = {} deg, beta = {} deg, Mach {}).\n\
+         # Derivatives: body axes, per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V (docs/conventions.md).\n\
+         # CL0/Cm0 are linear extrapolations to alpha = 0; CD0 is the geometry's CDp; alpha-dot and speed derivatives are 0 (steady lattice).\n",
+        analysis.n_vortices,
+        c.alpha.to_degrees(),
+        c.beta.to_degrees(),
+        c.mach
+    );
+    Ok(format!("{header}{}", aircraft.to_toml_string()?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::vlm::{Condition, Options, analyse};
+    use crate::geometry::Geometry;
+
+    fn analysis() -> Analysis {
+        let g = Geometry::load("uav").unwrap();
+        let c = Condition {
+            alpha: 2f64.to_radians(),
+            beta: 0.0,
+            mach: g.mach,
+        };
+        analyse(&g, &c, &Options::default()).unwrap()
+    }
+
+    fn mass() -> MassProperties {
+        MassProperties {
+            mass: 3.2,
+            Ixx: 0.35,
+            Iyy: 0.25,
+            Izz: 0.55,
+            Ixz: 0.01,
+        }
+    }
+
+    fn condition() -> FlightCondition {
+        FlightCondition {
+            speed: 18.0,
+            altitude: 100.0,
+            density: None,
+        }
+    }
+
+    #[test]
+    fn reloads_bit_for_bit_through_the_aircraft_toml() {
+        let a = analysis();
+        let ac = aircraft_from_lattice("uav", &a, mass(), 1.0, condition()).unwrap();
+        let text = lattice_aircraft_toml(&ac, &a, "uav").unwrap();
+        let back = Aircraft::from_toml_str(&text, "round trip").unwrap();
+        assert_eq!(back, ac);
+        assert!(text.starts_with("# Written by `dynstab derivatives uav`"));
+    }
+
+    #[test]
+    fn the_length_unit_scales_area_by_its_square_and_derivatives_not_at_all() {
+        let a = analysis();
+        let metres = aircraft_from_lattice("uav", &a, mass(), 1.0, condition()).unwrap();
+        let inches = aircraft_from_lattice("uav", &a, mass(), 0.0254, condition()).unwrap();
+        assert_eq!(inches.reference.area, a.reference.area * 0.0254 * 0.0254);
+        assert_eq!(inches.reference.span, a.reference.span * 0.0254);
+        assert_eq!(inches.reference.chord, a.reference.chord * 0.0254);
+        assert_eq!(inches.aero, metres.aero);
+        // The lattice's CL_alpha is the aircraft's (body axes at alpha = 2 deg).
+        assert_eq!(metres.aero.CL_alpha, a.body_axes.value("CL_alpha").unwrap());
+    }
+
+    #[test]
+    fn an_impossible_mass_or_unit_is_refused() {
+        let a = analysis();
+        let bad = MassProperties {
+            mass: -1.0,
+            ..mass()
+        };
+        assert!(aircraft_from_lattice("uav", &a, bad, 1.0, condition()).is_err());
+        assert!(aircraft_from_lattice("uav", &a, mass(), 0.0, condition()).is_err());
+    }
+}

@@ -1,0 +1,157 @@
+//! `dynstab bode`: one channel's transfer function (poles, zeros, gain) and frequency response.
+
+use serde::Serialize;
+
+use crate::aircraft::Aircraft;
+use crate::error::Result;
+use crate::linear::transfer::log_space;
+use crate::linear::{
+    BodePoint, ResponseKind, Siso, TimeResponse, TransferFunction, linearize, time_response,
+};
+use crate::trim::TrimTarget;
+
+/// Which channel and which frequencies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodeOptions {
+    /// Input name (see [`crate::linear::INPUTS`]).
+    pub input: String,
+    /// Output name (see [`crate::linear::OUTPUTS`]).
+    pub output: String,
+    /// Number of log-spaced frequencies.
+    pub points: usize,
+    /// Lowest angular frequency, rad/s (`None`: a decade below the slowest pole or zero).
+    pub omega_min_rad_s: Option<f64>,
+    /// Highest angular frequency, rad/s (`None`: a decade above the fastest).
+    pub omega_max_rad_s: Option<f64>,
+}
+
+/// The transfer-function document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodeReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// The channel's state space (A, b, c, d) about the level trim.
+    pub state_space: Siso,
+    /// The factored transfer function.
+    pub transfer_function: TransferFunction,
+    /// Frequency response at the requested frequencies.
+    pub response: Vec<BodePoint>,
+    /// Largest |G| over the response, dB, and where, rad/s (`None` for an empty response).
+    pub peak: Option<BodePeak>,
+    /// Units of the document.
+    pub units: &'static str,
+}
+
+/// The largest magnitude of a frequency response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BodePeak {
+    /// Angular frequency of the peak, rad/s.
+    pub omega_rad_s: f64,
+    /// Peak magnitude, dB.
+    pub magnitude_db: f64,
+}
+
+/// Trims `aircraft` level, linearizes, and computes the transfer function and frequency
+/// response of one channel.
+pub fn bode_report(aircraft: &Aircraft, options: &BodeOptions) -> Result<BodeReport> {
+    let lin = linearize(aircraft, &TrimTarget::level(aircraft))?;
+    let siso = lin.channel(&options.input, &options.output)?;
+    let tf = TransferFunction::from_siso(&siso)?;
+    let (lo, hi) = tf.default_range();
+    let omegas = log_space(
+        options.omega_min_rad_s.unwrap_or(lo),
+        options.omega_max_rad_s.unwrap_or(hi),
+        options.points,
+    )?;
+    let response = tf.bode(&omegas)?;
+    let peak = response
+        .iter()
+        .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
+        .map(|b| BodePeak {
+            omega_rad_s: b.omega_rad_s,
+            magnitude_db: b.magnitude_db,
+        });
+    Ok(BodeReport {
+        aircraft: aircraft.name.clone(),
+        state_space: siso,
+        transfer_function: tf,
+        response,
+        peak,
+        units: "SI, rad; omega rad/s; magnitude output units per input unit; phase deg",
+    })
+}
+
+impl BodeReport {
+    /// Unit step and unit impulse responses of the channel over `t_end_s` seconds, on 3000
+    /// equal steps.
+    pub fn step_and_impulse(&self, t_end_s: f64) -> Result<(TimeResponse, TimeResponse)> {
+        let dt = t_end_s / 3000.0;
+        let step = time_response(&self.state_space, ResponseKind::Step, t_end_s, dt)?;
+        let impulse = time_response(&self.state_space, ResponseKind::Impulse, t_end_s, dt)?;
+        Ok((step, impulse))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options(input: &str, output: &str) -> BodeOptions {
+        BodeOptions {
+            input: input.into(),
+            output: output.into(),
+            points: 50,
+            omega_min_rad_s: None,
+            omega_max_rad_s: None,
+        }
+    }
+
+    #[test]
+    fn the_response_is_the_transfer_function_evaluated_on_the_imaginary_axis() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let r = bode_report(&ac, &options("elevator", "q")).unwrap();
+        assert_eq!(r.response.len(), 50);
+        // Independent evaluation: c (jωI − A)⁻¹ b + d from the state space itself.
+        let s = &r.state_space;
+        let n = s.a.nrows();
+        for p in r.response.iter().step_by(7) {
+            let jw = nalgebra::Complex::new(0.0, p.omega_rad_s);
+            let m = nalgebra::DMatrix::<nalgebra::Complex<f64>>::identity(n, n) * jw
+                - s.a.map(|x| nalgebra::Complex::new(x, 0.0));
+            let b = nalgebra::DVector::from_iterator(
+                n,
+                s.b.iter().map(|&x| nalgebra::Complex::new(x, 0.0)),
+            );
+            let x = m.lu().solve(&b).unwrap();
+            let g: nalgebra::Complex<f64> =
+                s.c.iter()
+                    .zip(x.iter())
+                    .map(|(c, xi)| xi * *c)
+                    .sum::<nalgebra::Complex<f64>>()
+                    + s.d;
+            assert!(
+                (g.norm() - p.magnitude).abs() < 1e-8 * g.norm(),
+                "ω = {}",
+                p.omega_rad_s
+            );
+        }
+        let peak = r.peak.unwrap();
+        assert!(
+            r.response
+                .iter()
+                .all(|p| p.magnitude_db <= peak.magnitude_db)
+        );
+    }
+
+    #[test]
+    fn step_and_impulse_share_the_grid_and_the_step_settles_at_the_dc_gain() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let r = bode_report(&ac, &options("elevator", "alpha")).unwrap();
+        let (step, impulse) = r.step_and_impulse(600.0).unwrap();
+        assert_eq!(step.t, impulse.t);
+        // α per unit elevator settles at G(0) once the phugoid (τ ≈ 1/ζωn ≈ 60 s) has decayed.
+        let dc = r.transfer_function.dc_gain.unwrap();
+        let last = *step.y.last().unwrap();
+        assert!((last - dc).abs() < 0.01 * dc.abs(), "{last} vs {dc}");
+    }
+}

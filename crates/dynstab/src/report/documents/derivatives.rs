@@ -1,0 +1,195 @@
+//! `dynstab derivatives`: stability and control derivatives of a geometry by the vortex
+//! lattice.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
+use crate::error::{Result, require_finite, require_positive};
+use crate::geometry::Geometry;
+
+/// What to analyse and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LatticeOptions {
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Sideslip, rad (positive: wind from the right).
+    pub beta_rad: f64,
+    /// Mach number for Prandtl–Glauert (`None`: the geometry's).
+    pub mach: Option<f64>,
+    /// Threads for the LU factorisation (0: all).
+    pub threads: usize,
+    /// Moment reference point (the CG of a mass file), body axes, m; `None` keeps the
+    /// geometry's.
+    pub cg_m: Option<[f64; 3]>,
+    /// Metres per geometry length unit (converts `cg_m` to geometry units).
+    pub length_unit_m: f64,
+}
+
+/// A lattice analysis with the geometry it was made on (reference point and Mach as used).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LatticeRun {
+    /// The geometry as analysed.
+    pub geometry: Geometry,
+    /// The full analysis (span loading, tables, totals).
+    pub analysis: Analysis,
+}
+
+/// The derivatives document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DerivativesReport {
+    /// Geometry name.
+    pub geometry: String,
+    /// The condition analysed, degrees for people.
+    pub condition: LatticeCondition,
+    /// Units of the document.
+    pub units: &'static str,
+    /// Number of vortices.
+    pub vortices: usize,
+    /// Total coefficients at the condition.
+    pub totals: Totals,
+    /// Derivatives in stability axes by name (`CL_alpha`, ...), per radian.
+    pub stability_axes: BTreeMap<String, f64>,
+    /// Derivatives in body axes by name, per radian.
+    pub body_axes: BTreeMap<String, f64>,
+    /// Neutral point x, body axes, geometry length units.
+    pub neutral_point_x: f64,
+    /// Static margin (x_ref − x_np)/c.
+    pub static_margin: f64,
+    /// Span efficiency e.
+    pub span_efficiency: f64,
+    /// Wall-clock time of each stage, s.
+    pub timing_s: Timing,
+    /// Remarks of the analysis.
+    pub notes: Vec<String>,
+}
+
+/// Angle of attack, sideslip and Mach number of a lattice analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LatticeCondition {
+    /// Angle of attack, degrees.
+    pub alpha_deg: f64,
+    /// Sideslip, degrees.
+    pub beta_deg: f64,
+    /// Mach number.
+    pub mach: f64,
+}
+
+/// The totals of the document (the lattice's [`Totals`]).
+pub type LatticeTotals = Totals;
+
+/// Analyses `geometry` by the vortex lattice at `options` (moments about the given CG).
+pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<LatticeRun> {
+    if let Some(cg) = options.cg_m {
+        let unit = require_positive(
+            "length unit (metres per geometry unit)",
+            options.length_unit_m,
+        )?;
+        geometry.reference.point = cg.map(|x| x / unit);
+        geometry
+            .notes
+            .push("moment reference point = CG from the mass file".into());
+    }
+    if let Some(m) = options.mach {
+        geometry.mach = m;
+    }
+    let condition = Condition {
+        alpha: require_finite("angle of attack", options.alpha_rad)?,
+        beta: require_finite("sideslip", options.beta_rad)?,
+        mach: geometry.mach,
+    };
+    let solver = Options {
+        threads: options.threads,
+        ..Options::default()
+    };
+    let analysis = vlm::analyse(&geometry, &condition, &solver)?;
+    Ok(LatticeRun { geometry, analysis })
+}
+
+/// The derivatives document of a lattice analysis of the geometry named `geometry`.
+pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
+    DerivativesReport {
+        geometry: geometry.to_string(),
+        condition: LatticeCondition {
+            alpha_deg: a.condition.alpha.to_degrees(),
+            beta_deg: a.condition.beta.to_degrees(),
+            mach: a.condition.mach,
+        },
+        units: "coefficients nondimensional; derivatives per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; neutral_point_x in geometry length units, body axes (x forward)",
+        vortices: a.n_vortices,
+        totals: a.totals,
+        stability_axes: vlm::table_map(&a.stability_axes),
+        body_axes: vlm::table_map(&a.body_axes),
+        neutral_point_x: a.neutral_point_x,
+        static_margin: a.static_margin,
+        span_efficiency: a.span_efficiency,
+        timing_s: a.timing,
+        notes: a.notes.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options(alpha_deg: f64) -> LatticeOptions {
+        LatticeOptions {
+            alpha_rad: alpha_deg.to_radians(),
+            beta_rad: 0.0,
+            mach: None,
+            threads: 1,
+            cg_m: None,
+            length_unit_m: 1.0,
+        }
+    }
+
+    #[test]
+    fn the_static_margin_is_minus_cm_alpha_over_cl_alpha_and_the_neutral_point_agrees() {
+        let run = run_lattice(Geometry::load("uav").unwrap(), &options(2.0)).unwrap();
+        let r = derivatives_report(&run.geometry.name, &run.analysis);
+        let (cla, cma) = (r.body_axes["CL_alpha"], r.body_axes["Cm_alpha"]);
+        assert!((r.static_margin + cma / cla).abs() < 1e-12);
+        // x_np = x_ref + SM·c (x forward: the neutral point lies aft, at smaller x).
+        let g = &run.geometry.reference;
+        let x_np = g.point[0] - r.static_margin * g.chord;
+        assert!(
+            (x_np - r.neutral_point_x).abs() < 1e-9 * g.chord,
+            "{x_np} vs {}",
+            r.neutral_point_x
+        );
+        assert!((r.condition.alpha_deg - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn moving_the_moment_reference_aft_by_dx_changes_cm_alpha_by_cl_alpha_dx_over_c() {
+        let base = run_lattice(Geometry::load("uav").unwrap(), &options(0.0)).unwrap();
+        let g = &base.geometry.reference;
+        let dx = 0.05 * g.chord;
+        let moved = LatticeOptions {
+            cg_m: Some([g.point[0] - dx, g.point[1], g.point[2]]),
+            ..options(0.0)
+        };
+        let shifted = run_lattice(Geometry::load("uav").unwrap(), &moved).unwrap();
+        let (a, b) = (&base.analysis.body_axes, &shifted.analysis.body_axes);
+        let cla = a.value("CL_alpha").unwrap();
+        let expected = a.value("Cm_alpha").unwrap() + cla * dx / g.chord;
+        let got = b.value("Cm_alpha").unwrap();
+        // Exact but for the body-axis normal force's drag share, CD·Δx/c (CDi ≪ CL_alpha).
+        let shift = cla * dx / g.chord;
+        assert!(
+            (got - expected).abs() < 2e-3 * shift.abs(),
+            "{got} vs {expected}"
+        );
+        // The neutral point does not move (to the same order).
+        let np_move = base.analysis.neutral_point_x - shifted.analysis.neutral_point_x;
+        assert!(np_move.abs() < 1e-3 * g.chord, "{np_move}");
+        assert!(
+            shifted
+                .analysis
+                .notes
+                .iter()
+                .any(|n| n.contains("CG from the mass file"))
+        );
+    }
+}

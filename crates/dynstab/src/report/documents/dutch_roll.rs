@@ -1,0 +1,427 @@
+//! `dynstab dutch-roll`: the 2-DOF (β, r) Dutch-roll model of
+//! [`crate::linear::dutch_roll`] under crosswind and lateral gusts.
+//!
+//! The disturbances are typed here ([`Crosswind`], [`LateralGust`], each with a `FromStr` for
+//! the command's short forms) and turned into wind fields along body y for heading 0.
+
+use std::str::FromStr;
+
+use serde::Serialize;
+
+use crate::aircraft::Aircraft;
+use crate::dynamics::turbulence::DrydenLateral;
+use crate::dynamics::{
+    CombinedWind, CrosswindPulse, CrosswindStep, OneMinusCosine, SineGust, WindField,
+};
+use crate::error::{Error, Result};
+use crate::linear::dutch_roll::{DutchRollMetrics, DutchRollModel, DutchRollResponse};
+use crate::linear::linearize;
+use crate::trim::TrimTarget;
+
+/// Sample step of the Dryden gust generator, s (as for `dryden:` winds of `simulate`).
+const DRYDEN_SAMPLE_STEP_S: f64 = 0.01;
+
+/// A crosswind (east wind, positive from the west).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Crosswind {
+    /// `step:SPEED[,START]`: `speed_m_s` from `start_s` on.
+    Step {
+        /// Wind speed, m/s.
+        speed_m_s: f64,
+        /// Onset, s.
+        start_s: f64,
+    },
+    /// `pulse:SPEED,START,DURATION`: `speed_m_s` during `duration_s` from `start_s`.
+    Pulse {
+        /// Wind speed, m/s.
+        speed_m_s: f64,
+        /// Onset, s.
+        start_s: f64,
+        /// Duration, s (positive).
+        duration_s: f64,
+    },
+}
+
+/// A lateral gust (east component).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LateralGust {
+    /// `sine:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]`: v = A sin 2πf(t − START).
+    Sine {
+        /// Amplitude, m/s.
+        amplitude_m_s: f64,
+        /// Frequency, Hz (positive).
+        frequency_hz: f64,
+        /// Onset, s.
+        start_s: f64,
+        /// Number of cycles (positive); `None`: for ever.
+        cycles: Option<f64>,
+    },
+    /// `1-cos:AMPLITUDE,DURATION[,START]`: the discrete gust (A/2)(1 − cos 2π(t − START)/T).
+    OneMinusCosine {
+        /// Peak, m/s.
+        amplitude_m_s: f64,
+        /// Gust length in time T, s (positive).
+        duration_s: f64,
+        /// Onset, s.
+        start_s: f64,
+    },
+    /// `dryden:SIGMA,LENGTH[,SEED]`: Dryden lateral turbulence (MIL-F-8785C) at the trim airspeed.
+    Dryden {
+        /// Intensity σ, m/s (≥ 0).
+        sigma_m_s: f64,
+        /// Scale length L, m (positive).
+        length_m: f64,
+        /// Seed of the random sequence.
+        seed: u64,
+    },
+}
+
+/// Splits `FORM:V1,V2,...` into the form and its finite numbers.
+fn split_spec<'a>(what: &str, spec: &'a str) -> Result<(&'a str, Vec<f64>)> {
+    let (form, rest) = spec.split_once(':').unwrap_or((spec, ""));
+    let values = rest
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| s.trim().parse::<f64>())
+        .collect::<std::result::Result<Vec<f64>, _>>()
+        .map_err(|_| Error::InvalidInput(format!("{what} '{spec}': values must be numbers")))?;
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "{what} '{spec}': values must be finite"
+        )));
+    }
+    Ok((form, values))
+}
+
+fn positive(what: &str, spec: &str, name: &str, v: f64) -> Result<f64> {
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::InvalidInput(format!(
+            "{what} '{spec}': {name} must be positive, got {v}"
+        )))
+    }
+}
+
+fn arity(what: &str, spec: &str, expected: &str) -> Error {
+    Error::InvalidInput(format!("{what} '{spec}': expected {expected}"))
+}
+
+impl FromStr for Crosswind {
+    type Err = Error;
+
+    fn from_str(spec: &str) -> Result<Crosswind> {
+        let what = "crosswind";
+        let (form, v) = split_spec(what, spec)?;
+        match (form, v.as_slice()) {
+            ("step", &[speed_m_s]) => Ok(Crosswind::Step {
+                speed_m_s,
+                start_s: 0.0,
+            }),
+            ("step", &[speed_m_s, start_s]) => Ok(Crosswind::Step { speed_m_s, start_s }),
+            ("step", _) => Err(arity(what, spec, "step:SPEED[,START] (m/s, s)")),
+            ("pulse", &[speed_m_s, start_s, d]) => Ok(Crosswind::Pulse {
+                speed_m_s,
+                start_s,
+                duration_s: positive(what, spec, "DURATION", d)?,
+            }),
+            ("pulse", _) => Err(arity(what, spec, "pulse:SPEED,START,DURATION (m/s, s, s)")),
+            _ => Err(Error::InvalidInput(format!(
+                "{what} '{spec}': unknown form '{form}' (crosswind: step, pulse)"
+            ))),
+        }
+    }
+}
+
+impl FromStr for LateralGust {
+    type Err = Error;
+
+    fn from_str(spec: &str) -> Result<LateralGust> {
+        let what = "gust";
+        let (form, v) = split_spec(what, spec)?;
+        let sine = |amplitude_m_s, f, start_s, cycles: Option<f64>| -> Result<LateralGust> {
+            Ok(LateralGust::Sine {
+                amplitude_m_s,
+                frequency_hz: positive(what, spec, "FREQ_HZ", f)?,
+                start_s,
+                cycles: cycles
+                    .map(|c| positive(what, spec, "CYCLES", c))
+                    .transpose()?,
+            })
+        };
+        let one_minus_cos = |amplitude_m_s, d, start_s| -> Result<LateralGust> {
+            Ok(LateralGust::OneMinusCosine {
+                amplitude_m_s,
+                duration_s: positive(what, spec, "DURATION", d)?,
+                start_s,
+            })
+        };
+        let dryden = |sigma_m_s: f64, l, seed: f64| -> Result<LateralGust> {
+            if sigma_m_s < 0.0 || seed < 0.0 || seed.fract() != 0.0 {
+                return Err(Error::InvalidInput(format!(
+                    "{what} '{spec}': SIGMA must be ≥ 0 and SEED a non-negative integer"
+                )));
+            }
+            Ok(LateralGust::Dryden {
+                sigma_m_s,
+                length_m: positive(what, spec, "LENGTH", l)?,
+                // Exact: SEED is a non-negative integer-valued f64 (checked above).
+                seed: seed as u64,
+            })
+        };
+        match (form, v.as_slice()) {
+            ("sine", &[a, f]) => sine(a, f, 0.0, None),
+            ("sine", &[a, f, s]) => sine(a, f, s, None),
+            ("sine", &[a, f, s, c]) => sine(a, f, s, Some(c)),
+            ("sine", _) => Err(arity(what, spec, "sine:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]")),
+            ("1-cos", &[a, d]) => one_minus_cos(a, d, 0.0),
+            ("1-cos", &[a, d, s]) => one_minus_cos(a, d, s),
+            ("1-cos", _) => Err(arity(
+                what,
+                spec,
+                "1-cos:AMPLITUDE,DURATION[,START] (m/s, s, s)",
+            )),
+            ("dryden", &[s, l]) => dryden(s, l, 1.0),
+            ("dryden", &[s, l, seed]) => dryden(s, l, seed),
+            ("dryden", _) => Err(arity(
+                what,
+                spec,
+                "dryden:SIGMA,LENGTH[,SEED] (m/s, m, integer)",
+            )),
+            _ => Err(Error::InvalidInput(format!(
+                "{what} '{spec}': unknown form '{form}' (gust: sine, 1-cos, dryden)"
+            ))),
+        }
+    }
+}
+
+impl Crosswind {
+    /// Time after which the crosswind no longer changes, s.
+    pub fn settled_after_s(&self) -> f64 {
+        match *self {
+            Crosswind::Step { start_s, .. } => start_s,
+            Crosswind::Pulse {
+                start_s,
+                duration_s,
+                ..
+            } => start_s + duration_s,
+        }
+    }
+
+    /// The wind field (east wind for heading 0).
+    pub fn wind(&self) -> Box<dyn WindField> {
+        match *self {
+            Crosswind::Step { speed_m_s, start_s } => Box::new(CrosswindStep {
+                speed: speed_m_s,
+                start: start_s,
+            }),
+            Crosswind::Pulse {
+                speed_m_s,
+                start_s,
+                duration_s,
+            } => Box::new(CrosswindPulse {
+                speed: speed_m_s,
+                start: start_s,
+                duration: duration_s,
+            }),
+        }
+    }
+}
+
+impl LateralGust {
+    /// Time after which the gust no longer changes, s (infinite for an endless sine and for
+    /// turbulence).
+    pub fn settled_after_s(&self) -> f64 {
+        match *self {
+            LateralGust::Sine {
+                frequency_hz,
+                start_s,
+                cycles,
+                ..
+            } => cycles.map_or(f64::INFINITY, |c| start_s + c / frequency_hz),
+            LateralGust::OneMinusCosine {
+                duration_s,
+                start_s,
+                ..
+            } => start_s + duration_s,
+            LateralGust::Dryden { .. } => f64::INFINITY,
+        }
+    }
+
+    /// The wind field; turbulence is generated for airspeed `speed_m_s`.
+    pub fn wind(&self, speed_m_s: f64) -> Result<Box<dyn WindField>> {
+        Ok(match *self {
+            LateralGust::Sine {
+                amplitude_m_s,
+                frequency_hz,
+                start_s,
+                cycles,
+            } => Box::new(SineGust {
+                amplitude: amplitude_m_s,
+                frequency_hz,
+                start: start_s,
+                cycles,
+            }),
+            LateralGust::OneMinusCosine {
+                amplitude_m_s,
+                duration_s,
+                start_s,
+            } => Box::new(OneMinusCosine {
+                amplitude: amplitude_m_s,
+                duration: duration_s,
+                start: start_s,
+            }),
+            LateralGust::Dryden {
+                sigma_m_s,
+                length_m,
+                seed,
+            } => Box::new(DrydenLateral::new(
+                sigma_m_s,
+                length_m,
+                speed_m_s,
+                seed,
+                DRYDEN_SAMPLE_STEP_S,
+            )?),
+        })
+    }
+}
+
+/// The run: disturbances, rudder and time grid.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DutchRollOptions {
+    /// Crosswinds, summed.
+    pub crosswinds: Vec<Crosswind>,
+    /// Lateral gusts, summed with the crosswinds.
+    pub gusts: Vec<LateralGust>,
+    /// Constant rudder deflection from t = 0, rad.
+    pub rudder_rad: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Integration step, s.
+    pub dt_s: f64,
+}
+
+/// The Dutch-roll document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DutchRollReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// The 2-DOF model.
+    pub model: DutchRollModel,
+    /// Peaks, settling time and log-decrement damping of the response.
+    pub metrics: DutchRollMetrics,
+    /// Units of the document.
+    pub units: &'static str,
+}
+
+/// The document with the time history it summarises.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DutchRollRun {
+    /// The document.
+    pub report: DutchRollReport,
+    /// β, β_air, r and β_g against time.
+    pub response: DutchRollResponse,
+}
+
+/// Trims `aircraft` level, builds the 2-DOF Dutch-roll model from the lateral linearization
+/// and simulates it under the disturbances of `options`.
+pub fn dutch_roll_report(aircraft: &Aircraft, options: &DutchRollOptions) -> Result<DutchRollRun> {
+    let lin = linearize(aircraft, &TrimTarget::level(aircraft))?;
+    let model = DutchRollModel::from_linearization(&lin);
+    let mut wind = CombinedWind::default();
+    let mut settled = 0.0f64;
+    for c in &options.crosswinds {
+        wind.parts.push(c.wind());
+        settled = settled.max(c.settled_after_s());
+    }
+    for g in &options.gusts {
+        wind.parts.push(g.wind(lin.reference.speed)?);
+        settled = settled.max(g.settled_after_s());
+    }
+    let response = model.simulate(&wind, options.rudder_rad, options.duration_s, options.dt_s)?;
+    let metrics = response.metrics(settled);
+    Ok(DutchRollRun {
+        report: DutchRollReport {
+            aircraft: aircraft.name.clone(),
+            model,
+            metrics,
+            units: "rad, rad/s, s",
+        },
+        response,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_short_forms_parse_to_their_fields_and_bad_ones_are_refused() {
+        assert_eq!(
+            "step:-5,1".parse::<Crosswind>().unwrap(),
+            Crosswind::Step {
+                speed_m_s: -5.0,
+                start_s: 1.0
+            }
+        );
+        let g: LateralGust = "sine:2,0.5,1,2".parse().unwrap();
+        assert_eq!(g.settled_after_s(), 1.0 + 2.0 / 0.5);
+        assert_eq!(
+            "dryden:1.5,533"
+                .parse::<LateralGust>()
+                .unwrap()
+                .settled_after_s(),
+            f64::INFINITY
+        );
+        let e = "gusty:1".parse::<LateralGust>().unwrap_err().to_string();
+        assert!(e.contains("unknown form 'gusty'"), "{e}");
+        assert!("pulse:5,1,0".parse::<Crosswind>().is_err());
+        assert!("dryden:1,100,1.5".parse::<LateralGust>().is_err());
+        assert!("1-cos:3".parse::<LateralGust>().is_err());
+    }
+
+    #[test]
+    fn a_steady_crosswind_ends_at_zero_sideslip_and_the_rudder_alone_at_the_static_value() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let options = DutchRollOptions {
+            crosswinds: vec![Crosswind::Step {
+                speed_m_s: 5.0,
+                start_s: 1.0,
+            }],
+            duration_s: 60.0,
+            dt_s: 0.01,
+            ..DutchRollOptions::default()
+        };
+        let run = dutch_roll_report(&ac, &options).unwrap();
+        // Weathercock stability: the aircraft turns into the wind until β_air = 0 again.
+        let last = *run.response.beta_air.last().unwrap();
+        assert!(
+            last.abs() < 1e-3 * run.report.metrics.peak_sideslip_rad,
+            "{last}"
+        );
+        // The model's ωn is the modulus of its eigenvalue.
+        let (re, im) = run.report.model.eigenvalue();
+        let wn = run.report.model.natural_frequency_rad_s.unwrap();
+        assert!((wn - re.hypot(im)).abs() < 1e-12 * wn);
+        // Rudder alone, calm air: steady state x = −A⁻¹ b δr.
+        let rudder = 0.02;
+        let run = dutch_roll_report(
+            &ac,
+            &DutchRollOptions {
+                rudder_rad: rudder,
+                duration_s: 60.0,
+                dt_s: 0.01,
+                ..DutchRollOptions::default()
+            },
+        )
+        .unwrap();
+        let m = &run.report.model;
+        let det = m.a[0][0] * m.a[1][1] - m.a[0][1] * m.a[1][0];
+        let beta_ss = -(m.a[1][1] * m.b_rudder[0] - m.a[0][1] * m.b_rudder[1]) / det * rudder;
+        let beta_end = *run.response.beta.last().unwrap();
+        assert!(
+            (beta_end - beta_ss).abs() < 1e-4 * beta_ss.abs(),
+            "{beta_end} vs {beta_ss}"
+        );
+    }
+}

@@ -1,0 +1,40 @@
+//! The result documents of the `dynstab` commands: one `Serialize` type per document the CLI
+//! prints as JSON, each with the library function that computes it. Field names are stable and
+//! carry their unit (`_rad`, `_m_s`, `_N`, ...) unless a `units` string in the document states
+//! it; everything is SI and radians.
+//!
+//! | command | function | document |
+//! |---|---|---|
+//! | `trim` | [`trim_report`] | [`TrimReport`] |
+//! | `trim --bank` | [`turn_trim_report`] | [`TurnTrimReport`] |
+//! | `modes` | [`modes_report`] | [`ModesReport`] |
+//! | `bode` | [`bode_report`] | [`BodeReport`] |
+//! | `derivatives` | [`run_lattice`], [`derivatives_report`] | [`DerivativesReport`] |
+//! | `dutch-roll` | [`dutch_roll_report`] | [`DutchRollReport`] |
+//! | `sweep` | [`sweep_report`] | [`SweepReport`] |
+//! | `simulate` | [`simulation_summary`] | [`SimulationSummary`] |
+//!
+//! The three fits (`fit forced|free|static`) print the estimate types themselves
+//! ([`crate::estimate::forced::ForcedFit`], [`crate::estimate::free::RigAnalysis`],
+//! [`crate::estimate::static_sweep::StaticFit`]).
+
+mod bode;
+mod derivatives;
+mod dutch_roll;
+mod modes;
+mod simulation;
+mod sweep;
+mod trim;
+
+pub use bode::{BodeOptions, BodePeak, BodeReport, bode_report};
+pub use derivatives::{
+    DerivativesReport, LatticeCondition, LatticeOptions, LatticeRun, LatticeTotals,
+    derivatives_report, run_lattice,
+};
+pub use dutch_roll::{
+    Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, LateralGust, dutch_roll_report,
+};
+pub use modes::{ModesOptions, ModesReport, modes_report};
+pub use simulation::{SimulationSummary, simulation_summary};
+pub use sweep::{SweepOutcome, SweepReport, sweep_report};
+pub use trim::{TrimReport, TurnTrimReport, trim_report, turn_trim_report};

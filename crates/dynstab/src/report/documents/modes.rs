@@ -1,0 +1,117 @@
+//! `dynstab modes`: trim, linearization, named eigenmodes, their approximations, MIL-F-8785C
+//! levels and the linearization cross-check in one document.
+
+use serde::Serialize;
+
+use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
+use crate::error::Result;
+use crate::flying_qualities::{FlyingQualities, assess};
+use crate::linear::crosscheck::{LinearizationCheck, crosscheck};
+use crate::linear::{
+    Approximation, DimensionalDerivatives, FlightReference, Mode, analyse, linearize,
+};
+use crate::trim::{Trim, TrimTarget};
+
+/// Which flying-qualities class and category to grade against; `None` takes the aircraft
+/// file's `[flying_qualities]` entry.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ModesOptions {
+    /// MIL-F-8785C airplane class.
+    pub class: Option<AircraftClass>,
+    /// Flight-phase category.
+    pub category: Option<FlightPhase>,
+}
+
+/// The modes document.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// The level trim linearized about.
+    pub trim: Trim,
+    /// Reference quantities of the linearization.
+    pub reference: FlightReference,
+    /// The named eigenmodes.
+    pub modes: Vec<Mode>,
+    /// Literal approximations of the modes and their errors against the full model.
+    pub approximations: Vec<Approximation>,
+    /// Levels, when a class and a category are known.
+    pub flying_qualities: Option<FlyingQualities>,
+    /// SI dimensional derivatives (docs/linear.md).
+    pub dimensional_derivatives: DimensionalDerivatives,
+    /// Numerical Jacobian of the 6-DOF against the textbook state space.
+    pub linearization_check: LinearizationCheck,
+    /// Units of the document.
+    pub units: &'static str,
+}
+
+/// Trims `aircraft` level at its reference condition, linearizes, names and grades the modes
+/// and cross-checks the linearization.
+pub fn modes_report(aircraft: &Aircraft, options: &ModesOptions) -> Result<ModesReport> {
+    let lin = linearize(aircraft, &TrimTarget::level(aircraft))?;
+    let analysis = analyse(&lin)?;
+    let check = crosscheck(aircraft, &lin)?;
+    let class = options.class.or(aircraft.flying_qualities.class);
+    let category = options.category.or(aircraft.flying_qualities.category);
+    let flying_qualities = match (class, category) {
+        (Some(c), Some(k)) => Some(assess(&lin, &analysis, c, k)),
+        _ => None,
+    };
+    Ok(ModesReport {
+        aircraft: aircraft.name.clone(),
+        trim: lin.trim,
+        reference: lin.reference,
+        modes: analysis.modes,
+        approximations: analysis.approximations,
+        flying_qualities,
+        dimensional_derivatives: lin.derivatives,
+        linearization_check: check,
+        units: "eigenvalues 1/s; frequencies rad/s; times s; SI dimensional derivatives (see docs/linear.md)",
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::ModeName;
+
+    #[test]
+    fn oscillatory_modes_have_omega_n_equal_to_the_eigenvalue_modulus() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let r = modes_report(&ac, &ModesOptions::default()).unwrap();
+        let mut oscillatory = 0;
+        for m in &r.modes {
+            let l = m.eigenvalue();
+            if l.im != 0.0 {
+                oscillatory += 1;
+                let wn = m.natural_frequency_rad_s.unwrap();
+                assert!((wn - l.norm()).abs() < 1e-12 * wn, "{:?}", m.name);
+                let zeta = m.damping_ratio.unwrap();
+                assert!((zeta + l.re / l.norm()).abs() < 1e-12, "{:?}", m.name);
+            }
+        }
+        // Short period, phugoid and Dutch roll of the Navion are all oscillatory.
+        assert_eq!(oscillatory, 3);
+        // Graded exactly when the file gives both class and category.
+        let fq = ac.flying_qualities;
+        assert_eq!(r.flying_qualities.is_some(), fq.class.is_some() && fq.category.is_some());
+        assert!(
+            r.linearization_check
+                .jacobian_vs_textbook_max_relative_difference
+                < 1e-5
+        );
+    }
+
+    #[test]
+    fn a_given_class_and_category_are_graded() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let options = ModesOptions {
+            class: Some(AircraftClass::IV),
+            category: Some(FlightPhase::A),
+        };
+        let r = modes_report(&ac, &options).unwrap();
+        let fq = r.flying_qualities.unwrap();
+        assert_eq!(fq.class, AircraftClass::IV);
+        assert!(r.modes.iter().any(|m| m.name == ModeName::DutchRoll));
+    }
+}

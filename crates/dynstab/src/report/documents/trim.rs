@@ -1,0 +1,146 @@
+//! `dynstab trim`: the steady straight-flight and level-turn trim documents.
+
+use serde::Serialize;
+
+use crate::aircraft::Aircraft;
+use crate::error::Result;
+use crate::trim::{TrimTarget, TurnTrim, trim, trim_turn};
+
+/// Steady straight flight (level or climbing) at the aircraft's reference condition.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrimReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// Units of the fields without a unit suffix.
+    pub units: &'static str,
+    /// True airspeed, m/s.
+    pub speed_m_s: f64,
+    /// Geometric altitude, m.
+    pub altitude_m: f64,
+    /// Air density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Flight-path angle γ, rad.
+    pub flight_path_angle_rad: f64,
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Pitch angle θ = α + γ, rad.
+    pub theta_rad: f64,
+    /// Elevator, rad (trailing edge down positive).
+    pub elevator_rad: f64,
+    /// Thrust, N.
+    pub thrust_N: f64,
+    /// Lift coefficient at trim.
+    pub CL: f64,
+    /// Drag coefficient at trim.
+    pub CD: f64,
+    /// Residual accelerations u̇ v̇ ẇ (m/s²), ṗ q̇ ṙ (rad/s²).
+    pub residuals: [f64; 6],
+    /// Largest |residual|.
+    pub max_residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// Units string of [`TrimReport`].
+const TRIM_UNITS: &str = "SI; angles rad; residuals m/s^2 (u,v,w) and rad/s^2 (p,q,r)";
+
+/// Trims `aircraft` for steady straight flight at its reference condition with flight-path
+/// angle `flight_path_angle_rad` (positive climbing).
+pub fn trim_report(aircraft: &Aircraft, flight_path_angle_rad: f64) -> Result<TrimReport> {
+    let target = TrimTarget {
+        flight_path_angle: flight_path_angle_rad,
+        ..TrimTarget::level(aircraft)
+    };
+    let t = trim(aircraft, &target)?;
+    Ok(TrimReport {
+        aircraft: aircraft.name.clone(),
+        units: TRIM_UNITS,
+        speed_m_s: t.speed,
+        altitude_m: t.altitude,
+        density_kg_m3: t.density,
+        flight_path_angle_rad: t.flight_path_angle,
+        alpha_rad: t.alpha,
+        theta_rad: t.theta,
+        elevator_rad: t.elevator,
+        thrust_N: t.thrust,
+        CL: t.lift_coefficient,
+        CD: t.drag_coefficient,
+        residuals: t.residuals,
+        max_residual: t.max_residual(),
+        iterations: t.iterations,
+    })
+}
+
+/// A steady level turn: the fields of [`TurnTrim`] (SI, rad) with the aircraft's name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TurnTrimReport {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// Units of the turn's fields.
+    pub units: &'static str,
+    /// The trimmed turn.
+    #[serde(flatten)]
+    pub turn: TurnTrim,
+}
+
+impl TurnTrimReport {
+    /// Largest |residual| of the turn trim.
+    pub fn max_residual(&self) -> f64 {
+        self.turn
+            .residuals
+            .iter()
+            .fold(0.0f64, |m, r| m.max(r.abs()))
+    }
+}
+
+/// Trims `aircraft` in a steady level turn at bank angle `bank_rad` at its reference speed and
+/// altitude.
+pub fn turn_trim_report(aircraft: &Aircraft, bank_rad: f64) -> Result<TurnTrimReport> {
+    let c = &aircraft.condition;
+    Ok(TurnTrimReport {
+        aircraft: aircraft.name.clone(),
+        units: "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad",
+        turn: trim_turn(aircraft, c.speed, c.altitude, bank_rad)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atmosphere::G0;
+
+    #[test]
+    fn level_trim_balances_weight_with_lift_and_thrust_with_drag() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let r = trim_report(&ac, 0.0).unwrap();
+        let s = ac.reference.area;
+        let qbar = 0.5 * r.density_kg_m3 * r.speed_m_s * r.speed_m_s;
+        // Level flight: L cos α + D sin α... to first order L ≈ W − T sin α; check the exact
+        // balance along the flight path normal: L + T sin α = W.
+        let lift = r.CL * qbar * s;
+        let weight = ac.mass.mass * G0;
+        let normal = lift + r.thrust_N * r.alpha_rad.sin();
+        assert!(
+            (normal - weight).abs() < 1e-6 * weight,
+            "{normal} vs {weight}"
+        );
+        // Along the path: T cos α = D.
+        let drag = r.CD * qbar * s;
+        assert!((r.thrust_N * r.alpha_rad.cos() - drag).abs() < 1e-6 * weight);
+        assert_eq!(r.theta_rad, r.alpha_rad);
+        assert!(r.max_residual < 1e-8);
+    }
+
+    #[test]
+    fn the_turn_rate_is_g_tan_phi_over_v() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let bank = 30f64.to_radians();
+        let r = turn_trim_report(&ac, bank).unwrap();
+        let expected = G0 * bank.tan() / ac.condition.speed;
+        assert!((r.turn.turn_rate - expected).abs() < 1e-12 * expected);
+        let json = serde_json::to_value(&r).unwrap();
+        assert_eq!(json["bank"], bank);
+        assert_eq!(json["aircraft"], ac.name.as_str());
+    }
+}
