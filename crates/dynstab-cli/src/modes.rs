@@ -28,14 +28,17 @@ pub struct ModesArgs {
     pub plot: Option<PathBuf>,
 }
 
-/// MIL-F-8785C airplane class on the command line.
+/// MIL-F-8785C airplane class on the command line (Roman numerals as in the specification).
 #[derive(Clone, Copy, ValueEnum)]
-#[value(rename_all = "UPPER")]
 pub enum ClassArg {
-    I,
-    II,
-    III,
-    IV,
+    #[value(name = "I")]
+    One,
+    #[value(name = "II")]
+    Two,
+    #[value(name = "III")]
+    Three,
+    #[value(name = "IV")]
+    Four,
 }
 
 /// Flight-phase category on the command line.
@@ -50,10 +53,10 @@ pub enum CategoryArg {
 impl From<ClassArg> for AircraftClass {
     fn from(c: ClassArg) -> Self {
         match c {
-            ClassArg::I => AircraftClass::I,
-            ClassArg::II => AircraftClass::II,
-            ClassArg::III => AircraftClass::III,
-            ClassArg::IV => AircraftClass::IV,
+            ClassArg::One => AircraftClass::I,
+            ClassArg::Two => AircraftClass::II,
+            ClassArg::Three => AircraftClass::III,
+            ClassArg::Four => AircraftClass::IV,
         }
     }
 }

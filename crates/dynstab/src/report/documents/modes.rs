@@ -94,7 +94,10 @@ mod tests {
         assert_eq!(oscillatory, 3);
         // Graded exactly when the file gives both class and category.
         let fq = ac.flying_qualities;
-        assert_eq!(r.flying_qualities.is_some(), fq.class.is_some() && fq.category.is_some());
+        assert_eq!(
+            r.flying_qualities.is_some(),
+            fq.class.is_some() && fq.category.is_some()
+        );
         assert!(
             r.linearization_check
                 .jacobian_vs_textbook_max_relative_difference
