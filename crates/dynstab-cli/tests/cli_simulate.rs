@@ -239,7 +239,7 @@ fn an_output_over_an_input_file_is_refused_and_the_input_is_kept() {
     let inputs = "t,elevator_deg\n0,0\n1,1\n2,0\n";
     std::fs::write(&csv, inputs).unwrap();
     let path = csv.to_str().unwrap();
-    let msg = stderr_of(&[
+    let run = [
         "simulate",
         "navion",
         "--inputs-csv",
@@ -247,25 +247,13 @@ fn an_output_over_an_input_file_is_refused_and_the_input_is_kept() {
         "--duration",
         "2",
         "-o",
-        path,
-    ]);
+    ];
+    let msg = stderr_of(&[&run[..], &[path]].concat());
     assert!(msg.contains("also an input file"), "{msg}");
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), inputs);
     // A different output beside it is written, and no temporary file is left behind.
     let out = dir.path().join("out.csv");
-    dynstab()
-        .args([
-            "simulate",
-            "navion",
-            "--inputs-csv",
-            path,
-            "--duration",
-            "2",
-            "-o",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
+    dynstab().args(run).arg(&out).assert().success();
     assert!(std::fs::read_to_string(&out).unwrap().starts_with(HEADER));
     let names: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::dynamics::{Sample, Trajectory};
+use crate::dynamics::Trajectory;
 use crate::error::{Error, Result};
 use crate::trim::Trim;
 
@@ -38,23 +38,21 @@ pub fn simulation_summary(
         .samples
         .last()
         .ok_or_else(|| Error::Numerical("the simulation produced no samples".into()))?;
-    let peak = |f: fn(&Sample) -> f64| {
-        trajectory
-            .samples
-            .iter()
-            .fold(0.0f64, |m, s| m.max(f(s).abs()))
-    };
+    // One pass: running maxima of |α|, |β|, |p|, |q|, |r|.
+    let mut peaks = [0.0f64; 5];
+    for s in &trajectory.samples {
+        let values = [s.air.alpha, s.air.beta, s.state.p, s.state.q, s.state.r];
+        for (peak, v) in peaks.iter_mut().zip(values) {
+            *peak = peak.max(v.abs());
+        }
+    }
     Ok(SimulationSummary {
         duration_s: last.t,
         samples: trajectory.samples.len(),
         trim,
-        peak_alpha_rad: peak(|s| s.air.alpha),
-        peak_beta_rad: peak(|s| s.air.beta),
-        peak_rates_rad_s: [
-            peak(|s| s.state.p),
-            peak(|s| s.state.q),
-            peak(|s| s.state.r),
-        ],
+        peak_alpha_rad: peaks[0],
+        peak_beta_rad: peaks[1],
+        peak_rates_rad_s: [peaks[2], peaks[3], peaks[4]],
         final_airspeed_m_s: last.air.airspeed,
         final_altitude_m: last.state.altitude,
         final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
