@@ -193,3 +193,30 @@ fn modes_reports_when_no_trim_exists() {
     let e = stderr_of_failure(&["modes", file.to_str().unwrap()]);
     assert!(e.contains("no trim"), "{e}");
 }
+
+#[test]
+fn bode_json_agrees_with_its_csv_and_its_peak_is_the_largest_point() {
+    let args = [
+        "bode", "navion", "--from", "elevator", "--to", "q", "--points", "30",
+    ];
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&[&args[..], &["--json"]].concat())).unwrap();
+    let csv = stdout(&[&args[..], &["--csv"]].concat());
+    let response = v["response"].as_array().unwrap();
+    assert_eq!(response.len(), 30);
+    for (point, row) in response.iter().zip(csv.lines().skip(1)) {
+        let db: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+        // The CSV prints 17 significant digits: equal to the JSON's shortest round-trip form.
+        assert_eq!(point["magnitude_db"].as_f64().unwrap(), db);
+    }
+    let peak = v["peak"]["magnitude_db"].as_f64().unwrap();
+    let largest = response
+        .iter()
+        .map(|p| p["magnitude_db"].as_f64().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(peak, largest);
+    let tf = &v["transfer_function"];
+    assert_eq!(tf["input"], "elevator");
+    assert_eq!(v["state_space"]["output"], "q");
+    assert_eq!(tf["poles"].as_array().unwrap().len(), 4);
+}
