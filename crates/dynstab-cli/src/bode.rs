@@ -72,7 +72,7 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.plot {
         figures::bode(&report.aircraft, &args.from, &args.to, &report.response)
-            .save(path)
+            .save_unless_input(path, &inputs)
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.csv {

@@ -52,13 +52,13 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
     };
     let run =
         dutch_roll_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
+    let inputs = [Path::new(&args.aircraft)];
     if let Some(path) = &args.csv {
-        let inputs = [Path::new(&args.aircraft)];
         csv_out::write_text(path, &inputs, &csv_out::dutch_roll_csv(&run.response))?;
     }
     if let Some(path) = &args.plot {
         figures::dutch_roll(&ac.name, &run.response)
-            .save(path)
+            .save_unless_input(path, &inputs)
             .with_context(|| format!("writing {}", path.display()))?;
     }
     let (model, metrics) = (&run.report.model, &run.report.metrics);

@@ -1,6 +1,6 @@
 //! `dynstab modes`: trim, linearize, name the eigenmodes and grade them against MIL-F-8785C.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::ValueEnum;
@@ -81,7 +81,7 @@ pub fn run(args: ModesArgs) -> anyhow::Result<()> {
         modes_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
     if let Some(path) = &args.plot {
         figures::s_plane(&report.aircraft, &report.modes)
-            .save(path)
+            .save_unless_input(path, &[Path::new(&args.aircraft)])
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {

@@ -166,7 +166,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: 6-DOF response", scenario.aircraft.name);
-        time_history::figure(&title, traj).save(path)?;
+        time_history::figure(&title, traj).save_unless_input(path, &args.run.input_files())?;
     }
     let s = simulation_summary(traj, result.trim)?;
     let deg = f64::to_degrees;

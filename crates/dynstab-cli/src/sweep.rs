@@ -37,7 +37,8 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     }
     let outcome = sweep_report(&scenario, &spec)?;
     if let Some(path) = &args.plot {
-        figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs).save(path)?;
+        figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs)
+            .save_unless_input(path, &args.run.input_files())?;
     }
     if args.json {
         return print_json_sorted(&outcome.report);

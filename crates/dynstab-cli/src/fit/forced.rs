@@ -131,7 +131,7 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &a.plot {
         forced::loops_figure(&record, &fit)
-            .save(path)
+            .save_unless_input(path, &[a.data.as_path()])
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if a.json {

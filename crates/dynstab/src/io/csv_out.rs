@@ -59,14 +59,14 @@ pub fn write_text(path: &Path, inputs: &[&Path], text: &str) -> Result<()> {
     write_atomic(path, inputs, |out| out.write_all(text.as_bytes()))
 }
 
-/// `.NAME.tmp-PID` in the folder of `path`: same file system, so the rename is atomic.
-fn temporary_beside(path: &Path) -> Result<PathBuf> {
+/// `.tmp-PID-NAME` in the folder of `path`: same file system, so the rename is atomic, and the
+/// same extension, for writers that choose the format by it.
+pub fn temporary_beside(path: &Path) -> Result<PathBuf> {
     let name = path.file_name().ok_or_else(|| {
         Error::InvalidInput(format!("output path '{}' names no file", path.display()))
     })?;
-    let mut temp_name = std::ffi::OsString::from(".");
+    let mut temp_name = std::ffi::OsString::from(format!(".tmp-{}-", std::process::id()));
     temp_name.push(name);
-    temp_name.push(format!(".tmp-{}", std::process::id()));
     Ok(path.with_file_name(temp_name))
 }
 

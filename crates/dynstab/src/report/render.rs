@@ -9,6 +9,7 @@ use plotters::prelude::*;
 
 use super::figure::{Figure, Panel, SeriesStyle};
 use crate::error::{Error, Result};
+use crate::io::csv_out;
 
 /// DejaVu Sans (Bitstream Vera licence, see `assets/fonts/DejaVuSans-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
@@ -27,8 +28,30 @@ fn register_font() -> Result<()> {
 }
 
 impl Figure {
-    /// Writes the figure; the format follows the extension (`.svg` or `.png`).
+    /// Writes the figure; the format follows the extension (`.svg` or `.png`). The file is
+    /// written atomically (see [`Figure::save_unless_input`]).
     pub fn save(&self, path: &Path) -> Result<()> {
+        self.save_unless_input(path, &[])
+    }
+
+    /// Writes the figure to a temporary file beside `path`, then renames it over `path`, so a
+    /// failed drawing leaves no partial file; a `path` that is one of `inputs` is refused.
+    pub fn save_unless_input(&self, path: &Path, inputs: &[&Path]) -> Result<()> {
+        csv_out::refuse_overwriting_inputs(path, inputs)?;
+        let temp = csv_out::temporary_beside(path)?;
+        let drawn = self
+            .draw_to(&temp, path)
+            .and_then(|()| std::fs::rename(&temp, path).map_err(|e| Error::io(path, e)));
+        if drawn.is_err() {
+            // The temporary file may never have been created; nothing else to clean up.
+            let _ = std::fs::remove_file(&temp);
+        }
+        drawn
+    }
+
+    /// Draws the figure into the file `target`, in the format of `path`'s extension (errors
+    /// name `path`).
+    fn draw_to(&self, target: &Path, path: &Path) -> Result<()> {
         register_font()?;
         if self.panels.is_empty() {
             return Err(Error::Plot("figure has no panels".into()));
@@ -42,12 +65,12 @@ impl Figure {
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("svg") => {
-                let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+                let root = SVGBackend::new(target, (width, height)).into_drawing_area();
                 self.draw(&root, rows)?;
                 root.present().map_err(|e| plot_err(path, e))
             }
             Some("png") => {
-                let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
+                let root = BitMapBackend::new(target, (width, height)).into_drawing_area();
                 self.draw(&root, rows)?;
                 root.present().map_err(|e| plot_err(path, e))
             }
@@ -271,6 +294,17 @@ mod tests {
         fig.save(&png).unwrap();
         assert!(std::fs::metadata(&png).unwrap().len() > 1000);
         assert!(fig.save(&dir.path().join("a.jpg")).is_err());
+        // Written through a temporary file that is renamed: nothing else is left in the folder.
+        let mut names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["a.png", "a.svg"]);
+        // A figure is never drawn over an input file.
+        let err = fig.save_unless_input(&svg, &[&svg]).unwrap_err();
+        assert!(err.to_string().contains("also an input file"), "{err}");
+        assert!(std::fs::read_to_string(&svg).unwrap().contains("sine"));
     }
 
     #[test]
@@ -281,5 +315,7 @@ mod tests {
         panel.log_x = true;
         let fig = Figure::new("t", vec![panel], 1);
         assert!(fig.save(&dir.path().join("b.svg")).is_err());
+        // The failed drawing left no file, partial or temporary.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 }
