@@ -115,9 +115,11 @@ fn list_names_the_builtins() {
 }
 
 fn aircraft_file(dir: &std::path::Path, edit: impl Fn(String) -> String) -> std::path::PathBuf {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/navion.toml"))
-            .unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/navion.toml"
+    ))
+    .unwrap();
     let path = dir.join("ac.toml");
     std::fs::write(&path, edit(text)).unwrap();
     path
@@ -228,4 +230,34 @@ fn scenario_file_drives_a_run() {
         msg.contains("bad.toml") && msg.contains("line 2") && msg.contains("durration"),
         "{msg}"
     );
+}
+
+#[test]
+fn an_output_over_an_input_file_is_refused_and_the_input_is_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("in.csv");
+    let inputs = "t,elevator_deg\n0,0\n1,1\n2,0\n";
+    std::fs::write(&csv, inputs).unwrap();
+    let path = csv.to_str().unwrap();
+    let run = [
+        "simulate",
+        "navion",
+        "--inputs-csv",
+        path,
+        "--duration",
+        "2",
+        "-o",
+    ];
+    let msg = stderr_of(&[&run[..], &[path]].concat());
+    assert!(msg.contains("also an input file"), "{msg}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), inputs);
+    // A different output beside it is written, and no temporary file is left behind.
+    let out = dir.path().join("out.csv");
+    dynstab().args(run).arg(&out).assert().success();
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with(HEADER));
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
 }

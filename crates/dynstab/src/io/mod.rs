@@ -18,6 +18,7 @@
 pub mod airfoil;
 pub mod avl;
 pub mod builtin_geometry;
+pub mod csv_out;
 pub mod geometry_toml;
 pub mod inputs_csv;
 pub mod scenario_toml;
