@@ -118,6 +118,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 Iyy: m.iyy,
                 Izz: m.izz,
                 Ixz: m.ixz,
+                xcg: None,
             },
             (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
                 mass,
@@ -125,6 +126,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 Iyy: iyy,
                 Izz: izz,
                 Ixz: args.ixz,
+                xcg: None,
             },
             (Some(_), ..) => bail!(
                 "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"
@@ -143,6 +145,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 area: r.area * unit * unit,
                 span: r.span * unit,
                 chord: r.chord * unit,
+                moment_reference: dynstab::aircraft::DEFAULT_MOMENT_REFERENCE,
             },
             mass: mass_props,
             condition: FlightCondition {
@@ -151,10 +154,8 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 density: None,
             },
             initial: InitialState::default(),
-            propulsion: Propulsion {
-                thrust: Thrust::Trim,
-            },
-            aero: analysis.linear_derivatives(),
+            propulsion: Propulsion::Simple(Thrust::Trim),
+            aero: analysis.linear_derivatives().into(),
             limits: ControlLimits::default(),
             flying_qualities: FlyingQualitiesSpec::default(),
         };

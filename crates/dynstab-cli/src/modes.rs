@@ -55,7 +55,7 @@ pub fn run(args: ModesArgs) -> anyhow::Result<()> {
         .with_context(|| format!("linearizing '{}'", ac.name))?;
     let analysis = analyse(&lin)?;
     // Independent check: the numerical Jacobian of the nonlinear 6-DOF at the same trim.
-    let jac = jacobian_6dof(&ac, ac.aero, &lin.trim)?;
+    let jac = jacobian_6dof(&ac, ac.aero.clone(), &lin.trim)?;
     let check = dynstab::linear::linearize::relative_discrepancy(
         &jac.longitudinal()?.a,
         &lin.longitudinal.a,

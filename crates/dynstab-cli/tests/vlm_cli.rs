@@ -97,7 +97,7 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     for key in [
         "CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r", "CY_beta", "Cl_da", "Cn_dr", "Cm_de",
     ] {
-        let written = a.aero.get(key).unwrap();
+        let written = a.aero.linear().unwrap().get(key).unwrap();
         let printed = v["body_axes"][key].as_f64().unwrap();
         // Both sides are shortest round-trip decimals read by correctly rounded parsers (std for
         // TOML; serde_json with `float_roundtrip`), so they must be bit-identical.
@@ -108,8 +108,9 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     }
     // CL0 = CL − CL_alpha·α: the linear model reproduces the analysed CL.
     let cl = v["totals"]["CL"].as_f64().unwrap();
-    assert!((a.aero.CL0 + a.aero.CL_alpha * 2f64.to_radians() - cl).abs() < 1e-12);
-    assert!(a.aero.oswald.is_some() && a.aero.aspect_ratio.is_some());
+    let d = a.aero.linear().unwrap();
+    assert!((d.CL0 + d.CL_alpha * 2f64.to_radians() - cl).abs() < 1e-12);
+    assert!(d.oswald.is_some() && d.aspect_ratio.is_some());
     // Geometry → derivatives → flight dynamics in one pipeline: the file trims and its modes
     // come out (a conventional UAV: short period and Dutch roll are found).
     let out = dynstab().arg("trim").arg(&file).output().unwrap();

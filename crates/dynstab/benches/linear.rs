@@ -26,7 +26,9 @@ fn modes_end_to_end(name: &str) {
 fn jacobian_6dof_navion(bencher: divan::Bencher) {
     let ac = Aircraft::load_named_or_file("navion").unwrap();
     let lin = linearize(&ac, &TrimTarget::level(&ac)).unwrap();
-    bencher.bench(|| dynstab::linear::jacobian_6dof(&ac, ac.aero, divan::black_box(&lin.trim)));
+    bencher.bench(|| {
+        dynstab::linear::jacobian_6dof(&ac, ac.aero.clone(), divan::black_box(&lin.trim))
+    });
 }
 
 #[divan::bench]

@@ -22,12 +22,13 @@ const STEPS: usize = 100_000;
 #[divan::bench]
 fn rk4_steps(bencher: divan::Bencher) {
     let ac = Aircraft::load_named_or_file("seed2-fighter").unwrap();
-    let body = RigidBody::new(&ac, ac.aero, 2000.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
     let controls = dynstab::aero::Controls {
         elevator: 0.01,
         aileron: 0.02,
         rudder: -0.01,
         thrust_change: 0.0,
+        throttle: 0.0,
     };
     let x0 = State {
         u: 296.0,
@@ -48,7 +49,7 @@ fn rk4_steps(bencher: divan::Bencher) {
 #[divan::bench]
 fn simulate_run(bencher: divan::Bencher) {
     let ac = Aircraft::load_named_or_file("seed2-fighter").unwrap();
-    let body = RigidBody::new(&ac, ac.aero, 2000.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
     let schedule = ControlSchedule {
         signals: vec![
             InputSignal::parse_short("aileron:3211:2:1").unwrap(),

@@ -6,10 +6,12 @@
 //! |---|---|
 //! | [`atmosphere`] | ISA 1976 standard atmosphere |
 //! | [`aircraft`] | aircraft description (reference geometry, mass, flight condition) and its TOML file |
-//! | [`aero`] | aerodynamic models: the linear derivative model behind the [`aero::AeroModel`] trait |
+//! | [`aero`] | aerodynamic models: any model behind the [`aero::AeroModel`] trait ([`aero::Aerodynamics`]: linear derivatives, nonlinear tables, others) |
 //! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice (AVL files via [`io::avl`]) |
 //! | [`dynamics`] | 6-DOF rigid-body equations, integrators, control inputs, simulation |
 //! | [`trim`] | steady-flight trim |
+//! | [`propulsion`] | engine models: the [`propulsion::PropulsionModel`] trait and a thrust table |
+//! | [`numerics`] | finite-difference Jacobian, Newton's method, multilinear interpolation |
 //! | [`linear`] | linearization, eigenmodes, transfer functions, Bode, Dutch roll under disturbances |
 //! | [`flying_qualities`] | MIL-F-8785C levels from the modes |
 //! | [`scenario`] | a simulation job: aircraft, inputs, wind, options; the scenario file |
@@ -31,6 +33,8 @@ pub mod flying_qualities;
 pub mod geometry;
 pub mod io;
 pub mod linear;
+pub mod numerics;
+pub mod propulsion;
 pub mod report;
 pub mod scenario;
 pub mod sweep;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::aircraft::{Aircraft, Thrust};
+use crate::aircraft::{Aircraft, Propulsion, Thrust};
 use crate::dynamics::{
     Attitude, Calm, Channel, ControlSchedule, DegreesOfFreedom, InputSignal, Integrator, RigidBody,
     Shape, SimulationOptions, State, TabulatedInput, Trajectory, WindField, simulate,
@@ -33,7 +33,8 @@ pub struct Scenario {
 pub struct RunResult {
     /// The time history.
     pub trajectory: Trajectory,
-    /// The trim used (for `--trim`, or to set thrust when the file says `thrust = "trim"`).
+    /// The trim used (when starting from trim, or to set thrust when the file says
+    /// `thrust = "trim"`, or the throttle of an engine model).
     pub trim: Option<Trim>,
 }
 
@@ -63,28 +64,42 @@ impl Scenario {
     pub fn run_aircraft(&self, ac: &Aircraft) -> Result<RunResult> {
         // Options first: the limit check below samples the inputs at dt.
         self.options.validate()?;
-        let needs_trim = self.start_from_trim || matches!(ac.propulsion.thrust, Thrust::Trim);
+        // Simple thrust "trim" and engine models take their power setting from a level trim.
+        let needs_trim = self.start_from_trim
+            || !matches!(ac.propulsion, Propulsion::Simple(Thrust::Constant(_)));
         let trimmed = if needs_trim {
             Some(trim(ac, &TrimTarget::level(ac))?)
         } else {
             None
         };
-        let (initial, base_thrust, mut schedule) = match (&trimmed, self.start_from_trim) {
-            (Some(t), true) => {
-                let mut s = self.schedule.clone();
-                s.offset.elevator += t.elevator;
-                (t.state(), t.thrust, s)
+        let mut schedule = self.schedule.clone();
+        let (initial, base_thrust) = match (&trimmed, &ac.propulsion) {
+            (Some(t), propulsion) => {
+                if self.start_from_trim {
+                    schedule.offset.elevator += t.elevator;
+                }
+                let initial = if self.start_from_trim {
+                    t.state()
+                } else {
+                    file_initial_state(ac)
+                };
+                match propulsion {
+                    Propulsion::Model(_) => {
+                        schedule.offset.throttle += t.throttle.unwrap_or(0.0);
+                        (initial, 0.0)
+                    }
+                    Propulsion::Simple(_) => (initial, t.thrust),
+                }
             }
-            (Some(t), false) => (file_initial_state(ac), t.thrust, self.schedule.clone()),
-            (None, _) => match ac.propulsion.thrust {
-                Thrust::Constant(thrust) => (file_initial_state(ac), thrust, self.schedule.clone()),
-                // Invariant: needs_trim is true for Thrust::Trim, so trimmed is Some.
-                Thrust::Trim => unreachable!("thrust = \"trim\" always trims first"),
-            },
+            (None, Propulsion::Simple(Thrust::Constant(thrust))) => {
+                (file_initial_state(ac), *thrust)
+            }
+            // Invariant: needs_trim is true for everything but a constant thrust.
+            (None, _) => unreachable!("only a constant thrust runs without a trim"),
         };
         schedule.signals.sort_by(|a, b| a.start.total_cmp(&b.start));
         check_limits(ac, &schedule, &self.options)?;
-        let body = RigidBody::new(ac, ac.aero, base_thrust);
+        let body = RigidBody::new(ac, ac.aero.clone(), base_thrust);
         let trajectory = simulate(
             &body,
             &initial,
@@ -231,36 +246,17 @@ impl ScenarioFile {
     }
 }
 
-/// Parses `rk4` / `dopri5`.
+/// Parses `rk4` / `dopri5` (see [`Integrator`]'s `FromStr`).
 pub fn parse_integrator(name: &str) -> Result<Integrator> {
-    match name {
-        "rk4" => Ok(Integrator::Rk4),
-        "dopri5" => Ok(Integrator::Dopri5(Default::default())),
-        other => Err(Error::InvalidInput(format!(
-            "unknown integrator '{other}' (expected rk4 or dopri5)"
-        ))),
-    }
+    name.parse()
 }
 
-/// Parses `full` / `longitudinal` / `lateral`.
+/// Parses `full` / `longitudinal` / `lateral` (see [`DegreesOfFreedom`]'s `FromStr`).
 pub fn parse_dof(name: &str) -> Result<DegreesOfFreedom> {
-    match name {
-        "full" => Ok(DegreesOfFreedom::Full),
-        "longitudinal" => Ok(DegreesOfFreedom::Longitudinal),
-        "lateral" => Ok(DegreesOfFreedom::Lateral),
-        other => Err(Error::InvalidInput(format!(
-            "unknown dof '{other}' (expected full, longitudinal or lateral)"
-        ))),
-    }
+    name.parse()
 }
 
-/// Parses `euler` / `quaternion`.
+/// Parses `euler` / `quaternion` (see [`Attitude`]'s `FromStr`).
 pub fn parse_attitude(name: &str) -> Result<Attitude> {
-    match name {
-        "euler" => Ok(Attitude::Euler),
-        "quaternion" => Ok(Attitude::Quaternion),
-        other => Err(Error::InvalidInput(format!(
-            "unknown attitude '{other}' (expected euler or quaternion)"
-        ))),
-    }
+    name.parse()
 }

@@ -187,9 +187,14 @@ fn departure(t: &Trajectory) -> Option<(Classification, String)> {
 /// Runs `scenario` once per value of `spec`, in parallel (rayon), and classifies each.
 pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>> {
     let after = scenario.schedule.end_time();
-    scenario
-        .aircraft
-        .aero
+    let Some(derivatives) = scenario.aircraft.aero.linear() else {
+        return Err(Error::InvalidInput(format!(
+            "a derivative sweep needs the linear aero model; '{}' has the {} model",
+            scenario.aircraft.name,
+            scenario.aircraft.aero.kind()
+        )));
+    };
+    derivatives
         .get(&spec.parameter)
         .ok_or_else(|| Error::InvalidInput(format!("unknown parameter {}", spec.parameter)))?;
     let runs = spec
@@ -197,8 +202,13 @@ pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>>
         .par_iter()
         .map(|&value| {
             let mut ac = scenario.aircraft.clone();
-            // Invariant: SweepSpec::parse accepted only [aero] keys, which get_mut knows.
-            if let Some(slot) = ac.aero.get_mut(&spec.parameter) {
+            // Invariant: SweepSpec::parse accepted only [aero] keys, which get_mut knows, and
+            // the model was checked to be linear above.
+            if let Some(slot) = ac
+                .aero
+                .linear_mut()
+                .and_then(|d| d.get_mut(&spec.parameter))
+            {
                 *slot = value;
             }
             if let Err(e) = ac.validate() {

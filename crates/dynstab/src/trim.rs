@@ -1,19 +1,22 @@
 //! Trim: steady, straight, wings-level flight at a given airspeed, altitude and flight-path
 //! angle (level flight or a steady climb/descent).
 //!
-//! Unknowns are the angle of attack α, the elevator δe and the thrust T; θ = α + γ. They are
-//! found by Newton's method on the body-axis force and pitching-moment balance (u̇ = ẇ = q̇ = 0)
-//! of the same equations the simulation integrates, so a trimmed simulation stays put.
+//! Unknowns are the angle of attack α, the elevator δe and the thrust T — or, when the aircraft
+//! has an engine model, the throttle δt with the engine states in equilibrium; θ = α + γ. They
+//! are found by Newton's method ([`crate::numerics::newton`]) on the body-axis force and
+//! pitching-moment balance (u̇ = ẇ = q̇ = 0) of the same equations the simulation integrates, so
+//! a trimmed simulation stays put. The aero model is used only through [`AeroModel`].
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
-use crate::aero::{AeroModel, Controls};
+use crate::aero::{AeroInput, AeroModel, Controls};
 use crate::aircraft::Aircraft;
 use crate::atmosphere;
 use crate::dynamics::equations::euler_derivative;
 use crate::dynamics::{RigidBody, State};
 use crate::error::{Error, Result};
+use crate::numerics::newton::{self, NewtonFailure, NewtonOptions};
 
 /// What to trim for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,6 +59,9 @@ pub struct Trim {
     pub elevator: f64,
     /// Thrust, N.
     pub thrust: f64,
+    /// Throttle (fraction) when the aircraft has an engine model; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub throttle: Option<f64>,
     /// Lift coefficient at trim.
     pub lift_coefficient: f64,
     /// Drag coefficient at trim.
@@ -84,16 +90,128 @@ impl Trim {
     }
 }
 
-/// Largest |α| accepted at trim: beyond it a linear derivative model has no meaning.
+/// Largest |α| accepted at trim with the linear derivative model: beyond it a linear model has
+/// no meaning. Other models are trimmed wherever their data go.
 pub const MAX_TRIM_ALPHA_DEG: f64 = 30.0;
 
-/// Trims `aircraft` (with its linear derivative model) for `target`.
+/// Trims `aircraft` (with its own aerodynamic model) for `target`.
 pub fn trim(aircraft: &Aircraft, target: &TrimTarget) -> Result<Trim> {
-    trim_with_model(aircraft, aircraft.aero, target)
+    trim_with_model(aircraft, aircraft.aero.clone(), target)
+}
+
+/// What the third trim unknown is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum PowerUnknown {
+    /// Thrust change, N (simple propulsion).
+    Thrust,
+    /// Throttle fraction in the engine model's range.
+    Throttle(f64, f64),
+}
+
+impl PowerUnknown {
+    fn of<M: AeroModel>(body: &RigidBody<M>) -> PowerUnknown {
+        match &body.engine {
+            None => PowerUnknown::Thrust,
+            Some(e) => {
+                let (lo, hi) = e.throttle_range();
+                PowerUnknown::Throttle(lo, hi)
+            }
+        }
+    }
+
+    /// Controls with this unknown set to `value`.
+    fn controls(self, mut c: Controls, value: f64) -> Controls {
+        match self {
+            PowerUnknown::Thrust => c.thrust_change = value,
+            PowerUnknown::Throttle(..) => c.throttle = value,
+        }
+        c
+    }
+
+    /// Difference step for Newton's Jacobian at `value`.
+    fn step(self, value: f64, thrust_step: f64) -> f64 {
+        match self {
+            PowerUnknown::Thrust => thrust_step * value.abs().max(1.0),
+            PowerUnknown::Throttle(..) => 1e-7,
+        }
+    }
+}
+
+/// Mach number at `speed` and `altitude` (ISA speed of sound).
+fn mach(speed: f64, altitude: f64) -> f64 {
+    speed / atmosphere::speed_of_sound_unchecked(altitude)
+}
+
+/// Angle of attack at which the model's lift (elevator zero, no rates) equals `cl_needed`, by
+/// the secant method from α = 0 and 0.05 rad; exact in one step for a model linear in α. The
+/// starting guess only: falls back to 0 when the lift does not respond.
+fn initial_alpha<M: AeroModel>(body: &RigidBody<M>, cl_needed: f64, mach: f64) -> f64 {
+    let lift = |alpha: f64| {
+        body.aero
+            .evaluate(&AeroInput {
+                alpha,
+                mach,
+                ..AeroInput::default()
+            })
+            .base
+            .lift
+    };
+    let limit = 0.6;
+    let (mut a0, mut a1) = (0.0, 0.05);
+    let (mut f0, mut f1) = (lift(a0) - cl_needed, lift(a1) - cl_needed);
+    for _ in 0..20 {
+        if !(f1 - f0).is_finite() || (f1 - f0).abs() < 1e-12 {
+            break;
+        }
+        let a2 = (a1 - f1 * (a1 - a0) / (f1 - f0)).clamp(-limit, limit);
+        (a0, f0) = (a1, f1);
+        a1 = a2;
+        f1 = lift(a1) - cl_needed;
+        if f1.abs() < 1e-12 {
+            break;
+        }
+    }
+    if a1.is_finite() && (f1.abs() < (f0.abs().max(1e-12)) || f1.abs() < 1e-6) {
+        a1
+    } else {
+        0.0
+    }
+}
+
+/// Throttle whose steady thrust is closest to `thrust_needed` (scan of the range and linear
+/// interpolation between the bracketing points): the starting guess of an engine trim.
+fn initial_throttle<M: AeroModel>(
+    body: &RigidBody<M>,
+    thrust_needed: f64,
+    altitude: f64,
+    mach: f64,
+    (lo, hi): (f64, f64),
+) -> f64 {
+    let thrust = |throttle: f64| {
+        let controls = Controls {
+            throttle,
+            ..Controls::default()
+        };
+        let engine = body.steady_engine(throttle);
+        let n = body.engine_state_count();
+        body.propulsion(&controls, &engine[..n], altitude, mach)
+            .thrust
+    };
+    let n = 20;
+    let mut previous = (lo, thrust(lo));
+    for i in 1..=n {
+        let d = lo + (hi - lo) * i as f64 / n as f64;
+        let t = thrust(d);
+        if (previous.1 - thrust_needed) * (t - thrust_needed) <= 0.0 && t != previous.1 {
+            return previous.0 + (d - previous.0) * (thrust_needed - previous.1) / (t - previous.1);
+        }
+        previous = (d, t);
+    }
+    0.5 * (lo + hi)
 }
 
 /// Trims `aircraft` with any aerodynamic model.
-pub fn trim_with_model<M: AeroModel + Clone>(
+pub fn trim_with_model<M: AeroModel>(
     aircraft: &Aircraft,
     aero: M,
     target: &TrimTarget,
@@ -105,12 +223,14 @@ pub fn trim_with_model<M: AeroModel + Clone>(
     ac.condition.speed = target.speed;
     ac.condition.altitude = target.altitude;
     let body = RigidBody::new(&ac, aero, 0.0);
+    let power = PowerUnknown::of(&body);
     let rho = body.density(target.altitude);
     let qs = 0.5 * rho * target.speed * target.speed * ac.reference.area;
     let gamma = target.flight_path_angle;
+    let mach = mach(target.speed, target.altitude);
 
     let eval = |x: &Vector3<f64>| -> [f64; 6] {
-        let (alpha, elevator, thrust) = (x[0], x[1], x[2]);
+        let (alpha, elevator) = (x[0], x[1]);
         let state = State {
             u: target.speed * alpha.cos(),
             w: target.speed * alpha.sin(),
@@ -118,99 +238,95 @@ pub fn trim_with_model<M: AeroModel + Clone>(
             altitude: target.altitude,
             ..State::default()
         };
-        let controls = Controls {
-            elevator,
-            thrust_change: thrust,
-            ..Controls::default()
-        };
-        let (dx, _) = euler_derivative(&body, &state.to_vector(), &controls, [0.0; 3]);
-        [dx[0], dx[1], dx[2], dx[3], dx[4], dx[5]]
-    };
-    let balance = |r: [f64; 6]| Vector3::new(r[0], r[2], r[4]);
-
-    // Initial guess: lift equals weight component, elevator zero, thrust equals drag.
-    let a = &ac.aero;
-    let cl_needed = ac.weight() * gamma.cos() / qs;
-    let alpha0 = if a.CL_alpha.abs() > 1e-9 {
-        (cl_needed - a.CL0) / a.CL_alpha
-    } else {
-        0.0
-    };
-    let mut x = Vector3::new(alpha0, 0.0, ac.weight() * gamma.sin() + 0.05 * qs);
-    let mut iterations = 0;
-    let tolerance = 1e-12;
-    loop {
-        let r = balance(eval(&x));
-        if r.norm() < tolerance {
-            break;
-        }
-        iterations += 1;
-        if iterations > 50 || !r.norm().is_finite() {
-            return Err(Error::Physics(format!(
-                "no trim found at {} m/s, {} m: Newton's method did not converge \
-                 (residual {:.3e} after {iterations} iterations)",
-                target.speed,
-                target.altitude,
-                r.norm()
-            )));
-        }
-        // Central-difference Jacobian; steps scaled to each unknown's magnitude.
-        let steps = [1e-6, 1e-6, 1e-6 * x[2].abs().max(1.0)];
-        let mut jac = Matrix3::zeros();
-        for j in 0..3 {
-            let mut xp = x;
-            let mut xm = x;
-            xp[j] += steps[j];
-            xm[j] -= steps[j];
-            let col = (balance(eval(&xp)) - balance(eval(&xm))) / (2.0 * steps[j]);
-            jac.set_column(j, &col);
-        }
-        let Some(delta) = jac.lu().solve(&(-r)) else {
-            return Err(Error::Physics(
-                "no trim: the trim equations are singular (is CL_alpha or Cm_de zero?)".into(),
-            ));
-        };
-        x += delta;
-    }
-    let (alpha, elevator, thrust) = (x[0], x[1], x[2]);
-    if alpha.abs() > MAX_TRIM_ALPHA_DEG.to_radians() {
-        return Err(Error::Physics(format!(
-            "no trim at {} m/s: it would need α = {:.1}°, beyond the ±{MAX_TRIM_ALPHA_DEG}° in \
-             which a linear derivative model is meaningful",
-            target.speed,
-            alpha.to_degrees()
-        )));
-    }
-    if thrust < 0.0 {
-        return Err(Error::Physics(format!(
-            "no trim at {} m/s, γ = {:.2}°: it would need negative thrust ({thrust:.1} N)",
-            target.speed,
-            gamma.to_degrees()
-        )));
-    }
-    if let Some((lo, hi)) = ac.limits.elevator
-        && !(lo..=hi).contains(&elevator)
-    {
-        return Err(Error::Physics(format!(
-            "no trim at {} m/s: it needs elevator {:.2}°, outside the limits [{:.1}°, {:.1}°]",
-            target.speed,
-            elevator.to_degrees(),
-            lo.to_degrees(),
-            hi.to_degrees()
-        )));
-    }
-    let residuals = eval(&x);
-    let coeffs = body
-        .aero
-        .evaluate(&crate::aero::AeroInput {
-            alpha,
-            controls: Controls {
+        let controls = power.controls(
+            Controls {
                 elevator,
                 ..Controls::default()
             },
+            x[2],
+        );
+        let (dx, _) = euler_derivative(&body, &state.to_vector(), &controls, [0.0; 3]);
+        [dx[0], dx[1], dx[2], dx[3], dx[4], dx[5]]
+    };
+    let balance = |x: &Vector3<f64>| {
+        let r = eval(x);
+        Vector3::new(r[0], r[2], r[4])
+    };
+
+    // Initial guess: lift equals the weight component (from the model itself), elevator zero,
+    // thrust a typical drag plus the weight component along the path.
+    let cl_needed = ac.weight() * gamma.cos() / qs;
+    let alpha0 = initial_alpha(&body, cl_needed, mach);
+    let thrust0 = ac.weight() * gamma.sin() + 0.05 * qs;
+    let power0 = match power {
+        PowerUnknown::Thrust => thrust0,
+        PowerUnknown::Throttle(lo, hi) => {
+            initial_throttle(&body, thrust0, target.altitude, mach, (lo, hi))
+        }
+    };
+    let options = NewtonOptions {
+        tolerance: 1e-12,
+        max_iterations: 50,
+    };
+    let solution = newton::solve(
+        balance,
+        Vector3::new(alpha0, 0.0, power0),
+        |j, x| if j == 2 { power.step(x[2], 1e-6) } else { 1e-6 },
+        &options,
+    )
+    .map_err(|f| match f {
+        NewtonFailure::NotConverged {
+            residual,
+            iterations,
+        } => Error::Physics(format!(
+            "no trim found at {} m/s, {} m: Newton's method did not converge \
+             (residual {residual:.3e} after {iterations} iterations)",
+            target.speed, target.altitude
+        )),
+        NewtonFailure::Singular => Error::Physics(
+            "no trim: the trim equations are singular (no lift slope or no pitch control?)".into(),
+        ),
+    })?;
+    let x = solution.x;
+    let (alpha, elevator) = (x[0], x[1]);
+    check_alpha(&ac, alpha, target.speed)?;
+    let controls = power.controls(
+        Controls {
+            elevator,
+            ..Controls::default()
+        },
+        x[2],
+    );
+    let (thrust, throttle) = match power {
+        PowerUnknown::Thrust => {
+            if x[2] < 0.0 {
+                return Err(Error::Physics(format!(
+                    "no trim at {} m/s, γ = {:.2}°: it would need negative thrust ({:.1} N)",
+                    target.speed,
+                    gamma.to_degrees(),
+                    x[2]
+                )));
+            }
+            (x[2], None)
+        }
+        PowerUnknown::Throttle(lo, hi) => {
+            check_throttle(x[2], lo, hi, target.speed)?;
+            let engine = body.steady_engine(x[2]);
+            let n = body.engine_state_count();
+            let out = body.propulsion(&controls, &engine[..n], target.altitude, mach);
+            (out.thrust, Some(x[2]))
+        }
+    };
+    check_limit("elevator", ac.limits.elevator, elevator, target.speed)?;
+    let residuals = eval(&x);
+    let coeffs = body
+        .aero
+        .evaluate(&AeroInput {
+            alpha,
+            controls,
             u_hat: 0.0,
-            mach: target.speed / atmosphere::speed_of_sound_unchecked(target.altitude),
-            ..crate::aero::AeroInput::default()
+            mach,
+            ..AeroInput::default()
         })
         .base;
     Ok(Trim {
@@ -222,11 +338,50 @@ pub fn trim_with_model<M: AeroModel + Clone>(
         theta: alpha + gamma,
         elevator,
         thrust,
+        throttle,
         lift_coefficient: coeffs.lift,
         drag_coefficient: coeffs.drag,
         residuals,
-        iterations,
+        iterations: solution.iterations,
     })
+}
+
+/// Refuses a linear-model trim beyond [`MAX_TRIM_ALPHA_DEG`].
+fn check_alpha(ac: &Aircraft, alpha: f64, speed: f64) -> Result<()> {
+    if ac.aero.linear().is_some() && alpha.abs() > MAX_TRIM_ALPHA_DEG.to_radians() {
+        return Err(Error::Physics(format!(
+            "no trim at {speed} m/s: it would need α = {:.1}°, beyond the ±{MAX_TRIM_ALPHA_DEG}° in \
+             which a linear derivative model is meaningful",
+            alpha.to_degrees()
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a throttle outside the engine model's range.
+fn check_throttle(throttle: f64, lo: f64, hi: f64, speed: f64) -> Result<()> {
+    if !(lo..=hi).contains(&throttle) {
+        return Err(Error::Physics(format!(
+            "no trim at {speed} m/s: it needs throttle {throttle:.4}, outside the engine's range \
+             [{lo}, {hi}]"
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a deflection outside the aircraft's limits.
+fn check_limit(name: &str, limit: Option<(f64, f64)>, value: f64, speed: f64) -> Result<()> {
+    if let Some((lo, hi)) = limit
+        && !(lo..=hi).contains(&value)
+    {
+        return Err(Error::Physics(format!(
+            "no trim at {speed} m/s: it needs {name} {:.2}°, outside the limits [{:.1}°, {:.1}°]",
+            value.to_degrees(),
+            lo.to_degrees(),
+            hi.to_degrees()
+        )));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -312,6 +467,9 @@ pub struct TurnTrim {
     pub controls: [f64; 3],
     /// Thrust, N.
     pub thrust: f64,
+    /// Throttle (fraction) when the aircraft has an engine model; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub throttle: Option<f64>,
     /// Residuals: u̇ v̇ ẇ (m/s²), ṗ q̇ ṙ (rad/s²), climb rate (m/s).
     pub residuals: [f64; 7],
 }
@@ -371,66 +529,73 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
     let mut ac = aircraft.clone();
     ac.condition.speed = speed;
     ac.condition.altitude = altitude;
-    let body = RigidBody::new(&ac, ac.aero, 0.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 0.0);
+    let power = PowerUnknown::of(&body);
     let omega = atmosphere::G0 * bank.tan() / speed;
-    let residual = |x: &nalgebra::SVector<f64, 7>| -> nalgebra::SVector<f64, 7> {
+    let residual = |x: &SVector<f64, 7>| -> SVector<f64, 7> {
         let s = turn_state(speed, altitude, bank, omega, x[0], x[1], x[2]);
-        let controls = Controls {
-            elevator: x[3],
-            aileron: x[4],
-            rudder: x[5],
-            thrust_change: x[6],
-        };
+        let controls = power.controls(
+            Controls {
+                elevator: x[3],
+                aileron: x[4],
+                rudder: x[5],
+                ..Controls::default()
+            },
+            x[6],
+        );
         let (dx, _) = euler_derivative(&body, &s.to_vector(), &controls, [0.0; 3]);
-        nalgebra::SVector::<f64, 7>::from([dx[0], dx[1], dx[2], dx[3], dx[4], dx[5], dx[11]])
+        SVector::<f64, 7>::from([dx[0], dx[1], dx[2], dx[3], dx[4], dx[5], dx[11]])
     };
-    let mut x = nalgebra::SVector::<f64, 7>::from([
+    let x0 = SVector::<f64, 7>::from([
         level.alpha,
         0.0,
         level.theta,
         level.elevator,
         0.0,
         0.0,
-        level.thrust,
+        level.throttle.unwrap_or(level.thrust),
     ]);
-    for iteration in 0.. {
-        let r = residual(&x);
-        if r.norm() < 1e-11 {
-            break;
+    let options = NewtonOptions {
+        tolerance: 1e-11,
+        max_iterations: 50,
+    };
+    let x = newton::solve(
+        residual,
+        x0,
+        |j, x| if j == 6 { power.step(x[6], 1e-6) } else { 1e-7 },
+        &options,
+    )
+    .map_err(|f| match f {
+        NewtonFailure::NotConverged { residual, .. } => Error::Physics(format!(
+            "no steady turn found at {speed} m/s, bank {:.1}° (residual {residual:.3e})",
+            bank.to_degrees()
+        )),
+        NewtonFailure::Singular => Error::Physics(
+            "no steady turn: the turn equations are singular (no roll or yaw control power?)"
+                .into(),
+        ),
+    })?
+    .x;
+    let (thrust, throttle) = match power {
+        PowerUnknown::Thrust => {
+            if x[6] < 0.0 {
+                return Err(Error::Physics(format!(
+                    "no steady turn: it would need negative thrust ({:.1} N)",
+                    x[6]
+                )));
+            }
+            (x[6], None)
         }
-        if iteration >= 50 || !r.norm().is_finite() {
-            return Err(Error::Physics(format!(
-                "no steady turn found at {speed} m/s, bank {:.1}° (residual {:.3e})",
-                bank.to_degrees(),
-                r.norm()
-            )));
+        PowerUnknown::Throttle(lo, hi) => {
+            check_throttle(x[6], lo, hi, speed)?;
+            let controls = power.controls(Controls::default(), x[6]);
+            let engine = body.steady_engine(x[6]);
+            let n = body.engine_state_count();
+            let h = altitude;
+            let out = body.propulsion(&controls, &engine[..n], h, mach(speed, h));
+            (out.thrust, Some(x[6]))
         }
-        let mut jac = nalgebra::SMatrix::<f64, 7, 7>::zeros();
-        for j in 0..7 {
-            let step = if j == 6 {
-                1e-6 * x[6].abs().max(1.0)
-            } else {
-                1e-7
-            };
-            let (mut xp, mut xm) = (x, x);
-            xp[j] += step;
-            xm[j] -= step;
-            jac.set_column(j, &((residual(&xp) - residual(&xm)) / (2.0 * step)));
-        }
-        let Some(delta) = jac.lu().solve(&(-r)) else {
-            return Err(Error::Physics(
-                "no steady turn: the turn equations are singular (no roll or yaw control power?)"
-                    .into(),
-            ));
-        };
-        x += delta;
-    }
-    if x[6] < 0.0 {
-        return Err(Error::Physics(format!(
-            "no steady turn: it would need negative thrust ({:.1} N)",
-            x[6]
-        )));
-    }
+    };
     let r = residual(&x);
     Ok(TurnTrim {
         speed,
@@ -441,7 +606,8 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
         beta: x[1],
         theta: x[2],
         controls: [x[3], x[4], x[5]],
-        thrust: x[6],
+        thrust,
+        throttle,
         residuals: [r[0], r[1], r[2], r[3], r[4], r[5], r[6]],
     })
 }

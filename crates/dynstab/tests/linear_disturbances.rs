@@ -83,7 +83,7 @@ fn the_same_crosswind_drives_the_nonlinear_6dof_like_the_linear_model() {
     let ac = Aircraft::load_named_or_file("navion").unwrap();
     let lin = linearize(&ac, &TrimTarget::level(&ac)).unwrap();
     let t = lin.trim;
-    let body = RigidBody::new(&ac, ac.aero, t.thrust);
+    let body = RigidBody::new(&ac, ac.aero.clone(), t.thrust);
     let schedule = ControlSchedule {
         offset: dynstab::aero::Controls {
             elevator: t.elevator,

@@ -91,7 +91,7 @@ fn navion_from_its_nondimensional_derivatives_matches_nelson_within_1_percent() 
     // so CL_q is set to 0 here as in the book; everything else comes from examples/navion.toml
     // through trim → linearize → modes.
     let mut ac = Aircraft::load_named_or_file("navion").unwrap();
-    ac.aero.CL_q = 0.0;
+    ac.aero.linear_mut().unwrap().CL_q = 0.0;
     let l = linearize(&ac, &TrimTarget::level(&ac)).unwrap();
     let a = analyse(&l).unwrap();
     for (name, book) in [
@@ -129,14 +129,14 @@ fn jacobian_of_the_nonlinear_6dof_equals_the_textbook_state_space() {
     let navion = Aircraft::load_named_or_file("navion").unwrap();
     let fighter = Aircraft::load_named_or_file("seed2-fighter").unwrap();
     let mut rich = navion.clone();
-    rich.aero.CL_alphadot = 1.7;
-    rich.aero.CL_u = 0.05;
-    rich.aero.CD_u = 0.02;
-    rich.aero.Cm_u = -0.03;
-    rich.aero.CD_de = 0.01;
-    rich.aero.CY_p = -0.1;
-    rich.aero.CY_r = 0.3;
-    rich.aero.CY_da = 0.02;
+    rich.aero.linear_mut().unwrap().CL_alphadot = 1.7;
+    rich.aero.linear_mut().unwrap().CL_u = 0.05;
+    rich.aero.linear_mut().unwrap().CD_u = 0.02;
+    rich.aero.linear_mut().unwrap().Cm_u = -0.03;
+    rich.aero.linear_mut().unwrap().CD_de = 0.01;
+    rich.aero.linear_mut().unwrap().CY_p = -0.1;
+    rich.aero.linear_mut().unwrap().CY_r = 0.3;
+    rich.aero.linear_mut().unwrap().CY_da = 0.02;
     rich.mass.Ixz = 150.0;
     let climb = TrimTarget {
         flight_path_angle: 5f64.to_radians(),
@@ -148,7 +148,7 @@ fn jacobian_of_the_nonlinear_6dof_equals_the_textbook_state_space() {
         (&rich, climb),
     ] {
         let l = linearize(ac, &target).unwrap();
-        let j = jacobian_6dof(ac, ac.aero, &l.trim).unwrap();
+        let j = jacobian_6dof(ac, ac.aero.clone(), &l.trim).unwrap();
         let (jl, jt) = (j.longitudinal().unwrap(), j.lateral().unwrap());
         // 1e-6 relative per entry (issue); exact zeros are compared against 1e-6 of the largest
         // entry in their row/column. Measured worst cases are 1e-7 – 1e-10.

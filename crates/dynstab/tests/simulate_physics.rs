@@ -4,7 +4,7 @@
 //! and invariants.
 
 use dynstab::aero::LinearDerivatives;
-use dynstab::aircraft::{Aircraft, Thrust};
+use dynstab::aircraft::{Aircraft, Propulsion, Thrust};
 use dynstab::dynamics::{
     Attitude, Calm, ControlSchedule, DegreesOfFreedom, InputSignal, Integrator, RigidBody,
     SimulationOptions, State, simulate,
@@ -30,9 +30,10 @@ fn schedule(specs: &[&str]) -> ControlSchedule {
 /// An aircraft with no aerodynamics except what `set` gives it.
 fn bare(set: impl Fn(&mut LinearDerivatives)) -> Aircraft {
     let mut a = seed2();
-    a.aero = LinearDerivatives::default();
-    set(&mut a.aero);
-    a.propulsion.thrust = Thrust::Constant(0.0);
+    let mut d = LinearDerivatives::default();
+    set(&mut d);
+    a.aero = d.into();
+    a.propulsion = Propulsion::Simple(Thrust::Constant(0.0));
     a
 }
 
@@ -96,7 +97,7 @@ fn agrees_with_scipy_reference_to_1e4_of_each_range() {
 #[test]
 fn free_fall_without_aerodynamics_is_exact() {
     let ac = bare(|_| {});
-    let body = RigidBody::new(&ac, ac.aero, 0.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 0.0);
     let initial = State {
         u: 100.0,
         altitude: 3000.0,
@@ -127,7 +128,7 @@ fn pure_roll_damping_is_an_exponential() {
     let mut ac = bare(|a| a.Cl_p = -0.5);
     // Without Ixz, ṗ = L/Ixx exactly (with it, L/(Ixx − Ixz²/Izz) and a coupled ṙ).
     ac.mass.Ixz = 0.0;
-    let body = RigidBody::new(&ac, ac.aero, 0.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 0.0);
     let v = 296.0;
     let initial = State {
         u: v,
@@ -204,7 +205,7 @@ fn restricted_runs_leave_the_other_states_untouched() {
 #[test]
 fn quaternion_attitude_matches_euler_and_keeps_its_norm() {
     let ac = seed2();
-    let body = RigidBody::new(&ac, ac.aero, 2000.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
     let initial = State {
         u: 296.0,
         altitude: 2400.0,
@@ -252,7 +253,7 @@ fn control_switches_act_exactly_at_their_times() {
     // A switch at 0.005 s lies inside the first 0.01 s output step. Splitting the step there
     // must give the same result as integrating with a step that has a node at 0.005 s.
     let ac = seed2();
-    let body = RigidBody::new(&ac, ac.aero, 2000.0);
+    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
     let initial = State {
         u: 296.0,
         altitude: 2400.0,
@@ -329,7 +330,7 @@ fn mirror_symmetry_of_lateral_inputs() {
 #[test]
 fn diverging_run_is_reported_not_panicking() {
     let mut ac = seed2();
-    ac.aero.Cm_alpha = 3.0;
+    ac.aero.linear_mut().unwrap().Cm_alpha = 3.0;
     let mut scenario = Scenario::new(ac);
     scenario.schedule = schedule(&["elevator:pulse:2:0.5"]);
     scenario.options.duration = 60.0;
@@ -360,13 +361,14 @@ fn a_steady_turn_holds() {
         "{:?}",
         turn.residuals
     );
-    let body = RigidBody::new(&ac, ac.aero, turn.thrust);
+    let body = RigidBody::new(&ac, ac.aero.clone(), turn.thrust);
     let sched = ControlSchedule {
         offset: dynstab::aero::Controls {
             elevator: turn.controls[0],
             aileron: turn.controls[1],
             rudder: turn.controls[2],
             thrust_change: 0.0,
+            throttle: 0.0,
         },
         ..Default::default()
     };

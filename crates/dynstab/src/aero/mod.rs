@@ -10,11 +10,15 @@
 //! exactly (see `dynamics::rigid_body`).
 
 pub mod derivatives;
+pub mod tabular;
 pub mod vlm;
 
-pub use derivatives::{DERIVATIVE_NAMES, DragModel, LinearDerivatives};
+use std::sync::Arc;
 
-/// Control-surface deflections (rad) and thrust change (N).
+pub use derivatives::{DERIVATIVE_NAMES, DragModel, LinearDerivatives};
+pub use tabular::TabularAero;
+
+/// Control-surface deflections (rad), thrust change (N) and throttle (fraction).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Controls {
     /// δe, positive trailing edge down (nose-down moment for a conventional tail).
@@ -23,8 +27,11 @@ pub struct Controls {
     pub aileron: f64,
     /// δr, positive trailing edge left (nose-left moment, Cn_dr < 0).
     pub rudder: f64,
-    /// Thrust added to the reference thrust, N.
+    /// Thrust added to the reference thrust (or to an engine model's thrust), N.
     pub thrust_change: f64,
+    /// Throttle setting of an engine model (fraction, range given by the model); unused by the
+    /// simple thrust model.
+    pub throttle: f64,
 }
 
 /// The air-relative state an aerodynamic model sees, nondimensional rates.
@@ -94,4 +101,86 @@ pub struct AeroEvaluation {
 pub trait AeroModel: Send + Sync + std::fmt::Debug {
     /// Coefficients at the given air-relative state.
     fn evaluate(&self, input: &AeroInput) -> AeroEvaluation;
+}
+
+/// The aerodynamic model an aircraft holds: trim, linearization and simulation see it only
+/// through [`AeroModel`].
+#[derive(Debug, Clone)]
+pub enum Aerodynamics {
+    /// The linear stability-derivative model (the `[aero]` derivative keys).
+    Linear(LinearDerivatives),
+    /// Nonlinear tables over α, β, Mach and deflections (`[aero] model = "tabular"`).
+    Tabular(Arc<TabularAero>),
+    /// Any other model (e.g. a built-in nonlinear aircraft).
+    Model(Arc<dyn AeroModel>),
+}
+
+impl Aerodynamics {
+    /// The linear derivatives, if this is the linear model.
+    pub fn linear(&self) -> Option<&LinearDerivatives> {
+        match self {
+            Aerodynamics::Linear(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// Mutable linear derivatives, if this is the linear model (parameter sweeps).
+    pub fn linear_mut(&mut self) -> Option<&mut LinearDerivatives> {
+        match self {
+            Aerodynamics::Linear(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// A short name of the model kind: `linear`, `tabular` or `model`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Aerodynamics::Linear(_) => "linear",
+            Aerodynamics::Tabular(_) => "tabular",
+            Aerodynamics::Model(_) => "model",
+        }
+    }
+}
+
+impl From<LinearDerivatives> for Aerodynamics {
+    fn from(d: LinearDerivatives) -> Self {
+        Aerodynamics::Linear(d)
+    }
+}
+
+impl PartialEq for Aerodynamics {
+    /// Linear models compare by value, tables by value, other models by identity.
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Aerodynamics::Linear(a), Aerodynamics::Linear(b)) => a == b,
+            (Aerodynamics::Tabular(a), Aerodynamics::Tabular(b)) => Arc::ptr_eq(a, b) || a == b,
+            (Aerodynamics::Model(a), Aerodynamics::Model(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
+}
+
+impl AeroModel for Aerodynamics {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
+        match self {
+            Aerodynamics::Linear(d) => d.evaluate(input),
+            Aerodynamics::Tabular(t) => t.evaluate(input),
+            Aerodynamics::Model(m) => m.evaluate(input),
+        }
+    }
+}
+
+impl<M: AeroModel + ?Sized> AeroModel for Arc<M> {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
+        (**self).evaluate(input)
+    }
+}
+
+impl<M: AeroModel + ?Sized> AeroModel for &M {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
+        (**self).evaluate(input)
+    }
 }

@@ -3,16 +3,31 @@
 //!
 //! An [`Aircraft`] is always validated: positive mass, a physically possible inertia tensor,
 //! positive reference lengths, a flight condition inside the atmosphere model. Construct one with
-//! [`Aircraft::from_toml_str`], [`Aircraft::load`] or [`builtin::get`].
+//! `Aircraft::from_toml_str`, `Aircraft::load` (the file format lives in
+//! [`crate::io::aircraft_toml`]) or [`builtin::get`].
+//!
+//! The aerodynamic model is any [`Aerodynamics`]; its moments are about the moment reference
+//! point [`Reference::moment_reference`], and the rigid body transfers them to the CG
+//! [`Aircraft::xcg`] (both fractions of the reference chord aft of its leading edge).
 
 pub mod builtin;
-mod file;
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::aero::LinearDerivatives;
+use crate::aero::{Aerodynamics, LinearDerivatives};
 use crate::atmosphere;
 use crate::error::{Error, Result, require_finite, require_non_negative, require_positive};
+use crate::propulsion::PropulsionModel;
+
+/// Default moment reference point and CG: the quarter chord (fraction of c aft of the leading
+/// edge of the reference chord).
+pub const DEFAULT_MOMENT_REFERENCE: f64 = 0.25;
+
+fn default_moment_reference() -> f64 {
+    DEFAULT_MOMENT_REFERENCE
+}
 
 /// Reference geometry for nondimensional coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -24,6 +39,10 @@ pub struct Reference {
     pub span: f64,
     /// Mean aerodynamic chord c, m: reference length of Cm and of q̂, α̇̂.
     pub chord: f64,
+    /// Point the aero moments are given about, as a fraction of c aft of the reference chord's
+    /// leading edge (default 0.25).
+    #[serde(default = "default_moment_reference")]
+    pub moment_reference: f64,
 }
 
 /// Mass and inertia about the CG in body axes. Ixz is the product of inertia
@@ -43,6 +62,10 @@ pub struct MassProperties {
     /// Product of inertia, kg·m².
     #[serde(default)]
     pub Ixz: f64,
+    /// CG position, fraction of c aft of the reference chord's leading edge (default: the
+    /// moment reference point). The inertias are taken as given whatever the CG.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xcg: Option<f64>,
 }
 
 /// The default (reference) flight condition: the derivatives are taken to hold about it.
@@ -95,10 +118,47 @@ pub enum Thrust {
 }
 
 /// Propulsion: a thrust force along the body x axis through the CG.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Propulsion {
-    /// The thrust setting.
-    pub thrust: Thrust,
+#[derive(Debug, Clone)]
+pub enum Propulsion {
+    /// Simple thrust, constant or set by trim, changed by `Controls::thrust_change`.
+    Simple(Thrust),
+    /// An engine model driven by `Controls::throttle` (trim solves for the throttle).
+    Model(Arc<dyn PropulsionModel>),
+}
+
+impl Propulsion {
+    /// The engine model, if there is one.
+    pub fn model(&self) -> Option<&Arc<dyn PropulsionModel>> {
+        match self {
+            Propulsion::Model(m) => Some(m),
+            Propulsion::Simple(_) => None,
+        }
+    }
+
+    /// The simple thrust setting, if this is not an engine model.
+    pub fn simple(&self) -> Option<Thrust> {
+        match self {
+            Propulsion::Simple(t) => Some(*t),
+            Propulsion::Model(_) => None,
+        }
+    }
+}
+
+impl Default for Propulsion {
+    fn default() -> Self {
+        Propulsion::Simple(Thrust::Trim)
+    }
+}
+
+impl PartialEq for Propulsion {
+    /// Simple settings compare by value, engine models by identity.
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Propulsion::Simple(a), Propulsion::Simple(b)) => a == b,
+            (Propulsion::Model(a), Propulsion::Model(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 /// Deflection limits, rad (file keys in degrees: `elevator_deg = [min, max]`).
@@ -162,8 +222,8 @@ pub struct Aircraft {
     pub initial: InitialState,
     /// Propulsion.
     pub propulsion: Propulsion,
-    /// Linear aerodynamic derivatives.
-    pub aero: LinearDerivatives,
+    /// The aerodynamic model.
+    pub aero: Aerodynamics,
     /// Control deflection limits.
     pub limits: ControlLimits,
     /// Flying-qualities class and category.
@@ -171,37 +231,6 @@ pub struct Aircraft {
 }
 
 impl Aircraft {
-    /// Parses and validates an aircraft TOML document; `source` names it in errors.
-    pub fn from_toml_str(text: &str, source: &str) -> Result<Aircraft> {
-        file::parse(text, source)
-    }
-
-    /// Loads an aircraft from a TOML file.
-    pub fn load(path: &std::path::Path) -> Result<Aircraft> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Aircraft::from_toml_str(&text, &path.display().to_string())
-    }
-
-    /// Loads a built-in example by name, or else a file by path.
-    pub fn load_named_or_file(name_or_path: &str) -> Result<Aircraft> {
-        if let Some(text) = builtin::get(name_or_path) {
-            return Aircraft::from_toml_str(text, &format!("built-in example '{name_or_path}'"));
-        }
-        let path = std::path::Path::new(name_or_path);
-        if !path.exists() {
-            return Err(Error::InvalidInput(format!(
-                "'{name_or_path}' is neither a file nor a built-in example (built-ins: {})",
-                builtin::names().join(", ")
-            )));
-        }
-        Aircraft::load(path)
-    }
-
-    /// The aircraft as an aircraft TOML document (the inverse of [`Aircraft::from_toml_str`]).
-    pub fn to_toml_string(&self) -> Result<String> {
-        file::write(self)
-    }
-
     /// Checks every physical requirement; called by all constructors.
     pub fn validate(&self) -> Result<()> {
         let r = &self.reference;
@@ -265,31 +294,30 @@ impl Aircraft {
                 "initial.theta = {theta} rad: |θ| must be below π/2 for Euler angles"
             )));
         }
-        if let Thrust::Constant(t) = self.propulsion.thrust {
+        if let Propulsion::Simple(Thrust::Constant(t)) = self.propulsion {
             require_non_negative("propulsion.thrust", t)?;
         }
-        for name in crate::aero::DERIVATIVE_NAMES {
-            // Invariant: every name in DERIVATIVE_NAMES is a field of LinearDerivatives.
-            let v = self.aero.get(name).unwrap_or(0.0);
-            require_finite(&format!("aero.{name}"), v)?;
+        if let Propulsion::Model(m) = &self.propulsion {
+            let (lo, hi) = m.throttle_range();
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(Error::InvalidInput(format!(
+                    "propulsion: the engine model's throttle range [{lo}, {hi}] is empty"
+                )));
+            }
+            if m.state_count() > crate::propulsion::MAX_ENGINE_STATES {
+                return Err(Error::InvalidInput(format!(
+                    "propulsion: the engine model has {} states, at most {} are supported",
+                    m.state_count(),
+                    crate::propulsion::MAX_ENGINE_STATES
+                )));
+            }
         }
-        match (self.aero.oswald, self.aero.aspect_ratio) {
-            (Some(e), Some(ar)) => {
-                require_positive("aero.oswald", e)?;
-                require_positive("aero.aspect_ratio", ar)?;
-                if self.aero.CD_alpha != 0.0 || self.aero.CD_u != 0.0 || self.aero.CD_de != 0.0 {
-                    return Err(Error::InvalidInput(
-                        "aero: give either the polar (oswald, aspect_ratio) or CD_alpha/CD_u/CD_de, not both"
-                            .into(),
-                    ));
-                }
-            }
-            (None, None) => {}
-            _ => {
-                return Err(Error::InvalidInput(
-                    "aero: the drag polar needs both 'oswald' and 'aspect_ratio'".into(),
-                ));
-            }
+        require_finite("reference.moment_reference", r.moment_reference)?;
+        if let Some(x) = self.mass.xcg {
+            require_finite("mass.xcg", x)?;
+        }
+        if let Some(d) = self.aero.linear() {
+            validate_linear(d)?;
         }
         for (name, lim) in [
             ("elevator", self.limits.elevator),
@@ -321,6 +349,29 @@ impl Aircraft {
         self.mass.mass * atmosphere::G0
     }
 
+    /// CG position, fraction of c aft of the reference chord's leading edge (the file's
+    /// `mass.xcg`, or the moment reference point when it is not given).
+    pub fn xcg(&self) -> f64 {
+        self.mass.xcg.unwrap_or(self.reference.moment_reference)
+    }
+
+    /// Distance from the CG forward to the aero moment reference point along body x,
+    /// d = x_ref − x_cg = (xcg − moment_reference)·c, m (x forward, fractions measured aft).
+    pub fn cg_to_reference(&self) -> f64 {
+        (self.xcg() - self.reference.moment_reference) * self.reference.chord
+    }
+
+    /// The same aircraft with its CG at `xcg` (fraction of c aft of the reference chord's
+    /// leading edge); mass and inertias unchanged. The aero moments are transferred from the
+    /// moment reference point by the rigid body (`dynamics::rigid_body`).
+    pub fn with_xcg(&self, xcg: f64) -> Result<Aircraft> {
+        require_finite("xcg", xcg)?;
+        let mut a = self.clone();
+        a.mass.xcg = Some(xcg);
+        a.validate()?;
+        Ok(a)
+    }
+
     /// The same aircraft at another reference speed and/or altitude (re-validated).
     pub fn at_condition(&self, speed: Option<f64>, altitude: Option<f64>) -> Result<Aircraft> {
         let mut a = self.clone();
@@ -336,4 +387,32 @@ impl Aircraft {
         a.validate()?;
         Ok(a)
     }
+}
+
+/// The requirements on a linear derivative model.
+fn validate_linear(d: &LinearDerivatives) -> Result<()> {
+    for name in crate::aero::DERIVATIVE_NAMES {
+        // Invariant: every name in DERIVATIVE_NAMES is a field of LinearDerivatives.
+        let v = d.get(name).unwrap_or(0.0);
+        require_finite(&format!("aero.{name}"), v)?;
+    }
+    match (d.oswald, d.aspect_ratio) {
+        (Some(e), Some(ar)) => {
+            require_positive("aero.oswald", e)?;
+            require_positive("aero.aspect_ratio", ar)?;
+            if d.CD_alpha != 0.0 || d.CD_u != 0.0 || d.CD_de != 0.0 {
+                return Err(Error::InvalidInput(
+                    "aero: give either the polar (oswald, aspect_ratio) or CD_alpha/CD_u/CD_de, not both"
+                        .into(),
+                ));
+            }
+        }
+        (None, None) => {}
+        _ => {
+            return Err(Error::InvalidInput(
+                "aero: the drag polar needs both 'oswald' and 'aspect_ratio'".into(),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -99,7 +99,9 @@ pub fn quaternion_air_data<M: AeroModel>(
     body.air_data(v, x[12])
 }
 
-/// Derivative of the Euler-angle state `[u v w p q r φ θ ψ north east altitude]`.
+/// Derivative of the Euler-angle state `[u v w p q r φ θ ψ north east altitude]`, with any
+/// engine states held in equilibrium at the commanded throttle (trim, linearization of the
+/// rigid-body part).
 ///
 /// Kinematics: φ̇ = p + (q sinφ + r cosφ) tanθ, θ̇ = q cosφ − r sinφ,
 /// ψ̇ = (q sinφ + r cosφ)/cosθ; position from the NED velocity C_bnᵀ·(u, v, w).
@@ -110,6 +112,25 @@ pub fn euler_derivative<M: AeroModel>(
     controls: &Controls,
     wind: WindNed,
 ) -> (EulerVector, AirData) {
+    let engine = body.steady_engine(controls.throttle);
+    let n = body.engine_state_count();
+    euler_derivative_with_engine(body, x, &engine[..n], controls, wind, &mut [])
+}
+
+/// Derivative of the Euler-angle state with explicit engine states `engine`; their time
+/// derivatives are written to `engine_rates` (pass an empty slice to skip them).
+#[inline]
+pub fn euler_derivative_with_engine<M: AeroModel>(
+    body: &RigidBody<M>,
+    x: &EulerVector,
+    engine: &[f64],
+    controls: &Controls,
+    wind: WindNed,
+    engine_rates: &mut [f64],
+) -> (EulerVector, AirData) {
+    if !engine_rates.is_empty() {
+        body.engine_rates(controls, engine, engine_rates);
+    }
     let (sf, cf) = x[6].sin_cos();
     let (st, ct) = x[7].sin_cos();
     let c = euler_dcm(x);
@@ -117,8 +138,15 @@ pub fn euler_derivative<M: AeroModel>(
     let rates = [x[3], x[4], x[5]];
     let air_velocity = air_relative(&c, velocity, wind);
     let gravity = gravity_from_euler(sf, cf, st, ct);
-    let (acc, air) =
-        body.body_accelerations(velocity, air_velocity, rates, gravity, x[11], controls);
+    let (acc, air) = body.body_accelerations(
+        velocity,
+        air_velocity,
+        rates,
+        gravity,
+        x[11],
+        controls,
+        engine,
+    );
     let [p, q, r] = rates;
     let ned = body_to_ned(&c, velocity);
     let qs_rc = q * sf + r * cf;
@@ -142,7 +170,7 @@ pub fn euler_derivative<M: AeroModel>(
 /// Derivative of the quaternion state `[u v w p q r q0 q1 q2 q3 north east altitude]`.
 ///
 /// q̇ = ½ Ω(ω) q (Stevens & Lewis eq. 1.8-15); the quaternion is used normalised in the DCM,
-/// so a small norm drift does not distort forces.
+/// so a small norm drift does not distort forces. Engine states are held in equilibrium.
 #[inline]
 pub fn quaternion_derivative<M: AeroModel>(
     body: &RigidBody<M>,
@@ -150,14 +178,40 @@ pub fn quaternion_derivative<M: AeroModel>(
     controls: &Controls,
     wind: WindNed,
 ) -> (QuaternionVector, AirData) {
+    let engine = body.steady_engine(controls.throttle);
+    let n = body.engine_state_count();
+    quaternion_derivative_with_engine(body, x, &engine[..n], controls, wind, &mut [])
+}
+
+/// Derivative of the quaternion state with explicit engine states (see
+/// [`euler_derivative_with_engine`]).
+#[inline]
+pub fn quaternion_derivative_with_engine<M: AeroModel>(
+    body: &RigidBody<M>,
+    x: &QuaternionVector,
+    engine: &[f64],
+    controls: &Controls,
+    wind: WindNed,
+    engine_rates: &mut [f64],
+) -> (QuaternionVector, AirData) {
+    if !engine_rates.is_empty() {
+        body.engine_rates(controls, engine, engine_rates);
+    }
     let (q0r, q1r, q2r, q3r) = (x[6], x[7], x[8], x[9]);
     let c = quaternion_dcm(x);
     let velocity = [x[0], x[1], x[2]];
     let rates = [x[3], x[4], x[5]];
     let air_velocity = air_relative(&c, velocity, wind);
     let gravity = [G0 * c[0][2], G0 * c[1][2], G0 * c[2][2]];
-    let (acc, air) =
-        body.body_accelerations(velocity, air_velocity, rates, gravity, x[12], controls);
+    let (acc, air) = body.body_accelerations(
+        velocity,
+        air_velocity,
+        rates,
+        gravity,
+        x[12],
+        controls,
+        engine,
+    );
     let [p, q, r] = rates;
     let ned = body_to_ned(&c, velocity);
     let dx = QuaternionVector::from([

@@ -10,13 +10,24 @@
 //!   q̇ = [M + (Izz − Ixx) p r − Ixz (p² − r²)] / Iyy
 //!   ṙ = [Ixz L + Ixx N + (Ixx(Ixx − Iyy) + Ixz²) p q − Ixz(Ixx − Iyy + Izz) q r] / Γ
 //!
+//! The engine's angular momentum h adds −ω × h to the moments (Stevens, Lewis & Johnson,
+//! *Aircraft Control and Simulation*, 3rd ed., §1.7: I ω̇ + ω × (I ω + h) = M). Aero moments
+//! are given about the moment reference point and transferred to the CG: with d = x_ref − x_cg
+//! (m, body x forward), ΔCm = −(d/c)·CZ and ΔCn = (d/b)·CY, CZ = −CL cosα − CD sinα.
+//!
 //! Air data (V, α, β, q̄) are recomputed from the air-relative velocity at every evaluation.
 //! The α̇ terms make the equations implicit in α̇; because every [`AeroModel`] is affine in α̇̂,
 //! the implicit equation α̇ = f(α̇) is solved exactly (see [`RigidBody::body_accelerations`]).
 
-use crate::aero::{AeroInput, AeroModel, Coefficients, Controls};
+use std::sync::Arc;
+
+use crate::aero::{AeroEvaluation, AeroInput, AeroModel, Coefficients, Controls};
 use crate::aircraft::Aircraft;
 use crate::atmosphere;
+use crate::propulsion::{MAX_ENGINE_STATES, PropulsionModel, PropulsionOutput};
+
+/// Engine states in a fixed-size buffer (the first `state_count()` entries are used).
+pub type EngineStates = [f64; MAX_ENGINE_STATES];
 
 /// Constants of one aircraft needed by the equations of motion, precomputed once.
 #[derive(Debug, Clone)]
@@ -40,8 +51,13 @@ pub struct RigidBody<M: AeroModel> {
     pub reference_speed: f64,
     /// Constant density override, kg/m³.
     pub density: Option<f64>,
-    /// Thrust with zero throttle input, N.
+    /// Thrust with zero throttle input, N (simple propulsion; added to an engine's thrust).
     pub base_thrust: f64,
+    /// The engine model, if the aircraft has one: thrust from `Controls::throttle` and the
+    /// engine states.
+    pub engine: Option<Arc<dyn PropulsionModel>>,
+    /// d = x_ref − x_cg, m (body x forward): from the CG to the aero moment reference point.
+    pub moment_arm: f64,
 }
 
 /// Air-relative quantities at one instant, for outputs.
@@ -68,7 +84,8 @@ pub struct BodyAccelerations {
 
 impl<M: AeroModel> RigidBody<M> {
     /// Builds the equations for `aircraft` with the given aerodynamic model and thrust at zero
-    /// throttle input.
+    /// throttle input (with an engine model, thrust added to the engine's). The engine model
+    /// and the CG come from the aircraft.
     pub fn new(aircraft: &Aircraft, aero: M, base_thrust: f64) -> Self {
         let m = &aircraft.mass;
         RigidBody {
@@ -85,7 +102,77 @@ impl<M: AeroModel> RigidBody<M> {
             reference_speed: aircraft.condition.speed,
             density: aircraft.condition.density,
             base_thrust,
+            engine: aircraft.propulsion.model().cloned(),
+            moment_arm: aircraft.cg_to_reference(),
         }
+    }
+
+    /// Number of engine states (0 without an engine model).
+    #[inline]
+    pub fn engine_state_count(&self) -> usize {
+        self.engine.as_ref().map_or(0, |e| e.state_count())
+    }
+
+    /// Engine states in equilibrium at `throttle` (zeros without an engine model).
+    #[inline]
+    pub fn steady_engine(&self, throttle: f64) -> EngineStates {
+        let mut states = [0.0; MAX_ENGINE_STATES];
+        if let Some(e) = &self.engine {
+            let n = e.state_count();
+            e.steady_state(throttle, &mut states[..n]);
+        }
+        states
+    }
+
+    /// Time derivatives of the engine states into `rates` (length [`Self::engine_state_count`]).
+    #[inline]
+    pub fn engine_rates(&self, controls: &Controls, engine: &[f64], rates: &mut [f64]) {
+        if let Some(e) = &self.engine {
+            e.state_rates(controls.throttle, engine, rates);
+        }
+    }
+
+    /// Thrust (N) and engine angular momentum (kg·m²/s, body axes) at one instant.
+    #[inline]
+    pub fn propulsion(
+        &self,
+        controls: &Controls,
+        engine: &[f64],
+        altitude: f64,
+        mach: f64,
+    ) -> PropulsionOutput {
+        match &self.engine {
+            None => PropulsionOutput {
+                thrust: self.base_thrust + controls.thrust_change,
+                angular_momentum: [0.0; 3],
+            },
+            Some(e) => {
+                let mut out = e.output(controls.throttle, engine, altitude, mach);
+                out.thrust += self.base_thrust + controls.thrust_change;
+                out
+            }
+        }
+    }
+
+    /// Transfers the moments of `eval` from the aero reference point to the CG.
+    #[inline]
+    fn about_cg(&self, mut eval: AeroEvaluation, alpha: f64) -> AeroEvaluation {
+        if self.moment_arm != 0.0 {
+            let (sa, ca) = alpha.sin_cos();
+            let (kc, kb) = (self.moment_arm / self.chord, self.moment_arm / self.span);
+            for c in [&mut eval.base, &mut eval.per_alphadot_hat] {
+                let cz = -c.lift * ca - c.drag * sa;
+                c.pitch -= kc * cz;
+                c.yaw += kb * c.side;
+            }
+        }
+        eval
+    }
+
+    /// The aero coefficients about the CG at `input` (what the equations of motion use).
+    #[inline]
+    pub fn coefficients_about_cg(&self, input: &AeroInput) -> AeroEvaluation {
+        self.about_cg(self.aero.evaluate(input), input.alpha)
     }
 
     /// Density at geometric altitude `h`.
@@ -135,7 +222,8 @@ impl<M: AeroModel> RigidBody<M> {
     /// u̇, v̇, ẇ, ṗ, q̇, ṙ at one instant.
     ///
     /// `velocity` is the inertial body velocity (u, v, w), `air_velocity` the air-relative one
-    /// (equal without wind), `rates` (p, q, r), `gravity_body` the gravity vector in body axes.
+    /// (equal without wind), `rates` (p, q, r), `gravity_body` the gravity vector in body axes,
+    /// `engine` the engine states (empty without an engine model).
     /// α̇ is taken from the body-axis accelerations (the rate of change of the wind seen in
     /// body axes is left out of α̇; the wind itself enters through α and β).
     #[inline]
@@ -147,6 +235,7 @@ impl<M: AeroModel> RigidBody<M> {
         gravity_body: [f64; 3],
         altitude: f64,
         controls: &Controls,
+        engine: &[f64],
     ) -> (BodyAccelerations, AirData) {
         let [u, v, w] = velocity;
         let [p, q, r] = rates;
@@ -162,9 +251,10 @@ impl<M: AeroModel> RigidBody<M> {
             mach: air.airspeed / atmosphere::speed_of_sound_unchecked(altitude),
             controls: *controls,
         };
-        let eval = self.aero.evaluate(&input);
+        let eval = self.coefficients_about_cg(&input);
         let aero0 = self.coefficient_accelerations(&eval.base, &air);
-        let thrust = self.base_thrust + controls.thrust_change;
+        let prop = self.propulsion(controls, engine, altitude, input.mach);
+        let thrust = prop.thrust;
 
         let (ixx, iyy, izz, ixz) = (self.ixx, self.iyy, self.izz, self.ixz);
         let mut acc = BodyAccelerations {
@@ -183,6 +273,17 @@ impl<M: AeroModel> RigidBody<M> {
                         / self.gamma,
             ],
         };
+
+        let h = prop.angular_momentum;
+        if h != [0.0; 3] {
+            // −ω × h, applied through the inverse inertia like the aero moments.
+            let l = -(q * h[2] - r * h[1]);
+            let m = -(r * h[0] - p * h[2]);
+            let n = -(p * h[1] - q * h[0]);
+            acc.rates[0] += (izz * l + ixz * n) / self.gamma;
+            acc.rates[1] += m / iyy;
+            acc.rates[2] += (ixz * l + ixx * n) / self.gamma;
+        }
 
         let d = &eval.per_alphadot_hat;
         let has_alphadot = d.lift != 0.0

@@ -3,16 +3,20 @@
 
 use nalgebra::SVector;
 
+use std::str::FromStr;
+
 use super::equations::{
-    euler_air_data, euler_derivative, quaternion_air_data, quaternion_derivative,
+    euler_air_data, euler_derivative_with_engine, quaternion_air_data,
+    quaternion_derivative_with_engine,
 };
 use super::inputs::ControlSchedule;
 use super::integrate::{Dopri5, Tolerance, rk4_step};
-use super::rigid_body::{AirData, RigidBody};
-use super::state::{State, index};
+use super::rigid_body::{AirData, EngineStates, RigidBody};
+use super::state::{EULER_STATES, EulerVector, QUATERNION_STATES, QuaternionVector, State, index};
 use super::wind::WindField;
 use crate::aero::{AeroModel, Controls};
 use crate::error::{Error, Result};
+use crate::propulsion::MAX_ENGINE_STATES;
 
 /// Integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +45,49 @@ pub enum Attitude {
     Euler,
     /// Attitude quaternion (no singularity); outputs still give Euler angles.
     Quaternion,
+}
+
+impl FromStr for Integrator {
+    type Err = Error;
+    /// `rk4` or `dopri5` (default tolerances).
+    fn from_str(name: &str) -> Result<Self> {
+        match name {
+            "rk4" => Ok(Integrator::Rk4),
+            "dopri5" => Ok(Integrator::Dopri5(Tolerance::default())),
+            other => Err(Error::InvalidInput(format!(
+                "unknown integrator '{other}' (expected rk4 or dopri5)"
+            ))),
+        }
+    }
+}
+
+impl FromStr for DegreesOfFreedom {
+    type Err = Error;
+    /// `full`, `longitudinal` or `lateral`.
+    fn from_str(name: &str) -> Result<Self> {
+        match name {
+            "full" => Ok(DegreesOfFreedom::Full),
+            "longitudinal" => Ok(DegreesOfFreedom::Longitudinal),
+            "lateral" => Ok(DegreesOfFreedom::Lateral),
+            other => Err(Error::InvalidInput(format!(
+                "unknown dof '{other}' (expected full, longitudinal or lateral)"
+            ))),
+        }
+    }
+}
+
+impl FromStr for Attitude {
+    type Err = Error;
+    /// `euler` or `quaternion`.
+    fn from_str(name: &str) -> Result<Self> {
+        match name {
+            "euler" => Ok(Attitude::Euler),
+            "quaternion" => Ok(Attitude::Quaternion),
+            other => Err(Error::InvalidInput(format!(
+                "unknown attitude '{other}' (expected euler or quaternion)"
+            ))),
+        }
+    }
 }
 
 /// Settings of one run.
@@ -114,6 +161,8 @@ pub struct Sample {
     pub controls: Controls,
     /// Thrust, N.
     pub thrust: f64,
+    /// Engine states (the first `RigidBody::engine_state_count()` are used; zeros otherwise).
+    pub engine: EngineStates,
 }
 
 /// A simulated time history.
@@ -135,7 +184,8 @@ impl Trajectory {
     }
 }
 
-/// Simulates `body` from `initial` under `schedule` and `wind`.
+/// Simulates `body` from `initial` under `schedule` and `wind`; engine states (if the body has
+/// an engine model) start in equilibrium at the throttle in force at t = 0.
 ///
 /// Errors: invalid options, Euler singularity (|θ| reaching 90°), and divergence (a non-finite
 /// state, airspeed outside (0.05·V0, 20·V0), or a rate above 100 rad/s), reported with the time.
@@ -146,12 +196,39 @@ pub fn simulate<M: AeroModel>(
     wind: &dyn WindField,
     options: &SimulationOptions,
 ) -> Result<Trajectory> {
+    let throttle0 = schedule.controls(0.0, 1e-9 * options.dt.abs()).throttle;
+    let engine = body.steady_engine(throttle0);
+    let n = body.engine_state_count().min(MAX_ENGINE_STATES);
+    simulate_with_engine(body, initial, &engine[..n], schedule, wind, options)
+}
+
+/// [`simulate`] from given initial engine states (`engine.len()` must equal the body's
+/// engine state count).
+pub fn simulate_with_engine<M: AeroModel>(
+    body: &RigidBody<M>,
+    initial: &State,
+    engine: &[f64],
+    schedule: &ControlSchedule,
+    wind: &dyn WindField,
+    options: &SimulationOptions,
+) -> Result<Trajectory> {
     let opts = options;
     let steps = opts.validate()?;
+    if engine.len() != body.engine_state_count() {
+        return Err(Error::InvalidInput(format!(
+            "{} initial engine states given, the engine model has {}",
+            engine.len(),
+            body.engine_state_count()
+        )));
+    }
+    if let Some(i) = engine.iter().position(|e| !e.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "initial engine state {i} is not finite"
+        )));
+    }
     if opts.attitude == Attitude::Quaternion && opts.dof == DegreesOfFreedom::Lateral {
         return Err(Error::InvalidInput(
-            "lateral-only runs hold θ fixed, which needs Euler attitude (use --attitude euler)"
-                .into(),
+            "lateral-only runs hold θ fixed, which needs the Euler attitude".into(),
         ));
     }
     let airspeed0 = (initial.u * initial.u + initial.v * initial.v + initial.w * initial.w).sqrt();
@@ -170,39 +247,116 @@ pub fn simulate<M: AeroModel>(
         initial.psi = 0.0;
         initial.east = 0.0;
     }
-    match opts.attitude {
-        Attitude::Euler => {
-            let frozen = frozen_indices(opts.dof, &index_map_euler());
-            run(
-                body,
-                initial.to_vector(),
-                State::from_vector,
-                |x| [x[index::NORTH], x[index::EAST], -x[index::ALTITUDE]],
-                |x, c, w| euler_derivative(body, x, c, w).0,
-                |x, w| euler_air_data(body, x, w),
-                &frozen,
-                schedule,
-                wind,
-                opts,
-                steps,
-            )
-        }
-        Attitude::Quaternion => {
-            let frozen = frozen_indices(opts.dof, &index_map_quaternion());
-            run(
-                body,
-                initial.to_quaternion_vector(),
-                State::from_quaternion_vector,
-                |x| [x[10], x[11], -x[12]],
-                |x, c, w| quaternion_derivative(body, x, c, w).0,
-                |x, w| quaternion_air_data(body, x, w),
-                &frozen,
-                schedule,
-                wind,
-                opts,
-                steps,
-            )
-        }
+    let job = Job {
+        body,
+        initial: &initial,
+        engine,
+        schedule,
+        wind,
+        opts,
+        steps,
+    };
+    match (opts.attitude, engine.len()) {
+        (Attitude::Euler, 0) => job.euler::<EULER_STATES>(),
+        (Attitude::Euler, 1) => job.euler::<{ EULER_STATES + 1 }>(),
+        (Attitude::Euler, 2) => job.euler::<{ EULER_STATES + 2 }>(),
+        (Attitude::Euler, 3) => job.euler::<{ EULER_STATES + 3 }>(),
+        (Attitude::Euler, 4) => job.euler::<{ EULER_STATES + 4 }>(),
+        (Attitude::Quaternion, 0) => job.quaternion::<QUATERNION_STATES>(),
+        (Attitude::Quaternion, 1) => job.quaternion::<{ QUATERNION_STATES + 1 }>(),
+        (Attitude::Quaternion, 2) => job.quaternion::<{ QUATERNION_STATES + 2 }>(),
+        (Attitude::Quaternion, 3) => job.quaternion::<{ QUATERNION_STATES + 3 }>(),
+        (Attitude::Quaternion, 4) => job.quaternion::<{ QUATERNION_STATES + 4 }>(),
+        (_, n) => Err(Error::InvalidInput(format!(
+            "{n} engine states: at most {MAX_ENGINE_STATES} are supported"
+        ))),
+    }
+}
+
+/// One run's inputs, shared by the state-vector sizes.
+struct Job<'a, M: AeroModel> {
+    body: &'a RigidBody<M>,
+    initial: &'a State,
+    engine: &'a [f64],
+    schedule: &'a ControlSchedule,
+    wind: &'a dyn WindField,
+    opts: &'a SimulationOptions,
+    steps: usize,
+}
+
+/// The first `K` components of `x` (the rigid-body part of a state with engine states).
+#[inline]
+fn head<const N: usize, const K: usize>(x: &SVector<f64, N>) -> SVector<f64, K> {
+    x.fixed_rows::<K>(0).into_owned()
+}
+
+/// `[rigid-body part, engine rates]` as one vector.
+#[inline]
+fn join<const N: usize, const K: usize>(
+    rigid: &SVector<f64, K>,
+    engine_rates: &[f64],
+) -> SVector<f64, N> {
+    let mut out = SVector::<f64, N>::zeros();
+    out.fixed_rows_mut::<K>(0).copy_from(rigid);
+    out.as_mut_slice()[K..].copy_from_slice(engine_rates);
+    out
+}
+
+impl<M: AeroModel> Job<'_, M> {
+    fn euler<const N: usize>(&self) -> Result<Trajectory> {
+        let body = self.body;
+        let ne = N - EULER_STATES;
+        let frozen = frozen_indices(self.opts.dof, &index_map_euler());
+        let x0 = join::<N, EULER_STATES>(&self.initial.to_vector(), self.engine);
+        run(
+            body,
+            x0,
+            EULER_STATES,
+            |x| State::from_vector(&head::<N, EULER_STATES>(x)),
+            |x| [x[index::NORTH], x[index::EAST], -x[index::ALTITUDE]],
+            |x, c, w| {
+                let mut rates = [0.0; MAX_ENGINE_STATES];
+                let rigid: EulerVector = head(x);
+                let engine = &x.as_slice()[EULER_STATES..];
+                let (d, _) =
+                    euler_derivative_with_engine(body, &rigid, engine, c, w, &mut rates[..ne]);
+                join::<N, EULER_STATES>(&d, &rates[..ne])
+            },
+            |x, w| euler_air_data(body, &head::<N, EULER_STATES>(x), w),
+            &frozen,
+            self.schedule,
+            self.wind,
+            self.opts,
+            self.steps,
+        )
+    }
+
+    fn quaternion<const N: usize>(&self) -> Result<Trajectory> {
+        let body = self.body;
+        let ne = N - QUATERNION_STATES;
+        let frozen = frozen_indices(self.opts.dof, &index_map_quaternion());
+        let x0 = join::<N, QUATERNION_STATES>(&self.initial.to_quaternion_vector(), self.engine);
+        run(
+            body,
+            x0,
+            QUATERNION_STATES,
+            |x| State::from_quaternion_vector(&head::<N, QUATERNION_STATES>(x)),
+            |x| [x[10], x[11], -x[12]],
+            |x, c, w| {
+                let mut rates = [0.0; MAX_ENGINE_STATES];
+                let rigid: QuaternionVector = head(x);
+                let engine = &x.as_slice()[QUATERNION_STATES..];
+                let (d, _) =
+                    quaternion_derivative_with_engine(body, &rigid, engine, c, w, &mut rates[..ne]);
+                join::<N, QUATERNION_STATES>(&d, &rates[..ne])
+            },
+            |x, w| quaternion_air_data(body, &head::<N, QUATERNION_STATES>(x), w),
+            &frozen,
+            self.schedule,
+            self.wind,
+            self.opts,
+            self.steps,
+        )
     }
 }
 
@@ -240,6 +394,7 @@ fn frozen_indices(dof: DegreesOfFreedom, map: &IndexMap) -> Vec<usize> {
 fn run<const N: usize, M: AeroModel>(
     body: &RigidBody<M>,
     x0: SVector<f64, N>,
+    engine_offset: usize,
     to_state: impl Fn(&SVector<f64, N>) -> State,
     position: impl Fn(&SVector<f64, N>) -> [f64; 3],
     derivative: impl Fn(&SVector<f64, N>, &Controls, [f64; 3]) -> SVector<f64, N>,
@@ -268,12 +423,24 @@ fn run<const N: usize, M: AeroModel>(
         // Controls in force just after t (right-continuous at a switch).
         let controls = schedule.controls(t, t + 1e-9 * opts.dt);
         let air = air_data(x, wind.velocity_ned(t, position(x)));
+        let state = to_state(x);
+        let engine_slice = &x.as_slice()[engine_offset..];
+        let mut engine = [0.0; MAX_ENGINE_STATES];
+        engine[..engine_slice.len()].copy_from_slice(engine_slice);
+        let thrust = if body.engine.is_some() {
+            let mach = air.airspeed / crate::atmosphere::speed_of_sound_unchecked(state.altitude);
+            body.propulsion(&controls, engine_slice, state.altitude, mach)
+                .thrust
+        } else {
+            body.base_thrust + controls.thrust_change
+        };
         Sample {
             t,
-            state: to_state(x),
+            state,
             air,
             controls,
-            thrust: body.base_thrust + controls.thrust_change,
+            thrust,
+            engine,
         }
     };
 
@@ -348,7 +515,7 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
     if !(v > 0.05 * v0 && v < 20.0 * v0) {
         return Err(Error::Numerical(format!(
             "simulation diverged at t = {t:.3} s: airspeed {v:.3} m/s is outside 0.05–20 × V0 \
-             ({v0} m/s); the linear aerodynamic model is meaningless there"
+             ({v0} m/s); the aerodynamic model is meaningless there"
         )));
     }
     // Flow from behind or from the side: the aircraft has departed, and a derivative model
@@ -370,7 +537,7 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
     if attitude == Attitude::Euler && st.theta.abs() > 89.9f64.to_radians() {
         return Err(Error::Numerical(format!(
             "pitch angle reached {:.2}° at t = {t:.3} s: Euler angles are singular at ±90° \
-             (use --attitude quaternion)",
+             (use the quaternion attitude)",
             st.theta.to_degrees()
         )));
     }

@@ -9,7 +9,15 @@
 //!    derivatives of the linear derivative model ([`DimensionalDerivatives`]).
 //!
 //! Both give the longitudinal model on (u, w, q, θ) and the lateral model on (v, p, r, φ, ψ);
-//! `tests/linear_jacobian.rs` checks that they agree to 1e-6 relative.
+//! `tests/linear_modes.rs` checks that they agree to 1e-6 relative. [`linearize`] uses the
+//! textbook form for the linear derivative model with simple thrust and the numerical Jacobian
+//! for every other model ([`linearize_numerical`]); an engine model's states are appended to the
+//! longitudinal states (named `engine`, or `engine_0`, `engine_1`, … for several) and its
+//! throttle fraction is the `throttle` input.
+//!
+//! CG position: the aero moments are about the moment reference point, d = x_ref − x_cg ahead of
+//! the CG; the textbook form uses the transferred derivatives Cm_x − (d/c)·∂CZ/∂x and
+//! Cn_x + (d/b)·CY_x, as the rigid body does.
 //!
 //! Longitudinal (q0 = p0 = r0 = φ0 = 0), with the α̇ effect through α̇ = (U0 ẇ − W0 u̇)/V0²:
 //!   u̇ = Xu u + Xw w + (Xq − W0) q − g cosθ0 θ + X_α̇ α̇ + Xδe δe + δT/m
@@ -28,13 +36,15 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::state_space::StateSpace;
-use crate::aero::{AeroModel, Controls, DragModel, LinearDerivatives};
-use crate::aircraft::Aircraft;
+use crate::aero::{AeroInput, AeroModel, Controls, DragModel, LinearDerivatives};
+use crate::aircraft::{Aircraft, Propulsion};
 use crate::atmosphere::G0;
 use crate::dynamics::RigidBody;
-use crate::dynamics::equations::euler_derivative;
-use crate::dynamics::state::{EulerVector, index};
+use crate::dynamics::equations::euler_derivative_with_engine;
+use crate::dynamics::state::{EULER_STATES, EulerVector, index};
 use crate::error::{Error, Result};
+use crate::numerics::jacobian::central_difference;
+use crate::propulsion::MAX_ENGINE_STATES;
 use crate::trim::{Trim, TrimTarget, trim};
 
 /// Longitudinal states, in order: u (m/s), w (m/s), q (rad/s), θ (rad).
@@ -189,10 +199,31 @@ pub struct Linearization {
     pub lateral: StateSpace,
 }
 
-/// Trims `aircraft` for `target` and linearizes about it.
+/// Trims `aircraft` for `target` and linearizes about it: the textbook form for the linear
+/// derivative model with simple thrust, the numerical Jacobian otherwise.
 pub fn linearize(aircraft: &Aircraft, target: &TrimTarget) -> Result<Linearization> {
     let t = trim(aircraft, target)?;
-    linearize_at(aircraft, &t)
+    if aircraft.aero.linear().is_some() && matches!(aircraft.propulsion, Propulsion::Simple(_)) {
+        linearize_at(aircraft, &t)
+    } else {
+        linearize_numerical(aircraft, &t)
+    }
+}
+
+/// The linearization about `t` from the numerical Jacobian of the nonlinear equations (any aero
+/// and propulsion model). The dimensional derivatives are read off the Jacobian, so the α̇
+/// effects are folded into the u, w, q and control entries (`Xwdot`, `Xudot`, … are zero).
+pub fn linearize_numerical(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
+    let j = jacobian_6dof(aircraft, aircraft.aero.clone(), t)?;
+    let ac = at_trim(aircraft, t);
+    Ok(Linearization {
+        aircraft: aircraft.name.clone(),
+        trim: *t,
+        reference: j.reference,
+        derivatives: j.dimensional_derivatives(&ac),
+        longitudinal: j.longitudinal()?,
+        lateral: j.lateral()?,
+    })
 }
 
 /// The aircraft with its reference condition moved to the trim (û is measured from it), as
@@ -219,10 +250,18 @@ fn drag_derivatives(a: &LinearDerivatives, cl_trim: f64) -> [f64; 4] {
     }
 }
 
-/// Builds the textbook longitudinal and lateral state spaces about an existing trim.
+/// Builds the textbook longitudinal and lateral state spaces about an existing trim (the linear
+/// derivative model only; see [`linearize_numerical`] for the others).
 pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     let ac = at_trim(aircraft, t);
-    let a = &ac.aero;
+    let Some(a) = ac.aero.linear() else {
+        return Err(Error::InvalidInput(format!(
+            "the small-perturbation equations need the linear derivative model; '{}' has the {} \
+             model (use the numerical linearization)",
+            ac.name,
+            ac.aero.kind()
+        )));
+    };
     let m = ac.mass.mass;
     let (ixx, iyy, izz, ixz) = (ac.mass.Ixx, ac.mass.Iyy, ac.mass.Izz, ac.mass.Ixz);
     let (s, b, c) = (ac.reference.area, ac.reference.span, ac.reference.chord);
@@ -237,8 +276,10 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     // Trim coefficients exactly as the nonlinear model sees them (û = 0).
     let cl = t.lift_coefficient;
     let cd = t.drag_coefficient;
-    let cm = a.Cm0 + a.Cm_alpha * t.alpha + a.Cm_de * t.elevator;
     let [cd_a, cd_u, cd_q, cd_de] = drag_derivatives(a, cl);
+    // Moment transfer from the reference point to the CG (d = x_ref − x_cg).
+    let arm = ac.cg_to_reference();
+    let (arm_c, arm_b) = (arm / c, arm / b);
 
     // Body-axis force coefficients C_X = CL sinα − CD cosα, C_Z = −CL cosα − CD sinα and their
     // partial derivatives (α enters both explicitly and through CL, CD).
@@ -252,6 +293,13 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     let cz_q = -a.CL_q * ca - cd_q * sa;
     let cx_de = a.CL_de * sa - cd_de * ca;
     let cz_de = -a.CL_de * ca - cd_de * sa;
+    // Pitching moment about the CG: Cm − (d/c)·CZ, and its derivatives.
+    let cm = a.Cm0 + a.Cm_alpha * t.alpha + a.Cm_de * t.elevator - arm_c * cz;
+    let cm_a = a.Cm_alpha - arm_c * cz_a;
+    let cm_u = a.Cm_u - arm_c * cz_u;
+    let cm_q = a.Cm_q - arm_c * cz_q;
+    let cm_de = a.Cm_de - arm_c * cz_de;
+    let cm_ad = a.Cm_alphadot + arm_c * a.CL_alphadot * ca;
 
     // Sensitivities of V, α, û to (u, w) at (U0, W0): ∂V/∂u = cosα0, ∂α/∂u = −sinα0/V0, ...
     let (dv_du, dv_dw) = (ca, sa);
@@ -263,19 +311,19 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     let xw = (rvs * cx * dv_dw + qs * (cx_a * da_dw + cx_u * duh_dw)) / m;
     let zu = (rvs * cz * dv_du + qs * (cz_a * da_du + cz_u * duh_du)) / m;
     let zw = (rvs * cz * dv_dw + qs * (cz_a * da_dw + cz_u * duh_dw)) / m;
-    let mu = (rvs * c * cm * dv_du + qs * c * (a.Cm_alpha * da_du + a.Cm_u * duh_du)) / iyy;
-    let mw = (rvs * c * cm * dv_dw + qs * c * (a.Cm_alpha * da_dw + a.Cm_u * duh_dw)) / iyy;
+    let mu = (rvs * c * cm * dv_du + qs * c * (cm_a * da_du + cm_u * duh_du)) / iyy;
+    let mw = (rvs * c * cm * dv_dw + qs * c * (cm_a * da_dw + cm_u * duh_dw)) / iyy;
     let kq = c / (2.0 * v0);
     let xq = qs * kq * cx_q / m;
     let zq = qs * kq * cz_q / m;
-    let mq = qs * c * kq * a.Cm_q / iyy;
+    let mq = qs * c * kq * cm_q / iyy;
     let xde = qs * cx_de / m;
     let zde = qs * cz_de / m;
-    let mde = qs * c * a.Cm_de / iyy;
+    let mde = qs * c * cm_de / iyy;
     // α̇ derivatives (per rad/s): the model's CL_alphadot, Cm_alphadot (drag has none).
     let x_ad = qs * kq * a.CL_alphadot * sa / m;
     let z_ad = -qs * kq * a.CL_alphadot * ca / m;
-    let m_ad = qs * c * kq * a.Cm_alphadot / iyy;
+    let m_ad = qs * c * kq * cm_ad / iyy;
     // α̇ = s·ẋ with s = (−W0/V0², U0/V0², 0, 0).
     let s_vec = [-w0 / (v0 * v0), u0 / (v0 * v0), 0.0, 0.0];
     let d_vec = [x_ad, z_ad, m_ad, 0.0];
@@ -354,12 +402,13 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
         qsb * a.Cl_da,
         qsb * a.Cl_dr,
     ];
+    // Yawing moment about the CG: Cn + (d/b)·CY.
     let n_raw = [
-        qsb * a.Cn_beta / v0,
-        qsb * kb * a.Cn_p,
-        qsb * kb * a.Cn_r,
-        qsb * a.Cn_da,
-        qsb * a.Cn_dr,
+        qsb * (a.Cn_beta + arm_b * a.CY_beta) / v0,
+        qsb * kb * (a.Cn_p + arm_b * a.CY_p),
+        qsb * kb * (a.Cn_r + arm_b * a.CY_r),
+        qsb * (a.Cn_da + arm_b * a.CY_da),
+        qsb * (a.Cn_dr + arm_b * a.CY_dr),
     ];
     let gamma = ixx * izz - ixz * ixz;
     let lp: Vec<f64> = (0..5)
@@ -474,15 +523,34 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     })
 }
 
+/// Names of the longitudinal states for `n` states: [`LONGITUDINAL_STATES`] then the engine
+/// states (`engine` for one, `engine_0`, `engine_1`, … for several).
+pub fn longitudinal_state_names(n: usize) -> Vec<String> {
+    let mut names: Vec<String> = LONGITUDINAL_STATES.iter().map(|s| s.to_string()).collect();
+    let engines = n.saturating_sub(LONGITUDINAL_STATES.len());
+    for i in 0..engines {
+        names.push(if engines == 1 {
+            "engine".to_string()
+        } else {
+            format!("engine_{i}")
+        });
+    }
+    names
+}
+
 /// The longitudinal model with its outputs: u, w, air-relative α, q, θ and the load-factor
 /// change Δn_z = −(Δẇ − U0 Δq + g sinθ0 Δθ)/g (from n_z = −(ẇ − q u + p v − g cosφ cosθ)/g).
+/// States (u, w, q, θ) followed by any engine states (A is n × n with n ≥ 4).
 pub fn longitudinal_model(
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     r: &FlightReference,
 ) -> Result<StateSpace> {
     let v2 = r.speed * r.speed;
-    let mut c = DMatrix::zeros(6, 4);
+    let n = a.nrows().max(LONGITUDINAL_STATES.len());
+    let names = longitudinal_state_names(n);
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut c = DMatrix::zeros(6, n);
     let mut d = DMatrix::zeros(6, 3);
     c[(0, 0)] = 1.0;
     c[(1, 1)] = 1.0;
@@ -493,12 +561,12 @@ pub fn longitudinal_model(
     d[(2, 2)] = (-r.u0 * ct - r.w0 * st) / v2;
     c[(3, 2)] = 1.0;
     c[(4, 3)] = 1.0;
-    for j in 0..4 {
+    for j in 0..a.ncols().min(n) {
         c[(5, j)] = -a[(1, j)] / G0;
     }
     c[(5, 2)] += r.u0 / G0;
     c[(5, 3)] -= st;
-    for j in 0..3 {
+    for j in 0..b.ncols().min(3) {
         d[(5, j)] = -b[(1, j)] / G0;
     }
     StateSpace::new(
@@ -506,7 +574,7 @@ pub fn longitudinal_model(
         b,
         c,
         d,
-        &LONGITUDINAL_STATES,
+        &names,
         &LONGITUDINAL_INPUTS,
         &LONGITUDINAL_OUTPUTS,
     )
@@ -533,8 +601,9 @@ pub fn lateral_model(a: DMatrix<f64>, b: DMatrix<f64>, r: &FlightReference) -> R
     )
 }
 
-/// Inputs of the full 6-DOF Jacobian, in order: elevator, aileron, rudder (rad), thrust change
-/// (N), wind north, east, down (m/s).
+/// Inputs of the full 6-DOF Jacobian, in order: elevator, aileron, rudder (rad), throttle
+/// (thrust change, N, for simple thrust; the throttle fraction for an engine model), wind north,
+/// east, down (m/s).
 pub const SIX_DOF_INPUTS: [&str; 7] = [
     "elevator",
     "aileron",
@@ -545,68 +614,109 @@ pub const SIX_DOF_INPUTS: [&str; 7] = [
     "wind_down",
 ];
 
-/// Central-difference Jacobians of the 12-state nonlinear equations at trim.
+/// Central-difference Jacobians of the nonlinear equations at trim.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SixDofJacobian {
-    /// ∂f/∂x (12 × 12), states `[u v w p q r φ θ ψ north east altitude]`.
+    /// ∂f/∂x ((12 + e) × (12 + e)), states `[u v w p q r φ θ ψ north east altitude]` followed by
+    /// the e engine states.
     pub a: DMatrix<f64>,
-    /// ∂f/∂u (12 × 7), inputs [`SIX_DOF_INPUTS`].
+    /// ∂f/∂u ((12 + e) × 7), inputs [`SIX_DOF_INPUTS`].
     pub b: DMatrix<f64>,
     /// The trim reference.
     pub reference: FlightReference,
 }
 
-/// Numerical linearization of the nonlinear 6-DOF equations about `t`.
+/// Lift-curve slope ∂CL/∂α of `aero` at the trim (central difference, step 1e-4 rad; exact to
+/// round-off for a model linear in α).
+pub fn lift_slope<M: AeroModel>(aero: &M, t: &Trim, mach: f64) -> f64 {
+    let h = 1e-4;
+    let lift = |alpha: f64| {
+        aero.evaluate(&AeroInput {
+            alpha,
+            mach,
+            controls: Controls {
+                elevator: t.elevator,
+                throttle: t.throttle.unwrap_or(0.0),
+                ..Controls::default()
+            },
+            ..AeroInput::default()
+        })
+        .base
+        .lift
+    };
+    (lift(t.alpha + h) - lift(t.alpha - h)) / (2.0 * h)
+}
+
+/// Numerical linearization of the nonlinear 6-DOF equations (with any engine states) about `t`.
 ///
 /// Step choice: central differences have truncation error ~h²f‴/6 and round-off ~ε|f|/h; the
 /// optimum h ≈ ε^{1/3}·scale ≈ 6e-6·scale. Steps are 1e-5 of each variable's natural scale
 /// (V0 for velocities and winds, 1 rad/s for rates, 1 rad for angles and controls, the larger
-/// of thrust and weight for thrust, 100 m for position), so errors stay below ~1e-9 relative.
+/// of thrust and weight for thrust, 1 for a throttle fraction and engine states, 100 m for
+/// position), so errors stay below ~1e-9 relative.
 pub fn jacobian_6dof<M: AeroModel>(
     aircraft: &Aircraft,
     aero: M,
     t: &Trim,
 ) -> Result<SixDofJacobian> {
     let ac = at_trim(aircraft, t);
-    let body = RigidBody::new(&ac, aero, t.thrust);
-    let x0 = t.state().to_vector();
-    let controls0 = Controls {
-        elevator: t.elevator,
-        ..Controls::default()
-    };
-    let f = |x: &EulerVector, du: &[f64; 7]| -> EulerVector {
+    let has_engine = ac.propulsion.model().is_some();
+    let body = RigidBody::new(&ac, aero, if has_engine { 0.0 } else { t.thrust });
+    let ne = body.engine_state_count();
+    if ne > MAX_ENGINE_STATES {
+        return Err(Error::InvalidInput(format!(
+            "{ne} engine states: at most {MAX_ENGINE_STATES} are supported"
+        )));
+    }
+    let n = EULER_STATES + ne;
+    let throttle0 = t.throttle.unwrap_or(0.0);
+    let engine0 = body.steady_engine(throttle0);
+    let mut x0 = t.state().to_vector().as_slice().to_vec();
+    x0.extend_from_slice(&engine0[..ne]);
+    // f(x, u) for the stacked state and the seven inputs (deviations from trim).
+    let f = |x: &[f64], du: &[f64; 7], out: &mut [f64]| {
         let controls = Controls {
-            elevator: controls0.elevator + du[0],
+            elevator: t.elevator + du[0],
             aileron: du[1],
             rudder: du[2],
-            thrust_change: du[3],
+            thrust_change: if has_engine { 0.0 } else { du[3] },
+            throttle: if has_engine { throttle0 + du[3] } else { 0.0 },
         };
-        euler_derivative(&body, x, &controls, [du[4], du[5], du[6]]).0
+        let rigid = EulerVector::from_column_slice(&x[..EULER_STATES]);
+        let (d, _) = euler_derivative_with_engine(
+            &body,
+            &rigid,
+            &x[EULER_STATES..],
+            &controls,
+            [du[4], du[5], du[6]],
+            &mut out[EULER_STATES..],
+        );
+        out[..EULER_STATES].copy_from_slice(d.as_slice());
     };
     let v0 = t.speed;
     let rel = 1e-5;
-    let state_scale = [
+    let mut state_scale = vec![
         v0, v0, v0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 100.0, 100.0, 100.0,
     ];
-    let mut a = DMatrix::zeros(12, 12);
-    for j in 0..12 {
-        let h = rel * state_scale[j];
-        let (mut xp, mut xm) = (x0, x0);
-        xp[j] += h;
-        xm[j] -= h;
-        let col = (f(&xp, &[0.0; 7]) - f(&xm, &[0.0; 7])) / (2.0 * h);
-        a.set_column(j, &col);
-    }
-    let input_scale = [1.0, 1.0, 1.0, t.thrust.max(ac.weight()), v0, v0, v0];
-    let mut b = DMatrix::zeros(12, 7);
-    for j in 0..7 {
-        let h = rel * input_scale[j];
-        let (mut up, mut um) = ([0.0; 7], [0.0; 7]);
-        up[j] = h;
-        um[j] = -h;
-        let col = (f(&x0, &up) - f(&x0, &um)) / (2.0 * h);
-        b.set_column(j, &col);
-    }
+    state_scale.resize(n, 1.0);
+    let steps: Vec<f64> = state_scale.iter().map(|s| rel * s).collect();
+    let a = central_difference(|x, out| f(x, &[0.0; 7], out), &x0, &steps, n);
+    let throttle_scale = if has_engine {
+        1.0
+    } else {
+        t.thrust.max(ac.weight())
+    };
+    let input_scale = [1.0, 1.0, 1.0, throttle_scale, v0, v0, v0];
+    let input_steps: Vec<f64> = input_scale.iter().map(|s| rel * s).collect();
+    let b = central_difference(
+        |u, out| {
+            let du = [u[0], u[1], u[2], u[3], u[4], u[5], u[6]];
+            f(&x0, &du, out)
+        },
+        &[0.0; 7],
+        &input_steps,
+        n,
+    );
     if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
         return Err(Error::Numerical(
             "the 6-DOF Jacobian has non-finite entries at this trim".into(),
@@ -614,6 +724,7 @@ pub fn jacobian_6dof<M: AeroModel>(
     }
     let (sa, ca) = t.alpha.sin_cos();
     let qs = 0.5 * t.density * v0 * v0 * ac.reference.area;
+    let mach = v0 / crate::atmosphere::speed_of_sound_unchecked(t.altitude);
     Ok(SixDofJacobian {
         a,
         b,
@@ -625,7 +736,7 @@ pub fn jacobian_6dof<M: AeroModel>(
             theta0: t.theta,
             gamma0: t.flight_path_angle,
             dynamic_pressure: 0.5 * t.density * v0 * v0,
-            n_alpha: qs * ac.aero.CL_alpha / ac.weight(),
+            n_alpha: qs * lift_slope(&body.aero, t, mach) / ac.weight(),
         },
     })
 }
@@ -638,10 +749,77 @@ impl SixDofJacobian {
         (a, b)
     }
 
-    /// The longitudinal block on (u, w, q, θ) with inputs elevator, throttle, gust (wind down).
+    /// Number of engine states.
+    pub fn engine_states(&self) -> usize {
+        self.a.nrows().saturating_sub(EULER_STATES)
+    }
+
+    /// The longitudinal block on (u, w, q, θ, engine states…) with inputs elevator, throttle,
+    /// gust (wind down).
     pub fn longitudinal(&self) -> Result<StateSpace> {
-        let (a, b) = self.block(&[index::U, index::W, index::Q, index::THETA], &[0, 3, 6]);
+        let mut rows = vec![index::U, index::W, index::Q, index::THETA];
+        rows.extend(EULER_STATES..EULER_STATES + self.engine_states());
+        let (a, b) = self.block(&rows, &[0, 3, 6]);
         longitudinal_model(a, b, &self.reference)
+    }
+
+    /// Dimensional derivatives read off the Jacobian (α̇ effects folded into the other
+    /// entries; `Xwdot`, `Xudot`, `Zwdot`, `Zudot`, `Mwdot`, `Mudot` are zero). Unprimed lateral
+    /// moments from the primed ones: L/Ixx = L' − (Ixz/Ixx)·N', N/Izz = N' − (Ixz/Izz)·L'.
+    pub fn dimensional_derivatives(&self, ac: &Aircraft) -> DimensionalDerivatives {
+        use index::{P, Q, R, U, V, W};
+        let (a, b, r) = (&self.a, &self.b, &self.reference);
+        let (ixx, izz, ixz) = (ac.mass.Ixx, ac.mass.Izz, ac.mass.Ixz);
+        let lp = |j: usize, input: bool| if input { b[(P, j)] } else { a[(P, j)] };
+        let np = |j: usize, input: bool| if input { b[(R, j)] } else { a[(R, j)] };
+        let l = |j: usize, input: bool| lp(j, input) - ixz / ixx * np(j, input);
+        let n = |j: usize, input: bool| np(j, input) - ixz / izz * lp(j, input);
+        DimensionalDerivatives {
+            Xu: a[(U, U)],
+            Xw: a[(U, W)],
+            Xq: a[(U, Q)] + r.w0,
+            Xwdot: 0.0,
+            Xudot: 0.0,
+            Xde: b[(U, 0)],
+            Xdt: b[(U, 3)],
+            Zu: a[(W, U)],
+            Zw: a[(W, W)],
+            Zq: a[(W, Q)] - r.u0,
+            Zwdot: 0.0,
+            Zudot: 0.0,
+            Zde: b[(W, 0)],
+            Mu: a[(Q, U)],
+            Mw: a[(Q, W)],
+            Mq: a[(Q, Q)],
+            Mwdot: 0.0,
+            Mudot: 0.0,
+            Mde: b[(Q, 0)],
+            Yv: a[(V, V)],
+            Yp: a[(V, P)] - r.w0,
+            Yr: a[(V, R)] + r.u0,
+            Yda: b[(V, 1)],
+            Ydr: b[(V, 2)],
+            Lv: l(V, false),
+            Lp: l(P, false),
+            Lr: l(R, false),
+            Lda: l(1, true),
+            Ldr: l(2, true),
+            Nv: n(V, false),
+            Np: n(P, false),
+            Nr: n(R, false),
+            Nda: n(1, true),
+            Ndr: n(2, true),
+            Lv_primed: lp(V, false),
+            Lp_primed: lp(P, false),
+            Lr_primed: lp(R, false),
+            Lda_primed: lp(1, true),
+            Ldr_primed: lp(2, true),
+            Nv_primed: np(V, false),
+            Np_primed: np(P, false),
+            Nr_primed: np(R, false),
+            Nda_primed: np(1, true),
+            Ndr_primed: np(2, true),
+        }
     }
 
     /// The lateral block on (v, p, r, φ, ψ) with inputs aileron, rudder, crosswind (wind east).

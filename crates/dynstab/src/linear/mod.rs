@@ -11,7 +11,7 @@ pub mod transfer;
 
 pub use linearize::{
     DimensionalDerivatives, FlightReference, Linearization, SixDofJacobian, jacobian_6dof,
-    linearize, linearize_at,
+    lift_slope, linearize, linearize_at, linearize_numerical,
 };
 pub use modes::{Approximation, ModalAnalysis, Mode, ModeName, analyse};
 pub use state_space::{Siso, StateSpace};

@@ -1,0 +1,644 @@
+//! The aircraft TOML file (docs/aircraft-format.md): parsing with located errors, and writing.
+//!
+//! The `[aero]` table is either the linear derivative keys (the default, `model = "linear"`) or
+//! `model = "tabular"` with `[[aero.table]]` entries; `[propulsion]` is either `thrust` (N or
+//! "trim") or a `[propulsion.table]` thrust table.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::aero::tabular::{Coefficient, Multiplier, TableTerm, TabularAero, Variable};
+use crate::aero::{Aerodynamics, LinearDerivatives};
+use crate::aircraft::{
+    Aircraft, ControlLimits, FlightCondition, FlyingQualitiesSpec, InitialState, MassProperties,
+    Propulsion, Reference, Thrust, builtin,
+};
+use crate::error::{Error, Result};
+use crate::numerics::interp::Grid;
+use crate::propulsion::ThrustTable;
+
+impl Aircraft {
+    /// Parses and validates an aircraft TOML document; `source` names it in errors.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Aircraft> {
+        parse(text, source)
+    }
+
+    /// Loads an aircraft from a TOML file.
+    pub fn load(path: &Path) -> Result<Aircraft> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Aircraft::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Loads a built-in example by name, or else a file by path.
+    pub fn load_named_or_file(name_or_path: &str) -> Result<Aircraft> {
+        if let Some(text) = builtin::get(name_or_path) {
+            return Aircraft::from_toml_str(text, &format!("built-in example '{name_or_path}'"));
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            return Err(Error::InvalidInput(format!(
+                "'{name_or_path}' is neither a file nor a built-in example (built-ins: {})",
+                builtin::names().join(", ")
+            )));
+        }
+        Aircraft::load(path)
+    }
+
+    /// The aircraft as an aircraft TOML document (the inverse of [`Aircraft::from_toml_str`]).
+    /// Only aircraft with the linear aero model and simple thrust can be written.
+    pub fn to_toml_string(&self) -> Result<String> {
+        write(self)
+    }
+}
+
+/// The file exactly as written; unknown keys anywhere are errors (typos must not pass).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    name: String,
+    reference: Reference,
+    mass: MassProperties,
+    condition: FlightCondition,
+    #[serde(default)]
+    initial: InitialState,
+    #[serde(default)]
+    propulsion: RawPropulsion,
+    #[serde(default)]
+    aero: toml::Table,
+    #[serde(default)]
+    limits: RawLimits,
+    #[serde(default)]
+    flying_qualities: FlyingQualitiesSpec,
+}
+
+/// What [`write`] emits (linear aero, simple thrust).
+#[derive(Debug, Serialize)]
+struct RawFileOut<'a> {
+    name: &'a str,
+    reference: Reference,
+    mass: MassProperties,
+    condition: FlightCondition,
+    #[serde(skip_serializing_if = "is_default_initial")]
+    initial: InitialState,
+    propulsion: RawPropulsionOut,
+    aero: &'a LinearDerivatives,
+    #[serde(skip_serializing_if = "RawLimits::is_empty")]
+    limits: RawLimits,
+    #[serde(skip_serializing_if = "is_default_fq")]
+    flying_qualities: FlyingQualitiesSpec,
+}
+
+fn is_default_initial(i: &InitialState) -> bool {
+    *i == InitialState::default()
+}
+
+fn is_default_fq(f: &FlyingQualitiesSpec) -> bool {
+    *f == FlyingQualitiesSpec::default()
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPropulsion {
+    /// Newtons, or the word "trim" (the default when neither key is given).
+    thrust: Option<RawThrust>,
+    /// A thrust table.
+    table: Option<RawThrustTable>,
+}
+
+#[derive(Debug, Serialize)]
+struct RawPropulsionOut {
+    thrust: RawThrust,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+enum RawThrust {
+    Newtons(f64),
+    Word(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawThrustTable {
+    /// Throttle breakpoints (fractions).
+    throttle: Vec<f64>,
+    /// Altitude breakpoints, m.
+    altitude: Option<Vec<f64>>,
+    /// Mach breakpoints.
+    mach: Option<Vec<f64>>,
+    /// Thrust, N, nested [throttle][altitude][mach] (absent axes left out).
+    thrust: toml::Value,
+    /// Engine lag time constant, s.
+    time_constant: Option<f64>,
+}
+
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    elevator_deg: Option<[f64; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    aileron_deg: Option<[f64; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rudder_deg: Option<[f64; 2]>,
+}
+
+impl RawLimits {
+    fn is_empty(&self) -> bool {
+        self.elevator_deg.is_none() && self.aileron_deg.is_none() && self.rudder_deg.is_none()
+    }
+}
+
+fn to_rad(pair: Option<[f64; 2]>) -> Option<(f64, f64)> {
+    pair.map(|[a, b]| (a.to_radians(), b.to_radians()))
+}
+
+fn to_deg(pair: Option<(f64, f64)>) -> Option<[f64; 2]> {
+    pair.map(|(a, b)| [a.to_degrees(), b.to_degrees()])
+}
+
+/// Parses and validates; errors carry the source name, line and key.
+pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
+    let raw: RawFile = toml::from_str(text).map_err(|e| toml_error(text, source, &e))?;
+    let propulsion = propulsion(raw.propulsion, text, source)?;
+    let aero = aerodynamics(raw.aero, text, source)?;
+    let aircraft = Aircraft {
+        name: raw.name,
+        reference: raw.reference,
+        mass: raw.mass,
+        condition: raw.condition,
+        initial: raw.initial,
+        propulsion,
+        aero,
+        limits: ControlLimits {
+            elevator: to_rad(raw.limits.elevator_deg),
+            aileron: to_rad(raw.limits.aileron_deg),
+            rudder: to_rad(raw.limits.rudder_deg),
+        },
+        flying_qualities: raw.flying_qualities,
+    };
+    aircraft.validate().map_err(|e| match e {
+        // Physical problems are reported with the file they came from.
+        Error::Physics(m) | Error::InvalidInput(m) => {
+            let key = m.split_whitespace().next().unwrap_or("").to_string();
+            let field = key.rsplit('.').next().unwrap_or(&key);
+            Error::parse(source, line_of_key(text, field), Some(&key), m.clone())
+        }
+        other => other,
+    })?;
+    Ok(aircraft)
+}
+
+fn propulsion(raw: RawPropulsion, text: &str, source: &str) -> Result<Propulsion> {
+    match (raw.thrust, raw.table) {
+        (Some(_), Some(_)) => Err(Error::parse(
+            source,
+            line_of_key(text, "thrust"),
+            Some("propulsion"),
+            "give either propulsion.thrust or a [propulsion.table], not both",
+        )),
+        (None, None) => Ok(Propulsion::Simple(Thrust::Trim)),
+        (Some(RawThrust::Newtons(t)), None) => Ok(Propulsion::Simple(Thrust::Constant(t))),
+        (Some(RawThrust::Word(w)), None) if w == "trim" => Ok(Propulsion::Simple(Thrust::Trim)),
+        (Some(RawThrust::Word(w)), None) => Err(Error::parse(
+            source,
+            line_of_key(text, "thrust"),
+            Some("propulsion.thrust"),
+            format!("expected a thrust in newtons or \"trim\", got \"{w}\""),
+        )),
+        (None, Some(t)) => {
+            let mut shape = vec![t.throttle.len()];
+            shape.extend(t.altitude.as_ref().map(Vec::len));
+            shape.extend(t.mach.as_ref().map(Vec::len));
+            let thrust = flatten(&t.thrust, &shape, "propulsion.table.thrust")
+                .map_err(|m| Error::parse(source, line_of_key(text, "thrust"), None, m))?;
+            let table = ThrustTable::new(
+                source,
+                t.throttle,
+                t.altitude,
+                t.mach,
+                thrust,
+                t.time_constant,
+            )?;
+            Ok(Propulsion::Model(Arc::new(table)))
+        }
+    }
+}
+
+/// The `[aero]` table: linear derivatives unless `model = "tabular"`.
+fn aerodynamics(mut table: toml::Table, text: &str, source: &str) -> Result<Aerodynamics> {
+    let model = match table.remove("model") {
+        None => "linear".to_string(),
+        Some(toml::Value::String(s)) => s,
+        Some(other) => {
+            return Err(Error::parse(
+                source,
+                line_of_key(text, "model"),
+                Some("aero.model"),
+                format!("expected \"linear\" or \"tabular\", got {other}"),
+            ));
+        }
+    };
+    match model.as_str() {
+        "linear" => {
+            let d: LinearDerivatives = toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| located(text, source, e.message()))?;
+            Ok(Aerodynamics::Linear(d))
+        }
+        "tabular" => Ok(Aerodynamics::Tabular(Arc::new(tabular(
+            table, text, source,
+        )?))),
+        other => Err(Error::parse(
+            source,
+            line_of_key(text, "model"),
+            Some("aero.model"),
+            format!("expected \"linear\" or \"tabular\", got \"{other}\""),
+        )),
+    }
+}
+
+/// An error found in a sub-table: located by the key serde names between backticks.
+fn located(text: &str, source: &str, message: &str) -> Error {
+    let field = message
+        .split('`')
+        .nth(1)
+        .filter(|_| message.contains('`'))
+        .map(str::to_string);
+    let line = field.as_deref().and_then(|f| line_of_key(text, f));
+    Error::parse(source, line, field.as_deref(), message)
+}
+
+/// Whether α, β and deflection breakpoints are in degrees or radians.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AngleUnit {
+    Radian,
+    Degree,
+}
+
+fn tabular(mut table: toml::Table, text: &str, source: &str) -> Result<TabularAero> {
+    let err = |field: &str, key: &str, m: String| {
+        Error::parse(source, line_of_key(text, key), Some(field), m)
+    };
+    let unit = match table.remove("angle_unit") {
+        None => AngleUnit::Radian,
+        Some(toml::Value::String(s)) if s == "rad" => AngleUnit::Radian,
+        Some(toml::Value::String(s)) if s == "deg" => AngleUnit::Degree,
+        Some(v) => {
+            return Err(err(
+                "aero.angle_unit",
+                "angle_unit",
+                format!("expected \"rad\" or \"deg\", got {v}"),
+            ));
+        }
+    };
+    let entries = match table.remove("table") {
+        Some(toml::Value::Array(a)) => a,
+        _ => {
+            return Err(err(
+                "aero.table",
+                "model",
+                "a tabular model needs at least one [[aero.table]]".into(),
+            ));
+        }
+    };
+    if let Some(key) = table.keys().next() {
+        return Err(err(
+            &format!("aero.{key}"),
+            key,
+            format!("unknown key '{key}' in a tabular [aero] (expected model, angle_unit, table)"),
+        ));
+    }
+    let terms = entries
+        .into_iter()
+        .enumerate()
+        .map(|(i, entry)| table_term(i, entry, unit, text, source))
+        .collect::<Result<Vec<_>>>()?;
+    TabularAero::new(terms)
+}
+
+fn table_term(
+    i: usize,
+    entry: toml::Value,
+    unit: AngleUnit,
+    text: &str,
+    source: &str,
+) -> Result<TableTerm> {
+    let field = format!("aero.table[{i}]");
+    let err = |key: &str, m: String| {
+        Error::parse(
+            source,
+            line_of_key(text, key),
+            Some(&format!("{field}.{key}")),
+            m,
+        )
+    };
+    let toml::Value::Table(mut t) = entry else {
+        return Err(err("", "each [[aero.table]] must be a table".into()));
+    };
+    let string = |t: &mut toml::Table, key: &str| -> Result<Option<String>> {
+        match t.remove(key) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s)),
+            Some(v) => Err(err(key, format!("expected a string, got {v}"))),
+        }
+    };
+    let coefficient: Coefficient = string(&mut t, "coefficient")?
+        .ok_or_else(|| {
+            err(
+                "coefficient",
+                "missing 'coefficient' (CL, CD, CY, Cl, Cm, Cn)".into(),
+            )
+        })?
+        .parse()
+        .map_err(|e: Error| err("coefficient", e.to_string()))?;
+    let multiplier: Multiplier = match string(&mut t, "multiplier")? {
+        None => Multiplier::One,
+        Some(m) => m
+            .parse()
+            .map_err(|e: Error| err("multiplier", e.to_string()))?,
+    };
+    let variables: Vec<Variable> = match t.remove("variables") {
+        None => Vec::new(),
+        Some(toml::Value::Array(a)) => a
+            .iter()
+            .map(|v| match v {
+                toml::Value::String(s) => s
+                    .parse()
+                    .map_err(|e: Error| err("variables", e.to_string())),
+                other => Err(err(
+                    "variables",
+                    format!("expected variable names, got {other}"),
+                )),
+            })
+            .collect::<Result<_>>()?,
+        Some(v) => {
+            return Err(err(
+                "variables",
+                format!("expected a list of names, got {v}"),
+            ));
+        }
+    };
+    let values = t
+        .remove("values")
+        .ok_or_else(|| err("values", "missing 'values'".into()))?;
+    let mut axes = Vec::with_capacity(variables.len());
+    for v in &variables {
+        let key = v.name();
+        let breakpoints = match t.remove(key) {
+            Some(toml::Value::Array(a)) => a
+                .iter()
+                .map(number)
+                .collect::<Option<Vec<f64>>>()
+                .ok_or_else(|| err(key, "breakpoints must be numbers".into()))?,
+            Some(other) => return Err(err(key, format!("expected breakpoints, got {other}"))),
+            None => {
+                return Err(err(
+                    key,
+                    format!("variable '{key}' listed but no '{key}' breakpoints"),
+                ));
+            }
+        };
+        let scale = if v.is_angle() && unit == AngleUnit::Degree {
+            1f64.to_radians()
+        } else {
+            1.0
+        };
+        axes.push(
+            breakpoints
+                .into_iter()
+                .map(|b| b * scale)
+                .collect::<Vec<f64>>(),
+        );
+    }
+    if let Some(key) = t.keys().next() {
+        return Err(err(
+            key,
+            format!(
+                "unknown key '{key}' (expected coefficient, variables, multiplier, values and one \
+                 breakpoint list per variable)"
+            ),
+        ));
+    }
+    let shape: Vec<usize> = axes.iter().map(Vec::len).collect();
+    let flat = flatten(&values, &shape, &format!("{field}.values"))
+        .map_err(|m| Error::parse(source, line_of_key(text, "values"), None, m))?;
+    let label = format!(
+        "{source}: {field} ({} over {})",
+        coefficient.name(),
+        if variables.is_empty() {
+            "nothing".to_string()
+        } else {
+            variables
+                .iter()
+                .map(|v| v.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    );
+    let grid = Grid::new(&label, axes, flat)?;
+    TableTerm::new(label, coefficient, variables, multiplier, grid)
+}
+
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+/// Flattens nested arrays of the given shape (first axis outermost) into row-major order.
+fn flatten(
+    value: &toml::Value,
+    shape: &[usize],
+    field: &str,
+) -> std::result::Result<Vec<f64>, String> {
+    fn walk(
+        v: &toml::Value,
+        shape: &[usize],
+        depth: usize,
+        field: &str,
+        out: &mut Vec<f64>,
+    ) -> std::result::Result<(), String> {
+        if depth == shape.len() {
+            return match number(v) {
+                Some(x) => {
+                    out.push(x);
+                    Ok(())
+                }
+                None => Err(format!(
+                    "{field}: expected a number at depth {depth}, got {v}"
+                )),
+            };
+        }
+        let toml::Value::Array(items) = v else {
+            return Err(format!(
+                "{field}: expected an array of {} at depth {depth} (shape {shape:?}), got {v}",
+                shape[depth]
+            ));
+        };
+        if items.len() != shape[depth] {
+            return Err(format!(
+                "{field}: {} entries at depth {depth}, but the breakpoints give {} (shape {shape:?})",
+                items.len(),
+                shape[depth]
+            ));
+        }
+        for item in items {
+            walk(item, shape, depth + 1, field, out)?;
+        }
+        Ok(())
+    }
+    let mut out = Vec::with_capacity(shape.iter().product());
+    walk(value, shape, 0, field, &mut out)?;
+    Ok(out)
+}
+
+/// Serialises an aircraft to the file format.
+pub(crate) fn write(a: &Aircraft) -> Result<String> {
+    let Some(aero) = a.aero.linear() else {
+        return Err(Error::InvalidInput(format!(
+            "cannot write aircraft '{}': only the linear aero model can be written as a file \
+             (this one is {})",
+            a.name,
+            a.aero.kind()
+        )));
+    };
+    let Some(thrust) = a.propulsion.simple() else {
+        return Err(Error::InvalidInput(format!(
+            "cannot write aircraft '{}': an engine model cannot be written as a file",
+            a.name
+        )));
+    };
+    let raw = RawFileOut {
+        name: &a.name,
+        reference: a.reference,
+        mass: a.mass,
+        condition: a.condition,
+        initial: a.initial,
+        propulsion: RawPropulsionOut {
+            thrust: match thrust {
+                Thrust::Constant(t) => RawThrust::Newtons(t),
+                Thrust::Trim => RawThrust::Word("trim".into()),
+            },
+        },
+        aero,
+        limits: RawLimits {
+            elevator_deg: to_deg(a.limits.elevator),
+            aileron_deg: to_deg(a.limits.aileron),
+            rudder_deg: to_deg(a.limits.rudder),
+        },
+        flying_qualities: a.flying_qualities,
+    };
+    let body = toml::to_string(&raw)
+        .map_err(|e| Error::InvalidInput(format!("cannot write aircraft file: {e}")))?;
+    Ok(format!(
+        "# dynstab aircraft file (docs/aircraft-format.md). SI units: m, m², kg, kg·m², m/s, N;\n\
+         # angles and rates in rad and rad/s; derivatives per rad, rates as pb/2V, qc/2V, rb/2V.\n{body}"
+    ))
+}
+
+fn toml_error(text: &str, source: &str, e: &toml::de::Error) -> Error {
+    let line = e
+        .span()
+        .map(|span| text[..span.start.min(text.len())].matches('\n').count() + 1);
+    let message = e.message().to_string();
+    // serde names the offending key between backticks: "unknown field `CL_alfa`, expected ...".
+    let field = message
+        .split('`')
+        .nth(1)
+        .filter(|_| message.contains('`'))
+        .map(str::to_string);
+    Error::parse(source, line, field.as_deref(), message)
+}
+
+/// Best-effort line of the first `key =` assignment, for errors found after parsing.
+fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            l.strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        })
+        .map(|i| i + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+name = "test"
+[reference]
+area = 10.0
+span = 10.0
+chord = 1.0
+[mass]
+mass = 1000.0
+Ixx = 1000.0
+Iyy = 2000.0
+Izz = 2500.0
+[condition]
+speed = 50.0
+altitude = 1000.0
+[aero]
+CL_alpha = 5.0
+Cm_alpha = -1.0
+"#;
+
+    #[test]
+    fn minimal_file_parses_with_defaults() {
+        let a = parse(MINIMAL, "t.toml").unwrap();
+        let d = a.aero.linear().unwrap();
+        assert_eq!(d.CL_alpha, 5.0);
+        assert_eq!(d.Cn_r, 0.0, "a missing derivative is zero");
+        assert_eq!(a.propulsion, Propulsion::Simple(Thrust::Trim));
+        assert_eq!(a.reference.moment_reference, 0.25);
+        assert_eq!(a.xcg(), 0.25);
+        assert_eq!(a.mass.Ixz, 0.0);
+    }
+
+    #[test]
+    fn unknown_key_is_an_error_with_line_and_field() {
+        let text = MINIMAL.replace("Cm_alpha", "Cm_alfa");
+        let msg = parse(&text, "t.toml").unwrap_err().to_string();
+        assert!(
+            msg.contains("t.toml") && msg.contains("Cm_alfa") && msg.contains("line"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn negative_mass_and_zero_speed_are_refused() {
+        let msg = parse(&MINIMAL.replace("mass = 1000.0", "mass = -5.0"), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("mass") && msg.contains("positive"), "{msg}");
+        let msg = parse(&MINIMAL.replace("speed = 50.0", "speed = 0.0"), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("speed") && msg.contains("line 13"), "{msg}");
+        let msg = parse(&MINIMAL.replace("Izz = 2500.0", "Izz = 9000.0"), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("Ixx + Iyy"), "{msg}");
+    }
+
+    #[test]
+    fn writing_and_reading_back_is_lossless() {
+        let mut a = parse(MINIMAL, "t.toml").unwrap();
+        a.propulsion = Propulsion::Simple(Thrust::Constant(123.0));
+        a.mass.xcg = Some(0.3);
+        a.limits.elevator = Some((-0.4, 0.3));
+        let text = write(&a).unwrap();
+        let b = parse(&text, "written").unwrap();
+        assert_eq!(a.aero, b.aero);
+        assert_eq!(a.propulsion, b.propulsion);
+        assert_eq!(b.xcg(), 0.3);
+        let (lo, hi) = b.limits.elevator.unwrap();
+        assert!((lo + 0.4).abs() < 1e-12 && (hi - 0.3).abs() < 1e-12);
+    }
+}
