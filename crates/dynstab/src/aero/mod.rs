@@ -105,6 +105,9 @@ pub trait AeroModel: Send + Sync + std::fmt::Debug {
 
 /// The aerodynamic model an aircraft holds: trim, linearization and simulation see it only
 /// through [`AeroModel`].
+// The linear model is stored inline (no indirection in the inner loop of a simulation); an
+// aircraft holds one, so the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Aerodynamics {
     /// The linear stability-derivative model (the `[aero]` derivative keys).

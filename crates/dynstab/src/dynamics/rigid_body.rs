@@ -227,6 +227,7 @@ impl<M: AeroModel> RigidBody<M> {
     /// α̇ is taken from the body-axis accelerations (the rate of change of the wind seen in
     /// body axes is left out of α̇; the wind itself enters through α and β).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     pub fn body_accelerations(
         &self,
         velocity: [f64; 3],

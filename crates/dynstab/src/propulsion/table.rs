@@ -41,9 +41,8 @@ impl ThrustTable {
         axes.extend(altitude);
         axes.extend(mach);
         let grid = Grid::new(&format!("{source}: propulsion.table.thrust"), axes, thrust)?;
-        let time_constant = match time_constant {
+        let time_constant = match time_constant.filter(|&t| t != 0.0) {
             None => None,
-            Some(t) if t == 0.0 => None,
             Some(t) if t.is_finite() && t > 0.0 => Some(t),
             Some(t) => {
                 return Err(Error::InvalidInput(format!(
