@@ -128,6 +128,17 @@ impl PowerUnknown {
         c
     }
 
+    /// What to add to a failed trim's message.
+    fn hint(self) -> String {
+        match self {
+            PowerUnknown::Thrust => String::new(),
+            PowerUnknown::Throttle(lo, hi) => format!(
+                "; the thrust needed may be beyond the engine's reach within its throttle range \
+                 [{lo}, {hi}]"
+            ),
+        }
+    }
+
     /// Difference step for Newton's Jacobian at `value`.
     fn step(self, value: f64, thrust_step: f64) -> f64 {
         match self {
@@ -274,18 +285,22 @@ pub fn trim_with_model<M: AeroModel>(
         |j, x| if j == 2 { power.step(x[2], 1e-6) } else { 1e-6 },
         &options,
     )
-    .map_err(|f| match f {
-        NewtonFailure::NotConverged {
-            residual,
-            iterations,
-        } => Error::Physics(format!(
-            "no trim found at {} m/s, {} m: Newton's method did not converge \
-             (residual {residual:.3e} after {iterations} iterations)",
-            target.speed, target.altitude
-        )),
-        NewtonFailure::Singular => Error::Physics(
-            "no trim: the trim equations are singular (no lift slope or no pitch control?)".into(),
-        ),
+    .map_err(|f| {
+        let message = match f {
+            NewtonFailure::NotConverged {
+                residual,
+                iterations,
+            } => format!(
+                "no trim found at {} m/s, {} m: Newton's method did not converge \
+                 (residual {residual:.3e} after {iterations} iterations)",
+                target.speed, target.altitude
+            ),
+            NewtonFailure::Singular => {
+                "no trim: the trim equations are singular (no lift slope or no pitch control?)"
+                    .to_string()
+            }
+        };
+        Error::Physics(message + &power.hint())
     })?;
     let x = solution.x;
     let (alpha, elevator) = (x[0], x[1]);
