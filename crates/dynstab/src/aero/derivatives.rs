@@ -3,7 +3,7 @@
 //! Conventions (docs/conventions.md): derivatives per radian; rates nondimensional with
 //! p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V, α̇̂ = α̇c/2V; û = (V − V0)/V0. Lift and drag are in
 //! stability axes (rotated from body axes by α), side force along body y, moments about body
-//! axes at the reference point (the CG): Cl positive right wing down, Cm nose up, Cn nose right.
+//! axes at the moment reference point (transferred to the CG by the rigid body): Cl positive right wing down, Cm nose up, Cn nose right.
 //! Controls are per radian: δe trailing edge down, δa right aileron trailing edge down, δr
 //! trailing edge left.
 

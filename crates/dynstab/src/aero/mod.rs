@@ -1,8 +1,11 @@
 //! Aerodynamic models: from the air-relative state to force and moment coefficients.
 //!
-//! [`AeroModel`] is the interface between aerodynamics and flight mechanics. The linear
-//! stability-derivative model ([`derivatives::LinearDerivatives`]) is one implementation;
-//! table-based or solver-backed models plug in behind the same trait.
+//! [`AeroModel`] is the interface between aerodynamics and flight mechanics. An aircraft holds
+//! an [`Aerodynamics`]: the linear stability-derivative model
+//! ([`derivatives::LinearDerivatives`]), nonlinear tables ([`tabular::TabularAero`]) or any
+//! other implementation of the trait; trim, linearization and simulation use only the trait.
+//! Moments are about the model's moment reference point; the rigid body transfers them to the
+//! CG (`dynamics::rigid_body`).
 //!
 //! The α̇ dependence is returned separately ([`AeroEvaluation::per_alphadot_hat`]) because α̇
 //! depends on the accelerations, which depend on the forces: the equations of motion are
@@ -56,7 +59,8 @@ pub struct AeroInput {
 }
 
 /// Force and moment coefficients. Lift and drag in stability axes, side force along body y,
-/// moments about body axes at the CG (Cl right wing down, Cm nose up, Cn nose right).
+/// moments about body axes at the moment reference point (Cl right wing down, Cm nose up, Cn
+/// nose right); at the CG once transferred by the rigid body.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Coefficients {
     /// CL.
