@@ -204,7 +204,7 @@ impl Multiplier {
 /// One table: its contribution is `multiplier · table(variables)` to `coefficient`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableTerm {
-    /// Label used in errors and warnings (e.g. "aero.table[3] (Cm over alpha, elevator)").
+    /// Label used in errors and warnings (e.g. `aero.table[3] (Cm over alpha, elevator)`).
     pub name: String,
     /// The coefficient it adds to.
     pub coefficient: Coefficient,
