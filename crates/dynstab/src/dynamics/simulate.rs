@@ -543,3 +543,33 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_parse_and_errors_list_the_choices_without_flag_names() {
+        assert_eq!("rk4".parse::<Integrator>().unwrap(), Integrator::Rk4);
+        assert!(matches!(
+            "dopri5".parse::<Integrator>(),
+            Ok(Integrator::Dopri5(_))
+        ));
+        assert_eq!(
+            "longitudinal".parse::<DegreesOfFreedom>().unwrap(),
+            DegreesOfFreedom::Longitudinal
+        );
+        assert_eq!(
+            "quaternion".parse::<Attitude>().unwrap(),
+            Attitude::Quaternion
+        );
+        for e in [
+            "euler4".parse::<Integrator>().unwrap_err(),
+            "sideways".parse::<DegreesOfFreedom>().unwrap_err(),
+            "matrix".parse::<Attitude>().unwrap_err(),
+        ] {
+            let m = e.to_string();
+            assert!(m.contains("expected") && !m.contains("--"), "{m}");
+        }
+    }
+}
