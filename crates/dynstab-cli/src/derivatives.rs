@@ -146,6 +146,7 @@ fn mass_properties(
             Iyy: iyy,
             Izz: izz,
             Ixz: args.ixz,
+            xcg: None,
         },
         (Some(_), ..) => bail!(
             "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"

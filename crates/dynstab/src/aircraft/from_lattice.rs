@@ -32,14 +32,15 @@ pub fn aircraft_from_lattice(
             area: r.area * unit * unit,
             span: r.span * unit,
             chord: r.chord * unit,
+            // The lattice's derivatives are about its own moment reference point, which is where
+            // the CG is taken to be (`mass.xcg` unset = at the moment reference).
+            moment_reference: super::DEFAULT_MOMENT_REFERENCE,
         },
         mass,
         condition,
         initial: InitialState::default(),
-        propulsion: Propulsion {
-            thrust: Thrust::Trim,
-        },
-        aero: analysis.linear_derivatives(),
+        propulsion: Propulsion::Simple(Thrust::Trim),
+        aero: analysis.linear_derivatives().into(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
     };
@@ -91,6 +92,7 @@ mod tests {
             Iyy: 0.25,
             Izz: 0.55,
             Ixz: 0.01,
+            xcg: None,
         }
     }
 
@@ -122,7 +124,7 @@ mod tests {
         assert_eq!(inches.reference.chord, a.reference.chord * 0.0254);
         assert_eq!(inches.aero, metres.aero);
         // The lattice's CL_alpha is the aircraft's (body axes at alpha = 2 deg).
-        assert_eq!(metres.aero.CL_alpha, a.body_axes.get("CL_alpha").unwrap());
+        assert_eq!(metres.aero.linear().unwrap().CL_alpha, a.body_axes.get("CL_alpha").unwrap());
     }
 
     #[test]

@@ -15,6 +15,7 @@
 //! | [`inputs_csv`] | control time series CSV |
 //! | [`trajectory`] | simulated trajectory CSV |
 
+pub mod aircraft_toml;
 pub mod airfoil;
 pub mod avl;
 pub mod builtin_geometry;

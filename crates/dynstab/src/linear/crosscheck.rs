@@ -25,7 +25,7 @@ pub struct LinearizationCheck {
 /// Compares `lin` (textbook construction for `aircraft`) with the numerical Jacobian of the
 /// 6-DOF equations at `lin.trim`.
 pub fn crosscheck(aircraft: &Aircraft, lin: &Linearization) -> Result<LinearizationCheck> {
-    let jacobian = jacobian_6dof(aircraft, aircraft.aero, &lin.trim)?;
+    let jacobian = jacobian_6dof(aircraft, aircraft.aero.clone(), &lin.trim)?;
     let longitudinal = relative_discrepancy(
         &jacobian.longitudinal()?.a,
         &lin.longitudinal.a,

@@ -9,10 +9,16 @@
 //! | [`fourier`] | Fourier in-phase/quadrature integrals and harmonics over whole periods |
 //! | [`differentiate`] | derivative of uniformly sampled data (4th-order central differences) |
 //! | [`ode`] | Runge–Kutta integrators: fixed-step RK4 and adaptive Dormand–Prince 5(4) |
+//! | [`interp`] | multilinear interpolation on rectilinear grids (aerodynamic and thrust tables) |
+//! | [`jacobian`] | central-difference Jacobians (linearization, Newton) |
+//! | [`newton`] | damped Newton iteration on a square system (trim) |
 
 pub mod differentiate;
 pub mod expm;
 pub mod fourier;
+pub mod interp;
+pub mod jacobian;
 pub mod least_squares;
 pub mod levenberg_marquardt;
+pub mod newton;
 pub mod ode;

@@ -165,6 +165,8 @@ impl MassFile {
                 Iyy: iyy * ki,
                 Izz: izz * ki,
                 Ixz: ixz * ki,
+                // The CG position is carried in `cg` (body axes, m), not as a chord fraction.
+                xcg: None,
             },
             cg: to_body([cg[0] * lunit, cg[1] * lunit, cg[2] * lunit]),
             ixy: -ixy * ki,
