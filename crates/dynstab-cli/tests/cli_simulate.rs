@@ -115,9 +115,11 @@ fn list_names_the_builtins() {
 }
 
 fn aircraft_file(dir: &std::path::Path, edit: impl Fn(String) -> String) -> std::path::PathBuf {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/navion.toml"))
-            .unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/navion.toml"
+    ))
+    .unwrap();
     let path = dir.join("ac.toml");
     std::fs::write(&path, edit(text)).unwrap();
     path

@@ -183,9 +183,12 @@ fn modes_reports_when_no_trim_exists() {
     // The Navion at 8 m/s would need α far beyond the linear range: no trim, no modes.
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("slow.toml");
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/navion.toml"))
-        .unwrap()
-        .replace("speed = 53.6448", "speed = 8.0");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/navion.toml"
+    ))
+    .unwrap()
+    .replace("speed = 53.6448", "speed = 8.0");
     std::fs::write(&file, text).unwrap();
     let e = stderr_of_failure(&["modes", file.to_str().unwrap()]);
     assert!(e.contains("no trim"), "{e}");

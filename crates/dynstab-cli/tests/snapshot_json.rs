@@ -41,11 +41,17 @@ fn allowed() -> BTreeMap<String, Vec<String>> {
     let mut map: BTreeMap<String, Vec<String>> = BTreeMap::new();
     for line in text.lines() {
         // Entries are list items: "- `NAME /pointer` — reason".
-        let Some(rest) = line.strip_prefix("- `") else { continue };
-        let Some((entry, _)) = rest.split_once('`') else { continue };
+        let Some(rest) = line.strip_prefix("- `") else {
+            continue;
+        };
+        let Some((entry, _)) = rest.split_once('`') else {
+            continue;
+        };
         let mut it = entry.split_whitespace();
         if let (Some(name), Some(pointer)) = (it.next(), it.next()) {
-            map.entry(name.to_string()).or_default().push(pointer.to_string());
+            map.entry(name.to_string())
+                .or_default()
+                .push(pointer.to_string());
         }
     }
     map
@@ -86,7 +92,10 @@ fn compare(path: &str, before: &Value, after: &Value, skip: &[String], out: &mut
             }
         }
         (Value::Number(a), Value::Number(b)) => {
-            let (a, b) = (a.as_f64().unwrap_or(f64::NAN), b.as_f64().unwrap_or(f64::NAN));
+            let (a, b) = (
+                a.as_f64().unwrap_or(f64::NAN),
+                b.as_f64().unwrap_or(f64::NAN),
+            );
             if !numbers_close(a, b) {
                 out.push(format!("{path}: {a} → {b}"));
             }
@@ -105,7 +114,12 @@ fn compare_csv(before: &str, after: &str, out: &mut Vec<String>) {
     for (row, (la, lb)) in a.iter().zip(&b).enumerate() {
         let (ca, cb): (Vec<&str>, Vec<&str>) = (la.split(',').collect(), lb.split(',').collect());
         if ca.len() != cb.len() {
-            out.push(format!("line {}: {} fields → {}", row + 1, ca.len(), cb.len()));
+            out.push(format!(
+                "line {}: {} fields → {}",
+                row + 1,
+                ca.len(),
+                cb.len()
+            ));
             continue;
         }
         for (x, y) in ca.iter().zip(&cb) {

@@ -10,6 +10,7 @@
 //! exactly (see `dynamics::rigid_body`).
 
 pub mod derivatives;
+pub mod f16;
 pub mod vlm;
 
 pub use derivatives::{DERIVATIVE_NAMES, DragModel, LinearDerivatives};

@@ -18,7 +18,10 @@ const EXAMPLES: [(&str, &str); 5] = [
         "uav-vtail55",
         include_str!("../../../../examples/uav-vtail55.avl"),
     ),
-    ("transport", include_str!("../../../../examples/transport.avl")),
+    (
+        "transport",
+        include_str!("../../../../examples/transport.avl"),
+    ),
 ];
 
 /// Names of the built-in geometries.
