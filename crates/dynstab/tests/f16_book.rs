@@ -10,14 +10,17 @@
 //! look-ups, engine functions and nothing else of dynstab. This proves the tables and
 //! functions to the printed digits independently of dynstab's 6-DOF and trim.
 //!
-//! Tolerances: the book computed in single precision, so a printed value can be off in its
-//! last digit; every comparison allows one unit of the last printed digit, or 3·10⁻⁷ of the
-//! value where larger (ρ = ρ0·tfac^4.14 amplifies float32 rounding ~4×, ≈ 2.5·10⁻⁷ in q̄).
+//! Tolerances: trims must round to the printed value (half a unit of its last digit). The
+//! check case was computed in single precision, so its values may be off in the last digit:
+//! they are held to one unit of the last printed digit, or 3·10⁻⁷ of the value where larger
+//! (ρ = ρ0·tfac^4.14 amplifies float32 rounding ~4×, ≈ 2.5·10⁻⁷ in q̄).
 
 mod f16_support;
 
 use dynstab::aero::f16::{self, F16Engine, tables};
-use f16_support::{Inertia, Printed, Setting, adc, assert_printed, book_f, level_trim, turn_trim};
+use f16_support::{
+    Inertia, Printed, Setting, adc, assert_printed, assert_rounds_to, book_f, level_trim, turn_trim,
+};
 
 /// Table 3.5-2: the check case.
 const CHECK_X: [f64; 13] = [
@@ -188,9 +191,9 @@ const SWEEP: [(f64, Printed, Printed, Printed); 16] = [
 fn straight_and_level_sweep_table_3_6_2() {
     for (vt, throttle, alpha_deg, elevator_deg) in SWEEP {
         let [t, el, a] = level_trim(vt, 0.35, Setting::book());
-        assert_printed(&format!("{vt} ft/s throttle"), t, throttle);
-        assert_printed(&format!("{vt} ft/s alpha"), a.to_degrees(), alpha_deg);
-        assert_printed(&format!("{vt} ft/s elevator"), el, elevator_deg);
+        assert_rounds_to(&format!("{vt} ft/s throttle"), t, throttle);
+        assert_rounds_to(&format!("{vt} ft/s alpha"), a.to_degrees(), alpha_deg);
+        assert_rounds_to(&format!("{vt} ft/s elevator"), el, elevator_deg);
     }
 }
 
@@ -220,9 +223,9 @@ fn level_trims_at_502_ft_s_table_3_6_3() {
     ];
     for (xcg, alpha, throttle, elevator) in cases {
         let [t, el, a] = level_trim(502.0, xcg, Setting::book());
-        assert_printed(&format!("xcg {xcg} alpha"), a, alpha);
-        assert_printed(&format!("xcg {xcg} throttle"), t, throttle);
-        assert_printed(&format!("xcg {xcg} elevator"), el, elevator);
+        assert_rounds_to(&format!("xcg {xcg} alpha"), a, alpha);
+        assert_rounds_to(&format!("xcg {xcg} throttle"), t, throttle);
+        assert_rounds_to(&format!("xcg {xcg} elevator"), el, elevator);
     }
 }
 
@@ -243,7 +246,7 @@ fn coordinated_turn_table_3_6_3() {
         ("rudder", u[3], Printed(-0.4218, 1e-4)),
     ];
     for (name, value, printed) in expected {
-        assert_printed(name, value, printed);
+        assert_rounds_to(name, value, printed);
     }
     // The aileron is printed 0.09891; the converged trim is 0.098887. The book's simplex
     // stops short of convergence in the lateral controls by ~1e-5° (Example 3.6-2 below shows

@@ -193,6 +193,21 @@ pub fn agrees(value: f64, printed: Printed) -> bool {
     (value - printed.0).abs() <= printed.1.max(3e-7 * printed.0.abs())
 }
 
+/// Whether `value` rounds to `printed` at its last printed digit (half a unit).
+pub fn rounds_to(value: f64, printed: Printed) -> bool {
+    (value - printed.0).abs() <= 0.5 * printed.1 * (1.0 + 1e-9)
+}
+
+/// Asserts [`rounds_to`].
+pub fn assert_rounds_to(what: &str, value: f64, printed: Printed) {
+    assert!(
+        rounds_to(value, printed),
+        "{what}: {value} does not round to the printed {} (last digit {})",
+        printed.0,
+        printed.1
+    );
+}
+
 pub fn assert_printed(what: &str, value: f64, printed: Printed) {
     assert!(
         agrees(value, printed),
