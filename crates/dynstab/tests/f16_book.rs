@@ -324,6 +324,7 @@ fn library_aero_model_reproduces_the_book_build_up() {
             aileron: (-15f64).to_radians(),
             rudder: (-20f64).to_radians(),
             thrust_change: 0.0,
+            throttle: 0.0,
         },
     };
     let c = f16::F16Aero.evaluate(&input).base;

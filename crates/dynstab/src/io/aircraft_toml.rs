@@ -33,6 +33,9 @@ impl Aircraft {
 
     /// Loads a built-in example by name, or else a file by path.
     pub fn load_named_or_file(name_or_path: &str) -> Result<Aircraft> {
+        if let Some(aircraft) = builtin::aircraft(name_or_path) {
+            return aircraft;
+        }
         if let Some(text) = builtin::get(name_or_path) {
             return Aircraft::from_toml_str(text, &format!("built-in example '{name_or_path}'"));
         }

@@ -72,6 +72,8 @@ pub struct Setting {
     pub gravity: f64,
     /// (VT ft/s, h ft) → (Mach, q̄ lbf/ft²).
     pub air: fn(f64, f64) -> (f64, f64),
+    /// Degrees per radian for the table look-ups (the book's RTOD = 57.29578, or exact).
+    pub degrees_per_radian: f64,
 }
 
 impl Setting {
@@ -80,6 +82,7 @@ impl Setting {
         inertia: Inertia::PRINTED,
         gravity: 32.17,
         air: adc,
+        degrees_per_radian: RTOD,
     };
 
     /// The 2nd/3rd-edition listing: exact inertias, g = 32.17, ADC.
@@ -88,15 +91,17 @@ impl Setting {
             inertia: Inertia::exact(),
             gravity: 32.17,
             air: adc,
+            degrees_per_radian: RTOD,
         }
     }
 
-    /// What dynstab's 6-DOF uses: exact inertias, standard gravity, ISA.
+    /// What dynstab's 6-DOF uses: exact inertias, standard gravity, ISA, exact 180/π.
     pub fn dynstab() -> Setting {
         Setting {
             inertia: Inertia::exact(),
             gravity: dynstab::atmosphere::G0 / dynstab::aero::f16::units::FOOT,
             air: isa,
+            degrees_per_radian: 180.0 / std::f64::consts::PI,
         }
     }
 }
@@ -123,7 +128,10 @@ pub fn book_f(x: &[f64; 13], u: &[f64; 4], xcg: f64, setting: Setting) -> [f64; 
         pow,
     ] = *x;
     let [thtl, el, ail, rdr] = *u;
-    let (alpha, beta) = (alpha_r * RTOD, beta_r * RTOD);
+    let (alpha, beta) = (
+        alpha_r * setting.degrees_per_radian,
+        beta_r * setting.degrees_per_radian,
+    );
     let mut xd = [0.0; 13];
     let (amach, qbar) = (setting.air)(vt, alt);
     xd[12] = F16Engine::power_rate(pow, F16Engine::commanded_power(thtl));

@@ -175,6 +175,7 @@ mod tests {
                         aileron,
                         rudder,
                         thrust_change: 0.0,
+                        throttle: 0.0,
                     },
                     ..AeroInput::default()
                 })

@@ -12,6 +12,7 @@
 //! Mach 0…1, as the book's index arithmetic does; TGEAR, PDOT and RTAU are closed forms.
 
 use super::units::{FOOT, POUND_FORCE, SLUG_FOOT2};
+use crate::propulsion::{PropulsionModel, PropulsionOutput};
 
 /// Engine angular momentum along body x, slug·ft²/s (the book's HX).
 pub const ANGULAR_MOMENTUM_SLUG_FT2_S: f64 = 160.0;
@@ -176,6 +177,32 @@ impl F16Engine {
     }
 }
 
+impl PropulsionModel for F16Engine {
+    fn state_count(&self) -> usize {
+        Self::STATE_COUNT
+    }
+
+    fn output(&self, throttle: f64, engine: &[f64], altitude: f64, mach: f64) -> PropulsionOutput {
+        let (thrust, angular_momentum) = Self::output(throttle, engine, altitude, mach);
+        PropulsionOutput {
+            thrust,
+            angular_momentum,
+        }
+    }
+
+    fn state_rates(&self, throttle: f64, engine: &[f64], rates: &mut [f64]) {
+        Self::state_rates(throttle, engine, rates);
+    }
+
+    fn steady_state(&self, throttle: f64, engine: &mut [f64]) {
+        Self::steady_state(throttle, engine);
+    }
+
+    fn throttle_range(&self) -> (f64, f64) {
+        Self::throttle_range()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -207,6 +234,19 @@ mod tests {
         // Halfway from military to maximum power at sea level, Mach 0.
         assert!((F16Engine::thrust_lbf(75.0, 0.0, 0.0) - 16340.0).abs() < 1e-9);
         assert!(F16Engine::thrust(50.0, f64::NAN, 0.5).is_nan());
+    }
+
+    #[test]
+    fn trait_adapter_matches_the_book_functions() {
+        let engine: &dyn PropulsionModel = &F16Engine;
+        assert_eq!(engine.state_count(), 1);
+        let out = engine.output(0.9, &[90.0], 3048.0, 0.46);
+        assert_eq!(out.thrust, F16Engine::thrust(90.0, 3048.0, 0.46));
+        assert_eq!(out.angular_momentum, F16Engine::angular_momentum());
+        let mut rate = [0.0];
+        engine.state_rates(0.9, &[90.0], &mut rate);
+        // Table 3.5-2's POW rate: 5·(TGEAR(0.9) − 90) = −58.69 %/s.
+        assert!((rate[0] + 58.69).abs() < 1e-12);
     }
 
     #[test]

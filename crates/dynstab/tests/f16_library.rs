@@ -7,7 +7,7 @@
 //! its ADC fit. So two comparisons are made:
 //! - against the book's equations evaluated with dynstab's inertia, gravity and atmosphere
 //!   (`Setting::dynstab`): this proves the 6-DOF, the CG transfer, the engine coupling and
-//!   trim reproduce the book's model exactly (relative 1e-9 on derivatives, 1e-7 on trims);
+//!   trim reproduce the book's model exactly (1e-12 relative on derivatives, 1e-8 on trims);
 //! - against the printed digits, where the differences of gravity and atmosphere are below
 //!   them (listed per quantity below with the measured deviation).
 
@@ -22,11 +22,18 @@ use dynstab::dynamics::state::EulerVector;
 use dynstab::trim::{TrimTarget, trim};
 use f16_support::{Printed, Setting, agrees, book_f, level_trim};
 
+/// The built-in `f16`.
+fn f16_aircraft() -> dynstab::aircraft::Aircraft {
+    builtin::aircraft("f16")
+        .expect("f16 is a built-in")
+        .expect("f16 validates")
+}
+
 /// The book's 13 state derivatives from dynstab's Euler-angle state derivative at the book's
 /// state `x` (VT, α, β, φ, θ, ψ, P, Q, R, north, east, h in ft and rad, POW %) and controls
 /// `u` (throttle, el°, ail°, rdr°) with the CG at `xcg`.
 fn library_f(x: &[f64; 13], u: &[f64; 4], xcg: f64) -> [f64; 13] {
-    let aircraft = builtin::aircraft("f16").unwrap().with_xcg(xcg).unwrap();
+    let aircraft = f16_aircraft().with_xcg(xcg).unwrap();
     let body = RigidBody::new(&aircraft, aircraft.aero.clone(), 0.0);
     let vt = x[0] * FOOT;
     let (sa, ca) = x[1].sin_cos();
@@ -88,7 +95,7 @@ fn six_dof_at_the_check_state_equals_the_books_equations() {
     for k in 0..13 {
         let scale = book[k].abs().max(1.0);
         assert!(
-            (ours[k] - book[k]).abs() < 1e-9 * scale,
+            (ours[k] - book[k]).abs() < 1e-12 * scale,
             "state {k}: dynstab {} vs book equations {}",
             ours[k],
             book[k]
@@ -111,14 +118,25 @@ fn six_dof_at_the_check_state_against_the_printed_digits() {
     ];
     let ours = library_f(&CHECK_X, &CHECK_U, 0.4);
     for (k, p) in printed {
-        assert!(agrees(ours[k], p), "state {k}: {} vs printed {}", ours[k], p.0);
+        assert!(
+            agrees(ours[k], p),
+            "state {k}: {} vs printed {}",
+            ours[k],
+            p.0
+        );
     }
 }
 
 #[test]
 fn level_trim_through_the_library_equals_the_books_equations() {
-    let f16 = builtin::aircraft("f16").unwrap();
-    for (vt_ft, xcg) in [(502.0, 0.35), (502.0, 0.30), (502.0, 0.38), (200.0, 0.35), (800.0, 0.35)] {
+    let f16 = f16_aircraft();
+    for (vt_ft, xcg) in [
+        (502.0, 0.35),
+        (502.0, 0.30),
+        (502.0, 0.38),
+        (200.0, 0.35),
+        (800.0, 0.35),
+    ] {
         let aircraft = f16.with_xcg(xcg).unwrap();
         let t = trim(
             &aircraft,
@@ -130,8 +148,14 @@ fn level_trim_through_the_library_equals_the_books_equations() {
         )
         .unwrap();
         let [throttle, elevator_deg, alpha] = level_trim(vt_ft, xcg, Setting::dynstab());
-        assert!((t.alpha - alpha).abs() < 1e-8, "{vt_ft} ft/s xcg {xcg}: alpha");
-        assert!((t.elevator.to_degrees() - elevator_deg).abs() < 1e-6, "elevator");
+        assert!(
+            (t.alpha - alpha).abs() < 1e-8,
+            "{vt_ft} ft/s xcg {xcg}: alpha"
+        );
+        assert!(
+            (t.elevator.to_degrees() - elevator_deg).abs() < 1e-6,
+            "elevator"
+        );
         assert!((t.throttle.unwrap() - throttle).abs() < 1e-8, "throttle");
     }
 }
