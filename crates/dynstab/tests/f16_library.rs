@@ -159,3 +159,79 @@ fn level_trim_through_the_library_equals_the_books_equations() {
         assert!((t.throttle.unwrap() - throttle).abs() < 1e-8, "throttle");
     }
 }
+
+#[test]
+fn climbing_trim_through_the_library_equals_the_books_equations() {
+    // A steady 5° climb at 502 ft/s, sea level: θ = α + γ, altitude rate V sin γ.
+    let gamma = 5f64.to_radians();
+    let aircraft = f16_aircraft();
+    let t = trim(
+        &aircraft,
+        &TrimTarget {
+            speed: 502.0 * FOOT,
+            altitude: 0.0,
+            flight_path_angle: gamma,
+        },
+    )
+    .unwrap();
+    let x = [
+        502.0,
+        t.alpha,
+        0.0,
+        0.0,
+        t.theta,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        dynstab::aero::f16::F16Engine::commanded_power(t.throttle.unwrap()),
+    ];
+    let u = [t.throttle.unwrap(), t.elevator.to_degrees(), 0.0, 0.0];
+    let xd = book_f(&x, &u, 0.35, Setting::dynstab());
+    for k in [0, 1, 7] {
+        assert!(xd[k].abs() < 1e-9, "state {k} rate {}", xd[k]);
+    }
+    assert!((t.theta - t.alpha - gamma).abs() < 1e-12);
+    assert!((xd[11] - 502.0 * gamma.sin()).abs() < 1e-9);
+}
+
+#[test]
+fn turn_trim_through_the_library_is_an_equilibrium_of_the_books_equations() {
+    // dynstab's trim_turn fixes the body bank φ and Ω = g tan φ / V; at the book's bank of
+    // Table 3.6-3 (φ = 1.367 rad, xcg 0.3) its solution must be a steady state of the book's
+    // equations (evaluated with dynstab's gravity and atmosphere).
+    let aircraft = f16_aircraft().with_xcg(0.30).unwrap();
+    let t = dynstab::trim::trim_turn(&aircraft, 502.0 * FOOT, 0.0, 1.367).unwrap();
+    let (sth, cth) = t.theta.sin_cos();
+    let (sph, cph) = t.bank.sin_cos();
+    let throttle = t.throttle.unwrap();
+    let x = [
+        502.0,
+        t.alpha,
+        t.beta,
+        t.bank,
+        t.theta,
+        0.0,
+        -t.turn_rate * sth,
+        t.turn_rate * sph * cth,
+        t.turn_rate * cph * cth,
+        0.0,
+        0.0,
+        0.0,
+        dynstab::aero::f16::F16Engine::commanded_power(throttle),
+    ];
+    let u = [
+        throttle,
+        t.controls[0].to_degrees(),
+        t.controls[1].to_degrees(),
+        t.controls[2].to_degrees(),
+    ];
+    let xd = book_f(&x, &u, 0.30, Setting::dynstab());
+    for k in [0, 1, 2, 6, 7, 8, 11] {
+        assert!(xd[k].abs() < 1e-7, "state {k} rate {}", xd[k]);
+    }
+    assert!((xd[5] - t.turn_rate).abs() < 1e-12, "heading rate");
+}
