@@ -437,7 +437,11 @@ pub fn name_modes(long: &DMatrix<f64>, lat: &DMatrix<f64>, v0: f64) -> Result<Ve
 /// Eigenmodes and approximations of a linearization.
 pub fn analyse(lin: &Linearization) -> Result<ModalAnalysis> {
     let v0 = lin.reference.speed;
-    let long = &lin.longitudinal.a;
+    // Longitudinal 4×4 on (u, w, q, θ): engine states, appended after θ, are driven by the
+    // throttle and themselves only (a power lag), so A is block-triangular and their roots
+    // are separate from the airframe's.
+    let long_owned = lin.longitudinal.a.view((0, 0), (4, 4)).into_owned();
+    let long = &long_owned;
     // Lateral 4×4 on (v, p, r, φ): ψ does not feed back and only adds a root at 0.
     let lat4 = lin.lateral.a.view((0, 0), (4, 4)).into_owned();
     let modes = name_modes(long, &lat4, v0)?;
