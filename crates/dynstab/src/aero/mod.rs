@@ -13,6 +13,7 @@
 //! exactly (see `dynamics::rigid_body`).
 
 pub mod derivatives;
+pub mod f16;
 pub mod tabular;
 pub mod vlm;
 
