@@ -124,7 +124,10 @@ mod tests {
         assert_eq!(inches.reference.chord, a.reference.chord * 0.0254);
         assert_eq!(inches.aero, metres.aero);
         // The lattice's CL_alpha is the aircraft's (body axes at alpha = 2 deg).
-        assert_eq!(metres.aero.linear().unwrap().CL_alpha, a.body_axes.get("CL_alpha").unwrap());
+        assert_eq!(
+            metres.aero.linear().unwrap().CL_alpha,
+            a.body_axes.get("CL_alpha").unwrap()
+        );
     }
 
     #[test]
