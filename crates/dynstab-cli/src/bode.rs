@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use dynstab::aircraft::Aircraft;
 use dynstab::io::csv_out;
 use dynstab::report::{BodeOptions, BodeReport, bode_report, figures};
 
@@ -14,6 +13,8 @@ use crate::output::{emit, print_json_sorted};
 pub struct BodeArgs {
     /// Aircraft file or built-in example name.
     pub aircraft: String,
+    #[command(flatten)]
+    cg: crate::cg::CgArg,
     /// Input: elevator, aileron, rudder (rad), throttle (N), crosswind, gust (m/s).
     #[arg(long)]
     pub from: String,
@@ -50,7 +51,7 @@ pub struct BodeArgs {
 }
 
 pub fn run(args: BodeArgs) -> anyhow::Result<()> {
-    let ac = Aircraft::load_named_or_file(&args.aircraft)?;
+    let ac = args.cg.load(&args.aircraft)?;
     let options = BodeOptions {
         input: args.from.clone(),
         output: args.to.clone(),

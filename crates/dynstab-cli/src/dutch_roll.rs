@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use dynstab::aircraft::Aircraft;
 use dynstab::io::csv_out;
 use dynstab::report::{Crosswind, DutchRollOptions, LateralGust, dutch_roll_report, figures};
 
@@ -14,6 +13,8 @@ use crate::output::{opt, print_json_sorted};
 pub struct DutchRollArgs {
     /// Aircraft file or built-in example name.
     pub aircraft: String,
+    #[command(flatten)]
+    cg: crate::cg::CgArg,
     /// Crosswind (east wind, m/s): `step:SPEED[,START]` or `pulse:SPEED,START,DURATION`.
     #[arg(long)]
     pub crosswind: Vec<Crosswind>,
@@ -42,7 +43,7 @@ pub struct DutchRollArgs {
 }
 
 pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
-    let ac = Aircraft::load_named_or_file(&args.aircraft)?;
+    let ac = args.cg.load(&args.aircraft)?;
     let options = DutchRollOptions {
         crosswinds: args.crosswind,
         gusts: args.gust,

@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod bode;
+mod cg;
 mod conventions;
 mod derivatives;
 mod dutch_roll;

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::ValueEnum;
-use dynstab::aircraft::{Aircraft, AircraftClass, FlightPhase};
+use dynstab::aircraft::{AircraftClass, FlightPhase};
 use dynstab::report::{ModesOptions, ModesReport, figures, modes_report};
 
 use crate::output::{opt, print_json_sorted};
@@ -14,6 +14,8 @@ use crate::output::{opt, print_json_sorted};
 pub struct ModesArgs {
     /// Aircraft file or built-in example name.
     pub aircraft: String,
+    #[command(flatten)]
+    cg: crate::cg::CgArg,
     /// MIL-F-8785C airplane class (overrides the file's [flying_qualities] class).
     #[arg(long, value_enum)]
     pub class: Option<ClassArg>,
@@ -72,7 +74,7 @@ impl From<CategoryArg> for FlightPhase {
 }
 
 pub fn run(args: ModesArgs) -> anyhow::Result<()> {
-    let ac = Aircraft::load_named_or_file(&args.aircraft)?;
+    let ac = args.cg.load(&args.aircraft)?;
     let options = ModesOptions {
         class: args.class.map(Into::into),
         category: args.category.map(Into::into),

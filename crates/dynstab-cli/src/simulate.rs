@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
-use dynstab::aircraft::Aircraft;
 use dynstab::dynamics::integrate::Tolerance;
 use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
 use dynstab::io::csv_out;
@@ -16,6 +15,8 @@ use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse
 pub struct RunArgs {
     /// Aircraft TOML file or built-in example name (see `dynstab list`).
     pub aircraft: String,
+    #[command(flatten)]
+    cg: crate::cg::CgArg,
     /// Control input SURFACE:SHAPE:AMPLITUDE_DEG[:UNIT_S[:START_S]], repeatable. SURFACE is
     /// elevator, aileron, rudder or throttle (amplitude in N); SHAPE is step, pulse, doublet,
     /// 3211 or multisine. Example: elevator:3211:6:1.
@@ -65,7 +66,7 @@ impl RunArgs {
 
     /// Builds the scenario: scenario file first, then command-line flags on top.
     pub fn scenario(&self) -> anyhow::Result<Scenario> {
-        let aircraft = Aircraft::load_named_or_file(&self.aircraft)?;
+        let aircraft = self.cg.load(&self.aircraft)?;
         let mut scenario = Scenario::new(aircraft);
         let file = match &self.scenario {
             Some(path) => Some((ScenarioFile::load(path)?, path.clone())),

@@ -2,7 +2,6 @@
 
 use anyhow::Context;
 use clap::Args;
-use dynstab::aircraft::Aircraft;
 use dynstab::report::{TrimReport, TurnTrimReport, trim_report, turn_trim_report};
 
 use crate::output::print_json_sorted;
@@ -12,6 +11,8 @@ use crate::output::print_json_sorted;
 pub struct TrimArgs {
     /// Aircraft TOML file or built-in example name.
     aircraft: String,
+    #[command(flatten)]
+    cg: crate::cg::CgArg,
     /// True airspeed, m/s (default: the file's condition).
     #[arg(long)]
     speed: Option<f64>,
@@ -30,7 +31,7 @@ pub struct TrimArgs {
 }
 
 pub fn run(args: TrimArgs) -> anyhow::Result<()> {
-    let aircraft = Aircraft::load_named_or_file(&args.aircraft)?;
+    let aircraft = args.cg.load(&args.aircraft)?;
     let aircraft = aircraft.at_condition(args.speed, args.altitude)?;
     if let Some(bank) = args.bank {
         let t = turn_trim_report(&aircraft, bank.to_radians())
