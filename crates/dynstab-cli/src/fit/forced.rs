@@ -126,7 +126,7 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
         ));
     }
     if let Some(path) = &a.plot {
-        forced::loops_figure(&record, &fit)
+        dynstab::report::figures::hysteresis_loops(&record, &fit)
             .save_unless_input(path, &[a.data.as_path()])
             .with_context(|| format!("writing {}", path.display()))?;
     }

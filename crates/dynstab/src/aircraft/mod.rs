@@ -4,7 +4,7 @@
 //! An [`Aircraft`] is always validated: positive mass, a physically possible inertia tensor,
 //! positive reference lengths, a flight condition inside the atmosphere model. Construct one with
 //! `Aircraft::from_toml_str`, `Aircraft::load` (the file format lives in
-//! [`crate::io::aircraft_toml`]) or [`builtin::get`].
+//! `io::aircraft_toml`, which depends on this module, not the reverse) or [`builtin::get`].
 //!
 //! The aerodynamic model is any [`Aerodynamics`]; its moments are about the moment reference
 //! point [`Reference::moment_reference`], and the rigid body transfers them to the CG

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use super::toml_error;
 use crate::aero::tabular::{Coefficient, Multiplier, TableTerm, TabularAero, Variable};
 use crate::aero::{Aerodynamics, LinearDerivatives};
 use crate::aircraft::{
@@ -542,20 +543,6 @@ pub(crate) fn write(a: &Aircraft) -> Result<String> {
         "# dynstab aircraft file (docs/aircraft-format.md). SI units: m, m², kg, kg·m², m/s, N;\n\
          # angles and rates in rad and rad/s; derivatives per rad, rates as pb/2V, qc/2V, rb/2V.\n{body}"
     ))
-}
-
-fn toml_error(text: &str, source: &str, e: &toml::de::Error) -> Error {
-    let line = e
-        .span()
-        .map(|span| text[..span.start.min(text.len())].matches('\n').count() + 1);
-    let message = e.message().to_string();
-    // serde names the offending key between backticks: "unknown field `CL_alfa`, expected ...".
-    let field = message
-        .split('`')
-        .nth(1)
-        .filter(|_| message.contains('`'))
-        .map(str::to_string);
-    Error::parse(source, line, field.as_deref(), message)
 }
 
 /// Best-effort line of the first `key =` assignment, for errors found after parsing.

@@ -7,6 +7,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::figure::{Figure, Panel, Series, SeriesStyle};
 use super::time_history;
+use crate::estimate::AngleUnit;
+use crate::estimate::forced::{Axis, ForcedFit, ForcedRecord, motion_angle};
 use crate::linear::dutch_roll::DutchRollResponse;
 use crate::linear::{BodePoint, Mode};
 use crate::sweep::SweepRun;
@@ -124,6 +126,83 @@ pub fn sweep(aircraft: &str, parameter: &str, runs: &[SweepRun]) -> Figure {
         .map(|r| (format!("{parameter}={}", r.value), r.trajectory.as_ref()))
         .collect();
     time_history::sweep_figure(&format!("{aircraft}: sweep of {parameter}"), &labelled)
+}
+
+/// Hysteresis loops: each coefficient against the angle, the earlier cycles faint, the fitted
+/// cycles solid, and the fitted linear model's ellipse over one cycle.
+pub fn hysteresis_loops(record: &ForcedRecord<'_>, fit: &ForcedFit) -> Figure {
+    let angle_scale = match fit.units.angle {
+        AngleUnit::Deg => 180.0 / PI,
+        AngleUnit::Rad => 1.0,
+    };
+    let angle: Vec<f64> = motion_angle(record)
+        .iter()
+        .map(|a| a * angle_scale)
+        .collect();
+    let t = record.t;
+    let i0 = t.partition_point(|&x| x < fit.window.0);
+    let i1 = t.partition_point(|&x| x < fit.window.1);
+    // At most ~3000 points per series keeps a million-sample record's SVG small.
+    let pick = |a: usize, b: usize, s: &[f64]| -> Vec<f64> {
+        let stride = ((b - a) / 3000).max(1);
+        (a..b).step_by(stride).map(|i| s[i]).collect()
+    };
+    let amp = fit.amplitude_deg.to_radians() * angle_scale;
+    let mut panels = Vec::new();
+    for (name, col) in &record.coefficients {
+        let Some(c) = fit.coefficients.get(name) else {
+            continue;
+        };
+        let mut panel = Panel::new(
+            format!("{name}: {} / {}", c.in_phase_name, c.out_of_phase_name),
+            format!(
+                "{} ({})",
+                record_angle_label(fit.axis),
+                fit.units.angle.symbol()
+            ),
+            name.clone(),
+        );
+        if i0 > 0 {
+            panel = panel.with(
+                Series::line("earlier cycles", pick(0, i0, &angle), pick(0, i0, col))
+                    .with_style(SeriesStyle::Faint),
+            );
+        }
+        panel = panel.with(Series::line(
+            format!("fitted cycles ({})", fit.cycles_used),
+            pick(i0, i1, &angle),
+            pick(i0, i1, col),
+        ));
+        let (mut ex, mut ey) = (Vec::new(), Vec::new());
+        for k in 0..=200 {
+            let psi = 2.0 * PI * k as f64 / 200.0;
+            let a = amp * psi.sin();
+            let r = amp * fit.rate_factor * psi.cos();
+            ex.push(a);
+            ey.push(c.c0 + c.in_phase * a + c.out_of_phase * r);
+        }
+        panel = panel.with(Series::line("linear fit", ex, ey));
+        panels.push(panel);
+    }
+    let columns = if panels.len() > 1 { 2 } else { 1 };
+    Figure::new(
+        format!(
+            "forced {} oscillation, {:.4} Hz, {:.3} deg",
+            fit.axis.name(),
+            fit.frequency_hz,
+            fit.amplitude_deg
+        ),
+        panels,
+        columns,
+    )
+}
+
+fn record_angle_label(axis: Axis) -> &'static str {
+    match axis {
+        Axis::Pitch => "θ",
+        Axis::Roll => "φ",
+        Axis::Yaw => "ψ",
+    }
 }
 
 #[cfg(test)]
