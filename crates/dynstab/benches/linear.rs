@@ -1,5 +1,6 @@
 //! Benchmarks of the linear analysis: `modes` end to end (load, trim, linearize, eigenmodes,
-//! flying qualities) on a built-in aircraft, and a Bode response over 1,000 frequencies.
+//! flying qualities) on a built-in aircraft, trim + modes of the nonlinear F-16, and a Bode
+//! response over 1,000 frequencies.
 //! Run with `cargo bench --bench linear`.
 
 use dynstab::aircraft::{Aircraft, AircraftClass, FlightPhase};
@@ -20,6 +21,17 @@ fn modes_end_to_end(name: &str) {
     let modes = analyse(&lin).unwrap();
     let fq = assess(&lin, &modes, AircraftClass::I, FlightPhase::B);
     divan::black_box(fq);
+}
+
+/// The nonlinear F-16 (tables, engine lag, numerical linearization about trim): trim + modes.
+/// Goal: under 1 ms.
+#[divan::bench]
+fn f16_trim_and_modes(bencher: divan::Bencher) {
+    let ac = Aircraft::load_named_or_file("f16").unwrap();
+    bencher.bench(|| {
+        let lin = linearize(divan::black_box(&ac), &TrimTarget::level(&ac)).unwrap();
+        analyse(&lin).unwrap()
+    });
 }
 
 #[divan::bench]
