@@ -3,7 +3,9 @@
 use anyhow::Context;
 use clap::Args;
 use dynstab::aircraft::Aircraft;
-use dynstab::report::{TrimReport, TurnTrimReport, trim_report, turn_trim_report};
+use dynstab::report::{
+    TrimReport, TurnTrimReport, coordinated_turn_trim_report, trim_report, turn_trim_report,
+};
 
 use crate::output::print_json_sorted;
 
@@ -24,6 +26,10 @@ pub struct TrimArgs {
     /// Bank angle of a steady level turn, degrees (solves α, β, θ, δe, δa, δr and T).
     #[arg(long, allow_negative_numbers = true)]
     bank: Option<f64>,
+    /// Turn rate of a steady level coordinated turn, deg/s (bank from Stevens & Lewis's turn
+    /// coordination constraint).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "bank")]
+    turn_rate: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -32,9 +38,13 @@ pub struct TrimArgs {
 pub fn run(args: TrimArgs) -> anyhow::Result<()> {
     let aircraft = Aircraft::load_named_or_file(&args.aircraft)?;
     let aircraft = aircraft.at_condition(args.speed, args.altitude)?;
-    if let Some(bank) = args.bank {
-        let t = turn_trim_report(&aircraft, bank.to_radians())
-            .with_context(|| format!("trimming {} in a turn", aircraft.name))?;
+    let turn = match (args.bank, args.turn_rate) {
+        (Some(bank), _) => Some(turn_trim_report(&aircraft, bank.to_radians())),
+        (None, Some(rate)) => Some(coordinated_turn_trim_report(&aircraft, rate.to_radians())),
+        (None, None) => None,
+    };
+    if let Some(t) = turn {
+        let t = t.with_context(|| format!("trimming {} in a turn", aircraft.name))?;
         if args.json {
             return print_json_sorted(&t);
         }

@@ -107,6 +107,69 @@ fn pressure_in_layer(pb: f64, tb: f64, lapse: f64, hb: f64, h: f64) -> f64 {
     }
 }
 
+/// An atmosphere other than ISA that an aircraft can fly in (e.g. the fit of a textbook's
+/// program, so that its printed numbers are reproduced).
+pub trait Atmosphere: std::fmt::Debug + Send + Sync {
+    /// Air properties at geometric altitude `h` (m); an error where the model is undefined.
+    fn air_state(&self, h: f64) -> Result<AirState>;
+    /// [`Atmosphere::air_state`] without the range check, for hot paths whose altitude has
+    /// been checked (may return NaN outside the model's range, never panics).
+    fn air_state_unchecked(&self, h: f64) -> AirState;
+}
+
+/// The atmosphere an aircraft flies in. A constant density given by the aircraft's flight
+/// condition (`FlightCondition::density`) overrides the density of either model; the speed of
+/// sound always comes from the model.
+#[derive(Debug, Clone, Default)]
+pub enum AtmosphereModel {
+    /// The standard atmosphere ([`isa`]).
+    #[default]
+    Isa,
+    /// Another model.
+    Custom(std::sync::Arc<dyn Atmosphere>),
+}
+
+impl PartialEq for AtmosphereModel {
+    /// ISA equals ISA; custom models compare by identity.
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (AtmosphereModel::Isa, AtmosphereModel::Isa) => true,
+            (AtmosphereModel::Custom(a), AtmosphereModel::Custom(b)) => {
+                std::sync::Arc::ptr_eq(a, b)
+            }
+            _ => false,
+        }
+    }
+}
+
+impl AtmosphereModel {
+    /// Air properties at geometric altitude `h` (m); errors outside the model's range.
+    pub fn air_state(&self, h: f64) -> Result<AirState> {
+        match self {
+            AtmosphereModel::Isa => isa(h),
+            AtmosphereModel::Custom(m) => m.air_state(h),
+        }
+    }
+
+    /// Density at `h` without the range check, kg/m³.
+    #[inline]
+    pub fn density_unchecked(&self, h: f64) -> f64 {
+        match self {
+            AtmosphereModel::Isa => isa_unchecked(h).density,
+            AtmosphereModel::Custom(m) => m.air_state_unchecked(h).density,
+        }
+    }
+
+    /// Speed of sound at `h` without the range check, m/s.
+    #[inline]
+    pub fn speed_of_sound_unchecked(&self, h: f64) -> f64 {
+        match self {
+            AtmosphereModel::Isa => speed_of_sound_unchecked(h),
+            AtmosphereModel::Custom(m) => m.air_state_unchecked(h).speed_of_sound,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

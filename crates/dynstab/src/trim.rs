@@ -12,7 +12,6 @@ use serde::Serialize;
 
 use crate::aero::{AeroInput, AeroModel, Controls};
 use crate::aircraft::Aircraft;
-use crate::atmosphere;
 use crate::dynamics::equations::euler_derivative;
 use crate::dynamics::{RigidBody, State};
 use crate::error::{Error, Result};
@@ -148,9 +147,9 @@ impl PowerUnknown {
     }
 }
 
-/// Mach number at `speed` and `altitude` (ISA speed of sound).
-fn mach(speed: f64, altitude: f64) -> f64 {
-    speed / atmosphere::speed_of_sound_unchecked(altitude)
+/// Mach number at `speed` and `altitude` (the speed of sound of the aircraft's atmosphere).
+fn mach<M: AeroModel>(body: &RigidBody<M>, speed: f64, altitude: f64) -> f64 {
+    speed / body.speed_of_sound(altitude)
 }
 
 /// Angle of attack at which the model's lift (elevator zero, no rates) equals `cl_needed`, by
@@ -228,7 +227,7 @@ pub fn trim_with_model<M: AeroModel>(
     target: &TrimTarget,
 ) -> Result<Trim> {
     crate::error::require_positive("trim speed", target.speed)?;
-    atmosphere::isa(target.altitude)?;
+    aircraft.atmosphere.air_state(target.altitude)?;
     crate::error::require_finite("flight-path angle", target.flight_path_angle)?;
     let mut ac = aircraft.clone();
     ac.condition.speed = target.speed;
@@ -238,7 +237,7 @@ pub fn trim_with_model<M: AeroModel>(
     let rho = body.density(target.altitude);
     let qs = 0.5 * rho * target.speed * target.speed * ac.reference.area;
     let gamma = target.flight_path_angle;
-    let mach = mach(target.speed, target.altitude);
+    let mach = mach(&body, target.speed, target.altitude);
 
     let eval = |x: &Vector3<f64>| -> [f64; 6] {
         let (alpha, elevator) = (x[0], x[1]);
@@ -470,7 +469,8 @@ pub struct TurnTrim {
     pub altitude: f64,
     /// Bank angle φ, rad.
     pub bank: f64,
-    /// Turn rate Ω = g tanφ / V, rad/s (positive turning right).
+    /// Turn rate Ω, rad/s (positive turning right): g tanφ / V from [`trim_turn`], the given
+    /// ψ̇ from [`trim_coordinated_turn`].
     pub turn_rate: f64,
     /// Angle of attack, rad.
     pub alpha: f64,
@@ -526,13 +526,86 @@ fn turn_state(v: f64, h: f64, phi: f64, omega: f64, alpha: f64, beta: f64, theta
 /// and zero climb rate. Needs roll and yaw control power (Cl_da, Cn_dr or their cross terms).
 pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> Result<TurnTrim> {
     crate::error::require_positive("trim speed", speed)?;
-    atmosphere::isa(altitude)?;
+    aircraft.atmosphere.air_state(altitude)?;
     if !(bank.is_finite() && bank.abs() < 80f64.to_radians()) {
         return Err(Error::InvalidInput(format!(
             "bank angle {:.1}° must be within ±80°",
             bank.to_degrees()
         )));
     }
+    let omega = aircraft.gravity * bank.tan() / speed;
+    solve_turn(aircraft, speed, altitude, omega, |_, _| bank, None)
+}
+
+/// Trims a steady, level, coordinated turn at turn rate `turn_rate` ψ̇ (rad/s, positive
+/// turning right), posed as Stevens, Lewis & Johnson pose it (*Aircraft Control and
+/// Simulation*, 3rd ed., §3.6, the turn coordination constraint, eq. 3.6-5 at γ = 0):
+/// the bank follows from α and β as
+/// tan φ = G cos β / (cos α (1 − G tan α sin β)), G = ψ̇ V / g,
+/// and the body rates are ψ̇ (−sin θ, sin φ cos θ, cos φ cos θ). The unknowns and equations are
+/// [`trim_turn`]'s (α, β, θ, δe, δa, δr and thrust or throttle; six accelerations and zero
+/// climb rate). `|ψ̇| V/g` is limited to tan 80°.
+pub fn trim_coordinated_turn(
+    aircraft: &Aircraft,
+    speed: f64,
+    altitude: f64,
+    turn_rate: f64,
+) -> Result<TurnTrim> {
+    crate::error::require_positive("trim speed", speed)?;
+    crate::error::require_finite("turn rate", turn_rate)?;
+    aircraft.atmosphere.air_state(altitude)?;
+    let g_parameter = turn_rate * speed / aircraft.gravity;
+    if g_parameter.abs() > 80f64.to_radians().tan() {
+        return Err(Error::InvalidInput(format!(
+            "turn rate {:.2}°/s at {speed} m/s needs more than 80° of bank",
+            turn_rate.to_degrees()
+        )));
+    }
+    let bank_at = |fraction: f64| {
+        move |alpha: f64, beta: f64| coordinated_bank(fraction * g_parameter, alpha, beta)
+    };
+    let direct = solve_turn(aircraft, speed, altitude, turn_rate, bank_at(1.0), None);
+    if direct.is_ok() {
+        return direct;
+    }
+    // Continuation in the turn rate from the level trim, for tight turns whose α is far from
+    // the level trim's.
+    const STEPS: usize = 8;
+    let mut previous: Option<TurnTrim> = None;
+    for k in 1..=STEPS {
+        let fraction = k as f64 / STEPS as f64;
+        let start = previous.as_ref();
+        let t = solve_turn(
+            aircraft,
+            speed,
+            altitude,
+            fraction * turn_rate,
+            bank_at(fraction),
+            start,
+        )?;
+        previous = Some(t);
+    }
+    // Invariant: the loop runs STEPS ≥ 1 times and returns early on any error.
+    previous.ok_or_else(|| Error::Numerical("turn continuation made no step".into()))
+}
+
+/// Bank angle of a level coordinated turn (Stevens, Lewis & Johnson eq. 3.6-5 with γ = 0):
+/// tan φ = G cos β / (cos α (1 − G tan α sin β)), G = ψ̇V/g.
+pub fn coordinated_bank(g_parameter: f64, alpha: f64, beta: f64) -> f64 {
+    let a = 1.0 - g_parameter * alpha.tan() * beta.sin();
+    (g_parameter * beta.cos()).atan2(alpha.cos() * a)
+}
+
+/// Newton solution of a steady level turn at turn rate `omega` with the bank given by
+/// `bank_of(α, β)`.
+fn solve_turn(
+    aircraft: &Aircraft,
+    speed: f64,
+    altitude: f64,
+    omega: f64,
+    bank_of: impl Fn(f64, f64) -> f64,
+    start: Option<&TurnTrim>,
+) -> Result<TurnTrim> {
     let level = trim(
         aircraft,
         &TrimTarget {
@@ -546,9 +619,16 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
     ac.condition.altitude = altitude;
     let body = RigidBody::new(&ac, ac.aero.clone(), 0.0);
     let power = PowerUnknown::of(&body);
-    let omega = atmosphere::G0 * bank.tan() / speed;
     let residual = |x: &SVector<f64, 7>| -> SVector<f64, 7> {
-        let s = turn_state(speed, altitude, bank, omega, x[0], x[1], x[2]);
+        let s = turn_state(
+            speed,
+            altitude,
+            bank_of(x[0], x[1]),
+            omega,
+            x[0],
+            x[1],
+            x[2],
+        );
         let controls = power.controls(
             Controls {
                 elevator: x[3],
@@ -561,15 +641,26 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
         let (dx, _) = euler_derivative(&body, &s.to_vector(), &controls, [0.0; 3]);
         SVector::<f64, 7>::from([dx[0], dx[1], dx[2], dx[3], dx[4], dx[5], dx[11]])
     };
-    let x0 = SVector::<f64, 7>::from([
-        level.alpha,
-        0.0,
-        level.theta,
-        level.elevator,
-        0.0,
-        0.0,
-        level.throttle.unwrap_or(level.thrust),
-    ]);
+    let x0 = match start {
+        Some(t) => SVector::<f64, 7>::from([
+            t.alpha,
+            t.beta,
+            t.theta,
+            t.controls[0],
+            t.controls[1],
+            t.controls[2],
+            t.throttle.unwrap_or(t.thrust),
+        ]),
+        None => SVector::<f64, 7>::from([
+            level.alpha,
+            0.0,
+            level.theta,
+            level.elevator,
+            0.0,
+            0.0,
+            level.throttle.unwrap_or(level.thrust),
+        ]),
+    };
     let options = NewtonOptions {
         tolerance: 1e-11,
         max_iterations: 50,
@@ -582,8 +673,8 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
     )
     .map_err(|f| match f {
         NewtonFailure::NotConverged { residual, .. } => Error::Physics(format!(
-            "no steady turn found at {speed} m/s, bank {:.1}° (residual {residual:.3e})",
-            bank.to_degrees()
+            "no steady turn found at {speed} m/s, turn rate {:.2}°/s (residual {residual:.3e})",
+            omega.to_degrees()
         )),
         NewtonFailure::Singular => Error::Physics(
             "no steady turn: the turn equations are singular (no roll or yaw control power?)"
@@ -607,7 +698,7 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
             let engine = body.steady_engine(x[6]);
             let n = body.engine_state_count();
             let h = altitude;
-            let out = body.propulsion(&controls, &engine[..n], h, mach(speed, h));
+            let out = body.propulsion(&controls, &engine[..n], h, mach(&body, speed, h));
             (out.thrust, Some(x[6]))
         }
     };
@@ -615,7 +706,7 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
     Ok(TurnTrim {
         speed,
         altitude,
-        bank,
+        bank: bank_of(x[0], x[1]),
         turn_rate: omega,
         alpha: x[0],
         beta: x[1],

@@ -19,33 +19,10 @@ mod f16_support;
 
 use dynstab::aero::f16::{self, F16Engine, tables};
 use f16_support::{
-    Inertia, Printed, Setting, adc, assert_printed, assert_rounds_to, book_f, level_trim, turn_trim,
+    CHECK_U, CHECK_X, CHECK_XCG, CHECK_XD, Inertia, LEVEL_502_FT_S, Printed, STATE_NAMES, SWEEP,
+    Setting, TURN_TABLE_3_6_3, adc, assert_printed, assert_rounds_to, book_f, level_trim,
+    turn_trim,
 };
-
-/// Table 3.5-2: the check case.
-const CHECK_X: [f64; 13] = [
-    500.0, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0, 900.0, 10_000.0, 90.0,
-];
-const CHECK_U: [f64; 4] = [0.9, 20.0, -15.0, -20.0];
-const CHECK_XCG: f64 = 0.4;
-const CHECK_XD: [Printed; 13] = [
-    Printed(-75.23724, 1e-5),
-    Printed(-0.8813491, 1e-7),
-    Printed(-0.4759990, 1e-7),
-    Printed(2.505734, 1e-6),
-    Printed(0.3250820, 1e-7),
-    Printed(2.145926, 1e-6),
-    Printed(12.62679, 1e-5),
-    Printed(0.9649671, 1e-7),
-    Printed(0.5809759, 1e-7),
-    Printed(342.4439, 1e-4),
-    Printed(-266.7707, 1e-4),
-    Printed(248.1241, 1e-4),
-    Printed(-58.68999, 1e-5),
-];
-const STATE_NAMES: [&str; 13] = [
-    "VT", "alpha", "beta", "phi", "theta", "psi", "P", "Q", "R", "north", "east", "h", "POW",
-];
 
 #[test]
 fn check_case_all_13_state_derivatives_to_the_printed_digits() {
@@ -87,106 +64,6 @@ fn exact_inertias_change_only_the_rate_derivatives_and_by_the_rounding() {
     assert!((exact[6] - 12.624_27).abs() < 1e-5, "{}", exact[6]);
 }
 
-/// Table 3.6-2: VT ft/s, then throttle, α°, elevator° with the unit of each last digit.
-const SWEEP: [(f64, Printed, Printed, Printed); 16] = [
-    (
-        130.0,
-        Printed(0.816, 1e-3),
-        Printed(45.6, 0.1),
-        Printed(20.1, 0.1),
-    ),
-    (
-        140.0,
-        Printed(0.736, 1e-3),
-        Printed(40.3, 0.1),
-        Printed(-1.36, 0.01),
-    ),
-    (
-        150.0,
-        Printed(0.619, 1e-3),
-        Printed(34.6, 0.1),
-        Printed(0.173, 1e-3),
-    ),
-    (
-        170.0,
-        Printed(0.464, 1e-3),
-        Printed(27.2, 0.1),
-        Printed(0.621, 1e-3),
-    ),
-    (
-        200.0,
-        Printed(0.287, 1e-3),
-        Printed(19.7, 0.1),
-        Printed(0.723, 1e-3),
-    ),
-    (
-        260.0,
-        Printed(0.148, 1e-3),
-        Printed(11.6, 0.1),
-        Printed(-0.090, 1e-3),
-    ),
-    (
-        300.0,
-        Printed(0.122, 1e-3),
-        Printed(8.49, 0.01),
-        Printed(-0.591, 1e-3),
-    ),
-    (
-        350.0,
-        Printed(0.107, 1e-3),
-        Printed(5.87, 0.01),
-        Printed(-0.539, 1e-3),
-    ),
-    (
-        400.0,
-        Printed(0.108, 1e-3),
-        Printed(4.16, 0.01),
-        Printed(-0.591, 1e-3),
-    ),
-    (
-        440.0,
-        Printed(0.113, 1e-3),
-        Printed(3.19, 0.01),
-        Printed(-0.671, 1e-3),
-    ),
-    (
-        500.0,
-        Printed(0.137, 1e-3),
-        Printed(2.14, 0.01),
-        Printed(-0.756, 1e-3),
-    ),
-    (
-        540.0,
-        Printed(0.160, 1e-3),
-        Printed(1.63, 0.01),
-        Printed(-0.798, 1e-3),
-    ),
-    (
-        600.0,
-        Printed(0.200, 1e-3),
-        Printed(1.04, 0.01),
-        Printed(-0.846, 1e-3),
-    ),
-    (
-        640.0,
-        Printed(0.230, 1e-3),
-        Printed(0.742, 1e-3),
-        Printed(-0.871, 1e-3),
-    ),
-    (
-        700.0,
-        Printed(0.282, 1e-3),
-        Printed(0.382, 1e-3),
-        Printed(-0.900, 1e-3),
-    ),
-    (
-        800.0,
-        Printed(0.378, 1e-3),
-        Printed(-0.045, 1e-3),
-        Printed(-0.943, 1e-3),
-    ),
-];
-
 #[test]
 fn straight_and_level_sweep_table_3_6_2() {
     for (vt, throttle, alpha_deg, elevator_deg) in SWEEP {
@@ -201,27 +78,7 @@ fn straight_and_level_sweep_table_3_6_2() {
 fn level_trims_at_502_ft_s_table_3_6_3() {
     // xcg, α = θ (rad), throttle, elevator (°); β, δa, δr are zero (printed: |x| < 5e-6,
     // the residue of the book's simplex trim).
-    let cases = [
-        (
-            0.35,
-            Printed(0.03691, 1e-5),
-            Printed(0.1385, 1e-4),
-            Printed(-0.7588, 1e-4),
-        ),
-        (
-            0.30,
-            Printed(0.03936, 1e-5),
-            Printed(0.1485, 1e-4),
-            Printed(-1.931, 1e-3),
-        ),
-        (
-            0.38,
-            Printed(0.03544, 1e-5),
-            Printed(0.1325, 1e-4),
-            Printed(-0.05590, 1e-5),
-        ),
-    ];
-    for (xcg, alpha, throttle, elevator) in cases {
+    for (xcg, alpha, throttle, elevator) in LEVEL_502_FT_S {
         let [t, el, a] = level_trim(502.0, xcg, Setting::book());
         assert_rounds_to(&format!("xcg {xcg} alpha"), a, alpha);
         assert_rounds_to(&format!("xcg {xcg} throttle"), t, throttle);
@@ -233,20 +90,21 @@ fn level_trims_at_502_ft_s_table_3_6_3() {
 fn coordinated_turn_table_3_6_3() {
     // Table 3.6-3, fourth column: 502 ft/s, sea level, ψ̇ = 0.3 rad/s, xcg = 0.3.
     let (x, u) = turn_trim(502.0, 0.30, 0.3, Setting::book());
-    let expected = [
-        ("alpha", x[1], Printed(0.2485, 1e-4)),
-        ("beta", x[2], Printed(4.8e-4, 1e-5)),
-        ("phi", x[3], Printed(1.367, 1e-3)),
-        ("theta", x[4], Printed(0.05185, 1e-5)),
-        ("P", x[6], Printed(-0.01555, 1e-5)),
-        ("Q", x[7], Printed(0.2934, 1e-4)),
-        ("R", x[8], Printed(0.06071, 1e-5)),
-        ("throttle", u[0], Printed(0.8499, 1e-4)),
-        ("elevator", u[1], Printed(-6.256, 1e-3)),
-        ("rudder", u[3], Printed(-0.4218, 1e-4)),
-    ];
-    for (name, value, printed) in expected {
-        assert_rounds_to(name, value, printed);
+    let value = |name: &str| match name {
+        "alpha" => x[1],
+        "beta" => x[2],
+        "phi" => x[3],
+        "theta" => x[4],
+        "P" => x[6],
+        "Q" => x[7],
+        "R" => x[8],
+        "throttle" => u[0],
+        "elevator" => u[1],
+        "rudder" => u[3],
+        _ => f64::NAN,
+    };
+    for (name, printed) in TURN_TABLE_3_6_3 {
+        assert_rounds_to(name, value(name), printed);
     }
     // The aileron is printed 0.09891; the converged trim is 0.098887. The book's simplex
     // stops short of convergence in the lateral controls by ~1e-5° (Example 3.6-2 below shows

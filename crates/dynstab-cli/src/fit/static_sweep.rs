@@ -65,13 +65,7 @@ pub fn run(a: StaticArgs) -> anyhow::Result<()> {
         SweepAngleArg::Beta => SweepAngle::Beta,
         SweepAngleArg::Psi => SweepAngle::Psi,
     };
-    let fit = static_sweep::fit_static(
-        &table,
-        angle,
-        a.angles.into(),
-        a.tolerance,
-        dynamic,
-    )?;
+    let fit = static_sweep::fit_static(&table, angle, a.angles.into(), a.tolerance, dynamic)?;
     if a.json {
         return print_json(&fit);
     }

@@ -4,11 +4,13 @@
 use std::sync::Arc;
 
 use crate::aero::Aerodynamics;
+use crate::aero::f16::atmosphere::BookAtmosphere;
 use crate::aero::f16::{self, F16Aero, F16Engine};
 use crate::aircraft::{
     Aircraft, AircraftClass, ControlLimits, FlightCondition, FlightPhase, FlyingQualitiesSpec,
     InitialState, MassProperties, Propulsion, Reference,
 };
+use crate::atmosphere::AtmosphereModel;
 use crate::error::Result;
 
 /// (name, one-line description, TOML text).
@@ -42,7 +44,8 @@ const MODELS: [(&str, &str, Constructor); 1] = [(
 
 /// The Stevens & Lewis F-16 (`docs/f16.md`): tables about 0.35 c̄ with the CG there, 502 ft/s
 /// (153.01 m/s) at sea level, deflection limits of the book's data (δe ±25°, δa ±21.5°,
-/// δr ±30°), MIL-F-8785C class IV, category A.
+/// δr ±30°), MIL-F-8785C class IV, category A; the book program's gravity (32.17 ft/s²) and
+/// atmosphere (its ADC fit), with which its printed tables were computed.
 fn f16_aircraft() -> Result<Aircraft> {
     let degrees = |lo: f64, hi: f64| Some((lo.to_radians(), hi.to_radians()));
     let aircraft = Aircraft {
@@ -78,6 +81,8 @@ fn f16_aircraft() -> Result<Aircraft> {
             class: Some(AircraftClass::IV),
             category: Some(FlightPhase::A),
         },
+        gravity: f16::GRAVITY,
+        atmosphere: AtmosphereModel::Custom(Arc::new(BookAtmosphere)),
     };
     aircraft.validate()?;
     Ok(aircraft)

@@ -43,6 +43,8 @@ pub fn aircraft_from_lattice(
         aero: analysis.linear_derivatives().into(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
+        gravity: crate::atmosphere::G0,
+        atmosphere: crate::atmosphere::AtmosphereModel::Isa,
     };
     aircraft.validate()?;
     Ok(aircraft)
@@ -124,7 +126,10 @@ mod tests {
         assert_eq!(inches.reference.chord, a.reference.chord * 0.0254);
         assert_eq!(inches.aero, metres.aero);
         // The lattice's CL_alpha is the aircraft's (body axes at alpha = 2 deg).
-        assert_eq!(metres.aero.linear().unwrap().CL_alpha, a.body_axes.get("CL_alpha").unwrap());
+        assert_eq!(
+            metres.aero.linear().unwrap().CL_alpha,
+            a.body_axes.get("CL_alpha").unwrap()
+        );
     }
 
     #[test]

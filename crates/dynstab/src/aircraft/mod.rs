@@ -231,6 +231,13 @@ pub struct Aircraft {
     pub limits: ControlLimits,
     /// Flying-qualities class and category.
     pub flying_qualities: FlyingQualitiesSpec,
+    /// Gravitational acceleration g used by the equations of motion, trim and linearization,
+    /// m/s² (standard gravity [`atmosphere::G0`] unless the aircraft's data were computed with
+    /// another, like the F-16 of Stevens & Lewis with 32.17 ft/s²).
+    pub gravity: f64,
+    /// Atmosphere for density and speed of sound (ISA unless the aircraft says otherwise); the
+    /// flight condition's constant density, if given, overrides its density.
+    pub atmosphere: atmosphere::AtmosphereModel,
 }
 
 impl Aircraft {
@@ -267,7 +274,8 @@ impl Aircraft {
         }
         let c = &self.condition;
         require_positive("condition.speed (airspeed)", c.speed)?;
-        atmosphere::isa(c.altitude)?;
+        require_positive("gravity", self.gravity)?;
+        self.atmosphere.air_state(c.altitude)?;
         if let Some(rho) = c.density {
             require_positive("condition.density", rho)?;
         }
@@ -288,7 +296,7 @@ impl Aircraft {
             }
         }
         if let Some(h) = i.altitude {
-            atmosphere::isa(h)?;
+            self.atmosphere.air_state(h)?;
         }
         if let Some(theta) = i.theta
             && theta.abs() >= std::f64::consts::FRAC_PI_2
@@ -339,17 +347,22 @@ impl Aircraft {
     }
 
     /// Air density at geometric altitude `h`: the constant override if the file gives one,
-    /// else ISA.
+    /// else the aircraft's atmosphere model.
     pub fn density_at(&self, h: f64) -> f64 {
         match self.condition.density {
             Some(rho) => rho,
-            None => atmosphere::isa_unchecked(h).density,
+            None => self.atmosphere.density_unchecked(h),
         }
     }
 
-    /// Weight m·g0, N.
+    /// Speed of sound at geometric altitude `h` in the aircraft's atmosphere model, m/s.
+    pub fn speed_of_sound_at(&self, h: f64) -> f64 {
+        self.atmosphere.speed_of_sound_unchecked(h)
+    }
+
+    /// Weight m·g with the aircraft's gravity, N.
     pub fn weight(&self) -> f64 {
-        self.mass.mass * atmosphere::G0
+        self.mass.mass * self.gravity
     }
 
     /// CG position, fraction of c aft of the reference chord's leading edge (the file's

@@ -1,10 +1,9 @@
 //! State derivatives for the two attitude representations: Euler angles (3-2-1) and the
 //! attitude quaternion. Both share the rigid-body force and moment equations.
 
-use super::rigid_body::{AirData, RigidBody, gravity_from_euler};
+use super::rigid_body::{AirData, RigidBody};
 use super::state::{EulerVector, QuaternionVector};
 use crate::aero::{AeroModel, Controls};
-use crate::atmosphere::G0;
 
 /// Wind velocity in NED axes, m/s.
 pub type WindNed = [f64; 3];
@@ -137,7 +136,7 @@ pub fn euler_derivative_with_engine<M: AeroModel>(
     let velocity = [x[0], x[1], x[2]];
     let rates = [x[3], x[4], x[5]];
     let air_velocity = air_relative(&c, velocity, wind);
-    let gravity = gravity_from_euler(sf, cf, st, ct);
+    let gravity = body.gravity_from_euler(sf, cf, st, ct);
     let (acc, air) = body.body_accelerations(
         velocity,
         air_velocity,
@@ -202,7 +201,8 @@ pub fn quaternion_derivative_with_engine<M: AeroModel>(
     let velocity = [x[0], x[1], x[2]];
     let rates = [x[3], x[4], x[5]];
     let air_velocity = air_relative(&c, velocity, wind);
-    let gravity = [G0 * c[0][2], G0 * c[1][2], G0 * c[2][2]];
+    let g = body.gravity;
+    let gravity = [g * c[0][2], g * c[1][2], g * c[2][2]];
     let (acc, air) = body.body_accelerations(
         velocity,
         air_velocity,

@@ -51,6 +51,10 @@ pub struct RigidBody<M: AeroModel> {
     pub reference_speed: f64,
     /// Constant density override, kg/m³.
     pub density: Option<f64>,
+    /// The atmosphere for density (without the override) and speed of sound.
+    pub atmosphere: atmosphere::AtmosphereModel,
+    /// Gravitational acceleration, m/s².
+    pub gravity: f64,
     /// Thrust with zero throttle input, N (simple propulsion; added to an engine's thrust).
     pub base_thrust: f64,
     /// The engine model, if the aircraft has one: thrust from `Controls::throttle` and the
@@ -101,6 +105,8 @@ impl<M: AeroModel> RigidBody<M> {
             chord: aircraft.reference.chord,
             reference_speed: aircraft.condition.speed,
             density: aircraft.condition.density,
+            atmosphere: aircraft.atmosphere.clone(),
+            gravity: aircraft.gravity,
             base_thrust,
             engine: aircraft.propulsion.model().cloned(),
             moment_arm: aircraft.cg_to_reference(),
@@ -180,8 +186,31 @@ impl<M: AeroModel> RigidBody<M> {
     pub fn density(&self, h: f64) -> f64 {
         match self.density {
             Some(rho) => rho,
-            None => atmosphere::isa_unchecked(h).density,
+            None => self.atmosphere.density_unchecked(h),
         }
+    }
+
+    /// Speed of sound at geometric altitude `h`, m/s.
+    #[inline]
+    pub fn speed_of_sound(&self, h: f64) -> f64 {
+        self.atmosphere.speed_of_sound_unchecked(h)
+    }
+
+    /// Gravity in body axes from Euler angles: g·(−sinθ, sinφ cosθ, cosφ cosθ).
+    #[inline]
+    pub fn gravity_from_euler(
+        &self,
+        sin_phi: f64,
+        cos_phi: f64,
+        sin_theta: f64,
+        cos_theta: f64,
+    ) -> [f64; 3] {
+        let g = self.gravity;
+        [
+            -g * sin_theta,
+            g * sin_phi * cos_theta,
+            g * cos_phi * cos_theta,
+        ]
     }
 
     /// Air data from the air-relative body velocity.
@@ -249,7 +278,7 @@ impl<M: AeroModel> RigidBody<M> {
             q_hat: q * self.chord / two_v,
             r_hat: r * self.span / two_v,
             u_hat: (air.airspeed - self.reference_speed) / self.reference_speed,
-            mach: air.airspeed / atmosphere::speed_of_sound_unchecked(altitude),
+            mach: air.airspeed / self.speed_of_sound(altitude),
             controls: *controls,
         };
         let eval = self.coefficients_about_cg(&input);
@@ -311,15 +340,4 @@ impl<M: AeroModel> RigidBody<M> {
         }
         (acc, air)
     }
-}
-
-/// Gravity in body axes from Euler angles: g·(−sinθ, sinφ cosθ, cosφ cosθ).
-#[inline]
-pub fn gravity_from_euler(sin_phi: f64, cos_phi: f64, sin_theta: f64, cos_theta: f64) -> [f64; 3] {
-    let g = atmosphere::G0;
-    [
-        -g * sin_theta,
-        g * sin_phi * cos_theta,
-        g * cos_phi * cos_theta,
-    ]
 }

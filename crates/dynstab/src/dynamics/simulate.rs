@@ -428,7 +428,7 @@ fn run<const N: usize, M: AeroModel>(
         let mut engine = [0.0; MAX_ENGINE_STATES];
         engine[..engine_slice.len()].copy_from_slice(engine_slice);
         let thrust = if body.engine.is_some() {
-            let mach = air.airspeed / crate::atmosphere::speed_of_sound_unchecked(state.altitude);
+            let mach = air.airspeed / body.speed_of_sound(state.altitude);
             body.propulsion(&controls, engine_slice, state.altitude, mach)
                 .thrust
         } else {
@@ -475,12 +475,9 @@ fn run<const N: usize, M: AeroModel>(
         t = target;
         let s = sample(t, &x);
         check_divergence(&s, body.reference_speed, opts.attitude)?;
-        if body.density.is_none()
-            && !(crate::atmosphere::MIN_ALTITUDE..=crate::atmosphere::MAX_ALTITUDE)
-                .contains(&s.state.altitude)
-        {
+        if body.density.is_none() && body.atmosphere.air_state(s.state.altitude).is_err() {
             return Err(Error::Physics(format!(
-                "altitude {:.1} m at t = {t:.3} s is outside the standard atmosphere",
+                "altitude {:.1} m at t = {t:.3} s is outside the aircraft's atmosphere model",
                 s.state.altitude
             )));
         }

@@ -181,6 +181,8 @@ pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
             rudder: to_rad(raw.limits.rudder_deg),
         },
         flying_qualities: raw.flying_qualities,
+        gravity: crate::atmosphere::G0,
+        atmosphere: crate::atmosphere::AtmosphereModel::Isa,
     };
     aircraft.validate().map_err(|e| match e {
         // Physical problems are reported with the file they came from.

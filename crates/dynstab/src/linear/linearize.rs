@@ -267,6 +267,7 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
     let (s, b, c) = (ac.reference.area, ac.reference.span, ac.reference.chord);
     let v0 = t.speed;
     let rho = t.density;
+    let g = ac.gravity;
     let qbar = 0.5 * rho * v0 * v0;
     let qs = qbar * s;
     let (sa, ca) = t.alpha.sin_cos();
@@ -335,11 +336,11 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
             xu,
             xw,
             xq - w0,
-            -G0 * ct,
+            -g * ct,
             zu,
             zw,
             zq + u0,
-            -G0 * st,
+            -g * st,
             mu,
             mw,
             mq,
@@ -424,7 +425,7 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
             yv,
             yp + w0,
             yr - u0,
-            G0 * ct,
+            g * ct,
             0.0,
             lp[0],
             lp[1],
@@ -724,7 +725,7 @@ pub fn jacobian_6dof<M: AeroModel>(
     }
     let (sa, ca) = t.alpha.sin_cos();
     let qs = 0.5 * t.density * v0 * v0 * ac.reference.area;
-    let mach = v0 / crate::atmosphere::speed_of_sound_unchecked(t.altitude);
+    let mach = v0 / body.speed_of_sound(t.altitude);
     Ok(SixDofJacobian {
         a,
         b,

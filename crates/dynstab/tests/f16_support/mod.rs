@@ -372,3 +372,166 @@ pub fn turn_trim(vt: f64, xcg: f64, psidot: f64, setting: Setting) -> ([f64; 13]
     );
     assemble(&z)
 }
+
+/// Table 3.5-2: the check case.
+pub const CHECK_X: [f64; 13] = [
+    500.0, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0, 900.0, 10_000.0, 90.0,
+];
+pub const CHECK_U: [f64; 4] = [0.9, 20.0, -15.0, -20.0];
+pub const CHECK_XCG: f64 = 0.4;
+pub const CHECK_XD: [Printed; 13] = [
+    Printed(-75.23724, 1e-5),
+    Printed(-0.8813491, 1e-7),
+    Printed(-0.4759990, 1e-7),
+    Printed(2.505734, 1e-6),
+    Printed(0.3250820, 1e-7),
+    Printed(2.145926, 1e-6),
+    Printed(12.62679, 1e-5),
+    Printed(0.9649671, 1e-7),
+    Printed(0.5809759, 1e-7),
+    Printed(342.4439, 1e-4),
+    Printed(-266.7707, 1e-4),
+    Printed(248.1241, 1e-4),
+    Printed(-58.68999, 1e-5),
+];
+pub const STATE_NAMES: [&str; 13] = [
+    "VT", "alpha", "beta", "phi", "theta", "psi", "P", "Q", "R", "north", "east", "h", "POW",
+];
+
+/// Table 3.6-2: VT ft/s, then throttle, α°, elevator° with the unit of each last digit.
+pub const SWEEP: [(f64, Printed, Printed, Printed); 16] = [
+    (
+        130.0,
+        Printed(0.816, 1e-3),
+        Printed(45.6, 0.1),
+        Printed(20.1, 0.1),
+    ),
+    (
+        140.0,
+        Printed(0.736, 1e-3),
+        Printed(40.3, 0.1),
+        Printed(-1.36, 0.01),
+    ),
+    (
+        150.0,
+        Printed(0.619, 1e-3),
+        Printed(34.6, 0.1),
+        Printed(0.173, 1e-3),
+    ),
+    (
+        170.0,
+        Printed(0.464, 1e-3),
+        Printed(27.2, 0.1),
+        Printed(0.621, 1e-3),
+    ),
+    (
+        200.0,
+        Printed(0.287, 1e-3),
+        Printed(19.7, 0.1),
+        Printed(0.723, 1e-3),
+    ),
+    (
+        260.0,
+        Printed(0.148, 1e-3),
+        Printed(11.6, 0.1),
+        Printed(-0.090, 1e-3),
+    ),
+    (
+        300.0,
+        Printed(0.122, 1e-3),
+        Printed(8.49, 0.01),
+        Printed(-0.591, 1e-3),
+    ),
+    (
+        350.0,
+        Printed(0.107, 1e-3),
+        Printed(5.87, 0.01),
+        Printed(-0.539, 1e-3),
+    ),
+    (
+        400.0,
+        Printed(0.108, 1e-3),
+        Printed(4.16, 0.01),
+        Printed(-0.591, 1e-3),
+    ),
+    (
+        440.0,
+        Printed(0.113, 1e-3),
+        Printed(3.19, 0.01),
+        Printed(-0.671, 1e-3),
+    ),
+    (
+        500.0,
+        Printed(0.137, 1e-3),
+        Printed(2.14, 0.01),
+        Printed(-0.756, 1e-3),
+    ),
+    (
+        540.0,
+        Printed(0.160, 1e-3),
+        Printed(1.63, 0.01),
+        Printed(-0.798, 1e-3),
+    ),
+    (
+        600.0,
+        Printed(0.200, 1e-3),
+        Printed(1.04, 0.01),
+        Printed(-0.846, 1e-3),
+    ),
+    (
+        640.0,
+        Printed(0.230, 1e-3),
+        Printed(0.742, 1e-3),
+        Printed(-0.871, 1e-3),
+    ),
+    (
+        700.0,
+        Printed(0.282, 1e-3),
+        Printed(0.382, 1e-3),
+        Printed(-0.900, 1e-3),
+    ),
+    (
+        800.0,
+        Printed(0.378, 1e-3),
+        Printed(-0.045, 1e-3),
+        Printed(-0.943, 1e-3),
+    ),
+];
+
+/// Table 3.6-3, 502 ft/s at sea level: xcg, α = θ (rad), throttle, elevator (°).
+pub const LEVEL_502_FT_S: [(f64, Printed, Printed, Printed); 3] = [
+    (
+        0.35,
+        Printed(0.03691, 1e-5),
+        Printed(0.1385, 1e-4),
+        Printed(-0.7588, 1e-4),
+    ),
+    (
+        0.30,
+        Printed(0.03936, 1e-5),
+        Printed(0.1485, 1e-4),
+        Printed(-1.931, 1e-3),
+    ),
+    (
+        0.38,
+        Printed(0.03544, 1e-5),
+        Printed(0.1325, 1e-4),
+        Printed(-0.05590, 1e-5),
+    ),
+];
+
+/// Table 3.6-3, coordinated-turn column (502 ft/s, sea level, ψ̇ = 0.3 rad/s, xcg = 0.3):
+/// name, printed value (rad, rad/s, throttle fraction, degrees for the controls). The aileron
+/// (printed 0.09891°) is not here: the book's simplex stopped short of convergence in it.
+pub const TURN_TABLE_3_6_3: [(&str, Printed); 10] = [
+    ("alpha", Printed(0.2485, 1e-4)),
+    ("beta", Printed(4.8e-4, 1e-5)),
+    ("phi", Printed(1.367, 1e-3)),
+    ("theta", Printed(0.05185, 1e-5)),
+    ("P", Printed(-0.01555, 1e-5)),
+    ("Q", Printed(0.2934, 1e-4)),
+    ("R", Printed(0.06071, 1e-5)),
+    ("throttle", Printed(0.8499, 1e-4)),
+    ("elevator", Printed(-6.256, 1e-3)),
+    ("rudder", Printed(-0.4218, 1e-4)),
+];

@@ -9,7 +9,7 @@
 //! digits. The formula is defined while tfac > 0, i.e. below 142 248 ft (43 357 m).
 
 use super::units::{FOOT, POUND_PER_FOOT2, RANKINE, SLUG_PER_FOOT3};
-use crate::atmosphere::AirState;
+use crate::atmosphere::{AirState, Atmosphere};
 use crate::error::{Error, Result};
 
 /// Sea-level density of ADC, slug/ft³.
@@ -52,6 +52,20 @@ pub fn air_state_unchecked(altitude_m: f64) -> AirState {
         pressure: 1715.0 * density_slug_ft3 * temperature_rankine * POUND_PER_FOOT2,
         density: density_slug_ft3 * SLUG_PER_FOOT3,
         speed_of_sound: (1.4 * 1716.3 * temperature_rankine).sqrt() * FOOT,
+    }
+}
+
+/// ADC as an [`Atmosphere`] for the aircraft (`AtmosphereModel::Custom`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BookAtmosphere;
+
+impl Atmosphere for BookAtmosphere {
+    fn air_state(&self, h: f64) -> Result<AirState> {
+        air_state(h)
+    }
+
+    fn air_state_unchecked(&self, h: f64) -> AirState {
+        air_state_unchecked(h)
     }
 }
 

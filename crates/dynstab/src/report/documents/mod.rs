@@ -37,4 +37,6 @@ pub use dutch_roll::{
 pub use modes::{ModesOptions, ModesReport, modes_report};
 pub use simulation::{SimulationSummary, simulation_summary};
 pub use sweep::{SweepOutcome, SweepReport, sweep_report};
-pub use trim::{TrimReport, TurnTrimReport, trim_report, turn_trim_report};
+pub use trim::{
+    TrimReport, TurnTrimReport, coordinated_turn_trim_report, trim_report, turn_trim_report,
+};

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use crate::aircraft::Aircraft;
 use crate::error::Result;
-use crate::trim::{TrimTarget, TurnTrim, trim, trim_turn};
+use crate::trim::{TrimTarget, TurnTrim, trim, trim_coordinated_turn, trim_turn};
 
 /// Steady straight flight (level or climbing) at the aircraft's reference condition.
 #[allow(non_snake_case)]
@@ -30,6 +30,10 @@ pub struct TrimReport {
     pub elevator_rad: f64,
     /// Thrust, N.
     pub thrust_N: f64,
+    /// Throttle (fraction of the engine model's range) when the aircraft has an engine model;
+    /// absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub throttle: Option<f64>,
     /// Lift coefficient at trim.
     pub CL: f64,
     /// Drag coefficient at trim.
@@ -64,6 +68,7 @@ pub fn trim_report(aircraft: &Aircraft, flight_path_angle_rad: f64) -> Result<Tr
         theta_rad: t.theta,
         elevator_rad: t.elevator,
         thrust_N: t.thrust,
+        throttle: t.throttle,
         CL: t.lift_coefficient,
         CD: t.drag_coefficient,
         residuals: t.residuals,
@@ -102,6 +107,21 @@ pub fn turn_trim_report(aircraft: &Aircraft, bank_rad: f64) -> Result<TurnTrimRe
         aircraft: aircraft.name.clone(),
         units: "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad",
         turn: trim_turn(aircraft, c.speed, c.altitude, bank_rad)?,
+    })
+}
+
+/// Trims `aircraft` in a steady level coordinated turn at turn rate `turn_rate_rad_s` (ψ̇,
+/// positive right) at its reference speed and altitude, with the bank from Stevens & Lewis's
+/// turn coordination constraint ([`trim_coordinated_turn`]).
+pub fn coordinated_turn_trim_report(
+    aircraft: &Aircraft,
+    turn_rate_rad_s: f64,
+) -> Result<TurnTrimReport> {
+    let c = &aircraft.condition;
+    Ok(TurnTrimReport {
+        aircraft: aircraft.name.clone(),
+        units: "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad",
+        turn: trim_coordinated_turn(aircraft, c.speed, c.altitude, turn_rate_rad_s)?,
     })
 }
 
