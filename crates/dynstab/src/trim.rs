@@ -403,6 +403,35 @@ mod tests {
     use super::*;
 
     #[test]
+    fn coordinated_bank_reduces_to_the_textbook_forms() {
+        // α = β = 0: tan φ = ψ̇V/g; β = 0: tan φ = G / cos α (Stevens & Lewis eq. 3.6-5).
+        assert!((coordinated_bank(0.5, 0.0, 0.0) - 0.5f64.atan()).abs() < 1e-15);
+        let expected = (0.5 / 0.2f64.cos()).atan();
+        assert!((coordinated_bank(0.5, 0.2, 0.0) - expected).abs() < 1e-15);
+        // Sideslip towards the turn (β > 0 turning right at α > 0) steepens the bank.
+        assert!(coordinated_bank(0.5, 0.2, 0.01) > expected);
+    }
+
+    #[test]
+    fn coordinated_turn_by_rate_is_a_steady_state_with_the_constrained_bank() {
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let (v, h) = (ac.condition.speed, ac.condition.altitude);
+        let rate = 0.15;
+        let t = trim_coordinated_turn(&ac, v, h, rate).unwrap();
+        assert!(
+            t.residuals.iter().all(|r| r.abs() < 1e-8),
+            "{:?}",
+            t.residuals
+        );
+        assert_eq!(t.turn_rate, rate);
+        let g_parameter = rate * v / ac.gravity;
+        assert!((t.bank - coordinated_bank(g_parameter, t.alpha, t.beta)).abs() < 1e-15);
+        // Too tight a turn (more than 80° of bank) is refused.
+        let e = trim_coordinated_turn(&ac, v, h, 2.0).unwrap_err();
+        assert!(matches!(e, Error::InvalidInput(_)), "{e}");
+    }
+
+    #[test]
     fn seed2_fighter_trims_with_tiny_residuals_and_lift_equals_weight() {
         let ac = Aircraft::load_named_or_file("seed2-fighter").unwrap();
         let t = trim(&ac, &TrimTarget::level(&ac)).unwrap();
