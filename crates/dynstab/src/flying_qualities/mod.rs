@@ -191,10 +191,7 @@ pub fn short_period_frequency_limits(
 
 /// 3.2.1.2: phugoid damping ratio (Levels 1, 2).
 pub fn phugoid_damping_limits() -> Vec<LevelLimit> {
-    vec![
-        lim(Level::One, Some(0.04), None),
-        lim(Level::Two, Some(0.0), None),
-    ]
+    vec![lim(Level::One, Some(0.04), None), lim(Level::Two, Some(0.0), None)]
 }
 
 /// 3.2.1.2: Level 3 of an unstable phugoid: time to double ≥ 55 s.
@@ -575,14 +572,8 @@ mod tests {
         assert_eq!(level_of(below(0.04), &p), Level::Two);
         assert_eq!(level_of(0.0, &p), Level::Two);
         assert_eq!(level_of(-1e-300, &p), BEYOND_LEVEL_3);
-        assert_eq!(
-            level_of(55.0, &phugoid_time_to_double_limits()),
-            Level::Three
-        );
-        assert_eq!(
-            level_of(below(55.0), &phugoid_time_to_double_limits()),
-            Level::BeyondThree
-        );
+        assert_eq!(level_of(55.0, &phugoid_time_to_double_limits()), Level::Three);
+        assert_eq!(level_of(below(55.0), &phugoid_time_to_double_limits()), Level::BeyondThree);
 
         // Dutch roll, Class I Cat A Level 1: ζ ≥ 0.19, ζωn ≥ 0.35, ωn ≥ 1.0 (no φ/β bump).
         let dr = |wn: f64, z: f64| dutch_roll_qualities(wn, z, None, I, A).level;
@@ -595,14 +586,8 @@ mod tests {
         assert_eq!(dr(0.4, 0.0), Level::Three);
         assert_eq!(dr(below(0.4), 0.5), BEYOND_LEVEL_3);
         // Class II-L/III Cat C: ζωn ≥ 0.10, ωn ≥ 0.4.
-        assert_eq!(
-            dutch_roll_qualities(0.5, 0.2, None, III, C).level,
-            Level::One
-        );
-        assert_eq!(
-            dutch_roll_qualities(0.5, below(0.2), None, III, C).level,
-            Level::Two
-        );
+        assert_eq!(dutch_roll_qualities(0.5, 0.2, None, III, C).level, Level::One);
+        assert_eq!(dutch_roll_qualities(0.5, below(0.2), None, III, C).level, Level::Two);
         // Footnote: ωn²|φ/β| = 40 raises the Level-1 ζωn minimum by 0.014·20 = 0.28.
         let q = dutch_roll_qualities(2.0, 0.3, Some(10.0), I, A);
         assert!((q.criteria[1].limits[0].min.unwrap() - 0.63).abs() < 1e-12);
