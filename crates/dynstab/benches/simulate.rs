@@ -13,6 +13,12 @@ use dynstab::dynamics::{
 };
 use dynstab::numerics::ode::rk4_step;
 
+/// The built-in's linear derivative model as its concrete type, as `Scenario::run` flies it.
+fn linear_model(ac: &Aircraft) -> dynstab::aero::LinearDerivatives {
+    // The benchmark aircraft is a built-in with a linear derivative model.
+    ac.aero.linear().expect("linear built-in").clone()
+}
+
 fn main() {
     divan::main();
 }
@@ -22,7 +28,7 @@ const STEPS: usize = 100_000;
 #[divan::bench]
 fn rk4_steps(bencher: divan::Bencher) {
     let ac = Aircraft::load_named_or_file("seed2-fighter").unwrap();
-    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
+    let body = RigidBody::new(&ac, linear_model(&ac), 2000.0);
     let controls = dynstab::aero::Controls {
         elevator: 0.01,
         aileron: 0.02,
@@ -49,7 +55,7 @@ fn rk4_steps(bencher: divan::Bencher) {
 #[divan::bench]
 fn simulate_run(bencher: divan::Bencher) {
     let ac = Aircraft::load_named_or_file("seed2-fighter").unwrap();
-    let body = RigidBody::new(&ac, ac.aero.clone(), 2000.0);
+    let body = RigidBody::new(&ac, linear_model(&ac), 2000.0);
     let schedule = ControlSchedule {
         signals: vec![
             InputSignal::parse_short("aileron:3211:2:1").unwrap(),

@@ -43,6 +43,8 @@ pub fn aircraft_from_lattice(
         aero: analysis.linear_derivatives().into(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
+        gravity: crate::atmosphere::G0,
+        atmosphere: crate::atmosphere::AtmosphereModel::Isa,
     };
     aircraft.validate()?;
     Ok(aircraft)
