@@ -238,6 +238,7 @@ impl LinearDerivatives {
 }
 
 impl AeroModel for LinearDerivatives {
+    #[inline]
     fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
         let c = &input.controls;
         let lift = self.lift(input);

@@ -118,7 +118,9 @@ pub fn euler_derivative<M: AeroModel>(
 
 /// Derivative of the Euler-angle state with explicit engine states `engine`; their time
 /// derivatives are written to `engine_rates` (pass an empty slice to skip them).
-#[inline]
+// Always inlined: it is the integrator's inner loop, and without it the RK4 stage pays a call
+// and loses the constant-folding of the empty engine slice (measured 7 % in `bench simulate`).
+#[inline(always)]
 pub fn euler_derivative_with_engine<M: AeroModel>(
     body: &RigidBody<M>,
     x: &EulerVector,
