@@ -30,7 +30,7 @@ pub struct SweepArgs {
 const DEFAULT_SWEEP_DURATION_S: f64 = 30.0;
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
-    let spec = SweepSpec::parse(&args.param)?;
+    let spec = SweepSpec::parse(&args.param).map_err(|e| anyhow::anyhow!("--param: {e}"))?;
     let mut scenario = args.run.scenario()?;
     if args.run.duration.is_none() && args.run.scenario.is_none() {
         scenario.options.duration = DEFAULT_SWEEP_DURATION_S;

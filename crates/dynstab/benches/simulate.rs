@@ -16,7 +16,7 @@ use dynstab::numerics::ode::rk4_step;
 /// The built-in's linear derivative model as its concrete type, as `Scenario::run` flies it.
 fn linear_model(ac: &Aircraft) -> dynstab::aero::LinearDerivatives {
     // The benchmark aircraft is a built-in with a linear derivative model.
-    ac.aero.linear().expect("linear built-in").clone()
+    *ac.aero.linear().expect("linear built-in")
 }
 
 fn main() {

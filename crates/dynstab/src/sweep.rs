@@ -24,13 +24,13 @@ impl SweepSpec {
     pub fn parse(text: &str) -> Result<SweepSpec> {
         let (name, rest) = text.split_once('=').ok_or_else(|| {
             Error::InvalidInput(format!(
-                "--param '{text}': expected NAME=V1,V2,... or NAME=START:STOP:COUNT"
+                "sweep specification '{text}': expected NAME=V1,V2,... or NAME=START:STOP:COUNT"
             ))
         })?;
         let name = name.trim();
         if !DERIVATIVE_NAMES.contains(&name) && name != "oswald" && name != "aspect_ratio" {
             return Err(Error::InvalidInput(format!(
-                "--param: '{name}' is not an [aero] key (keys: {})",
+                "sweep specification: '{name}' is not an [aero] key (keys: {})",
                 DERIVATIVE_NAMES.join(", ")
             )));
         }
@@ -40,23 +40,27 @@ impl SweepSpec {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
-                    Error::InvalidInput(format!("--param '{text}': '{s}' is not a number"))
+                    Error::InvalidInput(format!(
+                        "sweep specification '{text}': '{s}' is not a number"
+                    ))
                 })
         };
         let values = if rest.contains(':') {
             let parts: Vec<&str> = rest.split(':').collect();
             if parts.len() != 3 {
                 return Err(Error::InvalidInput(format!(
-                    "--param '{text}': a range is START:STOP:COUNT"
+                    "sweep specification '{text}': a range is START:STOP:COUNT"
                 )));
             }
             let (a, b) = (number(parts[0])?, number(parts[1])?);
             let n: usize = parts[2].trim().parse().map_err(|_| {
-                Error::InvalidInput(format!("--param '{text}': COUNT must be a whole number"))
+                Error::InvalidInput(format!(
+                    "sweep specification '{text}': COUNT must be a whole number"
+                ))
             })?;
             if n < 2 {
                 return Err(Error::InvalidInput(format!(
-                    "--param '{text}': COUNT must be ≥ 2"
+                    "sweep specification '{text}': COUNT must be ≥ 2"
                 )));
             }
             (0..n)
@@ -66,7 +70,9 @@ impl SweepSpec {
             rest.split(',').map(number).collect::<Result<Vec<f64>>>()?
         };
         if values.is_empty() {
-            return Err(Error::InvalidInput(format!("--param '{text}': no values")));
+            return Err(Error::InvalidInput(format!(
+                "sweep specification '{text}': no values"
+            )));
         }
         Ok(SweepSpec {
             parameter: name.to_string(),
