@@ -1,5 +1,5 @@
 //! Independent check of a linearization: the textbook small-perturbation state spaces
-//! ([`super::linearize`], Etkin & Reid, *Dynamics of Flight: Stability and Control*, ch. 4)
+//! ([`super::linearize()`], Etkin & Reid, *Dynamics of Flight: Stability and Control*, ch. 4)
 //! against the numerical Jacobian of the nonlinear 6-DOF equations at the same trim
 //! ([`super::jacobian_6dof`]). Two constructions that share no code beyond the aerodynamic
 //! model agree only if both are right.

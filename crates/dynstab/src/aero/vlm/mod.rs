@@ -228,7 +228,7 @@ pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) ->
     Ok(a)
 }
 
-/// Analyses an already built lattice: the stages of [`stages`] in order (assemble → factor →
+/// Analyses an already built lattice: the lattice stages (`stages.rs`) in order (assemble → factor →
 /// right-hand sides → solve → loads → induced drag), then the derivative tables.
 pub fn analyse_lattice(
     lattice: &Lattice,

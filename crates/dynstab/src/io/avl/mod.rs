@@ -1,4 +1,4 @@
-//! Reading AVL geometry (`.avl`) and mass (`.mass`, in [`mass`]) files.
+//! Reading AVL geometry (`.avl`) and mass (`.mass`, in `mass.rs`) files.
 //!
 //! The format is described in Drela & Youngren's AVL user guide (`avl_doc.txt`). AVL's geometry
 //! axes are X aft, Y right, Z up; dynstab's body axes are x forward, y right, z down, so points

@@ -15,7 +15,7 @@
 //! | `simulate` | [`simulation_summary`] | [`SimulationSummary`] |
 //!
 //! The three fits (`fit forced|free|static`) print the estimate types themselves
-//! ([`crate::estimate::forced::ForcedFit`], [`crate::estimate::free::RigAnalysis`],
+//! ([`crate::estimate::forced::ForcedFit`], [`crate::estimate::free::FreeOscillationResult`],
 //! [`crate::estimate::static_sweep::StaticFit`]).
 
 mod bode;
