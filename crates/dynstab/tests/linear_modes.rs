@@ -422,3 +422,24 @@ fn bad_input_gives_clear_errors() {
     );
     assert!(nan.is_err());
 }
+
+/// A double zero at the origin (crosswind → yaw rate: a steady crosswind gives no steady yaw
+/// rate) comes out of the root finder as ±1e-9-sized noise; the default Bode range must still
+/// start a decade below the slowest real corner (the spiral, 0.00835 rad/s), not at 1e-10.
+#[test]
+fn bode_range_ignores_root_finder_noise_at_the_origin() {
+    let ac = dynstab::aircraft::Aircraft::load_named_or_file("navion").unwrap();
+    let lin = dynstab::linear::linearize(&ac, &dynstab::trim::TrimTarget::level(&ac)).unwrap();
+    let tf = lin.transfer_function("crosswind", "r").unwrap();
+    let (lo, hi) = tf.default_range();
+    let spiral = tf
+        .poles
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (lo - spiral / 10.0).abs() < 1e-12,
+        "lo {lo}, spiral {spiral}"
+    );
+    assert!(hi > 10.0 && hi < 1000.0, "hi {hi}");
+}

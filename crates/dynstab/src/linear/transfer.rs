@@ -166,12 +166,19 @@ impl TransferFunction {
     /// Angular-frequency range covering the poles and zeros: a decade below the slowest
     /// non-zero corner to a decade above the fastest, rad/s.
     pub fn default_range(&self) -> (f64, f64) {
-        let corners: Vec<f64> = self
+        let moduli: Vec<f64> = self
             .poles
             .iter()
             .chain(&self.zeros)
             .map(|p| p[0].hypot(p[1]))
-            .filter(|&m| m > 1e-9)
+            .collect();
+        // A root at the origin comes out of the polynomial root finder as ±√ε-sized noise (a
+        // double zero of crosswind → r at 1.6e-9 rad/s): roots below 1e-6 of the largest corner
+        // are taken as at the origin, so they do not drag the range down to 1e-10 rad/s.
+        let largest = moduli.iter().copied().fold(0.0, f64::max);
+        let corners: Vec<f64> = moduli
+            .into_iter()
+            .filter(|&m| m > 1e-9 && m > 1e-6 * largest)
             .collect();
         let lo = corners.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = corners.iter().copied().fold(0.0, f64::max);
