@@ -1,5 +1,6 @@
 //! `dynstab bode`: transfer function (poles, zeros, gain) and frequency response of one channel.
 
+use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -82,11 +83,11 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     if args.json {
         return print_json_sorted(&report);
     }
-    print_summary(&report);
+    print_summary(&report)?;
     Ok(())
 }
 
-fn print_summary(r: &BodeReport) {
+fn print_summary(r: &BodeReport) -> anyhow::Result<()> {
     let fmt = |v: &[[f64; 2]]| -> String {
         v.iter()
             .map(|p| {
@@ -100,21 +101,25 @@ fn print_summary(r: &BodeReport) {
             .join(", ")
     };
     let tf = &r.transfer_function;
-    println!(
+    outln!(
         "{}: {} → {} (SI units, rad)",
-        r.aircraft, tf.input, tf.output
+        r.aircraft,
+        tf.input,
+        tf.output
     );
-    println!("poles:  {}", fmt(&tf.poles));
-    println!("zeros:  {}", fmt(&tf.zeros));
-    println!("gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain);
+    outln!("poles:  {}", fmt(&tf.poles));
+    outln!("zeros:  {}", fmt(&tf.zeros));
+    outln!("gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain);
     match tf.dc_gain {
-        Some(g) => println!("DC gain: {g:.6e}"),
-        None => println!("DC gain: none (pole at s = 0)"),
+        Some(g) => outln!("DC gain: {g:.6e}"),
+        None => outln!("DC gain: none (pole at s = 0)"),
     }
     if let Some(p) = &r.peak {
-        println!(
+        outln!(
             "peak |G| = {:.2} dB at ω = {:.4} rad/s",
-            p.magnitude_db, p.omega_rad_s
+            p.magnitude_db,
+            p.omega_rad_s
         );
     }
+    Ok(())
 }

@@ -4,6 +4,6 @@
 const CONVENTIONS: &str = include_str!("../../../docs/conventions.md");
 
 pub fn run() -> anyhow::Result<()> {
-    print!("{CONVENTIONS}");
+    crate::output::emit(CONVENTIONS)?;
     Ok(())
 }

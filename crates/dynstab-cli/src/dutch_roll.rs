@@ -1,5 +1,6 @@
 //! `dynstab dutch-roll`: the V-tail thesis's 2-DOF (β, r) Dutch-roll model under crosswind and gusts.
 
+use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -66,29 +67,30 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
     if args.json {
         return print_json_sorted(&run.report);
     }
-    println!(
+    outln!(
         "{}: 2-DOF Dutch roll (β, r), U0 = {:.2} m/s",
-        ac.name, model.u0
+        ac.name,
+        model.u0
     );
-    println!(
+    outln!(
         "model: ωn = {} rad/s, ζ = {}",
         opt(model.natural_frequency_rad_s, 4),
         opt(model.damping_ratio, 4)
     );
-    println!(
+    outln!(
         "peak sideslip |β_air| = {:.4}° at t = {:.2} s",
         metrics.peak_sideslip_rad.to_degrees(),
         metrics.peak_sideslip_time_s
     );
-    println!(
+    outln!(
         "peak yaw rate |r| = {:.4}°/s",
         metrics.peak_yaw_rate_rad_s.to_degrees()
     );
-    println!(
+    outln!(
         "settling time (|β_air| within 5 % of peak) = {} s",
         opt(metrics.settling_time_s, 4)
     );
-    println!(
+    outln!(
         "damping from logarithmic decrement = {}",
         opt(metrics.log_decrement_damping, 4)
     );

@@ -1,5 +1,6 @@
 //! `dynstab modes`: trim, linearize, name the eigenmodes and grade them against MIL-F-8785C.
 
+use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -89,13 +90,13 @@ pub fn run(args: ModesArgs) -> anyhow::Result<()> {
     if args.json {
         return print_json_sorted(&report);
     }
-    print_table(&report);
+    print_table(&report)?;
     Ok(())
 }
 
-fn print_table(r: &ModesReport) {
+fn print_table(r: &ModesReport) -> anyhow::Result<()> {
     let t = &r.trim;
-    println!(
+    outln!(
         "{}: trim at V = {:.2} m/s, h = {:.0} m: α = {:.3}°, δe = {:.3}°, thrust = {:.1} N",
         r.aircraft,
         t.speed,
@@ -104,9 +105,16 @@ fn print_table(r: &ModesReport) {
         t.elevator.to_degrees(),
         t.thrust
     );
-    println!(
+    outln!(
         "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
-        "mode", "eigenvalue (1/s)", "ωn rad/s", "ζ", "period s", "T½/T2 s", "τ s", "stable"
+        "mode",
+        "eigenvalue (1/s)",
+        "ωn rad/s",
+        "ζ",
+        "period s",
+        "T½/T2 s",
+        "τ s",
+        "stable"
     );
     for m in &r.modes {
         let l = m.eigenvalue();
@@ -122,7 +130,7 @@ fn print_table(r: &ModesReport) {
             (_, Some(d)) => format!("2× {d:.2}"),
             _ => "—".into(),
         };
-        println!(
+        outln!(
             "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
             m.name.as_str(),
             eig,
@@ -135,9 +143,9 @@ fn print_table(r: &ModesReport) {
         );
     }
     let percent = |e: Option<f64>| e.map_or("—".into(), |e| format!("{:+.1}%", 100.0 * e));
-    println!("\napproximations (error vs full model):");
+    outln!("\napproximations (error vs full model):");
     for a in &r.approximations {
-        println!(
+        outln!(
             "  {:<13} ωn {:>8} ({:>7})  ζ {:>7} ({:>7})  {}",
             a.mode.as_str(),
             opt(a.natural_frequency_rad_s, 4),
@@ -149,9 +157,10 @@ fn print_table(r: &ModesReport) {
     }
     match &r.flying_qualities {
         Some(fq) => {
-            println!(
+            outln!(
                 "\nMIL-F-8785C, class {:?}, category {:?} (level 4 = worse than Level 3):",
-                fq.class, fq.category
+                fq.class,
+                fq.category
             );
             for m in &fq.modes {
                 let crit: Vec<String> = m
@@ -159,20 +168,21 @@ fn print_table(r: &ModesReport) {
                     .iter()
                     .map(|c| format!("{} = {:.4} (L{})", c.quantity, c.value, c.level))
                     .collect();
-                println!("  {:<13} Level {}  {}", m.mode, m.level, crit.join(", "));
+                outln!("  {:<13} Level {}  {}", m.mode, m.level, crit.join(", "));
                 for n in &m.notes {
-                    println!("  {:<13}   note: {n}", "");
+                    outln!("  {:<13}   note: {n}", "");
                 }
             }
         }
-        None => println!(
+        None => outln!(
             "\nflying qualities: the file gives no [flying_qualities] class/category; pass \
              --class and --category"
         ),
     }
-    println!(
+    outln!(
         "\nJacobian vs textbook state space: max relative difference {:.1e}",
         r.linearization_check
             .jacobian_vs_textbook_max_relative_difference
     );
+    Ok(())
 }

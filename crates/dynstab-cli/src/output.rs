@@ -16,14 +16,33 @@ pub fn print_json(document: &impl Serialize) -> anyhow::Result<()> {
     emit(&format!("{}\n", serde_json::to_string_pretty(document)?))
 }
 
-/// Writes to stdout; a closed pipe (e.g. `| head`) ends the output quietly instead of panicking.
+/// Writes to stdout; a closed pipe (e.g. `| head`) ends the output quietly instead of panicking,
+/// any other write failure (a full disk, `> /dev/full`) is an error naming stdout.
 pub fn emit(text: &str) -> anyhow::Result<()> {
+    write_fmt(format_args!("{text}"))
+}
+
+/// The one place the CLI writes to stdout (through [`outln!`] and [`emit`]): `println!` would
+/// panic on a closed pipe or a full device.
+pub fn write_fmt(args: std::fmt::Arguments<'_>) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(()),
+    match out.write_fmt(args).and_then(|_| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(anyhow::Error::new(e).context("writing to standard output")),
+        Ok(()) => Ok(()),
     }
 }
+
+/// `println!` that returns write errors through `?` instead of panicking (see [`write_fmt`]).
+macro_rules! outln {
+    () => {
+        $crate::output::write_fmt(format_args!("\n"))?
+    };
+    ($($arg:tt)*) => {
+        $crate::output::write_fmt(format_args!("{}\n", format_args!($($arg)*)))?
+    };
+}
+pub(crate) use outln;
 
 /// `v` with `digits` decimals, or a dash when absent.
 pub fn opt(v: Option<f64>, digits: usize) -> String {

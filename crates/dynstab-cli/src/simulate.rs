@@ -1,5 +1,6 @@
 //! `dynstab simulate` and the run options it shares with `dynstab sweep`.
 
+use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
@@ -171,7 +172,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     }
     let s = simulation_summary(traj, result.trim)?;
     let deg = f64::to_degrees;
-    println!(
+    outln!(
         "Simulated {} for {} s ({} rows{}{})",
         scenario.aircraft.name,
         s.duration_s,
@@ -184,7 +185,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
             .map_or(String::new(), |p| format!(", plot {}", p.display())),
     );
     if let Some(t) = &s.trim {
-        println!(
+        outln!(
             "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
             deg(t.alpha),
             deg(t.elevator),
@@ -192,15 +193,16 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         );
     }
     let [p, q, r] = s.peak_rates_rad_s.map(deg);
-    println!(
+    outln!(
         "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {p:.3}, |q| {q:.3}, |r| {r:.3} deg/s",
         deg(s.peak_alpha_rad),
         deg(s.peak_beta_rad),
     );
     let [phi, theta, psi] = s.final_euler_rad.map(deg);
-    println!(
+    outln!(
         "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {phi:.3} deg, theta {theta:.3} deg, psi {psi:.3} deg",
-        s.final_airspeed_m_s, s.final_altitude_m,
+        s.final_airspeed_m_s,
+        s.final_altitude_m,
     );
     Ok(())
 }

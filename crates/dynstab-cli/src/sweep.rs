@@ -1,5 +1,6 @@
 //! `dynstab sweep`: one simulation per value of a derivative, responses classified.
 
+use crate::output::outln;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -43,16 +44,18 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     if args.json {
         return print_json_sorted(&outcome.report);
     }
-    print_table(&outcome.report, scenario.options.duration);
+    print_table(&outcome.report, scenario.options.duration)?;
     Ok(())
 }
 
-fn print_table(report: &SweepReport, duration_s: f64) {
-    println!(
+fn print_table(report: &SweepReport, duration_s: f64) -> anyhow::Result<()> {
+    outln!(
         "Sweep of {} on {} ({} s runs)",
-        report.parameter, report.aircraft, duration_s
+        report.parameter,
+        report.aircraft,
+        duration_s
     );
-    println!(
+    outln!(
         "{:>12}  {:<12} {:>8} {:<8} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
         "value",
         "response",
@@ -65,7 +68,7 @@ fn print_table(report: &SweepReport, duration_s: f64) {
         "|r| deg/s"
     );
     for r in &report.runs {
-        println!(
+        outln!(
             "{:>12.5}  {:<12} {:>8.3} {:<8} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}  {}",
             r.value,
             r.response,
@@ -79,4 +82,5 @@ fn print_table(report: &SweepReport, duration_s: f64) {
             r.message
         );
     }
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! `dynstab trim`: steady straight flight (level or climbing) or a level turn.
 
+use crate::output::outln;
 use anyhow::Context;
 use clap::Args;
 use dynstab::report::{
@@ -49,7 +50,7 @@ pub fn run(args: TrimArgs) -> anyhow::Result<()> {
         if args.json {
             return print_json_sorted(&t);
         }
-        print_turn(&t);
+        print_turn(&t)?;
         return Ok(());
     }
     let t = trim_report(&aircraft, args.gamma.to_radians())
@@ -57,63 +58,68 @@ pub fn run(args: TrimArgs) -> anyhow::Result<()> {
     if args.json {
         return print_json_sorted(&t);
     }
-    print_straight(&t);
+    print_straight(&t)?;
     Ok(())
 }
 
-fn print_straight(t: &TrimReport) {
-    println!("Trim of {} (steady straight flight)", t.aircraft);
-    println!("  airspeed          {:>12.4} m/s", t.speed_m_s);
-    println!(
+fn print_straight(t: &TrimReport) -> anyhow::Result<()> {
+    outln!("Trim of {} (steady straight flight)", t.aircraft);
+    outln!("  airspeed          {:>12.4} m/s", t.speed_m_s);
+    outln!(
         "  altitude          {:>12.2} m   (density {:.5} kg/m³)",
-        t.altitude_m, t.density_kg_m3
+        t.altitude_m,
+        t.density_kg_m3
     );
-    println!(
+    outln!(
         "  flight-path angle {:>12.4} deg",
         t.flight_path_angle_rad.to_degrees()
     );
-    println!("  angle of attack   {:>12.4} deg", t.alpha_rad.to_degrees());
-    println!("  pitch angle       {:>12.4} deg", t.theta_rad.to_degrees());
-    println!(
+    outln!("  angle of attack   {:>12.4} deg", t.alpha_rad.to_degrees());
+    outln!("  pitch angle       {:>12.4} deg", t.theta_rad.to_degrees());
+    outln!(
         "  elevator          {:>12.4} deg (trailing edge down positive)",
         t.elevator_rad.to_degrees()
     );
-    println!("  thrust            {:>12.2} N", t.thrust_N);
+    outln!("  thrust            {:>12.2} N", t.thrust_N);
     if let Some(throttle) = t.throttle {
-        println!("  throttle          {throttle:>12.5} (fraction of the engine's range)");
+        outln!("  throttle          {throttle:>12.5} (fraction of the engine's range)");
     }
-    println!("  CL, CD            {:>12.5}, {:.5}", t.CL, t.CD);
-    println!(
+    outln!("  CL, CD            {:>12.5}, {:.5}", t.CL, t.CD);
+    outln!(
         "  residuals         {:.2e} (largest of u̇ v̇ ẇ [m/s²], ṗ q̇ ṙ [rad/s²]) after {} Newton iterations",
-        t.max_residual, t.iterations
+        t.max_residual,
+        t.iterations
     );
+    Ok(())
 }
 
-fn print_turn(r: &TurnTrimReport) {
+fn print_turn(r: &TurnTrimReport) -> anyhow::Result<()> {
     let t = &r.turn;
-    println!("Steady level turn of {}", r.aircraft);
-    println!(
+    outln!("Steady level turn of {}", r.aircraft);
+    outln!(
         "  airspeed, altitude  {:.3} m/s, {:.1} m",
-        t.speed, t.altitude
+        t.speed,
+        t.altitude
     );
-    println!(
+    outln!(
         "  bank, turn rate     {:.3} deg, {:.4} deg/s (radius {:.1} m)",
         t.bank.to_degrees(),
         t.turn_rate.to_degrees(),
         t.speed / t.turn_rate
     );
-    println!(
+    outln!(
         "  alpha, beta, theta  {:.4}, {:.4}, {:.4} deg",
         t.alpha.to_degrees(),
         t.beta.to_degrees(),
         t.theta.to_degrees()
     );
-    println!(
+    outln!(
         "  elevator, aileron, rudder  {:.4}, {:.4}, {:.4} deg",
         t.controls[0].to_degrees(),
         t.controls[1].to_degrees(),
         t.controls[2].to_degrees()
     );
-    println!("  thrust              {:.2} N", t.thrust);
-    println!("  largest residual    {:.2e}", r.max_residual());
+    outln!("  thrust              {:.2} N", t.thrust);
+    outln!("  largest residual    {:.2e}", r.max_residual());
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! `dynstab fit forced`: forced simple-harmonic oscillation (Bottigliero et al. 2025).
 
+use crate::output::outln;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -133,12 +134,12 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&fit);
     }
-    print_table(&fit);
+    print_table(&fit)?;
     Ok(())
 }
 
-fn print_table(fit: &ForcedFit) {
-    println!(
+fn print_table(fit: &ForcedFit) -> anyhow::Result<()> {
+    outln!(
         "forced {} oscillation: f = {:.6} Hz, A = {:.4} deg, {} of {} complete cycles fitted",
         fit.axis.name(),
         fit.frequency_hz,
@@ -146,21 +147,28 @@ fn print_table(fit: &ForcedFit) {
         fit.cycles_used,
         fit.cycles_available
     );
-    println!("motion: {}", fit.motion);
+    outln!("motion: {}", fit.motion);
     if let Some(a0) = fit.alpha0_deg {
-        println!("alpha0 = {a0} deg");
+        outln!("alpha0 = {a0} deg");
     }
     if let (Some(k), Some(def)) = (fit.reduced_frequency, &fit.reduced_frequency_length) {
-        println!("reduced frequency k = {k:.6} ({def})");
+        outln!("reduced frequency k = {k:.6} ({def})");
     }
-    println!(
+    outln!(
         "units: in-phase {}, out-of-phase {} (rate in {})",
-        fit.units.in_phase, fit.units.out_of_phase, fit.units.rate
+        fit.units.in_phase,
+        fit.units.out_of_phase,
+        fit.units.rate
     );
-    println!();
-    println!(
+    outln!();
+    outln!(
         "{:<34} {:>14} {:>11} {:>14} {:>9} {:>9}",
-        "derivative", "least squares", "std err", "Fourier", "R²", "harmonics"
+        "derivative",
+        "least squares",
+        "std err",
+        "Fourier",
+        "R²",
+        "harmonics"
     );
     for c in fit.coefficients.values() {
         // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
@@ -169,7 +177,7 @@ fn print_table(fit: &ForcedFit) {
         } else {
             "no fund.".to_string()
         };
-        println!(
+        outln!(
             "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",
             c.in_phase_name,
             c.in_phase,
@@ -178,31 +186,37 @@ fn print_table(fit: &ForcedFit) {
             c.r_squared,
             harmonics
         );
-        println!(
+        outln!(
             "{:<34} {:>14.6e} {:>11.3e} {:>14.6e}",
-            c.out_of_phase_name, c.out_of_phase, c.stderr_out_of_phase, c.fourier_out_of_phase
+            c.out_of_phase_name,
+            c.out_of_phase,
+            c.stderr_out_of_phase,
+            c.fourier_out_of_phase
         );
         for (name, d) in &c.derived {
-            println!(
+            outln!(
                 "{:<34} {:>14.6e} {:>11.3e}   (from alpha0)",
-                name, d.value, d.stderr
+                name,
+                d.value,
+                d.stderr
             );
         }
     }
-    println!();
-    println!("per-cycle Fourier estimates (* = fitted):");
+    outln!();
+    outln!("per-cycle Fourier estimates (* = fitted):");
     for (name, c) in &fit.coefficients {
-        print!("{name:<4}");
+        crate::output::write_fmt(format_args!("{name:<4}"))?;
         for pc in &c.per_cycle {
-            print!(
+            crate::output::write_fmt(format_args!(
                 "  {}{}: {:.4e} / {:.4e}",
                 pc.cycle,
                 if pc.used { "*" } else { "" },
                 pc.in_phase,
                 pc.out_of_phase
-            );
+            ))?;
         }
-        println!();
+        outln!();
     }
     print_notes(&fit.notes);
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! `dynstab fit free`: free oscillation in yaw on a spring rig (the V-tail UAV thesis (UTM)).
 
+use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::bail;
@@ -87,12 +88,12 @@ pub fn run(a: FreeArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&r);
     }
-    print_table(&r);
+    print_table(&r)?;
     Ok(())
 }
 
-fn print_table(r: &free::FreeOscillationResult) {
-    println!(
+fn print_table(r: &free::FreeOscillationResult) -> anyhow::Result<()> {
+    outln!(
         "{:<10} {:>12} {:>14} {:>14} {:>12} {:>12} {:>11} {:>12}",
         "record",
         "f_d (Hz)",
@@ -103,8 +104,8 @@ fn print_table(r: &free::FreeOscillationResult) {
         "A (deg)",
         "rms (deg)"
     );
-    let row = |name: &str, f: &free::DampedFit| {
-        println!(
+    let row = |name: &str, f: &free::DampedFit| -> anyhow::Result<()> {
+        outln!(
             "{:<10} {:>12.6} {:>14.6} {:>14.6} {:>12.6e} {:>12} {:>11.4} {:>12.3e}",
             name,
             f.frequency_hz,
@@ -116,43 +117,47 @@ fn print_table(r: &free::FreeOscillationResult) {
             f.amplitude,
             f.fit_rms
         );
+        Ok(())
     };
-    row("wind-off", &r.wind_off);
-    row("wind-on", &r.wind_on);
+    row("wind-off", &r.wind_off)?;
+    row("wind-on", &r.wind_on)?;
     if let Some(ps) = &r.pivot_shift {
-        row("pivot 2", &ps.wind_on_pivot2);
+        row("pivot 2", &ps.wind_on_pivot2)?;
     }
-    println!();
-    println!("frequency ratio f_on/f_off     {:.6}", r.frequency_ratio);
-    println!(
+    outln!();
+    outln!("frequency ratio f_on/f_off     {:.6}", r.frequency_ratio);
+    outln!(
         "rig stiffness k                {:.6e} N·m/rad",
         r.mechanical_stiffness_nm_per_rad
     );
-    println!(
+    outln!(
         "rig damping c                  {:.6e} N·m·s/rad",
         r.mechanical_damping_nms_per_rad
     );
-    println!(
+    outln!(
         "aerodynamic stiffness N_beta   {:.6e} N·m/rad",
         r.aerodynamic_stiffness_nm_per_rad
     );
-    println!(
+    outln!(
         "aerodynamic damping N_r        {:.6e} N·m·s/rad",
         r.aerodynamic_damping_nms_per_rad
     );
     if let (Some(cnb), Some(cnr)) = (r.cn_beta, r.cn_r) {
-        println!("Cn_beta                        {cnb:.6e} /rad");
-        println!("Cn_r                           {cnr:.6e} /rad of rb/2U");
+        outln!("Cn_beta                        {cnb:.6e} /rad");
+        outln!("Cn_r                           {cnr:.6e} /rad of rb/2U");
     } else {
-        println!("(give --speed, --density, --area and --span for Cn_beta and Cn_r)");
+        outln!("(give --speed, --density, --area and --span for Cn_beta and Cn_r)");
     }
     if let (Some(k), Some(def)) = (r.reduced_frequency, &r.reduced_frequency_length) {
-        println!("reduced frequency              {k:.6} ({def})");
+        outln!("reduced frequency              {k:.6} ({def})");
     }
     if let Some(ps) = &r.pivot_shift {
-        println!(
+        outln!(
             "pivot shift d = {} m: Cy_beta = {:.6e} /rad, Cy_r = {:.6e} /rad of rb/2U",
-            ps.pivot_offset_m, ps.cy_beta, ps.cy_r
+            ps.pivot_offset_m,
+            ps.cy_beta,
+            ps.cy_r
         );
     }
+    Ok(())
 }

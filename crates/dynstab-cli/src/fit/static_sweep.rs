@@ -1,5 +1,6 @@
 //! `dynstab fit static`: static angle sweep (the V-tail UAV thesis (UTM)).
 
+use crate::output::outln;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -69,18 +70,18 @@ pub fn run(a: StaticArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&fit);
     }
-    print_table(&fit, angle);
+    print_table(&fit, angle)?;
     Ok(())
 }
 
-fn print_table(fit: &static_sweep::StaticFit, angle: SweepAngle) {
+fn print_table(fit: &static_sweep::StaticFit, angle: SweepAngle) -> anyhow::Result<()> {
     let n = angle.name();
-    println!(
+    outln!(
         "static sweep in {n}: linear region = largest |{n}| with every residual ≤ {:.1} % of the \
          coefficient's range",
         100.0 * fit.tolerance
     );
-    println!(
+    outln!(
         "{:<4} {:>10} {:>7} {:>14} {:>11} {:>14} {:>12} {:>10} {:>16}",
         "",
         "limit deg",
@@ -96,7 +97,7 @@ fn print_table(fit: &static_sweep::StaticFit, angle: SweepAngle) {
         v.map_or(format!("{:>w$}", "-"), |x| format!("{x:>w$.p$e}"))
     };
     for (name, c) in &fit.coefficients {
-        println!(
+        outln!(
             "{:<4} {:>10} {:>7} {} {} {} {} {:>10} {}",
             name,
             c.linear_limit_deg.map_or("-".into(), |l| format!("{l}")),
@@ -110,10 +111,11 @@ fn print_table(fit: &static_sweep::StaticFit, angle: SweepAngle) {
         );
     }
     if let Some(s) = fit.static_cn_beta_per_rad {
-        println!("static Cn_beta = {s:.6e} /rad");
+        outln!("static Cn_beta = {s:.6e} /rad");
     }
     if let (Some(d), Some(af)) = (fit.dynamic_cn_beta_per_rad, fit.amplification_factor) {
-        println!("dynamic Cn_beta = {d:.6e} /rad, amplification factor AF = {af:.6}");
+        outln!("dynamic Cn_beta = {d:.6e} /rad, amplification factor AF = {af:.6}");
     }
     print_notes(&fit.notes);
+    Ok(())
 }
