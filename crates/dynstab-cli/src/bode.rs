@@ -16,6 +16,8 @@ pub struct BodeArgs {
     pub aircraft: String,
     #[command(flatten)]
     cg: crate::cg::CgArg,
+    #[command(flatten)]
+    geometry: crate::aircraft_input::GeometryInput,
     /// Input: elevator, aileron, rudder (rad), throttle (N), crosswind, gust (m/s).
     #[arg(long)]
     pub from: String,
@@ -52,7 +54,7 @@ pub struct BodeArgs {
 }
 
 pub fn run(args: BodeArgs) -> anyhow::Result<()> {
-    let ac = args.cg.load(&args.aircraft)?;
+    let ac = args.geometry.load(&args.aircraft, &args.cg)?;
     let options = BodeOptions {
         input: args.from.clone(),
         output: args.to.clone(),

@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod aircraft_input;
 mod bode;
 mod cg;
 mod conventions;

@@ -17,6 +17,8 @@ pub struct ModesArgs {
     pub aircraft: String,
     #[command(flatten)]
     cg: crate::cg::CgArg,
+    #[command(flatten)]
+    geometry: crate::aircraft_input::GeometryInput,
     /// MIL-F-8785C airplane class (overrides the file's [flying_qualities] class).
     #[arg(long, value_enum)]
     pub class: Option<ClassArg>,
@@ -75,7 +77,7 @@ impl From<CategoryArg> for FlightPhase {
 }
 
 pub fn run(args: ModesArgs) -> anyhow::Result<()> {
-    let ac = args.cg.load(&args.aircraft)?;
+    let ac = args.geometry.load(&args.aircraft, &args.cg)?;
     let options = ModesOptions {
         class: args.class.map(Into::into),
         category: args.category.map(Into::into),

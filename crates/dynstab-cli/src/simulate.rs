@@ -18,6 +18,8 @@ pub struct RunArgs {
     pub aircraft: String,
     #[command(flatten)]
     cg: crate::cg::CgArg,
+    #[command(flatten)]
+    geometry: crate::aircraft_input::GeometryInput,
     /// Control input SURFACE:SHAPE:AMPLITUDE_DEG[:UNIT_S[:START_S]], repeatable. SURFACE is
     /// elevator, aileron, rudder or throttle (amplitude in N); SHAPE is step, pulse, doublet,
     /// 3211 or multisine. Example: elevator:3211:6:1.
@@ -67,7 +69,7 @@ impl RunArgs {
 
     /// Builds the scenario: scenario file first, then command-line flags on top.
     pub fn scenario(&self) -> anyhow::Result<Scenario> {
-        let aircraft = self.cg.load(&self.aircraft)?;
+        let aircraft = self.geometry.load(&self.aircraft, &self.cg)?;
         let mut scenario = Scenario::new(aircraft);
         let file = match &self.scenario {
             Some(path) => Some((ScenarioFile::load(path)?, path.clone())),

@@ -16,6 +16,8 @@ pub struct TrimArgs {
     aircraft: String,
     #[command(flatten)]
     cg: crate::cg::CgArg,
+    #[command(flatten)]
+    geometry: crate::aircraft_input::GeometryInput,
     /// True airspeed, m/s (default: the file's condition).
     #[arg(long)]
     speed: Option<f64>,
@@ -38,7 +40,7 @@ pub struct TrimArgs {
 }
 
 pub fn run(args: TrimArgs) -> anyhow::Result<()> {
-    let aircraft = args.cg.load(&args.aircraft)?;
+    let aircraft = args.geometry.load(&args.aircraft, &args.cg)?;
     let aircraft = aircraft.at_condition(args.speed, args.altitude)?;
     let turn = match (args.bank, args.turn_rate) {
         (Some(bank), _) => Some(turn_trim_report(&aircraft, bank.to_radians())),

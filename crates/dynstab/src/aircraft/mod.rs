@@ -10,9 +10,14 @@
 //! point [`Reference::moment_reference`], and the rigid body transfers them to the CG
 //! [`Aircraft::xcg`] (both fractions of the reference chord aft of its leading edge).
 
+pub mod apparent_mass;
 pub mod builtin;
+mod from_geometry;
 mod from_lattice;
 
+pub use from_geometry::{
+    ApparentMassTerms, GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry,
+};
 pub use from_lattice::{aircraft_from_lattice, lattice_aircraft_toml};
 
 use std::sync::Arc;

@@ -19,6 +19,7 @@
 //! The wake is separate data ([`Wake`]): the steady solver uses straight semi-infinite legs; an
 //! unsteady solver can move the lattice with a [`crate::geometry::Pose`] and shed panels.
 
+pub mod constraints;
 pub mod forces;
 pub mod influence;
 pub mod solve;
@@ -183,7 +184,8 @@ pub struct Analysis {
     pub neutral_point_x: f64,
     /// Static margin (x_ref − x_np)/c = −Cm_alpha/CL_alpha.
     pub static_margin: f64,
-    /// Span efficiency of the lift-slope loading, e = CL_α²/(π AR ∂²CDi/∂α² / 2).
+    /// Span efficiency of the lift-slope loading, e = (CL_ff,α² + CY_ff,α²)/(π AR ∂²CDi/∂α² / 2),
+    /// lift and drag both from the Trefftz plane (AVL's definition for an uncambered wing).
     pub span_efficiency: f64,
     /// Spanwise loading.
     pub span_loading: Vec<StripLoad>,
@@ -275,14 +277,9 @@ pub fn analyse_lattice(
         .collect();
     let body = raw.body_table(&suffixes, &senses);
     let stab = table::stability_table(&body, condition.alpha);
-    let span_efficiency = lift_span_efficiency(
-        lattice,
-        &trefftz,
-        &solution.gamma,
-        condition,
-        reference,
-        &body,
-    );
+    let span_efficiency =
+        lift_span_efficiency(lattice, &trefftz, &solution.gamma, condition, reference);
+    span_efficiency_note(span_efficiency, &mut notes);
     let cla = body.state(Coefficient::CL, State::Alpha);
     let cma = body.state(Coefficient::Cm, State::Alpha);
     let span_loading = trefftz_loading(lattice, &loads.gamma0, reference.chord);
@@ -310,16 +307,28 @@ pub fn analyse_lattice(
     })
 }
 
-/// Span efficiency of the α-loading: CDi(α) ≈ CDi0 + … + ½ CDi_αα Δα² with ½ CDi_αα = D(Γ_α)/qS
-/// for the Trefftz quadratic form D, and e = CL_α²/(π AR ½ CDi_αα) (Drela, *Flight Vehicle
-/// Aerodynamics*, §5.5).
+/// Span efficiency of the α-loading, e = (CL_ff,α² + CY_ff,α²)/(π AR · ½ CDi_αα): CDi(α) ≈ CDi0 +
+/// … + ½ CDi_αα Δα² with ½ CDi_αα = D(Γ_α)/qS for the Trefftz quadratic form D, and CL_ff,α,
+/// CY_ff,α the far-field (Trefftz-plane) lift and side force of the same loading Γ_α,
+/// 2 Σ Γ_s Δy_s / S and −2 Σ Γ_s Δz_s / S (Drela, *Flight Vehicle Aerodynamics*, §5.5; AVL's
+/// SPANEF, which is (CL_ff² + CY_ff²)/(π AR CD_ff) at the condition: the same number for an
+/// uncambered, untwisted wing).
+///
+/// Lift and drag are both taken in the Trefftz plane so that e is the ratio of two quadratic
+/// forms of one strip loading: mixing the near-field (Kutta–Joukowski) lift slope with the
+/// far-field drag, as before, inflated e by (CL/CL_ff)² (+0.2 % on the rectangular AR-8 wing).
+///
+/// The discrete value depends on how the spanwise lattice resolves the tips: with uniform strips
+/// a rectangular wing's e converges from above, to first order (AR 8: 1.021, 0.996, 0.984, 0.978
+/// with 10, 20, 40, 80 strips per side, Richardson limit 0.972), with AVL's cosine law it is
+/// converged at 10 strips (0.9722). e > 1 on a single planar wing is therefore a lattice that
+/// is too coarse at the tips, reported in the notes (docs/avl-dynamics.md).
 fn lift_span_efficiency(
     lattice: &Lattice,
     trefftz: &forces::Trefftz,
     gamma: &[f64],
     condition: &Condition,
     reference: &Reference,
-    body: &DerivativeTable,
 ) -> f64 {
     let n = lattice.len();
     let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
@@ -328,10 +337,32 @@ fn lift_span_efficiency(
         .map(|i| (-sa * cb) * gamma[i] + (ca * cb) * gamma[2 * n + i])
         .collect();
     let sga = trefftz.strip_gamma(lattice, &ga);
-    let half_cdaa = trefftz.drag(&sga) / (0.5 * reference.area);
+    let q_s = 0.5 * reference.area;
+    let half_cdaa = trefftz.drag(&sga) / q_s;
+    // Far-field force of the loading (ρ = V = 1): ρ V × Γ l with V = −x̂ gives
+    // (0, Γ l_z, −Γ l_y): lift (−z) Γ l_y, side force Γ l_z (sign irrelevant, squared).
+    let (mut lift, mut side) = (0.0, 0.0);
+    for (&s, g) in trefftz.strips.iter().zip(&sga) {
+        let st = &lattice.strips[s];
+        lift += g * (st.b.y - st.a.y);
+        side += g * (st.b.z - st.a.z);
+    }
+    let (cl, cy) = (lift / q_s, side / q_s);
     let ar = reference.span * reference.span / reference.area;
-    let cla = body.state(Coefficient::CL, State::Alpha);
-    cla * cla / (std::f64::consts::PI * ar * half_cdaa)
+    (cl * cl + cy * cy) / (std::f64::consts::PI * ar * half_cdaa)
+}
+
+/// The note for a span efficiency above 1: impossible for a single planar lifting surface
+/// (Munk's minimum induced drag is the elliptic loading's), so a sign of a spanwise lattice
+/// that does not resolve the tips; possible for non-planar systems (winglets, biplanes).
+fn span_efficiency_note(e: f64, notes: &mut Vec<String>) {
+    if e > 1.0 {
+        notes.push(format!(
+            "span efficiency e = {e:.4} > 1: for a planar wing this means the spanwise lattice does not resolve the tip loading \
+             (uniform strips converge from above); cluster the strips at the tips (Sspace = 1 or -2) or add strips. \
+             Non-planar configurations (winglets, biplanes) can legitimately exceed 1"
+        ));
+    }
 }
 
 fn trefftz_loading(lattice: &Lattice, gamma: &[f64], c_ref: f64) -> Vec<StripLoad> {

@@ -23,6 +23,11 @@ pub struct MassDistribution {
     pub iyz: f64,
     /// Metres per AVL length unit (the file's Lunit).
     pub length_unit: f64,
+    /// Gravitational acceleration of the file's `g = ...` line, converted to m/s² with Lunit and
+    /// Tunit (`None` when the file has none). AVL's eigenmode analysis uses it.
+    pub gravity: Option<f64>,
+    /// Air density of the file's `rho = ...` line, kg/m³ (with Munit, Lunit; `None` when absent).
+    pub density: Option<f64>,
 }
 
 /// Reads an AVL mass file.
@@ -39,6 +44,9 @@ const COLUMNS: usize = 10;
 struct MassFile {
     length_unit: f64,
     mass_unit: f64,
+    time_unit: f64,
+    gravity: Option<f64>,
+    density: Option<f64>,
     factor: [f64; COLUMNS],
     offset: [f64; COLUMNS],
     items: Vec<[f64; COLUMNS]>,
@@ -51,6 +59,9 @@ pub fn parse_mass(text: &str, source: &str) -> Result<MassDistribution> {
     let mut file = MassFile {
         length_unit: 1.0,
         mass_unit: 1.0,
+        time_unit: 1.0,
+        gravity: None,
+        density: None,
         factor: [1.0; COLUMNS],
         offset: [0.0; COLUMNS],
         items: Vec::new(),
@@ -84,7 +95,17 @@ impl MassFile {
         let (target, name, si_unit) = match key.to_ascii_lowercase().as_str() {
             "lunit" => (&mut self.length_unit, "Lunit", "m"),
             "munit" => (&mut self.mass_unit, "Munit", "kg"),
-            "tunit" | "g" | "rho" => return Ok(()),
+            "tunit" => (&mut self.time_unit, "Tunit", "s"),
+            // In the file's units (Lunit/Tunit², Munit/Lunit³): converted in `totals`, after
+            // every unit line has been read.
+            "g" => {
+                self.gravity = Some(v);
+                return Ok(());
+            }
+            "rho" => {
+                self.density = Some(v);
+                return Ok(());
+            }
             _ => return Err(Error::parse(source, Some(no), Some(key), "unknown setting")),
         };
         if !unit.is_empty() && unit != si_unit {
@@ -172,6 +193,10 @@ impl MassFile {
             ixy: -ixy * ki,
             iyz: -iyz * ki,
             length_unit: lunit,
+            gravity: self
+                .gravity
+                .map(|g| g * lunit / (self.time_unit * self.time_unit)),
+            density: self.density.map(|r| r * munit / (lunit * lunit * lunit)),
         })
     }
 }
@@ -223,6 +248,24 @@ mod tests {
         // Ixx = Σ m (y² + z²) = 4.
         assert_eq!(m.properties.Ixx, 4.0);
         assert_eq!(m.length_unit, 1.0);
+        assert_eq!((m.gravity, m.density), (None, None));
+    }
+
+    #[test]
+    fn gravity_and_density_are_read_in_the_file_units() {
+        // Lunit = 0.0254 m (inches), Munit = 0.001 kg (grams), Tunit = 1 s: g = 386.09 in/s² is
+        // 9.8067 m/s², rho = 0.020074 g/in³ is 1.2250 kg/m³.
+        let text = "Lunit = 0.0254 m\nMunit = 0.001 kg\nTunit = 1.0 s\ng = 386.09\nrho = 0.020074\n1000 0 0 0\n";
+        let m = parse_mass(text, "p.mass").unwrap();
+        let g = m.gravity.unwrap();
+        let rho = m.density.unwrap();
+        assert!((g - 386.09 * 0.0254).abs() < 1e-12, "{g}");
+        assert!(
+            (rho - 0.020074 * 0.001 / 0.0254f64.powi(3)).abs() < 1e-12,
+            "{rho}"
+        );
+        assert!((g - 9.8067).abs() < 1e-3 && (rho - 1.2250).abs() < 1e-3);
+        assert_eq!(m.properties.mass, 1.0);
     }
 
     #[test]

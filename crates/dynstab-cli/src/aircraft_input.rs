@@ -1,0 +1,111 @@
+//! The aircraft argument of the commands that fly one (`modes`, `trim`, `simulate`, `bode`):
+//! an aircraft TOML or built-in aircraft as before, or — with `--mass FILE.mass` — a geometry
+//! (AVL `.avl`, geometry TOML or built-in geometry) whose aircraft is built on the fly by the
+//! vortex lattice, trimmed at `--airspeed` or `--cl`, with the apparent mass of its lifting
+//! surfaces (`dynstab::aircraft::aircraft_from_geometry`).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use dynstab::aircraft::{
+    Aircraft, GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry,
+};
+use dynstab::geometry::Geometry;
+use dynstab::io::avl;
+
+/// On or off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+/// Flags that make the aircraft argument a geometry.
+#[derive(Args, Debug, Clone)]
+pub struct GeometryInput {
+    /// AVL mass file: the aircraft argument is then a geometry (.avl, geometry TOML or built-in
+    /// geometry) flown with this mass, its derivatives computed by the vortex lattice at the
+    /// trimmed state (alpha for the weight, elevator for Cm = 0 about the file's CG).
+    #[arg(long, value_name = "FILE.mass")]
+    pub mass: Option<PathBuf>,
+    /// Airspeed of the reference flight of a geometry, m/s.
+    #[arg(long, value_name = "M_S")]
+    pub airspeed: Option<f64>,
+    /// Lift coefficient of the reference flight of a geometry (instead of --airspeed).
+    #[arg(long, value_name = "CL")]
+    pub cl: Option<f64>,
+    /// Air density for a geometry, kg/m³ (default: the mass file's rho, else ISA at 0 m).
+    #[arg(long, value_name = "KG_M3")]
+    pub rho: Option<f64>,
+    /// Apparent (added) mass and inertia of the lifting surfaces, as AVL's eigenmode analysis
+    /// takes it (geometry input only).
+    #[arg(long, value_enum, default_value = "on")]
+    pub apparent_mass: Switch,
+}
+
+impl GeometryInput {
+    /// The aircraft named by `name_or_path`, with `--xcg` applied.
+    pub fn load(&self, name_or_path: &str, cg: &crate::cg::CgArg) -> anyhow::Result<Aircraft> {
+        let Some(mass_path) = &self.mass else {
+            if name_or_path.to_ascii_lowercase().ends_with(".avl") {
+                bail!(
+                    "'{name_or_path}' is a geometry: give its mass with --mass FILE.mass and the flight with --airspeed or --cl"
+                );
+            }
+            if self.airspeed.is_some() || self.cl.is_some() || self.rho.is_some() {
+                bail!(
+                    "--airspeed, --cl and --rho apply to a geometry, which needs --mass FILE.mass"
+                );
+            }
+            return cg.load(name_or_path);
+        };
+        let built = self.build(name_or_path, mass_path)?;
+        for note in built.notes.iter().chain(&built.trim.analysis.notes) {
+            eprintln!("note: {note}");
+        }
+        eprintln!(
+            "note: {} from its geometry: {} vortices, trimmed at CL = {:.4}, alpha = {:.4} deg{}",
+            built.aircraft.name,
+            built.trim.analysis.n_vortices,
+            built.lift_coefficient,
+            built.trim.alpha.to_degrees(),
+            built
+                .trim
+                .deflections
+                .iter()
+                .filter(|(_, d)| *d != 0.0)
+                .map(|(n, d)| format!(", {n} = {:.4} deg (file sign)", d.to_degrees()))
+                .collect::<String>()
+        );
+        match cg.xcg {
+            Some(x) => Ok(built
+                .aircraft
+                .with_xcg(x)
+                .map_err(|e| anyhow::anyhow!("--xcg: {e}"))?),
+            None => Ok(built.aircraft),
+        }
+    }
+
+    fn build(&self, name_or_path: &str, mass_path: &PathBuf) -> anyhow::Result<GeometryAircraft> {
+        let geometry = Geometry::load(name_or_path)?;
+        let file = avl::read_mass(mass_path)?;
+        let mass = GeometryMass {
+            properties: file.properties,
+            cg_m: file.cg,
+            length_unit_m: file.length_unit,
+            gravity: file.gravity,
+            density: file.density,
+        };
+        let flight = GeometryFlight {
+            speed: self.airspeed,
+            lift_coefficient: self.cl,
+            altitude: 0.0,
+            density: self.rho,
+            apparent_mass: self.apparent_mass == Switch::On,
+            threads: 0,
+        };
+        aircraft_from_geometry(geometry, &mass, &flight)
+            .with_context(|| format!("building the aircraft of '{name_or_path}'"))
+    }
+}

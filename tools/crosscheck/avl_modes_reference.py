@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""AVL's own eigenmode analysis (OptVL, `pip install optvl`) of the test aircraft in
+crates/dynstab/tests/data/avl_modes/, written to crates/dynstab/tests/data/avl_modes.json.
+
+Usage: avl_modes_reference.py [--print]   (--print: show the numbers, write nothing)
+
+For each aircraft (.avl with uniform spacing, whose lattice is AVL's, and its .mass): AVL's
+vortex core off (VRCOREC = VRCOREW = 0, dynstab uses the singular kernel), trim as AVL's C1
+menu sets it up (alpha -> CL from the weight at the given velocity, "g" and "rho" of the mass
+file) with elevator -> Cm = 0 about the mass file's CG, then AVL's MODE "N" command (SYSMAT,
+EIGSOL). Recorded: the trimmed alpha, elevator, CL, CDp; the eigenvalues with AVL's apparent
+mass and inertia (its default) and with them set to zero (AMASS = AINER = 0 in the MASS_R
+common block); AVL's apparent-mass tensors per unit density in AVL axes (X aft, Y right, Z up).
+
+Sign mapping to dynstab: eigenvalues are axis-free. AVL's elevator deflection follows the
+file's hinge vector; dynstab reports its own sign (trailing edge down positive).
+"""
+import json
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+DATA = REPO / "crates" / "dynstab" / "tests" / "data" / "avl_modes"
+OUT = REPO / "crates" / "dynstab" / "tests" / "data" / "avl_modes.json"
+
+# (name, geometry, mass, velocity m/s)
+CASES = [
+    ("uav", "uav-uniform.avl", "uav.mass", 15.0),
+    ("transport", "transport-uniform.avl", "transport.mass", 150.0),
+]
+
+sys.path.insert(0, str(HERE))
+from check_avl_parity import import_optvl  # noqa: E402
+
+
+def run(optvl, geo, mass, velocity, apparent):
+    s = optvl.OVLSolver(geo_file=str(DATA / geo), mass_file=str(DATA / mass))
+    s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
+    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
+    amass = s.get_avl_fort_arr("MASS_R", "AMASS").copy()
+    ainer = s.get_avl_fort_arr("MASS_R", "AINER").copy()
+    if not apparent:
+        s.set_avl_fort_arr("MASS_R", "AMASS", 0.0 * amass)
+        s.set_avl_fort_arr("MASS_R", "AINER", 0.0 * ainer)
+    s.set_trim_condition("velocity", velocity)
+    s.set_constraint("elevator", "Cm", 0.0)
+    s.execute_run()
+    s.execute_eigen_mode_calc()
+    eig = s.get_eigenvalues()
+    tot = s.get_total_forces()
+    out = {
+        "eigenvalues": [[float(z.real), float(z.imag)] for z in eig],
+        "alpha_deg": float(s.get_variable("alpha")),
+        "elevator_deg": float(s.get_control_deflections()["elevator"]),
+        "CL": float(tot["CL"]),
+        "Cm": float(tot["Cm"]),
+        "amass_per_density_avl_axes": amass.tolist(),
+        "ainer_per_density_avl_axes": ainer.tolist(),
+    }
+    del s
+    return out
+
+
+def main():
+    optvl = import_optvl()
+    doc = {
+        "source": "OptVL 2.5.0 (AVL 3.4x), tools/crosscheck/avl_modes_reference.py",
+        "vortex_core": "off (VRCOREC = VRCOREW = 0)",
+        "aircraft": {},
+    }
+    for name, geo, mass, v in CASES:
+        on = run(optvl, geo, mass, v, True)
+        off = run(optvl, geo, mass, v, False)
+        doc["aircraft"][name] = {
+            "geometry": geo,
+            "mass": mass,
+            "velocity_m_s": v,
+            "with_apparent_mass": on,
+            "without_apparent_mass": off,
+        }
+    text = json.dumps(doc, indent=1, sort_keys=True) + "\n"
+    if "--print" in sys.argv:
+        print(text)
+    else:
+        OUT.write_text(text)
+        print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
