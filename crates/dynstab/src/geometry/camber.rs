@@ -26,6 +26,14 @@ pub enum Camber {
         /// Mean-line heights, fraction of chord.
         z: Vec<f64>,
     },
+    /// AVL's representation: mean-line slopes dz/dx at chord stations `x` (0..1, ascending),
+    /// read with Akima's interpolation (see [`super::camber_avl`]).
+    Slopes {
+        /// Chord fractions.
+        x: Vec<f64>,
+        /// Mean-line slopes dz/dx at `x`.
+        s: Vec<f64>,
+    },
 }
 
 impl Camber {
@@ -72,6 +80,7 @@ impl Camber {
                 };
                 (z[k] - z[k - 1]) / (xs[k] - xs[k - 1])
             }
+            Camber::Slopes { x: xs, s } => super::camber_avl::akima(xs, s, x).0,
         }
     }
 
@@ -103,6 +112,24 @@ impl Camber {
                 };
                 let t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
                 z[k - 1] + t * (z[k] - z[k - 1])
+            }
+            Camber::Slopes { .. } => {
+                // z(x) = ∫₀ˣ slope, Simpson's rule on 64 intervals (z(0) = 0).
+                let n = 64;
+                let h = x / n as f64;
+                let sum: f64 = (0..=n)
+                    .map(|i| {
+                        let w = if i == 0 || i == n {
+                            1.0
+                        } else if i % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        };
+                        w * self.slope(i as f64 * h)
+                    })
+                    .sum();
+                sum * h / 3.0
             }
         }
     }

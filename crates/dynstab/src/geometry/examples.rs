@@ -13,6 +13,7 @@ fn flat_section(le: [f64; 3], chord: f64, n_span: usize, spacing: Spacing) -> Se
         controls: Vec::new(),
         n_span: Some(n_span),
         span_spacing: spacing,
+        claf: 1.0,
     }
 }
 
@@ -80,5 +81,6 @@ fn one_surface(
             no_load: false,
         }],
         notes: Vec::new(),
+        discretization: Default::default(),
     }
 }

@@ -12,7 +12,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Geometry, Section, Surface};
+use super::{Discretization, Geometry, Section, Surface};
+
+mod avl;
 use crate::{Error, Result};
 
 /// A 3-vector in body axes.
@@ -75,6 +77,10 @@ pub struct Panel {
     pub a: Vec3,
     /// End of the bound leg, m.
     pub b: Vec3,
+    /// The point of the bound leg where its velocity and Kutta–Joukowski force are evaluated,
+    /// m: the midpoint under dynstab's rules, the strip's control-point line under AVL's (its
+    /// `RV`, which need not be the midpoint on a non-uniform spanwise spacing).
+    pub force_point: Vec3,
     /// Control point (three-quarter chord, strip mid-span), m.
     pub control_point: Vec3,
     /// Unit normal including incidence and camber slope.
@@ -149,6 +155,11 @@ fn mirror(p: &Vec3) -> Vec3 {
     Vec3::new(p.x, -p.y, p.z)
 }
 
+/// The image of the point `p` in the plane y = `y0` (AVL's YDUPLICATE plane).
+fn reflect(p: &Vec3, y0: f64) -> Vec3 {
+    Vec3::new(p.x, 2.0 * y0 - p.y, p.z)
+}
+
 /// Rotates `vec` about the unit `axis` by `angle` (Rodrigues' formula).
 fn rotate(vec: &Vec3, axis: &Vec3, angle: f64) -> Vec3 {
     let (s, c) = angle.sin_cos();
@@ -178,7 +189,13 @@ fn control_effects(
         // Fraction of the panel's chord behind the hinge line (AVL weights the panel the hinge
         // crosses the same way), so that control derivatives vary continuously with the hinge
         // position instead of jumping when the hinge passes a control point.
-        let behind = ((x1 - c.x_hinge) / (x1 - x0)).clamp(0.0, 1.0);
+        // A negative hinge fraction is a leading-edge control (AVL's rule): the part ahead of
+        // |x_hinge| moves.
+        let behind = if c.x_hinge >= 0.0 {
+            ((x1 - c.x_hinge) / (x1 - x0)).clamp(0.0, 1.0)
+        } else {
+            ((-c.x_hinge - x0) / (x1 - x0)).clamp(0.0, 1.0)
+        };
         if behind > 0.0 {
             let rotation = c.hinge * (c.gain * behind);
             controls.push(ControlEffect {
@@ -364,12 +381,17 @@ impl Lattice {
         for surface in &geometry.surfaces {
             let first_panel = lattice.panels.len();
             let first_strip = lattice.strips.len();
-            lattice.add_surface(surface)?;
+            match geometry.discretization {
+                Discretization::Dynstab => lattice.add_surface(surface)?,
+                Discretization::Avl => lattice.add_surface_avl(surface)?,
+            }
             let n_new = lattice.panels.len() - first_panel;
-            if surface.mirror_y.is_some() {
-                lattice.add_mirror(surface, first_panel, first_strip);
-                partner.extend((0..n_new).map(|i| Some(first_panel + n_new + i)));
-                partner.extend((0..n_new).map(|i| Some(first_panel + i)));
+            if let Some(y0) = surface.mirror_y {
+                lattice.add_mirror(surface, first_panel, first_strip, y0);
+                // Images about a plane other than y = 0 are not mirror partners of the body.
+                let pair = |i: usize| (y0 == 0.0).then_some(i);
+                partner.extend((0..n_new).map(|i| pair(first_panel + n_new + i)));
+                partner.extend((0..n_new).map(|i| pair(first_panel + i)));
             } else {
                 partner.extend((first_panel..first_panel + n_new).map(|_| None));
             }
@@ -504,6 +526,7 @@ impl Lattice {
             self.panels.push(Panel {
                 a,
                 b,
+                force_point: (a + b) * 0.5,
                 control_point: cp,
                 normal,
                 area,
@@ -515,7 +538,7 @@ impl Lattice {
     /// Appends the mirror image about y = 0 of the surface just added. Positions and normals
     /// mirror as polar vectors; a control's normal change mirrors too and is multiplied by
     /// the section's duplicate sign (AVL's SgnDup), so SgnDup = +1 deflects both sides alike.
-    fn add_mirror(&mut self, surface: &Surface, first_panel: usize, first_strip: usize) {
+    fn add_mirror(&mut self, surface: &Surface, first_panel: usize, first_strip: usize, y0: f64) {
         let n_panels = self.panels.len() - first_panel;
         let n_strips = self.strips.len() - first_strip;
         let sgn: std::collections::HashMap<&str, f64> = surface
@@ -530,8 +553,8 @@ impl Lattice {
             let s = self.strips[first_strip + k].clone();
             self.strips.push(Strip {
                 surface: surface_index,
-                a: mirror(&s.a),
-                b: mirror(&s.b),
+                a: reflect(&s.a, y0),
+                b: reflect(&s.b, y0),
                 first_panel: s.first_panel + n_panels,
                 ..s
             });
@@ -556,9 +579,10 @@ impl Lattice {
                 })
                 .collect();
             self.panels.push(Panel {
-                a: mirror(&p.a),
-                b: mirror(&p.b),
-                control_point: mirror(&p.control_point),
+                a: reflect(&p.a, y0),
+                b: reflect(&p.b, y0),
+                force_point: reflect(&p.force_point, y0),
+                control_point: reflect(&p.control_point, y0),
                 normal: mirror(&p.normal),
                 area: p.area,
                 strip: p.strip + strip_offset,

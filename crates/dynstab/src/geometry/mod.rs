@@ -15,6 +15,7 @@
 //! types (`io::load_geometry` picks the reader).
 
 pub mod camber;
+pub mod camber_avl;
 pub mod examples;
 pub mod lattice;
 pub mod spacing;
@@ -40,6 +41,28 @@ pub struct Reference {
     pub point: [f64; 3],
 }
 
+/// The rules by which a geometry is cut into its vortex lattice.
+///
+/// Both put one horseshoe per panel with its bound leg on the panel's quarter-chord line and
+/// rotate normals for incidence and camber; they differ in where strips, vortices and control
+/// points go (docs/vlm.md, "Discretization"):
+///
+/// | | dynstab | AVL |
+/// |---|---|---|
+/// | chordwise | nodes by [`Spacing::nodes`], vortex at ¼ and control point at ¾ of each panel | AVL's `CSPACER`: quarter-steps of the blended law, control point at ¼ + CLAF/2 |
+/// | spanwise | nodes by [`Spacing::nodes`], control point at strip mid-span | AVL's `SPACER` with 2N+1 points: edges at odd, control line at even points |
+/// | surface Nspan | nearest node snapped onto each section break | AVL's "fudge": nodes between breaks rescaled |
+/// | incidence | linear in span | atan2 of chord-weighted c·sin, c·cos |
+/// | camber slope | linear in span | chord-weighted, Akima-interpolated slope tables |
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Discretization {
+    /// dynstab's own rules (geometry TOML, built-in geometries).
+    #[default]
+    Dynstab,
+    /// AVL's rules, exactly as AVL 3.x builds its lattice (`.avl` files).
+    Avl,
+}
+
 /// A whole aircraft geometry.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Geometry {
@@ -55,6 +78,8 @@ pub struct Geometry {
     pub surfaces: Vec<Surface>,
     /// Remarks from reading (inputs that were read but are not used), shown to the user.
     pub notes: Vec<String>,
+    /// How the lattice is built from the surfaces.
+    pub discretization: Discretization,
 }
 
 impl Geometry {
@@ -97,7 +122,7 @@ impl Geometry {
             )));
         }
         for s in &self.surfaces {
-            s.validate()?;
+            s.validate_rules(self.discretization)?;
         }
         Ok(())
     }

@@ -4,6 +4,7 @@
 //! A surface is described by its defining sections in order (root to tip, say). Between two
 //! consecutive sections the surface is ruled: leading edge, chord and incidence vary linearly.
 
+use super::Discretization;
 use super::camber::Camber;
 use super::spacing::Spacing;
 use crate::{Error, Result};
@@ -16,7 +17,9 @@ pub struct ControlDef {
     pub name: String,
     /// Deflection of this surface per unit control deflection (AVL's gain, 1/rad per rad).
     pub gain: f64,
-    /// Hinge line as a chord fraction from the leading edge (0..1). The part aft moves.
+    /// Hinge line as a chord fraction from the leading edge, in (−1, 1). For x ≥ 0 the part aft
+    /// of the hinge moves (a trailing-edge control); for x < 0 the part ahead of |x| moves (a
+    /// leading-edge control: slat, drooped nose), AVL's convention.
     pub x_hinge: f64,
     /// Hinge axis in body axes; `None` means along the hinge line between the two sections
     /// (from this section's hinge point to the next one's). A positive deflection is a
@@ -45,6 +48,10 @@ pub struct Section {
     pub n_span: Option<usize>,
     /// Spanwise spacing from this section to the next (used with `n_span`).
     pub span_spacing: Spacing,
+    /// Lift-slope factor (AVL's CLAF, 1 for thin-airfoil theory's 2π). Under AVL's rules it
+    /// moves the control points to 1/4 + CLAF/2 of each panel (AVL's way of scaling the section
+    /// lift slope); dynstab's own rules accept 1 only.
+    pub claf: f64,
 }
 
 /// A lifting surface.
@@ -65,7 +72,7 @@ pub struct Surface {
     pub span_spacing: Spacing,
     /// Defining sections, at least two.
     pub sections: Vec<Section>,
-    /// Mirror duplication about the plane y = value (AVL YDUPLICATE); dynstab supports 0 only.
+    /// Mirror duplication about the plane y = value (AVL YDUPLICATE).
     pub mirror_y: Option<f64>,
     /// No trailing wake (AVL NOWAKE): each strip's total circulation is constrained to zero.
     pub no_wake: bool,
@@ -78,8 +85,14 @@ fn finite3(p: &[f64; 3]) -> bool {
 }
 
 impl Surface {
-    /// Checks the surface describes a real, non-degenerate surface.
+    /// Checks the surface describes a real, non-degenerate surface (dynstab's rules).
     pub fn validate(&self) -> Result<()> {
+        self.validate_rules(Discretization::Dynstab)
+    }
+
+    /// [`Surface::validate`] under the given lattice rules: AVL's allow a section interval with
+    /// no spanwise strips and a CLAF other than 1.
+    pub fn validate_rules(&self, rules: Discretization) -> Result<()> {
         let who = format!("surface '{}'", self.name);
         if self.sections.len() < 2 {
             return Err(Error::InvalidInput(format!(
@@ -100,20 +113,26 @@ impl Surface {
             )));
         }
         if let Some(y) = self.mirror_y
-            && y != 0.0
+            && !y.is_finite()
         {
             return Err(Error::InvalidInput(format!(
-                "{who}: YDUPLICATE about y = {y} is not supported; dynstab mirrors about y = 0 only"
+                "{who}: mirror plane y = {y} must be finite"
             )));
         }
         for (k, section) in self.sections.iter().enumerate() {
-            self.validate_section(k, section, &who)?;
+            self.validate_section(k, section, &who, rules)?;
         }
         self.validate_layout(&who)
     }
 
     /// One section: finite, positive chord, a spanwise count where one is needed, sane controls.
-    fn validate_section(&self, k: usize, s: &Section, who: &str) -> Result<()> {
+    fn validate_section(
+        &self,
+        k: usize,
+        s: &Section,
+        who: &str,
+        rules: Discretization,
+    ) -> Result<()> {
         let sec = format!("{who}, section {}", k + 1);
         if !finite3(&s.leading_edge) || !s.chord.is_finite() || !s.incidence.is_finite() {
             return Err(Error::InvalidInput(format!(
@@ -128,7 +147,23 @@ impl Surface {
             )));
         }
         s.span_spacing.validate(&sec)?;
-        if self.n_span.is_none() && k + 1 < self.sections.len() && s.n_span.unwrap_or(0) == 0 {
+        let avl = rules == Discretization::Avl;
+        if !(s.claf.is_finite() && s.claf > 0.0 && (avl || s.claf == 1.0)) {
+            return Err(Error::InvalidInput(format!(
+                "{sec}: lift-slope factor CLAF must be a positive number{}, got {}",
+                if avl {
+                    ""
+                } else {
+                    " (dynstab's rules: 1 only)"
+                },
+                s.claf
+            )));
+        }
+        if !avl
+            && self.n_span.is_none()
+            && k + 1 < self.sections.len()
+            && s.n_span.unwrap_or(0) == 0
+        {
             return Err(Error::InvalidInput(format!(
                 "{sec}: no spanwise panel count (give Nspan on the surface or on each section)"
             )));
@@ -142,9 +177,9 @@ impl Surface {
                     c.name
                 )));
             }
-            if !(0.0..1.0).contains(&c.x_hinge) {
+            if !(c.x_hinge > -1.0 && c.x_hinge < 1.0) {
                 return Err(Error::InvalidInput(format!(
-                    "{sec}, control '{}': hinge chord fraction must be in [0, 1), got {}",
+                    "{sec}, control '{}': hinge chord fraction must be in (-1, 1) (negative: a leading-edge control hinged at |x_hinge|), got {}",
                     c.name, c.x_hinge
                 )));
             }
@@ -185,13 +220,18 @@ impl Surface {
         }
         if self.mirror_y.is_some() {
             // A mirrored surface must stay on one side of the plane, else the two halves cross.
-            let ys: Vec<f64> = self.sections.iter().map(|s| s.leading_edge[1]).collect();
+            let y0 = self.mirror_y.unwrap_or(0.0);
+            let ys: Vec<f64> = self
+                .sections
+                .iter()
+                .map(|s| s.leading_edge[1] - y0)
+                .collect();
             let tol = 1e-9 * self.sections.iter().map(|s| s.chord).fold(0.0, f64::max);
             let pos = ys.iter().any(|&y| y > tol);
             let neg = ys.iter().any(|&y| y < -tol);
             if pos && neg {
                 return Err(Error::InvalidInput(format!(
-                    "{who}: a mirrored (YDUPLICATE) surface crosses its mirror plane y = 0; its image would cross it"
+                    "{who}: a mirrored (YDUPLICATE) surface crosses its mirror plane y = {y0}; its image would cross it"
                 )));
             }
         }

@@ -123,6 +123,7 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
         },
         surfaces,
         notes: Vec::new(),
+        discretization: Default::default(),
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
@@ -183,5 +184,6 @@ fn section(sec: FileSection, surface: &str, source: &str, dir: Option<&Path>) ->
         controls,
         n_span: sec.n_span,
         span_spacing: sec.span_spacing,
+        claf: 1.0,
     })
 }

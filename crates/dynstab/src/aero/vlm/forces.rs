@@ -39,7 +39,7 @@ pub fn bound_velocities(
             for rr in 0..nr {
                 let j = blk * BLOCK + rr;
                 let pj = &lattice.panels[j];
-                nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+                nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
                 for i in 0..n {
                     if let Ok(v) = nodes.velocity(terms, i, i != j, tol2) {
                         let v = comp.velocity(v);
@@ -180,7 +180,7 @@ pub fn bound_velocities_symmetric(
             for rr in 0..nr {
                 let own = points[blk * BLOCK + rr];
                 let pj = &lattice.panels[own];
-                nodes.prepare(&comp.stretch(&((pj.a + pj.b) * 0.5)), wake, tol2, terms);
+                nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
                 let vel = |j: usize| {
                     nodes
                         .velocity(terms, j, j != own, tol2)

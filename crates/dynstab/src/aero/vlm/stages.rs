@@ -286,7 +286,7 @@ pub(crate) fn loads(
         if surf.no_load {
             continue;
         }
-        let mid = (p.a + p.b) * 0.5;
+        let mid = p.force_point;
         let arm = mid - setup.r_ref;
         let l = p.b - p.a;
         // V_rel for each unit state at the midpoint.

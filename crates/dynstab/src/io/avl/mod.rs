@@ -17,7 +17,7 @@ use std::path::Path;
 
 pub use mass::{MassDistribution, parse_mass, read_mass};
 
-use crate::geometry::{Geometry, Reference};
+use crate::geometry::{Discretization, Geometry, Reference};
 use crate::{Error, Result};
 
 /// A non-blank, comment-stripped line with its 1-based number.
@@ -203,6 +203,15 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
                 r.pos += 1;
                 surfaces.push(surface::read_surface(&mut r, &mut notes)?);
             }
+            // AVL's EOF keyword ends the input; a closing END line (AVL ignores it) does too.
+            "EOF" | "END" => {
+                if kw == "END" {
+                    notes.push(format!(
+                        "{source}, line {no}: 'END' read as the end of the geometry (AVL ignores the line; nothing after it is read)"
+                    ));
+                }
+                break;
+            }
             "BODY" | "BFIL" => {
                 return Err(r.err(no, Some("BODY"), "BODY (slender-body fuselage) is not supported by dynstab's vortex lattice; remove it or model the fuselage as a surface"));
             }
@@ -225,6 +234,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
         reference: header.reference,
         surfaces,
         notes,
+        discretization: Discretization::Avl,
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;

@@ -3,8 +3,8 @@
 //! sections into body axes.
 
 use super::{KEYWORDS, Reader, count, keyword, to_body};
+use crate::geometry::camber_avl;
 use crate::geometry::{Camber, ControlDef, Section, Spacing, Surface};
-use crate::io::airfoil;
 use crate::{Error, Result};
 
 /// Raw AVL section before SCALE / TRANSLATE / ANGLE (AVL axes, degrees).
@@ -17,6 +17,7 @@ struct RawSection {
     s_space: f64,
     camber: Camber,
     controls: Vec<ControlDef>,
+    claf: f64,
 }
 
 /// Everything a SURFACE block has said so far (AVL axes and units, angles in degrees).
@@ -106,7 +107,7 @@ fn next_keyword<'a>(r: &mut Reader<'a>) -> Result<Option<KeywordLine<'a>>> {
     let Some(kw) = keyword(text) else {
         return Err(r.err(no, None, format!("expected a keyword, found '{text}'")));
     };
-    if kw == "SURF" || kw == "BODY" || kw == "BFIL" {
+    if kw == "SURF" || kw == "BODY" || kw == "BFIL" || kw == "EOF" || kw == "END" {
         return Ok(None);
     }
     let word = text.split_whitespace().next().unwrap_or("").to_string();
@@ -130,8 +131,16 @@ impl SurfaceBlock {
             "NOWA" => self.no_wake = true,
             "NOLO" => self.no_load = true,
             "NOAL" => return Err(r.err(no, Some("NOALBE"), "NOALBE is not supported")),
-            "DESI" => return Err(r.err(no, Some("DESIGN"), "DESIGN variables are not supported")),
-            "CLAF" | "CDCL" => read_profile_keyword(r, &line.kw, notes)?,
+            "DESI" => {
+                self.require_section(r, line)?;
+                read_design(r, notes)?;
+            }
+            "CLAF" => {
+                self.require_section(r, line)?;
+                let claf = read_claf(r)?;
+                self.last_section()?.claf = claf;
+            }
+            "CDCL" => read_profile_keyword(r, &line.kw, notes)?,
             "SECT" => self.sections.push(read_section(r)?),
             "NACA" | "AFIL" | "AIRF" => {
                 self.require_section(r, line)?;
@@ -171,13 +180,6 @@ impl SurfaceBlock {
         if self.sections.is_empty() {
             return Err(r.err(line.no, Some(word), format!("{word} must follow a SECTION")));
         }
-        if line.text.split_whitespace().count() > 1 && line.kw != "CONT" {
-            return Err(r.err(
-                line.no,
-                Some(word),
-                format!("{word} with a chord range (X1 X2) is not supported"),
-            ));
-        }
         Ok(())
     }
 
@@ -214,14 +216,27 @@ impl SurfaceBlock {
             ];
             let spacing =
                 Spacing(s.s_space).validate(&format!("{file}, line {}, Sspace", s.line))?;
+            // AVL scales an explicit hinge vector with SCALE (VHINGED · XYZSCAL) before use.
+            let controls = s
+                .controls
+                .into_iter()
+                .map(|mut c| {
+                    c.hinge_axis = c.hinge_axis.map(|h| {
+                        // `h` is in body axes; SCALE factors act on magnitudes per axis.
+                        [h[0] * scale[0], h[1] * scale[1], h[2] * scale[2]]
+                    });
+                    c
+                })
+                .collect();
             sections.push(Section {
                 leading_edge: to_body(xyz),
                 chord: s.chord * scale[0],
                 incidence: (s.ainc_deg + self.angle_deg).to_radians(),
                 camber: s.camber,
-                controls: s.controls,
+                controls,
                 n_span: s.n_span,
                 span_spacing: spacing,
+                claf: s.claf,
             });
         }
         let surface = Surface {
@@ -237,28 +252,51 @@ impl SurfaceBlock {
             no_load: self.no_load,
         };
         surface
-            .validate()
+            .validate_rules(crate::geometry::Discretization::Avl)
             .map_err(|e| Error::parse(file, Some(pl), None, e.to_string()))?;
         Ok(surface)
     }
 }
 
-/// CLAF (only 1 is accepted) or CDCL (read; reported once as not applied).
-fn read_profile_keyword(r: &mut Reader, kw: &str, notes: &mut Vec<String>) -> Result<()> {
-    if kw == "CLAF" {
-        let (cl, v) = r.numbers(&["CLaf"], 1, "CLAF")?;
-        if v[0] != 1.0 {
-            return Err(r.err(
-                cl,
-                Some("CLAF"),
-                format!(
-                    "CLAF = {} (lift-slope scaling) is not supported; only 1 is accepted",
-                    v[0]
-                ),
-            ));
-        }
-        return Ok(());
+/// CLAF: the section's lift-slope factor, in (0, 2) as AVL requires.
+fn read_claf(r: &mut Reader) -> Result<f64> {
+    let (cl, v) = r.numbers(&["CLaf"], 1, "CLAF")?;
+    if !(v[0] > 0.0 && v[0] < 2.0) {
+        return Err(r.err(
+            cl,
+            Some("CLAF"),
+            format!("CLAF (lift-slope factor) must be in (0, 2), got {}", v[0]),
+        ));
     }
+    Ok(v[0])
+}
+
+/// DESIGN `name [weight]`: read and ignored (dynstab has no design-variable sensitivities;
+/// with the design variables at zero, as AVL starts them, the geometry is unchanged).
+fn read_design(r: &mut Reader, notes: &mut Vec<String>) -> Result<()> {
+    let l = r.next_line("design variable")?;
+    let (no, t) = (l.no, l.text);
+    let toks: Vec<&str> = t.split_whitespace().collect();
+    if toks.is_empty()
+        || toks.len() > 2
+        || toks
+            .get(1)
+            .is_some_and(|w| w.parse::<f64>().map_or(true, |v| !v.is_finite()))
+    {
+        return Err(r.err(no, Some("DESIGN"), "DESIGN: expected 'name [weight]'"));
+    }
+    let note = format!(
+        "{}: DESIGN variables read and ignored (dynstab evaluates the geometry as written, design deflections zero)",
+        r.file
+    );
+    if !notes.contains(&note) {
+        notes.push(note);
+    }
+    Ok(())
+}
+
+/// CDCL (read; reported once as not applied).
+fn read_profile_keyword(r: &mut Reader, _kw: &str, notes: &mut Vec<String>) -> Result<()> {
     let (cl, _) = r.numbers(&["CL1", "CD1", "CL2", "CD2", "CL3", "CD3"], 6, "CDCL")?;
     let note = format!(
         "{}, line {cl}: CDCL profile-drag polar read but not applied (dynstab reports inviscid CDi plus the header's CDp)",
@@ -278,6 +316,8 @@ fn read_section(r: &mut Reader) -> Result<RawSection> {
         "SECTION",
     )?;
     let (n_span, s_space) = match v.len() {
+        // AVL allows 0 strips between two sections.
+        7 if v[5] == 0.0 => (None, v[6]),
         7 => (Some(count(v[5], &r.file, sl, "Nspan")?), v[6]),
         6 => return Err(r.err(sl, Some("Sspace"), "Nspan given without Sspace")),
         _ => (None, 1.0),
@@ -298,33 +338,85 @@ fn read_section(r: &mut Reader) -> Result<RawSection> {
         s_space,
         camber: Camber::Flat,
         controls: Vec::new(),
+        claf: 1.0,
     })
+}
+
+/// The optional airfoil chord range `X1 X2` after NACA, AFILE or AIRFOIL (AVL clamps it to
+/// 0..1; default the whole airfoil).
+fn chord_range(r: &Reader, line: &KeywordLine) -> Result<(f64, f64)> {
+    let rest: Vec<&str> = line.text.split_whitespace().skip(1).collect();
+    if rest.is_empty() {
+        return Ok((0.0, 1.0));
+    }
+    let v: Vec<f64> = rest.iter().filter_map(|t| t.parse::<f64>().ok()).collect();
+    if rest.len() != 2 || v.len() != 2 || !(v[0].is_finite() && v[1].is_finite()) {
+        return Err(r.err(
+            line.no,
+            Some(&line.word),
+            format!(
+                "{}: expected an optional chord range 'X1 X2' after the keyword, found '{}'",
+                line.word,
+                rest.join(" ")
+            ),
+        ));
+    }
+    let range = (v[0].max(0.0), v[1].min(1.0));
+    if range.1 <= range.0 {
+        return Err(r.err(
+            line.no,
+            Some(&line.word),
+            format!(
+                "{}: chord range X1 = {} must be below X2 = {}",
+                line.word, v[0], v[1]
+            ),
+        ));
+    }
+    Ok(range)
+}
+
+/// The file name on an AFILE line: between double quotes if there are any, else the line.
+fn afile_name(text: &str) -> &str {
+    let t = text.trim();
+    match t.find('"') {
+        Some(i) => {
+            let rest = &t[i + 1..];
+            rest.find('"').map_or(rest, |j| &rest[..j])
+        }
+        None => t,
+    }
 }
 
 /// The mean line of a NACA, AFILE or AIRFOIL keyword.
 fn read_camber(r: &mut Reader, line: &KeywordLine) -> Result<Camber> {
+    let range = chord_range(r, line)?;
     match line.kw.as_str() {
         "NACA" => {
             let l = r.next_line("NACA digits")?;
             let (ln, t) = (l.no, l.text);
-            Camber::naca4(t.split_whitespace().next().unwrap_or(""))
-                .map_err(|e| r.err(ln, Some("NACA"), e.to_string()))
+            let camber = Camber::naca4(t.split_whitespace().next().unwrap_or(""))
+                .map_err(|e| r.err(ln, Some("NACA"), e.to_string()))?;
+            Ok(match camber {
+                Camber::Naca4 { m, p } => camber_avl::naca_slopes(m, p, range),
+                other => other,
+            })
         }
         "AFIL" => {
             let l = r.next_line("airfoil file name")?;
-            let (ln, t) = (l.no, l.text.trim().trim_matches('"').to_string());
+            let (ln, t) = (l.no, afile_name(l.text).to_string());
             let p = r
                 .dir
                 .map(|d| d.join(&t))
                 .unwrap_or_else(|| t.clone().into());
-            airfoil::read(&p).map_err(|e| match e {
-                Error::Io { .. } => r.err(
+            let text = std::fs::read_to_string(&p).map_err(|e| {
+                r.err(
                     ln,
                     Some("AFILE"),
                     format!("cannot read airfoil file '{}': {e}", p.display()),
-                ),
-                other => other,
-            })
+                )
+            })?;
+            let points = airfoil_points(&text, &p.display().to_string())?;
+            camber_avl::slopes_from_coordinates(&points, range, &p.display().to_string())
         }
         _ => {
             let mut pts = Vec::new();
@@ -335,26 +427,39 @@ fn read_camber(r: &mut Reader, line: &KeywordLine) -> Result<Camber> {
                 let (_, v) = r.numbers(&["x", "z"], 2, "AIRFOIL coordinates")?;
                 pts.push((v[0], v[1]));
             }
-            Camber::from_coordinates(&pts, &format!("{}, AIRFOIL at line {}", r.file, line.no))
+            camber_avl::slopes_from_coordinates(
+                &pts,
+                range,
+                &format!("{}, AIRFOIL at line {}", r.file, line.no),
+            )
         }
     }
 }
 
-/// The CONTROL data line `name gain Xhinge XYZhvec(3) SgnDup`.
+/// The CONTROL data line `name [gain [Xhinge [XYZhvec(3) [SgnDup]]]]`: missing values take
+/// AVL's defaults (gain 1, Xhinge 0, hinge vector 0 = along the hinge line, SgnDup 1); a hinge
+/// vector given in part (one or two of its components) is an error.
 fn read_control(r: &mut Reader) -> Result<ControlDef> {
     let l = r.next_line("control definition")?;
     let (cl, t) = (l.no, l.text);
     let toks: Vec<&str> = t.split_whitespace().collect();
-    if toks.len() < 7 {
+    let names = ["gain", "Xhinge", "Xhvec", "Yhvec", "Zhvec", "SgnDup"];
+    if toks.is_empty() || toks.len() > 7 {
         return Err(r.err(
             cl,
             None,
             "CONTROL: expected 'name gain Xhinge XYZhvec(3) SgnDup'",
         ));
     }
-    let names = ["gain", "Xhinge", "Xhvec", "Yhvec", "Zhvec", "SgnDup"];
-    let mut v = [0.0; 6];
-    for (i, n) in names.iter().enumerate() {
+    if toks.len() == 4 || toks.len() == 5 {
+        return Err(r.err(
+            cl,
+            Some(names[toks.len() - 1]),
+            "CONTROL: the hinge vector needs all three components (Xhvec Yhvec Zhvec)",
+        ));
+    }
+    let mut v = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    for (i, n) in names.iter().enumerate().take(toks.len() - 1) {
         v[i] = toks[i + 1]
             .parse::<f64>()
             .ok()
@@ -367,11 +472,14 @@ fn read_control(r: &mut Reader) -> Result<ControlDef> {
                 )
             })?;
     }
-    if !(0.0..1.0).contains(&v[1]) {
+    if !(v[1] > -1.0 && v[1] < 1.0) {
         return Err(r.err(
             cl,
             Some("Xhinge"),
-            format!("hinge chord fraction must be in [0, 1), got {}", v[1]),
+            format!(
+                "hinge chord fraction must be in (-1, 1) (negative: leading-edge control hinged at |Xhinge|), got {}",
+                v[1]
+            ),
         ));
     }
     let h = [v[2], v[3], v[4]];
@@ -388,4 +496,40 @@ fn read_control(r: &mut Reader) -> Result<ControlDef> {
         hinge_axis: axis,
         sign_duplicate: v[5],
     })
+}
+
+/// The coordinate points of an airfoil file as AVL reads one (`READBL`): an optional name line,
+/// then "x y" pairs, one per line; reading stops at the first line that is not a pair of numbers
+/// after the points began (AVL's element separator `999.9 999.9` included).
+fn airfoil_points(text: &str, source: &str) -> Result<Vec<(f64, f64)>> {
+    let mut pts = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let toks: Vec<&str> = line.split_whitespace().collect();
+        let pair = (toks.len() >= 2)
+            .then(|| Some((toks[0].parse::<f64>().ok()?, toks[1].parse::<f64>().ok()?)))
+            .flatten();
+        match pair {
+            Some((x, y)) if x.abs() >= 999.0 && y.abs() >= 999.0 => break,
+            Some((x, y)) if x.is_finite() && y.is_finite() => pts.push((x, y)),
+            Some(_) => {
+                return Err(Error::parse(
+                    source,
+                    Some(i + 1),
+                    None,
+                    "airfoil coordinates must be finite",
+                ));
+            }
+            None if i == 0 || toks.is_empty() => {}
+            None if pts.is_empty() => {}
+            None => {
+                return Err(Error::parse(
+                    source,
+                    Some(i + 1),
+                    None,
+                    format!("expected an 'x y' coordinate pair, found '{}'", line.trim()),
+                ));
+            }
+        }
+    }
+    Ok(pts)
 }

@@ -1,0 +1,147 @@
+//! AVL's own distribution examples (AVL 3.32 `runs/`, unchanged: tests/data/avl/ORIGIN.md)
+//! against AVL itself (OptVL 2.5.0, vortex core off, CDp = 0), numbers recorded by
+//! `tools/crosscheck/check_avl_distribution.py --record` into tests/data/avl/optvl_reference.json
+//! already mapped onto dynstab's names and sign conventions.
+//!
+//! - Lattice identity: dynstab builds the .avl file with AVL's rules by default; every vortex's
+//!   bound-leg ends, force point, control point and normal equal AVL's (RV1/RV2, RV, RC, ENC).
+//! - Results: totals, CDi (Trefftz plane), stability- and body-axis derivatives, control
+//!   derivatives and the neutral point at (α, β) = (2°, 0°) and (5°, 4°).
+//! - The distribution files using keywords dynstab does not support fail with an error naming
+//!   the file, line and keyword.
+
+use std::path::{Path, PathBuf};
+
+use dynstab::aero::vlm::{Condition, Options, analyse};
+use dynstab::geometry::Lattice;
+use dynstab::geometry::lattice::Vec3;
+use dynstab::io::avl::read_avl;
+use serde_json::Value;
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl")
+}
+
+fn reference() -> Value {
+    let text = std::fs::read_to_string(data().join("optvl_reference.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn point(v: &Value) -> Vec3 {
+    let a = v.as_array().unwrap();
+    Vec3::new(
+        a[0].as_f64().unwrap(),
+        a[1].as_f64().unwrap(),
+        a[2].as_f64().unwrap(),
+    )
+}
+
+/// Worst coordinate difference of dynstab's lattice from AVL's for one file, relative to the
+/// reference span (positions) or absolute (unit normals).
+fn lattice_difference(name: &str, lat: &Value) -> (f64, f64) {
+    let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+    let l = Lattice::build(&g).unwrap();
+    let n = lat["nvor"].as_u64().unwrap() as usize;
+    assert_eq!(l.len(), n, "{name}: vortex count");
+    let b = g.reference.span;
+    let (mut dp, mut dn) = (0.0f64, 0.0f64);
+    for (i, p) in l.panels.iter().enumerate() {
+        let (rv1, rv2) = (point(&lat["rv1"][i]), point(&lat["rv2"][i]));
+        // An image surface runs the other way in AVL (its edges 1 and 2 exchanged).
+        let ends = ((p.a - rv1).amax().max((p.b - rv2).amax()))
+            .min((p.a - rv2).amax().max((p.b - rv1).amax()));
+        let others = (p.force_point - point(&lat["rv"][i]))
+            .amax()
+            .max((p.control_point - point(&lat["rc"][i])).amax());
+        dp = dp.max(ends.max(others) / b);
+        dn = dn.max((p.normal - point(&lat["enc"][i])).amax());
+    }
+    (dp, dn)
+}
+
+#[test]
+fn lattice_is_avls_on_every_distribution_example() {
+    let r = reference();
+    let mut report = Vec::new();
+    let mut bad = Vec::new();
+    for (name, f) in r["files"].as_object().unwrap() {
+        let (dp, dn) = lattice_difference(name, &f["lattice"]);
+        report.push(format!("{name}: positions {dp:.1e} b, normals {dn:.1e}"));
+        // Same formulas evaluated in the same order: the differences are rounding (AVL's
+        // arithmetic, values stored to 12 decimals); 1e-9 is 10⁴ below the smallest layout
+        // difference (a spacing law or interpolation rule changes positions by ≥ 1e-4 b).
+        if !(dp < 1e-9 && dn < 1e-9) {
+            bad.push(name.clone());
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(bad.is_empty(), "lattice differs from AVL's on {bad:?}");
+}
+
+fn value(a: &dynstab::aero::vlm::Analysis, key: &str) -> Option<f64> {
+    let (family, name) = key.split_once(' ')?;
+    match family {
+        "total" => Some(match name {
+            "CL" => a.totals.CL,
+            "CY" => a.totals.CY,
+            "Cl" => a.totals.Cl,
+            "Cm" => a.totals.Cm,
+            "Cn" => a.totals.Cn,
+            "CDi" => a.totals.CDi,
+            _ => return None,
+        }),
+        "stab" => a.stability_axes.get(name),
+        "body" => a.body_axes.get(name),
+        "np" => Some(a.neutral_point_x),
+        _ => None,
+    }
+}
+
+#[test]
+fn results_equal_avls_on_every_distribution_example() {
+    let r = reference();
+    let conditions = r["conditions_deg"].as_array().unwrap();
+    let mut worst = (0.0, String::new());
+    let mut failures = Vec::new();
+    for (name, f) in r["files"].as_object().unwrap() {
+        let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+            let c = cond.as_array().unwrap();
+            let condition = Condition {
+                alpha: c[0].as_f64().unwrap().to_radians(),
+                beta: c[1].as_f64().unwrap().to_radians(),
+                mach: g.mach,
+            };
+            let a = analyse(&g, &condition, &Options::default()).unwrap();
+            let case = case.as_object().unwrap();
+            // Scale per family: the largest |AVL value| of the family in this case; a quantity
+            // is judged relative to itself, or to 1e-3 of that scale if it is smaller (those
+            // that vanish by symmetry).
+            let mut scale = std::collections::HashMap::new();
+            for (k, v) in case {
+                let fam = k.split(' ').next().unwrap();
+                let e = scale.entry(fam).or_insert(1e-2f64);
+                *e = e.max(v.as_f64().unwrap().abs());
+            }
+            for (k, v) in case {
+                let avl = v.as_f64().unwrap();
+                let Some(ours) = value(&a, k) else {
+                    failures.push(format!("{name} {c:?}: {k} missing"));
+                    continue;
+                };
+                let fam = k.split(' ').next().unwrap();
+                let rel = (ours - avl).abs() / avl.abs().max(1e-3 * scale[fam]);
+                if rel > worst.0 {
+                    worst = (rel, format!("{name} {c:?} {k}: dynstab {ours} AVL {avl}"));
+                }
+                if rel > 1e-5 {
+                    failures.push(format!(
+                        "{name} {c:?} {k}: dynstab {ours:.9} vs AVL {avl:.9} (rel {rel:.2e})"
+                    ));
+                }
+            }
+        }
+    }
+    eprintln!("worst: {:.2e} at {}", worst.0, worst.1);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -1,0 +1,222 @@
+#!/usr/bin/env python3
+"""AVL's own distribution examples, unchanged: dynstab against AVL (OptVL, `pip install optvl`).
+
+Usage:
+  check_avl_distribution.py PATH_TO_DYNSTAB [--verbose]   live comparison, exit 1 on disagreement
+  check_avl_distribution.py --record                       (re)write the reference JSON
+
+The files are AVL 3.32's `runs/` folder as mirrored by github.com/RobotLocomotion/avl (see
+crates/dynstab/tests/data/avl/ORIGIN.md), kept byte for byte. Every file is read by both
+programs as it is; AVL runs with its vortex core off (VRCOREC = VRCOREW = 0: dynstab's default
+is the singular kernel) and with the header CDp set to 0 (AVL adds CDp as a drag along the free
+stream, which tilts CY in sideslip; dynstab reports CDp separately).
+
+--record writes crates/dynstab/tests/data/avl/optvl_reference.json with, per file: AVL's vortex
+count, every vortex's bound-leg end points RV1, RV2, force point RV, control point RC and normal
+ENC (in dynstab body axes: (x, y, z) = (-X, Y, -Z) of AVL's), and at (alpha, beta) = (2, 0) and
+(5, 4) deg AVL's totals, stability- and body-axis derivatives, control derivatives, neutral point
+and CDff, each already mapped onto dynstab's names and conventions (the mapping is the one of
+check_avl_parity.py, whose docstring explains it), so that crates/dynstab/tests/vlm_avl_distribution.rs
+compares without any conversion. A control's sign s (dynstab reports elevator / aileron / rudder
+derivatives per trailing edge down / right trailing edge down / trailing edge left) is decided
+here from AVL's own lattice: the area-weighted body y (z for the rudder) component of AVL's
+hinge-vector × deflection-gain over the panels it moves (aileron: times the side).
+"""
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+DATA = REPO / "crates" / "dynstab" / "tests" / "data" / "avl"
+OUT = DATA / "optvl_reference.json"
+sys.path.insert(0, str(HERE))
+from check_avl_parity import COEFS, VARS, AVL_VAR, dyn_key, import_optvl  # noqa: E402
+
+CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
+D2R = math.pi / 180.0
+# Files dynstab reads: all the distribution's .avl files except those with BODY, NOALBE, CDCL
+# or iYsym != 0 (bd, bd2, sub, supra, supraf; d81t, ttest; testcd; ellip, ellip2, testdes),
+# which dynstab refuses with an error naming the line (see the Rust test).
+FILES = [
+    "allegro", "al", "asond", "b737", "d81", "h", "h6", "hershey",
+    "longwing", "ow", "plane", "sample", "square", "supergee", "supra0", "test",
+    "vanilla", "vanilla2", "wing",
+]
+TOL = 1e-5
+
+
+def to_body(p):
+    return [-float(p[0]), float(p[1]), -float(p[2])]
+
+
+def control_signs(s, names, nvor, nstrip):
+    """s(control) as described in the module docstring, from OptVL's lattice arrays."""
+    dcon = s.get_avl_fort_arr("VRTX_R", "DCONTROL")
+    vh = s.get_avl_fort_arr("VRTX_R", "VHINGE")
+    rc = s.get_avl_fort_arr("VRTX_R", "RC")
+    dxv = s.get_avl_fort_arr("VRTX_R", "DXV")
+    wst = s.get_avl_fort_arr("STRP_R", "WSTRIP")
+    ijf = s.get_avl_fort_arr("STRP_I", "IJFRST")
+    nvs = s.get_avl_fort_arr("STRP_I", "NVSTRP")
+    signs = {}
+    for n, name in enumerate(names):
+        low = name.lower()
+        comp = {"elevator": 1, "aileron": 1, "rudder": 2}.get(low)
+        if comp is None:
+            signs[name] = 1.0
+            continue
+        acc = 0.0
+        for j in range(nstrip):
+            for i in range(int(ijf[j]) - 1, int(ijf[j]) - 1 + int(nvs[j])):
+                d = float(dcon[n][i])
+                if d == 0.0:
+                    continue
+                rot = to_body([x * d for x in vh[n][j]])
+                side = 1.0 if float(rc[i][1]) >= 0.0 else -1.0
+                c = rot[comp] * (side if low == "aileron" else 1.0)
+                acc += float(dxv[i]) * float(wst[j]) * c
+        signs[name] = -1.0 if acc < 0.0 else 1.0
+    return signs
+
+
+def solver(optvl, name):
+    os.chdir(DATA)  # AFILE names are relative to the .avl file
+    s = optvl.OVLSolver(geo_file=f"{name}.avl")
+    s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
+    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
+    s.set_parameter("CD0", 0.0)
+    return s
+
+
+def lattice(s):
+    nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+    arrays = {k: s.get_avl_fort_arr("VRTX_R", k) for k in ["RV1", "RV2", "RV", "RC", "ENC"]}
+    out = {k.lower(): [[round(v, 12) for v in to_body(a[i])] for i in range(nvor)] for k, a in arrays.items()}
+    out["nvor"] = nvor
+    return out
+
+
+def avl_values(s, alpha, beta, signs):
+    """name -> AVL value mapped to dynstab's conventions (as in check_avl_parity.pairs)."""
+    s.set_variable("alpha", alpha)
+    s.set_variable("beta", beta)
+    s.execute_run()
+    t, st, ba, ctl = s.get_total_forces(), s.get_stab_derivs(), s.get_body_axis_derivs(), s.get_control_stab_derivs()
+    out = {}
+    for k in ["CL", "CY", "Cl", "Cm", "Cn"]:
+        out[f"total {k}"] = float(t[k])
+    out["total CDi"] = float(t["CDff"])
+    for c, ca in COEFS.items():
+        for v in VARS:
+            a = float(st[f"d{ca}/d{AVL_VAR[v]}"])
+            if (c, v) == ("Cl", "alpha"):
+                a -= float(t["Cn'"])
+            elif (c, v) == ("Cn", "alpha"):
+                a += float(t["Cl'"])
+            out[f"stab {c}_{v}"] = a
+    for c in ["CY", "Cl", "Cn"]:
+        for v in ["p", "r"]:
+            out[f"body {c}_{v}"] = float(ba[f"d{c}/d{v}"])
+    for name in s.get_control_names():
+        k = signs[name] / D2R
+        for c, ca in COEFS.items():
+            out[f"stab {c}_{dyn_key(name)}"] = k * float(ctl[f"d{ca}/d{name}"])
+    out["np x_np"] = -float(st["neutral point"])
+    return out
+
+
+def record():
+    optvl = import_optvl()
+    ref = {
+        "source": "OptVL 2.5.0 (AVL 3.4x), vortex core off, CDp = 0; see tools/crosscheck/check_avl_distribution.py",
+        "conditions_deg": CONDITIONS,
+        "files": {},
+    }
+    for name in FILES:
+        s = solver(optvl, name)
+        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+        lat = lattice(s)
+        signs = control_signs(s, s.get_control_names(), lat["nvor"], nstrip)
+        cases = [avl_values(s, a, b, signs) for a, b in CONDITIONS]
+        ref["files"][name] = {"lattice": lat, "cases": cases, "signs": signs}
+        print(f"{name}: {lat['nvor']} vortices, controls {signs}")
+        del s
+    tmp = OUT.with_suffix(".tmp")
+    tmp.write_text(json.dumps(ref, separators=(",", ":")))
+    os.replace(tmp, OUT)
+    print(f"wrote {OUT}")
+
+
+def dyn_values(binary, name, alpha, beta):
+    d = json.loads(
+        subprocess.check_output(
+            [binary, "derivatives", str(DATA / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta), "--json"]
+        )
+    )
+    out = {}
+    for k, v in d["totals"].items():
+        out[f"total {k}"] = v
+    for k, v in d["stability_axes"].items():
+        out[f"stab {k}"] = v
+    for k, v in d["body_axes"].items():
+        out[f"body {k}"] = v
+    out["np x_np"] = d["neutral_point_x"]
+    out["vortices"] = d["vortices"]
+    return out
+
+
+def compare(binary, verbose):
+    optvl = import_optvl()
+    failures, worst = [], 0.0
+    for name in FILES:
+        s = solver(optvl, name)
+        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+        nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        for alpha, beta in CONDITIONS:
+            avl = avl_values(s, alpha, beta, signs)
+            dyn = dyn_values(binary, name, alpha, beta)
+            if dyn["vortices"] != nvor:
+                failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
+            # Scale: per family, the largest |AVL value| of that family in this case (floor 1e-2).
+            scale = {}
+            for k, a in avl.items():
+                fam = k.split()[0]
+                scale[fam] = max(scale.get(fam, 1e-2), abs(a))
+            for k, a in avl.items():
+                d = dyn.get(k)
+                if d is None:
+                    failures.append(f"{name} a={alpha} b={beta}: {k} missing from dynstab's output")
+                    continue
+                rel = abs(d - a) / max(abs(a), 1e-3 * scale[k.split()[0]])
+                worst = max(worst, rel)
+                if verbose:
+                    print(f"  {name:9s} a={alpha:g} b={beta:g} {k:22s} dynstab {d: .8e} AVL {a: .8e} rel {rel:.1e}")
+                if rel > TOL:
+                    failures.append(f"{name} a={alpha:g} b={beta:g}: {k}: dynstab {d:.9g} vs AVL {a:.9g} (rel {rel:.2e})")
+        del s
+    print(f"AVL distribution examples ({len(FILES)} files, unchanged) at {CONDITIONS} deg: worst relative difference {worst:.2e} (tolerance {TOL})")
+    if failures:
+        print("DISAGREEMENT:")
+        for f in failures:
+            print("  " + f)
+        return 1
+    return 0
+
+
+def main():
+    if "--record" in sys.argv:
+        record()
+        return 0
+    if len(sys.argv) < 2:
+        print(__doc__)
+        return 2
+    return compare(os.path.abspath(sys.argv[1]), "--verbose" in sys.argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
