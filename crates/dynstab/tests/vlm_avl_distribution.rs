@@ -53,6 +53,15 @@ fn lattice_difference(name: &str, lat: &Value) -> (f64, f64) {
         let others = (p.force_point - point(&lat["rv"][i]))
             .amax()
             .max((p.control_point - point(&lat["rc"][i])).amax());
+        if (ends.max(others) / b > 1e-9 || (p.normal - point(&lat["enc"][i])).amax() > 1e-9)
+            && std::env::var("AVL_DEBUG").is_ok()
+        {
+            eprintln!(
+                "{name} vortex {i}: a {:?} b {:?} fp {:?} cp {:?} n {:?}\n  AVL rv1 {} rv2 {} rv {} rc {} enc {}",
+                p.a.as_slice(), p.b.as_slice(), p.force_point.as_slice(), p.control_point.as_slice(), p.normal.as_slice(),
+                lat["rv1"][i], lat["rv2"][i], lat["rv"][i], lat["rc"][i], lat["enc"][i]
+            );
+        }
         dp = dp.max(ends.max(others) / b);
         dn = dn.max((p.normal - point(&lat["enc"][i])).amax());
     }

@@ -78,6 +78,10 @@ pub struct Surface {
     pub no_wake: bool,
     /// Loads not counted in the totals (AVL NOLOAD).
     pub no_load: bool,
+    /// AVL's SCALE factors (x, y, z), already applied to the sections; `[1, 1, 1]` otherwise.
+    /// AVL's lattice rules need them: AVL spaces strips along the *unscaled* y–z arc length of
+    /// the sections and builds a default hinge vector from unscaled leading edges.
+    pub scale: [f64; 3],
 }
 
 fn finite3(p: &[f64; 3]) -> bool {

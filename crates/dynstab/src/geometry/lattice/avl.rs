@@ -29,10 +29,12 @@ pub(crate) struct StripSpan {
 pub(crate) fn strip_spans(surface: &Surface) -> Result<Vec<StripSpan>> {
     let secs = &surface.sections;
     let ns = secs.len();
+    // AVL measures the arc length on the sections as written, before SCALE.
+    let [_, sy, sz] = surface.scale;
     let mut yzlen = vec![0.0; ns];
     for i in 1..ns {
         let (a, b) = (&secs[i - 1].leading_edge, &secs[i].leading_edge);
-        let (dy, dz) = (b[1] - a[1], b[2] - a[2]);
+        let (dy, dz) = ((b[1] - a[1]) / sy, (b[2] - a[2]) / sz);
         yzlen[i] = yzlen[i - 1] + (dy * dy + dz * dz).sqrt();
     }
     let mut ypt = vec![yzlen[0]];
@@ -293,9 +295,12 @@ impl Lattice {
             let hinge = match c0.hinge_axis {
                 Some(h) if v(&h).norm() > 0.0 => v(&h).normalize(),
                 _ => {
-                    let h0 = v(&s0.leading_edge) + aft() * (s0.chord * c0.x_hinge).abs();
-                    let h1 = v(&s1.leading_edge) + aft() * (s1.chord * c1.x_hinge).abs();
-                    (h1 - h0).try_normalize(0.0).ok_or_else(|| {
+                    // AVL: the unscaled leading-edge offset plus the (scaled) hinge-chord
+                    // offsets, the sum then multiplied by the x scale.
+                    let sx = surface.scale[0];
+                    let d = v(&s1.leading_edge) - v(&s0.leading_edge)
+                        + aft() * (sx * ((s1.chord * c1.x_hinge).abs() - (s0.chord * c0.x_hinge).abs()));
+                    d.try_normalize(0.0).ok_or_else(|| {
                         Error::InvalidInput(format!(
                             "surface '{}', control '{}': hinge line has zero length",
                             surface.name, c0.name

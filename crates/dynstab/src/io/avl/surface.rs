@@ -250,6 +250,7 @@ impl SurfaceBlock {
             mirror_y: self.mirror_y,
             no_wake: self.no_wake,
             no_load: self.no_load,
+            scale,
         };
         surface
             .validate_rules(crate::geometry::Discretization::Avl)
