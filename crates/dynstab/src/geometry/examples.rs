@@ -13,6 +13,7 @@ fn flat_section(le: [f64; 3], chord: f64, n_span: usize, spacing: Spacing) -> Se
         controls: Vec::new(),
         n_span: Some(n_span),
         span_spacing: spacing,
+        claf: 1.0,
     }
 }
 
@@ -78,7 +79,9 @@ fn one_surface(
             mirror_y: Some(0.0),
             no_wake: false,
             no_load: false,
+            scale: [1.0; 3],
         }],
         notes: Vec::new(),
+        discretization: Default::default(),
     }
 }

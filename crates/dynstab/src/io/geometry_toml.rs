@@ -123,6 +123,7 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
         },
         surfaces,
         notes: Vec::new(),
+        discretization: Default::default(),
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
@@ -146,6 +147,7 @@ fn surface(s: FileSurface, source: &str, dir: Option<&Path>) -> Result<Surface> 
         mirror_y: s.mirror.then_some(0.0),
         no_wake: s.no_wake,
         no_load: s.no_load,
+        scale: [1.0; 3],
     })
 }
 
@@ -183,5 +185,6 @@ fn section(sec: FileSection, surface: &str, source: &str, dir: Option<&Path>) ->
         controls,
         n_span: sec.n_span,
         span_spacing: sec.span_spacing,
+        claf: 1.0,
     })
 }
