@@ -60,9 +60,17 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
         omega_min_rad_s: args.w_min,
         omega_max_rad_s: args.w_max,
     };
+    let inputs = [Path::new(&args.aircraft)];
+    // Every destination is checked first, so no file is written if one of them is bad.
+    let files: Vec<&Path> = [&args.matrices, &args.time_response]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    let plots: Vec<&Path> = args.plot.iter().map(PathBuf::as_path).collect();
+    csv_out::check_destinations(&files, &plots, &inputs)?;
     let report =
         bode_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
-    let inputs = [Path::new(&args.aircraft)];
     if let Some(path) = &args.matrices {
         let json = serde_json::to_string_pretty(&report.state_space)?;
         csv_out::write_text(path, &inputs, &json)?;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use std::path::Path;
 
-use anyhow::bail;
+use anyhow::{Context, bail};
 use dynstab::aero::vlm::{self, Analysis};
 use dynstab::aircraft::{
     FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
@@ -12,7 +12,7 @@ use dynstab::aircraft::{
 use dynstab::error::require_finite;
 use dynstab::geometry::Geometry;
 use dynstab::io::{avl, csv_out};
-use dynstab::report::{LatticeOptions, derivatives_report, run_lattice};
+use dynstab::report::{LatticeOptions, lattice_report, run_lattice};
 
 use crate::output::{emit, print_json_sorted};
 
@@ -94,14 +94,23 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         cg_m: mass_file.as_ref().map(|m| m.cg),
         length_unit_m,
     };
-    let run = run_lattice(geometry, &options)?;
-    if args.json {
-        print_json_sorted(&derivatives_report(&run.geometry.name, &run.analysis))?;
-    } else {
-        emit(&tables(&run.geometry, &run.analysis))?;
-    }
     let mut inputs = vec![Path::new(&args.geometry)];
     inputs.extend(args.mass_file.as_deref());
+    // Every destination is checked first, so no file is written if one of them is bad.
+    let files: Vec<&Path> = [&args.loading, &args.write_aero]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    csv_out::check_destinations(&files, &[], &inputs)?;
+    let run = run_lattice(geometry, &options)?;
+    let report = lattice_report(&run)?;
+    if args.json {
+        print_json_sorted(&report)?;
+    } else {
+        emit(&tables(&run.geometry, &run.analysis))?;
+        crate::output::print_warnings(&report.warnings)?;
+    }
     if let Some(path) = &args.loading {
         csv_out::write_text(
             path,
@@ -125,7 +134,14 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
             mass,
             length_unit_m,
             condition,
-        )?;
+        )
+        .with_context(|| match &args.mass_file {
+            Some(p) => format!(
+                "{}: the mass properties it sums to about the CG are not a rigid body's",
+                p.display()
+            ),
+            None => "the mass flags (--mass, --ixx, --iyy, --izz, --ixz)".into(),
+        })?;
         let text = lattice_aircraft_toml(&aircraft, &run.analysis, &args.geometry)?;
         csv_out::write_text(path, &inputs, &text)?;
         eprintln!("wrote {}", path.display());

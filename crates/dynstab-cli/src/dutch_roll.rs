@@ -52,9 +52,15 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         dt_s: args.dt,
     };
+    let inputs = [Path::new(&args.aircraft)];
+    // Every destination is checked first, so no file is written if one of them is bad.
+    csv_out::check_destinations(
+        &args.csv.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &inputs,
+    )?;
     let run =
         dutch_roll_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
-    let inputs = [Path::new(&args.aircraft)];
     if let Some(path) = &args.csv {
         csv_out::write_text(path, &inputs, &csv_out::dutch_roll_csv(&run.response))?;
     }
@@ -86,13 +92,19 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
         "peak yaw rate |r| = {:.4}°/s",
         metrics.peak_yaw_rate_rad_s.to_degrees()
     );
+    let full = &run.report.full_model;
     outln!(
-        "settling time (|β_air| within 5 % of peak) = {} s",
+        "full linear model (roll included): ωn = {} rad/s, ζ = {}",
+        opt(full.natural_frequency_rad_s, 4),
+        opt(full.damping_ratio, 4)
+    );
+    outln!(
+        "settling time (β_air within 5 % of its largest deviation from the steady value) = {} s",
         opt(metrics.settling_time_s, 4)
     );
     outln!(
-        "damping from logarithmic decrement = {}",
+        "damping from logarithmic decrement (about the steady value) = {}",
         opt(metrics.log_decrement_damping, 4)
     );
-    Ok(())
+    crate::output::print_warnings(&run.report.warnings)
 }

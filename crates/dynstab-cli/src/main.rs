@@ -48,8 +48,26 @@ enum Command {
     Fit(fit::FitArgs),
 }
 
+/// Parses the command line. Every option that takes a value accepts a negative number after a
+/// space (`--altitude -1000`, `--rudder-deg -5`), which clap would otherwise take for a flag.
+fn parse_cli() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    fn negative_numbers(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negative_numbers)
+    }
+    let matches = negative_numbers(Cli::command()).get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 fn main() {
-    let cli = Cli::parse();
+    let cli = parse_cli();
     let outcome = match cli.command {
         Command::List => list::run(),
         Command::Trim(args) => trim::run(args),

@@ -184,5 +184,5 @@ fn print_table(r: &ModesReport) -> anyhow::Result<()> {
         r.linearization_check
             .jacobian_vs_textbook_max_relative_difference
     );
-    Ok(())
+    crate::output::print_warnings(&r.warnings)
 }

@@ -48,3 +48,12 @@ pub(crate) use outln;
 pub fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
+
+/// Prints each validity warning of a result as a `warning:` line after its table
+/// (docs/validity.md); the JSON documents carry the same list as `warnings`.
+pub fn print_warnings(warnings: &dynstab::validity::Warnings) -> anyhow::Result<()> {
+    for w in warnings.as_slice() {
+        outln!("warning: {w}");
+    }
+    Ok(())
+}

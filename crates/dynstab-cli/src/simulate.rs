@@ -8,7 +8,7 @@ use clap::Args;
 use dynstab::dynamics::integrate::Tolerance;
 use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
 use dynstab::io::csv_out;
-use dynstab::report::{simulation_summary, time_history};
+use dynstab::report::{simulation_report, time_history};
 use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
 
 /// Options that define a run (shared by `simulate` and `sweep`).
@@ -33,7 +33,7 @@ pub struct RunArgs {
     /// Wind or gust specification, repeatable (see docs/disturbances.md), e.g. steady:0,5,0.
     #[arg(long = "wind", value_name = "SPEC", allow_hyphen_values = true)]
     pub winds: Vec<String>,
-    /// End time, s [default: 20].
+    /// End time, s [default: 20 for simulate, 30 for sweep].
     #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Output interval and RK4 step, s [default: 0.01].
@@ -159,6 +159,12 @@ pub struct SimulateArgs {
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let scenario = args.run.scenario()?;
+    // Every destination is checked before the run, so no file is written if one is bad.
+    csv_out::check_destinations(
+        &args.output.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &args.run.input_files(),
+    )?;
     let result = scenario
         .run()
         .with_context(|| format!("simulating {}", scenario.aircraft.name))?;
@@ -170,7 +176,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         let title = format!("{}: 6-DOF response", scenario.aircraft.name);
         time_history::figure(&title, traj).save_unless_input(path, &args.run.input_files())?;
     }
-    let s = simulation_summary(traj, result.trim)?;
+    let s = simulation_report(&scenario, &result)?;
     let deg = f64::to_degrees;
     outln!(
         "Simulated {} for {} s ({} rows{}{})",
@@ -204,5 +210,5 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         s.final_airspeed_m_s,
         s.final_altitude_m,
     );
-    Ok(())
+    crate::output::print_warnings(&s.warnings)
 }

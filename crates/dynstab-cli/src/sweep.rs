@@ -7,7 +7,7 @@ use clap::Args;
 use dynstab::report::{SweepReport, figures, sweep_report};
 use dynstab::sweep::SweepSpec;
 
-use crate::output::print_json_sorted;
+use crate::output::{opt, print_json_sorted};
 use crate::simulate::RunArgs;
 
 /// Vary one derivative and classify each response (converging, oscillating, neutral, diverging).
@@ -67,20 +67,22 @@ fn print_table(report: &SweepReport, duration_s: f64) -> anyhow::Result<()> {
         "|q| deg/s",
         "|r| deg/s"
     );
+    // A failed run has no peaks: a dash, never NaN.
+    let deg = |v: Option<f64>| opt(v.map(f64::to_degrees), 3);
     for r in &report.runs {
         outln!(
-            "{:>12.5}  {:<12} {:>8.3} {:<8} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}  {}",
+            "{:>12.5}  {:<12} {:>8} {:<8} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
             r.value,
             r.response,
-            r.growth_ratio,
+            opt(r.growth_ratio, 3),
             r.deciding_signal,
-            r.peak_alpha_rad.to_degrees(),
-            r.peak_beta_rad.to_degrees(),
-            r.peak_rates_rad_s[0].to_degrees(),
-            r.peak_rates_rad_s[1].to_degrees(),
-            r.peak_rates_rad_s[2].to_degrees(),
+            deg(r.peak_alpha_rad),
+            deg(r.peak_beta_rad),
+            deg(r.peak_rates_rad_s[0]),
+            deg(r.peak_rates_rad_s[1]),
+            deg(r.peak_rates_rad_s[2]),
             r.message
         );
     }
-    Ok(())
+    crate::output::print_warnings(&report.warnings)
 }

@@ -90,7 +90,7 @@ fn print_straight(t: &TrimReport) -> anyhow::Result<()> {
         t.max_residual,
         t.iterations
     );
-    Ok(())
+    crate::output::print_warnings(&t.warnings)
 }
 
 fn print_turn(r: &TurnTrimReport) -> anyhow::Result<()> {
@@ -121,5 +121,5 @@ fn print_turn(r: &TurnTrimReport) -> anyhow::Result<()> {
     );
     outln!("  thrust              {:.2} N", t.thrust);
     outln!("  largest residual    {:.2e}", r.max_residual());
-    Ok(())
+    crate::output::print_warnings(&r.warnings)
 }

@@ -74,5 +74,6 @@ pub mod scenario;
 pub mod sweep;
 pub mod table;
 pub mod trim;
+pub mod validity;
 
 pub use error::{Error, Result};

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 // The file form of a scenario, re-exported where it used to be defined.
 pub use crate::io::scenario_toml::{ScenarioFile, ScenarioInput};
 use crate::trim::{Trim, TrimTarget, trim};
+use crate::validity::Warnings;
 
 /// Everything one run needs.
 #[derive(Debug)]
@@ -109,6 +110,39 @@ impl Scenario {
             trajectory,
             trim: trimmed,
         })
+    }
+}
+
+impl Scenario {
+    /// Warnings for inputs that drive a control the aircraft's linear derivatives ignore (all
+    /// of its derivatives zero or absent): the run then shows no response to that input, which
+    /// would otherwise read as a result (docs/validity.md).
+    pub fn dead_input_warnings(&self, ac: &Aircraft) -> Warnings {
+        let mut w = Warnings::new();
+        let Some(d) = ac.aero.linear() else {
+            return w;
+        };
+        let extremes = self
+            .schedule
+            .extremes(self.options.duration, self.options.dt);
+        for ((name, keys), (lo, hi)) in [
+            ("elevator", ["CL_de", "CD_de", "Cm_de"]),
+            ("aileron", ["CY_da", "Cl_da", "Cn_da"]),
+            ("rudder", ["CY_dr", "Cl_dr", "Cn_dr"]),
+        ]
+        .into_iter()
+        .zip(extremes)
+        {
+            let driven = lo.is_finite() && hi.is_finite() && (lo != 0.0 || hi != 0.0);
+            if driven && keys.iter().all(|k| d.get(k).unwrap_or(0.0) == 0.0) {
+                w.push(format!(
+                    "the {name} input does nothing: the aircraft's [aero] has no {name} \
+                     derivatives ({} are all zero or absent)",
+                    keys.join(", ")
+                ));
+            }
+        }
+        w
     }
 }
 

@@ -103,14 +103,15 @@ pub struct SweepRow {
     pub response: String,
     /// The signal that decided the verdict.
     pub deciding_signal: String,
-    /// Later/earlier peak-to-peak ratio.
-    pub growth_ratio: f64,
-    /// Peak |α|, rad.
-    pub peak_alpha_rad: f64,
-    /// Peak |β|, rad.
-    pub peak_beta_rad: f64,
-    /// Peak |p|, |q|, |r|, rad/s.
-    pub peak_rates_rad_s: [f64; 3],
+    /// Later/earlier peak-to-peak ratio (`None`, JSON null, when the run failed or departed:
+    /// no finite ratio).
+    pub growth_ratio: Option<f64>,
+    /// Peak |α|, rad (`None` when the run produced no time history).
+    pub peak_alpha_rad: Option<f64>,
+    /// Peak |β|, rad (`None` when the run produced no time history).
+    pub peak_beta_rad: Option<f64>,
+    /// Peak |p|, |q|, |r|, rad/s (`None` when the run produced no time history).
+    pub peak_rates_rad_s: [Option<f64>; 3],
     /// Note (divergence time, error).
     pub message: String,
 }
@@ -119,9 +120,10 @@ impl SweepRun {
     /// The table row.
     pub fn row(&self) -> SweepRow {
         let peak = |f: fn(&crate::dynamics::Sample) -> f64| {
-            self.trajectory.as_ref().map_or(f64::NAN, |t| {
-                t.samples.iter().fold(0.0f64, |m, s| m.max(f(s).abs()))
-            })
+            self.trajectory
+                .as_ref()
+                .map(|t| t.samples.iter().fold(0.0f64, |m, s| m.max(f(s).abs())))
+                .filter(|v| v.is_finite())
         };
         SweepRow {
             value: self.value,
@@ -136,7 +138,8 @@ impl SweepRun {
             growth_ratio: self
                 .classification
                 .as_ref()
-                .map_or(f64::NAN, |c| c.growth_ratio),
+                .map(|c| c.growth_ratio)
+                .filter(|g| g.is_finite()),
             peak_alpha_rad: peak(|s| s.air.alpha),
             peak_beta_rad: peak(|s| s.air.beta),
             peak_rates_rad_s: [

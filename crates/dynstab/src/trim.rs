@@ -229,6 +229,12 @@ pub fn trim_with_model<M: AeroModel>(
     crate::error::require_positive("trim speed", target.speed)?;
     aircraft.atmosphere.air_state(target.altitude)?;
     crate::error::require_finite("flight-path angle", target.flight_path_angle)?;
+    if target.flight_path_angle.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(Error::InvalidInput(format!(
+            "flight-path angle γ = {:.4e}° must be within ±90° (steady straight flight)",
+            target.flight_path_angle.to_degrees()
+        )));
+    }
     let mut ac = aircraft.clone();
     ac.condition.speed = target.speed;
     ac.condition.altitude = target.altitude;
@@ -266,6 +272,7 @@ pub fn trim_with_model<M: AeroModel>(
     // Initial guess: lift equals the weight component (from the model itself), elevator zero,
     // thrust a typical drag plus the weight component along the path.
     let cl_needed = ac.weight() * gamma.cos() / qs;
+    refuse_impossible_lift(&ac, cl_needed, qs, target.speed)?;
     let alpha0 = initial_alpha(&body, cl_needed, mach);
     let thrust0 = ac.weight() * gamma.sin() + 0.05 * qs;
     let power0 = match power {
@@ -291,8 +298,8 @@ pub fn trim_with_model<M: AeroModel>(
                 iterations,
             } => format!(
                 "no trim found at {} m/s, {} m: Newton's method did not converge \
-                 (residual {residual:.3e} after {iterations} iterations)",
-                target.speed, target.altitude
+                 (residual {residual:.3e} after {iterations} iterations, tolerance {:.0e})",
+                target.speed, target.altitude, options.tolerance
             ),
             NewtonFailure::Singular => {
                 "no trim: the trim equations are singular (no lift slope or no pitch control?)"
@@ -358,6 +365,24 @@ pub fn trim_with_model<M: AeroModel>(
         residuals,
         iterations: solution.iterations,
     })
+}
+
+/// Largest |CL| any steady trim may need: no wing gives more than about 3 even with high-lift
+/// devices (Raymer, *Aircraft Design*, 6th ed., §12.4), so beyond this the inputs (mass, speed,
+/// area, density) are wrong, not the lift slope or the pitch control.
+pub const MAX_TRIM_LIFT_COEFFICIENT: f64 = 5.0;
+
+/// Refuses a trim whose weight would need |CL| > [`MAX_TRIM_LIFT_COEFFICIENT`].
+fn refuse_impossible_lift(ac: &Aircraft, cl_needed: f64, qs: f64, speed: f64) -> Result<()> {
+    if cl_needed.abs() > MAX_TRIM_LIFT_COEFFICIENT {
+        return Err(Error::Physics(format!(
+            "no trim at {speed} m/s: the weight {:.4e} N needs CL = {cl_needed:.4e} (q̄S = \
+             {qs:.4e} N), more than any wing gives (|CL| ≤ {MAX_TRIM_LIFT_COEFFICIENT}); check \
+             mass.mass, the speed, reference.area and the density",
+            ac.weight()
+        )));
+    }
+    Ok(())
 }
 
 /// Refuses a linear-model trim beyond [`MAX_TRIM_ALPHA_DEG`].
@@ -558,7 +583,8 @@ pub fn trim_turn(aircraft: &Aircraft, speed: f64, altitude: f64, bank: f64) -> R
     aircraft.atmosphere.air_state(altitude)?;
     if !(bank.is_finite() && bank.abs() < 80f64.to_radians()) {
         return Err(Error::InvalidInput(format!(
-            "bank angle {:.1}° must be within ±80°",
+            "bank angle {:.1}° is too steep: |bank| must be less than 80° (a load factor \
+             below 5.8 g)",
             bank.to_degrees()
         )));
     }
@@ -701,9 +727,14 @@ fn solve_turn(
         &options,
     )
     .map_err(|f| match f {
-        NewtonFailure::NotConverged { residual, .. } => Error::Physics(format!(
-            "no steady turn found at {speed} m/s, turn rate {:.2}°/s (residual {residual:.3e})",
-            omega.to_degrees()
+        NewtonFailure::NotConverged {
+            residual,
+            iterations,
+        } => Error::Physics(format!(
+            "no steady turn found at {speed} m/s, turn rate {:.2}°/s: Newton's method did not \
+             converge (residual {residual:.3e} after {iterations} iterations, tolerance {:.0e})",
+            omega.to_degrees(),
+            options.tolerance
         )),
         NewtonFailure::Singular => Error::Physics(
             "no steady turn: the turn equations are singular (no roll or yaw control power?)"

@@ -126,6 +126,7 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
             axis.angle_name()
         ));
     }
+    dynstab::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
     if let Some(path) = &a.plot {
         dynstab::report::figures::hysteresis_loops(&record, &fit)
             .save_unless_input(path, &[a.data.as_path()])

@@ -85,6 +85,17 @@ pub fn run(a: FreeArgs) -> anyhow::Result<()> {
         _ => bail!("the pivot shift needs --pivot2, --pivot-offset and --inertia2 together"),
     };
     let r = free::analyse_rig(wind_off, wind_on, a.inertia, flow, pivot)?;
+    let what = format!(
+        "fit free of {} and {} with --inertia {:?}{}",
+        a.wind_off.display(),
+        a.wind_on.display(),
+        a.inertia,
+        flow.map_or(String::new(), |f| format!(
+            ", --speed {:?} --density {:?} --area {:?} --span {:?}",
+            f.speed, f.density, f.area, f.span
+        ))
+    );
+    dynstab::validity::require_finite(&what, &r)?;
     if a.json {
         return print_json(&r);
     }

@@ -67,6 +67,7 @@ pub fn run(a: StaticArgs) -> anyhow::Result<()> {
         SweepAngleArg::Psi => SweepAngle::Psi,
     };
     let fit = static_sweep::fit_static(&table, angle, a.angles.into(), a.tolerance, dynamic)?;
+    dynstab::validity::require_finite(&format!("fit static of {}", table.source), &fit)?;
     if a.json {
         return print_json(&fit);
     }

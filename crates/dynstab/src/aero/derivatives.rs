@@ -52,6 +52,16 @@ pub struct LinearDerivatives {
     /// Aspect ratio for the polar (together with `oswald`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub aspect_ratio: Option<f64>,
+    /// Mach numbers [min, max] the derivatives hold for (docs/validity.md); flying outside
+    /// warns. Absent: [0, 0.7].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valid_mach: Option<[f64; 2]>,
+    /// Angles of attack [min, max] the derivatives hold for, degrees. Absent: [−10, 15].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valid_alpha_deg: Option<[f64; 2]>,
+    /// Largest |β| the derivatives hold for, degrees. Absent: 15.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub valid_beta_deg: Option<f64>,
     #[serde(default)]
     pub CD_alpha: f64,
     #[serde(default)]
@@ -119,6 +129,9 @@ impl Default for LinearDerivatives {
             CD0: 0.0,
             oswald: None,
             aspect_ratio: None,
+            valid_mach: None,
+            valid_alpha_deg: None,
+            valid_beta_deg: None,
             CD_alpha: 0.0,
             CD_u: 0.0,
             CD_de: 0.0,
@@ -225,6 +238,16 @@ impl LinearDerivatives {
             },
             _ => DragModel::Linear,
         }
+    }
+
+    /// The α, β and Mach range the derivatives hold for (the file's `valid_*` keys, defaults
+    /// for the rest; see [`crate::validity::LinearRange`]).
+    pub fn range(&self) -> crate::validity::LinearRange {
+        crate::validity::LinearRange::from_file(
+            self.valid_alpha_deg,
+            self.valid_beta_deg,
+            self.valid_mach,
+        )
     }
 
     /// Quasi-steady lift coefficient (everything but the α̇ term).

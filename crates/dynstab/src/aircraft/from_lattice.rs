@@ -40,7 +40,7 @@ pub fn aircraft_from_lattice(
         condition,
         initial: InitialState::default(),
         propulsion: Propulsion::Simple(Thrust::Trim),
-        aero: analysis.linear_derivatives().into(),
+        aero: with_lattice_range(analysis.linear_derivatives(), analysis.condition.mach).into(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
         gravity: crate::atmosphere::G0,
@@ -48,6 +48,34 @@ pub fn aircraft_from_lattice(
     };
     aircraft.validate()?;
     Ok(aircraft)
+}
+
+/// Relative change of the Prandtl–Glauert factor 1/√(1 − M²) within which derivatives computed
+/// at one Mach number are taken to hold at another (5 %, the size of the lattice's own error
+/// against wind-tunnel lift slopes; docs/validity.md).
+pub const LATTICE_MACH_TOLERANCE: f64 = 0.05;
+
+/// The derivatives with the range they hold for recorded in the file: the Mach numbers whose
+/// Prandtl–Glauert factor is within [`LATTICE_MACH_TOLERANCE`] of the analysed Mach's (capped
+/// at the correction's own limit), and the default attached-flow α range.
+fn with_lattice_range(
+    mut d: crate::aero::LinearDerivatives,
+    mach: f64,
+) -> crate::aero::LinearDerivatives {
+    let factor = 1.0 / (1.0 - mach * mach).sqrt();
+    // Mach with factor f: M = √(1 − 1/f²).
+    let mach_of = |f: f64| (1.0 - 1.0 / (f * f)).max(0.0).sqrt();
+    let lo = if factor * (1.0 - LATTICE_MACH_TOLERANCE) <= 1.0 {
+        0.0
+    } else {
+        mach_of(factor * (1.0 - LATTICE_MACH_TOLERANCE))
+    };
+    let hi = mach_of(factor * (1.0 + LATTICE_MACH_TOLERANCE))
+        .min(crate::validity::PRANDTL_GLAUERT_WARN_MACH.max(mach));
+    // Rounded outward to 3 decimals for a readable file.
+    d.valid_mach = Some([(lo * 1e3).floor() / 1e3, (hi * 1e3).ceil() / 1e3]);
+    d.valid_alpha_deg = Some(crate::validity::DEFAULT_ALPHA_DEG);
+    d
 }
 
 /// The aircraft TOML document of an aircraft built by [`aircraft_from_lattice`], with a header

@@ -329,6 +329,19 @@ impl Aircraft {
         }
         if let Some(d) = self.aero.linear() {
             validate_linear(d)?;
+            // A linear subsonic derivative set flown transonic or supersonic is meaningless
+            // (docs/validity.md): refused unless the file states a Mach range that covers it.
+            let mach = c.speed / self.speed_of_sound_at(c.altitude);
+            if d.range().refuse_mach("", mach).is_err() {
+                return Err(Error::Physics(format!(
+                    "condition.speed = {} m/s is Mach {mach:.3} at {} m, beyond the subsonic \
+                     linear derivatives (refused from Mach {}; state [aero] valid_mach if they \
+                     hold there)",
+                    c.speed,
+                    c.altitude,
+                    crate::validity::PRANDTL_GLAUERT_MAX_MACH
+                )));
+            }
         }
         for (name, lim) in [
             ("elevator", self.limits.elevator),
@@ -353,6 +366,62 @@ impl Aircraft {
             Some(rho) => rho,
             None => self.atmosphere.density_unchecked(h),
         }
+    }
+
+    /// Validity warnings of a flight state (docs/validity.md): α, β (rad), airspeed (m/s),
+    /// altitude (m) and nondimensional rates p̂ q̂ r̂ outside the range of the linear
+    /// derivatives (none for other aero models, whose tables bound themselves). `what` names
+    /// the result (e.g. "trim").
+    pub fn flight_warnings(
+        &self,
+        what: &str,
+        alpha: f64,
+        beta: f64,
+        speed: f64,
+        altitude: f64,
+        rates_hat: [f64; 3],
+    ) -> crate::validity::Warnings {
+        match self.aero.linear() {
+            Some(d) => {
+                let mach = speed / self.speed_of_sound_at(altitude);
+                d.range().check(what, alpha, beta, mach, rates_hat)
+            }
+            None => crate::validity::Warnings::new(),
+        }
+    }
+
+    /// A warning when the file's constant `condition.density` is not the atmosphere's at the
+    /// condition's altitude (more than 2 % apart: rounding of published densities stays well
+    /// inside that), so that an altitude printed beside it is not taken for the one flown.
+    pub fn density_warning(&self) -> Option<String> {
+        let rho = self.condition.density?;
+        let h = self.condition.altitude;
+        let isa = self.atmosphere.density_unchecked(h);
+        ((rho - isa).abs() > 0.02 * isa).then(|| {
+            format!(
+                "condition.density = {rho:.5} kg/m³ is fixed by the file and is not the \
+                 atmosphere's {isa:.5} kg/m³ at the condition's altitude {h:.1} m: the results \
+                 use {rho:.5} kg/m³ (give --altitude, or remove the density, to use the \
+                 atmosphere)"
+            )
+        })
+    }
+
+    /// [`Aircraft::flight_warnings`] and [`Aircraft::density_warning`] together.
+    pub fn condition_warnings(
+        &self,
+        what: &str,
+        alpha: f64,
+        beta: f64,
+        speed: f64,
+        altitude: f64,
+        rates_hat: [f64; 3],
+    ) -> crate::validity::Warnings {
+        let mut w = self.flight_warnings(what, alpha, beta, speed, altitude, rates_hat);
+        if let Some(d) = self.density_warning() {
+            w.push(d);
+        }
+        w
     }
 
     /// Speed of sound at geometric altitude `h` in the aircraft's atmosphere model, m/s.
@@ -388,7 +457,9 @@ impl Aircraft {
         Ok(a)
     }
 
-    /// The same aircraft at another reference speed and/or altitude (re-validated).
+    /// The same aircraft at another reference speed and/or altitude (re-validated). A new
+    /// altitude drops the file's constant `condition.density`: the density is then the
+    /// atmosphere's at that altitude.
     pub fn at_condition(&self, speed: Option<f64>, altitude: Option<f64>) -> Result<Aircraft> {
         let mut a = self.clone();
         if let Some(v) = speed {
@@ -399,6 +470,9 @@ impl Aircraft {
         if let Some(h) = altitude {
             a.condition.altitude = h;
             a.initial.altitude = None;
+            // A new altitude means the atmosphere's density there: a constant density of the
+            // file belongs to the file's own altitude (otherwise --altitude would be ignored).
+            a.condition.density = None;
         }
         a.validate()?;
         Ok(a)
@@ -411,6 +485,26 @@ fn validate_linear(d: &LinearDerivatives) -> Result<()> {
         // Invariant: every name in DERIVATIVE_NAMES is a field of LinearDerivatives.
         let v = d.get(name).unwrap_or(0.0);
         require_finite(&format!("aero.{name}"), v)?;
+    }
+    for (name, range) in [
+        ("aero.valid_mach", d.valid_mach),
+        ("aero.valid_alpha_deg", d.valid_alpha_deg),
+    ] {
+        if let Some([lo, hi]) = range
+            && !(lo.is_finite() && hi.is_finite() && lo < hi)
+        {
+            return Err(Error::InvalidInput(format!(
+                "{name} must be [min, max] with min < max, got [{lo}, {hi}]"
+            )));
+        }
+    }
+    if d.valid_mach.is_some_and(|[lo, _]| lo < 0.0) {
+        return Err(Error::InvalidInput(
+            "aero.valid_mach must not start below Mach 0".into(),
+        ));
+    }
+    if let Some(b) = d.valid_beta_deg {
+        require_positive("aero.valid_beta_deg", b)?;
     }
     match (d.oswald, d.aspect_ratio) {
         (Some(e), Some(ar)) => {

@@ -953,7 +953,24 @@ fn column_cycles(
         }
     }
     let period = match frequency_hz {
-        Some(f) => 1.0 / require_positive("oscillation frequency (Hz)", f)?,
+        Some(f) => {
+            let given = 1.0 / require_positive("oscillation frequency (Hz)", f)?;
+            // A given frequency the record contradicts is the user's mistake, not a
+            // non-periodic motion: say so with the measured value.
+            if crossings.len() >= 3 {
+                let measured = index_slope(&crossings);
+                if (measured - given).abs() > 0.05 * measured {
+                    return Err(Error::Data(format!(
+                        "{src}: the given oscillation frequency {f} Hz contradicts the motion \
+                         '{name}', which oscillates at {:.3} Hz (from {} upward crossings of \
+                         its mid-level)",
+                        1.0 / measured,
+                        crossings.len()
+                    )));
+                }
+            }
+            given
+        }
         None => {
             if crossings.len() < 2 {
                 return Err(Error::Data(format!(

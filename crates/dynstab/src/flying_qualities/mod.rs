@@ -252,12 +252,21 @@ fn short_period(m: &Mode, n_alpha: f64, class: AircraftClass, cat: FlightPhase) 
                 short_period_damping_limits(cat),
                 "MIL-F-8785C 3.2.2.1.2, Table IV",
             ));
-            criteria.push(criterion(
-                "cap_per_g_s2",
-                wn * wn / n_alpha,
-                cap_limits(cat),
-                "MIL-F-8785C 3.2.2.1.1, Figures 1-3 (CAP = ωn²/(n/α))",
-            ));
+            // CAP = ωn²/(n/α) needs a lift slope: with n/α ≤ 0 (CL_alpha zero or negative)
+            // it is infinite or negative, not a quality to grade.
+            if n_alpha.is_finite() && n_alpha > 0.0 {
+                criteria.push(criterion(
+                    "cap_per_g_s2",
+                    wn * wn / n_alpha,
+                    cap_limits(cat),
+                    "MIL-F-8785C 3.2.2.1.1, Figures 1-3 (CAP = ωn²/(n/α))",
+                ));
+            } else {
+                notes.push(format!(
+                    "CAP not assessed: n/α = {n_alpha:.4e} g/rad is not positive (no lift slope, \
+                     CL_alpha ≤ 0?)"
+                ));
+            }
             if let Some(l) = short_period_frequency_limits(class, cat) {
                 criteria.push(criterion(
                     "natural_frequency_rad_s",

@@ -31,6 +31,59 @@ pub fn refuse_overwriting_inputs(output: &Path, inputs: &[&Path]) -> Result<()> 
     Ok(())
 }
 
+/// Checks every output of a command before any is written (a multi-output command must not
+/// write one file and then fail on the next): each names a file whose folder exists, is not a
+/// folder itself, is none of `inputs` and is not given twice. Plot paths (`plots`) must also end
+/// in `.svg` or `.png`.
+pub fn check_destinations(outputs: &[&Path], plots: &[&Path], inputs: &[&Path]) -> Result<()> {
+    let all: Vec<&Path> = outputs.iter().chain(plots).copied().collect();
+    for (i, path) in all.iter().enumerate() {
+        refuse_overwriting_inputs(path, inputs)?;
+        temporary_beside(path)?;
+        if path.is_dir() {
+            return Err(Error::InvalidInput(format!(
+                "output '{}' is a folder, not a file",
+                path.display()
+            )));
+        }
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if !folder.is_dir() {
+            return Err(Error::io(
+                *path,
+                std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    format!(
+                        "its folder '{}' does not exist (nothing was written)",
+                        folder.display()
+                    ),
+                ),
+            ));
+        }
+        if all[..i].iter().any(|p| p == path) {
+            return Err(Error::InvalidInput(format!(
+                "output '{}' is given twice",
+                path.display()
+            )));
+        }
+    }
+    for path in plots {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("svg" | "png")) {
+            return Err(Error::InvalidInput(format!(
+                "plot file '{}' must end in .svg or .png",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Writes `path` atomically with the bytes `fill` produces, after checking that `path` is none
 /// of `inputs`. On any error the temporary file is removed and `path` is left as it was.
 pub fn write_atomic(

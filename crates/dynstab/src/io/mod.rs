@@ -93,11 +93,43 @@ pub(crate) fn toml_error(text: &str, source: &str, e: &toml::de::Error) -> Error
     let line = e
         .span()
         .map(|span| text[..span.start.min(text.len())].matches('\n').count() + 1);
-    let message = e.message().to_string();
-    let field = message
+    let mut message = e.message().to_string();
+    // serde names the field between backticks only in "unknown field `x`" / "missing field
+    // `x`"; elsewhere a backticked word is a value, so the field is the key written on the
+    // error's line (or the table header there).
+    let backticked = message
         .split('`')
         .nth(1)
         .filter(|_| message.contains('`'))
         .map(str::to_string);
+    let names_field = message.starts_with("unknown field") || message.starts_with("missing field");
+    let on_line = line
+        .and_then(|l| text.lines().nth(l - 1))
+        .and_then(key_on_line);
+    let field = if names_field {
+        backticked
+    } else {
+        on_line.clone()
+    };
+    if message.starts_with("duplicate key")
+        && let Some(k) = &on_line
+        && !message.contains(k.as_str())
+    {
+        message = format!("duplicate key '{k}' (each key may appear once per table)");
+    }
     Error::parse(source, line, field.as_deref(), message)
+}
+
+/// The key a TOML line defines (`key = value`, `"key" = value`) or the table it opens
+/// (`[a.b]`, `[[a]]`).
+fn key_on_line(line: &str) -> Option<String> {
+    let t = line.trim();
+    if let Some(header) = t.strip_prefix('[') {
+        let name = header.trim_start_matches('[');
+        let name = name.split(']').next()?.trim();
+        return (!name.is_empty()).then(|| name.to_string());
+    }
+    let (key, _) = t.split_once('=')?;
+    let key = key.trim().trim_matches('"').trim_matches('\'').trim();
+    (!key.is_empty() && !key.starts_with('#')).then(|| key.to_string())
 }

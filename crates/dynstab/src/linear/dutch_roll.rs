@@ -133,6 +133,24 @@ impl DutchRollModel {
         Ok(out)
     }
 
+    /// Steady aerodynamic sideslip β_air = β − β_g under a constant rudder `rudder` (rad) and
+    /// a constant disturbance `beta_g` (rad): the state x = −A⁻¹(b_r δr + b_d β_g). `None` when
+    /// A is singular (no steady state).
+    pub fn steady_sideslip_air(&self, rudder: f64, beta_g: f64) -> Option<f64> {
+        let a = &self.a;
+        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let f = [
+            self.b_rudder[0] * rudder + self.b_disturbance[0] * beta_g,
+            self.b_rudder[1] * rudder + self.b_disturbance[1] * beta_g,
+        ];
+        // Cramer's rule for A x = −f, first component.
+        let beta = -(a[1][1] * f[0] - a[0][1] * f[1]) / det;
+        Some(beta - beta_g)
+    }
+
     /// Eigenvalues of A as (re, im) of the upper member.
     pub fn eigenvalue(&self) -> (f64, f64) {
         let m = Matrix2::new(self.a[0][0], self.a[0][1], self.a[1][0], self.a[1][1]);
@@ -171,16 +189,21 @@ pub struct DutchRollMetrics {
     pub peak_sideslip_time_s: f64,
     /// Peak |r|, rad/s.
     pub peak_yaw_rate_rad_s: f64,
-    /// Time after which |β_air| stays within 5 % of its peak, s (`None`: not within the run).
+    /// Time after which β_air stays within 5 % of its largest deviation from the steady value
+    /// (the final steady sideslip, non-zero under a rudder), s (`None`: not within the run).
     pub settling_time_s: Option<f64>,
-    /// Damping ratio from the logarithmic decrement of successive β_air peaks after the last
-    /// disturbance change, ζ = δ/√(4π² + δ²) (`None` with fewer than two peaks).
+    /// Damping ratio from the logarithmic decrement of successive extrema of β_air about its
+    /// steady value after the last disturbance change, ζ = δ/√(4π² + δ²) (`None` with fewer
+    /// than three extrema).
     pub log_decrement_damping: Option<f64>,
 }
 
 impl DutchRollResponse {
-    /// Peak values, settling time and the log-decrement damping estimate.
-    pub fn metrics(&self, disturbance_end: f64) -> DutchRollMetrics {
+    /// Peak values, settling time and the log-decrement damping estimate; the last two are
+    /// measured about `steady_beta_air`, the sideslip the response settles to (a rudder held
+    /// on gives a steady offset: about zero the response would never settle and its extrema
+    /// would not decay).
+    pub fn metrics(&self, disturbance_end: f64, steady_beta_air: f64) -> DutchRollMetrics {
         let (mut peak, mut tpeak) = (0.0f64, 0.0);
         for (t, b) in self.t.iter().zip(&self.beta_air) {
             if b.abs() > peak {
@@ -189,8 +212,10 @@ impl DutchRollResponse {
             }
         }
         let peak_r = self.yaw_rate.iter().fold(0.0f64, |m, r| m.max(r.abs()));
-        let band = 0.05 * peak;
-        let last_out = self.beta_air.iter().rposition(|b| b.abs() > band);
+        let deviation: Vec<f64> = self.beta_air.iter().map(|b| b - steady_beta_air).collect();
+        let largest = deviation.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        let band = 0.05 * largest;
+        let last_out = deviation.iter().rposition(|d| d.abs() > band);
         let settling = match last_out {
             Some(i) if i + 1 < self.t.len() => {
                 let end = self.t[self.t.len() - 1];
@@ -206,7 +231,7 @@ impl DutchRollResponse {
             if self.t[i] <= disturbance_end {
                 continue;
             }
-            let (a, b, c) = (self.beta_air[i - 1], self.beta_air[i], self.beta_air[i + 1]);
+            let (a, b, c) = (deviation[i - 1], deviation[i], deviation[i + 1]);
             if (b > a && b >= c && b > 0.0) || (b < a && b <= c && b < 0.0) {
                 peaks.push(b.abs());
             }

@@ -48,6 +48,8 @@ struct MassFile {
 /// `* factors` and `+ offsets` (applied to the columns that follow), then
 /// `mass x y z [Ixx Iyy Izz [Ixy Ixz Iyz]]` (AVL axes; inertias about the item's own CG).
 pub fn parse_mass(text: &str, source: &str) -> Result<MassDistribution> {
+    // A byte-order mark (some Windows editors write one) is not part of the first key.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut file = MassFile {
         length_unit: 1.0,
         mass_unit: 1.0,
@@ -121,6 +123,17 @@ impl MassFile {
                 let mut item = [0.0; COLUMNS];
                 for (k, v) in vals.iter().enumerate() {
                     item[k] = v * self.factor[k] + self.offset[k];
+                }
+                // An item's own moments of inertia are sums of m·r²: never negative.
+                for (k, name) in [(4, "Ixx"), (5, "Iyy"), (6, "Izz")] {
+                    if item[k] < 0.0 {
+                        return Err(Error::parse(
+                            source,
+                            Some(no),
+                            Some(&format!("column {} ({name})", k + 1)),
+                            format!("an item's own {name} must not be negative, got {}", item[k]),
+                        ));
+                    }
                 }
                 self.items.push(item);
                 return Ok(());

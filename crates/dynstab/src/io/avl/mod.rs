@@ -99,11 +99,12 @@ impl<'a> Reader<'a> {
     }
 
     fn next_line(&mut self, what: &str) -> Result<&Line<'a>> {
-        let last = self.lines.last().map(|l| l.no).unwrap_or(0);
+        // No line after the title: the file ends there, and no line number is known.
+        let last = self.lines.last().map(|l| l.no);
         let l = self.lines.get(self.pos).ok_or_else(|| {
             Error::parse(
                 &self.file,
-                Some(last),
+                last,
                 None,
                 format!("file ends where {what} was expected"),
             )
@@ -185,6 +186,16 @@ pub fn read_avl(path: &Path) -> Result<Geometry> {
 
 /// Parses AVL geometry text. `source` names it in messages; `dir` resolves AFILE names.
 pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
+    // Old Mac (CR-only) and mixed line ends: one line per CR, CRLF or LF, so line numbers are
+    // the ones an editor shows (a CR-only file was one line, reported as "line 0").
+    let normalised;
+    let text = if text.contains('\r') {
+        normalised = text.replace("\r\n", "\n").replace('\r', "\n");
+        normalised.as_str()
+    } else {
+        text
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let (title, mut r) = Reader::new(text, source, dir)?;
     let header = read_header(&mut r)?;
     let mut notes = Vec::new();

@@ -6,8 +6,9 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
-use crate::error::{Result, require_finite, require_positive};
+use crate::error::{Error, Result, require_finite, require_positive};
 use crate::geometry::Geometry;
+use crate::validity::{REFUSED_ANGLE_DEG, SMALL_ANGLE_DEG, Warnings, prandtl_glauert};
 
 /// What to analyse and how.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +35,9 @@ pub struct LatticeRun {
     pub geometry: Geometry,
     /// The full analysis (span loading, tables, totals).
     pub analysis: Analysis,
+    /// Validity warnings: angles beyond the lattice's small-angle range, Mach beyond
+    /// Prandtl–Glauert's (docs/validity.md).
+    pub warnings: Warnings,
 }
 
 /// The derivatives document.
@@ -63,6 +67,9 @@ pub struct DerivativesReport {
     pub timing_s: Timing,
     /// Remarks of the analysis.
     pub notes: Vec<String>,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
 }
 
 /// Angle of attack, sideslip and Mach number of a lattice analysis.
@@ -99,12 +106,69 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
         beta: require_finite("sideslip", options.beta_rad)?,
         mach: geometry.mach,
     };
+    let warnings = lattice_validity(&geometry, &condition)?;
     let solver = Options {
         threads: options.threads,
         ..Options::default()
     };
     let analysis = vlm::analyse(&geometry, &condition, &solver)?;
-    Ok(LatticeRun { geometry, analysis })
+    Ok(LatticeRun {
+        geometry,
+        analysis,
+        warnings,
+    })
+}
+
+/// The lattice's range (docs/validity.md): Mach by Prandtl–Glauert ([`prandtl_glauert`]), and
+/// small angles — α, β and every section's incidence + α warn beyond [`SMALL_ANGLE_DEG`] and
+/// are refused from [`REFUSED_ANGLE_DEG`] (a flat wake and linear lift mean nothing there).
+pub fn lattice_validity(geometry: &Geometry, condition: &Condition) -> Result<Warnings> {
+    let mut w = Warnings::new();
+    if let Some(text) = prandtl_glauert("vortex lattice", condition.mach)? {
+        w.push(text);
+    }
+    let mut angles = vec![
+        ("the angle of attack".to_string(), condition.alpha),
+        ("the sideslip".to_string(), condition.beta),
+    ];
+    for s in &geometry.surfaces {
+        for (i, sec) in s.sections.iter().enumerate() {
+            angles.push((
+                format!(
+                    "surface '{}' section {} (incidence {:.2}°) at the angle of attack",
+                    s.name,
+                    i + 1,
+                    sec.incidence.to_degrees()
+                ),
+                sec.incidence + condition.alpha,
+            ));
+        }
+    }
+    for (what, angle) in angles {
+        let deg = angle.to_degrees().abs();
+        if deg >= REFUSED_ANGLE_DEG {
+            return Err(Error::InvalidInput(format!(
+                "vortex lattice: {what} makes {deg:.2}°, beyond the small angles the lattice \
+                 holds for (refused from {REFUSED_ANGLE_DEG}°: flat wake, linear lift)"
+            )));
+        }
+        if deg > SMALL_ANGLE_DEG {
+            w.push(format!(
+                "vortex lattice: {what} makes {deg:.2}°, beyond its small-angle range \
+                 (±{SMALL_ANGLE_DEG}°): no stall or wake roll-up is modelled"
+            ));
+        }
+    }
+    Ok(w)
+}
+
+/// The derivatives document of a lattice run, with its warnings; a non-finite number in it is
+/// an error naming the field.
+pub fn lattice_report(run: &LatticeRun) -> Result<DerivativesReport> {
+    let mut report = derivatives_report(&run.geometry.name, &run.analysis);
+    report.warnings = run.warnings.clone();
+    crate::validity::require_finite(&format!("vortex lattice of {}", run.geometry.name), &report)?;
+    Ok(report)
 }
 
 /// The derivatives document of a lattice analysis of the geometry named `geometry`.
@@ -126,6 +190,7 @@ pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
         span_efficiency: a.span_efficiency,
         timing_s: a.timing,
         notes: a.notes.clone(),
+        warnings: Warnings::new(),
     }
 }
 

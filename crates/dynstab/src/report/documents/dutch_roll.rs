@@ -15,8 +15,9 @@ use crate::dynamics::{
 };
 use crate::error::{Error, Result};
 use crate::linear::dutch_roll::{DutchRollMetrics, DutchRollModel, DutchRollResponse};
-use crate::linear::linearize;
+use crate::linear::{ModeName, analyse, linearize};
 use crate::trim::TrimTarget;
+use crate::validity::{REFUSED_ANGLE_DEG, SMALL_ANGLE_DEG, Warnings, require_finite};
 
 /// Sample step of the Dryden gust generator, s (as for `dryden:` winds of `simulate`).
 const DRYDEN_SAMPLE_STEP_S: f64 = 0.01;
@@ -312,7 +313,27 @@ pub struct DutchRollReport {
     pub metrics: DutchRollMetrics,
     /// Units of the document.
     pub units: &'static str,
+    /// The Dutch-roll mode of the full linear model (all lateral states, roll included) at the
+    /// same trim, for comparison with the 2-DOF model's (which leaves roll out).
+    pub full_model: FullModelDutchRoll,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
 }
+
+/// The Dutch-roll mode of the full linear model (`None` when it has no oscillatory Dutch roll).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FullModelDutchRoll {
+    /// Natural frequency, rad/s.
+    pub natural_frequency_rad_s: Option<f64>,
+    /// Damping ratio.
+    pub damping_ratio: Option<f64>,
+}
+
+/// Relative difference of the 2-DOF and the full model's ζ or ωn beyond which the document
+/// warns that the 2-DOF figures do not describe the aircraft (20 %: the approximation's usual
+/// error on a conventional aircraft is a few per cent; Etkin & Reid §6.5 on its limits).
+pub const TWO_DOF_DISAGREEMENT: f64 = 0.2;
 
 /// The document with the time history it summarises.
 #[derive(Debug, Clone, PartialEq)]
@@ -328,6 +349,12 @@ pub struct DutchRollRun {
 pub fn dutch_roll_report(aircraft: &Aircraft, options: &DutchRollOptions) -> Result<DutchRollRun> {
     let lin = linearize(aircraft, &TrimTarget::level(aircraft))?;
     let model = DutchRollModel::from_linearization(&lin);
+    let full = analyse(&lin)?;
+    let full_dr = full.mode(ModeName::DutchRoll);
+    let full_model = FullModelDutchRoll {
+        natural_frequency_rad_s: full_dr.and_then(|m| m.natural_frequency_rad_s),
+        damping_ratio: full_dr.and_then(|m| m.damping_ratio),
+    };
     let mut wind = CombinedWind::default();
     let mut settled = 0.0f64;
     for c in &options.crosswinds {
@@ -339,16 +366,77 @@ pub fn dutch_roll_report(aircraft: &Aircraft, options: &DutchRollOptions) -> Res
         settled = settled.max(g.settled_after_s());
     }
     let response = model.simulate(&wind, options.rudder_rad, options.duration_s, options.dt_s)?;
-    let metrics = response.metrics(settled);
-    Ok(DutchRollRun {
-        report: DutchRollReport {
-            aircraft: aircraft.name.clone(),
-            model,
-            metrics,
-            units: "rad, rad/s, s",
-        },
-        response,
-    })
+    // The response settles to the steady sideslip of the held rudder and, when the disturbance
+    // ends on a constant (a step), of its final value; an endless gust is measured about the
+    // rudder's offset alone.
+    let beta_g_end = if settled.is_finite() {
+        response.beta_g.last().copied().unwrap_or(0.0)
+    } else {
+        0.0
+    };
+    let steady = model
+        .steady_sideslip_air(options.rudder_rad, beta_g_end)
+        .or_else(|| response.beta_air.last().copied())
+        .unwrap_or(0.0);
+    let metrics = response.metrics(settled, steady);
+    let peak_beta = response.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+    let peak = peak_beta.max(metrics.peak_sideslip_rad);
+    if peak > REFUSED_ANGLE_DEG.to_radians() {
+        return Err(Error::Physics(format!(
+            "the 2-DOF Dutch-roll model's sideslip reaches {:.1}°: a small-β model means nothing \
+             there (refused beyond {REFUSED_ANGLE_DEG}°); reduce the rudder or the disturbance",
+            peak.to_degrees()
+        )));
+    }
+    let t = &lin.trim;
+    let mut warnings = aircraft.condition_warnings(
+        "Dutch roll (trim)",
+        t.alpha,
+        0.0,
+        t.speed,
+        t.altitude,
+        [0.0; 3],
+    );
+    if peak > SMALL_ANGLE_DEG.to_radians() {
+        warnings.push(format!(
+            "the sideslip reaches {:.1}°, beyond the {SMALL_ANGLE_DEG}° of the 2-DOF model's \
+             small-β assumption",
+            peak.to_degrees()
+        ));
+    }
+    for (what, two_dof, full) in [
+        (
+            "damping ratio ζ",
+            model.damping_ratio,
+            full_model.damping_ratio,
+        ),
+        (
+            "natural frequency ωn",
+            model.natural_frequency_rad_s,
+            full_model.natural_frequency_rad_s,
+        ),
+    ] {
+        if let (Some(a), Some(b)) = (two_dof, full)
+            && (a - b).abs() > TWO_DOF_DISAGREEMENT * b.abs()
+        {
+            warnings.push(format!(
+                "the 2-DOF {what} {a:.4} differs from the full linear model's {b:.4} by \
+                 {:+.0} %: roll coupling matters for this aircraft, so the 2-DOF figures do \
+                 not describe its Dutch roll (use `dynstab modes`)",
+                100.0 * (a - b) / b
+            ));
+        }
+    }
+    let report = DutchRollReport {
+        aircraft: aircraft.name.clone(),
+        model,
+        metrics,
+        units: "rad, rad/s, s",
+        full_model,
+        warnings,
+    };
+    require_finite(&format!("Dutch roll of {}", aircraft.name), &report)?;
+    Ok(DutchRollRun { report, response })
 }
 
 #[cfg(test)]

@@ -29,13 +29,17 @@ mod trim;
 pub use bode::{BodeOptions, BodePeak, BodeReport, bode_report};
 pub use derivatives::{
     DerivativesReport, LatticeCondition, LatticeOptions, LatticeRun, LatticeTotals,
-    derivatives_report, run_lattice,
+    derivatives_report, lattice_report, lattice_validity, run_lattice,
 };
 pub use dutch_roll::{
-    Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, LateralGust, dutch_roll_report,
+    Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, FullModelDutchRoll, LateralGust,
+    TWO_DOF_DISAGREEMENT, dutch_roll_report,
 };
 pub use modes::{ModesOptions, ModesReport, modes_report};
-pub use simulation::{SimulationSummary, simulation_summary};
+pub use simulation::{
+    SimulationSummary, simulation_report, simulation_summary, simulation_warnings,
+    step_size_warning,
+};
 pub use sweep::{SweepOutcome, SweepReport, sweep_report};
 pub use trim::{
     TrimReport, TurnTrimReport, coordinated_turn_trim_report, trim_report, turn_trim_report,

@@ -43,6 +43,9 @@ pub struct ModesReport {
     pub linearization_check: LinearizationCheck,
     /// Units of the document.
     pub units: &'static str,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "crate::validity::Warnings::is_empty")]
+    pub warnings: crate::validity::Warnings,
 }
 
 /// Trims `aircraft` level at its reference condition, linearizes, names and grades the modes
@@ -57,7 +60,10 @@ pub fn modes_report(aircraft: &Aircraft, options: &ModesOptions) -> Result<Modes
         (Some(c), Some(k)) => Some(assess(&lin, &analysis, c, k)),
         _ => None,
     };
-    Ok(ModesReport {
+    let t = &lin.trim;
+    let warnings =
+        aircraft.condition_warnings("modes (trim)", t.alpha, 0.0, t.speed, t.altitude, [0.0; 3]);
+    let report = ModesReport {
         aircraft: aircraft.name.clone(),
         trim: lin.trim,
         reference: lin.reference,
@@ -67,7 +73,10 @@ pub fn modes_report(aircraft: &Aircraft, options: &ModesOptions) -> Result<Modes
         dimensional_derivatives: lin.derivatives,
         linearization_check: check,
         units: "eigenvalues 1/s; frequencies rad/s; times s; SI dimensional derivatives (see docs/linear.md)",
-    })
+        warnings,
+    };
+    crate::validity::require_finite(&format!("modes of {}", aircraft.name), &report)?;
+    Ok(report)
 }
 
 #[cfg(test)]

@@ -2,12 +2,15 @@
 
 use serde::Serialize;
 
-use crate::dynamics::Trajectory;
+use crate::dynamics::{Integrator, Trajectory};
 use crate::error::{Error, Result};
-use crate::trim::Trim;
+use crate::linear::{analyse, linearize};
+use crate::scenario::{RunResult, Scenario};
+use crate::trim::{Trim, TrimTarget};
+use crate::validity::{RK4_MAX_STEP_TIMES_EIGENVALUE, Warnings, require_finite};
 
 /// Peaks and final values of a run (SI, rad).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulationSummary {
     /// Time of the last sample, s.
     pub duration_s: f64,
@@ -27,6 +30,84 @@ pub struct SimulationSummary {
     pub final_altitude_m: f64,
     /// Final Euler angles φ, θ, ψ, rad.
     pub final_euler_rad: [f64; 3],
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
+}
+
+/// The summary of `result`, a run of `scenario`, with its validity warnings: states outside
+/// the linear derivatives' range, inputs the aerodynamics ignore, an RK4 step too coarse for
+/// the fastest mode. A non-finite summary is an error.
+pub fn simulation_report(scenario: &Scenario, result: &RunResult) -> Result<SimulationSummary> {
+    let mut s = simulation_summary(&result.trajectory, result.trim)?;
+    s.warnings = simulation_warnings(scenario, &result.trajectory);
+    require_finite(&format!("simulation of {}", scenario.aircraft.name), &s)?;
+    Ok(s)
+}
+
+/// The validity warnings of a run (see [`simulation_report`]).
+pub fn simulation_warnings(scenario: &Scenario, trajectory: &Trajectory) -> Warnings {
+    let ac = &scenario.aircraft;
+    let mut w = scenario.dead_input_warnings(ac);
+    if let Some(d) = ac.density_warning() {
+        w.push(d);
+    }
+    // The extremes of the run, checked against the linear derivatives' range.
+    let (b, c) = (ac.reference.span, ac.reference.chord);
+    for sample in &trajectory.samples {
+        let v = sample.air.airspeed.max(1e-9);
+        let st = &sample.state;
+        let rates_hat = [
+            st.p * b / (2.0 * v),
+            st.q * c / (2.0 * v),
+            st.r * b / (2.0 * v),
+        ];
+        let found = ac.flight_warnings(
+            "simulation",
+            sample.air.alpha,
+            sample.air.beta,
+            v,
+            st.altitude,
+            rates_hat,
+        );
+        if !found.is_empty() {
+            // The first sample that leaves the range is reported, with its time.
+            for text in found.as_slice() {
+                w.push(format!("{text} (first at t = {:.2} s)", sample.t));
+            }
+            break;
+        }
+    }
+    if let Some(text) = step_size_warning(scenario) {
+        w.push(text);
+    }
+    w
+}
+
+/// A warning when the fixed RK4 step is coarse for the aircraft's fastest mode at its level
+/// trim: dt·|λ|max > [`RK4_MAX_STEP_TIMES_EIGENVALUE`] (no check when there is no trim).
+pub fn step_size_warning(scenario: &Scenario) -> Option<String> {
+    if !matches!(scenario.options.integrator, Integrator::Rk4) {
+        return None;
+    }
+    let ac = &scenario.aircraft;
+    let lin = linearize(ac, &TrimTarget::level(ac)).ok()?;
+    let analysis = analyse(&lin).ok()?;
+    let fastest = analysis
+        .modes
+        .iter()
+        .map(|m| m.eigenvalue().norm())
+        .fold(0.0f64, f64::max);
+    let dt = scenario.options.dt;
+    (dt * fastest > RK4_MAX_STEP_TIMES_EIGENVALUE).then(|| {
+        format!(
+            "RK4 step dt = {dt} s is coarse for the fastest mode (|λ| = {fastest:.3} 1/s, \
+             dt·|λ| = {:.2} > {RK4_MAX_STEP_TIMES_EIGENVALUE}): peaks are misstated; use dt ≤ \
+             {:.3} s or --integrator dopri5",
+            dt * fastest,
+            RK4_MAX_STEP_TIMES_EIGENVALUE / fastest
+        )
+    })
 }
 
 /// Summarises `trajectory` (started from `trim`, if given); an empty trajectory is an error.
@@ -56,6 +137,7 @@ pub fn simulation_summary(
         final_airspeed_m_s: last.air.airspeed,
         final_altitude_m: last.state.altitude,
         final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
+        warnings: Warnings::new(),
     })
 }
 

@@ -2,9 +2,11 @@
 
 use serde::Serialize;
 
-use crate::error::Result;
+use super::simulation::step_size_warning;
+use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::sweep::{SweepRow, SweepRun, SweepSpec, run_sweep};
+use crate::validity::Warnings;
 
 /// The sweep document.
 #[derive(Debug, Clone, Serialize)]
@@ -17,6 +19,9 @@ pub struct SweepReport {
     pub units: &'static str,
     /// One row per value, in the order given.
     pub runs: Vec<SweepRow>,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
 }
 
 /// The document with the runs (trajectories) it summarises.
@@ -31,15 +36,43 @@ pub struct SweepOutcome {
 /// Runs `scenario` once per value of `spec` and classifies each response.
 pub fn sweep_report(scenario: &Scenario, spec: &SweepSpec) -> Result<SweepOutcome> {
     let runs = run_sweep(scenario, spec)?;
-    Ok(SweepOutcome {
-        report: SweepReport {
-            aircraft: scenario.aircraft.name.clone(),
-            parameter: spec.parameter.clone(),
-            units: "peaks in rad and rad/s",
-            runs: runs.iter().map(SweepRun::row).collect(),
-        },
-        runs,
-    })
+    // A sweep in which no run produced a response has no result to report.
+    if runs.iter().all(|r| r.trajectory.is_none()) {
+        let first = runs
+            .first()
+            .and_then(|r| r.message.clone())
+            .unwrap_or_else(|| "no values".into());
+        return Err(Error::Physics(format!(
+            "every run of the sweep of {} failed (first, at {} = {}: {first})",
+            spec.parameter,
+            spec.parameter,
+            runs.first().map_or(f64::NAN, |r| r.value)
+        )));
+    }
+    let report = SweepReport {
+        aircraft: scenario.aircraft.name.clone(),
+        parameter: spec.parameter.clone(),
+        units: "peaks in rad and rad/s",
+        runs: runs.iter().map(SweepRun::row).collect(),
+        warnings: sweep_warnings(scenario, spec),
+    };
+    Ok(SweepOutcome { report, runs })
+}
+
+/// Inputs the aerodynamics ignore (unless the sweep varies one of that control's derivatives)
+/// and an RK4 step too coarse for the base aircraft's fastest mode.
+fn sweep_warnings(scenario: &Scenario, spec: &SweepSpec) -> Warnings {
+    let mut w = Warnings::new();
+    for text in scenario.dead_input_warnings(&scenario.aircraft).as_slice() {
+        // The warning lists the control's derivative keys; sweeping one of them gives it power.
+        if !text.contains(&spec.parameter) {
+            w.push(text.clone());
+        }
+    }
+    if let Some(text) = step_size_warning(scenario) {
+        w.push(text);
+    }
+    w
 }
 
 #[cfg(test)]
@@ -68,7 +101,7 @@ mod tests {
                 .samples
                 .iter()
                 .fold(0.0f64, |m, s| m.max(s.state.q.abs()));
-            assert_eq!(row.peak_rates_rad_s[1], peak_q);
+            assert_eq!(row.peak_rates_rad_s[1], Some(peak_q));
         }
         assert_eq!(out.report.parameter, "Cm_alpha");
     }

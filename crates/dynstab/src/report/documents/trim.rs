@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::aircraft::Aircraft;
 use crate::error::Result;
 use crate::trim::{TrimTarget, TurnTrim, trim, trim_coordinated_turn, trim_turn};
+use crate::validity::{Warnings, require_finite};
 
 /// Steady straight flight (level or climbing) at the aircraft's reference condition.
 #[allow(non_snake_case)]
@@ -44,6 +45,9 @@ pub struct TrimReport {
     pub max_residual: f64,
     /// Newton iterations used.
     pub iterations: usize,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
 }
 
 /// Units string of [`TrimReport`].
@@ -57,7 +61,8 @@ pub fn trim_report(aircraft: &Aircraft, flight_path_angle_rad: f64) -> Result<Tr
         ..TrimTarget::level(aircraft)
     };
     let t = trim(aircraft, &target)?;
-    Ok(TrimReport {
+    let warnings = aircraft.condition_warnings("trim", t.alpha, 0.0, t.speed, t.altitude, [0.0; 3]);
+    let report = TrimReport {
         aircraft: aircraft.name.clone(),
         units: TRIM_UNITS,
         speed_m_s: t.speed,
@@ -74,28 +79,115 @@ pub fn trim_report(aircraft: &Aircraft, flight_path_angle_rad: f64) -> Result<Tr
         residuals: t.residuals,
         max_residual: t.max_residual(),
         iterations: t.iterations,
-    })
+        warnings,
+    };
+    require_finite(&format!("trim of {}", aircraft.name), &report)?;
+    Ok(report)
 }
 
-/// A steady level turn: the fields of [`TurnTrim`] (SI, rad) with the aircraft's name.
+/// A steady level turn, with the keys of [`TrimReport`] (SI, rad, unit suffixes) so that
+/// straight and turning trims read alike (issue 13; tests/snapshots/DIFFERENCES.md).
+#[allow(non_snake_case)]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TurnTrimReport {
     /// Aircraft name.
     pub aircraft: String,
-    /// Units of the turn's fields.
+    /// Units of the fields without a unit suffix.
     pub units: &'static str,
-    /// The trimmed turn.
-    #[serde(flatten)]
+    /// True airspeed, m/s.
+    pub speed_m_s: f64,
+    /// Geometric altitude, m.
+    pub altitude_m: f64,
+    /// Air density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Bank angle φ, rad.
+    pub bank_rad: f64,
+    /// Turn rate, rad/s (positive turning right).
+    pub turn_rate_rad_s: f64,
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Sideslip, rad.
+    pub beta_rad: f64,
+    /// Pitch angle, rad.
+    pub theta_rad: f64,
+    /// Elevator, rad (trailing edge down positive).
+    pub elevator_rad: f64,
+    /// Aileron, rad (right aileron trailing edge down positive).
+    pub aileron_rad: f64,
+    /// Rudder, rad (trailing edge left positive).
+    pub rudder_rad: f64,
+    /// Thrust, N.
+    pub thrust_N: f64,
+    /// Throttle (fraction of the engine model's range) when the aircraft has an engine model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub throttle: Option<f64>,
+    /// Residuals: u̇ v̇ ẇ (m/s²), ṗ q̇ ṙ (rad/s²), climb rate (m/s).
+    pub residuals: [f64; 7],
+    /// Largest |residual|.
+    pub max_residual: f64,
+    /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
+    /// The trimmed turn as the trim solver returns it.
+    #[serde(skip)]
     pub turn: TurnTrim,
 }
 
+/// Units string of [`TurnTrimReport`].
+const TURN_UNITS: &str =
+    "SI; angles rad; turn_rate rad/s; residuals m/s^2 (u,v,w), rad/s^2 (p,q,r), m/s (climb rate)";
+
 impl TurnTrimReport {
+    /// The document of a trimmed turn of `aircraft`.
+    pub fn new(aircraft: &Aircraft, turn: TurnTrim) -> Result<TurnTrimReport> {
+        let max_residual = turn.residuals.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let s = turn.state();
+        let (b, c, v) = (
+            aircraft.reference.span,
+            aircraft.reference.chord,
+            turn.speed,
+        );
+        let rates_hat = [
+            s.p * b / (2.0 * v),
+            s.q * c / (2.0 * v),
+            s.r * b / (2.0 * v),
+        ];
+        let warnings = aircraft.condition_warnings(
+            "turn trim",
+            turn.alpha,
+            turn.beta,
+            turn.speed,
+            turn.altitude,
+            rates_hat,
+        );
+        let report = TurnTrimReport {
+            aircraft: aircraft.name.clone(),
+            units: TURN_UNITS,
+            speed_m_s: turn.speed,
+            altitude_m: turn.altitude,
+            density_kg_m3: aircraft.density_at(turn.altitude),
+            bank_rad: turn.bank,
+            turn_rate_rad_s: turn.turn_rate,
+            alpha_rad: turn.alpha,
+            beta_rad: turn.beta,
+            theta_rad: turn.theta,
+            elevator_rad: turn.controls[0],
+            aileron_rad: turn.controls[1],
+            rudder_rad: turn.controls[2],
+            thrust_N: turn.thrust,
+            throttle: turn.throttle,
+            residuals: turn.residuals,
+            max_residual,
+            warnings,
+            turn,
+        };
+        require_finite(&format!("turn trim of {}", aircraft.name), &report)?;
+        Ok(report)
+    }
+
     /// Largest |residual| of the turn trim.
     pub fn max_residual(&self) -> f64 {
-        self.turn
-            .residuals
-            .iter()
-            .fold(0.0f64, |m, r| m.max(r.abs()))
+        self.max_residual
     }
 }
 
@@ -103,11 +195,8 @@ impl TurnTrimReport {
 /// altitude.
 pub fn turn_trim_report(aircraft: &Aircraft, bank_rad: f64) -> Result<TurnTrimReport> {
     let c = &aircraft.condition;
-    Ok(TurnTrimReport {
-        aircraft: aircraft.name.clone(),
-        units: "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad",
-        turn: trim_turn(aircraft, c.speed, c.altitude, bank_rad)?,
-    })
+    let turn = trim_turn(aircraft, c.speed, c.altitude, bank_rad)?;
+    TurnTrimReport::new(aircraft, turn)
 }
 
 /// Trims `aircraft` in a steady level coordinated turn at turn rate `turn_rate_rad_s` (ψ̇,
@@ -118,11 +207,8 @@ pub fn coordinated_turn_trim_report(
     turn_rate_rad_s: f64,
 ) -> Result<TurnTrimReport> {
     let c = &aircraft.condition;
-    Ok(TurnTrimReport {
-        aircraft: aircraft.name.clone(),
-        units: "SI; angles rad; turn_rate rad/s; controls [elevator, aileron, rudder] rad",
-        turn: trim_coordinated_turn(aircraft, c.speed, c.altitude, turn_rate_rad_s)?,
-    })
+    let turn = trim_coordinated_turn(aircraft, c.speed, c.altitude, turn_rate_rad_s)?;
+    TurnTrimReport::new(aircraft, turn)
 }
 
 #[cfg(test)]
@@ -160,7 +246,8 @@ mod tests {
         let expected = G0 * bank.tan() / ac.condition.speed;
         assert!((r.turn.turn_rate - expected).abs() < 1e-12 * expected);
         let json = serde_json::to_value(&r).unwrap();
-        assert_eq!(json["bank"], bank);
+        assert_eq!(json["bank_rad"], bank);
+        assert!(json.get("bank").is_none() && json.get("alpha").is_none());
         assert_eq!(json["aircraft"], ac.name.as_str());
     }
 }
