@@ -112,6 +112,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         crate::output::print_warnings(&report.warnings)?;
     }
     if let Some(path) = &args.loading {
+        dynstab::validity::require_finite(
+            &format!("spanwise loading of {}", run.geometry.name),
+            &run.analysis.span_loading,
+        )?;
         csv_out::write_text(
             path,
             &inputs,

@@ -57,7 +57,10 @@ fn dutch_roll_model_weathercocks_into_a_step_crosswind_and_its_decrement_gives_i
     let r = m.simulate(step.as_ref(), 0.0, 60.0, 0.005).unwrap();
     let bg = (-5.0f64 / m.u0).atan();
     // Wind from the right (negative east wind) gives positive aerodynamic sideslip, at once.
-    let metrics = r.metrics(1.0);
+    // The step crosswind settles at β_air = 0 (weathercock), the model's steady value.
+    let steady = m.steady_sideslip_air(0.0, bg).unwrap();
+    assert!(steady.abs() < 1e-12, "{steady}");
+    let metrics = r.metrics(1.0, steady);
     let k1 = (1.0f64 / 0.005).round() as usize;
     assert!(bg < 0.0 && r.beta_air[k1] > 0.0);
     assert!((metrics.peak_sideslip_rad - bg.abs()).abs() < 1e-12);

@@ -183,9 +183,19 @@ impl WindField for DrydenLateral {
 /// | `1-cos:AMPLITUDE,DURATION[,START]` | discrete gust (A/2)(1 − cos 2π(t − START)/T), east |
 /// | `dryden:SIGMA,LENGTH,SPEED[,SEED[,DT]]` | Dryden lateral turbulence, σ m/s, scale L m, airspeed m/s, seed (default 1), sample step s (default 0.01) |
 ///
+/// `step`, `pulse` and `sine` (the `dutch-roll` names) are accepted for `crosswind-step`,
+/// `crosswind-pulse` and `sine-gust`.
+///
 /// Positive east wind gives negative sideslip for heading 0 (wind from the left).
 pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
     let (kind, rest) = spec.split_once(':').unwrap_or((spec, ""));
+    // `dutch-roll --crosswind/--gust` names, accepted here too: one grammar for both commands.
+    let kind = match kind {
+        "step" => "crosswind-step",
+        "pulse" => "crosswind-pulse",
+        "sine" => "sine-gust",
+        other => other,
+    };
     let bad =
         |what: &str| crate::Error::InvalidInput(format!("wind '{spec}': expected {kind}:{what}"));
     let values: Vec<f64> = if rest.trim().is_empty() {

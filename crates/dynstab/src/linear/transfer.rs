@@ -38,6 +38,10 @@ pub struct TransferFunction {
     pub denominator: Vec<f64>,
 }
 
+/// Largest pole magnitude, 1/s, for which a transfer function is formed: aircraft modes lie
+/// below 10³ 1/s, and beyond 10⁶ the factored polynomial's round-off hides the numerator.
+pub const MAX_POLE_MAGNITUDE: f64 = 1e6;
+
 /// Monic polynomial with the given roots, highest power first (real parts kept: the roots
 /// come in conjugate pairs).
 fn poly_from_roots(roots: &[Complex<f64>]) -> Vec<f64> {
@@ -85,6 +89,20 @@ impl TransferFunction {
         let closed: Vec<Complex<f64>> = eigen(&abc)?.into_iter().map(|e| e.0).collect();
         let den = poly_from_roots(&poles);
         let cl = poly_from_roots(&closed);
+        // Poles far beyond any aircraft's (an absurd derivative, e.g. Cn_r = 1e200) make the
+        // coefficients overflow or cancel to nothing: say so, rather than "identically zero".
+        let largest = poles.iter().map(|p| p.norm()).fold(0.0f64, f64::max);
+        if den.iter().chain(&cl).any(|v| !v.is_finite())
+            || largest.is_nan()
+            || largest > MAX_POLE_MAGNITUDE
+        {
+            return Err(Error::Numerical(format!(
+                "the transfer function from {} to {} cannot be formed: its poles reach |s| = \
+                 {largest:.3e} 1/s, beyond {MAX_POLE_MAGNITUDE:.0e} (a derivative or mass \
+                 property of the aircraft is far out of range)",
+                sys.input, sys.output
+            )));
+        }
         // N = cl − den + d·den; coefficients within round-off of cancellation are zero.
         let mut num: Vec<f64> = (0..=n)
             .map(|k| {

@@ -119,6 +119,9 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
     })
 }
 
+/// How far from the origin, in reference spans (or chords, if larger), a section may lie.
+pub const SECTION_REACH_SPANS: f64 = 100.0;
+
 /// The lattice's range (docs/validity.md): Mach by Prandtl–Glauert ([`prandtl_glauert`]), and
 /// small angles — α, β and every section's incidence + α warn beyond [`SMALL_ANGLE_DEG`] and
 /// are refused from [`REFUSED_ANGLE_DEG`] (a flat wake and linear lift mean nothing there).
@@ -126,6 +129,29 @@ pub fn lattice_validity(geometry: &Geometry, condition: &Condition) -> Result<Wa
     let mut w = Warnings::new();
     if let Some(text) = prandtl_glauert("vortex lattice", condition.mach)? {
         w.push(text);
+    }
+    // A section far outside the aircraft (a typo such as 1e15) spoils the lattice's geometric
+    // tolerance everywhere, and the solver would then blame an innocent panel: name it here.
+    let reach = SECTION_REACH_SPANS * geometry.reference.span.max(geometry.reference.chord);
+    for s in &geometry.surfaces {
+        for (i, sec) in s.sections.iter().enumerate() {
+            let far = sec
+                .leading_edge
+                .iter()
+                .chain([&sec.chord])
+                .any(|v| !v.is_finite() || v.abs() > reach);
+            if far {
+                let [x, y, z] = sec.leading_edge;
+                return Err(Error::InvalidInput(format!(
+                    "surface '{}' section {}: leading edge ({x:e}, {y:e}, {z:e}), chord {:e} lie \
+                     beyond {SECTION_REACH_SPANS} reference spans ({reach:e}) of the origin: a \
+                     typo in its coordinates?",
+                    s.name,
+                    i + 1,
+                    sec.chord
+                )));
+            }
+        }
     }
     let mut angles = vec![
         ("the angle of attack".to_string(), condition.alpha),

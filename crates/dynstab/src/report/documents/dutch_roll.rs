@@ -114,6 +114,8 @@ impl FromStr for Crosswind {
     fn from_str(spec: &str) -> Result<Crosswind> {
         let what = "crosswind";
         let (form, v) = split_spec(what, spec)?;
+        // `simulate --wind` names, accepted here too: one grammar for both commands.
+        let form = form.strip_prefix("crosswind-").unwrap_or(form);
         match (form, v.as_slice()) {
             ("step", &[speed_m_s]) => Ok(Crosswind::Step {
                 speed_m_s,
@@ -140,6 +142,8 @@ impl FromStr for LateralGust {
     fn from_str(spec: &str) -> Result<LateralGust> {
         let what = "gust";
         let (form, v) = split_spec(what, spec)?;
+        // `simulate --wind` names, accepted here too.
+        let form = if form == "sine-gust" { "sine" } else { form };
         let sine = |amplitude_m_s, f, start_s, cycles: Option<f64>| -> Result<LateralGust> {
             Ok(LateralGust::Sine {
                 amplitude_m_s,
@@ -460,6 +464,15 @@ mod tests {
                 .unwrap()
                 .settled_after_s(),
             f64::INFINITY
+        );
+        // The `simulate --wind` names are the same gusts.
+        assert_eq!(
+            "crosswind-step:-5,1".parse::<Crosswind>().unwrap(),
+            "step:-5,1".parse::<Crosswind>().unwrap()
+        );
+        assert_eq!(
+            "sine-gust:2,0.5,1,2".parse::<LateralGust>().unwrap(),
+            "sine:2,0.5,1,2".parse::<LateralGust>().unwrap()
         );
         let e = "gusty:1".parse::<LateralGust>().unwrap_err().to_string();
         assert!(e.contains("unknown form 'gusty'"), "{e}");
