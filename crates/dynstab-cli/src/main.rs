@@ -8,6 +8,7 @@ mod cg;
 mod conventions;
 mod derivatives;
 mod dutch_roll;
+mod export;
 mod fit;
 mod list;
 mod modes;
@@ -46,6 +47,8 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// Export an aircraft to JSBSim, AVL or a state-space model (JSON, CSV, MATLAB/Octave).
+    Export(export::ExportArgs),
 }
 
 fn main() {
@@ -61,6 +64,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Export(args) => export::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

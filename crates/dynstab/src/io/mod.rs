@@ -22,7 +22,9 @@ pub mod builtin_geometry;
 pub mod csv_out;
 pub mod geometry_toml;
 pub mod inputs_csv;
+pub mod jsbsim;
 pub mod scenario_toml;
+pub mod state_space;
 pub mod table;
 pub mod trajectory;
 

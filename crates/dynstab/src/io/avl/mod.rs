@@ -12,10 +12,12 @@
 
 mod mass;
 mod surface;
+pub mod write;
 
 use std::path::Path;
 
 pub use mass::{MassDistribution, parse_mass, read_mass};
+pub use write::{avl_text, mass_text};
 
 use crate::geometry::{Geometry, Reference};
 use crate::{Error, Result};

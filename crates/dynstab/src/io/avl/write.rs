@@ -1,0 +1,192 @@
+//! Writing AVL geometry (`.avl`) and mass (`.mass`) files from dynstab's geometry.
+//!
+//! Axes: dynstab's body axes (x forward, y right, z down) map to AVL's (X aft, Y right, Z up)
+//! by (X, Y, Z) = (−x, y, −z), the inverse of the reader's mapping (a 180° rotation about y, so
+//! incidence and hinge rotation senses are unchanged). Angles are written in degrees (AVL's
+//! Ainc), lengths in the geometry's own unit (metres for TOML geometry and built-ins).
+//!
+//! Every value the lattice depends on is written explicitly: each surface's `Nchord Cspace`, its
+//! `Nspan Sspace` when the surface has an overall count, otherwise each section's `Nspan Sspace`
+//! — so the panelling of the file is fully given, whatever defaults a reader applies. Camber:
+//! `NACA mmpp` for a NACA 4-digit mean line with whole-number digits, otherwise an `AIRFOIL`
+//! block of the mean line itself (zero thickness, Selig order), which AVL and dynstab both
+//! reduce to the same mean line. Format: Drela & Youngren, AVL user guide (`avl_doc.txt`).
+
+use std::fmt::Write as _;
+
+use crate::aircraft::MassProperties;
+use crate::geometry::{Camber, Geometry, Section, Surface};
+use crate::{Error, Result};
+
+/// Full-precision number (reads back to the same f64).
+fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// dynstab body axes → AVL axes.
+fn to_avl(p: [f64; 3]) -> [f64; 3] {
+    [-p[0], p[1], -p[2]]
+}
+
+fn triple(p: [f64; 3]) -> String {
+    format!("{} {} {}", num(p[0]), num(p[1]), num(p[2]))
+}
+
+/// The NACA digits of a 4-digit mean line whose m·100 and p·10 are whole digits.
+fn naca_digits(m: f64, p: f64) -> Option<String> {
+    let (mm, pp) = (m * 100.0, p * 10.0);
+    let whole = |v: f64| (v - v.round()).abs() < 1e-9 && (0.0..=9.0).contains(&v.round());
+    (whole(mm) && whole(pp)).then(|| format!("{}{}12", mm.round() as u32, pp.round() as u32))
+}
+
+fn camber_text(c: &Camber) -> String {
+    let table = |xs: &[f64], zs: &[f64]| {
+        // Zero-thickness contour in Selig order: TE → LE along the "upper" side, LE → TE back.
+        let mut s = String::from("AIRFOIL\n");
+        for (x, z) in xs.iter().zip(zs).rev() {
+            let _ = writeln!(s, "{} {}", num(*x), num(*z));
+        }
+        for (x, z) in xs.iter().zip(zs).skip(1) {
+            let _ = writeln!(s, "{} {}", num(*x), num(*z));
+        }
+        s
+    };
+    match c {
+        Camber::Flat => String::new(),
+        Camber::Naca4 { m, p } => match naca_digits(*m, *p) {
+            Some(d) => format!("NACA\n{d}\n"),
+            None => {
+                // Sample the mean line densely (cosine spacing) where the digits are not whole.
+                let n = 60;
+                let xs: Vec<f64> = (0..=n)
+                    .map(|k| 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos()))
+                    .collect();
+                let zs: Vec<f64> = xs.iter().map(|x| naca4_height(*m, *p, *x)).collect();
+                table(&xs, &zs)
+            }
+        },
+        Camber::Table { x, z } => table(x, z),
+    }
+}
+
+/// NACA 4-digit mean-line height (Abbott & von Doenhoff, *Theory of Wing Sections*, §6.4).
+fn naca4_height(m: f64, p: f64, x: f64) -> f64 {
+    if x < p {
+        m / (p * p) * (2.0 * p * x - x * x)
+    } else {
+        m / ((1.0 - p) * (1.0 - p)) * ((1.0 - 2.0 * p) + 2.0 * p * x - x * x)
+    }
+}
+
+fn section_text(s: &Section, with_span: bool) -> String {
+    let mut t = String::from("SECTION\n#Xle Yle Zle Chord Ainc [Nspan Sspace]\n");
+    let le = to_avl(s.leading_edge);
+    let _ = write!(
+        t,
+        "{} {} {}",
+        triple(le),
+        num(s.chord),
+        num(s.incidence.to_degrees())
+    );
+    if with_span && let Some(n) = s.n_span {
+        let _ = write!(t, " {n} {}", num(s.span_spacing.0));
+    }
+    t.push('\n');
+    t.push_str(&camber_text(&s.camber));
+    for c in &s.controls {
+        let axis = c.hinge_axis.map_or([0.0; 3], to_avl);
+        let _ = write!(
+            t,
+            "CONTROL\n#name gain Xhinge XYZhvec SgnDup\n{} {} {} {} {}\n",
+            c.name,
+            num(c.gain),
+            num(c.x_hinge),
+            triple(axis),
+            num(c.sign_duplicate)
+        );
+    }
+    t
+}
+
+fn surface_text(s: &Surface) -> Result<String> {
+    if s.name.trim().is_empty() || s.name.contains('\n') {
+        return Err(Error::InvalidInput(
+            "AVL export: a surface needs a one-line, non-empty name".into(),
+        ));
+    }
+    let mut t = format!(
+        "#{}\nSURFACE\n{}\n#Nchord Cspace [Nspan Sspace]\n{} {}",
+        "=".repeat(60),
+        s.name.trim(),
+        s.n_chord,
+        num(s.chord_spacing.0)
+    );
+    if let Some(n) = s.n_span {
+        let _ = write!(t, " {n} {}", num(s.span_spacing.0));
+    }
+    t.push('\n');
+    if let Some(c) = s.component {
+        let _ = write!(t, "COMPONENT\n{c}\n");
+    }
+    if let Some(y) = s.mirror_y {
+        let _ = write!(t, "YDUPLICATE\n{}\n", num(y));
+    }
+    if s.no_wake {
+        t.push_str("NOWAKE\n");
+    }
+    if s.no_load {
+        t.push_str("NOLOAD\n");
+    }
+    for section in &s.sections {
+        t.push_str(&section_text(section, s.n_span.is_none()));
+    }
+    Ok(t)
+}
+
+/// The AVL geometry file of `geometry` (validated first).
+pub fn avl_text(geometry: &Geometry) -> Result<String> {
+    geometry.validate()?;
+    let r = &geometry.reference;
+    let title = geometry.name.lines().next().unwrap_or("").trim();
+    let mut t = format!(
+        "{}\n# Written by dynstab (export avl): AVL axes X aft, Y right, Z up = (-x, y, -z) of\n\
+         # dynstab's body axes; lengths in the geometry's unit, angles in degrees.\n\
+         #Mach\n{}\n#IYsym IZsym Zsym\n0 0 0.0\n#Sref Cref Bref\n{} {} {}\n#Xref Yref Zref\n{}\n\
+         #CDp\n{}\n",
+        if title.is_empty() { "dynstab geometry" } else { title },
+        num(geometry.mach),
+        num(r.area),
+        num(r.chord),
+        num(r.span),
+        triple(to_avl(r.point)),
+        num(geometry.cd_profile)
+    );
+    for s in &geometry.surfaces {
+        t.push_str(&surface_text(s)?);
+    }
+    Ok(t)
+}
+
+/// An AVL mass file of one item at `cg` (body axes, geometry units) with the mass properties
+/// `m` (SI, about the CG), for a geometry whose length unit is `length_unit_m` metres. Units
+/// written: Lunit = `length_unit_m` m, Munit = kg, Tunit = s; inertias in kg·Lunit².
+pub fn mass_text(m: &MassProperties, cg: [f64; 3], length_unit_m: f64, gravity: f64) -> Result<String> {
+    crate::error::require_positive("length unit", length_unit_m)?;
+    crate::error::require_positive("mass", m.mass)?;
+    let k = 1.0 / (length_unit_m * length_unit_m);
+    let p = to_avl(cg);
+    Ok(format!(
+        "# Written by dynstab (export avl --mass): one item at the CG, AVL axes (X aft, Z up).\n\
+         Lunit = {} m\nMunit = 1.0 kg\nTunit = 1.0 s\ng = {}\nrho = {}\n\
+         #  mass   x   y   z   Ixx   Iyy   Izz   Ixy   Ixz   Iyz\n{} {} {} {} {} 0.0 {} 0.0\n",
+        num(length_unit_m),
+        num(gravity / length_unit_m),
+        num(1.225 * length_unit_m.powi(3)),
+        num(m.mass),
+        triple(p),
+        num(m.Ixx * k),
+        num(m.Iyy * k),
+        num(m.Izz * k),
+        num(m.Ixz * k),
+    ))
+}

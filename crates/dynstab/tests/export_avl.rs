@@ -1,0 +1,169 @@
+//! AVL export: the written file reads back (with dynstab's AVL reader) to the same geometry, for
+//! every built-in and a TOML geometry; the mass file to the same mass properties. OptVL's
+//! numbers on the exported files are checked in tools/crosscheck/check_avl_export.py.
+
+use dynstab::aircraft::MassProperties;
+use dynstab::geometry::{Camber, Geometry};
+use dynstab::io::avl::{avl_text, mass_text, parse_avl, parse_mass};
+use dynstab::io::{builtin_geometry, geometry_toml};
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+}
+
+fn assert_same(a: &Geometry, b: &Geometry) {
+    assert_eq!(a.surfaces.len(), b.surfaces.len());
+    assert!(close(a.reference.area, b.reference.area));
+    for k in 0..3 {
+        assert!(close(a.reference.point[k], b.reference.point[k]));
+    }
+    assert!(close(a.mach, b.mach) && close(a.cd_profile, b.cd_profile));
+    for (s, t) in a.surfaces.iter().zip(&b.surfaces) {
+        assert_eq!(s.name, t.name);
+        assert_eq!((s.n_chord, s.n_span), (t.n_chord, t.n_span), "{}", s.name);
+        assert_eq!(s.chord_spacing, t.chord_spacing);
+        assert_eq!(s.span_spacing, t.span_spacing);
+        assert_eq!((s.mirror_y, s.no_wake, s.no_load), (t.mirror_y, t.no_wake, t.no_load));
+        assert_eq!(s.sections.len(), t.sections.len());
+        for (p, q) in s.sections.iter().zip(&t.sections) {
+            for k in 0..3 {
+                assert!(close(p.leading_edge[k], q.leading_edge[k]), "{}", s.name);
+            }
+            assert!(close(p.chord, q.chord) && close(p.incidence, q.incidence));
+            assert_eq!((p.n_span, p.span_spacing), (q.n_span, q.span_spacing));
+            match (&p.camber, &q.camber) {
+                (Camber::Naca4 { m, p: pp }, Camber::Naca4 { m: m2, p: p2 }) => {
+                    assert!(close(*m, *m2) && close(*pp, *p2))
+                }
+                (x, y) => assert_eq!(x, y),
+            }
+            assert_eq!(p.controls.len(), q.controls.len());
+            for (c, d) in p.controls.iter().zip(&q.controls) {
+                assert_eq!(c.name, d.name);
+                assert!(close(c.gain, d.gain) && close(c.x_hinge, d.x_hinge));
+                assert_eq!(c.sign_duplicate, d.sign_duplicate);
+                match (c.hinge_axis, d.hinge_axis) {
+                    (Some(u), Some(v)) => (0..3).for_each(|k| assert!(close(u[k], v[k]))),
+                    (u, v) => assert_eq!(u, v),
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn every_builtin_reads_back_to_the_same_geometry() {
+    for name in builtin_geometry::NAMES {
+        let g = dynstab::io::load_geometry(name).unwrap();
+        let text = avl_text(&g).unwrap();
+        let back = parse_avl(&text, "exported", None).unwrap();
+        assert_same(&g, &back);
+    }
+}
+
+const TOML: &str = r#"
+name = "Example wing"
+mach = 0.1
+cd_profile = 0.02
+[reference]
+area = 0.48
+chord = 0.24
+span = 2.0
+point = [-0.08, 0.0, 0.0]
+[[surface]]
+name = "Wing"
+n_chord = 8
+chord_spacing = 1.0
+n_span = 24
+span_spacing = 1.0
+mirror = true
+[[surface.section]]
+leading_edge = [0.0, 0.0, 0.0]
+chord = 0.28
+incidence_deg = 2.0
+naca = "2412"
+[[surface.section.control]]
+name = "aileron"
+x_hinge = 0.75
+hinge_axis = [0.0, 1.0, 0.0]
+sign_duplicate = -1.0
+[[surface.section]]
+leading_edge = [-0.02, 1.0, -0.05]
+chord = 0.20
+naca = "2412"
+[[surface.section.control]]
+name = "aileron"
+x_hinge = 0.75
+sign_duplicate = -1.0
+[[surface]]
+name = "Fin"
+n_chord = 4
+chord_spacing = 0.0
+span_spacing = 0.0
+[[surface.section]]
+leading_edge = [-0.6, 0.0, 0.0]
+chord = 0.2
+n_span = 5
+span_spacing = 0.0
+[[surface.section.control]]
+name = "rudder"
+x_hinge = 0.6
+[[surface.section]]
+leading_edge = [-0.65, 0.0, -0.3]
+chord = 0.12
+[[surface.section.control]]
+name = "rudder"
+x_hinge = 0.6
+"#;
+
+#[test]
+fn toml_geometry_reads_back_to_the_same_geometry() {
+    let g = geometry_toml::parse(TOML, "test", None).unwrap();
+    let text = avl_text(&g).unwrap();
+    assert!(text.contains("NACA\n2412\n"));
+    assert!(text.contains("YDUPLICATE\n0.0\n"));
+    // Body (x, y, z) = (-X, Y, -Z): the fin tip at z = -0.3 (up) is Z = +0.3 in AVL axes.
+    assert!(text.contains("0.65 0.0 0.3 0.12"), "{text}");
+    let back = parse_avl(&text, "exported", None).unwrap();
+    assert_same(&g, &back);
+}
+
+#[test]
+fn tabulated_camber_is_written_as_its_mean_line() {
+    let mut g = geometry_toml::parse(TOML, "test", None).unwrap();
+    let x: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
+    let z: Vec<f64> = x.iter().map(|x| 0.04 * x * (1.0 - x)).collect();
+    g.surfaces[0].sections[0].camber = Camber::Table { x, z };
+    let text = avl_text(&g).unwrap();
+    assert!(text.contains("AIRFOIL\n"));
+    let back = parse_avl(&text, "exported", None).unwrap();
+    let (a, b) = (&g.surfaces[0].sections[0].camber, &back.surfaces[0].sections[0].camber);
+    for k in 0..=40 {
+        let s = 0.01 + 0.98 * k as f64 / 40.0;
+        assert!((a.slope(s) - b.slope(s)).abs() < 1e-6, "slope at {s}");
+    }
+}
+
+#[test]
+fn mass_file_reads_back_to_the_same_properties() {
+    let m = MassProperties {
+        mass: 12.5,
+        Ixx: 1.1,
+        Iyy: 2.2,
+        Izz: 3.1,
+        Ixz: -0.15,
+        xcg: None,
+    };
+    let cg = [-0.08, 0.0, 0.01];
+    let text = mass_text(&m, cg, 0.0254, 9.80665).unwrap();
+    let back = parse_mass(&text, "exported").unwrap();
+    assert!(close(back.properties.mass, m.mass));
+    assert!(close(back.properties.Ixx, m.Ixx) && close(back.properties.Iyy, m.Iyy));
+    assert!(close(back.properties.Izz, m.Izz) && close(back.properties.Ixz, m.Ixz));
+    assert!(close(back.length_unit, 0.0254));
+    // CG in metres from the geometry's origin (geometry units × Lunit).
+    for k in 0..3 {
+        assert!(close(back.cg[k], cg[k] * 0.0254), "{:?}", back.cg);
+    }
+    assert!(mass_text(&m, cg, 0.0, 9.8).is_err());
+}

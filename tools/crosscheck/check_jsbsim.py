@@ -1,0 +1,241 @@
+#!/usr/bin/env python3
+"""JSBSim side by side: `dynstab export jsbsim` flown in real JSBSim (PyPI `jsbsim` 1.3.x)
+against `dynstab simulate` from the same trim with the same 3-2-1-1 inputs.
+
+Usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]. Exit status 1 on any disagreement.
+
+What is compared
+----------------
+For each aircraft (the built-in navion and seed2-fighter) two runs of 20 s:
+  * an elevator 3-2-1-1 (2 deg, unit 1 s, from 1 s): the longitudinal response;
+  * a rudder 3-2-1-1 (2 deg, unit 1 s, from 1 s) and the lateral response.
+dynstab: `simulate AIRCRAFT --trim --input SURFACE:3211:2:1:1 --duration 20 --dt 0.01` (RK4,
+0.01 s). JSBSim: the exported script (its trim commands, initial condition and switch events),
+run with `FGFDMExec.load_script`, `run_ic`, `run` at 400 Hz with Adams-Bashforth 3 for every
+state (the script sets them), sampled every 0.01 s.
+
+The world is aligned by the export (docs/export.md): a non-rotating spherical planet of 100 x
+Earth's radius without J2 whose GM gives dynstab's g at sea level, dynstab's own density and
+speed of sound as JSBSim functions of altitude, body-axis X/Y/Z forces and ROLL/PITCH/YAW
+moments about the aero reference point. JSBSim's alpha-dot lags one frame (it is computed from
+the previous frame's accelerations); at 400 Hz that is far inside the tolerance.
+
+Each state u, v, w (m/s), p, q, r (rad/s), phi, theta, psi (rad), altitude (m), alpha, beta
+(rad), airspeed (m/s) must agree at every sample within 1 % of its response amplitude (max - min
+over the dynstab run). A state whose amplitude is below a floor (the other plane's states in a
+run, e.g. v in the elevator run: amplitude ~1e-12) is checked against the floor instead:
+FLOOR 1e-4 in SI units and radians.
+
+Also compared: JSBSim's own linearization (FGLinearization) at the exported trim against
+`dynstab modes --json`-equivalent eigenvalues from `dynstab export state-space --format json`:
+the short-period, phugoid, Dutch-roll, roll and spiral eigenvalues of JSBSim's A matrix must
+match dynstab's within 2 % (each mode's |lambda|). FGLinearization differentiates JSBSim's
+equations (with its one-frame alpha-dot lag folded in) around the state the script starts from.
+
+The F-16 built-in (aerodynamics defined in code, an engine with power lag) is not exported:
+`dynstab export jsbsim f16` is refused with a message saying so, and this check asserts that.
+"""
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+FT = 0.3048
+TOL = 0.01
+FLOOR = 1e-4
+EIG_TOL = 0.02
+AIRCRAFT = ["navion", "seed2-fighter"]
+RUNS = [("elevator", 2.0), ("rudder", 2.0)]
+DURATION = 20.0
+DT_SIM = 0.01
+DT_JSB = 0.0025
+
+# (column in dynstab's CSV, JSBSim property, factor JSBSim -> SI)
+STATES = [
+    ("u", "velocities/u-fps", FT),
+    ("v", "velocities/v-fps", FT),
+    ("w", "velocities/w-fps", FT),
+    ("p", "velocities/p-rad_sec", 1.0),
+    ("q", "velocities/q-rad_sec", 1.0),
+    ("r", "velocities/r-rad_sec", 1.0),
+    ("phi", "attitude/phi-rad", 1.0),
+    ("theta", "attitude/theta-rad", 1.0),
+    ("psi", "attitude/psi-rad", 1.0),
+    ("altitude", "position/h-sl-ft", FT),
+    ("alpha", "aero/alpha-rad", 1.0),
+    ("beta", "aero/beta-rad", 1.0),
+    ("airspeed", "velocities/vt-fps", FT),
+]
+
+
+def dynstab_run(binary, aircraft, surface, amp, tmp):
+    out = pathlib.Path(tmp) / f"{aircraft}-{surface}.csv"
+    subprocess.check_output(
+        [binary, "simulate", aircraft, "--trim", "--input", f"{surface}:3211:{amp}:1:1",
+         "--duration", str(DURATION), "--dt", str(DT_SIM), "-o", str(out)]
+    )
+    data = np.genfromtxt(out, delimiter=",", names=True)
+    return data
+
+
+def export(binary, aircraft, surface, amp, root):
+    subprocess.check_output(
+        [binary, "export", "jsbsim", aircraft, "-o", str(root), "--surface", surface,
+         "--amplitude", str(amp), "--unit", "1", "--start", "1", "--duration", str(DURATION),
+         "--dt", str(DT_JSB)]
+    )
+    scripts = list((pathlib.Path(root) / "scripts").glob("*-3211.xml"))
+    assert len(scripts) == 1, scripts
+    return scripts[0]
+
+
+def new_fdm(jsbsim, root):
+    fdm = jsbsim.FGFDMExec(str(root))
+    fdm.set_debug_level(0)
+    return fdm
+
+
+def jsbsim_run(jsbsim, root, script):
+    fdm = new_fdm(jsbsim, root)
+    if not fdm.load_script(str(script.relative_to(root))):
+        raise SystemExit(f"JSBSim could not load {script}")
+    fdm.run_ic()
+    every = int(round(DT_SIM / DT_JSB))
+    n_out = int(round(DURATION / DT_SIM)) + 1
+    rows = []
+    k = 0
+    while len(rows) < n_out:
+        if k % every == 0:
+            rows.append([fdm[p] * f for _, p, f in STATES])
+        if not fdm.run():
+            break
+        k += 1
+    out = np.array(rows)
+    # JSBSim's heading runs 0..2 pi: bring it to dynstab's (-pi, pi].
+    i = [s[0] for s in STATES].index("psi")
+    out[:, i] = np.angle(np.exp(1j * out[:, i]))
+    return out, fdm
+
+
+def compare(name, dyn, jsb, verbose):
+    failures = []
+    n = min(len(dyn), len(jsb))
+    report = []
+    for j, (col, _, _) in enumerate(STATES):
+        d = np.asarray(dyn[col][:n], dtype=float)
+        s = jsb[:n, j]
+        amp = float(d.max() - d.min())
+        err = float(np.max(np.abs(s - d)))
+        scale = max(amp, FLOOR)
+        rel = err / scale
+        report.append((col, amp, err, rel))
+        if not (rel <= TOL) or n < len(dyn):
+            failures.append(f"{name}: {col}: max |JSBSim - dynstab| = {err:.3e} is {rel:.2%} of "
+                            f"{'amplitude' if amp >= FLOOR else 'floor'} {scale:.3e} (tolerance {TOL:.0%})")
+    worst = max(report, key=lambda r: r[3] if r[1] >= FLOOR else 0.0)
+    print(f"  {name}: {n} samples; worst responding state {worst[0]}: {worst[3]:.3%} of its "
+          f"amplitude {worst[1]:.4g}")
+    if verbose:
+        for col, amp, err, rel in report:
+            print(f"      {col:9s} amplitude {amp:11.4e}  max error {err:10.3e}  {rel:8.3%}")
+    return failures
+
+
+def mode_eigenvalues(a):
+    """Eigenvalues of a longitudinal (u w q theta) or lateral (v p r phi) block, sorted by
+    |lambda|; the heading/psi integrator excluded beforehand."""
+    return sorted(np.linalg.eigvals(a), key=lambda z: (abs(z), z.imag))
+
+
+def jsbsim_linear(jsbsim, root, script):
+    """FGLinearization at the trimmed initial state: the longitudinal block on (Vt, alpha,
+    theta, q) and the lateral block on (beta, phi, p, r), JSBSim's own state names."""
+    fdm = new_fdm(jsbsim, root)
+    fdm.load_script(str(script.relative_to(root)))
+    fdm.run_ic()
+    lin = jsbsim.FGLinearization(fdm)
+    names = list(lin.x_names)
+    a = np.array(lin.system_matrix)
+
+    def block(wanted):
+        idx = []
+        for w in wanted:
+            hits = [i for i, nm in enumerate(names) if nm.lower().startswith(w)]
+            if not hits:
+                raise SystemExit(f"FGLinearization has no state '{w}' (states: {names})")
+            idx.append(hits[0])
+        return a[np.ix_(idx, idx)]
+
+    return block(["vt", "alpha", "theta", "q"]), block(["beta", "phi", "p", "r"]), names
+
+
+def check_linearization(binary, jsbsim, aircraft, root, script, verbose):
+    doc = json.loads(subprocess.check_output(
+        [binary, "export", "state-space", aircraft, "--format", "json"]))
+    lon = np.array(doc["longitudinal"]["A"])[:4, :4]
+    lat_states = doc["lateral"]["states"]
+    keep = [lat_states.index(s) for s in ["v", "p", "r", "phi"]]
+    lat = np.array(doc["lateral"]["A"])[np.ix_(keep, keep)]
+    j_lon, j_lat, names = jsbsim_linear(jsbsim, root, script)
+    failures = []
+    for plane, ours, theirs in [("longitudinal", lon, j_lon), ("lateral", lat, j_lat)]:
+        e1, e2 = mode_eigenvalues(ours), mode_eigenvalues(theirs)
+        worst = 0.0
+        for x, y in zip(e1, e2):
+            rel = abs(x - y) / max(abs(x), 1e-3)
+            worst = max(worst, rel)
+        print(f"  {aircraft} {plane}: FGLinearization eigenvalues vs dynstab: worst {worst:.3%}")
+        if verbose:
+            print("      dynstab:", np.round(e1, 5))
+            print("      JSBSim: ", np.round(e2, 5))
+        if not worst <= EIG_TOL:
+            failures.append(f"{aircraft} {plane}: eigenvalues differ by {worst:.2%} (tolerance "
+                            f"{EIG_TOL:.0%}): dynstab {np.round(e1, 5)}, JSBSim {np.round(e2, 5)}")
+    return failures
+
+
+def main():
+    if len(sys.argv) < 2:
+        print("usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]")
+        return 2
+    binary = os.path.abspath(sys.argv[1])
+    verbose = "--verbose" in sys.argv
+    try:
+        import jsbsim
+    except ImportError:
+        raise SystemExit("jsbsim is not installed: pip install -r tools/crosscheck/requirements.txt")
+    print(f"JSBSim {jsbsim.__version__}")
+    t0 = time.perf_counter()
+    failures = []
+    with tempfile.TemporaryDirectory(prefix="jsbsimcheck") as tmp:
+        for aircraft in AIRCRAFT:
+            for surface, amp in RUNS:
+                root = pathlib.Path(tmp) / f"{aircraft}-{surface}"
+                script = export(binary, aircraft, surface, amp, root)
+                dyn = dynstab_run(binary, aircraft, surface, amp, tmp)
+                jsb, _ = jsbsim_run(jsbsim, root, script)
+                failures += compare(f"{aircraft} {surface} 3-2-1-1", dyn, jsb, verbose)
+            failures += check_linearization(binary, jsbsim, aircraft, root, script, verbose)
+        refused = subprocess.run([binary, "export", "jsbsim", "f16", "-o", str(pathlib.Path(tmp) / "f16")],
+                                 capture_output=True, text=True)
+        if refused.returncode == 0 or "defined in code" not in refused.stderr:
+            failures.append(f"f16: expected a clear refusal, got exit {refused.returncode}: {refused.stderr}")
+        else:
+            print("  f16: export refused as documented (aerodynamics defined in code)")
+    print(f"check_jsbsim: {time.perf_counter() - t0:.1f} s")
+    for f in failures:
+        print("FAIL", f)
+    if failures:
+        return 1
+    print("check_jsbsim: JSBSim and dynstab agree")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
