@@ -9,7 +9,7 @@ Cases: every built-in geometry (uav, uav-vtail35/47/55, transport) and a dynstab
 `dynstab export avl NAME -o x.avl`.
 
 1. Fidelity of the file: `dynstab derivatives` on the exported .avl equals `dynstab derivatives`
-   on the original geometry (every number of the JSON, 1e-9 relative to max(|value|, 1e-6)). The
+   on the original geometry (every number of the JSON but the run times, 1e-9 relative to max(|value|, 1e-6)). The
    TOML case uses uniform spacing with per-section counts, which every reading of the spacing
    rules turns into the same lattice, so this holds independent of how the .avl reader
    interprets non-uniform spacing.
@@ -147,6 +147,8 @@ def main():
             flatten("", derivatives(binary, exported, 5.0, 4.0), b)
             worst = 0.0
             for k, v in a.items():
+                if "timing" in k:  # run times, not results
+                    continue
                 if k not in b:
                     failures.append(f"{label}: exported file lacks {k}")
                     continue

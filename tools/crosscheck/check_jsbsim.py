@@ -26,11 +26,11 @@ over the dynstab run). A state whose amplitude is below a floor (the other plane
 run, e.g. v in the elevator run: amplitude ~1e-12) is checked against the floor instead:
 FLOOR 1e-4 in SI units and radians.
 
-Also compared: JSBSim's own linearization (FGLinearization) at the exported trim against
-`dynstab modes --json`-equivalent eigenvalues from `dynstab export state-space --format json`:
-the short-period, phugoid, Dutch-roll, roll and spiral eigenvalues of JSBSim's A matrix must
-match dynstab's within 2 % (each mode's |lambda|). FGLinearization differentiates JSBSim's
-equations (with its one-frame alpha-dot lag folded in) around the state the script starts from.
+Not compared: JSBSim's own linearization (FGLinearization). In JSBSim 1.3.3 it always adds a
+throttle input read from engine 0, and on a model without a JSBSim engine (the export writes
+thrust as an external force) it crashes the process (segmentation fault, seen here), so the
+linearization comparison is left out; `check_state_space.py` checks dynstab's A matrices
+against python-control and Octave instead.
 
 The F-16 built-in (aerodynamics defined in code, an engine with power lag) is not exported:
 `dynstab export jsbsim f16` is refused with a message saying so, and this check asserts that.
@@ -49,7 +49,6 @@ import numpy as np
 FT = 0.3048
 TOL = 0.01
 FLOOR = 1e-4
-EIG_TOL = 0.02
 AIRCRAFT = ["navion", "seed2-fighter"]
 RUNS = [("elevator", 2.0), ("rudder", 2.0)]
 DURATION = 20.0
@@ -147,59 +146,6 @@ def compare(name, dyn, jsb, verbose):
     return failures
 
 
-def mode_eigenvalues(a):
-    """Eigenvalues of a longitudinal (u w q theta) or lateral (v p r phi) block, sorted by
-    |lambda|; the heading/psi integrator excluded beforehand."""
-    return sorted(np.linalg.eigvals(a), key=lambda z: (abs(z), z.imag))
-
-
-def jsbsim_linear(jsbsim, root, script):
-    """FGLinearization at the trimmed initial state: the longitudinal block on (Vt, alpha,
-    theta, q) and the lateral block on (beta, phi, p, r), JSBSim's own state names."""
-    fdm = new_fdm(jsbsim, root)
-    fdm.load_script(str(script.relative_to(root)))
-    fdm.run_ic()
-    lin = jsbsim.FGLinearization(fdm)
-    names = list(lin.x_names)
-    a = np.array(lin.system_matrix)
-
-    def block(wanted):
-        idx = []
-        for w in wanted:
-            hits = [i for i, nm in enumerate(names) if nm.lower().startswith(w)]
-            if not hits:
-                raise SystemExit(f"FGLinearization has no state '{w}' (states: {names})")
-            idx.append(hits[0])
-        return a[np.ix_(idx, idx)]
-
-    return block(["vt", "alpha", "theta", "q"]), block(["beta", "phi", "p", "r"]), names
-
-
-def check_linearization(binary, jsbsim, aircraft, root, script, verbose):
-    doc = json.loads(subprocess.check_output(
-        [binary, "export", "state-space", aircraft, "--format", "json"]))
-    lon = np.array(doc["longitudinal"]["A"])[:4, :4]
-    lat_states = doc["lateral"]["states"]
-    keep = [lat_states.index(s) for s in ["v", "p", "r", "phi"]]
-    lat = np.array(doc["lateral"]["A"])[np.ix_(keep, keep)]
-    j_lon, j_lat, names = jsbsim_linear(jsbsim, root, script)
-    failures = []
-    for plane, ours, theirs in [("longitudinal", lon, j_lon), ("lateral", lat, j_lat)]:
-        e1, e2 = mode_eigenvalues(ours), mode_eigenvalues(theirs)
-        worst = 0.0
-        for x, y in zip(e1, e2):
-            rel = abs(x - y) / max(abs(x), 1e-3)
-            worst = max(worst, rel)
-        print(f"  {aircraft} {plane}: FGLinearization eigenvalues vs dynstab: worst {worst:.3%}")
-        if verbose:
-            print("      dynstab:", np.round(e1, 5))
-            print("      JSBSim: ", np.round(e2, 5))
-        if not worst <= EIG_TOL:
-            failures.append(f"{aircraft} {plane}: eigenvalues differ by {worst:.2%} (tolerance "
-                            f"{EIG_TOL:.0%}): dynstab {np.round(e1, 5)}, JSBSim {np.round(e2, 5)}")
-    return failures
-
-
 def main():
     if len(sys.argv) < 2:
         print("usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]")
@@ -221,13 +167,12 @@ def main():
                 dyn = dynstab_run(binary, aircraft, surface, amp, tmp)
                 jsb, _ = jsbsim_run(jsbsim, root, script)
                 failures += compare(f"{aircraft} {surface} 3-2-1-1", dyn, jsb, verbose)
-            failures += check_linearization(binary, jsbsim, aircraft, root, script, verbose)
         refused = subprocess.run([binary, "export", "jsbsim", "f16", "-o", str(pathlib.Path(tmp) / "f16")],
                                  capture_output=True, text=True)
-        if refused.returncode == 0 or "defined in code" not in refused.stderr:
+        if refused.returncode == 0 or not ("defined in code" in refused.stderr or "engine model" in refused.stderr):
             failures.append(f"f16: expected a clear refusal, got exit {refused.returncode}: {refused.stderr}")
         else:
-            print("  f16: export refused as documented (aerodynamics defined in code)")
+            print("  f16: export refused as documented (engine model, aerodynamics defined in code)")
     print(f"check_jsbsim: {time.perf_counter() - t0:.1f} s")
     for f in failures:
         print("FAIL", f)

@@ -161,8 +161,8 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
 
 fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
     let geometry = dynstab::io::load_geometry(&args.geometry)?;
-    let text = avl::avl_text(&geometry)
-        .with_context(|| format!("exporting {} to AVL", args.geometry))?;
+    let text =
+        avl::avl_text(&geometry).with_context(|| format!("exporting {} to AVL", args.geometry))?;
     let inputs = [Path::new(&args.geometry)];
     if let Some(mass_path) = &args.mass {
         let (Some(mass), Some(ixx), Some(iyy), Some(izz)) =

@@ -23,7 +23,10 @@ fn assert_same(a: &Geometry, b: &Geometry) {
         assert_eq!((s.n_chord, s.n_span), (t.n_chord, t.n_span), "{}", s.name);
         assert_eq!(s.chord_spacing, t.chord_spacing);
         assert_eq!(s.span_spacing, t.span_spacing);
-        assert_eq!((s.mirror_y, s.no_wake, s.no_load), (t.mirror_y, t.no_wake, t.no_load));
+        assert_eq!(
+            (s.mirror_y, s.no_wake, s.no_load),
+            (t.mirror_y, t.no_wake, t.no_load)
+        );
         assert_eq!(s.sections.len(), t.sections.len());
         for (p, q) in s.sections.iter().zip(&t.sections) {
             for k in 0..3 {
@@ -137,7 +140,10 @@ fn tabulated_camber_is_written_as_its_mean_line() {
     let text = avl_text(&g).unwrap();
     assert!(text.contains("AIRFOIL\n"));
     let back = parse_avl(&text, "exported", None).unwrap();
-    let (a, b) = (&g.surfaces[0].sections[0].camber, &back.surfaces[0].sections[0].camber);
+    let (a, b) = (
+        &g.surfaces[0].sections[0].camber,
+        &back.surfaces[0].sections[0].camber,
+    );
     for k in 0..=40 {
         let s = 0.01 + 0.98 * k as f64 / 40.0;
         assert!((a.slope(s) - b.slope(s)).abs() < 1e-6, "slope at {s}");

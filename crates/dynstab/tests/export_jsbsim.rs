@@ -24,7 +24,9 @@ fn assert_well_formed(xml: &str) {
         }
         let name = tag.split_whitespace().next().unwrap().to_string();
         if let Some(closing) = name.strip_prefix('/') {
-            let open = stack.pop().unwrap_or_else(|| panic!("</{closing}> without opening"));
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("</{closing}> without opening"));
             assert_eq!(open, closing, "</{closing}> closes <{open}>");
         } else {
             stack.push(name);
@@ -37,7 +39,9 @@ fn assert_well_formed(xml: &str) {
 fn value_of(xml: &str, after: &str, tag: &str) -> f64 {
     let start = xml.find(after).unwrap_or_else(|| panic!("no '{after}'"));
     let s = &xml[start..];
-    let open = s.find(&format!("<{tag}")).unwrap_or_else(|| panic!("no <{tag}"));
+    let open = s
+        .find(&format!("<{tag}"))
+        .unwrap_or_else(|| panic!("no <{tag}"));
     let s = &s[open..];
     let gt = s.find('>').unwrap();
     let close = s.find(&format!("</{tag}>")).unwrap();
@@ -90,7 +94,14 @@ fn navion_is_written_in_english_units_with_nelsons_numbers() {
     assert_eq!(value_of(x, "<planet", "rotation_rate"), 0.0);
     // Every derivative of the file appears once as a coefficient.
     let d = ac.aero.linear().unwrap();
-    for v in [d.CL_alpha, d.Cm_alphadot, d.Cm_q, d.Cl_p, d.Cn_dr, d.CY_beta] {
+    for v in [
+        d.CL_alpha,
+        d.Cm_alphadot,
+        d.Cm_q,
+        d.Cl_p,
+        d.Cn_dr,
+        d.CY_beta,
+    ] {
         assert!(x.contains(&format!("<value>{v:?}</value>")), "{v}");
     }
     for axis in ["X", "Y", "Z", "ROLL", "PITCH", "YAW"] {

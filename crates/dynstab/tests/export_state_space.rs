@@ -19,7 +19,10 @@ fn json_holds_the_linearization_with_names_and_units() {
     let doc = state_space_export(&ac, &lin);
     let text = render(&doc, StateSpaceFormat::Json).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for (model, ss) in [("longitudinal", &lin.longitudinal), ("lateral", &lin.lateral)] {
+    for (model, ss) in [
+        ("longitudinal", &lin.longitudinal),
+        ("lateral", &lin.lateral),
+    ] {
         let m = &v[model];
         let a = m["A"].as_array().unwrap();
         assert_eq!(a.len(), ss.order());
@@ -29,7 +32,10 @@ fn json_holds_the_linearization_with_names_and_units() {
                 assert_eq!(x.as_f64().unwrap(), ss.a[(i, j)], "{model} A[{i}][{j}]");
             }
         }
-        assert_eq!(m["B"].as_array().unwrap()[0].as_array().unwrap().len(), ss.inputs.len());
+        assert_eq!(
+            m["B"].as_array().unwrap()[0].as_array().unwrap().len(),
+            ss.inputs.len()
+        );
         assert_eq!(m["C"].as_array().unwrap().len(), ss.outputs.len());
         assert_eq!(m["D"].as_array().unwrap().len(), ss.outputs.len());
         for key in ["states", "inputs", "outputs"] {
@@ -79,8 +85,20 @@ fn m_script_defines_structs_with_every_matrix() {
     let doc = state_space_export(&ac, &lin);
     let text = render(&doc, StateSpaceFormat::M).unwrap();
     for model in ["longitudinal", "lateral"] {
-        for field in ["A", "B", "C", "D", "states", "inputs", "outputs", "state_units"] {
-            assert!(text.contains(&format!("{model}.{field} = ")), "{model}.{field}");
+        for field in [
+            "A",
+            "B",
+            "C",
+            "D",
+            "states",
+            "inputs",
+            "outputs",
+            "state_units",
+        ] {
+            assert!(
+                text.contains(&format!("{model}.{field} = ")),
+                "{model}.{field}"
+            );
         }
     }
     assert!(text.contains("longitudinal.states = {'u', 'w', 'q', 'theta'};"));

@@ -277,7 +277,9 @@ impl Channels {
     fn of(a: &Aircraft) -> Channels {
         let scale = |lim: Option<(f64, f64)>| {
             (
-                lim.map_or(DEFAULT_SCALE_RAD, |(lo, hi): (f64, f64)| lo.abs().max(hi.abs())),
+                lim.map_or(DEFAULT_SCALE_RAD, |(lo, hi): (f64, f64)| {
+                    lo.abs().max(hi.abs())
+                }),
                 lim,
             )
         };
@@ -302,13 +304,7 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn aircraft_xml(
-    a: &Aircraft,
-    name: &str,
-    channels: &Channels,
-    t: &Trim,
-    aero: &str,
-) -> String {
+fn aircraft_xml(a: &Aircraft, name: &str, channels: &Channels, t: &Trim, aero: &str) -> String {
     let r = &a.reference;
     let m = &a.mass;
     let x_ref_in = r.moment_reference * r.chord / INCH;
@@ -1054,8 +1050,9 @@ fn script_xml(name: &str, c: &Channels, t: &Trim, o: &ScriptOptions) -> String {
     format!(
         r#"<?xml version="1.0"?>
 <!-- dynstab export: a 3-2-1-1 on the {surface} of {amp_deg} deg (dynstab's sign), unit {u} s,
-     from {start} s, flown from dynstab's trim. The same run in dynstab:
-       dynstab simulate AIRCRAFT --trim --input {surface}:3211:{amp_deg}:{u}:{start} --duration {dur}
+     from {start} s, flown from dynstab's trim. The same run in dynstab is "dynstab simulate
+     AIRCRAFT" with the options trim, input {surface}:3211:{amp_deg}:{u}:{start} and duration {dur}
+     (no double hyphens here: XML comments cannot hold them).
      Integrators: Adams-Bashforth 3 for rates and positions, step {dt} s. -->
 <runscript name="{name} 3-2-1-1">
   <use aircraft="{name}" initialize="trim"/>

@@ -210,7 +210,12 @@ fn blocks(m: &NamedModel) -> [Block<'_>; 4] {
     let s = (&m.states[..], &m.units.states[..]);
     let i = (&m.inputs[..], &m.units.inputs[..]);
     let o = (&m.outputs[..], &m.units.outputs[..]);
-    [("A", &m.a, s, s), ("B", &m.b, s, i), ("C", &m.c, o, s), ("D", &m.d, o, i)]
+    [
+        ("A", &m.a, s, s),
+        ("B", &m.b, s, i),
+        ("C", &m.c, o, s),
+        ("D", &m.d, o, i),
+    ]
 }
 
 fn csv_text(doc: &StateSpaceExport) -> String {
@@ -236,7 +241,10 @@ fn csv_text(doc: &StateSpaceExport) -> String {
 }
 
 fn cell(list: &[String]) -> String {
-    let quoted: Vec<String> = list.iter().map(|s| format!("'{}'", s.replace('\'', "''"))).collect();
+    let quoted: Vec<String> = list
+        .iter()
+        .map(|s| format!("'{}'", s.replace('\'', "''")))
+        .collect();
     format!("{{{}}}", quoted.join(", "))
 }
 

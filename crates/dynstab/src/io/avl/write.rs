@@ -153,7 +153,11 @@ pub fn avl_text(geometry: &Geometry) -> Result<String> {
          # dynstab's body axes; lengths in the geometry's unit, angles in degrees.\n\
          #Mach\n{}\n#IYsym IZsym Zsym\n0 0 0.0\n#Sref Cref Bref\n{} {} {}\n#Xref Yref Zref\n{}\n\
          #CDp\n{}\n",
-        if title.is_empty() { "dynstab geometry" } else { title },
+        if title.is_empty() {
+            "dynstab geometry"
+        } else {
+            title
+        },
         num(geometry.mach),
         num(r.area),
         num(r.chord),
@@ -170,7 +174,12 @@ pub fn avl_text(geometry: &Geometry) -> Result<String> {
 /// An AVL mass file of one item at `cg` (body axes, geometry units) with the mass properties
 /// `m` (SI, about the CG), for a geometry whose length unit is `length_unit_m` metres. Units
 /// written: Lunit = `length_unit_m` m, Munit = kg, Tunit = s; inertias in kg·Lunit².
-pub fn mass_text(m: &MassProperties, cg: [f64; 3], length_unit_m: f64, gravity: f64) -> Result<String> {
+pub fn mass_text(
+    m: &MassProperties,
+    cg: [f64; 3],
+    length_unit_m: f64,
+    gravity: f64,
+) -> Result<String> {
     crate::error::require_positive("length unit", length_unit_m)?;
     crate::error::require_positive("mass", m.mass)?;
     let k = 1.0 / (length_unit_m * length_unit_m);
