@@ -6,7 +6,8 @@ Usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]. Exit status 1 on any disagre
 
 What is compared
 ----------------
-For each aircraft (the built-in navion and seed2-fighter) two runs of 20 s:
+For each aircraft (the built-in navion and seed2-fighter, and a tabular aircraft written here:
+the tabular model's export as JSBSim tables, ISA density tabulated) two runs of 20 s:
   * an elevator 3-2-1-1 (2 deg, unit 1 s, from 1 s): the longitudinal response;
   * a rudder 3-2-1-1 (2 deg, unit 1 s, from 1 s) and the lateral response.
 dynstab: `simulate AIRCRAFT --trim --input SURFACE:3211:2:1:1 --duration 20 --dt 0.01` (RK4,
@@ -49,7 +50,119 @@ import numpy as np
 FT = 0.3048
 TOL = 0.01
 FLOOR = 1e-4
-AIRCRAFT = ["navion", "seed2-fighter"]
+AIRCRAFT = ["navion", "seed2-fighter", "TABULAR"]
+
+# A tabular aircraft (the Navion's mass and geometry, nonlinear CL(alpha), a 3-D Cm(alpha,
+# elevator, Mach) table, damping and control tables, ISA density at 1000 m): exercises the
+# export of `[aero] model = "tabular"` as JSBSim tables and the tabulated atmosphere.
+TABULAR = """
+name = "tabular-navion"
+[reference]
+area = 17.094159
+span = 10.18032
+chord = 1.73736
+[mass]
+mass = 1247.38
+Ixx = 1420.897
+Iyy = 4067.454
+Izz = 4786.037
+Ixz = 50.0
+[condition]
+speed = 53.6448
+altitude = 1000.0
+[propulsion]
+thrust = "trim"
+[aero]
+model = "tabular"
+angle_unit = "deg"
+[[aero.table]]
+coefficient = "CL"
+variables = ["alpha"]
+alpha = [-10, -5, 0, 5, 10, 15, 20]
+values = [-0.36, 0.02, 0.41, 0.80, 1.16, 1.45, 1.60]
+[[aero.table]]
+coefficient = "CL"
+multiplier = "q_hat"
+values = 3.8
+[[aero.table]]
+coefficient = "CL"
+variables = ["elevator"]
+elevator = [-20, 20]
+values = [-0.1239, 0.1239]
+[[aero.table]]
+coefficient = "CD"
+variables = ["alpha", "mach"]
+alpha = [-10, 0, 10, 20]
+mach = [0.1, 0.3]
+values = [[0.045, 0.046], [0.05, 0.051], [0.11, 0.112], [0.2, 0.205]]
+[[aero.table]]
+coefficient = "Cm"
+variables = ["alpha", "elevator", "mach"]
+alpha = [-10, 0, 10, 20]
+elevator = [-20, 0, 20]
+mach = [0.1, 0.3]
+values = [[[0.4413, 0.4413], [0.1192, 0.1192], [-0.2030, -0.2030]],
+          [[0.3222, 0.3222], [0.0, 0.0], [-0.3222, -0.3222]],
+          [[0.2030, 0.2030], [-0.1192, -0.1192], [-0.4413, -0.4413]],
+          [[0.0838, 0.0838], [-0.2384, -0.2384], [-0.5606, -0.5606]]]
+[[aero.table]]
+coefficient = "Cm"
+multiplier = "q_hat"
+values = -9.96
+[[aero.table]]
+coefficient = "Cm"
+multiplier = "alphadot_hat"
+values = -4.36
+[[aero.table]]
+coefficient = "CY"
+variables = ["beta"]
+beta = [-20, 20]
+values = [0.1969, -0.1969]
+[[aero.table]]
+coefficient = "CY"
+variables = ["rudder"]
+rudder = [-30, 30]
+values = [-0.0822, 0.0822]
+[[aero.table]]
+coefficient = "Cl"
+variables = ["beta", "aileron"]
+beta = [-20, 20]
+aileron = [-20, 20]
+values = [[0.0726, -0.0209], [0.0209, -0.0726]]
+[[aero.table]]
+coefficient = "Cl"
+multiplier = "p_hat"
+values = -0.41
+[[aero.table]]
+coefficient = "Cl"
+multiplier = "r_hat"
+variables = ["alpha"]
+alpha = [-10, 20]
+values = [0.08, 0.15]
+[[aero.table]]
+coefficient = "Cl"
+variables = ["rudder"]
+rudder = [-30, 30]
+values = [-0.056, 0.056]
+[[aero.table]]
+coefficient = "Cn"
+variables = ["beta"]
+beta = [-20, 20]
+values = [-0.0248, 0.0248]
+[[aero.table]]
+coefficient = "Cn"
+multiplier = "p_hat"
+values = -0.0575
+[[aero.table]]
+coefficient = "Cn"
+multiplier = "r_hat"
+values = -0.125
+[[aero.table]]
+coefficient = "Cn"
+variables = ["rudder"]
+rudder = [-30, 30]
+values = [0.0377, -0.0377]
+"""
 RUNS = [("elevator", 2.0), ("rudder", 2.0)]
 DURATION = 20.0
 DT_SIM = 0.01
@@ -74,7 +187,7 @@ STATES = [
 
 
 def dynstab_run(binary, aircraft, surface, amp, tmp):
-    out = pathlib.Path(tmp) / f"{aircraft}-{surface}.csv"
+    out = pathlib.Path(tmp) / f"{pathlib.Path(aircraft).stem}-{surface}.csv"
     subprocess.check_output(
         [binary, "simulate", aircraft, "--trim", "--input", f"{surface}:3211:{amp}:1:1",
          "--duration", str(DURATION), "--dt", str(DT_SIM), "-o", str(out)]
@@ -160,13 +273,17 @@ def main():
     t0 = time.perf_counter()
     failures = []
     with tempfile.TemporaryDirectory(prefix="jsbsimcheck") as tmp:
+        tabular = pathlib.Path(tmp) / "tabular-navion.toml"
+        tabular.write_text(TABULAR)
         for aircraft in AIRCRAFT:
+            if aircraft == "TABULAR":
+                aircraft = str(tabular)
             for surface, amp in RUNS:
-                root = pathlib.Path(tmp) / f"{aircraft}-{surface}"
+                root = pathlib.Path(tmp) / f"{pathlib.Path(aircraft).stem}-{surface}"
                 script = export(binary, aircraft, surface, amp, root)
                 dyn = dynstab_run(binary, aircraft, surface, amp, tmp)
                 jsb, _ = jsbsim_run(jsbsim, root, script)
-                failures += compare(f"{aircraft} {surface} 3-2-1-1", dyn, jsb, verbose)
+                failures += compare(f"{pathlib.Path(aircraft).stem} {surface} 3-2-1-1", dyn, jsb, verbose)
         refused = subprocess.run([binary, "export", "jsbsim", "f16", "-o", str(pathlib.Path(tmp) / "f16")],
                                  capture_output=True, text=True)
         if refused.returncode == 0 or not ("defined in code" in refused.stderr or "engine model" in refused.stderr):

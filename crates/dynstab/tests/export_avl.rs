@@ -14,8 +14,8 @@ fn close(a: f64, b: f64) -> bool {
 fn assert_same(a: &Geometry, b: &Geometry) {
     assert_eq!(a.surfaces.len(), b.surfaces.len());
     assert!(close(a.reference.area, b.reference.area));
-    for k in 0..3 {
-        assert!(close(a.reference.point[k], b.reference.point[k]));
+    for (p, q) in a.reference.point.iter().zip(&b.reference.point) {
+        assert!(close(*p, *q));
     }
     assert!(close(a.mach, b.mach) && close(a.cd_profile, b.cd_profile));
     for (s, t) in a.surfaces.iter().zip(&b.surfaces) {
@@ -29,8 +29,8 @@ fn assert_same(a: &Geometry, b: &Geometry) {
         );
         assert_eq!(s.sections.len(), t.sections.len());
         for (p, q) in s.sections.iter().zip(&t.sections) {
-            for k in 0..3 {
-                assert!(close(p.leading_edge[k], q.leading_edge[k]), "{}", s.name);
+            for (x, y) in p.leading_edge.iter().zip(&q.leading_edge) {
+                assert!(close(*x, *y), "{}", s.name);
             }
             assert!(close(p.chord, q.chord) && close(p.incidence, q.incidence));
             assert_eq!((p.n_span, p.span_spacing), (q.n_span, q.span_spacing));
@@ -46,7 +46,9 @@ fn assert_same(a: &Geometry, b: &Geometry) {
                 assert!(close(c.gain, d.gain) && close(c.x_hinge, d.x_hinge));
                 assert_eq!(c.sign_duplicate, d.sign_duplicate);
                 match (c.hinge_axis, d.hinge_axis) {
-                    (Some(u), Some(v)) => (0..3).for_each(|k| assert!(close(u[k], v[k]))),
+                    (Some(u), Some(v)) => {
+                        u.iter().zip(&v).for_each(|(x, y)| assert!(close(*x, *y)))
+                    }
                     (u, v) => assert_eq!(u, v),
                 }
             }
@@ -168,8 +170,8 @@ fn mass_file_reads_back_to_the_same_properties() {
     assert!(close(back.properties.Izz, m.Izz) && close(back.properties.Ixz, m.Ixz));
     assert!(close(back.length_unit, 0.0254));
     // CG in metres from the geometry's origin (geometry units × Lunit).
-    for k in 0..3 {
-        assert!(close(back.cg[k], cg[k] * 0.0254), "{:?}", back.cg);
+    for (got, want) in back.cg.iter().zip(&cg) {
+        assert!(close(*got, want * 0.0254), "{:?}", back.cg);
     }
     assert!(mass_text(&m, cg, 0.0, 9.8).is_err());
 }

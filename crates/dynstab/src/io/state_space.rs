@@ -222,15 +222,11 @@ fn csv_text(doc: &StateSpaceExport) -> String {
     let mut s = String::from("model,matrix,row,row_unit,column,column_unit,value\n");
     for (model, m) in models(doc) {
         for (matrix, mat, (rows, row_units), (cols, col_units)) in blocks(m) {
-            for i in 0..mat.nrows() {
-                for j in 0..mat.ncols() {
+            for (i, (row, row_unit)) in rows.iter().zip(row_units).enumerate() {
+                for (j, (col, col_unit)) in cols.iter().zip(col_units).enumerate() {
                     let _ = writeln!(
                         s,
-                        "{model},{matrix},{},{},{},{},{}",
-                        rows[i],
-                        row_units[i],
-                        cols[j],
-                        col_units[j],
+                        "{model},{matrix},{row},{row_unit},{col},{col_unit},{}",
                         num(mat[(i, j)])
                     );
                 }
