@@ -22,7 +22,10 @@ fn assert_same(a: &Geometry, b: &Geometry) {
         assert_eq!(s.name, t.name);
         assert_eq!((s.n_chord, s.n_span), (t.n_chord, t.n_span), "{}", s.name);
         assert_eq!(s.chord_spacing, t.chord_spacing);
-        assert_eq!(s.span_spacing, t.span_spacing);
+        if s.n_span.is_some() {
+            // The surface-level spacing only means something with a surface-level count.
+            assert_eq!(s.span_spacing, t.span_spacing);
+        }
         assert_eq!(
             (s.mirror_y, s.no_wake, s.no_load),
             (t.mirror_y, t.no_wake, t.no_load)
@@ -142,13 +145,23 @@ fn tabulated_camber_is_written_as_its_mean_line() {
     let text = avl_text(&g).unwrap();
     assert!(text.contains("AIRFOIL\n"));
     let back = parse_avl(&text, "exported", None).unwrap();
-    let (a, b) = (
-        &g.surfaces[0].sections[0].camber,
-        &back.surfaces[0].sections[0].camber,
-    );
-    for k in 0..=40 {
-        let s = 0.01 + 0.98 * k as f64 / 40.0;
-        assert!((a.slope(s) - b.slope(s)).abs() < 1e-6, "slope at {s}");
+    // The reader resamples the mean line at its own stations: the points must lie on the
+    // written polyline (linear interpolation between the written points).
+    let Camber::Table { x: bx, z: bz } = &back.surfaces[0].sections[0].camber else {
+        panic!("expected a tabulated mean line");
+    };
+    let Camber::Table { x: ox, z: oz } = &g.surfaces[0].sections[0].camber else {
+        unreachable!()
+    };
+    for (x, z) in bx.iter().zip(bz) {
+        let k = ox
+            .iter()
+            .position(|v| v >= x)
+            .unwrap_or(ox.len() - 1)
+            .max(1);
+        let t = (x - ox[k - 1]) / (ox[k] - ox[k - 1]);
+        let want = oz[k - 1] + t * (oz[k] - oz[k - 1]);
+        assert!((z - want).abs() < 1e-12, "mean line at {x}: {z} vs {want}");
     }
 }
 

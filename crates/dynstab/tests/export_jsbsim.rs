@@ -123,7 +123,10 @@ fn navion_is_written_in_english_units_with_nelsons_numbers() {
     assert!(close(value_of(ic, "<initialize", "theta"), t.theta, 1e-12));
     let scale = 20f64.to_radians();
     let s = &model.script_xml;
-    let trim_cmd = value_of(s, "<run", "property");
+    let key = "\">fcs/pitch-trim-cmd-norm</property>";
+    let end = s.find(key).unwrap();
+    let start = s[..end].rfind("value=\"").unwrap() + "value=\"".len();
+    let trim_cmd: f64 = s[start..end].parse().unwrap();
     assert!(close(trim_cmd * scale, t.elevator, 1e-12));
     // Thrust bias in lbf equals the trim thrust.
     let bias = value_of(x, "fcs/dynstab-thrust-lbs\">", "bias");
