@@ -9,6 +9,7 @@ mod cg;
 mod conventions;
 mod derivatives;
 mod dutch_roll;
+mod export;
 mod fit;
 mod list;
 mod modes;
@@ -47,6 +48,8 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// Export an aircraft to JSBSim, AVL or a state-space model (JSON, CSV, MATLAB/Octave).
+    Export(export::ExportArgs),
 }
 
 /// Parses the command line. Every option that takes a value accepts a negative number after a
@@ -80,6 +83,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Export(args) => export::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
