@@ -49,9 +49,13 @@ pub struct BodeArgs {
     /// Duration of the time responses, s.
     #[arg(long, default_value_t = 30.0)]
     pub t_end: f64,
+    #[command(flatten)]
+    limits: crate::limits_arg::LimitsArg,
 }
 
 pub fn run(args: BodeArgs) -> anyhow::Result<()> {
+    args.limits
+        .check(&dynstab::limits::Estimate::bode(args.points))?;
     let ac = args.cg.load(&args.aircraft)?;
     let options = BodeOptions {
         input: args.from.clone(),

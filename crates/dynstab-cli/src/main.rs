@@ -9,6 +9,7 @@ mod conventions;
 mod derivatives;
 mod dutch_roll;
 mod fit;
+mod limits_arg;
 mod list;
 mod modes;
 mod output;

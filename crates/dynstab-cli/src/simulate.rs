@@ -54,6 +54,8 @@ pub struct RunArgs {
     /// Start from trim at the aircraft's condition instead of the file's initial state.
     #[arg(long)]
     pub trim: bool,
+    #[command(flatten)]
+    pub limits: crate::limits_arg::LimitsArg,
 }
 
 impl RunArgs {
@@ -159,6 +161,9 @@ pub struct SimulateArgs {
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let scenario = args.run.scenario()?;
+    args.run
+        .limits
+        .check(&dynstab::limits::Estimate::scenario(&scenario))?;
     let result = scenario
         .run()
         .with_context(|| format!("simulating {}", scenario.aircraft.name))?;

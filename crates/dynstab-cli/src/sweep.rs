@@ -36,6 +36,8 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     if args.run.duration.is_none() && args.run.scenario.is_none() {
         scenario.options.duration = DEFAULT_SWEEP_DURATION_S;
     }
+    let estimate = dynstab::limits::Estimate::sweep(&scenario, spec.values.len());
+    args.run.limits.check(&estimate)?;
     let outcome = sweep_report(&scenario, &spec)?;
     if let Some(path) = &args.plot {
         figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs)

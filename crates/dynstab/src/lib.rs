@@ -66,6 +66,7 @@ pub mod estimate;
 pub mod flying_qualities;
 pub mod geometry;
 pub mod io;
+pub mod limits;
 pub mod linear;
 pub mod numerics;
 pub mod propulsion;

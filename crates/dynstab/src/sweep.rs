@@ -63,6 +63,13 @@ impl SweepSpec {
                     "sweep specification '{text}': COUNT must be ≥ 2"
                 )));
             }
+            if n > crate::limits::MAX_SWEEP_VALUES {
+                return Err(Error::InvalidInput(format!(
+                    "sweep specification '{text}': COUNT {n} is more than the {} runs a sweep \
+                     may have (docs/robustness.md)",
+                    crate::limits::MAX_SWEEP_VALUES
+                )));
+            }
             (0..n)
                 .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
                 .collect()
@@ -72,6 +79,13 @@ impl SweepSpec {
         if values.is_empty() {
             return Err(Error::InvalidInput(format!(
                 "sweep specification '{text}': no values"
+            )));
+        }
+        if values.len() > crate::limits::MAX_SWEEP_VALUES {
+            return Err(Error::InvalidInput(format!(
+                "sweep specification: {} values is more than the {} runs a sweep may have",
+                values.len(),
+                crate::limits::MAX_SWEEP_VALUES
             )));
         }
         Ok(SweepSpec {

@@ -19,6 +19,12 @@ pub trait WindField: Send + Sync + std::fmt::Debug {
     fn breakpoints(&self) -> Vec<f64> {
         Vec::new()
     }
+
+    /// Samples the field generates and keeps over a run of `duration_s` (generated turbulence;
+    /// 0 for analytic fields), for the run's memory estimate (`limits::Estimate`).
+    fn stored_samples(&self, _duration_s: f64) -> f64 {
+        0.0
+    }
 }
 
 /// Still air.
@@ -67,6 +73,13 @@ impl WindField for CombinedWind {
 
     fn breakpoints(&self) -> Vec<f64> {
         self.parts.iter().flat_map(|p| p.breakpoints()).collect()
+    }
+
+    fn stored_samples(&self, duration_s: f64) -> f64 {
+        self.parts
+            .iter()
+            .map(|p| p.stored_samples(duration_s))
+            .sum()
     }
 }
 
@@ -169,6 +182,11 @@ impl WindField for OneMinusCosine {
 impl WindField for DrydenLateral {
     fn velocity_ned(&self, t: f64, _position_ned: [f64; 3]) -> [f64; 3] {
         [0.0, self.sample(t), 0.0]
+    }
+
+    /// One sample per `dt` up to the end, kept for the whole run (`DrydenLateral::sample`).
+    fn stored_samples(&self, duration_s: f64) -> f64 {
+        duration_s / self.dt + 2.0
     }
 }
 

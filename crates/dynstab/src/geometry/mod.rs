@@ -105,19 +105,28 @@ impl Geometry {
     /// The number of vortices the lattice will have (within a few: spanwise nodes snapped to
     /// section breaks can add strips), computed without building it.
     pub fn vortex_count(&self) -> usize {
+        usize::try_from(self.vortex_count_exact()).unwrap_or(usize::MAX)
+    }
+
+    /// [`Geometry::vortex_count`] without saturation (panel counts from a file can multiply past
+    /// `usize`), for memory estimates that must tell two huge lattices apart.
+    pub fn vortex_count_exact(&self) -> u128 {
         self.surfaces
             .iter()
             .map(|s| {
-                let span = s.n_span.unwrap_or_else(|| {
-                    s.sections[..s.sections.len().saturating_sub(1)]
-                        .iter()
-                        .map(|x| x.n_span.unwrap_or(1))
-                        .fold(0usize, usize::saturating_add)
-                });
+                let span = s.n_span.map_or_else(
+                    || {
+                        s.sections[..s.sections.len().saturating_sub(1)]
+                            .iter()
+                            .map(|x| x.n_span.unwrap_or(1) as u128)
+                            .sum::<u128>()
+                    },
+                    |n| n as u128,
+                );
                 let copies = if s.mirror_y.is_some() { 2 } else { 1 };
-                s.n_chord.saturating_mul(span).saturating_mul(copies)
+                (s.n_chord as u128) * span * copies
             })
-            .fold(0usize, usize::saturating_add)
+            .sum()
     }
 
     /// The same geometry with every length multiplied by `k` (areas by k²).

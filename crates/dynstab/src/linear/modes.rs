@@ -29,6 +29,22 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<EigenPair>> {
     if a.iter().any(|v| !v.is_finite()) {
         return Err(Error::Numerical("matrix has non-finite entries".into()));
     }
+    // Work on A/s with s the largest |entry|: the eigenvalues scale by s and the eigenvectors
+    // not at all, and entries of order 1 keep the Schur and SVD iterations' squared norms
+    // finite (entries ≳ 1e155 overflowed them, and nalgebra's SVD panicked on the NaN).
+    let scale = a.amax();
+    if scale == 0.0 {
+        let zero = Complex::new(0.0, 0.0);
+        return Ok((0..n)
+            .map(|k| {
+                (
+                    zero,
+                    DVector::from_fn(n, |i, _| Complex::new(f64::from(i == k), 0.0)),
+                )
+            })
+            .collect());
+    }
+    let a = a / scale;
     let schur = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, MAX_ITERATIONS)
         .ok_or_else(|| {
             Error::Numerical(format!(
@@ -39,6 +55,9 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<EigenPair>> {
     let ac: DMatrix<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
     let mut out = Vec::with_capacity(n);
     for lambda in values.iter() {
+        if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+            return Err(Error::Numerical("an eigenvalue is not finite".into()));
+        }
         let m = &ac - DMatrix::<Complex<f64>>::identity(n, n) * *lambda;
         let svd = nalgebra::linalg::SVD::try_new(m, false, true, f64::EPSILON, MAX_ITERATIONS)
             .ok_or_else(|| {
@@ -50,7 +69,13 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Vec<EigenPair>> {
             .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
             .unwrap_or(0);
         let v: DVector<Complex<f64>> = DVector::from_fn(n, |i, _| v_t[(k, i)].conj());
-        out.push((*lambda, v));
+        let lambda = *lambda * scale;
+        if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "an eigenvalue overflows (matrix entries up to {scale:e})"
+            )));
+        }
+        out.push((lambda, v));
     }
     Ok(out)
 }

@@ -198,7 +198,7 @@ pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) ->
     geometry.validate()?;
     // Refuse an impossible lattice before building it: even the symmetric halves need
     // about n²/2 coefficients (the exact check follows once the lattice is known).
-    let n = geometry.vortex_count();
+    let n = geometry.vortex_count_exact();
     let mut names: Vec<&str> = geometry
         .surfaces
         .iter()

@@ -13,11 +13,14 @@ use crate::{Error, Result};
 /// Bytes the solver needs for `n` vortices, `k` right-hand sides and `matrix_entries` influence
 /// coefficients (n² for the full system, less for the symmetric halves): the matrices (factored
 /// in place), the right-hand sides and solutions, and the 3-component velocities at the bound legs.
-pub fn memory_estimate(n: usize, k: usize, matrix_entries: usize) -> u128 {
-    let (n, k) = (n as u128, k as u128);
+pub fn memory_estimate(n: u128, k: usize, matrix_entries: u128) -> u128 {
+    let k = k as u128;
     // Matrices, k right-hand sides (solutions, halves, 3-component velocities ≈ 6 copies),
-    // and the lattice itself (panels, strips, nodes: ≈ 512 bytes per vortex).
-    8 * matrix_entries as u128 + 8 * n * k * 6 + 512 * n
+    // and the lattice itself (panels, strips, nodes: ≈ 512 bytes per vortex). Saturating: the
+    // counts come from files.
+    matrix_entries
+        .saturating_mul(8)
+        .saturating_add(n.saturating_mul(48 * k + 512))
 }
 
 /// Memory currently available to this process (Linux `MemAvailable`), bytes.
@@ -29,16 +32,28 @@ pub fn available_memory() -> Option<u128> {
 }
 
 /// Refuses a lattice whose system would not fit in `limit` bytes (or the available memory).
-pub fn check_memory(n: usize, k: usize, matrix_entries: usize, limit: Option<u128>) -> Result<()> {
+pub fn check_memory(n: u128, k: usize, matrix_entries: u128, limit: Option<u128>) -> Result<()> {
     let need = memory_estimate(n, k, matrix_entries);
     let have = limit.or_else(available_memory);
     if let Some(have) = have
         && need > have
     {
+        // In floating point from the counts themselves, so that the figure never saturates.
+        let need_gib =
+            (matrix_entries as f64 * 8.0 + n as f64 * (48.0 * k as f64 + 512.0)) / 1073741824.0;
         return Err(Error::InvalidInput(format!(
-            "a lattice of {n} vortices needs about {:.2} GiB for its dense influence matrix and solutions, \
-                 but only {:.2} GiB is available; reduce the panel counts (Nchord, Nspan)",
-            need as f64 / 1073741824.0,
+            "a lattice of {} vortices needs about {} GiB for its dense influence matrix and \
+             solutions, but only {:.2} GiB is available; reduce the panel counts (Nchord, Nspan)",
+            if n < 1_000_000_000 {
+                n.to_string()
+            } else {
+                format!("{:.3e}", n as f64)
+            },
+            if need_gib < 1e6 {
+                format!("{need_gib:.2}")
+            } else {
+                format!("{need_gib:.3e}")
+            },
             have as f64 / 1073741824.0
         )));
     }

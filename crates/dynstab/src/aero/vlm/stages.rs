@@ -139,7 +139,12 @@ pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> R
         Some(h) => h.reps.len().pow(2) + (h.reps.len() + h.selfs.len()).pow(2),
         None => n * n,
     };
-    system::check_memory(n, setup.k, matrix_entries, options.memory_limit)?;
+    system::check_memory(
+        n as u128,
+        setup.k,
+        matrix_entries as u128,
+        options.memory_limit,
+    )?;
     match halves {
         None => {
             let mut a = system::try_zeroed(n * n, "influence matrix")?;

@@ -1,0 +1,217 @@
+//! The panics, aborts and unbounded runs of issue 13 ("Panics and aborts today"): each is now a
+//! clear error before the run starts (naming the estimate, the cap and the flag that raises it)
+//! or a correct answer, never a panic, a `capacity overflow` or an allocation abort.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn dynstab(args: &[&str]) -> Output {
+    Command::new(assert_cmd::cargo::cargo_bin("dynstab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Exit 1 with an error mentioning every one of `words`, and no panic.
+fn refused(args: &[&str], words: &[&str]) -> String {
+    let out = dynstab(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(!err.contains("capacity overflow"), "{args:?}: {err}");
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    for w in words {
+        assert!(err.contains(w), "{args:?}: '{w}' missing from: {err}");
+    }
+    err
+}
+
+#[test]
+fn sweep_param_count_u64_max_is_refused_not_a_capacity_overflow() {
+    refused(
+        &[
+            "sweep",
+            "navion",
+            "--param",
+            "Cm_alpha=0:1:18446744073709551615",
+        ],
+        &["COUNT", "1000000"],
+    );
+}
+
+#[test]
+fn bode_points_u64_max_is_refused_with_the_estimate_and_the_flag() {
+    refused(
+        &[
+            "bode",
+            "navion",
+            "--from",
+            "elevator",
+            "--to",
+            "q",
+            "--points",
+            "18446744073709551615",
+        ],
+        &["frequencies", "memory", "cap of 4.0 GiB", "--max-memory"],
+    );
+}
+
+#[test]
+fn bode_points_1e9_is_refused_not_an_allocation_abort() {
+    refused(
+        &[
+            "bode",
+            "navion",
+            "--from",
+            "elevator",
+            "--to",
+            "q",
+            "--points",
+            "1000000000",
+        ],
+        &["GiB", "--max-memory"],
+    );
+}
+
+#[test]
+fn bode_points_1e7_is_refused_for_its_processor_time() {
+    refused(
+        &[
+            "bode", "navion", "--from", "elevator", "--to", "q", "--points", "10000000",
+        ],
+        &["processor time", "--max-cpu"],
+    );
+}
+
+#[test]
+fn simulate_duration_100000_dt_0_001_is_refused_not_an_allocation_abort() {
+    refused(
+        &[
+            "simulate",
+            "navion",
+            "--duration",
+            "100000",
+            "--dt",
+            "0.001",
+        ],
+        &["1.00e8 rows", "GiB", "--max-memory"],
+    );
+}
+
+#[test]
+fn simulate_with_a_nanosecond_dryden_step_is_refused() {
+    refused(
+        &[
+            "simulate",
+            "navion",
+            "--duration",
+            "30",
+            "--wind",
+            "dryden:1,100,50,1,1e-9",
+        ],
+        &["memory", "--max-memory"],
+    );
+}
+
+#[test]
+fn sweep_of_1e5_runs_is_refused_before_it_starts() {
+    refused(
+        &["sweep", "navion", "--param", "Cm_alpha=-1:0:100000"],
+        &["sweep of 100000 runs", "--max-memory"],
+    );
+}
+
+#[test]
+fn the_caps_are_overridable_by_flag_and_bad_caps_are_named() {
+    // A tiny memory cap refuses an ordinary run; a sufficient one lets it through.
+    refused(
+        &[
+            "simulate",
+            "navion",
+            "--duration",
+            "2",
+            "--max-memory",
+            "0.000001",
+        ],
+        &["cap of 1 KiB", "--max-memory"],
+    );
+    let out = dynstab(&["simulate", "navion", "--duration", "2", "--max-memory", "1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    refused(
+        &["simulate", "navion", "--duration", "2", "--max-memory", "0"],
+        &["--max-memory must be a positive number"],
+    );
+    refused(
+        &[
+            "bode",
+            "navion",
+            "--from",
+            "elevator",
+            "--to",
+            "q",
+            "--max-cpu",
+            "nan",
+        ],
+        &["--max-cpu must be a positive number"],
+    );
+}
+
+fn navion_with(key: &str, value: &str) -> (tempfile::TempDir, PathBuf) {
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/navion.toml"),
+    )
+    .unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&format!("{key} =")))
+        .unwrap()
+        .to_string();
+    let text = text.replace(&line, &format!("{key} = {value}"));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.toml");
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn modes_with_a_derivative_of_1e200_does_not_panic_in_the_svd() {
+    for value in ["1e155", "1e200", "-1e300"] {
+        let (_dir, path) = navion_with("Cm_q", value);
+        let out = dynstab(&["modes", path.to_str().unwrap(), "--json"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "Cm_q = {value}: {err}");
+        assert!(
+            !err.contains("Singular value was NaN"),
+            "Cm_q = {value}: {err}"
+        );
+        // Either a clear error or a document; never a crash signal (exit code absent).
+        assert!(out.status.code().is_some(), "Cm_q = {value}: killed");
+    }
+}
+
+#[test]
+fn lattice_memory_estimates_do_not_saturate_and_tell_two_lattices_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let uav = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/uav.avl"),
+    )
+    .unwrap();
+    let mut messages = Vec::new();
+    for nchord in ["4000000000", "8000000000000"] {
+        let text = uav.replacen(
+            "8        1.0      24     1.0",
+            &format!("{nchord} 1.0 24 1.0"),
+            1,
+        );
+        assert_ne!(text, uav, "the panel line of examples/uav.avl changed");
+        let path = dir.path().join(format!("big{nchord}.avl"));
+        std::fs::write(&path, text).unwrap();
+        let err = refused(&["derivatives", path.to_str().unwrap()], &["GiB"]);
+        assert!(!err.contains("137439039488"), "{err}");
+        messages.push(err);
+    }
+    assert_ne!(messages[0], messages[1]);
+}

@@ -1,0 +1,343 @@
+//! Resource limits: the memory and processor time a run will need, estimated before it starts,
+//! and the caps it may not pass (docs/robustness.md).
+//!
+//! Every estimate is computed from the run's settings alone (rows, frequencies, runs, vortices,
+//! turbulence samples) in 128-bit integers, so it cannot overflow, and checked against
+//! [`Limits`] before anything large is allocated: a run that would exhaust the machine or take
+//! hours is refused with the estimate, the cap and the way to raise it, instead of aborting on
+//! a failed allocation or running without an end in sight.
+//!
+//! The processor-time figures are rough: per-unit costs measured on the reference machine (one
+//! core of the 2-core CI machine, release build; docs/robustness.md), so a faster machine takes
+//! less. They guard against runs that are wrong by orders of magnitude, not against a second.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::dynamics::{Sample, SimulationOptions, WindField};
+use crate::scenario::Scenario;
+
+/// One gibibyte, bytes.
+pub const GIB: u128 = 1 << 30;
+
+/// Default memory cap, bytes: 4 GiB (a sixth of the 24 GiB reference machine, so several runs
+/// and the rest of the system fit beside it).
+pub const DEFAULT_MAX_MEMORY_BYTES: u128 = 4 * GIB;
+
+/// Default processor-time cap, s (estimated; ten minutes).
+pub const DEFAULT_MAX_CPU_SECONDS: f64 = 600.0;
+
+/// Most values a sweep specification may list or generate (`NAME=START:STOP:COUNT`): a hard
+/// cap checked while parsing, before the values are allocated (the run estimate then applies
+/// the memory and time caps).
+pub const MAX_SWEEP_VALUES: usize = 1_000_000;
+
+/// Estimated processor time of one fixed-step RK4 step of the 6-DOF model with its output row
+/// (four derivative evaluations), s: 1e5 steps (`simulate navion --duration 100 --dt 0.001`)
+/// in ≈ 0.1 s on the reference machine.
+const CPU_SECONDS_PER_STEP: f64 = 1.0e-6;
+
+/// Estimated processor time of one Bode frequency (complex evaluation of the transfer
+/// function and phase unwrapping), s: 1e7 points in 89 s on the reference machine.
+const CPU_SECONDS_PER_BODE_POINT: f64 = 9.0e-6;
+
+/// Estimated processor time of one generated Dryden sample, s.
+const CPU_SECONDS_PER_TURBULENCE_SAMPLE: f64 = 2.0e-8;
+
+/// Bytes of one Bode point (frequency, magnitude, dB, phase) and of its share of the
+/// frequency vector and the CSV/JSON text it is printed as.
+const BYTES_PER_BODE_POINT: u128 = 4 * 8 + 8 + 160;
+
+/// The caps a run may not pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Memory, bytes.
+    pub max_memory_bytes: u128,
+    /// Estimated processor time, s.
+    pub max_cpu_seconds: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_memory_bytes: DEFAULT_MAX_MEMORY_BYTES,
+            max_cpu_seconds: DEFAULT_MAX_CPU_SECONDS,
+        }
+    }
+}
+
+/// What a run will need, estimated from its settings before it starts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    /// The run, in words ("a simulation of 100000001 rows").
+    pub what: String,
+    /// Memory, bytes.
+    pub memory_bytes: u128,
+    /// Processor time, s (rough; see the module documentation).
+    pub cpu_seconds: f64,
+}
+
+/// Which cap a run would pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Resource {
+    /// [`Limits::max_memory_bytes`].
+    Memory,
+    /// [`Limits::max_cpu_seconds`].
+    CpuTime,
+}
+
+/// A run refused before it started: its estimate, and the cap it would pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitExceeded {
+    /// The estimate.
+    pub estimate: Estimate,
+    /// The cap passed.
+    pub resource: Resource,
+    /// The caps in force.
+    pub limits: Limits,
+}
+
+impl fmt::Display for LimitExceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.estimate;
+        match self.resource {
+            Resource::Memory => write!(
+                f,
+                "{} needs about {} of memory (estimate), more than the cap of {}",
+                e.what,
+                format_bytes(e.memory_bytes),
+                format_bytes(self.limits.max_memory_bytes)
+            ),
+            Resource::CpuTime => write!(
+                f,
+                "{} needs about {} of processor time (estimate), more than the cap of {}",
+                e.what,
+                format_seconds(e.cpu_seconds),
+                format_seconds(self.limits.max_cpu_seconds)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LimitExceeded {}
+
+impl From<LimitExceeded> for crate::Error {
+    fn from(e: LimitExceeded) -> Self {
+        crate::Error::InvalidInput(e.to_string())
+    }
+}
+
+impl Estimate {
+    /// Refuses the run if it would pass a cap (memory first).
+    pub fn check(&self, limits: &Limits) -> Result<(), LimitExceeded> {
+        let resource = if self.memory_bytes > limits.max_memory_bytes {
+            Resource::Memory
+        } else if !(self.cpu_seconds <= limits.max_cpu_seconds) {
+            Resource::CpuTime
+        } else {
+            return Ok(());
+        };
+        Err(LimitExceeded {
+            estimate: self.clone(),
+            resource,
+            limits: *limits,
+        })
+    }
+
+    /// One simulation: `duration/dt + 1` output rows of [`Sample`] (the whole trajectory is
+    /// kept), one RK4 step per row, and the turbulence samples the wind stores. Settings that
+    /// [`SimulationOptions::validate`] refuses give a zero-row estimate (validate reports them).
+    pub fn simulation(options: &SimulationOptions, wind: &dyn WindField) -> Estimate {
+        let rows = rows(options);
+        let turbulence = turbulence_samples(wind, options.duration);
+        Estimate {
+            what: format!("a simulation of {} rows", format_count(rows)),
+            memory_bytes: rows * std::mem::size_of::<Sample>() as u128 + turbulence * 8,
+            cpu_seconds: rows as f64 * CPU_SECONDS_PER_STEP
+                + turbulence as f64 * CPU_SECONDS_PER_TURBULENCE_SAMPLE,
+        }
+    }
+
+    /// A scenario's run ([`Estimate::simulation`] of its options and wind).
+    pub fn scenario(scenario: &Scenario) -> Estimate {
+        Estimate::simulation(&scenario.options, scenario.wind.as_ref())
+    }
+
+    /// A sweep of `runs` runs of `scenario`: every trajectory is kept (for the table and the
+    /// plot), and each run builds its own turbulence.
+    pub fn sweep(scenario: &Scenario, runs: usize) -> Estimate {
+        let one = Estimate::scenario(scenario);
+        let n = runs as u128;
+        Estimate {
+            what: format!(
+                "a sweep of {} runs of {} rows each",
+                format_count(n),
+                format_count(rows(&scenario.options))
+            ),
+            memory_bytes: one.memory_bytes.saturating_mul(n),
+            cpu_seconds: one.cpu_seconds * runs as f64,
+        }
+    }
+
+    /// A Bode response at `points` frequencies.
+    pub fn bode(points: usize) -> Estimate {
+        let n = points as u128;
+        Estimate {
+            what: format!("a frequency response at {} frequencies", format_count(n)),
+            memory_bytes: n * BYTES_PER_BODE_POINT,
+            cpu_seconds: points as f64 * CPU_SECONDS_PER_BODE_POINT,
+        }
+    }
+}
+
+/// Output rows of a simulation (`duration/dt` steps and the initial row), 0 for settings that
+/// are not a valid run.
+fn rows(options: &SimulationOptions) -> u128 {
+    let steps = (options.duration / options.dt).round();
+    if steps.is_finite() && steps >= 0.0 {
+        // `as` saturates: a count beyond u128 (impossible for f64 < 2^128) stays at the maximum.
+        (steps as u128).saturating_add(1)
+    } else {
+        0
+    }
+}
+
+/// Turbulence samples a wind field stores over `duration_s`, 0 when it stores none.
+fn turbulence_samples(wind: &dyn WindField, duration_s: f64) -> u128 {
+    let n = wind.stored_samples(duration_s);
+    if n.is_finite() && n > 0.0 {
+        n.ceil() as u128
+    } else if n.is_nan() || n <= 0.0 {
+        0
+    } else {
+        u128::MAX / 16
+    }
+}
+
+/// Bytes in binary units ("512 MiB", "4.0 GiB", "7.3e+03 TiB"): never a saturated integer.
+pub fn format_bytes(bytes: u128) -> String {
+    let b = bytes as f64;
+    const KIB: f64 = 1024.0;
+    if b < KIB {
+        format!("{bytes} B")
+    } else if b < KIB * KIB {
+        format!("{:.0} KiB", b / KIB)
+    } else if b < KIB.powi(3) {
+        format!("{:.0} MiB", b / KIB.powi(2))
+    } else if b < KIB.powi(4) {
+        format!("{:.1} GiB", b / KIB.powi(3))
+    } else if b < KIB.powi(4) * 1e3 {
+        format!("{:.0} TiB", b / KIB.powi(4))
+    } else {
+        format!("{:.1e} TiB", b / KIB.powi(4))
+    }
+}
+
+/// Seconds as "12 s", "3.5 min", "2.1 h", "4.2e+03 days".
+pub fn format_seconds(s: f64) -> String {
+    if !s.is_finite() {
+        "an unbounded time".into()
+    } else if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else if s < 8.64e7 {
+        format!("{:.0} days", s / 86_400.0)
+    } else {
+        format!("{:.1e} days", s / 86_400.0)
+    }
+}
+
+/// A count, exact up to a billion, in scientific notation beyond.
+fn format_count(n: u128) -> String {
+    if n <= 1_000_000_000 {
+        n.to_string()
+    } else {
+        format!("{:.2e}", n as f64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{Calm, CombinedWind, parse_wind};
+
+    fn options(duration: f64, dt: f64) -> SimulationOptions {
+        SimulationOptions {
+            duration,
+            dt,
+            ..SimulationOptions::default()
+        }
+    }
+
+    #[test]
+    fn simulation_memory_is_rows_times_the_row_size() {
+        let e = Estimate::simulation(&options(10.0, 0.01), &Calm);
+        assert_eq!(e.memory_bytes, 1001 * std::mem::size_of::<Sample>() as u128);
+        assert!(e.check(&Limits::default()).is_ok());
+    }
+
+    #[test]
+    fn simulate_duration_100000_dt_0_001_is_refused_before_it_starts() {
+        // The case: 1e8 rows (the old row cap allowed it) abort on allocation.
+        let e = Estimate::simulation(&options(100_000.0, 0.001), &Calm);
+        let err = e.check(&Limits::default()).unwrap_err();
+        assert_eq!(err.resource, Resource::Memory);
+        let msg = err.to_string();
+        assert!(
+            msg.contains("1.00e8 rows") && msg.contains("GiB") && msg.contains("cap of 4.0 GiB"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn dryden_with_a_nanosecond_step_is_counted_in_the_estimate() {
+        let wind = CombinedWind {
+            parts: vec![parse_wind("dryden:1,100,50,1,1e-9").unwrap()],
+        };
+        let e = Estimate::simulation(&options(30.0, 0.01), &wind);
+        // 3e10 samples of 8 bytes.
+        assert!(e.memory_bytes >= 30 * 8 * 1_000_000_000, "{e:?}");
+        assert!(e.check(&Limits::default()).is_err());
+    }
+
+    #[test]
+    fn bode_of_ten_million_points_passes_the_time_cap_and_huge_counts_do_not_overflow() {
+        let e = Estimate::bode(10_000_000);
+        let err = e.check(&Limits::default()).unwrap_err();
+        assert_eq!(err.resource, Resource::CpuTime);
+        assert!(err.to_string().contains("processor time"), "{err}");
+        let e = Estimate::bode(usize::MAX);
+        assert_eq!(e.memory_bytes, usize::MAX as u128 * BYTES_PER_BODE_POINT);
+        assert!(e.check(&Limits::default()).is_err());
+        assert!(Estimate::bode(200).check(&Limits::default()).is_ok());
+    }
+
+    #[test]
+    fn byte_figures_never_saturate() {
+        assert_eq!(format_bytes(512), "512 B");
+        assert_eq!(format_bytes(4 * GIB), "4.0 GiB");
+        // 8·2^64 bytes: printed as a number of TiB, not "137439039488 GiB".
+        let s = format_bytes(8 * (u64::MAX as u128));
+        assert!(s.ends_with("TiB") && s.contains('e'), "{s}");
+        assert_eq!(format_seconds(30.0), "30 s");
+        assert_eq!(format_seconds(f64::INFINITY), "an unbounded time");
+    }
+
+    #[test]
+    fn nan_time_estimates_are_refused() {
+        let e = Estimate {
+            what: "x".into(),
+            memory_bytes: 0,
+            cpu_seconds: f64::NAN,
+        };
+        assert_eq!(
+            e.check(&Limits::default()).unwrap_err().resource,
+            Resource::CpuTime
+        );
+    }
+}
