@@ -12,7 +12,7 @@ pub struct LimitsArg {
     /// Refuse a run whose estimated memory exceeds GIB gibibytes [default: 4].
     #[arg(long, value_name = "GIB")]
     pub max_memory: Option<f64>,
-    /// Refuse a run whose estimated processor time exceeds SECONDS [default: 600].
+    /// Refuse a run whose estimated processor time exceeds SECONDS [default: 60].
     #[arg(long, value_name = "SECONDS")]
     pub max_cpu: Option<f64>,
 }
@@ -22,14 +22,14 @@ impl LimitsArg {
     pub fn limits(&self) -> anyhow::Result<Limits> {
         let mut limits = Limits::default();
         if let Some(gib) = self.max_memory {
-            if !(gib.is_finite() && gib > 0.0) {
+            if !gib.is_finite() || gib <= 0.0 {
                 anyhow::bail!("--max-memory must be a positive number of GiB, got {gib}");
             }
             // `as` saturates, so a huge cap is simply no cap.
             limits.max_memory_bytes = (gib * GIB as f64) as u128;
         }
         if let Some(s) = self.max_cpu {
-            if !(s > 0.0) {
+            if s.is_nan() || s <= 0.0 {
                 anyhow::bail!("--max-cpu must be a positive number of seconds, got {s}");
             }
             limits.max_cpu_seconds = s;

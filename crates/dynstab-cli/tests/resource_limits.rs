@@ -93,7 +93,7 @@ fn simulate_duration_100000_dt_0_001_is_refused_not_an_allocation_abort() {
             "--dt",
             "0.001",
         ],
-        &["1.00e8 rows", "GiB", "--max-memory"],
+        &["100000001 rows", "GiB", "--max-memory"],
     );
 }
 

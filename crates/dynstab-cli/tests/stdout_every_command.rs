@@ -16,7 +16,7 @@ fn inputs() -> PathBuf {
 /// One short invocation of every command, text and JSON output.
 fn commands() -> Vec<Vec<String>> {
     let i = |f: &str| inputs().join(f).display().to_string();
-    let lines: Vec<Vec<String>> = vec![
+    vec![
         vec!["list".into()],
         vec!["conventions".into()],
         vec!["modes".into(), "navion".into()],
@@ -67,8 +67,7 @@ fn commands() -> Vec<Vec<String>> {
             "--inertia".into(),
             "0.5".into(),
         ],
-    ];
-    lines
+    ]
 }
 
 #[test]

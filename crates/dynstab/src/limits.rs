@@ -25,8 +25,9 @@ pub const GIB: u128 = 1 << 30;
 /// and the rest of the system fit beside it).
 pub const DEFAULT_MAX_MEMORY_BYTES: u128 = 4 * GIB;
 
-/// Default processor-time cap, s (estimated; ten minutes).
-pub const DEFAULT_MAX_CPU_SECONDS: f64 = 600.0;
+/// Default processor-time cap, s (estimated; one minute: far above any ordinary run, which
+/// takes seconds, and below `bode --points 1e7`, 89 s).
+pub const DEFAULT_MAX_CPU_SECONDS: f64 = 60.0;
 
 /// Most values a sweep specification may list or generate (`NAME=START:STOP:COUNT`): a hard
 /// cap checked while parsing, before the values are allocated (the run estimate then applies
@@ -134,7 +135,7 @@ impl Estimate {
     pub fn check(&self, limits: &Limits) -> Result<(), LimitExceeded> {
         let resource = if self.memory_bytes > limits.max_memory_bytes {
             Resource::Memory
-        } else if !(self.cpu_seconds <= limits.max_cpu_seconds) {
+        } else if self.cpu_seconds.is_nan() || self.cpu_seconds > limits.max_cpu_seconds {
             Resource::CpuTime
         } else {
             return Ok(());
@@ -289,7 +290,7 @@ mod tests {
         assert_eq!(err.resource, Resource::Memory);
         let msg = err.to_string();
         assert!(
-            msg.contains("1.00e8 rows") && msg.contains("GiB") && msg.contains("cap of 4.0 GiB"),
+            msg.contains("100000001 rows") && msg.contains("GiB") && msg.contains("cap of 4.0 GiB"),
             "{msg}"
         );
     }
