@@ -11,6 +11,7 @@ mod derivatives;
 mod dutch_roll;
 mod export;
 mod fit;
+mod limits_arg;
 mod list;
 mod modes;
 mod output;

@@ -56,6 +56,8 @@ pub struct RunArgs {
     /// Start from trim at the aircraft's condition instead of the file's initial state.
     #[arg(long)]
     pub trim: bool,
+    #[command(flatten)]
+    pub limits: crate::limits_arg::LimitsArg,
 }
 
 impl RunArgs {
@@ -161,6 +163,9 @@ pub struct SimulateArgs {
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let scenario = args.run.scenario()?;
+    args.run
+        .limits
+        .check(&dynstab::limits::Estimate::scenario(&scenario))?;
     // Every destination is checked before the run, so no file is written if one is bad.
     csv_out::check_destinations(
         &args.output.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
