@@ -9,6 +9,7 @@ mod conventions;
 mod derivatives;
 mod dutch_roll;
 mod fit;
+mod import;
 mod list;
 mod modes;
 mod output;
@@ -46,6 +47,8 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// Import another program's output (VSPAERO .stab → aircraft TOML).
+    Import(import::ImportArgs),
 }
 
 fn main() {
@@ -61,6 +64,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Import(args) => import::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

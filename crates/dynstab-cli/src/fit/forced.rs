@@ -9,10 +9,30 @@ use dynstab::estimate::forced::{
     self, Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, PrescribedMotion,
     ReferenceFlow,
 };
-use dynstab::io::table::Table;
+use dynstab::io::cfd_record::{ForcedInput, RecordFormat, RecordOptions, read_forced_input};
+use dynstab::io::column_map::ColumnSpec;
+use dynstab::io::su2::Dimension;
 
 use super::{UnitArg, print_notes};
 use crate::output::print_json;
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum FormatArg {
+    Auto,
+    Csv,
+    Table,
+    Su2,
+    Fluent,
+    Vspaero,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum DimArg {
+    #[value(name = "2")]
+    Two,
+    #[value(name = "3")]
+    Three,
+}
 
 #[derive(Clone, Copy, ValueEnum)]
 enum AxisArg {
@@ -24,12 +44,28 @@ enum AxisArg {
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
 pub struct ForcedArgs {
-    /// CSV with a header: `t` (s), the motion column `theta`/`phi`/`psi` (optional), and any of
-    /// CL, CD, CY, Cl, Cm, Cn, CX, CZ.
+    /// The record: dynstab CSV (`t` (s), the motion column `theta`/`phi`/`psi` (optional), any
+    /// of CL, CD, CY, Cl, Cm, Cn, CX, CZ), an SU2 history.csv, a Fluent report .out, a VSPAERO
+    /// unsteady .history, or any CSV/whitespace table with --column (docs/interop.md).
     data: PathBuf,
-    /// Oscillation axis.
+    /// Oscillation axis (taken from --su2-config when given).
     #[arg(long, value_enum)]
-    axis: AxisArg,
+    axis: Option<AxisArg>,
+    /// Record format; `auto` detects it from the content and extension.
+    #[arg(long, value_enum, default_value = "auto")]
+    format: FormatArg,
+    /// Column map TARGET=SOURCE (repeatable), e.g. `--column time=t --column Cm=CMy`;
+    /// TARGET=-SOURCE changes the sign. Targets: t, theta, phi, psi, CL, CD, CY, Cl, Cm, Cn, CX, CZ.
+    #[arg(long = "column", value_name = "TARGET=SOURCE")]
+    columns: Vec<String>,
+    /// SU2 configuration of the run: the motion (RIGID_MOTION pitching), TIME_STEP,
+    /// REF_LENGTH and the free-stream speed.
+    #[arg(long, value_name = "FILE.cfg")]
+    su2_config: Option<PathBuf>,
+    /// SU2 run dimension (axes differ: 3-D x aft, y right, z up; 2-D x aft, y up); detected
+    /// from the history when omitted.
+    #[arg(long, value_enum)]
+    su2_dim: Option<DimArg>,
     /// Motion amplitude A, deg, when the file has no motion column.
     #[arg(long, value_name = "DEG")]
     amplitude: Option<f64>,
@@ -70,36 +106,61 @@ pub struct ForcedArgs {
 }
 
 pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
-    let axis = match a.axis {
-        AxisArg::Pitch => Axis::Pitch,
-        AxisArg::Roll => Axis::Roll,
-        AxisArg::Yaw => Axis::Yaw,
+    let input = read_input(&a)?;
+    let su2_motion = input.su2.as_ref().map(|s| &s.motion);
+    let axis = match (a.axis, su2_motion) {
+        (None, None) => bail!("--axis is required (pitch, roll or yaw) unless --su2-config gives the motion"),
+        (None, Some(m)) => m.axis,
+        (Some(arg), m) => {
+            let axis = match arg {
+                AxisArg::Pitch => Axis::Pitch,
+                AxisArg::Roll => Axis::Roll,
+                AxisArg::Yaw => Axis::Yaw,
+            };
+            if let Some(m) = m.filter(|m| m.axis != axis) {
+                bail!(
+                    "--axis {} contradicts the SU2 configuration, which oscillates about SU2's {} axis ({})",
+                    axis.name(),
+                    m.su2_axis,
+                    m.axis.name()
+                );
+            }
+            axis
+        }
     };
-    let table = Table::read(&a.data)?;
+    let table = &input.table;
     let has_column = table.column(axis.angle_name()).is_some();
-    let prescribed = match (a.amplitude, a.frequency) {
-        (Some(amp), Some(f)) => Some(PrescribedMotion {
+    let prescribed = match (a.amplitude, a.frequency, su2_motion) {
+        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+            bail!("the motion comes from --su2-config: drop --amplitude/--frequency")
+        }
+        (None, None, Some(m)) => Some(m.motion),
+        (Some(amp), Some(f), None) => Some(PrescribedMotion {
             amplitude: amp.to_radians(),
             frequency_hz: f,
             phase: a.phase.to_radians(),
         }),
-        (Some(_), None) if !has_column => {
+        (Some(_), None, None) if !has_column => {
             bail!("--amplitude needs --frequency to prescribe the motion")
         }
-        (None, Some(_)) if !has_column => bail!(
+        (None, Some(_), None) if !has_column => bail!(
             "the file has no '{}' column, so the motion needs --amplitude as well as --frequency",
             axis.angle_name()
         ),
         _ => None,
     };
-    let record = ForcedRecord::from_table(&table, axis, a.angles.into(), prescribed)?;
+    let record = ForcedRecord::from_table(table, axis, a.angles.into(), prescribed)?;
+    let su2 = input.su2.as_ref();
     let length = match axis {
-        Axis::Pitch => a.chord,
+        Axis::Pitch => a.chord.or(su2.and_then(|s| s.ref_length)),
         Axis::Roll | Axis::Yaw => a.span,
     };
-    let reference = match (a.speed, length) {
+    let speed = a.speed.or(su2.and_then(|s| s.speed));
+    let reference = match (speed, length) {
         (Some(speed), Some(length)) => Some(ReferenceFlow { speed, length }),
         (None, None) => None,
+        (Some(_), None) if su2.is_some() && a.speed.is_none() => None,
+        (None, Some(_)) if su2.is_some() && a.chord.is_none() => None,
         (Some(_), None) => bail!(
             "--speed needs the reference length for --axis {}: {}",
             axis.name(),
@@ -117,7 +178,11 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
         cycles: a.cycles.parse::<CycleSelection>()?,
         units: a.units.into(),
         reference,
-        frequency_hz: if has_column { a.frequency } else { None },
+        frequency_hz: if has_column && su2_motion.is_none() {
+            a.frequency
+        } else {
+            None
+        },
     };
     let mut fit = forced::fit_forced(&record, &opts)?;
     if has_column && a.amplitude.is_some() {
@@ -126,15 +191,92 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
             axis.angle_name()
         ));
     }
+    // A plain dynstab CSV gets no input notes (its output stays as it always was).
+    let plain = input.format == RecordFormat::Csv && is_identity(&input) && input.notes.is_empty();
+    let mut input_notes = Vec::new();
+    if !plain {
+        input_notes.push(format!("input: {} ({})", input.format.name(), a.data.display()));
+    }
+    input_notes.extend(input.notes.iter().cloned());
+    if let Some(s) = su2 {
+        if let Some(m) = s.mach {
+            input_notes.push(format!(
+                "SU2 MACH_NUMBER = {m}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
+                dynstab_opt(s.speed, " m/s"),
+                dynstab_opt(s.ref_length, " m"),
+                dynstab_opt(s.ref_area, " m²")
+            ));
+        }
+    }
+    fit.notes.splice(0..0, input_notes);
     if let Some(path) = &a.plot {
         dynstab::report::figures::hysteresis_loops(&record, &fit)
             .save_unless_input(path, &[a.data.as_path()])
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if a.json {
+        if !plain {
+            fit.notes
+                .extend(input.mapping.iter().map(|m| format!("column {}", m.describe())));
+        }
         return print_json(&fit);
     }
+    print_columns(&input)?;
     print_table(&fit)?;
+    Ok(())
+}
+
+/// Whether every column was found under dynstab's own name.
+fn is_identity(input: &ForcedInput) -> bool {
+    input
+        .mapping
+        .iter()
+        .all(|m| m.factor == 1.0 && m.reason == "exact name")
+}
+
+fn dynstab_opt(v: Option<f64>, unit: &str) -> String {
+    v.map_or_else(|| "unknown".to_string(), |v| format!("{v}{unit}"))
+}
+
+/// Reads the record in its format, with the column map and the SU2 configuration.
+fn read_input(a: &ForcedArgs) -> anyhow::Result<ForcedInput> {
+    let columns = a
+        .columns
+        .iter()
+        .map(|c| c.parse::<ColumnSpec>())
+        .collect::<Result<Vec<_>, _>>()?;
+    let format = match a.format {
+        FormatArg::Auto => None,
+        FormatArg::Csv => Some(RecordFormat::Csv),
+        FormatArg::Table => Some(RecordFormat::Whitespace),
+        FormatArg::Su2 => Some(RecordFormat::Su2),
+        FormatArg::Fluent => Some(RecordFormat::Fluent),
+        FormatArg::Vspaero => Some(RecordFormat::VspaeroHistory),
+    };
+    let opts = RecordOptions {
+        format,
+        columns,
+        su2_config: a.su2_config.clone(),
+        su2_dimension: a.su2_dim.map(|d| match d {
+            DimArg::Two => Dimension::Two,
+            DimArg::Three => Dimension::Three,
+        }),
+        chord: a.chord,
+        span: a.span,
+    };
+    Ok(read_forced_input(&a.data, &opts)?)
+}
+
+/// The column map, echoed before the results (only when it is not the identity).
+fn print_columns(input: &ForcedInput) -> anyhow::Result<()> {
+    if is_identity(input) {
+        return Ok(());
+    }
+    outln!("columns (dynstab = file):");
+    for m in &input.mapping {
+        outln!("  {}", m.describe());
+    }
+    outln!();
     Ok(())
 }
 

@@ -14,17 +14,27 @@
 //! | [`table`] | numeric CSV records (time histories, sweeps) |
 //! | [`inputs_csv`] | control time series CSV |
 //! | [`trajectory`] | simulated trajectory CSV |
+//! | [`su2`] | SU2 `history.csv` and configuration (motion) |
+//! | [`fluent`] | ANSYS Fluent report files `.out` |
+//! | [`vspaero`] | OpenVSP VSPAERO `.stab`, `.qstab`, `.polar`, `.history` |
+//! | [`column_map`] | mapping foreign column names onto dynstab's |
+//! | [`cfd_record`] | forced-oscillation records in any of these formats |
 
 pub mod aircraft_toml;
 pub mod airfoil;
 pub mod avl;
 pub mod builtin_geometry;
+pub mod cfd_record;
+pub mod column_map;
 pub mod csv_out;
+pub mod fluent;
 pub mod geometry_toml;
 pub mod inputs_csv;
 pub mod scenario_toml;
+pub mod su2;
 pub mod table;
 pub mod trajectory;
+pub mod vspaero;
 
 use std::path::Path;
 

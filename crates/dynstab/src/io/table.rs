@@ -75,6 +75,77 @@ impl Table {
     }
 }
 
+impl Table {
+    /// Parses the unquoted, comma-separated numeric body `body` (the bytes after a header the
+    /// caller has read itself, e.g. SU2's quoted and padded one) with the fast parallel reader.
+    /// `body_line` is the 1-based line the body starts on, for error messages.
+    pub fn parse_body(names: Vec<String>, body: &[u8], body_line: usize, source: &str) -> Result<Table> {
+        check_names(&names, source, body_line.saturating_sub(1).max(1))?;
+        fast::parse_body(names, body, body_line, source).unwrap_or_else(|| {
+            Err(Error::parse(
+                source,
+                None,
+                None,
+                "a data row holds a quote character; numeric rows must be plain numbers",
+            ))
+        })
+    }
+
+    /// Parses a whitespace-separated numeric table: `names` are the columns, `lines` the
+    /// (1-based line number, text) of the data rows. Blank lines and `#` comments are skipped.
+    pub fn parse_whitespace_rows<'l>(
+        names: Vec<String>,
+        lines: impl IntoIterator<Item = (usize, &'l str)>,
+        source: &str,
+    ) -> Result<Table> {
+        check_names(&names, source, 1)?;
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        for (line, text) in lines {
+            let text = text.trim();
+            if text.is_empty() || text.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = text.split_whitespace().collect();
+            if fields.len() != names.len() {
+                return Err(Error::parse(
+                    source,
+                    Some(line),
+                    None,
+                    format!(
+                        "row has {} fields but the header has {}",
+                        fields.len(),
+                        names.len()
+                    ),
+                ));
+            }
+            for (j, f) in fields.iter().enumerate() {
+                columns[j].push(parse_field(f.as_bytes(), source, Some(line), &names[j])?);
+            }
+        }
+        if columns[0].is_empty() {
+            return Err(Error::parse(source, None, None, "the table has no data rows"));
+        }
+        Ok(Table {
+            source: source.to_string(),
+            names,
+            columns,
+        })
+    }
+
+    /// Keeps the rows whose indices are given (in that order); used to drop repeated rows.
+    pub fn select_rows(&self, rows: &[usize]) -> Table {
+        Table {
+            source: self.source.clone(),
+            names: self.names.clone(),
+            columns: self
+                .columns
+                .iter()
+                .map(|c| rows.iter().map(|&i| c[i]).collect())
+                .collect(),
+        }
+    }
+}
+
 /// Header checks shared by both readers: names present, non-empty and distinct.
 fn check_names(names: &[String], source: &str, line: usize) -> Result<()> {
     if names.is_empty() || names.iter().all(String::is_empty) {
@@ -162,6 +233,29 @@ mod fast {
                 .collect()
         };
         let total = match first_failure(&parsed, &names, source, line + 1)? {
+            Ok(total) => total,
+            Err(e) => return Some(Err(e)),
+        };
+        Some(assemble(parsed, names, total, source))
+    }
+
+    /// The body after a header read by the caller; `None` when a row holds a quote.
+    pub(super) fn parse_body(
+        names: Vec<String>,
+        body: &[u8],
+        body_line: usize,
+        source: &str,
+    ) -> Option<Result<Table>> {
+        let chunks = split_chunks(body);
+        let parsed: Vec<Chunk> = if chunks.len() == 1 {
+            vec![parse_chunk(chunks[0], names.len())]
+        } else {
+            chunks
+                .par_iter()
+                .map(|c| parse_chunk(c, names.len()))
+                .collect()
+        };
+        let total = match first_failure(&parsed, &names, source, body_line)? {
             Ok(total) => total,
             Err(e) => return Some(Err(e)),
         };

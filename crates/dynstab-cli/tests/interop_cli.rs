@@ -1,0 +1,187 @@
+//! Reading CFD and panel-code outputs from the command line: `fit forced` on an SU2 history
+//! with its configuration, on a Fluent report and with a column map; `import vspaero`.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+
+fn dynstab() -> Command {
+    Command::cargo_bin("dynstab").unwrap()
+}
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../dynstab/tests/data/interop")
+        .join(name)
+}
+
+/// An SU2 v7 history of a pitch oscillation as SU2 moves the mesh (a = −A sin ωt about y),
+/// with Cm = −0.8 θ − 12 q̂ + 0.01 in dynstab's convention (θ = a, SU2 CMy = Cm), two inner
+/// iterations per step.
+fn su2_history(dir: &Path) -> PathBuf {
+    let (ampl, omega, dt) = (2f64.to_radians(), 10.0 * PI, 0.001);
+    let speed = 0.3 * (1.4f64 * 287.058 * 288.15).sqrt();
+    let mut s = String::from(
+        "\"Time_Iter\",\"Outer_Iter\",\"Inner_Iter\",       \"CL\"       ,      \"CMy\"       \n",
+    );
+    for n in 0..1000 {
+        let t = n as f64 * dt;
+        let theta = -ampl * (omega * t).sin();
+        let qhat = -ampl * omega * (omega * t).cos() * 1.0 / (2.0 * speed);
+        let cm = 0.01 - 0.8 * theta - 12.0 * qhat;
+        let cl = 0.3 + 4.5 * theta + 7.0 * qhat;
+        s.push_str(&format!("{n:>12},{:>12},{:>12},{:>15.6},{:>15.6}\n", 0, 0, cl + 0.1, cm + 0.1));
+        s.push_str(&format!("{n:>12},{:>12},{:>12},{cl:>15.10},{cm:>15.10}\n", 0, 1));
+    }
+    let path = dir.join("history.csv");
+    std::fs::write(&path, s).unwrap();
+    path
+}
+
+#[test]
+fn fit_forced_reads_an_su2_history_with_its_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = su2_history(dir.path());
+    let cfg = data("su2_pitching_3d.cfg");
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .args(["--cycles", "3", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["axis"], "pitch");
+    let cm = &v["coefficients"]["Cm"];
+    let ip = cm["in_phase"].as_f64().unwrap();
+    let op = cm["out_of_phase"].as_f64().unwrap();
+    assert!((ip + 0.8).abs() < 1e-5, "Cm_theta {ip}");
+    assert!((op + 12.0).abs() < 1e-3, "Cm_q+Cm_thetadot {op}");
+    assert_eq!(v["units"]["out_of_phase"], "1/rad of qc/2V (nondimensional)");
+    let notes = v["notes"].to_string();
+    assert!(notes.contains("SU2 motion") && notes.contains("column Cm"), "{notes}");
+    // The table output echoes the column map.
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("columns (dynstab = file):") && text.contains("'CMy'"), "{text}");
+    // A contradicting axis and a steady configuration are errors.
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .args(["--axis", "yaw"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("contradicts"), "{err}");
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(data("su2_steady.cfg"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("steady") && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn fit_forced_with_a_column_map_on_a_fluent_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cm-rfile.out");
+    let (f, a) = (2.0, 3f64.to_radians());
+    let mut s = String::from(
+        "\"cm-rfile\"\n\"Time Step\" \"moment-y\" \"flow-time\"\n(\"Time Step\" \"moment-y\" \"flow-time\")\n",
+    );
+    for i in 0..400 {
+        let t = i as f64 * 0.005;
+        let th = a * (2.0 * PI * f * t).sin();
+        // The report's moment is about −y (nose down positive): Cm = −moment-y.
+        s.push_str(&format!("{} {:.10} {t:.4}\n", i + 1, -(-0.5 * th)));
+    }
+    std::fs::write(&path, s).unwrap();
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&path)
+        .args(["--axis", "pitch", "--amplitude", "3", "--frequency", "2"])
+        .args(["--column", "Cm=-moment-y", "--cycles", "all", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ip = v["coefficients"]["Cm"]["in_phase"].as_f64().unwrap();
+    assert!((ip + 0.5).abs() < 1e-6, "{ip}");
+    assert!(v["notes"].to_string().contains("Fluent report"));
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&path)
+        .args(["--axis", "pitch", "--column", "Cm=nothing"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("'nothing'") && err.contains("moment-y"), "{err}");
+}
+
+#[test]
+fn import_vspaero_stab_writes_an_aircraft_that_loads() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = dir.path().join("pr6.toml");
+    let out = dynstab()
+        .args(["import", "vspaero"])
+        .arg(data("PR6_001_DegenGeom.stab"))
+        .args(["--case", "2", "--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1"])
+        .arg("-o")
+        .arg(&toml)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&toml).unwrap();
+    assert!(text.contains("Cm_q = -1.0897104"), "{text}");
+    assert!(text.contains("Cl_p = -0.4171992"), "{text}");
+    // The written file is a valid aircraft for the other commands.
+    let out = dynstab().arg("modes").arg(&toml).output().unwrap();
+    assert!(
+        !String::from_utf8_lossy(&out.stderr).contains("panicked"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Several cases and no choice: an error listing them.
+    let out = dynstab()
+        .args(["import", "vspaero"])
+        .arg(data("PR6_001_DegenGeom.stab"))
+        .args(["--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1"])
+        .arg("-o")
+        .arg(dir.path().join("x.toml"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--case"), "{err}");
+    // The .qstab: values in dynstab's sign, with the convention stated.
+    let out = dynstab()
+        .args(["import", "vspaero"])
+        .arg(data("PR6_001_DegenGeom.qstab"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["sign_convention"].as_str().unwrap().contains("negated"));
+    let d = &v["cases"][0]["derivatives"];
+    let cm = d
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["name"] == "Cm_q+Cm_alphadot")
+        .unwrap();
+    assert_eq!(cm["value"].as_f64().unwrap(), -1.8284747);
+}

@@ -1,0 +1,426 @@
+//! Reading CFD and panel-code outputs (docs/interop.md): SU2 history and configuration, Fluent
+//! report files, VSPAERO .stab/.qstab/.polar/.history, column maps. Samples are in
+//! tests/data/interop (origins in ORIGIN.md); SU2 records of known derivatives are generated
+//! here with SU2's own sign convention for the motion and must fit back in dynstab's.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use dynstab::aircraft::{Aircraft, MassProperties};
+use dynstab::estimate::AngleUnit;
+use dynstab::estimate::forced::{
+    Axis, CycleSelection, ForcedOptions, ForcedRecord, ReferenceFlow, fit_forced,
+};
+use dynstab::io::cfd_record::{RecordFormat, RecordOptions, read_forced_input};
+use dynstab::io::column_map::ColumnSpec;
+use dynstab::io::su2::{self, Dimension, Su2Config};
+use dynstab::io::{fluent, vspaero};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/interop")
+        .join(name)
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dynstab_interop_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Known dynstab-convention derivatives of the generated records (per rad, rates per l/2V).
+struct Model {
+    c0: f64,
+    in_phase: f64,
+    out_of_phase: f64,
+}
+
+/// Writes an SU2 v7-style history of a rotation about SU2 axis `k` (0 x, 1 y) as SU2 moves
+/// the mesh: a(t) = −A sin(ωt), with three inner iterations per step of which only the last
+/// is converged. Every coefficient follows `model` in dynstab's convention for the body axis
+/// (pitch: Cm, CL; roll: Cl), then is written in SU2's axes and REF_LENGTH normalisation.
+fn write_su2_history(path: &Path, k: usize, cm: &Model, cl: &Model, span: f64) {
+    let (ampl, omega, dt, steps) = (2f64.to_radians(), 10.0 * PI, 0.001, 1000);
+    let speed = 0.3 * (1.4f64 * 287.058 * 288.15).sqrt();
+    let (chord, ref_length) = (1.0, 1.0);
+    let mut s = String::from(
+        "\"Time_Iter\",\"Outer_Iter\",\"Inner_Iter\",    \"rms[Rho]\"    ,       \"CD\"       ,       \"CL\"       ,      \"CSF\"       ,      \"CMx\"       ,      \"CMy\"       ,      \"CMz\"       ,    \"Cur_Time\"    ,   \"Time_Step\"    \n",
+    );
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        let su2_angle = -ampl * (omega * t).sin();
+        let su2_rate = -ampl * omega * (omega * t).cos();
+        // dynstab: pitch θ = +a (SU2 y = body y); roll φ = −a (SU2 x = −body x).
+        let (angle, rate, l) = if k == 1 {
+            (su2_angle, su2_rate, chord)
+        } else {
+            (-su2_angle, -su2_rate, span)
+        };
+        let hat = rate * l / (2.0 * speed);
+        let a = cm.c0 + cm.in_phase * angle + cm.out_of_phase * hat;
+        let b = cl.c0 + cl.in_phase * angle + cl.out_of_phase * hat;
+        let (lift, cmx, cmy) = if k == 1 {
+            (b, 0.0, a * chord / ref_length)
+        } else {
+            (0.3, -b * span / ref_length, 0.01)
+        };
+        for inner in 0..3 {
+            let wobble = if inner == 2 { 0.0 } else { 0.01 / (inner as f64 + 1.0) };
+            s.push_str(&format!(
+                "{n:>12},{:>12},{inner:>12},{:>15.6},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.6e},{:>15.6e}\n",
+                0,
+                -5.0 - inner as f64,
+                0.02 + wobble,
+                lift + wobble,
+                0.0,
+                cmx + wobble,
+                cmy + wobble,
+                0.0,
+                (n + 1) as f64 * dt,
+                dt
+            ));
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn su2_cfg(path: &Path, axis: usize) {
+    let text = std::fs::read_to_string(data("su2_pitching_3d.cfg")).unwrap();
+    let text = if axis == 0 {
+        text.replace(
+            "PITCHING_OMEGA= 0.0 31.41592653589793 0.0",
+            "PITCHING_OMEGA= 31.41592653589793 0.0 0.0",
+        )
+        .replace("PITCHING_AMPL= 0.0 2.0 0.0", "PITCHING_AMPL= 2.0 0.0 0.0")
+    } else {
+        text
+    };
+    std::fs::write(path, text).unwrap();
+}
+
+/// Reads and fits a generated SU2 record; returns the fit of `coef` (in-phase, out-of-phase).
+fn fit_su2(history: &Path, cfg: &Path, span: Option<f64>, coef: &str) -> (Axis, f64, f64, f64) {
+    let input = read_forced_input(
+        history,
+        &RecordOptions {
+            su2_config: Some(cfg.to_path_buf()),
+            span,
+            ..RecordOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(input.format, RecordFormat::Su2);
+    let setup = input.su2.as_ref().unwrap();
+    let axis = setup.motion.axis;
+    let record = ForcedRecord::from_table(
+        &input.table,
+        axis,
+        AngleUnit::Rad,
+        Some(setup.motion.motion),
+    )
+    .unwrap();
+    let length = match axis {
+        Axis::Pitch => setup.ref_length.unwrap(),
+        _ => span.unwrap(),
+    };
+    let opts = ForcedOptions {
+        axis,
+        alpha0: None,
+        cycles: CycleSelection::LastN(3),
+        units: AngleUnit::Rad,
+        reference: Some(ReferenceFlow {
+            speed: setup.speed.unwrap(),
+            length,
+        }),
+        frequency_hz: None,
+    };
+    let fit = fit_forced(&record, &opts).unwrap();
+    let c = &fit.coefficients[coef];
+    (axis, c.c0, c.in_phase, c.out_of_phase)
+}
+
+#[test]
+fn su2_pitch_record_fits_back_to_the_known_derivatives_in_dynstab_convention() {
+    let (h, cfg) = (temp("pitch_history.csv"), temp("pitch.cfg"));
+    let cm = Model {
+        c0: 0.01,
+        in_phase: -0.8,
+        out_of_phase: -12.0,
+    };
+    let cl = Model {
+        c0: 0.3,
+        in_phase: 4.5,
+        out_of_phase: 7.0,
+    };
+    write_su2_history(&h, 1, &cm, &cl, 4.0);
+    su2_cfg(&cfg, 1);
+    let (axis, c0, ip, op) = fit_su2(&h, &cfg, None, "Cm");
+    assert_eq!(axis, Axis::Pitch);
+    // Exact motion and noise-free converged rows: agreement to the printed digits (9).
+    assert!((c0 - cm.c0).abs() < 1e-7, "C0 {c0}");
+    assert!((ip - cm.in_phase).abs() < 1e-5 * cm.in_phase.abs(), "Cm_theta {ip}");
+    assert!((op - cm.out_of_phase).abs() < 1e-4 * cm.out_of_phase.abs(), "Cm_q+Cm_thetadot {op}");
+    let (_, _, ip, op) = fit_su2(&h, &cfg, None, "CL");
+    assert!((ip - cl.in_phase).abs() < 1e-5 * cl.in_phase, "CL_theta {ip}");
+    assert!((op - cl.out_of_phase).abs() < 1e-4 * cl.out_of_phase, "CL_q {op}");
+}
+
+#[test]
+fn su2_roll_record_maps_cmx_sign_and_reference_length() {
+    let (h, cfg) = (temp("roll_history.csv"), temp("roll.cfg"));
+    let flat = Model {
+        c0: 0.01,
+        in_phase: 0.0,
+        out_of_phase: 0.0,
+    };
+    let cl = Model {
+        c0: 0.0,
+        in_phase: -0.05,
+        out_of_phase: -0.45,
+    };
+    write_su2_history(&h, 0, &flat, &cl, 4.0);
+    su2_cfg(&cfg, 0);
+    let (axis, _, ip, op) = fit_su2(&h, &cfg, Some(4.0), "Cl");
+    assert_eq!(axis, Axis::Roll);
+    assert!((ip - cl.in_phase).abs() < 1e-4 * cl.in_phase.abs(), "Cl_phi {ip}");
+    assert!((op - cl.out_of_phase).abs() < 1e-3 * cl.out_of_phase.abs(), "Cl_p {op}");
+    // Without the span the coefficient stays per REF_LENGTH: 4× too large, and the mapping
+    // says so.
+    let input = read_forced_input(
+        &h,
+        &RecordOptions {
+            su2_config: Some(cfg.clone()),
+            ..RecordOptions::default()
+        },
+    )
+    .unwrap();
+    let m = input.mapping.iter().find(|m| m.target == "Cl").unwrap();
+    assert_eq!((m.source.as_str(), m.factor), ("CMx", -1.0));
+    assert!(m.reason.contains("REF_LENGTH"), "{}", m.reason);
+}
+
+#[test]
+fn ignoring_su2_motion_sign_would_flip_the_derivatives() {
+    // The test above can fail: the same record read as θ = +A sin ωt gives the opposite signs.
+    let (h, cfg) = (temp("flip_history.csv"), temp("flip.cfg"));
+    let cm = Model {
+        c0: 0.0,
+        in_phase: -0.8,
+        out_of_phase: -12.0,
+    };
+    write_su2_history(&h, 1, &cm, &cm, 4.0);
+    su2_cfg(&cfg, 1);
+    let input = read_forced_input(
+        &h,
+        &RecordOptions {
+            su2_config: Some(cfg),
+            ..RecordOptions::default()
+        },
+    )
+    .unwrap();
+    let mut motion = input.su2.unwrap().motion.motion;
+    motion.phase -= PI;
+    let record = ForcedRecord::from_table(&input.table, Axis::Pitch, AngleUnit::Rad, Some(motion))
+        .unwrap();
+    let opts = ForcedOptions {
+        axis: Axis::Pitch,
+        alpha0: None,
+        cycles: CycleSelection::Last,
+        units: AngleUnit::Rad,
+        reference: None,
+        frequency_hz: None,
+    };
+    let fit = fit_forced(&record, &opts).unwrap();
+    assert!((fit.coefficients["Cm"].in_phase - 0.8).abs() < 1e-4);
+}
+
+#[test]
+fn su2_v7_sample_keeps_converged_rows_and_drops_the_unfinished_step() {
+    let h = su2::read_history(&data("su2_v7_history.csv"), Some(0.001)).unwrap();
+    assert_eq!(h.rows_read, 10);
+    assert_eq!(h.table.column("Time_Iter").unwrap(), &[0.0, 1.0, 2.0]);
+    assert_eq!(h.table.column("CL").unwrap(), &[0.30099, 0.3059, 0.3108]);
+    assert_eq!(h.table.column("t").unwrap(), &[0.0, 0.001, 0.002]);
+    assert!(h.notes.iter().any(|n| n.contains("dropped as unconverged")));
+    assert_eq!(Dimension::detect(&h.table), Dimension::Three);
+    let m = su2::column_mapping(Dimension::Three, Some(1.0), Some(1.0), None);
+    let cm = m.iter().find(|e| e.target == "Cm").unwrap();
+    assert_eq!((cm.source.as_str(), cm.factor), ("CMy", 1.0));
+    let cn = m.iter().find(|e| e.target == "Cn").unwrap();
+    assert_eq!((cn.source.as_str(), cn.factor), ("CMz", -1.0));
+}
+
+#[test]
+fn su2_v6_history_and_config_read_like_v7() {
+    let cfg6 = Su2Config::read(&data("su2_pitching_v6.cfg")).unwrap();
+    let cfg7 = Su2Config::read(&data("su2_pitching_3d.cfg")).unwrap();
+    let s6 = cfg6.forced_setup(Dimension::Three).unwrap();
+    let s7 = cfg7.forced_setup(Dimension::Three).unwrap();
+    assert_eq!(s6.motion, s7.motion);
+    assert_eq!((s6.time_step, s6.ref_length), (Some(0.001), Some(1.0)));
+    assert!((s7.speed.unwrap() - 0.3 * (1.4f64 * 287.058 * 288.15).sqrt()).abs() < 1e-9);
+    assert_eq!(s7.motion.origin, [0.25, 0.0, 0.0]);
+    let input = read_forced_input(
+        &data("su2_v6_history.csv"),
+        &RecordOptions {
+            su2_config: Some(data("su2_pitching_v6.cfg")),
+            ..RecordOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(input.table.column("CL").unwrap(), &[0.3012, 0.3059, 0.3108]);
+    assert_eq!(input.table.column("t").unwrap(), &[0.0, 0.001, 0.002]);
+    // "Time(min)" (wall clock) is not taken as the time base.
+    assert!(input.mapping.iter().all(|m| m.source != "Time(min)"));
+}
+
+#[test]
+fn steady_plunging_and_malformed_su2_inputs_are_clear_errors() {
+    let steady = Su2Config::read(&data("su2_steady.cfg")).unwrap();
+    let msg = steady.forced_setup(Dimension::Three).unwrap_err().to_string();
+    assert!(msg.contains("su2_steady.cfg") && msg.contains("steady"), "{msg}");
+    let plunge = Su2Config::read(&data("su2_plunge.cfg")).unwrap();
+    let msg = plunge.forced_setup(Dimension::Three).unwrap_err().to_string();
+    assert!(msg.contains("plunge"), "{msg}");
+    let msg = Su2Config::parse("MACH_NUMBER= 0.3\nthis is not a key\n", "bad.cfg")
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("bad.cfg, line 2"), "{msg}");
+    let cfg = Su2Config::parse("TIME_DOMAIN= YES\nGRID_MOVEMENT= RIGID_MOTION\nPITCHING_AMPL= 0 x 0\n", "c.cfg").unwrap();
+    let msg = cfg.forced_setup(Dimension::Three).unwrap_err().to_string();
+    assert!(msg.contains("c.cfg, line 3") && msg.contains("PITCHING_AMPL") && msg.contains("'x'"), "{msg}");
+    let text = std::fs::read_to_string(data("su2_v7_history.csv")).unwrap();
+    let bad = text.replacen("0.3059200", "0.30x9200", 1);
+    let msg = su2::parse_history(bad.as_bytes(), "h.csv", None).unwrap_err().to_string();
+    assert!(msg.contains("h.csv, line 6") && msg.contains("'CL'"), "{msg}");
+    let steady = "\"Inner_Iter\",\"CL\"\n0,0.1\n1,0.2\n";
+    let msg = su2::parse_history(steady.as_bytes(), "s.csv", None).unwrap_err().to_string();
+    assert!(msg.contains("steady run"), "{msg}");
+    let short = text.replacen(",      0.0010000\n", "\n", 2);
+    let msg = su2::parse_history(short.as_bytes(), "h.csv", None).unwrap_err().to_string();
+    assert!(msg.contains("h.csv, line 2") && msg.contains("fields"), "{msg}");
+}
+
+#[test]
+fn fluent_report_maps_suffixed_names_and_flow_time() {
+    let input = read_forced_input(&data("fluent_report.out"), &RecordOptions::default()).unwrap();
+    assert_eq!(input.format, RecordFormat::Fluent);
+    let src = |t: &str| input.mapping.iter().find(|m| m.target == t).map(|m| m.source.clone());
+    assert_eq!(src("t").as_deref(), Some("flow-time"));
+    assert_eq!(src("CL").as_deref(), Some("cl-1"));
+    assert_eq!(src("Cm").as_deref(), Some("cm-1"));
+    assert_eq!(input.table.column("Cm").unwrap()[1], -0.01037);
+    let msg = fluent::read_report(&data("fluent_bad.out")).unwrap_err().to_string();
+    assert!(msg.contains("fluent_bad.out, line 4") && msg.contains("'flow-time'") && msg.contains("'abc'"), "{msg}");
+}
+
+#[test]
+fn column_map_on_a_whitespace_table_with_sign_change() {
+    let path = temp("whitespace.dat");
+    std::fs::write(&path, "# tunnel run 12\nTime  pitch_deg  Cm_meas\n0 0 0.1\n0.1 1 0.2\n").unwrap();
+    let opts = RecordOptions {
+        columns: vec!["theta=pitch_deg".parse::<ColumnSpec>().unwrap(), "Cm=-Cm_meas".parse().unwrap()],
+        ..RecordOptions::default()
+    };
+    let input = read_forced_input(&path, &opts).unwrap();
+    assert_eq!(input.format, RecordFormat::Whitespace);
+    assert_eq!(input.table.names[..3], ["t", "theta", "Cm"]);
+    assert_eq!(input.table.column("Cm").unwrap(), &[-0.1, -0.2]);
+    let bad = RecordOptions {
+        columns: vec!["Cm=cm_missing".parse().unwrap()],
+        ..RecordOptions::default()
+    };
+    let msg = read_forced_input(&path, &bad).unwrap_err().to_string();
+    assert!(msg.contains("cm_missing") && msg.contains("Time, pitch_deg, Cm_meas"), "{msg}");
+}
+
+fn mass() -> MassProperties {
+    MassProperties {
+        mass: 1.2,
+        Ixx: 0.08,
+        Iyy: 0.02,
+        Izz: 0.1,
+        Ixz: 0.0,
+        xcg: None,
+    }
+}
+
+#[test]
+fn vspaero_stab_becomes_an_aircraft_in_dynstab_axes() {
+    let path = data("PR6_001_DegenGeom.stab");
+    let cases = vspaero::read_stab(&path).unwrap();
+    assert_eq!(cases.len(), 2);
+    let src = path.display().to_string();
+    let case = vspaero::pick_case(&cases, None, Some(-10.0), &src).unwrap();
+    // The rate columns are per nondimensional rate: the Pitch_Rate perturbation (+1 rad/s)
+    // changes CMm by 0.0078327 − 0.0191396; divided by q̂ = c/2V = 0.21/20 it is CMm_q.
+    let from_perturbation = (0.0078327 - 0.0191396) / (0.21 / (2.0 * 10.0));
+    assert!((from_perturbation - case.derivative("CMm", "q", &src).unwrap()).abs() < 1e-4);
+    let imported = vspaero::stab_to_aircraft(
+        case,
+        &vspaero::StabImport {
+            name: "pr6".into(),
+            mass: mass(),
+            length_unit_m: 1.0,
+            speed: None,
+            altitude: 0.0,
+            density: Some(1.225),
+        },
+        &src,
+    )
+    .unwrap();
+    let dynstab::aero::Aerodynamics::Linear(d) = imported.aircraft.aero else {
+        panic!("linear model expected");
+    };
+    assert_eq!(d.CL_alpha, 4.2132447);
+    assert_eq!(d.Cm_q, -1.0768473);
+    assert_eq!(d.Cl_p, -0.4152645); // CMl = −CMx: roll damping negative
+    assert_eq!(d.Cn_beta, 0.0539899); // weathercock stable, positive
+    assert_eq!(d.CY_beta, -0.2231191); // body-axis CFy, not the wind-axis CS
+    assert!((d.CL0 - (-0.7496016 + 4.2132447 * 10f64.to_radians())).abs() < 1e-12);
+    assert_eq!(imported.aircraft.reference.span, 1.3);
+    assert_eq!(imported.aircraft.condition.speed, 10.0);
+    let back = Aircraft::from_toml_str(&imported.toml, "round trip").unwrap();
+    assert_eq!(back, imported.aircraft);
+    let msg = vspaero::pick_case(&cases, None, None, &src).unwrap_err().to_string();
+    assert!(msg.contains("2 cases") && msg.contains("AoA -9"), "{msg}");
+}
+
+#[test]
+fn vspaero_qstab_sign_is_verified_against_the_stab() {
+    let stab = vspaero::read_stab(&data("PR6_001_DegenGeom.stab")).unwrap();
+    let q = vspaero::read_stab(&data("PR6_001_DegenGeom.qstab")).unwrap();
+    let (sign, _) = vspaero::unsteady_sign("qstab");
+    let out = vspaero::unsteady_derivatives(&q, sign);
+    let find = |c: &vspaero::UnsteadyCase, n: &str| {
+        c.derivatives.iter().find(|d| d.name == n).unwrap().value
+    };
+    let cm = find(&out[0], "Cm_q+Cm_alphadot");
+    let cl = find(&out[0], "CL_q+CL_alphadot");
+    assert_eq!(cm, -1.8284747);
+    // After the sign change, the same signs as the .stab's steady q-derivatives (which carry
+    // the standard convention: CL_q > 0, Cm_q < 0 for a tail-aft configuration).
+    let src = "PR6_001_DegenGeom.stab";
+    assert!(cl > 0.0 && stab[0].derivative("CL", "q", src).unwrap() > 0.0);
+    assert!(cm < 0.0 && stab[0].derivative("CMm", "q", src).unwrap() < 0.0);
+    assert_eq!(vspaero::unsteady_sign("pstab").0, 1.0);
+}
+
+#[test]
+fn vspaero_polar_and_unsteady_history() {
+    let text = std::fs::read_to_string(data("G103A_DegenGeom.polar")).unwrap();
+    let t = vspaero::parse_polar(&text, "G103A.polar").unwrap();
+    assert_eq!(t.rows(), 4);
+    let (cmx, cml) = (t.column("CMx").unwrap(), t.column("CMl").unwrap());
+    assert!(cmx.iter().zip(cml).all(|(a, b)| a == &-b));
+    let bad = text.replacen("0.356472113939", "nan", 1);
+    let msg = vspaero::parse_polar(&bad, "G103A.polar").unwrap_err().to_string();
+    assert!(msg.contains("line 4") && msg.contains("'CL'"), "{msg}");
+    let input = read_forced_input(&data("vspaero_unsteady.history"), &RecordOptions::default()).unwrap();
+    assert_eq!(input.format, RecordFormat::VspaeroHistory);
+    let cl = input.mapping.iter().find(|m| m.target == "Cl").unwrap();
+    assert_eq!((cl.source.as_str(), cl.factor), ("CMl", 1.0));
+    assert_eq!(input.table.column("t").unwrap()[..2], [0.0, 0.01]);
+    let msg = vspaero::parse_history("Iter Mach AoA\n1 0.1 2\n", "steady.history").unwrap_err().to_string();
+    assert!(msg.contains("Time"), "{msg}");
+}
