@@ -211,8 +211,7 @@ fn unsteady(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
 }
 
 fn polar(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(&a.file)
-        .map_err(|e| dynstab::Error::io(&a.file, e))?;
+    let text = std::fs::read_to_string(&a.file).map_err(|e| dynstab::Error::io(&a.file, e))?;
     let table = vspaero::parse_polar(&text, source)?;
     let wanted = [
         ("AoA", "alpha_deg"),
@@ -233,7 +232,10 @@ fn polar(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
         let doc: std::collections::BTreeMap<&str, &[f64]> = cols.iter().copied().collect();
         return print_json(&doc);
     }
-    outln!("{source}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)", table.rows());
+    outln!(
+        "{source}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)",
+        table.rows()
+    );
     let mut line = String::new();
     for (name, _) in &cols {
         line.push_str(&format!("{name:>12}"));

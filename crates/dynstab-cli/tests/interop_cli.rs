@@ -31,8 +31,17 @@ fn su2_history(dir: &Path) -> PathBuf {
         let qhat = -ampl * omega * (omega * t).cos() * 1.0 / (2.0 * speed);
         let cm = 0.01 - 0.8 * theta - 12.0 * qhat;
         let cl = 0.3 + 4.5 * theta + 7.0 * qhat;
-        s.push_str(&format!("{n:>12},{:>12},{:>12},{:>15.6},{:>15.6}\n", 0, 0, cl + 0.1, cm + 0.1));
-        s.push_str(&format!("{n:>12},{:>12},{:>12},{cl:>15.10},{cm:>15.10}\n", 0, 1));
+        s.push_str(&format!(
+            "{n:>12},{:>12},{:>12},{:>15.6},{:>15.6}\n",
+            0,
+            0,
+            cl + 0.1,
+            cm + 0.1
+        ));
+        s.push_str(&format!(
+            "{n:>12},{:>12},{:>12},{cl:>15.10},{cm:>15.10}\n",
+            0, 1
+        ));
     }
     let path = dir.join("history.csv");
     std::fs::write(&path, s).unwrap();
@@ -52,7 +61,11 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
         .args(["--cycles", "3", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["axis"], "pitch");
     let cm = &v["coefficients"]["Cm"];
@@ -60,9 +73,15 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
     let op = cm["out_of_phase"].as_f64().unwrap();
     assert!((ip + 0.8).abs() < 1e-5, "Cm_theta {ip}");
     assert!((op + 12.0).abs() < 1e-3, "Cm_q+Cm_thetadot {op}");
-    assert_eq!(v["units"]["out_of_phase"], "1/rad of qc/2V (nondimensional)");
+    assert_eq!(
+        v["units"]["out_of_phase"],
+        "1/rad of qc/2V (nondimensional)"
+    );
     let notes = v["notes"].to_string();
-    assert!(notes.contains("SU2 motion") && notes.contains("column Cm"), "{notes}");
+    assert!(
+        notes.contains("SU2 motion") && notes.contains("column Cm"),
+        "{notes}"
+    );
     // The table output echoes the column map.
     let out = dynstab()
         .args(["fit", "forced"])
@@ -72,7 +91,10 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("columns (dynstab = file):") && text.contains("'CMy'"), "{text}");
+    assert!(
+        text.contains("columns (dynstab = file):") && text.contains("'CMy'"),
+        "{text}"
+    );
     // A contradicting axis and a steady configuration are errors.
     let out = dynstab()
         .args(["fit", "forced"])
@@ -83,7 +105,10 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("contradicts"), "{err}");
+    assert!(
+        !out.status.success() && err.contains("contradicts"),
+        "{err}"
+    );
     let out = dynstab()
         .args(["fit", "forced"])
         .arg(&h)
@@ -92,7 +117,10 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("steady") && !err.contains("panicked"), "{err}");
+    assert!(
+        !out.status.success() && err.contains("steady") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -117,7 +145,11 @@ fn fit_forced_with_a_column_map_on_a_fluent_report() {
         .args(["--column", "Cm=-moment-y", "--cycles", "all", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ip = v["coefficients"]["Cm"]["in_phase"].as_f64().unwrap();
     assert!((ip + 0.5).abs() < 1e-6, "{ip}");
@@ -129,7 +161,10 @@ fn fit_forced_with_a_column_map_on_a_fluent_report() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("'nothing'") && err.contains("moment-y"), "{err}");
+    assert!(
+        !out.status.success() && err.contains("'nothing'") && err.contains("moment-y"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -139,12 +174,18 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
     let out = dynstab()
         .args(["import", "vspaero"])
         .arg(data("PR6_001_DegenGeom.stab"))
-        .args(["--case", "2", "--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1"])
+        .args([
+            "--case", "2", "--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1",
+        ])
         .arg("-o")
         .arg(&toml)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&toml).unwrap();
     assert!(text.contains("Cm_q = -1.0897104"), "{text}");
     assert!(text.contains("Cl_p = -0.4171992"), "{text}");
@@ -159,7 +200,9 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
     let out = dynstab()
         .args(["import", "vspaero"])
         .arg(data("PR6_001_DegenGeom.stab"))
-        .args(["--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1"])
+        .args([
+            "--mass", "1.2", "--ixx", "0.08", "--iyy", "0.02", "--izz", "0.1",
+        ])
         .arg("-o")
         .arg(dir.path().join("x.toml"))
         .output()
@@ -173,7 +216,11 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["sign_convention"].as_str().unwrap().contains("negated"));
     let d = &v["cases"][0]["derivatives"];

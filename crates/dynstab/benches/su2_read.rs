@@ -22,7 +22,11 @@ const INNER: usize = 5;
 
 fn main() {
     let (su2_path, plain_path) = paths();
-    eprintln!("SU2 history: {}\nplain CSV: {}", su2_path.display(), plain_path.display());
+    eprintln!(
+        "SU2 history: {}\nplain CSV: {}",
+        su2_path.display(),
+        plain_path.display()
+    );
     divan::main();
 }
 
@@ -33,7 +37,11 @@ fn paths() -> &'static (PathBuf, PathBuf) {
         let dir = std::env::temp_dir();
         let su2_path = dir.join("dynstab_su2_bench_1M.csv");
         let plain_path = dir.join("dynstab_su2_bench_1M_plain.csv");
-        let big = |p: &PathBuf| std::fs::metadata(p).map(|m| m.len() > 40_000_000).unwrap_or(false);
+        let big = |p: &PathBuf| {
+            std::fs::metadata(p)
+                .map(|m| m.len() > 40_000_000)
+                .unwrap_or(false)
+        };
         if !big(&su2_path) || !big(&plain_path) {
             write_files(&su2_path, &plain_path).expect("benchmark files could not be written");
         }
@@ -48,19 +56,30 @@ fn write_files(su2_path: &PathBuf, plain_path: &PathBuf) -> std::io::Result<()> 
         su2_out,
         "\"Time_Iter\",\"Outer_Iter\",\"Inner_Iter\",    \"rms[Rho]\"    ,       \"CD\"       ,       \"CL\"       ,      \"CMy\"       ,    \"Cur_Time\"    "
     )?;
-    writeln!(plain, "Time_Iter,Outer_Iter,Inner_Iter,rms_Rho,CD,CL,CMy,Cur_Time")?;
+    writeln!(
+        plain,
+        "Time_Iter,Outer_Iter,Inner_Iter,rms_Rho,CD,CL,CMy,Cur_Time"
+    )?;
     let dt = 1e-4;
     for i in 0..ROWS {
         let (n, inner) = (i / INNER, i % INNER);
         let t = n as f64 * dt;
         let th = 0.035 * (31.4 * t).sin();
-        let (rms, cd, cl, cmy) = (-5.0 - inner as f64, 0.02 + 0.01 * th * th, 0.3 + 4.5 * th, -0.8 * th);
+        let (rms, cd, cl, cmy) = (
+            -5.0 - inner as f64,
+            0.02 + 0.01 * th * th,
+            0.3 + 4.5 * th,
+            -0.8 * th,
+        );
         writeln!(
             su2_out,
             "{n:>12},{:>12},{inner:>12},{rms:>15.6},{cd:>15.9},{cl:>15.9},{cmy:>15.9},{t:>15.6e}",
             0
         )?;
-        writeln!(plain, "{n},0,{inner},{rms:.6},{cd:.9},{cl:.9},{cmy:.9},{t:.6e}")?;
+        writeln!(
+            plain,
+            "{n},0,{inner},{rms:.6},{cd:.9},{cl:.9},{cmy:.9},{t:.6e}"
+        )?;
     }
     su2_out.flush()?;
     plain.flush()

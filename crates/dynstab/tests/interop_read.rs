@@ -65,7 +65,11 @@ fn write_su2_history(path: &Path, k: usize, cm: &Model, cl: &Model, span: f64) {
             (0.3, -b * span / ref_length, 0.01)
         };
         for inner in 0..3 {
-            let wobble = if inner == 2 { 0.0 } else { 0.01 / (inner as f64 + 1.0) };
+            let wobble = if inner == 2 {
+                0.0
+            } else {
+                0.01 / (inner as f64 + 1.0)
+            };
             s.push_str(&format!(
                 "{n:>12},{:>12},{inner:>12},{:>15.6},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.9},{:>15.6e},{:>15.6e}\n",
                 0,
@@ -158,11 +162,23 @@ fn su2_pitch_record_fits_back_to_the_known_derivatives_in_dynstab_convention() {
     assert_eq!(axis, Axis::Pitch);
     // Exact motion and noise-free converged rows: agreement to the printed digits (9).
     assert!((c0 - cm.c0).abs() < 1e-7, "C0 {c0}");
-    assert!((ip - cm.in_phase).abs() < 1e-5 * cm.in_phase.abs(), "Cm_theta {ip}");
-    assert!((op - cm.out_of_phase).abs() < 1e-4 * cm.out_of_phase.abs(), "Cm_q+Cm_thetadot {op}");
+    assert!(
+        (ip - cm.in_phase).abs() < 1e-5 * cm.in_phase.abs(),
+        "Cm_theta {ip}"
+    );
+    assert!(
+        (op - cm.out_of_phase).abs() < 1e-4 * cm.out_of_phase.abs(),
+        "Cm_q+Cm_thetadot {op}"
+    );
     let (_, _, ip, op) = fit_su2(&h, &cfg, None, "CL");
-    assert!((ip - cl.in_phase).abs() < 1e-5 * cl.in_phase, "CL_theta {ip}");
-    assert!((op - cl.out_of_phase).abs() < 1e-4 * cl.out_of_phase, "CL_q {op}");
+    assert!(
+        (ip - cl.in_phase).abs() < 1e-5 * cl.in_phase,
+        "CL_theta {ip}"
+    );
+    assert!(
+        (op - cl.out_of_phase).abs() < 1e-4 * cl.out_of_phase,
+        "CL_q {op}"
+    );
 }
 
 #[test]
@@ -182,8 +198,14 @@ fn su2_roll_record_maps_cmx_sign_and_reference_length() {
     su2_cfg(&cfg, 0);
     let (axis, _, ip, op) = fit_su2(&h, &cfg, Some(4.0), "Cl");
     assert_eq!(axis, Axis::Roll);
-    assert!((ip - cl.in_phase).abs() < 1e-4 * cl.in_phase.abs(), "Cl_phi {ip}");
-    assert!((op - cl.out_of_phase).abs() < 1e-3 * cl.out_of_phase.abs(), "Cl_p {op}");
+    assert!(
+        (ip - cl.in_phase).abs() < 1e-4 * cl.in_phase.abs(),
+        "Cl_phi {ip}"
+    );
+    assert!(
+        (op - cl.out_of_phase).abs() < 1e-3 * cl.out_of_phase.abs(),
+        "Cl_p {op}"
+    );
     // Without the span the coefficient stays per REF_LENGTH: 4× too large, and the mapping
     // says so.
     let input = read_forced_input(
@@ -220,8 +242,8 @@ fn ignoring_su2_motion_sign_would_flip_the_derivatives() {
     .unwrap();
     let mut motion = input.su2.unwrap().motion.motion;
     motion.phase -= PI;
-    let record = ForcedRecord::from_table(&input.table, Axis::Pitch, AngleUnit::Rad, Some(motion))
-        .unwrap();
+    let record =
+        ForcedRecord::from_table(&input.table, Axis::Pitch, AngleUnit::Rad, Some(motion)).unwrap();
     let opts = ForcedOptions {
         axis: Axis::Pitch,
         alpha0: None,
@@ -277,49 +299,97 @@ fn su2_v6_history_and_config_read_like_v7() {
 #[test]
 fn steady_plunging_and_malformed_su2_inputs_are_clear_errors() {
     let steady = Su2Config::read(&data("su2_steady.cfg")).unwrap();
-    let msg = steady.forced_setup(Dimension::Three).unwrap_err().to_string();
-    assert!(msg.contains("su2_steady.cfg") && msg.contains("steady"), "{msg}");
+    let msg = steady
+        .forced_setup(Dimension::Three)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("su2_steady.cfg") && msg.contains("steady"),
+        "{msg}"
+    );
     let plunge = Su2Config::read(&data("su2_plunge.cfg")).unwrap();
-    let msg = plunge.forced_setup(Dimension::Three).unwrap_err().to_string();
+    let msg = plunge
+        .forced_setup(Dimension::Three)
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("plunge"), "{msg}");
     let msg = Su2Config::parse("MACH_NUMBER= 0.3\nthis is not a key\n", "bad.cfg")
         .unwrap_err()
         .to_string();
     assert!(msg.contains("bad.cfg, line 2"), "{msg}");
-    let cfg = Su2Config::parse("TIME_DOMAIN= YES\nGRID_MOVEMENT= RIGID_MOTION\nPITCHING_AMPL= 0 x 0\n", "c.cfg").unwrap();
+    let cfg = Su2Config::parse(
+        "TIME_DOMAIN= YES\nGRID_MOVEMENT= RIGID_MOTION\nPITCHING_AMPL= 0 x 0\n",
+        "c.cfg",
+    )
+    .unwrap();
     let msg = cfg.forced_setup(Dimension::Three).unwrap_err().to_string();
-    assert!(msg.contains("c.cfg, line 3") && msg.contains("PITCHING_AMPL") && msg.contains("'x'"), "{msg}");
+    assert!(
+        msg.contains("c.cfg, line 3") && msg.contains("PITCHING_AMPL") && msg.contains("'x'"),
+        "{msg}"
+    );
     let text = std::fs::read_to_string(data("su2_v7_history.csv")).unwrap();
     let bad = text.replacen("0.3059200", "0.30x9200", 1);
-    let msg = su2::parse_history(bad.as_bytes(), "h.csv", None).unwrap_err().to_string();
-    assert!(msg.contains("h.csv, line 6") && msg.contains("'CL'"), "{msg}");
+    let msg = su2::parse_history(bad.as_bytes(), "h.csv", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("h.csv, line 6") && msg.contains("'CL'"),
+        "{msg}"
+    );
     let steady = "\"Inner_Iter\",\"CL\"\n0,0.1\n1,0.2\n";
-    let msg = su2::parse_history(steady.as_bytes(), "s.csv", None).unwrap_err().to_string();
+    let msg = su2::parse_history(steady.as_bytes(), "s.csv", None)
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("steady run"), "{msg}");
     let short = text.replacen(",      0.0010000\n", "\n", 2);
-    let msg = su2::parse_history(short.as_bytes(), "h.csv", None).unwrap_err().to_string();
-    assert!(msg.contains("h.csv, line 2") && msg.contains("fields"), "{msg}");
+    let msg = su2::parse_history(short.as_bytes(), "h.csv", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("h.csv, line 2") && msg.contains("fields"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn fluent_report_maps_suffixed_names_and_flow_time() {
     let input = read_forced_input(&data("fluent_report.out"), &RecordOptions::default()).unwrap();
     assert_eq!(input.format, RecordFormat::Fluent);
-    let src = |t: &str| input.mapping.iter().find(|m| m.target == t).map(|m| m.source.clone());
+    let src = |t: &str| {
+        input
+            .mapping
+            .iter()
+            .find(|m| m.target == t)
+            .map(|m| m.source.clone())
+    };
     assert_eq!(src("t").as_deref(), Some("flow-time"));
     assert_eq!(src("CL").as_deref(), Some("cl-1"));
     assert_eq!(src("Cm").as_deref(), Some("cm-1"));
     assert_eq!(input.table.column("Cm").unwrap()[1], -0.01037);
-    let msg = fluent::read_report(&data("fluent_bad.out")).unwrap_err().to_string();
-    assert!(msg.contains("fluent_bad.out, line 4") && msg.contains("'flow-time'") && msg.contains("'abc'"), "{msg}");
+    let msg = fluent::read_report(&data("fluent_bad.out"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("fluent_bad.out, line 4")
+            && msg.contains("'flow-time'")
+            && msg.contains("'abc'"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn column_map_on_a_whitespace_table_with_sign_change() {
     let path = temp("whitespace.dat");
-    std::fs::write(&path, "# tunnel run 12\nTime  pitch_deg  Cm_meas\n0 0 0.1\n0.1 1 0.2\n").unwrap();
+    std::fs::write(
+        &path,
+        "# tunnel run 12\nTime  pitch_deg  Cm_meas\n0 0 0.1\n0.1 1 0.2\n",
+    )
+    .unwrap();
     let opts = RecordOptions {
-        columns: vec!["theta=pitch_deg".parse::<ColumnSpec>().unwrap(), "Cm=-Cm_meas".parse().unwrap()],
+        columns: vec![
+            "theta=pitch_deg".parse::<ColumnSpec>().unwrap(),
+            "Cm=-Cm_meas".parse().unwrap(),
+        ],
         ..RecordOptions::default()
     };
     let input = read_forced_input(&path, &opts).unwrap();
@@ -331,7 +401,10 @@ fn column_map_on_a_whitespace_table_with_sign_change() {
         ..RecordOptions::default()
     };
     let msg = read_forced_input(&path, &bad).unwrap_err().to_string();
-    assert!(msg.contains("cm_missing") && msg.contains("Time, pitch_deg, Cm_meas"), "{msg}");
+    assert!(
+        msg.contains("cm_missing") && msg.contains("Time, pitch_deg, Cm_meas"),
+        "{msg}"
+    );
 }
 
 fn mass() -> MassProperties {
@@ -382,7 +455,9 @@ fn vspaero_stab_becomes_an_aircraft_in_dynstab_axes() {
     assert_eq!(imported.aircraft.condition.speed, 10.0);
     let back = Aircraft::from_toml_str(&imported.toml, "round trip").unwrap();
     assert_eq!(back, imported.aircraft);
-    let msg = vspaero::pick_case(&cases, None, None, &src).unwrap_err().to_string();
+    let msg = vspaero::pick_case(&cases, None, None, &src)
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("2 cases") && msg.contains("AoA -9"), "{msg}");
 }
 
@@ -414,13 +489,18 @@ fn vspaero_polar_and_unsteady_history() {
     let (cmx, cml) = (t.column("CMx").unwrap(), t.column("CMl").unwrap());
     assert!(cmx.iter().zip(cml).all(|(a, b)| a == &-b));
     let bad = text.replacen("0.356472113939", "nan", 1);
-    let msg = vspaero::parse_polar(&bad, "G103A.polar").unwrap_err().to_string();
+    let msg = vspaero::parse_polar(&bad, "G103A.polar")
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("line 4") && msg.contains("'CL'"), "{msg}");
-    let input = read_forced_input(&data("vspaero_unsteady.history"), &RecordOptions::default()).unwrap();
+    let input =
+        read_forced_input(&data("vspaero_unsteady.history"), &RecordOptions::default()).unwrap();
     assert_eq!(input.format, RecordFormat::VspaeroHistory);
     let cl = input.mapping.iter().find(|m| m.target == "Cl").unwrap();
     assert_eq!((cl.source.as_str(), cl.factor), ("CMl", 1.0));
     assert_eq!(input.table.column("t").unwrap()[..2], [0.0, 0.01]);
-    let msg = vspaero::parse_history("Iter Mach AoA\n1 0.1 2\n", "steady.history").unwrap_err().to_string();
+    let msg = vspaero::parse_history("Iter Mach AoA\n1 0.1 2\n", "steady.history")
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("Time"), "{msg}");
 }

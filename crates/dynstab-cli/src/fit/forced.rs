@@ -109,7 +109,9 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     let input = read_input(&a)?;
     let su2_motion = input.su2.as_ref().map(|s| &s.motion);
     let axis = match (a.axis, su2_motion) {
-        (None, None) => bail!("--axis is required (pitch, roll or yaw) unless --su2-config gives the motion"),
+        (None, None) => {
+            bail!("--axis is required (pitch, roll or yaw) unless --su2-config gives the motion")
+        }
         (None, Some(m)) => m.axis,
         (Some(arg), m) => {
             let axis = match arg {
@@ -195,18 +197,21 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     let plain = input.format == RecordFormat::Csv && is_identity(&input) && input.notes.is_empty();
     let mut input_notes = Vec::new();
     if !plain {
-        input_notes.push(format!("input: {} ({})", input.format.name(), a.data.display()));
+        input_notes.push(format!(
+            "input: {} ({})",
+            input.format.name(),
+            a.data.display()
+        ));
     }
     input_notes.extend(input.notes.iter().cloned());
     if let Some(s) = su2 {
-        if let Some(m) = s.mach {
-            input_notes.push(format!(
-                "SU2 MACH_NUMBER = {m}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
-                dynstab_opt(s.speed, " m/s"),
-                dynstab_opt(s.ref_length, " m"),
-                dynstab_opt(s.ref_area, " m²")
-            ));
-        }
+        input_notes.push(format!(
+            "SU2 MACH_NUMBER = {}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
+            dynstab_opt(s.mach, ""),
+            dynstab_opt(s.speed, " m/s"),
+            dynstab_opt(s.ref_length, " m"),
+            dynstab_opt(s.ref_area, " m²")
+        ));
     }
     fit.notes.splice(0..0, input_notes);
     if let Some(path) = &a.plot {
@@ -216,8 +221,12 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     }
     if a.json {
         if !plain {
-            fit.notes
-                .extend(input.mapping.iter().map(|m| format!("column {}", m.describe())));
+            fit.notes.extend(
+                input
+                    .mapping
+                    .iter()
+                    .map(|m| format!("column {}", m.describe())),
+            );
         }
         return print_json(&fit);
     }

@@ -127,7 +127,11 @@ pub fn read_forced_input(path: &Path, opts: &RecordOptions) -> Result<ForcedInpu
     let format = opts
         .format
         .unwrap_or_else(|| RecordFormat::detect(path, &bytes));
-    let config = opts.su2_config.as_deref().map(Su2Config::read).transpose()?;
+    let config = opts
+        .su2_config
+        .as_deref()
+        .map(Su2Config::read)
+        .transpose()?;
     if config.is_some() && format != RecordFormat::Su2 {
         return Err(Error::InvalidInput(format!(
             "--su2-config goes with an SU2 history, but {source} reads as a {}",
@@ -151,7 +155,10 @@ pub fn read_forced_input(path: &Path, opts: &RecordOptions) -> Result<ForcedInpu
         }
         RecordFormat::VspaeroHistory => {
             let text = utf8(&bytes, &source)?;
-            (vspaero::parse_history(text, &source)?, vspaero::column_mapping())
+            (
+                vspaero::parse_history(text, &source)?,
+                vspaero::column_mapping(),
+            )
         }
         RecordFormat::Su2 => {
             let time_step = match &config {
@@ -190,9 +197,8 @@ pub fn read_forced_input(path: &Path, opts: &RecordOptions) -> Result<ForcedInpu
 }
 
 fn utf8<'b>(bytes: &'b [u8], source: &str) -> Result<&'b str> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        Error::parse(source, None, None, format!("not valid UTF-8 text ({e})"))
-    })
+    std::str::from_utf8(bytes)
+        .map_err(|e| Error::parse(source, None, None, format!("not valid UTF-8 text ({e})")))
 }
 
 /// A whitespace table: the first non-blank, non-comment line names the columns.

@@ -42,7 +42,10 @@ const ALIASES: &[(&str, &[&str])] = &[
     ("psi", &["psi", "yaw_angle"]),
     ("CL", &["cl", "clift", "lift", "cltot", "lift-coefficient"]),
     ("CD", &["cd", "cdrag", "drag", "cdtot", "drag-coefficient"]),
-    ("CY", &["cy", "cs", "cside", "cstot", "side-force-coefficient"]),
+    (
+        "CY",
+        &["cy", "cs", "cside", "cstot", "side-force-coefficient"],
+    ),
     ("Cl", &["cml", "croll", "roll-moment-coefficient"]),
     ("Cm", &["cm", "cmm", "cpitch", "pitch-moment-coefficient"]),
     ("Cn", &["cn", "cmn", "cyaw", "yaw-moment-coefficient"]),
@@ -238,7 +241,9 @@ pub fn map_columns(
 fn without_report_suffix(name: &str) -> &str {
     match name.rsplit_once('-') {
         Some((stem, digits))
-            if !stem.is_empty() && !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) =>
+            if !stem.is_empty()
+                && !digits.is_empty()
+                && digits.bytes().all(|b| b.is_ascii_digit()) =>
         {
             stem
         }

@@ -127,7 +127,10 @@ mod tests {
         assert_eq!(r.table.column("cm").unwrap(), &[0.5, 0.25]);
         let bad = text.replace("2 0.25 0.002", "2 0.25");
         let msg = parse_report(&bad, "cm.out").unwrap_err().to_string();
-        assert!(msg.contains("cm.out, line 5") && msg.contains("2 fields"), "{msg}");
+        assert!(
+            msg.contains("cm.out, line 5") && msg.contains("2 fields"),
+            "{msg}"
+        );
         let msg = parse_report("1 2 3\n", "x.out").unwrap_err().to_string();
         assert!(msg.contains("not a Fluent report"), "{msg}");
     }

@@ -55,9 +55,14 @@ pub fn looks_like_history(bytes: &[u8]) -> bool {
         return false;
     };
     first.contains('"')
-        && ["\"Time_Iter\"", "\"Inner_Iter\"", "\"Iteration\"", "\"Outer_Iter\""]
-            .iter()
-            .any(|k| first.replace(' ', "").contains(k))
+        && [
+            "\"Time_Iter\"",
+            "\"Inner_Iter\"",
+            "\"Iteration\"",
+            "\"Outer_Iter\"",
+        ]
+        .iter()
+        .any(|k| first.replace(' ', "").contains(k))
 }
 
 /// Reads an SU2 history file; `time_step` (s, from the configuration) fixes the time base.
@@ -214,9 +219,14 @@ pub enum Dimension {
 impl Dimension {
     /// A 2-D run's history has no CMx, CMy, CFz (or only zeros in them) but a CMz.
     pub fn detect(history: &Table) -> Dimension {
-        let zero_or_absent =
-            |n: &str| history.column(n).is_none_or(|c| c.iter().all(|v| *v == 0.0));
-        let has_cmz = history.column("CMz").is_some_and(|c| c.iter().any(|v| *v != 0.0));
+        let zero_or_absent = |n: &str| {
+            history
+                .column(n)
+                .is_none_or(|c| c.iter().all(|v| *v == 0.0))
+        };
+        let has_cmz = history
+            .column("CMz")
+            .is_some_and(|c| c.iter().any(|v| *v != 0.0));
         if has_cmz && ["CMx", "CMy", "CFz"].into_iter().all(zero_or_absent) {
             Dimension::Two
         } else {
@@ -246,27 +256,57 @@ pub fn column_mapping(
         Dimension::Two => "SU2 2-D axes x aft, y up",
     };
     let mut m = vec![ColumnMapping::new("t", "t", 1.0, "SU2 time base")];
-    for (target, source) in [
-        ("CL", "CL"),
-        ("CL", "CLift"),
-        ("CD", "CD"),
-        ("CD", "CDrag"),
-    ] {
-        m.push(ColumnMapping::new(target, source, 1.0, "wind axes, as in SU2"));
+    for (target, source) in [("CL", "CL"), ("CL", "CLift"), ("CD", "CD"), ("CD", "CDrag")] {
+        m.push(ColumnMapping::new(
+            target,
+            source,
+            1.0,
+            "wind axes, as in SU2",
+        ));
     }
     match dim {
         Dimension::Three => {
             m.push(ColumnMapping::new("CY", "CFy", 1.0, axes));
-            m.push(ColumnMapping::new("CY", "CSF", 1.0, "SU2 side force, +y right"));
-            m.push(ColumnMapping::new("CY", "CSideForce", 1.0, "SU2 side force, +y right"));
-            m.push(ColumnMapping::new("Cl", "CMx", -b_ratio, format!("{axes}; {b_note}")));
-            m.push(ColumnMapping::new("Cm", "CMy", c_ratio, format!("{axes}; {c_note}")));
-            m.push(ColumnMapping::new("Cn", "CMz", -b_ratio, format!("{axes}; {b_note}")));
+            m.push(ColumnMapping::new(
+                "CY",
+                "CSF",
+                1.0,
+                "SU2 side force, +y right",
+            ));
+            m.push(ColumnMapping::new(
+                "CY",
+                "CSideForce",
+                1.0,
+                "SU2 side force, +y right",
+            ));
+            m.push(ColumnMapping::new(
+                "Cl",
+                "CMx",
+                -b_ratio,
+                format!("{axes}; {b_note}"),
+            ));
+            m.push(ColumnMapping::new(
+                "Cm",
+                "CMy",
+                c_ratio,
+                format!("{axes}; {c_note}"),
+            ));
+            m.push(ColumnMapping::new(
+                "Cn",
+                "CMz",
+                -b_ratio,
+                format!("{axes}; {b_note}"),
+            ));
             m.push(ColumnMapping::new("CX", "CFx", -1.0, axes));
             m.push(ColumnMapping::new("CZ", "CFz", -1.0, axes));
         }
         Dimension::Two => {
-            m.push(ColumnMapping::new("Cm", "CMz", -c_ratio, format!("{axes}; {c_note}")));
+            m.push(ColumnMapping::new(
+                "Cm",
+                "CMz",
+                -c_ratio,
+                format!("{axes}; {c_note}"),
+            ));
             m.push(ColumnMapping::new("CX", "CFx", -1.0, axes));
             m.push(ColumnMapping::new("CZ", "CFy", -1.0, axes));
         }
@@ -332,7 +372,12 @@ impl Su2Config {
             .filter(|t| !t.is_empty())
         {
             let v: f64 = tok.parse().map_err(|_| {
-                Error::parse(&self.source, Some(*line), Some(key), format!("'{tok}' is not a number"))
+                Error::parse(
+                    &self.source,
+                    Some(*line),
+                    Some(key),
+                    format!("'{tok}' is not a number"),
+                )
             })?;
             if !v.is_finite() {
                 return Err(Error::parse(
@@ -431,7 +476,9 @@ impl Su2Config {
     /// with a plunge only or with rotations about several axes is an error saying so.
     pub fn forced_setup(&self, dim: Dimension) -> Result<Su2Setup> {
         let src = &self.source;
-        let unsteady_v6 = self.get("UNSTEADY_SIMULATION").map(|v| v.to_ascii_uppercase());
+        let unsteady_v6 = self
+            .get("UNSTEADY_SIMULATION")
+            .map(|v| v.to_ascii_uppercase());
         let time_domain = self.yes("TIME_DOMAIN")
             || unsteady_v6
                 .as_deref()
@@ -444,11 +491,21 @@ impl Su2Config {
             )));
         }
         let prefix = self.motion_prefix()?;
-        let omega = self.vector3(&format!("{prefix}PITCHING_OMEGA"))?.unwrap_or([0.0; 3]);
-        let ampl = self.vector3(&format!("{prefix}PITCHING_AMPL"))?.unwrap_or([0.0; 3]);
-        let phase = self.vector3(&format!("{prefix}PITCHING_PHASE"))?.unwrap_or([0.0; 3]);
-        let plunge = self.vector3(&format!("{prefix}PLUNGING_AMPL"))?.unwrap_or([0.0; 3]);
-        let active: Vec<usize> = (0..3).filter(|&k| ampl[k] != 0.0 && omega[k] != 0.0).collect();
+        let omega = self
+            .vector3(&format!("{prefix}PITCHING_OMEGA"))?
+            .unwrap_or([0.0; 3]);
+        let ampl = self
+            .vector3(&format!("{prefix}PITCHING_AMPL"))?
+            .unwrap_or([0.0; 3]);
+        let phase = self
+            .vector3(&format!("{prefix}PITCHING_PHASE"))?
+            .unwrap_or([0.0; 3]);
+        let plunge = self
+            .vector3(&format!("{prefix}PLUNGING_AMPL"))?
+            .unwrap_or([0.0; 3]);
+        let active: Vec<usize> = (0..3)
+            .filter(|&k| ampl[k] != 0.0 && omega[k] != 0.0)
+            .collect();
         let plunging = plunge.iter().any(|a| *a != 0.0);
         let k = match (active.as_slice(), plunging) {
             ([k], false) => *k,
@@ -505,8 +562,14 @@ impl Su2Config {
 
     /// `""` for the grid's rigid motion, `"SURFACE_"` for the older surface-motion keys.
     fn motion_prefix(&self) -> Result<&'static str> {
-        let grid = self.get("GRID_MOVEMENT").unwrap_or("NONE").to_ascii_uppercase();
-        let kind = self.get("GRID_MOVEMENT_KIND").unwrap_or("").to_ascii_uppercase();
+        let grid = self
+            .get("GRID_MOVEMENT")
+            .unwrap_or("NONE")
+            .to_ascii_uppercase();
+        let kind = self
+            .get("GRID_MOVEMENT_KIND")
+            .unwrap_or("")
+            .to_ascii_uppercase();
         if grid.contains("RIGID_MOTION") || (grid == "YES" && kind.contains("RIGID_MOTION")) {
             return Ok("");
         }
@@ -548,7 +611,13 @@ impl Su2Config {
 }
 
 /// SU2's rotation about axis `k` mapped to dynstab's axis and motion (module documentation).
-fn su2_motion(dim: Dimension, k: usize, ampl_deg: f64, omega: f64, phase_deg: f64) -> Result<Su2Motion> {
+fn su2_motion(
+    dim: Dimension,
+    k: usize,
+    ampl_deg: f64,
+    omega: f64,
+    phase_deg: f64,
+) -> Result<Su2Motion> {
     let letter = ['x', 'y', 'z'][k];
     // sign: dynstab angle = sign × SU2 rotation a(t), and a(t) = −A sin(ωt + φ).
     let (axis, sign) = match (dim, k) {
@@ -604,7 +673,11 @@ mod tests {
         assert_eq!(h.rows_read, 5);
         assert_eq!(h.table.column("CL").unwrap(), &[0.2, 0.4]);
         assert_eq!(h.table.column("t").unwrap(), &[0.0, 0.01]);
-        assert!(h.notes.iter().any(|n| n.contains("unconverged")), "{:?}", h.notes);
+        assert!(
+            h.notes.iter().any(|n| n.contains("unconverged")),
+            "{:?}",
+            h.notes
+        );
     }
 
     #[test]

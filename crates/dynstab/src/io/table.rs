@@ -79,7 +79,12 @@ impl Table {
     /// Parses the unquoted, comma-separated numeric body `body` (the bytes after a header the
     /// caller has read itself, e.g. SU2's quoted and padded one) with the fast parallel reader.
     /// `body_line` is the 1-based line the body starts on, for error messages.
-    pub fn parse_body(names: Vec<String>, body: &[u8], body_line: usize, source: &str) -> Result<Table> {
+    pub fn parse_body(
+        names: Vec<String>,
+        body: &[u8],
+        body_line: usize,
+        source: &str,
+    ) -> Result<Table> {
         check_names(&names, source, body_line.saturating_sub(1).max(1))?;
         fast::parse_body(names, body, body_line, source).unwrap_or_else(|| {
             Err(Error::parse(
@@ -123,7 +128,12 @@ impl Table {
             }
         }
         if columns[0].is_empty() {
-            return Err(Error::parse(source, None, None, "the table has no data rows"));
+            return Err(Error::parse(
+                source,
+                None,
+                None,
+                "the table has no data rows",
+            ));
         }
         Ok(Table {
             source: source.to_string(),

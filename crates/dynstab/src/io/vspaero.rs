@@ -84,7 +84,10 @@ impl StabCase {
                 source,
                 Some(self.line),
                 Some(coef),
-                format!("case {}: the derivative matrix has no row '{coef}'", self.case),
+                format!(
+                    "case {}: the derivative matrix has no row '{coef}'",
+                    self.case
+                ),
             )
         })?;
         Ok(row[j])
@@ -112,7 +115,10 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
             continue;
         }
         if line.is_empty() || line.starts_with('#') {
-            if line.is_empty() {
+            // The matrix's rows are contiguous: a comment after them (or a blank line) ends it;
+            // the comments between the `Coef` line and the first row do not.
+            let has_rows = current.as_ref().is_some_and(|c| !c.matrix.is_empty());
+            if line.is_empty() || has_rows {
                 in_matrix = false;
             }
             continue;
@@ -148,10 +154,23 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         if let Some(open) = line.find("_(") {
             // `CMm_(q + alpha_dot)   1.83`: the name runs to the closing parenthesis.
             let Some(close) = line[open..].find(')').map(|c| open + c) else {
-                return Err(Error::parse(source, Some(n), None, "unclosed '(' in a name"));
+                return Err(Error::parse(
+                    source,
+                    Some(n),
+                    None,
+                    "unclosed '(' in a name",
+                ));
             };
-            let name = line[..=close].split_whitespace().collect::<Vec<_>>().join(" ");
-            let v = numbers(&line[close + 1..].split_whitespace().collect::<Vec<_>>(), source, n, &name)?;
+            let name = line[..=close]
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ");
+            let v = numbers(
+                &line[close + 1..].split_whitespace().collect::<Vec<_>>(),
+                source,
+                n,
+                &name,
+            )?;
             let Some(v) = v.first() else {
                 return Err(Error::parse(source, Some(n), Some(&name), "no value"));
             };
@@ -160,13 +179,18 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         }
         // `Name Value Units` header lines and perturbation rows (`Base_Aero +0.000 n/a ...`):
         // only the name/value pairs are kept.
-        if tokens.len() >= 2 && tokens.len() <= 3 {
-            if let Ok(v) = tokens[1].parse::<f64>() {
-                if !v.is_finite() {
-                    return Err(Error::parse(source, Some(n), Some(tokens[0]), "not a finite number"));
-                }
-                case.values.insert(tokens[0].to_string(), v);
+        if (2..=3).contains(&tokens.len())
+            && let Ok(v) = tokens[1].parse::<f64>()
+        {
+            if !v.is_finite() {
+                return Err(Error::parse(
+                    source,
+                    Some(n),
+                    Some(tokens[0]),
+                    "not a finite number",
+                ));
             }
+            case.values.insert(tokens[0].to_string(), v);
         }
     }
     cases.extend(current);
@@ -199,12 +223,22 @@ fn numbers(tokens: &[&str], source: &str, line: usize, field: &str) -> Result<Ve
         .iter()
         .map(|t| {
             let v: f64 = t.parse().map_err(|_| {
-                Error::parse(source, Some(line), Some(field), format!("'{t}' is not a number"))
+                Error::parse(
+                    source,
+                    Some(line),
+                    Some(field),
+                    format!("'{t}' is not a number"),
+                )
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(Error::parse(source, Some(line), Some(field), format!("'{t}' is not finite")))
+                Err(Error::parse(
+                    source,
+                    Some(line),
+                    Some(field),
+                    format!("'{t}' is not finite"),
+                ))
             }
         })
         .collect()
@@ -241,7 +275,11 @@ pub struct ImportedAircraft {
 /// Builds an aircraft from `.stab` case `case` (see the module documentation for the axes).
 /// CL0, Cm0 and CD0 are the case's totals extrapolated linearly to α = 0; α̇ derivatives are 0
 /// (a steady solution has none); control derivatives are not mapped (notes list the columns).
-pub fn stab_to_aircraft(case: &StabCase, opts: &StabImport, source: &str) -> Result<ImportedAircraft> {
+pub fn stab_to_aircraft(
+    case: &StabCase,
+    opts: &StabImport,
+    source: &str,
+) -> Result<ImportedAircraft> {
     let unit = require_positive("length unit (metres per VSPAERO Lunit)", opts.length_unit_m)?;
     let d = |c: &str, w: &str| case.derivative(c, w, source);
     let alpha0 = case.value("AoA_", source)?.to_radians();
@@ -404,7 +442,8 @@ pub fn parse_history(text: &str, source: &str) -> Result<Table> {
         .skip(head + 1)
         .take_while(|(_, l)| {
             let t = l.trim();
-            t.is_empty() || t.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
+            t.is_empty()
+                || t.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
         })
         .map(|(i, l)| (i + 1, *l));
     Table::parse_whitespace_rows(names, rows, source)
@@ -458,7 +497,11 @@ pub enum VspFile {
 impl VspFile {
     /// The kind named by `path`'s extension, or an error listing the known ones.
     pub fn of_path(path: &Path) -> Result<VspFile> {
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
         Ok(match ext.as_str() {
             "stab" => VspFile::Stab,
             "qstab" | "pstab" | "rstab" => VspFile::Unsteady,
@@ -502,7 +545,14 @@ pub struct UnsteadyCase {
 
 /// The unsteady derivatives in dynstab's names, with `sign` from [`unsteady_sign`].
 pub fn unsteady_derivatives(cases: &[StabCase], sign: f64) -> Vec<UnsteadyCase> {
-    let names = [("CL", "CL"), ("CD", "CD"), ("CFy", "CY"), ("CMl", "Cl"), ("CMm", "Cm"), ("CMn", "Cn")];
+    let names = [
+        ("CL", "CL"),
+        ("CD", "CD"),
+        ("CFy", "CY"),
+        ("CMl", "Cl"),
+        ("CMm", "Cm"),
+        ("CMn", "Cn"),
+    ];
     cases
         .iter()
         .map(|c| UnsteadyCase {
@@ -550,7 +600,9 @@ pub fn pick_case<'c>(
                 format!(
                     "{}: AoA {} deg",
                     c.case,
-                    c.values.get("AoA_").map_or("?".to_string(), |a| a.to_string())
+                    c.values
+                        .get("AoA_")
+                        .map_or("?".to_string(), |a| a.to_string())
                 )
             })
             .collect::<Vec<_>>()
@@ -564,7 +616,10 @@ pub fn pick_case<'c>(
             .iter()
             .find(|c| c.values.get("AoA_").is_some_and(|v| (v - a).abs() < 1e-6))
             .ok_or_else(|| {
-                Error::InvalidInput(format!("{source} has no case at AoA {a} deg (cases: {})", listing()))
+                Error::InvalidInput(format!(
+                    "{source} has no case at AoA {a} deg (cases: {})",
+                    listing()
+                ))
             }),
         (None, None) if cases.len() == 1 => Ok(&cases[0]),
         (None, None) => Err(Error::InvalidInput(format!(
@@ -583,7 +638,10 @@ mod tests {
     fn malformed_matrix_row_names_line_and_field() {
         let text = "****\nSref_ 1.0 Lunit^2\nCoef Total Alpha\nCL 0.1 x\n";
         let msg = parse_stab(text, "a.stab").unwrap_err().to_string();
-        assert!(msg.contains("a.stab, line 4") && msg.contains("'CL'") && msg.contains("'x'"), "{msg}");
+        assert!(
+            msg.contains("a.stab, line 4") && msg.contains("'CL'") && msg.contains("'x'"),
+            "{msg}"
+        );
         let text = "****\nSref_ 1.0 Lunit^2\nCoef Total Alpha\nCL 0.1\n";
         let msg = parse_stab(text, "a.stab").unwrap_err().to_string();
         assert!(msg.contains("line 4") && msg.contains("1 values"), "{msg}");
