@@ -11,6 +11,7 @@ mod derivatives;
 mod dutch_roll;
 mod export;
 mod fit;
+mod import;
 mod limits_arg;
 mod list;
 mod modes;
@@ -51,6 +52,8 @@ enum Command {
     Fit(fit::FitArgs),
     /// Export an aircraft to JSBSim, AVL or a state-space model (JSON, CSV, MATLAB/Octave).
     Export(export::ExportArgs),
+    /// Import another program's output (VSPAERO .stab → aircraft TOML).
+    Import(import::ImportArgs),
 }
 
 /// Parses the command line. Every option that takes a value accepts a negative number after a
@@ -85,6 +88,7 @@ fn main() {
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
         Command::Export(args) => export::run(args),
+        Command::Import(args) => import::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
