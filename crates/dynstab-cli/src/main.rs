@@ -12,6 +12,8 @@ mod fit;
 mod list;
 mod modes;
 mod output;
+mod progress;
+mod report;
 mod simulate;
 mod sweep;
 mod trim;
@@ -46,6 +48,9 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// One self-contained HTML stability report: derivatives, trim, modes and levels, s-plane,
+    /// Bode, responses, Dutch roll, record fits.
+    Report(report::ReportArgs),
 }
 
 fn main() {
@@ -61,6 +66,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Report(args) => report::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

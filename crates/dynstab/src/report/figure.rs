@@ -15,6 +15,8 @@ pub enum SeriesStyle {
     Markers,
     /// Thin grey guide line (constant-ζ rays, constant-ωn circles).
     Guide,
+    /// A × in the colour of the series before it (the end of a diverged run).
+    EndMarker,
 }
 
 /// One curve or point set.
@@ -66,6 +68,30 @@ pub struct Panel {
     pub x_range: Option<(f64, f64)>,
     /// When `Some`, these bounds replace the automatic y range.
     pub y_range: Option<(f64, f64)>,
+    /// Text placed at data coordinates (ζ and ωn labels of the s-plane, markers' notes).
+    pub annotations: Vec<Annotation>,
+}
+
+/// A short text at a point of a panel, in data coordinates (x untransformed on a log axis).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Annotation {
+    /// Abscissa of the text's anchor (its left end, vertically centred).
+    pub x: f64,
+    /// Ordinate of the anchor.
+    pub y: f64,
+    /// The text.
+    pub text: String,
+}
+
+impl Annotation {
+    /// `text` anchored at (`x`, `y`).
+    pub fn new(x: f64, y: f64, text: impl Into<String>) -> Self {
+        Annotation {
+            x,
+            y,
+            text: text.into(),
+        }
+    }
 }
 
 impl Panel {
@@ -88,6 +114,58 @@ impl Panel {
         self.series.push(series);
         self
     }
+
+    /// Whether some non-guide series has a finite point that differs from its first one, i.e.
+    /// the panel shows something that moves (empty panels are left out of figures).
+    pub fn shows_variation(&self) -> bool {
+        self.series
+            .iter()
+            .filter(|s| s.style != SeriesStyle::Guide)
+            .any(|s| {
+                let mut finite = s.y.iter().filter(|v| v.is_finite());
+                let Some(first) = finite.next() else {
+                    return false;
+                };
+                let scale = first.abs().max(1e-9);
+                finite.any(|v| (v - first).abs() > 1e-9 * scale)
+            })
+    }
+}
+
+/// `value` with at most `significant` significant figures in its shortest decimal form
+/// (`0.001`, `0.05`, `1`, `20`, `1.25e-05`), exactly representable forms only: the rounding is
+/// done in decimal text, so `1e-4` prints as `0.0001`, never `0.00009999999999999999`.
+pub fn short_number(value: f64, significant: usize) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    if value == 0.0 {
+        return "0".into();
+    }
+    let significant = significant.max(1);
+    // Scientific text rounds correctly in decimal; re-parse it and print the shortest form.
+    let rounded: f64 = format!("{value:.*e}", significant - 1)
+        .parse()
+        .unwrap_or(value);
+    let magnitude = rounded.abs().log10().floor();
+    if (-4.0..6.0).contains(&magnitude) {
+        // `{}` prints the shortest text that parses back to `rounded`.
+        let text = format!("{rounded}");
+        if text.len() <= significant + 7 {
+            return text;
+        }
+    }
+    let mut text = format!("{rounded:.*e}", significant - 1);
+    // Trim trailing zeros of the mantissa: 1.50e3 → 1.5e3.
+    if let Some((mantissa, exponent)) = text.clone().split_once('e') {
+        let mantissa = if mantissa.contains('.') {
+            mantissa.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            mantissa
+        };
+        text = format!("{mantissa}e{exponent}");
+    }
+    text
 }
 
 /// A grid of panels written to one file.

@@ -5,8 +5,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::figure::{Figure, Panel, Series, SeriesStyle};
+use super::figure::{Annotation, Figure, Panel, Series, SeriesStyle, short_number};
 use super::time_history;
+use crate::dynamics::classify::ResponseClass;
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{Axis, ForcedFit, ForcedRecord, motion_angle};
 use crate::linear::dutch_roll::DutchRollResponse;
@@ -29,15 +30,15 @@ fn largest_modulus(modes: &[Mode]) -> f64 {
         .max(1e-3)
 }
 
-/// Eigenvalues of `modes` on the s-plane with constant-ζ rays and constant-ωn arcs, one
-/// marker series per mode.
-pub fn s_plane(aircraft: &str, modes: &[Mode]) -> Figure {
-    let radius = largest_modulus(modes) * 1.15;
-    let mut panel = Panel::new(
-        format!("{aircraft}: eigenvalues (constant ζ rays, constant ωn arcs)"),
-        "real part σ (1/s)",
-        "imaginary part ω (rad/s)",
-    );
+/// Modes whose largest |λ| is below this fraction of the fastest root are "slow": they pile up
+/// at the origin of the full s-plane and get a zoomed second panel.
+const SLOW_FRACTION: f64 = 0.12;
+
+/// One s-plane panel of radius `radius`: constant-ζ rays and constant-ωn arcs with their
+/// values written on them, and one marker series per mode (its roots inside the radius; every
+/// mode keeps its series, so a mode has the same colour in every panel).
+fn s_plane_panel(title: String, modes: &[Mode], radius: f64) -> Panel {
+    let mut panel = Panel::new(title, "real part σ (1/s)", "imaginary part ω (rad/s)");
     for zeta in ZETA_RAYS {
         // A root of damping ζ lies at angle acos ζ from the negative real axis.
         let (x, y) = (-radius * zeta, radius * f64::acos(zeta).sin());
@@ -45,6 +46,9 @@ pub fn s_plane(aircraft: &str, modes: &[Mode]) -> Figure {
             Series::line("", vec![0.0, x, 0.0, x], vec![0.0, y, 0.0, -y])
                 .with_style(SeriesStyle::Guide),
         );
+        panel
+            .annotations
+            .push(Annotation::new(0.93 * x, 0.93 * y, format!("ζ={zeta}")));
     }
     for k in 1..=4 {
         let w = radius * k as f64 / 4.0;
@@ -55,30 +59,129 @@ pub fn s_plane(aircraft: &str, modes: &[Mode]) -> Figure {
             })
             .unzip();
         panel = panel.with(Series::line("", xs, ys).with_style(SeriesStyle::Guide));
+        // On the arc just below the negative real axis, clear of the ζ rays' labels.
+        let a = PI + 0.08;
+        panel.annotations.push(Annotation::new(
+            w * a.cos(),
+            w * a.sin(),
+            format!("ωn={}", short_number(w, 2)),
+        ));
     }
     for m in modes {
-        let xs = m.eigenvalues.iter().map(|e| e[0]).collect();
-        let ys = m.eigenvalues.iter().map(|e| e[1]).collect();
+        let inside: Vec<&[f64; 2]> = m
+            .eigenvalues
+            .iter()
+            .filter(|e| e[0].hypot(e[1]) <= radius)
+            .collect();
+        let xs = inside.iter().map(|e| e[0]).collect();
+        let ys = inside.iter().map(|e| e[1]).collect();
         panel = panel.with(Series::line(m.name.as_str(), xs, ys).with_style(SeriesStyle::Markers));
     }
-    // Room on the right (where the legend sits) so it does not hide roots near the origin.
+    // Room on the right (where a legend may sit) so it does not hide roots near the origin.
     let right = modes
         .iter()
         .flat_map(|m| m.eigenvalues.iter())
+        .filter(|e| e[0].hypot(e[1]) <= radius)
         .map(|e| e[0] * 1.2)
         .fold(0.0, f64::max);
     panel.x_range = Some((-radius, (0.6 * radius).max(right + 0.45 * radius)));
     panel.y_range = Some((-radius, radius));
-    Figure::new(format!("{aircraft}: s-plane"), vec![panel], 1)
+    panel
 }
 
-/// Magnitude (dB) and phase (deg) against log ω of the channel `input` → `output`.
+/// Eigenvalues of `modes` on the s-plane with constant-ζ rays and constant-ωn arcs (labelled),
+/// one × series per mode; when some modes are much slower than the fastest (phugoid, spiral),
+/// a second panel zooms on the origin.
+pub fn s_plane(aircraft: &str, modes: &[Mode]) -> Figure {
+    let largest = largest_modulus(modes);
+    let mut panels = vec![s_plane_panel(
+        format!("{aircraft}: eigenvalues"),
+        modes,
+        largest * 1.15,
+    )];
+    let slow = modes
+        .iter()
+        .map(|m| {
+            m.eigenvalues
+                .iter()
+                .map(|e| e[0].hypot(e[1]))
+                .fold(0.0, f64::max)
+        })
+        .filter(|&r| r < SLOW_FRACTION * largest)
+        .fold(0.0f64, f64::max);
+    if slow > 0.0 {
+        panels.push(s_plane_panel(
+            "slow modes near the origin (zoom)".to_string(),
+            modes,
+            slow * 1.3,
+        ));
+    }
+    let columns = panels.len();
+    let mut fig = Figure::new(format!("{aircraft}: s-plane"), panels, columns);
+    fig.panel_size = (600, 520);
+    fig
+}
+
+/// How the Bode phase is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PhaseDisplay {
+    /// Wrapped into (−180°, 180°] (the default: a phase that winds through many turns stays
+    /// readable).
+    #[default]
+    Wrapped,
+    /// Continuous from the first point, as computed.
+    Unwrapped,
+}
+
+/// `phase_deg` wrapped into (−180°, 180°].
+pub fn wrap_phase_deg(phase_deg: f64) -> f64 {
+    let wrapped = phase_deg - 360.0 * (phase_deg / 360.0).round();
+    if wrapped <= -180.0 {
+        wrapped + 360.0
+    } else {
+        wrapped
+    }
+}
+
+/// Unit of a linear-model input (`crate::linear::INPUTS`), for axis labels.
+pub fn input_unit(input: &str) -> &'static str {
+    match input {
+        "throttle" => "N",
+        "crosswind" | "gust" => "m/s",
+        _ => "rad",
+    }
+}
+
+/// Unit of a linear-model output (`crate::linear::OUTPUTS`), for axis labels.
+pub fn output_unit(output: &str) -> &'static str {
+    match output {
+        "u" | "w" | "v" => "m/s",
+        "q" | "p" | "r" => "rad/s",
+        "n_z" => "g",
+        _ => "rad",
+    }
+}
+
+/// Magnitude (dB) and phase (deg, wrapped) against log ω of the channel `input` → `output`.
 pub fn bode(aircraft: &str, input: &str, output: &str, response: &[BodePoint]) -> Figure {
+    bode_with(aircraft, input, output, response, PhaseDisplay::Wrapped)
+}
+
+/// [`bode`] with the phase wrapped or unwrapped. The magnitude is 20 log10 |G| with |G| in
+/// output units per input unit (stated on the axis).
+pub fn bode_with(
+    aircraft: &str,
+    input: &str,
+    output: &str,
+    response: &[BodePoint],
+    phase_display: PhaseDisplay,
+) -> Figure {
     let w: Vec<f64> = response.iter().map(|b| b.omega_rad_s).collect();
+    let units = format!("{}/{}", output_unit(output), input_unit(input));
     let mut magnitude = Panel::new(
         format!("{input} → {output}: magnitude"),
         "ω (rad/s)",
-        "|G| (dB)",
+        format!("|G| (dB re 1 {units})"),
     )
     .with(Series::line(
         "",
@@ -86,12 +189,28 @@ pub fn bode(aircraft: &str, input: &str, output: &str, response: &[BodePoint]) -
         response.iter().map(|b| b.magnitude_db).collect(),
     ));
     magnitude.log_x = true;
-    let mut phase = Panel::new("phase", "ω (rad/s)", "phase (deg)").with(Series::line(
-        "",
-        w,
-        response.iter().map(|b| b.phase_deg).collect(),
-    ));
+    let phases: Vec<f64> = response
+        .iter()
+        .map(|b| match phase_display {
+            PhaseDisplay::Wrapped => wrap_phase_deg(b.phase_deg),
+            PhaseDisplay::Unwrapped => b.phase_deg,
+        })
+        .collect();
+    let (title, label) = match phase_display {
+        PhaseDisplay::Wrapped => (
+            format!("{input} → {output}: phase"),
+            "phase (deg, in (−180, 180])",
+        ),
+        PhaseDisplay::Unwrapped => (
+            format!("{input} → {output}: phase (unwrapped)"),
+            "phase (deg)",
+        ),
+    };
+    let mut phase = Panel::new(title, "ω (rad/s)", label).with(Series::line("", w, phases));
     phase.log_x = true;
+    if phase_display == PhaseDisplay::Wrapped {
+        phase.y_range = Some((-190.0, 190.0));
+    }
     Figure::new(format!("{aircraft}: Bode"), vec![magnitude, phase], 1)
 }
 
@@ -118,12 +237,37 @@ pub fn dutch_roll(aircraft: &str, r: &DutchRollResponse) -> Figure {
     Figure::new(format!("{aircraft}: 2-DOF Dutch roll"), vec![beta, yaw], 1)
 }
 
-/// Overlaid responses of a sweep of `parameter`: one panel per state, one curve per run that
-/// completed, labelled `parameter=value`.
+/// Overlaid responses of a sweep of `parameter`: one panel per state that moves, one curve
+/// per run labelled `parameter=value` (values rounded to 4 significant figures, values within
+/// 1e-9 of the sweep's range of zero shown as 0). A run that departed is drawn up to its
+/// departure and marked with a ×; a run that blew up without a history is named in the legend.
 pub fn sweep(aircraft: &str, parameter: &str, runs: &[SweepRun]) -> Figure {
-    let labelled: Vec<_> = runs
+    let scale = runs.iter().map(|r| r.value.abs()).fold(0.0f64, f64::max);
+    let labelled: Vec<time_history::SweepCurve<'_>> = runs
         .iter()
-        .map(|r| (format!("{parameter}={}", r.value), r.trajectory.as_ref()))
+        .map(|r| {
+            let value = if r.value.abs() <= 1e-9 * scale {
+                0.0
+            } else {
+                r.value
+            };
+            let diverged = r
+                .classification
+                .as_ref()
+                .is_some_and(|c| c.class == ResponseClass::Diverging);
+            let label = format!("{parameter}={}", short_number(value, 4));
+            let label = match (diverged, r.trajectory.is_some()) {
+                (true, true) => format!("{label} (diverged)"),
+                (true, false) => format!("{label} (diverged, no history)"),
+                (false, false) => format!("{label} (failed)"),
+                (false, true) => label,
+            };
+            time_history::SweepCurve {
+                label,
+                trajectory: r.trajectory.as_ref(),
+                diverged,
+            }
+        })
         .collect();
     time_history::sweep_figure(&format!("{aircraft}: sweep of {parameter}"), &labelled)
 }
@@ -195,6 +339,56 @@ pub fn hysteresis_loops(record: &ForcedRecord<'_>, fit: &ForcedFit) -> Figure {
         panels,
         columns,
     )
+}
+
+/// Per-cycle convergence of a forced-oscillation fit: for each coefficient, the in-phase and
+/// out-of-phase derivatives estimated from each complete cycle alone (Fourier), against the
+/// cycle number, with the fitted values as horizontal lines.
+pub fn per_cycle_convergence(fit: &ForcedFit) -> Figure {
+    let mut panels = Vec::new();
+    for (name, c) in &fit.coefficients {
+        if c.per_cycle.is_empty() {
+            continue;
+        }
+        let n: Vec<f64> = c.per_cycle.iter().map(|p| p.cycle as f64).collect();
+        let ends = vec![n[0], n[n.len() - 1]];
+        for (label, values, fitted, unit) in [
+            (
+                &c.in_phase_name,
+                c.per_cycle.iter().map(|p| p.in_phase).collect::<Vec<_>>(),
+                c.in_phase,
+                &fit.units.in_phase,
+            ),
+            (
+                &c.out_of_phase_name,
+                c.per_cycle.iter().map(|p| p.out_of_phase).collect(),
+                c.out_of_phase,
+                &fit.units.out_of_phase,
+            ),
+        ] {
+            panels.push(
+                Panel::new(format!("{name}: {label}"), "cycle", unit.clone())
+                    .with(Series::line("per cycle", n.clone(), values))
+                    .with(
+                        Series::line("fitted", ends.clone(), vec![fitted; 2])
+                            .with_style(SeriesStyle::Faint),
+                    ),
+            );
+        }
+    }
+    if panels.is_empty() {
+        panels.push(Panel::new("no complete cycle", "cycle", ""));
+    }
+    let mut fig = Figure::new(
+        format!(
+            "forced {} oscillation: per-cycle estimates",
+            fit.axis.name()
+        ),
+        panels,
+        2,
+    );
+    fig.panel_size = (520, 300);
+    fig
 }
 
 fn record_angle_label(axis: Axis) -> &'static str {

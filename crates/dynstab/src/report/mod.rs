@@ -5,6 +5,8 @@ pub mod documents;
 pub mod figure;
 pub mod figures;
 #[cfg(feature = "plot")]
+pub mod html;
+#[cfg(feature = "plot")]
 mod render;
 pub mod time_history;
 

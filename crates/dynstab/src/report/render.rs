@@ -7,7 +7,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{Figure, Panel, SeriesStyle};
+use super::figure::{Figure, Panel, SeriesStyle, short_number};
 use crate::error::{Error, Result};
 use crate::io::csv_out;
 
@@ -52,24 +52,18 @@ impl Figure {
     /// Draws the figure into the file `target`, in the format of `path`'s extension (errors
     /// name `path`).
     fn draw_to(&self, target: &Path, path: &Path) -> Result<()> {
-        register_font()?;
-        if self.panels.is_empty() {
-            return Err(Error::Plot("figure has no panels".into()));
-        }
-        let rows = self.panels.len().div_ceil(self.columns);
-        let width = self.panel_size.0 * self.columns as u32;
-        let height = self.panel_size.1 * rows as u32 + 40;
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("svg") => {
-                let root = SVGBackend::new(target, (width, height)).into_drawing_area();
-                self.draw(&root, rows)?;
-                root.present().map_err(|e| plot_err(path, e))
+                let text = self.to_svg()?;
+                std::fs::write(target, text).map_err(|e| Error::io(path, e))
             }
             Some("png") => {
+                register_font()?;
+                let (width, height, rows) = self.canvas()?;
                 let root = BitMapBackend::new(target, (width, height)).into_drawing_area();
                 self.draw(&root, rows)?;
                 root.present().map_err(|e| plot_err(path, e))
@@ -81,19 +75,75 @@ impl Figure {
         }
     }
 
+    /// The figure as SVG text (what `.svg` files hold; also inlined by the HTML report).
+    ///
+    /// The text is made renderer-neutral: plotters writes `opacity="1"` on every element,
+    /// which ImageMagick's internal SVG renderer takes as a fill and so paints every
+    /// `fill="none"` polyline as a black polygon; the attribute says nothing (1 is the SVG
+    /// default) and is dropped. Rotated labels are written as `rotate(a x y)` with spaces,
+    /// the one form every renderer parses.
+    pub fn to_svg(&self) -> Result<String> {
+        register_font()?;
+        let (width, height, rows) = self.canvas()?;
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
+            self.draw(&root, rows)?;
+            root.present()
+                .map_err(|e| Error::Plot(format!("SVG drawing: {e}")))?;
+        }
+        Ok(renderer_neutral_svg(&text))
+    }
+
+    /// Width, height (pixels) and rows of the figure's canvas.
+    fn canvas(&self) -> Result<(u32, u32, usize)> {
+        if self.panels.is_empty() {
+            return Err(Error::Plot("figure has no panels".into()));
+        }
+        let rows = self.panels.len().div_ceil(self.columns);
+        let width = self.panel_size.0 * self.columns as u32;
+        let height = self.panel_size.1 * rows as u32 + 40;
+        Ok((width, height, rows))
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, rows: usize) -> Result<()> {
         let e = |err: DrawingAreaErrorKind<DB::ErrorType>| Error::Plot(err.to_string());
         root.fill(&WHITE).map_err(e)?;
-        let (body_area, _) = {
-            let title_area = root.titled(&self.title, ("sans-serif", 22)).map_err(e)?;
-            (title_area, ())
-        };
+        let width = root.dim_in_pixel().0;
+        let size = fitting_font_size(&self.title, width, 22.0);
+        let body_area = root.titled(&self.title, ("sans-serif", size)).map_err(e)?;
         let areas = body_area.split_evenly((rows, self.columns));
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
             draw_panel(panel, area)?;
         }
         Ok(())
     }
+}
+
+/// Drops the no-op `opacity="1"` attributes and writes `rotate(a, x, y)` as `rotate(a x y)`
+/// (see [`Figure::to_svg`]).
+fn renderer_neutral_svg(svg: &str) -> String {
+    let mut out = svg.replace(" opacity=\"1\"", "");
+    let mut from = 0;
+    while let Some(start) = out[from..].find("rotate(") {
+        let start = from + start;
+        let Some(len) = out[start..].find(')') else {
+            break;
+        };
+        let end = start + len;
+        let args = out[start + 7..end].replace(", ", " ").replace(',', " ");
+        out.replace_range(start + 7..end, &args);
+        from = start + 7;
+    }
+    out
+}
+
+/// A font size no larger than `largest` at which `text` fits in `width` pixels (DejaVu Sans
+/// averages about 0.6 em per character), never below 10 px.
+fn fitting_font_size(text: &str, width: u32, largest: f64) -> f64 {
+    let chars = text.chars().count().max(1) as f64;
+    let fit = (width as f64 - 16.0) / (0.6 * chars);
+    fit.clamp(10.0, largest).floor()
 }
 
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -132,19 +182,73 @@ fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)> {
     Some((lo - pad, hi + pad))
 }
 
-/// Decimals that show tick labels of an axis spanning `span` without clutter.
-fn decimals_for(span: f64) -> usize {
+/// Tick label of `v` on a linear axis spanning `span`: enough decimals to tell ticks apart,
+/// scientific notation when the numbers are very small or very large.
+fn linear_tick(v: f64, span: f64) -> String {
     let span = span.abs();
-    if !span.is_finite() || span >= 50.0 {
-        0
-    } else if span >= 5.0 {
-        1
-    } else if span >= 0.5 {
-        2
-    } else {
-        // One more decimal per decade below 0.5, capped at 8.
-        (2.0 - span.log10().floor()).clamp(3.0, 8.0) as usize
+    let magnitude = v.abs().max(span);
+    if v == 0.0 || v.abs() < 1e-9 * span {
+        return "0".into();
     }
+    if !(1e-3..1e6).contains(&magnitude) {
+        // Significant figures enough to resolve a tenth of the span.
+        let digits = ((v.abs() / (0.1 * span)).log10().ceil().max(0.0) as usize + 1).min(6);
+        return short_number(v, digits);
+    }
+    let decimals = if span >= 50.0 {
+        0
+    } else {
+        // One more decimal per decade below 50: ticks 1/10 of the span apart stay distinct.
+        (1.0 - (span / 5.0).log10().floor()).clamp(0.0, 8.0) as usize
+    };
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// Tick label of 10^`exponent` on a log axis: three significant figures, shortest form.
+fn log_tick(exponent: f64) -> String {
+    short_number(10f64.powf(exponent), 3)
+}
+
+/// Where the legend goes: the corner whose box (a fraction `box_w` × `box_h` of the plot) holds
+/// the fewest data points, and how much headroom (fraction of the y span to add on top) makes
+/// that box empty when every corner has points in it.
+fn legend_corner(points: &[(f64, f64)], box_w: f64, box_h: f64) -> (SeriesLabelPosition, f64) {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let count = |right: bool, upper: bool| {
+        points
+            .iter()
+            .filter(|(x, y)| {
+                let in_x = if right { *x > 1.0 - box_w } else { *x < box_w };
+                let in_y = if upper { *y > 1.0 - box_h } else { *y < box_h };
+                in_x && in_y
+            })
+            .count()
+    };
+    let (fewest, position) = corners
+        .into_iter()
+        .map(|(pos, right, upper)| (count(right, upper), pos))
+        .min_by_key(|c| c.0)
+        .unwrap_or((0, SeriesLabelPosition::UpperRight));
+    if fewest == 0 {
+        return (position, 0.0);
+    }
+    // Every corner is crowded: raise the top so that the upper band holds no data.
+    let position = if count(true, true) <= count(false, true) {
+        SeriesLabelPosition::UpperRight
+    } else {
+        SeriesLabelPosition::UpperLeft
+    };
+    (position, box_h / (1.0 - box_h).max(0.2))
 }
 
 fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
@@ -166,49 +270,68 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             )));
         }
     }
-    let xs: Vec<f64> = panel
+    let data: Vec<(f64, f64)> = panel
         .series
         .iter()
         .filter(|s| s.style != SeriesStyle::Guide)
-        .flat_map(|s| s.x.iter().map(|&x| tx(x)))
-        .collect();
-    let ys: Vec<f64> = panel
-        .series
-        .iter()
-        .filter(|s| s.style != SeriesStyle::Guide)
-        .flat_map(|s| s.y.iter().copied())
+        .flat_map(|s| s.x.iter().zip(&s.y).map(|(&x, &y)| (tx(x), y)))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
     let (x0, x1) = panel
         .x_range
         .map(|(a, b)| (tx(a), tx(b)))
-        .or_else(|| range_of(xs.iter()))
+        .or_else(|| range_of(data.iter().map(|p| &p.0)))
         .unwrap_or((0.0, 1.0));
-    let (y0, y1) = panel
+    let (y0, mut y1) = panel
         .y_range
-        .or_else(|| range_of(ys.iter()))
+        .or_else(|| range_of(data.iter().map(|p| &p.1)))
         .unwrap_or((-1.0, 1.0));
 
+    // The legend's box as a fraction of the plot area (12 px font, 18 px per entry).
+    let labels: Vec<&str> = panel
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| s.label.as_str())
+        .collect();
+    let (plot_w, plot_h) = {
+        let (w, h) = area.dim_in_pixel();
+        ((w as f64 - 90.0).max(50.0), (h as f64 - 80.0).max(50.0))
+    };
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
+    let box_w = ((longest * 7.0 + 44.0) / plot_w).min(0.9);
+    let box_h = ((labels.len() as f64 * 18.0 + 12.0) / plot_h).min(0.9);
+    let normalised: Vec<(f64, f64)> = data
+        .iter()
+        .map(|&(x, y)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)))
+        .collect();
+    let (legend_position, headroom) = if labels.is_empty() {
+        (SeriesLabelPosition::UpperRight, 0.0)
+    } else {
+        legend_corner(&normalised, box_w, box_h)
+    };
+    if panel.y_range.is_none() {
+        y1 += headroom * (y1 - y0);
+    }
+
+    let caption_size = fitting_font_size(&panel.title, area.dim_in_pixel().0, 16.0);
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 16))
+        .caption(&panel.title, ("sans-serif", caption_size))
         .margin(8)
         .x_label_area_size(36)
         .y_label_area_size(64)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
     let log_x = panel.log_x;
-    let x_decimals = decimals_for(x1 - x0);
-    let y_decimals = decimals_for(y1 - y0);
+    let (x_span, y_span) = (x1 - x0, y1 - y0);
     let x_fmt = move |v: &f64| {
         if log_x {
-            // Three significant figures, shortest form: 0.001, 0.05, 1, 20, 300.
-            let value = 10f64.powf(*v);
-            let magnitude = 10f64.powf(value.log10().floor() - 2.0);
-            format!("{}", (value / magnitude).round() * magnitude)
+            log_tick(*v)
         } else {
-            format!("{v:.x_decimals$}")
+            linear_tick(*v, x_span)
         }
     };
-    let y_fmt = move |v: &f64| format!("{v:.y_decimals$}");
+    let y_fmt = move |v: &f64| linear_tick(*v, y_span);
     chart
         .configure_mesh()
         .x_desc(&panel.x_label)
@@ -221,7 +344,7 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         .map_err(e)?;
 
     let mut colour_index = 0;
-    let mut any_label = false;
+    let mut previous = PALETTE[0];
     for s in &panel.series {
         let points: Vec<(f64, f64)> =
             s.x.iter()
@@ -232,14 +355,16 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         let colour = match s.style {
             SeriesStyle::Guide => RGBColor(190, 190, 190),
             SeriesStyle::Faint => RGBColor(200, 200, 220),
-            _ => {
+            SeriesStyle::EndMarker => previous,
+            SeriesStyle::Line | SeriesStyle::Markers => {
                 let c = PALETTE[colour_index % PALETTE.len()];
                 colour_index += 1;
+                previous = c;
                 c
             }
         };
         let drawn = match s.style {
-            SeriesStyle::Markers => chart
+            SeriesStyle::Markers | SeriesStyle::EndMarker => chart
                 .draw_series(
                     points
                         .iter()
@@ -254,17 +379,38 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
                 .map_err(e)?,
         };
         if !s.label.is_empty() {
-            any_label = true;
-            drawn
-                .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+            let markers = matches!(s.style, SeriesStyle::Markers | SeriesStyle::EndMarker);
+            drawn.label(s.label.clone()).legend(move |(x, y)| {
+                // The legend shows what the plot shows: a × for markers, a stroke for lines.
+                let glyph: DynElement<'static, DB, (i32, i32)> = if markers {
+                    Cross::new((x + 8, y), 5, colour.stroke_width(2)).into_dyn()
+                } else {
+                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)).into_dyn()
+                };
+                glyph
+            });
         }
     }
-    if any_label {
+    for a in &panel.annotations {
+        let (x, y) = (tx(a.x), a.y);
+        if x.is_finite() && y.is_finite() && (x0..=x1).contains(&x) && (y0..=y1).contains(&y) {
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    a.text.clone(),
+                    (x, y),
+                    ("sans-serif", 11)
+                        .into_font()
+                        .color(&RGBColor(110, 110, 110)),
+                )))
+                .map_err(e)?;
+        }
+    }
+    if !labels.is_empty() {
         chart
             .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
+            .position(legend_position)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
             .label_font(("sans-serif", 12))
             .draw()
             .map_err(e)?;

@@ -1,5 +1,5 @@
 //! The standard time-history figure of a simulation (Khandey et al.'s figure set): α β; u v w;
-//! p q r; φ θ ψ; control deflections; altitude. Angles and rates in degrees for people.
+//! p q r; φ θ ψ; control deflections; thrust; altitude. Angles and rates in degrees for people.
 
 use crate::dynamics::{Sample, Trajectory};
 use crate::report::figure::{Figure, Panel, Series, SeriesStyle};
@@ -56,11 +56,12 @@ fn groups() -> Vec<Group> {
                 ("rudder", |s| s.controls.rudder.to_degrees()),
             ],
         ),
+        ("thrust", "N", vec![("thrust", |s| s.thrust)]),
         ("altitude", "m", vec![("altitude", |s| s.state.altitude)]),
     ]
 }
 
-/// The six-panel figure of one run.
+/// The seven-panel figure of one run.
 pub fn figure(title: &str, trajectory: &Trajectory) -> Figure {
     let t = trajectory.times();
     let panels = groups()
@@ -78,24 +79,69 @@ pub fn figure(title: &str, trajectory: &Trajectory) -> Figure {
     Figure::new(title, panels, 2)
 }
 
-/// Overlaid runs of a parameter sweep: one panel per state, one curve per run.
-pub fn sweep_figure(title: &str, runs: &[(String, Option<&Trajectory>)]) -> Figure {
+/// One run of a sweep as drawn.
+#[derive(Debug, Clone)]
+pub struct SweepCurve<'a> {
+    /// Legend entry.
+    pub label: String,
+    /// The history, when there is one.
+    pub trajectory: Option<&'a Trajectory>,
+    /// The run diverged: its curve ends at the departure (|α| or |β| past
+    /// [`crate::sweep::DEPARTURE_ANGLE_DEG`]) or at its last sample, marked with a ×.
+    pub diverged: bool,
+}
+
+/// Samples of a diverged run up to and including its departure.
+fn up_to_departure(trajectory: &Trajectory) -> &[crate::dynamics::Sample] {
+    let limit = crate::sweep::DEPARTURE_ANGLE_DEG.to_radians();
+    let end = trajectory
+        .samples
+        .iter()
+        .position(|s| s.air.alpha.abs() > limit || s.air.beta.abs() > limit)
+        .map_or(trajectory.samples.len(), |i| i + 1);
+    &trajectory.samples[..end]
+}
+
+/// Overlaid runs of a parameter sweep: one panel per state that moves in some run (panels of
+/// states that stay constant are left out), one curve per run. The legend is drawn once, on
+/// the first panel; diverged runs end with a × where they departed.
+pub fn sweep_figure(title: &str, runs: &[SweepCurve<'_>]) -> Figure {
     let mut panels = Vec::new();
     for (group, unit, items) in groups() {
         for (label, get) in items {
             let mut panel = Panel::new(format!("{label} ({group})"), "t [s]", unit);
-            for (run_label, traj) in runs {
-                if let Some(traj) = traj {
+            for run in runs {
+                let samples = match run.trajectory {
+                    Some(t) if run.diverged => up_to_departure(t),
+                    Some(t) => &t.samples[..],
+                    None => &[],
+                };
+                let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+                let y: Vec<f64> = samples.iter().map(get).collect();
+                let end = (t.last().copied(), y.last().copied());
+                panel.series.push(Series::line(run.label.clone(), t, y));
+                if let (true, (Some(te), Some(ye))) = (run.diverged, end) {
                     panel.series.push(
-                        Series::line(run_label.clone(), traj.times(), traj.series(get))
-                            .with_style(SeriesStyle::Line),
+                        Series::line("", vec![te], vec![ye]).with_style(SeriesStyle::EndMarker),
                     );
                 }
             }
-            panels.push(panel);
+            if panel.shows_variation() {
+                panels.push(panel);
+            }
         }
     }
-    let mut fig = Figure::new(title, panels, 3);
+    // The legend once, on the first panel: the same runs are in every panel.
+    for panel in panels.iter_mut().skip(1) {
+        for s in &mut panel.series {
+            s.label.clear();
+        }
+    }
+    if panels.is_empty() {
+        panels.push(Panel::new("no state moved in any run", "t [s]", ""));
+    }
+    let columns = panels.len().min(3);
+    let mut fig = Figure::new(title, panels, columns);
     fig.panel_size = (520, 320);
     fig
 }

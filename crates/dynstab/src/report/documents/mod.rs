@@ -13,6 +13,7 @@
 //! | `dutch-roll` | [`dutch_roll_report`] | [`DutchRollReport`] |
 //! | `sweep` | [`sweep_report`] | [`SweepReport`] |
 //! | `simulate` | [`simulation_summary`] | [`SimulationSummary`] |
+//! | `report` | [`stability_report`] | [`StabilityReport`] (HTML page: `report::html`) |
 //!
 //! The three fits (`fit forced|free|static`) print the estimate types themselves
 //! ([`crate::estimate::forced::ForcedFit`], [`crate::estimate::free::FreeOscillationResult`],
@@ -23,6 +24,7 @@ mod derivatives;
 mod dutch_roll;
 mod modes;
 mod simulation;
+mod stability_report;
 mod sweep;
 mod trim;
 
@@ -36,6 +38,12 @@ pub use dutch_roll::{
 };
 pub use modes::{ModesOptions, ModesReport, modes_report};
 pub use simulation::{SimulationSummary, simulation_summary};
+pub use stability_report::{
+    AircraftSource, AircraftSummary, DerivativeEntry, REPORT_CHANNELS, REPORT_CROSSWIND,
+    REPORT_GUST, REPORT_STAGES, RecordFit, RecordInput, ReportOptions, ResponseRun,
+    StabilityReport, StabilityReportRun, aircraft_from_geometry_and_mass, derivative_unit,
+    stability_report,
+};
 pub use sweep::{SweepOutcome, SweepReport, sweep_report};
 pub use trim::{
     TrimReport, TurnTrimReport, coordinated_turn_trim_report, trim_report, turn_trim_report,

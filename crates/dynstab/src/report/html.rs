@@ -1,0 +1,587 @@
+//! The stability report as one self-contained HTML page: inline CSS and inline SVG figures,
+//! no script that runs, no external reference of any kind (it opens offline and prints
+//! cleanly), and the full [`StabilityReport`] document embedded as JSON
+//! (`<script type="application/json" id="dynstab-data">`) for programs. Compiled with the
+//! default `plot` feature (the figures are drawn by [`Figure::to_svg`]).
+//!
+//! Every figure sits in `<figure class="plot" data-figure=NAME data-curves=N>`, N being the
+//! number of its line series with at least three points (what a checker counts as polylines);
+//! every section is a `<section id=…>` listed in the table of contents; the flying-qualities
+//! rows carry `data-mode` and `data-level`.
+
+use std::fmt::Write as _;
+
+use super::documents::{StabilityReport, StabilityReportRun};
+use super::figure::{Figure, SeriesStyle, short_number};
+use super::{figures, time_history};
+use crate::error::{Error, Result};
+use crate::estimate::forced::{ForcedRecord, motion_angle};
+use crate::flying_qualities::{Level, LevelLimit};
+use crate::linear::Mode;
+
+/// The conventions document, as `dynstab conventions` prints it.
+const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
+
+/// The sections of the page: (id, title), in order.
+pub const SECTIONS: [(&str, &str); 12] = [
+    ("aircraft", "Aircraft and condition"),
+    ("derivatives", "Derivatives"),
+    ("trim", "Trim"),
+    ("modes", "Modes and flying qualities"),
+    ("s-plane", "s-plane"),
+    ("bode", "Frequency responses"),
+    ("responses", "3-2-1-1 responses"),
+    ("gust", "Lateral gust"),
+    ("dutch-roll", "Dutch roll under a crosswind step"),
+    ("records", "Records"),
+    ("conventions", "Conventions"),
+    ("data", "Data (JSON)"),
+];
+
+const STYLE: &str = r#"
+body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 0 auto; max-width: 1300px; padding: 1em 2em; color: #1a1a1a; line-height: 1.4; }
+h1 { font-size: 1.7em; margin-bottom: 0.2em; }
+h2 { border-bottom: 2px solid #1f77b4; padding-bottom: 0.15em; margin-top: 1.6em; }
+h3 { margin-bottom: 0.3em; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
+th, td { border: 1px solid #c8c8c8; padding: 0.2em 0.55em; text-align: left; vertical-align: top; }
+th { background: #eef3f8; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+.level-1 { background: #cfeed6; }
+.level-2 { background: #fff1bf; }
+.level-3 { background: #ffd6b3; }
+.level-4 { background: #f5b5b5; font-weight: bold; }
+figure.plot { margin: 0.8em 0 1.5em; page-break-inside: avoid; break-inside: avoid; }
+figure.plot svg { max-width: 100%; height: auto; border: 1px solid #e4e4e4; }
+figcaption { font-size: 0.88em; color: #444; margin-top: 0.3em; }
+nav ol { columns: 2; }
+pre { white-space: pre-wrap; background: #f7f7f7; padding: 0.8em; font-size: 0.82em; border: 1px solid #e4e4e4; }
+.note { color: #5a4a00; background: #fffbe6; padding: 0.3em 0.6em; border-left: 3px solid #e0c000; }
+@media print {
+  body { max-width: none; padding: 0; }
+  section { page-break-before: auto; }
+  h2 { page-break-after: avoid; break-after: avoid; }
+  table, figure.plot { page-break-inside: avoid; break-inside: avoid; }
+  #data pre { display: none; }
+}
+"#;
+
+/// `text` with the HTML special characters escaped.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// A number for a table cell (4 significant figures; a dash for none or non-finite).
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        short_number(v, 4)
+    } else {
+        "—".into()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("—".into(), num)
+}
+
+/// Line series with at least three points: the curves a checker can count.
+pub fn curve_count(figure: &Figure) -> usize {
+    figure
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .filter(|s| matches!(s.style, SeriesStyle::Line | SeriesStyle::Faint))
+        .filter(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .count()
+                >= 3
+        })
+        .count()
+}
+
+/// Appends `figure` as an inline SVG with its name, curve count and caption.
+fn push_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) -> Result<()> {
+    let svg = figure.to_svg()?;
+    // The SVG starts with an XML declaration in some plotters versions: drop it inline.
+    let svg = svg.find("<svg").map_or(svg.as_str(), |start| &svg[start..]);
+    let _ = write!(
+        html,
+        "<figure class=\"plot\" data-figure=\"{}\" data-curves=\"{}\" data-panels=\"{}\">\n{svg}\n<figcaption>{}</figcaption></figure>\n",
+        escape(name),
+        curve_count(figure),
+        figure.panels.len(),
+        escape(caption)
+    );
+    Ok(())
+}
+
+fn open_section(html: &mut String, id: &str) {
+    let title = SECTIONS
+        .iter()
+        .find(|(i, _)| *i == id)
+        .map_or(id, |(_, t)| t);
+    let _ = write!(html, "<section id=\"{id}\">\n<h2>{}</h2>\n", escape(title));
+}
+
+fn aircraft_section(html: &mut String, r: &StabilityReport) {
+    open_section(html, "aircraft");
+    let a = &r.aircraft;
+    let c = &a.condition;
+    let density = r.trim.density_kg_m3;
+    let rows: Vec<(&str, String)> = vec![
+        ("name", escape(&a.name)),
+        ("read from", escape(&a.source)),
+        ("aerodynamic model", escape(&a.aero_model)),
+        ("reference area S", format!("{} m²", num(a.area_m2))),
+        ("span b", format!("{} m", num(a.span_m))),
+        ("mean aerodynamic chord c", format!("{} m", num(a.chord_m))),
+        ("mass", format!("{} kg", num(a.mass_kg))),
+        (
+            "Ixx, Iyy, Izz, Ixz",
+            format!(
+                "{}, {}, {}, {} kg·m²",
+                num(a.inertia_kg_m2[0]),
+                num(a.inertia_kg_m2[1]),
+                num(a.inertia_kg_m2[2]),
+                num(a.inertia_kg_m2[3])
+            ),
+        ),
+        (
+            "CG",
+            format!("{} c aft of the reference chord's leading edge", num(a.xcg)),
+        ),
+        ("true airspeed V0", format!("{} m/s", num(c.speed))),
+        ("altitude", format!("{} m", num(c.altitude))),
+        (
+            "density",
+            format!(
+                "{} kg/m³{}",
+                num(density),
+                if c.density.is_some() {
+                    " (fixed by the file)"
+                } else {
+                    " (ISA)"
+                }
+            ),
+        ),
+    ];
+    html.push_str("<table class=\"aircraft\">\n");
+    for (k, v) in rows {
+        let _ = writeln!(html, "<tr><th>{k}</th><td>{v}</td></tr>");
+    }
+    html.push_str("</table>\n</section>\n");
+}
+
+fn derivatives_section(html: &mut String, r: &StabilityReport) {
+    open_section(html, "derivatives");
+    for n in &r.derivative_notes {
+        let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
+    }
+    if !r.derivatives.is_empty() {
+        html.push_str(
+            "<table class=\"derivatives\">\n<tr><th>derivative</th><th>value</th><th>unit</th><th>provenance</th></tr>\n",
+        );
+        for d in &r.derivatives {
+            let _ = writeln!(
+                html,
+                "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+                escape(&d.name),
+                num(d.value),
+                escape(&d.unit),
+                escape(&d.provenance)
+            );
+        }
+        html.push_str("</table>\n");
+    }
+    html.push_str("</section>\n");
+}
+
+fn trim_section(html: &mut String, r: &StabilityReport) {
+    open_section(html, "trim");
+    let t = &r.trim;
+    let deg = f64::to_degrees;
+    let mut rows = vec![
+        ("angle of attack α", format!("{}°", num(deg(t.alpha_rad)))),
+        ("pitch angle θ", format!("{}°", num(deg(t.theta_rad)))),
+        (
+            "elevator δe",
+            format!(
+                "{}° (trailing edge down positive)",
+                num(deg(t.elevator_rad))
+            ),
+        ),
+        ("thrust", format!("{} N", num(t.thrust_N))),
+        ("CL, CD", format!("{}, {}", num(t.CL), num(t.CD))),
+        (
+            "largest residual",
+            format!("{:.1e} (m/s², rad/s²)", t.max_residual),
+        ),
+        ("Newton iterations", t.iterations.to_string()),
+    ];
+    if let Some(th) = t.throttle {
+        rows.insert(4, ("throttle", num(th)));
+    }
+    let _ = writeln!(
+        html,
+        "<p>Level flight at V = {} m/s, h = {} m.</p>\n<table class=\"trim\">",
+        num(t.speed_m_s),
+        num(t.altitude_m)
+    );
+    for (k, v) in rows {
+        let _ = writeln!(html, "<tr><th>{k}</th><td>{v}</td></tr>");
+    }
+    html.push_str("</table>\n</section>\n");
+}
+
+fn eigenvalue_text(m: &Mode) -> String {
+    let l = m.eigenvalue();
+    if m.eigenvalues.len() == 2 && l.im == 0.0 {
+        format!("{}, {}", num(m.eigenvalues[0][0]), num(m.eigenvalues[1][0]))
+    } else if l.im != 0.0 {
+        format!("{} ± {}i", num(l.re), num(l.im.abs()))
+    } else {
+        num(l.re)
+    }
+}
+
+fn limits_text(limits: &[LevelLimit]) -> String {
+    limits
+        .iter()
+        .map(|l| {
+            let range = match (l.min, l.max) {
+                (Some(a), Some(b)) => format!("{} – {}", num(a), num(b)),
+                (Some(a), None) => format!("≥ {}", num(a)),
+                (None, Some(b)) => format!("≤ {}", num(b)),
+                (None, None) => "any".into(),
+            };
+            format!("L{}: {range}", l.level)
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+fn level_cell(level: Level) -> String {
+    format!(
+        "<td class=\"level-{0}\" data-level=\"{0}\">Level {0}{1}</td>",
+        level.number(),
+        if level == Level::BeyondThree {
+            " (worse than 3)"
+        } else {
+            ""
+        }
+    )
+}
+
+fn modes_section(html: &mut String, r: &StabilityReport) {
+    open_section(html, "modes");
+    let m = &r.modes;
+    html.push_str(
+        "<table class=\"modes\">\n<tr><th>mode</th><th>eigenvalue (1/s)</th><th>ωn (rad/s)</th><th>ζ</th><th>period (s)</th><th>T½ / T2 (s)</th><th>τ (s)</th><th>stable</th><th>level</th></tr>\n",
+    );
+    for mode in &m.modes {
+        let th = match (mode.time_to_half_s, mode.time_to_double_s) {
+            (Some(h), _) => format!("½ {}", num(h)),
+            (_, Some(d)) => format!("2× {}", num(d)),
+            _ => "—".into(),
+        };
+        let level = m.flying_qualities.as_ref().and_then(|fq| {
+            fq.modes
+                .iter()
+                .find(|q| q.mode == mode.name.as_str())
+                .map(|q| q.level)
+        });
+        let _ = writeln!(
+            html,
+            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td>{}</tr>",
+            mode.name.as_str(),
+            eigenvalue_text(mode),
+            opt(mode.natural_frequency_rad_s),
+            opt(mode.damping_ratio),
+            opt(mode.period_s),
+            th,
+            opt(mode.time_constant_s),
+            if mode.stable { "yes" } else { "<b>NO</b>" },
+            level.map_or("<td>—</td>".to_string(), level_cell)
+        );
+    }
+    html.push_str("</table>\n");
+    match &m.flying_qualities {
+        Some(fq) => {
+            let _ = writeln!(
+                html,
+                "<h3>MIL-F-8785C, class {:?}, category {:?}</h3>\n<p>Levels: <span class=\"level-1\">Level 1</span> <span class=\"level-2\">Level 2</span> <span class=\"level-3\">Level 3</span> <span class=\"level-4\">worse than Level 3</span>. Limits are inclusive (docs/flying-qualities.md).</p>",
+                fq.class, fq.category
+            );
+            html.push_str(
+                "<table class=\"flying-qualities\">\n<tr><th>mode</th><th>level</th><th>criterion</th><th>value</th><th>criterion level</th><th>limits used</th><th>source</th></tr>\n",
+            );
+            for q in &fq.modes {
+                let rows = q.criteria.len().max(1);
+                let notes = if q.notes.is_empty() {
+                    String::new()
+                } else {
+                    format!("<br><small>{}</small>", escape(&q.notes.join("; ")))
+                };
+                let _ = write!(
+                    html,
+                    "<tr data-mode=\"{0}\" data-level=\"{1}\"><td rowspan=\"{rows}\">{0}{notes}</td>{2}",
+                    escape(&q.mode),
+                    q.level.number(),
+                    level_cell(q.level).replace("<td ", &format!("<td rowspan=\"{rows}\" "))
+                );
+                if q.criteria.is_empty() {
+                    html.push_str("<td colspan=\"5\">no criterion applies</td></tr>\n");
+                }
+                for (i, c) in q.criteria.iter().enumerate() {
+                    if i > 0 {
+                        html.push_str("<tr>");
+                    }
+                    let _ = writeln!(
+                        html,
+                        "<td>{}</td><td class=\"num\">{}</td>{}<td>{}</td><td>{}</td></tr>",
+                        escape(&c.quantity),
+                        num(c.value),
+                        level_cell(c.level),
+                        limits_text(&c.limits),
+                        escape(&c.source)
+                    );
+                }
+            }
+            html.push_str("</table>\n");
+        }
+        None => html.push_str(
+            "<p class=\"note\">No MIL-F-8785C levels: the aircraft file gives no [flying_qualities] class and category; pass --class and --category.</p>\n",
+        ),
+    }
+    let _ = writeln!(
+        html,
+        "<p>Linearization check: numerical Jacobian of the 6-DOF against the textbook state space, largest relative difference {:.1e}.</p>\n</section>",
+        m.linearization_check
+            .jacobian_vs_textbook_max_relative_difference
+    );
+}
+
+/// The page of a computed report.
+pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
+    let r = &run.report;
+    let name = &r.aircraft.name;
+    let mut html = String::with_capacity(1 << 20);
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<meta name=\"generator\" content=\"dynstab {}\">\n<title>Stability report: {}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<header><h1>Stability report: {}</h1>\n<p>dynstab {} — {}; V0 = {} m/s, h = {} m. Everything below is computed by the dynstab library from this one input; the same numbers are in the JSON at the end.</p></header>\n",
+        r.dynstab_version,
+        escape(name),
+        escape(name),
+        r.dynstab_version,
+        escape(&r.aircraft.source),
+        num(r.aircraft.condition.speed),
+        num(r.aircraft.condition.altitude)
+    );
+    html.push_str("<nav id=\"toc\"><h2>Contents</h2><ol>\n");
+    for (id, title) in SECTIONS {
+        let _ = writeln!(html, "<li><a href=\"#{id}\">{}</a></li>", escape(title));
+    }
+    html.push_str("</ol></nav>\n");
+    for n in &r.notes {
+        let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
+    }
+
+    aircraft_section(&mut html, r);
+    derivatives_section(&mut html, r);
+    trim_section(&mut html, r);
+    modes_section(&mut html, r);
+
+    open_section(&mut html, "s-plane");
+    push_figure(
+        &mut html,
+        "s-plane",
+        &figures::s_plane(name, &r.modes.modes),
+        "Eigenvalues (×) with constant-ζ rays and constant-ωn arcs; the second panel, when present, zooms on the slow modes near the origin.",
+    )?;
+    html.push_str("</section>\n");
+
+    open_section(&mut html, "bode");
+    html.push_str("<p>Magnitude in dB re 1 output unit per input unit (SI, rad); phase wrapped into (−180°, 180°]. About the level trim.</p>\n");
+    for b in &r.bode {
+        let (i, o) = (&b.transfer_function.input, &b.transfer_function.output);
+        push_figure(
+            &mut html,
+            &format!("bode-{i}-{o}"),
+            &figures::bode(name, i, o, &b.response),
+            &format!(
+                "{i} → {o}: gain {}, {} poles, {} zeros{}",
+                num(b.transfer_function.gain),
+                b.transfer_function.poles.len(),
+                b.transfer_function.zeros.len(),
+                b.peak.map_or(String::new(), |p| format!(
+                    "; peak {} dB at {} rad/s",
+                    num(p.magnitude_db),
+                    num(p.omega_rad_s)
+                ))
+            ),
+        )?;
+    }
+    html.push_str("</section>\n");
+
+    open_section(&mut html, "responses");
+    html.push_str("<p>6-DOF responses from trim to a 3-2-1-1 on each axis (RK4, 0.01 s; curves thinned to about 500 points).</p>\n");
+    for (resp, traj) in r.responses.iter().zip(&run.response_trajectories) {
+        let surface = resp
+            .disturbance
+            .trim_start_matches("input ")
+            .split(':')
+            .next()
+            .unwrap_or("input");
+        push_figure(
+            &mut html,
+            &format!("response-{surface}"),
+            &time_history::figure(&format!("{name}: {}", resp.disturbance), traj),
+            &summary_caption(&resp.summary),
+        )?;
+    }
+    html.push_str("</section>\n");
+
+    open_section(&mut html, "gust");
+    push_figure(
+        &mut html,
+        "gust",
+        &time_history::figure(
+            &format!("{name}: {}", r.gust.disturbance),
+            &run.gust_trajectory,
+        ),
+        &summary_caption(&r.gust.summary),
+    )?;
+    html.push_str("</section>\n");
+
+    open_section(&mut html, "dutch-roll");
+    let d = &r.dutch_roll;
+    let _ = writeln!(
+        html,
+        "<p>2-DOF (β, r) model from the lateral linearization, 5 m/s crosswind step at t = 1 s: ωn = {} rad/s, ζ = {}; peak |β_air| {}° at {} s, peak |r| {}°/s, settling time {} s, log-decrement ζ {}.</p>",
+        opt(d.model.natural_frequency_rad_s),
+        opt(d.model.damping_ratio),
+        num(d.metrics.peak_sideslip_rad.to_degrees()),
+        num(d.metrics.peak_sideslip_time_s),
+        num(d.metrics.peak_yaw_rate_rad_s.to_degrees()),
+        opt(d.metrics.settling_time_s),
+        opt(d.metrics.log_decrement_damping)
+    );
+    push_figure(
+        &mut html,
+        "dutch-roll",
+        &figures::dutch_roll(name, &run.dutch_roll_response),
+        "Sideslip (inertial, air-relative, gust) and yaw rate.",
+    )?;
+    html.push_str("</section>\n");
+
+    records_section(&mut html, run)?;
+
+    open_section(&mut html, "conventions");
+    let _ = writeln!(html, "<pre>{}</pre>\n</section>", escape(CONVENTIONS));
+
+    open_section(&mut html, "data");
+    let json = serde_json::to_string(r).map_err(|e| Error::Plot(format!("report JSON: {e}")))?;
+    // Inside <script>, only "</" could end the element early; "<\/" means the same in JSON.
+    let json = json.replace("</", "<\\/");
+    let _ = writeln!(
+        html,
+        "<p>The whole report document as JSON ({} bytes), for programs: the element <code>script#dynstab-data</code>.</p>\n<script type=\"application/json\" id=\"dynstab-data\">{json}</script>\n</section>",
+        json.len()
+    );
+    html.push_str("</body>\n</html>\n");
+    Ok(html)
+}
+
+fn summary_caption(s: &super::documents::SimulationSummary) -> String {
+    let deg = f64::to_degrees;
+    format!(
+        "peak |α| {}°, |β| {}°, |p| {}, |q| {}, |r| {} °/s; final airspeed {} m/s, altitude {} m",
+        num(deg(s.peak_alpha_rad)),
+        num(deg(s.peak_beta_rad)),
+        num(deg(s.peak_rates_rad_s[0])),
+        num(deg(s.peak_rates_rad_s[1])),
+        num(deg(s.peak_rates_rad_s[2])),
+        num(s.final_airspeed_m_s),
+        num(s.final_altitude_m)
+    )
+}
+
+fn records_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
+    open_section(html, "records");
+    if run.report.records.is_empty() {
+        html.push_str("<p>No record given (<code>--record run.csv</code> adds the fit of a forced-oscillation record).</p>\n</section>\n");
+        return Ok(());
+    }
+    for (k, (rec, table)) in run
+        .report
+        .records
+        .iter()
+        .zip(&run.record_tables)
+        .enumerate()
+    {
+        let fit = &rec.fit;
+        let _ = writeln!(
+            html,
+            "<h3>{}</h3>\n<p>forced {} oscillation, f = {} Hz, A = {}°, {} of {} complete cycles fitted; motion: {}. Units: in-phase {}, out-of-phase {}.</p>",
+            escape(&rec.file),
+            fit.axis.name(),
+            num(fit.frequency_hz),
+            num(fit.amplitude_deg),
+            fit.cycles_used,
+            fit.cycles_available,
+            escape(&fit.motion),
+            escape(&fit.units.in_phase),
+            escape(&fit.units.out_of_phase)
+        );
+        html.push_str("<table class=\"fit\">\n<tr><th>derivative</th><th>least squares</th><th>std err</th><th>Fourier</th><th>R²</th></tr>\n");
+        for c in fit.coefficients.values() {
+            let _ = writeln!(
+                html,
+                "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td></td></tr>",
+                escape(&c.in_phase_name),
+                num(c.in_phase),
+                num(c.stderr_in_phase),
+                num(c.fourier_in_phase),
+                num(c.r_squared),
+                escape(&c.out_of_phase_name),
+                num(c.out_of_phase),
+                num(c.stderr_out_of_phase),
+                num(c.fourier_out_of_phase)
+            );
+        }
+        html.push_str("</table>\n");
+        for n in &fit.notes {
+            let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
+        }
+        let record = ForcedRecord::from_table(table, fit.axis, run.record_angles[k], None)?;
+        // The loops need the motion; it is the record's own column (checked by the fit).
+        debug_assert_eq!(motion_angle(&record).len(), record.t.len());
+        push_figure(
+            html,
+            &format!("record-{}-loops", k + 1),
+            &figures::hysteresis_loops(&record, fit),
+            "Hysteresis loops: coefficient against the motion angle; earlier cycles faint, the fitted cycles solid, the fitted linear model's ellipse.",
+        )?;
+        push_figure(
+            html,
+            &format!("record-{}-cycles", k + 1),
+            &figures::per_cycle_convergence(fit),
+            "Per-cycle convergence: the derivatives from each complete cycle alone against the cycle number, and the fitted value.",
+        )?;
+    }
+    html.push_str("</section>\n");
+    Ok(())
+}

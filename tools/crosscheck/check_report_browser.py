@@ -1,0 +1,224 @@
+#!/usr/bin/env python3
+"""`dynstab report` opened in a real browser (headless Chromium driven by playwright).
+
+Usage: check_report_browser.py path/to/dynstab
+
+For the Navion, the seed2-fighter, a geometry + mass input (examples/uav.avl + uav.mass) and a
+record set (the Navion with examples/data/forced-pitch.csv) it writes the report and checks, in
+Chromium: no console error and no page error; no request other than the file itself (no
+network, no external asset); every section of the table of contents present; every figure an
+<svg> with a non-empty box and exactly the number of curves it declares (polylines of three or
+more points that are not grey guides); the flying-qualities levels equal those of
+`dynstab modes --json` on the same input; the embedded JSON parses and names the aircraft; a
+full-page screenshot is not blank. The file text itself must hold no external reference.
+
+Chromium: Debian's `chromium` (/usr/bin/chromium, or $CHROMIUM); playwright from PyPI drives it
+(`playwright install` is not needed). Exits non-zero on any failure.
+"""
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SECTIONS = [
+    "aircraft", "derivatives", "trim", "modes", "s-plane", "bode", "responses", "gust",
+    "dutch-roll", "records", "conventions", "data",
+]
+CHROMIUM_ARGS = [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+]
+GUIDE_GREY = "#BEBEBE"
+
+# (name, report arguments, modes arguments or None when there are no levels to compare)
+CASES = [
+    ("navion", ["navion"], ["navion"]),
+    ("seed2-fighter", ["seed2-fighter", "--class", "IV", "--category", "A"],
+     ["seed2-fighter", "--class", "IV", "--category", "A"]),
+    ("geometry+mass", [str(ROOT / "examples/uav.avl"), "--mass", str(ROOT / "examples/uav.mass"),
+                       "--speed", "20", "--class", "I", "--category", "B"], None),
+    ("record set", ["navion", "--record", str(ROOT / "examples/data/forced-pitch.csv")],
+     ["navion"]),
+]
+
+FAILURES = []
+
+
+def fail(case, message):
+    FAILURES.append(f"{case}: {message}")
+    print(f"FAIL {case}: {message}")
+
+
+def external_references(text):
+    """Attributes or CSS that would load something: src/href not starting with '#', url(),
+    @import, <link>, scripts other than the JSON data block."""
+    found = []
+    for m in re.finditer(r'\b(?:src|href)\s*=\s*["\']([^"\']*)["\']', text):
+        if not m.group(1).startswith("#"):
+            found.append(m.group(0))
+    found += re.findall(r"url\s*\(", text)
+    found += re.findall(r"@import", text)
+    found += re.findall(r"<link\b", text)
+    for m in re.finditer(r"<script\b([^>]*)>", text):
+        if 'type="application/json"' not in m.group(1):
+            found.append(m.group(0))
+    return found
+
+
+def screenshot_is_blank(png_path):
+    from PIL import Image
+
+    img = Image.open(png_path).convert("RGB")
+    img.thumbnail((400, 4000))
+    pixels = list(img.getdata())
+    non_white = sum(1 for p in pixels if min(p) < 235)
+    colours = len(set(p for p in pixels))
+    return non_white < 0.01 * len(pixels) or colours < 20, non_white / len(pixels), colours
+
+
+def check_page(browser, case, html_path, modes_json, workdir):
+    page = browser.new_page(viewport={"width": 1300, "height": 900})
+    errors = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    url = html_path.resolve().as_uri()
+    requests = []
+
+    def route(r):
+        requests.append(r.request.url)
+        if r.request.url == url:
+            r.continue_()
+        else:
+            r.abort()
+
+    page.route("**/*", route)
+    page.goto(url, wait_until="load")
+    page.wait_for_timeout(200)
+    if errors:
+        fail(case, f"console errors: {errors}")
+    others = [u for u in requests if u != url]
+    if others:
+        fail(case, f"requests beyond the file itself: {others}")
+
+    for sid in SECTIONS:
+        if page.locator(f"section#{sid}").count() != 1:
+            fail(case, f"section #{sid} missing")
+        if page.locator(f'nav#toc a[href="#{sid}"]').count() != 1:
+            fail(case, f"table of contents has no link to #{sid}")
+
+    figures = page.evaluate(
+        """(guide) => Array.from(document.querySelectorAll('figure.plot')).map(f => {
+            const svg = f.querySelector('svg');
+            if (!svg) return {name: f.dataset.figure, svg: false};
+            const box = svg.getBoundingClientRect();
+            const curves = Array.from(svg.querySelectorAll('polyline')).filter(p => {
+                const n = p.getAttribute('points').trim().split(/\\s+/).length;
+                const stroke = (p.getAttribute('stroke') || '').toUpperCase();
+                return n >= 3 && stroke !== guide;
+            }).length;
+            return {name: f.dataset.figure, svg: true, w: box.width, h: box.height,
+                    declared: Number(f.dataset.curves), curves: curves,
+                    texts: svg.querySelectorAll('text').length};
+        })""",
+        GUIDE_GREY,
+    )
+    if not figures:
+        fail(case, "no figure")
+    for f in figures:
+        if not f["svg"]:
+            fail(case, f"figure {f['name']} has no svg")
+            continue
+        if f["w"] < 100 or f["h"] < 100:
+            fail(case, f"figure {f['name']} is {f['w']}x{f['h']} px")
+        if f["curves"] != f["declared"] or f["declared"] == 0:
+            fail(case, f"figure {f['name']}: {f['curves']} curves drawn, {f['declared']} declared")
+        if f["texts"] < 5:
+            fail(case, f"figure {f['name']}: only {f['texts']} text elements")
+    names = [f["name"] for f in figures]
+    expected = ["s-plane", "gust", "dutch-roll", "response-elevator", "response-aileron",
+                "response-rudder"]
+    for n in expected:
+        if n not in names:
+            fail(case, f"figure {n} missing")
+    if sum(1 for n in names if n.startswith("bode-")) < 5:
+        fail(case, f"fewer than 5 Bode figures: {names}")
+
+    data = page.evaluate("JSON.parse(document.getElementById('dynstab-data').textContent)")
+    if not data.get("aircraft", {}).get("name"):
+        fail(case, "embedded JSON has no aircraft name")
+
+    if modes_json is not None:
+        fq = modes_json.get("flying_qualities") or {"modes": []}
+        expected_levels = {m["mode"]: m["level"] for m in fq["modes"]}
+        shown = page.evaluate(
+            """() => Object.fromEntries(Array.from(
+                document.querySelectorAll('table.flying-qualities tr[data-mode]'))
+                .map(r => [r.dataset.mode, Number(r.dataset.level)]))"""
+        )
+        if shown != expected_levels:
+            fail(case, f"levels {shown} differ from modes --json {expected_levels}")
+        efq = data["modes"].get("flying_qualities") or {"modes": []}
+        embedded = {m["mode"]: m["level"] for m in efq["modes"]}
+        if embedded != expected_levels:
+            fail(case, f"embedded levels {embedded} differ from modes --json {expected_levels}")
+    if case == "record set":
+        if page.locator("figure[data-figure=record-1-loops]").count() != 1:
+            fail(case, "no hysteresis-loop figure")
+        if page.locator("figure[data-figure=record-1-cycles]").count() != 1:
+            fail(case, "no per-cycle convergence figure")
+        if not data["records"] or "Cm" not in data["records"][0]["fit"]["coefficients"]:
+            fail(case, "embedded record fit missing")
+
+    shot = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.png"
+    page.screenshot(path=str(shot), full_page=True)
+    blank, ink, colours = screenshot_is_blank(shot)
+    if blank:
+        fail(case, f"screenshot looks blank ({ink:.3%} ink, {colours} colours)")
+    page.close()
+    print(f"ok   {case}: {len(figures)} figures, {sum(f['curves'] for f in figures)} curves, "
+          f"screenshot {ink:.1%} ink")
+
+
+def main():
+    binary = Path(sys.argv[1]).resolve()
+    from playwright.sync_api import sync_playwright
+
+    chromium = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+    with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
+        workdir = Path(tmp)
+        browser = p.chromium.launch(
+            executable_path=chromium, headless=True,
+            args=CHROMIUM_ARGS + [f"--user-data-dir={workdir / 'profile'}"],
+        )
+        for case, args, modes_args in CASES:
+            out = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.html"
+            run = subprocess.run([str(binary), "report", *args, "-o", str(out)],
+                                 capture_output=True, text=True)
+            if run.returncode != 0:
+                fail(case, f"dynstab report failed: {run.stderr}")
+                continue
+            if run.stderr.strip():
+                fail(case, f"report wrote to stderr without a terminal: {run.stderr!r}")
+            refs = external_references(out.read_text())
+            if refs:
+                fail(case, f"external references in the file: {refs[:5]}")
+            modes_json = None
+            if modes_args is not None:
+                m = subprocess.run([str(binary), "modes", *modes_args, "--json"],
+                                   capture_output=True, text=True, check=True)
+                modes_json = json.loads(m.stdout)
+            check_page(browser, case, out, modes_json, workdir)
+        browser.close()
+    if FAILURES:
+        print(f"{len(FAILURES)} failure(s)")
+        sys.exit(1)
+    print("report: every case passed in Chromium")
+
+
+if __name__ == "__main__":
+    main()
