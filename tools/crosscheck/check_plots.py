@@ -65,7 +65,7 @@ def colour_counts(png):
     img = Image.open(png).convert("RGB")
     counts = [0] * len(PALETTE)
     dark = 0
-    pixels = list(img.getdata())
+    pixels = list(img.get_flattened_data() if hasattr(img, 'get_flattened_data') else img.getdata())
     for p in pixels:
         if max(p) < 60:
             dark += 1
@@ -114,7 +114,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
         out = Path(tmp)
         browser = p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                    args=CHROMIUM_ARGS + [f"--user-data-dir={out / 'profile'}"])
+                                    args=CHROMIUM_ARGS)  # playwright: fresh profile
         for name, cmd in plots(binary, out).items():
             cmd = [str(c) for c in cmd]
             subprocess.run(cmd, check=True, capture_output=True)

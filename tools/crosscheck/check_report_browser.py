@@ -75,7 +75,7 @@ def screenshot_is_blank(png_path):
 
     img = Image.open(png_path).convert("RGB")
     img.thumbnail((400, 4000))
-    pixels = list(img.getdata())
+    pixels = list(img.get_flattened_data() if hasattr(img, 'get_flattened_data') else img.getdata())
     non_white = sum(1 for p in pixels if min(p) < 235)
     colours = len(set(p for p in pixels))
     return non_white < 0.01 * len(pixels) or colours < 20, non_white / len(pixels), colours
@@ -121,8 +121,14 @@ def check_page(browser, case, html_path, modes_json, workdir):
                 const stroke = (p.getAttribute('stroke') || '').toUpperCase();
                 return n >= 3 && stroke !== guide;
             }).length;
+            // A × is two palette-coloured line segments of width 2.
+            const crossLines = Array.from(svg.querySelectorAll('line')).filter(l =>
+                l.getAttribute('stroke-width') === '2' &&
+                !['#000000', '#EBEBEB', '#BEBEBE'].includes((l.getAttribute('stroke') || '').toUpperCase())
+            ).length;
             return {name: f.dataset.figure, svg: true, w: box.width, h: box.height,
                     declared: Number(f.dataset.curves), curves: curves,
+                    declaredCrosses: Number(f.dataset.crosses), crosses: crossLines / 2,
                     texts: svg.querySelectorAll('text').length};
         })""",
         GUIDE_GREY,
@@ -135,8 +141,10 @@ def check_page(browser, case, html_path, modes_json, workdir):
             continue
         if f["w"] < 100 or f["h"] < 100:
             fail(case, f"figure {f['name']} is {f['w']}x{f['h']} px")
-        if f["curves"] != f["declared"] or f["declared"] == 0:
+        if f["curves"] != f["declared"] or f["declared"] + f["declaredCrosses"] == 0:
             fail(case, f"figure {f['name']}: {f['curves']} curves drawn, {f['declared']} declared")
+        if f["crosses"] != f["declaredCrosses"]:
+            fail(case, f"figure {f['name']}: {f['crosses']} × drawn, {f['declaredCrosses']} declared")
         if f["texts"] < 5:
             fail(case, f"figure {f['name']}: only {f['texts']} text elements")
     names = [f["name"] for f in figures]
@@ -193,7 +201,8 @@ def main():
         workdir = Path(tmp)
         browser = p.chromium.launch(
             executable_path=chromium, headless=True,
-            args=CHROMIUM_ARGS + [f"--user-data-dir={workdir / 'profile'}"],
+            # playwright gives the browser a fresh temporary profile of its own.
+            args=CHROMIUM_ARGS,
         )
         for case, args, modes_args in CASES:
             out = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.html"

@@ -94,7 +94,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         cg_m: mass_file.as_ref().map(|m| m.cg),
         length_unit_m,
     };
-    let run = run_lattice(geometry, &options)?;
+    let spinner = crate::progress::spinner(&format!("vortex lattice of {}", geometry.name));
+    let run = run_lattice(geometry, &options);
+    spinner.finish_and_clear();
+    let run = run?;
     if args.json {
         print_json_sorted(&derivatives_report(&run.geometry.name, &run.analysis))?;
     } else {

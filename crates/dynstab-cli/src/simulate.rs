@@ -8,7 +8,7 @@ use clap::Args;
 use dynstab::dynamics::integrate::Tolerance;
 use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
 use dynstab::io::csv_out;
-use dynstab::report::{simulation_summary, time_history};
+use dynstab::report::{at_output_interval, simulation_summary, time_history};
 use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
 
 /// Options that define a run (shared by `simulate` and `sweep`).
@@ -152,31 +152,50 @@ pub struct SimulateArgs {
     /// Write the time history as CSV (SI units, radians; columns in docs/simulate.md).
     #[arg(short = 'o', long = "output")]
     output: Option<PathBuf>,
-    /// Draw the response (α β; u v w; p q r; φ θ ψ; deflections; altitude) to .svg or .png.
+    /// Draw the response (α β; u v w; p q r; φ θ ψ; deflections; thrust; altitude) to .svg or .png.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Interval of the rows written to the CSV and the plot, s (default: every step, --dt).
+    /// Peaks in the summary are taken over every step.
+    #[arg(long, value_name = "S")]
+    output_dt: Option<f64>,
 }
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let scenario = args.run.scenario()?;
+    let spinner = crate::progress::spinner(&format!(
+        "simulating {} for {} s",
+        scenario.aircraft.name, scenario.options.duration
+    ));
     let result = scenario
         .run()
-        .with_context(|| format!("simulating {}", scenario.aircraft.name))?;
+        .with_context(|| format!("simulating {}", scenario.aircraft.name));
+    spinner.finish_and_clear();
+    let result = result?;
     let traj = &result.trajectory;
+    let written = match args.output_dt {
+        Some(dt) => at_output_interval(traj, dt).context("--output-dt")?,
+        None => traj.clone(),
+    };
     if let Some(path) = &args.output {
-        csv_out::write_trajectory(path, &args.run.input_files(), traj)?;
+        csv_out::write_trajectory(path, &args.run.input_files(), &written)?;
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: 6-DOF response", scenario.aircraft.name);
-        time_history::figure(&title, traj).save_unless_input(path, &args.run.input_files())?;
+        time_history::figure(&title, &written).save_unless_input(path, &args.run.input_files())?;
     }
     let s = simulation_summary(traj, result.trim)?;
     let deg = f64::to_degrees;
     outln!(
-        "Simulated {} for {} s ({} rows{}{})",
+        "Simulated {} for {} s ({} rows{}{}{})",
         scenario.aircraft.name,
         s.duration_s,
         s.samples,
+        if written.samples.len() == s.samples {
+            String::new()
+        } else {
+            format!(", {} written", written.samples.len())
+        },
         args.output
             .as_ref()
             .map_or(String::new(), |p| format!(", CSV {}", p.display())),

@@ -36,7 +36,15 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     if args.run.duration.is_none() && args.run.scenario.is_none() {
         scenario.options.duration = DEFAULT_SWEEP_DURATION_S;
     }
-    let outcome = sweep_report(&scenario, &spec)?;
+    let spinner = crate::progress::spinner(&format!(
+        "sweep of {}: {} runs of {} s",
+        spec.parameter,
+        spec.values.len(),
+        scenario.options.duration
+    ));
+    let outcome = sweep_report(&scenario, &spec);
+    spinner.finish_and_clear();
+    let outcome = outcome?;
     if let Some(path) = &args.plot {
         figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs)
             .save_unless_input(path, &args.run.input_files())?;

@@ -4,8 +4,9 @@
 //! (`<script type="application/json" id="dynstab-data">`) for programs. Compiled with the
 //! default `plot` feature (the figures are drawn by [`Figure::to_svg`]).
 //!
-//! Every figure sits in `<figure class="plot" data-figure=NAME data-curves=N>`, N being the
-//! number of its line series with at least three points (what a checker counts as polylines);
+//! Every figure sits in `<figure class="plot" data-figure=NAME data-curves=N data-crosses=M>`,
+//! N being the number of its line series with at least three points (what a checker counts as
+//! polylines) and M the number of × glyphs (markers and their legend entries);
 //! every section is a `<section id=…>` listed in the table of contents; the flying-qualities
 //! rows carry `data-mode` and `data-level`.
 
@@ -112,6 +113,25 @@ pub fn curve_count(figure: &Figure) -> usize {
         .count()
 }
 
+/// × glyphs a figure draws: one per finite marker point, and one per labelled marker series
+/// in the legend (each × is two line segments in the SVG).
+pub fn cross_count(figure: &Figure) -> usize {
+    figure
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .filter(|s| matches!(s.style, SeriesStyle::Markers | SeriesStyle::EndMarker))
+        .map(|s| {
+            let points =
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .count();
+            points + usize::from(!s.label.is_empty())
+        })
+        .sum()
+}
+
 /// Appends `figure` as an inline SVG with its name, curve count and caption.
 fn push_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) -> Result<()> {
     let svg = figure.to_svg()?;
@@ -119,9 +139,10 @@ fn push_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) ->
     let svg = svg.find("<svg").map_or(svg.as_str(), |start| &svg[start..]);
     let _ = write!(
         html,
-        "<figure class=\"plot\" data-figure=\"{}\" data-curves=\"{}\" data-panels=\"{}\">\n{svg}\n<figcaption>{}</figcaption></figure>\n",
+        "<figure class=\"plot\" data-figure=\"{}\" data-curves=\"{}\" data-crosses=\"{}\" data-panels=\"{}\">\n{svg}\n<figcaption>{}</figcaption></figure>\n",
         escape(name),
         curve_count(figure),
+        cross_count(figure),
         figure.panels.len(),
         escape(caption)
     );

@@ -37,7 +37,7 @@ pub use dutch_roll::{
     Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, LateralGust, dutch_roll_report,
 };
 pub use modes::{ModesOptions, ModesReport, modes_report};
-pub use simulation::{SimulationSummary, simulation_summary};
+pub use simulation::{SimulationSummary, at_output_interval, simulation_summary};
 pub use stability_report::{
     AircraftSource, AircraftSummary, DerivativeEntry, REPORT_CHANNELS, REPORT_CROSSWIND,
     REPORT_GUST, REPORT_STAGES, RecordFit, RecordInput, ReportOptions, ResponseRun,

@@ -59,6 +59,34 @@ pub fn simulation_summary(
     })
 }
 
+/// The rows of `trajectory` at (about) every `output_dt_s` seconds: the first sample, then
+/// each first sample at or after the next multiple of `output_dt_s`, and always the last, so a
+/// written file has fewer rows than integration steps (`simulate --output-dt`). The interval
+/// must be positive and finite.
+pub fn at_output_interval(trajectory: &Trajectory, output_dt_s: f64) -> Result<Trajectory> {
+    if !(output_dt_s.is_finite() && output_dt_s > 0.0) {
+        return Err(Error::InvalidInput(format!(
+            "output interval must be a positive number of seconds, got {output_dt_s}"
+        )));
+    }
+    let Some(first) = trajectory.samples.first() else {
+        return Ok(trajectory.clone());
+    };
+    let t0 = first.t;
+    let last = trajectory.samples.len() - 1;
+    let mut next = 0.0f64;
+    let mut samples = Vec::new();
+    for (i, s) in trajectory.samples.iter().enumerate() {
+        // A relative tolerance so that t = k·dt computed by summation still counts as on time.
+        let due = s.t - t0 >= next - 1e-9 * output_dt_s.max(s.t.abs());
+        if due || i == last {
+            samples.push(s.clone());
+            next = ((s.t - t0) / output_dt_s + 1e-9).floor() * output_dt_s + output_dt_s;
+        }
+    }
+    Ok(Trajectory { samples })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +111,11 @@ mod tests {
         assert!((s.final_airspeed_m_s - trim.speed).abs() < 1e-4 * trim.speed);
         assert_eq!(s.samples, result.trajectory.samples.len());
         assert!(simulation_summary(&Trajectory { samples: vec![] }, None).is_err());
+        // Every 0.1 s of a 0.01 s run: 51 rows over 5 s, on the 0.1 s grid, last row kept.
+        let thin = at_output_interval(&result.trajectory, 0.1).unwrap();
+        assert_eq!(thin.samples.len(), 51);
+        assert!((thin.samples[7].t - 0.7).abs() < 1e-9);
+        assert_eq!(thin.samples.last(), result.trajectory.samples.last());
+        assert!(at_output_interval(&result.trajectory, 0.0).is_err());
     }
 }
