@@ -12,9 +12,8 @@ dutch-roll, fit forced hysteresis loops) as SVG and PNG, then:
   file) at the same size and compares, per palette colour, the number of pixels of that colour:
   both renderers must draw the same set of curve colours, with counts within 35 % (line
   anti-aliasing differs between renderers), and neither may be mostly dark (the black-fill
-  failure);
+  failure); the PNG dynstab writes itself must show the same curve colours;
 - with ImageMagick (`convert`) present, its rendering must not be mostly dark either;
-- the PNG written by dynstab itself shows the same curve colours.
 Exits non-zero on any failure.
 """
 
@@ -94,7 +93,9 @@ def element_checks(name, text):
             fail(f"{name}: unrounded number in {label!r}")
 
 
-def compare(name, a, b, what):
+def compare(name, a, b, what, counts=True):
+    """Same curve colours in both renderings (and, with `counts`, similar pixel counts; the
+    PNG of plotters' own rasteriser draws lines without anti-aliasing, so only colours)."""
     (ca, da, _), (cb, db, _) = a, b
     for dark, who in ((da, what[0]), (db, what[1])):
         if dark > 0.2:
@@ -103,7 +104,7 @@ def compare(name, a, b, what):
     for i, (x, y) in enumerate(zip(ca, cb)):
         # Colours with a visible share in one renderer must be there in the other.
         if max(x, y) > 0.01 * total:
-            if min(x, y) == 0 or abs(x - y) > 0.35 * max(x, y):
+            if min(x, y) == 0 or (counts and abs(x - y) > 0.35 * max(x, y)):
                 fail(f"{name}: palette colour {i} has {x} px in {what[0]}, {y} px in {what[1]}")
 
 
@@ -135,7 +136,7 @@ def main():
             c_rsvg, c_chrome, c_own = (colour_counts(rsvg), colour_counts(chrome),
                                         colour_counts(out / f"{name}.png"))
             compare(name, c_rsvg, c_chrome, ("rsvg", "chromium"))
-            compare(name, c_rsvg, c_own, ("rsvg", "dynstab PNG"))
+            compare(name, c_rsvg, c_own, ("rsvg", "dynstab PNG"), counts=False)
             if shutil.which("convert"):
                 magick = out / f"{name}.magick.png"
                 r = subprocess.run(["convert", "-density", "96", str(svg), str(magick)],
