@@ -189,13 +189,21 @@ pub fn bode_with(
         response.iter().map(|b| b.magnitude_db).collect(),
     ));
     magnitude.log_x = true;
-    let phases: Vec<f64> = response
-        .iter()
-        .map(|b| match phase_display {
+    // Wrapped, the curve is broken (a NaN point between) where it jumps by a turn, so no
+    // vertical line is drawn across the panel.
+    let (mut phase_w, mut phases) = (Vec::new(), Vec::new());
+    for b in response {
+        let p = match phase_display {
             PhaseDisplay::Wrapped => wrap_phase_deg(b.phase_deg),
             PhaseDisplay::Unwrapped => b.phase_deg,
-        })
-        .collect();
+        };
+        if phases.last().is_some_and(|&q: &f64| (p - q).abs() > 180.0) {
+            phase_w.push(b.omega_rad_s);
+            phases.push(f64::NAN);
+        }
+        phase_w.push(b.omega_rad_s);
+        phases.push(p);
+    }
     let (title, label) = match phase_display {
         PhaseDisplay::Wrapped => (
             format!("{input} → {output}: phase"),
@@ -206,7 +214,7 @@ pub fn bode_with(
             "phase (deg)",
         ),
     };
-    let mut phase = Panel::new(title, "ω (rad/s)", label).with(Series::line("", w, phases));
+    let mut phase = Panel::new(title, "ω (rad/s)", label).with(Series::line("", phase_w, phases));
     phase.log_x = true;
     if phase_display == PhaseDisplay::Wrapped {
         phase.y_range = Some((-190.0, 190.0));

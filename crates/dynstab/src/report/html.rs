@@ -96,21 +96,26 @@ fn opt(v: Option<f64>) -> String {
     v.map_or("—".into(), num)
 }
 
-/// Line series with at least three points: the curves a checker can count.
+/// Drawn polylines of at least three points: the curves a checker can count (a line broken by
+/// non-finite values is drawn as one polyline per finite run).
 pub fn curve_count(figure: &Figure) -> usize {
     figure
         .panels
         .iter()
         .flat_map(|p| &p.series)
         .filter(|s| matches!(s.style, SeriesStyle::Line | SeriesStyle::Faint))
-        .filter(|s| {
-            s.x.iter()
-                .zip(&s.y)
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .count()
-                >= 3
+        .map(|s| {
+            let mut runs = vec![0usize];
+            for (x, y) in s.x.iter().zip(&s.y) {
+                if x.is_finite() && y.is_finite() {
+                    runs.last_mut().map(|r| *r += 1);
+                } else if runs.last().is_some_and(|r| *r > 0) {
+                    runs.push(0);
+                }
+            }
+            runs.into_iter().filter(|&r| r >= 3).count()
         })
-        .count()
+        .sum()
 }
 
 /// × glyphs a figure draws: one per finite marker point, and one per labelled marker series

@@ -346,12 +346,20 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
     let mut colour_index = 0;
     let mut previous = PALETTE[0];
     for s in &panel.series {
-        let points: Vec<(f64, f64)> =
-            s.x.iter()
-                .zip(&s.y)
-                .map(|(&x, &y)| (tx(x), y))
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .collect();
+        // A non-finite value breaks a line (a wrapped phase jumping by 360°): one segment per
+        // finite run, the legend entry on the first.
+        let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            let p = (tx(x), y);
+            if p.0.is_finite() && p.1.is_finite() {
+                segments.last_mut().map(|seg| seg.push(p));
+            } else if segments.last().is_some_and(|seg| !seg.is_empty()) {
+                segments.push(Vec::new());
+            }
+        }
+        let mut segments = segments.into_iter().filter(|seg| !seg.is_empty());
+        let points = segments.next().unwrap_or_default();
+        let rest: Vec<Vec<(f64, f64)>> = segments.collect();
         let colour = match s.style {
             SeriesStyle::Guide => RGBColor(190, 190, 190),
             SeriesStyle::Faint => RGBColor(200, 200, 220),
@@ -363,6 +371,23 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
                 c
             }
         };
+        // The later runs first: the labelled series' handle borrows the chart.
+        for run in rest {
+            match s.style {
+                SeriesStyle::Markers | SeriesStyle::EndMarker => chart
+                    .draw_series(
+                        run.iter()
+                            .map(|&p| Cross::new(p, 5, colour.stroke_width(2))),
+                    )
+                    .map_err(e)?,
+                SeriesStyle::Line => chart
+                    .draw_series(LineSeries::new(run, colour.stroke_width(2)))
+                    .map_err(e)?,
+                SeriesStyle::Faint | SeriesStyle::Guide => chart
+                    .draw_series(LineSeries::new(run, colour.stroke_width(1)))
+                    .map_err(e)?,
+            };
+        }
         let drawn = match s.style {
             SeriesStyle::Markers | SeriesStyle::EndMarker => chart
                 .draw_series(
