@@ -103,7 +103,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         .map(PathBuf::as_path)
         .collect();
     csv_out::check_destinations(&files, &[], &inputs)?;
-    let run = run_lattice(geometry, &options)?;
+    let spinner = crate::progress::spinner(&format!("vortex lattice of {}", geometry.name));
+    let run = run_lattice(geometry, &options);
+    spinner.finish_and_clear();
+    let run = run?;
     let report = lattice_report(&run)?;
     if args.json {
         print_json_sorted(&report)?;

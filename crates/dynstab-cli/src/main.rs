@@ -16,6 +16,8 @@ mod limits_arg;
 mod list;
 mod modes;
 mod output;
+mod progress;
+mod report;
 mod simulate;
 mod sweep;
 mod trim;
@@ -54,6 +56,9 @@ enum Command {
     Export(export::ExportArgs),
     /// Import another program's output (VSPAERO .stab → aircraft TOML).
     Import(import::ImportArgs),
+    /// One self-contained HTML stability report: derivatives, trim, modes and levels, s-plane,
+    /// Bode, responses, Dutch roll, record fits.
+    Report(report::ReportArgs),
 }
 
 /// Parses the command line. Every option that takes a value accepts a negative number after a
@@ -89,6 +94,7 @@ fn main() {
         Command::Fit(args) => fit::run(args),
         Command::Export(args) => export::run(args),
         Command::Import(args) => import::run(args),
+        Command::Report(args) => report::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
