@@ -66,7 +66,24 @@ fn camber_text(c: &Camber) -> String {
             }
         },
         Camber::Table { x, z } => table(x, z),
+        // AVL's own slope form (read from an AFILE or a NACA line): the heights are the slopes
+        // integrated by the trapezoid rule from the leading edge; AVL re-derives the slopes
+        // from them when it reads the exported file.
+        Camber::Slopes { x, s } => table(x, &heights_from_slopes(x, s)),
     }
+}
+
+/// Mean-line heights z(x) with z(x₀) = 0 from slopes dz/dx at the same stations (trapezoid rule).
+fn heights_from_slopes(x: &[f64], s: &[f64]) -> Vec<f64> {
+    let mut z = vec![0.0];
+    let stations: Vec<(f64, f64)> = x.iter().copied().zip(s.iter().copied()).collect();
+    for pair in stations.windows(2) {
+        let ((x0, s0), (x1, s1)) = (pair[0], pair[1]);
+        let last = z.last().copied().unwrap_or(0.0);
+        z.push(last + 0.5 * (s0 + s1) * (x1 - x0));
+    }
+    z.truncate(stations.len());
+    z
 }
 
 /// NACA 4-digit mean-line height (Abbott & von Doenhoff, *Theory of Wing Sections*, §6.4).
