@@ -412,5 +412,5 @@ fn trim_json_reports_the_throttle() {
     assert_rounds_to("throttle", throttle, Printed(0.1385, 1e-4));
     let turn = dynstab::report::coordinated_turn_trim_report(&aircraft, 0.3).unwrap();
     let json = serde_json::to_value(&turn).unwrap();
-    assert!(json["throttle"].as_f64().is_some() && json["bank"].as_f64().is_some());
+    assert!(json["throttle"].as_f64().is_some() && json["bank_rad"].as_f64().is_some());
 }
