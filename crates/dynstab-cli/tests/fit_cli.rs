@@ -338,10 +338,11 @@ fn bad_files_give_clear_errors() {
     // NaN: file, line and column named.
     let nan = w("nan.csv", "t,Cm\n0,0.1\n0.01,NaN\n0.02,0.3\n");
     run(&nan, &flags, &["nan.csv", "line 3", "'Cm'"]);
-    // Missing time column; misnamed coefficient (cm); the motion for another axis.
-    let not = w("not.csv", "time,Cm\n0,1\n1,2\n");
+    // Missing time column (`time`, `Time` are aliases of t since the column map: docs/interop.md);
+    // unknown coefficient (cq); the motion for another axis.
+    let not = w("not.csv", "tau,Cm\n0,1\n1,2\n");
     run(&not, &flags, &["missing column", "'t'"]);
-    let lower = w("lower.csv", "t,cm\n0,1\n1,2\n");
+    let lower = w("lower.csv", "t,cq\n0,1\n1,2\n");
     run(&lower, &flags, &["no coefficient column", "case-sensitive"]);
     let phi = w("phi.csv", "t,phi,Cl\n0,0,1\n1,1,2\n");
     run(

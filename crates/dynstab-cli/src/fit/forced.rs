@@ -208,7 +208,8 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
         input_notes.push(format!(
             "SU2 MACH_NUMBER = {}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
             dynstab_opt(s.mach, ""),
-            dynstab_opt(s.speed, " m/s"),
+            s.speed
+                .map_or_else(|| "unknown".to_string(), |v| format!("{v:.3} m/s")),
             dynstab_opt(s.ref_length, " m"),
             dynstab_opt(s.ref_area, " m²")
         ));
