@@ -21,7 +21,12 @@ fn data() -> &'static Path {
 /// dynstab's eigenvalues of `name` with the apparent mass on or off, and the aircraft built.
 fn dynstab_eigenvalues(entry: &Value, apparent: bool) -> (Vec<[f64; 2]>, f64, f64) {
     let dir = data().join("avl_modes");
-    let geometry = Geometry::load(dir.join(entry["geometry"].as_str().unwrap()).to_str().unwrap()).unwrap();
+    let geometry = Geometry::load(
+        dir.join(entry["geometry"].as_str().unwrap())
+            .to_str()
+            .unwrap(),
+    )
+    .unwrap();
     let m = read_mass(&dir.join(entry["mass"].as_str().unwrap())).unwrap();
     let mass = GeometryMass {
         properties: m.properties,
@@ -40,7 +45,11 @@ fn dynstab_eigenvalues(entry: &Value, apparent: bool) -> (Vec<[f64; 2]>, f64, f6
     };
     let built = aircraft_from_geometry(geometry, &mass, &flight).unwrap();
     let report = modes_report(&built.aircraft, &ModesOptions::default()).unwrap();
-    let eig = report.modes.iter().flat_map(|m| m.eigenvalues.clone()).collect();
+    let eig = report
+        .modes
+        .iter()
+        .flat_map(|m| m.eigenvalues.clone())
+        .collect();
     (eig, built.trim.alpha.to_degrees(), built.lift_coefficient)
 }
 
@@ -66,7 +75,10 @@ fn reference() -> Value {
 fn modes_from_geometry_and_mass_against_avl() {
     let doc = reference();
     for (name, entry) in doc["aircraft"].as_object().unwrap() {
-        for (key, apparent) in [("without_apparent_mass", false), ("with_apparent_mass", true)] {
+        for (key, apparent) in [
+            ("without_apparent_mass", false),
+            ("with_apparent_mass", true),
+        ] {
             let avl = &entry[key];
             let avl_eig: Vec<[f64; 2]> = avl["eigenvalues"]
                 .as_array()
@@ -76,9 +88,41 @@ fn modes_from_geometry_and_mass_against_avl() {
                 .collect();
             let (ours, alpha_deg, _) = dynstab_eigenvalues(entry, apparent);
             let alpha_avl = avl["alpha_deg"].as_f64().unwrap();
-            assert!((alpha_deg - alpha_avl).abs() < 1e-6, "{name}: alpha {alpha_deg} vs {alpha_avl}");
-            for (a, rel) in relative_errors(&avl_eig, &ours) {
-                eprintln!("{name} {key}: AVL {:+.6} {:+.6}i  rel {rel:.2e}", a[0], a[1]);
+            assert!(
+                (alpha_deg - alpha_avl).abs() < 1e-6,
+                "{name}: alpha {alpha_deg} vs {alpha_avl}"
+            );
+            // AVL lists the roots in this order for both aircraft (checked on the files).
+            let modes = [
+                "roll",
+                "Dutch roll",
+                "Dutch roll",
+                "spiral",
+                "short period",
+                "short period",
+                "phugoid",
+                "phugoid",
+            ];
+            assert_eq!(avl_eig.len(), modes.len(), "{name}");
+            for ((a, rel), mode) in relative_errors(&avl_eig, &ours).into_iter().zip(modes) {
+                eprintln!(
+                    "{name} {key}: {mode:<12} AVL {:+.6} {:+.6}i  rel {rel:.2e}",
+                    a[0], a[1]
+                );
+                // Measured (docs/avl-dynamics.md): roll 1e-5 (uav) / 3e-4 (transport) without
+                // the apparent mass, 2e-4 / 8e-4 with it; short period 4e-4..1.8e-3; Dutch roll
+                // 1.3e-3..2e-3; phugoid 7e-3..2e-2; the spiral root (|λ| ≈ 0.005..0.05) differs
+                // by 34..61 % and is not asserted. Tolerances: the measured value with margin.
+                let tol = match mode {
+                    "roll" => 1.5e-3,
+                    "short period" | "Dutch roll" => 3e-3,
+                    "phugoid" => 3e-2,
+                    _ => f64::INFINITY,
+                };
+                assert!(
+                    rel < tol,
+                    "{name} {key} {mode}: AVL {a:?}, relative difference {rel:.2e} > {tol:.0e}"
+                );
             }
         }
     }

@@ -41,7 +41,11 @@ fn rectangular_wing_matches_avl_on_the_same_lattice() {
         "e = {} vs AVL {avl_e}",
         a.span_efficiency
     );
-    assert!(((a.totals.CDi - avl_cdff) / avl_cdff).abs() < 1e-6, "{}", a.totals.CDi);
+    assert!(
+        ((a.totals.CDi - avl_cdff) / avl_cdff).abs() < 1e-6,
+        "{}",
+        a.totals.CDi
+    );
 }
 
 #[test]
@@ -71,14 +75,29 @@ fn uniform_strips_converge_from_above_to_the_lifting_surface_value() {
     assert!((richardson - converged).abs() < 1e-3, "{richardson}");
     // The 10-strip lattice is the one that shows e > 1: it says so.
     let coarse = rect8(4, 10);
-    assert!(coarse.notes.iter().any(|n| n.contains("span efficiency e = 1.02")), "{:?}", coarse.notes);
-    assert!(!rect8(4, 80).notes.iter().any(|n| n.contains("span efficiency")));
+    assert!(
+        coarse
+            .notes
+            .iter()
+            .any(|n| n.contains("span efficiency e = 1.02")),
+        "{:?}",
+        coarse.notes
+    );
+    assert!(
+        !rect8(4, 80)
+            .notes
+            .iter()
+            .any(|n| n.contains("span efficiency"))
+    );
 }
 
 #[test]
 fn elliptic_wing_tends_to_one_with_refinement() {
-    // Elliptic planform, AR 12 (Prandtl: e = 1 in the limit); the discrete value approaches 1
-    // monotonically.
+    // Elliptic planform, AR 12 (Prandtl: e = 1 in the limit), built from one strip per section
+    // with elliptic chords at the strip edges: like the rectangle, the discrete e converges
+    // from above and to first order (measured 1.0805, 1.0395, 1.0192, 1.0091 for 8…64 strips
+    // per side; the error halves with the strip width), and the Richardson extrapolation
+    // 2 e(64) − e(32) is 1 to 1e-3.
     let e: Vec<f64> = [8, 16, 32, 64]
         .iter()
         .map(|&n| {
@@ -95,8 +114,12 @@ fn elliptic_wing_tends_to_one_with_refinement() {
             .span_efficiency
         })
         .collect();
-    eprintln!("elliptic e: {e:?}");
-    let err: Vec<f64> = e.iter().map(|v| (v - 1.0).abs()).collect();
-    assert!(err.windows(2).all(|w| w[1] < w[0]), "{e:?}");
-    assert!(err[3] < 2e-3, "{e:?}");
+    assert!(e.iter().all(|&v| v > 1.0), "{e:?}");
+    let err: Vec<f64> = e.iter().map(|v| v - 1.0).collect();
+    for w in err.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((1.8..2.3).contains(&ratio), "{e:?}");
+    }
+    let richardson = 2.0 * e[3] - e[2];
+    assert!((richardson - 1.0).abs() < 1e-3, "{richardson}");
 }
