@@ -4,7 +4,7 @@
 //! vortex lattice, trimmed at `--airspeed` or `--cl`, with the apparent mass of its lifting
 //! surfaces (`dynstab::aircraft::aircraft_from_geometry`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -87,7 +87,7 @@ impl GeometryInput {
         }
     }
 
-    fn build(&self, name_or_path: &str, mass_path: &PathBuf) -> anyhow::Result<GeometryAircraft> {
+    fn build(&self, name_or_path: &str, mass_path: &Path) -> anyhow::Result<GeometryAircraft> {
         let geometry = Geometry::load(name_or_path)?;
         let file = avl::read_mass(mass_path)?;
         let mass = GeometryMass {
