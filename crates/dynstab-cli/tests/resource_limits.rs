@@ -200,10 +200,10 @@ fn lattice_memory_estimates_do_not_saturate_and_tell_two_lattices_apart() {
     )
     .unwrap();
     let mut messages = Vec::new();
-    for nchord in ["4000000000", "8000000000000"] {
+    for nchord in ["900000", "500000"] {
         let text = uav.replacen(
             "8        1.0      24     1.0",
-            &format!("{nchord} 1.0 24 1.0"),
+            &format!("{nchord} 1.0 900000 1.0"),
             1,
         );
         assert_ne!(text, uav, "the panel line of examples/uav.avl changed");

@@ -25,17 +25,20 @@ fn wing(
         side * (y0 + span) * scale,
         dihedral * span * scale,
     );
+    // Sections in increasing y (AVL's order), so the mirrored wing lists its tip first.
+    let root = format!(
+        "SECTION\n0.0 {} 0.0 {c0} 2.0\nNACA\n2412\n",
+        side * y0 * scale
+    );
+    let tip = format!("SECTION\n{x1} {y1} {z1} {c1} {}\nNACA\n2412\n", 2.0 + twist);
+    let sections = if side > 0.0 { root + &tip } else { tip + &root };
     format!(
         "random wing\n0.0\n0 0 0.0\n{sref} {cref} {bref}\n{xref} 0.0 0.0\n0.0\n\
-         SURFACE\nPanel\n4 1.0 6 1.0\n\
-         SECTION\n0.0 {ya} 0.0 {c0} 2.0\nNACA\n2412\n\
-         SECTION\n{x1} {y1} {z1} {c1} {t}\nNACA\n2412\n",
+         SURFACE\nPanel\n4 1.0 6 1.0\n{sections}",
         sref = 0.5 * scale * scale,
         cref = 0.3 * scale,
         bref = 2.0 * scale,
         xref = 0.1 * scale,
-        ya = side * y0 * scale,
-        t = 2.0 + twist,
     )
 }
 
