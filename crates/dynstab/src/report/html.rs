@@ -108,7 +108,9 @@ pub fn curve_count(figure: &Figure) -> usize {
             let mut runs = vec![0usize];
             for (x, y) in s.x.iter().zip(&s.y) {
                 if x.is_finite() && y.is_finite() {
-                    runs.last_mut().map(|r| *r += 1);
+                    if let Some(r) = runs.last_mut() {
+                        *r += 1;
+                    }
                 } else if runs.last().is_some_and(|r| *r > 0) {
                     runs.push(0);
                 }

@@ -352,7 +352,9 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         for (&x, &y) in s.x.iter().zip(&s.y) {
             let p = (tx(x), y);
             if p.0.is_finite() && p.1.is_finite() {
-                segments.last_mut().map(|seg| seg.push(p));
+                if let Some(seg) = segments.last_mut() {
+                    seg.push(p);
+                }
             } else if segments.last().is_some_and(|seg| !seg.is_empty()) {
                 segments.push(Vec::new());
             }

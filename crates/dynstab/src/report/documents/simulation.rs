@@ -80,7 +80,7 @@ pub fn at_output_interval(trajectory: &Trajectory, output_dt_s: f64) -> Result<T
         // A relative tolerance so that t = k·dt computed by summation still counts as on time.
         let due = s.t - t0 >= next - 1e-9 * output_dt_s.max(s.t.abs());
         if due || i == last {
-            samples.push(s.clone());
+            samples.push(*s);
             next = ((s.t - t0) / output_dt_s + 1e-9).floor() * output_dt_s + output_dt_s;
         }
     }
