@@ -283,8 +283,10 @@ fn the_synthetic_samples_recover_the_models_they_were_generated_from() {
     // Static sideslip: CY = −0.35 β, Cl = −0.040 β, Cn = 0.060 β per rad.
     let stat = fit_json(&["static", &p("static-beta.csv"), "--angle", "beta"]);
     let text = stat.to_string();
-    for (name, value) in [("CY_beta", -0.35), ("Cl_beta", -0.040), ("Cn_beta", 0.060)] {
-        let v = find_number(&stat, name).unwrap_or_else(|| panic!("{name} in {text}"));
+    for (name, value) in [("CY", -0.35), ("Cl", -0.040), ("Cn", 0.060)] {
+        let v = stat["coefficients"][name]["slope_per_rad"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name} in {text}"));
         assert!((v - value).abs() < 2e-3, "{name} = {v}");
     }
     // Free yaw: wind off ζ = 0.010, ωn = 2π·0.80; wind on ζ = 0.060, ωn = 2π·1.10.
@@ -356,7 +358,7 @@ fn simulate_output_dt_writes_fewer_rows_than_steps() {
     // Header and 51 rows: t = 0, 0.1, …, 5.
     assert_eq!(text.lines().count(), 52);
     dynstab()
-        .args(["simulate", "navion", "--output-dt", "-1", "-o"])
+        .args(["simulate", "navion", "--output-dt=-1", "-o"])
         .arg(dir.path().join("x.csv"))
         .output()
         .map(|o| fails_with(&o, "--output-dt"))
