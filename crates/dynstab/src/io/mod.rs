@@ -14,6 +14,8 @@
 //! | [`table`] | numeric CSV records (time histories, sweeps) |
 //! | [`inputs_csv`] | control time series CSV |
 //! | [`trajectory`] | simulated trajectory CSV |
+//! | [`jsbsim`] | JSBSim aircraft, initial condition and script (export) |
+//! | [`state_space`] | state-space models as JSON, CSV, MATLAB/Octave (export) |
 
 pub mod aircraft_toml;
 pub mod airfoil;

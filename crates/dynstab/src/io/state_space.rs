@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 use crate::linear::state_space::serialize_rows;
 use crate::linear::{Linearization, StateSpace};
 
-/// The file formats of [`write_state_space`].
+/// The file formats [`render`] writes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StateSpaceFormat {
     /// JSON document.
