@@ -19,6 +19,8 @@
 //! | [`vspaero`] | OpenVSP VSPAERO `.stab`, `.qstab`, `.polar`, `.history` |
 //! | [`column_map`] | mapping foreign column names onto dynstab's |
 //! | [`cfd_record`] | forced-oscillation records in any of these formats |
+//! | [`jsbsim`] | JSBSim aircraft, initial condition and script (export) |
+//! | [`state_space`] | state-space models as JSON, CSV, MATLAB/Octave (export) |
 
 pub mod aircraft_toml;
 pub mod airfoil;
