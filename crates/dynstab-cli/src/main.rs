@@ -11,6 +11,7 @@ mod dutch_roll;
 mod fit;
 mod list;
 mod modes;
+mod oscillate;
 mod output;
 mod simulate;
 mod sweep;
@@ -46,6 +47,8 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// Forced oscillation in the unsteady vortex lattice: dynamic derivatives from geometry.
+    Oscillate(oscillate::OscillateArgs),
 }
 
 fn main() {
@@ -61,6 +64,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Oscillate(args) => oscillate::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

@@ -15,6 +15,7 @@
 pub mod derivatives;
 pub mod f16;
 pub mod tabular;
+pub mod uvlm;
 pub mod vlm;
 
 use std::sync::Arc;

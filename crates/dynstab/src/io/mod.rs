@@ -14,6 +14,7 @@
 //! | [`table`] | numeric CSV records (time histories, sweeps) |
 //! | [`inputs_csv`] | control time series CSV |
 //! | [`trajectory`] | simulated trajectory CSV |
+//! | [`history_csv`] | coefficient time histories (the `fit forced` record) as CSV |
 
 pub mod aircraft_toml;
 pub mod airfoil;
@@ -21,6 +22,7 @@ pub mod avl;
 pub mod builtin_geometry;
 pub mod csv_out;
 pub mod geometry_toml;
+pub mod history_csv;
 pub mod inputs_csv;
 pub mod scenario_toml;
 pub mod table;

@@ -1,0 +1,542 @@
+//! A forced-oscillation run of the unsteady lattice: the coefficient history as a record in the
+//! `fit forced` format, the forced-oscillation fit on it (`estimate::forced`, the same code and
+//! document as `dynstab fit forced`), and the run's own convergence figures.
+//!
+//! Reduced frequency: k = ωc/2V for pitch and plunge, k = ωb/2V for roll, yaw and lateral
+//! translation (c, b the reference chord and span). Derivatives per radian, out-of-phase ones
+//! per radian of the nondimensional rate (q̂ = qc/2V, p̂, r̂ = pb/2V, rb/2V; α̇̂ = α̇c/2V,
+//! β̇̂ = β̇b/2V).
+//!
+//! Translations are fitted as the angle they induce: plunge z(t) gives Δα = ż/V, lateral
+//! translation y(t) gives Δβ = ẏ/V, so the in-phase derivative is C_alpha (C_beta) and the
+//! out-of-phase one C_alphadot (C_betadot): the motion has no rotation rate.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+use super::motion::{Motion, MotionAxis, Signal};
+use super::step::{History, simulate};
+use super::{Options, Start, WakeModel};
+use crate::estimate::AngleUnit;
+use crate::estimate::forced::{
+    Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, Motion as FitMotion,
+    PrescribedMotion, ReferenceFlow, fit_forced,
+};
+use crate::geometry::lattice::{Lattice, Vec3};
+use crate::geometry::{Geometry, Reference};
+use crate::table::Table;
+use crate::{Error, Result};
+
+/// The frequency of the motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Frequency {
+    /// f, Hz.
+    Hz(f64),
+    /// Reduced frequency k (on c for pitch and plunge, b for roll, yaw and lateral).
+    Reduced(f64),
+}
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OscillationSpec {
+    /// What moves.
+    pub axis: MotionAxis,
+    /// Amplitude: rad for rotations, m for translations.
+    pub amplitude: f64,
+    /// Frequency (ignored with a `series`).
+    pub frequency: Frequency,
+    /// Mean angle of attack α0, rad.
+    pub alpha0: f64,
+    /// Flight speed, m/s.
+    pub speed: f64,
+    /// Pivot, body axes, m (`None`: the moment reference point).
+    pub pivot: Option<[f64; 3]>,
+    /// Cycles to run.
+    pub cycles: usize,
+    /// Time steps per cycle.
+    pub steps_per_cycle: usize,
+    /// Wake model.
+    pub wake: WakeModel,
+    /// Wake length before the horseshoe tail, reference chords.
+    pub wake_length_chords: f64,
+    /// Cycles to fit.
+    pub fit_cycles: CycleSelection,
+    /// Also run with half the steps per cycle and report the change (doubles the cost by ~½).
+    pub coarse_check: bool,
+    /// A user time series of the motion variable (t in s, value in rad or m) instead of a sine;
+    /// the time step is the series' sample step.
+    pub series: Option<(Vec<f64>, Vec<f64>)>,
+    /// LU threads (0: all).
+    pub threads: usize,
+}
+
+impl OscillationSpec {
+    /// Defaults for an axis, amplitude and frequency: α0 = 0, V = 1 m/s, 4 cycles of 60
+    /// steps, prescribed wake 20 chords long, last cycle fitted, with the coarser-step check.
+    pub fn new(axis: MotionAxis, amplitude: f64, frequency: Frequency) -> OscillationSpec {
+        OscillationSpec {
+            axis,
+            amplitude,
+            frequency,
+            alpha0: 0.0,
+            speed: 1.0,
+            pivot: None,
+            cycles: 4,
+            steps_per_cycle: 60,
+            wake: WakeModel::Prescribed,
+            wake_length_chords: 20.0,
+            fit_cycles: CycleSelection::Last,
+            coarse_check: true,
+            series: None,
+            threads: 1,
+        }
+    }
+}
+
+impl OscillationSpec {
+    /// The circular frequency ω, rad/s (from f, or from k with the reference length).
+    pub fn omega(&self, reference: &Reference) -> Result<f64> {
+        let length = if self.axis.uses_span() {
+            reference.span
+        } else {
+            reference.chord
+        };
+        Ok(match self.frequency {
+            Frequency::Hz(f) => 2.0 * PI * require("frequency (Hz)", f)?,
+            Frequency::Reduced(k) => 2.0 * require("reduced frequency", k)? * self.speed / length,
+        })
+    }
+
+    /// Steps per cycle for a convective Courant number V∆t/∆x = `courant` (∆x the mean
+    /// chordwise panel length of the lattice), at least 24 and at most 2,000.
+    pub fn steps_for_courant(
+        &self,
+        lattice: &Lattice,
+        reference: &Reference,
+        courant: f64,
+    ) -> Result<usize> {
+        require("Courant number", courant)?;
+        let rings = super::rings::BoundRings::new(lattice, 0.0)?;
+        let period = 2.0 * PI / self.omega(reference)?;
+        let steps = (period * self.speed / (courant * rings.mean_panel_chord)).ceil();
+        Ok((steps as usize).clamp(24, 2000))
+    }
+}
+
+/// Change of the derivatives of one coefficient.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Change {
+    /// Change of the in-phase derivative (this run minus the other).
+    pub in_phase: f64,
+    /// Change of the out-of-phase derivative.
+    pub out_of_phase: f64,
+    /// |Δ in-phase| / max(|in-phase|, 1e-3·scale).
+    pub in_phase_relative: f64,
+    /// |Δ out-of-phase| / max(|out-of-phase|, 1e-3·scale).
+    pub out_of_phase_relative: f64,
+}
+
+/// How converged the run is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Convergence {
+    /// Last complete cycle minus the one before (Fourier estimates), per coefficient.
+    pub last_cycle: BTreeMap<String, Change>,
+    /// Steps per cycle of the coarser run, when made.
+    pub coarse_steps_per_cycle: Option<usize>,
+    /// This run minus the coarser run (fitted derivatives), per coefficient.
+    pub coarser_step: BTreeMap<String, Change>,
+}
+
+/// Solver figures of the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverInfo {
+    /// Method and loads.
+    pub method: String,
+    /// Wake model.
+    pub wake: String,
+    /// Bound ring vortices.
+    pub panels: usize,
+    /// Wake rows kept.
+    pub wake_rows: usize,
+    /// Wake length kept, m.
+    pub wake_length_m: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Steps run.
+    pub steps: usize,
+    /// Steps per cycle.
+    pub steps_per_cycle: usize,
+    /// Convective Courant number V∆t / mean chordwise panel length.
+    pub courant: f64,
+    /// Influence matrices and LU, s.
+    pub setup_s: f64,
+    /// Time stepping, s.
+    pub stepping_s: f64,
+}
+
+/// A forced-oscillation run: the `fit forced` document (flattened) plus the motion, the
+/// solver's figures and the convergence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ForcedOscillation {
+    /// The forced-oscillation fit of the history (as `dynstab fit forced --json`).
+    #[serde(flatten)]
+    pub fit: ForcedFit,
+    /// The motion (pitch, roll, yaw, plunge, lateral).
+    pub motion_axis: MotionAxis,
+    /// Motion amplitude: rad for rotations, m for translations.
+    pub motion_amplitude: f64,
+    /// `rad` or `m`.
+    pub motion_amplitude_unit: &'static str,
+    /// The definition of `reduced_frequency`.
+    pub reduced_frequency_definition: String,
+    /// Mean angle of attack, deg.
+    pub mean_alpha_deg: f64,
+    /// Flight speed, m/s.
+    pub speed_m_s: f64,
+    /// Pivot, body axes, m.
+    pub pivot: [f64; 3],
+    /// Solver figures.
+    pub solver: SolverInfo,
+    /// Convergence figures.
+    pub convergence: Convergence,
+    /// The coefficient history, in the `fit forced` record format.
+    #[serde(skip)]
+    pub table: Table,
+    /// The raw history.
+    #[serde(skip)]
+    pub history: History,
+}
+
+/// The fit's axis, the name of its motion column and the reference length for a motion axis.
+fn fit_axis(axis: MotionAxis) -> Axis {
+    match axis {
+        MotionAxis::Pitch | MotionAxis::Plunge => Axis::Pitch,
+        MotionAxis::Roll => Axis::Roll,
+        MotionAxis::Yaw | MotionAxis::Lateral => Axis::Yaw,
+    }
+}
+
+impl ForcedOscillation {
+    /// Runs `spec` on `geometry` (its lattice and reference values).
+    pub fn run(geometry: &Geometry, spec: &OscillationSpec) -> Result<ForcedOscillation> {
+        let lattice = Lattice::build(geometry)?;
+        let mut out = Self::run_lattice(&lattice, &geometry.reference, spec)?;
+        if geometry.mach > 0.0 {
+            out.fit.notes.push(format!(
+                "the geometry's Mach {} is not applied: the unsteady lattice is incompressible",
+                geometry.mach
+            ));
+        }
+        Ok(out)
+    }
+
+    /// Runs `spec` on a built lattice.
+    pub fn run_lattice(
+        lattice: &Lattice,
+        reference: &Reference,
+        spec: &OscillationSpec,
+    ) -> Result<ForcedOscillation> {
+        let mut main = single_run(lattice, reference, spec)?;
+        let mut coarse_steps = None;
+        let mut coarser = BTreeMap::new();
+        if spec.coarse_check && spec.series.is_none() && spec.steps_per_cycle >= 8 {
+            let mut c = spec.clone();
+            c.steps_per_cycle = spec.steps_per_cycle / 2;
+            let other = single_run(lattice, reference, &c)?;
+            coarse_steps = Some(c.steps_per_cycle);
+            for (name, f) in &main.fit.coefficients {
+                if let Some(g) = other.fit.coefficients.get(name) {
+                    coarser.insert(
+                        name.clone(),
+                        change(
+                            (f.in_phase, f.out_of_phase),
+                            (g.in_phase, g.out_of_phase),
+                            &main.fit,
+                        ),
+                    );
+                }
+            }
+        }
+        main.convergence.coarse_steps_per_cycle = coarse_steps;
+        main.convergence.coarser_step = coarser;
+        Ok(main)
+    }
+
+    /// The history as a record for the forced fit or a plot (the motion column is read back).
+    pub fn record(&self) -> Result<ForcedRecord<'_>> {
+        ForcedRecord::from_table(&self.table, self.fit.axis, AngleUnit::Deg, None)
+    }
+}
+
+/// Scale of a fit's derivatives for relative changes: the largest |in-phase| or |out-of-phase|.
+fn scale(fit: &ForcedFit) -> f64 {
+    fit.coefficients
+        .values()
+        .flat_map(|c| [c.in_phase.abs(), c.out_of_phase.abs()])
+        .fold(0.0, f64::max)
+}
+
+fn change(this: (f64, f64), other: (f64, f64), fit: &ForcedFit) -> Change {
+    let floor = 1e-3 * scale(fit).max(1e-300);
+    let (di, dq) = (this.0 - other.0, this.1 - other.1);
+    Change {
+        in_phase: di,
+        out_of_phase: dq,
+        in_phase_relative: di.abs() / this.0.abs().max(floor),
+        out_of_phase_relative: dq.abs() / this.1.abs().max(floor),
+    }
+}
+
+/// One run at the spec's step, fitted.
+fn single_run(
+    lattice: &Lattice,
+    reference: &Reference,
+    spec: &OscillationSpec,
+) -> Result<ForcedOscillation> {
+    let length = if spec.axis.uses_span() {
+        reference.span
+    } else {
+        reference.chord
+    };
+    require("speed (m/s)", spec.speed)?;
+    require("wake length (chords)", spec.wake_length_chords)?;
+    let pivot = spec.pivot.unwrap_or(reference.point);
+    let (signal, dt, steps) = match &spec.series {
+        Some((t, v)) => {
+            if t.len() < 3 {
+                return Err(Error::InvalidInput(
+                    "the motion series needs at least three samples".into(),
+                ));
+            }
+            let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+            let shifted: Vec<f64> = t.iter().map(|x| x - t[0]).collect();
+            let sig = Signal::Series {
+                t: shifted,
+                value: v.clone(),
+            };
+            (sig, dt, t.len() - 1)
+        }
+        None => {
+            if spec.cycles == 0 || spec.steps_per_cycle < 4 {
+                return Err(Error::InvalidInput(format!(
+                    "a run needs at least one cycle and four steps per cycle, got {} cycles of {} steps",
+                    spec.cycles, spec.steps_per_cycle
+                )));
+            }
+            let omega = spec.omega(reference)?;
+            let dt = 2.0 * PI / omega / spec.steps_per_cycle as f64;
+            (
+                Signal::Sine {
+                    amplitude: spec.amplitude,
+                    omega,
+                },
+                dt,
+                spec.cycles * spec.steps_per_cycle,
+            )
+        }
+    };
+    let motion = Motion {
+        axis: spec.axis,
+        signal,
+        alpha0: spec.alpha0,
+        speed: spec.speed,
+        pivot: Vec3::new(pivot[0], pivot[1], pivot[2]),
+    };
+    let options = Options {
+        dt,
+        steps,
+        wake: spec.wake,
+        wake_length: spec.wake_length_chords * reference.chord,
+        start: Start::Steady,
+        threads: spec.threads,
+    };
+    let history = simulate(lattice, reference, &motion, &options)?;
+    let table = history_table(&history, &motion, spec);
+    let fit = fit_history(&history, &table, &motion, spec, length)?;
+    let last_cycle = last_cycle_changes(&fit);
+    let steps_per_cycle = match motion.signal {
+        Signal::Sine { .. } => spec.steps_per_cycle,
+        Signal::Series { .. } => (1.0 / (fit.frequency_hz * dt)).round() as usize,
+    };
+    let k_def = if spec.axis.uses_span() {
+        format!("k = omega*b/(2V), b = reference span = {} m", reference.span)
+    } else {
+        format!("k = omega*c/(2V), c = reference chord = {} m", reference.chord)
+    };
+    Ok(ForcedOscillation {
+        motion_axis: spec.axis,
+        motion_amplitude: match motion.signal {
+            Signal::Sine { amplitude, .. } => amplitude,
+            Signal::Series { ref value, .. } => {
+                0.5 * (value.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                    - value.iter().cloned().fold(f64::INFINITY, f64::min))
+            }
+        },
+        motion_amplitude_unit: if spec.axis.is_translation() { "m" } else { "rad" },
+        reduced_frequency_definition: k_def,
+        mean_alpha_deg: spec.alpha0.to_degrees(),
+        speed_m_s: spec.speed,
+        pivot,
+        solver: SolverInfo {
+            method: "unsteady vortex lattice (ring vortices, Katz & Plotkin ch. 13); loads by \
+                     unsteady Kutta-Joukowski (unsteady Bernoulli incl. dGamma/dt); incompressible"
+                .into(),
+            wake: spec.wake.name().into(),
+            panels: history.panels,
+            wake_rows: history.wake_rows,
+            wake_length_m: spec.wake_length_chords * reference.chord,
+            dt_s: dt,
+            steps,
+            steps_per_cycle,
+            courant: history.courant,
+            setup_s: history.timing_s.0,
+            stepping_s: history.timing_s.1,
+        },
+        convergence: Convergence {
+            last_cycle,
+            coarse_steps_per_cycle: None,
+            coarser_step: BTreeMap::new(),
+        },
+        fit,
+        table,
+        history,
+    })
+}
+
+fn require(name: &str, v: f64) -> Result<f64> {
+    crate::error::require_positive(name, v)
+}
+
+/// The angle the fit regresses on (rad): the rotation itself, or Δα = ż/V (plunge), Δβ = ẏ/V
+/// (lateral).
+fn fit_angle(history: &History, motion: &Motion) -> Vec<f64> {
+    if motion.axis.is_translation() {
+        history.rate.iter().map(|r| r / motion.speed).collect()
+    } else {
+        history.value.clone()
+    }
+}
+
+/// The history as a `fit forced` record: `t` (s), the motion column in degrees (`theta`,
+/// `phi`, `psi`; for plunge `theta` holds Δα = ż/V, for lateral `psi` holds Δβ = ẏ/V, and the
+/// displacement is in `z` or `y`, m), then CL, CD, CY, Cl, Cm, Cn.
+fn history_table(history: &History, motion: &Motion, spec: &OscillationSpec) -> Table {
+    let axis = fit_axis(spec.axis);
+    let mut names = vec!["t".to_string(), axis.angle_name().to_string()];
+    let mut columns = vec![
+        history.t.clone(),
+        fit_angle(history, motion)
+            .iter()
+            .map(|a| a.to_degrees())
+            .collect(),
+    ];
+    match spec.axis {
+        MotionAxis::Plunge => {
+            names.push("z".into());
+            columns.push(history.value.clone());
+        }
+        MotionAxis::Lateral => {
+            names.push("y".into());
+            columns.push(history.value.clone());
+        }
+        _ => {}
+    }
+    for (j, name) in super::loads::InstantCoefficients::NAMES.iter().enumerate() {
+        names.push(name.to_string());
+        columns.push(history.coefficients.iter().map(|c| c.values()[j]).collect());
+    }
+    Table {
+        source: format!("unsteady lattice {} oscillation", spec.axis.name()),
+        names,
+        columns,
+    }
+}
+
+/// The forced fit of the history: prescribed (exact) kinematics for a sine, the motion column
+/// for a series; derivative names for translations replaced by C_alpha/C_alphadot or
+/// C_beta/C_betadot.
+fn fit_history(
+    history: &History,
+    table: &Table,
+    motion: &Motion,
+    spec: &OscillationSpec,
+    length: f64,
+) -> Result<ForcedFit> {
+    let axis = fit_axis(spec.axis);
+    let fit_motion = match motion.signal {
+        Signal::Sine { amplitude, omega } => {
+            // Translations: Δα = ż/V = (Aω/V) cos ωt = (Aω/V) sin(ωt + π/2).
+            let (a, phase) = if spec.axis.is_translation() {
+                (amplitude * omega / motion.speed, 0.5 * PI)
+            } else {
+                (amplitude, 0.0)
+            };
+            FitMotion::Prescribed(PrescribedMotion {
+                amplitude: a,
+                frequency_hz: omega / (2.0 * PI),
+                phase,
+            })
+        }
+        Signal::Series { .. } => FitMotion::Column {
+            name: axis.angle_name().into(),
+            angle: fit_angle(history, motion),
+        },
+    };
+    let mut record = ForcedRecord::from_table(table, axis, AngleUnit::Deg, None)?;
+    record.motion = fit_motion;
+    record.ignored.clear();
+    let opts = ForcedOptions {
+        axis,
+        alpha0: (!spec.axis.is_translation()).then_some(spec.alpha0),
+        cycles: spec.fit_cycles,
+        units: AngleUnit::Rad,
+        reference: Some(ReferenceFlow {
+            speed: motion.speed,
+            length,
+        }),
+        frequency_hz: None,
+    };
+    let mut fit = fit_forced(&record, &opts)?;
+    if spec.axis.is_translation() {
+        let (ang, rate) = match spec.axis {
+            MotionAxis::Plunge => ("alpha", "alphadot"),
+            _ => ("beta", "betadot"),
+        };
+        for (name, c) in fit.coefficients.iter_mut() {
+            c.in_phase_name = format!("{name}_{ang}");
+            c.out_of_phase_name = format!("{name}_{rate}");
+        }
+        fit.notes.push(format!(
+            "{} translation: the fitted angle is the induced {} = {}/V (column '{}' in degrees), \
+             amplitude_deg is its amplitude; out-of-phase per rad of {}",
+            spec.axis.name(),
+            if ang == "alpha" { "Δα" } else { "Δβ" },
+            if ang == "alpha" { "dz/dt" } else { "dy/dt" },
+            axis.angle_name(),
+            if ang == "alpha" {
+                "alphadot*c/2V"
+            } else {
+                "betadot*b/2V"
+            }
+        ));
+    }
+    Ok(fit)
+}
+
+/// Last complete cycle minus the one before, from the fit's per-cycle Fourier estimates.
+fn last_cycle_changes(fit: &ForcedFit) -> BTreeMap<String, Change> {
+    let mut out = BTreeMap::new();
+    for (name, c) in &fit.coefficients {
+        let n = c.per_cycle.len();
+        if n >= 2 {
+            let (a, b) = (&c.per_cycle[n - 1], &c.per_cycle[n - 2]);
+            out.insert(
+                name.clone(),
+                change((a.in_phase, a.out_of_phase), (b.in_phase, b.out_of_phase), fit),
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,115 @@
+//! Unsteady vortex-lattice method (UVLM) and the forced-oscillation method: dynamic derivatives
+//! (α̇, β̇, damping) from geometry at any reduced frequency.
+//!
+//! The body is the steady solver's lattice ([`crate::geometry::Lattice`], from the same AVL or
+//! TOML geometry) turned into ring vortices (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed.,
+//! 2001, ch. 13), moved by a prescribed rigid-body motion about a pivot and solved in the body
+//! frame: the bound influence matrix does not change and is factored once (faer LU, the steady
+//! solver's `solve::Factored`); each step changes only the right-hand side. The wake is shed
+//! row by row from the trailing edges (Kutta condition) and is either prescribed (frozen
+//! geometry along the mean free stream, influence precomputed) or free (convected with the
+//! local velocity, vortex core). Loads: the unsteady Kutta–Joukowski form of the unsteady
+//! Bernoulli equation, including ∂Γ/∂t.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`motion`] | pitch, roll, yaw, plunge, lateral translation, or a sampled series, about a pivot |
+//! | [`rings`] | the bound ring lattice built from the steady lattice |
+//! | [`wake`] | wake rows, truncation, prescribed and free wakes |
+//! | [`step`] | the time loop |
+//! | [`loads`] | forces and coefficients of one step |
+//! | [`forced`] | a forced-oscillation run: record in the `fit forced` format, the fit, convergence |
+//!
+//! Incompressible (the geometry's Mach number is not applied; a note says so). Method, accuracy
+//! and limits: docs/uvlm.md.
+
+pub mod forced;
+pub mod loads;
+pub mod motion;
+pub mod rings;
+pub mod step;
+pub mod wake;
+
+pub use forced::{ForcedOscillation, OscillationSpec};
+pub use motion::{Kinematics, Motion, MotionAxis, Signal};
+pub use step::{History, simulate};
+
+use crate::{Error, Result};
+
+/// The wake model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WakeModel {
+    /// Frozen geometry along the mean free stream; influence computed once.
+    Prescribed,
+    /// Free wake: nodes convected with the local velocity.
+    Free {
+        /// Vortex core radius, m (Scully profile h²/(h² + r_c²)).
+        core_radius: f64,
+    },
+}
+
+impl WakeModel {
+    /// `prescribed` or `free`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            WakeModel::Prescribed => "prescribed",
+            WakeModel::Free { .. } => "free",
+        }
+    }
+}
+
+/// How the run starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// From the converged steady flow at the initial kinematics (wake rows all carrying the
+    /// trailing-edge strengths): no starting vortex, a shorter transient.
+    Steady,
+    /// An impulsive start from rest with an empty wake (Wagner's problem).
+    Impulsive,
+}
+
+/// Time-stepping options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Time step, s.
+    pub dt: f64,
+    /// Number of steps after t = 0.
+    pub steps: usize,
+    /// Wake model.
+    pub wake: WakeModel,
+    /// Wake length kept before the horseshoe tail, m.
+    pub wake_length: f64,
+    /// Start-up.
+    pub start: Start,
+    /// Threads for the LU (0: all, 1: sequential).
+    pub threads: usize,
+}
+
+impl Options {
+    /// Checks the numbers.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "the time step must be positive, got {} s",
+                self.dt
+            )));
+        }
+        if self.steps == 0 {
+            return Err(Error::InvalidInput("at least one time step is needed".into()));
+        }
+        if !(self.wake_length.is_finite() && self.wake_length > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "the wake length must be positive, got {} m",
+                self.wake_length
+            )));
+        }
+        if let WakeModel::Free { core_radius } = self.wake
+            && !(core_radius.is_finite() && core_radius > 0.0)
+        {
+            return Err(Error::InvalidInput(format!(
+                "the free-wake vortex core radius must be positive, got {core_radius} m"
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,246 @@
+//! Time stepping: the bound influence matrix is factored once (the lattice is rigid and the
+//! equations are written in the body frame), the right-hand side changes every step.
+//!
+//! Each step (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., §13.12):
+//! 1. kinematics at t_n: the air velocity relative to every control point;
+//! 2. flow tangency A G = −V_rel·n − (wake normal wash);
+//! 3. loads (`loads.rs`) with the bound and wake velocities at the bound midpoints;
+//! 4. the wake moves one row aft (free wake: its nodes are convected) and sheds the
+//!    trailing-edge rings' strengths.
+
+use std::time::Instant;
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
+use rayon::prelude::*;
+
+use super::loads::{self, InstantCoefficients};
+use super::motion::{Kinematics, Motion};
+use super::rings::{BoundRings, cored_ring_velocity};
+use super::wake::{WakeInfluence, WakeState};
+use super::{Options, Start, WakeModel};
+use crate::aero::vlm::solve::Factored;
+use crate::geometry::Reference;
+use crate::geometry::lattice::{Lattice, Vec3};
+use crate::{Error, Result};
+
+/// Position of the newest shed vortex behind the trailing edge, in wake rows (V∆t).
+pub const SHED_OFFSET: f64 = 0.25;
+
+/// The time history of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct History {
+    /// Times, s (t_n = n·Δt, n = 0..=steps).
+    pub t: Vec<f64>,
+    /// The motion variable at each time (rad, or m for a translation).
+    pub value: Vec<f64>,
+    /// Its rate (rad/s, or m/s).
+    pub rate: Vec<f64>,
+    /// Coefficients at each time.
+    pub coefficients: Vec<InstantCoefficients>,
+    /// Bound rings (unknowns).
+    pub panels: usize,
+    /// Wake rows kept.
+    pub wake_rows: usize,
+    /// Shedding trailing edges.
+    pub trailing_edges: usize,
+    /// Time step, s.
+    pub dt: f64,
+    /// Convective Courant number V∆t / (mean chordwise panel length).
+    pub courant: f64,
+    /// Wall-clock seconds: setup (influence matrices and LU), time stepping.
+    pub timing_s: (f64, f64),
+}
+
+/// Runs the motion on the lattice. `reference` gives the coefficients' reference values and the
+/// moment reference point.
+pub fn simulate(
+    lattice: &Lattice,
+    reference: &Reference,
+    motion: &Motion,
+    options: &Options,
+) -> Result<History> {
+    motion.validate()?;
+    options.validate()?;
+    let t0 = Instant::now();
+    let speed = motion.speed;
+    let dt = options.dt;
+    let step = speed * dt;
+    // The newest shed vortex lies a quarter of a wake row behind the trailing edge: the
+    // lumped-vortex (1/4–3/4) placement applied to the wake row (Katz & Plotkin §13.12 advise
+    // 0.2–0.3 V∆t); with V∆t ≈ the chordwise panel length the wake continues the bound lattice.
+    let rings = BoundRings::new(lattice, SHED_OFFSET * step)?;
+    let n = rings.len();
+    let edges = rings.trailing_edges.len();
+    let rows = ((options.wake_length / step).ceil() as usize).max(1);
+    let air = motion.mean_air_velocity();
+    let mut wake = WakeState::prescribed(&rings, rows, step, air / air.norm());
+    let influence = WakeInfluence::new(&rings, &wake)?;
+    let a_t = rings.influence_transposed();
+    let bound_v = rings.bound_velocity_matrix();
+    let r_ref = Vec3::new(reference.point[0], reference.point[1], reference.point[2]);
+    let core2 = match options.wake {
+        WakeModel::Prescribed => 0.0,
+        WakeModel::Free { core_radius } => core_radius * core_radius,
+    };
+
+    let mut gamma = vec![0.0; n];
+    let kin0 = motion.at(0.0);
+    if options.start == Start::Steady {
+        // The steady flow at the initial kinematics: every wake row carries its edge's G_te.
+        let mut a_s = a_t.clone();
+        for i in 0..n {
+            for (e, te) in rings.trailing_edges.iter().enumerate() {
+                let sum: f64 = (0..rows)
+                    .map(|k| influence.normal[(k * edges + e) * n + i])
+                    .sum();
+                a_s[i * n + te.panel] += sum;
+            }
+        }
+        let lu = Factored::new(a_s, n, options.threads, true)?;
+        gamma = tangency_rhs(&rings, &kin0, None);
+        lu.solve(&mut gamma, 1);
+        let g_te: Vec<f64> = rings.trailing_edges.iter().map(|te| gamma[te.panel]).collect();
+        wake.fill_steady(&g_te);
+    }
+    let lu = Factored::new(a_t, n, options.threads, true)?;
+    let t1 = Instant::now();
+
+    let mut out = History {
+        t: Vec::with_capacity(options.steps + 1),
+        value: Vec::with_capacity(options.steps + 1),
+        rate: Vec::with_capacity(options.steps + 1),
+        coefficients: Vec::with_capacity(options.steps + 1),
+        panels: n,
+        wake_rows: rows,
+        trailing_edges: edges,
+        dt,
+        courant: step / rings.mean_panel_chord,
+        timing_s: (0.0, 0.0),
+    };
+    let mut past = [gamma.clone(), gamma];
+    let mut wash = vec![0.0; n];
+    let mut wake_vel = vec![0.0; 3 * n];
+    let mut bound_vel = vec![0.0; 3 * n];
+    let mut induced = vec![Vec3::zeros(); n];
+    let mut gdot = vec![0.0; n];
+    for s in 0..=options.steps {
+        let t = s as f64 * dt;
+        let kin = motion.at(t);
+        // Wake normal wash and wake velocity at the bound midpoints.
+        match options.wake {
+            WakeModel::Prescribed => {
+                matvec(&influence.normal, n, &wake.strength, &mut wash);
+                matvec(&influence.velocity, 3 * n, &wake.strength, &mut wake_vel);
+            }
+            WakeModel::Free { .. } => {
+                free_wake_on_body(&rings, &wake, core2, &mut wash, &mut wake_vel);
+            }
+        }
+        let mut g = tangency_rhs(&rings, &kin, Some(&wash));
+        lu.solve(&mut g, 1);
+        if !g.iter().all(|x| x.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "the unsteady vortex lattice produced a non-finite circulation at step {s} (t = {t:.6} s)"
+            )));
+        }
+        matvec(&bound_v, 3 * n, &g, &mut bound_vel);
+        for i in 0..n {
+            induced[i] = Vec3::new(
+                bound_vel[3 * i] + wake_vel[3 * i],
+                bound_vel[3 * i + 1] + wake_vel[3 * i + 1],
+                bound_vel[3 * i + 2] + wake_vel[3 * i + 2],
+            );
+            gdot[i] = match (s, options.start) {
+                (0, Start::Steady) => 0.0,
+                (0, Start::Impulsive) => g[i] / dt,
+                (1, _) => (g[i] - past[1][i]) / dt,
+                _ => (3.0 * g[i] - 4.0 * past[1][i] + past[0][i]) / (2.0 * dt),
+            };
+        }
+        let (f, m) = loads::force_and_moment(&rings, &kin, &g, &gdot, &induced, &r_ref);
+        out.t.push(t);
+        out.value.push(kin.value);
+        out.rate.push(kin.rate);
+        out.coefficients
+            .push(loads::coefficients(&f, &m, &kin, reference, speed));
+        if s == options.steps {
+            break;
+        }
+        if let WakeModel::Free { .. } = options.wake {
+            convect_free_wake(&rings, &mut wake, &kin, &g, core2, dt);
+        }
+        let shed: Vec<f64> = rings.trailing_edges.iter().map(|te| g[te.panel]).collect();
+        wake.shift_strengths(&shed);
+        let [_, last] = past;
+        past = [last, g];
+    }
+    out.timing_s = ((t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64());
+    Ok(out)
+}
+
+/// Right-hand side of flow tangency: −V_rel·n, minus the wake's normal wash when given.
+fn tangency_rhs(rings: &BoundRings, kin: &Kinematics, wash: Option<&[f64]>) -> Vec<f64> {
+    (0..rings.len())
+        .map(|i| {
+            let b = -kin.air_velocity(&rings.control[i]).dot(&rings.normal[i]);
+            b - wash.map_or(0.0, |w| w[i])
+        })
+        .collect()
+}
+
+/// y = M x for the column-major `rows × x.len()` matrix `m` (sequential: the 2-core budget is
+/// better spent on the sweep's parallel runs).
+fn matvec(m: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
+    let cols = x.len();
+    let a = MatRef::from_column_major_slice(m, rows, cols);
+    let xm = MatRef::from_column_major_slice(x, cols, 1);
+    let ym = MatMut::from_column_major_slice_mut(y, rows, 1);
+    matmul(ym, Accum::Replace, a, xm, 1.0, Par::Seq);
+}
+
+/// Free wake: its normal wash at the control points and velocity at the bound midpoints.
+fn free_wake_on_body(
+    rings: &BoundRings,
+    wake: &WakeState,
+    rc2: f64,
+    wash: &mut [f64],
+    vel: &mut [f64],
+) {
+    wash.par_iter_mut()
+        .zip(vel.par_chunks_mut(3))
+        .enumerate()
+        .for_each(|(i, (w, v))| {
+            *w = wake
+                .velocity(rings, &rings.control[i], rc2)
+                .dot(&rings.normal[i]);
+            let u = wake.velocity(rings, &rings.bound_mid[i], rc2);
+            v.copy_from_slice(u.as_slice());
+        });
+}
+
+/// Free wake: every boundary node behind the trailing edge takes the place of the node ahead of
+/// it moved by Δt times the local air velocity (free stream and body motion, bound and wake
+/// induction with the core), forward Euler; the trailing-edge nodes stay on the body.
+fn convect_free_wake(
+    rings: &BoundRings,
+    wake: &mut WakeState,
+    kin: &Kinematics,
+    gamma: &[f64],
+    rc2: f64,
+    dt: f64,
+) {
+    let m = wake.nodes;
+    let rows = wake.rows;
+    let moved: Vec<Vec3> = wake.points[..rows * m]
+        .par_iter()
+        .map(|p| {
+            let mut v = kin.air_velocity(p) + wake.velocity(rings, p, rc2);
+            for (j, c) in rings.corners.iter().enumerate() {
+                v += cored_ring_velocity(p, c, rc2, rings.tol2) * gamma[j];
+            }
+            p + v * dt
+        })
+        .collect();
+    wake.points[m..].copy_from_slice(&moved);
+}
