@@ -185,7 +185,11 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     let amplitude = match (a.amplitude, &series) {
         (Some(v), _) => {
             let v = dynstab::error::require_positive("--amplitude", v)?;
-            if axis.is_translation() { v } else { v.to_radians() }
+            if axis.is_translation() {
+                v
+            } else {
+                v.to_radians()
+            }
         }
         (None, Some(_)) => 1.0,
         (None, None) => bail!(
@@ -251,22 +255,15 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs every spec, in parallel for a sweep, with a progress bar on a terminal.
+/// Runs every spec, in parallel for a sweep, with a progress count on a terminal.
 fn run_all(
     lattice: &Lattice,
     geometry: &Geometry,
     specs: &[OscillationSpec],
 ) -> anyhow::Result<Vec<ForcedOscillation>> {
-    let bar = if specs.len() > 1 && std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(specs.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(b)
-    } else {
-        None
-    };
+    // Progress on a terminal only: one line per finished run of a sweep.
+    let progress = specs.len() > 1 && std::io::stderr().is_terminal();
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<dynstab::Result<ForcedOscillation>> = specs
         .par_iter()
         .map(|s| {
@@ -277,14 +274,15 @@ fn run_all(
                     geometry.mach
                 ));
             }
-            if let Some(b) = &bar {
-                b.inc(1);
+            if progress {
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                eprint!("\r{n}/{} runs done", specs.len());
             }
             r
         })
         .collect();
-    if let Some(b) = bar {
-        b.finish_and_clear();
+    if progress {
+        eprintln!();
     }
     results
         .into_iter()
@@ -343,7 +341,11 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
         } else {
             r.motion_amplitude
         },
-        if r.motion_amplitude_unit == "rad" { "deg" } else { "m" },
+        if r.motion_amplitude_unit == "rad" {
+            "deg"
+        } else {
+            "m"
+        },
         r.mean_alpha_deg,
         r.speed_m_s
     );

@@ -37,7 +37,10 @@ fn pitch_theory(k: f64, c: (f64, f64)) -> ((f64, f64), (f64, f64)) {
         2.0 * PI * (c.0 * y + c.1 * x) + PI * k,
     );
     // About the quarter chord the circulatory moment vanishes.
-    let cm = (0.5 * PI * k * k * (0.125 + a * a), -0.5 * PI * k * (0.5 - a));
+    let cm = (
+        0.5 * PI * k * k * (0.125 + a * a),
+        -0.5 * PI * k * (0.5 - a),
+    );
     (cl, cm)
 }
 
@@ -64,11 +67,20 @@ fn run(axis: MotionAxis, amplitude: f64, k: f64, nc: usize) -> ForcedOscillation
 fn check(what: &str, k: f64, v8: (f64, f64), v16: (f64, f64), theory: (f64, f64)) {
     let rich = (2.0 * v16.0 - v8.0, 2.0 * v16.1 - v8.1);
     let (mt, pt) = polar(theory);
-    for (label, v, tm, tp) in [("16 panels", v16, 0.04, 2.0), ("extrapolated", rich, 0.015, 1.0)] {
+    for (label, v, tm, tp) in [
+        ("16 panels", v16, 0.04, 2.0),
+        ("extrapolated", rich, 0.015, 1.0),
+    ] {
         let (m, p) = polar(v);
         eprintln!("k {k} {what} {label}: |{m:.4}| vs {mt:.4}, phase {p:.2} vs {pt:.2} deg");
-        assert!((m / mt - 1.0).abs() < tm, "k {k} {what} {label}: magnitude {m} vs {mt}");
-        assert!((p - pt).abs() < tp, "k {k} {what} {label}: phase {p} vs {pt}");
+        assert!(
+            (m / mt - 1.0).abs() < tm,
+            "k {k} {what} {label}: magnitude {m} vs {mt}"
+        );
+        assert!(
+            (p - pt).abs() < tp,
+            "k {k} {what} {label}: phase {p} vs {pt}"
+        );
     }
 }
 
@@ -78,7 +90,10 @@ fn check(what: &str, k: f64, v8: (f64, f64), v16: (f64, f64), theory: (f64, f64)
 fn pitching_plate_follows_theodorsen() {
     let amp = 0.5f64.to_radians();
     for &(k, f, g) in &C_OF_K {
-        let (r8, r16) = (run(MotionAxis::Pitch, amp, k, 8), run(MotionAxis::Pitch, amp, k, 16));
+        let (r8, r16) = (
+            run(MotionAxis::Pitch, amp, k, 8),
+            run(MotionAxis::Pitch, amp, k, 16),
+        );
         let (cl_th, cm_th) = pitch_theory(k, (f, g));
         let cl = |r: &ForcedOscillation| complex(derivs(r, "CL"), k);
         check("pitch CL", k, cl(&r8), cl(&r16), cl_th);
@@ -86,8 +101,14 @@ fn pitching_plate_follows_theodorsen() {
         let d_th = cm_th.1 / k;
         let rich = 2.0 * d16 - d8;
         eprintln!("k {k} Cm damping: 16 panels {d16:.4}, extrapolated {rich:.4}, theory {d_th:.4}");
-        assert!((d16 / d_th - 1.0).abs() < 0.10, "k {k}: Cm damping {d16} vs {d_th}");
-        assert!((rich / d_th - 1.0).abs() < 0.015, "k {k}: extrapolated {rich} vs {d_th}");
+        assert!(
+            (d16 / d_th - 1.0).abs() < 0.10,
+            "k {k}: Cm damping {d16} vs {d_th}"
+        );
+        assert!(
+            (rich / d_th - 1.0).abs() < 0.015,
+            "k {k}: extrapolated {rich} vs {d_th}"
+        );
     }
 }
 
@@ -95,9 +116,18 @@ fn pitching_plate_follows_theodorsen() {
 #[test]
 fn plunging_plate_follows_theodorsen() {
     for &(k, f, g) in &C_OF_K {
-        let (r8, r16) = (run(MotionAxis::Plunge, 0.01, k, 8), run(MotionAxis::Plunge, 0.01, k, 16));
+        let (r8, r16) = (
+            run(MotionAxis::Plunge, 0.01, k, 8),
+            run(MotionAxis::Plunge, 0.01, k, 16),
+        );
         let cl = |r: &ForcedOscillation| complex(derivs(r, "CL"), k);
-        check("plunge CL", k, cl(&r8), cl(&r16), (2.0 * PI * f, 2.0 * PI * g + PI * k));
+        check(
+            "plunge CL",
+            k,
+            cl(&r8),
+            cl(&r16),
+            (2.0 * PI * f, 2.0 * PI * g + PI * k),
+        );
     }
 }
 

@@ -45,7 +45,13 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
 }
 
 /// A forced-oscillation spec at reduced frequency `k`, V = 1 m/s, steady start, no coarser run.
-pub fn spec(axis: MotionAxis, amplitude: f64, k: f64, cycles: usize, steps: usize) -> OscillationSpec {
+pub fn spec(
+    axis: MotionAxis,
+    amplitude: f64,
+    k: f64,
+    cycles: usize,
+    steps: usize,
+) -> OscillationSpec {
     let mut s = OscillationSpec::new(axis, amplitude, Frequency::Reduced(k));
     s.cycles = cycles;
     s.steps_per_cycle = steps;

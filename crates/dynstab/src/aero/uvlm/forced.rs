@@ -361,9 +361,15 @@ fn single_run(
         Signal::Series { .. } => (1.0 / (fit.frequency_hz * dt)).round() as usize,
     };
     let k_def = if spec.axis.uses_span() {
-        format!("k = omega*b/(2V), b = reference span = {} m", reference.span)
+        format!(
+            "k = omega*b/(2V), b = reference span = {} m",
+            reference.span
+        )
     } else {
-        format!("k = omega*c/(2V), c = reference chord = {} m", reference.chord)
+        format!(
+            "k = omega*c/(2V), c = reference chord = {} m",
+            reference.chord
+        )
     };
     Ok(ForcedOscillation {
         motion_axis: spec.axis,
@@ -374,7 +380,11 @@ fn single_run(
                     - value.iter().cloned().fold(f64::INFINITY, f64::min))
             }
         },
-        motion_amplitude_unit: if spec.axis.is_translation() { "m" } else { "rad" },
+        motion_amplitude_unit: if spec.axis.is_translation() {
+            "m"
+        } else {
+            "rad"
+        },
         reduced_frequency_definition: k_def,
         mean_alpha_deg: spec.alpha0.to_degrees(),
         speed_m_s: spec.speed,
@@ -534,7 +544,11 @@ fn last_cycle_changes(fit: &ForcedFit) -> BTreeMap<String, Change> {
             let (a, b) = (&c.per_cycle[n - 1], &c.per_cycle[n - 2]);
             out.insert(
                 name.clone(),
-                change((a.in_phase, a.out_of_phase), (b.in_phase, b.out_of_phase), fit),
+                change(
+                    (a.in_phase, a.out_of_phase),
+                    (b.in_phase, b.out_of_phase),
+                    fit,
+                ),
             );
         }
     }

@@ -95,7 +95,9 @@ impl Options {
             )));
         }
         if self.steps == 0 {
-            return Err(Error::InvalidInput("at least one time step is needed".into()));
+            return Err(Error::InvalidInput(
+                "at least one time step is needed".into(),
+            ));
         }
         if !(self.wake_length.is_finite() && self.wake_length > 0.0) {
             return Err(Error::InvalidInput(format!(

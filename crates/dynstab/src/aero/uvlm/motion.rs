@@ -208,8 +208,7 @@ impl Motion {
                 }
                 if t.windows(2).any(|w| !(w[1] > w[0])) || value.iter().any(|v| !v.is_finite()) {
                     return Err(Error::InvalidInput(
-                        "a motion time series needs strictly increasing t and finite values"
-                            .into(),
+                        "a motion time series needs strictly increasing t and finite values".into(),
                     ));
                 }
             }
@@ -277,7 +276,9 @@ mod tests {
         let k = motion(MotionAxis::Pitch).at(t);
         assert!((k.velocity.z.atan2(k.velocity.x) - 0.3).abs() < 1e-12);
         let k = motion(MotionAxis::Roll).at(t);
-        assert!(((k.velocity.y / 50.0).asin() - (0.2f64.sin() * 0.1f64.sin()).asin()).abs() < 1e-12);
+        assert!(
+            ((k.velocity.y / 50.0).asin() - (0.2f64.sin() * 0.1f64.sin()).asin()).abs() < 1e-12
+        );
         let k = motion(MotionAxis::Yaw).at(t);
         assert!(((k.velocity.y / 50.0) + 0.2f64.cos() * 0.1f64.sin()).abs() < 1e-12);
         // Plunge at ωt = 0: ż = Aω down, Δα = ż/V to first order.

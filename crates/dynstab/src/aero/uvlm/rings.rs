@@ -169,7 +169,11 @@ impl BoundRings {
                 };
                 let c = [p.a, p.b, nb, na];
                 let right_hand = (c[1] - c[0]).cross(&(c[2] - c[1]));
-                let sign = if right_hand.dot(&p.normal) >= 0.0 { 1.0 } else { -1.0 };
+                let sign = if right_hand.dot(&p.normal) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 let mut area = 0.5 * (c[2] - c[0]).cross(&(c[3] - c[1])).norm();
                 let mut centroid = (c[0] + c[1] + c[2] + c[3]) * 0.25;
                 if i + 1 == panels.len() {

@@ -100,7 +100,11 @@ pub fn simulate(
         let lu = Factored::new(a_s, n, options.threads, true)?;
         gamma = tangency_rhs(&rings, &kin0, None);
         lu.solve(&mut gamma, 1);
-        let g_te: Vec<f64> = rings.trailing_edges.iter().map(|te| gamma[te.panel]).collect();
+        let g_te: Vec<f64> = rings
+            .trailing_edges
+            .iter()
+            .map(|te| gamma[te.panel])
+            .collect();
         wake.fill_steady(&g_te);
     }
     let lu = Factored::new(a_t, n, options.threads, true)?;

@@ -59,7 +59,12 @@ impl WakeState {
         let m = rings.te_nodes.len();
         let mut points = Vec::with_capacity((rows + 1) * m);
         for k in 0..=rows {
-            points.extend(rings.te_nodes.iter().map(|p| p + direction * (k as f64 * step)));
+            points.extend(
+                rings
+                    .te_nodes
+                    .iter()
+                    .map(|p| p + direction * (k as f64 * step)),
+            );
         }
         WakeState {
             rows,
