@@ -15,6 +15,7 @@ mod import;
 mod limits_arg;
 mod list;
 mod modes;
+mod oscillate;
 mod output;
 mod progress;
 mod report;
@@ -59,6 +60,8 @@ enum Command {
     /// One self-contained HTML stability report: derivatives, trim, modes and levels, s-plane,
     /// Bode, responses, Dutch roll, record fits.
     Report(report::ReportArgs),
+    /// Forced oscillation in the unsteady vortex lattice: dynamic derivatives from geometry.
+    Oscillate(oscillate::OscillateArgs),
 }
 
 /// Parses the command line. Every option that takes a value accepts a negative number after a
@@ -95,6 +98,7 @@ fn main() {
         Command::Export(args) => export::run(args),
         Command::Import(args) => import::run(args),
         Command::Report(args) => report::run(args),
+        Command::Oscillate(args) => oscillate::run(args),
     };
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

@@ -21,6 +21,7 @@
 //! | [`cfd_record`] | forced-oscillation records in any of these formats |
 //! | [`jsbsim`] | JSBSim aircraft, initial condition and script (export) |
 //! | [`state_space`] | state-space models as JSON, CSV, MATLAB/Octave (export) |
+//! | [`history_csv`] | coefficient time histories (the `fit forced` record) as CSV |
 
 pub mod aircraft_toml;
 pub mod airfoil;
@@ -31,6 +32,7 @@ pub mod column_map;
 pub mod csv_out;
 pub mod fluent;
 pub mod geometry_toml;
+pub mod history_csv;
 pub mod inputs_csv;
 pub mod jsbsim;
 pub mod scenario_toml;
