@@ -20,7 +20,8 @@ check_avl_parity.py, whose docstring explains it), so that crates/dynstab/tests/
 compares without any conversion. A control's sign s (dynstab reports elevator / aileron / rudder
 derivatives per trailing edge down / right trailing edge down / trailing edge left) is decided
 here from AVL's own lattice: the area-weighted body y (z for the rudder) component of AVL's
-hinge-vector × deflection-gain over the panels it moves (aileron: times the side).
+hinge-vector × deflection-gain over the panels it moves (aileron: times the side); a control
+whose sum vanishes (within 1e-6 of the total) keeps AVL's sign, as dynstab does.
 """
 import json
 import math
@@ -69,7 +70,7 @@ def control_signs(s, names, nvor, nstrip):
         if comp is None:
             signs[name] = 1.0
             continue
-        acc = 0.0
+        acc, mag = 0.0, 0.0
         for j in range(nstrip):
             for i in range(int(ijf[j]) - 1, int(ijf[j]) - 1 + int(nvs[j])):
                 d = float(dcon[n][i])
@@ -78,8 +79,13 @@ def control_signs(s, names, nvor, nstrip):
                 rot = to_body([x * d for x in vh[n][j]])
                 side = 1.0 if float(rc[i][1]) >= 0.0 else -1.0
                 c = rot[comp] * (side if low == "aileron" else 1.0)
-                acc += float(dxv[i]) * float(wst[j]) * c
-        signs[name] = -1.0 if acc < 0.0 else 1.0
+                area = float(dxv[i]) * float(wst[j])
+                acc += area * c
+                mag += area * math.sqrt(sum(x * x for x in rot))
+        # dynstab's rule: a control with no net trailing-edge-down (left) component, within
+        # 1e-6 of its total rotation (e.g. vanilla2's full-span "aileron" with equal gains on
+        # both sides), keeps the file's sign.
+        signs[name] = -1.0 if acc < -1e-6 * mag else 1.0
     return signs
 
 

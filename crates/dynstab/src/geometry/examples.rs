@@ -79,7 +79,7 @@ fn one_surface(
             mirror_y: Some(0.0),
             no_wake: false,
             no_load: false,
-            scale: [1.0; 3],
+            placement: Default::default(),
         }],
         notes: Vec::new(),
         discretization: Default::default(),

@@ -78,10 +78,20 @@ pub struct Surface {
     pub no_wake: bool,
     /// Loads not counted in the totals (AVL NOLOAD).
     pub no_load: bool,
-    /// AVL's SCALE factors (x, y, z), already applied to the sections; `[1, 1, 1]` otherwise.
-    /// AVL's lattice rules need them: AVL spaces strips along the *unscaled* y–z arc length of
-    /// the sections and builds a default hinge vector from unscaled leading edges.
-    pub scale: [f64; 3],
+    /// The sections as written before AVL's SCALE (default: none, i.e. no scaling).
+    pub placement: Placement,
+}
+
+/// An AVL surface's SCALE and its sections' leading edges before it (body axes). AVL's lattice
+/// rules need them: AVL spaces strips along the *unscaled* y–z arc length of the sections and
+/// builds a default hinge vector from unscaled leading edges.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Placement {
+    /// SCALE factors (x, y, z) applied to the sections; `None` means [1, 1, 1].
+    pub scale: Option<[f64; 3]>,
+    /// Leading edges before SCALE (body axes, no translation), one per section; empty when
+    /// there is no SCALE.
+    pub unscaled_leading_edges: Vec<[f64; 3]>,
 }
 
 fn finite3(p: &[f64; 3]) -> bool {

@@ -147,7 +147,7 @@ fn surface(s: FileSurface, source: &str, dir: Option<&Path>) -> Result<Surface> 
         mirror_y: s.mirror.then_some(0.0),
         no_wake: s.no_wake,
         no_load: s.no_load,
-        scale: [1.0; 3],
+        placement: Default::default(),
     })
 }
 

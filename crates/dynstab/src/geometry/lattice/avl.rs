@@ -30,11 +30,15 @@ pub(crate) fn strip_spans(surface: &Surface) -> Result<Vec<StripSpan>> {
     let secs = &surface.sections;
     let ns = secs.len();
     // AVL measures the arc length on the sections as written, before SCALE.
-    let [_, sy, sz] = surface.scale;
+    let les: Vec<[f64; 3]> = if surface.placement.unscaled_leading_edges.len() == ns {
+        surface.placement.unscaled_leading_edges.clone()
+    } else {
+        secs.iter().map(|s| s.leading_edge).collect()
+    };
     let mut yzlen = vec![0.0; ns];
     for i in 1..ns {
-        let (a, b) = (&secs[i - 1].leading_edge, &secs[i].leading_edge);
-        let (dy, dz) = ((b[1] - a[1]) / sy, (b[2] - a[2]) / sz);
+        let (a, b) = (&les[i - 1], &les[i]);
+        let (dy, dz) = (b[1] - a[1], b[2] - a[2]);
         yzlen[i] = yzlen[i - 1] + (dy * dy + dz * dz).sqrt();
     }
     let mut ypt = vec![yzlen[0]];
@@ -297,9 +301,11 @@ impl Lattice {
                 _ => {
                     // AVL: the unscaled leading-edge offset plus the (scaled) hinge-chord
                     // offsets, the sum then multiplied by the x scale.
-                    let sx = surface.scale[0];
+                    let sx = surface.placement.scale.map_or(1.0, |s| s[0]);
                     let d = v(&s1.leading_edge) - v(&s0.leading_edge)
-                        + aft() * (sx * ((s1.chord * c1.x_hinge).abs() - (s0.chord * c0.x_hinge).abs()));
+                        + aft()
+                            * (sx
+                                * ((s1.chord * c1.x_hinge).abs() - (s0.chord * c0.x_hinge).abs()));
                     d.try_normalize(0.0).ok_or_else(|| {
                         Error::InvalidInput(format!(
                             "surface '{}', control '{}': hinge line has zero length",

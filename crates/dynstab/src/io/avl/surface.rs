@@ -4,6 +4,7 @@
 
 use super::{KEYWORDS, Reader, count, keyword, to_body};
 use crate::geometry::camber_avl;
+use crate::geometry::surface::Placement;
 use crate::geometry::{Camber, ControlDef, Section, Spacing, Surface};
 use crate::{Error, Result};
 
@@ -207,6 +208,14 @@ impl SurfaceBlock {
             ));
         }
         let (scale, translate) = (self.scale, self.translate);
+        let placement = if scale == [1.0; 3] {
+            Placement::default()
+        } else {
+            Placement {
+                scale: Some(scale),
+                unscaled_leading_edges: self.sections.iter().map(|s| to_body(s.xyz)).collect(),
+            }
+        };
         let mut sections = Vec::with_capacity(self.sections.len());
         for s in self.sections {
             let xyz = [
@@ -250,7 +259,7 @@ impl SurfaceBlock {
             mirror_y: self.mirror_y,
             no_wake: self.no_wake,
             no_load: self.no_load,
-            scale,
+            placement,
         };
         surface
             .validate_rules(crate::geometry::Discretization::Avl)
