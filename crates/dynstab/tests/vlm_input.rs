@@ -105,9 +105,11 @@ fn a_realistic_avl_file_parses_and_solves() {
     assert!((s.leading_edge[0] + 0.05).abs() < 1e-15 && (s.leading_edge[2] + 0.30).abs() < 1e-15);
     assert!((s.incidence - 1.5f64.to_radians()).abs() < 1e-15);
     assert_eq!(s.n_span, Some(6));
-    assert!(matches!(s.camber, Camber::Naca4 { .. }));
-    assert!(matches!(w.sections[0].camber, Camber::Table { .. }));
-    assert!(matches!(w.sections[2].camber, Camber::Table { .. }));
+    // AVL's representation: slope tables at 50 stations (NACA analytic, AFILE via GETCAM).
+    assert!(matches!(&s.camber, Camber::Slopes { x, .. } if x.len() == 50));
+    assert!(matches!(&w.sections[0].camber, Camber::Slopes { x, .. } if x.len() == 50));
+    assert!(matches!(&w.sections[2].camber, Camber::Slopes { x, .. } if x.len() == 50));
+    assert_eq!(g.discretization, dynstab::geometry::Discretization::Avl);
     assert_eq!(s.controls[0].name, "aileron");
     assert_eq!(s.controls[0].sign_duplicate, -1.0);
     // Elevator hinge vector AVL (0, 1, 0) → body (−0, 1, −0).
@@ -207,8 +209,17 @@ fn avl_and_toml_forms_of_one_wing_agree() {
     // Same swept, tapered, dihedral, twisted, cambered wing with an aileron, written in AVL
     // axes (X aft, Z up, degrees) and in dynstab's TOML (body axes): identical results show the
     // axis conversion and both readers are consistent.
-    let ga = parse_avl(WING_AVL, "wing.avl", None).unwrap();
+    // The .avl file is cut by AVL's lattice rules and keeps AVL's camber slope tables; to test
+    // the axis conversion alone, it is cut here by dynstab's rules with the TOML's (analytic,
+    // identical) NACA mean lines.
+    let mut ga = parse_avl(WING_AVL, "wing.avl", None).unwrap();
     let gt = geometry_toml::parse(WING_TOML, "wing.toml", None).unwrap();
+    ga.discretization = dynstab::geometry::Discretization::Dynstab;
+    for (sa, st) in ga.surfaces.iter_mut().zip(&gt.surfaces) {
+        for (a, t) in sa.sections.iter_mut().zip(&st.sections) {
+            a.camber = t.camber.clone();
+        }
+    }
     let c = Condition {
         alpha: 0.07,
         beta: 0.03,

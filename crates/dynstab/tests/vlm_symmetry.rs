@@ -72,11 +72,21 @@ fn asymmetric_uav() -> Geometry {
 
 #[test]
 fn mirrored_geometry_gives_mirrored_results() {
-    let g = asymmetric_uav();
+    // dynstab's rules: exact to rounding.
+    let mut g = asymmetric_uav();
+    g.discretization = dynstab::geometry::Discretization::Dynstab;
+    check_mirror(&g, 1e-9);
+    // AVL's rules (the .avl default): AVL's spanwise law uses π = 3.1415926535 (SPACER), so a
+    // cosine spacing and its reverse differ by ~1e-10 of the span; 1e-8 allows for that and is
+    // still 10⁵ below any asymmetry the test is there to catch.
+    check_mirror(&asymmetric_uav(), 1e-8);
+}
+
+fn check_mirror(g: &Geometry, rel: f64) {
     let m = g.mirrored();
-    let a = run(&g, 4.0, 3.0);
+    let a = run(g, 4.0, 3.0);
     let b = run(&m, 4.0, -3.0);
-    let tol = 1e-9 * scale(&a);
+    let tol = rel * scale(&a);
     for (table_a, table_b) in [
         (&a.body_axes, &b.body_axes),
         (&a.stability_axes, &b.stability_axes),
