@@ -47,7 +47,7 @@ pub fn akima(x: &[f64], y: &[f64], xx: f64) -> (f64, f64) {
     let mut d = [0.0f64; 5];
     for (j, dj) in d.iter_mut().enumerate() {
         let k = i as i64 + j as i64 - 1; // K = I + (J-2) with J 1-based
-        if k - 1 >= 1 && k <= n as i64 {
+        if k > 1 && k <= n as i64 {
             let k = k as usize;
             *dj = (y[k - 1] - y[k - 2]) / (x[k - 1] - x[k - 2]);
         }

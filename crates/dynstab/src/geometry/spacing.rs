@@ -68,6 +68,8 @@ impl Spacing {
 
 /// AVL's value of π in its spanwise spacing routine (`DATA PI / 3.1415926535 /` in
 /// `SPACER`, sgutil.f): kept so that AVL files give AVL's node positions to the last digit.
+// Deliberately not `PI`: AVL's truncated value is what reproduces its lattice.
+#[allow(clippy::approx_constant)]
 const AVL_SPACER_PI: f64 = 3.1415926535;
 
 /// AVL's `SPACER` (Drela & Youngren, AVL 3.x, sgutil.f): `n` fractions from 0 to 1 for the
