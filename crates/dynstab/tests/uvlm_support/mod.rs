@@ -17,6 +17,7 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
         controls: Vec::new(),
         n_span: Some(n_half),
         span_spacing: Spacing::UNIFORM,
+        claf: 1.0,
     };
     Geometry {
         name: "plate".into(),
@@ -39,8 +40,10 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
             mirror_y: Some(0.0),
             no_wake: false,
             no_load: false,
+            placement: Default::default(),
         }],
         notes: Vec::new(),
+        discretization: Default::default(),
     }
 }
 
