@@ -193,7 +193,10 @@ fn bad_inputs_give_clear_messages() {
     let msg = stderr_of(&["simulate", "navion", "--duration", "-1"]);
     assert!(msg.contains("duration must be positive"), "{msg}");
     let msg = stderr_of(&["simulate", "navion", "--duration", "1e9"]);
-    assert!(msg.contains("too many"), "{msg}");
+    assert!(
+        msg.contains("needs about") && msg.contains("--max-memory"),
+        "{msg}"
+    );
     let msg = stderr_of(&["simulate", "navion", "--dof", "sideways"]);
     assert!(msg.contains("unknown dof"), "{msg}");
     let msg = stderr_of(&["trim", "navion", "--speed", "8"]);

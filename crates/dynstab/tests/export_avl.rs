@@ -11,6 +11,19 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs().max(1.0)
 }
 
+/// Largest |dz/dx| difference between two mean lines at x = 0.05, 0.10, …, 0.95.
+fn max_slope_difference(a: &Camber, b: &Camber) -> f64 {
+    (1..20)
+        .map(|i| i as f64 / 20.0)
+        .map(|x| (a.slope(x) - b.slope(x)).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Mean-line slopes after export and AVL-style re-reading (heights written, slopes re-derived by
+/// AVL's spline fit of the written points).
+/// Measured: ≤ 3.3e-4 on the built-ins and the NACA 2412 section, 8.1e-4 on a tabulated line.
+const CAMBER_SLOPE_TOL: f64 = 2e-3;
+
 fn assert_same(a: &Geometry, b: &Geometry) {
     assert_eq!(a.surfaces.len(), b.surfaces.len());
     assert!(close(a.reference.area, b.reference.area));
@@ -41,7 +54,16 @@ fn assert_same(a: &Geometry, b: &Geometry) {
                 (Camber::Naca4 { m, p: pp }, Camber::Naca4 { m: m2, p: p2 }) => {
                     assert!(close(*m, *m2) && close(*pp, *p2))
                 }
-                (x, y) => assert_eq!(x, y),
+                // AVL's reader keeps a mean line as slopes at its own stations (AVL's GETCAM):
+                // compare the slopes dz/dx that the lattice uses, across the chord.
+                (x, y) => {
+                    let worst = max_slope_difference(x, y);
+                    assert!(
+                        worst < CAMBER_SLOPE_TOL,
+                        "{}: camber slopes differ by {worst}",
+                        s.name
+                    );
+                }
             }
             assert_eq!(p.controls.len(), q.controls.len());
             for (c, d) in p.controls.iter().zip(&q.controls) {
@@ -145,24 +167,18 @@ fn tabulated_camber_is_written_as_its_mean_line() {
     let text = avl_text(&g).unwrap();
     assert!(text.contains("AIRFOIL\n"));
     let back = parse_avl(&text, "exported", None).unwrap();
-    // The reader resamples the mean line at its own stations: the points must lie on the
-    // written polyline (linear interpolation between the written points).
-    let Camber::Table { x: bx, z: bz } = &back.surfaces[0].sections[0].camber else {
-        panic!("expected a tabulated mean line");
-    };
-    let Camber::Table { x: ox, z: oz } = &g.surfaces[0].sections[0].camber else {
-        unreachable!()
-    };
-    for (x, z) in bx.iter().zip(bz) {
-        let k = ox
-            .iter()
-            .position(|v| v >= x)
-            .unwrap_or(ox.len() - 1)
-            .max(1);
-        let t = (x - ox[k - 1]) / (ox[k] - ox[k - 1]);
-        let want = oz[k - 1] + t * (oz[k] - oz[k - 1]);
-        assert!((z - want).abs() < 1e-12, "mean line at {x}: {z} vs {want}");
-    }
+    // The reader keeps AVL's slope form: the slopes must be those of the written mean line,
+    // dz/dx = 0.04 (1 − 2x).
+    let back_camber = &back.surfaces[0].sections[0].camber;
+    assert!(
+        matches!(back_camber, Camber::Slopes { .. }),
+        "{back_camber:?}"
+    );
+    let worst = (1..20)
+        .map(|i| i as f64 / 20.0)
+        .map(|x| (back_camber.slope(x) - 0.04 * (1.0 - 2.0 * x)).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < CAMBER_SLOPE_TOL, "slopes differ by {worst}");
 }
 
 #[test]

@@ -206,7 +206,11 @@ impl Motion {
                         "a motion time series needs at least two samples of t and value".into(),
                     ));
                 }
-                if t.windows(2).any(|w| !(w[1] > w[0])) || value.iter().any(|v| !v.is_finite()) {
+                // `partial_cmp` is not `Greater` also for NaN times, which must be refused too.
+                let increasing = t
+                    .windows(2)
+                    .all(|w| w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater));
+                if !increasing || value.iter().any(|v| !v.is_finite()) {
                     return Err(Error::InvalidInput(
                         "a motion time series needs strictly increasing t and finite values".into(),
                     ));
@@ -293,7 +297,8 @@ mod tests {
         let v: Vec<f64> = t.iter().map(|x| (3.0 * x).sin()).collect();
         let s = Signal::Series { t, value: v };
         let (x, dx) = s.at(0.505);
-        assert!((x - (1.515f64).sin()).abs() < 1e-4);
+        // Linear interpolation at mid-step errs by h²/8·|f''| ≤ 1e-4/8 · 9 = 1.125e-4.
+        assert!((x - (1.515f64).sin()).abs() < 1.2e-4);
         assert!((dx - 3.0 * (1.515f64).cos()).abs() < 2e-3);
     }
 }

@@ -204,7 +204,8 @@ impl<'l> Closed<'l> {
             if surf.no_load {
                 continue;
             }
-            let mid = (p.a + p.b) * 0.5;
+            // The same force point as the plain analysis (`stages`: AVL's RV point).
+            let mid = p.force_point;
             let mut v = -Vec3::new(x[0], x[1], x[2]);
             for a in 0..3 {
                 v += self.rates.velocity(a, &mid, &r_ref) * x[3 + a];
