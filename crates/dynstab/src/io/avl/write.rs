@@ -66,23 +66,46 @@ fn camber_text(c: &Camber) -> String {
             }
         },
         Camber::Table { x, z } => table(x, z),
-        // AVL's own slope form (read from an AFILE or a NACA line): the heights are the slopes
-        // integrated by the trapezoid rule from the leading edge; AVL re-derives the slopes
-        // from them when it reads the exported file.
-        Camber::Slopes { x, s } => table(x, &heights_from_slopes(x, s)),
+        // AVL's own slope form (read from an AFILE or a NACA line): the mean line is written
+        // densely (cosine spacing) with heights from the interpolated slope integrated by
+        // Simpson's rule between the written points; AVL re-derives the slopes from them.
+        Camber::Slopes { .. } => {
+            let n = 120;
+            let xs: Vec<f64> = (0..=n)
+                .map(|k| 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos()))
+                .collect();
+            table(&xs, &heights_from_slopes(c, &xs))
+        }
     }
 }
 
-/// Mean-line heights z(x) with z(x₀) = 0 from slopes dz/dx at the same stations (trapezoid rule).
-fn heights_from_slopes(x: &[f64], s: &[f64]) -> Vec<f64> {
-    let mut z = vec![0.0];
-    let stations: Vec<(f64, f64)> = x.iter().copied().zip(s.iter().copied()).collect();
-    for pair in stations.windows(2) {
-        let ((x0, s0), (x1, s1)) = (pair[0], pair[1]);
-        let last = z.last().copied().unwrap_or(0.0);
-        z.push(last + 0.5 * (s0 + s1) * (x1 - x0));
+/// Mean-line heights z(x) with z(x₀) = 0 at the stations `x`: the camber's slope integrated by
+/// composite Simpson's rule (8 intervals) between consecutive stations.
+fn heights_from_slopes(c: &Camber, x: &[f64]) -> Vec<f64> {
+    let mut z = Vec::with_capacity(x.len());
+    let mut height = 0.0;
+    let mut previous: Option<f64> = None;
+    for &xk in x {
+        if let Some(x0) = previous {
+            let m = 8;
+            let h = (xk - x0) / m as f64;
+            let sum: f64 = (0..=m)
+                .map(|i| {
+                    let w = if i == 0 || i == m {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * c.slope(x0 + h * i as f64)
+                })
+                .sum();
+            height += sum * h / 3.0;
+        }
+        z.push(height);
+        previous = Some(xk);
     }
-    z.truncate(stations.len());
     z
 }
 
