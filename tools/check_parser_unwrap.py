@@ -59,7 +59,6 @@ EXCEPTIONS = [
     ("table.rs", r"(columns|names)\[j\]",
      "the csv reader is not flexible (every record has the header's field count) and j < "
      "ncol in the fast reader; columns has one vector per name"),
-    ("table.rs", r"columns\[0\]", "check_names refused an empty header, so ≥ 1 column"),
     ("table.rs", r"names\[\.\.j\]", "j enumerates names"),
     ("table.rs", r"names\[col\]", "col is a column index recorded by the chunk parser (< ncol)"),
     ("table.rs", r"bytes\[(pos\.\.|pos\.\.end|body_start\.\.)\]",

@@ -13,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 
-TARGETS=(aircraft_toml geometry_toml scenario_toml avl avl_mass airfoil record_csv inputs_csv cli_specs cli_args)
+TARGETS=(aircraft_toml geometry_toml scenario_toml avl avl_mass airfoil record_csv inputs_csv cli_specs cli_args su2 fluent vspaero)
 TRIPLE="$(rustc -vV | sed -n 's/^host: //p')"
 BIN="target/$TRIPLE/release"
 

@@ -75,8 +75,13 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
         .collect();
     let plots: Vec<&Path> = args.plot.iter().map(PathBuf::as_path).collect();
     csv_out::check_destinations(&files, &plots, &inputs)?;
-    let report =
-        bode_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
+    let spinner = crate::progress::spinner(&format!(
+        "frequency response of {} at {} frequencies",
+        ac.name, args.points
+    ));
+    let report = bode_report(&ac, &options);
+    spinner.finish_and_clear();
+    let report = report.with_context(|| format!("linearizing '{}'", ac.name))?;
     if let Some(path) = &args.matrices {
         let json = serde_json::to_string_pretty(&report.state_space)?;
         csv_out::write_text(path, &inputs, &json)?;

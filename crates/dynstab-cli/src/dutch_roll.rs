@@ -41,6 +41,8 @@ pub struct DutchRollArgs {
     /// Print JSON instead of the summary.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    limits: crate::limits_arg::LimitsArg,
 }
 
 pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
@@ -52,6 +54,7 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         dt_s: args.dt,
     };
+    args.limits.check(&options.estimate())?;
     let inputs = [Path::new(&args.aircraft)];
     // Every destination is checked first, so no file is written if one of them is bad.
     csv_out::check_destinations(
@@ -59,8 +62,10 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
         &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
         &inputs,
     )?;
-    let run =
-        dutch_roll_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
+    let spinner = crate::progress::spinner(&format!("Dutch roll of {}", ac.name));
+    let run = dutch_roll_report(&ac, &options);
+    spinner.finish_and_clear();
+    let run = run.with_context(|| format!("linearizing '{}'", ac.name))?;
     if let Some(path) = &args.csv {
         csv_out::write_text(path, &inputs, &csv_out::dutch_roll_csv(&run.response))?;
     }

@@ -1,7 +1,7 @@
-//! Progress bars on standard error for long runs (`report`, `sweep`, `simulate`, long
-//! `derivatives`), through indicatif. A bar is drawn only when both standard output and
-//! standard error are terminals, so a piped or redirected run (`--json | jq`, CI, tests) shows
-//! nothing.
+//! Progress bars on standard error for long runs (`report`, `sweep`, `simulate`, `bode`,
+//! `dutch-roll`, `oscillate`, long `derivatives`), through indicatif. A bar is drawn only when
+//! both standard output and standard error are terminals, so a piped or redirected run
+//! (`--json | jq`, CI, tests) shows nothing.
 
 use std::io::IsTerminal as _;
 use std::time::Duration;

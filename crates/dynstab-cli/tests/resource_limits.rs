@@ -121,6 +121,57 @@ fn sweep_of_1e5_runs_is_refused_before_it_starts() {
 }
 
 #[test]
+fn dutch_roll_with_a_long_dryden_gust_is_refused_for_its_memory() {
+    // 1.5e6 s at dt 0.3: 5.0e6 steps (accepted by the step cap) but 1.5e8 Dryden samples at
+    // the generator's 0.01 s: 1.2 GB of turbulence plus 0.4 GB of rows, 16 s estimated.
+    let long = [
+        "dutch-roll",
+        "navion",
+        "--gust",
+        "dryden:1,100",
+        "--duration",
+        "1.5e6",
+        "--dt",
+        "0.3",
+    ];
+    let mut capped = long.to_vec();
+    capped.extend(["--max-memory", "1"]);
+    refused(
+        &capped,
+        &[
+            "Dutch-roll run of 5000001 rows",
+            "150000002 turbulence samples",
+            "cap of 1.0 GiB",
+            "--max-memory",
+        ],
+    );
+    let mut slow = long.to_vec();
+    slow.extend(["--max-cpu", "5"]);
+    refused(&slow, &["Dutch-roll run", "processor time", "--max-cpu"]);
+}
+
+#[test]
+fn dutch_roll_within_the_caps_runs() {
+    let out = dynstab(&[
+        "dutch-roll",
+        "navion",
+        "--gust",
+        "dryden:1,100",
+        "--duration",
+        "10",
+        "--max-memory",
+        "0.01",
+        "--max-cpu",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn the_caps_are_overridable_by_flag_and_bad_caps_are_named() {
     // A tiny memory cap refuses an ordinary run; a sufficient one lets it through.
     refused(

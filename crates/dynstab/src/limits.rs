@@ -43,8 +43,19 @@ const CPU_SECONDS_PER_STEP: f64 = 1.0e-6;
 /// function and phase unwrapping), s: 1e7 points in 89 s on the reference machine.
 const CPU_SECONDS_PER_BODE_POINT: f64 = 9.0e-6;
 
-/// Estimated processor time of one generated Dryden sample, s.
-const CPU_SECONDS_PER_TURBULENCE_SAMPLE: f64 = 2.0e-8;
+/// Estimated processor time of one generated Dryden sample, s: `dutch-roll navion --gust
+/// dryden:1,100 --duration 9e4 --dt 0.2` (9·10⁶ samples, 4.5·10⁵ steps) in 1.07 s on the
+/// loaded reference machine, less the steps' share.
+const CPU_SECONDS_PER_TURBULENCE_SAMPLE: f64 = 9.0e-8;
+
+/// Estimated processor time of one RK4 step of the 2-DOF Dutch-roll model with its output row,
+/// s: `dutch-roll navion --crosswind step:5 --duration 9e5 --dt 0.2` (4.5·10⁶ steps) in 2.8 s
+/// on the loaded reference machine.
+const CPU_SECONDS_PER_DUTCH_ROLL_STEP: f64 = 6.0e-7;
+
+/// Bytes of one Dutch-roll output row: five `f64` columns (t, β, β_air, r, β_g) and the
+/// vectors' spare capacity (measured: 218 MB peak for 4.5·10⁶ rows).
+const BYTES_PER_DUTCH_ROLL_ROW: u128 = 5 * 8 * 2;
 
 /// Bytes of one Bode point (frequency, magnitude, dB, phase) and of its share of the
 /// frequency vector and the CSV/JSON text it is printed as.
@@ -179,6 +190,37 @@ impl Estimate {
             ),
             memory_bytes: one.memory_bytes.saturating_mul(n),
             cpu_seconds: one.cpu_seconds * runs as f64,
+        }
+    }
+
+    /// A 2-DOF Dutch-roll run of `duration_s / dt_s` RK4 steps whose disturbances store
+    /// `turbulence_samples` generated samples (`report::DutchRollOptions::estimate`). Settings
+    /// that the run refuses (dt ≤ 0, non-finite) give a zero-row estimate.
+    pub fn dutch_roll(duration_s: f64, dt_s: f64, turbulence_samples: f64) -> Estimate {
+        let steps = (duration_s / dt_s).round();
+        let rows = if steps.is_finite() && steps >= 0.0 {
+            (steps as u128).saturating_add(1)
+        } else {
+            0
+        };
+        let turbulence = if turbulence_samples.is_finite() && turbulence_samples > 0.0 {
+            turbulence_samples.ceil() as u128
+        } else if turbulence_samples.is_nan() || turbulence_samples <= 0.0 {
+            0
+        } else {
+            u128::MAX / 16
+        };
+        Estimate {
+            what: format!(
+                "a Dutch-roll run of {} rows with {} turbulence samples",
+                format_count(rows),
+                format_count(turbulence)
+            ),
+            memory_bytes: rows
+                .saturating_mul(BYTES_PER_DUTCH_ROLL_ROW)
+                .saturating_add(turbulence.saturating_mul(8)),
+            cpu_seconds: rows as f64 * CPU_SECONDS_PER_DUTCH_ROLL_STEP
+                + turbulence as f64 * CPU_SECONDS_PER_TURBULENCE_SAMPLE,
         }
     }
 

@@ -59,19 +59,7 @@ impl Table {
                 columns[j].push(parse_field(field, source, line, &names[j])?);
             }
         }
-        if columns[0].is_empty() {
-            return Err(Error::parse(
-                source,
-                None,
-                None,
-                "the table has no data rows",
-            ));
-        }
-        Ok(Table {
-            source: source.to_string(),
-            names,
-            columns,
-        })
+        finish(names, columns, source)
     }
 }
 
@@ -127,19 +115,7 @@ impl Table {
                 columns[j].push(parse_field(f.as_bytes(), source, Some(line), &names[j])?);
             }
         }
-        if columns[0].is_empty() {
-            return Err(Error::parse(
-                source,
-                None,
-                None,
-                "the table has no data rows",
-            ));
-        }
-        Ok(Table {
-            source: source.to_string(),
-            names,
-            columns,
-        })
+        finish(names, columns, source)
     }
 
     /// Keeps the rows whose indices are given (in that order); used to drop repeated rows.
@@ -154,6 +130,24 @@ impl Table {
                 .collect(),
         }
     }
+}
+
+/// The table read by either reader, refused when it has no data rows (`columns` has one
+/// vector per name, and `check_names` has made sure there is at least one name).
+fn finish(names: Vec<String>, columns: Vec<Vec<f64>>, source: &str) -> Result<Table> {
+    if columns.first().is_none_or(Vec::is_empty) {
+        return Err(Error::parse(
+            source,
+            None,
+            None,
+            "the table has no data rows",
+        ));
+    }
+    Ok(Table {
+        source: source.to_string(),
+        names,
+        columns,
+    })
 }
 
 /// Header checks shared by both readers: names present, non-empty and distinct.

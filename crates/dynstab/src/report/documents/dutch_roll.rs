@@ -14,6 +14,7 @@ use crate::dynamics::{
     CombinedWind, CrosswindPulse, CrosswindStep, OneMinusCosine, SineGust, WindField,
 };
 use crate::error::{Error, Result};
+use crate::limits::Estimate;
 use crate::linear::dutch_roll::{DutchRollMetrics, DutchRollModel, DutchRollResponse};
 use crate::linear::{ModeName, analyse, linearize};
 use crate::trim::TrimTarget;
@@ -304,6 +305,22 @@ pub struct DutchRollOptions {
     pub duration_s: f64,
     /// Integration step, s.
     pub dt_s: f64,
+}
+
+impl DutchRollOptions {
+    /// What the run will need (steps and the Dryden gusts' stored samples), to check against
+    /// the caps before it starts (`limits`).
+    pub fn estimate(&self) -> Estimate {
+        let dryden_gusts = self
+            .gusts
+            .iter()
+            .filter(|g| matches!(g, LateralGust::Dryden { .. }))
+            .count();
+        // One sample per DRYDEN_SAMPLE_STEP_S over the run and its end points, as
+        // `DrydenLateral::stored_samples` counts them.
+        let per_gust = self.duration_s / DRYDEN_SAMPLE_STEP_S + 2.0;
+        Estimate::dutch_roll(self.duration_s, self.dt_s, dryden_gusts as f64 * per_gust)
+    }
 }
 
 /// The Dutch-roll document.
