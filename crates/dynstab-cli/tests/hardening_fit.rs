@@ -1,37 +1,15 @@
 //! Issue 13: `dynstab fit` never prints a non-finite number as a result (it fails naming the
 //! inputs instead), and its messages say what is wrong.
 
+mod cli_support;
 #[path = "../../dynstab/tests/fit_support/mod.rs"]
 mod fit_support;
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
+use cli_support::{fails, run};
 use fit_support::{released, times, write_csv};
-
-/// Runs and returns (success, stdout, stderr).
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::cargo_bin("dynstab")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn fails(args: &[&str], needles: &[&str]) {
-    let (ok, out, err) = run(args);
-    assert!(!ok, "succeeded: {args:?}: {out}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "'{n}' not in: {err}");
-    }
-}
 
 fn free_records(d: &Path) -> (PathBuf, PathBuf) {
     let t = times(3000, 0.005, 0.0);
@@ -68,8 +46,8 @@ fn fit_free_inertia_1e308_is_refused_naming_the_inputs() {
     let dir = tempfile::tempdir().unwrap();
     let (off, on) = free_records(dir.path());
     let (off, on) = (off.to_str().unwrap(), on.to_str().unwrap());
-    let (ok, out, err) = run(&free_args(off, on, "0.5", "0.3"));
-    assert!(ok, "{err}");
+    let (code, out, err) = run(&free_args(off, on, "0.5", "0.3"));
+    assert_eq!(code, 0, "{err}");
     assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
     fails(
         &free_args(off, on, "1e308", "0.3"),
@@ -90,7 +68,7 @@ fn fit_static_with_one_minus_1e308_value_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let a: Vec<f64> = (-5..=5).map(|k| 5.0 * k as f64).collect();
     let mut cn: Vec<f64> = a.iter().map(|x| -0.0015 * x).collect();
-    let (ok, out, err) = run(&[
+    let (code, out, err) = run(&[
         "fit",
         "static",
         write_csv(dir.path(), "good.csv", &["psi", "Cn"], &[&a, &cn])
@@ -99,13 +77,13 @@ fn fit_static_with_one_minus_1e308_value_is_refused() {
         "--angle",
         "psi",
     ]);
-    assert!(ok, "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
     cn[3] = -1e308;
     let bad = write_csv(dir.path(), "bad.csv", &["psi", "Cn"], &[&a, &cn]);
-    let (ok, out, err) = run(&["fit", "static", bad.to_str().unwrap(), "--angle", "psi"]);
+    let (code, out, err) = run(&["fit", "static", bad.to_str().unwrap(), "--angle", "psi"]);
     assert!(!err.contains("panicked"), "{err}");
-    if ok {
+    if code == 0 {
         // The fit may exclude the point; whatever it prints is finite.
         assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
     } else {
@@ -142,8 +120,8 @@ fn fit_forced_with_one_3e153_sample_is_refused() {
         &[&t, &theta, &cm],
     );
     let a = args(&good);
-    let (ok, out, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
-    assert!(ok, "{err}");
+    let (code, out, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
     assert!(!out.contains("NaN") && !out.contains(" inf"), "{out}");
     cm[200] = 3e153;
     let bad = write_csv(
@@ -153,9 +131,9 @@ fn fit_forced_with_one_3e153_sample_is_refused() {
         &[&t, &theta, &cm],
     );
     let a = args(&bad);
-    let (ok, out, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let (code, out, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(!err.contains("panicked"), "{err}");
-    if ok {
+    if code == 0 {
         assert!(!out.contains("NaN") && !out.contains(" inf"), "{out}");
     } else {
         assert!(err.contains("bad.csv"), "{err}");

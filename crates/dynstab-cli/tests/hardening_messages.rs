@@ -1,46 +1,14 @@
 //! Issue 13, "unclear messages": each case from the issue, its message now saying what is wrong
 //! and where.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// (success, stdout, stderr).
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(assert_cmd::cargo::cargo_bin("dynstab"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn fails(args: &[&str], needles: &[&str]) -> String {
-    let (ok, out, err) = run(args);
-    assert!(!ok, "succeeded: {args:?}: {out}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "'{n}' not in: {err}");
-    }
-    err
-}
-
-fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, bytes).unwrap();
-    p.to_str().unwrap().to_string()
-}
+mod cli_support;
+use cli_support::{fails, repo, run, write};
 
 const MASS: &str = "Lunit = 1.0 m\nMunit = 1.0 kg\nTunit = 1.0 s\n1.5 0.05 0 0 0.3 0.05 0.35\n";
 
-fn write_aero_with(mass: &str, out: &Path) -> (bool, String, String) {
+fn write_aero_with(mass: &str, out: &Path) -> (i32, String, String) {
     run(&[
         "derivatives",
         "uav",
@@ -59,8 +27,8 @@ fn a_bom_in_a_mass_file_is_not_part_of_the_first_key() {
     let mut bytes = "\u{feff}".as_bytes().to_vec();
     bytes.extend(MASS.as_bytes());
     let m = write(dir.path(), "bom.mass", &bytes);
-    let (ok, _, err) = write_aero_with(&m, &dir.path().join("a.toml"));
-    assert!(ok, "{err}");
+    let (code, _, err) = write_aero_with(&m, &dir.path().join("a.toml"));
+    assert_eq!(code, 0, "{err}");
 }
 
 #[test]
@@ -93,8 +61,8 @@ fn a_cr_only_avl_file_reports_real_line_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(repo().join("examples/uav.avl")).unwrap();
     let good = write(dir.path(), "cr.avl", text.replace('\n', "\r").as_bytes());
-    let (ok, _, err) = run(&["derivatives", &good]);
-    assert!(ok, "CR-only file: {err}");
+    let (code, _, err) = run(&["derivatives", &good]);
+    assert_eq!(code, 0, "CR-only file: {err}");
     // A bad value on line 26 (the first section) is reported there, not on "line 0".
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[25].starts_with("0.000   0.000"), "{}", lines[25]);
@@ -156,7 +124,7 @@ fn fit_forced_frequency_that_contradicts_the_data_says_so() {
         ));
     }
     let f = write(dir.path(), "one_hz.csv", csv.as_bytes());
-    let (ok, _, err) = run(&[
+    let (code, _, err) = run(&[
         "fit",
         "forced",
         &f,
@@ -167,7 +135,7 @@ fn fit_forced_frequency_that_contradicts_the_data_says_so() {
         "--frequency",
         "1.0",
     ]);
-    assert!(ok, "{err}");
+    assert_eq!(code, 0, "{err}");
     let err = fails(
         &[
             "fit",
@@ -204,16 +172,16 @@ fn bode_with_an_absurd_derivative_does_not_say_identically_zero() {
 #[test]
 fn one_wind_grammar_for_simulate_wind_and_dutch_roll_gust() {
     let sim = |w: &str| {
-        let (ok, out, err) = run(&["simulate", "navion", "--duration", "3", "--wind", w]);
-        assert!(ok, "{w}: {err}");
+        let (code, out, err) = run(&["simulate", "navion", "--duration", "3", "--wind", w]);
+        assert_eq!(code, 0, "{w}: {err}");
         out
     };
     assert_eq!(sim("step:2,1"), sim("crosswind-step:2,1"));
     assert_eq!(sim("pulse:2,1,0.5"), sim("crosswind-pulse:2,1,0.5"));
     assert_eq!(sim("sine:1,0.5"), sim("sine-gust:1,0.5"));
     let dr = |flag: &str, w: &str| {
-        let (ok, out, err) = run(&["dutch-roll", "navion", "--duration", "5", flag, w, "--json"]);
-        assert!(ok, "{w}: {err}");
+        let (code, out, err) = run(&["dutch-roll", "navion", "--duration", "5", flag, w, "--json"]);
+        assert_eq!(code, 0, "{w}: {err}");
         out
     };
     assert_eq!(

@@ -4,43 +4,16 @@
 //! refused, nothing non-finite is printed.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use serde_json::Value;
 
-fn binary() -> PathBuf {
-    assert_cmd::cargo::cargo_bin("dynstab")
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// (exit code, stdout, stderr).
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(binary())
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod cli_support;
+use cli_support::{fails, path_str as s, repo, run};
 
 fn ok_json(args: &[&str]) -> Value {
     let (code, out, err) = run(args);
     assert_eq!(code, 0, "{args:?}: {err}");
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}: {out}"))
-}
-
-fn fails(args: &[&str]) -> String {
-    let (code, out, err) = run(args);
-    assert_eq!(code, 1, "{args:?} should fail: {out}{err}");
-    assert!(!err.contains("panicked"), "{err}");
-    err
 }
 
 fn warnings(doc: &Value) -> Vec<String> {
@@ -60,10 +33,6 @@ fn navion_with(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 // ---------------------------------------------------------------- silently wrong
@@ -248,7 +217,7 @@ fn mach_outside_the_files_range_warns_and_transonic_is_refused() {
             .iter()
             .any(|w| w.contains("the file states no valid_mach"))
     );
-    let err = fails(&["trim", "seed2-fighter", "--speed", "3000"]);
+    let err = fails(&["trim", "seed2-fighter", "--speed", "3000"], &[]);
     assert!(
         err.contains("beyond the subsonic linear derivatives"),
         "{err}"
@@ -296,7 +265,7 @@ fn prandtl_glauert_warns_beyond_0_7_and_mach_0_95_or_more_is_refused() {
     let doc = ok_json(&["derivatives", "uav", "--mach", "0.8", "--json"]);
     assert!(warnings(&doc).iter().any(|w| w.contains("Prandtl–Glauert")));
     for m in ["0.95", "0.999999999"] {
-        let err = fails(&["derivatives", "uav", "--mach", m]);
+        let err = fails(&["derivatives", "uav", "--mach", m], &[]);
         assert!(err.contains("Prandtl–Glauert"), "{err}");
     }
     let doc = ok_json(&["derivatives", "uav", "--json"]);
@@ -305,7 +274,7 @@ fn prandtl_glauert_warns_beyond_0_7_and_mach_0_95_or_more_is_refused() {
 
 #[test]
 fn lattice_far_outside_small_angles_is_refused_or_warned() {
-    let err = fails(&["derivatives", "uav", "--alpha", "89.99"]);
+    let err = fails(&["derivatives", "uav", "--alpha", "89.99"], &[]);
     assert!(err.contains("the angle of attack makes 89.99°"), "{err}");
     let doc = ok_json(&["derivatives", "uav", "--alpha", "20", "--json"]);
     assert!(
@@ -323,19 +292,19 @@ fn lattice_far_outside_small_angles_is_refused_or_warned() {
     );
     let f = dir.path().join("inc.avl");
     std::fs::write(&f, text).unwrap();
-    let err = fails(&["derivatives", s(&f)]);
+    let err = fails(&["derivatives", s(&f)], &[]);
     assert!(err.contains("section 1 (incidence 90.00°)"), "{err}");
 }
 
 #[test]
 fn trim_gamma_1e308_is_refused() {
-    let err = fails(&["trim", "navion", "--gamma", "1e308"]);
+    let err = fails(&["trim", "navion", "--gamma", "1e308"], &[]);
     assert!(err.contains("must be within ±90°"), "{err}");
 }
 
 #[test]
 fn dutch_roll_rudder_90_is_refused_and_large_sideslip_warns() {
-    let err = fails(&["dutch-roll", "navion", "--rudder-deg", "90"]);
+    let err = fails(&["dutch-roll", "navion", "--rudder-deg", "90"], &[]);
     assert!(err.contains("small-β model means nothing"), "{err}");
     let doc = ok_json(&["dutch-roll", "navion", "--rudder-deg", "15", "--json"]);
     let peak = doc["metrics"]["peak_sideslip_rad"]
@@ -350,7 +319,10 @@ fn dutch_roll_rudder_90_is_refused_and_large_sideslip_warns() {
 #[test]
 fn sweep_fails_when_every_run_failed() {
     // A strongly negative CL0 needs α beyond the linear model's trim limit: no run starts.
-    let err = fails(&["sweep", "navion", "--duration", "2", "--param", "CL0=-5,-6"]);
+    let err = fails(
+        &["sweep", "navion", "--duration", "2", "--param", "CL0=-5,-6"],
+        &[],
+    );
     assert!(
         err.contains("every run of the sweep of CL0 failed"),
         "{err}"
@@ -401,31 +373,37 @@ fn a_multi_output_command_checks_every_destination_before_writing() {
     let dir = tempfile::tempdir().unwrap();
     let good = dir.path().join("good.csv");
     std::fs::write(&good, "previous good file").unwrap();
-    let err = fails(&[
-        "simulate",
-        "navion",
-        "--duration",
-        "1",
-        "-o",
-        s(&good),
-        "--plot",
-        "/nonexistent/x.svg",
-    ]);
+    let err = fails(
+        &[
+            "simulate",
+            "navion",
+            "--duration",
+            "1",
+            "-o",
+            s(&good),
+            "--plot",
+            "/nonexistent/x.svg",
+        ],
+        &[],
+    );
     assert!(err.contains("does not exist"), "{err}");
     assert_eq!(
         std::fs::read_to_string(&good).unwrap(),
         "previous good file"
     );
-    let err = fails(&[
-        "simulate",
-        "navion",
-        "--duration",
-        "1",
-        "-o",
-        s(&good),
-        "--plot",
-        s(&dir.path().join("x.pdf")),
-    ]);
+    let err = fails(
+        &[
+            "simulate",
+            "navion",
+            "--duration",
+            "1",
+            "-o",
+            s(&good),
+            "--plot",
+            s(&dir.path().join("x.pdf")),
+        ],
+        &[],
+    );
     assert!(err.contains(".svg or .png"), "{err}");
     assert_eq!(
         std::fs::read_to_string(&good).unwrap(),
@@ -438,28 +416,31 @@ fn an_output_may_not_overwrite_the_input() {
     let dir = tempfile::tempdir().unwrap();
     let n = navion_with(dir.path(), "n.toml", &[]);
     let before = std::fs::read_to_string(&n).unwrap();
-    let err = fails(&["simulate", s(&n), "--duration", "1", "-o", s(&n)]);
+    let err = fails(&["simulate", s(&n), "--duration", "1", "-o", s(&n)], &[]);
     assert!(err.contains("also an input file"), "{err}");
     assert_eq!(std::fs::read_to_string(&n).unwrap(), before);
     let u = dir.path().join("u.avl");
     std::fs::copy(repo().join("examples/uav.avl"), &u).unwrap();
     let before = std::fs::read_to_string(&u).unwrap();
-    let err = fails(&[
-        "derivatives",
-        s(&u),
-        "--write-aero",
-        s(&u),
-        "--speed",
-        "20",
-        "--mass",
-        "10",
-        "--ixx",
-        "1",
-        "--iyy",
-        "1",
-        "--izz",
-        "1.8",
-    ]);
+    let err = fails(
+        &[
+            "derivatives",
+            s(&u),
+            "--write-aero",
+            s(&u),
+            "--speed",
+            "20",
+            "--mass",
+            "10",
+            "--ixx",
+            "1",
+            "--iyy",
+            "1",
+            "--izz",
+            "1.8",
+        ],
+        &[],
+    );
     assert!(err.contains("also an input file"), "{err}");
     assert_eq!(std::fs::read_to_string(&u).unwrap(), before);
 }
@@ -501,7 +482,7 @@ fn straight_and_turning_trim_share_json_keys() {
 
 #[test]
 fn bank_80_message_says_less_than_80() {
-    let err = fails(&["trim", "navion", "--bank", "80"]);
+    let err = fails(&["trim", "navion", "--bank", "80"], &[]);
     assert!(err.contains("must be less than 80°"), "{err}");
 }
 
@@ -513,7 +494,7 @@ fn trim_of_an_absurd_mass_names_the_lift_it_would_need() {
         "heavy.toml",
         &[("mass = 1247.38", "mass = 1e30")],
     );
-    let err = fails(&["trim", s(&f)]);
+    let err = fails(&["trim", s(&f)], &[]);
     assert!(err.contains("needs CL = "), "{err}");
     assert!(!err.contains("CL_alpha or"), "{err}");
 }

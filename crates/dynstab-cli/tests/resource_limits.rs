@@ -3,26 +3,16 @@
 //! or a correct answer, never a panic, a `capacity overflow` or an allocation abort.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_support;
+use cli_support::fails as refused;
 
 fn dynstab(args: &[&str]) -> Output {
-    Command::new(assert_cmd::cargo::cargo_bin("dynstab"))
+    std::process::Command::new(cli_support::binary())
         .args(args)
         .output()
         .unwrap()
-}
-
-/// Exit 1 with an error mentioning every one of `words`, and no panic.
-fn refused(args: &[&str], words: &[&str]) -> String {
-    let out = dynstab(args);
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert!(!err.contains("capacity overflow"), "{args:?}: {err}");
-    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-    for w in words {
-        assert!(err.contains(w), "{args:?}: '{w}' missing from: {err}");
-    }
-    err
 }
 
 #[test]

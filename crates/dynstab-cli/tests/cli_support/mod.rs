@@ -1,0 +1,55 @@
+//! Running the `dynstab` binary from the CLI tests: one way to run it and to assert that it
+//! failed cleanly, shared by the hardening and resource-limit tests.
+#![allow(dead_code)] // each test file uses a different subset
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The release binary under test.
+pub fn binary() -> PathBuf {
+    assert_cmd::cargo::cargo_bin("dynstab")
+}
+
+/// The repository root (examples/, crates/*/tests/data).
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Runs `dynstab ARGS` in the repository root: (exit code, −1 for a signal; stdout; stderr).
+pub fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(binary())
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Runs and requires a clean failure: exit code 1 (an error, not a panic's 101 or a signal),
+/// no panic message, and every one of `needles` in the error. Returns the error text.
+pub fn fails(args: &[&str], needles: &[&str]) -> String {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 1, "{args:?} should fail with exit 1: {out}{err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(!err.contains("capacity overflow"), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: '{n}' not in: {err}");
+    }
+    err
+}
+
+/// Writes `bytes` to `dir/name` and returns the path as text.
+pub fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    path_str(&p).to_string()
+}
+
+/// A path as the `&str` argument of a command line (test paths are UTF-8).
+pub fn path_str(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
