@@ -11,6 +11,10 @@ file) with elevator -> Cm = 0 about the mass file's CG, then AVL's MODE "N" comm
 EIGSOL). Recorded: the trimmed alpha, elevator, CL, CDp; the eigenvalues with AVL's apparent
 mass and inertia (its default) and with them set to zero (AMASS = AINER = 0 in the MASS_R
 common block); AVL's apparent-mass tensors per unit density in AVL axes (X aft, Y right, Z up).
+Each twice: with AVL's default run-case elevation (pitch angle theta0 = 0, which the C1 trim
+leaves alone: AVL linearises about body x horizontal whatever alpha is) under
+"with/without_apparent_mass", and with the elevation set to the trimmed alpha (level flight,
+theta0 = alpha0, dynstab's reference) under "level_with/without_apparent_mass".
 
 Sign mapping to dynstab: eigenvalues are axis-free. AVL's elevator deflection follows the
 file's hinge vector; dynstab reports its own sign (trailing edge down positive).
@@ -34,7 +38,7 @@ sys.path.insert(0, str(HERE))
 from check_avl_parity import import_optvl  # noqa: E402
 
 
-def run(optvl, geo, mass, velocity, apparent):
+def run(optvl, geo, mass, velocity, apparent, elevation_deg=0.0):
     s = optvl.OVLSolver(geo_file=str(DATA / geo), mass_file=str(DATA / mass))
     s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
     s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
@@ -46,12 +50,15 @@ def run(optvl, geo, mass, velocity, apparent):
     s.set_trim_condition("velocity", velocity)
     s.set_constraint("elevator", "Cm", 0.0)
     s.execute_run()
+    # After the trim, which resets the run case's elevation.
+    s.set_parameter("elevation", elevation_deg)
     s.execute_eigen_mode_calc()
     eig = s.get_eigenvalues()
     tot = s.get_total_forces()
     out = {
         "eigenvalues": [[float(z.real), float(z.imag)] for z in eig],
         "alpha_deg": float(s.get_variable("alpha")),
+        "elevation_deg": float(s.get_parameter("elevation")),
         "elevator_deg": float(s.get_control_deflections()["elevator"]),
         "CL": float(tot["CL"]),
         "Cm": float(tot["Cm"]),
@@ -72,12 +79,16 @@ def main():
     for name, geo, mass, v in CASES:
         on = run(optvl, geo, mass, v, True)
         off = run(optvl, geo, mass, v, False)
+        level_on = run(optvl, geo, mass, v, True, on["alpha_deg"])
+        level_off = run(optvl, geo, mass, v, False, off["alpha_deg"])
         doc["aircraft"][name] = {
             "geometry": geo,
             "mass": mass,
             "velocity_m_s": v,
             "with_apparent_mass": on,
             "without_apparent_mass": off,
+            "level_with_apparent_mass": level_on,
+            "level_without_apparent_mass": level_off,
         }
     text = json.dumps(doc, indent=1, sort_keys=True) + "\n"
     if "--print" in sys.argv:

@@ -13,12 +13,23 @@ use dynstab::aircraft::{
 };
 use dynstab::geometry::Geometry;
 use dynstab::io::avl;
+use dynstab::linear::{Linearization, avl_linearization};
 
 /// On or off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Switch {
     On,
     Off,
+}
+
+/// Which linearization `modes` takes of an aircraft built from a geometry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LinearizationKind {
+    /// dynstab's: level flight (pitch angle = alpha), thrust along body x balancing the drag.
+    Dynstab,
+    /// AVL's eigenmode system (MODE/SYSMAT): the lattice's trimmed state at the pitch angle
+    /// `--elevation` (AVL's default 0), no thrust, AVL's apparent-mass equations.
+    Avl,
 }
 
 /// Flags that make the aircraft argument a geometry.
@@ -42,11 +53,69 @@ pub struct GeometryInput {
     /// takes it (geometry input only).
     #[arg(long, value_enum, default_value = "on")]
     pub apparent_mass: Switch,
+    /// Linearization of a geometry's aircraft (`modes` only): dynstab's level-flight one, or
+    /// AVL's eigenmode system, whose eigenvalues are AVL's `mode` eigenvalues
+    /// (docs/avl-modes.md).
+    #[arg(long, value_enum, default_value = "dynstab")]
+    pub linearization: LinearizationKind,
+    /// Pitch angle of AVL's eigenmode system, degrees (AVL's run-case "elevation"; AVL's
+    /// default 0 linearises about body x horizontal whatever alpha is). With
+    /// `--linearization avl` only.
+    #[arg(long, value_name = "DEG")]
+    pub elevation: Option<f64>,
 }
 
 impl GeometryInput {
-    /// The aircraft named by `name_or_path`, with `--xcg` applied.
+    /// The aircraft named by `name_or_path`, with `--xcg` applied (dynstab's linearization
+    /// only: `--linearization avl` is for `modes`, through [`Self::load_linearized`]).
     pub fn load(&self, name_or_path: &str, cg: &crate::cg::CgArg) -> anyhow::Result<Aircraft> {
+        if self.linearization == LinearizationKind::Avl || self.elevation.is_some() {
+            bail!("--linearization avl and --elevation apply to `dynstab modes` only");
+        }
+        self.load_any(name_or_path, cg).map(|(ac, _)| ac)
+    }
+
+    /// The aircraft and, with `--linearization avl`, AVL's eigenmode system of it.
+    pub fn load_linearized(
+        &self,
+        name_or_path: &str,
+        cg: &crate::cg::CgArg,
+    ) -> anyhow::Result<(Aircraft, Option<Linearization>)> {
+        let avl = self.linearization == LinearizationKind::Avl;
+        if self.elevation.is_some() && !avl {
+            bail!(
+                "--elevation is the pitch angle of AVL's system: give it with --linearization avl"
+            );
+        }
+        if avl && self.mass.is_none() {
+            bail!("--linearization avl needs a geometry with --mass FILE.mass");
+        }
+        if avl && cg.xcg.is_some() {
+            bail!("--linearization avl takes the CG of the mass file; --xcg does not apply");
+        }
+        let (aircraft, built) = self.load_any(name_or_path, cg)?;
+        let Some(built) = built.filter(|_| avl) else {
+            return Ok((aircraft, None));
+        };
+        let elevation = self.elevation.unwrap_or(0.0);
+        let lin = avl_linearization(&built, elevation.to_radians())
+            .with_context(|| format!("AVL's eigenmode system of '{name_or_path}'"))?;
+        eprintln!(
+            "note: AVL's eigenmode system (--linearization avl): the lattice's trimmed state at pitch angle {elevation} deg, no thrust; the state is not an equilibrium when the pitch angle differs from alpha (residuals in the trim)"
+        );
+        if built.apparent.is_some() {
+            eprintln!(
+                "note: AVL's apparent-mass equations (m + M_a with its weight, I + J_a): the Jacobian check compares them with dynstab's 6-DOF model, whose apparent-mass terms differ by design (with --apparent-mass off the two agree)"
+            );
+        }
+        Ok((aircraft, Some(lin)))
+    }
+
+    fn load_any(
+        &self,
+        name_or_path: &str,
+        cg: &crate::cg::CgArg,
+    ) -> anyhow::Result<(Aircraft, Option<GeometryAircraft>)> {
         let Some(mass_path) = &self.mass else {
             if name_or_path.to_ascii_lowercase().ends_with(".avl") {
                 bail!(
@@ -58,7 +127,7 @@ impl GeometryInput {
                     "--airspeed, --cl and --rho apply to a geometry, which needs --mass FILE.mass"
                 );
             }
-            return cg.load(name_or_path);
+            return Ok((cg.load(name_or_path)?, None));
         };
         let built = self.build(name_or_path, mass_path)?;
         for note in built.notes.iter().chain(&built.trim.analysis.notes) {
@@ -78,13 +147,14 @@ impl GeometryInput {
                 .map(|(n, d)| format!(", {n} = {:.4} deg (file sign)", d.to_degrees()))
                 .collect::<String>()
         );
-        match cg.xcg {
-            Some(x) => Ok(built
+        let aircraft = match cg.xcg {
+            Some(x) => built
                 .aircraft
                 .with_xcg(x)
-                .map_err(|e| anyhow::anyhow!("--xcg: {e}"))?),
-            None => Ok(built.aircraft),
-        }
+                .map_err(|e| anyhow::anyhow!("--xcg: {e}"))?,
+            None => built.aircraft.clone(),
+        };
+        Ok((aircraft, Some(built)))
     }
 
     fn build(&self, name_or_path: &str, mass_path: &Path) -> anyhow::Result<GeometryAircraft> {

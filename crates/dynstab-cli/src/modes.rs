@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::ValueEnum;
 use dynstab::aircraft::{AircraftClass, FlightPhase};
-use dynstab::report::{ModesOptions, ModesReport, figures, modes_report};
+use dynstab::report::{ModesOptions, ModesReport, figures, modes_report, modes_report_from};
 
 use crate::output::{opt, print_json_sorted};
 
@@ -77,13 +77,16 @@ impl From<CategoryArg> for FlightPhase {
 }
 
 pub fn run(args: ModesArgs) -> anyhow::Result<()> {
-    let ac = args.geometry.load(&args.aircraft, &args.cg)?;
+    let (ac, avl_system) = args.geometry.load_linearized(&args.aircraft, &args.cg)?;
     let options = ModesOptions {
         class: args.class.map(Into::into),
         category: args.category.map(Into::into),
     };
-    let report =
-        modes_report(&ac, &options).with_context(|| format!("linearizing '{}'", ac.name))?;
+    let report = match avl_system {
+        Some(lin) => modes_report_from(&ac, lin, &options),
+        None => modes_report(&ac, &options),
+    }
+    .with_context(|| format!("linearizing '{}'", ac.name))?;
     if let Some(path) = &args.plot {
         figures::s_plane(&report.aircraft, &report.modes)
             .save_unless_input(path, &[Path::new(&args.aircraft)])

@@ -85,6 +85,9 @@ pub struct GeometryAircraft {
     pub trim: CaseSolution,
     /// Lift coefficient trimmed for.
     pub lift_coefficient: f64,
+    /// The trimmed elevator in dynstab's sign (trailing edge down positive), rad; 0 without
+    /// a control named `elevator`.
+    pub elevator_rad: f64,
     /// The apparent-mass terms, if they were added.
     pub apparent: Option<ApparentMassTerms>,
     /// Remarks: the elevator's name if one was trimmed, and what was left out.
@@ -164,13 +167,14 @@ pub fn aircraft_from_geometry(
     // The linear model must give the trimmed state back: remove the elevator's share from the
     // α = 0 extrapolations (control derivatives are in dynstab's sign, the deflection in the
     // file's).
+    let mut elevator_rad = 0.0;
     if let Some(i) = elevator {
         let mut sink = Vec::new();
         let sense =
             crate::aero::vlm::table::control_sense(&lattice, i, &lattice.controls[i], &mut sink);
-        let de = sense * trim.deflections[i].1;
-        linear.CL0 -= linear.CL_de * de;
-        linear.Cm0 -= linear.Cm_de * de;
+        elevator_rad = sense * trim.deflections[i].1;
+        linear.CL0 -= linear.CL_de * elevator_rad;
+        linear.Cm0 -= linear.Cm_de * elevator_rad;
     }
     let apparent = if flight.apparent_mass {
         let per_density = apparent_mass(&lattice, unit);
@@ -207,6 +211,7 @@ pub fn aircraft_from_geometry(
         aircraft,
         trim,
         lift_coefficient: cl,
+        elevator_rad,
         apparent,
         notes,
     })

@@ -3,6 +3,7 @@
 //! transfer functions, frequency and time responses, and the V-tail thesis's 2-DOF Dutch-roll model under
 //! crosswind and gusts. See `docs/linear.md`.
 
+pub mod avl_system;
 pub mod crosscheck;
 pub mod dutch_roll;
 pub mod linearize;
@@ -10,6 +11,7 @@ pub mod modes;
 pub mod state_space;
 pub mod transfer;
 
+pub use avl_system::avl_linearization;
 pub use linearize::{
     DimensionalDerivatives, FlightReference, Linearization, SixDofJacobian, jacobian_6dof,
     lift_slope, linearize, linearize_at, linearize_numerical,

@@ -37,7 +37,7 @@ pub use dutch_roll::{
     Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, FullModelDutchRoll, LateralGust,
     TWO_DOF_DISAGREEMENT, dutch_roll_report,
 };
-pub use modes::{ModesOptions, ModesReport, modes_report};
+pub use modes::{ModesOptions, ModesReport, modes_report, modes_report_from};
 pub use simulation::{
     SimulationSummary, at_output_interval, simulation_report, simulation_summary,
     simulation_warnings, step_size_warning,

@@ -52,6 +52,17 @@ pub struct ModesReport {
 /// and cross-checks the linearization.
 pub fn modes_report(aircraft: &Aircraft, options: &ModesOptions) -> Result<ModesReport> {
     let lin = linearize(aircraft, &TrimTarget::level(aircraft))?;
+    modes_report_from(aircraft, lin, options)
+}
+
+/// The modes document of an existing linearization `lin` of `aircraft` (e.g. AVL's eigenmode
+/// system, [`crate::linear::avl_linearization`]); its `linearization_check` compares `lin` with
+/// the numerical Jacobian of dynstab's 6-DOF equations at `lin.trim`.
+pub fn modes_report_from(
+    aircraft: &Aircraft,
+    lin: crate::linear::Linearization,
+    options: &ModesOptions,
+) -> Result<ModesReport> {
     let analysis = analyse(&lin)?;
     let check = crosscheck(aircraft, &lin)?;
     let class = options.class.or(aircraft.flying_qualities.class);

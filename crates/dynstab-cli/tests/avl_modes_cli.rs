@@ -1,0 +1,71 @@
+//! `dynstab modes FILE.avl --mass FILE.mass --linearization avl`: AVL's eigenmode system from the
+//! command line gives AVL's eigenvalues (OptVL, tests/data/avl_modes.json of the library crate),
+//! and the flags are refused where they do not apply.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../dynstab/tests/data")
+}
+
+fn dynstab() -> Command {
+    Command::cargo_bin("dynstab").unwrap()
+}
+
+fn uav(args: &[&str]) -> assert_cmd::assert::Assert {
+    let dir = data().join("avl_modes");
+    let mut cmd = dynstab();
+    cmd.arg(args[0])
+        .arg(dir.join("uav-uniform.avl"))
+        .arg("--mass")
+        .arg(dir.join("uav.mass"))
+        .args(["--airspeed", "15"])
+        .args(&args[1..]);
+    cmd.assert()
+}
+
+#[test]
+fn modes_with_avls_system_give_avls_eigenvalues() {
+    let out = uav(&["modes", "--linearization", "avl", "--json"]).success();
+    let report: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let reference: Value =
+        serde_json::from_str(&std::fs::read_to_string(data().join("avl_modes.json")).unwrap())
+            .unwrap();
+    let avl = &reference["aircraft"]["uav"]["with_apparent_mass"]["eigenvalues"];
+    // AVL lists roll, Dutch roll (2), spiral, short period (2), phugoid (2).
+    let spiral_avl = avl[3][0].as_f64().unwrap();
+    let roll_avl = avl[0][0].as_f64().unwrap();
+    let modes = report["modes"].as_array().unwrap();
+    let root = |name: &str| {
+        modes.iter().find(|m| m["name"] == name).unwrap()["eigenvalues"][0][0]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(((root("spiral") - spiral_avl) / spiral_avl).abs() < 1e-6);
+    assert!(((root("roll") - roll_avl) / roll_avl).abs() < 1e-6);
+    // AVL's reference state: pitch angle 0 (its default elevation), no thrust.
+    assert_eq!(report["trim"]["theta"].as_f64().unwrap(), 0.0);
+    assert_eq!(report["trim"]["thrust"].as_f64().unwrap(), 0.0);
+}
+
+#[test]
+fn the_avl_flags_are_refused_where_they_do_not_apply() {
+    let err = uav(&["trim", "--linearization", "avl"]).failure();
+    let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
+    assert!(msg.contains("apply to `dynstab modes` only"), "{msg}");
+    let err = uav(&["modes", "--elevation", "2"]).failure();
+    let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
+    assert!(msg.contains("with --linearization avl"), "{msg}");
+    let err = uav(&["modes", "--linearization", "avl", "--elevation", "95"]).failure();
+    let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
+    assert!(msg.contains("elevation must be within"), "{msg}");
+    let err = dynstab()
+        .args(["modes", "navion", "--linearization", "avl"])
+        .assert()
+        .failure();
+    let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
+    assert!(msg.contains("needs a geometry with --mass"), "{msg}");
+}
