@@ -14,7 +14,9 @@
 //!   This is AVL's term to O(α²) in the z equation; AVL's other apparent-mass terms (M_a,yy of
 //!   fins in the side-force equation, M_a,zz·W0 in the ω × P coupling, gravity acting on the
 //!   apparent mass) have no counterpart in dynstab's rigid-body equations and are left out;
-//!   docs/avl-dynamics.md gives the resulting eigenvalue differences.
+//!   docs/avl-modes.md gives the resulting eigenvalue differences. AVL's own system, with
+//!   those terms and AVL's reference state, is `linear::avl_linearization` of the
+//!   [`GeometryAircraft`] built here.
 
 use super::apparent_mass::{ApparentMass, apparent_mass};
 use super::{Aircraft, FlightCondition, MassProperties, aircraft_from_lattice};

@@ -17,7 +17,9 @@ use super::{
 };
 use crate::aero::vlm::Analysis;
 use crate::aero::{Aerodynamics, DERIVATIVE_NAMES};
-use crate::aircraft::{Aircraft, FlightCondition, aircraft_from_lattice};
+use crate::aircraft::{
+    Aircraft, FlightCondition, GeometryFlight, GeometryMass, aircraft_from_geometry,
+};
 use crate::dynamics::{InputSignal, Trajectory};
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
@@ -85,8 +87,10 @@ pub enum AircraftSource {
         geometry: String,
         /// The `.mass` file.
         mass: PathBuf,
-        /// The lattice analysis the derivatives come from.
+        /// The lattice analysis the derivatives come from (at the trimmed state).
         analysis: Box<Analysis>,
+        /// Whether the apparent mass of the lifting surfaces was added (CL_alphadot, inertia).
+        apparent_mass: bool,
     },
 }
 
@@ -217,11 +221,11 @@ pub struct StabilityReportRun {
 /// The stages of [`stability_report`], for a progress display.
 pub const REPORT_STAGES: u64 = 8;
 
-/// Builds the aircraft of a geometry and an AVL mass file: the steady vortex lattice at α = 0
-/// with moments about the mass file's CG, then [`aircraft_from_lattice`] at `speed_m_s`.
-///
-/// PROVISIONAL (lead: swap for the library's "geometry + .mass → Aircraft" path once it is
-/// merged; this is the same pipeline as `dynstab derivatives --mass-file --write-aero`).
+/// Builds the aircraft of a geometry and an AVL mass file with the library's geometry path
+/// ([`crate::aircraft::aircraft_from_geometry`], as `dynstab modes FILE.avl --mass`): the
+/// lattice trimmed at `speed_m_s` (α for the weight, the elevator for Cm = 0 about the mass
+/// file's CG; g and ρ from the mass file, else standard gravity and ISA at 0 m), with the
+/// apparent mass of the lifting surfaces.
 pub fn aircraft_from_geometry_and_mass(
     geometry: &str,
     mass: &Path,
@@ -229,33 +233,29 @@ pub fn aircraft_from_geometry_and_mass(
 ) -> Result<(Aircraft, AircraftSource)> {
     let g = Geometry::load(geometry)?;
     let m = avl::read_mass(mass)?;
-    let options = super::LatticeOptions {
-        alpha_rad: 0.0,
-        beta_rad: 0.0,
-        mach: None,
-        threads: 0,
-        cg_m: Some(m.cg),
+    let geometry_mass = GeometryMass {
+        properties: m.properties,
+        cg_m: m.cg,
         length_unit_m: m.length_unit,
+        gravity: m.gravity,
+        density: m.density,
     };
-    let run = super::run_lattice(g, &options)?;
-    let condition = FlightCondition {
-        speed: crate::error::require_positive("speed (m/s)", speed_m_s)?,
+    let flight = GeometryFlight {
+        speed: Some(crate::error::require_positive("speed (m/s)", speed_m_s)?),
+        lift_coefficient: None,
         altitude: 0.0,
         density: None,
+        apparent_mass: true,
+        threads: 0,
     };
-    let aircraft = aircraft_from_lattice(
-        &run.geometry.name,
-        &run.analysis,
-        m.properties,
-        m.length_unit,
-        condition,
-    )?;
+    let built = aircraft_from_geometry(g, &geometry_mass, &flight)?;
     Ok((
-        aircraft,
+        built.aircraft,
         AircraftSource::Lattice {
             geometry: geometry.to_string(),
             mass: mass.to_path_buf(),
-            analysis: Box::new(run.analysis),
+            analysis: Box::new(built.trim.analysis),
+            apparent_mass: built.apparent.is_some(),
         },
     ))
 }
@@ -303,6 +303,13 @@ fn derivative_table(
             let value = d.get(name).unwrap_or(0.0);
             let provenance = match source {
                 AircraftSource::File(f) => format!("file: {f}"),
+                AircraftSource::Lattice {
+                    apparent_mass: true,
+                    ..
+                } if name == "CL_alphadot" => {
+                    "apparent mass of the lifting surfaces: 4 M_zz/(ρSc) (AVL's strip model)"
+                        .to_string()
+                }
                 AircraftSource::Lattice { .. }
                     if name.ends_with("_alphadot") || name.ends_with("_u") =>
                 {
@@ -323,10 +330,12 @@ fn derivative_table(
         .collect();
     if let AircraftSource::Lattice { analysis, .. } = source {
         notes.push(format!(
-            "steady vortex lattice, {} vortices, α = 0, moments about the mass file's CG; \
-             CL0/Cm0 are linear extrapolations to α = 0; no unsteady-lattice values \
-             (α̇ terms are 0)",
-            analysis.n_vortices
+            "steady vortex lattice, {} vortices, trimmed at α = {:.3}° for the weight at the \
+             reference speed, moments about the mass file's CG; CL0/Cm0 are linear \
+             extrapolations to α = 0 and δe = 0; no unsteady-lattice values (CL_alphadot is \
+             the apparent mass's, Cm_alphadot is 0)",
+            analysis.n_vortices,
+            analysis.condition.alpha.to_degrees()
         ));
     }
     (entries, notes)
