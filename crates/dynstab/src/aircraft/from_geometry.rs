@@ -14,7 +14,9 @@
 //!   This is AVL's term to O(α²) in the z equation; AVL's other apparent-mass terms (M_a,yy of
 //!   fins in the side-force equation, M_a,zz·W0 in the ω × P coupling, gravity acting on the
 //!   apparent mass) have no counterpart in dynstab's rigid-body equations and are left out;
-//!   docs/avl-dynamics.md gives the resulting eigenvalue differences.
+//!   docs/avl-modes.md gives the resulting eigenvalue differences. AVL's own system, with
+//!   those terms and AVL's reference state, is `linear::avl_linearization` of the
+//!   [`GeometryAircraft`] built here.
 
 use super::apparent_mass::{ApparentMass, apparent_mass};
 use super::{Aircraft, FlightCondition, MassProperties, aircraft_from_lattice};
@@ -85,6 +87,9 @@ pub struct GeometryAircraft {
     pub trim: CaseSolution,
     /// Lift coefficient trimmed for.
     pub lift_coefficient: f64,
+    /// The trimmed elevator in dynstab's sign (trailing edge down positive), rad; 0 without
+    /// a control named `elevator`.
+    pub elevator_rad: f64,
     /// The apparent-mass terms, if they were added.
     pub apparent: Option<ApparentMassTerms>,
     /// Remarks: the elevator's name if one was trimmed, and what was left out.
@@ -164,13 +169,14 @@ pub fn aircraft_from_geometry(
     // The linear model must give the trimmed state back: remove the elevator's share from the
     // α = 0 extrapolations (control derivatives are in dynstab's sign, the deflection in the
     // file's).
+    let mut elevator_rad = 0.0;
     if let Some(i) = elevator {
         let mut sink = Vec::new();
         let sense =
             crate::aero::vlm::table::control_sense(&lattice, i, &lattice.controls[i], &mut sink);
-        let de = sense * trim.deflections[i].1;
-        linear.CL0 -= linear.CL_de * de;
-        linear.Cm0 -= linear.Cm_de * de;
+        elevator_rad = sense * trim.deflections[i].1;
+        linear.CL0 -= linear.CL_de * elevator_rad;
+        linear.Cm0 -= linear.Cm_de * elevator_rad;
     }
     let apparent = if flight.apparent_mass {
         let per_density = apparent_mass(&lattice, unit);
@@ -207,6 +213,7 @@ pub fn aircraft_from_geometry(
         aircraft,
         trim,
         lift_coefficient: cl,
+        elevator_rad,
         apparent,
         notes,
     })
