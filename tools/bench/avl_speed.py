@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """AVL vs dynstab speed for the full derivative table on the same lattice.
 
-Usage: avl_speed.py PATH_TO_DYNSTAB [--reps 3] [--sizes 1000,2000,4000]
+Usage: avl_speed.py PATH_TO_DYNSTAB [--reps 3] [--sizes 1000,2000,4000] [--distribution b737,...]
 Needs `pip install optvl` (MDO Lab's OptVL: the AVL 3.4x Fortran solver as a Python extension).
 
 Lattices: the built-in `uav` (examples/uav.avl) with every surface's chordwise and spanwise
@@ -23,6 +23,9 @@ What is timed
            --json` (process start, file read, lattice, influence, LU of the two mirror-symmetric
            halves, solves, forces, Trefftz, both tables, JSON), wall clock, with 1 thread
            (--threads 1, RAYON_NUM_THREADS=1) and with both cores (--threads 0).
+--distribution NAMES times AVL's own distribution examples instead, unchanged
+(crates/dynstab/tests/data/avl/NAME.avl, read by both programs with AVL's rules: the same
+lattice, vortex counts checked), at the same condition.
 Each figure: best and median of `reps` repetitions. Machine: 2-core CI-class VM (shared).
 """
 import json
@@ -101,10 +104,19 @@ def main():
     optvl = parity.import_optvl()
     base = (REPO / "examples" / "uav.avl").read_text()
     rows = []
+    data = REPO / "crates" / "dynstab" / "tests" / "data" / "avl"
     with tempfile.TemporaryDirectory(prefix="avlspeed") as tmp:
-        for target in sizes:
-            path = pathlib.Path(tmp) / f"uav-{target}.avl"
-            path.write_text(parity.canonical(scaled(base, target)))
+        if "--distribution" in sys.argv:
+            names = sys.argv[sys.argv.index("--distribution") + 1].split(",")
+            paths = [(name, data / f"{name}.avl") for name in names]
+            os.chdir(data)  # AFILE names are relative to the .avl
+        else:
+            paths = []
+            for target in sizes:
+                path = pathlib.Path(tmp) / f"uav-{target}.avl"
+                path.write_text(parity.canonical(scaled(base, target)))
+                paths.append((target, path))
+        for target, path in paths:
             try:
                 avl = [timed_avl(optvl, path) for _ in range(reps)]
             except Exception as e:  # OptVL's compiled array limits (NVMAX) refuse the size

@@ -39,10 +39,11 @@ from check_avl_parity import COEFS, VARS, AVL_VAR, dyn_key, import_optvl  # noqa
 
 CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
 
-# Quantities dynstab does not yet compute as AVL does: the Trefftz-plane induced drag (AVL's
-# CDff) is 0.1-11 % below AVL's on these files. Printed, not asserted, as in
-# crates/dynstab/tests/vlm_avl_distribution.rs, until the Trefftz plane follows AVL's lattice.
-NOT_YET_EQUAL = {"total CDi"}
+# Quantities dynstab does not yet compute as AVL does (printed, not asserted). Empty: the
+# Trefftz-plane drag (AVL's CDff) follows AVL's far-field model since the wash is evaluated at
+# each strip's last control point with the trailing legs of its last horseshoe (AVL's TPFORC);
+# it was 0.1-11 % low before.
+NOT_YET_EQUAL = set()
 D2R = math.pi / 180.0
 # Files dynstab reads: all the distribution's .avl files except those with BODY, NOALBE, CDCL
 # or iYsym != 0 (bd, bd2, sub, supra, supraf; d81t, ttest; testcd; ellip, ellip2, testdes),
@@ -116,6 +117,11 @@ def avl_values(s, alpha, beta, signs):
     s.set_variable("alpha", alpha)
     s.set_variable("beta", beta)
     s.execute_run()
+    return outputs(s, signs)
+
+
+def outputs(s, signs):
+    """AVL's results of the solved case, mapped as avl_values describes."""
     t, st, ba, ctl = s.get_total_forces(), s.get_stab_derivs(), s.get_body_axis_derivs(), s.get_control_stab_derivs()
     out = {}
     for k in ["CL", "CY", "Cl", "Cm", "Cn"]:

@@ -12,7 +12,9 @@ use dynstab::aircraft::{
 use dynstab::error::require_finite;
 use dynstab::geometry::Geometry;
 use dynstab::io::{avl, csv_out};
-use dynstab::report::{LatticeOptions, lattice_report, run_lattice};
+use dynstab::report::{
+    LatticeOptions, RunCaseReport, lattice_report, run_lattice, run_lattice_case,
+};
 
 use crate::output::{emit, print_json_sorted};
 
@@ -70,6 +72,13 @@ pub struct DerivativesArgs {
     /// Metres per geometry length unit when no mass file gives it (AVL files have no unit).
     #[arg(long)]
     pub length_unit: Option<f64>,
+    /// AVL run file (`.run`): solve its case as AVL's OPER does (constraints such as
+    /// `alpha -> CL = 0.5`, `elevator -> Cm pitchmom = 0`; the case's Mach, CG and CDo).
+    #[arg(long, value_name = "FILE.run", conflicts_with_all = ["alpha", "beta", "mach", "mass_file", "write_aero"])]
+    pub run: Option<PathBuf>,
+    /// The run case number of `--run` (default: the file's first case).
+    #[arg(long, requires = "run")]
+    pub case: Option<usize>,
 }
 
 pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
@@ -96,6 +105,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     };
     let mut inputs = vec![Path::new(&args.geometry)];
     inputs.extend(args.mass_file.as_deref());
+    inputs.extend(args.run.as_deref());
     // Every destination is checked first, so no file is written if one of them is bad.
     let files: Vec<&Path> = [&args.loading, &args.write_aero]
         .into_iter()
@@ -104,14 +114,25 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         .collect();
     csv_out::check_destinations(&files, &[], &inputs)?;
     let spinner = crate::progress::spinner(&format!("vortex lattice of {}", geometry.name));
-    let run = run_lattice(geometry, &options);
+    let run = match &args.run {
+        Some(path) => {
+            let cases = avl::read_run(path)?;
+            let case = avl::select_case(&cases, args.case)?;
+            run_lattice_case(geometry, case, args.threads)
+        }
+        None => run_lattice(geometry, &options),
+    };
     spinner.finish_and_clear();
     let run = run?;
     let report = lattice_report(&run)?;
     if args.json {
         print_json_sorted(&report)?;
     } else {
-        emit(&tables(&run.geometry, &run.analysis))?;
+        emit(&tables(
+            &run.geometry,
+            &run.analysis,
+            report.run_case.as_ref(),
+        ))?;
         crate::output::print_warnings(&report.warnings)?;
     }
     if let Some(path) = &args.loading {
@@ -180,7 +201,7 @@ fn mass_properties(
     })
 }
 
-fn tables(geometry: &Geometry, a: &Analysis) -> String {
+fn tables(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
     let c = &a.condition;
@@ -189,6 +210,38 @@ fn tables(geometry: &Geometry, a: &Analysis) -> String {
         "{} — vortex lattice, {} vortices",
         geometry.name, a.n_vortices
     );
+    if let Some(rc) = case {
+        let _ = writeln!(
+            o,
+            "run case {} ({}) of {}: {}",
+            rc.number,
+            rc.name,
+            rc.file,
+            rc.constraints.join("; ")
+        );
+        let _ = writeln!(
+            o,
+            "solved in {} Newton iterations: pb/2V = {:.6}, qc/2V = {:.6}, rb/2V = {:.6} (stability axes); deflections (deg, the file's sign): {}",
+            rc.newton_iterations,
+            rc.rates[0],
+            rc.rates[1],
+            rc.rates[2],
+            if rc.deflections_deg.is_empty() {
+                "none".to_string()
+            } else {
+                rc.deflections_deg
+                    .iter()
+                    .map(|(n, d)| format!("{n} = {d:.5}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
+        let [x, y, z] = rc.reference_point;
+        let _ = writeln!(
+            o,
+            "moment reference point ({x:.5}, {y:.5}, {z:.5}) (body axes, geometry units)"
+        );
+    }
     let _ = writeln!(
         o,
         "alpha = {:.3} deg, beta = {:.3} deg, Mach = {:.3}; body axes x forward, y right, z down; per radian; p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V",

@@ -5,9 +5,9 @@
 //!
 //! - Lattice identity: dynstab builds the .avl file with AVL's rules by default; every vortex's
 //!   bound-leg ends, force point, control point and normal equal AVL's (RV1/RV2, RV, RC, ENC).
-//! - Results: totals (CL, CY, Cl, Cm, Cn), stability- and body-axis derivatives, control
-//!   derivatives and the neutral point at (α, β) = (2°, 0°) and (5°, 4°). (CDi is recorded but
-//!   not compared: see the comment in the test.)
+//! - Results: totals (CL, CY, Cl, Cm, Cn, and the Trefftz-plane CDi = AVL's CDff),
+//!   stability- and body-axis derivatives, control derivatives and the neutral point at
+//!   (α, β) = (2°, 0°) and (5°, 4°), each to 1e-5 relative.
 //! - The distribution files using keywords dynstab does not support fail with an error naming
 //!   the file, line and keyword.
 
@@ -143,12 +143,6 @@ fn results_equal_avls_on_every_distribution_example() {
                 *e = e.max(v.as_f64().unwrap().abs());
             }
             for (k, v) in case {
-                // CDi is the Trefftz-plane drag, whose evaluation is being corrected separately
-                // (issue 10 item 5, span efficiency): today dynstab's is 1-6 % below AVL's CDff
-                // on these files; it is left out here rather than asserted loosely.
-                if k == "total CDi" {
-                    continue;
-                }
                 let avl = v.as_f64().unwrap();
                 let Some(ours) = value(&a, k) else {
                     failures.push(format!("{name} {c:?}: {k} missing"));

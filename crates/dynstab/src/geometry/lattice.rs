@@ -231,6 +231,20 @@ struct StripFrame<'s> {
     incidence: f64,
 }
 
+/// The unit spanwise axis of a strip and its projected width: the leading-edge vector
+/// `span_vec` projected on the y–z plane (both rule sets; AVL's strip axis is the same
+/// projection). A strip of zero projected width is an error naming the surface.
+pub(crate) fn strip_axis(surface: &str, span_vec: Vec3) -> Result<(Vec3, f64)> {
+    let axis = span_vec - Vec3::x() * span_vec.x;
+    let axis_len = axis.norm();
+    if axis_len <= 0.0 {
+        return Err(Error::InvalidInput(format!(
+            "surface '{surface}': a strip has zero width"
+        )));
+    }
+    Ok((axis / axis_len, axis_len))
+}
+
 impl<'s> StripFrame<'s> {
     fn new(
         surface: &Surface,
@@ -243,16 +257,7 @@ impl<'s> StripFrame<'s> {
         let chord = |u: f64| s0.chord * (1.0 - u) + s1.chord * u;
         let um = 0.5 * (u0 + u1);
         let (le0, le1, lem) = (le(u0), le(u1), le(um));
-        let span_vec = le1 - le0;
-        let mut axis = span_vec - Vec3::x() * span_vec.x;
-        let axis_len = axis.norm();
-        if axis_len <= 0.0 {
-            return Err(Error::InvalidInput(format!(
-                "surface '{}': a strip has zero width",
-                surface.name
-            )));
-        }
-        axis /= axis_len;
+        let (axis, axis_len) = strip_axis(&surface.name, le1 - le0)?;
         Ok(StripFrame {
             s0,
             s1,

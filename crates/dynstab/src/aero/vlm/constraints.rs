@@ -500,6 +500,7 @@ fn analysis_at(
         q_s,
         span: reference.span,
         chord: reference.chord,
+        body_rates: Vec3::new(x0[3], x0[4], x0[5]),
     };
     let mut notes = Vec::new();
     let suffixes: Vec<String> = lattice

@@ -62,12 +62,21 @@ pub fn bound_velocities(
     out
 }
 
-/// The Trefftz-plane wake trace: for each loaded strip, its edges projected on the y–z plane.
+/// The Trefftz-plane wake trace: for each loaded strip, the trailing legs of its last
+/// (trailing-edge) horseshoe projected on the y–z plane, and the projection of that horseshoe's
+/// control point, where the normal wash is evaluated — AVL's far-field model (`TPFORC`, Drela &
+/// Youngren, AVL 3.36 `atpforc.f`): the wake is the horseshoes' trailing legs, straight
+/// downstream from the bound legs, so only their y, z enter; the strip's whole circulation
+/// trails from its last horseshoe's leg ends. (Evaluating at the trace midpoint instead makes
+/// the drag differ from AVL's wherever AVL's spanwise spacing puts the control point off the
+/// strip's middle: 0.1–11 % on AVL's distribution examples.)
 pub struct Trefftz {
     /// Strip indices included (loaded surfaces that shed a wake).
     pub strips: Vec<usize>,
     /// Trace end points (y, z).
     ends: Vec<([f64; 2], [f64; 2])>,
+    /// Where each strip's normal wash is evaluated (y, z).
+    points: Vec<[f64; 2]>,
 }
 
 impl Trefftz {
@@ -79,14 +88,29 @@ impl Trefftz {
                 !surf.no_wake && !surf.no_load
             })
             .collect();
+        let last = |s: usize| {
+            let st = &lattice.strips[s];
+            &lattice.panels[st.first_panel + st.n_panels - 1]
+        };
         let ends = strips
             .iter()
             .map(|&s| {
-                let st = &lattice.strips[s];
-                ([st.a.y, st.a.z], [st.b.y, st.b.z])
+                let p = last(s);
+                ([p.a.y, p.a.z], [p.b.y, p.b.z])
             })
             .collect();
-        Trefftz { strips, ends }
+        let points = strips
+            .iter()
+            .map(|&s| {
+                let c = last(s).control_point;
+                [c.y, c.z]
+            })
+            .collect();
+        Trefftz {
+            strips,
+            ends,
+            points,
+        }
     }
 
     /// Strip circulations (sum over the chord) of circulation column `gamma`.
@@ -102,7 +126,7 @@ impl Trefftz {
             .collect()
     }
 
-    /// Normal wash times trace length, w_s·|l_s|, at each trace midpoint from strip
+    /// Normal wash times trace length, w_s·|l_s|, at each strip's evaluation point from strip
     /// circulations `g`. The trailing legs are infinite 2-D vortices in the Trefftz plane:
     /// +Γ running aft from B, −Γ (running forward) at A; v = Γ/(2π) (e × r)/|r|².
     /// The normal is m = x̂ × l (downward for a right-wing strip running in +y).
@@ -110,8 +134,8 @@ impl Trefftz {
         let two_pi = 2.0 * std::f64::consts::PI;
         self.ends
             .iter()
-            .map(|(a, b)| {
-                let p = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+            .zip(&self.points)
+            .map(|((a, b), p)| {
                 // m = x̂ × (0, ly, lz) = (0, −lz, ly).
                 let m = [-(b[1] - a[1]), b[0] - a[0]];
                 let mut w = 0.0;

@@ -266,6 +266,7 @@ pub fn analyse_lattice(
         q_s,
         span: reference.span,
         chord: reference.chord,
+        body_rates: Vec3::zeros(),
     };
     let mut notes = Vec::new();
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();

@@ -274,6 +274,10 @@ pub struct RawDerivatives {
     pub span: f64,
     /// Reference chord.
     pub chord: f64,
+    /// Body rates of the state (p, q, r at V = 1, geometry units): the α-derivatives hold the
+    /// stability-axis rates fixed, as AVL's do, so a nonzero p or r turns with α (zero in a
+    /// plain analysis).
+    pub body_rates: Vec3,
 }
 
 impl RawDerivatives {
@@ -306,8 +310,11 @@ impl RawDerivatives {
         let (cb, sb) = (self.beta.cos(), self.beta.sin());
         // Chain rule from unit states to the table's variables:
         // (u, v, w) = (cos α cos β, sin β, sin α cos β); p = 2V p̂/b, q = 2V q̂/c, r = 2V r̂/b.
+        // At fixed stability-axis rates p_s, r_s, the body rates p = p_s cos α − r_s sin α,
+        // r = p_s sin α + r_s cos α turn with α: ∂p/∂α = −r, ∂r/∂α = p.
+        let w = &self.body_rates;
         let mut weights: Vec<Vec<(usize, f64)>> = vec![
-            vec![(0, -sa * cb), (2, ca * cb)],
+            vec![(0, -sa * cb), (2, ca * cb), (3, -w.z), (5, w.x)],
             vec![(0, -ca * sb), (1, cb), (2, -sa * sb)],
             vec![(3, 2.0 / self.span)],
             vec![(4, 2.0 / self.chord)],

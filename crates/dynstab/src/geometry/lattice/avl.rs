@@ -202,16 +202,7 @@ impl Lattice {
         let incidence = (chsinl + fc * (chsinr - chsinl)).atan2(chcosl + fc * (chcosr - chcosl));
         let claf = (1.0 - fc) * (cl / cc) * s0.claf + fc * (cr / cc) * s1.claf;
         let stations = avl_chordwise(surface.n_chord, surface.chord_spacing.0, claf);
-        let span_vec = le2 - le1;
-        let mut axis = span_vec - Vec3::x() * span_vec.x;
-        let axis_len = axis.norm();
-        if axis_len <= 0.0 {
-            return Err(Error::InvalidInput(format!(
-                "surface '{}': a strip has zero width",
-                surface.name
-            )));
-        }
-        axis /= axis_len;
+        let (axis, _) = super::strip_axis(&surface.name, le2 - le1)?;
         let controls = self.strip_controls_avl(surface, s0, s1, fc, cc)?;
         let strip_index = self.strips.len();
         let first_panel = self.panels.len();

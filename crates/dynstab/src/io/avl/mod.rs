@@ -1,4 +1,5 @@
-//! Reading AVL geometry (`.avl`) and mass (`.mass`, in `mass.rs`) files.
+//! Reading AVL geometry (`.avl`), mass (`.mass`, in `mass.rs`) and run-case (`.run`, in
+//! [`run`]) files.
 //!
 //! The format is described in Drela & Youngren's AVL user guide (`avl_doc.txt`). AVL's geometry
 //! axes are X aft, Y right, Z up; dynstab's body axes are x forward, y right, z down, so points
@@ -11,12 +12,14 @@
 //! naming the line. Keywords are recognised by their first four letters, as AVL does.
 
 mod mass;
+pub mod run;
 mod surface;
 pub mod write;
 
 use std::path::Path;
 
 pub use mass::{MassDistribution, parse_mass, read_mass};
+pub use run::{AvlRunCase, parse_run, read_run, select_case};
 pub use write::{avl_text, mass_text};
 
 use crate::geometry::{Discretization, Geometry, Reference};

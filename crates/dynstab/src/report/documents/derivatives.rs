@@ -38,6 +38,36 @@ pub struct LatticeRun {
     /// Validity warnings: angles beyond the lattice's small-angle range, Mach beyond
     /// Prandtl–Glauert's (docs/validity.md).
     pub warnings: Warnings,
+    /// The AVL run case solved (`derivatives --run`), if any.
+    pub run_case: Option<RunCaseReport>,
+}
+
+/// The solved AVL run case of a `derivatives --run` document: the constraints as read and the
+/// values of every variable that meets them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunCaseReport {
+    /// The run file.
+    pub file: String,
+    /// The case number.
+    pub number: usize,
+    /// The case name.
+    pub name: String,
+    /// The constraints, as AVL writes them (`alpha -> CL = 0.5`; angles in degrees).
+    pub constraints: Vec<String>,
+    /// Solved angle of attack, degrees.
+    pub alpha_deg: f64,
+    /// Solved sideslip, degrees.
+    pub beta_deg: f64,
+    /// Solved stability-axis rates pb/2V, qc/2V, rb/2V.
+    pub rates: [f64; 3],
+    /// Solved deflection of every control, degrees, in the file's sign (right-handed about
+    /// the hinge vector, as AVL reports them).
+    pub deflections_deg: BTreeMap<String, f64>,
+    /// Moment reference point used (the case's CG when it lists X_cg, Y_cg, Z_cg), body axes
+    /// (x forward, y right, z down), geometry units.
+    pub reference_point: [f64; 3],
+    /// Newton iterations of the constrained solve (0: every variable given).
+    pub newton_iterations: usize,
 }
 
 /// The derivatives document.
@@ -70,6 +100,9 @@ pub struct DerivativesReport {
     /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
     #[serde(skip_serializing_if = "Warnings::is_empty")]
     pub warnings: Warnings,
+    /// The AVL run case solved (`derivatives --run`); left out of the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run_case: Option<RunCaseReport>,
 }
 
 /// Angle of attack, sideslip and Mach number of a lattice analysis.
@@ -116,7 +149,83 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
         geometry,
         analysis,
         warnings,
+        run_case: None,
     })
+}
+
+/// Solves an AVL run case on `geometry` as AVL's OPER does (constraints by Newton's method,
+/// [`vlm::constraints::solve_case`]): the case's Mach number, its CG as the moment reference
+/// point and its CDo as the profile drag, when it lists them. `threads` as in
+/// [`LatticeOptions`].
+pub fn run_lattice_case(
+    mut geometry: Geometry,
+    case: &crate::io::avl::AvlRunCase,
+    threads: usize,
+) -> Result<LatticeRun> {
+    if let Some(m) = case.mach() {
+        geometry.mach = m;
+    }
+    if let Some(cd) = case.cd_profile() {
+        geometry.cd_profile = cd;
+    }
+    if let Some(p) = case.reference_point() {
+        geometry.reference.point = p;
+        geometry.notes.push(
+            "moment reference point = the run case's CG (X_cg, Y_cg, Z_cg), as AVL's OPER uses it"
+                .into(),
+        );
+    }
+    let controls = crate::geometry::Lattice::build(&geometry)?.controls;
+    let spec = case.run_case(&controls, geometry.mach)?;
+    let solver = Options {
+        threads,
+        ..Options::default()
+    };
+    let solved = vlm::constraints::solve_case(&geometry, &spec, &solver).map_err(|e| {
+        Error::InvalidInput(format!(
+            "{}, run case {} ({}): {e}",
+            case.file, case.number, case.name
+        ))
+    })?;
+    let warnings = lattice_validity(&geometry, &solved.analysis.condition)?;
+    let report = RunCaseReport {
+        file: case.file.clone(),
+        number: case.number,
+        name: case.name.clone(),
+        constraints: case.constraints.iter().map(constraint_text).collect(),
+        alpha_deg: solved.alpha.to_degrees(),
+        beta_deg: solved.beta.to_degrees(),
+        rates: solved.rates,
+        deflections_deg: solved
+            .deflections
+            .iter()
+            .map(|(n, d)| (n.clone(), d.to_degrees()))
+            .collect(),
+        reference_point: geometry.reference.point,
+        newton_iterations: solved.iterations,
+    };
+    Ok(LatticeRun {
+        geometry,
+        analysis: solved.analysis,
+        warnings,
+        run_case: Some(report),
+    })
+}
+
+fn constraint_text(c: &crate::io::avl::run::RunConstraint) -> String {
+    use crate::io::avl::run::{RunTarget, RunVariable};
+    let var = match &c.variable {
+        RunVariable::Alpha => "alpha",
+        RunVariable::Beta => "beta",
+        RunVariable::RollRate => "pb/2V",
+        RunVariable::PitchRate => "qc/2V",
+        RunVariable::YawRate => "rb/2V",
+        RunVariable::Control(n) => n.as_str(),
+    };
+    match c.target {
+        RunTarget::Value(v) => format!("{var} -> {var} = {v}"),
+        RunTarget::Coefficient(k, v) => format!("{var} -> {} = {v}", k.name()),
+    }
 }
 
 /// How far from the origin, in reference spans (or chords, if larger), a section may lie.
@@ -193,6 +302,7 @@ pub fn lattice_validity(geometry: &Geometry, condition: &Condition) -> Result<Wa
 pub fn lattice_report(run: &LatticeRun) -> Result<DerivativesReport> {
     let mut report = derivatives_report(&run.geometry.name, &run.analysis);
     report.warnings = run.warnings.clone();
+    report.run_case = run.run_case.clone();
     crate::validity::require_finite(&format!("vortex lattice of {}", run.geometry.name), &report)?;
     Ok(report)
 }
@@ -217,6 +327,7 @@ pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
         timing_s: a.timing,
         notes: a.notes.clone(),
         warnings: Warnings::new(),
+        run_case: None,
     }
 }
 

@@ -30,8 +30,8 @@ mod trim;
 
 pub use bode::{BodeOptions, BodePeak, BodeReport, bode_report};
 pub use derivatives::{
-    DerivativesReport, LatticeCondition, LatticeOptions, LatticeRun, LatticeTotals,
-    derivatives_report, lattice_report, lattice_validity, run_lattice,
+    DerivativesReport, LatticeCondition, LatticeOptions, LatticeRun, LatticeTotals, RunCaseReport,
+    derivatives_report, lattice_report, lattice_validity, run_lattice, run_lattice_case,
 };
 pub use dutch_roll::{
     Crosswind, DutchRollOptions, DutchRollReport, DutchRollRun, FullModelDutchRoll, LateralGust,

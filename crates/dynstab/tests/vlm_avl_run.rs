@@ -1,0 +1,122 @@
+//! AVL run cases solved by dynstab as AVL's OPER solves them, against AVL itself (OptVL 2.5.0,
+//! vortex core off, CD0 = 0): the distribution's own run files for the geometries dynstab reads
+//! (tests/data/avl/ORIGIN.md; all trimmed in lift, pitch, roll and yaw, several with the CG
+//! away from the file's reference point) and two written for the check (b737_sideslip.run,
+//! allegro_given.run; their origin is in their first lines). AVL's numbers were recorded by
+//! `tools/crosscheck/check_avl_run.py --record` into tests/data/avl/optvl_run_reference.json,
+//! already mapped onto dynstab's names and signs.
+//!
+//! Compared: the solved α, β and every control deflection, the totals, every stability- and
+//! body-axis and control derivative at the solved state, and the neutral point, each to 1e-5
+//! relative (CDi is the Trefftz-plane drag owed in vlm_avl_distribution.rs; not compared).
+
+use std::path::{Path, PathBuf};
+
+use dynstab::io::avl::{read_avl, read_run, select_case};
+use dynstab::report::run_lattice_case;
+use serde_json::Value;
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl")
+}
+
+fn ours(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
+    let a = &run.analysis;
+    let rc = run.run_case.as_ref()?;
+    let (family, name) = key.split_once(' ')?;
+    match family {
+        "total" => Some(match name {
+            "CL" => a.totals.CL,
+            "CY" => a.totals.CY,
+            "Cl" => a.totals.Cl,
+            "Cm" => a.totals.Cm,
+            "Cn" => a.totals.Cn,
+            "CDi" => a.totals.CDi,
+            _ => return None,
+        }),
+        "stab" => a.stability_axes.get(name),
+        "body" => a.body_axes.get(name),
+        "np" => Some(a.neutral_point_x),
+        "solve" => match name {
+            "alpha_deg" => Some(rc.alpha_deg),
+            "beta_deg" => Some(rc.beta_deg),
+            _ => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
+        },
+        _ => None,
+    }
+}
+
+#[test]
+fn run_cases_are_solved_as_avl_solves_them() {
+    let text = std::fs::read_to_string(data().join("optvl_run_reference.json")).unwrap();
+    let r: Value = serde_json::from_str(&text).unwrap();
+    let mut failures = Vec::new();
+    let mut worst = (0.0, String::new());
+    let cases = r["cases"].as_array().unwrap();
+    assert!(cases.len() >= 6);
+    for c in cases {
+        let (avl, run, number) = (
+            c["avl"].as_str().unwrap(),
+            c["run"].as_str().unwrap(),
+            c["case"].as_u64().unwrap() as usize,
+        );
+        let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
+        let cases = read_run(&data().join(run)).unwrap();
+        let case = select_case(&cases, Some(number)).unwrap();
+        let solved = run_lattice_case(g, case, 1).unwrap_or_else(|e| panic!("{run}: {e}"));
+        let values = c["values"].as_object().unwrap();
+        let mut scale = std::collections::HashMap::new();
+        for (k, v) in values {
+            let fam = k.split(' ').next().unwrap();
+            let e = scale.entry(fam).or_insert(1e-2f64);
+            *e = e.max(v.as_f64().unwrap().abs());
+        }
+        for (k, v) in values {
+            let a = v.as_f64().unwrap();
+            let Some(d) = ours(&solved, k) else {
+                failures.push(format!("{run} {number}: {k} missing"));
+                continue;
+            };
+            let fam = k.split(' ').next().unwrap();
+            let rel = (d - a).abs() / a.abs().max(1e-3 * scale[fam]);
+            if rel > worst.0 {
+                worst = (rel, format!("{run} {number} {k}: dynstab {d} AVL {a}"));
+            }
+            if rel > 1e-5 {
+                failures.push(format!(
+                    "{run} case {number} {k}: dynstab {d:.9} vs AVL {a:.9} (rel {rel:.2e})"
+                ));
+            }
+        }
+    }
+    eprintln!("worst: {:.2e} at {}", worst.0, worst.1);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_run_file_of_the_distribution_reads() {
+    // All nine, BODY geometries included (the run file does not depend on the geometry).
+    for name in [
+        "bd", "bd2", "plane", "supergee", "supra", "supra0", "test", "ttest", "vanilla",
+    ] {
+        let cases = read_run(&data().join(format!("{name}.run")))
+            .unwrap_or_else(|e| panic!("{name}.run: {e}"));
+        assert!(!cases.is_empty(), "{name}");
+        for c in &cases {
+            assert!(c.constraints.len() >= 5, "{name} case {}", c.number);
+            assert!(c.mach().is_some() && c.reference_point().is_some());
+        }
+    }
+}
+
+#[test]
+fn a_run_case_naming_a_control_the_geometry_lacks_is_refused_with_its_line() {
+    // plane.avl has aileron, elevator, rudder; supra0.run also lists flap (line 10).
+    let g = read_avl(&data().join("plane.avl")).unwrap();
+    let cases = read_run(&data().join("supra0.run")).unwrap();
+    let msg = run_lattice_case(g, &cases[0], 1).unwrap_err().to_string();
+    assert!(
+        msg.contains("supra0.run") && msg.contains("line 10") && msg.contains("'flap'"),
+        "{msg}"
+    );
+}
