@@ -263,8 +263,7 @@ pub fn parse_run(text: &str, source: &str) -> Result<Vec<AvlRunCase>> {
     let mut cases: Vec<AvlRunCase> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let no = i + 1;
-        let cut = raw.find(['!', '#']).unwrap_or(raw.len());
-        let line = raw[..cut].trim();
+        let line = raw.split(['!', '#']).next().unwrap_or_default().trim();
         if line.is_empty() || line.chars().all(|c| c == '-') {
             continue;
         }
@@ -352,8 +351,8 @@ fn header_rest(line: &str) -> Option<&str> {
     let rest = lower.strip_prefix("run")?;
     let trimmed = rest.trim_start();
     let after = trimmed.strip_prefix("case")?;
-    let consumed = line.len() - after.len();
-    Some(&line[consumed..])
+    // `lower` is `line` with ASCII letters lowered: the same byte offsets.
+    line.get(line.len() - after.len()..)
 }
 
 fn parse_header(rest: &str) -> std::result::Result<(usize, String), String> {
