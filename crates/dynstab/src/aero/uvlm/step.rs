@@ -138,7 +138,7 @@ pub fn simulate(
                 matvec(&influence.velocity, 3 * n, &wake.strength, &mut wake_vel);
             }
             WakeModel::Free { .. } => {
-                free_wake_on_body(&rings, &wake, core2, &mut wash, &mut wake_vel);
+                free_wake_on_body(&rings, &wake, &mut wash, &mut wake_vel);
             }
         }
         let mut g = tangency_rhs(&rings, &kin, Some(&wash));
@@ -204,13 +204,14 @@ fn matvec(m: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
 }
 
 /// Free wake: its normal wash at the control points and velocity at the bound midpoints.
-fn free_wake_on_body(
-    rings: &BoundRings,
-    wake: &WakeState,
-    rc2: f64,
-    wash: &mut [f64],
-    vel: &mut [f64],
-) {
+///
+/// With the singular kernel, as the prescribed wake: the body points never lie on a wake
+/// vortex, and the Scully factor h²/(h² + r_c²) still takes 3 % off a vortex six core radii
+/// away, which near the trailing edge (the newest row lies about one panel length from the
+/// last control point) biased the lift by several per cent against the prescribed wake. The
+/// core applies to the wake's own motion only (`convect_free_wake`).
+fn free_wake_on_body(rings: &BoundRings, wake: &WakeState, wash: &mut [f64], vel: &mut [f64]) {
+    let rc2 = 0.0;
     wash.par_iter_mut()
         .zip(vel.par_chunks_mut(3))
         .enumerate()
