@@ -1,0 +1,194 @@
+//! `dynstab oscillate` end to end: a small flat-plate geometry in, the `fit forced` JSON
+//! document (plus reduced frequency, solver and convergence) out, a history CSV that
+//! `dynstab fit forced` reads back to the same derivatives, a sweep, and plain errors.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+fn dynstab() -> Command {
+    Command::cargo_bin("dynstab").unwrap()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = dynstab().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// AR-8 flat plate (chord 1 m, span 8 m), 4 chordwise × 4 strips per half, moment reference
+/// point at the quarter chord.
+const PLATE: &str = r#"
+name = "plate"
+[reference]
+area = 8.0
+chord = 1.0
+span = 8.0
+point = [0.0, 0.0, 0.0]
+[[surface]]
+name = "plate"
+n_chord = 4
+chord_spacing = 0.0
+n_span = 4
+span_spacing = 0.0
+mirror = true
+[[surface.section]]
+leading_edge = [0.25, 0.0, 0.0]
+chord = 1.0
+[[surface.section]]
+leading_edge = [0.25, 4.0, 0.0]
+chord = 1.0
+"#;
+
+fn plate(dir: &Path) -> String {
+    let p = dir.join("plate.toml");
+    std::fs::write(&p, PLATE).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn pitch_json_history_and_fit_forced_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = plate(dir.path());
+    let hist = dir.path().join("hist.csv");
+    let v = json(&[
+        "oscillate",
+        &g,
+        "--axis",
+        "pitch",
+        "--amplitude",
+        "1",
+        "--reduced-frequency",
+        "0.2",
+        "--cycles",
+        "3",
+        "--steps-per-cycle",
+        "32",
+        "--json",
+        "-o",
+        hist.to_str().unwrap(),
+    ]);
+    assert_eq!(v["axis"], "pitch");
+    assert_eq!(v["motion_axis"], "pitch");
+    assert!((num(&v["reduced_frequency"]) - 0.2).abs() < 1e-12);
+    assert!(
+        v["reduced_frequency_definition"]
+            .as_str()
+            .unwrap()
+            .contains("omega*c/(2V)")
+    );
+    let cl = &v["coefficients"]["CL"];
+    let (cl_in, cl_out) = (num(&cl["in_phase"]), num(&cl["out_of_phase"]));
+    // AR-8 plate at k = 0.2 (tests/uvlm_properties.rs: 4.2 and 3.9 on 4 × 6 per half).
+    assert!((3.8..4.6).contains(&cl_in), "{cl_in}");
+    assert!((3.0..4.5).contains(&cl_out), "{cl_out}");
+    assert_eq!(cl["in_phase_name"], "CL_theta");
+    assert!(num(&v["coefficients"]["Cm"]["out_of_phase"]) < 0.0);
+    assert_eq!(v["solver"]["panels"], 32);
+    assert_eq!(v["solver"]["steps"], 96);
+    assert_eq!(v["solver"]["wake"], "prescribed");
+    assert_eq!(v["convergence"]["coarse_steps_per_cycle"], 16);
+    for k in ["last_cycle", "coarser_step"] {
+        let c = &v["convergence"][k]["CL"];
+        assert!(num(&c["in_phase_relative"]).is_finite(), "{k}");
+        assert!(num(&c["out_of_phase_relative"]).is_finite(), "{k}");
+    }
+    assert!(v["units"]["out_of_phase"].as_str().unwrap().contains("qc/2V"));
+
+    // The history is a `fit forced` record: fitted from its theta column (finite-difference
+    // rate), it gives the same derivatives within 1 %.
+    let text = std::fs::read_to_string(&hist).unwrap();
+    assert!(text.starts_with('#') && text.contains("t,theta,CL,CD,CY,Cl,Cm,Cn"));
+    let f = json(&[
+        "fit",
+        "forced",
+        hist.to_str().unwrap(),
+        "--axis",
+        "pitch",
+        "--units",
+        "rad",
+        "--speed",
+        "1",
+        "--chord",
+        "1",
+        "--json",
+    ]);
+    let fl = &f["coefficients"]["CL"];
+    assert!((num(&fl["in_phase"]) / cl_in - 1.0).abs() < 0.01, "{fl}");
+    assert!((num(&fl["out_of_phase"]) / cl_out - 1.0).abs() < 0.01, "{fl}");
+}
+
+#[test]
+fn sweep_gives_one_document_per_frequency_and_text_names_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = plate(dir.path());
+    let args = [
+        "oscillate",
+        &g,
+        "--axis",
+        "plunge",
+        "--amplitude",
+        "0.01",
+        "--reduced-frequency",
+        "0.1,0.3",
+        "--cycles",
+        "2",
+        "--steps-per-cycle",
+        "24",
+        "--no-coarse-check",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = json(&with_json);
+    let runs = v.as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for (r, k) in runs.iter().zip([0.1, 0.3]) {
+        assert!((num(&r["reduced_frequency"]) - k).abs() < 1e-12);
+        assert_eq!(r["coefficients"]["CL"]["in_phase_name"], "CL_alpha");
+        assert_eq!(r["coefficients"]["CL"]["out_of_phase_name"], "CL_alphadot");
+        assert_eq!(r["motion_amplitude_unit"], "m");
+    }
+    let out = dynstab().args(args).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("CL_alphadot") && text.contains("k = 0.1"), "{text}");
+}
+
+#[test]
+fn bad_arguments_are_plain_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = plate(dir.path());
+    for (extra, needle) in [
+        (&["--reduced-frequency", "0.2"][..], "--amplitude"),
+        (&["--amplitude", "1"][..], "--frequency"),
+        (
+            &["--amplitude", "1", "--frequency", "2"][..],
+            "--speed",
+        ),
+        (
+            &["--amplitude", "1", "--reduced-frequency", "0.2,-1"][..],
+            "positive",
+        ),
+    ] {
+        let out = dynstab()
+            .args(["oscillate", &g, "--axis", "pitch"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{extra:?}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked") && err.contains(needle),
+            "{extra:?}: {err}"
+        );
+    }
+}
