@@ -51,8 +51,7 @@ fn plate(dir: &Path) -> String {
 }
 
 fn num(v: &serde_json::Value) -> f64 {
-    v.as_f64()
-        .unwrap_or_else(|| panic!("not a number: {v}"))
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
 #[test]
@@ -102,7 +101,12 @@ fn pitch_json_history_and_fit_forced_agree() {
         assert!(num(&c["in_phase_relative"]).is_finite(), "{k}");
         assert!(num(&c["out_of_phase_relative"]).is_finite(), "{k}");
     }
-    assert!(v["units"]["out_of_phase"].as_str().unwrap().contains("qc/2V"));
+    assert!(
+        v["units"]["out_of_phase"]
+            .as_str()
+            .unwrap()
+            .contains("qc/2V")
+    );
 
     // The history is a `fit forced` record: fitted from its theta column (finite-difference
     // rate), it gives the same derivatives within 1 %.
@@ -124,7 +128,10 @@ fn pitch_json_history_and_fit_forced_agree() {
     ]);
     let fl = &f["coefficients"]["CL"];
     assert!((num(&fl["in_phase"]) / cl_in - 1.0).abs() < 0.01, "{fl}");
-    assert!((num(&fl["out_of_phase"]) / cl_out - 1.0).abs() < 0.01, "{fl}");
+    assert!(
+        (num(&fl["out_of_phase"]) / cl_out - 1.0).abs() < 0.01,
+        "{fl}"
+    );
 }
 
 #[test]
@@ -160,7 +167,10 @@ fn sweep_gives_one_document_per_frequency_and_text_names_units() {
     let out = dynstab().args(args).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("CL_alphadot") && text.contains("k = 0.1"), "{text}");
+    assert!(
+        text.contains("CL_alphadot") && text.contains("k = 0.1"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -170,10 +180,7 @@ fn bad_arguments_are_plain_errors() {
     for (extra, needle) in [
         (&["--reduced-frequency", "0.2"][..], "--amplitude"),
         (&["--amplitude", "1"][..], "--frequency"),
-        (
-            &["--amplitude", "1", "--frequency", "2"][..],
-            "--speed",
-        ),
+        (&["--amplitude", "1", "--frequency", "2"][..], "--speed"),
         (
             &["--amplitude", "1", "--reduced-frequency", "0.2,-1"][..],
             "positive",

@@ -114,6 +114,18 @@ pub struct LinearDerivatives {
     pub Cn_da: f64,
     #[serde(default)]
     pub Cn_dr: f64,
+    // Sideslip-rate terms, per rad of β̇̂ = β̇b/2V (the forced-oscillation lateral split,
+    // docs/uvlm.md); written only when nonzero, so files without them stay as they were.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub CY_betadot: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub Cl_betadot: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub Cn_betadot: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for LinearDerivatives {
@@ -156,6 +168,9 @@ impl Default for LinearDerivatives {
             Cn_r: 0.0,
             Cn_da: 0.0,
             Cn_dr: 0.0,
+            CY_betadot: 0.0,
+            Cl_betadot: 0.0,
+            Cn_betadot: 0.0,
         }
     }
 }
@@ -163,10 +178,15 @@ impl Default for LinearDerivatives {
 /// Lists the derivative fields once and derives from that list the key table and the
 /// by-name accessors, so the three can never disagree.
 macro_rules! derivative_fields {
-    ($($field:ident),* $(,)?) => {
+    ($($field:ident),* ; $($extra:ident),* $(,)?) => {
         /// Every `[aero]` derivative key, in file order (`oswald` and `aspect_ratio`, the polar's
-        /// parameters, are keys too but not derivatives).
+        /// parameters, are keys too but not derivatives), except [`BETADOT_NAMES`].
         pub const DERIVATIVE_NAMES: &[&str] = &[$(stringify!($field)),*];
+
+        /// The sideslip-rate keys (CY_betadot, Cl_betadot, Cn_betadot): reachable by name like
+        /// the others but listed apart, so documents that list every derivative of
+        /// [`DERIVATIVE_NAMES`] are unchanged for models without them.
+        pub const BETADOT_NAMES: &[&str] = &[$(stringify!($extra)),*];
 
         impl LinearDerivatives {
             /// Mutable access to a derivative by its `[aero]` key (also `oswald`,
@@ -174,6 +194,7 @@ macro_rules! derivative_fields {
             pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
                 match name {
                     $(stringify!($field) => Some(&mut self.$field),)*
+                    $(stringify!($extra) => Some(&mut self.$extra),)*
                     "oswald" => Some(self.oswald.get_or_insert(0.0)),
                     "aspect_ratio" => Some(self.aspect_ratio.get_or_insert(0.0)),
                     _ => None,
@@ -184,6 +205,7 @@ macro_rules! derivative_fields {
             pub fn get(&self, name: &str) -> Option<f64> {
                 match name {
                     $(stringify!($field) => Some(self.$field),)*
+                    $(stringify!($extra) => Some(self.$extra),)*
                     "oswald" => self.oswald,
                     "aspect_ratio" => self.aspect_ratio,
                     _ => None,
@@ -224,7 +246,10 @@ derivative_fields!(
     Cn_p,
     Cn_r,
     Cn_da,
-    Cn_dr,
+    Cn_dr;
+    CY_betadot,
+    Cl_betadot,
+    Cn_betadot,
 );
 
 impl LinearDerivatives {
@@ -308,6 +333,16 @@ impl AeroModel for LinearDerivatives {
                 pitch: self.Cm_alphadot,
                 ..Coefficients::default()
             },
+        }
+    }
+
+    #[inline]
+    fn per_betadot_hat(&self, _input: &AeroInput) -> Coefficients {
+        Coefficients {
+            side: self.CY_betadot,
+            roll: self.Cl_betadot,
+            yaw: self.Cn_betadot,
+            ..Coefficients::default()
         }
     }
 }

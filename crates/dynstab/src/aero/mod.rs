@@ -20,7 +20,7 @@ pub mod vlm;
 
 use std::sync::Arc;
 
-pub use derivatives::{DERIVATIVE_NAMES, DragModel, LinearDerivatives};
+pub use derivatives::{BETADOT_NAMES, DERIVATIVE_NAMES, DragModel, LinearDerivatives};
 pub use tabular::TabularAero;
 
 /// Control-surface deflections (rad), thrust change (N) and throttle (fraction).
@@ -107,6 +107,14 @@ pub struct AeroEvaluation {
 pub trait AeroModel: Send + Sync + std::fmt::Debug {
     /// Coefficients at the given air-relative state.
     fn evaluate(&self, input: &AeroInput) -> AeroEvaluation;
+
+    /// ∂C/∂β̇̂ (β̇̂ = β̇b/2V) at `input`: the sideslip-rate terms, implicit in the lateral
+    /// equations exactly as α̇ is in the longitudinal ones (`dynamics::rigid_body` solves both).
+    /// Zero unless a model has them.
+    fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
+        let _ = input;
+        Coefficients::default()
+    }
 }
 
 /// The aerodynamic model an aircraft holds: trim, linearization and simulation see it only
@@ -178,6 +186,15 @@ impl AeroModel for Aerodynamics {
             Aerodynamics::Model(m) => m.evaluate(input),
         }
     }
+
+    #[inline]
+    fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
+        match self {
+            Aerodynamics::Linear(d) => d.per_betadot_hat(input),
+            Aerodynamics::Tabular(t) => t.per_betadot_hat(input),
+            Aerodynamics::Model(m) => m.per_betadot_hat(input),
+        }
+    }
 }
 
 impl<M: AeroModel + ?Sized> AeroModel for Arc<M> {
@@ -185,11 +202,21 @@ impl<M: AeroModel + ?Sized> AeroModel for Arc<M> {
     fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
         (**self).evaluate(input)
     }
+
+    #[inline]
+    fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
+        (**self).per_betadot_hat(input)
+    }
 }
 
 impl<M: AeroModel + ?Sized> AeroModel for &M {
     #[inline]
     fn evaluate(&self, input: &AeroInput) -> AeroEvaluation {
         (**self).evaluate(input)
+    }
+
+    #[inline]
+    fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
+        (**self).per_betadot_hat(input)
     }
 }

@@ -486,8 +486,12 @@ impl Aircraft {
 
 /// The requirements on a linear derivative model.
 fn validate_linear(d: &LinearDerivatives) -> Result<()> {
-    for name in crate::aero::DERIVATIVE_NAMES {
-        // Invariant: every name in DERIVATIVE_NAMES is a field of LinearDerivatives.
+    for name in crate::aero::DERIVATIVE_NAMES
+        .iter()
+        .chain(crate::aero::BETADOT_NAMES)
+    {
+        // Invariant: every name in DERIVATIVE_NAMES and BETADOT_NAMES is a field of
+        // LinearDerivatives.
         let v = d.get(name).unwrap_or(0.0);
         require_finite(&format!("aero.{name}"), v)?;
     }

@@ -175,6 +175,17 @@ impl<M: AeroModel> RigidBody<M> {
         eval
     }
 
+    /// ∂C/∂β̇̂ of the model about the CG: the yawing moment gains (d/b)·CY (the side force
+    /// acts at the moment reference point, d ahead of the CG).
+    #[inline]
+    fn betadot_about_cg(&self, input: &AeroInput) -> Coefficients {
+        let mut e = self.aero.per_betadot_hat(input);
+        if self.moment_arm != 0.0 {
+            e.yaw += self.moment_arm / self.span * e.side;
+        }
+        e
+    }
+
     /// The aero coefficients about the CG at `input` (what the equations of motion use).
     #[inline]
     pub fn coefficients_about_cg(&self, input: &AeroInput) -> AeroEvaluation {
@@ -322,20 +333,38 @@ impl<M: AeroModel> RigidBody<M> {
             || d.roll != 0.0
             || d.pitch != 0.0
             || d.yaw != 0.0;
-        if has_alphadot {
-            // With a = α̇̂ the accelerations are acc0 + a·acc1, and
-            // α̇ = (u_a ẇ − w_a u̇)/(u_a² + w_a²) = A0 + A1·a. Requiring a = k α̇ with k = c/2V
-            // gives a = k A0 / (1 − k A1): the exact solution of the implicit equation.
+        let e = self.betadot_about_cg(&input);
+        let has_betadot = e.side != 0.0 || e.roll != 0.0 || e.yaw != 0.0;
+        if has_alphadot || has_betadot {
+            // With a = α̇̂ and b = β̇̂ the accelerations are acc0 + a·acc1 + b·acc2, and α̇, β̇
+            // are linear in them: α̇ = (u_a ẇ − w_a u̇)/(u_a² + w_a²) = A0 + A1·a + A2·b and
+            // β̇ = [v̇(u_a² + w_a²) − v_a(u_a u̇ + w_a ẇ)]/(V² √(u_a² + w_a²)) = B0 + B1·a + B2·b
+            // (β = asin(v_a/V)). Requiring a = k_c α̇, b = k_b β̇ (k_c = c/2V, k_b = b/2V) is a
+            // 2 × 2 linear system, solved exactly (Cramer); without β̇ terms it reduces to
+            // a = k_c A0 / (1 − k_c A1).
             let acc1 = self.coefficient_accelerations(d, &air);
-            let [ua, _, wa] = air_velocity;
+            let acc2 = self.coefficient_accelerations(&e, &air);
+            let [ua, va, wa] = air_velocity;
             let den = ua * ua + wa * wa;
-            let a0 = (ua * acc.velocity[2] - wa * acc.velocity[0]) / den;
-            let a1 = (ua * acc1.velocity[2] - wa * acc1.velocity[0]) / den;
-            let k = self.chord / two_v;
-            let a = k * a0 / (1.0 - k * a1);
+            let v2 = den + va * va;
+            let alpha_rate = |x: &[f64; 3]| (ua * x[2] - wa * x[0]) / den;
+            let beta_rate =
+                |x: &[f64; 3]| (x[1] * den - va * (ua * x[0] + wa * x[2])) / (v2 * den.sqrt());
+            let (kc, kb) = (self.chord / two_v, self.span / two_v);
+            let m11 = 1.0 - kc * alpha_rate(&acc1.velocity);
+            let m12 = -kc * alpha_rate(&acc2.velocity);
+            let m21 = -kb * beta_rate(&acc1.velocity);
+            let m22 = 1.0 - kb * beta_rate(&acc2.velocity);
+            let (r1, r2) = (
+                kc * alpha_rate(&acc.velocity),
+                kb * beta_rate(&acc.velocity),
+            );
+            let det = m11 * m22 - m12 * m21;
+            let a = (r1 * m22 - m12 * r2) / det;
+            let b = (m11 * r2 - m21 * r1) / det;
             for i in 0..3 {
-                acc.velocity[i] += a * acc1.velocity[i];
-                acc.rates[i] += a * acc1.rates[i];
+                acc.velocity[i] += a * acc1.velocity[i] + b * acc2.velocity[i];
+                acc.rates[i] += a * acc1.rates[i] + b * acc2.rates[i];
             }
         }
         (acc, air)

@@ -27,7 +27,9 @@
 //! Lateral, with the Ixz-coupled (primed) moments L' = (Izz L + Ixz N)/Γ, N' = (Ixz L + Ixx N)/Γ:
 //!   v̇ = Yv v + (Yp + W0) p + (Yr − U0) r + g cosθ0 φ + Yδ δ
 //!   ṗ = L'v v + L'p p + L'r r + L'δ δ,   ṙ = N'v v + N'p p + N'r r + N'δ δ
-//!   φ̇ = p + tanθ0 r,   ψ̇ = r / cosθ0.
+//!   φ̇ = p + tanθ0 r,   ψ̇ = r / cosθ0,
+//! plus Y_β̇, L_β̇, N_β̇ β̇ terms with β̇ = v̇/V0 (the model's CY_betadot, Cl_betadot, Cn_betadot),
+//! folded in by the same Sherman–Morrison step as α̇.
 //! Disturbance inputs enter through the aerodynamic terms only (air-relative velocity):
 //! `gust` is the NED down wind w_g (body components (−sinθ0, 0, cosθ0)·w_g), `crosswind` the NED
 //! east wind (body y for heading 0).
@@ -456,6 +458,34 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
             yda, ydr, -yv, lp[3], lp[4], -lp[0], np[3], np[4], -np[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         ],
     );
+    // β̇ derivatives (per rad/s of β̇): the model's CY_betadot, Cl_betadot, Cn_betadot (Cn
+    // transferred to the CG like the others). At trim v = 0, so β̇ = v̇/V0 = s·ẋ with
+    // s = (1/V0, 0, 0, 0, 0): E ẋ = A0 x + B0 u with E = I − d sᵀ, as for α̇.
+    let lb_raw = qsb * kb * a.Cl_betadot;
+    let nb_raw = qsb * kb * (a.Cn_betadot + arm_b * a.CY_betadot);
+    let d_lat = [
+        qs * kb * a.CY_betadot / m,
+        (izz * lb_raw + ixz * nb_raw) / gamma,
+        (ixz * lb_raw + ixx * nb_raw) / gamma,
+        0.0,
+        0.0,
+    ];
+    let sd_lat = d_lat[0] / v0;
+    if (1.0 - sd_lat).abs() < 1e-9 {
+        return Err(Error::Numerical(format!(
+            "singular system: the β̇ derivatives make the lateral mass matrix singular \
+             (1 − sᵀd = {:.3e}); is CY_betadot ≈ 2m/(ρSb)?",
+            1.0 - sd_lat
+        )));
+    }
+    // E⁻¹ = I + d sᵀ/(1 − sᵀd) (Sherman–Morrison); only s_0 is nonzero.
+    let e_inv_lat = DMatrix::from_fn(5, 5, |i, j| {
+        let id = if i == j { 1.0 } else { 0.0 };
+        let s_j = if j == 0 { 1.0 / v0 } else { 0.0 };
+        id + d_lat[i] * s_j / (1.0 - sd_lat)
+    });
+    let a_lat = &e_inv_lat * a_lat;
+    let b_lat = &e_inv_lat * b_lat;
     let reference = FlightReference {
         speed: v0,
         u0,
