@@ -39,8 +39,8 @@ pub struct OscillateArgs {
     geometry: String,
     /// Motion: rotation about body y/x/z (pitch/roll/yaw) after the mean pitch α0, or
     /// translation along the flight-path Z (plunge, down) or Y (lateral, right).
-    #[arg(long, value_enum)]
-    axis: AxisArg,
+    #[arg(long, value_enum, required_unless_present = "write_aero")]
+    axis: Option<AxisArg>,
     /// Amplitude: degrees for pitch/roll/yaw, metres for plunge/lateral.
     #[arg(long)]
     amplitude: Option<f64>,
@@ -102,6 +102,16 @@ pub struct OscillateArgs {
     /// Print JSON (the `fit forced --json` document plus the motion, solver and convergence).
     #[arg(long)]
     json: bool,
+    /// Write an aircraft file whose [aero] table has the unsteady derivatives at the one
+    /// --reduced-frequency K (α, q, α̇ from pitch and plunge; β, p, r, β̇ from roll, yaw and
+    /// lateral translation at --alpha0; docs/uvlm.md), the rest from --base-aircraft.
+    #[arg(long, value_name = "FILE.toml", requires = "base_aircraft")]
+    write_aero: Option<PathBuf>,
+    /// The aircraft (file or built-in) whose mass, flight condition, CL0, Cm0, drag and control
+    /// derivatives --write-aero keeps, e.g. one written by `dynstab derivatives --write-aero`
+    /// for the same geometry (its CG at the geometry's moment reference point).
+    #[arg(long, value_name = "AIRCRAFT")]
+    base_aircraft: Option<String>,
 }
 
 fn parse_list(s: &str, flag: &str) -> anyhow::Result<Vec<f64>> {
@@ -158,7 +168,11 @@ fn numbered(path: &Path, i: usize, count: usize) -> PathBuf {
 
 pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     let geometry = Geometry::load(&a.geometry)?;
-    let axis = axis_of(a.axis);
+    if a.write_aero.is_some() {
+        return write_aero(&a, &geometry);
+    }
+    // Invariant: clap requires --axis unless --write-aero is given.
+    let axis = axis_of(a.axis.expect("--axis is required without --write-aero"));
     let series = match &a.motion_file {
         Some(p) => Some(motion_series(p, axis)?),
         None => None,
@@ -404,5 +418,85 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
         eprintln!("note: {n}");
     }
     outln!();
+    Ok(())
+}
+
+/// `--write-aero`: the five motions at one reduced frequency, split into the aircraft model's
+/// derivatives, written into a copy of the base aircraft.
+fn write_aero(a: &OscillateArgs, geometry: &Geometry) -> anyhow::Result<()> {
+    // Invariant: clap makes --write-aero require --base-aircraft.
+    let (path, base) = (
+        a.write_aero.as_ref().expect("checked by the caller"),
+        a.base_aircraft
+            .as_deref()
+            .expect("clap: requires base_aircraft"),
+    );
+    let ks = match (&a.reduced_frequency, &a.frequency) {
+        (Some(k), None) => parse_list(k, "--reduced-frequency")?,
+        _ => bail!("--write-aero needs one --reduced-frequency K (not --frequency)"),
+    };
+    if ks.len() != 1 {
+        bail!("--write-aero takes one reduced frequency, got {}", ks.len());
+    }
+    if a.motion_file.is_some() || a.output.is_some() || a.plot.is_some() {
+        bail!("--write-aero runs its own five motions: drop --motion-file, -o and --plot");
+    }
+    let mut aircraft = dynstab::aircraft::Aircraft::load_named_or_file(base)
+        .with_context(|| format!("--base-aircraft '{base}'"))?;
+    let Some(model) = aircraft.aero.linear_mut() else {
+        bail!("--base-aircraft '{base}' has no linear [aero] derivative table to write into");
+    };
+    let lattice = Lattice::build(geometry)?;
+    let mut template = OscillationSpec::new(MotionAxis::Pitch, 1.0, Frequency::Reduced(ks[0]));
+    template.alpha0 = dynstab::error::require_finite("--alpha0", a.alpha0)?.to_radians();
+    template.speed = a.speed.unwrap_or(1.0);
+    template.cycles = a.cycles;
+    template.wake_length_chords = a.wake_length;
+    template.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
+    template.threads = a.threads;
+    template.steps_per_cycle = a.steps_per_cycle.unwrap_or(0);
+    if a.wake == WakeArg::Free {
+        template.wake = WakeModel::Free {
+            core_radius: dynstab::error::require_positive("--core-radius", a.core_radius)?
+                * geometry.reference.chord,
+        };
+    }
+    let split = dynstab::aero::uvlm::UnsteadyDerivatives::run(
+        &lattice,
+        &geometry.reference,
+        &template,
+        ks[0],
+    )?;
+    split.apply(model);
+    aircraft.validate()?;
+    let header = format!(
+        "# Written by `dynstab oscillate {} --write-aero`: [aero] alpha, q, alphadot, beta, p, r and betadot \
+         derivatives from forced oscillations of the unsteady vortex lattice at k = {} (omega*c/2V for pitch/plunge, \
+         omega*b/2V for roll/yaw/lateral), alpha0 = {} deg; the rest from '{base}'.\n\
+         # Per rad; rates per rad of qc/2V, pb/2V, rb/2V, alphadot*c/2V, betadot*b/2V; body-axis moments.\n",
+        a.geometry, ks[0], a.alpha0
+    );
+    let inputs = [Path::new(&a.geometry), Path::new(base)];
+    csv_out::write_text(
+        path,
+        &inputs,
+        &format!("{header}{}", aircraft.to_toml_string()?),
+    )?;
+    if a.json {
+        return print_json(&split);
+    }
+    outln!(
+        "{}: unsteady derivatives at k = {}, alpha0 = {} deg (per rad; rates per nondimensional rate)",
+        geometry.name,
+        ks[0],
+        a.alpha0
+    );
+    for (name, v) in &split.derivatives {
+        outln!("{name:<14} {v:>13.6e}");
+    }
+    for n in &split.notes {
+        eprintln!("note: {n}");
+    }
+    outln!("wrote {}", path.display());
     Ok(())
 }

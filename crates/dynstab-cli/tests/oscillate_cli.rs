@@ -199,3 +199,127 @@ fn bad_arguments_are_plain_errors() {
         );
     }
 }
+
+/// A wing (AR 8, 4 × 4 per half) and a tail with an elevator 4 m aft and a fin, moment
+/// reference point (the CG) ahead of the wing's quarter chord: a small trimmable aircraft.
+const AIRPLANE: &str = r#"
+name = "airplane"
+[reference]
+area = 8.0
+chord = 1.0
+span = 8.0
+point = [0.1, 0.0, 0.0]
+[[surface]]
+name = "wing"
+n_chord = 4
+chord_spacing = 0.0
+n_span = 4
+span_spacing = 0.0
+mirror = true
+[[surface.section]]
+leading_edge = [0.25, 0.0, 0.0]
+chord = 1.0
+incidence_deg = 2.0
+[[surface.section]]
+leading_edge = [0.25, 4.0, 0.0]
+chord = 1.0
+incidence_deg = 2.0
+[[surface]]
+name = "tail"
+n_chord = 2
+chord_spacing = 0.0
+n_span = 2
+span_spacing = 0.0
+mirror = true
+[[surface.section]]
+leading_edge = [-3.8, 0.0, 0.0]
+chord = 0.6
+[[surface.section.control]]
+name = "elevator"
+x_hinge = 0.6
+[[surface.section]]
+leading_edge = [-3.8, 1.5, 0.0]
+chord = 0.6
+[[surface.section.control]]
+name = "elevator"
+x_hinge = 0.6
+[[surface]]
+name = "fin"
+n_chord = 2
+chord_spacing = 0.0
+n_span = 2
+span_spacing = 0.0
+[[surface.section]]
+leading_edge = [-3.8, 0.0, 0.0]
+chord = 0.7
+[[surface.section]]
+leading_edge = [-4.0, 0.0, -1.2]
+chord = 0.5
+"#;
+
+/// `--write-aero`: the steady aircraft of `dynstab derivatives --write-aero` gains the unsteady
+/// derivatives; `modes` reads the file; at small k the rate terms are near the steady lattice's.
+#[test]
+fn write_aero_gives_an_aircraft_that_modes_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = dir.path().join("airplane.toml");
+    std::fs::write(&g, AIRPLANE).unwrap();
+    let g = g.to_str().unwrap();
+    let base = dir.path().join("base.toml");
+    let out = dynstab()
+        .args(["derivatives", g, "--write-aero", base.to_str().unwrap()])
+        .args([
+            "--mass", "400", "--ixx", "900", "--iyy", "700", "--izz", "1500",
+        ])
+        .args(["--speed", "30", "--length-unit", "1", "--alpha", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let unsteady = dir.path().join("unsteady.toml");
+    let v = json(&[
+        "oscillate",
+        g,
+        "--write-aero",
+        unsteady.to_str().unwrap(),
+        "--base-aircraft",
+        base.to_str().unwrap(),
+        "--reduced-frequency",
+        "0.02",
+        "--alpha0",
+        "2",
+        "--cycles",
+        "2",
+        "--json",
+    ]);
+    let d = &v["derivatives"];
+    let text = std::fs::read_to_string(&unsteady).unwrap();
+    for k in [
+        "CL_alphadot",
+        "Cm_alphadot",
+        "CY_betadot",
+        "Cl_betadot",
+        "Cn_betadot",
+    ] {
+        assert!(num(&d[k]).is_finite(), "{k}");
+        assert!(text.contains(&format!("{k} = ")), "{k} not in the file");
+    }
+    // The tail's lag makes Cm_alphadot strongly negative, as in the steady-lattice estimate.
+    assert!(num(&d["Cm_alphadot"]) < 0.0, "{d}");
+    // At k = 0.02 the q, p and r terms approach the steady lattice's (within 5 %).
+    let steady = dynstab::aircraft::Aircraft::load(&base).unwrap();
+    let steady = steady.aero.linear().unwrap();
+    for k in ["CL_q", "Cm_q", "Cl_p", "Cn_r", "CL_alpha", "Cn_beta"] {
+        let (u, s) = (num(&d[k]), steady.get(k).unwrap());
+        eprintln!("{k}: unsteady {u:.4}, steady {s:.4}");
+        assert!((u / s - 1.0).abs() < 0.05, "{k}: {u} vs {s}");
+    }
+    let m = json(&["modes", unsteady.to_str().unwrap(), "--json"]);
+    assert!(
+        m.get("modes").is_some() || m.get("longitudinal").is_some(),
+        "{m}"
+    );
+}

@@ -554,3 +554,133 @@ fn last_cycle_changes(fit: &ForcedFit) -> BTreeMap<String, Change> {
     }
     out
 }
+
+/// The aircraft model's derivatives at one reduced frequency from the in-phase/out-of-phase
+/// split of five forced motions (docs/uvlm.md, "Unsteady derivatives"):
+///
+/// * plunge (Δα = ż/V, no rotation): in-phase CL_alpha, Cm_alpha; out-of-phase CL_alphadot,
+///   Cm_alphadot;
+/// * pitch (α and q together): out-of-phase C_q + C_alphadot, so C_q = pitch − plunge;
+/// * lateral translation (Δβ = ẏ/V, no rotation): in-phase CY/Cl/Cn_beta, out-of-phase the
+///   betadot terms;
+/// * roll about body x at α0 (β = φ sin α0): out-of-phase C_p + C_betadot sin α0;
+/// * yaw about body z at α0 (β = −ψ cos α0): out-of-phase C_r − C_betadot cos α0.
+///
+/// Each motion is fitted at the same number k in its own definition (k = ωc/2V for pitch and
+/// plunge, ωb/2V for roll, yaw and lateral), 1° amplitude (the translations' induced angle
+/// 1°). Derivatives per rad; rates per rad of q̂ = qc/2V, p̂, r̂ = pb/2V, rb/2V, α̇̂ = α̇c/2V,
+/// β̇̂ = β̇b/2V; body-axis moments about the moment reference point, CL in the flight-path
+/// frame (= stability axes at β = 0).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnsteadyDerivatives {
+    /// The reduced frequency k.
+    pub reduced_frequency: f64,
+    /// Mean angle of attack α0, deg.
+    pub alpha0_deg: f64,
+    /// Derivatives by their aircraft-file (`[aero]`) key.
+    pub derivatives: BTreeMap<String, f64>,
+    /// The five runs: axis → (coefficient → (in-phase, out-of-phase)).
+    pub runs: BTreeMap<String, BTreeMap<String, (f64, f64)>>,
+    /// Remarks (incompressible, how the split was made).
+    pub notes: Vec<String>,
+}
+
+impl UnsteadyDerivatives {
+    /// Runs the five motions of `template` (its α0, speed, cycles, wake, pivot; its steps per
+    /// cycle when nonzero, else a convective Courant number of 1) at reduced frequency `k`,
+    /// in parallel, and splits them.
+    pub fn run(
+        lattice: &Lattice,
+        reference: &Reference,
+        template: &OscillationSpec,
+        k: f64,
+    ) -> Result<UnsteadyDerivatives> {
+        use rayon::prelude::*;
+        require("reduced frequency", k)?;
+        let angle = 1f64.to_radians();
+        let axes = [
+            MotionAxis::Pitch,
+            MotionAxis::Plunge,
+            MotionAxis::Roll,
+            MotionAxis::Yaw,
+            MotionAxis::Lateral,
+        ];
+        let specs: Vec<OscillationSpec> = axes
+            .iter()
+            .map(|&axis| {
+                let mut s = template.clone();
+                s.axis = axis;
+                s.frequency = Frequency::Reduced(k);
+                s.series = None;
+                s.coarse_check = false;
+                let omega = s.omega(reference)?;
+                // Translations: amplitude A with A ω / V = 1° of induced angle.
+                s.amplitude = if axis.is_translation() {
+                    angle * s.speed / omega
+                } else {
+                    angle
+                };
+                if template.steps_per_cycle == 0 {
+                    s.steps_per_cycle = s.steps_for_courant(lattice, reference, 1.0)?;
+                }
+                Ok(s)
+            })
+            .collect::<Result<_>>()?;
+        let fits: Vec<ForcedOscillation> = specs
+            .par_iter()
+            .map(|s| ForcedOscillation::run_lattice(lattice, reference, s))
+            .collect::<Result<_>>()?;
+        let mut runs = BTreeMap::new();
+        for (axis, f) in axes.iter().zip(&fits) {
+            let m: BTreeMap<String, (f64, f64)> = f
+                .fit
+                .coefficients
+                .iter()
+                .map(|(n, c)| (n.clone(), (c.in_phase, c.out_of_phase)))
+                .collect();
+            runs.insert(axis.name().to_string(), m);
+        }
+        let get = |axis: &str, c: &str| -> (f64, f64) {
+            // Invariant: every run fits all six coefficients of the history.
+            runs[axis][c]
+        };
+        let (sa, ca) = template.alpha0.sin_cos();
+        let mut d = BTreeMap::new();
+        for c in ["CL", "Cm"] {
+            let (plunge, pitch) = (get("plunge", c), get("pitch", c));
+            d.insert(format!("{c}_alpha"), plunge.0);
+            d.insert(format!("{c}_alphadot"), plunge.1);
+            d.insert(format!("{c}_q"), pitch.1 - plunge.1);
+        }
+        for c in ["CY", "Cl", "Cn"] {
+            let lateral = get("lateral", c);
+            d.insert(format!("{c}_beta"), lateral.0);
+            d.insert(format!("{c}_betadot"), lateral.1);
+            d.insert(format!("{c}_p"), get("roll", c).1 - lateral.1 * sa);
+            d.insert(format!("{c}_r"), get("yaw", c).1 + lateral.1 * ca);
+        }
+        Ok(UnsteadyDerivatives {
+            reduced_frequency: k,
+            alpha0_deg: template.alpha0.to_degrees(),
+            derivatives: d,
+            runs,
+            notes: vec![
+                "unsteady vortex lattice, incompressible: no Prandtl-Glauert factor".into(),
+                "split: plunge gives C_alpha and C_alphadot, pitch minus plunge C_q; lateral \
+                 translation gives C_beta and C_betadot, roll minus C_betadot sin(alpha0) C_p, \
+                 yaw plus C_betadot cos(alpha0) C_r"
+                    .into(),
+            ],
+        })
+    }
+
+    /// Writes the derivatives into `model` (the keys it has; CL0, Cm0, drag and controls are
+    /// left as they are).
+    pub fn apply(&self, model: &mut crate::aero::LinearDerivatives) {
+        for (name, v) in &self.derivatives {
+            if let Some(slot) = model.get_mut(name) {
+                *slot = *v;
+            }
+        }
+    }
+}

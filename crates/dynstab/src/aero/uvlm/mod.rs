@@ -30,7 +30,7 @@ pub mod rings;
 pub mod step;
 pub mod wake;
 
-pub use forced::{ForcedOscillation, OscillationSpec};
+pub use forced::{ForcedOscillation, OscillationSpec, UnsteadyDerivatives};
 pub use motion::{Kinematics, Motion, MotionAxis, Signal};
 pub use step::{History, simulate};
 
