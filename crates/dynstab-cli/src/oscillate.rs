@@ -1,7 +1,6 @@
 //! `dynstab oscillate`: forced oscillation of a geometry in the unsteady vortex lattice, fitted
 //! like `dynstab fit forced` (docs/uvlm.md).
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
@@ -269,15 +268,15 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs every spec, in parallel for a sweep, with a progress count on a terminal.
+/// Runs every spec, in parallel for a sweep, with a progress bar on a terminal
+/// (`progress::bar`: hidden when stdout or stderr is not a terminal).
 fn run_all(
     lattice: &Lattice,
     geometry: &Geometry,
     specs: &[OscillationSpec],
 ) -> anyhow::Result<Vec<ForcedOscillation>> {
-    // Progress on a terminal only: one line per finished run of a sweep.
-    let progress = specs.len() > 1 && std::io::stderr().is_terminal();
-    let done = std::sync::atomic::AtomicUsize::new(0);
+    let bar = (specs.len() > 1)
+        .then(|| crate::progress::bar(specs.len() as u64, &format!("{} frequencies", specs.len())));
     let results: Vec<dynstab::Result<ForcedOscillation>> = specs
         .par_iter()
         .map(|s| {
@@ -288,15 +287,14 @@ fn run_all(
                     geometry.mach
                 ));
             }
-            if progress {
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                eprint!("\r{n}/{} runs done", specs.len());
+            if let Some(b) = &bar {
+                b.inc(1);
             }
             r
         })
         .collect();
-    if progress {
-        eprintln!();
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
     results
         .into_iter()
