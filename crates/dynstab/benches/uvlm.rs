@@ -1,0 +1,137 @@
+//! Unsteady vortex lattice benchmark (issue 9): a forced pitch oscillation, 4 cycles × 100
+//! steps, on the built-in `uav` (wing + tail + fin) with its panel counts scaled to about 250,
+//! 500 and 1,000 bound rings, prescribed wake 20 chords long (goal: under 2 s at 1,000 panels);
+//! the scaling with steps per cycle at 1,000 panels; the free wake's cost on a small case; and
+//! the PteraSoftware case (AR-8 flat plate, 6 × 24 panels, 3 cycles × 120 steps) for the
+//! per-panel-step ratio against PteraSoftware's recorded seconds per step
+//! (`tests/data/pterasoftware/pitch_ar8.json`). Each run fits the last cycle, as
+//! `dynstab oscillate` does (no coarser-step check). One thread. Figures: docs/uvlm.md
+//! ("Benchmark"); 1,000 panels × 400 steps took 31 s on the loaded 2-core machine, far from the
+//! 2 s goal (the step is memory-bound on the frozen wake's influence matrices).
+//!
+//! Run: `nice cargo bench -p dynstab --bench uvlm`
+
+use dynstab::aero::uvlm::forced::Frequency;
+use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis, OscillationSpec, WakeModel};
+use dynstab::geometry::{Camber, Geometry, Lattice, Reference, Section, Spacing, Surface};
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    for n in [250, 500, 1000] {
+        let g = uav(n);
+        let l = Lattice::build(&g).unwrap();
+        eprintln!("uav scaled to {n}: {} bound rings", l.panels.len());
+    }
+    divan::main();
+}
+
+/// The uav with chordwise and spanwise counts scaled (552 vortices as built).
+fn uav(target: usize) -> Geometry {
+    let mut g = Geometry::load("uav").expect("built-in");
+    let k = (target as f64 / 552.0).sqrt();
+    for s in &mut g.surfaces {
+        s.n_chord = ((s.n_chord as f64) * k).round().max(1.0) as usize;
+        s.n_span = s.n_span.map(|n| ((n as f64) * k).round().max(1.0) as usize);
+    }
+    g
+}
+
+fn pitch(k: f64, cycles: usize, steps: usize) -> OscillationSpec {
+    let mut s = OscillationSpec::new(MotionAxis::Pitch, 1f64.to_radians(), Frequency::Reduced(k));
+    s.cycles = cycles;
+    s.steps_per_cycle = steps;
+    s.coarse_check = false;
+    s.alpha0 = 2f64.to_radians();
+    s.speed = 20.0;
+    s
+}
+
+fn run(l: &Lattice, r: &Reference, s: &OscillationSpec) -> ForcedOscillation {
+    ForcedOscillation::run_lattice(l, r, s).unwrap()
+}
+
+/// Pitch, k = 0.1, 4 cycles × 100 steps, prescribed wake 20 chords, by panel count.
+#[divan::bench(args = [250, 500, 1000], sample_count = 3, sample_size = 1)]
+fn prescribed_by_panels(bencher: divan::Bencher, n: usize) {
+    let g = uav(n);
+    let l = Lattice::build(&g).unwrap();
+    let s = pitch(0.1, 4, 100);
+    bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
+}
+
+/// 1,000 panels, 4 cycles, by steps per cycle (the wake rows grow with the steps too, so the
+/// cost grows as the square of the steps).
+#[divan::bench(args = [25, 50], sample_count = 3, sample_size = 1)]
+fn prescribed_by_steps(bencher: divan::Bencher, steps: usize) {
+    let g = uav(1000);
+    let l = Lattice::build(&g).unwrap();
+    let s = pitch(0.1, 4, steps);
+    bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
+}
+
+/// Free wake against prescribed on a small case: uav at 250 panels, 2 cycles × 50 steps, wake
+/// 5 chords (the free wake's cost grows with the square of the wake size).
+#[divan::bench(args = ["prescribed", "free"], sample_count = 2, sample_size = 1)]
+fn free_wake_cost(bencher: divan::Bencher, wake: &str) {
+    let g = uav(250);
+    let l = Lattice::build(&g).unwrap();
+    let mut s = pitch(0.1, 2, 50);
+    s.wake_length_chords = 5.0;
+    if wake == "free" {
+        s.wake = WakeModel::Free {
+            core_radius: 0.02 * g.reference.chord,
+        };
+    }
+    bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
+}
+
+/// The PteraSoftware case: AR-8 flat plate, 6 chordwise × 24 spanwise, pitch ±1° about c/4,
+/// k = 0.2, 3 cycles × 120 steps (PteraSoftware: 0.63 s per step here).
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn pterasoftware_case(bencher: divan::Bencher) {
+    let g = plate();
+    let l = Lattice::build(&g).unwrap();
+    let mut s = pitch(0.2, 3, 120);
+    s.alpha0 = 0.0;
+    s.speed = 10.0;
+    bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
+}
+
+fn plate() -> Geometry {
+    let section = |y: f64| Section {
+        leading_edge: [0.25, y, 0.0],
+        chord: 1.0,
+        incidence: 0.0,
+        camber: Camber::Flat,
+        controls: Vec::new(),
+        n_span: Some(12),
+        span_spacing: Spacing::UNIFORM,
+        claf: 1.0,
+    };
+    Geometry {
+        name: "plate".into(),
+        mach: 0.0,
+        cd_profile: 0.0,
+        reference: Reference {
+            area: 8.0,
+            chord: 1.0,
+            span: 8.0,
+            point: [0.0; 3],
+        },
+        surfaces: vec![Surface {
+            name: "plate".into(),
+            component: None,
+            n_chord: 6,
+            chord_spacing: Spacing::UNIFORM,
+            n_span: None,
+            span_spacing: Spacing::UNIFORM,
+            sections: vec![section(0.0), section(4.0)],
+            mirror_y: Some(0.0),
+            no_wake: false,
+            no_load: false,
+            placement: Default::default(),
+        }],
+        notes: Vec::new(),
+        discretization: Default::default(),
+    }
+}
