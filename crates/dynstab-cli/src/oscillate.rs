@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use dynstab::aero::uvlm::forced::Frequency;
-use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis, OscillationSpec, WakeModel};
+use dynstab::aero::uvlm::{MotionAxis, WakeModel};
 use dynstab::estimate::forced::CycleSelection;
+use dynstab::estimate::oscillation::Frequency;
+use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
 use dynstab::geometry::{Geometry, Lattice};
 use dynstab::io::{csv_out, history_csv};
 use dynstab::table::Table;
@@ -459,7 +460,7 @@ fn write_aero(a: &OscillateArgs, geometry: &Geometry) -> anyhow::Result<()> {
                 * geometry.reference.chord,
         };
     }
-    let split = dynstab::aero::uvlm::UnsteadyDerivatives::run(
+    let split = dynstab::estimate::oscillation::UnsteadyDerivatives::run(
         &lattice,
         &geometry.reference,
         &template,

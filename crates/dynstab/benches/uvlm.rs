@@ -11,8 +11,9 @@
 //!
 //! Run: `nice cargo bench -p dynstab --bench uvlm`
 
-use dynstab::aero::uvlm::forced::Frequency;
-use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis, OscillationSpec, WakeModel};
+use dynstab::aero::uvlm::{MotionAxis, WakeModel};
+use dynstab::estimate::oscillation::Frequency;
+use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
 use dynstab::geometry::{Camber, Geometry, Lattice, Reference, Section, Spacing, Surface};
 
 fn main() {

@@ -7,8 +7,9 @@ mod uvlm_support;
 
 use std::f64::consts::PI;
 
-use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis, OscillationSpec, WakeModel};
+use dynstab::aero::uvlm::{MotionAxis, WakeModel};
 use dynstab::aero::vlm::{self, Condition};
+use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
 use dynstab::geometry::Geometry;
 use uvlm_support::{derivs, plate, spec};
 

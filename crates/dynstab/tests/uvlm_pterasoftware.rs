@@ -10,7 +10,8 @@
 
 mod uvlm_support;
 
-use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis};
+use dynstab::aero::uvlm::MotionAxis;
+use dynstab::estimate::oscillation::ForcedOscillation;
 use serde_json::Value;
 use uvlm_support::{derivs, plate, spec};
 

@@ -11,9 +11,8 @@ mod uvlm_support;
 
 use std::f64::consts::PI;
 
-use dynstab::aero::uvlm::{
-    ForcedOscillation, Motion, MotionAxis, Options, Signal, Start, WakeModel, simulate,
-};
+use dynstab::aero::uvlm::{Motion, MotionAxis, Options, Signal, Start, WakeModel, simulate};
+use dynstab::estimate::oscillation::ForcedOscillation;
 use dynstab::geometry::Lattice;
 use dynstab::geometry::lattice::Vec3;
 use uvlm_support::{derivs, plate, spec};

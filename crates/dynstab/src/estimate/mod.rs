@@ -7,11 +7,13 @@
 //! | [`forced`] | forced simple-harmonic oscillation: least squares on `[1, angle, rate]`, Fourier in-phase/quadrature integrals, per-cycle estimates, harmonic content | Bottigliero et al. 2025; Klein & Morelli |
 //! | [`free`] | free oscillation in yaw: release detection, damped-sinusoid fit (Levenberg–Marquardt), log decrement, wind-off/wind-on rig model, pivot shift | the V-tail UAV thesis (UTM) |
 //! | [`static_sweep`] | static angle sweeps: automatic linear region, slopes, amplification factor | the V-tail UAV thesis (UTM) |
+//! | [`oscillation`] | forced oscillation of the unsteady vortex lattice, fitted by [`forced`]; the unsteady-derivative split | docs/uvlm.md |
 //!
 //! The equations, column names, units and JSON layout are documented in `docs/estimation.md`.
 
 pub mod forced;
 pub mod free;
+pub mod oscillation;
 pub mod static_sweep;
 
 pub use crate::numerics::least_squares::AffineFit;

@@ -1,8 +1,9 @@
 //! Shared helpers of the `uvlm_*` integration tests: flat-plate geometries and runs.
 #![allow(dead_code)]
 
-use dynstab::aero::uvlm::forced::Frequency;
-use dynstab::aero::uvlm::{ForcedOscillation, MotionAxis, OscillationSpec};
+use dynstab::aero::uvlm::MotionAxis;
+use dynstab::estimate::oscillation::Frequency;
+use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
 use dynstab::geometry::{Camber, Geometry, Reference, Section, Spacing, Surface};
 
 /// A flat rectangular plate, chord `chord`, span `span`, mirrored about y = 0, with `n_half`

@@ -18,19 +18,19 @@
 //! | [`wake`] | wake rows, truncation, prescribed and free wakes |
 //! | [`step`] | the time loop |
 //! | [`loads`] | forces and coefficients of one step |
-//! | [`forced`] | a forced-oscillation run: record in the `fit forced` format, the fit, convergence |
+//!
+//! The forced-oscillation run on top of it (record in the `fit forced` format, the fit,
+//! convergence, the unsteady-derivative split) is `estimate::oscillation`, a layer above.
 //!
 //! Incompressible (the geometry's Mach number is not applied; a note says so). Method, accuracy
 //! and limits: docs/uvlm.md.
 
-pub mod forced;
 pub mod loads;
 pub mod motion;
 pub mod rings;
 pub mod step;
 pub mod wake;
 
-pub use forced::{ForcedOscillation, OscillationSpec, UnsteadyDerivatives};
 pub use motion::{Kinematics, Motion, MotionAxis, Signal};
 pub use step::{History, simulate};
 

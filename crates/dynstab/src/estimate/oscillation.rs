@@ -1,6 +1,8 @@
-//! A forced-oscillation run of the unsteady lattice: the coefficient history as a record in the
-//! `fit forced` format, the forced-oscillation fit on it (`estimate::forced`, the same code and
-//! document as `dynstab fit forced`), and the run's own convergence figures.
+//! A forced-oscillation run of the unsteady lattice ([`crate::aero::uvlm`]): the coefficient
+//! history as a record in the `fit forced` format, the forced-oscillation fit on it
+//! ([`super::forced`], the same code and document as `dynstab fit forced`), and the run's own
+//! convergence figures. It lives in `estimate`, above `aero` in the layer diagram
+//! (docs/architecture.md), so the lattice itself does not depend on the estimation code.
 //!
 //! Reduced frequency: k = ωc/2V for pitch and plunge, k = ωb/2V for roll, yaw and lateral
 //! translation (c, b the reference chord and span). Derivatives per radian, out-of-phase ones
@@ -16,9 +18,9 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use super::motion::{Motion, MotionAxis, Signal};
-use super::step::{History, simulate};
-use super::{Options, Start, WakeModel};
+use crate::aero::uvlm::motion::{Motion, MotionAxis, Signal};
+use crate::aero::uvlm::step::{History, simulate};
+use crate::aero::uvlm::{Options, Start, WakeModel};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, Motion as FitMotion,
@@ -118,7 +120,7 @@ impl OscillationSpec {
         courant: f64,
     ) -> Result<usize> {
         require("Courant number", courant)?;
-        let rings = super::rings::BoundRings::new(lattice, 0.0)?;
+        let rings = crate::aero::uvlm::rings::BoundRings::new(lattice, 0.0)?;
         let period = 2.0 * PI / self.omega(reference)?;
         let steps = (period * self.speed / (courant * rings.mean_panel_chord)).ceil();
         Ok((steps as usize).clamp(24, 2000))
@@ -453,7 +455,10 @@ fn history_table(history: &History, motion: &Motion, spec: &OscillationSpec) -> 
         }
         _ => {}
     }
-    for (j, name) in super::loads::InstantCoefficients::NAMES.iter().enumerate() {
+    for (j, name) in crate::aero::uvlm::loads::InstantCoefficients::NAMES
+        .iter()
+        .enumerate()
+    {
         names.push(name.to_string());
         columns.push(history.coefficients.iter().map(|c| c.values()[j]).collect());
     }
