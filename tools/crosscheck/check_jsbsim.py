@@ -6,10 +6,14 @@ Usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]. Exit status 1 on any disagre
 
 What is compared
 ----------------
-For each aircraft (the built-in navion and seed2-fighter, and a tabular aircraft written here:
-the tabular model's export as JSBSim tables, ISA density tabulated) two runs of 20 s:
+For each aircraft (the built-in navion, seed2-fighter and f16, and a tabular aircraft written
+here: the tabular model's export as JSBSim tables, ISA density tabulated) two runs of 20 s:
   * an elevator 3-2-1-1 (2 deg, unit 1 s, from 1 s): the longitudinal response;
   * a rudder 3-2-1-1 (2 deg, unit 1 s, from 1 s) and the lateral response.
+The F-16 (the book's tables sampled at their breakpoints, its engine's thrust tables and power
+lag, its rotor's gyroscopic moment; docs/export.md) flies the elevator 3-2-1-1 at 0.2 deg: its
+short period is divergent at the book's 0.35 c CG (real root +0.098 1/s, `dynstab modes f16`)
+and 0.5 deg already takes the open-loop aircraft to -90 deg pitch within 8 s.
 dynstab: `simulate AIRCRAFT --trim --input SURFACE:3211:2:1:1 --duration 20 --dt 0.01` (RK4,
 0.01 s). JSBSim: the exported script (its trim commands, initial condition and switch events),
 run with `FGFDMExec.load_script`, `run_ic`, `run` at 400 Hz with Adams-Bashforth 3 for every
@@ -27,14 +31,24 @@ over the dynstab run). A state whose amplitude is below a floor (the other plane
 run, e.g. v in the elevator run: amplitude ~1e-12) is checked against the floor instead:
 FLOOR 1e-4 in SI units and radians.
 
-Not compared: JSBSim's own linearization (FGLinearization). In JSBSim 1.3.3 it always adds a
-throttle input read from engine 0, and on a model without a JSBSim engine (the export writes
-thrust as an external force) it crashes the process (segmentation fault, seen here), so the
-linearization comparison is left out; `check_state_space.py` checks dynstab's A matrices
-against python-control and Octave instead.
-
-The F-16 built-in (aerodynamics defined in code, an engine with power lag) is not exported:
-`dynstab export jsbsim f16` is refused with a message saying so, and this check asserts that.
+JSBSim's own linearization
+--------------------------
+`jsbsim.FGLinearization` at the exported trim (after `run_ic`) for navion, seed2-fighter and
+f16, against dynstab's `export state-space AIRCRAFT --format json`. JSBSim 1.3.3's
+FGLinearization reads engine 0 and crashes on a model without one, so every export carries a
+JSBSim engine without thrust (electric, 0 W, direct thruster). JSBSim's states are
+(Vt ft/s, alpha, theta, q, beta, phi, p, psi, r, latitude, longitude, altitude ft); dynstab's are
+(u, w, q, theta) and (v, p, r, phi, psi) in SI. They are mapped at the trim (u0, w0, V):
+dVt = (u0 du + w0 dw)/V (ft/s), dalpha = (u0 dw - w0 du)/V^2, dbeta = dv/V, so
+A_JSBSim = T A_dynstab T^-1 on the longitudinal (Vt, alpha, theta, q) and lateral
+(beta, phi, p, psi, r) blocks. For the F-16 dynstab's engine state is left out (JSBSim's
+linearization holds the FCS power level): the rigid-body block at constant power is compared.
+Each entry must agree within LIN_TOL = 1e-4 of the largest entry of its row (measured: up to
+8e-6, the finite-difference steps of FGLinearization), and the couplings between the blocks
+in JSBSim's matrix must agree within LIN_TOL of the same row scale with the couplings
+expected: none, except for the F-16, whose engine rotor (h = 160 slug ft^2/s along x, Stevens
+& Lewis's HX) gives dq'/dr = -h/Iy, dp'/dq = Ixz h/Gamma, dr'/dq = Ix h/Gamma
+(Gamma = Ix Iz - Ixz^2), which dynstab's longitudinal/lateral split leaves out.
 """
 import json
 import math
@@ -50,7 +64,12 @@ import numpy as np
 FT = 0.3048
 TOL = 0.01
 FLOOR = 1e-4
-AIRCRAFT = ["navion", "seed2-fighter", "TABULAR"]
+AIRCRAFT = ["navion", "seed2-fighter", "f16", "TABULAR"]
+LIN_TOL = 1e-4
+LINEARIZED = ["navion", "seed2-fighter", "f16"]
+# The F-16's rotor angular momentum and inertias (slug ft^2/s, slug ft^2; Stevens & Lewis).
+F16_ROTOR_H = 160.0
+F16_INERTIA = {"Ix": 9496.0, "Iy": 55814.0, "Iz": 63100.0, "Ixz": 982.0}
 
 # A tabular aircraft (the Navion's mass and geometry, nonlinear CL(alpha), a 3-D Cm(alpha,
 # elevator, Mach) table, damping and control tables, ISA density at 1000 m): exercises the
@@ -164,6 +183,8 @@ rudder = [-30, 30]
 values = [0.0377, -0.0377]
 """
 RUNS = [("elevator", 2.0), ("rudder", 2.0)]
+# The F-16 is open-loop unstable in pitch (see above): a small elevator 3-2-1-1.
+RUNS_BY_AIRCRAFT = {"f16": [("elevator", 0.2), ("rudder", 2.0)]}
 DURATION = 20.0
 DT_SIM = 0.01
 DT_JSB = 0.0025
@@ -259,6 +280,73 @@ def compare(name, dyn, jsb, verbose):
     return failures
 
 
+def compare_linearization(jsbsim, binary, aircraft, tmp, verbose):
+    """FGLinearization's A at the exported trim against dynstab's, mapped (see the docstring)."""
+    root = tmp / f"{aircraft}-linearization"
+    script = export(binary, aircraft, "elevator", 2.0, root)
+    fdm = new_fdm(jsbsim, root)
+    if not fdm.load_script(str(script.relative_to(root))):
+        raise SystemExit(f"JSBSim could not load {script}")
+    fdm.run_ic()
+    lin = jsbsim.FGLinearization(fdm)
+    a_jsb = np.array(lin.system_matrix)
+    names = list(lin.x_names)
+    doc = json.loads(subprocess.check_output(
+        [binary, "export", "state-space", aircraft, "--format", "json"]))
+    v = doc["trim"]["speed_m_s"]
+    alpha = doc["trim"]["alpha_rad"]
+    u0, w0 = v * math.cos(alpha), v * math.sin(alpha)
+    lon, lat = doc["longitudinal"], doc["lateral"]
+    assert lon["states"][:4] == ["u", "w", "q", "theta"], lon["states"]
+    assert lat["states"] == ["v", "p", "r", "phi", "psi"], lat["states"]
+    # Rigid-body block (the F-16's engine state, if any, is the fifth longitudinal state).
+    a_lon = np.array(lon["A"])[:4, :4]
+    a_lat = np.array(lat["A"])
+    t_lon = np.zeros((4, 4))
+    t_lon[0, :2] = [u0 / v / FT, w0 / v / FT]      # Vt (ft/s) from u, w (m/s)
+    t_lon[1, :2] = [-w0 / v**2, u0 / v**2]         # alpha from u, w
+    t_lon[2, 3] = 1.0                              # theta
+    t_lon[3, 2] = 1.0                              # q
+    t_lat = np.zeros((5, 5))
+    t_lat[0, 0] = 1.0 / v                          # beta from v
+    t_lat[1, 3] = 1.0                              # phi
+    t_lat[2, 1] = 1.0                              # p
+    t_lat[3, 4] = 1.0                              # psi
+    t_lat[4, 2] = 1.0                              # r
+    blocks = [
+        ("longitudinal", ["Vt", "Alpha", "Theta", "Q"], t_lon @ a_lon @ np.linalg.inv(t_lon)),
+        ("lateral", ["Beta", "Phi", "P", "Psi", "R"], t_lat @ a_lat @ np.linalg.inv(t_lat)),
+    ]
+    # Expected couplings between the planes: the F-16's rotor only.
+    coupling_lon = np.zeros((4, 5))
+    coupling_lat = np.zeros((5, 4))
+    if aircraft == "f16":
+        h, i = F16_ROTOR_H, F16_INERTIA
+        gamma = i["Ix"] * i["Iz"] - i["Ixz"] ** 2
+        coupling_lon[3, 4] = -h / i["Iy"]            # dq'/dr
+        coupling_lat[2, 3] = i["Ixz"] * h / gamma    # dp'/dq
+        coupling_lat[4, 3] = i["Ix"] * h / gamma     # dr'/dq
+    couplings = [coupling_lon, coupling_lat]
+    failures = []
+    for k, (plane, states, predicted) in enumerate(blocks):
+        rows = [names.index(n) for n in states]
+        other = [names.index(n) for n in blocks[1 - k][1]]
+        scale = np.maximum(np.abs(predicted).max(axis=1), 1e-12)
+        rel = np.abs(a_jsb[np.ix_(rows, rows)] - predicted) / scale[:, None]
+        coupling = np.abs(a_jsb[np.ix_(rows, other)] - couplings[k]) / scale[:, None]
+        worst = float(rel.max())
+        print(f"  {aircraft} FGLinearization {plane} A ({', '.join(states)}): worst entry "
+              f"{worst:.2e} of its row's largest; couplings to the other plane vs expected {float(coupling.max()):.2e}")
+        if verbose:
+            with np.printoptions(precision=6, suppress=True, linewidth=160):
+                print("      JSBSim\n", a_jsb[np.ix_(rows, rows)], "\n      dynstab mapped\n", predicted)
+        if not worst <= LIN_TOL:
+            failures.append(f"{aircraft} FGLinearization {plane}: worst entry {worst:.3e} > {LIN_TOL:g}")
+        if not float(coupling.max()) <= LIN_TOL:
+            failures.append(f"{aircraft} FGLinearization {plane}: coupling {float(coupling.max()):.3e} > {LIN_TOL:g}")
+    return failures
+
+
 def main():
     if len(sys.argv) < 2:
         print("usage: check_jsbsim.py PATH_TO_DYNSTAB [--verbose]")
@@ -278,18 +366,14 @@ def main():
         for aircraft in AIRCRAFT:
             if aircraft == "TABULAR":
                 aircraft = str(tabular)
-            for surface, amp in RUNS:
+            for surface, amp in RUNS_BY_AIRCRAFT.get(aircraft, RUNS):
                 root = pathlib.Path(tmp) / f"{pathlib.Path(aircraft).stem}-{surface}"
                 script = export(binary, aircraft, surface, amp, root)
                 dyn = dynstab_run(binary, aircraft, surface, amp, tmp)
                 jsb, _ = jsbsim_run(jsbsim, root, script)
                 failures += compare(f"{pathlib.Path(aircraft).stem} {surface} 3-2-1-1", dyn, jsb, verbose)
-        refused = subprocess.run([binary, "export", "jsbsim", "f16", "-o", str(pathlib.Path(tmp) / "f16")],
-                                 capture_output=True, text=True)
-        if refused.returncode == 0 or not ("defined in code" in refused.stderr or "engine model" in refused.stderr):
-            failures.append(f"f16: expected a clear refusal, got exit {refused.returncode}: {refused.stderr}")
-        else:
-            print("  f16: export refused as documented (engine model, aerodynamics defined in code)")
+        for aircraft in LINEARIZED:
+            failures += compare_linearization(jsbsim, binary, aircraft, pathlib.Path(tmp), verbose)
     print(f"check_jsbsim: {time.perf_counter() - t0:.1f} s")
     for f in failures:
         print("FAIL", f)

@@ -87,7 +87,7 @@ struct StateSpaceArgs {
 /// Arguments of `dynstab export jsbsim`.
 #[derive(Args)]
 struct JsbsimArgs {
-    /// Aircraft TOML file or built-in example name (linear or tabular aerodynamics).
+    /// Aircraft TOML file or built-in example name (linear or tabular aerodynamics, or f16).
     aircraft: String,
     #[command(flatten)]
     cg: crate::cg::CgArg,

@@ -167,14 +167,44 @@ fn aileron_sign_follows_jsbsim_pilot_convention() {
     assert!(close(gain, -20f64.to_radians(), 1e-12));
 }
 
+/// An engine model that is not the F-16's.
+#[derive(Debug)]
+struct OtherEngine;
+
+impl dynstab::propulsion::PropulsionModel for OtherEngine {
+    fn output(
+        &self,
+        _throttle: f64,
+        _engine: &[f64],
+        _altitude: f64,
+        _mach: f64,
+    ) -> dynstab::propulsion::PropulsionOutput {
+        dynstab::propulsion::PropulsionOutput::default()
+    }
+}
+
+/// An aerodynamic model defined in code that is not the F-16's.
+#[derive(Debug)]
+struct OtherAero;
+
+impl dynstab::aero::AeroModel for OtherAero {
+    fn evaluate(&self, _input: &dynstab::aero::AeroInput) -> dynstab::aero::AeroEvaluation {
+        dynstab::aero::AeroEvaluation::default()
+    }
+}
+
 #[test]
-fn models_defined_in_code_and_engines_are_refused_clearly() {
+fn other_models_defined_in_code_and_engines_are_refused_clearly() {
     let f16 = Aircraft::load_named_or_file("f16").unwrap();
-    let err = jsbsim::export(&f16, &ScriptOptions::default()).unwrap_err();
+    let mut other_engine = f16.clone();
+    other_engine.propulsion =
+        dynstab::aircraft::Propulsion::Model(std::sync::Arc::new(OtherEngine));
+    let err = jsbsim::export(&other_engine, &ScriptOptions::default()).unwrap_err();
     assert!(err.to_string().contains("engine model"), "{err}");
-    let mut no_engine = f16.clone();
-    no_engine.propulsion = dynstab::aircraft::Propulsion::default();
-    let err = jsbsim::export(&no_engine, &ScriptOptions::default()).unwrap_err();
+    let mut other_aero = f16.clone();
+    other_aero.propulsion = dynstab::aircraft::Propulsion::default();
+    other_aero.aero = dynstab::aero::Aerodynamics::Model(std::sync::Arc::new(OtherAero));
+    let err = jsbsim::export(&other_aero, &ScriptOptions::default()).unwrap_err();
     assert!(err.to_string().contains("defined in code"), "{err}");
     let bad = ScriptOptions {
         dt: 0.0,
@@ -182,6 +212,66 @@ fn models_defined_in_code_and_engines_are_refused_clearly() {
     };
     let navion = Aircraft::load_named_or_file("navion").unwrap();
     assert!(jsbsim::export(&navion, &bad).is_err());
+}
+
+/// The row of a JSBSim 2-D table after `after` whose first number is `row`, as numbers.
+fn table_row(xml: &str, after: &str, row: &str) -> Vec<f64> {
+    let start = xml.find(after).unwrap_or_else(|| panic!("no '{after}'"));
+    let data = &xml[start..];
+    let data = &data[data.find("<tableData>").unwrap() + 11..];
+    let data = &data[..data.find("</tableData>").unwrap()];
+    let line = data
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(row))
+        .unwrap_or_else(|| panic!("no row {row}"));
+    line.split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn f16_is_written_as_the_books_tables_with_its_engine() {
+    use dynstab::aero::f16::{F16Engine, tables};
+    let f16 = Aircraft::load_named_or_file("f16").unwrap();
+    let model = jsbsim::export(&f16, &ScriptOptions::default()).unwrap();
+    let x = &model.aircraft_xml;
+    assert_well_formed(x);
+    assert_well_formed(&model.script_xml);
+    // Body-axis forces, CM(alpha, el) at the book's breakpoints: row alpha = 0, columns
+    // el = -30 (extrapolated), -24, ..., 24, 30.
+    assert!(x.contains("<axis name=\"X\">") && x.contains("qbar S CX"));
+    let cm = table_row(x, "aero/dynstab/Cm\"", "0.0");
+    let els = [-30.0, -24.0, -12.0, 0.0, 12.0, 24.0, 30.0];
+    assert_eq!(cm.len(), els.len());
+    for (v, el) in cm.iter().zip(els) {
+        assert_eq!(*v, tables::cm(0.0, el), "CM(0, {el})");
+    }
+    // CL over signed beta (odd): the beta = -10 column is minus the +10 one.
+    let cl = table_row(x, "aero/dynstab/Cl\"", "20.0");
+    assert_eq!(cl.len(), 15);
+    assert_eq!(cl[5], -cl[9]);
+    assert_eq!(cl[9], tables::cl(20.0, 10.0));
+    // Engine: power from the trim throttle (TGEAR), idle/military/maximum thrust tables, the
+    // rotor's gyroscopic moments, and the throttle set by the script.
+    let throttle = model.trim.throttle.unwrap();
+    let power = F16Engine::commanded_power(throttle);
+    assert!(close(
+        value_of(x, "fcs/dynstab-power-sum", "bias"),
+        power,
+        1e-15
+    ));
+    assert!(x.contains("engine-gyro-pitch-ftlbs") && x.contains("engine-gyro-yaw-ftlbs"));
+    let command = table_row(x, "power (%) for the throttle", "0.77");
+    assert_eq!(command, vec![F16Engine::commanded_power(0.77)]);
+    assert!(model.script_xml.contains(&format!(
+        "<property value=\"{throttle:?}\">fcs/throttle-cmd-norm"
+    )));
+    // The first thrust table is idle thrust: its 10 000 ft row at Mach 0 and 0.2.
+    let idle = table_row(x, "<external_reactions>", "10000.0");
+    assert_eq!(idle[0], F16Engine::thrust_lbf(0.0, 10_000.0, 0.0));
+    assert_eq!(idle[1], F16Engine::thrust_lbf(0.0, 10_000.0, 0.2));
+    assert!(x.contains("<electric_engine name=\"dynstab-null-engine\">"));
 }
 
 const TABULAR: &str = r#"

@@ -32,6 +32,9 @@
 //!   `fcs/left-aileron-pos-rad` (= −δa) and `fcs/right-aileron-pos-rad` (= δa) are set too.
 //! - Thrust: an external force along body x through the CG, `fcs/dynstab-thrust-lbs` = the trim
 //!   thrust + `fcs/dynstab-thrust-change-lbs` (dynstab's throttle channel, in lbf).
+//! - The built-in F-16: its tables in body axes and its engine (power lag, thrust tables, rotor
+//!   moment) as described in the `f16` submodule. Every model carries a JSBSim engine without
+//!   thrust, which JSBSim's `FGLinearization` needs.
 //!
 //! ## The world dynstab flies in
 //! dynstab's Earth is flat, non-rotating, with constant gravity. The aircraft file therefore
@@ -53,6 +56,8 @@ use crate::aircraft::{Aircraft, Propulsion};
 use crate::error::{Error, Result};
 use crate::io::csv_out;
 use crate::trim::{Trim, TrimTarget, trim};
+
+mod f16;
 
 /// Metres per foot.
 pub const FOOT: f64 = 0.3048;
@@ -237,25 +242,48 @@ pub fn file_safe_name(name: &str) -> String {
 /// Builds the JSBSim model of `aircraft`, trimmed in level flight at its reference condition
 /// (the same trim `dynstab simulate --trim` starts from), with a script flying `script`.
 ///
-/// Supported: the linear derivative model (as JSBSim functions) and the tabular model (as
-/// JSBSim tables, at most 3 variables per table), with simple thrust. Models defined in code
-/// (the F-16) and engine models are refused with an error saying so.
+/// Supported: the linear derivative model (as JSBSim functions), the tabular model (as
+/// JSBSim tables, at most 3 variables per table) and the built-in F-16's tables and engine
+/// (module `f16`), with simple thrust or the F-16's engine. Other models defined in code and
+/// other engine models are refused with an error saying so.
+///
+/// Every export carries a JSBSim engine that gives no thrust (an electric engine of 0 W with a
+/// direct thruster): JSBSim's `FGLinearization` reads engine 0 and fails without one, and it
+/// provides `fcs/throttle-cmd-norm`, the F-16's throttle.
 pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel> {
     script.validate()?;
-    if let Propulsion::Model(_) = aircraft.propulsion {
-        return Err(Error::InvalidInput(format!(
-            "JSBSim export: '{}' has an engine model; only simple thrust (constant or trim) is \
-             exported",
-            aircraft.name
-        )));
-    }
-    let aero = aero_xml(aircraft)?;
+    let f16_engine = match &aircraft.propulsion {
+        Propulsion::Model(m) if f16::is_f16_engine(m.as_ref()) => true,
+        Propulsion::Model(_) => {
+            return Err(Error::InvalidInput(format!(
+                "JSBSim export: '{}' has an engine model other than the built-in F-16's; only \
+                 simple thrust (constant or trim) and the F-16 engine are exported",
+                aircraft.name
+            )));
+        }
+        _ => false,
+    };
+    let aero = aero_xml(aircraft, f16_engine)?;
     let trimmed = trim(aircraft, &TrimTarget::level(aircraft))?;
+    let engine = if f16_engine {
+        let throttle = trimmed.throttle.ok_or_else(|| {
+            Error::Physics(format!(
+                "JSBSim export: the trim of '{}' has no throttle for its engine",
+                aircraft.name
+            ))
+        })?;
+        Some(EngineTrim {
+            throttle,
+            power: crate::aero::f16::F16Engine::commanded_power(throttle),
+        })
+    } else {
+        None
+    };
     let channels = Channels::of(aircraft);
     let name = file_safe_name(&aircraft.name);
-    let aircraft_xml = aircraft_xml(aircraft, &name, &channels, &trimmed, &aero);
+    let aircraft_xml = aircraft_xml(aircraft, &name, &channels, &trimmed, engine, &aero);
     let initial_condition_xml = initial_condition_xml(&trimmed);
-    let script_xml = script_xml(&name, &channels, &trimmed, script);
+    let script_xml = script_xml(&name, &channels, &trimmed, engine, script);
     Ok(JsbsimModel {
         name,
         aircraft_xml,
@@ -263,6 +291,13 @@ pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel
         script_xml,
         trim: trimmed,
     })
+}
+
+/// The F-16 engine at the trim: throttle (0…1) and power level (%).
+#[derive(Debug, Clone, Copy)]
+struct EngineTrim {
+    throttle: f64,
+    power: f64,
 }
 
 /// Scale (rad per unit normalised command) and clip limits (rad) of the three channels.
@@ -304,7 +339,14 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn aircraft_xml(a: &Aircraft, name: &str, channels: &Channels, t: &Trim, aero: &str) -> String {
+fn aircraft_xml(
+    a: &Aircraft,
+    name: &str,
+    channels: &Channels,
+    t: &Trim,
+    engine: Option<EngineTrim>,
+    aero: &str,
+) -> String {
     let r = &a.reference;
     let m = &a.mass;
     let x_ref_in = r.moment_reference * r.chord / INCH;
@@ -378,7 +420,12 @@ fn aircraft_xml(a: &Aircraft, name: &str, channels: &Channels, t: &Trim, aero: &
         weight = num(m.mass / POUND_MASS),
     );
     s.push_str(&ground_reactions_xml(a, x_cg_in));
-    s.push_str(&flight_control_xml(channels, t));
+    s.push_str(NULL_ENGINE_XML);
+    s.push_str(&flight_control_xml(channels, t, engine));
+    let thrust = match engine {
+        Some(_) => f16::thrust_function_xml(),
+        None => prop("fcs/dynstab-thrust-lbs"),
+    };
     let _ = write!(
         s,
         r#"
@@ -386,7 +433,7 @@ fn aircraft_xml(a: &Aircraft, name: &str, channels: &Channels, t: &Trim, aero: &
   <external_reactions>
     <force name="thrust" frame="BODY" unit="LBS">
       <function>
-        <property>fcs/dynstab-thrust-lbs</property>
+        {thrust}
       </function>
       <location unit="IN"><x>{x_cg}</x><y>0</y><z>0</z></location>
       <direction><x>1</x><y>0</y><z>0</z></direction>
@@ -480,7 +527,26 @@ fn channel_xml(
     let _ = writeln!(s, "    </channel>");
 }
 
-fn flight_control_xml(c: &Channels, t: &Trim) -> String {
+/// A JSBSim engine without thrust (electric, 0 W, direct thruster) and without fuel: JSBSim's
+/// FGLinearization needs engine 0, and it defines `fcs/throttle-cmd-norm`.
+const NULL_ENGINE_XML: &str = r#"
+  <!-- No thrust: present because JSBSim's FGLinearization reads engine 0 (and for
+       fcs/throttle-cmd-norm). The thrust is the external force below. -->
+  <propulsion>
+    <engine>
+      <electric_engine name="dynstab-null-engine">
+        <power unit="WATTS">0</power>
+      </electric_engine>
+      <thruster>
+        <direct name="dynstab-null-thruster"/>
+        <location unit="IN"><x>0</x><y>0</y><z>0</z></location>
+        <orient unit="DEG"><roll>0</roll><pitch>0</pitch><yaw>0</yaw></orient>
+      </thruster>
+    </engine>
+  </propulsion>
+"#;
+
+fn flight_control_xml(c: &Channels, t: &Trim, engine: Option<EngineTrim>) -> String {
     let mut s = String::from(
         "\n  <!-- dynstab deflections (rad) = scale x (pilot command + JSBSim trim command);\n       \
          aileron with a minus sign (a positive JSBSim aileron command rolls right). -->\n  \
@@ -490,6 +556,9 @@ fn flight_control_xml(c: &Channels, t: &Trim) -> String {
         s,
         "    <property value=\"0\">fcs/dynstab-thrust-change-lbs</property>"
     );
+    if let Some(e) = engine {
+        s.push_str(&f16::power_property_xml(e.power));
+    }
     channel_xml(
         &mut s,
         "elevator",
@@ -519,13 +588,19 @@ fn flight_control_xml(c: &Channels, t: &Trim) -> String {
         &["fcs/rudder-pos-rad"],
         "",
     );
-    let _ = write!(
-        s,
-        "    <channel name=\"thrust\">\n      <summer name=\"fcs/dynstab-thrust-lbs\">\n        \
-         <input>fcs/dynstab-thrust-change-lbs</input>\n        <bias>{}</bias>\n      \
-         </summer>\n    </channel>\n  </flight_control>\n",
-        num(t.thrust / POUND_FORCE)
-    );
+    match engine {
+        Some(e) => s.push_str(&f16::engine_channel_xml(e.power)),
+        None => {
+            let _ = write!(
+                s,
+                "    <channel name=\"thrust\">\n      <summer name=\"fcs/dynstab-thrust-lbs\">\n        \
+                 <input>fcs/dynstab-thrust-change-lbs</input>\n        <bias>{}</bias>\n      \
+                 </summer>\n    </channel>\n",
+                num(t.thrust / POUND_FORCE)
+            );
+        }
+    }
+    s.push_str("  </flight_control>\n");
     s
 }
 
@@ -897,81 +972,103 @@ fn tabular_coefficients_xml(t: &TabularAero) -> Result<String> {
 
 /// The `<aerodynamics>` element: air data, the six coefficients, the body-axis forces and
 /// moments.
-fn aero_xml(a: &Aircraft) -> Result<String> {
-    let coefficients = match &a.aero {
-        Aerodynamics::Linear(d) => linear_coefficients_xml(d),
-        Aerodynamics::Tabular(t) => tabular_coefficients_xml(t)?,
+fn aero_xml(a: &Aircraft, f16_engine: bool) -> Result<String> {
+    let (coefficients, body_axes) = match &a.aero {
+        Aerodynamics::Linear(d) => (linear_coefficients_xml(d), false),
+        Aerodynamics::Tabular(t) => (tabular_coefficients_xml(t)?, false),
+        Aerodynamics::Model(m) if f16::is_f16_aero(m.as_ref()) => (f16::coefficients_xml(), true),
         Aerodynamics::Model(_) => {
             return Err(Error::InvalidInput(format!(
                 "JSBSim export: '{}' has an aerodynamic model defined in code (not the linear \
-                 or tabular model of an aircraft file), which cannot be written as JSBSim \
-                 functions",
+                 or tabular model of an aircraft file, nor the built-in F-16), which cannot be \
+                 written as JSBSim functions",
                 a.name
             )));
         }
+    };
+    let (gyro_pitch, gyro_yaw) = if f16_engine {
+        f16::gyroscopic_xml()
+    } else {
+        (String::new(), String::new())
     };
     let r = &a.reference;
     let qs = prop("aero/dynstab/qbar-area-lbs");
     let sin_a = format!("<sin>{}</sin>", prop(ALPHA));
     let cos_a = format!("<cos>{}</cos>", prop(ALPHA));
-    let axis = |name: &str, description: &str, expression: String| {
+    let axis = |name: &str, description: &str, expression: String, extra: &str| {
+        let body = function(
+            &format!("aero/dynstab/force-{}", name.to_ascii_lowercase()),
+            description,
+            &expression,
+        ) + extra;
         format!(
             "    <axis name=\"{name}\">\n  {}    </axis>\n",
-            function(
-                &format!("aero/dynstab/force-{}", name.to_ascii_lowercase()),
-                description,
-                &expression
-            )
-            .replace('\n', "\n  ")
-            .trim_end_matches("  ")
+            body.replace('\n', "\n  ").trim_end_matches("  ")
         )
     };
     let mut s = String::from("\n  <aerodynamics>\n");
     s.push_str(&air_data_xml(a));
     s.push_str(&coefficients);
-    s.push_str(&axis(
-        "X",
-        "X = qbar S (CL sin(alpha) - CD cos(alpha)) (lbf)",
-        product(&[
-            qs.clone(),
-            format!(
-                "<difference>{}{}</difference>",
-                product(&[prop("aero/dynstab/CL"), sin_a.clone()]),
-                product(&[prop("aero/dynstab/CD"), cos_a.clone()])
-            ),
-        ]),
-    ));
-    s.push_str(&axis(
-        "Y",
-        "Y = qbar S CY (lbf)",
-        product(&[qs.clone(), prop("aero/dynstab/CY")]),
-    ));
-    s.push_str(&axis(
-        "Z",
-        "Z = -qbar S (CL cos(alpha) + CD sin(alpha)) (lbf)",
-        product(&[
-            val(-1.0),
-            qs.clone(),
-            sum(&[
-                product(&[prop("aero/dynstab/CL"), cos_a]),
-                product(&[prop("aero/dynstab/CD"), sin_a]),
+    if body_axes {
+        for (name, c) in [("X", "CX"), ("Y", "CY"), ("Z", "CZ")] {
+            s.push_str(&axis(
+                name,
+                &format!("{name} = qbar S {c} (lbf, body axes)"),
+                product(&[qs.clone(), prop(&format!("aero/dynstab/{c}"))]),
+                "",
+            ));
+        }
+    } else {
+        s.push_str(&axis(
+            "X",
+            "X = qbar S (CL sin(alpha) - CD cos(alpha)) (lbf)",
+            product(&[
+                qs.clone(),
+                format!(
+                    "<difference>{}{}</difference>",
+                    product(&[prop("aero/dynstab/CL"), sin_a.clone()]),
+                    product(&[prop("aero/dynstab/CD"), cos_a.clone()])
+                ),
             ]),
-        ]),
-    ));
+            "",
+        ));
+        s.push_str(&axis(
+            "Y",
+            "Y = qbar S CY (lbf)",
+            product(&[qs.clone(), prop("aero/dynstab/CY")]),
+            "",
+        ));
+        s.push_str(&axis(
+            "Z",
+            "Z = -qbar S (CL cos(alpha) + CD sin(alpha)) (lbf)",
+            product(&[
+                val(-1.0),
+                qs.clone(),
+                sum(&[
+                    product(&[prop("aero/dynstab/CL"), cos_a]),
+                    product(&[prop("aero/dynstab/CD"), sin_a]),
+                ]),
+            ]),
+            "",
+        ));
+    }
     s.push_str(&axis(
         "ROLL",
         "L = qbar S b Cl (ft lbf, about AERORP)",
         product(&[qs.clone(), val(r.span / FOOT), prop("aero/dynstab/Cl")]),
+        "",
     ));
     s.push_str(&axis(
         "PITCH",
         "M = qbar S c Cm (ft lbf, about AERORP)",
         product(&[qs.clone(), val(r.chord / FOOT), prop("aero/dynstab/Cm")]),
+        &gyro_pitch,
     ));
     s.push_str(&axis(
         "YAW",
         "N = qbar S b Cn (ft lbf, about AERORP)",
         product(&[qs, val(r.span / FOOT), prop("aero/dynstab/Cn")]),
+        &gyro_yaw,
     ));
     s.push_str("  </aerodynamics>\n");
     Ok(s)
@@ -1016,7 +1113,13 @@ fn initial_condition_xml(t: &Trim) -> String {
 
 /// The 3-2-1-1 script: trim commands set before the initial condition is run, integrators
 /// chosen, and one event per switch of the input.
-fn script_xml(name: &str, c: &Channels, t: &Trim, o: &ScriptOptions) -> String {
+fn script_xml(
+    name: &str,
+    c: &Channels,
+    t: &Trim,
+    engine: Option<EngineTrim>,
+    o: &ScriptOptions,
+) -> String {
     let (command, scale, sign) = match o.surface {
         ScriptSurface::Elevator => ("fcs/elevator-cmd-norm", c.elevator.0, 1.0),
         ScriptSurface::Aileron => ("fcs/aileron-cmd-norm", c.aileron.0, -1.0),
@@ -1060,6 +1163,7 @@ fn script_xml(name: &str, c: &Channels, t: &Trim, o: &ScriptOptions) -> String {
     <property value="{pitch_trim}">fcs/pitch-trim-cmd-norm</property>
     <property value="0">fcs/roll-trim-cmd-norm</property>
     <property value="0">fcs/yaw-trim-cmd-norm</property>
+    <property value="{throttle}">fcs/throttle-cmd-norm</property>
     <property value="4">simulation/integrator/rate/rotational</property>
     <property value="4">simulation/integrator/rate/translational</property>
     <property value="4">simulation/integrator/position/rotational</property>
@@ -1074,5 +1178,6 @@ fn script_xml(name: &str, c: &Channels, t: &Trim, o: &ScriptOptions) -> String {
         dur = num(o.duration),
         dt = num(o.dt),
         pitch_trim = num(t.elevator / c.elevator.0),
+        throttle = num(engine.map_or(0.0, |e| e.throttle)),
     )
 }
