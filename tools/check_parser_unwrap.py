@@ -22,7 +22,7 @@ WRITERS = {"csv_out.rs", "trajectory.rs", "jsbsim.rs", "state_space.rs", "write.
 # Readers added after this check was written whose indexing has not been audited yet: their
 # unwrap/expect calls still fail the check, their index sites are counted and printed as owed
 # (docs/robustness.md), not failed. Remove a file from here once its sites are listed below.
-PENDING_AUDIT = {"su2.rs", "vspaero.rs", "fluent.rs"}
+PENDING_AUDIT = set()  # su2.rs, vspaero.rs, fluent.rs: audited (no unchecked indexing)
 
 # (file relative to io/, regex over the indexed expression `NAME[...]`, invariant).
 EXCEPTIONS = [

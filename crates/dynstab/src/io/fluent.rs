@@ -28,7 +28,7 @@ pub struct FluentReport {
 
 /// Whether the text looks like a Fluent report: a line `("name" "name" ...)` near the top.
 pub fn looks_like_report(bytes: &[u8]) -> bool {
-    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    let text = String::from_utf8_lossy(bytes.get(..4096).unwrap_or(bytes));
     text.lines()
         .take(6)
         .any(|l| l.trim_start().starts_with("(\"") && l.trim_end().ends_with(')'))
@@ -43,10 +43,11 @@ pub fn read_report(path: &Path) -> Result<FluentReport> {
 /// Parses Fluent report text.
 pub fn parse_report(text: &str, source: &str) -> Result<FluentReport> {
     let lines: Vec<&str> = text.lines().collect();
-    let Some(head) = lines
+    let Some((head, header)) = lines
         .iter()
         .take(20)
-        .position(|l| l.trim_start().starts_with('('))
+        .enumerate()
+        .find(|(_, l)| l.trim_start().starts_with('('))
     else {
         return Err(Error::parse(
             source,
@@ -56,16 +57,19 @@ pub fn parse_report(text: &str, source: &str) -> Result<FluentReport> {
              (\"Time Step\" \"cl\" \"flow-time\"), in the first 20 lines",
         ));
     };
-    let header = lines[head].trim();
-    if !header.ends_with(')') {
+    let Some(inside) = header
+        .trim()
+        .strip_prefix('(')
+        .and_then(|h| h.strip_suffix(')'))
+    else {
         return Err(Error::parse(
             source,
             Some(head + 1),
             None,
             "the column-name line opens '(' but does not close it with ')'",
         ));
-    }
-    let names = quoted_names(&header[1..header.len() - 1], source, head + 1)?;
+    };
+    let names = quoted_names(inside, source, head + 1)?;
     let title = lines
         .iter()
         .take(head)
@@ -97,7 +101,7 @@ fn quoted_names(s: &str, source: &str, line: usize) -> Result<Vec<String>> {
                 format!("expected a quoted column name, found '{rest}'"),
             ));
         };
-        let Some(end) = after.find('"') else {
+        let Some((name, tail)) = after.split_once('"') else {
             return Err(Error::parse(
                 source,
                 Some(line),
@@ -105,8 +109,8 @@ fn quoted_names(s: &str, source: &str, line: usize) -> Result<Vec<String>> {
                 "a column name's quote is not closed",
             ));
         };
-        names.push(after[..end].trim().to_string());
-        rest = after[end + 1..].trim_start();
+        names.push(name.trim().to_string());
+        rest = tail.trim_start();
     }
     if names.is_empty() {
         return Err(Error::parse(source, Some(line), None, "no column names"));

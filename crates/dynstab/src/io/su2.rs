@@ -50,7 +50,7 @@ pub struct Su2History {
 
 /// Whether SU2's header (first non-blank, non-comment line) looks like a history file.
 pub fn looks_like_history(bytes: &[u8]) -> bool {
-    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    let text = String::from_utf8_lossy(bytes.get(..4096).unwrap_or(bytes));
     let Some(first) = text.lines().find(|l| !l.trim().is_empty()) else {
         return false;
     };
@@ -75,7 +75,8 @@ pub fn read_history(path: &Path, time_step: Option<f64>) -> Result<Su2History> {
 pub fn parse_history(bytes: &[u8], source: &str, time_step: Option<f64>) -> Result<Su2History> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let (names, body_start, header_line) = header(bytes, source)?;
-    let all = Table::parse_body(names, &bytes[body_start..], header_line + 1, source)?;
+    let body = bytes.get(body_start..).unwrap_or_default();
+    let all = Table::parse_body(names, body, header_line + 1, source)?;
     let rows_read = all.rows();
     let mut notes = Vec::new();
     let step_column = ["Time_Iter", "Iteration"]
@@ -113,15 +114,10 @@ pub fn parse_history(bytes: &[u8], source: &str, time_step: Option<f64>) -> Resu
 /// The quoted, padded header: names, the body's byte offset and the header's line number.
 fn header(bytes: &[u8], source: &str) -> Result<(Vec<String>, usize, usize)> {
     let mut pos = 0;
-    let mut line = 0;
-    while pos < bytes.len() {
-        let end = bytes[pos..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(bytes.len(), |e| pos + e);
-        line += 1;
-        let text = String::from_utf8_lossy(&bytes[pos..end]);
-        let next = (end + 1).min(bytes.len());
+    for (index, chunk) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = index + 1;
+        let text = String::from_utf8_lossy(chunk);
+        let next = (pos + chunk.len() + 1).min(bytes.len());
         let trimmed = text.trim();
         if !trimmed.is_empty() && !trimmed.starts_with('#') {
             let mut names: Vec<String> = Vec::new();
@@ -149,20 +145,30 @@ fn converged_rows(table: &Table, step_column: &str, notes: &mut Vec<String>) -> 
     // Invariant: the caller found `step_column` in `table`.
     let steps = table.column(step_column).unwrap_or(&[]);
     let n = steps.len();
-    let mut keep: Vec<usize> = (0..n)
-        .filter(|&i| i + 1 == n || steps[i + 1] != steps[i])
+    // A row is kept when the next row's step differs, and the last row always.
+    let mut keep: Vec<usize> = steps
+        .windows(2)
+        .enumerate()
+        .filter_map(|(i, w)| match w {
+            [a, b] if a != b => Some(i),
+            _ => None,
+        })
+        .chain(n.checked_sub(1))
         .collect();
-    if let (Some(inner), true) = (table.column("Inner_Iter"), keep.len() >= 2) {
-        let last = keep[keep.len() - 1];
-        let before = keep[keep.len() - 2];
-        if inner[last] < inner[before] {
-            notes.push(format!(
-                "the last time step ({step_column} {}) stopped at inner iteration {} of {}: \
-                 dropped as unconverged",
-                steps[last], inner[last], inner[before]
-            ));
-            keep.pop();
-        }
+    let tail = match keep.as_slice() {
+        [.., before, last] => Some((*before, *last)),
+        _ => None,
+    };
+    if let (Some(inner), Some((before, last))) = (table.column("Inner_Iter"), tail)
+        && let (Some(&inner_last), Some(&inner_before), Some(&step)) =
+            (inner.get(last), inner.get(before), steps.get(last))
+        && inner_last < inner_before
+    {
+        notes.push(format!(
+            "the last time step ({step_column} {step}) stopped at inner iteration \
+             {inner_last} of {inner_before}: dropped as unconverged"
+        ));
+        keep.pop();
     }
     keep
 }
@@ -400,7 +406,7 @@ impl Su2Config {
     /// A 3-vector: `KEY= x y z` (v7+) or `KEY_X=`, `KEY_Y=`, `KEY_Z=` (v6); missing parts 0.
     pub fn vector3(&self, key: &str) -> Result<Option<[f64; 3]>> {
         if let Some(v) = self.numbers(key)? {
-            if v.len() < 3 {
+            let [x, y, z, ..] = v.as_slice() else {
                 let line = self.keys.get(key).map(|(l, _)| *l);
                 return Err(Error::parse(
                     &self.source,
@@ -408,14 +414,14 @@ impl Su2Config {
                     Some(key),
                     format!("expected three numbers (x y z), found {}", v.len()),
                 ));
-            }
-            return Ok(Some([v[0], v[1], v[2]]));
+            };
+            return Ok(Some([*x, *y, *z]));
         }
         let mut out = [0.0; 3];
         let mut any = false;
-        for (k, axis) in ["_X", "_Y", "_Z"].iter().enumerate() {
+        for (slot, axis) in out.iter_mut().zip(["_X", "_Y", "_Z"]) {
             if let Some(v) = self.number(&format!("{key}{axis}"))? {
-                out[k] = v;
+                *slot = v;
                 any = true;
             }
         }
@@ -503,12 +509,18 @@ impl Su2Config {
         let plunge = self
             .vector3(&format!("{prefix}PLUNGING_AMPL"))?
             .unwrap_or([0.0; 3]);
-        let active: Vec<usize> = (0..3)
-            .filter(|&k| ampl[k] != 0.0 && omega[k] != 0.0)
+        // (axis, amplitude, ω, phase) of each axis that rotates.
+        let active: Vec<(usize, f64, f64, f64)> = ampl
+            .iter()
+            .zip(&omega)
+            .zip(&phase)
+            .enumerate()
+            .filter(|(_, ((a, w), _))| **a != 0.0 && **w != 0.0)
+            .map(|(k, ((a, w), p))| (k, *a, *w, *p))
             .collect();
         let plunging = plunge.iter().any(|a| *a != 0.0);
-        let k = match (active.as_slice(), plunging) {
-            ([k], false) => *k,
+        let (k, k_ampl, k_omega, k_phase) = match (active.as_slice(), plunging) {
+            ([one], false) => *one,
             ([], true) => {
                 return Err(Error::Data(format!(
                     "{src}: the motion is a pure plunge ({prefix}PLUNGING_AMPL); fit forced fits \
@@ -528,7 +540,7 @@ impl Su2Config {
                 )));
             }
         };
-        let mut motion = su2_motion(dim, k, ampl[k], omega[k], phase[k])?;
+        let mut motion = su2_motion(dim, k, k_ampl, k_omega, k_phase)?;
         let origin = self
             .vector3(&format!("{prefix}MOTION_ORIGIN"))?
             .unwrap_or([0.0; 3]);

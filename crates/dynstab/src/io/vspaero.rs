@@ -90,7 +90,17 @@ impl StabCase {
                 ),
             )
         })?;
-        Ok(row[j])
+        row.get(j).copied().ok_or_else(|| {
+            Error::parse(
+                source,
+                Some(self.line),
+                Some(coef),
+                format!(
+                    "case {}: the derivative row '{coef}' has no value for column '{wrt}'",
+                    self.case
+                ),
+            )
+        })
     }
 }
 
@@ -125,22 +135,27 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         }
         let case = current.get_or_insert_with(|| new_case(1, n));
         let tokens: Vec<&str> = line.split_whitespace().collect();
-        if tokens[0] == "Coef" {
-            case.wrt = tokens[1..].iter().map(|s| s.to_string()).collect();
+        // The line is not blank, so it has a first token.
+        let [first, rest @ ..] = tokens.as_slice() else {
+            continue;
+        };
+        let first = *first;
+        if first == "Coef" {
+            case.wrt = rest.iter().map(|s| s.to_string()).collect();
             in_matrix = true;
             continue;
         }
-        if tokens[0] == "Case" {
+        if first == "Case" {
             in_matrix = false;
             continue;
         }
         if in_matrix {
-            let values = numbers(&tokens[1..], source, n, tokens[0])?;
+            let values = numbers(rest, source, n, first)?;
             if values.len() != case.wrt.len() {
                 return Err(Error::parse(
                     source,
                     Some(n),
-                    Some(tokens[0]),
+                    Some(first),
                     format!(
                         "derivative row has {} values but the Coef line names {}",
                         values.len(),
@@ -148,12 +163,16 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
                     ),
                 ));
             }
-            case.matrix.insert(tokens[0].to_string(), values);
+            case.matrix.insert(first.to_string(), values);
             continue;
         }
         if let Some(open) = line.find("_(") {
             // `CMm_(q + alpha_dot)   1.83`: the name runs to the closing parenthesis.
-            let Some(close) = line[open..].find(')').map(|c| open + c) else {
+            let (before, after) = (
+                line.get(..open).unwrap_or_default(),
+                line.get(open..).unwrap_or_default(),
+            );
+            let Some((inside, tail)) = after.split_once(')') else {
                 return Err(Error::parse(
                     source,
                     Some(n),
@@ -161,12 +180,12 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
                     "unclosed '(' in a name",
                 ));
             };
-            let name = line[..=close]
+            let name = format!("{before}{inside})")
                 .split_whitespace()
                 .collect::<Vec<_>>()
                 .join(" ");
             let v = numbers(
-                &line[close + 1..].split_whitespace().collect::<Vec<_>>(),
+                &tail.split_whitespace().collect::<Vec<_>>(),
                 source,
                 n,
                 &name,
@@ -179,18 +198,18 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         }
         // `Name Value Units` header lines and perturbation rows (`Base_Aero +0.000 n/a ...`):
         // only the name/value pairs are kept.
-        if (2..=3).contains(&tokens.len())
-            && let Ok(v) = tokens[1].parse::<f64>()
+        if (1..=2).contains(&rest.len())
+            && let Some(Ok(v)) = rest.first().map(|t| t.parse::<f64>())
         {
             if !v.is_finite() {
                 return Err(Error::parse(
                     source,
                     Some(n),
-                    Some(tokens[0]),
+                    Some(first),
                     "not a finite number",
                 ));
             }
-            case.values.insert(tokens[0].to_string(), v);
+            case.values.insert(first.to_string(), v);
         }
     }
     cases.extend(current);
@@ -423,9 +442,10 @@ pub fn parse_polar(text: &str, source: &str) -> Result<Table> {
 /// line whose first name is `Time`, up to the first line that is not a row of numbers.
 pub fn parse_history(text: &str, source: &str) -> Result<Table> {
     let lines: Vec<&str> = text.lines().collect();
-    let Some(head) = lines
+    let Some((head, header)) = lines
         .iter()
-        .position(|l| l.split_whitespace().next() == Some("Time"))
+        .enumerate()
+        .find(|(_, l)| l.split_whitespace().next() == Some("Time"))
     else {
         return Err(Error::parse(
             source,
@@ -435,7 +455,7 @@ pub fn parse_history(text: &str, source: &str) -> Result<Table> {
              first) holds no time history",
         ));
     };
-    let names: Vec<String> = lines[head].split_whitespace().map(str::to_string).collect();
+    let names: Vec<String> = header.split_whitespace().map(str::to_string).collect();
     let rows = lines
         .iter()
         .enumerate()
@@ -621,12 +641,14 @@ pub fn pick_case<'c>(
                     listing()
                 ))
             }),
-        (None, None) if cases.len() == 1 => Ok(&cases[0]),
-        (None, None) => Err(Error::InvalidInput(format!(
-            "{source} holds {} cases; choose one with --case N or --alpha DEG ({})",
-            cases.len(),
-            listing()
-        ))),
+        (None, None) => match cases {
+            [only] => Ok(only),
+            _ => Err(Error::InvalidInput(format!(
+                "{source} holds {} cases; choose one with --case N or --alpha DEG ({})",
+                cases.len(),
+                listing()
+            ))),
+        },
     }
 }
 
