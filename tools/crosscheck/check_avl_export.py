@@ -33,11 +33,12 @@ import check_avl_parity as parity  # noqa: E402
 
 BUILTINS = ["uav", "uav-vtail35", "uav-vtail47", "uav-vtail55", "transport"]
 FIDELITY_TOL = 1e-9
-# The built-ins are .avl files, read with AVL's own discretization (camber kept as AVL's slope
-# tables); the exported file writes explicit panelling and a tabulated mean line, which AVL's
-# rules re-mesh slightly differently: measured 1.0e-4 to 5.0e-3 (uav-vtail35). Owed: an export
-# that keeps the original NACA / AFILE camber lines so that this is exact again.
-BUILTIN_FIDELITY_TOL = 1e-2
+# The built-ins are .avl files whose camber is given by NACA lines, read as AVL's slope tables;
+# the export recognises those tables and writes the original NACA lines back, so the exported
+# file gives the same numbers: measured 0 to 7.6e-15 (transport). (A mean line from an AFILE or
+# inline AIRFOIL is still written as a dense tabulated mean line, which AVL re-fits: about 1e-4
+# to 5e-3 in the earlier measurement; no built-in uses one.)
+BUILTIN_FIDELITY_TOL = 1e-9
 
 TOML = """
 name = "Export test wing"

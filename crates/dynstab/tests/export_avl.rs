@@ -88,6 +88,15 @@ fn every_builtin_reads_back_to_the_same_geometry() {
         let text = avl_text(&g).unwrap();
         let back = parse_avl(&text, "exported", None).unwrap();
         assert_same(&g, &back);
+        // Every built-in's camber comes from NACA lines: written back as NACA lines (no dense
+        // mean line), so the sections read back to the identical slope tables.
+        assert!(text.contains("NACA\n"), "{name}");
+        assert!(!text.contains("AIRFOIL\n"), "{name}");
+        for (sa, sb) in g.surfaces.iter().zip(&back.surfaces) {
+            for (a, b) in sa.sections.iter().zip(&sb.sections) {
+                assert_eq!(a.camber, b.camber, "{name}: {}", sa.name);
+            }
+        }
     }
 }
 

@@ -66,17 +66,44 @@ fn camber_text(c: &Camber) -> String {
             }
         },
         Camber::Table { x, z } => table(x, z),
-        // AVL's own slope form (read from an AFILE or a NACA line): the mean line is written
-        // densely (cosine spacing) with heights from the interpolated slope integrated by
-        // Simpson's rule between the written points; AVL re-derives the slopes from them.
-        Camber::Slopes { .. } => {
-            let n = 120;
-            let xs: Vec<f64> = (0..=n)
-                .map(|k| 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos()))
-                .collect();
-            table(&xs, &heights_from_slopes(c, &xs))
-        }
+        // AVL's slope form read from a NACA line: written back as that NACA line, which AVL
+        // (and dynstab's reader) turns into the identical slope table. Otherwise (an AFILE or
+        // AIRFOIL) the mean line is written densely (cosine spacing) with heights from the
+        // interpolated slope integrated by Simpson's rule between the written points; AVL
+        // re-derives the slopes from them.
+        Camber::Slopes { .. } => match naca_of_slopes(c) {
+            Some(digits) => format!("NACA\n{digits}\n"),
+            None => {
+                let n = 120;
+                let xs: Vec<f64> = (0..=n)
+                    .map(|k| 0.5 * (1.0 - (std::f64::consts::PI * k as f64 / n as f64).cos()))
+                    .collect();
+                table(&xs, &heights_from_slopes(c, &xs))
+            }
+        },
     }
+}
+
+/// The NACA 4-digit designation whose AVL slope table (`NACA` keyword over the full chord,
+/// `camber_avl::naca_slopes`) is exactly `c`, if one is: the provenance of a section read from a
+/// `NACA` line, recovered by regenerating the 81 cambered mean lines (digits 1–9, 1–9) and
+/// comparing them bit for bit (the reader built `c` with the same function). A symmetric NACA
+/// section is read as `Camber::Flat` and needs no line.
+fn naca_of_slopes(c: &Camber) -> Option<String> {
+    let Camber::Slopes { x, .. } = c else {
+        return None;
+    };
+    if x.is_empty() {
+        return None;
+    }
+    (1..=9u32)
+        .flat_map(|m| (1..=9u32).map(move |p| format!("{m}{p}12")))
+        .find(|code| match Camber::naca4(code) {
+            Ok(Camber::Naca4 { m, p }) => {
+                crate::geometry::camber_avl::naca_slopes(m, p, (0.0, 1.0)) == *c
+            }
+            _ => false,
+        })
 }
 
 /// Mean-line heights z(x) with z(x₀) = 0 at the stations `x`: the camber's slope integrated by
