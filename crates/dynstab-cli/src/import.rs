@@ -54,6 +54,12 @@ struct VspaeroArgs {
     /// Ixz, kg·m².
     #[arg(long, default_value_t = 0.0)]
     ixz: f64,
+    /// A control-group column as a dynstab control (.stab only; repeatable):
+    /// `elevator=ConGrp_1`, `aileron=-ConGrp_2` (a minus when a positive group deflection is
+    /// dynstab's negative one: δe, δa trailing edge down, δa of the right aileron, δr trailing
+    /// edge left). VSPAERO's file says neither which group is which nor its sign.
+    #[arg(long = "control", value_name = "CONTROL=[-]ConGrp_N")]
+    controls: Vec<String>,
     /// VSPAERO's length unit: m, ft, in, or metres per unit.
     #[arg(long, default_value = "m")]
     length_unit: String,
@@ -133,6 +139,11 @@ fn stab(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
         speed: a.speed,
         altitude: a.altitude,
         density: a.density,
+        controls: a
+            .controls
+            .iter()
+            .map(|c| vspaero::ControlGroup::parse(c))
+            .collect::<dynstab::Result<Vec<_>>>()?,
     };
     let imported = vspaero::stab_to_aircraft(case, &opts, source)?;
     csv_out::write_text(output, &[a.file.as_path()], &imported.toml)?;

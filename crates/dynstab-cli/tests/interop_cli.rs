@@ -232,3 +232,42 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .unwrap();
     assert_eq!(cm["value"].as_f64().unwrap(), -1.8284747);
 }
+
+#[test]
+fn import_vspaero_control_flags_are_checked_against_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |control: &str| {
+        dynstab()
+            .args(["import", "vspaero"])
+            .arg(data("PR6_001_DegenGeom.stab"))
+            .args([
+                "--case",
+                "2",
+                "--mass",
+                "1.2",
+                "--ixx",
+                "0.08",
+                "--iyy",
+                "0.02",
+                "--izz",
+                "0.1",
+                "--control",
+                control,
+            ])
+            .arg("-o")
+            .arg(dir.path().join("c.toml"))
+            .output()
+            .unwrap()
+    };
+    // The sample has no control groups: naming one is an error listing the columns it has.
+    let out = run("elevator=ConGrp_1");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("ConGrp_1") && err.contains("Mach"),
+        "{err}"
+    );
+    let out = run("flap=ConGrp_1");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("flap"), "{err}");
+    assert!(!dir.path().join("c.toml").exists());
+}

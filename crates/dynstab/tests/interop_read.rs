@@ -438,6 +438,7 @@ fn vspaero_stab_becomes_an_aircraft_in_dynstab_axes() {
             speed: None,
             altitude: 0.0,
             density: Some(1.225),
+            controls: Vec::new(),
         },
         &src,
     )
@@ -503,4 +504,115 @@ fn vspaero_polar_and_unsteady_history() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("Time"), "{msg}");
+}
+
+/// The sample's first case with two control-group columns added the way VSPAERO writes them
+/// (`ConGrp_1`, `ConGrp_2` after `U`; OpenVSP's vspaero.C, CalculateStabilityDerivatives): row k
+/// (CFx = 0 … CMn = 11) gets 0.1·(k + 1) and −0.01·(k + 1).
+fn stab_with_control_groups() -> String {
+    let text = std::fs::read_to_string(data("PR6_001_DegenGeom.stab")).unwrap();
+    let rows = [
+        "CFx", "CFy", "CFz", "CMx", "CMy", "CMz", "CL", "CD", "CS", "CMl", "CMm", "CMn",
+    ];
+    let mut out = String::new();
+    let mut second_block = false;
+    for line in text.lines() {
+        if line.starts_with("****") && !out.is_empty() {
+            second_block = true;
+        }
+        if second_block {
+            break;
+        }
+        let name = line.split_whitespace().next().unwrap_or("");
+        let mut l = line.trim_end().to_string();
+        if name == "Coef" {
+            l.push_str("     ConGrp_1     ConGrp_2");
+        } else if let Some(k) = rows.iter().position(|r| *r == name)
+            && l.split_whitespace().count() == 9
+        {
+            let k = k as f64 + 1.0;
+            l.push_str(&format!(" {:12.7} {:12.7}", 0.1 * k, -0.01 * k));
+        }
+        out.push_str(&l);
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn vspaero_control_groups_map_to_the_named_controls_with_their_signs() {
+    let text = stab_with_control_groups();
+    let cases = vspaero::parse_stab(&text, "groups.stab").unwrap();
+    assert_eq!(cases.len(), 1);
+    let case = &cases[0];
+    let opts = |controls: Vec<&str>| vspaero::StabImport {
+        name: "groups".into(),
+        mass: mass(),
+        length_unit_m: 1.0,
+        speed: None,
+        altitude: 0.0,
+        density: Some(1.225),
+        controls: controls
+            .into_iter()
+            .map(|c| vspaero::ControlGroup::parse(c).unwrap())
+            .collect(),
+    };
+    let imported = vspaero::stab_to_aircraft(
+        case,
+        &opts(vec!["elevator=ConGrp_1", "Rudder = -ConGrp_2"]),
+        "groups.stab",
+    )
+    .unwrap();
+    let dynstab::aero::Aerodynamics::Linear(d) = imported.aircraft.aero else {
+        panic!("linear model expected");
+    };
+    // Elevator: the CL (row 7), CD (8), CMm (11) entries of ConGrp_1.
+    assert!((d.CL_de - 0.7).abs() < 1e-12 && (d.CD_de - 0.8).abs() < 1e-12);
+    assert!((d.Cm_de - 1.1).abs() < 1e-12);
+    // Rudder = -ConGrp_2: CFy (2), CMl (10), CMn (12) negated.
+    assert!((d.CY_dr - 0.02).abs() < 1e-12 && (d.Cl_dr - 0.10).abs() < 1e-12);
+    assert!((d.Cn_dr - 0.12).abs() < 1e-12);
+    // The aileron is not mapped: zero, and nothing is left unmapped to report.
+    assert_eq!((d.CY_da, d.Cl_da, d.Cn_da), (0.0, 0.0, 0.0));
+    assert!(
+        !imported.notes.iter().any(|n| n.contains("not mapped")),
+        "{:?}",
+        imported.notes
+    );
+    assert!(
+        imported
+            .toml
+            .contains("controls: elevator = ConGrp_1, rudder = -ConGrp_2")
+    );
+    let back = Aircraft::from_toml_str(&imported.toml, "round trip").unwrap();
+    assert_eq!(back, imported.aircraft);
+    // Without a mapping the columns are listed as unmapped.
+    let plain = vspaero::stab_to_aircraft(case, &opts(vec![]), "groups.stab").unwrap();
+    assert!(
+        plain
+            .notes
+            .iter()
+            .any(|n| n.contains("not mapped") && n.contains("ConGrp_1, ConGrp_2")),
+        "{:?}",
+        plain.notes
+    );
+    // A column that is not in the file, a control mapped twice, bad mappings: clear errors.
+    let err = vspaero::stab_to_aircraft(case, &opts(vec!["aileron=ConGrp_3"]), "groups.stab")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("ConGrp_3") && err.contains("ConGrp_2"),
+        "{err}"
+    );
+    let err = vspaero::stab_to_aircraft(
+        case,
+        &opts(vec!["aileron=ConGrp_1", "aileron=ConGrp_2"]),
+        "groups.stab",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("mapped twice"), "{err}");
+    for bad in ["elevator", "flap=ConGrp_1", "rudder=-", "rudder="] {
+        assert!(vspaero::ControlGroup::parse(bad).is_err(), "{bad}");
+    }
 }

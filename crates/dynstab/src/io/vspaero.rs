@@ -278,6 +278,61 @@ pub struct StabImport {
     pub altitude: f64,
     /// Constant density, kg/m³ (else ISA at the altitude).
     pub density: Option<f64>,
+    /// Which control-group column of the derivative matrix is which dynstab control.
+    pub controls: Vec<ControlGroup>,
+}
+
+/// A dynstab control mapped to a VSPAERO control-group column.
+///
+/// VSPAERO names the columns of its control groups `ConGrp_1`, `ConGrp_2`, … (the group's
+/// index) and gives them per radian of the group's deflection (its `CalculateStabilityDerivatives`
+/// divides by `Delta_Control_ · TORAD`); each surface of a group moves by the group angle times
+/// that surface's deflection direction. Neither which group is the elevator, aileron or rudder
+/// nor whether a positive group deflection is dynstab's positive deflection (δe and δa trailing
+/// edge down — for δa the right aileron —, δr trailing edge left) is in the file, so the user
+/// states both: `sign` = −1 when a positive group deflection is dynstab's negative one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlGroup {
+    /// `elevator`, `aileron` or `rudder`.
+    pub control: String,
+    /// The derivative-matrix column (`ConGrp_N`).
+    pub column: String,
+    /// +1 or −1: dynstab's deflection per unit group deflection.
+    pub sign: f64,
+}
+
+impl ControlGroup {
+    /// Parses `CONTROL=COLUMN` or `CONTROL=-COLUMN` (e.g. `elevator=ConGrp_1`,
+    /// `aileron=-ConGrp_2`).
+    pub fn parse(text: &str) -> Result<ControlGroup> {
+        let Some((control, column)) = text.split_once('=') else {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': expected CONTROL=COLUMN, e.g. elevator=ConGrp_1 or \
+                 aileron=-ConGrp_2"
+            )));
+        };
+        let control = control.trim().to_ascii_lowercase();
+        if !["elevator", "aileron", "rudder"].contains(&control.as_str()) {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': '{control}' is not elevator, aileron or rudder"
+            )));
+        }
+        let column = column.trim();
+        let (sign, column) = match column.strip_prefix('-') {
+            Some(c) => (-1.0, c.trim()),
+            None => (1.0, column),
+        };
+        if column.is_empty() {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': no column name"
+            )));
+        }
+        Ok(ControlGroup {
+            control,
+            column: column.to_string(),
+            sign,
+        })
+    }
 }
 
 /// The aircraft of one `.stab` case, with notes on what was not carried over.
@@ -293,7 +348,9 @@ pub struct ImportedAircraft {
 
 /// Builds an aircraft from `.stab` case `case` (see the module documentation for the axes).
 /// CL0, Cm0 and CD0 are the case's totals extrapolated linearly to α = 0; α̇ derivatives are 0
-/// (a steady solution has none); control derivatives are not mapped (notes list the columns).
+/// (a steady solution has none); control derivatives are taken from the control-group columns
+/// named in `opts.controls` (elevator: CL, CD, Cm; aileron and rudder: CY = CFy, Cl = CMl,
+/// Cn = CMn), the others listed in the notes.
 pub fn stab_to_aircraft(
     case: &StabCase,
     opts: &StabImport,
@@ -335,16 +392,52 @@ pub fn stab_to_aircraft(
              about beta = 0"
         ));
     }
+    let mut aero = aero;
+    let mut seen: Vec<&str> = Vec::new();
+    for g in &opts.controls {
+        if seen.contains(&g.control.as_str()) {
+            return Err(Error::InvalidInput(format!(
+                "{source}: the {} is mapped twice",
+                g.control
+            )));
+        }
+        seen.push(&g.control);
+        let dc = |coef: &str| Ok::<f64, Error>(g.sign * d(coef, &g.column)?);
+        match g.control.as_str() {
+            "elevator" => {
+                aero.CL_de = dc("CL")?;
+                aero.CD_de = dc("CD")?;
+                aero.Cm_de = dc("CMm")?;
+            }
+            "aileron" => {
+                aero.CY_da = dc("CFy")?;
+                aero.Cl_da = dc("CMl")?;
+                aero.Cn_da = dc("CMn")?;
+            }
+            _ => {
+                aero.CY_dr = dc("CFy")?;
+                aero.Cl_dr = dc("CMl")?;
+                aero.Cn_dr = dc("CMn")?;
+            }
+        }
+        notes.push(format!(
+            "{} = {}{} (per rad of the group's deflection)",
+            g.control,
+            if g.sign < 0.0 { "-" } else { "" },
+            g.column
+        ));
+    }
     let controls: Vec<&str> = case
         .wrt
         .iter()
         .map(String::as_str)
         .filter(|w| !["Total", "Alpha", "Beta", "p", "q", "r", "Mach", "U"].contains(w))
+        .filter(|w| !opts.controls.iter().any(|g| g.column == *w))
         .collect();
     if !controls.is_empty() {
         notes.push(format!(
             "control-group columns not mapped (which is elevator, aileron, rudder is not in \
-             the file): {}",
+             the file; name them with --control elevator=ConGrp_N): {}",
             controls.join(", ")
         ));
     }
@@ -384,11 +477,27 @@ pub fn stab_to_aircraft(
         "# Written by `dynstab import vspaero {source}` (case {}, AoA_ = {} deg, Beta_ = {} deg, Mach_ = {}).\n\
          # VSPAERO axes x aft, y right, z up -> dynstab body axes: Cl = CMl = -CMx, Cm = CMm = CMy, Cn = CMn = -CMz, CY = CFy.\n\
          # Derivatives per radian, rates per p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V, about the VSPAERO Xcg_ (= the CG); 1 Lunit = {unit} m.\n\
-         # CL0, Cm0, CD0 extrapolated linearly to alpha = 0; alpha-dot and control derivatives 0.\n",
+         # CL0, Cm0, CD0 extrapolated linearly to alpha = 0; alpha-dot derivatives 0; controls: {}.\n",
         case.case,
         case.value("AoA_", source)?,
         beta0,
         case.values.get("Mach_").copied().unwrap_or(0.0),
+        if opts.controls.is_empty() {
+            "none mapped (derivatives 0)".to_string()
+        } else {
+            opts.controls
+                .iter()
+                .map(|g| {
+                    format!(
+                        "{} = {}{}",
+                        g.control,
+                        if g.sign < 0.0 { "-" } else { "" },
+                        g.column
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        },
     );
     let toml = format!("{header}{}", aircraft.to_toml_string()?);
     Ok(ImportedAircraft {
