@@ -90,7 +90,17 @@ impl StabCase {
                 ),
             )
         })?;
-        Ok(row[j])
+        row.get(j).copied().ok_or_else(|| {
+            Error::parse(
+                source,
+                Some(self.line),
+                Some(coef),
+                format!(
+                    "case {}: the derivative row '{coef}' has no value for column '{wrt}'",
+                    self.case
+                ),
+            )
+        })
     }
 }
 
@@ -125,22 +135,27 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         }
         let case = current.get_or_insert_with(|| new_case(1, n));
         let tokens: Vec<&str> = line.split_whitespace().collect();
-        if tokens[0] == "Coef" {
-            case.wrt = tokens[1..].iter().map(|s| s.to_string()).collect();
+        // The line is not blank, so it has a first token.
+        let [first, rest @ ..] = tokens.as_slice() else {
+            continue;
+        };
+        let first = *first;
+        if first == "Coef" {
+            case.wrt = rest.iter().map(|s| s.to_string()).collect();
             in_matrix = true;
             continue;
         }
-        if tokens[0] == "Case" {
+        if first == "Case" {
             in_matrix = false;
             continue;
         }
         if in_matrix {
-            let values = numbers(&tokens[1..], source, n, tokens[0])?;
+            let values = numbers(rest, source, n, first)?;
             if values.len() != case.wrt.len() {
                 return Err(Error::parse(
                     source,
                     Some(n),
-                    Some(tokens[0]),
+                    Some(first),
                     format!(
                         "derivative row has {} values but the Coef line names {}",
                         values.len(),
@@ -148,12 +163,16 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
                     ),
                 ));
             }
-            case.matrix.insert(tokens[0].to_string(), values);
+            case.matrix.insert(first.to_string(), values);
             continue;
         }
         if let Some(open) = line.find("_(") {
             // `CMm_(q + alpha_dot)   1.83`: the name runs to the closing parenthesis.
-            let Some(close) = line[open..].find(')').map(|c| open + c) else {
+            let (before, after) = (
+                line.get(..open).unwrap_or_default(),
+                line.get(open..).unwrap_or_default(),
+            );
+            let Some((inside, tail)) = after.split_once(')') else {
                 return Err(Error::parse(
                     source,
                     Some(n),
@@ -161,12 +180,12 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
                     "unclosed '(' in a name",
                 ));
             };
-            let name = line[..=close]
+            let name = format!("{before}{inside})")
                 .split_whitespace()
                 .collect::<Vec<_>>()
                 .join(" ");
             let v = numbers(
-                &line[close + 1..].split_whitespace().collect::<Vec<_>>(),
+                &tail.split_whitespace().collect::<Vec<_>>(),
                 source,
                 n,
                 &name,
@@ -179,18 +198,18 @@ pub fn parse_stab(text: &str, source: &str) -> Result<Vec<StabCase>> {
         }
         // `Name Value Units` header lines and perturbation rows (`Base_Aero +0.000 n/a ...`):
         // only the name/value pairs are kept.
-        if (2..=3).contains(&tokens.len())
-            && let Ok(v) = tokens[1].parse::<f64>()
+        if (1..=2).contains(&rest.len())
+            && let Some(Ok(v)) = rest.first().map(|t| t.parse::<f64>())
         {
             if !v.is_finite() {
                 return Err(Error::parse(
                     source,
                     Some(n),
-                    Some(tokens[0]),
+                    Some(first),
                     "not a finite number",
                 ));
             }
-            case.values.insert(tokens[0].to_string(), v);
+            case.values.insert(first.to_string(), v);
         }
     }
     cases.extend(current);
@@ -259,6 +278,61 @@ pub struct StabImport {
     pub altitude: f64,
     /// Constant density, kg/m³ (else ISA at the altitude).
     pub density: Option<f64>,
+    /// Which control-group column of the derivative matrix is which dynstab control.
+    pub controls: Vec<ControlGroup>,
+}
+
+/// A dynstab control mapped to a VSPAERO control-group column.
+///
+/// VSPAERO names the columns of its control groups `ConGrp_1`, `ConGrp_2`, … (the group's
+/// index) and gives them per radian of the group's deflection (its `CalculateStabilityDerivatives`
+/// divides by `Delta_Control_ · TORAD`); each surface of a group moves by the group angle times
+/// that surface's deflection direction. Neither which group is the elevator, aileron or rudder
+/// nor whether a positive group deflection is dynstab's positive deflection (δe and δa trailing
+/// edge down — for δa the right aileron —, δr trailing edge left) is in the file, so the user
+/// states both: `sign` = −1 when a positive group deflection is dynstab's negative one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlGroup {
+    /// `elevator`, `aileron` or `rudder`.
+    pub control: String,
+    /// The derivative-matrix column (`ConGrp_N`).
+    pub column: String,
+    /// +1 or −1: dynstab's deflection per unit group deflection.
+    pub sign: f64,
+}
+
+impl ControlGroup {
+    /// Parses `CONTROL=COLUMN` or `CONTROL=-COLUMN` (e.g. `elevator=ConGrp_1`,
+    /// `aileron=-ConGrp_2`).
+    pub fn parse(text: &str) -> Result<ControlGroup> {
+        let Some((control, column)) = text.split_once('=') else {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': expected CONTROL=COLUMN, e.g. elevator=ConGrp_1 or \
+                 aileron=-ConGrp_2"
+            )));
+        };
+        let control = control.trim().to_ascii_lowercase();
+        if !["elevator", "aileron", "rudder"].contains(&control.as_str()) {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': '{control}' is not elevator, aileron or rudder"
+            )));
+        }
+        let column = column.trim();
+        let (sign, column) = match column.strip_prefix('-') {
+            Some(c) => (-1.0, c.trim()),
+            None => (1.0, column),
+        };
+        if column.is_empty() {
+            return Err(Error::InvalidInput(format!(
+                "control mapping '{text}': no column name"
+            )));
+        }
+        Ok(ControlGroup {
+            control,
+            column: column.to_string(),
+            sign,
+        })
+    }
 }
 
 /// The aircraft of one `.stab` case, with notes on what was not carried over.
@@ -274,7 +348,9 @@ pub struct ImportedAircraft {
 
 /// Builds an aircraft from `.stab` case `case` (see the module documentation for the axes).
 /// CL0, Cm0 and CD0 are the case's totals extrapolated linearly to α = 0; α̇ derivatives are 0
-/// (a steady solution has none); control derivatives are not mapped (notes list the columns).
+/// (a steady solution has none); control derivatives are taken from the control-group columns
+/// named in `opts.controls` (elevator: CL, CD, Cm; aileron and rudder: CY = CFy, Cl = CMl,
+/// Cn = CMn), the others listed in the notes.
 pub fn stab_to_aircraft(
     case: &StabCase,
     opts: &StabImport,
@@ -316,16 +392,52 @@ pub fn stab_to_aircraft(
              about beta = 0"
         ));
     }
+    let mut aero = aero;
+    let mut seen: Vec<&str> = Vec::new();
+    for g in &opts.controls {
+        if seen.contains(&g.control.as_str()) {
+            return Err(Error::InvalidInput(format!(
+                "{source}: the {} is mapped twice",
+                g.control
+            )));
+        }
+        seen.push(&g.control);
+        let dc = |coef: &str| Ok::<f64, Error>(g.sign * d(coef, &g.column)?);
+        match g.control.as_str() {
+            "elevator" => {
+                aero.CL_de = dc("CL")?;
+                aero.CD_de = dc("CD")?;
+                aero.Cm_de = dc("CMm")?;
+            }
+            "aileron" => {
+                aero.CY_da = dc("CFy")?;
+                aero.Cl_da = dc("CMl")?;
+                aero.Cn_da = dc("CMn")?;
+            }
+            _ => {
+                aero.CY_dr = dc("CFy")?;
+                aero.Cl_dr = dc("CMl")?;
+                aero.Cn_dr = dc("CMn")?;
+            }
+        }
+        notes.push(format!(
+            "{} = {}{} (per rad of the group's deflection)",
+            g.control,
+            if g.sign < 0.0 { "-" } else { "" },
+            g.column
+        ));
+    }
     let controls: Vec<&str> = case
         .wrt
         .iter()
         .map(String::as_str)
         .filter(|w| !["Total", "Alpha", "Beta", "p", "q", "r", "Mach", "U"].contains(w))
+        .filter(|w| !opts.controls.iter().any(|g| g.column == *w))
         .collect();
     if !controls.is_empty() {
         notes.push(format!(
             "control-group columns not mapped (which is elevator, aileron, rudder is not in \
-             the file): {}",
+             the file; name them with --control elevator=ConGrp_N): {}",
             controls.join(", ")
         ));
     }
@@ -365,11 +477,27 @@ pub fn stab_to_aircraft(
         "# Written by `dynstab import vspaero {source}` (case {}, AoA_ = {} deg, Beta_ = {} deg, Mach_ = {}).\n\
          # VSPAERO axes x aft, y right, z up -> dynstab body axes: Cl = CMl = -CMx, Cm = CMm = CMy, Cn = CMn = -CMz, CY = CFy.\n\
          # Derivatives per radian, rates per p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V, about the VSPAERO Xcg_ (= the CG); 1 Lunit = {unit} m.\n\
-         # CL0, Cm0, CD0 extrapolated linearly to alpha = 0; alpha-dot and control derivatives 0.\n",
+         # CL0, Cm0, CD0 extrapolated linearly to alpha = 0; alpha-dot derivatives 0; controls: {}.\n",
         case.case,
         case.value("AoA_", source)?,
         beta0,
         case.values.get("Mach_").copied().unwrap_or(0.0),
+        if opts.controls.is_empty() {
+            "none mapped (derivatives 0)".to_string()
+        } else {
+            opts.controls
+                .iter()
+                .map(|g| {
+                    format!(
+                        "{} = {}{}",
+                        g.control,
+                        if g.sign < 0.0 { "-" } else { "" },
+                        g.column
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        },
     );
     let toml = format!("{header}{}", aircraft.to_toml_string()?);
     Ok(ImportedAircraft {
@@ -423,9 +551,10 @@ pub fn parse_polar(text: &str, source: &str) -> Result<Table> {
 /// line whose first name is `Time`, up to the first line that is not a row of numbers.
 pub fn parse_history(text: &str, source: &str) -> Result<Table> {
     let lines: Vec<&str> = text.lines().collect();
-    let Some(head) = lines
+    let Some((head, header)) = lines
         .iter()
-        .position(|l| l.split_whitespace().next() == Some("Time"))
+        .enumerate()
+        .find(|(_, l)| l.split_whitespace().next() == Some("Time"))
     else {
         return Err(Error::parse(
             source,
@@ -435,7 +564,7 @@ pub fn parse_history(text: &str, source: &str) -> Result<Table> {
              first) holds no time history",
         ));
     };
-    let names: Vec<String> = lines[head].split_whitespace().map(str::to_string).collect();
+    let names: Vec<String> = header.split_whitespace().map(str::to_string).collect();
     let rows = lines
         .iter()
         .enumerate()
@@ -621,12 +750,14 @@ pub fn pick_case<'c>(
                     listing()
                 ))
             }),
-        (None, None) if cases.len() == 1 => Ok(&cases[0]),
-        (None, None) => Err(Error::InvalidInput(format!(
-            "{source} holds {} cases; choose one with --case N or --alpha DEG ({})",
-            cases.len(),
-            listing()
-        ))),
+        (None, None) => match cases {
+            [only] => Ok(only),
+            _ => Err(Error::InvalidInput(format!(
+                "{source} holds {} cases; choose one with --case N or --alpha DEG ({})",
+                cases.len(),
+                listing()
+            ))),
+        },
     }
 }
 
