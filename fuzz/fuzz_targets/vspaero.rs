@@ -46,6 +46,7 @@ fn stab(text: &str) {
         speed: None,
         altitude: 0.0,
         density: None,
+        controls: Vec::new(),
     };
     for case in &cases {
         let _ = vspaero::stab_to_aircraft(case, &opts, "fuzz.stab");

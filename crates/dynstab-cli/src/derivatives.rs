@@ -39,6 +39,8 @@ pub struct DerivativesArgs {
     /// Threads for the LU factorisation (0: all).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    #[command(flatten)]
+    limits: crate::limits_arg::LimitsArg,
     /// Write the spanwise loading to this CSV file.
     #[arg(long)]
     pub loading: Option<PathBuf>,
@@ -82,6 +84,7 @@ pub struct DerivativesArgs {
 }
 
 pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
+    let limits = args.limits.limits()?;
     let geometry = Geometry::load(&args.geometry)?;
     let mass_file = match &args.mass_file {
         Some(p) => Some(avl::read_mass(p)?),
@@ -100,6 +103,8 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         beta_rad: require_finite("--beta", args.beta)?.to_radians(),
         mach: args.mach,
         threads: args.threads,
+        memory_limit: Some(limits.max_memory_bytes),
+        cpu_limit_s: Some(limits.max_cpu_seconds),
         cg_m: mass_file.as_ref().map(|m| m.cg),
         length_unit_m,
     };
@@ -118,7 +123,13 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         Some(path) => {
             let cases = avl::read_run(path)?;
             let case = avl::select_case(&cases, args.case)?;
-            run_lattice_case(geometry, case, args.threads)
+            let solver = dynstab::aero::vlm::Options {
+                threads: args.threads,
+                memory_limit: options.memory_limit,
+                cpu_limit_s: options.cpu_limit_s,
+                ..Default::default()
+            };
+            run_lattice_case(geometry, case, solver)
         }
         None => run_lattice(geometry, &options),
     };

@@ -1,5 +1,6 @@
 //! The `--max-memory` and `--max-cpu` flags of the commands whose runs can grow without bound
-//! (simulate, sweep, bode, dutch-roll): the run's estimate is checked against them before it starts.
+//! (simulate, sweep, bode, dutch-roll, derivatives): the run's estimate is checked against them
+//! before it starts.
 
 use clap::Args;
 use dynstab::limits::{

@@ -162,6 +162,27 @@ fn dutch_roll_within_the_caps_runs() {
 }
 
 #[test]
+fn derivatives_obeys_the_memory_and_processor_time_caps() {
+    // examples/uav.avl: a few hundred vortices, well inside the default caps.
+    let uav = cli_support::repo().join("examples/uav.avl");
+    let uav = uav.to_str().unwrap();
+    let out = dynstab(&["derivatives", uav]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    refused(
+        &["derivatives", uav, "--max-memory", "0.000001"],
+        &["vortices needs about", "the memory cap"],
+    );
+    refused(
+        &["derivatives", uav, "--max-cpu", "0.000001"],
+        &["processor time (estimate)", "the cap of 0.0 s"],
+    );
+}
+
+#[test]
 fn the_caps_are_overridable_by_flag_and_bad_caps_are_named() {
     // A tiny memory cap refuses an ordinary run; a sufficient one lets it through.
     refused(

@@ -63,7 +63,8 @@ fn run_cases_are_solved_as_avl_solves_them() {
         let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
         let cases = read_run(&data().join(run)).unwrap();
         let case = select_case(&cases, Some(number)).unwrap();
-        let solved = run_lattice_case(g, case, 1).unwrap_or_else(|e| panic!("{run}: {e}"));
+        let solved =
+            run_lattice_case(g, case, one_thread()).unwrap_or_else(|e| panic!("{run}: {e}"));
         let values = c["values"].as_object().unwrap();
         let mut scale = std::collections::HashMap::new();
         for (k, v) in values {
@@ -114,9 +115,19 @@ fn a_run_case_naming_a_control_the_geometry_lacks_is_refused_with_its_line() {
     // plane.avl has aileron, elevator, rudder; supra0.run also lists flap (line 10).
     let g = read_avl(&data().join("plane.avl")).unwrap();
     let cases = read_run(&data().join("supra0.run")).unwrap();
-    let msg = run_lattice_case(g, &cases[0], 1).unwrap_err().to_string();
+    let msg = run_lattice_case(g, &cases[0], one_thread())
+        .unwrap_err()
+        .to_string();
     assert!(
         msg.contains("supra0.run") && msg.contains("line 10") && msg.contains("'flap'"),
         "{msg}"
     );
+}
+
+/// The solver on one thread, no caps.
+fn one_thread() -> dynstab::aero::vlm::Options {
+    dynstab::aero::vlm::Options {
+        threads: 1,
+        ..Default::default()
+    }
 }

@@ -145,9 +145,14 @@ pub fn flat_slopes() -> Camber {
 }
 
 /// Spline derivative array of `x(s)` with zero third derivative at both ends (AVL's `SPLIND`
-/// with end conditions −999), solved by the tridiagonal sweep of `TRISOL`.
+/// with end conditions −999), solved by the tridiagonal sweep of `TRISOL`. A segment of one
+/// point (between two corners of an airfoil with a point repeated three times) has no spline:
+/// its derivative is 0, where AVL would read past its arrays.
 fn splind(x: &[f64], s: &[f64]) -> Vec<f64> {
     let n = x.len();
+    if n < 2 {
+        return vec![0.0; n];
+    }
     let (mut a, mut b, mut c) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut xs = vec![0.0; n];
     for i in 1..n - 1 {
@@ -344,6 +349,30 @@ pub fn slopes_from_coordinates(
 
 #[cfg(test)]
 mod tests {
+    // Found by the fuzzing soak (`avl` target, docs/robustness.md): an inline AIRFOIL whose
+    // points repeat three times in a row made a corner segment of one point, and the spline
+    // indexed past it.
+    #[test]
+    fn an_airfoil_with_a_point_repeated_three_times_is_not_a_panic() {
+        let points = [
+            (1.0, 0.0),
+            (0.5, 0.06),
+            (0.5, 0.06),
+            (0.5, 0.06),
+            (0.0, 0.0),
+            (0.5, -0.04),
+            (1.0, 0.0),
+        ];
+        // Either a mean line or a clear error; never a panic or a non-finite slope.
+        if let Ok(super::Camber::Slopes { s, .. }) =
+            super::slopes_from_coordinates(&points, (0.0, 1.0), "t.avl")
+        {
+            assert!(s.iter().all(|v| v.is_finite()));
+        }
+        assert_eq!(super::splind(&[0.3], &[0.0]), vec![0.0]);
+        assert!(super::splind(&[], &[]).is_empty());
+    }
+
     use super::*;
 
     #[test]

@@ -71,6 +71,9 @@ pub struct Options {
     pub threads: usize,
     /// Memory the solver may use, bytes (`None`: what the system reports available).
     pub memory_limit: Option<u128>,
+    /// Estimated processor time the solve may take, s (`None`: no cap); see
+    /// [`solve::cpu_estimate`].
+    pub cpu_limit_s: Option<f64>,
     /// Wake model.
     pub wake: Wake,
     /// How the air velocity due to body rotation is formed.
@@ -216,6 +219,7 @@ pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) ->
         (n / 2).saturating_mul(n),
         options.memory_limit,
     )?;
+    solve::check_cpu(n, (n / 2).saturating_mul(n), options.cpu_limit_s)?;
     let lattice = Lattice::build(geometry)?;
     let mut a = analyse_lattice(
         &lattice,

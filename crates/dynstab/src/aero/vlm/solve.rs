@@ -23,6 +23,57 @@ pub fn memory_estimate(n: u128, k: usize, matrix_entries: u128) -> u128 {
         .saturating_add(n.saturating_mul(48 * k + 512))
 }
 
+/// Estimated processor time of one LU "unit" ((2/3)·m³ for an m × m system), s, and of one
+/// influence coefficient: calibrated on AVL's b737 (1,505 vortices, solved as two mirror
+/// halves, 1.13·10⁶ coefficients) in 0.254 s on one core of the reference machine
+/// (docs/robustness.md).
+const CPU_SECONDS_PER_LU_FLOP: f64 = 2.0e-10;
+const CPU_SECONDS_PER_COEFFICIENT: f64 = 5.0e-8;
+
+/// Estimated processor time of a lattice solve with `matrix_entries` influence coefficients,
+/// s, on one core: the LU of the dense system ((2/3)·entries^1.5 operations; for the two
+/// mirror halves this overstates the cost by about 1.4×) and the influence coefficients.
+/// A rough guard against runs that would take hours, not a prediction to the second.
+pub fn cpu_estimate(matrix_entries: u128) -> f64 {
+    let m = matrix_entries as f64;
+    2.0 / 3.0 * m.powf(1.5) * CPU_SECONDS_PER_LU_FLOP + m * CPU_SECONDS_PER_COEFFICIENT
+}
+
+/// Refuses a lattice whose estimated solve time ([`cpu_estimate`]) exceeds `limit` seconds.
+pub fn check_cpu(n: u128, matrix_entries: u128, limit: Option<f64>) -> Result<()> {
+    let need = cpu_estimate(matrix_entries);
+    if let Some(limit) = limit
+        && need > limit
+    {
+        return Err(Error::InvalidInput(format!(
+            "a lattice of {} vortices needs about {} of processor time (estimate), more than \
+             the cap of {}; reduce the panel counts (Nchord, Nspan) or raise the cap",
+            count(n),
+            seconds(need),
+            seconds(limit)
+        )));
+    }
+    Ok(())
+}
+
+/// A count as printed in the limit messages: exact below 10⁹, else in scientific notation.
+fn count(n: u128) -> String {
+    if n < 1_000_000_000 {
+        n.to_string()
+    } else {
+        format!("{:.3e}", n as f64)
+    }
+}
+
+/// Seconds as printed in the limit messages.
+fn seconds(s: f64) -> String {
+    if s < 1e6 {
+        format!("{s:.1} s")
+    } else {
+        format!("{s:.2e} s")
+    }
+}
+
 /// Memory currently available to this process (Linux `MemAvailable`), bytes.
 pub fn available_memory() -> Option<u128> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -34,7 +85,13 @@ pub fn available_memory() -> Option<u128> {
 /// Refuses a lattice whose system would not fit in `limit` bytes (or the available memory).
 pub fn check_memory(n: u128, k: usize, matrix_entries: u128, limit: Option<u128>) -> Result<()> {
     let need = memory_estimate(n, k, matrix_entries);
-    let have = limit.or_else(available_memory);
+    let free = available_memory();
+    // The smaller of the cap and what the system has, named as whichever it is.
+    let (have, what) = match (limit, free) {
+        (Some(cap), Some(free)) if free < cap => (Some(free), "is available"),
+        (Some(cap), _) => (Some(cap), "is allowed (the memory cap)"),
+        (None, free) => (free, "is available"),
+    };
     if let Some(have) = have
         && need > have
     {
@@ -43,12 +100,8 @@ pub fn check_memory(n: u128, k: usize, matrix_entries: u128, limit: Option<u128>
             (matrix_entries as f64 * 8.0 + n as f64 * (48.0 * k as f64 + 512.0)) / 1073741824.0;
         return Err(Error::InvalidInput(format!(
             "a lattice of {} vortices needs about {} GiB for its dense influence matrix and \
-             solutions, but only {:.2} GiB is available; reduce the panel counts (Nchord, Nspan)",
-            if n < 1_000_000_000 {
-                n.to_string()
-            } else {
-                format!("{:.3e}", n as f64)
-            },
+             solutions, but only {:.2} GiB {what}; reduce the panel counts (Nchord, Nspan)",
+            count(n),
             if need_gib < 1e6 {
                 format!("{need_gib:.2}")
             } else {

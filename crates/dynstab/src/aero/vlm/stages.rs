@@ -145,6 +145,7 @@ pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> R
         matrix_entries as u128,
         options.memory_limit,
     )?;
+    system::check_cpu(n as u128, matrix_entries as u128, options.cpu_limit_s)?;
     match halves {
         None => {
             let mut a = system::try_zeroed(n * n, "influence matrix")?;

@@ -21,6 +21,10 @@ pub struct LatticeOptions {
     pub mach: Option<f64>,
     /// Threads for the LU factorisation (0: all).
     pub threads: usize,
+    /// Memory cap for the solve, bytes (`None`: what the system has available).
+    pub memory_limit: Option<u128>,
+    /// Cap on the solve's estimated processor time, s (`None`: none).
+    pub cpu_limit_s: Option<f64>,
     /// Moment reference point (the CG of a mass file), body axes, m; `None` keeps the
     /// geometry's.
     pub cg_m: Option<[f64; 3]>,
@@ -142,6 +146,8 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
     let warnings = lattice_validity(&geometry, &condition)?;
     let solver = Options {
         threads: options.threads,
+        memory_limit: options.memory_limit,
+        cpu_limit_s: options.cpu_limit_s,
         ..Options::default()
     };
     let analysis = vlm::analyse(&geometry, &condition, &solver)?;
@@ -155,12 +161,12 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
 
 /// Solves an AVL run case on `geometry` as AVL's OPER does (constraints by Newton's method,
 /// [`vlm::constraints::solve_case`]): the case's Mach number, its CG as the moment reference
-/// point and its CDo as the profile drag, when it lists them. `threads` as in
-/// [`LatticeOptions`].
+/// point and its CDo as the profile drag, when it lists them. `solver` carries the threads and
+/// the caps (as in [`LatticeOptions`]).
 pub fn run_lattice_case(
     mut geometry: Geometry,
     case: &crate::io::avl::AvlRunCase,
-    threads: usize,
+    solver: Options,
 ) -> Result<LatticeRun> {
     if let Some(m) = case.mach() {
         geometry.mach = m;
@@ -177,10 +183,6 @@ pub fn run_lattice_case(
     }
     let controls = crate::geometry::Lattice::build(&geometry)?.controls;
     let spec = case.run_case(&controls, geometry.mach)?;
-    let solver = Options {
-        threads,
-        ..Options::default()
-    };
     let solved = vlm::constraints::solve_case(&geometry, &spec, &solver).map_err(|e| {
         Error::InvalidInput(format!(
             "{}, run case {} ({}): {e}",
@@ -341,6 +343,8 @@ mod tests {
             beta_rad: 0.0,
             mach: None,
             threads: 1,
+            memory_limit: None,
+            cpu_limit_s: None,
             cg_m: None,
             length_unit_m: 1.0,
         }
