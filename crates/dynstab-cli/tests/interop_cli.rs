@@ -271,3 +271,140 @@ fn import_vspaero_control_flags_are_checked_against_the_file() {
     assert!(!out.status.success() && err.contains("flap"), "{err}");
     assert!(!dir.path().join("c.toml").exists());
 }
+
+/// An SU2 v7 history of a vertical plunge as SU2 moves the mesh (`su2_plunge.cfg`:
+/// z_su2 = −A sin ωt along SU2's z, up; AOA 3°), with CL = 0.25 + 5.2 Δα + 2.1 α̂̇ and
+/// Cm = −0.02 − 1.1 Δα − 3.5 α̂̇ in dynstab's convention: Δα = −ż_su2 cos α0 / V (the air
+/// comes from below when the mesh moves down), α̂̇ = α̇c/2V, c = REF_LENGTH = 1 m, SU2 3-D
+/// CMy = +Cm. Two inner iterations per step, the first unconverged.
+fn su2_plunge_history(dir: &Path) -> PathBuf {
+    let (ampl, omega, dt) = (0.05, 10.0 * PI, 0.001);
+    let speed = 0.3 * (1.4f64 * 287.058 * 288.15).sqrt();
+    let kappa = 3f64.to_radians().cos();
+    let mut s = String::from(
+        "\"Time_Iter\",\"Outer_Iter\",\"Inner_Iter\",       \"CD\"       ,       \"CL\"       ,      \"CMx\"       ,      \"CMy\"       ,      \"CMz\"       \n",
+    );
+    for n in 0..1000 {
+        let t = n as f64 * dt;
+        let zdot = -ampl * omega * (omega * t).cos();
+        let zddot = ampl * omega * omega * (omega * t).sin();
+        let alpha = -zdot * kappa / speed;
+        let alphadot_hat = -zddot * kappa / speed * 1.0 / (2.0 * speed);
+        let cl = 0.25 + 5.2 * alpha + 2.1 * alphadot_hat;
+        let cm = -0.02 - 1.1 * alpha - 3.5 * alphadot_hat;
+        for inner in 0..2 {
+            let wobble = if inner == 0 { 0.05 } else { 0.0 };
+            s.push_str(&format!(
+                "{n:>12},{:>12},{inner:>12},{:>15.10},{:>15.10},{:>15.10},{:>15.10},{:>15.10}\n",
+                0,
+                0.02 + wobble,
+                cl + wobble,
+                0.0,
+                cm + wobble,
+                0.0
+            ));
+        }
+    }
+    let path = dir.join("history.csv");
+    std::fs::write(&path, s).unwrap();
+    path
+}
+
+#[test]
+fn fit_forced_fits_an_su2_plunge_as_the_induced_angle_of_attack() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = su2_plunge_history(dir.path());
+    let cfg = data("su2_plunge.cfg");
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .args(["--format", "su2", "--cycles", "3", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Exact motion, converged rows printed to 10 digits: 1e-5 relative in-phase, 1e-4
+    // out-of-phase (the α̂̇ regressor is k = 0.154 times smaller). Leaving out SU2's sign
+    // flips both; leaving out cos(AOA) moves C_alpha by 0.14 %.
+    for (c, name, ip_want, op_want) in [("CL", "CL", 5.2, 2.1), ("Cm", "Cm", -1.1, -3.5)] {
+        let f = &v["coefficients"][c];
+        assert_eq!(f["in_phase_name"], format!("{name}_alpha"));
+        assert_eq!(f["out_of_phase_name"], format!("{name}_alphadot"));
+        let ip = f["in_phase"].as_f64().unwrap();
+        let op = f["out_of_phase"].as_f64().unwrap();
+        assert!(
+            (ip - ip_want).abs() < 1e-5 * ip_want.abs(),
+            "{c}_alpha {ip}"
+        );
+        assert!(
+            (op - op_want).abs() < 1e-4 * op_want.abs(),
+            "{c}_alphadot {op}"
+        );
+        assert!((f["C0"].as_f64().unwrap() - [0.25, -0.02][usize::from(c == "Cm")]).abs() < 1e-7);
+    }
+    assert_eq!(
+        v["units"]["out_of_phase"],
+        "1/rad of qc/2V (nondimensional)"
+    );
+    let notes = v["notes"].to_string();
+    assert!(notes.contains("SU2 plunge along its z axis"), "{notes}");
+    assert!(notes.contains("z_su2 = -A sin(wt)"), "{notes}");
+
+    // The table output names the derivatives alike.
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("CL_alpha ") && text.contains("Cm_alphadot"),
+        "{text}"
+    );
+
+    // --axis contradicts a plunge configuration; a plunge without a frequency contradicts
+    // itself.
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&cfg)
+        .args(["--axis", "pitch"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("plunges along SU2's z axis"), "{err}");
+    let bad = dir.path().join("bad.cfg");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&cfg).unwrap().replace(
+            "PLUNGING_OMEGA= 0.0 0.0 31.41592653589793",
+            "PLUNGING_OMEGA= 0.0 0.0 0.0",
+        ),
+    )
+    .unwrap();
+    let out = dynstab()
+        .args(["fit", "forced"])
+        .arg(&h)
+        .arg("--su2-config")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.cfg")
+            && err.contains("PLUNGING_OMEGA")
+            && err.contains("contradicts itself"),
+        "{err}"
+    );
+}

@@ -307,12 +307,57 @@ fn steady_plunging_and_malformed_su2_inputs_are_clear_errors() {
         msg.contains("su2_steady.cfg") && msg.contains("steady"),
         "{msg}"
     );
+    // A vertical plunge is fitted as the induced angle: Δα = (Aωκ/V) cos ωt, κ = cos AOA.
     let plunge = Su2Config::read(&data("su2_plunge.cfg")).unwrap();
-    let msg = plunge
-        .forced_setup(Dimension::Three)
-        .unwrap_err()
-        .to_string();
-    assert!(msg.contains("plunge"), "{msg}");
+    let setup = plunge.forced_setup(Dimension::Three).unwrap();
+    assert_eq!(setup.motion.axis, Axis::Pitch);
+    assert!(setup.motion.plunge.is_some());
+    let speed = 0.3 * (1.4f64 * 287.058 * 288.15).sqrt();
+    let expected = 0.05 * 10.0 * PI * 3f64.to_radians().cos() / speed;
+    let m = setup.motion.motion;
+    assert!((m.amplitude - expected).abs() < 1e-12, "{}", m.amplitude);
+    assert!((m.phase - 0.5 * PI).abs() < 1e-12 && (m.frequency_hz - 5.0).abs() < 1e-12);
+    // Contradictory or unfittable plunges are errors naming the reason.
+    let base = std::fs::read_to_string(data("su2_plunge.cfg")).unwrap();
+    for (from, to, expect) in [
+        (
+            "PLUNGING_OMEGA= 0.0 0.0 31.41592653589793",
+            "PLUNGING_OMEGA= 0.0 0.0 0.0",
+            "contradicts itself",
+        ),
+        (
+            "PLUNGING_OMEGA= 0.0 0.0 31.41592653589793\nPLUNGING_AMPL= 0.0 0.0 0.05",
+            "PLUNGING_OMEGA= 0.0 31.41592653589793 0.0\nPLUNGING_AMPL= 0.0 0.05 0.0",
+            "vertical plunge only",
+        ),
+        (
+            "PITCHING_AMPL= 0.0 0.0 0.0",
+            "PITCHING_AMPL= 0.0 1.0 0.0",
+            "combined motion",
+        ),
+        (
+            "PLUNGING_AMPL= 0.0 0.0 0.05",
+            "PLUNGING_AMPL= 0.0 0.0",
+            "three numbers",
+        ),
+        ("MACH_NUMBER= 0.3", "MACH_NUMBER= 0.0", "free-stream speed"),
+    ] {
+        let text = base.replace(from, to);
+        assert_ne!(text, base, "{from}");
+        let text = text.replace(
+            "PITCHING_OMEGA= 0.0 0.0 0.0",
+            "PITCHING_OMEGA= 0.0 31.41592653589793 0.0",
+        );
+        let msg = Su2Config::parse(&text, "p.cfg")
+            .unwrap()
+            .forced_setup(Dimension::Three)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("p.cfg") && msg.contains(expect),
+            "{expect}: {msg}"
+        );
+    }
     let msg = Su2Config::parse("MACH_NUMBER= 0.3\nthis is not a key\n", "bad.cfg")
         .unwrap_err()
         .to_string();

@@ -58,8 +58,8 @@ pub struct ForcedArgs {
     /// TARGET=-SOURCE changes the sign. Targets: t, theta, phi, psi, CL, CD, CY, Cl, Cm, Cn, CX, CZ.
     #[arg(long = "column", value_name = "TARGET=SOURCE")]
     columns: Vec<String>,
-    /// SU2 configuration of the run: the motion (RIGID_MOTION pitching), TIME_STEP,
-    /// REF_LENGTH and the free-stream speed.
+    /// SU2 configuration of the run: the motion (RIGID_MOTION pitching, or a vertical plunge
+    /// fitted as the induced angle of attack), TIME_STEP, REF_LENGTH and the free-stream speed.
     #[arg(long, value_name = "FILE.cfg")]
     su2_config: Option<PathBuf>,
     /// SU2 run dimension (axes differ: 3-D x aft, y right, z up; 2-D x aft, y up); detected
@@ -113,6 +113,11 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
             bail!("--axis is required (pitch, roll or yaw) unless --su2-config gives the motion")
         }
         (None, Some(m)) => m.axis,
+        (Some(_), Some(m)) if m.plunge.is_some() => bail!(
+            "--axis contradicts the SU2 configuration, which plunges along SU2's {} axis (fitted \
+             as the induced angle of attack): drop --axis",
+            m.su2_axis
+        ),
         (Some(arg), m) => {
             let axis = match arg {
                 AxisArg::Pitch => Axis::Pitch,
@@ -136,7 +141,8 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
         (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
             bail!("the motion comes from --su2-config: drop --amplitude/--frequency")
         }
-        (None, None, Some(m)) => Some(m.motion),
+        // A plunge's induced Δα depends on V: a --speed overrides the configuration's.
+        (None, None, Some(m)) => Some(m.prescribed(a.speed)?),
         (Some(amp), Some(f), None) => Some(PrescribedMotion {
             amplitude: amp.to_radians(),
             frequency_hz: f,
@@ -187,6 +193,9 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
         },
     };
     let mut fit = forced::fit_forced(&record, &opts)?;
+    if let Some(m) = su2_motion {
+        m.name_fit(&mut fit);
+    }
     if has_column && a.amplitude.is_some() {
         fit.notes.push(format!(
             "--amplitude/--phase ignored: the motion is read from the '{}' column",

@@ -514,15 +514,7 @@ fn fit_history(
         frequency_hz: None,
     };
     let mut fit = fit_forced(&record, &opts)?;
-    if spec.axis.is_translation() {
-        let (ang, rate) = match spec.axis {
-            MotionAxis::Plunge => ("alpha", "alphadot"),
-            _ => ("beta", "betadot"),
-        };
-        for (name, c) in fit.coefficients.iter_mut() {
-            c.in_phase_name = format!("{name}_{ang}");
-            c.out_of_phase_name = format!("{name}_{rate}");
-        }
+    if let Some((ang, _)) = name_translation_derivatives(&mut fit, spec.axis) {
         fit.notes.push(format!(
             "{} translation: the fitted angle is the induced {} = {}/V (column '{}' in degrees), \
              amplitude_deg is its amplitude; out-of-phase per rad of {}",
@@ -538,6 +530,26 @@ fn fit_history(
         ));
     }
     Ok(fit)
+}
+
+/// Names a translation's derivatives after the angle it induces: C_alpha and C_alphadot for a
+/// plunge (Δα = ż/V), C_beta and C_betadot for a lateral translation (Δβ = ẏ/V); returns the
+/// (angle, rate) names used, `None` (names unchanged) for a rotation. Also used by the SU2
+/// plunge fit (`io::su2`), so both name the derivatives alike.
+pub fn name_translation_derivatives(
+    fit: &mut ForcedFit,
+    axis: MotionAxis,
+) -> Option<(&'static str, &'static str)> {
+    let names = match axis {
+        MotionAxis::Plunge => ("alpha", "alphadot"),
+        MotionAxis::Lateral => ("beta", "betadot"),
+        MotionAxis::Pitch | MotionAxis::Roll | MotionAxis::Yaw => return None,
+    };
+    for (name, c) in fit.coefficients.iter_mut() {
+        c.in_phase_name = format!("{name}_{}", names.0);
+        c.out_of_phase_name = format!("{name}_{}", names.1);
+    }
+    Some(names)
 }
 
 /// Last complete cycle minus the one before, from the fit's per-cycle Fourier estimates.

@@ -24,13 +24,29 @@
 //! pitch (SU2 y, 3-D) θ = −A sin(ωt + φ) = A sin(ωt + φ + π); roll (SU2 x) φ_b = +A sin(ωt + φ);
 //! yaw (SU2 z, 3-D) ψ = +A sin(ωt + φ); pitch in 2-D (SU2 z) θ = +A sin(ωt + φ).
 //! Amplitudes and phases are in degrees, ω in rad/s (SU2 config template).
+//!
+//! **Plunge** (`PLUNGING_OMEGA`/`PLUNGING_AMPL`, v6 `*_X/_Y/_Z`, older `SURFACE_PLUNGING_*`):
+//! SU2 moves the mesh per step by Δx = −A[sin(ωt_new) − sin(ωt_old)] along its axes
+//! (`CVolumetricMovement::Rigid_Plunging`, no phase), i.e. x_su2(t) = −A sin ωt, with the
+//! moment origin moving with the mesh. A vertical plunge (SU2 z in 3-D, y in 2-D, both up) is
+//! fitted as the angle of attack it induces. The free stream is V(cos α0 cos β0, sin β0,
+//! sin α0 cos β0) (3-D; 2-D V(cos α0, sin α0)); the mesh moving up at ż_su2 changes the
+//! relative air's vertical component by −ż_su2, so to first order
+//! Δα = −ż_su2·cos α0/(V cos β0) = (Aω/V)(cos α0/cos β0) cos ωt. In dynstab's body axes
+//! (z down) the plunge is z = −z_su2 = +A sin ωt and Δα = ż·κ/V, κ = cos α0/cos β0 — the same
+//! relation as `dynstab oscillate --axis plunge` (Δα = ż/V, z down), and the fit is the same:
+//! in-phase C_alpha, out-of-phase C_alphadot per rad of α̇c/2V. SU2's coefficients stay in
+//! the free-stream wind axes; the quasi-steady rotation of the relative wind (CD·Δα in CL) and
+//! its speed change (ż sin α0) are not removed.
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::Path;
 
+use crate::aero::uvlm::motion::MotionAxis;
 use crate::error::{Error, Result};
-use crate::estimate::forced::{Axis, PrescribedMotion};
+use crate::estimate::forced::{Axis, ForcedFit, PrescribedMotion};
+use crate::estimate::oscillation::name_translation_derivatives;
 use crate::io::column_map::ColumnMapping;
 use crate::table::Table;
 
@@ -441,7 +457,8 @@ pub struct Su2Motion {
     pub axis: Axis,
     /// SU2's axis letter (x, y, z).
     pub su2_axis: char,
-    /// SU2's amplitude A (deg), ω (rad/s) and phase φ (deg) as written.
+    /// SU2's amplitude A (deg), ω (rad/s) and phase φ (deg) as written (0 for a plunge: its
+    /// amplitude is in `plunge`).
     pub su2_amplitude_deg: f64,
     /// ω, rad/s.
     pub su2_omega: f64,
@@ -454,6 +471,63 @@ pub struct Su2Motion {
     pub origin: [f64; 3],
     /// The sign relation used, for the echo.
     pub relation: String,
+    /// The plunge, when the motion is a vertical plunge fitted as the induced Δα (then `axis`
+    /// is pitch, the fit's regressors are Δα and α̇, and `motion` is Δα(t) at the speed of
+    /// the configuration).
+    pub plunge: Option<Su2Plunge>,
+}
+
+/// A vertical SU2 plunge x_su2(t) = −A sin ωt (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Su2Plunge {
+    /// PLUNGING_AMPL on the vertical axis, as written (mesh length unit, m).
+    pub amplitude_m: f64,
+    /// PLUNGING_OMEGA on the vertical axis, rad/s.
+    pub omega: f64,
+    /// κ = cos α0 / cos β0 (AOA, SIDESLIP_ANGLE of the configuration): Δα = κ·ż/V.
+    pub kappa: f64,
+}
+
+impl Su2Plunge {
+    /// The induced angle of attack at free-stream speed `speed` (m/s):
+    /// Δα = (Aωκ/V) cos ωt = |Aωκ/V| sin(ωt + π/2 (or 3π/2 when Aω < 0)).
+    pub fn induced_alpha(&self, speed: f64) -> Result<PrescribedMotion> {
+        let speed =
+            crate::error::require_positive("free-stream speed for the plunge (m/s)", speed)?;
+        let a = self.amplitude_m * self.omega * self.kappa / speed;
+        Ok(PrescribedMotion {
+            amplitude: a.abs(),
+            frequency_hz: self.omega.abs() / (2.0 * PI),
+            phase: if a >= 0.0 { 0.5 * PI } else { 1.5 * PI },
+        })
+    }
+}
+
+impl Su2Motion {
+    /// The prescribed motion of the fit: the rotation, or for a plunge the induced Δα at
+    /// `speed` (m/s; `None`: the configuration's speed, already in `motion`).
+    pub fn prescribed(&self, speed: Option<f64>) -> Result<PrescribedMotion> {
+        match (self.plunge, speed) {
+            (Some(p), Some(v)) => p.induced_alpha(v),
+            _ => Ok(self.motion),
+        }
+    }
+
+    /// Names a plunge fit's derivatives as the induced angle's (C_alpha, C_alphadot, as
+    /// `dynstab oscillate --axis plunge` does) and says so in its notes; a rotation's fit is
+    /// left as it is.
+    pub fn name_fit(&self, fit: &mut ForcedFit) {
+        if let Some(p) = self.plunge {
+            name_translation_derivatives(fit, MotionAxis::Plunge);
+            fit.notes.push(format!(
+                "SU2 plunge along its {} axis (up), z_su2 = -A sin(wt), A = {} m, w = {} rad/s: \
+                 fitted as the induced angle of attack Δα = -(dz_su2/dt)·κ/V (dynstab body z = \
+                 -z_su2 = +A sin(wt), Δα = (dz/dt)·κ/V), κ = cos(alpha0)/cos(beta0) = {:.6}; \
+                 amplitude_deg is Δα's amplitude; out-of-phase per rad of alphadot*c/2V",
+                self.su2_axis, p.amplitude_m, p.omega, p.kappa
+            ));
+        }
+    }
 }
 
 /// What a configuration says about a forced-oscillation run.
@@ -477,9 +551,10 @@ pub struct Su2Setup {
 }
 
 impl Su2Config {
-    /// The forced-oscillation setup: a time-domain run with a rigid rotation about one axis.
-    /// A configuration without time-domain keys (SU2 then runs steady), without grid motion,
-    /// with a plunge only or with rotations about several axes is an error saying so.
+    /// The forced-oscillation setup: a time-domain run with a rigid rotation about one axis, or
+    /// a vertical plunge (fitted as the induced Δα). A configuration without time-domain keys
+    /// (SU2 then runs steady), without grid motion, with a plunge that is not vertical or
+    /// contradicts itself, or with several motions is an error saying so.
     pub fn forced_setup(&self, dim: Dimension) -> Result<Su2Setup> {
         let src = &self.source;
         let unsteady_v6 = self
@@ -506,8 +581,11 @@ impl Su2Config {
         let phase = self
             .vector3(&format!("{prefix}PITCHING_PHASE"))?
             .unwrap_or([0.0; 3]);
-        let plunge = self
+        let plunge_ampl = self
             .vector3(&format!("{prefix}PLUNGING_AMPL"))?
+            .unwrap_or([0.0; 3]);
+        let plunge_omega = self
+            .vector3(&format!("{prefix}PLUNGING_OMEGA"))?
             .unwrap_or([0.0; 3]);
         // (axis, amplitude, ω, phase) of each axis that rotates.
         let active: Vec<(usize, f64, f64, f64)> = ampl
@@ -518,29 +596,26 @@ impl Su2Config {
             .filter(|(_, ((a, w), _))| **a != 0.0 && **w != 0.0)
             .map(|(k, ((a, w), p))| (k, *a, *w, *p))
             .collect();
-        let plunging = plunge.iter().any(|a| *a != 0.0);
-        let (k, k_ampl, k_omega, k_phase) = match (active.as_slice(), plunging) {
-            ([one], false) => *one,
-            ([], true) => {
-                return Err(Error::Data(format!(
-                    "{src}: the motion is a pure plunge ({prefix}PLUNGING_AMPL); fit forced fits \
-                     rotations (pitch, roll, yaw) only"
-                )));
+        let plunging = self.plunge_axes(prefix, plunge_ampl, plunge_omega)?;
+        let mut motion = match (active.as_slice(), plunging.as_slice()) {
+            ([(k, k_ampl, k_omega, k_phase)], []) => {
+                su2_motion(dim, *k, *k_ampl, *k_omega, *k_phase)?
             }
-            ([], false) => {
+            ([], [(k, a, w)]) => self.plunge_motion(dim, prefix, *k, *a, *w)?,
+            ([], []) => {
                 return Err(Error::Data(format!(
-                    "{src}: {prefix}PITCHING_AMPL and {prefix}PITCHING_OMEGA give no rotation \
-                     (amplitude or frequency zero on every axis)"
+                    "{src}: {prefix}PITCHING_AMPL/{prefix}PITCHING_OMEGA and \
+                     {prefix}PLUNGING_AMPL/{prefix}PLUNGING_OMEGA give no motion (amplitude or \
+                     frequency zero on every axis)"
                 )));
             }
             _ => {
                 return Err(Error::Data(format!(
-                    "{src}: combined motion (rotation about several axes, or rotation with \
-                     plunge): fit forced needs a single-axis oscillation"
+                    "{src}: combined motion (rotation about several axes, plunge along several \
+                     axes, or rotation with plunge): fit forced needs a single-axis oscillation"
                 )));
             }
         };
-        let mut motion = su2_motion(dim, k, k_ampl, k_omega, k_phase)?;
         let origin = self
             .vector3(&format!("{prefix}MOTION_ORIGIN"))?
             .unwrap_or([0.0; 3]);
@@ -585,8 +660,14 @@ impl Su2Config {
         if grid.contains("RIGID_MOTION") || (grid == "YES" && kind.contains("RIGID_MOTION")) {
             return Ok("");
         }
-        if self.get("SURFACE_PITCHING_OMEGA").is_some()
-            || self.get("SURFACE_PITCHING_OMEGA_X").is_some()
+        if [
+            "SURFACE_PITCHING_OMEGA",
+            "SURFACE_PITCHING_OMEGA_X",
+            "SURFACE_PLUNGING_OMEGA",
+            "SURFACE_PLUNGING_OMEGA_Z",
+        ]
+        .into_iter()
+        .any(|k| self.get(k).is_some())
         {
             return Ok("SURFACE_");
         }
@@ -600,6 +681,110 @@ impl Su2Config {
                 format!(", GRID_MOVEMENT_KIND= {kind}")
             }
         )))
+    }
+
+    /// The plunging axes (axis, A, ω); an amplitude without a frequency is a contradiction
+    /// and an error naming the keys.
+    fn plunge_axes(
+        &self,
+        prefix: &str,
+        ampl: [f64; 3],
+        omega: [f64; 3],
+    ) -> Result<Vec<(usize, f64, f64)>> {
+        let mut out = Vec::new();
+        for (k, (a, w)) in ampl.iter().zip(&omega).enumerate() {
+            let letter = ['x', 'y', 'z'].get(k).copied().unwrap_or('?');
+            match (*a != 0.0, *w != 0.0) {
+                (true, true) => out.push((k, *a, *w)),
+                // No amplitude: SU2 moves nothing, whatever the frequency.
+                (false, _) => {}
+                (true, false) => {
+                    return Err(Error::Data(format!(
+                        "{}: {prefix}PLUNGING_AMPL asks for a {a} m plunge along SU2's {letter} \
+                         axis but {prefix}PLUNGING_OMEGA is 0 there, so SU2 does not move the \
+                         mesh (x = -A sin(wt) = 0): the plunge contradicts itself",
+                        self.source
+                    )));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// A plunge along SU2 axis `k`: only the vertical one (3-D z, 2-D y, both up) is fitted,
+    /// as the induced Δα at the configuration's speed (module documentation).
+    fn plunge_motion(
+        &self,
+        dim: Dimension,
+        prefix: &str,
+        k: usize,
+        ampl: f64,
+        omega: f64,
+    ) -> Result<Su2Motion> {
+        let src = &self.source;
+        let letter = ['x', 'y', 'z'].get(k).copied().unwrap_or('?');
+        let vertical = match dim {
+            Dimension::Three => 2,
+            Dimension::Two => 1,
+        };
+        if k != vertical {
+            return Err(Error::Data(format!(
+                "{src}: {prefix}PLUNGING_AMPL plunges along SU2's {letter} axis; fit forced fits \
+                 the vertical plunge only (SU2 {} in {}), as the angle of attack it induces",
+                if vertical == 2 { 'z' } else { 'y' },
+                if dim == Dimension::Three {
+                    "3-D"
+                } else {
+                    "2-D"
+                }
+            )));
+        }
+        if self
+            .get("SYSTEM_MEASUREMENTS")
+            .is_some_and(|v| v.trim().eq_ignore_ascii_case("US"))
+        {
+            return Err(Error::Data(format!(
+                "{src}: SYSTEM_MEASUREMENTS= US: the plunge amplitude is in feet and the \
+                 free-stream speed would need US units; fit forced reads SI plunge runs only"
+            )));
+        }
+        let alpha0 = self.number("AOA")?.unwrap_or(0.0).to_radians();
+        let beta0 = self.number("SIDESLIP_ANGLE")?.unwrap_or(0.0).to_radians();
+        let kappa = alpha0.cos() / beta0.cos();
+        if !(kappa.is_finite() && kappa > 1e-3) {
+            return Err(Error::Data(format!(
+                "{src}: AOA {} deg and SIDESLIP_ANGLE {} deg leave a vertical plunge no \
+                 angle of attack to induce",
+                alpha0.to_degrees(),
+                beta0.to_degrees()
+            )));
+        }
+        let plunge = Su2Plunge {
+            amplitude_m: ampl,
+            omega,
+            kappa,
+        };
+        let Some(speed) = self.speed()? else {
+            return Err(Error::Data(format!(
+                "{src}: the plunge's induced angle Δα = ż/V needs the free-stream speed: give \
+                 MACH_NUMBER (and FREESTREAM_TEMPERATURE) or FREESTREAM_VELOCITY"
+            )));
+        };
+        Ok(Su2Motion {
+            axis: Axis::Pitch,
+            su2_axis: letter,
+            su2_amplitude_deg: 0.0,
+            su2_omega: omega,
+            su2_phase_deg: 0.0,
+            motion: plunge.induced_alpha(speed)?,
+            origin: [0.0; 3],
+            relation: format!(
+                "SU2 plunges the mesh by z_su2 = -A sin(wt) along its {letter} axis (up); dynstab \
+                 body z = -z_su2 = +A sin(wt) (down), induced alpha = (dz/dt)·κ/V = \
+                 (A w κ/V) cos(wt), κ = cos(AOA)/cos(SIDESLIP_ANGLE) = {kappa:.6}"
+            ),
+            plunge: Some(plunge),
+        })
     }
 
     /// Free-stream speed: a velocity vector's magnitude, or Mach × √(γRT).
@@ -669,6 +854,7 @@ fn su2_motion(
         },
         origin: [0.0; 3],
         relation,
+        plunge: None,
     })
 }
 
