@@ -185,6 +185,7 @@ fn unsteady(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
     let ext = a.file.extension().and_then(|e| e.to_str()).unwrap_or("");
     let (sign, convention) = vspaero::unsteady_sign(ext);
     let out = vspaero::unsteady_derivatives(&cases, sign);
+    let warnings = vspaero::unsteady_warnings(&out);
     if a.json {
         #[derive(serde::Serialize)]
         struct Doc<'a> {
@@ -192,16 +193,21 @@ fn unsteady(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
             sign_convention: &'a str,
             units: &'a str,
             cases: &'a [vspaero::UnsteadyCase],
+            warnings: &'a [String],
         }
         return print_json(&Doc {
             file: source,
             sign_convention: convention,
             units: "per rad of the nondimensional rate (q̂ = qc/2V, p̂ = pb/2V, r̂ = rb/2V)",
             cases: &out,
+            warnings: &warnings,
         });
     }
     outln!("{source}: unsteady derivatives, per rad of the nondimensional rate");
     outln!("sign: {convention}");
+    for w in &warnings {
+        outln!("warning: {w}");
+    }
     for c in &out {
         outln!(
             "case {} (AoA {} deg):",

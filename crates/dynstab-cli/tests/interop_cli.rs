@@ -209,7 +209,8 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("--case"), "{err}");
-    // The .qstab: values in dynstab's sign, with the convention stated.
+    // The .qstab: values as written (VSPAERO's source defines them in dynstab's sign), with
+    // the convention stated.
     let out = dynstab()
         .args(["import", "vspaero"])
         .arg(data("PR6_001_DegenGeom.qstab"))
@@ -222,7 +223,13 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(v["sign_convention"].as_str().unwrap().contains("negated"));
+    let convention = v["sign_convention"].as_str().unwrap();
+    assert!(
+        convention.contains("as written") && convention.contains("qc/2V"),
+        "{convention}"
+    );
+    // The sample's positive pitch damping is flagged (VSPAERO ≤ 6.4.3's integral).
+    assert!(v["warnings"][0].as_str().unwrap().contains("anti-damping"));
     let d = &v["cases"][0]["derivatives"];
     let cm = d
         .as_array()
@@ -230,7 +237,7 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .iter()
         .find(|x| x["name"] == "Cm_q+Cm_alphadot")
         .unwrap();
-    assert_eq!(cm["value"].as_f64().unwrap(), -1.8284747);
+    assert_eq!(cm["value"].as_f64().unwrap(), 1.8284747);
 }
 
 #[test]

@@ -508,23 +508,58 @@ fn vspaero_stab_becomes_an_aircraft_in_dynstab_axes() {
 }
 
 #[test]
-fn vspaero_qstab_sign_is_verified_against_the_stab() {
+fn vspaero_unsteady_files_are_read_in_the_sign_of_vspaeros_source() {
+    // VSPAERO's source (6.4.4+) defines every .pstab/.qstab/.rstab value in dynstab's sign
+    // (io::vspaero::unsteady_sign): taken as written.
+    for ext in ["qstab", "pstab", "rstab"] {
+        assert_eq!(vspaero::unsteady_sign(ext).0, 1.0, "{ext}");
+    }
+    // The published sample (Kai2510/StabVSP) has positive pitch damping at every α while its
+    // .stab has Cm_q < 0 and CL_q > 0: the signature of VSPAERO ≤ 6.4.3's one-step-late
+    // integral (−C_alpha·sin(wΔt)/k added, negative for CL, positive for Cm), so it is
+    // reported as written with a warning per case.
     let stab = vspaero::read_stab(&data("PR6_001_DegenGeom.stab")).unwrap();
+    let src = "PR6_001_DegenGeom.stab";
+    assert!(stab[0].derivative("CMm", "q", src).unwrap() < 0.0);
     let q = vspaero::read_stab(&data("PR6_001_DegenGeom.qstab")).unwrap();
-    let (sign, _) = vspaero::unsteady_sign("qstab");
-    let out = vspaero::unsteady_derivatives(&q, sign);
+    let out = vspaero::unsteady_derivatives(&q, vspaero::unsteady_sign("qstab").0);
     let find = |c: &vspaero::UnsteadyCase, n: &str| {
         c.derivatives.iter().find(|d| d.name == n).unwrap().value
     };
-    let cm = find(&out[0], "Cm_q+Cm_alphadot");
-    let cl = find(&out[0], "CL_q+CL_alphadot");
-    assert_eq!(cm, -1.8284747);
-    // After the sign change, the same signs as the .stab's steady q-derivatives (which carry
-    // the standard convention: CL_q > 0, Cm_q < 0 for a tail-aft configuration).
-    let src = "PR6_001_DegenGeom.stab";
-    assert!(cl > 0.0 && stab[0].derivative("CL", "q", src).unwrap() > 0.0);
-    assert!(cm < 0.0 && stab[0].derivative("CMm", "q", src).unwrap() < 0.0);
-    assert_eq!(vspaero::unsteady_sign("pstab").0, 1.0);
+    assert_eq!(find(&out[0], "Cm_q+Cm_alphadot"), 1.8284747);
+    assert_eq!(find(&out[0], "CL_q+CL_alphadot"), -0.8385947);
+    assert_eq!(find(&out[0], "Cl_q+Cl_alphadot"), -0.0001321);
+    let warnings = vspaero::unsteady_warnings(&out);
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].contains("case 1") && warnings[0].contains("6.4.3"));
+
+    // A .pstab and an .rstab in VSPAERO's layout (names as vspaero.C prints them) with
+    // damping of the physical sign: named in dynstab's terms, no warning.
+    let header = std::fs::read_to_string(data("PR6_001_DegenGeom.qstab")).unwrap();
+    let header: String = header
+        .lines()
+        .take_while(|l| !l.starts_with("# Name \t"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let p_text = format!(
+        "{header}# Name \t\t Value \nCFy_p \t\t   -0.0100000 \nCMx_p \t\t    0.4500000 \n \
+         CL_p \t\t    0.0000000 \nCMl_p \t\t   -0.4500000 \nCMn_p \t\t   -0.0300000 \n#\n#\n#\n"
+    );
+    let path = temp("x.pstab");
+    std::fs::write(&path, p_text).unwrap();
+    let p = vspaero::read_stab(&path).unwrap();
+    let out = vspaero::unsteady_derivatives(&p, vspaero::unsteady_sign("pstab").0);
+    assert_eq!(find(&out[0], "Cl_p"), -0.45);
+    assert_eq!(find(&out[0], "CY_p"), -0.01);
+    assert!(vspaero::unsteady_warnings(&out).is_empty());
+    let r_text =
+        format!("{header}# Name \t\t Value \nCMn_(r - beta_dot) \t\t   -0.1200000 \n#\n#\n#\n");
+    let path = temp("x.rstab");
+    std::fs::write(&path, r_text).unwrap();
+    let r = vspaero::read_stab(&path).unwrap();
+    let out = vspaero::unsteady_derivatives(&r, vspaero::unsteady_sign("rstab").0);
+    assert_eq!(find(&out[0], "Cn_r-Cn_betadot"), -0.12);
+    assert!(vspaero::unsteady_warnings(&out).is_empty());
 }
 
 #[test]

@@ -16,12 +16,12 @@
 //! r̂ = rb/2V (verified on the sample: the Pitch_Rate case's ΔCMm per rad/s divided by
 //! c/2V reproduces the matrix's CMm_q to 6 digits), U per û = Δu/V.
 //!
-//! **`.qstab`, `.pstab`, `.rstab`.** The same header, then `C_(q + alpha_dot) value` lines
-//! from VSPAERO's unsteady oscillation run. On the published pair (Kai2510/StabVSP, Progress6)
-//! the `.qstab` has CL_(q+α̇) < 0 and CMm_(q+α̇) > 0 at every α where the `.stab` has
-//! CL_q ≈ +5.4 and CMm_q ≈ −1.1: its sign is opposite to the standard one, so dynstab reports
-//! the negated value. No `.pstab`/`.rstab` sample was available to check, so those are
-//! reported as written, saying so.
+//! **`.qstab`, `.pstab`, `.rstab`.** The same header, then `C_(q + alpha_dot) value`
+//! (`.qstab`), `C_p value` (`.pstab`) or `C_(r - beta_dot) value` (`.rstab`) lines from
+//! VSPAERO's forced-oscillation run. From VSPAERO's source they are dynstab's derivatives in
+//! dynstab's sign, taken as written ([`unsteady_sign`]); the published `.qstab` sample
+//! (Kai2510/StabVSP) has the anti-damping sign that VSPAERO ≤ 6.4.3's one-step-late integral
+//! produces, which [`unsteady_warnings`] reports.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -509,21 +509,67 @@ pub fn stab_to_aircraft(
 
 /// The sign dynstab applies to an unsteady-derivative file's values, by extension, and what
 /// the convention rests on.
+///
+/// Read from OpenVSP's VSPAERO source (`VSP_Solver.C` setup of `P_ANALYSIS`/`Q_ANALYSIS`/
+/// `R_ANALYSIS`, `COMPONENT_GROUP::UpdatePeriodicRates`, `vspaero.C`
+/// `UnsteadyStabilityAndControlSolve`; VSPAERO 6.4.4 to 7.2.2): the whole geometry is turned
+/// right-handedly by θ(t) = A sin ωt about the CG, about VSPAERO's −x (`.pstab`), +y
+/// (`.qstab`) or −z (`.rstab`) axis — VSPAERO's axes are x aft, y right, z up, so these are
+/// dynstab's body x (roll, right wing down), y (pitch, nose up) and z (yaw, nose right). The
+/// free stream stays put, so the pitch motion changes α with q (hence `q + alpha_dot`) and the
+/// yaw motion β = −ψ (hence `r - beta_dot`). Each value is the cosine (out-of-phase) Fourier
+/// component of the coefficient over the motion's second cycle divided by k·A, with
+/// k = ωb/2V (p, r) or ωc/2V (q): per radian of p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V, dynstab's
+/// rates, in dynstab's sign. The moments CMl = −CMx, CMm = CMy, CMn = −CMz are the body-axis
+/// rolling, pitching and yawing moments in dynstab's sense and CFy the side force (+right).
+/// So every file is taken as written (sign +1).
 pub fn unsteady_sign(extension: &str) -> (f64, &'static str) {
-    if extension.eq_ignore_ascii_case("qstab") {
-        (
-            -1.0,
-            "VSPAERO's .qstab sign is opposite to the standard (checked on a published .stab/.qstab \
-             pair: CL_(q+alpha_dot) < 0 and CMm_(q+alpha_dot) > 0 where CL_q > 0, Cm_q < 0); \
-             dynstab reports the negated values",
-        )
+    let convention = if extension.eq_ignore_ascii_case("qstab") {
+        "as written: from VSPAERO's source (6.4.4+), the .qstab pitches the model by \
+         A sin(wt) nose-up about body y with the free stream fixed, and each value is \
+         (out-of-phase part)/(k A), k = wc/2V: C_q + C_alphadot per rad of qc/2V in dynstab's \
+         sign (CMm = Cm nose-up, CMl = -CMx, CMn = -CMz)"
+    } else if extension.eq_ignore_ascii_case("pstab") {
+        "as written: from VSPAERO's source (6.4.4+), the .pstab rolls the model by A sin(wt) \
+         right wing down about body x (VSPAERO -x) with the free stream fixed, and each value \
+         is (out-of-phase part)/(k A), k = wb/2V: C_p per rad of pb/2V in dynstab's sign \
+         (CMl = Cl = -CMx)"
     } else {
-        (
-            1.0,
-            "sign not verified (no published .pstab/.rstab sample paired with a .stab): values as \
-             written",
-        )
+        "as written: from VSPAERO's source (6.4.4+), the .rstab yaws the model by A sin(wt) \
+         nose right about body z (VSPAERO -z) with the free stream fixed (beta = -psi), and \
+         each value is (out-of-phase part)/(k A), k = wb/2V: C_r - C_betadot per rad of \
+         rb/2V in dynstab's sign (CMn = Cn = -CMz)"
+    };
+    (1.0, convention)
+}
+
+/// Warnings for unsteady derivatives with the wrong sign for damping: pitch damping
+/// Cm_q+Cm_alphadot > 0, roll damping Cl_p > 0 or yaw damping Cn_r-Cn_betadot > 0. VSPAERO up
+/// to 6.4.3 (OpenVSP before 2022-10-29) evaluated the cosine of its damping integral one time
+/// step late (at (p + ½)Δt for the interval ending at pΔt), which adds −C_angle·sin(ωΔt)/k to
+/// every value; with VSPAERO's coarse step that term can exceed the derivative and reverse its
+/// sign, and the file does not say which version wrote it.
+pub fn unsteady_warnings(cases: &[UnsteadyCase]) -> Vec<String> {
+    let damping = ["Cm_q+Cm_alphadot", "Cl_p", "Cn_r-Cn_betadot"];
+    let mut out = Vec::new();
+    for c in cases {
+        for d in c
+            .derivatives
+            .iter()
+            .filter(|d| damping.contains(&d.name.as_str()))
+        {
+            if d.value > 0.0 {
+                out.push(format!(
+                    "case {}: {} = {} is positive (anti-damping); VSPAERO up to 6.4.3 \
+                     (OpenVSP before 2022-10-29) took the out-of-phase integral one time step \
+                     late, adding -(in-phase derivative)·sin(wΔt)/k to every value of such a \
+                     file; if it was written by such a version these are not derivatives",
+                    c.case, d.name, d.value
+                ));
+            }
+        }
     }
+    out
 }
 
 /// A `.polar` file: one whitespace header line, then one row per case.
@@ -688,22 +734,33 @@ pub fn unsteady_derivatives(cases: &[StabCase], sign: f64) -> Vec<UnsteadyCase> 
             case: c.case,
             alpha_deg: c.values.get("AoA_").copied(),
             beta_deg: c.values.get("Beta_").copied(),
+            // A .pstab's `CMl_p value` lines have no parentheses and are read as name/value
+            // pairs: the `C…_p` ones are its derivatives.
             derivatives: c
                 .unsteady
                 .iter()
+                .chain(c.values.iter().filter(|(k, _)| k.ends_with("_p")))
                 .filter_map(|(file_name, &v)| {
-                    let (coef, rest) = file_name.split_once("_(")?;
+                    // `CMm_(q + alpha_dot)` (.qstab, .rstab) or `CMl_p` (.pstab).
+                    let (coef, rest) = file_name
+                        .split_once("_(")
+                        .or_else(|| file_name.split_once('_'))?;
                     let (_, dynstab) = names.iter().find(|(n, _)| *n == coef)?;
-                    let terms: Vec<String> = rest
-                        .trim_end_matches(')')
-                        .split('+')
-                        .map(|t| {
+                    // `q + alpha_dot`, `r - beta_dot`: each term named after the coefficient.
+                    let mut name = String::new();
+                    for (k, part) in rest.trim_end_matches(')').split(" + ").enumerate() {
+                        for (j, t) in part.split(" - ").enumerate() {
                             let t = t.trim().replace("_dot", "dot");
-                            format!("{dynstab}_{t}")
-                        })
-                        .collect();
+                            let joint = match (k, j) {
+                                (0, 0) => "",
+                                (_, 0) => "+",
+                                _ => "-",
+                            };
+                            name.push_str(&format!("{joint}{dynstab}_{t}"));
+                        }
+                    }
                     Some(UnsteadyDerivative {
-                        name: terms.join("+"),
+                        name,
                         file_name: file_name.clone(),
                         value: sign * v,
                         file_value: v,
