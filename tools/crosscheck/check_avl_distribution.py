@@ -186,9 +186,50 @@ def dyn_values(binary, name, alpha, beta):
     return out
 
 
+class Tally:
+    """Failures, the worst relative difference, and the owed (printed, not asserted) values."""
+
+    def __init__(self):
+        self.failures, self.worst, self.owed = [], 0.0, {}
+
+    def compare(self, avl, dyn, label, verbose):
+        """Every AVL value against dynstab's, relative to the larger of |AVL| and 1e-3 of its
+        family's scale (per family, the largest |AVL value| of that family here, floor 1e-2)."""
+        scale = {}
+        for k, a in avl.items():
+            fam = k.split()[0]
+            scale[fam] = max(scale.get(fam, 1e-2), abs(a))
+        for k, a in avl.items():
+            d = dyn.get(k)
+            if k in NOT_YET_EQUAL and d is not None:
+                self.owed[k] = max(self.owed.get(k, 0.0), abs(d - a) / max(abs(a), 1e-12))
+                continue
+            if d is None:
+                self.failures.append(f"{label}: {k} missing from dynstab's output")
+                continue
+            rel = abs(d - a) / max(abs(a), 1e-3 * scale[k.split()[0]])
+            self.worst = max(self.worst, rel)
+            if verbose:
+                print(f"  {label:24s} {k:22s} dynstab {d: .8e} AVL {a: .8e} rel {rel:.1e}")
+            if rel > TOL:
+                self.failures.append(f"{label}: {k}: dynstab {d:.9g} vs AVL {a:.9g} (rel {rel:.2e})")
+
+    def report(self, what):
+        """Prints the summary; 1 on any failure, else 0."""
+        print(f"{what}: worst relative difference {self.worst:.2e} (tolerance {TOL})")
+        for k, rel in self.owed.items():
+            print(f"  not yet equal to AVL (owed, not asserted): {k}: worst relative difference {rel:.2e}")
+        if self.failures:
+            print("DISAGREEMENT:")
+            for f in self.failures:
+                print("  " + f)
+            return 1
+        return 0
+
+
 def compare(binary, verbose):
     optvl = import_optvl()
-    failures, worst, owed = [], 0.0, {}
+    tally = Tally()
     for name in FILES:
         s = solver(optvl, name)
         nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
@@ -198,36 +239,10 @@ def compare(binary, verbose):
             avl = avl_values(s, alpha, beta, signs)
             dyn = dyn_values(binary, name, alpha, beta)
             if dyn["vortices"] != nvor:
-                failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
-            # Scale: per family, the largest |AVL value| of that family in this case (floor 1e-2).
-            scale = {}
-            for k, a in avl.items():
-                fam = k.split()[0]
-                scale[fam] = max(scale.get(fam, 1e-2), abs(a))
-            for k, a in avl.items():
-                d = dyn.get(k)
-                if k in NOT_YET_EQUAL and d is not None:
-                    owed[k] = max(owed.get(k, 0.0), abs(d - a) / max(abs(a), 1e-12))
-                    continue
-                if d is None:
-                    failures.append(f"{name} a={alpha} b={beta}: {k} missing from dynstab's output")
-                    continue
-                rel = abs(d - a) / max(abs(a), 1e-3 * scale[k.split()[0]])
-                worst = max(worst, rel)
-                if verbose:
-                    print(f"  {name:9s} a={alpha:g} b={beta:g} {k:22s} dynstab {d: .8e} AVL {a: .8e} rel {rel:.1e}")
-                if rel > TOL:
-                    failures.append(f"{name} a={alpha:g} b={beta:g}: {k}: dynstab {d:.9g} vs AVL {a:.9g} (rel {rel:.2e})")
+                tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
+            tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
         del s
-    print(f"AVL distribution examples ({len(FILES)} files, unchanged) at {CONDITIONS} deg: worst relative difference {worst:.2e} (tolerance {TOL})")
-    for k, rel in owed.items():
-        print(f"  not yet equal to AVL (owed, not asserted): {k}: worst relative difference {rel:.2e}")
-    if failures:
-        print("DISAGREEMENT:")
-        for f in failures:
-            print("  " + f)
-        return 1
-    return 0
+    return tally.report(f"AVL distribution examples ({len(FILES)} files, unchanged) at {CONDITIONS} deg")
 
 
 def main():

@@ -30,7 +30,7 @@ import os
 import subprocess
 import sys
 
-from check_avl_distribution import D2R, DATA, NOT_YET_EQUAL, TOL, control_signs, outputs, solver
+from check_avl_distribution import D2R, DATA, Tally, control_signs, outputs, solver
 from check_avl_parity import import_optvl
 
 OUT = DATA / "optvl_run_reference.json"
@@ -174,37 +174,12 @@ def dyn_case(binary, name, run, number):
 
 def compare(binary, verbose):
     optvl = import_optvl()
-    failures, worst, owed = [], 0.0, {}
+    tally = Tally()
     for name, run, number in RUNS:
         avl = avl_case(optvl, name, run, number)
         dyn = dyn_case(binary, name, run, number)
-        scale = {}
-        for k, a in avl.items():
-            fam = k.split()[0]
-            scale[fam] = max(scale.get(fam, 1e-2), abs(a))
-        for k, a in avl.items():
-            d = dyn.get(k)
-            if k in NOT_YET_EQUAL and d is not None:
-                owed[k] = max(owed.get(k, 0.0), abs(d - a) / max(abs(a), 1e-12))
-                continue
-            if d is None:
-                failures.append(f"{name} {run} {number}: {k} missing from dynstab's output")
-                continue
-            rel = abs(d - a) / max(abs(a), 1e-3 * scale[k.split()[0]])
-            worst = max(worst, rel)
-            if verbose:
-                print(f"  {name:9s} {run} {number} {k:22s} dynstab {d: .8e} AVL {a: .8e} rel {rel:.1e}")
-            if rel > TOL:
-                failures.append(f"{name} {run} case {number}: {k}: dynstab {d:.9g} vs AVL {a:.9g} (rel {rel:.2e})")
-    print(f"AVL run cases ({len(RUNS)}): worst relative difference {worst:.2e} (tolerance {TOL})")
-    for k, rel in owed.items():
-        print(f"  not yet equal to AVL (owed, not asserted): {k}: worst relative difference {rel:.2e}")
-    if failures:
-        print("DISAGREEMENT:")
-        for f in failures:
-            print("  " + f)
-        return 1
-    return 0
+        tally.compare(avl, dyn, f"{name} {run} case {number}", verbose)
+    return tally.report(f"AVL run cases ({len(RUNS)})")
 
 
 def main():
