@@ -11,17 +11,14 @@
 //! - The distribution files using keywords dynstab does not support fail with an error naming
 //!   the file, line and keyword.
 
-use std::path::{Path, PathBuf};
+mod avl_support;
 
+use avl_support::{Comparison, analysis_value, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::Lattice;
 use dynstab::geometry::lattice::Vec3;
 use dynstab::io::avl::read_avl;
 use serde_json::Value;
-
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl")
-}
 
 fn reference() -> Value {
     let text = std::fs::read_to_string(data().join("optvl_reference.json")).unwrap();
@@ -96,31 +93,11 @@ fn lattice_is_avls_on_every_distribution_example() {
     assert!(bad.is_empty(), "lattice differs from AVL's on {bad:?}");
 }
 
-fn value(a: &dynstab::aero::vlm::Analysis, key: &str) -> Option<f64> {
-    let (family, name) = key.split_once(' ')?;
-    match family {
-        "total" => Some(match name {
-            "CL" => a.totals.CL,
-            "CY" => a.totals.CY,
-            "Cl" => a.totals.Cl,
-            "Cm" => a.totals.Cm,
-            "Cn" => a.totals.Cn,
-            "CDi" => a.totals.CDi,
-            _ => return None,
-        }),
-        "stab" => a.stability_axes.get(name),
-        "body" => a.body_axes.get(name),
-        "np" => Some(a.neutral_point_x),
-        _ => None,
-    }
-}
-
 #[test]
 fn results_equal_avls_on_every_distribution_example() {
     let r = reference();
     let conditions = r["conditions_deg"].as_array().unwrap();
-    let mut worst = (0.0, String::new());
-    let mut failures = Vec::new();
+    let mut comparison = Comparison::new(1e-5);
     for (name, f) in r["files"].as_object().unwrap() {
         let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
         for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
@@ -133,34 +110,8 @@ fn results_equal_avls_on_every_distribution_example() {
             let a = analyse(&g, &condition, &Options::default())
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             let case = case.as_object().unwrap();
-            // Scale per family: the largest |AVL value| of the family in this case; a quantity
-            // is judged relative to itself, or to 1e-3 of that scale if it is smaller (those
-            // that vanish by symmetry).
-            let mut scale = std::collections::HashMap::new();
-            for (k, v) in case {
-                let fam = k.split(' ').next().unwrap();
-                let e = scale.entry(fam).or_insert(1e-2f64);
-                *e = e.max(v.as_f64().unwrap().abs());
-            }
-            for (k, v) in case {
-                let avl = v.as_f64().unwrap();
-                let Some(ours) = value(&a, k) else {
-                    failures.push(format!("{name} {c:?}: {k} missing"));
-                    continue;
-                };
-                let fam = k.split(' ').next().unwrap();
-                let rel = (ours - avl).abs() / avl.abs().max(1e-3 * scale[fam]);
-                if rel > worst.0 {
-                    worst = (rel, format!("{name} {c:?} {k}: dynstab {ours} AVL {avl}"));
-                }
-                if rel > 1e-5 {
-                    failures.push(format!(
-                        "{name} {c:?} {k}: dynstab {ours:.9} vs AVL {avl:.9} (rel {rel:.2e})"
-                    ));
-                }
-            }
+            comparison.case(&format!("{name} {c:?}"), case, |k| analysis_value(&a, k));
         }
     }
-    eprintln!("worst: {:.2e} at {}", worst.0, worst.1);
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    comparison.finish();
 }

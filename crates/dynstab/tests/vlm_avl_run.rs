@@ -10,39 +10,22 @@
 //! body-axis and control derivative at the solved state, and the neutral point, each to 1e-5
 //! relative (CDi is the Trefftz-plane drag owed in vlm_avl_distribution.rs; not compared).
 
-use std::path::{Path, PathBuf};
+mod avl_support;
 
+use avl_support::{Comparison, analysis_value, data};
 use dynstab::io::avl::{read_avl, read_run, select_case};
 use dynstab::report::run_lattice_case;
 use serde_json::Value;
 
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl")
-}
-
+/// dynstab's value for a reference key: the analysis' (`avl_support::analysis_value`), or the
+/// solved case's `solve alpha_deg`, `solve beta_deg`, `solve d_CONTROL` (degrees).
 fn ours(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
-    let a = &run.analysis;
     let rc = run.run_case.as_ref()?;
-    let (family, name) = key.split_once(' ')?;
-    match family {
-        "total" => Some(match name {
-            "CL" => a.totals.CL,
-            "CY" => a.totals.CY,
-            "Cl" => a.totals.Cl,
-            "Cm" => a.totals.Cm,
-            "Cn" => a.totals.Cn,
-            "CDi" => a.totals.CDi,
-            _ => return None,
-        }),
-        "stab" => a.stability_axes.get(name),
-        "body" => a.body_axes.get(name),
-        "np" => Some(a.neutral_point_x),
-        "solve" => match name {
-            "alpha_deg" => Some(rc.alpha_deg),
-            "beta_deg" => Some(rc.beta_deg),
-            _ => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
-        },
-        _ => None,
+    match key.split_once(' ')? {
+        ("solve", "alpha_deg") => Some(rc.alpha_deg),
+        ("solve", "beta_deg") => Some(rc.beta_deg),
+        ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
+        _ => analysis_value(&run.analysis, key),
     }
 }
 
@@ -50,8 +33,7 @@ fn ours(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
 fn run_cases_are_solved_as_avl_solves_them() {
     let text = std::fs::read_to_string(data().join("optvl_run_reference.json")).unwrap();
     let r: Value = serde_json::from_str(&text).unwrap();
-    let mut failures = Vec::new();
-    let mut worst = (0.0, String::new());
+    let mut comparison = Comparison::new(1e-5);
     let cases = r["cases"].as_array().unwrap();
     assert!(cases.len() >= 6);
     for c in cases {
@@ -66,32 +48,11 @@ fn run_cases_are_solved_as_avl_solves_them() {
         let solved =
             run_lattice_case(g, case, one_thread()).unwrap_or_else(|e| panic!("{run}: {e}"));
         let values = c["values"].as_object().unwrap();
-        let mut scale = std::collections::HashMap::new();
-        for (k, v) in values {
-            let fam = k.split(' ').next().unwrap();
-            let e = scale.entry(fam).or_insert(1e-2f64);
-            *e = e.max(v.as_f64().unwrap().abs());
-        }
-        for (k, v) in values {
-            let a = v.as_f64().unwrap();
-            let Some(d) = ours(&solved, k) else {
-                failures.push(format!("{run} {number}: {k} missing"));
-                continue;
-            };
-            let fam = k.split(' ').next().unwrap();
-            let rel = (d - a).abs() / a.abs().max(1e-3 * scale[fam]);
-            if rel > worst.0 {
-                worst = (rel, format!("{run} {number} {k}: dynstab {d} AVL {a}"));
-            }
-            if rel > 1e-5 {
-                failures.push(format!(
-                    "{run} case {number} {k}: dynstab {d:.9} vs AVL {a:.9} (rel {rel:.2e})"
-                ));
-            }
-        }
+        comparison.case(&format!("{run} case {number}"), values, |k| {
+            ours(&solved, k)
+        });
     }
-    eprintln!("worst: {:.2e} at {}", worst.0, worst.1);
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    comparison.finish();
 }
 
 #[test]
