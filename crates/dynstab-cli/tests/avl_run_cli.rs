@@ -4,11 +4,8 @@
 
 use std::path::PathBuf;
 
-use assert_cmd::Command;
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
+mod cli_support;
+use cli_support::{dynstab, json_of};
 
 fn data(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -33,12 +30,7 @@ fn a_trimmed_run_case_meets_its_constraints_in_the_json_document() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let t = &v["totals"];
     assert!((t["CL"].as_f64().unwrap() - 0.39051).abs() < 1e-9);
     for k in ["Cl", "Cm", "Cn"] {

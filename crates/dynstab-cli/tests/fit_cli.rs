@@ -6,22 +6,9 @@ mod fit_support;
 use std::f64::consts::PI;
 use std::path::Path;
 
-use assert_cmd::Command;
+mod cli_support;
+use cli_support::{dynstab, json};
 use fit_support::{released, times, write_csv};
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = dynstab().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 /// Runs and expects a plain error whose message contains every needle.
 fn fails_with(args: &[&str], needles: &[&str]) {

@@ -4,16 +4,25 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
+mod cli_support;
+use cli_support::{dynstab, json_of};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../dynstab/tests/data/interop")
         .join(name)
+}
+
+/// `dynstab fit forced HISTORY --su2-config CONFIG EXTRA…`.
+fn fit_su2(history: &Path, config: &Path, extra: &[&str]) -> std::process::Output {
+    dynstab()
+        .args(["fit", "forced"])
+        .arg(history)
+        .arg("--su2-config")
+        .arg(config)
+        .args(extra)
+        .output()
+        .unwrap()
 }
 
 /// An SU2 v7 history of a pitch oscillation as SU2 moves the mesh (a = −A sin ωt about y),
@@ -53,20 +62,8 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
     let dir = tempfile::tempdir().unwrap();
     let h = su2_history(dir.path());
     let cfg = data("su2_pitching_3d.cfg");
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .args(["--cycles", "3", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = fit_su2(&h, &cfg, &["--cycles", "3", "--json"]);
+    let v = json_of(&out);
     assert_eq!(v["axis"], "pitch");
     let cm = &v["coefficients"]["Cm"];
     let ip = cm["in_phase"].as_f64().unwrap();
@@ -83,39 +80,20 @@ fn fit_forced_reads_an_su2_history_with_its_configuration() {
         "{notes}"
     );
     // The table output echoes the column map.
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &cfg, &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("columns (dynstab = file):") && text.contains("'CMy'"),
         "{text}"
     );
     // A contradicting axis and a steady configuration are errors.
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .args(["--axis", "yaw"])
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &cfg, &["--axis", "yaw"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && err.contains("contradicts"),
         "{err}"
     );
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(data("su2_steady.cfg"))
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &data("su2_steady.cfg"), &[]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && err.contains("steady") && !err.contains("panicked"),
@@ -145,12 +123,7 @@ fn fit_forced_with_a_column_map_on_a_fluent_report() {
         .args(["--column", "Cm=-moment-y", "--cycles", "all", "--json"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let ip = v["coefficients"]["Cm"]["in_phase"].as_f64().unwrap();
     assert!((ip + 0.5).abs() < 1e-6, "{ip}");
     assert!(v["notes"].to_string().contains("Fluent report"));
@@ -217,12 +190,7 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let convention = v["sign_convention"].as_str().unwrap();
     assert!(
         convention.contains("as written") && convention.contains("qc/2V"),
@@ -322,20 +290,8 @@ fn fit_forced_fits_an_su2_plunge_as_the_induced_angle_of_attack() {
     let dir = tempfile::tempdir().unwrap();
     let h = su2_plunge_history(dir.path());
     let cfg = data("su2_plunge.cfg");
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .args(["--format", "su2", "--cycles", "3", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = fit_su2(&h, &cfg, &["--format", "su2", "--cycles", "3", "--json"]);
+    let v = json_of(&out);
     // Exact motion, converged rows printed to 10 digits: 1e-5 relative in-phase, 1e-4
     // out-of-phase (the α̂̇ regressor is k = 0.154 times smaller). Leaving out SU2's sign
     // flips both; leaving out cos(AOA) moves C_alpha by 0.14 %.
@@ -364,13 +320,7 @@ fn fit_forced_fits_an_su2_plunge_as_the_induced_angle_of_attack() {
     assert!(notes.contains("z_su2 = -A sin(wt)"), "{notes}");
 
     // The table output names the derivatives alike.
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &cfg, &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("CL_alpha ") && text.contains("Cm_alphadot"),
@@ -379,14 +329,7 @@ fn fit_forced_fits_an_su2_plunge_as_the_induced_angle_of_attack() {
 
     // --axis contradicts a plunge configuration; a plunge without a frequency contradicts
     // itself.
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&cfg)
-        .args(["--axis", "pitch"])
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &cfg, &["--axis", "pitch"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("plunges along SU2's z axis"), "{err}");
@@ -399,13 +342,7 @@ fn fit_forced_fits_an_su2_plunge_as_the_induced_angle_of_attack() {
         ),
     )
     .unwrap();
-    let out = dynstab()
-        .args(["fit", "forced"])
-        .arg(&h)
-        .arg("--su2-config")
-        .arg(&bad)
-        .output()
-        .unwrap();
+    let out = fit_su2(&h, &bad, &[]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

@@ -4,21 +4,8 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = dynstab().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod cli_support;
+use cli_support::{dynstab, json};
 
 /// AR-8 flat plate (chord 1 m, span 8 m), 4 chordwise × 4 strips per half, moment reference
 /// point at the quarter chord.

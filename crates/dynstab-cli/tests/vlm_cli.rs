@@ -1,11 +1,8 @@
 //! `dynstab derivatives` end to end: text, JSON, aircraft file written and read back.
 
-use assert_cmd::Command;
+mod cli_support;
+use cli_support::{dynstab, json_of};
 use dynstab::aircraft::Aircraft;
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
 
 #[test]
 fn json_output_has_the_documented_shape() {
@@ -21,12 +18,7 @@ fn json_output_has_the_documented_shape() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     for key in [
         "condition",
         "totals",
@@ -81,12 +73,7 @@ fn write_aero_produces_a_loadable_aircraft_file() {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let a = Aircraft::load(&file).expect("the written file loads with the aircraft loader");
     assert!((a.mass.mass - 3.0).abs() < 1e-12);
     assert!(

@@ -53,3 +53,23 @@ pub fn write(dir: &Path, name: &str, bytes: &[u8]) -> String {
 pub fn path_str(p: &Path) -> &str {
     p.to_str().unwrap()
 }
+
+/// The binary as an `assert_cmd` command, for tests that build their arguments from paths.
+pub fn dynstab() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("dynstab").unwrap()
+}
+
+/// The JSON document a successful run printed; fails with its error text otherwise.
+pub fn json_of(out: &std::process::Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Runs `dynstab ARGS` and returns the JSON document it printed (it must succeed).
+pub fn json(args: &[&str]) -> serde_json::Value {
+    json_of(&dynstab().args(args).output().unwrap())
+}
