@@ -373,19 +373,12 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
             0.0,
         ],
     );
-    // E = I − d sᵀ; E⁻¹ = I + d sᵀ/(1 − sᵀd) (Sherman–Morrison).
-    let sd: f64 = (0..4).map(|i| s_vec[i] * d_vec[i]).sum();
-    if (1.0 - sd).abs() < 1e-9 {
-        return Err(Error::Numerical(format!(
-            "singular system: the α̇ derivatives make the longitudinal mass matrix singular \
-             (1 − sᵀd = {:.3e}); is CL_alphadot ≈ 2m/(ρSc)?",
-            1.0 - sd
-        )));
-    }
-    let e_inv = DMatrix::from_fn(4, 4, |i, j| {
-        let id = if i == j { 1.0 } else { 0.0 };
-        id + d_vec[i] * s_vec[j] / (1.0 - sd)
-    });
+    let e_inv = rate_term_inverse(
+        &d_vec,
+        &s_vec,
+        "the α̇ derivatives make the longitudinal mass matrix singular",
+        "is CL_alphadot ≈ 2m/(ρSc)?",
+    )?;
     let a_long = &e_inv * a0;
     let b_long = &e_inv * b0;
 
@@ -470,20 +463,12 @@ pub fn linearize_at(aircraft: &Aircraft, t: &Trim) -> Result<Linearization> {
         0.0,
         0.0,
     ];
-    let sd_lat = d_lat[0] / v0;
-    if (1.0 - sd_lat).abs() < 1e-9 {
-        return Err(Error::Numerical(format!(
-            "singular system: the β̇ derivatives make the lateral mass matrix singular \
-             (1 − sᵀd = {:.3e}); is CY_betadot ≈ 2m/(ρSb)?",
-            1.0 - sd_lat
-        )));
-    }
-    // E⁻¹ = I + d sᵀ/(1 − sᵀd) (Sherman–Morrison); only s_0 is nonzero.
-    let e_inv_lat = DMatrix::from_fn(5, 5, |i, j| {
-        let id = if i == j { 1.0 } else { 0.0 };
-        let s_j = if j == 0 { 1.0 / v0 } else { 0.0 };
-        id + d_lat[i] * s_j / (1.0 - sd_lat)
-    });
+    let e_inv_lat = rate_term_inverse(
+        &d_lat,
+        &[1.0 / v0, 0.0, 0.0, 0.0, 0.0],
+        "the β̇ derivatives make the lateral mass matrix singular",
+        "is CY_betadot ≈ 2m/(ρSb)?",
+    )?;
     let a_lat = &e_inv_lat * a_lat;
     let b_lat = &e_inv_lat * b_lat;
     let reference = FlightReference {
@@ -894,4 +879,22 @@ pub fn relative_discrepancy(test: &DMatrix<f64>, reference: &DMatrix<f64>, floor
         }
     }
     worst
+}
+
+/// E⁻¹ for the mass matrix E = I − d sᵀ of a rate term (α̇ or β̇: the state derivative enters
+/// the forces through the rate sᵀẋ with the column d), by Sherman–Morrison:
+/// E⁻¹ = I + d sᵀ/(1 − sᵀd). A singular E is reported with `what` and `hint`.
+fn rate_term_inverse(d: &[f64], s: &[f64], what: &str, hint: &str) -> Result<DMatrix<f64>> {
+    let sd: f64 = d.iter().zip(s).map(|(di, si)| di * si).sum();
+    if (1.0 - sd).abs() < 1e-9 {
+        return Err(Error::Numerical(format!(
+            "singular system: {what} (1 − sᵀd = {:.3e}); {hint}",
+            1.0 - sd
+        )));
+    }
+    let n = d.len();
+    Ok(DMatrix::from_fn(n, n, |i, j| {
+        let id = if i == j { 1.0 } else { 0.0 };
+        id + d[i] * s[j] / (1.0 - sd)
+    }))
 }
