@@ -11,10 +11,13 @@
 //!
 //! Run: `nice cargo bench -p dynstab --bench uvlm`
 
+#[path = "../tests/uvlm_support/mod.rs"]
+mod uvlm_support;
+
 use dynstab::aero::uvlm::{MotionAxis, WakeModel};
 use dynstab::estimate::oscillation::Frequency;
 use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
-use dynstab::geometry::{Camber, Geometry, Lattice, Reference, Section, Spacing, Surface};
+use dynstab::geometry::{Geometry, Lattice, Reference};
 
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
@@ -90,49 +93,11 @@ fn free_wake_cost(bencher: divan::Bencher, wake: &str) {
 /// k = 0.2, 3 cycles × 120 steps (PteraSoftware: 0.63 s per step here).
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn pterasoftware_case(bencher: divan::Bencher) {
-    let g = plate();
+    // PteraSoftware's case: AR-8 flat plate, 6 chordwise × 12 strips per half.
+    let g = uvlm_support::plate(1.0, 8.0, 12, 6, 0.0);
     let l = Lattice::build(&g).unwrap();
     let mut s = pitch(0.2, 3, 120);
     s.alpha0 = 0.0;
     s.speed = 10.0;
     bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
-}
-
-fn plate() -> Geometry {
-    let section = |y: f64| Section {
-        leading_edge: [0.25, y, 0.0],
-        chord: 1.0,
-        incidence: 0.0,
-        camber: Camber::Flat,
-        controls: Vec::new(),
-        n_span: Some(12),
-        span_spacing: Spacing::UNIFORM,
-        claf: 1.0,
-    };
-    Geometry {
-        name: "plate".into(),
-        mach: 0.0,
-        cd_profile: 0.0,
-        reference: Reference {
-            area: 8.0,
-            chord: 1.0,
-            span: 8.0,
-            point: [0.0; 3],
-        },
-        surfaces: vec![Surface {
-            name: "plate".into(),
-            component: None,
-            n_chord: 6,
-            chord_spacing: Spacing::UNIFORM,
-            n_span: None,
-            span_spacing: Spacing::UNIFORM,
-            sections: vec![section(0.0), section(4.0)],
-            mirror_y: Some(0.0),
-            no_wake: false,
-            no_load: false,
-            placement: Default::default(),
-        }],
-        notes: Vec::new(),
-        discretization: Default::default(),
-    }
 }
