@@ -245,15 +245,17 @@ def compare(binary, verbose):
     return tally.report(f"AVL distribution examples ({len(FILES)} files, unchanged) at {CONDITIONS} deg")
 
 
-def main():
+def main(doc, record, compare):
+    """The command line of the AVL checks: `--record` writes the reference JSON with OptVL;
+    `PATH_TO_DYNSTAB [--verbose]` compares the binary with AVL live."""
     if "--record" in sys.argv:
         record()
         return 0
     if len(sys.argv) < 2:
-        print(__doc__)
+        print(doc)
         return 2
     return compare(os.path.abspath(sys.argv[1]), "--verbose" in sys.argv)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(__doc__, record, compare))

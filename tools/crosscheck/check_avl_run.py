@@ -30,7 +30,7 @@ import os
 import subprocess
 import sys
 
-from check_avl_distribution import D2R, DATA, Tally, control_signs, outputs, solver
+from check_avl_distribution import D2R, DATA, Tally, control_signs, main, outputs, solver
 from check_avl_parity import import_optvl
 
 OUT = DATA / "optvl_run_reference.json"
@@ -182,15 +182,5 @@ def compare(binary, verbose):
     return tally.report(f"AVL run cases ({len(RUNS)})")
 
 
-def main():
-    if "--record" in sys.argv:
-        record()
-        return 0
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    return compare(os.path.abspath(sys.argv[1]), "--verbose" in sys.argv)
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(__doc__, record, compare))

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 mod cli_support;
-use cli_support::{dynstab, json_of};
+use cli_support::{assert_success, dynstab, json_of};
 
 fn data(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -15,21 +15,21 @@ fn data(name: &str) -> String {
         .to_string()
 }
 
+/// `dynstab derivatives AVL --run RUN EXTRA…` on files of tests/data/avl.
+fn derivatives_run(avl: &str, run: &str, extra: &[&str]) -> std::process::Output {
+    dynstab()
+        .args(["derivatives", &data(avl), "--run", &data(run)])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn a_trimmed_run_case_meets_its_constraints_in_the_json_document() {
     // plane.run case 1: alpha -> CL = 0.390510, aileron/elevator/rudder -> Cl/Cm/Cn = 0, with
     // the CG (X_cg 0.02463, Z_cg 0.2239) as the moment reference; AVL's recorded solution in
     // the file is alpha = -0.1455 deg.
-    let out = dynstab()
-        .args([
-            "derivatives",
-            &data("plane.avl"),
-            "--run",
-            &data("plane.run"),
-            "--json",
-        ])
-        .output()
-        .unwrap();
+    let out = derivatives_run("plane.avl", "plane.run", &["--json"]);
     let v = json_of(&out);
     let t = &v["totals"];
     assert!((t["CL"].as_f64().unwrap() - 0.39051).abs() < 1e-9);
@@ -60,23 +60,9 @@ fn a_trimmed_run_case_meets_its_constraints_in_the_json_document() {
 
 #[test]
 fn the_text_output_names_the_case_and_its_solution() {
-    let out = dynstab()
-        .args([
-            "derivatives",
-            &data("supra0.avl"),
-            "--run",
-            &data("supra0.run"),
-            "--case",
-            "4",
-        ])
-        .output()
-        .unwrap();
+    let out = derivatives_run("supra0.avl", "supra0.run", &["--case", "4"]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     assert!(text.contains("run case 4 (0 deg bank)"), "{text}");
     assert!(text.contains("alpha -> CL = 0.2"), "{text}");
     assert!(text.contains("elevator = "), "{text}");
@@ -84,47 +70,19 @@ fn the_text_output_names_the_case_and_its_solution() {
 
 #[test]
 fn bad_cases_and_conflicting_flags_are_refused_clearly() {
-    let out = dynstab()
-        .args([
-            "derivatives",
-            &data("plane.avl"),
-            "--run",
-            &data("plane.run"),
-            "--case",
-            "7",
-        ])
-        .output()
-        .unwrap();
+    let out = derivatives_run("plane.avl", "plane.run", &["--case", "7"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         err.contains("run case 7") && err.contains("1 (-unnamed-)"),
         "{err}"
     );
-    let out = dynstab()
-        .args([
-            "derivatives",
-            &data("plane.avl"),
-            "--run",
-            &data("plane.run"),
-            "--alpha",
-            "3",
-        ])
-        .output()
-        .unwrap();
+    let out = derivatives_run("plane.avl", "plane.run", &["--alpha", "3"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--alpha") && err.contains("--run"), "{err}");
     // A run file naming a control the geometry lacks: the run file's line.
-    let out = dynstab()
-        .args([
-            "derivatives",
-            &data("plane.avl"),
-            "--run",
-            &data("supra0.run"),
-        ])
-        .output()
-        .unwrap();
+    let out = derivatives_run("plane.avl", "supra0.run", &[]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 mod cli_support;
-use cli_support::{dynstab, json};
+use cli_support::{assert_success, dynstab, json};
 use fit_support::{released, times, write_csv};
 
 /// Runs and expects a plain error whose message contains every needle.
@@ -217,11 +217,7 @@ fn free_and_static_end_to_end_with_amplification_factor() {
         .args(["--span", "1.2", "--json"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let free_json = d.join("free.json");
     std::fs::write(&free_json, &out.stdout).unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

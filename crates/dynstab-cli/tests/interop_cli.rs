@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 mod cli_support;
-use cli_support::{dynstab, json_of};
+use cli_support::{assert_success, dynstab, json_of};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -154,11 +154,7 @@ fn import_vspaero_stab_writes_an_aircraft_that_loads() {
         .arg(&toml)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(&toml).unwrap();
     assert!(text.contains("Cm_q = -1.0897104"), "{text}");
     assert!(text.contains("Cl_p = -0.4171992"), "{text}");

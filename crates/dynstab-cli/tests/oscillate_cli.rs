@@ -5,7 +5,7 @@
 use std::path::Path;
 
 mod cli_support;
-use cli_support::{dynstab, json};
+use cli_support::{assert_success, dynstab, json};
 
 /// AR-8 flat plate (chord 1 m, span 8 m), 4 chordwise × 4 strips per half, moment reference
 /// point at the quarter chord.
@@ -261,11 +261,7 @@ fn write_aero_gives_an_aircraft_that_modes_reads() {
         .args(["--speed", "30", "--length-unit", "1", "--alpha", "2"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let unsteady = dir.path().join("unsteady.toml");
     let v = json(&[
         "oscillate",

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::Output;
 
 mod cli_support;
-use cli_support::fails as refused;
+use cli_support::{assert_success, fails as refused};
 
 fn dynstab(args: &[&str]) -> Output {
     std::process::Command::new(cli_support::binary())
@@ -154,11 +154,7 @@ fn dutch_roll_within_the_caps_runs() {
         "--max-cpu",
         "1",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
 }
 
 #[test]
@@ -167,11 +163,7 @@ fn derivatives_obeys_the_memory_and_processor_time_caps() {
     let uav = cli_support::repo().join("examples/uav.avl");
     let uav = uav.to_str().unwrap();
     let out = dynstab(&["derivatives", uav]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     refused(
         &["derivatives", uav, "--max-memory", "0.000001"],
         &["vortices needs about", "the memory cap"],
@@ -197,11 +189,7 @@ fn the_caps_are_overridable_by_flag_and_bad_caps_are_named() {
         &["cap of 1 KiB", "--max-memory"],
     );
     let out = dynstab(&["simulate", "navion", "--duration", "2", "--max-memory", "1"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     refused(
         &["simulate", "navion", "--duration", "2", "--max-memory", "0"],
         &["--max-memory must be a positive number"],

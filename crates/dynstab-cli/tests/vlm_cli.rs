@@ -1,7 +1,7 @@
 //! `dynstab derivatives` end to end: text, JSON, aircraft file written and read back.
 
 mod cli_support;
-use cli_support::{dynstab, json_of};
+use cli_support::{assert_success, dynstab, json_of};
 use dynstab::aircraft::Aircraft;
 
 #[test]
@@ -101,17 +101,9 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     // Geometry → derivatives → flight dynamics in one pipeline: the file trims and its modes
     // come out (a conventional UAV: short period and Dutch roll are found).
     let out = dynstab().arg("trim").arg(&file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let out = dynstab().arg("modes").arg(&file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("short_period") && text.contains("dutch_roll"),
@@ -128,11 +120,7 @@ fn span_loading_csv_is_written_with_units() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert!(

@@ -59,13 +59,18 @@ pub fn dynstab() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("dynstab").unwrap()
 }
 
-/// The JSON document a successful run printed; fails with its error text otherwise.
-pub fn json_of(out: &std::process::Output) -> serde_json::Value {
+/// Fails the test with the run's error text unless it succeeded.
+pub fn assert_success(out: &std::process::Output) {
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// The JSON document a successful run printed; fails with its error text otherwise.
+pub fn json_of(out: &std::process::Output) -> serde_json::Value {
+    assert_success(out);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
