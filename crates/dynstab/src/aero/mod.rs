@@ -115,6 +115,12 @@ pub trait AeroModel: Send + Sync + std::fmt::Debug {
         let _ = input;
         Coefficients::default()
     }
+
+    /// The model's type (`std::any::type_name`), so that a writer that knows one particular
+    /// model (the JSBSim export of the built-in F-16) can recognise it; wrappers forward it.
+    fn type_name(&self) -> &'static str {
+        std::any::type_name::<Self>()
+    }
 }
 
 /// The aerodynamic model an aircraft holds: trim, linearization and simulation see it only
@@ -207,6 +213,10 @@ impl<M: AeroModel + ?Sized> AeroModel for Arc<M> {
     fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
         (**self).per_betadot_hat(input)
     }
+
+    fn type_name(&self) -> &'static str {
+        (**self).type_name()
+    }
 }
 
 impl<M: AeroModel + ?Sized> AeroModel for &M {
@@ -218,5 +228,9 @@ impl<M: AeroModel + ?Sized> AeroModel for &M {
     #[inline]
     fn per_betadot_hat(&self, input: &AeroInput) -> Coefficients {
         (**self).per_betadot_hat(input)
+    }
+
+    fn type_name(&self) -> &'static str {
+        (**self).type_name()
     }
 }

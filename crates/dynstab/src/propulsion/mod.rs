@@ -30,6 +30,11 @@ pub trait PropulsionModel: Send + Sync + std::fmt::Debug {
     fn throttle_range(&self) -> (f64, f64) {
         (0.0, 1.0)
     }
+
+    /// The model's type (`std::any::type_name`), as [`crate::aero::AeroModel::type_name`].
+    fn type_name(&self) -> &'static str {
+        std::any::type_name::<Self>()
+    }
 }
 
 /// What a propulsion model produces at one instant.

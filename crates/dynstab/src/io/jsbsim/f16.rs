@@ -39,22 +39,19 @@ use std::fmt::Write as _;
 use super::{P_HAT, Q_HAT, R_HAT};
 use super::{function, num, product, prop, sum, val};
 use crate::aero::AeroModel;
-use crate::aero::f16::F16Engine;
 use crate::aero::f16::engine::ANGULAR_MOMENTUM_SLUG_FT2_S;
 use crate::aero::f16::tables;
+use crate::aero::f16::{F16Aero, F16Engine};
 use crate::propulsion::PropulsionModel;
 
-/// Whether an aerodynamic model defined in code is the built-in F-16's.
-///
-/// `AeroModel` offers no downcast, so the model is recognised by its `Debug` form, which for
-/// the unit struct `F16Aero` is its name (derived `Debug`).
+/// Whether an aerodynamic model defined in code is the built-in F-16's (by its type).
 pub(super) fn is_f16_aero(model: &dyn AeroModel) -> bool {
-    format!("{model:?}") == "F16Aero"
+    model.type_name() == std::any::type_name::<F16Aero>()
 }
 
-/// Whether an engine model is the built-in F-16's (recognised as [`is_f16_aero`] does).
+/// Whether an engine model is the built-in F-16's (by its type).
 pub(super) fn is_f16_engine(model: &dyn PropulsionModel) -> bool {
-    format!("{model:?}") == "F16Engine"
+    model.type_name() == std::any::type_name::<F16Engine>()
 }
 
 /// α breakpoints, degrees: the book's −10°…45° and one extrapolated point at each end.
