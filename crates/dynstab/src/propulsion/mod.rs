@@ -31,7 +31,8 @@ pub trait PropulsionModel: Send + Sync + std::fmt::Debug {
         (0.0, 1.0)
     }
 
-    /// The model's type (`std::any::type_name`), as [`crate::aero::AeroModel::type_name`].
+    /// The model's type (`std::any::type_name`), so that a writer that knows one particular
+    /// engine (the JSBSim export of the built-in F-16's) can recognise it.
     fn type_name(&self) -> &'static str {
         std::any::type_name::<Self>()
     }
