@@ -86,6 +86,11 @@ pub struct OscillateArgs {
     /// Skip the convergence run at half the steps per cycle.
     #[arg(long)]
     no_coarse_check: bool,
+    /// Keep every prescribed-wake row's influence on its own instead of grouping the far rows
+    /// into polynomial blocks (several times slower; the grouping changes the derivatives by
+    /// about 1e-7 of their size).
+    #[arg(long)]
+    exact_wake: bool,
     /// A CSV time series of the motion instead of a sine: `t` (s) and `theta`/`phi`/`psi`
     /// (deg) or `z`/`y` (m) for the axis; the time step is its sampling step.
     #[arg(long, value_name = "CSV")]
@@ -245,6 +250,7 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
             s.wake_length_chords = a.wake_length;
             s.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
             s.coarse_check = !a.no_coarse_check;
+            s.exact_wake = a.exact_wake;
             s.series = series.clone();
             s.threads = a.threads;
             s.steps_per_cycle = match a.steps_per_cycle {
@@ -363,12 +369,13 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
         r.speed_m_s
     );
     outln!(
-        "{} steps ({} per cycle, dt = {:.4e} s, Courant {:.2}), {} wake rows; setup {:.3} s, stepping {:.3} s",
+        "{} steps ({} per cycle, dt = {:.4e} s, Courant {:.2}), {} wake rows ({} influence columns each); setup {:.3} s, stepping {:.3} s",
         r.solver.steps,
         r.solver.steps_per_cycle,
         r.solver.dt_s,
         r.solver.courant,
         r.solver.wake_rows,
+        r.solver.wake_columns,
         r.solver.setup_s,
         r.solver.stepping_s
     );
@@ -453,6 +460,7 @@ fn write_aero(a: &OscillateArgs, geometry: &Geometry) -> anyhow::Result<()> {
     template.wake_length_chords = a.wake_length;
     template.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
     template.threads = a.threads;
+    template.exact_wake = a.exact_wake;
     template.steps_per_cycle = a.steps_per_cycle.unwrap_or(0);
     if a.wake == WakeArg::Free {
         template.wake = WakeModel::Free {

@@ -11,7 +11,9 @@ mod uvlm_support;
 
 use std::f64::consts::PI;
 
-use dynstab::aero::uvlm::{Motion, MotionAxis, Options, Signal, Start, WakeModel, simulate};
+use dynstab::aero::uvlm::{
+    FarWake, Motion, MotionAxis, Options, Signal, Start, WakeModel, simulate,
+};
 use dynstab::estimate::oscillation::ForcedOscillation;
 use dynstab::geometry::Lattice;
 use dynstab::geometry::lattice::Vec3;
@@ -155,6 +157,7 @@ fn sudden_start_follows_wagner() {
             wake_length: 25.0,
             start,
             threads: 1,
+            far_wake: FarWake::Exact,
         };
         simulate(&lattice, &g.reference, &motion, &o).unwrap()
     };

@@ -20,7 +20,7 @@ use serde::Serialize;
 
 use crate::aero::uvlm::motion::{Motion, MotionAxis, Signal};
 use crate::aero::uvlm::step::{History, simulate};
-use crate::aero::uvlm::{Options, Start, WakeModel};
+use crate::aero::uvlm::{FarWake, Grouping, Options, Start, WakeModel};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, Motion as FitMotion,
@@ -72,6 +72,10 @@ pub struct OscillationSpec {
     pub series: Option<(Vec<f64>, Vec<f64>)>,
     /// LU threads (0: all).
     pub threads: usize,
+    /// Keep every prescribed-wake row on its own instead of grouping the far rows
+    /// (`aero::uvlm::far_wake`; grouping changes the derivatives by well under 10⁻⁴ of their
+    /// size, `tests/uvlm_far_wake.rs`, and makes a step several times cheaper).
+    pub exact_wake: bool,
 }
 
 impl OscillationSpec {
@@ -93,6 +97,7 @@ impl OscillationSpec {
             coarse_check: true,
             series: None,
             threads: 1,
+            exact_wake: false,
         }
     }
 }
@@ -162,6 +167,9 @@ pub struct SolverInfo {
     pub panels: usize,
     /// Wake rows kept.
     pub wake_rows: usize,
+    /// Influence columns per trailing edge after grouping the far rows into polynomial blocks
+    /// (`aero::uvlm::far_wake`; equal to `wake_rows` with `exact_wake`).
+    pub wake_columns: usize,
     /// Wake length kept, m.
     pub wake_length_m: f64,
     /// Time step, s.
@@ -353,6 +361,7 @@ fn single_run(
         wake_length: spec.wake_length_chords * reference.chord,
         start: Start::Steady,
         threads: spec.threads,
+        far_wake: far_wake(spec, &motion),
     };
     let history = simulate(lattice, reference, &motion, &options)?;
     let table = history_table(&history, &motion, spec);
@@ -398,6 +407,7 @@ fn single_run(
             wake: spec.wake.name().into(),
             panels: history.panels,
             wake_rows: history.wake_rows,
+            wake_columns: history.wake_columns,
             wake_length_m: spec.wake_length_chords * reference.chord,
             dt_s: dt,
             steps,
@@ -428,6 +438,18 @@ fn fit_angle(history: &History, motion: &Motion) -> Vec<f64> {
         history.rate.iter().map(|r| r / motion.speed).collect()
     } else {
         history.value.clone()
+    }
+}
+
+/// The prescribed wake's row grouping: for a sine, blocks of up to one period
+/// (`Grouping::for_period`); a user series (whose time scales are not known) or `exact_wake`
+/// keeps every row.
+fn far_wake(spec: &OscillationSpec, motion: &Motion) -> FarWake {
+    match motion.signal {
+        Signal::Sine { .. } if !spec.exact_wake => {
+            FarWake::Grouped(Grouping::for_period(spec.steps_per_cycle as f64))
+        }
+        _ => FarWake::Exact,
     }
 }
 

@@ -45,7 +45,8 @@ impl InstantCoefficients {
 }
 
 /// Force and moment (ρ = 1, body axes, moment about `r_ref`) from circulations `gamma`, their
-/// rates `gamma_dot` and the induced velocity at each bound midpoint `induced`.
+/// rates `gamma_dot` and the induced velocity at each bound midpoint `induced` (its part across
+/// the segment suffices: the part along it carries no load).
 pub fn force_and_moment(
     rings: &BoundRings,
     kin: &Kinematics,

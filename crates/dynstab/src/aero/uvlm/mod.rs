@@ -16,6 +16,7 @@
 //! | [`motion`] | pitch, roll, yaw, plunge, lateral translation, or a sampled series, about a pivot |
 //! | [`rings`] | the bound ring lattice built from the steady lattice |
 //! | [`wake`] | wake rows, truncation, prescribed and free wakes |
+//! | [`far_wake`] | the prescribed wake's far rows grouped into polynomial blocks |
 //! | [`step`] | the time loop |
 //! | [`loads`] | forces and coefficients of one step |
 //!
@@ -25,12 +26,15 @@
 //! Incompressible (the geometry's Mach number is not applied; a note says so). Method, accuracy
 //! and limits: docs/uvlm.md.
 
+pub mod compact;
+pub mod far_wake;
 pub mod loads;
 pub mod motion;
 pub mod rings;
 pub mod step;
 pub mod wake;
 
+pub use far_wake::{FarWake, Grouping};
 pub use motion::{Kinematics, Motion, MotionAxis, Signal};
 pub use step::{History, simulate};
 
@@ -83,6 +87,9 @@ pub struct Options {
     pub start: Start,
     /// Threads for the LU (0: all, 1: sequential).
     pub threads: usize,
+    /// How the prescribed wake's rows are grouped for their influence on the body (the free
+    /// wake is always exact).
+    pub far_wake: FarWake,
 }
 
 impl Options {
@@ -103,6 +110,18 @@ impl Options {
             return Err(Error::InvalidInput(format!(
                 "the wake length must be positive, got {} m",
                 self.wake_length
+            )));
+        }
+        if let FarWake::Grouped(g) = &self.far_wake
+            && !(g.rows_per_cycle.is_finite()
+                && g.rows_per_cycle > 0.0
+                && g.tolerance.is_finite()
+                && g.tolerance > 0.0
+                && g.max_rows >= 1)
+        {
+            return Err(Error::InvalidInput(format!(
+                "the far-wake grouping needs a positive period and tolerance and blocks of at \
+                 least one row, got {g:?}"
             )));
         }
         if let WakeModel::Free { core_radius } = self.wake

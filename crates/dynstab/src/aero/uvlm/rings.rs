@@ -39,6 +39,10 @@ pub struct BoundRings {
     pub bound_mid: Vec<Vec3>,
     /// Leading-segment vectors b − a.
     pub bound_vec: Vec<Vec3>,
+    /// Two unit vectors perpendicular to each bound segment and to each other: the loads need
+    /// only the induced velocity's part across the segment (V × l), so the induced-velocity
+    /// matrices store its two components on these.
+    pub bound_perp: Vec<[Vec3; 2]>,
     /// Ring centroids (where the ∂Γ/∂t pressure acts).
     pub centroid: Vec<Vec3>,
     /// Ring areas, m².
@@ -125,6 +129,7 @@ impl BoundRings {
             normal: Vec::with_capacity(n),
             bound_mid: Vec::with_capacity(n),
             bound_vec: Vec::with_capacity(n),
+            bound_perp: Vec::with_capacity(n),
             centroid: Vec::with_capacity(n),
             area: Vec::with_capacity(n),
             lift_dir: Vec::with_capacity(n),
@@ -191,6 +196,7 @@ impl BoundRings {
                 rings.normal.push(p.normal);
                 rings.bound_mid.push((p.a + p.b) * 0.5);
                 rings.bound_vec.push(p.b - p.a);
+                rings.bound_perp.push(perpendiculars(&(p.b - p.a)));
                 rings.centroid.push(centroid);
                 rings.area.push(area);
                 rings.lift_dir.push(-p.normal * sign);
@@ -263,20 +269,51 @@ impl BoundRings {
         a
     }
 
-    /// Velocities of the unit bound rings at the bound-segment midpoints: 3n × n column-major
-    /// (column j = ring j; rows 3i..3i+3 = velocity at midpoint i).
+    /// Velocities of the unit bound rings at the bound-segment midpoints, across the segments:
+    /// 2n × n column-major (column j = ring j; rows 2i, 2i + 1 = the velocity at midpoint i on
+    /// `bound_perp[i]`).
     pub fn bound_velocity_matrix(&self) -> Vec<f64> {
         use rayon::prelude::*;
         let n = self.len();
-        let mut m = vec![0.0; 3 * n * n];
-        m.par_chunks_mut((3 * n).max(1))
+        let mut m = vec![0.0; 2 * n * n];
+        m.par_chunks_mut((2 * n).max(1))
             .enumerate()
             .for_each(|(j, col)| {
                 for i in 0..n {
                     let v = ring_velocity(&self.bound_mid[i], &self.corners[j], self.tol2);
-                    col[3 * i..3 * i + 3].copy_from_slice(v.as_slice());
+                    col[2 * i..2 * i + 2].copy_from_slice(&self.across(i, &v));
                 }
             });
         m
     }
+
+    /// The components of `v` across bound segment `i` (on `bound_perp[i]`).
+    #[inline]
+    pub fn across(&self, i: usize, v: &Vec3) -> [f64; 2] {
+        let [e1, e2] = &self.bound_perp[i];
+        [v.dot(e1), v.dot(e2)]
+    }
+
+    /// The velocity across bound segment `i` with components `c` (the inverse of
+    /// [`Self::across`] up to the part along the segment, which carries no load).
+    #[inline]
+    pub fn from_across(&self, i: usize, c: [f64; 2]) -> Vec3 {
+        let [e1, e2] = &self.bound_perp[i];
+        e1 * c[0] + e2 * c[1]
+    }
+}
+
+/// Two unit vectors perpendicular to `l` and to each other (any pair: the loads use their sum).
+fn perpendiculars(l: &Vec3) -> [Vec3; 2] {
+    let t = l.try_normalize(0.0).unwrap_or_else(Vec3::y);
+    // The axis least aligned with the segment gives a well-conditioned cross product.
+    let axis = if t.x.abs() <= t.y.abs() && t.x.abs() <= t.z.abs() {
+        Vec3::x()
+    } else if t.y.abs() <= t.z.abs() {
+        Vec3::y()
+    } else {
+        Vec3::z()
+    };
+    let e1 = t.cross(&axis).normalize();
+    [e1, t.cross(&e1)]
 }

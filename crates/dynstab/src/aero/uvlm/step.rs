@@ -10,10 +10,9 @@
 
 use std::time::Instant;
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
+use super::compact::CompactMatrix;
 use super::loads::{self, InstantCoefficients};
 use super::motion::{Kinematics, Motion};
 use super::rings::{BoundRings, cored_ring_velocity};
@@ -42,6 +41,9 @@ pub struct History {
     pub panels: usize,
     /// Wake rows kept.
     pub wake_rows: usize,
+    /// Columns per trailing edge of the prescribed wake's grouped influence (`far_wake.rs`):
+    /// `wake_rows` when every row is kept on its own.
+    pub wake_columns: usize,
     /// Shedding trailing edges.
     pub trailing_edges: usize,
     /// Time step, s.
@@ -75,7 +77,8 @@ pub fn simulate(
     let rows = ((options.wake_length / step).ceil() as usize).max(1);
     let air = motion.mean_air_velocity();
     let mut wake = WakeState::prescribed(&rings, rows, step, air / air.norm());
-    let influence = WakeInfluence::new(&rings, &wake)?;
+    let influence = WakeInfluence::new(&rings, &wake, &options.far_wake)?;
+    let per_edge = influence.blocks.columns;
     let a_t = rings.influence_transposed();
     let bound_v = rings.bound_velocity_matrix();
     let r_ref = Vec3::new(reference.point[0], reference.point[1], reference.point[2]);
@@ -88,11 +91,17 @@ pub fn simulate(
     let kin0 = motion.at(0.0);
     if options.start == Start::Steady {
         // The steady flow at the initial kinematics: every wake row carries its edge's G_te.
+        // Every row carrying 1: the grouped columns' weights (exact, the constant being in
+        // every block's basis).
+        let mut ones = vec![0.0; influence.columns];
+        influence
+            .blocks
+            .project(&vec![1.0; rows * edges], edges, &mut ones);
         let mut a_s = a_t.clone();
         for i in 0..n {
             for (e, te) in rings.trailing_edges.iter().enumerate() {
-                let sum: f64 = (0..rows)
-                    .map(|k| influence.normal[(k * edges + e) * n + i])
+                let sum: f64 = (e * per_edge..(e + 1) * per_edge)
+                    .map(|c| influence.normal[c * n + i] * ones[c])
                     .sum();
                 a_s[i * n + te.panel] += sum;
             }
@@ -108,6 +117,13 @@ pub fn simulate(
         wake.fill_steady(&g_te);
     }
     let lu = Factored::new(a_t, n, options.threads, true)?;
+    // The matrices streamed every step, in single precision (`compact.rs`).
+    let wake_normal = CompactMatrix::from_f64(&influence.normal, n, "wake influence matrix")?;
+    let wake_velocity =
+        CompactMatrix::from_f64(&influence.velocity, 2 * n, "wake velocity matrix")?;
+    let bound_v = CompactMatrix::from_f64(&bound_v, 2 * n, "bound velocity matrix")?;
+    let blocks = influence.blocks;
+    drop((influence.normal, influence.velocity));
     let t1 = Instant::now();
 
     let mut out = History {
@@ -117,6 +133,7 @@ pub fn simulate(
         coefficients: Vec::with_capacity(options.steps + 1),
         panels: n,
         wake_rows: rows,
+        wake_columns: blocks.columns,
         trailing_edges: edges,
         dt,
         courant: step / rings.mean_panel_chord,
@@ -124,8 +141,9 @@ pub fn simulate(
     };
     let mut past = [gamma.clone(), gamma];
     let mut wash = vec![0.0; n];
-    let mut wake_vel = vec![0.0; 3 * n];
-    let mut bound_vel = vec![0.0; 3 * n];
+    let mut grouped = vec![0.0; wake_normal.cols()];
+    let mut wake_vel = vec![0.0; 2 * n];
+    let mut bound_vel = vec![0.0; 2 * n];
     let mut induced = vec![Vec3::zeros(); n];
     let mut gdot = vec![0.0; n];
     for s in 0..=options.steps {
@@ -134,8 +152,9 @@ pub fn simulate(
         // Wake normal wash and wake velocity at the bound midpoints.
         match options.wake {
             WakeModel::Prescribed => {
-                matvec(&influence.normal, n, &wake.strength, &mut wash);
-                matvec(&influence.velocity, 3 * n, &wake.strength, &mut wake_vel);
+                blocks.project(&wake.strength, edges, &mut grouped);
+                wake_normal.mul(&grouped, &mut wash);
+                wake_velocity.mul(&grouped, &mut wake_vel);
             }
             WakeModel::Free { .. } => {
                 free_wake_on_body(&rings, &wake, &mut wash, &mut wake_vel);
@@ -148,12 +167,14 @@ pub fn simulate(
                 "the unsteady vortex lattice produced a non-finite circulation at step {s} (t = {t:.6} s)"
             )));
         }
-        matvec(&bound_v, 3 * n, &g, &mut bound_vel);
+        bound_v.mul(&g, &mut bound_vel);
         for i in 0..n {
-            induced[i] = Vec3::new(
-                bound_vel[3 * i] + wake_vel[3 * i],
-                bound_vel[3 * i + 1] + wake_vel[3 * i + 1],
-                bound_vel[3 * i + 2] + wake_vel[3 * i + 2],
+            induced[i] = rings.from_across(
+                i,
+                [
+                    bound_vel[2 * i] + wake_vel[2 * i],
+                    bound_vel[2 * i + 1] + wake_vel[2 * i + 1],
+                ],
             );
             gdot[i] = match (s, options.start) {
                 (0, Start::Steady) => 0.0,
@@ -193,17 +214,8 @@ fn tangency_rhs(rings: &BoundRings, kin: &Kinematics, wash: Option<&[f64]>) -> V
         .collect()
 }
 
-/// y = M x for the column-major `rows × x.len()` matrix `m` (sequential: the 2-core budget is
-/// better spent on the sweep's parallel runs).
-fn matvec(m: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
-    let cols = x.len();
-    let a = MatRef::from_column_major_slice(m, rows, cols);
-    let xm = MatRef::from_column_major_slice(x, cols, 1);
-    let ym = MatMut::from_column_major_slice_mut(y, rows, 1);
-    matmul(ym, Accum::Replace, a, xm, 1.0, Par::Seq);
-}
-
-/// Free wake: its normal wash at the control points and velocity at the bound midpoints.
+/// Free wake: its normal wash at the control points and velocity across the bound segments at
+/// their midpoints (two components, as `WakeInfluence`).
 ///
 /// With the singular kernel, as the prescribed wake: the body points never lie on a wake
 /// vortex, and the Scully factor h²/(h² + r_c²) still takes 3 % off a vortex six core radii
@@ -213,14 +225,14 @@ fn matvec(m: &[f64], rows: usize, x: &[f64], y: &mut [f64]) {
 fn free_wake_on_body(rings: &BoundRings, wake: &WakeState, wash: &mut [f64], vel: &mut [f64]) {
     let rc2 = 0.0;
     wash.par_iter_mut()
-        .zip(vel.par_chunks_mut(3))
+        .zip(vel.par_chunks_mut(2))
         .enumerate()
         .for_each(|(i, (w, v))| {
             *w = wake
                 .velocity(rings, &rings.control[i], rc2)
                 .dot(&rings.normal[i]);
             let u = wake.velocity(rings, &rings.bound_mid[i], rc2);
-            v.copy_from_slice(u.as_slice());
+            v.copy_from_slice(&rings.across(i, &u));
         });
 }
 

@@ -25,6 +25,7 @@
 
 use rayon::prelude::*;
 
+use super::far_wake::{FarWake, RowBlocks};
 use super::rings::{BoundRings, cored_ring_velocity, cored_segment, ring_velocity};
 use crate::aero::vlm::influence;
 use crate::aero::vlm::solve::{available_memory, try_zeroed};
@@ -129,6 +130,36 @@ impl WakeState {
         lead + leg(&c[1]) - leg(&c[0])
     }
 
+    /// Velocities at `p` of the unit rings of every row behind edge `e` (singular kernel), into
+    /// `out` (`rows` long): the same as [`Self::unit_velocity`] row by row, with each corner's
+    /// distance and each shared segment evaluated once. Ring k is the spanwise segment of
+    /// boundary k, the leg from node b at boundary k to k + 1, boundary k + 1's spanwise segment
+    /// reversed and node a's leg reversed, so neighbouring rows share their spanwise segment.
+    pub fn row_velocities(&self, rings: &BoundRings, p: &Vec3, e: usize, out: &mut [Vec3]) {
+        let te = &rings.trailing_edges[e];
+        let tol2 = rings.tol2;
+        let node = |k: usize, n: usize| {
+            let r = p - self.points[k * self.nodes + n];
+            (r, r.norm())
+        };
+        let seg = |(r1, l1): &(Vec3, f64), (r2, l2): &(Vec3, f64)| {
+            let len2 = (r1 - r2).norm_squared();
+            influence::segment_from_ends(r1, *l1, r2, *l2, len2, tol2).unwrap_or_default()
+        };
+        let rings_rows = self.rows.saturating_sub(1);
+        let (mut a, mut b) = (node(0, te.node_a), node(0, te.node_b));
+        let mut span = seg(&a, &b);
+        for (k, v) in out.iter_mut().enumerate().take(rings_rows) {
+            let (a1, b1) = (node(k + 1, te.node_a), node(k + 1, te.node_b));
+            let span1 = seg(&a1, &b1);
+            *v = span + seg(&b, &b1) - span1 - seg(&a, &a1);
+            (a, b, span) = (a1, b1, span1);
+        }
+        if self.rows >= 1 {
+            out[self.rows - 1] = self.unit_velocity(rings, p, self.rows - 1, e, 0.0);
+        }
+    }
+
     /// Velocity at `p` induced by the whole wake at its current strengths.
     pub fn velocity(&self, rings: &BoundRings, p: &Vec3, rc2: f64) -> Vec3 {
         let edges = rings.trailing_edges.len();
@@ -174,56 +205,120 @@ impl WakeState {
     }
 }
 
-/// Unit-strength influence of every prescribed-wake ring on the body: normal wash at the
-/// control points (`n × R` column-major, R = rows × edges) and velocity at the bound-segment
-/// midpoints (`3n × R`). Column r = row k·edges + e.
+/// Unit-strength influence of the prescribed wake's rows on the body, grouped by
+/// [`RowBlocks`] (`far_wake.rs`): normal wash at the control points (`n × G` column-major) and
+/// the velocity across the bound segments at their midpoints (`2n × G`, rows 2i, 2i + 1 on
+/// `bound_perp[i]`). G = edges × grouped columns; column e · columns + c is block column c of
+/// trailing edge e, to be multiplied by [`RowBlocks::project`] of the row strengths.
 pub struct WakeInfluence {
-    /// Normal wash, n × R.
+    /// Normal wash, n × G.
     pub normal: Vec<f64>,
-    /// Velocities at the bound midpoints, 3n × R.
+    /// Velocities across the bound segments, 2n × G.
     pub velocity: Vec<f64>,
-    /// R.
+    /// The row grouping.
+    pub blocks: RowBlocks,
+    /// G.
     pub columns: usize,
 }
 
 impl WakeInfluence {
-    /// Computes both matrices (columns in parallel), after checking they fit in memory.
-    pub fn new(rings: &BoundRings, wake: &WakeState) -> Result<WakeInfluence> {
+    /// Computes both matrices (trailing edges in parallel), after checking they fit in memory.
+    pub fn new(rings: &BoundRings, wake: &WakeState, far: &FarWake) -> Result<WakeInfluence> {
         let n = rings.len();
         let edges = rings.trailing_edges.len();
-        let columns = wake.rows * edges;
-        let bytes = 4 * 8 * (n as u128) * (columns as u128);
+        let blocks = RowBlocks::new(wake.rows, far);
+        let per_edge = blocks.columns;
+        let columns = per_edge * edges;
+        let bytes = 3 * 8 * (n as u128) * (columns as u128);
         if let Some(have) = available_memory()
             && bytes > have
         {
             return Err(Error::InvalidInput(format!(
-                "the prescribed wake of {} rows × {edges} trailing edges needs about {:.2} GiB \
-                 for its influence on {n} panels, but only {:.2} GiB is available: shorten the \
-                 wake (wake length) or take fewer steps per cycle",
+                "the prescribed wake of {} rows ({per_edge} grouped) × {edges} trailing edges \
+                 needs about {:.2} GiB for its influence on {n} panels, but only {:.2} GiB is \
+                 available: shorten the wake (wake length) or take fewer steps per cycle",
                 wake.rows,
                 bytes as f64 / 1073741824.0,
                 have as f64 / 1073741824.0
             )));
         }
         let mut normal = try_zeroed(n * columns, "wake influence matrix")?;
-        let mut velocity = try_zeroed(3 * n * columns, "wake velocity matrix")?;
+        let mut velocity = try_zeroed(2 * n * columns, "wake velocity matrix")?;
         normal
-            .par_chunks_mut(n.max(1))
-            .zip(velocity.par_chunks_mut((3 * n).max(1)))
+            .par_chunks_mut((n * per_edge).max(1))
+            .zip(velocity.par_chunks_mut((2 * n * per_edge).max(1)))
             .enumerate()
-            .for_each(|(col, (wn, wv))| {
-                let (k, e) = (col / edges, col % edges);
+            .for_each(|(e, (wn, wv))| {
+                let mut at_control = vec![Vec3::zeros(); wake.rows];
+                let mut at_mid = vec![Vec3::zeros(); wake.rows];
                 for i in 0..n {
-                    let v = wake.unit_velocity(rings, &rings.control[i], k, e, 0.0);
-                    wn[i] = v.dot(&rings.normal[i]);
-                    let u = wake.unit_velocity(rings, &rings.bound_mid[i], k, e, 0.0);
-                    wv[3 * i..3 * i + 3].copy_from_slice(u.as_slice());
+                    wake.row_velocities(rings, &rings.control[i], e, &mut at_control);
+                    wake.row_velocities(rings, &rings.bound_mid[i], e, &mut at_mid);
+                    for b in &blocks.blocks {
+                        let rows = b.start..b.start + b.len;
+                        for q in 0..b.terms() {
+                            let phi = &b.basis[q * b.len..(q + 1) * b.len];
+                            let mut v = Vec3::zeros();
+                            let mut u = Vec3::zeros();
+                            for ((w, vc), vm) in phi
+                                .iter()
+                                .zip(&at_control[rows.clone()])
+                                .zip(&at_mid[rows.clone()])
+                            {
+                                v += vc * *w;
+                                u += vm * *w;
+                            }
+                            let c = b.column + q;
+                            wn[c * n + i] = v.dot(&rings.normal[i]);
+                            let across = rings.across(i, &u);
+                            wv[c * 2 * n + 2 * i] = across[0];
+                            wv[c * 2 * n + 2 * i + 1] = across[1];
+                        }
+                    }
                 }
             });
         Ok(WakeInfluence {
             normal,
             velocity,
+            blocks,
             columns,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Geometry, Lattice};
+
+    #[test]
+    fn row_velocities_equal_the_rings_one_by_one() {
+        let g = Geometry::load("uav").expect("built-in");
+        let l = Lattice::build(&g).expect("lattice");
+        let rings = BoundRings::new(&l, 0.01).expect("rings");
+        let wake = WakeState::prescribed(&rings, 12, 0.05, Vec3::new(1.0, 0.0, 0.03).normalize());
+        let mut rows = vec![Vec3::zeros(); wake.rows];
+        for e in [
+            0,
+            rings.trailing_edges.len() / 2,
+            rings.trailing_edges.len() - 1,
+        ] {
+            for p in rings
+                .control
+                .iter()
+                .step_by(7)
+                .chain(rings.bound_mid.iter().step_by(11))
+            {
+                wake.row_velocities(&rings, p, e, &mut rows);
+                for (k, v) in rows.iter().enumerate() {
+                    let want = wake.unit_velocity(&rings, p, k, e, 0.0);
+                    let scale = want.norm().max(1e-6);
+                    assert!(
+                        (v - want).norm() <= 1e-10 * scale,
+                        "edge {e} row {k}: {v} vs {want}"
+                    );
+                }
+            }
+        }
     }
 }

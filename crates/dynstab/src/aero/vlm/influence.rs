@@ -27,13 +27,23 @@ const FOUR_PI_INV: f64 = 0.25 / std::f64::consts::PI;
 pub fn segment(p: &Vec3, a: &Vec3, b: &Vec3, tol2: f64) -> Option<Vec3> {
     let r1 = p - a;
     let r2 = p - b;
-    let l1 = r1.norm();
-    let l2 = r2.norm();
-    let cross = r1.cross(&r2);
+    segment_from_ends(&r1, r1.norm(), &r2, r2.norm(), (b - a).norm_squared(), tol2)
+}
+
+/// [`segment`] from the vectors r₁ = P − A, r₂ = P − B, their lengths and |B − A|², for callers
+/// that share the end points between segments (a wake's rows share their corners).
+#[inline]
+pub fn segment_from_ends(
+    r1: &Vec3,
+    l1: f64,
+    r2: &Vec3,
+    l2: f64,
+    len2: f64,
+    tol2: f64,
+) -> Option<Vec3> {
+    let cross = r1.cross(r2);
     let c2 = cross.norm_squared();
-    let dot = r1.dot(&r2);
-    let r0 = b - a;
-    let len2 = r0.norm_squared();
+    let dot = r1.dot(r2);
     // On the line through the segment: inside it (dot < 0) or at an end point is singular,
     // outside it the velocity is exactly zero.
     if c2 <= tol2 * len2 {

@@ -1,0 +1,300 @@
+//! Grouping the prescribed wake's rows for their influence on the body.
+//!
+//! The wash of the frozen wake on the body is Σ_k W_k γ_k: the influence W_k of row k (one
+//! column per trailing edge) times the row's strengths γ_k, which are the trailing-edge
+//! strengths shed k steps ago. A step of the time loop is dominated by streaming the W_k from
+//! memory, so the rows far behind the trailing edge are grouped into blocks of consecutive rows,
+//! and within a block the strengths are replaced by their least-squares projection Π onto a few
+//! discrete orthonormal polynomials φ_q of the row index (Gram polynomials):
+//!
+//!   Σ_{k∈block} W_k γ_k ≈ Σ_q (Σ_k φ_q(k) W_k) (Σ_k φ_q(k) γ_k).
+//!
+//! Π is an orthogonal projector, so the right side equals Σ_k W_k (Πγ)_k = Σ_k (ΠW)_k γ_k and
+//! the error is Σ_k ((I − Π)W)_k ((I − Π)γ)_k: the product of how far the influence and how far
+//! the strengths are from polynomials over the block. It vanishes when either is one; both are
+//! smooth in k far behind the trailing edge (the influence varies over distances comparable
+//! with the row's distance from the body, the strengths over the motion's period), which is
+//! where the blocks are long. The four rows next to the trailing edge, and the horseshoe tail (a
+//! different element), are kept one by one (exact): with the newest rows in a block, a slow
+//! pitch at 2,500 steps per cycle diverged, the rows' step-to-step variation (invisible to a
+//! smooth block) feeding back through the Kutta condition. The constant φ_0 is in every basis, so a steady wake is
+//! represented exactly. This is the far-field idea of a fast multipole or panel-clustering
+//! method (Greengard & Rokhlin 1987) applied along the wake's one dimension, time.
+//!
+//! The error is measured against the exact (ungrouped) wake in `tests/uvlm_far_wake.rs`.
+
+/// How the rows are grouped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FarWake {
+    /// Every row on its own (no approximation).
+    Exact,
+    /// Rows grouped into polynomial blocks by [`Grouping`].
+    Grouped(Grouping),
+}
+
+/// The block rule: rows k < `exact_rows` alone; the rest in blocks of at most `max_rows` rows,
+/// each with the fewest polynomials that fit a sinusoid of `rows_per_cycle` rows per period to
+/// `tolerance` (of its amplitude) across the block.
+///
+/// The fit of a sinusoid spanning a phase Φ by t Gram polynomials leaves about
+/// 2 (Φ/4)ᵗ / t! (the Chebyshev-series remainder of cos over the block; checked against the
+/// discrete least-squares residual in the tests below), so a full period (Φ = 2π) takes 13
+/// polynomials for 10⁻⁷ and a sixth of one takes 5.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grouping {
+    /// Rows next to the trailing edge kept one by one.
+    pub exact_rows: usize,
+    /// Longest block, rows.
+    pub max_rows: usize,
+    /// The shed strengths' period, in rows (steps).
+    pub rows_per_cycle: f64,
+    /// Residual allowed in fitting a unit sinusoid over a block.
+    pub tolerance: f64,
+}
+
+impl Grouping {
+    /// The rule used for a sinusoidal motion of `rows_per_cycle` wake rows per period (the
+    /// steps per cycle): four exact rows, blocks of one period, sinusoid fitted to 10⁻⁷ (the
+    /// derivatives then agree with the exact wake's to about 10⁻⁷ of the largest).
+    pub fn for_period(rows_per_cycle: f64) -> Grouping {
+        Grouping {
+            exact_rows: 4,
+            max_rows: (rows_per_cycle.floor() as usize).max(1),
+            rows_per_cycle,
+            tolerance: 1e-7,
+        }
+    }
+
+    /// Polynomials for a block of `len` rows (at most `len`: then the block is exact).
+    pub fn terms(&self, len: usize) -> usize {
+        let phase = 2.0 * std::f64::consts::PI * len as f64 / self.rows_per_cycle;
+        let mut remainder = 2.0;
+        for t in 1..len {
+            remainder *= phase / 4.0 / t as f64;
+            if remainder <= self.tolerance {
+                return t;
+            }
+        }
+        len
+    }
+}
+
+/// One block of rows and its orthonormal basis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    /// First row.
+    pub start: usize,
+    /// Rows in the block.
+    pub len: usize,
+    /// Index of its first grouped column.
+    pub column: usize,
+    /// Basis functions, `terms × len` row-major: φ_q(u) = `basis[q * len + u]`.
+    pub basis: Vec<f64>,
+}
+
+impl Block {
+    /// Number of basis functions (grouped columns per trailing edge).
+    pub fn terms(&self) -> usize {
+        self.basis.len() / self.len
+    }
+}
+
+/// The rows' partition into blocks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowBlocks {
+    /// Blocks in row order, covering every row once.
+    pub blocks: Vec<Block>,
+    /// Rows covered.
+    pub rows: usize,
+    /// Grouped columns per trailing edge (Σ terms).
+    pub columns: usize,
+}
+
+impl RowBlocks {
+    /// Partitions `rows` rows by `far` (the last row, the horseshoe tail, always alone).
+    pub fn new(rows: usize, far: &FarWake) -> RowBlocks {
+        let mut blocks = Vec::new();
+        let mut columns = 0;
+        let mut k = 0;
+        while k < rows {
+            let len = match far {
+                FarWake::Grouped(g) if k >= g.exact_rows => g.max_rows.max(1),
+                _ => 1,
+            };
+            // The tail row (rows − 1) stays on its own.
+            let len = if k + 1 >= rows {
+                1
+            } else {
+                len.min(rows - 1 - k)
+            };
+            let terms = match far {
+                FarWake::Grouped(g) if len > 1 => g.terms(len),
+                _ => 1,
+            };
+            blocks.push(Block {
+                start: k,
+                len,
+                column: columns,
+                basis: gram_polynomials(len, terms),
+            });
+            columns += terms;
+            k += len;
+        }
+        RowBlocks {
+            blocks,
+            rows,
+            columns,
+        }
+    }
+
+    /// Projects the row strengths (`rows × edges` row-major) on the blocks' bases: `out`
+    /// (`edges × columns` row-major, the grouped influence matrices' column order) gets
+    /// Σ_u φ_q(u) γ_{start+u, e} at `e · columns + column + q`.
+    pub fn project(&self, strength: &[f64], edges: usize, out: &mut [f64]) {
+        out.fill(0.0);
+        for b in &self.blocks {
+            for q in 0..b.terms() {
+                let phi = &b.basis[q * b.len..(q + 1) * b.len];
+                for (u, w) in phi.iter().enumerate() {
+                    let row = &strength[(b.start + u) * edges..(b.start + u + 1) * edges];
+                    for (e, g) in row.iter().enumerate() {
+                        out[e * self.columns + b.column + q] += w * g;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The first `terms` discrete orthonormal polynomials on u = 0 … len − 1 (Gram polynomials),
+/// row-major `terms × len`: Legendre polynomials of the index mapped to [−1, 1] (nearly
+/// orthogonal on equispaced points already), orthonormalised by modified Gram–Schmidt, twice
+/// for the high degrees.
+fn gram_polynomials(len: usize, terms: usize) -> Vec<f64> {
+    let x: Vec<f64> = (0..len)
+        .map(|u| {
+            if len > 1 {
+                2.0 * u as f64 / (len - 1) as f64 - 1.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut basis: Vec<f64> = Vec::with_capacity(terms * len);
+    // Legendre recurrence: (q + 1) P_{q+1} = (2q + 1) x P_q − q P_{q−1}.
+    let (mut p_prev, mut p) = (vec![0.0; len], vec![1.0; len]);
+    for q in 0..terms {
+        let mut v = p.clone();
+        for _ in 0..2 {
+            for r in 0..q {
+                let prev = &basis[r * len..(r + 1) * len];
+                let dot: f64 = v.iter().zip(prev).map(|(a, b)| a * b).sum();
+                v.iter_mut().zip(prev).for_each(|(a, b)| *a -= dot * b);
+            }
+        }
+        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        basis.extend(v.iter().map(|a| a / norm));
+        let qf = q as f64;
+        let next: Vec<f64> = (0..len)
+            .map(|u| ((2.0 * qf + 1.0) * x[u] * p[u] - qf * p_prev[u]) / (qf + 1.0))
+            .collect();
+        p_prev = std::mem::replace(&mut p, next);
+    }
+    basis
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_gram_polynomials_are_orthonormal() {
+        for (len, terms) in [(1, 1), (2, 2), (5, 3), (12, 3), (40, 8), (100, 16)] {
+            let b = gram_polynomials(len, terms);
+            for p in 0..terms {
+                for q in 0..terms {
+                    let dot: f64 = (0..len).map(|u| b[p * len + u] * b[q * len + u]).sum();
+                    let want = if p == q { 1.0 } else { 0.0 };
+                    assert!((dot - want).abs() < 1e-12, "len {len} ({p},{q}): {dot}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn blocks_cover_every_row_once_and_keep_the_tail_alone() {
+        let far = FarWake::Grouped(Grouping::for_period(100.0));
+        for rows in [1, 2, 5, 17, 64, 300] {
+            let b = RowBlocks::new(rows, &far);
+            let mut next = 0;
+            for blk in &b.blocks {
+                assert_eq!(blk.start, next);
+                next += blk.len;
+            }
+            assert_eq!(next, rows);
+            assert_eq!(b.blocks.last().map(|x| x.len), Some(1));
+            assert!(b.columns <= rows);
+        }
+        assert_eq!(RowBlocks::new(64, &FarWake::Exact).columns, 64);
+    }
+
+    #[test]
+    fn a_sinusoid_is_fitted_to_the_tolerance() {
+        // The remainder estimate behind `Grouping::terms` against the actual least-squares
+        // residual, for blocks of 9 to 100 rows at 25 to 400 rows per period.
+        for (len, period) in [
+            (100, 100.0),
+            (59, 100.0),
+            (40, 40.0),
+            (25, 25.0),
+            (9, 100.0),
+            (64, 400.0),
+        ] {
+            let g = Grouping::for_period(period);
+            let t = g.terms(len);
+            let basis = gram_polynomials(len, t);
+            for j in 0..8 {
+                let theta = j as f64 * 0.4;
+                let s: Vec<f64> = (0..len)
+                    .map(|u| (2.0 * std::f64::consts::PI * u as f64 / period + theta).cos())
+                    .collect();
+                let mut fit = vec![0.0; len];
+                for q in 0..t {
+                    let phi = &basis[q * len..(q + 1) * len];
+                    let c: f64 = phi.iter().zip(&s).map(|(a, b)| a * b).sum();
+                    fit.iter_mut().zip(phi).for_each(|(f, p)| *f += c * p);
+                }
+                let worst = s
+                    .iter()
+                    .zip(&fit)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    worst <= 5.0 * g.tolerance,
+                    "{len} rows, {period}/cycle, {t} terms: {worst:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_quadratic_strength_history_is_projected_exactly() {
+        // Σ_k W_k γ_k with W_k, γ_k arbitrary but γ quadratic in k: the grouped sum is exact.
+        let rows = 64;
+        let blocks = RowBlocks::new(rows, &FarWake::Grouped(Grouping::for_period(100.0)));
+        let gamma: Vec<f64> = (0..rows)
+            .map(|k| 1.0 + 0.3 * k as f64 - 0.01 * (k * k) as f64)
+            .collect();
+        let w: Vec<f64> = (0..rows).map(|k| ((k * 7919) % 13) as f64 - 6.0).collect();
+        let exact: f64 = w.iter().zip(&gamma).map(|(a, b)| a * b).sum();
+        let mut wc = vec![0.0; blocks.columns];
+        blocks.project(&w, 1, &mut wc);
+        let mut gc = vec![0.0; blocks.columns];
+        blocks.project(&gamma, 1, &mut gc);
+        let grouped: f64 = wc.iter().zip(&gc).map(|(a, b)| a * b).sum();
+        assert!(
+            (grouped - exact).abs() < 1e-9 * exact.abs().max(1.0),
+            "{grouped} vs {exact}"
+        );
+    }
+}
