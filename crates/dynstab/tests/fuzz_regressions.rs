@@ -65,3 +65,32 @@ fn vspaero_stab_with_a_short_derivative_row() {
     // The short row is in one of the cases: at least that one is refused.
     assert!(errors >= 1, "{} cases, none refused", cases.len());
 }
+
+/// `su2` target, 17 December 2026 (a timeout, not a panic): a 1,336-byte history whose header
+/// repeats an empty column name hundreds of times took seconds, each repeat searching the names
+/// from " #2" on (cubic in the repeats). Now linear; the names stay unique ("", " #2", …).
+#[test]
+fn su2_history_with_hundreds_of_empty_column_names() {
+    let bytes = data("su2_many_empty_columns.csv");
+    match dynstab::io::su2::parse_history(&bytes, "crash.csv", Some(0.01)) {
+        Ok(h) => {
+            let names = &h.table.names;
+            let unique: std::collections::HashSet<&String> = names.iter().collect();
+            assert_eq!(unique.len(), names.len(), "{names:?}");
+        }
+        Err(e) => assert!(e.to_string().contains("crash.csv"), "{e}"),
+    }
+    // The same repeat pattern, larger (and valid): 5,000 columns named "CFx", every one kept
+    // and distinct ("CFx", "CFx #2", … "CFx #5000").
+    let header = format!(
+        "\"Time_Iter\",{}\"CL\"\n0, {}1\n",
+        "\"CFx\",".repeat(5000),
+        "0, ".repeat(5000)
+    );
+    let h = dynstab::io::su2::parse_history(header.as_bytes(), "wide.csv", Some(0.01))
+        .expect("a wide but valid history");
+    let unique: std::collections::HashSet<&String> = h.table.names.iter().collect();
+    assert_eq!(unique.len(), h.table.names.len());
+    assert!(h.table.names.len() >= 5002, "{}", h.table.names.len());
+    assert!(h.table.names.iter().any(|n| n == "CFx #5000"));
+}

@@ -39,7 +39,7 @@
 //! the free-stream wind axes; the quasi-steady rotation of the relative wind (CD·Δα in CL) and
 //! its speed change (ż sin α0) are not removed.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -137,15 +137,26 @@ fn header(bytes: &[u8], source: &str) -> Result<(Vec<String>, usize, usize)> {
         let trimmed = text.trim();
         if !trimmed.is_empty() && !trimmed.starts_with('#') {
             let mut names: Vec<String> = Vec::new();
+            // Names taken, and the next suffix to try per repeated name: a header of thousands
+            // of equal (e.g. empty) names stays linear (the fuzzing soak found one of 1,300
+            // bytes taking seconds when each repeat searched the list from " #2" on).
+            let mut taken: HashSet<String> = HashSet::new();
+            let mut next_suffix: HashMap<String, usize> = HashMap::new();
             for n in trimmed.trim_end_matches(',').split(',') {
                 let n = n.trim().trim_matches('"').trim();
                 // SU2 8.6 writes "Time(sec)" twice (iteration and average wall time).
                 let mut name = n.to_string();
-                let mut k = 2;
-                while names.contains(&name) {
-                    name = format!("{n} #{k}");
-                    k += 1;
+                if taken.contains(&name) {
+                    let k = next_suffix.entry(name.clone()).or_insert(2);
+                    loop {
+                        name = format!("{n} #{k}");
+                        *k += 1;
+                        if !taken.contains(&name) {
+                            break;
+                        }
+                    }
                 }
+                taken.insert(name.clone());
                 names.push(name);
             }
             return Ok((names, next, line));
