@@ -266,6 +266,13 @@ fn tables(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> St
         "CL = {:.5}  CDi = {:.6}  CY = {:.5}  Cl = {:.5}  Cm = {:.5}  Cn = {:.5}",
         t.CL, t.CDi, t.CY, t.Cl, t.Cm, t.Cn
     );
+    if let Some(cdv) = t.CDv {
+        let _ = writeln!(
+            o,
+            "CDv = {cdv:.6} (profile drag of the sections' CDCL polars; CD derivatives include it), CDp = {:.6} (header, separate)",
+            a.cd_profile
+        );
+    }
     let _ = writeln!(
         o,
         "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",

@@ -116,7 +116,14 @@ fn a_realistic_avl_file_parses_and_solves() {
     let e = &g.surfaces[1].sections[0].controls[0];
     assert_eq!(e.hinge_axis.map(|h| h[1]), Some(1.0));
     assert!(g.surfaces[2].no_wake);
-    assert!(g.notes.iter().any(|n| n.contains("CDCL")));
+    // CDCL after the first SECTION is that section's polar (AVL sorts the points by CL); the
+    // others have none (AVL interpolates the strips between toward zeros).
+    assert_eq!(
+        w.sections[0].profile_polar.map(|p| p.values()),
+        Some([-0.5, 0.020, 0.4, 0.008, 1.2, 0.018])
+    );
+    assert!(w.sections[1].profile_polar.is_none() && w.sections[2].profile_polar.is_none());
+    assert!(!g.notes.iter().any(|n| n.contains("CDCL")));
     let a = analyse(
         &g,
         &Condition {

@@ -14,6 +14,7 @@ fn flat_section(le: [f64; 3], chord: f64, n_span: usize, spacing: Spacing) -> Se
         n_span: Some(n_span),
         span_spacing: spacing,
         claf: 1.0,
+        profile_polar: None,
     }
 }
 
@@ -79,6 +80,7 @@ fn one_surface(
             mirror_y: Some(0.0),
             no_wake: false,
             no_load: false,
+            no_albe: false,
             placement: Default::default(),
         }],
         notes: Vec::new(),

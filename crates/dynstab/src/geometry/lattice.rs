@@ -110,6 +110,16 @@ pub struct Strip {
     pub first_panel: usize,
     /// Number of chordwise panels.
     pub n_panels: usize,
+    /// Quarter-chord point on the strip's reference line (AVL's strip c/4 point `RC4`: the
+    /// leading edge and chord at the control-point line), where its profile drag acts, m.
+    pub quarter_chord: Vec3,
+    /// Unit spanwise axis of the strip in the y–z plane, oriented as AVL orients its strip
+    /// (its `SPN`: from bound-vortex end 1 to end 2; an image strip's runs from the mirror of
+    /// end 2 to that of end 1): V∞ × axis is the strip's lift direction.
+    pub span_axis: Vec3,
+    /// Profile-drag polar interpolated to this strip (AVL's CLCD, present where its CD_min is
+    /// nonzero).
+    pub polar: Option<crate::geometry::ProfilePolar>,
 }
 
 /// A surface of the lattice (a mirrored input surface gives two).
@@ -125,6 +135,8 @@ pub struct LatticeSurface {
     pub no_wake: bool,
     /// Loads excluded from the totals.
     pub no_load: bool,
+    /// Not driven by the free stream (AVL NOALBE): zero right-hand sides.
+    pub no_albe: bool,
 }
 
 /// The whole lattice.
@@ -450,6 +462,13 @@ impl Lattice {
                 area: 0.5 * (frame.c0 + frame.c1) * frame.axis_len,
                 first_panel,
                 n_panels: surface.n_chord,
+                quarter_chord: frame.lem + aft() * (0.25 * frame.cm),
+                span_axis: frame.axis,
+                polar: crate::geometry::ProfilePolar::interpolate(
+                    frame.s0.profile_polar.as_ref(),
+                    frame.s1.profile_polar.as_ref(),
+                    frame.um,
+                ),
             });
         }
         self.surfaces.push(LatticeSurface {
@@ -458,6 +477,7 @@ impl Lattice {
             n_strips: self.strips.len() - first_strip,
             no_wake: surface.no_wake,
             no_load: surface.no_load,
+            no_albe: surface.no_albe,
         });
         Ok(())
     }
@@ -561,6 +581,9 @@ impl Lattice {
                 a: reflect(&s.a, y0),
                 b: reflect(&s.b, y0),
                 first_panel: s.first_panel + n_panels,
+                quarter_chord: reflect(&s.quarter_chord, y0),
+                // AVL's image strip runs from the image of end 2 to that of end 1.
+                span_axis: -mirror(&s.span_axis),
                 ..s
             });
         }
@@ -600,6 +623,7 @@ impl Lattice {
             n_strips,
             no_wake: surface.no_wake,
             no_load: surface.no_load,
+            no_albe: surface.no_albe,
         });
     }
 
@@ -632,6 +656,8 @@ impl Lattice {
         for s in &mut out.strips {
             s.a = pose.point(&s.a);
             s.b = pose.point(&s.b);
+            s.quarter_chord = pose.point(&s.quarter_chord);
+            s.span_axis = pose.vector(&s.span_axis);
         }
         out
     }

@@ -18,11 +18,13 @@ pub mod camber;
 pub mod camber_avl;
 pub mod examples;
 pub mod lattice;
+pub mod polar;
 pub mod spacing;
 pub mod surface;
 
 pub use camber::Camber;
 pub use lattice::{Lattice, Pose};
+pub use polar::ProfilePolar;
 pub use spacing::Spacing;
 pub use surface::{ControlDef, Section, Surface};
 

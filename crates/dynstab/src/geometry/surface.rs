@@ -52,6 +52,10 @@ pub struct Section {
     /// moves the control points to 1/4 + CLAF/2 of each panel (AVL's way of scaling the section
     /// lift slope); dynstab's own rules accept 1 only.
     pub claf: f64,
+    /// Profile-drag polar CD(CL) of this section (AVL's CDCL), interpolated spanwise to each
+    /// strip and applied to the strip's local lift coefficient; `None`: no profile drag from
+    /// this section (AVL interpolates such a section as a polar of zeros).
+    pub profile_polar: Option<super::ProfilePolar>,
 }
 
 /// A lifting surface.
@@ -78,6 +82,11 @@ pub struct Surface {
     pub no_wake: bool,
     /// Loads not counted in the totals (AVL NOLOAD).
     pub no_load: bool,
+    /// The surface does not see the free stream's α, β and rotation (AVL NOALBE): its
+    /// flow-tangency right-hand sides hold only the velocities induced by the lattice, so its
+    /// circulation is driven by the other surfaces alone (image surfaces of a ground plane or
+    /// tunnel wall). Its loads are still computed with the full local velocity.
+    pub no_albe: bool,
     /// The sections as written before AVL's SCALE (default: none, i.e. no scaling).
     pub placement: Placement,
 }

@@ -147,6 +147,7 @@ fn surface(s: FileSurface, source: &str, dir: Option<&Path>) -> Result<Surface> 
         mirror_y: s.mirror.then_some(0.0),
         no_wake: s.no_wake,
         no_load: s.no_load,
+        no_albe: false,
         placement: Default::default(),
     })
 }
@@ -186,5 +187,6 @@ fn section(sec: FileSection, surface: &str, source: &str, dir: Option<&Path>) ->
         n_span: sec.n_span,
         span_spacing: sec.span_spacing,
         claf: 1.0,
+        profile_polar: None,
     })
 }

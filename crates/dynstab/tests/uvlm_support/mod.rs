@@ -19,6 +19,7 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
         n_span: Some(n_half),
         span_spacing: Spacing::UNIFORM,
         claf: 1.0,
+        profile_polar: None,
     };
     Geometry {
         name: "plate".into(),
@@ -41,6 +42,7 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
             mirror_y: Some(0.0),
             no_wake: false,
             no_load: false,
+            no_albe: false,
             placement: Default::default(),
         }],
         notes: Vec::new(),

@@ -98,12 +98,15 @@ struct Closed<'l> {
     trefftz: forces::Trefftz,
 }
 
-/// Forces at one state: body-axis force and moment (ρ = V = 1) and Trefftz drag.
+/// Forces at one state: body-axis force and moment (ρ = V = 1, profile forces included),
+/// Trefftz drag, and the strips' profile force and its drag along the free stream.
 #[derive(Debug, Clone, Copy)]
 struct Loads {
     force: Vec3,
     moment: Vec3,
     drag: f64,
+    profile_force: Vec3,
+    profile_drag: f64,
 }
 
 impl<'l> Closed<'l> {
@@ -130,6 +133,10 @@ impl<'l> Closed<'l> {
         )?;
         let mut rhs = super::solve::try_zeroed(n * k, "right-hand sides")?;
         for (i, p) in lattice.panels.iter().enumerate() {
+            // NOALBE: no free-stream or rotation term (see `stages::right_hand_sides`).
+            if lattice.surfaces[lattice.strips[p.strip].surface].no_albe {
+                continue;
+            }
             // Tangency (V_rel + v)·(n + Σ δ ∂n/∂δ) = 0 with V_rel = −Σ x_s e_s + Σ ω_a V_a(r):
             // each unit state s gives −V_s·n, and with control c also −V_s·∂n/∂δ_c.
             let unit = |s: usize, normal: &Vec3| -> f64 {
@@ -199,6 +206,15 @@ impl<'l> Closed<'l> {
         let r_ref = self.setup.r_ref;
         let mut force = Vec3::zeros();
         let mut moment = Vec3::zeros();
+        let by_strip = self.lattice.strips.iter().any(|s| s.polar.is_some());
+        let mut strip_force = vec![
+            Vec3::zeros();
+            if by_strip {
+                self.lattice.strips.len()
+            } else {
+                0
+            }
+        ];
         for (j, p) in self.lattice.panels.iter().enumerate() {
             let surf = &self.lattice.surfaces[self.lattice.strips[p.strip].surface];
             if surf.no_load {
@@ -216,12 +232,31 @@ impl<'l> Closed<'l> {
             let f = v.cross(&(p.b - p.a)) * gamma[j];
             force += f;
             moment += (mid - r_ref).cross(&f);
+            if by_strip {
+                strip_force[p.strip] += f;
+            }
+        }
+        let (mut profile_force, mut profile_drag) = (Vec3::zeros(), 0.0);
+        if by_strip {
+            let state = forces::ProfileState {
+                lattice: self.lattice,
+                r_ref,
+                rates: self.rates,
+                air: -Vec3::new(x[0], x[1], x[2]),
+                omega: Vec3::new(x[3], x[4], x[5]),
+            };
+            let p = forces::profile_loads(&state, &strip_force, &[], 0);
+            force += p.force;
+            moment += p.moment;
+            (profile_force, profile_drag) = (p.force, p.drag);
         }
         let sg = self.trefftz.strip_gamma(self.lattice, &gamma);
         Loads {
             force,
             moment,
             drag: self.trefftz.drag(&sg),
+            profile_force,
+            profile_drag,
         }
     }
 }
@@ -263,7 +298,7 @@ fn coefficient(
     let cn = loads.moment.z / (q_s * reference.span);
     match which {
         Coefficient::CL => f.x * sa - f.z * ca,
-        Coefficient::CD => loads.drag / q_s,
+        Coefficient::CD => (loads.drag + loads.profile_drag) / q_s,
         Coefficient::CY => f.y,
         Coefficient::Cl => cl * ca + cn * sa,
         Coefficient::Cm => loads.moment.y / (q_s * reference.chord),
@@ -465,15 +500,20 @@ fn analysis_at(
     let reference = &geometry.reference;
     let x0 = unit_state(alpha, beta, rates, reference);
     let base = closed.loads(&x0, d);
-    // Central differences: exact for the quadratic dependence on x and on δ (any step).
+    // Central differences: exact for the quadratic dependence on x and on δ (any step) of the
+    // Kutta–Joukowski loads; the profile loads of strip polars are smooth but not quadratic
+    // (O(H²) error, ~1e-7 relative at H = 1e-3, away from the polar's outer points).
     const H: f64 = 1e-3;
     let mut d_force = Vec::new();
     let mut d_moment = Vec::new();
     let mut d_drag = Vec::new();
+    let (ca, sa) = (alpha.cos(), alpha.sin());
+    // The profile force's drag in the solved state's stability axes (fixed axes).
+    let stab_drag = |l: &Loads| l.drag - (l.profile_force.x * ca + l.profile_force.z * sa);
     let mut push = |p: Loads, m: Loads| {
         d_force.push((p.force - m.force) / (2.0 * H));
         d_moment.push((p.moment - m.moment) / (2.0 * H));
-        d_drag.push((p.drag - m.drag) / (2.0 * H));
+        d_drag.push((stab_drag(&p) - stab_drag(&m)) / (2.0 * H));
     };
     for s in 0..STATES {
         let (mut xp, mut xm) = (x0, x0);
@@ -501,6 +541,12 @@ fn analysis_at(
         span: reference.span,
         chord: reference.chord,
         body_rates: Vec3::new(x0[3], x0[4], x0[5]),
+        profile_drag: lattice
+            .strips
+            .iter()
+            .any(|s| s.polar.is_some())
+            .then_some(base.profile_drag / q_s),
+        profile_lift: (base.profile_force.x * sa - base.profile_force.z * ca) / q_s,
     };
     let mut notes = Vec::new();
     let suffixes: Vec<String> = lattice

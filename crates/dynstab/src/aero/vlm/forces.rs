@@ -277,3 +277,121 @@ fn unfold_halves(
     }
     out
 }
+
+/// Profile (viscous) loads of the strips that carry a drag polar, at one state, with their
+/// derivatives per unit state: AVL's strip viscous drag (Drela & Youngren, AVL 3.x `aero.f`,
+/// `SFFORC`, "Drag terms due to viscous effects"), ρ = V = 1.
+///
+/// For each strip with a polar on a loaded surface:
+/// - its local lift coefficient is the strip's Kutta–Joukowski force per ½ρV²·(strip area)
+///   along the lift direction V̂∞ × ŝ (ŝ the strip's [`crate::geometry::lattice::Strip::span_axis`],
+///   V∞ the free stream without rotation), `c_l = û_L · F_s / (½ A_s)`;
+/// - the polar gives `c_d(c_l)` ([`crate::geometry::ProfilePolar::cd`]);
+/// - the drag force is `½ A_s c_d |V_e| V_e` along the onset velocity at the strip's quarter-chord
+///   point, V_e = V∞ + the rotation's velocity there, acting at that point (so it adds no moment
+///   about it, and `(r_c/4 − r_ref) × F` about the reference point);
+/// - its derivatives follow by the chain rule through V_e, |V_e|, û_L and `c_l` (the circulation's
+///   dependence on the state and on controls), as AVL forms them.
+pub struct ProfileLoads {
+    /// Profile force, body axes (ρ = V = 1).
+    pub force: Vec3,
+    /// Its moment about the reference point.
+    pub moment: Vec3,
+    /// Profile drag along the free stream, V̂∞ · F (AVL's CDvis × q̄S).
+    pub drag: f64,
+    /// ∂F/∂s per unit state (k columns).
+    pub d_force: Vec<Vec3>,
+    /// ∂M/∂s per unit state.
+    pub d_moment: Vec<Vec3>,
+}
+
+/// The state a profile load is evaluated at and the rule for the rotation's velocity.
+pub struct ProfileState<'a> {
+    /// The lattice.
+    pub lattice: &'a Lattice,
+    /// Moment reference point (the rotation's centre).
+    pub r_ref: Vec3,
+    /// How rotation turns into a velocity at a point.
+    pub rates: super::RateModel,
+    /// Free-stream velocity of the air relative to the body (−(u, v, w)), V = 1.
+    pub air: Vec3,
+    /// Body rates (p, q, r) at V = 1, geometry units.
+    pub omega: Vec3,
+}
+
+/// [`ProfileLoads`] of `state` from each strip's Kutta–Joukowski force `strip_force` and its
+/// derivatives `strip_d_force[strip * k + c]` for the k unit columns (u, v, w, p, q, r, then
+/// controls; `k = 0` gives the values only).
+pub fn profile_loads(
+    state: &ProfileState<'_>,
+    strip_force: &[Vec3],
+    strip_d_force: &[Vec3],
+    k: usize,
+) -> ProfileLoads {
+    let lattice = state.lattice;
+    let mut out = ProfileLoads {
+        force: Vec3::zeros(),
+        moment: Vec3::zeros(),
+        drag: 0.0,
+        d_force: vec![Vec3::zeros(); k],
+        d_moment: vec![Vec3::zeros(); k],
+    };
+    for (s, st) in lattice.strips.iter().enumerate() {
+        let Some(polar) = st.polar else {
+            continue;
+        };
+        if lattice.surfaces[st.surface].no_load {
+            continue;
+        }
+        let q = 0.5 * st.area;
+        let cf = strip_force[s] / q;
+        // Lift direction V∞ × ŝ (AVL: ULIFT = UDRAG × SPN, UDRAG = VINF), up for a right wing.
+        let raw_lift = state.air.cross(&st.span_axis);
+        let lift_norm = raw_lift.norm();
+        let lift_dir = if lift_norm > 0.0 {
+            raw_lift / lift_norm
+        } else {
+            // AVL's fallback (0, 0, 1) in its axes: up, −z in body axes.
+            Vec3::new(0.0, 0.0, -1.0)
+        };
+        let cl = lift_dir.dot(&cf);
+        let (cd, cd_cl) = polar.cd(cl);
+        let point = st.quarter_chord;
+        let spin = |a: usize| state.rates.velocity(a, &point, &state.r_ref);
+        let veff = state.air + (0..3).map(|a| spin(a) * state.omega[a]).sum::<Vec3>();
+        let vmag = veff.norm();
+        let fv = veff * (vmag * cd * q);
+        let arm = point - state.r_ref;
+        out.force += fv;
+        out.moment += arm.cross(&fv);
+        out.drag += state.air.dot(&fv);
+        for c in 0..k {
+            let dcf = strip_d_force[s * k + c] / q;
+            let (dair, dveff) = match c {
+                0..3 => {
+                    let mut e = Vec3::zeros();
+                    e[c] = -1.0;
+                    (e, e)
+                }
+                3..6 => (Vec3::zeros(), spin(c - 3)),
+                _ => (Vec3::zeros(), Vec3::zeros()),
+            };
+            let dlift_dir = if lift_norm > 0.0 {
+                let d = dair.cross(&st.span_axis);
+                (d - lift_dir * lift_dir.dot(&d)) / lift_norm
+            } else {
+                Vec3::zeros()
+            };
+            let dcl = lift_dir.dot(&dcf) + dlift_dir.dot(&cf);
+            let dvmag = if vmag > 0.0 {
+                veff.dot(&dveff) / vmag
+            } else {
+                0.0
+            };
+            let dfv = (dveff * vmag + veff * dvmag) * (cd * q) + veff * (vmag * cd_cl * dcl * q);
+            out.d_force[c] += dfv;
+            out.d_moment[c] += arm.cross(&dfv);
+        }
+    }
+    out
+}

@@ -136,6 +136,11 @@ pub struct Totals {
     pub CL: f64,
     /// Induced drag (Trefftz plane).
     pub CDi: f64,
+    /// Profile drag of the sections' CD(CL) polars (AVL's CDCL), summed over the strips along
+    /// the free stream: AVL's CDvis. Absent (and left out of the JSON) when no section has a
+    /// polar. The header's CDp is not included ([`Analysis::cd_profile`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub CDv: Option<f64>,
     /// Side force coefficient.
     pub CY: f64,
     /// Rolling moment (b), right wing down positive.
@@ -254,9 +259,10 @@ pub fn analyse_lattice(
     let rhs = stages::right_hand_sides(lattice, &setup, options)?;
     let solution = stages::solve(&factored, rhs, n, k);
     let t3 = Instant::now();
-    let loads = stages::loads(lattice, &setup, &solution, options);
+    let mut loads = stages::loads(lattice, &setup, &solution, options);
     let trefftz = forces::Trefftz::new(lattice);
-    let (drag0, d_drag) = stages::induced_drag(lattice, &trefftz, &solution, &loads.gamma0, k);
+    let (drag0, mut d_drag) = stages::induced_drag(lattice, &trefftz, &solution, &loads.gamma0, k);
+    let profile = add_profile(lattice, &setup, options, condition, &mut loads, &mut d_drag);
     let q_s = 0.5 * reference.area;
     let raw = table::RawDerivatives {
         alpha: condition.alpha,
@@ -271,6 +277,8 @@ pub fn analyse_lattice(
         span: reference.span,
         chord: reference.chord,
         body_rates: Vec3::zeros(),
+        profile_drag: profile.map(|p| p.0 / q_s),
+        profile_lift: profile.map_or(0.0, |p| p.1 / q_s),
     };
     let mut notes = Vec::new();
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();
@@ -310,6 +318,41 @@ pub fn analyse_lattice(
         },
         notes,
     })
+}
+
+/// Adds the strips' profile loads (where sections carry a polar) to the Kutta–Joukowski loads
+/// and their fixed-axes stability-axis drag derivatives to the Trefftz ones; returns the profile
+/// drag along the free stream and the profile forces' stability-axis lift (ρ = V = 1), `None`
+/// when no strip has a polar (the loads are then untouched).
+fn add_profile(
+    lattice: &Lattice,
+    setup: &stages::Setup,
+    options: &Options,
+    condition: &Condition,
+    loads: &mut stages::Loads,
+    d_drag: &mut [f64],
+) -> Option<(f64, f64)> {
+    if loads.strip_force.is_empty() {
+        return None;
+    }
+    let k = setup.k;
+    let state = forces::ProfileState {
+        lattice,
+        r_ref: setup.r_ref,
+        rates: options.rates,
+        air: -setup.d0,
+        omega: Vec3::zeros(),
+    };
+    let p = forces::profile_loads(&state, &loads.strip_force, &loads.strip_d_force, k);
+    let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
+    loads.force += p.force;
+    loads.moment += p.moment;
+    for c in 0..k {
+        loads.d_force[c] += p.d_force[c];
+        loads.d_moment[c] += p.d_moment[c];
+        d_drag[c] -= p.d_force[c].x * ca + p.d_force[c].z * sa;
+    }
+    Some((p.drag, p.force.x * sa - p.force.z * ca))
 }
 
 /// Span efficiency of the α-loading, e = (CL_ff,α² + CY_ff,α²)/(π AR · ½ CDi_αα): CDi(α) ≈ CDi0 +

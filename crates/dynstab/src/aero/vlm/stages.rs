@@ -75,6 +75,11 @@ pub(crate) struct Loads {
     pub d_force: Vec<Vec3>,
     /// ∂M/∂s per unit state.
     pub d_moment: Vec<Vec3>,
+    /// Kutta–Joukowski force of each strip (empty unless some strip has a profile polar: the
+    /// strip's lift coefficient enters its profile drag).
+    pub strip_force: Vec<Vec3>,
+    /// ∂(strip force)/∂s, `strip_d_force[strip * k + s]` (empty with `strip_force`).
+    pub strip_d_force: Vec<Vec3>,
 }
 
 /// Checks the condition is one the steady Prandtl–Glauert lattice can analyse.
@@ -214,6 +219,12 @@ pub(crate) fn right_hand_sides(
     let (n, k) = (setup.n, setup.k);
     let mut g = system::try_zeroed(n * k, "right-hand sides")?;
     for (i, p) in lattice.panels.iter().enumerate() {
+        // AVL's NOALBE (LVALBE false): the control point sees neither the free stream nor the
+        // rotation, so every right-hand side, deflections included, is zero (asetup.f GUCALC,
+        // GDCALC); only the lattice's induced velocities drive the surface.
+        if lattice.surfaces[lattice.strips[p.strip].surface].no_albe {
+            continue;
+        }
         for c in 0..3 {
             g[c * n + i] = p.normal[c];
             g[(3 + c) * n + i] = -options
@@ -280,12 +291,16 @@ pub(crate) fn loads(
         }
         None => forces::bound_velocities(lattice, &setup.wake, setup.comp, g, k),
     };
+    let by_strip = lattice.strips.iter().any(|s| s.polar.is_some());
+    let n_strips = if by_strip { lattice.strips.len() } else { 0 };
     let mut out = Loads {
         gamma0,
         force: Vec3::zeros(),
         moment: Vec3::zeros(),
         d_force: vec![Vec3::zeros(); k],
         d_moment: vec![Vec3::zeros(); k],
+        strip_force: vec![Vec3::zeros(); n_strips],
+        strip_d_force: vec![Vec3::zeros(); n_strips * k],
     };
     for (j, p) in lattice.panels.iter().enumerate() {
         let surf = &lattice.surfaces[lattice.strips[p.strip].surface];
@@ -315,10 +330,16 @@ pub(crate) fn loads(
         let fj = vxl * out.gamma0[j];
         out.force += fj;
         out.moment += arm.cross(&fj);
+        if by_strip {
+            out.strip_force[p.strip] += fj;
+        }
         for c in 0..k {
             let dfj = vxl * g[c * n + j] + (vrel(c) + ub[j * k + c]).cross(&l) * out.gamma0[j];
             out.d_force[c] += dfj;
             out.d_moment[c] += arm.cross(&dfj);
+            if by_strip {
+                out.strip_d_force[p.strip * k + c] += dfj;
+            }
         }
     }
     out

@@ -37,7 +37,8 @@ pub fn control_suffix(name: &str) -> String {
 pub enum Coefficient {
     /// Lift (stability axes).
     CL,
-    /// Drag (stability axes; induced, Trefftz plane).
+    /// Drag (stability axes; induced, Trefftz plane, plus the strips' profile drag where
+    /// sections carry a polar).
     CD,
     /// Side force (body y).
     CY,
@@ -278,6 +279,12 @@ pub struct RawDerivatives {
     /// stability-axis rates fixed, as AVL's do, so a nonzero p or r turns with α (zero in a
     /// plain analysis).
     pub body_rates: Vec3,
+    /// Profile drag of the strip polars along the free stream (AVL's CDvis), `None` without
+    /// polars. Its fixed-axes stability-axis drag derivatives are already in `d_drag`.
+    pub profile_drag: Option<f64>,
+    /// Stability-axis lift coefficient of the profile forces, X sin α − Z cos α: the turning of
+    /// the drag axis with α adds it to CD_alpha (AVL's CDTOT_A).
+    pub profile_lift: f64,
 }
 
 impl RawDerivatives {
@@ -296,6 +303,7 @@ impl RawDerivatives {
         super::Totals {
             CL: self.force.x * sa - self.force.z * ca,
             CDi: self.drag,
+            CDv: self.profile_drag,
             CY: self.force.y,
             Cl: m[0],
             Cm: m[1],
@@ -344,6 +352,7 @@ impl RawDerivatives {
             let mut dcl = df.x * sa - df.z * ca;
             if vi == 0 {
                 dcl -= near_cd;
+                dd += self.profile_lift;
             }
             let m = self.moment_coefficients(&dm);
             t.set(&var, [dcl, dd, df.y, m[0], m[1], m[2]]);

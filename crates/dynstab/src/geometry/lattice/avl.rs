@@ -170,6 +170,7 @@ impl Lattice {
             n_strips: self.strips.len() - first_strip,
             no_wake: surface.no_wake,
             no_load: surface.no_load,
+            no_albe: surface.no_albe,
         });
         Ok(())
     }
@@ -258,6 +259,14 @@ impl Lattice {
             area: wstrip * cc,
             first_panel,
             n_panels: surface.n_chord,
+            // AVL's RC4: the strip leading edge RLE and chord at the control-point line.
+            quarter_chord: lec + aft() * (0.25 * cc),
+            span_axis: axis,
+            polar: crate::geometry::ProfilePolar::interpolate(
+                s0.profile_polar.as_ref(),
+                s1.profile_polar.as_ref(),
+                fc,
+            ),
         });
         Ok(())
     }

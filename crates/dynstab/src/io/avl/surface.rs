@@ -5,7 +5,7 @@
 use super::{KEYWORDS, Reader, count, keyword, to_body};
 use crate::geometry::camber_avl;
 use crate::geometry::surface::Placement;
-use crate::geometry::{Camber, ControlDef, Section, Spacing, Surface};
+use crate::geometry::{Camber, ControlDef, ProfilePolar, Section, Spacing, Surface};
 use crate::{Error, Result};
 
 /// Raw AVL section before SCALE / TRANSLATE / ANGLE (AVL axes, degrees).
@@ -19,6 +19,7 @@ struct RawSection {
     camber: Camber,
     controls: Vec<ControlDef>,
     claf: f64,
+    profile_polar: Option<ProfilePolar>,
 }
 
 /// Everything a SURFACE block has said so far (AVL axes and units, angles in degrees).
@@ -38,6 +39,10 @@ struct SurfaceBlock {
     component: Option<i64>,
     no_wake: bool,
     no_load: bool,
+    no_albe: bool,
+    /// A CDCL given before the first SECTION: the polar of every section that follows (until
+    /// one gives its own), AVL's CLCDSRF.
+    polar: Option<ProfilePolar>,
 }
 
 /// A keyword line inside a SURFACE block.
@@ -94,6 +99,8 @@ fn read_surface_header(r: &mut Reader) -> Result<SurfaceBlock> {
         component: None,
         no_wake: false,
         no_load: false,
+        no_albe: false,
+        polar: None,
     })
 }
 
@@ -131,7 +138,7 @@ impl SurfaceBlock {
             "SCAL" | "TRAN" | "ANGL" => self.read_placement(r, &line.kw)?,
             "NOWA" => self.no_wake = true,
             "NOLO" => self.no_load = true,
-            "NOAL" => return Err(r.err(no, Some("NOALBE"), "NOALBE is not supported")),
+            "NOAL" => self.no_albe = true,
             "DESI" => {
                 self.require_section(r, line)?;
                 read_design(r, notes)?;
@@ -141,8 +148,20 @@ impl SurfaceBlock {
                 let claf = read_claf(r)?;
                 self.last_section()?.claf = claf;
             }
-            "CDCL" => read_profile_keyword(r, &line.kw, notes)?,
-            "SECT" => self.sections.push(read_section(r)?),
+            // AVL: a CDCL before any SECTION is the surface's polar (copied to each section as
+            // it is read), after a SECTION it is that section's own.
+            "CDCL" => {
+                let polar = read_polar(r)?;
+                match self.sections.last_mut() {
+                    Some(sec) => sec.profile_polar = Some(polar),
+                    None => self.polar = Some(polar),
+                }
+            }
+            "SECT" => {
+                let mut sec = read_section(r)?;
+                sec.profile_polar = self.polar;
+                self.sections.push(sec);
+            }
             "NACA" | "AFIL" | "AIRF" => {
                 self.require_section(r, line)?;
                 let camber = read_camber(r, line)?;
@@ -246,6 +265,7 @@ impl SurfaceBlock {
                 n_span: s.n_span,
                 span_spacing: spacing,
                 claf: s.claf,
+                profile_polar: s.profile_polar,
             });
         }
         let surface = Surface {
@@ -259,6 +279,7 @@ impl SurfaceBlock {
             mirror_y: self.mirror_y,
             no_wake: self.no_wake,
             no_load: self.no_load,
+            no_albe: self.no_albe,
             placement,
         };
         surface
@@ -305,17 +326,21 @@ fn read_design(r: &mut Reader, notes: &mut Vec<String>) -> Result<()> {
     Ok(())
 }
 
-/// CDCL (read; reported once as not applied).
-fn read_profile_keyword(r: &mut Reader, _kw: &str, notes: &mut Vec<String>) -> Result<()> {
-    let (cl, _) = r.numbers(&["CL1", "CD1", "CL2", "CD2", "CL3", "CD3"], 6, "CDCL")?;
-    let note = format!(
-        "{}, line {cl}: CDCL profile-drag polar read but not applied (dynstab reports inviscid CDi plus the header's CDp)",
-        r.file
-    );
-    if !notes.contains(&note) {
-        notes.push(note);
-    }
-    Ok(())
+/// The CDCL data line `CL1 CD1 CL2 CD2 CL3 CD3`: three points of a profile-drag polar, in any
+/// order (AVL sorts them by CL). Coincident CL values are an error (AVL would warn on every
+/// evaluation and use CD = 0).
+fn read_polar(r: &mut Reader) -> Result<ProfilePolar> {
+    let (cl, v) = r.numbers(&["CL1", "CD1", "CL2", "CD2", "CL3", "CD3"], 6, "CDCL")?;
+    ProfilePolar::new([(v[0], v[1]), (v[2], v[3]), (v[4], v[5])]).ok_or_else(|| {
+        r.err(
+            cl,
+            Some("CDCL"),
+            format!(
+                "CDCL: the three CL values ({}, {}, {}) must be distinct finite numbers (the polar is a curve through three points of different CL)",
+                v[0], v[2], v[4]
+            ),
+        )
+    })
 }
 
 /// The SECTION line `Xle Yle Zle Chord Ainc [Nspan Sspace]`.
@@ -349,6 +374,7 @@ fn read_section(r: &mut Reader) -> Result<RawSection> {
         camber: Camber::Flat,
         controls: Vec::new(),
         claf: 1.0,
+        profile_polar: None,
     })
 }
 

@@ -1,0 +1,155 @@
+//! Profile-drag polars (AVL's CDCL) and NOALBE surfaces against AVL itself (OptVL 2.5.0,
+//! vortex core off, CDp = 0), numbers recorded by `tools/crosscheck/check_avl_cdcl.py --record`
+//! into tests/data/avl/optvl_cdcl_reference.json already mapped onto dynstab's names and signs:
+//!
+//! - testcd_ydup.avl (AVL's runs/testcd.avl with its symmetry plane written as YDUPLICATE),
+//!   cdcl_wing.avl (surface- and section-level polars, a section without one, three controls),
+//!   noalbe.avl (a NOALBE surface with a polar and a control below a wing);
+//! - totals (CL, CY, Cl, Cm, Cn, CDi and the profile drag CDv), stability- and body-axis
+//!   derivatives, control derivatives, neutral point and the profile drag's share of every CD
+//!   derivative, at (α, β) = (2°, 0°) and (5°, 4°), each to 1e-5 relative.
+//!
+//! Independent of AVL: a polar of constant CD gives CDv = CD·(strip area)/S_ref at any α, β,
+//! its drag along the free stream (CY = −CDv sin β), and the roll damping of a drag acting at
+//! each strip's quarter chord, Cl_p = −(2/b)·CD Σ A_s (y_s² + z_s²)/(S b); a NOALBE surface alone
+//! carries no circulation at all; malformed CDCL lines are errors naming file, line and field.
+
+mod avl_support;
+
+use avl_support::{Comparison, analysis_value, data};
+use dynstab::aero::vlm::{Analysis, Condition, Options, analyse};
+use dynstab::geometry::{Geometry, Lattice};
+use dynstab::io::avl::{parse_avl, read_avl};
+use serde_json::Value;
+
+fn reference() -> Value {
+    let text = std::fs::read_to_string(data().join("optvl_cdcl_reference.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn without_polars(g: &Geometry) -> Geometry {
+    let mut g = g.clone();
+    for s in &mut g.surfaces {
+        for sec in &mut s.sections {
+            sec.profile_polar = None;
+        }
+    }
+    g
+}
+
+fn at(g: &Geometry, alpha_deg: f64, beta_deg: f64) -> Analysis {
+    let condition = Condition {
+        alpha: alpha_deg.to_radians(),
+        beta: beta_deg.to_radians(),
+        mach: g.mach,
+    };
+    analyse(g, &condition, &Options::default()).unwrap()
+}
+
+#[test]
+fn polars_and_noalbe_give_avls_numbers() {
+    let r = reference();
+    let conditions = r["conditions_deg"].as_array().unwrap();
+    let mut comparison = Comparison::new(1e-5);
+    for (name, f) in r["files"].as_object().unwrap() {
+        let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+        let g0 = without_polars(&g);
+        let n = Lattice::build(&g).unwrap().len();
+        assert_eq!(
+            n as u64,
+            f["nvor"].as_u64().unwrap(),
+            "{name}: vortex count"
+        );
+        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+            let c = cond.as_array().unwrap();
+            let (alpha, beta) = (c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
+            let a = at(&g, alpha, beta);
+            let a0 = at(&g0, alpha, beta);
+            assert!(a0.totals.CDv.is_none(), "{name}: no polar, no CDv");
+            comparison.case(&format!("{name} {c:?}"), case.as_object().unwrap(), |k| {
+                if k == "total CDv" {
+                    return a.totals.CDv;
+                }
+                if let Some(d) = k.strip_prefix("profile stab ") {
+                    return Some(a.stability_axes.get(d)? - a0.stability_axes.get(d)?);
+                }
+                analysis_value(&a, k)
+            });
+        }
+    }
+    comparison.finish();
+}
+
+/// A wing with dihedral whose sections carry `polar` (a surface-level CDCL), 12 strips a side.
+fn wing(polar: &str) -> Geometry {
+    let text = format!(
+        "polar wing\n0.0\n0 0 0.0\n4.0 0.5 8.0\n0.0 0.0 0.0\n0.0\nSURFACE\nWing\n4 1.0 12 1.0\nYDUPLICATE\n0.0\nCDCL\n{polar}\nSECTION\n0.0 0.0 0.0 0.5 0.0\nSECTION\n0.1 4.0 0.3 0.5 0.0\n"
+    );
+    parse_avl(&text, "polar-wing.avl", None).unwrap()
+}
+
+#[test]
+fn a_constant_polar_is_a_drag_along_the_free_stream_at_the_quarter_chords() {
+    let cd = 0.0125;
+    let g = wing(&format!("-1.0 {cd}  0.0 {cd}  1.0 {cd}"));
+    let lattice = Lattice::build(&g).unwrap();
+    let s_ref = g.reference.area;
+    let b = g.reference.span;
+    let area: f64 = lattice.strips.iter().map(|s| s.area).sum();
+    let roll: f64 = lattice
+        .strips
+        .iter()
+        .map(|s| s.area * (s.quarter_chord.y.powi(2) + s.quarter_chord.z.powi(2)))
+        .sum();
+    let g0 = without_polars(&g);
+    for (alpha, beta) in [(0.0, 0.0), (4.0, 0.0), (3.0, 5.0)] {
+        let a = at(&g, alpha, beta);
+        let a0 = at(&g0, alpha, beta);
+        let cdv = a.totals.CDv.unwrap();
+        assert!(
+            (cdv - cd * area / s_ref).abs() < 1e-14,
+            "CDv {cdv} at {alpha}, {beta}"
+        );
+        // Along the free stream: no lift, a side force −CDv sin β (wind from the right pushes
+        // the aircraft left), and no change of CD with α in stability axes.
+        let sb = beta.to_radians().sin();
+        assert!((a.totals.CL - a0.totals.CL).abs() < 1e-13);
+        assert!((a.totals.CY - a0.totals.CY + cdv * sb).abs() < 1e-13);
+        let d = |t: &Analysis, k: &str| t.stability_axes.get(k).unwrap();
+        assert!((d(&a, "CD_alpha") - d(&a0, "CD_alpha")).abs() < 1e-12);
+        if alpha == 0.0 && beta == 0.0 {
+            // Rolling at p̂ = pb/2V moves the air past each quarter-chord point (y, z) at
+            // p (0, z, −y) (reference point at the origin): the drag turns with it, a rolling
+            // moment −p q A CD (y² + z²) per strip that resists the roll.
+            let clp = -(2.0 / b) * cd * roll / (s_ref * b);
+            let dclp = a.body_axes.get("Cl_p").unwrap() - a0.body_axes.get("Cl_p").unwrap();
+            assert!((dclp - clp).abs() < 1e-12 * clp.abs(), "{dclp} vs {clp}");
+        }
+    }
+}
+
+#[test]
+fn a_noalbe_surface_alone_carries_nothing_and_a_bad_polar_is_refused() {
+    let text = "image only\n0.0\n0 0 0.0\n3.0 0.5 6.0\n0.0 0.0 0.0\nSURFACE\nImage\n4 1.0 6 1.0\nYDUPLICATE\n0.0\nNOALBE\nSECTION\n0.0 0.0 0.0 0.5 3.0\nNACA\n4412\nSECTION\n0.0 3.0 0.0 0.5 3.0\n";
+    let g = parse_avl(text, "image.avl", None).unwrap();
+    assert!(g.surfaces[0].no_albe);
+    let a = at(&g, 5.0, 3.0);
+    let t = &a.totals;
+    for v in [t.CL, t.CY, t.Cl, t.Cm, t.Cn, t.CDi] {
+        assert_eq!(v, 0.0);
+    }
+    for (name, v) in a.body_axes.entries() {
+        assert_eq!(v, 0.0, "{name}");
+    }
+    let bad = text.replace("NOALBE\n", "CDCL\n0.2 0.01 0.2 0.02 0.8 0.03\n");
+    let e = parse_avl(&bad, "bad.avl", None).unwrap_err().to_string();
+    assert!(
+        e.contains("bad.avl") && e.contains("line 12") && e.contains("CDCL"),
+        "{e}"
+    );
+    let short = text.replace("NOALBE\n", "CDCL\n0.2 0.01 0.5\n");
+    let e = parse_avl(&short, "short.avl", None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 12") && e.contains("CD2"), "{e}");
+}

@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Profile-drag polars (CDCL) and NOALBE surfaces: dynstab against AVL (OptVL, `pip install optvl`).
+
+Usage:
+  check_avl_cdcl.py PATH_TO_DYNSTAB [--verbose]   live comparison, exit 1 on disagreement
+  check_avl_cdcl.py --record                       (re)write the reference JSON
+
+Files (crates/dynstab/tests/data/avl): testcd_ydup.avl (AVL 3.32's runs/testcd.avl, its
+section polars, with iYsym = 1 written as YDUPLICATE), cdcl_wing.avl (surface- and
+section-level polars, a section without one, controls, a fin) and noalbe.avl (a NOALBE surface
+with a polar and a control under a wing). AVL runs as in check_avl_distribution.py: vortex core
+off, header CDp = 0.
+
+Compared, at (alpha, beta) = (2, 0) and (5, 4) deg: everything check_avl_distribution.py compares
+(totals CL, CY, Cl, Cm, Cn and the Trefftz CDi, stability- and body-axis derivatives, control
+derivatives, neutral point) -- the profile forces enter all of them -- plus
+
+  * "total CDv": AVL's CDvis (CDVTOT), the strips' profile drag along the free stream;
+  * "profile stab CD_x": the profile drag's share of AVL's CD derivatives, AVL's dCD/dx with the
+    polars on minus the same with them off (LVISC = F). AVL's CD derivatives are near-field
+    ones, dynstab's the Trefftz plane's; the circulation does not depend on the polars, so this
+    difference isolates the profile part, which dynstab's CD derivatives must contain exactly.
+    (dynstab's side is the same difference: the analysis with the polars minus without.)
+
+Control derivatives are AVL's central differences of its own totals (deflections of +-0.001 deg: a strip whose lift coefficient lies near a corner of its polar makes wider steps straddle it),
+not the derivatives AVL reports: with polars AVL's reported control derivatives are off
+(e.g. cdcl_wing at 5, 4 deg: AVL reports dCm/daileron = -2.47e-4 /deg, its own totals change by
+-9.70e-5 /deg). Its SFFORC adds ULIFT_D * CF to the strip lift's control sensitivity CLV_D, an
+array it never sets (the lift direction does not depend on a deflection: the term is zero).
+Without polars the two agree to rounding.
+"""
+import json
+import sys
+
+from check_avl_distribution import (  # noqa: E402  (same folder)
+    CONDITIONS, D2R, DATA, VARS, AVL_VAR, Tally, control_signs, dyn_key, dyn_values, import_optvl,
+    main, outputs, solver,
+)
+
+OUT = DATA / "optvl_cdcl_reference.json"
+FILES = ["testcd_ydup", "cdcl_wing", "noalbe"]
+STEP_DEG = 0.001
+# get_total_forces() names of the compared coefficients (stability-axis moments).
+TOTAL = {"CL": "CL", "CY": "CY", "Cl": "Cl'", "Cm": "Cm", "Cn": "Cn'", "CD": "CD"}
+
+
+def control_differences(s, signs):
+    """Central differences of AVL's totals by each control, per radian, in dynstab's signs."""
+    out = {}
+    for name in s.get_control_names():
+        vals = []
+        for d in (STEP_DEG, -STEP_DEG):
+            s.set_constraint(name, name, d)
+            s.execute_run()
+            t = s.get_total_forces()
+            vals.append({c: float(t[a]) for c, a in TOTAL.items()})
+        s.set_constraint(name, name, 0.0)
+        for c in TOTAL:
+            out[f"stab {c}_{dyn_key(name)}"] = signs[name] / D2R * (vals[0][c] - vals[1][c]) / (2 * STEP_DEG)
+    s.execute_run()
+    return out
+
+
+def cd_derivatives(s, signs):
+    """AVL's stability-axis CD derivatives of the solved case (controls by central differences)."""
+    st = s.get_stab_derivs()
+    out = {f"stab CD_{v}": float(st[f"dCD/d{AVL_VAR[v]}"]) for v in VARS}
+    diffs = control_differences(s, signs)
+    out.update({k: v for k, v in diffs.items() if k.startswith("stab CD_")})
+    return out
+
+
+def avl_case(s, alpha, beta, signs):
+    """AVL's values (polars on) and the profile part of its CD derivatives."""
+    s.set_variable("alpha", alpha)
+    s.set_variable("beta", beta)
+    s.set_avl_fort_arr("CASE_L", "LVISC", True)
+    s.execute_run()
+    out = outputs(s, signs)
+    out["total CDv"] = float(s.get_total_forces()["CDv"])
+    diffs = control_differences(s, signs)
+    out.update({k: v for k, v in diffs.items() if not k.startswith("stab CD_")})
+    with_polar = cd_derivatives(s, signs)
+    s.set_avl_fort_arr("CASE_L", "LVISC", False)
+    s.execute_run()
+    without = cd_derivatives(s, signs)
+    s.set_avl_fort_arr("CASE_L", "LVISC", True)
+    for k, v in with_polar.items():
+        out[f"profile {k}"] = v - without[k]
+    return out
+
+
+def record():
+    optvl = import_optvl()
+    ref = {
+        "source": "OptVL 2.5.0 (AVL 3.4x), vortex core off, CDp = 0; see tools/crosscheck/check_avl_cdcl.py",
+        "conditions_deg": CONDITIONS,
+        "files": {},
+    }
+    for name in FILES:
+        s = solver(optvl, name)
+        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+        nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        cases = [avl_case(s, a, b, signs) for a, b in CONDITIONS]
+        ref["files"][name] = {"nvor": nvor, "cases": cases, "signs": signs}
+        print(f"{name}: {nvor} vortices, CDv {[round(c['total CDv'], 6) for c in cases]}")
+        del s
+    tmp = OUT.with_suffix(".tmp")
+    tmp.write_text(json.dumps(ref, separators=(",", ":"), sort_keys=True))
+    tmp.replace(OUT)
+    print(f"wrote {OUT}")
+
+
+def compare(binary, verbose):
+    """Live: every recorded quantity but the profile CD-derivative shares (which need two
+    dynstab runs; the Rust test checks those) against the binary's JSON."""
+    optvl = import_optvl()
+    tally = Tally()
+    for name in FILES:
+        s = solver(optvl, name)
+        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+        nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        for alpha, beta in CONDITIONS:
+            avl = {k: v for k, v in avl_case(s, alpha, beta, signs).items() if not k.startswith("profile ")}
+            dyn = dyn_values(binary, name, alpha, beta)
+            if dyn["vortices"] != nvor:
+                tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
+            tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
+        del s
+    return tally.report(f"CDCL / NOALBE files ({len(FILES)}) at {CONDITIONS} deg")
+
+
+if __name__ == "__main__":
+    sys.exit(main(__doc__, record, compare))
