@@ -28,6 +28,11 @@ not the derivatives AVL reports: with polars AVL's reported control derivatives 
 -9.70e-5 /deg). Its SFFORC adds ULIFT_D * CF to the strip lift's control sensitivity CLV_D, an
 array it never sets (the lift direction does not depend on a deflection: the term is zero).
 Without polars the two agree to rounding.
+
+Also recorded: cdcl_wing.run (alpha -> CL = 0.5, beta 2 deg, pb/2V = 0.01, aileron / elevator /
+rudder trimming Cl, Cm, Cn) solved by AVL's OPER as check_avl_run.py solves run cases (its
+alpha-derivatives by AVL's differences at fixed stability-axis rates), with the control
+derivatives again AVL's central differences at the solved state.
 """
 import json
 import sys
@@ -38,6 +43,7 @@ from check_avl_distribution import (  # noqa: E402  (same folder)
 )
 
 OUT = DATA / "optvl_cdcl_reference.json"
+RUNS = [("cdcl_wing", "cdcl_wing.run", 1)]
 FILES = ["testcd_ydup", "cdcl_wing", "noalbe"]
 STEP_DEG = 0.001
 # get_total_forces() names of the compared coefficients (stability-axis moments).
@@ -90,6 +96,40 @@ def avl_case(s, alpha, beta, signs):
     return out
 
 
+def run_case(optvl, name, run, number):
+    """check_avl_run.py's AVL solution of the run case, control derivatives replaced by AVL's
+    central differences at the solved state (every other variable held)."""
+    from check_avl_run import VARIABLES, avl_case as solve_run, read_case
+
+    out = solve_run(optvl, name, run, number)
+    constraints, parameters = read_case(DATA / run, number)
+    s = solver(optvl, name)
+    for key, param in {"Mach": "Mach", "X_cg": "X cg", "Y_cg": "Y cg", "Z_cg": "Z cg"}.items():
+        if key in parameters:
+            s.set_parameter(param, parameters[key])
+    controls = s.get_control_names()
+    nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+    nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+    signs = control_signs(s, controls, nvor, nstrip)
+    held = {"alpha": out["solve alpha_deg"], "beta": out["solve beta_deg"]}
+    held.update({VARIABLES[v]: val for v, t, val in constraints if VARIABLES.get(v, "").endswith("rate")})
+    solved = {c: out[f"solve d_{c}"] for c in controls}
+    for name_c in controls:
+        vals = []
+        for d in (STEP_DEG, -STEP_DEG):
+            for v, val in held.items():
+                s.set_constraint(v, None, val)
+            for c, val in solved.items():
+                s.set_constraint(c, None, val + (d if c == name_c else 0.0))
+            s.execute_run(tol=1e-12)
+            t = s.get_total_forces()
+            vals.append({c: float(t[a]) for c, a in TOTAL.items() if c != "CD"})
+        for c in vals[0]:
+            out[f"stab {c}_{dyn_key(name_c)}"] = signs[name_c] / D2R * (vals[0][c] - vals[1][c]) / (2 * STEP_DEG)
+    del s
+    return out
+
+
 def record():
     optvl = import_optvl()
     ref = {
@@ -106,6 +146,11 @@ def record():
         ref["files"][name] = {"nvor": nvor, "cases": cases, "signs": signs}
         print(f"{name}: {nvor} vortices, CDv {[round(c['total CDv'], 6) for c in cases]}")
         del s
+    ref["runs"] = []
+    for name, run, number in RUNS:
+        values = run_case(optvl, name, run, number)
+        ref["runs"].append({"avl": name, "run": run, "case": number, "values": values})
+        print(f"{run} case {number}: {({k: round(v, 5) for k, v in values.items() if k.startswith('solve')})}")
     tmp = OUT.with_suffix(".tmp")
     tmp.write_text(json.dumps(ref, separators=(",", ":"), sort_keys=True))
     tmp.replace(OUT)
@@ -129,7 +174,11 @@ def compare(binary, verbose):
                 tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
             tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
         del s
-    return tally.report(f"CDCL / NOALBE files ({len(FILES)}) at {CONDITIONS} deg")
+    from check_avl_run import dyn_case
+
+    for name, run, number in RUNS:
+        tally.compare(run_case(optvl, name, run, number), dyn_case(binary, name, run, number), f"{run} case {number}", verbose)
+    return tally.report(f"CDCL / NOALBE files ({len(FILES)}) at {CONDITIONS} deg and run cases {RUNS}")
 
 
 if __name__ == "__main__":

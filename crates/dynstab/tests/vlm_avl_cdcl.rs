@@ -19,7 +19,8 @@ mod avl_support;
 use avl_support::{Comparison, analysis_value, data};
 use dynstab::aero::vlm::{Analysis, Condition, Options, analyse};
 use dynstab::geometry::{Geometry, Lattice};
-use dynstab::io::avl::{parse_avl, read_avl};
+use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
+use dynstab::report::run_lattice_case;
 use serde_json::Value;
 
 fn reference() -> Value {
@@ -76,6 +77,33 @@ fn polars_and_noalbe_give_avls_numbers() {
                 analysis_value(&a, k)
             });
         }
+    }
+    comparison.finish();
+}
+
+#[test]
+fn a_trimmed_rolling_run_case_with_polars_is_avls() {
+    // cdcl_wing.run: alpha -> CL = 0.5, beta 2 deg, pb/2V = 0.01, aileron / elevator / rudder
+    // trimming Cl, Cm, Cn about the case's CG; AVL's solution as check_avl_cdcl.py records it.
+    let r = reference();
+    let mut comparison = Comparison::new(1e-5);
+    for c in r["runs"].as_array().unwrap() {
+        let (avl, run) = (c["avl"].as_str().unwrap(), c["run"].as_str().unwrap());
+        let number = c["case"].as_u64().unwrap() as usize;
+        let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
+        let cases = read_run(&data().join(run)).unwrap();
+        let case = select_case(&cases, Some(number)).unwrap();
+        let solved = run_lattice_case(g, case, Options::default()).unwrap();
+        let rc = solved.run_case.as_ref().unwrap();
+        assert!(solved.analysis.totals.CDv.is_some());
+        comparison.case(run, c["values"].as_object().unwrap(), |k| {
+            match k.split_once(' ')? {
+                ("solve", "alpha_deg") => Some(rc.alpha_deg),
+                ("solve", "beta_deg") => Some(rc.beta_deg),
+                ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
+                _ => analysis_value(&solved.analysis, k),
+            }
+        });
     }
     comparison.finish();
 }

@@ -501,9 +501,12 @@ fn analysis_at(
     let x0 = unit_state(alpha, beta, rates, reference);
     let base = closed.loads(&x0, d);
     // Central differences: exact for the quadratic dependence on x and on δ (any step) of the
-    // Kutta–Joukowski loads; the profile loads of strip polars are smooth but not quadratic
-    // (O(H²) error, ~1e-7 relative at H = 1e-3, away from the polar's outer points).
-    const H: f64 = 1e-3;
+    // Kutta–Joukowski loads. The profile loads of strip polars are not quadratic and have
+    // corners (the polars' outer points, where a strip's drag slope jumps): a step of 1e-3
+    // straddling a corner was off by 2e-5 in Cm_q (cdcl_wing.run), so with polars the step is
+    // 1e-6 (rounding ~1e-10 relative, O(H²) ~1e-12).
+    let has_polars = lattice.strips.iter().any(|s| s.polar.is_some());
+    let h_step: f64 = if has_polars { 1e-6 } else { 1e-3 };
     let mut d_force = Vec::new();
     let mut d_moment = Vec::new();
     let mut d_drag = Vec::new();
@@ -511,20 +514,20 @@ fn analysis_at(
     // The profile force's drag in the solved state's stability axes (fixed axes).
     let stab_drag = |l: &Loads| l.drag - (l.profile_force.x * ca + l.profile_force.z * sa);
     let mut push = |p: Loads, m: Loads| {
-        d_force.push((p.force - m.force) / (2.0 * H));
-        d_moment.push((p.moment - m.moment) / (2.0 * H));
-        d_drag.push((stab_drag(&p) - stab_drag(&m)) / (2.0 * H));
+        d_force.push((p.force - m.force) / (2.0 * h_step));
+        d_moment.push((p.moment - m.moment) / (2.0 * h_step));
+        d_drag.push((stab_drag(&p) - stab_drag(&m)) / (2.0 * h_step));
     };
     for s in 0..STATES {
         let (mut xp, mut xm) = (x0, x0);
-        xp[s] += H;
-        xm[s] -= H;
+        xp[s] += h_step;
+        xm[s] -= h_step;
         push(closed.loads(&xp, d), closed.loads(&xm, d));
     }
     for c in 0..d.len() {
         let (mut dp, mut dm) = (d.to_vec(), d.to_vec());
-        dp[c] += H;
-        dm[c] -= H;
+        dp[c] += h_step;
+        dm[c] -= h_step;
         push(closed.loads(&x0, &dp), closed.loads(&x0, &dm));
     }
     let q_s = 0.5 * reference.area;

@@ -281,6 +281,13 @@ pub fn analyse_lattice(
         profile_lift: profile.map_or(0.0, |p| p.1 / q_s),
     };
     let mut notes = Vec::new();
+    if let Some(cdv) = raw.profile_drag {
+        notes.push(format!(
+            "profile drag of the sections' CDCL polars: CDv = {cdv:.6} along the free stream, in every total and derivative \
+             (CDi is the Trefftz plane's, CDp of the header is separate); an aircraft file written from this analysis \
+             (--write-aero) has CD0 = CDp + CDv at this condition, not the polars' variation with CL"
+        ));
+    }
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();
     let senses: Vec<f64> = lattice
         .controls
@@ -335,7 +342,6 @@ fn add_profile(
     if loads.strip_force.is_empty() {
         return None;
     }
-    let k = setup.k;
     let state = forces::ProfileState {
         lattice,
         r_ref: setup.r_ref,
@@ -343,14 +349,17 @@ fn add_profile(
         air: -setup.d0,
         omega: Vec3::zeros(),
     };
-    let p = forces::profile_loads(&state, &loads.strip_force, &loads.strip_d_force, k);
+    let p = forces::profile_loads(&state, &loads.strip_force, &loads.strip_d_force, setup.k);
     let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
     loads.force += p.force;
     loads.moment += p.moment;
-    for c in 0..k {
-        loads.d_force[c] += p.d_force[c];
-        loads.d_moment[c] += p.d_moment[c];
-        d_drag[c] -= p.d_force[c].x * ca + p.d_force[c].z * sa;
+    let columns = loads.d_force.iter_mut().zip(loads.d_moment.iter_mut());
+    for ((df, dm), (pf, pm)) in columns.zip(p.d_force.iter().zip(&p.d_moment)) {
+        *df += pf;
+        *dm += pm;
+    }
+    for (dd, pf) in d_drag.iter_mut().zip(&p.d_force) {
+        *dd -= pf.x * ca + pf.z * sa;
     }
     Some((p.drag, p.force.x * sa - p.force.z * ca))
 }

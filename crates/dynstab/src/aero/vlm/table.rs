@@ -446,9 +446,9 @@ pub fn control_sense(
 
 impl Analysis {
     /// The aircraft file's `[aero]` set from the body-axis table: CL0 and Cm0 extrapolated
-    /// linearly to α = 0, CD0 = CDp, the induced-drag polar CD = CD0 + CL²/(π e AR) from the
-    /// span efficiency (then CD_alpha and CD_de are left out, as the file allows one drag model
-    /// only; without a valid e the linear drag terms are written instead), zeros for what a
+    /// linearly to α = 0, CD0 = CDp plus the strip polars' profile drag CDv at the condition,
+    /// the induced-drag polar CD = CD0 + CL²/(π e AR) from the span efficiency (then CD_alpha
+    /// and CD_de are left out, as the file allows one drag model only; without a valid e the linear drag terms are written instead), zeros for what a
     /// steady lattice cannot give (α̇ and speed derivatives).
     pub fn linear_derivatives(&self) -> LinearDerivatives {
         let t = &self.body_axes;
@@ -462,7 +462,8 @@ impl Analysis {
             CL_alpha: g("CL_alpha"),
             CL_q: g("CL_q"),
             CL_de: g("CL_de"),
-            CD0: self.cd_profile,
+            // The strips' profile drag at this condition (CDCL polars) joins the header's CDp.
+            CD0: self.cd_profile + self.totals.CDv.unwrap_or(0.0),
             oswald: polar.then_some(self.span_efficiency),
             aspect_ratio: polar.then_some(ar),
             // The aircraft file takes either the polar or the linear drag terms, not both.

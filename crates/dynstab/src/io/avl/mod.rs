@@ -8,7 +8,7 @@
 //!
 //! Supported keywords: SURFACE, SECTION, YDUPLICATE (about Y = 0), SCALE, TRANSLATE, ANGLE,
 //! NACA, AFILE, AIRFOIL, CONTROL, COMPONENT/INDEX, NOWAKE, NOLOAD, CLAF (value 1 only) and
-//! CDCL (read, reported as not applied). BODY, NOALBE, DESIGN, and any other keyword are errors
+//! CDCL and NOALBE (applied as AVL applies them, docs/vlm.md). BODY, DESIGN, and any other keyword are errors
 //! naming the line. Keywords are recognised by their first four letters, as AVL does.
 
 mod mass;

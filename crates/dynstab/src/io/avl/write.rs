@@ -160,6 +160,14 @@ fn section_text(s: &Section, with_span: bool) -> String {
     }
     t.push('\n');
     t.push_str(&camber_text(&s.camber));
+    if let Some(p) = &s.profile_polar {
+        let v = p.values();
+        let _ = writeln!(
+            t,
+            "CDCL\n#CL1 CD1 CL2 CD2 CL3 CD3\n{}",
+            v.map(num).join(" ")
+        );
+    }
     for c in &s.controls {
         let axis = c.hinge_axis.map_or([0.0; 3], to_avl);
         let _ = write!(
@@ -203,6 +211,9 @@ fn surface_text(s: &Surface) -> Result<String> {
     }
     if s.no_load {
         t.push_str("NOLOAD\n");
+    }
+    if s.no_albe {
+        t.push_str("NOALBE\n");
     }
     for section in &s.sections {
         t.push_str(&section_text(section, s.n_span.is_none()));
