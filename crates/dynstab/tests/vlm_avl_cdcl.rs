@@ -108,6 +108,21 @@ fn a_trimmed_rolling_run_case_with_polars_is_avls() {
     comparison.finish();
 }
 
+#[test]
+fn export_keeps_every_polar_and_noalbe() {
+    for name in ["cdcl_wing", "noalbe"] {
+        let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+        let text = dynstab::io::avl::write::avl_text(&g).unwrap();
+        let back = parse_avl(&text, "exported.avl", None).unwrap();
+        for (s, t) in g.surfaces.iter().zip(&back.surfaces) {
+            assert_eq!(s.no_albe, t.no_albe, "{name} {}", s.name);
+            for (a, b) in s.sections.iter().zip(&t.sections) {
+                assert_eq!(a.profile_polar, b.profile_polar, "{name} {}", s.name);
+            }
+        }
+    }
+}
+
 /// A wing with dihedral whose sections carry `polar` (a surface-level CDCL), 12 strips a side.
 fn wing(polar: &str) -> Geometry {
     let text = format!(
