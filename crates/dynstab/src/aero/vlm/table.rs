@@ -37,7 +37,8 @@ pub fn control_suffix(name: &str) -> String {
 pub enum Coefficient {
     /// Lift (stability axes).
     CL,
-    /// Drag (stability axes; induced, Trefftz plane).
+    /// Drag (stability axes; induced, Trefftz plane, plus the strips' profile drag where
+    /// sections carry a polar).
     CD,
     /// Side force (body y).
     CY,
@@ -278,6 +279,12 @@ pub struct RawDerivatives {
     /// stability-axis rates fixed, as AVL's do, so a nonzero p or r turns with α (zero in a
     /// plain analysis).
     pub body_rates: Vec3,
+    /// Profile drag of the strip polars along the free stream (AVL's CDvis), `None` without
+    /// polars. Its fixed-axes stability-axis drag derivatives are already in `d_drag`.
+    pub profile_drag: Option<f64>,
+    /// Stability-axis lift coefficient of the profile forces, X sin α − Z cos α: the turning of
+    /// the drag axis with α adds it to CD_alpha (AVL's CDTOT_A).
+    pub profile_lift: f64,
 }
 
 impl RawDerivatives {
@@ -296,6 +303,7 @@ impl RawDerivatives {
         super::Totals {
             CL: self.force.x * sa - self.force.z * ca,
             CDi: self.drag,
+            CDv: self.profile_drag,
             CY: self.force.y,
             Cl: m[0],
             Cm: m[1],
@@ -344,6 +352,7 @@ impl RawDerivatives {
             let mut dcl = df.x * sa - df.z * ca;
             if vi == 0 {
                 dcl -= near_cd;
+                dd += self.profile_lift;
             }
             let m = self.moment_coefficients(&dm);
             t.set(&var, [dcl, dd, df.y, m[0], m[1], m[2]]);
@@ -437,9 +446,9 @@ pub fn control_sense(
 
 impl Analysis {
     /// The aircraft file's `[aero]` set from the body-axis table: CL0 and Cm0 extrapolated
-    /// linearly to α = 0, CD0 = CDp, the induced-drag polar CD = CD0 + CL²/(π e AR) from the
-    /// span efficiency (then CD_alpha and CD_de are left out, as the file allows one drag model
-    /// only; without a valid e the linear drag terms are written instead), zeros for what a
+    /// linearly to α = 0, CD0 = CDp plus the strip polars' profile drag CDv at the condition,
+    /// the induced-drag polar CD = CD0 + CL²/(π e AR) from the span efficiency (then CD_alpha
+    /// and CD_de are left out, as the file allows one drag model only; without a valid e the linear drag terms are written instead), zeros for what a
     /// steady lattice cannot give (α̇ and speed derivatives).
     pub fn linear_derivatives(&self) -> LinearDerivatives {
         let t = &self.body_axes;
@@ -453,7 +462,8 @@ impl Analysis {
             CL_alpha: g("CL_alpha"),
             CL_q: g("CL_q"),
             CL_de: g("CL_de"),
-            CD0: self.cd_profile,
+            // The strips' profile drag at this condition (CDCL polars) joins the header's CDp.
+            CD0: self.cd_profile + self.totals.CDv.unwrap_or(0.0),
             oswald: polar.then_some(self.span_efficiency),
             aspect_ratio: polar.then_some(ar),
             // The aircraft file takes either the polar or the linear drag terms, not both.
