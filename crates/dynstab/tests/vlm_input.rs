@@ -279,8 +279,8 @@ fn bad_avl_input_names_file_line_and_field() {
         "{HEADER}SURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0\n"
     ));
     assert!(e.contains("line 10") && e.contains("Chord"), "{e}");
-    // Symmetry flags that would silently change the physics.
-    let e = avl_error("Bad\n0.0\n1 0 0\n1.0 0.25 4.0\n0 0 0\n");
+    // Symmetry flags other than -1, 0, 1 (images: tests/vlm_avl_images.rs).
+    let e = avl_error("Bad\n0.0\n2 0 0\n1.0 0.25 4.0\n0 0 0\n");
     assert!(e.contains("line 3") && e.contains("iYsym"), "{e}");
 }
 

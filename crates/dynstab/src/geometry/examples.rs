@@ -83,5 +83,6 @@ fn one_surface(
         }],
         notes: Vec::new(),
         discretization: Default::default(),
+        images: Default::default(),
     }
 }

@@ -145,6 +145,9 @@ pub struct Lattice {
     /// for a panel lying in the plane y = 0 with its normal along y (a centre-line fin).
     /// `None` if some panel has no image.
     pub mirror_partners: Option<Vec<usize>>,
+    /// Image planes of the flow (from [`Geometry::images`]): the steady solver adds every
+    /// horseshoe's images to the influences and the Trefftz plane.
+    pub images: super::Images,
 }
 
 fn v(p: &[f64; 3]) -> Vec3 {
@@ -372,6 +375,7 @@ impl Lattice {
             controls: Vec::new(),
             typical_width: 0.0,
             mirror_partners: None,
+            images: geometry.images,
         };
         let mut partner: Vec<Option<usize>> = Vec::new();
         for surface in &geometry.surfaces {

@@ -63,6 +63,52 @@ pub enum Discretization {
     Avl,
 }
 
+/// What an image plane of the flow is (AVL's iYsym / iZsym sign).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImagePlane {
+    /// A solid wall (AVL +1): the flow is mirror-symmetric about the plane, no flow through it.
+    /// The image vortices are the mirror image of the real ones (ground effect for z).
+    Wall,
+    /// A free surface (AVL −1): the flow is mirror-antisymmetric, no tangential flow along the
+    /// plane (the images have the opposite sense).
+    FreeSurface,
+}
+
+impl ImagePlane {
+    /// AVL's flag: +1 for a wall, −1 for a free surface.
+    pub fn sign(self) -> f64 {
+        match self {
+            ImagePlane::Wall => 1.0,
+            ImagePlane::FreeSurface => -1.0,
+        }
+    }
+}
+
+/// Planes of flow symmetry represented by image vortices, as AVL's header line
+/// `iYsym iZsym Zsym` defines them (Drela & Youngren, AVL user guide; `VVOR` in AVL's `aic.f`):
+/// every horseshoe gets an image in each plane, and one in both when both are set.
+///
+/// With a y image the geometry is the half (y ≥ 0) of a configuration; AVL (and dynstab) then
+/// report for [`ImagePlane::Wall`] the symmetric forces doubled and the lateral ones (CY, Cl,
+/// Cn and all their derivatives) as zero, and for [`ImagePlane::FreeSurface`] the loads of the
+/// real half only (docs/vlm.md, "Image planes").
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Images {
+    /// Image in the plane y = 0 (AVL's iYsym; AVL fixes Ysym = 0).
+    pub y: Option<ImagePlane>,
+    /// Image in the plane z = `z_plane` (AVL's iZsym): a ground plane for a wall.
+    pub z: Option<ImagePlane>,
+    /// Body z of the z image plane, m (AVL's Zsym, sign changed: body z is down).
+    pub z_plane: f64,
+}
+
+impl Images {
+    /// True when no image plane is set.
+    pub fn is_none(&self) -> bool {
+        self.y.is_none() && self.z.is_none()
+    }
+}
+
 /// A whole aircraft geometry.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Geometry {
@@ -80,6 +126,8 @@ pub struct Geometry {
     pub notes: Vec<String>,
     /// How the lattice is built from the surfaces.
     pub discretization: Discretization,
+    /// Image planes of the flow (AVL's iYsym, iZsym, Zsym); none by default.
+    pub images: Images,
 }
 
 impl Geometry {
@@ -113,6 +161,12 @@ impl Geometry {
             return Err(Error::InvalidInput(format!(
                 "profile drag CDp must be finite, got {}",
                 self.cd_profile
+            )));
+        }
+        if !self.images.z_plane.is_finite() {
+            return Err(Error::InvalidInput(format!(
+                "image plane height Zsym must be finite, got {}",
+                self.images.z_plane
             )));
         }
         if self.surfaces.is_empty() {
@@ -161,6 +215,7 @@ impl Geometry {
         g.reference.chord *= k;
         g.reference.span *= k;
         g.reference.point = g.reference.point.map(|x| x * k);
+        g.images.z_plane *= k;
         for s in &mut g.surfaces {
             s.mirror_y = s.mirror_y.map(|y| y * k);
             for sec in &mut s.sections {

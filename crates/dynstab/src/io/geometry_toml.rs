@@ -124,6 +124,7 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
         surfaces,
         notes: Vec::new(),
         discretization: Default::default(),
+        images: Default::default(),
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;

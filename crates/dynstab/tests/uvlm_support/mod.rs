@@ -45,6 +45,7 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
         }],
         notes: Vec::new(),
         discretization: Default::default(),
+        images: Default::default(),
     }
 }
 

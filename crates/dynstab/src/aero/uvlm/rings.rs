@@ -117,6 +117,11 @@ impl BoundRings {
                 s.name
             )));
         }
+        if !lattice.images.is_none() {
+            return Err(Error::InvalidInput(
+                "the geometry has image planes (AVL iYsym/iZsym ≠ 0): the unsteady vortex lattice does not model them; use iYsym = iZsym = 0 (YDUPLICATE for the other half)".into(),
+            ));
+        }
         let n = lattice.len();
         let tol = 1e-7 * lattice.typical_width;
         let mut rings = BoundRings {

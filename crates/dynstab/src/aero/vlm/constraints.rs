@@ -218,10 +218,12 @@ impl<'l> Closed<'l> {
             moment += (mid - r_ref).cross(&f);
         }
         let sg = self.trefftz.strip_gamma(self.lattice, &gamma);
+        // The whole configuration's load when a wall image in y = 0 closes the half (AVL).
+        let wall = stages::y_wall_totals(self.lattice, &mut force, &mut moment);
         Loads {
             force,
             moment,
-            drag: self.trefftz.drag(&sg),
+            drag: wall * self.trefftz.drag(&sg),
         }
     }
 }

@@ -77,6 +77,8 @@ pub struct Trefftz {
     ends: Vec<([f64; 2], [f64; 2])>,
     /// Where each strip's normal wash is evaluated (y, z).
     points: Vec<[f64; 2]>,
+    /// Images of the trace in the lattice's image planes (AVL's TPFORC sums them too).
+    images: Vec<super::influence::Reflection>,
 }
 
 impl Trefftz {
@@ -110,6 +112,7 @@ impl Trefftz {
             strips,
             ends,
             points,
+            images: super::influence::Reflection::all(&lattice.images),
         }
     }
 
@@ -131,30 +134,42 @@ impl Trefftz {
     /// +Γ running aft from B, −Γ (running forward) at A; v = Γ/(2π) (e × r)/|r|².
     /// The normal is m = x̂ × l (downward for a right-wing strip running in +y).
     pub fn normal_wash(&self, g: &[f64]) -> Vec<f64> {
-        let two_pi = 2.0 * std::f64::consts::PI;
         self.ends
             .iter()
             .zip(&self.points)
             .map(|((a, b), p)| {
                 // m = x̂ × (0, ly, lz) = (0, −lz, ly).
                 let m = [-(b[1] - a[1]), b[0] - a[0]];
-                let mut w = 0.0;
-                for ((ta, tb), gs) in self.ends.iter().zip(g) {
-                    // Vortex along e = −x̂ at tb with +Γ, along +x̂ at ta with +Γ (equivalently
-                    // −Γ along −x̂). For e = −x̂: e × (0, ry, rz) = (0, rz, −ry).
-                    for (pt, sign) in [(tb, 1.0), (ta, -1.0)] {
-                        let (ry, rz) = (p[0] - pt[0], p[1] - pt[1]);
-                        let r2 = ry * ry + rz * rz;
-                        if r2 <= 0.0 {
-                            continue;
-                        }
-                        let k = sign * gs / (two_pi * r2);
-                        w += k * (rz * m[0] - ry * m[1]);
-                    }
+                // Each image adds factor·(D v(R p))·m = factor·v(R p)·(D m) (influence::Reflection).
+                let mut w = self.wash_at(g, p, m);
+                for r in &self.images {
+                    let (d, o) = ([r.diagonal.y, r.diagonal.z], [r.offset.y, r.offset.z]);
+                    let rp = [d[0] * p[0] + o[0], d[1] * p[1] + o[1]];
+                    w += r.factor * self.wash_at(g, &rp, [d[0] * m[0], d[1] * m[1]]);
                 }
                 w
             })
             .collect()
+    }
+
+    /// The real traces' velocity at the Trefftz-plane point `p` (y, z) along `m`.
+    fn wash_at(&self, g: &[f64], p: &[f64; 2], m: [f64; 2]) -> f64 {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let mut w = 0.0;
+        for ((ta, tb), gs) in self.ends.iter().zip(g) {
+            // Vortex along e = −x̂ at tb with +Γ, along +x̂ at ta with +Γ (equivalently
+            // −Γ along −x̂). For e = −x̂: e × (0, ry, rz) = (0, rz, −ry).
+            for (pt, sign) in [(tb, 1.0), (ta, -1.0)] {
+                let (ry, rz) = (p[0] - pt[0], p[1] - pt[1]);
+                let r2 = ry * ry + rz * rz;
+                if r2 <= 0.0 {
+                    continue;
+                }
+                let k = sign * gs / (two_pi * r2);
+                w += k * (rz * m[0] - ry * m[1]);
+            }
+        }
+        w
     }
 
     /// Induced drag D = ½ Σ Γ_s w_s |l_s| (ρ = V = 1): the far-field kinetic energy of the wake

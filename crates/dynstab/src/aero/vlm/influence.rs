@@ -200,6 +200,58 @@ mod tests {
     }
 
     #[test]
+    fn image_planes_are_walls_and_free_surfaces() {
+        use crate::geometry::{ImagePlane, Images};
+        // Two horseshoes with unequal circulations off both planes (y = 0 and z = 0.7), every
+        // combination of wall and free surface: on a wall plane the total velocity has no
+        // normal component, on a free surface no tangential one. With both planes set this
+        // needs the image in both planes as well.
+        let wake = Vec3::new(-1.0, 0.0, 0.0);
+        let ends = [
+            (Vec3::new(0.0, 0.2, 0.1), Vec3::new(0.1, 0.9, 0.0)),
+            (Vec3::new(-0.5, 0.4, -0.3), Vec3::new(-0.4, 1.1, -0.2)),
+        ];
+        let gamma = [1.0, -0.6];
+        let tol2 = 1e-18;
+        let kinds = [ImagePlane::Wall, ImagePlane::FreeSurface];
+        for ky in kinds {
+            for kz in kinds {
+                let images = Images {
+                    y: Some(ky),
+                    z: Some(kz),
+                    z_plane: 0.7,
+                };
+                let field = Field::new(Nodes::new(ends.iter().copied()), Reflection::all(&images));
+                let total = |p: Vec3| -> Vec3 {
+                    let mut terms = Vec::new();
+                    field.prepare(&p, &wake, tol2, &mut terms);
+                    (0..2)
+                        .map(|j| field.velocity(&terms, j, true, tol2).unwrap() * gamma[j])
+                        .sum()
+                };
+                let size = total(Vec3::new(0.3, 0.5, 0.2)).norm();
+                for (x, t) in [(-2.0, 0.3), (0.05, -0.8), (1.5, 0.55)] {
+                    // On y = 0 (t is z) and on z = 0.7 (t is y).
+                    let vy = total(Vec3::new(x, 0.0, t));
+                    let vz = total(Vec3::new(x, t, 0.7));
+                    let on_y = match ky {
+                        ImagePlane::Wall => vy.y.abs(),
+                        ImagePlane::FreeSurface => vy.x.abs().max(vy.z.abs()),
+                    };
+                    let on_z = match kz {
+                        ImagePlane::Wall => vz.z.abs(),
+                        ImagePlane::FreeSurface => vz.x.abs().max(vz.y.abs()),
+                    };
+                    assert!(
+                        on_y <= 1e-14 * size && on_z <= 1e-14 * size,
+                        "{ky:?} {kz:?} at x = {x}: {on_y:e} {on_z:e} (scale {size:e})"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn points_on_a_vortex_are_singular() {
         let a = Vec3::zeros();
         let b = Vec3::new(0.0, 1.0, 0.0);
@@ -320,6 +372,135 @@ impl Nodes {
             } else {
                 v += cross * (FOUR_PI_INV * (l1 + l2) / (l1 * l2 * (l1 * l2 + dot)));
             }
+        }
+        Ok(v)
+    }
+}
+
+/// One image of the lattice in a symmetry plane (AVL's `VVOR`, `aic.f`): the horseshoes
+/// reflected by x ↦ D x + o (D diagonal with entries ±1, o the plane's offset), end points in
+/// the same order, trailing legs reflected with them.
+///
+/// Biot–Savart is covariant under a reflection R: the reflected filament induces at R p the
+/// velocity det(D)·D·v(p), because R a × R b = det(D)·R(a × b). The image of a unit horseshoe
+/// with circulation s·Γ therefore induces at p the velocity s·det(D)·D·v(R p): the real
+/// horseshoe evaluated at the reflected point (R is its own inverse). AVL's image has the end
+/// points swapped (for one plane) and the factor iYsym or iZsym, i.e. s = −iYsym, −iZsym, and
+/// s = iYsym·iZsym for the image in both planes (end points unswapped); the factor applied
+/// to D·v(R p) is then `factor` = iYsym, iZsym and iYsym·iZsym. A wall (+1) makes the normal
+/// velocity through its plane vanish, a free surface (−1) the tangential one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reflection {
+    /// Diagonal of D.
+    pub diagonal: Vec3,
+    /// Offset o (in the plane's normal direction: 2·Zsym for z, 0 for y = 0).
+    pub offset: Vec3,
+    /// s·det(D): the factor of D·v(R p).
+    pub factor: f64,
+}
+
+impl Reflection {
+    /// The reflected point R p.
+    #[inline]
+    pub fn point(&self, p: &Vec3) -> Vec3 {
+        self.diagonal.component_mul(p) + self.offset
+    }
+
+    /// The reflected vector D v.
+    #[inline]
+    pub fn vector(&self, v: &Vec3) -> Vec3 {
+        self.diagonal.component_mul(v)
+    }
+
+    /// The images of `images`: none, one per plane, and the one in both planes. Reflections in
+    /// y and z commute with the Prandtl–Glauert stretch of x, so they apply unchanged in the
+    /// stretched space.
+    pub fn all(images: &crate::geometry::Images) -> Vec<Reflection> {
+        let mut out = Vec::new();
+        let y = images.y.map(|p| p.sign());
+        let z = images.z.map(|p| p.sign());
+        let zo = Vec3::new(0.0, 0.0, 2.0 * images.z_plane);
+        if let Some(fy) = y {
+            out.push(Reflection {
+                diagonal: Vec3::new(1.0, -1.0, 1.0),
+                offset: Vec3::zeros(),
+                factor: fy,
+            });
+        }
+        if let Some(fz) = z {
+            out.push(Reflection {
+                diagonal: Vec3::new(1.0, 1.0, -1.0),
+                offset: zo,
+                factor: fz,
+            });
+            if let Some(fy) = y {
+                out.push(Reflection {
+                    diagonal: Vec3::new(1.0, -1.0, -1.0),
+                    offset: zo,
+                    factor: fy * fz,
+                });
+            }
+        }
+        out
+    }
+}
+
+/// The lattice's horseshoes ([`Nodes`]) with their images ([`Reflection`]): the velocity of
+/// each horseshoe together with all of its images, at one prepared point.
+pub struct Field {
+    nodes: Nodes,
+    images: Vec<Reflection>,
+}
+
+impl Field {
+    /// From the shared-node horseshoes and their images.
+    pub fn new(nodes: Nodes, images: Vec<Reflection>) -> Field {
+        Field { nodes, images }
+    }
+
+    /// Number of horseshoes (images not counted).
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when there are no horseshoes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Fills `scratch` with the node terms at the stretched point `p` and at each of its
+    /// reflected points (one block of terms per image).
+    pub fn prepare(&self, p: &Vec3, wake: &Vec3, tol2: f64, scratch: &mut Vec<NodeTerm>) {
+        self.nodes.prepare(p, wake, tol2, scratch);
+        let mut more = Vec::new();
+        for r in &self.images {
+            self.nodes.prepare(&r.point(p), wake, tol2, &mut more);
+            scratch.extend_from_slice(&more);
+        }
+    }
+
+    /// Stretched-space velocity of unit horseshoe `j` and its images at the prepared point, the
+    /// real horseshoe's bound leg included if `bound`. An image's bound leg is always included
+    /// except where the point lies on it (an image of a panel in the plane itself), where its
+    /// principal value zero is taken, as AVL does. `Err` names the real leg the point lies on,
+    /// or an image's trailing leg.
+    #[inline]
+    pub fn velocity(
+        &self,
+        terms: &[NodeTerm],
+        j: usize,
+        bound: bool,
+        tol2: f64,
+    ) -> Result<Vec3, Leg> {
+        let m = self.nodes.points.len();
+        let mut v = self.nodes.velocity(&terms[..m], j, bound, tol2)?;
+        for (k, r) in self.images.iter().enumerate() {
+            let t = &terms[(k + 1) * m..(k + 2) * m];
+            let vi = match self.nodes.velocity(t, j, true, tol2) {
+                Err(Leg::Bound) => self.nodes.velocity(t, j, false, tol2)?,
+                other => other?,
+            };
+            v += r.vector(&vi) * r.factor;
         }
         Ok(v)
     }

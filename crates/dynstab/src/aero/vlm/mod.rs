@@ -352,7 +352,13 @@ fn lift_span_efficiency(
         lift += g * (st.b.y - st.a.y);
         side += g * (st.b.z - st.a.z);
     }
-    let (cl, cy) = (lift / q_s, side / q_s);
+    let (mut cl, mut cy) = (lift / q_s, side / q_s);
+    // A wall image in y = 0: the whole configuration's far-field lift and drag, twice the
+    // half's, and no side force (AVL's TPFORC for iYsym = 1).
+    let mut half_cdaa = half_cdaa;
+    if lattice.images.y == Some(crate::geometry::ImagePlane::Wall) {
+        (cl, cy, half_cdaa) = (2.0 * cl, 0.0, 2.0 * half_cdaa);
+    }
     let ar = reference.span * reference.span / reference.area;
     (cl * cl + cy * cy) / (std::f64::consts::PI * ar * half_cdaa)
 }

@@ -6,7 +6,7 @@ use faer::perm::PermRef;
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-use super::influence::{Compressibility, Leg, Nodes};
+use super::influence::{Compressibility, Field, Leg, Nodes, Reflection};
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::{Error, Result};
 
@@ -152,14 +152,16 @@ pub fn influence_matrix(
     Ok(())
 }
 
-/// The shared-node form of the lattice's horseshoes, stretched for compressibility.
-pub fn nodes_of(lattice: &Lattice, comp: Compressibility) -> Nodes {
-    Nodes::new(
+/// The shared-node form of the lattice's horseshoes, stretched for compressibility, with the
+/// images of the lattice's image planes ([`Reflection::all`]).
+pub fn nodes_of(lattice: &Lattice, comp: Compressibility) -> Field {
+    let nodes = Nodes::new(
         lattice
             .panels
             .iter()
             .map(|p| (comp.stretch(&p.a), comp.stretch(&p.b))),
-    )
+    );
+    Field::new(nodes, Reflection::all(&lattice.images))
 }
 
 /// The error for control point `i` found on a vortex leg of panel `j`.
@@ -326,8 +328,12 @@ pub struct Halves {
 }
 
 impl Halves {
-    /// From the lattice's mirror partners (`None` if the lattice is not symmetric).
+    /// From the lattice's mirror partners (`None` if the lattice is not symmetric, or has an
+    /// image in y = 0: the half systems would need the image's own parity).
     pub fn new(lattice: &Lattice) -> Option<Halves> {
+        if lattice.images.y.is_some() {
+            return None;
+        }
         let partner = lattice.mirror_partners.as_ref()?;
         let mut h = Halves {
             reps: Vec::new(),

@@ -321,7 +321,25 @@ pub(crate) fn loads(
             out.d_moment[c] += arm.cross(&dfj);
         }
     }
+    y_wall_totals(lattice, &mut out.force, &mut out.moment);
+    for (f, m) in out.d_force.iter_mut().zip(&mut out.d_moment) {
+        y_wall_totals(lattice, f, m);
+    }
     out
+}
+
+/// The whole configuration's load from the real half's when the lattice has a wall image in
+/// y = 0 (AVL's iYsym = 1): force x and z and moment y doubled, side force, rolling and yawing
+/// moment zero — AVL's rule for the totals and every derivative (`AERO` in `aero.f`, `TPFORC`
+/// in `atpforc.f`, Drela & Youngren, AVL 3.x). Unchanged for any other image planes (AVL reports
+/// the real surfaces' loads then). Returns the factor for the drag (2 or 1).
+pub(crate) fn y_wall_totals(lattice: &Lattice, force: &mut Vec3, moment: &mut Vec3) -> f64 {
+    if lattice.images.y != Some(crate::geometry::ImagePlane::Wall) {
+        return 1.0;
+    }
+    *force = Vec3::new(2.0 * force.x, 0.0, 2.0 * force.z);
+    *moment = Vec3::new(0.0, 2.0 * moment.y, 0.0);
+    2.0
 }
 
 /// Trefftz-plane induced drag at the condition and its derivative per unit state (the drag is
@@ -337,15 +355,18 @@ pub(crate) fn induced_drag(
     let sg0 = trefftz.strip_gamma(lattice, gamma0);
     let w0 = trefftz.normal_wash(&sg0);
     let drag0 = 0.5 * sg0.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>();
+    // A wall image in y = 0: the whole configuration's drag, twice the half's (AVL's TPFORC).
+    let wall = y_wall_totals(lattice, &mut Vec3::zeros(), &mut Vec3::zeros());
     let d_drag = (0..k)
         .map(|c| {
             let sgc = trefftz.strip_gamma(lattice, &solution.gamma[c * n..(c + 1) * n]);
             let wc = trefftz.normal_wash(&sgc);
-            0.5 * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
-                + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>())
+            0.5 * wall
+                * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
+                    + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>())
         })
         .collect();
-    (drag0, d_drag)
+    (wall * drag0, d_drag)
 }
 
 #[cfg(test)]

@@ -10,6 +10,10 @@
 //! NACA, AFILE, AIRFOIL, CONTROL, COMPONENT/INDEX, NOWAKE, NOLOAD, CLAF (value 1 only) and
 //! CDCL (read, reported as not applied). BODY, NOALBE, DESIGN, and any other keyword are errors
 //! naming the line. Keywords are recognised by their first four letters, as AVL does.
+//!
+//! The header's `iYsym iZsym Zsym` become [`Images`]: iYsym = ±1 an image in y = 0 (wall or
+//! free surface), iZsym = ±1 one in the plane AVL-Z = Zsym, i.e. body z = −Zsym (ground plane or
+//! free surface); values other than −1, 0, 1 are errors (AVL would take their sign).
 
 mod mass;
 pub mod run;
@@ -22,7 +26,7 @@ pub use mass::{MassDistribution, parse_mass, read_mass};
 pub use run::{AvlRunCase, parse_run, read_run, select_case};
 pub use write::{avl_text, mass_text};
 
-use crate::geometry::{Discretization, Geometry, Reference};
+use crate::geometry::{Discretization, Geometry, ImagePlane, Images, Reference};
 use crate::{Error, Result};
 
 /// A non-blank, comment-stripped line with its 1-based number.
@@ -243,6 +247,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
             }
         }
     }
+    image_notes(&header, &surfaces, source, &mut notes)?;
     let g = Geometry {
         name: strip(title).to_string(),
         mach: header.mach,
@@ -251,6 +256,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
         surfaces,
         notes,
         discretization: Discretization::Avl,
+        images: header.images,
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
@@ -262,21 +268,32 @@ struct Header {
     mach: f64,
     reference: Reference,
     cd_profile: f64,
+    /// Image planes (iYsym, iZsym, Zsym) and the line they are on.
+    images: Images,
+    images_line: usize,
 }
 
 fn read_header(r: &mut Reader) -> Result<Header> {
     let (_, mach) = r.numbers(&["Mach"], 1, "header Mach line")?;
     let (sym_line, sym) = r.numbers(&["iYsym", "iZsym", "Zsym"], 3, "header symmetry line")?;
-    if sym[0] != 0.0 {
-        return Err(r.err(sym_line, Some("iYsym"), "iYsym ≠ 0 (flow symmetry about y = 0) is not supported: it cannot represent sideslip, roll or yaw; use iYsym = 0 and YDUPLICATE on the surfaces"));
-    }
-    if sym[1] != 0.0 {
-        return Err(r.err(
-            sym_line,
-            Some("iZsym"),
-            "iZsym ≠ 0 (ground or wall image) is not supported",
-        ));
-    }
+    let plane = |v: f64, field: &str| -> Result<Option<ImagePlane>> {
+        match v {
+            0.0 => Ok(None),
+            1.0 => Ok(Some(ImagePlane::Wall)),
+            -1.0 => Ok(Some(ImagePlane::FreeSurface)),
+            _ => Err(r.err(
+                sym_line,
+                Some(field),
+                format!("{field} must be -1 (free surface), 0 (no image) or 1 (wall), got {v}"),
+            )),
+        }
+    };
+    let images = Images {
+        y: plane(sym[0], "iYsym")?,
+        z: plane(sym[1], "iZsym")?,
+        // AVL's Zsym is a height along its z (up): body z is down.
+        z_plane: -sym[2],
+    };
     let (_, refs) = r.numbers(&["Sref", "Cref", "Bref"], 3, "header reference line")?;
     let (_, xref) = r.numbers(&["Xref", "Yref", "Zref"], 3, "header reference point line")?;
     let mut cd_profile = 0.0;
@@ -294,5 +311,64 @@ fn read_header(r: &mut Reader) -> Result<Header> {
             point: to_body([xref[0], xref[1], xref[2]]),
         },
         cd_profile,
+        images,
+        images_line: sym_line,
     })
+}
+
+/// Checks the surfaces against the image planes (AVL stops on a YDUPLICATE about y = 0 with
+/// iYsym ≠ 0: the two describe the same image twice) and states what the images mean.
+fn image_notes(
+    header: &Header,
+    surfaces: &[crate::geometry::Surface],
+    source: &str,
+    notes: &mut Vec<String>,
+) -> Result<()> {
+    let images = header.images;
+    let at = format!("{source}, line {}", header.images_line);
+    if images.y.is_some()
+        && let Some(s) = surfaces.iter().find(|s| s.mirror_y == Some(0.0))
+    {
+        return Err(Error::parse(
+            source,
+            Some(header.images_line),
+            Some("iYsym"),
+            format!(
+                "iYsym ≠ 0 and surface '{}' has YDUPLICATE 0.0: both describe the image in y = 0 \
+                 (AVL refuses the file); use one or the other",
+                s.name
+            ),
+        ));
+    }
+    match images.y {
+        Some(ImagePlane::Wall) => notes.push(format!(
+            "{at}: iYsym = 1: the geometry is one half (y ≥ 0) of a configuration symmetric \
+             about y = 0, closed by its mirror image (a wall at y = 0, AVL's rule). As AVL \
+             reports them, CL, CD, Cm and their derivatives are the half's loads doubled, and \
+             CY, Cl, Cn and every derivative of them are zero by construction (not computed): \
+             the β, p and r derivatives describe the half geometry beside a wall, not the \
+             aircraft in asymmetric flight. For lateral derivatives use iYsym = 0 with \
+             YDUPLICATE"
+        )),
+        Some(ImagePlane::FreeSurface) => notes.push(format!(
+            "{at}: iYsym = -1: image of opposite sense in y = 0 (a free surface, antisymmetric \
+             flow, AVL's rule); the loads reported are those of the real surfaces only (not \
+             doubled), as AVL reports them"
+        )),
+        None => {}
+    }
+    if let Some(kind) = images.z {
+        notes.push(format!(
+            "{at}: iZsym = {}: image in the plane Z = {} (AVL's Zsym, AVL's Z up): {}; the plane \
+             is fixed in body axes (it tilts with the aircraft as α changes, AVL's rule), and the \
+             loads reported are those of the real surfaces only",
+            kind.sign(),
+            -images.z_plane,
+            match kind {
+                ImagePlane::Wall => "a ground plane (ground effect by the image method)",
+                ImagePlane::FreeSurface => "a free surface (image of opposite sense)",
+            }
+        ));
+    }
+    Ok(())
 }

@@ -210,6 +210,11 @@ fn surface_text(s: &Surface) -> Result<String> {
     Ok(t)
 }
 
+/// AVL's iYsym / iZsym flag of an image plane.
+fn flag(plane: Option<crate::geometry::ImagePlane>) -> i32 {
+    plane.map_or(0, |p| p.sign() as i32)
+}
+
 /// The AVL geometry file of `geometry` (validated first).
 pub fn avl_text(geometry: &Geometry) -> Result<String> {
     geometry.validate()?;
@@ -218,7 +223,7 @@ pub fn avl_text(geometry: &Geometry) -> Result<String> {
     let mut t = format!(
         "{}\n# Written by dynstab (export avl): AVL axes X aft, Y right, Z up = (-x, y, -z) of\n\
          # dynstab's body axes; lengths in the geometry's unit, angles in degrees.\n\
-         #Mach\n{}\n#IYsym IZsym Zsym\n0 0 0.0\n#Sref Cref Bref\n{} {} {}\n#Xref Yref Zref\n{}\n\
+         #Mach\n{}\n#IYsym IZsym Zsym\n{} {} {}\n#Sref Cref Bref\n{} {} {}\n#Xref Yref Zref\n{}\n\
          #CDp\n{}\n",
         if title.is_empty() {
             "dynstab geometry"
@@ -226,6 +231,10 @@ pub fn avl_text(geometry: &Geometry) -> Result<String> {
             title
         },
         num(geometry.mach),
+        flag(geometry.images.y),
+        flag(geometry.images.z),
+        // AVL's Zsym is a height along AVL z (up).
+        num(-geometry.images.z_plane),
         num(r.area),
         num(r.chord),
         num(r.span),

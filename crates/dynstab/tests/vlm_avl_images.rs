@@ -1,0 +1,257 @@
+//! AVL's image planes (header `iYsym iZsym Zsym`) against AVL itself and against physics.
+//!
+//! - AVL (OptVL 2.5.0, vortex core off, CDp = 0; recorded by
+//!   `tools/crosscheck/check_avl_images.py --record` into
+//!   tests/data/avl_images/optvl_images_reference.json, already mapped onto dynstab's names):
+//!   AVL's distribution examples ellip.avl and ellip2.avl (iYsym = 1), and three files written for
+//!   this test: ground_wing.avl (iZsym = 1, ground effect on wing, tail and fin), ground_half.avl
+//!   (iYsym = 1 and iZsym = 1, Mach 0.3: the image in both planes), free_surface.avl (iYsym = −1,
+//!   iZsym = −1). Lattice identity, then totals, stability- and body-axis derivatives, control
+//!   derivatives and neutral point at (α, β) = (2°, 0°) and (5°, 4°), to 1e-5 relative.
+//! - Mirror identity (independent of AVL): a half geometry beside a wall (iYsym = 1) gives the
+//!   symmetric-flight coefficients of the whole geometry built with YDUPLICATE, alone and in
+//!   ground effect.
+//! - Ground effect (image method): the induced drag factor falls and the lift slope rises as
+//!   the wing nears the ground, and far from it the free-air values return.
+//! - Bad header values give errors naming file, line and field.
+
+mod avl_support;
+
+use std::path::PathBuf;
+
+use avl_support::{Comparison, analysis_value};
+use dynstab::aero::vlm::{Analysis, Condition, Options, State, Variable, analyse};
+use dynstab::geometry::lattice::Vec3;
+use dynstab::geometry::{Geometry, ImagePlane, Lattice};
+use dynstab::io::avl::{parse_avl, read_avl};
+use serde_json::Value;
+
+fn data(folder: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(folder)
+}
+
+fn reference() -> Value {
+    let path = data("avl_images").join("optvl_images_reference.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn geometry(name: &str, f: &Value) -> Geometry {
+    read_avl(&data(f["folder"].as_str().unwrap()).join(format!("{name}.avl"))).unwrap()
+}
+
+fn point(v: &Value) -> Vec3 {
+    let a: Vec<f64> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    Vec3::new(a[0], a[1], a[2])
+}
+
+fn at(g: &Geometry, alpha_deg: f64, beta_deg: f64) -> Analysis {
+    let condition = Condition {
+        alpha: alpha_deg.to_radians(),
+        beta: beta_deg.to_radians(),
+        mach: g.mach,
+    };
+    analyse(g, &condition, &Options::default()).unwrap()
+}
+
+#[test]
+fn lattice_is_avls_with_image_planes() {
+    let r = reference();
+    for (name, f) in r["files"].as_object().unwrap() {
+        let g = geometry(name, f);
+        let l = Lattice::build(&g).unwrap();
+        let lat = &f["lattice"];
+        assert_eq!(l.len() as u64, lat["nvor"].as_u64().unwrap(), "{name}");
+        let b = g.reference.span;
+        let mut worst = 0.0f64;
+        for (i, p) in l.panels.iter().enumerate() {
+            let (rv1, rv2) = (point(&lat["rv1"][i]), point(&lat["rv2"][i]));
+            // An image surface (YDUPLICATE) runs the other way in AVL (edges 1 and 2 exchanged).
+            let ends = ((p.a - rv1).amax().max((p.b - rv2).amax()))
+                .min((p.a - rv2).amax().max((p.b - rv1).amax()));
+            let others = (p.force_point - point(&lat["rv"][i]))
+                .amax()
+                .max((p.control_point - point(&lat["rc"][i])).amax());
+            worst = worst
+                .max(ends.max(others) / b)
+                .max((p.normal - point(&lat["enc"][i])).amax());
+        }
+        // As in vlm_avl_distribution.rs: rounding of the same formulas (values stored to 12
+        // decimals).
+        assert!(
+            worst < 1e-9,
+            "{name}: lattice differs from AVL's by {worst:.1e}"
+        );
+    }
+}
+
+#[test]
+fn results_equal_avls_with_image_planes() {
+    let r = reference();
+    let conditions = r["conditions_deg"].as_array().unwrap();
+    let mut comparison = Comparison::new(1e-5);
+    for (name, f) in r["files"].as_object().unwrap() {
+        let g = geometry(name, f);
+        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+            let c: Vec<f64> = cond
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            let a = at(&g, c[0], c[1]);
+            comparison.case(&format!("{name} {c:?}"), case.as_object().unwrap(), |k| {
+                analysis_value(&a, k)
+            });
+        }
+    }
+    comparison.finish();
+}
+
+/// The whole geometry of a half beside a wall: every surface duplicated about y = 0 instead.
+fn whole(half: &Geometry) -> Geometry {
+    let mut g = half.clone();
+    assert_eq!(g.images.y, Some(ImagePlane::Wall));
+    g.images.y = None;
+    for s in &mut g.surfaces {
+        s.mirror_y = Some(0.0);
+    }
+    g
+}
+
+/// Every symmetric-flight coefficient (CL, CD, Cm) and its α, q̂ and control derivatives, and
+/// the totals, of `a` and `b` agree to `tol` relative (to the larger magnitude, floor 1e-3).
+fn assert_symmetric_equal(a: &Analysis, b: &Analysis, tol: f64, what: &str) {
+    let mut pairs = vec![
+        ("CL".to_string(), a.totals.CL, b.totals.CL),
+        ("CDi".to_string(), a.totals.CDi, b.totals.CDi),
+        ("Cm".to_string(), a.totals.Cm, b.totals.Cm),
+        ("x_np".to_string(), a.neutral_point_x, b.neutral_point_x),
+    ];
+    for (name, v) in a.stability_axes.entries() {
+        let symmetric_var = matches!(
+            name.variable,
+            Variable::State(State::Alpha | State::Q) | Variable::Control(_)
+        );
+        if symmetric_var && ["CL", "CD", "Cm"].contains(&name.coefficient.name()) {
+            let key = name.to_string();
+            pairs.push((key.clone(), v, b.stability_axes.get(&key).unwrap()));
+        }
+    }
+    for (key, x, y) in pairs {
+        let rel = (x - y).abs() / x.abs().max(y.abs()).max(1e-3);
+        assert!(rel <= tol, "{what}: {key}: {x} vs {y} (rel {rel:.1e})");
+    }
+}
+
+#[test]
+fn a_half_beside_a_wall_equals_the_whole_geometry_in_symmetric_flight() {
+    // The wall image is the explicit mirror image with the same circulation pattern: the same
+    // influence coefficients summed in another order, so agreement is to rounding (1e-9).
+    for (folder, name, alphas) in [
+        ("avl", "ellip", [2.0, 6.0]),
+        ("avl", "ellip2", [-1.0, 4.0]),
+        // Wall and ground images together (the image in both planes), Mach 0.3.
+        ("avl_images", "ground_half", [1.0, 5.0]),
+    ] {
+        let half = read_avl(&data(folder).join(format!("{name}.avl"))).unwrap();
+        let full = whole(&half);
+        for alpha in alphas {
+            let (h, w) = (at(&half, alpha, 0.0), at(&full, alpha, 0.0));
+            assert_eq!(2 * h.n_vortices, w.n_vortices);
+            assert_symmetric_equal(&h, &w, 1e-9, &format!("{name} at α = {alpha}°"));
+            // AVL's rule: the lateral coefficients of a wall-bounded half are zero, not computed.
+            assert_eq!((h.totals.CY, h.totals.Cl, h.totals.Cn), (0.0, 0.0, 0.0));
+            for key in ["CY_beta", "Cl_beta", "Cn_beta", "Cl_p", "Cn_r", "Cl_alpha"] {
+                assert_eq!(h.stability_axes.get(key), Some(0.0), "{name} {key}");
+            }
+        }
+    }
+}
+
+/// The wing of ground_wing.avl alone, its ground plane `height` below the wing root (AVL Z),
+/// or in free air.
+fn wing_above_ground(height: Option<f64>) -> Geometry {
+    let mut g = read_avl(&data("avl_images").join("ground_wing.avl")).unwrap();
+    g.surfaces.retain(|s| s.name == "Wing");
+    match height {
+        Some(h) => g.images.z_plane = h, // body z is down: the plane is at body z = +h
+        None => g.images.z = None,
+    }
+    g
+}
+
+#[test]
+fn ground_effect_lowers_induced_drag_and_raises_lift_slope() {
+    let free = at(&wing_above_ground(None), 4.0, 0.0);
+    let factor = |a: &Analysis| a.totals.CDi / (a.totals.CL * a.totals.CL);
+    let slope = |a: &Analysis| a.stability_axes.get("CL_alpha").unwrap();
+    // Heights over span b = 6: h/b from 0.05 to 0.8. Closer to the ground, the image trailing
+    // vortices cancel more of the downwash (less induced drag for the lift) and the image
+    // bound vortices add to the lift per α (Katz & Plotkin §12.4 ground-effect example).
+    let mut previous = (0.0, f64::INFINITY);
+    for h in [0.3, 0.6, 1.2, 2.4, 4.8] {
+        let a = at(&wing_above_ground(Some(h)), 4.0, 0.0);
+        let (k, s) = (factor(&a), slope(&a));
+        assert!(k < factor(&free) && s > slope(&free), "h = {h}: {k} {s}");
+        assert!(k > previous.0 && s < previous.1, "h = {h}: not monotonic");
+        previous = (k, s);
+    }
+    // Far away (h = 10⁴ b) the image's influence, O((b/h)²) ≈ 1e-8, is gone.
+    let far = at(&wing_above_ground(Some(6.0e4)), 4.0, 0.0);
+    for (x, y) in [
+        (far.totals.CL, free.totals.CL),
+        (far.totals.CDi, free.totals.CDi),
+        (far.totals.Cm, free.totals.Cm),
+        (slope(&far), slope(&free)),
+    ] {
+        assert!((x - y).abs() <= 1e-6 * y.abs(), "{x} vs {y}");
+    }
+}
+
+fn header_error(sym: &str, surface: &str) -> String {
+    let text = format!(
+        "Bad\n0.0\n{sym}\n1.0 0.25 4.0\n0 0 0\nSURFACE\nW\n4 1.0 8 1.0\n{surface}SECTION\n0 0 0 0.25 0\nSECTION\n0 2 0 0.25 0\n"
+    );
+    parse_avl(&text, "bad.avl", None).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_image_plane_values_name_file_line_and_field() {
+    for (sym, field) in [
+        ("2 0 0.0", "iYsym"),
+        ("0 0.5 0.0", "iZsym"),
+        ("0 1 inf", "Zsym"),
+        ("0 1 nan", "Zsym"),
+        ("0 1 x", "Zsym"),
+    ] {
+        let e = header_error(sym, "");
+        assert!(
+            e.contains("bad.avl") && e.contains("line 3") && e.contains(field),
+            "{sym}: {e}"
+        );
+    }
+    // A YDUPLICATE about y = 0 repeats the wall image: AVL stops, so does dynstab.
+    let e = header_error("1 0 0.0", "YDUPLICATE\n0.0\n");
+    assert!(
+        e.contains("line 3") && e.contains("YDUPLICATE") && e.contains("'W'"),
+        "{e}"
+    );
+    // Good values are read, with a note saying what the image means.
+    let g = parse_avl(
+        "Ok\n0.0\n-1 1 -0.5\n1.0 0.25 4.0\n0 0 0\nSURFACE\nW\n4 1.0 8 1.0\nSECTION\n0 0 0 0.25 0\nSECTION\n0 2 0 0.25 0\n",
+        "ok.avl",
+        None,
+    )
+    .unwrap();
+    assert_eq!(g.images.y, Some(ImagePlane::FreeSurface));
+    assert_eq!(g.images.z, Some(ImagePlane::Wall));
+    assert_eq!(g.images.z_plane, 0.5);
+    assert!(g.notes.iter().any(|n| n.contains("ground plane")));
+}
