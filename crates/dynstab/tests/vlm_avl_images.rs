@@ -255,3 +255,26 @@ fn bad_image_plane_values_name_file_line_and_field() {
     assert_eq!(g.images.z_plane, 0.5);
     assert!(g.notes.iter().any(|n| n.contains("ground plane")));
 }
+
+#[test]
+fn a_half_geometry_has_no_flight_dynamics() {
+    use dynstab::aircraft::{FlightCondition, MassProperties, aircraft_from_lattice};
+    let g = read_avl(&data("avl").join("ellip.avl")).unwrap();
+    let mass = MassProperties {
+        mass: 1.0,
+        Ixx: 0.1,
+        Iyy: 0.1,
+        Izz: 0.2,
+        Ixz: 0.0,
+        xcg: None,
+    };
+    let condition = FlightCondition {
+        speed: 20.0,
+        altitude: 0.0,
+        density: None,
+    };
+    let e = aircraft_from_lattice(&g.name, &at(&g, 2.0, 0.0), mass, 1.0, condition)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("iYsym") && e.contains("YDUPLICATE"), "{e}");
+}

@@ -25,6 +25,14 @@ pub fn aircraft_from_lattice(
     condition: FlightCondition,
 ) -> Result<Aircraft> {
     let unit = require_positive("length unit (metres per geometry unit)", length_unit_m)?;
+    if analysis.images.y.is_some() {
+        // AVL's iYsym ≠ 0: half a configuration, its lateral derivatives zero by construction.
+        return Err(crate::Error::InvalidInput(format!(
+            "'{name}' has an image plane at y = 0 (AVL iYsym ≠ 0): it is half a configuration, \
+             whose side-force, rolling- and yawing-moment derivatives are zero by construction \
+             (AVL's rule), so it has no flight dynamics; use iYsym = 0 with YDUPLICATE"
+        )));
+    }
     let r = &analysis.reference;
     let aircraft = Aircraft {
         name: name.to_string(),

@@ -556,6 +556,7 @@ fn analysis_at(
             forces: (t2 - t1).as_secs_f64(),
         },
         notes,
+        images: lattice.images,
     }
 }
 

@@ -196,6 +196,9 @@ pub struct Analysis {
     pub timing: Timing,
     /// Remarks (sign mappings of controls, inputs not applied).
     pub notes: Vec<String>,
+    /// The lattice's image planes: with a y image the results are a half geometry's, folded
+    /// as AVL folds them (see [`crate::geometry::Images`]).
+    pub images: crate::geometry::Images,
 }
 
 /// Analyses a geometry at a condition.
@@ -309,6 +312,7 @@ pub fn analyse_lattice(
             forces: (t4 - t3).as_secs_f64(),
         },
         notes,
+        images: lattice.images,
     })
 }
 
