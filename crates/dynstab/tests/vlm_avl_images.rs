@@ -278,3 +278,66 @@ fn a_half_geometry_has_no_flight_dynamics() {
         .to_string();
     assert!(e.contains("iYsym") && e.contains("YDUPLICATE"), "{e}");
 }
+
+const TOML_WING: &str = r#"
+name = "Half wing"
+[reference]
+area = 1.2
+chord = 0.3
+span = 4.0
+point = [-0.075, 0.0, 0.0]
+[[surface]]
+name = "Wing"
+n_chord = 6
+n_span = 10
+MIRROR
+[[surface.section]]
+leading_edge = [0.0, 0.0, 0.0]
+chord = 0.35
+naca = "2412"
+[[surface.section]]
+leading_edge = [-0.2, 2.0, -0.1]
+chord = 0.25
+naca = "2412"
+"#;
+
+fn toml(images: &str, mirror: bool) -> dynstab::Result<Geometry> {
+    let text = TOML_WING.replace("MIRROR", if mirror { "mirror = true" } else { "" });
+    dynstab::io::geometry_toml::parse(&format!("{text}{images}"), "wing.toml", None)
+}
+
+#[test]
+fn geometry_toml_images_are_read_and_checked() {
+    // dynstab's own lattice rules: the wall image again equals the mirrored whole, in ground
+    // effect (the double image) too.
+    let ground = "[images]\nz = \"wall\"\nz_plane = 0.4\n";
+    let half = toml(
+        &format!("[images]\ny = \"wall\"\nz = \"wall\"\nz_plane = 0.4\n"),
+        false,
+    )
+    .unwrap();
+    let full = toml(ground, true).unwrap();
+    assert_eq!(full.images.z, Some(ImagePlane::Wall));
+    assert_symmetric_equal(&at(&half, 4.0, 0.0), &at(&full, 4.0, 0.0), 1e-9, "TOML");
+    // The ground plane makes a difference (CL up by more than 1 %).
+    let free = at(&toml("", true).unwrap(), 4.0, 0.0);
+    assert!(at(&full, 4.0, 0.0).totals.CL > 1.01 * free.totals.CL);
+    // Errors: the same image twice, a non-finite height, an unknown kind (with its line).
+    let e = toml("[images]\ny = \"wall\"\n", true)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("wing.toml") && e.contains("mirrored"), "{e}");
+    let e = toml("[images]\nz = \"wall\"\nz_plane = nan\n", false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("z_plane") && e.contains("finite"), "{e}");
+    let e = toml("[images]\ny = \"mirror\"\n", false)
+        .unwrap_err()
+        .to_string();
+    // The y line is the last: the wing's lines (the MIRROR line left empty) plus two.
+    let line = TOML_WING.lines().count() + 2;
+    assert!(
+        e.contains(&format!("line {line}")) && e.contains("wall"),
+        "{e}"
+    );
+}

@@ -165,8 +165,17 @@ impl Geometry {
         }
         if !self.images.z_plane.is_finite() {
             return Err(Error::InvalidInput(format!(
-                "image plane height Zsym must be finite, got {}",
+                "image plane height (AVL Zsym, TOML images.z_plane) must be finite, got {}",
                 self.images.z_plane
+            )));
+        }
+        if self.images.y.is_some()
+            && let Some(s) = self.surfaces.iter().find(|s| s.mirror_y == Some(0.0))
+        {
+            return Err(Error::InvalidInput(format!(
+                "surface '{}' is mirrored about y = 0 and the geometry has an image plane at y = 0: \
+                 both describe the same image (AVL refuses this too); use one or the other",
+                s.name
             )));
         }
         if self.surfaces.is_empty() {

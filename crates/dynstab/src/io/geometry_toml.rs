@@ -22,6 +22,34 @@ struct FileGeometry {
     reference: FileReference,
     #[serde(rename = "surface")]
     surfaces: Vec<FileSurface>,
+    #[serde(default)]
+    images: FileImages,
+}
+
+/// `[images]`: AVL's image planes (iYsym, iZsym, Zsym) in body axes (docs/geometry-format.md).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileImages {
+    y: Option<FilePlane>,
+    z: Option<FilePlane>,
+    #[serde(default)]
+    z_plane: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum FilePlane {
+    Wall,
+    FreeSurface,
+}
+
+impl FilePlane {
+    fn plane(self) -> crate::geometry::ImagePlane {
+        match self {
+            FilePlane::Wall => crate::geometry::ImagePlane::Wall,
+            FilePlane::FreeSurface => crate::geometry::ImagePlane::FreeSurface,
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -124,7 +152,11 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
         surfaces,
         notes: Vec::new(),
         discretization: Default::default(),
-        images: Default::default(),
+        images: crate::geometry::Images {
+            y: file.images.y.map(FilePlane::plane),
+            z: file.images.z.map(FilePlane::plane),
+            z_plane: file.images.z_plane,
+        },
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;
