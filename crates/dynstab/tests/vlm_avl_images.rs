@@ -312,7 +312,7 @@ fn geometry_toml_images_are_read_and_checked() {
     // effect (the double image) too.
     let ground = "[images]\nz = \"wall\"\nz_plane = 0.4\n";
     let half = toml(
-        &format!("[images]\ny = \"wall\"\nz = \"wall\"\nz_plane = 0.4\n"),
+        "[images]\ny = \"wall\"\nz = \"wall\"\nz_plane = 0.4\n",
         false,
     )
     .unwrap();
