@@ -46,8 +46,9 @@ CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
 NOT_YET_EQUAL = set()
 D2R = math.pi / 180.0
 # Files dynstab reads: all the distribution's .avl files except those with BODY, NOALBE, CDCL
-# or iYsym != 0 (bd, bd2, sub, supra, supraf; d81t, ttest; testcd; ellip, ellip2, testdes),
-# which dynstab refuses with an error naming the line (see the Rust test).
+# (bd, bd2, sub, supra, supraf; d81t, ttest; testcd), which dynstab refuses with an error naming
+# the line (see the Rust test), and those with iYsym != 0 (ellip, ellip2, testdes), checked by
+# check_avl_images.py.
 FILES = [
     "allegro", "al", "asond", "b737", "d81", "h", "h6", "hershey",
     "longwing", "ow", "plane", "sample", "square", "supergee", "supra0", "test",

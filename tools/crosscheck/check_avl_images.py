@@ -6,7 +6,8 @@ Usage:
   check_avl_images.py --record                       (re)write the reference JSON
 
 Files (every one read unchanged by both programs):
-- ellip.avl, ellip2.avl: AVL's own distribution examples with iYsym = 1 (a wall at y = 0:
+- ellip.avl, ellip2.avl, testdes.avl: AVL's own distribution examples with iYsym = 1 (testdes'
+  DESIGN variables are at their default 0, the geometry as written; a wall at y = 0:
   AVL doubles the half's CL, CD, Cm and their derivatives and reports CY, Cl, Cn and their
   derivatives as zero), crates/dynstab/tests/data/avl;
 - ground_wing.avl (iZsym = 1: a ground plane under a wing, tail and fin), ground_half.avl
@@ -36,7 +37,7 @@ from check_avl_distribution import (  # noqa: E402
 )
 from check_avl_parity import import_optvl  # noqa: E402
 
-FILES = {"ellip": DIST, "ellip2": DIST, "ground_wing": OWN, "ground_half": OWN, "free_surface": OWN}
+FILES = {"ellip": DIST, "ellip2": DIST, "testdes": DIST, "ground_wing": OWN, "ground_half": OWN, "free_surface": OWN}
 
 
 def solver(optvl, name):

@@ -3,8 +3,9 @@
 //! - AVL (OptVL 2.5.0, vortex core off, CDp = 0; recorded by
 //!   `tools/crosscheck/check_avl_images.py --record` into
 //!   tests/data/avl_images/optvl_images_reference.json, already mapped onto dynstab's names):
-//!   AVL's distribution examples ellip.avl and ellip2.avl (iYsym = 1), and three files written for
-//!   this test: ground_wing.avl (iZsym = 1, ground effect on wing, tail and fin), ground_half.avl
+//!   AVL's distribution examples ellip.avl, ellip2.avl and testdes.avl (iYsym = 1), and three
+//!   files written for this test: ground_wing.avl (iZsym = 1, ground effect on wing, tail and
+//!   fin), ground_half.avl
 //!   (iYsym = 1 and iZsym = 1, Mach 0.3: the image in both planes), free_surface.avl (iYsym = −1,
 //!   iZsym = −1). Lattice identity, then totals, stability- and body-axis derivatives, control
 //!   derivatives and neutral point at (α, β) = (2°, 0°) and (5°, 4°), to 1e-5 relative.
