@@ -531,7 +531,7 @@ fn analysis_at(
     let condition = Condition { alpha, beta, mach };
     let span_efficiency =
         super::lift_span_efficiency(lattice, &closed.trefftz, &per_state, &condition, reference);
-    super::span_efficiency_note(span_efficiency, &mut notes);
+    super::span_efficiency_note(lattice, span_efficiency, &mut notes);
     let gamma0 = closed.circulation(&closed.weights(&x0, d));
     let cla = body.state(Coefficient::CL, table::State::Alpha);
     let cma = body.state(Coefficient::Cm, table::State::Alpha);

@@ -287,7 +287,7 @@ pub fn analyse_lattice(
     let stab = table::stability_table(&body, condition.alpha);
     let span_efficiency =
         lift_span_efficiency(lattice, &trefftz, &solution.gamma, condition, reference);
-    span_efficiency_note(span_efficiency, &mut notes);
+    span_efficiency_note(lattice, span_efficiency, &mut notes);
     let cla = body.state(Coefficient::CL, State::Alpha);
     let cma = body.state(Coefficient::Cm, State::Alpha);
     let span_loading = trefftz_loading(lattice, &loads.gamma0, reference.chord);
@@ -370,8 +370,11 @@ fn lift_span_efficiency(
 /// The note for a span efficiency above 1: impossible for a single planar lifting surface
 /// (Munk's minimum induced drag is the elliptic loading's), so a sign of a spanwise lattice
 /// that does not resolve the tips; possible for non-planar systems (winglets, biplanes).
-fn span_efficiency_note(e: f64, notes: &mut Vec<String>) {
-    if e > 1.0 {
+///
+/// Not given with an image in z (ground effect or a free surface): the image changes the
+/// induced drag itself, and e > 1 is then the expected ground effect, not a lattice defect.
+fn span_efficiency_note(lattice: &Lattice, e: f64, notes: &mut Vec<String>) {
+    if e > 1.0 && lattice.images.z.is_none() {
         notes.push(format!(
             "span efficiency e = {e:.4} > 1: for a planar wing this means the spanwise lattice does not resolve the tip loading \
              (uniform strips converge from above); cluster the strips at the tips (Sspace = 1 or -2) or add strips. \

@@ -365,7 +365,9 @@ fn image_notes(
             kind.sign(),
             -images.z_plane,
             match kind {
-                ImagePlane::Wall => "a ground plane (ground effect by the image method)",
+                ImagePlane::Wall => {
+                    "a ground plane (ground effect by the image method; a span efficiency above 1 is then expected)"
+                }
                 ImagePlane::FreeSurface => "a free surface (image of opposite sense)",
             }
         ));
