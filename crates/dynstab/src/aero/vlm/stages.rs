@@ -126,9 +126,33 @@ impl Setup {
     }
 }
 
+/// Refuses a panel lying in a wall image plane y = 0 with its normal across it (a centre-line
+/// fin with AVL's iYsym = 1): its image coincides with it and cancels its normal wash, so its
+/// equation is empty and the system singular. By symmetry such a surface carries no load.
+fn check_wall_plane(lattice: &Lattice) -> Result<()> {
+    if lattice.images.y != Some(crate::geometry::ImagePlane::Wall) {
+        return Ok(());
+    }
+    let tol = 1e-9 * lattice.typical_width;
+    let in_plane = lattice
+        .panels
+        .iter()
+        .find(|p| p.a.y.abs() <= tol && p.b.y.abs() <= tol && p.control_point.y.abs() <= tol);
+    match in_plane {
+        Some(p) => Err(Error::InvalidInput(format!(
+            "surface '{}' lies in the wall plane y = 0 of iYsym = 1: its mirror image coincides \
+             with it (a surface there carries no load by symmetry and makes the system singular); \
+             remove it, or use iYsym = 0 with YDUPLICATE on the other surfaces",
+            lattice.surfaces[lattice.strips[p.strip].surface].name
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Assemble: the influence matrix (or its halves when the lattice is mirror-symmetric and
 /// `options.no_symmetry` is off), after checking it fits in memory.
 pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> Result<Assembled> {
+    check_wall_plane(lattice)?;
     let n = setup.n;
     let halves = if options.no_symmetry {
         None
