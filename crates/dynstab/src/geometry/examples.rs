@@ -85,5 +85,6 @@ fn one_surface(
         }],
         notes: Vec::new(),
         discretization: Default::default(),
+        images: Default::default(),
     }
 }

@@ -109,6 +109,16 @@ struct Loads {
     profile_drag: f64,
 }
 
+/// The profile force of the whole configuration when a wall image in y = 0 closes the half
+/// (`wall` = 2, as `stages::y_wall_totals` folds the totals): x and z doubled, y cancelled.
+fn fold_profile(wall: f64, f: Vec3) -> Vec3 {
+    if wall == 1.0 {
+        f
+    } else {
+        Vec3::new(wall * f.x, 0.0, wall * f.z)
+    }
+}
+
 impl<'l> Closed<'l> {
     fn new(
         lattice: &'l Lattice,
@@ -251,12 +261,14 @@ impl<'l> Closed<'l> {
             (profile_force, profile_drag) = (p.force, p.drag);
         }
         let sg = self.trefftz.strip_gamma(self.lattice, &gamma);
+        // The whole configuration's load when a wall image in y = 0 closes the half (AVL).
+        let wall = stages::y_wall_totals(self.lattice, &mut force, &mut moment);
         Loads {
             force,
             moment,
-            drag: self.trefftz.drag(&sg),
-            profile_force,
-            profile_drag,
+            drag: wall * self.trefftz.drag(&sg),
+            profile_force: fold_profile(wall, profile_force),
+            profile_drag: wall * profile_drag,
         }
     }
 }
@@ -578,7 +590,7 @@ fn analysis_at(
     let condition = Condition { alpha, beta, mach };
     let span_efficiency =
         super::lift_span_efficiency(lattice, &closed.trefftz, &per_state, &condition, reference);
-    super::span_efficiency_note(span_efficiency, &mut notes);
+    super::span_efficiency_note(lattice, span_efficiency, &mut notes);
     let gamma0 = closed.circulation(&closed.weights(&x0, d));
     let cla = body.state(Coefficient::CL, table::State::Alpha);
     let cma = body.state(Coefficient::Cm, table::State::Alpha);
@@ -603,6 +615,7 @@ fn analysis_at(
             forces: (t2 - t1).as_secs_f64(),
         },
         notes,
+        images: lattice.images,
     }
 }
 

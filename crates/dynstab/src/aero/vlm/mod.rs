@@ -201,6 +201,9 @@ pub struct Analysis {
     pub timing: Timing,
     /// Remarks (sign mappings of controls, inputs not applied).
     pub notes: Vec<String>,
+    /// The lattice's image planes: with a y image the results are a half geometry's, folded
+    /// as AVL folds them (see [`crate::geometry::Images`]).
+    pub images: crate::geometry::Images,
 }
 
 /// Analyses a geometry at a condition.
@@ -299,7 +302,7 @@ pub fn analyse_lattice(
     let stab = table::stability_table(&body, condition.alpha);
     let span_efficiency =
         lift_span_efficiency(lattice, &trefftz, &solution.gamma, condition, reference);
-    span_efficiency_note(span_efficiency, &mut notes);
+    span_efficiency_note(lattice, span_efficiency, &mut notes);
     let cla = body.state(Coefficient::CL, State::Alpha);
     let cma = body.state(Coefficient::Cm, State::Alpha);
     let span_loading = trefftz_loading(lattice, &loads.gamma0, reference.chord);
@@ -324,6 +327,7 @@ pub fn analyse_lattice(
             forces: (t4 - t3).as_secs_f64(),
         },
         notes,
+        images: lattice.images,
     })
 }
 
@@ -349,7 +353,14 @@ fn add_profile(
         air: -setup.d0,
         omega: Vec3::zeros(),
     };
-    let p = forces::profile_loads(&state, &loads.strip_force, &loads.strip_d_force, setup.k);
+    let mut p = forces::profile_loads(&state, &loads.strip_force, &loads.strip_d_force, setup.k);
+    // A wall image in y = 0: the whole configuration's profile loads, folded as the
+    // Kutta–Joukowski totals are (`stages::y_wall_totals`).
+    let wall = stages::y_wall_totals(lattice, &mut p.force, &mut p.moment);
+    for (f, m) in p.d_force.iter_mut().zip(p.d_moment.iter_mut()) {
+        stages::y_wall_totals(lattice, f, m);
+    }
+    p.drag *= wall;
     let (ca, sa) = (condition.alpha.cos(), condition.alpha.sin());
     loads.force += p.force;
     loads.moment += p.moment;
@@ -404,7 +415,13 @@ fn lift_span_efficiency(
         lift += g * (st.b.y - st.a.y);
         side += g * (st.b.z - st.a.z);
     }
-    let (cl, cy) = (lift / q_s, side / q_s);
+    let (mut cl, mut cy) = (lift / q_s, side / q_s);
+    // A wall image in y = 0: the whole configuration's far-field lift and drag, twice the
+    // half's, and no side force (AVL's TPFORC for iYsym = 1).
+    let mut half_cdaa = half_cdaa;
+    if lattice.images.y == Some(crate::geometry::ImagePlane::Wall) {
+        (cl, cy, half_cdaa) = (2.0 * cl, 0.0, 2.0 * half_cdaa);
+    }
     let ar = reference.span * reference.span / reference.area;
     (cl * cl + cy * cy) / (std::f64::consts::PI * ar * half_cdaa)
 }
@@ -412,8 +429,11 @@ fn lift_span_efficiency(
 /// The note for a span efficiency above 1: impossible for a single planar lifting surface
 /// (Munk's minimum induced drag is the elliptic loading's), so a sign of a spanwise lattice
 /// that does not resolve the tips; possible for non-planar systems (winglets, biplanes).
-fn span_efficiency_note(e: f64, notes: &mut Vec<String>) {
-    if e > 1.0 {
+///
+/// Not given with an image in z (ground effect or a free surface): the image changes the
+/// induced drag itself, and e > 1 is then the expected ground effect, not a lattice defect.
+fn span_efficiency_note(lattice: &Lattice, e: f64, notes: &mut Vec<String>) {
+    if e > 1.0 && lattice.images.z.is_none() {
         notes.push(format!(
             "span efficiency e = {e:.4} > 1: for a planar wing this means the spanwise lattice does not resolve the tip loading \
              (uniform strips converge from above); cluster the strips at the tips (Sspace = 1 or -2) or add strips. \

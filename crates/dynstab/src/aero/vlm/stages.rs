@@ -131,9 +131,33 @@ impl Setup {
     }
 }
 
+/// Refuses a panel lying in a wall image plane y = 0 with its normal across it (a centre-line
+/// fin with AVL's iYsym = 1): its image coincides with it and cancels its normal wash, so its
+/// equation is empty and the system singular. By symmetry such a surface carries no load.
+fn check_wall_plane(lattice: &Lattice) -> Result<()> {
+    if lattice.images.y != Some(crate::geometry::ImagePlane::Wall) {
+        return Ok(());
+    }
+    let tol = 1e-9 * lattice.typical_width;
+    let in_plane = lattice
+        .panels
+        .iter()
+        .find(|p| p.a.y.abs() <= tol && p.b.y.abs() <= tol && p.control_point.y.abs() <= tol);
+    match in_plane {
+        Some(p) => Err(Error::InvalidInput(format!(
+            "surface '{}' lies in the wall plane y = 0 of iYsym = 1: its mirror image coincides \
+             with it (a surface there carries no load by symmetry and makes the system singular); \
+             remove it, or use iYsym = 0 with YDUPLICATE on the other surfaces",
+            lattice.surfaces[lattice.strips[p.strip].surface].name
+        ))),
+        None => Ok(()),
+    }
+}
+
 /// Assemble: the influence matrix (or its halves when the lattice is mirror-symmetric and
 /// `options.no_symmetry` is off), after checking it fits in memory.
 pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> Result<Assembled> {
+    check_wall_plane(lattice)?;
     let n = setup.n;
     let halves = if options.no_symmetry {
         None
@@ -342,7 +366,25 @@ pub(crate) fn loads(
             }
         }
     }
+    y_wall_totals(lattice, &mut out.force, &mut out.moment);
+    for (f, m) in out.d_force.iter_mut().zip(&mut out.d_moment) {
+        y_wall_totals(lattice, f, m);
+    }
     out
+}
+
+/// The whole configuration's load from the real half's when the lattice has a wall image in
+/// y = 0 (AVL's iYsym = 1): force x and z and moment y doubled, side force, rolling and yawing
+/// moment zero — AVL's rule for the totals and every derivative (`AERO` in `aero.f`, `TPFORC`
+/// in `atpforc.f`, Drela & Youngren, AVL 3.x). Unchanged for any other image planes (AVL reports
+/// the real surfaces' loads then). Returns the factor for the drag (2 or 1).
+pub(crate) fn y_wall_totals(lattice: &Lattice, force: &mut Vec3, moment: &mut Vec3) -> f64 {
+    if lattice.images.y != Some(crate::geometry::ImagePlane::Wall) {
+        return 1.0;
+    }
+    *force = Vec3::new(2.0 * force.x, 0.0, 2.0 * force.z);
+    *moment = Vec3::new(0.0, 2.0 * moment.y, 0.0);
+    2.0
 }
 
 /// Trefftz-plane induced drag at the condition and its derivative per unit state (the drag is
@@ -358,15 +400,18 @@ pub(crate) fn induced_drag(
     let sg0 = trefftz.strip_gamma(lattice, gamma0);
     let w0 = trefftz.normal_wash(&sg0);
     let drag0 = 0.5 * sg0.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>();
+    // A wall image in y = 0: the whole configuration's drag, twice the half's (AVL's TPFORC).
+    let wall = y_wall_totals(lattice, &mut Vec3::zeros(), &mut Vec3::zeros());
     let d_drag = (0..k)
         .map(|c| {
             let sgc = trefftz.strip_gamma(lattice, &solution.gamma[c * n..(c + 1) * n]);
             let wc = trefftz.normal_wash(&sgc);
-            0.5 * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
-                + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>())
+            0.5 * wall
+                * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
+                    + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>())
         })
         .collect();
-    (drag0, d_drag)
+    (wall * drag0, d_drag)
 }
 
 #[cfg(test)]
