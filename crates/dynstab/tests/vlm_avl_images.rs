@@ -158,6 +158,8 @@ fn a_half_beside_a_wall_equals_the_whole_geometry_in_symmetric_flight() {
     for (folder, name, alphas) in [
         ("avl", "ellip", [2.0, 6.0]),
         ("avl", "ellip2", [-1.0, 4.0]),
+        // CDCL polars beside the wall: the profile loads fold like the others.
+        ("avl", "testcd", [2.0, 5.0]),
         // Wall and ground images together (the image in both planes), Mach 0.3.
         ("avl_images", "ground_half", [1.0, 5.0]),
     ] {
@@ -167,6 +169,12 @@ fn a_half_beside_a_wall_equals_the_whole_geometry_in_symmetric_flight() {
             let (h, w) = (at(&half, alpha, 0.0), at(&full, alpha, 0.0));
             assert_eq!(2 * h.n_vortices, w.n_vortices);
             assert_symmetric_equal(&h, &w, 1e-9, &format!("{name} at α = {alpha}°"));
+            match (h.totals.CDv, w.totals.CDv) {
+                (Some(a), Some(b)) => {
+                    assert!((a - b).abs() <= 1e-9 * b.abs(), "{name} CDv {a} vs {b}")
+                }
+                (a, b) => assert_eq!(a.is_some(), b.is_some(), "{name} CDv"),
+            }
             // AVL's rule: the lateral coefficients of a wall-bounded half are zero, not computed.
             assert_eq!((h.totals.CY, h.totals.Cl, h.totals.Cn), (0.0, 0.0, 0.0));
             for key in ["CY_beta", "Cl_beta", "Cn_beta", "Cl_p", "Cn_r", "Cl_alpha"] {
