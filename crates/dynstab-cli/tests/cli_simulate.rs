@@ -264,3 +264,53 @@ fn an_output_over_an_input_file_is_refused_and_the_input_is_kept() {
         .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }
+
+/// `sweep --param` reaches the sideslip-rate keys: Cn_betadot changes the rudder response,
+/// and the run at Cn_betadot = 0 equals the Navion's own (which has no β̇ terms).
+#[test]
+fn sweep_reaches_the_sideslip_rate_terms() {
+    let run = |param: &str| -> serde_json::Value {
+        let out = dynstab()
+            .args(["sweep", "navion", "--trim", "--param", param])
+            .args([
+                "--input",
+                "rudder:doublet:2:0.5",
+                "--duration",
+                "20",
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = run("Cn_betadot=0,-0.5");
+    let runs = v["runs"].as_array().unwrap();
+    let beta = |r: &serde_json::Value| r["peak_beta_rad"].as_f64().unwrap();
+    let (b0, b1) = (beta(&runs[0]), beta(&runs[1]));
+    assert!(
+        (b1 - b0).abs() > 1e-3 * b0,
+        "Cn_betadot had no effect: {b0} vs {b1}"
+    );
+    // Cn_beta swept at its file value: no β̇ terms, the same peak as Cn_betadot = 0.
+    let navion = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/navion.toml"
+    ))
+    .unwrap();
+    let cn_beta = navion
+        .lines()
+        .find_map(|l| {
+            l.trim()
+                .strip_prefix("Cn_beta =")
+                .map(|v| v.trim().to_string())
+        })
+        .expect("navion.toml sets Cn_beta");
+    let base = run(&format!("Cn_beta={cn_beta}"));
+    let b = beta(&base["runs"][0]);
+    assert!((b - b0).abs() <= 1e-12 * b0, "{b} vs {b0}");
+}

@@ -364,3 +364,43 @@ fn simulate_output_dt_writes_fewer_rows_than_steps() {
         .map(|o| fails_with(&o, "--output-dt"))
         .unwrap();
 }
+
+/// An aircraft with sideslip-rate terms (as `oscillate --write-aero` writes them): the report's
+/// derivative table lists them with their unit; the Navion without them lists none (above).
+#[test]
+fn the_report_lists_the_sideslip_rate_terms_when_the_model_has_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(examples().join("navion.toml")).unwrap();
+    let text = text.replacen(
+        "[aero]\n",
+        "[aero]\nCn_betadot = -0.05\nCY_betadot = 0.02\n",
+        1,
+    );
+    assert!(
+        text.contains("Cn_betadot"),
+        "navion.toml has an [aero] table"
+    );
+    let file = dir.path().join("navion_betadot.toml");
+    std::fs::write(&file, text).unwrap();
+    let html = report(dir.path(), &[file.to_str().unwrap()]);
+    let doc = embedded(&html);
+    let d = doc["derivatives"].as_array().unwrap();
+    let get = |n: &str| d.iter().find(|e| e["name"] == n).cloned();
+    let cn = get("Cn_betadot").expect("Cn_betadot listed");
+    assert_eq!(cn["value"].as_f64(), Some(-0.05));
+    assert_eq!(cn["unit"], "per β̇b/2V");
+    assert_eq!(get("CY_betadot").unwrap()["value"].as_f64(), Some(0.02));
+    assert_eq!(get("Cl_betadot").unwrap()["value"].as_f64(), Some(0.0));
+    let plain = embedded(&report(dir.path(), &["navion"]));
+    let names: Vec<_> = plain["derivatives"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].clone())
+        .collect();
+    assert!(
+        !names
+            .iter()
+            .any(|n| n.as_str().is_some_and(|s| s.ends_with("_betadot")))
+    );
+}

@@ -4,10 +4,11 @@
 //! the scaling with steps per cycle at 1,000 panels; the free wake's cost on a small case; and
 //! the PteraSoftware case (AR-8 flat plate, 6 × 24 panels, 3 cycles × 120 steps) for the
 //! per-panel-step ratio against PteraSoftware's recorded seconds per step
-//! (`tests/data/pterasoftware/pitch_ar8.json`). Each run fits the last cycle, as
-//! `dynstab oscillate` does (no coarser-step check). One thread. Figures: docs/uvlm.md
-//! ("Benchmark"); 1,000 panels × 400 steps took 31 s on the loaded 2-core machine, far from the
-//! 2 s goal (the step is memory-bound on the frozen wake's influence matrices).
+//! (`tests/data/pterasoftware/pitch_ar8.json`); and the 1,000-panel run with every wake row
+//! kept (`exact_wake`), for the far-wake grouping's gain side by side. Each run fits the last
+//! cycle, as `dynstab oscillate` does (no coarser-step check). The LU and the products run on
+//! one thread; the influence matrices are built on rayon's pool (both cores). Figures:
+//! docs/uvlm.md ("Benchmark").
 //!
 //! Run: `nice cargo bench -p dynstab --bench uvlm`
 
@@ -60,6 +61,17 @@ fn prescribed_by_panels(bencher: divan::Bencher, n: usize) {
     let g = uav(n);
     let l = Lattice::build(&g).unwrap();
     let s = pitch(0.1, 4, 100);
+    bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
+}
+
+/// The 1,000-panel run of `prescribed_by_panels` with every wake row on its own (64 rows
+/// against 16 grouped columns per trailing edge).
+#[divan::bench(sample_count = 2, sample_size = 1)]
+fn prescribed_exact_wake_1000(bencher: divan::Bencher) {
+    let g = uav(1000);
+    let l = Lattice::build(&g).unwrap();
+    let mut s = pitch(0.1, 4, 100);
+    s.exact_wake = true;
     bencher.bench(|| divan::black_box(run(&l, &g.reference, &s)));
 }
 

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::aero::DERIVATIVE_NAMES;
+use crate::aero::{BETADOT_NAMES, DERIVATIVE_NAMES};
 use crate::dynamics::Trajectory;
 use crate::dynamics::classify::{Classification, ResponseClass, classify};
 use crate::error::{Error, Result};
@@ -28,10 +28,12 @@ impl SweepSpec {
             ))
         })?;
         let name = name.trim();
-        if !DERIVATIVE_NAMES.contains(&name) && name != "oswald" && name != "aspect_ratio" {
+        let known = DERIVATIVE_NAMES.contains(&name) || BETADOT_NAMES.contains(&name);
+        if !known && name != "oswald" && name != "aspect_ratio" {
             return Err(Error::InvalidInput(format!(
-                "sweep specification: '{name}' is not an [aero] key (keys: {})",
-                DERIVATIVE_NAMES.join(", ")
+                "sweep specification: '{name}' is not an [aero] key (keys: {}, {})",
+                DERIVATIVE_NAMES.join(", "),
+                BETADOT_NAMES.join(", ")
             )));
         }
         let number = |s: &str| -> Result<f64> {

@@ -16,7 +16,7 @@ use super::{
     modes_report, simulation_summary, trim_report,
 };
 use crate::aero::vlm::Analysis;
-use crate::aero::{Aerodynamics, DERIVATIVE_NAMES};
+use crate::aero::{Aerodynamics, BETADOT_NAMES, DERIVATIVE_NAMES};
 use crate::aircraft::{
     Aircraft, FlightCondition, GeometryFlight, GeometryMass, aircraft_from_geometry,
 };
@@ -267,6 +267,8 @@ pub fn derivative_unit(name: &str) -> &'static str {
         "–"
     } else if name.ends_with("_alphadot") {
         "per α̇c/2V"
+    } else if name.ends_with("_betadot") {
+        "per β̇b/2V"
     } else if name.ends_with("_q") {
         "per qc/2V"
     } else if name.ends_with("_p") {
@@ -296,10 +298,19 @@ fn derivative_table(
         );
     };
     let mut notes = Vec::new();
+    // The sideslip-rate terms are listed when the model has any (an aircraft file written by
+    // `oscillate --write-aero`), so the other reports are unchanged.
+    let betadot = BETADOT_NAMES.iter().filter(|_| {
+        BETADOT_NAMES
+            .iter()
+            .any(|n| d.get(n).is_some_and(|v| v != 0.0))
+    });
     let entries = DERIVATIVE_NAMES
         .iter()
+        .chain(betadot)
         .map(|&name| {
-            // Invariant: every DERIVATIVE_NAMES key is a field of LinearDerivatives.
+            // Invariant: every DERIVATIVE_NAMES and BETADOT_NAMES key is a field of
+            // LinearDerivatives.
             let value = d.get(name).unwrap_or(0.0);
             let provenance = match source {
                 AircraftSource::File(f) => format!("file: {f}"),
