@@ -17,8 +17,9 @@
 //! * **prescribed** (frozen geometry): the boundaries lie on straight lines from the
 //!   trailing-edge nodes along the mean air velocity, k·V∆t apart (the linearised wake of a
 //!   small-amplitude motion). The geometry is fixed in the body frame, so the influence of every
-//!   row on the body is computed once; a step is then matrix–vector products with the row
-//!   strengths shifted by one row.
+//!   row on the body is computed once, its far rows grouped into polynomial blocks
+//!   (`far_wake.rs`); a step is then matrix–vector products with the row strengths shifted by
+//!   one row and projected on the blocks.
 //! * **free**: the boundary nodes move with the local air velocity (free stream, body motion,
 //!   and the velocity induced by the bound and wake vortices, with a vortex core), forward
 //!   Euler, and the wake rolls up. Its influence is re-evaluated every step (cost ∝ wake size²).
