@@ -2,18 +2,8 @@
 //! (crates/dynstab/tests/data/avl, ORIGIN.md). The numbers against AVL are asserted in
 //! crates/dynstab/tests/vlm_avl_cdcl.rs; here: the command, its document and its text.
 
-use std::path::PathBuf;
-
 mod cli_support;
-use cli_support::{assert_success, dynstab, json};
-
-fn data(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dynstab/tests/data/avl")
-        .join(name)
-        .display()
-        .to_string()
-}
+use cli_support::{assert_success, avl_data as data, dynstab, json};
 
 fn reference_cdv(file: &str, case: usize) -> f64 {
     let text = std::fs::read_to_string(data("optvl_cdcl_reference.json")).unwrap();

@@ -4,11 +4,11 @@
 
 mod cli_support;
 
-use cli_support::{fails, json, repo, run};
+use cli_support::{fails, json, repo, run, test_data};
 use serde_json::Value;
 
 fn reference() -> Value {
-    let path = repo().join("crates/dynstab/tests/data/avl_images/optvl_images_reference.json");
+    let path = test_data().join("avl_images/optvl_images_reference.json");
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 

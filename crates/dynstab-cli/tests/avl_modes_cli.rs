@@ -2,18 +2,10 @@
 //! command line gives AVL's eigenvalues (OptVL, tests/data/avl_modes.json of the library crate),
 //! and the flags are refused where they do not apply.
 
-use std::path::{Path, PathBuf};
+mod cli_support;
 
-use assert_cmd::Command;
+use cli_support::{dynstab, test_data as data};
 use serde_json::Value;
-
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../dynstab/tests/data")
-}
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
 
 fn uav(args: &[&str]) -> assert_cmd::assert::Assert {
     let dir = data().join("avl_modes");

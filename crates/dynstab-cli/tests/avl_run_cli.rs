@@ -2,18 +2,8 @@
 //! distribution files (crates/dynstab/tests/data/avl, ORIGIN.md). The numbers against AVL are
 //! asserted in crates/dynstab/tests/vlm_avl_run.rs; here: the command, its document and errors.
 
-use std::path::PathBuf;
-
 mod cli_support;
-use cli_support::{assert_success, dynstab, json_of};
-
-fn data(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dynstab/tests/data/avl")
-        .join(name)
-        .display()
-        .to_string()
-}
+use cli_support::{assert_success, avl_data as data, dynstab, json_of};
 
 /// `dynstab derivatives AVL --run RUN EXTRA…` on files of tests/data/avl.
 fn derivatives_run(avl: &str, run: &str, extra: &[&str]) -> std::process::Output {

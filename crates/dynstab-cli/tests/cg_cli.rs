@@ -1,23 +1,11 @@
 //! `--xcg` on the commands that fly an aircraft: the CLI moves the CG exactly as the library's
 //! `Aircraft::with_xcg` does, and refuses impossible values.
 
-use assert_cmd::Command;
+mod cli_support;
+
+use cli_support::{fails, json};
 use dynstab::aircraft::Aircraft;
 use dynstab::report::{ModesOptions, modes_report, trim_report};
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = Command::cargo_bin("dynstab")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 #[test]
 fn xcg_flag_equals_the_library_cg_shift() {
@@ -46,13 +34,6 @@ fn xcg_flag_equals_the_library_cg_shift() {
 #[test]
 fn an_impossible_xcg_is_refused_with_the_flag_named() {
     for bad in ["nan", "inf"] {
-        let out = Command::cargo_bin("dynstab")
-            .unwrap()
-            .args(["modes", "navion", "--xcg", bad])
-            .output()
-            .unwrap();
-        assert!(!out.status.success());
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("--xcg"), "{err}");
+        fails(&["modes", "navion", "--xcg", bad], &["--xcg"]);
     }
 }

@@ -1,10 +1,8 @@
 //! The `simulate`, `trim`, `sweep` and `list` commands end to end, and their error messages.
 
-use assert_cmd::Command;
+mod cli_support;
 
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
+use cli_support::{dynstab, json, repo};
 
 fn stderr_of(args: &[&str]) -> String {
     let out = dynstab().args(args).output().unwrap();
@@ -269,24 +267,19 @@ fn an_output_over_an_input_file_is_refused_and_the_input_is_kept() {
 /// and the run at Cn_betadot = 0 equals the Navion's own (which has no β̇ terms).
 #[test]
 fn sweep_reaches_the_sideslip_rate_terms() {
-    let run = |param: &str| -> serde_json::Value {
-        let out = dynstab()
-            .args(["sweep", "navion", "--trim", "--param", param])
-            .args([
-                "--input",
-                "rudder:doublet:2:0.5",
-                "--duration",
-                "20",
-                "--json",
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).unwrap()
+    let run = |param: &str| {
+        json(&[
+            "sweep",
+            "navion",
+            "--trim",
+            "--param",
+            param,
+            "--input",
+            "rudder:doublet:2:0.5",
+            "--duration",
+            "20",
+            "--json",
+        ])
     };
     let v = run("Cn_betadot=0,-0.5");
     let runs = v["runs"].as_array().unwrap();
@@ -297,11 +290,7 @@ fn sweep_reaches_the_sideslip_rate_terms() {
         "Cn_betadot had no effect: {b0} vs {b1}"
     );
     // Cn_beta swept at its file value: no β̇ terms, the same peak as Cn_betadot = 0.
-    let navion = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/navion.toml"
-    ))
-    .unwrap();
+    let navion = std::fs::read_to_string(repo().join("examples/navion.toml")).unwrap();
     let cn_beta = navion
         .lines()
         .find_map(|l| {

@@ -5,8 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
+use cli_support::{dynstab, json_of};
 use serde_json::Value;
+
+mod cli_support;
 
 const SECTIONS: [&str; 12] = [
     "aircraft",
@@ -22,10 +24,6 @@ const SECTIONS: [&str; 12] = [
     "conventions",
     "data",
 ];
-
-fn dynstab() -> Command {
-    Command::cargo_bin("dynstab").unwrap()
-}
 
 /// The command failed with `text` in its error message.
 fn fails_with(out: &std::process::Output, text: &str) {
@@ -243,18 +241,14 @@ fn bad_report_inputs_are_clear_errors() {
 
 /// Runs `dynstab fit ARGS --json`.
 fn fit_json(args: &[&str]) -> Value {
-    let out = dynstab()
-        .arg("fit")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    json_of(
+        &dynstab()
+            .arg("fit")
+            .args(args)
+            .arg("--json")
+            .output()
+            .unwrap(),
+    )
 }
 
 #[test]

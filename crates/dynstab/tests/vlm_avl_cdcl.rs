@@ -16,16 +16,15 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, data};
-use dynstab::aero::vlm::{Analysis, Condition, Options, analyse};
+use avl_support::{Comparison, analysis_value, at, data};
+use dynstab::aero::vlm::{Analysis, Options};
 use dynstab::geometry::{Geometry, Lattice};
 use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
 use dynstab::report::run_lattice_case;
 use serde_json::Value;
 
 fn reference() -> Value {
-    let text = std::fs::read_to_string(data().join("optvl_cdcl_reference.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
+    avl_support::reference("avl/optvl_cdcl_reference.json")
 }
 
 fn without_polars(g: &Geometry) -> Geometry {
@@ -36,15 +35,6 @@ fn without_polars(g: &Geometry) -> Geometry {
         }
     }
     g
-}
-
-fn at(g: &Geometry, alpha_deg: f64, beta_deg: f64) -> Analysis {
-    let condition = Condition {
-        alpha: alpha_deg.to_radians(),
-        beta: beta_deg.to_radians(),
-        mach: g.mach,
-    };
-    analyse(g, &condition, &Options::default()).unwrap()
 }
 
 #[test]

@@ -18,47 +18,18 @@
 
 mod avl_support;
 
-use std::path::PathBuf;
-
-use avl_support::{Comparison, analysis_value};
+use avl_support::{Comparison, analysis_value, at, lattice_difference, test_data as data};
 use dynstab::aero::vlm::{Analysis, Condition, Options, State, Variable, analyse};
-use dynstab::geometry::lattice::Vec3;
 use dynstab::geometry::{Geometry, ImagePlane, Lattice};
 use dynstab::io::avl::{parse_avl, read_avl};
 use serde_json::Value;
 
-fn data(folder: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(folder)
-}
-
 fn reference() -> Value {
-    let path = data("avl_images").join("optvl_images_reference.json");
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    avl_support::reference("avl_images/optvl_images_reference.json")
 }
 
 fn geometry(name: &str, f: &Value) -> Geometry {
     read_avl(&data(f["folder"].as_str().unwrap()).join(format!("{name}.avl"))).unwrap()
-}
-
-fn point(v: &Value) -> Vec3 {
-    let a: Vec<f64> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    Vec3::new(a[0], a[1], a[2])
-}
-
-fn at(g: &Geometry, alpha_deg: f64, beta_deg: f64) -> Analysis {
-    let condition = Condition {
-        alpha: alpha_deg.to_radians(),
-        beta: beta_deg.to_radians(),
-        mach: g.mach,
-    };
-    analyse(g, &condition, &Options::default()).unwrap()
 }
 
 #[test]
@@ -67,22 +38,8 @@ fn lattice_is_avls_with_image_planes() {
     for (name, f) in r["files"].as_object().unwrap() {
         let g = geometry(name, f);
         let l = Lattice::build(&g).unwrap();
-        let lat = &f["lattice"];
-        assert_eq!(l.len() as u64, lat["nvor"].as_u64().unwrap(), "{name}");
-        let b = g.reference.span;
-        let mut worst = 0.0f64;
-        for (i, p) in l.panels.iter().enumerate() {
-            let (rv1, rv2) = (point(&lat["rv1"][i]), point(&lat["rv2"][i]));
-            // An image surface (YDUPLICATE) runs the other way in AVL (edges 1 and 2 exchanged).
-            let ends = ((p.a - rv1).amax().max((p.b - rv2).amax()))
-                .min((p.a - rv2).amax().max((p.b - rv1).amax()));
-            let others = (p.force_point - point(&lat["rv"][i]))
-                .amax()
-                .max((p.control_point - point(&lat["rc"][i])).amax());
-            worst = worst
-                .max(ends.max(others) / b)
-                .max((p.normal - point(&lat["enc"][i])).amax());
-        }
+        let (dp, dn) = lattice_difference(&l, &f["lattice"], g.reference.span);
+        let worst = dp.max(dn);
         // As in vlm_avl_distribution.rs: rounding of the same formulas (values stored to 12
         // decimals).
         assert!(

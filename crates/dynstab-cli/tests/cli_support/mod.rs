@@ -78,3 +78,14 @@ pub fn json_of(out: &std::process::Output) -> serde_json::Value {
 pub fn json(args: &[&str]) -> serde_json::Value {
     json_of(&dynstab().args(args).output().unwrap())
 }
+
+/// The library crate's test data folder (crates/dynstab/tests/data).
+pub fn test_data() -> PathBuf {
+    repo().join("crates/dynstab/tests/data")
+}
+
+/// A file of AVL's distribution examples and their references (crates/dynstab/tests/data/avl,
+/// its ORIGIN.md), as a command-line argument.
+pub fn avl_data(name: &str) -> String {
+    test_data().join("avl").join(name).display().to_string()
+}

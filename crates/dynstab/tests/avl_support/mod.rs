@@ -7,12 +7,71 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use dynstab::aero::vlm::Analysis;
+use dynstab::aero::vlm::{Analysis, Condition, Options, analyse};
+use dynstab::geometry::lattice::Vec3;
+use dynstab::geometry::{Geometry, Lattice};
 use serde_json::{Map, Value};
 
 /// The AVL data folder.
 pub fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl")
+    test_data("avl")
+}
+
+/// A folder of tests/data.
+pub fn test_data(folder: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(folder)
+}
+
+/// A recorded reference document, `FOLDER/FILE.json` of tests/data.
+pub fn reference(path: &str) -> Value {
+    let text = std::fs::read_to_string(test_data(path)).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// A point `[x, y, z]` of a reference document.
+pub fn point(v: &Value) -> Vec3 {
+    let a = v.as_array().unwrap();
+    Vec3::new(
+        a[0].as_f64().unwrap(),
+        a[1].as_f64().unwrap(),
+        a[2].as_f64().unwrap(),
+    )
+}
+
+/// dynstab's analysis of `g` at (α, β) in degrees, default options.
+pub fn at(g: &Geometry, alpha_deg: f64, beta_deg: f64) -> Analysis {
+    let condition = Condition {
+        alpha: alpha_deg.to_radians(),
+        beta: beta_deg.to_radians(),
+        mach: g.mach,
+    };
+    analyse(g, &condition, &Options::default()).unwrap()
+}
+
+/// Worst difference of dynstab's lattice from AVL's recorded one (`nvor`, `rv1`, `rv2`, `rv`,
+/// `rc`, `enc` per vortex): (positions relative to `span`, unit normals absolute). An image
+/// surface (YDUPLICATE) runs the other way in AVL (its edges 1 and 2 exchanged), so either
+/// order of the bound leg's ends is accepted.
+pub fn lattice_difference(l: &Lattice, lat: &Value, span: f64) -> (f64, f64) {
+    assert_eq!(
+        l.len() as u64,
+        lat["nvor"].as_u64().unwrap(),
+        "vortex count"
+    );
+    let (mut dp, mut dn) = (0.0f64, 0.0f64);
+    for (i, p) in l.panels.iter().enumerate() {
+        let (rv1, rv2) = (point(&lat["rv1"][i]), point(&lat["rv2"][i]));
+        let ends = ((p.a - rv1).amax().max((p.b - rv2).amax()))
+            .min((p.a - rv2).amax().max((p.b - rv1).amax()));
+        let others = (p.force_point - point(&lat["rv"][i]))
+            .amax()
+            .max((p.control_point - point(&lat["rc"][i])).amax());
+        dp = dp.max(ends.max(others) / span);
+        dn = dn.max((p.normal - point(&lat["enc"][i])).amax());
+    }
+    (dp, dn)
 }
 
 /// dynstab's value for a reference key `FAMILY NAME`: `total CL` … `total CDi`, `stab NAME`,
