@@ -10,7 +10,10 @@ The cases (RUNS below) are the run files of AVL's distribution (tests/data/avl/O
 the geometries dynstab reads, unchanged — all trimmed: alpha -> CL, aileron -> Cl roll mom,
 elevator -> Cm pitchmom, rudder -> Cn yaw mom = 0, several with a CG away from the file's
 reference point — and two written for this check (b737_sideslip.run: sideslip, roll rate, Mach
-override, four trim constraints; allegro_given.run: given alpha and rates, beta -> CY = 0).
+override, four trim constraints; allegro_given.run: given alpha and rates, beta -> CY = 0), and
+one trimmed case, NAME_trim.run, for every other distribution example dynstab reads (alpha -> CL
+and each elevator, aileron, rudder driven to zero pitch, roll, yaw moment where the file has
+one, at beta 3 deg; with iYsym = 1 symmetric flight only).
 
 This script reads each run file with its own small parser (independently of dynstab's reader)
 and sets OptVL up as AVL's OPER would after fetching the case: each constraint through
@@ -43,6 +46,23 @@ RUNS = [
     ("test", "test.run", 1),
     ("b737", "b737_sideslip.run", 1),
     ("allegro", "allegro_given.run", 1),
+    # One trimmed case for every other distribution example dynstab reads (NAME_trim.run,
+    # written for this check; their first lines say what they trim).
+    ("al", "al_trim.run", 1),
+    ("asond", "asond_trim.run", 1),
+    ("d81", "d81_trim.run", 1),
+    ("h", "h_trim.run", 1),
+    ("h6", "h6_trim.run", 1),
+    ("hershey", "hershey_trim.run", 1),
+    ("longwing", "longwing_trim.run", 1),
+    ("ow", "ow_trim.run", 1),
+    ("sample", "sample_trim.run", 1),
+    ("square", "square_trim.run", 1),
+    ("vanilla2", "vanilla2_trim.run", 1),
+    ("wing", "wing_trim.run", 1),
+    ("ellip", "ellip_trim.run", 1),
+    ("ellip2", "ellip2_trim.run", 1),
+    ("testdes", "testdes_trim.run", 1),
 ]
 VARIABLES = {"alpha": "alpha", "beta": "beta", "pb/2V": "roll rate", "qc/2V": "pitch rate", "rb/2V": "yaw rate"}
 TARGETS = {"CL": "CL", "CY": "CY", "Cl roll mom": "Cl", "Cm pitchmom": "Cm", "Cn yaw mom": "Cn"}

@@ -1,8 +1,10 @@
 //! AVL run cases solved by dynstab as AVL's OPER solves them, against AVL itself (OptVL 2.5.0,
 //! vortex core off, CD0 = 0): the distribution's own run files for the geometries dynstab reads
 //! (tests/data/avl/ORIGIN.md; all trimmed in lift, pitch, roll and yaw, several with the CG
-//! away from the file's reference point) and two written for the check (b737_sideslip.run,
-//! allegro_given.run; their origin is in their first lines). AVL's numbers were recorded by
+//! away from the file's reference point), two written for the check (b737_sideslip.run,
+//! allegro_given.run) and one trimmed case for every other distribution example dynstab reads
+//! (NAME_trim.run: α → CL, and elevator / aileron / rudder → zero pitch / roll / yaw moment
+//! where the file has them, at β = 3°); their origin is in their first lines. AVL's numbers were recorded by
 //! `tools/crosscheck/check_avl_run.py --record` into tests/data/avl/optvl_run_reference.json,
 //! already mapped onto dynstab's names and signs.
 //!
@@ -35,7 +37,8 @@ fn run_cases_are_solved_as_avl_solves_them() {
     let r: Value = serde_json::from_str(&text).unwrap();
     let mut comparison = Comparison::new(1e-5);
     let cases = r["cases"].as_array().unwrap();
-    assert!(cases.len() >= 6);
+    // The distribution's own cases, two written for the check, one trimmed case per other file.
+    assert!(cases.len() >= 23);
     for c in cases {
         let (avl, run, number) = (
             c["avl"].as_str().unwrap(),
