@@ -10,7 +10,7 @@
 //!
 //! Compared: the solved α, β and every control deflection, the totals, every stability- and
 //! body-axis and control derivative at the solved state, and the neutral point, each to 1e-5
-//! relative (CDi is the Trefftz-plane drag owed in vlm_avl_distribution.rs; not compared).
+//! relative; the totals include CDi, the Trefftz-plane drag (AVL's CDff).
 
 mod avl_support;
 
