@@ -87,6 +87,7 @@ pub fn simulate(
         WakeModel::Free { core_radius } => core_radius * core_radius,
     };
 
+    let lu = Factored::new(a_t, n, options.threads, true)?;
     let mut gamma = vec![0.0; n];
     let kin0 = motion.at(0.0);
     if options.start == Start::Steady {
@@ -97,26 +98,21 @@ pub fn simulate(
         influence
             .blocks
             .project(&vec![1.0; rows * edges], edges, &mut ones);
-        let mut a_s = a_t.clone();
-        for i in 0..n {
-            for (e, te) in rings.trailing_edges.iter().enumerate() {
-                let sum: f64 = (e * per_edge..(e + 1) * per_edge)
-                    .map(|c| influence.normal[c * n + i] * ones[c])
-                    .sum();
-                a_s[i * n + te.panel] += sum;
+        // Column e: the normal wash of edge e's whole wake at unit strength.
+        let mut wash = vec![0.0; n * edges];
+        // The grouped columns are stored edge by edge, `per_edge` of them each.
+        let columns = influence.normal.chunks_exact(n).zip(&ones);
+        for (c, (column, weight)) in columns.enumerate() {
+            let e = c / per_edge;
+            for (w, a) in wash[e * n..(e + 1) * n].iter_mut().zip(column) {
+                *w += a * weight;
             }
         }
-        let lu = Factored::new(a_s, n, options.threads, true)?;
-        gamma = tangency_rhs(&rings, &kin0, None);
-        lu.solve(&mut gamma, 1);
-        let g_te: Vec<f64> = rings
-            .trailing_edges
-            .iter()
-            .map(|te| gamma[te.panel])
-            .collect();
+        let panels: Vec<usize> = rings.trailing_edges.iter().map(|te| te.panel).collect();
+        gamma = steady_circulation(&lu, tangency_rhs(&rings, &kin0, None), wash, &panels)?;
+        let g_te: Vec<f64> = panels.iter().map(|&p| gamma[p]).collect();
         wake.fill_steady(&g_te);
     }
-    let lu = Factored::new(a_t, n, options.threads, true)?;
     // The matrices streamed every step, in single precision (`compact.rs`).
     let wake_normal = CompactMatrix::from_f64(&influence.normal, n, "wake influence matrix")?;
     let wake_velocity =
@@ -205,6 +201,39 @@ pub fn simulate(
 }
 
 /// Right-hand side of flow tangency: −V_rel·n, minus the wake's normal wash when given.
+/// The steady start's circulation: (A + W S) G = b, where the wake rows of trailing edge e all
+/// carry the strength of its panel p_e, so S picks p_e and W's column e is that edge's wake wash
+/// at unit strength. A rank-E update of the factored A, solved by the Sherman–Morrison–Woodbury
+/// identity (Golub & Van Loan, *Matrix Computations*, 4th ed., §2.1.4) instead of factoring A + W S:
+/// with y = A⁻¹b and Z = A⁻¹W, G = y − Z (I + S Z)⁻¹ S y; E solves and an E × E system replace a
+/// second n × n LU.
+fn steady_circulation(
+    lu: &Factored,
+    mut rhs: Vec<f64>,
+    mut wash: Vec<f64>,
+    panels: &[usize],
+) -> Result<Vec<f64>> {
+    let (n, edges) = (rhs.len(), panels.len());
+    lu.solve(&mut rhs, 1);
+    lu.solve(&mut wash, edges);
+    let capacitance = nalgebra::DMatrix::from_fn(edges, edges, |e, f| {
+        f64::from(u8::from(e == f)) + wash[f * n + panels[e]]
+    });
+    let picked = nalgebra::DVector::from_iterator(edges, panels.iter().map(|&p| rhs[p]));
+    let c = capacitance.lu().solve(&picked).ok_or_else(|| {
+        Error::Numerical(
+            "the steady start's wake system is singular (a trailing edge without wake influence?)"
+                .into(),
+        )
+    })?;
+    for (f, cf) in c.iter().enumerate() {
+        for (g, z) in rhs.iter_mut().zip(&wash[f * n..(f + 1) * n]) {
+            *g -= z * cf;
+        }
+    }
+    Ok(rhs)
+}
+
 fn tangency_rhs(rings: &BoundRings, kin: &Kinematics, wash: Option<&[f64]>) -> Vec<f64> {
     (0..rings.len())
         .map(|i| {
@@ -260,4 +289,41 @@ fn convect_free_wake(
         })
         .collect();
     wake.points[m..].copy_from_slice(&moved);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Woodbury solve equals a direct dense solve of (A + W S) G = b on a small system with
+    /// strong coupling (W's entries as large as A's).
+    #[test]
+    fn steady_circulation_solves_the_updated_system() {
+        let (n, panels) = (12, [2usize, 5, 9]);
+        let edges = panels.len();
+        // Deterministic, non-symmetric, well conditioned.
+        let entry = |i: usize, j: usize| ((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5;
+        let a = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            entry(i, j) + 4.0 * f64::from(u8::from(i == j))
+        });
+        let w = nalgebra::DMatrix::from_fn(n, edges, |i, e| entry(i + 3, e + 5));
+        let b = nalgebra::DVector::from_fn(n, |i, _| entry(i, 2 * i + 1));
+        let mut updated = a.clone();
+        for (e, &p) in panels.iter().enumerate() {
+            for i in 0..n {
+                updated[(i, p)] += w[(i, e)];
+            }
+        }
+        let direct = updated.lu().solve(&b).unwrap();
+        // Factored takes Aᵀ column-major (A row-major) with `transposed`.
+        let lu = Factored::new(a.transpose().as_slice().to_vec(), n, 1, true).unwrap();
+        let g =
+            steady_circulation(&lu, b.as_slice().to_vec(), w.as_slice().to_vec(), &panels).unwrap();
+        let worst = g
+            .iter()
+            .zip(direct.iter())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-13 * direct.amax(), "{worst:e}");
+    }
 }
