@@ -68,3 +68,20 @@ fn a_half_geometry_beside_a_wall_has_no_modes() {
         &["iYsym", "YDUPLICATE"],
     );
 }
+
+#[test]
+fn flight_dynamics_in_ground_effect_say_the_height_is_fixed() {
+    let (code, _out, err) = run(&[
+        "modes",
+        "crates/dynstab/tests/data/avl_images/ground_wing.avl",
+        "--mass",
+        "crates/dynstab/tests/data/avl_modes/uav.mass",
+        "--airspeed",
+        "20",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("image plane at body z") && err.contains("no height dependence"),
+        "{err}"
+    );
+}

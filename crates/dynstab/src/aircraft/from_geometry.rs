@@ -133,6 +133,14 @@ pub fn aircraft_from_geometry(
         .iter()
         .position(|c| c.eq_ignore_ascii_case("elevator"));
     let mut notes = Vec::new();
+    if geometry.images.z.is_some() {
+        // The image plane is part of the geometry, fixed in body axes: nothing in the linear
+        // model knows the height, so a climb or a descent keeps this height's ground effect.
+        notes.push(format!(
+            "image plane at body z = {} (AVL iZsym ≠ 0, e.g. ground effect): the derivatives hold at              that height and attitude only; trim, modes, simulate and bode use them at every              altitude (no height dependence of the image's effect is modelled)",
+            geometry.images.z_plane
+        ));
+    }
     let mut case = RunCase {
         alpha: Drive::Coefficient(Coefficient::CL, cl),
         ..RunCase::at_alpha(0.0, geometry.mach)
