@@ -28,10 +28,13 @@ REPO = HERE.parent.parent
 DATA = REPO / "crates" / "dynstab" / "tests" / "data" / "avl_modes"
 OUT = REPO / "crates" / "dynstab" / "tests" / "data" / "avl_modes.json"
 
-# (name, geometry, mass, velocity m/s)
+# (name, geometry, mass, velocity m/s, the mass file's velocity unit Lunit/Tunit in m/s)
 CASES = [
-    ("uav", "uav-uniform.avl", "uav.mass", 15.0),
-    ("transport", "transport-uniform.avl", "transport.mass", 150.0),
+    ("uav", "uav-uniform.avl", "uav.mass", 15.0, 1.0),
+    ("transport", "transport-uniform.avl", "transport.mass", 150.0, 1.0),
+    # AVL's own plane.avl / plane.mass (tests/data/avl, ORIGIN.md): English units (ft, slug, s),
+    # AVL's spacing; AVL is given the velocity in ft/s.
+    ("plane", "../avl/plane.avl", "../avl/plane.mass", 9.144, 0.3048),
 ]
 
 sys.path.insert(0, str(HERE))
@@ -76,7 +79,8 @@ def main():
         "vortex_core": "off (VRCOREC = VRCOREW = 0)",
         "aircraft": {},
     }
-    for name, geo, mass, v in CASES:
+    for name, geo, mass, v_si, unit in CASES:
+        v = v_si / unit
         on = run(optvl, geo, mass, v, True)
         off = run(optvl, geo, mass, v, False)
         level_on = run(optvl, geo, mass, v, True, on["alpha_deg"])
@@ -84,7 +88,7 @@ def main():
         doc["aircraft"][name] = {
             "geometry": geo,
             "mass": mass,
-            "velocity_m_s": v,
+            "velocity_m_s": v_si,
             "with_apparent_mass": on,
             "without_apparent_mass": off,
             "level_with_apparent_mass": level_on,

@@ -33,11 +33,12 @@ def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/dynstab"
     optvl = ref.import_optvl()
     worst = 0.0
-    for name, geo, mass, v in ref.CASES:
-        at_zero = ref.run(optvl, geo, mass, v, True)
-        level = ref.run(optvl, geo, mass, v, True, at_zero["alpha_deg"])
+    for name, geo, mass, v_si, unit in ref.CASES:
+        # AVL takes the velocity in the mass file's units, dynstab's --airspeed is m/s.
+        at_zero = ref.run(optvl, geo, mass, v_si / unit, True)
+        level = ref.run(optvl, geo, mass, v_si / unit, True, at_zero["alpha_deg"])
         for label, avl in [("elevation 0", at_zero), ("elevation = alpha", level)]:
-            ours = dynstab_eigenvalues(binary, geo, mass, v, avl["elevation_deg"])
+            ours = dynstab_eigenvalues(binary, geo, mass, v_si, avl["elevation_deg"])
             for re, im in avl["eigenvalues"]:
                 a = complex(re, im)
                 rel = min(abs(o - a) for o in ours) / abs(a)

@@ -167,7 +167,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
             altitude: args.altitude,
             density: None,
         };
-        let aircraft = aircraft_from_lattice(
+        let mut aircraft = aircraft_from_lattice(
             &run.geometry.name,
             &run.analysis,
             mass,
@@ -181,6 +181,10 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
             ),
             None => "the mass flags (--mass, --ixx, --iyy, --izz, --ixz)".into(),
         })?;
+        if let Some(g) = mass_file.as_ref().and_then(|m| m.gravity) {
+            // The mass file's g (AVL's eigenmode analysis uses it) travels with the aircraft.
+            aircraft.gravity = dynstab::error::require_positive("the mass file's gravity g", g)?;
+        }
         let text = lattice_aircraft_toml(&aircraft, &run.analysis, &args.geometry)?;
         csv_out::write_text(path, &inputs, &text)?;
         eprintln!("wrote {}", path.display());

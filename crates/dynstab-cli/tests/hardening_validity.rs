@@ -504,3 +504,31 @@ fn sweep_help_states_its_own_default_duration() {
     let (_, out, _) = run(&["sweep", "--help"]);
     assert!(out.contains("30 for sweep"), "{out}");
 }
+
+#[test]
+fn write_aero_keeps_the_mass_files_gravity() {
+    // AVL's plane.mass: Lunit = 1 ft, Tunit = 1 s, g = 32.18 (ft/s²) = 9.808464 m/s², not
+    // standard gravity; the aircraft file written from it carries it, and trim weighs with it.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plane.toml");
+    let data = repo().join("crates/dynstab/tests/data/avl");
+    let (code, _, err) = run(&[
+        "derivatives",
+        s(&data.join("plane.avl")),
+        "--mass-file",
+        s(&data.join("plane.mass")),
+        "--write-aero",
+        s(&out),
+        "--speed",
+        "10",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let g: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("gravity = "))
+        .unwrap_or_else(|| panic!("no gravity line in {text}"))
+        .parse()
+        .unwrap();
+    assert!((g - 32.18 * 0.3048).abs() < 1e-9, "{g}");
+}

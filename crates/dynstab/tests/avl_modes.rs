@@ -1,7 +1,8 @@
 //! Flight dynamics straight from geometry + mass against AVL's own eigenmode analysis (OptVL
 //! 2.5.0, vortex core off): tests/data/avl_modes.json, written by
 //! tools/crosscheck/avl_modes_reference.py from the .avl/.mass files in tests/data/avl_modes/
-//! (uniform spacing, so the lattice is AVL's). AVL is trimmed as its C1 menu sets it up
+//! and AVL's own plane.avl / plane.mass (English units, AVL's sine spanwise spacing;
+//! tests/data/avl). AVL is trimmed as its C1 menu sets it up
 //! (alpha → CL for the weight at the velocity, elevator → Cm = 0 about the CG; g and rho from
 //! the mass file), then MODE "N", with the run case's elevation (pitch angle θ0) left at AVL's
 //! default 0 and again set to the trimmed α (level flight). dynstab builds the aircraft with
@@ -192,10 +193,9 @@ fn apparent_mass_off_reproduces_the_previous_modes() {
         let lin = built.aircraft.aero.linear().unwrap();
         assert_eq!(lin.CL_alphadot, 0.0);
         let text = built.aircraft.to_toml_string().unwrap();
-        let mut file = dynstab::aircraft::Aircraft::from_toml_str(&text, name).unwrap();
-        // The aircraft file has no gravity key: the mass file's g (9.81) is the one thing the
-        // file path loses (standard gravity on reading).
-        file.gravity = built.aircraft.gravity;
+        let file = dynstab::aircraft::Aircraft::from_toml_str(&text, name).unwrap();
+        // The mass file's g (9.81 m/s², or plane.mass's 32.18 ft/s²) travels in the file.
+        assert_eq!(file.gravity, built.aircraft.gravity);
         let (a, b) = (level_modes(&built), level_modes_of(&file));
         for ((ma, za), (mb, zb)) in a.iter().zip(&b) {
             assert_eq!(ma, mb);
@@ -226,4 +226,52 @@ fn level_modes_of(aircraft: &dynstab::aircraft::Aircraft) -> Vec<(ModeName, [f64
             .unwrap()
             .modes,
     )
+}
+
+#[test]
+fn apparent_mass_tensors_are_avls() {
+    // AVL's APPGET tensors per unit density (AMASS, AINER in AVL axes X aft, Y right, Z up, in
+    // the mass file's length unit: Lunit's number, cubed and to the fifth), against dynstab's in
+    // body axes: the rotation by π about y keeps xx, yy, zz, xz and flips xy, yz. plane.avl has
+    // AVL's sine spacing on its wing, so the strips' reference lines are off their mid-spans.
+    let doc = reference();
+    for (name, entry) in doc["aircraft"].as_object().unwrap() {
+        let dir = data().join("avl_modes");
+        let geometry = Geometry::load(
+            dir.join(entry["geometry"].as_str().unwrap())
+                .to_str()
+                .unwrap(),
+        )
+        .unwrap();
+        let mass_text = std::fs::read_to_string(dir.join(entry["mass"].as_str().unwrap())).unwrap();
+        let lunit: f64 = mass_text
+            .lines()
+            .find_map(|l| l.trim().strip_prefix("Lunit"))
+            .and_then(|v| v.trim_start_matches([' ', '=']).split_whitespace().next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        let lattice = dynstab::geometry::Lattice::build(&geometry).unwrap();
+        let ours = dynstab::aircraft::apparent_mass::apparent_mass(&lattice, lunit);
+        let avl = &entry["with_apparent_mass"];
+        for (ours, key) in [
+            (ours.mass_per_density, "amass_per_density_avl_axes"),
+            (ours.inertia_per_density, "ainer_per_density_avl_axes"),
+        ] {
+            let a = |k: usize, l: usize| avl[key][k][l].as_f64().unwrap();
+            let scale = (0..3).map(|k| a(k, k).abs()).fold(0.0, f64::max);
+            for k in 0..3 {
+                for l in 0..3 {
+                    let sign = if (k == 1) != (l == 1) { -1.0 } else { 1.0 };
+                    let d = (ours[k][l] - sign * a(k, l)).abs();
+                    assert!(
+                        d < 1e-10 * scale,
+                        "{name} {key}[{k}][{l}]: dynstab {} AVL {}",
+                        ours[k][l],
+                        sign * a(k, l)
+                    );
+                }
+            }
+        }
+    }
 }

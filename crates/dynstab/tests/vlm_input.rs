@@ -434,10 +434,26 @@ fn mass_file_totals_cg_and_inertia() {
     assert!((m.properties.Izz - 2.0 * l * l).abs() < 1e-15);
     // Ixz = Σ m x z about the CG: (−1)(1) + (1)(−1) = −2 (in AVL and body axes alike).
     assert!((m.properties.Ixz + 2.0 * l * l).abs() < 1e-15);
-    let e = parse_mass("Lunit = 1 ft\n1 0 0 0\n", "t.mass")
+    // English units as AVL's plane.mass writes them (ft, slug, s): converted to SI exactly;
+    // a slug is 14.593903 kg, so 1 slug at 1 ft from the CG line has Iyy = 2·… in kg·m².
+    let english = parse_mass(
+        "Lunit = 1.0 ft\nMunit = 1.0 slug\nTunit = 1.0 s\ng = 32.174049\n1 1 0 0\n1 -1 0 0\n",
+        "t.mass",
+    )
+    .unwrap();
+    let slug = 14.593_902_937_206_36;
+    assert_eq!(english.length_unit, 0.3048);
+    assert!((english.properties.mass - 2.0 * slug).abs() < 1e-12);
+    assert!((english.properties.Iyy - 2.0 * slug * 0.3048 * 0.3048).abs() < 1e-12);
+    // 32.174049 ft/s² is standard gravity.
+    assert!((english.gravity.unwrap() - 9.80665).abs() < 1e-6);
+    let e = parse_mass("Lunit = 1 furlong\n1 0 0 0\n", "t.mass")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("line 1") && e.contains("Lunit"), "{e}");
+    assert!(
+        e.contains("line 1") && e.contains("Lunit") && e.contains("ft"),
+        "{e}"
+    );
     let e = parse_mass("1 0 x 0\n", "t.mass").unwrap_err().to_string();
     assert!(e.contains("line 1") && e.contains("column 3"), "{e}");
 }

@@ -42,10 +42,8 @@ impl ApparentMass {
 /// The apparent mass of every strip of `lattice` (geometry units; `length_unit_m` metres per
 /// unit converts to SI).
 ///
-/// A strip's chords at its two edges (for the mid-chord line) come from its panels: the bound
-/// legs of the first and last chordwise panel lie at the same chord fractions at both edges
-/// and at mid-span, so the edge chord is the mid-span chord times the ratio of their chordwise
-/// separations (exact for any chordwise spacing; a one-panel strip is taken as untapered).
+/// A strip's mid-chord line runs between the mid-chord points of its edges (AVL's `US`, from
+/// its edge chords `CHORD1`, `CHORD2`).
 pub fn apparent_mass(lattice: &Lattice, length_unit_m: f64) -> ApparentMass {
     let mut m = [[0.0; 3]; 3];
     let mut j = [[0.0; 3]; 3];
@@ -56,7 +54,7 @@ pub fn apparent_mass(lattice: &Lattice, length_unit_m: f64) -> ApparentMass {
             continue;
         }
         let normal = Vec3::new(0.0, -d.z, d.y) / width;
-        let (ca, cb) = edge_chords(lattice, st);
+        let [ca, cb] = st.edge_chords;
         // Mid-chord points of the edges: a quarter chord aft (−x) of the quarter-chord points.
         let span_dir =
             (st.b - Vec3::new(0.25 * cb, 0.0, 0.0)) - (st.a - Vec3::new(0.25 * ca, 0.0, 0.0));
@@ -65,7 +63,10 @@ pub fn apparent_mass(lattice: &Lattice, length_unit_m: f64) -> ApparentMass {
         let c_perp = c * width / span_dir.norm();
         let appm = 0.25 * std::f64::consts::PI * c * width * c_perp;
         let appi = appm * c_perp * c_perp / 64.0;
-        let mid = (st.a + st.b) * 0.5 - Vec3::new(0.25 * c, 0.0, 0.0);
+        // AVL's moment arm: the mid-chord point of the strip's reference line (its leading edge
+        // and chord at the control-point line, RLE + c/2), which is not the strip's mid-span
+        // under AVL's non-uniform spanwise spacing.
+        let mid = st.quarter_chord - Vec3::new(0.25 * c, 0.0, 0.0);
         let rxn = mid.cross(&normal);
         for k in 0..3 {
             for l in 0..3 {
@@ -79,23 +80,6 @@ pub fn apparent_mass(lattice: &Lattice, length_unit_m: f64) -> ApparentMass {
         mass_per_density: m.map(|row| row.map(|v| v * l3)),
         inertia_per_density: j.map(|row| row.map(|v| v * l5)),
     }
-}
-
-/// Chords at the strip's first and second edge (see [`apparent_mass`]).
-fn edge_chords(lattice: &Lattice, st: &crate::geometry::lattice::Strip) -> (f64, f64) {
-    if st.n_panels < 2 {
-        return (st.chord, st.chord);
-    }
-    let first = &lattice.panels[st.first_panel];
-    let last = &lattice.panels[st.first_panel + st.n_panels - 1];
-    let sep_a = first.a.x - last.a.x;
-    let sep_b = first.b.x - last.b.x;
-    let sep_mid = 0.5 * (sep_a + sep_b);
-    if sep_mid.abs() < f64::EPSILON {
-        return (st.chord, st.chord);
-    }
-    // The mid-span chord is the mean of the edge chords for a trapezoidal strip.
-    (st.chord * sep_a / sep_mid, st.chord * sep_b / sep_mid)
 }
 
 #[cfg(test)]

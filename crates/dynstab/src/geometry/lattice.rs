@@ -102,8 +102,10 @@ pub struct Strip {
     pub a: Vec3,
     /// Quarter-chord point at the strip's second edge, m.
     pub b: Vec3,
-    /// Mid-span chord, m.
+    /// Mid-span chord, m (AVL lattices: the chord at the control-point line, AVL's `CHORD`).
     pub chord: f64,
+    /// Chords at the first and second edge (`a`, `b`), m.
+    pub edge_chords: [f64; 2],
     /// Strip area, m².
     pub area: f64,
     /// Panels `first_panel .. first_panel + n_panels`, leading edge first.
@@ -463,6 +465,7 @@ impl Lattice {
                 a: frame.le0 + aft() * (0.25 * frame.c0),
                 b: frame.le1 + aft() * (0.25 * frame.c1),
                 chord: frame.cm,
+                edge_chords: [frame.c0, frame.c1],
                 area: 0.5 * (frame.c0 + frame.c1) * frame.axis_len,
                 first_panel,
                 n_panels: surface.n_chord,

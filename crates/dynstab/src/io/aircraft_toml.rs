@@ -62,6 +62,8 @@ impl Aircraft {
 #[serde(deny_unknown_fields)]
 struct RawFile {
     name: String,
+    /// m/s², standard gravity when absent.
+    gravity: Option<f64>,
     reference: Reference,
     mass: MassProperties,
     condition: FlightCondition,
@@ -81,6 +83,9 @@ struct RawFile {
 #[derive(Debug, Serialize)]
 struct RawFileOut<'a> {
     name: &'a str,
+    /// Written only when it is not standard gravity, so files of Earth aircraft are unchanged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gravity: Option<f64>,
     reference: Reference,
     mass: MassProperties,
     condition: FlightCondition,
@@ -182,7 +187,7 @@ pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
             rudder: to_rad(raw.limits.rudder_deg),
         },
         flying_qualities: raw.flying_qualities,
-        gravity: crate::atmosphere::G0,
+        gravity: raw.gravity.unwrap_or(crate::atmosphere::G0),
         atmosphere: crate::atmosphere::AtmosphereModel::Isa,
     };
     aircraft.validate().map_err(|e| match e {
@@ -521,6 +526,7 @@ pub(crate) fn write(a: &Aircraft) -> Result<String> {
     };
     let raw = RawFileOut {
         name: &a.name,
+        gravity: (a.gravity != crate::atmosphere::G0).then_some(a.gravity),
         reference: a.reference,
         mass: a.mass,
         condition: a.condition,
@@ -617,6 +623,33 @@ Cm_alpha = -1.0
             .unwrap_err()
             .to_string();
         assert!(msg.contains("Ixx + Iyy"), "{msg}");
+    }
+
+    #[test]
+    fn gravity_is_read_written_back_and_checked() {
+        assert_eq!(
+            parse(MINIMAL, "t.toml").unwrap().gravity,
+            crate::atmosphere::G0
+        );
+        assert!(
+            !write(&parse(MINIMAL, "t.toml").unwrap())
+                .unwrap()
+                .contains("gravity"),
+            "standard gravity is not written"
+        );
+        // A Mars helicopter's file: 3.721 m/s² survives a round trip and sets the weight.
+        let mars = MINIMAL.replace("name = \"test\"", "name = \"test\"\ngravity = 3.721");
+        let a = parse(&mars, "t.toml").unwrap();
+        assert_eq!(a.gravity, 3.721);
+        assert_eq!(
+            parse(&write(&a).unwrap(), "written").unwrap().gravity,
+            3.721
+        );
+        assert!((a.weight() - 3721.0).abs() < 1e-9);
+        let msg = parse(&mars.replace("3.721", "-1.0"), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("gravity") && msg.contains("line 3"), "{msg}");
     }
 
     #[test]

@@ -256,6 +256,7 @@ impl Lattice {
             a: le1 + aft() * (0.25 * c1),
             b: le2 + aft() * (0.25 * c2),
             chord: cc,
+            edge_chords: [c1, c2],
             area: wstrip * cc,
             first_panel,
             n_panels: surface.n_chord,

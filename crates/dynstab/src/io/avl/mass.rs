@@ -30,6 +30,30 @@ pub struct MassDistribution {
     pub density: Option<f64>,
 }
 
+/// Length unit names of `Lunit` and their size in metres (exact: the international foot and
+/// inch, NIST SP 811 appendix B).
+const LENGTH_UNITS: &[(&str, f64)] = &[
+    ("m", 1.0),
+    ("cm", 0.01),
+    ("mm", 0.001),
+    ("km", 1000.0),
+    ("in", 0.0254),
+    ("ft", 0.3048),
+];
+
+/// Mass unit names of `Munit` and their size in kilograms (the avoirdupois pound exactly;
+/// the slug = 1 lbf·s²/ft = 0.45359237 · 9.80665 / 0.3048 kg, NIST SP 811 appendix B).
+const MASS_UNITS: &[(&str, f64)] = &[
+    ("kg", 1.0),
+    ("g", 0.001),
+    ("lbm", 0.45359237),
+    ("lb", 0.45359237),
+    ("slug", 0.45359237 * 9.80665 / 0.3048),
+];
+
+/// Time unit names of `Tunit` and their size in seconds.
+const TIME_UNITS: &[(&str, f64)] = &[("s", 1.0), ("ms", 0.001), ("min", 60.0), ("h", 3600.0)];
+
 /// Reads an AVL mass file.
 pub fn read_mass(path: &Path) -> Result<MassDistribution> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
@@ -94,10 +118,11 @@ impl MassFile {
                 Error::parse(source, Some(no), Some(key), "expected a positive number")
             })?;
         let unit = toks.next().unwrap_or("");
-        let (target, name, si_unit) = match key.to_ascii_lowercase().as_str() {
-            "lunit" => (&mut self.length_unit, "Lunit", "m"),
-            "munit" => (&mut self.mass_unit, "Munit", "kg"),
-            "tunit" => (&mut self.time_unit, "Tunit", "s"),
+        let (target, name, units): (_, _, &[(&str, f64)]) = match key.to_ascii_lowercase().as_str()
+        {
+            "lunit" => (&mut self.length_unit, "Lunit", LENGTH_UNITS),
+            "munit" => (&mut self.mass_unit, "Munit", MASS_UNITS),
+            "tunit" => (&mut self.time_unit, "Tunit", TIME_UNITS),
             // In the file's units (Lunit/Tunit², Munit/Lunit³): converted in `totals`, after
             // every unit line has been read.
             "g" => {
@@ -110,15 +135,29 @@ impl MassFile {
             }
             _ => return Err(Error::parse(source, Some(no), Some(key), "unknown setting")),
         };
-        if !unit.is_empty() && unit != si_unit {
+        // AVL prints the unit name and computes in the file's units; dynstab converts to SI, so
+        // the name must be one it knows (no name: SI).
+        let si = if unit.is_empty() {
+            Some(1.0)
+        } else {
+            units
+                .iter()
+                .find(|(n, _)| n.eq_ignore_ascii_case(unit))
+                .map(|&(_, f)| f)
+        };
+        let Some(si) = si else {
+            let known: Vec<&str> = units.iter().map(|(n, _)| *n).collect();
             return Err(Error::parse(
                 source,
                 Some(no),
                 Some(key),
-                format!("unit '{unit}' not understood; give {name} in {si_unit}"),
+                format!(
+                    "unit '{unit}' not understood; give {name} in one of {}",
+                    known.join(", ")
+                ),
             ));
-        }
-        *target = v;
+        };
+        *target = v * si;
         Ok(())
     }
 
