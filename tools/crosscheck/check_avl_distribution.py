@@ -17,7 +17,11 @@ ENC (in dynstab body axes: (x, y, z) = (-X, Y, -Z) of AVL's), and at (alpha, bet
 (5, 4) deg AVL's totals, stability- and body-axis derivatives, control derivatives, neutral point
 and CDff, each already mapped onto dynstab's names and conventions (the mapping is the one of
 check_avl_parity.py, whose docstring explains it), so that crates/dynstab/tests/vlm_avl_distribution.rs
-compares without any conversion. A control's sign s (dynstab reports elevator / aileron / rudder
+compares without any conversion; and at both conditions the span loading, AVL's strip forces
+(SFFORC) in AVL's strip order, which is dynstab's (`strips`): per strip y, z (the strip's first
+bound leg's midpoint, body axes), CHORD, area CHORD*WSTRIP, CL_LSTRP (cl), CD_LSTRP (cd),
+CNC/CHORD (cn) and CNC/CREF (c_cl_over_cref). Strip coefficients are dot products of the strip
+force with directions, unchanged by the 180-degree rotation between AVL's axes and dynstab's. A control's sign s (dynstab reports elevator / aileron / rudder
 derivatives per trailing edge down / right trailing edge down / trailing edge left) is decided
 here from AVL's own lattice: the area-weighted body y (z for the rudder) component of AVL's
 hinge-vector × deflection-gain over the panels it moves (aileron: times the side); a control
@@ -96,11 +100,13 @@ def control_signs(s, names, nvor, nstrip):
     return signs
 
 
-def solver(optvl, name):
+def solver(optvl, name, core=False):
+    """OptVL on the file, CDp = 0, and AVL's vortex core off (default) or at AVL's defaults
+    (core=True: VRCOREC = 0, VRCOREW = 2, avl.f)."""
     os.chdir(DATA)  # AFILE names are relative to the .avl file
     s = optvl.OVLSolver(geo_file=f"{name}.avl")
     s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
-    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
+    s.set_avl_fort_arr("CASE_R", "VRCOREW", 2.0 if core else 0.0)
     s.set_parameter("CD0", 0.0)
     return s
 
@@ -110,6 +116,29 @@ def lattice(s):
     arrays = {k: s.get_avl_fort_arr("VRTX_R", k) for k in ["RV1", "RV2", "RV", "RC", "ENC"]}
     out = {k.lower(): [[round(v, 12) for v in to_body(a[i])] for i in range(nvor)] for k, a in arrays.items()}
     out["nvor"] = nvor
+    return out
+
+
+def strip_values(s):
+    """AVL's strip loads of the solved case (see the module docstring), in AVL's strip order."""
+    nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+    cref = float(s.get_avl_fort_arr("CASE_R", "CREF"))
+    ijf = s.get_avl_fort_arr("STRP_I", "IJFRST")
+    rv1, rv2 = s.get_avl_fort_arr("VRTX_R", "RV1"), s.get_avl_fort_arr("VRTX_R", "RV2")
+    a = {k: s.get_avl_fort_arr("STRP_R", k) for k in ["CNC", "CL_LSTRP", "CD_LSTRP", "CHORD", "WSTRIP"]}
+    out = {k: [] for k in ["y", "z", "chord", "area", "cl", "cd", "cn", "c_cl_over_cref"]}
+    for j in range(nstrip):
+        i = int(ijf[j]) - 1
+        mid = to_body([0.5 * (float(rv1[i][k]) + float(rv2[i][k])) for k in range(3)])
+        c = float(a["CHORD"][j])
+        out["y"].append(mid[1])
+        out["z"].append(mid[2])
+        out["chord"].append(c)
+        out["area"].append(c * float(a["WSTRIP"][j]))
+        out["cl"].append(float(a["CL_LSTRP"][j]))
+        out["cd"].append(float(a["CD_LSTRP"][j]))
+        out["cn"].append(float(a["CNC"][j]) / c)
+        out["c_cl_over_cref"].append(float(a["CNC"][j]) / cref)
     return out
 
 
@@ -159,8 +188,11 @@ def record():
         nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
         lat = lattice(s)
         signs = control_signs(s, s.get_control_names(), lat["nvor"], nstrip)
-        cases = [avl_values(s, a, b, signs) for a, b in CONDITIONS]
-        ref["files"][name] = {"lattice": lat, "cases": cases, "signs": signs}
+        cases, strips = [], []
+        for a, b in CONDITIONS:
+            cases.append(avl_values(s, a, b, signs))
+            strips.append(strip_values(s))
+        ref["files"][name] = {"lattice": lat, "cases": cases, "strips": strips, "signs": signs}
         print(f"{name}: {lat['nvor']} vortices, controls {signs}")
         del s
     tmp = OUT.with_suffix(".tmp")
@@ -169,13 +201,38 @@ def record():
     print(f"wrote {OUT}")
 
 
-def dyn_values(binary, name, alpha, beta):
-    d = json.loads(
-        subprocess.check_output(
-            [binary, "derivatives", str(DATA / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta), "--json"]
+def dyn_strips(path):
+    """dynstab's --loading CSV as columns (the strip-load keys of strip_values)."""
+    rows = [l.split(",") for l in pathlib.Path(path).read_text().splitlines() if l and not l.startswith("#")]
+    head = rows[0]
+    cols = {k: [float(r[head.index(k)]) for r in rows[1:]] for k in head if k != "surface"}
+    return {k: cols[k] for k in ["y", "z", "chord", "area", "cl", "cd", "cn", "c_cl_over_cref"]}
+
+
+def strip_differences(avl, dyn):
+    """key -> worst difference of dynstab's strip loads from AVL's: loads (cl, cd, cn and
+    c_cl_over_cref) relative to the largest |AVL c_cl_over_cref| and |cl| of the case, geometry
+    (y, z, chord, area) to the largest |y|, |z| (the span) and the largest chord and area."""
+    if len(dyn["y"]) != len(avl["y"]):
+        return {"strip count": float("inf")}
+    big = lambda *ks: max(max(abs(v) for v in avl[k]) for k in ks)
+    scale = {"y": big("y", "z"), "z": big("y", "z"), "chord": big("chord"), "area": big("area"),
+             "c_cl_over_cref": big("c_cl_over_cref"), "cl": big("cl"), "cd": big("cl"), "cn": big("cl")}
+    return {k: max(abs(a - d) for a, d in zip(avl[k], dyn[k])) / max(scale[k], 1e-12) for k in scale}
+
+
+def dyn_values(binary, name, alpha, beta, extra=()):
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        loading = os.path.join(tmp, "loading.csv")
+        d = json.loads(
+            subprocess.check_output(
+                [binary, "derivatives", str(DATA / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta),
+                 "--json", "--loading", loading, *extra]
+            )
         )
-    )
-    out = {}
+        strips = dyn_strips(loading)
+    out = {"strips": strips}
     for k, v in d["totals"].items():
         out[f"total {k}"] = v
     for k, v in d["stability_axes"].items():
@@ -198,9 +255,19 @@ class Tally:
         family's scale (per family, the largest |AVL value| of that family here, floor 1e-2)."""
         scale = {}
         for k, a in avl.items():
+            if k == "strips":
+                continue
             fam = k.split()[0]
             scale[fam] = max(scale.get(fam, 1e-2), abs(a))
         for k, a in avl.items():
+            if k == "strips":
+                for sk, rel in strip_differences(a, dyn["strips"]).items():
+                    self.worst = max(self.worst, rel)
+                    if verbose:
+                        print(f"  {label:24s} strips {sk:15s} rel {rel:.1e}")
+                    if rel > TOL:
+                        self.failures.append(f"{label}: strips {sk}: worst difference {rel:.2e} of its scale")
+                continue
             d = dyn.get(k)
             if k in NOT_YET_EQUAL and d is not None:
                 self.owed[k] = max(self.owed.get(k, 0.0), abs(d - a) / max(abs(a), 1e-12))
@@ -228,22 +295,25 @@ class Tally:
         return 0
 
 
-def compare(binary, verbose):
+def compare(binary, verbose, core=False):
     optvl = import_optvl()
     tally = Tally()
+    extra = ("--vortex-core", "avl") if core else ()
     for name in FILES:
-        s = solver(optvl, name)
+        s = solver(optvl, name, core)
         nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
         nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
         signs = control_signs(s, s.get_control_names(), nvor, nstrip)
         for alpha, beta in CONDITIONS:
             avl = avl_values(s, alpha, beta, signs)
-            dyn = dyn_values(binary, name, alpha, beta)
+            avl["strips"] = strip_values(s)
+            dyn = dyn_values(binary, name, alpha, beta, extra)
             if dyn["vortices"] != nvor:
                 tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
             tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
         del s
-    return tally.report(f"AVL distribution examples ({len(FILES)} files, unchanged) at {CONDITIONS} deg")
+    what = "AVL's default vortex core" if core else "vortex core off"
+    return tally.report(f"AVL distribution examples ({len(FILES)} files, unchanged, {what}) at {CONDITIONS} deg")
 
 
 def main(doc, record, compare):

@@ -39,6 +39,11 @@ pub struct DerivativesArgs {
     /// Threads for the LU factorisation (0: all).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Vortex kernel: `off` (singular Biot–Savart), `avl` (AVL's default finite core,
+    /// Leishman R⁴, VRCOREC 0, VRCOREW 2) or `avl-off` (AVL with its core "off", VRCOREC =
+    /// VRCOREW = 0, which keeps a 10⁻⁴-width core within each component); docs/vlm.md.
+    #[arg(long, value_enum, default_value = "off")]
+    pub vortex_core: VortexCoreArg,
     #[command(flatten)]
     limits: crate::limits_arg::LimitsArg,
     /// Write the spanwise loading to this CSV file.
@@ -83,6 +88,31 @@ pub struct DerivativesArgs {
     pub case: Option<usize>,
 }
 
+/// The `--vortex-core` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum VortexCoreArg {
+    /// Singular Biot–Savart (no core).
+    Off,
+    /// AVL's default finite core.
+    Avl,
+    /// AVL's kernel with VRCOREC = VRCOREW = 0.
+    AvlOff,
+}
+
+impl VortexCoreArg {
+    /// The library's kernel for this choice.
+    pub fn core(self) -> vlm::VortexCore {
+        match self {
+            VortexCoreArg::Off => vlm::VortexCore::Off,
+            VortexCoreArg::Avl => vlm::VortexCore::AVL_DEFAULT,
+            VortexCoreArg::AvlOff => vlm::VortexCore::Avl {
+                chord_fraction: 0.0,
+                width_fraction: 0.0,
+            },
+        }
+    }
+}
+
 pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     let limits = args.limits.limits()?;
     let geometry = Geometry::load(&args.geometry)?;
@@ -107,6 +137,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         cpu_limit_s: Some(limits.max_cpu_seconds),
         cg_m: mass_file.as_ref().map(|m| m.cg),
         length_unit_m,
+        vortex_core: args.vortex_core.core(),
     };
     let mut inputs = vec![Path::new(&args.geometry)];
     inputs.extend(args.mass_file.as_deref());
@@ -127,6 +158,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
                 threads: args.threads,
                 memory_limit: options.memory_limit,
                 cpu_limit_s: options.cpu_limit_s,
+                vortex_core: options.vortex_core,
                 ..Default::default()
             };
             run_lattice_case(geometry, case, solver)
@@ -218,8 +250,10 @@ fn tables(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> St
     let c = &a.condition;
     let _ = writeln!(
         o,
-        "{} — vortex lattice, {} vortices",
-        geometry.name, a.n_vortices
+        "{} — vortex lattice, {} vortices, vortex core: {}",
+        geometry.name,
+        a.n_vortices,
+        a.vortex_core.describe()
     );
     if let Some(rc) = case {
         let _ = writeln!(

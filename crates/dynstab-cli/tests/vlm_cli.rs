@@ -129,7 +129,10 @@ fn span_loading_csv_is_written_with_units() {
             .unwrap()
             .starts_with("# span loading; y, z body axes")
     );
-    assert_eq!(lines.next().unwrap(), "surface,y,z,chord,c_cl_over_cref,cl");
+    assert_eq!(
+        lines.next().unwrap(),
+        "surface,y,z,chord,c_cl_over_cref,cl,cd,cn,area,circulation_c_cl_over_cref"
+    );
     // 24 + 24 wing strips, 10 + 10 tail strips, 8 fin strips.
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 76);

@@ -8,12 +8,15 @@
 //! - Results: totals (CL, CY, Cl, Cm, Cn, and the Trefftz-plane CDi = AVL's CDff),
 //!   stability- and body-axis derivatives, control derivatives and the neutral point at
 //!   (α, β) = (2°, 0°) and (5°, 4°), each to 1e-5 relative.
+//! - Span loading: every strip's near-field loads (AVL's strip forces, `SFFORC`: cl, cd, cn and
+//!   c·cn/c_ref, with the strip's y, z, chord and area) at both conditions, to 1e-5 of the
+//!   case's largest |c·cn/c_ref| (loads) or |cl| (cl, cd, cn).
 //! - The distribution files using keywords dynstab does not support fail with an error naming
 //!   the file, line and keyword.
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, data};
+use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::Lattice;
 use dynstab::geometry::lattice::Vec3;
@@ -98,9 +101,17 @@ fn results_equal_avls_on_every_distribution_example() {
     let r = reference();
     let conditions = r["conditions_deg"].as_array().unwrap();
     let mut comparison = Comparison::new(1e-5);
+    let (mut strip_failures, mut strip_worst) = (Vec::new(), 0.0f64);
     for (name, f) in r["files"].as_object().unwrap() {
         let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
-        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+        let strips = f["strips"].as_array().expect("strips recorded");
+        for ((case, cond), avl_strips) in f["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(conditions)
+            .zip(strips)
+        {
             let c = cond.as_array().unwrap();
             let condition = Condition {
                 alpha: c[0].as_f64().unwrap().to_radians(),
@@ -110,8 +121,13 @@ fn results_equal_avls_on_every_distribution_example() {
             let a = analyse(&g, &condition, &Options::default())
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             let case = case.as_object().unwrap();
-            comparison.case(&format!("{name} {c:?}"), case, |k| analysis_value(&a, k));
+            let label = format!("{name} {c:?}");
+            comparison.case(&label, case, |k| analysis_value(&a, k));
+            let worst = check_strips(&label, &a, avl_strips, 1e-5, &mut strip_failures);
+            strip_worst = strip_worst.max(worst);
         }
     }
+    eprintln!("span loading: worst {strip_worst:.2e}");
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }

@@ -137,6 +137,11 @@ pub struct LatticeSurface {
     pub no_load: bool,
     /// Not driven by the free stream (AVL NOALBE): zero right-hand sides.
     pub no_albe: bool,
+    /// AVL's component number (`LNCOMP`): the surface's COMPONENT/INDEX if given, else its
+    /// number in AVL's count of surfaces (from 1, a YDUPLICATE image counting as the next
+    /// one); an image keeps its surface's. Only the vortex core uses it (AVL's larger core acts
+    /// between different components).
+    pub component: i64,
 }
 
 /// The whole lattice.
@@ -399,6 +404,8 @@ impl Lattice {
                 }
             }
         }
+        // AVL's surface number (ainput.f: NSURF, images included; LNCOMP defaults to it).
+        let mut avl_number = 0i64;
         for surface in &geometry.surfaces {
             let first_panel = lattice.panels.len();
             let first_strip = lattice.strips.len();
@@ -406,9 +413,18 @@ impl Lattice {
                 Discretization::Dynstab => lattice.add_surface(surface)?,
                 Discretization::Avl => lattice.add_surface_avl(surface)?,
             }
+            avl_number += 1;
+            let component = surface.component.unwrap_or(avl_number);
+            if let Some(s) = lattice.surfaces.last_mut() {
+                s.component = component;
+            }
             let n_new = lattice.panels.len() - first_panel;
             if let Some(y0) = surface.mirror_y {
                 lattice.add_mirror(surface, first_panel, first_strip, y0);
+                avl_number += 1;
+                if let Some(s) = lattice.surfaces.last_mut() {
+                    s.component = component;
+                }
                 // Images about a plane other than y = 0 are not mirror partners of the body.
                 let pair = |i: usize| (y0 == 0.0).then_some(i);
                 partner.extend((0..n_new).map(|i| pair(first_panel + n_new + i)));
@@ -482,6 +498,7 @@ impl Lattice {
             no_wake: surface.no_wake,
             no_load: surface.no_load,
             no_albe: surface.no_albe,
+            component: 0,
         });
         Ok(())
     }
@@ -628,6 +645,7 @@ impl Lattice {
             no_wake: surface.no_wake,
             no_load: surface.no_load,
             no_albe: surface.no_albe,
+            component: 0,
         });
     }
 

@@ -167,21 +167,30 @@ pub fn dutch_roll_csv(r: &DutchRollResponse) -> String {
     s
 }
 
-/// The spanwise loading of a lattice analysis (geometry length units; commas in surface names
-/// become spaces so the columns stay aligned).
+/// The spanwise loading of a lattice analysis, one row per strip (commas in surface names
+/// become spaces so the columns stay aligned): the strips' near-field loads as AVL's strip
+/// listing gives them ([`StripLoad`]; docs/vlm.md, "Span loading").
 pub fn span_loading_csv(loading: &[StripLoad]) -> String {
     let mut s = String::from(
-        "# span loading; y, z body axes in geometry length units; c_cl_over_cref = c·cl/c_ref; cl = section lift coefficient\nsurface,y,z,chord,c_cl_over_cref,cl\n",
+        "# span loading; y, z body axes (x forward, y right, z down) of the strip middle, geometry length units; \
+         one row per strip, AVL's strip forces (SFFORC); chord in length units, area in length units squared; c_cl_over_cref = chord*cn/c_ref (AVL's c_cl/Cref); \
+         cl, cd, cn = strip force coefficients on the strip area along the lift direction, the free stream and the strip normal; \
+         circulation_c_cl_over_cref = 2*Gamma/(V*c_ref) of the strip's total circulation\n\
+         surface,y,z,chord,c_cl_over_cref,cl,cd,cn,area,circulation_c_cl_over_cref\n",
     );
     for l in loading {
         s.push_str(&format!(
-            "{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{}\n",
             l.surface.replace(',', " "),
             l.y,
             l.z,
             l.chord,
             l.c_cl_over_cref,
-            l.cl
+            l.cl,
+            l.cd,
+            l.cn,
+            l.area,
+            l.circulation_c_cl_over_cref
         ));
     }
     s

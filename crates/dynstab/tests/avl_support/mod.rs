@@ -94,3 +94,89 @@ impl Comparison {
         assert!(self.failures.is_empty(), "{}", self.failures.join("\n"));
     }
 }
+
+/// The worst differences of dynstab's strip loads from AVL's recorded ones (`strips` of a
+/// reference case: columns y, z, chord, area, cl, cd, cn, c_cl_over_cref in AVL's strip order,
+/// which is dynstab's): the loads relative to the case's largest |AVL c_cl_over_cref| (the span
+/// loading) or |cl| (cl, cd, cn), y and z to the largest |y|, |z|, chord and area to their
+/// largest. Returns (column, worst relative difference); a different strip count is an error.
+pub fn strip_differences(a: &Analysis, avl: &Value) -> Result<Vec<(&'static str, f64)>, String> {
+    let col = |k: &str| -> Vec<f64> {
+        avl[k]
+            .as_array()
+            .unwrap_or_else(|| panic!("strips.{k}"))
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let n = col("y").len();
+    if a.span_loading.len() != n {
+        return Err(format!(
+            "strip count: dynstab {} vs AVL {n}",
+            a.span_loading.len()
+        ));
+    }
+    let big = |ks: &[&str]| {
+        ks.iter()
+            .flat_map(|k| col(k))
+            .fold(1e-12f64, |m, v| m.max(v.abs()))
+    };
+    let ours = |k: &str, s: &dynstab::aero::vlm::StripLoad| match k {
+        "y" => s.y,
+        "z" => s.z,
+        "chord" => s.chord,
+        "area" => s.area,
+        "cl" => s.cl,
+        "cd" => s.cd,
+        "cn" => s.cn,
+        _ => s.c_cl_over_cref,
+    };
+    let scales = [
+        ("y", big(&["y", "z"])),
+        ("z", big(&["y", "z"])),
+        ("chord", big(&["chord"])),
+        ("area", big(&["area"])),
+        ("c_cl_over_cref", big(&["c_cl_over_cref"])),
+        ("cl", big(&["cl"])),
+        ("cd", big(&["cl"])),
+        ("cn", big(&["cl"])),
+    ];
+    Ok(scales
+        .iter()
+        .map(|&(k, scale)| {
+            let worst = col(k)
+                .iter()
+                .zip(&a.span_loading)
+                .map(|(v, s)| (ours(k, s) - v).abs())
+                .fold(0.0f64, f64::max);
+            (k, worst / scale)
+        })
+        .collect())
+}
+
+/// Adds every strip difference above `tolerance` of `a` from the reference strips `avl` to
+/// `failures`; returns the worst.
+pub fn check_strips(
+    label: &str,
+    a: &Analysis,
+    avl: &Value,
+    tolerance: f64,
+    failures: &mut Vec<String>,
+) -> f64 {
+    match strip_differences(a, avl) {
+        Err(e) => {
+            failures.push(format!("{label}: {e}"));
+            f64::INFINITY
+        }
+        Ok(d) => {
+            let mut worst = 0.0f64;
+            for (k, rel) in d {
+                worst = worst.max(rel);
+                if rel > tolerance {
+                    failures.push(format!("{label}: strips {k}: {rel:.2e} of its scale"));
+                }
+            }
+            worst
+        }
+    }
+}

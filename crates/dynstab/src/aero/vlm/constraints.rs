@@ -173,7 +173,7 @@ impl<'l> Closed<'l> {
             }
         }
         let gamma = stages::solve(&factored, rhs, n, k).gamma;
-        let ub = forces::bound_velocities(lattice, &setup.wake, setup.comp, &gamma, k);
+        let ub = forces::bound_velocities(lattice, &setup.wake, setup.comp, setup.core, &gamma, k);
         Ok(Closed {
             lattice,
             setup,
@@ -181,7 +181,7 @@ impl<'l> Closed<'l> {
             gamma,
             ub,
             k,
-            trefftz: forces::Trefftz::new(lattice),
+            trefftz: forces::Trefftz::with_core(lattice, options.vortex_core),
         })
     }
 
@@ -208,6 +208,26 @@ impl<'l> Closed<'l> {
                     .sum()
             })
             .collect()
+    }
+
+    /// The Kutta–Joukowski force of every strip at (x, d), NOLOAD surfaces included (the
+    /// strips' near-field loads, as [`Closed::loads`] forms each bound leg's force).
+    fn strip_forces(&self, x: &[f64; STATES], d: &[f64]) -> Vec<Vec3> {
+        let w = self.weights(x, d);
+        let gamma = self.circulation(&w);
+        let mut out = vec![Vec3::zeros(); self.lattice.strips.len()];
+        for (j, p) in self.lattice.panels.iter().enumerate() {
+            let mid = p.force_point;
+            let mut v = -Vec3::new(x[0], x[1], x[2]);
+            for a in 0..3 {
+                v += self.rates.velocity(a, &mid, &self.setup.r_ref) * x[3 + a];
+            }
+            for (c, wc) in w.iter().enumerate() {
+                v += self.ub[j * self.k + c] * *wc;
+            }
+            out[p.strip] += v.cross(&(p.b - p.a)) * gamma[j];
+        }
+        out
     }
 
     fn loads(&self, x: &[f64; STATES], d: &[f64]) -> Loads {
@@ -607,7 +627,14 @@ fn analysis_at(
         neutral_point_x: closed.setup.r_ref.x + cma / cla * reference.chord,
         static_margin: -cma / cla,
         span_efficiency,
-        span_loading: super::trefftz_loading(lattice, &gamma0, reference.chord),
+        span_loading: super::strip_loads(
+            lattice,
+            &closed.strip_forces(&x0, d),
+            &gamma0,
+            -Vec3::new(x0[0], x0[1], x0[2]),
+            reference.chord,
+        ),
+        vortex_core: closed.setup.core,
         timing: Timing {
             influence: 0.0,
             lu: (t1 - t0).as_secs_f64(),

@@ -4,6 +4,7 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatRef, Par};
 use rayon::prelude::*;
 
+use super::VortexCore;
 use super::influence::Compressibility;
 use super::solve::Halves;
 use crate::geometry::lattice::{Lattice, Vec3};
@@ -18,13 +19,14 @@ pub fn bound_velocities(
     lattice: &Lattice,
     wake: &Vec3,
     comp: Compressibility,
+    core: VortexCore,
     gamma: &[f64],
     k: usize,
 ) -> Vec<Vec3> {
     let n = lattice.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let nodes = super::solve::nodes_of(lattice, comp);
+    let nodes = super::solve::nodes_of(lattice, comp, core);
     let gm = MatRef::from_column_major_slice(gamma, n, k);
     // Blocks of points: velocity components of every horseshoe at the block's points form a
     // matrix (rows: point × component), one product with Γ gives all k columns.
@@ -41,7 +43,7 @@ pub fn bound_velocities(
                 let pj = &lattice.panels[j];
                 nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
                 for i in 0..n {
-                    if let Ok(v) = nodes.velocity(terms, i, i != j, tol2) {
+                    if let Ok(v) = nodes.velocity_at(terms, j, i, i != j, tol2) {
                         let v = comp.velocity(v);
                         for d in 0..3 {
                             l[(3 * rr + d) * n + i] = v[d];
@@ -79,11 +81,20 @@ pub struct Trefftz {
     points: Vec<[f64; 2]>,
     /// Images of the trace in the lattice's image planes (AVL's TPFORC sums them too).
     images: Vec<super::influence::Reflection>,
+    /// With AVL's vortex core: each strip's component and r_c⁴ (TPFORC: the trailing legs of
+    /// another component's strip are cored with max(VRCOREC·c, VRCOREW·Δs_yz), its own
+    /// component's and every image's are not).
+    core: Option<(Vec<i64>, Vec<f64>)>,
 }
 
 impl Trefftz {
-    /// The wake trace of `lattice`.
+    /// The wake trace of `lattice`, singular 2-D vortices.
     pub fn new(lattice: &Lattice) -> Trefftz {
+        Trefftz::with_core(lattice, VortexCore::Off)
+    }
+
+    /// The wake trace of `lattice` with the vortex core `core` (AVL's `TPFORC` rule).
+    pub fn with_core(lattice: &Lattice, core: VortexCore) -> Trefftz {
         let strips: Vec<usize> = (0..lattice.strips.len())
             .filter(|&s| {
                 let surf = &lattice.surfaces[lattice.strips[s].surface];
@@ -94,7 +105,7 @@ impl Trefftz {
             let st = &lattice.strips[s];
             &lattice.panels[st.first_panel + st.n_panels - 1]
         };
-        let ends = strips
+        let ends: Vec<([f64; 2], [f64; 2])> = strips
             .iter()
             .map(|&s| {
                 let p = last(s);
@@ -108,11 +119,35 @@ impl Trefftz {
                 [c.y, c.z]
             })
             .collect();
+        let core = match core {
+            VortexCore::Off => None,
+            VortexCore::Avl {
+                chord_fraction,
+                width_fraction,
+            } => {
+                let comps = strips
+                    .iter()
+                    .map(|&s| lattice.surfaces[lattice.strips[s].surface].component)
+                    .collect();
+                let rc4 = strips
+                    .iter()
+                    .zip(&ends)
+                    .map(|(&s, (a, b))| {
+                        let dsyz = (b[0] - a[0]).hypot(b[1] - a[1]);
+                        (chord_fraction * lattice.strips[s].chord)
+                            .max(width_fraction * dsyz)
+                            .powi(4)
+                    })
+                    .collect();
+                Some((comps, rc4))
+            }
+        };
         Trefftz {
             strips,
             ends,
             points,
             images: super::influence::Reflection::all(&lattice.images),
+            core,
         }
     }
 
@@ -137,26 +172,32 @@ impl Trefftz {
         self.ends
             .iter()
             .zip(&self.points)
-            .map(|((a, b), p)| {
+            .enumerate()
+            .map(|(at, ((a, b), p))| {
                 // m = x̂ × (0, ly, lz) = (0, −lz, ly).
                 let m = [-(b[1] - a[1]), b[0] - a[0]];
                 // Each image adds factor·(D v(R p))·m = factor·v(R p)·(D m) (influence::Reflection).
-                let mut w = self.wash_at(g, p, m);
+                let mut w = self.wash_at(g, p, m, Some(at));
                 for r in &self.images {
                     let (d, o) = ([r.diagonal.y, r.diagonal.z], [r.offset.y, r.offset.z]);
                     let rp = [d[0] * p[0] + o[0], d[1] * p[1] + o[1]];
-                    w += r.factor * self.wash_at(g, &rp, [d[0] * m[0], d[1] * m[1]]);
+                    w += r.factor * self.wash_at(g, &rp, [d[0] * m[0], d[1] * m[1]], None);
                 }
                 w
             })
             .collect()
     }
 
-    /// The real traces' velocity at the Trefftz-plane point `p` (y, z) along `m`.
-    fn wash_at(&self, g: &[f64], p: &[f64; 2], m: [f64; 2]) -> f64 {
+    /// The real traces' velocity at the Trefftz-plane point `p` (y, z) along `m`; `at` is the
+    /// strip whose point it is (for the core; `None` for an image point, never cored).
+    fn wash_at(&self, g: &[f64], p: &[f64; 2], m: [f64; 2], at: Option<usize>) -> f64 {
         let two_pi = 2.0 * std::f64::consts::PI;
         let mut w = 0.0;
-        for ((ta, tb), gs) in self.ends.iter().zip(g) {
+        for (jv, ((ta, tb), gs)) in self.ends.iter().zip(g).enumerate() {
+            let rc4 = match (&self.core, at) {
+                (Some((comp, rc4)), Some(at)) if comp[at] != comp[jv] => rc4[jv],
+                _ => 0.0,
+            };
             // Vortex along e = −x̂ at tb with +Γ, along +x̂ at ta with +Γ (equivalently
             // −Γ along −x̂). For e = −x̂: e × (0, ry, rz) = (0, rz, −ry).
             for (pt, sign) in [(tb, 1.0), (ta, -1.0)] {
@@ -165,6 +206,12 @@ impl Trefftz {
                 if r2 <= 0.0 {
                     continue;
                 }
+                // AVL's core: r² → √(r⁴ + r_c⁴) (Leishman's R⁴ form, as in the lattice).
+                let r2 = if rc4 > 0.0 {
+                    (r2 * r2 + rc4).sqrt()
+                } else {
+                    r2
+                };
                 let k = sign * gs / (two_pi * r2);
                 w += k * (rz * m[0] - ry * m[1]);
             }
@@ -184,11 +231,14 @@ impl Trefftz {
 /// and `anti` (Q × k): velocities are evaluated at the representatives' and self-images'
 /// midpoints only, half the work. A symmetric field satisfies v(Mx) = M v(x), an antisymmetric
 /// one v(Mx) = −M v(x), so an image midpoint gets M(v^S − v^A).
+// The kernel's three parts (wake, compressibility, core) are passed as in `bound_velocities`.
+#[allow(clippy::too_many_arguments)]
 pub fn bound_velocities_symmetric(
     lattice: &Lattice,
     halves: &Halves,
     wake: &Vec3,
     comp: Compressibility,
+    core: VortexCore,
     sym: &[f64],
     anti: &[f64],
     k: usize,
@@ -198,7 +248,7 @@ pub fn bound_velocities_symmetric(
     let q = p + halves.selfs.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let nodes = super::solve::nodes_of(lattice, comp);
+    let nodes = super::solve::nodes_of(lattice, comp, core);
     let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
     let sym_m = MatRef::from_column_major_slice(sym, p, k);
     let anti_m = MatRef::from_column_major_slice(anti, q, k);
@@ -222,7 +272,7 @@ pub fn bound_velocities_symmetric(
                 nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
                 let vel = |j: usize| {
                     nodes
-                        .velocity(terms, j, j != own, tol2)
+                        .velocity_at(terms, own, j, j != own, tol2)
                         .map(|v| comp.velocity(v))
                         .unwrap_or_default()
                 };

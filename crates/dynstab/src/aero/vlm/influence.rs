@@ -262,6 +262,82 @@ mod tests {
     }
 
     #[test]
+    fn avl_core_is_biot_savart_far_from_the_core_and_zero_on_the_axis() {
+        // A straight segment of length L at distance h: |r₁ × r₂| = h L exactly, so the cored
+        // speed is Biot–Savart's times 1/√(1 + (r_c/h)⁴) and the end-distance terms
+        // (l⁴ + r_c⁴)^¼ (l ≥ 10³ here: a relative 10⁻¹³ at most).
+        let (a, b) = (Vec3::new(0.0, -1e3, 0.0), Vec3::new(0.0, 1e3, 0.0));
+        let rc: f64 = 0.2;
+        for h in [0.3, 1.0, 4.0, 50.0] {
+            let p = Vec3::new(0.7 * h, 0.0, 0.3 * h) * (1.0 / 0.58f64.sqrt());
+            let (r1, r2) = (p - a, p - b);
+            let kernel = |rc4: f64| {
+                let len2 = (b - a).norm_squared();
+                cored_segment(&r1, r1.norm(), &r2, r2.norm(), len2, 1e-30, rc4)
+            };
+            // With r_c = 0: Biot–Savart (the singular form loses ~ε l²/h² to the cancellation
+            // in |r₁||r₂| + r₁·r₂ on a segment this long, hence 1e-8 there).
+            let singular = kernel(0.0);
+            let direct = segment(&p, &a, &b, 1e-30).unwrap();
+            assert!((singular - direct).norm() <= 1e-8 * direct.norm());
+            let cored = kernel(rc.powi(4));
+            let hh = p.norm();
+            let factor = 1.0 / (1.0 + (rc / hh).powi(4)).sqrt();
+            assert!(
+                (cored - singular * factor).norm() <= 1e-12 * singular.norm(),
+                "h = {hh}: {cored:?} vs {:?}",
+                singular * factor
+            );
+            // Far from the core the difference is ½(r_c/h)⁴ of the speed.
+            let rel = (cored - singular).norm() / singular.norm();
+            assert!(rel <= 0.5 * (rc / hh).powi(4) + 1e-14, "h = {hh}: {rel:e}");
+        }
+        // On the axis nothing; near it bounded by h/(2π r_c²) (the core's solid-body rotation).
+        let on = Vec3::new(0.0, 0.3, 0.0);
+        let (r1, r2) = (on - a, on - b);
+        let v = cored_segment(&r1, r1.norm(), &r2, r2.norm(), 4e6, 1e-30, rc.powi(4));
+        assert_eq!(v, Vec3::zeros());
+        for h in [1e-9, 1e-6, 1e-3] {
+            let p = Vec3::new(0.0, 0.3, h);
+            let (r1, r2) = (p - a, p - b);
+            let v = cored_segment(&r1, r1.norm(), &r2, r2.norm(), 4e6, 1e-30, rc.powi(4));
+            let bound = h / (2.0 * std::f64::consts::PI * rc * rc);
+            assert!(
+                v.norm().is_finite() && v.norm() <= bound * (1.0 + 1e-9),
+                "h = {h}"
+            );
+            assert!(
+                v.norm() >= 0.99 * bound,
+                "h = {h}: speed grows linearly in the core"
+            );
+        }
+    }
+
+    #[test]
+    fn cored_horseshoe_tends_to_the_singular_one() {
+        // With r_c = 0 the cored formulas are Biot–Savart rearranged (rounding only); with a
+        // small core the trailing legs too differ by at most (r_c/h)⁴ at distance h.
+        let wake = Vec3::new(-1.0, 0.0, 0.0);
+        let nodes = Nodes::new([(Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.1, 0.5, 0.02))].into_iter());
+        let tol2 = 1e-20;
+        let mut terms = Vec::new();
+        for p in [
+            Vec3::new(-0.3, 0.2, 0.1),
+            Vec3::new(0.4, -0.7, -0.2),
+            Vec3::new(-2.0, 0.25, 0.3),
+        ] {
+            nodes.prepare(&p, &wake, tol2, &mut terms);
+            let singular = nodes.velocity(&terms, 0, true, tol2).unwrap();
+            let zero_core = nodes.velocity_cored(&terms, 0, true, tol2, 0.0);
+            assert!((singular - zero_core).norm() <= 1e-13 * singular.norm());
+            let rc: f64 = 1e-3;
+            let cored = nodes.velocity_cored(&terms, 0, true, tol2, rc.powi(4));
+            // Nearest leg distance is ≥ 0.1 at these points: (r_c/h)⁴ ≤ 1e-8.
+            assert!((singular - cored).norm() <= 1e-6 * singular.norm());
+        }
+    }
+
+    #[test]
     fn points_on_a_vortex_are_singular() {
         let a = Vec3::zeros();
         let b = Vec3::new(0.0, 1.0, 0.0);
@@ -296,6 +372,9 @@ pub struct NodeTerm {
     len: f64,
     leg: Vec3,
     singular: bool,
+    /// d × r and d·r of the trailing leg (d its direction): the cored leg needs them.
+    cross: Vec3,
+    along: f64,
 }
 
 impl Nodes {
@@ -342,6 +421,8 @@ impl Nodes {
                     len,
                     leg: Vec3::zeros(),
                     singular: along > -tol2.sqrt(),
+                    cross,
+                    along,
                 };
             }
             NodeTerm {
@@ -349,6 +430,8 @@ impl Nodes {
                 len,
                 leg: cross * (FOUR_PI_INV / (len * (len - along))),
                 singular: false,
+                cross,
+                along,
             }
         }));
     }
@@ -384,6 +467,120 @@ impl Nodes {
             }
         }
         Ok(v)
+    }
+
+    /// [`Nodes::velocity`] with AVL's finite core of radius r_c (`rc4` = r_c⁴): never singular;
+    /// a point on a leg's line gets nothing from that leg (AVL's `VORVELC` gives 0 there).
+    #[inline]
+    pub fn velocity_cored(
+        &self,
+        terms: &[NodeTerm],
+        j: usize,
+        bound: bool,
+        tol2: f64,
+        rc4: f64,
+    ) -> Vec3 {
+        let (ia, ib, len2) = self.shoes[j];
+        let (ta, tb) = (&terms[ia], &terms[ib]);
+        let mut v = cored_leg(tb, tol2, rc4) - cored_leg(ta, tol2, rc4);
+        if bound {
+            v += cored_segment(&ta.r, ta.len, &tb.r, tb.len, len2, tol2, rc4);
+        }
+        v
+    }
+}
+
+/// AVL's finite-core (Leishman's R⁴ variant of the Scully / Burnham–Hallock core, Drela &
+/// Youngren, AVL 3.x `aic.f`, `VORVELC`; Leishman, *Principles of Helicopter Aerodynamics*,
+/// 2nd ed., 2006, §10.7) velocity of a unit straight segment, from r₁ = P − A, r₂ = P − B, their
+/// lengths and |B − A|²:
+///
+/// v = (r₁ × r₂) [ (r₂² − r₁·r₂)/(r₂⁴ + r_c⁴)^¼ + (r₁² − r₁·r₂)/(r₁⁴ + r_c⁴)^¼ ]
+///     / (4π √(|r₁ × r₂|⁴ + |B − A|⁴ r_c⁴)),
+///
+/// which is Biot–Savart for r_c = 0 (the bracket over |r₁ × r₂|² is r₀·(r̂₁ − r̂₂)). At a
+/// distance h from the line the tangential speed goes as h/√(h⁴ + r_c⁴) instead of 1/h:
+/// zero on the line, bounded near it. `rc4` = r_c⁴.
+#[inline]
+pub fn cored_segment(
+    r1: &Vec3,
+    l1: f64,
+    r2: &Vec3,
+    l2: f64,
+    len2: f64,
+    tol2: f64,
+    rc4: f64,
+) -> Vec3 {
+    let cross = r1.cross(r2);
+    let c2 = cross.norm_squared();
+    // At an end point or on the line (AVL: |A||B| = 0 or A × B = 0): nothing; without a core
+    // (r_c = 0) "on the line" is within the singular kernel's tolerance.
+    if l1 == 0.0 || l2 == 0.0 || c2 == 0.0 || (rc4 == 0.0 && c2 <= tol2 * len2) {
+        return Vec3::zeros();
+    }
+    let dot = r1.dot(r2);
+    let q = |l: f64| ((l * l) * (l * l) + rc4).sqrt().sqrt();
+    let t =
+        ((l2 * l2 - dot) / q(l2) + (l1 * l1 - dot) / q(l1)) / (c2 * c2 + len2 * len2 * rc4).sqrt();
+    cross * (FOUR_PI_INV * t)
+}
+
+/// The cored semi-infinite leg of a prepared node (AVL's `VORVELC` trailing legs):
+/// v = (d × r)(1 + d·r/|r|) / (4π √(h⁴ + r_c⁴)), h² = |d × r|², Biot–Savart's
+/// (d × r)/(4π |r|(|r| − d·r)) for r_c = 0.
+#[inline]
+fn cored_leg(t: &NodeTerm, tol2: f64, rc4: f64) -> Vec3 {
+    let c2 = t.cross.norm_squared();
+    if t.len == 0.0 || (rc4 == 0.0 && c2 <= tol2) {
+        return Vec3::zeros();
+    }
+    t.cross * (FOUR_PI_INV * (1.0 + t.along / t.len) / (c2 * c2 + rc4).sqrt())
+}
+
+/// AVL's vortex-core radii (`VVOR` in `aic.f`, Drela & Youngren, AVL 3.x) for every horseshoe:
+/// r_c = 10⁻⁴·Δs_yz when the field point lies on the horseshoe's own component, and
+/// max(VRCOREC·c, VRCOREW·Δs_yz) when it lies on another, Δs_yz the bound leg's length in the
+/// y–z plane and c its strip's chord. Components are AVL's (surface number or its
+/// COMPONENT/INDEX; a YDUPLICATE image is its surface's component).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cores {
+    /// Component of each horseshoe (that of the point is looked up by horseshoe index).
+    pub component: Vec<i64>,
+    /// r_c⁴ for a field point on the same component.
+    pub same4: Vec<f64>,
+    /// r_c⁴ for a field point on another component.
+    pub other4: Vec<f64>,
+}
+
+impl Cores {
+    /// The radii of `lattice`'s horseshoes with AVL's fractions `vrcorec` (of the strip chord)
+    /// and `vrcorew` (of the bound leg's y–z length).
+    pub fn avl(lattice: &crate::geometry::Lattice, vrcorec: f64, vrcorew: f64) -> Cores {
+        let mut out = Cores {
+            component: Vec::with_capacity(lattice.len()),
+            same4: Vec::with_capacity(lattice.len()),
+            other4: Vec::with_capacity(lattice.len()),
+        };
+        for p in &lattice.panels {
+            let st = &lattice.strips[p.strip];
+            let dsyz = (p.b.y - p.a.y).hypot(p.b.z - p.a.z);
+            let same = 1e-4 * dsyz;
+            let other = (vrcorec * st.chord).max(vrcorew * dsyz);
+            out.component.push(lattice.surfaces[st.surface].component);
+            out.same4.push(same.powi(4));
+            out.other4.push(other.powi(4));
+        }
+        out
+    }
+
+    /// r_c⁴ of horseshoe `j` seen from the point of horseshoe `at`.
+    #[inline]
+    pub fn rc4(&self, at: usize, j: usize) -> f64 {
+        if self.component[at] == self.component[j] {
+            self.same4[j]
+        } else {
+            self.other4[j]
+        }
     }
 }
 
@@ -460,12 +657,49 @@ impl Reflection {
 pub struct Field {
     nodes: Nodes,
     images: Vec<Reflection>,
+    cores: Option<Cores>,
 }
 
 impl Field {
-    /// From the shared-node horseshoes and their images.
+    /// From the shared-node horseshoes and their images (singular kernel).
     pub fn new(nodes: Nodes, images: Vec<Reflection>) -> Field {
-        Field { nodes, images }
+        Field {
+            nodes,
+            images,
+            cores: None,
+        }
+    }
+
+    /// The same horseshoes with AVL's finite vortex core ([`Cores`]).
+    pub fn with_cores(mut self, cores: Cores) -> Field {
+        self.cores = Some(cores);
+        self
+    }
+
+    /// [`Field::velocity`] at the prepared point of horseshoe `at` (its control point or force
+    /// point): with cores, AVL's cored kernel with the radius of the pair (`at`, `j`), the
+    /// images with the same radius (as `VVOR`), never singular; without, [`Field::velocity`].
+    #[inline]
+    pub fn velocity_at(
+        &self,
+        terms: &[NodeTerm],
+        at: usize,
+        j: usize,
+        bound: bool,
+        tol2: f64,
+    ) -> Result<Vec3, Leg> {
+        let Some(cores) = &self.cores else {
+            return self.velocity(terms, j, bound, tol2);
+        };
+        let rc4 = cores.rc4(at, j);
+        let m = self.nodes.points.len();
+        let mut v = self.nodes.velocity_cored(&terms[..m], j, bound, tol2, rc4);
+        for (k, r) in self.images.iter().enumerate() {
+            let t = &terms[(k + 1) * m..(k + 2) * m];
+            let vi = self.nodes.velocity_cored(t, j, true, tol2, rc4);
+            v += r.vector(&vi) * r.factor;
+        }
+        Ok(v)
     }
 
     /// Number of horseshoes (images not counted).

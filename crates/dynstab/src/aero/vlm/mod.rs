@@ -33,6 +33,7 @@ use crate::Result;
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::geometry::{Geometry, Reference};
 
+pub use influence::Cores;
 pub use table::{Coefficient, DerivativeName, DerivativeTable, State, Variable, control_suffix};
 
 /// The wake model of a steady solution.
@@ -81,6 +82,47 @@ pub struct Options {
     /// Solve the full system even when the lattice is mirror-symmetric (by default a
     /// symmetric lattice is solved as a symmetric and an antisymmetric half system).
     pub no_symmetry: bool,
+    /// The vortex kernel: singular Biot–Savart (default) or AVL's finite core.
+    pub vortex_core: VortexCore,
+}
+
+/// The vortex kernel of the lattice (docs/vlm.md, "Vortex core").
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum VortexCore {
+    /// Exact (singular) Biot–Savart: no core. A control point on a vortex line is an error.
+    #[default]
+    Off,
+    /// AVL's finite core (Drela & Youngren, AVL 3.x, `aic.f` `VVOR`/`VORVELC`, `atpforc.f`
+    /// `TPFORC`): Leishman's R⁴ variant of the Scully core, the tangential speed at a distance
+    /// h from a filament Γ h/(2π √(h⁴ + r_c⁴)), with r_c = max(VRCOREC·c, VRCOREW·Δs_yz) between
+    /// different components (c the vortex's strip chord, Δs_yz its bound leg's y–z length),
+    /// 10⁻⁴·Δs_yz within a component; in the Trefftz plane only the first rule, on the real
+    /// trailing legs of other components. Never singular.
+    Avl {
+        /// AVL's VRCOREC: core radius as a fraction of the strip chord (AVL's default 0).
+        chord_fraction: f64,
+        /// AVL's VRCOREW: core radius as a fraction of the strip width (AVL's default 2).
+        width_fraction: f64,
+    },
+}
+
+impl VortexCore {
+    /// AVL's default core (avl.f: VRCOREC = 0, VRCOREW = 2).
+    pub const AVL_DEFAULT: VortexCore = VortexCore::Avl {
+        chord_fraction: 0.0,
+        width_fraction: 2.0,
+    };
+
+    /// The kernel in words, as the outputs state it.
+    pub fn describe(&self) -> String {
+        match self {
+            VortexCore::Off => "off (singular Biot–Savart)".into(),
+            VortexCore::Avl {
+                chord_fraction,
+                width_fraction,
+            } => format!("AVL (Leishman R⁴, VRCOREC {chord_fraction}, VRCOREW {width_fraction})"),
+        }
+    }
 }
 
 /// The air velocity that a body rotation rate ω produces at a body point r.
@@ -151,21 +193,36 @@ pub struct Totals {
     pub Cn: f64,
 }
 
-/// Spanwise loading of one strip.
+/// Near-field loads of one strip (AVL's strip forces, `SFFORC` in `aero.f`): the
+/// Kutta–Joukowski forces of the strip's bound legs with the local velocity (free stream,
+/// rotation and every induced velocity), normalised by ½ρV²·(strip area). Computed for every
+/// strip, NOLOAD surfaces included (as AVL lists them); the CDCL profile force is not in them.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StripLoad {
     /// Surface name.
     pub surface: String,
-    /// Strip mid-span y, body axes, m.
+    /// Strip mid-span y, body axes, geometry units.
     pub y: f64,
-    /// Strip mid-span z, body axes, m.
+    /// Strip mid-span z, body axes, geometry units.
     pub z: f64,
-    /// Strip chord, m.
+    /// Strip chord, geometry units.
     pub chord: f64,
-    /// Section lift coefficient times chord over reference chord, c·cl/c_ref = 2Γ/(V c_ref).
-    pub c_cl_over_cref: f64,
-    /// Section lift coefficient cl = 2Γ/(V c).
+    /// Strip area, geometry units².
+    pub area: f64,
+    /// Strip lift coefficient: the force along V̂∞ × ŝ (ŝ the strip's spanwise axis), AVL's
+    /// `CL_LSTRP` (the `cl` of its strip listing).
     pub cl: f64,
+    /// Strip drag coefficient: the force along the free stream V̂∞, AVL's `CD_LSTRP`.
+    pub cd: f64,
+    /// Strip normal-force coefficient: the force along the strip's normal in the y–z plane
+    /// (x̂_AVL × ŝ, up on a level wing), AVL's `CNC`/chord.
+    pub cn: f64,
+    /// Span loading c·cn/c_ref: chord × normal-force coefficient over the reference chord, AVL's
+    /// `CNC`/CREF (the "c_cl" of its strip listing, over c_ref).
+    pub c_cl_over_cref: f64,
+    /// The circulation's span loading 2Γ/(V c_ref), Γ the strip's total circulation (the
+    /// Kutta–Joukowski loading with the free stream only; dynstab's `--loading` before issue 10).
+    pub circulation_c_cl_over_cref: f64,
 }
 
 /// Everything an analysis returns.
@@ -197,6 +254,8 @@ pub struct Analysis {
     pub span_efficiency: f64,
     /// Spanwise loading.
     pub span_loading: Vec<StripLoad>,
+    /// The vortex kernel used.
+    pub vortex_core: VortexCore,
     /// Stage timings.
     pub timing: Timing,
     /// Remarks (sign mappings of controls, inputs not applied).
@@ -263,7 +322,7 @@ pub fn analyse_lattice(
     let solution = stages::solve(&factored, rhs, n, k);
     let t3 = Instant::now();
     let mut loads = stages::loads(lattice, &setup, &solution, options);
-    let trefftz = forces::Trefftz::new(lattice);
+    let trefftz = forces::Trefftz::with_core(lattice, options.vortex_core);
     let (drag0, mut d_drag) = stages::induced_drag(lattice, &trefftz, &solution, &loads.gamma0, k);
     let profile = add_profile(lattice, &setup, options, condition, &mut loads, &mut d_drag);
     let q_s = 0.5 * reference.area;
@@ -305,7 +364,13 @@ pub fn analyse_lattice(
     span_efficiency_note(lattice, span_efficiency, &mut notes);
     let cla = body.state(Coefficient::CL, State::Alpha);
     let cma = body.state(Coefficient::Cm, State::Alpha);
-    let span_loading = trefftz_loading(lattice, &loads.gamma0, reference.chord);
+    let span_loading = strip_loads(
+        lattice,
+        &loads.strip_near,
+        &loads.gamma0,
+        -setup.d0,
+        reference.chord,
+    );
     let t4 = Instant::now();
     Ok(Analysis {
         condition: *condition,
@@ -320,6 +385,7 @@ pub fn analyse_lattice(
         static_margin: -cma / cla,
         span_efficiency,
         span_loading,
+        vortex_core: options.vortex_core,
         timing: Timing {
             influence: (t1 - t0).as_secs_f64(),
             lu: (t2 - t1).as_secs_f64(),
@@ -442,25 +508,53 @@ fn span_efficiency_note(lattice: &Lattice, e: f64, notes: &mut Vec<String>) {
     }
 }
 
-fn trefftz_loading(lattice: &Lattice, gamma: &[f64], c_ref: f64) -> Vec<StripLoad> {
+/// Every strip's [`StripLoad`] from its Kutta–Joukowski force `strip_force` (ρ = V = 1, body
+/// axes; bound legs with the local velocity), the circulation `gamma` and the air velocity
+/// `air` = V∞ relative to the body (unit): AVL's `SFFORC` strip coefficients. Body and AVL
+/// axes differ by a rotation of 180° about y, which leaves dot products unchanged, so the
+/// directions are formed in body axes: drag along V∞, lift along V∞ × ŝ (AVL: UDRAG × SPN),
+/// normal ŝ × x̂ (AVL's ENS = X̂ × SPN with X̂_AVL = −x̂).
+pub(crate) fn strip_loads(
+    lattice: &Lattice,
+    strip_force: &[Vec3],
+    gamma: &[f64],
+    air: Vec3,
+    c_ref: f64,
+) -> Vec<StripLoad> {
+    let drag_dir = air.normalize();
     lattice
         .strips
         .iter()
-        .map(|st| {
+        .zip(strip_force)
+        .map(|(st, f)| {
             let g: f64 = gamma[st.first_panel..st.first_panel + st.n_panels]
                 .iter()
                 .sum();
             let mid = (st.a + st.b) * 0.5;
-            // Sign: positive for lift-producing circulation whichever way the strip runs
-            // (Γ along +y on the right wing, along −y on its mirror image).
+            // Sign of the circulation loading: positive for lift-producing circulation whichever
+            // way the strip runs (Γ along +y on the right wing, along −y on its mirror image).
             let dir = if (st.b - st.a).y >= 0.0 { 1.0 } else { -1.0 };
+            let cf = f / (0.5 * st.area);
+            let raw_lift = air.cross(&st.span_axis);
+            let lift_dir = if raw_lift.norm() > 0.0 {
+                raw_lift.normalize()
+            } else {
+                // AVL's fallback (0, 0, 1) in its axes: up, −z in body axes.
+                Vec3::new(0.0, 0.0, -1.0)
+            };
+            let normal = st.span_axis.cross(&Vec3::x());
+            let cn = normal.dot(&cf);
             StripLoad {
                 surface: lattice.surfaces[st.surface].name.clone(),
                 y: mid.y,
                 z: mid.z,
                 chord: st.chord,
-                c_cl_over_cref: 2.0 * g * dir / c_ref,
-                cl: 2.0 * g * dir / st.chord,
+                area: st.area,
+                cl: lift_dir.dot(&cf),
+                cd: drag_dir.dot(&cf),
+                cn,
+                c_cl_over_cref: st.chord * cn / c_ref,
+                circulation_c_cl_over_cref: 2.0 * g * dir / c_ref,
             }
         })
         .collect()

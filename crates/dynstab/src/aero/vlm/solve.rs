@@ -6,7 +6,8 @@ use faer::perm::PermRef;
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-use super::influence::{Compressibility, Field, Leg, Nodes, Reflection};
+use super::VortexCore;
+use super::influence::{Compressibility, Cores, Field, Leg, Nodes, Reflection};
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::{Error, Result};
 
@@ -121,12 +122,13 @@ pub fn influence_matrix(
     lattice: &Lattice,
     wake: &Vec3,
     comp: Compressibility,
+    core: VortexCore,
     data: &mut [f64],
 ) -> Result<()> {
     let n = lattice.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let nodes = nodes_of(lattice, comp);
+    let nodes = nodes_of(lattice, comp, core);
     let bad = data
         .par_chunks_mut(n)
         .enumerate()
@@ -135,7 +137,7 @@ pub fn influence_matrix(
             nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
             let mut bad = None;
             for (j, out) in col.iter_mut().enumerate() {
-                match nodes.velocity(terms, j, true, tol2) {
+                match nodes.velocity_at(terms, i, j, true, tol2) {
                     Ok(v) => *out = comp.velocity(v).dot(&pi.normal),
                     Err(leg) => {
                         *out = 0.0;
@@ -153,15 +155,23 @@ pub fn influence_matrix(
 }
 
 /// The shared-node form of the lattice's horseshoes, stretched for compressibility, with the
-/// images of the lattice's image planes ([`Reflection::all`]).
-pub fn nodes_of(lattice: &Lattice, comp: Compressibility) -> Field {
+/// images of the lattice's image planes ([`Reflection::all`]) and the vortex core `core`
+/// (AVL's radii, [`Cores::avl`], are y–z lengths and chords: the stretch of x leaves them).
+pub fn nodes_of(lattice: &Lattice, comp: Compressibility, core: VortexCore) -> Field {
     let nodes = Nodes::new(
         lattice
             .panels
             .iter()
             .map(|p| (comp.stretch(&p.a), comp.stretch(&p.b))),
     );
-    Field::new(nodes, Reflection::all(&lattice.images))
+    let field = Field::new(nodes, Reflection::all(&lattice.images));
+    match core {
+        VortexCore::Off => field,
+        VortexCore::Avl {
+            chord_fraction,
+            width_fraction,
+        } => field.with_cores(Cores::avl(lattice, chord_fraction, width_fraction)),
+    }
 }
 
 /// The error for control point `i` found on a vortex leg of panel `j`.
@@ -365,6 +375,7 @@ pub fn half_systems(
     halves: &Halves,
     wake: &Vec3,
     comp: Compressibility,
+    core: VortexCore,
     constrained: &[(usize, usize)],
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     let p = halves.reps.len();
@@ -372,7 +383,7 @@ pub fn half_systems(
     let q = rows.len();
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
-    let nodes = nodes_of(lattice, comp);
+    let nodes = nodes_of(lattice, comp, core);
     let mut sym = try_zeroed(p * p, "symmetric influence matrix")?;
     let mut anti = try_zeroed(q * q, "antisymmetric influence matrix")?;
     // One equation (control point) per column: velocities of every horseshoe there, combined
@@ -383,7 +394,7 @@ pub fn half_systems(
         nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
         let wash = |j: usize| {
             nodes
-                .velocity(terms, j, true, tol2)
+                .velocity_at(terms, i, j, true, tol2)
                 .map(|v| comp.velocity(v).dot(&pi.normal))
                 .map_err(|leg| (i, j, leg))
         };

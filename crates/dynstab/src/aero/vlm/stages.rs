@@ -34,6 +34,8 @@ pub(crate) struct Setup {
     /// No-wake strips (first panel, last panel): their last chordwise equation becomes
     /// Σ Γ(strip) = 0.
     pub constrained: Vec<(usize, usize)>,
+    /// The vortex kernel ([`Options::vortex_core`]).
+    pub core: super::VortexCore,
 }
 
 /// The influence matrix: whole, or split into the symmetric and antisymmetric halves of a
@@ -80,6 +82,9 @@ pub(crate) struct Loads {
     pub strip_force: Vec<Vec3>,
     /// ∂(strip force)/∂s, `strip_d_force[strip * k + s]` (empty with `strip_force`).
     pub strip_d_force: Vec<Vec3>,
+    /// Kutta–Joukowski force of every strip at the condition, NOLOAD surfaces included (the
+    /// strips' near-field loads, AVL's `SFFORC`).
+    pub strip_near: Vec<Vec3>,
 }
 
 /// Checks the condition is one the steady Prandtl–Glauert lattice can analyse.
@@ -127,6 +132,7 @@ impl Setup {
             r_ref: Vec3::new(reference.point[0], reference.point[1], reference.point[2]),
             d0: Vec3::new(ca * cb, sb, sa * cb),
             constrained,
+            core: options.vortex_core,
         }
     }
 }
@@ -178,7 +184,7 @@ pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> R
     match halves {
         None => {
             let mut a = system::try_zeroed(n * n, "influence matrix")?;
-            system::influence_matrix(lattice, &setup.wake, setup.comp, &mut a)?;
+            system::influence_matrix(lattice, &setup.wake, setup.comp, setup.core, &mut a)?;
             // Aᵀ is stored: equation `row` is column `row`.
             for &(first, row) in &setup.constrained {
                 for j in 0..n {
@@ -188,8 +194,14 @@ pub(crate) fn assemble(lattice: &Lattice, setup: &Setup, options: &Options) -> R
             Ok(Assembled::Full(a))
         }
         Some(h) => {
-            let (sym, anti) =
-                system::half_systems(lattice, &h, &setup.wake, setup.comp, &setup.constrained)?;
+            let (sym, anti) = system::half_systems(
+                lattice,
+                &h,
+                &setup.wake,
+                setup.comp,
+                setup.core,
+                &setup.constrained,
+            )?;
             Ok(Assembled::Half(h, sym, anti))
         }
     }
@@ -311,9 +323,10 @@ pub(crate) fn loads(
         .collect();
     let ub = match &solution.halves {
         Some((h, bs, ba)) => {
-            forces::bound_velocities_symmetric(lattice, h, &setup.wake, setup.comp, bs, ba, k)
+            let (wake, comp) = (&setup.wake, setup.comp);
+            forces::bound_velocities_symmetric(lattice, h, wake, comp, setup.core, bs, ba, k)
         }
-        None => forces::bound_velocities(lattice, &setup.wake, setup.comp, g, k),
+        None => forces::bound_velocities(lattice, &setup.wake, setup.comp, setup.core, g, k),
     };
     let by_strip = lattice.strips.iter().any(|s| s.polar.is_some());
     let n_strips = if by_strip { lattice.strips.len() } else { 0 };
@@ -325,12 +338,10 @@ pub(crate) fn loads(
         d_moment: vec![Vec3::zeros(); k],
         strip_force: vec![Vec3::zeros(); n_strips],
         strip_d_force: vec![Vec3::zeros(); n_strips * k],
+        strip_near: vec![Vec3::zeros(); lattice.strips.len()],
     };
     for (j, p) in lattice.panels.iter().enumerate() {
         let surf = &lattice.surfaces[lattice.strips[p.strip].surface];
-        if surf.no_load {
-            continue;
-        }
         let mid = p.force_point;
         let arm = mid - setup.r_ref;
         let l = p.b - p.a;
@@ -352,6 +363,10 @@ pub(crate) fn loads(
         }
         let vxl = vloc.cross(&l);
         let fj = vxl * out.gamma0[j];
+        out.strip_near[p.strip] += fj;
+        if surf.no_load {
+            continue;
+        }
         out.force += fj;
         out.moment += arm.cross(&fj);
         if by_strip {

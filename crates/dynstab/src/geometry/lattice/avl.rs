@@ -171,6 +171,7 @@ impl Lattice {
             no_wake: surface.no_wake,
             no_load: surface.no_load,
             no_albe: surface.no_albe,
+            component: 0,
         });
         Ok(())
     }

@@ -30,6 +30,8 @@ pub struct LatticeOptions {
     pub cg_m: Option<[f64; 3]>,
     /// Metres per geometry length unit (converts `cg_m` to geometry units).
     pub length_unit_m: f64,
+    /// The vortex kernel (singular, or AVL's finite core).
+    pub vortex_core: vlm::VortexCore,
 }
 
 /// A lattice analysis with the geometry it was made on (reference point and Mach as used).
@@ -85,6 +87,8 @@ pub struct DerivativesReport {
     pub units: &'static str,
     /// Number of vortices.
     pub vortices: usize,
+    /// The vortex kernel used ([`vlm::VortexCore::describe`]).
+    pub vortex_core: String,
     /// Total coefficients at the condition.
     pub totals: Totals,
     /// Derivatives in stability axes by name (`CL_alpha`, ...), per radian.
@@ -148,6 +152,7 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
         threads: options.threads,
         memory_limit: options.memory_limit,
         cpu_limit_s: options.cpu_limit_s,
+        vortex_core: options.vortex_core,
         ..Options::default()
     };
     let analysis = vlm::analyse(&geometry, &condition, &solver)?;
@@ -320,6 +325,7 @@ pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
         },
         units: "coefficients nondimensional; derivatives per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; neutral_point_x in geometry length units, body axes (x forward)",
         vortices: a.n_vortices,
+        vortex_core: a.vortex_core.describe(),
         totals: a.totals,
         stability_axes: vlm::table_map(&a.stability_axes),
         body_axes: vlm::table_map(&a.body_axes),
@@ -347,6 +353,7 @@ mod tests {
             cpu_limit_s: None,
             cg_m: None,
             length_unit_m: 1.0,
+            vortex_core: vlm::VortexCore::Off,
         }
     }
 
