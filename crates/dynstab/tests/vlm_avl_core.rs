@@ -116,3 +116,89 @@ fn avl_core_off_equals_the_singular_kernel() {
     );
     assert!(off_avl < 1e-5 && tiny_avl < 1e-7, "{at}");
 }
+
+/// With the core the lattice is still mirror-symmetric (an image has its surface's component,
+/// width and chord), so the symmetric/antisymmetric halves give the full system's results: to
+/// 1e-9 relative on every body-axis derivative and every strip load at (5°, 4°).
+#[test]
+fn avl_core_halves_equal_the_full_system() {
+    for name in ["plane", "vanilla", "supra0"] {
+        let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+        let c = Condition {
+            alpha: 5f64.to_radians(),
+            beta: 4f64.to_radians(),
+            mach: g.mach,
+        };
+        let halves = Options {
+            vortex_core: VortexCore::AVL_DEFAULT,
+            ..Options::default()
+        };
+        let full = Options {
+            no_symmetry: true,
+            ..halves
+        };
+        let (h, f) = (
+            analyse(&g, &c, &halves).unwrap(),
+            analyse(&g, &c, &full).unwrap(),
+        );
+        assert_eq!(h.system_sizes.len(), 2, "{name}: solved as halves");
+        let scale = f
+            .body_axes
+            .entries()
+            .iter()
+            .fold(1e-2f64, |m, (_, v)| m.max(v.abs()));
+        for (k, v) in f.body_axes.entries() {
+            let w = h.body_axes.get(&k.to_string()).unwrap();
+            assert!((v - w).abs() <= 1e-9 * scale, "{name} {k}: {v} vs {w}");
+        }
+        let big = f
+            .span_loading
+            .iter()
+            .fold(1e-12f64, |m, s| m.max(s.c_cl_over_cref.abs()));
+        for (a, b) in f.span_loading.iter().zip(&h.span_loading) {
+            assert!(
+                (a.c_cl_over_cref - b.c_cl_over_cref).abs() <= 1e-9 * big,
+                "{name}"
+            );
+            assert!((a.cl - b.cl).abs() <= 1e-9 * big.max(1.0), "{name}");
+        }
+    }
+}
+
+/// AVL's larger core acts only between components: b737.avl puts every surface in COMPONENT 1,
+/// so AVL's default core (VRCOREW = 2) gives exactly AVL's core-off kernel (VRCOREW = 0: the
+/// 10⁻⁴ core within the component); vanilla.avl (no COMPONENT: wing, tail and fin are surfaces
+/// 1, 3, 5) does not.
+#[test]
+fn the_larger_core_acts_only_between_components() {
+    let off = Options {
+        vortex_core: VortexCore::Avl {
+            chord_fraction: 0.0,
+            width_fraction: 0.0,
+        },
+        ..Options::default()
+    };
+    let on = Options {
+        vortex_core: VortexCore::AVL_DEFAULT,
+        ..Options::default()
+    };
+    for (name, same) in [("b737", true), ("vanilla", false)] {
+        let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
+        let c = Condition {
+            alpha: 2f64.to_radians(),
+            beta: 0.0,
+            mach: g.mach,
+        };
+        let (a, b) = (
+            analyse(&g, &c, &off).unwrap(),
+            analyse(&g, &c, &on).unwrap(),
+        );
+        let (x, y) = (a.totals.Cm, b.totals.Cm);
+        if same {
+            assert_eq!(a.totals, b.totals, "{name}");
+            assert_eq!(a.body_axes, b.body_axes, "{name}");
+        } else {
+            assert!((x - y).abs() > 1e-3 * x.abs(), "{name}: Cm {x} vs {y}");
+        }
+    }
+}
