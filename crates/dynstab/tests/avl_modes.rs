@@ -260,14 +260,13 @@ fn apparent_mass_tensors_are_avls() {
         ] {
             let a = |k: usize, l: usize| avl[key][k][l].as_f64().unwrap();
             let scale = (0..3).map(|k| a(k, k).abs()).fold(0.0, f64::max);
-            for k in 0..3 {
-                for l in 0..3 {
+            for (k, row) in ours.iter().enumerate() {
+                for (l, value) in row.iter().enumerate() {
                     let sign = if (k == 1) != (l == 1) { -1.0 } else { 1.0 };
-                    let d = (ours[k][l] - sign * a(k, l)).abs();
+                    let d = (value - sign * a(k, l)).abs();
                     assert!(
                         d < 1e-10 * scale,
-                        "{name} {key}[{k}][{l}]: dynstab {} AVL {}",
-                        ours[k][l],
+                        "{name} {key}[{k}][{l}]: dynstab {value} AVL {}",
                         sign * a(k, l)
                     );
                 }
