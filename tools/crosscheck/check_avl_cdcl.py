@@ -16,6 +16,8 @@ Compared, at (alpha, beta) = (2, 0) and (5, 4) deg: everything check_avl_distrib
 derivatives, neutral point) -- the profile forces enter all of them -- plus
 
   * "total CDv": AVL's CDvis (CDVTOT), the strips' profile drag along the free stream;
+  * the span loading (check_avl_distribution.py's strip_values): AVL's strip cl and cd include
+    the profile force, its normal force and c*cn/cref do not (SFFORC);
   * "profile stab CD_x": the profile drag's share of AVL's CD derivatives, AVL's dCD/dx with the
     polars on minus the same with them off (LVISC = F). AVL's CD derivatives are near-field
     ones, dynstab's the Trefftz plane's; the circulation does not depend on the polars, so this
@@ -34,12 +36,11 @@ rudder trimming Cl, Cm, Cn) solved by AVL's OPER as check_avl_run.py solves run 
 alpha-derivatives by AVL's differences at fixed stability-axis rates), with the control
 derivatives again AVL's central differences at the solved state.
 """
-import json
 import sys
 
 from check_avl_distribution import (  # noqa: E402  (same folder)
     CONDITIONS, D2R, DATA, VARS, AVL_VAR, Tally, control_signs, dyn_key, dyn_values, import_optvl,
-    main, outputs, solver,
+    main, outputs, signs_of, solver, strip_values, write_reference,
 )
 
 OUT = DATA / "optvl_cdcl_reference.json"
@@ -83,6 +84,7 @@ def avl_case(s, alpha, beta, signs):
     s.set_avl_fort_arr("CASE_L", "LVISC", True)
     s.execute_run()
     out = outputs(s, signs)
+    out["strips"] = strip_values(s)
     out["total CDv"] = float(s.get_total_forces()["CDv"])
     diffs = control_differences(s, signs)
     out.update({k: v for k, v in diffs.items() if not k.startswith("stab CD_")})
@@ -139,22 +141,20 @@ def record():
     }
     for name in FILES:
         s = solver(optvl, name)
-        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
         nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        signs = signs_of(s)
         cases = [avl_case(s, a, b, signs) for a, b in CONDITIONS]
-        ref["files"][name] = {"nvor": nvor, "cases": cases, "signs": signs}
+        strips = [c.pop("strips") for c in cases]
+        ref["files"][name] = {"nvor": nvor, "cases": cases, "strips": strips, "signs": signs}
         print(f"{name}: {nvor} vortices, CDv {[round(c['total CDv'], 6) for c in cases]}")
         del s
     ref["runs"] = []
     for name, run, number in RUNS:
         values = run_case(optvl, name, run, number)
-        ref["runs"].append({"avl": name, "run": run, "case": number, "values": values})
+        strips = values.pop("strips")
+        ref["runs"].append({"avl": name, "run": run, "case": number, "values": values, "strips": strips})
         print(f"{run} case {number}: {({k: round(v, 5) for k, v in values.items() if k.startswith('solve')})}")
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":"), sort_keys=True))
-    tmp.replace(OUT)
-    print(f"wrote {OUT}")
+    write_reference(ref, OUT, sort_keys=True)
 
 
 def compare(binary, verbose):
@@ -164,9 +164,8 @@ def compare(binary, verbose):
     tally = Tally()
     for name in FILES:
         s = solver(optvl, name)
-        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
         nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        signs = signs_of(s)
         for alpha, beta in CONDITIONS:
             avl = {k: v for k, v in avl_case(s, alpha, beta, signs).items() if not k.startswith("profile ")}
             dyn = dyn_values(binary, name, alpha, beta)

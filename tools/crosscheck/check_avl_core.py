@@ -15,8 +15,6 @@ count, and at (alpha, beta) = (2, 0) and (5, 4) deg the mapped totals, derivativ
 derivatives, neutral point, CDff (`cases`) and the strip loads (`strips`), as the distribution
 reference holds them; crates/dynstab/tests/vlm_avl_core.rs compares them.
 """
-import json
-import os
 import pathlib
 import sys
 
@@ -37,21 +35,9 @@ def record():
         "files": {},
     }
     for name in dist.FILES:
-        s = dist.solver(optvl, name, core=True)
-        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
-        nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-        signs = dist.control_signs(s, s.get_control_names(), nvor, nstrip)
-        cases, strips = [], []
-        for a, b in dist.CONDITIONS:
-            cases.append(dist.avl_values(s, a, b, signs))
-            strips.append(dist.strip_values(s))
-        ref["files"][name] = {"nvor": nvor, "cases": cases, "strips": strips, "signs": signs}
-        print(f"{name}: {nvor} vortices")
-        del s
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":")))
-    os.replace(tmp, OUT)
-    print(f"wrote {OUT}")
+        entry = dist.record_file(optvl, name, core=True)
+        ref["files"][name] = {"nvor": entry["lattice"]["nvor"], **{k: entry[k] for k in ["cases", "strips", "signs"]}}
+    dist.write_reference(ref, OUT)
 
 
 def compare(binary, verbose):

@@ -100,15 +100,30 @@ def control_signs(s, names, nvor, nstrip):
     return signs
 
 
-def solver(optvl, name, core=False):
-    """OptVL on the file, CDp = 0, and AVL's vortex core off (default) or at AVL's defaults
-    (core=True: VRCOREC = 0, VRCOREW = 2, avl.f)."""
-    os.chdir(DATA)  # AFILE names are relative to the .avl file
+def solver(optvl, name, core=False, folder=DATA):
+    """OptVL on the file `folder/name.avl`, CDp = 0, and AVL's vortex core off (default) or at
+    AVL's defaults (core=True: VRCOREC = 0, VRCOREW = 2, avl.f)."""
+    os.chdir(folder)  # AFILE names are relative to the .avl file
     s = optvl.OVLSolver(geo_file=f"{name}.avl")
     s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
     s.set_avl_fort_arr("CASE_R", "VRCOREW", 2.0 if core else 0.0)
     s.set_parameter("CD0", 0.0)
     return s
+
+
+def signs_of(s):
+    """The control signs of the loaded file (control_signs over its whole lattice)."""
+    nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+    nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
+    return control_signs(s, s.get_control_names(), nvor, nstrip)
+
+
+def write_reference(ref, out, sort_keys=False):
+    """Writes a reference document atomically (a temporary file renamed over it)."""
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(ref, separators=(",", ":"), sort_keys=sort_keys))
+    os.replace(tmp, out)
+    print(f"wrote {out}")
 
 
 def lattice(s):
@@ -184,21 +199,23 @@ def record():
         "files": {},
     }
     for name in FILES:
-        s = solver(optvl, name)
-        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
-        lat = lattice(s)
-        signs = control_signs(s, s.get_control_names(), lat["nvor"], nstrip)
-        cases, strips = [], []
-        for a, b in CONDITIONS:
-            cases.append(avl_values(s, a, b, signs))
-            strips.append(strip_values(s))
-        ref["files"][name] = {"lattice": lat, "cases": cases, "strips": strips, "signs": signs}
-        print(f"{name}: {lat['nvor']} vortices, controls {signs}")
-        del s
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":")))
-    os.replace(tmp, OUT)
-    print(f"wrote {OUT}")
+        ref["files"][name] = record_file(optvl, name)
+    write_reference(ref, OUT)
+
+
+def record_file(optvl, name, core=False, folder=DATA):
+    """One file's reference entry: AVL's lattice, and its values and strip loads at each of
+    CONDITIONS."""
+    s = solver(optvl, name, core, folder)
+    lat = lattice(s)
+    signs = signs_of(s)
+    cases, strips = [], []
+    for a, b in CONDITIONS:
+        cases.append(avl_values(s, a, b, signs))
+        strips.append(strip_values(s))
+    print(f"{name}: {lat['nvor']} vortices, controls {signs}")
+    del s
+    return {"lattice": lat, "cases": cases, "strips": strips, "signs": signs}
 
 
 def dyn_strips(path):
@@ -221,26 +238,31 @@ def strip_differences(avl, dyn):
     return {k: max(abs(a - d) for a, d in zip(avl[k], dyn[k])) / max(scale[k], 1e-12) for k in scale}
 
 
-def dyn_values(binary, name, alpha, beta, extra=()):
+def doc_values(d):
+    """dynstab's `derivatives --json` document as reference keys (totals, stability- and
+    body-axis derivatives, neutral point) plus its vortex count."""
+    out = {f"total {k}": v for k, v in d["totals"].items()}
+    out.update({f"stab {k}": v for k, v in d["stability_axes"].items()})
+    out.update({f"body {k}": v for k, v in d["body_axes"].items()})
+    out["np x_np"] = d["neutral_point_x"]
+    out["vortices"] = d["vortices"]
+    return out
+
+
+def dyn_values(binary, name, alpha, beta, extra=(), folder=DATA):
+    """dynstab on `folder/name.avl` at (alpha, beta) deg: doc_values and its strip loads."""
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
         loading = os.path.join(tmp, "loading.csv")
         d = json.loads(
             subprocess.check_output(
-                [binary, "derivatives", str(DATA / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta),
+                [binary, "derivatives", str(folder / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta),
                  "--json", "--loading", loading, *extra]
             )
         )
         strips = dyn_strips(loading)
-    out = {"strips": strips}
-    for k, v in d["totals"].items():
-        out[f"total {k}"] = v
-    for k, v in d["stability_axes"].items():
-        out[f"stab {k}"] = v
-    for k, v in d["body_axes"].items():
-        out[f"body {k}"] = v
-    out["np x_np"] = d["neutral_point_x"]
-    out["vortices"] = d["vortices"]
+    out = doc_values(d)
+    out["strips"] = strips
     return out
 
 
@@ -296,24 +318,30 @@ class Tally:
 
 
 def compare(binary, verbose, core=False):
+    what = "AVL's default vortex core" if core else "vortex core off"
+    files = {name: DATA for name in FILES}
+    return compare_files(binary, verbose, files, f"AVL distribution examples ({len(FILES)} files, unchanged, {what})", core)
+
+
+def compare_files(binary, verbose, files, what, core=False):
+    """Live: every file of `files` (name -> folder) at CONDITIONS, AVL's values and strip loads
+    against the binary's; prints the summary, 1 on any disagreement."""
     optvl = import_optvl()
     tally = Tally()
     extra = ("--vortex-core", "avl") if core else ()
-    for name in FILES:
-        s = solver(optvl, name, core)
-        nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
+    for name, folder in files.items():
+        s = solver(optvl, name, core, folder)
         nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-        signs = control_signs(s, s.get_control_names(), nvor, nstrip)
+        signs = signs_of(s)
         for alpha, beta in CONDITIONS:
             avl = avl_values(s, alpha, beta, signs)
             avl["strips"] = strip_values(s)
-            dyn = dyn_values(binary, name, alpha, beta, extra)
+            dyn = dyn_values(binary, name, alpha, beta, extra, folder)
             if dyn["vortices"] != nvor:
                 tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
             tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
         del s
-    what = "AVL's default vortex core" if core else "vortex core off"
-    return tally.report(f"AVL distribution examples ({len(FILES)} files, unchanged, {what}) at {CONDITIONS} deg")
+    return tally.report(f"{what} at {CONDITIONS} deg")
 
 
 def main(doc, record, compare):

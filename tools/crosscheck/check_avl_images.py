@@ -19,10 +19,9 @@ AVL runs with its vortex core off and CDp = 0 as in check_avl_distribution.py, w
 of AVL's numbers onto dynstab's names and signs is used unchanged. --record writes
 crates/dynstab/tests/data/avl_images/optvl_images_reference.json (lattice and, at (alpha, beta)
 = (2, 0) and (5, 4) deg, totals, stability- and body-axis derivatives, control derivatives,
-neutral point, CDff) for crates/dynstab/tests/vlm_avl_images.rs.
+neutral point, CDff, and the strip loads as check_avl_distribution.py records them) for
+crates/dynstab/tests/vlm_avl_images.rs.
 """
-import json
-import os
 import pathlib
 import sys
 
@@ -32,27 +31,10 @@ DIST = REPO / "crates" / "dynstab" / "tests" / "data" / "avl"
 OWN = REPO / "crates" / "dynstab" / "tests" / "data" / "avl_images"
 OUT = OWN / "optvl_images_reference.json"
 sys.path.insert(0, str(HERE))
-from check_avl_distribution import (  # noqa: E402
-    CONDITIONS, Tally, avl_values, control_signs, lattice, main,
-)
+from check_avl_distribution import CONDITIONS, compare_files, main, record_file, write_reference  # noqa: E402
 from check_avl_parity import import_optvl  # noqa: E402
 
 FILES = {"ellip": DIST, "ellip2": DIST, "testdes": DIST, "ground_wing": OWN, "ground_half": OWN, "free_surface": OWN}
-
-
-def solver(optvl, name):
-    os.chdir(FILES[name])
-    s = optvl.OVLSolver(geo_file=f"{name}.avl")
-    s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
-    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
-    s.set_parameter("CD0", 0.0)
-    return s
-
-
-def signs_of(s):
-    nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
-    nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-    return control_signs(s, s.get_control_names(), nvor, nstrip)
 
 
 def record():
@@ -63,56 +45,12 @@ def record():
         "files": {},
     }
     for name, folder in FILES.items():
-        s = solver(optvl, name)
-        lat = lattice(s)
-        signs = signs_of(s)
-        cases = [avl_values(s, a, b, signs) for a, b in CONDITIONS]
-        ref["files"][name] = {
-            "folder": folder.name,
-            "lattice": lat,
-            "cases": cases,
-            "signs": signs,
-        }
-        print(f"{name}: {lat['nvor']} vortices, controls {signs}")
-        del s
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":")))
-    os.replace(tmp, OUT)
-    print(f"wrote {OUT}")
-
-
-def dyn_values(binary, name, alpha, beta):
-    import subprocess
-
-    d = json.loads(
-        subprocess.check_output(
-            [binary, "derivatives", str(FILES[name] / f"{name}.avl"), "--alpha", str(alpha),
-             "--beta", str(beta), "--json"]
-        )
-    )
-    out = {f"total {k}": v for k, v in d["totals"].items()}
-    out.update({f"stab {k}": v for k, v in d["stability_axes"].items()})
-    out.update({f"body {k}": v for k, v in d["body_axes"].items()})
-    out["np x_np"] = d["neutral_point_x"]
-    out["vortices"] = d["vortices"]
-    return out
+        ref["files"][name] = {"folder": folder.name, **record_file(optvl, name, folder=folder)}
+    write_reference(ref, OUT)
 
 
 def compare(binary, verbose):
-    optvl = import_optvl()
-    tally = Tally()
-    for name in FILES:
-        s = solver(optvl, name)
-        nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-        signs = signs_of(s)
-        for alpha, beta in CONDITIONS:
-            avl = avl_values(s, alpha, beta, signs)
-            dyn = dyn_values(binary, name, alpha, beta)
-            if dyn["vortices"] != nvor:
-                tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
-            tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)
-        del s
-    return tally.report(f"AVL image planes ({len(FILES)} files, unchanged) at {CONDITIONS} deg")
+    return compare_files(binary, verbose, FILES, f"AVL image planes ({len(FILES)} files, unchanged)")
 
 
 if __name__ == "__main__":

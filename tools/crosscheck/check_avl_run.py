@@ -23,17 +23,20 @@ check_avl_distribution.py the vortex core is off and CD0 (the case's CDo) is 0 i
 reports the profile drag separately, and AVL adds it along the free stream. The results are
 mapped onto dynstab's names and signs exactly as check_avl_distribution.py maps them; the solved
 alpha, beta (degrees) and control deflections (degrees, the file's sign, as both programs report
-them) are added as "solve alpha_deg", "solve beta_deg", "solve d_NAME".
+them) are added as "solve alpha_deg", "solve beta_deg", "solve d_NAME", and the span loading of
+the solved case (AVL's strip forces, check_avl_distribution.py's strip_values) as "strips".
 
 --record writes crates/dynstab/tests/data/avl/optvl_run_reference.json, asserted by
 crates/dynstab/tests/vlm_avl_run.rs.
 """
 import json
-import os
+import pathlib
 import subprocess
 import sys
 
-from check_avl_distribution import D2R, DATA, Tally, control_signs, main, outputs, solver
+from check_avl_distribution import (
+    D2R, DATA, Tally, control_signs, doc_values, dyn_strips, main, outputs, solver, strip_values, write_reference,
+)
 from check_avl_parity import import_optvl
 
 OUT = DATA / "optvl_run_reference.json"
@@ -105,6 +108,7 @@ def avl_case(optvl, name, run, number):
     nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
     signs = control_signs(s, controls, nvor, nstrip)
     out = outputs(s, signs)
+    out["strips"] = strip_values(s)
     out["solve alpha_deg"] = float(s.get_variable("alpha"))
     out["solve beta_deg"] = float(s.get_variable("beta"))
     for c, d in s.get_control_deflections().items():
@@ -165,25 +169,28 @@ def record():
     }
     for name, run, number in RUNS:
         values = avl_case(optvl, name, run, number)
-        ref["cases"].append({"avl": name, "run": run, "case": number, "values": values})
+        strips = values.pop("strips")
+        ref["cases"].append({"avl": name, "run": run, "case": number, "values": values, "strips": strips})
         solved = {k: round(v, 5) for k, v in values.items() if k.startswith("solve")}
         print(f"{name} {run} case {number}: {solved}")
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":")))
-    os.replace(tmp, OUT)
-    print(f"wrote {OUT}")
+    write_reference(ref, OUT)
 
 
 def dyn_case(binary, name, run, number):
-    d = json.loads(
-        subprocess.check_output(
-            [binary, "derivatives", str(DATA / f"{name}.avl"), "--run", str(DATA / run), "--case", str(number), "--json"]
+    """dynstab's solution of the case: doc_values, its strip loads and the solved state."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        loading = pathlib.Path(tmp) / "loading.csv"
+        d = json.loads(
+            subprocess.check_output(
+                [binary, "derivatives", str(DATA / f"{name}.avl"), "--run", str(DATA / run), "--case", str(number),
+                 "--json", "--loading", str(loading)]
+            )
         )
-    )
-    out = {f"total {k}": v for k, v in d["totals"].items()}
-    out.update({f"stab {k}": v for k, v in d["stability_axes"].items()})
-    out.update({f"body {k}": v for k, v in d["body_axes"].items()})
-    out["np x_np"] = d["neutral_point_x"]
+        strips = dyn_strips(loading)
+    out = doc_values(d)
+    del out["vortices"]
+    out["strips"] = strips
     rc = d["run_case"]
     out["solve alpha_deg"] = rc["alpha_deg"]
     out["solve beta_deg"] = rc["beta_deg"]

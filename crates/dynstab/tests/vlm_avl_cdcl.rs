@@ -7,7 +7,8 @@
 //!   noalbe.avl (a NOALBE surface with a polar and a control below a wing);
 //! - totals (CL, CY, Cl, Cm, Cn, CDi and the profile drag CDv), stability- and body-axis
 //!   derivatives, control derivatives, neutral point and the profile drag's share of every CD
-//!   derivative, at (α, β) = (2°, 0°) and (5°, 4°), each to 1e-5 relative.
+//!   derivative, and the span loading (strip cl and cd with the profile force, AVL's rule), at
+//!   (α, β) = (2°, 0°) and (5°, 4°), each to 1e-5 relative.
 //!
 //! Independent of AVL: a polar of constant CD gives CDv = CD·(strip area)/S_ref at any α, β,
 //! its drag along the free stream (CY = −CDv sin β), and the roll damping of a drag acting at
@@ -16,7 +17,7 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, at, data};
+use avl_support::{Comparison, analysis_value, at, check_strips, data};
 use dynstab::aero::vlm::{Analysis, Options};
 use dynstab::geometry::{Geometry, Lattice};
 use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
@@ -42,6 +43,7 @@ fn polars_and_noalbe_give_avls_numbers() {
     let r = reference();
     let conditions = r["conditions_deg"].as_array().unwrap();
     let mut comparison = Comparison::new(1e-5);
+    let mut strip_failures = Vec::new();
     for (name, f) in r["files"].as_object().unwrap() {
         let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
         let g0 = without_polars(&g);
@@ -51,13 +53,17 @@ fn polars_and_noalbe_give_avls_numbers() {
             f["nvor"].as_u64().unwrap(),
             "{name}: vortex count"
         );
-        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+        let cases = f["cases"].as_array().unwrap().iter();
+        for ((case, strips), cond) in cases.zip(f["strips"].as_array().unwrap()).zip(conditions) {
             let c = cond.as_array().unwrap();
             let (alpha, beta) = (c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
             let a = at(&g, alpha, beta);
             let a0 = at(&g0, alpha, beta);
             assert!(a0.totals.CDv.is_none(), "{name}: no polar, no CDv");
-            comparison.case(&format!("{name} {c:?}"), case.as_object().unwrap(), |k| {
+            let label = format!("{name} {c:?}");
+            // Span loading: the strip cl and cd carry the profile force, cn does not (AVL).
+            check_strips(&label, &a, strips, 1e-5, &mut strip_failures);
+            comparison.case(&label, case.as_object().unwrap(), |k| {
                 if k == "total CDv" {
                     return a.totals.CDv;
                 }
@@ -68,6 +74,7 @@ fn polars_and_noalbe_give_avls_numbers() {
             });
         }
     }
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 
@@ -86,6 +93,15 @@ fn a_trimmed_rolling_run_case_with_polars_is_avls() {
         let solved = run_lattice_case(g, case, Options::default()).unwrap();
         let rc = solved.run_case.as_ref().unwrap();
         assert!(solved.analysis.totals.CDv.is_some());
+        let mut strip_failures = Vec::new();
+        check_strips(
+            run,
+            &solved.analysis,
+            &c["strips"],
+            1e-5,
+            &mut strip_failures,
+        );
+        assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
         comparison.case(run, c["values"].as_object().unwrap(), |k| {
             match k.split_once(' ')? {
                 ("solve", "alpha_deg") => Some(rc.alpha_deg),

@@ -19,62 +19,19 @@ mod avl_support;
 use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::Lattice;
-use dynstab::geometry::lattice::Vec3;
 use dynstab::io::avl::read_avl;
 use serde_json::Value;
 
 fn reference() -> Value {
-    let text = std::fs::read_to_string(data().join("optvl_reference.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
+    avl_support::reference("avl/optvl_reference.json")
 }
 
-fn point(v: &Value) -> Vec3 {
-    let a = v.as_array().unwrap();
-    Vec3::new(
-        a[0].as_f64().unwrap(),
-        a[1].as_f64().unwrap(),
-        a[2].as_f64().unwrap(),
-    )
-}
-
-/// Worst coordinate difference of dynstab's lattice from AVL's for one file, relative to the
+/// Worst coordinate difference of dynstab's lattice of `name` from AVL's, relative to the
 /// reference span (positions) or absolute (unit normals).
 fn lattice_difference(name: &str, lat: &Value) -> (f64, f64) {
     let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
     let l = Lattice::build(&g).unwrap();
-    let n = lat["nvor"].as_u64().unwrap() as usize;
-    assert_eq!(l.len(), n, "{name}: vortex count");
-    let b = g.reference.span;
-    let (mut dp, mut dn) = (0.0f64, 0.0f64);
-    for (i, p) in l.panels.iter().enumerate() {
-        let (rv1, rv2) = (point(&lat["rv1"][i]), point(&lat["rv2"][i]));
-        // An image surface runs the other way in AVL (its edges 1 and 2 exchanged).
-        let ends = ((p.a - rv1).amax().max((p.b - rv2).amax()))
-            .min((p.a - rv2).amax().max((p.b - rv1).amax()));
-        let others = (p.force_point - point(&lat["rv"][i]))
-            .amax()
-            .max((p.control_point - point(&lat["rc"][i])).amax());
-        if (ends.max(others) / b > 1e-9 || (p.normal - point(&lat["enc"][i])).amax() > 1e-9)
-            && std::env::var("AVL_DEBUG").is_ok()
-        {
-            eprintln!(
-                "{name} vortex {i}: a {:?} b {:?} fp {:?} cp {:?} n {:?}\n  AVL rv1 {} rv2 {} rv {} rc {} enc {}",
-                p.a.as_slice(),
-                p.b.as_slice(),
-                p.force_point.as_slice(),
-                p.control_point.as_slice(),
-                p.normal.as_slice(),
-                lat["rv1"][i],
-                lat["rv2"][i],
-                lat["rv"][i],
-                lat["rc"][i],
-                lat["enc"][i]
-            );
-        }
-        dp = dp.max(ends.max(others) / b);
-        dn = dn.max((p.normal - point(&lat["enc"][i])).amax());
-    }
-    (dp, dn)
+    avl_support::lattice_difference(&l, lat, g.reference.span)
 }
 
 #[test]

@@ -8,7 +8,8 @@
 //!   fin), ground_half.avl
 //!   (iYsym = 1 and iZsym = 1, Mach 0.3: the image in both planes), free_surface.avl (iYsym = −1,
 //!   iZsym = −1). Lattice identity, then totals, stability- and body-axis derivatives, control
-//!   derivatives and neutral point at (α, β) = (2°, 0°) and (5°, 4°), to 1e-5 relative.
+//!   derivatives, neutral point and span loading (AVL's strip forces) at (α, β) = (2°, 0°) and
+//!   (5°, 4°), to 1e-5 relative.
 //! - Mirror identity (independent of AVL): a half geometry beside a wall (iYsym = 1) gives the
 //!   symmetric-flight coefficients of the whole geometry built with YDUPLICATE, alone and in
 //!   ground effect.
@@ -18,7 +19,9 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, at, lattice_difference, test_data as data};
+use avl_support::{
+    Comparison, analysis_value, at, check_strips, lattice_difference, test_data as data,
+};
 use dynstab::aero::vlm::{Analysis, Condition, Options, State, Variable, analyse};
 use dynstab::geometry::{Geometry, ImagePlane, Lattice};
 use dynstab::io::avl::{parse_avl, read_avl};
@@ -54,9 +57,11 @@ fn results_equal_avls_with_image_planes() {
     let r = reference();
     let conditions = r["conditions_deg"].as_array().unwrap();
     let mut comparison = Comparison::new(1e-5);
+    let (mut strip_failures, mut strip_worst) = (Vec::new(), 0.0f64);
     for (name, f) in r["files"].as_object().unwrap() {
         let g = geometry(name, f);
-        for (case, cond) in f["cases"].as_array().unwrap().iter().zip(conditions) {
+        let cases = f["cases"].as_array().unwrap().iter();
+        for ((case, strips), cond) in cases.zip(f["strips"].as_array().unwrap()).zip(conditions) {
             let c: Vec<f64> = cond
                 .as_array()
                 .unwrap()
@@ -64,11 +69,16 @@ fn results_equal_avls_with_image_planes() {
                 .map(|x| x.as_f64().unwrap())
                 .collect();
             let a = at(&g, c[0], c[1]);
-            comparison.case(&format!("{name} {c:?}"), case.as_object().unwrap(), |k| {
-                analysis_value(&a, k)
-            });
+            let label = format!("{name} {c:?}");
+            comparison.case(&label, case.as_object().unwrap(), |k| analysis_value(&a, k));
+            // Span loading: the real strips only (AVL lists no image strips), as in
+            // vlm_avl_distribution.rs.
+            let worst = check_strips(&label, &a, strips, 1e-5, &mut strip_failures);
+            strip_worst = strip_worst.max(worst);
         }
     }
+    eprintln!("span loading: worst {strip_worst:.2e}");
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 

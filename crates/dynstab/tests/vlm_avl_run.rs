@@ -10,11 +10,12 @@
 //!
 //! Compared: the solved α, β and every control deflection, the totals, every stability- and
 //! body-axis and control derivative at the solved state, and the neutral point, each to 1e-5
-//! relative; the totals include CDi, the Trefftz-plane drag (AVL's CDff).
+//! relative; the totals include CDi, the Trefftz-plane drag (AVL's CDff); and the span loading
+//! (AVL's strip forces) as in vlm_avl_distribution.rs.
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, data};
+use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::io::avl::{read_avl, read_run, select_case};
 use dynstab::report::run_lattice_case;
 use serde_json::Value;
@@ -36,6 +37,7 @@ fn run_cases_are_solved_as_avl_solves_them() {
     let text = std::fs::read_to_string(data().join("optvl_run_reference.json")).unwrap();
     let r: Value = serde_json::from_str(&text).unwrap();
     let mut comparison = Comparison::new(1e-5);
+    let (mut strip_failures, mut strip_worst) = (Vec::new(), 0.0f64);
     let cases = r["cases"].as_array().unwrap();
     // The distribution's own cases, two written for the check, one trimmed case per other file.
     assert!(cases.len() >= 23);
@@ -51,10 +53,20 @@ fn run_cases_are_solved_as_avl_solves_them() {
         let solved =
             run_lattice_case(g, case, one_thread()).unwrap_or_else(|e| panic!("{run}: {e}"));
         let values = c["values"].as_object().unwrap();
-        comparison.case(&format!("{run} case {number}"), values, |k| {
-            ours(&solved, k)
-        });
+        let label = format!("{run} case {number}");
+        comparison.case(&label, values, |k| ours(&solved, k));
+        // The span loading of the solved (rotating, deflected) state, as the distribution test.
+        let worst = check_strips(
+            &label,
+            &solved.analysis,
+            &c["strips"],
+            1e-5,
+            &mut strip_failures,
+        );
+        strip_worst = strip_worst.max(worst);
     }
+    eprintln!("span loading: worst {strip_worst:.2e}");
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 

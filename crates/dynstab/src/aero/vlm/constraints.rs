@@ -212,6 +212,17 @@ impl<'l> Closed<'l> {
 
     /// The Kutta–Joukowski force of every strip at (x, d), NOLOAD surfaces included (the
     /// strips' near-field loads, as [`Closed::loads`] forms each bound leg's force).
+    /// The state the strips' profile loads are evaluated at: the air and rotation of `x`.
+    fn profile_state(&self, x: &[f64; STATES]) -> forces::ProfileState<'_> {
+        forces::ProfileState {
+            lattice: self.lattice,
+            r_ref: self.setup.r_ref,
+            rates: self.rates,
+            air: -Vec3::new(x[0], x[1], x[2]),
+            omega: Vec3::new(x[3], x[4], x[5]),
+        }
+    }
+
     fn strip_forces(&self, x: &[f64; STATES], d: &[f64]) -> Vec<Vec3> {
         let w = self.weights(x, d);
         let gamma = self.circulation(&w);
@@ -268,14 +279,7 @@ impl<'l> Closed<'l> {
         }
         let (mut profile_force, mut profile_drag) = (Vec3::zeros(), 0.0);
         if by_strip {
-            let state = forces::ProfileState {
-                lattice: self.lattice,
-                r_ref,
-                rates: self.rates,
-                air: -Vec3::new(x[0], x[1], x[2]),
-                omega: Vec3::new(x[3], x[4], x[5]),
-            };
-            let p = forces::profile_loads(&state, &strip_force, &[], 0);
+            let p = forces::profile_loads(&self.profile_state(x), &strip_force, &[], 0);
             force += p.force;
             moment += p.moment;
             (profile_force, profile_drag) = (p.force, p.drag);
@@ -612,6 +616,12 @@ fn analysis_at(
         super::lift_span_efficiency(lattice, &closed.trefftz, &per_state, &condition, reference);
     super::span_efficiency_note(lattice, span_efficiency, &mut notes);
     let gamma0 = closed.circulation(&closed.weights(&x0, d));
+    let near = closed.strip_forces(&x0, d);
+    let profile = lattice
+        .strips
+        .iter()
+        .any(|s| s.polar.is_some())
+        .then(|| forces::profile_loads(&closed.profile_state(&x0), &near, &[], 0));
     let cla = body.state(Coefficient::CL, table::State::Alpha);
     let cma = body.state(Coefficient::Cm, table::State::Alpha);
     let t2 = std::time::Instant::now();
@@ -629,7 +639,8 @@ fn analysis_at(
         span_efficiency,
         span_loading: super::strip_loads(
             lattice,
-            &closed.strip_forces(&x0, d),
+            &near,
+            profile.as_ref().map(|p| p.strip_force.as_slice()),
             &gamma0,
             -Vec3::new(x0[0], x0[1], x0[2]),
             reference.chord,

@@ -368,6 +368,8 @@ pub struct ProfileLoads {
     pub d_force: Vec<Vec3>,
     /// ∂M/∂s per unit state.
     pub d_moment: Vec<Vec3>,
+    /// Each strip's profile force (zero where it has no polar or is NOLOAD), body axes.
+    pub strip_force: Vec<Vec3>,
 }
 
 /// The state a profile load is evaluated at and the rule for the rotation's velocity.
@@ -400,6 +402,7 @@ pub fn profile_loads(
         drag: 0.0,
         d_force: vec![Vec3::zeros(); k],
         d_moment: vec![Vec3::zeros(); k],
+        strip_force: vec![Vec3::zeros(); lattice.strips.len()],
     };
     for (s, st) in lattice.strips.iter().enumerate() {
         let Some(polar) = st.polar else {
@@ -427,6 +430,7 @@ pub fn profile_loads(
         let vmag = veff.norm();
         let fv = veff * (vmag * cd * q);
         let arm = point - state.r_ref;
+        out.strip_force[s] = fv;
         out.force += fv;
         out.moment += arm.cross(&fv);
         out.drag += state.air.dot(&fv);

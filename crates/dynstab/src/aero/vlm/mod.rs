@@ -196,7 +196,8 @@ pub struct Totals {
 /// Near-field loads of one strip (AVL's strip forces, `SFFORC` in `aero.f`): the
 /// Kutta–Joukowski forces of the strip's bound legs with the local velocity (free stream,
 /// rotation and every induced velocity), normalised by ½ρV²·(strip area). Computed for every
-/// strip, NOLOAD surfaces included (as AVL lists them); the CDCL profile force is not in them.
+/// strip, NOLOAD surfaces included (as AVL lists them); a CDCL profile force is in cl and cd,
+/// not in cn and c·cn/c_ref (AVL's rule).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StripLoad {
     /// Surface name.
@@ -339,8 +340,8 @@ pub fn analyse_lattice(
         span: reference.span,
         chord: reference.chord,
         body_rates: Vec3::zeros(),
-        profile_drag: profile.map(|p| p.0 / q_s),
-        profile_lift: profile.map_or(0.0, |p| p.1 / q_s),
+        profile_drag: profile.as_ref().map(|p| p.0 / q_s),
+        profile_lift: profile.as_ref().map_or(0.0, |p| p.1 / q_s),
     };
     let mut notes = Vec::new();
     if let Some(cdv) = raw.profile_drag {
@@ -367,6 +368,7 @@ pub fn analyse_lattice(
     let span_loading = strip_loads(
         lattice,
         &loads.strip_near,
+        profile.as_ref().map(|p| p.2.as_slice()),
         &loads.gamma0,
         -setup.d0,
         reference.chord,
@@ -401,6 +403,7 @@ pub fn analyse_lattice(
 /// and their fixed-axes stability-axis drag derivatives to the Trefftz ones; returns the profile
 /// drag along the free stream and the profile forces' stability-axis lift (ρ = V = 1), `None`
 /// when no strip has a polar (the loads are then untouched).
+/// Returns (profile drag, profile lift, each strip's profile force), `None` without polars.
 fn add_profile(
     lattice: &Lattice,
     setup: &stages::Setup,
@@ -408,7 +411,7 @@ fn add_profile(
     condition: &Condition,
     loads: &mut stages::Loads,
     d_drag: &mut [f64],
-) -> Option<(f64, f64)> {
+) -> Option<(f64, f64, Vec<Vec3>)> {
     if loads.strip_force.is_empty() {
         return None;
     }
@@ -438,7 +441,7 @@ fn add_profile(
     for (dd, pf) in d_drag.iter_mut().zip(&p.d_force) {
         *dd -= pf.x * ca + pf.z * sa;
     }
-    Some((p.drag, p.force.x * sa - p.force.z * ca))
+    Some((p.drag, p.force.x * sa - p.force.z * ca, p.strip_force))
 }
 
 /// Span efficiency of the α-loading, e = (CL_ff,α² + CY_ff,α²)/(π AR · ½ CDi_αα): CDi(α) ≈ CDi0 +
@@ -509,14 +512,17 @@ fn span_efficiency_note(lattice: &Lattice, e: f64, notes: &mut Vec<String>) {
 }
 
 /// Every strip's [`StripLoad`] from its Kutta–Joukowski force `strip_force` (ρ = V = 1, body
-/// axes; bound legs with the local velocity), the circulation `gamma` and the air velocity
-/// `air` = V∞ relative to the body (unit): AVL's `SFFORC` strip coefficients. Body and AVL
-/// axes differ by a rotation of 180° about y, which leaves dot products unchanged, so the
-/// directions are formed in body axes: drag along V∞, lift along V∞ × ŝ (AVL: UDRAG × SPN),
-/// normal ŝ × x̂ (AVL's ENS = X̂ × SPN with X̂_AVL = −x̂).
+/// axes; bound legs with the local velocity), its CDCL profile force `profile` (if any polar),
+/// the circulation `gamma` and the air velocity `air` = V∞ relative to the body (unit): AVL's
+/// `SFFORC` strip coefficients. Body and AVL axes differ by a rotation of 180° about y, which
+/// leaves dot products unchanged, so the directions are formed in body axes: drag along V∞,
+/// lift along V∞ × ŝ (AVL: UDRAG × SPN), normal ŝ × x̂ (AVL's ENS = X̂ × SPN with X̂_AVL = −x̂).
+/// As in SFFORC, the profile force enters the strip's cl and cd but not its normal force
+/// (AVL forms CNC before adding the viscous force).
 pub(crate) fn strip_loads(
     lattice: &Lattice,
     strip_force: &[Vec3],
+    profile: Option<&[Vec3]>,
     gamma: &[f64],
     air: Vec3,
     c_ref: f64,
@@ -526,7 +532,8 @@ pub(crate) fn strip_loads(
         .strips
         .iter()
         .zip(strip_force)
-        .map(|(st, f)| {
+        .enumerate()
+        .map(|(s, (st, f))| {
             let g: f64 = gamma[st.first_panel..st.first_panel + st.n_panels]
                 .iter()
                 .sum();
@@ -544,6 +551,7 @@ pub(crate) fn strip_loads(
             };
             let normal = st.span_axis.cross(&Vec3::x());
             let cn = normal.dot(&cf);
+            let cf = cf + profile.map_or(Vec3::zeros(), |p| p[s] / (0.5 * st.area));
             StripLoad {
                 surface: lattice.surfaces[st.surface].name.clone(),
                 y: mid.y,

@@ -322,11 +322,11 @@ mod tests {
 
     #[test]
     fn errors_name_the_setting_or_the_line() {
-        let msg = parse_mass("Munit = 1 lb\n", "p.mass")
+        let msg = parse_mass("Munit = 1 stone\n", "p.mass")
             .unwrap_err()
             .to_string();
         assert!(
-            msg.contains("p.mass, line 1") && msg.contains("Munit in kg"),
+            msg.contains("p.mass, line 1") && msg.contains("Munit in one of kg, g, lbm"),
             "{msg}"
         );
         let msg = parse_mass("1 0 0\n", "p.mass").unwrap_err().to_string();
