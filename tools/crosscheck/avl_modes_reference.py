@@ -14,7 +14,9 @@ common block); AVL's apparent-mass tensors per unit density in AVL axes (X aft, 
 Each twice: with AVL's default run-case elevation (pitch angle theta0 = 0, which the C1 trim
 leaves alone: AVL linearises about body x horizontal whatever alpha is) under
 "with/without_apparent_mass", and with the elevation set to the trimmed alpha (level flight,
-theta0 = alpha0, dynstab's reference) under "level_with/without_apparent_mass".
+theta0 = alpha0, dynstab's reference) under "level_with/without_apparent_mass". And once with
+AVL's default vortex core (VRCOREC 0, VRCOREW 2), apparent mass on, elevation 0, under
+"core_with_apparent_mass" (dynstab's `--vortex-core avl`).
 
 Sign mapping to dynstab: eigenvalues are axis-free. AVL's elevator deflection follows the
 file's hinge vector; dynstab reports its own sign (trailing edge down positive).
@@ -41,10 +43,11 @@ sys.path.insert(0, str(HERE))
 from check_avl_parity import import_optvl  # noqa: E402
 
 
-def run(optvl, geo, mass, velocity, apparent, elevation_deg=0.0):
+def run(optvl, geo, mass, velocity, apparent, elevation_deg=0.0, core=False):
+    """AVL's trim and eigenmodes; core=True keeps AVL's default vortex core (VRCOREW = 2)."""
     s = optvl.OVLSolver(geo_file=str(DATA / geo), mass_file=str(DATA / mass))
     s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
-    s.set_avl_fort_arr("CASE_R", "VRCOREW", 0.0)
+    s.set_avl_fort_arr("CASE_R", "VRCOREW", 2.0 if core else 0.0)
     amass = s.get_avl_fort_arr("MASS_R", "AMASS").copy()
     ainer = s.get_avl_fort_arr("MASS_R", "AINER").copy()
     if not apparent:
@@ -76,7 +79,7 @@ def main():
     optvl = import_optvl()
     doc = {
         "source": "OptVL 2.5.0 (AVL 3.4x), tools/crosscheck/avl_modes_reference.py",
-        "vortex_core": "off (VRCOREC = VRCOREW = 0)",
+        "vortex_core": "off (VRCOREC = VRCOREW = 0), except core_with_apparent_mass: AVL's default (VRCOREC 0, VRCOREW 2)",
         "aircraft": {},
     }
     for name, geo, mass, v_si, unit in CASES:
@@ -85,6 +88,7 @@ def main():
         off = run(optvl, geo, mass, v, False)
         level_on = run(optvl, geo, mass, v, True, on["alpha_deg"])
         level_off = run(optvl, geo, mass, v, False, off["alpha_deg"])
+        core = run(optvl, geo, mass, v, True, core=True)
         doc["aircraft"][name] = {
             "geometry": geo,
             "mass": mass,
@@ -93,6 +97,7 @@ def main():
             "without_apparent_mass": off,
             "level_with_apparent_mass": level_on,
             "level_without_apparent_mass": level_off,
+            "core_with_apparent_mass": core,
         }
     text = json.dumps(doc, indent=1, sort_keys=True) + "\n"
     if "--print" in sys.argv:

@@ -63,6 +63,11 @@ pub struct GeometryInput {
     /// `--linearization avl` only.
     #[arg(long, value_name = "DEG")]
     pub elevation: Option<f64>,
+    /// Vortex kernel of a geometry's lattice: off (singular Biot–Savart), avl (AVL's default
+    /// finite core, VRCOREC 0, VRCOREW 2) or avl-off (AVL's kernel with both fractions 0);
+    /// docs/vlm.md, "Vortex core".
+    #[arg(long, value_enum, default_value = "off")]
+    pub vortex_core: crate::derivatives::VortexCoreArg,
 }
 
 impl GeometryInput {
@@ -127,6 +132,11 @@ impl GeometryInput {
                     "--airspeed, --cl and --rho apply to a geometry, which needs --mass FILE.mass"
                 );
             }
+            if self.vortex_core != crate::derivatives::VortexCoreArg::Off {
+                bail!(
+                    "--vortex-core applies to a geometry's lattice, which needs --mass FILE.mass"
+                );
+            }
             return Ok((cg.load(name_or_path)?, None));
         };
         let built = self.build(name_or_path, mass_path)?;
@@ -174,6 +184,7 @@ impl GeometryInput {
             density: self.rho,
             apparent_mass: self.apparent_mass == Switch::On,
             threads: 0,
+            vortex_core: self.vortex_core.core(),
         };
         aircraft_from_geometry(geometry, &mass, &flight)
             .with_context(|| format!("building the aircraft of '{name_or_path}'"))

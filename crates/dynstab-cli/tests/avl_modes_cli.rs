@@ -61,3 +61,43 @@ fn the_avl_flags_are_refused_where_they_do_not_apply() {
     let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
     assert!(msg.contains("needs a geometry with --mass"), "{msg}");
 }
+
+#[test]
+fn the_vortex_core_reaches_a_geometrys_modes_and_is_stated() {
+    let reference: Value =
+        serde_json::from_str(&std::fs::read_to_string(data().join("avl_modes.json")).unwrap())
+            .unwrap();
+    let avl = &reference["aircraft"]["uav"]["core_with_apparent_mass"]["eigenvalues"];
+    let out = uav(&[
+        "modes",
+        "--linearization",
+        "avl",
+        "--vortex-core",
+        "avl",
+        "--json",
+    ])
+    .success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    assert!(stderr.contains("vortex kernel: AVL"), "{stderr}");
+    let report: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let roll = report["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "roll")
+        .unwrap()["eigenvalues"][0][0]
+        .as_f64()
+        .unwrap();
+    let roll_avl = avl[0][0].as_f64().unwrap();
+    assert!(
+        ((roll - roll_avl) / roll_avl).abs() < 1e-6,
+        "{roll} vs {roll_avl}"
+    );
+    // An aircraft file has no lattice.
+    let err = dynstab()
+        .args(["modes", "navion", "--vortex-core", "avl"])
+        .assert()
+        .failure();
+    let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
+    assert!(msg.contains("--vortex-core applies to a geometry"), "{msg}");
+}

@@ -12,6 +12,7 @@
 
 use std::path::Path;
 
+use dynstab::aero::vlm::VortexCore;
 use dynstab::aircraft::{GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry};
 use dynstab::geometry::Geometry;
 use dynstab::io::avl::read_mass;
@@ -25,6 +26,11 @@ fn data() -> &'static Path {
 
 /// The aircraft of `entry` built from its geometry and mass, with the apparent mass on or off.
 fn build(entry: &Value, apparent: bool) -> GeometryAircraft {
+    build_with(entry, apparent, VortexCore::Off)
+}
+
+/// [`build`] with the lattice's vortex kernel `core`.
+fn build_with(entry: &Value, apparent: bool, core: VortexCore) -> GeometryAircraft {
     let dir = data().join("avl_modes");
     let geometry = Geometry::load(
         dir.join(entry["geometry"].as_str().unwrap())
@@ -47,6 +53,7 @@ fn build(entry: &Value, apparent: bool) -> GeometryAircraft {
         density: None,
         apparent_mass: apparent,
         threads: 1,
+        vortex_core: core,
     };
     aircraft_from_geometry(geometry, &mass, &flight).unwrap()
 }
@@ -140,6 +147,43 @@ fn avls_system_from_geometry_and_mass_gives_avls_eigenvalues() {
                     "{name} {key} {mode:?}: AVL {a:?}, relative difference {rel:.2e} > {tol:.0e}"
                 );
             }
+        }
+    }
+}
+
+#[test]
+fn avls_vortex_core_gives_avls_eigenvalues_with_its_core() {
+    // `--vortex-core avl` against AVL with its default core (VRCOREW = 2), apparent mass on,
+    // elevation 0: the same tolerances as with the core off. The core moves the roots (the
+    // plane's Dutch roll by 8 %, the uav's short period by 4e-3), so this is not the core-off
+    // comparison again.
+    let doc = reference();
+    for (name, entry) in doc["aircraft"].as_object().unwrap() {
+        let avl = &entry["core_with_apparent_mass"];
+        let built = build_with(entry, true, VortexCore::AVL_DEFAULT);
+        assert!(
+            built
+                .notes
+                .iter()
+                .any(|n| n.starts_with("vortex kernel: AVL"))
+        );
+        let ours = avl_system_modes(&built, 0.0);
+        let off = &entry["with_apparent_mass"];
+        for ((mode, a, rel), (_, b, _)) in compare(avl, &ours).into_iter().zip(compare(off, &ours))
+        {
+            eprintln!(
+                "{name} core: {:<12} AVL {:+.6} {:+.6}i  rel {rel:.2e} (core-off root {:+.6} {:+.6}i)",
+                mode.as_str(),
+                a[0],
+                a[1],
+                b[0],
+                b[1]
+            );
+            let tol = match mode {
+                ModeName::ShortPeriod | ModeName::Phugoid => 1e-3,
+                _ => 1e-6,
+            };
+            assert!(rel < tol, "{name} core {mode:?}: {rel:.2e} > {tol:.0e}");
         }
     }
 }

@@ -21,7 +21,7 @@
 use super::apparent_mass::{ApparentMass, apparent_mass};
 use super::{Aircraft, FlightCondition, MassProperties, aircraft_from_lattice};
 use crate::aero::vlm::constraints::{CaseSolution, Drive, RunCase, solve_case};
-use crate::aero::vlm::{Coefficient, Options};
+use crate::aero::vlm::{Coefficient, Options, VortexCore};
 use crate::error::{Result, require_positive};
 use crate::geometry::{Geometry, Lattice};
 use crate::{Error, atmosphere};
@@ -56,6 +56,8 @@ pub struct GeometryFlight {
     pub apparent_mass: bool,
     /// Threads for the lattice LU (0: all).
     pub threads: usize,
+    /// The lattice's vortex kernel (dynstab's singular one by default, or AVL's core).
+    pub vortex_core: VortexCore,
 }
 
 /// The apparent-mass terms added to an aircraft, for the report.
@@ -157,8 +159,12 @@ pub fn aircraft_from_geometry(
     }
     let options = Options {
         threads: flight.threads,
+        vortex_core: flight.vortex_core,
         ..Options::default()
     };
+    if flight.vortex_core != VortexCore::Off {
+        notes.push(format!("vortex kernel: {}", flight.vortex_core.describe()));
+    }
     let trim = solve_case(&geometry, &case, &options)?;
     let condition = FlightCondition {
         speed,
@@ -256,6 +262,7 @@ mod tests {
             density: None,
             apparent_mass,
             threads: 1,
+            vortex_core: VortexCore::Off,
         }
     }
 

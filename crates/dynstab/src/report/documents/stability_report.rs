@@ -247,6 +247,7 @@ pub fn aircraft_from_geometry_and_mass(
         density: None,
         apparent_mass: true,
         threads: 0,
+        vortex_core: crate::aero::vlm::VortexCore::Off,
     };
     let built = aircraft_from_geometry(g, &geometry_mass, &flight)?;
     Ok((
