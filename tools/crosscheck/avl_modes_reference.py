@@ -22,6 +22,7 @@ Sign mapping to dynstab: eigenvalues are axis-free. AVL's elevator deflection fo
 file's hinge vector; dynstab reports its own sign (trailing edge down positive).
 """
 import json
+import os
 import pathlib
 import sys
 
@@ -37,6 +38,10 @@ CASES = [
     # AVL's own plane.avl / plane.mass (tests/data/avl, ORIGIN.md): English units (ft, slug, s),
     # AVL's spacing; AVL is given the velocity in ft/s.
     ("plane", "../avl/plane.avl", "../avl/plane.mass", 9.144, 0.3048),
+    # AVL's allegro and supra0 (tests/data/avl): geometry in inches and masses in grams
+    # (Lunit = 0.0254 m, Munit = 0.001 kg), g and rho in the named units m, kg, s.
+    ("allegro", "../avl/allegro.avl", "../avl/allegro.mass", 8.0, 1.0),
+    ("supra0", "../avl/supra0.avl", "../avl/supra0.mass", 8.0, 1.0),
 ]
 
 sys.path.insert(0, str(HERE))
@@ -45,6 +50,7 @@ from check_avl_parity import import_optvl  # noqa: E402
 
 def run(optvl, geo, mass, velocity, apparent, elevation_deg=0.0, core=False):
     """AVL's trim and eigenmodes; core=True keeps AVL's default vortex core (VRCOREW = 2)."""
+    os.chdir((DATA / geo).parent)  # AFILE names are relative to the .avl file
     s = optvl.OVLSolver(geo_file=str(DATA / geo), mass_file=str(DATA / mass))
     s.set_avl_fort_arr("CASE_R", "VRCOREC", 0.0)
     s.set_avl_fort_arr("CASE_R", "VRCOREW", 2.0 if core else 0.0)

@@ -193,6 +193,7 @@ fn dynstabs_level_flight_modes_against_avl_at_level_elevation() {
     // dynstab's own linearization (thrust along body x balancing the drag, the apparent mass
     // as α̇ lift and added inertia) against AVL's system with θ0 = α0: the same reference
     // state, so what is left is the physics each leaves out (docs/avl-modes.md).
+    let mut failures = Vec::new();
     let doc = reference();
     for (name, entry) in doc["aircraft"].as_object().unwrap() {
         for (key, apparent, level) in CASES {
@@ -207,18 +208,25 @@ fn dynstabs_level_flight_modes_against_avl_at_level_elevation() {
                     a[0],
                     a[1]
                 );
-                // Measured: roll, Dutch roll, short period 3e-6..1.1e-3, phugoid 2.3e-4..9.3e-4,
-                // spiral 2.9e-4..4.8e-3 (dynstab trims with thrust along body x, 0.01 deg
-                // below the lattice's alpha on the transport, and leaves out AVL's weight of
-                // the apparent mass, its fin side-force mass and its M_zz·W0 couplings).
+                // Measured on the five aircraft: roll, Dutch roll, short period 1e-6..1.1e-3,
+                // phugoid 2.3e-4..1.8e-3, spiral 8e-5..7.9e-3 (dynstab trims with thrust along
+                // body x, 0.01 deg below the lattice's alpha on the transport, and leaves out
+                // AVL's weight of the apparent mass, its fin side-force mass and its M_zz·W0
+                // couplings). The fin's side-force mass M_a,yy (a β̇ term dynstab's rigid body
+                // does not have) moves the Dutch roll of the light gliders most: 2.7e-3
+                // (supra0) and 3.5e-3 (allegro) with the apparent mass on, 3e-5 without.
                 let tol = match mode {
                     ModeName::Spiral => 1e-2,
+                    ModeName::DutchRoll if apparent => 5e-3,
                     _ => 2e-3,
                 };
-                assert!(rel < tol, "{name} {key} {mode:?}: {rel:.2e} > {tol:.0e}");
+                if rel >= tol {
+                    failures.push(format!("{name} {key} {mode:?}: {rel:.2e} > {tol:.0e}"));
+                }
             }
         }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]

@@ -473,7 +473,11 @@ impl Analysis {
             Cm_alpha: g("Cm_alpha"),
             Cm_q: g("Cm_q"),
             Cm_de: g("Cm_de"),
-            CY_beta: g("CY_beta"),
+            // The header's CDp acts along the free stream, as AVL applies CDoref (`AERO`:
+            // CYTOT += CDREF·VINF(2)·|V|): in sideslip a body side force −CDp sin β, which the
+            // aircraft model's drag (in the stability x–z plane) does not carry. The CDCL
+            // profile force is along the local velocity and already in the lattice's CY.
+            CY_beta: g("CY_beta") - self.cd_profile,
             CY_p: g("CY_p"),
             CY_r: g("CY_r"),
             CY_da: g("CY_da"),

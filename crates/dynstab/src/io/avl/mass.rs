@@ -23,10 +23,13 @@ pub struct MassDistribution {
     pub iyz: f64,
     /// Metres per AVL length unit (the file's Lunit).
     pub length_unit: f64,
-    /// Gravitational acceleration of the file's `g = ...` line, converted to m/s² with Lunit and
-    /// Tunit (`None` when the file has none). AVL's eigenmode analysis uses it.
+    /// Gravitational acceleration of the file's `g = ...` line, m/s² (`None` when the file has
+    /// none). AVL's eigenmode analysis uses it. It is given in the unit *names* of the Lunit and
+    /// Tunit lines (AVL's files say "must be in the unit names given above"): 9.81 after
+    /// `Lunit = 0.0254 m` is 9.81 m/s², 32.18 after `Lunit = 1.0 ft` is 32.18 ft/s².
     pub gravity: Option<f64>,
-    /// Air density of the file's `rho = ...` line, kg/m³ (with Munit, Lunit; `None` when absent).
+    /// Air density of the file's `rho = ...` line, kg/m³, given in the unit names of Munit and
+    /// Lunit as `g` is (`None` when absent).
     pub density: Option<f64>,
 }
 
@@ -69,6 +72,10 @@ struct MassFile {
     length_unit: f64,
     mass_unit: f64,
     time_unit: f64,
+    /// SI size of the unit *names* of the Lunit, Munit, Tunit lines (1 without a name): the
+    /// units `g` and `rho` are given in (AVL reads them as they are and computes in the named
+    /// units, `MASGET`).
+    named: [f64; 3],
     gravity: Option<f64>,
     density: Option<f64>,
     factor: [f64; COLUMNS],
@@ -86,6 +93,7 @@ pub fn parse_mass(text: &str, source: &str) -> Result<MassDistribution> {
         length_unit: 1.0,
         mass_unit: 1.0,
         time_unit: 1.0,
+        named: [1.0; 3],
         gravity: None,
         density: None,
         factor: [1.0; COLUMNS],
@@ -118,13 +126,18 @@ impl MassFile {
                 Error::parse(source, Some(no), Some(key), "expected a positive number")
             })?;
         let unit = toks.next().unwrap_or("");
-        let (target, name, units): (_, _, &[(&str, f64)]) = match key.to_ascii_lowercase().as_str()
-        {
-            "lunit" => (&mut self.length_unit, "Lunit", LENGTH_UNITS),
-            "munit" => (&mut self.mass_unit, "Munit", MASS_UNITS),
-            "tunit" => (&mut self.time_unit, "Tunit", TIME_UNITS),
-            // In the file's units (Lunit/Tunit², Munit/Lunit³): converted in `totals`, after
-            // every unit line has been read.
+        let key_lower = key.to_ascii_lowercase();
+        let (target, named, name, units): (_, _, _, &[(&str, f64)]) = match key_lower.as_str() {
+            "lunit" => (
+                &mut self.length_unit,
+                &mut self.named[0],
+                "Lunit",
+                LENGTH_UNITS,
+            ),
+            "munit" => (&mut self.mass_unit, &mut self.named[1], "Munit", MASS_UNITS),
+            "tunit" => (&mut self.time_unit, &mut self.named[2], "Tunit", TIME_UNITS),
+            // In the named units (e.g. m/s² and kg/m³ after `Lunit = 0.0254 m`, `Munit =
+            // 0.001 kg`): converted in `totals`, after every unit line has been read.
             "g" => {
                 self.gravity = Some(v);
                 return Ok(());
@@ -158,6 +171,7 @@ impl MassFile {
             ));
         };
         *target = v * si;
+        *named = si;
         Ok(())
     }
 
@@ -229,6 +243,7 @@ impl MassFile {
             iyz += it[9] + m * y * z;
         }
         let (lunit, munit) = (self.length_unit, self.mass_unit);
+        let [named_l, named_m, named_t] = self.named;
         let ki = munit * lunit * lunit;
         // Body axes (−X, Y, −Z): x z keeps its sign, x y and y z change sign.
         Ok(MassDistribution {
@@ -245,10 +260,10 @@ impl MassFile {
             ixy: -ixy * ki,
             iyz: -iyz * ki,
             length_unit: lunit,
-            gravity: self
-                .gravity
-                .map(|g| g * lunit / (self.time_unit * self.time_unit)),
-            density: self.density.map(|r| r * munit / (lunit * lunit * lunit)),
+            gravity: self.gravity.map(|g| g * named_l / (named_t * named_t)),
+            density: self
+                .density
+                .map(|r| r * named_m / (named_l * named_l * named_l)),
         })
     }
 }
@@ -304,20 +319,27 @@ mod tests {
     }
 
     #[test]
-    fn gravity_and_density_are_read_in_the_file_units() {
-        // Lunit = 0.0254 m (inches), Munit = 0.001 kg (grams), Tunit = 1 s: g = 386.09 in/s² is
-        // 9.8067 m/s², rho = 0.020074 g/in³ is 1.2250 kg/m³.
-        let text = "Lunit = 0.0254 m\nMunit = 0.001 kg\nTunit = 1.0 s\ng = 386.09\nrho = 0.020074\n1000 0 0 0\n";
+    fn gravity_and_density_are_read_in_the_named_units() {
+        // AVL's MASGET reads g and rho as they are and computes in the units the Lunit, Munit,
+        // Tunit lines name (its files: "must be in the unit names given above"). After
+        // `Lunit = 0.0254 m`, `Munit = 0.001 kg` (geometry in inches, masses in grams) g = 9.81
+        // is m/s² and rho = 1.225 kg/m³ (AVL's own allegro.mass, bd.mass, supra.mass).
+        let text = "Lunit = 0.0254 m\nMunit = 0.001 kg\nTunit = 1.0 s\ng = 9.81\nrho = 1.225\n1000 0 0 0\n";
         let m = parse_mass(text, "p.mass").unwrap();
-        let g = m.gravity.unwrap();
-        let rho = m.density.unwrap();
-        assert!((g - 386.09 * 0.0254).abs() < 1e-12, "{g}");
-        assert!(
-            (rho - 0.020074 * 0.001 / 0.0254f64.powi(3)).abs() < 1e-12,
-            "{rho}"
-        );
-        assert!((g - 9.8067).abs() < 1e-3 && (rho - 1.2250).abs() < 1e-3);
+        assert_eq!((m.gravity, m.density), (Some(9.81), Some(1.225)));
         assert_eq!(m.properties.mass, 1.0);
+        assert_eq!(m.length_unit, 0.0254);
+        // Named English units (AVL's plane.mass): 32.18 ft/s², 0.002378 slug/ft³, to SI.
+        let text =
+            "Lunit = 1.0 ft\nMunit = 1.0 slug\nTunit = 1.0 s\ng = 32.18\nrho = 0.002378\n1 0 0 0\n";
+        let m = parse_mass(text, "p.mass").unwrap();
+        let slug = 0.45359237 * 9.80665 / 0.3048;
+        assert!((m.gravity.unwrap() - 32.18 * 0.3048).abs() < 1e-12);
+        assert!((m.density.unwrap() - 0.002378 * slug / 0.3048f64.powi(3)).abs() < 1e-12);
+        // Half-foot file units named in ft: g stays in ft/s², not in half-feet per s².
+        let m = parse_mass("Lunit = 0.5 ft\ng = 32.18\n1 0 0 0\n", "p.mass").unwrap();
+        assert!((m.gravity.unwrap() - 32.18 * 0.3048).abs() < 1e-12);
+        assert_eq!(m.length_unit, 0.5 * 0.3048);
     }
 
     #[test]
