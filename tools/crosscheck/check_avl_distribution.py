@@ -45,10 +45,11 @@ CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
 # it was 0.1-11 % low before.
 NOT_YET_EQUAL = set()
 D2R = math.pi / 180.0
-# Files dynstab reads: all the distribution's .avl files except those with BODY, NOALBE, CDCL
-# (bd, bd2, sub, supra, supraf; d81t, ttest; testcd), which dynstab refuses with an error naming
-# the line (see the Rust test), and those with iYsym != 0 (ellip, ellip2, testdes), checked by
-# check_avl_images.py.
+# Files checked here: all the distribution's .avl files except those with BODY (bd, bd2, sub,
+# supra; checked by check_avl_body.py, which has OptVL apply the bodies' velocity at the bound
+# vortices as AVL 3.32 does; supraf, a body with no surface, which AVL cannot solve and dynstab
+# refuses), NOALBE, CDCL (d81t, ttest; testcd), and those with iYsym != 0 (ellip, ellip2,
+# testdes), checked by check_avl_images.py.
 FILES = [
     "allegro", "al", "asond", "b737", "d81", "h", "h6", "hershey",
     "longwing", "ow", "plane", "sample", "square", "supergee", "supra0", "test",

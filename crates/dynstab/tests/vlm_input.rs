@@ -270,10 +270,10 @@ fn bad_avl_input_names_file_line_and_field() {
         e.contains("line 9") && e.contains("unsupported keyword 'HINGEFOO'"),
         "{e}"
     );
-    // BODY refused.
+    // BODY is read (tests/vlm_avl_body.rs); a body file that is not there is named.
     let e = avl_error(&format!("{HEADER}BODY\nFuse\n12 1.0\nBFILE\nfuse.dat\n"));
     assert!(
-        e.contains("line 6") && e.contains("BODY") && e.contains("not supported"),
+        e.contains("line 10") && e.contains("fuse.dat") && e.contains("BFIL"),
         "{e}"
     );
     // Crossed sections: the third section folds back over the second.

@@ -255,6 +255,33 @@ pub fn slopes_from_coordinates(
     range: (f64, f64),
     source: &str,
 ) -> Result<Camber> {
+    let (xc, yc, _) = mean_line(points, true, source)?;
+    let nc = STATIONS;
+    // Slopes at 50 uniform stations between the leading and trailing edge, then the stations
+    // normalised to 0..1 (NRMLIZ).
+    let (x0, x1) = (xc[0], xc[nc - 1]);
+    let xa: Vec<f64> = uniform_stations(range)
+        .into_iter()
+        .map(|xf| x0 + xf * (x1 - x0))
+        .collect();
+    let sa: Vec<f64> = xa.iter().map(|&xx| akima(&xc, &yc, xx).1).collect();
+    Ok(Camber::Slopes {
+        x: normalised(xa),
+        s: sa,
+    })
+}
+
+/// AVL's `GETCAM` (airutil.f) at its 50 stations: the mean line x, y and the thickness
+/// (upper minus lower y) of an outline given as in an airfoil file (trailing edge, upper
+/// surface, leading edge, lower surface), on cosine-spaced x from the leading point (the
+/// outline's leftmost point on its spline) to the mean trailing point. With `normalise` the
+/// outline is first scaled to unit chord with its leading point at x = 0 (`NORMIT`, as for
+/// AFILE sections); without, it stays in the file's units (BFIL body outlines).
+pub fn mean_line(
+    points: &[(f64, f64)],
+    normalise: bool,
+    source: &str,
+) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     let fail = |m: String| Error::parse(source, None, None, m);
     let n = points.len();
     if n < 5 {
@@ -297,20 +324,23 @@ pub fn slopes_from_coordinates(
     if !found {
         sle = guess;
     }
-    // NORMIT: unit chord, leading edge at x = 0.
     let xle = seval(sle, &x, &xp, &s).0;
     let xte = 0.5 * (x[0] + x[n - 1]);
     if !(xte - xle).is_finite() || xte - xle == 0.0 {
         return Err(fail("airfoil has zero chord".into()));
     }
-    let dnorm = 1.0 / (xte - xle);
-    for i in 0..n {
-        x[i] = (x[i] - xle) * dnorm;
-        y[i] *= dnorm;
-        s[i] *= dnorm;
+    if normalise {
+        // NORMIT: unit chord, leading edge at x = 0.
+        let dnorm = 1.0 / (xte - xle);
+        for i in 0..n {
+            x[i] = (x[i] - xle) * dnorm;
+            y[i] *= dnorm;
+            s[i] *= dnorm;
+        }
+        // The spline derivatives dx/ds, dy/ds are unchanged by a common scaling (NORMIT keeps
+        // them).
+        sle *= dnorm;
     }
-    // The spline derivatives dx/ds, dy/ds are unchanged by a common scaling (NORMIT keeps them).
-    sle *= dnorm;
     let xle = seval(sle, &x, &xp, &s).0;
     let yle = seval(sle, &y, &yp, &s).0;
     let xte = 0.5 * (x[0] + x[n - 1]);
@@ -318,6 +348,7 @@ pub fn slopes_from_coordinates(
     let nc = STATIONS;
     let mut xc = vec![xle];
     let mut yc = vec![yle];
+    let mut tc = vec![0.0];
     let (mut su, mut sl) = (sle - 0.01, sle + 0.01);
     for i in 2..=nc {
         let xout = xle + (xte - xle) * 0.5 * (1.0 - (pi * (i - 1) as f64 / (nc - 1) as f64).cos());
@@ -327,24 +358,14 @@ pub fn slopes_from_coordinates(
         let yl = seval(sl, &y, &yp, &s).0;
         xc.push(xout);
         yc.push(0.5 * (yu + yl));
+        tc.push(yu - yl);
     }
-    if xc.iter().chain(&yc).any(|v| !v.is_finite()) {
+    if xc.iter().chain(&yc).chain(&tc).any(|v| !v.is_finite()) {
         return Err(fail(
             "airfoil mean line could not be found (are the points in the usual order: trailing edge, upper surface, leading edge, lower surface?)".into(),
         ));
     }
-    // Slopes at 50 uniform stations between the leading and trailing edge, then the stations
-    // normalised to 0..1 (NRMLIZ).
-    let (x0, x1) = (xc[0], xc[nc - 1]);
-    let xa: Vec<f64> = uniform_stations(range)
-        .into_iter()
-        .map(|xf| x0 + xf * (x1 - x0))
-        .collect();
-    let sa: Vec<f64> = xa.iter().map(|&xx| akima(&xc, &yc, xx).1).collect();
-    Ok(Camber::Slopes {
-        x: normalised(xa),
-        s: sa,
-    })
+    Ok((xc, yc, tc))
 }
 
 #[cfg(test)]

@@ -86,5 +86,6 @@ fn one_surface(
         notes: Vec::new(),
         discretization: Default::default(),
         images: Default::default(),
+        bodies: Vec::new(),
     }
 }

@@ -160,6 +160,9 @@ pub struct Lattice {
     /// Image planes of the flow (from [`Geometry::images`]): the steady solver adds every
     /// horseshoe's images to the influences and the Trefftz plane.
     pub images: super::Images,
+    /// Slender bodies (from [`Geometry::bodies`]): source + doublet lines the steady solver
+    /// adds to the flow (`aero::vlm::body`).
+    pub bodies: Vec<super::Body>,
 }
 
 fn v(p: &[f64; 3]) -> Vec3 {
@@ -388,6 +391,7 @@ impl Lattice {
             typical_width: 0.0,
             mirror_partners: None,
             images: geometry.images,
+            bodies: geometry.bodies.clone(),
         };
         let mut partner: Vec<Option<usize>> = Vec::new();
         for surface in &geometry.surfaces {
@@ -655,6 +659,12 @@ impl Lattice {
             for c in &mut p.controls {
                 c.d_normal = pose.vector(&c.d_normal);
                 c.rotation = pose.vector(&c.rotation);
+            }
+        }
+        for b in &mut out.bodies {
+            for p in &mut b.nodes {
+                let q = pose.point(&v(p));
+                *p = [q.x, q.y, q.z];
             }
         }
         for s in &mut out.strips {

@@ -4,6 +4,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`surface`] | surfaces made of sections, control surfaces |
+//! | [`body`] | slender bodies (AVL's BODY: source/doublet line nodes and radii) |
 //! | [`camber`] | mean lines: flat, NACA 4-digit, airfoil coordinate files |
 //! | [`spacing`] | uniform / cosine / sine panel spacing (AVL's parameter) |
 //! | [`lattice`] | the horseshoe lattice (geometry only, movable with a [`lattice::Pose`]) |
@@ -14,6 +15,7 @@
 //! files and the built-in named geometries are read by the `io` module, which builds these
 //! types (`io::load_geometry` picks the reader).
 
+pub mod body;
 pub mod camber;
 pub mod camber_avl;
 pub mod examples;
@@ -22,6 +24,7 @@ pub mod polar;
 pub mod spacing;
 pub mod surface;
 
+pub use body::Body;
 pub use camber::Camber;
 pub use lattice::{Lattice, Pose};
 pub use polar::ProfilePolar;
@@ -130,6 +133,8 @@ pub struct Geometry {
     pub discretization: Discretization,
     /// Image planes of the flow (AVL's iYsym, iZsym, Zsym); none by default.
     pub images: Images,
+    /// Slender bodies (AVL's BODY), modelled by source + doublet lines; none by default.
+    pub bodies: Vec<Body>,
 }
 
 impl Geometry {
@@ -180,9 +185,13 @@ impl Geometry {
                 s.name
             )));
         }
+        for b in &self.bodies {
+            b.validate()?;
+        }
         if self.surfaces.is_empty() {
+            // A body alone has no vortex either: AVL's own solver fails on it (an LU of size 0).
             return Err(Error::InvalidInput(format!(
-                "geometry '{}' has no lifting surfaces",
+                "geometry '{}' has no lifting surfaces (a slender body alone gives the lattice no vortex; AVL cannot solve it either)",
                 self.name
             )));
         }
@@ -227,6 +236,7 @@ impl Geometry {
         g.reference.span *= k;
         g.reference.point = g.reference.point.map(|x| x * k);
         g.images.z_plane *= k;
+        g.bodies = g.bodies.iter().map(|b| b.scaled(k)).collect();
         for s in &mut g.surfaces {
             s.mirror_y = s.mirror_y.map(|y| y * k);
             for sec in &mut s.sections {
@@ -248,6 +258,11 @@ impl Geometry {
     pub fn mirrored(&self) -> Geometry {
         let mut g = self.clone();
         g.reference.point[1] = -g.reference.point[1];
+        for b in &mut g.bodies {
+            for p in &mut b.nodes {
+                p[1] = -p[1];
+            }
+        }
         for s in &mut g.surfaces {
             let n = s.sections.len();
             let counts: Vec<(Option<usize>, Spacing)> = s

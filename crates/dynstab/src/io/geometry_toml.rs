@@ -157,6 +157,7 @@ pub fn parse(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometry> {
             z: file.images.z.map(FilePlane::plane),
             z_plane: file.images.z_plane,
         },
+        bodies: Vec::new(),
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;

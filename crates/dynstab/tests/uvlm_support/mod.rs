@@ -48,6 +48,7 @@ pub fn plate(chord: f64, span: f64, n_half: usize, n_chord: usize, incidence: f6
         notes: Vec::new(),
         discretization: Default::default(),
         images: Default::default(),
+        bodies: Vec::new(),
     }
 }
 

@@ -126,6 +126,12 @@ impl BoundRings {
                 "the geometry has image planes (AVL iYsym/iZsym ≠ 0): the unsteady vortex lattice does not model them; use iYsym = iZsym = 0 (YDUPLICATE for the other half)".into(),
             ));
         }
+        if let Some(b) = lattice.bodies.first() {
+            return Err(Error::InvalidInput(format!(
+                "the geometry has a slender body ('{}', AVL BODY): the unsteady vortex lattice does not model bodies; remove the BODY blocks for an unsteady run",
+                b.name
+            )));
+        }
         let n = lattice.len();
         let tol = 1e-7 * lattice.typical_width;
         let mut rings = BoundRings {

@@ -167,13 +167,19 @@ impl<'l> Closed<'l> {
                 }
             }
         }
+        if let Some(b) = &setup.bodies {
+            b.add_to_rhs_per_state(lattice, &mut rhs, n);
+        }
         for &(_, row) in &setup.constrained {
             for c in 0..k {
                 rhs[c * n + row] = 0.0;
             }
         }
         let gamma = stages::solve(&factored, rhs, n, k).gamma;
-        let ub = forces::bound_velocities(lattice, &setup.wake, setup.comp, &gamma, k);
+        let mut ub = forces::bound_velocities(lattice, &setup.wake, setup.comp, &gamma, k);
+        if let Some(b) = &setup.bodies {
+            b.add_to_bound_velocities(lattice, &mut ub, k);
+        }
         Ok(Closed {
             lattice,
             setup,
@@ -259,6 +265,11 @@ impl<'l> Closed<'l> {
             force += p.force;
             moment += p.moment;
             (profile_force, profile_drag) = (p.force, p.drag);
+        }
+        if let Some(b) = &self.setup.bodies {
+            let (f, m) = b.loads(x);
+            force += f;
+            moment += m;
         }
         let sg = self.trefftz.strip_gamma(self.lattice, &gamma);
         // The whole configuration's load when a wall image in y = 0 closes the half (AVL).

@@ -15,10 +15,12 @@
 //! | `stages` | the analysis as named stages: assemble → factor → solve → loads (crate-internal) |
 //! | [`forces`] | bound-leg velocities, Trefftz-plane drag |
 //! | [`table`] | derivative names, stability/body axes, aircraft-file derivatives |
+//! | `body` | slender bodies: AVL's source + doublet lines (crate-internal) |
 //!
 //! The wake is separate data ([`Wake`]): the steady solver uses straight semi-infinite legs; an
 //! unsteady solver can move the lattice with a [`crate::geometry::Pose`] and shed panels.
 
+pub(crate) mod body;
 pub mod constraints;
 pub mod forces;
 pub mod influence;
@@ -100,7 +102,7 @@ pub enum RateModel {
 
 impl RateModel {
     /// Air velocity relative to the body point `r` for a unit rate about body `axis` (0, 1, 2).
-    fn velocity(&self, axis: usize, r: &Vec3, r_ref: &Vec3) -> Vec3 {
+    pub(crate) fn velocity(&self, axis: usize, r: &Vec3, r_ref: &Vec3) -> Vec3 {
         let mut e = Vec3::zeros();
         e[axis] = 1.0;
         match *self {
@@ -266,6 +268,7 @@ pub fn analyse_lattice(
     let trefftz = forces::Trefftz::new(lattice);
     let (drag0, mut d_drag) = stages::induced_drag(lattice, &trefftz, &solution, &loads.gamma0, k);
     let profile = add_profile(lattice, &setup, options, condition, &mut loads, &mut d_drag);
+    let body_drag = add_body_loads(lattice, &setup, &mut loads);
     let q_s = 0.5 * reference.area;
     let raw = table::RawDerivatives {
         alpha: condition.alpha,
@@ -290,6 +293,9 @@ pub fn analyse_lattice(
              (CDi is the Trefftz plane's, CDp of the header is separate); an aircraft file written from this analysis \
              (--write-aero) has CD0 = CDp + CDv at this condition, not the polars' variation with CL"
         ));
+    }
+    if let Some(cdb) = body_drag {
+        notes.push(body_note(cdb / q_s, condition));
     }
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();
     let senses: Vec<f64> = lattice
@@ -375,6 +381,44 @@ fn add_profile(
     Some((p.drag, p.force.x * sa - p.force.z * ca))
 }
 
+/// Adds the slender bodies' own loads (AVL's `BDFORC`, `body.rs`) at the condition and their
+/// derivatives per unit state to the lattice loads, folded as the Kutta–Joukowski totals are
+/// for a wall image in y = 0; returns the bodies' drag along the free stream (ρ = V = 1), or
+/// `None` without bodies. The drag is reported in a note, not added to CDi (the Trefftz plane's)
+/// or its derivatives.
+fn add_body_loads(
+    lattice: &Lattice,
+    setup: &stages::Setup,
+    loads: &mut stages::Loads,
+) -> Option<f64> {
+    let flow = setup.bodies.as_ref()?;
+    let d0 = setup.d0;
+    let x = [d0.x, d0.y, d0.z, 0.0, 0.0, 0.0];
+    let (mut f, mut m) = flow.loads(&x);
+    stages::y_wall_totals(lattice, &mut f, &mut m);
+    loads.force += f;
+    loads.moment += m;
+    let (mut df, mut dm) = flow.load_derivatives(&x);
+    for c in 0..df.len() {
+        stages::y_wall_totals(lattice, &mut df[c], &mut dm[c]);
+        loads.d_force[c] += df[c];
+        loads.d_moment[c] += dm[c];
+    }
+    // Drag along the free stream: the air moves along −d0.
+    Some(-f.dot(&d0))
+}
+
+/// The note on the bodies' own drag: in AVL's CD (CDBDY), not in dynstab's CDi.
+fn body_note(cdb: f64, condition: &Condition) -> String {
+    format!(
+        "slender bodies (AVL BODY, source + doublet lines, SRCORE = {}): their loads are in CL, CY and every moment and \
+         derivative; their own drag CDbody = {cdb:.6} at alpha = {:.3} deg (AVL adds it to its CD) is not in CDi, which \
+         is the Trefftz plane's",
+        body::SOURCE_CORE,
+        condition.alpha.to_degrees()
+    )
+}
+
 /// Span efficiency of the α-loading, e = (CL_ff,α² + CY_ff,α²)/(π AR · ½ CDi_αα): CDi(α) ≈ CDi0 +
 /// … + ½ CDi_αα Δα² with ½ CDi_αα = D(Γ_α)/qS for the Trefftz quadratic form D, and CL_ff,α,
 /// CY_ff,α the far-field (Trefftz-plane) lift and side force of the same loading Γ_α,
@@ -423,7 +467,10 @@ fn lift_span_efficiency(
         (cl, cy, half_cdaa) = (2.0 * cl, 0.0, 2.0 * half_cdaa);
     }
     let ar = reference.span * reference.span / reference.area;
-    (cl * cl + cy * cy) / (std::f64::consts::PI * ar * half_cdaa)
+    let e = (cl * cl + cy * cy) / (std::f64::consts::PI * ar * half_cdaa);
+    // No Trefftz-plane loading at all (e.g. a slender body beside unloaded surfaces): e is
+    // undefined, reported as 0 with a note (`span_efficiency_note`).
+    if e.is_finite() { e } else { 0.0 }
 }
 
 /// The note for a span efficiency above 1: impossible for a single planar lifting surface
@@ -433,6 +480,12 @@ fn lift_span_efficiency(
 /// Not given with an image in z (ground effect or a free surface): the image changes the
 /// induced drag itself, and e > 1 is then the expected ground effect, not a lattice defect.
 fn span_efficiency_note(lattice: &Lattice, e: f64, notes: &mut Vec<String>) {
+    if e == 0.0 {
+        notes.push(
+            "span efficiency undefined (the lifting surfaces shed no Trefftz-plane loading with alpha): reported as 0"
+                .to_string(),
+        );
+    }
     if e > 1.0 && lattice.images.z.is_none() {
         notes.push(format!(
             "span efficiency e = {e:.4} > 1: for a planar wing this means the spanwise lattice does not resolve the tip loading \

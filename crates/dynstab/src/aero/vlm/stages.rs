@@ -34,6 +34,8 @@ pub(crate) struct Setup {
     /// No-wake strips (first panel, last panel): their last chordwise equation becomes
     /// Σ Γ(strip) = 0.
     pub constrained: Vec<(usize, usize)>,
+    /// The slender bodies' source/doublet lines (`body.rs`), when the lattice has bodies.
+    pub bodies: Option<super::body::BodyFlow>,
 }
 
 /// The influence matrix: whole, or split into the symmetric and antisymmetric halves of a
@@ -119,12 +121,16 @@ impl Setup {
             .flat_map(|surf| &lattice.strips[surf.first_strip..surf.first_strip + surf.n_strips])
             .map(|st| (st.first_panel, st.first_panel + st.n_panels - 1))
             .collect();
+        let r_ref = Vec3::new(reference.point[0], reference.point[1], reference.point[2]);
+        let comp = Compressibility::new(condition.mach);
+        let bodies = super::body::BodyFlow::new(lattice, &r_ref, comp.beta, &options.rates);
         Setup {
+            bodies,
             n: lattice.len(),
             k: 6 + lattice.controls.len(),
-            comp: Compressibility::new(condition.mach),
+            comp,
             wake: Vec3::new(direction[0], direction[1], direction[2]).normalize(),
-            r_ref: Vec3::new(reference.point[0], reference.point[1], reference.point[2]),
+            r_ref,
             d0: Vec3::new(ca * cb, sb, sa * cb),
             constrained,
         }
@@ -260,6 +266,9 @@ pub(crate) fn right_hand_sides(
             g[(6 + eff.control) * n + i] += setup.d0.dot(&eff.d_normal);
         }
     }
+    if let Some(b) = &setup.bodies {
+        b.add_to_rhs(lattice, &setup.d0, &mut g, n);
+    }
     for &(_, row) in &setup.constrained {
         for c in 0..k {
             g[c * n + row] = 0.0;
@@ -309,12 +318,15 @@ pub(crate) fn loads(
     let gamma0: Vec<f64> = (0..n)
         .map(|i| (0..3).map(|c| s0[c] * g[c * n + i]).sum())
         .collect();
-    let ub = match &solution.halves {
+    let mut ub = match &solution.halves {
         Some((h, bs, ba)) => {
             forces::bound_velocities_symmetric(lattice, h, &setup.wake, setup.comp, bs, ba, k)
         }
         None => forces::bound_velocities(lattice, &setup.wake, setup.comp, g, k),
     };
+    if let Some(b) = &setup.bodies {
+        b.add_to_bound_velocities(lattice, &mut ub, k);
+    }
     let by_strip = lattice.strips.iter().any(|s| s.polar.is_some());
     let n_strips = if by_strip { lattice.strips.len() } else { 0 };
     let mut out = Loads {

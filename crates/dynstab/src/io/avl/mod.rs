@@ -8,13 +8,15 @@
 //!
 //! Supported keywords: SURFACE, SECTION, YDUPLICATE (about Y = 0), SCALE, TRANSLATE, ANGLE,
 //! NACA, AFILE, AIRFOIL, CONTROL, COMPONENT/INDEX, NOWAKE, NOLOAD, CLAF (value 1 only) and
-//! CDCL and NOALBE (applied as AVL applies them, docs/vlm.md). BODY, DESIGN, and any other keyword are errors
-//! naming the line. Keywords are recognised by their first four letters, as AVL does.
+//! CDCL and NOALBE (applied as AVL applies them, docs/vlm.md), and BODY blocks (YDUPLICATE,
+//! SCALE, TRANSLATE, BFIL: slender bodies, [`body`] and docs/vlm.md). DESIGN and any other keyword
+//! are errors naming the line. Keywords are recognised by their first four letters, as AVL does.
 //!
 //! The header's `iYsym iZsym Zsym` become [`Images`]: iYsym = ±1 an image in y = 0 (wall or
 //! free surface), iZsym = ±1 one in the plane AVL-Z = Zsym, i.e. body z = −Zsym (ground plane or
 //! free surface); values other than −1, 0, 1 are errors (AVL would take their sign).
 
+mod body;
 mod mass;
 pub mod run;
 mod surface;
@@ -209,6 +211,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
     let header = read_header(&mut r)?;
     let mut notes = Vec::new();
     let mut surfaces = Vec::new();
+    let mut bodies = Vec::new();
     while let Some(l) = r.peek() {
         let (no, text) = (l.no, l.text);
         let kw = keyword(text).ok_or_else(|| {
@@ -232,8 +235,16 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
                 }
                 break;
             }
-            "BODY" | "BFIL" => {
-                return Err(r.err(no, Some("BODY"), "BODY (slender-body fuselage) is not supported by dynstab's vortex lattice; remove it or model the fuselage as a surface"));
+            "BODY" => {
+                r.pos += 1;
+                bodies.extend(body::read_body(&mut r, no, header.images.y.is_some())?);
+            }
+            "BFIL" => {
+                return Err(r.err(
+                    no,
+                    Some("BFIL"),
+                    "BFIL outside a BODY block (it gives a body's outline file)",
+                ));
             }
             _ => {
                 return Err(r.err(
@@ -257,6 +268,7 @@ pub fn parse_avl(text: &str, source: &str, dir: Option<&Path>) -> Result<Geometr
         notes,
         discretization: Discretization::Avl,
         images: header.images,
+        bodies,
     };
     g.validate()
         .map_err(|e| Error::parse(source, None, None, e.to_string()))?;

@@ -412,7 +412,7 @@ fn chord_range(r: &Reader, line: &KeywordLine) -> Result<(f64, f64)> {
 }
 
 /// The file name on an AFILE line: between double quotes if there are any, else the line.
-fn afile_name(text: &str) -> &str {
+pub(super) fn afile_name(text: &str) -> &str {
     let t = text.trim();
     match t.find('"') {
         Some(i) => {
@@ -537,7 +537,7 @@ fn read_control(r: &mut Reader) -> Result<ControlDef> {
 /// The coordinate points of an airfoil file as AVL reads one (`READBL`): an optional name line,
 /// then "x y" pairs, one per line; reading stops at the first line that is not a pair of numbers
 /// after the points began (AVL's element separator `999.9 999.9` included).
-fn airfoil_points(text: &str, source: &str) -> Result<Vec<(f64, f64)>> {
+pub(super) fn airfoil_points(text: &str, source: &str) -> Result<Vec<(f64, f64)>> {
     let mut pts = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let toks: Vec<&str> = line.split_whitespace().collect();

@@ -229,6 +229,13 @@ fn flag(plane: Option<crate::geometry::ImagePlane>) -> i32 {
 /// The AVL geometry file of `geometry` (validated first).
 pub fn avl_text(geometry: &Geometry) -> Result<String> {
     geometry.validate()?;
+    if let Some(b) = geometry.bodies.first() {
+        // A BODY needs its outline file, which the geometry no longer has (only the line).
+        return Err(crate::Error::InvalidInput(format!(
+            "export avl: the geometry has a slender body ('{}', AVL BODY) and dynstab keeps only its              source line, not the body file it was shaped from; bodies are not exported",
+            b.name
+        )));
+    }
     let r = &geometry.reference;
     let title = geometry.name.lines().next().unwrap_or("").trim();
     let mut t = format!(

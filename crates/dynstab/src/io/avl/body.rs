@@ -1,0 +1,178 @@
+//! AVL's BODY block (Drela & Youngren, AVL user guide `avl_doc.txt`, "BODY"; `ainput.f`, read
+//! as OptVL 2.5.0's copy reads it):
+//!
+//! ```text
+//! BODY
+//! Fuse pod                  name
+//! 12  1.0                   Nbody  Bspace
+//! YDUPLICATE                (optional) image body about Y = Ydupl
+//! 0.0
+//! SCALE                     (optional) X, Y, Z scale factors
+//! 1.0 1.0 1.0
+//! TRANSLATE                 (optional) X, Y, Z offsets
+//! -12.5 0.0 -1.4
+//! BFIL                      body outline file (airfoil format), x along the body, y up
+//! fuseBD.dat
+//! ```
+//!
+//! The block ends at the next SURFACE, BODY or EOF. Nothing else is accepted inside it: AVL
+//! reads ANGLE and BSEC there without applying them to the body (OptVL's `MAKEBODY` never uses
+//! body sections; a body ANGLE goes to no surface), and the optional x/c limits of BFIL are read
+//! but not applied; dynstab refuses all three by name rather than ignore them. The outline gives
+//! the node positions and radii as AVL's `MAKEBODY` makes them ([`Body::from_shape`]). Axes: AVL
+//! X aft, Z up; body axes (x, y, z) = (−X, Y, −Z).
+
+use super::surface::{afile_name, airfoil_points};
+use super::{Reader, count, keyword};
+use crate::Result;
+use crate::geometry::body::{Body, BodyPlacement, BodyShape};
+use crate::geometry::camber_avl;
+
+/// Reads one BODY block (the `BODY` line already consumed; its line number `line`), returning
+/// the body and, with YDUPLICATE, its image. `y_image` is true when the header sets iYsym ≠ 0.
+pub(super) fn read_body(r: &mut Reader, line: usize, y_image: bool) -> Result<Vec<Body>> {
+    let name = r.next_line("BODY name")?.text.to_string();
+    let (counts_line, v) = r.numbers(&["Nbody", "Bspace"], 2, "BODY Nbody Bspace line")?;
+    let n_nodes = count(v[0], &r.file, counts_line, "Nbody")?;
+    if n_nodes < 2 {
+        return Err(r.err(
+            counts_line,
+            Some("Nbody"),
+            format!(
+                "body '{name}' needs at least 2 nodes (one source line segment), got {n_nodes}"
+            ),
+        ));
+    }
+    let mut place = BodyPlacement {
+        n_nodes,
+        spacing: v[1],
+        scale: [1.0; 3],
+        translate: [0.0; 3],
+    };
+    let mut duplicate: Option<(usize, f64)> = None;
+    let mut shape: Option<BodyShape> = None;
+    while let Some(l) = r.peek() {
+        let (no, text) = (l.no, l.text);
+        let Some(kw) = keyword(text) else {
+            return Err(r.err(
+                no,
+                None,
+                format!("in BODY '{name}': expected a keyword (YDUPLICATE, SCALE, TRANSLATE, BFIL), found '{text}'"),
+            ));
+        };
+        match kw.as_str() {
+            "SURF" | "BODY" | "EOF" | "END" => break,
+            "YDUP" => {
+                r.pos += 1;
+                let (yl, y) = r.numbers(&["Ydupl"], 1, "YDUPLICATE value")?;
+                if y_image && y[0] == 0.0 {
+                    return Err(r.err(
+                        yl,
+                        Some("Ydupl"),
+                        format!("body '{name}': iYsym ≠ 0 and YDUPLICATE 0.0 both describe the image in y = 0 (AVL refuses the file); use one or the other"),
+                    ));
+                }
+                duplicate = Some((yl, y[0]));
+            }
+            "SCAL" => {
+                r.pos += 1;
+                place.scale = r
+                    .numbers(&["Xscale", "Yscale", "Zscale"], 3, "body SCALE")?
+                    .1[..3]
+                    .try_into()
+                    .expect("numbers returns the three required values");
+            }
+            "TRAN" => {
+                r.pos += 1;
+                place.translate = r.numbers(&["dX", "dY", "dZ"], 3, "body TRANSLATE")?.1[..3]
+                    .try_into()
+                    .expect("numbers returns the three required values");
+            }
+            "BFIL" => {
+                r.pos += 1;
+                if text.split_whitespace().count() > 1 {
+                    return Err(r.err(
+                        no,
+                        Some("BFIL"),
+                        "BFIL x/c limits: AVL reads them but does not apply them to a body; remove them",
+                    ));
+                }
+                shape = Some(read_outline(r, no)?);
+            }
+            _ => {
+                return Err(r.err(
+                    no,
+                    Some(&kw),
+                    format!(
+                        "keyword '{}' is not allowed in BODY '{name}' (a body takes YDUPLICATE, SCALE, TRANSLATE and BFIL{})",
+                        text.split_whitespace().next().unwrap_or(""),
+                        match kw.as_str() {
+                            "ANGL" | "BSEC" => "; AVL reads this one there but does not apply it to the body",
+                            _ => "",
+                        }
+                    ),
+                ));
+            }
+        }
+    }
+    let Some(shape) = shape else {
+        return Err(r.err(
+            line,
+            Some("BFIL"),
+            format!(
+                "BODY '{name}' has no BFIL (body outline file): AVL needs one to shape the body"
+            ),
+        ));
+    };
+    let body = Body::from_shape(&name, &shape, &place)
+        .map_err(|e| r.err(line, Some("BODY"), e.to_string()))?;
+    let mut out = vec![body];
+    if let Some((yl, y0)) = duplicate {
+        // AVL's check: a body on the plane it would be duplicated about.
+        if y0 == 0.0 && place.translate[1] == 0.0 {
+            return Err(r.err(
+                yl,
+                Some("Ydupl"),
+                format!("body '{name}' lies on y = 0 and YDUPLICATE 0.0 would duplicate it onto itself (AVL: \"Cannot duplicate body on symmetry plane\")"),
+            ));
+        }
+        let image = out[0].mirrored(y0);
+        out.push(image);
+    }
+    Ok(out)
+}
+
+/// The BFIL file name line and the outline it names, as AVL's `READBL` + `GETCAM` (50
+/// stations, not normalised) read it; `line` is the BFIL keyword's line.
+fn read_outline(r: &mut Reader, line: usize) -> Result<BodyShape> {
+    let l = r.next_line("body file name")?;
+    let (ln, name) = (l.no, afile_name(l.text).to_string());
+    if name.is_empty() {
+        return Err(r.err(ln, Some("BFIL"), "empty body file name"));
+    }
+    let path = r
+        .dir
+        .map(|d| d.join(&name))
+        .unwrap_or_else(|| name.clone().into());
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        r.err(
+            ln,
+            Some("BFIL"),
+            format!("cannot read body file '{}': {e}", path.display()),
+        )
+    })?;
+    let source = path.display().to_string();
+    let points = airfoil_points(&text, &source)?;
+    if points.len() <= 2 {
+        return Err(r.err(
+            line,
+            Some("BFIL"),
+            format!(
+                "body file '{source}' has {} points (AVL needs more than 2)",
+                points.len()
+            ),
+        ));
+    }
+    let (x, y, thickness) = camber_avl::mean_line(&points, false, &source)?;
+    Ok(BodyShape { x, y, thickness })
+}
