@@ -9,7 +9,9 @@ Files (crates/dynstab/tests/data/avl, ORIGIN.md): AVL's distribution examples wi
 unchanged (bd, bd2, sub, supra), and body_alone.avl, written for this check (bd.avl's fuselage
 pod alone, beside a far, unloaded NOALBE surface: AVL, like dynstab, needs at least one vortex;
 the distribution's own supraf.avl, supra's fuselage alone, has none, and AVL's LU fails on it
-as dynstab refuses it). Each at (alpha, beta) = (2, 0) and (5, 4) deg, and bd.run case 1 (trimmed: alpha -> CL
+as dynstab refuses it), and body_wall.avl, body_free.avl (written for this check: the pod and a
+wing beside image planes, iYsym = 1 with a ground plane iZsym = 1, and a free surface iZsym =
+-1). Each at (alpha, beta) = (2, 0) and (5, 4) deg, and bd.run case 1 (trimmed: alpha -> CL
 = 0.7, beta -> Cl, elevator -> Cm, rudder -> Cn = 0). Compared: totals including CDi (AVL's
 CDff), every stability- and body-axis derivative, control derivatives, the neutral point, the
 solved state of the run case; tolerance 1e-5 relative (Tally of check_avl_distribution.py).
@@ -51,7 +53,7 @@ from check_avl_distribution import DATA, Tally, control_signs, dyn_values, main,
 from check_avl_parity import import_optvl
 
 OUT = DATA / "optvl_body_reference.json"
-FILES = ["body_alone", "bd", "bd2", "sub", "supra"]
+FILES = ["body_alone", "bd", "bd2", "sub", "supra", "body_wall", "body_free"]
 CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
 RUNS = [("bd", "bd.run", 1)]
 

@@ -1,6 +1,7 @@
 //! Slender bodies (AVL's BODY) against AVL itself: AVL's distribution files with a BODY
-//! (bd, bd2, sub, supra; unchanged) and body_alone.avl (bd.avl's fuselage pod beside a far,
-//! unloaded surface, written for the check), recorded by `tools/crosscheck/check_avl_body.py
+//! (bd, bd2, sub, supra; unchanged), body_alone.avl (bd.avl's fuselage pod beside a far,
+//! unloaded surface) and body_wall.avl, body_free.avl (the pod and a wing beside image planes:
+//! wall + ground, free surface), the last three written for the check, recorded by `tools/crosscheck/check_avl_body.py
 //! --record` into tests/data/avl/optvl_body_reference.json (OptVL 2.5.0 made to apply the bodies'
 //! velocity at the bound vortices as AVL 3.32 does, vortex core off, CD0 = 0, SRCORE = 1; the
 //! script's docstring says how and why), already mapped onto dynstab's names and signs.
