@@ -3,8 +3,8 @@
 //! `aero.f` `BDFORC`; read in OptVL 2.5.0's copy, whose numbers the tests compare with).
 //!
 //! Each body is a line of straight segments between its nodes ([`crate::geometry::Body`]).
-//! By slender-body theory (e.g. Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., §4.5 and
-//! §5.6; Munk's airship theory) the axial component of the air velocity U relative to a segment
+//! By slender-body theory (Munk, *The aerodynamic forces on airship hulls*, NACA Report 184,
+//! 1924) the axial component of the air velocity U relative to a segment
 //! with unit direction ê is carried by a line source whose total strength is the change of the
 //! cross-section area along it, σ = Δ(πr²)·(U·ê), and the cross-flow U⊥ = U − (U·ê)ê by a line
 //! doublet of total strength μ = 2·(π r̄²)·L·U⊥ (r̄² the mean of the end radii squared, L the
@@ -274,9 +274,11 @@ impl BodyFlow {
 }
 
 /// Velocity at `p` of a uniform unit line source from `a` to `b` and (columns) of unit line
-/// doublets along x, y, z, with core radius `core` (AVL's `SRDVELC`, a regularised form of the
-/// line-source velocity (Katz & Plotkin §10.2) and its gradient with respect to the source
-/// position). Distances in x are divided by β, the velocity's x component too.
+/// doublets along x, y, z, with core radius `core` (AVL's `SRDVELC`: the line-source velocity
+/// with the squared distances to the line and to its end points each increased by rc², and its
+/// gradient with respect to the source position). A unit
+/// doublet along μ is AVL's: source behind, sink ahead along μ. Distances in x are divided by
+/// β, the velocity's x component too.
 fn line_velocity(
     p: &Vec3,
     a: &Vec3,

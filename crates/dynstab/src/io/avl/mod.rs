@@ -9,7 +9,7 @@
 //! Supported keywords: SURFACE, SECTION, YDUPLICATE (about Y = 0), SCALE, TRANSLATE, ANGLE,
 //! NACA, AFILE, AIRFOIL, CONTROL, COMPONENT/INDEX, NOWAKE, NOLOAD, CLAF (value 1 only) and
 //! CDCL and NOALBE (applied as AVL applies them, docs/vlm.md), and BODY blocks (YDUPLICATE,
-//! SCALE, TRANSLATE, BFIL: slender bodies, [`body`] and docs/vlm.md). DESIGN and any other keyword
+//! SCALE, TRANSLATE, BFIL: slender bodies, `body.rs` and docs/vlm.md). DESIGN and any other keyword
 //! are errors naming the line. Keywords are recognised by their first four letters, as AVL does.
 //!
 //! The header's `iYsym iZsym Zsym` become [`Images`]: iYsym = ±1 an image in y = 0 (wall or
