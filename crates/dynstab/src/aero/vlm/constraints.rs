@@ -575,6 +575,13 @@ fn analysis_at(
         profile_lift: (base.profile_force.x * sa - base.profile_force.z * ca) / q_s,
     };
     let mut notes = Vec::new();
+    if let Some(b) = &closed.setup.bodies {
+        // The bodies' own drag along the free stream at the state (as `analyse` reports it).
+        let (mut f, mut m) = b.loads(&x0);
+        stages::y_wall_totals(lattice, &mut f, &mut m);
+        let stream = Vec3::new(x0[0], x0[1], x0[2]);
+        notes.push(super::body_note(-f.dot(&stream) / q_s, alpha));
+    }
     let suffixes: Vec<String> = lattice
         .controls
         .iter()

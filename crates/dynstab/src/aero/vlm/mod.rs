@@ -295,7 +295,7 @@ pub fn analyse_lattice(
         ));
     }
     if let Some(cdb) = body_drag {
-        notes.push(body_note(cdb / q_s, condition));
+        notes.push(body_note(cdb / q_s, condition.alpha));
     }
     let suffixes: Vec<String> = lattice.controls.iter().map(|c| control_suffix(c)).collect();
     let senses: Vec<f64> = lattice
@@ -408,14 +408,15 @@ fn add_body_loads(
     Some(-f.dot(&d0))
 }
 
-/// The note on the bodies' own drag: in AVL's CD (CDBDY), not in dynstab's CDi.
-fn body_note(cdb: f64, condition: &Condition) -> String {
+/// The note on the bodies' own drag `cdb` at `alpha` (rad): in AVL's CD (CDBDY), not in
+/// dynstab's CDi.
+pub(crate) fn body_note(cdb: f64, alpha: f64) -> String {
     format!(
         "slender bodies (AVL BODY, source + doublet lines, SRCORE = {}): their loads are in CL, CY and every moment and \
          derivative; their own drag CDbody = {cdb:.6} at alpha = {:.3} deg (AVL adds it to its CD) is not in CDi, which \
          is the Trefftz plane's",
         body::SOURCE_CORE,
-        condition.alpha.to_degrees()
+        alpha.to_degrees()
     )
 }
 
