@@ -248,6 +248,9 @@ fn malformed_body_blocks_name_file_line_and_keyword() {
     assert!(e.contains("line 6") && e.contains("outside a BODY"), "{e}");
     let e = body_error("BODY\nFuse\n12 1.0\nBFIL 0.1 0.9\nfuseBD.dat\n");
     assert!(e.contains("line 9") && e.contains("x/c limits"), "{e}");
+    // SCALE Y, Z of opposite signs: no radius.
+    let e = body_error("BODY\nFuse\n12 1.0\nSCALE\n1 -1 1\nBFIL\nfuseBD.dat\n");
+    assert!(e.contains("line 6") && e.contains("opposite signs"), "{e}");
     // YDUPLICATE 0 of a body on y = 0 (AVL: "Cannot duplicate body on symmetry plane").
     let e = body_error("BODY\nFuse\n12 1.0\nYDUPLICATE\n0.0\nBFIL\nfuseBD.dat\n");
     assert!(e.contains("line 10") && e.contains("onto itself"), "{e}");

@@ -66,6 +66,12 @@ impl Body {
                 place.n_nodes
             )));
         }
+        if place.scale[1] * place.scale[2] < 0.0 {
+            // AVL would take the square root of a negative number (radius NaN).
+            return Err(Error::InvalidInput(format!(
+                "body '{name}': SCALE Y and Z of opposite signs (the radius scales with √(Sy·Sz))"
+            )));
+        }
         let mut frac = avl_spacer(place.n_nodes, place.spacing);
         frac[0] = 0.0;
         frac[place.n_nodes - 1] = 1.0;
