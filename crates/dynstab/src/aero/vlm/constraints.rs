@@ -167,13 +167,20 @@ impl<'l> Closed<'l> {
                 }
             }
         }
+        if let Some(b) = &setup.bodies {
+            b.add_to_rhs_per_state(lattice, &mut rhs, n);
+        }
         for &(_, row) in &setup.constrained {
             for c in 0..k {
                 rhs[c * n + row] = 0.0;
             }
         }
         let gamma = stages::solve(&factored, rhs, n, k).gamma;
-        let ub = forces::bound_velocities(lattice, &setup.wake, setup.comp, setup.core, &gamma, k);
+        let mut ub =
+            forces::bound_velocities(lattice, &setup.wake, setup.comp, setup.core, &gamma, k);
+        if let Some(b) = &setup.bodies {
+            b.add_to_bound_velocities(lattice, &mut ub, k);
+        }
         Ok(Closed {
             lattice,
             setup,
@@ -283,6 +290,11 @@ impl<'l> Closed<'l> {
             force += p.force;
             moment += p.moment;
             (profile_force, profile_drag) = (p.force, p.drag);
+        }
+        if let Some(b) = &self.setup.bodies {
+            let (f, m) = b.loads(x);
+            force += f;
+            moment += m;
         }
         let sg = self.trefftz.strip_gamma(self.lattice, &gamma);
         // The whole configuration's load when a wall image in y = 0 closes the half (AVL).
@@ -588,6 +600,13 @@ fn analysis_at(
         profile_lift: (base.profile_force.x * sa - base.profile_force.z * ca) / q_s,
     };
     let mut notes = Vec::new();
+    if let Some(b) = &closed.setup.bodies {
+        // The bodies' own drag along the free stream at the state (as `analyse` reports it).
+        let (mut f, mut m) = b.loads(&x0);
+        stages::y_wall_totals(lattice, &mut f, &mut m);
+        let stream = Vec3::new(x0[0], x0[1], x0[2]);
+        notes.push(super::body_note(-f.dot(&stream) / q_s, alpha));
+    }
     let suffixes: Vec<String> = lattice
         .controls
         .iter()
