@@ -11,10 +11,11 @@ pod alone, beside a far, unloaded NOALBE surface: AVL, like dynstab, needs at le
 the distribution's own supraf.avl, supra's fuselage alone, has none, and AVL's LU fails on it
 as dynstab refuses it), and body_wall.avl, body_free.avl (written for this check: the pod and a
 wing beside image planes, iYsym = 1 with a ground plane iZsym = 1, and a free surface iZsym =
--1). Each at (alpha, beta) = (2, 0) and (5, 4) deg, and bd.run case 1 (trimmed: alpha -> CL
-= 0.7, beta -> Cl, elevator -> Cm, rudder -> Cn = 0). Compared: totals including CDi (AVL's
-CDff), every stability- and body-axis derivative, control derivatives, the neutral point, the
-solved state of the run case; tolerance 1e-5 relative (Tally of check_avl_distribution.py).
+-1). Each at (alpha, beta) = (2, 0) and (5, 4) deg, and the run cases RUNS (bd.run, bd2.run,
+supra.run case 1, AVL's own, trimmed: alpha -> CL = 0.7 and the controls -> Cl, Cm, Cn = 0;
+sub_trim.run written for the check). Compared: totals including CDi (AVL's CDff), every
+stability- and body-axis derivative, control derivatives, the neutral point, the span loading
+(AVL's strip forces, check_avl_distribution.strip_values), the solved state of the run cases; tolerance 1e-5 relative (Tally of check_avl_distribution.py).
 AVL runs as in check_avl_distribution.py: vortex core off, CD0 = 0; the source/doublet core
 SRCORE stays at AVL's default 1.0 (dynstab's too).
 
@@ -42,26 +43,33 @@ script makes OptVL compute as AVL 3.32 does, which is what dynstab follows:
 node in dynstab body axes and its radius, the vortex count, the two cases; and the run case),
 asserted by crates/dynstab/tests/vlm_avl_body.rs.
 """
-import json
-import os
 import sys
 
 import numpy as np
 
 import check_avl_run as run
-from check_avl_distribution import DATA, Tally, control_signs, dyn_values, main, outputs, solver, to_body
+from check_avl_distribution import (
+    DATA, Tally, dyn_values, main, outputs, signs_of, solver, strip_values, to_body, write_reference,
+)
 from check_avl_parity import import_optvl
 
 OUT = DATA / "optvl_body_reference.json"
 FILES = ["body_alone", "bd", "bd2", "sub", "supra", "body_wall", "body_free"]
 CONDITIONS = [(2.0, 0.0), (5.0, 4.0)]
-RUNS = [("bd", "bd.run", 1)]
+# AVL's own run files of the BODY examples (bd.run, bd2.run, supra.run: case 1 of each, trimmed
+# in lift, roll, pitch and yaw) and one written for the check (sub_trim.run).
+RUNS = [("bd", "bd.run", 1), ("bd2", "bd2.run", 1), ("supra", "supra.run", 1), ("sub", "sub_trim.run", 1)]
 
 
-def body_solver(optvl, name):
+def body_solver(optvl, name, parameters=None):
     """check_avl_distribution's solver with the bodies' velocity at the bound vortices as AVL
-    3.32 applies it (module docstring, item 1)."""
+    3.32 applies it (module docstring, item 1). A run case's `parameters` (Mach, CG) are set
+    first: the rotation columns of that velocity are about the moment reference, so they must
+    be evaluated about the case's CG."""
     s = solver(optvl, name)
+    for key, param in run.PARAMETERS.items():
+        if parameters and key in parameters:
+            s.set_parameter(param, parameters[key])
     g = s.get_avl_fort_arr
     n = int(g("CASE_I", "NVOR"))
     rc = np.array(g("VRTX_R", "RC"))
@@ -109,6 +117,7 @@ def case_values(s, alpha, beta, signs):
     s.execute_run(tol=1e-12)
     checked(s)
     out = outputs(s, signs)
+    out["strips"] = strip_values(s)
     out["solve alpha_deg"], out["solve beta_deg"] = alpha, beta
     run.alpha_by_differences(s, out, [], {})
     checked(s)
@@ -116,25 +125,17 @@ def case_values(s, alpha, beta, signs):
     return out
 
 
-def signs_of(s):
-    nstrip = int(s.get_avl_fort_arr("CASE_I", "NSTRIP"))
-    nvor = int(s.get_avl_fort_arr("CASE_I", "NVOR"))
-    return control_signs(s, s.get_control_names(), nvor, nstrip)
-
-
 def run_case(optvl, name, runfile, number):
     """check_avl_run.avl_case on the body solver, with CL_alpha and the neutral point by
     central differences at the solved state."""
     constraints, parameters = run.read_case(DATA / runfile, number)
-    s = body_solver(optvl, name)
-    for key, param in run.PARAMETERS.items():
-        if key in parameters:
-            s.set_parameter(param, parameters[key])
+    s = body_solver(optvl, name, parameters)
     for var, target, value in constraints:
         s.set_constraint(run.VARIABLES.get(var, var), run.TARGETS[target] if target else None, value)
     s.execute_run(tol=1e-10)
     checked(s)
     out = outputs(s, signs_of(s))
+    out["strips"] = strip_values(s)
     out["solve alpha_deg"] = float(s.get_variable("alpha"))
     out["solve beta_deg"] = float(s.get_variable("beta"))
     for c, d in s.get_control_deflections().items():
@@ -169,17 +170,16 @@ def record():
             "signs": signs,
             "cases": [case_values(s, a, b, signs) for a, b in CONDITIONS],
         }
+        entry["strips"] = [c.pop("strips") for c in entry["cases"]]
         ref["files"][name] = entry
         print(f"{name}: {entry['nvor']} vortices, {len(entry['bodies'])} bodies")
         del s
     for name, runfile, number in RUNS:
         values = run_case(optvl, name, runfile, number)
-        ref["runs"].append({"avl": name, "run": runfile, "case": number, "values": values})
+        strips = values.pop("strips")
+        ref["runs"].append({"avl": name, "run": runfile, "case": number, "values": values, "strips": strips})
         print(f"{name} {runfile} case {number}: " + str({k: round(v, 5) for k, v in values.items() if k.startswith("solve")}))
-    tmp = OUT.with_suffix(".tmp")
-    tmp.write_text(json.dumps(ref, separators=(",", ":")))
-    os.replace(tmp, OUT)
-    print(f"wrote {OUT}")
+    write_reference(ref, OUT)
 
 
 def compare(binary, verbose):
@@ -200,7 +200,7 @@ def compare(binary, verbose):
         avl = run_case(optvl, name, runfile, number)
         dyn = run.dyn_case(binary, name, runfile, number)
         tally.compare(avl, dyn, f"{name} {runfile} case {number}", verbose)
-    return tally.report(f"AVL BODY files ({len(FILES)}) at {CONDITIONS} deg and {len(RUNS)} run case")
+    return tally.report(f"AVL BODY files ({len(FILES)}) at {CONDITIONS} deg and {len(RUNS)} run cases")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@ Usage:
   check_avl_cdcl.py PATH_TO_DYNSTAB [--verbose]   live comparison, exit 1 on disagreement
   check_avl_cdcl.py --record                       (re)write the reference JSON
 
-Files (crates/dynstab/tests/data/avl): testcd_ydup.avl (AVL 3.32's runs/testcd.avl, its
+Files (crates/dynstab/tests/data/avl): AVL 3.32's own testcd.avl (iYsym = 1, section polars),
+d81t.avl and ttest.avl (NOALBE / CDCL surfaces), unchanged; testcd_ydup.avl (runs/testcd.avl, its
 section polars, with iYsym = 1 written as YDUPLICATE), cdcl_wing.avl (surface- and
 section-level polars, a section without one, controls, a fin) and noalbe.avl (a NOALBE surface
 with a polar and a control under a wing). AVL runs as in check_avl_distribution.py: vortex core
@@ -32,7 +33,9 @@ array it never sets (the lift direction does not depend on a deflection: the ter
 Without polars the two agree to rounding.
 
 Also recorded: cdcl_wing.run (alpha -> CL = 0.5, beta 2 deg, pb/2V = 0.01, aileron / elevator /
-rudder trimming Cl, Cm, Cn) solved by AVL's OPER as check_avl_run.py solves run cases (its
+rudder trimming Cl, Cm, Cn), and testcd_trim.run, d81t_trim.run, ttest_trim.run (written for the
+check: alpha -> CL = 0.5 and, where the file has them, aileron / elevator / rudder trimming Cl,
+Cm, Cn at beta 3 deg) solved by AVL's OPER as check_avl_run.py solves run cases (its
 alpha-derivatives by AVL's differences at fixed stability-axis rates), with the control
 derivatives again AVL's central differences at the solved state.
 """
@@ -44,8 +47,14 @@ from check_avl_distribution import (  # noqa: E402  (same folder)
 )
 
 OUT = DATA / "optvl_cdcl_reference.json"
-RUNS = [("cdcl_wing", "cdcl_wing.run", 1)]
-FILES = ["testcd_ydup", "cdcl_wing", "noalbe"]
+RUNS = [
+    ("cdcl_wing", "cdcl_wing.run", 1),
+    ("testcd", "testcd_trim.run", 1),
+    ("d81t", "d81t_trim.run", 1),
+    ("ttest", "ttest_trim.run", 1),
+]
+# AVL's own CDCL / NOALBE files (testcd, d81t, ttest, unchanged) and three written for the check.
+FILES = ["testcd", "d81t", "ttest", "testcd_ydup", "cdcl_wing", "noalbe"]
 STEP_DEG = 0.001
 # get_total_forces() names of the compared coefficients (stability-axis moments).
 TOTAL = {"CL": "CL", "CY": "CY", "Cl": "Cl'", "Cm": "Cm", "Cn": "Cn'", "CD": "CD"}

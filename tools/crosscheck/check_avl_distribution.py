@@ -52,7 +52,8 @@ D2R = math.pi / 180.0
 # Files checked here: all the distribution's .avl files except those with BODY (bd, bd2, sub,
 # supra; checked by check_avl_body.py, which has OptVL apply the bodies' velocity at the bound
 # vortices as AVL 3.32 does; supraf, a body with no surface, which AVL cannot solve and dynstab
-# refuses), NOALBE, CDCL (d81t, ttest; testcd), and those with iYsym != 0 (ellip, ellip2,
+# refuses), NOALBE, CDCL (d81t, ttest, testcd; checked by check_avl_cdcl.py, whose control
+# derivatives are AVL's central differences), and those with iYsym != 0 (ellip, ellip2,
 # testdes), checked by check_avl_images.py.
 FILES = [
     "allegro", "al", "asond", "b737", "d81", "h", "h6", "hershey",

@@ -84,8 +84,14 @@ fn write_aero_produces_a_loadable_aircraft_file() {
     for key in [
         "CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r", "CY_beta", "Cl_da", "Cn_dr", "Cm_de",
     ] {
-        let written = a.aero.linear().unwrap().get(key).unwrap();
-        let printed = v["body_axes"][key].as_f64().unwrap();
+        let linear = a.aero.linear().unwrap();
+        let written = linear.get(key).unwrap();
+        let mut printed = v["body_axes"][key].as_f64().unwrap();
+        if key == "CY_beta" {
+            // The model's CY_beta carries the header CDp acting along the free stream (AVL's
+            // CDoref, −CDp sin β of side force), which the lattice's table leaves out.
+            printed -= linear.CD0;
+        }
         // Both sides are shortest round-trip decimals read by correctly rounded parsers (std for
         // TOML; serde_json with `float_roundtrip`), so they must be bit-identical.
         assert!(

@@ -8,12 +8,14 @@
 //!
 //! Compared: every body node and radius (1e-10 of the body's length), the vortex count, and at
 //! (α, β) = (2°, 0°) and (5°, 4°) the totals including CDi, every stability- and body-axis
-//! derivative, the control derivatives and the neutral point, each to 1e-5 relative; and
-//! bd.run case 1 (trimmed in lift, roll, pitch and yaw) solved as AVL's OPER solves it.
+//! derivative, the control derivatives, the neutral point and the span loading, each to 1e-5
+//! relative; and the run cases bd.run, bd2.run, supra.run case 1 (AVL's own, trimmed in lift,
+//! roll, pitch and yaw) and sub_trim.run (written for the check) solved as AVL's OPER solves
+//! them.
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, data};
+use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::Body;
 use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
@@ -73,9 +75,15 @@ fn body_files_give_avls_totals_and_derivatives() {
     let r = reference();
     let conditions = r["conditions_deg"].as_array().unwrap();
     let mut comparison = Comparison::new(1e-5);
+    let mut strip_failures = Vec::new();
     for (name, f) in r["files"].as_object().unwrap() {
         let g = read_avl(&data().join(format!("{name}.avl"))).unwrap();
-        for (cond, case) in conditions.iter().zip(f["cases"].as_array().unwrap()) {
+        let strips = f["strips"].as_array().unwrap();
+        for ((cond, case), avl_strips) in conditions
+            .iter()
+            .zip(f["cases"].as_array().unwrap())
+            .zip(strips)
+        {
             let (alpha, beta) = (cond[0].as_f64().unwrap(), cond[1].as_f64().unwrap());
             let condition = Condition {
                 alpha: alpha.to_radians(),
@@ -83,20 +91,21 @@ fn body_files_give_avls_totals_and_derivatives() {
                 mach: g.mach,
             };
             let a = analyse(&g, &condition, &one_thread()).unwrap();
-            comparison.case(
-                &format!("{name} a={alpha} b={beta}"),
-                case.as_object().unwrap(),
-                |k| analysis_value(&a, k),
-            );
+            let label = format!("{name} a={alpha} b={beta}");
+            comparison.case(&label, case.as_object().unwrap(), |k| analysis_value(&a, k));
+            // Span loading: the strips' forces include the bodies' velocity (AVL 3.32).
+            check_strips(&label, &a, avl_strips, 1e-5, &mut strip_failures);
         }
     }
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 
 #[test]
-fn the_trimmed_bd_run_case_is_avls() {
+fn the_trimmed_body_run_cases_are_avls() {
     let r = reference();
     let mut comparison = Comparison::new(1e-5);
+    let mut strip_failures = Vec::new();
     for c in r["runs"].as_array().unwrap() {
         let (avl, run, number) = (
             c["avl"].as_str().unwrap(),
@@ -108,17 +117,24 @@ fn the_trimmed_bd_run_case_is_avls() {
         let case = select_case(&cases, Some(number)).unwrap();
         let solved = run_lattice_case(g, case, one_thread()).unwrap();
         let rc = solved.run_case.as_ref().unwrap();
-        comparison.case(
-            &format!("{run} case {number}"),
-            c["values"].as_object().unwrap(),
-            |k| match k.split_once(' ')? {
+        let label = format!("{run} case {number}");
+        check_strips(
+            &label,
+            &solved.analysis,
+            &c["strips"],
+            1e-5,
+            &mut strip_failures,
+        );
+        comparison.case(&label, c["values"].as_object().unwrap(), |k| {
+            match k.split_once(' ')? {
                 ("solve", "alpha_deg") => Some(rc.alpha_deg),
                 ("solve", "beta_deg") => Some(rc.beta_deg),
                 ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
                 _ => analysis_value(&solved.analysis, k),
-            },
-        );
+            }
+        });
     }
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 

@@ -2,7 +2,9 @@
 //! vortex core off, CDp = 0), numbers recorded by `tools/crosscheck/check_avl_cdcl.py --record`
 //! into tests/data/avl/optvl_cdcl_reference.json already mapped onto dynstab's names and signs:
 //!
-//! - testcd_ydup.avl (AVL's runs/testcd.avl with its symmetry plane written as YDUPLICATE),
+//! - AVL's own testcd.avl (iYsym = 1, section polars), d81t.avl and ttest.avl (NOALBE / CDCL
+//!   surfaces), unchanged; testcd_ydup.avl (runs/testcd.avl with its symmetry plane written as
+//!   YDUPLICATE),
 //!   cdcl_wing.avl (surface- and section-level polars, a section without one, three controls),
 //!   noalbe.avl (a NOALBE surface with a polar and a control below a wing);
 //! - totals (CL, CY, Cl, Cm, Cn, CDi and the profile drag CDv), stability- and body-axis
@@ -63,9 +65,16 @@ fn polars_and_noalbe_give_avls_numbers() {
             let label = format!("{name} {c:?}");
             // Span loading: the strip cl and cd carry the profile force, cn does not (AVL).
             check_strips(&label, &a, strips, 1e-5, &mut strip_failures);
+            // CDv is reported exactly when a polar exists (d81t and ttest have NOALBE surfaces
+            // and no polar: AVL's CDvis is 0 there).
+            let polars = g
+                .surfaces
+                .iter()
+                .any(|s| s.sections.iter().any(|sec| sec.profile_polar.is_some()));
+            assert_eq!(a.totals.CDv.is_some(), polars, "{label}");
             comparison.case(&label, case.as_object().unwrap(), |k| {
                 if k == "total CDv" {
-                    return a.totals.CDv;
+                    return Some(a.totals.CDv.unwrap_or(0.0));
                 }
                 if let Some(d) = k.strip_prefix("profile stab ") {
                     return Some(a.stability_axes.get(d)? - a0.stability_axes.get(d)?);
@@ -81,7 +90,9 @@ fn polars_and_noalbe_give_avls_numbers() {
 #[test]
 fn a_trimmed_rolling_run_case_with_polars_is_avls() {
     // cdcl_wing.run: alpha -> CL = 0.5, beta 2 deg, pb/2V = 0.01, aileron / elevator / rudder
-    // trimming Cl, Cm, Cn about the case's CG; AVL's solution as check_avl_cdcl.py records it.
+    // trimming Cl, Cm, Cn about the case's CG; testcd_trim.run, d81t_trim.run, ttest_trim.run:
+    // one trimmed case for each of AVL's own CDCL / NOALBE files; AVL's solutions as
+    // check_avl_cdcl.py records them.
     let r = reference();
     let mut comparison = Comparison::new(1e-5);
     for c in r["runs"].as_array().unwrap() {
@@ -90,9 +101,13 @@ fn a_trimmed_rolling_run_case_with_polars_is_avls() {
         let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
         let cases = read_run(&data().join(run)).unwrap();
         let case = select_case(&cases, Some(number)).unwrap();
+        let polars = g
+            .surfaces
+            .iter()
+            .any(|s| s.sections.iter().any(|sec| sec.profile_polar.is_some()));
         let solved = run_lattice_case(g, case, Options::default()).unwrap();
         let rc = solved.run_case.as_ref().unwrap();
-        assert!(solved.analysis.totals.CDv.is_some());
+        assert_eq!(solved.analysis.totals.CDv.is_some(), polars, "{run}");
         let mut strip_failures = Vec::new();
         check_strips(
             run,
@@ -201,4 +216,60 @@ fn a_noalbe_surface_alone_carries_nothing_and_a_bad_polar_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("line 12") && e.contains("CD2"), "{e}");
+}
+
+/// Independent of AVL: the Trefftz-plane drag is a quadratic form of the whole wake, so with two
+/// wings in each other's wash the drag charged to each (the other NOLOAD: its wake still
+/// induces, its load does not count, AVL's TPFORC rule) adds up to the drag of both loaded,
+/// mutual interference included. (Leaving a NOLOAD wake out of the wash, as dynstab did before,
+/// charges each wing its isolated drag: the sum then misses the interference.)
+#[test]
+fn noload_wakes_still_induce_and_the_drag_shares_add_up() {
+    let wing = |name: &str, z: f64, noload: bool| {
+        format!(
+            "SURFACE\n{name}\n4 1.0 8 1.0\nYDUPLICATE\n0.0\n{}ANGLE\n3.0\nSECTION\n0.0 0.0 {z} 1.0 0.0\nSECTION\n0.2 4.0 {z} 0.6 0.0\n",
+            if noload { "NOLOAD\n" } else { "" }
+        )
+    };
+    let file = |a: bool, b: bool| {
+        let head = "biplane\n0.0\n0 0 0.0\n6.4 0.8 8.0\n0.25 0.0 0.0\n";
+        parse_avl(
+            &format!("{head}{}{}", wing("Lower", 0.0, a), wing("Upper", -1.0, b)),
+            "biplane.avl",
+            None,
+        )
+        .unwrap()
+    };
+    let both = at(&file(false, false), 4.0, 0.0).totals;
+    let lower = at(&file(false, true), 4.0, 0.0).totals;
+    let upper = at(&file(true, false), 4.0, 0.0).totals;
+    let sum = lower.CDi + upper.CDi;
+    assert!(
+        (sum - both.CDi).abs() < 1e-12 * both.CDi,
+        "{sum} vs {}",
+        both.CDi
+    );
+    assert!((lower.CL + upper.CL - both.CL).abs() < 1e-12 * both.CL);
+    // The interference is not small here: each wing alone (the other removed) has a drag that
+    // differs from its share.
+    let alone = at(
+        &parse_avl(
+            &format!(
+                "biplane\n0.0\n0 0 0.0\n6.4 0.8 8.0\n0.25 0.0 0.0\n{}",
+                wing("Lower", 0.0, false)
+            ),
+            "lower.avl",
+            None,
+        )
+        .unwrap(),
+        4.0,
+        0.0,
+    )
+    .totals;
+    assert!(
+        (alone.CDi - lower.CDi).abs() > 0.05 * lower.CDi,
+        "{} vs {}",
+        alone.CDi,
+        lower.CDi
+    );
 }

@@ -73,8 +73,12 @@ pub fn bound_velocities(
 /// the drag differ from AVL's wherever AVL's spanwise spacing puts the control point off the
 /// strip's middle: 0.1–11 % on AVL's distribution examples.)
 pub struct Trefftz {
-    /// Strip indices included (loaded surfaces that shed a wake).
+    /// Strip indices included: every strip of a surface that sheds a wake. A NOLOAD surface's
+    /// wake induces wash on the others (AVL's TPFORC sums every strip's trailing legs) but its
+    /// own strips add nothing to the far-field forces (`loaded`).
     pub strips: Vec<usize>,
+    /// Whether each included strip's load counts (false on NOLOAD surfaces: AVL's LFLOAD).
+    pub loaded: Vec<bool>,
     /// Trace end points (y, z).
     ends: Vec<([f64; 2], [f64; 2])>,
     /// Where each strip's normal wash is evaluated (y, z).
@@ -98,8 +102,12 @@ impl Trefftz {
         let strips: Vec<usize> = (0..lattice.strips.len())
             .filter(|&s| {
                 let surf = &lattice.surfaces[lattice.strips[s].surface];
-                !surf.no_wake && !surf.no_load
+                !surf.no_wake
             })
+            .collect();
+        let loaded = strips
+            .iter()
+            .map(|&s| !lattice.surfaces[lattice.strips[s].surface].no_load)
             .collect();
         let last = |s: usize| {
             let st = &lattice.strips[s];
@@ -144,6 +152,7 @@ impl Trefftz {
         };
         Trefftz {
             strips,
+            loaded,
             ends,
             points,
             images: super::influence::Reflection::all(&lattice.images),
@@ -223,7 +232,18 @@ impl Trefftz {
     /// per unit length (Katz & Plotkin §8.3; Drela, *Flight Vehicle Aerodynamics* §5.5).
     pub fn drag(&self, g: &[f64]) -> f64 {
         let w = self.normal_wash(g);
-        0.5 * g.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>()
+        0.5 * self.loaded_sum(g, &w)
+    }
+
+    /// Σ g_s w_s over the loaded strips (AVL's TPFORC: only LFLOAD strips add to CDff, while
+    /// every strip's wake induces the wash w).
+    pub fn loaded_sum(&self, g: &[f64], w: &[f64]) -> f64 {
+        g.iter()
+            .zip(w)
+            .zip(&self.loaded)
+            .filter(|(_, loaded)| **loaded)
+            .map(|((a, b), _)| a * b)
+            .sum()
     }
 }
 

@@ -524,7 +524,8 @@ fn lift_span_efficiency(
     // Far-field force of the loading (ρ = V = 1): ρ V × Γ l with V = −x̂ gives
     // (0, Γ l_z, −Γ l_y): lift (−z) Γ l_y, side force Γ l_z (sign irrelevant, squared).
     let (mut lift, mut side) = (0.0, 0.0);
-    for (&s, g) in trefftz.strips.iter().zip(&sga) {
+    let loaded = trefftz.strips.iter().zip(&trefftz.loaded).zip(&sga);
+    for ((&s, _), g) in loaded.filter(|((_, loaded), _)| **loaded) {
         let st = &lattice.strips[s];
         lift += g * (st.b.y - st.a.y);
         side += g * (st.b.z - st.a.z);

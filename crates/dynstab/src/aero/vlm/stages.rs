@@ -426,16 +426,14 @@ pub(crate) fn induced_drag(
     let n = gamma0.len();
     let sg0 = trefftz.strip_gamma(lattice, gamma0);
     let w0 = trefftz.normal_wash(&sg0);
-    let drag0 = 0.5 * sg0.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>();
+    let drag0 = 0.5 * trefftz.loaded_sum(&sg0, &w0);
     // A wall image in y = 0: the whole configuration's drag, twice the half's (AVL's TPFORC).
     let wall = y_wall_totals(lattice, &mut Vec3::zeros(), &mut Vec3::zeros());
     let d_drag = (0..k)
         .map(|c| {
             let sgc = trefftz.strip_gamma(lattice, &solution.gamma[c * n..(c + 1) * n]);
             let wc = trefftz.normal_wash(&sgc);
-            0.5 * wall
-                * (sgc.iter().zip(&w0).map(|(a, b)| a * b).sum::<f64>()
-                    + sg0.iter().zip(&wc).map(|(a, b)| a * b).sum::<f64>())
+            0.5 * wall * (trefftz.loaded_sum(&sgc, &w0) + trefftz.loaded_sum(&sg0, &wc))
         })
         .collect();
     (wall * drag0, d_drag)
