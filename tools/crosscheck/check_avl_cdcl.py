@@ -178,6 +178,8 @@ def compare(binary, verbose):
         for alpha, beta in CONDITIONS:
             avl = {k: v for k, v in avl_case(s, alpha, beta, signs).items() if not k.startswith("profile ")}
             dyn = dyn_values(binary, name, alpha, beta)
+            # dynstab reports CDv only when a polar exists (d81t, ttest have none: AVL's is 0).
+            dyn.setdefault("total CDv", 0.0)
             if dyn["vortices"] != nvor:
                 tally.failures.append(f"{name}: vortex count dynstab {dyn['vortices']} vs AVL {nvor}")
             tally.compare(avl, dyn, f"{name} a={alpha:g} b={beta:g}", verbose)

@@ -11,6 +11,7 @@ eigenvalue within 1e-3 relative (issue 10; measured <= 5.4e-4, lateral <= 2e-7).
 are axis-free, so no sign mapping is needed. Exits non-zero on disagreement.
 """
 import json
+import os
 import subprocess
 import sys
 
@@ -30,7 +31,8 @@ def dynstab_eigenvalues(binary, geo, mass, velocity, elevation_deg):
 
 
 def main():
-    binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/dynstab"
+    # Absolute: the reference runs change directory (AFILE names are relative to the .avl).
+    binary = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else "target/release/dynstab")
     optvl = ref.import_optvl()
     worst = 0.0
     for name, geo, mass, v_si, unit in ref.CASES:
