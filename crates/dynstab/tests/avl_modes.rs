@@ -24,6 +24,14 @@ fn data() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data"))
 }
 
+/// The geometry file of a reference `entry` (relative to tests/data/avl_modes).
+fn geometry_of(entry: &Value) -> Geometry {
+    let path = data()
+        .join("avl_modes")
+        .join(entry["geometry"].as_str().unwrap());
+    Geometry::load(path.to_str().unwrap()).unwrap()
+}
+
 /// The aircraft of `entry` built from its geometry and mass, with the apparent mass on or off.
 fn build(entry: &Value, apparent: bool) -> GeometryAircraft {
     build_with(entry, apparent, VortexCore::Off)
@@ -31,14 +39,13 @@ fn build(entry: &Value, apparent: bool) -> GeometryAircraft {
 
 /// [`build`] with the lattice's vortex kernel `core`.
 fn build_with(entry: &Value, apparent: bool, core: VortexCore) -> GeometryAircraft {
-    let dir = data().join("avl_modes");
-    let geometry = Geometry::load(
-        dir.join(entry["geometry"].as_str().unwrap())
-            .to_str()
-            .unwrap(),
+    let geometry = geometry_of(entry);
+    let m = read_mass(
+        &data()
+            .join("avl_modes")
+            .join(entry["mass"].as_str().unwrap()),
     )
     .unwrap();
-    let m = read_mass(&dir.join(entry["mass"].as_str().unwrap())).unwrap();
     let mass = GeometryMass {
         properties: m.properties,
         cg_m: m.cg,
@@ -288,14 +295,11 @@ fn apparent_mass_tensors_are_avls() {
     // AVL's sine spacing on its wing, so the strips' reference lines are off their mid-spans.
     let doc = reference();
     for (name, entry) in doc["aircraft"].as_object().unwrap() {
-        let dir = data().join("avl_modes");
-        let geometry = Geometry::load(
-            dir.join(entry["geometry"].as_str().unwrap())
-                .to_str()
-                .unwrap(),
-        )
-        .unwrap();
-        let mass_text = std::fs::read_to_string(dir.join(entry["mass"].as_str().unwrap())).unwrap();
+        let geometry = geometry_of(entry);
+        let mass_path = data()
+            .join("avl_modes")
+            .join(entry["mass"].as_str().unwrap());
+        let mass_text = std::fs::read_to_string(mass_path).unwrap();
         let lunit: f64 = mass_text
             .lines()
             .find_map(|l| l.trim().strip_prefix("Lunit"))

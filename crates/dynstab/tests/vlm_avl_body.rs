@@ -15,11 +15,10 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, check_strips, data};
+use avl_support::{Comparison, analysis_value, check_recorded_runs, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::Body;
-use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
-use dynstab::report::run_lattice_case;
+use dynstab::io::avl::{parse_avl, read_avl};
 use serde_json::Value;
 
 fn reference() -> Value {
@@ -106,34 +105,13 @@ fn the_trimmed_body_run_cases_are_avls() {
     let r = reference();
     let mut comparison = Comparison::new(1e-5);
     let mut strip_failures = Vec::new();
-    for c in r["runs"].as_array().unwrap() {
-        let (avl, run, number) = (
-            c["avl"].as_str().unwrap(),
-            c["run"].as_str().unwrap(),
-            c["case"].as_u64().unwrap() as usize,
-        );
-        let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
-        let cases = read_run(&data().join(run)).unwrap();
-        let case = select_case(&cases, Some(number)).unwrap();
-        let solved = run_lattice_case(g, case, one_thread()).unwrap();
-        let rc = solved.run_case.as_ref().unwrap();
-        let label = format!("{run} case {number}");
-        check_strips(
-            &label,
-            &solved.analysis,
-            &c["strips"],
-            1e-5,
-            &mut strip_failures,
-        );
-        comparison.case(&label, c["values"].as_object().unwrap(), |k| {
-            match k.split_once(' ')? {
-                ("solve", "alpha_deg") => Some(rc.alpha_deg),
-                ("solve", "beta_deg") => Some(rc.beta_deg),
-                ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
-                _ => analysis_value(&solved.analysis, k),
-            }
-        });
-    }
+    check_recorded_runs(
+        r["runs"].as_array().unwrap(),
+        &one_thread(),
+        &mut comparison,
+        &mut strip_failures,
+        |_, _, _| {},
+    );
     assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }

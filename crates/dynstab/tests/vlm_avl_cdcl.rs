@@ -19,11 +19,10 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, at, check_strips, data};
+use avl_support::{Comparison, analysis_value, at, check_recorded_runs, check_strips, data};
 use dynstab::aero::vlm::{Analysis, Options};
 use dynstab::geometry::{Geometry, Lattice};
-use dynstab::io::avl::{parse_avl, read_avl, read_run, select_case};
-use dynstab::report::run_lattice_case;
+use dynstab::io::avl::{parse_avl, read_avl};
 use serde_json::Value;
 
 fn reference() -> Value {
@@ -95,37 +94,21 @@ fn a_trimmed_rolling_run_case_with_polars_is_avls() {
     // check_avl_cdcl.py records them.
     let r = reference();
     let mut comparison = Comparison::new(1e-5);
-    for c in r["runs"].as_array().unwrap() {
-        let (avl, run) = (c["avl"].as_str().unwrap(), c["run"].as_str().unwrap());
-        let number = c["case"].as_u64().unwrap() as usize;
-        let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
-        let cases = read_run(&data().join(run)).unwrap();
-        let case = select_case(&cases, Some(number)).unwrap();
-        let polars = g
-            .surfaces
-            .iter()
-            .any(|s| s.sections.iter().any(|sec| sec.profile_polar.is_some()));
-        let solved = run_lattice_case(g, case, Options::default()).unwrap();
-        let rc = solved.run_case.as_ref().unwrap();
-        assert_eq!(solved.analysis.totals.CDv.is_some(), polars, "{run}");
-        let mut strip_failures = Vec::new();
-        check_strips(
-            run,
-            &solved.analysis,
-            &c["strips"],
-            1e-5,
-            &mut strip_failures,
-        );
-        assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
-        comparison.case(run, c["values"].as_object().unwrap(), |k| {
-            match k.split_once(' ')? {
-                ("solve", "alpha_deg") => Some(rc.alpha_deg),
-                ("solve", "beta_deg") => Some(rc.beta_deg),
-                ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
-                _ => analysis_value(&solved.analysis, k),
-            }
-        });
-    }
+    let mut strip_failures = Vec::new();
+    check_recorded_runs(
+        r["runs"].as_array().unwrap(),
+        &Options::default(),
+        &mut comparison,
+        &mut strip_failures,
+        |label, g, solved| {
+            let polars = g
+                .surfaces
+                .iter()
+                .any(|s| s.sections.iter().any(|sec| sec.profile_polar.is_some()));
+            assert_eq!(solved.analysis.totals.CDv.is_some(), polars, "{label}");
+        },
+    );
+    assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();
 }
 

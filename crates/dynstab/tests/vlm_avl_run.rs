@@ -15,22 +15,10 @@
 
 mod avl_support;
 
-use avl_support::{Comparison, analysis_value, check_strips, data};
-use dynstab::io::avl::{read_avl, read_run, select_case};
+use avl_support::{Comparison, check_recorded_runs, data};
+use dynstab::io::avl::{read_avl, read_run};
 use dynstab::report::run_lattice_case;
 use serde_json::Value;
-
-/// dynstab's value for a reference key: the analysis' (`avl_support::analysis_value`), or the
-/// solved case's `solve alpha_deg`, `solve beta_deg`, `solve d_CONTROL` (degrees).
-fn ours(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
-    let rc = run.run_case.as_ref()?;
-    match key.split_once(' ')? {
-        ("solve", "alpha_deg") => Some(rc.alpha_deg),
-        ("solve", "beta_deg") => Some(rc.beta_deg),
-        ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
-        _ => analysis_value(&run.analysis, key),
-    }
-}
 
 #[test]
 fn run_cases_are_solved_as_avl_solves_them() {
@@ -41,30 +29,14 @@ fn run_cases_are_solved_as_avl_solves_them() {
     let cases = r["cases"].as_array().unwrap();
     // The distribution's own cases, two written for the check, one trimmed case per other file.
     assert!(cases.len() >= 23);
-    for c in cases {
-        let (avl, run, number) = (
-            c["avl"].as_str().unwrap(),
-            c["run"].as_str().unwrap(),
-            c["case"].as_u64().unwrap() as usize,
-        );
-        let g = read_avl(&data().join(format!("{avl}.avl"))).unwrap();
-        let cases = read_run(&data().join(run)).unwrap();
-        let case = select_case(&cases, Some(number)).unwrap();
-        let solved =
-            run_lattice_case(g, case, one_thread()).unwrap_or_else(|e| panic!("{run}: {e}"));
-        let values = c["values"].as_object().unwrap();
-        let label = format!("{run} case {number}");
-        comparison.case(&label, values, |k| ours(&solved, k));
-        // The span loading of the solved (rotating, deflected) state, as the distribution test.
-        let worst = check_strips(
-            &label,
-            &solved.analysis,
-            &c["strips"],
-            1e-5,
-            &mut strip_failures,
-        );
-        strip_worst = strip_worst.max(worst);
-    }
+    // The span loading of each solved (rotating, deflected) state too.
+    strip_worst = strip_worst.max(check_recorded_runs(
+        cases,
+        &one_thread(),
+        &mut comparison,
+        &mut strip_failures,
+        |_, _, _| {},
+    ));
     eprintln!("span loading: worst {strip_worst:.2e}");
     assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();

@@ -239,3 +239,46 @@ pub fn check_strips(
         }
     }
 }
+
+/// dynstab's value for a run-case reference key: the solved case's `solve alpha_deg`,
+/// `solve beta_deg`, `solve d_CONTROL` (degrees), or the analysis' ([`analysis_value`]).
+pub fn run_value(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
+    let rc = run.run_case.as_ref()?;
+    match key.split_once(' ')? {
+        ("solve", "alpha_deg") => Some(rc.alpha_deg),
+        ("solve", "beta_deg") => Some(rc.beta_deg),
+        ("solve", name) => rc.deflections_deg.get(name.strip_prefix("d_")?).copied(),
+        _ => analysis_value(&run.analysis, key),
+    }
+}
+
+/// Solves every recorded run case of `runs` (entries `avl`, `run`, `case`, `values`, `strips`
+/// of tests/data/avl) with `options` and compares the solution and its span loading with AVL's
+/// to 1e-5: the values into `comparison`, the strips into `strip_failures`. `check` sees each
+/// geometry and its solution first. Returns the worst strip difference.
+pub fn check_recorded_runs(
+    runs: &[Value],
+    options: &Options,
+    comparison: &mut Comparison,
+    strip_failures: &mut Vec<String>,
+    check: impl Fn(&str, &Geometry, &dynstab::report::LatticeRun),
+) -> f64 {
+    let mut worst = 0.0f64;
+    for c in runs {
+        let (avl, run) = (c["avl"].as_str().unwrap(), c["run"].as_str().unwrap());
+        let number = c["case"].as_u64().unwrap() as usize;
+        let g = dynstab::io::avl::read_avl(&data().join(format!("{avl}.avl"))).unwrap();
+        let cases = dynstab::io::avl::read_run(&data().join(run)).unwrap();
+        let case = dynstab::io::avl::select_case(&cases, Some(number)).unwrap();
+        let solved = dynstab::report::run_lattice_case(g.clone(), case, *options)
+            .unwrap_or_else(|e| panic!("{run}: {e}"));
+        let label = format!("{run} case {number}");
+        check(&label, &g, &solved);
+        comparison.case(&label, c["values"].as_object().unwrap(), |k| {
+            run_value(&solved, k)
+        });
+        let w = check_strips(&label, &solved.analysis, &c["strips"], 1e-5, strip_failures);
+        worst = worst.max(w);
+    }
+    worst
+}
