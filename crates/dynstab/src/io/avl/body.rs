@@ -33,7 +33,10 @@ use crate::geometry::camber_avl;
 pub(super) fn read_body(r: &mut Reader, line: usize, y_image: bool) -> Result<Vec<Body>> {
     let name = r.next_line("BODY name")?.text.to_string();
     let (counts_line, v) = r.numbers(&["Nbody", "Bspace"], 2, "BODY Nbody Bspace line")?;
-    let n_nodes = count(v[0], &r.file, counts_line, "Nbody")?;
+    let &[nbody, spacing, ..] = v.as_slice() else {
+        return Err(r.err(counts_line, Some("Nbody"), "expected Nbody and Bspace"));
+    };
+    let n_nodes = count(nbody, &r.file, counts_line, "Nbody")?;
     if n_nodes < 2 {
         return Err(r.err(
             counts_line,
@@ -45,7 +48,7 @@ pub(super) fn read_body(r: &mut Reader, line: usize, y_image: bool) -> Result<Ve
     }
     let mut place = BodyPlacement {
         n_nodes,
-        spacing: v[1],
+        spacing,
         scale: [1.0; 3],
         translate: [0.0; 3],
     };
@@ -65,28 +68,25 @@ pub(super) fn read_body(r: &mut Reader, line: usize, y_image: bool) -> Result<Ve
             "YDUP" => {
                 r.pos += 1;
                 let (yl, y) = r.numbers(&["Ydupl"], 1, "YDUPLICATE value")?;
-                if y_image && y[0] == 0.0 {
+                let &[y0, ..] = y.as_slice() else {
+                    return Err(r.err(yl, Some("Ydupl"), "expected the YDUPLICATE value"));
+                };
+                if y_image && y0 == 0.0 {
                     return Err(r.err(
                         yl,
                         Some("Ydupl"),
                         format!("body '{name}': iYsym ≠ 0 and YDUPLICATE 0.0 both describe the image in y = 0 (AVL refuses the file); use one or the other"),
                     ));
                 }
-                duplicate = Some((yl, y[0]));
+                duplicate = Some((yl, y0));
             }
             "SCAL" => {
                 r.pos += 1;
-                place.scale = r
-                    .numbers(&["Xscale", "Yscale", "Zscale"], 3, "body SCALE")?
-                    .1[..3]
-                    .try_into()
-                    .expect("numbers returns the three required values");
+                place.scale = three(r, &["Xscale", "Yscale", "Zscale"], "body SCALE")?;
             }
             "TRAN" => {
                 r.pos += 1;
-                place.translate = r.numbers(&["dX", "dY", "dZ"], 3, "body TRANSLATE")?.1[..3]
-                    .try_into()
-                    .expect("numbers returns the three required values");
+                place.translate = three(r, &["dX", "dY", "dZ"], "body TRANSLATE")?;
             }
             "BFIL" => {
                 r.pos += 1;
@@ -126,20 +126,30 @@ pub(super) fn read_body(r: &mut Reader, line: usize, y_image: bool) -> Result<Ve
     };
     let body = Body::from_shape(&name, &shape, &place)
         .map_err(|e| r.err(line, Some("BODY"), e.to_string()))?;
-    let mut out = vec![body];
-    if let Some((yl, y0)) = duplicate {
-        // AVL's check: a body on the plane it would be duplicated about.
-        if y0 == 0.0 && place.translate[1] == 0.0 {
-            return Err(r.err(
-                yl,
-                Some("Ydupl"),
-                format!("body '{name}' lies on y = 0 and YDUPLICATE 0.0 would duplicate it onto itself (AVL: \"Cannot duplicate body on symmetry plane\")"),
-            ));
-        }
-        let image = out[0].mirrored(y0);
-        out.push(image);
+    let Some((yl, y0)) = duplicate else {
+        return Ok(vec![body]);
+    };
+    // AVL's check: a body on the plane it would be duplicated about.
+    let [_, y_translate, _] = place.translate;
+    if y0 == 0.0 && y_translate == 0.0 {
+        return Err(r.err(
+            yl,
+            Some("Ydupl"),
+            format!("body '{name}' lies on y = 0 and YDUPLICATE 0.0 would duplicate it onto itself (AVL: \"Cannot duplicate body on symmetry plane\")"),
+        ));
     }
-    Ok(out)
+    let image = body.mirrored(y0);
+    Ok(vec![body, image])
+}
+
+/// The three values of a SCALE or TRANSLATE line.
+fn three(r: &mut Reader, names: &[&str; 3], what: &str) -> Result<[f64; 3]> {
+    let (line, v) = r.numbers(names, 3, what)?;
+    let &[a, b, c, ..] = v.as_slice() else {
+        let [first, ..] = names;
+        return Err(r.err(line, Some(first), format!("{what}: expected three values")));
+    };
+    Ok([a, b, c])
 }
 
 /// The BFIL file name line and the outline it names, as AVL's `READBL` + `GETCAM` (50

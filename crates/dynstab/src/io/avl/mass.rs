@@ -75,7 +75,11 @@ struct MassFile {
     /// SI size of the unit *names* of the Lunit, Munit, Tunit lines (1 without a name): the
     /// units `g` and `rho` are given in (AVL reads them as they are and computes in the named
     /// units, `MASGET`).
-    named: [f64; 3],
+    named_length: f64,
+    /// See `named_length`.
+    named_mass: f64,
+    /// See `named_length`.
+    named_time: f64,
     gravity: Option<f64>,
     density: Option<f64>,
     factor: [f64; COLUMNS],
@@ -93,7 +97,9 @@ pub fn parse_mass(text: &str, source: &str) -> Result<MassDistribution> {
         length_unit: 1.0,
         mass_unit: 1.0,
         time_unit: 1.0,
-        named: [1.0; 3],
+        named_length: 1.0,
+        named_mass: 1.0,
+        named_time: 1.0,
         gravity: None,
         density: None,
         factor: [1.0; COLUMNS],
@@ -130,12 +136,22 @@ impl MassFile {
         let (target, named, name, units): (_, _, _, &[(&str, f64)]) = match key_lower.as_str() {
             "lunit" => (
                 &mut self.length_unit,
-                &mut self.named[0],
+                &mut self.named_length,
                 "Lunit",
                 LENGTH_UNITS,
             ),
-            "munit" => (&mut self.mass_unit, &mut self.named[1], "Munit", MASS_UNITS),
-            "tunit" => (&mut self.time_unit, &mut self.named[2], "Tunit", TIME_UNITS),
+            "munit" => (
+                &mut self.mass_unit,
+                &mut self.named_mass,
+                "Munit",
+                MASS_UNITS,
+            ),
+            "tunit" => (
+                &mut self.time_unit,
+                &mut self.named_time,
+                "Tunit",
+                TIME_UNITS,
+            ),
             // In the named units (e.g. m/s² and kg/m³ after `Lunit = 0.0254 m`, `Munit =
             // 0.001 kg`): converted in `totals`, after every unit line has been read.
             "g" => {
@@ -243,7 +259,7 @@ impl MassFile {
             iyz += it[9] + m * y * z;
         }
         let (lunit, munit) = (self.length_unit, self.mass_unit);
-        let [named_l, named_m, named_t] = self.named;
+        let (named_l, named_m, named_t) = (self.named_length, self.named_mass, self.named_time);
         let ki = munit * lunit * lunit;
         // Body axes (−X, Y, −Z): x z keeps its sign, x y and y z change sign.
         Ok(MassDistribution {
