@@ -1,8 +1,5 @@
 //! `dynstab` command-line interface: a thin layer over the library. Each subcommand lives in
 //! its own module with its arguments (`clap` derive) and a `run` function.
-// The argument structs' doc comments are the commands' `--help` text, printed as written: their
-// brackets are TOML tables (`[aero]`) and optional parts (`[:START_S]`), not intra-doc links.
-#![allow(rustdoc::broken_intra_doc_links)]
 
 use clap::{Parser, Subcommand};
 
