@@ -110,7 +110,7 @@ fn the_trimmed_body_run_cases_are_avls() {
         &one_thread(),
         &mut comparison,
         &mut strip_failures,
-        |_, _, _| {},
+        |_, _| {},
     );
     assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));
     comparison.finish();

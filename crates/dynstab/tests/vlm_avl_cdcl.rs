@@ -100,8 +100,9 @@ fn a_trimmed_rolling_run_case_with_polars_is_avls() {
         &Options::default(),
         &mut comparison,
         &mut strip_failures,
-        |label, g, solved| {
-            let polars = g
+        |label, solved| {
+            let polars = solved
+                .geometry
                 .surfaces
                 .iter()
                 .any(|s| s.sections.iter().any(|sec| sec.profile_polar.is_some()));

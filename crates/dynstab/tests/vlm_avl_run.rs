@@ -35,7 +35,7 @@ fn run_cases_are_solved_as_avl_solves_them() {
         &one_thread(),
         &mut comparison,
         &mut strip_failures,
-        |_, _, _| {},
+        |_, _| {},
     ));
     eprintln!("span loading: worst {strip_worst:.2e}");
     assert!(strip_failures.is_empty(), "{}", strip_failures.join("\n"));

@@ -255,13 +255,13 @@ pub fn run_value(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
 /// Solves every recorded run case of `runs` (entries `avl`, `run`, `case`, `values`, `strips`
 /// of tests/data/avl) with `options` and compares the solution and its span loading with AVL's
 /// to 1e-5: the values into `comparison`, the strips into `strip_failures`. `check` sees each
-/// geometry and its solution first. Returns the worst strip difference.
+/// solution (its geometry included) first. Returns the worst strip difference.
 pub fn check_recorded_runs(
     runs: &[Value],
     options: &Options,
     comparison: &mut Comparison,
     strip_failures: &mut Vec<String>,
-    check: impl Fn(&str, &Geometry, &dynstab::report::LatticeRun),
+    check: impl Fn(&str, &dynstab::report::LatticeRun),
 ) -> f64 {
     let mut worst = 0.0f64;
     for c in runs {
@@ -270,10 +270,10 @@ pub fn check_recorded_runs(
         let g = dynstab::io::avl::read_avl(&data().join(format!("{avl}.avl"))).unwrap();
         let cases = dynstab::io::avl::read_run(&data().join(run)).unwrap();
         let case = dynstab::io::avl::select_case(&cases, Some(number)).unwrap();
-        let solved = dynstab::report::run_lattice_case(g.clone(), case, *options)
+        let solved = dynstab::report::run_lattice_case(g, case, *options)
             .unwrap_or_else(|e| panic!("{run}: {e}"));
         let label = format!("{run} case {number}");
-        check(&label, &g, &solved);
+        check(&label, &solved);
         comparison.case(&label, c["values"].as_object().unwrap(), |k| {
             run_value(&solved, k)
         });

@@ -22,7 +22,7 @@
 //! the node positions and radii as AVL's `MAKEBODY` makes them ([`Body::from_shape`]). Axes: AVL
 //! X aft, Z up; body axes (x, y, z) = (−X, Y, −Z).
 
-use super::surface::{afile_name, airfoil_points};
+use super::surface::coordinate_file;
 use super::{Reader, count, keyword};
 use crate::Result;
 use crate::geometry::body::{Body, BodyPlacement, BodyShape};
@@ -155,24 +155,7 @@ fn three(r: &mut Reader, names: &[&str; 3], what: &str) -> Result<[f64; 3]> {
 /// The BFIL file name line and the outline it names, as AVL's `READBL` + `GETCAM` (50
 /// stations, not normalised) read it; `line` is the BFIL keyword's line.
 fn read_outline(r: &mut Reader, line: usize) -> Result<BodyShape> {
-    let l = r.next_line("body file name")?;
-    let (ln, name) = (l.no, afile_name(l.text).to_string());
-    if name.is_empty() {
-        return Err(r.err(ln, Some("BFIL"), "empty body file name"));
-    }
-    let path = r
-        .dir
-        .map(|d| d.join(&name))
-        .unwrap_or_else(|| name.clone().into());
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        r.err(
-            ln,
-            Some("BFIL"),
-            format!("cannot read body file '{}': {e}", path.display()),
-        )
-    })?;
-    let source = path.display().to_string();
-    let points = airfoil_points(&text, &source)?;
+    let (points, source) = coordinate_file(r, "BFIL", "body")?;
     if points.len() <= 2 {
         return Err(r.err(
             line,

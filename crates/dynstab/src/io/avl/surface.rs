@@ -412,7 +412,7 @@ fn chord_range(r: &Reader, line: &KeywordLine) -> Result<(f64, f64)> {
 }
 
 /// The file name on an AFILE line: between double quotes if there are any, else the line.
-pub(super) fn afile_name(text: &str) -> &str {
+fn afile_name(text: &str) -> &str {
     let t = text.trim();
     match t.find('"') {
         Some(i) => {
@@ -438,21 +438,8 @@ fn read_camber(r: &mut Reader, line: &KeywordLine) -> Result<Camber> {
             })
         }
         "AFIL" => {
-            let l = r.next_line("airfoil file name")?;
-            let (ln, t) = (l.no, afile_name(l.text).to_string());
-            let p = r
-                .dir
-                .map(|d| d.join(&t))
-                .unwrap_or_else(|| t.clone().into());
-            let text = std::fs::read_to_string(&p).map_err(|e| {
-                r.err(
-                    ln,
-                    Some("AFILE"),
-                    format!("cannot read airfoil file '{}': {e}", p.display()),
-                )
-            })?;
-            let points = airfoil_points(&text, &p.display().to_string())?;
-            camber_avl::slopes_from_coordinates(&points, range, &p.display().to_string())
+            let (points, source) = coordinate_file(r, "AFILE", "airfoil")?;
+            camber_avl::slopes_from_coordinates(&points, range, &source)
         }
         _ => {
             let mut pts = Vec::new();
@@ -537,7 +524,32 @@ fn read_control(r: &mut Reader) -> Result<ControlDef> {
 /// The coordinate points of an airfoil file as AVL reads one (`READBL`): an optional name line,
 /// then "x y" pairs, one per line; reading stops at the first line that is not a pair of numbers
 /// after the points began (AVL's element separator `999.9 999.9` included).
-pub(super) fn airfoil_points(text: &str, source: &str) -> Result<Vec<(f64, f64)>> {
+/// The coordinate file (AFILE airfoil, BFIL body outline) named on the next line, relative to
+/// the .avl file's folder as AVL resolves it: its (x, y) points and its path for messages. An
+/// empty or unreadable name is an error naming the line, `keyword` and the `kind` of file.
+pub(super) fn coordinate_file(
+    r: &mut Reader,
+    keyword: &str,
+    kind: &str,
+) -> Result<(Vec<(f64, f64)>, String)> {
+    let l = r.next_line(&format!("{kind} file name"))?;
+    let (ln, name) = (l.no, afile_name(l.text).to_string());
+    if name.is_empty() {
+        return Err(r.err(ln, Some(keyword), format!("empty {kind} file name")));
+    }
+    let path = r.dir.map(|d| d.join(&name)).unwrap_or_else(|| name.into());
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        r.err(
+            ln,
+            Some(keyword),
+            format!("cannot read {kind} file '{}': {e}", path.display()),
+        )
+    })?;
+    let source = path.display().to_string();
+    Ok((airfoil_points(&text, &source)?, source))
+}
+
+fn airfoil_points(text: &str, source: &str) -> Result<Vec<(f64, f64)>> {
     let mut pts = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let toks: Vec<&str> = line.split_whitespace().collect();
