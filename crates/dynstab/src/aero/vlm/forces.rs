@@ -5,7 +5,7 @@ use faer::{Accum, Mat, MatRef, Par};
 use rayon::prelude::*;
 
 use super::VortexCore;
-use super::influence::Compressibility;
+use super::influence::{Compressibility, Scratch};
 use super::solve::Halves;
 use crate::geometry::lattice::{Lattice, Vec3};
 
@@ -28,31 +28,34 @@ pub fn bound_velocities(
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp, core);
     let gm = MatRef::from_column_major_slice(gamma, n, k);
+    let positions = nodes.positions(&(0..n).collect::<Vec<_>>());
     // Blocks of points: velocity components of every horseshoe at the block's points form a
     // matrix (rows: point × component), one product with Γ gives all k columns.
     const BLOCK: usize = 64;
     let mut out = vec![Vec3::zeros(); n * k];
-    out.par_chunks_mut(BLOCK * k)
-        .enumerate()
-        .for_each_init(Vec::new, |terms, (blk, out)| {
+    out.par_chunks_mut(BLOCK * k).enumerate().for_each_init(
+        Block::default,
+        |Block { scratch, l, .. }, (blk, out)| {
             let nr = out.len() / k;
             let rows = 3 * nr;
-            let mut l = vec![0.0; n * rows];
-            for rr in 0..nr {
+            // Every entry is written below: the buffer is only sized, not cleared.
+            l.resize(n * rows, 0.0);
+            let l = &mut l[..n * rows];
+            for (rr, point) in l.chunks_exact_mut(3 * n).enumerate() {
                 let j = blk * BLOCK + rr;
                 let pj = &lattice.panels[j];
-                nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
-                for i in 0..n {
-                    if let Ok(v) = nodes.velocity_at(terms, j, i, i != j, tol2) {
-                        let v = comp.velocity(v);
-                        for d in 0..3 {
-                            l[(3 * rr + d) * n + i] = v[d];
-                        }
+                let fp = comp.stretch(&pj.force_point);
+                let v = nodes
+                    .at_point(&fp, wake, tol2, j, Some(j), scratch)
+                    .physical(comp);
+                for (out, v) in point.chunks_exact_mut(n).zip(v) {
+                    for (o, &q) in out.iter_mut().zip(&positions) {
+                        *o = v[q];
                     }
                 }
             }
             let mut prod = Mat::<f64>::zeros(rows, k);
-            let lm = MatRef::from_column_major_slice(&l, n, rows).transpose();
+            let lm = MatRef::from_column_major_slice(l, n, rows).transpose();
             // Sequential: this already runs inside a rayon task (never nest the two).
             matmul(prod.as_mut(), Accum::Replace, lm, gm, 1.0, Par::Seq);
             for rr in 0..nr {
@@ -60,7 +63,8 @@ pub fn bound_velocities(
                     out[rr * k + col] = point_velocity(&prod, rr, col);
                 }
             }
-        });
+        },
+    );
     out
 }
 
@@ -270,6 +274,11 @@ pub fn bound_velocities_symmetric(
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp, core);
     let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
+    let (at_rep, at_image, at_self) = (
+        nodes.positions(&halves.reps),
+        nodes.positions(&halves.images),
+        nodes.positions(&halves.selfs),
+    );
     let sym_m = MatRef::from_column_major_slice(sym, p, k);
     let anti_m = MatRef::from_column_major_slice(anti, q, k);
     // For each point: k symmetric then k antisymmetric velocities. Points are processed in
@@ -280,40 +289,43 @@ pub fn bound_velocities_symmetric(
     let mut both = vec![Vec3::zeros(); q * 2 * k];
     both.par_chunks_mut(BLOCK * 2 * k)
         .enumerate()
-        .for_each_init(Vec::new, |terms, (blk, out)| {
+        .for_each_init(Block::default, |buffers, (blk, out)| {
+            let Block {
+                scratch,
+                l: ls,
+                l2: la,
+            } = buffers;
             let nr = out.len() / (2 * k);
             let rows = 3 * nr;
             // Stored transposed (column = one point component, contiguous over horseshoes).
-            let mut ls = vec![0.0; p * rows];
-            let mut la = vec![0.0; q * rows];
+            // Every entry is written below: the buffers are only sized, not cleared.
+            ls.resize(p * rows, 0.0);
+            la.resize(q * rows, 0.0);
+            let (ls, la) = (&mut ls[..p * rows], &mut la[..q * rows]);
             for rr in 0..nr {
                 let own = points[blk * BLOCK + rr];
                 let pj = &lattice.panels[own];
-                nodes.prepare(&comp.stretch(&pj.force_point), wake, tol2, terms);
-                let vel = |j: usize| {
-                    nodes
-                        .velocity_at(terms, own, j, j != own, tol2)
-                        .map(|v| comp.velocity(v))
-                        .unwrap_or_default()
-                };
-                for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
-                    let (v, vi) = (vel(j), vel(ji));
-                    for d in 0..3 {
-                        ls[(3 * rr + d) * p + c] = v[d] - vi[d];
-                        la[(3 * rr + d) * q + c] = v[d] + vi[d];
+                let fp = comp.stretch(&pj.force_point);
+                let vel = nodes
+                    .at_point(&fp, wake, tol2, own, Some(own), scratch)
+                    .physical(comp);
+                for (d, v) in vel.iter().enumerate() {
+                    let ls = &mut ls[(3 * rr + d) * p..][..p];
+                    let (la_rep, la_self) = la[(3 * rr + d) * q..][..q].split_at_mut(p);
+                    let pairs = at_rep.iter().zip(&at_image);
+                    for ((s, a), (&qr, &qi)) in ls.iter_mut().zip(la_rep).zip(pairs) {
+                        *s = v[qr] - v[qi];
+                        *a = v[qr] + v[qi];
                     }
-                }
-                for (c, &j) in halves.selfs.iter().enumerate() {
-                    let v = vel(j);
-                    for d in 0..3 {
-                        la[(3 * rr + d) * q + p + c] = v[d];
+                    for (a, &qs) in la_self.iter_mut().zip(&at_self) {
+                        *a = v[qs];
                     }
                 }
             }
             let mut ps = Mat::<f64>::zeros(rows, k);
             let mut pa = Mat::<f64>::zeros(rows, k);
-            let lsm = MatRef::from_column_major_slice(&ls, p, rows).transpose();
-            let lam = MatRef::from_column_major_slice(&la, q, rows).transpose();
+            let lsm = MatRef::from_column_major_slice(ls, p, rows).transpose();
+            let lam = MatRef::from_column_major_slice(la, q, rows).transpose();
             // Sequential: this already runs inside a rayon task (never nest the two).
             matmul(ps.as_mut(), Accum::Replace, lsm, sym_m, 1.0, Par::Seq);
             matmul(pa.as_mut(), Accum::Replace, lam, anti_m, 1.0, Par::Seq);
@@ -325,6 +337,15 @@ pub fn bound_velocities_symmetric(
             }
         });
     unfold_halves(halves, &points, &both, n, k)
+}
+
+/// One thread's buffers for a block of points: kernel scratch and the block's velocity
+/// matrices.
+#[derive(Default)]
+struct Block {
+    scratch: Scratch,
+    l: Vec<f64>,
+    l2: Vec<f64>,
 }
 
 /// The velocity at point `rr` of a block product (rows: point × component) for column `col`.

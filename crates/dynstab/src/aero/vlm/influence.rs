@@ -18,6 +18,7 @@
 //! therefore Biot–Savart evaluated with x-coordinates divided by β, then u divided by β; the
 //! circulation is the same in both spaces, so Kutta–Joukowski applies unchanged.
 
+use super::rows::{Chains, Row};
 use crate::geometry::lattice::Vec3;
 
 const FOUR_PI_INV: f64 = 0.25 / std::f64::consts::PI;
@@ -658,15 +659,106 @@ pub struct Field {
     nodes: Nodes,
     images: Vec<Reflection>,
     cores: Option<Cores>,
+    /// The same horseshoes in chains, for the vectorised singular kernel ([`super::rows`]);
+    /// every row is stored in their order.
+    chains: Chains,
+}
+
+/// Scratch space for evaluating every horseshoe at one point ([`Field::at_point`]); one per
+/// thread, reused from point to point.
+#[derive(Default)]
+pub struct Scratch {
+    terms: Vec<NodeTerm>,
+    row: Row,
+}
+
+/// Every horseshoe's velocity (with its images) at one point, stored by position
+/// ([`Field::positions`]).
+pub struct AtPoint<'a> {
+    chains: &'a Chains,
+    row: &'a mut Row,
+    singular: Option<(usize, Leg)>,
+}
+
+impl<'a> AtPoint<'a> {
+    /// The first horseshoe (in lattice order) whose leg the point lies on, and which leg; its
+    /// velocity is stored as zero, the principal value.
+    pub fn singular(&self) -> Option<(usize, Leg)> {
+        self.singular
+    }
+
+    /// The normal wash v·n̂ of each position's horseshoe, the physical velocity (`comp`'s
+    /// stretch undone).
+    pub fn normal_wash(self, normal: &Vec3, comp: Compressibility) -> &'a [f64] {
+        self.chains.normal_wash(self.row, normal, comp.beta)
+    }
+
+    /// Each position's physical velocity (`comp`'s stretch undone), by component.
+    pub fn physical(self, comp: Compressibility) -> [&'a [f64]; 3] {
+        self.chains.physical(self.row, comp.beta)
+    }
 }
 
 impl Field {
     /// From the shared-node horseshoes and their images (singular kernel).
     pub fn new(nodes: Nodes, images: Vec<Reflection>) -> Field {
+        let ends: Vec<(Vec3, Vec3)> = nodes
+            .shoes
+            .iter()
+            .map(|&(a, b, _)| (nodes.points[a], nodes.points[b]))
+            .collect();
         Field {
+            chains: Chains::new(&ends),
             nodes,
             images,
             cores: None,
+        }
+    }
+
+    /// Where each of `horseshoes` is stored in the rows of [`Field::at_point`].
+    pub fn positions(&self, horseshoes: &[usize]) -> Vec<usize> {
+        horseshoes
+            .iter()
+            .map(|&j| self.chains.position(j))
+            .collect()
+    }
+
+    /// Every horseshoe's velocity at the stretched point `p` of horseshoe `at` (its control
+    /// point or force point), the real bound leg of `unbound` left out (a bound leg's own
+    /// midpoint). The singular kernel is vectorised ([`super::rows`]); AVL's core, and a row
+    /// where `p` lies on a vortex leg, take the scalar [`Field::velocity_at`], which resolves
+    /// an image's bound leg in its plane and reports the rest ([`AtPoint::singular`]).
+    pub fn at_point<'a>(
+        &'a self,
+        p: &Vec3,
+        wake: &Vec3,
+        tol2: f64,
+        at: usize,
+        unbound: Option<usize>,
+        scratch: &'a mut Scratch,
+    ) -> AtPoint<'a> {
+        let Scratch { terms, row } = scratch;
+        let vectorised = self.cores.is_none()
+            && self
+                .chains
+                .velocities(p, wake, tol2, &self.images, unbound, row);
+        let mut singular = None;
+        if !vectorised {
+            self.prepare(p, wake, tol2, terms);
+            row.clear(&self.chains);
+            for j in 0..self.len() {
+                match self.velocity_at(terms, at, j, unbound != Some(j), tol2) {
+                    Ok(v) => row.set(&self.chains, j, &v),
+                    Err(leg) => {
+                        singular.get_or_insert((j, leg));
+                    }
+                }
+            }
+        }
+        AtPoint {
+            chains: &self.chains,
+            row,
+            singular,
         }
     }
 

@@ -7,7 +7,7 @@ use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use super::VortexCore;
-use super::influence::{Compressibility, Cores, Field, Leg, Nodes, Reflection};
+use super::influence::{Compressibility, Cores, Field, Leg, Nodes, Reflection, Scratch};
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::{Error, Result};
 
@@ -129,23 +129,22 @@ pub fn influence_matrix(
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
     let nodes = nodes_of(lattice, comp, core);
+    let positions = nodes.positions(&(0..n).collect::<Vec<_>>());
     let bad = data
         .par_chunks_mut(n)
         .enumerate()
-        .map_init(Vec::new, |terms, (i, col)| {
+        .map_init(Scratch::default, |scratch, (i, col)| {
             let pi = &lattice.panels[i];
-            nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
-            let mut bad = None;
-            for (j, out) in col.iter_mut().enumerate() {
-                match nodes.velocity_at(terms, i, j, true, tol2) {
-                    Ok(v) => *out = comp.velocity(v).dot(&pi.normal),
-                    Err(leg) => {
-                        *out = 0.0;
-                        bad.get_or_insert((i, j, leg));
-                    }
-                }
+            let cp = comp.stretch(&pi.control_point);
+            let here = nodes.at_point(&cp, wake, tol2, i, None, scratch);
+            if let Some((j, leg)) = here.singular() {
+                return Some((i, j, leg));
             }
-            bad
+            let wash = here.normal_wash(&pi.normal, comp);
+            for (out, &q) in col.iter_mut().zip(&positions) {
+                *out = wash[q];
+            }
+            None
         })
         .reduce(|| None, |a, b| a.or(b));
     if let Some((i, j, leg)) = bad {
@@ -388,25 +387,31 @@ pub fn half_systems(
     let mut anti = try_zeroed(q * q, "antisymmetric influence matrix")?;
     // One equation (control point) per column: velocities of every horseshoe there, combined
     // pairwise as A_ij ∓ A_ij′.
-    let fill = |r: usize, terms: &mut Vec<_>, acol: &mut [f64], mut scol: Option<&mut [f64]>| {
+    let (at_rep, at_image, at_self) = (
+        nodes.positions(&halves.reps),
+        nodes.positions(&halves.images),
+        nodes.positions(&halves.selfs),
+    );
+    let fill = |r: usize, scratch: &mut Scratch, acol: &mut [f64], scol: Option<&mut [f64]>| {
         let i = rows[r];
         let pi = &lattice.panels[i];
-        nodes.prepare(&comp.stretch(&pi.control_point), wake, tol2, terms);
-        let wash = |j: usize| {
-            nodes
-                .velocity_at(terms, i, j, true, tol2)
-                .map(|v| comp.velocity(v).dot(&pi.normal))
-                .map_err(|leg| (i, j, leg))
-        };
-        for (c, (&j, &ji)) in halves.reps.iter().zip(&halves.images).enumerate() {
-            let (a, ai) = (wash(j)?, wash(ji)?);
-            acol[c] = a + ai;
-            if let Some(s) = scol.as_deref_mut() {
-                s[c] = a - ai;
+        let cp = comp.stretch(&pi.control_point);
+        let here = nodes.at_point(&cp, wake, tol2, i, None, scratch);
+        if let Some((j, leg)) = here.singular() {
+            return Err((i, j, leg));
+        }
+        let wash = here.normal_wash(&pi.normal, comp);
+        let (arep, aself) = acol.split_at_mut(p);
+        for ((out, &q), &qi) in arep.iter_mut().zip(&at_rep).zip(&at_image) {
+            *out = wash[q] + wash[qi];
+        }
+        if let Some(s) = scol {
+            for ((out, &q), &qi) in s.iter_mut().zip(&at_rep).zip(&at_image) {
+                *out = wash[q] - wash[qi];
             }
         }
-        for (c, &j) in halves.selfs.iter().enumerate() {
-            acol[p + c] = wash(j)?;
+        for (out, &q) in aself.iter_mut().zip(&at_self) {
+            *out = wash[q];
         }
         Ok(())
     };
@@ -415,13 +420,15 @@ pub fn half_systems(
         .par_chunks_mut(q)
         .zip(sym.par_chunks_mut(p.max(1)))
         .enumerate()
-        .try_for_each_init(Vec::new, |terms, (r, (acol, scol))| {
-            fill(r, terms, acol, Some(scol))
+        .try_for_each_init(Scratch::default, |scratch, (r, (acol, scol))| {
+            fill(r, scratch, acol, Some(scol))
         });
     let r2: Result<(), (usize, usize, Leg)> = anti_self
         .par_chunks_mut(q)
         .enumerate()
-        .try_for_each_init(Vec::new, |terms, (r, acol)| fill(p + r, terms, acol, None));
+        .try_for_each_init(Scratch::default, |scratch, (r, acol)| {
+            fill(p + r, scratch, acol, None)
+        });
     if let Err((i, j, leg)) = r1.and(r2) {
         return Err(on_vortex_error(lattice, i, j, leg));
     }
