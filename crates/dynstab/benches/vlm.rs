@@ -123,3 +123,39 @@ fn lattice_build(bencher: divan::Bencher, target: usize) {
     let g = aircraft(target);
     bencher.bench(|| Lattice::build(&g).expect("lattice"));
 }
+
+/// Every horseshoe's velocity at every control point of the uav scaled to about 1,500
+/// vortices (n² singular Biot–Savart evaluations, the influence matrix's work): the scalar
+/// shared-node kernel against the vectorised rows (`aero::vlm::rows`) that the solver uses.
+#[divan::bench(args = ["scalar", "vectorised"], sample_count = 5, sample_size = 1)]
+fn horseshoe_rows(bencher: divan::Bencher, kernel: &str) {
+    use dynstab::aero::vlm::VortexCore;
+    use dynstab::aero::vlm::influence::{Compressibility, Scratch};
+    use dynstab::geometry::lattice::Vec3;
+    let lattice = Lattice::build(&aircraft(1500)).expect("lattice");
+    let comp = Compressibility::new(0.2);
+    let field = dynstab::aero::vlm::solve::nodes_of(&lattice, comp, VortexCore::Off);
+    let wake = Vec3::new(-1.0, 0.0, 0.0);
+    let tol2 = (1e-7 * lattice.typical_width).powi(2);
+    let points: Vec<Vec3> = lattice
+        .panels
+        .iter()
+        .map(|p| comp.stretch(&p.control_point))
+        .collect();
+    bencher.bench(|| {
+        let mut sum = 0.0;
+        let (mut terms, mut scratch) = (Vec::new(), Scratch::default());
+        for (i, p) in points.iter().enumerate() {
+            if kernel == "scalar" {
+                field.prepare(p, &wake, tol2, &mut terms);
+                for j in 0..field.len() {
+                    sum += field.velocity(&terms, j, true, tol2).map_or(0.0, |v| v.z);
+                }
+            } else {
+                let here = field.at_point(p, &wake, tol2, i, None, &mut scratch);
+                sum += here.physical(comp)[2].iter().sum::<f64>();
+            }
+        }
+        sum
+    });
+}

@@ -9,6 +9,13 @@ use super::influence::{Compressibility, Scratch};
 use super::solve::Halves;
 use crate::geometry::lattice::{Lattice, Vec3};
 
+/// Points per block of the bound-leg velocities: 16 keeps a block's velocity matrices small
+/// (3 · 16 · n values, 290 kB at n = 752) while the product with the circulations stays a
+/// matrix product. With 64, a block's fresh memory cost more in page faults (about 3 µs per
+/// 4 kB page on the 2-core VMs here) than the larger products saved: b737.avl (1,505
+/// vortices) ran 0.065 s against 0.062 s best of 12, single-threaded.
+const POINTS_PER_BLOCK: usize = 16;
+
 /// Induced velocity at every bound-leg midpoint for each of `k` circulation columns
 /// (`gamma`, n × k column-major). Returns `n × k` velocities, row-major by panel:
 /// `out[j * k + c]` is the velocity at panel j's bound midpoint from column c.
@@ -31,18 +38,17 @@ pub fn bound_velocities(
     let positions = nodes.positions(&(0..n).collect::<Vec<_>>());
     // Blocks of points: velocity components of every horseshoe at the block's points form a
     // matrix (rows: point × component), one product with Γ gives all k columns.
-    const BLOCK: usize = 64;
     let mut out = vec![Vec3::zeros(); n * k];
-    out.par_chunks_mut(BLOCK * k).enumerate().for_each_init(
-        Block::default,
-        |Block { scratch, l, .. }, (blk, out)| {
+    out.par_chunks_mut(POINTS_PER_BLOCK * k)
+        .enumerate()
+        .for_each_init(Block::default, |Block { scratch, l, .. }, (blk, out)| {
             let nr = out.len() / k;
             let rows = 3 * nr;
             // Every entry is written below: the buffer is only sized, not cleared.
             l.resize(n * rows, 0.0);
             let l = &mut l[..n * rows];
             for (rr, point) in l.chunks_exact_mut(3 * n).enumerate() {
-                let j = blk * BLOCK + rr;
+                let j = blk * POINTS_PER_BLOCK + rr;
                 let pj = &lattice.panels[j];
                 let fp = comp.stretch(&pj.force_point);
                 let v = nodes
@@ -63,8 +69,7 @@ pub fn bound_velocities(
                     out[rr * k + col] = point_velocity(&prod, rr, col);
                 }
             }
-        },
-    );
+        });
     out
 }
 
@@ -285,9 +290,8 @@ pub fn bound_velocities_symmetric(
     // blocks: the velocity components of every horseshoe pair at a block's points form two
     // matrices (rows: point × component), and one matrix product with the half solutions
     // gives all k columns at once.
-    const BLOCK: usize = 64;
     let mut both = vec![Vec3::zeros(); q * 2 * k];
-    both.par_chunks_mut(BLOCK * 2 * k)
+    both.par_chunks_mut(POINTS_PER_BLOCK * 2 * k)
         .enumerate()
         .for_each_init(Block::default, |buffers, (blk, out)| {
             let Block {
@@ -303,7 +307,7 @@ pub fn bound_velocities_symmetric(
             la.resize(q * rows, 0.0);
             let (ls, la) = (&mut ls[..p * rows], &mut la[..q * rows]);
             for rr in 0..nr {
-                let own = points[blk * BLOCK + rr];
+                let own = points[blk * POINTS_PER_BLOCK + rr];
                 let pj = &lattice.panels[own];
                 let fp = comp.stretch(&pj.force_point);
                 let vel = nodes
