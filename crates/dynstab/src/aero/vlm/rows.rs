@@ -11,10 +11,12 @@
 //!
 //! The arithmetic is that of [`super::influence::Nodes::prepare`] and
 //! [`super::influence::Nodes::velocity`] operation for operation (Rust never contracts a
-//! multiply and an add into one rounding), so the two give the same values; the tests compare
-//! them. Where the scalar kernel reports a singular evaluation (the point on a vortex leg) the
-//! value here is NaN, and a row with any non-finite value is reported as such: the caller then
-//! evaluates that row with the scalar kernel, which reports or resolves it by its own rules.
+//! multiply and an add into one rounding), so the two give the same values bit for bit, on any
+//! instruction set (`vectorised_rows_equal_the_scalar_kernel` asserts it). Where the scalar
+//! kernel reports a singular evaluation (the point on a vortex leg) the value here is NaN, and a
+//! row with any non-finite value is reported as such:
+//! [`Field::at_point`](super::influence::Field::at_point) then evaluates that row with the scalar
+//! kernel, which reports or resolves it by its own rules.
 
 use super::influence::Reflection;
 use crate::geometry::lattice::Vec3;
