@@ -423,6 +423,40 @@ mod tests {
     }
 
     #[test]
+    fn a_closed_ring_of_horseshoes_is_one_chain() {
+        // A box wing's loop (every end point shared, no chain start): one chain from the first
+        // horseshoe, closed by a repeated node, and the same velocities as the scalar kernel.
+        let corners = [
+            Vec3::new(0.0, -1.0, 0.0),
+            Vec3::new(0.1, 1.0, 0.0),
+            Vec3::new(0.2, 1.0, -0.5),
+            Vec3::new(0.1, -1.0, -0.5),
+        ];
+        let ends: Vec<(Vec3, Vec3)> = (0..4).map(|j| (corners[j], corners[(j + 1) % 4])).collect();
+        let chains = Chains::new(&ends);
+        assert_eq!(chains.nodes(), 5);
+        assert_eq!(
+            (0..4).map(|j| chains.position(j)).collect::<Vec<_>>(),
+            [0, 1, 2, 3]
+        );
+        let wake = Vec3::new(-1.0, 0.0, 0.0);
+        let tol2 = 1e-16;
+        let field = field(&ends, &Images::default());
+        let p = Vec3::new(0.6, 0.3, -0.2);
+        let mut terms = Vec::new();
+        field.prepare(&p, &wake, tol2, &mut terms);
+        let mut scratch = Scratch::default();
+        let v = field
+            .at_point(&p, &wake, tol2, 0, None, &mut scratch)
+            .physical(Compressibility::new(0.0));
+        for j in 0..4 {
+            let q = chains.position(j);
+            let expect = field.velocity(&terms, j, true, tol2).unwrap();
+            assert_eq!(Vec3::new(v[0][q], v[1][q], v[2][q]), expect);
+        }
+    }
+
+    #[test]
     fn vectorised_rows_equal_the_scalar_kernel() {
         // The same operations in the same order: equal to the last bit, with and without image
         // planes (walls and free surfaces), with a bound leg left out, and at M = 0.6.
