@@ -725,9 +725,10 @@ impl Field {
 
     /// Every horseshoe's velocity at the stretched point `p` of horseshoe `at` (its control
     /// point or force point), the real bound leg of `unbound` left out (a bound leg's own
-    /// midpoint). The singular kernel is vectorised ([`super::rows`]); AVL's core, and a row
-    /// where `p` lies on a vortex leg, take the scalar [`Field::velocity_at`], which resolves
-    /// an image's bound leg in its plane and reports the rest ([`AtPoint::singular`]).
+    /// midpoint). Both kernels, singular and AVL's core, are vectorised ([`super::rows`]); a
+    /// row where `p` lies on a vortex leg (singular kernel) takes the scalar
+    /// [`Field::velocity_at`], which resolves an image's bound leg in its plane and reports the
+    /// rest ([`AtPoint::singular`]).
     pub fn at_point<'a>(
         &'a self,
         p: &Vec3,
@@ -738,10 +739,10 @@ impl Field {
         scratch: &'a mut Scratch,
     ) -> AtPoint<'a> {
         let Scratch { terms, row } = scratch;
-        let vectorised = self.cores.is_none()
-            && self
-                .chains
-                .velocities(p, wake, tol2, &self.images, unbound, row);
+        let component = self.cores.as_ref().map(|c| c.component[at]);
+        let vectorised =
+            self.chains
+                .velocities(p, wake, tol2, &self.images, unbound, component, row);
         let mut singular = None;
         if !vectorised {
             self.prepare(p, wake, tol2, terms);
@@ -764,6 +765,7 @@ impl Field {
 
     /// The same horseshoes with AVL's finite vortex core ([`Cores`]).
     pub fn with_cores(mut self, cores: Cores) -> Field {
+        self.chains.set_cores(&cores);
         self.cores = Some(cores);
         self
     }

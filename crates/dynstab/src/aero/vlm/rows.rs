@@ -7,18 +7,22 @@
 //! once and contiguously as a structure of arrays. Horseshoe t of a chain then uses nodes t and
 //! t + 1, and both passes, node terms then horseshoes, are plain loops over contiguous arrays
 //! with selects instead of branches, which the compiler vectorises; [`pulp`] picks the
-//! processor's widest instructions (AVX2 where present) at run time.
+//! processor's widest instructions (AVX2 where present) at run time. AVL's finite core has its
+//! own pair of passes: its radius belongs to the pair of components (the point's and the
+//! horseshoe's), so the trailing legs are formed per horseshoe from shared node terms.
 //!
 //! The arithmetic is that of [`super::influence::Nodes::prepare`] and
-//! [`super::influence::Nodes::velocity`] operation for operation (Rust never contracts a
+//! [`super::influence::Nodes::velocity`] (with the core, `Nodes::velocity_cored`) operation
+//! for operation (Rust never contracts a
 //! multiply and an add into one rounding), so the two give the same values bit for bit, on any
-//! instruction set (`vectorised_rows_equal_the_scalar_kernel` asserts it). Where the scalar
+//! instruction set (`vectorised_rows_equal_the_scalar_kernel` and
+//! `vectorised_cored_rows_equal_the_scalar_cored_kernel` assert it). Where the scalar
 //! kernel reports a singular evaluation (the point on a vortex leg) the value here is NaN, and a
 //! row with any non-finite value is reported as such:
 //! [`Field::at_point`](super::influence::Field::at_point) then evaluates that row with the scalar
 //! kernel, which reports or resolves it by its own rules.
 
-use super::influence::Reflection;
+use super::influence::{Cores, Reflection};
 use crate::geometry::lattice::Vec3;
 
 const FOUR_PI_INV: f64 = 0.25 / std::f64::consts::PI;
@@ -36,22 +40,36 @@ pub struct Chains {
     valid: Vec<bool>,
     /// Position of each horseshoe: its bound leg runs from node `position` to `position + 1`.
     position: Vec<usize>,
+    /// AVL's core radii by position, if the kernel is cored.
+    cores: Option<PositionCores>,
     arch: pulp::Arch,
+}
+
+/// [`Cores`] by position (a gap between chains gets component `i64::MIN` and zero radii).
+struct PositionCores {
+    component: Vec<i64>,
+    same4: Vec<f64>,
+    other4: Vec<f64>,
 }
 
 /// Scratch and result of one row: node terms, then each position's velocity.
 #[derive(Default)]
 pub struct Row {
-    /// r = P − node, |r| and the trailing leg's velocity, per node.
+    /// r = P − node, |r| and the trailing leg's velocity (singular kernel) or d × r (cored
+    /// kernel), per node.
     r: [Vec<f64>; 3],
     len: Vec<f64>,
     leg: [Vec<f64>; 3],
+    /// d·r per node (cored kernel).
+    along: Vec<f64>,
     /// Velocity per position, images included.
     v: [Vec<f64>; 3],
     /// One image's velocity per position, before it is added to `v`.
     image: [Vec<f64>; 3],
     /// Normal wash per position.
     wash: Vec<f64>,
+    /// r_c⁴ of each position's horseshoe seen from the point (cored kernel).
+    rc4_by_position: Vec<f64>,
 }
 
 impl Chains {
@@ -74,6 +92,7 @@ impl Chains {
             len2: Vec::new(),
             valid: Vec::new(),
             position: vec![0; ends.len()],
+            cores: None,
             arch: pulp::Arch::new(),
         };
         // Chains start at horseshoes nothing leads into; what is left then (closed rings) starts
@@ -122,9 +141,32 @@ impl Chains {
         self.x.len()
     }
 
+    /// The same chains with AVL's core radii (`cores`, by horseshoe) for
+    /// [`Chains::velocities`] with a component.
+    pub fn set_cores(&mut self, cores: &Cores) {
+        let m = self.positions();
+        let mut by_position = PositionCores {
+            component: vec![i64::MIN; m],
+            same4: vec![0.0; m],
+            other4: vec![0.0; m],
+        };
+        for (j, &q) in self.position.iter().enumerate() {
+            by_position.component[q] = cores.component[j];
+            by_position.same4[q] = cores.same4[j];
+            by_position.other4[q] = cores.other4[j];
+        }
+        self.cores = Some(by_position);
+    }
+
     /// Velocities of every unit horseshoe with its images at the stretched point `p` into
     /// `row`, the real horseshoe `unbound`'s bound leg left out (a bound leg's own midpoint).
-    /// Returns false if any horseshoe's value is not finite (`p` on a vortex leg).
+    /// With `component` (that of the point's horseshoe), AVL's cored kernel with the radii of
+    /// [`Chains::set_cores`] ([`super::influence::cored_segment`], the cored trailing legs);
+    /// without, the singular kernel. Returns false if any horseshoe's value is not finite (the
+    /// singular kernel with `p` on a vortex leg), or if a component is given to chains without
+    /// radii.
+    // The point, the kernel's parameters and the output: the scalar kernel's arguments.
+    #[allow(clippy::too_many_arguments)]
     pub fn velocities(
         &self,
         p: &Vec3,
@@ -132,14 +174,21 @@ impl Chains {
         tol2: f64,
         images: &[Reflection],
         unbound: Option<usize>,
+        component: Option<i64>,
         row: &mut Row,
     ) -> bool {
+        let cored = match (component, &self.cores) {
+            (None, _) => None,
+            (Some(c), Some(cores)) => Some((c, cores)),
+            (Some(_), None) => return false,
+        };
         let f = self.nodes();
         for a in row
             .r
             .iter_mut()
             .chain(&mut row.leg)
             .chain(std::iter::once(&mut row.len))
+            .chain(std::iter::once(&mut row.along))
         {
             a.resize(f, 0.0);
         }
@@ -153,6 +202,7 @@ impl Chains {
             tol2,
             images,
             unbound: unbound.map(|j| self.position[j]),
+            cored,
             row,
         })
     }
@@ -225,6 +275,8 @@ struct Pass<'a> {
     tol2: f64,
     images: &'a [Reflection],
     unbound: Option<usize>,
+    /// The point's component and the radii, for the cored kernel.
+    cored: Option<(i64, &'a PositionCores)>,
     row: &'a mut Row,
 }
 
@@ -240,8 +292,22 @@ impl pulp::WithSimd for Pass<'_> {
             tol2,
             images,
             unbound,
+            cored,
             row,
         } = self;
+        if let Some((component, cores)) = cored {
+            let rc4 = &mut row.rc4_by_position;
+            rc4.clear();
+            rc4.extend(
+                cores
+                    .component
+                    .iter()
+                    .zip(&cores.same4)
+                    .zip(&cores.other4)
+                    .map(|((&c, &same), &other)| if c == component { same } else { other }),
+            );
+            return cored_row(chains, &p, &wake, tol2, images, unbound, row);
+        }
         node_terms(chains, &p, &wake, tol2, row);
         {
             let Row { r, len, leg, v, .. } = &mut *row;
@@ -348,6 +414,163 @@ fn horseshoes(
         vx[q] = (tbx[q] - tax[q]) + cx * factor;
         vy[q] = (tby[q] - tay[q]) + cy * factor;
         vz[q] = (tbz[q] - taz[q]) + cz * factor;
+    }
+}
+
+/// A row with AVL's cored kernel: the point's node terms, each position's cored trailing legs
+/// and bound leg with that position's radius (`row.rc4_by_position`), then each image's with the same
+/// radius (AVL's `VVOR`), as [`super::influence::Field::velocity_at`] with cores.
+#[inline(always)]
+fn cored_row(
+    chains: &Chains,
+    p: &Vec3,
+    wake: &Vec3,
+    tol2: f64,
+    images: &[Reflection],
+    unbound: Option<usize>,
+    row: &mut Row,
+) -> bool {
+    cored_node_terms(chains, p, wake, row);
+    {
+        let Row {
+            r,
+            len,
+            leg,
+            along,
+            v,
+            rc4_by_position,
+            ..
+        } = &mut *row;
+        cored_horseshoes(chains, tol2, rc4_by_position, r, len, leg, along, v);
+        if let Some(q) = unbound {
+            let rc4 = rc4_by_position[q];
+            let (a, b) = (
+                cored_leg(
+                    [leg[0][q], leg[1][q], leg[2][q]],
+                    along[q],
+                    len[q],
+                    tol2,
+                    rc4,
+                ),
+                cored_leg(
+                    [leg[0][q + 1], leg[1][q + 1], leg[2][q + 1]],
+                    along[q + 1],
+                    len[q + 1],
+                    tol2,
+                    rc4,
+                ),
+            );
+            for d in 0..3 {
+                v[d][q] = b[d] - a[d];
+            }
+        }
+    }
+    for image in images {
+        cored_node_terms(chains, &image.point(p), wake, row);
+        let Row {
+            r,
+            len,
+            leg,
+            along,
+            v,
+            image: vi,
+            rc4_by_position,
+            ..
+        } = &mut *row;
+        cored_horseshoes(chains, tol2, rc4_by_position, r, len, leg, along, vi);
+        for d in 0..3 {
+            let scale = image.diagonal[d];
+            for (out, add) in v[d].iter_mut().zip(&vi[d]) {
+                *out += (scale * add) * image.factor;
+            }
+        }
+    }
+    all_finite(&chains.valid, &row.v)
+}
+
+/// Node terms for the cored kernel: r = P − node, |r|, d × r (in `row.leg`) and d·r.
+#[inline(always)]
+fn cored_node_terms(c: &Chains, p: &Vec3, d: &Vec3, row: &mut Row) {
+    let f = c.nodes();
+    let (xs, ys, zs) = (&c.x[..f], &c.y[..f], &c.z[..f]);
+    let [rx, ry, rz] = &mut row.r;
+    let [cx, cy, cz] = &mut row.leg;
+    let (rx, ry, rz, len) = (&mut rx[..f], &mut ry[..f], &mut rz[..f], &mut row.len[..f]);
+    let (cx, cy, cz, along) = (
+        &mut cx[..f],
+        &mut cy[..f],
+        &mut cz[..f],
+        &mut row.along[..f],
+    );
+    for q in 0..f {
+        let (ax, ay, az) = (p.x - xs[q], p.y - ys[q], p.z - zs[q]);
+        rx[q] = ax;
+        ry[q] = ay;
+        rz[q] = az;
+        len[q] = (ax * ax + ay * ay + az * az).sqrt();
+        along[q] = d.x * ax + d.y * ay + d.z * az;
+        cx[q] = d.y * az - d.z * ay;
+        cy[q] = d.z * ax - d.x * az;
+        cz[q] = d.x * ay - d.y * ax;
+    }
+}
+
+/// AVL's cored trailing leg from a node's d × r, d·r and |r| (`cored_leg` of the scalar
+/// kernel): (d × r)(1 + d·r/|r|)/(4π √(h⁴ + r_c⁴)), nothing at the node itself or, without a
+/// core, on the leg's line.
+#[inline(always)]
+fn cored_leg(cross: [f64; 3], along: f64, len: f64, tol2: f64, rc4: f64) -> [f64; 3] {
+    let c2 = cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2];
+    let s = FOUR_PI_INV * (1.0 + along / len) / (c2 * c2 + rc4).sqrt();
+    let none = (len == 0.0) | ((rc4 == 0.0) & (c2 <= tol2));
+    let s = if none { 0.0 } else { s };
+    [cross[0] * s, cross[1] * s, cross[2] * s]
+}
+
+/// Each position's cored velocity: trailing legs b − a plus the bound leg
+/// ([`super::influence::cored_segment`]), each with the position's r_c⁴ (`rc4`).
+// The row's arrays are passed apart so the caller keeps the others.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn cored_horseshoes(
+    c: &Chains,
+    tol2: f64,
+    rc4: &[f64],
+    r: &[Vec<f64>; 3],
+    len: &[f64],
+    cross: &[Vec<f64>; 3],
+    along: &[f64],
+    v: &mut [Vec<f64>; 3],
+) {
+    let m = c.len2.len();
+    let (ax, bx) = (&r[0][..m], &r[0][1..=m]);
+    let (ay, by) = (&r[1][..m], &r[1][1..=m]);
+    let (az, bz) = (&r[2][..m], &r[2][1..=m]);
+    let (la, lb) = (&len[..m], &len[1..=m]);
+    let (cax, cbx) = (&cross[0][..m], &cross[0][1..=m]);
+    let (cay, cby) = (&cross[1][..m], &cross[1][1..=m]);
+    let (caz, cbz) = (&cross[2][..m], &cross[2][1..=m]);
+    let (da, db) = (&along[..m], &along[1..=m]);
+    let (len2, rc4) = (&c.len2[..m], &rc4[..m]);
+    let [vx, vy, vz] = v;
+    let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
+    for q in 0..m {
+        let k = rc4[q];
+        let ta = cored_leg([cax[q], cay[q], caz[q]], da[q], la[q], tol2, k);
+        let tb = cored_leg([cbx[q], cby[q], cbz[q]], db[q], lb[q], tol2, k);
+        let (x1, y1, z1, l1) = (ax[q], ay[q], az[q], la[q]);
+        let (x2, y2, z2, l2) = (bx[q], by[q], bz[q], lb[q]);
+        let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+        let c2 = cx * cx + cy * cy + cz * cz;
+        let dot = x1 * x2 + y1 * y2 + z1 * z2;
+        let quartic = |l: f64| ((l * l) * (l * l) + k).sqrt().sqrt();
+        let t = ((l2 * l2 - dot) / quartic(l2) + (l1 * l1 - dot) / quartic(l1))
+            / (c2 * c2 + len2[q] * len2[q] * k).sqrt();
+        let none = (l1 == 0.0) | (l2 == 0.0) | (c2 == 0.0) | ((k == 0.0) & (c2 <= tol2 * len2[q]));
+        let s = if none { 0.0 } else { FOUR_PI_INV * t };
+        vx[q] = (tb[0] - ta[0]) + cx * s;
+        vy[q] = (tb[1] - ta[1]) + cy * s;
+        vz[q] = (tb[2] - ta[2]) + cz * s;
     }
 }
 
@@ -502,6 +725,7 @@ mod tests {
                     tol2,
                     &Reflection::all(images),
                     unbound,
+                    None,
                     &mut row,
                 );
                 assert!(regular, "{images:?}: point {k} is regular");
@@ -523,6 +747,75 @@ mod tests {
     }
 
     #[test]
+    fn vectorised_cored_rows_equal_the_scalar_cored_kernel() {
+        // AVL's core (radii by component, as `Cores::avl` makes them) and its core-off variant
+        // (zero radius between components): bit-identical to `Field::velocity_at`, also at a
+        // node, on a trailing leg's line and on a bound leg (where the cored kernel is regular),
+        // with images.
+        let wake = Vec3::new(-1.0, 0.0, 0.0);
+        let tol2 = (1e-7 * 0.35f64).powi(2);
+        let ends = horseshoes();
+        let component: Vec<i64> = (0..ends.len())
+            .map(|j| match j {
+                0..18 => 1,
+                18..22 => 2,
+                _ => 3,
+            })
+            .collect();
+        let dsyz: Vec<f64> = ends
+            .iter()
+            .map(|(a, b)| (b.y - a.y).hypot(b.z - a.z))
+            .collect();
+        let images = Images {
+            y: None,
+            z: Some(ImagePlane::Wall),
+            z_plane: 0.9,
+        };
+        for width_fraction in [2.0, 0.0] {
+            let cores = Cores {
+                component: component.clone(),
+                same4: dsyz.iter().map(|d| (1e-4 * d).powi(4)).collect(),
+                other4: dsyz.iter().map(|d| (width_fraction * d).powi(4)).collect(),
+            };
+            for images in [Images::default(), images] {
+                let field = field(&ends, &images).with_cores(cores.clone());
+                let positions = field.positions(&(0..ends.len()).collect::<Vec<_>>());
+                let points = [
+                    (Vec3::new(0.4, 0.6, 0.1), 3, None),
+                    (Vec3::new(2.2, 0.4, -0.3), 19, None),
+                    (ends[4].1, 4, None),
+                    (ends[4].1 + wake * 0.8, 4, None),
+                    ((ends[4].0 + ends[4].1) * 0.5, 0, None),
+                    ((ends[7].0 + ends[7].1) * 0.5, 7, Some(7)),
+                ];
+                let (mut terms, mut scratch) = (Vec::new(), Scratch::default());
+                let mut chains = Chains::new(&ends);
+                chains.set_cores(&cores);
+                let reflections = Reflection::all(&images);
+                for (k, (p, at, unbound)) in points.into_iter().enumerate() {
+                    // The vectorised pass itself is regular here (no scalar fallback).
+                    let mut row = Row::default();
+                    let c = Some(component[at]);
+                    assert!(chains.velocities(&p, &wake, tol2, &reflections, unbound, c, &mut row));
+                    field.prepare(&p, &wake, tol2, &mut terms);
+                    let here = field.at_point(&p, &wake, tol2, at, unbound, &mut scratch);
+                    assert_eq!(here.singular(), None);
+                    let v = here.physical(Compressibility::new(0.0));
+                    for (j, &q) in positions.iter().enumerate() {
+                        let bound = unbound != Some(j);
+                        let expect = field.velocity_at(&terms, at, j, bound, tol2).unwrap();
+                        assert_eq!(
+                            Vec3::new(v[0][q], v[1][q], v[2][q]),
+                            expect,
+                            "VRCOREW {width_fraction}, {images:?}: point {k}, horseshoe {j}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn points_on_a_vortex_leg_are_the_scalar_kernels_cases() {
         // On a trailing leg (behind a node) and on another horseshoe's bound leg: the row is
         // not finite, `at_point` takes the scalar kernel and reports the first horseshoe hit;
@@ -538,7 +831,8 @@ mod tests {
         let mut scratch = Scratch::default();
         for (p, leg) in [(on_trailing, Leg::Trailing), (on_bound, Leg::Bound)] {
             let mut row = Row::default();
-            assert!(!Chains::new(&ends).velocities(&p, &wake, tol2, &[], None, &mut row));
+            let chains = Chains::new(&ends);
+            assert!(!chains.velocities(&p, &wake, tol2, &[], None, None, &mut row));
             let here = field.at_point(&p, &wake, tol2, 0, None, &mut scratch);
             let (j, hit) = here.singular().expect("on a leg");
             assert_eq!(hit, leg);
