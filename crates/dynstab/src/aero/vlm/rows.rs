@@ -390,13 +390,9 @@ fn horseshoes(
     v: &mut [Vec<f64>; 3],
 ) {
     let m = c.len2.len();
-    let (ax, bx) = (&r[0][..m], &r[0][1..=m]);
-    let (ay, by) = (&r[1][..m], &r[1][1..=m]);
-    let (az, bz) = (&r[2][..m], &r[2][1..=m]);
-    let (la, lb) = (&len[..m], &len[1..=m]);
-    let (tax, tbx) = (&leg[0][..m], &leg[0][1..=m]);
-    let (tay, tby) = (&leg[1][..m], &leg[1][1..=m]);
-    let (taz, tbz) = (&leg[2][..m], &leg[2][1..=m]);
+    let [(ax, bx), (ay, by), (az, bz)] = ends3(r, m);
+    let (la, lb) = ends(len, m);
+    let [(tax, tbx), (tay, tby), (taz, tbz)] = ends3(leg, m);
     let len2 = &c.len2[..m];
     let [vx, vy, vz] = v;
     let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
@@ -543,14 +539,10 @@ fn cored_horseshoes(
     v: &mut [Vec<f64>; 3],
 ) {
     let m = c.len2.len();
-    let (ax, bx) = (&r[0][..m], &r[0][1..=m]);
-    let (ay, by) = (&r[1][..m], &r[1][1..=m]);
-    let (az, bz) = (&r[2][..m], &r[2][1..=m]);
-    let (la, lb) = (&len[..m], &len[1..=m]);
-    let (cax, cbx) = (&cross[0][..m], &cross[0][1..=m]);
-    let (cay, cby) = (&cross[1][..m], &cross[1][1..=m]);
-    let (caz, cbz) = (&cross[2][..m], &cross[2][1..=m]);
-    let (da, db) = (&along[..m], &along[1..=m]);
+    let [(ax, bx), (ay, by), (az, bz)] = ends3(r, m);
+    let (la, lb) = ends(len, m);
+    let [(cax, cbx), (cay, cby), (caz, cbz)] = ends3(cross, m);
+    let (da, db) = ends(along, m);
     let (len2, rc4) = (&c.len2[..m], &rc4[..m]);
     let [vx, vy, vz] = v;
     let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
@@ -572,6 +564,19 @@ fn cored_horseshoes(
         vy[q] = (tb[1] - ta[1]) + cy * s;
         vz[q] = (tb[2] - ta[2]) + cz * s;
     }
+}
+
+/// A node array's values at the start and at the end of the first `m` positions (nodes q and
+/// q + 1 of position q).
+#[inline(always)]
+fn ends(a: &[f64], m: usize) -> (&[f64], &[f64]) {
+    (&a[..m], &a[1..=m])
+}
+
+/// [`ends`] of each component.
+#[inline(always)]
+fn ends3(a: &[Vec<f64>; 3], m: usize) -> [(&[f64], &[f64]); 3] {
+    [ends(&a[0], m), ends(&a[1], m), ends(&a[2], m)]
 }
 
 /// True if every horseshoe's (valid position's) velocity is finite.
