@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::VortexCore;
 use super::influence::{Compressibility, Scratch};
-use super::solve::Halves;
+use super::solve::{HalfPositions, Halves};
 use crate::geometry::lattice::{Lattice, Vec3};
 
 /// Points per block of the bound-leg velocities: 16 keeps a block's velocity matrices small
@@ -35,7 +35,7 @@ pub fn bound_velocities(
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp, core);
     let gm = MatRef::from_column_major_slice(gamma, n, k);
-    let positions = nodes.positions(&(0..n).collect::<Vec<_>>());
+    let positions = nodes.all_positions();
     // Blocks of points: velocity components of every horseshoe at the block's points form a
     // matrix (rows: point × component), one product with Γ gives all k columns.
     let mut out = vec![Vec3::zeros(); n * k];
@@ -55,7 +55,7 @@ pub fn bound_velocities(
                     .at_point(&fp, wake, tol2, j, Some(j), scratch)
                     .physical(comp);
                 for (out, v) in point.chunks_exact_mut(n).zip(v) {
-                    for (o, &q) in out.iter_mut().zip(&positions) {
+                    for (o, &q) in out.iter_mut().zip(positions) {
                         *o = v[q];
                     }
                 }
@@ -279,11 +279,7 @@ pub fn bound_velocities_symmetric(
     let tol2 = tol * tol;
     let nodes = super::solve::nodes_of(lattice, comp, core);
     let points: Vec<usize> = halves.reps.iter().chain(&halves.selfs).copied().collect();
-    let (at_rep, at_image, at_self) = (
-        nodes.positions(&halves.reps),
-        nodes.positions(&halves.images),
-        nodes.positions(&halves.selfs),
-    );
+    let at = HalfPositions::new(halves, &nodes);
     let sym_m = MatRef::from_column_major_slice(sym, p, k);
     let anti_m = MatRef::from_column_major_slice(anti, q, k);
     // For each point: k symmetric then k antisymmetric velocities. Points are processed in
@@ -316,12 +312,12 @@ pub fn bound_velocities_symmetric(
                 for (d, v) in vel.iter().enumerate() {
                     let ls = &mut ls[(3 * rr + d) * p..][..p];
                     let (la_rep, la_self) = la[(3 * rr + d) * q..][..q].split_at_mut(p);
-                    let pairs = at_rep.iter().zip(&at_image);
+                    let pairs = at.reps.iter().zip(&at.images);
                     for ((s, a), (&qr, &qi)) in ls.iter_mut().zip(la_rep).zip(pairs) {
                         *s = v[qr] - v[qi];
                         *a = v[qr] + v[qi];
                     }
-                    for (a, &qs) in la_self.iter_mut().zip(&at_self) {
+                    for (a, &qs) in la_self.iter_mut().zip(&at.selfs) {
                         *a = v[qs];
                     }
                 }

@@ -659,8 +659,8 @@ pub struct Field {
     nodes: Nodes,
     images: Vec<Reflection>,
     cores: Option<Cores>,
-    /// The same horseshoes in chains, for the vectorised singular kernel ([`super::rows`]);
-    /// every row is stored in their order.
+    /// The same horseshoes in chains, for the vectorised kernels ([`super::rows`]); every row
+    /// is stored in their order.
     chains: Chains,
 }
 
@@ -713,6 +713,11 @@ impl Field {
             images,
             cores: None,
         }
+    }
+
+    /// Where each horseshoe (in lattice order) is stored in the rows of [`Field::at_point`].
+    pub fn all_positions(&self) -> &[usize] {
+        self.chains.all_positions()
     }
 
     /// Where each of `horseshoes` is stored in the rows of [`Field::at_point`].

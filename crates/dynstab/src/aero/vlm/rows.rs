@@ -12,15 +12,18 @@
 //! horseshoe's), so the trailing legs are formed per horseshoe from shared node terms.
 //!
 //! The arithmetic is that of [`super::influence::Nodes::prepare`] and
-//! [`super::influence::Nodes::velocity`] (with the core, `Nodes::velocity_cored`) operation
-//! for operation (Rust never contracts a
-//! multiply and an add into one rounding), so the two give the same values bit for bit, on any
-//! instruction set (`vectorised_rows_equal_the_scalar_kernel` and
-//! `vectorised_cored_rows_equal_the_scalar_cored_kernel` assert it). Where the scalar
-//! kernel reports a singular evaluation (the point on a vortex leg) the value here is NaN, and a
-//! row with any non-finite value is reported as such:
-//! [`Field::at_point`](super::influence::Field::at_point) then evaluates that row with the scalar
-//! kernel, which reports or resolves it by its own rules.
+//! [`super::influence::Nodes::velocity`] (with the core, `Nodes::velocity_cored`) operation for
+//! operation (Rust never contracts a multiply and an add into one rounding), so the two give
+//! the same values bit for bit, on any instruction set (`vectorised_rows_equal_the_scalar_kernel`
+//! and `vectorised_cored_rows_equal_the_scalar_cored_kernel` assert it). Where the scalar kernel
+//! reports a singular evaluation (the point on a vortex leg) the value here is NaN, and a row
+//! with any non-finite value is reported as such:
+//! [`Field::at_point`](super::influence::Field::at_point) then evaluates that row with the
+//! scalar kernel, which reports or resolves it by its own rules.
+//!
+//! Both kernels fill a row by the same sequence (`fill_row`): node terms at the point, each
+//! position's velocity, the point's own bound leg left out, then the same for each image point,
+//! added in; a `Kernel` supplies the first three steps.
 
 use super::influence::{Cores, Reflection};
 use crate::geometry::lattice::Vec3;
@@ -55,21 +58,28 @@ struct PositionCores {
 /// Scratch and result of one row: node terms, then each position's velocity.
 #[derive(Default)]
 pub struct Row {
-    /// r = P − node, |r| and the trailing leg's velocity (singular kernel) or d × r (cored
-    /// kernel), per node.
-    r: [Vec<f64>; 3],
-    len: Vec<f64>,
-    leg: [Vec<f64>; 3],
-    /// d·r per node (cored kernel).
-    along: Vec<f64>,
+    terms: Terms,
     /// Velocity per position, images included.
     v: [Vec<f64>; 3],
     /// One image's velocity per position, before it is added to `v`.
     image: [Vec<f64>; 3],
     /// Normal wash per position.
     wash: Vec<f64>,
-    /// r_c⁴ of each position's horseshoe seen from the point (cored kernel).
-    rc4_by_position: Vec<f64>,
+}
+
+/// The node terms at one point (per node), and the radii the cored kernel uses there.
+#[derive(Default)]
+struct Terms {
+    /// r = P − node.
+    r: [Vec<f64>; 3],
+    /// |r|.
+    len: Vec<f64>,
+    /// The trailing leg's velocity (singular kernel) or d × r (cored kernel).
+    leg: [Vec<f64>; 3],
+    /// d·r (cored kernel).
+    along: Vec<f64>,
+    /// r_c⁴ of each position's horseshoe seen from the point (cored kernel; per position).
+    rc4: Vec<f64>,
 }
 
 impl Chains {
@@ -100,7 +110,6 @@ impl Chains {
         let heads = (0..ends.len())
             .filter(|&j| !ends_somewhere.contains(&key(&ends[j].0)))
             .chain(0..ends.len());
-        let heads: Vec<usize> = heads.collect();
         for head in heads {
             if used[head] {
                 continue;
@@ -182,18 +191,16 @@ impl Chains {
             (Some(c), Some(cores)) => Some((c, cores)),
             (Some(_), None) => return false,
         };
-        let f = self.nodes();
-        for a in row
-            .r
-            .iter_mut()
-            .chain(&mut row.leg)
-            .chain(std::iter::once(&mut row.len))
-            .chain(std::iter::once(&mut row.along))
+        let t = &mut row.terms;
+        for a in
+            t.r.iter_mut()
+                .chain(&mut t.leg)
+                .chain([&mut t.len, &mut t.along])
         {
-            a.resize(f, 0.0);
+            a.resize(self.nodes(), 0.0);
         }
         for a in row.v.iter_mut().chain(&mut row.image) {
-            a.resize(f.saturating_sub(1), 0.0);
+            a.resize(self.positions(), 0.0);
         }
         self.arch.dispatch(Pass {
             chains: self,
@@ -211,6 +218,11 @@ impl Chains {
     #[inline]
     pub fn position(&self, j: usize) -> usize {
         self.position[j]
+    }
+
+    /// Where each horseshoe (in lattice order) is stored in a row.
+    pub fn all_positions(&self) -> &[usize] {
+        &self.position
     }
 
     /// Number of positions in a row (horseshoes plus the gaps between chains).
@@ -295,129 +307,42 @@ impl pulp::WithSimd for Pass<'_> {
             cored,
             row,
         } = self;
-        if let Some((component, cores)) = cored {
-            let rc4 = &mut row.rc4_by_position;
-            rc4.clear();
-            rc4.extend(
-                cores
-                    .component
-                    .iter()
-                    .zip(&cores.same4)
-                    .zip(&cores.other4)
-                    .map(|((&c, &same), &other)| if c == component { same } else { other }),
-            );
-            return cored_row(chains, &p, &wake, tol2, images, unbound, row);
-        }
-        node_terms(chains, &p, &wake, tol2, row);
-        {
-            let Row { r, len, leg, v, .. } = &mut *row;
-            horseshoes(chains, tol2, r, len, leg, v);
-            // A bound leg's own midpoint: the trailing legs only (principal value of the bound
-            // leg is zero), as the scalar kernel's `bound = false`.
-            if let Some(q) = unbound {
-                for d in 0..3 {
-                    v[d][q] = leg[d][q + 1] - leg[d][q];
-                }
-            }
-        }
-        for image in images {
-            node_terms(chains, &image.point(&p), &wake, tol2, row);
-            let Row {
-                r,
-                len,
-                leg,
-                v,
-                image: vi,
-                ..
-            } = &mut *row;
-            horseshoes(chains, tol2, r, len, leg, vi);
-            for d in 0..3 {
-                let scale = image.diagonal[d];
-                for (out, add) in v[d].iter_mut().zip(&vi[d]) {
-                    *out += (scale * add) * image.factor;
-                }
-            }
-        }
-        all_finite(&chains.valid, &row.v)
-    }
-}
-
-/// Node terms at `p`: r = P − node, |r| and the unit trailing leg's velocity
-/// (d × r)/(4π |r|(|r| − d·r)), NaN where the point is on the leg (ahead of its start), zero
-/// on its line behind it.
-#[inline(always)]
-fn node_terms(c: &Chains, p: &Vec3, d: &Vec3, tol2: f64, row: &mut Row) {
-    let f = c.nodes();
-    let tol = tol2.sqrt();
-    let (xs, ys, zs) = (&c.x[..f], &c.y[..f], &c.z[..f]);
-    let [rx, ry, rz] = &mut row.r;
-    let [lx, ly, lz] = &mut row.leg;
-    let (rx, ry, rz, len) = (&mut rx[..f], &mut ry[..f], &mut rz[..f], &mut row.len[..f]);
-    let (lx, ly, lz) = (&mut lx[..f], &mut ly[..f], &mut lz[..f]);
-    for q in 0..f {
-        let (ax, ay, az) = (p.x - xs[q], p.y - ys[q], p.z - zs[q]);
-        let l = (ax * ax + ay * ay + az * az).sqrt();
-        let along = d.x * ax + d.y * ay + d.z * az;
-        let (cx, cy, cz) = (
-            d.y * az - d.z * ay,
-            d.z * ax - d.x * az,
-            d.x * ay - d.y * ax,
+        let Some((component, cores)) = cored else {
+            return fill_row(&Singular, chains, &p, &wake, tol2, images, unbound, row);
+        };
+        let rc4 = &mut row.terms.rc4;
+        rc4.clear();
+        rc4.extend(
+            cores
+                .component
+                .iter()
+                .zip(&cores.same4)
+                .zip(&cores.other4)
+                .map(|((&c, &same), &other)| if c == component { same } else { other }),
         );
-        let c2 = cx * cx + cy * cy + cz * cz;
-        let free = FOUR_PI_INV / (l * (l - along));
-        let on_line = if along > -tol { f64::NAN } else { 0.0 };
-        let factor = if c2 <= tol2 { on_line } else { free };
-        rx[q] = ax;
-        ry[q] = ay;
-        rz[q] = az;
-        len[q] = l;
-        lx[q] = cx * factor;
-        ly[q] = cy * factor;
-        lz[q] = cz * factor;
+        fill_row(&Cored, chains, &p, &wake, tol2, images, unbound, row)
     }
 }
 
-/// Each position's velocity from its two nodes' terms: trailing legs tb − ta plus the bound leg
-/// (r₁ × r₂)(|r₁| + |r₂|)/(4π |r₁||r₂|(|r₁||r₂| + r₁·r₂)); on the bound leg's line, NaN inside
-/// the segment or at an end, zero outside it.
-#[inline(always)]
-fn horseshoes(
-    c: &Chains,
-    tol2: f64,
-    r: &[Vec<f64>; 3],
-    len: &[f64],
-    leg: &[Vec<f64>; 3],
-    v: &mut [Vec<f64>; 3],
-) {
-    let m = c.len2.len();
-    let [(ax, bx), (ay, by), (az, bz)] = ends3(r, m);
-    let (la, lb) = ends(len, m);
-    let [(tax, tbx), (tay, tby), (taz, tbz)] = ends3(leg, m);
-    let len2 = &c.len2[..m];
-    let [vx, vy, vz] = v;
-    let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
-    for q in 0..m {
-        let (x1, y1, z1, l1) = (ax[q], ay[q], az[q], la[q]);
-        let (x2, y2, z2, l2) = (bx[q], by[q], bz[q], lb[q]);
-        let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
-        let c2 = cx * cx + cy * cy + cz * cz;
-        let dot = x1 * x2 + y1 * y2 + z1 * z2;
-        let free = FOUR_PI_INV * (l1 + l2) / (l1 * l2 * (l1 * l2 + dot));
-        // Non-short-circuit `|`: no branch in the loop.
-        let singular = (dot < 0.0) | (l1 * l1 <= tol2) | (l2 * l2 <= tol2);
-        let on_line = if singular { f64::NAN } else { 0.0 };
-        let factor = if c2 <= tol2 * len2[q] { on_line } else { free };
-        vx[q] = (tbx[q] - tax[q]) + cx * factor;
-        vy[q] = (tby[q] - tay[q]) + cy * factor;
-        vz[q] = (tbz[q] - taz[q]) + cz * factor;
-    }
+/// The steps of a row that differ between the singular and the cored kernel.
+trait Kernel {
+    /// The node terms at the point `p` (trailing legs along `d`).
+    fn node_terms(&self, c: &Chains, p: &Vec3, d: &Vec3, tol2: f64, t: &mut Terms);
+    /// Each position's velocity from the node terms.
+    fn horseshoes(&self, c: &Chains, tol2: f64, t: &Terms, v: &mut [Vec<f64>; 3]);
+    /// Position q's trailing legs alone (its bound leg left out).
+    fn trailing(&self, t: &Terms, q: usize, tol2: f64) -> [f64; 3];
 }
 
-/// A row with AVL's cored kernel: the point's node terms, each position's cored trailing legs
-/// and bound leg with that position's radius (`row.rc4_by_position`), then each image's with the same
-/// radius (AVL's `VVOR`), as [`super::influence::Field::velocity_at`] with cores.
+/// One row, either kernel: the real point's velocities, the bound leg of position `unbound`
+/// left out (the scalar kernel's `bound = false`: the principal value of a bound leg at its own
+/// midpoint is zero), then each image point's, added with the image's reflection and factor.
+/// True if every horseshoe's value is finite.
+// The point, the kernel's parameters and the row: the scalar kernel's arguments.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn cored_row(
+fn fill_row<K: Kernel>(
+    kernel: &K,
     chains: &Chains,
     p: &Vec3,
     wake: &Vec3,
@@ -426,88 +351,171 @@ fn cored_row(
     unbound: Option<usize>,
     row: &mut Row,
 ) -> bool {
-    cored_node_terms(chains, p, wake, row);
-    {
-        let Row {
-            r,
-            len,
-            leg,
-            along,
-            v,
-            rc4_by_position,
-            ..
-        } = &mut *row;
-        cored_horseshoes(chains, tol2, rc4_by_position, r, len, leg, along, v);
-        if let Some(q) = unbound {
-            let rc4 = rc4_by_position[q];
-            let (a, b) = (
-                cored_leg(
-                    [leg[0][q], leg[1][q], leg[2][q]],
-                    along[q],
-                    len[q],
-                    tol2,
-                    rc4,
-                ),
-                cored_leg(
-                    [leg[0][q + 1], leg[1][q + 1], leg[2][q + 1]],
-                    along[q + 1],
-                    len[q + 1],
-                    tol2,
-                    rc4,
-                ),
-            );
-            for d in 0..3 {
-                v[d][q] = b[d] - a[d];
-            }
-        }
-    }
-    for image in images {
-        cored_node_terms(chains, &image.point(p), wake, row);
-        let Row {
-            r,
-            len,
-            leg,
-            along,
-            v,
-            image: vi,
-            rc4_by_position,
-            ..
-        } = &mut *row;
-        cored_horseshoes(chains, tol2, rc4_by_position, r, len, leg, along, vi);
+    let Row {
+        terms, v, image, ..
+    } = row;
+    kernel.node_terms(chains, p, wake, tol2, terms);
+    kernel.horseshoes(chains, tol2, terms, v);
+    if let Some(q) = unbound {
+        let legs = kernel.trailing(terms, q, tol2);
         for d in 0..3 {
-            let scale = image.diagonal[d];
-            for (out, add) in v[d].iter_mut().zip(&vi[d]) {
-                *out += (scale * add) * image.factor;
+            v[d][q] = legs[d];
+        }
+    }
+    for reflection in images {
+        kernel.node_terms(chains, &reflection.point(p), wake, tol2, terms);
+        kernel.horseshoes(chains, tol2, terms, image);
+        for d in 0..3 {
+            let scale = reflection.diagonal[d];
+            for (out, add) in v[d].iter_mut().zip(&image[d]) {
+                *out += (scale * add) * reflection.factor;
             }
         }
     }
-    all_finite(&chains.valid, &row.v)
+    all_finite(&chains.valid, v)
 }
 
-/// Node terms for the cored kernel: r = P − node, |r|, d × r (in `row.leg`) and d·r.
-#[inline(always)]
-fn cored_node_terms(c: &Chains, p: &Vec3, d: &Vec3, row: &mut Row) {
-    let f = c.nodes();
-    let (xs, ys, zs) = (&c.x[..f], &c.y[..f], &c.z[..f]);
-    let [rx, ry, rz] = &mut row.r;
-    let [cx, cy, cz] = &mut row.leg;
-    let (rx, ry, rz, len) = (&mut rx[..f], &mut ry[..f], &mut rz[..f], &mut row.len[..f]);
-    let (cx, cy, cz, along) = (
-        &mut cx[..f],
-        &mut cy[..f],
-        &mut cz[..f],
-        &mut row.along[..f],
-    );
-    for q in 0..f {
-        let (ax, ay, az) = (p.x - xs[q], p.y - ys[q], p.z - zs[q]);
-        rx[q] = ax;
-        ry[q] = ay;
-        rz[q] = az;
-        len[q] = (ax * ax + ay * ay + az * az).sqrt();
-        along[q] = d.x * ax + d.y * ay + d.z * az;
-        cx[q] = d.y * az - d.z * ay;
-        cy[q] = d.z * ax - d.x * az;
-        cz[q] = d.x * ay - d.y * ax;
+/// The singular (exact Biot–Savart) kernel.
+struct Singular;
+
+impl Kernel for Singular {
+    /// r = P − node, |r| and the unit trailing leg's velocity (d × r)/(4π |r|(|r| − d·r)), NaN
+    /// where the point is on the leg (ahead of its start), zero on its line behind it.
+    #[inline(always)]
+    fn node_terms(&self, c: &Chains, p: &Vec3, d: &Vec3, tol2: f64, t: &mut Terms) {
+        let f = c.nodes();
+        let tol = tol2.sqrt();
+        let (xs, ys, zs) = (&c.x[..f], &c.y[..f], &c.z[..f]);
+        let [rx, ry, rz] = &mut t.r;
+        let [lx, ly, lz] = &mut t.leg;
+        let (rx, ry, rz, len) = (&mut rx[..f], &mut ry[..f], &mut rz[..f], &mut t.len[..f]);
+        let (lx, ly, lz) = (&mut lx[..f], &mut ly[..f], &mut lz[..f]);
+        for q in 0..f {
+            let (ax, ay, az) = (p.x - xs[q], p.y - ys[q], p.z - zs[q]);
+            let l = (ax * ax + ay * ay + az * az).sqrt();
+            let along = d.x * ax + d.y * ay + d.z * az;
+            let (cx, cy, cz) = (
+                d.y * az - d.z * ay,
+                d.z * ax - d.x * az,
+                d.x * ay - d.y * ax,
+            );
+            let c2 = cx * cx + cy * cy + cz * cz;
+            let free = FOUR_PI_INV / (l * (l - along));
+            let on_line = if along > -tol { f64::NAN } else { 0.0 };
+            let factor = if c2 <= tol2 { on_line } else { free };
+            rx[q] = ax;
+            ry[q] = ay;
+            rz[q] = az;
+            len[q] = l;
+            lx[q] = cx * factor;
+            ly[q] = cy * factor;
+            lz[q] = cz * factor;
+        }
+    }
+
+    /// Trailing legs tb − ta plus the bound leg
+    /// (r₁ × r₂)(|r₁| + |r₂|)/(4π |r₁||r₂|(|r₁||r₂| + r₁·r₂)); on the bound leg's line, NaN
+    /// inside the segment or at an end, zero outside it.
+    #[inline(always)]
+    fn horseshoes(&self, c: &Chains, tol2: f64, t: &Terms, v: &mut [Vec<f64>; 3]) {
+        let m = c.len2.len();
+        let [(ax, bx), (ay, by), (az, bz)] = ends3(&t.r, m);
+        let (la, lb) = ends(&t.len, m);
+        let [(tax, tbx), (tay, tby), (taz, tbz)] = ends3(&t.leg, m);
+        let len2 = &c.len2[..m];
+        let [vx, vy, vz] = v;
+        let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
+        for q in 0..m {
+            let (x1, y1, z1, l1) = (ax[q], ay[q], az[q], la[q]);
+            let (x2, y2, z2, l2) = (bx[q], by[q], bz[q], lb[q]);
+            let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+            let c2 = cx * cx + cy * cy + cz * cz;
+            let dot = x1 * x2 + y1 * y2 + z1 * z2;
+            let free = FOUR_PI_INV * (l1 + l2) / (l1 * l2 * (l1 * l2 + dot));
+            // Non-short-circuit `|`: no branch in the loop.
+            let singular = (dot < 0.0) | (l1 * l1 <= tol2) | (l2 * l2 <= tol2);
+            let on_line = if singular { f64::NAN } else { 0.0 };
+            let factor = if c2 <= tol2 * len2[q] { on_line } else { free };
+            vx[q] = (tbx[q] - tax[q]) + cx * factor;
+            vy[q] = (tby[q] - tay[q]) + cy * factor;
+            vz[q] = (tbz[q] - taz[q]) + cz * factor;
+        }
+    }
+
+    #[inline(always)]
+    fn trailing(&self, t: &Terms, q: usize, _tol2: f64) -> [f64; 3] {
+        [0, 1, 2].map(|d| t.leg[d][q + 1] - t.leg[d][q])
+    }
+}
+
+/// AVL's cored kernel, each position with its radius (`Terms::rc4`), the images with the same
+/// radius (AVL's `VVOR`), as [`super::influence::Field::velocity_at`] with cores.
+struct Cored;
+
+impl Kernel for Cored {
+    /// r = P − node, |r|, d × r (in `leg`) and d·r.
+    #[inline(always)]
+    fn node_terms(&self, c: &Chains, p: &Vec3, d: &Vec3, _tol2: f64, t: &mut Terms) {
+        let f = c.nodes();
+        let (xs, ys, zs) = (&c.x[..f], &c.y[..f], &c.z[..f]);
+        let [rx, ry, rz] = &mut t.r;
+        let [cx, cy, cz] = &mut t.leg;
+        let (rx, ry, rz, len) = (&mut rx[..f], &mut ry[..f], &mut rz[..f], &mut t.len[..f]);
+        let (cx, cy, cz, along) = (&mut cx[..f], &mut cy[..f], &mut cz[..f], &mut t.along[..f]);
+        for q in 0..f {
+            let (ax, ay, az) = (p.x - xs[q], p.y - ys[q], p.z - zs[q]);
+            rx[q] = ax;
+            ry[q] = ay;
+            rz[q] = az;
+            len[q] = (ax * ax + ay * ay + az * az).sqrt();
+            along[q] = d.x * ax + d.y * ay + d.z * az;
+            cx[q] = d.y * az - d.z * ay;
+            cy[q] = d.z * ax - d.x * az;
+            cz[q] = d.x * ay - d.y * ax;
+        }
+    }
+
+    /// Cored trailing legs b − a plus the cored bound leg
+    /// ([`super::influence::cored_segment`]), each with the position's r_c⁴.
+    #[inline(always)]
+    fn horseshoes(&self, c: &Chains, tol2: f64, t: &Terms, v: &mut [Vec<f64>; 3]) {
+        let m = c.len2.len();
+        let [(ax, bx), (ay, by), (az, bz)] = ends3(&t.r, m);
+        let (la, lb) = ends(&t.len, m);
+        let [(cax, cbx), (cay, cby), (caz, cbz)] = ends3(&t.leg, m);
+        let (da, db) = ends(&t.along, m);
+        let (len2, rc4) = (&c.len2[..m], &t.rc4[..m]);
+        let [vx, vy, vz] = v;
+        let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
+        for q in 0..m {
+            let k = rc4[q];
+            let ta = cored_leg([cax[q], cay[q], caz[q]], da[q], la[q], tol2, k);
+            let tb = cored_leg([cbx[q], cby[q], cbz[q]], db[q], lb[q], tol2, k);
+            let (x1, y1, z1, l1) = (ax[q], ay[q], az[q], la[q]);
+            let (x2, y2, z2, l2) = (bx[q], by[q], bz[q], lb[q]);
+            let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
+            let c2 = cx * cx + cy * cy + cz * cz;
+            let dot = x1 * x2 + y1 * y2 + z1 * z2;
+            let quartic = |l: f64| ((l * l) * (l * l) + k).sqrt().sqrt();
+            let t = ((l2 * l2 - dot) / quartic(l2) + (l1 * l1 - dot) / quartic(l1))
+                / (c2 * c2 + len2[q] * len2[q] * k).sqrt();
+            let none =
+                (l1 == 0.0) | (l2 == 0.0) | (c2 == 0.0) | ((k == 0.0) & (c2 <= tol2 * len2[q]));
+            let s = if none { 0.0 } else { FOUR_PI_INV * t };
+            vx[q] = (tb[0] - ta[0]) + cx * s;
+            vy[q] = (tb[1] - ta[1]) + cy * s;
+            vz[q] = (tb[2] - ta[2]) + cz * s;
+        }
+    }
+
+    #[inline(always)]
+    fn trailing(&self, t: &Terms, q: usize, tol2: f64) -> [f64; 3] {
+        let leg = |n: usize| {
+            let cross = [t.leg[0][n], t.leg[1][n], t.leg[2][n]];
+            cored_leg(cross, t.along[n], t.len[n], tol2, t.rc4[q])
+        };
+        let (a, b) = (leg(q), leg(q + 1));
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]]
     }
 }
 
@@ -521,49 +529,6 @@ fn cored_leg(cross: [f64; 3], along: f64, len: f64, tol2: f64, rc4: f64) -> [f64
     let none = (len == 0.0) | ((rc4 == 0.0) & (c2 <= tol2));
     let s = if none { 0.0 } else { s };
     [cross[0] * s, cross[1] * s, cross[2] * s]
-}
-
-/// Each position's cored velocity: trailing legs b − a plus the bound leg
-/// ([`super::influence::cored_segment`]), each with the position's r_c⁴ (`rc4`).
-// The row's arrays are passed apart so the caller keeps the others.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn cored_horseshoes(
-    c: &Chains,
-    tol2: f64,
-    rc4: &[f64],
-    r: &[Vec<f64>; 3],
-    len: &[f64],
-    cross: &[Vec<f64>; 3],
-    along: &[f64],
-    v: &mut [Vec<f64>; 3],
-) {
-    let m = c.len2.len();
-    let [(ax, bx), (ay, by), (az, bz)] = ends3(r, m);
-    let (la, lb) = ends(len, m);
-    let [(cax, cbx), (cay, cby), (caz, cbz)] = ends3(cross, m);
-    let (da, db) = ends(along, m);
-    let (len2, rc4) = (&c.len2[..m], &rc4[..m]);
-    let [vx, vy, vz] = v;
-    let (vx, vy, vz) = (&mut vx[..m], &mut vy[..m], &mut vz[..m]);
-    for q in 0..m {
-        let k = rc4[q];
-        let ta = cored_leg([cax[q], cay[q], caz[q]], da[q], la[q], tol2, k);
-        let tb = cored_leg([cbx[q], cby[q], cbz[q]], db[q], lb[q], tol2, k);
-        let (x1, y1, z1, l1) = (ax[q], ay[q], az[q], la[q]);
-        let (x2, y2, z2, l2) = (bx[q], by[q], bz[q], lb[q]);
-        let (cx, cy, cz) = (y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2);
-        let c2 = cx * cx + cy * cy + cz * cz;
-        let dot = x1 * x2 + y1 * y2 + z1 * z2;
-        let quartic = |l: f64| ((l * l) * (l * l) + k).sqrt().sqrt();
-        let t = ((l2 * l2 - dot) / quartic(l2) + (l1 * l1 - dot) / quartic(l1))
-            / (c2 * c2 + len2[q] * len2[q] * k).sqrt();
-        let none = (l1 == 0.0) | (l2 == 0.0) | (c2 == 0.0) | ((k == 0.0) & (c2 <= tol2 * len2[q]));
-        let s = if none { 0.0 } else { FOUR_PI_INV * t };
-        vx[q] = (tb[0] - ta[0]) + cx * s;
-        vy[q] = (tb[1] - ta[1]) + cy * s;
-        vz[q] = (tb[2] - ta[2]) + cz * s;
-    }
 }
 
 /// A node array's values at the start and at the end of the first `m` positions (nodes q and
@@ -784,7 +749,7 @@ mod tests {
             };
             for images in [Images::default(), images] {
                 let field = field(&ends, &images).with_cores(cores.clone());
-                let positions = field.positions(&(0..ends.len()).collect::<Vec<_>>());
+                let positions = field.all_positions();
                 let points = [
                     (Vec3::new(0.4, 0.6, 0.1), 3, None),
                     (Vec3::new(2.2, 0.4, -0.3), 19, None),
@@ -829,7 +794,7 @@ mod tests {
         let tol2 = (1e-7 * 0.35f64).powi(2);
         let ends = horseshoes();
         let field = field(&ends, &Images::default());
-        let positions = field.positions(&(0..ends.len()).collect::<Vec<_>>());
+        let positions = field.all_positions();
         let on_trailing = ends[4].1 + wake * 0.8;
         let on_bound = (ends[4].0 + ends[4].1) * 0.5;
         let mut terms = Vec::new();

@@ -129,7 +129,7 @@ pub fn influence_matrix(
     let tol = 1e-7 * lattice.typical_width;
     let tol2 = tol * tol;
     let nodes = nodes_of(lattice, comp, core);
-    let positions = nodes.positions(&(0..n).collect::<Vec<_>>());
+    let positions = nodes.all_positions();
     let bad = data
         .par_chunks_mut(n)
         .enumerate()
@@ -141,7 +141,7 @@ pub fn influence_matrix(
                 return Some((i, j, leg));
             }
             let wash = here.normal_wash(&pi.normal, comp);
-            for (out, &q) in col.iter_mut().zip(&positions) {
+            for (out, &q) in col.iter_mut().zip(positions) {
                 *out = wash[q];
             }
             None
@@ -366,6 +366,28 @@ impl Halves {
     }
 }
 
+/// Where the representatives, their images and the self-image panels of [`Halves`] are stored
+/// in the rows of [`Field::at_point`].
+pub struct HalfPositions {
+    /// Of the representatives.
+    pub reps: Vec<usize>,
+    /// Of their images.
+    pub images: Vec<usize>,
+    /// Of the self-image panels.
+    pub selfs: Vec<usize>,
+}
+
+impl HalfPositions {
+    /// The positions of `halves`' panels in `field`'s rows.
+    pub fn new(halves: &Halves, field: &Field) -> HalfPositions {
+        HalfPositions {
+            reps: field.positions(&halves.reps),
+            images: field.positions(&halves.images),
+            selfs: field.positions(&halves.selfs),
+        }
+    }
+}
+
 /// The symmetric (P×P) and antisymmetric (Q×Q) half systems, stored transposed (column r =
 /// equation r; factor with `transposed = true`), with the equations of `constrained`
 /// (first, last) no-wake strips replaced by Σ Γ(strip) = 0.
@@ -387,11 +409,7 @@ pub fn half_systems(
     let mut anti = try_zeroed(q * q, "antisymmetric influence matrix")?;
     // One equation (control point) per column: velocities of every horseshoe there, combined
     // pairwise as A_ij ∓ A_ij′.
-    let (at_rep, at_image, at_self) = (
-        nodes.positions(&halves.reps),
-        nodes.positions(&halves.images),
-        nodes.positions(&halves.selfs),
-    );
+    let at = HalfPositions::new(halves, &nodes);
     let fill = |r: usize, scratch: &mut Scratch, acol: &mut [f64], scol: Option<&mut [f64]>| {
         let i = rows[r];
         let pi = &lattice.panels[i];
@@ -402,15 +420,15 @@ pub fn half_systems(
         }
         let wash = here.normal_wash(&pi.normal, comp);
         let (arep, aself) = acol.split_at_mut(p);
-        for ((out, &q), &qi) in arep.iter_mut().zip(&at_rep).zip(&at_image) {
+        for ((out, &q), &qi) in arep.iter_mut().zip(&at.reps).zip(&at.images) {
             *out = wash[q] + wash[qi];
         }
         if let Some(s) = scol {
-            for ((out, &q), &qi) in s.iter_mut().zip(&at_rep).zip(&at_image) {
+            for ((out, &q), &qi) in s.iter_mut().zip(&at.reps).zip(&at.images) {
                 *out = wash[q] - wash[qi];
             }
         }
-        for (out, &q) in aself.iter_mut().zip(&at_self) {
+        for (out, &q) in aself.iter_mut().zip(&at.selfs) {
             *out = wash[q];
         }
         Ok(())
