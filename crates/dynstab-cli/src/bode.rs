@@ -4,20 +4,17 @@ use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use dynstab::commands::bode::{self, BodeReport, BodeRequest};
 use dynstab::io::csv_out;
-use dynstab::report::{BodeOptions, BodeReport, bode_report, figures};
 
+use crate::args::{AircraftArgs, LimitsArgs, paths, print_notes};
 use crate::output::{emit, print_json_sorted};
 
 /// Arguments of `dynstab bode`.
 #[derive(clap::Args)]
 pub struct BodeArgs {
-    /// Aircraft file or built-in example name.
-    pub aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
-    #[command(flatten)]
-    geometry: crate::aircraft_input::GeometryInput,
+    pub aircraft: AircraftArgs,
     /// Input: elevator, aileron, rudder (rad), throttle (N), crosswind, gust (m/s).
     #[arg(long)]
     pub from: String,
@@ -52,36 +49,45 @@ pub struct BodeArgs {
     #[arg(long, default_value_t = 30.0)]
     pub t_end: f64,
     #[command(flatten)]
-    limits: crate::limits_arg::LimitsArg,
+    limits: LimitsArgs,
+}
+
+impl BodeArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> BodeRequest {
+        BodeRequest {
+            aircraft: self.aircraft.request(),
+            from: self.from.clone(),
+            to: self.to.clone(),
+            points: self.points,
+            w_min: self.w_min,
+            w_max: self.w_max,
+            limits: self.limits.request(),
+        }
+    }
 }
 
 pub fn run(args: BodeArgs) -> anyhow::Result<()> {
-    args.limits
-        .check(&dynstab::limits::Estimate::bode(args.points))?;
-    let ac = args.geometry.load(&args.aircraft, &args.cg)?;
-    let options = BodeOptions {
-        input: args.from.clone(),
-        output: args.to.clone(),
-        points: args.points,
-        omega_min_rad_s: args.w_min,
-        omega_max_rad_s: args.w_max,
-    };
-    let inputs = [Path::new(&args.aircraft)];
+    let request = args.request();
+    let files = request.aircraft.files();
+    let inputs = paths(&files);
     // Every destination is checked first, so no file is written if one of them is bad.
-    let files: Vec<&Path> = [&args.matrices, &args.time_response]
+    let outputs: Vec<&Path> = [&args.matrices, &args.time_response]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
         .collect();
     let plots: Vec<&Path> = args.plot.iter().map(PathBuf::as_path).collect();
-    csv_out::check_destinations(&files, &plots, &inputs)?;
+    csv_out::check_destinations(&outputs, &plots, &inputs)?;
     let spinner = crate::progress::spinner(&format!(
         "frequency response of {} at {} frequencies",
-        ac.name, args.points
+        args.aircraft.aircraft, args.points
     ));
-    let report = bode_report(&ac, &options);
+    let outcome = bode::run(&request);
     spinner.finish_and_clear();
-    let report = report.with_context(|| format!("linearizing '{}'", ac.name))?;
+    let outcome = outcome?;
+    print_notes(&outcome.loaded.notes);
+    let report = &outcome.document;
     if let Some(path) = &args.matrices {
         let json = serde_json::to_string_pretty(&report.state_space)?;
         csv_out::write_text(path, &inputs, &json)?;
@@ -92,7 +98,8 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
         csv_out::write_text(path, &inputs, &text)?;
     }
     if let Some(path) = &args.plot {
-        figures::bode(&report.aircraft, &args.from, &args.to, &report.response)
+        outcome
+            .figure()
             .save_unless_input(path, &inputs)
             .with_context(|| format!("writing {}", path.display()))?;
     }
@@ -100,9 +107,9 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
         return emit(&csv_out::bode_csv(&report.response));
     }
     if args.json {
-        return print_json_sorted(&report);
+        return print_json_sorted(report);
     }
-    print_summary(&report)?;
+    print_summary(report)?;
     Ok(())
 }
 

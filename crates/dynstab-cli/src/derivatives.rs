@@ -1,21 +1,13 @@
 //! `dynstab derivatives`: stability and control derivatives of a geometry by the vortex lattice.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use std::path::Path;
-
-use anyhow::{Context, bail};
 use dynstab::aero::vlm::{self, Analysis};
-use dynstab::aircraft::{
-    FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
-};
-use dynstab::error::require_finite;
+use dynstab::commands::derivatives::{self, DerivativesRequest, RunCaseReport};
 use dynstab::geometry::Geometry;
-use dynstab::io::{avl, csv_out};
-use dynstab::report::{
-    LatticeOptions, RunCaseReport, lattice_report, run_lattice, run_lattice_case,
-};
+use dynstab::io::csv_out;
 
+use crate::args::{LimitsArgs, VortexCoreArg, paths};
 use crate::output::{emit, print_json_sorted};
 
 /// Arguments of `dynstab derivatives`.
@@ -45,7 +37,7 @@ pub struct DerivativesArgs {
     #[arg(long, value_enum, default_value = "off")]
     pub vortex_core: VortexCoreArg,
     #[command(flatten)]
-    limits: crate::limits_arg::LimitsArg,
+    limits: LimitsArgs,
     /// Write the spanwise loading to this CSV file.
     #[arg(long)]
     pub loading: Option<PathBuf>,
@@ -53,11 +45,11 @@ pub struct DerivativesArgs {
     #[arg(long, value_name = "AIRCRAFT.toml")]
     pub write_aero: Option<PathBuf>,
     /// AVL `.mass` file: mass, inertia and CG (the CG becomes the moment reference).
-    #[arg(long)]
-    pub mass_file: Option<PathBuf>,
-    /// Mass, kg (instead of --mass-file).
-    #[arg(long)]
-    pub mass: Option<f64>,
+    #[arg(long, value_name = "FILE.mass")]
+    pub mass: Option<PathBuf>,
+    /// Mass, kg, for --write-aero (instead of --mass FILE.mass).
+    #[arg(long, value_name = "KG")]
+    pub mass_kg: Option<f64>,
     /// Roll inertia Ixx, kg·m².
     #[arg(long)]
     pub ixx: Option<f64>,
@@ -71,7 +63,7 @@ pub struct DerivativesArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub ixz: f64,
     /// Reference speed for the aircraft file, m/s.
-    #[arg(long)]
+    #[arg(long, value_name = "M_S")]
     pub speed: Option<f64>,
     /// Reference altitude for the aircraft file, m.
     #[arg(long, default_value_t = 0.0)]
@@ -81,171 +73,73 @@ pub struct DerivativesArgs {
     pub length_unit: Option<f64>,
     /// AVL run file (`.run`): solve its case as AVL's OPER does (constraints such as
     /// `alpha -> CL = 0.5`, `elevator -> Cm pitchmom = 0`; the case's Mach, CG and CDo).
-    #[arg(long, value_name = "FILE.run", conflicts_with_all = ["alpha", "beta", "mach", "mass_file", "write_aero"])]
+    #[arg(long, value_name = "FILE.run", conflicts_with_all = ["alpha", "beta", "mach", "mass", "write_aero"])]
     pub run: Option<PathBuf>,
     /// The run case number of `--run` (default: the file's first case).
     #[arg(long, requires = "run")]
     pub case: Option<usize>,
 }
 
-/// The `--vortex-core` choices.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum VortexCoreArg {
-    /// Singular Biot–Savart (no core).
-    Off,
-    /// AVL's default finite core.
-    Avl,
-    /// AVL's kernel with VRCOREC = VRCOREW = 0.
-    AvlOff,
-}
-
-impl VortexCoreArg {
-    /// The library's kernel for this choice.
-    pub fn core(self) -> vlm::VortexCore {
-        match self {
-            VortexCoreArg::Off => vlm::VortexCore::Off,
-            VortexCoreArg::Avl => vlm::VortexCore::AVL_DEFAULT,
-            VortexCoreArg::AvlOff => vlm::VortexCore::Avl {
-                chord_fraction: 0.0,
-                width_fraction: 0.0,
-            },
+impl DerivativesArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> DerivativesRequest {
+        DerivativesRequest {
+            geometry: self.geometry.clone(),
+            alpha: self.alpha,
+            beta: self.beta,
+            mach: self.mach,
+            threads: self.threads,
+            vortex_core: self.vortex_core.into(),
+            limits: self.limits.request(),
+            mass: self.mass.clone(),
+            mass_kg: self.mass_kg,
+            ixx: self.ixx,
+            iyy: self.iyy,
+            izz: self.izz,
+            ixz: self.ixz,
+            speed: self.speed,
+            altitude: self.altitude,
+            length_unit: self.length_unit,
+            run: self.run.clone(),
+            case: self.case,
         }
     }
 }
 
 pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
-    let limits = args.limits.limits()?;
-    let geometry = Geometry::load(&args.geometry)?;
-    let mass_file = match &args.mass_file {
-        Some(p) => Some(avl::read_mass(p)?),
-        None => None,
-    };
-    let length_unit_m = match (&mass_file, args.length_unit) {
-        (Some(_), Some(_)) => {
-            bail!("give either --mass-file (its Lunit) or --length-unit, not both")
-        }
-        (Some(m), None) => m.length_unit,
-        (None, Some(u)) => dynstab::error::require_positive("--length-unit", u)?,
-        (None, None) => 1.0,
-    };
-    let options = LatticeOptions {
-        alpha_rad: require_finite("--alpha", args.alpha)?.to_radians(),
-        beta_rad: require_finite("--beta", args.beta)?.to_radians(),
-        mach: args.mach,
-        threads: args.threads,
-        memory_limit: Some(limits.max_memory_bytes),
-        cpu_limit_s: Some(limits.max_cpu_seconds),
-        cg_m: mass_file.as_ref().map(|m| m.cg),
-        length_unit_m,
-        vortex_core: args.vortex_core.core(),
-    };
-    let mut inputs = vec![Path::new(&args.geometry)];
-    inputs.extend(args.mass_file.as_deref());
-    inputs.extend(args.run.as_deref());
+    let request = args.request();
+    let files = request.files();
+    let inputs = paths(&files);
     // Every destination is checked first, so no file is written if one of them is bad.
-    let files: Vec<&Path> = [&args.loading, &args.write_aero]
+    let outputs: Vec<&Path> = [&args.loading, &args.write_aero]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
         .collect();
-    csv_out::check_destinations(&files, &[], &inputs)?;
-    let spinner = crate::progress::spinner(&format!("vortex lattice of {}", geometry.name));
-    let run = match &args.run {
-        Some(path) => {
-            let cases = avl::read_run(path)?;
-            let case = avl::select_case(&cases, args.case)?;
-            let solver = dynstab::aero::vlm::Options {
-                threads: args.threads,
-                memory_limit: options.memory_limit,
-                cpu_limit_s: options.cpu_limit_s,
-                vortex_core: options.vortex_core,
-                ..Default::default()
-            };
-            run_lattice_case(geometry, case, solver)
-        }
-        None => run_lattice(geometry, &options),
-    };
+    csv_out::check_destinations(&outputs, &[], &inputs)?;
+    let spinner = crate::progress::spinner(&format!("vortex lattice of {}", args.geometry));
+    let outcome = derivatives::run(&request);
     spinner.finish_and_clear();
-    let run = run?;
-    let report = lattice_report(&run)?;
+    let outcome = outcome?;
+    let report = &outcome.document;
     if args.json {
-        print_json_sorted(&report)?;
+        print_json_sorted(report)?;
     } else {
         emit(&tables(
-            &run.geometry,
-            &run.analysis,
+            &outcome.run.geometry,
+            &outcome.run.analysis,
             report.run_case.as_ref(),
         ))?;
         crate::output::print_warnings(&report.warnings)?;
     }
     if let Some(path) = &args.loading {
-        dynstab::validity::require_finite(
-            &format!("spanwise loading of {}", run.geometry.name),
-            &run.analysis.span_loading,
-        )?;
-        csv_out::write_text(
-            path,
-            &inputs,
-            &csv_out::span_loading_csv(&run.analysis.span_loading),
-        )?;
+        csv_out::write_text(path, &inputs, &outcome.span_loading_csv()?)?;
     }
     if let Some(path) = &args.write_aero {
-        let mass = mass_properties(&args, mass_file.as_ref())?;
-        let Some(speed) = args.speed else {
-            bail!("--write-aero needs the reference speed --speed (m/s)");
-        };
-        let condition = FlightCondition {
-            speed,
-            altitude: args.altitude,
-            density: None,
-        };
-        let mut aircraft = aircraft_from_lattice(
-            &run.geometry.name,
-            &run.analysis,
-            mass,
-            length_unit_m,
-            condition,
-        )
-        .with_context(|| match &args.mass_file {
-            Some(p) => format!(
-                "{}: the mass properties it sums to about the CG are not a rigid body's",
-                p.display()
-            ),
-            None => "the mass flags (--mass, --ixx, --iyy, --izz, --ixz)".into(),
-        })?;
-        if let Some(g) = mass_file.as_ref().and_then(|m| m.gravity) {
-            // The mass file's g (AVL's eigenmode analysis uses it) travels with the aircraft.
-            aircraft.gravity = dynstab::error::require_positive("the mass file's gravity g", g)?;
-        }
-        let text = lattice_aircraft_toml(&aircraft, &run.analysis, &args.geometry)?;
-        csv_out::write_text(path, &inputs, &text)?;
+        csv_out::write_text(path, &inputs, &outcome.aircraft_toml(&request)?)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
-}
-
-/// The mass for `--write-aero`: from the mass file or from the flags, never both.
-fn mass_properties(
-    args: &DerivativesArgs,
-    file: Option<&avl::MassDistribution>,
-) -> anyhow::Result<MassProperties> {
-    Ok(match (file, args.mass, args.ixx, args.iyy, args.izz) {
-        (Some(m), None, None, None, None) => m.properties,
-        (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
-            mass,
-            Ixx: ixx,
-            Iyy: iyy,
-            Izz: izz,
-            Ixz: args.ixz,
-            xcg: None,
-        },
-        (Some(_), ..) => bail!(
-            "give the mass either with --mass-file or with --mass/--ixx/--iyy/--izz, not both"
-        ),
-        _ => bail!(
-            "--write-aero needs the mass: --mass-file FILE.mass, or all of --mass --ixx --iyy --izz"
-        ),
-    })
 }
 
 fn tables(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> String {

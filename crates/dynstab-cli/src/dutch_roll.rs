@@ -1,28 +1,27 @@
 //! `dynstab dutch-roll`: the V-tail thesis's 2-DOF (β, r) Dutch-roll model under crosswind and gusts.
 
 use crate::output::outln;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
+use dynstab::commands::dutch_roll::{self, Crosswind, DutchRollRequest, LateralGust};
 use dynstab::io::csv_out;
-use dynstab::report::{Crosswind, DutchRollOptions, LateralGust, dutch_roll_report, figures};
 
+use crate::args::{AircraftArgs, LimitsArgs, checked, paths, print_notes};
 use crate::output::{opt, print_json_sorted};
 
 /// Arguments of `dynstab dutch-roll`.
 #[derive(clap::Args)]
 pub struct DutchRollArgs {
-    /// Aircraft file or built-in example name.
-    pub aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
+    pub aircraft: AircraftArgs,
     /// Crosswind (east wind, m/s): `step:SPEED[,START]` or `pulse:SPEED,START,DURATION`.
-    #[arg(long)]
-    pub crosswind: Vec<Crosswind>,
+    #[arg(long, value_parser = checked::<Crosswind>)]
+    pub crosswind: Vec<String>,
     /// Lateral gust: `sine:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]`, `1-cos:AMPLITUDE,DURATION[,START]`
     /// or `dryden:SIGMA,LENGTH[,SEED]` (airspeed taken from the trim).
-    #[arg(long)]
-    pub gust: Vec<LateralGust>,
+    #[arg(long, value_parser = checked::<LateralGust>)]
+    pub gust: Vec<String>,
     /// Constant rudder deflection from t = 0, degrees.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub rudder_deg: f64,
@@ -42,35 +41,46 @@ pub struct DutchRollArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    limits: crate::limits_arg::LimitsArg,
+    limits: LimitsArgs,
+}
+
+impl DutchRollArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> DutchRollRequest {
+        DutchRollRequest {
+            aircraft: self.aircraft.request(),
+            crosswind: self.crosswind.clone(),
+            gust: self.gust.clone(),
+            rudder_deg: self.rudder_deg,
+            duration: self.duration,
+            dt: self.dt,
+            limits: self.limits.request(),
+        }
+    }
 }
 
 pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
-    let ac = args.cg.load(&args.aircraft)?;
-    let options = DutchRollOptions {
-        crosswinds: args.crosswind,
-        gusts: args.gust,
-        rudder_rad: args.rudder_deg.to_radians(),
-        duration_s: args.duration,
-        dt_s: args.dt,
-    };
-    args.limits.check(&options.estimate())?;
-    let inputs = [Path::new(&args.aircraft)];
+    let request = args.request();
+    let files = request.aircraft.files();
+    let inputs = paths(&files);
     // Every destination is checked first, so no file is written if one of them is bad.
     csv_out::check_destinations(
         &args.csv.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
         &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
         &inputs,
     )?;
-    let spinner = crate::progress::spinner(&format!("Dutch roll of {}", ac.name));
-    let run = dutch_roll_report(&ac, &options);
+    let spinner = crate::progress::spinner(&format!("Dutch roll of {}", args.aircraft.aircraft));
+    let outcome = dutch_roll::run(&request);
     spinner.finish_and_clear();
-    let run = run.with_context(|| format!("linearizing '{}'", ac.name))?;
+    let outcome = outcome?;
+    print_notes(&outcome.loaded.notes);
+    let (ac, run) = (&outcome.loaded.aircraft, &outcome.run);
     if let Some(path) = &args.csv {
         csv_out::write_text(path, &inputs, &csv_out::dutch_roll_csv(&run.response))?;
     }
     if let Some(path) = &args.plot {
-        figures::dutch_roll(&ac.name, &run.response)
+        outcome
+            .figure()
             .save_unless_input(path, &inputs)
             .with_context(|| format!("writing {}", path.display()))?;
     }

@@ -72,10 +72,8 @@ struct AvlArgs {
 /// Arguments of `dynstab export state-space`.
 #[derive(Args)]
 struct StateSpaceArgs {
-    /// Aircraft TOML file or built-in example name.
-    aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
+    aircraft: crate::args::AircraftArgs,
     /// json, csv or m (MATLAB/Octave script).
     #[arg(long, default_value = "json")]
     format: String,
@@ -87,10 +85,8 @@ struct StateSpaceArgs {
 /// Arguments of `dynstab export jsbsim`.
 #[derive(Args)]
 struct JsbsimArgs {
-    /// Aircraft TOML file or built-in example name (linear or tabular aerodynamics, or f16).
-    aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
+    aircraft: crate::args::AircraftArgs,
     /// Output folder (a JSBSim root; created if absent).
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
@@ -123,7 +119,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
 }
 
 fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
-    let aircraft = args.cg.load(&args.aircraft)?;
+    let loaded = args.aircraft.request().load()?;
+    crate::args::print_notes(&loaded.notes);
+    let aircraft = loaded.aircraft;
     let script = ScriptOptions {
         surface: ScriptSurface::parse(&args.surface)?,
         amplitude: args.amplitude.to_radians(),
@@ -134,7 +132,10 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
     };
     let model = jsbsim::export(&aircraft, &script)
         .with_context(|| format!("exporting {} to JSBSim", aircraft.name))?;
-    let written = model.write(&args.output, &[Path::new(&args.aircraft)])?;
+    let written = model.write(
+        &args.output,
+        &crate::args::paths(&args.aircraft.request().files()),
+    )?;
     outln!(
         "Exported {} to JSBSim (English units) in {}:",
         aircraft.name,
@@ -205,14 +206,20 @@ fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
 
 fn run_state_space(args: StateSpaceArgs) -> anyhow::Result<()> {
     let format = StateSpaceFormat::parse(&args.format)?;
-    let aircraft = args.cg.load(&args.aircraft)?;
+    let loaded = args.aircraft.request().load()?;
+    crate::args::print_notes(&loaded.notes);
+    let aircraft = loaded.aircraft;
     let lin = linearize(&aircraft, &TrimTarget::level(&aircraft))
         .with_context(|| format!("linearizing {}", aircraft.name))?;
     let doc = state_space::state_space_export(&aircraft, &lin);
     let text = state_space::render(&doc, format)?;
     match &args.output {
         Some(path) => {
-            csv_out::write_text(path, &[Path::new(&args.aircraft)], &text)?;
+            csv_out::write_text(
+                path,
+                &crate::args::paths(&args.aircraft.request().files()),
+                &text,
+            )?;
             outln!(
                 "Exported the state-space models of {} to {}",
                 aircraft.name,

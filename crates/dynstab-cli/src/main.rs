@@ -3,16 +3,15 @@
 
 use clap::{Parser, Subcommand};
 
-mod aircraft_input;
+mod args;
 mod bode;
-mod cg;
 mod conventions;
+mod deprecated;
 mod derivatives;
 mod dutch_roll;
 mod export;
 mod fit;
 mod import;
-mod limits_arg;
 mod list;
 mod modes;
 mod oscillate;
@@ -78,7 +77,16 @@ fn parse_cli() -> Cli {
         })
         .mut_subcommands(negative_numbers)
     }
-    let matches = negative_numbers(Cli::command()).get_matches();
+    // Old flag spellings become their new ones first, each with a deprecation note.
+    let (args, notes) = deprecated::rewrite(
+        std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
+    );
+    for note in &notes {
+        eprintln!("note: {note}");
+    }
+    let matches = negative_numbers(Cli::command()).get_matches_from(args);
     Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
 }
 

@@ -1,36 +1,86 @@
 //! `dynstab modes`: trim, linearize, name the eigenmodes and grade them against MIL-F-8785C.
 
 use crate::output::outln;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::ValueEnum;
 use dynstab::aircraft::{AircraftClass, FlightPhase};
-use dynstab::report::{ModesOptions, ModesReport, figures, modes_report, modes_report_from};
+use dynstab::commands::modes::{
+    self, LinearizationChoice, ModesOptions, ModesReport, ModesRequest,
+};
 
+use crate::args::{AircraftArgs, paths, print_notes};
 use crate::output::{opt, print_json_sorted};
 
 /// Arguments of `dynstab modes`.
 #[derive(clap::Args)]
 pub struct ModesArgs {
-    /// Aircraft file or built-in example name.
-    pub aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
+    pub aircraft: AircraftArgs,
     #[command(flatten)]
-    geometry: crate::aircraft_input::GeometryInput,
-    /// MIL-F-8785C airplane class (overrides the file's [flying_qualities] class).
-    #[arg(long, value_enum)]
-    pub class: Option<ClassArg>,
-    /// Flight-phase category (overrides the file's [flying_qualities] category).
-    #[arg(long, value_enum)]
-    pub category: Option<CategoryArg>,
+    pub grading: GradingArgs,
+    /// Linearization of a geometry's aircraft: dynstab's level-flight one, or AVL's eigenmode
+    /// system, whose eigenvalues are AVL's `mode` eigenvalues (docs/avl-modes.md).
+    #[arg(long, value_enum, default_value = "dynstab")]
+    pub linearization: LinearizationArg,
+    /// Pitch angle of AVL's eigenmode system, degrees (AVL's run-case "elevation"; AVL's
+    /// default 0 linearises about body x horizontal whatever alpha is). With
+    /// `--linearization avl` only.
+    #[arg(long, value_name = "DEG")]
+    pub elevation: Option<f64>,
     /// Print JSON instead of the table.
     #[arg(long)]
     pub json: bool,
     /// Write an s-plane plot (.svg or .png) of the eigenvalues.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+/// The MIL-F-8785C class and category flags (`modes`, `report`).
+#[derive(clap::Args, Clone, Copy)]
+pub struct GradingArgs {
+    /// MIL-F-8785C airplane class (overrides the file's [flying_qualities] class).
+    #[arg(long, value_enum)]
+    pub class: Option<ClassArg>,
+    /// Flight-phase category (overrides the file's [flying_qualities] category).
+    #[arg(long, value_enum)]
+    pub category: Option<CategoryArg>,
+}
+
+impl GradingArgs {
+    /// The request's grading options.
+    pub fn request(&self) -> ModesOptions {
+        ModesOptions {
+            class: self.class.map(Into::into),
+            category: self.category.map(Into::into),
+        }
+    }
+}
+
+/// Which linearization `modes` takes of an aircraft built from a geometry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LinearizationArg {
+    /// dynstab's: level flight (pitch angle = alpha), thrust along body x balancing the drag.
+    Dynstab,
+    /// AVL's eigenmode system (MODE/SYSMAT): the lattice's trimmed state at the pitch angle
+    /// `--elevation` (AVL's default 0), no thrust, AVL's apparent-mass equations.
+    Avl,
+}
+
+impl ModesArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> ModesRequest {
+        ModesRequest {
+            aircraft: self.aircraft.request(),
+            grading: self.grading.request(),
+            linearization: match self.linearization {
+                LinearizationArg::Dynstab => LinearizationChoice::Dynstab,
+                LinearizationArg::Avl => LinearizationChoice::Avl,
+            },
+            elevation: self.elevation,
+        }
+    }
 }
 
 /// MIL-F-8785C airplane class on the command line (Roman numerals as in the specification).
@@ -77,25 +127,19 @@ impl From<CategoryArg> for FlightPhase {
 }
 
 pub fn run(args: ModesArgs) -> anyhow::Result<()> {
-    let (ac, avl_system) = args.geometry.load_linearized(&args.aircraft, &args.cg)?;
-    let options = ModesOptions {
-        class: args.class.map(Into::into),
-        category: args.category.map(Into::into),
-    };
-    let report = match avl_system {
-        Some(lin) => modes_report_from(&ac, lin, &options),
-        None => modes_report(&ac, &options),
-    }
-    .with_context(|| format!("linearizing '{}'", ac.name))?;
+    let request = args.request();
+    let outcome = modes::run(&request)?;
+    print_notes(&outcome.loaded.notes);
     if let Some(path) = &args.plot {
-        figures::s_plane(&report.aircraft, &report.modes)
-            .save_unless_input(path, &[Path::new(&args.aircraft)])
+        outcome
+            .s_plane()
+            .save_unless_input(path, &paths(&request.aircraft.files()))
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {
-        return print_json_sorted(&report);
+        return print_json_sorted(&outcome.document);
     }
-    print_table(&report)?;
+    print_table(&outcome.document)?;
     Ok(())
 }
 

@@ -1,42 +1,25 @@
 //! `dynstab report`: one self-contained HTML stability report of an aircraft (or of a geometry
-//! with a mass file): every section is computed by [`dynstab::report::stability_report`] and
-//! laid out by [`dynstab::report::html::stability_report_html`].
+//! with a mass file): every section is computed by [`dynstab::commands::report::run`] and
+//! laid out by [`dynstab::commands::report::html::stability_report_html`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, bail};
-use dynstab::aircraft::Aircraft;
+use dynstab::commands::report::html::stability_report_html;
+use dynstab::commands::report::{self, REPORT_STAGES, ReportRequest};
 use dynstab::io::csv_out;
-use dynstab::report::html::stability_report_html;
-use dynstab::report::{
-    AircraftSource, ModesOptions, REPORT_STAGES, RecordInput, ReportOptions,
-    aircraft_from_geometry_and_mass, stability_report,
-};
 
+use crate::args::{AircraftArgs, paths, print_notes};
 use crate::fit::UnitArg;
-use crate::modes::{CategoryArg, ClassArg};
+use crate::modes::GradingArgs;
 use crate::output::outln;
 
 /// Arguments of `dynstab report`.
 #[derive(clap::Args)]
 pub struct ReportArgs {
-    /// Aircraft TOML file or built-in aircraft; with --mass, a geometry (AVL .avl, geometry
-    /// TOML or built-in geometry) analysed by the steady vortex lattice.
-    pub input: String,
-    /// AVL .mass file (mass, inertia, CG): makes INPUT a geometry.
-    #[arg(long, value_name = "FILE.mass")]
-    pub mass: Option<PathBuf>,
-    /// Reference speed, m/s (required with --mass; otherwise overrides the file's).
-    #[arg(long, value_name = "M_PER_S")]
-    pub speed: Option<f64>,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
-    /// MIL-F-8785C airplane class (overrides the file's [flying_qualities] class).
-    #[arg(long, value_enum)]
-    pub class: Option<ClassArg>,
-    /// Flight-phase category (overrides the file's [flying_qualities] category).
-    #[arg(long, value_enum)]
-    pub category: Option<CategoryArg>,
+    pub aircraft: AircraftArgs,
+    #[command(flatten)]
+    pub grading: GradingArgs,
     /// Forced-oscillation record to fit (CSV with t, theta|phi|psi and coefficient columns),
     /// repeatable.
     #[arg(long = "record", value_name = "RUN.csv")]
@@ -49,73 +32,53 @@ pub struct ReportArgs {
     pub output: PathBuf,
 }
 
-/// The aircraft and where it came from.
-fn load(args: &ReportArgs) -> anyhow::Result<(Aircraft, AircraftSource)> {
-    match &args.mass {
-        Some(mass) => {
-            let Some(speed) = args.speed else {
-                bail!("a geometry with --mass needs the reference speed --speed (m/s)");
-            };
-            let (aircraft, source) = aircraft_from_geometry_and_mass(&args.input, mass, speed)
-                .with_context(|| format!("building an aircraft from '{}'", args.input))?;
-            let aircraft = match args.cg.xcg {
-                Some(x) => aircraft.with_xcg(x).context("--xcg")?,
-                None => aircraft,
-            };
-            Ok((aircraft, source))
-        }
-        None => {
-            let aircraft = args.cg.load(&args.input)?;
-            let aircraft = match args.speed {
-                Some(v) => aircraft.at_condition(Some(v), None).context("--speed")?,
-                None => aircraft,
-            };
-            Ok((aircraft, AircraftSource::File(args.input.clone())))
+impl ReportArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> ReportRequest {
+        ReportRequest {
+            aircraft: self.aircraft.request(),
+            grading: self.grading.request(),
+            record: self.records.clone(),
+            record_angles: self.record_angles.into(),
         }
     }
 }
 
 pub fn run(args: ReportArgs) -> anyhow::Result<()> {
-    let (aircraft, source) = load(&args)?;
-    let options = ReportOptions {
-        modes: ModesOptions {
-            class: args.class.map(Into::into),
-            category: args.category.map(Into::into),
-        },
-        records: args
-            .records
-            .iter()
-            .map(|path| RecordInput {
-                path: path.clone(),
-                angles: args.record_angles.into(),
-            })
-            .collect(),
-    };
+    let request = args.request();
+    let files = request.files();
+    let inputs = paths(&files);
+    csv_out::check_destinations(&[args.output.as_path()], &[], &inputs)?;
     let bar = crate::progress::bar(REPORT_STAGES + 1, "report");
-    let run = stability_report(&aircraft, &source, &options, &mut |stage| {
+    let outcome = report::run(&request, &mut |stage| {
         bar.set_message(stage.to_string());
         bar.inc(1);
-    })
-    .with_context(|| format!("computing the report of '{}'", aircraft.name))?;
+    });
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            bar.finish_and_clear();
+            return Err(e.into());
+        }
+    };
+    print_notes(&outcome.loaded.notes);
     bar.set_message("figures and HTML");
-    let html = stability_report_html(&run)?;
+    let html = stability_report_html(&outcome.run)?;
     bar.inc(1);
     bar.finish_and_clear();
-    let mut inputs: Vec<&Path> = vec![Path::new(&args.input)];
-    inputs.extend(args.mass.as_deref());
-    inputs.extend(args.records.iter().map(PathBuf::as_path));
     csv_out::write_text(&args.output, &inputs, &html)?;
+    let r = &outcome.run.report;
     outln!(
         "wrote {} ({} kB): {} — {} modes, {} Bode channels, {} responses, {} records",
         args.output.display(),
         html.len().div_ceil(1024),
-        aircraft.name,
-        run.report.modes.modes.len(),
-        run.report.bode.len(),
-        run.report.responses.len() + 1,
-        run.report.records.len()
+        outcome.loaded.aircraft.name,
+        r.modes.modes.len(),
+        r.bode.len(),
+        r.responses.len() + 1,
+        r.records.len()
     );
-    for n in &run.report.notes {
+    for n in &r.notes {
         outln!("note: {n}");
     }
     Ok(())

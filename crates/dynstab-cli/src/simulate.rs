@@ -1,25 +1,19 @@
 //! `dynstab simulate` and the run options it shares with `dynstab sweep`.
 
 use crate::output::outln;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
-use dynstab::dynamics::integrate::Tolerance;
-use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
+use dynstab::commands::simulate::{self, RunRequest, SimulateRequest};
 use dynstab::io::csv_out;
-use dynstab::report::{at_output_interval, simulation_report, time_history};
-use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
+
+use crate::args::{AircraftArgs, LimitsArgs, paths, print_notes};
 
 /// Options that define a run (shared by `simulate` and `sweep`).
 #[derive(Args, Clone)]
 pub struct RunArgs {
-    /// Aircraft TOML file or built-in example name (see `dynstab list`).
-    pub aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
-    #[command(flatten)]
-    geometry: crate::aircraft_input::GeometryInput,
+    pub aircraft: AircraftArgs,
     /// Control input SURFACE:SHAPE:AMPLITUDE_DEG[:UNIT_S[:START_S]], repeatable. SURFACE is
     /// elevator, aileron, rudder or throttle (amplitude in N); SHAPE is step, pulse, doublet,
     /// 3211 or multisine. Example: elevator:3211:6:1.
@@ -57,94 +51,27 @@ pub struct RunArgs {
     #[arg(long)]
     pub trim: bool,
     #[command(flatten)]
-    pub limits: crate::limits_arg::LimitsArg,
+    pub limits: LimitsArgs,
 }
 
 impl RunArgs {
-    /// The files this run reads (an output must not overwrite any of them).
-    pub fn input_files(&self) -> Vec<&Path> {
-        let mut files = vec![Path::new(&self.aircraft)];
-        files.extend(self.scenario.as_deref());
-        files.extend(self.inputs_csv.as_deref());
-        files
-    }
-
-    /// Builds the scenario: scenario file first, then command-line flags on top.
-    pub fn scenario(&self) -> anyhow::Result<Scenario> {
-        let aircraft = self.geometry.load(&self.aircraft, &self.cg)?;
-        let mut scenario = Scenario::new(aircraft);
-        let file = match &self.scenario {
-            Some(path) => Some((ScenarioFile::load(path)?, path.clone())),
-            None => None,
-        };
-        let mut wind_specs = Vec::new();
-        if let Some((f, path)) = &file {
-            let base = path.parent().map(PathBuf::from).unwrap_or_default();
-            scenario.schedule = f.schedule(&base)?;
-            if let Some(v) = f.duration {
-                scenario.options.duration = v;
-            }
-            if let Some(v) = f.dt {
-                scenario.options.dt = v;
-            }
-            if let Some(v) = &f.integrator {
-                scenario.options.integrator = parse_integrator(v)?;
-            }
-            if let Some(v) = &f.dof {
-                scenario.options.dof = parse_dof(v)?;
-            }
-            if let Some(v) = &f.attitude {
-                scenario.options.attitude = parse_attitude(v)?;
-            }
-            scenario.start_from_trim = f.trim.unwrap_or(false);
-            wind_specs.extend(f.wind.iter().cloned());
+    /// The library request of these flags.
+    pub fn request(&self) -> RunRequest {
+        RunRequest {
+            aircraft: self.aircraft.request(),
+            input: self.inputs.clone(),
+            scenario: self.scenario.clone(),
+            inputs_csv: self.inputs_csv.clone(),
+            wind: self.winds.clone(),
+            duration: self.duration,
+            dt: self.dt,
+            integrator: self.integrator.clone(),
+            rtol: self.rtol,
+            dof: self.dof.clone(),
+            attitude: self.attitude.clone(),
+            trim: self.trim,
+            limits: self.limits.request(),
         }
-        for spec in &self.inputs {
-            scenario
-                .schedule
-                .signals
-                .push(InputSignal::parse_short(spec)?);
-        }
-        if let Some(path) = &self.inputs_csv {
-            scenario
-                .schedule
-                .tables
-                .extend(TabulatedInput::read_csv(path)?);
-        }
-        if let Some(v) = self.duration {
-            scenario.options.duration = v;
-        }
-        if let Some(v) = self.dt {
-            scenario.options.dt = v;
-        }
-        if let Some(v) = &self.integrator {
-            scenario.options.integrator = parse_integrator(v)?;
-        }
-        if let Some(rtol) = self.rtol {
-            if !(rtol.is_finite() && rtol > 0.0) {
-                anyhow::bail!("--rtol must be positive, got {rtol}");
-            }
-            scenario.options.integrator = Integrator::Dopri5(Tolerance {
-                relative: rtol,
-                absolute: rtol * 1e-2,
-            });
-        }
-        if let Some(v) = &self.dof {
-            scenario.options.dof = parse_dof(v)?;
-        }
-        if let Some(v) = &self.attitude {
-            scenario.options.attitude = parse_attitude(v)?;
-        }
-        scenario.start_from_trim |= self.trim;
-        wind_specs.extend(self.winds.iter().cloned());
-        if !wind_specs.is_empty() {
-            let parts = wind_specs
-                .iter()
-                .map(|s| parse_wind(s))
-                .collect::<Result<Vec<_>, _>>()?;
-            scenario.wind = Box::new(CombinedWind { parts });
-        }
-        Ok(scenario)
     }
 }
 
@@ -165,39 +92,43 @@ pub struct SimulateArgs {
     output_dt: Option<f64>,
 }
 
+impl SimulateArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> SimulateRequest {
+        SimulateRequest {
+            run: self.run.request(),
+            output_dt: self.output_dt,
+        }
+    }
+}
+
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
-    let scenario = args.run.scenario()?;
-    args.run
-        .limits
-        .check(&dynstab::limits::Estimate::scenario(&scenario))?;
+    let request = args.request();
+    let prepared = simulate::prepare(&request)?;
+    print_notes(&prepared.loaded.notes);
+    let files = request.run.files();
+    let inputs = paths(&files);
     // Every destination is checked before the run, so no file is written if one is bad.
     csv_out::check_destinations(
         &args.output.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
         &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
-        &args.run.input_files(),
+        &inputs,
     )?;
     let spinner = crate::progress::spinner(&format!(
         "simulating {} for {} s",
-        scenario.aircraft.name, scenario.options.duration
+        prepared.scenario.aircraft.name, prepared.scenario.options.duration
     ));
-    let result = scenario
-        .run()
-        .with_context(|| format!("simulating {}", scenario.aircraft.name));
+    let outcome = simulate::run_prepared(&request, prepared);
     spinner.finish_and_clear();
-    let result = result?;
-    let traj = &result.trajectory;
-    let written = match args.output_dt {
-        Some(dt) => at_output_interval(traj, dt).context("--output-dt")?,
-        None => traj.clone(),
-    };
+    let outcome = outcome?;
+    let (scenario, written) = (&outcome.scenario, &outcome.written);
     if let Some(path) = &args.output {
-        csv_out::write_trajectory(path, &args.run.input_files(), &written)?;
+        csv_out::write_trajectory(path, &inputs, written)?;
     }
     if let Some(path) = &args.plot {
-        let title = format!("{}: 6-DOF response", scenario.aircraft.name);
-        time_history::figure(&title, &written).save_unless_input(path, &args.run.input_files())?;
+        outcome.figure().save_unless_input(path, &inputs)?;
     }
-    let s = simulation_report(&scenario, &result)?;
+    let s = &outcome.summary;
     let deg = f64::to_degrees;
     outln!(
         "Simulated {} for {} s ({} rows{}{}{})",

@@ -4,9 +4,9 @@ use crate::output::outln;
 use std::path::PathBuf;
 
 use clap::Args;
-use dynstab::report::{SweepReport, figures, sweep_report};
-use dynstab::sweep::SweepSpec;
+use dynstab::commands::sweep::{self, SweepReport, SweepRequest};
 
+use crate::args::{paths, print_notes};
 use crate::output::{opt, print_json_sorted};
 use crate::simulate::RunArgs;
 
@@ -26,35 +26,32 @@ pub struct SweepArgs {
     json: bool,
 }
 
-/// Run length when neither --duration nor a scenario gives one: long enough for the faster
-/// modes after a typical 7 s 3-2-1-1.
-const DEFAULT_SWEEP_DURATION_S: f64 = 30.0;
+impl SweepArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> SweepRequest {
+        SweepRequest {
+            run: self.run.request(),
+            param: self.param.clone(),
+        }
+    }
+}
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
-    let spec = SweepSpec::parse(&args.param).map_err(|e| anyhow::anyhow!("--param: {e}"))?;
-    let mut scenario = args.run.scenario()?;
-    if args.run.duration.is_none() && args.run.scenario.is_none() {
-        scenario.options.duration = DEFAULT_SWEEP_DURATION_S;
-    }
-    let estimate = dynstab::limits::Estimate::sweep(&scenario, spec.values.len());
-    args.run.limits.check(&estimate)?;
-    let spinner = crate::progress::spinner(&format!(
-        "sweep of {}: {} runs of {} s",
-        spec.parameter,
-        spec.values.len(),
-        scenario.options.duration
-    ));
-    let outcome = sweep_report(&scenario, &spec);
+    let request = args.request();
+    let spinner = crate::progress::spinner(&format!("sweep of {}", request.param));
+    let outcome = sweep::run(&request);
     spinner.finish_and_clear();
     let outcome = outcome?;
+    print_notes(&outcome.loaded.notes);
     if let Some(path) = &args.plot {
-        figures::sweep(&scenario.aircraft.name, &spec.parameter, &outcome.runs)
-            .save_unless_input(path, &args.run.input_files())?;
+        outcome
+            .figure()
+            .save_unless_input(path, &paths(&request.run.files()))?;
     }
     if args.json {
-        return print_json_sorted(&outcome.report);
+        return print_json_sorted(&outcome.outcome.report);
     }
-    print_table(&outcome.report, scenario.options.duration)?;
+    print_table(&outcome.outcome.report, outcome.scenario.options.duration)?;
     Ok(())
 }
 

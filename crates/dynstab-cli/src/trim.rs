@@ -1,29 +1,17 @@
 //! `dynstab trim`: steady straight flight (level or climbing) or a level turn.
 
 use crate::output::outln;
-use anyhow::Context;
 use clap::Args;
-use dynstab::report::{
-    TrimReport, TurnTrimReport, coordinated_turn_trim_report, trim_report, turn_trim_report,
-};
+use dynstab::commands::trim::{self, TrimDocument, TrimReport, TrimRequest, TurnTrimReport};
 
+use crate::args::{AircraftArgs, print_notes};
 use crate::output::print_json_sorted;
 
 /// Trim for steady, straight, wings-level flight.
 #[derive(Args)]
 pub struct TrimArgs {
-    /// Aircraft TOML file or built-in example name.
-    aircraft: String,
     #[command(flatten)]
-    cg: crate::cg::CgArg,
-    #[command(flatten)]
-    geometry: crate::aircraft_input::GeometryInput,
-    /// True airspeed, m/s (default: the file's condition).
-    #[arg(long)]
-    speed: Option<f64>,
-    /// Geometric altitude, m (default: the file's condition).
-    #[arg(long)]
-    altitude: Option<f64>,
+    aircraft: AircraftArgs,
     /// Flight-path angle, degrees (positive climbing).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     gamma: f64,
@@ -39,29 +27,28 @@ pub struct TrimArgs {
     json: bool,
 }
 
-pub fn run(args: TrimArgs) -> anyhow::Result<()> {
-    let aircraft = args.geometry.load(&args.aircraft, &args.cg)?;
-    let aircraft = aircraft.at_condition(args.speed, args.altitude)?;
-    let turn = match (args.bank, args.turn_rate) {
-        (Some(bank), _) => Some(turn_trim_report(&aircraft, bank.to_radians())),
-        (None, Some(rate)) => Some(coordinated_turn_trim_report(&aircraft, rate.to_radians())),
-        (None, None) => None,
-    };
-    if let Some(t) = turn {
-        let t = t.with_context(|| format!("trimming {} in a turn", aircraft.name))?;
-        if args.json {
-            return print_json_sorted(&t);
+impl TrimArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> TrimRequest {
+        TrimRequest {
+            aircraft: self.aircraft.request(),
+            gamma: self.gamma,
+            bank: self.bank,
+            turn_rate: self.turn_rate,
         }
-        print_turn(&t)?;
-        return Ok(());
     }
-    let t = trim_report(&aircraft, args.gamma.to_radians())
-        .with_context(|| format!("trimming {}", aircraft.name))?;
+}
+
+pub fn run(args: TrimArgs) -> anyhow::Result<()> {
+    let outcome = trim::run(&args.request())?;
+    print_notes(&outcome.loaded.notes);
     if args.json {
-        return print_json_sorted(&t);
+        return print_json_sorted(&outcome.document);
     }
-    print_straight(&t)?;
-    Ok(())
+    match &outcome.document {
+        TrimDocument::Straight(t) => print_straight(t),
+        TrimDocument::Turn(t) => print_turn(t),
+    }
 }
 
 fn print_straight(t: &TrimReport) -> anyhow::Result<()> {

@@ -57,6 +57,38 @@ pub enum Error {
     /// A plot could not be drawn or written.
     #[error("plot: {0}")]
     Plot(String),
+
+    /// A command's request is incomplete or contradicts itself (an option missing, two that
+    /// exclude each other, one that does not apply to this input); the message names the
+    /// options by their command-line spelling.
+    #[error("{0}")]
+    Request(String),
+
+    /// What was being done when `source` happened (`linearizing 'navion'`); reporters print
+    /// the context, then the cause.
+    #[error("{context}")]
+    Context {
+        /// What was being done.
+        context: String,
+        /// The error it met.
+        #[source]
+        source: Box<Error>,
+    },
+}
+
+/// Adds what was being done to an error ([`Error::Context`]), as `anyhow::Context` does.
+pub trait ResultExt<T> {
+    /// Wraps the error, if any, in the context `f()` returns.
+    fn context_with(self, f: impl FnOnce() -> String) -> Result<T>;
+}
+
+impl<T> ResultExt<T> for Result<T> {
+    fn context_with(self, f: impl FnOnce() -> String) -> Result<T> {
+        self.map_err(|source| Error::Context {
+            context: f(),
+            source: Box::new(source),
+        })
+    }
 }
 
 fn format_parse(file: &str, line: Option<usize>, field: Option<&str>, message: &str) -> String {

@@ -50,7 +50,8 @@
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps |
 //! | [`table`] | named numeric columns (time-history records, sweeps) |
-//! | [`report`] | the typed result document of every command, and figure builders |
+//! | [`report`] | presentation: the figure model, figure builders and their rendering |
+//! | [`commands`] | one module per `dynstab` command: its typed request, its `run` and its result document (what the CLI and the Python package call) |
 //! | [`io`] | every file format (AVL, geometry, aircraft and scenario TOML, CSV records, inputs, trajectories, result CSVs) and the choice of reader for a path |
 //!
 //! Conventions (axes, signs, nondimensional rates) are in `docs/conventions.md`; everything is
@@ -60,6 +61,7 @@
 pub mod aero;
 pub mod aircraft;
 pub mod atmosphere;
+pub mod commands;
 pub mod dynamics;
 pub mod error;
 pub mod estimate;

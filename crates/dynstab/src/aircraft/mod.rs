@@ -462,6 +462,18 @@ impl Aircraft {
         Ok(a)
     }
 
+    /// The same aircraft flown in air of constant density `density` kg/m³ at its reference
+    /// condition (re-validated), instead of its file's or the atmosphere's.
+    pub fn with_density(&self, density: f64) -> Result<Aircraft> {
+        let mut a = self.clone();
+        a.condition.density = Some(crate::error::require_positive(
+            "--density (kg/m³)",
+            density,
+        )?);
+        a.validate()?;
+        Ok(a)
+    }
+
     /// The same aircraft at another reference speed and/or altitude (re-validated). A new
     /// altitude drops the file's constant `condition.density`: the density is then the
     /// atmosphere's at that altitude.

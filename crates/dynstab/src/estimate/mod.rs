@@ -94,7 +94,7 @@ pub fn to_radians(values: &[f64], unit: AngleUnit) -> Vec<f64> {
 }
 
 /// Angle units used at the edges (inputs and reported derivatives).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum AngleUnit {
     /// Degrees.

@@ -1,13 +1,10 @@
-//! Output for people and programs: the result documents of every command (`documents`), the
-//! figures (figure model, builders, and rendering behind the default `plot` feature).
+//! Presentation: the figure model ([`figure`]), the figure builders of every command's
+//! results ([`figures`], [`time_history`]) and their rendering to SVG and PNG (behind the
+//! default `plot` feature). The result documents themselves belong to their commands
+//! (`crate::commands`); the stability report's HTML page is `commands::report::html`.
 
-pub mod documents;
 pub mod figure;
 pub mod figures;
 #[cfg(feature = "plot")]
-pub mod html;
-#[cfg(feature = "plot")]
 mod render;
 pub mod time_history;
-
-pub use documents::*;

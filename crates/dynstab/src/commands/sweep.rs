@@ -1,9 +1,11 @@
 //! `dynstab sweep`: one simulation per value of a derivative, each response classified.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::simulation::step_size_warning;
+use super::input::LoadedAircraft;
+use super::simulate::{RunRequest, step_size_warning};
 use crate::error::{Error, Result};
+use crate::limits::Estimate;
 use crate::scenario::Scenario;
 use crate::sweep::{SweepRow, SweepRun, SweepSpec, run_sweep};
 use crate::validity::Warnings;
@@ -31,6 +33,68 @@ pub struct SweepOutcome {
     pub report: SweepReport,
     /// Every run, with its trajectory when it completed.
     pub runs: Vec<SweepRun>,
+}
+
+/// Run length when neither `duration` nor a scenario file gives one: long enough for the
+/// faster modes after a typical 7 s 3-2-1-1.
+pub const DEFAULT_SWEEP_DURATION_S: f64 = 30.0;
+
+/// The options of `dynstab sweep`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SweepRequest {
+    /// The run repeated for every value (duration default 30 s).
+    #[serde(flatten)]
+    pub run: RunRequest,
+    /// `NAME=V1,V2,...` or `NAME=START:STOP:COUNT`, NAME an `[aero]` key, e.g.
+    /// `Cm_alpha=-2,-0.02,2`.
+    pub param: String,
+}
+
+/// A sweep: its document, its runs and what it flew.
+#[derive(Debug)]
+pub struct SweepCommandOutcome {
+    /// The aircraft as loaded.
+    pub loaded: LoadedAircraft,
+    /// The scenario repeated.
+    pub scenario: Scenario,
+    /// The parameter and its values.
+    pub spec: SweepSpec,
+    /// The document and the runs.
+    pub outcome: SweepOutcome,
+}
+
+impl SweepCommandOutcome {
+    /// The overlaid responses, one panel per state.
+    pub fn figure(&self) -> crate::report::figure::Figure {
+        crate::report::figures::sweep(
+            &self.scenario.aircraft.name,
+            &self.spec.parameter,
+            &self.outcome.runs,
+        )
+    }
+}
+
+/// Runs `dynstab sweep`.
+pub fn run(request: &SweepRequest) -> Result<SweepCommandOutcome> {
+    let spec =
+        SweepSpec::parse(&request.param).map_err(|e| Error::Request(format!("--param: {e}")))?;
+    let prepared = request.run.prepare()?;
+    let mut scenario = prepared.scenario;
+    if request.run.duration.is_none() && request.run.scenario.is_none() {
+        scenario.options.duration = DEFAULT_SWEEP_DURATION_S;
+    }
+    request
+        .run
+        .limits
+        .check(&Estimate::sweep(&scenario, spec.values.len()))?;
+    let outcome = sweep_report(&scenario, &spec)?;
+    Ok(SweepCommandOutcome {
+        loaded: prepared.loaded,
+        scenario,
+        spec,
+        outcome,
+    })
 }
 
 /// Runs `scenario` once per value of `spec` and classifies each response.

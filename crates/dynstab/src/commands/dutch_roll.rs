@@ -6,14 +6,16 @@
 
 use std::str::FromStr;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::LimitsRequest;
+use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::Aircraft;
 use crate::dynamics::turbulence::DrydenLateral;
 use crate::dynamics::{
     CombinedWind, CrosswindPulse, CrosswindStep, OneMinusCosine, SineGust, WindField,
 };
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ResultExt};
 use crate::limits::Estimate;
 use crate::linear::dutch_roll::{DutchRollMetrics, DutchRollModel, DutchRollResponse};
 use crate::linear::{ModeName, analyse, linearize};
@@ -363,6 +365,87 @@ pub struct DutchRollRun {
     pub report: DutchRollReport,
     /// β, β_air, r and β_g against time.
     pub response: DutchRollResponse,
+}
+
+/// The options of `dynstab dutch-roll`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DutchRollRequest {
+    /// The aircraft and its condition.
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// Crosswinds (east wind, m/s), summed: `step:SPEED[,START]` or
+    /// `pulse:SPEED,START,DURATION` ([`Crosswind`]).
+    pub crosswind: Vec<String>,
+    /// Lateral gusts: `sine:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]`,
+    /// `1-cos:AMPLITUDE,DURATION[,START]` or `dryden:SIGMA,LENGTH[,SEED]` ([`LateralGust`]).
+    pub gust: Vec<String>,
+    /// Constant rudder deflection from t = 0, degrees.
+    pub rudder_deg: f64,
+    /// Duration, s.
+    pub duration: f64,
+    /// Integration step, s.
+    pub dt: f64,
+    /// Caps on the run.
+    #[serde(flatten)]
+    pub limits: LimitsRequest,
+}
+
+impl Default for DutchRollRequest {
+    fn default() -> Self {
+        DutchRollRequest {
+            aircraft: AircraftInput::default(),
+            crosswind: Vec::new(),
+            gust: Vec::new(),
+            rudder_deg: 0.0,
+            duration: 30.0,
+            dt: 0.005,
+            limits: LimitsRequest::default(),
+        }
+    }
+}
+
+impl DutchRollRequest {
+    /// The run's disturbances, rudder and time grid, parsed from the request.
+    pub fn options(&self) -> Result<DutchRollOptions> {
+        Ok(DutchRollOptions {
+            crosswinds: self
+                .crosswind
+                .iter()
+                .map(|s| s.parse())
+                .collect::<Result<_>>()?,
+            gusts: self.gust.iter().map(|s| s.parse()).collect::<Result<_>>()?,
+            rudder_rad: self.rudder_deg.to_radians(),
+            duration_s: self.duration,
+            dt_s: self.dt,
+        })
+    }
+}
+
+/// Runs `dynstab dutch-roll`.
+pub fn run(request: &DutchRollRequest) -> Result<DutchRollOutcome> {
+    let options = request.options()?;
+    request.limits.check(&options.estimate())?;
+    let loaded = request.aircraft.load()?;
+    let run = dutch_roll_report(&loaded.aircraft, &options)
+        .context_with(|| format!("linearizing '{}'", loaded.aircraft.name))?;
+    Ok(DutchRollOutcome { loaded, run })
+}
+
+/// The Dutch-roll run and the aircraft it is of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DutchRollOutcome {
+    /// The aircraft as flown.
+    pub loaded: LoadedAircraft,
+    /// The document and its time history.
+    pub run: DutchRollRun,
+}
+
+impl DutchRollOutcome {
+    /// Plots of β, β_air, r and β_g against time.
+    pub fn figure(&self) -> crate::report::figure::Figure {
+        crate::report::figures::dutch_roll(&self.loaded.aircraft.name, &self.run.response)
+    }
 }
 
 /// Trims `aircraft` level, builds the 2-DOF Dutch-roll model from the lateral linearization

@@ -1,20 +1,24 @@
 //! `dynstab modes`: trim, linearization, named eigenmodes, their approximations, MIL-F-8785C
 //! levels and the linearization cross-check in one document.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
-use crate::error::Result;
+use crate::error::{Error, Result, ResultExt};
 use crate::flying_qualities::{FlyingQualities, assess};
+use crate::linear::avl_linearization;
 use crate::linear::crosscheck::{LinearizationCheck, crosscheck};
 use crate::linear::{
     Approximation, DimensionalDerivatives, FlightReference, Mode, analyse, linearize,
 };
+use crate::report::figure::Figure;
 use crate::trim::{Trim, TrimTarget};
 
 /// Which flying-qualities class and category to grade against; `None` takes the aircraft
 /// file's `[flying_qualities]` entry.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ModesOptions {
     /// MIL-F-8785C airplane class.
     pub class: Option<AircraftClass>,
@@ -88,6 +92,94 @@ pub fn modes_report_from(
     };
     crate::validity::require_finite(&format!("modes of {}", aircraft.name), &report)?;
     Ok(report)
+}
+
+/// Which linearization `modes` takes of an aircraft built from a geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LinearizationChoice {
+    /// dynstab's: level flight (pitch angle = alpha), thrust along body x balancing the drag.
+    #[default]
+    Dynstab,
+    /// AVL's eigenmode system (MODE/SYSMAT): the lattice's trimmed state at the pitch angle
+    /// `elevation` (AVL's default 0), no thrust, AVL's apparent-mass equations
+    /// (docs/avl-modes.md).
+    Avl,
+}
+
+/// The options of `dynstab modes`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ModesRequest {
+    /// The aircraft and its condition.
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// MIL-F-8785C class and category (override the file's `[flying_qualities]`).
+    #[serde(flatten)]
+    pub grading: ModesOptions,
+    /// Linearization of a geometry's aircraft.
+    pub linearization: LinearizationChoice,
+    /// Pitch angle of AVL's eigenmode system, degrees (AVL's run-case "elevation", default 0);
+    /// with `linearization = avl` only.
+    pub elevation: Option<f64>,
+}
+
+/// The modes document and the aircraft it is of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModesOutcome {
+    /// The aircraft as flown (its notes say how a geometry was built and linearized).
+    pub loaded: LoadedAircraft,
+    /// The document.
+    pub document: ModesReport,
+}
+
+impl ModesOutcome {
+    /// The s-plane plot of the eigenvalues.
+    pub fn s_plane(&self) -> Figure {
+        crate::report::figures::s_plane(&self.document.aircraft, &self.document.modes)
+    }
+}
+
+/// Runs `dynstab modes`.
+pub fn run(request: &ModesRequest) -> Result<ModesOutcome> {
+    let avl = request.linearization == LinearizationChoice::Avl;
+    if request.elevation.is_some() && !avl {
+        return Err(Error::Request(
+            "--elevation is the pitch angle of AVL's system: give it with --linearization avl"
+                .into(),
+        ));
+    }
+    if avl && !request.aircraft.is_geometry() {
+        return Err(Error::Request(
+            "--linearization avl needs a geometry with --mass FILE.mass".into(),
+        ));
+    }
+    if avl && request.aircraft.xcg.is_some() {
+        return Err(Error::Request(
+            "--linearization avl takes the CG of the mass file; --xcg does not apply".into(),
+        ));
+    }
+    let mut loaded = request.aircraft.load()?;
+    let aircraft = &loaded.aircraft;
+    let document = match loaded.geometry.as_ref().filter(|_| avl) {
+        Some(built) => {
+            let elevation = request.elevation.unwrap_or(0.0);
+            let lin = avl_linearization(built, super::radians("--elevation", elevation)?)
+                .context_with(|| format!("AVL's eigenmode system of '{}'", request.aircraft.aircraft))?;
+            loaded.notes.push(format!(
+                "AVL's eigenmode system (--linearization avl): the lattice's trimmed state at pitch angle {elevation} deg, no thrust; the state is not an equilibrium when the pitch angle differs from alpha (residuals in the trim)"
+            ));
+            if built.apparent.is_some() {
+                loaded.notes.push(
+                    "AVL's apparent-mass equations (m + M_a with its weight, I + J_a): the Jacobian check compares them with dynstab's 6-DOF model, whose apparent-mass terms differ by design (with --apparent-mass off the two agree)".into(),
+                );
+            }
+            modes_report_from(aircraft, lin, &request.grading)
+        }
+        None => modes_report(aircraft, &request.grading),
+    }
+    .context_with(|| format!("linearizing '{}'", aircraft.name))?;
+    Ok(ModesOutcome { loaded, document })
 }
 
 #[cfg(test)]

@@ -1,9 +1,12 @@
 //! `dynstab bode`: one channel's transfer function (poles, zeros, gain) and frequency response.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::LimitsRequest;
+use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::Aircraft;
-use crate::error::Result;
+use crate::error::{Result, ResultExt};
+use crate::limits::Estimate;
 use crate::linear::transfer::log_space;
 use crate::linear::{
     BodePoint, ResponseKind, Siso, TimeResponse, TransferFunction, linearize, time_response,
@@ -90,6 +93,82 @@ impl BodeReport {
         let impulse = time_response(&self.state_space, ResponseKind::Impulse, t_end_s, dt)?;
         Ok((step, impulse))
     }
+}
+
+/// The options of `dynstab bode`. (The file outputs — plot, matrices, step and impulse
+/// responses — are written by the caller from the document: [`BodeReport::step_and_impulse`],
+/// [`BodeOutcome::figure`].)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BodeRequest {
+    /// The aircraft and its condition.
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// Input: elevator, aileron, rudder (rad), throttle (N), crosswind, gust (m/s).
+    pub from: String,
+    /// Output: u, w (m/s), alpha, theta, beta, phi, psi (rad), q, p, r (rad/s), n_z (g), v (m/s).
+    pub to: String,
+    /// Number of log-spaced frequencies.
+    pub points: usize,
+    /// Lowest angular frequency, rad/s (default: a decade below the slowest pole or zero).
+    pub w_min: Option<f64>,
+    /// Highest angular frequency, rad/s (default: a decade above the fastest).
+    pub w_max: Option<f64>,
+    /// Caps on the run.
+    #[serde(flatten)]
+    pub limits: LimitsRequest,
+}
+
+impl Default for BodeRequest {
+    fn default() -> Self {
+        BodeRequest {
+            aircraft: AircraftInput::default(),
+            from: String::new(),
+            to: String::new(),
+            points: 200,
+            w_min: None,
+            w_max: None,
+            limits: LimitsRequest::default(),
+        }
+    }
+}
+
+/// The Bode document and the aircraft it is of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodeOutcome {
+    /// The aircraft as flown.
+    pub loaded: LoadedAircraft,
+    /// The document.
+    pub document: BodeReport,
+}
+
+impl BodeOutcome {
+    /// The Bode plot (magnitude and phase against ω).
+    pub fn figure(&self) -> crate::report::figure::Figure {
+        let tf = &self.document.transfer_function;
+        crate::report::figures::bode(
+            &self.document.aircraft,
+            &tf.input,
+            &tf.output,
+            &self.document.response,
+        )
+    }
+}
+
+/// Runs `dynstab bode`.
+pub fn run(request: &BodeRequest) -> Result<BodeOutcome> {
+    request.limits.check(&Estimate::bode(request.points))?;
+    let loaded = request.aircraft.load()?;
+    let options = BodeOptions {
+        input: request.from.clone(),
+        output: request.to.clone(),
+        points: request.points,
+        omega_min_rad_s: request.w_min,
+        omega_max_rad_s: request.w_max,
+    };
+    let document = bode_report(&loaded.aircraft, &options)
+        .context_with(|| format!("linearizing '{}'", loaded.aircraft.name))?;
+    Ok(BodeOutcome { loaded, document })
 }
 
 #[cfg(test)]

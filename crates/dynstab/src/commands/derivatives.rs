@@ -2,12 +2,19 @@
 //! lattice.
 
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::LimitsRequest;
+use super::input::VortexCoreChoice;
 use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
-use crate::error::{Error, Result, require_finite, require_positive};
+use crate::aircraft::{
+    FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
+};
+use crate::error::{Error, Result, ResultExt, require_finite, require_positive};
 use crate::geometry::Geometry;
+use crate::io::avl;
 use crate::validity::{REFUSED_ANGLE_DEG, SMALL_ANGLE_DEG, Warnings, prandtl_glauert};
 
 /// What to analyse and how.
@@ -127,6 +134,227 @@ pub struct LatticeCondition {
 /// The totals of the document (the lattice's [`Totals`]).
 pub type LatticeTotals = Totals;
 
+/// The options of `dynstab derivatives`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DerivativesRequest {
+    /// Geometry: an AVL `.avl` file, a dynstab geometry `.toml`, or a built-in name.
+    pub geometry: String,
+    /// Angle of attack, degrees.
+    pub alpha: f64,
+    /// Sideslip, degrees (positive: wind from the right).
+    pub beta: f64,
+    /// Mach number for Prandtl–Glauert (default: the geometry file's).
+    pub mach: Option<f64>,
+    /// Threads for the LU factorisation (0: all).
+    pub threads: usize,
+    /// Vortex kernel.
+    pub vortex_core: VortexCoreChoice,
+    /// Caps on the run.
+    #[serde(flatten)]
+    pub limits: LimitsRequest,
+    /// AVL `.mass` file: mass, inertia and CG (the CG becomes the moment reference).
+    pub mass: Option<PathBuf>,
+    /// Mass, kg, for the aircraft file (instead of `mass`).
+    pub mass_kg: Option<f64>,
+    /// Roll inertia Ixx, kg·m².
+    pub ixx: Option<f64>,
+    /// Pitch inertia Iyy, kg·m².
+    pub iyy: Option<f64>,
+    /// Yaw inertia Izz, kg·m².
+    pub izz: Option<f64>,
+    /// Product of inertia Ixz = ∫xz dm, kg·m².
+    pub ixz: f64,
+    /// Reference speed of the aircraft file, m/s.
+    pub speed: Option<f64>,
+    /// Reference altitude of the aircraft file, m.
+    pub altitude: f64,
+    /// Metres per geometry length unit when no mass file gives it (AVL files have no unit).
+    pub length_unit: Option<f64>,
+    /// AVL run file (`.run`): solve its case as AVL's OPER does (constraints such as
+    /// `alpha -> CL = 0.5`; the case's Mach, CG and CDo). Excludes alpha, beta, mach and mass.
+    pub run: Option<PathBuf>,
+    /// The run case number of `run` (default: the file's first case).
+    pub case: Option<usize>,
+}
+
+/// A lattice analysis of a request, its document and what the aircraft file needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DerivativesOutcome {
+    /// The analysis and the geometry as analysed.
+    pub run: LatticeRun,
+    /// The document.
+    pub document: DerivativesReport,
+    /// The mass file, if one was given.
+    pub mass_file: Option<avl::MassDistribution>,
+    /// Metres per geometry length unit.
+    pub length_unit_m: f64,
+}
+
+impl DerivativesRequest {
+    /// The files the command reads.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = vec![PathBuf::from(&self.geometry)];
+        files.extend(self.mass.clone());
+        files.extend(self.run.clone());
+        files
+    }
+
+    fn check_run_case_options(&self) -> Result<()> {
+        if self.run.is_none() {
+            if self.case.is_some() {
+                return Err(Error::Request("--case needs --run FILE.run".into()));
+            }
+            return Ok(());
+        }
+        let conflicting = [
+            ("--alpha", self.alpha != 0.0),
+            ("--beta", self.beta != 0.0),
+            ("--mach", self.mach.is_some()),
+            ("--mass", self.mass.is_some()),
+        ];
+        match conflicting.iter().find(|(_, given)| *given) {
+            Some((flag, _)) => Err(Error::Request(format!(
+                "--run takes the run case's own condition: {flag} cannot be given with it"
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Runs `dynstab derivatives`.
+pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
+    request.check_run_case_options()?;
+    let limits = request.limits.limits()?;
+    let geometry = crate::io::load_geometry(&request.geometry)?;
+    let mass_file = match &request.mass {
+        Some(p) => Some(avl::read_mass(p)?),
+        None => None,
+    };
+    let length_unit_m = match (&mass_file, request.length_unit) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Request(
+                "give either --mass FILE.mass (its Lunit) or --length-unit, not both".into(),
+            ));
+        }
+        (Some(m), None) => m.length_unit,
+        (None, Some(u)) => require_positive("--length-unit", u)?,
+        (None, None) => 1.0,
+    };
+    let solver = Options {
+        threads: request.threads,
+        memory_limit: Some(limits.max_memory_bytes),
+        cpu_limit_s: Some(limits.max_cpu_seconds),
+        vortex_core: request.vortex_core.core(),
+        ..Default::default()
+    };
+    let run = match &request.run {
+        Some(path) => {
+            let cases = avl::read_run(path)?;
+            let case = avl::select_case(&cases, request.case)?;
+            run_lattice_case(geometry, case, solver)?
+        }
+        None => {
+            let options = LatticeOptions {
+                alpha_rad: require_finite("--alpha", request.alpha)?.to_radians(),
+                beta_rad: require_finite("--beta", request.beta)?.to_radians(),
+                mach: request.mach,
+                threads: request.threads,
+                memory_limit: solver.memory_limit,
+                cpu_limit_s: solver.cpu_limit_s,
+                cg_m: mass_file.as_ref().map(|m| m.cg),
+                length_unit_m,
+                vortex_core: solver.vortex_core,
+            };
+            run_lattice(geometry, &options)?
+        }
+    };
+    let document = lattice_report(&run)?;
+    Ok(DerivativesOutcome {
+        run,
+        document,
+        mass_file,
+        length_unit_m,
+    })
+}
+
+impl DerivativesOutcome {
+    /// The spanwise loading as CSV (each strip's near-field loads), refused if any value is
+    /// not finite.
+    pub fn span_loading_csv(&self) -> Result<String> {
+        crate::validity::require_finite(
+            &format!("spanwise loading of {}", self.run.geometry.name),
+            &self.run.analysis.span_loading,
+        )?;
+        Ok(crate::io::csv_out::span_loading_csv(
+            &self.run.analysis.span_loading,
+        ))
+    }
+
+    /// The aircraft TOML file (`--write-aero`) of this analysis: the body-axis derivatives as
+    /// its `[aero]` table, the mass from the mass file or the request's mass options, the
+    /// request's speed and altitude as its condition.
+    pub fn aircraft_toml(&self, request: &DerivativesRequest) -> Result<String> {
+        let mass = self.mass_properties(request)?;
+        let Some(speed) = request.speed else {
+            return Err(Error::Request(
+                "--write-aero needs the reference speed --speed (m/s)".into(),
+            ));
+        };
+        let condition = FlightCondition {
+            speed,
+            altitude: request.altitude,
+            density: None,
+        };
+        let mut aircraft = aircraft_from_lattice(
+            &self.run.geometry.name,
+            &self.run.analysis,
+            mass,
+            self.length_unit_m,
+            condition,
+        )
+        .context_with(|| match &request.mass {
+            Some(p) => format!(
+                "{}: the mass properties it sums to about the CG are not a rigid body's",
+                p.display()
+            ),
+            None => "the mass options (--mass-kg, --ixx, --iyy, --izz, --ixz)".into(),
+        })?;
+        if let Some(g) = self.mass_file.as_ref().and_then(|m| m.gravity) {
+            // The mass file's g (AVL's eigenmode analysis uses it) travels with the aircraft.
+            aircraft.gravity = require_positive("the mass file's gravity g", g)?;
+        }
+        lattice_aircraft_toml(&aircraft, &self.run.analysis, &request.geometry)
+    }
+
+    /// The mass for the aircraft file: from the mass file or from the options, never both.
+    fn mass_properties(&self, r: &DerivativesRequest) -> Result<MassProperties> {
+        Ok(
+            match (self.mass_file.as_ref(), r.mass_kg, r.ixx, r.iyy, r.izz) {
+                (Some(m), None, None, None, None) => m.properties,
+                (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
+                    mass,
+                    Ixx: ixx,
+                    Iyy: iyy,
+                    Izz: izz,
+                    Ixz: r.ixz,
+                    xcg: None,
+                },
+                (Some(_), ..) => {
+                    return Err(Error::Request(
+                        "give the mass either with --mass FILE.mass or with --mass-kg/--ixx/--iyy/--izz, not both".into(),
+                    ));
+                }
+                _ => {
+                    return Err(Error::Request(
+                        "--write-aero needs the mass: --mass FILE.mass, or all of --mass-kg --ixx --iyy --izz".into(),
+                    ));
+                }
+            },
+        )
+    }
+}
+
 /// Analyses `geometry` by the vortex lattice at `options` (moments about the given CG).
 pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<LatticeRun> {
     if let Some(cg) = options.cg_m {
@@ -170,7 +398,7 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
 /// the caps (as in [`LatticeOptions`]).
 pub fn run_lattice_case(
     mut geometry: Geometry,
-    case: &crate::io::avl::AvlRunCase,
+    case: &avl::AvlRunCase,
     solver: Options,
 ) -> Result<LatticeRun> {
     if let Some(m) = case.mach() {

@@ -12,16 +12,17 @@
 
 use std::fmt::Write as _;
 
-use super::documents::{StabilityReport, StabilityReportRun};
-use super::figure::{Figure, SeriesStyle, short_number};
-use super::{figures, time_history};
+use super::{StabilityReport, StabilityReportRun};
+use crate::commands::simulate::SimulationSummary;
 use crate::error::{Error, Result};
 use crate::estimate::forced::{ForcedRecord, motion_angle};
 use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
+use crate::report::figure::{Figure, SeriesStyle, short_number};
+use crate::report::{figures, time_history};
 
 /// The conventions document, as `dynstab conventions` prints it.
-const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
+const CONVENTIONS: &str = include_str!("../../../../../docs/conventions.md");
 
 /// The sections of the page: (id, title), in order.
 pub const SECTIONS: [(&str, &str); 12] = [
@@ -533,7 +534,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     Ok(html)
 }
 
-fn summary_caption(s: &super::documents::SimulationSummary) -> String {
+fn summary_caption(s: &SimulationSummary) -> String {
     let deg = f64::to_degrees;
     format!(
         "peak |α| {}°, |β| {}°, |p| {}, |q| {}, |r| {} °/s; final airspeed {} m/s, altitude {} m",

@@ -1,9 +1,11 @@
-//! `dynstab trim`: the steady straight-flight and level-turn trim documents.
+//! `dynstab trim`: steady straight flight (level or climbing) or a steady level turn, and the
+//! trim documents.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::Aircraft;
-use crate::error::Result;
+use crate::error::{Error, Result, ResultExt};
 use crate::trim::{TrimTarget, TurnTrim, trim, trim_coordinated_turn, trim_turn};
 use crate::validity::{Warnings, require_finite};
 
@@ -209,6 +211,66 @@ pub fn coordinated_turn_trim_report(
     let c = &aircraft.condition;
     let turn = trim_coordinated_turn(aircraft, c.speed, c.altitude, turn_rate_rad_s)?;
     TurnTrimReport::new(aircraft, turn)
+}
+
+/// The options of `dynstab trim`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TrimRequest {
+    /// The aircraft and its condition (`--speed`, `--altitude`, ... apply to it).
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// Flight-path angle, degrees (positive climbing); straight flight only.
+    pub gamma: f64,
+    /// Bank angle of a steady level turn, degrees (solves α, β, θ, δe, δa, δr and T).
+    pub bank: Option<f64>,
+    /// Turn rate of a steady level coordinated turn, deg/s (the bank from Stevens & Lewis's
+    /// turn coordination constraint); excludes `bank`.
+    pub turn_rate: Option<f64>,
+}
+
+/// The document of `dynstab trim`: straight flight or a level turn.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum TrimDocument {
+    /// Steady straight flight.
+    Straight(TrimReport),
+    /// A steady level turn.
+    Turn(Box<TurnTrimReport>),
+}
+
+/// The trim and the aircraft it was found for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrimOutcome {
+    /// The aircraft as flown (its notes say how a geometry was built).
+    pub loaded: LoadedAircraft,
+    /// The trim document.
+    pub document: TrimDocument,
+}
+
+/// Runs `dynstab trim`.
+pub fn run(request: &TrimRequest) -> Result<TrimOutcome> {
+    let loaded = request.aircraft.load()?;
+    let aircraft = &loaded.aircraft;
+    let document = match (request.bank, request.turn_rate) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Request(
+                "give either --bank or --turn-rate, not both".into(),
+            ));
+        }
+        (Some(bank), None) => turn_trim_report(aircraft, super::radians("--bank", bank)?)
+            .map(|t| TrimDocument::Turn(Box::new(t)))
+            .context_with(|| format!("trimming {} in a turn", aircraft.name))?,
+        (None, Some(rate)) => {
+            coordinated_turn_trim_report(aircraft, super::radians("--turn-rate", rate)?)
+                .map(|t| TrimDocument::Turn(Box::new(t)))
+                .context_with(|| format!("trimming {} in a turn", aircraft.name))?
+        }
+        (None, None) => trim_report(aircraft, super::radians("--gamma", request.gamma)?)
+            .map(TrimDocument::Straight)
+            .context_with(|| format!("trimming {}", aircraft.name))?,
+    };
+    Ok(TrimOutcome { loaded, document })
 }
 
 #[cfg(test)]

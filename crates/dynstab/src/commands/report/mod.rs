@@ -6,28 +6,30 @@
 //! [`dutch_roll_report`], [`simulation_summary`], the forced-oscillation fit), computed here
 //! once; the HTML page (`report::html`) only lays them out.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use serde::Serialize;
+#[cfg(feature = "plot")]
+pub mod html;
 
-use super::{
-    BodeOptions, BodeReport, Crosswind, DutchRollOptions, DutchRollReport, LateralGust,
-    ModesOptions, ModesReport, SimulationSummary, TrimReport, bode_report, dutch_roll_report,
-    modes_report, simulation_summary, trim_report,
+use serde::{Deserialize, Serialize};
+
+use super::bode::{BodeOptions, BodeReport, bode_report};
+use super::dutch_roll::{
+    Crosswind, DutchRollOptions, DutchRollReport, LateralGust, dutch_roll_report,
 };
+use super::input::{AircraftInput, LoadedAircraft};
+use super::modes::{ModesOptions, ModesReport, modes_report};
+use super::simulate::{SimulationSummary, simulation_summary};
+use super::trim::{TrimReport, trim_report};
 use crate::aero::vlm::Analysis;
 use crate::aero::{Aerodynamics, BETADOT_NAMES, DERIVATIVE_NAMES};
-use crate::aircraft::{
-    Aircraft, FlightCondition, GeometryFlight, GeometryMass, aircraft_from_geometry,
-};
+use crate::aircraft::{Aircraft, FlightCondition};
 use crate::dynamics::{InputSignal, Trajectory};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ResultExt};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, fit_forced,
 };
-use crate::geometry::Geometry;
-use crate::io::avl;
 use crate::io::table::Table;
 use crate::linear::dutch_roll::DutchRollResponse;
 use crate::scenario::Scenario;
@@ -221,44 +223,80 @@ pub struct StabilityReportRun {
 /// The stages of [`stability_report`], for a progress display.
 pub const REPORT_STAGES: u64 = 8;
 
-/// Builds the aircraft of a geometry and an AVL mass file with the library's geometry path
-/// ([`crate::aircraft::aircraft_from_geometry`], as `dynstab modes FILE.avl --mass`): the
-/// lattice trimmed at `speed_m_s` (α for the weight, the elevator for Cm = 0 about the mass
-/// file's CG; g and ρ from the mass file, else standard gravity and ISA at 0 m), with the
-/// apparent mass of the lifting surfaces.
-pub fn aircraft_from_geometry_and_mass(
-    geometry: &str,
-    mass: &Path,
-    speed_m_s: f64,
-) -> Result<(Aircraft, AircraftSource)> {
-    let g = Geometry::load(geometry)?;
-    let m = avl::read_mass(mass)?;
-    let geometry_mass = GeometryMass {
-        properties: m.properties,
-        cg_m: m.cg,
-        length_unit_m: m.length_unit,
-        gravity: m.gravity,
-        density: m.density,
-    };
-    let flight = GeometryFlight {
-        speed: Some(crate::error::require_positive("speed (m/s)", speed_m_s)?),
-        lift_coefficient: None,
-        altitude: 0.0,
-        density: None,
-        apparent_mass: true,
-        threads: 0,
-        vortex_core: crate::aero::vlm::VortexCore::Off,
-    };
-    let built = aircraft_from_geometry(g, &geometry_mass, &flight)?;
-    Ok((
-        built.aircraft,
-        AircraftSource::Lattice {
-            geometry: geometry.to_string(),
-            mass: mass.to_path_buf(),
-            analysis: Box::new(built.trim.analysis),
+/// The options of `dynstab report`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReportRequest {
+    /// The aircraft and its condition (a geometry with `mass` is analysed by the steady
+    /// vortex lattice).
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// MIL-F-8785C class and category (override the file's `[flying_qualities]`).
+    #[serde(flatten)]
+    pub grading: ModesOptions,
+    /// Forced-oscillation records to fit (CSV with t, theta|phi|psi and coefficient columns).
+    pub record: Vec<PathBuf>,
+    /// Unit of the records' angle columns.
+    pub record_angles: AngleUnit,
+}
+
+impl Default for ReportRequest {
+    fn default() -> Self {
+        ReportRequest {
+            aircraft: AircraftInput::default(),
+            grading: ModesOptions::default(),
+            record: Vec::new(),
+            record_angles: AngleUnit::Deg,
+        }
+    }
+}
+
+impl ReportRequest {
+    /// The files the report reads.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = self.aircraft.files();
+        files.extend(self.record.iter().cloned());
+        files
+    }
+}
+
+/// The report of a request and the aircraft it is of.
+#[derive(Debug, Clone)]
+pub struct ReportOutcome {
+    /// The aircraft as flown.
+    pub loaded: LoadedAircraft,
+    /// Every section's document and the data of its figures.
+    pub run: StabilityReportRun,
+}
+
+/// Runs `dynstab report`; `progress` is called with a short stage name before each of the
+/// [`REPORT_STAGES`] stages.
+pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<ReportOutcome> {
+    let loaded = request.aircraft.load()?;
+    let source = match &loaded.geometry {
+        Some(built) => AircraftSource::Lattice {
+            geometry: request.aircraft.aircraft.clone(),
+            // Invariant: a geometry is loaded only with a mass file.
+            mass: request.aircraft.mass.clone().unwrap_or_default(),
+            analysis: Box::new(built.trim.analysis.clone()),
             apparent_mass: built.apparent.is_some(),
         },
-    ))
+        None => AircraftSource::File(request.aircraft.aircraft.clone()),
+    };
+    let options = ReportOptions {
+        modes: request.grading,
+        records: request
+            .record
+            .iter()
+            .map(|path| RecordInput {
+                path: path.clone(),
+                angles: request.record_angles,
+            })
+            .collect(),
+    };
+    let run = stability_report(&loaded.aircraft, &source, &options, progress)
+        .context_with(|| format!("computing the report of '{}'", loaded.aircraft.name))?;
+    Ok(ReportOutcome { loaded, run })
 }
 
 /// Unit of an `[aero]` derivative by its name (docs/conventions.md: per radian; rates

@@ -1,0 +1,225 @@
+//! The one place where a command's input becomes an aircraft: a built-in aircraft or aircraft
+//! TOML (with `--speed`, `--altitude`, `--density`, `--xcg` applied), or — with `--mass
+//! FILE.mass` — a geometry (AVL `.avl`, geometry TOML or built-in geometry) whose aircraft is
+//! built by the vortex lattice trimmed at `--speed` or `--cl`, with the apparent mass of its
+//! lifting surfaces ([`crate::aircraft::aircraft_from_geometry`]). Every command that flies an
+//! aircraft (`trim`, `modes`, `bode`, `simulate`, `sweep`, `dutch-roll`, `report`, `export
+//! jsbsim`, `export state-space`) takes its aircraft from here, so every option reaches every
+//! command.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use super::Switch;
+use crate::aero::vlm::VortexCore;
+use crate::aircraft::{
+    Aircraft, GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry,
+};
+use crate::error::{Error, Result, ResultExt};
+use crate::io::{avl, load_geometry};
+
+/// The vortex kernel of a lattice (`--vortex-core off|avl|avl-off`; docs/vlm.md, "Vortex
+/// core").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VortexCoreChoice {
+    /// Singular Biot–Savart (no core).
+    #[default]
+    Off,
+    /// AVL's default finite core (Leishman R⁴, VRCOREC 0, VRCOREW 2).
+    Avl,
+    /// AVL's kernel with VRCOREC = VRCOREW = 0 (a 10⁻⁴-width core within each component).
+    AvlOff,
+}
+
+impl VortexCoreChoice {
+    /// The lattice's kernel for this choice.
+    pub fn core(self) -> VortexCore {
+        match self {
+            VortexCoreChoice::Off => VortexCore::Off,
+            VortexCoreChoice::Avl => VortexCore::AVL_DEFAULT,
+            VortexCoreChoice::AvlOff => VortexCore::Avl {
+                chord_fraction: 0.0,
+                width_fraction: 0.0,
+            },
+        }
+    }
+}
+
+/// The aircraft of a command and the flight condition it is taken at.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AircraftInput {
+    /// A built-in aircraft (`dynstab list`), an aircraft TOML file, or — with `mass` — a
+    /// geometry: an AVL `.avl`, a geometry TOML or a built-in geometry.
+    pub aircraft: String,
+    /// AVL mass file (mass, inertia, CG; its g and ρ): makes `aircraft` a geometry, its
+    /// derivatives computed by the vortex lattice at the trimmed state (α for the weight, the
+    /// elevator for Cm = 0 about the file's CG).
+    pub mass: Option<PathBuf>,
+    /// True airspeed, m/s: the reference flight of a geometry (or give `cl`), or the new
+    /// reference speed of an aircraft file (default: the file's condition).
+    pub speed: Option<f64>,
+    /// Geometric altitude, m: of a geometry's reference flight (default 0), or the new
+    /// reference altitude of an aircraft file (default: the file's condition).
+    pub altitude: Option<f64>,
+    /// Lift coefficient of a geometry's level reference flight (instead of `speed`).
+    pub cl: Option<f64>,
+    /// Air density, kg/m³ (default: the mass file's ρ for a geometry, else ISA at the
+    /// altitude; for an aircraft file, its condition's).
+    pub density: Option<f64>,
+    /// CG as a fraction of the reference chord aft of its leading edge (default: the file's
+    /// `[mass] xcg`, else its moment reference point; a geometry's, the mass file's CG).
+    /// Aerodynamic moments are transferred to this CG; mass and inertia stay as given.
+    pub xcg: Option<f64>,
+    /// Apparent (added) mass and inertia of a geometry's lifting surfaces, as AVL's
+    /// eigenmode analysis takes it.
+    pub apparent_mass: Switch,
+    /// Vortex kernel of a geometry's lattice.
+    pub vortex_core: VortexCoreChoice,
+}
+
+/// An aircraft ready to fly, with what it was built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedAircraft {
+    /// The aircraft, at the requested condition and CG.
+    pub aircraft: Aircraft,
+    /// For a geometry: the trimmed lattice, its analysis and the apparent mass.
+    pub geometry: Option<GeometryAircraft>,
+    /// What a user should know about how it was built (the CLI prints them as `note:`).
+    pub notes: Vec<String>,
+}
+
+impl AircraftInput {
+    /// An input naming a built-in aircraft or aircraft file, every option at its default.
+    pub fn named(aircraft: impl Into<String>) -> AircraftInput {
+        AircraftInput {
+            aircraft: aircraft.into(),
+            ..AircraftInput::default()
+        }
+    }
+
+    /// Whether the input is a geometry (a mass file was given).
+    pub fn is_geometry(&self) -> bool {
+        self.mass.is_some()
+    }
+
+    /// The files this input reads (an output must never replace one of them).
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = vec![PathBuf::from(&self.aircraft)];
+        files.extend(self.mass.clone());
+        files
+    }
+
+    /// Builds the aircraft: see the module documentation.
+    pub fn load(&self) -> Result<LoadedAircraft> {
+        if self.aircraft.trim().is_empty() {
+            return Err(Error::Request(
+                "no aircraft given: a built-in name (dynstab list), an aircraft file, or a geometry with --mass FILE.mass".into(),
+            ));
+        }
+        match &self.mass {
+            Some(mass) => self.from_geometry(mass),
+            None => self.from_aircraft_file(),
+        }
+    }
+
+    fn from_aircraft_file(&self) -> Result<LoadedAircraft> {
+        let name = &self.aircraft;
+        if name.to_ascii_lowercase().ends_with(".avl") {
+            return Err(Error::Request(format!(
+                "'{name}' is a geometry: give its mass with --mass FILE.mass and the flight with --speed or --cl"
+            )));
+        }
+        if self.cl.is_some() {
+            return Err(Error::Request(
+                "--cl applies to a geometry, which needs --mass FILE.mass".into(),
+            ));
+        }
+        if self.vortex_core != VortexCoreChoice::Off {
+            return Err(Error::Request(
+                "--vortex-core applies to a geometry's lattice, which needs --mass FILE.mass"
+                    .into(),
+            ));
+        }
+        let mut aircraft = Aircraft::load_named_or_file(name)?;
+        if let Some(x) = self.xcg {
+            aircraft = aircraft
+                .with_xcg(x)
+                .map_err(|e| Error::Request(format!("--xcg: {e}")))?;
+        }
+        if self.speed.is_some() || self.altitude.is_some() {
+            aircraft = aircraft.at_condition(self.speed, self.altitude)?;
+        }
+        if let Some(rho) = self.density {
+            aircraft = aircraft.with_density(rho)?;
+        }
+        Ok(LoadedAircraft {
+            aircraft,
+            geometry: None,
+            notes: Vec::new(),
+        })
+    }
+
+    fn from_geometry(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
+        let name = &self.aircraft;
+        let geometry = load_geometry(name)?;
+        let file = avl::read_mass(mass_path)?;
+        let mass = GeometryMass {
+            properties: file.properties,
+            cg_m: file.cg,
+            length_unit_m: file.length_unit,
+            gravity: file.gravity,
+            density: file.density,
+        };
+        let flight = GeometryFlight {
+            speed: self.speed,
+            lift_coefficient: self.cl,
+            altitude: self.altitude.unwrap_or(0.0),
+            density: self.density,
+            apparent_mass: self.apparent_mass.is_on(),
+            threads: 0,
+            vortex_core: self.vortex_core.core(),
+        };
+        let built = aircraft_from_geometry(geometry, &mass, &flight)
+            .context_with(|| format!("building the aircraft of '{name}'"))?;
+        let mut notes: Vec<String> = built
+            .notes
+            .iter()
+            .chain(&built.trim.analysis.notes)
+            .cloned()
+            .collect();
+        notes.push(trim_note(&built));
+        let aircraft = match self.xcg {
+            Some(x) => built
+                .aircraft
+                .with_xcg(x)
+                .map_err(|e| Error::Request(format!("--xcg: {e}")))?,
+            None => built.aircraft.clone(),
+        };
+        Ok(LoadedAircraft {
+            aircraft,
+            geometry: Some(built),
+            notes,
+        })
+    }
+}
+
+/// The note that says how a geometry's aircraft was trimmed.
+fn trim_note(built: &GeometryAircraft) -> String {
+    let deflections: String = built
+        .trim
+        .deflections
+        .iter()
+        .filter(|(_, d)| *d != 0.0)
+        .map(|(n, d)| format!(", {n} = {:.4} deg (file sign)", d.to_degrees()))
+        .collect();
+    format!(
+        "{} from its geometry: {} vortices, trimmed at CL = {:.4}, alpha = {:.4} deg{deflections}",
+        built.aircraft.name,
+        built.trim.analysis.n_vortices,
+        built.lift_coefficient,
+        built.trim.alpha.to_degrees(),
+    )
+}

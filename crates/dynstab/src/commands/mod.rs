@@ -1,0 +1,152 @@
+//! The commands: one module per `dynstab` command, each with a typed, serialisable request
+//! (every option the command has, with the command line's default and unit) and one `run` that
+//! turns it into the command's typed result document.
+//!
+//! This is the layer the command-line interface, the Python package and study workers call:
+//! the CLI parses its flags into a request, calls `run` and prints the document; Python builds
+//! the same request from keyword arguments. A request's fields are the command's flags with
+//! dashes as underscores (`--vortex-core` → `vortex_core`), in the flags' units (degrees where
+//! the flag takes degrees, SI otherwise); [`parse_request`] reads one from JSON and refuses a
+//! key the request does not have.
+//!
+//! | command | request | `run` gives |
+//! |---|---|---|
+//! | `trim` | [`trim::TrimRequest`] | [`trim::TrimDocument`] (straight or turning) |
+//! | `modes` | [`modes::ModesRequest`] | [`modes::ModesReport`] |
+//! | `bode` | [`bode::BodeRequest`] | [`bode::BodeReport`] |
+//! | `simulate` | [`simulate::SimulateRequest`] | [`simulate::SimulateOutcome`] |
+//! | `sweep` | [`sweep::SweepRequest`] | [`sweep::SweepOutcome`] |
+//! | `dutch-roll` | [`dutch_roll::DutchRollRequest`] | [`dutch_roll::DutchRollRun`] |
+//! | `derivatives` | [`derivatives::DerivativesRequest`] | [`derivatives::DerivativesOutcome`] |
+//! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
+//!
+//! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
+//! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
+//! so every option reaches every command the same way.
+
+pub mod bode;
+pub mod derivatives;
+pub mod dutch_roll;
+pub mod input;
+pub mod modes;
+pub mod report;
+pub mod simulate;
+pub mod sweep;
+pub mod trim;
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::limits::{
+    DEFAULT_MAX_CPU_SECONDS, DEFAULT_MAX_MEMORY_BYTES, Estimate, GIB, Limits, Resource,
+};
+
+/// Reads a request from JSON: the keys are the request's fields (the command's flags with
+/// dashes as underscores); a missing key takes the command's default, and a key the request
+/// does not know is an error naming it (a misspelt option is never silently ignored).
+pub fn parse_request<R: Serialize + DeserializeOwned>(json: &str) -> Result<R> {
+    let value: serde_json::Value = serde_json::from_str(json)
+        .map_err(|e| Error::parse("request JSON", Some(e.line()), None, e.to_string()))?;
+    request_from_value(value)
+}
+
+/// [`parse_request`] of an already parsed JSON value.
+pub fn request_from_value<R: Serialize + DeserializeOwned>(value: serde_json::Value) -> Result<R> {
+    let request: R = serde_json::from_value(value.clone())
+        .map_err(|e| Error::parse("request JSON", None, None, e.to_string()))?;
+    // Every field of a request serialises (absent options as null), so a key of the input that
+    // the round trip does not give back is one the request does not have.
+    let known =
+        serde_json::to_value(&request).map_err(|e| Error::Request(format!("request: {e}")))?;
+    if let (Some(given), Some(known)) = (value.as_object(), known.as_object()) {
+        if let Some(unknown) = given.keys().find(|k| !known.contains_key(*k)) {
+            let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
+            names.sort_unstable();
+            return Err(Error::Request(format!(
+                "unknown option '{unknown}' (this command takes: {})",
+                names.join(", ")
+            )));
+        }
+    }
+    Ok(request)
+}
+
+/// On or off (`--apparent-mass on|off`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Switch {
+    /// On.
+    #[default]
+    On,
+    /// Off.
+    Off,
+}
+
+impl Switch {
+    /// Whether it is on.
+    pub fn is_on(self) -> bool {
+        self == Switch::On
+    }
+}
+
+/// The caps on what one run may use (`--max-memory GIB`, `--max-cpu SECONDS`;
+/// docs/robustness.md); absent, the library's defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LimitsRequest {
+    /// Refuse a run whose estimated memory exceeds this many GiB (default 4).
+    pub max_memory: Option<f64>,
+    /// Refuse a run whose estimated processor time exceeds this many seconds (default 60).
+    pub max_cpu: Option<f64>,
+}
+
+impl LimitsRequest {
+    /// The caps: the options where given, the library's defaults otherwise.
+    pub fn limits(&self) -> Result<Limits> {
+        let mut limits = Limits::default();
+        if let Some(gib) = self.max_memory {
+            if !gib.is_finite() || gib <= 0.0 {
+                return Err(Error::Request(format!(
+                    "--max-memory must be a positive number of GiB, got {gib}"
+                )));
+            }
+            // `as` saturates, so a huge cap is simply no cap.
+            limits.max_memory_bytes = (gib * GIB as f64) as u128;
+        }
+        if let Some(s) = self.max_cpu {
+            if s.is_nan() || s <= 0.0 {
+                return Err(Error::Request(format!(
+                    "--max-cpu must be a positive number of seconds, got {s}"
+                )));
+            }
+            limits.max_cpu_seconds = s;
+        }
+        Ok(limits)
+    }
+
+    /// Refuses the run if its estimate passes a cap, naming the estimate, the cap and the
+    /// option that raises it.
+    pub fn check(&self, estimate: &Estimate) -> Result<()> {
+        let limits = self.limits()?;
+        estimate.check(&limits).map_err(|e| {
+            let flag = match e.resource {
+                Resource::Memory => format!(
+                    "--max-memory GIB (default {} GiB)",
+                    DEFAULT_MAX_MEMORY_BYTES / GIB
+                ),
+                Resource::CpuTime => {
+                    format!("--max-cpu SECONDS (default {DEFAULT_MAX_CPU_SECONDS} s)")
+                }
+            };
+            Error::Request(format!(
+                "{e}; make the run smaller, or raise the cap with {flag}"
+            ))
+        })
+    }
+}
+
+/// A degree value from a request, finite, in radians.
+pub(crate) fn radians(name: &str, degrees: f64) -> Result<f64> {
+    Ok(crate::error::require_finite(name, degrees)?.to_radians())
+}
