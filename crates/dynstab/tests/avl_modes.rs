@@ -17,7 +17,7 @@ use dynstab::aircraft::{GeometryAircraft, GeometryFlight, GeometryMass, aircraft
 use dynstab::geometry::Geometry;
 use dynstab::io::avl::read_mass;
 use dynstab::linear::{ModeName, analyse, avl_linearization};
-use dynstab::report::{ModesOptions, modes_report};
+use dynstab::commands::modes::{ModesOptions, modes_report};
 use serde_json::Value;
 
 fn data() -> &'static Path {
