@@ -23,7 +23,7 @@ TOLERANCE = 1e-3
 def dynstab_eigenvalues(binary, geo, mass, velocity, elevation_deg):
     out = subprocess.run(
         [binary, "modes", str(ref.DATA / geo), "--mass", str(ref.DATA / mass),
-         "--airspeed", str(velocity), "--linearization", "avl",
+         "--speed", str(velocity), "--linearization", "avl",
          "--elevation", repr(elevation_deg), "--json"],
         check=True, capture_output=True, text=True).stdout
     doc = json.loads(out)
@@ -36,7 +36,7 @@ def main():
     optvl = ref.import_optvl()
     worst = 0.0
     for name, geo, mass, v_si, unit in ref.CASES:
-        # AVL takes the velocity in the mass file's units, dynstab's --airspeed is m/s.
+        # AVL takes the velocity in the mass file's units, dynstab's --speed is m/s.
         at_zero = ref.run(optvl, geo, mass, v_si / unit, True)
         level = ref.run(optvl, geo, mass, v_si / unit, True, at_zero["alpha_deg"])
         for label, avl in [("elevation 0", at_zero), ("elevation = alpha", level)]:

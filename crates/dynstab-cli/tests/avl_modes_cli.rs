@@ -45,9 +45,13 @@ fn modes_with_avls_system_give_avls_eigenvalues() {
 
 #[test]
 fn the_avl_flags_are_refused_where_they_do_not_apply() {
-    let err = uav(&["trim", "--linearization", "avl"]).failure();
+    // `--linearization` is a flag of `modes` alone: any other command's parser refuses it.
+    let err = uav(&["trim", "--linearization", "avl"]).code(2);
     let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
-    assert!(msg.contains("apply to `dynstab modes` only"), "{msg}");
+    assert!(
+        msg.contains("unexpected argument '--linearization'"),
+        "{msg}"
+    );
     let err = uav(&["modes", "--elevation", "2"]).failure();
     let msg = String::from_utf8_lossy(&err.get_output().stderr).to_string();
     assert!(msg.contains("with --linearization avl"), "{msg}");

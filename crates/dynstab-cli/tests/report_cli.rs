@@ -55,8 +55,10 @@ fn report(dir: &Path, args: &[&str]) -> String {
         .arg(&out)
         .assert()
         .success();
-    // No progress bar when the output is not a terminal.
-    assert!(assert.get_output().stderr.is_empty());
+    // No progress bar when the output is not a terminal: at most the notes on how a geometry
+    // was built.
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    assert!(stderr.lines().all(|l| l.starts_with("note: ")), "{stderr}");
     std::fs::read_to_string(out).unwrap()
 }
 

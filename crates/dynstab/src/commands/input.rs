@@ -120,12 +120,12 @@ impl AircraftInput {
             ));
         }
         match &self.mass {
-            Some(mass) => self.from_geometry(mass),
-            None => self.from_aircraft_file(),
+            Some(mass) => self.load_geometry_with_mass(mass),
+            None => self.load_aircraft_file(),
         }
     }
 
-    fn from_aircraft_file(&self) -> Result<LoadedAircraft> {
+    fn load_aircraft_file(&self) -> Result<LoadedAircraft> {
         let name = &self.aircraft;
         if name.to_ascii_lowercase().ends_with(".avl") {
             return Err(Error::Request(format!(
@@ -162,8 +162,18 @@ impl AircraftInput {
         })
     }
 
-    fn from_geometry(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
+    fn load_geometry_with_mass(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
         let name = &self.aircraft;
+        if self.speed.is_some() == self.cl.is_some() {
+            return Err(Error::Request(format!(
+                "the geometry '{name}' with --mass needs its flight condition: either --speed (m/s) or --cl, {}",
+                if self.speed.is_some() {
+                    "not both"
+                } else {
+                    "neither was given"
+                }
+            )));
+        }
         let geometry = load_geometry(name)?;
         let file = avl::read_mass(mass_path)?;
         let mass = GeometryMass {
