@@ -242,7 +242,7 @@ fn simulate_writes_what_the_library_returns() {
 }
 
 #[test]
-fn derivatives_with_a_mass_file_and_a_run_case() {
+fn derivatives_plain_with_a_mass_file_and_with_a_run_case() {
     let cli = cli_json(&[
         "derivatives",
         "uav-vtail47",
@@ -278,6 +278,27 @@ fn derivatives_with_a_mass_file_and_a_run_case() {
     assert_eq!(
         without_timings(document(&outcome.document)),
         without_timings(cli)
+    );
+    // An AVL run case (its constraints solved as AVL's OPER does).
+    let data = repo().join("crates/dynstab/tests/data/avl");
+    let (avl, run) = (data.join("square.avl"), data.join("square_trim.run"));
+    let (avl, run) = (avl.to_str().unwrap(), run.to_str().unwrap());
+    let cli = cli_json(&["derivatives", avl, "--run", run, "--case", "1", "--json"]);
+    let outcome = commands::derivatives::run(
+        &parse_request(&format!(
+            r#"{{"geometry": "{avl}", "run": "{run}", "case": 1}}"#
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        without_timings(document(&outcome.document)),
+        without_timings(cli.clone())
+    );
+    assert!(
+        cli["run_case"]["constraints"]
+            .as_array()
+            .is_some_and(|c| !c.is_empty())
     );
 }
 
