@@ -50,6 +50,7 @@
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps |
 //! | [`table`] | named numeric columns (time-history records, sweeps) |
+//! | [`files`] | output files: atomic writes that never replace an input |
 //! | [`report`] | the typed result document of every command, and figure builders |
 //! | [`io`] | every file format (AVL, geometry, aircraft and scenario TOML, CSV records, inputs, trajectories, result CSVs) and the choice of reader for a path |
 //!
@@ -63,6 +64,7 @@ pub mod atmosphere;
 pub mod dynamics;
 pub mod error;
 pub mod estimate;
+pub mod files;
 pub mod flying_qualities;
 pub mod geometry;
 pub mod io;

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::figure::{Figure, Panel, SeriesStyle, short_number};
 use crate::error::{Error, Result};
-use crate::io::csv_out;
+use crate::files;
 
 /// DejaVu Sans (Bitstream Vera licence, see `assets/fonts/DejaVuSans-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
@@ -37,8 +37,8 @@ impl Figure {
     /// Writes the figure to a temporary file beside `path`, then renames it over `path`, so a
     /// failed drawing leaves no partial file; a `path` that is one of `inputs` is refused.
     pub fn save_unless_input(&self, path: &Path, inputs: &[&Path]) -> Result<()> {
-        csv_out::refuse_overwriting_inputs(path, inputs)?;
-        let temp = csv_out::temporary_beside(path)?;
+        files::refuse_overwriting_inputs(path, inputs)?;
+        let temp = files::temporary_beside(path)?;
         let drawn = self
             .draw_to(&temp, path)
             .and_then(|()| std::fs::rename(&temp, path).map_err(|e| Error::io(path, e)));
