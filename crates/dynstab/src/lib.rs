@@ -40,7 +40,7 @@
 //! | [`atmosphere`] | ISA 1976 standard atmosphere |
 //! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice |
 //! | [`aero`] | aerodynamic models behind the [`aero::AeroModel`] trait ([`aero::Aerodynamics`]: linear derivatives, nonlinear tables, the F-16, any other), and the vortex-lattice solver |
-//! | [`propulsion`] | engine models: the [`propulsion::PropulsionModel`] trait and a thrust table with engine lag |
+//! | [`propulsion`] | engine models: the [`propulsion::PropulsionModel`] trait, a thrust table with engine lag and the F-16's engine |
 //! | [`aircraft`] | aircraft description (reference geometry, mass and CG, flight condition, aero and propulsion models); built-ins |
 //! | [`dynamics`] | 6-DOF rigid-body equations, wind, control inputs, simulation |
 //! | [`trim`] | steady flight: straight (level, climbing) and turning |

@@ -232,7 +232,8 @@ fn table_row(xml: &str, after: &str, row: &str) -> Vec<f64> {
 
 #[test]
 fn f16_is_written_as_the_books_tables_with_its_engine() {
-    use dynstab::aero::f16::{F16Engine, tables};
+    use dynstab::aero::f16::tables;
+    use dynstab::propulsion::F16Engine;
     let f16 = Aircraft::load_named_or_file("f16").unwrap();
     let model = jsbsim::export(&f16, &ScriptOptions::default()).unwrap();
     let x = &model.aircraft_xml;

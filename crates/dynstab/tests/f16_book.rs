@@ -17,7 +17,8 @@
 
 mod f16_support;
 
-use dynstab::aero::f16::{self, F16Engine, tables};
+use dynstab::aero::f16::{self, tables};
+use dynstab::propulsion::F16Engine;
 use f16_support::{
     CHECK_U, CHECK_X, CHECK_XCG, CHECK_XD, Inertia, LEVEL_502_FT_S, Printed, STATE_NAMES, SWEEP,
     Setting, TURN_TABLE_3_6_3, adc, assert_printed, assert_rounds_to, book_f, level_trim,

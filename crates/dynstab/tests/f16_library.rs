@@ -353,7 +353,7 @@ fn climbing_trim_through_the_library_equals_the_books_equations() {
         0.0,
         0.0,
         0.0,
-        dynstab::aero::f16::F16Engine::commanded_power(t.throttle.unwrap()),
+        dynstab::propulsion::F16Engine::commanded_power(t.throttle.unwrap()),
     ];
     let u = [t.throttle.unwrap(), t.elevator.to_degrees(), 0.0, 0.0];
     let xd = book_f(&x, &u, 0.35, library_setting());
@@ -386,7 +386,7 @@ fn banked_turn_trim_is_an_equilibrium_of_the_books_equations() {
         0.0,
         0.0,
         0.0,
-        dynstab::aero::f16::F16Engine::commanded_power(throttle),
+        dynstab::propulsion::F16Engine::commanded_power(throttle),
     ];
     let u = [
         throttle,

@@ -5,13 +5,14 @@ use std::sync::Arc;
 
 use crate::aero::Aerodynamics;
 use crate::aero::f16::atmosphere::BookAtmosphere;
-use crate::aero::f16::{self, F16Aero, F16Engine};
+use crate::aero::f16::{self, F16Aero};
 use crate::aircraft::{
     Aircraft, AircraftClass, ControlLimits, FlightCondition, FlightPhase, FlyingQualitiesSpec,
     InitialState, MassProperties, Propulsion, Reference,
 };
 use crate::atmosphere::AtmosphereModel;
 use crate::error::Result;
+use crate::propulsion::F16Engine;
 
 /// (name, one-line description, TOML text).
 const EXAMPLES: [(&str, &str, &str); 3] = [

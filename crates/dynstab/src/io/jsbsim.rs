@@ -274,7 +274,7 @@ pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel
         })?;
         Some(EngineTrim {
             throttle,
-            power: crate::aero::f16::F16Engine::commanded_power(throttle),
+            power: crate::propulsion::F16Engine::commanded_power(throttle),
         })
     } else {
         None

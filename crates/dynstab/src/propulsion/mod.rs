@@ -6,9 +6,14 @@
 //! (Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., §1.7, with a rotor:
 //! I ω̇ + ω × (I ω + h) = M). Engine states are integrated with the rigid-body states and held
 //! at [`PropulsionModel::steady_state`] in trim.
+//!
+//! Models: [`ThrustTable`] (thrust over throttle, altitude and Mach with an optional lag, from an
+//! aircraft file) and [`F16Engine`] (the Stevens & Lewis F-16's, [`f16_engine`]).
 
+pub mod f16_engine;
 mod table;
 
+pub use f16_engine::F16Engine;
 pub use table::ThrustTable;
 
 /// Most engine states a model may have (the state derivative uses fixed-size buffers).

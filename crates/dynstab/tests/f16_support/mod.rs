@@ -5,7 +5,8 @@
 //! dynstab's own 6-DOF and trim).
 #![allow(dead_code)]
 
-use dynstab::aero::f16::{self, F16Engine, tables};
+use dynstab::aero::f16::{self, tables};
+use dynstab::propulsion::F16Engine;
 
 /// Degrees per radian as the book's program has it (RTOD).
 const RTOD: f64 = 57.29578;

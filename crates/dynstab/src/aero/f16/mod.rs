@@ -7,9 +7,11 @@
 //! - [`tables`]: the book's aerodynamic tables and look-up functions (degrees, body axes).
 //! - [`aero::F16Aero`]: those tables as an [`AeroModel`](crate::aero::AeroModel) in dynstab's
 //!   conventions, moments about the reference point 0.35 c̄.
-//! - [`engine::F16Engine`]: power-level lag and thrust tables, the rotor's angular momentum.
 //! - [`atmosphere`]: the book's air-data fit (ADC), which its tables and check cases use.
 //! - [`units`]: the exact English-to-SI factors used for every conversion below.
+//!
+//! The engine (power-level lag and thrust tables, the rotor's angular momentum) is a propulsion
+//! model: [`crate::propulsion::f16_engine`].
 //!
 //! Geometry and mass are given here in the book's units and in SI. The weight is the book
 //! program's 20 490.446 lbf with g = 32.17 ft/s² (mass 636.94 slug, the first edition's
@@ -17,12 +19,10 @@
 
 pub mod aero;
 pub mod atmosphere;
-pub mod engine;
 pub mod tables;
 pub mod units;
 
 pub use aero::F16Aero;
-pub use engine::F16Engine;
 
 use units::{FOOT, POUND_FORCE, SLUG, SLUG_FOOT2};
 

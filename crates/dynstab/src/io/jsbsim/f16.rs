@@ -19,7 +19,7 @@
 //! have dynstab's signs, `aero::f16::aero`). Forces are written directly as body X = q̄S·CX,
 //! Y = q̄S·CY, Z = q̄S·CZ.
 //!
-//! ## Engine (book routines TGEAR, PDOT, RTAU, THRUST; `aero::f16::engine`)
+//! ## Engine (book routines TGEAR, PDOT, RTAU, THRUST; `propulsion::f16_engine`)
 //! JSBSim's own turbine model (FGTurbine) has other dynamics, so the engine is written as
 //! dynstab's: a flight-control channel integrates the power level POW (%) with the book's
 //! PDOT (commanded power from TGEAR as a table over throttle 0, 0.77, 1; the RTAU time
@@ -39,10 +39,10 @@ use std::fmt::Write as _;
 use super::{P_HAT, Q_HAT, R_HAT};
 use super::{function, num, product, prop, sum, val};
 use crate::aero::AeroModel;
-use crate::aero::f16::engine::ANGULAR_MOMENTUM_SLUG_FT2_S;
+use crate::aero::f16::F16Aero;
 use crate::aero::f16::tables;
-use crate::aero::f16::{F16Aero, F16Engine};
 use crate::propulsion::PropulsionModel;
+use crate::propulsion::f16_engine::{ANGULAR_MOMENTUM_SLUG_FT2_S, F16Engine};
 
 /// Whether an aerodynamic model defined in code is the built-in F-16's (by its type).
 pub(super) fn is_f16_aero(model: &dyn AeroModel) -> bool {

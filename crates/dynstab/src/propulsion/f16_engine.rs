@@ -10,9 +10,12 @@
 //!
 //! Out-of-table behaviour: thrust continues the end segments linearly beyond 0…50 000 ft and
 //! Mach 0…1, as the book's index arithmetic does; TGEAR, PDOT and RTAU are closed forms.
+//!
+//! The airframe of the same model — its aerodynamic tables, air-data fit, geometry, mass and
+//! unit factors — is [`crate::aero::f16`] (`docs/f16.md`).
 
-use super::units::{FOOT, POUND_FORCE, SLUG_FOOT2};
-use crate::propulsion::{PropulsionModel, PropulsionOutput};
+use super::{PropulsionModel, PropulsionOutput};
+use crate::aero::f16::units::{FOOT, POUND_FORCE, SLUG_FOOT2};
 
 /// Engine angular momentum along body x, slug·ft²/s (the book's HX).
 pub const ANGULAR_MOMENTUM_SLUG_FT2_S: f64 = 160.0;
