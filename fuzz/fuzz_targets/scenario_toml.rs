@@ -2,7 +2,7 @@
 //! path resolves against a folder that does not exist, so it is an error, never a file read).
 #![no_main]
 
-use dynstab::scenario::ScenarioFile;
+use dynstab::io::scenario_toml::ScenarioFile;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -7,9 +7,9 @@ use anyhow::Context;
 use clap::Args;
 use dynstab::dynamics::integrate::Tolerance;
 use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
-use dynstab::io::csv_out;
+use dynstab::io::{csv_out, scenario_toml::ScenarioFile};
 use dynstab::report::{at_output_interval, simulation_report, time_history};
-use dynstab::scenario::{Scenario, ScenarioFile, parse_attitude, parse_dof, parse_integrator};
+use dynstab::scenario::{Scenario, parse_attitude, parse_dof, parse_integrator};
 
 /// Options that define a run (shared by `simulate` and `sweep`).
 #[derive(Args, Clone)]

@@ -7,8 +7,6 @@ use crate::dynamics::{
     State, Trajectory, WindField, simulate,
 };
 use crate::error::{Error, Result};
-// The file form of a scenario, re-exported where it used to be defined.
-pub use crate::io::scenario_toml::{ScenarioFile, ScenarioInput};
 use crate::trim::{Trim, TrimTarget, trim};
 use crate::validity::Warnings;
 
