@@ -3,7 +3,8 @@
 //! picks the grammar, the rest is the value.
 #![no_main]
 
-use dynstab::dynamics::{InputSignal, parse_wind};
+use dynstab::dynamics::InputSignal;
+use dynstab::io::wind_spec::parse_wind;
 use dynstab::scenario::{parse_attitude, parse_dof, parse_integrator};
 use dynstab::sweep::SweepSpec;
 use libfuzzer_sys::fuzz_target;

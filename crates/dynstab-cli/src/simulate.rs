@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Args;
 use dynstab::dynamics::integrate::Tolerance;
-use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, parse_wind};
-use dynstab::io::{csv_out, scenario_toml::ScenarioFile};
+use dynstab::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput};
+use dynstab::io::{csv_out, scenario_toml::ScenarioFile, wind_spec::parse_wind};
 use dynstab::report::{at_output_interval, simulation_report, time_history};
 use dynstab::scenario::{Scenario, parse_attitude, parse_dof, parse_integrator};
 

@@ -307,7 +307,8 @@ fn format_count(n: u128) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::{Calm, CombinedWind, parse_wind};
+    use crate::dynamics::{Calm, CombinedWind};
+    use crate::io::wind_spec::parse_wind;
 
     fn options(duration: f64, dt: f64) -> SimulationOptions {
         SimulationOptions {

@@ -2,7 +2,8 @@
 //! and the same wind driving the full nonlinear 6-DOF simulation.
 
 use dynstab::aircraft::Aircraft;
-use dynstab::dynamics::{ControlSchedule, RigidBody, SimulationOptions, parse_wind, simulate};
+use dynstab::dynamics::{ControlSchedule, RigidBody, SimulationOptions, simulate};
+use dynstab::io::wind_spec::parse_wind;
 use dynstab::linear::dutch_roll::DutchRollModel;
 use dynstab::linear::{ResponseKind, linearize, time_response};
 use dynstab::trim::TrimTarget;

@@ -23,5 +23,5 @@ pub use simulate::{
 pub use state::State;
 pub use wind::{
     Calm, CombinedWind, CrosswindPulse, CrosswindStep, OneMinusCosine, SineGust, SteadyWind,
-    WindField, parse_wind,
+    WindField,
 };

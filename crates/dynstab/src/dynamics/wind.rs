@@ -6,6 +6,9 @@
 //! air-relative side velocity v − v_wind is negative and β < 0: positive β is wind *from* the
 //! right, i.e. a negative east wind. The lateral disturbances below (crosswind steps and pulses,
 //! sinusoidal, 1 − cos and Dryden gusts) all act along east. See `docs/disturbances.md`.
+//!
+//! The text form of these fields (`steady:0,5,0`, `dryden:1.5,530,150`, …: `--wind` and a
+//! scenario file's `wind`) is read by `io::wind_spec`.
 
 use super::turbulence::DrydenLateral;
 
@@ -187,134 +190,5 @@ impl WindField for DrydenLateral {
     /// One sample per `dt` up to the end, kept for the whole run (`DrydenLateral::sample`).
     fn stored_samples(&self, duration_s: f64) -> f64 {
         duration_s / self.dt + 2.0
-    }
-}
-
-/// Parses a `--wind` specification (the air's velocity; several may be added together):
-///
-/// | spec | meaning |
-/// |---|---|
-/// | `steady:NORTH,EAST,DOWN` | steady wind, m/s, NED |
-/// | `crosswind-step:SPEED[,START]` | east wind SPEED m/s from START s (default 0) |
-/// | `crosswind-pulse:SPEED,START,DURATION` | east wind SPEED m/s on [START, START+DURATION) |
-/// | `sine-gust:AMPLITUDE,FREQ_HZ[,START[,CYCLES]]` | v = A sin 2πf(t − START), east |
-/// | `1-cos:AMPLITUDE,DURATION[,START]` | discrete gust (A/2)(1 − cos 2π(t − START)/T), east |
-/// | `dryden:SIGMA,LENGTH,SPEED[,SEED[,DT]]` | Dryden lateral turbulence, σ m/s, scale L m, airspeed m/s, seed (default 1), sample step s (default 0.01) |
-///
-/// `step`, `pulse` and `sine` (the `dutch-roll` names) are accepted for `crosswind-step`,
-/// `crosswind-pulse` and `sine-gust`.
-///
-/// Positive east wind gives negative sideslip for heading 0 (wind from the left).
-pub fn parse_wind(spec: &str) -> crate::Result<Box<dyn WindField>> {
-    let (kind, rest) = spec.split_once(':').unwrap_or((spec, ""));
-    // `dutch-roll --crosswind/--gust` names, accepted here too: one grammar for both commands.
-    let kind = match kind {
-        "step" => "crosswind-step",
-        "pulse" => "crosswind-pulse",
-        "sine" => "sine-gust",
-        other => other,
-    };
-    let bad =
-        |what: &str| crate::Error::InvalidInput(format!("wind '{spec}': expected {kind}:{what}"));
-    let values: Vec<f64> = if rest.trim().is_empty() {
-        Vec::new()
-    } else {
-        rest.split(',')
-            .map(|s| s.trim().parse::<f64>())
-            .collect::<std::result::Result<_, _>>()
-            .map_err(|_| {
-                crate::Error::InvalidInput(format!(
-                    "wind '{spec}': the values after '{kind}:' must be comma-separated numbers"
-                ))
-            })?
-    };
-    if values.iter().any(|v| !v.is_finite()) {
-        return Err(crate::Error::InvalidInput(format!(
-            "wind '{spec}': values must be finite"
-        )));
-    }
-    let positive = |name: &str, v: f64| -> crate::Result<f64> {
-        if v > 0.0 {
-            Ok(v)
-        } else {
-            Err(crate::Error::InvalidInput(format!(
-                "wind '{spec}': {name} must be positive, got {v}"
-            )))
-        }
-    };
-    match kind {
-        "steady" => match *values.as_slice() {
-            [n, e, d] => Ok(Box::new(SteadyWind {
-                velocity: [n, e, d],
-            })),
-            _ => Err(bad("NORTH,EAST,DOWN (three numbers, m/s)")),
-        },
-        "crosswind-step" => match *values.as_slice() {
-            [speed] => Ok(Box::new(CrosswindStep { speed, start: 0.0 })),
-            [speed, start] => Ok(Box::new(CrosswindStep { speed, start })),
-            _ => Err(bad("SPEED[,START] (m/s, s)")),
-        },
-        "crosswind-pulse" => match *values.as_slice() {
-            [speed, start, duration] => Ok(Box::new(CrosswindPulse {
-                speed,
-                start,
-                duration: positive("DURATION", duration)?,
-            })),
-            _ => Err(bad("SPEED,START,DURATION (m/s, s, s)")),
-        },
-        "sine-gust" => {
-            let (amplitude, f, start, cycles) = match *values.as_slice() {
-                [a, f] => (a, f, 0.0, None),
-                [a, f, s0] => (a, f, s0, None),
-                [a, f, s0, c] => (a, f, s0, Some(positive("CYCLES", c)?)),
-                _ => return Err(bad("AMPLITUDE,FREQ_HZ[,START[,CYCLES]]")),
-            };
-            Ok(Box::new(SineGust {
-                amplitude,
-                frequency_hz: positive("FREQ_HZ", f)?,
-                start,
-                cycles,
-            }))
-        }
-        "1-cos" => {
-            let (amplitude, duration, start) = match *values.as_slice() {
-                [a, d] => (a, d, 0.0),
-                [a, d, s0] => (a, d, s0),
-                _ => return Err(bad("AMPLITUDE,DURATION[,START] (m/s, s, s)")),
-            };
-            Ok(Box::new(OneMinusCosine {
-                amplitude,
-                duration: positive("DURATION", duration)?,
-                start,
-            }))
-        }
-        "dryden" => {
-            let (sigma, length, speed, seed, dt) = match *values.as_slice() {
-                [s, l, v] => (s, l, v, 1.0, 0.01),
-                [s, l, v, seed] => (s, l, v, seed, 0.01),
-                [s, l, v, seed, dt] => (s, l, v, seed, dt),
-                _ => {
-                    return Err(bad(
-                        "SIGMA,LENGTH,SPEED[,SEED[,DT]] (m/s, m, m/s, integer, s)",
-                    ));
-                }
-            };
-            if sigma < 0.0 || seed < 0.0 || seed.fract() != 0.0 {
-                return Err(crate::Error::InvalidInput(format!(
-                    "wind '{spec}': SIGMA must be ≥ 0 and SEED a non-negative integer"
-                )));
-            }
-            Ok(Box::new(DrydenLateral::new(
-                sigma,
-                positive("LENGTH", length)?,
-                positive("SPEED", speed)?,
-                seed as u64,
-                positive("DT", dt)?,
-            )?))
-        }
-        other => Err(crate::Error::InvalidInput(format!(
-            "unknown wind kind '{other}' in '{spec}' (expected steady, crosswind-step, \
-             crosswind-pulse, sine-gust, 1-cos or dryden)"
-        ))),
     }
 }

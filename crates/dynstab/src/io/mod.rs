@@ -22,6 +22,7 @@
 //! | [`jsbsim`] | JSBSim aircraft, initial condition and script (export) |
 //! | [`state_space`] | state-space models as JSON, CSV, MATLAB/Octave (export) |
 //! | [`history_csv`] | coefficient time histories (the `fit forced` record) as CSV |
+//! | [`wind_spec`] | wind specifications (`--wind`, a scenario's `wind`; docs/disturbances.md) |
 
 pub mod aircraft_toml;
 pub mod airfoil;
@@ -41,6 +42,7 @@ pub mod su2;
 pub mod table;
 pub mod trajectory;
 pub mod vspaero;
+pub mod wind_spec;
 
 use std::path::Path;
 

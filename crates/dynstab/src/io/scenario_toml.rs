@@ -29,7 +29,8 @@ pub struct ScenarioFile {
     pub input: Vec<ScenarioInput>,
     /// CSV time series of deflections (path relative to the scenario file).
     pub inputs_csv: Option<PathBuf>,
-    /// Wind specifications (the grammar of docs/disturbances.md, e.g. `steady:0,5,0`).
+    /// Wind specifications (the grammar of docs/disturbances.md, e.g. `steady:0,5,0`; read with
+    /// [`super::wind_spec::parse_wind`]).
     #[serde(default)]
     pub wind: Vec<String>,
     /// Where the file came from (path or description), for error messages; not a key.
