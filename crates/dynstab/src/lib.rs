@@ -31,8 +31,9 @@
 //! ```
 //!
 //! The library is organised as the problem is; data flows one way, geometry → aero →
-//! aircraft → dynamics / trim → linear / estimate → report, with `io` (every file format) at
-//! the edge and `numerics` underneath (docs/architecture.md):
+//! aircraft → dynamics / trim → linear / estimate → report, with `io` (every file format)
+//! above them, used by no domain module, and `numerics` and `files` underneath (the layer table
+//! in docs/architecture.md, checked by `tools/check_layers.py`):
 //!
 //! | module | what |
 //! |---|---|
