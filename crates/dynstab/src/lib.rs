@@ -31,8 +31,9 @@
 //! ```
 //!
 //! The library is organised as the problem is; data flows one way, geometry → aero →
-//! aircraft → dynamics / trim → linear / estimate → report, with `io` (every file format) at
-//! the edge and `numerics` underneath (docs/architecture.md):
+//! aircraft → dynamics / trim → linear / estimate → report, with `io` (every file format)
+//! above them, used by no domain module, and `numerics` and `files` underneath (the layer table
+//! in docs/architecture.md, checked by `tools/check_layers.py`):
 //!
 //! | module | what |
 //! |---|---|
@@ -40,7 +41,7 @@
 //! | [`atmosphere`] | ISA 1976 standard atmosphere |
 //! | [`geometry`] | lifting surfaces, sections, controls and the vortex lattice |
 //! | [`aero`] | aerodynamic models behind the [`aero::AeroModel`] trait ([`aero::Aerodynamics`]: linear derivatives, nonlinear tables, the F-16, any other), and the vortex-lattice solver |
-//! | [`propulsion`] | engine models: the [`propulsion::PropulsionModel`] trait and a thrust table with engine lag |
+//! | [`propulsion`] | engine models: the [`propulsion::PropulsionModel`] trait, a thrust table with engine lag and the F-16's engine |
 //! | [`aircraft`] | aircraft description (reference geometry, mass and CG, flight condition, aero and propulsion models); built-ins |
 //! | [`dynamics`] | 6-DOF rigid-body equations, wind, control inputs, simulation |
 //! | [`trim`] | steady flight: straight (level, climbing) and turning |
@@ -50,6 +51,7 @@
 //! | [`sweep`] | derivative sensitivity: one run per value, responses classified |
 //! | [`estimate`] | derivatives from forced/free-oscillation time histories and static sweeps |
 //! | [`table`] | named numeric columns (time-history records, sweeps) |
+//! | [`files`] | output files: atomic writes that never replace an input |
 //! | [`report`] | presentation: the figure model, figure builders and their rendering |
 //! | [`commands`] | one module per `dynstab` command: its typed request, its `run` and its result document (what the CLI and the Python package call) |
 //! | [`io`] | every file format (AVL, geometry, aircraft and scenario TOML, CSV records, inputs, trajectories, result CSVs) and the choice of reader for a path |
@@ -65,6 +67,7 @@ pub mod commands;
 pub mod dynamics;
 pub mod error;
 pub mod estimate;
+pub mod files;
 pub mod flying_qualities;
 pub mod geometry;
 pub mod io;

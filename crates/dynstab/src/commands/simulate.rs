@@ -9,11 +9,10 @@ use serde::{Deserialize, Serialize};
 use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::dynamics::integrate::Tolerance;
-use crate::dynamics::{
-    CombinedWind, InputSignal, Integrator, TabulatedInput, Trajectory, parse_wind,
-};
+use crate::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, Trajectory};
 use crate::error::{Error, Result, ResultExt};
 use crate::io::scenario_toml::ScenarioFile;
+use crate::io::wind_spec::parse_wind;
 use crate::limits::Estimate;
 use crate::linear::{analyse, linearize};
 use crate::scenario::{RunResult, Scenario};
