@@ -3,7 +3,14 @@
 //! Every file is written to a temporary file in the same folder, then renamed over the target,
 //! so a failed or interrupted write never leaves a partial file behind; a path that is also one
 //! of the run's input files is refused before anything is written; and a command with several
-//! outputs checks them all ([`check_destinations`]) before it writes the first. The writers of
+//! outputs checks them all ([`check_destinations`]) before it writes the first.
+//!
+//! What an output path names decides how it is written ([`destination`]): a symbolic link is
+//! followed, so its target is replaced and the link stays a link; a file being replaced keeps
+//! its permission bits; a character device (`/dev/null`, `/dev/stdout`) is written directly,
+//! never renamed over (a rename would put a regular file in place of the device); a FIFO, a
+//! socket or a block device is refused (a FIFO would block the run for as long as nobody reads
+//! it). The writers of
 //! `io` (result CSVs, aircraft TOML, JSBSim files) and the figure renderer of `report` write
 //! through these.
 
@@ -38,19 +45,17 @@ pub fn check_destinations(outputs: &[&Path], plots: &[&Path], inputs: &[&Path]) 
     for (i, path) in all.iter().enumerate() {
         refuse_overwriting_inputs(path, inputs)?;
         temporary_beside(path)?;
-        if path.is_dir() {
-            return Err(Error::InvalidInput(format!(
-                "output '{}' is a folder, not a file",
-                path.display()
-            )));
-        }
+        let path = &match destination(path)? {
+            Destination::Device(_) => continue,
+            Destination::Replace { path, .. } => path,
+        };
         let folder = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
         if !folder.is_dir() {
             return Err(Error::io(
-                *path,
+                path.as_path(),
                 std::io::Error::new(
                     std::io::ErrorKind::NotFound,
                     format!(
@@ -60,7 +65,10 @@ pub fn check_destinations(outputs: &[&Path], plots: &[&Path], inputs: &[&Path]) 
                 ),
             ));
         }
-        if all[..i].iter().any(|p| p == path) {
+        if all[..i]
+            .iter()
+            .any(|p| link_target(p).is_ok_and(|p| p == *path))
+        {
             return Err(Error::InvalidInput(format!(
                 "output '{}' is given twice",
                 path.display()
@@ -82,27 +90,177 @@ pub fn check_destinations(outputs: &[&Path], plots: &[&Path], inputs: &[&Path]) 
     Ok(())
 }
 
+/// How an output path is written (see the module documentation).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Destination {
+    /// A regular file (existing or not) at `path`, the target of any symbolic link on the way:
+    /// written beside it and renamed over it, with the `permissions` of the file it replaces.
+    Replace {
+        /// The file to replace.
+        path: PathBuf,
+        /// The permissions of the existing file (`None`: a new file).
+        permissions: Option<std::fs::Permissions>,
+    },
+    /// A character device, written in place.
+    Device(PathBuf),
+}
+
+/// Links followed before a chain of symbolic links counts as a loop (Linux's limit).
+const MAX_LINKS: usize = 40;
+
+/// The file a symbolic link `path` leads to, following a chain of links; the last target need
+/// not exist (a dangling link creates its target).
+fn link_target(path: &Path) -> Result<PathBuf> {
+    let mut current = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = std::fs::read_link(&current).map_err(|e| Error::io(path, e))?;
+                current = match current.parent() {
+                    Some(folder) if next.is_relative() => folder.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(current),
+        }
+    }
+    Err(Error::InvalidInput(format!(
+        "refusing to write {}: more than {MAX_LINKS} symbolic links on the way (a loop?)",
+        path.display()
+    )))
+}
+
+/// What `path` names and so how it is written; a folder, a FIFO, a socket or a block device is
+/// an error naming it.
+pub fn destination(path: &Path) -> Result<Destination> {
+    let target = link_target(path)?;
+    let meta = match std::fs::metadata(&target) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Ok(Destination::Replace {
+                path: target,
+                permissions: None,
+            });
+        }
+        Err(e) => return Err(Error::io(path, e)),
+        Ok(m) => m,
+    };
+    if meta.is_file() {
+        return Ok(Destination::Replace {
+            path: target,
+            permissions: Some(meta.permissions()),
+        });
+    }
+    if meta.is_dir() {
+        return Err(Error::InvalidInput(format!(
+            "output '{}' is a folder, not a file",
+            path.display()
+        )));
+    }
+    if is_character_device(&meta) {
+        return Ok(Destination::Device(target));
+    }
+    Err(Error::InvalidInput(format!(
+        "refusing to write {}: it is a FIFO, socket or block device, not a regular file",
+        path.display()
+    )))
+}
+
+#[cfg(unix)]
+fn is_character_device(meta: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::FileTypeExt as _;
+    meta.file_type().is_char_device()
+}
+
+#[cfg(not(unix))]
+fn is_character_device(_: &std::fs::Metadata) -> bool {
+    false
+}
+
 /// Writes `path` atomically with the bytes `fill` produces, after checking that `path` is none
-/// of `inputs`. On any error the temporary file is removed and `path` is left as it was.
+/// of `inputs`: see the module documentation for links, permissions and devices. On any error
+/// the temporary file is removed and `path` is left as it was.
 pub fn write_atomic(
     path: &Path,
     inputs: &[&Path],
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
     refuse_overwriting_inputs(path, inputs)?;
-    let temp = temporary_beside(path)?;
+    let (target, permissions) = match destination(path)? {
+        Destination::Device(device) => {
+            let outcome = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&device)
+                .and_then(|file| {
+                    let mut out = std::io::BufWriter::new(file);
+                    fill(&mut out)?;
+                    out.flush()
+                });
+            return outcome.map_err(|e| Error::io(path, e));
+        }
+        Destination::Replace { path, permissions } => (path, permissions),
+    };
+    let temp = temporary_beside(&target)?;
     let outcome = std::fs::File::create(&temp).and_then(|file| {
         let mut out = std::io::BufWriter::new(file);
         fill(&mut out)?;
         let file = out.into_inner().map_err(|e| e.into_error())?;
+        if let Some(p) = permissions {
+            file.set_permissions(p)?;
+        }
         file.sync_all()
     });
-    let outcome = outcome.and_then(|()| std::fs::rename(&temp, path));
+    let outcome = outcome.and_then(|()| std::fs::rename(&temp, &target));
     outcome.map_err(|e| {
         // The temporary file may not exist (creation failed); nothing else to clean up.
         let _ = std::fs::remove_file(&temp);
         Error::io(path, e)
     })
+}
+
+/// Writes `path` through a writer that only knows how to fill a file by its path (`draw`, e.g.
+/// a PNG encoder): `draw` fills a temporary file, which then replaces `path` as in
+/// [`write_atomic`] (links followed, permissions kept) or, for a character device, is copied
+/// into it. Errors name `path`; on any error nothing is left behind.
+pub fn write_by_path(
+    path: &Path,
+    inputs: &[&Path],
+    draw: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
+    refuse_overwriting_inputs(path, inputs)?;
+    match destination(path)? {
+        Destination::Replace {
+            path: target,
+            permissions,
+        } => {
+            let temp = temporary_beside(&target)?;
+            let outcome = draw(&temp).and_then(|()| {
+                if let Some(p) = permissions {
+                    std::fs::set_permissions(&temp, p).map_err(|e| Error::io(path, e))?;
+                }
+                std::fs::rename(&temp, &target).map_err(|e| Error::io(path, e))
+            });
+            if outcome.is_err() {
+                // The temporary file may never have been created; nothing else to clean up.
+                let _ = std::fs::remove_file(&temp);
+            }
+            outcome
+        }
+        Destination::Device(device) => {
+            let name = temporary_beside(path)?;
+            // Invariant: temporary_beside gives a path with a file name.
+            let temp = std::env::temp_dir().join(name.file_name().unwrap_or_default());
+            let outcome = draw(&temp).and_then(|()| {
+                let bytes = std::fs::read(&temp).map_err(|e| Error::io(path, e))?;
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&device)
+                    .and_then(|mut f| f.write_all(&bytes))
+                    .map_err(|e| Error::io(path, e))
+            });
+            let _ = std::fs::remove_file(&temp);
+            outcome
+        }
+    }
 }
 
 /// Writes `text` to `path` atomically (see [`write_atomic`]).
@@ -130,6 +288,91 @@ mod tests {
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect()
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_is_followed_and_stays_a_link_and_permissions_are_kept() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.csv");
+        std::fs::write(&target, "old\n").unwrap();
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let link = dir.path().join("link.csv");
+        std::os::unix::fs::symlink("target.csv", &link).unwrap();
+        write_text(&link, &[], "new\n").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new\n");
+        let mode = std::fs::metadata(&target).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o640);
+        // A dangling link creates its target; the same by path (the figure writer's way).
+        let dangling = dir.path().join("dangling.svg");
+        std::os::unix::fs::symlink("made.svg", &dangling).unwrap();
+        write_by_path(&dangling, &[], |p| {
+            std::fs::write(p, "<svg/>").map_err(|e| Error::io(p, e))
+        })
+        .unwrap();
+        assert!(
+            std::fs::symlink_metadata(&dangling)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("made.svg")).unwrap(),
+            "<svg/>"
+        );
+        // Two outputs that are one file through a link are one output given twice.
+        let err = check_destinations(&[&link, &target], &[], &[]).unwrap_err();
+        assert!(err.to_string().contains("given twice"), "{err}");
+        let mut names = leftovers(dir.path());
+        names.sort();
+        assert_eq!(
+            names,
+            ["dangling.svg", "link.csv", "made.svg", "target.csv"]
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_in_place_and_a_fifo_is_refused() {
+        use std::os::unix::fs::FileTypeExt as _;
+        // /dev/null takes the bytes and stays a device (a rename would replace it by a file).
+        write_text(Path::new("/dev/null"), &[], "discarded").unwrap();
+        write_by_path(Path::new("/dev/null"), &[], |p| {
+            std::fs::write(p, "discarded").map_err(|e| Error::io(p, e))
+        })
+        .unwrap();
+        let meta = std::fs::metadata("/dev/null").unwrap();
+        assert!(meta.file_type().is_char_device());
+        check_destinations(&[Path::new("/dev/null")], &[], &[]).unwrap();
+        // A full device is an error naming it, and stays a device.
+        if Path::new("/dev/full").exists() {
+            let err = write_text(Path::new("/dev/full"), &[], "x").unwrap_err();
+            assert!(err.to_string().contains("/dev/full"), "{err}");
+            assert!(
+                std::fs::metadata("/dev/full")
+                    .unwrap()
+                    .file_type()
+                    .is_char_device()
+            );
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let err = write_text(&fifo, &[], "x").unwrap_err();
+            assert!(err.to_string().contains("FIFO"), "{err}");
+            let err = check_destinations(&[&fifo], &[], &[]).unwrap_err();
+            assert!(err.to_string().contains("FIFO"), "{err}");
+            assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+        }
+        assert_eq!(leftovers(dir.path()).len(), usize::from(fifo.exists()));
     }
 
     #[test]

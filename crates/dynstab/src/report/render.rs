@@ -34,19 +34,12 @@ impl Figure {
         self.save_unless_input(path, &[])
     }
 
-    /// Writes the figure to a temporary file beside `path`, then renames it over `path`, so a
-    /// failed drawing leaves no partial file; a `path` that is one of `inputs` is refused.
+    /// Writes the figure to a temporary file, then renames it over `path` (following a link,
+    /// keeping the permissions of a file it replaces; a device is written in place:
+    /// [`files::write_by_path`]), so a failed drawing leaves no partial file; a `path` that is
+    /// one of `inputs` is refused.
     pub fn save_unless_input(&self, path: &Path, inputs: &[&Path]) -> Result<()> {
-        files::refuse_overwriting_inputs(path, inputs)?;
-        let temp = files::temporary_beside(path)?;
-        let drawn = self
-            .draw_to(&temp, path)
-            .and_then(|()| std::fs::rename(&temp, path).map_err(|e| Error::io(path, e)));
-        if drawn.is_err() {
-            // The temporary file may never have been created; nothing else to clean up.
-            let _ = std::fs::remove_file(&temp);
-        }
-        drawn
+        files::write_by_path(path, inputs, |temp| self.draw_to(temp, path))
     }
 
     /// Draws the figure into the file `target`, in the format of `path`'s extension (errors
