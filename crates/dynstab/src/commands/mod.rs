@@ -20,6 +20,21 @@
 //! | `derivatives` | [`derivatives::DerivativesRequest`] | [`derivatives::DerivativesOutcome`] |
 //! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
 //!
+//! ```
+//! use dynstab::commands::{modes, parse_request};
+//! # fn main() -> dynstab::Result<()> {
+//! // The flags of `dynstab modes navion --speed 60 --class I --category B`.
+//! let request: modes::ModesRequest =
+//!     parse_request(r#"{"aircraft": "navion", "speed": 60, "class": "I", "category": "B"}"#)?;
+//! let outcome = modes::run(&request)?; // `outcome.document` is what `--json` prints
+//! assert!((outcome.document.trim.speed - 60.0).abs() < 1e-9);
+//! assert!(outcome.document.flying_qualities.is_some());
+//! // A misspelt option is an error, never ignored.
+//! assert!(parse_request::<modes::ModesRequest>(r#"{"aircraft": "navion", "sped": 60}"#).is_err());
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
 //! so every option reaches every command the same way.
