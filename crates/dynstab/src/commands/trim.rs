@@ -232,6 +232,7 @@ pub struct TrimRequest {
 /// The document of `dynstab trim`: straight flight or a level turn.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
+#[allow(clippy::large_enum_variant)] // one document per command: boxing would only add a pointer
 pub enum TrimDocument {
     /// Steady straight flight.
     Straight(TrimReport),
