@@ -39,8 +39,8 @@ fn modes_with_avls_system_give_avls_eigenvalues() {
     assert!(((root("spiral") - spiral_avl) / spiral_avl).abs() < 1e-6);
     assert!(((root("roll") - roll_avl) / roll_avl).abs() < 1e-6);
     // AVL's reference state: pitch angle 0 (its default elevation), no thrust.
-    assert_eq!(report["trim"]["theta"].as_f64().unwrap(), 0.0);
-    assert_eq!(report["trim"]["thrust"].as_f64().unwrap(), 0.0);
+    assert_eq!(report["trim"]["theta_rad"].as_f64().unwrap(), 0.0);
+    assert_eq!(report["trim"]["thrust_N"].as_f64().unwrap(), 0.0);
 }
 
 #[test]

@@ -227,8 +227,8 @@ fn free_and_static_end_to_end_with_amplification_factor() {
             "damped_frequency_rad_s",
             "natural_frequency_rad_s",
             "damping_ratio",
-            "amplitude",
-            "fit_rms",
+            "amplitude_deg",
+            "fit_rms_deg",
         ] {
             assert!(v[side].get(k).is_some(), "missing {side}.{k}");
         }

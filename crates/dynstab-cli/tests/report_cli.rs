@@ -187,7 +187,7 @@ fn a_geometry_with_a_mass_file_and_a_record_set_make_reports_too() {
     let prov = |n: &str| d.iter().find(|x| x["name"] == n).unwrap()["provenance"].clone();
     assert_eq!(prov("Cm_alpha"), "steady lattice");
     assert!(prov("Cm_alphadot").as_str().unwrap().starts_with("none"));
-    assert_eq!(doc["aircraft"]["condition"]["speed"], 20.0);
+    assert_eq!(doc["aircraft"]["condition"]["speed_m_s"], 20.0);
 
     let record = ex.join("data/forced-pitch.csv");
     let html = report(

@@ -43,20 +43,28 @@ impl TrimTarget {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Trim {
     /// Airspeed, m/s.
+    #[serde(rename = "speed_m_s")]
     pub speed: f64,
     /// Altitude, m.
+    #[serde(rename = "altitude_m")]
     pub altitude: f64,
     /// Density used, kg/m³.
+    #[serde(rename = "density_kg_m3")]
     pub density: f64,
     /// Flight-path angle γ, rad.
+    #[serde(rename = "flight_path_angle_rad")]
     pub flight_path_angle: f64,
     /// Angle of attack, rad.
+    #[serde(rename = "alpha_rad")]
     pub alpha: f64,
     /// Pitch angle θ = α + γ, rad.
+    #[serde(rename = "theta_rad")]
     pub theta: f64,
     /// Elevator, rad.
+    #[serde(rename = "elevator_rad")]
     pub elevator: f64,
     /// Thrust, N.
+    #[serde(rename = "thrust_N")]
     pub thrust: f64,
     /// Throttle (fraction) when the aircraft has an engine model; absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]

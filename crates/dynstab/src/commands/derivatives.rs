@@ -551,7 +551,7 @@ pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
             beta_deg: a.condition.beta.to_degrees(),
             mach: a.condition.mach,
         },
-        units: "coefficients nondimensional; derivatives per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; neutral_point_x in geometry length units, body axes (x forward)",
+        units: "coefficients nondimensional; derivatives per radian; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V; neutral_point_x and run_case.reference_point in geometry length units, body axes (x forward)",
         vortices: a.n_vortices,
         vortex_core: a.vortex_core.describe(),
         totals: a.totals,

@@ -535,7 +535,8 @@ pub fn dutch_roll_report(aircraft: &Aircraft, options: &DutchRollOptions) -> Res
         aircraft: aircraft.name.clone(),
         model,
         metrics,
-        units: "rad, rad/s, s",
+        units: "rad, rad/s, s; model: states (beta rad, r rad/s), a = [[1/s, 1], [1/s^2, 1/s]], \
+                b_rudder per rad of rudder and b_disturbance per rad of beta_g = [1/s, 1/s^2]",
         full_model,
         warnings,
     };

@@ -287,8 +287,10 @@ pub struct CycleEstimate {
     /// 1-based index among the complete cycles of the record.
     pub cycle: usize,
     /// Cycle start, s.
+    #[serde(rename = "t_start_s")]
     pub t_start: f64,
     /// Cycle end, s.
+    #[serde(rename = "t_end_s")]
     pub t_end: f64,
     /// Cycle mean of the coefficient.
     #[serde(rename = "C0")]

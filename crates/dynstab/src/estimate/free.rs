@@ -49,14 +49,17 @@ pub struct DampedFit {
     /// Damping ratio ζ = σ/ωn.
     pub damping_ratio: f64,
     /// Amplitude A at the release, deg.
+    #[serde(rename = "amplitude_deg")]
     pub amplitude: f64,
     /// RMS residual of the fit, deg.
+    #[serde(rename = "fit_rms_deg")]
     pub fit_rms: f64,
     /// Decay rate σ = ζωn, 1/s.
     pub decay_rate_per_s: f64,
     /// Phase φ at the release, rad.
     pub phase_rad: f64,
     /// Offset (equilibrium angle), deg.
+    #[serde(rename = "offset_deg")]
     pub offset: f64,
     /// Release time, s (first sample that has left the held angle).
     pub release_time_s: f64,

@@ -187,11 +187,12 @@ pub struct SolverInfo {
 }
 
 /// A forced-oscillation run: the `fit forced` document (flattened) plus the motion, the
-/// solver's figures and the convergence.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// solver's figures and the convergence. In JSON the amplitude carries its unit in its key
+/// (`motion_amplitude_rad` for a rotation, `motion_amplitude_m` for a translation) and the
+/// pivot is `pivot_m`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ForcedOscillation {
     /// The forced-oscillation fit of the history (as `dynstab fit forced --json`).
-    #[serde(flatten)]
     pub fit: ForcedFit,
     /// The motion (pitch, roll, yaw, plunge, lateral).
     pub motion_axis: MotionAxis,
@@ -212,11 +213,65 @@ pub struct ForcedOscillation {
     /// Convergence figures.
     pub convergence: Convergence,
     /// The coefficient history, in the `fit forced` record format.
-    #[serde(skip)]
     pub table: Table,
     /// The raw history.
-    #[serde(skip)]
     pub history: History,
+}
+
+impl Serialize for ForcedOscillation {
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        /// The JSON document: the fields in order, the amplitude under the key of its unit.
+        #[derive(Serialize)]
+        struct Document<'a> {
+            #[serde(flatten)]
+            fit: &'a ForcedFit,
+            motion_axis: MotionAxis,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            motion_amplitude_rad: Option<f64>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            motion_amplitude_m: Option<f64>,
+            motion_amplitude_unit: &'static str,
+            reduced_frequency_definition: &'a str,
+            mean_alpha_deg: f64,
+            speed_m_s: f64,
+            pivot_m: [f64; 3],
+            solver: &'a SolverInfo,
+            convergence: &'a Convergence,
+        }
+        // Every field named, so a new one is not left out of the document unnoticed.
+        let ForcedOscillation {
+            fit,
+            motion_axis,
+            motion_amplitude,
+            motion_amplitude_unit,
+            reduced_frequency_definition,
+            mean_alpha_deg,
+            speed_m_s,
+            pivot,
+            solver,
+            convergence,
+            table: _,
+            history: _,
+        } = self;
+        let translation = motion_axis.is_translation();
+        Document {
+            fit,
+            motion_axis: *motion_axis,
+            motion_amplitude_rad: (!translation).then_some(*motion_amplitude),
+            motion_amplitude_m: translation.then_some(*motion_amplitude),
+            motion_amplitude_unit,
+            reduced_frequency_definition,
+            mean_alpha_deg: *mean_alpha_deg,
+            speed_m_s: *speed_m_s,
+            pivot_m: *pivot,
+            solver,
+            convergence,
+        }
+        .serialize(serializer)
+    }
 }
 
 /// The fit's axis, the name of its motion column and the reference length for a motion axis.

@@ -97,6 +97,7 @@ pub struct TrimPoint {
     /// Elevator, rad.
     pub elevator_rad: f64,
     /// Thrust, N.
+    #[serde(rename = "thrust_N")]
     pub thrust_n: f64,
 }
 

@@ -27,6 +27,7 @@ pub struct DutchRollModel {
     /// Disturbance column (per rad of β_g).
     pub b_disturbance: [f64; 2],
     /// U0, m/s.
+    #[serde(rename = "u0_m_s")]
     pub u0: f64,
     /// Natural frequency, rad/s (`None` if the roots are real of opposite sign).
     pub natural_frequency_rad_s: Option<f64>,

@@ -166,20 +166,28 @@ pub struct DimensionalDerivatives {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FlightReference {
     /// Airspeed V0, m/s.
+    #[serde(rename = "speed_m_s")]
     pub speed: f64,
     /// Body forward velocity U0 = V0 cos α0, m/s.
+    #[serde(rename = "u0_m_s")]
     pub u0: f64,
     /// Body vertical velocity W0 = V0 sin α0, m/s.
+    #[serde(rename = "w0_m_s")]
     pub w0: f64,
     /// Angle of attack α0, rad.
+    #[serde(rename = "alpha0_rad")]
     pub alpha0: f64,
     /// Pitch angle θ0, rad.
+    #[serde(rename = "theta0_rad")]
     pub theta0: f64,
     /// Flight-path angle γ0, rad.
+    #[serde(rename = "gamma0_rad")]
     pub gamma0: f64,
     /// Dynamic pressure q̄, Pa.
+    #[serde(rename = "dynamic_pressure_Pa")]
     pub dynamic_pressure: f64,
     /// Load factor per angle of attack n/α = q̄ S CL_α / W, g/rad (for CAP).
+    #[serde(rename = "n_alpha_g_per_rad")]
     pub n_alpha: f64,
 }
 

@@ -149,8 +149,30 @@ pub struct AircraftSummary {
     pub inertia_kg_m2: [f64; 4],
     /// CG, fraction of c aft of the reference chord's leading edge.
     pub xcg: f64,
-    /// The reference condition.
+    /// The reference condition (`speed_m_s`, `altitude_m`, `density_kg_m3` when fixed).
+    #[serde(serialize_with = "condition_with_units")]
     pub condition: FlightCondition,
+}
+
+/// Writes a [`FlightCondition`] with the unit of each value in its key (the aircraft file's
+/// `[condition]` keys, `speed`, `altitude`, `density`, stay as they are).
+fn condition_with_units<S: serde::Serializer>(
+    c: &FlightCondition,
+    serializer: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    #[derive(Serialize)]
+    struct Keys {
+        speed_m_s: f64,
+        altitude_m: f64,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        density_kg_m3: Option<f64>,
+    }
+    Keys {
+        speed_m_s: c.speed,
+        altitude_m: c.altitude,
+        density_kg_m3: c.density,
+    }
+    .serialize(serializer)
 }
 
 /// One simulated response.
