@@ -159,6 +159,18 @@ def check_page(browser, case, html_path, modes_json, workdir):
     data = page.evaluate("JSON.parse(document.getElementById('dynstab-data').textContent)")
     if not data.get("aircraft", {}).get("name"):
         fail(case, "embedded JSON has no aircraft name")
+    # Unit keys (docs/conventions.md, "JSON keys"): the condition's speed is the level trim's
+    # and the modes' trim and reference speed.
+    try:
+        speed = data["aircraft"]["condition"]["speed_m_s"]
+        for where, v in [("trim", data["trim"]["speed_m_s"]),
+                         ("modes.trim", data["modes"]["trim"]["speed_m_s"]),
+                         ("modes.reference", data["modes"]["reference"]["speed_m_s"]),
+                         ("gust.summary.trim", data["gust"]["summary"]["trim"]["speed_m_s"])]:
+            if abs(v - speed) > 1e-9 * speed:
+                fail(case, f"embedded {where} speed_m_s {v} is not the condition's {speed}")
+    except (KeyError, TypeError) as e:
+        fail(case, f"embedded JSON lacks a unit key: {e!r}")
 
     if modes_json is not None:
         fq = modes_json.get("flying_qualities") or {"modes": []}
@@ -174,6 +186,9 @@ def check_page(browser, case, html_path, modes_json, workdir):
         embedded = {m["mode"]: m["level"] for m in efq["modes"]}
         if embedded != expected_levels:
             fail(case, f"embedded levels {embedded} differ from modes --json {expected_levels}")
+        alpha = (data["modes"]["trim"].get("alpha_rad"), modes_json["trim"].get("alpha_rad"))
+        if None in alpha or abs(alpha[0] - alpha[1]) > 1e-12:
+            fail(case, f"embedded trim alpha_rad {alpha[0]} differs from modes --json {alpha[1]}")
     if case == "record set":
         if page.locator("figure[data-figure=record-1-loops]").count() != 1:
             fail(case, "no hysteresis-loop figure")
@@ -181,6 +196,10 @@ def check_page(browser, case, html_path, modes_json, workdir):
             fail(case, "no per-cycle convergence figure")
         if not data["records"] or "Cm" not in data["records"][0]["fit"]["coefficients"]:
             fail(case, "embedded record fit missing")
+        else:
+            cycles = data["records"][0]["fit"]["coefficients"]["Cm"]["per_cycle"]
+            if not all(c.get("t_end_s", 0) > c.get("t_start_s", 0) for c in cycles):
+                fail(case, "embedded per-cycle t_start_s/t_end_s missing or out of order")
 
     shot = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.png"
     page.screenshot(path=str(shot), full_page=True)
