@@ -65,6 +65,10 @@ fn pitch_json_history_and_fit_forced_agree() {
     ]);
     assert_eq!(v["axis"], "pitch");
     assert_eq!(v["motion_axis"], "pitch");
+    assert!((num(&v["motion_amplitude_rad"]) - 1f64.to_radians()).abs() < 1e-15);
+    assert!(v.get("motion_amplitude_m").is_none());
+    assert_eq!(v["pivot_m"], serde_json::json!([0.0, 0.0, 0.0]));
+    assert!(num(&v["coefficients"]["CL"]["per_cycle"][0]["t_end_s"]) > 0.0);
     assert!((num(&v["reduced_frequency"]) - 0.2).abs() < 1e-12);
     assert!(
         v["reduced_frequency_definition"]
@@ -150,6 +154,9 @@ fn sweep_gives_one_document_per_frequency_and_text_names_units() {
         assert_eq!(r["coefficients"]["CL"]["in_phase_name"], "CL_alpha");
         assert_eq!(r["coefficients"]["CL"]["out_of_phase_name"], "CL_alphadot");
         assert_eq!(r["motion_amplitude_unit"], "m");
+        // The unit in the key (docs/conventions.md, "JSON keys").
+        assert_eq!(num(&r["motion_amplitude_m"]), 0.01);
+        assert!(r.get("motion_amplitude_rad").is_none() && r.get("motion_amplitude").is_none());
     }
     let out = dynstab().args(args).output().unwrap();
     assert!(out.status.success());
