@@ -230,8 +230,11 @@ def main():
             if run.returncode != 0:
                 fail(case, f"dynstab report failed: {run.stderr}")
                 continue
-            if run.stderr.strip():
-                fail(case, f"report wrote to stderr without a terminal: {run.stderr!r}")
+            # Without a terminal no progress bar: stderr holds at most the notes on how a
+            # geometry's aircraft was built.
+            stray = [l for l in run.stderr.splitlines() if l.strip() and not l.startswith("note: ")]
+            if stray:
+                fail(case, f"report wrote to stderr without a terminal: {stray!r}")
             refs = external_references(out.read_text())
             if refs:
                 fail(case, f"external references in the file: {refs[:5]}")

@@ -429,10 +429,8 @@ fn old_flag_spellings_give_the_same_output_with_a_note() {
 fn speed_is_one_flag_for_an_aircraft_file_and_a_geometry() {
     // `--speed` moves an aircraft file's reference condition in every command that flies it.
     let at_60 = cli_json(&["modes", "navion", "--speed", "60", "--json"]);
-    assert!(
-        (at_60["trim"]["speed"].as_f64().unwrap_or(f64::NAN) - 60.0).abs() < 1e-9
-            || (at_60["trim"]["speed_m_s"].as_f64().unwrap_or(f64::NAN) - 60.0).abs() < 1e-9
-    );
+    assert!((at_60["trim"]["speed_m_s"].as_f64().unwrap() - 60.0).abs() < 1e-9);
+    assert!((at_60["reference"]["speed_m_s"].as_f64().unwrap() - 60.0).abs() < 1e-9);
     let trim = cli_json(&["trim", "navion", "--speed", "60", "--json"]);
     assert!((trim["speed_m_s"].as_f64().unwrap() - 60.0).abs() < 1e-9);
 }
