@@ -5,7 +5,8 @@ mod cli_support;
 
 use cli_support::{fails, json};
 use dynstab::aircraft::Aircraft;
-use dynstab::report::{ModesOptions, modes_report, trim_report};
+use dynstab::commands::modes::{ModesOptions, modes_report};
+use dynstab::commands::trim::trim_report;
 
 #[test]
 fn xcg_flag_equals_the_library_cg_shift() {

@@ -6,10 +6,9 @@
 use std::path::Path;
 
 use dynstab::aircraft::Aircraft;
-use dynstab::report::html::stability_report_html;
-use dynstab::report::{
-    AircraftSource, ReportOptions, aircraft_from_geometry_and_mass, stability_report,
-};
+use dynstab::commands::input::AircraftInput;
+use dynstab::commands::report::html::stability_report_html;
+use dynstab::commands::report::{AircraftSource, ReportOptions, ReportRequest, stability_report};
 
 fn main() {
     divan::main();
@@ -28,12 +27,14 @@ fn report_builtin(name: &str) -> usize {
 #[divan::bench(sample_count = 10)]
 fn report_geometry_and_mass() -> usize {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    let (ac, source) = aircraft_from_geometry_and_mass(
-        examples.join("uav.avl").to_str().unwrap(),
-        &examples.join("uav.mass"),
-        20.0,
-    )
-    .unwrap();
-    let run = stability_report(&ac, &source, &ReportOptions::default(), &mut |_| {}).unwrap();
-    stability_report_html(&run).unwrap().len()
+    let request = ReportRequest {
+        aircraft: AircraftInput {
+            mass: Some(examples.join("uav.mass")),
+            speed: Some(20.0),
+            ..AircraftInput::named(examples.join("uav.avl").to_str().unwrap())
+        },
+        ..ReportRequest::default()
+    };
+    let outcome = dynstab::commands::report::run(&request, &mut |_| {}).unwrap();
+    stability_report_html(&outcome.run).unwrap().len()
 }

@@ -14,10 +14,10 @@ use std::path::Path;
 
 use dynstab::aero::vlm::VortexCore;
 use dynstab::aircraft::{GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry};
+use dynstab::commands::modes::{ModesOptions, modes_report};
 use dynstab::geometry::Geometry;
 use dynstab::io::avl::read_mass;
 use dynstab::linear::{ModeName, analyse, avl_linearization};
-use dynstab::report::{ModesOptions, modes_report};
 use serde_json::Value;
 
 fn data() -> &'static Path {

@@ -404,13 +404,13 @@ fn banked_turn_trim_is_an_equilibrium_of_the_books_equations() {
 #[test]
 fn trim_json_reports_the_throttle() {
     let aircraft = f16_aircraft();
-    let report = dynstab::report::trim_report(&aircraft, 0.0).unwrap();
+    let report = dynstab::commands::trim::trim_report(&aircraft, 0.0).unwrap();
     let json = serde_json::to_value(&report).unwrap();
     let throttle = json["throttle"]
         .as_f64()
         .expect("throttle in the trim JSON");
     assert_rounds_to("throttle", throttle, Printed(0.1385, 1e-4));
-    let turn = dynstab::report::coordinated_turn_trim_report(&aircraft, 0.3).unwrap();
+    let turn = dynstab::commands::trim::coordinated_turn_trim_report(&aircraft, 0.3).unwrap();
     let json = serde_json::to_value(&turn).unwrap();
     assert!(json["throttle"].as_f64().is_some() && json["bank_rad"].as_f64().is_some());
 }

@@ -16,8 +16,8 @@
 mod avl_support;
 
 use avl_support::{Comparison, check_recorded_runs, data};
+use dynstab::commands::derivatives::run_lattice_case;
 use dynstab::io::avl::{read_avl, read_run};
-use dynstab::report::run_lattice_case;
 use serde_json::Value;
 
 #[test]

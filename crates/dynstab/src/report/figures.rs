@@ -411,7 +411,7 @@ fn record_angle_label(axis: Axis) -> &'static str {
 mod tests {
     use super::*;
     use crate::aircraft::Aircraft;
-    use crate::report::{ModesOptions, modes_report};
+    use crate::commands::modes::{ModesOptions, modes_report};
 
     #[test]
     fn the_s_plane_has_one_marker_series_per_mode_at_its_eigenvalues() {

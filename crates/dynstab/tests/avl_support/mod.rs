@@ -242,7 +242,7 @@ pub fn check_strips(
 
 /// dynstab's value for a run-case reference key: the solved case's `solve alpha_deg`,
 /// `solve beta_deg`, `solve d_CONTROL` (degrees), or the analysis' ([`analysis_value`]).
-pub fn run_value(run: &dynstab::report::LatticeRun, key: &str) -> Option<f64> {
+pub fn run_value(run: &dynstab::commands::derivatives::LatticeRun, key: &str) -> Option<f64> {
     let rc = run.run_case.as_ref()?;
     match key.split_once(' ')? {
         ("solve", "alpha_deg") => Some(rc.alpha_deg),
@@ -261,7 +261,7 @@ pub fn check_recorded_runs(
     options: &Options,
     comparison: &mut Comparison,
     strip_failures: &mut Vec<String>,
-    check: impl Fn(&str, &dynstab::report::LatticeRun),
+    check: impl Fn(&str, &dynstab::commands::derivatives::LatticeRun),
 ) -> f64 {
     let mut worst = 0.0f64;
     for c in runs {
@@ -270,7 +270,7 @@ pub fn check_recorded_runs(
         let g = dynstab::io::avl::read_avl(&data().join(format!("{avl}.avl"))).unwrap();
         let cases = dynstab::io::avl::read_run(&data().join(run)).unwrap();
         let case = dynstab::io::avl::select_case(&cases, Some(number)).unwrap();
-        let solved = dynstab::report::run_lattice_case(g, case, *options)
+        let solved = dynstab::commands::derivatives::run_lattice_case(g, case, *options)
             .unwrap_or_else(|e| panic!("{run}: {e}"));
         let label = format!("{run} case {number}");
         check(&label, &solved);
