@@ -120,12 +120,12 @@ impl AircraftInput {
             ));
         }
         match &self.mass {
-            Some(mass) => self.from_geometry(mass),
-            None => self.from_aircraft_file(),
+            Some(mass) => self.load_geometry(mass),
+            None => self.load_aircraft_file(),
         }
     }
 
-    fn from_aircraft_file(&self) -> Result<LoadedAircraft> {
+    fn load_aircraft_file(&self) -> Result<LoadedAircraft> {
         let name = &self.aircraft;
         if name.to_ascii_lowercase().ends_with(".avl") {
             return Err(Error::Request(format!(
@@ -162,7 +162,7 @@ impl AircraftInput {
         })
     }
 
-    fn from_geometry(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
+    fn load_geometry(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
         let name = &self.aircraft;
         let geometry = load_geometry(name)?;
         let file = avl::read_mass(mass_path)?;

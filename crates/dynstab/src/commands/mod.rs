@@ -59,15 +59,15 @@ pub fn request_from_value<R: Serialize + DeserializeOwned>(value: serde_json::Va
     // the round trip does not give back is one the request does not have.
     let known =
         serde_json::to_value(&request).map_err(|e| Error::Request(format!("request: {e}")))?;
-    if let (Some(given), Some(known)) = (value.as_object(), known.as_object()) {
-        if let Some(unknown) = given.keys().find(|k| !known.contains_key(*k)) {
-            let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
-            names.sort_unstable();
-            return Err(Error::Request(format!(
-                "unknown option '{unknown}' (this command takes: {})",
-                names.join(", ")
-            )));
-        }
+    if let (Some(given), Some(known)) = (value.as_object(), known.as_object())
+        && let Some(unknown) = given.keys().find(|k| !known.contains_key(*k))
+    {
+        let mut names: Vec<&str> = known.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        return Err(Error::Request(format!(
+            "unknown option '{unknown}' (this command takes: {})",
+            names.join(", ")
+        )));
     }
     Ok(request)
 }

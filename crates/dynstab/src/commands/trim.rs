@@ -236,7 +236,7 @@ pub enum TrimDocument {
     /// Steady straight flight.
     Straight(TrimReport),
     /// A steady level turn.
-    Turn(Box<TurnTrimReport>),
+    Turn(TurnTrimReport),
 }
 
 /// The trim and the aircraft it was found for.
@@ -259,11 +259,11 @@ pub fn run(request: &TrimRequest) -> Result<TrimOutcome> {
             ));
         }
         (Some(bank), None) => turn_trim_report(aircraft, super::radians("--bank", bank)?)
-            .map(|t| TrimDocument::Turn(Box::new(t)))
+            .map(TrimDocument::Turn)
             .context_with(|| format!("trimming {} in a turn", aircraft.name))?,
         (None, Some(rate)) => {
             coordinated_turn_trim_report(aircraft, super::radians("--turn-rate", rate)?)
-                .map(|t| TrimDocument::Turn(Box::new(t)))
+                .map(TrimDocument::Turn)
                 .context_with(|| format!("trimming {} in a turn", aircraft.name))?
         }
         (None, None) => trim_report(aircraft, super::radians("--gamma", request.gamma)?)
