@@ -3,15 +3,10 @@
 use crate::output::outln;
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::{Args, ValueEnum};
-use dynstab::estimate::forced::{
-    self, Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, PrescribedMotion,
-    ReferenceFlow,
-};
-use dynstab::io::cfd_record::{ForcedInput, RecordFormat, RecordOptions, read_forced_input};
-use dynstab::io::column_map::ColumnSpec;
-use dynstab::io::su2::Dimension;
+use dynstab::commands::fit_forced::{self, FitForcedOutcome, FitForcedRequest, RecordFormatChoice};
+use dynstab::estimate::forced::{Axis, ForcedFit};
 
 use super::{UnitArg, print_notes};
 use crate::output::print_json;
@@ -78,7 +73,7 @@ pub struct ForcedArgs {
     phase: f64,
     /// Mean angle of attack α0, deg: also derives Cl_beta, Cn_beta, ... (roll, yaw).
     #[arg(long, value_name = "DEG")]
-    alpha0: Option<f64>,
+    alpha: Option<f64>,
     /// Complete cycles to fit: `last`, a number N (the last N) or `all`.
     #[arg(long, default_value = "last")]
     cycles: String,
@@ -105,202 +100,74 @@ pub struct ForcedArgs {
     json: bool,
 }
 
-pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
-    let input = read_input(&a)?;
-    let su2_motion = input.su2.as_ref().map(|s| &s.motion);
-    let axis = match (a.axis, su2_motion) {
-        (None, None) => {
-            bail!("--axis is required (pitch, roll or yaw) unless --su2-config gives the motion")
-        }
-        (None, Some(m)) => m.axis,
-        (Some(_), Some(m)) if m.plunge.is_some() => bail!(
-            "--axis contradicts the SU2 configuration, which plunges along SU2's {} axis (fitted \
-             as the induced angle of attack): drop --axis",
-            m.su2_axis
-        ),
-        (Some(arg), m) => {
-            let axis = match arg {
+impl ForcedArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> FitForcedRequest {
+        FitForcedRequest {
+            data: self.data.clone(),
+            axis: self.axis.map(|a| match a {
                 AxisArg::Pitch => Axis::Pitch,
                 AxisArg::Roll => Axis::Roll,
                 AxisArg::Yaw => Axis::Yaw,
-            };
-            if let Some(m) = m.filter(|m| m.axis != axis) {
-                bail!(
-                    "--axis {} contradicts the SU2 configuration, which oscillates about SU2's {} axis ({})",
-                    axis.name(),
-                    m.su2_axis,
-                    m.axis.name()
-                );
-            }
-            axis
+            }),
+            format: match self.format {
+                FormatArg::Auto => RecordFormatChoice::Auto,
+                FormatArg::Csv => RecordFormatChoice::Csv,
+                FormatArg::Table => RecordFormatChoice::Table,
+                FormatArg::Su2 => RecordFormatChoice::Su2,
+                FormatArg::Fluent => RecordFormatChoice::Fluent,
+                FormatArg::Vspaero => RecordFormatChoice::Vspaero,
+            },
+            column: self.columns.clone(),
+            su2_config: self.su2_config.clone(),
+            su2_dim: self.su2_dim.map(|d| match d {
+                DimArg::Two => 2,
+                DimArg::Three => 3,
+            }),
+            amplitude: self.amplitude,
+            frequency: self.frequency,
+            phase: self.phase,
+            alpha: self.alpha,
+            cycles: self.cycles.clone(),
+            units: self.units.into(),
+            angles: self.angles.into(),
+            speed: self.speed,
+            chord: self.chord,
+            span: self.span,
         }
-    };
-    let table = &input.table;
-    let has_column = table.column(axis.angle_name()).is_some();
-    let prescribed = match (a.amplitude, a.frequency, su2_motion) {
-        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
-            bail!("the motion comes from --su2-config: drop --amplitude/--frequency")
-        }
-        // A plunge's induced Δα depends on V: a --speed overrides the configuration's.
-        (None, None, Some(m)) => Some(m.prescribed(a.speed)?),
-        (Some(amp), Some(f), None) => Some(PrescribedMotion {
-            amplitude: amp.to_radians(),
-            frequency_hz: f,
-            phase: a.phase.to_radians(),
-        }),
-        (Some(_), None, None) if !has_column => {
-            bail!("--amplitude needs --frequency to prescribe the motion")
-        }
-        (None, Some(_), None) if !has_column => bail!(
-            "the file has no '{}' column, so the motion needs --amplitude as well as --frequency",
-            axis.angle_name()
-        ),
-        _ => None,
-    };
-    let record = ForcedRecord::from_table(table, axis, a.angles.into(), prescribed)?;
-    let su2 = input.su2.as_ref();
-    let length = match axis {
-        Axis::Pitch => a.chord.or(su2.and_then(|s| s.ref_length)),
-        Axis::Roll | Axis::Yaw => a.span,
-    };
-    let speed = a.speed.or(su2.and_then(|s| s.speed));
-    let reference = match (speed, length) {
-        (Some(speed), Some(length)) => Some(ReferenceFlow { speed, length }),
-        (None, None) => None,
-        (Some(_), None) if su2.is_some() && a.speed.is_none() => None,
-        (None, Some(_)) if su2.is_some() && a.chord.is_none() => None,
-        (Some(_), None) => bail!(
-            "--speed needs the reference length for --axis {}: {}",
-            axis.name(),
-            if axis == Axis::Pitch {
-                "--chord"
-            } else {
-                "--span"
-            }
-        ),
-        (None, Some(_)) => bail!("the reference length needs --speed as well"),
-    };
-    let opts = ForcedOptions {
-        axis,
-        alpha0: a.alpha0.map(f64::to_radians),
-        cycles: a.cycles.parse::<CycleSelection>()?,
-        units: a.units.into(),
-        reference,
-        frequency_hz: if has_column && su2_motion.is_none() {
-            a.frequency
-        } else {
-            None
-        },
-    };
-    let mut fit = forced::fit_forced(&record, &opts)?;
-    if let Some(m) = su2_motion {
-        m.name_fit(&mut fit);
     }
-    if has_column && a.amplitude.is_some() {
-        fit.notes.push(format!(
-            "--amplitude/--phase ignored: the motion is read from the '{}' column",
-            axis.angle_name()
-        ));
-    }
-    dynstab::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
-    // A plain dynstab CSV gets no input notes (its output stays as it always was).
-    let plain = input.format == RecordFormat::Csv && is_identity(&input) && input.notes.is_empty();
-    let mut input_notes = Vec::new();
-    if !plain {
-        input_notes.push(format!(
-            "input: {} ({})",
-            input.format.name(),
-            a.data.display()
-        ));
-    }
-    input_notes.extend(input.notes.iter().cloned());
-    if let Some(s) = su2 {
-        input_notes.push(format!(
-            "SU2 MACH_NUMBER = {}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
-            dynstab_opt(s.mach, ""),
-            s.speed
-                .map_or_else(|| "unknown".to_string(), |v| format!("{v:.3} m/s")),
-            dynstab_opt(s.ref_length, " m"),
-            dynstab_opt(s.ref_area, " m²")
-        ));
-    }
-    fit.notes.splice(0..0, input_notes);
+}
+
+pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
+    let outcome = fit_forced::run(&a.request())?;
     if let Some(path) = &a.plot {
-        dynstab::report::figures::hysteresis_loops(&record, &fit)
+        outcome
+            .hysteresis_loops()?
             .save_unless_input(path, &[a.data.as_path()])
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if a.json {
-        if !plain {
-            fit.notes.extend(
-                input
-                    .mapping
-                    .iter()
-                    .map(|m| format!("column {}", m.describe())),
-            );
-        }
-        return print_json(&fit);
+        return print_json(&outcome.document);
     }
-    print_columns(&input)?;
-    print_table(&fit)?;
+    print_columns(&outcome)?;
+    print_table(&outcome.document, outcome.notes_without_columns())?;
     Ok(())
 }
 
-/// Whether every column was found under dynstab's own name.
-fn is_identity(input: &ForcedInput) -> bool {
-    input
-        .mapping
-        .iter()
-        .all(|m| m.factor == 1.0 && m.reason == "exact name")
-}
-
-fn dynstab_opt(v: Option<f64>, unit: &str) -> String {
-    v.map_or_else(|| "unknown".to_string(), |v| format!("{v}{unit}"))
-}
-
-/// Reads the record in its format, with the column map and the SU2 configuration.
-fn read_input(a: &ForcedArgs) -> anyhow::Result<ForcedInput> {
-    let columns = a
-        .columns
-        .iter()
-        .map(|c| c.parse::<ColumnSpec>())
-        .collect::<Result<Vec<_>, _>>()?;
-    let format = match a.format {
-        FormatArg::Auto => None,
-        FormatArg::Csv => Some(RecordFormat::Csv),
-        FormatArg::Table => Some(RecordFormat::Whitespace),
-        FormatArg::Su2 => Some(RecordFormat::Su2),
-        FormatArg::Fluent => Some(RecordFormat::Fluent),
-        FormatArg::Vspaero => Some(RecordFormat::VspaeroHistory),
-    };
-    let opts = RecordOptions {
-        format,
-        columns,
-        su2_config: a.su2_config.clone(),
-        su2_dimension: a.su2_dim.map(|d| match d {
-            DimArg::Two => Dimension::Two,
-            DimArg::Three => Dimension::Three,
-        }),
-        chord: a.chord,
-        span: a.span,
-    };
-    Ok(read_forced_input(&a.data, &opts)?)
-}
-
 /// The column map, echoed before the results (only when it is not the identity).
-fn print_columns(input: &ForcedInput) -> anyhow::Result<()> {
-    if is_identity(input) {
+fn print_columns(outcome: &FitForcedOutcome) -> anyhow::Result<()> {
+    if outcome.columns_are_identity() {
         return Ok(());
     }
     outln!("columns (dynstab = file):");
-    for m in &input.mapping {
+    for m in outcome.mapping() {
         outln!("  {}", m.describe());
     }
     outln!();
     Ok(())
 }
 
-fn print_table(fit: &ForcedFit) -> anyhow::Result<()> {
+fn print_table(fit: &ForcedFit, notes: &[String]) -> anyhow::Result<()> {
     outln!(
         "forced {} oscillation: f = {:.6} Hz, A = {:.4} deg, {} of {} complete cycles fitted",
         fit.axis.name(),
@@ -379,6 +246,6 @@ fn print_table(fit: &ForcedFit) -> anyhow::Result<()> {
         }
         outln!();
     }
-    print_notes(&fit.notes);
+    print_notes(notes);
     Ok(())
 }

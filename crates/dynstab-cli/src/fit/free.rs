@@ -1,14 +1,11 @@
 //! `dynstab fit free`: free oscillation in yaw on a spring rig (the V-tail UAV thesis (UTM)).
 
 use crate::output::outln;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::bail;
 use clap::Args;
-use dynstab::estimate::AngleUnit;
-use dynstab::estimate::free::{self, PivotShiftInput, TunnelFlow};
-use dynstab::estimate::to_radians;
-use dynstab::io::table::Table;
+use dynstab::commands::fit_free::{self, FitFreeRequest};
+use dynstab::estimate::free;
 
 use super::UnitArg;
 use crate::output::print_json;
@@ -53,49 +50,27 @@ pub struct FreeArgs {
     json: bool,
 }
 
-/// Reads a `t, psi` record and fits it.
-fn fit_record(path: &Path, unit: AngleUnit) -> anyhow::Result<free::DampedFit> {
-    let table = Table::read(path)?;
-    let t = table.require("t")?;
-    let psi = to_radians(table.require("psi")?, unit);
-    Ok(free::fit_free_oscillation(&table.source, t, &psi)?)
+impl FreeArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> FitFreeRequest {
+        FitFreeRequest {
+            wind_on: self.wind_on.clone(),
+            wind_off: self.wind_off.clone(),
+            inertia: Some(self.inertia),
+            speed: self.speed,
+            density: self.density,
+            area: self.area,
+            span: self.span,
+            pivot2: self.pivot2.clone(),
+            pivot_offset: self.pivot_offset,
+            inertia2: self.inertia2,
+            angles: self.angles.into(),
+        }
+    }
 }
 
 pub fn run(a: FreeArgs) -> anyhow::Result<()> {
-    let unit: AngleUnit = a.angles.into();
-    let flow = match (a.speed, a.density, a.area, a.span) {
-        (Some(speed), Some(density), Some(area), Some(span)) => Some(TunnelFlow {
-            speed,
-            density,
-            area,
-            span,
-        }),
-        (None, None, None, None) => None,
-        _ => bail!("--speed, --density, --area and --span go together (all four or none)"),
-    };
-    let wind_off = fit_record(&a.wind_off, unit)?;
-    let wind_on = fit_record(&a.wind_on, unit)?;
-    let pivot = match (&a.pivot2, a.pivot_offset, a.inertia2) {
-        (Some(p), Some(offset), Some(inertia)) => Some(PivotShiftInput {
-            wind_on: fit_record(p, unit)?,
-            inertia,
-            offset,
-        }),
-        (None, None, None) => None,
-        _ => bail!("the pivot shift needs --pivot2, --pivot-offset and --inertia2 together"),
-    };
-    let r = free::analyse_rig(wind_off, wind_on, a.inertia, flow, pivot)?;
-    let what = format!(
-        "fit free of {} and {} with --inertia {:?}{}",
-        a.wind_off.display(),
-        a.wind_on.display(),
-        a.inertia,
-        flow.map_or(String::new(), |f| format!(
-            ", --speed {:?} --density {:?} --area {:?} --span {:?}",
-            f.speed, f.density, f.area, f.span
-        ))
-    );
-    dynstab::validity::require_finite(&what, &r)?;
+    let r = fit_free::run(&a.request())?;
     if a.json {
         return print_json(&r);
     }

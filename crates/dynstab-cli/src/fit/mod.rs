@@ -1,7 +1,7 @@
 //! `dynstab fit forced|free|static`: derivatives from time histories and sweeps.
 //!
-//! Thin layer: reads the CSV files, turns flags into library options (degrees → radians at this
-//! edge), calls `dynstab::estimate` and prints a table or JSON. Methods and units are in
+//! Thin layer: turns the flags into a request, calls `dynstab::commands::fit_forced`,
+//! `fit_free` or `fit_static` and prints a table or JSON. Methods and units are in
 //! `docs/estimation.md`.
 
 mod forced;

@@ -3,10 +3,9 @@
 use crate::output::outln;
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
+use dynstab::commands::fit_static::{self, FitStaticRequest};
 use dynstab::estimate::static_sweep::{self, SweepAngle};
-use dynstab::io::table::Table;
 
 use super::{UnitArg, print_notes};
 use crate::output::print_json;
@@ -42,36 +41,29 @@ pub struct StaticArgs {
     json: bool,
 }
 
-pub fn run(a: StaticArgs) -> anyhow::Result<()> {
-    let table = Table::read(&a.sweep)?;
-    let dynamic = match (&a.dynamic_json, a.dynamic_cn_beta) {
-        (Some(path), _) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            let v: serde_json::Value = serde_json::from_str(&text)
-                .with_context(|| format!("{}: not valid JSON", path.display()))?;
-            let x = v.get("Cn_beta").and_then(serde_json::Value::as_f64);
-            match x {
-                Some(x) => Some(x),
-                None => bail!(
-                    "{}: no numeric 'Cn_beta' (write it with `dynstab fit free --json` and the \
-                     flow flags)",
-                    path.display()
-                ),
-            }
+impl StaticArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> FitStaticRequest {
+        FitStaticRequest {
+            sweep: self.sweep.clone(),
+            angle: Some(match self.angle {
+                SweepAngleArg::Beta => SweepAngle::Beta,
+                SweepAngleArg::Psi => SweepAngle::Psi,
+            }),
+            angles: self.angles.into(),
+            tolerance: self.tolerance,
+            dynamic_cn_beta: self.dynamic_cn_beta,
+            dynamic_json: self.dynamic_json.clone(),
         }
-        (None, x) => x,
-    };
-    let angle = match a.angle {
-        SweepAngleArg::Beta => SweepAngle::Beta,
-        SweepAngleArg::Psi => SweepAngle::Psi,
-    };
-    let fit = static_sweep::fit_static(&table, angle, a.angles.into(), a.tolerance, dynamic)?;
-    dynstab::validity::require_finite(&format!("fit static of {}", table.source), &fit)?;
+    }
+}
+
+pub fn run(a: StaticArgs) -> anyhow::Result<()> {
+    let fit = fit_static::run(&a.request())?;
     if a.json {
         return print_json(&fit);
     }
-    print_table(&fit, angle)?;
+    print_table(&fit, fit.angle)?;
     Ok(())
 }
 

@@ -19,6 +19,9 @@
 //! | `dutch-roll` | [`dutch_roll::DutchRollRequest`] | [`dutch_roll::DutchRollRun`] |
 //! | `derivatives` | [`derivatives::DerivativesRequest`] | [`derivatives::DerivativesOutcome`] |
 //! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
+//! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
+//! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
+//! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
 //!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
@@ -27,6 +30,9 @@
 pub mod bode;
 pub mod derivatives;
 pub mod dutch_roll;
+pub mod fit_forced;
+pub mod fit_free;
+pub mod fit_static;
 pub mod input;
 pub mod modes;
 pub mod report;

@@ -28,7 +28,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{AngleUnit, COEFFICIENT_COLUMNS, uniform_step};
 use crate::error::{Error, Result, require_positive};
@@ -45,7 +45,7 @@ pub const HARMONICS: usize = 5;
 const TIME_EPS: f64 = 1e-3;
 
 /// The body axis the model oscillates about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
     /// About y: θ, q; reference length the chord c.

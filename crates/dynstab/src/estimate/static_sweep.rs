@@ -26,7 +26,7 @@ use crate::table::Table;
 pub const DEFAULT_TOLERANCE: f64 = 0.02;
 
 /// The sweep angle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SweepAngle {
     /// Sideslip β.

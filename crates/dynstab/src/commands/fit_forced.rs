@@ -1,0 +1,441 @@
+//! `dynstab fit forced`: in-phase and out-of-phase derivatives from a forced simple-harmonic
+//! oscillation record (Bottigliero et al. 2025), read from dynstab's CSV or another program's
+//! output (SU2, Fluent, VSPAERO, any table with a column map; docs/estimation.md,
+//! docs/interop.md).
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::estimate::AngleUnit;
+use crate::estimate::forced::{
+    self, Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, PrescribedMotion,
+    ReferenceFlow,
+};
+use crate::io::cfd_record::{ForcedInput, RecordFormat, RecordOptions, read_forced_input};
+use crate::io::column_map::{ColumnMapping, ColumnSpec};
+use crate::io::su2::Dimension;
+
+/// The format of a record (`--format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RecordFormatChoice {
+    /// Detected from the content and the extension.
+    #[default]
+    Auto,
+    /// dynstab's CSV (or any CSV with a column map).
+    Csv,
+    /// A whitespace-separated table with a header line.
+    Table,
+    /// SU2 `history.csv`.
+    Su2,
+    /// ANSYS Fluent report file.
+    Fluent,
+    /// VSPAERO unsteady `.history`.
+    Vspaero,
+}
+
+impl RecordFormatChoice {
+    /// The format to read, `None` to detect it.
+    pub fn format(self) -> Option<RecordFormat> {
+        match self {
+            RecordFormatChoice::Auto => None,
+            RecordFormatChoice::Csv => Some(RecordFormat::Csv),
+            RecordFormatChoice::Table => Some(RecordFormat::Whitespace),
+            RecordFormatChoice::Su2 => Some(RecordFormat::Su2),
+            RecordFormatChoice::Fluent => Some(RecordFormat::Fluent),
+            RecordFormatChoice::Vspaero => Some(RecordFormat::VspaeroHistory),
+        }
+    }
+}
+
+/// The options of `dynstab fit forced`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitForcedRequest {
+    /// The record: dynstab CSV (`t` (s), the motion column `theta`/`phi`/`psi` (optional), any
+    /// of CL, CD, CY, Cl, Cm, Cn, CX, CZ), an SU2 history.csv, a Fluent report .out, a VSPAERO
+    /// unsteady .history, or any CSV/whitespace table with `column`.
+    pub data: PathBuf,
+    /// Oscillation axis: pitch, roll or yaw (default: the SU2 configuration's motion).
+    pub axis: Option<Axis>,
+    /// Record format.
+    pub format: RecordFormatChoice,
+    /// Column map entries `TARGET=SOURCE` (`TARGET=-SOURCE` changes the sign), e.g.
+    /// `time=t`, `Cm=CMy`. Targets: t, theta, phi, psi, CL, CD, CY, Cl, Cm, Cn, CX, CZ.
+    pub column: Vec<String>,
+    /// SU2 configuration of the run: the motion (RIGID_MOTION pitching, or a vertical plunge
+    /// fitted as the induced angle of attack), TIME_STEP, REF_LENGTH and the free-stream speed.
+    pub su2_config: Option<PathBuf>,
+    /// SU2 run dimension, 2 or 3 (default: detected from the history).
+    pub su2_dim: Option<u8>,
+    /// Motion amplitude A, degrees, when the file has no motion column.
+    pub amplitude: Option<f64>,
+    /// Motion frequency f, Hz (prescribes the motion with `amplitude`, or fixes the frequency
+    /// of a motion column).
+    pub frequency: Option<f64>,
+    /// Motion phase φ in θ = A sin(2πft + φ), degrees.
+    pub phase: f64,
+    /// Mean angle of attack α0, degrees: also derives Cl_beta, Cn_beta, ... (roll, yaw).
+    pub alpha: Option<f64>,
+    /// Complete cycles to fit: `last`, a number N (the last N) or `all`.
+    pub cycles: String,
+    /// Angle unit of the derivatives, `deg` or `rad` (rad with `speed` and a length:
+    /// nondimensional rates).
+    pub units: AngleUnit,
+    /// Unit of the angle columns in the file, `deg` or `rad`.
+    pub angles: AngleUnit,
+    /// Free-stream speed V, m/s (reduced frequency; nondimensional rates with `units = rad`).
+    pub speed: Option<f64>,
+    /// Reference chord c, m (pitch).
+    pub chord: Option<f64>,
+    /// Reference span b, m (roll, yaw).
+    pub span: Option<f64>,
+}
+
+impl Default for FitForcedRequest {
+    fn default() -> Self {
+        FitForcedRequest {
+            data: PathBuf::new(),
+            axis: None,
+            format: RecordFormatChoice::Auto,
+            column: Vec::new(),
+            su2_config: None,
+            su2_dim: None,
+            amplitude: None,
+            frequency: None,
+            phase: 0.0,
+            alpha: None,
+            cycles: "last".into(),
+            units: AngleUnit::Rad,
+            angles: AngleUnit::Deg,
+            speed: None,
+            chord: None,
+            span: None,
+        }
+    }
+}
+
+impl FitForcedRequest {
+    /// The files this run reads (an output must never replace one of them).
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files = vec![self.data.clone()];
+        files.extend(self.su2_config.clone());
+        files
+    }
+}
+
+/// The fit of a forced-oscillation record and what it was read from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitForcedOutcome {
+    /// The document (`fit forced --json`): the fit, its notes preceded by the input's and
+    /// followed, for a foreign file or a column map, by one `column …` note per mapped column.
+    pub document: ForcedFit,
+    /// The record as read: its format, columns under dynstab's names, the column map and the
+    /// SU2 setup.
+    pub input: ForcedInput,
+    /// The axis fitted.
+    pub axis: Axis,
+    /// Unit of the file's angle columns.
+    pub angles: AngleUnit,
+    /// The motion prescribed when the file has no motion column.
+    pub prescribed: Option<PrescribedMotion>,
+    /// How many `column …` notes end the document's notes.
+    column_notes: usize,
+}
+
+impl FitForcedOutcome {
+    /// The record fitted (for plots such as [`crate::report::figures::hysteresis_loops`]).
+    pub fn record(&self) -> Result<ForcedRecord<'_>> {
+        ForcedRecord::from_table(&self.input.table, self.axis, self.angles, self.prescribed)
+    }
+
+    /// Whether every column was found under dynstab's own name (no column map to echo).
+    pub fn columns_are_identity(&self) -> bool {
+        is_identity(&self.input)
+    }
+
+    /// The column map: where each of dynstab's columns came from.
+    pub fn mapping(&self) -> &[ColumnMapping] {
+        &self.input.mapping
+    }
+
+    /// The notes of the fit without the `column …` ones (the table output echoes the column
+    /// map as a table of its own).
+    pub fn notes_without_columns(&self) -> &[String] {
+        let notes = &self.document.notes;
+        &notes[..notes.len() - self.column_notes]
+    }
+
+    /// Hysteresis loops of every coefficient against the motion, the fitted ellipse drawn over.
+    pub fn hysteresis_loops(&self) -> Result<crate::report::figure::Figure> {
+        Ok(crate::report::figures::hysteresis_loops(
+            &self.record()?,
+            &self.document,
+        ))
+    }
+}
+
+/// Whether every column was found under dynstab's own name.
+fn is_identity(input: &ForcedInput) -> bool {
+    input
+        .mapping
+        .iter()
+        .all(|m| m.factor == 1.0 && m.reason == "exact name")
+}
+
+fn or_unknown(v: Option<f64>, unit: &str) -> String {
+    v.map_or_else(|| "unknown".to_string(), |v| format!("{v}{unit}"))
+}
+
+/// Reads the record in its format, with the column map and the SU2 configuration.
+fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
+    let columns = request
+        .column
+        .iter()
+        .map(|c| c.parse::<ColumnSpec>())
+        .collect::<Result<Vec<_>>>()?;
+    let su2_dimension = match request.su2_dim {
+        None => None,
+        Some(2) => Some(Dimension::Two),
+        Some(3) => Some(Dimension::Three),
+        Some(n) => {
+            return Err(Error::Request(format!("--su2-dim must be 2 or 3, got {n}")));
+        }
+    };
+    if request.data.as_os_str().is_empty() {
+        return Err(Error::Request(
+            "no record given: the forced-oscillation record to fit (data)".into(),
+        ));
+    }
+    let opts = RecordOptions {
+        format: request.format.format(),
+        columns,
+        su2_config: request.su2_config.clone(),
+        su2_dimension,
+        chord: request.chord,
+        span: request.span,
+    };
+    read_forced_input(&request.data, &opts)
+}
+
+/// Runs `dynstab fit forced`.
+pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
+    let a = request;
+    let input = read_input(a)?;
+    let su2_motion = input.su2.as_ref().map(|s| &s.motion);
+    let axis = match (a.axis, su2_motion) {
+        (None, None) => {
+            return Err(Error::Request(
+                "--axis is required (pitch, roll or yaw) unless --su2-config gives the motion"
+                    .into(),
+            ));
+        }
+        (None, Some(m)) => m.axis,
+        (Some(_), Some(m)) if m.plunge.is_some() => {
+            return Err(Error::Request(format!(
+                "--axis contradicts the SU2 configuration, which plunges along SU2's {} axis \
+                 (fitted as the induced angle of attack): drop --axis",
+                m.su2_axis
+            )));
+        }
+        (Some(axis), m) => {
+            if let Some(m) = m.filter(|m| m.axis != axis) {
+                return Err(Error::Request(format!(
+                    "--axis {} contradicts the SU2 configuration, which oscillates about SU2's {} axis ({})",
+                    axis.name(),
+                    m.su2_axis,
+                    m.axis.name()
+                )));
+            }
+            axis
+        }
+    };
+    let table = &input.table;
+    let has_column = table.column(axis.angle_name()).is_some();
+    let prescribed = match (a.amplitude, a.frequency, su2_motion) {
+        (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+            return Err(Error::Request(
+                "the motion comes from --su2-config: drop --amplitude/--frequency".into(),
+            ));
+        }
+        // A plunge's induced Δα depends on V: a --speed overrides the configuration's.
+        (None, None, Some(m)) => Some(m.prescribed(a.speed)?),
+        (Some(amp), Some(f), None) => Some(PrescribedMotion {
+            amplitude: amp.to_radians(),
+            frequency_hz: f,
+            phase: a.phase.to_radians(),
+        }),
+        (Some(_), None, None) if !has_column => {
+            return Err(Error::Request(
+                "--amplitude needs --frequency to prescribe the motion".into(),
+            ));
+        }
+        (None, Some(_), None) if !has_column => {
+            return Err(Error::Request(format!(
+                "the file has no '{}' column, so the motion needs --amplitude as well as --frequency",
+                axis.angle_name()
+            )));
+        }
+        _ => None,
+    };
+    let record = ForcedRecord::from_table(table, axis, a.angles, prescribed)?;
+    let su2 = input.su2.as_ref();
+    let length = match axis {
+        Axis::Pitch => a.chord.or(su2.and_then(|s| s.ref_length)),
+        Axis::Roll | Axis::Yaw => a.span,
+    };
+    let speed = a.speed.or(su2.and_then(|s| s.speed));
+    let reference = match (speed, length) {
+        (Some(speed), Some(length)) => Some(ReferenceFlow { speed, length }),
+        (None, None) => None,
+        (Some(_), None) if su2.is_some() && a.speed.is_none() => None,
+        (None, Some(_)) if su2.is_some() && a.chord.is_none() => None,
+        (Some(_), None) => {
+            return Err(Error::Request(format!(
+                "--speed needs the reference length for --axis {}: {}",
+                axis.name(),
+                if axis == Axis::Pitch {
+                    "--chord"
+                } else {
+                    "--span"
+                }
+            )));
+        }
+        (None, Some(_)) => {
+            return Err(Error::Request(
+                "the reference length needs --speed as well".into(),
+            ));
+        }
+    };
+    let opts = ForcedOptions {
+        axis,
+        alpha0: a.alpha.map(f64::to_radians),
+        cycles: a.cycles.parse::<CycleSelection>()?,
+        units: a.units,
+        reference,
+        frequency_hz: if has_column && su2_motion.is_none() {
+            a.frequency
+        } else {
+            None
+        },
+    };
+    let mut fit = forced::fit_forced(&record, &opts)?;
+    if let Some(m) = su2_motion {
+        m.name_fit(&mut fit);
+    }
+    if has_column && a.amplitude.is_some() {
+        fit.notes.push(format!(
+            "--amplitude/--phase ignored: the motion is read from the '{}' column",
+            axis.angle_name()
+        ));
+    }
+    crate::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
+    // A plain dynstab CSV gets no input notes (its output stays as it always was).
+    let plain = input.format == RecordFormat::Csv && is_identity(&input) && input.notes.is_empty();
+    let mut input_notes = Vec::new();
+    if !plain {
+        input_notes.push(format!(
+            "input: {} ({})",
+            input.format.name(),
+            a.data.display()
+        ));
+    }
+    input_notes.extend(input.notes.iter().cloned());
+    if let Some(s) = su2 {
+        input_notes.push(format!(
+            "SU2 MACH_NUMBER = {}, speed = {}, REF_LENGTH = {}, REF_AREA = {}",
+            or_unknown(s.mach, ""),
+            s.speed
+                .map_or_else(|| "unknown".to_string(), |v| format!("{v:.3} m/s")),
+            or_unknown(s.ref_length, " m"),
+            or_unknown(s.ref_area, " m²")
+        ));
+    }
+    fit.notes.splice(0..0, input_notes);
+    let mut column_notes = 0;
+    if !plain {
+        fit.notes.extend(
+            input
+                .mapping
+                .iter()
+                .map(|m| format!("column {}", m.describe())),
+        );
+        column_notes = input.mapping.len();
+    }
+    Ok(FitForcedOutcome {
+        document: fit,
+        input,
+        axis,
+        angles: a.angles,
+        prescribed,
+        column_notes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::parse_request;
+
+    fn example(name: &str) -> String {
+        format!("{}/../../examples/data/{name}", env!("CARGO_MANIFEST_DIR"))
+    }
+
+    #[test]
+    fn a_request_from_json_fits_the_example_pitch_record() {
+        let json = format!(
+            r#"{{"data": "{}", "axis": "pitch", "cycles": "all"}}"#,
+            example("forced-pitch.csv")
+        );
+        let request: FitForcedRequest = parse_request(&json).unwrap();
+        assert_eq!(request.units, AngleUnit::Rad);
+        let outcome = run(&request).unwrap();
+        let fit = &outcome.document;
+        assert_eq!(fit.axis, Axis::Pitch);
+        assert!(
+            (fit.frequency_hz - 1.0).abs() < 1e-6,
+            "{}",
+            fit.frequency_hz
+        );
+        // examples/data/generate.py: Cm = 0.02 - 0.80 θ - 0.050 q (θ in rad, q in rad/s), noise
+        // of σ 0.002.
+        let cm = &fit.coefficients["Cm"];
+        assert!((cm.in_phase + 0.8).abs() < 0.01, "{}", cm.in_phase);
+        assert!(
+            (cm.out_of_phase + 0.05).abs() < 0.002,
+            "{}",
+            cm.out_of_phase
+        );
+        // A plain dynstab CSV: no input or column notes.
+        assert!(outcome.columns_are_identity());
+        assert_eq!(outcome.notes_without_columns(), &fit.notes[..]);
+        assert!(outcome.record().unwrap().t.len() > 100);
+    }
+
+    #[test]
+    fn contradicting_options_are_request_errors() {
+        let base = FitForcedRequest {
+            data: example("forced-pitch.csv").into(),
+            ..FitForcedRequest::default()
+        };
+        let e = run(&base).unwrap_err();
+        assert!(matches!(e, Error::Request(_)) && e.to_string().contains("--axis is required"));
+        let r = FitForcedRequest {
+            axis: Some(Axis::Pitch),
+            speed: Some(20.0),
+            ..base.clone()
+        };
+        assert_eq!(
+            run(&r).unwrap_err().to_string(),
+            "--speed needs the reference length for --axis pitch: --chord"
+        );
+        let r = FitForcedRequest {
+            axis: Some(Axis::Pitch),
+            su2_dim: Some(4),
+            ..base
+        };
+        assert!(run(&r).unwrap_err().to_string().contains("--su2-dim"));
+    }
+}

@@ -1,0 +1,169 @@
+//! `dynstab fit free`: Cn_beta and Cn_r (and with a second pivot Cy_beta, Cy_r) from free yaw
+//! oscillations on a spring rig, wind off and wind on (the V-tail UAV thesis (UTM);
+//! docs/estimation.md).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::estimate::free::{self, DampedFit, FreeOscillationResult, PivotShiftInput, TunnelFlow};
+use crate::estimate::{AngleUnit, to_radians};
+use crate::table::Table;
+
+/// The options of `dynstab fit free`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitFreeRequest {
+    /// Wind-on record: CSV with `t` (s) and `psi` (in `angles`).
+    pub wind_on: PathBuf,
+    /// Wind-off record of the same rig.
+    pub wind_off: PathBuf,
+    /// Yaw moment of inertia about the pivot, kg·m² (required).
+    pub inertia: Option<f64>,
+    /// Wind speed U, m/s (with `density`, `area` and `span`: Cn_beta and Cn_r).
+    pub speed: Option<f64>,
+    /// Air density ρ, kg/m³.
+    pub density: Option<f64>,
+    /// Reference area S, m².
+    pub area: Option<f64>,
+    /// Reference span b, m.
+    pub span: Option<f64>,
+    /// Wind-on record with the pivot moved (pivot-shift method for Cy_beta, Cy_r).
+    pub pivot2: Option<PathBuf>,
+    /// Distance of the second pivot aft of the first, m (negative when forward).
+    pub pivot_offset: Option<f64>,
+    /// Yaw inertia about the second pivot, kg·m².
+    pub inertia2: Option<f64>,
+    /// Unit of the `psi` column, `deg` or `rad`.
+    pub angles: AngleUnit,
+}
+
+impl Default for FitFreeRequest {
+    fn default() -> Self {
+        FitFreeRequest {
+            wind_on: PathBuf::new(),
+            wind_off: PathBuf::new(),
+            inertia: None,
+            speed: None,
+            density: None,
+            area: None,
+            span: None,
+            pivot2: None,
+            pivot_offset: None,
+            inertia2: None,
+            angles: AngleUnit::Deg,
+        }
+    }
+}
+
+/// Reads a `t, psi` record and fits it.
+fn fit_record(path: &Path, unit: AngleUnit) -> Result<DampedFit> {
+    let table = Table::read(path)?;
+    let t = table.require("t")?;
+    let psi = to_radians(table.require("psi")?, unit);
+    free::fit_free_oscillation(&table.source, t, &psi)
+}
+
+/// Runs `dynstab fit free`: the rig's and the aerodynamic stiffness and damping, and the
+/// derivatives when the flow is given.
+pub fn run(request: &FitFreeRequest) -> Result<FreeOscillationResult> {
+    let a = request;
+    if a.wind_on.as_os_str().is_empty() || a.wind_off.as_os_str().is_empty() {
+        return Err(Error::Request(
+            "fit free needs the wind-on record and --wind-off FILE".into(),
+        ));
+    }
+    let Some(inertia) = a.inertia else {
+        return Err(Error::Request(
+            "fit free needs --inertia KG_M2 (the yaw moment of inertia about the pivot)".into(),
+        ));
+    };
+    let unit = a.angles;
+    let flow = match (a.speed, a.density, a.area, a.span) {
+        (Some(speed), Some(density), Some(area), Some(span)) => Some(TunnelFlow {
+            speed,
+            density,
+            area,
+            span,
+        }),
+        (None, None, None, None) => None,
+        _ => {
+            return Err(Error::Request(
+                "--speed, --density, --area and --span go together (all four or none)".into(),
+            ));
+        }
+    };
+    let wind_off = fit_record(&a.wind_off, unit)?;
+    let wind_on = fit_record(&a.wind_on, unit)?;
+    let pivot = match (&a.pivot2, a.pivot_offset, a.inertia2) {
+        (Some(p), Some(offset), Some(inertia)) => Some(PivotShiftInput {
+            wind_on: fit_record(p, unit)?,
+            inertia,
+            offset,
+        }),
+        (None, None, None) => None,
+        _ => {
+            return Err(Error::Request(
+                "the pivot shift needs --pivot2, --pivot-offset and --inertia2 together".into(),
+            ));
+        }
+    };
+    let r = free::analyse_rig(wind_off, wind_on, inertia, flow, pivot)?;
+    let what = format!(
+        "fit free of {} and {} with --inertia {:?}{}",
+        a.wind_off.display(),
+        a.wind_on.display(),
+        inertia,
+        flow.map_or(String::new(), |f| format!(
+            ", --speed {:?} --density {:?} --area {:?} --span {:?}",
+            f.speed, f.density, f.area, f.span
+        ))
+    );
+    crate::validity::require_finite(&what, &r)?;
+    Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::parse_request;
+
+    #[test]
+    fn a_request_from_json_fits_the_example_rig() {
+        let data = format!("{}/../../examples/data", env!("CARGO_MANIFEST_DIR"));
+        let json = format!(
+            r#"{{"wind_on": "{data}/free-wind-on.csv", "wind_off": "{data}/free-wind-off.csv",
+                "inertia": 0.05, "speed": 15, "density": 1.225, "area": 0.48, "span": 2.0}}"#
+        );
+        let request: FitFreeRequest = parse_request(&json).unwrap();
+        let r = run(&request).unwrap();
+        // examples/data/generate.py: wind off ζ = 0.010, ωn = 2π·0.80; wind on ζ = 0.060,
+        // ωn = 2π·1.10 rad/s.
+        assert!(
+            (r.wind_off.natural_frequency_rad_s / (2.0 * std::f64::consts::PI) - 0.8).abs() < 1e-3
+        );
+        assert!(
+            (r.wind_on.damping_ratio - 0.06).abs() < 2e-3,
+            "{}",
+            r.wind_on.damping_ratio
+        );
+        // N_β = I (ωn_on² − ωn_off²) > 0: a weathercock-stable model.
+        assert!(r.cn_beta.unwrap() > 0.0);
+        let missing = FitFreeRequest {
+            inertia: None,
+            ..request.clone()
+        };
+        assert!(run(&missing).unwrap_err().to_string().contains("--inertia"));
+        let partial = FitFreeRequest {
+            area: None,
+            ..request
+        };
+        assert!(
+            run(&partial)
+                .unwrap_err()
+                .to_string()
+                .contains("go together")
+        );
+    }
+}

@@ -1,0 +1,140 @@
+//! `dynstab fit static`: the linear region and slopes of a static angle sweep, and the
+//! amplification factor against a dynamic Cn_beta (the V-tail UAV thesis (UTM);
+//! docs/estimation.md).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::estimate::AngleUnit;
+use crate::estimate::static_sweep::{self, DEFAULT_TOLERANCE, StaticFit, SweepAngle};
+use crate::table::Table;
+
+/// The options of `dynstab fit static`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitStaticRequest {
+    /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ.
+    pub sweep: PathBuf,
+    /// The sweep angle column, `beta` or `psi` (required).
+    pub angle: Option<SweepAngle>,
+    /// Unit of the angle column, `deg` or `rad`.
+    pub angles: AngleUnit,
+    /// Linearity tolerance: largest residual as a fraction of the coefficient's sweep range.
+    pub tolerance: f64,
+    /// Dynamic Cn_beta, per rad, for the amplification factor.
+    pub dynamic_cn_beta: Option<f64>,
+    /// JSON written by `dynstab fit free --json`, whose `Cn_beta` is the dynamic value
+    /// (instead of `dynamic_cn_beta`).
+    pub dynamic_json: Option<PathBuf>,
+}
+
+impl Default for FitStaticRequest {
+    fn default() -> Self {
+        FitStaticRequest {
+            sweep: PathBuf::new(),
+            angle: None,
+            angles: AngleUnit::Deg,
+            tolerance: DEFAULT_TOLERANCE,
+            dynamic_cn_beta: None,
+            dynamic_json: None,
+        }
+    }
+}
+
+/// An error whose message is `context`, caused by `cause` (printed as `caused by:`).
+fn caused(context: String, cause: impl std::fmt::Display) -> Error {
+    Error::Context {
+        context,
+        source: Box::new(Error::Request(cause.to_string())),
+    }
+}
+
+/// The `Cn_beta` of a `dynstab fit free --json` document.
+pub fn dynamic_cn_beta(path: &Path) -> Result<f64> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| caused(format!("reading {}", path.display()), e))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| caused(format!("{}: not valid JSON", path.display()), e))?;
+    v.get("Cn_beta")
+        .and_then(serde_json::Value::as_f64)
+        .ok_or_else(|| {
+            Error::Request(format!(
+                "{}: no numeric 'Cn_beta' (write it with `dynstab fit free --json` and the flow \
+                 flags)",
+                path.display()
+            ))
+        })
+}
+
+/// Runs `dynstab fit static`.
+pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
+    let a = request;
+    let Some(angle) = a.angle else {
+        return Err(Error::Request(
+            "fit static needs --angle beta|psi (the sweep angle column)".into(),
+        ));
+    };
+    if a.dynamic_json.is_some() && a.dynamic_cn_beta.is_some() {
+        return Err(Error::Request(
+            "give either --dynamic-cn-beta or --dynamic-json, not both".into(),
+        ));
+    }
+    if a.sweep.as_os_str().is_empty() {
+        return Err(Error::Request(
+            "no sweep given: the CSV to fit (sweep)".into(),
+        ));
+    }
+    let table = Table::read(&a.sweep)?;
+    let dynamic = match &a.dynamic_json {
+        Some(path) => Some(dynamic_cn_beta(path)?),
+        None => a.dynamic_cn_beta,
+    };
+    let fit = static_sweep::fit_static(&table, angle, a.angles, a.tolerance, dynamic)?;
+    crate::validity::require_finite(&format!("fit static of {}", table.source), &fit)?;
+    Ok(fit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::parse_request;
+
+    #[test]
+    fn a_request_from_json_fits_the_example_sweep() {
+        let json = format!(
+            r#"{{"sweep": "{}/../../examples/data/static-beta.csv", "angle": "beta",
+                "dynamic_cn_beta": 0.09}}"#,
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let request: FitStaticRequest = parse_request(&json).unwrap();
+        let fit = run(&request).unwrap();
+        // examples/data/generate.py: Cn = 0.060 β per rad, noise σ 1e-4.
+        let s = fit.static_cn_beta_per_rad.unwrap();
+        assert!((s - 0.06).abs() < 1e-3, "{s}");
+        let af = fit.amplification_factor.unwrap();
+        assert!((af - 0.09 / s).abs() < 1e-12, "{af}");
+        let e = parse_request::<FitStaticRequest>(r#"{"sweep": "x.csv", "angel": "beta"}"#)
+            .unwrap_err();
+        assert!(e.to_string().contains("'angel'"), "{e}");
+    }
+
+    #[test]
+    fn the_dynamic_value_is_read_from_a_fit_free_document() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("free.json");
+        std::fs::write(&p, r#"{"Cn_beta": 0.125}"#).unwrap();
+        assert_eq!(dynamic_cn_beta(&p).unwrap(), 0.125);
+        std::fs::write(&p, r#"{"Cn_r": 0.125}"#).unwrap();
+        assert!(
+            dynamic_cn_beta(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("no numeric 'Cn_beta'")
+        );
+        std::fs::write(&p, "not json").unwrap();
+        let e = dynamic_cn_beta(&p).unwrap_err();
+        assert!(e.to_string().ends_with("not valid JSON"), "{e}");
+    }
+}
