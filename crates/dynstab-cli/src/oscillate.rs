@@ -5,15 +5,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use dynstab::aero::uvlm::{MotionAxis, WakeModel};
-use dynstab::estimate::forced::CycleSelection;
-use dynstab::estimate::oscillation::Frequency;
-use dynstab::estimate::oscillation::{ForcedOscillation, OscillationSpec};
-use dynstab::geometry::{Geometry, Lattice};
-use dynstab::io::{csv_out, history_csv};
-use dynstab::table::Table;
-use rayon::prelude::*;
+use dynstab::aero::uvlm::MotionAxis;
+use dynstab::commands::oscillate::{self, OscillateOutcome, OscillateRequest, WakeChoice};
+use dynstab::estimate::oscillation::ForcedOscillation;
+use dynstab::io::csv_out;
 
+use crate::args::paths;
 use crate::output::{outln, print_json};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -53,7 +50,7 @@ pub struct OscillateArgs {
     reduced_frequency: Option<String>,
     /// Mean angle of attack α0, deg.
     #[arg(long, value_name = "DEG", default_value_t = 0.0)]
-    alpha0: f64,
+    alpha: f64,
     /// Flight speed V, m/s (needed with --frequency; default 1 with --reduced-frequency: the
     /// coefficients depend on k only).
     #[arg(long, value_name = "M_PER_S")]
@@ -109,7 +106,7 @@ pub struct OscillateArgs {
     json: bool,
     /// Write an aircraft file whose [aero] table has the unsteady derivatives at the one
     /// --reduced-frequency K (α, q, α̇ from pitch and plunge; β, p, r, β̇ from roll, yaw and
-    /// lateral translation at --alpha0; docs/uvlm.md), the rest from --base-aircraft.
+    /// lateral translation at --alpha; docs/uvlm.md), the rest from --base-aircraft.
     #[arg(long, value_name = "FILE.toml", requires = "base_aircraft")]
     write_aero: Option<PathBuf>,
     /// The aircraft (file or built-in) whose mass, flight condition, CL0, Cm0, drag and control
@@ -119,44 +116,68 @@ pub struct OscillateArgs {
     base_aircraft: Option<String>,
 }
 
+/// The numbers of a comma list (their range is the library's to check).
 fn parse_list(s: &str, flag: &str) -> anyhow::Result<Vec<f64>> {
     s.split(',')
         .map(|x| {
-            let v: f64 = x
-                .trim()
-                .parse()
-                .with_context(|| format!("{flag}: '{x}' is not a number"))?;
-            if !(v.is_finite() && v > 0.0) {
-                bail!("{flag}: every value must be a positive number, got {v}");
-            }
-            Ok(v)
+            x.trim()
+                .parse::<f64>()
+                .with_context(|| format!("{flag}: '{x}' is not a number"))
         })
         .collect()
 }
 
-fn axis_of(a: AxisArg) -> MotionAxis {
-    match a {
-        AxisArg::Pitch => MotionAxis::Pitch,
-        AxisArg::Roll => MotionAxis::Roll,
-        AxisArg::Yaw => MotionAxis::Yaw,
-        AxisArg::Plunge => MotionAxis::Plunge,
-        AxisArg::Lateral => MotionAxis::Lateral,
+/// `--pivot X,Y,Z`.
+fn parse_pivot(s: &str) -> anyhow::Result<[f64; 3]> {
+    let v = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<Vec<f64>, _>>()
+        .with_context(|| format!("--pivot: '{s}' is not X,Y,Z"))?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|x| x.is_finite()) => Ok([x, y, z]),
+        _ => bail!("--pivot needs three finite numbers X,Y,Z, got '{s}'"),
     }
 }
 
-/// The motion series of `--motion-file`: t and the axis' column, converted to rad or m.
-fn motion_series(path: &Path, axis: MotionAxis) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
-    let table = Table::read(path)?;
-    let t = table.require_increasing("t")?.to_vec();
-    let (name, scale) = match axis {
-        MotionAxis::Pitch => ("theta", 1f64.to_radians()),
-        MotionAxis::Roll => ("phi", 1f64.to_radians()),
-        MotionAxis::Yaw => ("psi", 1f64.to_radians()),
-        MotionAxis::Plunge => ("z", 1.0),
-        MotionAxis::Lateral => ("y", 1.0),
-    };
-    let v = table.require(name)?.iter().map(|x| x * scale).collect();
-    Ok((t, v))
+impl OscillateArgs {
+    /// The library request of these flags.
+    pub fn request(&self) -> anyhow::Result<OscillateRequest> {
+        let list = |s: &Option<String>, flag| -> anyhow::Result<Vec<f64>> {
+            s.as_deref().map_or(Ok(Vec::new()), |s| parse_list(s, flag))
+        };
+        Ok(OscillateRequest {
+            geometry: self.geometry.clone(),
+            axis: self.axis.map(|a| match a {
+                AxisArg::Pitch => MotionAxis::Pitch,
+                AxisArg::Roll => MotionAxis::Roll,
+                AxisArg::Yaw => MotionAxis::Yaw,
+                AxisArg::Plunge => MotionAxis::Plunge,
+                AxisArg::Lateral => MotionAxis::Lateral,
+            }),
+            amplitude: self.amplitude,
+            frequency: list(&self.frequency, "--frequency")?,
+            reduced_frequency: list(&self.reduced_frequency, "--reduced-frequency")?,
+            alpha: self.alpha,
+            speed: self.speed,
+            pivot: self.pivot.as_deref().map(parse_pivot).transpose()?,
+            cycles: self.cycles,
+            steps_per_cycle: self.steps_per_cycle,
+            courant: self.courant,
+            wake: match self.wake {
+                WakeArg::Prescribed => WakeChoice::Prescribed,
+                WakeArg::Free => WakeChoice::Free,
+            },
+            wake_length: self.wake_length,
+            core_radius: self.core_radius,
+            fit_cycles: self.fit_cycles.clone(),
+            no_coarse_check: self.no_coarse_check,
+            exact_wake: self.exact_wake,
+            motion_file: self.motion_file.clone(),
+            threads: self.threads,
+            base_aircraft: self.base_aircraft.clone(),
+        })
+    }
 }
 
 fn numbered(path: &Path, i: usize, count: usize) -> PathBuf {
@@ -172,169 +193,51 @@ fn numbered(path: &Path, i: usize, count: usize) -> PathBuf {
 }
 
 pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
-    let geometry = Geometry::load(&a.geometry)?;
-    if a.write_aero.is_some() {
-        return write_aero(&a, &geometry);
+    let request = a.request()?;
+    if let Some(path) = &a.write_aero {
+        return write_aero(&a, &request, path);
     }
-    // Invariant: clap requires --axis unless --write-aero is given.
-    let axis = axis_of(a.axis.expect("--axis is required without --write-aero"));
-    let series = match &a.motion_file {
-        Some(p) => Some(motion_series(p, axis)?),
-        None => None,
-    };
-    let frequencies: Vec<Frequency> = match (&a.frequency, &a.reduced_frequency, &series) {
-        (Some(f), None, _) => parse_list(f, "--frequency")?
-            .into_iter()
-            .map(Frequency::Hz)
-            .collect(),
-        (None, Some(k), _) => parse_list(k, "--reduced-frequency")?
-            .into_iter()
-            .map(Frequency::Reduced)
-            .collect(),
-        (None, None, Some(_)) => vec![Frequency::Hz(1.0)],
-        (None, None, None) => bail!("give --frequency HZ or --reduced-frequency K"),
-        (Some(_), Some(_), _) => bail!("give either --frequency or --reduced-frequency"),
-    };
-    let speed = match (a.speed, &a.frequency) {
-        (Some(v), _) => dynstab::error::require_positive("--speed", v)?,
-        (None, Some(_)) => bail!("--frequency (Hz) needs the flight speed --speed (m/s)"),
-        (None, None) if series.is_some() => bail!("--motion-file needs --speed (m/s)"),
-        (None, None) => 1.0,
-    };
-    let amplitude = match (a.amplitude, &series) {
-        (Some(v), _) => {
-            let v = dynstab::error::require_positive("--amplitude", v)?;
-            if axis.is_translation() {
-                v
-            } else {
-                v.to_radians()
-            }
+    let count = request.run_count();
+    // A bar on a terminal for a sweep (`progress::bar`: hidden when stdout or stderr is not a
+    // terminal).
+    let bar =
+        (count > 1).then(|| crate::progress::bar(count as u64, &format!("{count} frequencies")));
+    let outcome = oscillate::run_with_progress(&request, &|| {
+        if let Some(b) = &bar {
+            b.inc(1);
         }
-        (None, Some(_)) => 1.0,
-        (None, None) => bail!(
-            "give --amplitude ({})",
-            if axis.is_translation() { "m" } else { "deg" }
-        ),
-    };
-    let pivot = match &a.pivot {
-        Some(s) => {
-            let v = s
-                .split(',')
-                .map(|x| x.trim().parse::<f64>())
-                .collect::<Result<Vec<f64>, _>>()
-                .with_context(|| format!("--pivot: '{s}' is not X,Y,Z"))?;
-            if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
-                bail!("--pivot needs three finite numbers X,Y,Z, got '{s}'");
-            }
-            Some([v[0], v[1], v[2]])
-        }
-        None => None,
-    };
-    let wake = match a.wake {
-        WakeArg::Prescribed => WakeModel::Prescribed,
-        WakeArg::Free => WakeModel::Free {
-            core_radius: dynstab::error::require_positive("--core-radius", a.core_radius)?
-                * geometry.reference.chord,
-        },
-    };
-    let lattice = Lattice::build(&geometry)?;
-    let specs: Vec<OscillationSpec> = frequencies
-        .iter()
-        .map(|&frequency| {
-            let mut s = OscillationSpec::new(axis, amplitude, frequency);
-            s.alpha0 = dynstab::error::require_finite("--alpha0", a.alpha0)?.to_radians();
-            s.speed = speed;
-            s.pivot = pivot;
-            s.cycles = a.cycles;
-            s.wake = wake;
-            s.wake_length_chords = a.wake_length;
-            s.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
-            s.coarse_check = !a.no_coarse_check;
-            s.exact_wake = a.exact_wake;
-            s.series = series.clone();
-            s.threads = a.threads;
-            s.steps_per_cycle = match a.steps_per_cycle {
-                Some(n) => n,
-                None if s.series.is_some() => 0,
-                None => s.steps_for_courant(&lattice, &geometry.reference, a.courant)?,
-            };
-            Ok(s)
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let runs = run_all(&lattice, &geometry, &specs)?;
-    write_files(&a, &runs)?;
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let outcome = outcome?;
+    write_files(&a, &request, &outcome)?;
     if a.json {
-        if runs.len() == 1 {
-            return print_json(&runs[0]);
-        }
-        return print_json(&runs);
+        return print_json(&outcome.document());
     }
-    for r in &runs {
-        print_run(&geometry.name, r)?;
+    for r in &outcome.runs {
+        print_run(&outcome.geometry, r)?;
     }
     Ok(())
 }
 
-/// Runs every spec, in parallel for a sweep, with a progress bar on a terminal
-/// (`progress::bar`: hidden when stdout or stderr is not a terminal).
-fn run_all(
-    lattice: &Lattice,
-    geometry: &Geometry,
-    specs: &[OscillationSpec],
-) -> anyhow::Result<Vec<ForcedOscillation>> {
-    let bar = (specs.len() > 1)
-        .then(|| crate::progress::bar(specs.len() as u64, &format!("{} frequencies", specs.len())));
-    let results: Vec<dynstab::Result<ForcedOscillation>> = specs
-        .par_iter()
-        .map(|s| {
-            let mut r = ForcedOscillation::run_lattice(lattice, &geometry.reference, s);
-            if let (Ok(run), true) = (&mut r, geometry.mach > 0.0) {
-                run.fit.notes.push(format!(
-                    "the geometry's Mach {} is not applied: the unsteady lattice is incompressible",
-                    geometry.mach
-                ));
-            }
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
-            r
-        })
-        .collect();
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    results
-        .into_iter()
-        .collect::<dynstab::Result<Vec<_>>>()
-        .map_err(Into::into)
-}
-
-fn write_files(a: &OscillateArgs, runs: &[ForcedOscillation]) -> anyhow::Result<()> {
-    let mut inputs = vec![Path::new(&a.geometry)];
-    inputs.extend(a.motion_file.as_deref());
-    for (i, r) in runs.iter().enumerate() {
+fn write_files(
+    a: &OscillateArgs,
+    request: &OscillateRequest,
+    outcome: &OscillateOutcome,
+) -> anyhow::Result<()> {
+    let files = request.files();
+    let inputs = paths(&files);
+    let count = outcome.runs.len();
+    for i in 0..count {
         if let Some(p) = &a.output {
-            let path = numbered(p, i, runs.len());
-            let comments = vec![
-                format!(
-                    "dynstab oscillate {} --axis {}: unsteady vortex lattice, {} wake",
-                    a.geometry,
-                    r.motion_axis.name(),
-                    r.solver.wake
-                ),
-                format!(
-                    "f = {} Hz, {}, alpha0 = {} deg, V = {} m/s; t in s, angle column in deg, CL CD in the flight-path frame, CY Cl Cm Cn body axes",
-                    r.fit.frequency_hz,
-                    r.reduced_frequency_definition,
-                    r.mean_alpha_deg,
-                    r.speed_m_s
-                ),
-            ];
-            csv_out::write_text(&path, &inputs, &history_csv::table_csv(&r.table, &comments))?;
+            let path = numbered(p, i, count);
+            csv_out::write_text(&path, &inputs, &outcome.history_csv(i)?)?;
         }
         if let Some(p) = &a.plot {
-            let path = numbered(p, i, runs.len());
-            dynstab::report::figures::hysteresis_loops(&r.record()?, &r.fit)
+            let path = numbered(p, i, count);
+            outcome
+                .hysteresis_loops(i)?
                 .save_unless_input(&path, &inputs)
                 .with_context(|| format!("writing {}", path.display()))?;
         }
@@ -429,74 +332,22 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
 
 /// `--write-aero`: the five motions at one reduced frequency, split into the aircraft model's
 /// derivatives, written into a copy of the base aircraft.
-fn write_aero(a: &OscillateArgs, geometry: &Geometry) -> anyhow::Result<()> {
-    // Invariant: clap makes --write-aero require --base-aircraft.
-    let (path, base) = (
-        a.write_aero.as_ref().expect("checked by the caller"),
-        a.base_aircraft
-            .as_deref()
-            .expect("clap: requires base_aircraft"),
-    );
-    let ks = match (&a.reduced_frequency, &a.frequency) {
-        (Some(k), None) => parse_list(k, "--reduced-frequency")?,
-        _ => bail!("--write-aero needs one --reduced-frequency K (not --frequency)"),
-    };
-    if ks.len() != 1 {
-        bail!("--write-aero takes one reduced frequency, got {}", ks.len());
-    }
-    if a.motion_file.is_some() || a.output.is_some() || a.plot.is_some() {
+fn write_aero(a: &OscillateArgs, request: &OscillateRequest, path: &Path) -> anyhow::Result<()> {
+    if a.output.is_some() || a.plot.is_some() {
         bail!("--write-aero runs its own five motions: drop --motion-file, -o and --plot");
     }
-    let mut aircraft = dynstab::aircraft::Aircraft::load_named_or_file(base)
-        .with_context(|| format!("--base-aircraft '{base}'"))?;
-    let Some(model) = aircraft.aero.linear_mut() else {
-        bail!("--base-aircraft '{base}' has no linear [aero] derivative table to write into");
-    };
-    let lattice = Lattice::build(geometry)?;
-    let mut template = OscillationSpec::new(MotionAxis::Pitch, 1.0, Frequency::Reduced(ks[0]));
-    template.alpha0 = dynstab::error::require_finite("--alpha0", a.alpha0)?.to_radians();
-    template.speed = a.speed.unwrap_or(1.0);
-    template.cycles = a.cycles;
-    template.wake_length_chords = a.wake_length;
-    template.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
-    template.threads = a.threads;
-    template.exact_wake = a.exact_wake;
-    template.steps_per_cycle = a.steps_per_cycle.unwrap_or(0);
-    if a.wake == WakeArg::Free {
-        template.wake = WakeModel::Free {
-            core_radius: dynstab::error::require_positive("--core-radius", a.core_radius)?
-                * geometry.reference.chord,
-        };
-    }
-    let split = dynstab::estimate::oscillation::UnsteadyDerivatives::run(
-        &lattice,
-        &geometry.reference,
-        &template,
-        ks[0],
-    )?;
-    split.apply(model);
-    aircraft.validate()?;
-    let header = format!(
-        "# Written by `dynstab oscillate {} --write-aero`: [aero] alpha, q, alphadot, beta, p, r and betadot \
-         derivatives from forced oscillations of the unsteady vortex lattice at k = {} (omega*c/2V for pitch/plunge, \
-         omega*b/2V for roll/yaw/lateral), alpha0 = {} deg; the rest from '{base}'.\n\
-         # Per rad; rates per rad of qc/2V, pb/2V, rb/2V, alphadot*c/2V, betadot*b/2V; body-axis moments.\n",
-        a.geometry, ks[0], a.alpha0
-    );
-    let inputs = [Path::new(&a.geometry), Path::new(base)];
-    csv_out::write_text(
-        path,
-        &inputs,
-        &format!("{header}{}", aircraft.to_toml_string()?),
-    )?;
+    let written = oscillate::unsteady_aircraft(request)?;
+    let files = request.files();
+    csv_out::write_text(path, &paths(&files), &written.toml)?;
+    let split = &written.document;
     if a.json {
-        return print_json(&split);
+        return print_json(split);
     }
     outln!(
         "{}: unsteady derivatives at k = {}, alpha0 = {} deg (per rad; rates per nondimensional rate)",
-        geometry.name,
-        ks[0],
-        a.alpha0
+        written.geometry,
+        written.reduced_frequency,
+        a.alpha
     );
     for (name, v) in &split.derivatives {
         outln!("{name:<14} {v:>13.6e}");

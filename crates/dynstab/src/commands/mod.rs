@@ -22,6 +22,7 @@
 //! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
 //! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
 //! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
+//! | `oscillate` | [`oscillate::OscillateRequest`] | [`oscillate::OscillateOutcome`] (`--write-aero`: [`oscillate::unsteady_aircraft`]) |
 //!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
@@ -35,6 +36,7 @@ pub mod fit_free;
 pub mod fit_static;
 pub mod input;
 pub mod modes;
+pub mod oscillate;
 pub mod report;
 pub mod simulate;
 pub mod sweep;

@@ -22,7 +22,7 @@ use crate::geometry::lattice::Vec3;
 use crate::{Error, Result};
 
 /// What moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MotionAxis {
     /// Rotation θ about body y (amplitude in rad).
