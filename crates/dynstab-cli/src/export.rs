@@ -4,15 +4,13 @@
 use crate::output::outln;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use clap::{Args, Subcommand};
-use dynstab::aircraft::MassProperties;
-use dynstab::io::avl;
+use dynstab::commands::export_avl::{self, ExportAvlRequest};
+use dynstab::commands::export_jsbsim::{self, ExportJsbsimRequest};
+use dynstab::commands::state_space::{self, StateSpaceRequest};
 use dynstab::io::csv_out;
-use dynstab::io::jsbsim::{self, ScriptOptions, ScriptSurface};
-use dynstab::io::state_space::{self, StateSpaceFormat};
-use dynstab::linear::linearize;
-use dynstab::trim::TrimTarget;
+
+use crate::args::{paths, print_notes};
 
 /// Arguments of `dynstab export`.
 #[derive(Args)]
@@ -110,6 +108,47 @@ struct JsbsimArgs {
     dt: f64,
 }
 
+impl JsbsimArgs {
+    /// The library request of these flags.
+    fn request(&self) -> ExportJsbsimRequest {
+        ExportJsbsimRequest {
+            aircraft: self.aircraft.request(),
+            surface: self.surface.clone(),
+            amplitude: self.amplitude,
+            unit: self.unit,
+            start: self.start,
+            duration: self.duration,
+            dt: self.dt,
+        }
+    }
+}
+
+impl AvlArgs {
+    /// The library request of these flags.
+    fn request(&self) -> ExportAvlRequest {
+        ExportAvlRequest {
+            geometry: self.geometry.clone(),
+            mass_kg: self.mass_kg,
+            ixx: self.ixx,
+            iyy: self.iyy,
+            izz: self.izz,
+            ixz: self.ixz,
+            length_unit: self.length_unit,
+            gravity: self.gravity,
+        }
+    }
+}
+
+impl StateSpaceArgs {
+    /// The library request of these flags.
+    fn request(&self) -> StateSpaceRequest {
+        StateSpaceRequest {
+            aircraft: self.aircraft.request(),
+            format: self.format.clone(),
+        }
+    }
+}
+
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
     match args.target {
         ExportTarget::Jsbsim(a) => run_jsbsim(a),
@@ -119,26 +158,14 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
 }
 
 fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
-    let loaded = args.aircraft.request().load()?;
-    crate::args::print_notes(&loaded.notes);
-    let aircraft = loaded.aircraft;
-    let script = ScriptOptions {
-        surface: ScriptSurface::parse(&args.surface)?,
-        amplitude: args.amplitude.to_radians(),
-        unit: args.unit,
-        start: args.start,
-        duration: args.duration,
-        dt: args.dt,
-    };
-    let model = jsbsim::export(&aircraft, &script)
-        .with_context(|| format!("exporting {} to JSBSim", aircraft.name))?;
-    let written = model.write(
-        &args.output,
-        &crate::args::paths(&args.aircraft.request().files()),
-    )?;
+    let request = args.request();
+    let outcome = export_jsbsim::run(&request)?;
+    print_notes(&outcome.loaded.notes);
+    let model = &outcome.model;
+    let written = model.write(&args.output, &paths(&request.aircraft.files()))?;
     outln!(
         "Exported {} to JSBSim (English units) in {}:",
-        aircraft.name,
+        outcome.loaded.aircraft.name,
         args.output.display()
     );
     for path in &written {
@@ -161,72 +188,47 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
 }
 
 fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
-    let geometry = dynstab::io::load_geometry(&args.geometry)?;
-    let text =
-        avl::avl_text(&geometry).with_context(|| format!("exporting {} to AVL", args.geometry))?;
+    let request = args.request();
+    let outcome = export_avl::run(&request)?;
     let inputs = [Path::new(&args.geometry)];
-    if let Some(mass_path) = &args.mass {
-        let (Some(mass), Some(ixx), Some(iyy), Some(izz)) =
-            (args.mass_kg, args.ixx, args.iyy, args.izz)
-        else {
-            anyhow::bail!("--mass needs --mass-kg, --ixx, --iyy and --izz");
-        };
-        let props = MassProperties {
-            mass,
-            Ixx: ixx,
-            Iyy: iyy,
-            Izz: izz,
-            Ixz: args.ixz,
-            xcg: None,
-        };
-        let mass_text = avl::mass_text(
-            &props,
-            geometry.reference.point,
-            args.length_unit,
-            args.gravity,
-        )?;
-        csv_out::write_text(&args.output, &inputs, &text)?;
-        csv_out::write_text(mass_path, &inputs, &mass_text)?;
-        outln!(
-            "Exported {} to AVL: {} and {}",
-            geometry.name,
-            args.output.display(),
-            mass_path.display()
-        );
-    } else {
-        csv_out::write_text(&args.output, &inputs, &text)?;
-        outln!(
+    let mass = match &args.mass {
+        Some(path) => Some((path, outcome.mass_text(&request)?)),
+        None => None,
+    };
+    csv_out::write_text(&args.output, &inputs, &outcome.avl)?;
+    match mass {
+        Some((mass_path, mass_text)) => {
+            csv_out::write_text(mass_path, &inputs, &mass_text)?;
+            outln!(
+                "Exported {} to AVL: {} and {}",
+                outcome.geometry.name,
+                args.output.display(),
+                mass_path.display()
+            );
+        }
+        None => outln!(
             "Exported {} to AVL: {}",
-            geometry.name,
+            outcome.geometry.name,
             args.output.display()
-        );
+        ),
     }
     Ok(())
 }
 
 fn run_state_space(args: StateSpaceArgs) -> anyhow::Result<()> {
-    let format = StateSpaceFormat::parse(&args.format)?;
-    let loaded = args.aircraft.request().load()?;
-    crate::args::print_notes(&loaded.notes);
-    let aircraft = loaded.aircraft;
-    let lin = linearize(&aircraft, &TrimTarget::level(&aircraft))
-        .with_context(|| format!("linearizing {}", aircraft.name))?;
-    let doc = state_space::state_space_export(&aircraft, &lin);
-    let text = state_space::render(&doc, format)?;
+    let request = args.request();
+    let outcome = state_space::run(&request)?;
+    print_notes(&outcome.loaded.notes);
     match &args.output {
         Some(path) => {
-            csv_out::write_text(
-                path,
-                &crate::args::paths(&args.aircraft.request().files()),
-                &text,
-            )?;
+            csv_out::write_text(path, &paths(&request.aircraft.files()), &outcome.text)?;
             outln!(
                 "Exported the state-space models of {} to {}",
-                aircraft.name,
+                outcome.loaded.aircraft.name,
                 path.display()
             );
         }
-        None => crate::output::emit(&text)?,
+        None => crate::output::emit(&outcome.text)?,
     }
     Ok(())
 }

@@ -23,6 +23,9 @@
 //! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
 //! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
 //! | `oscillate` | [`oscillate::OscillateRequest`] | [`oscillate::OscillateOutcome`] (`--write-aero`: [`oscillate::unsteady_aircraft`]) |
+//! | `export jsbsim` | [`export_jsbsim::ExportJsbsimRequest`] | [`export_jsbsim::ExportJsbsimOutcome`] |
+//! | `export avl` | [`export_avl::ExportAvlRequest`] | [`export_avl::ExportAvlOutcome`] |
+//! | `export state-space` | [`state_space::StateSpaceRequest`] | [`state_space::StateSpaceOutcome`] |
 //!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
@@ -31,6 +34,8 @@
 pub mod bode;
 pub mod derivatives;
 pub mod dutch_roll;
+pub mod export_avl;
+pub mod export_jsbsim;
 pub mod fit_forced;
 pub mod fit_free;
 pub mod fit_static;
@@ -39,6 +44,7 @@ pub mod modes;
 pub mod oscillate;
 pub mod report;
 pub mod simulate;
+pub mod state_space;
 pub mod sweep;
 pub mod trim;
 

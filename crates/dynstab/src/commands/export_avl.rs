@@ -1,0 +1,126 @@
+//! `dynstab export avl`: the AVL geometry file of a dynstab geometry, and an AVL mass file of
+//! one item at its reference point (docs/interop.md).
+
+use serde::{Deserialize, Serialize};
+
+use crate::aircraft::MassProperties;
+use crate::error::{Error, Result, ResultExt};
+use crate::geometry::Geometry;
+use crate::io::avl;
+
+/// The options of `dynstab export avl` (the files written are the caller's: the `.avl` text
+/// and, on request, [`ExportAvlOutcome::mass_text`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ExportAvlRequest {
+    /// Geometry: dynstab TOML, AVL file or built-in name.
+    pub geometry: String,
+    /// Mass, kg (for the mass file).
+    pub mass_kg: Option<f64>,
+    /// Roll inertia Ixx about the CG, kg·m² (for the mass file).
+    pub ixx: Option<f64>,
+    /// Pitch inertia Iyy, kg·m² (for the mass file).
+    pub iyy: Option<f64>,
+    /// Yaw inertia Izz, kg·m² (for the mass file).
+    pub izz: Option<f64>,
+    /// Product of inertia Ixz = ∫xz dm, kg·m² (for the mass file).
+    pub ixz: f64,
+    /// Metres per geometry length unit, written as the mass file's Lunit.
+    pub length_unit: f64,
+    /// Gravity written to the mass file, m/s².
+    pub gravity: f64,
+}
+
+impl Default for ExportAvlRequest {
+    fn default() -> Self {
+        ExportAvlRequest {
+            geometry: String::new(),
+            mass_kg: None,
+            ixx: None,
+            iyy: None,
+            izz: None,
+            ixz: 0.0,
+            length_unit: 1.0,
+            gravity: 9.80665,
+        }
+    }
+}
+
+/// The AVL text of a geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportAvlOutcome {
+    /// The geometry as exported.
+    pub geometry: Geometry,
+    /// The `.avl` file.
+    pub avl: String,
+}
+
+impl ExportAvlOutcome {
+    /// The AVL mass file of the request's mass and inertia (needs `mass_kg`, `ixx`, `iyy`,
+    /// `izz`): one item at the geometry's reference point.
+    pub fn mass_text(&self, request: &ExportAvlRequest) -> Result<String> {
+        let r = request;
+        let (Some(mass), Some(ixx), Some(iyy), Some(izz)) = (r.mass_kg, r.ixx, r.iyy, r.izz) else {
+            return Err(Error::Request(
+                "--mass needs --mass-kg, --ixx, --iyy and --izz".into(),
+            ));
+        };
+        let props = MassProperties {
+            mass,
+            Ixx: ixx,
+            Iyy: iyy,
+            Izz: izz,
+            Ixz: r.ixz,
+            xcg: None,
+        };
+        avl::mass_text(
+            &props,
+            self.geometry.reference.point,
+            r.length_unit,
+            r.gravity,
+        )
+    }
+}
+
+/// Runs `dynstab export avl`.
+pub fn run(request: &ExportAvlRequest) -> Result<ExportAvlOutcome> {
+    let geometry = crate::io::load_geometry(&request.geometry)?;
+    let avl = avl::avl_text(&geometry)
+        .context_with(|| format!("exporting {} to AVL", request.geometry))?;
+    Ok(ExportAvlOutcome { geometry, avl })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::parse_request;
+
+    #[test]
+    fn a_request_from_json_writes_a_geometry_avl_reads_back() {
+        let request: ExportAvlRequest = parse_request(
+            r#"{"geometry": "uav", "mass_kg": 12, "ixx": 1, "iyy": 2, "izz": 3, "length_unit": 0.5}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let back = avl::parse_avl(&outcome.avl, "export", None).unwrap();
+        assert_eq!(back.reference.area, outcome.geometry.reference.area);
+        assert_eq!(back.surfaces.len(), outcome.geometry.surfaces.len());
+        // The mass file reads back to the request's mass and inertia (written in kg·Lunit²).
+        let mass = avl::parse_mass(&outcome.mass_text(&request).unwrap(), "mass").unwrap();
+        assert_eq!(mass.length_unit, 0.5);
+        let p = mass.properties;
+        assert!((p.mass - 12.0).abs() < 1e-12, "{p:?}");
+        assert!(
+            (p.Ixx - 1.0).abs() < 1e-12 && (p.Izz - 3.0).abs() < 1e-12,
+            "{p:?}"
+        );
+        let partial = ExportAvlRequest {
+            izz: None,
+            ..request
+        };
+        assert_eq!(
+            outcome.mass_text(&partial).unwrap_err().to_string(),
+            "--mass needs --mass-kg, --ixx, --iyy and --izz"
+        );
+    }
+}

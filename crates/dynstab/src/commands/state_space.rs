@@ -1,0 +1,97 @@
+//! `dynstab export state-space`: the longitudinal and lateral state-space models (A, B, C, D
+//! with names and units) about the level trim, as JSON, CSV or a MATLAB/Octave script.
+
+use serde::{Deserialize, Serialize};
+
+use super::input::{AircraftInput, LoadedAircraft};
+use crate::error::{Result, ResultExt};
+use crate::io::state_space::{self, StateSpaceExport, StateSpaceFormat};
+use crate::linear::linearize;
+use crate::trim::TrimTarget;
+
+/// The options of `dynstab export state-space`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct StateSpaceRequest {
+    /// The aircraft and its condition.
+    #[serde(flatten)]
+    pub aircraft: AircraftInput,
+    /// `json`, `csv` or `m` (MATLAB/Octave script).
+    pub format: String,
+}
+
+impl Default for StateSpaceRequest {
+    fn default() -> Self {
+        StateSpaceRequest {
+            aircraft: AircraftInput::default(),
+            format: "json".into(),
+        }
+    }
+}
+
+/// The state-space models and the aircraft they are of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpaceOutcome {
+    /// The aircraft as linearized.
+    pub loaded: LoadedAircraft,
+    /// The document: both models, their names, units and trim.
+    pub document: StateSpaceExport,
+    /// The document rendered in the requested format.
+    pub text: String,
+}
+
+/// Runs `dynstab export state-space`.
+pub fn run(request: &StateSpaceRequest) -> Result<StateSpaceOutcome> {
+    let format = StateSpaceFormat::parse(&request.format)?;
+    let loaded = request.aircraft.load()?;
+    let aircraft = &loaded.aircraft;
+    let lin = linearize(aircraft, &TrimTarget::level(aircraft))
+        .context_with(|| format!("linearizing {}", aircraft.name))?;
+    let document = state_space::state_space_export(aircraft, &lin);
+    let text = state_space::render(&document, format)?;
+    Ok(StateSpaceOutcome {
+        loaded,
+        document,
+        text,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::parse_request;
+
+    #[test]
+    fn a_request_from_json_gives_the_models_in_the_format_asked() {
+        let request: StateSpaceRequest =
+            parse_request(r#"{"aircraft": "navion", "format": "m"}"#).unwrap();
+        let outcome = run(&request).unwrap();
+        let lon = &outcome.document.longitudinal;
+        assert_eq!(lon.a.nrows(), lon.states.len());
+        // The Navion's longitudinal model is stable: every eigenvalue of A in the left half
+        // (short period and phugoid; any extra state, such as the altitude, at 0 or below).
+        assert!(
+            lon.a.complex_eigenvalues().iter().all(|l| l.re <= 1e-9),
+            "{}",
+            lon.a
+        );
+        assert!(
+            lon.a
+                .complex_eigenvalues()
+                .iter()
+                .filter(|l| l.re < -1e-6)
+                .count()
+                >= 4
+        );
+        assert!(
+            outcome.text.contains("longitudinal.A = ["),
+            "{}",
+            outcome.text
+        );
+        let bad = StateSpaceRequest {
+            format: "yaml".into(),
+            ..request
+        };
+        assert!(run(&bad).unwrap_err().to_string().contains("'yaml'"));
+    }
+}
