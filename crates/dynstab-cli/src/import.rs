@@ -6,9 +6,11 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::{Args, Subcommand};
-use dynstab::aircraft::MassProperties;
+use dynstab::commands::import_vspaero::{
+    self, ImportVspaeroOutcome, ImportVspaeroRequest, PolarDocument, StabOutcome, UnsteadyDocument,
+};
 use dynstab::io::csv_out;
-use dynstab::io::vspaero::{self, StabImport, VspFile};
+use dynstab::io::vspaero::VspFile;
 
 use crate::output::{outln, print_json};
 
@@ -41,7 +43,7 @@ struct VspaeroArgs {
     alpha: Option<f64>,
     /// Mass, kg.
     #[arg(long, value_name = "KG")]
-    mass: Option<f64>,
+    mass_kg: Option<f64>,
     /// Ixx about the CG (VSPAERO's Xcg_), kg·m².
     #[arg(long)]
     ixx: Option<f64>,
@@ -87,75 +89,52 @@ pub fn run(args: ImportArgs) -> anyhow::Result<()> {
     }
 }
 
-fn vspaero_run(a: VspaeroArgs) -> anyhow::Result<()> {
-    let source = a.file.display().to_string();
-    match VspFile::of_path(&a.file)? {
-        VspFile::Stab => stab(&a, &source),
-        VspFile::Unsteady => unsteady(&a, &source),
-        VspFile::Polar => polar(&a, &source),
-        VspFile::History => bail!(
-            "{source}: a .history is a time record: read it with `dynstab fit forced {source} --axis ...`"
-        ),
+impl VspaeroArgs {
+    /// The library request of these flags.
+    fn request(&self) -> ImportVspaeroRequest {
+        ImportVspaeroRequest {
+            file: self.file.clone(),
+            case: self.case,
+            alpha: self.alpha,
+            mass_kg: self.mass_kg,
+            ixx: self.ixx,
+            iyy: self.iyy,
+            izz: self.izz,
+            ixz: self.ixz,
+            control: self.controls.clone(),
+            length_unit: self.length_unit.clone(),
+            speed: self.speed,
+            altitude: self.altitude,
+            density: self.density,
+            name: self.name.clone(),
+        }
     }
 }
 
-fn length_unit(s: &str) -> anyhow::Result<f64> {
-    Ok(match s {
-        "m" => 1.0,
-        "ft" => 0.3048,
-        "in" => 0.0254,
-        other => match other.parse::<f64>() {
-            Ok(v) if v > 0.0 && v.is_finite() => v,
-            _ => bail!("--length-unit must be m, ft, in or a positive number of metres, got '{s}'"),
-        },
-    })
+fn vspaero_run(a: VspaeroArgs) -> anyhow::Result<()> {
+    // A .stab becomes an aircraft file: without one to write, nothing is read.
+    if matches!(VspFile::of_path(&a.file), Ok(VspFile::Stab)) && a.output.is_none() {
+        bail!("a .stab imports to an aircraft file: give -o FILE.toml");
+    }
+    match import_vspaero::run(&a.request())? {
+        ImportVspaeroOutcome::Stab(s) => stab(&a, &s),
+        ImportVspaeroOutcome::Unsteady(d) => unsteady(&a, &d),
+        ImportVspaeroOutcome::Polar(p) => polar(&a, &p),
+    }
 }
 
-fn stab(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
+fn stab(a: &VspaeroArgs, s: &StabOutcome) -> anyhow::Result<()> {
+    // Invariant: checked before the import.
     let Some(output) = &a.output else {
         bail!("a .stab imports to an aircraft file: give -o FILE.toml");
     };
-    let (Some(mass), Some(ixx), Some(iyy), Some(izz)) = (a.mass, a.ixx, a.iyy, a.izz) else {
-        bail!("the aircraft file needs the mass: --mass --ixx --iyy --izz (and --ixz)");
-    };
-    let cases = vspaero::read_stab(&a.file)?;
-    let case = vspaero::pick_case(&cases, a.case, a.alpha, source)?;
-    let name = a.name.clone().unwrap_or_else(|| {
-        a.file
-            .file_stem()
-            .map_or("vspaero".to_string(), |s| s.to_string_lossy().to_string())
-    });
-    let opts = StabImport {
-        name,
-        mass: MassProperties {
-            mass,
-            Ixx: ixx,
-            Iyy: iyy,
-            Izz: izz,
-            Ixz: a.ixz,
-            xcg: None,
-        },
-        length_unit_m: length_unit(&a.length_unit)?,
-        speed: a.speed,
-        altitude: a.altitude,
-        density: a.density,
-        controls: a
-            .controls
-            .iter()
-            .map(|c| vspaero::ControlGroup::parse(c))
-            .collect::<dynstab::Result<Vec<_>>>()?,
-    };
-    let imported = vspaero::stab_to_aircraft(case, &opts, source)?;
-    csv_out::write_text(output, &[a.file.as_path()], &imported.toml)?;
-    let d = match &imported.aircraft.aero {
-        dynstab::aero::Aerodynamics::Linear(d) => *d,
-        _ => bail!("internal: the import builds a linear model"),
-    };
+    csv_out::write_text(output, &[a.file.as_path()], &s.imported.toml)?;
+    let d = &s.derivatives;
     outln!(
         "VSPAERO case {} of {} (AoA {} deg) -> {}",
-        case.case,
-        cases.len(),
-        case.values.get("AoA_").copied().unwrap_or(f64::NAN),
+        s.case,
+        s.cases,
+        s.alpha_deg,
         output.display()
     );
     outln!("body axes x fwd, y right, z down; per rad; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V");
@@ -174,41 +153,25 @@ fn stab(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
         d.Cn_beta,
         d.Cn_r
     );
-    for n in &imported.notes {
+    for n in &s.imported.notes {
         eprintln!("note: {n}");
     }
     Ok(())
 }
 
-fn unsteady(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
-    let cases = vspaero::read_stab(&a.file)?;
-    let ext = a.file.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let (sign, convention) = vspaero::unsteady_sign(ext);
-    let out = vspaero::unsteady_derivatives(&cases, sign);
-    let warnings = vspaero::unsteady_warnings(&out);
+fn unsteady(a: &VspaeroArgs, doc: &UnsteadyDocument) -> anyhow::Result<()> {
     if a.json {
-        #[derive(serde::Serialize)]
-        struct Doc<'a> {
-            file: &'a str,
-            sign_convention: &'a str,
-            units: &'a str,
-            cases: &'a [vspaero::UnsteadyCase],
-            warnings: &'a [String],
-        }
-        return print_json(&Doc {
-            file: source,
-            sign_convention: convention,
-            units: "per rad of the nondimensional rate (q̂ = qc/2V, p̂ = pb/2V, r̂ = rb/2V)",
-            cases: &out,
-            warnings: &warnings,
-        });
+        return print_json(doc);
     }
-    outln!("{source}: unsteady derivatives, per rad of the nondimensional rate");
-    outln!("sign: {convention}");
-    for w in &warnings {
+    outln!(
+        "{}: unsteady derivatives, per rad of the nondimensional rate",
+        doc.file
+    );
+    outln!("sign: {}", doc.sign_convention);
+    for w in &doc.warnings {
         outln!("warning: {w}");
     }
-    for c in &out {
+    for c in &doc.cases {
         outln!(
             "case {} (AoA {} deg):",
             c.case,
@@ -227,40 +190,23 @@ fn unsteady(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn polar(a: &VspaeroArgs, source: &str) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(&a.file).map_err(|e| dynstab::Error::io(&a.file, e))?;
-    let table = vspaero::parse_polar(&text, source)?;
-    let wanted = [
-        ("AoA", "alpha_deg"),
-        ("Beta", "beta_deg"),
-        ("Mach", "Mach"),
-        ("CL", "CL"),
-        ("CDtot", "CD"),
-        ("CFy", "CY"),
-        ("CMl", "Cl"),
-        ("CMm", "Cm"),
-        ("CMn", "Cn"),
-    ];
-    let cols: Vec<(&str, &[f64])> = wanted
-        .iter()
-        .filter_map(|(file, ours)| table.column(file).map(|c| (*ours, c)))
-        .collect();
+fn polar(a: &VspaeroArgs, doc: &PolarDocument) -> anyhow::Result<()> {
     if a.json {
-        let doc: std::collections::BTreeMap<&str, &[f64]> = cols.iter().copied().collect();
-        return print_json(&doc);
+        return print_json(&doc.json());
     }
     outln!(
-        "{source}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)",
-        table.rows()
+        "{}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)",
+        doc.file,
+        doc.rows
     );
     let mut line = String::new();
-    for (name, _) in &cols {
+    for (name, _) in &doc.columns {
         line.push_str(&format!("{name:>12}"));
     }
     outln!("{line}");
-    for i in 0..table.rows() {
+    for i in 0..doc.rows {
         let mut line = String::new();
-        for (_, c) in &cols {
+        for (_, c) in &doc.columns {
             line.push_str(&format!("{:>12.6}", c[i]));
         }
         outln!("{line}");

@@ -26,6 +26,7 @@
 //! | `export jsbsim` | [`export_jsbsim::ExportJsbsimRequest`] | [`export_jsbsim::ExportJsbsimOutcome`] |
 //! | `export avl` | [`export_avl::ExportAvlRequest`] | [`export_avl::ExportAvlOutcome`] |
 //! | `export state-space` | [`state_space::StateSpaceRequest`] | [`state_space::StateSpaceOutcome`] |
+//! | `import vspaero` | [`import_vspaero::ImportVspaeroRequest`] | [`import_vspaero::ImportVspaeroOutcome`] |
 //!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
@@ -39,6 +40,7 @@ pub mod export_jsbsim;
 pub mod fit_forced;
 pub mod fit_free;
 pub mod fit_static;
+pub mod import_vspaero;
 pub mod input;
 pub mod modes;
 pub mod oscillate;
