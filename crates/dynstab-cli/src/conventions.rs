@@ -1,9 +1,7 @@
-//! `dynstab conventions`: the project's single statement of axes, signs and units.
-
-/// The conventions document, embedded so the binary always prints the one it was built with.
-const CONVENTIONS: &str = include_str!("../../../docs/conventions.md");
+//! `dynstab conventions`: the project's single statement of axes, signs and units
+//! (`dynstab::commands::CONVENTIONS`, embedded in the library when it was built).
 
 pub fn run() -> anyhow::Result<()> {
-    crate::output::emit(CONVENTIONS)?;
+    crate::output::emit(dynstab::commands::CONVENTIONS)?;
     Ok(())
 }

@@ -27,6 +27,8 @@
 //! | `export avl` | [`export_avl::ExportAvlRequest`] | [`export_avl::ExportAvlOutcome`] |
 //! | `export state-space` | [`state_space::StateSpaceRequest`] | [`state_space::StateSpaceOutcome`] |
 //! | `import vspaero` | [`import_vspaero::ImportVspaeroRequest`] | [`import_vspaero::ImportVspaeroOutcome`] |
+//! | `list` | — | [`list`] |
+//! | `conventions` | — | [`CONVENTIONS`] |
 //!
 //! Every command that flies an aircraft takes its aircraft through [`input::AircraftInput`]
 //! (built-in, aircraft file, or geometry + mass file + flight condition + lattice options),
@@ -161,6 +163,15 @@ impl LimitsRequest {
         })
     }
 }
+
+/// The built-in example aircraft (`dynstab list`): name and one-line description of each.
+pub fn list() -> Vec<(&'static str, &'static str)> {
+    crate::aircraft::builtin::list()
+}
+
+/// The project's single statement of axes, signs and units (`dynstab conventions`;
+/// docs/conventions.md), embedded so a build always gives the one it was built with.
+pub const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
 
 /// A degree value from a request, finite, in radians.
 pub(crate) fn radians(name: &str, degrees: f64) -> Result<f64> {

@@ -13,6 +13,7 @@
 use std::fmt::Write as _;
 
 use super::{StabilityReport, StabilityReportRun};
+use crate::commands::CONVENTIONS;
 use crate::commands::simulate::SimulationSummary;
 use crate::error::{Error, Result};
 use crate::estimate::forced::{ForcedRecord, motion_angle};
@@ -20,9 +21,6 @@ use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
 use crate::report::figure::{Figure, SeriesStyle, short_number};
 use crate::report::{figures, time_history};
-
-/// The conventions document, as `dynstab conventions` prints it.
-const CONVENTIONS: &str = include_str!("../../../../../docs/conventions.md");
 
 /// The sections of the page: (id, title), in order.
 pub const SECTIONS: [(&str, &str); 12] = [
