@@ -19,6 +19,16 @@
 //! | `dutch-roll` | [`dutch_roll::DutchRollRequest`] | [`dutch_roll::DutchRollRun`] |
 //! | `derivatives` | [`derivatives::DerivativesRequest`] | [`derivatives::DerivativesOutcome`] |
 //! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
+//! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
+//! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
+//! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
+//! | `oscillate` | [`oscillate::OscillateRequest`] | [`oscillate::OscillateOutcome`] (`--write-aero`: [`oscillate::unsteady_aircraft`]) |
+//! | `export jsbsim` | [`export_jsbsim::ExportJsbsimRequest`] | [`export_jsbsim::ExportJsbsimOutcome`] |
+//! | `export avl` | [`export_avl::ExportAvlRequest`] | [`export_avl::ExportAvlOutcome`] |
+//! | `export state-space` | [`state_space::StateSpaceRequest`] | [`state_space::StateSpaceOutcome`] |
+//! | `import vspaero` | [`import_vspaero::ImportVspaeroRequest`] | [`import_vspaero::ImportVspaeroOutcome`] |
+//! | `list` | — | [`list`] |
+//! | `conventions` | — | [`CONVENTIONS`] |
 //!
 //! ```
 //! use dynstab::commands::{modes, parse_request};
@@ -42,10 +52,18 @@
 pub mod bode;
 pub mod derivatives;
 pub mod dutch_roll;
+pub mod export_avl;
+pub mod export_jsbsim;
+pub mod fit_forced;
+pub mod fit_free;
+pub mod fit_static;
+pub mod import_vspaero;
 pub mod input;
 pub mod modes;
+pub mod oscillate;
 pub mod report;
 pub mod simulate;
+pub mod state_space;
 pub mod sweep;
 pub mod trim;
 
@@ -160,6 +178,15 @@ impl LimitsRequest {
         })
     }
 }
+
+/// The built-in example aircraft (`dynstab list`): name and one-line description of each.
+pub fn list() -> Vec<(&'static str, &'static str)> {
+    crate::aircraft::builtin::list()
+}
+
+/// The project's single statement of axes, signs and units (`dynstab conventions`;
+/// docs/conventions.md), embedded so a build always gives the one it was built with.
+pub const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
 
 /// A degree value from a request, finite, in radians.
 pub(crate) fn radians(name: &str, degrees: f64) -> Result<f64> {
