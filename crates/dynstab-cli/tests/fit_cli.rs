@@ -1,6 +1,6 @@
 //! `dynstab fit` end to end: CSV files in, table/JSON out, errors for bad files.
 
-#[path = "../../dynstab/tests/fit_support/mod.rs"]
+#[path = "../../dynstab/tests/it/fit_support/mod.rs"]
 mod fit_support;
 
 use std::f64::consts::PI;

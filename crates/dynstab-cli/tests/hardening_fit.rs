@@ -2,7 +2,7 @@
 //! inputs instead), and its messages say what is wrong.
 
 mod cli_support;
-#[path = "../../dynstab/tests/fit_support/mod.rs"]
+#[path = "../../dynstab/tests/it/fit_support/mod.rs"]
 mod fit_support;
 
 use std::f64::consts::PI;

@@ -12,7 +12,7 @@
 //!
 //! Run: `nice cargo bench -p dynstab --bench uvlm`
 
-#[path = "../tests/uvlm_support/mod.rs"]
+#[path = "../tests/it/uvlm_support/mod.rs"]
 mod uvlm_support;
 
 use dynstab::aero::uvlm::{MotionAxis, WakeModel};

@@ -1,6 +1,6 @@
 //! Static-sweep linear-region detection and slopes (the V-tail UAV thesis (UTM): yaw ±25° in 5° steps).
 
-mod fit_support;
+use crate::fit_support;
 
 use dynstab::estimate::AngleUnit;
 use dynstab::estimate::static_sweep::{SweepAngle, fit_static};

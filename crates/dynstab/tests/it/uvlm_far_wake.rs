@@ -10,7 +10,7 @@
 //! strengths, which no smooth block sees, feeds back through the Kutta condition); four exact
 //! rows keep it stable.
 
-mod uvlm_support;
+use crate::uvlm_support;
 
 use dynstab::aero::uvlm::MotionAxis;
 use dynstab::estimate::oscillation::{ForcedOscillation, Frequency, OscillationSpec};

@@ -13,7 +13,7 @@
 //! relative; the totals include CDi, the Trefftz-plane drag (AVL's CDff); and the span loading
 //! (AVL's strip forces) as in vlm_avl_distribution.rs.
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{Comparison, check_recorded_runs, data};
 use dynstab::io::avl::{read_avl, read_run};

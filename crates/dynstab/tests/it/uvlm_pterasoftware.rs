@@ -8,7 +8,7 @@
 //! settle on within a few per cent, and each code's time-step study of the out-of-phase
 //! (damping) terms, which both move with the steps per cycle at fixed panels.
 
-mod uvlm_support;
+use crate::uvlm_support;
 
 use dynstab::aero::uvlm::MotionAxis;
 use dynstab::estimate::oscillation::ForcedOscillation;

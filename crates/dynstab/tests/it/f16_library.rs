@@ -13,7 +13,7 @@
 //! its last digit); check-case values, computed in single precision, within one unit of the
 //! last printed digit or 3·10⁻⁷ of the value where larger.
 
-mod f16_support;
+use crate::f16_support;
 
 use dynstab::aero::Controls;
 use dynstab::aero::f16::units::FOOT;

@@ -3,7 +3,7 @@
 //! Every record is generated here from C = C0 + a·angle + b·rate (+ transient, cubic term,
 //! harmonics, noise) with known a and b; the estimators must return them.
 
-mod fit_support;
+use crate::fit_support;
 
 use std::f64::consts::PI;
 

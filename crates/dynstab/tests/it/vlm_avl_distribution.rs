@@ -14,7 +14,7 @@
 //! - The distribution files using keywords dynstab does not support fail with an error naming
 //!   the file, line and keyword.
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};

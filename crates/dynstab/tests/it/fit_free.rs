@@ -1,6 +1,6 @@
 //! Free-oscillation (yaw rig, the V-tail UAV thesis (UTM)) estimation against exact and simulated records.
 
-mod fit_support;
+use crate::fit_support;
 
 use dynstab::estimate::free::{PivotShiftInput, TunnelFlow, analyse_rig, fit_free_oscillation};
 use fit_support::{Rng, released, times};

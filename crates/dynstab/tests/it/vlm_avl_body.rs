@@ -13,7 +13,7 @@
 //! roll, pitch and yaw) and sub_trim.run (written for the check) solved as AVL's OPER solves
 //! them.
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{Comparison, analysis_value, check_recorded_runs, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, analyse};

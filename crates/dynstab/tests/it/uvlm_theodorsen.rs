@@ -7,7 +7,7 @@
 //! number of 1): 8 and 16 chordwise panels are run and both the 16-panel values and the
 //! Richardson extrapolation 2·v16 − v8 are checked.
 
-mod uvlm_support;
+use crate::uvlm_support;
 
 use std::f64::consts::PI;
 

@@ -6,7 +6,7 @@
 //! control derivatives, the neutral point and the span loading at (α, β) = (2°, 0°) and
 //! (5°, 4°), each to 1e-5 relative (as `vlm_avl_distribution.rs` with the core off).
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{Comparison, analysis_value, check_strips, data};
 use dynstab::aero::vlm::{Condition, Options, VortexCore, analyse};

@@ -17,7 +17,7 @@
 //! each strip's quarter chord, Cl_p = −(2/b)·CD Σ A_s (y_s² + z_s²)/(S b); a NOALBE surface alone
 //! carries no circulation at all; malformed CDCL lines are errors naming file, line and field.
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{Comparison, analysis_value, at, check_recorded_runs, check_strips, data};
 use dynstab::aero::vlm::{Analysis, Options};

@@ -15,7 +15,7 @@
 //! they are held to one unit of the last printed digit, or 3·10⁻⁷ of the value where larger
 //! (ρ = ρ0·tfac^4.14 amplifies float32 rounding ~4×, ≈ 2.5·10⁻⁷ in q̄).
 
-mod f16_support;
+use crate::f16_support;
 
 use dynstab::aero::f16::{self, F16Engine, tables};
 use f16_support::{

@@ -174,7 +174,7 @@ fn engine_angular_momentum_adds_minus_omega_cross_h_to_the_moments() {
 
 #[test]
 fn the_thrust_table_is_read_from_the_aircraft_file() {
-    let text = include_str!("../../../examples/navion.toml").replace(
+    let text = include_str!("../../../../examples/navion.toml").replace(
         "[propulsion]\nthrust = \"trim\"",
         "[propulsion.table]\nthrottle = [0.0, 0.5, 1.0]\naltitude = [0.0, 3000.0]\n\
          thrust = [[0.0, 0.0], [2000.0, 1500.0], [4000.0, 3000.0]]\ntime_constant = 1.5",

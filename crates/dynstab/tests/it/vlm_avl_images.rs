@@ -17,7 +17,7 @@
 //!   the wing nears the ground, and far from it the free-air values return.
 //! - Bad header values give errors naming file, line and field.
 
-mod avl_support;
+use crate::avl_support;
 
 use avl_support::{
     Comparison, analysis_value, at, check_strips, lattice_difference, test_data as data,

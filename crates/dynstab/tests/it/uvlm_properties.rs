@@ -3,7 +3,7 @@
 //! mirror symmetry, linearity in amplitude, prescribed against free wake, and convergence in
 //! time step, wake length and panel count. Coarse AR-8 plates keep each test to seconds.
 
-mod uvlm_support;
+use crate::uvlm_support;
 
 use std::f64::consts::PI;
 

@@ -1,0 +1,47 @@
+//! The library's integration tests, one test binary (`it`) for all of them: each file of this
+//! folder is a module, and the shared helpers (`*_support/`) are compiled once, here. Before,
+//! every file was its own binary linking the whole library again (issue 21, item 6).
+//!
+//! Run one file's tests with a filter: `cargo test --release -p dynstab --test it vlm_theory::`.
+
+mod avl_support;
+mod f16_support;
+mod fit_support;
+mod uvlm_support;
+
+mod aero_tabular;
+mod avl_modes;
+mod cg_shift;
+mod export_avl;
+mod export_jsbsim;
+mod export_state_space;
+mod f16_book;
+mod f16_library;
+mod fit_forced;
+mod fit_free;
+mod fit_static;
+mod fuzz_regressions;
+mod interop_read;
+mod linear_disturbances;
+mod linear_modes;
+mod properties_aircraft;
+mod properties_csv;
+mod properties_lattice;
+mod propulsion_table;
+mod simulate_physics;
+mod span_efficiency;
+mod uvlm_betadot;
+mod uvlm_far_wake;
+mod uvlm_properties;
+mod uvlm_pterasoftware;
+mod uvlm_theodorsen;
+mod vlm_avl_body;
+mod vlm_avl_cdcl;
+mod vlm_avl_core;
+mod vlm_avl_distribution;
+mod vlm_avl_images;
+mod vlm_avl_reference;
+mod vlm_avl_run;
+mod vlm_input;
+mod vlm_symmetry;
+mod vlm_theory;
