@@ -1,6 +1,6 @@
 //! The `simulate`, `trim`, `sweep` and `list` commands end to end, and their error messages.
 
-mod cli_support;
+use crate::cli_support;
 
 use cli_support::{dynstab, json, repo};
 

@@ -1,9 +1,8 @@
 //! Issue 13: `dynstab fit` never prints a non-finite number as a result (it fails naming the
 //! inputs instead), and its messages say what is wrong.
 
-mod cli_support;
-#[path = "../../dynstab/tests/it/fit_support/mod.rs"]
-mod fit_support;
+use crate::cli_support;
+use crate::fit_support;
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, dynstab, json};
 
 /// AR-8 flat plate (chord 1 m, span 8 m), 4 chordwise × 4 strips per half, moment reference

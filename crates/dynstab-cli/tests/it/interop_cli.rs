@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, dynstab, json_of};
 
 fn data(name: &str) -> PathBuf {

@@ -2,7 +2,7 @@
 //! AVL's numbers (tests/data/avl_images/optvl_images_reference.json, OptVL), the note saying what
 //! the image means, and the refusal of flight dynamics for a half geometry.
 
-mod cli_support;
+use crate::cli_support;
 
 use cli_support::{fails, json, repo, run, test_data};
 use serde_json::Value;

@@ -1,7 +1,7 @@
 //! `--xcg` on the commands that fly an aircraft: the CLI moves the CG exactly as the library's
 //! `Aircraft::with_xcg` does, and refuses impossible values.
 
-mod cli_support;
+use crate::cli_support;
 
 use cli_support::{fails, json};
 use dynstab::aircraft::Aircraft;

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::Output;
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, fails as refused};
 
 fn dynstab(args: &[&str]) -> Output {

@@ -2,7 +2,7 @@
 //! distribution files (crates/dynstab/tests/data/avl, ORIGIN.md). The numbers against AVL are
 //! asserted in crates/dynstab/tests/vlm_avl_run.rs; here: the command, its document and errors.
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, avl_data as data, dynstab, json_of};
 
 /// `dynstab derivatives AVL --run RUN EXTRA…` on files of tests/data/avl.

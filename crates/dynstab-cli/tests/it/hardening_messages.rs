@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{fails, repo, run, write};
 
 const MASS: &str = "Lunit = 1.0 m\nMunit = 1.0 kg\nTunit = 1.0 s\n1.5 0.05 0 0 0.3 0.05 0.35\n";

@@ -2,7 +2,7 @@
 //! (crates/dynstab/tests/data/avl, ORIGIN.md). The numbers against AVL are asserted in
 //! crates/dynstab/tests/vlm_avl_cdcl.rs; here: the command, its document and its text.
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, avl_data as data, dynstab, json};
 
 fn reference_cdv(file: &str, case: usize) -> f64 {

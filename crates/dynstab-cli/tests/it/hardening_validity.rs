@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{fails, path_str as s, repo, run};
 
 fn ok_json(args: &[&str]) -> Value {

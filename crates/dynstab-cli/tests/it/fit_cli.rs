@@ -1,12 +1,11 @@
 //! `dynstab fit` end to end: CSV files in, table/JSON out, errors for bad files.
 
-#[path = "../../dynstab/tests/it/fit_support/mod.rs"]
-mod fit_support;
+use crate::fit_support;
 
 use std::f64::consts::PI;
 use std::path::Path;
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, dynstab, json};
 use fit_support::{released, times, write_csv};
 

@@ -2,7 +2,7 @@
 //! command line gives AVL's eigenvalues (OptVL, tests/data/avl_modes.json of the library crate),
 //! and the flags are refused where they do not apply.
 
-mod cli_support;
+use crate::cli_support;
 
 use cli_support::{dynstab, test_data as data};
 use serde_json::Value;

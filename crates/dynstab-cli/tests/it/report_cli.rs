@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use cli_support::{dynstab, json_of};
 use serde_json::Value;
 
-mod cli_support;
+use crate::cli_support;
 
 const SECTIONS: [&str; 12] = [
     "aircraft",

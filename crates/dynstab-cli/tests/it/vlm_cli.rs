@@ -1,6 +1,6 @@
 //! `dynstab derivatives` end to end: text, JSON, aircraft file written and read back.
 
-mod cli_support;
+use crate::cli_support;
 use cli_support::{assert_success, dynstab, json_of};
 use dynstab::aircraft::Aircraft;
 

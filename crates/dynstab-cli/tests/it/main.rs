@@ -1,0 +1,30 @@
+//! The CLI's integration tests, one test binary (`it`) for all of them: each file of this folder
+//! is a module running the `dynstab` binary, and the shared helpers are compiled once, here.
+//! Before, every file was its own binary (issue 21, item 6).
+//!
+//! Run one file's tests with a filter: `cargo test --release -p dynstab-cli --test it fit_cli::`.
+
+mod cli_support;
+// The library's fit-test helpers (seeded noise, CSV records), shared with crates/dynstab/tests.
+#[path = "../../../dynstab/tests/it/fit_support/mod.rs"]
+mod fit_support;
+
+mod avl_cdcl_cli;
+mod avl_images_cli;
+mod avl_modes_cli;
+mod avl_run_cli;
+mod cg_cli;
+mod cli_simulate;
+mod fit_cli;
+mod hardening_fit;
+mod hardening_messages;
+mod hardening_validity;
+mod interop_cli;
+mod linear_cli;
+mod oscillate_cli;
+mod report_cli;
+mod resource_limits;
+mod snapshot_json;
+mod stdout_errors;
+mod stdout_every_command;
+mod vlm_cli;
