@@ -13,6 +13,7 @@
 //! Run: `nice cargo bench -p dynstab --bench uvlm`
 
 #[path = "../tests/it/uvlm_support/mod.rs"]
+#[allow(dead_code, reason = "the bench needs only the plate")]
 mod uvlm_support;
 
 use dynstab::aero::uvlm::{MotionAxis, WakeModel};

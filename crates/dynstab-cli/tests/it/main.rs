@@ -7,6 +7,7 @@
 mod cli_support;
 // The library's fit-test helpers (seeded noise, CSV records), shared with crates/dynstab/tests.
 #[path = "../../../dynstab/tests/it/fit_support/mod.rs"]
+#[allow(dead_code, reason = "the seeded noise is for the library's fit tests")]
 mod fit_support;
 
 mod avl_cdcl_cli;

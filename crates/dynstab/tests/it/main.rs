@@ -6,6 +6,8 @@
 
 mod avl_support;
 mod f16_support;
+// Shared with the CLI's fit tests (its tests/it/main.rs), which alone write CSV records.
+#[allow(dead_code, reason = "write_csv is for the CLI's fit tests")]
 mod fit_support;
 mod uvlm_support;
 

@@ -1,6 +1,5 @@
 //! Running the `dynstab` binary from the CLI tests: one way to run it and to assert that it
 //! failed cleanly, shared by the hardening and resource-limit tests.
-#![allow(dead_code)] // each test file uses a different subset
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,7 +2,6 @@
 //! tools/crosscheck/check_avl_*.py scripts already mapped onto dynstab's names and signs):
 //! the keys of the reference files and the relative-difference rule, shared by the
 //! distribution and run-case tests.
-#![allow(dead_code)] // each test file uses a different subset
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -3,7 +3,6 @@
 //! using only the library's coefficient look-ups and engine functions, plus a small Newton
 //! trim. Shared by `f16_book.rs` (against the printed tables) and `f16_library.rs` (against
 //! dynstab's own 6-DOF and trim).
-#![allow(dead_code)]
 
 use dynstab::aero::f16::{self, F16Engine, tables};
 

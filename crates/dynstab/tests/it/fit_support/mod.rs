@@ -1,5 +1,4 @@
 //! Shared helpers of the `fit_*` integration tests: a seeded Gaussian generator and CSV writing.
-#![allow(dead_code)]
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -1,5 +1,4 @@
 //! Shared helpers of the `uvlm_*` integration tests: flat-plate geometries and runs.
-#![allow(dead_code)]
 
 use dynstab::aero::uvlm::MotionAxis;
 use dynstab::estimate::oscillation::Frequency;
