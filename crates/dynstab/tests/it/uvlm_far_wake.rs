@@ -9,6 +9,10 @@
 //! trailing edge the k = 0.005 run diverged (the step-to-step part of the newest rows'
 //! strengths, which no smooth block sees, feeds back through the Kutta condition); four exact
 //! rows keep it stable.
+//!
+//! The yaw run takes one to three minutes on 2 cores (every other test of the crate seconds):
+//! ignored unless the `slow` feature is on, `cargo test --release --features slow`,
+//! as CI runs it.
 
 use crate::uvlm_support;
 
@@ -83,6 +87,10 @@ fn grouped_pitch_and_plunge_of_the_uav_equal_the_exact_wake() {
 }
 
 #[test]
+#[cfg_attr(
+    not(feature = "slow"),
+    ignore = "slow: cargo test --release --features slow"
+)]
 fn grouped_yaw_of_the_uav_at_courant_one_equals_the_exact_wake() {
     let g = Geometry::load("uav").expect("built-in");
     let l = Lattice::build(&g).expect("lattice");
