@@ -41,7 +41,7 @@ script makes OptVL compute as AVL 3.32 does, which is what dynstab follows:
 
 --record writes crates/dynstab/tests/data/avl/optvl_body_reference.json (per file: every body
 node in dynstab body axes and its radius, the vortex count, the two cases; and the run case),
-asserted by crates/dynstab/tests/vlm_avl_body.rs.
+asserted by crates/dynstab/tests/it/vlm_avl_body.rs.
 """
 import sys
 

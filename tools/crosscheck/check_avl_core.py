@@ -13,7 +13,7 @@ plane cored between components, atpforc.f TPFORC) and dynstab with `--vortex-cor
 --record writes crates/dynstab/tests/data/avl/optvl_core_reference.json: per file AVL's vortex
 count, and at (alpha, beta) = (2, 0) and (5, 4) deg the mapped totals, derivatives, control
 derivatives, neutral point, CDff (`cases`) and the strip loads (`strips`), as the distribution
-reference holds them; crates/dynstab/tests/vlm_avl_core.rs compares them.
+reference holds them; crates/dynstab/tests/it/vlm_avl_core.rs compares them.
 """
 import pathlib
 import sys

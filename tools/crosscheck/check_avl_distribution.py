@@ -16,7 +16,7 @@ count, every vortex's bound-leg end points RV1, RV2, force point RV, control poi
 ENC (in dynstab body axes: (x, y, z) = (-X, Y, -Z) of AVL's), and at (alpha, beta) = (2, 0) and
 (5, 4) deg AVL's totals, stability- and body-axis derivatives, control derivatives, neutral point
 and CDff, each already mapped onto dynstab's names and conventions (the mapping is the one of
-check_avl_parity.py, whose docstring explains it), so that crates/dynstab/tests/vlm_avl_distribution.rs
+check_avl_parity.py, whose docstring explains it), so that crates/dynstab/tests/it/vlm_avl_distribution.rs
 compares without any conversion; and at both conditions the span loading, AVL's strip forces
 (SFFORC) in AVL's strip order, which is dynstab's (`strips`): per strip y, z (the strip's first
 bound leg's midpoint, body axes), CHORD, area CHORD*WSTRIP, CL_LSTRP (cl), CD_LSTRP (cd),

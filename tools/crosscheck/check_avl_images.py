@@ -20,7 +20,7 @@ of AVL's numbers onto dynstab's names and signs is used unchanged. --record writ
 crates/dynstab/tests/data/avl_images/optvl_images_reference.json (lattice and, at (alpha, beta)
 = (2, 0) and (5, 4) deg, totals, stability- and body-axis derivatives, control derivatives,
 neutral point, CDff, and the strip loads as check_avl_distribution.py records them) for
-crates/dynstab/tests/vlm_avl_images.rs.
+crates/dynstab/tests/it/vlm_avl_images.rs.
 """
 import pathlib
 import sys

@@ -27,7 +27,7 @@ them) are added as "solve alpha_deg", "solve beta_deg", "solve d_NAME", and the 
 the solved case (AVL's strip forces, check_avl_distribution.py's strip_values) as "strips".
 
 --record writes crates/dynstab/tests/data/avl/optvl_run_reference.json, asserted by
-crates/dynstab/tests/vlm_avl_run.rs.
+crates/dynstab/tests/it/vlm_avl_run.rs.
 """
 import json
 import pathlib

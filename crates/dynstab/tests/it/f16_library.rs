@@ -1,6 +1,6 @@
 //! The built-in `f16` through dynstab's own 6-DOF and trim against the printed results of
 //! Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed. (Tables 3.5-2, 3.6-2,
-//! 3.6-3, Example 3.6-2), and against the book's equations written out in tests/f16_support.
+//! 3.6-3, Example 3.6-2), and against the book's equations written out in tests/it/f16_support.
 //!
 //! The built-in carries the book program's gravity (32.17 ft/s²) and atmosphere (ADC), so the
 //! printed numbers are reproduced through the library: `trim`, `trim_coordinated_turn` and the

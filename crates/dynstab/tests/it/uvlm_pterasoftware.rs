@@ -108,7 +108,8 @@ fn rel(a: f64, b: f64) -> f64 {
 
 /// The longer studies quoted in docs/uvlm.md (about 3 minutes): dynstab at 80 and 160 steps,
 /// at 480 and 960 steps per cycle on the same panels, and at Courant 1 on 12 and 24 chordwise
-/// panels. `cargo test --release -p dynstab --test uvlm_pterasoftware -- --ignored --nocapture`
+/// panels.
+/// `cargo test --release -p dynstab --test it uvlm_pterasoftware:: -- --ignored --nocapture`
 #[test]
 #[ignore = "slow (minutes): the figures of docs/uvlm.md"]
 fn pterasoftware_case_long_studies() {
