@@ -3,7 +3,7 @@
 # plain `cargo build` with the sanitizer-coverage flags cargo-fuzz passes for `--sanitizer none`
 # (libfuzzer-sys compiles libFuzzer itself from its C++ sources with the system C++ compiler).
 #
-#   tools/fuzz.sh build                      build every target (fuzz/target/<triple>/release)
+#   tools/fuzz.sh build                      build every target (fuzz/target or CARGO_TARGET_DIR)
 #   tools/fuzz.sh run TARGET [libFuzzer flags]   fuzz TARGET from fuzz/corpus/TARGET + seeds
 #   tools/fuzz.sh smoke SECONDS              every target for SECONDS each (CI)
 #
@@ -15,7 +15,9 @@ cd "$(dirname "$0")/../fuzz"
 
 TARGETS=(aircraft_toml geometry_toml scenario_toml avl avl_mass airfoil record_csv inputs_csv cli_specs cli_args su2 fluent vspaero)
 TRIPLE="$(rustc -vV | sed -n 's/^host: //p')"
-BIN="target/$TRIPLE/release"
+# Where cargo puts the targets and the smoke logs: fuzz/target, or CARGO_TARGET_DIR when set.
+TARGET_DIR="${CARGO_TARGET_DIR:-target}"
+BIN="$TARGET_DIR/$TRIPLE/release"
 
 build() {
     # The flags of cargo-fuzz's `--sanitizer none` build (coverage counters, the PC table and
@@ -45,7 +47,7 @@ case "${1:-}" in
         seconds=${2:-10}
         build
         for t in "${TARGETS[@]}"; do
-            log="target/smoke-$t.log"
+            log="$TARGET_DIR/smoke-$t.log"
             if ! run "$t" -max_total_time="$seconds" -print_final_stats=1 >"$log" 2>&1; then
                 tail -40 "$log"
                 echo "fuzz target $t failed: the input is in fuzz/artifacts/$t/"
