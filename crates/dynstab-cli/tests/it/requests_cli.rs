@@ -282,7 +282,7 @@ fn oscillate_request_gives_the_cli_document_history_and_sweep() {
         std::fs::read_to_string(&hist).unwrap(),
         lib.history_csv(0).unwrap()
     );
-    assert_eq!(printed["pivot"], json!([0.1, 0.0, 0.0]));
+    assert_eq!(printed["pivot_m"], json!([0.1, 0.0, 0.0]));
     // An AR-8 plate at k = 0.2: CL_alpha below its steady 2πA/(A + 2) ≈ 5.0.
     let cl = num(&printed["coefficients"]["CL"]["in_phase"]);
     assert!((3.0..5.0).contains(&cl), "{cl}");
