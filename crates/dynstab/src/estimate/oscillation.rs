@@ -74,7 +74,7 @@ pub struct OscillationSpec {
     pub threads: usize,
     /// Keep every prescribed-wake row on its own instead of grouping the far rows
     /// (`aero::uvlm::far_wake`; grouping changes the derivatives by well under 10⁻⁴ of their
-    /// size, `tests/uvlm_far_wake.rs`, and makes a step several times cheaper).
+    /// size, `tests/it/uvlm_far_wake.rs`, and makes a step several times cheaper).
     pub exact_wake: bool,
 }
 

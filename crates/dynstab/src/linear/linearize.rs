@@ -9,7 +9,7 @@
 //!    derivatives of the linear derivative model ([`DimensionalDerivatives`]).
 //!
 //! Both give the longitudinal model on (u, w, q, θ) and the lateral model on (v, p, r, φ, ψ);
-//! `tests/linear_modes.rs` checks that they agree to 1e-6 relative. [`linearize`] uses the
+//! `tests/it/linear_modes.rs` checks that they agree to 1e-6 relative. [`linearize`] uses the
 //! textbook form for the linear derivative model with simple thrust and the numerical Jacobian
 //! for every other model ([`linearize_numerical`]); an engine model's states are appended to the
 //! longitudinal states (named `engine`, or `engine_0`, `engine_1`, … for several) and its

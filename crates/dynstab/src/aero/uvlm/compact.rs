@@ -4,7 +4,7 @@
 //! memory once (matrix–vector products: memory-bound), so storing their entries as `f32` halves
 //! the step's cost. Each entry is rounded to 6·10⁻⁸ relative; the products accumulate in `f64`,
 //! so a result carries about that relative error times the sum's cancellation, far below the
-//! lattice's discretisation error (`tests/uvlm_far_wake.rs` compares with `f64` storage). The
+//! lattice's discretisation error (`tests/it/uvlm_far_wake.rs` compares with `f64` storage). The
 //! factored bound matrix stays in `f64`: its solve amplifies rounding by the condition number.
 
 use crate::{Error, Result};

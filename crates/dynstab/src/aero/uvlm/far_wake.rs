@@ -21,7 +21,7 @@
 //! represented exactly. This is the far-field idea of a fast multipole or panel-clustering
 //! method (Greengard & Rokhlin 1987) applied along the wake's one dimension, time.
 //!
-//! The error is measured against the exact (ungrouped) wake in `tests/uvlm_far_wake.rs`.
+//! The error is measured against the exact (ungrouped) wake in `tests/it/uvlm_far_wake.rs`.
 
 /// How the rows are grouped.
 #[derive(Debug, Clone, Copy, PartialEq)]
