@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use dynstab::commands::input::{AircraftInput, VortexCoreChoice};
-use dynstab::commands::{LimitsRequest, Switch};
+use dynstab::commands::{LimitsRequest, MassOptions, Switch};
 
 /// On or off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -100,6 +100,45 @@ impl AircraftArgs {
             xcg: self.xcg,
             apparent_mass: self.apparent_mass.into(),
             vortex_core: self.vortex_core.into(),
+        }
+    }
+}
+
+/// A mass and its inertia as numbers (`derivatives --write-aero`, `export avl --mass`,
+/// `import vspaero`).
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct MassArgs {
+    /// Mass, kg (with --ixx, --iyy and --izz; instead of a mass file).
+    #[arg(long, value_name = "KG")]
+    pub mass_kg: Option<f64>,
+    /// Roll inertia Ixx about the CG, kg·m².
+    #[arg(long, value_name = "KG_M2")]
+    pub ixx: Option<f64>,
+    /// Pitch inertia Iyy about the CG, kg·m².
+    #[arg(long, value_name = "KG_M2")]
+    pub iyy: Option<f64>,
+    /// Yaw inertia Izz about the CG, kg·m².
+    #[arg(long, value_name = "KG_M2")]
+    pub izz: Option<f64>,
+    /// Product of inertia Ixz = ∫xz dm, kg·m².
+    #[arg(
+        long,
+        value_name = "KG_M2",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub ixz: f64,
+}
+
+impl MassArgs {
+    /// The request's mass options.
+    pub fn request(&self) -> MassOptions {
+        MassOptions {
+            mass_kg: self.mass_kg,
+            ixx: self.ixx,
+            iyy: self.iyy,
+            izz: self.izz,
+            ixz: self.ixz,
         }
     }
 }

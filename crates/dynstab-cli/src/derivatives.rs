@@ -47,21 +47,8 @@ pub struct DerivativesArgs {
     /// AVL `.mass` file: mass, inertia and CG (the CG becomes the moment reference).
     #[arg(long, value_name = "FILE.mass")]
     pub mass: Option<PathBuf>,
-    /// Mass, kg, for --write-aero (instead of --mass FILE.mass).
-    #[arg(long, value_name = "KG")]
-    pub mass_kg: Option<f64>,
-    /// Roll inertia Ixx, kg·m².
-    #[arg(long)]
-    pub ixx: Option<f64>,
-    /// Pitch inertia Iyy, kg·m².
-    #[arg(long)]
-    pub iyy: Option<f64>,
-    /// Yaw inertia Izz, kg·m².
-    #[arg(long)]
-    pub izz: Option<f64>,
-    /// Product of inertia Ixz = ∫xz dm, kg·m².
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub ixz: f64,
+    #[command(flatten)]
+    pub mass_options: crate::args::MassArgs,
     /// Reference speed for the aircraft file, m/s.
     #[arg(long, value_name = "M_S")]
     pub speed: Option<f64>,
@@ -92,11 +79,7 @@ impl DerivativesArgs {
             vortex_core: self.vortex_core.into(),
             limits: self.limits.request(),
             mass: self.mass.clone(),
-            mass_kg: self.mass_kg,
-            ixx: self.ixx,
-            iyy: self.iyy,
-            izz: self.izz,
-            ixz: self.ixz,
+            mass_options: self.mass_options.request(),
             speed: self.speed,
             altitude: self.altitude,
             length_unit: self.length_unit,

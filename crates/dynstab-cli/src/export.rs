@@ -44,21 +44,8 @@ struct AvlArgs {
     /// geometry's reference point.
     #[arg(long, value_name = "FILE.mass")]
     mass: Option<PathBuf>,
-    /// Mass, kg (for --mass).
-    #[arg(long)]
-    mass_kg: Option<f64>,
-    /// Roll inertia Ixx about the CG, kg·m² (for --mass).
-    #[arg(long)]
-    ixx: Option<f64>,
-    /// Pitch inertia Iyy, kg·m² (for --mass).
-    #[arg(long)]
-    iyy: Option<f64>,
-    /// Yaw inertia Izz, kg·m² (for --mass).
-    #[arg(long)]
-    izz: Option<f64>,
-    /// Product of inertia Ixz = ∫xz dm, kg·m² (for --mass).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    ixz: f64,
+    #[command(flatten)]
+    pub mass_options: crate::args::MassArgs,
     /// Metres per geometry length unit, written as the mass file's Lunit.
     #[arg(long, default_value_t = 1.0)]
     length_unit: f64,
@@ -128,11 +115,7 @@ impl AvlArgs {
     fn request(&self) -> ExportAvlRequest {
         ExportAvlRequest {
             geometry: self.geometry.clone(),
-            mass_kg: self.mass_kg,
-            ixx: self.ixx,
-            iyy: self.iyy,
-            izz: self.izz,
-            ixz: self.ixz,
+            mass_options: self.mass_options.request(),
             length_unit: self.length_unit,
             gravity: self.gravity,
         }

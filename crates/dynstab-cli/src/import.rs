@@ -41,21 +41,8 @@ struct VspaeroArgs {
     /// The .stab case at this AoA_, deg.
     #[arg(long, value_name = "DEG")]
     alpha: Option<f64>,
-    /// Mass, kg.
-    #[arg(long, value_name = "KG")]
-    mass_kg: Option<f64>,
-    /// Ixx about the CG (VSPAERO's Xcg_), kg·m².
-    #[arg(long)]
-    ixx: Option<f64>,
-    /// Iyy, kg·m².
-    #[arg(long)]
-    iyy: Option<f64>,
-    /// Izz, kg·m².
-    #[arg(long)]
-    izz: Option<f64>,
-    /// Ixz, kg·m².
-    #[arg(long, default_value_t = 0.0)]
-    ixz: f64,
+    #[command(flatten)]
+    pub mass_options: crate::args::MassArgs,
     /// A control-group column as a dynstab control (.stab only; repeatable):
     /// `elevator=ConGrp_1`, `aileron=-ConGrp_2` (a minus when a positive group deflection is
     /// dynstab's negative one: δe, δa trailing edge down, δa of the right aileron, δr trailing
@@ -96,11 +83,7 @@ impl VspaeroArgs {
             file: self.file.clone(),
             case: self.case,
             alpha: self.alpha,
-            mass_kg: self.mass_kg,
-            ixx: self.ixx,
-            iyy: self.iyy,
-            izz: self.izz,
-            ixz: self.ixz,
+            mass_options: self.mass_options.request(),
             control: self.controls.clone(),
             length_unit: self.length_unit.clone(),
             speed: self.speed,

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::LimitsRequest;
 use super::input::VortexCoreChoice;
+use super::{LimitsRequest, MassOptions};
 use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
 use crate::aircraft::{
     FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
@@ -155,16 +155,9 @@ pub struct DerivativesRequest {
     pub limits: LimitsRequest,
     /// AVL `.mass` file: mass, inertia and CG (the CG becomes the moment reference).
     pub mass: Option<PathBuf>,
-    /// Mass, kg, for the aircraft file (instead of `mass`).
-    pub mass_kg: Option<f64>,
-    /// Roll inertia Ixx, kg·m².
-    pub ixx: Option<f64>,
-    /// Pitch inertia Iyy, kg·m².
-    pub iyy: Option<f64>,
-    /// Yaw inertia Izz, kg·m².
-    pub izz: Option<f64>,
-    /// Product of inertia Ixz = ∫xz dm, kg·m².
-    pub ixz: f64,
+    /// The aircraft file's mass and inertia as numbers (instead of `mass`).
+    #[serde(flatten)]
+    pub mass_options: MassOptions,
     /// Reference speed of the aircraft file, m/s.
     pub speed: Option<f64>,
     /// Reference altitude of the aircraft file, m.
@@ -329,29 +322,17 @@ impl DerivativesOutcome {
 
     /// The mass for the aircraft file: from the mass file or from the options, never both.
     fn mass_properties(&self, r: &DerivativesRequest) -> Result<MassProperties> {
-        Ok(
-            match (self.mass_file.as_ref(), r.mass_kg, r.ixx, r.iyy, r.izz) {
-                (Some(m), None, None, None, None) => m.properties,
-                (None, Some(mass), Some(ixx), Some(iyy), Some(izz)) => MassProperties {
-                    mass,
-                    Ixx: ixx,
-                    Iyy: iyy,
-                    Izz: izz,
-                    Ixz: r.ixz,
-                    xcg: None,
-                },
-                (Some(_), ..) => {
-                    return Err(Error::Request(
-                        "give the mass either with --mass FILE.mass or with --mass-kg/--ixx/--iyy/--izz, not both".into(),
-                    ));
-                }
-                _ => {
-                    return Err(Error::Request(
-                        "--write-aero needs the mass: --mass FILE.mass, or all of --mass-kg --ixx --iyy --izz".into(),
-                    ));
-                }
-            },
-        )
+        let options = &r.mass_options;
+        match (self.mass_file.as_ref(), options.complete()) {
+            (Some(m), _) if options.is_empty() => Ok(m.properties),
+            (Some(_), _) => Err(Error::Request(
+                "give the mass either with --mass FILE.mass or with --mass-kg/--ixx/--iyy/--izz, not both".into(),
+            )),
+            (None, Some(p)) => Ok(p),
+            (None, None) => Err(Error::Request(
+                "--write-aero needs the mass: --mass FILE.mass, or all of --mass-kg --ixx --iyy --izz".into(),
+            )),
+        }
     }
 }
 

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::aircraft::MassProperties;
+use super::MassOptions;
 use crate::error::{Error, Result, ResultExt};
 use crate::geometry::Geometry;
 use crate::io::avl;
@@ -15,16 +15,9 @@ use crate::io::avl;
 pub struct ExportAvlRequest {
     /// Geometry: dynstab TOML, AVL file or built-in name.
     pub geometry: String,
-    /// Mass, kg (for the mass file).
-    pub mass_kg: Option<f64>,
-    /// Roll inertia Ixx about the CG, kg·m² (for the mass file).
-    pub ixx: Option<f64>,
-    /// Pitch inertia Iyy, kg·m² (for the mass file).
-    pub iyy: Option<f64>,
-    /// Yaw inertia Izz, kg·m² (for the mass file).
-    pub izz: Option<f64>,
-    /// Product of inertia Ixz = ∫xz dm, kg·m² (for the mass file).
-    pub ixz: f64,
+    /// The mass and inertia of the mass file.
+    #[serde(flatten)]
+    pub mass_options: MassOptions,
     /// Metres per geometry length unit, written as the mass file's Lunit.
     pub length_unit: f64,
     /// Gravity written to the mass file, m/s².
@@ -35,11 +28,7 @@ impl Default for ExportAvlRequest {
     fn default() -> Self {
         ExportAvlRequest {
             geometry: String::new(),
-            mass_kg: None,
-            ixx: None,
-            iyy: None,
-            izz: None,
-            ixz: 0.0,
+            mass_options: MassOptions::default(),
             length_unit: 1.0,
             gravity: 9.80665,
         }
@@ -60,18 +49,10 @@ impl ExportAvlOutcome {
     /// `izz`): one item at the geometry's reference point.
     pub fn mass_text(&self, request: &ExportAvlRequest) -> Result<String> {
         let r = request;
-        let (Some(mass), Some(ixx), Some(iyy), Some(izz)) = (r.mass_kg, r.ixx, r.iyy, r.izz) else {
+        let Some(props) = r.mass_options.complete() else {
             return Err(Error::Request(
                 "--mass needs --mass-kg, --ixx, --iyy and --izz".into(),
             ));
-        };
-        let props = MassProperties {
-            mass,
-            Ixx: ixx,
-            Iyy: iyy,
-            Izz: izz,
-            Ixz: r.ixz,
-            xcg: None,
         };
         avl::mass_text(
             &props,
@@ -115,7 +96,10 @@ mod tests {
             "{p:?}"
         );
         let partial = ExportAvlRequest {
-            izz: None,
+            mass_options: MassOptions {
+                izz: None,
+                ..request.mass_options
+            },
             ..request
         };
         assert_eq!(

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use super::MassOptions;
 use crate::aero::{Aerodynamics, LinearDerivatives};
-use crate::aircraft::MassProperties;
 use crate::error::{Error, Result};
 use crate::io::vspaero::{self, ImportedAircraft, StabImport, UnsteadyCase, VspFile};
 
@@ -23,16 +23,9 @@ pub struct ImportVspaeroRequest {
     pub case: Option<usize>,
     /// The .stab case at this AoA_, degrees.
     pub alpha: Option<f64>,
-    /// Mass, kg (.stab).
-    pub mass_kg: Option<f64>,
-    /// Ixx about the CG (VSPAERO's Xcg_), kg·m² (.stab).
-    pub ixx: Option<f64>,
-    /// Iyy, kg·m² (.stab).
-    pub iyy: Option<f64>,
-    /// Izz, kg·m² (.stab).
-    pub izz: Option<f64>,
-    /// Ixz, kg·m².
-    pub ixz: f64,
+    /// Mass and inertia about the CG (VSPAERO's Xcg_) of the aircraft a .stab becomes.
+    #[serde(flatten)]
+    pub mass_options: MassOptions,
     /// Control-group columns as dynstab controls (.stab only): `elevator=ConGrp_1`,
     /// `aileron=-ConGrp_2` (a minus when a positive group deflection is dynstab's negative
     /// one).
@@ -55,11 +48,7 @@ impl Default for ImportVspaeroRequest {
             file: PathBuf::new(),
             case: None,
             alpha: None,
-            mass_kg: None,
-            ixx: None,
-            iyy: None,
-            izz: None,
-            ixz: 0.0,
+            mass_options: MassOptions::default(),
             control: Vec::new(),
             length_unit: "m".into(),
             speed: None,
@@ -166,7 +155,7 @@ pub fn run(request: &ImportVspaeroRequest) -> Result<ImportVspaeroOutcome> {
 }
 
 fn stab(a: &ImportVspaeroRequest, source: &str) -> Result<StabOutcome> {
-    let (Some(mass), Some(ixx), Some(iyy), Some(izz)) = (a.mass_kg, a.ixx, a.iyy, a.izz) else {
+    let Some(mass) = a.mass_options.complete() else {
         return Err(Error::Request(
             "the aircraft file needs the mass: --mass-kg --ixx --iyy --izz (and --ixz)".into(),
         ));
@@ -180,14 +169,7 @@ fn stab(a: &ImportVspaeroRequest, source: &str) -> Result<StabOutcome> {
     });
     let opts = StabImport {
         name,
-        mass: MassProperties {
-            mass,
-            Ixx: ixx,
-            Iyy: iyy,
-            Izz: izz,
-            Ixz: a.ixz,
-            xcg: None,
-        },
+        mass,
         length_unit_m: length_unit(&a.length_unit)?,
         speed: a.speed,
         altitude: a.altitude,
@@ -287,7 +269,10 @@ mod tests {
         }
         assert!(s.imported.toml.contains("Cm_alpha"));
         let no_mass = ImportVspaeroRequest {
-            mass_kg: None,
+            mass_options: MassOptions {
+                mass_kg: None,
+                ..request.mass_options
+            },
             ..request
         };
         assert!(run(&no_mass).unwrap_err().to_string().contains("--mass-kg"));

@@ -123,6 +123,49 @@ impl Switch {
     }
 }
 
+/// A mass and its inertia as numbers (`--mass-kg`, `--ixx`, `--iyy`, `--izz`, `--ixz`): kg and
+/// kg·m² about the CG in body axes, Ixz = ∫xz dm. Used where a command takes the mass without a
+/// mass file (`derivatives --write-aero`, `export avl --mass`, `import vspaero`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MassOptions {
+    /// Mass, kg.
+    pub mass_kg: Option<f64>,
+    /// Roll inertia Ixx about the CG, kg·m².
+    pub ixx: Option<f64>,
+    /// Pitch inertia Iyy, kg·m².
+    pub iyy: Option<f64>,
+    /// Yaw inertia Izz, kg·m².
+    pub izz: Option<f64>,
+    /// Product of inertia Ixz = ∫xz dm, kg·m².
+    pub ixz: f64,
+}
+
+impl MassOptions {
+    /// Whether none of mass, Ixx, Iyy, Izz is given.
+    pub fn is_empty(&self) -> bool {
+        self.mass_kg.is_none() && self.ixx.is_none() && self.iyy.is_none() && self.izz.is_none()
+    }
+
+    /// The mass properties when the mass and the three inertias are all given (the CG is the
+    /// caller's); `None` otherwise, for the command to say what it needs.
+    pub fn complete(&self) -> Option<crate::aircraft::MassProperties> {
+        let (Some(mass), Some(ixx), Some(iyy), Some(izz)) =
+            (self.mass_kg, self.ixx, self.iyy, self.izz)
+        else {
+            return None;
+        };
+        Some(crate::aircraft::MassProperties {
+            mass,
+            Ixx: ixx,
+            Iyy: iyy,
+            Izz: izz,
+            Ixz: self.ixz,
+            xcg: None,
+        })
+    }
+}
+
 /// The caps on what one run may use (`--max-memory GIB`, `--max-cpu SECONDS`;
 /// docs/robustness.md); absent, the library's defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
