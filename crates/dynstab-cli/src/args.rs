@@ -167,7 +167,7 @@ impl LimitsArgs {
 /// Prints the notes of a loaded aircraft on standard error.
 pub fn print_notes(notes: &[String]) {
     for n in notes {
-        eprintln!("note: {n}");
+        crate::output::note(n);
     }
 }
 

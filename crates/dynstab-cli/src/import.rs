@@ -137,7 +137,7 @@ fn stab(a: &VspaeroArgs, s: &StabOutcome) -> anyhow::Result<()> {
         d.Cn_r
     );
     for n in &s.imported.notes {
-        eprintln!("note: {n}");
+        crate::output::note(n);
     }
     Ok(())
 }
@@ -152,7 +152,7 @@ fn unsteady(a: &VspaeroArgs, doc: &UnsteadyDocument) -> anyhow::Result<()> {
     );
     outln!("sign: {}", doc.sign_convention);
     for w in &doc.warnings {
-        outln!("warning: {w}");
+        crate::output::warning(w);
     }
     for c in &doc.cases {
         outln!(

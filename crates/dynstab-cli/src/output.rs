@@ -49,11 +49,30 @@ pub fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
 
-/// Prints each validity warning of a result as a `warning:` line after its table
-/// (docs/validity.md); the JSON documents carry the same list as `warnings`.
+/// Prints each validity warning of a result as a `warning:` line on standard error
+/// (docs/validity.md); the JSON documents carry the same list as `warnings`. Diagnostics never
+/// go to stdout, which holds the result only (so `--json > out.json` is always valid JSON).
 pub fn print_warnings(warnings: &dynstab::validity::Warnings) -> anyhow::Result<()> {
     for w in warnings.as_slice() {
-        outln!("warning: {w}");
+        warning(w);
     }
     Ok(())
+}
+
+/// Writes `warning: TEXT` on standard error.
+pub fn warning(text: impl std::fmt::Display) {
+    diagnostic(format_args!("warning: {text}"));
+}
+
+/// Writes `note: TEXT` on standard error.
+pub fn note(text: impl std::fmt::Display) {
+    diagnostic(format_args!("note: {text}"));
+}
+
+/// Writes one diagnostic line on standard error. A failed write (stderr closed or full) is
+/// ignored: a diagnostic that cannot be shown must not turn a result into a failure or a panic,
+/// as `eprintln!` would on a full device.
+pub fn diagnostic(line: std::fmt::Arguments<'_>) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{line}");
 }

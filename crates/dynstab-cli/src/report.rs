@@ -79,7 +79,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         r.records.len()
     );
     for n in &r.notes {
-        outln!("note: {n}");
+        crate::output::note(n);
     }
     Ok(())
 }
