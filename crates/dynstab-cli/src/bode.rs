@@ -86,6 +86,9 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     let outcome = bode::run(&request);
     spinner.finish_and_clear();
     let outcome = outcome?;
+    // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
+    // protected inputs of dynstab::files::protecting_inputs), before the first output.
+    csv_out::check_destinations(&outputs, &plots, &inputs)?;
     print_notes(&outcome.loaded.notes);
     let report = &outcome.document;
     if let Some(path) = &args.matrices {

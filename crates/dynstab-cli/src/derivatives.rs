@@ -104,6 +104,9 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     let outcome = derivatives::run(&request);
     spinner.finish_and_clear();
     let outcome = outcome?;
+    // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
+    // protected inputs of dynstab::files::protecting_inputs), before the first output.
+    csv_out::check_destinations(&outputs, &[], &inputs)?;
     let report = &outcome.document;
     if args.json {
         print_json_sorted(report)?;
@@ -120,7 +123,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.write_aero {
         csv_out::write_text(path, &inputs, &outcome.aircraft_toml(&request)?)?;
-        eprintln!("wrote {}", path.display());
+        crate::output::diagnostic(format_args!("wrote {}", path.display()));
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `dynstab dutch-roll`: the V-tail thesis's 2-DOF (β, r) Dutch-roll model under crosswind and gusts.
 
 use crate::output::outln;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use dynstab::commands::dutch_roll::{self, Crosswind, DutchRollRequest, LateralGust};
@@ -64,15 +64,16 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
     let files = request.aircraft.files();
     let inputs = paths(&files);
     // Every destination is checked first, so no file is written if one of them is bad.
-    csv_out::check_destinations(
-        &args.csv.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
-        &args.plot.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
-        &inputs,
-    )?;
+    let outputs: Vec<&Path> = args.csv.iter().map(PathBuf::as_path).collect();
+    let plots: Vec<&Path> = args.plot.iter().map(PathBuf::as_path).collect();
+    csv_out::check_destinations(&outputs, &plots, &inputs)?;
     let spinner = crate::progress::spinner(&format!("Dutch roll of {}", args.aircraft.aircraft));
     let outcome = dutch_roll::run(&request);
     spinner.finish_and_clear();
     let outcome = outcome?;
+    // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
+    // protected inputs of dynstab::files::protecting_inputs), before the first output.
+    csv_out::check_destinations(&outputs, &plots, &inputs)?;
     print_notes(&outcome.loaded.notes);
     let (ac, run) = (&outcome.loaded.aircraft, &outcome.run);
     if let Some(path) = &args.csv {

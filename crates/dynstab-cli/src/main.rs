@@ -66,6 +66,21 @@ enum Command {
 /// Parses the command line. Every option that takes a value accepts a negative number after a
 /// space (`--altitude -1000`, `--rudder-deg -5`), which clap would otherwise take for a flag.
 fn parse_cli() -> Cli {
+    let (cli, notes) = parse_args(
+        std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
+    );
+    for note in &notes {
+        crate::output::note(note);
+    }
+    cli.unwrap_or_else(|e| e.exit())
+}
+
+/// Parses an argument list (the program name first) as the binary does: old flag spellings
+/// rewritten to their new ones (with the deprecation notes returned), negative numbers allowed
+/// as option values. The fuzz targets of the argument grammars call this.
+fn parse_args(args: Vec<String>) -> (Result<Cli, clap::Error>, Vec<String>) {
     use clap::{CommandFactory, FromArgMatches};
     fn negative_numbers(cmd: clap::Command) -> clap::Command {
         cmd.mut_args(|a| {
@@ -77,22 +92,18 @@ fn parse_cli() -> Cli {
         })
         .mut_subcommands(negative_numbers)
     }
-    // Old flag spellings become their new ones first, each with a deprecation note.
-    let (args, notes) = deprecated::rewrite(
-        std::env::args_os()
-            .map(|a| a.to_string_lossy().into_owned())
-            .collect(),
-    );
-    for note in &notes {
-        eprintln!("note: {note}");
-    }
-    let matches = negative_numbers(Cli::command()).get_matches_from(args);
-    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    let (args, notes) = deprecated::rewrite(args);
+    let cli = negative_numbers(Cli::command())
+        .try_get_matches_from(args)
+        .and_then(|matches| Cli::from_arg_matches(&matches));
+    (cli, notes)
 }
 
 fn main() {
     let cli = parse_cli();
-    let outcome = match cli.command {
+    // Every file the command reads (also those an input names, such as AVL's AFILE and BFIL)
+    // is protected from its outputs, and no two of its outputs share a path (dynstab::files).
+    let outcome = dynstab::files::protecting_inputs(|| match cli.command {
         Command::List => list::run(),
         Command::Trim(args) => trim::run(args),
         Command::Simulate(args) => simulate::run(args),
@@ -107,7 +118,7 @@ fn main() {
         Command::Import(args) => import::run(args),
         Command::Report(args) => report::run(args),
         Command::Oscillate(args) => oscillate::run(args),
-    };
+    });
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.
         eprintln!("error: {err}");

@@ -1,4 +1,13 @@
-//! Output files: atomic writes that never replace an input.
+//! Input and output files: inputs read with a size cap from regular files only, outputs
+//! written atomically and never over an input.
+//!
+//! Inputs ([`read_input`], [`read_input_text`]) are read only from regular files (a device
+//! such as `/dev/zero` or a FIFO is refused before it is opened, so it can neither exhaust the
+//! memory nor block the run) and only up to [`MAX_INPUT_BYTES`]. Within a
+//! [`protecting_inputs`] scope (the CLI runs every command in one) every file read is recorded,
+//! including the files an input names (AVL's `AFILE` and `BFIL`, a geometry's airfoil and body
+//! files), and no output of the scope may replace one of them or a file the scope already
+//! wrote.
 //!
 //! Every file is written to a temporary file in the same folder, then renamed over the target,
 //! so a failed or interrupted write never leaves a partial file behind; a path that is also one
@@ -14,14 +23,170 @@
 //! `io` (result CSVs, aircraft TOML, JSBSim files) and the figure renderer of `report` write
 //! through these.
 
-use std::io::Write;
+use std::cell::RefCell;
+use std::io::{Read as _, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 
+/// Largest input file read, bytes: 1 GiB. The largest inputs in use (CFD histories of a few
+/// hundred thousand rows) are tens of megabytes; parsing a file takes a few times its size in
+/// memory, so this keeps a run inside the default memory cap (`limits`).
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// Reads an input file whole, refusing anything that is not a regular file (after following
+/// links) and any file larger than [`MAX_INPUT_BYTES`]; records the file in the enclosing
+/// [`protecting_inputs`] scope. Errors name the path.
+pub fn read_input(path: &Path) -> Result<Vec<u8>> {
+    read_input_capped(path, MAX_INPUT_BYTES)
+}
+
+/// [`read_input`] as UTF-8 text; invalid UTF-8 is an error naming the path.
+pub fn read_input_text(path: &Path) -> Result<String> {
+    let bytes = read_input(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "not UTF-8 text (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            ),
+        )
+    })
+}
+
+fn read_input_capped(path: &Path, cap: u64) -> Result<Vec<u8>> {
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "a device, FIFO or socket"
+        };
+        return Err(Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!("{what}, not a regular file: inputs are read from regular files only"),
+            ),
+        ));
+    }
+    let too_large = |size: u64| {
+        Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("{size} bytes or more, larger than the input cap of {cap} bytes"),
+            ),
+        )
+    };
+    if meta.len() > cap {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    // The file may grow between the size check and the read: read at most one byte past the cap.
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    file.take(cap.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > cap {
+        return Err(too_large(bytes.len() as u64));
+    }
+    record_read(path);
+    Ok(bytes)
+}
+
+/// The files read and written in the current [`protecting_inputs`] scope (canonical paths).
+#[derive(Default)]
+struct Scope {
+    read: Vec<PathBuf>,
+    written: Vec<PathBuf>,
+}
+
+thread_local! {
+    /// The innermost scope of this thread (`None`: no scope, nothing recorded).
+    static SCOPE: RefCell<Option<Scope>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` in a scope where every input read through [`read_input`] is protected: an output
+/// written in the scope through this module may not replace a file read in it (whether named on
+/// the command line or inside another input), nor a file written earlier in the scope (two
+/// outputs of one command sharing a path). The CLI runs each command in one; a library caller
+/// running one command may do the same. Scopes do not nest: an inner call runs in the outer
+/// scope.
+pub fn protecting_inputs<T>(f: impl FnOnce() -> T) -> T {
+    let opened = SCOPE.with(|s| {
+        let mut s = s.borrow_mut();
+        if s.is_some() {
+            return false;
+        }
+        *s = Some(Scope::default());
+        true
+    });
+    // Closes the scope even if `f` unwinds.
+    struct Close(bool);
+    impl Drop for Close {
+        fn drop(&mut self) {
+            if self.0 {
+                SCOPE.with(|s| *s.borrow_mut() = None);
+            }
+        }
+    }
+    let _close = Close(opened);
+    f()
+}
+
+fn record_read(path: &Path) {
+    if let Ok(canonical) = path.canonicalize() {
+        SCOPE.with(|s| {
+            if let Some(scope) = s.borrow_mut().as_mut() {
+                if !scope.read.contains(&canonical) {
+                    scope.read.push(canonical);
+                }
+            }
+        });
+    }
+}
+
+/// Refuses `output` when the current scope read it or already wrote it.
+fn refuse_scope_conflicts(output: &Path) -> Result<()> {
+    let target = link_target(output)?;
+    let Ok(canonical) = target.canonicalize() else {
+        return Ok(());
+    };
+    SCOPE.with(|s| match s.borrow().as_ref() {
+        Some(scope) if scope.read.contains(&canonical) => Err(Error::InvalidInput(format!(
+            "refusing to write {}: it is also an input file of this run (read while parsing)",
+            output.display()
+        ))),
+        Some(scope) if scope.written.contains(&canonical) => Err(Error::InvalidInput(format!(
+            "refusing to write {}: an earlier output of this run has the same path",
+            output.display()
+        ))),
+        _ => Ok(()),
+    })
+}
+
+fn record_written(path: &Path) {
+    let Ok(canonical) =
+        link_target(path).and_then(|t| t.canonicalize().map_err(|e| Error::io(path, e)))
+    else {
+        return;
+    };
+    SCOPE.with(|s| {
+        if let Some(scope) = s.borrow_mut().as_mut() {
+            scope.written.push(canonical);
+        }
+    });
+}
+
 /// Refuses `output` when it names the same file as one of `inputs` (after resolving links and
 /// relative parts). An output that does not exist yet cannot be an input.
 pub fn refuse_overwriting_inputs(output: &Path, inputs: &[&Path]) -> Result<()> {
+    refuse_scope_conflicts(output)?;
     let Ok(out) = output.canonicalize() else {
         return Ok(());
     };
@@ -214,7 +379,9 @@ pub fn write_atomic(
         // The temporary file may not exist (creation failed); nothing else to clean up.
         let _ = std::fs::remove_file(&temp);
         Error::io(path, e)
-    })
+    })?;
+    record_written(&target);
+    Ok(())
 }
 
 /// Writes `path` through a writer that only knows how to fill a file by its path (`draw`, e.g.
@@ -242,6 +409,8 @@ pub fn write_by_path(
             if outcome.is_err() {
                 // The temporary file may never have been created; nothing else to clean up.
                 let _ = std::fs::remove_file(&temp);
+            } else {
+                record_written(&target);
             }
             outcome
         }
@@ -266,6 +435,67 @@ pub fn write_by_path(
 /// Writes `text` to `path` atomically (see [`write_atomic`]).
 pub fn write_text(path: &Path, inputs: &[&Path], text: &str) -> Result<()> {
     write_atomic(path, inputs, |out| out.write_all(text.as_bytes()))
+}
+
+/// Writes several files as one: every destination is checked first ([`check_destinations`]),
+/// every file is then written to its temporary beside its target, and only when all of them
+/// are written are they renamed over their targets. A failure before the renames (a full disk,
+/// a folder that cannot be written) leaves every previous file whole and no temporary behind.
+/// Missing folders of the outputs are created. Returns the paths written.
+pub fn write_all_atomic(files: &[(PathBuf, &str)], inputs: &[&Path]) -> Result<Vec<PathBuf>> {
+    for (path, _) in files {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        }
+    }
+    let outputs: Vec<&Path> = files.iter().map(|(p, _)| p.as_path()).collect();
+    check_destinations(&outputs, &[], inputs)?;
+    for path in &outputs {
+        refuse_overwriting_inputs(path, inputs)?;
+    }
+    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let mut devices: Vec<(PathBuf, &str, &Path)> = Vec::new();
+    let discard = |staged: &[(PathBuf, PathBuf)]| {
+        for (temp, _) in staged {
+            let _ = std::fs::remove_file(temp);
+        }
+    };
+    for (path, text) in files {
+        match destination(path)? {
+            Destination::Device(device) => devices.push((device, text, path)),
+            Destination::Replace {
+                path: target,
+                permissions,
+            } => {
+                let temp = temporary_beside(&target)?;
+                let outcome =
+                    std::fs::write(&temp, text.as_bytes()).and_then(|()| match &permissions {
+                        Some(p) => std::fs::set_permissions(&temp, p.clone()),
+                        None => Ok(()),
+                    });
+                staged.push((temp, target));
+                if let Err(e) = outcome {
+                    discard(&staged);
+                    return Err(Error::io(path.as_path(), e));
+                }
+            }
+        }
+    }
+    for (i, (temp, target)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(temp, target) {
+            discard(&staged[i..]);
+            return Err(Error::io(target.as_path(), e));
+        }
+        record_written(target);
+    }
+    for (device, text, path) in devices {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(&device)
+            .and_then(|mut f| f.write_all(text.as_bytes()))
+            .map_err(|e| Error::io(path, e))?;
+    }
+    Ok(files.iter().map(|(p, _)| p.clone()).collect())
 }
 
 /// `.tmp-PID-NAME` in the folder of `path`: same file system, so the rename is atomic, and the
@@ -418,5 +648,91 @@ mod tests {
         let out = dir.path().join("no-such-folder").join("x.csv");
         let err = write_text(&out, &[], "x").unwrap_err();
         assert!(err.to_string().contains("x.csv"), "{err}");
+    }
+
+    // ------------------------------------------------------------------ inputs (issue 22)
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_or_fifo_is_refused_before_it_is_read() {
+        let err = read_input(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(err.contains("/dev/zero"), "{err}");
+        assert!(err.contains("not a regular file"), "{err}");
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        // Opening a FIFO with no writer would block: the refusal comes before the open.
+        let err = read_input_text(&fifo).unwrap_err().to_string();
+        assert!(err.contains("not a regular file"), "{err}");
+        let err = read_input(dir.path()).unwrap_err().to_string();
+        assert!(err.contains("a folder"), "{err}");
+    }
+
+    #[test]
+    fn an_input_beyond_the_cap_is_refused_and_one_at_it_is_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.csv");
+        std::fs::write(&path, vec![b'1'; 101]).unwrap();
+        let err = read_input_capped(&path, 100).unwrap_err().to_string();
+        assert!(err.contains("101 bytes"), "{err}");
+        assert!(err.contains("cap of 100 bytes"), "{err}");
+        assert_eq!(read_input_capped(&path, 101).unwrap().len(), 101);
+        std::fs::write(&path, [0xff, 0xfe]).unwrap();
+        let err = read_input_text(&path).unwrap_err().to_string();
+        assert!(err.contains("not UTF-8"), "{err}");
+    }
+
+    #[test]
+    fn in_a_scope_a_file_read_may_not_be_written_nor_one_path_written_twice() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("foil.dat");
+        std::fs::write(&input, "1 0\n0 0\n").unwrap();
+        let out = dir.path().join("out.csv");
+        protecting_inputs(|| {
+            read_input(&input).unwrap();
+            // Not named in `inputs`: the scope remembers it was read.
+            let err = write_text(&input, &[], "x").unwrap_err().to_string();
+            assert!(err.contains("also an input file"), "{err}");
+            write_text(&out, &[], "first").unwrap();
+            let err = write_text(&out, &[], "second").unwrap_err().to_string();
+            assert!(err.contains("earlier output of this run"), "{err}");
+            let err = check_destinations(&[out.as_path()], &[], &[])
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains("earlier output"), "{err}");
+        });
+        assert_eq!(std::fs::read_to_string(&input).unwrap(), "1 0\n0 0\n");
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "first");
+        // Outside a scope nothing is remembered.
+        read_input(&input).unwrap();
+        write_text(&out, &[], "third").unwrap();
+        write_text(&out, &[], "fourth").unwrap();
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "fourth");
+    }
+
+    #[test]
+    fn files_written_as_one_leave_the_previous_set_whole_on_a_failure() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a/one.xml");
+        let b = dir.path().join("b/two.xml");
+        let written = write_all_atomic(&[(a.clone(), "a1"), (b.clone(), "b1")], &[]).unwrap();
+        assert_eq!(written, vec![a.clone(), b.clone()]);
+        // The second output's folder becomes a file: the set fails before the first is replaced.
+        std::fs::remove_dir_all(dir.path().join("b")).unwrap();
+        std::fs::write(dir.path().join("b"), "not a folder").unwrap();
+        assert!(write_all_atomic(&[(a.clone(), "a2"), (b.clone(), "b2")], &[]).is_err());
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "a1");
+        assert_eq!(
+            leftovers(&dir.path().join("a")),
+            vec!["one.xml".to_string()]
+        );
+        // An input among the outputs: nothing written.
+        let err = write_all_atomic(&[(a.clone(), "a3")], &[a.as_path()]).unwrap_err();
+        assert!(err.to_string().contains("input"), "{err}");
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "a1");
     }
 }

@@ -64,8 +64,10 @@ fn a_fixed_density_that_is_not_the_altitudes_warns() {
         w.iter().any(|w| w.contains("condition.density = 0.30450")),
         "{w:?}"
     );
-    let (_, text, _) = run(&["trim", s(&f)]);
-    assert!(text.contains("warning: condition.density"), "{text}");
+    // Diagnostics go to stderr, the result alone to stdout (issue 22 item 19).
+    let (_, text, err) = run(&["trim", s(&f)]);
+    assert!(err.contains("warning: condition.density"), "{err}");
+    assert!(!text.contains("warning:"), "{text}");
 }
 
 #[test]
@@ -91,8 +93,8 @@ fn missing_rudder_derivatives_warn_in_simulate_and_sweep() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("|beta| 0.000"), "{out}");
     assert!(
-        out.contains("warning: the rudder input does nothing"),
-        "{out}"
+        err.contains("warning: the rudder input does nothing"),
+        "{err}"
     );
     let doc = ok_json(&[
         "sweep",
@@ -340,13 +342,13 @@ fn rk4_step_near_the_fastest_mode_warns() {
         "--duration",
         "10",
     ];
-    let (_, out, _) = run(&[&args[..], &["--dt", "0.25"]].concat());
+    let (_, _, err) = run(&[&args[..], &["--dt", "0.25"]].concat());
     assert!(
-        out.contains("warning: RK4 step dt = 0.25 s is coarse"),
-        "{out}"
+        err.contains("warning: RK4 step dt = 0.25 s is coarse"),
+        "{err}"
     );
-    let (_, out, _) = run(&[&args[..], &["--dt", "0.01"]].concat());
-    assert!(!out.contains("RK4 step"), "{out}");
+    let (_, _, err) = run(&[&args[..], &["--dt", "0.01"]].concat());
+    assert!(!err.contains("RK4 step"), "{err}");
 }
 
 #[test]

@@ -53,8 +53,7 @@ fn caused(context: String, cause: impl std::fmt::Display) -> Error {
 
 /// The `Cn_beta` of a `dynstab fit free --json` document.
 pub fn dynamic_cn_beta(path: &Path) -> Result<f64> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| caused(format!("reading {}", path.display()), e))?;
+    let text = crate::files::read_input_text(path)?;
     let v: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| caused(format!("{}: not valid JSON", path.display()), e))?;
     v.get("Cn_beta")

@@ -214,7 +214,7 @@ fn unsteady(a: &ImportVspaeroRequest, source: &str) -> Result<UnsteadyDocument> 
 }
 
 fn polar(a: &ImportVspaeroRequest, source: &str) -> Result<PolarDocument> {
-    let text = std::fs::read_to_string(&a.file).map_err(|e| Error::io(&a.file, e))?;
+    let text = crate::files::read_input_text(&a.file)?;
     let table = vspaero::parse_polar(&text, source)?;
     let wanted = [
         ("AoA", "alpha_deg"),

@@ -28,7 +28,7 @@ impl Aircraft {
 
     /// Loads an aircraft from a TOML file.
     pub fn load(path: &Path) -> Result<Aircraft> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::files::read_input_text(path)?;
         Aircraft::from_toml_str(&text, &path.display().to_string())
     }
 

@@ -9,7 +9,7 @@ use crate::{Error, Result};
 
 /// Reads an airfoil coordinate file and returns its mean line.
 pub fn read(path: &Path) -> Result<Camber> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse(&text, &path.display().to_string())
 }
 

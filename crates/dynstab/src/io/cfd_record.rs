@@ -122,7 +122,7 @@ pub struct ForcedInput {
 
 /// Reads a forced-oscillation record in any supported format and maps its columns.
 pub fn read_forced_input(path: &Path, opts: &RecordOptions) -> Result<ForcedInput> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::files::read_input(path)?;
     let source = path.display().to_string();
     let format = opts
         .format

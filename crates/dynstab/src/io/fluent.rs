@@ -36,7 +36,7 @@ pub fn looks_like_report(bytes: &[u8]) -> bool {
 
 /// Reads a Fluent report file.
 pub fn read_report(path: &Path) -> Result<FluentReport> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse_report(&text, &path.display().to_string())
 }
 

@@ -127,7 +127,7 @@ fn one() -> f64 {
 
 /// Reads a TOML geometry file.
 pub fn read(path: &Path) -> Result<Geometry> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse(&text, &path.display().to_string(), path.parent())
 }
 

@@ -54,7 +54,6 @@ use crate::aero::tabular::{Multiplier, TableTerm, Variable};
 use crate::aero::{Aerodynamics, DragModel, LinearDerivatives, TabularAero};
 use crate::aircraft::{Aircraft, Propulsion};
 use crate::error::{Error, Result};
-use crate::io::csv_out;
 use crate::trim::{Trim, TrimTarget, trim};
 
 mod f16;
@@ -202,24 +201,23 @@ impl JsbsimModel {
         ]
     }
 
-    /// Writes the three files under `root` (folders created), each atomically; refuses to
-    /// overwrite any of `inputs`. Returns the paths written.
+    /// Writes the three files under `root` (folders created) as one
+    /// ([`crate::files::write_all_atomic`]: all checked and written before any replaces its
+    /// predecessor, so a failure leaves a previous export whole); refuses to overwrite any of
+    /// `inputs`. Returns the paths written.
     pub fn write(&self, root: &Path, inputs: &[&Path]) -> Result<Vec<PathBuf>> {
         let texts = [
-            &self.aircraft_xml,
-            &self.initial_condition_xml,
-            &self.script_xml,
+            self.aircraft_xml.as_str(),
+            self.initial_condition_xml.as_str(),
+            self.script_xml.as_str(),
         ];
-        let mut written = Vec::new();
-        for (rel, text) in self.relative_paths().iter().zip(texts) {
-            let path = root.join(rel);
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-            }
-            csv_out::write_text(&path, inputs, text)?;
-            written.push(path);
-        }
-        Ok(written)
+        let files: Vec<(PathBuf, &str)> = self
+            .relative_paths()
+            .iter()
+            .zip(texts)
+            .map(|(rel, text)| (root.join(rel), text))
+            .collect();
+        crate::files::write_all_atomic(&files, inputs)
     }
 }
 

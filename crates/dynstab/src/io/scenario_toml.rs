@@ -59,7 +59,7 @@ pub struct ScenarioInput {
 impl ScenarioFile {
     /// Reads a scenario file.
     pub fn load(path: &Path) -> Result<ScenarioFile> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::files::read_input_text(path)?;
         ScenarioFile::parse(&text, &path.display().to_string())
     }
 

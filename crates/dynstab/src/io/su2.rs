@@ -83,7 +83,7 @@ pub fn looks_like_history(bytes: &[u8]) -> bool {
 
 /// Reads an SU2 history file; `time_step` (s, from the configuration) fixes the time base.
 pub fn read_history(path: &Path, time_step: Option<f64>) -> Result<Su2History> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::files::read_input(path)?;
     parse_history(&bytes, &path.display().to_string(), time_step)
 }
 
@@ -359,7 +359,7 @@ pub struct Su2Config {
 impl Su2Config {
     /// Reads a configuration file.
     pub fn read(path: &Path) -> Result<Su2Config> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::files::read_input_text(path)?;
         Su2Config::parse(&text, &path.display().to_string())
     }
 

@@ -17,7 +17,7 @@ pub use crate::table::Table;
 impl Table {
     /// Reads a CSV file. Lines starting with `#` are comments.
     pub fn read(path: &Path) -> Result<Table> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bytes = crate::files::read_input(path)?;
         Table::parse(&bytes, &path.display().to_string())
     }
 

@@ -106,7 +106,7 @@ impl StabCase {
 
 /// Reads a `.stab`, `.qstab`, `.pstab` or `.rstab` file.
 pub fn read_stab(path: &Path) -> Result<Vec<StabCase>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse_stab(&text, &path.display().to_string())
 }
 

@@ -59,7 +59,7 @@ const TIME_UNITS: &[(&str, f64)] = &[("s", 1.0), ("ms", 0.001), ("min", 60.0), (
 
 /// Reads an AVL mass file.
 pub fn read_mass(path: &Path) -> Result<MassDistribution> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse_mass(&text, &path.display().to_string())
 }
 

@@ -191,7 +191,7 @@ fn count(v: f64, file: &str, line: usize, field: &str) -> Result<usize> {
 
 /// Reads an AVL geometry file.
 pub fn read_avl(path: &Path) -> Result<Geometry> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse_avl(&text, &path.display().to_string(), path.parent())
 }
 

@@ -216,7 +216,7 @@ impl AvlRunCase {
 
 /// Reads an AVL run file.
 pub fn read_run(path: &Path) -> Result<Vec<AvlRunCase>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::files::read_input_text(path)?;
     parse_run(&text, &path.display().to_string())
 }
 

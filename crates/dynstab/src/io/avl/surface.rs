@@ -538,7 +538,8 @@ pub(super) fn coordinate_file(
         return Err(r.err(ln, Some(keyword), format!("empty {kind} file name")));
     }
     let path = r.dir.map(|d| d.join(&name)).unwrap_or_else(|| name.into());
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    // A size-capped read of a regular file, recorded as a protected input (crate::files).
+    let text = crate::files::read_input_text(&path).map_err(|e| {
         r.err(
             ln,
             Some(keyword),
