@@ -11,11 +11,18 @@ use crate::cli_support::run;
 fn split_streams(args: &[&str]) -> (String, String) {
     let (code, out, err) = run(args);
     assert_eq!(code, 0, "{args:?}: {err}");
-    assert!(
-        !out.contains("warning:"),
-        "{args:?}: a warning on stdout: {out}"
-    );
-    assert!(!out.contains("note:"), "{args:?}: a note on stdout: {out}");
+    // A diagnostic is a line of its own (a table's footnote, "  note: ωn²|φ/β| …" under the
+    // levels, is part of the result).
+    for line in out.lines() {
+        assert!(
+            !line.starts_with("warning:"),
+            "{args:?}: a warning on stdout: {out}"
+        );
+        assert!(
+            !line.starts_with("note:"),
+            "{args:?}: a note on stdout: {out}"
+        );
+    }
     (out, err)
 }
 
