@@ -198,6 +198,103 @@ impl Geometry {
         for s in &self.surfaces {
             s.validate_rules(self.discretization)?;
         }
+        self.check_image_planes()
+    }
+
+    /// Refuses a lifting surface (or its YDUPLICATE copy) that crosses an image plane — points
+    /// strictly on both sides — or has a section interval lying in it. The images model a flow
+    /// that is mirror-symmetric (or antisymmetric) about the plane with the real geometry on
+    /// one side: a surface across the plane overlaps its own image (the lattice then gives
+    /// numbers such as CL_α −106 with no error), and one in the plane coincides with it. A
+    /// surface that only touches the plane is legitimate: a half wing with its root at y = 0
+    /// beside iYsym's wall, or a fin standing on a ground or wall plane (AVL's own examples
+    /// model half geometries and tunnel walls this way). Since incidence and camber rotate the
+    /// normals only, the panels' corners lie on the ruled surface through the sections'
+    /// leading and trailing edges, which share each section's y and z: the sections' leading
+    /// edges bound the surface's y and z.
+    pub fn check_image_planes(&self) -> Result<()> {
+        let r = &self.reference;
+        let scale = r.span.max(r.chord).max(self.images.z_plane.abs());
+        let tol = 1e-9 * scale;
+        let kind = |p: ImagePlane| match p {
+            ImagePlane::Wall => "a wall plane",
+            ImagePlane::FreeSurface => "a free-surface plane",
+        };
+        let mut planes: Vec<(usize, f64, String)> = Vec::new();
+        if let Some(p) = self.images.y {
+            planes.push((
+                1,
+                0.0,
+                format!(
+                    "the image plane y = 0 (AVL iYsym = {}, TOML images.y; {})",
+                    p.sign(),
+                    kind(p)
+                ),
+            ));
+        }
+        if let Some(p) = self.images.z {
+            // + 0.0 prints a plane at −0.0 as 0.
+            let z = self.images.z_plane + 0.0;
+            planes.push((
+                2,
+                z,
+                format!(
+                    "the image plane at body z = {z} (AVL iZsym = {}, Zsym = {}; TOML \
+                     images.z_plane; {})",
+                    p.sign(),
+                    -z + 0.0,
+                    kind(p)
+                ),
+            ));
+        }
+        for s in &self.surfaces {
+            let mut copies = vec![(
+                "",
+                s.sections
+                    .iter()
+                    .map(|x| x.leading_edge)
+                    .collect::<Vec<_>>(),
+            )];
+            if let Some(y0) = s.mirror_y {
+                copies.push((
+                    " (its YDUPLICATE copy)",
+                    s.sections
+                        .iter()
+                        .map(|x| {
+                            let [px, py, pz] = x.leading_edge;
+                            [px, 2.0 * y0 - py, pz]
+                        })
+                        .collect(),
+                ));
+            }
+            for (axis, at, plane) in &planes {
+                for (copy, points) in &copies {
+                    let d: Vec<f64> = points.iter().map(|p| p[*axis] - at).collect();
+                    let above = d.iter().position(|&x| x > tol);
+                    let below = d.iter().position(|&x| x < -tol);
+                    if let (Some(i), Some(j)) = (above, below) {
+                        let (i, j) = (i.min(j) + 1, i.max(j) + 1);
+                        return Err(Error::InvalidInput(format!(
+                            "surface '{}'{copy} crosses {plane}: its sections {i} and {j} lie on \
+                             opposite sides, so it overlaps its own image; the images model a \
+                             geometry wholly on one side of the plane (it may touch it): move \
+                             the plane or the surface, or remove the image",
+                            s.name
+                        )));
+                    }
+                    if let Some(k) = d.windows(2).position(|w| w.iter().all(|x| x.abs() <= tol)) {
+                        return Err(Error::InvalidInput(format!(
+                            "surface '{}'{copy} lies in {plane} between its sections {} and {}: \
+                             its image coincides with it (no load by symmetry, and a singular \
+                             system); remove it or the image",
+                            s.name,
+                            k + 1,
+                            k + 2
+                        )));
+                    }
+                }
+            }
+        }
         Ok(())
     }
 

@@ -22,7 +22,7 @@ use crate::avl_support;
 use avl_support::{
     Comparison, analysis_value, at, check_strips, lattice_difference, test_data as data,
 };
-use dynstab::aero::vlm::{Analysis, Condition, Options, State, Variable, analyse};
+use dynstab::aero::vlm::{Analysis, State, Variable};
 use dynstab::geometry::{Geometry, ImagePlane, Lattice};
 use dynstab::io::avl::{parse_avl, read_avl};
 use serde_json::Value;
@@ -320,20 +320,17 @@ fn geometry_toml_images_are_read_and_checked() {
 
 #[test]
 fn a_fin_in_the_wall_plane_is_refused_by_name() {
-    // Its image coincides with it: without the check the system is singular.
-    let g = parse_avl(
+    // Its image coincides with it: without the check the system is singular. The reader's
+    // validation refuses it (Geometry::check_image_planes), naming the file.
+    let e = parse_avl(
         "Fin on the wall\n0.0\n1 0 0.0\n1.0 0.5 2.0\n0 0 0\nSURFACE\nWing\n4 1.0 6 1.0\nSECTION\n0 0 0 0.5 0\nSECTION\n0 1 0 0.5 0\nSURFACE\nFin\n4 1.0 4 1.0\nSECTION\n1 0 0 0.4 0\nSECTION\n1.1 0 0.5 0.3 0\n",
         "fin.avl",
         None,
     )
-    .unwrap();
-    let condition = Condition {
-        alpha: 0.03,
-        beta: 0.0,
-        mach: 0.0,
-    };
-    let e = analyse(&g, &condition, &Options::default())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("'Fin'") && e.contains("wall plane"), "{e}");
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("fin.avl") && e.contains("'Fin'") && e.contains("wall plane"),
+        "{e}"
+    );
 }
