@@ -56,8 +56,13 @@ pub struct GeometryFlight {
     pub apparent_mass: bool,
     /// Threads for the lattice LU (0: all).
     pub threads: usize,
-    /// The lattice's vortex kernel (dynstab's singular one by default, or AVL's core).
+    /// The lattice's vortex kernel (dynstab's singular one, or AVL's core).
     pub vortex_core: VortexCore,
+    /// Memory cap of the lattice solve, bytes (`None`: what the system has available); checked
+    /// from the panel counts before the lattice is built ([`crate::aero::vlm::check_resources`]).
+    pub memory_limit: Option<u128>,
+    /// Cap on the lattice solve's estimated processor time, s (`None`: none).
+    pub cpu_limit_s: Option<f64>,
 }
 
 /// The apparent-mass terms added to an aircraft, for the report.
@@ -105,6 +110,13 @@ pub fn aircraft_from_geometry(
     flight: &GeometryFlight,
 ) -> Result<GeometryAircraft> {
     let unit = require_positive("length unit (metres per geometry unit)", mass.length_unit_m)?;
+    // The user's inertias are checked as a rigid body's before anything else, and before the
+    // apparent inertia is added: that share acts normal to the surfaces only (it is no rigid
+    // body's), so it could otherwise make a valid tensor fail the triangle inequalities or an
+    // invalid one pass them.
+    mass.properties
+        .check_rigid_body()
+        .map_err(|e| Error::Physics(format!("the mass and inertias about the CG: {e}")))?;
     geometry.reference.point = mass.cg_m.map(|x| x / unit);
     let gravity = require_positive("gravity", mass.gravity.unwrap_or(atmosphere::G0))?;
     let (density, density_given) = match flight.density.or(mass.density) {
@@ -129,6 +141,16 @@ pub fn aircraft_from_geometry(
             ));
         }
     };
+    let options = Options {
+        threads: flight.threads,
+        vortex_core: flight.vortex_core,
+        memory_limit: flight.memory_limit,
+        cpu_limit_s: flight.cpu_limit_s,
+        ..Options::default()
+    };
+    // The caps, from the panel counts, before the lattice is built (as `derivatives` does).
+    geometry.validate()?;
+    crate::aero::vlm::check_resources(&geometry, &options)?;
     let lattice = Lattice::build(&geometry)?;
     let elevator = lattice
         .controls
@@ -139,7 +161,9 @@ pub fn aircraft_from_geometry(
         // The image plane is part of the geometry, fixed in body axes: nothing in the linear
         // model knows the height, so a climb or a descent keeps this height's ground effect.
         notes.push(format!(
-            "image plane at body z = {} (AVL iZsym ≠ 0, e.g. ground effect): the derivatives hold at              that height and attitude only; trim, modes, simulate and bode use them at every              altitude (no height dependence of the image's effect is modelled)",
+            "image plane at body z = {} (AVL iZsym ≠ 0, e.g. ground effect): the derivatives hold at \
+             that height and attitude only; trim, modes, simulate and bode use them at every \
+             altitude (no height dependence of the image's effect is modelled)",
             geometry.images.z_plane
         ));
     }
@@ -157,14 +181,8 @@ pub fn aircraft_from_geometry(
                 .into(),
         ),
     }
-    let options = Options {
-        threads: flight.threads,
-        vortex_core: flight.vortex_core,
-        ..Options::default()
-    };
-    if flight.vortex_core != VortexCore::Off {
-        notes.push(format!("vortex kernel: {}", flight.vortex_core.describe()));
-    }
+    // Every output of a geometry's aircraft says which kernel ran (the notes are printed).
+    notes.push(format!("vortex kernel: {}", flight.vortex_core.describe()));
     let trim = solve_case(&geometry, &case, &options)?;
     let condition = FlightCondition {
         speed,
@@ -222,7 +240,11 @@ pub fn aircraft_from_geometry(
         None
     };
     aircraft.aero = linear.into();
-    aircraft.validate()?;
+    if apparent.is_some() {
+        aircraft.validate_with_apparent_inertia()?;
+    } else {
+        aircraft.validate()?;
+    }
     Ok(GeometryAircraft {
         aircraft,
         trim,
@@ -263,6 +285,8 @@ mod tests {
             apparent_mass,
             threads: 1,
             vortex_core: VortexCore::Off,
+            memory_limit: None,
+            cpu_limit_s: None,
         }
     }
 

@@ -76,6 +76,46 @@ pub struct MassProperties {
     pub xcg: Option<f64>,
 }
 
+impl MassProperties {
+    /// Positive mass and inertias, a finite Ixz and a positive definite x–z inertia block
+    /// (Ixx·Izz > Ixz²): what the equations of motion need to be solvable.
+    pub fn check_positive(&self) -> Result<()> {
+        let m = self;
+        require_positive("mass.mass", m.mass)?;
+        require_positive("mass.Ixx", m.Ixx)?;
+        require_positive("mass.Iyy", m.Iyy)?;
+        require_positive("mass.Izz", m.Izz)?;
+        require_finite("mass.Ixz", m.Ixz)?;
+        if m.Ixx * m.Izz - m.Ixz * m.Ixz <= 0.0 {
+            return Err(Error::Physics(format!(
+                "inertia tensor is not positive definite: Ixx·Izz − Ixz² = {} ≤ 0",
+                m.Ixx * m.Izz - m.Ixz * m.Ixz
+            )));
+        }
+        Ok(())
+    }
+
+    /// [`MassProperties::check_positive`] and the triangle inequalities of a rigid body's
+    /// principal moments (e.g. Ixx + Iyy ≥ Izz, since Ixx + Iyy − Izz = 2∫z² dm ≥ 0), with 1 %
+    /// slack for rounded published data.
+    pub fn check_rigid_body(&self) -> Result<()> {
+        self.check_positive()?;
+        let m = self;
+        for (a, b, c, names) in [
+            (m.Ixx, m.Iyy, m.Izz, "Ixx + Iyy ≥ Izz"),
+            (m.Iyy, m.Izz, m.Ixx, "Iyy + Izz ≥ Ixx"),
+            (m.Izz, m.Ixx, m.Iyy, "Izz + Ixx ≥ Iyy"),
+        ] {
+            if a + b < 0.99 * c {
+                return Err(Error::Physics(format!(
+                    "inertias violate {names} ({a} + {b} < {c}): no rigid body has them"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The default (reference) flight condition: the derivatives are taken to hold about it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -246,37 +286,24 @@ pub struct Aircraft {
 }
 
 impl Aircraft {
-    /// Checks every physical requirement; called by all constructors.
+    /// Checks every physical requirement; called by all constructors. The inertias must be a
+    /// rigid body's ([`MassProperties::check_rigid_body`]).
     pub fn validate(&self) -> Result<()> {
+        self.mass.check_rigid_body()?;
+        self.validate_with_apparent_inertia()
+    }
+
+    /// [`Aircraft::validate`] for an aircraft whose inertia includes the apparent inertia of
+    /// its lifting surfaces (AVL's eigenmode model, `aircraft::from_geometry`): that share acts
+    /// normal to the surfaces only, so the sum need not obey a rigid body's triangle
+    /// inequalities; it must still be positive definite ([`MassProperties::check_positive`]).
+    /// The rigid-body share is checked when such an aircraft is built.
+    pub fn validate_with_apparent_inertia(&self) -> Result<()> {
         let r = &self.reference;
         require_positive("reference.area", r.area)?;
         require_positive("reference.span", r.span)?;
         require_positive("reference.chord", r.chord)?;
-        let m = &self.mass;
-        require_positive("mass.mass", m.mass)?;
-        require_positive("mass.Ixx", m.Ixx)?;
-        require_positive("mass.Iyy", m.Iyy)?;
-        require_positive("mass.Izz", m.Izz)?;
-        require_finite("mass.Ixz", m.Ixz)?;
-        if m.Ixx * m.Izz - m.Ixz * m.Ixz <= 0.0 {
-            return Err(Error::Physics(format!(
-                "inertia tensor is not positive definite: Ixx·Izz − Ixz² = {} ≤ 0",
-                m.Ixx * m.Izz - m.Ixz * m.Ixz
-            )));
-        }
-        // Principal moments of a real body obey the triangle inequality (e.g. Ixx + Iyy ≥ Izz,
-        // since Ixx + Iyy − Izz = 2∫z² dm ≥ 0). Allow 1 % slack for rounded published data.
-        for (a, b, c, names) in [
-            (m.Ixx, m.Iyy, m.Izz, "Ixx + Iyy ≥ Izz"),
-            (m.Iyy, m.Izz, m.Ixx, "Iyy + Izz ≥ Ixx"),
-            (m.Izz, m.Ixx, m.Iyy, "Izz + Ixx ≥ Iyy"),
-        ] {
-            if a + b < 0.99 * c {
-                return Err(Error::Physics(format!(
-                    "inertias violate {names} ({a} + {b} < {c}): no rigid body has them"
-                )));
-            }
-        }
+        self.mass.check_positive()?;
         let c = &self.condition;
         require_positive("condition.speed (airspeed)", c.speed)?;
         require_positive("gravity", self.gravity)?;

@@ -158,7 +158,7 @@ impl BodeOutcome {
 /// Runs `dynstab bode`.
 pub fn run(request: &BodeRequest) -> Result<BodeOutcome> {
     request.limits.check(&Estimate::bode(request.points))?;
-    let loaded = request.aircraft.load()?;
+    let loaded = request.aircraft.load_within(&request.limits)?;
     let options = BodeOptions {
         input: request.from.clone(),
         output: request.to.clone(),

@@ -238,7 +238,7 @@ pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
         threads: request.threads,
         memory_limit: Some(limits.max_memory_bytes),
         cpu_limit_s: Some(limits.max_cpu_seconds),
-        vortex_core: request.vortex_core.core(),
+        vortex_core: request.vortex_core.core_for(&geometry),
         ..Default::default()
     };
     let run = match &request.run {
@@ -395,6 +395,7 @@ pub fn run_lattice_case(
                 .into(),
         );
     }
+    vlm::check_resources(&geometry, &solver)?;
     let controls = crate::geometry::Lattice::build(&geometry)?.controls;
     let spec = case.run_case(&controls, geometry.mach)?;
     let solved = vlm::constraints::solve_case(&geometry, &spec, &solver).map_err(|e| {

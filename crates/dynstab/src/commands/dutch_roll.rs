@@ -426,7 +426,7 @@ impl DutchRollRequest {
 pub fn run(request: &DutchRollRequest) -> Result<DutchRollOutcome> {
     let options = request.options()?;
     request.limits.check(&options.estimate())?;
-    let loaded = request.aircraft.load()?;
+    let loaded = request.aircraft.load_within(&request.limits)?;
     let run = dutch_roll_report(&loaded.aircraft, &options)
         .context_with(|| format!("linearizing '{}'", loaded.aircraft.name))?;
     Ok(DutchRollOutcome { loaded, run })

@@ -11,21 +11,29 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::Switch;
+use super::{LimitsRequest, Switch};
 use crate::aero::vlm::VortexCore;
 use crate::aircraft::{
     Aircraft, GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry,
 };
 use crate::error::{Error, Result, ResultExt};
+use crate::geometry::{Discretization, Geometry};
 use crate::io::{avl, load_geometry};
+use crate::limits::Limits;
 
-/// The vortex kernel of a lattice (`--vortex-core off|avl|avl-off`; docs/vlm.md, "Vortex
+/// The vortex kernel of a lattice (`--vortex-core auto|off|avl|avl-off`; docs/vlm.md, "Vortex
 /// core").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum VortexCoreChoice {
-    /// Singular Biot–Savart (no core).
+    /// By the geometry's format: AVL's finite core ([`VortexCoreChoice::Avl`]) for an AVL
+    /// geometry (an `.avl` file or a built-in geometry, which are AVL files), since AVL users
+    /// expect AVL's numbers (AVL always runs with its core); the singular kernel
+    /// ([`VortexCoreChoice::Off`]) for a geometry TOML, which follows dynstab's own lattice
+    /// rules.
     #[default]
+    Auto,
+    /// Singular Biot–Savart (no core).
     Off,
     /// AVL's default finite core (Leishman R⁴, VRCOREC 0, VRCOREW 2).
     Avl,
@@ -34,9 +42,14 @@ pub enum VortexCoreChoice {
 }
 
 impl VortexCoreChoice {
-    /// The lattice's kernel for this choice.
-    pub fn core(self) -> VortexCore {
+    /// The lattice's kernel for this choice on `geometry` ([`VortexCoreChoice::Auto`] by its
+    /// lattice rules, which are AVL's exactly when it was read from an AVL file).
+    pub fn core_for(self, geometry: &Geometry) -> VortexCore {
         match self {
+            VortexCoreChoice::Auto => match geometry.discretization {
+                Discretization::Avl => VortexCore::AVL_DEFAULT,
+                Discretization::Dynstab => VortexCore::Off,
+            },
             VortexCoreChoice::Off => VortexCore::Off,
             VortexCoreChoice::Avl => VortexCore::AVL_DEFAULT,
             VortexCoreChoice::AvlOff => VortexCore::Avl {
@@ -80,6 +93,14 @@ pub struct AircraftInput {
     pub vortex_core: VortexCoreChoice,
 }
 
+impl LoadedAircraft {
+    /// The vortex kernel that ran, for an aircraft built from a geometry (`None` otherwise):
+    /// what a command's document states as its `vortex_core` ([`VortexCore::describe`]).
+    pub fn vortex_core(&self) -> Option<VortexCore> {
+        self.geometry.as_ref().map(|g| g.trim.analysis.vortex_core)
+    }
+}
+
 /// An aircraft ready to fly, with what it was built from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedAircraft {
@@ -112,15 +133,24 @@ impl AircraftInput {
         files
     }
 
-    /// Builds the aircraft: see the module documentation.
+    /// Builds the aircraft ([`AircraftInput::load_within`] the library's default caps, 4 GiB
+    /// and 60 s, as `derivatives` applies without `--max-memory`/`--max-cpu`).
     pub fn load(&self) -> Result<LoadedAircraft> {
+        self.load_within(&LimitsRequest::default())
+    }
+
+    /// Builds the aircraft (see the module documentation); a geometry's lattice is refused
+    /// before it is built if its estimated memory or processor time passes `limits` (the
+    /// request's `max_memory`/`max_cpu`, where the command has them), as `derivatives` refuses
+    /// it.
+    pub fn load_within(&self, limits: &LimitsRequest) -> Result<LoadedAircraft> {
         if self.aircraft.trim().is_empty() {
             return Err(Error::Request(
                 "no aircraft given: a built-in name (dynstab list), an aircraft file, or a geometry with --mass FILE.mass".into(),
             ));
         }
         match &self.mass {
-            Some(mass) => self.load_geometry_with_mass(mass),
+            Some(mass) => self.load_geometry_with_mass(mass, &limits.limits()?),
             None => self.load_aircraft_file(),
         }
     }
@@ -137,7 +167,10 @@ impl AircraftInput {
                 "--cl applies to a geometry, which needs --mass FILE.mass".into(),
             ));
         }
-        if self.vortex_core != VortexCoreChoice::Off {
+        if !matches!(
+            self.vortex_core,
+            VortexCoreChoice::Auto | VortexCoreChoice::Off
+        ) {
             return Err(Error::Request(
                 "--vortex-core applies to a geometry's lattice, which needs --mass FILE.mass"
                     .into(),
@@ -162,7 +195,11 @@ impl AircraftInput {
         })
     }
 
-    fn load_geometry_with_mass(&self, mass_path: &std::path::Path) -> Result<LoadedAircraft> {
+    fn load_geometry_with_mass(
+        &self,
+        mass_path: &std::path::Path,
+        limits: &Limits,
+    ) -> Result<LoadedAircraft> {
         let name = &self.aircraft;
         if self.speed.is_some() == self.cl.is_some() {
             return Err(Error::Request(format!(
@@ -176,6 +213,14 @@ impl AircraftInput {
         }
         let geometry = load_geometry(name)?;
         let file = avl::read_mass(mass_path)?;
+        // The user's inertias as a rigid body's, named by their file, before the lattice is
+        // built or the apparent inertia added (docs/geometry-format.md).
+        file.properties.check_rigid_body().map_err(|e| {
+            Error::Physics(format!(
+                "{}: the mass and inertias it sums to about the CG: {e}",
+                mass_path.display()
+            ))
+        })?;
         let mass = GeometryMass {
             properties: file.properties,
             cg_m: file.cg,
@@ -190,7 +235,9 @@ impl AircraftInput {
             density: self.density,
             apparent_mass: self.apparent_mass.is_on(),
             threads: 0,
-            vortex_core: self.vortex_core.core(),
+            vortex_core: self.vortex_core.core_for(&geometry),
+            memory_limit: Some(limits.max_memory_bytes),
+            cpu_limit_s: Some(limits.max_cpu_seconds),
         };
         let built = aircraft_from_geometry(geometry, &mass, &flight)
             .context_with(|| format!("building the aircraft of '{name}'"))?;
@@ -202,6 +249,15 @@ impl AircraftInput {
             .collect();
         notes.push(trim_note(&built));
         let aircraft = match self.xcg {
+            // With the apparent inertia in the tensor the rigid-body check was made on the
+            // mass file's share (above); only the CG moves here.
+            Some(x) if built.apparent.is_some() => {
+                let mut a = built.aircraft.clone();
+                a.mass.xcg = Some(crate::error::require_finite("--xcg", x)?);
+                a.validate_with_apparent_inertia()
+                    .map_err(|e| Error::Request(format!("--xcg: {e}")))?;
+                a
+            }
             Some(x) => built
                 .aircraft
                 .with_xcg(x)

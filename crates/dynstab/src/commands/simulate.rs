@@ -77,7 +77,7 @@ impl RunRequest {
 
     /// Builds the scenario: the scenario file first, then the request's options on top.
     pub fn prepare(&self) -> Result<PreparedRun> {
-        let loaded = self.aircraft.load()?;
+        let loaded = self.aircraft.load_within(&self.limits)?;
         let mut scenario = Scenario::new(loaded.aircraft.clone());
         let mut wind_specs = Vec::new();
         if let Some(path) = &self.scenario {

@@ -61,6 +61,8 @@ fn build_with(entry: &Value, apparent: bool, core: VortexCore) -> GeometryAircra
         apparent_mass: apparent,
         threads: 1,
         vortex_core: core,
+        memory_limit: None,
+        cpu_limit_s: None,
     };
     aircraft_from_geometry(geometry, &mass, &flight).unwrap()
 }

@@ -393,6 +393,7 @@ fn variable_name(lattice: &Lattice, i: usize) -> String {
 /// derivative tables formed at the solved state.
 pub fn solve_case(geometry: &Geometry, case: &RunCase, options: &Options) -> Result<CaseSolution> {
     geometry.validate()?;
+    super::check_resources(geometry, options)?;
     let lattice = Lattice::build(geometry)?;
     let mut s = solve_case_on_lattice(&lattice, geometry, case, options)?;
     let mut notes = geometry.notes.clone();

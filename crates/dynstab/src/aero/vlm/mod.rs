@@ -270,11 +270,12 @@ pub struct Analysis {
     pub images: crate::geometry::Images,
 }
 
-/// Analyses a geometry at a condition.
-pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) -> Result<Analysis> {
-    geometry.validate()?;
-    // Refuse an impossible lattice before building it: even the symmetric halves need
-    // about n²/2 coefficients (the exact check follows once the lattice is known).
+/// Refuses a lattice that would pass the memory or processor-time caps of `options`, from the
+/// geometry's panel counts alone, before anything is built: even the symmetric halves need
+/// about n²/2 influence coefficients (the exact check follows once the lattice is known).
+/// Every path that solves a geometry's lattice (`derivatives`, the run cases, and the aircraft
+/// that `modes`, `trim`, `simulate`, `bode` and `report` build from a geometry) calls it.
+pub fn check_resources(geometry: &Geometry, options: &Options) -> Result<()> {
     let n = geometry.vortex_count_exact();
     let mut names: Vec<&str> = geometry
         .surfaces
@@ -291,7 +292,13 @@ pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) ->
         (n / 2).saturating_mul(n),
         options.memory_limit,
     )?;
-    solve::check_cpu(n, (n / 2).saturating_mul(n), options.cpu_limit_s)?;
+    solve::check_cpu(n, (n / 2).saturating_mul(n), options.cpu_limit_s)
+}
+
+/// Analyses a geometry at a condition.
+pub fn analyse(geometry: &Geometry, condition: &Condition, options: &Options) -> Result<Analysis> {
+    geometry.validate()?;
+    check_resources(geometry, options)?;
     let lattice = Lattice::build(geometry)?;
     let mut a = analyse_lattice(
         &lattice,
