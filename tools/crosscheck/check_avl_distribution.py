@@ -259,7 +259,9 @@ def dyn_values(binary, name, alpha, beta, extra=(), folder=DATA):
         d = json.loads(
             subprocess.check_output(
                 [binary, "derivatives", str(folder / f"{name}.avl"), "--alpha", str(alpha), "--beta", str(beta),
-                 "--json", "--loading", loading, *extra]
+                 # AVL runs with its core off unless `extra` asks for the core: say so explicitly,
+                 # since an .avl file's default kernel is AVL's core (issue 22, item 21).
+                 "--json", "--loading", loading, *(extra or ("--vortex-core", "off"))]
             )
         )
         strips = dyn_strips(loading)

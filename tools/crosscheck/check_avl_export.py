@@ -127,7 +127,10 @@ def flatten(prefix, v, out):
 
 def derivatives(binary, geometry, alpha=2.0, beta=0.0):
     return json.loads(subprocess.check_output(
-        [binary, "derivatives", str(geometry), "--alpha", str(alpha), "--beta", str(beta), "--json"]))
+        # One kernel for the source and its export (a TOML source's default is the singular
+        # one, an .avl file's AVL's core).
+        [binary, "derivatives", str(geometry), "--alpha", str(alpha), "--beta", str(beta), "--json",
+         "--vortex-core", "off"]))
 
 
 def main():

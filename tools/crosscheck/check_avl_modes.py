@@ -24,7 +24,7 @@ def dynstab_eigenvalues(binary, geo, mass, velocity, elevation_deg):
     out = subprocess.run(
         [binary, "modes", str(ref.DATA / geo), "--mass", str(ref.DATA / mass),
          "--speed", str(velocity), "--linearization", "avl",
-         "--elevation", repr(elevation_deg), "--json"],
+         "--elevation", repr(elevation_deg), "--json", "--vortex-core", "off"],
         check=True, capture_output=True, text=True).stdout
     doc = json.loads(out)
     return [complex(z[0], z[1]) for m in doc["modes"] for z in m["eigenvalues"]]

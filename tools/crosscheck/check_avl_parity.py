@@ -269,7 +269,11 @@ def run_avl(optvl, path, alpha, beta, core=False):
 
 
 def run_dynstab(binary, path, alpha, beta):
-    cmd = [binary, "derivatives", str(path), "--alpha", str(alpha), "--beta", str(beta), "--json"]
+    # The kernel AVL runs with here (core off, or its default core with --as-is): an .avl
+    # file's default in dynstab is AVL's core.
+    core = "avl" if "--as-is" in sys.argv else "off"
+    cmd = [binary, "derivatives", str(path), "--alpha", str(alpha), "--beta", str(beta), "--json",
+           "--vortex-core", core]
     if MACH_OVERRIDE is not None:
         cmd += ["--mach", str(MACH_OVERRIDE)]
     return json.loads(subprocess.check_output(cmd))

@@ -184,7 +184,7 @@ def dyn_case(binary, name, run, number):
         d = json.loads(
             subprocess.check_output(
                 [binary, "derivatives", str(DATA / f"{name}.avl"), "--run", str(DATA / run), "--case", str(number),
-                 "--json", "--loading", str(loading)]
+                 "--json", "--loading", str(loading), "--vortex-core", "off"]
             )
         )
         strips = dyn_strips(loading)

@@ -26,6 +26,9 @@ impl From<SwitchArg> for Switch {
 /// The `--vortex-core` choices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum VortexCoreArg {
+    /// By the geometry's format: AVL's default core for an AVL geometry (.avl or built-in),
+    /// singular for a geometry TOML.
+    Auto,
     /// Singular Biot–Savart (no core).
     Off,
     /// AVL's default finite core (Leishman R⁴, VRCOREC 0, VRCOREW 2).
@@ -37,6 +40,7 @@ pub enum VortexCoreArg {
 impl From<VortexCoreArg> for VortexCoreChoice {
     fn from(c: VortexCoreArg) -> Self {
         match c {
+            VortexCoreArg::Auto => VortexCoreChoice::Auto,
             VortexCoreArg::Off => VortexCoreChoice::Off,
             VortexCoreArg::Avl => VortexCoreChoice::Avl,
             VortexCoreArg::AvlOff => VortexCoreChoice::AvlOff,
@@ -80,10 +84,11 @@ pub struct AircraftArgs {
     /// analysis takes it.
     #[arg(long, value_enum, default_value = "on")]
     pub apparent_mass: SwitchArg,
-    /// Vortex kernel of a geometry's lattice: off (singular Biot–Savart), avl (AVL's default
+    /// Vortex kernel of a geometry's lattice: auto (AVL's core for an AVL geometry, .avl or
+    /// built-in; singular for a geometry TOML), off (singular Biot–Savart), avl (AVL's default
     /// finite core, VRCOREC 0, VRCOREW 2) or avl-off (AVL's kernel with both fractions 0);
     /// docs/vlm.md, "Vortex core".
-    #[arg(long, value_enum, default_value = "off")]
+    #[arg(long, value_enum, default_value = "auto")]
     pub vortex_core: VortexCoreArg,
 }
 

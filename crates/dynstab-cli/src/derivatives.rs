@@ -31,10 +31,12 @@ pub struct DerivativesArgs {
     /// Threads for the LU factorisation (0: all).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Vortex kernel: `off` (singular Biot–Savart), `avl` (AVL's default finite core,
-    /// Leishman R⁴, VRCOREC 0, VRCOREW 2) or `avl-off` (AVL with its core "off", VRCOREC =
-    /// VRCOREW = 0, which keeps a 10⁻⁴-width core within each component); docs/vlm.md.
-    #[arg(long, value_enum, default_value = "off")]
+    /// Vortex kernel: `auto` (AVL's default core for an AVL geometry, .avl or built-in;
+    /// singular for a geometry TOML), `off` (singular Biot–Savart), `avl` (AVL's default
+    /// finite core, Leishman R⁴, VRCOREC 0, VRCOREW 2) or `avl-off` (AVL with its core "off",
+    /// VRCOREC = VRCOREW = 0, which keeps a 10⁻⁴-width core within each component);
+    /// docs/vlm.md.
+    #[arg(long, value_enum, default_value = "auto")]
     pub vortex_core: VortexCoreArg,
     #[command(flatten)]
     limits: LimitsArgs,

@@ -24,6 +24,9 @@ fn the_document_carries_the_profile_drag_of_the_polars() {
             "--beta",
             beta,
             "--json",
+            // The reference is AVL with its core off (an .avl file's default is AVL's core).
+            "--vortex-core",
+            "off",
         ]);
         let cdv = v["totals"]["CDv"].as_f64().unwrap();
         let avl = reference_cdv(file, case);

@@ -30,6 +30,9 @@ fn derivatives_of_image_plane_files_equal_avls() {
             "--beta",
             "4",
             "--json",
+            // The reference is AVL with its core off (an .avl file's default is AVL's core).
+            "--vortex-core",
+            "off",
         ]);
         let avl = &r["files"][name]["cases"][1];
         for (ours, key) in [

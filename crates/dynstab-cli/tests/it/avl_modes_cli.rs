@@ -21,7 +21,16 @@ fn uav(args: &[&str]) -> assert_cmd::assert::Assert {
 
 #[test]
 fn modes_with_avls_system_give_avls_eigenvalues() {
-    let out = uav(&["modes", "--linearization", "avl", "--json"]).success();
+    // The reference is AVL with its core off (an .avl file's default is AVL's core).
+    let out = uav(&[
+        "modes",
+        "--linearization",
+        "avl",
+        "--json",
+        "--vortex-core",
+        "off",
+    ])
+    .success();
     let report: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     let reference: Value =
         serde_json::from_str(&std::fs::read_to_string(data().join("avl_modes.json")).unwrap())

@@ -23,6 +23,7 @@ mod fit_forced;
 mod fit_free;
 mod fit_static;
 mod fuzz_regressions;
+mod geometry_input;
 mod interop_read;
 mod linear_disturbances;
 mod linear_modes;
