@@ -163,13 +163,14 @@ fn a_surface_across_the_y_image_plane_is_refused_but_a_half_wing_touching_it_is_
             && e.contains("wall plane"),
         "{e}"
     );
-    // A YDUPLICATE copy about y = 0.1 of a panel from y = 0 to 0.5 runs from 0.2 to −0.3.
+    // A YDUPLICATE copy about y = 0.1 of a panel from y = 0.15 to 0.5 runs from 0.05 to −0.3:
+    // across y = 0, where the surface itself is not.
     let e = refused(avl(
         "1 0 0.0",
         &surface(
             "Wing",
             "YDUPLICATE\n0.1\n",
-            &[[0.0, 0.0, 0.0], [0.0, 0.5, 0.0]],
+            &[[0.0, 0.15, 0.0], [0.0, 0.5, 0.0]],
         ),
     ));
     assert!(e.contains("'Wing' (its YDUPLICATE copy) crosses"), "{e}");
