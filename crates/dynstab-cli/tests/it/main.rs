@@ -19,6 +19,7 @@ mod cli_simulate;
 mod commands_from_json;
 mod diagnostics_stderr;
 mod fit_cli;
+mod geometry_cli;
 mod hardening_files;
 mod hardening_fit;
 mod hardening_messages;
