@@ -44,12 +44,16 @@ pub struct RunArgs {
     /// full, longitudinal or lateral [default: full].
     #[arg(long)]
     pub dof: Option<String>,
-    /// euler or quaternion attitude [default: euler].
+    /// quaternion or euler attitude [default: quaternion; a lateral-only run uses euler].
     #[arg(long)]
     pub attitude: Option<String>,
-    /// Start from trim at the aircraft's condition instead of the file's initial state.
+    /// Deprecated, no effect: runs start from trim unless --no-trim.
     #[arg(long)]
     pub trim: bool,
+    /// Start from the aircraft file's [initial] state and thrust instead of the level trim at
+    /// its condition (the default).
+    #[arg(long)]
+    pub no_trim: bool,
     #[command(flatten)]
     pub limits: LimitsArgs,
 }
@@ -70,6 +74,7 @@ impl RunArgs {
             dof: self.dof.clone(),
             attitude: self.attitude.clone(),
             trim: self.trim,
+            no_trim: self.no_trim,
             limits: self.limits.request(),
         }
     }
@@ -90,6 +95,10 @@ pub struct SimulateArgs {
     /// Peaks in the summary are taken over every step.
     #[arg(long, value_name = "S")]
     output_dt: Option<f64>,
+    /// Print the summary document as JSON (start, trim, attitude, departure, early end, peaks,
+    /// final state, warnings) instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 impl SimulateArgs {
@@ -106,6 +115,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let request = args.request();
     let prepared = simulate::prepare(&request)?;
     print_notes(&prepared.loaded.notes);
+    print_notes(&prepared.notes);
     let files = request.run.files();
     let inputs = paths(&files);
     // Every destination is checked before the run, so no file is written if one is bad.
@@ -129,11 +139,19 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         outcome.figure().save_unless_input(path, &inputs)?;
     }
     let s = &outcome.summary;
+    if args.json {
+        return crate::output::print_json_sorted(s);
+    }
     let deg = f64::to_degrees;
     outln!(
-        "Simulated {} for {} s ({} rows{}{}{})",
+        "Simulated {} for {} s{} ({} rows{}{}{})",
         scenario.aircraft.name,
         s.duration_s,
+        if s.stopped.is_some() {
+            format!(" of {} (ended early)", scenario.options.duration)
+        } else {
+            String::new()
+        },
         s.samples,
         if written.samples.len() == s.samples {
             String::new()
@@ -147,6 +165,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
             .as_ref()
             .map_or(String::new(), |p| format!(", plot {}", p.display())),
     );
+    // Only a run that started from trim has a "trim:" line (issue 22).
     if let Some(t) = &s.trim {
         outln!(
             "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
@@ -154,6 +173,18 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
             deg(t.elevator),
             t.thrust
         );
+    } else {
+        outln!("  start: the aircraft file's [initial] state (no trim)");
+    }
+    outln!("  attitude: {}", s.attitude);
+    match &s.departure {
+        Some(d) => outln!(
+            "  DEPARTURE at t = {:.2} s ({}): {}",
+            d.time_s,
+            d.criterion,
+            d.description
+        ),
+        None => outln!("  departure: none"),
     }
     let [p, q, r] = s.peak_rates_rad_s.map(deg);
     outln!(

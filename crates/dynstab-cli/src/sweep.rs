@@ -43,6 +43,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     spinner.finish_and_clear();
     let outcome = outcome?;
     print_notes(&outcome.loaded.notes);
+    print_notes(&outcome.notes);
     if let Some(path) = &args.plot {
         outcome
             .figure()
@@ -63,9 +64,14 @@ fn print_table(report: &SweepReport, duration_s: f64) -> anyhow::Result<()> {
         duration_s
     );
     outln!(
-        "{:>12}  {:<12} {:>8} {:<8} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
+        "  by: eigenvalues = the linearisation at trim of each value decides (growth = exp(σ·window/2) of its \
+         largest real root σ, signal = its mode); time_history = the response's own history"
+    );
+    outln!(
+        "{:>12}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
         "value",
         "response",
+        "by",
         "growth",
         "signal",
         "|α| deg",
@@ -78,9 +84,10 @@ fn print_table(report: &SweepReport, duration_s: f64) -> anyhow::Result<()> {
     let deg = |v: Option<f64>| opt(v.map(f64::to_degrees), 3);
     for r in &report.runs {
         outln!(
-            "{:>12.5}  {:<12} {:>8} {:<8} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
+            "{:>12.5}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
             r.value,
             r.response,
+            r.basis,
             opt(r.growth_ratio, 3),
             r.deciding_signal,
             deg(r.peak_alpha_rad),

@@ -3,8 +3,8 @@
 
 use crate::aircraft::{Aircraft, Propulsion, Thrust};
 use crate::dynamics::{
-    Attitude, Calm, ControlSchedule, DegreesOfFreedom, Integrator, RigidBody, SimulationOptions,
-    State, Trajectory, WindField, simulate,
+    Attitude, Calm, ControlSchedule, DegreesOfFreedom, Departure, DepartureCriteria, Integrator,
+    RigidBody, Sample, SimulationOptions, State, Stop, Trajectory, WindField, simulate_streaming,
 };
 use crate::error::{Error, Result};
 use crate::trim::{Trim, TrimTarget, trim};
@@ -21,8 +21,12 @@ pub struct Scenario {
     pub wind: Box<dyn WindField>,
     /// Integration settings.
     pub options: SimulationOptions,
-    /// Start from trim at the aircraft's condition instead of the file's initial state.
+    /// Start from trim at the aircraft's condition instead of the file's initial state
+    /// (`false` in [`Scenario::new`]; the `simulate` and `sweep` requests start from trim
+    /// unless told not to, docs/simulate.md).
     pub start_from_trim: bool,
+    /// When the flight counts as departed (reported, never an abort).
+    pub departure: DepartureCriteria,
 }
 
 /// The outcome of a run.
@@ -33,6 +37,28 @@ pub struct RunResult {
     /// The trim used (when starting from trim, or to set thrust when the file says
     /// `thrust = "trim"`, or the throttle of an engine model).
     pub trim: Option<Trim>,
+    /// Whether the run started from that trim (else from the file's initial state).
+    pub from_trim: bool,
+    /// The first departure (docs/simulate.md, "Departures and early ends"), if any.
+    pub departure: Option<Departure>,
+    /// Why the run ended before its duration, if it did (the trajectory ends there).
+    pub stop: Option<Stop>,
+}
+
+/// How a streamed run ([`Scenario::run_streaming`]) started and ended; its samples went to
+/// the sink.
+#[derive(Debug, Clone)]
+pub struct RunEnd {
+    /// The trim used, as in [`RunResult::trim`].
+    pub trim: Option<Trim>,
+    /// Whether the run started from that trim.
+    pub from_trim: bool,
+    /// The first departure, if any.
+    pub departure: Option<Departure>,
+    /// The early end, if any.
+    pub stop: Option<Stop>,
+    /// Samples handed to the sink.
+    pub samples: usize,
 }
 
 impl Scenario {
@@ -44,6 +70,7 @@ impl Scenario {
             wind: Box::new(Calm),
             options: SimulationOptions::default(),
             start_from_trim: false,
+            departure: DepartureCriteria::default(),
         }
     }
 
@@ -57,8 +84,24 @@ impl Scenario {
         self.run_aircraft(&self.aircraft)
     }
 
-    /// Runs the scenario's inputs, wind and options on another aircraft (parameter sweeps).
+    /// Runs the scenario's inputs, wind and options on another aircraft (parameter sweeps),
+    /// keeping every sample.
     pub fn run_aircraft(&self, ac: &Aircraft) -> Result<RunResult> {
+        let mut samples = Vec::new();
+        let end = self.run_streaming(ac, &mut |s: &Sample| samples.push(*s))?;
+        Ok(RunResult {
+            trajectory: Trajectory { samples },
+            trim: end.trim,
+            from_trim: end.from_trim,
+            departure: end.departure,
+            stop: end.stop,
+        })
+    }
+
+    /// Runs the scenario on `ac`, handing every sample to `sink` as it is computed instead of
+    /// keeping them (a long run decimated by its caller holds only what the caller keeps).
+    /// A departure or an early end is part of the result, not an error.
+    pub fn run_streaming(&self, ac: &Aircraft, sink: &mut dyn FnMut(&Sample)) -> Result<RunEnd> {
         // Options first: the limit check below samples the inputs at dt.
         self.options.validate()?;
         // Simple thrust "trim" and engine models take their power setting from a level trim.
@@ -97,16 +140,25 @@ impl Scenario {
         schedule.signals.sort_by(|a, b| a.start.total_cmp(&b.start));
         check_limits(ac, &schedule, &self.options)?;
         let body = RigidBody::new(ac, ac.aero.clone(), base_thrust);
-        let trajectory = simulate(
+        let throttle0 = schedule.controls(0.0, 1e-9 * self.options.dt).throttle;
+        let engine = body.steady_engine(throttle0);
+        let n = body.engine_state_count().min(engine.len());
+        let end = simulate_streaming(
             &body,
             &initial,
+            &engine[..n],
             &schedule,
             self.wind.as_ref(),
             &self.options,
+            &self.departure,
+            sink,
         )?;
-        Ok(RunResult {
-            trajectory,
+        Ok(RunEnd {
             trim: trimmed,
+            from_trim: self.start_from_trim,
+            departure: end.departure,
+            stop: end.stop,
+            samples: end.samples,
         })
     }
 }

@@ -108,6 +108,14 @@ pub struct SweepRun {
     pub classification: Option<Classification>,
     /// Why the run stopped or could not start, if it did.
     pub message: Option<String>,
+    /// What the verdict rests on: `time_history` (the response's own history, [`classify`])
+    /// or `eigenvalues` (the linearisation at trim of the aircraft with this value, which
+    /// `dynstab sweep` uses whenever it exists: a window shorter than the slowest mode cannot
+    /// misjudge it).
+    pub basis: &'static str,
+    /// Largest real part of the linearisation's eigenvalues, 1/s (with the `eigenvalues`
+    /// basis).
+    pub max_real_eigenvalue_per_s: Option<f64>,
 }
 
 /// The row of a sweep table, for JSON.
@@ -130,6 +138,11 @@ pub struct SweepRow {
     pub peak_rates_rad_s: [Option<f64>; 3],
     /// Note (divergence time, error).
     pub message: String,
+    /// `eigenvalues` or `time_history`: what the verdict rests on (see [`SweepRun::basis`]).
+    pub basis: &'static str,
+    /// Largest real part of the eigenvalues at trim, 1/s (`None` with the `time_history`
+    /// basis).
+    pub max_real_eigenvalue_per_s: Option<f64>,
 }
 
 impl SweepRun {
@@ -164,6 +177,8 @@ impl SweepRun {
                 peak(|s| s.state.r),
             ],
             message: self.message.clone().unwrap_or_default(),
+            basis: self.basis,
+            max_real_eigenvalue_per_s: self.max_real_eigenvalue_per_s,
         }
     }
 }
@@ -187,26 +202,26 @@ pub fn response_signals(t: &Trajectory) -> Vec<(&'static str, Vec<f64>)> {
 /// flight condition the derivatives belong to, whatever the later history looks like.
 pub const DEPARTURE_ANGLE_DEG: f64 = 30.0;
 
-fn departure(t: &Trajectory) -> Option<(Classification, String)> {
-    let limit = DEPARTURE_ANGLE_DEG.to_radians();
-    for s in &t.samples {
-        for (name, v) in [("alpha", s.air.alpha), ("beta", s.air.beta)] {
-            if v.abs() > limit {
-                return Some((
-                    Classification {
-                        class: ResponseClass::Diverging,
-                        signal: name.into(),
-                        growth_ratio: f64::INFINITY,
-                    },
-                    format!(
-                        "departed: |{name}| passed {DEPARTURE_ANGLE_DEG}° at t = {:.2} s",
-                        s.t
-                    ),
-                ));
-            }
-        }
+/// The departure verdict of a run that departed in α or β or ended early (the run's own
+/// [`crate::dynamics::Departure`] and [`crate::dynamics::Stop`]).
+fn departure(result: &crate::scenario::RunResult) -> Option<(Classification, String)> {
+    let diverging = |signal: &str| Classification {
+        class: ResponseClass::Diverging,
+        signal: signal.into(),
+        growth_ratio: f64::INFINITY,
+    };
+    if let Some(d) = &result.departure
+        && matches!(d.criterion, "alpha" | "beta")
+    {
+        return Some((
+            diverging(d.criterion),
+            format!("departed: {} at t = {:.2} s", d.description, d.time_s),
+        ));
     }
-    None
+    result
+        .stop
+        .as_ref()
+        .map(|s| (diverging("simulation"), s.reason.clone()))
 }
 
 /// Runs `scenario` once per value of `spec`, in parallel (rayon), and classifies each.
@@ -236,58 +251,30 @@ pub fn run_sweep(scenario: &Scenario, spec: &SweepSpec) -> Result<Vec<SweepRun>>
             {
                 *slot = value;
             }
+            let run = |trajectory, classification, message| SweepRun {
+                value,
+                trajectory,
+                classification,
+                message,
+                basis: "time_history",
+                max_real_eigenvalue_per_s: None,
+            };
             if let Err(e) = ac.validate() {
-                return SweepRun {
-                    value,
-                    trajectory: None,
-                    classification: None,
-                    message: Some(e.to_string()),
-                };
+                return run(None, None, Some(e.to_string()));
             }
             match scenario.run_aircraft(&ac) {
                 Ok(result) => {
-                    let t = result.trajectory;
-                    if let Some(departure) = departure(&t) {
-                        return SweepRun {
-                            value,
-                            trajectory: Some(t),
-                            classification: Some(departure.0),
-                            message: Some(departure.1),
-                        };
+                    // A run that departed or blew up is the clearest divergence there is.
+                    if let Some((c, m)) = departure(&result) {
+                        return run(Some(result.trajectory), Some(c), Some(m));
                     }
-                    let verdict = classify(&t.times(), &response_signals(&t), after);
-                    match verdict {
-                        Ok(c) => SweepRun {
-                            value,
-                            trajectory: Some(t),
-                            classification: Some(c),
-                            message: None,
-                        },
-                        Err(e) => SweepRun {
-                            value,
-                            trajectory: Some(t),
-                            classification: None,
-                            message: Some(e.to_string()),
-                        },
+                    let t = result.trajectory;
+                    match classify(&t.times(), &response_signals(&t), after) {
+                        Ok(c) => run(Some(t), Some(c), None),
+                        Err(e) => run(Some(t), None, Some(e.to_string())),
                     }
                 }
-                // A run that blew up is the clearest divergence there is.
-                Err(Error::Numerical(m)) => SweepRun {
-                    value,
-                    trajectory: None,
-                    classification: Some(Classification {
-                        class: ResponseClass::Diverging,
-                        signal: "simulation".into(),
-                        growth_ratio: f64::INFINITY,
-                    }),
-                    message: Some(m),
-                },
-                Err(e) => SweepRun {
-                    value,
-                    trajectory: None,
-                    classification: None,
-                    message: Some(e.to_string()),
-                },
+                Err(e) => run(None, None, Some(e.to_string())),
             }
         })
         .collect();

@@ -347,6 +347,7 @@ pub fn trim_with_model<M: AeroModel>(
         }
     };
     check_limit("elevator", ac.limits.elevator, elevator, target.speed)?;
+    check_plausible_deflection("elevator", elevator, target.speed, &ac)?;
     let residuals = eval(&x);
     let coeffs = body
         .aero
@@ -414,6 +415,70 @@ fn check_throttle(throttle: f64, lo: f64, hi: f64, speed: f64) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// Largest |deflection| any trim may need, degrees: a trailing-edge flap beyond about 45° has
+/// lost most of its effectiveness and its hinge line carries separated flow, so no control
+/// derivative (linear or tabulated to ±25–30°) describes it; a trim asking for more (the
+/// Navion with its CG five chords ahead, `--xcg -5`: −138°) is impossible, not merely beyond
+/// the stops.
+pub const MAX_PLAUSIBLE_DEFLECTION_DEG: f64 = 45.0;
+
+/// Limits assumed for the elevator when the aircraft gives none (`[limits]` of the aircraft
+/// file), degrees; a trim beyond it is reported with a warning naming this default. ±25° is the usual travel of a conventional
+/// elevator (light aircraft and transports stop at about −25°…+20°).
+pub const DEFAULT_ELEVATOR_LIMIT_DEG: f64 = 25.0;
+
+/// The CG fractions (of the reference chord, aft of its leading edge) inside which a CG is
+/// plausible: from a chord ahead of the leading edge to a chord behind the trailing edge. A CG
+/// outside is warned (a typo such as `--xcg -5` for `-0.05` or a mass file in other units).
+pub const PLAUSIBLE_XCG: (f64, f64) = (-1.0, 2.0);
+
+/// Refuses a deflection beyond [`MAX_PLAUSIBLE_DEFLECTION_DEG`], naming the CG when the
+/// aircraft's CG is outside [`PLAUSIBLE_XCG`] (the usual cause).
+fn check_plausible_deflection(name: &str, value: f64, speed: f64, ac: &Aircraft) -> Result<()> {
+    if value.abs() > MAX_PLAUSIBLE_DEFLECTION_DEG.to_radians() {
+        let xcg = ac.xcg();
+        let cause = if xcg < PLAUSIBLE_XCG.0 || xcg > PLAUSIBLE_XCG.1 {
+            format!(
+                "; the CG at xcg = {xcg} (fraction of the reference chord aft of its leading \
+                 edge) is outside the aircraft [{}, {}]",
+                PLAUSIBLE_XCG.0, PLAUSIBLE_XCG.1
+            )
+        } else {
+            String::new()
+        };
+        return Err(Error::Physics(format!(
+            "no trim at {speed} m/s: it needs {name} {:.2}°, beyond the ±{MAX_PLAUSIBLE_DEFLECTION_DEG}° \
+             any control surface can give{cause}",
+            value.to_degrees()
+        )));
+    }
+    Ok(())
+}
+
+/// Warnings on a trim that was found but is doubtful: a CG outside [`PLAUSIBLE_XCG`], and an
+/// elevator beyond the default limits [`DEFAULT_ELEVATOR_LIMIT_DEG`] when the aircraft states
+/// none (stated limits are enforced by [`trim`] itself).
+pub fn trim_warnings(ac: &Aircraft, t: &Trim) -> Vec<String> {
+    let mut w = Vec::new();
+    let xcg = ac.xcg();
+    if xcg < PLAUSIBLE_XCG.0 || xcg > PLAUSIBLE_XCG.1 {
+        w.push(format!(
+            "the CG at xcg = {xcg} (fraction of the reference chord aft of its leading edge) is \
+             outside the aircraft [{}, {}]: check --xcg or the mass data",
+            PLAUSIBLE_XCG.0, PLAUSIBLE_XCG.1
+        ));
+    }
+    let limit = DEFAULT_ELEVATOR_LIMIT_DEG.to_radians();
+    if ac.limits.elevator.is_none() && t.elevator.abs() > limit {
+        w.push(format!(
+            "the trim needs elevator {:.2}°, beyond the ±{DEFAULT_ELEVATOR_LIMIT_DEG}° assumed for \
+             an elevator when the aircraft states no [limits] (docs/simulate.md)",
+            t.elevator.to_degrees()
+        ));
+    }
+    w
 }
 
 /// Refuses a deflection outside the aircraft's limits.

@@ -44,10 +44,12 @@ fn quick_start_writes_csv_and_plot() {
         "one row every 0.01 s from 0 to 20 s inclusive"
     );
     assert!((rows[2000][0] - 20.0).abs() < 1e-12);
-    // Elevator column: +6° for 0–3 s, −6° for 3–5 s (radians in the file).
+    // Elevator column (total deflection, radians): the run starts from trim (issue 22), so the
+    // trim elevator (6.807° for seed2) then +6° for 0–3 s, −6° for 3–5 s about it.
     let six = 6f64.to_radians();
-    assert!((rows[100][16] - six).abs() < 1e-12 && (rows[400][16] + six).abs() < 1e-12);
-    assert_eq!(rows[800][16], 0.0);
+    let trim = rows[800][16];
+    assert!((trim.to_degrees() - 6.8072).abs() < 1e-3, "{}", trim.to_degrees());
+    assert!((rows[100][16] - trim - six).abs() < 1e-12 && (rows[400][16] - trim + six).abs() < 1e-12);
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
 }
 
@@ -164,17 +166,23 @@ fn bad_inputs_give_clear_messages() {
     let p = aircraft_file(dir.path(), |t| {
         t.replace("Cm_alpha = -0.683", "Cm_alpha = 2.0")
     });
-    let msg = stderr_of(&[
-        "simulate",
-        p.to_str().unwrap(),
-        "--attitude",
-        "quaternion",
-        "--input",
-        "elevator:pulse:1:0.5",
-        "--duration",
-        "60",
-    ]);
-    assert!(msg.contains("diverged"), "{msg}");
+    // Issue 22: the run ends early as a result (exit 0), with a warning naming the end.
+    let out = dynstab()
+        .args([
+            "simulate",
+            p.to_str().unwrap(),
+            "--attitude",
+            "quaternion",
+            "--input",
+            "elevator:pulse:1:0.5",
+            "--duration",
+            "60",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let all = String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(all.contains("diverged") && all.contains("ended early"), "{all}");
 
     let msg = stderr_of(&["simulate", "navion", "--duration", "1.005", "--dt", "0.01"]);
     assert!(msg.contains("whole number of dt"), "{msg}");

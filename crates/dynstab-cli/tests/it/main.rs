@@ -28,6 +28,7 @@ mod report_cli;
 mod requests_cli;
 mod resource_limits;
 mod snapshot_json;
+mod simulate_start_cli;
 mod stdout_errors;
 mod stdout_every_command;
 mod vlm_cli;

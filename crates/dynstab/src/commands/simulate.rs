@@ -9,7 +9,11 @@ use serde::{Deserialize, Serialize};
 use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::dynamics::integrate::Tolerance;
-use crate::dynamics::{CombinedWind, InputSignal, Integrator, TabulatedInput, Trajectory};
+use crate::aircraft::Aircraft;
+use crate::dynamics::{
+    Attitude, CombinedWind, DegreesOfFreedom, Departure, InputSignal, Integrator, Sample, Stop,
+    TabulatedInput, Trajectory,
+};
 use crate::error::{Error, Result, ResultExt};
 use crate::io::scenario_toml::ScenarioFile;
 use crate::io::wind_spec::parse_wind;
@@ -48,10 +52,16 @@ pub struct RunRequest {
     pub rtol: Option<f64>,
     /// `full`, `longitudinal` or `lateral` (default full).
     pub dof: Option<String>,
-    /// `euler` or `quaternion` attitude (default euler).
+    /// `quaternion` or `euler` attitude (default quaternion; a lateral-only run integrates
+    /// Euler angles, and refuses an explicit `quaternion`).
     pub attitude: Option<String>,
-    /// Start from trim at the aircraft's condition instead of the file's initial state.
+    /// Deprecated, no effect: a run starts from trim unless `no_trim` (or the scenario file's
+    /// `trim = false`) says otherwise. Kept so that old requests and `--trim` still parse; with
+    /// `no_trim` it is an error.
     pub trim: bool,
+    /// Start from the aircraft file's `[initial]` state (and its thrust) instead of the level
+    /// trim at its condition.
+    pub no_trim: bool,
     /// Caps on the run.
     #[serde(flatten)]
     pub limits: LimitsRequest,
@@ -64,6 +74,8 @@ pub struct PreparedRun {
     pub loaded: LoadedAircraft,
     /// The scenario to run.
     pub scenario: Scenario,
+    /// Notes on how the run was set up (how it starts, deprecated options), for standard error.
+    pub notes: Vec<String>,
 }
 
 impl RunRequest {
@@ -77,9 +89,29 @@ impl RunRequest {
 
     /// Builds the scenario: the scenario file first, then the request's options on top.
     pub fn prepare(&self) -> Result<PreparedRun> {
+        if self.trim && self.no_trim {
+            return Err(Error::Request(
+                "--trim and --no-trim contradict each other (a run starts from trim unless \
+                 --no-trim)"
+                    .into(),
+            ));
+        }
         let loaded = self.aircraft.load()?;
         let mut scenario = Scenario::new(loaded.aircraft.clone());
+        // Issue 22: a run starts from trim unless told otherwise, so that the README's first
+        // simulation is not a dive from an untrimmed state.
+        scenario.start_from_trim = true;
+        let mut notes = Vec::new();
+        if self.trim {
+            notes.push(
+                "--trim is deprecated and has no effect: simulate and sweep start from trim \
+                 unless --no-trim"
+                    .to_string(),
+            );
+        }
         let mut wind_specs = Vec::new();
+        let mut attitude_given = self.attitude.is_some();
+        let mut trim_in_file = None;
         if let Some(path) = &self.scenario {
             let f = ScenarioFile::load(path)?;
             let base = path.parent().map(PathBuf::from).unwrap_or_default();
@@ -98,8 +130,12 @@ impl RunRequest {
             }
             if let Some(v) = &f.attitude {
                 scenario.options.attitude = parse_attitude(v)?;
+                attitude_given = true;
             }
-            scenario.start_from_trim = f.trim.unwrap_or(false);
+            if let Some(t) = f.trim {
+                scenario.start_from_trim = t;
+                trim_in_file = Some(path.display().to_string());
+            }
             wind_specs.extend(f.wind.iter().cloned());
         }
         for spec in &self.input {
@@ -115,6 +151,28 @@ impl RunRequest {
                 .extend(TabulatedInput::read_csv(path)?);
         }
         self.apply_options(&mut scenario)?;
+        if scenario.options.dof == DegreesOfFreedom::Lateral {
+            if attitude_given && scenario.options.attitude == Attitude::Quaternion {
+                return Err(Error::Request(
+                    "a lateral-only run (--dof lateral) holds θ fixed, which needs --attitude \
+                     euler"
+                        .into(),
+                ));
+            }
+            scenario.options.attitude = Attitude::Euler;
+        }
+        notes.push(match (scenario.start_from_trim, &trim_in_file, self.no_trim) {
+            (true, _, _) => "starting from the level trim at the aircraft's condition (--no-trim \
+                             starts from the file's [initial] state)"
+                .to_string(),
+            (false, _, true) => {
+                "starting from the aircraft file's [initial] state (--no-trim)".to_string()
+            }
+            (false, Some(file), false) => {
+                format!("starting from the aircraft file's [initial] state ({file}: trim = false)")
+            }
+            (false, None, false) => "starting from the aircraft file's [initial] state".into(),
+        });
         wind_specs.extend(self.wind.iter().cloned());
         if !wind_specs.is_empty() {
             let parts = wind_specs
@@ -123,7 +181,11 @@ impl RunRequest {
                 .collect::<Result<Vec<_>>>()?;
             scenario.wind = Box::new(CombinedWind { parts });
         }
-        Ok(PreparedRun { loaded, scenario })
+        Ok(PreparedRun {
+            loaded,
+            scenario,
+            notes,
+        })
     }
 
     /// The integration options of the request, over those of the scenario file.
@@ -154,7 +216,9 @@ impl RunRequest {
         if let Some(v) = &self.attitude {
             scenario.options.attitude = parse_attitude(v)?;
         }
-        scenario.start_from_trim |= self.trim;
+        if self.no_trim {
+            scenario.start_from_trim = false;
+        }
         Ok(())
     }
 }
@@ -171,19 +235,23 @@ pub struct SimulateRequest {
     pub output_dt: Option<f64>,
 }
 
-/// A simulation: its time history, the rows to write and the summary document.
+/// A simulation: the rows to write and the summary document.
 #[derive(Debug)]
 pub struct SimulateOutcome {
     /// The aircraft as flown.
     pub loaded: LoadedAircraft,
     /// The scenario that ran.
     pub scenario: Scenario,
-    /// Every step of the run, and the trim it started from.
+    /// The run: its trim, departure and early end; its trajectory holds the rows kept, i.e.
+    /// every step without `output_dt` and the rows at `output_dt` with it (the run is
+    /// streamed, so a decimated run never holds every step: issue 22).
     pub result: RunResult,
-    /// The rows at `output_dt` (all of them without it).
+    /// The rows at `output_dt` (all of them without it): the same rows as `result.trajectory`.
     pub written: Trajectory,
-    /// The summary document (peaks, final state, warnings).
+    /// The summary document (peaks over every step, final state, departure, warnings).
     pub summary: SimulationSummary,
+    /// Notes on how the run was set up (its start, deprecated options), for standard error.
+    pub notes: Vec<String>,
 }
 
 impl SimulateOutcome {
@@ -198,6 +266,13 @@ impl SimulateOutcome {
 /// The run's scenario, checked against the caps: the first stage of [`run`], for a caller that
 /// checks its output files before the run starts.
 pub fn prepare(request: &SimulateRequest) -> Result<PreparedRun> {
+    if let Some(dt) = request.output_dt
+        && !(dt.is_finite() && dt > 0.0)
+    {
+        return Err(Error::Request(format!(
+            "--output-dt must be a positive number of seconds, got {dt}"
+        )));
+    }
     let prepared = request.run.prepare()?;
     request
         .run
@@ -206,25 +281,38 @@ pub fn prepare(request: &SimulateRequest) -> Result<PreparedRun> {
     Ok(prepared)
 }
 
-/// Runs a prepared simulation ([`prepare`]).
+/// Runs a prepared simulation ([`prepare`]), streaming: the summary's peaks and range
+/// warnings are taken over every step as it is computed, and only the rows at `output_dt`
+/// are kept.
 pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<SimulateOutcome> {
-    let PreparedRun { loaded, scenario } = prepared;
-    let result = scenario
-        .run()
+    let PreparedRun {
+        loaded,
+        scenario,
+        notes,
+    } = prepared;
+    let mut recorder = Recorder::new(&scenario.aircraft, request.output_dt);
+    let end = scenario
+        .run_streaming(&scenario.aircraft, &mut |s: &Sample| recorder.push(s))
         .context_with(|| format!("simulating {}", scenario.aircraft.name))?;
-    let written = match request.output_dt {
-        Some(dt) => {
-            at_output_interval(&result.trajectory, dt).context_with(|| "--output-dt".to_string())?
-        }
-        None => result.trajectory.clone(),
+    let result = RunResult {
+        trajectory: Trajectory { samples: vec![] },
+        trim: end.trim,
+        from_trim: end.from_trim,
+        departure: end.departure,
+        stop: end.stop,
     };
-    let summary = simulation_report(&scenario, &result)?;
+    let (summary, written) = recorder.finish(&scenario, &result)?;
+    let result = RunResult {
+        trajectory: written.clone(),
+        ..result
+    };
     Ok(SimulateOutcome {
         loaded,
         scenario,
         result,
         written,
         summary,
+        notes,
     })
 }
 
@@ -238,10 +326,24 @@ pub fn run(request: &SimulateRequest) -> Result<SimulateOutcome> {
 pub struct SimulationSummary {
     /// Time of the last sample, s.
     pub duration_s: f64,
-    /// Number of rows.
+    /// Number of rows (integration steps + 1; every step, whatever was written).
     pub samples: usize,
-    /// The trim the run started from, if any.
+    /// How the run started: `trim` (the level trim at the aircraft's condition, its elevator
+    /// and thrust held) or `initial_state` (the aircraft file's `[initial]` state).
+    pub start: &'static str,
+    /// The trim the run started from (`None` when it started from the initial state).
     pub trim: Option<Trim>,
+    /// The attitude integrated: `quaternion` or `euler`.
+    pub attitude: &'static str,
+    /// The first departure (docs/simulate.md: |α| or |β| past 30°, the ground, airspeed
+    /// below half V0, a spin-like yaw rate), with its time and criterion; left out of the JSON
+    /// when the flight did not depart.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub departure: Option<Departure>,
+    /// Why the run ended before its duration (the history ends there); left out of the JSON
+    /// when it ran to the end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<Stop>,
     /// Peak |α|, rad.
     pub peak_alpha_rad: f64,
     /// Peak |β|, rad.
@@ -259,14 +361,184 @@ pub struct SimulationSummary {
     pub warnings: Warnings,
 }
 
+/// What a streamed run keeps: the rows due at the output interval, and the running values of
+/// the summary (peaks, the last sample, the first sample outside the derivatives' range).
+struct Recorder<'a> {
+    aircraft: &'a Aircraft,
+    output_dt: Option<f64>,
+    t0: Option<f64>,
+    next_due: f64,
+    written: Vec<Sample>,
+    last: Option<Sample>,
+    last_written: bool,
+    count: usize,
+    peaks: [f64; 5],
+    range: Option<Warnings>,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(aircraft: &'a Aircraft, output_dt: Option<f64>) -> Recorder<'a> {
+        Recorder {
+            aircraft,
+            output_dt,
+            t0: None,
+            next_due: 0.0,
+            written: Vec::new(),
+            last: None,
+            last_written: false,
+            count: 0,
+            peaks: [0.0; 5],
+            range: None,
+        }
+    }
+
+    fn push(&mut self, s: &Sample) {
+        self.count += 1;
+        let values = [s.air.alpha, s.air.beta, s.state.p, s.state.q, s.state.r];
+        for (peak, v) in self.peaks.iter_mut().zip(values) {
+            *peak = peak.max(v.abs());
+        }
+        if self.range.is_none() {
+            let found = range_warnings(self.aircraft, s);
+            if !found.is_empty() {
+                // The first sample that leaves the range is reported, with its time.
+                let mut w = Warnings::new();
+                for text in found.as_slice() {
+                    w.push(format!("{text} (first at t = {:.2} s)", s.t));
+                }
+                self.range = Some(w);
+            }
+        }
+        let due = match self.output_dt {
+            None => true,
+            Some(dt) => {
+                let t0 = *self.t0.get_or_insert(s.t);
+                // A relative tolerance so that t = k·dt computed by summation still counts as
+                // on time.
+                let due = s.t - t0 >= self.next_due - 1e-9 * dt.max(s.t.abs());
+                if due {
+                    self.next_due = ((s.t - t0) / dt + 1e-9).floor() * dt + dt;
+                }
+                due
+            }
+        };
+        if due {
+            self.written.push(*s);
+        }
+        self.last_written = due;
+        self.last = Some(*s);
+    }
+
+    /// The summary and the rows kept (the last sample always among them).
+    fn finish(
+        mut self,
+        scenario: &Scenario,
+        result: &RunResult,
+    ) -> Result<(SimulationSummary, Trajectory)> {
+        let last = self
+            .last
+            .ok_or_else(|| Error::Numerical("the simulation produced no samples".into()))?;
+        if !self.last_written {
+            self.written.push(last);
+        }
+        let mut w = run_warnings(scenario, result);
+        if let Some(range) = self.range.take() {
+            w.extend(&range);
+        }
+        if let Some(text) = step_size_warning(scenario) {
+            w.push(text);
+        }
+        let s = SimulationSummary {
+            duration_s: last.t,
+            samples: self.count,
+            start: start_name(result.from_trim),
+            trim: result.trim.filter(|_| result.from_trim),
+            attitude: attitude_name(scenario),
+            departure: result.departure.clone(),
+            stopped: result.stop.clone(),
+            peak_alpha_rad: self.peaks[0],
+            peak_beta_rad: self.peaks[1],
+            peak_rates_rad_s: [self.peaks[2], self.peaks[3], self.peaks[4]],
+            final_airspeed_m_s: last.air.airspeed,
+            final_altitude_m: last.state.altitude,
+            final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
+            warnings: w,
+        };
+        require_finite(&format!("simulation of {}", scenario.aircraft.name), &s)?;
+        Ok((
+            s,
+            Trajectory {
+                samples: self.written,
+            },
+        ))
+    }
+}
+
+fn start_name(from_trim: bool) -> &'static str {
+    if from_trim { "trim" } else { "initial_state" }
+}
+
+fn attitude_name(scenario: &Scenario) -> &'static str {
+    // A lateral-only run integrates Euler angles whatever the option says.
+    match (scenario.options.attitude, scenario.options.dof) {
+        (_, DegreesOfFreedom::Lateral) | (Attitude::Euler, _) => "euler",
+        (Attitude::Quaternion, _) => "quaternion",
+    }
+}
+
+/// The warnings of a sample outside the linear derivatives' range (none for other models).
+fn range_warnings(ac: &Aircraft, sample: &Sample) -> Warnings {
+    let (b, c) = (ac.reference.span, ac.reference.chord);
+    let v = sample.air.airspeed.max(1e-9);
+    let st = &sample.state;
+    let rates_hat = [
+        st.p * b / (2.0 * v),
+        st.q * c / (2.0 * v),
+        st.r * b / (2.0 * v),
+    ];
+    ac.flight_warnings(
+        "simulation",
+        sample.air.alpha,
+        sample.air.beta,
+        v,
+        st.altitude,
+        rates_hat,
+    )
+}
+
+/// The warnings that do not depend on the samples: inputs the aerodynamics ignore, the fixed
+/// density, the trim's deflections and CG (`trim::trim_warnings`), an early end.
+fn run_warnings(scenario: &Scenario, result: &RunResult) -> Warnings {
+    let ac = &scenario.aircraft;
+    let mut w = scenario.dead_input_warnings(ac);
+    if let Some(d) = ac.density_warning() {
+        w.push(d);
+    }
+    if result.from_trim
+        && let Some(t) = &result.trim
+    {
+        for text in crate::trim::trim_warnings(ac, t) {
+            w.push(text);
+        }
+    }
+    if let Some(stop) = &result.stop {
+        w.push(format!(
+            "the run ended at t = {:.3} s, before its duration of {} s: {}",
+            stop.time_s, scenario.options.duration, stop.reason
+        ));
+    }
+    w
+}
+
 /// The summary of `result`, a run of `scenario`, with its validity warnings: states outside
 /// the linear derivatives' range, inputs the aerodynamics ignore, an RK4 step too coarse for
-/// the fastest mode. A non-finite summary is an error.
+/// the fastest mode, the departure and early end of the run. A non-finite summary is an error.
 pub fn simulation_report(scenario: &Scenario, result: &RunResult) -> Result<SimulationSummary> {
-    let mut s = simulation_summary(&result.trajectory, result.trim)?;
-    s.warnings = simulation_warnings(scenario, &result.trajectory);
-    require_finite(&format!("simulation of {}", scenario.aircraft.name), &s)?;
-    Ok(s)
+    let mut recorder = Recorder::new(&scenario.aircraft, None);
+    for s in &result.trajectory.samples {
+        recorder.push(s);
+    }
+    recorder.finish(scenario, result).map(|(s, _)| s)
 }
 
 /// The validity warnings of a run (see [`simulation_report`]).
@@ -276,30 +548,14 @@ pub fn simulation_warnings(scenario: &Scenario, trajectory: &Trajectory) -> Warn
     if let Some(d) = ac.density_warning() {
         w.push(d);
     }
-    // The extremes of the run, checked against the linear derivatives' range.
-    let (b, c) = (ac.reference.span, ac.reference.chord);
-    for sample in &trajectory.samples {
-        let v = sample.air.airspeed.max(1e-9);
-        let st = &sample.state;
-        let rates_hat = [
-            st.p * b / (2.0 * v),
-            st.q * c / (2.0 * v),
-            st.r * b / (2.0 * v),
-        ];
-        let found = ac.flight_warnings(
-            "simulation",
-            sample.air.alpha,
-            sample.air.beta,
-            v,
-            st.altitude,
-            rates_hat,
-        );
-        if !found.is_empty() {
-            // The first sample that leaves the range is reported, with its time.
-            for text in found.as_slice() {
-                w.push(format!("{text} (first at t = {:.2} s)", sample.t));
-            }
-            break;
+    if let Some(found) = trajectory
+        .samples
+        .iter()
+        .map(|s| (s.t, range_warnings(ac, s)))
+        .find(|(_, f)| !f.is_empty())
+    {
+        for text in found.1.as_slice() {
+            w.push(format!("{text} (first at t = {:.2} s)", found.0));
         }
     }
     if let Some(text) = step_size_warning(scenario) {
@@ -334,7 +590,9 @@ pub fn step_size_warning(scenario: &Scenario) -> Option<String> {
     })
 }
 
-/// Summarises `trajectory` (started from `trim`, if given); an empty trajectory is an error.
+/// Summarises `trajectory`, a run started from `trim` if given (else from an initial state);
+/// an empty trajectory is an error. [`simulation_summary_of`] also carries the run's
+/// departure and early end.
 pub fn simulation_summary(
     trajectory: &Trajectory,
     trim: Option<Trim>,
@@ -354,7 +612,11 @@ pub fn simulation_summary(
     Ok(SimulationSummary {
         duration_s: last.t,
         samples: trajectory.samples.len(),
+        start: start_name(trim.is_some()),
         trim,
+        attitude: "quaternion",
+        departure: None,
+        stopped: None,
         peak_alpha_rad: peaks[0],
         peak_beta_rad: peaks[1],
         peak_rates_rad_s: [peaks[2], peaks[3], peaks[4]],
@@ -363,6 +625,16 @@ pub fn simulation_summary(
         final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
         warnings: Warnings::new(),
     })
+}
+
+/// [`simulation_summary`] of a scenario's run: its start, attitude, departure and early end
+/// too (no validity warnings; [`simulation_report`] adds them).
+pub fn simulation_summary_of(scenario: &Scenario, result: &RunResult) -> Result<SimulationSummary> {
+    let mut s = simulation_summary(&result.trajectory, result.trim.filter(|_| result.from_trim))?;
+    s.attitude = attitude_name(scenario);
+    s.departure = result.departure.clone();
+    s.stopped = result.stop.clone();
+    Ok(s)
 }
 
 /// The rows of `trajectory` at (about) every `output_dt_s` seconds: the first sample, then

@@ -2,9 +2,15 @@
 
 use serde::{Deserialize, Serialize};
 
+use rayon::prelude::*;
+
 use super::input::LoadedAircraft;
 use super::simulate::{RunRequest, step_size_warning};
+use crate::aircraft::Aircraft;
+use crate::dynamics::classify::{Classification, ResponseClass};
 use crate::error::{Error, Result};
+use crate::linear::{ModalAnalysis, analyse, linearize};
+use crate::trim::TrimTarget;
 use crate::limits::Estimate;
 use crate::scenario::Scenario;
 use crate::sweep::{SweepRow, SweepRun, SweepSpec, run_sweep};
@@ -62,6 +68,8 @@ pub struct SweepCommandOutcome {
     pub spec: SweepSpec,
     /// The document and the runs.
     pub outcome: SweepOutcome,
+    /// Notes on how the runs were set up (their start, deprecated options), for standard error.
+    pub notes: Vec<String>,
 }
 
 impl SweepCommandOutcome {
@@ -94,12 +102,14 @@ pub fn run(request: &SweepRequest) -> Result<SweepCommandOutcome> {
         scenario,
         spec,
         outcome,
+        notes: prepared.notes,
     })
 }
 
 /// Runs `scenario` once per value of `spec` and classifies each response.
 pub fn sweep_report(scenario: &Scenario, spec: &SweepSpec) -> Result<SweepOutcome> {
-    let runs = run_sweep(scenario, spec)?;
+    let mut runs = run_sweep(scenario, spec)?;
+    judge_by_eigenvalues(scenario, spec, &mut runs);
     // A sweep in which no run produced a response has no result to report.
     if runs.iter().all(|r| r.trajectory.is_none()) {
         let first = runs
@@ -118,14 +128,108 @@ pub fn sweep_report(scenario: &Scenario, spec: &SweepSpec) -> Result<SweepOutcom
         parameter: spec.parameter.clone(),
         units: "peaks in rad and rad/s",
         runs: runs.iter().map(SweepRun::row).collect(),
-        warnings: sweep_warnings(scenario, spec),
+        warnings: sweep_warnings(scenario, spec, &runs),
     };
     Ok(SweepOutcome { report, runs })
 }
 
-/// Inputs the aerodynamics ignore (unless the sweep varies one of that control's derivatives)
-/// and an RK4 step too coarse for the base aircraft's fastest mode.
-fn sweep_warnings(scenario: &Scenario, spec: &SweepSpec) -> Warnings {
+/// Largest |Re λ| (1/s) that counts as neutral: a root whose amplitude doubles or halves in
+/// more than ln 2 / 1e-3 ≈ 11.6 min is neither growing nor decaying over any run a sweep
+/// makes.
+pub const NEUTRAL_EIGENVALUE_PER_S: f64 = 1e-3;
+
+/// The modes of `aircraft` linearised at its level trim, if it trims.
+fn modes_at_trim(aircraft: &Aircraft) -> Option<ModalAnalysis> {
+    let lin = linearize(aircraft, &TrimTarget::level(aircraft)).ok()?;
+    analyse(&lin).ok()
+}
+
+/// The verdict of the eigenvalues of `analysis` for a response window of `window_s`: the
+/// root with the largest real part σ decides — above [`NEUTRAL_EIGENVALUE_PER_S`] diverging,
+/// below its negative converging, in between oscillating (a complex root) or neutral — and
+/// the growth ratio is the one that root gives two successive half-windows, exp(σ·window/2),
+/// the time-history classifier's ratio.
+pub fn eigenvalue_verdict(analysis: &ModalAnalysis, window_s: f64) -> Option<(Classification, f64)> {
+    let (mode, root) = analysis
+        .modes
+        .iter()
+        .flat_map(|m| m.eigenvalues.iter().map(move |e| (m, *e)))
+        .filter(|(_, e)| e[0].is_finite() && e[1].is_finite())
+        .max_by(|a, b| a.1[0].total_cmp(&b.1[0]))?;
+    let sigma = root[0];
+    let class = if sigma > NEUTRAL_EIGENVALUE_PER_S {
+        ResponseClass::Diverging
+    } else if sigma < -NEUTRAL_EIGENVALUE_PER_S {
+        ResponseClass::Converging
+    } else if root[1].abs() > 0.0 {
+        ResponseClass::Oscillating
+    } else {
+        ResponseClass::Neutral
+    };
+    Some((
+        Classification {
+            class,
+            signal: mode.name.as_str().to_string(),
+            growth_ratio: (sigma * window_s / 2.0).exp(),
+        },
+        sigma,
+    ))
+}
+
+/// Replaces the time-history verdict of every run that did not depart by the verdict of its
+/// aircraft's eigenvalues at trim, when it trims (issue 22: a 30 s window called a stable
+/// Navion with a 115 s phugoid diverging). A departed or diverged run stays diverging: the
+/// nonlinear flight left the linearisation's neighbourhood.
+fn judge_by_eigenvalues(scenario: &Scenario, spec: &SweepSpec, runs: &mut [SweepRun]) {
+    let window = scenario.options.duration - scenario.schedule.end_time().max(0.0);
+    runs.par_iter_mut().for_each(|run| {
+        let departed = run
+            .classification
+            .as_ref()
+            .is_some_and(|c| c.growth_ratio.is_infinite());
+        if departed || run.trajectory.is_none() {
+            return;
+        }
+        let mut ac = scenario.aircraft.clone();
+        // Invariant: the sweep ran, so the model is linear and the key is one of its own.
+        if let Some(slot) = ac
+            .aero
+            .linear_mut()
+            .and_then(|d| d.get_mut(&spec.parameter))
+        {
+            *slot = run.value;
+        }
+        if let Some((c, sigma)) = modes_at_trim(&ac).and_then(|a| eigenvalue_verdict(&a, window))
+        {
+            run.classification = Some(c);
+            run.basis = "eigenvalues";
+            run.max_real_eigenvalue_per_s = Some(sigma);
+        }
+    });
+}
+
+/// The longest time scale of `analysis`'s modes, s: a period 2π/ω for an oscillation, a time
+/// constant 1/|σ| for a real root.
+fn slowest_time_scale_s(analysis: &ModalAnalysis) -> f64 {
+    analysis
+        .modes
+        .iter()
+        .map(|m| {
+            let e = m.eigenvalue();
+            if e.im.abs() > 0.0 {
+                2.0 * std::f64::consts::PI / e.im.abs()
+            } else {
+                1.0 / e.re.abs()
+            }
+        })
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// Inputs the aerodynamics ignore (unless the sweep varies one of that control's derivatives),
+/// an RK4 step too coarse for the base aircraft's fastest mode, and — when some verdict rests
+/// on the time history — a response window shorter than 3 × the slowest mode's time scale.
+fn sweep_warnings(scenario: &Scenario, spec: &SweepSpec, runs: &[SweepRun]) -> Warnings {
     let mut w = Warnings::new();
     for text in scenario.dead_input_warnings(&scenario.aircraft).as_slice() {
         // The warning lists the control's derivative keys; sweeping one of them gives it power.
@@ -135,6 +239,25 @@ fn sweep_warnings(scenario: &Scenario, spec: &SweepSpec) -> Warnings {
     }
     if let Some(text) = step_size_warning(scenario) {
         w.push(text);
+    }
+    let by_history = runs
+        .iter()
+        .filter(|r| r.basis == "time_history" && r.classification.is_some())
+        .filter(|r| r.classification.as_ref().is_some_and(|c| c.growth_ratio.is_finite()))
+        .count();
+    if by_history > 0
+        && let Some(analysis) = modes_at_trim(&scenario.aircraft)
+    {
+        let slowest = slowest_time_scale_s(&analysis);
+        let window = scenario.options.duration - scenario.schedule.end_time().max(0.0);
+        if window < 3.0 * slowest {
+            w.push(format!(
+                "{by_history} verdict(s) rest on the time history, whose window after the last \
+                 input ({window:.1} s) is shorter than 3 × the slowest mode's time scale \
+                 ({slowest:.1} s at the base value): give --duration ≥ {:.0}",
+                scenario.schedule.end_time().max(0.0) + 3.0 * slowest
+            ));
+        }
     }
     w
 }

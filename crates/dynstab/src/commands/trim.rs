@@ -63,7 +63,11 @@ pub fn trim_report(aircraft: &Aircraft, flight_path_angle_rad: f64) -> Result<Tr
         ..TrimTarget::level(aircraft)
     };
     let t = trim(aircraft, &target)?;
-    let warnings = aircraft.condition_warnings("trim", t.alpha, 0.0, t.speed, t.altitude, [0.0; 3]);
+    let mut warnings =
+        aircraft.condition_warnings("trim", t.alpha, 0.0, t.speed, t.altitude, [0.0; 3]);
+    for text in crate::trim::trim_warnings(aircraft, &t) {
+        warnings.push(text);
+    }
     let report = TrimReport {
         aircraft: aircraft.name.clone(),
         units: TRIM_UNITS,

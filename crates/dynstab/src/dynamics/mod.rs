@@ -18,7 +18,8 @@ pub mod wind;
 pub use inputs::{Channel, ControlSchedule, InputSignal, Shape, TabulatedInput};
 pub use rigid_body::{AirData, RigidBody};
 pub use simulate::{
-    Attitude, DegreesOfFreedom, Integrator, Sample, SimulationOptions, Trajectory, simulate,
+    Attitude, DegreesOfFreedom, Departure, DepartureCriteria, FlightEnd, Integrator, Sample,
+    SimulationOptions, Stop, Trajectory, simulate, simulate_streaming,
 };
 pub use state::State;
 pub use wind::{

@@ -2,6 +2,7 @@
 //! sampling the state every `dt`.
 
 use nalgebra::SVector;
+use serde::Serialize;
 
 use std::str::FromStr;
 
@@ -101,7 +102,8 @@ pub struct SimulationOptions {
     pub integrator: Integrator,
     /// Free motions.
     pub dof: DegreesOfFreedom,
-    /// Attitude representation.
+    /// Attitude representation (a lateral-only run integrates Euler angles whatever this
+    /// says: it holds θ, which is an Euler angle).
     pub attitude: Attitude,
 }
 
@@ -143,7 +145,9 @@ impl Default for SimulationOptions {
             dt: 0.01,
             integrator: Integrator::Rk4,
             dof: DegreesOfFreedom::Full,
-            attitude: Attitude::Euler,
+            // Quaternions by default: no singularity at θ = ±90°, so a run that pitches
+            // through the vertical (a departure, a loop) is flown, not stopped (issue 22).
+            attitude: Attitude::Quaternion,
         }
     }
 }
@@ -184,11 +188,87 @@ impl Trajectory {
     }
 }
 
+/// Where a flight leaves the conditions any model of it describes: the criteria of a
+/// [`Departure`], checked at every step. A departure is a result (the run goes on, and the
+/// first criterion met is reported with its time), never an abort (docs/simulate.md,
+/// "Departures and early ends").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DepartureCriteria {
+    /// Largest |α|, rad (30°: past every linear derivative model's range — the sweep's
+    /// departure limit — and past the F-16's stall near 30°).
+    pub max_alpha_rad: f64,
+    /// Largest |β|, rad (30°: the edge of the F-16's β tables, far past any linear model's).
+    pub max_beta_rad: f64,
+    /// Lowest altitude, m (0: the ground). A run that starts less than
+    /// [`GROUND_MARGIN_M`] above it (the Navion's sea-level condition) departs only
+    /// [`GROUND_MARGIN_M`] below its start: the equations fly a flat, mathematical atmosphere
+    /// there, and a phugoid dip below a sea-level start is not a crash.
+    pub min_altitude_m: f64,
+    /// Lowest airspeed as a fraction of the reference speed V0 (0.5: below any 1-g stall of
+    /// an aircraft trimmed at V0 with CL under half its maximum).
+    pub min_speed_fraction: f64,
+    /// Largest nondimensional yaw rate |r|b/2V (0.2: the low end of the spin-rate parameter
+    /// Ωb/2V of developed spins, Bihrle & Barnhart's spin studies; a coordinated turn has
+    /// r̂ below 0.05).
+    pub max_yaw_rate_hat: f64,
+}
+
+/// See [`DepartureCriteria::min_altitude_m`], m.
+pub const GROUND_MARGIN_M: f64 = 100.0;
+
+impl Default for DepartureCriteria {
+    fn default() -> Self {
+        DepartureCriteria {
+            max_alpha_rad: 30f64.to_radians(),
+            max_beta_rad: 30f64.to_radians(),
+            min_altitude_m: 0.0,
+            min_speed_fraction: 0.5,
+            max_yaw_rate_hat: 0.2,
+        }
+    }
+}
+
+/// The first departure of a run: when, which criterion ([`DepartureCriteria`]) and the value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Departure {
+    /// Time of the first sample that met the criterion, s.
+    pub time_s: f64,
+    /// `alpha`, `beta`, `altitude`, `airspeed` or `yaw_rate`.
+    pub criterion: &'static str,
+    /// What happened, in words, e.g. "|α| = 31.2° passed 30°".
+    pub description: String,
+}
+
+/// Why a run ended before its duration: the state has left what the equations or the models
+/// can describe (non-finite, airspeed outside 0.05–20 × V0, a body rate above 100 rad/s, flow
+/// from behind or the side, the Euler singularity, an altitude outside the atmosphere). The
+/// history up to the last good sample is kept; the run is a result, not an error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stop {
+    /// Time at which the run ended, s (the history's last sample is the one before).
+    pub time_s: f64,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// How a run ended: its first departure and its early end, if any.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FlightEnd {
+    /// The first departure, if the flight departed.
+    pub departure: Option<Departure>,
+    /// The early end, if the run did not reach its duration.
+    pub stop: Option<Stop>,
+    /// Samples handed to the sink.
+    pub samples: usize,
+}
+
 /// Simulates `body` from `initial` under `schedule` and `wind`; engine states (if the body has
 /// an engine model) start in equilibrium at the throttle in force at t = 0.
 ///
-/// Errors: invalid options, Euler singularity (|θ| reaching 90°), and divergence (a non-finite
-/// state, airspeed outside (0.05·V0, 20·V0), or a rate above 100 rad/s), reported with the time.
+/// Errors: invalid options, and a run that ended early ([`Stop`]: the Euler singularity,
+/// divergence — a non-finite state, airspeed outside (0.05·V0, 20·V0), a rate above
+/// 100 rad/s), reported with the time. [`simulate_streaming`] returns the history up to such
+/// an end instead, with the departure found on the way.
 pub fn simulate<M: AeroModel>(
     body: &RigidBody<M>,
     initial: &State,
@@ -212,8 +292,47 @@ pub fn simulate_with_engine<M: AeroModel>(
     wind: &dyn WindField,
     options: &SimulationOptions,
 ) -> Result<Trajectory> {
-    let opts = options;
+    let mut samples = Vec::new();
+    let end = simulate_streaming(
+        body,
+        initial,
+        engine,
+        schedule,
+        wind,
+        options,
+        &DepartureCriteria::default(),
+        &mut |s: &Sample| samples.push(*s),
+    )?;
+    match end.stop {
+        Some(stop) => Err(Error::Numerical(stop.reason)),
+        None => Ok(Trajectory { samples }),
+    }
+}
+
+/// The run of [`simulate_with_engine`], every sample handed to `sink` as it is computed (so
+/// a caller that keeps one row in a hundred holds no more than that: `simulate --output-dt`),
+/// checked against `criteria` for a [`Departure`] at every step, and ended early — as a
+/// result, [`FlightEnd::stop`] — when the state leaves what the models describe.
+///
+/// Errors only for invalid options and initial states, never for what the flight does.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_streaming<M: AeroModel>(
+    body: &RigidBody<M>,
+    initial: &State,
+    engine: &[f64],
+    schedule: &ControlSchedule,
+    wind: &dyn WindField,
+    options: &SimulationOptions,
+    criteria: &DepartureCriteria,
+    sink: &mut dyn FnMut(&Sample),
+) -> Result<FlightEnd> {
+    let mut opts = *options;
     let steps = opts.validate()?;
+    if opts.dof == DegreesOfFreedom::Lateral {
+        // θ is held, and θ is an Euler angle.
+        opts.attitude = Attitude::Euler;
+    }
+    let opts = &opts;
     if engine.len() != body.engine_state_count() {
         return Err(Error::InvalidInput(format!(
             "{} initial engine states given, the engine model has {}",
@@ -225,11 +344,6 @@ pub fn simulate_with_engine<M: AeroModel>(
         return Err(Error::InvalidInput(format!(
             "initial engine state {i} is not finite"
         )));
-    }
-    if opts.attitude == Attitude::Quaternion && opts.dof == DegreesOfFreedom::Lateral {
-        return Err(Error::InvalidInput(
-            "lateral-only runs hold θ fixed, which needs the Euler attitude".into(),
-        ));
     }
     let airspeed0 = (initial.u * initial.u + initial.v * initial.v + initial.w * initial.w).sqrt();
     if airspeed0.is_nan() || airspeed0 <= 0.0 {
@@ -247,6 +361,16 @@ pub fn simulate_with_engine<M: AeroModel>(
         initial.psi = 0.0;
         initial.east = 0.0;
     }
+    let mut watch = Watch {
+        criteria,
+        min_altitude: criteria
+            .min_altitude_m
+            .min(initial.altitude - GROUND_MARGIN_M),
+        v0: body.reference_speed,
+        span: body.span,
+        end: FlightEnd::default(),
+        sink,
+    };
     let job = Job {
         body,
         initial: &initial,
@@ -257,20 +381,112 @@ pub fn simulate_with_engine<M: AeroModel>(
         steps,
     };
     match (opts.attitude, engine.len()) {
-        (Attitude::Euler, 0) => job.euler::<EULER_STATES>(),
-        (Attitude::Euler, 1) => job.euler::<{ EULER_STATES + 1 }>(),
-        (Attitude::Euler, 2) => job.euler::<{ EULER_STATES + 2 }>(),
-        (Attitude::Euler, 3) => job.euler::<{ EULER_STATES + 3 }>(),
-        (Attitude::Euler, 4) => job.euler::<{ EULER_STATES + 4 }>(),
-        (Attitude::Quaternion, 0) => job.quaternion::<QUATERNION_STATES>(),
-        (Attitude::Quaternion, 1) => job.quaternion::<{ QUATERNION_STATES + 1 }>(),
-        (Attitude::Quaternion, 2) => job.quaternion::<{ QUATERNION_STATES + 2 }>(),
-        (Attitude::Quaternion, 3) => job.quaternion::<{ QUATERNION_STATES + 3 }>(),
-        (Attitude::Quaternion, 4) => job.quaternion::<{ QUATERNION_STATES + 4 }>(),
-        (_, n) => Err(Error::InvalidInput(format!(
-            "{n} engine states: at most {MAX_ENGINE_STATES} are supported"
-        ))),
+        (Attitude::Euler, 0) => job.euler::<EULER_STATES>(&mut watch),
+        (Attitude::Euler, 1) => job.euler::<{ EULER_STATES + 1 }>(&mut watch),
+        (Attitude::Euler, 2) => job.euler::<{ EULER_STATES + 2 }>(&mut watch),
+        (Attitude::Euler, 3) => job.euler::<{ EULER_STATES + 3 }>(&mut watch),
+        (Attitude::Euler, 4) => job.euler::<{ EULER_STATES + 4 }>(&mut watch),
+        (Attitude::Quaternion, 0) => job.quaternion::<QUATERNION_STATES>(&mut watch),
+        (Attitude::Quaternion, 1) => job.quaternion::<{ QUATERNION_STATES + 1 }>(&mut watch),
+        (Attitude::Quaternion, 2) => job.quaternion::<{ QUATERNION_STATES + 2 }>(&mut watch),
+        (Attitude::Quaternion, 3) => job.quaternion::<{ QUATERNION_STATES + 3 }>(&mut watch),
+        (Attitude::Quaternion, 4) => job.quaternion::<{ QUATERNION_STATES + 4 }>(&mut watch),
+        (_, n) => {
+            return Err(Error::InvalidInput(format!(
+                "{n} engine states: at most {MAX_ENGINE_STATES} are supported"
+            )));
+        }
     }
+    Ok(watch.end)
+}
+
+/// The sink of a run with its departure watch.
+struct Watch<'a, 'b> {
+    criteria: &'a DepartureCriteria,
+    /// The altitude floor of this run (see [`DepartureCriteria::min_altitude_m`]).
+    min_altitude: f64,
+    v0: f64,
+    span: f64,
+    end: FlightEnd,
+    sink: &'b mut dyn FnMut(&Sample),
+}
+
+impl Watch<'_, '_> {
+    /// Hands `s` on and records the first departure.
+    fn push(&mut self, s: &Sample) {
+        if self.end.departure.is_none() {
+            self.end.departure =
+                departure(s, self.criteria, self.min_altitude, self.v0, self.span);
+        }
+        self.end.samples += 1;
+        (self.sink)(s);
+    }
+}
+
+/// The first criterion of `c` that `s` meets, if any.
+fn departure(
+    s: &Sample,
+    c: &DepartureCriteria,
+    min_altitude: f64,
+    v0: f64,
+    span: f64,
+) -> Option<Departure> {
+    let deg = f64::to_degrees;
+    let (alpha, beta, v) = (s.air.alpha, s.air.beta, s.air.airspeed);
+    let r_hat = s.state.r * span / (2.0 * v.max(1e-9));
+    let found = if alpha.abs() > c.max_alpha_rad {
+        Some((
+            "alpha",
+            format!(
+                "|α| = {:.1}° passed {:.1}°",
+                deg(alpha.abs()),
+                deg(c.max_alpha_rad)
+            ),
+        ))
+    } else if beta.abs() > c.max_beta_rad {
+        Some((
+            "beta",
+            format!(
+                "|β| = {:.1}° passed {:.1}°",
+                deg(beta.abs()),
+                deg(c.max_beta_rad)
+            ),
+        ))
+    } else if s.state.altitude < min_altitude {
+        Some((
+            "altitude",
+            format!(
+                "altitude {:.1} m fell below {:.1} m",
+                s.state.altitude, min_altitude
+            ),
+        ))
+    } else if v < c.min_speed_fraction * v0 {
+        Some((
+            "airspeed",
+            format!(
+                "airspeed {v:.2} m/s fell below {} × V0 = {:.2} m/s",
+                c.min_speed_fraction,
+                c.min_speed_fraction * v0
+            ),
+        ))
+    } else if r_hat.abs() > c.max_yaw_rate_hat {
+        Some((
+            "yaw_rate",
+            format!(
+                "spin-like yaw rate: |r|b/2V = {:.3} passed {} (r = {:.1}°/s)",
+                r_hat.abs(),
+                c.max_yaw_rate_hat,
+                deg(s.state.r)
+            ),
+        ))
+    } else {
+        None
+    };
+    found.map(|(criterion, description)| Departure {
+        time_s: s.t,
+        criterion,
+        description,
+    })
 }
 
 /// One run's inputs, shared by the state-vector sizes.
@@ -303,7 +519,7 @@ fn join<const N: usize, const K: usize>(
 }
 
 impl<M: AeroModel> Job<'_, M> {
-    fn euler<const N: usize>(&self) -> Result<Trajectory> {
+    fn euler<const N: usize>(&self, watch: &mut Watch) {
         let body = self.body;
         let ne = N - EULER_STATES;
         let frozen = frozen_indices(self.opts.dof, &index_map_euler());
@@ -328,10 +544,11 @@ impl<M: AeroModel> Job<'_, M> {
             self.wind,
             self.opts,
             self.steps,
+            watch,
         )
     }
 
-    fn quaternion<const N: usize>(&self) -> Result<Trajectory> {
+    fn quaternion<const N: usize>(&self, watch: &mut Watch) {
         let body = self.body;
         let ne = N - QUATERNION_STATES;
         let frozen = frozen_indices(self.opts.dof, &index_map_quaternion());
@@ -356,6 +573,7 @@ impl<M: AeroModel> Job<'_, M> {
             self.wind,
             self.opts,
             self.steps,
+            watch,
         )
     }
 }
@@ -404,7 +622,8 @@ fn run<const N: usize, M: AeroModel>(
     wind: &dyn WindField,
     opts: &SimulationOptions,
     steps: usize,
-) -> Result<Trajectory> {
+    watch: &mut Watch,
+) {
     let mut switches = schedule.breakpoints();
     switches.extend(wind.breakpoints());
     switches.sort_by(f64::total_cmp);
@@ -445,8 +664,7 @@ fn run<const N: usize, M: AeroModel>(
     };
 
     let mut x = x0;
-    let mut samples = Vec::with_capacity(steps + 1);
-    samples.push(sample(0.0, &x));
+    watch.push(&sample(0.0, &x));
     let mut dopri = match opts.integrator {
         Integrator::Dopri5(tol) => Some(Dopri5::new(tol, opts.dt)),
         Integrator::Rk4 => None,
@@ -466,27 +684,42 @@ fn run<const N: usize, M: AeroModel>(
             let f = |tt: f64, xx: &SVector<f64, N>| rhs(tt, xx, mid);
             x = match dopri.as_mut() {
                 None => rk4_step(&f, t, &x, end - t),
-                Some(solver) => solver.advance(&f, t, end, &x).map_err(|e| {
-                    Error::Numerical(format!("simulation failed near t = {t:.4} s: {e}"))
-                })?,
+                Some(solver) => match solver.advance(&f, t, end, &x) {
+                    Ok(next) => next,
+                    Err(e) => {
+                        // The adaptive step collapses where the state runs away.
+                        watch.end.stop = Some(Stop {
+                            time_s: t,
+                            reason: format!("simulation failed near t = {t:.4} s: {e}"),
+                        });
+                        return;
+                    }
+                },
             };
             t = end;
         }
         t = target;
         let s = sample(t, &x);
-        check_divergence(&s, body.reference_speed, opts.attitude)?;
-        if body.density.is_none() && body.atmosphere.air_state(s.state.altitude).is_err() {
-            return Err(Error::Physics(format!(
+        let mut reason = divergence(&s, body.reference_speed, opts.attitude);
+        if reason.is_none()
+            && body.density.is_none()
+            && body.atmosphere.air_state(s.state.altitude).is_err()
+        {
+            reason = Some(format!(
                 "altitude {:.1} m at t = {t:.3} s is outside the aircraft's atmosphere model",
                 s.state.altitude
-            )));
+            ));
         }
-        samples.push(s);
+        if let Some(reason) = reason {
+            watch.end.stop = Some(Stop { time_s: t, reason });
+            return;
+        }
+        watch.push(&s);
     }
-    Ok(Trajectory { samples })
 }
 
-fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
+/// Why sample `s` ends the run, if it does (see [`Stop`]).
+fn divergence(s: &Sample, v0: f64, attitude: Attitude) -> Option<String> {
     let st = &s.state;
     let values = [
         st.u,
@@ -504,41 +737,41 @@ fn check_divergence(s: &Sample, v0: f64, attitude: Attitude) -> Result<()> {
     ];
     let t = s.t;
     if values.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Numerical(format!(
+        return Some(format!(
             "simulation diverged at t = {t:.3} s: the state is no longer finite"
-        )));
+        ));
     }
     let v = s.air.airspeed;
     if !(v > 0.05 * v0 && v < 20.0 * v0) {
-        return Err(Error::Numerical(format!(
+        return Some(format!(
             "simulation diverged at t = {t:.3} s: airspeed {v:.3} m/s is outside 0.05–20 × V0 \
              ({v0} m/s); the aerodynamic model is meaningless there"
-        )));
+        ));
     }
     // Flow from behind or from the side: the aircraft has departed, and a derivative model
     // describes nothing there.
     let (alpha, beta) = (s.air.alpha.abs(), s.air.beta.abs());
     if alpha > std::f64::consts::FRAC_PI_2 || beta > std::f64::consts::FRAC_PI_2 * 0.999 {
-        return Err(Error::Numerical(format!(
+        return Some(format!(
             "simulation diverged at t = {t:.3} s: the aircraft departed (α = {:.1}°, β = {:.1}°)",
             s.air.alpha.to_degrees(),
             s.air.beta.to_degrees()
-        )));
+        ));
     }
     let rate = st.p.abs().max(st.q.abs()).max(st.r.abs());
     if rate > 100.0 {
-        return Err(Error::Numerical(format!(
+        return Some(format!(
             "simulation diverged at t = {t:.3} s: body rate {rate:.1} rad/s exceeds 100 rad/s"
-        )));
+        ));
     }
     if attitude == Attitude::Euler && st.theta.abs() > 89.9f64.to_radians() {
-        return Err(Error::Numerical(format!(
+        return Some(format!(
             "pitch angle reached {:.2}° at t = {t:.3} s: Euler angles are singular at ±90° \
-             (use the quaternion attitude)",
+             (the quaternion attitude, the default, has no singularity)",
             st.theta.to_degrees()
-        )));
+        ));
     }
-    Ok(())
+    None
 }
 
 #[cfg(test)]

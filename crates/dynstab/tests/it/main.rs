@@ -30,6 +30,7 @@ mod properties_aircraft;
 mod properties_csv;
 mod properties_lattice;
 mod propulsion_table;
+mod simulate_departure;
 mod simulate_physics;
 mod span_efficiency;
 mod uvlm_betadot;

@@ -334,11 +334,14 @@ fn diverging_run_is_reported_not_panicking() {
     let mut scenario = Scenario::new(ac);
     scenario.schedule = schedule(&["elevator:pulse:2:0.5"]);
     scenario.options.duration = 60.0;
-    let err = scenario.run().unwrap_err().to_string();
-    assert!(
-        err.contains("diverged") || err.contains("singular"),
-        "{err}"
-    );
+    // Issue 22: a departure and an early end are results, not errors.
+    let result = scenario.run().unwrap();
+    let stop = result.stop.expect("the run ends early");
+    assert!(stop.reason.contains("diverged"), "{}", stop.reason);
+    let departure = result.departure.expect("and departs before");
+    assert!(departure.time_s <= stop.time_s);
+    let last = result.trajectory.samples.last().unwrap();
+    assert!(last.t < stop.time_s && last.state.u.is_finite());
 }
 
 #[test]
