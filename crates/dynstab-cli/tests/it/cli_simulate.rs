@@ -48,8 +48,14 @@ fn quick_start_writes_csv_and_plot() {
     // trim elevator (6.807° for seed2) then +6° for 0–3 s, −6° for 3–5 s about it.
     let six = 6f64.to_radians();
     let trim = rows[800][16];
-    assert!((trim.to_degrees() - 6.8072).abs() < 1e-3, "{}", trim.to_degrees());
-    assert!((rows[100][16] - trim - six).abs() < 1e-12 && (rows[400][16] - trim + six).abs() < 1e-12);
+    assert!(
+        (trim.to_degrees() - 6.8072).abs() < 1e-3,
+        "{}",
+        trim.to_degrees()
+    );
+    assert!(
+        (rows[100][16] - trim - six).abs() < 1e-12 && (rows[400][16] - trim + six).abs() < 1e-12
+    );
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
 }
 
@@ -181,8 +187,12 @@ fn bad_inputs_give_clear_messages() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
-    let all = String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    assert!(all.contains("diverged") && all.contains("ended early"), "{all}");
+    let all =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(
+        all.contains("diverged") && all.contains("ended early"),
+        "{all}"
+    );
 
     let msg = stderr_of(&["simulate", "navion", "--duration", "1.005", "--dt", "0.01"]);
     assert!(msg.contains("whole number of dt"), "{msg}");

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
-use crate::dynamics::integrate::Tolerance;
 use crate::aircraft::Aircraft;
+use crate::dynamics::integrate::Tolerance;
 use crate::dynamics::{
     Attitude, CombinedWind, DegreesOfFreedom, Departure, InputSignal, Integrator, Sample, Stop,
     TabulatedInput, Trajectory,
@@ -161,18 +161,24 @@ impl RunRequest {
             }
             scenario.options.attitude = Attitude::Euler;
         }
-        notes.push(match (scenario.start_from_trim, &trim_in_file, self.no_trim) {
-            (true, _, _) => "starting from the level trim at the aircraft's condition (--no-trim \
+        notes.push(
+            match (scenario.start_from_trim, &trim_in_file, self.no_trim) {
+                (true, _, _) => {
+                    "starting from the level trim at the aircraft's condition (--no-trim \
                              starts from the file's [initial] state)"
-                .to_string(),
-            (false, _, true) => {
-                "starting from the aircraft file's [initial] state (--no-trim)".to_string()
-            }
-            (false, Some(file), false) => {
-                format!("starting from the aircraft file's [initial] state ({file}: trim = false)")
-            }
-            (false, None, false) => "starting from the aircraft file's [initial] state".into(),
-        });
+                        .to_string()
+                }
+                (false, _, true) => {
+                    "starting from the aircraft file's [initial] state (--no-trim)".to_string()
+                }
+                (false, Some(file), false) => {
+                    format!(
+                        "starting from the aircraft file's [initial] state ({file}: trim = false)"
+                    )
+                }
+                (false, None, false) => "starting from the aircraft file's [initial] state".into(),
+            },
+        );
         wind_specs.extend(self.wind.iter().cloned());
         if !wind_specs.is_empty() {
             let parts = wind_specs

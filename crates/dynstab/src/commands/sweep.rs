@@ -9,11 +9,11 @@ use super::simulate::{RunRequest, step_size_warning};
 use crate::aircraft::Aircraft;
 use crate::dynamics::classify::{Classification, ResponseClass};
 use crate::error::{Error, Result};
-use crate::linear::{ModalAnalysis, analyse, linearize};
-use crate::trim::TrimTarget;
 use crate::limits::Estimate;
+use crate::linear::{ModalAnalysis, analyse, linearize};
 use crate::scenario::Scenario;
 use crate::sweep::{SweepRow, SweepRun, SweepSpec, run_sweep};
+use crate::trim::TrimTarget;
 use crate::validity::Warnings;
 
 /// The sweep document.
@@ -149,7 +149,10 @@ fn modes_at_trim(aircraft: &Aircraft) -> Option<ModalAnalysis> {
 /// below its negative converging, in between oscillating (a complex root) or neutral — and
 /// the growth ratio is the one that root gives two successive half-windows, exp(σ·window/2),
 /// the time-history classifier's ratio.
-pub fn eigenvalue_verdict(analysis: &ModalAnalysis, window_s: f64) -> Option<(Classification, f64)> {
+pub fn eigenvalue_verdict(
+    analysis: &ModalAnalysis,
+    window_s: f64,
+) -> Option<(Classification, f64)> {
     let (mode, root) = analysis
         .modes
         .iter()
@@ -199,8 +202,7 @@ fn judge_by_eigenvalues(scenario: &Scenario, spec: &SweepSpec, runs: &mut [Sweep
         {
             *slot = run.value;
         }
-        if let Some((c, sigma)) = modes_at_trim(&ac).and_then(|a| eigenvalue_verdict(&a, window))
-        {
+        if let Some((c, sigma)) = modes_at_trim(&ac).and_then(|a| eigenvalue_verdict(&a, window)) {
             run.classification = Some(c);
             run.basis = "eigenvalues";
             run.max_real_eigenvalue_per_s = Some(sigma);
@@ -243,7 +245,11 @@ fn sweep_warnings(scenario: &Scenario, spec: &SweepSpec, runs: &[SweepRun]) -> W
     let by_history = runs
         .iter()
         .filter(|r| r.basis == "time_history" && r.classification.is_some())
-        .filter(|r| r.classification.as_ref().is_some_and(|c| c.growth_ratio.is_finite()))
+        .filter(|r| {
+            r.classification
+                .as_ref()
+                .is_some_and(|c| c.growth_ratio.is_finite())
+        })
         .count();
     if by_history > 0
         && let Some(analysis) = modes_at_trim(&scenario.aircraft)

@@ -415,8 +415,7 @@ impl Watch<'_, '_> {
     /// Hands `s` on and records the first departure.
     fn push(&mut self, s: &Sample) {
         if self.end.departure.is_none() {
-            self.end.departure =
-                departure(s, self.criteria, self.min_altitude, self.v0, self.span);
+            self.end.departure = departure(s, self.criteria, self.min_altitude, self.v0, self.span);
         }
         self.end.samples += 1;
         (self.sink)(s);

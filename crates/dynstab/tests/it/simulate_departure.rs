@@ -48,12 +48,20 @@ fn the_f16_doublet_flies_through_its_departure_and_reports_it() {
     // The flight really departs: α passes 30° and the nose goes through the vertical, where
     // the Euler attitude used to abort (|θ| within 0.5° of 90°, or φ and ψ flipped by ~180°).
     let peak_alpha = samples.iter().fold(0.0f64, |m, s| m.max(s.air.alpha.abs()));
-    assert!(peak_alpha > 30f64.to_radians(), "{}", peak_alpha.to_degrees());
+    assert!(
+        peak_alpha > 30f64.to_radians(),
+        "{}",
+        peak_alpha.to_degrees()
+    );
     let through_vertical = samples
         .iter()
         .any(|s| s.state.theta.abs() > 89.5f64.to_radians() || s.state.phi.abs() > 3.0);
     assert!(through_vertical);
-    assert!(samples.iter().all(|s| s.state.u.is_finite() && s.air.alpha.is_finite()));
+    assert!(
+        samples
+            .iter()
+            .all(|s| s.state.u.is_finite() && s.air.alpha.is_finite())
+    );
 }
 
 #[test]
@@ -79,17 +87,33 @@ fn simulate_starts_from_trim_unless_told_not_to() {
     let s = &out.summary;
     assert_eq!(s.start, "trim");
     let trim = s.trim.expect("started from trim");
-    assert!((trim.thrust - 111.5e3).abs() < 0.005 * 111.5e3, "{}", trim.thrust);
+    assert!(
+        (trim.thrust - 111.5e3).abs() < 0.005 * 111.5e3,
+        "{}",
+        trim.thrust
+    );
     // Trimmed, the 3-2-1-1 leaves the fighter within 300 m of its 2,400 m (untrimmed: −1.6 km).
-    assert!((s.final_altitude_m - 2400.0).abs() < 300.0, "{}", s.final_altitude_m);
-    assert!(out.notes.iter().any(|n| n.contains("level trim")), "{:?}", out.notes);
+    assert!(
+        (s.final_altitude_m - 2400.0).abs() < 300.0,
+        "{}",
+        s.final_altitude_m
+    );
+    assert!(
+        out.notes.iter().any(|n| n.contains("level trim")),
+        "{:?}",
+        out.notes
+    );
 
     let mut no_trim = req.clone();
     no_trim.run.no_trim = true;
     let out = simulate::run(&no_trim).unwrap();
     assert_eq!(out.summary.start, "initial_state");
     assert!(out.summary.trim.is_none());
-    assert!(out.summary.final_altitude_m < 1000.0, "{}", out.summary.final_altitude_m);
+    assert!(
+        out.summary.final_altitude_m < 1000.0,
+        "{}",
+        out.summary.final_altitude_m
+    );
     let json = serde_json::to_value(&out.summary).unwrap();
     assert_eq!(json["start"], "initial_state");
     assert!(json["trim"].is_null() && json.get("departure").is_none());
@@ -116,7 +140,11 @@ fn simulate_starts_from_trim_unless_told_not_to() {
     from_file.run.duration = None;
     let out = simulate::run(&from_file).unwrap();
     assert_eq!(out.summary.start, "initial_state");
-    assert!(out.notes.iter().any(|n| n.contains("trim = false")), "{:?}", out.notes);
+    assert!(
+        out.notes.iter().any(|n| n.contains("trim = false")),
+        "{:?}",
+        out.notes
+    );
 }
 
 #[test]
@@ -142,12 +170,19 @@ fn the_attitude_is_a_quaternion_unless_asked_and_lateral_runs_use_euler() {
     })
     .unwrap_err()
     .to_string();
-    assert!(e.contains("--dof lateral") && e.contains("--attitude euler"), "{e}");
+    assert!(
+        e.contains("--dof lateral") && e.contains("--attitude euler"),
+        "{e}"
+    );
 }
 
 #[test]
 fn a_decimated_run_keeps_only_its_rows_and_its_peaks_are_over_every_step() {
-    let run = request("navion", &["elevator:3211:4:1", "aileron:doublet:3:1"], 200.0);
+    let run = request(
+        "navion",
+        &["elevator:3211:4:1", "aileron:doublet:3:1"],
+        200.0,
+    );
     let every = simulate::run(&SimulateRequest {
         run: run.clone(),
         output_dt: None,
@@ -168,7 +203,10 @@ fn a_decimated_run_keeps_only_its_rows_and_its_peaks_are_over_every_step() {
     let after = simulate::at_output_interval(&every.written, 10.0).unwrap();
     assert_eq!(after.samples, thin.written.samples);
     // Peaks and warnings over every step, not over the 21 rows.
-    assert_eq!(thin.summary.peak_rates_rad_s, every.summary.peak_rates_rad_s);
+    assert_eq!(
+        thin.summary.peak_rates_rad_s,
+        every.summary.peak_rates_rad_s
+    );
     assert_eq!(thin.summary.peak_alpha_rad, every.summary.peak_alpha_rad);
     assert_eq!(thin.summary.warnings, every.summary.warnings);
     let thin_peak_q = thin
@@ -241,12 +279,20 @@ fn a_trim_beyond_the_controls_is_refused_and_one_beyond_the_default_limits_warne
     );
     // The normal CG has neither.
     let r = trim_report(&navion, 0.0).unwrap();
-    assert!(!r.warnings.as_slice().iter().any(|w| w.contains("±25°") || w.contains("CG")));
+    assert!(
+        !r.warnings
+            .as_slice()
+            .iter()
+            .any(|w| w.contains("±25°") || w.contains("CG"))
+    );
     // A CG outside the aircraft whose trim is still moderate is warned.
     let far = navion.with_xcg(2.5).unwrap();
     if let Ok(r) = trim_report(&far, 0.0) {
         assert!(
-            r.warnings.as_slice().iter().any(|w| w.contains("xcg = 2.5")),
+            r.warnings
+                .as_slice()
+                .iter()
+                .any(|w| w.contains("xcg = 2.5")),
             "{:?}",
             r.warnings
         );
