@@ -30,6 +30,7 @@ mod oscillate_cli;
 mod report_cli;
 mod requests_cli;
 mod resource_limits;
+mod simulate_start_cli;
 mod snapshot_json;
 mod stdout_errors;
 mod stdout_every_command;
