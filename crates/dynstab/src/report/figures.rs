@@ -377,10 +377,9 @@ pub fn per_cycle_convergence(fit: &ForcedFit) -> Figure {
             panels.push(
                 Panel::new(format!("{name}: {label}"), "cycle", unit.clone())
                     .with(Series::line("per cycle", n.clone(), values))
-                    .with(
-                        Series::line("fitted", ends.clone(), vec![fitted; 2])
-                            .with_style(SeriesStyle::Faint),
-                    ),
+                    // The fitted value as a solid line in its own colour (a faint grey one
+                    // was invisible against the grid).
+                    .with(Series::line("fitted", ends.clone(), vec![fitted; 2])),
             );
         }
     }
@@ -439,6 +438,54 @@ mod tests {
         );
         let ray = &panel.series[3];
         assert!((ray.y[1] / -ray.x[1] - 60f64.to_radians().tan()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_fitted_value_is_drawn_as_a_solid_coloured_line() {
+        use crate::estimate::forced::{
+            CycleSelection, ForcedOptions, PrescribedMotion, fit_forced,
+        };
+        let n = 2001;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.002).collect();
+        let a = 0.05;
+        let cm: Vec<f64> = t
+            .iter()
+            .map(|&x| {
+                let w = 2.0 * PI * x;
+                -0.5 * a * w.sin() - 0.2 * a * 2.0 * PI * w.cos()
+            })
+            .collect();
+        let record = ForcedRecord {
+            source: "synthetic".into(),
+            t: &t,
+            motion: crate::estimate::forced::Motion::Prescribed(PrescribedMotion {
+                amplitude: a,
+                frequency_hz: 1.0,
+                phase: 0.0,
+            }),
+            coefficients: vec![("Cm".to_string(), &cm[..])],
+            ignored: Vec::new(),
+        };
+        let fit = fit_forced(
+            &record,
+            &ForcedOptions {
+                axis: Axis::Pitch,
+                alpha0: None,
+                cycles: CycleSelection::All,
+                units: AngleUnit::Rad,
+                reference: None,
+                frequency_hz: None,
+            },
+        )
+        .unwrap();
+        let fig = per_cycle_convergence(&fit);
+        for panel in &fig.panels {
+            let fitted = panel.series.iter().find(|s| s.label == "fitted").unwrap();
+            // Solid and in a palette colour (a Faint line is drawn in light grey-blue).
+            assert_eq!(fitted.style, SeriesStyle::Line);
+        }
+        assert!((fig.panels[0].series[1].y[0] - (-0.5)).abs() < 1e-6);
+        assert!((fig.panels[1].series[1].y[0] - (-0.2)).abs() < 1e-6);
     }
 
     #[test]

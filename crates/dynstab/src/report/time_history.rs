@@ -61,7 +61,24 @@ fn groups() -> Vec<Group> {
     ]
 }
 
-/// The seven-panel figure of one run.
+/// `angles_deg` made continuous for plotting: each sample moved by the whole turns (360°)
+/// that bring it within 180° of the one before, so a heading that passes ±180° is drawn as
+/// one curve instead of a vertical jump across the panel (the state keeps ψ in (−180°, 180°]).
+pub fn unwrap_degrees(angles_deg: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(angles_deg.len());
+    for &a in angles_deg {
+        let v = match out.last() {
+            Some(&prev) if prev.is_finite() && a.is_finite() => {
+                a + 360.0 * ((prev - a) / 360.0).round()
+            }
+            _ => a,
+        };
+        out.push(v);
+    }
+    out
+}
+
+/// The seven-panel figure of one run (ψ and φ unwrapped, [`unwrap_degrees`]).
 pub fn figure(title: &str, trajectory: &Trajectory) -> Figure {
     let t = trajectory.times();
     let panels = groups()
@@ -69,9 +86,11 @@ pub fn figure(title: &str, trajectory: &Trajectory) -> Figure {
         .map(|(name, unit, items)| {
             let mut panel = Panel::new(name, "t [s]", unit);
             for (label, get) in items {
-                panel
-                    .series
-                    .push(Series::line(label, t.clone(), trajectory.series(get)));
+                let mut y = trajectory.series(get);
+                if matches!(label, "psi" | "phi") {
+                    y = unwrap_degrees(&y);
+                }
+                panel.series.push(Series::line(label, t.clone(), y));
             }
             panel
         })
@@ -144,4 +163,52 @@ pub fn sweep_figure(title: &str, runs: &[SweepCurve<'_>]) -> Figure {
     let mut fig = Figure::new(title, panels, columns);
     fig.panel_size = (520, 320);
     fig
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::State;
+    use crate::dynamics::rigid_body::AirData;
+
+    #[test]
+    fn heading_through_180_degrees_is_drawn_without_a_jump() {
+        assert_eq!(
+            unwrap_degrees(&[170.0, 179.0, -179.0, -170.0, -100.0]),
+            // Each sample the whole turns nearest to the one before: −100° after 190° is 260°.
+            vec![170.0, 179.0, 181.0, 190.0, 260.0]
+        );
+        assert!(unwrap_degrees(&[f64::NAN, 5.0])[1] == 5.0);
+        // A yaw through ±180°: the figure's ψ curve moves by at most its largest step.
+        let samples: Vec<Sample> = (0..40)
+            .map(|i| {
+                let psi = (150.0 + 3.0 * i as f64).to_radians();
+                let psi = psi - std::f64::consts::TAU * (psi / std::f64::consts::TAU).round();
+                Sample {
+                    t: i as f64 * 0.1,
+                    state: State {
+                        psi,
+                        ..State::default()
+                    },
+                    air: AirData::default(),
+                    controls: Default::default(),
+                    thrust: 0.0,
+                    engine: [0.0; crate::propulsion::MAX_ENGINE_STATES],
+                }
+            })
+            .collect();
+        let raw: Vec<f64> = samples.iter().map(|s| s.state.psi.to_degrees()).collect();
+        assert!(raw.windows(2).any(|w| (w[1] - w[0]).abs() > 300.0));
+        let fig = figure("t", &Trajectory { samples });
+        let euler = fig
+            .panels
+            .iter()
+            .find(|p| p.title == "Euler angles")
+            .unwrap();
+        let psi = &euler.series.iter().find(|s| s.label == "psi").unwrap().y;
+        for w in psi.windows(2) {
+            assert!((w[1] - w[0] - 3.0).abs() < 1e-9, "{w:?}");
+        }
+        assert!((psi[39] - 267.0).abs() < 1e-9);
+    }
 }
