@@ -78,8 +78,9 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         r.responses.len() + 1,
         r.records.len()
     );
-    for n in &r.notes {
-        outln!("note: {n}");
-    }
+    // Diagnostics after the result line: the warnings (shown at the top of the page too) and
+    // the notes (sections left out, runs that failed or departed) on standard error.
+    crate::output::print_warnings(&r.warnings)?;
+    print_notes(&r.notes);
     Ok(())
 }

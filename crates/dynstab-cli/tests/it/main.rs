@@ -25,6 +25,7 @@ mod interop_cli;
 mod linear_cli;
 mod oscillate_cli;
 mod report_cli;
+mod report_fixes;
 mod requests_cli;
 mod resource_limits;
 mod snapshot_json;

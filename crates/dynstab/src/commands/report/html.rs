@@ -12,14 +12,16 @@
 
 use std::fmt::Write as _;
 
-use super::{StabilityReport, StabilityReportRun};
+use super::{BodeChannel, ResponseRun, StabilityReport, StabilityReportRun, markdown};
 use crate::commands::CONVENTIONS;
 use crate::commands::simulate::SimulationSummary;
+use crate::dynamics::Trajectory;
 use crate::error::{Error, Result};
 use crate::estimate::forced::{ForcedRecord, motion_angle};
 use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
 use crate::report::figure::{Figure, SeriesStyle, short_number};
+use crate::report::figures::PhaseDisplay;
 use crate::report::{figures, time_history};
 
 /// The sections of the page: (id, title), in order.
@@ -57,6 +59,9 @@ figcaption { font-size: 0.88em; color: #444; margin-top: 0.3em; }
 nav ol { columns: 2; }
 pre { white-space: pre-wrap; background: #f7f7f7; padding: 0.8em; font-size: 0.82em; border: 1px solid #e4e4e4; }
 .note { color: #5a4a00; background: #fffbe6; padding: 0.3em 0.6em; border-left: 3px solid #e0c000; }
+.warning { color: #7a1010; background: #fdeaea; padding: 0.3em 0.6em; border-left: 3px solid #d62728; }
+.flag { color: #7a1010; background: #fdeaea; padding: 0.3em 0.6em; border-left: 3px solid #d62728; font-weight: bold; }
+figure.plot[data-width="page"] svg { width: 100%; }
 @media print {
   body { max-width: none; padding: 0; }
   section { page-break-before: auto; }
@@ -140,12 +145,29 @@ pub fn cross_count(figure: &Figure) -> usize {
 
 /// Appends `figure` as an inline SVG with its name, curve count and caption.
 fn push_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) -> Result<()> {
+    push_figure_as(html, "", name, figure, caption)
+}
+
+/// [`push_figure`] marked `data-width="page"`: drawn at [`PAGE_WIDTH_PX`] and stretched by
+/// the CSS to the width of the page.
+fn push_wide_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) -> Result<()> {
+    push_figure_as(html, " data-width=\"page\"", name, figure, caption)
+}
+
+/// [`push_figure`] with the extra attributes `attributes` on the `<figure>`.
+fn push_figure_as(
+    html: &mut String,
+    attributes: &str,
+    name: &str,
+    figure: &Figure,
+    caption: &str,
+) -> Result<()> {
     let svg = figure.to_svg()?;
     // The SVG starts with an XML declaration in some plotters versions: drop it inline.
     let svg = svg.find("<svg").map_or(svg.as_str(), |start| &svg[start..]);
     let _ = write!(
         html,
-        "<figure class=\"plot\" data-figure=\"{}\" data-curves=\"{}\" data-crosses=\"{}\" data-panels=\"{}\">\n{svg}\n<figcaption>{}</figcaption></figure>\n",
+        "<figure class=\"plot\"{attributes} data-figure=\"{}\" data-curves=\"{}\" data-crosses=\"{}\" data-panels=\"{}\">\n{svg}\n<figcaption>{}</figcaption></figure>\n",
         escape(name),
         curve_count(figure),
         cross_count(figure),
@@ -422,6 +444,19 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
         let _ = writeln!(html, "<li><a href=\"#{id}\">{}</a></li>", escape(title));
     }
     html.push_str("</ol></nav>\n");
+    // Every validity warning of every section, at the top where nobody misses it (the same
+    // texts `modes`, `trim` and `simulate` print as `warning:` lines).
+    if !r.warnings.is_empty() {
+        let _ = writeln!(
+            html,
+            "<div id=\"validity-warnings\" data-warnings=\"{}\"><h2>Validity warnings</h2>",
+            r.warnings.as_slice().len()
+        );
+        for w in r.warnings.as_slice() {
+            let _ = writeln!(html, "<p class=\"warning\">warning: {}</p>", escape(w));
+        }
+        html.push_str("</div>\n");
+    }
     for n in &r.notes {
         let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
     }
@@ -441,30 +476,35 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     html.push_str("</section>\n");
 
     open_section(&mut html, "bode");
-    html.push_str("<p>Magnitude in dB re 1 output unit per input unit (SI, rad); phase wrapped into (−180°, 180°]. About the level trim.</p>\n");
+    html.push_str("<p>Magnitude in dB re 1 output unit per input unit (SI, rad); phase unwrapped continuously from the lowest frequency, the same values as <code>bode --csv</code> gives. The resonant peak is the largest local maximum of |G| strictly inside the frequency range (not the low-frequency asymptote); a channel whose |G| only falls from DC has none. About the level trim.</p>\n");
     for b in &r.bode {
-        let (i, o) = (&b.transfer_function.input, &b.transfer_function.output);
-        push_figure(
+        let d = &b.document;
+        let (i, o) = (&d.transfer_function.input, &d.transfer_function.output);
+        let peak = match b.resonant_peak {
+            Some(p) => format!(
+                "; resonant peak {} dB at {} rad/s ({} dB above the low-frequency gain)",
+                num(p.magnitude_db),
+                num(p.omega_rad_s),
+                num(p.above_low_frequency_db)
+            ),
+            None => "; no resonant peak (|G| has no maximum inside the range)".to_string(),
+        };
+        push_wide_figure(
             &mut html,
             &format!("bode-{i}-{o}"),
-            &figures::bode(name, i, o, &b.response),
+            &bode_figure(name, b),
             &format!(
-                "{i} → {o}: gain {}, {} poles, {} zeros{}",
-                num(b.transfer_function.gain),
-                b.transfer_function.poles.len(),
-                b.transfer_function.zeros.len(),
-                b.peak.map_or(String::new(), |p| format!(
-                    "; peak {} dB at {} rad/s",
-                    num(p.magnitude_db),
-                    num(p.omega_rad_s)
-                ))
+                "{i} → {o}: gain {}, {} poles, {} zeros{peak}",
+                num(d.transfer_function.gain),
+                d.transfer_function.poles.len(),
+                d.transfer_function.zeros.len(),
             ),
         )?;
     }
     html.push_str("</section>\n");
 
     open_section(&mut html, "responses");
-    html.push_str("<p>6-DOF responses from trim to a 3-2-1-1 on each axis (RK4, 0.01 s; curves thinned to about 500 points).</p>\n");
+    html.push_str("<p>6-DOF responses from trim to a 3-2-1-1 on each axis (RK4, 0.01 s, quaternion attitude; curves thinned to about 500 points).</p>\n");
     for (resp, traj) in r.responses.iter().zip(&run.response_trajectories) {
         let surface = resp
             .disturbance
@@ -472,52 +512,60 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
             .split(':')
             .next()
             .unwrap_or("input");
-        push_figure(
+        response_block(
             &mut html,
             &format!("response-{surface}"),
-            &time_history::figure(&format!("{name}: {}", resp.disturbance), traj),
-            &summary_caption(&resp.summary),
+            name,
+            resp,
+            traj.as_ref(),
         )?;
     }
     html.push_str("</section>\n");
 
     open_section(&mut html, "gust");
-    push_figure(
+    response_block(
         &mut html,
         "gust",
-        &time_history::figure(
-            &format!("{name}: {}", r.gust.disturbance),
-            &run.gust_trajectory,
-        ),
-        &summary_caption(&r.gust.summary),
+        name,
+        &r.gust,
+        run.gust_trajectory.as_ref(),
     )?;
     html.push_str("</section>\n");
 
     open_section(&mut html, "dutch-roll");
-    let d = &r.dutch_roll;
-    let _ = writeln!(
-        html,
-        "<p>2-DOF (β, r) model from the lateral linearization, 5 m/s crosswind step at t = 1 s: ωn = {} rad/s, ζ = {}; peak |β_air| {}° at {} s, peak |r| {}°/s, settling time {} s, log-decrement ζ {}.</p>",
-        opt(d.model.natural_frequency_rad_s),
-        opt(d.model.damping_ratio),
-        num(d.metrics.peak_sideslip_rad.to_degrees()),
-        num(d.metrics.peak_sideslip_time_s),
-        num(d.metrics.peak_yaw_rate_rad_s.to_degrees()),
-        opt(d.metrics.settling_time_s),
-        opt(d.metrics.log_decrement_damping)
-    );
-    push_figure(
-        &mut html,
-        "dutch-roll",
-        &figures::dutch_roll(name, &run.dutch_roll_response),
-        "Sideslip (inertial, air-relative, gust) and yaw rate.",
-    )?;
+    match (&r.dutch_roll, &run.dutch_roll_response) {
+        (Some(d), Some(response)) => {
+            let _ = writeln!(
+                html,
+                "<p>2-DOF (β, r) model from the lateral linearization, 5 m/s crosswind step at t = 1 s: ωn = {} rad/s, ζ = {}; peak |β_air| {}° at {} s, peak |r| {}°/s, settling time {} s, log-decrement ζ {}.</p>",
+                opt(d.model.natural_frequency_rad_s),
+                opt(d.model.damping_ratio),
+                num(d.metrics.peak_sideslip_rad.to_degrees()),
+                num(d.metrics.peak_sideslip_time_s),
+                num(d.metrics.peak_yaw_rate_rad_s.to_degrees()),
+                opt(d.metrics.settling_time_s),
+                opt(d.metrics.log_decrement_damping)
+            );
+            push_figure(
+                &mut html,
+                "dutch-roll",
+                &figures::dutch_roll(name, response),
+                "Sideslip (inertial, air-relative, gust) and yaw rate.",
+            )?;
+        }
+        _ => {
+            for n in r.notes.iter().filter(|n| n.starts_with("Dutch roll")) {
+                let _ = writeln!(html, "<p class=\"flag\">{}</p>", escape(n));
+            }
+        }
+    }
     html.push_str("</section>\n");
 
     records_section(&mut html, run)?;
 
     open_section(&mut html, "conventions");
-    let _ = writeln!(html, "<pre>{}</pre>\n</section>", escape(CONVENTIONS));
+    html.push_str(&markdown::to_html(CONVENTIONS));
+    html.push_str("</section>\n");
 
     open_section(&mut html, "data");
     let json = serde_json::to_string(r).map_err(|e| Error::Plot(format!("report JSON: {e}")))?;
@@ -530,6 +578,52 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     );
     html.push_str("</body>\n</html>\n");
     Ok(html)
+}
+
+/// Width of the page's content, px: the body's 1300 px less its 2 × 2 em padding (the wide
+/// figures are drawn at it and scaled to the page by the CSS).
+pub const PAGE_WIDTH_PX: u32 = 1240;
+
+/// The report's Bode figure of one channel: magnitude and the unwrapped phase
+/// ([`PhaseDisplay::Unwrapped`], the values `bode --csv` writes), stacked on the page width.
+pub fn bode_figure(aircraft: &str, b: &BodeChannel) -> Figure {
+    let tf = &b.document.transfer_function;
+    let mut fig = figures::bode_with(
+        aircraft,
+        &tf.input,
+        &tf.output,
+        &b.document.response,
+        PhaseDisplay::Unwrapped,
+    );
+    fig.panel_size = (PAGE_WIDTH_PX, 300);
+    fig
+}
+
+/// One response of the report: its flags (failure, departure), and its figure and caption
+/// when it has a history.
+fn response_block(
+    html: &mut String,
+    figure_name: &str,
+    aircraft: &str,
+    run: &ResponseRun,
+    trajectory: Option<&Trajectory>,
+) -> Result<()> {
+    for flag in run.flags() {
+        let _ = writeln!(
+            html,
+            "<p class=\"flag\" data-flag=\"{figure_name}\">{}</p>",
+            escape(&flag)
+        );
+    }
+    if let (Some(summary), Some(t)) = (&run.summary, trajectory) {
+        push_figure(
+            html,
+            figure_name,
+            &time_history::figure(&format!("{aircraft}: {}", run.disturbance), t),
+            &summary_caption(summary),
+        )?;
+    }
+    Ok(())
 }
 
 fn summary_caption(s: &SimulationSummary) -> String {
@@ -587,6 +681,34 @@ fn records_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
                 num(c.out_of_phase),
                 num(c.stderr_out_of_phase),
                 num(c.fourier_out_of_phase)
+            );
+        }
+        html.push_str("</table>\n");
+        let _ = writeln!(
+            html,
+            "<p>Damping derivatives, nondimensional (per rad of the rate times {}/2V, with the aircraft's V0 = {} m/s and {} = {} m), beside the aircraft's own:</p>\n<table class=\"damping\">\n<tr><th>derivative</th><th>record</th><th>aircraft</th><th>aircraft's terms</th></tr>",
+            if fit.axis == crate::estimate::forced::Axis::Pitch {
+                "c"
+            } else {
+                "b"
+            },
+            num(rec.reference_speed_m_s),
+            if fit.axis == crate::estimate::forced::Axis::Pitch {
+                "c"
+            } else {
+                "b"
+            },
+            num(rec.reference_length_m)
+        );
+        for c in &rec.damping {
+            let _ = writeln!(
+                html,
+                "<tr data-damping=\"{}\"><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>",
+                escape(&c.name),
+                escape(&c.name),
+                num(c.fitted),
+                opt(c.aircraft),
+                escape(&c.aircraft_terms)
             );
         }
         html.push_str("</table>\n");

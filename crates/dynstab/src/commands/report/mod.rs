@@ -10,6 +10,8 @@ use std::path::PathBuf;
 
 #[cfg(feature = "plot")]
 pub mod html;
+#[cfg(feature = "plot")]
+pub mod markdown;
 
 use serde::{Deserialize, Serialize};
 
@@ -19,20 +21,26 @@ use super::dutch_roll::{
 };
 use super::input::{AircraftInput, LoadedAircraft};
 use super::modes::{ModesOptions, ModesReport, modes_report};
-use super::simulate::{SimulationSummary, simulation_summary};
+use super::simulate::{SimulationSummary, simulation_report};
 use super::trim::{TrimReport, trim_report};
 use crate::aero::vlm::Analysis;
-use crate::aero::{Aerodynamics, BETADOT_NAMES, DERIVATIVE_NAMES};
+use crate::aero::{
+    AeroInput, Aerodynamics, BETADOT_NAMES, Coefficients, Controls, DERIVATIVE_NAMES,
+};
 use crate::aircraft::{Aircraft, FlightCondition};
-use crate::dynamics::{InputSignal, Trajectory};
+use crate::dynamics::{Attitude, InputSignal, RigidBody, Trajectory};
 use crate::error::{Error, Result, ResultExt};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
-    Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, fit_forced,
+    Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, ReferenceFlow, fit_forced,
 };
 use crate::io::table::Table;
+use crate::linear::BodePoint;
 use crate::linear::dutch_roll::DutchRollResponse;
 use crate::scenario::Scenario;
+use crate::sweep::DEPARTURE_ANGLE_DEG;
+use crate::trim::Trim;
+use crate::validity::Warnings;
 
 /// The key channels of the report's Bode section: (input, output).
 pub const REPORT_CHANNELS: [(&str, &str); 7] = [
@@ -175,13 +183,95 @@ fn condition_with_units<S: serde::Serializer>(
     .serialize(serializer)
 }
 
-/// One simulated response.
+/// One simulated response. A run that fails (the integration stops: airspeed out of range,
+/// flow from behind, a non-finite state) is kept as a flagged result, never an abort of the
+/// report: `summary` is then absent and `failure` says why; a run that flies through a
+/// departure keeps its summary and `departure` says where it departed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ResponseRun {
     /// What was applied (an input short form or the gust).
     pub disturbance: String,
-    /// Peaks and final values.
-    pub summary: SimulationSummary,
+    /// Peaks and final values (with the run's validity warnings), absent when the run failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub summary: Option<SimulationSummary>,
+    /// Why the run stopped, when it did (its figure is then left out).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+    /// The first time |α| or |β| passed [`DEPARTURE_ANGLE_DEG`], when it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub departure: Option<String>,
+}
+
+impl ResponseRun {
+    /// The run's flags (failure and departure), for the page and the CLI.
+    pub fn flags(&self) -> Vec<String> {
+        let mut flags = Vec::new();
+        if let Some(f) = &self.failure {
+            flags.push(format!("{}: the run failed: {f}", self.disturbance));
+        }
+        if let Some(d) = &self.departure {
+            flags.push(format!("{}: {d}", self.disturbance));
+        }
+        flags
+    }
+}
+
+/// The resonant peak of a frequency response: the largest |G| at a local maximum strictly
+/// inside the frequency range (higher than or level with the point below it and higher than
+/// the point above it). A response that only falls from its low-frequency asymptote (the DC
+/// gain, the largest |G| of most channels) or only rises to the top of the range has none,
+/// so the peak is never the asymptote at an end of the range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResonantPeak {
+    /// Angular frequency of the peak, rad/s.
+    pub omega_rad_s: f64,
+    /// |G| at the peak, dB.
+    pub magnitude_db: f64,
+    /// |G| at the peak above |G| at the lowest frequency of the range, dB.
+    pub above_low_frequency_db: f64,
+}
+
+/// The [`ResonantPeak`] of `response`, if it has one.
+pub fn resonant_peak(response: &[BodePoint]) -> Option<ResonantPeak> {
+    let first = response.first()?;
+    response
+        .windows(3)
+        .filter(|w| {
+            w[1].magnitude.is_finite()
+                && w[1].magnitude >= w[0].magnitude
+                && w[1].magnitude > w[2].magnitude
+        })
+        .map(|w| w[1])
+        .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
+        .map(|p| ResonantPeak {
+            omega_rad_s: p.omega_rad_s,
+            magnitude_db: p.magnitude_db,
+            above_low_frequency_db: p.magnitude_db - first.magnitude_db,
+        })
+}
+
+/// One channel of the report's Bode section: the `bode` command's document (its keys at the
+/// top level of the JSON object) and the resonant peak.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodeChannel {
+    /// The `bode` document of the channel (its `peak` is the largest |G| of the range).
+    #[serde(flatten)]
+    pub document: BodeReport,
+    /// The resonant peak away from DC ([`ResonantPeak`]), when there is one.
+    pub resonant_peak: Option<ResonantPeak>,
+}
+
+/// A fitted damping derivative beside the aircraft's own.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DampingComparison {
+    /// The combined derivative, e.g. `Cm_q+Cm_alphadot` (per rad of the nondimensional rate).
+    pub name: String,
+    /// The record's value, nondimensional (per rad of qc/2V, pb/2V or rb/2V).
+    pub fitted: f64,
+    /// The aircraft's value of the same combination (its derivative table), when it has one.
+    pub aircraft: Option<f64>,
+    /// What the aircraft's value is made of and the α0 used for the β̇ terms.
+    pub aircraft_terms: String,
 }
 
 /// One fitted record.
@@ -189,8 +279,15 @@ pub struct ResponseRun {
 pub struct RecordFit {
     /// The CSV file.
     pub file: String,
-    /// The fit.
+    /// The fit, rates nondimensional with the aircraft's reference speed and length.
     pub fit: ForcedFit,
+    /// The speed and length the rates are made nondimensional with: V0 of the aircraft's
+    /// condition, c (pitch) or b (roll, yaw).
+    pub reference_speed_m_s: f64,
+    /// The reference length, m.
+    pub reference_length_m: f64,
+    /// The fitted damping derivatives beside the aircraft's.
+    pub damping: Vec<DampingComparison>,
 }
 
 /// The report document (embedded in the HTML page as JSON).
@@ -210,16 +307,21 @@ pub struct StabilityReport {
     pub modes: ModesReport,
     /// Bode documents of [`REPORT_CHANNELS`] (a channel the model cannot give is left out
     /// with a note).
-    pub bode: Vec<BodeReport>,
+    pub bode: Vec<BodeChannel>,
     /// The 3-2-1-1 responses, one per axis.
     pub responses: Vec<ResponseRun>,
     /// The response to [`REPORT_GUST`].
     pub gust: ResponseRun,
-    /// The 2-DOF Dutch roll under [`REPORT_CROSSWIND`].
-    pub dutch_roll: DutchRollReport,
+    /// The 2-DOF Dutch roll under [`REPORT_CROSSWIND`] (`null` with a note when it could not
+    /// be computed).
+    pub dutch_roll: Option<DutchRollReport>,
     /// The fitted records.
     pub records: Vec<RecordFit>,
-    /// Remarks (channels or sections left out, and why).
+    /// Every validity warning of every section (docs/validity.md), each once, in the order
+    /// found: the aircraft's, trim's, the modes', the responses' and the Dutch roll's.
+    #[serde(skip_serializing_if = "Warnings::is_empty")]
+    pub warnings: Warnings,
+    /// Remarks (channels or sections left out, runs that failed or departed, and why).
     pub notes: Vec<String>,
     /// Units of the document.
     pub units: &'static str,
@@ -230,12 +332,13 @@ pub struct StabilityReport {
 pub struct StabilityReportRun {
     /// The document.
     pub report: StabilityReport,
-    /// Trajectories of `report.responses`, in order (thinned to about 500 rows).
-    pub response_trajectories: Vec<Trajectory>,
-    /// Trajectory of `report.gust`.
-    pub gust_trajectory: Trajectory,
-    /// The Dutch-roll time history.
-    pub dutch_roll_response: DutchRollResponse,
+    /// Trajectories of `report.responses`, in order (thinned to about 500 rows; `None` for a
+    /// run that failed).
+    pub response_trajectories: Vec<Option<Trajectory>>,
+    /// Trajectory of `report.gust` (`None` when it failed).
+    pub gust_trajectory: Option<Trajectory>,
+    /// The Dutch-roll time history (`None` when it could not be computed).
+    pub dutch_roll_response: Option<DutchRollResponse>,
     /// The tables of the fitted records, in order.
     pub record_tables: Vec<Table>,
     /// The angle unit of each record's columns, in order.
@@ -343,20 +446,140 @@ pub fn derivative_unit(name: &str) -> &'static str {
     }
 }
 
-/// The derivative table of `aircraft` with the provenance of each value.
+/// Central-difference steps of [`linearised_derivatives`]: 1e-4 rad in the angles and
+/// deflections, 1e-4 in the nondimensional rates and û. Small against the breakpoint spacing
+/// of the tables (the F-16's are 5° in α and β, Stevens & Lewis Table 3.5-1), so the slope is
+/// the local one (the mean of the two sides at a breakpoint); large against the round-off of
+/// coefficients near 1 (ε/h ≈ 2e-12).
+const LINEARISATION_STEP: f64 = 1e-4;
+
+/// The nondimensional derivatives of a non-linear aerodynamic model at the trim `trim`
+/// (α0, δe0, Mach and throttle of the trim, no rates): central differences of the coefficients
+/// about the CG (what the equations of motion and `modes` linearise; Cm and Cn transferred
+/// from the model's moment reference point), per radian, rates nondimensional (p̂ = pb/2V,
+/// q̂ = qc/2V, r̂ = rb/2V, û = ΔV/V0; docs/conventions.md); the α̇ terms are the model's own
+/// (it is affine in α̇̂). Longitudinal coefficients (CL, CD, Cm) against α, q̂, û, δe and α̇̂,
+/// lateral ones (CY, Cl, Cn) against β, p̂, r̂, δa and δr; the values at trim as `CL`, `CD`,
+/// `Cm` (Cm ≈ 0 at trim, a check).
+fn linearised_derivatives(aircraft: &Aircraft, trim: &Trim) -> Result<Vec<(String, f64)>> {
+    let body = RigidBody::new(aircraft, aircraft.aero.clone(), 0.0);
+    let base = AeroInput {
+        alpha: trim.alpha,
+        beta: 0.0,
+        p_hat: 0.0,
+        q_hat: 0.0,
+        r_hat: 0.0,
+        u_hat: (trim.speed - aircraft.condition.speed) / aircraft.condition.speed,
+        mach: trim.speed / body.speed_of_sound(trim.altitude),
+        controls: Controls {
+            elevator: trim.elevator,
+            throttle: trim.throttle.unwrap_or(0.0),
+            ..Controls::default()
+        },
+    };
+    let h = LINEARISATION_STEP;
+    let at = |f: &dyn Fn(&mut AeroInput, f64)| -> Coefficients {
+        let (mut plus, mut minus) = (base, base);
+        f(&mut plus, h);
+        f(&mut minus, -h);
+        let (cp, cm) = (
+            body.coefficients_about_cg(&plus).base,
+            body.coefficients_about_cg(&minus).base,
+        );
+        cp.add_scaled(&cm, -1.0)
+    };
+    let slope = |c: Coefficients| -> Coefficients {
+        Coefficients::default().add_scaled(&c, 1.0 / (2.0 * h))
+    };
+    let trimmed = body.coefficients_about_cg(&base);
+    let longitudinal = |c: &Coefficients| [("CL", c.lift), ("CD", c.drag), ("Cm", c.pitch)];
+    let lateral = |c: &Coefficients| [("CY", c.side), ("Cl", c.roll), ("Cn", c.yaw)];
+    let mut out: Vec<(String, f64)> = longitudinal(&trimmed.base)
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    type Perturb = fn(&mut AeroInput, f64);
+    let long_vars: [(&str, Perturb); 4] = [
+        ("alpha", |i, d| i.alpha += d),
+        ("q", |i, d| i.q_hat += d),
+        ("u", |i, d| i.u_hat += d),
+        ("de", |i, d| i.controls.elevator += d),
+    ];
+    for (var, f) in long_vars {
+        for (c, v) in longitudinal(&slope(at(&f))) {
+            out.push((format!("{c}_{var}"), v));
+        }
+    }
+    for (c, v) in longitudinal(&trimmed.per_alphadot_hat) {
+        out.push((format!("{c}_alphadot"), v));
+    }
+    let lat_vars: [(&str, Perturb); 5] = [
+        ("beta", |i, d| i.beta += d),
+        ("p", |i, d| i.p_hat += d),
+        ("r", |i, d| i.r_hat += d),
+        ("da", |i, d| i.controls.aileron += d),
+        ("dr", |i, d| i.controls.rudder += d),
+    ];
+    for (var, f) in lat_vars {
+        for (c, v) in lateral(&slope(at(&f))) {
+            out.push((format!("{c}_{var}"), v));
+        }
+    }
+    if let Some((name, _)) = out.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(Error::Numerical(format!(
+            "the {} aerodynamic model's {name} at trim is not finite",
+            aircraft.aero.kind()
+        )));
+    }
+    Ok(out)
+}
+
+/// The derivative table of `aircraft` with the provenance of each value; a non-linear model
+/// gives the derivatives of its linearisation at the level trim `trim`.
 fn derivative_table(
     aircraft: &Aircraft,
     source: &AircraftSource,
+    trim: &Trim,
 ) -> (Vec<DerivativeEntry>, Vec<String>) {
     let Aerodynamics::Linear(d) = &aircraft.aero else {
-        return (
-            Vec::new(),
-            vec![format!(
-                "the {} aerodynamic model has no constant derivatives; the dimensional \
-                 derivatives at trim are in the modes document",
-                aircraft.aero.kind()
-            )],
-        );
+        let kind = aircraft.aero.kind();
+        return match linearised_derivatives(aircraft, trim) {
+            Ok(values) => (
+                values
+                    .into_iter()
+                    .map(|(name, value)| DerivativeEntry {
+                        unit: if matches!(name.as_str(), "CL" | "CD" | "Cm") {
+                            "–".to_string()
+                        } else {
+                            derivative_unit(&name).to_string()
+                        },
+                        name,
+                        value,
+                        provenance: "linearisation at trim".to_string(),
+                    })
+                    .collect(),
+                vec![format!(
+                    "the {kind} aerodynamic model has no constant derivatives: these are its \
+                     derivatives at the level trim (α = {:.3}°, δe = {:.3}°, Mach {:.3}), \
+                     central differences of ±{LINEARISATION_STEP} about the CG (moments \
+                     transferred from the model's reference point); CL, CD, Cm are the values \
+                     at trim; valid for small perturbations only",
+                    trim.alpha.to_degrees(),
+                    trim.elevator.to_degrees(),
+                    trim.speed
+                        / RigidBody::new(aircraft, aircraft.aero.clone(), 0.0)
+                            .speed_of_sound(trim.altitude)
+                )],
+            ),
+            Err(e) => (
+                Vec::new(),
+                vec![format!(
+                    "the {kind} aerodynamic model has no constant derivatives and its \
+                     linearisation at trim failed ({e}); the dimensional derivatives at trim \
+                     are in the modes document"
+                )],
+            ),
+        };
     };
     let mut notes = Vec::new();
     // The sideslip-rate terms are listed when the model has any (an aircraft file written by
@@ -453,20 +676,77 @@ fn record_axis(table: &Table) -> Result<Axis> {
     }
 }
 
-/// Fits one record as `dynstab fit forced FILE --axis AXIS` does (the last complete cycle,
-/// radians, dimensional rates).
-fn fit_record(table: &Table, angles: AngleUnit) -> Result<ForcedFit> {
-    let axis = record_axis(table)?;
+/// Fits one record as `dynstab fit forced FILE --axis AXIS --units rad --speed V
+/// --length L` does (the last complete cycle; radians, rates nondimensional with `reference`).
+fn fit_record(
+    table: &Table,
+    axis: Axis,
+    angles: AngleUnit,
+    reference: ReferenceFlow,
+) -> Result<ForcedFit> {
     let record = ForcedRecord::from_table(table, axis, angles, None)?;
     let options = ForcedOptions {
         axis,
         alpha0: None,
         cycles: CycleSelection::Last,
         units: AngleUnit::Rad,
-        reference: None,
+        reference: Some(reference),
         frequency_hz: None,
     };
     fit_forced(&record, &options)
+}
+
+/// The record's damping derivatives beside the same combinations of the aircraft's table
+/// (`derivatives`, the file's values or the linearisation's at trim): pitch Cx_q + Cx_alphadot
+/// (θ̇ = q + α̇ for a pitching oscillation about a body axis), roll Cx_p + Cx_betadot·sin α0,
+/// yaw Cx_r − Cx_betadot·cos α0 (docs/conventions.md, forced oscillation), with α0 the trim
+/// angle of attack `alpha0` (rad).
+fn damping_comparison(
+    fit: &ForcedFit,
+    derivatives: &[DerivativeEntry],
+    alpha0: f64,
+) -> Vec<DampingComparison> {
+    let value = |name: &str| derivatives.iter().find(|d| d.name == name).map(|d| d.value);
+    fit.coefficients
+        .iter()
+        .map(|(c, f)| {
+            let (rate, name, factor, terms) = match fit.axis {
+                Axis::Pitch => (
+                    format!("{c}_q"),
+                    format!("{c}_alphadot"),
+                    1.0,
+                    format!("{c}_q + {c}_alphadot"),
+                ),
+                Axis::Roll => (
+                    format!("{c}_p"),
+                    format!("{c}_betadot"),
+                    alpha0.sin(),
+                    format!(
+                        "{c}_p + {c}_betadot·sin α0, α0 = {:.3}° (trim)",
+                        alpha0.to_degrees()
+                    ),
+                ),
+                Axis::Yaw => (
+                    format!("{c}_r"),
+                    format!("{c}_betadot"),
+                    -alpha0.cos(),
+                    format!(
+                        "{c}_r − {c}_betadot·cos α0, α0 = {:.3}° (trim)",
+                        alpha0.to_degrees()
+                    ),
+                ),
+            };
+            // The rate term is what the table must have; a missing α̇ or β̇ term is zero (the
+            // table lists them only when the model has them).
+            let aircraft = value(&rate).map(|r| r + factor * value(&name).unwrap_or(0.0));
+            DampingComparison {
+                name: f.out_of_phase_name.clone(),
+                fitted: f.out_of_phase,
+                aircraft,
+                aircraft_terms: terms,
+            }
+        })
+        .collect()
 }
 
 /// Every `k`-th sample (and the last) so that about `rows` remain.
@@ -488,43 +768,89 @@ fn thinned(trajectory: Trajectory, rows: usize) -> Trajectory {
     }
 }
 
-/// One response from trim.
+/// The first sample where |α| or |β| passed [`DEPARTURE_ANGLE_DEG`] (the threshold `sweep`
+/// calls a departure), described.
+fn departure(trajectory: &Trajectory) -> Option<String> {
+    let limit = DEPARTURE_ANGLE_DEG.to_radians();
+    trajectory
+        .samples
+        .iter()
+        .find(|s| s.air.alpha.abs() > limit || s.air.beta.abs() > limit)
+        .map(|s| {
+            format!(
+                "departed: |α| or |β| passed {DEPARTURE_ANGLE_DEG}° at t = {:.2} s (α = {:.1}°, \
+                 β = {:.1}°); the derivative model describes nothing past it",
+                s.t,
+                s.air.alpha.to_degrees(),
+                s.air.beta.to_degrees()
+            )
+        })
+}
+
+/// One response from trim, with the quaternion attitude (the report's runs must fly through
+/// θ = ±90°, where Euler angles are singular, whatever the simulator's default). A run that
+/// fails is returned flagged, without a trajectory, never as an error: the rest of the report
+/// is written (issue 22, item 15).
 fn response(
     aircraft: &Aircraft,
     input: Option<&str>,
     gust: Option<LateralGust>,
-) -> Result<(ResponseRun, Trajectory)> {
-    let mut scenario = Scenario::new(aircraft.clone());
-    scenario.start_from_trim = true;
-    scenario.options.duration = RESPONSE_DURATION_S;
-    scenario.options.dt = RESPONSE_DT_S;
+) -> (ResponseRun, Option<Trajectory>) {
     let mut disturbance = String::new();
+    let attempt = || -> Result<(SimulationSummary, Trajectory)> {
+        let mut scenario = Scenario::new(aircraft.clone());
+        scenario.start_from_trim = true;
+        scenario.options.duration = RESPONSE_DURATION_S;
+        scenario.options.dt = RESPONSE_DT_S;
+        scenario.options.attitude = Attitude::Quaternion;
+        if let Some(spec) = input {
+            scenario
+                .schedule
+                .signals
+                .push(InputSignal::parse_short(spec)?);
+        }
+        if let Some(g) = gust {
+            scenario.wind = g.wind(aircraft.condition.speed)?;
+        }
+        let result = scenario.run()?;
+        let summary = simulation_report(&scenario, &result)?;
+        Ok((summary, result.trajectory))
+    };
     if let Some(spec) = input {
-        scenario
-            .schedule
-            .signals
-            .push(InputSignal::parse_short(spec)?);
         disturbance = format!("input {spec}");
     }
-    if let Some(g) = gust {
-        scenario.wind = g.wind(aircraft.condition.speed)?;
+    if gust.is_some() {
         disturbance = "lateral 1 − cos gust, 3 m/s peak, 2 s, from t = 1 s".to_string();
     }
-    let result = scenario
-        .run()
-        .map_err(|e| Error::Numerical(format!("{disturbance}: {e}")))?;
-    let summary = simulation_summary(&result.trajectory, result.trim)?;
-    Ok((
-        ResponseRun {
-            disturbance,
-            summary,
-        },
-        thinned(result.trajectory, RESPONSE_ROWS),
-    ))
+    match attempt() {
+        Ok((summary, trajectory)) => (
+            ResponseRun {
+                disturbance,
+                summary: Some(summary),
+                failure: None,
+                departure: departure(&trajectory),
+            },
+            Some(thinned(trajectory, RESPONSE_ROWS)),
+        ),
+        Err(e) => (
+            ResponseRun {
+                disturbance,
+                summary: None,
+                failure: Some(e.to_string()),
+                departure: None,
+            },
+            None,
+        ),
+    }
 }
 
 /// Computes every section of the report of `aircraft` (read from `source`). `progress` is
 /// called with a short stage name before each of the [`REPORT_STAGES`] stages.
+///
+/// Trim and the modes are needed by every other section and their failure is an error; a
+/// Bode channel, a response or the Dutch roll that cannot be computed is left out with a note
+/// (and a response that fails or departs is flagged in its section), so a report is always
+/// written for an aircraft that trims.
 pub fn stability_report(
     aircraft: &Aircraft,
     source: &AircraftSource,
@@ -532,10 +858,16 @@ pub fn stability_report(
     progress: &mut dyn FnMut(&str),
 ) -> Result<StabilityReportRun> {
     let mut notes = Vec::new();
+    let mut warnings = Warnings::new();
+    if let Some(d) = aircraft.density_warning() {
+        warnings.push(d);
+    }
     progress("trim");
     let trim = trim_report(aircraft, 0.0)?;
+    warnings.extend(&trim.warnings);
     progress("modes");
     let modes = modes_report(aircraft, &options.modes)?;
+    warnings.extend(&modes.warnings);
     progress("frequency responses");
     let mut bode = Vec::new();
     for (input, output) in REPORT_CHANNELS {
@@ -547,7 +879,10 @@ pub fn stability_report(
             omega_max_rad_s: None,
         };
         match bode_report(aircraft, &o) {
-            Ok(b) => bode.push(b),
+            Ok(b) => bode.push(BodeChannel {
+                resonant_peak: resonant_peak(&b.response),
+                document: b,
+            }),
             Err(e) => notes.push(format!("Bode {input} → {output} left out: {e}")),
         }
     }
@@ -556,14 +891,20 @@ pub fn stability_report(
     let mut response_trajectories = Vec::new();
     for (surface, amplitude, unit, start) in MANOEUVRES {
         let spec = format!("{surface}:3211:{amplitude}:{unit}:{start}");
-        let (run, trajectory) = response(aircraft, Some(&spec), None)?;
+        let (run, trajectory) = response(aircraft, Some(&spec), None);
         responses.push(run);
         response_trajectories.push(trajectory);
     }
     progress("lateral gust");
-    let (gust, gust_trajectory) = response(aircraft, None, Some(REPORT_GUST))?;
+    let (gust, gust_trajectory) = response(aircraft, None, Some(REPORT_GUST));
+    for run in responses.iter().chain(std::iter::once(&gust)) {
+        notes.extend(run.flags());
+        if let Some(s) = &run.summary {
+            warnings.extend(&s.warnings);
+        }
+    }
     progress("Dutch roll");
-    let dutch = dutch_roll_report(
+    let dutch = match dutch_roll_report(
         aircraft,
         &DutchRollOptions {
             crosswinds: vec![REPORT_CROSSWIND],
@@ -571,17 +912,42 @@ pub fn stability_report(
             dt_s: 0.01,
             ..DutchRollOptions::default()
         },
-    )?;
+    ) {
+        Ok(d) => {
+            warnings.extend(&d.report.warnings);
+            Some(d)
+        }
+        Err(e) => {
+            notes.push(format!("Dutch roll under a crosswind step left out: {e}"));
+            None
+        }
+    };
     progress("records");
-    let (mut derivatives, derivative_notes) = derivative_table(aircraft, source);
+    let (mut derivatives, derivative_notes) = derivative_table(aircraft, source, &modes.trim);
     let mut records = Vec::new();
     let mut record_tables = Vec::new();
     for r in &options.records {
         let table = Table::read(&r.path)?;
-        let fit = fit_record(&table, r.angles)?;
+        let axis = record_axis(&table)?;
+        let reference = ReferenceFlow {
+            speed: aircraft.condition.speed,
+            length: match axis {
+                Axis::Pitch => aircraft.reference.chord,
+                Axis::Roll | Axis::Yaw => aircraft.reference.span,
+            },
+        };
+        let fit = fit_record(&table, axis, r.angles, reference)
+            .context_with(|| format!("fitting the record '{}'", r.path.display()))?;
         let file = r.path.display().to_string();
+        let damping = damping_comparison(&fit, &derivatives, modes.trim.alpha);
         derivatives.extend(fit_entries(&file, &fit));
-        records.push(RecordFit { file, fit });
+        records.push(RecordFit {
+            file,
+            fit,
+            reference_speed_m_s: reference.speed,
+            reference_length_m: reference.length,
+            damping,
+        });
         record_tables.push(table);
     }
     progress("document");
@@ -591,6 +957,10 @@ pub fn stability_report(
         AircraftSource::Lattice { geometry, mass, .. } => {
             format!("geometry {geometry} + mass {}", mass.display())
         }
+    };
+    let (dutch_roll, dutch_roll_response) = match dutch {
+        Some(d) => (Some(d.report), Some(d.response)),
+        None => (None, None),
     };
     Ok(StabilityReportRun {
         report: StabilityReport {
@@ -614,15 +984,16 @@ pub fn stability_report(
             bode,
             responses,
             gust,
-            dutch_roll: dutch.report,
+            dutch_roll,
             records,
+            warnings,
             notes,
             units: "SI and radians throughout (each sub-document states its own units); \
                     derivatives per radian, rates nondimensional (docs/conventions.md)",
         },
         response_trajectories,
         gust_trajectory,
-        dutch_roll_response: dutch.response,
+        dutch_roll_response,
         record_tables,
         record_angles: options.records.iter().map(|r| r.angles).collect(),
     })
@@ -631,6 +1002,97 @@ pub fn stability_report(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn point(omega_rad_s: f64, magnitude: f64) -> BodePoint {
+        BodePoint {
+            omega_rad_s,
+            magnitude,
+            magnitude_db: 20.0 * magnitude.log10(),
+            phase_deg: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_resonant_peak_is_inside_the_range_never_the_dc_asymptote() {
+        // Largest at DC (10), a resonance of 4 at ω = 3: the peak is the resonance.
+        let mags = [10.0, 8.0, 3.0, 4.0, 2.0, 1.0];
+        let r: Vec<BodePoint> = mags
+            .iter()
+            .enumerate()
+            .map(|(i, &m)| point(i as f64 + 0.5, m))
+            .collect();
+        let p = resonant_peak(&r).unwrap();
+        assert_eq!(p.omega_rad_s, 3.5);
+        assert!((p.magnitude_db - 20.0 * 4f64.log10()).abs() < 1e-12);
+        assert!((p.above_low_frequency_db - 20.0 * 0.4f64.log10()).abs() < 1e-12);
+        // Only falling, or only rising to the top of the range: none.
+        let falling: Vec<BodePoint> = (1..20).map(|i| point(i as f64, 1.0 / i as f64)).collect();
+        assert_eq!(resonant_peak(&falling), None);
+        let rising: Vec<BodePoint> = (1..20).map(|i| point(i as f64, i as f64)).collect();
+        assert_eq!(resonant_peak(&rising), None);
+        assert_eq!(resonant_peak(&[]), None);
+    }
+
+    #[test]
+    fn the_f16_table_is_the_linearisation_at_trim_nondimensional() {
+        let ac = Aircraft::load_named_or_file("f16").unwrap();
+        let modes = modes_report(&ac, &ModesOptions::default()).unwrap();
+        let (table, notes) =
+            derivative_table(&ac, &AircraftSource::File("f16".into()), &modes.trim);
+        assert!(
+            notes[0].contains("derivatives at the level trim"),
+            "{notes:?}"
+        );
+        let get = |n: &str| table.iter().find(|d| d.name == n).unwrap();
+        assert_eq!(get("Cm_q").unit, "per qc/2V");
+        assert_eq!(get("Cm_alpha").provenance, "linearisation at trim");
+        // Against the modes document's dimensional derivatives (the Jacobian of the 6-DOF,
+        // linear/): Mq = q̄Sc²/(2V0·Iyy)·Cm_q exactly (q enters only through q̂), and
+        // Mw = q̄Sc/Iyy·Cm_α·∂α/∂w with ∂α/∂w = U0/V0² (Cm ≈ 0 at trim, so the change of q̄
+        // with w adds nothing).
+        let r = &modes.reference;
+        let (s, c) = (ac.reference.area, ac.reference.chord);
+        let iyy = ac.mass.Iyy;
+        let dd = &modes.dimensional_derivatives;
+        let cm_q = dd.Mq * 2.0 * r.speed * iyy / (r.dynamic_pressure * s * c * c);
+        assert!(
+            (get("Cm_q").value - cm_q).abs() < 1e-6 * cm_q.abs(),
+            "{} {cm_q}",
+            get("Cm_q").value
+        );
+        let cm_alpha = dd.Mw * iyy * r.speed * r.speed / (r.dynamic_pressure * s * c * r.u0);
+        assert!(
+            (get("Cm_alpha").value - cm_alpha).abs() < 1e-3 * cm_alpha.abs(),
+            "{} {cm_alpha}",
+            get("Cm_alpha").value
+        );
+        // Trimmed: no pitching moment left; a stable F-16 at its reference CG.
+        assert!(get("Cm").value.abs() < 1e-6, "{}", get("Cm").value);
+        assert!(get("Cl_p").value < 0.0 && get("Cn_beta").value > 0.0);
+        assert!(table.iter().all(|d| d.value.is_finite()));
+    }
+
+    #[test]
+    fn a_failing_run_is_a_flagged_result_not_an_error() {
+        // A 3-2-1-1 of 60° of elevator: the aircraft leaves every range the simulator accepts.
+        let ac = Aircraft::load_named_or_file("navion").unwrap();
+        let (run, trajectory) = response(&ac, Some("elevator:3211:60:1:1"), None);
+        let flags = run.flags();
+        assert!(!flags.is_empty());
+        assert!(
+            flags[0].starts_with("input elevator:3211:60:1:1: "),
+            "{flags:?}"
+        );
+        // Either the run stopped (no history, the reason kept) or it flew through the
+        // departure (its history kept, the departure named).
+        match &run.failure {
+            Some(_) => assert!(trajectory.is_none() && run.summary.is_none()),
+            None => assert!(run.departure.as_ref().unwrap().starts_with("departed: ")),
+        }
+        // A good run has no flag and a summary.
+        let (run, trajectory) = response(&ac, Some("elevator:3211:1:1:1"), None);
+        assert!(run.flags().is_empty() && run.summary.is_some() && trajectory.is_some());
+    }
 
     #[test]
     fn the_report_holds_the_documents_of_the_single_commands() {
@@ -654,7 +1116,7 @@ mod tests {
         assert_eq!(r.bode.len(), REPORT_CHANNELS.len());
         assert_eq!(r.responses.len(), 3);
         assert_eq!(run.response_trajectories.len(), 3);
-        assert!(run.response_trajectories[0].samples.len() <= RESPONSE_ROWS + 2);
+        assert!(run.response_trajectories[0].as_ref().unwrap().samples.len() <= RESPONSE_ROWS + 2);
         // The file's derivatives, each with its unit and provenance.
         let cma = r.derivatives.iter().find(|d| d.name == "Cm_alpha").unwrap();
         assert_eq!(cma.value, ac.aero.linear().unwrap().Cm_alpha);
@@ -662,7 +1124,9 @@ mod tests {
         assert_eq!(cma.provenance, "file: navion");
         assert_eq!(derivative_unit("Cl_p"), "per pb/2V");
         // The elevator 3-2-1-1 moves the pitch rate; the rudder one the yaw rate.
-        assert!(r.responses[0].summary.peak_rates_rad_s[1] > 1e-3);
-        assert!(r.responses[2].summary.peak_rates_rad_s[2] > 1e-3);
+        let peak = |k: usize| r.responses[k].summary.as_ref().unwrap().peak_rates_rad_s;
+        assert!(peak(0)[1] > 1e-3);
+        assert!(peak(2)[2] > 1e-3);
+        assert!(r.notes.is_empty() && r.warnings.is_empty(), "{:?}", r.notes);
     }
 }
