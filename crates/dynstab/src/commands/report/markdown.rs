@@ -12,7 +12,7 @@ fn inline(text: &str) -> String {
     let escaped = escape(text);
     let mut pieces: Vec<&str> = escaped.split('`').collect();
     // An odd number of backticks: the last one is literal.
-    let tail = if pieces.len() % 2 == 0 {
+    let tail = if pieces.len().is_multiple_of(2) {
         pieces.pop()
     } else {
         None
