@@ -201,10 +201,9 @@ fn print_table(fit: &ForcedFit, notes: &[String]) -> anyhow::Result<()> {
     );
     for c in fit.coefficients.values() {
         // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
-        let harmonics = if c.higher_harmonic_ratio.is_finite() {
-            format!("{:.3}%", 100.0 * c.higher_harmonic_ratio)
-        } else {
-            "no fund.".to_string()
+        let harmonics = match c.higher_harmonic_ratio {
+            Some(r) => format!("{:.3}%", 100.0 * r),
+            None => "no fund.".to_string(),
         };
         outln!(
             "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",

@@ -220,10 +220,75 @@ fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
     read_forced_input(&request.data, &opts)
 }
 
-/// Runs `dynstab fit forced`.
-pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
+/// A `fit forced` request validated and its record read: everything [`run`] does before the
+/// fit itself — the flags checked against each other and against the record, the record read
+/// and mapped, the motion, the reference flow and the cycle selection set, and the record's
+/// length, sampling and motion frequency checked ([`forced::check_record`]: a frequency with
+/// fewer than [`forced::MIN_SAMPLES_PER_PERIOD`] samples per period is refused here). Cheap:
+/// no per-cycle work (what a fuzz target of the request grammar calls).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedFit {
+    /// The record as read.
+    pub input: ForcedInput,
+    /// The axis fitted.
+    pub axis: Axis,
+    /// Unit of the file's angle columns.
+    pub angles: AngleUnit,
+    /// The motion prescribed when the file has no motion column.
+    pub prescribed: Option<PrescribedMotion>,
+    /// The fit's options.
+    pub options: ForcedOptions,
+    /// The record's sampling step, s.
+    pub dt: f64,
+}
+
+impl PreparedFit {
+    /// The record to fit (borrowing the table read).
+    pub fn record(&self) -> Result<ForcedRecord<'_>> {
+        ForcedRecord::from_table(&self.input.table, self.axis, self.angles, self.prescribed)
+    }
+}
+
+/// Refuses a value of a flag that must be a positive finite number.
+fn positive_flag(flag: &str, value: Option<f64>) -> Result<()> {
+    match value {
+        Some(v) if !(v.is_finite() && v > 0.0) => Err(Error::Request(format!(
+            "{flag} must be a positive finite number, got {v}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Validates the request and reads its record: see [`PreparedFit`].
+pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
     let a = request;
+    positive_flag("--amplitude", a.amplitude)?;
+    positive_flag("--frequency", a.frequency)?;
+    positive_flag("--speed", a.speed)?;
+    positive_flag("--chord", a.chord)?;
+    positive_flag("--span", a.span)?;
+    if !a.phase.is_finite() {
+        return Err(Error::Request(format!(
+            "--phase must be a finite number of degrees, got {}",
+            a.phase
+        )));
+    }
+    if let Some(alpha) = a.alpha
+        && !alpha.is_finite()
+    {
+        return Err(Error::Request(format!(
+            "--alpha must be a finite number of degrees, got {alpha}"
+        )));
+    }
+    let cycles = a.cycles.parse::<CycleSelection>()?;
     let input = read_input(a)?;
+    if a.su2_dim.is_some() && input.format != RecordFormat::Su2 {
+        return Err(Error::Request(format!(
+            "--su2-dim is the dimension of an SU2 history, but {} reads as a {}: drop --su2-dim",
+            a.data.display(),
+            input.format.name()
+        )));
+    }
     let su2_motion = input.su2.as_ref().map(|s| &s.motion);
     let axis = match (a.axis, su2_motion) {
         (None, None) => {
@@ -252,22 +317,64 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
             axis
         }
     };
+    // Without an SU2 history (whose moment columns both lengths rescale), the other axis's
+    // reference length would be silently unused.
+    if input.format != RecordFormat::Su2 {
+        match (axis, a.chord, a.span) {
+            (Axis::Roll | Axis::Yaw, Some(_), _) => {
+                return Err(Error::Request(format!(
+                    "--chord is the reference length of a pitch oscillation; --axis {} uses \
+                     --span",
+                    axis.name()
+                )));
+            }
+            (Axis::Pitch, _, Some(_)) => {
+                return Err(Error::Request(
+                    "--span is the reference length of a roll or yaw oscillation; --axis pitch \
+                     uses --chord"
+                        .into(),
+                ));
+            }
+            _ => {}
+        }
+    }
     let table = &input.table;
     let has_column = table.column(axis.angle_name()).is_some();
+    let phase_given = a.phase != 0.0;
     let prescribed = match (a.amplitude, a.frequency, su2_motion) {
         (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
             return Err(Error::Request(
                 "the motion comes from --su2-config: drop --amplitude/--frequency".into(),
             ));
         }
+        (None, None, Some(_)) if phase_given => {
+            return Err(Error::Request(
+                "the motion comes from --su2-config (its PITCHING_PHASE): drop --phase".into(),
+            ));
+        }
         // A plunge's induced Δα depends on V: a --speed overrides the configuration's.
         (None, None, Some(m)) => Some(m.prescribed(a.speed)?),
+        (Some(_), _, None) if has_column => {
+            return Err(Error::Request(format!(
+                "--amplitude prescribes a motion, but the motion is read from the file's '{}' \
+                 column: drop --amplitude{} (--frequency may fix the column's frequency)",
+                axis.angle_name(),
+                if phase_given { " and --phase" } else { "" }
+            )));
+        }
+        (None, _, None) if has_column && phase_given => {
+            return Err(Error::Request(format!(
+                "--phase belongs to a prescribed motion, but the motion is read from the file's \
+                 '{}' column: drop --phase",
+                axis.angle_name()
+            )));
+        }
         (Some(amp), Some(f), None) => Some(PrescribedMotion {
             amplitude: amp.to_radians(),
             frequency_hz: f,
             phase: a.phase.to_radians(),
         }),
-        (Some(_), None, None) if !has_column => {
+        (Some(_), None, None) => {
             return Err(Error::Request(
                 "--amplitude needs --frequency to prescribe the motion".into(),
             ));
@@ -280,7 +387,6 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
         }
         _ => None,
     };
-    let record = ForcedRecord::from_table(table, axis, a.angles, prescribed)?;
     let su2 = input.su2.as_ref();
     let length = match axis {
         Axis::Pitch => a.chord.or(su2.and_then(|s| s.ref_length)),
@@ -309,10 +415,10 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
             ));
         }
     };
-    let opts = ForcedOptions {
+    let options = ForcedOptions {
         axis,
         alpha0: a.alpha.map(f64::to_radians),
-        cycles: a.cycles.parse::<CycleSelection>()?,
+        cycles,
         units: a.units,
         reference,
         frequency_hz: if has_column && su2_motion.is_none() {
@@ -321,17 +427,52 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
             None
         },
     };
-    let mut fit = forced::fit_forced(&record, &opts)?;
+    let source = a.data.display();
+    let dt = {
+        let record = ForcedRecord::from_table(table, axis, a.angles, prescribed)?;
+        let dt = forced::check_sampling(&record)?;
+        // `check_record` checks the frequency too; first the check that names where it came
+        // from.
+        let origin = match (su2_motion, a.frequency) {
+            (Some(m), _) if m.plunge.is_some() => Some("the SU2 configuration's PLUNGING_OMEGA"),
+            (Some(_), _) => Some("the SU2 configuration's PITCHING_OMEGA"),
+            (None, Some(_)) => Some("--frequency"),
+            (None, None) => None,
+        };
+        let frequency = prescribed.map(|p| p.frequency_hz).or(options.frequency_hz);
+        if let (Some(origin), Some(f)) = (origin, frequency) {
+            forced::check_frequency(&source.to_string(), origin, f, dt)?;
+        }
+        forced::check_record(&record, &options)?
+    };
+    Ok(PreparedFit {
+        input,
+        axis,
+        angles: a.angles,
+        prescribed,
+        options,
+        dt,
+    })
+}
+
+/// Runs `dynstab fit forced`: [`prepare`], then the fit.
+pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
+    let a = request;
+    let prepared = prepare(a)?;
+    let su2_motion = prepared.input.su2.as_ref().map(|s| &s.motion);
+    let mut fit = forced::fit_forced(&prepared.record()?, &prepared.options)?;
     if let Some(m) = su2_motion {
         m.name_fit(&mut fit);
     }
-    if has_column && a.amplitude.is_some() {
-        fit.notes.push(format!(
-            "--amplitude/--phase ignored: the motion is read from the '{}' column",
-            axis.angle_name()
-        ));
-    }
     crate::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
+    let PreparedFit {
+        input,
+        axis,
+        angles,
+        prescribed,
+        ..
+    } = prepared;
+    let su2 = input.su2.as_ref();
     // A plain dynstab CSV gets no input notes (its output stays as it always was).
     let plain = input.format == RecordFormat::Csv && is_identity(&input) && input.notes.is_empty();
     let mut input_notes = Vec::new();
@@ -368,7 +509,7 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
         document: fit,
         input,
         axis,
-        angles: a.angles,
+        angles,
         prescribed,
         column_notes,
     })

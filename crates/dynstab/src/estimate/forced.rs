@@ -40,6 +40,17 @@ use crate::table::Table;
 /// Number of harmonics measured for the nonlinearity figure (fundamental included).
 pub const HARMONICS: usize = 5;
 
+/// Fewest samples per motion period a record may have (the rule of `fit forced`): the
+/// Nyquist limit is 2, but the fourth-order rate differences of a motion column and the
+/// least-squares split of angle and rate need more; at 4 the period's quarter — the phase
+/// between θ and θ̇ — falls on a sample. A frequency with fewer samples per period is refused
+/// before any per-cycle work (a record of n samples then holds at most n/4 cycles).
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 4.0;
+
+/// Response harmonics above the fundamental beyond this ratio (√(Σₙ₌₂..₅ hₙ²)/h₁) make the
+/// first-harmonic derivatives a poor summary of the coefficient: a note says so.
+pub const HIGHER_HARMONIC_NOTE_RATIO: f64 = 1.0;
+
 /// Times closer than this fraction of the sampling step are the same instant (cycle ends that
 /// coincide with samples up to rounding).
 const TIME_EPS: f64 = 1e-3;
@@ -340,8 +351,11 @@ pub struct CoefficientFit {
     pub fourier_out_of_phase: f64,
     /// Amplitudes of harmonics 1..=5 of the coefficient over the fitted cycles.
     pub harmonic_amplitudes: Vec<f64>,
-    /// √(Σₙ₌₂..₅ hₙ²)/h₁: the higher-harmonic content, 0 for a linear response.
-    pub higher_harmonic_ratio: f64,
+    /// √(Σₙ₌₂..₅ hₙ²)/h₁: the higher-harmonic content, 0 for a linear response; `None`
+    /// (null in JSON) when the coefficient has higher harmonics but no first harmonic (e.g.
+    /// the drag of a symmetric wing pitching about 0°, CD = CD0 + kθ²: pure second harmonic),
+    /// whose first-harmonic derivatives are then ≈ 0 with their standard errors.
+    pub higher_harmonic_ratio: Option<f64>,
     /// Derived with α0 (roll and yaw): `{C}_beta`.
     pub derived: BTreeMap<String, DerivedValue>,
     /// Fourier estimate of every complete cycle, to judge convergence.
@@ -457,7 +471,7 @@ struct WindowSpectrum<'a> {
 /// cycle (per-cycle convergence) → least squares, harmonics and derived values per
 /// coefficient → the result.
 pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<ForcedFit> {
-    let dt = check_inputs(record, opts)?;
+    let dt = check_record(record, opts)?;
     let mut notes = Vec::new();
     if !record.ignored.is_empty() {
         notes.push(format!(
@@ -486,6 +500,7 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
             (&fitted, j),
         )?;
         fit.derived = derived_values(name, opts, &fit, &mut notes);
+        notes.extend(harmonic_note(name, &fit));
         fit.per_cycle = std::mem::take(&mut per_cycle[j]);
         coefficients.insert(name.clone(), fit);
     }
@@ -525,8 +540,43 @@ pub fn fit_forced(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<For
     })
 }
 
-/// Checks the record length, sampling and options; returns the sampling step, s.
-fn check_inputs(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<f64> {
+/// Checks the record length, sampling and options — the prescribed motion's amplitude,
+/// frequency and phase, and a known frequency against the sampling ([`check_frequency`]) —
+/// before any per-cycle work; returns the sampling step, s. Cheap: one pass over the times.
+pub fn check_record(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<f64> {
+    let dt = check_sampling(record)?;
+    if let Some(a0) = opts.alpha0 {
+        crate::error::require_finite("alpha0", a0)?;
+    }
+    if let Some(r) = opts.reference {
+        require_positive("speed", r.speed)?;
+        require_positive("reference length", r.length)?;
+    }
+    if let Motion::Prescribed(p) = &record.motion {
+        if !(p.amplitude.is_finite() && p.amplitude > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "the oscillation amplitude must be positive, got {} deg",
+                p.amplitude.to_degrees()
+            )));
+        }
+        require_positive("oscillation frequency (Hz)", p.frequency_hz)?;
+        crate::error::require_finite("phase", p.phase)?;
+        check_frequency(
+            &record.source,
+            "the prescribed oscillation frequency",
+            p.frequency_hz,
+            dt,
+        )?;
+    }
+    if let Some(f) = opts.frequency_hz {
+        require_positive("oscillation frequency (Hz)", f)?;
+        check_frequency(&record.source, "the given oscillation frequency", f, dt)?;
+    }
+    Ok(dt)
+}
+
+/// The record's length (at least 8 samples) and uniform sampling; returns the step, s.
+pub fn check_sampling(record: &ForcedRecord<'_>) -> Result<f64> {
     let t = record.t;
     if t.len() < 8 {
         return Err(Error::Data(format!(
@@ -535,30 +585,34 @@ fn check_inputs(record: &ForcedRecord<'_>, opts: &ForcedOptions) -> Result<f64> 
             t.len()
         )));
     }
-    let dt = uniform_step(t, &record.source, "t")?;
-    if let Some(a0) = opts.alpha0 {
-        crate::error::require_finite("alpha0", a0)?;
+    uniform_step(t, &record.source, "t")
+}
+
+/// Refuses a motion frequency `frequency_hz` (named by `what`) that the record's sampling step
+/// `dt` resolves with fewer than [`MIN_SAMPLES_PER_PERIOD`] samples per period: the fit would
+/// be of an aliased motion (and a record of n samples would hold up to n·f·dt "cycles" to
+/// estimate one by one).
+pub fn check_frequency(source: &str, what: &str, frequency_hz: f64, dt: f64) -> Result<()> {
+    let per_period = 1.0 / (frequency_hz * dt);
+    if per_period.is_nan() || per_period < MIN_SAMPLES_PER_PERIOD {
+        return Err(Error::Data(format!(
+            "{source}: {what} {frequency_hz} Hz is beyond what the record resolves: its step \
+             {dt} s gives {per_period:.3e} samples per period, fewer than the \
+             {MIN_SAMPLES_PER_PERIOD} a fit needs (at most {:.6e} Hz; the Nyquist limit is \
+             {:.6e} Hz)",
+            1.0 / (MIN_SAMPLES_PER_PERIOD * dt),
+            0.5 / dt
+        )));
     }
-    if let Some(r) = opts.reference {
-        require_positive("speed", r.speed)?;
-        require_positive("reference length", r.length)?;
-    }
-    Ok(dt)
+    Ok(())
 }
 
 /// Stage 1: the motion on the samples (angle, rate), its complete cycles and a description.
 fn read_motion(record: &ForcedRecord<'_>, opts: &ForcedOptions, dt: f64) -> Result<MotionData> {
     let t = record.t;
     match &record.motion {
+        // The amplitude, frequency and phase were checked by `check_record`.
         Motion::Prescribed(p) => {
-            require_positive("oscillation amplitude", p.amplitude).map_err(|_| {
-                Error::InvalidInput(format!(
-                    "the oscillation amplitude must be positive, got {} deg",
-                    p.amplitude.to_degrees()
-                ))
-            })?;
-            require_positive("oscillation frequency (Hz)", p.frequency_hz)?;
-            crate::error::require_finite("phase", p.phase)?;
             let w = 2.0 * PI * p.frequency_hz;
             let angle = t
                 .iter()
@@ -583,14 +637,23 @@ fn read_motion(record: &ForcedRecord<'_>, opts: &ForcedOptions, dt: f64) -> Resu
                 ),
             })
         }
-        Motion::Column { name, angle } => Ok(MotionData {
-            kinematics: Kinematics {
-                angle: angle.clone(),
-                rate: derivative(angle, dt),
-            },
-            cycles: column_cycles(&record.source, name, t, dt, angle, opts.frequency_hz)?,
-            description: format!("column '{name}', rate by 4th-order central differences"),
-        }),
+        Motion::Column { name, angle } => {
+            let cycles = column_cycles(&record.source, name, t, dt, angle, opts.frequency_hz)?;
+            check_frequency(
+                &record.source,
+                &format!("the frequency of the motion column '{name}'"),
+                1.0 / cycles.period,
+                dt,
+            )?;
+            Ok(MotionData {
+                kinematics: Kinematics {
+                    angle: angle.clone(),
+                    rate: derivative(angle, dt),
+                },
+                cycles,
+                description: format!("column '{name}', rate by 4th-order central differences"),
+            })
+        }
     }
 }
 
@@ -835,20 +898,54 @@ fn fit_coefficient(
 
 /// Harmonics: amplitudes of harmonics 1..=5 and √(Σₙ₌₂..₅ hₙ²)/h₁. A coefficient that does not
 /// respond at all (constant column) has no harmonics: ratio 0. Harmonics without a
-/// fundamental have no finite ratio (null in JSON). Amplitudes at rounding level (1e-12 of the
-/// coefficient's size) count as zero.
-fn harmonic_content(f: &Fourier<HARMONICS>) -> (Vec<f64>, f64) {
+/// fundamental have no ratio (`None`, null in JSON; the fit itself stands, its first-harmonic
+/// derivatives ≈ 0). Amplitudes at rounding level (1e-12 of the coefficient's size) count as
+/// zero.
+fn harmonic_content(f: &Fourier<HARMONICS>) -> (Vec<f64>, Option<f64>) {
     let amplitudes: Vec<f64> = (1..=HARMONICS).map(|h| f.amplitude(h)).collect();
     let higher: f64 = amplitudes[1..].iter().map(|h| h * h).sum::<f64>().sqrt();
     let tiny = 1e-12 * (f.mean.abs() + amplitudes.iter().sum::<f64>());
     let ratio = if amplitudes[0] > tiny {
-        higher / amplitudes[0]
+        Some(higher / amplitudes[0])
     } else if higher <= tiny {
-        0.0
+        Some(0.0)
     } else {
-        f64::INFINITY
+        None
     };
     (amplitudes, ratio)
+}
+
+/// The note of a coefficient whose response is dominated by harmonics above the first (ratio
+/// beyond [`HIGHER_HARMONIC_NOTE_RATIO`], or no first harmonic at all): its first-harmonic
+/// derivatives describe little of it.
+fn harmonic_note(name: &str, fit: &CoefficientFit) -> Option<String> {
+    let [h1, rest @ ..] = fit.harmonic_amplitudes.as_slice() else {
+        return None;
+    };
+    let (strongest, amplitude) =
+        rest.iter().enumerate().fold(
+            (2, 0.0f64),
+            |(k, a), (i, &h)| if h > a { (i + 2, h) } else { (k, a) },
+        );
+    let what = match fit.higher_harmonic_ratio {
+        None => format!("has no first harmonic (amplitude {h1:.3e})"),
+        Some(r) if r > HIGHER_HARMONIC_NOTE_RATIO => {
+            format!(
+                "has higher harmonics {:.0} % of its first ({h1:.3e})",
+                100.0 * r
+            )
+        }
+        Some(_) => return None,
+    };
+    Some(format!(
+        "{name} {what}: its response is dominated by higher harmonics (harmonic {strongest} of          amplitude {amplitude:.3e}), so its in-phase and out-of-phase derivatives ({} = {:.3e}          ± {:.1e}, {} = {:.3e} ± {:.1e}) describe little of it",
+        fit.in_phase_name,
+        fit.in_phase,
+        fit.stderr_in_phase,
+        fit.out_of_phase_name,
+        fit.out_of_phase,
+        fit.stderr_out_of_phase
+    ))
 }
 
 /// Values derived with α0 from the in-phase derivative: Cl_beta = Cl_phi / sin α0 (roll about

@@ -598,6 +598,30 @@ impl Su2Config {
         let plunge_omega = self
             .vector3(&format!("{prefix}PLUNGING_OMEGA"))?
             .unwrap_or([0.0; 3]);
+        // SU2 moves the mesh by −A sin(ωt + φ) with ω the angular frequency, rad/s: a negative
+        // ω is no frequency (the sense of the motion is the amplitude's sign and the phase),
+        // and is refused here, before any per-cycle work, as a non-finite one is by `numbers`.
+        for (key, values) in [("PITCHING_OMEGA", omega), ("PLUNGING_OMEGA", plunge_omega)] {
+            if let Some((k, w)) = values.iter().enumerate().find(|(_, w)| **w < 0.0) {
+                let key = format!("{prefix}{key}");
+                let line = self
+                    .keys
+                    .get(&key)
+                    .or_else(|| self.keys.get(&format!("{key}_{}", ['X', 'Y', 'Z'][k])))
+                    .map(|(l, _)| *l);
+                return Err(Error::parse(
+                    src,
+                    line,
+                    Some(&key),
+                    format!(
+                        "the angular frequency about SU2's {} axis is {w} rad/s: it must be \
+                         positive (0 for an axis that does not move; the sense of the motion is \
+                         the amplitude's sign and the phase)",
+                        ['x', 'y', 'z'][k]
+                    ),
+                ));
+            }
+        }
         // (axis, amplitude, ω, phase) of each axis that rotates.
         let active: Vec<(usize, f64, f64, f64)> = ampl
             .iter()

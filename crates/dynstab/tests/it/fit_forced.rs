@@ -73,7 +73,7 @@ fn clean_pitch_record_reproduces_001_table5_units() {
     .unwrap();
     let d = &fit.coefficients["CD"];
     assert!(d.in_phase.abs() < 1e-15 && d.out_of_phase.abs() < 1e-15);
-    assert!(d.r_squared == 1.0 && d.higher_harmonic_ratio == 0.0);
+    assert!(d.r_squared == 1.0 && d.higher_harmonic_ratio == Some(0.0));
     assert!((d.c0 - 0.021).abs() < 1e-15);
     let c = &fit.coefficients["Cm"];
     // Exact data on an aligned grid: both estimators are exact to rounding (1e-10 relative).
@@ -87,7 +87,7 @@ fn clean_pitch_record_reproduces_001_table5_units() {
     assert_eq!(fit.units.in_phase, "1/deg");
     assert_eq!(fit.units.out_of_phase, "s/deg");
     assert_eq!((fit.cycles_used, fit.cycles_available), (1, 5));
-    assert!(c.r_squared > 1.0 - 1e-12 && c.higher_harmonic_ratio < 1e-9);
+    assert!(c.r_squared > 1.0 - 1e-12 && c.higher_harmonic_ratio.is_some_and(|r| r < 1e-9));
 
     // The same record in radians: per rad is per deg × 180/π (both derivatives).
     let fr = fit_forced(
@@ -288,7 +288,7 @@ fn cubic_nonlinearity_and_higher_harmonics() {
     assert!(rel(h[2], c3.abs() * a.powi(3) / 4.0) < 1e-9, "{h:?}");
     assert!(rel(h[1], h2) < 1e-9 && h[3] < 1e-12 && h[4] < 1e-12);
     let expected_ratio = (h2 * h2 + (c3 * a.powi(3) / 4.0).powi(2)).sqrt() / h[0];
-    assert!(rel(c.higher_harmonic_ratio, expected_ratio) < 1e-9);
+    assert!(rel(c.higher_harmonic_ratio.unwrap(), expected_ratio) < 1e-9);
     // The linear model cannot explain the harmonics: R² < 1, residual RMS = their RMS.
     let harm_rms = ((h2 * h2 + (c3 * a.powi(3) / 4.0).powi(2)) / 2.0).sqrt();
     assert!(rel(c.residual_rms, harm_rms) < 1e-9 && c.r_squared < 1.0);

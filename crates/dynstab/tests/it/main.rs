@@ -20,6 +20,7 @@ mod export_state_space;
 mod f16_book;
 mod f16_library;
 mod fit_forced;
+mod fit_forced_guards;
 mod fit_free;
 mod fit_static;
 mod fuzz_regressions;
