@@ -144,6 +144,9 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
     let request = args.request();
     let outcome = export_jsbsim::run(&request)?;
     print_notes(&outcome.loaded.notes);
+    for w in outcome.warnings.as_slice() {
+        eprintln!("warning: {w}");
+    }
     let model = &outcome.model;
     let written = model.write(&args.output, &paths(&request.aircraft.files()))?;
     outln!(
@@ -172,6 +175,7 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
 
 fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
     let request = args.request();
+    request.check_mass_flags(args.mass.is_some())?;
     let outcome = export_avl::run(&request)?;
     let inputs = [Path::new(&args.geometry)];
     let mass = match &args.mass {

@@ -76,6 +76,41 @@ pub struct MassProperties {
     pub xcg: Option<f64>,
 }
 
+impl MassProperties {
+    /// Checks that a rigid body can have these mass properties: mass and principal inertias
+    /// positive, Ixx·Izz > Ixz², and the triangle inequality of the principal moments (what
+    /// every aircraft is checked for, [`Aircraft::validate`], and what `export avl --mass` and
+    /// `export jsbsim` check before they write them).
+    pub fn validate(&self) -> Result<()> {
+        let m = self;
+        require_positive("mass.mass", m.mass)?;
+        require_positive("mass.Ixx", m.Ixx)?;
+        require_positive("mass.Iyy", m.Iyy)?;
+        require_positive("mass.Izz", m.Izz)?;
+        require_finite("mass.Ixz", m.Ixz)?;
+        if m.Ixx * m.Izz - m.Ixz * m.Ixz <= 0.0 {
+            return Err(Error::Physics(format!(
+                "inertia tensor is not positive definite: Ixx·Izz − Ixz² = {} ≤ 0",
+                m.Ixx * m.Izz - m.Ixz * m.Ixz
+            )));
+        }
+        // Principal moments of a real body obey the triangle inequality (e.g. Ixx + Iyy ≥ Izz,
+        // since Ixx + Iyy − Izz = 2∫z² dm ≥ 0). Allow 1 % slack for rounded published data.
+        for (a, b, c, names) in [
+            (m.Ixx, m.Iyy, m.Izz, "Ixx + Iyy ≥ Izz"),
+            (m.Iyy, m.Izz, m.Ixx, "Iyy + Izz ≥ Ixx"),
+            (m.Izz, m.Ixx, m.Iyy, "Izz + Ixx ≥ Iyy"),
+        ] {
+            if a + b < 0.99 * c {
+                return Err(Error::Physics(format!(
+                    "inertias violate {names} ({a} + {b} < {c}): no rigid body has them"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The default (reference) flight condition: the derivatives are taken to hold about it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -252,31 +287,7 @@ impl Aircraft {
         require_positive("reference.area", r.area)?;
         require_positive("reference.span", r.span)?;
         require_positive("reference.chord", r.chord)?;
-        let m = &self.mass;
-        require_positive("mass.mass", m.mass)?;
-        require_positive("mass.Ixx", m.Ixx)?;
-        require_positive("mass.Iyy", m.Iyy)?;
-        require_positive("mass.Izz", m.Izz)?;
-        require_finite("mass.Ixz", m.Ixz)?;
-        if m.Ixx * m.Izz - m.Ixz * m.Ixz <= 0.0 {
-            return Err(Error::Physics(format!(
-                "inertia tensor is not positive definite: Ixx·Izz − Ixz² = {} ≤ 0",
-                m.Ixx * m.Izz - m.Ixz * m.Ixz
-            )));
-        }
-        // Principal moments of a real body obey the triangle inequality (e.g. Ixx + Iyy ≥ Izz,
-        // since Ixx + Iyy − Izz = 2∫z² dm ≥ 0). Allow 1 % slack for rounded published data.
-        for (a, b, c, names) in [
-            (m.Ixx, m.Iyy, m.Izz, "Ixx + Iyy ≥ Izz"),
-            (m.Iyy, m.Izz, m.Ixx, "Iyy + Izz ≥ Ixx"),
-            (m.Izz, m.Ixx, m.Iyy, "Izz + Ixx ≥ Iyy"),
-        ] {
-            if a + b < 0.99 * c {
-                return Err(Error::Physics(format!(
-                    "inertias violate {names} ({a} + {b} < {c}): no rigid body has them"
-                )));
-            }
-        }
+        self.mass.validate()?;
         let c = &self.condition;
         require_positive("condition.speed (airspeed)", c.speed)?;
         require_positive("gravity", self.gravity)?;

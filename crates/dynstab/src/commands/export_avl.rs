@@ -54,12 +54,55 @@ impl ExportAvlOutcome {
                 "--mass needs --mass-kg, --ixx, --iyy and --izz".into(),
             ));
         };
+        for (flag, v) in [("--length-unit", r.length_unit), ("--gravity", r.gravity)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::Request(format!(
+                    "{flag} must be a positive finite number, got {v}"
+                )));
+            }
+        }
         avl::mass_text(
             &props,
             self.geometry.reference.point,
             r.length_unit,
             r.gravity,
         )
+        .context_with(|| {
+            "the mass file's mass and inertias (--mass-kg, --ixx, --iyy, --izz, --ixz)".to_string()
+        })
+    }
+}
+
+impl ExportAvlRequest {
+    /// Refuses the mass-file options when no mass file is written (`mass_file` false): the
+    /// mass, inertias, `length_unit` and `gravity` go only into the mass file, and would be
+    /// silently unused.
+    pub fn check_mass_flags(&self, mass_file: bool) -> Result<()> {
+        if mass_file {
+            return Ok(());
+        }
+        let defaults = ExportAvlRequest::default();
+        let m = &self.mass_options;
+        let given: Vec<&str> = [
+            ("--mass-kg", m.mass_kg.is_some()),
+            ("--ixx", m.ixx.is_some()),
+            ("--iyy", m.iyy.is_some()),
+            ("--izz", m.izz.is_some()),
+            ("--ixz", m.ixz != 0.0),
+            ("--length-unit", self.length_unit != defaults.length_unit),
+            ("--gravity", self.gravity != defaults.gravity),
+        ]
+        .into_iter()
+        .filter_map(|(flag, given)| given.then_some(flag))
+        .collect();
+        if given.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Request(format!(
+                "{} only go into the AVL mass file: give --mass FILE.mass, or drop them",
+                given.join(", ")
+            )))
+        }
     }
 }
 

@@ -4,8 +4,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::input::{AircraftInput, LoadedAircraft};
-use crate::error::{Result, ResultExt};
-use crate::io::jsbsim::{self, JsbsimModel, ScriptOptions, ScriptSurface};
+use crate::error::{Error, Result, ResultExt};
+use crate::io::jsbsim::{self, JsbsimModel, MAX_SCRIPT_STEPS, ScriptOptions, ScriptSurface};
+use crate::validity::Warnings;
 
 /// The options of `dynstab export jsbsim` (the folder the model is written to is the caller's:
 /// [`JsbsimModel::write`]).
@@ -50,10 +51,71 @@ pub struct ExportJsbsimOutcome {
     pub loaded: LoadedAircraft,
     /// The three files as text, and the trim they start from.
     pub model: JsbsimModel,
+    /// What the script does not fly as asked (a 3-2-1-1 cut short by the end of the run).
+    pub warnings: Warnings,
+}
+
+impl ExportJsbsimRequest {
+    /// Refuses a script JSBSim would not fly as asked, naming the flag: the same rules as
+    /// [`ScriptOptions::validate`] (which checks them again for any caller of the library).
+    pub fn check_script(&self) -> Result<()> {
+        let r = self;
+        let bad = |what: String| Err(Error::Request(what));
+        if !r.amplitude.is_finite() {
+            return bad(format!("--amplitude must be finite, got {}", r.amplitude));
+        }
+        for (flag, v) in [
+            ("--unit", r.unit),
+            ("--duration", r.duration),
+            ("--dt", r.dt),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(format!(
+                    "{flag} must be a positive number of seconds, got {v}"
+                ));
+            }
+        }
+        if !(r.start.is_finite() && r.start >= 0.0) {
+            return bad(format!(
+                "--start must be a finite time of at least 0 s, got {}",
+                r.start
+            ));
+        }
+        if r.start >= r.duration {
+            return bad(format!(
+                "--start {} s is at or after --duration {} s: the script would end before its \
+                 3-2-1-1 begins",
+                r.start, r.duration
+            ));
+        }
+        if r.dt > r.duration {
+            return bad(format!(
+                "--dt {} s is longer than --duration {} s",
+                r.dt, r.duration
+            ));
+        }
+        if r.dt > r.unit {
+            return bad(format!(
+                "--dt {} s is longer than the 3-2-1-1's --unit {} s: its one-unit pulses would \
+                 fall between JSBSim's frames",
+                r.dt, r.unit
+            ));
+        }
+        let steps = r.duration / r.dt;
+        if steps > MAX_SCRIPT_STEPS {
+            return bad(format!(
+                "--duration {} s at --dt {} s is {steps:.3e} JSBSim steps, more than the {:.0e} \
+                 an exported script may ask for: raise --dt or shorten --duration",
+                r.duration, r.dt, MAX_SCRIPT_STEPS
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Runs `dynstab export jsbsim`.
 pub fn run(request: &ExportJsbsimRequest) -> Result<ExportJsbsimOutcome> {
+    request.check_script()?;
     let loaded = request.aircraft.load()?;
     let script = ScriptOptions {
         surface: ScriptSurface::parse(&request.surface)?,
@@ -66,7 +128,15 @@ pub fn run(request: &ExportJsbsimRequest) -> Result<ExportJsbsimOutcome> {
     let aircraft = &loaded.aircraft;
     let model = jsbsim::export(aircraft, &script)
         .context_with(|| format!("exporting {} to JSBSim", aircraft.name))?;
-    Ok(ExportJsbsimOutcome { loaded, model })
+    let mut warnings = Warnings::new();
+    if let Some(w) = script.cut_short() {
+        warnings.push(format!("--start/--unit/--duration: {w}"));
+    }
+    Ok(ExportJsbsimOutcome {
+        loaded,
+        model,
+        warnings,
+    })
 }
 
 #[cfg(test)]

@@ -151,28 +151,80 @@ impl Default for ScriptOptions {
     }
 }
 
+/// Most integration steps an exported script may ask JSBSim for: 10⁷ steps (23 h at JSBSim's
+/// usual 120 Hz) — beyond that a `duration`/`dt` is a typing error, not a flight test.
+pub const MAX_SCRIPT_STEPS: f64 = 1e7;
+
 impl ScriptOptions {
-    fn validate(&self) -> Result<()> {
-        let ok = self.amplitude.is_finite()
-            && self.unit.is_finite()
-            && self.unit > 0.0
-            && self.start.is_finite()
-            && self.start >= 0.0
-            && self.duration.is_finite()
-            && self.duration > 0.0
-            && self.dt.is_finite()
-            && self.dt > 0.0
-            && self.dt <= self.duration;
-        if ok {
-            Ok(())
-        } else {
-            Err(Error::InvalidInput(format!(
-                "JSBSim script: amplitude must be finite, unit, duration and dt positive \
-                 (dt ≤ duration), start ≥ 0 (got amplitude {} rad, unit {} s, start {} s, \
-                 duration {} s, dt {} s)",
-                self.amplitude, self.unit, self.start, self.duration, self.dt
-            )))
+    /// Refuses a script JSBSim would not fly as asked: a non-finite amplitude, a non-positive
+    /// unit, duration or step, a start before 0 or at or after the end, a step longer than the
+    /// 3-2-1-1's unit (its one-unit pulses would fall between frames) or the duration, and more
+    /// than [`MAX_SCRIPT_STEPS`] steps. Each error names the field.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |what: String| Err(Error::InvalidInput(format!("JSBSim script: {what}")));
+        if !self.amplitude.is_finite() {
+            return bad(format!(
+                "the amplitude must be finite, got {} rad",
+                self.amplitude
+            ));
         }
+        for (name, v) in [
+            ("unit time", self.unit),
+            ("duration", self.duration),
+            ("time step dt", self.dt),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(format!("the {name} must be positive and finite, got {v} s"));
+            }
+        }
+        if !(self.start.is_finite() && self.start >= 0.0) {
+            return bad(format!(
+                "the start must be at least 0 s and finite, got {} s",
+                self.start
+            ));
+        }
+        if self.start >= self.duration {
+            return bad(format!(
+                "the 3-2-1-1 starts at {} s, at or after the end of the run ({} s): the script \
+                 would never move the surface",
+                self.start, self.duration
+            ));
+        }
+        if self.dt > self.duration {
+            return bad(format!(
+                "the time step dt {} s is longer than the run ({} s)",
+                self.dt, self.duration
+            ));
+        }
+        if self.dt > self.unit {
+            return bad(format!(
+                "the time step dt {} s is longer than the 3-2-1-1's unit time {} s: its one-unit \
+                 pulses would fall between JSBSim's frames",
+                self.dt, self.unit
+            ));
+        }
+        let steps = self.duration / self.dt;
+        if steps > MAX_SCRIPT_STEPS {
+            return bad(format!(
+                "{} s at a time step dt of {} s is {steps:.3e} steps, more than the {:.0e} an \
+                 exported script may ask for",
+                self.duration, self.dt, MAX_SCRIPT_STEPS
+            ));
+        }
+        Ok(())
+    }
+
+    /// When the 3-2-1-1 (7 units from its start) ends after the run does, a sentence saying
+    /// that the script cuts it short.
+    pub fn cut_short(&self) -> Option<String> {
+        let end = self.start + 7.0 * self.unit;
+        (end > self.duration).then(|| {
+            format!(
+                "the 3-2-1-1 ends at {end} s (start {} s + 7 units of {} s), after the end of \
+                 the run at {} s: the script flies only part of it",
+                self.start, self.unit, self.duration
+            )
+        })
     }
 }
 
@@ -252,6 +304,9 @@ pub fn file_safe_name(name: &str) -> String {
 /// provides `fcs/throttle-cmd-norm`, the F-16's throttle.
 pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel> {
     script.validate()?;
+    // What is written must be what JSBSim (and dynstab's own reader) would accept: a rigid
+    // body, positive gravity (an aircraft built in code has not necessarily been checked).
+    aircraft.validate()?;
     let f16_engine = match &aircraft.propulsion {
         Propulsion::Model(m) if f16::is_f16_engine(m.as_ref()) => true,
         Propulsion::Model(_) => {
@@ -280,6 +335,7 @@ pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel
         None
     };
     let channels = Channels::of(aircraft);
+    check_commands(&channels, &trimmed, script)?;
     let name = file_safe_name(&aircraft.name);
     let aircraft_xml = aircraft_xml(aircraft, &name, &channels, &trimmed, engine, &aero);
     let initial_condition_xml = initial_condition_xml(&trimmed);
@@ -291,6 +347,44 @@ pub fn export(aircraft: &Aircraft, script: &ScriptOptions) -> Result<JsbsimModel
         script_xml,
         trim: trimmed,
     })
+}
+
+/// Refuses normalised commands beyond ±1 (JSBSim's range of `fcs/*-cmd-norm` and of its trim
+/// commands): the trim elevator over the channel's scale, and the script's 3-2-1-1 on top of
+/// the trim (elevator) or alone (aileron, rudder).
+fn check_commands(c: &Channels, t: &Trim, o: &ScriptOptions) -> Result<()> {
+    let pitch_trim = t.elevator / c.elevator.0;
+    if pitch_trim.is_nan() || pitch_trim.abs() > 1.0 {
+        return Err(Error::Physics(format!(
+            "JSBSim export: the trim elevator {:.3} deg is beyond the channel's scale ±{:.3} deg \
+             (normalised pitch-trim command {pitch_trim:.4}, JSBSim's commands are within ±1)",
+            t.elevator.to_degrees(),
+            c.elevator.0.to_degrees()
+        )));
+    }
+    let (scale, trim) = match o.surface {
+        ScriptSurface::Elevator => (c.elevator.0, pitch_trim),
+        ScriptSurface::Aileron => (c.aileron.0, 0.0),
+        ScriptSurface::Rudder => (c.rudder.0, 0.0),
+    };
+    let norm = o.amplitude.abs() / scale;
+    let peak = trim.abs() + norm;
+    if peak.is_nan() || peak > 1.0 {
+        return Err(Error::InvalidInput(format!(
+            "JSBSim script: the 3-2-1-1 amplitude {} deg on the {} (scale ±{:.3} deg{}) commands \
+             a normalised {peak:.4}, beyond JSBSim's ±1: at most {:.4} deg",
+            o.amplitude.to_degrees(),
+            o.surface.name(),
+            scale.to_degrees(),
+            if trim != 0.0 {
+                format!(", on top of the trim's {trim:.4}")
+            } else {
+                String::new()
+            },
+            ((1.0 - trim.abs()) * scale).to_degrees()
+        )));
+    }
+    Ok(())
 }
 
 /// The F-16 engine at the trim: throttle (0…1) and power level (%).

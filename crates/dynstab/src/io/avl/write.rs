@@ -274,8 +274,12 @@ pub fn mass_text(
     length_unit_m: f64,
     gravity: f64,
 ) -> Result<String> {
+    // What a reader of the file would refuse is refused before it is written: the rigid-body
+    // checks every aircraft gets (positive mass and inertias, the triangle inequality), a
+    // positive length unit and gravity.
     crate::error::require_positive("length unit", length_unit_m)?;
-    crate::error::require_positive("mass", m.mass)?;
+    crate::error::require_positive("gravity", gravity)?;
+    m.validate()?;
     let k = 1.0 / (length_unit_m * length_unit_m);
     let p = to_avl(cg);
     Ok(format!(
