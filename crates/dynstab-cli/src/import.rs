@@ -10,7 +10,6 @@ use dynstab::commands::import_vspaero::{
     self, ImportVspaeroOutcome, ImportVspaeroRequest, PolarDocument, StabOutcome, UnsteadyDocument,
 };
 use dynstab::io::csv_out;
-use dynstab::io::vspaero::VspFile;
 
 use crate::output::{outln, print_json};
 
@@ -95,10 +94,9 @@ impl VspaeroArgs {
 }
 
 fn vspaero_run(a: VspaeroArgs) -> anyhow::Result<()> {
-    // A .stab becomes an aircraft file: without one to write, nothing is read.
-    if matches!(VspFile::of_path(&a.file), Ok(VspFile::Stab)) && a.output.is_none() {
-        bail!("a .stab imports to an aircraft file: give -o FILE.toml");
-    }
+    // A .stab becomes an aircraft file (without one to write, nothing is read); the other
+    // types are printed and write none.
+    import_vspaero::check_outputs(&a.file, a.output.as_deref(), a.json)?;
     match import_vspaero::run(&a.request())? {
         ImportVspaeroOutcome::Stab(s) => stab(&a, &s),
         ImportVspaeroOutcome::Unsteady(d) => unsteady(&a, &d),
@@ -138,6 +136,9 @@ fn stab(a: &VspaeroArgs, s: &StabOutcome) -> anyhow::Result<()> {
     );
     for n in &s.imported.notes {
         eprintln!("note: {n}");
+    }
+    for w in s.warnings.as_slice() {
+        eprintln!("warning: {w}");
     }
     Ok(())
 }

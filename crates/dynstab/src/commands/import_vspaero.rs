@@ -3,14 +3,15 @@
 //! and names (docs/interop.md).
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::MassOptions;
 use crate::aero::{Aerodynamics, LinearDerivatives};
 use crate::error::{Error, Result};
-use crate::io::vspaero::{self, ImportedAircraft, StabImport, UnsteadyCase, VspFile};
+use crate::io::vspaero::{self, ImportedAircraft, StabCase, StabImport, UnsteadyCase, VspFile};
+use crate::validity::{PRANDTL_GLAUERT_WARN_MACH, SMALL_ANGLE_DEG, Warnings};
 
 /// The options of `dynstab import vspaero` (the aircraft file a `.stab` becomes is written by
 /// the caller: [`StabOutcome::imported`]'s `toml`).
@@ -83,6 +84,9 @@ pub struct StabOutcome {
     pub imported: ImportedAircraft,
     /// The aircraft's derivatives (body axes at the CG, per radian).
     pub derivatives: LinearDerivatives,
+    /// What makes the imported derivatives doubtful: a negative CD0, a case outside the linear
+    /// range of VSPAERO's lattice (|AoA_|, |Beta_| beyond 15°, Mach_ beyond 0.7 or supersonic).
+    pub warnings: Warnings,
 }
 
 /// The unsteady derivatives of a `.qstab`-family file (`import vspaero --json`).
@@ -139,10 +143,78 @@ fn length_unit(s: &str) -> Result<f64> {
     })
 }
 
+/// Refuses the outputs a file type does not have (the caller's flags): a `.stab` becomes an
+/// aircraft file, so it needs `output` and prints no JSON; the other types are printed (`json`
+/// for JSON) and write no aircraft, so `output` is an error.
+pub fn check_outputs(file: &Path, output: Option<&Path>, json: bool) -> Result<()> {
+    let kind = VspFile::of_path(file)?;
+    match (kind, output, json) {
+        (VspFile::Stab, None, _) => Err(Error::Request(
+            "a .stab imports to an aircraft file: give -o FILE.toml".into(),
+        )),
+        (VspFile::Stab, Some(_), true) => Err(Error::Request(
+            "--json prints the derivatives of a .qstab/.pstab/.rstab or the cases of a .polar; \
+             a .stab is written to the aircraft file of -o: drop --json"
+                .into(),
+        )),
+        (VspFile::Unsteady | VspFile::Polar | VspFile::History, Some(out), _) => {
+            Err(Error::Request(format!(
+                "-o {} writes the aircraft of a .stab, but {} is a {}, which writes no aircraft \
+                 (its values are printed; --json for JSON): drop -o",
+                out.display(),
+                file.display(),
+                match kind {
+                    VspFile::Unsteady => "file of unsteady derivatives",
+                    VspFile::Polar => ".polar",
+                    _ => ".history",
+                }
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The options of a request that only a `.stab` uses (they shape the aircraft it becomes),
+/// as the flags that set them.
+fn stab_only_options(r: &ImportVspaeroRequest) -> Vec<&'static str> {
+    let defaults = ImportVspaeroRequest::default();
+    let m = &r.mass_options;
+    [
+        ("--case", r.case.is_some()),
+        ("--alpha", r.alpha.is_some()),
+        ("--mass-kg", m.mass_kg.is_some()),
+        ("--ixx", m.ixx.is_some()),
+        ("--iyy", m.iyy.is_some()),
+        ("--izz", m.izz.is_some()),
+        ("--ixz", m.ixz != 0.0),
+        ("--control", !r.control.is_empty()),
+        ("--length-unit", r.length_unit != defaults.length_unit),
+        ("--speed", r.speed.is_some()),
+        ("--altitude", r.altitude != defaults.altitude),
+        ("--density", r.density.is_some()),
+        ("--name", r.name.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(flag, given)| given.then_some(flag))
+    .collect()
+}
+
 /// Runs `dynstab import vspaero`.
 pub fn run(request: &ImportVspaeroRequest) -> Result<ImportVspaeroOutcome> {
     let source = request.file.display().to_string();
-    match VspFile::of_path(&request.file)? {
+    let kind = VspFile::of_path(&request.file)?;
+    if kind != VspFile::Stab {
+        let unused = stab_only_options(request);
+        if !unused.is_empty() {
+            return Err(Error::Request(format!(
+                "{} only shape the aircraft a .stab becomes, but {source} is not a .stab: drop \
+                 {}",
+                unused.join(", "),
+                if unused.len() == 1 { "it" } else { "them" }
+            )));
+        }
+    }
+    match kind {
         VspFile::Stab => Ok(ImportVspaeroOutcome::Stab(Box::new(stab(
             request, &source,
         )?))),
@@ -160,6 +232,11 @@ fn stab(a: &ImportVspaeroRequest, source: &str) -> Result<StabOutcome> {
             "the aircraft file needs the mass: --mass-kg --ixx --iyy --izz (and --ixz)".into(),
         ));
     };
+    if let (Some(n), Some(alpha)) = (a.case, a.alpha) {
+        return Err(Error::Request(format!(
+            "--case {n} and --alpha {alpha} both choose the .stab case: give one of them"
+        )));
+    }
     let cases = vspaero::read_stab(&a.file)?;
     let case = vspaero::pick_case(&cases, a.case, a.alpha, source)?;
     let name = a.name.clone().unwrap_or_else(|| {
@@ -193,9 +270,55 @@ fn stab(a: &ImportVspaeroRequest, source: &str) -> Result<StabOutcome> {
         case: case.case,
         cases: cases.len(),
         alpha_deg: case.values.get("AoA_").copied().unwrap_or(f64::NAN),
+        warnings: stab_warnings(case, &derivatives),
         imported,
         derivatives,
     })
+}
+
+/// The warnings of an imported `.stab` case: a negative CD0 (no physical drag), and a case
+/// outside the linear range of a vortex lattice such as VSPAERO's — |AoA_| or |Beta_| beyond
+/// the small-angle limit [`SMALL_ANGLE_DEG`] (flat wake, linearised boundary condition;
+/// docs/validity.md), Mach_ beyond [`PRANDTL_GLAUERT_WARN_MACH`] (where the Prandtl–Glauert
+/// correction over-predicts compressibility), or supersonic — whose derivatives the aircraft
+/// file then holds as if linear.
+fn stab_warnings(case: &StabCase, d: &LinearDerivatives) -> Warnings {
+    let mut w = Warnings::new();
+    let n = case.case;
+    let value = |k: &str| case.values.get(k).copied().filter(|v| v.is_finite());
+    if d.CD0 < 0.0 {
+        w.push(format!(
+            "VSPAERO case {n}: CD0 = {:.5} (the case's CD extrapolated linearly to α = 0 with \
+             CD_alpha {:.5}) is negative, which no drag is: the aircraft would gain energy \
+             (a case far from α = 0, or VSPAERO run without parasite drag)",
+            d.CD0, d.CD_alpha
+        ));
+    }
+    for (key, name) in [("AoA_", "α"), ("Beta_", "β")] {
+        if let Some(a) = value(key)
+            && a.abs() > SMALL_ANGLE_DEG
+        {
+            w.push(format!(
+                "VSPAERO case {n}: {key} = {a} deg puts {name} beyond the vortex lattice's \
+                 small-angle range (|{name}| ≤ {SMALL_ANGLE_DEG}°): the case is outside the \
+                 linear range its derivatives hold for"
+            ));
+        }
+    }
+    if let Some(m) = value("Mach_") {
+        if m >= 1.0 {
+            w.push(format!(
+                "VSPAERO case {n}: Mach_ = {m} is supersonic: dynstab's linear model and its \
+                 Prandtl–Glauert checks are subsonic, so the derivatives hold for this Mach only"
+            ));
+        } else if m > PRANDTL_GLAUERT_WARN_MACH {
+            w.push(format!(
+                "VSPAERO case {n}: Mach_ = {m} is beyond {PRANDTL_GLAUERT_WARN_MACH}, where the \
+                 Prandtl–Glauert correction of a lattice over-predicts compressibility"
+            ));
+        }
+    }
+    w
 }
 
 fn unsteady(a: &ImportVspaeroRequest, source: &str) -> Result<UnsteadyDocument> {
