@@ -18,6 +18,7 @@ mod cg_cli;
 mod cli_simulate;
 mod commands_from_json;
 mod fit_cli;
+mod guards_fit_cli;
 mod hardening_fit;
 mod hardening_messages;
 mod hardening_validity;

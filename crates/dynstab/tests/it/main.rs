@@ -15,6 +15,7 @@ mod aero_tabular;
 mod avl_modes;
 mod cg_shift;
 mod export_avl;
+mod export_guards;
 mod export_jsbsim;
 mod export_state_space;
 mod f16_book;
