@@ -20,6 +20,7 @@ mod commands_from_json;
 mod diagnostics_stderr;
 mod fit_cli;
 mod geometry_cli;
+mod guards_fit_cli;
 mod hardening_files;
 mod hardening_fit;
 mod hardening_messages;

@@ -95,6 +95,14 @@ impl MassProperties {
         Ok(())
     }
 
+    /// Checks that a rigid body can have these mass properties
+    /// ([`MassProperties::check_rigid_body`]): what every aircraft is checked for
+    /// ([`Aircraft::validate`]) and what `export avl --mass` and `export jsbsim` check before they
+    /// write them.
+    pub fn validate(&self) -> Result<()> {
+        self.check_rigid_body()
+    }
+
     /// [`MassProperties::check_positive`] and the triangle inequalities of a rigid body's
     /// principal moments (e.g. Ixx + Iyy ≥ Izz, since Ixx + Iyy − Izz = 2∫z² dm ≥ 0), with 1 %
     /// slack for rounded published data.
