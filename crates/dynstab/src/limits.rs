@@ -61,6 +61,114 @@ const BYTES_PER_DUTCH_ROLL_ROW: u128 = 5 * 8 * 2;
 /// frequency vector and the CSV/JSON text it is printed as.
 const BYTES_PER_BODE_POINT: u128 = 4 * 8 + 8 + 160;
 
+/// Most cycles an `oscillate` run may take (`--cycles`): a forced oscillation converges in a
+/// few cycles (the default is 4; docs/uvlm.md), so thousands only hide a mistyped number.
+pub const MAX_OSCILLATION_CYCLES: usize = 1_000;
+
+/// Most time steps per cycle of an `oscillate` run (`--steps-per-cycle`): ten times the
+/// Courant rule's own ceiling of 2,000.
+pub const MAX_STEPS_PER_CYCLE: usize = 20_000;
+
+/// Longest wake an `oscillate` run may keep before its steady tail (`--wake-length`),
+/// reference chords: the wake's influence on the body has decayed to well under 10⁻³ of the
+/// near wake's within 100 chords (docs/uvlm.md, "Wake length").
+pub const MAX_WAKE_LENGTH_CHORDS: f64 = 1_000.0;
+
+/// Estimated processor time of one bound or prescribed-wake ring evaluation while the
+/// unsteady lattice builds its influence matrices, s (four Biot–Savart segments): a 256-ring
+/// plate with a 161-row wake behind 32 edges (2.6·10⁶ evaluations) set up in 0.24–0.36 s on
+/// the reference machine.
+const CPU_SECONDS_PER_RING_SETUP: f64 = 1.5e-7;
+
+/// Estimated processor time of one cored ring evaluation of the free wake's convection, s: a
+/// 12-ring plate with 77 free rows behind 6 edges (2.1·10⁷ evaluations) in 4.6 s.
+const CPU_SECONDS_PER_FREE_WAKE_RING: f64 = 2.5e-7;
+
+/// Estimated processor time of one multiply-add of the unsteady lattice's per-step products
+/// (LU solve, bound and wake influence), s: 5.3–8·10⁻¹⁰ measured (a 256-ring plate, 16 and 163
+/// wake columns per edge), rounded up.
+const CPU_SECONDS_PER_STEP_MAC: f64 = 1.0e-9;
+
+/// Estimated processor time of one multiply-add of the dense LU factorisation, s.
+const CPU_SECONDS_PER_LU_FLOP: f64 = 1.0e-9;
+
+/// Bytes per history row of an `oscillate` run: the history (t, value, rate, six
+/// coefficients), its table (up to ten columns) and the fit's copies of the record, rounded
+/// up.
+const BYTES_PER_OSCILLATION_ROW: u128 = 512;
+
+/// The size of one unsteady-lattice run, from its settings (before anything is allocated).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UvlmRunSize {
+    /// Bound rings (unknowns).
+    pub rings: u128,
+    /// Shedding trailing edges (strips).
+    pub trailing_edges: u128,
+    /// Trailing-edge nodes (one row of wake nodes).
+    pub wake_nodes: u128,
+    /// Wake rows kept: wake length / (V·Δt), rounded up.
+    pub wake_rows: u128,
+    /// Prescribed-wake influence columns per trailing edge (`wake_rows` unless grouped).
+    pub wake_columns: u128,
+    /// Time steps (the history has one row more).
+    pub steps: u128,
+    /// Free wake (convected every step).
+    pub free_wake: bool,
+}
+
+impl UvlmRunSize {
+    /// Peak bytes of the run's matrices and wake: Aᵀ and its LU (2 × 8n²), the bound velocity
+    /// matrix in f64 and f32 (16n² + 8n²), the wake influence in f64 and f32 (36·n·columns),
+    /// the steady start's wash (8·n·edges) and the wake's nodes and strengths.
+    fn matrix_bytes(&self) -> u128 {
+        let n = self.rings;
+        let n2 = n.saturating_mul(n);
+        let columns = self.wake_columns.saturating_mul(self.trailing_edges);
+        let nodes = self
+            .wake_rows
+            .saturating_add(1)
+            .saturating_mul(self.wake_nodes);
+        n2.saturating_mul(40)
+            .saturating_add(n.saturating_mul(columns).saturating_mul(36))
+            .saturating_add(n.saturating_mul(self.trailing_edges).saturating_mul(8))
+            .saturating_add(nodes.saturating_mul(48))
+            .saturating_add(
+                self.wake_rows
+                    .saturating_mul(self.trailing_edges)
+                    .saturating_mul(8),
+            )
+    }
+
+    /// Bytes of the run's history and what is fitted from it.
+    fn history_bytes(&self) -> u128 {
+        self.steps
+            .saturating_add(1)
+            .saturating_mul(BYTES_PER_OSCILLATION_ROW)
+    }
+
+    /// Estimated processor time, s: the influence matrices and LU, then every step's products
+    /// (prescribed) or the wake's convection (free).
+    fn cpu_seconds(&self) -> f64 {
+        let n = self.rings as f64;
+        let rows = self.wake_rows as f64;
+        let edges = self.trailing_edges as f64;
+        let setup = CPU_SECONDS_PER_RING_SETUP * (3.0 * n * n + 2.0 * n * edges * rows)
+            + CPU_SECONDS_PER_LU_FLOP * 2.0 / 3.0 * n * n * n;
+        let per_step = match self.free_wake {
+            false => {
+                CPU_SECONDS_PER_STEP_MAC
+                    * (3.0 * n * n + 3.0 * n * self.wake_columns as f64 * edges)
+            }
+            true => {
+                let wake_rings = rows * edges;
+                CPU_SECONDS_PER_FREE_WAKE_RING
+                    * (rows * self.wake_nodes as f64 * (wake_rings + n) + 2.0 * n * wake_rings)
+            }
+        };
+        setup + per_step * self.steps as f64
+    }
+}
+
 /// The caps a run may not pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -221,6 +329,41 @@ impl Estimate {
                 .saturating_add(turbulence.saturating_mul(8)),
             cpu_seconds: rows as f64 * CPU_SECONDS_PER_DUTCH_ROLL_STEP
                 + turbulence as f64 * CPU_SECONDS_PER_TURBULENCE_SAMPLE,
+        }
+    }
+
+    /// An `oscillate` run of the unsteady lattice: `runs` (a sweep's frequencies, each
+    /// followed by its coarser-step check when made), up to `parallel` of them at once. Memory
+    /// is the matrices of the largest run times the runs at once plus every history (all are
+    /// kept for the document); time is the sum of the runs' (rough, one core).
+    pub fn oscillation(runs: &[UvlmRunSize], parallel: usize) -> Estimate {
+        let at_once = (parallel.max(1) as u128).min(runs.len() as u128);
+        let matrices = runs
+            .iter()
+            .map(UvlmRunSize::matrix_bytes)
+            .max()
+            .unwrap_or(0);
+        let histories = runs
+            .iter()
+            .fold(0u128, |a, r| a.saturating_add(r.history_bytes()));
+        let largest = runs.iter().max_by_key(|r| r.matrix_bytes());
+        let steps = runs.iter().fold(0u128, |a, r| a.saturating_add(r.steps));
+        Estimate {
+            what: match largest {
+                Some(r) => format!(
+                    "an unsteady-lattice run of {} time steps in all ({} runs; the largest {} rings, \
+                     {} wake rows × {} trailing edges{})",
+                    format_count(steps),
+                    runs.len(),
+                    format_count(r.rings),
+                    format_count(r.wake_rows),
+                    format_count(r.trailing_edges),
+                    if r.free_wake { ", free wake" } else { "" }
+                ),
+                None => "an unsteady-lattice run".into(),
+            },
+            memory_bytes: matrices.saturating_mul(at_once).saturating_add(histories),
+            cpu_seconds: runs.iter().map(UvlmRunSize::cpu_seconds).sum(),
         }
     }
 

@@ -79,6 +79,36 @@ impl Grouping {
     }
 }
 
+/// Grouped columns per trailing edge of `rows` rows under `far`, as [`RowBlocks::new`] counts
+/// them, computed without building the blocks (for the run's resource estimate, before
+/// anything is allocated; `rows` may be far beyond what could be allocated).
+pub fn column_count(rows: u128, far: &FarWake) -> u128 {
+    let FarWake::Grouped(g) = far else {
+        return rows;
+    };
+    let exact = g.exact_rows as u128;
+    if rows <= exact + 1 {
+        return rows;
+    }
+    // The first `exact_rows` alone, the tail alone, the rows between in blocks of `max_rows`.
+    let between = rows - exact - 1;
+    let p = g.max_rows.max(1) as u128;
+    let terms = |len: u128| -> u128 {
+        if len > 1 {
+            // `len` ≤ max_rows, a usize.
+            g.terms(len as usize) as u128
+        } else {
+            1
+        }
+    };
+    let (full, rest) = (between / p, between % p);
+    let rest_terms = if rest > 0 { terms(rest) } else { 0 };
+    exact
+        .saturating_add(full.saturating_mul(terms(p)))
+        .saturating_add(rest_terms)
+        .saturating_add(1)
+}
+
 /// One block of rows and its orthonormal basis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Block {
@@ -296,5 +326,26 @@ mod tests {
             (grouped - exact).abs() < 1e-9 * exact.abs().max(1.0),
             "{grouped} vs {exact}"
         );
+    }
+
+    #[test]
+    fn column_count_equals_the_blocks_built() {
+        for far in [
+            FarWake::Exact,
+            FarWake::Grouped(Grouping::for_period(24.0)),
+            FarWake::Grouped(Grouping::for_period(7.0)),
+            FarWake::Grouped(Grouping::for_period(1.0)),
+        ] {
+            for rows in [1usize, 2, 4, 5, 6, 12, 29, 30, 31, 100, 257] {
+                assert_eq!(
+                    column_count(rows as u128, &far),
+                    RowBlocks::new(rows, &far).columns as u128,
+                    "{rows} rows, {far:?}"
+                );
+            }
+        }
+        // Beyond anything allocatable: no overflow.
+        let huge = column_count(u128::MAX, &FarWake::Grouped(Grouping::for_period(24.0)));
+        assert!(huge > 1 << 120, "{huge}");
     }
 }
