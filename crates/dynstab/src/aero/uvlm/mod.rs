@@ -36,7 +36,7 @@ pub mod wake;
 
 pub use far_wake::{FarWake, Grouping};
 pub use motion::{Kinematics, Motion, MotionAxis, Signal};
-pub use step::{History, simulate};
+pub use step::{History, simulate, simulate_observed};
 
 use crate::{Error, Result};
 

@@ -54,6 +54,11 @@ pub struct BoundRings {
     pub previous: Vec<Option<usize>>,
     /// Whether each panel's loads count (surfaces marked no-load carry none).
     pub loaded: Vec<bool>,
+    /// Whether each control point sees the free stream and the body's motion: false on AVL
+    /// NOALBE surfaces, whose circulation is driven by the other surfaces' (and the wakes')
+    /// induced velocities alone, as in the steady lattice (`aero::vlm::stages`; AVL's LVALBE,
+    /// asetup.f GUCALC).
+    pub driven: Vec<bool>,
     /// Shedding trailing edges, one per strip.
     pub trailing_edges: Vec<TrailingEdge>,
     /// Trailing-edge nodes, shared between neighbouring strips.
@@ -115,23 +120,7 @@ impl BoundRings {
     /// trailing edge. Refuses no-wake surfaces (their constraint has no unsteady counterpart
     /// here) and control points lying on a ring.
     pub fn new(lattice: &Lattice, shed_offset: f64) -> Result<BoundRings> {
-        if let Some(s) = lattice.surfaces.iter().find(|s| s.no_wake) {
-            return Err(Error::InvalidInput(format!(
-                "surface '{}' is NOWAKE: the unsteady vortex lattice needs every surface to shed a wake",
-                s.name
-            )));
-        }
-        if !lattice.images.is_none() {
-            return Err(Error::InvalidInput(
-                "the geometry has image planes (AVL iYsym/iZsym ≠ 0): the unsteady vortex lattice does not model them; use iYsym = iZsym = 0 (YDUPLICATE for the other half)".into(),
-            ));
-        }
-        if let Some(b) = lattice.bodies.first() {
-            return Err(Error::InvalidInput(format!(
-                "the geometry has a slender body ('{}', AVL BODY): the unsteady vortex lattice does not model bodies; remove the BODY blocks for an unsteady run",
-                b.name
-            )));
-        }
+        Self::supported(lattice)?;
         let n = lattice.len();
         let tol = 1e-7 * lattice.typical_width;
         let mut rings = BoundRings {
@@ -146,13 +135,13 @@ impl BoundRings {
             lift_dir: Vec::with_capacity(n),
             previous: vec![None; n],
             loaded: vec![true; n],
+            driven: vec![true; n],
             trailing_edges: Vec::new(),
             te_nodes: Vec::new(),
             tol2: tol * tol,
-            mean_panel_chord: 0.0,
+            mean_panel_chord: mean_panel_chord(lattice),
         };
         let mut node_index = std::collections::HashMap::new();
-        let mut chord_sum = 0.0;
         for st in &lattice.strips {
             let panels = &lattice.panels[st.first_panel..st.first_panel + st.n_panels];
             let last = &panels[panels.len() - 1];
@@ -170,10 +159,7 @@ impl BoundRings {
             } else {
                 (1.0, 1.0)
             };
-            // The last panel's chord at mid-span: its control point is half a panel chord behind
-            // its bound leg (quarter → three-quarter chord).
-            let d_mid = 2.0 * ((last.a.x + last.b.x) * 0.5 - last.control_point.x);
-            chord_sum += d_mid * st.n_panels as f64;
+            let d_mid = last_panel_chord(last);
             let te_a = last.a + aft() * (0.75 * d_mid * ra + shed_offset);
             let te_b = last.b + aft() * (0.75 * d_mid * rb + shed_offset);
             let surf = &lattice.surfaces[st.surface];
@@ -213,6 +199,7 @@ impl BoundRings {
                 rings.lift_dir.push(-p.normal * sign);
                 rings.previous[j] = (i > 0).then(|| j - 1);
                 rings.loaded[j] = !surf.no_load;
+                rings.driven[j] = !surf.no_albe;
             }
             let mut id = |q: Vec3| -> usize {
                 let key = [q.x.to_bits(), q.y.to_bits(), q.z.to_bits()];
@@ -228,9 +215,37 @@ impl BoundRings {
                 node_b,
             });
         }
-        rings.mean_panel_chord = chord_sum / n.max(1) as f64;
         rings.check_control_points()?;
         Ok(rings)
+    }
+
+    /// Refuses what the unsteady lattice does not model: NOWAKE surfaces (their constraint
+    /// has no unsteady counterpart here), image planes and slender bodies. Cheap (no
+    /// influence is computed), so a run is refused before its resources are estimated.
+    pub fn supported(lattice: &Lattice) -> Result<()> {
+        if let Some(s) = lattice.surfaces.iter().find(|s| s.no_wake) {
+            return Err(Error::InvalidInput(format!(
+                "surface '{}' is NOWAKE: the unsteady vortex lattice needs every surface to shed a wake",
+                s.name
+            )));
+        }
+        if !lattice.images.is_none() {
+            return Err(Error::InvalidInput(
+                "the geometry has image planes (AVL iYsym/iZsym ≠ 0): the unsteady vortex lattice does not model them; use iYsym = iZsym = 0 (YDUPLICATE for the other half)".into(),
+            ));
+        }
+        if let Some(b) = lattice.bodies.first() {
+            return Err(Error::InvalidInput(format!(
+                "the geometry has a slender body ('{}', AVL BODY): the unsteady vortex lattice does not model bodies; remove the BODY blocks for an unsteady run",
+                b.name
+            )));
+        }
+        if lattice.is_empty() {
+            return Err(Error::InvalidInput(
+                "the geometry has no panels: nothing to oscillate".into(),
+            ));
+        }
+        Ok(())
     }
 
     /// Number of rings (unknowns).
@@ -312,6 +327,27 @@ impl BoundRings {
         let [e1, e2] = &self.bound_perp[i];
         e1 * c[0] + e2 * c[1]
     }
+}
+
+/// Chordwise length of a strip's last panel at mid-span: its control point lies half a panel
+/// chord behind its bound leg (quarter → three-quarter chord).
+fn last_panel_chord(last: &crate::geometry::lattice::Panel) -> f64 {
+    2.0 * ((last.a.x + last.b.x) * 0.5 - last.control_point.x)
+}
+
+/// Mean chordwise panel length of the lattice, m (each strip's last panel standing for its
+/// strip): the length a convective Courant number is measured in ([`BoundRings`]'s
+/// `mean_panel_chord`), computed without building the rings.
+pub fn mean_panel_chord(lattice: &Lattice) -> f64 {
+    let sum: f64 = lattice
+        .strips
+        .iter()
+        .filter(|st| st.n_panels > 0)
+        .map(|st| {
+            last_panel_chord(&lattice.panels[st.first_panel + st.n_panels - 1]) * st.n_panels as f64
+        })
+        .sum();
+    sum / lattice.len().max(1) as f64
 }
 
 /// Two unit vectors perpendicular to `l` and to each other (any pair: the loads use their sum).

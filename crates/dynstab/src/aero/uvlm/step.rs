@@ -62,6 +62,18 @@ pub fn simulate(
     motion: &Motion,
     options: &Options,
 ) -> Result<History> {
+    simulate_observed(lattice, reference, motion, options, &|| {})
+}
+
+/// [`simulate`], calling `step_done` after every time step (for a progress display; the
+/// library prints nothing itself).
+pub fn simulate_observed(
+    lattice: &Lattice,
+    reference: &Reference,
+    motion: &Motion,
+    options: &Options,
+    step_done: &(dyn Fn() + Sync),
+) -> Result<History> {
     motion.validate()?;
     options.validate()?;
     let t0 = Instant::now();
@@ -185,6 +197,7 @@ pub fn simulate(
         out.rate.push(kin.rate);
         out.coefficients
             .push(loads::coefficients(&f, &m, &kin, reference, speed));
+        step_done();
         if s == options.steps {
             break;
         }
@@ -234,10 +247,16 @@ fn steady_circulation(
     Ok(rhs)
 }
 
+/// A NOALBE control point (`BoundRings::driven` false) sees neither the free stream nor the
+/// motion: only the wake's wash enters its equation (the bound rings' is on the left).
 fn tangency_rhs(rings: &BoundRings, kin: &Kinematics, wash: Option<&[f64]>) -> Vec<f64> {
     (0..rings.len())
         .map(|i| {
-            let b = -kin.air_velocity(&rings.control[i]).dot(&rings.normal[i]);
+            let b = if rings.driven[i] {
+                -kin.air_velocity(&rings.control[i]).dot(&rings.normal[i])
+            } else {
+                0.0
+            };
             b - wash.map_or(0.0, |w| w[i])
         })
         .collect()
