@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::aero::uvlm::motion::{Motion, MotionAxis, Signal};
-use crate::aero::uvlm::step::{History, simulate};
+use crate::aero::uvlm::step::{History, simulate_observed};
 use crate::aero::uvlm::{FarWake, Grouping, Options, Start, WakeModel};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
@@ -29,6 +29,7 @@ use crate::estimate::forced::{
 use crate::geometry::lattice::{Lattice, Vec3};
 use crate::geometry::{Geometry, Reference};
 use crate::table::Table;
+use crate::validity::Warnings;
 use crate::{Error, Result};
 
 /// The frequency of the motion.
@@ -125,9 +126,9 @@ impl OscillationSpec {
         courant: f64,
     ) -> Result<usize> {
         require("Courant number", courant)?;
-        let rings = crate::aero::uvlm::rings::BoundRings::new(lattice, 0.0)?;
+        let chord = crate::aero::uvlm::rings::mean_panel_chord(lattice);
         let period = 2.0 * PI / self.omega(reference)?;
-        let steps = (period * self.speed / (courant * rings.mean_panel_chord)).ceil();
+        let steps = (period * self.speed / (courant * chord)).ceil();
         Ok((steps as usize).clamp(24, 2000))
     }
 }
@@ -216,6 +217,9 @@ pub struct ForcedOscillation {
     pub table: Table,
     /// The raw history.
     pub history: History,
+    /// Validity warnings (docs/validity.md, the unsteady lattice's range; filled by
+    /// `commands::oscillate`); left out of the JSON when there are none.
+    pub warnings: Warnings,
 }
 
 impl Serialize for ForcedOscillation {
@@ -240,6 +244,8 @@ impl Serialize for ForcedOscillation {
             pivot_m: [f64; 3],
             solver: &'a SolverInfo,
             convergence: &'a Convergence,
+            #[serde(skip_serializing_if = "no_warnings")]
+            warnings: &'a Warnings,
         }
         // Every field named, so a new one is not left out of the document unnoticed.
         let ForcedOscillation {
@@ -255,6 +261,7 @@ impl Serialize for ForcedOscillation {
             convergence,
             table: _,
             history: _,
+            warnings,
         } = self;
         let translation = motion_axis.is_translation();
         Document {
@@ -269,9 +276,14 @@ impl Serialize for ForcedOscillation {
             pivot_m: *pivot,
             solver,
             convergence,
+            warnings,
         }
         .serialize(serializer)
     }
+}
+
+fn no_warnings(w: &&Warnings) -> bool {
+    w.is_empty()
 }
 
 /// The fit's axis, the name of its motion column and the reference length for a motion axis.
@@ -303,13 +315,24 @@ impl ForcedOscillation {
         reference: &Reference,
         spec: &OscillationSpec,
     ) -> Result<ForcedOscillation> {
-        let mut main = single_run(lattice, reference, spec)?;
+        Self::run_lattice_observed(lattice, reference, spec, &|| {})
+    }
+
+    /// [`Self::run_lattice`], calling `step_done` after every time step of the run and of its
+    /// coarser-step check (for a progress display).
+    pub fn run_lattice_observed(
+        lattice: &Lattice,
+        reference: &Reference,
+        spec: &OscillationSpec,
+        step_done: &(dyn Fn() + Sync),
+    ) -> Result<ForcedOscillation> {
+        let mut main = single_run(lattice, reference, spec, step_done)?;
         let mut coarse_steps = None;
         let mut coarser = BTreeMap::new();
         if spec.coarse_check && spec.series.is_none() && spec.steps_per_cycle >= 8 {
             let mut c = spec.clone();
             c.steps_per_cycle = spec.steps_per_cycle / 2;
-            let other = single_run(lattice, reference, &c)?;
+            let other = single_run(lattice, reference, &c, step_done)?;
             coarse_steps = Some(c.steps_per_cycle);
             for (name, f) in &main.fit.coefficients {
                 if let Some(g) = other.fit.coefficients.get(name) {
@@ -359,6 +382,7 @@ fn single_run(
     lattice: &Lattice,
     reference: &Reference,
     spec: &OscillationSpec,
+    step_done: &(dyn Fn() + Sync),
 ) -> Result<ForcedOscillation> {
     let length = if spec.axis.uses_span() {
         reference.span
@@ -418,7 +442,7 @@ fn single_run(
         threads: spec.threads,
         far_wake: far_wake(spec, &motion),
     };
-    let history = simulate(lattice, reference, &motion, &options)?;
+    let history = simulate_observed(lattice, reference, &motion, &options, step_done)?;
     let table = history_table(&history, &motion, spec);
     let fit = fit_history(&history, &table, &motion, spec, length)?;
     let last_cycle = last_cycle_changes(&fit);
@@ -479,6 +503,7 @@ fn single_run(
         fit,
         table,
         history,
+        warnings: Warnings::new(),
     })
 }
 
@@ -689,6 +714,19 @@ impl UnsteadyDerivatives {
         template: &OscillationSpec,
         k: f64,
     ) -> Result<UnsteadyDerivatives> {
+        Self::run_observed(lattice, reference, template, k, &|| {})
+    }
+
+    /// [`Self::run`], calling `step_done` after every time step of the five runs. The
+    /// template's `coarse_check` adds each motion's run at half the steps per cycle and a note
+    /// with the largest relative change.
+    pub fn run_observed(
+        lattice: &Lattice,
+        reference: &Reference,
+        template: &OscillationSpec,
+        k: f64,
+        step_done: &(dyn Fn() + Sync),
+    ) -> Result<UnsteadyDerivatives> {
         use rayon::prelude::*;
         require("reduced frequency", k)?;
         let angle = 1f64.to_radians();
@@ -706,7 +744,6 @@ impl UnsteadyDerivatives {
                 s.axis = axis;
                 s.frequency = Frequency::Reduced(k);
                 s.series = None;
-                s.coarse_check = false;
                 let omega = s.omega(reference)?;
                 // Translations: amplitude A with A ω / V = 1° of induced angle.
                 s.amplitude = if axis.is_translation() {
@@ -722,8 +759,21 @@ impl UnsteadyDerivatives {
             .collect::<Result<_>>()?;
         let fits: Vec<ForcedOscillation> = specs
             .par_iter()
-            .map(|s| ForcedOscillation::run_lattice(lattice, reference, s))
+            .map(|s| ForcedOscillation::run_lattice_observed(lattice, reference, s, step_done))
             .collect::<Result<_>>()?;
+        // The largest coarser-step change of the five runs' derivatives (relative).
+        let coarse = fits
+            .iter()
+            .zip(&axes)
+            .flat_map(|(f, axis)| {
+                f.convergence.coarser_step.iter().flat_map(move |(c, d)| {
+                    [
+                        (d.in_phase_relative, axis, c),
+                        (d.out_of_phase_relative, axis, c),
+                    ]
+                })
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0));
         let mut runs = BTreeMap::new();
         for (axis, f) in axes.iter().zip(&fits) {
             let m: BTreeMap<String, (f64, f64)> = f
@@ -753,18 +803,28 @@ impl UnsteadyDerivatives {
             d.insert(format!("{c}_p"), get("roll", c).1 - lateral.1 * sa);
             d.insert(format!("{c}_r"), get("yaw", c).1 + lateral.1 * ca);
         }
+        let mut notes = vec![match coarse {
+            Some((change, axis, c)) => format!(
+                "coarser-step check (half the steps per cycle): the largest relative change \
+                     of the five runs' derivatives is {:.2}% ({} {c})",
+                100.0 * change,
+                axis.name()
+            ),
+            None => "no coarser-step check was run".into(),
+        }];
+        notes.extend([
+            "unsteady vortex lattice, incompressible: no Prandtl-Glauert factor".to_string(),
+            "split: plunge gives C_alpha and C_alphadot, pitch minus plunge C_q; lateral \
+                 translation gives C_beta and C_betadot, roll minus C_betadot sin(alpha0) C_p, \
+                 yaw plus C_betadot cos(alpha0) C_r"
+                .to_string(),
+        ]);
         Ok(UnsteadyDerivatives {
             reduced_frequency: k,
             alpha0_deg: template.alpha0.to_degrees(),
             derivatives: d,
             runs,
-            notes: vec![
-                "unsteady vortex lattice, incompressible: no Prandtl-Glauert factor".into(),
-                "split: plunge gives C_alpha and C_alphadot, pitch minus plunge C_q; lateral \
-                 translation gives C_beta and C_betadot, roll minus C_betadot sin(alpha0) C_p, \
-                 yaw plus C_betadot cos(alpha0) C_r"
-                    .into(),
-            ],
+            notes,
         })
     }
 
