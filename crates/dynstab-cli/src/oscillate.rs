@@ -10,7 +10,7 @@ use dynstab::commands::oscillate::{self, OscillateOutcome, OscillateRequest, Wak
 use dynstab::estimate::oscillation::ForcedOscillation;
 use dynstab::io::csv_out;
 
-use crate::args::paths;
+use crate::args::{LimitsArgs, paths};
 use crate::output::{outln, print_json};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -58,20 +58,20 @@ pub struct OscillateArgs {
     /// Pivot of the rotations, body axes, geometry units (default: the moment reference point).
     #[arg(long, value_name = "X,Y,Z")]
     pivot: Option<String>,
-    /// Cycles to run (the last is fitted).
-    #[arg(long, default_value_t = 4)]
-    cycles: usize,
-    /// Time steps per cycle (default: from --courant).
+    /// Cycles to run, the last fitted [default: 4; at most 1000; not with --motion-file].
+    #[arg(long)]
+    cycles: Option<usize>,
+    /// Time steps per cycle (default: from --courant; 4 to 20000; not with --motion-file).
     #[arg(long)]
     steps_per_cycle: Option<usize>,
     /// Convective Courant number V∆t/∆x (∆x the mean chordwise panel length) setting the steps
-    /// per cycle when --steps-per-cycle is not given (24 to 2,000 steps).
-    #[arg(long, default_value_t = 1.0)]
-    courant: f64,
+    /// per cycle when --steps-per-cycle is not given (24 to 2,000 steps) [default: 1].
+    #[arg(long)]
+    courant: Option<f64>,
     /// Wake model.
     #[arg(long, value_enum, default_value = "prescribed")]
     wake: WakeArg,
-    /// Wake length kept before its steady horseshoe tail, reference chords.
+    /// Wake length kept before its steady horseshoe tail, reference chords (at most 1000).
     #[arg(long, value_name = "CHORDS", default_value_t = 20.0)]
     wake_length: f64,
     /// Free-wake vortex core radius, reference chords.
@@ -114,6 +114,8 @@ pub struct OscillateArgs {
     /// for the same geometry (its CG at the geometry's moment reference point).
     #[arg(long, value_name = "AIRCRAFT")]
     base_aircraft: Option<String>,
+    #[command(flatten)]
+    limits: LimitsArgs,
 }
 
 /// The numbers of a comma list (their range is the library's to check).
@@ -176,6 +178,7 @@ impl OscillateArgs {
             motion_file: self.motion_file.clone(),
             threads: self.threads,
             base_aircraft: self.base_aircraft.clone(),
+            limits: self.limits.request(),
         })
     }
 }
@@ -197,20 +200,29 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     if let Some(path) = &a.write_aero {
         return write_aero(&a, &request, path);
     }
-    let count = request.run_count();
-    // A bar on a terminal for a sweep (`progress::bar`: hidden when stdout or stderr is not a
-    // terminal).
-    let bar =
-        (count > 1).then(|| crate::progress::bar(count as u64, &format!("{count} frequencies")));
-    let outcome = oscillate::run_with_progress(&request, &|| {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    });
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    // Every check, file and estimate first (milliseconds), then the time marching with a bar
+    // of its time steps (`progress::bar`: hidden when stdout or stderr is not a terminal).
+    let prepared = oscillate::prepare(&request)?;
+    let count = prepared.specs.len();
+    let what = if count > 1 {
+        format!("{count} frequencies")
+    } else {
+        "time steps".to_string()
+    };
+    let bar = crate::progress::bar(prepared.total_steps, &what);
+    let outcome = oscillate::solve(&prepared, &|| bar.inc(1));
+    bar.finish_and_clear();
     let outcome = outcome?;
+    // Diagnostics on standard error; standard output holds the result only.
+    for (i, r) in outcome.runs.iter().enumerate() {
+        for w in r.warnings.as_slice() {
+            if count > 1 {
+                eprintln!("warning: run {}: {w}", i + 1);
+            } else {
+                eprintln!("warning: {w}");
+            }
+        }
+    }
     write_files(&a, &request, &outcome)?;
     if a.json {
         return print_json(&outcome.document());
@@ -334,9 +346,15 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
 /// derivatives, written into a copy of the base aircraft.
 fn write_aero(a: &OscillateArgs, request: &OscillateRequest, path: &Path) -> anyhow::Result<()> {
     if a.output.is_some() || a.plot.is_some() {
-        bail!("--write-aero runs its own five motions: drop --motion-file, -o and --plot");
+        bail!(
+            "{} cannot be given with --write-aero: it writes an aircraft file, no history or plot",
+            if a.output.is_some() { "-o" } else { "--plot" }
+        );
     }
-    let written = oscillate::unsteady_aircraft(request)?;
+    let spinner = crate::progress::spinner("five motions (--write-aero)");
+    let written = oscillate::unsteady_aircraft_with_progress(request, &|| {});
+    spinner.finish_and_clear();
+    let written = written?;
     let files = request.files();
     csv_out::write_text(path, &paths(&files), &written.toml)?;
     let split = &written.document;

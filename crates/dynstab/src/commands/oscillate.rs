@@ -2,23 +2,35 @@
 //! like `dynstab fit forced` (docs/uvlm.md); a list of frequencies runs a sweep in parallel.
 //! With a base aircraft, [`unsteady_aircraft`] runs the five motions at one reduced frequency
 //! and writes their derivatives into a copy of it (`--write-aero`).
+//!
+//! [`prepare`] does everything but the time marching — the request's checks (conflicting
+//! flags, bounds), the files, the lattice, the steps and wake rows of every run, the resource
+//! estimate against the caps (docs/robustness.md) and the validity warnings (docs/validity.md)
+//! — in milliseconds; [`run`] is [`prepare`] then [`solve`].
 
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aero::uvlm::{MotionAxis, WakeModel};
+use crate::aero::uvlm::far_wake::column_count;
+use crate::aero::uvlm::rings::BoundRings;
+use crate::aero::uvlm::{FarWake, Grouping, MotionAxis, WakeModel};
 use crate::aircraft::Aircraft;
+use crate::commands::LimitsRequest;
 use crate::error::{Error, Result, ResultExt, require_finite, require_positive};
 use crate::estimate::forced::{CycleSelection, ForcedRecord};
 use crate::estimate::oscillation::{
     ForcedOscillation, Frequency, OscillationSpec, UnsteadyDerivatives,
 };
-use crate::geometry::{Geometry, Lattice};
+use crate::geometry::{Geometry, Lattice, Reference};
 use crate::io::history_csv;
+use crate::limits::{
+    Estimate, MAX_OSCILLATION_CYCLES, MAX_STEPS_PER_CYCLE, MAX_WAKE_LENGTH_CHORDS, UvlmRunSize,
+};
 use crate::report::figure::Figure;
 use crate::table::Table;
+use crate::validity::{PRANDTL_GLAUERT_MAX_MACH, REFUSED_ANGLE_DEG, SMALL_ANGLE_DEG, Warnings};
 
 /// The wake model (`--wake`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -56,16 +68,19 @@ pub struct OscillateRequest {
     /// Pivot of the rotations, body axes, geometry units (default: the moment reference
     /// point).
     pub pivot: Option<[f64; 3]>,
-    /// Cycles to run (the last is fitted).
-    pub cycles: usize,
-    /// Time steps per cycle (default: from `courant`).
+    /// Cycles to run, the last fitted (default 4; 1 to [`MAX_OSCILLATION_CYCLES`]). Not with
+    /// a motion file, whose length is its own.
+    pub cycles: Option<usize>,
+    /// Time steps per cycle (default: from `courant`; 4 to [`MAX_STEPS_PER_CYCLE`]). Not with
+    /// a motion file, whose sampling step is the time step.
     pub steps_per_cycle: Option<usize>,
     /// Convective Courant number V∆t/∆x (∆x the mean chordwise panel length) setting the
-    /// steps per cycle when `steps_per_cycle` is not given (24 to 2,000 steps).
-    pub courant: f64,
+    /// steps per cycle when `steps_per_cycle` is not given (24 to 2,000 steps; default 1).
+    pub courant: Option<f64>,
     /// Wake model.
     pub wake: WakeChoice,
-    /// Wake length kept before its steady horseshoe tail, reference chords.
+    /// Wake length kept before its steady horseshoe tail, reference chords (at most
+    /// [`MAX_WAKE_LENGTH_CHORDS`]).
     pub wake_length: f64,
     /// Free-wake vortex core radius, reference chords.
     pub core_radius: f64,
@@ -85,6 +100,9 @@ pub struct OscillateRequest {
     /// The aircraft (file or built-in) whose mass, flight condition, CL0, Cm0, drag and
     /// control derivatives [`unsteady_aircraft`] keeps (`--write-aero`).
     pub base_aircraft: Option<String>,
+    /// Caps on the run's estimated memory and processor time (`--max-memory`, `--max-cpu`).
+    #[serde(flatten)]
+    pub limits: LimitsRequest,
 }
 
 impl Default for OscillateRequest {
@@ -98,9 +116,9 @@ impl Default for OscillateRequest {
             alpha: 0.0,
             speed: None,
             pivot: None,
-            cycles: 4,
+            cycles: None,
             steps_per_cycle: None,
-            courant: 1.0,
+            courant: None,
             wake: WakeChoice::Prescribed,
             wake_length: 20.0,
             core_radius: 0.02,
@@ -110,9 +128,22 @@ impl Default for OscillateRequest {
             motion_file: None,
             threads: 1,
             base_aircraft: None,
+            limits: LimitsRequest::default(),
         }
     }
 }
+
+/// Default cycles of a sine run.
+const DEFAULT_CYCLES: usize = 4;
+
+/// Speed of sound of the Mach check, m/s: ISA sea level (the command has no altitude; a
+/// higher altitude has a lower speed of sound, so the Mach number is if anything larger).
+const SPEED_OF_SOUND_M_S: f64 = 340.294;
+
+/// Mach number from which the incompressible unsteady lattice carries a warning: the
+/// Prandtl–Glauert factor 1/√(1 − M²) it leaves out is 1.05 at M 0.3 (Anderson, *Modern
+/// Compressible Flow*, 3rd ed., §9.6).
+pub const INCOMPRESSIBLE_WARN_MACH: f64 = 0.3;
 
 impl OscillateRequest {
     /// The files this run reads (an output must never replace one of them).
@@ -141,6 +172,105 @@ impl OscillateRequest {
             },
         })
     }
+
+    /// The options that cannot go together, refused naming both flags (the same for a JSON
+    /// request as for the command line): a motion file brings its own amplitude, frequency,
+    /// length and time step; `--write-aero` its own axis, amplitude and frequency definition;
+    /// `--base-aircraft` is only read by `--write-aero`.
+    fn check_conflicts(&self, write_aero: bool) -> Result<()> {
+        let conflict = |a: &str, b: &str, why: &str| {
+            Err(Error::Request(format!(
+                "{a} cannot be given with {b}: {why}"
+            )))
+        };
+        if self.motion_file.is_some() {
+            let why =
+                "the motion file sets the motion (its values, its length and its sampling step)";
+            let given = [
+                ("--amplitude", self.amplitude.is_some()),
+                ("--frequency", !self.frequency.is_empty()),
+                ("--reduced-frequency", !self.reduced_frequency.is_empty()),
+                ("--cycles", self.cycles.is_some()),
+                ("--steps-per-cycle", self.steps_per_cycle.is_some()),
+                ("--courant", self.courant.is_some()),
+                (
+                    "--no-coarse-check",
+                    // A series has no coarser-step run to skip.
+                    self.no_coarse_check,
+                ),
+                (
+                    "--exact-wake",
+                    // A series' wake is always exact (its period is not known to group rows).
+                    self.exact_wake,
+                ),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+                return conflict(flag, "--motion-file", why);
+            }
+        }
+        if write_aero {
+            if self.motion_file.is_some() {
+                return conflict(
+                    "--motion-file",
+                    "--write-aero",
+                    "--write-aero runs its own five sine motions",
+                );
+            }
+            let why = "--write-aero runs all five motions at 1° (induced) amplitude";
+            if self.axis.is_some() {
+                return conflict("--axis", "--write-aero", why);
+            }
+            if self.amplitude.is_some() {
+                return conflict("--amplitude", "--write-aero", why);
+            }
+            if self.courant.is_some() {
+                return conflict(
+                    "--courant",
+                    "--write-aero",
+                    "--write-aero steps at a Courant number of 1 (give --steps-per-cycle to \
+                     choose the step)",
+                );
+            }
+        } else if self.base_aircraft.is_some() {
+            return conflict(
+                "--base-aircraft",
+                "a single oscillation",
+                "only --write-aero reads the base aircraft",
+            );
+        }
+        Ok(())
+    }
+
+    /// The bounds on the run's own size (before any estimate): cycles, steps per cycle, wake
+    /// length, Courant number.
+    fn check_bounds(&self) -> Result<()> {
+        if let Some(c) = self.cycles
+            && !(1..=MAX_OSCILLATION_CYCLES).contains(&c)
+        {
+            return Err(Error::Request(format!(
+                "--cycles must be 1 to {MAX_OSCILLATION_CYCLES}, got {c} (a forced oscillation \
+                 converges in a few cycles)"
+            )));
+        }
+        if let Some(n) = self.steps_per_cycle
+            && !(4..=MAX_STEPS_PER_CYCLE).contains(&n)
+        {
+            return Err(Error::Request(format!(
+                "--steps-per-cycle must be 4 to {MAX_STEPS_PER_CYCLE}, got {n}"
+            )));
+        }
+        let w = self.wake_length;
+        if !(w.is_finite() && w > 0.0 && w <= MAX_WAKE_LENGTH_CHORDS) {
+            return Err(Error::Request(format!(
+                "--wake-length must be a positive number of reference chords up to \
+                 {MAX_WAKE_LENGTH_CHORDS}, got {w}"
+            )));
+        }
+        if let Some(c) = self.courant {
+            require_positive("--courant", c)?;
+        }
+        Ok(())
+    }
 }
 
 /// Every value of a frequency list positive.
@@ -164,8 +294,358 @@ fn motion_series(path: &Path, axis: MotionAxis) -> Result<(Vec<f64>, Vec<f64>)> 
         MotionAxis::Plunge => ("z", 1.0),
         MotionAxis::Lateral => ("y", 1.0),
     };
-    let v = table.require(name)?.iter().map(|x| x * scale).collect();
+    let v: Vec<f64> = table.require(name)?.iter().map(|x| x * scale).collect();
+    if t.len() < 3 {
+        return Err(Error::InvalidInput(format!(
+            "{}: the motion series needs at least three samples, got {}",
+            path.display(),
+            t.len()
+        )));
+    }
+    if let Some((i, x)) = t.iter().chain(&v).enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "{}: value {} of the motion series is {x}",
+            path.display(),
+            i + 1
+        )));
+    }
     Ok((t, v))
+}
+
+/// A run ready to solve: every check made, every file read, the lattice built, the specs of
+/// every oscillation set, the resources estimated and within the caps ([`prepare`]).
+#[derive(Debug, Clone)]
+pub struct PreparedOscillation {
+    /// The geometry as requested (file or built-in name).
+    pub argument: String,
+    /// The geometry.
+    pub geometry: Geometry,
+    /// Its steady lattice (the unsteady rings are built from it by each run).
+    pub lattice: Lattice,
+    /// One spec per oscillation, in the request's order.
+    pub specs: Vec<OscillationSpec>,
+    /// The estimate checked against the caps.
+    pub estimate: Estimate,
+    /// Time steps of all runs, coarser-step checks included (the length of a progress bar:
+    /// [`solve`] reports each one).
+    pub total_steps: u64,
+    /// Validity warnings of each run (docs/validity.md), in the specs' order.
+    pub warnings: Vec<Warnings>,
+}
+
+/// Checks the request, reads its files, builds the lattice and sets every run, estimates the
+/// run's memory and processor time and refuses it beyond the caps, and gathers the validity
+/// warnings — everything [`run`] does before it marches in time. Milliseconds for any request
+/// the caps admit (the lattice is built once; no influence is computed), so a fuzzer or a
+/// service can check a request without running it.
+pub fn prepare(request: &OscillateRequest) -> Result<PreparedOscillation> {
+    let a = request;
+    a.check_conflicts(false)?;
+    a.check_bounds()?;
+    a.limits.limits()?;
+    let Some(axis) = a.axis else {
+        return Err(Error::Request(
+            "--axis is required (pitch, roll, yaw, plunge or lateral)".into(),
+        ));
+    };
+    let hz = !a.frequency.is_empty();
+    let reduced = !a.reduced_frequency.is_empty();
+    if hz && reduced {
+        return Err(Error::Request(
+            "give either --frequency or --reduced-frequency".into(),
+        ));
+    }
+    if !hz && !reduced && a.motion_file.is_none() {
+        return Err(Error::Request(
+            "give --frequency HZ or --reduced-frequency K (or --motion-file CSV)".into(),
+        ));
+    }
+    positive_list(&a.frequency, "--frequency")?;
+    positive_list(&a.reduced_frequency, "--reduced-frequency")?;
+    let speed = match (a.speed, hz) {
+        (Some(v), _) => require_positive("--speed", v)?,
+        (None, true) => {
+            return Err(Error::Request(
+                "--frequency (Hz) needs the flight speed --speed (m/s)".into(),
+            ));
+        }
+        (None, false) if a.motion_file.is_some() => {
+            return Err(Error::Request("--motion-file needs --speed (m/s)".into()));
+        }
+        (None, false) => 1.0,
+    };
+    let amplitude = match (a.amplitude, &a.motion_file) {
+        (Some(v), _) => {
+            let v = require_positive("--amplitude", v)?;
+            if axis.is_translation() {
+                v
+            } else {
+                v.to_radians()
+            }
+        }
+        (None, Some(_)) => 1.0,
+        (None, None) => {
+            return Err(Error::Request(format!(
+                "give --amplitude ({})",
+                if axis.is_translation() { "m" } else { "deg" }
+            )));
+        }
+    };
+    if let Some(p) = a.pivot
+        && p.iter().any(|x| !x.is_finite())
+    {
+        return Err(Error::Request(format!(
+            "--pivot needs three finite numbers X,Y,Z, got '{},{},{}'",
+            p[0], p[1], p[2]
+        )));
+    }
+    let alpha0 = require_finite("--alpha", a.alpha)?.to_radians();
+    let fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
+    let geometry = Geometry::load(&a.geometry)?;
+    let series = match &a.motion_file {
+        Some(p) => Some(motion_series(p, axis)?),
+        None => None,
+    };
+    let wake = a.wake_model(&geometry)?;
+    let lattice = Lattice::build(&geometry)?;
+    BoundRings::supported(&lattice)?;
+    let reference = &geometry.reference;
+    let frequencies: Vec<Frequency> = if hz {
+        a.frequency.iter().copied().map(Frequency::Hz).collect()
+    } else if reduced {
+        a.reduced_frequency
+            .iter()
+            .copied()
+            .map(Frequency::Reduced)
+            .collect()
+    } else {
+        // A motion file: the frequency is measured from the series.
+        vec![Frequency::Hz(1.0)]
+    };
+    let specs: Vec<OscillationSpec> = frequencies
+        .iter()
+        .map(|&frequency| {
+            let mut s = OscillationSpec::new(axis, amplitude, frequency);
+            s.alpha0 = alpha0;
+            s.speed = speed;
+            s.pivot = a.pivot;
+            s.cycles = a.cycles.unwrap_or(DEFAULT_CYCLES);
+            s.wake = wake;
+            s.wake_length_chords = a.wake_length;
+            s.fit_cycles = fit_cycles;
+            s.coarse_check = !a.no_coarse_check;
+            s.exact_wake = a.exact_wake;
+            s.series = series.clone();
+            s.threads = a.threads;
+            s.steps_per_cycle = match a.steps_per_cycle {
+                Some(n) => n,
+                None if s.series.is_some() => 0,
+                None => s.steps_for_courant(&lattice, reference, a.courant.unwrap_or(1.0))?,
+            };
+            Ok(s)
+        })
+        .collect::<Result<_>>()?;
+    let sizes = specs
+        .iter()
+        .map(|s| run_sizes(&lattice, reference, s))
+        .collect::<Result<Vec<_>>>()?
+        .concat();
+    let estimate = Estimate::oscillation(&sizes, rayon::current_num_threads());
+    a.limits.check(&estimate)?;
+    let total_steps = sizes
+        .iter()
+        .fold(0u64, |t, r| t.saturating_add(r.steps as u64 + 1));
+    let warnings = specs
+        .iter()
+        .map(|s| validity(&lattice, reference, s))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(PreparedOscillation {
+        argument: a.geometry.clone(),
+        geometry,
+        lattice,
+        specs,
+        estimate,
+        total_steps,
+        warnings,
+    })
+}
+
+/// The time step and steps of a spec, as `estimate::oscillation` runs it: a sine's period over
+/// its steps per cycle, or a series' mean sampling step and its sample count less one.
+fn time_step(reference: &Reference, spec: &OscillationSpec) -> Result<(f64, u128)> {
+    Ok(match &spec.series {
+        Some((t, _)) => {
+            let n = t.len().max(2);
+            ((t[n - 1] - t[0]) / (n - 1) as f64, (n - 1) as u128)
+        }
+        None => {
+            let omega = spec.omega(reference)?;
+            let dt = 2.0 * std::f64::consts::PI / omega / spec.steps_per_cycle as f64;
+            (
+                dt,
+                (spec.cycles as u128).saturating_mul(spec.steps_per_cycle as u128),
+            )
+        }
+    })
+}
+
+/// The run of `spec` and its coarser-step check (when made), sized from the settings: wake
+/// rows = wake length / (V·Δt), grouped columns as the run groups them, steps.
+fn run_sizes(
+    lattice: &Lattice,
+    reference: &Reference,
+    spec: &OscillationSpec,
+) -> Result<Vec<UvlmRunSize>> {
+    let mut out = vec![run_size(lattice, reference, spec)?];
+    // As `ForcedOscillation::run_lattice`: the check at half the steps, for a sine only.
+    if spec.coarse_check && spec.series.is_none() && spec.steps_per_cycle >= 8 {
+        let mut c = spec.clone();
+        c.steps_per_cycle = spec.steps_per_cycle / 2;
+        out.push(run_size(lattice, reference, &c)?);
+    }
+    Ok(out)
+}
+
+fn run_size(
+    lattice: &Lattice,
+    reference: &Reference,
+    spec: &OscillationSpec,
+) -> Result<UvlmRunSize> {
+    let (dt, steps) = time_step(reference, spec)?;
+    let wake_length = spec.wake_length_chords * reference.chord;
+    let rows_f = (wake_length / (spec.speed * dt)).ceil().max(1.0);
+    // `as` saturates (a NaN from 0/0 is refused with the settings that made it).
+    if rows_f.is_nan() || !(dt.is_finite() && dt > 0.0) {
+        return Err(Error::Request(format!(
+            "the time step {dt} s and speed {} m/s give no wake rows: check --speed and the \
+             frequency or the motion file's t column",
+            spec.speed
+        )));
+    }
+    let wake_rows = rows_f as u128;
+    let far = match (&spec.series, spec.exact_wake) {
+        (None, false) => FarWake::Grouped(Grouping::for_period(spec.steps_per_cycle as f64)),
+        _ => FarWake::Exact,
+    };
+    let edges = lattice.strips.len() as u128;
+    Ok(UvlmRunSize {
+        rings: lattice.len() as u128,
+        trailing_edges: edges,
+        // Neighbouring strips share their trailing-edge nodes: at most two per edge.
+        wake_nodes: 2 * edges,
+        wake_rows,
+        wake_columns: column_count(wake_rows, &far),
+        steps,
+        free_wake: matches!(spec.wake, WakeModel::Free { .. }),
+    })
+}
+
+/// The unsteady lattice's range applied to one run (docs/validity.md): the steady lattice's
+/// small-angle limits ([`SMALL_ANGLE_DEG`] warns, [`REFUSED_ANGLE_DEG`] refuses) on the largest
+/// angle of attack or sideslip the motion reaches — α0 plus the rotation, plus the angle the
+/// rotation rate induces at the control point farthest from the pivot (atan(Ω·d/V), which is
+/// where a far pivot shows), or the angle a translation induces (atan(ḣ/V)) — and the speed's
+/// Mach number at sea level (the lattice is incompressible: a warning from
+/// [`INCOMPRESSIBLE_WARN_MACH`], refused from [`PRANDTL_GLAUERT_MAX_MACH`]).
+fn validity(lattice: &Lattice, reference: &Reference, spec: &OscillationSpec) -> Result<Warnings> {
+    let mut w = Warnings::new();
+    let mach = spec.speed / SPEED_OF_SOUND_M_S;
+    if mach >= PRANDTL_GLAUERT_MAX_MACH {
+        return Err(Error::Request(format!(
+            "--speed {} m/s is Mach {mach:.3} at sea level: the unsteady vortex lattice is \
+             incompressible and subsonic (refused from Mach {PRANDTL_GLAUERT_MAX_MACH})",
+            spec.speed
+        )));
+    }
+    if mach > INCOMPRESSIBLE_WARN_MACH {
+        w.push(format!(
+            "--speed {} m/s is Mach {mach:.3} at sea level, beyond {INCOMPRESSIBLE_WARN_MACH}: \
+             the incompressible unsteady lattice leaves out a Prandtl–Glauert factor of {:.3} \
+             on the lift slope",
+            spec.speed,
+            1.0 / (1.0 - mach * mach).sqrt()
+        ));
+    }
+    // The motion's amplitude and its largest rate.
+    let (amplitude, rate, what) = match &spec.series {
+        Some((t, v)) => {
+            let peak = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let rate = t
+                .windows(2)
+                .zip(v.windows(2))
+                .map(|(t, v)| ((v[1] - v[0]) / (t[1] - t[0])).abs())
+                .fold(0.0f64, f64::max);
+            (peak, rate, "the motion file's")
+        }
+        None => {
+            let omega = spec.omega(reference)?;
+            (spec.amplitude, spec.amplitude * omega, "--amplitude's")
+        }
+    };
+    let (angle, flag) = if spec.axis.is_translation() {
+        // Δα = atan(ż/V) (plunge), Δβ = atan(ẏ/V) (lateral).
+        let induced = (rate / spec.speed).atan();
+        let alpha = match spec.axis {
+            MotionAxis::Plunge => spec.alpha0.abs() + induced,
+            _ => spec.alpha0.abs().max(induced),
+        };
+        (
+            alpha,
+            format!("--alpha with {what} induced angle atan(dh/dt / V)"),
+        )
+    } else {
+        let pivot = spec.pivot.unwrap_or(reference.point);
+        // The rotation's velocity Ω × r across the body's x axis (the flow direction to first
+        // order) per unit rate: |x| for pitch about y and yaw about z, √(y² + z²) for roll.
+        let d = lattice
+            .panels
+            .iter()
+            .map(|p| {
+                let c = p.control_point;
+                let (x, y, z) = (c.x - pivot[0], c.y - pivot[1], c.z - pivot[2]);
+                match spec.axis {
+                    MotionAxis::Roll => (y * y + z * z).sqrt(),
+                    _ => x.abs(),
+                }
+            })
+            .fold(0.0f64, f64::max);
+        let induced = (rate * d / spec.speed).atan();
+        let base = match spec.axis {
+            // Pitch adds to α0; roll and yaw turn it into sideslip.
+            MotionAxis::Pitch => spec.alpha0.abs() + amplitude,
+            _ => spec.alpha0.abs().max(amplitude),
+        };
+        (
+            base + induced,
+            format!(
+                "--alpha, --pivot with {what} angle and the angle its rate induces {} m from \
+                 the pivot (atan(Ω·d/V) = {:.2}°)",
+                // A far pivot in scientific notation, not 160 digits.
+                if d < 1e6 {
+                    format!("{d:.4}")
+                } else {
+                    format!("{d:.3e}")
+                },
+                induced.to_degrees()
+            ),
+        )
+    };
+    let deg = angle.to_degrees();
+    if !deg.is_finite() || deg >= REFUSED_ANGLE_DEG {
+        return Err(Error::Request(format!(
+            "{flag}: the motion reaches {deg:.1}° of angle of attack or sideslip, beyond what \
+             the unsteady vortex lattice holds for (refused from {REFUSED_ANGLE_DEG}°: flat \
+             wake, linear lift)"
+        )));
+    }
+    if deg > SMALL_ANGLE_DEG {
+        w.push(format!(
+            "{flag}: the motion reaches {deg:.1}° of angle of attack or sideslip, beyond the \
+             lattice's small-angle range (±{SMALL_ANGLE_DEG}°): no stall or wake roll-up is \
+             modelled"
+        ));
+    }
+    Ok(w)
 }
 
 /// The oscillations of a geometry.
@@ -238,135 +718,107 @@ impl OscillateOutcome {
     }
 }
 
-/// Runs `dynstab oscillate`.
+/// Runs `dynstab oscillate`: [`prepare`], then [`solve`].
 pub fn run(request: &OscillateRequest) -> Result<OscillateOutcome> {
-    run_with_progress(request, &|| {})
+    solve(&prepare(request)?, &|| {})
 }
 
-/// [`run`], calling `done` after each oscillation of the sweep (from the worker threads).
+/// [`run`], calling `step_done` after every time step of every run (from the worker threads;
+/// [`PreparedOscillation::total_steps`] calls in all).
 pub fn run_with_progress(
     request: &OscillateRequest,
-    done: &(dyn Fn() + Sync),
+    step_done: &(dyn Fn() + Sync),
 ) -> Result<OscillateOutcome> {
-    let a = request;
-    let geometry = Geometry::load(&a.geometry)?;
-    let Some(axis) = a.axis else {
-        return Err(Error::Request(
-            "--axis is required (pitch, roll, yaw, plunge or lateral)".into(),
-        ));
-    };
-    let series = match &a.motion_file {
-        Some(p) => Some(motion_series(p, axis)?),
-        None => None,
-    };
-    let hz = !a.frequency.is_empty();
-    let reduced = !a.reduced_frequency.is_empty();
-    let frequencies: Vec<Frequency> = match (hz, reduced, &series) {
-        (true, false, _) => {
-            positive_list(&a.frequency, "--frequency")?;
-            a.frequency.iter().copied().map(Frequency::Hz).collect()
-        }
-        (false, true, _) => {
-            positive_list(&a.reduced_frequency, "--reduced-frequency")?;
-            a.reduced_frequency
-                .iter()
-                .copied()
-                .map(Frequency::Reduced)
-                .collect()
-        }
-        (false, false, Some(_)) => vec![Frequency::Hz(1.0)],
-        (false, false, None) => {
-            return Err(Error::Request(
-                "give --frequency HZ or --reduced-frequency K".into(),
-            ));
-        }
-        (true, true, _) => {
-            return Err(Error::Request(
-                "give either --frequency or --reduced-frequency".into(),
-            ));
-        }
-    };
-    let speed = match (a.speed, hz) {
-        (Some(v), _) => require_positive("--speed", v)?,
-        (None, true) => {
-            return Err(Error::Request(
-                "--frequency (Hz) needs the flight speed --speed (m/s)".into(),
-            ));
-        }
-        (None, false) if series.is_some() => {
-            return Err(Error::Request("--motion-file needs --speed (m/s)".into()));
-        }
-        (None, false) => 1.0,
-    };
-    let amplitude = match (a.amplitude, &series) {
-        (Some(v), _) => {
-            let v = require_positive("--amplitude", v)?;
-            if axis.is_translation() {
-                v
-            } else {
-                v.to_radians()
-            }
-        }
-        (None, Some(_)) => 1.0,
-        (None, None) => {
-            return Err(Error::Request(format!(
-                "give --amplitude ({})",
-                if axis.is_translation() { "m" } else { "deg" }
-            )));
-        }
-    };
-    if let Some(p) = a.pivot
-        && p.iter().any(|x| !x.is_finite())
-    {
-        return Err(Error::Request(format!(
-            "--pivot needs three finite numbers X,Y,Z, got '{},{},{}'",
-            p[0], p[1], p[2]
-        )));
-    }
-    let wake = a.wake_model(&geometry)?;
-    let lattice = Lattice::build(&geometry)?;
-    let specs: Vec<OscillationSpec> = frequencies
-        .iter()
-        .map(|&frequency| {
-            let mut s = OscillationSpec::new(axis, amplitude, frequency);
-            s.alpha0 = require_finite("--alpha", a.alpha)?.to_radians();
-            s.speed = speed;
-            s.pivot = a.pivot;
-            s.cycles = a.cycles;
-            s.wake = wake;
-            s.wake_length_chords = a.wake_length;
-            s.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
-            s.coarse_check = !a.no_coarse_check;
-            s.exact_wake = a.exact_wake;
-            s.series = series.clone();
-            s.threads = a.threads;
-            s.steps_per_cycle = match a.steps_per_cycle {
-                Some(n) => n,
-                None if s.series.is_some() => 0,
-                None => s.steps_for_courant(&lattice, &geometry.reference, a.courant)?,
-            };
-            Ok(s)
-        })
-        .collect::<Result<_>>()?;
-    let results: Vec<Result<ForcedOscillation>> = specs
+    solve(&prepare(request)?, step_done)
+}
+
+/// Marches every prepared run in time (a sweep in parallel) and fits it, calling `step_done`
+/// after every time step. Every number of every run — the fit, the convergence figures, the
+/// solver's figures and every value of the history — is checked finite: a non-finite one is
+/// an error naming the run and the value, never a table of NaN.
+pub fn solve(
+    prepared: &PreparedOscillation,
+    step_done: &(dyn Fn() + Sync),
+) -> Result<OscillateOutcome> {
+    let p = prepared;
+    let count = p.specs.len();
+    let runs = p
+        .specs
         .par_iter()
-        .map(|s| {
-            let mut r = ForcedOscillation::run_lattice(&lattice, &geometry.reference, s);
-            if let (Ok(run), true) = (&mut r, geometry.mach > 0.0) {
+        .zip(&p.warnings)
+        .enumerate()
+        .map(|(i, (s, warnings))| {
+            let mut run = ForcedOscillation::run_lattice_observed(
+                &p.lattice,
+                &p.geometry.reference,
+                s,
+                step_done,
+            )?;
+            if p.geometry.mach > 0.0 {
                 run.fit.notes.push(format!(
                     "the geometry's Mach {} is not applied: the unsteady lattice is incompressible",
-                    geometry.mach
+                    p.geometry.mach
                 ));
             }
-            done();
-            r
+            run.warnings = warnings.clone();
+            require_finite_run(&run, &run_name(&p.argument, s, i, count))?;
+            Ok(run)
         })
-        .collect();
+        .collect::<Result<Vec<_>>>()?;
     Ok(OscillateOutcome {
-        argument: a.geometry.clone(),
-        geometry: geometry.name.clone(),
-        runs: results.into_iter().collect::<Result<Vec<_>>>()?,
+        argument: p.argument.clone(),
+        geometry: p.geometry.name.clone(),
+        runs,
     })
+}
+
+/// "oscillate GEOMETRY --axis pitch" and, in a sweep, which frequency.
+fn run_name(argument: &str, spec: &OscillationSpec, i: usize, count: usize) -> String {
+    let mut name = format!("oscillate {argument} --axis {}", spec.axis.name());
+    if count > 1 {
+        name.push_str(&format!(" (run {} of {count}", i + 1));
+        match spec.frequency {
+            Frequency::Hz(f) => name.push_str(&format!(", {f} Hz)")),
+            Frequency::Reduced(k) => name.push_str(&format!(", k = {k})")),
+        }
+    }
+    name
+}
+
+/// Fails when any number of the run's document or history is NaN or infinite, naming it.
+fn require_finite_run(run: &ForcedOscillation, what: &str) -> Result<()> {
+    crate::validity::require_finite(what, run)?;
+    let h = &run.history;
+    let series = [
+        ("t", &h.t),
+        ("motion value", &h.value),
+        ("motion rate", &h.rate),
+    ];
+    for (name, values) in series {
+        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(non_finite(what, name, i, *v, h.t.get(i)));
+        }
+    }
+    let names = crate::aero::uvlm::loads::InstantCoefficients::NAMES;
+    for (i, c) in h.coefficients.iter().enumerate() {
+        if let Some((j, v)) = c.values().iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(non_finite(what, names[j], i, *v, h.t.get(i)));
+        }
+    }
+    for (name, column) in run.table.names.iter().zip(&run.table.columns) {
+        if let Some((i, v)) = column.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(non_finite(what, name, i, *v, run.table.columns[0].get(i)));
+        }
+    }
+    Ok(())
+}
+
+fn non_finite(what: &str, name: &str, i: usize, v: f64, t: Option<&f64>) -> Error {
+    Error::Numerical(format!(
+        "{what}: the history's {name} is {v} at step {i}{} (an input is too large or too small: \
+         check --speed, --pivot, the amplitude and the geometry's reference values)",
+        t.map_or(String::new(), |t| format!(" (t = {t} s)"))
+    ))
 }
 
 /// An aircraft with the unsteady derivatives of a geometry (`oscillate --write-aero`).
@@ -377,7 +829,7 @@ pub struct UnsteadyAircraft {
     /// The reduced frequency of the five motions.
     pub reduced_frequency: f64,
     /// The document (`oscillate --write-aero --json`): the derivatives split from the five
-    /// motions, the runs and the notes.
+    /// motions (referred to the base aircraft's S, c, b), the runs and the notes.
     pub document: UnsteadyDerivatives,
     /// The base aircraft with the unsteady derivatives in its `[aero]` table.
     pub aircraft: Aircraft,
@@ -390,8 +842,25 @@ pub struct UnsteadyAircraft {
 /// r, β̇ from roll, yaw and lateral translation at α0; docs/uvlm.md), written into a copy of
 /// `base_aircraft`.
 pub fn unsteady_aircraft(request: &OscillateRequest) -> Result<UnsteadyAircraft> {
+    unsteady_aircraft_with_progress(request, &|| {})
+}
+
+/// [`unsteady_aircraft`], calling `step_done` after every time step of the five runs.
+///
+/// The request is checked as [`prepare`] checks one (conflicting flags, bounds), and the five
+/// runs (with their coarser-step checks unless `no_coarse_check`) are estimated against the
+/// caps before any runs. The pivot is the request's. The derivatives are referred to the base
+/// aircraft's reference area, chord and span: when these are the geometry's scaled by one
+/// length (the same shape in other units), the coefficients are unchanged; otherwise they are
+/// rescaled (geometry lengths taken in metres) and a note gives the factors.
+pub fn unsteady_aircraft_with_progress(
+    request: &OscillateRequest,
+    step_done: &(dyn Fn() + Sync),
+) -> Result<UnsteadyAircraft> {
     let a = request;
-    let geometry = Geometry::load(&a.geometry)?;
+    a.check_conflicts(true)?;
+    a.check_bounds()?;
+    a.limits.limits()?;
     if !a.frequency.is_empty() || a.reduced_frequency.is_empty() {
         return Err(Error::Request(
             "--write-aero needs one --reduced-frequency K (not --frequency)".into(),
@@ -404,38 +873,87 @@ pub fn unsteady_aircraft(request: &OscillateRequest) -> Result<UnsteadyAircraft>
             a.reduced_frequency.len()
         )));
     };
-    if a.motion_file.is_some() {
-        return Err(Error::Request(
-            "--write-aero runs its own five motions: drop --motion-file, -o and --plot".into(),
-        ));
-    }
     let Some(base) = a.base_aircraft.as_deref() else {
         return Err(Error::Request(
             "--write-aero needs --base-aircraft AIRCRAFT (whose mass, condition and other derivatives it keeps)"
                 .into(),
         ));
     };
+    if let Some(p) = a.pivot
+        && p.iter().any(|x| !x.is_finite())
+    {
+        return Err(Error::Request(format!(
+            "--pivot needs three finite numbers X,Y,Z, got '{},{},{}'",
+            p[0], p[1], p[2]
+        )));
+    }
+    let alpha0 = require_finite("--alpha", a.alpha)?.to_radians();
+    let fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
+    let speed = match a.speed {
+        Some(v) => require_positive("--speed", v)?,
+        None => 1.0,
+    };
+    let geometry = Geometry::load(&a.geometry)?;
     let mut aircraft =
         Aircraft::load_named_or_file(base).context_with(|| format!("--base-aircraft '{base}'"))?;
+    if aircraft.aero.linear_mut().is_none() {
+        return Err(Error::Request(format!(
+            "--base-aircraft '{base}' has no linear [aero] derivative table to write into"
+        )));
+    }
+    let scale = ReferenceScale::new(&geometry.reference, &aircraft.reference, base)?;
+    let lattice = Lattice::build(&geometry)?;
+    BoundRings::supported(&lattice)?;
+    let reference = &geometry.reference;
+    let mut template = OscillationSpec::new(MotionAxis::Pitch, 1.0, Frequency::Reduced(k));
+    template.alpha0 = alpha0;
+    template.speed = speed;
+    template.pivot = a.pivot;
+    template.cycles = a.cycles.unwrap_or(DEFAULT_CYCLES);
+    template.wake_length_chords = a.wake_length;
+    template.fit_cycles = fit_cycles;
+    template.threads = a.threads;
+    template.exact_wake = a.exact_wake;
+    template.coarse_check = !a.no_coarse_check;
+    template.steps_per_cycle = a.steps_per_cycle.unwrap_or(0);
+    if a.wake == WakeChoice::Free {
+        template.wake = a.wake_model(&geometry)?;
+    }
+    // The five runs as `UnsteadyDerivatives::run` sets them, sized and checked first.
+    let mut sizes = Vec::new();
+    for axis in [
+        MotionAxis::Pitch,
+        MotionAxis::Plunge,
+        MotionAxis::Roll,
+        MotionAxis::Yaw,
+        MotionAxis::Lateral,
+    ] {
+        let mut s = template.clone();
+        s.axis = axis;
+        let omega = s.omega(reference)?;
+        s.amplitude = if axis.is_translation() {
+            1f64.to_radians() * s.speed / omega
+        } else {
+            1f64.to_radians()
+        };
+        if s.steps_per_cycle == 0 {
+            s.steps_per_cycle = s.steps_for_courant(&lattice, reference, 1.0)?;
+        }
+        validity(&lattice, reference, &s)?;
+        sizes.extend(run_sizes(&lattice, reference, &s)?);
+    }
+    a.limits
+        .check(&Estimate::oscillation(&sizes, rayon::current_num_threads()))?;
+    let mut split =
+        UnsteadyDerivatives::run_observed(&lattice, reference, &template, k, step_done)?;
+    crate::validity::require_finite(&format!("oscillate {} --write-aero", a.geometry), &split)?;
+    scale.apply(&mut split);
+    // Invariant: checked above that the aircraft has a linear model.
     let Some(model) = aircraft.aero.linear_mut() else {
         return Err(Error::Request(format!(
             "--base-aircraft '{base}' has no linear [aero] derivative table to write into"
         )));
     };
-    let lattice = Lattice::build(&geometry)?;
-    let mut template = OscillationSpec::new(MotionAxis::Pitch, 1.0, Frequency::Reduced(k));
-    template.alpha0 = require_finite("--alpha", a.alpha)?.to_radians();
-    template.speed = a.speed.unwrap_or(1.0);
-    template.cycles = a.cycles;
-    template.wake_length_chords = a.wake_length;
-    template.fit_cycles = a.fit_cycles.parse::<CycleSelection>()?;
-    template.threads = a.threads;
-    template.exact_wake = a.exact_wake;
-    template.steps_per_cycle = a.steps_per_cycle.unwrap_or(0);
-    if a.wake == WakeChoice::Free {
-        template.wake = a.wake_model(&geometry)?;
-    }
-    let split = UnsteadyDerivatives::run(&lattice, &geometry.reference, &template, k)?;
     split.apply(model);
     aircraft.validate()?;
     let header = format!(
@@ -453,6 +971,85 @@ pub fn unsteady_aircraft(request: &OscillateRequest) -> Result<UnsteadyAircraft>
         aircraft,
         toml,
     })
+}
+
+/// How the geometry's reference area S, chord c and span b relate to the base aircraft's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ReferenceScale {
+    /// S_geometry / S_aircraft, c_g / c_a, b_g / b_a; `None` when the two references are one
+    /// shape at two scales (the nondimensional derivatives are then the same).
+    factors: Option<[f64; 3]>,
+}
+
+/// Relative tolerance on the reference ratios (0.1 %: an aircraft file rounds its numbers).
+const REFERENCE_TOLERANCE: f64 = 1e-3;
+
+impl ReferenceScale {
+    fn new(
+        geometry: &Reference,
+        aircraft: &crate::aircraft::Reference,
+        base: &str,
+    ) -> Result<Self> {
+        let pairs = [
+            ("area S", geometry.area, aircraft.area),
+            ("chord c", geometry.chord, aircraft.chord),
+            ("span b", geometry.span, aircraft.span),
+        ];
+        for (name, g, a) in pairs {
+            if !(g.is_finite() && g > 0.0 && a.is_finite() && a > 0.0) {
+                return Err(Error::Request(format!(
+                    "--write-aero: the reference {name} must be positive in the geometry ({g}) \
+                     and in --base-aircraft '{base}' ({a})"
+                )));
+            }
+        }
+        let length = [
+            (aircraft.area / geometry.area).sqrt(),
+            aircraft.chord / geometry.chord,
+            aircraft.span / geometry.span,
+        ];
+        let similar = length
+            .iter()
+            .all(|l| (l / length[0] - 1.0).abs() <= REFERENCE_TOLERANCE);
+        Ok(ReferenceScale {
+            factors: (!similar).then_some([
+                geometry.area / aircraft.area,
+                geometry.chord / aircraft.chord,
+                geometry.span / aircraft.span,
+            ]),
+        })
+    }
+
+    /// Refers the split's derivatives to the base aircraft's reference: a force coefficient
+    /// scales by S_g/S_a, Cm by S_g c_g/(S_a c_a), Cl and Cn by S_g b_g/(S_a b_a); a rate
+    /// derivative also by c_g/c_a (q̂, α̇̂) or b_g/b_a (p̂, r̂, β̇̂), the rate's own reference
+    /// length. A note says what was done.
+    fn apply(&self, split: &mut UnsteadyDerivatives) {
+        let Some([s, c, b]) = self.factors else {
+            return;
+        };
+        for (name, v) in split.derivatives.iter_mut() {
+            let Some((coefficient, variable)) = name.split_once('_') else {
+                continue;
+            };
+            let coefficient_factor = match coefficient {
+                "Cm" => s * c,
+                "Cl" | "Cn" => s * b,
+                _ => s,
+            };
+            let rate_factor = match variable {
+                "q" | "alphadot" => c,
+                "p" | "r" | "betadot" => b,
+                _ => 1.0,
+            };
+            *v *= coefficient_factor * rate_factor;
+        }
+        split.notes.push(format!(
+            "the base aircraft's reference differs from the geometry's (S, c, b ratios geometry/aircraft \
+             {s:.6}, {c:.6}, {b:.6}, not one shape at two scales): the derivatives are rescaled to the \
+             aircraft's S, c and b (geometry lengths in metres)"
+        ));
+    }
 }
 
 #[cfg(test)]
@@ -496,11 +1093,14 @@ chord = 1.0
         let request: OscillateRequest = parse_request(&json).unwrap();
         assert_eq!(request.run_count(), 2);
         let count = std::sync::atomic::AtomicUsize::new(0);
-        let outcome = run_with_progress(&request, &|| {
+        let prepared = prepare(&request).unwrap();
+        let outcome = solve(&prepared, &|| {
             count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         })
         .unwrap();
-        assert_eq!(count.into_inner(), 2);
+        // Two runs of 2 cycles × 24 steps, each with its initial row.
+        assert_eq!(prepared.total_steps, 2 * 49);
+        assert_eq!(count.into_inner() as u64, prepared.total_steps);
         assert_eq!(outcome.runs.len(), 2);
         for (r, k) in outcome.runs.iter().zip([0.1, 0.3]) {
             assert!((r.fit.reduced_frequency.unwrap() - k).abs() < 1e-9);
