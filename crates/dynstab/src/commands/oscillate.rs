@@ -1133,4 +1133,35 @@ chord = 1.0
         };
         assert_eq!(run(&bad).unwrap_err().to_string(), "give --amplitude (deg)");
     }
+
+    #[test]
+    fn a_non_finite_history_or_result_value_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let g = dir.path().join("plate.toml");
+        std::fs::write(&g, PLATE).unwrap();
+        let request = OscillateRequest {
+            geometry: g.to_str().unwrap().into(),
+            axis: Some(MotionAxis::Pitch),
+            amplitude: Some(1.0),
+            reduced_frequency: vec![0.2],
+            cycles: Some(2),
+            steps_per_cycle: Some(24),
+            no_coarse_check: true,
+            ..OscillateRequest::default()
+        };
+        let run = &run(&request).unwrap().runs[0];
+        assert!(require_finite_run(run, "r").is_ok());
+        let mut bad = run.clone();
+        bad.history.coefficients[3].Cm = f64::NAN;
+        let e = require_finite_run(&bad, "r").unwrap_err().to_string();
+        assert!(e.contains("r: the history's Cm is NaN at step 3 (t = "), "{e}");
+        let mut bad = run.clone();
+        bad.table.columns[2][5] = f64::INFINITY;
+        let e = require_finite_run(&bad, "r").unwrap_err().to_string();
+        assert!(e.contains("the history's CL is inf at step 5"), "{e}");
+        let mut bad = run.clone();
+        bad.fit.coefficients.get_mut("CL").unwrap().in_phase = f64::NAN;
+        let e = require_finite_run(&bad, "r").unwrap_err().to_string();
+        assert!(e.contains("coefficients.CL.in_phase") && e.contains("NaN"), "{e}");
+    }
 }
