@@ -24,6 +24,7 @@ mod hardening_validity;
 mod interop_cli;
 mod linear_cli;
 mod oscillate_cli;
+mod oscillate_guards;
 mod report_cli;
 mod requests_cli;
 mod resource_limits;

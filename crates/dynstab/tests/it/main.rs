@@ -34,6 +34,7 @@ mod simulate_physics;
 mod span_efficiency;
 mod uvlm_betadot;
 mod uvlm_far_wake;
+mod uvlm_guards;
 mod uvlm_properties;
 mod uvlm_pterasoftware;
 mod uvlm_theodorsen;
