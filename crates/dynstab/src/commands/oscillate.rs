@@ -786,8 +786,19 @@ fn run_name(argument: &str, spec: &OscillationSpec, i: usize, count: usize) -> S
 }
 
 /// Fails when any number of the run's document or history is NaN or infinite, naming it.
+///
+/// A coefficient with no first harmonic (the drag of a symmetric wing yawing or pitching about
+/// 0°, a pure second harmonic) has an infinite `higher_harmonic_ratio`: a property of the
+/// record, not a failed number (how the fit treats such a coefficient is `fit forced`'s, issue
+/// 22 item 8), so that ratio alone is exempt; every other number is checked.
 fn require_finite_run(run: &ForcedOscillation, what: &str) -> Result<()> {
-    crate::validity::require_finite(what, run)?;
+    let mut checked = run.clone();
+    for c in checked.fit.coefficients.values_mut() {
+        if c.higher_harmonic_ratio == f64::INFINITY {
+            c.higher_harmonic_ratio = 0.0;
+        }
+    }
+    crate::validity::require_finite(what, &checked)?;
     let h = &run.history;
     let series = [
         ("t", &h.t),
@@ -1154,7 +1165,10 @@ chord = 1.0
         let mut bad = run.clone();
         bad.history.coefficients[3].Cm = f64::NAN;
         let e = require_finite_run(&bad, "r").unwrap_err().to_string();
-        assert!(e.contains("r: the history's Cm is NaN at step 3 (t = "), "{e}");
+        assert!(
+            e.contains("r: the history's Cm is NaN at step 3 (t = "),
+            "{e}"
+        );
         let mut bad = run.clone();
         bad.table.columns[2][5] = f64::INFINITY;
         let e = require_finite_run(&bad, "r").unwrap_err().to_string();
@@ -1162,6 +1176,9 @@ chord = 1.0
         let mut bad = run.clone();
         bad.fit.coefficients.get_mut("CL").unwrap().in_phase = f64::NAN;
         let e = require_finite_run(&bad, "r").unwrap_err().to_string();
-        assert!(e.contains("coefficients.CL.in_phase") && e.contains("NaN"), "{e}");
+        assert!(
+            e.contains("coefficients.CL.in_phase") && e.contains("NaN"),
+            "{e}"
+        );
     }
 }
