@@ -28,6 +28,7 @@ mod hardening_validity;
 mod interop_cli;
 mod linear_cli;
 mod oscillate_cli;
+mod oscillate_guards;
 mod report_cli;
 mod report_fixes;
 mod requests_cli;
