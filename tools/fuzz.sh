@@ -13,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 
-TARGETS=(aircraft_toml geometry_toml scenario_toml avl avl_mass airfoil record_csv inputs_csv cli_specs cli_args su2 fluent vspaero)
+TARGETS=(aircraft_toml geometry_toml scenario_toml avl avl_mass airfoil record_csv inputs_csv cli_specs cli_args su2 fluent vspaero oscillate_args fit_forced_args)
 TRIPLE="$(rustc -vV | sed -n 's/^host: //p')"
 # Where cargo puts the targets and the smoke logs: fuzz/target, or CARGO_TARGET_DIR when set.
 TARGET_DIR="${CARGO_TARGET_DIR:-target}"

@@ -145,7 +145,7 @@ fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
     let outcome = export_jsbsim::run(&request)?;
     print_notes(&outcome.loaded.notes);
     for w in outcome.warnings.as_slice() {
-        eprintln!("warning: {w}");
+        crate::output::warning(w);
     }
     let model = &outcome.model;
     let written = model.write(&args.output, &paths(&request.aircraft.files()))?;
@@ -182,6 +182,11 @@ fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
         Some(path) => Some((path, outcome.mass_text(&request)?)),
         None => None,
     };
+    // Both destinations are checked before either is written (and may not be one path).
+    let outputs: Vec<&Path> = std::iter::once(args.output.as_path())
+        .chain(args.mass.as_deref())
+        .collect();
+    csv_out::check_destinations(&outputs, &[], &inputs)?;
     csv_out::write_text(&args.output, &inputs, &outcome.avl)?;
     match mass {
         Some((mass_path, mass_text)) => {

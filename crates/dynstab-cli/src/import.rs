@@ -138,7 +138,7 @@ fn stab(a: &VspaeroArgs, s: &StabOutcome) -> anyhow::Result<()> {
         crate::output::note(n);
     }
     for w in s.warnings.as_slice() {
-        eprintln!("warning: {w}");
+        crate::output::warning(w);
     }
     Ok(())
 }

@@ -82,21 +82,24 @@ fn parse_cli() -> Cli {
 /// as option values. The fuzz targets of the argument grammars call this.
 fn parse_args(args: Vec<String>) -> (Result<Cli, clap::Error>, Vec<String>) {
     use clap::{CommandFactory, FromArgMatches};
-    fn negative_numbers(cmd: clap::Command) -> clap::Command {
-        cmd.mut_args(|a| {
-            if a.get_action().takes_values() {
-                a.allow_negative_numbers(true)
-            } else {
-                a
-            }
-        })
-        .mut_subcommands(negative_numbers)
-    }
     let (args, notes) = deprecated::rewrite(args);
     let cli = negative_numbers(Cli::command())
         .try_get_matches_from(args)
         .and_then(|matches| Cli::from_arg_matches(&matches));
     (cli, notes)
+}
+
+/// `cmd` with every option that takes a value accepting a negative number after a space, in
+/// every subcommand.
+fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(negative_numbers)
 }
 
 fn main() {

@@ -209,6 +209,21 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     } else {
         "time steps".to_string()
     };
+    // Every destination (numbered per run) is checked before the time marching, once prepare
+    // has read every file the inputs name, so a bad one writes nothing and wastes no run.
+    let files = request.files();
+    let inputs = paths(&files);
+    let outputs: Vec<PathBuf> = (0..count)
+        .filter_map(|i| a.output.as_ref().map(|p| numbered(p, i, count)))
+        .collect();
+    let plots: Vec<PathBuf> = (0..count)
+        .filter_map(|i| a.plot.as_ref().map(|p| numbered(p, i, count)))
+        .collect();
+    csv_out::check_destinations(
+        &outputs.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &plots.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &inputs,
+    )?;
     let bar = crate::progress::bar(prepared.total_steps, &what);
     let outcome = oscillate::solve(&prepared, &|| bar.inc(1));
     bar.finish_and_clear();
@@ -217,9 +232,9 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     for (i, r) in outcome.runs.iter().enumerate() {
         for w in r.warnings.as_slice() {
             if count > 1 {
-                eprintln!("warning: run {}: {w}", i + 1);
+                crate::output::warning(format_args!("run {}: {w}", i + 1));
             } else {
-                eprintln!("warning: {w}");
+                crate::output::warning(w);
             }
         }
     }
@@ -336,7 +351,7 @@ fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
         outln!("coarser Δ: relative change against a run with {n} steps per cycle");
     }
     for n in &f.notes {
-        eprintln!("note: {n}");
+        crate::output::note(n);
     }
     outln!();
     Ok(())
@@ -371,7 +386,7 @@ fn write_aero(a: &OscillateArgs, request: &OscillateRequest, path: &Path) -> any
         outln!("{name:<14} {v:>13.6e}");
     }
     for n in &split.notes {
-        eprintln!("note: {n}");
+        crate::output::note(n);
     }
     outln!("wrote {}", path.display());
     Ok(())

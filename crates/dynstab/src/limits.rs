@@ -285,6 +285,30 @@ impl Estimate {
         Estimate::simulation(&scenario.options, scenario.wind.as_ref())
     }
 
+    /// A streamed run (`simulate --output-dt`, `commands::simulate::run_prepared`): every RK4
+    /// step is computed, but only the rows due every `output_dt` are kept, so the memory is that
+    /// of `duration/output_dt + 1` rows (at most the steps' rows) and the processor time that of
+    /// every step.
+    pub fn streamed_scenario(scenario: &Scenario, output_dt: Option<f64>) -> Estimate {
+        let full = Estimate::scenario(scenario);
+        let Some(output_dt) = output_dt.filter(|d| d.is_finite() && *d > 0.0) else {
+            return full;
+        };
+        let steps = rows(&scenario.options);
+        // Float to integer saturates; a non-finite or huge ratio keeps the steps' count.
+        let kept = ((scenario.options.duration / output_dt).ceil() as u128 + 1).min(steps);
+        let turbulence = turbulence_samples(scenario.wind.as_ref(), scenario.options.duration);
+        Estimate {
+            what: format!(
+                "a simulation of {} steps keeping {} rows",
+                format_count(steps),
+                format_count(kept)
+            ),
+            memory_bytes: kept * std::mem::size_of::<Sample>() as u128 + turbulence * 8,
+            cpu_seconds: full.cpu_seconds,
+        }
+    }
+
     /// A sweep of `runs` runs of `scenario`: every trajectory is kept (for the table and the
     /// plot), and each run builds its own turbulence.
     pub fn sweep(scenario: &Scenario, runs: usize) -> Estimate {
@@ -526,5 +550,25 @@ mod tests {
             e.check(&Limits::default()).unwrap_err().resource,
             Resource::CpuTime
         );
+    }
+
+    #[test]
+    fn a_streamed_run_needs_the_memory_of_its_kept_rows_and_the_time_of_its_steps() {
+        let mut long =
+            Scenario::new(crate::aircraft::Aircraft::load_named_or_file("navion").unwrap());
+        long.options = options(100_000.0, 0.001);
+        let full = Estimate::scenario(&long);
+        let streamed = Estimate::streamed_scenario(&long, Some(100.0));
+        // 10⁸ steps, 1001 rows kept.
+        assert_eq!(
+            streamed.memory_bytes,
+            1001 * std::mem::size_of::<Sample>() as u128
+        );
+        assert_eq!(streamed.cpu_seconds, full.cpu_seconds);
+        assert!(full.memory_bytes > 10_000 * streamed.memory_bytes);
+        assert_eq!(Estimate::streamed_scenario(&long, None), full);
+        // An output step finer than the integration step keeps at most every step.
+        let fine = Estimate::streamed_scenario(&long, Some(1e-9));
+        assert_eq!(fine.memory_bytes, full.memory_bytes);
     }
 }

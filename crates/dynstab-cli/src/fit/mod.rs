@@ -4,7 +4,7 @@
 //! `fit_free` or `fit_static` and prints a table or JSON. Methods and units are in
 //! `docs/estimation.md`.
 
-mod forced;
+pub(crate) mod forced;
 mod free;
 mod static_sweep;
 
@@ -52,22 +52,9 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     }
 }
 
-/// The `fit forced` request these arguments give (`None` for the other methods), as
-/// [`forced::run`] builds it: for the argument-grammar fuzz target (fuzz/fuzz_targets).
-#[allow(
-    dead_code,
-    reason = "called by the fit_forced_args fuzz target, not by the binary"
-)]
-pub fn forced_request(args: &FitArgs) -> Option<dynstab::commands::fit_forced::FitForcedRequest> {
-    match &args.method {
-        Method::Forced(a) => Some(a.request()),
-        _ => None,
-    }
-}
-
 /// Notes of a fit, on stderr.
 pub(crate) fn print_notes(notes: &[String]) {
     for n in notes {
-        eprintln!("note: {n}");
+        crate::output::note(n);
     }
 }

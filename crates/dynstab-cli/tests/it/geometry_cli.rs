@@ -223,4 +223,30 @@ fn an_avl_geometry_runs_with_avls_core_by_default_and_every_output_says_so() {
             "{text}"
         );
     }
+    // The JSON documents of the flying commands name it too (`vortex_core`).
+    let mass = example("uav.mass");
+    for command in ["modes", "bode", "simulate"] {
+        let mut args = vec![
+            command,
+            uav.as_str(),
+            "--mass",
+            mass.as_str(),
+            "--speed",
+            "15",
+            "--json",
+        ];
+        match command {
+            "simulate" => args.extend(["--duration", "1"]),
+            "bode" => args.extend(["--from", "elevator", "--to", "q"]),
+            _ => {}
+        }
+        let doc = cli_support::json(&args);
+        assert_eq!(
+            doc["vortex_core"], "AVL (Leishman R⁴, VRCOREC 0, VRCOREW 2)",
+            "{command}: {doc}"
+        );
+    }
+    // An aircraft file has no lattice and its documents no such key.
+    let doc = cli_support::json(&["modes", "navion", "--json"]);
+    assert!(doc.get("vortex_core").is_none(), "{doc}");
 }

@@ -55,10 +55,15 @@ fn report(dir: &Path, args: &[&str]) -> String {
         .arg(&out)
         .assert()
         .success();
-    // No progress bar when the output is not a terminal: at most the notes on how a geometry
-    // was built.
+    // No progress bar when the output is not a terminal: at most the diagnostics (notes on how
+    // a geometry was built, the page's validity warnings).
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
-    assert!(stderr.lines().all(|l| l.starts_with("note: ")), "{stderr}");
+    assert!(
+        stderr
+            .lines()
+            .all(|l| l.starts_with("note: ") || l.starts_with("warning: ")),
+        "{stderr}"
+    );
     std::fs::read_to_string(out).unwrap()
 }
 

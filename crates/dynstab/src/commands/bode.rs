@@ -43,6 +43,10 @@ pub struct BodeReport {
     pub peak: Option<BodePeak>,
     /// Units of the document.
     pub units: &'static str,
+    /// The vortex kernel of the lattice, for an aircraft built from a geometry (left out of the
+    /// JSON otherwise; docs/vlm.md, "Vortex core").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vortex_core: Option<String>,
 }
 
 /// The largest magnitude of a frequency response.
@@ -81,6 +85,7 @@ pub fn bode_report(aircraft: &Aircraft, options: &BodeOptions) -> Result<BodeRep
         response,
         peak,
         units: "SI, rad; omega rad/s; magnitude output units per input unit; phase deg",
+        vortex_core: None,
     })
 }
 
@@ -166,8 +171,9 @@ pub fn run(request: &BodeRequest) -> Result<BodeOutcome> {
         omega_min_rad_s: request.w_min,
         omega_max_rad_s: request.w_max,
     };
-    let document = bode_report(&loaded.aircraft, &options)
+    let mut document = bode_report(&loaded.aircraft, &options)
         .context_with(|| format!("linearizing '{}'", loaded.aircraft.name))?;
+    document.vortex_core = loaded.vortex_core().map(|c| c.describe());
     Ok(BodeOutcome { loaded, document })
 }
 

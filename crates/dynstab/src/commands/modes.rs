@@ -50,6 +50,10 @@ pub struct ModesReport {
     /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
     #[serde(skip_serializing_if = "crate::validity::Warnings::is_empty")]
     pub warnings: crate::validity::Warnings,
+    /// The vortex kernel of the lattice, for an aircraft built from a geometry (left out of the
+    /// JSON otherwise): which one ran, as `derivatives` says it (docs/vlm.md, "Vortex core").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vortex_core: Option<String>,
 }
 
 /// Trims `aircraft` level at its reference condition, linearizes, names and grades the modes
@@ -89,6 +93,7 @@ pub fn modes_report_from(
         linearization_check: check,
         units: "eigenvalues 1/s; frequencies rad/s; times s; SI dimensional derivatives (see docs/linear.md)",
         warnings,
+        vortex_core: None,
     };
     crate::validity::require_finite(&format!("modes of {}", aircraft.name), &report)?;
     Ok(report)
@@ -179,6 +184,10 @@ pub fn run(request: &ModesRequest) -> Result<ModesOutcome> {
         None => modes_report(aircraft, &request.grading),
     }
     .context_with(|| format!("linearizing '{}'", aircraft.name))?;
+    let document = ModesReport {
+        vortex_core: loaded.vortex_core().map(|c| c.describe()),
+        ..document
+    };
     Ok(ModesOutcome { loaded, document })
 }
 

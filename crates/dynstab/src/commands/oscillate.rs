@@ -788,17 +788,10 @@ fn run_name(argument: &str, spec: &OscillationSpec, i: usize, count: usize) -> S
 /// Fails when any number of the run's document or history is NaN or infinite, naming it.
 ///
 /// A coefficient with no first harmonic (the drag of a symmetric wing yawing or pitching about
-/// 0°, a pure second harmonic) has an infinite `higher_harmonic_ratio`: a property of the
-/// record, not a failed number (how the fit treats such a coefficient is `fit forced`'s, issue
-/// 22 item 8), so that ratio alone is exempt; every other number is checked.
+/// 0°, a pure second harmonic) has no `higher_harmonic_ratio` (`None`, JSON `null`: the fit
+/// stands, `fit forced`'s rule, issue 22 item 8), so it passes this check.
 fn require_finite_run(run: &ForcedOscillation, what: &str) -> Result<()> {
-    let mut checked = run.clone();
-    for c in checked.fit.coefficients.values_mut() {
-        if c.higher_harmonic_ratio == f64::INFINITY {
-            c.higher_harmonic_ratio = 0.0;
-        }
-    }
-    crate::validity::require_finite(what, &checked)?;
+    crate::validity::require_finite(what, run)?;
     let h = &run.history;
     let series = [
         ("t", &h.t),

@@ -280,10 +280,10 @@ pub fn prepare(request: &SimulateRequest) -> Result<PreparedRun> {
         )));
     }
     let prepared = request.run.prepare()?;
-    request
-        .run
-        .limits
-        .check(&Estimate::scenario(&prepared.scenario))?;
+    request.run.limits.check(&Estimate::streamed_scenario(
+        &prepared.scenario,
+        request.output_dt,
+    ))?;
     Ok(prepared)
 }
 
@@ -307,7 +307,8 @@ pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<
         departure: end.departure,
         stop: end.stop,
     };
-    let (summary, written) = recorder.finish(&scenario, &result)?;
+    let (mut summary, written) = recorder.finish(&scenario, &result)?;
+    summary.vortex_core = loaded.vortex_core().map(|c| c.describe());
     let result = RunResult {
         trajectory: written.clone(),
         ..result
@@ -365,6 +366,10 @@ pub struct SimulationSummary {
     /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
     #[serde(skip_serializing_if = "Warnings::is_empty")]
     pub warnings: Warnings,
+    /// The vortex kernel of the lattice, for an aircraft built from a geometry (left out of the
+    /// JSON otherwise; docs/vlm.md, "Vortex core").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vortex_core: Option<String>,
 }
 
 /// What a streamed run keeps: the rows due at the output interval, and the running values of
@@ -468,6 +473,7 @@ impl<'a> Recorder<'a> {
             final_airspeed_m_s: last.air.airspeed,
             final_altitude_m: last.state.altitude,
             final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
+            vortex_core: None,
             warnings: w,
         };
         require_finite(&format!("simulation of {}", scenario.aircraft.name), &s)?;
@@ -629,6 +635,7 @@ pub fn simulation_summary(
         final_airspeed_m_s: last.air.airspeed,
         final_altitude_m: last.state.altitude,
         final_euler_rad: [last.state.phi, last.state.theta, last.state.psi],
+        vortex_core: None,
         warnings: Warnings::new(),
     })
 }
