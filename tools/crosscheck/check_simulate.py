@@ -136,8 +136,11 @@ def main():
         times, ref = scipy_solution(amps)
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "out.csv")
-            subprocess.run([binary, "simulate", "seed2-fighter", *flags, "--duration", "20",
-                            "--dt", "0.01", "-o", path], check=True, stdout=subprocess.DEVNULL)
+            # The paper's cases start from the aircraft file's [initial] state, not from trim
+            # (simulate trims by default since issue 22): --no-trim.
+            subprocess.run([binary, "simulate", "seed2-fighter", "--no-trim", *flags,
+                            "--duration", "20", "--dt", "0.01", "-o", path],
+                           check=True, stdout=subprocess.DEVNULL)
             header, data = read_csv(path)
         if data.shape[0] != len(times):
             print(f"{name}: dynstab gave {data.shape[0]} rows, expected {len(times)}")

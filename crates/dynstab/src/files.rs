@@ -142,10 +142,10 @@ pub fn protecting_inputs<T>(f: impl FnOnce() -> T) -> T {
 fn record_read(path: &Path) {
     if let Ok(canonical) = path.canonicalize() {
         SCOPE.with(|s| {
-            if let Some(scope) = s.borrow_mut().as_mut() {
-                if !scope.read.contains(&canonical) {
-                    scope.read.push(canonical);
-                }
+            if let Some(scope) = s.borrow_mut().as_mut()
+                && !scope.read.contains(&canonical)
+            {
+                scope.read.push(canonical);
             }
         });
     }
