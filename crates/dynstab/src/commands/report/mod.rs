@@ -3,8 +3,10 @@
 //! responses of the key channels, 3-2-1-1 responses on each axis and to a lateral gust, the
 //! Dutch roll under a crosswind step, and the fits of any records. It is assembled from the
 //! other commands' documents ([`trim_report`], [`modes_report`], [`bode_report`],
-//! [`dutch_roll_report`], [`simulation_summary`], the forced-oscillation fit), computed here
-//! once; the HTML page (`report::html`) only lays them out.
+//! [`dutch_roll_report`],
+//! [`simulation_summary_of`](crate::commands::simulate::simulation_summary_of), the
+//! forced-oscillation fit), computed here once; the HTML page (`report::html`) only lays them
+//! out.
 
 use std::path::PathBuf;
 
