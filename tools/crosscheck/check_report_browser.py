@@ -230,9 +230,10 @@ def main():
             if run.returncode != 0:
                 fail(case, f"dynstab report failed: {run.stderr}")
                 continue
-            # Without a terminal no progress bar: stderr holds at most the notes on how a
-            # geometry's aircraft was built.
-            stray = [l for l in run.stderr.splitlines() if l.strip() and not l.startswith("note: ")]
+            # Without a terminal no progress bar: stderr holds at most the diagnostics (notes on
+            # how a geometry's aircraft was built, the page's validity warnings; issue 22).
+            stray = [l for l in run.stderr.splitlines()
+                     if l.strip() and not l.startswith(("note: ", "warning: "))]
             if stray:
                 fail(case, f"report wrote to stderr without a terminal: {stray!r}")
             refs = external_references(out.read_text())
