@@ -105,6 +105,35 @@ pub fn request_from_value<R: Serialize + DeserializeOwned>(value: serde_json::Va
     Ok(request)
 }
 
+/// What a command's `run` gives to show: the document `--json` prints, the text the command
+/// prints without it, and the notes and validity warnings the CLI writes on standard error.
+///
+/// Every command's outcome implements it, so the CLI, the Python package (`to_dict()`,
+/// `repr()`, `warnings.warn`) and study workers show one result the same way. Printing is
+/// the caller's: the CLI writes `text` or `json` on standard output, `note:` and `warning:`
+/// lines on standard error.
+pub trait CommandOutput {
+    /// The document `--json` prints (the same values; key order is the printer's).
+    fn json(&self) -> Result<serde_json::Value>;
+    /// The text the command prints on standard output without `--json` (the table; not the
+    /// lines about files written, which depend on the output options, nor the diagnostics).
+    fn text(&self) -> String;
+    /// What a user should know about how the input was read or built (the CLI's `note:`
+    /// lines).
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// The validity warnings of the result (docs/validity.md; the CLI's `warning:` lines).
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
+}
+
+/// A serialisable document as the JSON value `--json` prints (for [`CommandOutput::json`]).
+pub fn json_value(document: &impl Serialize) -> Result<serde_json::Value> {
+    serde_json::to_value(document).map_err(|e| Error::Request(format!("result as JSON: {e}")))
+}
+
 /// On or off (`--apparent-mass on|off`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
