@@ -105,6 +105,9 @@ impl AircraftArgs {
             xcg: self.xcg,
             apparent_mass: self.apparent_mass.into(),
             vortex_core: self.vortex_core.into(),
+            // The command line names aircraft by file or built-in; inline documents are the
+            // library's and the Python package's.
+            aircraft_toml: None,
         }
     }
 }

@@ -91,6 +91,11 @@ pub struct AircraftInput {
     pub apparent_mass: Switch,
     /// Vortex kernel of a geometry's lattice.
     pub vortex_core: VortexCoreChoice,
+    /// An aircraft TOML document given inline instead of a file (docs/aircraft-format.md):
+    /// how the Python package passes an edited aircraft object and a study worker receives
+    /// one, as plain data. `aircraft` is then only the name errors call it by (it may be
+    /// empty); not with `mass` (a geometry is a file or a built-in).
+    pub aircraft_toml: Option<String>,
 }
 
 impl LoadedAircraft {
@@ -128,7 +133,10 @@ impl AircraftInput {
 
     /// The files this input reads (an output must never replace one of them).
     pub fn files(&self) -> Vec<PathBuf> {
-        let mut files = vec![PathBuf::from(&self.aircraft)];
+        let mut files = Vec::new();
+        if self.aircraft_toml.is_none() {
+            files.push(PathBuf::from(&self.aircraft));
+        }
         files.extend(self.mass.clone());
         files
     }
@@ -144,6 +152,21 @@ impl AircraftInput {
     /// request's `max_memory`/`max_cpu`, where the command has them), as `derivatives` refuses
     /// it.
     pub fn load_within(&self, limits: &LimitsRequest) -> Result<LoadedAircraft> {
+        if let Some(text) = &self.aircraft_toml {
+            if self.mass.is_some() {
+                return Err(Error::Request(
+                    "an inline aircraft (aircraft_toml) takes no mass file: --mass makes the input a geometry file".into(),
+                ));
+            }
+            let label = if self.aircraft.trim().is_empty() {
+                "inline aircraft".to_string()
+            } else {
+                format!("inline aircraft '{}'", self.aircraft)
+            };
+            self.refuse_geometry_options()?;
+            let aircraft = Aircraft::from_toml_str(text, &label)?;
+            return self.at_requested_condition(aircraft);
+        }
         if self.aircraft.trim().is_empty() {
             return Err(Error::Request(
                 "no aircraft given: a built-in name (dynstab list), an aircraft file, or a geometry with --mass FILE.mass".into(),
@@ -162,6 +185,12 @@ impl AircraftInput {
                 "'{name}' is a geometry: give its mass with --mass FILE.mass and the flight with --speed or --cl"
             )));
         }
+        self.refuse_geometry_options()?;
+        self.at_requested_condition(Aircraft::load_named_or_file(name)?)
+    }
+
+    /// Refuses the options that apply to a geometry only, for an aircraft file.
+    fn refuse_geometry_options(&self) -> Result<()> {
         if self.cl.is_some() {
             return Err(Error::Request(
                 "--cl applies to a geometry, which needs --mass FILE.mass".into(),
@@ -176,7 +205,11 @@ impl AircraftInput {
                     .into(),
             ));
         }
-        let mut aircraft = Aircraft::load_named_or_file(name)?;
+        Ok(())
+    }
+
+    /// An aircraft file's aircraft at the requested CG, condition and density.
+    fn at_requested_condition(&self, mut aircraft: Aircraft) -> Result<LoadedAircraft> {
         if let Some(x) = self.xcg {
             aircraft = aircraft
                 .with_xcg(x)

@@ -59,6 +59,7 @@ pub mod fit_free;
 pub mod fit_static;
 pub mod import_vspaero;
 pub mod input;
+pub mod model;
 pub mod modes;
 pub mod oscillate;
 pub mod report;

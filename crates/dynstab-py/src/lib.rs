@@ -1,0 +1,453 @@
+//! `dynstab._native`: the Python package's one door into the library.
+//!
+//! Every command goes through [`run`]: the command's name and its request as JSON (the
+//! library's `commands::<cmd>` request type: the CLI's flags with dashes as underscores), the
+//! library's `commands::<cmd>::run` — the call the CLI makes — and back a dict with the
+//! `--json` document (as JSON text, parsed lazily by the Python side), the CLI's text table,
+//! the notes and validity warnings, and the command's arrays and file contents. The GIL is
+//! released for the whole computation, and a panic is caught and raised as `DynstabError`
+//! (none is expected: a panic is a bug, reported as one). The pure-Python package around it
+//! is `python/dynstab` (docs/python.md).
+
+use std::collections::BTreeMap;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use dynstab::commands::{self, CommandOutput, model, request_from_value};
+use numpy::IntoPyArray;
+use numpy::ndarray::Array2;
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+
+create_exception!(
+    _native,
+    DynstabError,
+    PyValueError,
+    "An error of dynstab: bad input (the message names the file, line and field), impossible \
+     physics or a numerical failure; the same message the command line prints after `error:`."
+);
+
+/// What a command gives back, before it becomes Python objects (built without the GIL).
+#[derive(Default)]
+struct Output {
+    /// The `--json` document as JSON text.
+    json: String,
+    /// The CLI's text table.
+    text: String,
+    notes: Vec<String>,
+    warnings: Vec<String>,
+    /// A table of series: column names, units and row-major values (rows × columns).
+    table: Option<Table>,
+    /// Files the command makes, by name, with their text (exports, reports, aircraft files).
+    files: BTreeMap<String, String>,
+    /// The files written on request (`outputs`), in order.
+    written: Vec<String>,
+    /// Seconds spent in the library (the command's `run` and its documents).
+    library_seconds: f64,
+}
+
+/// Series as a table (the CSV the CLI writes).
+struct Table {
+    columns: Vec<String>,
+    units: Vec<String>,
+    values: Vec<f64>,
+}
+
+/// An error of the library as the CLI prints it: the message, then one `caused by:` line per
+/// cause.
+fn message(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        text.push_str(&format!("\n  caused by: {cause}"));
+        source = cause.source();
+    }
+    text
+}
+
+/// Output files asked for by keyword (`plot=`, `output=`, `write_aero=`, …): option name →
+/// path. Written atomically, never over an input of the command (as the CLI writes them).
+type Outputs = BTreeMap<String, PathBuf>;
+
+/// Runs a typed command: the request from JSON (unknown keys refused), `run`, the document.
+fn typed<R, O>(
+    request: Value,
+    run: impl FnOnce(&R) -> dynstab::Result<O>,
+    extras: impl FnOnce(&R, &O, &mut Output) -> dynstab::Result<()>,
+) -> dynstab::Result<Output>
+where
+    R: Serialize + DeserializeOwned,
+    O: CommandOutput,
+{
+    let request: R = request_from_value(request)?;
+    let start = Instant::now();
+    let outcome = run(&request)?;
+    let document = outcome.json()?;
+    let mut out = Output {
+        json: serde_json::to_string(&document)
+            .map_err(|e| dynstab::Error::Request(format!("result as JSON: {e}")))?,
+        text: outcome.text(),
+        notes: outcome.notes(),
+        warnings: outcome.warnings(),
+        ..Output::default()
+    };
+    extras(&request, &outcome, &mut out)?;
+    out.library_seconds = start.elapsed().as_secs_f64();
+    Ok(out)
+}
+
+/// No extras.
+fn none<R, O>(_: &R, _: &O, _: &mut Output) -> dynstab::Result<()> {
+    Ok(())
+}
+
+/// Refuses an output option the command does not have.
+fn check_outputs(command: &str, outputs: &Outputs, allowed: &[&str]) -> dynstab::Result<()> {
+    match outputs.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(dynstab::Error::Request(format!(
+            "unknown output option '{k}' of {command} (it takes: {})",
+            if allowed.is_empty() {
+                "none".to_string()
+            } else {
+                allowed.join(", ")
+            }
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Writes `text` to `path` atomically, refusing to replace any of `inputs`.
+fn write_text(
+    path: &Path,
+    inputs: &[PathBuf],
+    text: &str,
+    out: &mut Output,
+) -> dynstab::Result<()> {
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    dynstab::files::write_all_atomic(&[(path.to_path_buf(), text)], &inputs)?;
+    out.written.push(path.display().to_string());
+    Ok(())
+}
+
+/// Runs one command by name (`trim`, `modes`, … as the Python functions are named).
+fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result<Output> {
+    use commands::*;
+    let allowed: &[&str] = match command {
+        "modes" => &["plot"],
+        "simulate" => &["output", "plot"],
+        "derivatives" => &["write_aero", "loading"],
+        "report" | "export_avl" | "state_space" | "import_vspaero" | "export_jsbsim" => &["output"],
+        _ => &[],
+    };
+    check_outputs(command, outputs, allowed)?;
+    match command {
+        "trim" => typed(request, trim::run, none),
+        "modes" => typed(request, modes::run, |r: &modes::ModesRequest, o, out| {
+            if let Some(path) = outputs.get("plot") {
+                o.s_plane()
+                    .save_unless_input(path, &paths(&r.aircraft.files()))?;
+                out.written.push(path.display().to_string());
+            }
+            Ok(())
+        }),
+        "bode" => typed(request, bode::run, none),
+        "simulate" => typed(
+            request,
+            simulate::run,
+            |r: &simulate::SimulateRequest, o, out| {
+                let (columns, units, values) = o.columns();
+                out.table = Some(Table {
+                    columns,
+                    units,
+                    values,
+                });
+                let inputs = r.run.files();
+                if let Some(path) = outputs.get("output") {
+                    dynstab::io::csv_out::write_trajectory(path, &paths(&inputs), &o.written)?;
+                    out.written.push(path.display().to_string());
+                }
+                if let Some(path) = outputs.get("plot") {
+                    o.figure().save_unless_input(path, &paths(&inputs))?;
+                    out.written.push(path.display().to_string());
+                }
+                Ok(())
+            },
+        ),
+        "sweep" => typed(request, sweep::run, none),
+        "dutch_roll" => typed(request, dutch_roll::run, none),
+        "derivatives" => typed(
+            request,
+            derivatives::run,
+            |r: &derivatives::DerivativesRequest, o, out| {
+                // The aircraft file `--write-aero` writes, where the request has what it
+                // needs (the mass and the speed).
+                if let Ok(toml) = o.aircraft_toml(r) {
+                    out.files.insert("aircraft.toml".into(), toml);
+                }
+                let inputs = r.files();
+                if let Some(path) = outputs.get("write_aero") {
+                    write_text(path, &inputs, &o.aircraft_toml(r)?, out)?;
+                }
+                if let Some(path) = outputs.get("loading") {
+                    write_text(path, &inputs, &o.span_loading_csv()?, out)?;
+                }
+                Ok(())
+            },
+        ),
+        "oscillate" => typed(request, oscillate::run, none),
+        "fit_forced" => typed(request, fit_forced::run, none),
+        "fit_free" => typed(request, fit_free::run, none),
+        "fit_static" => typed(request, fit_static::run, none),
+        "report" => typed(
+            request,
+            |r: &report::ReportRequest| report::run(r, &mut |_| {}),
+            |r: &report::ReportRequest, o, out| {
+                let html = report::html::stability_report_html(&o.run)?;
+                if let Some(path) = outputs.get("output") {
+                    write_text(path, &r.files(), &html, out)?;
+                }
+                out.files.insert("report.html".into(), html);
+                Ok(())
+            },
+        ),
+        "export_jsbsim" => typed(request, export_jsbsim::run, none),
+        "export_avl" => typed(request, export_avl::run, none),
+        "state_space" => typed(
+            request,
+            state_space::run,
+            |r: &state_space::StateSpaceRequest, o, out| {
+                if let Some(path) = outputs.get("output") {
+                    write_text(path, &r.aircraft.files(), &o.text, out)?;
+                }
+                Ok(())
+            },
+        ),
+        "import_vspaero" => typed(request, import_vspaero::run, none),
+        other => Err(dynstab::Error::Request(format!(
+            "unknown command '{other}' (the commands: {})",
+            COMMANDS.join(", ")
+        ))),
+    }
+}
+
+/// The request of `command` with every option at its default, as a JSON value: the keys a
+/// call takes (the CLI's flags with dashes as underscores) and their defaults.
+fn default_request(command: &str) -> dynstab::Result<Value> {
+    use commands::*;
+    fn of<R: Serialize + DeserializeOwned>() -> dynstab::Result<Value> {
+        // An empty request is every option at its default (`#[serde(default)]` requests).
+        let request: R = request_from_value(Value::Object(Default::default()))?;
+        json_value(&request)
+    }
+    match command {
+        "trim" => of::<trim::TrimRequest>(),
+        "modes" => of::<modes::ModesRequest>(),
+        "bode" => of::<bode::BodeRequest>(),
+        "simulate" => of::<simulate::SimulateRequest>(),
+        "sweep" => of::<sweep::SweepRequest>(),
+        "dutch_roll" => of::<dutch_roll::DutchRollRequest>(),
+        "derivatives" => of::<derivatives::DerivativesRequest>(),
+        "oscillate" => of::<oscillate::OscillateRequest>(),
+        "fit_forced" => of::<fit_forced::FitForcedRequest>(),
+        "fit_free" => of::<fit_free::FitFreeRequest>(),
+        "fit_static" => of::<fit_static::FitStaticRequest>(),
+        "report" => of::<report::ReportRequest>(),
+        "export_jsbsim" => of::<export_jsbsim::ExportJsbsimRequest>(),
+        "export_avl" => of::<export_avl::ExportAvlRequest>(),
+        "state_space" => of::<state_space::StateSpaceRequest>(),
+        "import_vspaero" => of::<import_vspaero::ImportVspaeroRequest>(),
+        other => Err(dynstab::Error::Request(format!(
+            "unknown command '{other}' (the commands: {})",
+            COMMANDS.join(", ")
+        ))),
+    }
+}
+
+/// The request of `command` with every option at its default, as JSON text.
+#[pyfunction]
+fn defaults(command: &str) -> PyResult<String> {
+    guarded(|| default_request(command).map(|v| v.to_string())).map_err(DynstabError::new_err)
+}
+
+/// The commands [`run`] takes, by their Python names.
+const COMMANDS: &[&str] = &[
+    "trim",
+    "modes",
+    "bode",
+    "simulate",
+    "sweep",
+    "dutch_roll",
+    "derivatives",
+    "oscillate",
+    "fit_forced",
+    "fit_free",
+    "fit_static",
+    "report",
+    "export_jsbsim",
+    "export_avl",
+    "state_space",
+    "import_vspaero",
+];
+
+fn paths(files: &[PathBuf]) -> Vec<&Path> {
+    files.iter().map(PathBuf::as_path).collect()
+}
+
+/// Runs `f` in the library's input-protection scope, turning an error or a panic into the
+/// message Python raises.
+fn guarded<T>(f: impl FnOnce() -> dynstab::Result<T>) -> Result<T, String> {
+    match catch_unwind(AssertUnwindSafe(|| dynstab::files::protecting_inputs(f))) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(e)) => Err(message(&e)),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(format!(
+                "internal error (a bug in dynstab, please report it with the call): {what}"
+            ))
+        }
+    }
+}
+
+/// Parses a JSON argument from the Python side.
+fn json_arg(name: &str, text: &str) -> Result<Value, String> {
+    serde_json::from_str(text).map_err(|e| format!("{name}: not JSON: {e}"))
+}
+
+/// Runs `command` on `request` (JSON text of the request's fields) and writes the files that
+/// `outputs` (JSON text: output option → path) asks for. Returns a dict: `json` (the document
+/// as JSON text), `text`, `notes`, `warnings`, `files` (name → text), `written` (paths),
+/// `library_seconds`, and for a table of series `columns`, `units`, `values` (2-D float64).
+#[pyfunction]
+#[pyo3(signature = (command, request, outputs = "{}"))]
+fn run<'py>(
+    py: Python<'py>,
+    command: &str,
+    request: &str,
+    outputs: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (command, request, outputs) = (command.to_owned(), request.to_owned(), outputs.to_owned());
+    let out = py
+        .detach(move || {
+            let request = json_arg("request", &request)?;
+            let outputs: Outputs = serde_json::from_str(&outputs)
+                .map_err(|e| format!("outputs: not a map of option to path: {e}"))?;
+            guarded(|| dispatch(&command, request, &outputs))
+        })
+        .map_err(DynstabError::new_err)?;
+    let d = PyDict::new(py);
+    d.set_item("json", out.json)?;
+    d.set_item("text", out.text)?;
+    d.set_item("notes", out.notes)?;
+    d.set_item("warnings", out.warnings)?;
+    d.set_item("files", out.files)?;
+    d.set_item("written", out.written)?;
+    d.set_item("library_seconds", out.library_seconds)?;
+    if let Some(table) = out.table {
+        let cols = table.columns.len();
+        let rows = if cols == 0 {
+            0
+        } else {
+            table.values.len() / cols
+        };
+        let values = Array2::from_shape_vec((rows, cols), table.values)
+            .map_err(|e| DynstabError::new_err(format!("internal error: table shape: {e}")))?;
+        d.set_item("columns", table.columns)?;
+        d.set_item("units", table.units)?;
+        d.set_item("values", values.into_pyarray(py))?;
+    }
+    Ok(d)
+}
+
+/// Describes an aircraft input (JSON text of `AircraftInput`'s fields): name, model,
+/// derivatives, mass, reference, condition, gravity, TOML (where writable), notes — as JSON.
+#[pyfunction]
+fn describe_aircraft(py: Python<'_>, input: &str) -> PyResult<String> {
+    let input = input.to_owned();
+    py.detach(move || {
+        let value = json_arg("aircraft", &input)?;
+        guarded(|| {
+            let input: commands::input::AircraftInput = request_from_value(value)?;
+            commands::json_value(&model::describe(&input)?).map(|v| v.to_string())
+        })
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// The aircraft input `input` with `edit` (JSON text of `AircraftEdit`'s fields) applied, as
+/// an aircraft TOML document.
+#[pyfunction]
+fn edited_aircraft_toml(py: Python<'_>, input: &str, edit: &str) -> PyResult<String> {
+    let (input, edit) = (input.to_owned(), edit.to_owned());
+    py.detach(move || {
+        let input = json_arg("aircraft", &input)?;
+        let edit = json_arg("edit", &edit)?;
+        guarded(|| {
+            let input: commands::input::AircraftInput = request_from_value(input)?;
+            let edit: model::AircraftEdit = serde_json::from_value(edit)
+                .map_err(|e| dynstab::Error::Request(format!("aircraft edit: {e}")))?;
+            model::edited_toml(&input, &edit)
+        })
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// Describes a geometry (an `.avl` file, a geometry TOML or a built-in geometry), as JSON.
+#[pyfunction]
+fn describe_geometry(py: Python<'_>, name_or_path: &str) -> PyResult<String> {
+    let name = name_or_path.to_owned();
+    py.detach(move || {
+        guarded(|| commands::json_value(&model::describe_geometry(&name)?).map(|v| v.to_string()))
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// The built-in aircraft: (name, description) pairs.
+#[pyfunction]
+fn builtins() -> Vec<(&'static str, &'static str)> {
+    commands::list()
+}
+
+/// The project's conventions (axes, signs, units): docs/conventions.md.
+#[pyfunction]
+fn conventions() -> &'static str {
+    commands::CONVENTIONS
+}
+
+/// Writes `text` to `path` atomically, never over one of `inputs` (the library's writer).
+#[pyfunction]
+fn write_file(py: Python<'_>, path: PathBuf, text: String, inputs: Vec<PathBuf>) -> PyResult<()> {
+    py.detach(move || {
+        guarded(|| {
+            let mut out = Output::default();
+            write_text(&path, &inputs, &text, &mut out)
+        })
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("DynstabError", m.py().get_type::<DynstabError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("COMMANDS", COMMANDS.to_vec())?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(describe_aircraft, m)?)?;
+    m.add_function(wrap_pyfunction!(edited_aircraft_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(describe_geometry, m)?)?;
+    m.add_function(wrap_pyfunction!(builtins, m)?)?;
+    m.add_function(wrap_pyfunction!(conventions, m)?)?;
+    m.add_function(wrap_pyfunction!(write_file, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,111 @@
+"""Every function's `.to_dict()` equals the release binary's `--json` document for the same
+arguments (wall-clock timings apart), and `repr()` is its text table: the package and the CLI
+make the same library call (docs/python.md)."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+import dynstab
+from conftest import EXAMPLES, INTEROP, cli, cli_json, without_timings
+
+E = str(EXAMPLES)
+UAV, UAV_MASS = f"{E}/uav.avl", f"{E}/uav.mass"
+DATA = f"{E}/data"
+
+# (CLI words, function, positional, keyword arguments): the same run twice.
+CASES = [
+    (["trim", "navion"], dynstab.trim, "navion", {}),
+    (["trim", "navion", "--gamma", "3", "--speed", "60"], dynstab.trim, "navion", dict(gamma=3, speed=60)),
+    (["trim", "navion", "--bank", "30"], dynstab.trim, "navion", dict(bank=30)),
+    (["trim", "f16", "--xcg", "0.3", "--altitude", "1000"], dynstab.trim, "f16", dict(xcg=0.3, altitude=1000)),
+    (["modes", "navion", "--class", "I", "--category", "B"], dynstab.modes, "navion", dict(klass="I", category="B")),
+    (["modes", "seed2-fighter", "--class", "IV", "--category", "A"], dynstab.modes, "seed2-fighter", dict(klass="IV", category="A")),
+    (["modes", "roll-spiral-demo"], dynstab.modes, "roll-spiral-demo", {}),
+    (["modes", UAV, "--mass", UAV_MASS, "--speed", "18"], dynstab.modes, UAV, dict(mass=UAV_MASS, speed=18)),
+    (["bode", "seed2-fighter", "--from", "rudder", "--to", "beta", "--points", "40"], dynstab.bode, "seed2-fighter",
+     dict(from_="rudder", to="beta", points=40)),
+    (["bode", "navion", "--from", "elevator", "--to", "q"], dynstab.bode, "navion", {"from": "elevator", "to": "q"}),
+    (["simulate", "navion", "--input", "elevator:3211:6:1", "--duration", "10"], dynstab.simulate, "navion",
+     dict(input=["elevator:3211:6:1"], duration=10)),
+    (["simulate", "seed2-fighter", "--input", "aileron:doublet:5:0.5", "--duration", "4", "--no-trim"], dynstab.simulate,
+     "seed2-fighter", dict(input=["aileron:doublet:5:0.5"], duration=4, no_trim=True)),
+    (["sweep", "navion", "--param", "Cm_alpha=-1.2,-0.6", "--input", "elevator:doublet:2:1", "--duration", "5"],
+     dynstab.sweep, "navion", dict(param="Cm_alpha=-1.2,-0.6", input=["elevator:doublet:2:1"], duration=5)),
+    (["dutch-roll", "navion", "--crosswind", "step:-5,1"], dynstab.dutch_roll, "navion", dict(crosswind=["step:-5,1"])),
+    (["derivatives", "uav-vtail47", "--alpha", "2", "--beta", "-1"], dynstab.derivatives, "uav-vtail47", dict(alpha=2, beta=-1)),
+    (["derivatives", UAV, "--mass", UAV_MASS, "--alpha", "3"], dynstab.derivatives, UAV, dict(mass=UAV_MASS, alpha=3)),
+    (["fit", "forced", f"{DATA}/forced-pitch.csv", "--axis", "pitch"], dynstab.fit_forced, f"{DATA}/forced-pitch.csv",
+     dict(axis="pitch")),
+    (["fit", "free", f"{DATA}/free-wind-on.csv", "--wind-off", f"{DATA}/free-wind-off.csv", "--inertia", "0.05", "--speed", "15",
+      "--density", "1.225", "--area", "0.48", "--span", "2.0"], dynstab.fit_free, f"{DATA}/free-wind-on.csv",
+     dict(wind_off=f"{DATA}/free-wind-off.csv", inertia=0.05, speed=15, density=1.225, area=0.48, span=2.0)),
+    (["fit", "static", f"{DATA}/static-beta.csv", "--angle", "beta"], dynstab.fit_static, f"{DATA}/static-beta.csv",
+     dict(angle="beta")),
+    (["oscillate", "uav", "--axis", "pitch", "--amplitude", "1", "--reduced-frequency", "0.2", "--cycles", "2",
+      "--steps-per-cycle", "24", "--speed", "20"], dynstab.oscillate, "uav",
+     dict(axis="pitch", amplitude=1, reduced_frequency=[0.2], cycles=2, steps_per_cycle=24, speed=20)),
+    (["import", "vspaero", f"{INTEROP}/PR6_001_DegenGeom.stab", "--case", "2", "--mass-kg", "1.2", "--ixx", "0.08",
+      "--iyy", "0.02", "--izz", "0.1"], dynstab.import_vspaero, f"{INTEROP}/PR6_001_DegenGeom.stab",
+     dict(case=2, mass_kg=1.2, ixx=0.08, iyy=0.02, izz=0.1)),
+]
+
+
+def ids(case):
+    return " ".join(Path(w).name if "/" in w else w for w in case[0])
+
+
+@pytest.mark.parametrize("case", CASES, ids=[ids(c) for c in CASES])
+def test_to_dict_is_the_cli_json_and_repr_its_table(case, recwarn):
+    words, function, positional, options = case
+    result = function(positional, **options)
+    assert without_timings(result.to_dict()) == without_timings(cli_json(*words, "--json"))
+    code, out, _ = cli(*words)
+    assert code == 0
+    assert repr(result) == out.rstrip("\n") or repr(result) == out, (repr(result), out)
+
+
+def test_run_takes_the_whole_request_as_a_dict():
+    request = {"aircraft": "navion", "speed": 60, "class": "I", "category": "B"}
+    by_dict = dynstab.run("modes", request)
+    by_keywords = dynstab.modes("navion", speed=60, klass="I", category="B")
+    assert by_dict.to_dict() == by_keywords.to_dict()
+    assert by_dict.to_dict() == cli_json("modes", "navion", "--speed", "60", "--class", "I", "--category", "B", "--json")
+
+
+def test_state_space_document_is_the_cli_json_export():
+    result = dynstab.state_space("navion")
+    assert result.to_dict() == cli_json("export", "state-space", "navion", "--format", "json")
+
+
+def test_report_json_is_the_page_s_embedded_document(tmp_path):
+    page = tmp_path / "navion.html"
+    code, _, err = cli("report", "navion", "-o", page)
+    assert code == 0, err
+    html = page.read_text()
+    embedded = re.search(r'<script id="dynstab-data" type="application/json">(.*?)</script>', html, re.S)
+    assert embedded, "the page embeds its JSON"
+    import json
+
+    result = dynstab.report("navion")
+    assert without_timings(result.to_dict()) == without_timings(json.loads(embedded.group(1)))
+    assert result.html.startswith("<!DOCTYPE html>")
+    written = tmp_path / "py.html"
+    dynstab.report("navion", output=written)
+    assert written.stat().st_size > 10_000
+
+
+def test_export_files_equal_the_files_the_cli_writes(tmp_path):
+    cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
+    code, _, err = cli("export", "jsbsim", "navion", "-o", cli_dir)
+    assert code == 0, err
+    result = dynstab.export_jsbsim("navion", output=py_dir)
+    cli_files = {p.relative_to(cli_dir).as_posix(): p.read_text() for p in cli_dir.rglob("*") if p.is_file()}
+    py_files = {p.relative_to(py_dir).as_posix(): p.read_text() for p in py_dir.rglob("*") if p.is_file()}
+    assert py_files == cli_files
+    assert set(result.files) == set(cli_files)
+    avl = tmp_path / "uav.avl"
+    code, _, err = cli("export", "avl", "uav", "-o", avl)
+    assert code == 0, err
+    assert dynstab.export_avl("uav").files[avl.name if avl.name in dynstab.export_avl("uav").files else "geometry.avl"] == avl.read_text()
