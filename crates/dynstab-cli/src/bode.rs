@@ -1,10 +1,10 @@
 //! `dynstab bode`: transfer function (poles, zeros, gain) and frequency response of one channel.
 
-use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use dynstab::commands::bode::{self, BodeReport, BodeRequest};
+use dynstab::commands::CommandOutput;
+use dynstab::commands::bode::{self, BodeRequest};
 use dynstab::io::csv_out;
 
 use crate::args::{AircraftArgs, LimitsArgs, paths, print_notes};
@@ -89,7 +89,7 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
     // protected inputs of dynstab::files::protecting_inputs), before the first output.
     csv_out::check_destinations(&outputs, &plots, &inputs)?;
-    print_notes(&outcome.loaded.notes);
+    print_notes(&outcome.notes());
     let report = &outcome.document;
     if let Some(path) = &args.matrices {
         let json = serde_json::to_string_pretty(&report.state_space)?;
@@ -110,45 +110,7 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
         return emit(&csv_out::bode_csv(&report.response));
     }
     if args.json {
-        return print_json_sorted(report);
+        return print_json_sorted(&outcome.json()?);
     }
-    print_summary(report)?;
-    Ok(())
-}
-
-fn print_summary(r: &BodeReport) -> anyhow::Result<()> {
-    let fmt = |v: &[[f64; 2]]| -> String {
-        v.iter()
-            .map(|p| {
-                if p[1] == 0.0 {
-                    format!("{:.5}", p[0])
-                } else {
-                    format!("{:.5}{:+.5}i", p[0], p[1])
-                }
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let tf = &r.transfer_function;
-    outln!(
-        "{}: {} → {} (SI units, rad)",
-        r.aircraft,
-        tf.input,
-        tf.output
-    );
-    outln!("poles:  {}", fmt(&tf.poles));
-    outln!("zeros:  {}", fmt(&tf.zeros));
-    outln!("gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain);
-    match tf.dc_gain {
-        Some(g) => outln!("DC gain: {g:.6e}"),
-        None => outln!("DC gain: none (pole at s = 0)"),
-    }
-    if let Some(p) = &r.peak {
-        outln!(
-            "peak |G| = {:.2} dB at ω = {:.4} rad/s",
-            p.magnitude_db,
-            p.omega_rad_s
-        );
-    }
-    Ok(())
+    emit(&outcome.text())
 }

@@ -2,9 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use dynstab::aero::vlm::{self, Analysis};
-use dynstab::commands::derivatives::{self, DerivativesRequest, RunCaseReport};
-use dynstab::geometry::Geometry;
+use dynstab::commands::CommandOutput;
+use dynstab::commands::derivatives::{self, DerivativesRequest};
 use dynstab::io::csv_out;
 
 use crate::args::{LimitsArgs, VortexCoreArg, paths};
@@ -109,16 +108,13 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
     // protected inputs of dynstab::files::protecting_inputs), before the first output.
     csv_out::check_destinations(&outputs, &[], &inputs)?;
-    let report = &outcome.document;
     if args.json {
-        print_json_sorted(report)?;
+        print_json_sorted(&outcome.json()?)?;
     } else {
-        emit(&tables(
-            &outcome.run.geometry,
-            &outcome.run.analysis,
-            report.run_case.as_ref(),
-        ))?;
-        crate::output::print_warnings(&report.warnings)?;
+        emit(&outcome.text())?;
+        for w in outcome.warnings() {
+            crate::output::warning(w);
+        }
     }
     if let Some(path) = &args.loading {
         csv_out::write_text(path, &inputs, &outcome.span_loading_csv()?)?;
@@ -128,106 +124,4 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
         crate::output::diagnostic(format_args!("wrote {}", path.display()));
     }
     Ok(())
-}
-
-fn tables(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> String {
-    use std::fmt::Write as _;
-    let mut o = String::new();
-    let c = &a.condition;
-    let _ = writeln!(
-        o,
-        "{} — vortex lattice, {} vortices, vortex core: {}",
-        geometry.name,
-        a.n_vortices,
-        a.vortex_core.describe()
-    );
-    if let Some(rc) = case {
-        let _ = writeln!(
-            o,
-            "run case {} ({}) of {}: {}",
-            rc.number,
-            rc.name,
-            rc.file,
-            rc.constraints.join("; ")
-        );
-        let _ = writeln!(
-            o,
-            "solved in {} Newton iterations: pb/2V = {:.6}, qc/2V = {:.6}, rb/2V = {:.6} (stability axes); deflections (deg, the file's sign): {}",
-            rc.newton_iterations,
-            rc.rates[0],
-            rc.rates[1],
-            rc.rates[2],
-            if rc.deflections_deg.is_empty() {
-                "none".to_string()
-            } else {
-                rc.deflections_deg
-                    .iter()
-                    .map(|(n, d)| format!("{n} = {d:.5}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            }
-        );
-        let [x, y, z] = rc.reference_point;
-        let _ = writeln!(
-            o,
-            "moment reference point ({x:.5}, {y:.5}, {z:.5}) (body axes, geometry units)"
-        );
-    }
-    let _ = writeln!(
-        o,
-        "alpha = {:.3} deg, beta = {:.3} deg, Mach = {:.3}; body axes x forward, y right, z down; per radian; p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V",
-        c.alpha.to_degrees(),
-        c.beta.to_degrees(),
-        c.mach
-    );
-    let t = &a.totals;
-    let _ = writeln!(
-        o,
-        "CL = {:.5}  CDi = {:.6}  CY = {:.5}  Cl = {:.5}  Cm = {:.5}  Cn = {:.5}",
-        t.CL, t.CDi, t.CY, t.Cl, t.Cm, t.Cn
-    );
-    if let Some(cdv) = t.CDv {
-        let _ = writeln!(
-            o,
-            "CDv = {cdv:.6} (profile drag of the sections' CDCL polars; CD derivatives include it), CDp = {:.6} (header, separate)",
-            a.cd_profile
-        );
-    }
-    let _ = writeln!(
-        o,
-        "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",
-        a.neutral_point_x, a.static_margin, a.span_efficiency
-    );
-    for (title, table) in [
-        ("stability axes", &a.stability_axes),
-        ("body axes", &a.body_axes),
-    ] {
-        writeln!(o, "\n{title}:").ok();
-        let vars = table.variables();
-        write!(o, "{:>6}", "").ok();
-        for v in &vars {
-            write!(o, "{:>12}", v.name()).ok();
-        }
-        writeln!(o).ok();
-        for coef in vlm::Coefficient::ALL {
-            write!(o, "{:>6}", coef.name()).ok();
-            for v in &vars {
-                // Every variable of `variables()` has a value for every coefficient.
-                if let Some(value) = table.derivative(coef, v) {
-                    write!(o, "{value:>12.5}").ok();
-                }
-            }
-            writeln!(o).ok();
-        }
-    }
-    let tm = &a.timing;
-    let _ = writeln!(
-        o,
-        "\ntime: influence {:.3} s, LU {:.3} s, solves {:.3} s, forces {:.3} s",
-        tm.influence, tm.lu, tm.solves, tm.forces
-    );
-    for n in &a.notes {
-        writeln!(o, "note: {n}").ok();
-    }
-    o
 }

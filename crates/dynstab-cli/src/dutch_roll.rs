@@ -1,14 +1,14 @@
 //! `dynstab dutch-roll`: the V-tail thesis's 2-DOF (β, r) Dutch-roll model under crosswind and gusts.
 
-use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use dynstab::commands::CommandOutput;
 use dynstab::commands::dutch_roll::{self, Crosswind, DutchRollRequest, LateralGust};
 use dynstab::io::csv_out;
 
 use crate::args::{AircraftArgs, LimitsArgs, checked, paths, print_notes};
-use crate::output::{opt, print_json_sorted};
+use crate::output::{emit, print_json_sorted, warning};
 
 /// Arguments of `dynstab dutch-roll`.
 #[derive(clap::Args)]
@@ -74,8 +74,8 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
     // Again after the run, which has read every file its inputs name (AFILE, BFIL: the
     // protected inputs of dynstab::files::protecting_inputs), before the first output.
     csv_out::check_destinations(&outputs, &plots, &inputs)?;
-    print_notes(&outcome.loaded.notes);
-    let (ac, run) = (&outcome.loaded.aircraft, &outcome.run);
+    print_notes(&outcome.notes());
+    let run = &outcome.run;
     if let Some(path) = &args.csv {
         csv_out::write_text(path, &inputs, &csv_out::dutch_roll_csv(&run.response))?;
     }
@@ -85,42 +85,12 @@ pub fn run(args: DutchRollArgs) -> anyhow::Result<()> {
             .save_unless_input(path, &inputs)
             .with_context(|| format!("writing {}", path.display()))?;
     }
-    let (model, metrics) = (&run.report.model, &run.report.metrics);
     if args.json {
-        return print_json_sorted(&run.report);
+        return print_json_sorted(&outcome.json()?);
     }
-    outln!(
-        "{}: 2-DOF Dutch roll (β, r), U0 = {:.2} m/s",
-        ac.name,
-        model.u0
-    );
-    outln!(
-        "model: ωn = {} rad/s, ζ = {}",
-        opt(model.natural_frequency_rad_s, 4),
-        opt(model.damping_ratio, 4)
-    );
-    outln!(
-        "peak sideslip |β_air| = {:.4}° at t = {:.2} s",
-        metrics.peak_sideslip_rad.to_degrees(),
-        metrics.peak_sideslip_time_s
-    );
-    outln!(
-        "peak yaw rate |r| = {:.4}°/s",
-        metrics.peak_yaw_rate_rad_s.to_degrees()
-    );
-    let full = &run.report.full_model;
-    outln!(
-        "full linear model (roll included): ωn = {} rad/s, ζ = {}",
-        opt(full.natural_frequency_rad_s, 4),
-        opt(full.damping_ratio, 4)
-    );
-    outln!(
-        "settling time (β_air within 5 % of its largest deviation from the steady value) = {} s",
-        opt(metrics.settling_time_s, 4)
-    );
-    outln!(
-        "damping from logarithmic decrement (about the steady value) = {}",
-        opt(metrics.log_decrement_damping, 4)
-    );
-    crate::output::print_warnings(&run.report.warnings)
+    emit(&outcome.text())?;
+    for w in outcome.warnings() {
+        warning(w);
+    }
+    Ok(())
 }

@@ -1,17 +1,15 @@
 //! `dynstab modes`: trim, linearize, name the eigenmodes and grade them against MIL-F-8785C.
 
-use crate::output::outln;
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::ValueEnum;
 use dynstab::aircraft::{AircraftClass, FlightPhase};
-use dynstab::commands::modes::{
-    self, LinearizationChoice, ModesOptions, ModesReport, ModesRequest,
-};
+use dynstab::commands::CommandOutput;
+use dynstab::commands::modes::{self, LinearizationChoice, ModesOptions, ModesRequest};
 
 use crate::args::{AircraftArgs, paths, print_notes};
-use crate::output::{opt, print_json_sorted};
+use crate::output::{emit, print_json_sorted, warning};
 
 /// Arguments of `dynstab modes`.
 #[derive(clap::Args)]
@@ -129,7 +127,7 @@ impl From<CategoryArg> for FlightPhase {
 pub fn run(args: ModesArgs) -> anyhow::Result<()> {
     let request = args.request();
     let outcome = modes::run(&request)?;
-    print_notes(&outcome.loaded.notes);
+    print_notes(&outcome.notes());
     if let Some(path) = &args.plot {
         outcome
             .s_plane()
@@ -137,101 +135,11 @@ pub fn run(args: ModesArgs) -> anyhow::Result<()> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {
-        return print_json_sorted(&outcome.document);
+        return print_json_sorted(&outcome.json()?);
     }
-    print_table(&outcome.document)?;
+    emit(&outcome.text())?;
+    for w in outcome.warnings() {
+        warning(w);
+    }
     Ok(())
-}
-
-fn print_table(r: &ModesReport) -> anyhow::Result<()> {
-    let t = &r.trim;
-    outln!(
-        "{}: trim at V = {:.2} m/s, h = {:.0} m: α = {:.3}°, δe = {:.3}°, thrust = {:.1} N",
-        r.aircraft,
-        t.speed,
-        t.altitude,
-        t.alpha.to_degrees(),
-        t.elevator.to_degrees(),
-        t.thrust
-    );
-    outln!(
-        "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
-        "mode",
-        "eigenvalue (1/s)",
-        "ωn rad/s",
-        "ζ",
-        "period s",
-        "T½/T2 s",
-        "τ s",
-        "stable"
-    );
-    for m in &r.modes {
-        let l = m.eigenvalue();
-        let eig = if m.eigenvalues.len() == 2 && l.im == 0.0 {
-            format!("{:.4}, {:.4}", m.eigenvalues[0][0], m.eigenvalues[1][0])
-        } else if l.im != 0.0 {
-            format!("{:.4} ± {:.4}i", l.re, l.im)
-        } else {
-            format!("{:.4}", l.re)
-        };
-        let th = match (m.time_to_half_s, m.time_to_double_s) {
-            (Some(h), _) => format!("½ {h:.2}"),
-            (_, Some(d)) => format!("2× {d:.2}"),
-            _ => "—".into(),
-        };
-        outln!(
-            "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
-            m.name.as_str(),
-            eig,
-            opt(m.natural_frequency_rad_s, 4),
-            opt(m.damping_ratio, 4),
-            opt(m.period_s, 2),
-            th,
-            opt(m.time_constant_s, 3),
-            if m.stable { "yes" } else { "NO" }
-        );
-    }
-    let percent = |e: Option<f64>| e.map_or("—".into(), |e| format!("{:+.1}%", 100.0 * e));
-    outln!("\napproximations (error vs full model):");
-    for a in &r.approximations {
-        outln!(
-            "  {:<13} ωn {:>8} ({:>7})  ζ {:>7} ({:>7})  {}",
-            a.mode.as_str(),
-            opt(a.natural_frequency_rad_s, 4),
-            percent(a.frequency_error),
-            opt(a.damping_ratio, 4),
-            percent(a.damping_error),
-            a.model
-        );
-    }
-    match &r.flying_qualities {
-        Some(fq) => {
-            outln!(
-                "\nMIL-F-8785C, class {:?}, category {:?} (level 4 = worse than Level 3):",
-                fq.class,
-                fq.category
-            );
-            for m in &fq.modes {
-                let crit: Vec<String> = m
-                    .criteria
-                    .iter()
-                    .map(|c| format!("{} = {:.4} (L{})", c.quantity, c.value, c.level))
-                    .collect();
-                outln!("  {:<13} Level {}  {}", m.mode, m.level, crit.join(", "));
-                for n in &m.notes {
-                    outln!("  {:<13}   note: {n}", "");
-                }
-            }
-        }
-        None => outln!(
-            "\nflying qualities: the file gives no [flying_qualities] class/category; pass \
-             --class and --category"
-        ),
-    }
-    outln!(
-        "\nJacobian vs textbook state space: max relative difference {:.1e}",
-        r.linearization_check
-            .jacobian_vs_textbook_max_relative_difference
-    );
-    crate::output::print_warnings(&r.warnings)
 }

@@ -44,11 +44,6 @@ macro_rules! outln {
 }
 pub(crate) use outln;
 
-/// `v` with `digits` decimals, or a dash when absent.
-pub fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("—".into(), |x| format!("{x:.digits$}"))
-}
-
 /// Prints each validity warning of a result as a `warning:` line on standard error
 /// (docs/validity.md); the JSON documents carry the same list as `warnings`. Diagnostics never
 /// go to stdout, which holds the result only (so `--json > out.json` is always valid JSON).

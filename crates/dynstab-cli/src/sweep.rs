@@ -1,13 +1,13 @@
 //! `dynstab sweep`: one simulation per value of a derivative, responses classified.
 
-use crate::output::outln;
 use std::path::PathBuf;
 
 use clap::Args;
-use dynstab::commands::sweep::{self, SweepReport, SweepRequest};
+use dynstab::commands::CommandOutput;
+use dynstab::commands::sweep::{self, SweepRequest};
 
 use crate::args::{paths, print_notes};
-use crate::output::{opt, print_json_sorted};
+use crate::output::{emit, print_json_sorted, warning};
 use crate::simulate::RunArgs;
 
 /// Vary one derivative and classify each response (converging, oscillating, neutral, diverging).
@@ -42,61 +42,18 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let outcome = sweep::run(&request);
     spinner.finish_and_clear();
     let outcome = outcome?;
-    print_notes(&outcome.loaded.notes);
-    print_notes(&outcome.notes);
+    print_notes(&outcome.notes());
     if let Some(path) = &args.plot {
         outcome
             .figure()
             .save_unless_input(path, &paths(&request.run.files()))?;
     }
     if args.json {
-        return print_json_sorted(&outcome.outcome.report);
+        return print_json_sorted(&outcome.json()?);
     }
-    print_table(&outcome.outcome.report, outcome.scenario.options.duration)?;
+    emit(&outcome.text())?;
+    for w in outcome.warnings() {
+        warning(w);
+    }
     Ok(())
-}
-
-fn print_table(report: &SweepReport, duration_s: f64) -> anyhow::Result<()> {
-    outln!(
-        "Sweep of {} on {} ({} s runs)",
-        report.parameter,
-        report.aircraft,
-        duration_s
-    );
-    outln!(
-        "  by: eigenvalues = the linearisation at trim of each value decides (growth = exp(σ·window/2) of its \
-         largest real root σ, signal = its mode); time_history = the response's own history"
-    );
-    outln!(
-        "{:>12}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
-        "value",
-        "response",
-        "by",
-        "growth",
-        "signal",
-        "|α| deg",
-        "|β| deg",
-        "|p| deg/s",
-        "|q| deg/s",
-        "|r| deg/s"
-    );
-    // A failed run has no peaks: a dash, never NaN.
-    let deg = |v: Option<f64>| opt(v.map(f64::to_degrees), 3);
-    for r in &report.runs {
-        outln!(
-            "{:>12.5}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
-            r.value,
-            r.response,
-            r.basis,
-            opt(r.growth_ratio, 3),
-            r.deciding_signal,
-            deg(r.peak_alpha_rad),
-            deg(r.peak_beta_rad),
-            deg(r.peak_rates_rad_s[0]),
-            deg(r.peak_rates_rad_s[1]),
-            deg(r.peak_rates_rad_s[2]),
-            r.message
-        );
-    }
-    crate::output::print_warnings(&report.warnings)
 }

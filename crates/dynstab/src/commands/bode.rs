@@ -1,9 +1,11 @@
 //! `dynstab bode`: one channel's transfer function (poles, zeros, gain) and frequency response.
 
+use std::fmt::Write as _;
+
 use serde::{Deserialize, Serialize};
 
-use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
+use super::{CommandOutput, LimitsRequest};
 use crate::aircraft::Aircraft;
 use crate::error::{Result, ResultExt};
 use crate::limits::Estimate;
@@ -158,6 +160,61 @@ impl BodeOutcome {
             &self.document.response,
         )
     }
+}
+
+impl CommandOutput for BodeOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The summary: channel, poles, zeros, gain, DC gain and the response's peak (the default
+    /// output; `--csv` prints the response instead, [`crate::io::csv_out::bode_csv`]).
+    fn text(&self) -> String {
+        bode_text(&self.document)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+}
+
+/// The summary of a Bode document (writing to a String cannot fail: the `fmt::Result`s are
+/// always Ok).
+fn bode_text(r: &BodeReport) -> String {
+    let roots = |v: &[[f64; 2]]| -> String {
+        v.iter()
+            .map(|p| {
+                if p[1] == 0.0 {
+                    format!("{:.5}", p[0])
+                } else {
+                    format!("{:.5}{:+.5}i", p[0], p[1])
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut o = String::new();
+    let tf = &r.transfer_function;
+    let _ = writeln!(
+        o,
+        "{}: {} → {} (SI units, rad)",
+        r.aircraft, tf.input, tf.output
+    );
+    let _ = writeln!(o, "poles:  {}", roots(&tf.poles));
+    let _ = writeln!(o, "zeros:  {}", roots(&tf.zeros));
+    let _ = writeln!(o, "gain K: {:.6e}  (G = K Π(s − z)/Π(s − p))", tf.gain);
+    let _ = match tf.dc_gain {
+        Some(g) => writeln!(o, "DC gain: {g:.6e}"),
+        None => writeln!(o, "DC gain: none (pole at s = 0)"),
+    };
+    if let Some(p) = &r.peak {
+        let _ = writeln!(
+            o,
+            "peak |G| = {:.2} dB at ω = {:.4} rad/s",
+            p.magnitude_db, p.omega_rad_s
+        );
+    }
+    o
 }
 
 /// Runs `dynstab bode`.

@@ -2,12 +2,13 @@
 //! lattice.
 
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
 use super::input::VortexCoreChoice;
-use super::{LimitsRequest, MassOptions};
+use super::{CommandOutput, LimitsRequest, MassOptions};
 use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
 use crate::aircraft::{
     FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
@@ -334,6 +335,131 @@ impl DerivativesOutcome {
             )),
         }
     }
+}
+
+impl CommandOutput for DerivativesOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The tables `dynstab derivatives` prints, of the run case when the request solved one
+    /// (`--run`, which adds the case, its solution and the moment reference point): totals,
+    /// neutral point, the stability- and body-axis derivative tables, the stage timings and
+    /// the analysis's remarks (`note:` lines of the table, on standard output).
+    fn text(&self) -> String {
+        derivatives_text(
+            &self.run.geometry,
+            &self.run.analysis,
+            self.document.run_case.as_ref(),
+        )
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.document.warnings.as_slice().to_vec()
+    }
+}
+
+/// The text of a lattice analysis `a` of `geometry`, with the run case `case` it solved.
+fn derivatives_text(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> String {
+    // Writing to a String cannot fail: the `fmt::Result`s below are always Ok.
+    let mut o = String::new();
+    let c = &a.condition;
+    let _ = writeln!(
+        o,
+        "{} — vortex lattice, {} vortices, vortex core: {}",
+        geometry.name,
+        a.n_vortices,
+        a.vortex_core.describe()
+    );
+    if let Some(rc) = case {
+        let _ = writeln!(
+            o,
+            "run case {} ({}) of {}: {}",
+            rc.number,
+            rc.name,
+            rc.file,
+            rc.constraints.join("; ")
+        );
+        let _ = writeln!(
+            o,
+            "solved in {} Newton iterations: pb/2V = {:.6}, qc/2V = {:.6}, rb/2V = {:.6} (stability axes); deflections (deg, the file's sign): {}",
+            rc.newton_iterations,
+            rc.rates[0],
+            rc.rates[1],
+            rc.rates[2],
+            if rc.deflections_deg.is_empty() {
+                "none".to_string()
+            } else {
+                rc.deflections_deg
+                    .iter()
+                    .map(|(n, d)| format!("{n} = {d:.5}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
+        let [x, y, z] = rc.reference_point;
+        let _ = writeln!(
+            o,
+            "moment reference point ({x:.5}, {y:.5}, {z:.5}) (body axes, geometry units)"
+        );
+    }
+    let _ = writeln!(
+        o,
+        "alpha = {:.3} deg, beta = {:.3} deg, Mach = {:.3}; body axes x forward, y right, z down; per radian; p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V",
+        c.alpha.to_degrees(),
+        c.beta.to_degrees(),
+        c.mach
+    );
+    let t = &a.totals;
+    let _ = writeln!(
+        o,
+        "CL = {:.5}  CDi = {:.6}  CY = {:.5}  Cl = {:.5}  Cm = {:.5}  Cn = {:.5}",
+        t.CL, t.CDi, t.CY, t.Cl, t.Cm, t.Cn
+    );
+    if let Some(cdv) = t.CDv {
+        let _ = writeln!(
+            o,
+            "CDv = {cdv:.6} (profile drag of the sections' CDCL polars; CD derivatives include it), CDp = {:.6} (header, separate)",
+            a.cd_profile
+        );
+    }
+    let _ = writeln!(
+        o,
+        "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",
+        a.neutral_point_x, a.static_margin, a.span_efficiency
+    );
+    for (title, table) in [
+        ("stability axes", &a.stability_axes),
+        ("body axes", &a.body_axes),
+    ] {
+        let _ = writeln!(o, "\n{title}:");
+        let vars = table.variables();
+        let _ = write!(o, "{:>6}", "");
+        for v in &vars {
+            let _ = write!(o, "{:>12}", v.name());
+        }
+        let _ = writeln!(o);
+        for coef in vlm::Coefficient::ALL {
+            let _ = write!(o, "{:>6}", coef.name());
+            for v in &vars {
+                // Every variable of `variables()` has a value for every coefficient.
+                if let Some(value) = table.derivative(coef, v) {
+                    let _ = write!(o, "{value:>12.5}");
+                }
+            }
+            let _ = writeln!(o);
+        }
+    }
+    let tm = &a.timing;
+    let _ = writeln!(
+        o,
+        "\ntime: influence {:.3} s, LU {:.3} s, solves {:.3} s, forces {:.3} s",
+        tm.influence, tm.lu, tm.solves, tm.forces
+    );
+    for n in &a.notes {
+        let _ = writeln!(o, "note: {n}");
+    }
+    o
 }
 
 /// Analyses `geometry` by the vortex lattice at `options` (moments about the given CG).

@@ -4,12 +4,14 @@
 //! The disturbances are typed here ([`Crosswind`], [`LateralGust`], each with a `FromStr` for
 //! the command's short forms) and turned into wind fields along body y for heading 0.
 
+use std::fmt::Write as _;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
+use super::modes::opt;
+use super::{CommandOutput, LimitsRequest};
 use crate::aircraft::Aircraft;
 use crate::dynamics::turbulence::DrydenLateral;
 use crate::dynamics::{
@@ -446,6 +448,73 @@ impl DutchRollOutcome {
     pub fn figure(&self) -> crate::report::figure::Figure {
         crate::report::figures::dutch_roll(&self.loaded.aircraft.name, &self.run.response)
     }
+}
+
+impl CommandOutput for DutchRollOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.run.report)
+    }
+
+    /// The 2-DOF model's ωn and ζ, the response's peaks, the full linear model's Dutch roll,
+    /// the settling time and the log-decrement damping.
+    fn text(&self) -> String {
+        dutch_roll_text(&self.loaded.aircraft.name, &self.run.report)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.run.report.warnings.as_slice().to_vec()
+    }
+}
+
+/// The summary of a Dutch-roll document of the aircraft `name` (writing to a String cannot
+/// fail: the `fmt::Result`s are always Ok).
+fn dutch_roll_text(name: &str, report: &DutchRollReport) -> String {
+    let (model, metrics) = (&report.model, &report.metrics);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{name}: 2-DOF Dutch roll (β, r), U0 = {:.2} m/s",
+        model.u0
+    );
+    let _ = writeln!(
+        o,
+        "model: ωn = {} rad/s, ζ = {}",
+        opt(model.natural_frequency_rad_s, 4),
+        opt(model.damping_ratio, 4)
+    );
+    let _ = writeln!(
+        o,
+        "peak sideslip |β_air| = {:.4}° at t = {:.2} s",
+        metrics.peak_sideslip_rad.to_degrees(),
+        metrics.peak_sideslip_time_s
+    );
+    let _ = writeln!(
+        o,
+        "peak yaw rate |r| = {:.4}°/s",
+        metrics.peak_yaw_rate_rad_s.to_degrees()
+    );
+    let full = &report.full_model;
+    let _ = writeln!(
+        o,
+        "full linear model (roll included): ωn = {} rad/s, ζ = {}",
+        opt(full.natural_frequency_rad_s, 4),
+        opt(full.damping_ratio, 4)
+    );
+    let _ = writeln!(
+        o,
+        "settling time (β_air within 5 % of its largest deviation from the steady value) = {} s",
+        opt(metrics.settling_time_s, 4)
+    );
+    let _ = writeln!(
+        o,
+        "damping from logarithmic decrement (about the steady value) = {}",
+        opt(metrics.log_decrement_damping, 4)
+    );
+    o
 }
 
 /// Trims `aircraft` level, builds the 2-DOF Dutch-roll model from the lateral linearization

@@ -1,8 +1,11 @@
 //! `dynstab modes`: trim, linearization, named eigenmodes, their approximations, MIL-F-8785C
 //! levels and the linearization cross-check in one document.
 
+use std::fmt::Write as _;
+
 use serde::{Deserialize, Serialize};
 
+use super::CommandOutput;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
 use crate::error::{Error, Result, ResultExt};
@@ -143,6 +146,130 @@ impl ModesOutcome {
     pub fn s_plane(&self) -> Figure {
         crate::report::figures::s_plane(&self.document.aircraft, &self.document.modes)
     }
+}
+
+/// `v` with `digits` decimals, or a dash when absent: the cells of the text tables of
+/// `modes`, `dutch-roll` and `sweep` (an absent frequency, damping or peak is never shown as
+/// NaN).
+pub(crate) fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+impl CommandOutput for ModesOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The trim line, the mode table, the approximations, the MIL-F-8785C levels (or why
+    /// there are none) and the linearization check.
+    fn text(&self) -> String {
+        modes_text(&self.document)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.document.warnings.as_slice().to_vec()
+    }
+}
+
+/// The text table of a modes document (what `dynstab modes` prints without `--json`).
+fn modes_text(r: &ModesReport) -> String {
+    // Writing to a String cannot fail: the `fmt::Result`s below are always Ok.
+    let mut o = String::new();
+    let t = &r.trim;
+    let _ = writeln!(
+        o,
+        "{}: trim at V = {:.2} m/s, h = {:.0} m: α = {:.3}°, δe = {:.3}°, thrust = {:.1} N",
+        r.aircraft,
+        t.speed,
+        t.altitude,
+        t.alpha.to_degrees(),
+        t.elevator.to_degrees(),
+        t.thrust
+    );
+    let _ = writeln!(
+        o,
+        "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
+        "mode", "eigenvalue (1/s)", "ωn rad/s", "ζ", "period s", "T½/T2 s", "τ s", "stable"
+    );
+    for m in &r.modes {
+        let l = m.eigenvalue();
+        let eig = if m.eigenvalues.len() == 2 && l.im == 0.0 {
+            format!("{:.4}, {:.4}", m.eigenvalues[0][0], m.eigenvalues[1][0])
+        } else if l.im != 0.0 {
+            format!("{:.4} ± {:.4}i", l.re, l.im)
+        } else {
+            format!("{:.4}", l.re)
+        };
+        let th = match (m.time_to_half_s, m.time_to_double_s) {
+            (Some(h), _) => format!("½ {h:.2}"),
+            (_, Some(d)) => format!("2× {d:.2}"),
+            _ => "—".into(),
+        };
+        let _ = writeln!(
+            o,
+            "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
+            m.name.as_str(),
+            eig,
+            opt(m.natural_frequency_rad_s, 4),
+            opt(m.damping_ratio, 4),
+            opt(m.period_s, 2),
+            th,
+            opt(m.time_constant_s, 3),
+            if m.stable { "yes" } else { "NO" }
+        );
+    }
+    let percent = |e: Option<f64>| e.map_or("—".into(), |e| format!("{:+.1}%", 100.0 * e));
+    let _ = writeln!(o, "\napproximations (error vs full model):");
+    for a in &r.approximations {
+        let _ = writeln!(
+            o,
+            "  {:<13} ωn {:>8} ({:>7})  ζ {:>7} ({:>7})  {}",
+            a.mode.as_str(),
+            opt(a.natural_frequency_rad_s, 4),
+            percent(a.frequency_error),
+            opt(a.damping_ratio, 4),
+            percent(a.damping_error),
+            a.model
+        );
+    }
+    match &r.flying_qualities {
+        Some(fq) => {
+            let _ = writeln!(
+                o,
+                "\nMIL-F-8785C, class {:?}, category {:?} (level 4 = worse than Level 3):",
+                fq.class, fq.category
+            );
+            for m in &fq.modes {
+                let crit: Vec<String> = m
+                    .criteria
+                    .iter()
+                    .map(|c| format!("{} = {:.4} (L{})", c.quantity, c.value, c.level))
+                    .collect();
+                let _ = writeln!(o, "  {:<13} Level {}  {}", m.mode, m.level, crit.join(", "));
+                for n in &m.notes {
+                    let _ = writeln!(o, "  {:<13}   note: {n}", "");
+                }
+            }
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "\nflying qualities: the file gives no [flying_qualities] class/category; pass \
+                 --class and --category"
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "\nJacobian vs textbook state space: max relative difference {:.1e}",
+        r.linearization_check
+            .jacobian_vs_textbook_max_relative_difference
+    );
+    o
 }
 
 /// Runs `dynstab modes`.

@@ -1,10 +1,14 @@
 //! `dynstab sweep`: one simulation per value of a derivative, each response classified.
 
+use std::fmt::Write as _;
+
 use serde::{Deserialize, Serialize};
 
 use rayon::prelude::*;
 
+use super::CommandOutput;
 use super::input::LoadedAircraft;
+use super::modes::opt;
 use super::simulate::{RunRequest, step_size_warning};
 use crate::aircraft::Aircraft;
 use crate::dynamics::classify::{Classification, ResponseClass};
@@ -81,6 +85,82 @@ impl SweepCommandOutcome {
             &self.outcome.runs,
         )
     }
+}
+
+impl CommandOutput for SweepCommandOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.outcome.report)
+    }
+
+    /// One row per value: the verdict, what decided it, the growth ratio and the peaks in
+    /// degrees.
+    fn text(&self) -> String {
+        sweep_text(&self.outcome.report, self.scenario.options.duration)
+    }
+
+    /// The aircraft's notes, then those on how the runs were set up.
+    fn notes(&self) -> Vec<String> {
+        self.loaded
+            .notes
+            .iter()
+            .chain(&self.notes)
+            .cloned()
+            .collect()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.outcome.report.warnings.as_slice().to_vec()
+    }
+}
+
+/// The table of a sweep document whose runs last `duration_s` (writing to a String cannot
+/// fail: the `fmt::Result`s are always Ok).
+fn sweep_text(report: &SweepReport, duration_s: f64) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "Sweep of {} on {} ({} s runs)",
+        report.parameter, report.aircraft, duration_s
+    );
+    let _ = writeln!(
+        o,
+        "  by: eigenvalues = the linearisation at trim of each value decides (growth = exp(σ·window/2) of its \
+         largest real root σ, signal = its mode); time_history = the response's own history"
+    );
+    let _ = writeln!(
+        o,
+        "{:>12}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  note",
+        "value",
+        "response",
+        "by",
+        "growth",
+        "signal",
+        "|α| deg",
+        "|β| deg",
+        "|p| deg/s",
+        "|q| deg/s",
+        "|r| deg/s"
+    );
+    // A failed run has no peaks: a dash, never NaN.
+    let deg = |v: Option<f64>| opt(v.map(f64::to_degrees), 3);
+    for r in &report.runs {
+        let _ = writeln!(
+            o,
+            "{:>12.5}  {:<12} {:<12} {:>8} {:<12} {:>10} {:>10} {:>10} {:>10} {:>10}  {}",
+            r.value,
+            r.response,
+            r.basis,
+            opt(r.growth_ratio, 3),
+            r.deciding_signal,
+            deg(r.peak_alpha_rad),
+            deg(r.peak_beta_rad),
+            deg(r.peak_rates_rad_s[0]),
+            deg(r.peak_rates_rad_s[1]),
+            deg(r.peak_rates_rad_s[2]),
+            r.message
+        );
+    }
+    o
 }
 
 /// Runs `dynstab sweep`.

@@ -1,8 +1,11 @@
 //! `dynstab trim`: steady straight flight (level or climbing) or a steady level turn, and the
 //! trim documents.
 
+use std::fmt::Write as _;
+
 use serde::{Deserialize, Serialize};
 
+use super::CommandOutput;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::Aircraft;
 use crate::error::{Error, Result, ResultExt};
@@ -251,6 +254,122 @@ pub struct TrimOutcome {
     pub loaded: LoadedAircraft,
     /// The trim document.
     pub document: TrimDocument,
+}
+
+impl TrimDocument {
+    /// The validity warnings of the trim, straight or turning.
+    pub fn warnings(&self) -> &Warnings {
+        match self {
+            TrimDocument::Straight(t) => &t.warnings,
+            TrimDocument::Turn(t) => &t.warnings,
+        }
+    }
+}
+
+impl CommandOutput for TrimOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The trimmed state in degrees, the controls, thrust and residuals: one table for
+    /// straight flight, another for a level turn.
+    fn text(&self) -> String {
+        match &self.document {
+            TrimDocument::Straight(t) => straight_text(t),
+            TrimDocument::Turn(t) => turn_text(t),
+        }
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.document.warnings().as_slice().to_vec()
+    }
+}
+
+/// The text of a straight-flight trim (writing to a String cannot fail: the `fmt::Result`s
+/// are always Ok).
+fn straight_text(t: &TrimReport) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "Trim of {} (steady straight flight)", t.aircraft);
+    let _ = writeln!(o, "  airspeed          {:>12.4} m/s", t.speed_m_s);
+    let _ = writeln!(
+        o,
+        "  altitude          {:>12.2} m   (density {:.5} kg/m³)",
+        t.altitude_m, t.density_kg_m3
+    );
+    let _ = writeln!(
+        o,
+        "  flight-path angle {:>12.4} deg",
+        t.flight_path_angle_rad.to_degrees()
+    );
+    let _ = writeln!(
+        o,
+        "  angle of attack   {:>12.4} deg",
+        t.alpha_rad.to_degrees()
+    );
+    let _ = writeln!(
+        o,
+        "  pitch angle       {:>12.4} deg",
+        t.theta_rad.to_degrees()
+    );
+    let _ = writeln!(
+        o,
+        "  elevator          {:>12.4} deg (trailing edge down positive)",
+        t.elevator_rad.to_degrees()
+    );
+    let _ = writeln!(o, "  thrust            {:>12.2} N", t.thrust_N);
+    if let Some(throttle) = t.throttle {
+        let _ = writeln!(
+            o,
+            "  throttle          {throttle:>12.5} (fraction of the engine's range)"
+        );
+    }
+    let _ = writeln!(o, "  CL, CD            {:>12.5}, {:.5}", t.CL, t.CD);
+    let _ = writeln!(
+        o,
+        "  residuals         {:.2e} (largest of u̇ v̇ ẇ [m/s²], ṗ q̇ ṙ [rad/s²]) after {} Newton iterations",
+        t.max_residual, t.iterations
+    );
+    o
+}
+
+/// The text of a level-turn trim (writing to a String cannot fail).
+fn turn_text(r: &TurnTrimReport) -> String {
+    let mut o = String::new();
+    let t = &r.turn;
+    let _ = writeln!(o, "Steady level turn of {}", r.aircraft);
+    let _ = writeln!(
+        o,
+        "  airspeed, altitude  {:.3} m/s, {:.1} m",
+        t.speed, t.altitude
+    );
+    let _ = writeln!(
+        o,
+        "  bank, turn rate     {:.3} deg, {:.4} deg/s (radius {:.1} m)",
+        t.bank.to_degrees(),
+        t.turn_rate.to_degrees(),
+        t.speed / t.turn_rate
+    );
+    let _ = writeln!(
+        o,
+        "  alpha, beta, theta  {:.4}, {:.4}, {:.4} deg",
+        t.alpha.to_degrees(),
+        t.beta.to_degrees(),
+        t.theta.to_degrees()
+    );
+    let _ = writeln!(
+        o,
+        "  elevator, aileron, rudder  {:.4}, {:.4}, {:.4} deg",
+        t.controls[0].to_degrees(),
+        t.controls[1].to_degrees(),
+        t.controls[2].to_degrees()
+    );
+    let _ = writeln!(o, "  thrust              {:.2} N", t.thrust);
+    let _ = writeln!(o, "  largest residual    {:.2e}", r.max_residual());
+    o
 }
 
 /// Runs `dynstab trim`.
