@@ -296,4 +296,36 @@ mod tests {
         let last = *step.y.last().unwrap();
         assert!((last - dc).abs() < 0.01 * dc.abs(), "{last} vs {dc}");
     }
+
+    #[test]
+    fn the_summary_lists_the_documents_poles_zeros_and_gains() {
+        let request: BodeRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "from": "elevator", "to": "q", "points": 20}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(
+            lines[0].ends_with(": elevator → q (SI units, rad)"),
+            "{text}"
+        );
+        let tf = &json["transfer_function"];
+        let poles = tf["poles"].as_array().unwrap();
+        assert_eq!(lines[1].matches(", ").count() + 1, poles.len(), "{text}");
+        let p0 = poles[0][0].as_f64().unwrap();
+        assert!(lines[1].contains(&format!("{p0:.5}")), "{text}");
+        let gain = tf["gain"].as_f64().unwrap();
+        assert_eq!(
+            lines[3],
+            format!("gain K: {gain:.6e}  (G = K Π(s − z)/Π(s − p))")
+        );
+        let peak = json["peak"]["magnitude_db"].as_f64().unwrap();
+        assert!(
+            lines[5].starts_with(&format!("peak |G| = {peak:.2} dB")),
+            "{text}"
+        );
+        assert_eq!(json["response"].as_array().unwrap().len(), 20);
+        assert!(outcome.warnings().is_empty());
+    }
 }

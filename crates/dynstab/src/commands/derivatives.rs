@@ -741,4 +741,41 @@ mod tests {
                 .any(|n| n.contains("CG from the mass file"))
         );
     }
+
+    #[test]
+    fn the_tables_print_the_documents_totals_and_derivatives() {
+        let request: DerivativesRequest = crate::commands::parse_request(
+            r#"{"geometry": "uav", "alpha": 2, "threads": 1, "vortex_core": "off"}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let first = text.lines().next().unwrap();
+        assert!(
+            first.contains(&format!("vortex lattice, {} vortices", json["vortices"])),
+            "{first}"
+        );
+        assert!(
+            first.ends_with(json["vortex_core"].as_str().unwrap()),
+            "{first}"
+        );
+        let cl = json["totals"]["CL"].as_f64().unwrap();
+        assert!(text.contains(&format!("CL = {cl:.5}  CDi = ")), "{text}");
+        assert!(text.contains("alpha = 2.000 deg"), "{text}");
+        assert!(text.contains("\nstability axes:\n") && text.contains("\nbody axes:\n"));
+        // The body-axis table's CL row holds CL_alpha to five decimals.
+        let body = text.split("\nbody axes:\n").nth(1).unwrap();
+        let header: Vec<&str> = body.lines().next().unwrap().split_whitespace().collect();
+        let column = header.iter().position(|v| *v == "alpha").unwrap();
+        let row: Vec<&str> = body
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some("CL"))
+            .unwrap()
+            .split_whitespace()
+            .collect();
+        let cla = json["body_axes"]["CL_alpha"].as_f64().unwrap();
+        assert_eq!(row[column + 1], format!("{cla:.5}"), "{body}");
+        assert!(json.get("run_case").is_none() && !text.contains("run case"));
+        assert!(outcome.notes().is_empty());
+    }
 }

@@ -695,4 +695,34 @@ mod tests {
             "{beta_end} vs {beta_ss}"
         );
     }
+
+    #[test]
+    fn the_summary_prints_the_documents_model_and_peaks() {
+        let request: DutchRollRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "crosswind": ["step:5,1"], "duration": 10, "dt": 0.01}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let u0 = json["model"]["u0"].as_f64().unwrap();
+        assert!(
+            text.starts_with(&format!(
+                "{}: 2-DOF Dutch roll (β, r), U0 = {u0:.2} m/s\n",
+                json["aircraft"].as_str().unwrap()
+            )),
+            "{text}"
+        );
+        let wn = json["model"]["natural_frequency_rad_s"].as_f64().unwrap();
+        assert!(
+            text.contains(&format!("model: ωn = {wn:.4} rad/s")),
+            "{text}"
+        );
+        let peak = json["metrics"]["peak_sideslip_rad"].as_f64().unwrap();
+        assert!(peak > 0.0);
+        assert!(
+            text.contains(&format!("|β_air| = {:.4}°", peak.to_degrees())),
+            "{text}"
+        );
+        assert_eq!(text.lines().count(), 7);
+    }
 }

@@ -365,4 +365,40 @@ mod tests {
         assert_eq!(fq.class, AircraftClass::IV);
         assert!(r.modes.iter().any(|m| m.name == ModeName::DutchRoll));
     }
+
+    #[test]
+    fn the_text_has_one_row_per_mode_of_the_document_and_its_levels() {
+        let request: ModesRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "class": "IV", "category": "A"}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let speed = json["trim"]["speed"].as_f64().unwrap();
+        assert!(
+            text.lines()
+                .next()
+                .unwrap()
+                .contains(&format!("trim at V = {speed:.2} m/s")),
+            "{text}"
+        );
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[1].starts_with("mode ") && lines[1].ends_with("stable"));
+        let modes = json["modes"].as_array().unwrap();
+        assert!(!modes.is_empty());
+        for (m, line) in modes.iter().zip(&lines[2..]) {
+            assert!(line.starts_with(m["name"].as_str().unwrap()), "{line}");
+            if let Some(wn) = m["natural_frequency_rad_s"].as_f64() {
+                assert!(line.contains(&format!(" {wn:.4} ")), "{line}");
+            }
+        }
+        assert_eq!(json["flying_qualities"]["class"], "IV");
+        assert!(text.contains("MIL-F-8785C, class IV, category A"), "{text}");
+        assert_eq!(
+            outcome.warnings(),
+            outcome.document.warnings.as_slice().to_vec()
+        );
+        assert_eq!(opt(None, 3), "—");
+        assert_eq!(opt(Some(1.23456), 3), "1.235");
+    }
 }

@@ -378,4 +378,37 @@ mod tests {
         }
         assert_eq!(out.report.parameter, "Cm_alpha");
     }
+
+    #[test]
+    fn the_table_has_one_row_per_run_of_the_document() {
+        let request: SweepRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "input": ["elevator:doublet:2:1"], "duration": 5,
+                "param": "Cm_alpha=-1.2,-0.6"}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(
+            lines[0].starts_with("Sweep of Cm_alpha on ") && lines[0].ends_with("(5 s runs)"),
+            "{text}"
+        );
+        let runs = json["runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 2);
+        assert_eq!(lines.len(), 3 + runs.len(), "{text}");
+        for (r, line) in runs.iter().zip(&lines[3..]) {
+            let cells: Vec<&str> = line.split_whitespace().collect();
+            assert_eq!(cells[0], format!("{:.5}", r["value"].as_f64().unwrap()));
+            assert_eq!(cells[1], r["response"].as_str().unwrap());
+            let q = r["peak_rates_rad_s"][1].as_f64().unwrap().to_degrees();
+            assert!(
+                cells.contains(&format!("{q:.3}").as_str()),
+                "{q} not in {line}"
+            );
+        }
+        assert_eq!(
+            outcome.notes().len(),
+            outcome.loaded.notes.len() + outcome.notes.len()
+        );
+    }
 }

@@ -436,4 +436,38 @@ mod tests {
         assert!(json.get("bank").is_none() && json.get("alpha").is_none());
         assert_eq!(json["aircraft"], ac.name.as_str());
     }
+
+    #[test]
+    fn the_text_prints_the_documents_trim_and_json_is_the_document() {
+        let request: TrimRequest =
+            crate::commands::parse_request(r#"{"aircraft": "navion", "gamma": 3}"#).unwrap();
+        let outcome = run(&request).unwrap();
+        let text = outcome.text();
+        let json = outcome.json().unwrap();
+        assert!(text.starts_with("Trim of "), "{text}");
+        let speed = json["speed_m_s"].as_f64().unwrap();
+        let line = format!("  airspeed          {speed:>12.4} m/s\n");
+        assert!(text.contains(&line), "{line} not in {text}");
+        let gamma = json["flight_path_angle_rad"].as_f64().unwrap().to_degrees();
+        assert!((gamma - 3.0).abs() < 1e-12);
+        assert!(text.contains(&format!("flight-path angle {gamma:>12.4} deg")));
+        assert!(json.get("bank_rad").is_none());
+        assert_eq!(outcome.notes(), outcome.loaded.notes);
+
+        let request: TrimRequest =
+            crate::commands::parse_request(r#"{"aircraft": "navion", "bank": 30}"#).unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        assert!(text.starts_with("Steady level turn of "), "{text}");
+        let bank = json["bank_rad"].as_f64().unwrap().to_degrees();
+        assert!((bank - 30.0).abs() < 1e-9, "{bank}");
+        let rate = json["turn_rate_rad_s"].as_f64().unwrap().to_degrees();
+        assert!(
+            text.contains(&format!(
+                "bank, turn rate     {bank:.3} deg, {rate:.4} deg/s"
+            )),
+            "{text}"
+        );
+        assert_eq!(text.lines().count(), 7);
+    }
 }
