@@ -704,7 +704,7 @@ mod tests {
         .unwrap();
         let outcome = run(&request).unwrap();
         let (text, json) = (outcome.text(), outcome.json().unwrap());
-        let u0 = json["model"]["u0"].as_f64().unwrap();
+        let u0 = json["model"]["u0_m_s"].as_f64().unwrap();
         assert!(
             text.starts_with(&format!(
                 "{}: 2-DOF Dutch roll (β, r), U0 = {u0:.2} m/s\n",

@@ -374,7 +374,7 @@ mod tests {
         .unwrap();
         let outcome = run(&request).unwrap();
         let (text, json) = (outcome.text(), outcome.json().unwrap());
-        let speed = json["trim"]["speed"].as_f64().unwrap();
+        let speed = json["trim"]["speed_m_s"].as_f64().unwrap();
         assert!(
             text.lines()
                 .next()
