@@ -1,8 +1,11 @@
 //! `dynstab modes`: trim, linearization, named eigenmodes, their approximations, MIL-F-8785C
 //! levels and the linearization cross-check in one document.
 
+use std::fmt::Write as _;
+
 use serde::{Deserialize, Serialize};
 
+use super::CommandOutput;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
 use crate::error::{Error, Result, ResultExt};
@@ -145,6 +148,130 @@ impl ModesOutcome {
     }
 }
 
+/// `v` with `digits` decimals, or a dash when absent: the cells of the text tables of
+/// `modes`, `dutch-roll` and `sweep` (an absent frequency, damping or peak is never shown as
+/// NaN).
+pub(crate) fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+impl CommandOutput for ModesOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The trim line, the mode table, the approximations, the MIL-F-8785C levels (or why
+    /// there are none) and the linearization check.
+    fn text(&self) -> String {
+        modes_text(&self.document)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.document.warnings.as_slice().to_vec()
+    }
+}
+
+/// The text table of a modes document (what `dynstab modes` prints without `--json`).
+fn modes_text(r: &ModesReport) -> String {
+    // Writing to a String cannot fail: the `fmt::Result`s below are always Ok.
+    let mut o = String::new();
+    let t = &r.trim;
+    let _ = writeln!(
+        o,
+        "{}: trim at V = {:.2} m/s, h = {:.0} m: α = {:.3}°, δe = {:.3}°, thrust = {:.1} N",
+        r.aircraft,
+        t.speed,
+        t.altitude,
+        t.alpha.to_degrees(),
+        t.elevator.to_degrees(),
+        t.thrust
+    );
+    let _ = writeln!(
+        o,
+        "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
+        "mode", "eigenvalue (1/s)", "ωn rad/s", "ζ", "period s", "T½/T2 s", "τ s", "stable"
+    );
+    for m in &r.modes {
+        let l = m.eigenvalue();
+        let eig = if m.eigenvalues.len() == 2 && l.im == 0.0 {
+            format!("{:.4}, {:.4}", m.eigenvalues[0][0], m.eigenvalues[1][0])
+        } else if l.im != 0.0 {
+            format!("{:.4} ± {:.4}i", l.re, l.im)
+        } else {
+            format!("{:.4}", l.re)
+        };
+        let th = match (m.time_to_half_s, m.time_to_double_s) {
+            (Some(h), _) => format!("½ {h:.2}"),
+            (_, Some(d)) => format!("2× {d:.2}"),
+            _ => "—".into(),
+        };
+        let _ = writeln!(
+            o,
+            "{:<13} {:>22} {:>9} {:>7} {:>9} {:>11} {:>9} {:>8}",
+            m.name.as_str(),
+            eig,
+            opt(m.natural_frequency_rad_s, 4),
+            opt(m.damping_ratio, 4),
+            opt(m.period_s, 2),
+            th,
+            opt(m.time_constant_s, 3),
+            if m.stable { "yes" } else { "NO" }
+        );
+    }
+    let percent = |e: Option<f64>| e.map_or("—".into(), |e| format!("{:+.1}%", 100.0 * e));
+    let _ = writeln!(o, "\napproximations (error vs full model):");
+    for a in &r.approximations {
+        let _ = writeln!(
+            o,
+            "  {:<13} ωn {:>8} ({:>7})  ζ {:>7} ({:>7})  {}",
+            a.mode.as_str(),
+            opt(a.natural_frequency_rad_s, 4),
+            percent(a.frequency_error),
+            opt(a.damping_ratio, 4),
+            percent(a.damping_error),
+            a.model
+        );
+    }
+    match &r.flying_qualities {
+        Some(fq) => {
+            let _ = writeln!(
+                o,
+                "\nMIL-F-8785C, class {:?}, category {:?} (level 4 = worse than Level 3):",
+                fq.class, fq.category
+            );
+            for m in &fq.modes {
+                let crit: Vec<String> = m
+                    .criteria
+                    .iter()
+                    .map(|c| format!("{} = {:.4} (L{})", c.quantity, c.value, c.level))
+                    .collect();
+                let _ = writeln!(o, "  {:<13} Level {}  {}", m.mode, m.level, crit.join(", "));
+                for n in &m.notes {
+                    let _ = writeln!(o, "  {:<13}   note: {n}", "");
+                }
+            }
+        }
+        None => {
+            let _ = writeln!(
+                o,
+                "\nflying qualities: the file gives no [flying_qualities] class/category; pass \
+                 --class and --category"
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "\nJacobian vs textbook state space: max relative difference {:.1e}",
+        r.linearization_check
+            .jacobian_vs_textbook_max_relative_difference
+    );
+    o
+}
+
 /// Runs `dynstab modes`.
 pub fn run(request: &ModesRequest) -> Result<ModesOutcome> {
     let avl = request.linearization == LinearizationChoice::Avl;
@@ -237,5 +364,41 @@ mod tests {
         let fq = r.flying_qualities.unwrap();
         assert_eq!(fq.class, AircraftClass::IV);
         assert!(r.modes.iter().any(|m| m.name == ModeName::DutchRoll));
+    }
+
+    #[test]
+    fn the_text_has_one_row_per_mode_of_the_document_and_its_levels() {
+        let request: ModesRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "class": "IV", "category": "A"}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let speed = json["trim"]["speed_m_s"].as_f64().unwrap();
+        assert!(
+            text.lines()
+                .next()
+                .unwrap()
+                .contains(&format!("trim at V = {speed:.2} m/s")),
+            "{text}"
+        );
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[1].starts_with("mode ") && lines[1].ends_with("stable"));
+        let modes = json["modes"].as_array().unwrap();
+        assert!(!modes.is_empty());
+        for (m, line) in modes.iter().zip(&lines[2..]) {
+            assert!(line.starts_with(m["name"].as_str().unwrap()), "{line}");
+            if let Some(wn) = m["natural_frequency_rad_s"].as_f64() {
+                assert!(line.contains(&format!(" {wn:.4} ")), "{line}");
+            }
+        }
+        assert_eq!(json["flying_qualities"]["class"], "IV");
+        assert!(text.contains("MIL-F-8785C, class IV, category A"), "{text}");
+        assert_eq!(
+            outcome.warnings(),
+            outcome.document.warnings.as_slice().to_vec()
+        );
+        assert_eq!(opt(None, 3), "—");
+        assert_eq!(opt(Some(1.23456), 3), "1.235");
     }
 }
