@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::{Args, Subcommand};
+use dynstab::commands::CommandOutput;
 use dynstab::commands::import_vspaero::{
     self, ImportVspaeroOutcome, ImportVspaeroRequest, PolarDocument, StabOutcome, UnsteadyDocument,
 };
 use dynstab::io::csv_out;
 
-use crate::output::{outln, print_json};
+use crate::output::{emit, print_json};
 
 /// Arguments of `dynstab import`.
 #[derive(Args)]
@@ -110,36 +111,8 @@ fn stab(a: &VspaeroArgs, s: &StabOutcome) -> anyhow::Result<()> {
         bail!("a .stab imports to an aircraft file: give -o FILE.toml");
     };
     csv_out::write_text(output, &[a.file.as_path()], &s.imported.toml)?;
-    let d = &s.derivatives;
-    outln!(
-        "VSPAERO case {} of {} (AoA {} deg) -> {}",
-        s.case,
-        s.cases,
-        s.alpha_deg,
-        output.display()
-    );
-    outln!("body axes x fwd, y right, z down; per rad; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V");
-    outln!(
-        "CL_alpha {:.5}  CL_q {:.5}  Cm_alpha {:.5}  Cm_q {:.5}",
-        d.CL_alpha,
-        d.CL_q,
-        d.Cm_alpha,
-        d.Cm_q
-    );
-    outln!(
-        "CY_beta {:.5}  Cl_beta {:.5}  Cl_p {:.5}  Cn_beta {:.5}  Cn_r {:.5}",
-        d.CY_beta,
-        d.Cl_beta,
-        d.Cl_p,
-        d.Cn_beta,
-        d.Cn_r
-    );
-    for n in &s.imported.notes {
-        crate::output::note(n);
-    }
-    for w in s.warnings.as_slice() {
-        crate::output::warning(w);
-    }
+    emit(&s.text_with_output(Some(output)))?;
+    diagnostics(s);
     Ok(())
 }
 
@@ -147,30 +120,8 @@ fn unsteady(a: &VspaeroArgs, doc: &UnsteadyDocument) -> anyhow::Result<()> {
     if a.json {
         return print_json(doc);
     }
-    outln!(
-        "{}: unsteady derivatives, per rad of the nondimensional rate",
-        doc.file
-    );
-    outln!("sign: {}", doc.sign_convention);
-    for w in &doc.warnings {
-        crate::output::warning(w);
-    }
-    for c in &doc.cases {
-        outln!(
-            "case {} (AoA {} deg):",
-            c.case,
-            c.alpha_deg.map_or("?".to_string(), |v| v.to_string())
-        );
-        for d in &c.derivatives {
-            outln!(
-                "  {:<22} {:>12.6}   (file: {} = {})",
-                d.name,
-                d.value,
-                d.file_name,
-                d.file_value
-            );
-        }
-    }
+    emit(&doc.text())?;
+    diagnostics(doc);
     Ok(())
 }
 
@@ -178,22 +129,15 @@ fn polar(a: &VspaeroArgs, doc: &PolarDocument) -> anyhow::Result<()> {
     if a.json {
         return print_json(&doc.json());
     }
-    outln!(
-        "{}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)",
-        doc.file,
-        doc.rows
-    );
-    let mut line = String::new();
-    for (name, _) in &doc.columns {
-        line.push_str(&format!("{name:>12}"));
+    emit(&doc.text())
+}
+
+/// The notes and warnings of a result, on stderr.
+fn diagnostics(outcome: &impl CommandOutput) {
+    for n in outcome.notes() {
+        crate::output::note(n);
     }
-    outln!("{line}");
-    for i in 0..doc.rows {
-        let mut line = String::new();
-        for (_, c) in &doc.columns {
-            line.push_str(&format!("{:>12.6}", c[i]));
-        }
-        outln!("{line}");
+    for w in outcome.warnings() {
+        crate::output::warning(w);
     }
-    Ok(())
 }

@@ -1,15 +1,15 @@
 //! `dynstab fit forced`: forced simple-harmonic oscillation (Bottigliero et al. 2025).
 
-use crate::output::outln;
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use dynstab::commands::fit_forced::{self, FitForcedOutcome, FitForcedRequest, RecordFormatChoice};
-use dynstab::estimate::forced::{Axis, ForcedFit};
+use dynstab::commands::CommandOutput;
+use dynstab::commands::fit_forced::{self, FitForcedRequest, RecordFormatChoice};
+use dynstab::estimate::forced::Axis;
 
 use super::{UnitArg, print_notes};
-use crate::output::print_json;
+use crate::output::{emit, print_json};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum FormatArg {
@@ -149,102 +149,7 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&outcome.document);
     }
-    print_columns(&outcome)?;
-    print_table(&outcome.document, outcome.notes_without_columns())?;
-    Ok(())
-}
-
-/// The column map, echoed before the results (only when it is not the identity).
-fn print_columns(outcome: &FitForcedOutcome) -> anyhow::Result<()> {
-    if outcome.columns_are_identity() {
-        return Ok(());
-    }
-    outln!("columns (dynstab = file):");
-    for m in outcome.mapping() {
-        outln!("  {}", m.describe());
-    }
-    outln!();
-    Ok(())
-}
-
-fn print_table(fit: &ForcedFit, notes: &[String]) -> anyhow::Result<()> {
-    outln!(
-        "forced {} oscillation: f = {:.6} Hz, A = {:.4} deg, {} of {} complete cycles fitted",
-        fit.axis.name(),
-        fit.frequency_hz,
-        fit.amplitude_deg,
-        fit.cycles_used,
-        fit.cycles_available
-    );
-    outln!("motion: {}", fit.motion);
-    if let Some(a0) = fit.alpha0_deg {
-        outln!("alpha0 = {a0} deg");
-    }
-    if let (Some(k), Some(def)) = (fit.reduced_frequency, &fit.reduced_frequency_length) {
-        outln!("reduced frequency k = {k:.6} ({def})");
-    }
-    outln!(
-        "units: in-phase {}, out-of-phase {} (rate in {})",
-        fit.units.in_phase,
-        fit.units.out_of_phase,
-        fit.units.rate
-    );
-    outln!();
-    outln!(
-        "{:<34} {:>14} {:>11} {:>14} {:>9} {:>9}",
-        "derivative",
-        "least squares",
-        "std err",
-        "Fourier",
-        "R²",
-        "harmonics"
-    );
-    for c in fit.coefficients.values() {
-        // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
-        let harmonics = match c.higher_harmonic_ratio {
-            Some(r) => format!("{:.3}%", 100.0 * r),
-            None => "no fund.".to_string(),
-        };
-        outln!(
-            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",
-            c.in_phase_name,
-            c.in_phase,
-            c.stderr_in_phase,
-            c.fourier_in_phase,
-            c.r_squared,
-            harmonics
-        );
-        outln!(
-            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e}",
-            c.out_of_phase_name,
-            c.out_of_phase,
-            c.stderr_out_of_phase,
-            c.fourier_out_of_phase
-        );
-        for (name, d) in &c.derived {
-            outln!(
-                "{:<34} {:>14.6e} {:>11.3e}   (from alpha0)",
-                name,
-                d.value,
-                d.stderr
-            );
-        }
-    }
-    outln!();
-    outln!("per-cycle Fourier estimates (* = fitted):");
-    for (name, c) in &fit.coefficients {
-        crate::output::write_fmt(format_args!("{name:<4}"))?;
-        for pc in &c.per_cycle {
-            crate::output::write_fmt(format_args!(
-                "  {}{}: {:.4e} / {:.4e}",
-                pc.cycle,
-                if pc.used { "*" } else { "" },
-                pc.in_phase,
-                pc.out_of_phase
-            ))?;
-        }
-        outln!();
-    }
-    print_notes(notes);
+    emit(&outcome.text())?;
+    print_notes(&outcome.notes());
     Ok(())
 }

@@ -1,14 +1,13 @@
 //! `dynstab fit free`: free oscillation in yaw on a spring rig (the V-tail UAV thesis (UTM)).
 
-use crate::output::outln;
 use std::path::PathBuf;
 
 use clap::Args;
+use dynstab::commands::CommandOutput;
 use dynstab::commands::fit_free::{self, FitFreeRequest};
-use dynstab::estimate::free;
 
 use super::UnitArg;
-use crate::output::print_json;
+use crate::output::{emit, print_json};
 
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
@@ -74,76 +73,5 @@ pub fn run(a: FreeArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&r);
     }
-    print_table(&r)?;
-    Ok(())
-}
-
-fn print_table(r: &free::FreeOscillationResult) -> anyhow::Result<()> {
-    outln!(
-        "{:<10} {:>12} {:>14} {:>14} {:>12} {:>12} {:>11} {:>12}",
-        "record",
-        "f_d (Hz)",
-        "omega_d rad/s",
-        "omega_n rad/s",
-        "zeta",
-        "zeta (δ)",
-        "A (deg)",
-        "rms (deg)"
-    );
-    let row = |name: &str, f: &free::DampedFit| -> anyhow::Result<()> {
-        outln!(
-            "{:<10} {:>12.6} {:>14.6} {:>14.6} {:>12.6e} {:>12} {:>11.4} {:>12.3e}",
-            name,
-            f.frequency_hz,
-            f.damped_frequency_rad_s,
-            f.natural_frequency_rad_s,
-            f.damping_ratio,
-            f.damping_ratio_log_decrement
-                .map_or("-".to_string(), |z| format!("{z:.6e}")),
-            f.amplitude,
-            f.fit_rms
-        );
-        Ok(())
-    };
-    row("wind-off", &r.wind_off)?;
-    row("wind-on", &r.wind_on)?;
-    if let Some(ps) = &r.pivot_shift {
-        row("pivot 2", &ps.wind_on_pivot2)?;
-    }
-    outln!();
-    outln!("frequency ratio f_on/f_off     {:.6}", r.frequency_ratio);
-    outln!(
-        "rig stiffness k                {:.6e} N·m/rad",
-        r.mechanical_stiffness_nm_per_rad
-    );
-    outln!(
-        "rig damping c                  {:.6e} N·m·s/rad",
-        r.mechanical_damping_nms_per_rad
-    );
-    outln!(
-        "aerodynamic stiffness N_beta   {:.6e} N·m/rad",
-        r.aerodynamic_stiffness_nm_per_rad
-    );
-    outln!(
-        "aerodynamic damping N_r        {:.6e} N·m·s/rad",
-        r.aerodynamic_damping_nms_per_rad
-    );
-    if let (Some(cnb), Some(cnr)) = (r.cn_beta, r.cn_r) {
-        outln!("Cn_beta                        {cnb:.6e} /rad");
-        outln!("Cn_r                           {cnr:.6e} /rad of rb/2U");
-    } else {
-        outln!("(give --speed, --density, --area and --span for Cn_beta and Cn_r)");
-    }
-    if let (Some(k), Some(def)) = (r.reduced_frequency, &r.reduced_frequency_length) {
-        outln!("reduced frequency              {k:.6} ({def})");
-    }
-    if let Some(ps) = &r.pivot_shift {
-        outln!(
-            "pivot shift d = {} m: Cy_beta = {:.6e} /rad, Cy_r = {:.6e} /rad of rb/2U",
-            ps.pivot_offset_m,
-            ps.cy_beta,
-            ps.cy_r
-        );
-    }
-    Ok(())
+    emit(&r.text())
 }

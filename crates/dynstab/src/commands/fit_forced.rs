@@ -3,9 +3,12 @@
 //! output (SU2, Fluent, VSPAERO, any table with a column map; docs/estimation.md,
 //! docs/interop.md).
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
+
+use super::CommandOutput;
 
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
@@ -175,6 +178,113 @@ impl FitForcedOutcome {
             &self.document,
         ))
     }
+}
+
+impl CommandOutput for FitForcedOutcome {
+    /// The document (`fit forced --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The column map (unless it is the identity), then the fit's table and the per-cycle
+    /// estimates.
+    fn text(&self) -> String {
+        let mut s = String::new();
+        if !self.columns_are_identity() {
+            let _ = writeln!(s, "columns (dynstab = file):");
+            for m in self.mapping() {
+                let _ = writeln!(s, "  {}", m.describe());
+            }
+            let _ = writeln!(s);
+        }
+        s.push_str(&table_text(&self.document));
+        s
+    }
+
+    /// The notes of the fit without the `column …` ones, which the text shows as a table of
+    /// its own.
+    fn notes(&self) -> Vec<String> {
+        self.notes_without_columns().to_vec()
+    }
+}
+
+/// The table of a forced fit: the motion, one row per derivative, the per-cycle estimates.
+fn table_text(fit: &ForcedFit) -> String {
+    // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "forced {} oscillation: f = {:.6} Hz, A = {:.4} deg, {} of {} complete cycles fitted",
+        fit.axis.name(),
+        fit.frequency_hz,
+        fit.amplitude_deg,
+        fit.cycles_used,
+        fit.cycles_available
+    );
+    let _ = writeln!(s, "motion: {}", fit.motion);
+    if let Some(a0) = fit.alpha0_deg {
+        let _ = writeln!(s, "alpha0 = {a0} deg");
+    }
+    if let (Some(k), Some(def)) = (fit.reduced_frequency, &fit.reduced_frequency_length) {
+        let _ = writeln!(s, "reduced frequency k = {k:.6} ({def})");
+    }
+    let _ = writeln!(
+        s,
+        "units: in-phase {}, out-of-phase {} (rate in {})",
+        fit.units.in_phase, fit.units.out_of_phase, fit.units.rate
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<34} {:>14} {:>11} {:>14} {:>9} {:>9}",
+        "derivative", "least squares", "std err", "Fourier", "R²", "harmonics"
+    );
+    for c in fit.coefficients.values() {
+        // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
+        let harmonics = match c.higher_harmonic_ratio {
+            Some(r) => format!("{:.3}%", 100.0 * r),
+            None => "no fund.".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",
+            c.in_phase_name,
+            c.in_phase,
+            c.stderr_in_phase,
+            c.fourier_in_phase,
+            c.r_squared,
+            harmonics
+        );
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e}",
+            c.out_of_phase_name, c.out_of_phase, c.stderr_out_of_phase, c.fourier_out_of_phase
+        );
+        for (name, d) in &c.derived {
+            let _ = writeln!(
+                s,
+                "{:<34} {:>14.6e} {:>11.3e}   (from alpha0)",
+                name, d.value, d.stderr
+            );
+        }
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "per-cycle Fourier estimates (* = fitted):");
+    for (name, c) in &fit.coefficients {
+        let _ = write!(s, "{name:<4}");
+        for pc in &c.per_cycle {
+            let _ = write!(
+                s,
+                "  {}{}: {:.4e} / {:.4e}",
+                pc.cycle,
+                if pc.used { "*" } else { "" },
+                pc.in_phase,
+                pc.out_of_phase
+            );
+        }
+        let _ = writeln!(s);
+    }
+    s
 }
 
 /// Whether every column was found under dynstab's own name.

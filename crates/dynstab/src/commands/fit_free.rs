@@ -2,9 +2,12 @@
 //! oscillations on a spring rig, wind off and wind on (the V-tail UAV thesis (UTM);
 //! docs/estimation.md).
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
+
+use super::CommandOutput;
 
 use crate::error::{Error, Result};
 use crate::estimate::free::{self, DampedFit, FreeOscillationResult, PivotShiftInput, TunnelFlow};
@@ -63,6 +66,95 @@ fn fit_record(path: &Path, unit: AngleUnit) -> Result<DampedFit> {
     let t = table.require("t")?;
     let psi = to_radians(table.require("psi")?, unit);
     free::fit_free_oscillation(&table.source, t, &psi)
+}
+
+impl CommandOutput for FreeOscillationResult {
+    /// The document (`fit free --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(self)
+    }
+
+    /// One row per record fitted, then the rig's and the aerodynamic stiffness and damping and
+    /// the derivatives.
+    fn text(&self) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let r = self;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{:<10} {:>12} {:>14} {:>14} {:>12} {:>12} {:>11} {:>12}",
+            "record",
+            "f_d (Hz)",
+            "omega_d rad/s",
+            "omega_n rad/s",
+            "zeta",
+            "zeta (δ)",
+            "A (deg)",
+            "rms (deg)"
+        );
+        let mut row = |name: &str, f: &DampedFit| {
+            let _ = writeln!(
+                s,
+                "{:<10} {:>12.6} {:>14.6} {:>14.6} {:>12.6e} {:>12} {:>11.4} {:>12.3e}",
+                name,
+                f.frequency_hz,
+                f.damped_frequency_rad_s,
+                f.natural_frequency_rad_s,
+                f.damping_ratio,
+                f.damping_ratio_log_decrement
+                    .map_or("-".to_string(), |z| format!("{z:.6e}")),
+                f.amplitude,
+                f.fit_rms
+            );
+        };
+        row("wind-off", &r.wind_off);
+        row("wind-on", &r.wind_on);
+        if let Some(ps) = &r.pivot_shift {
+            row("pivot 2", &ps.wind_on_pivot2);
+        }
+        let _ = writeln!(s);
+        let _ = writeln!(s, "frequency ratio f_on/f_off     {:.6}", r.frequency_ratio);
+        let _ = writeln!(
+            s,
+            "rig stiffness k                {:.6e} N·m/rad",
+            r.mechanical_stiffness_nm_per_rad
+        );
+        let _ = writeln!(
+            s,
+            "rig damping c                  {:.6e} N·m·s/rad",
+            r.mechanical_damping_nms_per_rad
+        );
+        let _ = writeln!(
+            s,
+            "aerodynamic stiffness N_beta   {:.6e} N·m/rad",
+            r.aerodynamic_stiffness_nm_per_rad
+        );
+        let _ = writeln!(
+            s,
+            "aerodynamic damping N_r        {:.6e} N·m·s/rad",
+            r.aerodynamic_damping_nms_per_rad
+        );
+        if let (Some(cnb), Some(cnr)) = (r.cn_beta, r.cn_r) {
+            let _ = writeln!(s, "Cn_beta                        {cnb:.6e} /rad");
+            let _ = writeln!(s, "Cn_r                           {cnr:.6e} /rad of rb/2U");
+        } else {
+            let _ = writeln!(
+                s,
+                "(give --speed, --density, --area and --span for Cn_beta and Cn_r)"
+            );
+        }
+        if let (Some(k), Some(def)) = (r.reduced_frequency, &r.reduced_frequency_length) {
+            let _ = writeln!(s, "reduced frequency              {k:.6} ({def})");
+        }
+        if let Some(ps) = &r.pivot_shift {
+            let _ = writeln!(
+                s,
+                "pivot shift d = {} m: Cy_beta = {:.6e} /rad, Cy_r = {:.6e} /rad of rb/2U",
+                ps.pivot_offset_m, ps.cy_beta, ps.cy_r
+            );
+        }
+        s
+    }
 }
 
 /// Runs `dynstab fit free`: the rig's and the aerodynamic stiffness and damping, and the

@@ -2,9 +2,12 @@
 //! amplification factor against a dynamic Cn_beta (the V-tail UAV thesis (UTM);
 //! docs/estimation.md).
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
+
+use super::CommandOutput;
 
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
@@ -65,6 +68,74 @@ pub fn dynamic_cn_beta(path: &Path) -> Result<f64> {
                 path.display()
             ))
         })
+}
+
+impl CommandOutput for StaticFit {
+    /// The document (`fit static --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(self)
+    }
+
+    /// The linear region and slopes of each coefficient, the static Cn_beta and the
+    /// amplification factor.
+    fn text(&self) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let fit = self;
+        let n = fit.angle.name();
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "static sweep in {n}: linear region = largest |{n}| with every residual ≤ {:.1} % of \
+             the coefficient's range",
+            100.0 * fit.tolerance
+        );
+        let _ = writeln!(
+            s,
+            "{:<4} {:>10} {:>7} {:>14} {:>11} {:>14} {:>12} {:>10} {:>16}",
+            "",
+            "limit deg",
+            "points",
+            "slope /deg",
+            "std err",
+            "slope /rad",
+            "intercept",
+            "R²",
+            "large-amp /deg"
+        );
+        let opt = |v: Option<f64>, w: usize, p: usize| {
+            v.map_or(format!("{:>w$}", "-"), |x| format!("{x:>w$.p$e}"))
+        };
+        for (name, c) in &fit.coefficients {
+            let _ = writeln!(
+                s,
+                "{:<4} {:>10} {:>7} {} {} {} {} {:>10} {}",
+                name,
+                c.linear_limit_deg.map_or("-".into(), |l| format!("{l}")),
+                c.points_in_linear_region,
+                opt(c.slope_per_deg, 14, 5),
+                opt(c.stderr_slope_per_deg, 11, 2),
+                opt(c.slope_per_rad, 14, 5),
+                opt(c.intercept, 12, 4),
+                c.r_squared.map_or("-".into(), |r| format!("{r:.6}")),
+                opt(c.large_amplitude_slope_per_deg, 16, 4)
+            );
+        }
+        if let Some(v) = fit.static_cn_beta_per_rad {
+            let _ = writeln!(s, "static Cn_beta = {v:.6e} /rad");
+        }
+        if let (Some(d), Some(af)) = (fit.dynamic_cn_beta_per_rad, fit.amplification_factor) {
+            let _ = writeln!(
+                s,
+                "dynamic Cn_beta = {d:.6e} /rad, amplification factor AF = {af:.6}"
+            );
+        }
+        s
+    }
+
+    /// The fit's notes.
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
 }
 
 /// Runs `dynstab fit static`.

@@ -3,11 +3,12 @@
 //! and names (docs/interop.md).
 
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::MassOptions;
+use super::{CommandOutput, MassOptions};
 use crate::aero::{Aerodynamics, LinearDerivatives};
 use crate::error::{Error, Result};
 use crate::io::vspaero::{self, ImportedAircraft, StabCase, StabImport, UnsteadyCase, VspFile};
@@ -123,6 +124,186 @@ impl PolarDocument {
             .iter()
             .map(|(n, v)| (*n, v.as_slice()))
             .collect()
+    }
+}
+
+impl StabOutcome {
+    /// The text `import vspaero` prints for this case; `output` is the aircraft file written
+    /// (`-o`), shown as `-> FILE` on the first line when given ([`CommandOutput::text`] has
+    /// no file to name).
+    pub fn text_with_output(&self, output: Option<&Path>) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "VSPAERO case {} of {} (AoA {} deg)",
+            self.case, self.cases, self.alpha_deg
+        );
+        if let Some(output) = output {
+            let _ = write!(s, " -> {}", output.display());
+        }
+        let _ = writeln!(s);
+        let d = &self.derivatives;
+        let _ = writeln!(
+            s,
+            "body axes x fwd, y right, z down; per rad; rates p̂ = pb/2V, q̂ = qc/2V, r̂ = rb/2V"
+        );
+        let _ = writeln!(
+            s,
+            "CL_alpha {:.5}  CL_q {:.5}  Cm_alpha {:.5}  Cm_q {:.5}",
+            d.CL_alpha, d.CL_q, d.Cm_alpha, d.Cm_q
+        );
+        let _ = writeln!(
+            s,
+            "CY_beta {:.5}  Cl_beta {:.5}  Cl_p {:.5}  Cn_beta {:.5}  Cn_r {:.5}",
+            d.CY_beta, d.Cl_beta, d.Cl_p, d.Cn_beta, d.Cn_r
+        );
+        s
+    }
+}
+
+/// The document of a `.stab` import. The CLI prints none (a `.stab` becomes the aircraft file
+/// of `-o`); this is what the library's callers get as the result's values.
+#[derive(Serialize)]
+struct StabDocument<'a> {
+    case: usize,
+    cases: usize,
+    alpha_deg: f64,
+    derivatives: &'a LinearDerivatives,
+    aircraft_toml: &'a str,
+    notes: &'a [String],
+    warnings: &'a Warnings,
+}
+
+impl CommandOutput for StabOutcome {
+    /// The case, its derivatives, the aircraft file's TOML, the notes and the warnings (the
+    /// CLI has no `--json` for a `.stab`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&StabDocument {
+            case: self.case,
+            cases: self.cases,
+            alpha_deg: self.alpha_deg,
+            derivatives: &self.derivatives,
+            aircraft_toml: &self.imported.toml,
+            notes: &self.imported.notes,
+            warnings: &self.warnings,
+        })
+    }
+
+    /// The case and its main derivatives (without the `-> FILE` of the CLI:
+    /// [`StabOutcome::text_with_output`]).
+    fn text(&self) -> String {
+        self.text_with_output(None)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.imported.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.as_slice().to_vec()
+    }
+}
+
+impl CommandOutput for UnsteadyDocument {
+    /// The document (`import vspaero --json` of a `.qstab`-family file).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(self)
+    }
+
+    /// The sign convention, then each case's derivatives with the file's names and values.
+    fn text(&self) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{}: unsteady derivatives, per rad of the nondimensional rate",
+            self.file
+        );
+        let _ = writeln!(s, "sign: {}", self.sign_convention);
+        for c in &self.cases {
+            let _ = writeln!(
+                s,
+                "case {} (AoA {} deg):",
+                c.case,
+                c.alpha_deg.map_or("?".to_string(), |v| v.to_string())
+            );
+            for d in &c.derivatives {
+                let _ = writeln!(
+                    s,
+                    "  {:<22} {:>12.6}   (file: {} = {})",
+                    d.name, d.value, d.file_name, d.file_value
+                );
+            }
+        }
+        s
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+}
+
+impl CommandOutput for PolarDocument {
+    /// The document (`import vspaero --json` of a `.polar`): column name → values.
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&PolarDocument::json(self))
+    }
+
+    /// One line per case, a column per quantity in dynstab's names.
+    fn text(&self) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{}: {} cases; dynstab names (Cl = CMl, Cm = CMm, Cn = CMn, CY = CFy)",
+            self.file, self.rows
+        );
+        for (name, _) in &self.columns {
+            let _ = write!(s, "{name:>12}");
+        }
+        let _ = writeln!(s);
+        for i in 0..self.rows {
+            for (_, c) in &self.columns {
+                let _ = write!(s, "{:>12.6}", c[i]);
+            }
+            let _ = writeln!(s);
+        }
+        s
+    }
+}
+
+impl CommandOutput for ImportVspaeroOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        match self {
+            ImportVspaeroOutcome::Stab(s) => s.json(),
+            ImportVspaeroOutcome::Unsteady(d) => d.json(),
+            ImportVspaeroOutcome::Polar(p) => CommandOutput::json(p),
+        }
+    }
+
+    fn text(&self) -> String {
+        match self {
+            ImportVspaeroOutcome::Stab(s) => s.text(),
+            ImportVspaeroOutcome::Unsteady(d) => d.text(),
+            ImportVspaeroOutcome::Polar(p) => p.text(),
+        }
+    }
+
+    fn notes(&self) -> Vec<String> {
+        match self {
+            ImportVspaeroOutcome::Stab(s) => s.notes(),
+            ImportVspaeroOutcome::Unsteady(d) => d.notes(),
+            ImportVspaeroOutcome::Polar(p) => p.notes(),
+        }
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        match self {
+            ImportVspaeroOutcome::Stab(s) => s.warnings(),
+            ImportVspaeroOutcome::Unsteady(d) => d.warnings(),
+            ImportVspaeroOutcome::Polar(p) => p.warnings(),
+        }
     }
 }
 
