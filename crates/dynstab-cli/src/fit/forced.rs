@@ -104,7 +104,7 @@ impl ForcedArgs {
     /// The library request of these flags.
     pub fn request(&self) -> FitForcedRequest {
         FitForcedRequest {
-            data: self.data.clone(),
+            data: self.data.clone().into(),
             axis: self.axis.map(|a| match a {
                 AxisArg::Pitch => Axis::Pitch,
                 AxisArg::Roll => Axis::Roll,

@@ -53,14 +53,14 @@ impl FreeArgs {
     /// The library request of these flags.
     pub fn request(&self) -> FitFreeRequest {
         FitFreeRequest {
-            wind_on: self.wind_on.clone(),
-            wind_off: self.wind_off.clone(),
+            wind_on: self.wind_on.clone().into(),
+            wind_off: self.wind_off.clone().into(),
             inertia: Some(self.inertia),
             speed: self.speed,
             density: self.density,
             area: self.area,
             span: self.span,
-            pivot2: self.pivot2.clone(),
+            pivot2: self.pivot2.clone().map(Into::into),
             pivot_offset: self.pivot_offset,
             inertia2: self.inertia2,
             angles: self.angles.into(),

@@ -45,7 +45,7 @@ impl StaticArgs {
     /// The library request of these flags.
     pub fn request(&self) -> FitStaticRequest {
         FitStaticRequest {
-            sweep: self.sweep.clone(),
+            sweep: self.sweep.clone().into(),
             angle: Some(match self.angle {
                 SweepAngleArg::Beta => SweepAngle::Beta,
                 SweepAngleArg::Psi => SweepAngle::Psi,

@@ -4,19 +4,22 @@
 //! docs/interop.md).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
 
+use super::record::RecordSource;
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     self, Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, PrescribedMotion,
     ReferenceFlow,
 };
-use crate::io::cfd_record::{ForcedInput, RecordFormat, RecordOptions, read_forced_input};
+use crate::io::cfd_record::{
+    ForcedInput, RecordFormat, RecordOptions, forced_input_from_table, read_forced_input,
+};
 use crate::io::column_map::{ColumnMapping, ColumnSpec};
 use crate::io::su2::Dimension;
 
@@ -54,13 +57,21 @@ impl RecordFormatChoice {
 }
 
 /// The options of `dynstab fit forced`.
+///
+/// The record `data` is a file's path or, from the library and the Python package, its
+/// columns in memory ([`RecordSource`]): in JSON `"data": "examples/data/forced-pitch.csv"`
+/// or `"data": {"t": [...], "theta": [...], "Cm": [...]}`. Columns are read as a dynstab CSV
+/// with those columns would be (the same names and values give the same fit); `column` maps
+/// them as it maps a file's, and errors name them `record (columns)`. Only the CSV format
+/// takes columns (`format` `auto` or `csv`, no `su2_config`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitForcedRequest {
     /// The record: dynstab CSV (`t` (s), the motion column `theta`/`phi`/`psi` (optional), any
     /// of CL, CD, CY, Cl, Cm, Cn, CX, CZ), an SU2 history.csv, a Fluent report .out, a VSPAERO
-    /// unsteady .history, or any CSV/whitespace table with `column`.
-    pub data: PathBuf,
+    /// unsteady .history, or any CSV/whitespace table with `column`; or the columns of a
+    /// dynstab CSV in memory.
+    pub data: RecordSource,
     /// Oscillation axis: pitch, roll or yaw (default: the SU2 configuration's motion).
     pub axis: Option<Axis>,
     /// Record format.
@@ -100,7 +111,7 @@ pub struct FitForcedRequest {
 impl Default for FitForcedRequest {
     fn default() -> Self {
         FitForcedRequest {
-            data: PathBuf::new(),
+            data: RecordSource::default(),
             axis: None,
             format: RecordFormatChoice::Auto,
             column: Vec::new(),
@@ -121,9 +132,15 @@ impl Default for FitForcedRequest {
 }
 
 impl FitForcedRequest {
-    /// The files this run reads (an output must never replace one of them).
+    /// The files this run reads (an output must never replace one of them); a record given
+    /// as columns is none.
     pub fn files(&self) -> Vec<PathBuf> {
-        let mut files = vec![self.data.clone()];
+        let mut files: Vec<PathBuf> = self
+            .data
+            .path()
+            .map(Path::to_path_buf)
+            .into_iter()
+            .collect();
         files.extend(self.su2_config.clone());
         files
     }
@@ -299,6 +316,9 @@ fn or_unknown(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "unknown".to_string(), |v| format!("{v}{unit}"))
 }
 
+/// How messages name a record given as columns: `record (columns)`.
+const RECORD: &str = "record";
+
 /// Reads the record in its format, with the column map and the SU2 configuration.
 fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
     let columns = request
@@ -314,7 +334,7 @@ fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
             return Err(Error::Request(format!("--su2-dim must be 2 or 3, got {n}")));
         }
     };
-    if request.data.as_os_str().is_empty() {
+    if request.data.is_missing() {
         return Err(Error::Request(
             "no record given: the forced-oscillation record to fit (data)".into(),
         ));
@@ -327,7 +347,12 @@ fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
         chord: request.chord,
         span: request.span,
     };
-    read_forced_input(&request.data, &opts)
+    match &request.data {
+        RecordSource::Path(path) => read_forced_input(path, &opts),
+        columns @ RecordSource::Columns(_) => {
+            forced_input_from_table(columns.table(RECORD)?, &opts)
+        }
+    }
 }
 
 /// A `fit forced` request validated and its record read: everything [`run`] does before the
@@ -395,7 +420,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
     if a.su2_dim.is_some() && input.format != RecordFormat::Su2 {
         return Err(Error::Request(format!(
             "--su2-dim is the dimension of an SU2 history, but {} reads as a {}: drop --su2-dim",
-            a.data.display(),
+            a.data.describe(RECORD),
             input.format.name()
         )));
     }
@@ -537,7 +562,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
             None
         },
     };
-    let source = a.data.display();
+    let source = a.data.describe(RECORD);
     let dt = {
         let record = ForcedRecord::from_table(table, axis, a.angles, prescribed)?;
         let dt = forced::check_sampling(&record)?;
@@ -551,7 +576,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
         };
         let frequency = prescribed.map(|p| p.frequency_hz).or(options.frequency_hz);
         if let (Some(origin), Some(f)) = (origin, frequency) {
-            forced::check_frequency(&source.to_string(), origin, f, dt)?;
+            forced::check_frequency(&source, origin, f, dt)?;
         }
         forced::check_record(&record, &options)?
     };
@@ -574,7 +599,7 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
     if let Some(m) = su2_motion {
         m.name_fit(&mut fit);
     }
-    crate::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
+    crate::validity::require_finite(&format!("fit forced of {}", a.data.describe(RECORD)), &fit)?;
     let PreparedFit {
         input,
         axis,
@@ -590,7 +615,7 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
         input_notes.push(format!(
             "input: {} ({})",
             input.format.name(),
-            a.data.display()
+            a.data.describe(RECORD)
         ));
     }
     input_notes.extend(input.notes.iter().cloned());

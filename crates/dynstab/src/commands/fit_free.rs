@@ -3,25 +3,29 @@
 //! docs/estimation.md).
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
+use super::record::RecordSource;
 
 use crate::error::{Error, Result};
 use crate::estimate::free::{self, DampedFit, FreeOscillationResult, PivotShiftInput, TunnelFlow};
 use crate::estimate::{AngleUnit, to_radians};
-use crate::table::Table;
 
 /// The options of `dynstab fit free`.
+///
+/// Each record (`wind_on`, `wind_off`, `pivot2`) is a file's path or, from the library and
+/// the Python package, its columns in memory ([`RecordSource`]): in JSON `"wind_on":
+/// "examples/data/free-wind-on.csv"` or `"wind_on": {"t": [...], "psi": [...]}`, read as a
+/// dynstab CSV with those columns would be; errors name them e.g. `wind-on record (columns)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitFreeRequest {
     /// Wind-on record: CSV with `t` (s) and `psi` (in `angles`).
-    pub wind_on: PathBuf,
+    pub wind_on: RecordSource,
     /// Wind-off record of the same rig.
-    pub wind_off: PathBuf,
+    pub wind_off: RecordSource,
     /// Yaw moment of inertia about the pivot, kg·m² (required).
     pub inertia: Option<f64>,
     /// Wind speed U, m/s (with `density`, `area` and `span`: Cn_beta and Cn_r).
@@ -33,7 +37,7 @@ pub struct FitFreeRequest {
     /// Reference span b, m.
     pub span: Option<f64>,
     /// Wind-on record with the pivot moved (pivot-shift method for Cy_beta, Cy_r).
-    pub pivot2: Option<PathBuf>,
+    pub pivot2: Option<RecordSource>,
     /// Distance of the second pivot aft of the first, m (negative when forward).
     pub pivot_offset: Option<f64>,
     /// Yaw inertia about the second pivot, kg·m².
@@ -45,8 +49,8 @@ pub struct FitFreeRequest {
 impl Default for FitFreeRequest {
     fn default() -> Self {
         FitFreeRequest {
-            wind_on: PathBuf::new(),
-            wind_off: PathBuf::new(),
+            wind_on: RecordSource::default(),
+            wind_off: RecordSource::default(),
             inertia: None,
             speed: None,
             density: None,
@@ -60,9 +64,9 @@ impl Default for FitFreeRequest {
     }
 }
 
-/// Reads a `t, psi` record and fits it.
-fn fit_record(path: &Path, unit: AngleUnit) -> Result<DampedFit> {
-    let table = Table::read(path)?;
+/// Reads a `t, psi` record and fits it; `what` names a record given as columns.
+fn fit_record(record: &RecordSource, what: &str, unit: AngleUnit) -> Result<DampedFit> {
+    let table = record.table(what)?;
     let t = table.require("t")?;
     let psi = to_radians(table.require("psi")?, unit);
     free::fit_free_oscillation(&table.source, t, &psi)
@@ -161,7 +165,7 @@ impl CommandOutput for FreeOscillationResult {
 /// derivatives when the flow is given.
 pub fn run(request: &FitFreeRequest) -> Result<FreeOscillationResult> {
     let a = request;
-    if a.wind_on.as_os_str().is_empty() || a.wind_off.as_os_str().is_empty() {
+    if a.wind_on.is_missing() || a.wind_off.is_missing() {
         return Err(Error::Request(
             "fit free needs the wind-on record and --wind-off FILE".into(),
         ));
@@ -186,11 +190,11 @@ pub fn run(request: &FitFreeRequest) -> Result<FreeOscillationResult> {
             ));
         }
     };
-    let wind_off = fit_record(&a.wind_off, unit)?;
-    let wind_on = fit_record(&a.wind_on, unit)?;
+    let wind_off = fit_record(&a.wind_off, "wind-off record", unit)?;
+    let wind_on = fit_record(&a.wind_on, "wind-on record", unit)?;
     let pivot = match (&a.pivot2, a.pivot_offset, a.inertia2) {
         (Some(p), Some(offset), Some(inertia)) => Some(PivotShiftInput {
-            wind_on: fit_record(p, unit)?,
+            wind_on: fit_record(p, "pivot-2 record", unit)?,
             inertia,
             offset,
         }),
@@ -204,8 +208,8 @@ pub fn run(request: &FitFreeRequest) -> Result<FreeOscillationResult> {
     let r = free::analyse_rig(wind_off, wind_on, inertia, flow, pivot)?;
     let what = format!(
         "fit free of {} and {} with --inertia {:?}{}",
-        a.wind_off.display(),
-        a.wind_on.display(),
+        a.wind_off.describe("wind-off record"),
+        a.wind_on.describe("wind-on record"),
         inertia,
         flow.map_or(String::new(), |f| format!(
             ", --speed {:?} --density {:?} --area {:?} --span {:?}",

@@ -8,18 +8,23 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
+use super::record::RecordSource;
 
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
 use crate::estimate::static_sweep::{self, DEFAULT_TOLERANCE, StaticFit, SweepAngle};
-use crate::table::Table;
 
 /// The options of `dynstab fit static`.
+///
+/// The `sweep` is a file's path or, from the library and the Python package, its columns in
+/// memory ([`RecordSource`]): in JSON `"sweep": "examples/data/static-beta.csv"` or
+/// `"sweep": {"beta": [...], "Cn": [...]}`, read as a dynstab CSV with those columns would
+/// be; errors name it `sweep (columns)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitStaticRequest {
-    /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ.
-    pub sweep: PathBuf,
+    /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ (or its columns).
+    pub sweep: RecordSource,
     /// The sweep angle column, `beta` or `psi` (required).
     pub angle: Option<SweepAngle>,
     /// Unit of the angle column, `deg` or `rad`.
@@ -36,7 +41,7 @@ pub struct FitStaticRequest {
 impl Default for FitStaticRequest {
     fn default() -> Self {
         FitStaticRequest {
-            sweep: PathBuf::new(),
+            sweep: RecordSource::default(),
             angle: None,
             angles: AngleUnit::Deg,
             tolerance: DEFAULT_TOLERANCE,
@@ -151,12 +156,12 @@ pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
             "give either --dynamic-cn-beta or --dynamic-json, not both".into(),
         ));
     }
-    if a.sweep.as_os_str().is_empty() {
+    if a.sweep.is_missing() {
         return Err(Error::Request(
             "no sweep given: the CSV to fit (sweep)".into(),
         ));
     }
-    let table = Table::read(&a.sweep)?;
+    let table = a.sweep.table("sweep")?;
     let dynamic = match &a.dynamic_json {
         Some(path) => Some(dynamic_cn_beta(path)?),
         None => a.dynamic_cn_beta,

@@ -61,6 +61,7 @@ pub mod import_vspaero;
 pub mod input;
 pub mod modes;
 pub mod oscillate;
+pub mod record;
 pub mod report;
 pub mod simulate;
 pub mod state_space;

@@ -196,6 +196,34 @@ pub fn read_forced_input(path: &Path, opts: &RecordOptions) -> Result<ForcedInpu
     })
 }
 
+/// A record already in memory as a table (the columns of a dynstab CSV, e.g. from the Python
+/// package), mapped as a CSV file is. Only dynstab's CSV format is a table of columns: a
+/// `format` other than CSV, or an SU2 configuration, is an error.
+pub fn forced_input_from_table(table: Table, opts: &RecordOptions) -> Result<ForcedInput> {
+    let source = &table.source;
+    if let Some(format) = opts.format.filter(|f| *f != RecordFormat::Csv) {
+        return Err(Error::InvalidInput(format!(
+            "{source} reads as dynstab's CSV, but the format asked for is a {}, which is read \
+             from a file: give the file's path, or drop the format",
+            format.name()
+        )));
+    }
+    if opts.su2_config.is_some() {
+        return Err(Error::InvalidInput(format!(
+            "--su2-config goes with an SU2 history, but {source} reads as a {}",
+            RecordFormat::Csv.name()
+        )));
+    }
+    let mapped = map_columns(&table, &opts.columns, &[])?;
+    Ok(ForcedInput {
+        format: RecordFormat::Csv,
+        table: mapped.table,
+        mapping: mapped.mapping,
+        su2: None,
+        notes: mapped.notes,
+    })
+}
+
 fn utf8<'b>(bytes: &'b [u8], source: &str) -> Result<&'b str> {
     std::str::from_utf8(bytes)
         .map_err(|e| Error::parse(source, None, None, format!("not valid UTF-8 text ({e})")))

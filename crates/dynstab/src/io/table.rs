@@ -118,6 +118,60 @@ impl Table {
         finish(names, columns, source)
     }
 
+    /// A table of columns already in memory (a record passed as column name → values rather
+    /// than a file), with the checks the CSV reader makes: at least one column, names
+    /// non-empty and distinct, every column as long as the first, at least one row, every
+    /// value finite. `source` names it in error messages, e.g. `record (columns)`.
+    pub fn from_columns(
+        columns: impl IntoIterator<Item = (String, Vec<f64>)>,
+        source: &str,
+    ) -> Result<Table> {
+        let (names, columns): (Vec<String>, Vec<Vec<f64>>) = columns.into_iter().unzip();
+        if names.is_empty() {
+            return Err(Error::parse(
+                source,
+                None,
+                None,
+                "no columns: give each column's name and values",
+            ));
+        }
+        // Checked here, not by `check_names`, whose errors name a header line columns lack.
+        if names.iter().any(|n| n.trim().is_empty()) {
+            return Err(Error::parse(
+                source,
+                None,
+                None,
+                "a column has an empty name",
+            ));
+        }
+        check_names(&names, source, 1)?;
+        let rows = columns[0].len();
+        for (name, column) in names.iter().zip(&columns) {
+            if column.len() != rows {
+                return Err(Error::parse(
+                    source,
+                    None,
+                    Some(name),
+                    format!(
+                        "has {} values but column '{}' has {rows}: every column must have as \
+                         many values as the others",
+                        column.len(),
+                        names[0]
+                    ),
+                ));
+            }
+            if let Some(i) = column.iter().position(|v| !v.is_finite()) {
+                return Err(Error::parse(
+                    source,
+                    None,
+                    Some(name),
+                    format!("row {} ({}) is not a finite number", i + 1, column[i]),
+                ));
+            }
+        }
+        finish(names, columns, source)
+    }
+
     /// Keeps the rows whose indices are given (in that order); used to drop repeated rows.
     pub fn select_rows(&self, rows: &[usize]) -> Table {
         Table {

@@ -26,7 +26,7 @@ fn cl_record(dir: &Path) -> PathBuf {
 
 fn request(data: &Path) -> FitForcedRequest {
     FitForcedRequest {
-        data: data.to_path_buf(),
+        data: data.to_path_buf().into(),
         axis: Some(Axis::Pitch),
         amplitude: Some(2.0),
         frequency: Some(1.0),
@@ -112,7 +112,7 @@ fn a_motion_column_beyond_the_limit_is_refused_naming_the_column() {
         &[&t, &theta, &cl],
     );
     let r = FitForcedRequest {
-        data,
+        data: data.into(),
         axis: Some(Axis::Pitch),
         ..FitForcedRequest::default()
     };
@@ -167,7 +167,7 @@ fn an_su2_omega_beyond_the_record_or_negative_is_refused() {
     // The configuration's ω of 31.4 rad/s (5 Hz, 200 samples per period) fits.
     let (h, c) = su2_files(dir.path(), 1000, "0.0 31.41592653589793 0.0");
     let ok = FitForcedRequest {
-        data: h.clone(),
+        data: h.clone().into(),
         su2_config: Some(c),
         ..FitForcedRequest::default()
     };
@@ -180,7 +180,7 @@ fn an_su2_omega_beyond_the_record_or_negative_is_refused() {
     // PITCHING_OMEGA= 1e9: refused promptly, naming the key.
     let (h, c) = su2_files(dir.path(), 1000, "0.0 1e9 0.0");
     let r = FitForcedRequest {
-        data: h,
+        data: h.into(),
         su2_config: Some(c),
         ..FitForcedRequest::default()
     };
@@ -195,7 +195,7 @@ fn an_su2_omega_beyond_the_record_or_negative_is_refused() {
     // A negative ω: an error naming the file, line and key.
     let (h, c) = su2_files(dir.path(), 1000, "0.0 -31.4 0.0");
     let r = FitForcedRequest {
-        data: h,
+        data: h.into(),
         su2_config: Some(c),
         ..FitForcedRequest::default()
     };
@@ -270,9 +270,12 @@ fn a_coefficient_with_no_first_harmonic_is_fitted_not_rejected() {
     // With noise of σ 1e-4 the fundamental is noise: a finite ratio far above 1, the same
     // note, and first-harmonic derivatives within 4 standard errors of 0.
     let noisy = cl_cd_record(dir.path(), 1e-4);
-    let fit = run(&FitForcedRequest { data: noisy, ..r })
-        .unwrap()
-        .document;
+    let fit = run(&FitForcedRequest {
+        data: noisy.into(),
+        ..r
+    })
+    .unwrap()
+    .document;
     let cd = &fit.coefficients["CD"];
     assert!(cd.higher_harmonic_ratio.is_some_and(|h| h > 1.0), "{cd:?}");
     assert!(cd.in_phase.abs() < 4.0 * cd.stderr_in_phase, "{cd:?}");
@@ -302,7 +305,7 @@ fn flags_the_record_would_ignore_are_errors() {
         &[&t, &theta, &cl],
     );
     let with_column = FitForcedRequest {
-        data: col,
+        data: col.into(),
         axis: Some(Axis::Pitch),
         ..FitForcedRequest::default()
     };
