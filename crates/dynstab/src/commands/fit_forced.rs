@@ -691,6 +691,58 @@ mod tests {
     }
 
     #[test]
+    fn the_text_and_the_document_show_the_same_fit() {
+        let request = FitForcedRequest {
+            data: example("forced-pitch.csv").into(),
+            axis: Some(Axis::Pitch),
+            ..FitForcedRequest::default()
+        };
+        let outcome = run(&request).unwrap();
+        let fit = &outcome.document;
+        let text = outcome.text();
+        // A plain dynstab CSV: no column map to echo, the table starts with the motion.
+        let first = text.lines().next().unwrap();
+        assert!(
+            first.starts_with("forced pitch oscillation: f = "),
+            "{first}"
+        );
+        assert!(
+            first.contains(&format!("f = {:.6} Hz", fit.frequency_hz)),
+            "{first}"
+        );
+        let cm = &fit.coefficients["Cm"];
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&cm.in_phase_name))
+            .unwrap();
+        assert!(row.contains(&format!("{:.6e}", cm.in_phase)), "{row}");
+        assert!(text.contains("per-cycle Fourier estimates (* = fitted):\n"));
+        let json = outcome.json().unwrap();
+        assert_eq!(json["frequency_hz"].as_f64(), Some(fit.frequency_hz));
+        assert_eq!(
+            json["coefficients"]["Cm"]["in_phase"].as_f64(),
+            Some(cm.in_phase)
+        );
+        assert_eq!(outcome.notes(), outcome.notes_without_columns());
+        // A column map is echoed before the table, and its notes are not repeated.
+        let mapped = FitForcedRequest {
+            column: vec!["Cm=Cm".into()],
+            ..request
+        };
+        let outcome = run(&mapped).unwrap();
+        let text = outcome.text();
+        assert!(text.starts_with("columns (dynstab = file):\n"), "{text}");
+        assert!(outcome.notes().iter().all(|n| !n.starts_with("column ")));
+        assert!(
+            outcome
+                .document
+                .notes
+                .iter()
+                .any(|n| n.starts_with("column "))
+        );
+    }
+
+    #[test]
     fn contradicting_options_are_request_errors() {
         let base = FitForcedRequest {
             data: example("forced-pitch.csv").into(),

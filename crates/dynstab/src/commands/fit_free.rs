@@ -262,4 +262,49 @@ mod tests {
                 .contains("go together")
         );
     }
+
+    #[test]
+    fn the_text_and_the_document_show_the_same_rig() {
+        let data = format!("{}/../../examples/data", env!("CARGO_MANIFEST_DIR"));
+        let request = FitFreeRequest {
+            wind_on: format!("{data}/free-wind-on.csv").into(),
+            wind_off: format!("{data}/free-wind-off.csv").into(),
+            inertia: Some(0.05),
+            speed: Some(15.0),
+            density: Some(1.225),
+            area: Some(0.48),
+            span: Some(2.0),
+            ..FitFreeRequest::default()
+        };
+        let r = run(&request).unwrap();
+        let text = r.text();
+        let cnb = r.cn_beta.unwrap();
+        assert!(
+            text.contains(&format!("Cn_beta                        {cnb:.6e} /rad\n")),
+            "{text}"
+        );
+        let off = text.lines().nth(1).unwrap();
+        assert!(off.starts_with("wind-off "), "{off}");
+        assert!(
+            off.contains(&format!("{:.6}", r.wind_off.frequency_hz)),
+            "{off}"
+        );
+        let json = r.json().unwrap();
+        assert_eq!(json["Cn_beta"].as_f64(), Some(cnb));
+        assert!(r.notes().is_empty() && r.warnings().is_empty());
+        // Without the flow: no derivatives, a line saying what they need.
+        let rig = run(&FitFreeRequest {
+            speed: None,
+            density: None,
+            area: None,
+            span: None,
+            ..request
+        })
+        .unwrap();
+        assert!(
+            rig.text()
+                .contains("(give --speed, --density, --area and --span")
+        );
+        assert!(rig.json().unwrap()["Cn_beta"].is_null());
+    }
 }

@@ -196,6 +196,36 @@ mod tests {
     }
 
     #[test]
+    fn the_text_and_the_document_show_the_same_sweep() {
+        let request = FitStaticRequest {
+            sweep: format!(
+                "{}/../../examples/data/static-beta.csv",
+                env!("CARGO_MANIFEST_DIR")
+            )
+            .into(),
+            angle: Some(SweepAngle::Beta),
+            dynamic_cn_beta: Some(0.09),
+            ..FitStaticRequest::default()
+        };
+        let fit = run(&request).unwrap();
+        let text = fit.text();
+        assert!(text.starts_with("static sweep in beta: "), "{text}");
+        let s = fit.static_cn_beta_per_rad.unwrap();
+        let af = fit.amplification_factor.unwrap();
+        assert!(
+            text.contains(&format!("static Cn_beta = {s:.6e} /rad\n")),
+            "{text}"
+        );
+        assert!(text.contains(&format!("amplification factor AF = {af:.6}\n")));
+        // One row per coefficient, after the title and the header.
+        assert_eq!(text.lines().count(), 2 + fit.coefficients.len() + 2);
+        let json = fit.json().unwrap();
+        assert_eq!(json["static_Cn_beta_per_rad"].as_f64(), Some(s));
+        assert_eq!(json["amplification_factor"].as_f64(), Some(af));
+        assert_eq!(fit.notes(), fit.notes);
+    }
+
+    #[test]
     fn the_dynamic_value_is_read_from_a_fit_free_document() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("free.json");

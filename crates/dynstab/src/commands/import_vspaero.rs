@@ -583,6 +583,73 @@ mod tests {
     }
 
     #[test]
+    fn the_text_of_each_file_type_shows_its_document() {
+        let request = ImportVspaeroRequest {
+            file: data("PR6_001_DegenGeom.stab").into(),
+            case: Some(2),
+            mass_options: MassOptions {
+                mass_kg: Some(1.2),
+                ixx: Some(0.08),
+                iyy: Some(0.02),
+                izz: Some(0.1),
+                ixz: 0.0,
+            },
+            ..ImportVspaeroRequest::default()
+        };
+        let outcome = run(&request).unwrap();
+        let ImportVspaeroOutcome::Stab(s) = &outcome else {
+            panic!("a .stab gives an aircraft");
+        };
+        let text = outcome.text();
+        assert!(
+            text.starts_with("VSPAERO case 2 of 2 (AoA -9 deg)\n"),
+            "{text}"
+        );
+        assert!(text.contains(&format!("Cm_alpha {:.5}", s.derivatives.Cm_alpha)));
+        let written = s.text_with_output(Some(Path::new("pr6.toml")));
+        assert_eq!(written, text.replacen(" deg)\n", " deg) -> pr6.toml\n", 1));
+        let json = outcome.json().unwrap();
+        assert_eq!(json["case"], 2);
+        assert_eq!(
+            json["derivatives"]["Cm_alpha"].as_f64(),
+            Some(s.derivatives.Cm_alpha)
+        );
+        assert_eq!(outcome.notes(), s.imported.notes);
+
+        let polar = run(&ImportVspaeroRequest {
+            file: data("G103A_DegenGeom.polar").into(),
+            ..ImportVspaeroRequest::default()
+        })
+        .unwrap();
+        let ImportVspaeroOutcome::Polar(p) = &polar else {
+            panic!("a .polar gives its cases");
+        };
+        let text = polar.text();
+        assert_eq!(text.lines().count(), 2 + p.rows);
+        let first_cl = format!("{:>12.6}", p.json()["CL"][0]);
+        assert!(text.lines().nth(2).unwrap().contains(&first_cl), "{text}");
+        let json = polar.json().unwrap();
+        assert_eq!(json["CL"].as_array().unwrap().len(), p.rows);
+
+        let unsteady = run(&ImportVspaeroRequest {
+            file: data("PR6_001_DegenGeom.qstab").into(),
+            ..ImportVspaeroRequest::default()
+        })
+        .unwrap();
+        let ImportVspaeroOutcome::Unsteady(d) = &unsteady else {
+            panic!("a .qstab gives unsteady derivatives");
+        };
+        let text = unsteady.text();
+        assert!(text.starts_with(&format!("{}: unsteady derivatives", d.file)));
+        assert_eq!(
+            text.lines().filter(|l| l.starts_with("case ")).count(),
+            d.cases.len()
+        );
+        assert_eq!(unsteady.warnings(), d.warnings);
+        assert_eq!(unsteady.json().unwrap()["file"], d.file.as_str());
+    }
+
+    #[test]
     fn a_polar_lists_its_columns_in_dynstab_names() {
         let request = ImportVspaeroRequest {
             file: data("G103A_DegenGeom.polar").into(),

@@ -23,6 +23,7 @@ mod f16_library;
 mod fit_forced;
 mod fit_forced_guards;
 mod fit_free;
+mod fit_records_in_memory;
 mod fit_static;
 mod fuzz_regressions;
 mod geometry_input;
