@@ -3,17 +3,23 @@
 //! output (SU2, Fluent, VSPAERO, any table with a column map; docs/estimation.md,
 //! docs/interop.md).
 
-use std::path::PathBuf;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::CommandOutput;
+
+use super::record::RecordSource;
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     self, Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, PrescribedMotion,
     ReferenceFlow,
 };
-use crate::io::cfd_record::{ForcedInput, RecordFormat, RecordOptions, read_forced_input};
+use crate::io::cfd_record::{
+    ForcedInput, RecordFormat, RecordOptions, forced_input_from_table, read_forced_input,
+};
 use crate::io::column_map::{ColumnMapping, ColumnSpec};
 use crate::io::su2::Dimension;
 
@@ -51,13 +57,21 @@ impl RecordFormatChoice {
 }
 
 /// The options of `dynstab fit forced`.
+///
+/// The record `data` is a file's path or, from the library and the Python package, its
+/// columns in memory ([`RecordSource`]): in JSON `"data": "examples/data/forced-pitch.csv"`
+/// or `"data": {"t": [...], "theta": [...], "Cm": [...]}`. Columns are read as a dynstab CSV
+/// with those columns would be (the same names and values give the same fit); `column` maps
+/// them as it maps a file's, and errors name them `record (columns)`. Only the CSV format
+/// takes columns (`format` `auto` or `csv`, no `su2_config`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitForcedRequest {
     /// The record: dynstab CSV (`t` (s), the motion column `theta`/`phi`/`psi` (optional), any
     /// of CL, CD, CY, Cl, Cm, Cn, CX, CZ), an SU2 history.csv, a Fluent report .out, a VSPAERO
-    /// unsteady .history, or any CSV/whitespace table with `column`.
-    pub data: PathBuf,
+    /// unsteady .history, or any CSV/whitespace table with `column`; or the columns of a
+    /// dynstab CSV in memory.
+    pub data: RecordSource,
     /// Oscillation axis: pitch, roll or yaw (default: the SU2 configuration's motion).
     pub axis: Option<Axis>,
     /// Record format.
@@ -97,7 +111,7 @@ pub struct FitForcedRequest {
 impl Default for FitForcedRequest {
     fn default() -> Self {
         FitForcedRequest {
-            data: PathBuf::new(),
+            data: RecordSource::default(),
             axis: None,
             format: RecordFormatChoice::Auto,
             column: Vec::new(),
@@ -118,9 +132,15 @@ impl Default for FitForcedRequest {
 }
 
 impl FitForcedRequest {
-    /// The files this run reads (an output must never replace one of them).
+    /// The files this run reads (an output must never replace one of them); a record given
+    /// as columns is none.
     pub fn files(&self) -> Vec<PathBuf> {
-        let mut files = vec![self.data.clone()];
+        let mut files: Vec<PathBuf> = self
+            .data
+            .path()
+            .map(Path::to_path_buf)
+            .into_iter()
+            .collect();
         files.extend(self.su2_config.clone());
         files
     }
@@ -177,6 +197,113 @@ impl FitForcedOutcome {
     }
 }
 
+impl CommandOutput for FitForcedOutcome {
+    /// The document (`fit forced --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(&self.document)
+    }
+
+    /// The column map (unless it is the identity), then the fit's table and the per-cycle
+    /// estimates.
+    fn text(&self) -> String {
+        let mut s = String::new();
+        if !self.columns_are_identity() {
+            let _ = writeln!(s, "columns (dynstab = file):");
+            for m in self.mapping() {
+                let _ = writeln!(s, "  {}", m.describe());
+            }
+            let _ = writeln!(s);
+        }
+        s.push_str(&table_text(&self.document));
+        s
+    }
+
+    /// The notes of the fit without the `column …` ones, which the text shows as a table of
+    /// its own.
+    fn notes(&self) -> Vec<String> {
+        self.notes_without_columns().to_vec()
+    }
+}
+
+/// The table of a forced fit: the motion, one row per derivative, the per-cycle estimates.
+fn table_text(fit: &ForcedFit) -> String {
+    // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "forced {} oscillation: f = {:.6} Hz, A = {:.4} deg, {} of {} complete cycles fitted",
+        fit.axis.name(),
+        fit.frequency_hz,
+        fit.amplitude_deg,
+        fit.cycles_used,
+        fit.cycles_available
+    );
+    let _ = writeln!(s, "motion: {}", fit.motion);
+    if let Some(a0) = fit.alpha0_deg {
+        let _ = writeln!(s, "alpha0 = {a0} deg");
+    }
+    if let (Some(k), Some(def)) = (fit.reduced_frequency, &fit.reduced_frequency_length) {
+        let _ = writeln!(s, "reduced frequency k = {k:.6} ({def})");
+    }
+    let _ = writeln!(
+        s,
+        "units: in-phase {}, out-of-phase {} (rate in {})",
+        fit.units.in_phase, fit.units.out_of_phase, fit.units.rate
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<34} {:>14} {:>11} {:>14} {:>9} {:>9}",
+        "derivative", "least squares", "std err", "Fourier", "R²", "harmonics"
+    );
+    for c in fit.coefficients.values() {
+        // Harmonics without a fundamental (e.g. CD ∝ θ²) have no finite ratio.
+        let harmonics = match c.higher_harmonic_ratio {
+            Some(r) => format!("{:.3}%", 100.0 * r),
+            None => "no fund.".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e} {:>9.6} {:>9}",
+            c.in_phase_name,
+            c.in_phase,
+            c.stderr_in_phase,
+            c.fourier_in_phase,
+            c.r_squared,
+            harmonics
+        );
+        let _ = writeln!(
+            s,
+            "{:<34} {:>14.6e} {:>11.3e} {:>14.6e}",
+            c.out_of_phase_name, c.out_of_phase, c.stderr_out_of_phase, c.fourier_out_of_phase
+        );
+        for (name, d) in &c.derived {
+            let _ = writeln!(
+                s,
+                "{:<34} {:>14.6e} {:>11.3e}   (from alpha0)",
+                name, d.value, d.stderr
+            );
+        }
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(s, "per-cycle Fourier estimates (* = fitted):");
+    for (name, c) in &fit.coefficients {
+        let _ = write!(s, "{name:<4}");
+        for pc in &c.per_cycle {
+            let _ = write!(
+                s,
+                "  {}{}: {:.4e} / {:.4e}",
+                pc.cycle,
+                if pc.used { "*" } else { "" },
+                pc.in_phase,
+                pc.out_of_phase
+            );
+        }
+        let _ = writeln!(s);
+    }
+    s
+}
+
 /// Whether every column was found under dynstab's own name.
 fn is_identity(input: &ForcedInput) -> bool {
     input
@@ -188,6 +315,9 @@ fn is_identity(input: &ForcedInput) -> bool {
 fn or_unknown(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "unknown".to_string(), |v| format!("{v}{unit}"))
 }
+
+/// How messages name a record given as columns: `record (columns)`.
+const RECORD: &str = "record";
 
 /// Reads the record in its format, with the column map and the SU2 configuration.
 fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
@@ -204,7 +334,7 @@ fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
             return Err(Error::Request(format!("--su2-dim must be 2 or 3, got {n}")));
         }
     };
-    if request.data.as_os_str().is_empty() {
+    if request.data.is_missing() {
         return Err(Error::Request(
             "no record given: the forced-oscillation record to fit (data)".into(),
         ));
@@ -217,7 +347,12 @@ fn read_input(request: &FitForcedRequest) -> Result<ForcedInput> {
         chord: request.chord,
         span: request.span,
     };
-    read_forced_input(&request.data, &opts)
+    match &request.data {
+        RecordSource::Path(path) => read_forced_input(path, &opts),
+        columns @ RecordSource::Columns(_) => {
+            forced_input_from_table(columns.table(RECORD)?, &opts)
+        }
+    }
 }
 
 /// A `fit forced` request validated and its record read: everything [`run`] does before the
@@ -285,7 +420,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
     if a.su2_dim.is_some() && input.format != RecordFormat::Su2 {
         return Err(Error::Request(format!(
             "--su2-dim is the dimension of an SU2 history, but {} reads as a {}: drop --su2-dim",
-            a.data.display(),
+            a.data.describe(RECORD),
             input.format.name()
         )));
     }
@@ -427,7 +562,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
             None
         },
     };
-    let source = a.data.display();
+    let source = a.data.describe(RECORD);
     let dt = {
         let record = ForcedRecord::from_table(table, axis, a.angles, prescribed)?;
         let dt = forced::check_sampling(&record)?;
@@ -441,7 +576,7 @@ pub fn prepare(request: &FitForcedRequest) -> Result<PreparedFit> {
         };
         let frequency = prescribed.map(|p| p.frequency_hz).or(options.frequency_hz);
         if let (Some(origin), Some(f)) = (origin, frequency) {
-            forced::check_frequency(&source.to_string(), origin, f, dt)?;
+            forced::check_frequency(&source, origin, f, dt)?;
         }
         forced::check_record(&record, &options)?
     };
@@ -464,7 +599,7 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
     if let Some(m) = su2_motion {
         m.name_fit(&mut fit);
     }
-    crate::validity::require_finite(&format!("fit forced of {}", a.data.display()), &fit)?;
+    crate::validity::require_finite(&format!("fit forced of {}", a.data.describe(RECORD)), &fit)?;
     let PreparedFit {
         input,
         axis,
@@ -480,7 +615,7 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
         input_notes.push(format!(
             "input: {} ({})",
             input.format.name(),
-            a.data.display()
+            a.data.describe(RECORD)
         ));
     }
     input_notes.extend(input.notes.iter().cloned());
@@ -553,6 +688,58 @@ mod tests {
         assert!(outcome.columns_are_identity());
         assert_eq!(outcome.notes_without_columns(), &fit.notes[..]);
         assert!(outcome.record().unwrap().t.len() > 100);
+    }
+
+    #[test]
+    fn the_text_and_the_document_show_the_same_fit() {
+        let request = FitForcedRequest {
+            data: example("forced-pitch.csv").into(),
+            axis: Some(Axis::Pitch),
+            ..FitForcedRequest::default()
+        };
+        let outcome = run(&request).unwrap();
+        let fit = &outcome.document;
+        let text = outcome.text();
+        // A plain dynstab CSV: no column map to echo, the table starts with the motion.
+        let first = text.lines().next().unwrap();
+        assert!(
+            first.starts_with("forced pitch oscillation: f = "),
+            "{first}"
+        );
+        assert!(
+            first.contains(&format!("f = {:.6} Hz", fit.frequency_hz)),
+            "{first}"
+        );
+        let cm = &fit.coefficients["Cm"];
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&cm.in_phase_name))
+            .unwrap();
+        assert!(row.contains(&format!("{:.6e}", cm.in_phase)), "{row}");
+        assert!(text.contains("per-cycle Fourier estimates (* = fitted):\n"));
+        let json = outcome.json().unwrap();
+        assert_eq!(json["frequency_hz"].as_f64(), Some(fit.frequency_hz));
+        assert_eq!(
+            json["coefficients"]["Cm"]["in_phase"].as_f64(),
+            Some(cm.in_phase)
+        );
+        assert_eq!(outcome.notes(), outcome.notes_without_columns());
+        // A column map is echoed before the table, and its notes are not repeated.
+        let mapped = FitForcedRequest {
+            column: vec!["Cm=Cm".into()],
+            ..request
+        };
+        let outcome = run(&mapped).unwrap();
+        let text = outcome.text();
+        assert!(text.starts_with("columns (dynstab = file):\n"), "{text}");
+        assert!(outcome.notes().iter().all(|n| !n.starts_with("column ")));
+        assert!(
+            outcome
+                .document
+                .notes
+                .iter()
+                .any(|n| n.starts_with("column "))
+        );
     }
 
     #[test]

@@ -2,21 +2,29 @@
 //! amplification factor against a dynamic Cn_beta (the V-tail UAV thesis (UTM);
 //! docs/estimation.md).
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::CommandOutput;
+use super::record::RecordSource;
+
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
 use crate::estimate::static_sweep::{self, DEFAULT_TOLERANCE, StaticFit, SweepAngle};
-use crate::table::Table;
 
 /// The options of `dynstab fit static`.
+///
+/// The `sweep` is a file's path or, from the library and the Python package, its columns in
+/// memory ([`RecordSource`]): in JSON `"sweep": "examples/data/static-beta.csv"` or
+/// `"sweep": {"beta": [...], "Cn": [...]}`, read as a dynstab CSV with those columns would
+/// be; errors name it `sweep (columns)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitStaticRequest {
-    /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ.
-    pub sweep: PathBuf,
+    /// CSV with the angle column and any of CL, CD, CY, Cl, Cm, Cn, CX, CZ (or its columns).
+    pub sweep: RecordSource,
     /// The sweep angle column, `beta` or `psi` (required).
     pub angle: Option<SweepAngle>,
     /// Unit of the angle column, `deg` or `rad`.
@@ -33,7 +41,7 @@ pub struct FitStaticRequest {
 impl Default for FitStaticRequest {
     fn default() -> Self {
         FitStaticRequest {
-            sweep: PathBuf::new(),
+            sweep: RecordSource::default(),
             angle: None,
             angles: AngleUnit::Deg,
             tolerance: DEFAULT_TOLERANCE,
@@ -67,6 +75,74 @@ pub fn dynamic_cn_beta(path: &Path) -> Result<f64> {
         })
 }
 
+impl CommandOutput for StaticFit {
+    /// The document (`fit static --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        super::json_value(self)
+    }
+
+    /// The linear region and slopes of each coefficient, the static Cn_beta and the
+    /// amplification factor.
+    fn text(&self) -> String {
+        // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+        let fit = self;
+        let n = fit.angle.name();
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "static sweep in {n}: linear region = largest |{n}| with every residual ≤ {:.1} % of \
+             the coefficient's range",
+            100.0 * fit.tolerance
+        );
+        let _ = writeln!(
+            s,
+            "{:<4} {:>10} {:>7} {:>14} {:>11} {:>14} {:>12} {:>10} {:>16}",
+            "",
+            "limit deg",
+            "points",
+            "slope /deg",
+            "std err",
+            "slope /rad",
+            "intercept",
+            "R²",
+            "large-amp /deg"
+        );
+        let opt = |v: Option<f64>, w: usize, p: usize| {
+            v.map_or(format!("{:>w$}", "-"), |x| format!("{x:>w$.p$e}"))
+        };
+        for (name, c) in &fit.coefficients {
+            let _ = writeln!(
+                s,
+                "{:<4} {:>10} {:>7} {} {} {} {} {:>10} {}",
+                name,
+                c.linear_limit_deg.map_or("-".into(), |l| format!("{l}")),
+                c.points_in_linear_region,
+                opt(c.slope_per_deg, 14, 5),
+                opt(c.stderr_slope_per_deg, 11, 2),
+                opt(c.slope_per_rad, 14, 5),
+                opt(c.intercept, 12, 4),
+                c.r_squared.map_or("-".into(), |r| format!("{r:.6}")),
+                opt(c.large_amplitude_slope_per_deg, 16, 4)
+            );
+        }
+        if let Some(v) = fit.static_cn_beta_per_rad {
+            let _ = writeln!(s, "static Cn_beta = {v:.6e} /rad");
+        }
+        if let (Some(d), Some(af)) = (fit.dynamic_cn_beta_per_rad, fit.amplification_factor) {
+            let _ = writeln!(
+                s,
+                "dynamic Cn_beta = {d:.6e} /rad, amplification factor AF = {af:.6}"
+            );
+        }
+        s
+    }
+
+    /// The fit's notes.
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
+}
+
 /// Runs `dynstab fit static`.
 pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
     let a = request;
@@ -80,12 +156,12 @@ pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
             "give either --dynamic-cn-beta or --dynamic-json, not both".into(),
         ));
     }
-    if a.sweep.as_os_str().is_empty() {
+    if a.sweep.is_missing() {
         return Err(Error::Request(
             "no sweep given: the CSV to fit (sweep)".into(),
         ));
     }
-    let table = Table::read(&a.sweep)?;
+    let table = a.sweep.table("sweep")?;
     let dynamic = match &a.dynamic_json {
         Some(path) => Some(dynamic_cn_beta(path)?),
         None => a.dynamic_cn_beta,
@@ -117,6 +193,36 @@ mod tests {
         let e = parse_request::<FitStaticRequest>(r#"{"sweep": "x.csv", "angel": "beta"}"#)
             .unwrap_err();
         assert!(e.to_string().contains("'angel'"), "{e}");
+    }
+
+    #[test]
+    fn the_text_and_the_document_show_the_same_sweep() {
+        let request = FitStaticRequest {
+            sweep: format!(
+                "{}/../../examples/data/static-beta.csv",
+                env!("CARGO_MANIFEST_DIR")
+            )
+            .into(),
+            angle: Some(SweepAngle::Beta),
+            dynamic_cn_beta: Some(0.09),
+            ..FitStaticRequest::default()
+        };
+        let fit = run(&request).unwrap();
+        let text = fit.text();
+        assert!(text.starts_with("static sweep in beta: "), "{text}");
+        let s = fit.static_cn_beta_per_rad.unwrap();
+        let af = fit.amplification_factor.unwrap();
+        assert!(
+            text.contains(&format!("static Cn_beta = {s:.6e} /rad\n")),
+            "{text}"
+        );
+        assert!(text.contains(&format!("amplification factor AF = {af:.6}\n")));
+        // One row per coefficient, after the title and the header.
+        assert_eq!(text.lines().count(), 2 + fit.coefficients.len() + 2);
+        let json = fit.json().unwrap();
+        assert_eq!(json["static_Cn_beta_per_rad"].as_f64(), Some(s));
+        assert_eq!(json["amplification_factor"].as_f64(), Some(af));
+        assert_eq!(fit.notes(), fit.notes);
     }
 
     #[test]

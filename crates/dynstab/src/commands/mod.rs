@@ -62,6 +62,7 @@ pub mod input;
 pub mod model;
 pub mod modes;
 pub mod oscillate;
+pub mod record;
 pub mod report;
 pub mod simulate;
 pub mod state_space;
