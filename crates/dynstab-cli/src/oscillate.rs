@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use dynstab::aero::uvlm::MotionAxis;
+use dynstab::commands::CommandOutput;
 use dynstab::commands::oscillate::{self, OscillateOutcome, OscillateRequest, WakeChoice};
-use dynstab::estimate::oscillation::ForcedOscillation;
 use dynstab::io::csv_out;
 
-use crate::args::{LimitsArgs, paths};
+use crate::args::{LimitsArgs, paths, print_notes};
 use crate::output::{outln, print_json};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -229,21 +229,16 @@ pub fn run(a: OscillateArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let outcome = outcome?;
     // Diagnostics on standard error; standard output holds the result only.
-    for (i, r) in outcome.runs.iter().enumerate() {
-        for w in r.warnings.as_slice() {
-            if count > 1 {
-                crate::output::warning(format_args!("run {}: {w}", i + 1));
-            } else {
-                crate::output::warning(w);
-            }
-        }
+    for w in outcome.warnings() {
+        crate::output::warning(w);
     }
     write_files(&a, &request, &outcome)?;
     if a.json {
         return print_json(&outcome.document());
     }
     for r in &outcome.runs {
-        print_run(&outcome.geometry, r)?;
+        crate::output::emit(&oscillate::run_text(&outcome.geometry, r))?;
+        print_notes(&r.fit.notes);
     }
     Ok(())
 }
@@ -272,91 +267,6 @@ fn write_files(
     Ok(())
 }
 
-fn print_run(name: &str, r: &ForcedOscillation) -> anyhow::Result<()> {
-    let f = &r.fit;
-    outln!(
-        "{name}: forced {} oscillation, unsteady vortex lattice ({} wake), {} panels",
-        r.motion_axis.name(),
-        r.solver.wake,
-        r.solver.panels
-    );
-    outln!(
-        "f = {:.6} Hz, k = {:.6} ({}), amplitude {} {}, alpha0 = {} deg, V = {} m/s",
-        f.frequency_hz,
-        f.reduced_frequency.unwrap_or(f64::NAN),
-        r.reduced_frequency_definition,
-        if r.motion_amplitude_unit == "rad" {
-            r.motion_amplitude.to_degrees()
-        } else {
-            r.motion_amplitude
-        },
-        if r.motion_amplitude_unit == "rad" {
-            "deg"
-        } else {
-            "m"
-        },
-        r.mean_alpha_deg,
-        r.speed_m_s
-    );
-    outln!(
-        "{} steps ({} per cycle, dt = {:.4e} s, Courant {:.2}), {} wake rows ({} influence columns each); setup {:.3} s, stepping {:.3} s",
-        r.solver.steps,
-        r.solver.steps_per_cycle,
-        r.solver.dt_s,
-        r.solver.courant,
-        r.solver.wake_rows,
-        r.solver.wake_columns,
-        r.solver.setup_s,
-        r.solver.stepping_s
-    );
-    outln!(
-        "units: in-phase {}, out-of-phase {}",
-        f.units.in_phase,
-        f.units.out_of_phase
-    );
-    outln!();
-    outln!(
-        "{:<34} {:>13} {:>13} {:>12} {:>12}",
-        "derivative",
-        "value",
-        "Fourier",
-        "last cycle Δ",
-        "coarser Δ"
-    );
-    for (c, fit) in &f.coefficients {
-        let last = r.convergence.last_cycle.get(c);
-        let coarse = r.convergence.coarser_step.get(c);
-        let pct = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{:.2}%", 100.0 * v));
-        outln!(
-            "{:<34} {:>13.6e} {:>13.6e} {:>12} {:>12}",
-            fit.in_phase_name,
-            fit.in_phase,
-            fit.fourier_in_phase,
-            pct(last.map(|l| l.in_phase_relative)),
-            pct(coarse.map(|l| l.in_phase_relative))
-        );
-        outln!(
-            "{:<34} {:>13.6e} {:>13.6e} {:>12} {:>12}",
-            fit.out_of_phase_name,
-            fit.out_of_phase,
-            fit.fourier_out_of_phase,
-            pct(last.map(|l| l.out_of_phase_relative)),
-            pct(coarse.map(|l| l.out_of_phase_relative))
-        );
-        for (name, d) in &fit.derived {
-            outln!("{:<34} {:>13.6e}   (from alpha0)", name, d.value);
-        }
-    }
-    if let Some(n) = r.convergence.coarse_steps_per_cycle {
-        outln!("coarser Δ: relative change against a run with {n} steps per cycle");
-    }
-    for n in &f.notes {
-        crate::output::note(n);
-    }
-    outln!();
-    Ok(())
-}
-
 /// `--write-aero`: the five motions at one reduced frequency, split into the aircraft model's
 /// derivatives, written into a copy of the base aircraft.
 fn write_aero(a: &OscillateArgs, request: &OscillateRequest, path: &Path) -> anyhow::Result<()> {
@@ -372,22 +282,11 @@ fn write_aero(a: &OscillateArgs, request: &OscillateRequest, path: &Path) -> any
     let written = written?;
     let files = request.files();
     csv_out::write_text(path, &paths(&files), &written.toml)?;
-    let split = &written.document;
     if a.json {
-        return print_json(split);
+        return print_json(&written.document);
     }
-    outln!(
-        "{}: unsteady derivatives at k = {}, alpha0 = {} deg (per rad; rates per nondimensional rate)",
-        written.geometry,
-        written.reduced_frequency,
-        a.alpha
-    );
-    for (name, v) in &split.derivatives {
-        outln!("{name:<14} {v:>13.6e}");
-    }
-    for n in &split.notes {
-        crate::output::note(n);
-    }
+    crate::output::emit(&written.text())?;
+    print_notes(&written.notes());
     outln!("wrote {}", path.display());
     Ok(())
 }

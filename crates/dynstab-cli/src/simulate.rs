@@ -1,6 +1,5 @@
 //! `dynstab simulate` and the run options it shares with `dynstab sweep`.
 
-use crate::output::outln;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -131,9 +130,8 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let outcome = simulate::run_prepared(&request, prepared);
     spinner.finish_and_clear();
     let outcome = outcome?;
-    let (scenario, written) = (&outcome.scenario, &outcome.written);
     if let Some(path) = &args.output {
-        csv_out::write_trajectory(path, &inputs, written)?;
+        csv_out::write_trajectory(path, &inputs, &outcome.written)?;
     }
     if let Some(path) = &args.plot {
         outcome.figure().save_unless_input(path, &inputs)?;
@@ -142,61 +140,6 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     if args.json {
         return crate::output::print_json_sorted(s);
     }
-    let deg = f64::to_degrees;
-    outln!(
-        "Simulated {} for {} s{} ({} rows{}{}{})",
-        scenario.aircraft.name,
-        s.duration_s,
-        if s.stopped.is_some() {
-            format!(" of {} (ended early)", scenario.options.duration)
-        } else {
-            String::new()
-        },
-        s.samples,
-        if written.samples.len() == s.samples {
-            String::new()
-        } else {
-            format!(", {} written", written.samples.len())
-        },
-        args.output
-            .as_ref()
-            .map_or(String::new(), |p| format!(", CSV {}", p.display())),
-        args.plot
-            .as_ref()
-            .map_or(String::new(), |p| format!(", plot {}", p.display())),
-    );
-    // Only a run that started from trim has a "trim:" line (issue 22).
-    if let Some(t) = &s.trim {
-        outln!(
-            "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
-            deg(t.alpha),
-            deg(t.elevator),
-            t.thrust
-        );
-    } else {
-        outln!("  start: the aircraft file's [initial] state (no trim)");
-    }
-    outln!("  attitude: {}", s.attitude);
-    match &s.departure {
-        Some(d) => outln!(
-            "  DEPARTURE at t = {:.2} s ({}): {}",
-            d.time_s,
-            d.criterion,
-            d.description
-        ),
-        None => outln!("  departure: none"),
-    }
-    let [p, q, r] = s.peak_rates_rad_s.map(deg);
-    outln!(
-        "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {p:.3}, |q| {q:.3}, |r| {r:.3} deg/s",
-        deg(s.peak_alpha_rad),
-        deg(s.peak_beta_rad),
-    );
-    let [phi, theta, psi] = s.final_euler_rad.map(deg);
-    outln!(
-        "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {phi:.3} deg, theta {theta:.3} deg, psi {psi:.3} deg",
-        s.final_airspeed_m_s,
-        s.final_altitude_m,
-    );
+    crate::output::emit(&outcome.text_with_files(args.output.as_deref(), args.plot.as_deref()))?;
     crate::output::print_warnings(&s.warnings)
 }

@@ -1,9 +1,13 @@
 //! `dynstab export jsbsim`: a complete JSBSim model of an aircraft in English units (aircraft
 //! file, initial condition at dynstab's trim, a 3-2-1-1 script; docs/interop.md).
 
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
 use serde::{Deserialize, Serialize};
 
 use super::input::{AircraftInput, LoadedAircraft};
+use super::{CommandOutput, json_value};
 use crate::error::{Error, Result, ResultExt};
 use crate::io::jsbsim::{self, JsbsimModel, MAX_SCRIPT_STEPS, ScriptOptions, ScriptSurface};
 use crate::validity::Warnings;
@@ -113,6 +117,124 @@ impl ExportJsbsimRequest {
     }
 }
 
+impl ExportJsbsimOutcome {
+    /// The three files in memory, in the order written: each path relative to the JSBSim root
+    /// folder (`aircraft/NAME/NAME.xml`, `aircraft/NAME/trim.xml`, `scripts/NAME-3211.xml`)
+    /// and its text.
+    pub fn files(&self) -> Vec<(PathBuf, &str)> {
+        let m = &self.model;
+        m.relative_paths()
+            .into_iter()
+            .zip([
+                m.aircraft_xml.as_str(),
+                m.initial_condition_xml.as_str(),
+                m.script_xml.as_str(),
+            ])
+            .collect()
+    }
+
+    /// Writes the three files under the JSBSim root folder `root` (created if absent), all
+    /// or none, never over one of `inputs` ([`JsbsimModel::write`]); returns the paths
+    /// written.
+    pub fn write(&self, root: &Path, inputs: &[&Path]) -> Result<Vec<PathBuf>> {
+        self.model.write(root, inputs)
+    }
+
+    /// What `export jsbsim -o ROOT` prints once it has written the model under `root`: the
+    /// files, the trim and the command that runs the script.
+    pub fn text_written_to(&self, root: &Path) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "Exported {} to JSBSim (English units) in {}:",
+            self.loaded.aircraft.name,
+            root.display()
+        );
+        for (path, _) in self.files() {
+            let _ = writeln!(out, "  {}", root.join(path).display());
+        }
+        self.trim_and_run_lines(&mut out, &root.display().to_string());
+        out
+    }
+
+    fn trim_and_run_lines(&self, out: &mut String, root: &str) {
+        let t = &self.model.trim;
+        let _ = writeln!(
+            out,
+            "  trim: V {:.4} m/s, alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
+            t.speed,
+            t.alpha.to_degrees(),
+            t.elevator.to_degrees(),
+            t.thrust
+        );
+        let _ = writeln!(
+            out,
+            "  run: jsbsim --root={root} scripts/{}-3211.xml",
+            self.model.name
+        );
+    }
+}
+
+/// `export jsbsim` has no `--json` and prints only what it wrote, so: `text()` is what would
+/// be written, the files relative to the JSBSim root folder with their sizes in bytes, then
+/// the trim and the command that runs the script (`ROOT` standing for the folder; the CLI's
+/// own lines are [`ExportJsbsimOutcome::text_written_to`]); `json()` is a small document of
+/// the outcome: `{"aircraft", "model", "files": [{"path", "bytes"}], "trim": {"speed_m_s",
+/// "alpha_deg", "elevator_deg", "thrust_N"}, "warnings"}` (paths relative to the root, `/`
+/// separated). The notes are the aircraft's; the warnings the script's.
+impl CommandOutput for ExportJsbsimOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        let t = &self.model.trim;
+        let files: Vec<serde_json::Value> = self
+            .files()
+            .iter()
+            .map(|(path, text)| serde_json::json!({"path": slash_path(path), "bytes": text.len()}))
+            .collect();
+        json_value(&serde_json::json!({
+            "aircraft": self.loaded.aircraft.name,
+            "model": self.model.name,
+            "files": files,
+            "trim": {
+                "speed_m_s": t.speed,
+                "alpha_deg": t.alpha.to_degrees(),
+                "elevator_deg": t.elevator.to_degrees(),
+                "thrust_N": t.thrust,
+            },
+            "warnings": self.warnings.as_slice(),
+        }))
+    }
+
+    fn text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "Exports {} to JSBSim (English units), under a root folder ROOT:",
+            self.loaded.aircraft.name
+        );
+        for (path, text) in self.files() {
+            let _ = writeln!(out, "  {} ({} bytes)", slash_path(&path), text.len());
+        }
+        self.trim_and_run_lines(&mut out, "ROOT");
+        out
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.as_slice().to_vec()
+    }
+}
+
+/// A relative path with `/` between its parts on every platform (for a document).
+fn slash_path(path: &Path) -> String {
+    path.iter()
+        .map(|p| p.to_string_lossy())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
 /// Runs `dynstab export jsbsim`.
 pub fn run(request: &ExportJsbsimRequest) -> Result<ExportJsbsimOutcome> {
     request.check_script()?;
@@ -168,6 +290,39 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("unknown surface 'flap'")
+        );
+    }
+
+    #[test]
+    fn the_outcome_describes_the_files_it_writes() {
+        let request: ExportJsbsimRequest = parse_request(r#"{"aircraft": "navion"}"#).unwrap();
+        let outcome = run(&request).unwrap();
+        let json = outcome.json().unwrap();
+        let text = outcome.text();
+        assert_eq!(json["model"], "navion");
+        let files = json["files"].as_array().unwrap();
+        assert_eq!(files.len(), 3);
+        assert_eq!(files[1]["path"], "aircraft/navion/trim.xml");
+        assert_eq!(files[2]["bytes"], outcome.model.script_xml.len());
+        assert!(
+            text.contains(&format!(
+                "  scripts/navion-3211.xml ({} bytes)\n",
+                outcome.model.script_xml.len()
+            )),
+            "{text}"
+        );
+        let speed = json["trim"]["speed_m_s"].as_f64().unwrap();
+        assert!(text.contains(&format!("trim: V {speed:.4} m/s")), "{text}");
+        // Written, the files are the outcome's texts and the lines name them under the root.
+        let dir = tempfile::tempdir().unwrap();
+        let written = outcome.write(dir.path(), &[]).unwrap();
+        for (path, (_, text)) in written.iter().zip(outcome.files()) {
+            assert_eq!(std::fs::read_to_string(path).unwrap(), text);
+        }
+        let lines = outcome.text_written_to(dir.path());
+        assert!(
+            lines.contains(&format!("  {}\n", written[0].display())),
+            "{lines}"
         );
     }
 }

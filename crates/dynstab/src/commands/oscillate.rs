@@ -8,6 +8,7 @@
 //! estimate against the caps (docs/robustness.md) and the validity warnings (docs/validity.md)
 //! — in milliseconds; [`run`] is [`prepare`] then [`solve`].
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -17,7 +18,7 @@ use crate::aero::uvlm::far_wake::column_count;
 use crate::aero::uvlm::rings::BoundRings;
 use crate::aero::uvlm::{FarWake, Grouping, MotionAxis, WakeModel};
 use crate::aircraft::Aircraft;
-use crate::commands::LimitsRequest;
+use crate::commands::{CommandOutput, LimitsRequest, json_value};
 use crate::error::{Error, Result, ResultExt, require_finite, require_positive};
 use crate::estimate::forced::{CycleSelection, ForcedRecord};
 use crate::estimate::oscillation::{
@@ -718,6 +719,133 @@ impl OscillateOutcome {
     }
 }
 
+/// The table `oscillate` prints for one run: what was run, the solver's figures, then every
+/// derivative with its Fourier value and convergence figures. The fit's notes are the
+/// caller's (the CLI writes them on standard error after the table).
+pub fn run_text(name: &str, r: &ForcedOscillation) -> String {
+    let f = &r.fit;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name}: forced {} oscillation, unsteady vortex lattice ({} wake), {} panels",
+        r.motion_axis.name(),
+        r.solver.wake,
+        r.solver.panels
+    );
+    let degrees = r.motion_amplitude_unit == "rad";
+    let _ = writeln!(
+        out,
+        "f = {:.6} Hz, k = {:.6} ({}), amplitude {} {}, alpha0 = {} deg, V = {} m/s",
+        f.frequency_hz,
+        f.reduced_frequency.unwrap_or(f64::NAN),
+        r.reduced_frequency_definition,
+        if degrees {
+            r.motion_amplitude.to_degrees()
+        } else {
+            r.motion_amplitude
+        },
+        if degrees { "deg" } else { "m" },
+        r.mean_alpha_deg,
+        r.speed_m_s
+    );
+    let _ = writeln!(
+        out,
+        "{} steps ({} per cycle, dt = {:.4e} s, Courant {:.2}), {} wake rows ({} influence columns each); setup {:.3} s, stepping {:.3} s",
+        r.solver.steps,
+        r.solver.steps_per_cycle,
+        r.solver.dt_s,
+        r.solver.courant,
+        r.solver.wake_rows,
+        r.solver.wake_columns,
+        r.solver.setup_s,
+        r.solver.stepping_s
+    );
+    let _ = writeln!(
+        out,
+        "units: in-phase {}, out-of-phase {}",
+        f.units.in_phase, f.units.out_of_phase
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "{:<34} {:>13} {:>13} {:>12} {:>12}",
+        "derivative", "value", "Fourier", "last cycle Δ", "coarser Δ"
+    );
+    let pct = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{:.2}%", 100.0 * v));
+    for (c, fit) in &f.coefficients {
+        let last = r.convergence.last_cycle.get(c);
+        let coarse = r.convergence.coarser_step.get(c);
+        let _ = writeln!(
+            out,
+            "{:<34} {:>13.6e} {:>13.6e} {:>12} {:>12}",
+            fit.in_phase_name,
+            fit.in_phase,
+            fit.fourier_in_phase,
+            pct(last.map(|l| l.in_phase_relative)),
+            pct(coarse.map(|l| l.in_phase_relative))
+        );
+        let _ = writeln!(
+            out,
+            "{:<34} {:>13.6e} {:>13.6e} {:>12} {:>12}",
+            fit.out_of_phase_name,
+            fit.out_of_phase,
+            fit.fourier_out_of_phase,
+            pct(last.map(|l| l.out_of_phase_relative)),
+            pct(coarse.map(|l| l.out_of_phase_relative))
+        );
+        for (name, d) in &fit.derived {
+            let _ = writeln!(out, "{:<34} {:>13.6e}   (from alpha0)", name, d.value);
+        }
+    }
+    if let Some(n) = r.convergence.coarse_steps_per_cycle {
+        let _ = writeln!(
+            out,
+            "coarser Δ: relative change against a run with {n} steps per cycle"
+        );
+    }
+    let _ = writeln!(out);
+    out
+}
+
+/// `text()` is the table of every run in order ([`run_text`]; its solver line holds the
+/// timings); `json()` the `oscillate --json` document ([`OscillateOutcome::document`]); the
+/// notes are every run's fit notes in order; the warnings every run's, prefixed `run N: ` in a
+/// sweep.
+impl CommandOutput for OscillateOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&self.document())
+    }
+
+    fn text(&self) -> String {
+        self.runs
+            .iter()
+            .map(|r| run_text(&self.geometry, r))
+            .collect()
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.runs
+            .iter()
+            .flat_map(|r| r.fit.notes.iter().cloned())
+            .collect()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        let sweep = self.runs.len() > 1;
+        let mut out = Vec::new();
+        for (i, r) in self.runs.iter().enumerate() {
+            for w in r.warnings.as_slice() {
+                out.push(if sweep {
+                    format!("run {}: {w}", i + 1)
+                } else {
+                    w.clone()
+                });
+            }
+        }
+        out
+    }
+}
+
 /// Runs `dynstab oscillate`: [`prepare`], then [`solve`].
 pub fn run(request: &OscillateRequest) -> Result<OscillateOutcome> {
     solve(&prepare(request)?, &|| {})
@@ -832,6 +960,8 @@ pub struct UnsteadyAircraft {
     pub geometry: String,
     /// The reduced frequency of the five motions.
     pub reduced_frequency: f64,
+    /// The mean angle of attack α0 of the motions, degrees (the request's `alpha`).
+    pub alpha_deg: f64,
     /// The document (`oscillate --write-aero --json`): the derivatives split from the five
     /// motions (referred to the base aircraft's S, c, b), the runs and the notes.
     pub document: UnsteadyDerivatives,
@@ -839,6 +969,33 @@ pub struct UnsteadyAircraft {
     pub aircraft: Aircraft,
     /// The aircraft file: a header saying where its derivatives came from, then the TOML.
     pub toml: String,
+}
+
+/// `text()` is what `oscillate --write-aero` prints before its `wrote FILE` line (the
+/// derivatives split from the five motions); `json()` the `--write-aero --json` document
+/// ([`UnsteadyAircraft::document`]); the notes are the document's. The aircraft file's text is
+/// [`UnsteadyAircraft::toml`].
+impl CommandOutput for UnsteadyAircraft {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&self.document)
+    }
+
+    fn text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "{}: unsteady derivatives at k = {}, alpha0 = {} deg (per rad; rates per nondimensional rate)",
+            self.geometry, self.reduced_frequency, self.alpha_deg
+        );
+        for (name, v) in &self.document.derivatives {
+            let _ = writeln!(out, "{name:<14} {v:>13.6e}");
+        }
+        out
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.document.notes.clone()
+    }
 }
 
 /// `--write-aero`: the five motions of the geometry at the one reduced frequency of the
@@ -971,6 +1128,7 @@ pub fn unsteady_aircraft_with_progress(
     Ok(UnsteadyAircraft {
         geometry: geometry.name.clone(),
         reduced_frequency: k,
+        alpha_deg: a.alpha,
         document: split,
         aircraft,
         toml,

@@ -2,12 +2,13 @@
 //! summary of its time history. [`RunRequest`] (the run's aircraft, inputs, wind and
 //! integration) is shared with `dynstab sweep`.
 
-use std::path::PathBuf;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::LimitsRequest;
 use super::input::{AircraftInput, LoadedAircraft};
+use super::{CommandOutput, LimitsRequest, json_value};
 use crate::aircraft::Aircraft;
 use crate::dynamics::integrate::Tolerance;
 use crate::dynamics::{
@@ -266,6 +267,163 @@ impl SimulateOutcome {
     pub fn figure(&self) -> crate::report::figure::Figure {
         let title = format!("{}: 6-DOF response", self.scenario.aircraft.name);
         crate::report::time_history::figure(&title, &self.written)
+    }
+
+    /// The summary `dynstab simulate` prints, its first line naming the CSV and plot written
+    /// (`-o`, `--plot`) when given: [`CommandOutput::text`] is this without files.
+    pub fn text_with_files(&self, csv: Option<&Path>, plot: Option<&Path>) -> String {
+        let (scenario, written, s) = (&self.scenario, &self.written, &self.summary);
+        let deg = f64::to_degrees;
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "Simulated {} for {} s{} ({} rows{}{}{})",
+            scenario.aircraft.name,
+            s.duration_s,
+            if s.stopped.is_some() {
+                format!(" of {} (ended early)", scenario.options.duration)
+            } else {
+                String::new()
+            },
+            s.samples,
+            if written.samples.len() == s.samples {
+                String::new()
+            } else {
+                format!(", {} written", written.samples.len())
+            },
+            csv.map_or(String::new(), |p| format!(", CSV {}", p.display())),
+            plot.map_or(String::new(), |p| format!(", plot {}", p.display())),
+        );
+        // Only a run that started from trim has a "trim:" line (issue 22).
+        if let Some(t) = &s.trim {
+            let _ = writeln!(
+                out,
+                "  trim: alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
+                deg(t.alpha),
+                deg(t.elevator),
+                t.thrust
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "  start: the aircraft file's [initial] state (no trim)"
+            );
+        }
+        let _ = writeln!(out, "  attitude: {}", s.attitude);
+        let _ = match &s.departure {
+            Some(d) => writeln!(
+                out,
+                "  DEPARTURE at t = {:.2} s ({}): {}",
+                d.time_s, d.criterion, d.description
+            ),
+            None => writeln!(out, "  departure: none"),
+        };
+        let [p, q, r] = s.peak_rates_rad_s.map(deg);
+        let _ = writeln!(
+            out,
+            "  peak |alpha| {:.3} deg, |beta| {:.3} deg, |p| {p:.3}, |q| {q:.3}, |r| {r:.3} deg/s",
+            deg(s.peak_alpha_rad),
+            deg(s.peak_beta_rad),
+        );
+        let [phi, theta, psi] = s.final_euler_rad.map(deg);
+        let _ = writeln!(
+            out,
+            "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {phi:.3} deg, theta {theta:.3} deg, psi {psi:.3} deg",
+            s.final_airspeed_m_s, s.final_altitude_m,
+        );
+        out
+    }
+
+    /// The written rows ([`SimulateOutcome::written`]) as columns for an array: the CSV's
+    /// header names (`t,u,v,…,thrust`, [`crate::io::trajectory::HEADER`]), their units, and
+    /// the values row-major (rows × columns), exactly the numbers of the CSV `simulate -o`
+    /// writes.
+    ///
+    /// The CSV rounds: it prints every value with 13 significant digits (`{:.12e}`), so each
+    /// value here is that text read back (what a CSV reader gets from the file);
+    /// [`SimulateOutcome::columns_unrounded`] gives the values as computed.
+    pub fn columns(&self) -> (Vec<String>, Vec<String>, Vec<f64>) {
+        let (names, units, mut values) = self.columns_unrounded();
+        for v in &mut values {
+            // Invariant: a float printed by `{:e}` always parses back (inf and NaN included).
+            *v = format!("{v:.12e}").parse().unwrap_or(*v);
+        }
+        (names, units, values)
+    }
+
+    /// [`SimulateOutcome::columns`] without the CSV's rounding: every value as computed.
+    pub fn columns_unrounded(&self) -> (Vec<String>, Vec<String>, Vec<f64>) {
+        let names = crate::io::trajectory::HEADER
+            .split(',')
+            .map(String::from)
+            .collect();
+        let units = TRAJECTORY_UNITS.iter().map(|u| u.to_string()).collect();
+        let mut values = Vec::with_capacity(self.written.samples.len() * TRAJECTORY_UNITS.len());
+        for s in &self.written.samples {
+            values.extend(trajectory_row(s));
+        }
+        (names, units, values)
+    }
+}
+
+/// The units of the trajectory CSV's columns, in [`crate::io::trajectory::HEADER`]'s order.
+pub const TRAJECTORY_UNITS: [&str; 20] = [
+    "s", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m", "rad",
+    "rad", "m/s", "rad", "rad", "rad", "N",
+];
+
+/// One row of the trajectory CSV ([`crate::io::trajectory::write_csv`]'s columns, in order;
+/// the test `columns_are_the_csv_read_back` keeps the two the same).
+fn trajectory_row(s: &Sample) -> [f64; 20] {
+    let x = &s.state;
+    [
+        s.t,
+        x.u,
+        x.v,
+        x.w,
+        x.p,
+        x.q,
+        x.r,
+        x.phi,
+        x.theta,
+        x.psi,
+        x.north,
+        x.east,
+        x.altitude,
+        s.air.alpha,
+        s.air.beta,
+        s.air.airspeed,
+        s.controls.elevator,
+        s.controls.aileron,
+        s.controls.rudder,
+        s.thrust,
+    ]
+}
+
+/// `text()` is the summary `simulate` prints (without the files written: see
+/// [`SimulateOutcome::text_with_files`]); `json()` the `simulate --json` document (the
+/// summary); the notes are the aircraft's and the run's set-up notes; the warnings the
+/// summary's.
+impl CommandOutput for SimulateOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&self.summary)
+    }
+
+    fn text(&self) -> String {
+        self.text_with_files(None, None)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded
+            .notes
+            .iter()
+            .chain(&self.notes)
+            .cloned()
+            .collect()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.summary.warnings.as_slice().to_vec()
     }
 }
 
@@ -708,5 +866,61 @@ mod tests {
         assert!((thin.samples[7].t - 0.7).abs() < 1e-9);
         assert_eq!(thin.samples.last(), result.trajectory.samples.last());
         assert!(at_output_interval(&result.trajectory, 0.0).is_err());
+    }
+
+    #[test]
+    fn the_outcome_prints_the_summary_and_its_columns_are_the_csv_read_back() {
+        let request: SimulateRequest = crate::commands::parse_request(
+            r#"{"aircraft": "navion", "duration": 2, "input": ["elevator:doublet:2:0.5"],
+                "output_dt": 0.05}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let text = outcome.text();
+        let json = outcome.json().unwrap();
+        let name = &outcome.scenario.aircraft.name;
+        assert!(
+            text.starts_with(&format!("Simulated {name} for 2 s (")),
+            "{text}"
+        );
+        // 201 steps in the summary, 41 rows kept at 0.05 s.
+        assert!(text.contains("(201 rows, 41 written)"), "{text}");
+        let alpha = json["trim"]["alpha"].as_f64().unwrap().to_degrees();
+        assert!(
+            text.contains(&format!("  trim: alpha {alpha:.4} deg,")),
+            "{alpha} {text}"
+        );
+        let airspeed = json["final_airspeed_m_s"].as_f64().unwrap();
+        assert!(
+            text.contains(&format!("final: airspeed {airspeed:.3} m/s")),
+            "{text}"
+        );
+        assert_eq!(json["samples"], 201);
+        assert!(
+            outcome
+                .text_with_files(Some(Path::new("a.csv")), None)
+                .contains("41 written, CSV a.csv)")
+        );
+        // The columns are the CSV's, number for number, and their rounding is the CSV's.
+        let mut csv = Vec::new();
+        crate::io::trajectory::write_csv(&outcome.written, &mut csv).unwrap();
+        let csv = String::from_utf8(csv).unwrap();
+        let mut lines = csv.lines();
+        let (names, units, values) = outcome.columns();
+        assert_eq!(lines.next().unwrap(), names.join(","));
+        assert_eq!(units.len(), names.len());
+        let parsed: Vec<f64> = lines
+            .flat_map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()))
+            .collect();
+        assert_eq!(parsed.len(), 41 * names.len());
+        assert_eq!(values, parsed);
+        let (_, _, exact) = outcome.columns_unrounded();
+        assert!(
+            exact
+                .iter()
+                .zip(&values)
+                .all(|(a, b)| (a - b).abs() <= 1e-12 * a.abs().max(1e-300))
+        );
+        assert_eq!(outcome.warnings(), outcome.summary.warnings.as_slice());
     }
 }
