@@ -5,10 +5,10 @@ use crate::output::outln;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
+use dynstab::commands::CommandOutput;
 use dynstab::commands::export_avl::{self, ExportAvlRequest};
 use dynstab::commands::export_jsbsim::{self, ExportJsbsimRequest};
 use dynstab::commands::state_space::{self, StateSpaceRequest};
-use dynstab::io::csv_out;
 
 use crate::args::{paths, print_notes};
 
@@ -143,84 +143,42 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
 fn run_jsbsim(args: JsbsimArgs) -> anyhow::Result<()> {
     let request = args.request();
     let outcome = export_jsbsim::run(&request)?;
-    print_notes(&outcome.loaded.notes);
-    for w in outcome.warnings.as_slice() {
+    print_notes(&outcome.notes());
+    for w in outcome.warnings() {
         crate::output::warning(w);
     }
-    let model = &outcome.model;
-    let written = model.write(&args.output, &paths(&request.aircraft.files()))?;
-    outln!(
-        "Exported {} to JSBSim (English units) in {}:",
-        outcome.loaded.aircraft.name,
-        args.output.display()
-    );
-    for path in &written {
-        outln!("  {}", path.display());
-    }
-    let t = &model.trim;
-    outln!(
-        "  trim: V {:.4} m/s, alpha {:.4} deg, elevator {:.4} deg, thrust {:.1} N",
-        t.speed,
-        t.alpha.to_degrees(),
-        t.elevator.to_degrees(),
-        t.thrust
-    );
-    outln!(
-        "  run: jsbsim --root={} scripts/{}-3211.xml",
-        args.output.display(),
-        model.name
-    );
-    Ok(())
+    outcome.write(&args.output, &paths(&request.aircraft.files()))?;
+    crate::output::emit(&outcome.text_written_to(&args.output))
 }
 
 fn run_avl(args: AvlArgs) -> anyhow::Result<()> {
     let request = args.request();
     request.check_mass_flags(args.mass.is_some())?;
     let outcome = export_avl::run(&request)?;
-    let inputs = [Path::new(&args.geometry)];
-    let mass = match &args.mass {
-        Some(path) => Some((path, outcome.mass_text(&request)?)),
-        None => None,
-    };
-    // Both destinations are checked before either is written (and may not be one path).
-    let outputs: Vec<&Path> = std::iter::once(args.output.as_path())
-        .chain(args.mass.as_deref())
-        .collect();
-    csv_out::check_destinations(&outputs, &[], &inputs)?;
-    csv_out::write_text(&args.output, &inputs, &outcome.avl)?;
-    match mass {
-        Some((mass_path, mass_text)) => {
-            csv_out::write_text(mass_path, &inputs, &mass_text)?;
-            outln!(
-                "Exported {} to AVL: {} and {}",
-                outcome.geometry.name,
-                args.output.display(),
-                mass_path.display()
-            );
-        }
-        None => outln!(
-            "Exported {} to AVL: {}",
-            outcome.geometry.name,
-            args.output.display()
-        ),
+    if args.mass.is_some() && outcome.mass.is_none() {
+        // No mass given: the error saying what the mass file needs.
+        outcome.mass_text(&request)?;
     }
-    Ok(())
+    // Both destinations are checked before either is written (and may not be one path).
+    let inputs = [Path::new(&args.geometry)];
+    outcome.write(&args.output, args.mass.as_deref(), &inputs)?;
+    crate::output::emit(&outcome.text_written_to(&args.output, args.mass.as_deref()))
 }
 
 fn run_state_space(args: StateSpaceArgs) -> anyhow::Result<()> {
     let request = args.request();
     let outcome = state_space::run(&request)?;
-    print_notes(&outcome.loaded.notes);
+    print_notes(&outcome.notes());
     match &args.output {
         Some(path) => {
-            csv_out::write_text(path, &paths(&request.aircraft.files()), &outcome.text)?;
+            outcome.write(path, &paths(&request.aircraft.files()))?;
             outln!(
                 "Exported the state-space models of {} to {}",
                 outcome.loaded.aircraft.name,
                 path.display()
             );
         }
-        None => crate::output::emit(&outcome.text)?,
+        None => crate::output::emit(&outcome.text())?,
     }
     Ok(())
 }

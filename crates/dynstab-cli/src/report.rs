@@ -4,14 +4,12 @@
 
 use std::path::PathBuf;
 
-use dynstab::commands::report::html::stability_report_html;
 use dynstab::commands::report::{self, REPORT_STAGES, ReportRequest};
 use dynstab::io::csv_out;
 
 use crate::args::{AircraftArgs, paths, print_notes};
 use crate::fit::UnitArg;
 use crate::modes::GradingArgs;
-use crate::output::outln;
 
 /// Arguments of `dynstab report`.
 #[derive(clap::Args)]
@@ -63,23 +61,14 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     };
     print_notes(&outcome.loaded.notes);
     bar.set_message("figures and HTML");
-    let html = stability_report_html(&outcome.run)?;
+    let html = outcome.html()?;
     bar.inc(1);
     bar.finish_and_clear();
     csv_out::write_text(&args.output, &inputs, &html)?;
-    let r = &outcome.run.report;
-    outln!(
-        "wrote {} ({} kB): {} — {} modes, {} Bode channels, {} responses, {} records",
-        args.output.display(),
-        html.len().div_ceil(1024),
-        outcome.loaded.aircraft.name,
-        r.modes.modes.len(),
-        r.bode.len(),
-        r.responses.len() + 1,
-        r.records.len()
-    );
+    crate::output::emit(&outcome.text_written_to(&args.output, html.len()))?;
     // Diagnostics after the result line: the warnings (shown at the top of the page too) and
     // the notes (sections left out, runs that failed or departed) on standard error.
+    let r = &outcome.run.report;
     crate::output::print_warnings(&r.warnings)?;
     print_notes(&r.notes);
     Ok(())

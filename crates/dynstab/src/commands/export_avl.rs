@@ -1,9 +1,11 @@
 //! `dynstab export avl`: the AVL geometry file of a dynstab geometry, and an AVL mass file of
 //! one item at its reference point (docs/interop.md).
 
+use std::path::{Path, PathBuf};
+
 use serde::{Deserialize, Serialize};
 
-use super::MassOptions;
+use super::{CommandOutput, MassOptions, json_value};
 use crate::error::{Error, Result, ResultExt};
 use crate::geometry::Geometry;
 use crate::io::avl;
@@ -42,6 +44,9 @@ pub struct ExportAvlOutcome {
     pub geometry: Geometry,
     /// The `.avl` file.
     pub avl: String,
+    /// The AVL mass file ([`ExportAvlOutcome::mass_text`]) when the request gives a mass or
+    /// an inertia; `None` when it gives none.
+    pub mass: Option<String>,
 }
 
 impl ExportAvlOutcome {
@@ -70,6 +75,92 @@ impl ExportAvlOutcome {
         .context_with(|| {
             "the mass file's mass and inertias (--mass-kg, --ixx, --iyy, --izz, --ixz)".to_string()
         })
+    }
+}
+
+impl ExportAvlOutcome {
+    /// The files in memory: `NAME.avl` and, with a mass, `NAME.mass` (NAME the geometry's
+    /// file-safe name; the names a caller writes them to are its own), each with its text.
+    pub fn files(&self) -> Vec<(String, &str)> {
+        let name = crate::io::jsbsim::file_safe_name(&self.geometry.name);
+        let mut files = vec![(format!("{name}.avl"), self.avl.as_str())];
+        if let Some(mass) = &self.mass {
+            files.push((format!("{name}.mass"), mass.as_str()));
+        }
+        files
+    }
+
+    /// Writes the `.avl` file to `avl_path` and, given `mass_path`, the mass file there: both
+    /// destinations checked before either is written (and not one path), each atomically and
+    /// never over one of `inputs`; returns the paths written.
+    /// A mass path without a mass in the outcome is an error (the request gave no mass).
+    pub fn write(
+        &self,
+        avl_path: &Path,
+        mass_path: Option<&Path>,
+        inputs: &[&Path],
+    ) -> Result<Vec<PathBuf>> {
+        let mut files: Vec<(&Path, &str)> = vec![(avl_path, self.avl.as_str())];
+        if let Some(path) = mass_path {
+            let Some(mass) = &self.mass else {
+                return Err(Error::Request(
+                    "--mass needs --mass-kg, --ixx, --iyy and --izz".into(),
+                ));
+            };
+            files.push((path, mass.as_str()));
+        }
+        // Each file on its own (as `export avl` always has: no folder is created), once both
+        // destinations are checked.
+        let outputs: Vec<&Path> = files.iter().map(|(p, _)| *p).collect();
+        crate::files::check_destinations(&outputs, &[], inputs)?;
+        for (path, text) in &files {
+            crate::files::write_text(path, inputs, text)?;
+        }
+        Ok(outputs.into_iter().map(Path::to_path_buf).collect())
+    }
+
+    /// What `export avl -o FILE.avl [--mass FILE.mass]` prints once it has written them.
+    pub fn text_written_to(&self, avl_path: &Path, mass_path: Option<&Path>) -> String {
+        match mass_path {
+            Some(mass) => format!(
+                "Exported {} to AVL: {} and {}\n",
+                self.geometry.name,
+                avl_path.display(),
+                mass.display()
+            ),
+            None => format!(
+                "Exported {} to AVL: {}\n",
+                self.geometry.name,
+                avl_path.display()
+            ),
+        }
+    }
+}
+
+/// `export avl` has no `--json` and prints only what it wrote, so: `text()` says what would be
+/// written, the files of [`ExportAvlOutcome::files`] with their sizes in bytes (the CLI's own
+/// line is [`ExportAvlOutcome::text_written_to`]); `json()` is `{"geometry": NAME, "avl":
+/// TEXT, "mass": TEXT or null}`, the files' contents.
+impl CommandOutput for ExportAvlOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&serde_json::json!({
+            "geometry": self.geometry.name,
+            "avl": self.avl,
+            "mass": self.mass,
+        }))
+    }
+
+    fn text(&self) -> String {
+        let files: Vec<String> = self
+            .files()
+            .iter()
+            .map(|(name, text)| format!("{name} ({} bytes)", text.len()))
+            .collect();
+        format!(
+            "Exports {} to AVL: {}\n",
+            self.geometry.name,
+            files.join(" and ")
+        )
     }
 }
 
@@ -106,12 +197,21 @@ impl ExportAvlRequest {
     }
 }
 
-/// Runs `dynstab export avl`.
+/// Runs `dynstab export avl`: the `.avl` text, and the mass file's when the request gives a
+/// mass or an inertia (all four of mass, Ixx, Iyy, Izz then, or an error saying so).
 pub fn run(request: &ExportAvlRequest) -> Result<ExportAvlOutcome> {
     let geometry = crate::io::load_geometry(&request.geometry)?;
     let avl = avl::avl_text(&geometry)
         .context_with(|| format!("exporting {} to AVL", request.geometry))?;
-    Ok(ExportAvlOutcome { geometry, avl })
+    let mut outcome = ExportAvlOutcome {
+        geometry,
+        avl,
+        mass: None,
+    };
+    if !request.mass_options.is_empty() {
+        outcome.mass = Some(outcome.mass_text(request)?);
+    }
+    Ok(outcome)
 }
 
 #[cfg(test)]
@@ -149,5 +249,38 @@ mod tests {
             outcome.mass_text(&partial).unwrap_err().to_string(),
             "--mass needs --mass-kg, --ixx, --iyy and --izz"
         );
+    }
+
+    #[test]
+    fn the_outcome_holds_both_files_and_writes_them() {
+        let request: ExportAvlRequest =
+            parse_request(r#"{"geometry": "uav", "mass_kg": 12, "ixx": 1, "iyy": 2, "izz": 3}"#)
+                .unwrap();
+        let outcome = run(&request).unwrap();
+        let mass = outcome.mass.clone().unwrap();
+        assert_eq!(mass, outcome.mass_text(&request).unwrap());
+        let json = outcome.json().unwrap();
+        assert_eq!(json["avl"], outcome.avl.as_str());
+        assert_eq!(json["mass"], mass.as_str());
+        let text = outcome.text();
+        assert!(
+            text.contains(&format!(".avl ({} bytes) and ", outcome.avl.len()))
+                && text.contains(&format!(".mass ({} bytes)", mass.len())),
+            "{text}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let (a, m) = (dir.path().join("g.avl"), dir.path().join("g.mass"));
+        outcome.write(&a, Some(&m), &[]).unwrap();
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), outcome.avl);
+        assert_eq!(std::fs::read_to_string(&m).unwrap(), mass);
+        // Without a mass: one file, and a mass path is refused.
+        let bare = run(&ExportAvlRequest {
+            geometry: "uav".into(),
+            ..ExportAvlRequest::default()
+        })
+        .unwrap();
+        assert_eq!(bare.files().len(), 1);
+        assert_eq!(bare.json().unwrap()["mass"], serde_json::Value::Null);
+        assert!(bare.write(&a, Some(&m), &[]).is_err());
     }
 }

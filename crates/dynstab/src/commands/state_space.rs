@@ -1,9 +1,12 @@
 //! `dynstab export state-space`: the longitudinal and lateral state-space models (A, B, C, D
 //! with names and units) about the level trim, as JSON, CSV or a MATLAB/Octave script.
 
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
 
 use super::input::{AircraftInput, LoadedAircraft};
+use super::{CommandOutput, json_value};
 use crate::error::{Result, ResultExt};
 use crate::io::state_space::{self, StateSpaceExport, StateSpaceFormat};
 use crate::linear::linearize;
@@ -38,6 +41,32 @@ pub struct StateSpaceOutcome {
     pub document: StateSpaceExport,
     /// The document rendered in the requested format.
     pub text: String,
+}
+
+impl StateSpaceOutcome {
+    /// Writes [`StateSpaceOutcome::text`] to `path`, atomically and never over one of
+    /// `inputs`.
+    pub fn write(&self, path: &Path, inputs: &[&Path]) -> Result<()> {
+        crate::files::write_text(path, inputs, &self.text)
+    }
+}
+
+/// `text()` is the document in the requested format, what `export state-space` prints
+/// without `-o` (with `-o` it writes that text and prints a `wrote` line); `json()` the
+/// document itself (both models, names, units and trim: the content of the JSON format,
+/// whatever the requested format); the notes are the aircraft's.
+impl CommandOutput for StateSpaceOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&self.document)
+    }
+
+    fn text(&self) -> String {
+        self.text.clone()
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.loaded.notes.clone()
+    }
 }
 
 /// Runs `dynstab export state-space`.
@@ -93,5 +122,24 @@ mod tests {
             ..request
         };
         assert!(run(&bad).unwrap_err().to_string().contains("'yaml'"));
+    }
+
+    #[test]
+    fn the_json_is_the_json_format_and_the_text_the_format_asked() {
+        let request: StateSpaceRequest = parse_request(r#"{"aircraft": "navion"}"#).unwrap();
+        let outcome = run(&request).unwrap();
+        let parsed: serde_json::Value = serde_json::from_str(&outcome.text).unwrap();
+        assert_eq!(outcome.json().unwrap(), parsed);
+        assert_eq!(outcome.text(), outcome.text);
+        let csv = run(&StateSpaceRequest {
+            format: "csv".into(),
+            ..request
+        })
+        .unwrap();
+        assert_eq!(csv.json().unwrap(), parsed);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("ss.csv");
+        csv.write(&path, &[]).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), csv.text);
     }
 }

@@ -8,7 +8,7 @@
 //! forced-oscillation fit), computed here once; the HTML page (`report::html`) only lays them
 //! out.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[cfg(feature = "plot")]
 pub mod html;
@@ -25,6 +25,7 @@ use super::input::{AircraftInput, LoadedAircraft};
 use super::modes::{ModesOptions, ModesReport, modes_report};
 use super::simulate::{SimulationSummary, simulation_report};
 use super::trim::{TrimReport, trim_report};
+use super::{CommandOutput, json_value};
 use crate::aero::vlm::Analysis;
 use crate::aero::{
     AeroInput, Aerodynamics, BETADOT_NAMES, Coefficients, Controls, DERIVATIVE_NAMES,
@@ -394,6 +395,68 @@ pub struct ReportOutcome {
     pub loaded: LoadedAircraft,
     /// Every section's document and the data of its figures.
     pub run: StabilityReportRun,
+}
+
+impl ReportOutcome {
+    /// The self-contained HTML page of the report (what `dynstab report` writes), without
+    /// writing a file.
+    #[cfg(feature = "plot")]
+    pub fn html(&self) -> Result<String> {
+        html::stability_report_html(&self.run)
+    }
+
+    /// Writes the HTML page to `path`, atomically and never over one of `inputs`; returns its
+    /// text.
+    #[cfg(feature = "plot")]
+    pub fn write(&self, path: &Path, inputs: &[&Path]) -> Result<String> {
+        let page = self.html()?;
+        crate::files::write_text(path, inputs, &page)?;
+        Ok(page)
+    }
+
+    /// The line `dynstab report` prints once it has written the page (`html_bytes` long) to
+    /// `path`: `wrote PATH (N kB): ` then [`CommandOutput::text`].
+    pub fn text_written_to(&self, path: &Path, html_bytes: usize) -> String {
+        format!(
+            "wrote {} ({} kB): {}",
+            path.display(),
+            html_bytes.div_ceil(1024),
+            self.text()
+        )
+    }
+}
+
+/// `dynstab report` prints only the line about the page it wrote, so `text()` is that line's
+/// summary, `NAME — N modes, N Bode channels, N responses, N records` (the gust response
+/// counted with the 3-2-1-1 ones); the CLI's line is [`ReportOutcome::text_written_to`].
+/// `json()` is the report document, the JSON the page embeds as `script#dynstab-data`; the
+/// notes are the aircraft's then the report's (sections left out, runs that failed or
+/// departed); the warnings the report's.
+impl CommandOutput for ReportOutcome {
+    fn json(&self) -> Result<serde_json::Value> {
+        json_value(&self.run.report)
+    }
+
+    fn text(&self) -> String {
+        let r = &self.run.report;
+        format!(
+            "{} — {} modes, {} Bode channels, {} responses, {} records\n",
+            self.loaded.aircraft.name,
+            r.modes.modes.len(),
+            r.bode.len(),
+            r.responses.len() + 1,
+            r.records.len()
+        )
+    }
+
+    fn notes(&self) -> Vec<String> {
+        let r = &self.run.report;
+        self.loaded.notes.iter().chain(&r.notes).cloned().collect()
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.run.report.warnings.as_slice().to_vec()
+    }
 }
 
 /// Runs `dynstab report`; `progress` is called with a short stage name before each of the
@@ -1130,5 +1193,35 @@ mod tests {
         assert!(peak(0)[1] > 1e-3);
         assert!(peak(2)[2] > 1e-3);
         assert!(r.notes.is_empty() && r.warnings.is_empty(), "{:?}", r.notes);
+    }
+
+    #[cfg(feature = "plot")]
+    #[test]
+    fn the_outcome_gives_the_page_its_document_and_its_summary() {
+        let request: ReportRequest =
+            crate::commands::parse_request(r#"{"aircraft": "navion"}"#).unwrap();
+        let outcome = run(&request, &mut |_| {}).unwrap();
+        let json = outcome.json().unwrap();
+        let text = outcome.text();
+        let modes = json["modes"]["modes"].as_array().unwrap().len();
+        assert!(
+            text.contains(&format!(
+                " — {modes} modes, 7 Bode channels, 4 responses, 0 records\n"
+            )),
+            "{text}"
+        );
+        // The page embeds the same document.
+        let page = outcome.html().unwrap();
+        let start = page.find(r#"id="dynstab-data">"#).unwrap() + r#"id="dynstab-data">"#.len();
+        let end = start + page[start..].find("</script>").unwrap();
+        let embedded: serde_json::Value =
+            serde_json::from_str(&page[start..end].replace("<\\/", "</")).unwrap();
+        assert_eq!(embedded, json);
+        assert!(
+            outcome
+                .text_written_to(Path::new("r.html"), 2049)
+                .starts_with("wrote r.html (3 kB): ")
+        );
+        assert!(outcome.warnings().is_empty() && outcome.notes().is_empty());
     }
 }
