@@ -16,6 +16,7 @@ mod avl_modes_cli;
 mod avl_run_cli;
 mod cg_cli;
 mod cli_simulate;
+mod command_output_t3;
 mod commands_from_json;
 mod diagnostics_stderr;
 mod fit_cli;
