@@ -1332,4 +1332,58 @@ chord = 1.0
             "{e}"
         );
     }
+
+    #[test]
+    fn the_outcomes_print_their_tables_and_documents() {
+        let dir = tempfile::tempdir().unwrap();
+        let g = dir.path().join("plate.toml");
+        std::fs::write(&g, PLATE).unwrap();
+        let request = OscillateRequest {
+            geometry: g.to_str().unwrap().into(),
+            axis: Some(MotionAxis::Pitch),
+            amplitude: Some(1.0),
+            reduced_frequency: vec![0.2],
+            cycles: Some(2),
+            steps_per_cycle: Some(24),
+            ..OscillateRequest::default()
+        };
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        assert!(
+            text.starts_with("plate: forced pitch oscillation, unsteady vortex lattice"),
+            "{text}"
+        );
+        let k = json["reduced_frequency"].as_f64().unwrap();
+        assert!(text.contains(&format!(", k = {k:.6} (")), "{text}");
+        let cl = json["coefficients"]["CL"]["in_phase"].as_f64().unwrap();
+        assert!(text.contains(&format!(" {cl:>13.6e} ")), "{cl} {text}");
+        assert!(text.contains("coarser Δ: relative change against a run with 12 steps"));
+        assert_eq!(
+            outcome.notes(),
+            outcome.runs[0].fit.notes,
+            "one run: its notes"
+        );
+        // --write-aero: the derivatives of the document, one a line.
+        let written = unsteady_aircraft(&OscillateRequest {
+            axis: None,
+            amplitude: None,
+            reduced_frequency: vec![0.05],
+            alpha: 2.0,
+            base_aircraft: Some("navion".into()),
+            ..request
+        })
+        .unwrap();
+        let text = written.text();
+        assert!(
+            text.starts_with("plate: unsteady derivatives at k = 0.05, alpha0 = 2 deg"),
+            "{text}"
+        );
+        let json = written.json().unwrap();
+        let d = json["derivatives"]["CL_alphadot"].as_f64().unwrap();
+        assert!(
+            text.contains(&format!("CL_alphadot    {d:>13.6e}\n")),
+            "{text}"
+        );
+        assert_eq!(text.lines().count(), 1 + written.document.derivatives.len());
+    }
 }

@@ -885,7 +885,7 @@ mod tests {
         );
         // 201 steps in the summary, 41 rows kept at 0.05 s.
         assert!(text.contains("(201 rows, 41 written)"), "{text}");
-        let alpha = json["trim"]["alpha"].as_f64().unwrap().to_degrees();
+        let alpha = json["trim"]["alpha_rad"].as_f64().unwrap().to_degrees();
         assert!(
             text.contains(&format!("  trim: alpha {alpha:.4} deg,")),
             "{alpha} {text}"
