@@ -171,8 +171,8 @@ fn avl_mass_files_are_checked_as_every_aircraft_is() {
         },
         ..ExportAvlRequest::default()
     };
-    let outcome = export_avl::run(&request).unwrap();
-    let e = outcome.mass_text(&request).unwrap_err();
+    // `run` builds the mass file of a request that gives a mass, so it is the one refusing it.
+    let e = export_avl::run(&request).unwrap_err();
     assert!(e.to_string().contains("--ixx, --iyy, --izz"), "{e}");
     assert!(request.check_mass_flags(true).is_ok());
     let e = request.check_mass_flags(false).unwrap_err().to_string();
