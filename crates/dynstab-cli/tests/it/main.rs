@@ -18,6 +18,7 @@ mod cg_cli;
 mod cli_simulate;
 mod command_output_t1;
 mod command_output_t2;
+mod command_output_t3;
 mod commands_from_json;
 mod diagnostics_stderr;
 mod fit_cli;
