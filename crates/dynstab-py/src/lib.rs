@@ -140,6 +140,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
     use commands::*;
     let allowed: &[&str] = match command {
         "modes" => &["plot"],
+        "oscillate" => &["write_aero"],
         "simulate" => &["output", "plot"],
         "derivatives" => &["write_aero", "loading"],
         "report" | "export_avl" | "state_space" | "import_vspaero" | "export_jsbsim" => &["output"],
@@ -161,7 +162,8 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             request,
             simulate::run,
             |r: &simulate::SimulateRequest, o, out| {
-                let (columns, units, values) = o.columns();
+                // The values as computed; the CSV prints them to 13 significant digits.
+                let (columns, units, values) = o.columns_unrounded();
                 out.table = Some(Table {
                     columns,
                     units,
@@ -200,6 +202,18 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
                 Ok(())
             },
         ),
+        // `write_aero=` runs the five motions of the aircraft file instead (`--write-aero`).
+        "oscillate" if outputs.contains_key("write_aero") => typed(
+            request,
+            oscillate::unsteady_aircraft,
+            |r: &oscillate::OscillateRequest, o, out| {
+                out.files.insert("aircraft.toml".into(), o.toml.clone());
+                if let Some(path) = outputs.get("write_aero") {
+                    write_text(path, &r.files(), &o.toml, out)?;
+                }
+                Ok(())
+            },
+        ),
         "oscillate" => typed(request, oscillate::run, none),
         "fit_forced" => typed(request, fit_forced::run, none),
         "fit_free" => typed(request, fit_free::run, none),
@@ -208,7 +222,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             request,
             |r: &report::ReportRequest| report::run(r, &mut |_| {}),
             |r: &report::ReportRequest, o, out| {
-                let html = report::html::stability_report_html(&o.run)?;
+                let html = o.html()?;
                 if let Some(path) = outputs.get("output") {
                     write_text(path, &r.files(), &html, out)?;
                 }
@@ -216,19 +230,81 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
                 Ok(())
             },
         ),
-        "export_jsbsim" => typed(request, export_jsbsim::run, none),
-        "export_avl" => typed(request, export_avl::run, none),
+        "export_jsbsim" => typed(
+            request,
+            export_jsbsim::run,
+            |r: &export_jsbsim::ExportJsbsimRequest, o, out| {
+                for (path, text) in o.files() {
+                    out.files
+                        .insert(path.display().to_string(), text.to_string());
+                }
+                if let Some(root) = outputs.get("output") {
+                    for path in o.write(root, &paths(&r.aircraft.files()))? {
+                        out.written.push(path.display().to_string());
+                    }
+                }
+                Ok(())
+            },
+        ),
+        "export_avl" => typed(
+            request,
+            export_avl::run,
+            |r: &export_avl::ExportAvlRequest, o, out| {
+                for (name, text) in o.files() {
+                    out.files.insert(name, text.to_string());
+                }
+                let mass = outputs.get("mass").map(PathBuf::as_path);
+                if let Some(path) = outputs.get("output") {
+                    // As the CLI: mass options with no mass file to write would go unused (in
+                    // memory they are the `.mass` of `files`).
+                    r.check_mass_flags(mass.is_some())?;
+                    let inputs = [PathBuf::from(&r.geometry)];
+                    for path in o.write(path, mass, &paths(&inputs))? {
+                        out.written.push(path.display().to_string());
+                    }
+                } else if mass.is_some() {
+                    return Err(dynstab::Error::Request(
+                        "mass= (the mass file to write) needs output= (the .avl file)".into(),
+                    ));
+                }
+                Ok(())
+            },
+        ),
         "state_space" => typed(
             request,
             state_space::run,
             |r: &state_space::StateSpaceRequest, o, out| {
                 if let Some(path) = outputs.get("output") {
-                    write_text(path, &r.aircraft.files(), &o.text, out)?;
+                    o.write(path, &paths(&r.aircraft.files()))?;
+                    out.written.push(path.display().to_string());
                 }
                 Ok(())
             },
         ),
-        "import_vspaero" => typed(request, import_vspaero::run, none),
+        "import_vspaero" => typed(
+            request,
+            import_vspaero::run,
+            |r: &import_vspaero::ImportVspaeroRequest, o, out| {
+                if let import_vspaero::ImportVspaeroOutcome::Stab(stab) = o {
+                    out.files
+                        .insert("aircraft.toml".into(), stab.imported.toml.clone());
+                }
+                if let Some(path) = outputs.get("output") {
+                    let import_vspaero::ImportVspaeroOutcome::Stab(stab) = o else {
+                        return Err(dynstab::Error::Request(
+                            "output=: only a .stab imports to an aircraft file; the unsteady and polar files are documents".into(),
+                        ));
+                    };
+                    write_text(
+                        path,
+                        std::slice::from_ref(&r.file),
+                        &stab.imported.toml,
+                        out,
+                    )?;
+                }
+                Ok(())
+            },
+        ),
         other => Err(dynstab::Error::Request(format!(
             "unknown command '{other}' (the commands: {})",
             COMMANDS.join(", ")

@@ -80,4 +80,4 @@ def test_modes_attributes_are_typed():
     assert r.modes[0].eigenvectors.dtype == np.complex128
     levels = [m.level for m in r.flying_qualities.modes]
     assert levels and all(isinstance(l, int) and 1 <= l <= 4 for l in levels)
-    assert isinstance(r.trim.speed, float)
+    assert isinstance(r.trim.speed_m_s, float)

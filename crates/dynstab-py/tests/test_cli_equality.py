@@ -46,10 +46,16 @@ CASES = [
     (["oscillate", "uav", "--axis", "pitch", "--amplitude", "1", "--reduced-frequency", "0.2", "--cycles", "2",
       "--steps-per-cycle", "24", "--speed", "20"], dynstab.oscillate, "uav",
      dict(axis="pitch", amplitude=1, reduced_frequency=[0.2], cycles=2, steps_per_cycle=24, speed=20)),
-    (["import", "vspaero", f"{INTEROP}/PR6_001_DegenGeom.stab", "--case", "2", "--mass-kg", "1.2", "--ixx", "0.08",
-      "--iyy", "0.02", "--izz", "0.1"], dynstab.import_vspaero, f"{INTEROP}/PR6_001_DegenGeom.stab",
-     dict(case=2, mass_kg=1.2, ixx=0.08, iyy=0.02, izz=0.1)),
+    (["import", "vspaero", f"{INTEROP}/PR6_001_DegenGeom.qstab"], dynstab.import_vspaero,
+     f"{INTEROP}/PR6_001_DegenGeom.qstab", {}),
+    (["import", "vspaero", f"{INTEROP}/G103A_DegenGeom.polar"], dynstab.import_vspaero,
+     f"{INTEROP}/G103A_DegenGeom.polar", {}),
 ]
+
+
+def without_timing_lines(text):
+    """The text without its wall-clock line (`derivatives` prints `time: influence … s`)."""
+    return "\n".join(l for l in text.splitlines() if not l.lstrip().startswith("time:"))
 
 
 def ids(case):
@@ -63,7 +69,7 @@ def test_to_dict_is_the_cli_json_and_repr_its_table(case, recwarn):
     assert without_timings(result.to_dict()) == without_timings(cli_json(*words, "--json"))
     code, out, _ = cli(*words)
     assert code == 0
-    assert repr(result) == out.rstrip("\n") or repr(result) == out, (repr(result), out)
+    assert without_timing_lines(repr(result)) == without_timing_lines(out.rstrip("\n"))
 
 
 def test_run_takes_the_whole_request_as_a_dict():
@@ -84,7 +90,7 @@ def test_report_json_is_the_page_s_embedded_document(tmp_path):
     code, _, err = cli("report", "navion", "-o", page)
     assert code == 0, err
     html = page.read_text()
-    embedded = re.search(r'<script id="dynstab-data" type="application/json">(.*?)</script>', html, re.S)
+    embedded = re.search(r'<script type="application/json" id="dynstab-data">(.*?)</script>', html, re.S)
     assert embedded, "the page embeds its JSON"
     import json
 
@@ -109,3 +115,17 @@ def test_export_files_equal_the_files_the_cli_writes(tmp_path):
     code, _, err = cli("export", "avl", "uav", "-o", avl)
     assert code == 0, err
     assert dynstab.export_avl("uav").files[avl.name if avl.name in dynstab.export_avl("uav").files else "geometry.avl"] == avl.read_text()
+
+
+def test_import_vspaero_stab_gives_the_aircraft_file_the_cli_writes(tmp_path):
+    stab = f"{INTEROP}/PR6_001_DegenGeom.stab"
+    flags = dict(case=2, mass_kg=1.2, ixx=0.08, iyy=0.02, izz=0.1)
+    toml = tmp_path / "pr6.toml"
+    code, _, err = cli("import", "vspaero", stab, "--case", "2", "--mass-kg", "1.2", "--ixx", "0.08", "--iyy", "0.02",
+                       "--izz", "0.1", "-o", toml)
+    assert code == 0, err
+    result = dynstab.import_vspaero(stab, **flags)
+    assert list(result.files.values()) == [toml.read_text()]
+    written = tmp_path / "py.toml"
+    dynstab.import_vspaero(stab, output=written, **flags)
+    assert written.read_text() == toml.read_text()

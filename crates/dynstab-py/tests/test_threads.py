@@ -19,7 +19,7 @@ def batch(n):
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
 def test_two_threads_run_a_batch_of_lattice_analyses_at_least_1_6_times_faster():
     batch(1)  # warm up
-    n = 8
+    n = 24
     start = time.perf_counter()
     batch(2 * n)
     one = time.perf_counter() - start

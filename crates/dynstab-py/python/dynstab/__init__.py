@@ -73,13 +73,10 @@ POSITIONAL: Dict[str, str] = {
 # The flags that name output files, per command (written by the library, atomically, never
 # over an input).
 OUTPUTS: Dict[str, Tuple[str, ...]] = {
-    "modes": ("plot",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading"),
-    "report": ("output",), "export_avl": ("output",), "state_space": ("output",),
+    "modes": ("plot",), "oscillate": ("write_aero",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading"),
+    "report": ("output",), "export_avl": ("output", "mass"), "state_space": ("output",),
     "import_vspaero": ("output",), "export_jsbsim": ("output",),
 }
-
-# Record arguments that may be a mapping of column name -> 1-D array.
-RECORD_KEYS = ("data", "wind_on", "wind_off", "sweep", "pivot2")
 
 
 @functools.lru_cache(maxsize=None)

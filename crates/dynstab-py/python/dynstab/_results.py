@@ -119,7 +119,7 @@ class Result:
         return sorted(set(keys) | set(super().__dir__()))
 
     def __repr__(self) -> str:
-        return self.text if self.text else f"<dynstab {self.command} result>"
+        return self.text.rstrip("\n") if self.text else f"<dynstab {self.command} result>"
 
     def write(self, path: str, name: Optional[str] = None) -> None:
         """Writes the file this command makes (``files``; by ``name`` when it makes several)

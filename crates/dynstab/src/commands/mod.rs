@@ -30,6 +30,12 @@
 //! | `list` | — | [`list`] |
 //! | `conventions` | — | [`CONVENTIONS`] |
 //!
+//! What `run` gives implements [`CommandOutput`]: the `--json` document, the text table, the
+//! notes and the validity warnings, which the CLI prints and the Python package returns
+//! (`to_dict()`, `repr()`, `warnings.warn`). [`model`] describes and edits aircraft and
+//! geometries as plain data (the Python package's objects), [`record`] is a record given as a
+//! file or as columns in memory.
+//!
 //! ```
 //! use dynstab::commands::{modes, parse_request};
 //! # fn main() -> dynstab::Result<()> {
