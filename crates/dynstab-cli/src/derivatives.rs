@@ -27,7 +27,7 @@ pub struct DerivativesArgs {
     /// Print JSON instead of tables.
     #[arg(long)]
     pub json: bool,
-    /// Threads for the LU factorisation (0: all).
+    /// Worker threads of the lattice: influence matrix, LU and forces (0: every core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Vortex kernel: `auto` (AVL's default core for an AVL geometry, .avl or built-in;

@@ -430,11 +430,7 @@ fn run<'py>(
     d.set_item("library_seconds", out.library_seconds)?;
     if let Some(table) = out.table {
         let cols = table.columns.len();
-        let rows = if cols == 0 {
-            0
-        } else {
-            table.values.len() / cols
-        };
+        let rows = table.values.len().checked_div(cols).unwrap_or(0);
         let values = Array2::from_shape_vec((rows, cols), table.values)
             .map_err(|e| DynstabError::new_err(format!("internal error: table shape: {e}")))?;
         d.set_item("columns", table.columns)?;

@@ -43,10 +43,15 @@ def cli_error(*args, cwd=None):
     return text[len("error: "):]
 
 
+# Wall-clock timing fields: the lattice's `timing_s`, the unsteady solver's set-up and stepping
+# seconds — the only values that differ between two runs.
+TIMINGS = {"timing_s", "setup_s", "stepping_s"}
+
+
 def without_timings(doc):
     """Drops wall-clock timing fields (the only values that differ between two runs)."""
     if isinstance(doc, dict):
-        return {k: without_timings(v) for k, v in doc.items() if not k.startswith("timing") and k != "elapsed_s"}
+        return {k: without_timings(v) for k, v in doc.items() if k not in TIMINGS}
     if isinstance(doc, list):
         return [without_timings(v) for v in doc]
     return doc

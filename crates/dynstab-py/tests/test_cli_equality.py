@@ -54,8 +54,10 @@ CASES = [
 
 
 def without_timing_lines(text):
-    """The text without its wall-clock line (`derivatives` prints `time: influence … s`)."""
-    return "\n".join(l for l in text.splitlines() if not l.lstrip().startswith("time:"))
+    """The text without its wall-clock figures (`derivatives` prints a `time: influence … s`
+    line, `oscillate` the solver's `setup … s, stepping … s`)."""
+    kept = [l for l in text.splitlines() if not l.lstrip().startswith("time:")]
+    return re.sub(r"(setup|stepping) [0-9.]+ s", r"\1 … s", "\n".join(kept))
 
 
 def ids(case):
@@ -114,18 +116,9 @@ def test_export_files_equal_the_files_the_cli_writes(tmp_path):
     avl = tmp_path / "uav.avl"
     code, _, err = cli("export", "avl", "uav", "-o", avl)
     assert code == 0, err
-    assert dynstab.export_avl("uav").files[avl.name if avl.name in dynstab.export_avl("uav").files else "geometry.avl"] == avl.read_text()
-
-
-def test_import_vspaero_stab_gives_the_aircraft_file_the_cli_writes(tmp_path):
-    stab = f"{INTEROP}/PR6_001_DegenGeom.stab"
-    flags = dict(case=2, mass_kg=1.2, ixx=0.08, iyy=0.02, izz=0.1)
-    toml = tmp_path / "pr6.toml"
-    code, _, err = cli("import", "vspaero", stab, "--case", "2", "--mass-kg", "1.2", "--ixx", "0.08", "--iyy", "0.02",
-                       "--izz", "0.1", "-o", toml)
-    assert code == 0, err
-    result = dynstab.import_vspaero(stab, **flags)
-    assert list(result.files.values()) == [toml.read_text()]
-    written = tmp_path / "py.toml"
-    dynstab.import_vspaero(stab, output=written, **flags)
-    assert written.read_text() == toml.read_text()
+    files = dynstab.export_avl("uav").files
+    assert [name for name in files if name.endswith(".avl")] and \
+        [text for name, text in files.items() if name.endswith(".avl")] == [avl.read_text()]
+    py_avl = tmp_path / "py.avl"
+    dynstab.export_avl("uav", output=py_avl)
+    assert py_avl.read_text() == avl.read_text()

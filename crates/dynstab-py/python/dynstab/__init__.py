@@ -25,6 +25,7 @@ Every computation releases the GIL.
 from __future__ import annotations
 
 import functools
+import inspect
 import json
 import keyword
 import math
@@ -60,6 +61,9 @@ __all__ = [
 ]
 
 COMMANDS: Tuple[str, ...] = tuple(_native.COMMANDS)
+
+RESULT_NAMES = {"modes": "ModesResult", "bode": "BodeResult", "simulate": "Trajectory",
+                "state_space": "StateSpaceResult", "derivatives": "DerivativesResult", "report": "ReportResult"}
 
 # The positional argument of each command: the request key the CLI's positional fills.
 POSITIONAL: Dict[str, str] = {
@@ -172,6 +176,26 @@ def run(command: str, request: Mapping[str, Any], outputs: Optional[Mapping[str,
     return _finish(command, raw, stacklevel=3)
 
 
+def _python_name(key: str) -> str:
+    """A request key as a keyword argument (``class`` -> ``klass``, ``from`` -> ``from_``)."""
+    if key == "class":
+        return "klass"
+    return key + "_" if keyword.iskeyword(key) else key
+
+
+def _signature(command: str) -> inspect.Signature:
+    """The function's signature for help() and editors: the positional, then every option
+    with its default, then the output-file options."""
+    positional = POSITIONAL[command]
+    params = [inspect.Parameter(positional, inspect.Parameter.POSITIONAL_ONLY)]
+    for key, default in sorted(defaults(command).items()):
+        if key != positional:
+            params.append(inspect.Parameter(_python_name(key), inspect.Parameter.KEYWORD_ONLY, default=default))
+    for key in OUTPUTS.get(command, ()):
+        params.append(inspect.Parameter(key, inspect.Parameter.KEYWORD_ONLY, default=None))
+    return inspect.Signature(params, return_annotation=f"dynstab.{RESULT_NAMES.get(command, 'Result')}")
+
+
 def _command(command: str, doc: str):
     def call(positional: Any = None, /, **options: Any) -> Result:
         req, outs = _request(command, positional, options)
@@ -180,17 +204,18 @@ def _command(command: str, doc: str):
 
     call.__name__ = command
     call.__qualname__ = command
+    call.__signature__ = _signature(command)
     cli = "dynstab " + {"dutch_roll": "dutch-roll", "fit_forced": "fit forced",
                         "fit_free": "fit free", "fit_static": "fit static",
                         "export_jsbsim": "export jsbsim", "export_avl": "export avl",
                         "state_space": "export state-space",
                         "import_vspaero": "import vspaero"}.get(command, command)
-    keys = ", ".join(f"{k}={v!r}" for k, v in defaults(command).items() if k != POSITIONAL[command])
     outs = ", ".join(OUTPUTS.get(command, ())) or "none"
     call.__doc__ = (
-        f"{doc}\n\nThe `{cli}` command (`dynstab help {cli.split(' ', 1)[1]}` describes every flag).\n"
-        f"Positional: {POSITIONAL[command]}.\nOptions and defaults: {keys}.\n"
-        f"Output files: {outs}.\n"
+        f"{doc}\n\nThe `{cli}` command: keyword arguments are its flags with dashes as underscores,\n"
+        f"the same defaults and units (`dynstab help {cli.split(' ', 1)[1]}` describes each;\n"
+        f"docs/python.md). Output files: {outs}. Raises DynstabError; validity warnings arrive\n"
+        f"as ValidityWarning.\n"
     )
     return call
 

@@ -147,7 +147,8 @@ pub struct DerivativesRequest {
     pub beta: f64,
     /// Mach number for Prandtl–Glauert (default: the geometry file's).
     pub mach: Option<f64>,
-    /// Threads for the LU factorisation (0: all).
+    /// Worker threads of the lattice — influence matrix, LU and forces (0: every core; 1 for
+    /// one analysis per core side by side).
     pub threads: usize,
     /// Vortex kernel.
     pub vortex_core: VortexCoreChoice,
@@ -246,7 +247,9 @@ pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
         Some(path) => {
             let cases = avl::read_run(path)?;
             let case = avl::select_case(&cases, request.case)?;
-            run_lattice_case(geometry, case, solver)?
+            // Files are read above, on this thread (whose scope records them, `files`); the
+            // lattice runs on the request's threads.
+            super::on_threads(request.threads, || run_lattice_case(geometry, case, solver))?
         }
         None => {
             let options = LatticeOptions {
@@ -260,7 +263,7 @@ pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
                 length_unit_m,
                 vortex_core: solver.vortex_core,
             };
-            run_lattice(geometry, &options)?
+            super::on_threads(request.threads, || run_lattice(geometry, &options))?
         }
     };
     let document = lattice_report(&run)?;

@@ -268,6 +268,24 @@ pub fn list() -> Vec<(&'static str, &'static str)> {
 /// docs/conventions.md), embedded so a build always gives the one it was built with.
 pub const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
 
+/// Runs `f` on its own pool of `threads` worker threads, so that everything parallel inside
+/// (a lattice's influence matrix, LU and forces) uses that many and no more: callers running
+/// side by side (Python threads, study workers) then share the cores instead of contending
+/// for them. `threads` = 0 runs on the global pool (every core).
+pub(crate) fn on_threads<T: Send>(
+    threads: usize,
+    f: impl FnOnce() -> Result<T> + Send,
+) -> Result<T> {
+    if threads == 0 {
+        return f();
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::Numerical(format!("starting {threads} worker threads: {e}")))?;
+    pool.install(f)
+}
+
 /// A degree value from a request, finite, in radians.
 pub(crate) fn radians(name: &str, degrees: f64) -> Result<f64> {
     Ok(crate::error::require_finite(name, degrees)?.to_radians())

@@ -250,4 +250,38 @@ mod tests {
         let e = edited(&AircraftInput::named("f16"), &edit).unwrap_err();
         assert!(e.to_string().contains("linear model only"), "{e}");
     }
+
+    #[test]
+    fn an_inline_aircraft_flies_as_its_file_and_refuses_a_mass_file() {
+        let text = include_str!("../../../../examples/navion.toml");
+        let by_name = super::super::modes::run(
+            &super::super::parse_request(r#"{"aircraft": "navion", "xcg": 0.28}"#).unwrap(),
+        )
+        .unwrap();
+        let request = serde_json::json!({"aircraft_toml": text, "xcg": 0.28});
+        let inline =
+            super::super::modes::run(&super::super::request_from_value(request).unwrap()).unwrap();
+        assert_eq!(inline.document, by_name.document);
+        let input = AircraftInput {
+            aircraft_toml: Some(text.into()),
+            mass: Some("examples/uav.mass".into()),
+            ..AircraftInput::default()
+        };
+        let e = input.load().unwrap_err().to_string();
+        assert!(e.contains("takes no mass file"), "{e}");
+        assert!(
+            input.files().iter().all(|p| p.as_os_str() != ""),
+            "no label path"
+        );
+        let bad = AircraftInput {
+            aircraft: "mine".into(),
+            aircraft_toml: Some(text.replace("[mass]", "[mass]\nmas = 1")),
+            ..AircraftInput::default()
+        };
+        let e = bad.load().unwrap_err().to_string();
+        assert!(
+            e.contains("inline aircraft 'mine'") && e.contains("mas"),
+            "{e}"
+        );
+    }
 }

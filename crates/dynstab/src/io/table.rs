@@ -127,14 +127,15 @@ impl Table {
         source: &str,
     ) -> Result<Table> {
         let (names, columns): (Vec<String>, Vec<Vec<f64>>) = columns.into_iter().unzip();
-        if names.is_empty() {
+        let (Some(first_name), Some(first)) = (names.first(), columns.first()) else {
             return Err(Error::parse(
                 source,
                 None,
                 None,
                 "no columns: give each column's name and values",
             ));
-        }
+        };
+        let (first_name, rows) = (first_name.clone(), first.len());
         // Checked here, not by `check_names`, whose errors name a header line columns lack.
         if names.iter().any(|n| n.trim().is_empty()) {
             return Err(Error::parse(
@@ -145,7 +146,6 @@ impl Table {
             ));
         }
         check_names(&names, source, 1)?;
-        let rows = columns[0].len();
         for (name, column) in names.iter().zip(&columns) {
             if column.len() != rows {
                 return Err(Error::parse(
@@ -156,16 +156,16 @@ impl Table {
                         "has {} values but column '{}' has {rows}: every column must have as \
                          many values as the others",
                         column.len(),
-                        names[0]
+                        first_name
                     ),
                 ));
             }
-            if let Some(i) = column.iter().position(|v| !v.is_finite()) {
+            if let Some((i, v)) = column.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(Error::parse(
                     source,
                     None,
                     Some(name),
-                    format!("row {} ({}) is not a finite number", i + 1, column[i]),
+                    format!("row {} ({v}) is not a finite number", i + 1),
                 ));
             }
         }
