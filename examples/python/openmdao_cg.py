@@ -7,7 +7,7 @@ import openmdao.api as om
 
 from dynstab.openmdao import ModesComponent
 
-prob = om.Problem()
+prob = om.Problem(reports=False)
 prob.model.add_subsystem(
     "navion",
     ModesComponent(aircraft="navion", inputs=["xcg"], modes=["short_period", "phugoid"], klass="I", category="B"),

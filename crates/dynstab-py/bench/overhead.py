@@ -4,8 +4,10 @@ against writing the CSV.
     python crates/dynstab-py/bench/overhead.py
 
 The overhead of a call is its wall time in Python minus `result.library_seconds` (the time the
-binding measures around the command's `run` and its documents): request to JSON, the call
-through PyO3, the result dict, the Result object. Target: under 50 µs (docs/python.md).
+binding measures around the command's `run`, its documents and dropping its outcome: what a
+Rust caller of `run` pays): keyword arguments to a request, JSON both ways, the request's
+parsing, the call through PyO3 with the GIL released, the result dict and the Result object.
+Target: under 50 µs (docs/python.md).
 """
 
 import statistics
@@ -39,7 +41,7 @@ def main():
     )
     print(f"worst overhead {worst * 1e6:.1f} µs (target < 50 µs)")
 
-    print("\nsimulate returning 10^6 rows (seed2-fighter, 10,000 s at dt 0.01):")
+    print("\nsimulate returning 10^6 rows (navion, 10,000 s at dt 0.01):")
     kwargs = dict(input=["elevator:3211:1:1"], duration=10000.0, dt=0.01, no_trim=False, max_cpu=600)
     start = time.perf_counter()
     traj = dynstab.simulate("navion", **kwargs)

@@ -86,18 +86,23 @@ where
     O: CommandOutput,
 {
     let request: R = request_from_value(request)?;
+    // The library's share of the call: the command's `run`, its documents and files, and
+    // dropping the outcome (what a Rust caller of `run` pays too); the rest is the binding's.
     let start = Instant::now();
-    let outcome = run(&request)?;
-    let document = outcome.json()?;
-    let mut out = Output {
-        json: serde_json::to_string(&document)
-            .map_err(|e| dynstab::Error::Request(format!("result as JSON: {e}")))?,
-        text: outcome.text(),
-        notes: outcome.notes(),
-        warnings: outcome.warnings(),
-        ..Output::default()
+    let mut out = {
+        let outcome = run(&request)?;
+        let document = outcome.json()?;
+        let mut out = Output {
+            json: serde_json::to_string(&document)
+                .map_err(|e| dynstab::Error::Request(format!("result as JSON: {e}")))?,
+            text: outcome.text(),
+            notes: outcome.notes(),
+            warnings: outcome.warnings(),
+            ..Output::default()
+        };
+        extras(&request, &outcome, &mut out)?;
+        out
     };
-    extras(&request, &outcome, &mut out)?;
     out.library_seconds = start.elapsed().as_secs_f64();
     Ok(out)
 }

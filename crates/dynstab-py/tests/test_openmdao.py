@@ -10,8 +10,14 @@ from dynstab.openmdao import ModesComponent, static_margin
 from conftest import cli_json
 
 
+@pytest.fixture(autouse=True)
+def in_a_scratch_folder(tmp_path, monkeypatch):
+    # OpenMDAO writes a `<name>_out` folder where it runs.
+    monkeypatch.chdir(tmp_path)
+
+
 def test_the_optimizer_finds_the_cg_of_a_short_period_damping_ratio_of_0_6():
-    prob = om.Problem()
+    prob = om.Problem(reports=False)
     prob.model.add_subsystem(
         "navion",
         ModesComponent(aircraft="navion", inputs=["xcg"], modes=["short_period", "phugoid"], klass="I", category="B"),
@@ -43,7 +49,7 @@ def test_the_static_margin_is_minus_cm_alpha_over_cl_alpha_about_the_cg():
         # Cm_alpha about the CG, then the definition.
         cma_cg = d["Cm_alpha"] + d["CL_alpha"] * (xcg - h_ref)
         assert abs(static_margin(navion.with_xcg(xcg)) - (-cma_cg / d["CL_alpha"])) < 1e-12
-    prob = om.Problem()
+    prob = om.Problem(reports=False)
     prob.model.add_subsystem("c", ModesComponent(aircraft="navion", inputs=["xcg", "Cm_q", "speed"]), promotes=["*"])
     prob.setup()
     prob.set_val("xcg", 0.3)

@@ -220,27 +220,7 @@ fn fit_free_and_fit_static_requests_give_the_cli_documents() {
 }
 
 /// AR-8 flat plate (chord 1 m, span 8 m), 2 chordwise × 3 strips per half.
-const PLATE: &str = r#"
-name = "plate"
-[reference]
-area = 8.0
-chord = 1.0
-span = 8.0
-point = [0.0, 0.0, 0.0]
-[[surface]]
-name = "plate"
-n_chord = 2
-chord_spacing = 0.0
-n_span = 3
-span_spacing = 0.0
-mirror = true
-[[surface.section]]
-leading_edge = [0.25, 0.0, 0.0]
-chord = 1.0
-[[surface.section]]
-leading_edge = [0.25, 4.0, 0.0]
-chord = 1.0
-"#;
+const PLATE: &str = include_str!("../../../dynstab/tests/data/plate-ar8-2x3.toml");
 
 fn plate(dir: &Path) -> String {
     let p = dir.join("plate.toml");

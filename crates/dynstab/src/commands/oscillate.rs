@@ -1220,27 +1220,7 @@ mod tests {
     use crate::commands::parse_request;
 
     /// AR-8 flat plate, 2 chordwise × 3 strips per half.
-    const PLATE: &str = r#"
-name = "plate"
-[reference]
-area = 8.0
-chord = 1.0
-span = 8.0
-point = [0.0, 0.0, 0.0]
-[[surface]]
-name = "plate"
-n_chord = 2
-chord_spacing = 0.0
-n_span = 3
-span_spacing = 0.0
-mirror = true
-[[surface.section]]
-leading_edge = [0.25, 0.0, 0.0]
-chord = 1.0
-[[surface.section]]
-leading_edge = [0.25, 4.0, 0.0]
-chord = 1.0
-"#;
+    const PLATE: &str = include_str!("../../tests/data/plate-ar8-2x3.toml");
 
     #[test]
     fn a_sweep_from_json_runs_every_frequency_and_reports_progress() {

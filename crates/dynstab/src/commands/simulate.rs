@@ -360,45 +360,14 @@ impl SimulateOutcome {
         let units = TRAJECTORY_UNITS.iter().map(|u| u.to_string()).collect();
         let mut values = Vec::with_capacity(self.written.samples.len() * TRAJECTORY_UNITS.len());
         for s in &self.written.samples {
-            values.extend(trajectory_row(s));
+            values.extend(crate::io::trajectory::row(s));
         }
         (names, units, values)
     }
 }
 
 /// The units of the trajectory CSV's columns, in [`crate::io::trajectory::HEADER`]'s order.
-pub const TRAJECTORY_UNITS: [&str; 20] = [
-    "s", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m", "rad",
-    "rad", "m/s", "rad", "rad", "rad", "N",
-];
-
-/// One row of the trajectory CSV ([`crate::io::trajectory::write_csv`]'s columns, in order;
-/// the test `columns_are_the_csv_read_back` keeps the two the same).
-fn trajectory_row(s: &Sample) -> [f64; 20] {
-    let x = &s.state;
-    [
-        s.t,
-        x.u,
-        x.v,
-        x.w,
-        x.p,
-        x.q,
-        x.r,
-        x.phi,
-        x.theta,
-        x.psi,
-        x.north,
-        x.east,
-        x.altitude,
-        s.air.alpha,
-        s.air.beta,
-        s.air.airspeed,
-        s.controls.elevator,
-        s.controls.aileron,
-        s.controls.rudder,
-        s.thrust,
-    ]
-}
+pub const TRAJECTORY_UNITS: [&str; 20] = crate::io::trajectory::UNITS;
 
 /// `text()` is the summary `simulate` prints (without the files written: see
 /// [`SimulateOutcome::text_with_files`]); `json()` the `simulate --json` document (the

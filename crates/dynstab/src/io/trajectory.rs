@@ -8,43 +8,53 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::dynamics::Trajectory;
+use crate::dynamics::{Sample, Trajectory};
 use crate::error::{Error, Result};
 
 /// The header row.
 pub const HEADER: &str = "t,u,v,w,p,q,r,phi,theta,psi,north,east,altitude,alpha,beta,airspeed,elevator,aileron,rudder,thrust";
 
+/// The units of the columns, in [`HEADER`]'s order.
+pub const UNITS: [&str; 20] = [
+    "s", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m", "rad",
+    "rad", "m/s", "rad", "rad", "rad", "N",
+];
+
+/// One row: the values of [`HEADER`]'s columns for a sample, in order.
+pub fn row(s: &Sample) -> [f64; 20] {
+    let x = &s.state;
+    [
+        s.t,
+        x.u,
+        x.v,
+        x.w,
+        x.p,
+        x.q,
+        x.r,
+        x.phi,
+        x.theta,
+        x.psi,
+        x.north,
+        x.east,
+        x.altitude,
+        s.air.alpha,
+        s.air.beta,
+        s.air.airspeed,
+        s.controls.elevator,
+        s.controls.aileron,
+        s.controls.rudder,
+        s.thrust,
+    ]
+}
+
 /// Writes `trajectory` as CSV to any writer.
 pub fn write_csv(trajectory: &Trajectory, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(out, "{HEADER}")?;
     for s in &trajectory.samples {
-        let x = &s.state;
-        // 17 significant digits would round-trip exactly; 12 keep files readable and are far
+        // 17 significant digits would round-trip exactly; 13 keep files readable and are far
         // below any physical accuracy.
-        let values = [
-            s.t,
-            x.u,
-            x.v,
-            x.w,
-            x.p,
-            x.q,
-            x.r,
-            x.phi,
-            x.theta,
-            x.psi,
-            x.north,
-            x.east,
-            x.altitude,
-            s.air.alpha,
-            s.air.beta,
-            s.air.airspeed,
-            s.controls.elevator,
-            s.controls.aileron,
-            s.controls.rudder,
-            s.thrust,
-        ];
         let mut first = true;
-        for v in values {
+        for v in row(s) {
             if !first {
                 out.write_all(b",")?;
             }
