@@ -192,14 +192,20 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             request,
             derivatives::run,
             |r: &derivatives::DerivativesRequest, o, out| {
-                // The aircraft file `--write-aero` writes, where the request has what it
-                // needs (the mass and the speed).
-                if let Ok(toml) = o.aircraft_toml(r) {
-                    out.files.insert("aircraft.toml".into(), toml);
-                }
+                // The aircraft file `--write-aero` writes, built once: in `files` where the
+                // request has what it needs (the mass and the speed), and an error only when
+                // `write_aero=` asks for it.
                 let inputs = r.files();
-                if let Some(path) = outputs.get("write_aero") {
-                    write_text(path, &inputs, &o.aircraft_toml(r)?, out)?;
+                match (outputs.get("write_aero"), o.aircraft_toml(r)) {
+                    (Some(path), toml) => {
+                        let toml = toml?;
+                        write_text(path, &inputs, &toml, out)?;
+                        out.files.insert("aircraft.toml".into(), toml);
+                    }
+                    (None, Ok(toml)) => {
+                        out.files.insert("aircraft.toml".into(), toml);
+                    }
+                    (None, Err(_)) => {}
                 }
                 if let Some(path) = outputs.get("loading") {
                     write_text(path, &inputs, &o.span_loading_csv()?, out)?;

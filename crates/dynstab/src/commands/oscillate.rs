@@ -1276,20 +1276,27 @@ mod tests {
         assert_eq!(run(&bad).unwrap_err().to_string(), "give --amplitude (deg)");
     }
 
-    #[test]
-    fn a_non_finite_history_or_result_value_is_an_error_naming_it() {
-        let dir = tempfile::tempdir().unwrap();
+    /// A 2-cycle, 24-step pitch run of the plate at k = 0.2 (the geometry written in `dir`).
+    fn plate_pitch_request(dir: &tempfile::TempDir) -> OscillateRequest {
         let g = dir.path().join("plate.toml");
         std::fs::write(&g, PLATE).unwrap();
-        let request = OscillateRequest {
+        OscillateRequest {
             geometry: g.to_str().unwrap().into(),
             axis: Some(MotionAxis::Pitch),
             amplitude: Some(1.0),
             reduced_frequency: vec![0.2],
             cycles: Some(2),
             steps_per_cycle: Some(24),
-            no_coarse_check: true,
             ..OscillateRequest::default()
+        }
+    }
+
+    #[test]
+    fn a_non_finite_history_or_result_value_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let request = OscillateRequest {
+            no_coarse_check: true,
+            ..plate_pitch_request(&dir)
         };
         let run = &run(&request).unwrap().runs[0];
         assert!(require_finite_run(run, "r").is_ok());
@@ -1316,17 +1323,7 @@ mod tests {
     #[test]
     fn the_outcomes_print_their_tables_and_documents() {
         let dir = tempfile::tempdir().unwrap();
-        let g = dir.path().join("plate.toml");
-        std::fs::write(&g, PLATE).unwrap();
-        let request = OscillateRequest {
-            geometry: g.to_str().unwrap().into(),
-            axis: Some(MotionAxis::Pitch),
-            amplitude: Some(1.0),
-            reduced_frequency: vec![0.2],
-            cycles: Some(2),
-            steps_per_cycle: Some(24),
-            ..OscillateRequest::default()
-        };
+        let request = plate_pitch_request(&dir);
         let outcome = run(&request).unwrap();
         let (text, json) = (outcome.text(), outcome.json().unwrap());
         assert!(
