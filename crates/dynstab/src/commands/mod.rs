@@ -72,6 +72,7 @@ pub mod record;
 pub mod report;
 pub mod simulate;
 pub mod state_space;
+pub mod study;
 pub mod sweep;
 pub mod trim;
 
