@@ -19,6 +19,7 @@ mod output;
 mod progress;
 mod report;
 mod simulate;
+mod study;
 mod sweep;
 mod trim;
 
@@ -61,6 +62,9 @@ enum Command {
     Report(report::ReportArgs),
     /// Forced oscillation in the unsteady vortex lattice: dynamic derivatives from geometry.
     Oscillate(oscillate::OscillateArgs),
+    /// Design study over geometry, mass, flight and derivatives: grid, Latin hypercube or
+    /// Monte Carlo; `study merge` joins a sharded study.
+    Study(study::StudyArgs),
 }
 
 /// Parses the command line. Every option that takes a value accepts a negative number after a
@@ -121,6 +125,7 @@ fn main() {
         Command::Import(args) => import::run(args),
         Command::Report(args) => report::run(args),
         Command::Oscillate(args) => oscillate::run(args),
+        Command::Study(args) => study::run(args),
     });
     if let Err(err) = outcome {
         // One plain line per cause, no backtrace: the messages carry the file, line and field.

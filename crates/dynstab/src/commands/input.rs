@@ -189,6 +189,13 @@ impl AircraftInput {
         self.at_requested_condition(Aircraft::load_named_or_file(name)?)
     }
 
+    /// `aircraft` (already built, e.g. a study's variant of an aircraft file) at this input's
+    /// condition, CG and density, as an aircraft file is loaded.
+    pub fn load_aircraft_value(&self, aircraft: Aircraft) -> Result<LoadedAircraft> {
+        self.refuse_geometry_options()?;
+        self.at_requested_condition(aircraft)
+    }
+
     /// Refuses the options that apply to a geometry only, for an aircraft file.
     fn refuse_geometry_options(&self) -> Result<()> {
         if self.cl.is_some() {
@@ -246,12 +253,37 @@ impl AircraftInput {
         }
         let geometry = load_geometry(name)?;
         let file = avl::read_mass(mass_path)?;
+        self.load_geometry_parts(geometry, file, &mass_path.display().to_string(), limits, 0)
+    }
+
+    /// The aircraft of `geometry` with the mass distribution `file` (read from `mass_source`,
+    /// the name its errors give), as `--mass` builds it, its lattice solved on `threads`
+    /// threads (0: all, 1: sequentially): how a study builds each variant of a geometry
+    /// without writing it to a file. The flight condition and options are this input's.
+    pub fn load_geometry_parts(
+        &self,
+        geometry: Geometry,
+        file: avl::MassDistribution,
+        mass_source: &str,
+        limits: &Limits,
+        threads: usize,
+    ) -> Result<LoadedAircraft> {
+        let name = &self.aircraft;
+        if self.speed.is_some() == self.cl.is_some() {
+            return Err(Error::Request(format!(
+                "the geometry '{name}' with --mass needs its flight condition: either --speed (m/s) or --cl, {}",
+                if self.speed.is_some() {
+                    "not both"
+                } else {
+                    "neither was given"
+                }
+            )));
+        }
         // The user's inertias as a rigid body's, named by their file, before the lattice is
         // built or the apparent inertia added (docs/geometry-format.md).
         file.properties.check_rigid_body().map_err(|e| {
             Error::Physics(format!(
-                "{}: the mass and inertias it sums to about the CG: {e}",
-                mass_path.display()
+                "{mass_source}: the mass and inertias it sums to about the CG: {e}"
             ))
         })?;
         let mass = GeometryMass {
@@ -267,7 +299,7 @@ impl AircraftInput {
             altitude: self.altitude.unwrap_or(0.0),
             density: self.density,
             apparent_mass: self.apparent_mass.is_on(),
-            threads: 0,
+            threads,
             vortex_core: self.vortex_core.core_for(&geometry),
             memory_limit: Some(limits.max_memory_bytes),
             cpu_limit_s: Some(limits.max_cpu_seconds),

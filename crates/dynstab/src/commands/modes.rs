@@ -274,6 +274,13 @@ fn modes_text(r: &ModesReport) -> String {
 
 /// Runs `dynstab modes`.
 pub fn run(request: &ModesRequest) -> Result<ModesOutcome> {
+    check_request(request)?;
+    let loaded = request.aircraft.load()?;
+    modes_of_loaded(request, loaded)
+}
+
+/// The options' consistency, before anything is built.
+pub(crate) fn check_request(request: &ModesRequest) -> Result<()> {
     let avl = request.linearization == LinearizationChoice::Avl;
     if request.elevation.is_some() && !avl {
         return Err(Error::Request(
@@ -291,7 +298,13 @@ pub fn run(request: &ModesRequest) -> Result<ModesOutcome> {
             "--linearization avl takes the CG of the mass file; --xcg does not apply".into(),
         ));
     }
-    let mut loaded = request.aircraft.load()?;
+    Ok(())
+}
+
+/// `dynstab modes` on an aircraft already built from `request.aircraft` (or, in a study, from
+/// a variant of it): the linearization the request chooses, the named modes and their levels.
+pub fn modes_of_loaded(request: &ModesRequest, mut loaded: LoadedAircraft) -> Result<ModesOutcome> {
+    let avl = request.linearization == LinearizationChoice::Avl;
     let aircraft = &loaded.aircraft;
     let document = match loaded.geometry.as_ref().filter(|_| avl) {
         Some(built) => {

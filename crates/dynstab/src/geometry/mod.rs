@@ -23,6 +23,7 @@ pub mod lattice;
 pub mod polar;
 pub mod spacing;
 pub mod surface;
+pub mod transform;
 
 pub use body::Body;
 pub use camber::Camber;

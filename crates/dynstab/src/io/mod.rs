@@ -38,6 +38,7 @@ pub mod inputs_csv;
 pub mod jsbsim;
 pub mod scenario_toml;
 pub mod state_space;
+pub mod study_table;
 pub mod su2;
 pub mod table;
 pub mod trajectory;

@@ -17,7 +17,28 @@ pub enum Values {
     Text(Vec<String>),
 }
 
+/// The type of a column's values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ColumnKind {
+    /// [`Values::Integer`].
+    Integer,
+    /// [`Values::Real`].
+    Real,
+    /// [`Values::Text`].
+    Text,
+}
+
 impl Values {
+    /// The kind of the values.
+    pub fn kind(&self) -> ColumnKind {
+        match self {
+            Values::Integer(_) => ColumnKind::Integer,
+            Values::Real(_) => ColumnKind::Real,
+            Values::Text(_) => ColumnKind::Text,
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         match self {
