@@ -377,12 +377,17 @@ impl Outputs {
         let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         if let Some(t) = &request.output {
             format_of(t)?;
-            crate::files::refuse_overwriting_inputs(t, &ins)?;
-            crate::files::refuse_overwriting_inputs(&echo_path(t), &ins)?;
         }
-        if let Some(h) = &request.html {
-            crate::files::refuse_overwriting_inputs(h, &ins)?;
-        }
+        // Checked before the first case runs: hours of cases must not end on a bad path.
+        let echo = request.output.as_deref().map(echo_path);
+        let outputs: Vec<&Path> = request
+            .output
+            .as_deref()
+            .into_iter()
+            .chain(echo.as_deref())
+            .chain(request.html.as_deref())
+            .collect();
+        crate::files::check_destinations(&outputs, &[], &ins)?;
         Ok(Outputs {
             table: request.output.clone(),
             html: request.html.clone(),
@@ -412,25 +417,55 @@ impl Outputs {
         inputs: &[PathBuf],
     ) -> Result<Vec<PathBuf>> {
         let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
-        let mut written = Vec::new();
-        if let Some(path) = &self.table {
-            write_table(path, table, &ins)?;
-            let echo = serde_json::to_string_pretty(&echo(plan, table, shard)?)
-                .map_err(|e| Error::Request(format!("plan echo: {e}")))?;
-            let echo_file = echo_path(path);
-            crate::files::write_text(&echo_file, &ins, &(echo + "\n"))?;
-            written.push(path.clone());
-            written.push(echo_file);
+        let written = write_results(
+            plan,
+            table,
+            shard,
+            self.table.as_deref(),
+            self.html.as_deref(),
+            &ins,
+        )?;
+        if self.table.is_some() {
             // The table holds every row now: the journal has served.
             let journal = self.journal_path();
             std::fs::remove_file(&journal).map_err(|e| Error::io(&journal, e))?;
         }
-        if let Some(path) = &self.html {
-            crate::files::write_text(path, &ins, &html_page(plan, table)?)?;
-            written.push(path.clone());
-        }
         Ok(written)
     }
+}
+
+/// Writes a study's results: the table (`.csv` or `.parquet`) with its plan echo beside it
+/// (`results.plan.json`: the plan as run, the versions, the columns and their units), and the
+/// HTML page; never over one of `inputs`. Returns the paths written. What `dynstab study`
+/// writes at the end of a run, and what the Python package writes after gathering a Dask or
+/// Ray study.
+pub fn write_results(
+    plan: &StudyPlan,
+    table: &StudyTable,
+    shard: Option<Shard>,
+    output: Option<&Path>,
+    html: Option<&Path>,
+    inputs: &[&Path],
+) -> Result<Vec<PathBuf>> {
+    let mut outputs: Vec<&Path> = output.into_iter().collect();
+    let echo_file = output.map(echo_path);
+    outputs.extend(echo_file.as_deref());
+    outputs.extend(html);
+    crate::files::check_destinations(&outputs, &[], inputs)?;
+    let mut written = Vec::new();
+    if let (Some(path), Some(echo_file)) = (output, &echo_file) {
+        write_table(path, table, inputs)?;
+        let echo = serde_json::to_string_pretty(&echo(plan, table, shard)?)
+            .map_err(|e| Error::Request(format!("plan echo: {e}")))?;
+        crate::files::write_text(echo_file, inputs, &(echo + "\n"))?;
+        written.push(path.to_path_buf());
+        written.push(echo_file.clone());
+    }
+    if let Some(path) = html {
+        crate::files::write_text(path, inputs, &html_page(plan, table)?)?;
+        written.push(path.to_path_buf());
+    }
+    Ok(written)
 }
 
 /// Writes the table as CSV or Parquet by the path's extension, atomically.
@@ -657,25 +692,16 @@ pub fn merge(request: &MergeRequest) -> Result<StudyOutcome> {
         .iter()
         .flat_map(|p| [p.clone(), echo_path(p)])
         .collect();
-    let outputs = Outputs {
-        table: Some(request.output.clone()),
-        html: request.html.clone(),
-    };
     let ins: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
-    crate::files::refuse_overwriting_inputs(&request.output, &ins)?;
     let mut summary = summarise(&plan, &table, None, plan.case_count(), 0);
-    // No journal to remove after a merge: write the table, echo and page directly.
-    let mut written = Vec::new();
-    write_table(&request.output, &table, &ins)?;
-    let echo_file = echo_path(&request.output);
-    let text = serde_json::to_string_pretty(&echo(&plan, &table, None)?)
-        .map_err(|e| Error::Request(format!("plan echo: {e}")))?;
-    crate::files::write_text(&echo_file, &ins, &(text + "\n"))?;
-    written.extend([request.output.clone(), echo_file]);
-    if let Some(h) = &outputs.html {
-        crate::files::write_text(h, &ins, &html_page(&plan, &table)?)?;
-        written.push(h.clone());
-    }
+    let written = write_results(
+        &plan,
+        &table,
+        None,
+        Some(&request.output),
+        request.html.as_deref(),
+        &ins,
+    )?;
     summary.written = written;
     Ok(StudyOutcome {
         plan,
