@@ -40,4 +40,5 @@ mod simulate_start_cli;
 mod snapshot_json;
 mod stdout_errors;
 mod stdout_every_command;
+mod study_cli;
 mod vlm_cli;

@@ -257,7 +257,7 @@ pub fn run_with_progress(
         .copied()
         .filter(|n| !rows.contains_key(n))
         .collect();
-    let journal = outputs.open_journal(&plan, request.resume && resumed > 0)?;
+    let journal = outputs.open_journal(&plan, request.resume)?;
     let counter = std::sync::atomic::AtomicUsize::new(resumed);
     let total = wanted.len();
     let record = |row: &Row| {
@@ -406,7 +406,11 @@ impl Outputs {
         if self.table.is_none() {
             return Ok(None);
         }
-        Journal::open(&self.journal_path(), plan, append).map(Some)
+        // A resumed run continues its journal when there is one (a stopped run), else starts
+        // one (the rows of a finished output are in the output).
+        let path = self.journal_path();
+        let append = append && path.exists();
+        Journal::open(&path, plan, append).map(Some)
     }
 
     fn write(
