@@ -3,4 +3,5 @@
 //! condition, derivatives), sampled on a grid, a Latin hypercube or by Monte Carlo, each case
 //! run through geometry → lattice → trim → modes → levels (docs/studies.md).
 
+pub mod sampling;
 pub mod table;
