@@ -363,9 +363,9 @@ impl StudyPlan {
                     )));
                 }
                 if sampling.method == Method::Lhs {
-                    sampling::latin_hypercube(n, sampled, sampling.seed)
+                    sampling::latin_hypercube(n, sampled, sampling.seed)?
                 } else {
-                    sampling::monte_carlo(n, sampled, sampling.seed)
+                    sampling::monte_carlo(n, sampled, sampling.seed)?
                 }
             }
         };
@@ -412,7 +412,7 @@ impl StudyPlan {
                 (number / n, Some(&self.unit_draws[number % n]))
             }
         };
-        let grid = sampling::grid_point(&self.grid_levels, grid_index);
+        let grid = sampling::grid_point(&self.grid_levels, grid_index).ok()?;
         let (mut g, mut s) = (grid.iter(), draw.into_iter().flatten());
         let values = self
             .parameters
