@@ -647,3 +647,152 @@ fn absolute(path: &Path, dir: &Path) -> PathBuf {
     let joined = dir.join(path);
     std::path::absolute(&joined).unwrap_or(joined)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(text: &str) -> Result<StudyPlan> {
+        let value: toml::Value = toml::from_str(text).unwrap();
+        let document = serde_json::to_value(value).unwrap();
+        StudyPlan::from_document(document, Path::new("/plans"), "test.toml", "test")
+    }
+
+    const LHS: &str = r#"
+base = "navion"
+[sampling]
+method = "lhs"
+samples = 7
+seed = 11
+[[parameter]]
+field = "xcg"
+values = [0.2, 0.3, 0.4]
+[[parameter]]
+field = "aero.Cn_beta"
+apply = "add"
+distribution = { normal = [0.0, 0.02] }
+[[parameter]]
+field = "mass"
+distribution = { uniform = [1000.0, 1400.0] }
+"#;
+
+    #[test]
+    fn a_sampled_plan_crosses_every_grid_point_with_the_same_draws() {
+        let p = plan(LHS).unwrap();
+        assert_eq!(p.case_count(), 21);
+        let draws = sampling::latin_hypercube(7, 2, 11).unwrap();
+        let normal = Distribution::Normal([0.0, 0.02]);
+        let uniform = Distribution::Uniform([1000.0, 1400.0]);
+        for g in 0..3 {
+            for (s, u) in draws.iter().enumerate() {
+                let case = p.case(g * 7 + s).unwrap();
+                assert_eq!(case.number, g * 7 + s);
+                assert_eq!(case.values[0], [0.2, 0.3, 0.4][g]);
+                assert_eq!(case.values[1], normal.quantile(u[0]));
+                assert_eq!(case.values[2], uniform.quantile(u[1]));
+            }
+        }
+        assert!(p.case(21).is_none());
+        // The same seed gives the same cases; another seed other draws.
+        assert_eq!(plan(LHS).unwrap().case(5), p.case(5));
+        let other = plan(&LHS.replace("seed = 11", "seed = 12")).unwrap();
+        assert_ne!(
+            other.case(5).unwrap().values[1],
+            p.case(5).unwrap().values[1]
+        );
+    }
+
+    #[test]
+    fn the_plan_document_reads_back_as_the_same_plan() {
+        let p = plan(LHS).unwrap();
+        let again =
+            StudyPlan::from_document(p.document().unwrap(), Path::new("/x"), "echo", "t").unwrap();
+        assert_eq!(again, p);
+        let grid = plan(
+            "base = \"uav\"\nmass = \"m/uav.mass\"\nspeed = 20.0\n[[parameter]]\nsurface = \"Wing\"\nfield = \"dihedral_deg\"\nrange = [0.0, 6.0, 4]\n",
+        )
+        .unwrap();
+        // Relative paths are made absolute against the plan's folder; built-ins stay names.
+        assert_eq!(grid.modes.aircraft.aircraft, "uav");
+        assert_eq!(
+            grid.modes.aircraft.mass.as_deref(),
+            Some(Path::new("/plans/m/uav.mass"))
+        );
+        let Values::Grid(v) = &grid.parameters[0].values else {
+            panic!("a range is a grid axis")
+        };
+        assert_eq!(v, &[0.0, 2.0, 4.0, 6.0]);
+        assert_eq!(grid.parameters[0].column, "param.Wing.dihedral_deg");
+        let doc = grid.document().unwrap();
+        assert_eq!(
+            StudyPlan::from_document(doc, Path::new("/y"), "e", "t").unwrap(),
+            grid
+        );
+    }
+
+    #[test]
+    fn a_grid_is_numbered_with_the_first_parameter_slowest() {
+        let p = plan(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.2, 0.3]\n[[parameter]]\nfield = \"speed\"\nrange = [40.0, 60.0, 3]\n",
+        )
+        .unwrap();
+        let cases: Vec<Vec<f64>> = (0..p.case_count())
+            .map(|n| p.case(n).unwrap().values)
+            .collect();
+        assert_eq!(
+            cases,
+            [
+                [0.2, 40.0],
+                [0.2, 50.0],
+                [0.2, 60.0],
+                [0.3, 40.0],
+                [0.3, 50.0],
+                [0.3, 60.0]
+            ]
+        );
+    }
+
+    #[test]
+    fn inconsistent_plans_are_refused_by_name() {
+        let refused = |text: &str, needle: &str| {
+            let e = plan(text).unwrap_err().to_string();
+            assert!(
+                e.contains(needle) && e.contains("test.toml"),
+                "{needle}: {e}"
+            );
+        };
+        refused(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.2]\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.3]\n",
+            "two parameters are called 'param.xcg'",
+        );
+        refused(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\napply = \"add\"\nvalues = [0.2]\n",
+            "apply = add/scale",
+        );
+        refused(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\nrange = [0.2, 0.3, 2.5]\n",
+            "whole n",
+        );
+        refused(
+            "base = \"navion\"\n[sampling]\nsamples = 3\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.2]\n",
+            "samples applies to lhs",
+        );
+        refused(
+            "base = \"navion\"\n[sampling]\nmethod = \"monte-carlo\"\nsamples = 3\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.2]\n",
+            "none has one",
+        );
+        refused("base = \"navion\"\n[sampling]\nmethd = \"grid\"\n", "methd");
+        refused(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\nvalues = [0.2]\nvalue = 3\n",
+            "value",
+        );
+        refused(
+            "base = \"navion\"\n[[parameter]]\nfield = \"xcg\"\nrange = [0.0, 1.0, 1e9]\n",
+            "more than",
+        );
+        refused(
+            "base = \"uav\"\nmass = \"u.mass\"\ncl = 0.5\n[[parameter]]\nfield = \"speed\"\nvalues = [20.0]\n",
+            "not cl",
+        );
+    }
+}

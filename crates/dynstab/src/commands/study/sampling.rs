@@ -55,7 +55,8 @@ use crate::error::{Error, Result};
 
 /// The generator and draw rule of the samples, as the plan echo names them (the module
 /// documentation gives the exact algorithm).
-pub const GENERATOR: &str = "ChaCha8 (rand_chacha 0.10), one stream per sampled parameter, dynstab sampling v1";
+pub const GENERATOR: &str =
+    "ChaCha8 (rand_chacha 0.10), one stream per sampled parameter, dynstab sampling v1";
 
 /// The smallest probability a truncated normal's interval must hold, `Φ(β) − Φ(α)` in
 /// standardised units. Less is refused: such an interval lies more than about 7 standard
