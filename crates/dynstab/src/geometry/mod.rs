@@ -9,6 +9,7 @@
 //! | [`spacing`] | uniform / cosine / sine panel spacing (AVL's parameter) |
 //! | [`lattice`] | the horseshoe lattice (geometry only, movable with a [`lattice::Pose`]) |
 //! | [`examples`] | analytic example wings built in code |
+//! | [`transform`] | a surface's dihedral, sweep, incidence, span, chord, position; a section's fields (design studies) |
 //!
 //! Everything is in body axes (x forward, y right, z down), metres and radians. This module
 //! holds no file format: AVL files (x aft, z up), dynstab's geometry TOML, airfoil coordinate
@@ -23,6 +24,7 @@ pub mod lattice;
 pub mod polar;
 pub mod spacing;
 pub mod surface;
+pub mod transform;
 
 pub use body::Body;
 pub use camber::Camber;

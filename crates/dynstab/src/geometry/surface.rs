@@ -257,6 +257,17 @@ impl Surface {
                     "{who}: a mirrored (YDUPLICATE) surface crosses its mirror plane y = {y0}; its image would cross it"
                 )));
             }
+            // An interval in the plane coincides with its own image: two coincident vortex
+            // sheets, a singular system (a YDUPLICATE V-tail set to 90° dihedral, say).
+            if let Some(k) = ys.windows(2).position(|w| w.iter().all(|y| y.abs() <= tol)) {
+                return Err(Error::InvalidInput(format!(
+                    "{who}: a mirrored (YDUPLICATE) surface lies in its mirror plane y = {y0} \
+                     between sections {} and {}, so it coincides with its own image; remove the \
+                     YDUPLICATE (one surface in the plane) or move the surface off the plane",
+                    k + 1,
+                    k + 2
+                )));
+            }
         }
         Ok(())
     }
