@@ -22,6 +22,7 @@
 //! | [`jsbsim`] | JSBSim aircraft, initial condition and script (export) |
 //! | [`state_space`] | state-space models as JSON, CSV, MATLAB/Octave (export) |
 //! | [`history_csv`] | coefficient time histories (the `fit forced` record) as CSV |
+//! | [`study_table`] | a design study's results table as CSV or Parquet |
 //! | [`wind_spec`] | wind specifications (`--wind`, a scenario's `wind`; docs/disturbances.md) |
 
 pub mod aircraft_toml;
@@ -38,6 +39,7 @@ pub mod inputs_csv;
 pub mod jsbsim;
 pub mod scenario_toml;
 pub mod state_space;
+pub mod study_table;
 pub mod su2;
 pub mod table;
 pub mod trajectory;

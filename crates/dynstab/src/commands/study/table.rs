@@ -5,6 +5,30 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The type of a column's values: what a reader of a CSV table is told to expect, and what a
+/// Parquet column's physical type says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ColumnKind {
+    /// [`Values::Integer`].
+    Integer,
+    /// [`Values::Real`].
+    Real,
+    /// [`Values::Text`].
+    Text,
+}
+
+impl ColumnKind {
+    /// The kind's name as the serialized form spells it (`integer`, `real`, `text`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ColumnKind::Integer => "integer",
+            ColumnKind::Real => "real",
+            ColumnKind::Text => "text",
+        }
+    }
+}
+
 /// The values of one column.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -30,6 +54,15 @@ impl Values {
     /// Whether the column has no rows.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// The kind of these values.
+    pub fn kind(&self) -> ColumnKind {
+        match self {
+            Values::Integer(_) => ColumnKind::Integer,
+            Values::Real(_) => ColumnKind::Real,
+            Values::Text(_) => ColumnKind::Text,
+        }
     }
 }
 
@@ -57,6 +90,15 @@ impl StudyTable {
     /// Number of rows (0 for a table without columns).
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, |c| c.values.len())
+    }
+
+    /// The columns' names and kinds, in order: the schema a CSV copy of the table is read
+    /// back with ([`crate::io::study_table::parse_csv`]).
+    pub fn schema(&self) -> Vec<(String, ColumnKind)> {
+        self.columns
+            .iter()
+            .map(|c| (c.name.clone(), c.values.kind()))
+            .collect()
     }
 
     /// The column of that name.
