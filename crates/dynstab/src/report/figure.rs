@@ -17,6 +17,13 @@ pub enum SeriesStyle {
     Guide,
     /// A × in the colour of the series before it (the end of a diverged run).
     EndMarker,
+    /// A filled rectangle centred on each point: the cells of a map over two parameters. A cell
+    /// reaches halfway to the nearest other x and y of the panel's cells (an end cell as far
+    /// out as in), so a grid of any spacing is tiled without gaps or overlaps.
+    Cells,
+    /// A filled bar from 0 to each y, centred on its x and reaching halfway to the x of the
+    /// panel's neighbouring bars (a histogram: bars at the bin centres fill the bins).
+    Bars,
 }
 
 /// One curve or point set.
@@ -30,6 +37,9 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Drawing style.
     pub style: SeriesStyle,
+    /// Colour as RGB, instead of the palette's next (which is then not used up): a colour
+    /// that means something (a flying-qualities level, a parameter's value).
+    pub colour: Option<[u8; 3]>,
 }
 
 impl Series {
@@ -40,12 +50,19 @@ impl Series {
             x,
             y,
             style: SeriesStyle::Line,
+            colour: None,
         }
     }
 
     /// Same data, another style.
     pub fn with_style(mut self, style: SeriesStyle) -> Self {
         self.style = style;
+        self
+    }
+
+    /// Same data, drawn in the colour `rgb` (see [`Series::colour`]).
+    pub fn with_colour(mut self, rgb: [u8; 3]) -> Self {
+        self.colour = Some(rgb);
         self
     }
 }

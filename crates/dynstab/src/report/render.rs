@@ -7,7 +7,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{Figure, Panel, SeriesStyle, short_number};
+use super::figure::{Figure, Panel, Series, SeriesStyle, short_number};
 use crate::error::{Error, Result};
 use crate::files;
 
@@ -244,6 +244,82 @@ fn legend_corner(points: &[(f64, f64)], box_w: f64, box_h: f64) -> (SeriesLabelP
     (position, box_h / (1.0 - box_h).max(0.2))
 }
 
+/// The distinct centres of a panel's cells or bars along one axis, sorted: each centre's
+/// interval reaches halfway to its neighbours.
+struct Centres(Vec<f64>);
+
+impl Centres {
+    fn new(values: impl Iterator<Item = f64>) -> Self {
+        let mut v: Vec<f64> = values.collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        Centres(v)
+    }
+
+    /// The interval of the centre `x` (one of the centres): halfway to each neighbour, an end
+    /// one as far out as in; a lone centre gets ±5 % of its magnitude (±0.5 at zero).
+    fn around(&self, x: f64) -> (f64, f64) {
+        let v = &self.0;
+        let i = v.partition_point(|&c| c < x);
+        let below = (i > 0).then(|| 0.5 * (x - v[i - 1]));
+        let above = v.get(i + 1).map(|&c| 0.5 * (c - x));
+        let lone = if x == 0.0 { 0.5 } else { 0.05 * x.abs() };
+        let (lo, hi) = match (below, above) {
+            (Some(b), Some(a)) => (b, a),
+            (Some(b), None) => (b, b),
+            (None, Some(a)) => (a, a),
+            (None, None) => (lone, lone),
+        };
+        (x - lo, x + hi)
+    }
+}
+
+/// The rectangles (opposite corners, in drawn coordinates) of every finite point of each
+/// series: cells for [`SeriesStyle::Cells`], bars from 0 for [`SeriesStyle::Bars`], none for
+/// the other styles; one list per series of the panel.
+fn filled_rectangles(panel: &Panel, tx: &dyn Fn(f64) -> f64) -> Vec<Vec<[(f64, f64); 2]>> {
+    let finite = |s: &Series| -> Vec<(f64, f64)> {
+        s.x.iter()
+            .zip(&s.y)
+            .map(|(&x, &y)| (tx(x), y))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect()
+    };
+    let of = |style: SeriesStyle| -> Vec<(f64, f64)> {
+        panel
+            .series
+            .iter()
+            .filter(|s| s.style == style)
+            .flat_map(finite)
+            .collect()
+    };
+    let (cells, bars) = (of(SeriesStyle::Cells), of(SeriesStyle::Bars));
+    let cell_x = Centres::new(cells.iter().map(|p| p.0));
+    let cell_y = Centres::new(cells.iter().map(|p| p.1));
+    let bar_x = Centres::new(bars.iter().map(|p| p.0));
+    panel
+        .series
+        .iter()
+        .map(|s| match s.style {
+            SeriesStyle::Cells => finite(s)
+                .into_iter()
+                .map(|(x, y)| {
+                    let ((x0, x1), (y0, y1)) = (cell_x.around(x), cell_y.around(y));
+                    [(x0, y0), (x1, y1)]
+                })
+                .collect(),
+            SeriesStyle::Bars => finite(s)
+                .into_iter()
+                .map(|(x, y)| {
+                    let (x0, x1) = bar_x.around(x);
+                    [(x0, 0.0), (x1, y)]
+                })
+                .collect(),
+            _ => Vec::new(),
+        })
+        .collect()
+}
+
 fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| Error::Plot(err.to_string());
     let tx = |x: f64| if panel.log_x { x.log10() } else { x };
@@ -270,6 +346,9 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         .flat_map(|s| s.x.iter().zip(&s.y).map(|(&x, &y)| (tx(x), y)))
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
+    let rectangles = filled_rectangles(panel, &tx);
+    let mut data = data;
+    data.extend(rectangles.iter().flatten().flat_map(|r| [r[0], r[1]]));
     let (x0, x1) = panel
         .x_range
         .map(|(a, b)| (tx(a), tx(b)))
@@ -338,7 +417,44 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
 
     let mut colour_index = 0;
     let mut previous = PALETTE[0];
-    for s in &panel.series {
+    for (k, s) in panel.series.iter().enumerate() {
+        let colour = match (s.colour, s.style) {
+            (Some([r, g, b]), _) => RGBColor(r, g, b),
+            (None, SeriesStyle::Guide) => RGBColor(190, 190, 190),
+            (None, SeriesStyle::Faint) => RGBColor(200, 200, 220),
+            (None, SeriesStyle::EndMarker) => previous,
+            (None, _) => {
+                let c = PALETTE[colour_index % PALETTE.len()];
+                colour_index += 1;
+                c
+            }
+        };
+        if matches!(s.style, SeriesStyle::Line | SeriesStyle::Markers) {
+            previous = colour;
+        }
+        if matches!(s.style, SeriesStyle::Cells | SeriesStyle::Bars) {
+            let drawn = chart
+                .draw_series(
+                    rectangles[k]
+                        .iter()
+                        .map(|r| Rectangle::new(*r, colour.filled())),
+                )
+                .map_err(e)?;
+            if !s.label.is_empty() {
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled())
+                });
+            }
+            // A white edge on top, so that neighbouring cells of one colour stay apart.
+            chart
+                .draw_series(
+                    rectangles[k]
+                        .iter()
+                        .map(|r| Rectangle::new(*r, WHITE.stroke_width(1))),
+                )
+                .map_err(e)?;
+            continue;
+        }
         // A non-finite value breaks a line (a wrapped phase jumping by 360°): one segment per
         // finite run, the legend entry on the first.
         let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
@@ -355,17 +471,6 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
         let mut segments = segments.into_iter().filter(|seg| !seg.is_empty());
         let points = segments.next().unwrap_or_default();
         let rest: Vec<Vec<(f64, f64)>> = segments.collect();
-        let colour = match s.style {
-            SeriesStyle::Guide => RGBColor(190, 190, 190),
-            SeriesStyle::Faint => RGBColor(200, 200, 220),
-            SeriesStyle::EndMarker => previous,
-            SeriesStyle::Line | SeriesStyle::Markers => {
-                let c = PALETTE[colour_index % PALETTE.len()];
-                colour_index += 1;
-                previous = c;
-                c
-            }
-        };
         // The later runs first: the labelled series' handle borrows the chart.
         for run in rest {
             match s.style {
@@ -378,7 +483,11 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
                 SeriesStyle::Line => chart
                     .draw_series(LineSeries::new(run, colour.stroke_width(2)))
                     .map_err(e)?,
-                SeriesStyle::Faint | SeriesStyle::Guide => chart
+                // Cells and bars were drawn above.
+                SeriesStyle::Faint
+                | SeriesStyle::Guide
+                | SeriesStyle::Cells
+                | SeriesStyle::Bars => chart
                     .draw_series(LineSeries::new(run, colour.stroke_width(1)))
                     .map_err(e)?,
             };
@@ -394,9 +503,11 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             SeriesStyle::Line => chart
                 .draw_series(LineSeries::new(points, colour.stroke_width(2)))
                 .map_err(e)?,
-            SeriesStyle::Faint | SeriesStyle::Guide => chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(1)))
-                .map_err(e)?,
+            SeriesStyle::Faint | SeriesStyle::Guide | SeriesStyle::Cells | SeriesStyle::Bars => {
+                chart
+                    .draw_series(LineSeries::new(points, colour.stroke_width(1)))
+                    .map_err(e)?
+            }
         };
         if !s.label.is_empty() {
             let markers = matches!(s.style, SeriesStyle::Markers | SeriesStyle::EndMarker);
@@ -441,7 +552,6 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::figure::Series;
 
     #[test]
     fn svg_and_png_are_written_and_bad_extension_is_refused() {
@@ -471,6 +581,43 @@ mod tests {
         let err = fig.save_unless_input(&svg, &[&svg]).unwrap_err();
         assert!(err.to_string().contains("also an input file"), "{err}");
         assert!(std::fs::read_to_string(&svg).unwrap().contains("sine"));
+    }
+
+    #[test]
+    fn cells_tile_an_uneven_grid_and_bars_fill_their_bins() {
+        // Cells at x = 0, 1, 3 (two series: the intervals come from all cells of the panel).
+        let panel = Panel::new("map", "x [m]", "y [m]")
+            .with(
+                Series::line("a", vec![0.0, 3.0], vec![10.0, 10.0])
+                    .with_style(SeriesStyle::Cells)
+                    .with_colour([10, 20, 30]),
+            )
+            .with(Series::line("b", vec![1.0], vec![20.0]).with_style(SeriesStyle::Cells))
+            .with(Series::line("", vec![0.0, 1.0], vec![0.0, 1.0]));
+        let r = filled_rectangles(&panel, &|x| x);
+        assert_eq!(
+            r[0],
+            [[(-0.5, 5.0), (0.5, 15.0)], [(2.0, 5.0), (4.0, 15.0)]]
+        );
+        assert_eq!(r[1], [[(0.5, 15.0), (2.0, 25.0)]]);
+        assert!(r[2].is_empty());
+        // Bars at the centres of bins 0.5 wide: each bar fills its bin, from 0 to its count.
+        let bars = Panel::new("h", "ζ [-]", "cases [count]").with(
+            Series::line("", vec![0.25, 0.75, 1.25], vec![3.0, 0.0, 1.0])
+                .with_style(SeriesStyle::Bars),
+        );
+        let r = filled_rectangles(&bars, &|x| x);
+        assert_eq!(
+            r[0],
+            [
+                [(0.0, 0.0), (0.5, 3.0)],
+                [(0.5, 0.0), (1.0, 0.0)],
+                [(1.0, 0.0), (1.5, 1.0)]
+            ]
+        );
+        // Drawn: one filled rectangle per cell in its colour, and the legend's square.
+        let svg = Figure::new("t", vec![panel], 1).to_svg().unwrap();
+        assert_eq!(svg.matches("fill=\"#0A141E\"").count(), 3, "{svg}");
     }
 
     #[test]

@@ -37,6 +37,7 @@ mod propulsion_table;
 mod simulate_departure;
 mod simulate_physics;
 mod span_efficiency;
+mod study_html;
 mod uvlm_betadot;
 mod uvlm_far_wake;
 mod uvlm_guards;

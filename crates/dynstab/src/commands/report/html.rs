@@ -40,7 +40,7 @@ pub const SECTIONS: [(&str, &str); 12] = [
     ("data", "Data (JSON)"),
 ];
 
-const STYLE: &str = r#"
+pub(crate) const STYLE: &str = r#"
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 0 auto; max-width: 1300px; padding: 1em 2em; color: #1a1a1a; line-height: 1.4; }
 h1 { font-size: 1.7em; margin-bottom: 0.2em; }
 h2 { border-bottom: 2px solid #1f77b4; padding-bottom: 0.15em; margin-top: 1.6em; }
@@ -88,7 +88,7 @@ pub fn escape(text: &str) -> String {
 }
 
 /// A number for a table cell (4 significant figures; a dash for none or non-finite).
-fn num(v: f64) -> String {
+pub(crate) fn num(v: f64) -> String {
     if v.is_finite() {
         short_number(v, 4)
     } else {
@@ -144,7 +144,12 @@ pub fn cross_count(figure: &Figure) -> usize {
 }
 
 /// Appends `figure` as an inline SVG with its name, curve count and caption.
-fn push_figure(html: &mut String, name: &str, figure: &Figure, caption: &str) -> Result<()> {
+pub(crate) fn push_figure(
+    html: &mut String,
+    name: &str,
+    figure: &Figure,
+    caption: &str,
+) -> Result<()> {
     push_figure_as(html, "", name, figure, caption)
 }
 

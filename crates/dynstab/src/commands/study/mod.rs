@@ -3,4 +3,6 @@
 //! condition, derivatives), sampled on a grid, a Latin hypercube or by Monte Carlo, each case
 //! run through geometry → lattice → trim → modes → levels (docs/studies.md).
 
+#[cfg(feature = "plot")]
+pub mod html;
 pub mod table;
