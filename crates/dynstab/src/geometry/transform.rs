@@ -20,7 +20,7 @@
 //!
 //! | field | effect |
 //! |---|---|
-//! | `dihedral_deg` | **sets** Γ: every section's leading edge is rotated about the X axis through the root's leading edge so that the root-to-section line makes the angle Γ with +Y, positive toward +Z (tip up for a surface extending to +Y, 90° for a fin standing up); each section keeps its X and its Y–Z distance from the root, so lengths along the surface are kept. Explicit hinge vectors rotate with their section. |
+//! | `dihedral_deg` | **sets** Γ: every section's leading edge is rotated about the X axis through the root's leading edge so that the root-to-section line makes the angle Γ with +Y, positive toward +Z (tip up for a surface extending to +Y, 90° for a fin standing up); each section keeps its X and its Y–Z distance from the root, so lengths along the surface are kept. Explicit hinge vectors rotate with their section (the root's with the next section's, the interval it governs). |
 //! | `sweep_deg` | **sets** the leading-edge sweep Λ: X_k = X_root + s_k·tan Λ, s_k the Y–Z distance of section k from the root's leading edge (a cranked leading edge becomes straight); positive = swept back (X aft). |
 //! | `incidence_deg` | **adds** to every section's incidence (AVL's `ANGLE`). |
 //! | `span_scale` | **multiplies** every section's Y and Z offsets from the root's leading edge (X, chords kept: the area grows by the factor, tan Λ shrinks by it). |
@@ -51,18 +51,27 @@
 //! them); sweep, chord_scale, the translations and the section fields keep them (an explicit
 //! vector is a fixed direction); default hinge lines (vector 0) follow the new sections.
 //!
+//! # SCALE
+//!
+//! A surface read with AVL's `SCALE` keeps its sections before SCALE
+//! ([`Placement`](super::surface::Placement)), which AVL's lattice rules use; a transform moves
+//! them consistently (section k's change Δₖ becomes (Δₖ − Δ₀) ⊘ SCALE of its section before
+//! SCALE, and Δ₀, the root's, the TRANSLATE's), so the AVL writer can write the SCALE, those
+//! sections and the TRANSLATE, and the file reads back to the same lattice.
+//!
 //! # Refusals
 //!
 //! An [`Error::InvalidInput`] naming the surface and the field for: an unknown (or ambiguous)
 //! surface name, a section number out of range, a non-finite value, a scale ≤ 0, a chord ≤ 0,
 //! |dihedral| > 180° (the same direction as an angle within ±180°), |sweep| ≥ 85° (tan Λ grows
 //! without bound toward 90°: at 85° the leading edge already runs 11.4 lengths aft per unit of
-//! span), a dihedral or sweep of a surface whose root and tip sections share Y and Z (no
-//! root-to-tip line), dihedral, sweep or span_scale of a surface that is not mirrored and has
-//! sections on both sides of Y = 0 (a whole wing listed tip to tip: its first section is a tip,
+//! span), a relative move of sections along an axis a SCALE sets to 0, a dihedral or sweep of
+//! a surface whose root and tip sections share Y and Z (no root-to-tip line), dihedral, sweep or
+//! span_scale of a surface that is not mirrored and has sections on both sides of Y = 0 (a whole wing listed tip to tip: its first section is a tip,
 //! not a root — describe it as a half with YDUPLICATE), and any result the geometry's own
 //! validation refuses ([`Geometry::validate`]: coincident or crossed sections, a mirrored
-//! surface across its plane, a surface across an image plane…).
+//! surface across its plane or lying in it — a V-tail rooted at Y = 0 set to 90° would coincide
+//! with its own image —, a surface across an image plane…).
 
 use super::{Geometry, Surface};
 use crate::{Error, Result};
@@ -470,18 +479,24 @@ fn refuse_tip_to_tip(s: &Surface, who: &str) -> Result<()> {
 }
 
 /// Sets the sections' leading edges to `new` (body axes), keeping AVL's SCALE placement
-/// consistent: AVL's lattice rules use the leading edges before SCALE (Placement), and a
-/// section's leading edge is `unscaled ⊙ scale + translation`, so a change Δ of the leading
-/// edge is a change Δ ⊘ scale (componentwise) of the unscaled one. A constant translation then
-/// leaves the unscaled differences unchanged, and for a rotation the unscaled differences
-/// become the new differences ⊘ scale, which is what a file with these sections under the same
-/// SCALE would hold. A change along an axis the SCALE sets to 0 has no unscaled counterpart and
-/// is refused.
+/// consistent. AVL's lattice rules use the leading edges before SCALE (`Placement`: strip arc
+/// lengths, default hinge lines), and the reader's sections satisfy
+/// `leading edge = unscaled ⊙ scale + translation` with one translation for the surface
+/// (TRANSLATE). A change Δₖ of section k's leading edge is kept in that form by moving the
+/// translation by the root's Δ₀ (implicitly: it is the root's leading edge less its unscaled
+/// one, which is how the AVL writer recovers it) and the unscaled section by (Δₖ − Δ₀) ⊘ scale
+/// componentwise. A translation of the whole surface (dx, dy, dz) thus leaves the unscaled
+/// sections as they are and moves TRANSLATE, as in the file; a transform about the root
+/// (dihedral, sweep, span_scale: Δ₀ = 0) makes the unscaled differences the new differences
+/// ⊘ scale, what a file with these sections under the same SCALE would hold. A relative change
+/// along an axis the SCALE sets to 0 has no unscaled counterpart and is refused.
 fn move_leading_edges(s: &mut Surface, new: &[[f64; 3]], who: &str) -> Result<()> {
     let placement = &mut s.placement;
     if let Some(scale) = placement.scale
         && placement.unscaled_leading_edges.len() == s.sections.len()
+        && let (Some(root), Some(root_new)) = (s.sections.first(), new.first())
     {
+        let d0: [f64; 3] = [0, 1, 2].map(|i| root_new[i] - root.leading_edge[i]);
         for ((u, sec), n) in placement
             .unscaled_leading_edges
             .iter_mut()
@@ -489,12 +504,12 @@ fn move_leading_edges(s: &mut Surface, new: &[[f64; 3]], who: &str) -> Result<()
             .zip(new)
         {
             for i in 0..3 {
-                let d = n[i] - sec.leading_edge[i];
+                let d = (n[i] - sec.leading_edge[i]) - d0[i];
                 if d != 0.0 {
                     if scale[i] == 0.0 {
                         return Err(Error::InvalidInput(format!(
-                            "{who}: the surface's SCALE sets axis {} to 0, so a section cannot \
-                             move along it",
+                            "{who}: the surface's SCALE sets axis {} to 0, so its sections \
+                             cannot move apart along it",
                             ["X", "Y", "Z"][i]
                         )));
                     }
@@ -616,4 +631,71 @@ fn scale_span(s: &mut Surface, k: f64, who: &str) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::examples::rectangular_wing;
+
+    #[test]
+    fn names_are_distinct_and_read_back() {
+        for f in SurfaceField::ALL {
+            assert_eq!(SurfaceField::from_name(f.name()), Some(f));
+            assert_eq!(f.to_string(), f.name());
+        }
+        for f in SectionField::ALL {
+            assert_eq!(SectionField::from_name(f.name()), Some(f));
+        }
+        let mut names: Vec<&str> = SurfaceField::ALL.iter().map(|f| f.name()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), 8);
+        assert_eq!(SurfaceField::from_name("Dihedral_deg"), None);
+        assert_eq!(SectionField::from_name("x"), None);
+        let units: Vec<&str> = SurfaceField::ALL.iter().map(|f| f.unit()).collect();
+        assert_eq!(units, ["deg", "deg", "deg", "-", "-", "m", "m", "m"]);
+        let units: Vec<&str> = SectionField::ALL.iter().map(|f| f.unit()).collect();
+        assert_eq!(units, ["m", "m", "m", "m", "deg"]);
+    }
+
+    #[test]
+    fn a_flat_half_wing_tilted_and_stretched() {
+        // rectangular_wing(4, ..): chord 0.25, half span 0.5 along body +y, mirrored.
+        let g = rectangular_wing(4.0, 4, 2);
+        let name = g.surfaces[0].name.clone();
+        assert_eq!(
+            g.surface_field(&name, SurfaceField::DihedralDeg).unwrap(),
+            0.0
+        );
+        let t = g
+            .with_surface_field(&name, SurfaceField::DihedralDeg, 30.0)
+            .unwrap();
+        // Tip up: file Z = 0.5 sin 30° = 0.25, i.e. body z = −0.25.
+        let tip = t.surfaces[0].sections[1].leading_edge;
+        assert!((tip[1] - 0.5 * 30f64.to_radians().cos()).abs() < 1e-15);
+        assert!((tip[2] + 0.25).abs() < 1e-15, "{tip:?}");
+        let t = t
+            .with_surface_field(&name, SurfaceField::SpanScale, 2.0)
+            .unwrap();
+        let tip = t.surfaces[0].sections[1].leading_edge;
+        assert!((tip[1].hypot(tip[2]) - 1.0).abs() < 1e-15);
+        // Neither touched the reference quantities.
+        assert_eq!(t.reference, g.reference);
+    }
+
+    #[test]
+    fn two_surfaces_of_one_name_cannot_be_addressed() {
+        let mut g = rectangular_wing(4.0, 4, 2);
+        let mut twin = g.surfaces[0].clone();
+        for s in &mut twin.sections {
+            s.leading_edge[0] -= 2.0;
+        }
+        g.surfaces.push(twin);
+        let name = g.surfaces[0].name.clone();
+        let e = g
+            .with_surface_field(&name, SurfaceField::Dx, 1.0)
+            .unwrap_err();
+        assert!(e.to_string().contains("2 surfaces named"), "{e}");
+    }
 }

@@ -248,7 +248,8 @@ fn transforms_keep_the_scale_placement_consistent() {
         .unwrap();
     let s = &t.surfaces[0];
     // What the reader establishes, leading edge = unscaled ⊙ SCALE + TRANSLATE, holds after the
-    // transforms with the file's SCALE and TRANSLATE (dz is absorbed by the unscaled sections).
+    // transforms with the file's SCALE and its TRANSLATE moved by dz (body z −0.2).
+    let translate = [translate[0], translate[1], translate[2] - 0.2];
     for (sec, u) in s.sections.iter().zip(&s.placement.unscaled_leading_edges) {
         for i in 0..3 {
             assert!(
@@ -262,7 +263,7 @@ fn transforms_keep_the_scale_placement_consistent() {
     // lattice: the placement is that of a file, not an approximation.
     let mut text = String::from(
         "scaled tail\n0.0\n0 0 0.0\n0.1 0.1 1.0\n0.0 0.0 0.0\nSURFACE\nTail\n6 1.0 14 1.0\nYDUPLICATE\n0.0\n\
-         SCALE\n1.2 2.0 0.5\nTRANSLATE\n0.9 0.0 0.1\n",
+         SCALE\n1.2 2.0 0.5\nTRANSLATE\n0.9 0.0 0.3\n",
     );
     for (sec, u) in s.sections.iter().zip(&s.placement.unscaled_leading_edges) {
         let [x, y, z] = file(*u);
@@ -282,6 +283,24 @@ fn transforms_keep_the_scale_placement_consistent() {
         &Lattice::build(&t).unwrap(),
         &Lattice::build(&direct).unwrap(),
     );
+    // A SCALE that flattens Z (AVL's hershey.avl has one): the surface can still move as a
+    // whole along Z (TRANSLATE), but its sections cannot move apart along Z.
+    let flat = parse_avl(&SCALED.replace("1.2 2.0 0.5", "1.2 2.0 0.0"), "flat", None).unwrap();
+    let up = flat
+        .with_surface_field("Tail", SurfaceField::Dz, 0.2)
+        .unwrap();
+    let back = parse_avl(&avl_text(&up).unwrap(), "exported", None).unwrap();
+    assert_same_lattice(
+        &Lattice::build(&up).unwrap(),
+        &Lattice::build(&back).unwrap(),
+    );
+    assert_point(
+        les(&back, "Tail")[2],
+        [0.9 + 0.04 * 1.2, 0.5, 0.3],
+        "flat tail moved up",
+    );
+    let m = invalid(flat.with_surface_field("Tail", SurfaceField::DihedralDeg, 10.0));
+    assert!(m.contains("SCALE sets axis Z to 0"), "{m}");
 }
 
 #[test]
@@ -545,4 +564,89 @@ fn refusals_name_the_surface_and_the_field() {
     let m = invalid(ring.with_surface_field(TAIL, SurfaceField::DihedralDeg, 30.0));
     assert!(m.contains("same Y and Z"), "{m}");
     assert!(ring.surface_field(TAIL, SurfaceField::SweepDeg).is_err());
+}
+
+#[test]
+fn a_scaled_surface_written_as_avl_keeps_its_scale_and_lattice() {
+    // AVL spaces the strips of a surface-level Nspan along the arc length before SCALE, with
+    // Y and Z scaled differently here: written without its SCALE the file would read back to
+    // another lattice. Both the file as read and a transformed one.
+    let g = parse_avl(SCALED, "scaled", None).unwrap();
+    let t = g
+        .with_surface_field("Tail", SurfaceField::DihedralDeg, 25.0)
+        .and_then(|g| g.with_surface_field("Tail", SurfaceField::Dz, 0.2))
+        .unwrap();
+    for (g, dz) in [(g, "0.1"), (t, "0.30000000000000004")] {
+        let text = avl_text(&g).unwrap();
+        let placement = format!("SCALE\n1.2 2.0 0.5\nTRANSLATE\n0.9 0.0 {dz}\n");
+        assert!(text.contains(&placement), "{text}");
+        let back = parse_avl(&text, "exported", None).unwrap();
+        assert_same_lattice(
+            &Lattice::build(&g).unwrap(),
+            &Lattice::build(&back).unwrap(),
+        );
+        let (s, b) = (&g.surfaces[0], &back.surfaces[0]);
+        assert_eq!(b.placement.scale, s.placement.scale);
+        for (u, v) in s
+            .placement
+            .unscaled_leading_edges
+            .iter()
+            .zip(&b.placement.unscaled_leading_edges)
+        {
+            assert_point(file(*u), file(*v), "unscaled leading edge");
+        }
+    }
+}
+
+#[test]
+fn avls_own_scaled_files_written_back_give_the_same_lattice_points() {
+    // AVL's example files with SCALE (tests/data/avl): exported and read again, every vortex
+    // and control point where it was (camber written as a mean line may move the normals by
+    // the mean-line fit, so only the points are compared). Files with a BODY are not exported.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/avl");
+    let mut checked = Vec::new();
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "avl"))
+        .collect();
+    names.sort();
+    for path in names {
+        let text = std::fs::read_to_string(&path).unwrap();
+        if !text
+            .lines()
+            .any(|l| l.trim_start().to_ascii_uppercase().starts_with("SCAL"))
+        {
+            continue;
+        }
+        let g = dynstab::io::avl::read_avl(&path).unwrap();
+        if !g.bodies.is_empty() {
+            continue;
+        }
+        let back = parse_avl(&avl_text(&g).unwrap(), "exported", None).unwrap();
+        let (a, b) = (Lattice::build(&g).unwrap(), Lattice::build(&back).unwrap());
+        assert_eq!(a.panels.len(), b.panels.len(), "{}", path.display());
+        let size = a
+            .panels
+            .iter()
+            .map(|p| p.control_point.amax())
+            .fold(1.0, f64::max);
+        for (p, q) in a.panels.iter().zip(&b.panels) {
+            for (u, v) in [
+                (p.a, q.a),
+                (p.b, q.b),
+                (p.force_point, q.force_point),
+                (p.control_point, q.control_point),
+            ] {
+                assert!(
+                    (u - v).amax() <= TOL * size,
+                    "{}: {u} vs {v}",
+                    path.display()
+                );
+            }
+        }
+        checked.push(path.file_name().unwrap().to_string_lossy().into_owned());
+    }
+    assert!(checked.len() >= 3, "{checked:?}");
+    eprintln!("checked {checked:?}");
 }

@@ -7,7 +7,10 @@
 //!
 //! Every value the lattice depends on is written explicitly: each surface's `Nchord Cspace`, its
 //! `Nspan Sspace` when the surface has an overall count, otherwise each section's `Nspan Sspace`
-//! — so the panelling of the file is fully given, whatever defaults a reader applies. Camber:
+//! — so the panelling of the file is fully given, whatever defaults a reader applies. A surface
+//! read with a `SCALE` is written with it: AVL's lattice rules use the sections before SCALE
+//! (strip arc lengths, default hinge lines), so the file gives those sections, the SCALE and the
+//! `TRANSLATE` that places them, as it was read. Camber:
 //! `NACA mmpp` for a NACA 4-digit mean line with whole-number digits, otherwise an `AIRFOIL`
 //! block of the mean line itself (zero thickness, Selig order), which AVL and dynstab both
 //! reduce to the same mean line. Format: Drela & Youngren, AVL user guide (`avl_doc.txt`).
@@ -145,14 +148,47 @@ fn naca4_height(m: f64, p: f64, x: f64) -> f64 {
     }
 }
 
-fn section_text(s: &Section, with_span: bool) -> String {
+/// A surface's AVL SCALE (factors) and TRANSLATE (body axes), when it has one that the file can
+/// state: the reader's leading edge = unscaled ⊙ scale + translation, one translation for every
+/// section (checked to 1e-9 of the surface's size, else the surface is written without SCALE).
+fn placement_of(s: &Surface) -> Option<([f64; 3], [f64; 3])> {
+    let scale = s.placement.scale?;
+    let unscaled = &s.placement.unscaled_leading_edges;
+    if unscaled.len() != s.sections.len() {
+        return None;
+    }
+    let shift = |k: usize| -> [f64; 3] {
+        let (le, u) = (s.sections[k].leading_edge, unscaled[k]);
+        [0, 1, 2].map(|i| le[i] - u[i] * scale[i])
+    };
+    let t = shift(0);
+    let size = s
+        .sections
+        .iter()
+        .flat_map(|x| x.leading_edge.map(f64::abs).into_iter().chain([x.chord]))
+        .fold(0.0, f64::max);
+    let same = (1..s.sections.len())
+        .all(|k| (0..3).all(|i| (shift(k)[i] - t[i]).abs() <= 1e-9 * size.max(1.0)));
+    same.then_some((scale, t))
+}
+
+/// One SECTION block; with `unscaled` (its leading edge before SCALE) and the surface's `scale`
+/// ([1, 1, 1] without one) the section before SCALE, as the reader will scale it: leading edge, chord and hinge vectors divided by the factors (a hinge
+/// component a zero factor removes is written 0; the chord's factor is not 0, since validation
+/// refuses a zero chord).
+fn section_text(
+    s: &Section,
+    unscaled: Option<[f64; 3]>,
+    scale: [f64; 3],
+    with_span: bool,
+) -> String {
     let mut t = String::from("SECTION\n#Xle Yle Zle Chord Ainc [Nspan Sspace]\n");
-    let le = to_avl(s.leading_edge);
+    let le = to_avl(unscaled.unwrap_or(s.leading_edge));
     let _ = write!(
         t,
         "{} {} {}",
         triple(le),
-        num(s.chord),
+        num(s.chord / scale[0]),
         num(s.incidence.to_degrees())
     );
     if with_span && let Some(n) = s.n_span {
@@ -160,6 +196,10 @@ fn section_text(s: &Section, with_span: bool) -> String {
     }
     t.push('\n');
     t.push_str(&camber_text(&s.camber));
+    if s.claf != 1.0 {
+        // AVL's lift-slope factor moves the control points (¼ + CLAF/2 of each panel).
+        let _ = writeln!(t, "CLAF\n{}", num(s.claf));
+    }
     if let Some(p) = &s.profile_polar {
         let v = p.values();
         let _ = writeln!(
@@ -169,7 +209,15 @@ fn section_text(s: &Section, with_span: bool) -> String {
         );
     }
     for c in &s.controls {
-        let axis = c.hinge_axis.map_or([0.0; 3], to_avl);
+        let axis = c.hinge_axis.map_or([0.0; 3], |h| {
+            to_avl([0, 1, 2].map(|i| {
+                if scale[i] == 0.0 {
+                    0.0
+                } else {
+                    h[i] / scale[i]
+                }
+            }))
+        });
         let _ = write!(
             t,
             "CONTROL\n#name gain Xhinge XYZhvec SgnDup\n{} {} {} {} {}\n",
@@ -215,8 +263,21 @@ fn surface_text(s: &Surface) -> Result<String> {
     if s.no_albe {
         t.push_str("NOALBE\n");
     }
-    for section in &s.sections {
-        t.push_str(&section_text(section, s.n_span.is_none()));
+    let placement = placement_of(s);
+    if let Some((scale, shift)) = placement {
+        let _ = write!(
+            t,
+            "SCALE\n{}\nTRANSLATE\n{}\n",
+            triple(scale),
+            triple(to_avl(shift))
+        );
+    }
+    for (k, section) in s.sections.iter().enumerate() {
+        let (unscaled, scale) = match placement {
+            Some((scale, _)) => (Some(s.placement.unscaled_leading_edges[k]), scale),
+            None => (None, [1.0; 3]),
+        };
+        t.push_str(&section_text(section, unscaled, scale, s.n_span.is_none()));
     }
     Ok(t)
 }
