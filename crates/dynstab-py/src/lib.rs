@@ -8,19 +8,27 @@
 //! released for the whole computation, and a panic is caught and raised as `DynstabError`
 //! (none is expected: a panic is a bug, reported as one). The pure-Python package around it
 //! is `python/dynstab` (docs/python.md).
+//!
+//! A study (`run("study", ...)`) returns its table as typed columns. For a study on Dask or
+//! Ray the package calls the library in three steps instead: [`study_plan`] normalises the
+//! plan (paths absolute) into the plain data shipped to the workers, each worker's
+//! [`study_cases`] runs a chunk of case numbers on one thread, and [`study_finish`] gathers
+//! the rows into the table and writes it as `dynstab study` does.
 
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use dynstab::commands::study::table::{StudyTable, Values};
+use dynstab::commands::study::{self, StudyOutcome, StudyRequest, plan::StudyPlan, row::Row};
 use dynstab::commands::{self, CommandOutput, model, request_from_value};
 use numpy::IntoPyArray;
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array1, Array2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
@@ -48,6 +56,10 @@ struct Output {
     files: BTreeMap<String, String>,
     /// The files written on request (`outputs`), in order.
     written: Vec<String>,
+    /// A study's results table (typed columns).
+    study: Option<StudyTable>,
+    /// A study's plan as run (JSON text: the plan document, paths absolute).
+    plan: Option<String>,
     /// Seconds spent in the library (the command's `run` and its documents).
     library_seconds: f64,
 }
@@ -187,6 +199,9 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             },
         ),
         "sweep" => typed(request, sweep::run, none),
+        "study" => typed(request, study::run, |_: &StudyRequest, o, out| {
+            study_extras(o, out)
+        }),
         "dutch_roll" => typed(request, dutch_roll::run, none),
         "derivatives" => typed(
             request,
@@ -349,6 +364,7 @@ fn default_request(command: &str) -> dynstab::Result<Value> {
         "export_avl" => of::<export_avl::ExportAvlRequest>(),
         "state_space" => of::<state_space::StateSpaceRequest>(),
         "import_vspaero" => of::<import_vspaero::ImportVspaeroRequest>(),
+        "study" => of::<StudyRequest>(),
         other => Err(dynstab::Error::Request(format!(
             "unknown command '{other}' (the commands: {})",
             COMMANDS.join(", ")
@@ -380,6 +396,7 @@ const COMMANDS: &[&str] = &[
     "export_avl",
     "state_space",
     "import_vspaero",
+    "study",
 ];
 
 fn paths(files: &[PathBuf]) -> Vec<&Path> {
@@ -431,6 +448,11 @@ fn run<'py>(
             guarded(|| dispatch(&command, request, &outputs))
         })
         .map_err(DynstabError::new_err)?;
+    output_dict(py, out)
+}
+
+/// The dict [`run`] returns, from a command's output.
+fn output_dict(py: Python<'_>, out: Output) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("json", out.json)?;
     d.set_item("text", out.text)?;
@@ -448,7 +470,171 @@ fn run<'py>(
         d.set_item("units", table.units)?;
         d.set_item("values", values.into_pyarray(py))?;
     }
+    if let Some(table) = out.study {
+        d.set_item("table", study_columns(py, table)?)?;
+    }
+    if let Some(plan) = out.plan {
+        d.set_item("plan", plan)?;
+    }
     Ok(d)
+}
+
+/// A study's outcome into the output: the table, the plan as run, the files written.
+fn study_extras(o: &StudyOutcome, out: &mut Output) -> dynstab::Result<()> {
+    out.study = Some(o.table.clone());
+    out.plan = Some(plan_json(&o.plan)?);
+    out.written = o
+        .summary
+        .written
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect();
+    Ok(())
+}
+
+/// The plan document as JSON text.
+fn plan_json(plan: &StudyPlan) -> dynstab::Result<String> {
+    serde_json::to_string(&plan.document()?)
+        .map_err(|e| dynstab::Error::Request(format!("plan as JSON: {e}")))
+}
+
+/// A study table as a list of `(name, unit, kind, data)`: a real column's data is a float64
+/// array (a missing value is NaN), an integer column's an `(int64 array, missing mask)` pair
+/// (0 where missing; the package makes a nullable pandas `Int64` of it), a text column's a
+/// list of str.
+fn study_columns(py: Python<'_>, table: StudyTable) -> PyResult<Bound<'_, PyList>> {
+    let list = PyList::empty(py);
+    for column in table.columns {
+        let (kind, data): (&str, Bound<'_, PyAny>) = match column.values {
+            Values::Real(v) => {
+                let a: Array1<f64> = v.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+                ("real", a.into_pyarray(py).into_any())
+            }
+            Values::Integer(v) => {
+                let values: Array1<i64> = v.iter().map(|x| x.unwrap_or(0)).collect();
+                let mask: Array1<bool> = v.iter().map(Option::is_none).collect();
+                let pair = (values.into_pyarray(py), mask.into_pyarray(py));
+                ("integer", pair.into_pyobject(py)?.into_any())
+            }
+            Values::Text(v) => ("text", v.into_pyobject(py)?.into_any()),
+        };
+        list.append((column.name, column.unit, kind, data))?;
+    }
+    Ok(list)
+}
+
+/// A study plan from the JSON text of its document as [`study_plan`] gives it (paths
+/// absolute, so the folder it is read in does not matter).
+fn plan_of_json(plan: &str) -> Result<StudyPlan, String> {
+    let document = json_arg("plan", plan)?;
+    guarded(|| StudyPlan::from_document(document, Path::new(""), "study plan", "study"))
+}
+
+/// Reads and checks the plan of a study request (JSON text of `StudyRequest`'s fields: the
+/// plan file `plan` or the document `plan_document`, and `output`, `html`, `shard`), checks
+/// its output destinations as `dynstab study` does before the first case, and returns
+/// `(plan_json, case_count, shard)`: the plan's document as JSON text with its paths made
+/// absolute (what the workers receive), its number of cases and the shard `(i, N)` if any.
+#[pyfunction]
+fn study_plan(
+    py: Python<'_>,
+    request: &str,
+) -> PyResult<(String, usize, Option<(usize, usize)>)> {
+    let request = request.to_owned();
+    py.detach(move || {
+        let value = json_arg("request", &request)?;
+        guarded(|| {
+            let request: StudyRequest = request_from_value(value)?;
+            let plan = study::load_plan(&request)?;
+            let shard = request
+                .shard
+                .as_deref()
+                .map(study::Shard::parse)
+                .transpose()?;
+            study::check_outputs(&request, &plan)?;
+            Ok((
+                plan_json(&plan)?,
+                plan.case_count(),
+                shard.map(|s| (s.index, s.count)),
+            ))
+        })
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// Runs the cases `cases` (JSON list of case numbers) of the plan `plan` (JSON text from
+/// [`study_plan`]) on one thread, GIL released, and returns their rows as JSON text (a list,
+/// in the order given; reals to the bit): what a Dask or Ray task calls for its chunk. A case
+/// that fails is a row with its error; only a plan or base that cannot be read is an error.
+#[pyfunction]
+fn study_cases(py: Python<'_>, plan: &str, cases: &str) -> PyResult<String> {
+    let (plan, cases) = (plan.to_owned(), cases.to_owned());
+    py.detach(move || {
+        let plan = plan_of_json(&plan)?;
+        let numbers: Vec<usize> = serde_json::from_str(&cases)
+            .map_err(|e| format!("cases: not a list of case numbers: {e}"))?;
+        guarded(|| {
+            // One thread: the engine's workers share the cores, not rayon (and a case's
+            // results do not depend on the thread count).
+            let rows = commands::on_threads(1, || study::run_cases(&plan, &numbers, &|_| {}))?;
+            serde_json::to_string(&rows)
+                .map_err(|e| dynstab::Error::Request(format!("rows as JSON: {e}")))
+        })
+    })
+    .map_err(DynstabError::new_err)
+}
+
+/// Gathers the rows of a study run on workers — `chunks`, the JSON texts [`study_cases`]
+/// returned, in any order — into the table (each case of the run once, in case order),
+/// writes the table, its plan echo and the page where `output` and `html` ask (never over the
+/// plan's files nor `inputs`), and returns what [`run`] returns for `study`.
+#[pyfunction]
+#[pyo3(signature = (plan, chunks, output = None, html = None, shard = None, inputs = Vec::new()))]
+fn study_finish<'py>(
+    py: Python<'py>,
+    plan: &str,
+    chunks: Vec<String>,
+    output: Option<PathBuf>,
+    html: Option<PathBuf>,
+    shard: Option<String>,
+    inputs: Vec<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let plan = plan.to_owned();
+    let out = py
+        .detach(move || {
+            let plan = plan_of_json(&plan)?;
+            let mut rows: Vec<Row> = Vec::new();
+            for (i, chunk) in chunks.iter().enumerate() {
+                let part: Vec<Row> = serde_json::from_str(chunk)
+                    .map_err(|e| format!("chunk {i}: not the rows of study_cases: {e}"))?;
+                rows.extend(part);
+            }
+            guarded(|| {
+                let start = Instant::now();
+                let shard = shard.as_deref().map(study::Shard::parse).transpose()?;
+                let outcome = study::outcome_of_rows(
+                    plan,
+                    rows,
+                    shard,
+                    output.as_deref(),
+                    html.as_deref(),
+                    &paths(&inputs),
+                )?;
+                let mut out = Output {
+                    json: serde_json::to_string(&outcome.json()?)
+                        .map_err(|e| dynstab::Error::Request(format!("result as JSON: {e}")))?,
+                    text: outcome.text(),
+                    notes: outcome.notes(),
+                    warnings: outcome.warnings(),
+                    ..Output::default()
+                };
+                study_extras(&outcome, &mut out)?;
+                out.library_seconds = start.elapsed().as_secs_f64();
+                Ok(out)
+            })
+        })
+        .map_err(DynstabError::new_err)?;
+    output_dict(py, out)
 }
 
 /// Describes an aircraft input (JSON text of `AircraftInput`'s fields): name, model,
@@ -532,5 +718,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(builtins, m)?)?;
     m.add_function(wrap_pyfunction!(conventions, m)?)?;
     m.add_function(wrap_pyfunction!(write_file, m)?)?;
+    m.add_function(wrap_pyfunction!(study_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(study_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(study_finish, m)?)?;
     Ok(())
 }

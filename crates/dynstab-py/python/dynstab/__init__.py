@@ -13,7 +13,9 @@ The calling convention (docs/python.md) is the command line's:
   it, as the CLI does; every result also has the data in memory;
 * each returns a result: ``.to_dict()`` is the CLI's ``--json`` document, ``repr()`` its text
   table, attributes are the document's keys, series are numpy arrays;
-* :func:`run` takes a command's whole request as a dict (how study workers receive cases).
+* :func:`run` takes a command's whole request as a dict (how study workers receive cases);
+* :func:`study` runs a design study (``dynstab study PLAN.toml``) on local threads, on Dask or
+  on Ray, and returns its table as a pandas DataFrame.
 
 Units: SI and radians in documents (degrees where a flag takes degrees); body axes x forward,
 y right, z down; derivatives per radian, rates nondimensional by b/2V and c/2V
@@ -33,16 +35,22 @@ import os
 import warnings as _warnings
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
-from . import _native
+from . import _native, _study
 from ._model import Aircraft, Geometry, aircraft_from_geometry, load_aircraft, load_geometry, AIRCRAFT_KEYS
 from ._results import (
     BodeResult, DerivativesResult, Document, Mode, ModesResult, ReportResult, Result,
-    StateSpaceModel, StateSpaceResult, Trajectory, make_result,
+    StateSpaceModel, StateSpaceResult, StudyResult, Trajectory, make_result,
 )
 
 __version__ = _native.__version__
 
 DynstabError = _native.DynstabError
+# Pickled by reference as dynstab.DynstabError, so an error raised on a Dask or Ray worker
+# reaches the client as itself (the extension names its module `_native`).
+try:
+    DynstabError.__module__ = "dynstab"
+except (AttributeError, TypeError):  # pragma: no cover - depends on the PyO3 version
+    pass
 
 
 class ValidityWarning(UserWarning):
@@ -53,7 +61,7 @@ class ValidityWarning(UserWarning):
 __all__ = [
     "DynstabError", "ValidityWarning", "Aircraft", "Geometry", "Result", "Document", "Mode",
     "ModesResult", "BodeResult", "Trajectory", "StateSpaceResult", "StateSpaceModel",
-    "DerivativesResult", "ReportResult", "run", "defaults", "builtins", "conventions",
+    "DerivativesResult", "ReportResult", "StudyResult", "run", "study", "defaults", "builtins", "conventions",
     "load_aircraft", "load_geometry", "aircraft_from_geometry", "COMMANDS",
     "trim", "modes", "bode", "simulate", "sweep", "dutch_roll", "derivatives", "oscillate",
     "fit_forced", "fit_free", "fit_static", "report", "export_jsbsim", "export_avl",
@@ -62,7 +70,7 @@ __all__ = [
 
 COMMANDS: Tuple[str, ...] = tuple(_native.COMMANDS)
 
-RESULT_NAMES = {"modes": "ModesResult", "bode": "BodeResult", "simulate": "Trajectory",
+RESULT_NAMES = {"modes": "ModesResult", "bode": "BodeResult", "simulate": "Trajectory", "study": "StudyResult",
                 "state_space": "StateSpaceResult", "derivatives": "DerivativesResult", "report": "ReportResult"}
 
 # The positional argument of each command: the request key the CLI's positional fills.
@@ -236,3 +244,71 @@ export_jsbsim = _command("export_jsbsim", "A JSBSim aircraft, trim and 3-2-1-1 s
 export_avl = _command("export_avl", "An AVL geometry (and mass) file of a geometry: the files in .files; output= writes it.")
 state_space = _command("state_space", "A, B, C, D of the longitudinal and lateral models about trim (SI, radians); returns a StateSpaceResult.")
 import_vspaero = _command("import_vspaero", "A VSPAERO derivative table as an aircraft file (dynstab's axes and signs).")
+
+
+def study(
+    plan: Any,
+    executor: Any = None,
+    *,
+    output: Any = None,
+    html: Any = None,
+    threads: int = 0,
+    shard: Any = None,
+    resume: bool = False,
+    chunk_size: Optional[int] = None,
+) -> StudyResult:
+    """A design study (``dynstab study PLAN.toml``; docs/studies.md): every case of the plan
+    trimmed, linearized and graded; returns a :class:`StudyResult` — ``.table`` (a pandas
+    DataFrame, or a dict of numpy arrays without pandas), ``.to_dict()`` (the CLI's
+    ``--json`` summary), ``repr()`` (its text summary), ``.columns``, ``.units``, ``.plan``.
+
+    ``plan``: a plan file (TOML; its relative paths are relative to its folder) or a dict of
+    the same structure (``{"base": "navion", "class": "I", "parameter": [{"field": "xcg",
+    "range": [0.1, 0.4, 4]}]}``; relative paths relative to the current folder).
+
+    ``executor``: ``None`` runs the study in the library on ``threads`` local threads (0:
+    every core). A ``dask.distributed.Client``, ``"ray"`` (the session of ``ray.init``) or a
+    Ray address (``"auto"``, ``"ray://host:10001"``, initialised here if Ray is not), or a
+    ``concurrent.futures.Executor``, runs it on those workers: chunks of ``chunk_size`` case
+    numbers (default about 4 chunks per worker thread) travel with the plan as plain data,
+    each task runs its chunk on one thread and is retried if it fails or its worker dies, and
+    the rows are gathered in case order. The results are the same whatever the engine.
+
+    ``output`` (``.csv`` or ``.parquet``, with its ``.plan.json`` echo) and ``html`` write the
+    CLI's files, checked before the first case; ``shard="i/N"`` (or ``(i, N)``) runs the
+    cases with number mod N = i − 1 (``dynstab study merge`` joins the tables);
+    ``resume=True`` skips the cases already in ``output`` or its journal (local runs only).
+    Raises DynstabError."""
+    request: Dict[str, Any] = {"threads": threads, "resume": resume}
+    if isinstance(plan, (str, os.PathLike)):
+        request["plan"] = os.fspath(plan)
+    elif isinstance(plan, Mapping):
+        request["plan_document"] = _plain(dict(plan), "plan")
+    else:
+        raise TypeError(f"study(): plan is a path to a plan TOML or a dict of its keys, not {type(plan).__name__}")
+    if output is not None:
+        request["output"] = os.fspath(output)
+    if html is not None:
+        request["html"] = os.fspath(html)
+    if isinstance(shard, tuple) and len(shard) == 2:
+        shard = f"{shard[0]}/{shard[1]}"
+    if shard is not None:
+        request["shard"] = str(shard)
+    if executor is None:
+        raw = _native.run("study", json.dumps(request), "{}")
+        return _finish("study", raw, stacklevel=3)
+    if resume:
+        raise DynstabError(
+            "resume=True continues a local run (executor=None, or the CLI's --resume); on an "
+            "executor a lost worker's cases are retried, and a stopped client runs the study again"
+        )
+    # The plan and the destinations are checked before an engine starts or a case runs.
+    plan_json, count, sharding = _native.study_plan(json.dumps(request))
+    engine = _study.engine(executor)
+    cases = range(sharding[0] - 1, count, sharding[1]) if sharding else range(count)
+    chunks = _study.chunks_of(cases, engine.slots(), chunk_size)
+    rows = engine.run(plan_json, chunks) if chunks else []
+    inputs = [request["plan"]] if "plan" in request else []
+    raw = _native.study_finish(plan_json, list(rows), request.get("output"), request.get("html"),
+                               request.get("shard"), inputs)
+    return _finish("study", raw, stacklevel=3)

@@ -311,6 +311,81 @@ class ReportResult(Result):
         return self.files["report.html"]
 
 
+class StudyResult(Result):
+    """``study``: the summary as the document (``to_dict()`` is ``dynstab study --json``,
+    ``repr()`` its text summary) and the results table, one row per case in case order:
+    ``table`` is a pandas DataFrame (real columns float64 with NaN where a case has no value,
+    integer columns — ``case``, the levels — nullable ``Int64``, text columns str; units in
+    ``table.attrs["units"]``), or without pandas a dict of column name → float64 array,
+    ``numpy.ma.MaskedArray`` of int64 (masked where missing) or list of str. ``columns`` and
+    ``units`` name the columns (the CSV's header and the plan echo's units); ``plan`` is the
+    plan as run (the normalised document: paths absolute, every key the plan gave)."""
+
+    def __init__(self, command: str, raw: Dict[str, Any]):
+        super().__init__(command, raw)
+        self._raw_table = list(raw["table"])
+        self.columns: List[str] = [c[0] for c in self._raw_table]
+        self.units: List[str] = [c[1] for c in self._raw_table]
+        self.kinds: List[str] = [c[2] for c in self._raw_table]
+        self._plan_json: str = raw["plan"]
+        self._table: Any = None
+
+    @property
+    def plan(self) -> Dict[str, Any]:
+        """The plan as run: its document with paths absolute (a fresh copy)."""
+        return json.loads(self._plan_json)
+
+    def arrays(self) -> Dict[str, Any]:
+        """The table without pandas: column name → float64 array (real; NaN where missing),
+        ``numpy.ma.MaskedArray`` of int64 (integer; masked where missing), list of str."""
+        out: Dict[str, Any] = {}
+        for name, _unit, kind, data in self._raw_table:
+            if kind == "integer":
+                values, mask = data
+                out[name] = np.ma.MaskedArray(values, mask=mask)
+            elif kind == "text":
+                out[name] = list(data)
+            else:
+                out[name] = data
+        return out
+
+    def column(self, name: str) -> Any:
+        """One column by name (as in :meth:`arrays`)."""
+        if name not in self.columns:
+            raise KeyError(f"no column '{name}' (columns: {', '.join(self.columns)})")
+        return self.arrays()[name]
+
+    def to_pandas(self):
+        """The table as a new ``pandas.DataFrame`` (pandas is optional)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        data: Dict[str, Any] = {}
+        for name, _unit, kind, values in self._raw_table:
+            if kind == "integer":
+                ints, mask = values
+                data[name] = pd.arrays.IntegerArray(ints.copy(), mask.copy())
+            elif kind == "text":
+                data[name] = pd.Series(list(values), dtype=str)
+            else:
+                data[name] = values.copy()
+        frame = pd.DataFrame(data, columns=self.columns)
+        frame.attrs["units"] = dict(zip(self.columns, self.units))
+        return frame
+
+    @property
+    def table(self) -> Any:
+        """The results table: a pandas DataFrame, or :meth:`arrays` without pandas (built once
+        and kept: copy it before editing)."""
+        if self._table is None:
+            try:
+                self._table = self.to_pandas()
+            except ImportError:
+                self._table = self.arrays()
+        return self._table
+
+
 RESULT_TYPES = {
     "modes": ModesResult,
     "bode": BodeResult,
@@ -318,6 +393,7 @@ RESULT_TYPES = {
     "state_space": StateSpaceResult,
     "derivatives": DerivativesResult,
     "report": ReportResult,
+    "study": StudyResult,
 }
 
 

@@ -272,8 +272,10 @@ pub const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
 /// Runs `f` on its own pool of `threads` worker threads, so that everything parallel inside
 /// (a lattice's influence matrix, LU and forces) uses that many and no more: callers running
 /// side by side (Python threads, study workers) then share the cores instead of contending
-/// for them. `threads` = 0 runs on the global pool (every core).
-pub(crate) fn on_threads<T: Send>(
+/// for them. `threads` = 0 runs on the global pool (every core). Public for the Python
+/// package's study workers: a Dask or Ray task runs its chunk of cases on one thread
+/// (`on_threads(1, ...)`), since the engine's workers, not rayon, share the cores.
+pub fn on_threads<T: Send>(
     threads: usize,
     f: impl FnOnce() -> Result<T> + Send,
 ) -> Result<T> {

@@ -283,6 +283,65 @@ pub fn run_with_progress(
     })
 }
 
+/// Checks a request's output destinations (the table's extension, its echo, the page; none
+/// an input) before any case runs: what [`run`] checks first, for a caller that runs the
+/// cases elsewhere (the Python package's Dask and Ray studies) and writes them with
+/// [`outcome_of_rows`].
+pub fn check_outputs(request: &StudyRequest, plan: &StudyPlan) -> Result<()> {
+    Outputs::of(request, &input_files(request, plan)).map(|_| ())
+}
+
+/// The outcome of rows run elsewhere (Dask or Ray workers, each calling [`run_cases`] on a
+/// chunk): checks that every case of the run (the shard's, or all) is there once, puts the
+/// rows in case order, summarises them as [`run`] does and writes the results with
+/// [`write_results`] (never over the plan's files nor `inputs`).
+pub fn outcome_of_rows(
+    plan: StudyPlan,
+    mut rows: Vec<Row>,
+    shard: Option<Shard>,
+    output: Option<&Path>,
+    html: Option<&Path>,
+    inputs: &[&Path],
+) -> Result<StudyOutcome> {
+    rows.sort_by_key(|r| r.case);
+    let mut wanted = (0..plan.case_count()).filter(|&n| shard.is_none_or(|s| s.has(n)));
+    let mut total = 0;
+    for r in &rows {
+        match wanted.next() {
+            Some(n) if n == r.case => total += 1,
+            Some(n) => {
+                return Err(Error::Request(format!(
+                    "the gathered rows have case {} where case {n} was expected (a case missing or twice)",
+                    r.case
+                )));
+            }
+            None => {
+                return Err(Error::Request(format!(
+                    "case {} is not a case of this run",
+                    r.case
+                )));
+            }
+        }
+    }
+    if let Some(n) = wanted.next() {
+        return Err(Error::Request(format!("case {n} of the run has no row")));
+    }
+    let table = row::table(&plan, &rows)?;
+    let mut summary = summarise(&plan, &table, shard, total, 0);
+    let files = plan.modes.aircraft.files();
+    let ins: Vec<&Path> = files
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(inputs.iter().copied())
+        .collect();
+    summary.written = write_results(&plan, &table, shard, output, html, &ins)?;
+    Ok(StudyOutcome {
+        plan,
+        table,
+        summary,
+    })
+}
+
 /// The files a study reads: never written over.
 fn input_files(request: &StudyRequest, plan: &StudyPlan) -> Vec<PathBuf> {
     let mut files = Vec::new();
