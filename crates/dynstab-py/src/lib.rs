@@ -530,16 +530,17 @@ fn plan_of_json(plan: &str) -> Result<StudyPlan, String> {
     guarded(|| StudyPlan::from_document(document, Path::new(""), "study plan", "study"))
 }
 
+/// What [`study_plan`] returns: the plan's document (JSON text), its number of cases, the
+/// shard `(i, N)` if any.
+type PlanForWorkers = (String, usize, Option<(usize, usize)>);
+
 /// Reads and checks the plan of a study request (JSON text of `StudyRequest`'s fields: the
 /// plan file `plan` or the document `plan_document`, and `output`, `html`, `shard`), checks
 /// its output destinations as `dynstab study` does before the first case, and returns
 /// `(plan_json, case_count, shard)`: the plan's document as JSON text with its paths made
 /// absolute (what the workers receive), its number of cases and the shard `(i, N)` if any.
 #[pyfunction]
-fn study_plan(
-    py: Python<'_>,
-    request: &str,
-) -> PyResult<(String, usize, Option<(usize, usize)>)> {
+fn study_plan(py: Python<'_>, request: &str) -> PyResult<PlanForWorkers> {
     let request = request.to_owned();
     py.detach(move || {
         let value = json_arg("request", &request)?;

@@ -275,10 +275,7 @@ pub const CONVENTIONS: &str = include_str!("../../../../docs/conventions.md");
 /// for them. `threads` = 0 runs on the global pool (every core). Public for the Python
 /// package's study workers: a Dask or Ray task runs its chunk of cases on one thread
 /// (`on_threads(1, ...)`), since the engine's workers, not rayon, share the cores.
-pub fn on_threads<T: Send>(
-    threads: usize,
-    f: impl FnOnce() -> Result<T> + Send,
-) -> Result<T> {
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
     if threads == 0 {
         return f();
     }
