@@ -11,10 +11,13 @@ chunks (about 4 per slot) and with one case per chunk (the per-task cost laid ba
 clusters are started (and warmed up with a small study, so the workers have imported dynstab)
 before the clock runs; their start-up is printed apart. Each figure is the best of --repeat.
 
-The overhead of an engine per case is what its slots spend beyond the cases' own work:
-(slots × wall − wall of the 1-thread run) / cases, in slot-milliseconds: 0 for perfect
-scaling; it includes the machine's own limits (two threads on two cores sharing memory
-bandwidth), which the local 2-thread run shows on its own.
+Two overheads per case against the local 1-thread run:
+
+* CPU: (processor time of the whole process tree — this process, its threads, the Dask
+  scheduler in it, the workers, Ray's raylet and object store — minus the 1-thread run's) /
+  cases. What the engine costs in work, and the figure that holds on a loaded machine.
+* slot: (slots × wall − wall of the 1-thread run) / cases, in slot-milliseconds: 0 for
+  perfect scaling; on a machine whose cores other jobs share it mostly measures them.
 """
 
 import argparse
@@ -40,13 +43,46 @@ def plan(n_xcg, n_speed):
     }
 
 
+def tree_cpu():
+    """Processor seconds so far of this process and every live descendant (None without
+    psutil, which distributed installs)."""
+    try:
+        import psutil
+    except ImportError:
+        return None
+    me = psutil.Process()
+    t = me.cpu_times()
+    total = t.user + t.system
+    for child in me.children(recursive=True):
+        try:
+            c = child.cpu_times()
+            total += c.user + c.system
+        except psutil.Error:
+            pass
+    return total
+
+
+def idle_cpu(seconds=2.0):
+    """Processor seconds per second the process tree spends doing nothing (an engine's
+    heartbeats and polling), or None without psutil."""
+    cpu = tree_cpu()
+    if cpu is None:
+        return None
+    time.sleep(seconds)
+    return (tree_cpu() - cpu) / seconds
+
+
 def best(repeat, call):
-    times, result = [], None
+    """The shortest wall time of `repeat` calls, the least CPU time, and the result."""
+    walls, cpus, result = [], [], None
     for _ in range(repeat):
+        cpu = tree_cpu()
         start = time.perf_counter()
         result = call()
-        times.append(time.perf_counter() - start)
-    return min(times), result
+        walls.append(time.perf_counter() - start)
+        if cpu is not None:
+            cpus.append(tree_cpu() - cpu)
+    return min(walls), (min(cpus) if cpus else None), result
 
 
 def main():
@@ -58,15 +94,15 @@ def main():
     p = plan(args.cases_xcg, args.cases_speed)
     warm = plan(2, 2)
 
-    runs = []  # (label, slots, wall seconds)
+    runs = []  # (label, slots, wall seconds, CPU seconds)
     reference = None
 
     def record(label, slots, call):
         nonlocal reference
-        wall, result = best(args.repeat, call)
+        wall, cpu, result = best(args.repeat, call)
         d = result.to_dict()
         assert d["ok"] == d["cases"], d
-        runs.append((label, slots, wall))
+        runs.append((label, slots, wall, cpu))
         if reference is None:
             reference = result.table
         else:
@@ -74,6 +110,7 @@ def main():
         return d["cases"]
 
     dynstab.study(warm, threads=1)
+    print(f"this process idle: {idle_cpu() or 0:.3f} CPU s/s")
     cases = record("local, 1 thread", 1, lambda: dynstab.study(p, threads=1))
     record("local, 2 threads", 2, lambda: dynstab.study(p, threads=2))
 
@@ -86,7 +123,8 @@ def main():
         client = distributed.Client(cluster)
         client.wait_for_workers(2)
         dynstab.study(warm, client, chunk_size=1)
-        print(f"Dask LocalCluster start-up and warm-up: {time.perf_counter() - start:.1f} s")
+        print(f"Dask LocalCluster start-up and warm-up: {time.perf_counter() - start:.1f} s; "
+              f"idle: {idle_cpu() or 0:.3f} CPU s/s")
         record("Dask, 2 workers", 2, lambda: dynstab.study(p, client))
         record("Dask, 2 workers, 1 case/chunk", 2, lambda: dynstab.study(p, client, chunk_size=1))
         client.close()
@@ -102,21 +140,30 @@ def main():
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
                  object_store_memory=100 * 2**20, _node_ip_address="127.0.0.1")
         dynstab.study(warm, "ray", chunk_size=1)
-        print(f"Ray start-up and warm-up: {time.perf_counter() - start:.1f} s")
+        print(f"Ray start-up and warm-up: {time.perf_counter() - start:.1f} s; "
+              f"idle: {idle_cpu() or 0:.3f} CPU s/s")
         record("Ray, num_cpus=2", 2, lambda: dynstab.study(p, "ray"))
         record("Ray, num_cpus=2, 1 case/chunk", 2, lambda: dynstab.study(p, "ray", chunk_size=1))
         ray.shutdown()
     except ImportError:
         print("Ray not installed: pip install ray")
 
-    t1 = runs[0][2]
+    t1, c1 = runs[0][2], runs[0][3]
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"\n{cases} cases (UAV lattice, xcg × speed grid), best of {args.repeat}, "
-          f"{os.cpu_count()} cores:")
-    print(f"{'engine':<32}{'wall s':>8}{'cases/s':>9}{'speed-up':>10}{'overhead ms/case':>18}")
-    for label, slots, wall in runs:
-        overhead_ms = (slots * wall - t1) / cases * 1e3
-        print(f"{label:<32}{wall:8.2f}{cases / wall:9.1f}{t1 / wall:10.2f}{overhead_ms:18.2f}")
-    print(f"(1-thread library time per case: {t1 / cases * 1e3:.1f} ms)")
+          f"{os.cpu_count()} cores, load average {load:.1f}:")
+    print(f"{'engine':<32}{'wall s':>7}{'cases/s':>8}{'speed-up':>9}{'CPU s':>7}{'CPU ratio':>10}"
+          f"{'CPU overhead':>13}{'slot overhead':>14}")
+    print(f"{'':<32}{'':>7}{'':>8}{'':>9}{'':>7}{'':>10}{'ms/case':>13}{'ms/case':>14}")
+    for label, slots, wall, cpu in runs:
+        slot_ms = (slots * wall - t1) / cases * 1e3
+        if cpu is None or c1 is None:
+            cpu_cols = f"{'-':>7}{'-':>10}{'-':>13}"
+        else:
+            cpu_cols = f"{cpu:7.2f}{cpu / c1:10.2f}{(cpu - c1) / cases * 1e3:13.2f}"
+        print(f"{label:<32}{wall:7.2f}{cases / wall:8.1f}{t1 / wall:9.2f}{cpu_cols}{slot_ms:14.2f}")
+    print(f"(the library on one thread: {t1 / cases * 1e3:.1f} ms wall"
+          + (f", {c1 / cases * 1e3:.1f} ms CPU" if c1 is not None else "") + " per case)")
 
 
 if __name__ == "__main__":

@@ -326,3 +326,36 @@ def test_an_error_on_a_worker_reaches_the_client_as_dynstab_error(tmp_path):
     assert count == 20
     with pytest.raises(dynstab.DynstabError, match="case 20"):
         _study.run_chunk(plan_json, [19, 20])
+
+
+HOSTILE = [None, -1, 0, 1e308, -1e308, "", "x", "1/0", [], [""], {}, True, 10**30]
+
+
+def test_no_option_or_plan_value_makes_anything_but_a_result_or_a_dynstab_error(tmp_path, monkeypatch):
+    # Files a hostile value may name (html="x") land in the test's folder.
+    monkeypatch.chdir(tmp_path)
+    small = {"base": "navion", "parameter": [{"field": "xcg", "values": [0.2, 0.3]}]}
+    calls = []
+    for key in dynstab.defaults("study"):
+        if key != "plan_document":
+            calls += [{"plan_document": small, key: v} for v in HOSTILE]
+    for key in ("field", "values", "range", "distribution", "apply", "name", "surface", "section"):
+        calls += [{"plan_document": {**small, "parameter": [{**small["parameter"][0], key: v}]}} for v in HOSTILE]
+    for key in ("base", "title", "sampling", "mass", "speed"):
+        calls += [{"plan_document": {**small, key: v}} for v in HOSTILE]
+    outcomes = {"ok": 0, "error": 0}
+    for request in calls:
+        try:
+            dynstab.run("study", request)
+            plan_json, count, _ = dynstab._native.study_plan(json.dumps(request))
+            from dynstab import _study
+
+            rows = _study.run_chunk(plan_json, list(range(count)))
+            dynstab._native.study_finish(plan_json, [rows])
+            outcomes["ok"] += 1
+        except dynstab.DynstabError as e:
+            assert str(e) and "internal error" not in str(e), (request, e)
+            outcomes["error"] += 1
+        except BaseException as e:  # a PanicException or anything else is a defect
+            pytest.fail(f"study {request!r} raised {type(e).__name__}: {e}")
+    assert outcomes["error"] > 0 and outcomes["ok"] > 0
