@@ -359,3 +359,23 @@ def test_no_option_or_plan_value_makes_anything_but_a_result_or_a_dynstab_error(
         except BaseException as e:  # a PanicException or anything else is a defect
             pytest.fail(f"study {request!r} raised {type(e).__name__}: {e}")
     assert outcomes["error"] > 0 and outcomes["ok"] > 0
+
+
+def test_gathered_rows_must_be_each_case_of_the_run_once_in_any_order(navion_local):
+    from dynstab import _study
+
+    plan_json, count, _ = dynstab._native.study_plan(json.dumps({"plan_document": NAVION}))
+    chunks = [_study.run_chunk(plan_json, c) for c in _study.chunks_of(range(count), 1, 6)]
+    assert len(chunks) == 4
+    # Chunks in any order give the table in case order.
+    raw = dynstab._native.study_finish(plan_json, chunks[::-1])
+    pd.testing.assert_frame_equal(dynstab.StudyResult("study", raw).table, navion_local.table, check_exact=True)
+    with pytest.raises(dynstab.DynstabError, match="case 18 of the run has no row"):
+        dynstab._native.study_finish(plan_json, chunks[:3])
+    with pytest.raises(dynstab.DynstabError, match="missing or twice"):
+        dynstab._native.study_finish(plan_json, chunks + chunks[1:2])
+    # A shard's rows are its cases only: 1, 4, 7, … for shard 2/3.
+    shard = json.loads(dynstab._native.study_finish(plan_json, [_study.run_chunk(plan_json, range(1, 20, 3))], shard="2/3")["json"])
+    assert shard["cases_in_run"] == 7 and shard["shard"] == "2/3"
+    with pytest.raises(dynstab.DynstabError, match="not a case of this run|expected"):
+        dynstab._native.study_finish(plan_json, [_study.run_chunk(plan_json, range(0, 20, 3))], shard="2/3")
