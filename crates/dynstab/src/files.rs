@@ -38,6 +38,15 @@ pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 /// links) and any file larger than [`MAX_INPUT_BYTES`]; records the file in the enclosing
 /// [`protecting_inputs`] scope. Errors name the path.
 pub fn read_input(path: &Path) -> Result<Vec<u8>> {
+    let bytes = read_input_capped(path, MAX_INPUT_BYTES)?;
+    record_read(path);
+    Ok(bytes)
+}
+
+/// Reads a command's own earlier output (a study's table when it resumes), with the checks and
+/// the cap of [`read_input`], but without protecting it: the command replaces it with the
+/// output it writes, which holds what it read.
+pub fn read_own_output(path: &Path) -> Result<Vec<u8>> {
     read_input_capped(path, MAX_INPUT_BYTES)
 }
 
@@ -95,7 +104,6 @@ fn read_input_capped(path: &Path, cap: u64) -> Result<Vec<u8>> {
     if bytes.len() as u64 > cap {
         return Err(too_large(bytes.len() as u64));
     }
-    record_read(path);
     Ok(bytes)
 }
 

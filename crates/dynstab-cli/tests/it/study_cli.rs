@@ -144,7 +144,7 @@ fn every_geometry_case_equals_modes_on_its_variant_files() {
             &format!("v{row}.avl"),
             avl::avl_text(&g).unwrap().as_bytes(),
         );
-        let mut props = mass.properties.clone();
+        let mut props = mass.properties;
         props.mass = m;
         let mass_file = write(
             dir.path(),

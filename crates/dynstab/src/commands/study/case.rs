@@ -22,8 +22,8 @@ use crate::io::avl::{self, MassDistribution};
 pub enum Base {
     /// A geometry and its mass file.
     Geometry {
-        /// The geometry as read.
-        geometry: Geometry,
+        /// The geometry as read (boxed: a geometry is large beside an aircraft's box).
+        geometry: Box<Geometry>,
         /// The mass file as read.
         mass: MassDistribution,
         /// The mass file's path (errors name it).
@@ -39,7 +39,7 @@ impl Base {
         let input = &plan.modes.aircraft;
         match &input.mass {
             Some(mass_path) => Ok(Base::Geometry {
-                geometry: crate::io::load_geometry(&input.aircraft)?,
+                geometry: Box::new(crate::io::load_geometry(&input.aircraft)?),
                 mass: avl::read_mass(mass_path)?,
                 mass_path: mass_path.clone(),
             }),
@@ -60,7 +60,7 @@ pub fn run_case(plan: &StudyPlan, base: &Base, case: &Case) -> Row {
         Ok(Ok((report, derivatives))) => {
             row::ok_row(case.number, &case.values, &report, derivatives.as_ref())
         }
-        Ok(Err(e)) => row::error_row(plan, case.number, &case.values, &e.to_string()),
+        Ok(Err(e)) => row::error_row(plan, case.number, &case.values, &with_causes(&e)),
         Err(panic) => {
             let what = panic
                 .downcast_ref::<&str>()
@@ -71,6 +71,18 @@ pub fn run_case(plan: &StudyPlan, base: &Base, case: &Case) -> Row {
             row::error_row(plan, case.number, &case.values, &message)
         }
     }
+}
+
+/// An error with its causes, as the CLI prints them on one line each ("caused by: …"), here
+/// joined by ": " for one table cell.
+fn with_causes(e: &Error) -> String {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(cause) = source {
+        text.push_str(&format!(": {cause}"));
+        source = cause.source();
+    }
+    text
 }
 
 type Flown = (modes::ModesReport, Option<crate::aero::LinearDerivatives>);
@@ -102,7 +114,7 @@ pub fn build_variant(plan: &StudyPlan, base: &Base, values: &[f64]) -> Result<Lo
             mass_path,
         } => {
             let geometry = transformed(plan, geometry, values)?;
-            let mut mass = mass.clone();
+            let mut mass = *mass;
             apply_mass(plan, values, &mut mass.properties)?;
             // One thread per case: cases run side by side, and results do not depend on how
             // many there are.

@@ -542,12 +542,14 @@ pub fn write_table(path: &Path, table: &StudyTable, inputs: &[&Path]) -> Result<
 
 /// Reads a table written by [`write_table`] under the plan's columns.
 pub fn read_table(path: &Path, plan: &StudyPlan) -> Result<StudyTable> {
-    let schema: Vec<(String, table::ColumnKind)> =
-        plan.schema().into_iter().map(|(n, k, _)| (n, k)).collect();
     match format_of(path)? {
-        Format::Csv => study_table::read_csv(path, &schema),
+        Format::Csv => study_table::read_csv(path, &schema_of(plan)),
         Format::Parquet => study_table::read_parquet(path),
     }
+}
+
+fn schema_of(plan: &StudyPlan) -> Vec<(String, table::ColumnKind)> {
+    plan.schema().into_iter().map(|(n, k, _)| (n, k)).collect()
 }
 
 /// `results.csv` → `results.plan.json`.
@@ -601,7 +603,17 @@ pub fn html_page(plan: &StudyPlan, table: &StudyTable) -> Result<String> {
 fn done_rows(plan: &StudyPlan, output: &Path, journal: &Path) -> Result<BTreeMap<usize, Row>> {
     let mut rows = BTreeMap::new();
     if output.exists() {
-        let table = read_table(output, plan)?;
+        // The run's own table, which it rewrites: read without protecting it as an input.
+        let bytes = crate::files::read_own_output(output)?;
+        let source = output.display().to_string();
+        let table = match format_of(output)? {
+            Format::Csv => {
+                let text = String::from_utf8(bytes)
+                    .map_err(|_| Error::InvalidInput(format!("{source}: not UTF-8 text")))?;
+                study_table::parse_csv(&text, &source, &schema_of(plan))?
+            }
+            Format::Parquet => study_table::parse_parquet(bytes, &source)?,
+        };
         for r in row::rows_of(plan, &table, &output.display().to_string())? {
             rows.insert(r.case, r);
         }
@@ -675,7 +687,9 @@ impl Journal {
     /// The rows of a journal of `plan` (a line that does not parse, such as one cut short by
     /// a kill, is skipped: its case runs again).
     fn read(path: &Path, plan: &StudyPlan) -> Result<Vec<Row>> {
-        let text = crate::files::read_input_text(path)?;
+        // The run's own journal, which it goes on writing and then removes.
+        let bytes = crate::files::read_own_output(path)?;
+        let text = String::from_utf8_lossy(&bytes);
         let mut lines = text.lines();
         let header: Option<serde_json::Value> =
             lines.next().and_then(|l| serde_json::from_str(l).ok());
