@@ -3,6 +3,8 @@
 //! The data type only; reading it from CSV is the job of `io::table` (`Table::read`,
 //! `Table::parse`), so that the estimators that consume tables do not depend on file formats.
 
+pub mod study;
+
 use crate::error::{Error, Result};
 
 /// A numeric table read column-wise.

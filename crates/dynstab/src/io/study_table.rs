@@ -15,7 +15,7 @@
 //! JSON object from column name to unit. Pages are not compressed (the parquet crate is built
 //! without codecs): a study table is small, and any Parquet reader reads it.
 //!
-//! Writing to disk goes through [`crate::files`] (atomic, never over an input): [`write`].
+//! Writing to disk goes through [`crate::files`] (atomic, never over an input): [`write()`].
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -31,9 +31,9 @@ use parquet::file::reader::{FileReader, RowGroupReader, SerializedFileReader};
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::{ColumnDescriptor, Type as SchemaType};
 
-use crate::commands::study::table::{Column, ColumnKind, StudyTable, Values};
 use crate::error::{Error, Result};
 use crate::files;
+use crate::table::study::{Column, ColumnKind, StudyTable, Values};
 
 /// Rows per Parquet row group (a reader may load one row group at a time).
 pub const ROW_GROUP_ROWS: usize = 1 << 16;
@@ -76,7 +76,7 @@ pub fn write(path: &Path, table: &StudyTable) -> Result<()> {
     files::write_atomic(path, &[], |out| out.write_all(&bytes))
 }
 
-/// Reads a table written by [`write`]: CSV against `schema` (see [`read_csv`]), Parquet with
+/// Reads a table written by [`write()`]: CSV against `schema` (see [`read_csv`]), Parquet with
 /// the kinds and units it holds (`schema` unused).
 pub fn read(path: &Path, schema: &[(String, ColumnKind)]) -> Result<StudyTable> {
     match TableFormat::of_path(path)? {

@@ -1,5 +1,5 @@
 //! One case of a study: the base's variant with the case's parameter values, built and flown
-//! exactly as `dynstab modes` builds and flies an aircraft (the same [`AircraftInput`] loader
+//! exactly as `dynstab modes` builds and flies an aircraft (the same [`AircraftInput`](crate::commands::input::AircraftInput) loader
 //! and [`modes::modes_of_loaded`]), so a case equals the single command on that variant.
 //!
 //! The order of a variant (docs/studies.md, "Parameters"): the geometry transforms and section

@@ -12,11 +12,13 @@
 //! the engine (Dask and Ray workers call [`run_cases`] through the Python package).
 
 pub mod case;
+#[cfg(feature = "plot")]
 pub mod html;
 pub mod plan;
 pub mod row;
 pub mod sampling;
-pub mod table;
+/// The results table (in [`crate::table::study`], below the file formats that write it).
+pub use crate::table::study as table;
 
 use std::collections::BTreeMap;
 use std::io::Write as _;
@@ -575,7 +577,16 @@ fn echo(plan: &StudyPlan, table: &StudyTable, shard: Option<Shard>) -> Result<se
     }))
 }
 
+/// The study's HTML page (needs the `plot` feature, on by default).
+#[cfg(not(feature = "plot"))]
+pub fn html_page(_plan: &StudyPlan, _table: &StudyTable) -> Result<String> {
+    Err(Error::Request(
+        "the study page needs dynstab built with its `plot` feature".into(),
+    ))
+}
+
 /// The study's HTML page.
+#[cfg(feature = "plot")]
 pub fn html_page(plan: &StudyPlan, table: &StudyTable) -> Result<String> {
     let samples_note = match plan.sampling.method {
         plan::Method::Grid => format!("full grid, {} cases", plan.case_count()),
