@@ -73,6 +73,15 @@ EXCEPTIONS = [
     ("avl/surface.rs", r"rest\[\.\.j\]", "j is the byte offset of an ASCII '\"' found by str::find"),
     ("avl/surface.rs", r"names\[toks\.len\(\) - 1\]", "under the guard toks.len() == 4 || toks.len() == 5 (names has 6)"),
     ("avl/surface.rs", r"toks\[1\]", "under the guard toks.len() >= 2"),
+    ("study_table.rs", r"^(table\.columns|columns|schema)\[\.\.j\]$",
+     "j enumerates the same slice (j < its length)"),
+    ("study_table.rs", r"^columns\[j\]$", "j is taken from 0..columns.len()"),
+    ("study_table.rs", r"^v\[i\]$",
+     "i comes from v.iter().position(), or is a row below table.rows() of a table whose "
+     "columns check_table found all of that length (cell is called only after it)"),
+    ("study_table.rs", r"^schema\[record\.len\(\)\]$", "only under record.len() < schema.len()"),
+    ("study_table.rs", r"^v\[range\]$",
+     "range is a row group's rows within 0..table.rows(), every column checked to that length"),
 ]
 
 INDEX = re.compile(r"((?:[A-Za-z_][A-Za-z0-9_]*|\))(?:\??\.[A-Za-z_0-9]+)*\??)\[([^\]\[]*)\]")
