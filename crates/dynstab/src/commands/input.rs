@@ -235,15 +235,13 @@ impl AircraftInput {
         })
     }
 
-    fn load_geometry_with_mass(
-        &self,
-        mass_path: &std::path::Path,
-        limits: &Limits,
-    ) -> Result<LoadedAircraft> {
-        let name = &self.aircraft;
+    /// A geometry's flight condition is given by `speed` or `cl`, exactly one (checked before
+    /// any file is read, and again for a study's variants).
+    fn check_flight_condition(&self) -> Result<()> {
         if self.speed.is_some() == self.cl.is_some() {
             return Err(Error::Request(format!(
-                "the geometry '{name}' with --mass needs its flight condition: either --speed (m/s) or --cl, {}",
+                "the geometry '{}' with --mass needs its flight condition: either --speed (m/s) or --cl, {}",
+                self.aircraft,
                 if self.speed.is_some() {
                     "not both"
                 } else {
@@ -251,7 +249,16 @@ impl AircraftInput {
                 }
             )));
         }
-        let geometry = load_geometry(name)?;
+        Ok(())
+    }
+
+    fn load_geometry_with_mass(
+        &self,
+        mass_path: &std::path::Path,
+        limits: &Limits,
+    ) -> Result<LoadedAircraft> {
+        self.check_flight_condition()?;
+        let geometry = load_geometry(&self.aircraft)?;
         let file = avl::read_mass(mass_path)?;
         self.load_geometry_parts(geometry, file, &mass_path.display().to_string(), limits, 0)
     }
@@ -268,17 +275,7 @@ impl AircraftInput {
         limits: &Limits,
         threads: usize,
     ) -> Result<LoadedAircraft> {
-        let name = &self.aircraft;
-        if self.speed.is_some() == self.cl.is_some() {
-            return Err(Error::Request(format!(
-                "the geometry '{name}' with --mass needs its flight condition: either --speed (m/s) or --cl, {}",
-                if self.speed.is_some() {
-                    "not both"
-                } else {
-                    "neither was given"
-                }
-            )));
-        }
+        self.check_flight_condition()?;
         // The user's inertias as a rigid body's, named by their file, before the lattice is
         // built or the apparent inertia added (docs/geometry-format.md).
         file.properties.check_rigid_body().map_err(|e| {
@@ -305,7 +302,7 @@ impl AircraftInput {
             cpu_limit_s: Some(limits.max_cpu_seconds),
         };
         let built = aircraft_from_geometry(geometry, &mass, &flight)
-            .context_with(|| format!("building the aircraft of '{name}'"))?;
+            .context_with(|| format!("building the aircraft of '{}'", self.aircraft))?;
         let mut notes: Vec<String> = built
             .notes
             .iter()
