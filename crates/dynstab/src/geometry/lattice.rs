@@ -91,6 +91,11 @@ pub struct Panel {
     pub strip: usize,
     /// Controls that move this panel.
     pub controls: Vec<ControlEffect>,
+    /// The panel's outline on the flat chord surface (incidence and camber enter only the
+    /// normal, as in AVL), m: leading edge at the bound leg's `a` end, leading edge at its `b`
+    /// end, trailing edge at the `b` end, trailing edge at the `a` end. Only drawn (the
+    /// geometry views): the solvers use the vortices and control points.
+    pub corners: [Vec3; 4],
 }
 
 /// A spanwise strip: the panels between two spanwise lattice lines.
@@ -585,6 +590,12 @@ impl Lattice {
                 area,
                 strip: strip_index,
                 controls: control_effects(active, x0, x1, &normal),
+                corners: [
+                    f.le0 + aft() * (x0 * f.c0),
+                    f.le1 + aft() * (x0 * f.c1),
+                    f.le1 + aft() * (x1 * f.c1),
+                    f.le0 + aft() * (x1 * f.c0),
+                ],
             });
         }
     }
@@ -643,6 +654,7 @@ impl Lattice {
                 area: p.area,
                 strip: p.strip + strip_offset,
                 controls,
+                corners: p.corners.map(|c| reflect(&c, y0)),
             });
         }
         self.surfaces.push(LatticeSurface {
@@ -677,6 +689,8 @@ impl Lattice {
             p.b = pose.point(&p.b);
             p.control_point = pose.point(&p.control_point);
             p.normal = pose.vector(&p.normal);
+            p.force_point = pose.point(&p.force_point);
+            p.corners = p.corners.map(|c| pose.point(&c));
             for c in &mut p.controls {
                 c.d_normal = pose.vector(&c.d_normal);
                 c.rotation = pose.vector(&c.rotation);

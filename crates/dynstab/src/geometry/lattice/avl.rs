@@ -250,6 +250,12 @@ impl Lattice {
                 area: dxoc * cc * wstrip,
                 strip: strip_index,
                 controls: effects,
+                corners: [
+                    le1 + aft() * (x0 * c1),
+                    le2 + aft() * (x0 * c2),
+                    le2 + aft() * (x1 * c2),
+                    le1 + aft() * (x1 * c1),
+                ],
             });
         }
         self.strips.push(Strip {
