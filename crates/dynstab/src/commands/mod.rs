@@ -63,6 +63,7 @@ pub mod export_jsbsim;
 pub mod fit_forced;
 pub mod fit_free;
 pub mod fit_static;
+pub mod geometry;
 pub mod import_vspaero;
 pub mod input;
 pub mod model;

@@ -23,6 +23,7 @@ pub mod examples;
 pub mod lattice;
 pub mod polar;
 pub mod spacing;
+pub mod summary;
 pub mod surface;
 pub mod transform;
 

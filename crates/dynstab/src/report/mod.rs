@@ -5,6 +5,9 @@
 
 pub mod figure;
 pub mod figures;
+pub mod mode_shapes;
 #[cfg(feature = "plot")]
 mod render;
+pub mod three_view;
 pub mod time_history;
+pub mod view3d;

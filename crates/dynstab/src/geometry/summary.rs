@@ -1,0 +1,1 @@
+//! The summary of a geometry a user checks a file against. Placeholder.

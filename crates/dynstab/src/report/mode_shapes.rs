@@ -1,0 +1,1 @@
+//! Animated mode shapes and phasor plots for the report. Placeholder.

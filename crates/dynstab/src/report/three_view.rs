@@ -1,0 +1,1 @@
+//! The three-view (top, front, side) drawing of a lattice. Placeholder.
