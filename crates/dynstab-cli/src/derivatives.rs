@@ -42,6 +42,10 @@ pub struct DerivativesArgs {
     /// Write the spanwise loading to this CSV file.
     #[arg(long)]
     pub loading: Option<PathBuf>,
+    /// Draw the spanwise loading (per surface c·cn/c_ref beside the elliptic loading of the
+    /// same lift and span, and the strip cl; AVL's Trefftz plot) to this SVG or PNG file.
+    #[arg(long, value_name = "loading.svg|.png")]
+    pub plot: Option<PathBuf>,
     /// Write an aircraft TOML file with the body-axis derivatives as its [aero] table.
     #[arg(long, value_name = "AIRCRAFT.toml")]
     pub write_aero: Option<PathBuf>,
@@ -95,7 +99,7 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     let files = request.files();
     let inputs = paths(&files);
     // Every destination is checked first, so no file is written if one of them is bad.
-    let outputs: Vec<&Path> = [&args.loading, &args.write_aero]
+    let outputs: Vec<&Path> = [&args.loading, &args.plot, &args.write_aero]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
@@ -119,9 +123,22 @@ pub fn run(args: DerivativesArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.loading {
         csv_out::write_text(path, &inputs, &outcome.span_loading_csv()?)?;
     }
+    if let Some(path) = &args.plot {
+        write_plot(&outcome, path, &inputs)?;
+    }
     if let Some(path) = &args.write_aero {
         csv_out::write_text(path, &inputs, &outcome.aircraft_toml(&request)?)?;
         crate::output::diagnostic(format_args!("wrote {}", path.display()));
     }
+    Ok(())
+}
+
+fn write_plot(
+    outcome: &derivatives::DerivativesOutcome,
+    path: &Path,
+    inputs: &[&Path],
+) -> anyhow::Result<()> {
+    outcome.loading_figure()?.save_unless_input(path, inputs)?;
+    crate::output::diagnostic(format_args!("wrote {}", path.display()));
     Ok(())
 }

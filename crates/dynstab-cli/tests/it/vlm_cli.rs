@@ -186,3 +186,62 @@ fn clear_errors_for_bad_use() {
         .unwrap();
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("Mach 1.5"));
 }
+
+#[test]
+fn loading_plot_draws_every_surface_beside_its_ellipse() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("loading.svg");
+    let png = dir.path().join("loading.png");
+    for path in [&svg, &png] {
+        let out = dynstab()
+            .args(["derivatives", "uav", "--alpha", "4", "--plot"])
+            .arg(path)
+            .output()
+            .unwrap();
+        assert_success(&out);
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // The uav has a wing, a tailplane and a fin: per surface the strips' c·cn/c_ref and their
+    // elliptic comparison, and the strip cl — 9 curves in the series colours (plotters draws
+    // the axes and ticks in black, and a two-point swatch per legend entry).
+    let curves = text
+        .split("<polyline")
+        .skip(1)
+        .filter(|tag| {
+            let tag = &tag[..tag.find('>').unwrap_or(tag.len())];
+            let points = tag.split("points=\"").nth(1).map_or(0, |p| {
+                p.split('"').next().unwrap_or("").split_whitespace().count()
+            });
+            !tag.contains("stroke=\"#000000\"") && points >= 3
+        })
+        .count();
+    assert_eq!(curves, 9, "curves drawn");
+    for title in [
+        "Wing: span loading",
+        "Fin: strip lift coefficient",
+        "c·cn/c_ref",
+    ] {
+        assert!(text.contains(title), "{title}");
+    }
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    // A plot is never written over an input.
+    let geometry = dir.path().join("uav.avl");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/uav.avl"),
+        &geometry,
+    )
+    .unwrap();
+    let out = dynstab()
+        .arg("derivatives")
+        .arg(&geometry)
+        .arg("--plot")
+        .arg(&geometry)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        std::fs::read_to_string(&geometry)
+            .unwrap()
+            .contains("SURFACE")
+    );
+}

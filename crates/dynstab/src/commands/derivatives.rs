@@ -288,6 +288,20 @@ impl DerivativesOutcome {
         ))
     }
 
+    /// The spanwise loading figure (`--plot`): per surface c·cn/c_ref with the elliptic
+    /// loading of the same lift and span, and the strip cl ([`crate::report::span_loading`]);
+    /// refused if any value is not finite.
+    pub fn loading_figure(&self) -> Result<crate::report::figure::Figure> {
+        crate::validity::require_finite(
+            &format!("spanwise loading of {}", self.run.geometry.name),
+            &self.run.analysis.span_loading,
+        )?;
+        Ok(crate::report::span_loading::figure(
+            &self.run.geometry.name,
+            &self.run.analysis.span_loading,
+        ))
+    }
+
     /// The aircraft TOML file (`--write-aero`) of this analysis: the body-axis derivatives as
     /// its `[aero]` table, the mass from the mass file or the request's mass options, the
     /// request's speed and altitude as its condition.

@@ -8,6 +8,7 @@ pub mod figures;
 pub mod mode_shapes;
 #[cfg(feature = "plot")]
 mod render;
+pub mod span_loading;
 pub mod three_view;
 pub mod time_history;
 pub mod view3d;

@@ -38,6 +38,7 @@ mod propulsion_table;
 mod simulate_departure;
 mod simulate_physics;
 mod span_efficiency;
+mod span_loading;
 mod study_html;
 mod uvlm_betadot;
 mod uvlm_far_wake;
