@@ -148,6 +148,8 @@ fn the_navion_report_has_every_section_and_the_levels_of_modes_json() {
         assert_eq!(level, &m["level"].to_string(), "{name}");
     }
     assert_eq!(doc["modes"]["modes"], modes["modes"]);
+    // An aircraft file has no geometry to draw.
+    assert!(!html.contains("<section id=\"geometry\">") && !html.contains("href=\"#geometry\""));
     // Every key channel, each 3-2-1-1 and the gust; the table carries units and provenance.
     assert_eq!(doc["bode"].as_array().unwrap().len(), 7);
     assert_eq!(doc["responses"].as_array().unwrap().len(), 3);
@@ -195,6 +197,14 @@ fn a_geometry_with_a_mass_file_and_a_record_set_make_reports_too() {
     assert_eq!(prov("Cm_alpha"), "steady lattice");
     assert!(prov("Cm_alphadot").as_str().unwrap().starts_with("none"));
     assert_eq!(doc["aircraft"]["condition"]["speed_m_s"], 20.0);
+    // A geometry input opens with its geometry: the 3-D view of the lattice and the span
+    // loading at trim, listed first in the contents.
+    let geometry = &html[html.find("<section id=\"geometry\">").unwrap()..];
+    let geometry = &geometry[..geometry.find("</section>").unwrap()];
+    assert!(geometry.contains("id=\"geometry-view\""));
+    assert!(geometry.contains("data-figure=\"span-loading\""));
+    let toc = &html[html.find("<nav id=\"toc\">").unwrap()..];
+    assert!(toc.find("#geometry").unwrap() < toc.find("#aircraft").unwrap());
 
     let record = ex.join("data/forced-pitch.csv");
     let html = report(

@@ -22,10 +22,11 @@ use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
 use crate::report::figure::{Figure, SeriesStyle, short_number};
 use crate::report::figures::PhaseDisplay;
-use crate::report::{figures, time_history};
+use crate::report::{figures, span_loading, time_history, view3d};
 
 /// The sections of the page: (id, title), in order.
-pub const SECTIONS: [(&str, &str); 12] = [
+pub const SECTIONS: [(&str, &str); 13] = [
+    ("geometry", "Geometry"),
     ("aircraft", "Aircraft and condition"),
     ("derivatives", "Derivatives"),
     ("trim", "Trim"),
@@ -428,6 +429,36 @@ fn modes_section(html: &mut String, r: &StabilityReport) {
     );
 }
 
+/// The geometry section of a geometry input: the three-view, the interactive 3-D view of the
+/// lattice and the span loading of the trimmed lattice (nothing for an aircraft file).
+fn geometry_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
+    let Some(g) = &run.geometry else {
+        return Ok(());
+    };
+    open_section(html, "geometry");
+    let _ = writeln!(
+        html,
+        "<p>{}: {} surfaces in the lattice, {} strips, {} vortices, {} bodies; lengths in the geometry file's unit, body axes (x forward, y right, z down). Reference point (the file's Xref, Yref, Zref) and the mass file's CG are marked. <code>dynstab geometry</code> gives the same views and the summary of every surface.</p>",
+        escape(&g.geometry.name),
+        g.lattice.surfaces.len(),
+        g.lattice.strips.len(),
+        g.lattice.len(),
+        g.lattice.bodies.len()
+    );
+    let scene = view3d::Scene::new(&g.lattice, g.geometry.reference.point, Some(g.cg));
+    html.push_str("<h3>Interactive view</h3>\n<p>Drag to rotate, shift-drag or right-drag to pan, the wheel zooms; a click on a panel names its surface, strip, chord and controls.</p>\n");
+    html.push_str(&view3d::fragment("geometry-view", &scene));
+    html.push_str("\n<h3>Span loading at trim</h3>\n");
+    push_figure(
+        html,
+        "span-loading",
+        &span_loading::figure(&g.geometry.name, &g.span_loading),
+        "Per surface: the strips' c·cn/c_ref (near field, AVL's strip forces) beside the elliptic loading of the same lift and span, and the strip lift coefficient, at the trimmed α and elevator (docs/vlm.md, \"Span loading plot\").",
+    )?;
+    html.push_str("</section>\n");
+    Ok(())
+}
+
 /// The page of a computed report.
 pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     let r = &run.report;
@@ -446,6 +477,10 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     );
     html.push_str("<nav id=\"toc\"><h2>Contents</h2><ol>\n");
     for (id, title) in SECTIONS {
+        // Only a geometry input has a geometry section.
+        if id == "geometry" && run.geometry.is_none() {
+            continue;
+        }
         let _ = writeln!(html, "<li><a href=\"#{id}\">{}</a></li>", escape(title));
     }
     html.push_str("</ol></nav>\n");
@@ -466,6 +501,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
         let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
     }
 
+    geometry_section(&mut html, run)?;
     aircraft_section(&mut html, r);
     derivatives_section(&mut html, r);
     trim_section(&mut html, r);

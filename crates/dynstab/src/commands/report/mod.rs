@@ -26,7 +26,7 @@ use super::modes::{ModesOptions, ModesReport, modes_report};
 use super::simulate::{SimulationSummary, simulation_report};
 use super::trim::{TrimReport, trim_report};
 use super::{CommandOutput, json_value};
-use crate::aero::vlm::Analysis;
+use crate::aero::vlm::{Analysis, StripLoad};
 use crate::aero::{
     AeroInput, Aerodynamics, BETADOT_NAMES, Coefficients, Controls, DERIVATIVE_NAMES,
 };
@@ -37,6 +37,8 @@ use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
     Axis, CycleSelection, ForcedFit, ForcedOptions, ForcedRecord, ReferenceFlow, fit_forced,
 };
+use crate::geometry::Geometry;
+use crate::geometry::lattice::Lattice;
 use crate::io::table::Table;
 use crate::linear::BodePoint;
 use crate::linear::dutch_roll::DutchRollResponse;
@@ -346,6 +348,43 @@ pub struct StabilityReportRun {
     pub record_tables: Vec<Table>,
     /// The angle unit of each record's columns, in order.
     pub record_angles: Vec<AngleUnit>,
+    /// For a geometry input: what the page's geometry section draws (`None` for an aircraft
+    /// file or a built-in aircraft, which have no geometry).
+    pub geometry: Option<GeometryViews>,
+}
+
+/// What the report draws of a geometry input: the geometry as its file gives it (controls
+/// undeflected), its lattice, the CG and the trimmed lattice's span loading.
+#[derive(Debug, Clone)]
+pub struct GeometryViews {
+    /// The geometry as read.
+    pub geometry: Geometry,
+    /// Its lattice (the same discretisation the analysis used).
+    pub lattice: Lattice,
+    /// The mass file's CG in the geometry's length unit (body axes).
+    pub cg: [f64; 3],
+    /// The spanwise loading of the trimmed lattice (at the trim α and elevator).
+    pub span_loading: Vec<StripLoad>,
+}
+
+impl GeometryViews {
+    /// The views of the geometry input `input` (a geometry file or built-in with a mass file),
+    /// whose trimmed lattice analysis is `trimmed`.
+    fn load(input: &AircraftInput, trimmed: &Analysis) -> Result<Option<GeometryViews>> {
+        let Some(mass_path) = &input.mass else {
+            return Ok(None);
+        };
+        let geometry = crate::io::load_geometry(&input.aircraft)?;
+        let mass = crate::io::avl::read_mass(mass_path)?;
+        let lattice = Lattice::build(&geometry)?;
+        let unit = mass.length_unit;
+        Ok(Some(GeometryViews {
+            geometry,
+            lattice,
+            cg: mass.cg.map(|c| c / unit),
+            span_loading: trimmed.span_loading.clone(),
+        }))
+    }
 }
 
 /// The stages of [`stability_report`], for a progress display.
@@ -484,8 +523,11 @@ pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<Re
             })
             .collect(),
     };
-    let run = stability_report(&loaded.aircraft, &source, &options, progress)
+    let mut run = stability_report(&loaded.aircraft, &source, &options, progress)
         .context_with(|| format!("computing the report of '{}'", loaded.aircraft.name))?;
+    if let Some(built) = &loaded.geometry {
+        run.geometry = GeometryViews::load(&request.aircraft, &built.trim.analysis)?;
+    }
     Ok(ReportOutcome { loaded, run })
 }
 
@@ -1061,6 +1103,7 @@ pub fn stability_report(
         dutch_roll_response,
         record_tables,
         record_angles: options.records.iter().map(|r| r.angles).collect(),
+        geometry: None,
     })
 }
 
