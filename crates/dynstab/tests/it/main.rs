@@ -45,6 +45,7 @@ mod uvlm_guards;
 mod uvlm_properties;
 mod uvlm_pterasoftware;
 mod uvlm_theodorsen;
+mod view3d;
 mod vlm_avl_body;
 mod vlm_avl_cdcl;
 mod vlm_avl_core;
