@@ -25,11 +25,11 @@
   var LIGHT = [-0.36, 0.48, 0.8];
   var SEG_LEG = 0, SEG_NORMAL = 1, SEG_BODY = 2;
   var SEG_STYLE = [
-    { colour: "rgba(110, 80, 170, 0.75)", width: 0.8 },
+    { colour: "rgba(110, 80, 170, 0.45)", width: 0.7 },
     { colour: "#b01818", width: 1.0 },
     { colour: "#37474f", width: 1.0 }
   ];
-  var LEG_PIECES = 6, RING_SIDES = 20, ENVELOPE_LINES = 8;
+  var LEG_PIECES = 6, RING_SIDES = 24, ENVELOPE_LINES = 8; // RING_SIDES a multiple of ENVELOPE_LINES
   var views = {};
 
   function hexRgb(hex) {
@@ -174,7 +174,7 @@
       }
       for (j = 0; j + 1 < m; j++) {
         for (var e = 0; e < ENVELOPE_LINES; e++) {
-          var k2 = e * RING_SIDES / ENVELOPE_LINES;
+          var k2 = Math.round(e * RING_SIDES / ENVELOPE_LINES);
           seg(rings[j][k2], rings[j + 1][k2], SEG_BODY);
         }
       }
@@ -469,8 +469,9 @@
       if (drag.pan) {
         self.panX += dx; self.panY += dy;
       } else {
-        // The aircraft turns with the pointer: a drag to the right turns its nose to the right.
-        self.yaw = ((self.yaw - 0.4 * dx + 540) % 360) - 180;
+        // The lattice turns with the pointer (its near side follows the drag): a drag to the
+        // right moves the viewer to its left, round the vertical axis.
+        self.yaw = ((self.yaw + 0.4 * dx + 540) % 360) - 180;
         self.pitch = Math.max(-90, Math.min(90, self.pitch + 0.4 * dy));
       }
       self.request();
