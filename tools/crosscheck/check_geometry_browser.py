@@ -267,6 +267,7 @@ def check_page(browser, html_path, artefacts):
         except Exception:  # noqa: BLE001 - reported as a failure with the page's own error
             fail(case, f"view {view_id} never rendered: {attrs(page, view_id).get('error')}")
             continue
+        failures_before = len(FAILURES)
         page.locator(f"#{view_id}").scroll_into_view_if_needed()
         shots = Shots(page, view_id, artefacts)
         initial = shots.take("initial")
@@ -277,6 +278,8 @@ def check_page(browser, html_path, artefacts):
         target = check_pick(page, view_id, shots)
         toggle = check_views_and_toggles(page, view_id, shots)
         check_print(page, view_id)
+        if len(FAILURES) > failures_before:
+            continue
         print(f"ok   {case} view {view_id}: {ink:.1%} ink, {colours} colours; drag Δ {drag:.1f}, "
               f"zoom Δ {zoom:.1f}, panels-off Δ {toggle:.1f}; picked panel {target['index']} "
               f"of {target['surface']}")

@@ -374,20 +374,13 @@
     ctx.stroke();
   };
 
-  // The reference point (a circled cross) and the CG (the quartered disc), on top.
+  // The CG (the quartered disc) and the reference point (a circled cross, drawn last so that it
+  // shows when the two coincide), on top of everything.
   View.prototype.drawMarks = function (cam, s, o) {
     var ctx = this.ctx, raw = this.d.raw;
-    var ref = this.toScreen((raw.reference_point || [0, 0, 0]).map(num), cam, s, o);
     ctx.strokeStyle = "#000";
     ctx.lineWidth = 1.2;
-    ctx.beginPath();
-    ctx.arc(ref[0], ref[1], 6, 0, 2 * Math.PI);
-    ctx.moveTo(ref[0] - 6, ref[1]); ctx.lineTo(ref[0] + 6, ref[1]);
-    ctx.moveTo(ref[0], ref[1] - 6); ctx.lineTo(ref[0], ref[1] + 6);
-    ctx.stroke();
-    ctx.fillStyle = "#000";
     ctx.font = "11px sans-serif";
-    ctx.fillText("ref", ref[0] + 8, ref[1] - 6);
     if (raw.cg) {
       var g = this.toScreen(raw.cg.map(num), cam, s, o);
       ctx.beginPath(); ctx.arc(g[0], g[1], 7, 0, 2 * Math.PI); ctx.fillStyle = "#fff"; ctx.fill(); ctx.stroke();
@@ -396,6 +389,14 @@
       ctx.beginPath(); ctx.moveTo(g[0], g[1]); ctx.arc(g[0], g[1], 7, Math.PI / 2, Math.PI); ctx.closePath(); ctx.fill();
       ctx.fillText("CG", g[0] + 9, g[1] + 12);
     }
+    var ref = this.toScreen((raw.reference_point || [0, 0, 0]).map(num), cam, s, o);
+    ctx.beginPath();
+    ctx.arc(ref[0], ref[1], 6, 0, 2 * Math.PI);
+    ctx.moveTo(ref[0] - 9, ref[1]); ctx.lineTo(ref[0] + 9, ref[1]);
+    ctx.moveTo(ref[0], ref[1] - 9); ctx.lineTo(ref[0], ref[1] + 9);
+    ctx.stroke();
+    ctx.fillStyle = "#000";
+    ctx.fillText("ref", ref[0] + 9, ref[1] - 6);
   };
 
   // Body axes x (forward), y (right), z (down) in the lower left corner.
