@@ -10,7 +10,10 @@ network, no external asset); every section of the table of contents present; eve
 <svg> with a non-empty box and exactly the number of curves it declares (polylines of three or
 more points that are not grey guides); the flying-qualities levels equal those of
 `dynstab modes --json` on the same input; the embedded JSON parses and names the aircraft; a
-full-page screenshot is not blank. The file text itself must hold no external reference.
+full-page screenshot is not blank; every mode's animation (script#dynstab-mode-shapes, one
+div.mode-shape each) plays on load, stops when paused, advances its data-frame and data-time and
+changes its canvas over 0.5 s, and shows frame 0 when printed. The file text itself must hold
+no external reference (scripts inline only: no src, no URL, nothing fetched).
 
 Chromium: Debian's `chromium` (/usr/bin/chromium, or $CHROMIUM); playwright from PyPI drives it
 (`playwright install` is not needed). Exits non-zero on any failure.
@@ -64,9 +67,14 @@ def external_references(text):
     found += re.findall(r"url\s*\(", text)
     found += re.findall(r"@import", text)
     found += re.findall(r"<link\b", text)
-    for m in re.finditer(r"<script\b([^>]*)>", text):
-        if 'type="application/json"' not in m.group(1):
-            found.append(m.group(0))
+    # Scripts: inline only (no src), and no script that names a URL or fetches anything.
+    for m in re.finditer(r"<script\b([^>]*)>(.*?)</script>", text, re.S):
+        attributes, body = m.group(1), m.group(2)
+        if re.search(r"\bsrc\b", attributes):
+            found.append(f"<script{attributes}>")
+        elif 'type="application/json"' not in attributes:
+            for bad in re.findall(r"https?://|\bfetch\s*\(|XMLHttpRequest|\bimport\s*\(|WebSocket|sendBeacon", body):
+                found.append(f"script uses {bad}")
     return found
 
 
@@ -79,6 +87,79 @@ def screenshot_is_blank(png_path):
     non_white = sum(1 for p in pixels if min(p) < 235)
     colours = len(set(p for p in pixels))
     return non_white < 0.01 * len(pixels) or colours < 20, non_white / len(pixels), colours
+
+
+ANIMATIONS_JS = """() => Array.from(document.querySelectorAll('div.mode-shape')).map(el => {
+    const c = el.querySelector('canvas');
+    const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let ink = 0;
+    for (let i = 0; i < px.length; i += 4) { if (Math.min(px[i], px[i + 1], px[i + 2]) < 200) ink++; }
+    return {mode: el.dataset.mode, index: Number(el.dataset.index), frame: Number(el.dataset.frame),
+            time: Number(el.dataset.time), playing: el.dataset.playing,
+            pixels: c.toDataURL(), ink: ink / (px.length / 4)};
+})"""
+
+
+def check_mode_animations(page, case):
+    """Every mode's animation: one per mode of script#dynstab-mode-shapes, playing on load;
+    pause stops it; from frame 0, playing for 0.5 s advances data-frame and data-time (the
+    frame's own time) and changes the canvas pixels; the print hooks show frame 0."""
+    shapes = page.evaluate(
+        "JSON.parse(document.getElementById('dynstab-mode-shapes').textContent)")
+    modes = page.evaluate("JSON.parse(document.getElementById('dynstab-data').textContent).modes.modes")
+    if len(shapes["modes"]) != len(modes) or not modes:
+        fail(case, f"{len(shapes['modes'])} mode shapes for {len(modes)} modes")
+        return
+    first = page.evaluate(ANIMATIONS_JS)
+    if len(first) != len(modes):
+        fail(case, f"{len(first)} animations on the page for {len(modes)} modes")
+        return
+    if any(a["playing"] != "true" for a in first):
+        fail(case, f"not every animation plays on load: {[a['playing'] for a in first]}")
+    # Pause every animation: its frame stays.
+    page.evaluate("() => document.querySelectorAll('div.mode-shape').forEach(el => "
+                  "{ if (el.dataset.playing === 'true') el.querySelector('.mode-play').click(); })")
+    paused = page.evaluate(ANIMATIONS_JS)
+    page.wait_for_timeout(400)
+    still = page.evaluate(ANIMATIONS_JS)
+    for a, b in zip(paused, still):
+        if a["playing"] != "false" or a["frame"] != b["frame"] or a["pixels"] != b["pixels"]:
+            fail(case, f"{a['mode']}: pause does not stop it (frame {a['frame']} → {b['frame']})")
+    # From frame 0 (the scrubber), play for 0.5 s.
+    page.evaluate("""() => document.querySelectorAll('div.mode-shape').forEach(el => {
+        const s = el.querySelector('.mode-scrub'); s.value = '0';
+        s.dispatchEvent(new Event('input')); })""")
+    start = page.evaluate(ANIMATIONS_JS)
+    page.evaluate("() => document.querySelectorAll('div.mode-shape .mode-play').forEach(b => b.click())")
+    page.wait_for_timeout(500)
+    moved = page.evaluate(ANIMATIONS_JS)
+    for a, b in zip(start, moved):
+        shape = shapes["modes"][a["index"]]
+        if a["frame"] != 0 or a["time"] != 0:
+            fail(case, f"{a['mode']}: the scrubber did not go to frame 0")
+        if a["ink"] < 0.002:
+            fail(case, f"{a['mode']}: frame 0 is blank ({a['ink']:.3%} ink)")
+        if not (b["frame"] > a["frame"] and b["time"] > a["time"]):
+            fail(case, f"{a['mode']}: did not advance in 0.5 s (frame {a['frame']} → {b['frame']})")
+        if b["pixels"] == a["pixels"]:
+            fail(case, f"{a['mode']}: the canvas did not change while playing")
+        if abs(b["time"] - shape["time_s"][b["frame"]]) > 1e-12:
+            fail(case, f"{a['mode']}: data-time {b['time']} is not frame {b['frame']}'s time")
+    # Printing: frame 0 of every animation, controls hidden; then they play on.
+    page.evaluate("() => window.dispatchEvent(new Event('beforeprint'))")
+    printed = page.evaluate(ANIMATIONS_JS)
+    if any(a["frame"] != 0 or a["pixels"] != s["pixels"] for a, s in zip(printed, start)):
+        fail(case, "printing does not show frame 0 of every animation")
+    page.emulate_media(media="print")
+    shown = page.evaluate("() => Array.from(document.querySelectorAll('.mode-controls'))"
+                          ".filter(c => getComputedStyle(c).display !== 'none').length")
+    if shown:
+        fail(case, f"{shown} animation controls are printed")
+    page.emulate_media(media="screen")
+    page.evaluate("() => window.dispatchEvent(new Event('afterprint'))")
+    if any(a["playing"] != "true" for a in page.evaluate(ANIMATIONS_JS)):
+        fail(case, "the animations do not resume after printing")
+    print(f"     {case}: {len(moved)} mode animations advance, pause and print")
 
 
 def check_page(browser, case, html_path, modes_json, workdir):
@@ -200,6 +281,11 @@ def check_page(browser, case, html_path, modes_json, workdir):
             cycles = data["records"][0]["fit"]["coefficients"]["Cm"]["per_cycle"]
             if not all(c.get("t_end_s", 0) > c.get("t_start_s", 0) for c in cycles):
                 fail(case, "embedded per-cycle t_start_s/t_end_s missing or out of order")
+
+    seen = len(errors)
+    check_mode_animations(page, case)
+    if len(errors) > seen:
+        fail(case, f"console errors while the animations played: {errors[seen:]}")
 
     shot = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.png"
     page.screenshot(path=str(shot), full_page=True)

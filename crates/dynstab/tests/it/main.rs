@@ -31,6 +31,7 @@ mod geometry_transform;
 mod interop_read;
 mod linear_disturbances;
 mod linear_modes;
+mod mode_shapes;
 mod properties_aircraft;
 mod properties_csv;
 mod properties_lattice;

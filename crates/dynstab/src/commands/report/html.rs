@@ -1,5 +1,6 @@
 //! The stability report as one self-contained HTML page: inline CSS and inline SVG figures,
-//! no script that runs, no external reference of any kind (it opens offline and prints
+//! one inline script (the mode-shape animations, [`mode_shapes::SCRIPT`]; no source, no
+//! network), no external reference of any kind (it opens offline and prints
 //! cleanly), and the full [`StabilityReport`] document embedded as JSON
 //! (`<script type="application/json" id="dynstab-data">`) for programs. Compiled with the
 //! default `plot` feature (the figures are drawn by [`Figure::to_svg`]).
@@ -22,6 +23,7 @@ use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
 use crate::report::figure::{Figure, SeriesStyle, short_number};
 use crate::report::figures::PhaseDisplay;
+use crate::report::mode_shapes::{self, ModeShapes, ShapeReference};
 use crate::report::{figures, time_history};
 
 /// The sections of the page: (id, title), in order.
@@ -62,7 +64,15 @@ pre { white-space: pre-wrap; background: #f7f7f7; padding: 0.8em; font-size: 0.8
 .warning { color: #7a1010; background: #fdeaea; padding: 0.3em 0.6em; border-left: 3px solid #d62728; }
 .flag { color: #7a1010; background: #fdeaea; padding: 0.3em 0.6em; border-left: 3px solid #d62728; font-weight: bold; }
 figure.plot[data-width="page"] svg { width: 100%; }
+div.mode-shape { display: grid; grid-template-columns: minmax(0, 580px) minmax(0, 440px); gap: 0.4em 1.5em; align-items: start; margin: 0.5em 0 1.5em; page-break-inside: avoid; break-inside: avoid; }
+div.mode-shape h4 { grid-column: 1 / -1; margin: 0.4em 0 0; }
+div.mode-shape canvas { max-width: 100%; border: 1px solid #e4e4e4; display: block; }
+.mode-controls { font-size: 0.88em; margin-top: 0.3em; display: flex; flex-wrap: wrap; gap: 0.3em 0.8em; align-items: center; }
+.mode-controls .mode-t, .mode-controls .mode-k { font-variant-numeric: tabular-nums; min-width: 6.5em; }
+.mode-caption { font-size: 0.85em; color: #444; margin: 0.3em 0; }
+div.mode-phasors figure.plot { margin: 0 0 0.4em; }
 @media print {
+  .mode-controls { display: none; }
   body { max-width: none; padding: 0; }
   section { page-break-before: auto; }
   h2 { page-break-after: avoid; break-after: avoid; }
@@ -339,7 +349,8 @@ fn level_cell(level: Level) -> String {
     )
 }
 
-fn modes_section(html: &mut String, r: &StabilityReport) {
+fn modes_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
+    let r = &run.report;
     open_section(html, "modes");
     let m = &r.modes;
     html.push_str(
@@ -422,10 +433,95 @@ fn modes_section(html: &mut String, r: &StabilityReport) {
     }
     let _ = writeln!(
         html,
-        "<p>Linearization check: numerical Jacobian of the 6-DOF against the textbook state space, largest relative difference {:.1e}.</p>\n</section>",
+        "<p>Linearization check: numerical Jacobian of the 6-DOF against the textbook state space, largest relative difference {:.1e}.</p>",
         m.linearization_check
             .jacobian_vs_textbook_max_relative_difference
     );
+    mode_shapes_block(html, run)?;
+    html.push_str("</section>\n");
+    Ok(())
+}
+
+/// The mode shapes: per mode an animation (canvas and controls), its phasor plot and table;
+/// the data as `script#dynstab-mode-shapes` and the one script that plays them
+/// ([`mode_shapes::SCRIPT`]).
+fn mode_shapes_block(html: &mut String, run: &StabilityReportRun) -> Result<()> {
+    let r = &run.report;
+    html.push_str("<h3 id=\"mode-shapes\">Mode shapes</h3>\n");
+    let t = &r.modes.trim;
+    let shapes = ModeShapes::new(
+        &r.modes.modes,
+        ShapeReference {
+            speed_m_s: t.speed,
+            alpha0_rad: t.alpha,
+            theta0_rad: t.theta,
+        },
+        run.mode_outline.clone(),
+    )?;
+    for n in &shapes.notes {
+        let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
+    }
+    if shapes.modes.is_empty() {
+        html.push_str("<p class=\"note\">No mode has an eigenvector to animate: no mode shape is drawn.</p>\n");
+        return Ok(());
+    }
+    let _ = writeln!(
+        html,
+        "<p>Each mode moves {} along the real part of its eigenvector, x(t) = A·Re(v e^{{λt}}), A chosen so the largest angle shown (α, θ; β, φ, ψ) peaks at {}°; grey: the undisturbed aircraft at its trim attitude, blue: the path of the CG relative to the trimmed flight. Oblique view, body axes x forward, y right, z down; the time runs at the chosen scale (×1 real time), over two damped periods (oscillatory modes) or three time constants (real roots; at most 60 s). Phasors: the eigenvector's components in the complex plane (the largest is 1 at 0°; states scaled as in the modes table: û = Δu/V0, α = Δw/V0, β = Δv/V0). docs/report.md, \"Mode shapes\".</p>",
+        escape(&shapes.outline.description),
+        mode_shapes::PEAK_ANGLE_DEG
+    );
+    html.push_str("<noscript><p class=\"note\">The animations need JavaScript; the phasor plots and tables hold the eigenvectors.</p></noscript>\n");
+    for (i, s) in shapes.modes.iter().enumerate() {
+        let l = s.eigenvalue;
+        let _ = writeln!(
+            html,
+            "<div class=\"mode-shape\" id=\"mode-shape-{0}\" data-mode=\"{0}\" data-index=\"{i}\" data-frames=\"{1}\" data-frame=\"0\" data-time=\"0\" data-playing=\"false\">\n<h4>{2}: λ = {3}{4} 1/s</h4>\n<div class=\"mode-animation\"><canvas width=\"560\" height=\"360\" role=\"img\" aria-label=\"{2} mode shape\"></canvas>\n<div class=\"mode-controls\"><button type=\"button\" class=\"mode-play\">Play</button> <label>speed <select class=\"mode-scale\"></select></label> <label><input type=\"checkbox\" class=\"mode-translate\"> translation</label> <input type=\"range\" class=\"mode-scrub\" min=\"0\" max=\"{5}\" value=\"0\" aria-label=\"frame\"> <span class=\"mode-t\">t = 0 s</span> <span class=\"mode-k\">frame 1/{1}</span></div>\n<p class=\"mode-caption\">A = {6}: {7}; window {8}; {1} frames.</p></div>",
+            s.mode,
+            s.time_s.len(),
+            escape(&s.mode.replace('_', " ")),
+            num(l[0]),
+            if l[1] != 0.0 {
+                format!(" ± {}i", num(l[1].abs()))
+            } else {
+                String::new()
+            },
+            s.time_s.len().saturating_sub(1),
+            num(s.amplitude),
+            escape(&s.amplitude_basis),
+            escape(&s.window_basis)
+        );
+        html.push_str("<div class=\"mode-phasors\">\n");
+        push_figure(
+            html,
+            &format!("phasors-{}", s.mode),
+            &mode_shapes::phasor_figure(&r.aircraft.name, s),
+            "Eigenvector components: magnitude and phase (deg) in the complex plane; unit circle grey.",
+        )?;
+        html.push_str("<table class=\"phasors\">\n<tr><th>state</th><th>unit</th><th>|v|</th><th>phase (deg)</th><th>Re</th><th>Im</th></tr>\n");
+        for p in &s.phasors {
+            let _ = writeln!(
+                html,
+                "<tr data-state=\"{0}\"><td>{0}</td><td>{1}</td><td class=\"num\">{2}</td><td class=\"num\">{3}</td><td class=\"num\">{4}</td><td class=\"num\">{5}</td></tr>",
+                escape(&p.state),
+                p.unit,
+                num(p.magnitude),
+                num(p.phase_deg),
+                num(p.re),
+                num(p.im)
+            );
+        }
+        html.push_str("</table></div>\n</div>\n");
+    }
+    let json = serde_json::to_string(&shapes)
+        .map_err(|e| Error::Plot(format!("mode shapes JSON: {e}")))?
+        .replace("</", "<\\/");
+    let _ = writeln!(
+        html,
+        "<script type=\"application/json\" id=\"dynstab-mode-shapes\">{json}</script>\n<script>{}</script>",
+        mode_shapes::SCRIPT
+    );
+    Ok(())
 }
 
 /// The page of a computed report.
@@ -469,7 +565,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     aircraft_section(&mut html, r);
     derivatives_section(&mut html, r);
     trim_section(&mut html, r);
-    modes_section(&mut html, r);
+    modes_section(&mut html, run)?;
 
     open_section(&mut html, "s-plane");
     push_figure(

@@ -40,6 +40,7 @@ use crate::estimate::forced::{
 use crate::io::table::Table;
 use crate::linear::BodePoint;
 use crate::linear::dutch_roll::DutchRollResponse;
+use crate::report::mode_shapes::Outline;
 use crate::scenario::Scenario;
 use crate::sweep::DEPARTURE_ANGLE_DEG;
 use crate::trim::Trim;
@@ -346,6 +347,9 @@ pub struct StabilityReportRun {
     pub record_tables: Vec<Table>,
     /// The angle unit of each record's columns, in order.
     pub record_angles: Vec<AngleUnit>,
+    /// The outline the mode-shape animations move: the geometry's lattice for a geometry
+    /// input ([`run`] sets it), a generic one from the span and chord otherwise.
+    pub mode_outline: Outline,
 }
 
 /// The stages of [`stability_report`], for a progress display.
@@ -484,9 +488,29 @@ pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<Re
             })
             .collect(),
     };
-    let run = stability_report(&loaded.aircraft, &source, &options, progress)
+    let mut run = stability_report(&loaded.aircraft, &source, &options, progress)
         .context_with(|| format!("computing the report of '{}'", loaded.aircraft.name))?;
+    if loaded.geometry.is_some() {
+        run.mode_outline = lattice_outline(request)
+            .context_with(|| format!("the outline of '{}'", request.aircraft.aircraft))?;
+    }
     Ok(ReportOutcome { loaded, run })
+}
+
+/// The mode-shape outline of a geometry input: its lattice (built again from the files: the
+/// loaded aircraft keeps the lattice's analysis, not its panels) about the mass file's CG.
+fn lattice_outline(request: &ReportRequest) -> Result<Outline> {
+    let geometry = crate::io::load_geometry(&request.aircraft.aircraft)?;
+    let mass = match &request.aircraft.mass {
+        Some(path) => crate::io::avl::read_mass(path)?,
+        None => {
+            return Err(Error::InvalidInput(
+                "a geometry's outline needs its mass file (the CG)".into(),
+            ));
+        }
+    };
+    let lattice = crate::geometry::Lattice::build(&geometry)?;
+    Ok(Outline::from_lattice(&lattice, mass.length_unit, mass.cg))
 }
 
 /// Unit of an `[aero]` derivative by its name (docs/conventions.md: per radian; rates
@@ -1059,6 +1083,11 @@ pub fn stability_report(
         response_trajectories,
         gust_trajectory,
         dutch_roll_response,
+        mode_outline: Outline::generic(
+            aircraft.reference.span,
+            aircraft.reference.chord,
+            aircraft.xcg(),
+        ),
         record_tables,
         record_angles: options.records.iter().map(|r| r.angles).collect(),
     })
