@@ -107,7 +107,9 @@
       var p = this.shape.position_m[k];
       reach = Math.max(reach, Math.hypot(p[0], p[1], p[2]));
     }
-    return reach <= 4 * size;
+    // An oscillation's offsets (a phugoid's climb and fall) are the point of the picture:
+    // shown up to 20 aircraft sizes; a real root's only up to 4.
+    return reach <= (this.shape.eigenvalue[1] !== 0 ? 20 : 4) * size;
   };
   Anim.prototype.pose = function (k) {
     var a = this.shape.attitude_rad[k];
@@ -184,6 +186,22 @@
     var t = this.shape.time_s[k];
     c.fillText(this.shape.mode.replace(/_/g, " ") + "   t = " + t.toFixed(2) + " s   frame " +
       (k + 1) + "/" + this.n + (this.translate ? "" : "   (rotation only)"), 12, 18);
+    c.fillText(this.readout(k), 12, 34);
+  };
+  // The frame's speed, height and sideways offsets and attitude, in words.
+  Anim.prototype.readout = function (k) {
+    var s = this.shape, a = s.attitude_rad[k], deg = 180 / Math.PI, parts = [];
+    var iu = s.states.indexOf("u/V0");
+    if (iu >= 0) { parts.push("\u0394u = " + (100 * s.displacement[iu][k]).toFixed(1) + " % V0"); }
+    if (s.axis === "longitudinal") {
+      parts.push("\u0394\u03b8 = " + (a[1] * deg).toFixed(1) + "\u00b0");
+      if (s.position_m) { parts.push("\u0394h = " + (-s.position_m[k][2]).toFixed(2) + " m"); }
+    } else {
+      parts.push("\u0394\u03c6 = " + (a[0] * deg).toFixed(1) + "\u00b0",
+        "\u0394\u03c8 = " + (a[2] * deg).toFixed(1) + "\u00b0");
+      if (s.position_m) { parts.push("\u0394y = " + s.position_m[k][1].toFixed(2) + " m"); }
+    }
+    return parts.join("   ");
   };
   Anim.prototype.show = function (k) {
     if (k !== this.frame) {
