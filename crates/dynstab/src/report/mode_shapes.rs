@@ -191,10 +191,10 @@ pub struct ModeShapes {
 impl ModeShapes {
     /// The animation data of `modes` about `reference`, drawing `outline`.
     pub fn new(modes: &[Mode], reference: ShapeReference, outline: Outline) -> Result<ModeShapes> {
-        if !(reference.speed_m_s.is_finite() && reference.speed_m_s > 0.0)
-            || !reference.alpha0_rad.is_finite()
-            || !(reference.theta0_rad.is_finite() && reference.theta0_rad.cos() > 1e-6)
-        {
+        let r = &reference;
+        let finite =
+            r.speed_m_s.is_finite() && r.alpha0_rad.is_finite() && r.theta0_rad.is_finite();
+        if !(finite && r.speed_m_s > 0.0 && r.theta0_rad.cos() > 1e-6) {
             return Err(Error::InvalidInput(format!(
                 "mode shapes need a finite trim with V0 > 0 and |θ0| < 90°, got {reference:?}"
             )));
