@@ -136,7 +136,7 @@ pub struct ModeShape {
     pub window_basis: String,
     /// Frame times t_k, s, from 0.
     pub time_s: Vec<f64>,
-    /// displacement[i][k] = A·Re(v_i e^{λ t_k}), state i in its unit.
+    /// `displacement[i][k]` = A·Re(v_i e^{λ t_k}), state i in its unit.
     pub displacement: Vec<Vec<f64>>,
     /// Attitude perturbation (Δφ, Δθ, Δψ) per frame, rad.
     pub attitude_rad: Vec<[f64; 3]>,
