@@ -99,7 +99,7 @@ fn assert_structure(html: &str) {
         );
         assert!(html.contains(&format!("<a href=\"#{id}\">")), "toc {id}");
     }
-    // Self-contained: nothing is loaded from anywhere, the only script is the JSON data.
+    // Self-contained: nothing is loaded from anywhere.
     for bad in ["src=", "<link", "url(", "@import", "http://", "https://"] {
         let hits: Vec<_> = html
             .match_indices(bad)
@@ -109,7 +109,14 @@ fn assert_structure(html: &str) {
             .collect();
         assert!(hits.is_empty(), "external reference '{bad}'");
     }
-    assert_eq!(html.matches("<script").count(), 1);
+    // Scripts are inline: the JSON data blocks and the scripts of the views, none with a src.
+    for (i, _) in html.match_indices("<script") {
+        let tag = &html[i..i + html[i..].find('>').unwrap() + 1];
+        assert!(
+            tag == "<script>" || tag.contains("type=\"application/json\""),
+            "{tag}"
+        );
+    }
     // Every figure declares at least one curve or ×, and holds an SVG.
     let figures = html.matches("<figure class=\"plot\"").count();
     assert!(figures >= 12, "{figures} figures");

@@ -42,6 +42,7 @@ use crate::geometry::lattice::Lattice;
 use crate::io::table::Table;
 use crate::linear::BodePoint;
 use crate::linear::dutch_roll::DutchRollResponse;
+use crate::report::mode_shapes::Outline;
 use crate::scenario::Scenario;
 use crate::sweep::DEPARTURE_ANGLE_DEG;
 use crate::trim::Trim;
@@ -351,6 +352,9 @@ pub struct StabilityReportRun {
     /// For a geometry input: what the page's geometry section draws (`None` for an aircraft
     /// file or a built-in aircraft, which have no geometry).
     pub geometry: Option<GeometryViews>,
+    /// The outline the mode-shape animations move: the geometry's lattice for a geometry
+    /// input ([`run`] sets it), a generic one from the span and chord otherwise.
+    pub mode_outline: Outline,
 }
 
 /// What the report draws of a geometry input: the geometry as its file gives it (controls
@@ -363,6 +367,8 @@ pub struct GeometryViews {
     pub lattice: Lattice,
     /// The mass file's CG in the geometry's length unit (body axes).
     pub cg: [f64; 3],
+    /// Metres per geometry length unit (the mass file's Lunit).
+    pub length_unit_m: f64,
     /// The spanwise loading of the trimmed lattice (at the trim α and elevator).
     pub span_loading: Vec<StripLoad>,
 }
@@ -382,6 +388,7 @@ impl GeometryViews {
             geometry,
             lattice,
             cg: mass.cg.map(|c| c / unit),
+            length_unit_m: unit,
             span_loading: trimmed.span_loading.clone(),
         }))
     }
@@ -526,7 +533,13 @@ pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<Re
     let mut run = stability_report(&loaded.aircraft, &source, &options, progress)
         .context_with(|| format!("computing the report of '{}'", loaded.aircraft.name))?;
     if let Some(built) = &loaded.geometry {
-        run.geometry = GeometryViews::load(&request.aircraft, &built.trim.analysis)?;
+        let views = GeometryViews::load(&request.aircraft, &built.trim.analysis)
+            .context_with(|| format!("the geometry views of '{}'", request.aircraft.aircraft))?;
+        if let Some(v) = &views {
+            let cg_m = v.cg.map(|c| c * v.length_unit_m);
+            run.mode_outline = Outline::from_lattice(&v.lattice, v.length_unit_m, cg_m);
+        }
+        run.geometry = views;
     }
     Ok(ReportOutcome { loaded, run })
 }
@@ -1101,6 +1114,11 @@ pub fn stability_report(
         response_trajectories,
         gust_trajectory,
         dutch_roll_response,
+        mode_outline: Outline::generic(
+            aircraft.reference.span,
+            aircraft.reference.chord,
+            aircraft.xcg(),
+        ),
         record_tables,
         record_angles: options.records.iter().map(|r| r.angles).collect(),
         geometry: None,
