@@ -146,8 +146,9 @@ fn the_navion_report_has_every_section_and_the_levels_of_modes_json() {
     let modes: Value = serde_json::from_slice(&out.stdout).unwrap();
     let fq = modes["flying_qualities"]["modes"].as_array().unwrap();
     assert!(!fq.is_empty());
-    let shown_modes = attributes(&html, "data-mode");
-    assert_eq!(shown_modes.len(), fq.len());
+    // One row of the levels table per graded mode (the mode-shape animations carry
+    // data-mode too).
+    assert_eq!(html.matches("<tr data-mode=\"").count(), fq.len());
     for m in fq {
         let name = m["mode"].as_str().unwrap();
         let row = html.find(&format!("<tr data-mode=\"{name}\"")).unwrap();
