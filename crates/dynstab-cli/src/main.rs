@@ -11,6 +11,7 @@ mod derivatives;
 mod dutch_roll;
 mod export;
 mod fit;
+mod geometry;
 mod import;
 mod list;
 mod modes;
@@ -45,6 +46,8 @@ enum Command {
     Conventions,
     /// Stability and control derivatives of a geometry (AVL file, TOML or built-in) by the vortex lattice.
     Derivatives(derivatives::DerivativesArgs),
+    /// Summary, three-view (--plot) and 3-D view (--html) of a geometry (AVL file, TOML or built-in).
+    Geometry(geometry::GeometryArgs),
     /// Trim, linearize and name the eigenmodes; MIL-F-8785C flying-qualities levels.
     Modes(modes::ModesArgs),
     /// Transfer function and Bode response from one input to one output.
@@ -117,6 +120,7 @@ fn main() {
         Command::Sweep(args) => sweep::run(args),
         Command::Conventions => conventions::run(),
         Command::Derivatives(args) => derivatives::run(args),
+        Command::Geometry(args) => geometry::run(args),
         Command::Modes(args) => modes::run(args),
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),

@@ -144,9 +144,8 @@ impl CommandOutput for GeometryOutcome {
     }
 
     fn notes(&self) -> Vec<String> {
-        let mut notes = self.notes.clone();
-        notes.extend(self.summary.reference.notes.iter().cloned());
-        notes
+        // The reference notes are part of the text (beside the reference table).
+        self.notes.clone()
     }
 }
 
@@ -155,9 +154,12 @@ fn num(v: f64) -> String {
     crate::report::figure::short_number(v, 6)
 }
 
-/// A point as (x, y, z).
+/// A point as (x, y, z); a coordinate below 10⁻¹² of the point's size is the round-off of a
+/// sum that cancels (a mirrored surface's centroid y) and is shown as 0.
 fn point(p: [f64; 3]) -> String {
-    format!("({}, {}, {})", num(p[0]), num(p[1]), num(p[2]))
+    let size = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let c = |v: f64| num(if v.abs() < 1e-12 * size { 0.0 } else { v });
+    format!("({}, {}, {})", c(p[0]), c(p[1]), c(p[2]))
 }
 
 /// Right-aligned columns; the first column left-aligned.
@@ -209,6 +211,7 @@ pub fn text(s: &GeometrySummary) -> String {
                 num(x.span),
                 num(x.projected_span),
                 num(x.area),
+                num(x.planform_area),
                 num(x.mac),
                 num(x.aspect_ratio),
                 point(x.centroid),
@@ -224,6 +227,7 @@ pub fn text(s: &GeometrySummary) -> String {
             "span",
             "y-extent",
             "area",
+            "planform",
             "MAC",
             "AR",
             "centroid (x, y, z)",

@@ -288,7 +288,8 @@ impl ThreeView {
             Label {
                 x: MARGIN,
                 y: 32.0,
-                size: 22.0,
+                // A long AVL title gets a smaller font (DejaVu Sans is about 0.55 em a glyph).
+                size: (22.0f64).min((width - 2.0 * MARGIN) / (0.55 * title.chars().count() as f64)),
                 text: title,
             },
             Label {
@@ -484,7 +485,10 @@ fn add_bodies(view: &mut View, lattice: &Lattice) {
                     .radii
                     .iter()
                     .enumerate()
-                    .fold((0, 0.0), |acc, (k, &r)| if r > acc.1 { (k, r) } else { acc });
+                    .fold(
+                        (0, 0.0),
+                        |acc, (k, &r)| if r > acc.1 { (k, r) } else { acc },
+                    );
                 if let Some(n) = nodes.get(k) {
                     view.items.push(Item::Circle {
                         body: body.name.clone(),
@@ -726,7 +730,11 @@ fn svg_item(out: &mut String, item: &Item) {
                     out,
                     "<polygon data-panel=\"{index}\" data-surface=\"{}\"{} points=\"{}\" fill=\"{}\" stroke=\"{}\" stroke-width=\"0.5\" {NON_SCALING}/>",
                     escape(surface),
-                    if *control { " data-moving=\"true\"" } else { "" },
+                    if *control {
+                        " data-moving=\"true\""
+                    } else {
+                        ""
+                    },
                     points(ps),
                     rgb(fill),
                     rgb(STROKE)
@@ -965,7 +973,9 @@ mod png {
                     .map_err(err)?;
                 }
             }
-            Item::Arrow { from, to: t, head, .. } => {
+            Item::Arrow {
+                from, to: t, head, ..
+            } => {
                 root.draw(&PathElement::new(
                     to(&[*from, *t]),
                     colour(ARROW).stroke_width(2),
@@ -979,10 +989,13 @@ mod png {
                 let c = sheet(m, *centre);
                 root.draw(&Circle::new(c, r, colour(BODY_FILL).filled()))
                     .map_err(err)?;
-                root.draw(&Circle::new(c, r, colour(STROKE)))
-                    .map_err(err)?;
+                root.draw(&Circle::new(c, r, colour(STROKE))).map_err(err)?;
             }
-            Item::Marker { kind, centre, radius } => {
+            Item::Marker {
+                kind,
+                centre,
+                radius,
+            } => {
                 let r = (radius * m[0].abs()).round().max(3.0) as i32;
                 let c = if *kind == "cg" { CG } else { REFERENCE };
                 root.draw(&Circle::new(

@@ -27,6 +27,7 @@ mod fit_records_in_memory;
 mod fit_static;
 mod fuzz_regressions;
 mod geometry_input;
+mod geometry_summary;
 mod geometry_transform;
 mod interop_read;
 mod linear_disturbances;
