@@ -23,6 +23,7 @@ mod commands_from_json;
 mod diagnostics_stderr;
 mod fit_cli;
 mod geometry_cli;
+mod geometry_views_cli;
 mod guards_fit_cli;
 mod hardening_files;
 mod hardening_fit;

@@ -18,6 +18,7 @@
 //! | `sweep` | [`sweep::SweepRequest`] | [`sweep::SweepOutcome`] |
 //! | `dutch-roll` | [`dutch_roll::DutchRollRequest`] | [`dutch_roll::DutchRollRun`] |
 //! | `derivatives` | [`derivatives::DerivativesRequest`] | [`derivatives::DerivativesOutcome`] |
+//! | `geometry` | [`geometry::GeometryRequest`] | [`geometry::GeometryOutcome`] (summary, three-view, 3-D view) |
 //! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
 //! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
 //! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
