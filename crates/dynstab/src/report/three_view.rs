@@ -207,9 +207,9 @@ impl Bounds {
     }
 
     fn add(&mut self, p: [f64; 3], pad: f64) {
-        for k in 0..3 {
-            self.min[k] = self.min[k].min(p[k] - pad);
-            self.max[k] = self.max[k].max(p[k] + pad);
+        for (k, v) in p.iter().enumerate() {
+            self.min[k] = self.min[k].min(v - pad);
+            self.max[k] = self.max[k].max(v + pad);
         }
     }
 
