@@ -120,7 +120,9 @@ fn assert_structure(html: &str) {
     // Every figure declares at least one curve or ×, and holds an SVG.
     let figures = html.matches("<figure class=\"plot\"").count();
     assert!(figures >= 12, "{figures} figures");
-    assert_eq!(html.matches("<svg").count(), figures);
+    // A geometry input's three-view is an inline SVG of its own.
+    let three_views = html.matches("data-three-view=\"1\"").count();
+    assert_eq!(html.matches("<svg").count(), figures + three_views);
     let curves = attributes(html, "data-curves");
     let crosses = attributes(html, "data-crosses");
     assert_eq!(curves.len(), figures);
@@ -210,6 +212,7 @@ fn a_geometry_with_a_mass_file_and_a_record_set_make_reports_too() {
     let geometry = &html[html.find("<section id=\"geometry\">").unwrap()..];
     let geometry = &geometry[..geometry.find("</section>").unwrap()];
     assert!(geometry.contains("id=\"geometry-view\""));
+    assert!(geometry.contains("data-three-view=\"1\"") && geometry.contains("data-view=\"front\""));
     assert!(geometry.contains("data-figure=\"span-loading\""));
     let toc = &html[html.find("<nav id=\"toc\">").unwrap()..];
     assert!(toc.find("#geometry").unwrap() < toc.find("#aircraft").unwrap());

@@ -24,6 +24,7 @@ use crate::linear::Mode;
 use crate::report::figure::{Figure, SeriesStyle, short_number};
 use crate::report::figures::PhaseDisplay;
 use crate::report::mode_shapes::{self, ModeShapes, ShapeReference};
+use crate::report::three_view::{ThreeView, ThreeViewOptions};
 use crate::report::{figures, span_loading, time_history, view3d};
 
 /// The sections of the page: (id, title), in order.
@@ -58,6 +59,8 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: now
 .level-4 { background: #f5b5b5; font-weight: bold; }
 figure.plot { margin: 0.8em 0 1.5em; page-break-inside: avoid; break-inside: avoid; }
 figure.plot svg { max-width: 100%; height: auto; border: 1px solid #e4e4e4; }
+figure.three-view { margin: 0.8em 0 1.5em; break-inside: avoid; }
+figure.three-view svg { max-width: 100%; height: auto; border: 1px solid #e4e4e4; }
 figcaption { font-size: 0.88em; color: #444; margin-top: 0.3em; }
 nav ol { columns: 2; }
 pre { white-space: pre-wrap; background: #f7f7f7; padding: 0.8em; font-size: 0.82em; border: 1px solid #e4e4e4; }
@@ -548,6 +551,18 @@ fn geometry_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
     };
     let scene = view3d::Scene::new(&g.lattice, g.geometry.reference.point, Some(g.cg))
         .with_length_unit(&unit);
+    let three_view = ThreeView::new(
+        &g.geometry,
+        &g.lattice,
+        &ThreeViewOptions {
+            title: Some(format!("{} — three-view", g.geometry.name)),
+            cg: Some(g.cg),
+            unit: Some(unit.clone()),
+        },
+    )?;
+    html.push_str("<h3>Three-view</h3>\n<p>Side, top and front views of the lattice's panels (control surfaces shaded, hinge lines dashed, arrows: the trailing edge's motion for a positive deflection in the file's sign), bodies, the reference point and the CG (docs/geometry-views.md).</p>\n<figure class=\"three-view\" data-three-view=\"1\">");
+    html.push_str(&three_view.to_svg());
+    html.push_str("</figure>\n");
     html.push_str("<h3>Interactive view</h3>\n<p>Drag to rotate, shift-drag or right-drag to pan, the wheel zooms; a click on a panel names its surface, strip, chord and controls.</p>\n");
     html.push_str(&view3d::fragment("geometry-view", &scene));
     html.push_str("\n<h3>Span loading at trim</h3>\n");
