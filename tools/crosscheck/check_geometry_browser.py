@@ -3,7 +3,9 @@
 
 Usage: check_geometry_browser.py path/to/dynstab [--page FILE.html] [--artefacts DIR]
 
-Without --page it writes the view of examples/uav.avl with the binary and checks that; with
+Without --page it writes the view of examples/uav.avl with the binary (`dynstab geometry
+--html`) and the stability report of that geometry with examples/uav.mass (its geometry
+section holds the same view), and checks both; with
 --page it checks an existing page (any page holding `.view3d` containers: the geometry page, a
 report). In headless Chromium, for every view on the page:
 
@@ -306,23 +308,36 @@ def main():
 
     chromium = os.environ.get("CHROMIUM", "/usr/bin/chromium")
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
+        pages = []
         if args.page is not None:
-            html = args.page
+            pages.append(args.page)
         else:
-            html = Path(tmp) / "uav-view3d.html"
+            # The geometry page, and the stability report of the same geometry, whose geometry
+            # section embeds the same view beside the mode animations' canvases.
+            binary = str(Path(args.binary).resolve())
             geometry = ROOT / "examples/uav.avl"
-            run = subprocess.run([str(Path(args.binary).resolve()), "geometry", str(geometry),
-                                  "--html", str(html)], capture_output=True, text=True)
-            if run.returncode != 0 or not html.exists():
-                fail("uav", f"dynstab geometry --html failed (exit {run.returncode}): {run.stderr}")
-        if html.exists():
-            # playwright gives the browser a fresh temporary profile of its own.
-            browser = p.chromium.launch(executable_path=chromium, headless=True,
-                                        args=CHROMIUM_ARGS)
-            check_page(browser, html, args.artefacts)
-            browser.close()
-        elif args.page is not None:
-            fail(str(html), "no such file")
+            commands = [
+                ("uav-view3d.html", [binary, "geometry", str(geometry), "--html"]),
+                ("uav-report.html", [binary, "report", str(geometry), "--mass",
+                                     str(ROOT / "examples/uav.mass"), "--speed", "20", "-o"]),
+            ]
+            for name, command in commands:
+                html = Path(tmp) / name
+                run = subprocess.run(command + [str(html)], capture_output=True, text=True)
+                if run.returncode != 0 or not html.exists():
+                    fail(name, f"{' '.join(command[1:3])} failed (exit {run.returncode}): "
+                               f"{run.stderr}")
+                else:
+                    pages.append(html)
+        for html in pages:
+            if html.exists():
+                # playwright gives the browser a fresh temporary profile of its own.
+                browser = p.chromium.launch(executable_path=chromium, headless=True,
+                                            args=CHROMIUM_ARGS)
+                check_page(browser, html, args.artefacts)
+                browser.close()
+            else:
+                fail(str(html), "no such file")
     print(f"({time.monotonic() - start:.1f} s)")
     if FAILURES:
         print(f"{len(FAILURES)} failure(s)")
