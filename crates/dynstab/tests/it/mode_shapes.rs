@@ -224,7 +224,12 @@ fn check_modes(report: &Value, shapes: &Value) {
 fn check_page(html: &str, shapes: &Value) {
     let n = shapes["modes"].as_array().expect("modes").len();
     assert_eq!(html.matches("<div class=\"mode-shape\"").count(), n);
-    assert_eq!(html.matches("<canvas ").count(), n);
+    // (A geometry input's page also holds the 3-D view's canvas, outside the animations.)
+    assert_eq!(
+        html.matches("<div class=\"mode-animation\"><canvas ")
+            .count(),
+        n
+    );
     // The animations' script once, inline (no source attribute on any script).
     assert_eq!(
         html.matches(dynstab::report::mode_shapes::SCRIPT).count(),
