@@ -5,7 +5,7 @@
 #
 #   tools/fuzz.sh build                      build every target (fuzz/target or CARGO_TARGET_DIR)
 #   tools/fuzz.sh run TARGET [libFuzzer flags]   fuzz TARGET from fuzz/corpus/TARGET + seeds
-#   tools/fuzz.sh smoke SECONDS              every target for SECONDS each (CI)
+#   tools/fuzz.sh smoke SECONDS [JOBS]       every target for SECONDS each, JOBS at a time (CI)
 #
 # Seeds: fuzz/seeds/TARGET (copies of examples/ and crates/*/tests/data, hand-written files
 # for the formats without examples); new inputs go to fuzz/corpus/TARGET (not committed).
@@ -44,16 +44,29 @@ case "${1:-}" in
     build) shift; build "$@" ;;
     run) shift; run "$@" ;;
     smoke)
+        # JOBS targets at a time (default 2, the CI machine's cores: a libFuzzer run is one
+        # process on one core); logs in the target directory, reported in TARGETS' order.
         seconds=${2:-10}
+        jobs=${3:-2}
         build
-        for t in "${TARGETS[@]}"; do
-            log="$TARGET_DIR/smoke-$t.log"
-            if ! run "$t" -max_total_time="$seconds" -print_final_stats=1 >"$log" 2>&1; then
-                tail -40 "$log"
-                echo "fuzz target $t failed: the input is in fuzz/artifacts/$t/"
-                exit 1
-            fi
-            echo "fuzz $t: $(grep -E '^Done' "$log" || tail -1 "$log")"
+        for ((i = 0; i < ${#TARGETS[@]}; i += jobs)); do
+            batch=("${TARGETS[@]:i:jobs}")
+            pids=()
+            for t in "${batch[@]}"; do
+                run "$t" -max_total_time="$seconds" -print_final_stats=1 \
+                    >"$TARGET_DIR/smoke-$t.log" 2>&1 &
+                pids+=($!)
+            done
+            for k in "${!batch[@]}"; do
+                t=${batch[$k]}
+                log="$TARGET_DIR/smoke-$t.log"
+                if ! wait "${pids[$k]}"; then
+                    tail -40 "$log"
+                    echo "fuzz target $t failed: the input is in fuzz/artifacts/$t/"
+                    exit 1
+                fi
+                echo "fuzz $t: $(grep -E '^Done' "$log" || tail -1 "$log")"
+            done
         done ;;
     *) sed -n 2,13p "$0"; exit 2 ;;
 esac

@@ -29,8 +29,6 @@ Debian's `chromium` (/usr/bin/chromium, or $CHROMIUM); playwright from PyPI driv
 
 import argparse
 import io
-import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -38,10 +36,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-CHROMIUM_ARGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from offline_page import external_references, launch, open_offline  # noqa: E402
+
 # Mean absolute difference (0–255 scale, all channels) a change of view must exceed; a
 # re-render of the same view gives 0.
 MIN_CHANGE = 1.0
@@ -51,18 +48,6 @@ FAILURES = []
 def fail(case, message):
     FAILURES.append(f"{case}: {message}")
     print(f"FAIL {case}: {message}")
-
-
-def external_references(text):
-    """What would load something: src/href not starting with '#', url(), @import, <link>."""
-    found = []
-    for m in re.finditer(r'\b(?:src|href)\s*=\s*["\']?([^"\'\s>]*)', text):
-        if not m.group(1).startswith("#"):
-            found.append(m.group(0))
-    found += re.findall(r"url\s*\(", text)
-    found += re.findall(r"@import", text)
-    found += re.findall(r"<link\b", text)
-    return found
 
 
 def image(png_bytes):
@@ -244,22 +229,7 @@ def check_page(browser, html_path, artefacts):
     refs = external_references(html_path.read_text())
     if refs:
         fail(case, f"external references in the file: {refs[:5]}")
-    page = browser.new_page(viewport={"width": 1200, "height": 860})
-    errors = []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    url = html_path.resolve().as_uri()
-    requests = []
-
-    def route(r):
-        requests.append(r.request.url)
-        if r.request.url == url:
-            r.continue_()
-        else:
-            r.abort()
-
-    page.route("**/*", route)
-    page.goto(url, wait_until="load")
+    page, url, errors, requests = open_offline(browser, html_path, {"width": 1200, "height": 860})
     ids = page.evaluate("Array.from(document.querySelectorAll('.view3d')).map(e => e.id)")
     if not ids:
         fail(case, "no .view3d container on the page")
@@ -306,7 +276,6 @@ def main():
     args.artefacts.mkdir(parents=True, exist_ok=True)
     from playwright.sync_api import sync_playwright
 
-    chromium = os.environ.get("CHROMIUM", "/usr/bin/chromium")
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
         pages = []
         if args.page is not None:
@@ -332,8 +301,7 @@ def main():
         for html in pages:
             if html.exists():
                 # playwright gives the browser a fresh temporary profile of its own.
-                browser = p.chromium.launch(executable_path=chromium, headless=True,
-                                            args=CHROMIUM_ARGS)
+                browser = launch(p)
                 check_page(browser, html, args.artefacts)
                 browser.close()
             else:

@@ -20,7 +20,6 @@ Chromium: Debian's `chromium` (/usr/bin/chromium, or $CHROMIUM); playwright from
 """
 
 import json
-import os
 import re
 import subprocess
 import sys
@@ -28,13 +27,12 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from offline_page import external_references, launch, open_offline  # noqa: E402
+
 SECTIONS = [
     "aircraft", "derivatives", "trim", "modes", "s-plane", "bode", "responses", "gust",
     "dutch-roll", "records", "conventions", "data",
-]
-CHROMIUM_ARGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
 ]
 GUIDE_GREY = "#BEBEBE"
 
@@ -55,27 +53,6 @@ FAILURES = []
 def fail(case, message):
     FAILURES.append(f"{case}: {message}")
     print(f"FAIL {case}: {message}")
-
-
-def external_references(text):
-    """Attributes or CSS that would load something: src/href not starting with '#', url(),
-    @import, <link>, scripts other than the JSON data block."""
-    found = []
-    for m in re.finditer(r'\b(?:src|href)\s*=\s*["\']([^"\']*)["\']', text):
-        if not m.group(1).startswith("#"):
-            found.append(m.group(0))
-    found += re.findall(r"url\s*\(", text)
-    found += re.findall(r"@import", text)
-    found += re.findall(r"<link\b", text)
-    # Scripts: inline only (no src), and no script that names a URL or fetches anything.
-    for m in re.finditer(r"<script\b([^>]*)>(.*?)</script>", text, re.S):
-        attributes, body = m.group(1), m.group(2)
-        if re.search(r"\bsrc\b", attributes):
-            found.append(f"<script{attributes}>")
-        elif 'type="application/json"' not in attributes:
-            for bad in re.findall(r"https?://|\bfetch\s*\(|XMLHttpRequest|\bimport\s*\(|WebSocket|sendBeacon", body):
-                found.append(f"script uses {bad}")
-    return found
 
 
 def screenshot_is_blank(png_path):
@@ -163,22 +140,7 @@ def check_mode_animations(page, case):
 
 
 def check_page(browser, case, html_path, modes_json, workdir):
-    page = browser.new_page(viewport={"width": 1300, "height": 900})
-    errors = []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    url = html_path.resolve().as_uri()
-    requests = []
-
-    def route(r):
-        requests.append(r.request.url)
-        if r.request.url == url:
-            r.continue_()
-        else:
-            r.abort()
-
-    page.route("**/*", route)
-    page.goto(url, wait_until="load")
+    page, url, errors, requests = open_offline(browser, html_path, {"width": 1300, "height": 900})
     page.wait_for_timeout(200)
     if errors:
         fail(case, f"console errors: {errors}")
@@ -301,14 +263,9 @@ def main():
     binary = Path(sys.argv[1]).resolve()
     from playwright.sync_api import sync_playwright
 
-    chromium = os.environ.get("CHROMIUM", "/usr/bin/chromium")
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
         workdir = Path(tmp)
-        browser = p.chromium.launch(
-            executable_path=chromium, headless=True,
-            # playwright gives the browser a fresh temporary profile of its own.
-            args=CHROMIUM_ARGS,
-        )
+        browser = launch(p)
         for case, args, modes_args in CASES:
             out = workdir / f"{re.sub('[^a-z0-9]+', '-', case)}.html"
             run = subprocess.run([str(binary), "report", *args, "-o", str(out)],

@@ -159,7 +159,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
         "modes" => &["plot"],
         "oscillate" => &["write_aero"],
         "simulate" => &["output", "plot"],
-        "derivatives" => &["write_aero", "loading"],
+        "derivatives" => &["write_aero", "loading", "plot"],
         "report" | "export_avl" | "state_space" | "import_vspaero" | "export_jsbsim" => &["output"],
         _ => &[],
     };
@@ -225,6 +225,22 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
                 if let Some(path) = outputs.get("loading") {
                     write_text(path, &inputs, &o.span_loading_csv()?, out)?;
                 }
+                if let Some(path) = outputs.get("plot") {
+                    o.loading_figure()?
+                        .save_unless_input(path, &paths(&inputs))?;
+                    out.written.push(path.display().to_string());
+                }
+                Ok(())
+            },
+        ),
+        // The three-view and the 3-D view are the request's own `plot` and `html` (the
+        // command writes them, as `dynstab geometry` does).
+        "geometry" => typed(
+            request,
+            geometry::run,
+            |_: &geometry::GeometryRequest, o, out| {
+                out.written
+                    .extend(o.written.iter().map(|p| p.display().to_string()));
                 Ok(())
             },
         ),
@@ -355,6 +371,7 @@ fn default_request(command: &str) -> dynstab::Result<Value> {
         "sweep" => of::<sweep::SweepRequest>(),
         "dutch_roll" => of::<dutch_roll::DutchRollRequest>(),
         "derivatives" => of::<derivatives::DerivativesRequest>(),
+        "geometry" => of::<geometry::GeometryRequest>(),
         "oscillate" => of::<oscillate::OscillateRequest>(),
         "fit_forced" => of::<fit_forced::FitForcedRequest>(),
         "fit_free" => of::<fit_free::FitFreeRequest>(),
@@ -387,6 +404,7 @@ const COMMANDS: &[&str] = &[
     "sweep",
     "dutch_roll",
     "derivatives",
+    "geometry",
     "oscillate",
     "fit_forced",
     "fit_free",

@@ -36,6 +36,8 @@ CASES = [
     (["dutch-roll", "navion", "--crosswind", "step:-5,1"], dynstab.dutch_roll, "navion", dict(crosswind=["step:-5,1"])),
     (["derivatives", "uav-vtail47", "--alpha", "2", "--beta", "-1"], dynstab.derivatives, "uav-vtail47", dict(alpha=2, beta=-1)),
     (["derivatives", UAV, "--mass", UAV_MASS, "--alpha", "3"], dynstab.derivatives, UAV, dict(mass=UAV_MASS, alpha=3)),
+    (["geometry", "transport"], dynstab.geometry, "transport", {}),
+    (["geometry", UAV, "--mass", UAV_MASS], dynstab.geometry, UAV, dict(mass=UAV_MASS)),
     (["fit", "forced", f"{DATA}/forced-pitch.csv", "--axis", "pitch"], dynstab.fit_forced, f"{DATA}/forced-pitch.csv",
      dict(axis="pitch")),
     (["fit", "free", f"{DATA}/free-wind-on.csv", "--wind-off", f"{DATA}/free-wind-off.csv", "--inertia", "0.05", "--speed", "15",
@@ -72,6 +74,16 @@ def test_to_dict_is_the_cli_json_and_repr_its_table(case, recwarn):
     code, out, _ = cli(*words)
     assert code == 0
     assert without_timing_lines(repr(result)) == without_timing_lines(out.rstrip("\n"))
+
+
+def test_geometry_and_derivatives_write_their_drawings(tmp_path):
+    three_view, page, loading = tmp_path / "t.svg", tmp_path / "v.html", tmp_path / "l.svg"
+    dynstab.geometry("uav", plot=three_view, html=page)
+    svg = three_view.read_text()
+    assert all(f'data-view="{v}"' in svg for v in ("top", "front", "side"))
+    assert 'class="view3d"' in page.read_text()
+    dynstab.derivatives("uav", alpha=4, plot=loading)
+    assert "Wing: span loading" in loading.read_text()
 
 
 def test_run_takes_the_whole_request_as_a_dict():

@@ -63,7 +63,7 @@ __all__ = [
     "ModesResult", "BodeResult", "Trajectory", "StateSpaceResult", "StateSpaceModel",
     "DerivativesResult", "ReportResult", "StudyResult", "run", "study", "defaults", "builtins", "conventions",
     "load_aircraft", "load_geometry", "aircraft_from_geometry", "COMMANDS",
-    "trim", "modes", "bode", "simulate", "sweep", "dutch_roll", "derivatives", "oscillate",
+    "trim", "modes", "bode", "simulate", "sweep", "dutch_roll", "derivatives", "geometry", "oscillate",
     "fit_forced", "fit_free", "fit_static", "report", "export_jsbsim", "export_avl",
     "state_space", "import_vspaero",
 ]
@@ -78,14 +78,14 @@ POSITIONAL: Dict[str, str] = {
     "trim": "aircraft", "modes": "aircraft", "bode": "aircraft", "simulate": "aircraft",
     "sweep": "aircraft", "dutch_roll": "aircraft", "report": "aircraft",
     "export_jsbsim": "aircraft", "state_space": "aircraft", "derivatives": "geometry",
-    "oscillate": "geometry", "export_avl": "geometry", "fit_forced": "data",
+    "geometry": "geometry", "oscillate": "geometry", "export_avl": "geometry", "fit_forced": "data",
     "fit_free": "wind_on", "fit_static": "sweep", "import_vspaero": "file",
 }
 
 # The flags that name output files, per command (written by the library, atomically, never
 # over an input).
 OUTPUTS: Dict[str, Tuple[str, ...]] = {
-    "modes": ("plot",), "oscillate": ("write_aero",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading"),
+    "modes": ("plot",), "oscillate": ("write_aero",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading", "plot"),
     "report": ("output",), "export_avl": ("output", "mass"), "state_space": ("output",),
     "import_vspaero": ("output",), "export_jsbsim": ("output",),
 }
@@ -235,6 +235,7 @@ simulate = _command("simulate", "6-DOF time simulation from trim under control i
 sweep = _command("sweep", "One simulation per derivative value (param='Cm_alpha=-2,-0.02,2'), responses classified.")
 dutch_roll = _command("dutch_roll", "2-DOF Dutch roll under crosswind and gusts (the V-tail UAV paper's model).")
 derivatives = _command("derivatives", "Stability and control derivatives from a geometry by the vortex lattice (per radian; rates by b/2V, c/2V); returns a DerivativesResult.")
+geometry = _command("geometry", "The summary of a geometry (per surface span, area, MAC, AR, sweeps, dihedral, controls; the main surface against Sref, Bref, Cref); plot= writes the three-view (.svg/.png), html= the interactive 3-D view.")
 oscillate = _command("oscillate", "Forced simple-harmonic oscillation in the unsteady vortex lattice: in-phase and out-of-phase derivatives.")
 fit_forced = _command("fit_forced", "Derivatives from a forced-oscillation record (a path or a mapping of column -> 1-D array).")
 fit_free = _command("fit_free", "Yaw damping and stiffness from free-oscillation records (wind on, wind off; paths or mappings).")

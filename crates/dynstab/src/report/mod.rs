@@ -5,6 +5,7 @@
 
 pub mod figure;
 pub mod figures;
+pub mod markup;
 pub mod mode_shapes;
 #[cfg(feature = "plot")]
 mod render;

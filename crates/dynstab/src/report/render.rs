@@ -15,7 +15,9 @@ use crate::files;
 static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
-fn register_font() -> Result<()> {
+/// Registers the embedded font with plotters once (every drawing of the `plot` feature calls
+/// it first: the figures, the three-view's PNG).
+pub(super) fn register_font() -> Result<()> {
     let mut ok = true;
     REGISTER.call_once(|| {
         ok = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok();

@@ -38,6 +38,7 @@ use crate::error::{Error, Result};
 use crate::files;
 use crate::geometry::Geometry;
 use crate::geometry::lattice::{Lattice, Vec3};
+use crate::report::markup::escape;
 
 /// Which view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -686,14 +687,6 @@ fn rgb(c: [u8; 3]) -> String {
     format!("rgb({},{},{})", c[0], c[1], c[2])
 }
 
-/// XML text escaping (names come from the file).
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// Model coordinates in shortest round-trip form (`{:?}`: the exact f64 back when parsed).
 fn points(ps: &[[f64; 2]]) -> String {
     ps.iter()
@@ -874,28 +867,11 @@ fn svg_legend(out: &mut String, legend: &[LegendEntry], at: [f64; 2]) {
 #[cfg(feature = "plot")]
 mod png {
     use std::path::Path;
-    use std::sync::Once;
 
     use plotters::prelude::*;
 
     use super::*;
-
-    /// DejaVu Sans (Bitstream Vera licence, `assets/fonts/DejaVuSans-LICENSE.txt`), the font
-    /// the figures embed (`report::render`).
-    static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
-    static REGISTER: Once = Once::new();
-
-    fn register_font() -> Result<()> {
-        let mut ok = true;
-        REGISTER.call_once(|| {
-            ok = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok();
-        });
-        if ok {
-            Ok(())
-        } else {
-            Err(Error::Plot("embedded font could not be registered".into()))
-        }
-    }
+    use crate::report::render::register_font;
 
     fn colour(c: [u8; 3]) -> RGBColor {
         RGBColor(c[0], c[1], c[2])

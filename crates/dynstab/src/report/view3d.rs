@@ -12,6 +12,7 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use crate::geometry::lattice::{Lattice, Vec3};
+use crate::report::markup::escape;
 
 /// The viewer (defined once per page however many fragments carry it).
 const SCRIPT: &str = include_str!("view3d.js");
@@ -414,22 +415,6 @@ fn json_string(text: &str) -> String {
     // failing writers; this one writes to a Vec).
     let quoted = serde_json::to_string(text).unwrap_or_else(|_| "\"\"".into());
     quoted.replace('<', "\\u003c")
-}
-
-/// `text` with the HTML special characters escaped.
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
 }
 
 /// `id` with every character but ASCII letters, digits, `-` and `_` replaced by `-` (it names

@@ -85,21 +85,7 @@ div.mode-phasors figure.plot { margin: 0 0 0.4em; }
 }
 "#;
 
-/// `text` with the HTML special characters escaped.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
+pub use crate::report::markup::escape;
 
 /// A number for a table cell (4 significant figures; a dash for none or non-finite).
 pub(crate) fn num(v: f64) -> String {
