@@ -13,8 +13,10 @@
 //! exactly (see `dynamics::rigid_body`).
 
 pub mod derivatives;
+pub mod discretisation;
 pub mod f16;
 pub mod tabular;
+pub mod uncertainty;
 pub mod uvlm;
 pub mod vlm;
 
@@ -22,6 +24,7 @@ use std::sync::Arc;
 
 pub use derivatives::{BETADOT_NAMES, DERIVATIVE_NAMES, DragModel, LinearDerivatives};
 pub use tabular::TabularAero;
+pub use uncertainty::DerivativeUncertainty;
 
 /// Control-surface deflections (rad), thrust change (N) and throttle (fraction).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -73,6 +73,7 @@ fn f16_aircraft() -> Result<Aircraft> {
         initial: InitialState::default(),
         propulsion: Propulsion::Model(Arc::new(F16Engine)),
         aero: Aerodynamics::Model(Arc::new(F16Aero)),
+        uncertainty: Default::default(),
         limits: ControlLimits {
             elevator: degrees(-25.0, 25.0),
             aileron: degrees(-21.5, 21.5),

@@ -49,6 +49,7 @@ pub fn aircraft_from_lattice(
         initial: InitialState::default(),
         propulsion: Propulsion::Simple(Thrust::Trim),
         aero: with_lattice_range(analysis.linear_derivatives(), analysis.condition.mach).into(),
+        uncertainty: Default::default(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
         gravity: crate::atmosphere::G0,

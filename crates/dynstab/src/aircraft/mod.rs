@@ -280,6 +280,10 @@ pub struct Aircraft {
     pub propulsion: Propulsion,
     /// The aerodynamic model.
     pub aero: Aerodynamics,
+    /// Standard errors and correlations of the linear model's derivatives (the file's
+    /// `[aero.uncertainty]`, `[aero.correlation]`); empty when the derivatives are taken as
+    /// exact. `linear::uncertainty` propagates them into the modes.
+    pub uncertainty: crate::aero::DerivativeUncertainty,
     /// Control deflection limits.
     pub limits: ControlLimits,
     /// Flying-qualities class and category.

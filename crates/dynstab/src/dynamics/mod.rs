@@ -6,6 +6,7 @@
 //! [`inputs`] and [`wind`], and [`classify`] judges a response.
 
 pub mod classify;
+pub mod ensemble;
 pub mod equations;
 pub mod inputs;
 pub mod integrate;

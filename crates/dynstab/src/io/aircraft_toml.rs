@@ -181,6 +181,7 @@ pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
         initial: raw.initial,
         propulsion,
         aero,
+        uncertainty: Default::default(),
         limits: ControlLimits {
             elevator: to_rad(raw.limits.elevator_deg),
             aileron: to_rad(raw.limits.aileron_deg),

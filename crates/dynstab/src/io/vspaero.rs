@@ -467,6 +467,7 @@ pub fn stab_to_aircraft(
         initial: InitialState::default(),
         propulsion: Propulsion::Simple(Thrust::Trim),
         aero: aero.into(),
+        uncertainty: Default::default(),
         limits: ControlLimits::default(),
         flying_qualities: FlyingQualitiesSpec::default(),
         gravity: crate::atmosphere::G0,

@@ -6,10 +6,12 @@
 pub mod avl_system;
 pub mod crosscheck;
 pub mod dutch_roll;
+pub mod frequency_bands;
 pub mod linearize;
 pub mod modes;
 pub mod state_space;
 pub mod transfer;
+pub mod uncertainty;
 
 pub use avl_system::avl_linearization;
 pub use linearize::{

@@ -12,6 +12,7 @@
 //! | [`interp`] | multilinear interpolation on rectilinear grids (aerodynamic and thrust tables) |
 //! | [`jacobian`] | central-difference Jacobians (linearization, Newton) |
 //! | [`newton`] | damped Newton iteration on a square system (trim) |
+//! | [`statistics`] | mean, standard deviation and percentiles of samples (Monte Carlo) |
 
 pub mod differentiate;
 pub mod expm;
@@ -22,3 +23,4 @@ pub mod least_squares;
 pub mod levenberg_marquardt;
 pub mod newton;
 pub mod ode;
+pub mod statistics;

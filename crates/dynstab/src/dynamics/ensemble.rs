@@ -1,0 +1,1 @@
+//! Monte Carlo ensembles of 6-DOF simulations (placeholder).

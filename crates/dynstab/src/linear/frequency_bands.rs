@@ -1,0 +1,1 @@
+//! Monte Carlo bands of frequency responses (placeholder).

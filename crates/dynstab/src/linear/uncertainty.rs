@@ -1,0 +1,1 @@
+//! Propagation of derivative uncertainty into the modes (placeholder).
