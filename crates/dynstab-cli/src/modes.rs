@@ -6,7 +6,9 @@ use anyhow::Context;
 use clap::ValueEnum;
 use dynstab::aircraft::{AircraftClass, FlightPhase};
 use dynstab::commands::CommandOutput;
-use dynstab::commands::modes::{self, LinearizationChoice, ModesOptions, ModesRequest};
+use dynstab::commands::modes::{
+    self, LinearizationChoice, ModesOptions, ModesRequest, UncertaintyOptions,
+};
 
 use crate::args::{AircraftArgs, paths, print_notes};
 use crate::output::{emit, print_json_sorted, warning};
@@ -33,6 +35,32 @@ pub struct ModesArgs {
     /// Write an s-plane plot (.svg or .png) of the eigenvalues.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub samples: SamplesArgs,
+}
+
+/// The Monte Carlo flags over the derivatives' standard errors (`modes`, `report`).
+#[derive(clap::Args, Clone, Copy)]
+pub struct SamplesArgs {
+    /// Monte Carlo over the derivatives' standard errors ([aero.uncertainty]): N samples, each
+    /// trimmed and linearized, giving each mode's distribution and the probability of each
+    /// flying-qualities level (docs/uncertainty.md). First order is always shown when the
+    /// aircraft has standard errors.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Seed of the samples: the same seed gives the same numbers on any machine.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+}
+
+impl SamplesArgs {
+    /// The request's uncertainty options.
+    pub fn request(&self) -> UncertaintyOptions {
+        UncertaintyOptions {
+            samples: self.samples,
+            seed: self.seed,
+        }
+    }
 }
 
 /// The MIL-F-8785C class and category flags (`modes`, `report`).
@@ -77,6 +105,7 @@ impl ModesArgs {
                 LinearizationArg::Avl => LinearizationChoice::Avl,
             },
             elevation: self.elevation,
+            uncertainty: self.samples.request(),
         }
     }
 }

@@ -10,8 +10,12 @@ use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
 use crate::error::{Error, Result, ResultExt};
 use crate::flying_qualities::{FlyingQualities, assess};
+use crate::flying_qualities::{LevelProbability, level_probabilities};
 use crate::linear::avl_linearization;
 use crate::linear::crosscheck::{LinearizationCheck, crosscheck};
+use crate::linear::uncertainty::{
+    self, ModeDistribution, ModeSpread, UncertainDerivative, mode_distributions,
+};
 use crate::linear::{
     Approximation, DimensionalDerivatives, FlightReference, Mode, analyse, linearize,
 };
@@ -57,6 +61,10 @@ pub struct ModesReport {
     /// JSON otherwise): which one ran, as `derivatives` says it (docs/vlm.md, "Vortex core").
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vortex_core: Option<String>,
+    /// The modes' uncertainty from the derivatives' standard errors; left out of the JSON when
+    /// the aircraft has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<ModesUncertainty>,
 }
 
 /// Trims `aircraft` level at its reference condition, linearizes, names and grades the modes
@@ -97,6 +105,7 @@ pub fn modes_report_from(
         units: "eigenvalues 1/s; frequencies rad/s; times s; SI dimensional derivatives (see docs/linear.md)",
         warnings,
         vortex_core: None,
+        uncertainty: None,
     };
     crate::validity::require_finite(&format!("modes of {}", aircraft.name), &report)?;
     Ok(report)
@@ -130,6 +139,57 @@ pub struct ModesRequest {
     /// Pitch angle of AVL's eigenmode system, degrees (AVL's run-case "elevation", default 0);
     /// with `linearization = avl` only.
     pub elevation: Option<f64>,
+    /// Propagation of the derivatives' uncertainty (the aircraft file's `[aero.uncertainty]`).
+    #[serde(flatten)]
+    pub uncertainty: UncertaintyOptions,
+}
+
+/// How `modes` propagates the derivatives' standard errors (docs/uncertainty.md). First order
+/// runs whenever the aircraft has any; the Monte Carlo only when `samples` is given.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct UncertaintyOptions {
+    /// Monte Carlo sample count (`--samples`), 2 … 1,000,000; `None`: first order only.
+    pub samples: Option<usize>,
+    /// Seed of the samples (`--seed`, default 0): the same seed gives the same samples and
+    /// results on any machine and thread count.
+    pub seed: u64,
+}
+
+/// The propagated uncertainty of the modes (the JSON's `uncertainty`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesUncertainty {
+    /// The uncertain derivatives: nominal values and standard errors.
+    pub derivatives: Vec<UncertainDerivative>,
+    /// Where the standard errors come from (the file's `source`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// First-order standard deviations and variance shares per mode (`None` where the
+    /// eigenvalues are repeated and first order does not exist; see `notes`).
+    pub first_order: Option<Vec<ModeSpread>>,
+    /// The Monte Carlo, with `samples`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<MonteCarloModes>,
+    /// What limits the numbers.
+    pub notes: Vec<String>,
+}
+
+/// The Monte Carlo over the derivatives.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarloModes {
+    /// Samples drawn.
+    pub samples: usize,
+    /// Their seed.
+    pub seed: u64,
+    /// Samples that did not trim or linearize (left out of the distributions).
+    pub failed: usize,
+    /// The first few failures' messages.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub failures: Vec<String>,
+    /// Each nominal mode's distribution.
+    pub modes: Vec<ModeDistribution>,
+    /// Level probabilities per graded mode and overall (`None` without a class and category).
+    pub levels: Option<Vec<LevelProbability>>,
 }
 
 /// The modes document and the aircraft it is of.
@@ -324,11 +384,112 @@ pub fn modes_of_loaded(request: &ModesRequest, mut loaded: LoadedAircraft) -> Re
         None => modes_report(aircraft, &request.grading),
     }
     .context_with(|| format!("linearizing '{}'", aircraft.name))?;
+    let uncertainty = if avl {
+        if !aircraft.uncertainty.is_empty() {
+            loaded.notes.push(
+                "the derivatives' uncertainty is propagated through dynstab's linearization only; with --linearization avl it is not".into(),
+            );
+        }
+        None
+    } else {
+        modes_uncertainty(aircraft, &request.grading, &request.uncertainty)?
+    };
     let document = ModesReport {
         vortex_core: loaded.vortex_core().map(|c| c.describe()),
+        uncertainty,
         ..document
     };
     Ok(ModesOutcome { loaded, document })
+}
+
+/// How many sample failures are quoted in the document.
+const QUOTED_FAILURES: usize = 3;
+
+/// The modes' uncertainty of `aircraft` (level trim at its condition): first order always,
+/// the Monte Carlo with `options.samples`; `None` when the derivatives carry no uncertainty
+/// (an error if samples were asked for).
+pub fn modes_uncertainty(
+    aircraft: &Aircraft,
+    grading: &ModesOptions,
+    options: &UncertaintyOptions,
+) -> Result<Option<ModesUncertainty>> {
+    if aircraft.uncertainty.is_empty() {
+        return match options.samples {
+            Some(_) => Err(uncertainty::no_uncertainty(aircraft)),
+            None => Ok(None),
+        };
+    }
+    let target = TrimTarget::level(aircraft);
+    let derivatives = uncertainty::uncertain_derivatives(aircraft)?;
+    let lin = linearize(aircraft, &target)?;
+    let analysis = analyse(&lin)?;
+    let mut notes = vec![
+        "first order: eigenvalue sensitivities w^T (dA/dp) v, A differentiated with re-trim; exact for small standard errors (docs/uncertainty.md)".to_string(),
+    ];
+    let first_order = match uncertainty::first_order(aircraft, &target, &analysis, &lin) {
+        Ok(f) => Some(f),
+        Err(e @ Error::Numerical(_)) => {
+            notes.push(format!("no first-order spread: {e}"));
+            None
+        }
+        Err(e) => return Err(e),
+    };
+    let monte_carlo = match options.samples {
+        Some(n) => Some(monte_carlo(
+            aircraft,
+            &target,
+            &lin,
+            &analysis,
+            grading,
+            n,
+            options.seed,
+        )?),
+        None => None,
+    };
+    Ok(Some(ModesUncertainty {
+        derivatives,
+        source: aircraft.uncertainty.source.clone(),
+        first_order,
+        monte_carlo,
+        notes,
+    }))
+}
+
+fn monte_carlo(
+    aircraft: &Aircraft,
+    target: &TrimTarget,
+    lin: &crate::linear::Linearization,
+    analysis: &crate::linear::ModalAnalysis,
+    grading: &ModesOptions,
+    samples: usize,
+    seed: u64,
+) -> Result<MonteCarloModes> {
+    let outcomes = uncertainty::sample_analyses(aircraft, target, samples, seed)?;
+    let failures: Vec<String> = outcomes
+        .iter()
+        .filter_map(|o| o.result.as_ref().err().cloned())
+        .collect();
+    let class = grading.class.or(aircraft.flying_qualities.class);
+    let category = grading.category.or(aircraft.flying_qualities.category);
+    let levels = match (class, category) {
+        (Some(c), Some(k)) => {
+            let graded: Vec<FlyingQualities> = outcomes
+                .iter()
+                .filter_map(|o| o.result.as_ref().ok())
+                .map(|(l, a)| assess(l, a, c, k))
+                .collect();
+            Some(level_probabilities(&assess(lin, analysis, c, k), &graded))
+        }
+        _ => None,
+    };
+    Ok(MonteCarloModes {
+        samples,
+        seed,
+        failed: failures.len(),
+        failures: failures.into_iter().take(QUOTED_FAILURES).collect(),
+        modes: mode_distributions(analysis, &outcomes),
+        levels,
+    })
 }
 
 #[cfg(test)]

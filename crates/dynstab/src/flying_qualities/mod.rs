@@ -523,6 +523,78 @@ pub fn assess(
     }
 }
 
+/// How often each level occurs for one mode over a Monte Carlo sample of aircraft.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LevelProbability {
+    /// Mode (as in [`ModeQualities::mode`]), or `"all"` for the worst level over the modes.
+    pub mode: String,
+    /// The nominal aircraft's level.
+    pub nominal_level: Level,
+    /// P(Level 1), P(Level 2), P(Level 3), P(worse than Level 3) over the samples in which the
+    /// mode exists.
+    pub probabilities: [f64; 4],
+    /// Samples in which the mode exists (and was graded).
+    pub samples: usize,
+    /// Samples in which it does not (e.g. roll and spiral coupled into a roll-spiral
+    /// oscillation).
+    pub absent: usize,
+}
+
+impl LevelProbability {
+    /// P(Level 1) (the probability the mode meets the Level 1 limits).
+    pub fn level_1(&self) -> f64 {
+        self.probabilities[0]
+    }
+}
+
+/// The level probabilities of every graded mode of `nominal`, and of the worst over all modes
+/// (`"all"`), counted over the graded `samples`.
+pub fn level_probabilities(
+    nominal: &FlyingQualities,
+    samples: &[FlyingQualities],
+) -> Vec<LevelProbability> {
+    let index = |l: Level| usize::from(l.number() - 1);
+    let mut out: Vec<LevelProbability> = nominal
+        .modes
+        .iter()
+        .map(|m| {
+            let mut counts = [0usize; 4];
+            let mut present = 0;
+            for s in samples {
+                if let Some(q) = s.modes.iter().find(|q| q.mode == m.mode) {
+                    counts[index(q.level)] += 1;
+                    present += 1;
+                }
+            }
+            probability(&m.mode, m.level, counts, present, samples.len() - present)
+        })
+        .collect();
+    let worst = |f: &FlyingQualities| f.modes.iter().map(|q| q.level).max().unwrap_or(Level::One);
+    let mut counts = [0usize; 4];
+    for s in samples {
+        counts[index(worst(s))] += 1;
+    }
+    out.push(probability("all", worst(nominal), counts, samples.len(), 0));
+    out
+}
+
+fn probability(
+    mode: &str,
+    nominal_level: Level,
+    counts: [usize; 4],
+    samples: usize,
+    absent: usize,
+) -> LevelProbability {
+    let n = samples.max(1) as f64;
+    LevelProbability {
+        mode: mode.to_string(),
+        nominal_level,
+        probabilities: counts.map(|c| c as f64 / n),
+        samples,
+        absent,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

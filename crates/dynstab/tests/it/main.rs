@@ -33,6 +33,7 @@ mod interop_read;
 mod linear_disturbances;
 mod linear_modes;
 mod mode_shapes;
+mod mode_uncertainty;
 mod properties_aircraft;
 mod properties_csv;
 mod properties_lattice;
