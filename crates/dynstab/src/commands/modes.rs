@@ -323,6 +323,9 @@ fn modes_text(r: &ModesReport) -> String {
             );
         }
     }
+    if let Some(u) = &r.uncertainty {
+        uncertainty_text(&mut o, u);
+    }
     let _ = writeln!(
         o,
         "\nJacobian vs textbook state space: max relative difference {:.1e}",
@@ -330,6 +333,109 @@ fn modes_text(r: &ModesReport) -> String {
             .jacobian_vs_textbook_max_relative_difference
     );
     o
+}
+
+/// The uncertainty lines of the modes text: per mode ωn and ζ with their standard deviation
+/// (the Monte Carlo's when it ran, first order otherwise), the largest variance shares of ζ
+/// (of ωn for a mode without ζ) and the level probabilities.
+fn uncertainty_text(o: &mut String, u: &ModesUncertainty) {
+    let what = match &u.monte_carlo {
+        Some(mc) => format!(
+            "Monte Carlo, {} samples (seed {}; {} failed): mean ± sd [5 %, 95 %]",
+            mc.samples, mc.seed, mc.failed
+        ),
+        None => "first order: value ± sd".into(),
+    };
+    let _ = writeln!(
+        o,
+        "\nuncertainty from {} derivative standard errors{} — {what}:",
+        u.derivatives.len(),
+        u.source
+            .as_ref()
+            .map_or(String::new(), |s| format!(" ({s})"))
+    );
+    let spreads = u.first_order.as_deref().unwrap_or(&[]);
+    let modes: Vec<crate::linear::ModeName> = match (&u.monte_carlo, spreads) {
+        (Some(mc), _) => mc.modes.iter().map(|m| m.mode).collect(),
+        (None, s) => s.iter().map(|m| m.mode).collect(),
+    };
+    for mode in modes {
+        let mut cells = Vec::new();
+        for (q, label, unit) in [
+            ("natural_frequency_rad_s", "ωn", " rad/s"),
+            ("damping_ratio", "ζ", ""),
+            ("time_constant_s", "τ", " s"),
+        ] {
+            if let Some(cell) = quantity_cell(u, spreads, mode, q) {
+                cells.push(format!("{label} {cell}{unit}"));
+            }
+        }
+        let level = u
+            .monte_carlo
+            .as_ref()
+            .and_then(|mc| mc.levels.as_ref())
+            .and_then(|l| l.iter().find(|p| p.mode == mode.as_str()))
+            .map(|p| format!(", P(Level 1) {:.2}", p.level_1()))
+            .unwrap_or_default();
+        let _ = writeln!(o, "  {:<13} {}{level}", mode.as_str(), cells.join(", "));
+        if let Some(shares) = top_shares(spreads, mode) {
+            let _ = writeln!(o, "  {:<13}   variance of {shares}", "");
+        }
+    }
+    if let Some(all) = u
+        .monte_carlo
+        .as_ref()
+        .and_then(|mc| mc.levels.as_ref())
+        .and_then(|l| l.iter().find(|p| p.mode == "all"))
+    {
+        let p = all.probabilities;
+        let _ = writeln!(
+            o,
+            "  every mode: P(Level 1) {:.2}, P(Level 2) {:.2}, P(Level 3) {:.2}, P(worse) {:.2} (nominal Level {})",
+            p[0], p[1], p[2], p[3], all.nominal_level
+        );
+    }
+}
+
+/// `value ± sd`, with `[p5, p95]` from the Monte Carlo when it ran.
+fn quantity_cell(
+    u: &ModesUncertainty,
+    spreads: &[ModeSpread],
+    mode: crate::linear::ModeName,
+    quantity: &str,
+) -> Option<String> {
+    if let Some(mc) = &u.monte_carlo {
+        let d = mc.modes.iter().find(|m| m.mode == mode)?;
+        let q = d.quantities.iter().find(|q| q.quantity == quantity)?;
+        return Some(format!(
+            "{:.4} ± {:.4} [{:.4}, {:.4}]",
+            q.mean, q.standard_deviation, q.percentiles[0], q.percentiles[2]
+        ));
+    }
+    let q = spreads
+        .iter()
+        .find(|m| m.mode == mode)?
+        .quantity(quantity)?;
+    Some(format!("{:.4} ± {:.4}", q.value, q.standard_deviation))
+}
+
+/// The three largest variance shares of ζ (or of ωn, or τ), e.g. "ζ: Cn_r 61 %, Cn_beta 22 %".
+fn top_shares(spreads: &[ModeSpread], mode: crate::linear::ModeName) -> Option<String> {
+    let s = spreads.iter().find(|m| m.mode == mode)?;
+    let (label, q) = [
+        ("ζ", "damping_ratio"),
+        ("ωn", "natural_frequency_rad_s"),
+        ("τ", "time_constant_s"),
+    ]
+    .into_iter()
+    .find_map(|(l, q)| s.quantity(q).map(|x| (l, x)))?;
+    let top: Vec<String> = q
+        .shares
+        .iter()
+        .take(3)
+        .map(|x| format!("{} {:.0} %", x.derivative, 100.0 * x.share))
+        .collect();
+    Some(format!("{label}: {}", top.join(", ")))
 }
 
 /// Runs `dynstab modes`.
