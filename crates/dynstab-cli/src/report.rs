@@ -9,7 +9,7 @@ use dynstab::io::csv_out;
 
 use crate::args::{AircraftArgs, paths, print_notes};
 use crate::fit::UnitArg;
-use crate::modes::GradingArgs;
+use crate::modes::{GradingArgs, SamplesArgs};
 
 /// Arguments of `dynstab report`.
 #[derive(clap::Args)]
@@ -28,6 +28,8 @@ pub struct ReportArgs {
     /// Output HTML file.
     #[arg(short = 'o', long = "output", default_value = "report.html")]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub samples: SamplesArgs,
 }
 
 impl ReportArgs {
@@ -38,6 +40,7 @@ impl ReportArgs {
             grading: self.grading.request(),
             record: self.records.clone(),
             record_angles: self.record_angles.into(),
+            uncertainty: self.samples.request(),
         }
     }
 }

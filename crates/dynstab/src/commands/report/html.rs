@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 
 use super::{BodeChannel, ResponseRun, StabilityReport, StabilityReportRun, markdown};
 use crate::commands::CONVENTIONS;
+use crate::commands::modes::ModesUncertainty;
 use crate::commands::simulate::SimulationSummary;
 use crate::dynamics::Trajectory;
 use crate::error::{Error, Result};
@@ -245,13 +246,22 @@ fn derivatives_section(html: &mut String, r: &StabilityReport) {
         let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
     }
     if !r.derivatives.is_empty() {
-        html.push_str(
-            "<table class=\"derivatives\">\n<tr><th>derivative</th><th>value</th><th>unit</th><th>provenance</th></tr>\n",
+        // The ± column only when some value has a standard error.
+        let sigma = r.derivatives.iter().any(|d| d.standard_error.is_some());
+        let _ = writeln!(
+            html,
+            "<table class=\"derivatives\">\n<tr><th>derivative</th><th>value</th>{}<th>unit</th><th>provenance</th></tr>",
+            if sigma { "<th>± 1σ</th>" } else { "" }
         );
         for d in &r.derivatives {
+            let error = match (sigma, d.standard_error) {
+                (false, _) => String::new(),
+                (true, Some(e)) => format!("<td class=\"num sigma\">± {}</td>", num(e)),
+                (true, None) => "<td class=\"num\">—</td>".into(),
+            };
             let _ = writeln!(
                 html,
-                "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr><td>{}</td><td class=\"num\">{}</td>{error}<td>{}</td><td>{}</td></tr>",
                 escape(&d.name),
                 num(d.value),
                 escape(&d.unit),
@@ -259,6 +269,11 @@ fn derivatives_section(html: &mut String, r: &StabilityReport) {
             );
         }
         html.push_str("</table>\n");
+        if sigma {
+            html.push_str(
+                "<p class=\"note\">± 1σ: the standard errors the modes' spreads below are propagated from (docs/uncertainty.md).</p>\n",
+            );
+        }
     }
     html.push_str("</section>\n");
 }
@@ -421,6 +436,9 @@ fn modes_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
             "<p class=\"note\">No MIL-F-8785C levels: the aircraft file gives no [flying_qualities] class and category; pass --class and --category.</p>\n",
         ),
     }
+    if let Some(u) = &m.uncertainty {
+        mode_uncertainty_block(html, u);
+    }
     let _ = writeln!(
         html,
         "<p>Linearization check: numerical Jacobian of the 6-DOF against the textbook state space, largest relative difference {:.1e}.</p>",
@@ -430,6 +448,78 @@ fn modes_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
     mode_shapes_block(html, run)?;
     html.push_str("</section>\n");
     Ok(())
+}
+
+/// The modes' uncertainty: per mode ωn, ζ and τ with ± 1σ (first order) and, after a Monte
+/// Carlo, its 5–95 % range and the level probabilities; the derivatives that dominate ζ's
+/// variance (ωn's or τ's for modes without ζ).
+fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
+    let mc = u.monte_carlo.as_ref();
+    let _ = writeln!(
+        html,
+        "<h3>Uncertainty of the modes</h3>\n<p>From the standard errors of {} derivatives{}: ± is one standard deviation by first order (eigenvalue sensitivities){}.</p>",
+        u.derivatives.len(),
+        u.source.as_ref().map_or(String::new(), |s| format!(" ({})", escape(s))),
+        mc.map_or(String::new(), |mc| format!("; [ ] is the 5–95 % range of {} Monte Carlo samples (seed {}, {} failed)", mc.samples, mc.seed, mc.failed))
+    );
+    html.push_str("<table class=\"mode-uncertainty\">\n<tr><th>mode</th><th>ωn (rad/s)</th><th>ζ</th><th>τ (s)</th><th>P(Level 1)</th><th>P(Level 2)</th><th>P(Level 3)</th><th>P(worse)</th><th>largest variance shares</th></tr>\n");
+    let spreads = u.first_order.as_deref().unwrap_or(&[]);
+    for s in spreads {
+        let cell = |q: &str| -> String {
+            let Some(f) = s.quantity(q) else {
+                return "<td>—</td>".into();
+            };
+            let range = mc
+                .and_then(|mc| mc.modes.iter().find(|d| d.mode == s.mode))
+                .and_then(|d| d.quantities.iter().find(|x| x.quantity == q))
+                .map_or(String::new(), |d| {
+                    format!(" <small>[{}, {}]</small>", num(d.percentiles[0]), num(d.percentiles[2]))
+                });
+            format!("<td class=\"num\">{} ± {}{range}</td>", num(f.value), num(f.standard_deviation))
+        };
+        let levels = mc
+            .and_then(|mc| mc.levels.as_ref())
+            .and_then(|l| l.iter().find(|p| p.mode == s.mode.as_str()))
+            .map_or("<td colspan=\"4\">—</td>".to_string(), |p| {
+                p.probabilities
+                    .iter()
+                    .map(|x| format!("<td class=\"num\">{x:.2}</td>"))
+                    .collect()
+            });
+        let shares = ["damping_ratio", "natural_frequency_rad_s", "time_constant_s"]
+            .iter()
+            .find_map(|q| s.quantity(q))
+            .map(|q| {
+                q.shares
+                    .iter()
+                    .take(3)
+                    .map(|x| format!("{} {:.0} %", escape(&x.derivative), 100.0 * x.share))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            html,
+            "<tr data-mode=\"{}\"><td>{}</td>{}{}{}{levels}<td>{shares}</td></tr>",
+            s.mode.as_str(),
+            s.mode.as_str(),
+            cell("natural_frequency_rad_s"),
+            cell("damping_ratio"),
+            cell("time_constant_s"),
+        );
+    }
+    html.push_str("</table>\n");
+    if let Some(all) = mc.and_then(|mc| mc.levels.as_ref()).and_then(|l| l.iter().find(|p| p.mode == "all")) {
+        let _ = writeln!(
+            html,
+            "<p>Every mode at Level 1 in {:.0} % of the samples (nominal: Level {}).</p>",
+            100.0 * all.probabilities[0],
+            all.nominal_level
+        );
+    }
+    for n in &u.notes {
+        let _ = writeln!(html, "<p class=\"note\">{}</p>", escape(n));
+    }
 }
 
 /// The mode shapes: per mode an animation (canvas and controls), its phasor plot and table;

@@ -22,7 +22,9 @@ use super::dutch_roll::{
     Crosswind, DutchRollOptions, DutchRollReport, LateralGust, dutch_roll_report,
 };
 use super::input::{AircraftInput, LoadedAircraft};
-use super::modes::{ModesOptions, ModesReport, modes_report};
+use super::modes::{
+    ModesOptions, ModesReport, UncertaintyOptions, modes_report, modes_uncertainty,
+};
 use super::simulate::{SimulationSummary, simulation_report};
 use super::trim::{TrimReport, trim_report};
 use super::{CommandOutput, json_value};
@@ -127,6 +129,9 @@ pub struct ReportOptions {
     pub modes: ModesOptions,
     /// Records to fit.
     pub records: Vec<RecordInput>,
+    /// Propagation of the derivatives' standard errors (first order always when the aircraft
+    /// has them; the Monte Carlo with `samples`).
+    pub uncertainty: UncertaintyOptions,
 }
 
 /// One derivative of the table.
@@ -140,6 +145,10 @@ pub struct DerivativeEntry {
     pub unit: String,
     /// Where the value comes from: `file: …`, `steady lattice`, `unsteady lattice`, `fit: …`.
     pub provenance: String,
+    /// Its standard error (the aircraft's `[aero.uncertainty]`, a fit's), same unit; left
+    /// out of the JSON when it has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub standard_error: Option<f64>,
 }
 
 /// The aircraft and its condition.
@@ -412,6 +421,9 @@ pub struct ReportRequest {
     pub record: Vec<PathBuf>,
     /// Unit of the records' angle columns.
     pub record_angles: AngleUnit,
+    /// Monte Carlo over the derivatives' standard errors (`samples`, `seed`).
+    #[serde(flatten)]
+    pub uncertainty: UncertaintyOptions,
 }
 
 impl Default for ReportRequest {
@@ -421,6 +433,7 @@ impl Default for ReportRequest {
             grading: ModesOptions::default(),
             record: Vec::new(),
             record_angles: AngleUnit::Deg,
+            uncertainty: UncertaintyOptions::default(),
         }
     }
 }
@@ -529,6 +542,7 @@ pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<Re
                 angles: request.record_angles,
             })
             .collect(),
+        uncertainty: request.uncertainty,
     };
     let mut run = stability_report(&loaded.aircraft, &source, &options, progress)
         .context_with(|| format!("computing the report of '{}'", loaded.aircraft.name))?;
@@ -676,6 +690,7 @@ fn derivative_table(
                         name,
                         value,
                         provenance: "linearisation at trim".to_string(),
+                        standard_error: None,
                     })
                     .collect(),
                 vec![format!(
@@ -735,11 +750,13 @@ fn derivative_table(
                 }
                 AircraftSource::Lattice { .. } => "steady lattice".to_string(),
             };
+            let sigma = aircraft.uncertainty.sigma(name);
             DerivativeEntry {
                 name: name.to_string(),
                 value,
                 unit: derivative_unit(name).to_string(),
                 provenance,
+                standard_error: (sigma > 0.0).then_some(sigma),
             }
         })
         .collect();
@@ -765,12 +782,14 @@ fn fit_entries(file: &str, fit: &ForcedFit) -> Vec<DerivativeEntry> {
             value: c.in_phase,
             unit: fit.units.in_phase.clone(),
             provenance: format!("fit: {file}"),
+            standard_error: Some(c.stderr_in_phase),
         });
         rows.push(DerivativeEntry {
             name: c.out_of_phase_name.clone(),
             value: c.out_of_phase,
             unit: fit.units.out_of_phase.clone(),
             provenance: format!("fit: {file}"),
+            standard_error: Some(c.stderr_out_of_phase),
         });
     }
     rows
@@ -986,7 +1005,8 @@ pub fn stability_report(
     let trim = trim_report(aircraft, 0.0)?;
     warnings.extend(&trim.warnings);
     progress("modes");
-    let modes = modes_report(aircraft, &options.modes)?;
+    let mut modes = modes_report(aircraft, &options.modes)?;
+    modes.uncertainty = modes_uncertainty(aircraft, &options.modes, &options.uncertainty)?;
     warnings.extend(&modes.warnings);
     progress("frequency responses");
     let mut bode = Vec::new();
