@@ -31,6 +31,7 @@ mod hardening_messages;
 mod hardening_validity;
 mod interop_cli;
 mod linear_cli;
+mod modes_uncertainty_cli;
 mod oscillate_cli;
 mod oscillate_guards;
 mod report_cli;

@@ -459,8 +459,13 @@ fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
         html,
         "<h3>Uncertainty of the modes</h3>\n<p>From the standard errors of {} derivatives{}: ± is one standard deviation by first order (eigenvalue sensitivities){}.</p>",
         u.derivatives.len(),
-        u.source.as_ref().map_or(String::new(), |s| format!(" ({})", escape(s))),
-        mc.map_or(String::new(), |mc| format!("; [ ] is the 5–95 % range of {} Monte Carlo samples (seed {}, {} failed)", mc.samples, mc.seed, mc.failed))
+        u.source
+            .as_ref()
+            .map_or(String::new(), |s| format!(" ({})", escape(s))),
+        mc.map_or(String::new(), |mc| format!(
+            "; [ ] is the 5–95 % range of {} Monte Carlo samples (seed {}, {} failed)",
+            mc.samples, mc.seed, mc.failed
+        ))
     );
     html.push_str("<table class=\"mode-uncertainty\">\n<tr><th>mode</th><th>ωn (rad/s)</th><th>ζ</th><th>τ (s)</th><th>P(Level 1)</th><th>P(Level 2)</th><th>P(Level 3)</th><th>P(worse)</th><th>largest variance shares</th></tr>\n");
     let spreads = u.first_order.as_deref().unwrap_or(&[]);
@@ -473,9 +478,17 @@ fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
                 .and_then(|mc| mc.modes.iter().find(|d| d.mode == s.mode))
                 .and_then(|d| d.quantities.iter().find(|x| x.quantity == q))
                 .map_or(String::new(), |d| {
-                    format!(" <small>[{}, {}]</small>", num(d.percentiles[0]), num(d.percentiles[2]))
+                    format!(
+                        " <small>[{}, {}]</small>",
+                        num(d.percentiles[0]),
+                        num(d.percentiles[2])
+                    )
                 });
-            format!("<td class=\"num\">{} ± {}{range}</td>", num(f.value), num(f.standard_deviation))
+            format!(
+                "<td class=\"num\">{} ± {}{range}</td>",
+                num(f.value),
+                num(f.standard_deviation)
+            )
         };
         let levels = mc
             .and_then(|mc| mc.levels.as_ref())
@@ -486,18 +499,22 @@ fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
                     .map(|x| format!("<td class=\"num\">{x:.2}</td>"))
                     .collect()
             });
-        let shares = ["damping_ratio", "natural_frequency_rad_s", "time_constant_s"]
-            .iter()
-            .find_map(|q| s.quantity(q))
-            .map(|q| {
-                q.shares
-                    .iter()
-                    .take(3)
-                    .map(|x| format!("{} {:.0} %", escape(&x.derivative), 100.0 * x.share))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            })
-            .unwrap_or_default();
+        let shares = [
+            "damping_ratio",
+            "natural_frequency_rad_s",
+            "time_constant_s",
+        ]
+        .iter()
+        .find_map(|q| s.quantity(q))
+        .map(|q| {
+            q.shares
+                .iter()
+                .take(3)
+                .map(|x| format!("{} {:.0} %", escape(&x.derivative), 100.0 * x.share))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
         let _ = writeln!(
             html,
             "<tr data-mode=\"{}\"><td>{}</td>{}{}{}{levels}<td>{shares}</td></tr>",
@@ -509,7 +526,10 @@ fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
         );
     }
     html.push_str("</table>\n");
-    if let Some(all) = mc.and_then(|mc| mc.levels.as_ref()).and_then(|l| l.iter().find(|p| p.mode == "all")) {
+    if let Some(all) = mc
+        .and_then(|mc| mc.levels.as_ref())
+        .and_then(|l| l.iter().find(|p| p.mode == "all"))
+    {
         let _ = writeln!(
             html,
             "<p>Every mode at Level 1 in {:.0} % of the samples (nominal: Level {}).</p>",
