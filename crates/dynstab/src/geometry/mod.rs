@@ -19,6 +19,7 @@
 pub mod body;
 pub mod camber;
 pub mod camber_avl;
+pub mod coarsen;
 pub mod examples;
 pub mod lattice;
 pub mod polar;

@@ -11,6 +11,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`influence`] | Biot–Savart kernels for arbitrary segments, Prandtl–Glauert stretch |
+//! | [`levels`] | the same state on coarser lattices (discretisation error) |
 //! | [`rows`] | the same kernel vectorised: every horseshoe at one point |
 //! | [`solve`] | influence matrix, memory check, LU and solves |
 //! | `stages` | the analysis as named stages: assemble → factor → solve → loads (crate-internal) |
@@ -25,6 +26,7 @@ pub(crate) mod body;
 pub mod constraints;
 pub mod forces;
 pub mod influence;
+pub mod levels;
 pub mod rows;
 pub mod solve;
 pub(crate) mod stages;
