@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use dynstab::commands::CommandOutput;
-use dynstab::commands::derivatives::{self, DerivativesRequest};
+use dynstab::commands::derivatives::{self, DerivativesRequest, ErrorEstimateChoice};
 use dynstab::io::csv_out;
 
 use crate::args::{LimitsArgs, VortexCoreArg, paths};
@@ -70,6 +70,30 @@ pub struct DerivativesArgs {
     /// The run case number of `--run` (default: the file's first case).
     #[arg(long, requires = "run")]
     pub case: Option<usize>,
+    /// Estimate each derivative's discretisation error by solving the same state with the
+    /// chordwise and spanwise vortex counts halved, and halved again (Richardson; docs/vlm.md,
+    /// "Discretisation error"): `on` prints ± next to each derivative and writes the estimate
+    /// into --write-aero's [aero.uncertainty]; `off` solves the given lattice only.
+    #[arg(long, value_enum, default_value = "on", value_name = "on|off")]
+    pub error_estimate: ErrorEstimateArg,
+}
+
+/// The `--error-estimate` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ErrorEstimateArg {
+    /// Estimate the discretisation error (default).
+    On,
+    /// The given lattice only.
+    Off,
+}
+
+impl From<ErrorEstimateArg> for ErrorEstimateChoice {
+    fn from(c: ErrorEstimateArg) -> Self {
+        match c {
+            ErrorEstimateArg::On => ErrorEstimateChoice::On,
+            ErrorEstimateArg::Off => ErrorEstimateChoice::Off,
+        }
+    }
 }
 
 impl DerivativesArgs {
@@ -90,6 +114,7 @@ impl DerivativesArgs {
             length_unit: self.length_unit,
             run: self.run.clone(),
             case: self.case,
+            error_estimate: self.error_estimate.into(),
         }
     }
 }

@@ -3,9 +3,14 @@
 //! split into influence build, LU and solves, the LU's GFLOP/s (2n³/3 flops), and faer's own
 //! dense LU on a matrix of the same size as the yardstick.
 //!
+//! The discretisation error estimate (`aero::vlm::levels`: the same state on the lattice halved
+//! and halved again) is timed at about 1,000 and 4,000 vortices with its share of a
+//! `derivatives` run (fine lattice + levels) printed; `error_estimate` benches the run with it.
+//!
 //! Run: `cargo bench --bench vlm` (threads: `DYNSTAB_THREADS`, default 1; 0 = all;
 //! `DYNSTAB_NO_SYMMETRY=1` for the full system instead of the two mirror-symmetric halves).
 
+use dynstab::aero::vlm::levels::{LevelState, coarse_levels};
 use dynstab::aero::vlm::{Condition, Options, analyse};
 use dynstab::geometry::{Geometry, Lattice};
 
@@ -107,7 +112,61 @@ fn main() {
             2.0 * n * n * n / 3.0 / tbest / 1e9
         );
     }
+    error_estimate_shares();
     divan::main();
+}
+
+/// Best-of-three wall clock of `f`, s.
+fn best_of_three<T>(mut f: impl FnMut() -> T) -> f64 {
+    (0..3)
+        .map(|_| {
+            let t0 = std::time::Instant::now();
+            std::hint::black_box(f());
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The estimate's share of a `derivatives` run: coarse levels / (fine analysis + levels).
+fn error_estimate_shares() {
+    println!(
+        "\ndiscretisation error estimate (levels N/4, N/16):\n{:>8} {:>10} {:>10} {:>8} {:>16}",
+        "vortices", "run", "estimate", "share", "levels"
+    );
+    for target in [1000, 4000] {
+        let g = aircraft(target);
+        let fine = analyse(&g, &condition(), &options()).expect("analysis");
+        let state = LevelState::Condition(condition());
+        let levels = || {
+            coarse_levels(&g, fine.n_vortices, &state, &options())
+                .expect("levels")
+                .expect("coarsens")
+        };
+        let counts = levels().levels.vortices().to_vec();
+        let run = best_of_three(|| analyse(&g, &condition(), &options()).expect("analysis"));
+        let estimate = best_of_three(levels);
+        println!(
+            "{:>8} {:>9.4}s {:>9.4}s {:>7.1}% {:>16}",
+            fine.n_vortices,
+            run,
+            estimate,
+            100.0 * estimate / (run + estimate),
+            format!("{counts:?}")
+        );
+    }
+}
+
+/// A `derivatives` run with its discretisation error estimate: the fine table, then the same
+/// state on the lattice halved and halved again (compare `full_table`, the run without).
+#[divan::bench(args = [1000, 4000], sample_count = 3, sample_size = 1)]
+fn error_estimate(bencher: divan::Bencher, target: usize) {
+    let g = aircraft(target);
+    let state = LevelState::Condition(condition());
+    bencher.bench(|| {
+        let fine = analyse(&g, &condition(), &options()).expect("analysis");
+        let levels = coarse_levels(&g, fine.n_vortices, &state, &options()).expect("levels");
+        (fine, levels)
+    });
 }
 
 /// The whole table (lattice, influence, LU, solves, forces, Trefftz) at each size.

@@ -21,6 +21,7 @@ mod command_output_fits;
 mod command_output_flight;
 mod commands_from_json;
 mod diagnostics_stderr;
+mod error_estimate_cli;
 mod fit_cli;
 mod geometry_cli;
 mod geometry_views_cli;

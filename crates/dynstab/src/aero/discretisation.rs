@@ -155,7 +155,11 @@ pub fn estimate(levels: &Levels, values: &[f64], scale: f64) -> Result<ErrorEsti
         )));
     }
     let own = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let scale = if scale.is_finite() { scale.max(own) } else { own };
+    let scale = if scale.is_finite() {
+        scale.max(own)
+    } else {
+        own
+    };
     let (error, order, method) = error_and_order(&levels.ratios(), values, ROUND_OFF * scale);
     let floor = (RELATIVE_FLOOR * scale).max(ABSOLUTE_FLOOR);
     let relative = (values[0].abs() > floor).then(|| error / values[0].abs());

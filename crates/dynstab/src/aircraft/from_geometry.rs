@@ -21,6 +21,7 @@
 use super::apparent_mass::{ApparentMass, apparent_mass};
 use super::{Aircraft, FlightCondition, MassProperties, aircraft_from_lattice};
 use crate::aero::vlm::constraints::{CaseSolution, Drive, RunCase, solve_case};
+use crate::aero::vlm::levels::{LevelState, coarse_levels, fixed_case};
 use crate::aero::vlm::{Coefficient, Options, VortexCore};
 use crate::error::{Result, require_positive};
 use crate::geometry::{Geometry, Lattice};
@@ -104,10 +105,26 @@ pub struct GeometryAircraft {
 }
 
 /// Builds the aircraft of `geometry` with `mass` at `flight`: see the module documentation.
+/// Its uncertainty is the lattice's discretisation error ([`aircraft_from_geometry_with`] with
+/// the estimate on).
 pub fn aircraft_from_geometry(
+    geometry: Geometry,
+    mass: &GeometryMass,
+    flight: &GeometryFlight,
+) -> Result<GeometryAircraft> {
+    aircraft_from_geometry_with(geometry, mass, flight, true)
+}
+
+/// [`aircraft_from_geometry`], with `error_estimate` saying whether the trimmed state is
+/// solved again on the coarsened lattices (docs/vlm.md, "Discretisation error") to give the
+/// aircraft's `uncertainty`: standard error := |discretisation error| of each derivative
+/// ([`super::lattice_uncertainty`]). Off, the uncertainty is empty; either way the derivatives,
+/// mass and trim are the same.
+pub fn aircraft_from_geometry_with(
     mut geometry: Geometry,
     mass: &GeometryMass,
     flight: &GeometryFlight,
+    error_estimate: bool,
 ) -> Result<GeometryAircraft> {
     let unit = require_positive("length unit (metres per geometry unit)", mass.length_unit_m)?;
     // The user's inertias are checked as a rigid body's before anything else, and before the
@@ -239,6 +256,9 @@ pub fn aircraft_from_geometry(
     } else {
         None
     };
+    if error_estimate {
+        aircraft.uncertainty = trimmed_uncertainty(&geometry, &trim, elevator_rad, &options)?;
+    }
     aircraft.aero = linear.into();
     if apparent.is_some() {
         aircraft.validate_with_apparent_inertia()?;
@@ -253,6 +273,32 @@ pub fn aircraft_from_geometry(
         apparent,
         notes,
     })
+}
+
+/// The discretisation error of the trimmed aircraft's derivatives: the trimmed state (α, every
+/// deflection) solved on the coarse levels, each level's linear derivatives shifted by the
+/// same elevator as the aircraft's (the apparent mass is the fine lattice's only and left out);
+/// empty for a lattice that cannot be coarsened.
+fn trimmed_uncertainty(
+    geometry: &Geometry,
+    trim: &CaseSolution,
+    elevator_rad: f64,
+    options: &Options,
+) -> Result<crate::aero::DerivativeUncertainty> {
+    let state = LevelState::Case(fixed_case(trim, geometry.mach));
+    let Some(levels) = coarse_levels(geometry, trim.analysis.n_vortices, &state, options)? else {
+        return Ok(Default::default());
+    };
+    let linear: Vec<_> = std::iter::once(&trim.analysis)
+        .chain(&levels.analyses)
+        .map(|a| {
+            let mut d = a.linear_derivatives();
+            d.CL0 -= d.CL_de * elevator_rad;
+            d.Cm0 -= d.Cm_de * elevator_rad;
+            d
+        })
+        .collect();
+    super::lattice_uncertainty(&levels.levels, &linear)
 }
 
 #[cfg(test)]
@@ -339,6 +385,53 @@ mod tests {
         assert_eq!(mn.mass, mo.mass);
         assert!((mn.Ixx - mo.Ixx - terms.inertia_kg_m2[0]).abs() < 1e-15);
         assert!(terms.inertia_kg_m2.iter().all(|v| *v > 0.0));
+    }
+
+    #[test]
+    fn the_aircraft_carries_the_lattices_discretisation_error_and_off_changes_nothing_else() {
+        let g = Geometry::load("uav").unwrap();
+        let on = aircraft_from_geometry(g.clone(), &mass(), &flight(false)).unwrap();
+        let off = aircraft_from_geometry_with(g.clone(), &mass(), &flight(false), false).unwrap();
+        assert!(off.aircraft.uncertainty.is_empty());
+        assert_eq!(on.aircraft.aero, off.aircraft.aero);
+        // The same trim (the analyses differ only in their wall-clock timings).
+        assert_eq!(
+            (on.trim.alpha, &on.trim.deflections),
+            (off.trim.alpha, &off.trim.deflections)
+        );
+        assert_eq!(on.trim.analysis.body_axes, off.trim.analysis.body_axes);
+        let u = &on.aircraft.uncertainty;
+        assert_eq!(
+            u.source.as_deref(),
+            Some(crate::aircraft::LATTICE_UNCERTAINTY_SOURCE)
+        );
+        // Against a hand-made Richardson step: the coarse levels solved here at the trimmed
+        // state give σ(Cm_q) = |Cm_q,1 − Cm_q,2|/(r^p − 1) at the observed order.
+        let state = LevelState::Case(fixed_case(&on.trim, g.mach));
+        let mut gm = g.clone();
+        gm.reference.point = mass().cg_m;
+        let opts = Options {
+            threads: 1,
+            ..Options::default()
+        };
+        let levels = coarse_levels(&gm, on.trim.analysis.n_vortices, &state, &opts)
+            .unwrap()
+            .unwrap();
+        let f: Vec<f64> = std::iter::once(&on.trim.analysis)
+            .chain(&levels.analyses)
+            .map(|a| a.body_axes.get("Cm_q").unwrap())
+            .collect();
+        let e = crate::aero::discretisation::estimate(&levels.levels, &f, 0.0).unwrap();
+        assert!((u.sigma("Cm_q") - e.magnitude()).abs() <= 1e-9 * e.magnitude().max(1e-12));
+        for name in ["CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r"] {
+            let sigma = u.sigma(name);
+            let value = on.aircraft.aero.linear().unwrap().get(name).unwrap();
+            // A 500-vortex lattice: errors of a few per cent at most, never zero.
+            assert!(
+                sigma > 0.0 && sigma < 0.2 * value.abs(),
+                "{name}: {sigma} of {value}"
+            );
+        }
     }
 
     #[test]

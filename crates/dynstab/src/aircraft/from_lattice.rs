@@ -6,8 +6,14 @@ use super::{
     Aircraft, ControlLimits, FlightCondition, FlyingQualitiesSpec, InitialState, MassProperties,
     Propulsion, Reference, Thrust,
 };
+use crate::aero::discretisation::{ErrorEstimate, Levels, estimate_family};
 use crate::aero::vlm::Analysis;
+use crate::aero::vlm::levels::CoarseLevels;
+use crate::aero::{DERIVATIVE_NAMES, DerivativeUncertainty, LinearDerivatives};
 use crate::error::{Result, require_positive};
+
+/// The `source` of an aircraft's uncertainty set from the lattice's discretisation error.
+pub const LATTICE_UNCERTAINTY_SOURCE: &str = "vortex-lattice discretisation estimate (docs/vlm.md)";
 
 /// Builds and validates the aircraft named `name` whose aerodynamics are the linear
 /// derivatives of `analysis` ([`Analysis::linear_derivatives`]).
@@ -59,6 +65,65 @@ pub fn aircraft_from_lattice(
     Ok(aircraft)
 }
 
+/// The discretisation error of every `[aero]` derivative from the linear derivatives of each
+/// lattice level (`linear[i]` of level i of `levels`, fine first; [`estimate_family`], the
+/// whole set one family): per name the estimate, for the derivatives above the family's floor
+/// (those ~0 by symmetry have none).
+pub fn linear_derivative_errors(
+    levels: &Levels,
+    linear: &[LinearDerivatives],
+) -> Result<std::collections::BTreeMap<String, ErrorEstimate>> {
+    let maps: Vec<std::collections::BTreeMap<String, f64>> = linear
+        .iter()
+        .map(|d| {
+            DERIVATIVE_NAMES
+                .iter()
+                .filter_map(|n| Some((n.to_string(), d.get(n)?)))
+                .collect()
+        })
+        .collect();
+    Ok(estimate_family(levels, &maps)?
+        .into_iter()
+        .filter(|(_, e)| e.relative.is_some())
+        .collect())
+}
+
+/// The uncertainty of an aircraft whose `[aero]` comes from the lattice: the standard error of
+/// each derivative := |its discretisation error| ([`linear_derivative_errors`]). This is a bias
+/// estimate used as a standard error: the lattice's error at one resolution is one number, not
+/// a random variable; read as σ it gives the propagation a spread of the size of that bias
+/// (docs/vlm.md, "Discretisation error"). Derivatives with a zero estimate are left exact.
+pub fn lattice_uncertainty(
+    levels: &Levels,
+    linear: &[LinearDerivatives],
+) -> Result<DerivativeUncertainty> {
+    let mut u = DerivativeUncertainty {
+        source: Some(LATTICE_UNCERTAINTY_SOURCE.into()),
+        ..Default::default()
+    };
+    for (name, e) in linear_derivative_errors(levels, linear)? {
+        if e.magnitude() > 0.0 {
+            u.set(&name, e.magnitude());
+        }
+    }
+    u.validate("the lattice's discretisation estimate")?;
+    Ok(u)
+}
+
+/// [`lattice_uncertainty`] of the aircraft built by [`aircraft_from_lattice`] from `fine`
+/// (its `[aero]` is `fine`'s [`Analysis::linear_derivatives`]) with the coarse `levels` of the
+/// same state.
+pub fn lattice_aircraft_uncertainty(
+    fine: &Analysis,
+    levels: &CoarseLevels,
+) -> Result<DerivativeUncertainty> {
+    let linear: Vec<LinearDerivatives> = std::iter::once(fine)
+        .chain(&levels.analyses)
+        .map(Analysis::linear_derivatives)
+        .collect();
+    lattice_uncertainty(&levels.levels, &linear)
+}
+
 /// Relative change of the Prandtl–Glauert factor 1/√(1 − M²) within which derivatives computed
 /// at one Mach number are taken to hold at another (5 %, the size of the lattice's own error
 /// against wind-tunnel lift slopes; docs/validity.md).
@@ -105,6 +170,18 @@ pub fn lattice_aircraft_toml(
         c.beta.to_degrees(),
         c.mach
     );
+    let header = if aircraft.uncertainty.is_empty() {
+        header
+    } else {
+        format!(
+            "{header}# [aero.uncertainty]: standard error := |discretisation error| of each derivative ({}): a bias estimate used as a standard error.\n",
+            aircraft
+                .uncertainty
+                .source
+                .as_deref()
+                .unwrap_or(LATTICE_UNCERTAINTY_SOURCE)
+        )
+    };
     Ok(format!("{header}{}", aircraft.to_toml_string()?))
 }
 

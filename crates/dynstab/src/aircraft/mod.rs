@@ -17,8 +17,12 @@ mod from_lattice;
 
 pub use from_geometry::{
     ApparentMassTerms, GeometryAircraft, GeometryFlight, GeometryMass, aircraft_from_geometry,
+    aircraft_from_geometry_with,
 };
-pub use from_lattice::{aircraft_from_lattice, lattice_aircraft_toml};
+pub use from_lattice::{
+    LATTICE_UNCERTAINTY_SOURCE, aircraft_from_lattice, lattice_aircraft_toml,
+    lattice_aircraft_uncertainty, lattice_uncertainty,
+};
 
 use std::sync::Arc;
 

@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::input::VortexCoreChoice;
 use super::{CommandOutput, LimitsRequest, MassOptions};
+use crate::aero::discretisation::ErrorEstimate;
+use crate::aero::vlm::levels::{CoarseLevels, LevelState, coarse_levels, fixed_case};
 use crate::aero::vlm::{self, Analysis, Condition, Options, Timing, Totals};
 use crate::aircraft::{
     FlightCondition, MassProperties, aircraft_from_lattice, lattice_aircraft_toml,
@@ -54,6 +56,11 @@ pub struct LatticeRun {
     pub warnings: Warnings,
     /// The AVL run case solved (`derivatives --run`), if any.
     pub run_case: Option<RunCaseReport>,
+    /// The state analysed, for solving it again on coarser lattices (its discretisation
+    /// error, [`estimate_error`]).
+    pub state: LevelState,
+    /// Wall-clock time of the analysis (the fine lattice), s.
+    pub seconds: f64,
 }
 
 /// The solved AVL run case of a `derivatives --run` document: the constraints as read and the
@@ -109,8 +116,8 @@ pub struct DerivativesReport {
     pub static_margin: f64,
     /// Span efficiency e.
     pub span_efficiency: f64,
-    /// Wall-clock time of each stage, s.
-    pub timing_s: Timing,
+    /// Wall-clock time of each stage, s, and of the discretisation error estimate.
+    pub timing_s: DerivativesTiming,
     /// Remarks of the analysis.
     pub notes: Vec<String>,
     /// Validity warnings (docs/validity.md); left out of the JSON when there are none.
@@ -119,6 +126,78 @@ pub struct DerivativesReport {
     /// The AVL run case solved (`derivatives --run`); left out of the JSON otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run_case: Option<RunCaseReport>,
+    /// The discretisation error of every derivative and total (docs/vlm.md, "Discretisation
+    /// error"); left out of the JSON with `error_estimate = off`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_estimate: Option<ErrorEstimateReport>,
+}
+
+/// The discretisation error of a lattice analysis: the same state solved with the chordwise
+/// and spanwise vortex counts halved (and halved again), Richardson-extrapolated
+/// ([`crate::aero::discretisation`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorEstimateReport {
+    /// What the numbers are.
+    pub method: String,
+    /// Vortices of each lattice level, the analysed (fine) one first.
+    pub vortices: Vec<usize>,
+    /// Refinement ratios between consecutive levels, √(N_fine/N_coarse).
+    pub refinement_ratios: Vec<f64>,
+    /// Per stability-axis derivative: error (per radian, signed: converged ≈ value + error,
+    /// or a magnitude for the fall-back methods), relative error, order, method.
+    pub stability_axes: BTreeMap<String, ErrorEstimate>,
+    /// Per body-axis derivative, as `stability_axes`.
+    pub body_axes: BTreeMap<String, ErrorEstimate>,
+    /// Per total coefficient (CL, CDi, CY, Cl, Cm, Cn; CDv with section polars).
+    pub totals: BTreeMap<String, ErrorEstimate>,
+    /// The coarse levels' share of the run (fine lattice + coarse levels) predicted by the
+    /// solver's operation counts ([`vlm::solve::cpu_estimate`] of each level's influence
+    /// coefficients), 0–1: the same on every run; the measured share is
+    /// `timing_s.error_estimate.share_of_run`.
+    pub predicted_share_of_run: f64,
+    /// Derivatives whose estimate exceeds [`NOTE_RELATIVE_ERROR`] of their value, and the
+    /// cost when its predicted share exceeds [`NOTE_SHARE_OF_RUN`].
+    pub notes: Vec<String>,
+}
+
+/// Relative discretisation error above which a derivative gets a note (5 %, the size of the
+/// lattice's own error against wind-tunnel lift slopes; docs/validity.md).
+pub const NOTE_RELATIVE_ERROR: f64 = 0.05;
+
+/// Share of the run above which the estimate's cost gets a note (the estimate is meant to be
+/// on by default because it costs less than this).
+pub const NOTE_SHARE_OF_RUN: f64 = 0.25;
+
+/// Whether `derivatives` estimates the lattice's discretisation error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorEstimateChoice {
+    /// Solve the coarser levels and report the estimate (default).
+    #[default]
+    On,
+    /// The fine lattice only.
+    Off,
+}
+
+/// The wall-clock times of a `derivatives` run (the only values that differ between two
+/// runs of one request).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct DerivativesTiming {
+    /// The lattice's stages, s.
+    #[serde(flatten)]
+    pub stages: Timing,
+    /// The discretisation error estimate; left out when it is off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_estimate: Option<EstimateTiming>,
+}
+
+/// What the discretisation error estimate cost.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EstimateTiming {
+    /// Wall-clock time of the coarse levels, s.
+    pub seconds: f64,
+    /// Their share of the run: coarse levels / (fine lattice + coarse levels), 0–1.
+    pub share_of_run: f64,
 }
 
 /// Angle of attack, sideslip and Mach number of a lattice analysis.
@@ -171,6 +250,8 @@ pub struct DerivativesRequest {
     pub run: Option<PathBuf>,
     /// The run case number of `run` (default: the file's first case).
     pub case: Option<usize>,
+    /// Estimate the lattice's discretisation error from coarser lattices (docs/vlm.md).
+    pub error_estimate: ErrorEstimateChoice,
 }
 
 /// A lattice analysis of a request, its document and what the aircraft file needs.
@@ -184,6 +265,9 @@ pub struct DerivativesOutcome {
     pub mass_file: Option<avl::MassDistribution>,
     /// Metres per geometry length unit.
     pub length_unit_m: f64,
+    /// The coarse lattice levels of the discretisation error (`None`: estimate off, or a
+    /// lattice with nothing to coarsen).
+    pub levels: Option<CoarseLevels>,
 }
 
 impl DerivativesRequest {
@@ -243,13 +327,20 @@ pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
         vortex_core: request.vortex_core.core_for(&geometry),
         ..Default::default()
     };
-    let run = match &request.run {
+    let estimate = request.error_estimate == ErrorEstimateChoice::On;
+    let (run, error) = match &request.run {
         Some(path) => {
             let cases = avl::read_run(path)?;
             let case = avl::select_case(&cases, request.case)?;
             // Files are read above, on this thread (whose scope records them, `files`); the
             // lattice runs on the request's threads.
-            super::on_threads(request.threads, || run_lattice_case(geometry, case, solver))?
+            super::on_threads(request.threads, || {
+                let run = run_lattice_case(geometry, case, solver)?;
+                let error = estimate
+                    .then(|| estimate_error(&run, &solver))
+                    .transpose()?;
+                Ok::<_, Error>((run, error))
+            })?
         }
         None => {
             let options = LatticeOptions {
@@ -263,15 +354,35 @@ pub fn run(request: &DerivativesRequest) -> Result<DerivativesOutcome> {
                 length_unit_m,
                 vortex_core: solver.vortex_core,
             };
-            super::on_threads(request.threads, || run_lattice(geometry, &options))?
+            super::on_threads(request.threads, || {
+                let run = run_lattice(geometry, &options)?;
+                let error = estimate
+                    .then(|| estimate_error(&run, &solver))
+                    .transpose()?;
+                Ok::<_, Error>((run, error))
+            })?
         }
     };
-    let document = lattice_report(&run)?;
+    let mut document = lattice_report(&run)?;
+    if let Some(levels) = &error {
+        document.error_estimate = Some(error_estimate_report(&run, levels.as_ref())?);
+        let seconds = levels.as_ref().map_or(0.0, |l| l.seconds);
+        let total = run.seconds + seconds;
+        document.timing_s.error_estimate = Some(EstimateTiming {
+            seconds,
+            share_of_run: if total > 0.0 { seconds / total } else { 0.0 },
+        });
+        crate::validity::require_finite(
+            &format!("discretisation error of {}", run.geometry.name),
+            &document.error_estimate,
+        )?;
+    }
     Ok(DerivativesOutcome {
         run,
         document,
         mass_file,
         length_unit_m,
+        levels: error.flatten(),
     })
 }
 
@@ -302,10 +413,17 @@ impl DerivativesOutcome {
         ))
     }
 
-    /// The aircraft TOML file (`--write-aero`) of this analysis: the body-axis derivatives as
-    /// its `[aero]` table, the mass from the mass file or the request's mass options, the
-    /// request's speed and altitude as its condition.
+    /// The aircraft TOML file (`--write-aero`) of this analysis ([`Self::aircraft`]).
     pub fn aircraft_toml(&self, request: &DerivativesRequest) -> Result<String> {
+        let aircraft = self.aircraft(request)?;
+        lattice_aircraft_toml(&aircraft, &self.run.analysis, &request.geometry)
+    }
+
+    /// The aircraft of `--write-aero`: the body-axis derivatives as its `[aero]` table, their
+    /// discretisation errors as its uncertainty (standard error := |error estimate|; none with
+    /// the estimate off), the mass from the mass file or the request's mass options, the
+    /// request's speed and altitude as its condition.
+    pub fn aircraft(&self, request: &DerivativesRequest) -> Result<crate::aircraft::Aircraft> {
         let mass = self.mass_properties(request)?;
         let Some(speed) = request.speed else {
             return Err(Error::Request(
@@ -331,11 +449,16 @@ impl DerivativesOutcome {
             ),
             None => "the mass options (--mass-kg, --ixx, --iyy, --izz, --ixz)".into(),
         })?;
+        if let Some(levels) = &self.levels {
+            // The discretisation error of each derivative written, as its standard error.
+            aircraft.uncertainty =
+                crate::aircraft::lattice_aircraft_uncertainty(&self.run.analysis, levels)?;
+        }
         if let Some(g) = self.mass_file.as_ref().and_then(|m| m.gravity) {
             // The mass file's g (AVL's eigenmode analysis uses it) travels with the aircraft.
             aircraft.gravity = require_positive("the mass file's gravity g", g)?;
         }
-        lattice_aircraft_toml(&aircraft, &self.run.analysis, &request.geometry)
+        Ok(aircraft)
     }
 
     /// The mass for the aircraft file: from the mass file or from the options, never both.
@@ -368,6 +491,8 @@ impl CommandOutput for DerivativesOutcome {
             &self.run.geometry,
             &self.run.analysis,
             self.document.run_case.as_ref(),
+            self.document.error_estimate.as_ref(),
+            &self.document.timing_s,
         )
     }
 
@@ -376,8 +501,15 @@ impl CommandOutput for DerivativesOutcome {
     }
 }
 
-/// The text of a lattice analysis `a` of `geometry`, with the run case `case` it solved.
-fn derivatives_text(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseReport>) -> String {
+/// The text of a lattice analysis `a` of `geometry`, with the run case `case` it solved and
+/// the discretisation error `error` (± next to every derivative above its table's floor).
+fn derivatives_text(
+    geometry: &Geometry,
+    a: &Analysis,
+    case: Option<&RunCaseReport>,
+    error: Option<&ErrorEstimateReport>,
+    timing: &DerivativesTiming,
+) -> String {
     // Writing to a String cannot fail: the `fmt::Result`s below are always Ok.
     let mut o = String::new();
     let c = &a.condition;
@@ -445,15 +577,23 @@ fn derivatives_text(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseRepo
         "neutral point x = {:.5} (body axes, geometry units), static margin = {:.4} c, span efficiency e = {:.4}",
         a.neutral_point_x, a.static_margin, a.span_efficiency
     );
-    for (title, table) in [
-        ("stability axes", &a.stability_axes),
-        ("body axes", &a.body_axes),
+    if let Some(e) = error {
+        let _ = writeln!(o, "{}", totals_error_line(e));
+    }
+    for (title, table, errors) in [
+        (
+            "stability axes",
+            &a.stability_axes,
+            error.map(|e| &e.stability_axes),
+        ),
+        ("body axes", &a.body_axes, error.map(|e| &e.body_axes)),
     ] {
         let _ = writeln!(o, "\n{title}:");
         let vars = table.variables();
+        let width = if errors.is_some() { 22 } else { 12 };
         let _ = write!(o, "{:>6}", "");
         for v in &vars {
-            let _ = write!(o, "{:>12}", v.name());
+            let _ = write!(o, "{:>width$}", v.name());
         }
         let _ = writeln!(o);
         for coef in vlm::Coefficient::ALL {
@@ -461,22 +601,71 @@ fn derivatives_text(geometry: &Geometry, a: &Analysis, case: Option<&RunCaseRepo
             for v in &vars {
                 // Every variable of `variables()` has a value for every coefficient.
                 if let Some(value) = table.derivative(coef, v) {
-                    let _ = write!(o, "{value:>12.5}");
+                    let name = format!("{}_{}", coef.name(), v.name());
+                    let cell = match errors.and_then(|m| m.get(&name)) {
+                        Some(e) if e.relative.is_some() => {
+                            format!("{value:.5} ± {}", two_digits(e.magnitude()))
+                        }
+                        _ => format!("{value:.5}"),
+                    };
+                    let _ = write!(o, "{cell:>width$}");
                 }
             }
             let _ = writeln!(o);
         }
     }
-    let tm = &a.timing;
+    if let Some(e) = error {
+        let _ = writeln!(
+            o,
+            "\ndiscretisation error (±, per radian): {}",
+            error_summary(e)
+        );
+    }
+    let tm = &timing.stages;
+    let estimate_time = match timing.error_estimate {
+        Some(t) => format!(
+            "; error estimate {:.3} s ({:.0} % of the run)",
+            t.seconds,
+            100.0 * t.share_of_run
+        ),
+        None => String::new(),
+    };
     let _ = writeln!(
         o,
-        "\ntime: influence {:.3} s, LU {:.3} s, solves {:.3} s, forces {:.3} s",
+        "\ntime: influence {:.3} s, LU {:.3} s, solves {:.3} s, forces {:.3} s{estimate_time}",
         tm.influence, tm.lu, tm.solves, tm.forces
     );
-    for n in &a.notes {
+    for n in a.notes.iter().chain(error.iter().flat_map(|e| &e.notes)) {
         let _ = writeln!(o, "note: {n}");
     }
     o
+}
+
+/// The totals' errors on one line (`CL ± 0.0012  CDi ± …`), those above the floor.
+fn totals_error_line(e: &ErrorEstimateReport) -> String {
+    let parts: Vec<String> = ["CL", "CDi", "CDv", "CY", "Cl", "Cm", "Cn"]
+        .iter()
+        .filter_map(|n| {
+            let x = e.totals.get(*n)?;
+            x.relative?;
+            Some(format!("{n} ± {}", two_digits(x.magnitude())))
+        })
+        .collect();
+    if parts.is_empty() {
+        "discretisation error of the totals: none above round-off".into()
+    } else {
+        format!("discretisation error of the totals: {}", parts.join("  "))
+    }
+}
+
+/// What the ± are: the levels, the method, the cost.
+fn error_summary(e: &ErrorEstimateReport) -> String {
+    let counts: Vec<String> = e.vortices.iter().map(|n| n.to_string()).collect();
+    format!(
+        "{}; levels of {} vortices; values ~0 by symmetry (below 10⁻⁴ of their table's largest) have none",
+        e.method,
+        counts.join(", "),
+    )
 }
 
 /// Analyses `geometry` by the vortex lattice at `options` (moments about the given CG).
@@ -507,12 +696,15 @@ pub fn run_lattice(mut geometry: Geometry, options: &LatticeOptions) -> Result<L
         vortex_core: options.vortex_core,
         ..Options::default()
     };
+    let t0 = std::time::Instant::now();
     let analysis = vlm::analyse(&geometry, &condition, &solver)?;
     Ok(LatticeRun {
         geometry,
         analysis,
         warnings,
         run_case: None,
+        state: LevelState::Condition(condition),
+        seconds: t0.elapsed().as_secs_f64(),
     })
 }
 
@@ -539,6 +731,7 @@ pub fn run_lattice_case(
         );
     }
     vlm::check_resources(&geometry, &solver)?;
+    let t0 = std::time::Instant::now();
     let controls = crate::geometry::Lattice::build(&geometry)?.controls;
     let spec = case.run_case(&controls, geometry.mach)?;
     let solved = vlm::constraints::solve_case(&geometry, &spec, &solver).map_err(|e| {
@@ -547,7 +740,9 @@ pub fn run_lattice_case(
             case.file, case.number, case.name
         ))
     })?;
+    let seconds = t0.elapsed().as_secs_f64();
     let warnings = lattice_validity(&geometry, &solved.analysis.condition)?;
+    let state = LevelState::Case(fixed_case(&solved, geometry.mach));
     let report = RunCaseReport {
         file: case.file.clone(),
         number: case.number,
@@ -569,6 +764,8 @@ pub fn run_lattice_case(
         analysis: solved.analysis,
         warnings,
         run_case: Some(report),
+        state,
+        seconds,
     })
 }
 
@@ -685,11 +882,138 @@ pub fn derivatives_report(geometry: &str, a: &Analysis) -> DerivativesReport {
         neutral_point_x: a.neutral_point_x,
         static_margin: a.static_margin,
         span_efficiency: a.span_efficiency,
-        timing_s: a.timing,
+        timing_s: DerivativesTiming {
+            stages: a.timing,
+            error_estimate: None,
+        },
         notes: a.notes.clone(),
         warnings: Warnings::new(),
         run_case: None,
+        error_estimate: None,
     }
+}
+
+/// Solves the state of `run` on its geometry coarsened once and twice
+/// ([`coarse_levels`]); `None` inside when the lattice cannot be coarsened.
+pub fn estimate_error(run: &LatticeRun, solver: &Options) -> Result<Option<CoarseLevels>> {
+    coarse_levels(&run.geometry, run.analysis.n_vortices, &run.state, solver)
+}
+
+/// The document's discretisation-error section of `run` from its coarse `levels` (`None`: a
+/// lattice that cannot be coarsened, which the section says).
+pub fn error_estimate_report(
+    run: &LatticeRun,
+    levels: Option<&CoarseLevels>,
+) -> Result<ErrorEstimateReport> {
+    let Some(levels) = levels else {
+        return Ok(ErrorEstimateReport {
+            method: "none: every chordwise and spanwise count is 1, the lattice cannot be coarsened".into(),
+            vortices: vec![run.analysis.n_vortices],
+            refinement_ratios: Vec::new(),
+            stability_axes: BTreeMap::new(),
+            body_axes: BTreeMap::new(),
+            totals: BTreeMap::new(),
+            predicted_share_of_run: 0.0,
+            notes: vec!["no discretisation error estimate: the lattice has one panel per surface and direction, nothing to coarsen".into()],
+        });
+    };
+    let e = levels.estimates(&run.analysis)?;
+    let vortices = levels.levels.vortices().to_vec();
+    let method = if vortices.len() == 3 {
+        "Richardson extrapolation from 3 lattice levels (chordwise and spanwise counts halved, then halved again), observed order (docs/vlm.md, Discretisation error)".to_string()
+    } else {
+        format!(
+            "Richardson extrapolation from 2 lattice levels (the coarse one cannot be halved again), assumed order {} (docs/vlm.md, Discretisation error)",
+            crate::aero::discretisation::ASSUMED_ORDER
+        )
+    };
+    let share = predicted_share(&vortices);
+    let mut notes = large_error_notes(&run.analysis, &e.stability_axes, &e.body_axes);
+    if share > NOTE_SHARE_OF_RUN {
+        notes.push(format!(
+            "the discretisation error estimate costs about {:.0} % of the run for this lattice (over {:.0} %; coarse levels of {:?} vortices): --error-estimate off skips it",
+            100.0 * share,
+            100.0 * NOTE_SHARE_OF_RUN,
+            &vortices[1..]
+        ));
+    }
+    Ok(ErrorEstimateReport {
+        method,
+        refinement_ratios: levels.levels.ratios(),
+        vortices,
+        stability_axes: e.stability_axes,
+        body_axes: e.body_axes,
+        totals: e.totals,
+        predicted_share_of_run: share,
+        notes,
+    })
+}
+
+/// The coarse levels' predicted share of the run: each level's solve time by the solver's
+/// model ([`vlm::solve::cpu_estimate`] of n²/2 influence coefficients, the symmetric halves).
+fn predicted_share(vortices: &[usize]) -> f64 {
+    let cost = |n: &usize| vlm::solve::cpu_estimate((*n as u128).pow(2) / 2);
+    let all: f64 = vortices.iter().map(cost).sum();
+    let coarse: f64 = vortices.iter().skip(1).map(cost).sum();
+    if all > 0.0 { coarse / all } else { 0.0 }
+}
+
+/// A note per derivative whose relative error exceeds [`NOTE_RELATIVE_ERROR`] (derivatives
+/// below their table's floor have no relative error: zero by symmetry), one per name for
+/// both tables.
+fn large_error_notes(
+    a: &Analysis,
+    stability: &BTreeMap<String, ErrorEstimate>,
+    body: &BTreeMap<String, ErrorEstimate>,
+) -> Vec<String> {
+    let mut large: BTreeMap<&str, Vec<(&str, f64, &ErrorEstimate)>> = BTreeMap::new();
+    for (axes, table, estimates) in [
+        ("stability", &a.stability_axes, stability),
+        ("body", &a.body_axes, body),
+    ] {
+        for (name, e) in estimates {
+            if e.relative.is_some_and(|r| r.abs() > NOTE_RELATIVE_ERROR) {
+                let value = table.get(name).unwrap_or(f64::NAN);
+                large.entry(name).or_default().push((axes, value, e));
+            }
+        }
+    }
+    large
+        .into_iter()
+        .map(|(name, hits)| {
+            let axes: Vec<&str> = hits.iter().map(|h| h.0).collect();
+            let (_, value, e) = hits[0];
+            format!(
+                "{name} ({} axes): discretisation error {} of {value:.5} ({:.1} %): refine the lattice (Nchord, Nspan) for this derivative",
+                axes.join(" and "),
+                signed_error(e),
+                100.0 * e.relative.unwrap_or(0.0).abs()
+            )
+        })
+        .collect()
+}
+
+/// `± e` (magnitude) or `+e`/`−e` for a signed estimate, two significant digits.
+fn signed_error(e: &ErrorEstimate) -> String {
+    if e.method.is_signed() {
+        let sign = if e.error < 0.0 { "−" } else { "+" };
+        format!("{sign}{}", two_digits(e.error.abs()))
+    } else {
+        format!("±{}", two_digits(e.error.abs()))
+    }
+}
+
+/// A non-negative number to two significant digits (exponent form outside 10⁻⁴..10⁵).
+fn two_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let d = x.log10().floor();
+    if !(-4.0..5.0).contains(&d) {
+        return format!("{x:.1e}");
+    }
+    let decimals = (1.0 - d).max(0.0) as usize;
+    format!("{x:.decimals$}")
 }
 
 #[cfg(test)]
@@ -762,7 +1086,7 @@ mod tests {
     #[test]
     fn the_tables_print_the_documents_totals_and_derivatives() {
         let request: DerivativesRequest = crate::commands::parse_request(
-            r#"{"geometry": "uav", "alpha": 2, "threads": 1, "vortex_core": "off"}"#,
+            r#"{"geometry": "uav", "alpha": 2, "threads": 1, "vortex_core": "off", "error_estimate": "off"}"#,
         )
         .unwrap();
         let outcome = run(&request).unwrap();
@@ -794,5 +1118,73 @@ mod tests {
         assert_eq!(row[column + 1], format!("{cla:.5}"), "{body}");
         assert!(json.get("run_case").is_none() && !text.contains("run case"));
         assert!(outcome.notes().is_empty());
+        assert!(json.get("error_estimate").is_none() && !text.contains(" ± "));
+    }
+
+    #[test]
+    fn the_estimate_prints_beside_each_derivative_and_writes_the_aircrafts_uncertainty() {
+        let request: DerivativesRequest = crate::commands::parse_request(
+            r#"{"geometry": "uav", "alpha": 2, "threads": 1, "vortex_core": "off",
+                "speed": 18, "mass_kg": 3, "ixx": 0.3, "iyy": 0.25, "izz": 0.5}"#,
+        )
+        .unwrap();
+        let outcome = run(&request).unwrap();
+        let (text, json) = (outcome.text(), outcome.json().unwrap());
+        let e = &json["error_estimate"];
+        let levels: Vec<u64> = e["vortices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(levels[0], json["vortices"].as_u64().unwrap());
+        assert!(levels.len() == 3 && levels[2] < levels[1] && levels[1] < levels[0]);
+        let share = json["timing_s"]["error_estimate"]["share_of_run"]
+            .as_f64()
+            .unwrap();
+        assert!(share > 0.0 && share < 1.0, "{share}");
+        // The predicted share lies between the limits of a cost ∝ n³ (all LU) and ∝ n² (all
+        // influence coefficients) of the levels' sizes.
+        let predicted = e["predicted_share_of_run"].as_f64().unwrap();
+        let share_of = |k: i32| {
+            let c: Vec<f64> = levels.iter().map(|&n| (n as f64).powi(k)).collect();
+            c[1..].iter().sum::<f64>() / c.iter().sum::<f64>()
+        };
+        assert!(
+            predicted > share_of(3) && predicted < share_of(2),
+            "{predicted}"
+        );
+        // The Cm row of the body table: Cm_q printed with its ± (two significant digits).
+        let cmq = json["body_axes"]["Cm_q"].as_f64().unwrap();
+        let sigma = e["body_axes"]["Cm_q"]["error"].as_f64().unwrap().abs();
+        let cell = format!("{cmq:.5} ± {}", two_digits(sigma));
+        assert!(text.contains(&cell), "{cell} in {text}");
+        // Cl_alpha is zero by symmetry: no relative error, no ±.
+        assert!(e["body_axes"]["Cl_alpha"]["relative"].is_null());
+        // --write-aero's aircraft: σ = |estimate| of each derivative it writes.
+        let aircraft = outcome.aircraft(&request).unwrap();
+        let u = &aircraft.uncertainty;
+        assert_eq!(u.sigma("Cm_q"), sigma);
+        let cla = e["body_axes"]["CL_alpha"]["error"].as_f64().unwrap().abs();
+        assert_eq!(u.sigma("CL_alpha"), cla);
+        assert_eq!(
+            u.source.as_deref(),
+            Some(crate::aircraft::LATTICE_UNCERTAINTY_SOURCE)
+        );
+        assert_eq!(u.sigma("Cl_alpha"), 0.0);
+        assert!(
+            outcome
+                .aircraft_toml(&request)
+                .unwrap()
+                .contains("bias estimate")
+        );
+    }
+
+    #[test]
+    fn two_significant_digits() {
+        assert_eq!(two_digits(0.2134), "0.21");
+        assert_eq!(two_digits(12.6), "13");
+        assert_eq!(two_digits(0.000123), "0.00012");
+        assert_eq!(two_digits(1.26e-7), "1.3e-7");
     }
 }

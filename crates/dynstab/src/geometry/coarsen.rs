@@ -88,7 +88,10 @@ mod tests {
         let (a0, lo0, hi0) = planform(&fine);
         let (a1, lo1, hi1) = planform(&coarse);
         // Planform area b·c = 1 · 1/8, and the span, to round-off.
-        assert!((a0 - 0.125).abs() < 1e-12 && (a1 - 0.125).abs() < 1e-12, "{a0} {a1}");
+        assert!(
+            (a0 - 0.125).abs() < 1e-12 && (a1 - 0.125).abs() < 1e-12,
+            "{a0} {a1}"
+        );
         assert!((lo0 - lo1).abs() < 1e-12 && (hi0 - hi1).abs() < 1e-12);
         assert!((hi1 - lo1 - 1.0).abs() < 1e-12);
         assert_eq!(c.reference, g.reference);

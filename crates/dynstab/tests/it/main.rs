@@ -30,6 +30,7 @@ mod geometry_input;
 mod geometry_summary;
 mod geometry_transform;
 mod interop_read;
+mod lattice_error_estimate;
 mod linear_disturbances;
 mod linear_modes;
 mod mode_shapes;

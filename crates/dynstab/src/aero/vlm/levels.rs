@@ -30,6 +30,9 @@ pub struct CoarseLevels {
     pub analyses: Vec<Analysis>,
     /// Wall-clock time of the coarse levels, s.
     pub seconds: f64,
+    /// Why coarsening stopped before two coarse levels, when a coarser geometry has no valid
+    /// lattice (AVL's rules need a few spanwise vortices per section interval).
+    pub stopped: Option<String>,
 }
 
 /// The run case that holds every variable of `solution` at its solved value: the same state,
@@ -53,7 +56,9 @@ pub fn fixed_case(solution: &CaseSolution, mach: f64) -> RunCase {
 
 /// Solves `state` on the coarsened `geometry` (and on it coarsened again while that still
 /// lowers the vortex count), `fine_vortices` being the count of the given lattice; `None`
-/// when the geometry cannot be coarsened at all (every count already 1).
+/// when the geometry cannot be coarsened at all (every count already 1, or the first coarse
+/// geometry has no valid lattice). A coarse geometry whose lattice cannot be built or solved
+/// ends the levels there (`stopped`): the estimate never fails the analysis it estimates.
 pub fn coarse_levels(
     geometry: &Geometry,
     fine_vortices: usize,
@@ -64,9 +69,16 @@ pub fn coarse_levels(
     let mut counts = vec![fine_vortices];
     let mut analyses = Vec::new();
     let mut current = geometry.clone();
+    let mut stopped = None;
     while analyses.len() < 2 && current.can_coarsen() {
         current = current.coarsened();
-        let a = solve_level(&current, state, options)?;
+        let a = match solve_level(&current, state, options) {
+            Ok(a) => a,
+            Err(e) => {
+                stopped = Some(format!("coarse level {}: {e}", analyses.len() + 1));
+                break;
+            }
+        };
         if counts.last().is_some_and(|&n| a.n_vortices >= n) {
             break;
         }
@@ -80,6 +92,7 @@ pub fn coarse_levels(
         levels: Levels::new(counts)?,
         analyses,
         seconds: t0.elapsed().as_secs_f64(),
+        stopped,
     }))
 }
 
