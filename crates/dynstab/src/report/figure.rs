@@ -24,6 +24,11 @@ pub enum SeriesStyle {
     /// A filled bar from 0 to each y, centred on its x and reaching halfway to the x of the
     /// panel's neighbouring bars (a histogram: bars at the bin centres fill the bins).
     Bars,
+    /// A shaded area (a percentile band), drawn light and translucent in the colour of the
+    /// series after it, which it does not use up (so a band and the nominal line drawn next
+    /// share a colour). Its points are closed polygons, one per finite run, separated by a NaN
+    /// point: build it with [`Series::band`].
+    Band,
 }
 
 /// One curve or point set.
@@ -50,6 +55,41 @@ impl Series {
             x,
             y,
             style: SeriesStyle::Line,
+            colour: None,
+        }
+    }
+
+    /// A shaded band between `lower` and `upper` at the abscissae `x` ([`SeriesStyle::Band`]):
+    /// each run of points where all three are finite becomes one polygon (along `lower`, back
+    /// along `upper`), so a gap in the data is a gap in the band. Lengths beyond the shortest
+    /// of the three are ignored.
+    pub fn band(label: impl Into<String>, x: &[f64], lower: &[f64], upper: &[f64]) -> Self {
+        let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        let mut run: Vec<(f64, f64, f64)> = Vec::new();
+        let close = |run: &mut Vec<(f64, f64, f64)>, xs: &mut Vec<f64>, ys: &mut Vec<f64>| {
+            if run.len() >= 2 {
+                if !xs.is_empty() {
+                    xs.push(f64::NAN);
+                    ys.push(f64::NAN);
+                }
+                xs.extend(run.iter().map(|p| p.0).chain(run.iter().rev().map(|p| p.0)));
+                ys.extend(run.iter().map(|p| p.1).chain(run.iter().rev().map(|p| p.2)));
+            }
+            run.clear();
+        };
+        for ((&xi, &lo), &hi) in x.iter().zip(lower).zip(upper) {
+            if xi.is_finite() && lo.is_finite() && hi.is_finite() {
+                run.push((xi, lo, hi));
+            } else {
+                close(&mut run, &mut xs, &mut ys);
+            }
+        }
+        close(&mut run, &mut xs, &mut ys);
+        Series {
+            label: label.into(),
+            x: xs,
+            y: ys,
+            style: SeriesStyle::Band,
             colour: None,
         }
     }

@@ -8,9 +8,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use super::figure::{Annotation, Figure, Panel, Series, SeriesStyle, short_number};
 use super::time_history;
 use crate::dynamics::classify::ResponseClass;
+use crate::dynamics::ensemble::TrajectoryBand;
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{Axis, ForcedFit, ForcedRecord, motion_angle};
 use crate::linear::dutch_roll::DutchRollResponse;
+use crate::linear::frequency_bands::FrequencyBand;
 use crate::linear::{BodePoint, Mode};
 use crate::sweep::SweepRun;
 
@@ -220,6 +222,143 @@ pub fn bode_with(
         phase.y_range = Some((-190.0, 190.0));
     }
     Figure::new(format!("{aircraft}: Bode"), vec![magnitude, phase], 1)
+}
+
+/// What a band is, for a legend or a title: "5–95 % of 500 samples", with the members left
+/// out of it named ("5–95 % of 498 samples, 2 failed").
+pub fn band_caption(percentiles: [f64; 3], used: usize, left_out: &[(usize, &str)]) -> String {
+    let mut text = format!(
+        "{}–{} % of {used} samples",
+        short_number(percentiles[0], 3),
+        short_number(percentiles[2], 3)
+    );
+    for (count, what) in left_out.iter().filter(|(c, _)| *c > 0) {
+        text.push_str(&format!(", {count} {what}"));
+    }
+    text
+}
+
+/// The caption of a frequency band ([`band_caption`]).
+fn frequency_band_caption(band: &FrequencyBand) -> String {
+    band_caption(
+        band.percentiles,
+        band.used,
+        &[(band.failed, "failed"), (band.unstable, "unstable")],
+    )
+}
+
+/// [`bode`] with a percentile band ([`FrequencyBand`], `bode --samples`) shaded behind the
+/// nominal magnitude and phase, captioned in the legend and the title. The band's phase is
+/// moved by the nominal's own wrapping at each frequency, so it stays around the drawn line,
+/// and is broken where that line is.
+pub fn bode_with_band(
+    aircraft: &str,
+    input: &str,
+    output: &str,
+    response: &[BodePoint],
+    band: Option<&FrequencyBand>,
+) -> Figure {
+    let mut fig = bode(aircraft, input, output, response);
+    let Some(band) = band else {
+        return fig;
+    };
+    let caption = frequency_band_caption(band);
+    fig.title = format!("{aircraft}: Bode (shaded: {caption})");
+    let w = &band.omega_rad_s;
+    if let Some(magnitude) = fig.panels.first_mut() {
+        magnitude.series.insert(
+            0,
+            Series::band(
+                caption.clone(),
+                w,
+                &band.magnitude_db[0],
+                &band.magnitude_db[2],
+            ),
+        );
+    }
+    // The nominal's wrapping offset at each frequency; a new offset starts a new run.
+    let (mut x, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+    let mut previous: Option<f64> = None;
+    for (i, b) in response.iter().enumerate().take(w.len()) {
+        let offset = wrap_phase_deg(b.phase_deg) - b.phase_deg;
+        if previous.is_some_and(|p| (p - offset).abs() > 1.0) {
+            x.push(f64::NAN);
+            lo.push(f64::NAN);
+            hi.push(f64::NAN);
+        }
+        previous = Some(offset);
+        x.push(w[i]);
+        lo.push((band.phase_deg[0][i] + offset).clamp(-190.0, 190.0));
+        hi.push((band.phase_deg[2][i] + offset).clamp(-190.0, 190.0));
+    }
+    if let Some(phase) = fig.panels.get_mut(1) {
+        phase.series.insert(0, Series::band(caption, &x, &lo, &hi));
+    }
+    fig
+}
+
+/// How a time-history series (`time_history::figure`'s legend names) is read from a
+/// [`TrajectoryBand`]: its channel and the factor from SI to the plot's unit.
+fn plotted_channel(label: &str) -> Option<(&'static str, f64)> {
+    let deg = 180.0 / PI;
+    Some(match label {
+        "alpha" => ("alpha", deg),
+        "beta" => ("beta", deg),
+        "u" => ("u", 1.0),
+        "v" => ("v", 1.0),
+        "w" => ("w", 1.0),
+        "p" => ("p", deg),
+        "q" => ("q", deg),
+        "r" => ("r", deg),
+        "phi" => ("phi", deg),
+        "theta" => ("theta", deg),
+        "psi" => ("psi", deg),
+        "elevator" => ("elevator", deg),
+        "thrust" => ("thrust", 1.0),
+        "altitude" => ("altitude", 1.0),
+        _ => return None,
+    })
+}
+
+/// Shades a [`TrajectoryBand`] (`simulate --samples`) behind each curve of a simulation's
+/// time-history figure ([`time_history::figure`]) that has a band, in the curve's colour; the
+/// first band of a panel carries the caption in its legend, the title says it too.
+pub fn add_trajectory_band(fig: &mut Figure, band: &TrajectoryBand) {
+    let caption = band_caption(
+        band.percentiles,
+        band.used,
+        &[
+            (band.failed, "failed"),
+            (band.stopped, "ended early"),
+            (band.departed, "departed"),
+        ],
+    );
+    fig.title = format!("{} (shaded: {caption})", fig.title);
+    for panel in &mut fig.panels {
+        let mut series = Vec::with_capacity(2 * panel.series.len());
+        let mut labelled = false;
+        for s in panel.series.drain(..) {
+            let channel = plotted_channel(&s.label)
+                .and_then(|(name, scale)| band.channel(name).map(|c| (c, scale)));
+            if let Some((c, scale)) = channel {
+                let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect::<Vec<_>>();
+                let label = if labelled {
+                    String::new()
+                } else {
+                    caption.clone()
+                };
+                labelled = true;
+                series.push(Series::band(
+                    label,
+                    &band.t_s,
+                    &scaled(&c.values[0]),
+                    &scaled(&c.values[2]),
+                ));
+            }
+            series.push(s);
+        }
+        panel.series = series;
+    }
 }
 
 /// Sideslip (β, β_air, β_g) and yaw rate of a 2-DOF Dutch-roll response, degrees.

@@ -322,6 +322,47 @@ fn filled_rectangles(panel: &Panel, tx: &dyn Fn(f64) -> f64) -> Vec<Vec<[(f64, f
         .collect()
 }
 
+/// Opacity of a band's fill: light enough that the grid and the lines over it stay visible.
+const BAND_OPACITY: f64 = 0.22;
+
+/// Draws a [`SeriesStyle::Band`]: one filled polygon per NaN-separated run of its points, and
+/// its legend entry (a filled square) on the first.
+fn draw_band<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    s: &Series,
+    colour: RGBColor,
+    tx: &dyn Fn(f64) -> f64,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut polygons: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (&x, &y) in s.x.iter().zip(&s.y) {
+        let p = (tx(x), y);
+        if p.0.is_finite() && p.1.is_finite() {
+            if let Some(poly) = polygons.last_mut() {
+                poly.push(p);
+            }
+        } else if polygons.last().is_some_and(|poly| !poly.is_empty()) {
+            polygons.push(Vec::new());
+        }
+    }
+    let fill = colour.mix(BAND_OPACITY).filled();
+    let drawn = chart.draw_series(
+        polygons
+            .into_iter()
+            .filter(|poly| poly.len() >= 3)
+            .map(|poly| Polygon::new(poly, fill)),
+    )?;
+    if !s.label.is_empty() {
+        drawn
+            .label(s.label.clone())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], fill));
+    }
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) -> Result<()> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| Error::Plot(err.to_string());
     let tx = |x: f64| if panel.log_x { x.log10() } else { x };
@@ -425,6 +466,8 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             (None, SeriesStyle::Guide) => RGBColor(190, 190, 190),
             (None, SeriesStyle::Faint) => RGBColor(200, 200, 220),
             (None, SeriesStyle::EndMarker) => previous,
+            // The colour of the series after it, not used up (SeriesStyle::Band).
+            (None, SeriesStyle::Band) => PALETTE[colour_index % PALETTE.len()],
             (None, _) => {
                 let c = PALETTE[colour_index % PALETTE.len()];
                 colour_index += 1;
@@ -455,6 +498,10 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
                         .map(|r| Rectangle::new(*r, WHITE.stroke_width(1))),
                 )
                 .map_err(e)?;
+            continue;
+        }
+        if s.style == SeriesStyle::Band {
+            draw_band(&mut chart, s, colour, &tx).map_err(e)?;
             continue;
         }
         // A non-finite value breaks a line (a wrapped phase jumping by 360°): one segment per
@@ -489,7 +536,8 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
                 SeriesStyle::Faint
                 | SeriesStyle::Guide
                 | SeriesStyle::Cells
-                | SeriesStyle::Bars => chart
+                | SeriesStyle::Bars
+                | SeriesStyle::Band => chart
                     .draw_series(LineSeries::new(run, colour.stroke_width(1)))
                     .map_err(e)?,
             };
@@ -505,11 +553,13 @@ fn draw_panel<DB: DrawingBackend>(panel: &Panel, area: &DrawingArea<DB, Shift>) 
             SeriesStyle::Line => chart
                 .draw_series(LineSeries::new(points, colour.stroke_width(2)))
                 .map_err(e)?,
-            SeriesStyle::Faint | SeriesStyle::Guide | SeriesStyle::Cells | SeriesStyle::Bars => {
-                chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(1)))
-                    .map_err(e)?
-            }
+            SeriesStyle::Faint
+            | SeriesStyle::Guide
+            | SeriesStyle::Cells
+            | SeriesStyle::Bars
+            | SeriesStyle::Band => chart
+                .draw_series(LineSeries::new(points, colour.stroke_width(1)))
+                .map_err(e)?,
         };
         if !s.label.is_empty() {
             let markers = matches!(s.style, SeriesStyle::Markers | SeriesStyle::EndMarker);
