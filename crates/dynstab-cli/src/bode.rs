@@ -48,6 +48,13 @@ pub struct BodeArgs {
     /// Duration of the time responses, s.
     #[arg(long, default_value_t = 30.0)]
     pub t_end: f64,
+    /// Also compute the response of N derivative sets drawn from the aircraft's
+    /// [aero.uncertainty] and report its 5/50/95 % band (JSON `band`, shaded in --plot).
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Seed of the --samples draws (the same seed gives the same band).
+    #[arg(long, default_value_t = 0, requires = "samples")]
+    pub seed: u64,
     #[command(flatten)]
     limits: LimitsArgs,
 }
@@ -62,6 +69,8 @@ impl BodeArgs {
             points: self.points,
             w_min: self.w_min,
             w_max: self.w_max,
+            samples: self.samples,
+            seed: self.seed,
             limits: self.limits.request(),
         }
     }
@@ -80,8 +89,12 @@ pub fn run(args: BodeArgs) -> anyhow::Result<()> {
     let plots: Vec<&Path> = args.plot.iter().map(PathBuf::as_path).collect();
     csv_out::check_destinations(&outputs, &plots, &inputs)?;
     let spinner = crate::progress::spinner(&format!(
-        "frequency response of {} at {} frequencies",
-        args.aircraft.aircraft, args.points
+        "frequency response of {} at {} frequencies{}",
+        args.aircraft.aircraft,
+        args.points,
+        args.samples.map_or(String::new(), |n| format!(
+            ", and {n} samples of its uncertainty"
+        ))
     ));
     let outcome = bode::run(&request);
     spinner.finish_and_clear();

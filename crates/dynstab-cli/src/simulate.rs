@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use dynstab::commands::CommandOutput;
 use dynstab::commands::simulate::{self, RunRequest, SimulateRequest};
 use dynstab::io::csv_out;
 
@@ -74,6 +75,8 @@ impl RunArgs {
             attitude: self.attitude.clone(),
             trim: self.trim,
             no_trim: self.no_trim,
+            samples: None,
+            seed: 0,
             limits: self.limits.request(),
         }
     }
@@ -98,13 +101,23 @@ pub struct SimulateArgs {
     /// final state, warnings) instead of text.
     #[arg(long)]
     json: bool,
+    /// Also fly the run with N derivative sets drawn from the aircraft's [aero.uncertainty] and
+    /// report the 5/50/95 % band of the time history (JSON `band`, shaded in --plot).
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Seed of the --samples draws (the same seed gives the same band).
+    #[arg(long, default_value_t = 0, requires = "samples")]
+    seed: u64,
 }
 
 impl SimulateArgs {
     /// The library request of these flags.
     pub fn request(&self) -> SimulateRequest {
+        let mut run = self.run.request();
+        run.samples = self.samples;
+        run.seed = self.seed;
         SimulateRequest {
-            run: self.run.request(),
+            run,
             output_dt: self.output_dt,
         }
     }
@@ -124,8 +137,12 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         &inputs,
     )?;
     let spinner = crate::progress::spinner(&format!(
-        "simulating {} for {} s",
-        prepared.scenario.aircraft.name, prepared.scenario.options.duration
+        "simulating {} for {} s{}",
+        prepared.scenario.aircraft.name,
+        prepared.scenario.options.duration,
+        args.samples.map_or(String::new(), |n| format!(
+            ", and {n} samples of its uncertainty"
+        ))
     ));
     let outcome = simulate::run_prepared(&request, prepared);
     spinner.finish_and_clear();
@@ -138,7 +155,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     }
     let s = &outcome.summary;
     if args.json {
-        return crate::output::print_json_sorted(s);
+        return crate::output::print_json_sorted(&outcome.json()?);
     }
     crate::output::emit(&outcome.text_with_files(args.output.as_deref(), args.plot.as_deref()))?;
     crate::output::print_warnings(&s.warnings)

@@ -7,8 +7,10 @@ use serde::{Deserialize, Serialize};
 use super::input::{AircraftInput, LoadedAircraft};
 use super::{CommandOutput, LimitsRequest};
 use crate::aircraft::Aircraft;
+use crate::dynamics::ensemble::sample_derivative_sets;
 use crate::error::{Result, ResultExt};
 use crate::limits::Estimate;
+use crate::linear::frequency_bands::{FrequencyBand, frequency_band};
 use crate::linear::transfer::log_space;
 use crate::linear::{
     BodePoint, ResponseKind, Siso, TimeResponse, TransferFunction, linearize, time_response,
@@ -49,6 +51,10 @@ pub struct BodeReport {
     /// JSON otherwise; docs/vlm.md, "Vortex core").
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vortex_core: Option<String>,
+    /// The percentile band of the response over samples of the derivatives' uncertainty
+    /// (`--samples`; left out of the JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub band: Option<FrequencyBand>,
 }
 
 /// The largest magnitude of a frequency response.
@@ -88,6 +94,7 @@ pub fn bode_report(aircraft: &Aircraft, options: &BodeOptions) -> Result<BodeRep
         peak,
         units: "SI, rad; omega rad/s; magnitude output units per input unit; phase deg",
         vortex_core: None,
+        band: None,
     })
 }
 
@@ -121,6 +128,13 @@ pub struct BodeRequest {
     pub w_min: Option<f64>,
     /// Highest angular frequency, rad/s (default: a decade above the fastest).
     pub w_max: Option<f64>,
+    /// Draw this many derivative sets from the aircraft's `[aero.uncertainty]` and add the
+    /// 5/50/95 % band of the response over them (`None`: no band). Between
+    /// `dynamics::ensemble::MIN_SAMPLES` and `dynamics::ensemble::MAX_SAMPLES`.
+    pub samples: Option<usize>,
+    /// Seed of the draws (default 0): the same seed gives the same band, on any number of
+    /// threads.
+    pub seed: u64,
     /// Caps on the run.
     #[serde(flatten)]
     pub limits: LimitsRequest,
@@ -135,6 +149,8 @@ impl Default for BodeRequest {
             points: 200,
             w_min: None,
             w_max: None,
+            samples: None,
+            seed: 0,
             limits: LimitsRequest::default(),
         }
     }
@@ -150,14 +166,16 @@ pub struct BodeOutcome {
 }
 
 impl BodeOutcome {
-    /// The Bode plot (magnitude and phase against ω).
+    /// The Bode plot (magnitude and phase against ω), with the band shaded behind when the
+    /// document has one.
     pub fn figure(&self) -> crate::report::figure::Figure {
         let tf = &self.document.transfer_function;
-        crate::report::figures::bode(
+        crate::report::figures::bode_with_band(
             &self.document.aircraft,
             &tf.input,
             &tf.output,
             &self.document.response,
+            self.document.band.as_ref(),
         )
     }
 }
@@ -214,13 +232,76 @@ fn bode_text(r: &BodeReport) -> String {
             p.magnitude_db, p.omega_rad_s
         );
     }
+    if let Some(b) = &r.band {
+        band_text(&mut o, r, b);
+    }
     o
+}
+
+/// The band's lines of the summary: what it is, and the band of |G| at the nominal's peak.
+fn band_text(o: &mut String, r: &BodeReport, b: &FrequencyBand) {
+    let [lo, mid, hi] = b.percentiles;
+    let _ = writeln!(
+        o,
+        "band: {lo}/{mid}/{hi} % percentiles of {} of {} samples of the derivatives'          uncertainty (seed {}; {} failed, {} unstable where the nominal is stable)",
+        b.used, b.samples, b.seed, b.failed, b.unstable
+    );
+    let at_peak = r.peak.and_then(|p| {
+        b.omega_rad_s
+            .iter()
+            .position(|&w| w == p.omega_rad_s)
+            .map(|i| (p.omega_rad_s, i))
+    });
+    if let Some((w, i)) = at_peak {
+        let _ = writeln!(
+            o,
+            "  |G| at ω = {w:.4} rad/s: {:.2} / {:.2} / {:.2} dB; phase {:.1} / {:.1} / {:.1} deg",
+            b.magnitude_db[0][i],
+            b.magnitude_db[1][i],
+            b.magnitude_db[2][i],
+            b.phase_deg[0][i],
+            b.phase_deg[1][i],
+            b.phase_deg[2][i],
+        );
+    }
+}
+
+/// Estimated processor time of one member of a band: a trim, a linearization and the
+/// transfer function's eigenvalues, s (`bode navion --samples 1000` in 0.3 s of one core).
+const CPU_SECONDS_PER_BAND_MEMBER: f64 = 3.0e-4;
+
+/// What a band of `samples` members at `points` frequencies needs: each member's
+/// linearization and response, and its magnitudes and phases kept until the percentiles.
+fn band_estimate(samples: usize, points: usize) -> Estimate {
+    let one = Estimate::bode(points);
+    let n = samples as u128;
+    Estimate {
+        what: format!("a band of {samples} frequency responses at {points} frequencies"),
+        memory_bytes: one.memory_bytes.saturating_add(n.saturating_mul(
+            points as u128 * 16 + std::mem::size_of::<crate::aero::LinearDerivatives>() as u128,
+        )),
+        cpu_seconds: (one.cpu_seconds + CPU_SECONDS_PER_BAND_MEMBER) * samples as f64,
+    }
 }
 
 /// Runs `dynstab bode`.
 pub fn run(request: &BodeRequest) -> Result<BodeOutcome> {
     request.limits.check(&Estimate::bode(request.points))?;
+    if let Some(n) = request.samples {
+        request.limits.check(&band_estimate(n, request.points))?;
+    }
     let loaded = request.aircraft.load_within(&request.limits)?;
+    run_loaded(request, loaded)
+}
+
+/// [`run`] on an aircraft already loaded (its `aircraft` field is not read): for a caller
+/// that changed the aircraft, e.g. set its uncertainty in code.
+pub fn run_loaded(request: &BodeRequest, loaded: LoadedAircraft) -> Result<BodeOutcome> {
+    // Refused before the nominal run: a band that cannot be drawn is a request error.
+    let members = match request.samples {
+        Some(n) => Some(sample_derivative_sets(&loaded.aircraft, n, request.seed)?),
+        None => None,
+    };
     let options = BodeOptions {
         input: request.from.clone(),
         output: request.to.clone(),
@@ -231,6 +312,20 @@ pub fn run(request: &BodeRequest) -> Result<BodeOutcome> {
     let mut document = bode_report(&loaded.aircraft, &options)
         .context_with(|| format!("linearizing '{}'", loaded.aircraft.name))?;
     document.vortex_core = loaded.vortex_core().map(|c| c.describe());
+    if let Some(members) = &members {
+        let ac = &loaded.aircraft;
+        let band = frequency_band(
+            ac,
+            &TrimTarget::level(ac),
+            &options.input,
+            &options.output,
+            &document.response,
+            members,
+            request.seed,
+        )
+        .context_with(|| format!("the band of '{}' over its uncertainty", ac.name))?;
+        document.band = Some(band);
+    }
     Ok(BodeOutcome { loaded, document })
 }
 

@@ -10,6 +10,10 @@ use serde::{Deserialize, Serialize};
 use super::input::{AircraftInput, LoadedAircraft};
 use super::{CommandOutput, LimitsRequest, json_value};
 use crate::aircraft::Aircraft;
+use crate::dynamics::ensemble::{
+    BAND_CHANNELS, MemberEnd, TrajectoryBand, check_band_request, sample_derivative_sets,
+    trajectory_band,
+};
 use crate::dynamics::integrate::Tolerance;
 use crate::dynamics::{
     Attitude, CombinedWind, DegreesOfFreedom, Departure, InputSignal, Integrator, Sample, Stop,
@@ -63,6 +67,14 @@ pub struct RunRequest {
     /// Start from the aircraft file's `[initial]` state (and its thrust) instead of the level
     /// trim at its condition.
     pub no_trim: bool,
+    /// `simulate` only: draw this many derivative sets from the aircraft's
+    /// `[aero.uncertainty]`, fly the same run with each, and add the 5/50/95 % band of the
+    /// time history over them (`None`: no band; between `dynamics::ensemble::MIN_SAMPLES` and
+    /// `dynamics::ensemble::MAX_SAMPLES`). Other commands sharing this request refuse it.
+    pub samples: Option<usize>,
+    /// Seed of the draws of `samples` (default 0): the same seed gives the same band, on any
+    /// number of threads.
+    pub seed: u64,
     /// Caps on the run.
     #[serde(flatten)]
     pub limits: LimitsRequest,
@@ -88,8 +100,20 @@ impl RunRequest {
         files
     }
 
-    /// Builds the scenario: the scenario file first, then the request's options on top.
+    /// Builds the scenario: the scenario file first, then the request's options on top. A
+    /// request with `samples` is refused (a band is `simulate`'s: [`prepare`]).
     pub fn prepare(&self) -> Result<PreparedRun> {
+        if self.samples.is_some() {
+            return Err(Error::Request(
+                "--samples (a Monte Carlo band over the derivatives' uncertainty) is an option                  of simulate and bode, not of this command"
+                    .into(),
+            ));
+        }
+        self.prepare_run()
+    }
+
+    /// [`RunRequest::prepare`] without the refusal of `samples`.
+    fn prepare_run(&self) -> Result<PreparedRun> {
         if self.trim && self.no_trim {
             return Err(Error::Request(
                 "--trim and --no-trim contradict each other (a run starts from trim unless \
@@ -259,6 +283,9 @@ pub struct SimulateOutcome {
     pub summary: SimulationSummary,
     /// Notes on how the run was set up (its start, deprecated options), for standard error.
     pub notes: Vec<String>,
+    /// The percentile band over samples of the derivatives' uncertainty (`samples`), on the
+    /// written rows' times.
+    pub band: Option<TrajectoryBand>,
 }
 
 impl SimulateOutcome {
@@ -266,7 +293,11 @@ impl SimulateOutcome {
     /// altitude).
     pub fn figure(&self) -> crate::report::figure::Figure {
         let title = format!("{}: 6-DOF response", self.scenario.aircraft.name);
-        crate::report::time_history::figure(&title, &self.written)
+        let mut fig = crate::report::time_history::figure(&title, &self.written);
+        if let Some(band) = &self.band {
+            crate::report::figures::add_trajectory_band(&mut fig, band);
+        }
+        fig
     }
 
     /// The summary `dynstab simulate` prints, its first line naming the CSV and plot written
@@ -331,6 +362,9 @@ impl SimulateOutcome {
             "  final: airspeed {:.3} m/s, altitude {:.2} m, phi {phi:.3} deg, theta {theta:.3} deg, psi {psi:.3} deg",
             s.final_airspeed_m_s, s.final_altitude_m,
         );
+        if let Some(b) = &self.band {
+            band_text(&mut out, b);
+        }
         out
     }
 
@@ -374,8 +408,13 @@ pub const TRAJECTORY_UNITS: [&str; 20] = crate::io::trajectory::UNITS;
 /// summary); the notes are the aircraft's and the run's set-up notes; the warnings the
 /// summary's.
 impl CommandOutput for SimulateOutcome {
+    /// The summary, with the `band` when there is one.
     fn json(&self) -> Result<serde_json::Value> {
-        json_value(&self.summary)
+        let mut value = json_value(&self.summary)?;
+        if let (Some(band), Some(map)) = (&self.band, value.as_object_mut()) {
+            map.insert("band".into(), json_value(band)?);
+        }
+        Ok(value)
     }
 
     fn text(&self) -> String {
@@ -406,12 +445,55 @@ pub fn prepare(request: &SimulateRequest) -> Result<PreparedRun> {
             "--output-dt must be a positive number of seconds, got {dt}"
         )));
     }
-    let prepared = request.run.prepare()?;
-    request.run.limits.check(&Estimate::streamed_scenario(
-        &prepared.scenario,
-        request.output_dt,
-    ))?;
+    let prepared = request.run.prepare_run()?;
+    let one = Estimate::streamed_scenario(&prepared.scenario, request.output_dt);
+    request.run.limits.check(&one)?;
+    if let Some(n) = request.run.samples {
+        check_band_request(&prepared.scenario.aircraft, n)?;
+        request
+            .run
+            .limits
+            .check(&band_estimate(&prepared.scenario, request.output_dt, n))?;
+    }
     Ok(prepared)
+}
+
+/// What a band of `samples` runs of `scenario` needs: every run's steps, and the band's
+/// channels at every written row of every run, kept until the percentiles.
+fn band_estimate(scenario: &Scenario, output_dt: Option<f64>, samples: usize) -> Estimate {
+    let one = Estimate::streamed_scenario(scenario, output_dt);
+    let o = &scenario.options;
+    let steps = (o.duration / o.dt).round().max(0.0) + 1.0;
+    let kept = output_dt
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .map_or(steps, |d| ((o.duration / d).ceil() + 1.0).min(steps));
+    let per_run = kept * (BAND_CHANNELS.len() * 8) as f64;
+    Estimate {
+        what: format!("a band of {samples} simulations ({})", one.what),
+        // Float to integer saturates.
+        memory_bytes: one
+            .memory_bytes
+            .saturating_add((per_run * samples as f64) as u128),
+        cpu_seconds: one.cpu_seconds * (samples as f64 + 1.0),
+    }
+}
+
+/// The band's line of the summary: what it is, and its members' counts.
+fn band_text(out: &mut String, b: &TrajectoryBand) {
+    let [lo, mid, hi] = b.percentiles;
+    let _ = writeln!(
+        out,
+        "  band: {lo}/{mid}/{hi} % percentiles at every written row of {} of {} runs with          derivatives drawn from their uncertainty (seed {}; {} failed, {} ended early, {} of          those used departed)",
+        b.used, b.samples, b.seed, b.failed, b.stopped, b.departed
+    );
+    if let Some(c) = b.channel("airspeed")
+        && let [Some(l), Some(m), Some(h)] = [0, 1, 2].map(|k| c.values[k].last())
+    {
+        let _ = writeln!(
+            out,
+            "  band of the final airspeed: {l:.3} / {m:.3} / {h:.3} m/s"
+        );
+    }
 }
 
 /// Runs a prepared simulation ([`prepare`]), streaming: the summary's peaks and range
@@ -436,6 +518,10 @@ pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<
     };
     let (mut summary, written) = recorder.finish(&scenario, &result)?;
     summary.vortex_core = loaded.vortex_core().map(|c| c.describe());
+    let band = match request.run.samples {
+        Some(n) => Some(run_band(&scenario, &written, n, request.run.seed)?),
+        None => None,
+    };
     let result = RunResult {
         trajectory: written.clone(),
         ..result
@@ -447,7 +533,27 @@ pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<
         written,
         summary,
         notes,
+        band,
     })
+}
+
+/// The band of `samples` runs of `scenario`, each on an aircraft with derivatives drawn from
+/// the scenario aircraft's uncertainty (seed `seed`), read at the times of `written`.
+fn run_band(
+    scenario: &Scenario,
+    written: &Trajectory,
+    samples: usize,
+    seed: u64,
+) -> Result<TrajectoryBand> {
+    let ac = &scenario.aircraft;
+    let members = sample_derivative_sets(ac, samples, seed)?;
+    trajectory_band(ac, written, &members, seed, |member, sink| {
+        scenario.run_streaming(member, sink).map(|end| MemberEnd {
+            departed: end.departure.is_some(),
+            stopped: end.stop.is_some(),
+        })
+    })
+    .context_with(|| format!("the band of '{}' over its uncertainty", ac.name))
 }
 
 /// Runs `dynstab simulate`.

@@ -44,6 +44,13 @@ pub fn sample_derivative_sets(
     count: usize,
     seed: u64,
 ) -> Result<Vec<LinearDerivatives>> {
+    let nominal = check_band_request(aircraft, count)?;
+    aircraft.uncertainty.sample(nominal, count, seed)
+}
+
+/// The refusals of [`sample_derivative_sets`], without drawing (for a command that checks its
+/// request before it runs); the nominal derivatives when the band can be drawn.
+pub fn check_band_request(aircraft: &Aircraft, count: usize) -> Result<&LinearDerivatives> {
     if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&count) {
         return Err(Error::Request(format!(
             "--samples must be between {MIN_SAMPLES} and {MAX_SAMPLES}, got {count}"
@@ -65,7 +72,7 @@ pub fn sample_derivative_sets(
         )));
     }
     aircraft.uncertainty.validate(&aircraft.name)?;
-    aircraft.uncertainty.sample(nominal, count, seed)
+    Ok(nominal)
 }
 
 /// `aircraft` flying the derivative set `derivatives` (one member of an ensemble).
