@@ -243,7 +243,8 @@ fn band_text(o: &mut String, r: &BodeReport, b: &FrequencyBand) {
     let [lo, mid, hi] = b.percentiles;
     let _ = writeln!(
         o,
-        "band: {lo}/{mid}/{hi} % percentiles of {} of {} samples of the derivatives'          uncertainty (seed {}; {} failed, {} unstable where the nominal is stable)",
+        "band: {lo}/{mid}/{hi} % percentiles of {} of {} samples of the derivatives' \
+         uncertainty (seed {}; {} failed, {} unstable where the nominal is stable)",
         b.used, b.samples, b.seed, b.failed, b.unstable
     );
     let at_peak = r.peak.and_then(|p| {

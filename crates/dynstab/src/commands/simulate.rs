@@ -105,7 +105,8 @@ impl RunRequest {
     pub fn prepare(&self) -> Result<PreparedRun> {
         if self.samples.is_some() {
             return Err(Error::Request(
-                "--samples (a Monte Carlo band over the derivatives' uncertainty) is an option                  of simulate and bode, not of this command"
+                "--samples (a Monte Carlo band over the derivatives' uncertainty) is an option \
+                 of simulate and bode, not of this command"
                     .into(),
             ));
         }
@@ -483,7 +484,9 @@ fn band_text(out: &mut String, b: &TrajectoryBand) {
     let [lo, mid, hi] = b.percentiles;
     let _ = writeln!(
         out,
-        "  band: {lo}/{mid}/{hi} % percentiles at every written row of {} of {} runs with          derivatives drawn from their uncertainty (seed {}; {} failed, {} ended early, {} of          those used departed)",
+        "  band: {lo}/{mid}/{hi} % percentiles at every written row of {} of {} runs with \
+         derivatives drawn from their uncertainty (seed {}; {} failed, {} ended early, {} of \
+         those used departed)",
         b.used, b.samples, b.seed, b.failed, b.stopped, b.departed
     );
     if let Some(c) = b.channel("airspeed")

@@ -37,6 +37,7 @@ mod properties_aircraft;
 mod properties_csv;
 mod properties_lattice;
 mod propulsion_table;
+mod response_bands;
 mod simulate_departure;
 mod simulate_physics;
 mod span_efficiency;
