@@ -14,6 +14,7 @@ mod avl_cdcl_cli;
 mod avl_images_cli;
 mod avl_modes_cli;
 mod avl_run_cli;
+mod bands_cli;
 mod cg_cli;
 mod cli_simulate;
 mod command_output_files;
