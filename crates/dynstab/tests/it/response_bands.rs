@@ -233,7 +233,10 @@ fn simulate_with(request: &SimulateRequest, sigmas: &[(&str, f64)]) -> simulate:
     simulate::run_prepared(request, prepared).unwrap()
 }
 
-fn value_at(trajectory: &Trajectory, t: f64, get: fn(&Sample) -> f64) -> f64 {
+/// Reads one quantity from a sample.
+type Getter = fn(&Sample) -> f64;
+
+fn value_at(trajectory: &Trajectory, t: f64, get: Getter) -> f64 {
     let s = trajectory
         .samples
         .iter()
@@ -265,7 +268,7 @@ fn a_simulation_band_is_the_numpy_percentiles_of_the_runs_and_contains_the_nomin
                 .trajectory
         })
         .collect();
-    let channels: [(&str, fn(&Sample) -> f64); 4] = [
+    let channels: [(&str, Getter); 4] = [
         ("alpha", |s| s.air.alpha),
         ("q", |s| s.state.q),
         ("theta", |s| s.state.theta),
