@@ -2,16 +2,21 @@
 //!
 //! The `[aero]` table is either the linear derivative keys (the default, `model = "linear"`) or
 //! `model = "tabular"` with `[[aero.table]]` entries; `[propulsion]` is either `thrust` (N or
-//! "trim") or a `[propulsion.table]` thrust table.
+//! "trim") or a `[propulsion.table]` thrust table. `[aero.uncertainty]` and
+//! `[aero.correlation]` (linear model only) are the derivatives' standard errors and
+//! correlations ([`crate::aero::DerivativeUncertainty`]).
 
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
+use toml::Spanned;
 
 use super::toml_error;
 use crate::aero::tabular::{Coefficient, Multiplier, TableTerm, TabularAero, Variable};
-use crate::aero::{Aerodynamics, LinearDerivatives};
+use crate::aero::{Aerodynamics, DerivativeUncertainty, LinearDerivatives};
 use crate::aircraft::{
     Aircraft, ControlLimits, FlightCondition, FlyingQualitiesSpec, InitialState, MassProperties,
     Propulsion, Reference, Thrust, builtin,
@@ -93,6 +98,11 @@ struct RawFileOut<'a> {
     initial: InitialState,
     propulsion: RawPropulsionOut,
     aero: &'a LinearDerivatives,
+}
+
+/// What [`write`] emits after `[aero]` and its uncertainty tables.
+#[derive(Debug, Serialize)]
+struct RawFileTail {
     #[serde(skip_serializing_if = "RawLimits::is_empty")]
     limits: RawLimits,
     #[serde(skip_serializing_if = "is_default_fq")]
@@ -172,7 +182,7 @@ fn to_deg(pair: Option<(f64, f64)>) -> Option<[f64; 2]> {
 pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
     let raw: RawFile = toml::from_str(text).map_err(|e| toml_error(text, source, &e))?;
     let propulsion = propulsion(raw.propulsion, text, source)?;
-    let aero = aerodynamics(raw.aero, text, source)?;
+    let (aero, uncertainty) = aerodynamics(raw.aero, text, source)?;
     let aircraft = Aircraft {
         name: raw.name,
         reference: raw.reference,
@@ -181,7 +191,7 @@ pub(crate) fn parse(text: &str, source: &str) -> Result<Aircraft> {
         initial: raw.initial,
         propulsion,
         aero,
-        uncertainty: Default::default(),
+        uncertainty,
         limits: ControlLimits {
             elevator: to_rad(raw.limits.elevator_deg),
             aileron: to_rad(raw.limits.aileron_deg),
@@ -239,8 +249,15 @@ fn propulsion(raw: RawPropulsion, text: &str, source: &str) -> Result<Propulsion
     }
 }
 
-/// The `[aero]` table: linear derivatives unless `model = "tabular"`.
-fn aerodynamics(mut table: toml::Table, text: &str, source: &str) -> Result<Aerodynamics> {
+/// The `[aero]` table: linear derivatives unless `model = "tabular"`, and the uncertainty
+/// tables (which only the linear model takes).
+fn aerodynamics(
+    mut table: toml::Table,
+    text: &str,
+    source: &str,
+) -> Result<(Aerodynamics, DerivativeUncertainty)> {
+    let has_uncertainty = table.remove("uncertainty").is_some();
+    let has_correlation = table.remove("correlation").is_some();
     let model = match table.remove("model") {
         None => "linear".to_string(),
         Some(toml::Value::String(s)) => s,
@@ -253,16 +270,38 @@ fn aerodynamics(mut table: toml::Table, text: &str, source: &str) -> Result<Aero
             ));
         }
     };
+    if model == "tabular" && (has_uncertainty || has_correlation) {
+        let key = if has_uncertainty {
+            "uncertainty"
+        } else {
+            "correlation"
+        };
+        return Err(Error::parse(
+            source,
+            line_of_table(text, key),
+            Some(&format!("aero.{key}")),
+            format!(
+                "[aero.{key}] needs the linear model: the standard errors and correlations are \
+                 of the [aero] derivative keys, which a tabular model has not"
+            ),
+        ));
+    }
     match model.as_str() {
         "linear" => {
             let d: LinearDerivatives = toml::Value::Table(table)
                 .try_into()
                 .map_err(|e: toml::de::Error| located(text, source, e.message()))?;
-            Ok(Aerodynamics::Linear(d))
+            let uncertainty = if has_uncertainty || has_correlation {
+                uncertainty(text, source)?
+            } else {
+                DerivativeUncertainty::default()
+            };
+            Ok((Aerodynamics::Linear(d), uncertainty))
         }
-        "tabular" => Ok(Aerodynamics::Tabular(Arc::new(tabular(
-            table, text, source,
-        )?))),
+        "tabular" => Ok((
+            Aerodynamics::Tabular(Arc::new(tabular(table, text, source)?)),
+            DerivativeUncertainty::default(),
+        )),
         other => Err(Error::parse(
             source,
             line_of_key(text, "model"),
@@ -281,6 +320,145 @@ fn located(text: &str, source: &str, message: &str) -> Error {
         .map(str::to_string);
     let line = field.as_deref().and_then(|f| line_of_key(text, f));
     Error::parse(source, line, field.as_deref(), message)
+}
+
+/// The uncertainty tables of the file again, with the position of every value (the generic
+/// `[aero]` table has none), for errors that name their line.
+#[derive(Debug, Deserialize)]
+struct SpannedFile {
+    aero: SpannedAero,
+}
+
+#[derive(Debug, Deserialize)]
+struct SpannedAero {
+    #[serde(default)]
+    uncertainty: Option<Spanned<BTreeMap<String, Spanned<toml::Value>>>>,
+    #[serde(default)]
+    correlation: Option<Spanned<CorrelationRows>>,
+}
+
+/// `[aero.correlation]`: `NAME = { OTHER = rho, … }`.
+type CorrelationRows = BTreeMap<String, Spanned<BTreeMap<String, Spanned<toml::Value>>>>;
+
+/// 1-based line of a byte offset.
+fn line_at(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// `[aero.uncertainty]` and `[aero.correlation]` (docs/aircraft-format.md), every entry
+/// checked where it is written, then the whole checked as a covariance.
+fn uncertainty(text: &str, source: &str) -> Result<DerivativeUncertainty> {
+    let spanned: SpannedFile = toml::from_str(text).map_err(|e| toml_error(text, source, &e))?;
+    let mut u = DerivativeUncertainty::default();
+    let names_line =
+        |n: &str| format!("'{n}' is not an [aero] derivative (see docs/aircraft-format.md)");
+    if let Some(table) = &spanned.aero.uncertainty {
+        for (name, value) in table.get_ref() {
+            let line = Some(line_at(text, value.span().start));
+            let field = format!("aero.uncertainty.{name}");
+            let err = |m: String| Error::parse(source, line, Some(&field), m);
+            if name == "source" {
+                match value.get_ref() {
+                    toml::Value::String(s) => u.source = Some(s.clone()),
+                    other => return Err(err(format!("expected a string, got {other}"))),
+                }
+                continue;
+            }
+            if !is_derivative(name) {
+                return Err(err(names_line(name)));
+            }
+            let Some(sigma) = number(value.get_ref()) else {
+                return Err(err(format!(
+                    "expected the standard error of {name} as a number, got {}",
+                    value.get_ref()
+                )));
+            };
+            if !sigma.is_finite() || sigma < 0.0 {
+                return Err(err(format!(
+                    "the standard error of {name} must be finite and ≥ 0, got {sigma}"
+                )));
+            }
+            u.set(name, sigma);
+        }
+    }
+    if let Some(rows) = &spanned.aero.correlation {
+        for (a, row) in rows.get_ref() {
+            for (b, value) in row.get_ref() {
+                let line = Some(line_at(text, value.span().start));
+                let field = format!("aero.correlation.{a}.{b}");
+                let err = |m: String| Error::parse(source, line, Some(&field), m);
+                correlation_entry(&u, a, b, value.get_ref()).map_err(err)?;
+                let rho = number(value.get_ref()).unwrap_or(0.0);
+                u.set_correlation(a, b, rho);
+            }
+        }
+    }
+    u.validate(source).map_err(|e| {
+        let (key, span) = match &spanned.aero.correlation {
+            Some(c) => ("correlation", c.span()),
+            None => (
+                "uncertainty",
+                spanned.aero.uncertainty.as_ref().map_or(0..0, |t| t.span()),
+            ),
+        };
+        let line = line_of_table(text, key).or(Some(line_at(text, span.start)));
+        Error::parse(source, line, Some(&format!("aero.{key}")), e.to_string())
+    })?;
+    Ok(u)
+}
+
+/// Whether `name` is a derivative key of the linear model (not the polar's `oswald`,
+/// `aspect_ratio`, which have no uncertainty).
+fn is_derivative(name: &str) -> bool {
+    crate::aero::DERIVATIVE_NAMES.contains(&name) || crate::aero::BETADOT_NAMES.contains(&name)
+}
+
+/// Checks one correlation `a`–`b` = `value` against the standard errors read so far `u`.
+fn correlation_entry(
+    u: &DerivativeUncertainty,
+    a: &str,
+    b: &str,
+    value: &toml::Value,
+) -> std::result::Result<(), String> {
+    for n in [a, b] {
+        if !is_derivative(n) {
+            return Err(format!(
+                "'{n}' is not an [aero] derivative (see docs/aircraft-format.md)"
+            ));
+        }
+        if !u.standard_errors.contains_key(n) {
+            return Err(format!(
+                "correlation of {a} and {b}: {n} has no standard error in [aero.uncertainty]"
+            ));
+        }
+    }
+    if a == b {
+        return Err(format!(
+            "the correlation of {a} with itself is 1 by definition: give pairs of two derivatives"
+        ));
+    }
+    let Some(rho) = number(value) else {
+        return Err(format!("expected a correlation coefficient, got {value}"));
+    };
+    if !rho.is_finite() || rho.abs() > 1.0 {
+        return Err(format!(
+            "the correlation of {a} and {b} must be in [-1, 1], got {rho}"
+        ));
+    }
+    if u.correlations.contains_key(&ordered_pair(a, b)) {
+        return Err(format!(
+            "the correlation of {a} and {b} is given twice ({b} = {{ {a} = … }} and {a} = {{ {b} = … }}): give each pair once"
+        ));
+    }
+    Ok(())
+}
+
+fn ordered_pair(a: &str, b: &str) -> (String, String) {
+    if a <= b {
+        (a.to_string(), b.to_string())
+    } else {
+        (b.to_string(), a.to_string())
+    }
 }
 
 /// Whether α, β and deflection breakpoints are in degrees or radians.
@@ -539,6 +717,8 @@ pub(crate) fn write(a: &Aircraft) -> Result<String> {
             },
         },
         aero,
+    };
+    let tail = RawFileTail {
         limits: RawLimits {
             elevator_deg: to_deg(a.limits.elevator),
             aileron_deg: to_deg(a.limits.aileron),
@@ -546,12 +726,73 @@ pub(crate) fn write(a: &Aircraft) -> Result<String> {
         },
         flying_qualities: a.flying_qualities,
     };
-    let body = toml::to_string(&raw)
-        .map_err(|e| Error::InvalidInput(format!("cannot write aircraft file: {e}")))?;
+    let cannot =
+        |e: toml::ser::Error| Error::InvalidInput(format!("cannot write aircraft file: {e}"));
+    let body = toml::to_string(&raw).map_err(cannot)?;
+    let uncertainty = uncertainty_tables(a)?;
+    let tail = toml::to_string(&tail).map_err(cannot)?;
+    let tail = if tail.is_empty() {
+        tail
+    } else {
+        format!("\n{tail}")
+    };
     Ok(format!(
         "# dynstab aircraft file (docs/aircraft-format.md). SI units: m, m², kg, kg·m², m/s, N;\n\
-         # angles and rates in rad and rad/s; derivatives per rad, rates as pb/2V, qc/2V, rb/2V.\n{body}"
+         # angles and rates in rad and rad/s; derivatives per rad, rates as pb/2V, qc/2V, rb/2V.\n\
+         {body}{uncertainty}{tail}"
     ))
+}
+
+/// `[aero.uncertainty]` and `[aero.correlation]` of `a` (nothing when its derivatives are
+/// exact), after the derivatives. Every name is a bare key (checked by `validate`), every
+/// number written in Rust's shortest round-trip form, so reading back is lossless.
+fn uncertainty_tables(a: &Aircraft) -> Result<String> {
+    let u = &a.uncertainty;
+    if u.is_empty() {
+        return Ok(String::new());
+    }
+    u.validate(&format!("cannot write aircraft '{}'", a.name))?;
+    let float = |x: f64| toml::Value::Float(x).to_string();
+    // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n# 1-sigma standard errors of the derivatives above, in their units (jointly normal \
+         with [aero.correlation])"
+    );
+    if let Some(source) = &u.source {
+        // The comment names the source on one line; the key keeps it exactly.
+        let _ = writeln!(s, "# source: {}", source.replace(['\n', '\r'], " "));
+    }
+    let _ = writeln!(s, "[aero.uncertainty]");
+    if let Some(source) = &u.source {
+        let _ = writeln!(s, "source = {}", toml::Value::String(source.clone()));
+    }
+    for (name, sigma) in &u.standard_errors {
+        let _ = writeln!(s, "{name} = {}", float(*sigma));
+    }
+    if !u.correlations.is_empty() {
+        let mut rows: BTreeMap<&str, Vec<String>> = BTreeMap::new();
+        for ((x, y), rho) in &u.correlations {
+            rows.entry(x)
+                .or_default()
+                .push(format!("{y} = {}", float(*rho)));
+        }
+        let _ = writeln!(s, "\n[aero.correlation]");
+        for (x, entries) in rows {
+            let _ = writeln!(s, "{x} = {{ {} }}", entries.join(", "));
+        }
+    }
+    Ok(s)
+}
+
+/// Line of the `[aero.KEY]` header (or else of a `KEY =` inline table).
+fn line_of_table(text: &str, key: &str) -> Option<usize> {
+    let header = format!("[aero.{key}]");
+    text.lines()
+        .position(|l| l.trim_start().starts_with(&header))
+        .map(|i| i + 1)
+        .or_else(|| line_of_key(text, key))
 }
 
 /// Best-effort line of the first `key =` assignment, for errors found after parsing.
@@ -666,5 +907,178 @@ Cm_alpha = -1.0
         assert_eq!(b.xcg(), 0.3);
         let (lo, hi) = b.limits.elevator.unwrap();
         assert!((lo + 0.4).abs() < 1e-12 && (hi - 0.3).abs() < 1e-12);
+    }
+
+    /// MINIMAL with uncertainty tables appended (the [aero] table is the file's last).
+    fn with_tables(tables: &str) -> String {
+        format!("{MINIMAL}{tables}")
+    }
+
+    const TABLES: &str = r#"
+[aero.uncertainty]
+source = "fit forced: least-squares standard errors, r.csv"
+CL_alpha = 0.25
+Cm_alpha = 0.05
+Cm_q = 2
+
+[aero.correlation]
+Cm_alpha = { Cm_q = -0.5, CL_alpha = 0.25 }
+"#;
+
+    #[test]
+    fn uncertainty_tables_are_read() {
+        let a = parse(&with_tables(TABLES), "t.toml").unwrap();
+        let u = &a.uncertainty;
+        assert_eq!(u.sigma("CL_alpha"), 0.25);
+        assert_eq!(u.sigma("Cm_q"), 2.0, "an integer is a number");
+        assert_eq!(u.sigma("Cn_r"), 0.0, "a derivative without σ is exact");
+        assert_eq!(u.correlation("Cm_q", "Cm_alpha"), -0.5);
+        assert_eq!(u.correlation("CL_alpha", "Cm_alpha"), 0.25);
+        assert_eq!(u.correlation("CL_alpha", "Cm_q"), 0.0);
+        assert_eq!(
+            u.source.as_deref(),
+            Some("fit forced: least-squares standard errors, r.csv")
+        );
+        // The derivatives themselves are untouched by the tables.
+        assert_eq!(a.aero.linear().unwrap().Cm_alpha, -1.0);
+        // Σ_ab = ρ σa σb by hand: −0.5 · 0.05 · 2.
+        let cov = u.covariance();
+        let (i, j) = (
+            cov.names.iter().position(|n| n == "Cm_alpha").unwrap(),
+            cov.names.iter().position(|n| n == "Cm_q").unwrap(),
+        );
+        assert!((cov.matrix[(i, j)] + 0.05).abs() < 1e-15);
+        // No tables: exact derivatives.
+        assert!(parse(MINIMAL, "t.toml").unwrap().uncertainty.is_empty());
+        // The [aero.correlation.NAME] sub-table form is the same table.
+        let sub = TABLES.replace(
+            "Cm_alpha = { Cm_q = -0.5, CL_alpha = 0.25 }",
+            "[aero.correlation.Cm_alpha]\nCm_q = -0.5\nCL_alpha = 0.25",
+        );
+        assert_eq!(parse(&with_tables(&sub), "t.toml").unwrap().uncertainty, *u);
+    }
+
+    /// The error of MINIMAL + `tables`: its message, which must name the file.
+    fn table_error(tables: &str) -> String {
+        let msg = parse(&with_tables(tables), "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("t.toml"), "{msg}");
+        msg
+    }
+
+    #[test]
+    fn each_bad_entry_is_an_error_naming_its_line_and_field() {
+        // MINIMAL ends on line 17 (its first is empty); TABLES' `[aero.uncertainty]` is line 19.
+        let line = |n: usize| format!("line {n}");
+        let cases: [(&str, &str, usize, &str); 9] = [
+            ("Cm_q = 2", "Cm_qq = 2", 23, "aero.uncertainty.Cm_qq"),
+            ("Cm_q = 2", "Cm_q = \"big\"", 23, "aero.uncertainty.Cm_q"),
+            ("Cm_q = 2", "Cm_q = -2.0", 23, "aero.uncertainty.Cm_q"),
+            ("Cm_q = 2", "Cm_q = nan", 23, "aero.uncertainty.Cm_q"),
+            ("Cm_q = 2", "Cm_q = inf", 23, "aero.uncertainty.Cm_q"),
+            (
+                "Cm_q = -0.5",
+                "Cm_q = -1.5",
+                26,
+                "aero.correlation.Cm_alpha.Cm_q",
+            ),
+            (
+                "Cm_q = -0.5",
+                "Cn_r = 0.1",
+                26,
+                "aero.correlation.Cm_alpha.Cn_r",
+            ),
+            (
+                "source = \"fit",
+                "source = 3\n#\"fit",
+                20,
+                "aero.uncertainty.source",
+            ),
+            (
+                "Cm_q = -0.5",
+                "Cm_alpha = 0.5",
+                26,
+                "aero.correlation.Cm_alpha.Cm_alpha",
+            ),
+        ];
+        for (from, to, at, field) in cases {
+            let tables = TABLES.replace(from, to);
+            assert_ne!(tables, TABLES, "{from}");
+            let msg = table_error(&tables);
+            assert!(
+                msg.contains(&line(at)) && msg.contains(field),
+                "{to}: {msg}"
+            );
+        }
+        // A pair given twice, in either order: the later in name order is refused where it is.
+        let twice = format!("{TABLES}Cm_q = {{ Cm_alpha = -0.5 }}\n");
+        let msg = table_error(&twice);
+        assert!(
+            msg.contains("line 27")
+                && msg.contains("aero.correlation.Cm_q.Cm_alpha")
+                && msg.contains("twice"),
+            "{msg}"
+        );
+        // Three derivatives pairwise ρ = −0.9 are no covariance (eigenvalue 1 − 1.8 < 0): the
+        // [aero.correlation] table's header line is named.
+        let psd = "\n[aero.uncertainty]\nCL_alpha = 0.1\nCm_alpha = 0.1\nCm_q = 0.1\n\
+                   [aero.correlation]\nCm_alpha = { Cm_q = -0.9, CL_alpha = -0.9 }\nCL_alpha = { Cm_q = -0.9 }\n";
+        let msg = table_error(psd);
+        assert!(
+            msg.contains("line 23")
+                && msg.contains("aero.correlation")
+                && msg.contains("not a correlation"),
+            "{msg}"
+        );
+        // A tabular model takes no uncertainty.
+        let tabular = MINIMAL.replace(
+            "CL_alpha = 5.0\nCm_alpha = -1.0\n",
+            "model = \"tabular\"\n[[aero.table]]\ncoefficient = \"CL\"\nvalues = 0.5\n\
+             [aero.uncertainty]\nCL_alpha = 0.1\n",
+        );
+        let msg = parse(&tabular, "t.toml").unwrap_err().to_string();
+        assert!(
+            msg.contains("line 20")
+                && msg.contains("aero.uncertainty")
+                && msg.contains("needs the linear model"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn uncertainty_survives_writing_and_reading_back() {
+        let mut a = parse(&with_tables(TABLES), "t.toml").unwrap();
+        // Numbers with no short decimal form and a σ of 0 must come back bit for bit.
+        a.uncertainty.set("Cn_r", 1.0 / 3.0);
+        a.uncertainty.set("Cl_p", 0.0);
+        a.uncertainty.set_correlation("Cn_r", "Cm_q", 0.1 + 0.2);
+        a.uncertainty.source = Some("a \"quoted\" source\nover two lines".into());
+        let text = write(&a).unwrap();
+        assert!(
+            text.contains("\n# source: a \"quoted\" source over two lines\n"),
+            "{text}"
+        );
+        let b = parse(&text, "written").unwrap();
+        assert_eq!(b.uncertainty, a.uncertainty);
+        assert_eq!(b.aero, a.aero);
+        // The tables follow the derivatives, before [limits].
+        a.limits.rudder = Some((-0.5, 0.5));
+        let text = write(&a).unwrap();
+        let (aero, unc, lim) = (
+            text.find("[aero]\n").unwrap(),
+            text.find("[aero.uncertainty]").unwrap(),
+            text.find("[limits]").unwrap(),
+        );
+        assert!(aero < unc && unc < lim, "{text}");
+        assert_eq!(parse(&text, "written").unwrap().uncertainty, a.uncertainty);
+        // Exact derivatives write no tables; an invalid set is not written.
+        assert!(
+            !write(&parse(MINIMAL, "t.toml").unwrap())
+                .unwrap()
+                .contains("uncertainty")
+        );
+        a.uncertainty.set("Cm_q", -1.0);
+        assert!(write(&a).is_err());
     }
 }
