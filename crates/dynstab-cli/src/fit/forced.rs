@@ -1,6 +1,6 @@
 //! `dynstab fit forced`: forced simple-harmonic oscillation (Bottigliero et al. 2025).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
@@ -9,6 +9,7 @@ use dynstab::commands::fit_forced::{self, FitForcedRequest, RecordFormatChoice};
 use dynstab::estimate::forced::Axis;
 
 use super::{UnitArg, print_notes};
+use crate::args::paths;
 use crate::output::{emit, print_json};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -95,6 +96,13 @@ pub struct ForcedArgs {
     /// Write hysteresis loops (.svg or .png).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// Write an aircraft TOML file: --aircraft BASE with the fitted derivatives and their
+    /// standard errors in [aero.uncertainty] (docs/estimation.md, "Writing the aircraft file").
+    #[arg(long, value_name = "OUT.toml", requires = "aircraft")]
+    write_aero: Option<PathBuf>,
+    /// The base aircraft of --write-aero: a built-in name or an aircraft file.
+    #[arg(long, value_name = "BASE", requires = "write_aero")]
+    aircraft: Option<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -134,11 +142,15 @@ impl ForcedArgs {
             speed: self.speed,
             chord: self.chord,
             span: self.span,
+            aircraft: self.aircraft.clone(),
         }
     }
 }
 
 pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
+    if a.write_aero.is_some() {
+        return run_write_aero(a);
+    }
     let outcome = fit_forced::run(&a.request())?;
     if let Some(path) = &a.plot {
         outcome
@@ -151,5 +163,40 @@ pub fn run(a: ForcedArgs) -> anyhow::Result<()> {
     }
     emit(&outcome.text())?;
     print_notes(&outcome.notes());
+    Ok(())
+}
+
+/// `--write-aero`: the fit, then the base aircraft with its derivatives, every destination
+/// checked against every input (the record, the SU2 configuration, the base file) first.
+fn run_write_aero(a: ForcedArgs) -> anyhow::Result<()> {
+    let request = a.request();
+    let files = request.files();
+    let inputs = paths(&files);
+    let out: Vec<&Path> = a.write_aero.iter().map(PathBuf::as_path).collect();
+    let plots: Vec<&Path> = a.plot.iter().map(PathBuf::as_path).collect();
+    dynstab::files::check_destinations(&out, &plots, &inputs)?;
+    let written = fit_forced::fitted_aircraft(&request)?;
+    if let Some(path) = &a.plot {
+        written
+            .fit
+            .hysteresis_loops()?
+            .save_unless_input(path, &inputs)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if a.json {
+        print_json(&written.fit.document)?;
+    } else {
+        emit(&written.text())?;
+    }
+    print_notes(&written.notes());
+    write_aircraft(&out, &inputs, &written.file.toml)
+}
+
+/// Writes the aircraft file (atomically, never over an input) and says so on stderr.
+pub(crate) fn write_aircraft(out: &[&Path], inputs: &[&Path], toml: &str) -> anyhow::Result<()> {
+    for path in out {
+        dynstab::files::write_text(path, inputs, toml)?;
+        crate::output::diagnostic(format_args!("wrote {}", path.display()));
+    }
     Ok(())
 }

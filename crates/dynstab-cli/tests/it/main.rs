@@ -43,3 +43,4 @@ mod stdout_errors;
 mod stdout_every_command;
 mod study_cli;
 mod vlm_cli;
+mod write_aero_uncertainty;

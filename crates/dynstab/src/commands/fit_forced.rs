@@ -10,7 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
 
+use super::input::AircraftInput;
 use super::record::RecordSource;
+use crate::aero::{BETADOT_NAMES, DERIVATIVE_NAMES, DerivativeUncertainty};
+use crate::aircraft::Aircraft;
 use crate::error::{Error, Result};
 use crate::estimate::AngleUnit;
 use crate::estimate::forced::{
@@ -106,6 +109,10 @@ pub struct FitForcedRequest {
     pub chord: Option<f64>,
     /// Reference span b, m (roll, yaw).
     pub span: Option<f64>,
+    /// The base aircraft of `--write-aero` (a built-in name or an aircraft file): the file
+    /// written is this aircraft with the fitted derivatives and their standard errors
+    /// ([`fitted_aircraft`]). Unused by [`run`].
+    pub aircraft: Option<String>,
 }
 
 impl Default for FitForcedRequest {
@@ -127,13 +134,14 @@ impl Default for FitForcedRequest {
             speed: None,
             chord: None,
             span: None,
+            aircraft: None,
         }
     }
 }
 
 impl FitForcedRequest {
     /// The files this run reads (an output must never replace one of them); a record given
-    /// as columns is none.
+    /// as columns is none. The base aircraft's file is one when given.
     pub fn files(&self) -> Vec<PathBuf> {
         let mut files: Vec<PathBuf> = self
             .data
@@ -142,8 +150,15 @@ impl FitForcedRequest {
             .into_iter()
             .collect();
         files.extend(self.su2_config.clone());
+        files.extend(base_files(self.aircraft.as_deref()));
         files
     }
+}
+
+/// The file a base aircraft name reads (none for a built-in).
+pub(crate) fn base_files(base: Option<&str>) -> Vec<PathBuf> {
+    base.map(|b| AircraftInput::named(b).files())
+        .unwrap_or_default()
 }
 
 /// The fit of a forced-oscillation record and what it was read from.
@@ -648,6 +663,369 @@ pub fn run(request: &FitForcedRequest) -> Result<FitForcedOutcome> {
         prescribed,
         column_notes,
     })
+}
+
+/// One fitted value written to an `[aero]` key by `fit … --write-aero`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedDerivative {
+    /// The `[aero]` key written.
+    pub key: String,
+    /// The fit's name for it (e.g. `Cm_q+Cm_thetadot`).
+    pub from: String,
+    /// The value, in the key's unit (per rad; rates per unit nondimensional rate).
+    pub value: f64,
+    /// Its least-squares standard error, same unit (written to `[aero.uncertainty]`).
+    pub stderr: f64,
+}
+
+/// A base aircraft with fitted derivatives written in (`fit … --write-aero`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedAircraft {
+    /// The base aircraft with the fitted derivatives and their standard errors.
+    pub aircraft: Aircraft,
+    /// What was written, key by key.
+    pub derivatives: Vec<FittedDerivative>,
+    /// Keys set to 0 because the fitted combination went to another key (e.g. `Cm_alphadot`
+    /// when `Cm_q` receives `Cm_q + Cm_alphadot`).
+    pub zeroed: Vec<String>,
+    /// What the user should know: what was left out and why, how the rates were scaled.
+    pub notes: Vec<String>,
+    /// The aircraft file: a header saying where its derivatives came from, then the TOML.
+    pub toml: String,
+}
+
+/// Loads `base` (a built-in or an aircraft file, as every command loads one) for
+/// `--write-aero`, refusing a model without `[aero]` derivative keys.
+pub(crate) fn load_base(base: Option<&str>) -> Result<Aircraft> {
+    let Some(base) = base else {
+        return Err(Error::Request(
+            "--write-aero needs --aircraft BASE (a built-in name or an aircraft file: the \
+             aircraft whose other derivatives, mass and condition the file keeps)"
+                .into(),
+        ));
+    };
+    let aircraft = AircraftInput::named(base).load()?.aircraft;
+    if aircraft.aero.linear().is_none() {
+        return Err(Error::Request(format!(
+            "--aircraft '{base}' has a {} aero model: --write-aero writes [aero] derivative \
+             keys and their standard errors, which need the linear model",
+            aircraft.aero.kind()
+        )));
+    }
+    Ok(aircraft)
+}
+
+/// Whether `key` is a derivative of the linear model.
+fn is_key(key: &str) -> bool {
+    DERIVATIVE_NAMES.contains(&key) || BETADOT_NAMES.contains(&key)
+}
+
+/// Writes `fitted` into `base` (and `zeroed` to 0): their old standard errors and
+/// correlations are dropped, the fitted standard errors set, with `source`; `what` is the
+/// command for the header and errors. Refuses an empty `fitted`.
+pub(crate) fn write_into_base(
+    mut base: Aircraft,
+    base_name: &str,
+    what: &str,
+    source: String,
+    fitted: Vec<FittedDerivative>,
+    zeroed: Vec<String>,
+    notes: Vec<String>,
+) -> Result<FittedAircraft> {
+    if fitted.is_empty() {
+        return Err(Error::Request(format!(
+            "{what} --write-aero: none of the fitted coefficients maps to an [aero] derivative \
+             (docs/estimation.md, \"Writing the aircraft file\")"
+        )));
+    }
+    let Some(model) = base.aero.linear_mut() else {
+        return Err(Error::Request(format!(
+            "--aircraft '{base_name}' has no linear [aero] table to write into"
+        )));
+    };
+    let keys: Vec<&str> = fitted
+        .iter()
+        .map(|f| f.key.as_str())
+        .chain(zeroed.iter().map(String::as_str))
+        .collect();
+    for f in &fitted {
+        // Every key was checked against the model's keys by `is_key`.
+        if let Some(slot) = model.get_mut(&f.key) {
+            *slot = f.value;
+        }
+    }
+    for z in &zeroed {
+        if let Some(slot) = model.get_mut(z) {
+            *slot = 0.0;
+        }
+    }
+    base.uncertainty = replaced_uncertainty(&base.uncertainty, &keys, &fitted, source);
+    base.validate()?;
+    let header = format!(
+        "# Written by `dynstab {what} --write-aero` into '{base_name}': [aero] {} from the fit \
+         (least-squares standard errors in [aero.uncertainty]){}; the rest from '{base_name}'.\n\
+         # Per rad; rates per rad of qc/2V, pb/2V, rb/2V (docs/estimation.md).\n",
+        fitted
+            .iter()
+            .map(|f| f.key.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+        if zeroed.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", {} set to 0 (combined into the fitted terms)",
+                zeroed.join(", ")
+            )
+        }
+    );
+    let toml = format!("{header}{}", base.to_toml_string()?);
+    Ok(FittedAircraft {
+        aircraft: base,
+        derivatives: fitted,
+        zeroed,
+        notes,
+        toml,
+    })
+}
+
+/// The base's uncertainty without any entry of `keys`, plus the fitted standard errors
+/// (uncorrelated with each other and with the base's: one record's fits of different
+/// coefficients share no regression, and the fit keeps no covariance of in-phase and
+/// out-of-phase terms).
+fn replaced_uncertainty(
+    old: &DerivativeUncertainty,
+    keys: &[&str],
+    fitted: &[FittedDerivative],
+    source: String,
+) -> DerivativeUncertainty {
+    let mut u = old.clone();
+    u.standard_errors.retain(|k, _| !keys.contains(&k.as_str()));
+    u.correlations
+        .retain(|(a, b), _| !keys.contains(&a.as_str()) && !keys.contains(&b.as_str()));
+    let others = !u.is_empty();
+    for f in fitted {
+        u.set(&f.key, f.stderr);
+    }
+    u.source = match (&old.source, others) {
+        (Some(old), true) => Some(format!("{source}; the other derivatives: {old}")),
+        _ => Some(source),
+    };
+    u
+}
+
+/// `fit forced --write-aero`: the fit (as [`run`] makes it) and the base aircraft with the
+/// fitted derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedAircraft {
+    /// The fit, printed as `fit forced` prints it.
+    pub fit: FitForcedOutcome,
+    /// The aircraft written.
+    pub file: FittedAircraft,
+}
+
+impl CommandOutput for ForcedAircraft {
+    /// The fit's document (`fit forced --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        self.fit.json()
+    }
+
+    /// The fit's table, then what was written to which key.
+    fn text(&self) -> String {
+        let mut s = self.fit.text();
+        s.push_str(&written_text(&self.file));
+        s
+    }
+
+    /// The fit's notes, then the file's.
+    fn notes(&self) -> Vec<String> {
+        let mut n = self.fit.notes();
+        n.extend(self.file.notes.iter().cloned());
+        n
+    }
+}
+
+/// The table of what `--write-aero` wrote: key, value, standard error, the fit's name.
+pub(crate) fn written_text(file: &FittedAircraft) -> String {
+    // Writing to a String cannot fail: the `let _ =` below drop an always-Ok result.
+    let mut s = String::new();
+    let _ = writeln!(s, "\n[aero] written (per rad; rates nondimensional):");
+    for f in &file.derivatives {
+        let _ = writeln!(
+            s,
+            "{:<14} {:>14.6e} ± {:<11.3e} from {}",
+            f.key, f.value, f.stderr, f.from
+        );
+    }
+    for z in &file.zeroed {
+        let _ = writeln!(s, "{z:<14} {:>14} (combined into the fitted terms)", "0");
+    }
+    s
+}
+
+/// Runs `fit forced --write-aero`: the fit in the file's units (per rad; rates
+/// nondimensional, with the base aircraft's speed and reference length when the request
+/// gives no reference flow), mapped to the base aircraft's `[aero]` keys
+/// (docs/estimation.md, "Writing the aircraft file").
+pub fn fitted_aircraft(request: &FitForcedRequest) -> Result<ForcedAircraft> {
+    let base_name = request.aircraft.clone().unwrap_or_default();
+    let base = load_base(request.aircraft.as_deref())?;
+    if request.units != AngleUnit::Rad {
+        return Err(Error::Request(
+            "--write-aero writes per-rad derivatives with nondimensional rates: drop --units deg"
+                .into(),
+        ));
+    }
+    let (request, mut notes) = with_reference_flow(request, &base)?;
+    let fit = run(&request)?;
+    let (fitted, zeroed) = map_forced(&fit.document, &mut notes);
+    let source = format!(
+        "fit forced: least-squares standard errors, {}",
+        request.data.describe(RECORD)
+    );
+    let file = write_into_base(
+        base,
+        &base_name,
+        "fit forced",
+        source,
+        fitted,
+        zeroed,
+        notes,
+    )?;
+    Ok(ForcedAircraft { fit, file })
+}
+
+/// The request with a reference flow for nondimensional rates: as given, or (neither the
+/// request nor an SU2 configuration giving one) the base aircraft's speed V0 and reference
+/// chord (pitch) or span (roll, yaw), with a note.
+fn with_reference_flow(
+    request: &FitForcedRequest,
+    base: &Aircraft,
+) -> Result<(FitForcedRequest, Vec<String>)> {
+    let prepared = prepare(request)?;
+    if prepared.options.reference.is_some() {
+        return Ok((request.clone(), Vec::new()));
+    }
+    if prepared.input.su2.is_some() {
+        return Err(Error::Request(
+            "--write-aero needs nondimensional rates: give --speed (and the reference length) \
+             of the SU2 run"
+                .into(),
+        ));
+    }
+    let mut r = request.clone();
+    let speed = base.condition.speed;
+    r.speed = Some(speed);
+    let (name, length) = match prepared.axis {
+        Axis::Pitch => {
+            r.chord = Some(base.reference.chord);
+            ("chord c", base.reference.chord)
+        }
+        Axis::Roll | Axis::Yaw => {
+            r.span = Some(base.reference.span);
+            ("span b", base.reference.span)
+        }
+    };
+    let note = format!(
+        "--write-aero: the record gives no reference flow, so its rates are made \
+         nondimensional with the base aircraft's speed V0 = {speed} m/s and reference {name} = \
+         {length} m (give --speed and --{} for the test's own)",
+        if prepared.axis == Axis::Pitch {
+            "chord"
+        } else {
+            "span"
+        }
+    );
+    Ok((r, vec![note]))
+}
+
+/// The `[aero]` keys of a forced fit (docs/estimation.md, "Writing the aircraft file"):
+/// the fitted derivatives and the keys set to 0; a note names each term left out.
+fn map_forced(fit: &ForcedFit, notes: &mut Vec<String>) -> (Vec<FittedDerivative>, Vec<String>) {
+    let mut out = Mapped::default();
+    for (c, f) in &fit.coefficients {
+        // In-phase: a pitch (or plunge) oscillation's angle is the angle of attack; a roll or
+        // yaw angle is not a model variable, its derived C_beta is.
+        if [format!("{c}_theta"), format!("{c}_alpha")].contains(&f.in_phase_name) {
+            out.push(
+                format!("{c}_alpha"),
+                &f.in_phase_name,
+                f.in_phase,
+                f.stderr_in_phase,
+            );
+        } else if f.derived.is_empty() {
+            out.left_out.push(f.in_phase_name.clone());
+        }
+        for (name, d) in &f.derived {
+            out.push(name.clone(), name, d.value, d.stderr);
+        }
+        // Out-of-phase: the motion's one damping combination, to the rate key; the other
+        // term of the sum is zeroed so the model does not count it twice.
+        let n = f.out_of_phase_name.as_str();
+        let (key, other) = if n == format!("{c}_q+{c}_thetadot") {
+            (format!("{c}_q"), Some(format!("{c}_alphadot")))
+        } else if n == format!("{c}_alphadot") {
+            (format!("{c}_alphadot"), None)
+        } else if n == format!("{c}_p+{c}_betadot*sin(alpha0)") {
+            (format!("{c}_p"), Some(format!("{c}_betadot")))
+        } else if n == format!("{c}_r-{c}_betadot*cos(alpha0)") {
+            (format!("{c}_r"), Some(format!("{c}_betadot")))
+        } else {
+            out.left_out.push(n.to_string());
+            continue;
+        };
+        if out.push(key, n, f.out_of_phase, f.stderr_out_of_phase)
+            && let Some(o) = other.filter(|o| is_key(o) && !out.zeroed.contains(o))
+        {
+            out.zeroed.push(o);
+        }
+    }
+    out.finish(notes)
+}
+
+/// The keys a fit maps to, what it zeroes and what it leaves out.
+#[derive(Default)]
+pub(crate) struct Mapped {
+    pub(crate) fitted: Vec<FittedDerivative>,
+    pub(crate) zeroed: Vec<String>,
+    pub(crate) left_out: Vec<String>,
+}
+
+impl Mapped {
+    /// Adds `key` = `value` ± `stderr` (the fit's `from`) if it is a key of the model, else
+    /// leaves `from` out; whether it was added.
+    pub(crate) fn push(&mut self, key: String, from: &str, value: f64, stderr: f64) -> bool {
+        if is_key(&key) {
+            self.fitted.push(FittedDerivative {
+                key,
+                from: from.to_string(),
+                value,
+                stderr,
+            });
+            true
+        } else {
+            self.left_out.push(from.to_string());
+            false
+        }
+    }
+
+    /// The fitted and zeroed keys, with a note on what was left out and on combinations.
+    pub(crate) fn finish(self, notes: &mut Vec<String>) -> (Vec<FittedDerivative>, Vec<String>) {
+        if !self.left_out.is_empty() {
+            notes.push(format!(
+                "--write-aero: not written (no [aero] key of the linear model): {}",
+                self.left_out.join(", ")
+            ));
+        }
+        if !self.zeroed.is_empty() {
+            notes.push(format!(
+                "--write-aero: the out-of-phase terms are the motion's combinations (e.g. Cm_q + \
+                 Cm_alphadot): each is written to the rate key and {} set to 0",
+                self.zeroed.join(", ")
+            ));
+        }
+        (self.fitted, self.zeroed)
+    }
 }
 
 #[cfg(test)]
