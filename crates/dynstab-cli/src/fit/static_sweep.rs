@@ -8,6 +8,7 @@ use dynstab::commands::fit_static::{self, FitStaticRequest};
 use dynstab::estimate::static_sweep::{self, SweepAngle};
 
 use super::{UnitArg, print_notes};
+use crate::args::paths;
 use crate::output::{emit, print_json};
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -36,6 +37,13 @@ pub struct StaticArgs {
     /// JSON written by `dynstab fit free --json`, whose Cn_beta is the dynamic value.
     #[arg(long, value_name = "FILE")]
     dynamic_json: Option<PathBuf>,
+    /// Write an aircraft TOML file: --aircraft BASE with CY_beta, Cl_beta, Cn_beta from the
+    /// slopes and their standard errors in [aero.uncertainty] (docs/estimation.md).
+    #[arg(long, value_name = "OUT.toml", requires = "aircraft")]
+    write_aero: Option<PathBuf>,
+    /// The base aircraft of --write-aero: a built-in name or an aircraft file.
+    #[arg(long, value_name = "BASE", requires = "write_aero")]
+    aircraft: Option<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -54,11 +62,27 @@ impl StaticArgs {
             tolerance: self.tolerance,
             dynamic_cn_beta: self.dynamic_cn_beta,
             dynamic_json: self.dynamic_json.clone(),
+            aircraft: self.aircraft.clone(),
         }
     }
 }
 
 pub fn run(a: StaticArgs) -> anyhow::Result<()> {
+    if let Some(path) = &a.write_aero {
+        let request = a.request();
+        let files = request.files();
+        let inputs = paths(&files);
+        let out = [path.as_path()];
+        dynstab::files::check_destinations(&out, &[], &inputs)?;
+        let written = fit_static::fitted_aircraft(&request)?;
+        if a.json {
+            print_json(&written.fit)?;
+        } else {
+            emit(&written.text())?;
+        }
+        print_notes(&written.notes());
+        return super::forced::write_aircraft(&out, &inputs, &written.file.toml);
+    }
     let fit = fit_static::run(&a.request())?;
     if a.json {
         return print_json(&fit);

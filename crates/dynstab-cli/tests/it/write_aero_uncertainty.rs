@@ -196,3 +196,93 @@ fn write_aero_refuses_an_input_as_output_and_a_model_without_derivative_keys() {
         &out,
     );
 }
+
+#[test]
+fn fit_static_writes_the_sideslip_slopes_and_their_standard_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.toml");
+    let out_s = out.display().to_string();
+    let sweep = data("static-beta.csv");
+    let fit = run_json(&[
+        "fit",
+        "static",
+        &sweep,
+        "--angle",
+        "beta",
+        "--aircraft",
+        "navion",
+        "--write-aero",
+        &out_s,
+    ]);
+    let written = Aircraft::load(&out).unwrap();
+    let d = written.aero.linear().unwrap();
+    let u = &written.uncertainty;
+    for (c, value) in [("CY", d.CY_beta), ("Cl", d.Cl_beta), ("Cn", d.Cn_beta)] {
+        let f = &fit["coefficients"][c];
+        close(value, f["slope_per_rad"].as_f64().unwrap(), 1e-12, c);
+        close(
+            u.sigma(&format!("{c}_beta")),
+            f["stderr_slope_per_rad"].as_f64().unwrap(),
+            1e-12,
+            c,
+        );
+    }
+    assert_eq!(u.standard_errors.len(), 3, "{u:?}");
+    assert!(u.source.as_deref().unwrap().starts_with("fit static: "));
+    // examples/data/generate.py: Cn = 0.060 β (per rad) with noise of σ 1e-4, within four
+    // standard errors; the other derivatives are the Navion's.
+    assert!(
+        (d.Cn_beta - 0.060).abs() < 4.0 * u.sigma("Cn_beta"),
+        "{}",
+        d.Cn_beta
+    );
+    let navion = Aircraft::load_named_or_file("navion").unwrap();
+    assert_eq!(d.Cn_r, navion.aero.linear().unwrap().Cn_r);
+    // The same sweep as a yaw angle ψ = −β: the same derivatives (β = −ψ).
+    let psi = dir.path().join("static-psi.csv");
+    let text = std::fs::read_to_string(&sweep).unwrap();
+    let (header, rows) = text.split_once('\n').unwrap();
+    let flipped: String = rows
+        .lines()
+        .map(|l| {
+            let (b, rest) = l.split_once(',').unwrap();
+            format!("{},{rest}\n", -b.parse::<f64>().unwrap())
+        })
+        .collect();
+    std::fs::write(
+        &psi,
+        format!("{}\n{flipped}", header.replacen("beta", "psi", 1)),
+    )
+    .unwrap();
+    let out2 = dir.path().join("out-psi.toml");
+    let o = dynstab()
+        .args([
+            "fit",
+            "static",
+            &psi.display().to_string(),
+            "--angle",
+            "psi",
+        ])
+        .args([
+            "--aircraft",
+            "navion",
+            "--write-aero",
+            &out2.display().to_string(),
+        ])
+        .output()
+        .unwrap();
+    assert_success(&o);
+    let yaw = Aircraft::load(&out2).unwrap();
+    close(
+        yaw.aero.linear().unwrap().Cn_beta,
+        d.Cn_beta,
+        1e-9,
+        "Cn_beta from psi",
+    );
+    close(
+        yaw.uncertainty.sigma("Cn_beta"),
+        u.sigma("Cn_beta"),
+        1e-9,
+        "sigma from psi",
+    );
+}

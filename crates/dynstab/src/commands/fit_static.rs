@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
+use super::fit_forced::{FittedAircraft, Mapped, load_base, write_into_base, written_text};
 use super::record::RecordSource;
 
 use crate::error::{Error, Result};
@@ -36,6 +37,10 @@ pub struct FitStaticRequest {
     /// JSON written by `dynstab fit free --json`, whose `Cn_beta` is the dynamic value
     /// (instead of `dynamic_cn_beta`).
     pub dynamic_json: Option<PathBuf>,
+    /// The base aircraft of `--write-aero` (a built-in name or an aircraft file): the file
+    /// written is this aircraft with the fitted sideslip derivatives and their standard
+    /// errors ([`fitted_aircraft`]). Unused by [`run`].
+    pub aircraft: Option<String>,
 }
 
 impl Default for FitStaticRequest {
@@ -47,7 +52,24 @@ impl Default for FitStaticRequest {
             tolerance: DEFAULT_TOLERANCE,
             dynamic_cn_beta: None,
             dynamic_json: None,
+            aircraft: None,
         }
+    }
+}
+
+impl FitStaticRequest {
+    /// The files this run reads (an output must never replace one of them): the sweep (a
+    /// path), the `dynamic_json` and the base aircraft's file.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = self
+            .sweep
+            .path()
+            .map(Path::to_path_buf)
+            .into_iter()
+            .collect();
+        files.extend(self.dynamic_json.clone());
+        files.extend(super::fit_forced::base_files(self.aircraft.as_deref()));
+        files
     }
 }
 
@@ -169,6 +191,84 @@ pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
     let fit = static_sweep::fit_static(&table, angle, a.angles, a.tolerance, dynamic)?;
     crate::validity::require_finite(&format!("fit static of {}", table.source), &fit)?;
     Ok(fit)
+}
+
+/// `fit static --write-aero`: the fit (as [`run`] makes it) and the base aircraft with the
+/// sideslip derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticAircraft {
+    /// The fit, printed as `fit static` prints it.
+    pub fit: StaticFit,
+    /// The aircraft written.
+    pub file: FittedAircraft,
+}
+
+impl CommandOutput for StaticAircraft {
+    /// The fit's document (`fit static --json`).
+    fn json(&self) -> Result<serde_json::Value> {
+        self.fit.json()
+    }
+
+    /// The fit's table, then what was written to which key.
+    fn text(&self) -> String {
+        let mut s = self.fit.text();
+        s.push_str(&written_text(&self.file));
+        s
+    }
+
+    /// The fit's notes, then the file's.
+    fn notes(&self) -> Vec<String> {
+        let mut n = self.fit.notes();
+        n.extend(self.file.notes.iter().cloned());
+        n
+    }
+}
+
+/// Runs `fit static --write-aero`: the slopes per rad of CY, Cl and Cn in the linear region
+/// become `CY_beta`, `Cl_beta`, `Cn_beta` of the base aircraft (minus the slope for a ψ sweep:
+/// β = −ψ at zero incidence), with their standard errors (docs/estimation.md, "Writing the
+/// aircraft file").
+pub fn fitted_aircraft(request: &FitStaticRequest) -> Result<StaticAircraft> {
+    let base_name = request.aircraft.clone().unwrap_or_default();
+    let base = load_base(request.aircraft.as_deref())?;
+    let fit = run(request)?;
+    let sign = match fit.angle {
+        SweepAngle::Beta => 1.0,
+        SweepAngle::Psi => -1.0,
+    };
+    let mut out = Mapped::default();
+    for (c, f) in &fit.coefficients {
+        let from = format!("d{c}/d{} (linear region)", fit.angle.name());
+        match (f.slope_per_rad, f.stderr_slope_per_rad) {
+            (Some(slope), Some(stderr)) => {
+                out.push(format!("{c}_beta"), &from, sign * slope, stderr);
+            }
+            _ => out.left_out.push(format!("{from}: no linear region")),
+        }
+    }
+    let mut notes = Vec::new();
+    if fit.angle == SweepAngle::Psi {
+        notes.push(
+            "--write-aero: a yaw sweep's slopes are written with the sign of beta = -psi \
+             (zero incidence)"
+                .to_string(),
+        );
+    }
+    let (fitted, zeroed) = out.finish(&mut notes);
+    let source = format!(
+        "fit static: least-squares standard errors of the linear-region slopes, {}",
+        request.sweep.describe("sweep")
+    );
+    let file = write_into_base(
+        base,
+        &base_name,
+        "fit static",
+        source,
+        fitted,
+        zeroed,
+        notes,
+    )?;
+    Ok(StaticAircraft { fit, file })
 }
 
 #[cfg(test)]
