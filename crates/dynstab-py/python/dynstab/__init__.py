@@ -88,6 +88,7 @@ OUTPUTS: Dict[str, Tuple[str, ...]] = {
     "modes": ("plot",), "oscillate": ("write_aero",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading", "plot"),
     "report": ("output",), "export_avl": ("output", "mass"), "state_space": ("output",),
     "import_vspaero": ("output",), "export_jsbsim": ("output",),
+    "fit_forced": ("write_aero",), "fit_static": ("write_aero",),
 }
 
 

@@ -8,12 +8,14 @@
 //! estimate against the caps (docs/robustness.md) and the validity warnings (docs/validity.md)
 //! — in milliseconds; [`run`] is [`prepare`] then [`solve`].
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::aero::DerivativeUncertainty;
 use crate::aero::uvlm::far_wake::column_count;
 use crate::aero::uvlm::rings::BoundRings;
 use crate::aero::uvlm::{FarWake, Grouping, MotionAxis, WakeModel};
@@ -1135,6 +1137,76 @@ pub fn unsteady_aircraft_with_progress(
     })
 }
 
+/// The standard errors of one motion's fits: coefficient → (in-phase σ, out-of-phase σ).
+pub type RunStandardErrors = BTreeMap<String, (f64, f64)>;
+
+/// The uncertainty of the derivatives split from the five motions
+/// ([`UnsteadyDerivatives::run`]'s split, docs/uvlm.md) given each run's least-squares
+/// standard errors `runs` (axis name `pitch`, `plunge`, `roll`, `yaw`, `lateral` →
+/// [`RunStandardErrors`]) and the mean incidence `alpha0` (rad): the five fits are independent,
+/// so a derivative taken from one fit keeps its σ, a difference or sum of two fits has the
+/// root-sum-square σ (a fit scaled by a constant c contributing c σ), and two derivatives that
+/// share a fit are correlated through it:
+///
+/// * C_alpha, C_alphadot: plunge in-phase, out-of-phase; C_q = pitch − plunge out-of-phase:
+///   σ² = σ_pitch² + σ_plunge², cov(C_q, C_alphadot) = −σ_plunge²;
+/// * C_beta, C_betadot: lateral; C_p = roll − sin α0 · lateral, C_r = yaw + cos α0 · lateral
+///   (out-of-phase): σ_p² = σ_roll² + sin²α0 σ_lat², σ_r² = σ_yaw² + cos²α0 σ_lat²,
+///   cov(C_p, C_betadot) = −sin α0 σ_lat², cov(C_r, C_betadot) = cos α0 σ_lat²,
+///   cov(C_p, C_r) = −sin α0 cos α0 σ_lat².
+///
+/// These are fit errors of the simulated cycles (how far the lattice's response is from the
+/// fitted linear one), not discretisation errors. A run or coefficient missing from `runs`
+/// is an error (every run fits every coefficient).
+pub fn split_uncertainty(
+    runs: &BTreeMap<String, RunStandardErrors>,
+    alpha0: f64,
+) -> Result<DerivativeUncertainty> {
+    let get = |axis: &str, c: &str| -> Result<(f64, f64)> {
+        runs.get(axis)
+            .and_then(|r| r.get(c))
+            .copied()
+            .ok_or_else(|| {
+                Error::Numerical(format!(
+                    "--write-aero: the {axis} run has no standard errors of {c}"
+                ))
+            })
+    };
+    let mut u = DerivativeUncertainty::default();
+    let mut covariances: Vec<(String, String, f64)> = Vec::new();
+    for c in ["CL", "Cm"] {
+        let (plunge, pitch) = (get("plunge", c)?, get("pitch", c)?);
+        u.set(&format!("{c}_alpha"), plunge.0);
+        u.set(&format!("{c}_alphadot"), plunge.1);
+        u.set(&format!("{c}_q"), pitch.1.hypot(plunge.1));
+        covariances.push((format!("{c}_q"), format!("{c}_alphadot"), -plunge.1.powi(2)));
+    }
+    let (sa, ca) = alpha0.sin_cos();
+    for c in ["CY", "Cl", "Cn"] {
+        let lateral = get("lateral", c)?;
+        let (roll, yaw) = (get("roll", c)?.1, get("yaw", c)?.1);
+        let var = lateral.1.powi(2);
+        u.set(&format!("{c}_beta"), lateral.0);
+        u.set(&format!("{c}_betadot"), lateral.1);
+        u.set(&format!("{c}_p"), roll.hypot(sa * lateral.1));
+        u.set(&format!("{c}_r"), yaw.hypot(ca * lateral.1));
+        let (p, r, bd) = (format!("{c}_p"), format!("{c}_r"), format!("{c}_betadot"));
+        covariances.push((p.clone(), bd.clone(), -sa * var));
+        covariances.push((r.clone(), bd, ca * var));
+        covariances.push((p, r, -sa * ca * var));
+    }
+    for (a, b, cov) in covariances {
+        let (sa, sb) = (u.sigma(&a), u.sigma(&b));
+        // A pair with an exact member has no correlation to give.
+        if sa > 0.0 && sb > 0.0 && cov != 0.0 {
+            u.set_correlation(&a, &b, (cov / (sa * sb)).clamp(-1.0, 1.0));
+        }
+    }
+    u.source = Some("oscillate: least-squares standard errors of the fitted cycles".into());
+    u.validate("oscillate --write-aero")?;
+    Ok(u)
+}
+
 /// How the geometry's reference area S, chord c and span b relate to the base aircraft's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ReferenceScale {
@@ -1218,6 +1290,64 @@ impl ReferenceScale {
 mod tests {
     use super::*;
     use crate::commands::parse_request;
+
+    #[test]
+    fn the_split_propagates_the_five_fits_standard_errors() {
+        // Distinct σ per run and coefficient so every path is seen: in = k, out = 2k.
+        let axes = ["pitch", "plunge", "roll", "yaw", "lateral"];
+        let coefficients = ["CL", "CD", "CY", "Cl", "Cm", "Cn"];
+        let sigma = |ai: usize, ci: usize| 1e-3 * (1 + ai * 6 + ci) as f64;
+        let runs: BTreeMap<String, RunStandardErrors> = axes
+            .iter()
+            .enumerate()
+            .map(|(ai, a)| {
+                let r = coefficients
+                    .iter()
+                    .enumerate()
+                    .map(|(ci, c)| (c.to_string(), (sigma(ai, ci), 2.0 * sigma(ai, ci))))
+                    .collect();
+                (a.to_string(), r)
+            })
+            .collect();
+        let alpha0 = 0.2f64;
+        let u = split_uncertainty(&runs, alpha0).unwrap();
+        let s = |a: &str, c: &str| runs[a][c];
+        // By hand from the split: C_q = pitch − plunge, C_p = roll − sin α0 lateral, C_r = yaw
+        // + cos α0 lateral (out-of-phase), all independent fits.
+        let close = |a: f64, b: f64| assert!((a - b).abs() <= 1e-15 * b.abs(), "{a} vs {b}");
+        close(u.sigma("Cm_alpha"), s("plunge", "Cm").0);
+        close(u.sigma("Cm_alphadot"), s("plunge", "Cm").1);
+        close(
+            u.sigma("Cm_q"),
+            (s("pitch", "Cm").1.powi(2) + s("plunge", "Cm").1.powi(2)).sqrt(),
+        );
+        let lat = s("lateral", "Cn").1;
+        close(
+            u.sigma("Cn_p"),
+            (s("roll", "Cn").1.powi(2) + (alpha0.sin() * lat).powi(2)).sqrt(),
+        );
+        close(
+            u.sigma("Cn_r"),
+            (s("yaw", "Cn").1.powi(2) + (alpha0.cos() * lat).powi(2)).sqrt(),
+        );
+        close(u.sigma("Cn_beta"), s("lateral", "Cn").0);
+        // cov(C_q, C_alphadot) = −σ_plunge²: ρ = −σ_plunge/σ_q.
+        close(
+            u.correlation("Cm_q", "Cm_alphadot"),
+            -s("plunge", "Cm").1 / u.sigma("Cm_q"),
+        );
+        close(
+            u.correlation("Cn_r", "Cn_betadot"),
+            alpha0.cos() * lat / u.sigma("Cn_r"),
+        );
+        // Drag has no split derivatives; the set is a valid covariance with its source.
+        assert_eq!(u.sigma("CD_alpha"), 0.0);
+        assert!(u.source.as_deref().unwrap().starts_with("oscillate: "));
+        // A run without a coefficient is an error, not a guess.
+        let mut short = runs.clone();
+        short.get_mut("yaw").unwrap().remove("Cl");
+        assert!(split_uncertainty(&short, alpha0).is_err());
+    }
 
     /// AR-8 flat plate, 2 chordwise × 3 strips per half.
     const PLATE: &str = include_str!("../../tests/data/plate-ar8-2x3.toml");
