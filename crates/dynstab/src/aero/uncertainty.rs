@@ -156,8 +156,8 @@ impl DerivativeUncertainty {
             let s = lam.max(0.0).sqrt();
             l.column_mut(j).scale_mut(s);
         }
-        for i in 0..n {
-            l.row_mut(i).scale_mut(sig[i]);
+        for (i, s) in sig.iter().enumerate() {
+            l.row_mut(i).scale_mut(*s);
         }
         Ok((cov.names, l))
     }

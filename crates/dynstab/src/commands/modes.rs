@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::CommandOutput;
 use super::input::{AircraftInput, LoadedAircraft};
 use crate::aircraft::{Aircraft, AircraftClass, FlightPhase};
+use crate::dynamics::ensemble::check_band_request;
 use crate::error::{Error, Result, ResultExt};
 use crate::flying_qualities::{FlyingQualities, assess};
 use crate::flying_qualities::{LevelProbability, level_probabilities};
@@ -149,7 +150,7 @@ pub struct ModesRequest {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct UncertaintyOptions {
-    /// Monte Carlo sample count (`--samples`), 2 … 1,000,000; `None`: first order only.
+    /// Monte Carlo sample count (`--samples`), 2 … 100,000; `None`: first order only.
     pub samples: Option<usize>,
     /// Seed of the samples (`--seed`, default 0): the same seed gives the same samples and
     /// results on any machine and thread count.
@@ -520,10 +521,11 @@ pub fn modes_uncertainty(
     options: &UncertaintyOptions,
 ) -> Result<Option<ModesUncertainty>> {
     if aircraft.uncertainty.is_empty() {
-        return match options.samples {
-            Some(_) => Err(uncertainty::no_uncertainty(aircraft)),
-            None => Ok(None),
-        };
+        if let Some(n) = options.samples {
+            // Refuses: the derivatives carry no standard errors to sample.
+            check_band_request(aircraft, n)?;
+        }
+        return Ok(None);
     }
     let target = TrimTarget::level(aircraft);
     let derivatives = uncertainty::uncertain_derivatives(aircraft)?;

@@ -24,8 +24,9 @@ use serde::Serialize;
 
 use super::linearize::{Linearization, linearize};
 use super::modes::{ModalAnalysis, Mode, ModeName, analyse, eigen};
-use crate::aero::{Aerodynamics, LinearDerivatives};
+use crate::aero::LinearDerivatives;
 use crate::aircraft::Aircraft;
+use crate::dynamics::ensemble::{sample_derivative_sets, with_derivatives};
 use crate::error::{Error, Result};
 use crate::numerics::statistics::{mean_sd, percentiles};
 use crate::trim::TrimTarget;
@@ -35,9 +36,6 @@ pub const PERCENTILES: [f64; 3] = [5.0, 50.0, 95.0];
 
 /// Relative step of the derivative differences (of max(|p|, σ_p)).
 const STEP: f64 = 1e-3;
-
-/// Largest `--samples` accepted (10⁶ linearizations are minutes; more is a mistake).
-pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// One uncertain derivative as the propagation used it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -133,13 +131,7 @@ fn with_derivative(aircraft: &Aircraft, name: &str, value: f64) -> Result<Aircra
         .get_mut(name)
         .ok_or_else(|| Error::InvalidInput(format!("unknown derivative '{name}'")))?;
     *slot = value;
-    Ok(with_model(aircraft, d))
-}
-
-fn with_model(aircraft: &Aircraft, d: LinearDerivatives) -> Aircraft {
-    let mut a = aircraft.clone();
-    a.aero = Aerodynamics::Linear(d);
-    a
+    Ok(with_derivatives(aircraft, d))
 }
 
 /// The two 4×4 airframe matrices the modes are named from (as [`analyse`] takes them).
@@ -436,40 +428,17 @@ pub fn sample_analyses(
     count: usize,
     seed: u64,
 ) -> Result<Vec<SampleOutcome>> {
-    check_count(count)?;
-    let nominal = linear_model(aircraft)?;
-    aircraft.uncertainty.validate(&aircraft.name)?;
-    if aircraft.uncertainty.is_empty() {
-        return Err(no_uncertainty(aircraft));
-    }
-    let sets = aircraft.uncertainty.sample(nominal, count, seed)?;
+    let sets = sample_derivative_sets(aircraft, count, seed)?;
     Ok(sets
         .into_par_iter()
         .map(|d| {
-            let a = with_model(aircraft, d);
+            let a = with_derivatives(aircraft, d);
             let result = linearize(&a, target)
                 .and_then(|lin| analyse(&lin).map(|an| (lin, an)))
                 .map_err(|e| e.to_string());
             SampleOutcome { result }
         })
         .collect())
-}
-
-/// The error for `--samples` on an aircraft whose derivatives carry no uncertainty.
-pub fn no_uncertainty(aircraft: &Aircraft) -> Error {
-    Error::InvalidInput(format!(
-        "'{}' has no [aero.uncertainty]: there is nothing to sample (docs/aircraft-format.md)",
-        aircraft.name
-    ))
-}
-
-fn check_count(count: usize) -> Result<()> {
-    if !(2..=MAX_SAMPLES).contains(&count) {
-        return Err(Error::InvalidInput(format!(
-            "--samples must be between 2 and {MAX_SAMPLES}, got {count}"
-        )));
-    }
-    Ok(())
 }
 
 /// The Monte Carlo distribution of one mode quantity.
@@ -572,16 +541,11 @@ fn distribution(quantity: &'static str, values: &[f64]) -> Option<QuantityDistri
     })
 }
 
-/// The uncertain derivatives' sample set, for tests and for bands: `count` aircraft drawn with
-/// seed `seed`.
+/// The aircraft of [`sample_analyses`]' draws, in order (for an independent check of its
+/// statistics).
 pub fn sample_aircraft(aircraft: &Aircraft, count: usize, seed: u64) -> Result<Vec<Aircraft>> {
-    check_count(count)?;
-    let nominal = linear_model(aircraft)?;
-    aircraft.uncertainty.validate(&aircraft.name)?;
-    Ok(aircraft
-        .uncertainty
-        .sample(nominal, count, seed)?
+    Ok(sample_derivative_sets(aircraft, count, seed)?
         .into_iter()
-        .map(|d| with_model(aircraft, d))
+        .map(|d| with_derivatives(aircraft, d))
         .collect())
 }
