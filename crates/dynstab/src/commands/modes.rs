@@ -433,6 +433,8 @@ fn top_shares(spreads: &[ModeSpread], mode: crate::linear::ModeName) -> Option<S
     let top: Vec<String> = q
         .shares
         .iter()
+        // A longitudinal derivative's share of a lateral mode is exactly 0: not listed.
+        .filter(|x| x.share.abs() >= 0.005)
         .take(3)
         .map(|x| format!("{} {:.0} %", x.derivative, 100.0 * x.share))
         .collect();

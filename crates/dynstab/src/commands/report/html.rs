@@ -18,11 +18,12 @@ use crate::commands::CONVENTIONS;
 use crate::commands::modes::ModesUncertainty;
 use crate::commands::simulate::SimulationSummary;
 use crate::dynamics::Trajectory;
+use crate::dynamics::ensemble::TrajectoryBand;
 use crate::error::{Error, Result};
 use crate::estimate::forced::{ForcedRecord, motion_angle};
 use crate::flying_qualities::{Level, LevelLimit};
 use crate::linear::Mode;
-use crate::report::figure::{Figure, SeriesStyle, short_number};
+use crate::report::figure::{Figure, Series, SeriesStyle, short_number};
 use crate::report::figures::PhaseDisplay;
 use crate::report::mode_shapes::{self, ModeShapes, ShapeReference};
 use crate::report::three_view::{ThreeView, ThreeViewOptions};
@@ -450,6 +451,10 @@ fn modes_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
     Ok(())
 }
 
+/// Variance shares below this are not listed (a longitudinal derivative's share of a lateral
+/// mode is exactly 0).
+const MIN_SHOWN_SHARE: f64 = 0.005;
+
 /// The modes' uncertainty: per mode ωn, ζ and τ with ± 1σ (first order) and, after a Monte
 /// Carlo, its 5–95 % range and the level probabilities; the derivatives that dominate ζ's
 /// variance (ωn's or τ's for modes without ζ).
@@ -509,6 +514,7 @@ fn mode_uncertainty_block(html: &mut String, u: &ModesUncertainty) {
         .map(|q| {
             q.shares
                 .iter()
+                .filter(|x| x.share.abs() >= MIN_SHOWN_SHARE)
                 .take(3)
                 .map(|x| format!("{} {:.0} %", escape(&x.derivative), 100.0 * x.share))
                 .collect::<Vec<_>>()
@@ -759,7 +765,13 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
 
     open_section(&mut html, "responses");
     html.push_str("<p>6-DOF responses from trim to a 3-2-1-1 on each axis (RK4, 0.01 s, quaternion attitude; curves thinned to about 500 points).</p>\n");
-    for (resp, traj) in r.responses.iter().zip(&run.response_trajectories) {
+    let band = |i: usize| run.response_bands.get(i).and_then(Option::as_ref);
+    for (i, (resp, traj)) in r
+        .responses
+        .iter()
+        .zip(&run.response_trajectories)
+        .enumerate()
+    {
         let surface = resp
             .disturbance
             .trim_start_matches("input ")
@@ -772,6 +784,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
             name,
             resp,
             traj.as_ref(),
+            band(i),
         )?;
     }
     html.push_str("</section>\n");
@@ -783,6 +796,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
         name,
         &r.gust,
         run.gust_trajectory.as_ref(),
+        band(r.responses.len()),
     )?;
     html.push_str("</section>\n");
 
@@ -850,6 +864,23 @@ pub fn bode_figure(aircraft: &str, b: &BodeChannel) -> Figure {
         PhaseDisplay::Unwrapped,
     );
     fig.panel_size = (PAGE_WIDTH_PX, 300);
+    if let Some(band) = &b.document.band {
+        // The band's phase is continuous and shifted to the nominal's unwrapped phase
+        // (linear::frequency_bands), the display drawn here: no re-wrapping needed.
+        let caption = figures::band_caption(
+            band.percentiles,
+            band.used,
+            &[(band.failed, "failed"), (band.unstable, "unstable")],
+        );
+        fig.title = format!("{} (shaded: {caption})", fig.title);
+        let w = &band.omega_rad_s;
+        let bands = [&band.magnitude_db, &band.phase_deg];
+        for (panel, values) in fig.panels.iter_mut().zip(bands) {
+            panel
+                .series
+                .insert(0, Series::band(caption.clone(), w, &values[0], &values[2]));
+        }
+    }
     fig
 }
 
@@ -861,6 +892,7 @@ fn response_block(
     aircraft: &str,
     run: &ResponseRun,
     trajectory: Option<&Trajectory>,
+    band: Option<&TrajectoryBand>,
 ) -> Result<()> {
     for flag in run.flags() {
         let _ = writeln!(
@@ -870,12 +902,11 @@ fn response_block(
         );
     }
     if let (Some(summary), Some(t)) = (&run.summary, trajectory) {
-        push_figure(
-            html,
-            figure_name,
-            &time_history::figure(&format!("{aircraft}: {}", run.disturbance), t),
-            &summary_caption(summary),
-        )?;
+        let mut fig = time_history::figure(&format!("{aircraft}: {}", run.disturbance), t);
+        if let Some(b) = band {
+            figures::add_trajectory_band(&mut fig, b);
+        }
+        push_figure(html, figure_name, &fig, &summary_caption(summary))?;
     }
     Ok(())
 }

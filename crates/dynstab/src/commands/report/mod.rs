@@ -31,8 +31,12 @@ use super::{CommandOutput, json_value};
 use crate::aero::vlm::{Analysis, StripLoad};
 use crate::aero::{
     AeroInput, Aerodynamics, BETADOT_NAMES, Coefficients, Controls, DERIVATIVE_NAMES,
+    LinearDerivatives,
 };
 use crate::aircraft::{Aircraft, FlightCondition};
+use crate::dynamics::ensemble::{
+    MemberEnd, TrajectoryBand, sample_derivative_sets, trajectory_band,
+};
 use crate::dynamics::{Attitude, InputSignal, RigidBody, Trajectory};
 use crate::error::{Error, Result, ResultExt};
 use crate::estimate::AngleUnit;
@@ -44,10 +48,11 @@ use crate::geometry::lattice::Lattice;
 use crate::io::table::Table;
 use crate::linear::BodePoint;
 use crate::linear::dutch_roll::DutchRollResponse;
+use crate::linear::frequency_bands::frequency_band;
 use crate::report::mode_shapes::Outline;
 use crate::scenario::Scenario;
 use crate::sweep::DEPARTURE_ANGLE_DEG;
-use crate::trim::Trim;
+use crate::trim::{Trim, TrimTarget};
 use crate::validity::Warnings;
 
 /// The key channels of the report's Bode section: (input, output).
@@ -80,6 +85,10 @@ const RESPONSE_DT_S: f64 = 0.01;
 
 /// Rows kept per response for the figures and the embedded data (every k-th sample).
 const RESPONSE_ROWS: usize = 500;
+
+/// Most draws flown per response band (`report --samples`): 20-s 6-DOF runs cost ~1 ms
+/// each, so four responses of 200 members stay around a second on 2 cores.
+const REPORT_RESPONSE_SAMPLES: usize = 200;
 
 /// The lateral gust of the report: a 1 − cos gust of 3 m/s peak, 2 s long, from t = 1 s.
 pub const REPORT_GUST: LateralGust = LateralGust::OneMinusCosine {
@@ -352,6 +361,10 @@ pub struct StabilityReportRun {
     pub response_trajectories: Vec<Option<Trajectory>>,
     /// Trajectory of `report.gust` (`None` when it failed).
     pub gust_trajectory: Option<Trajectory>,
+    /// With `--samples`: the 5/50/95 % band of each response over the derivatives' draws
+    /// (in `response_trajectories`' order, then the gust's), at the thinned rows; empty
+    /// otherwise. Kept out of the JSON document (it is drawn, not tabulated).
+    pub response_bands: Vec<Option<TrajectoryBand>>,
     /// The Dutch-roll time history (`None` when it could not be computed).
     pub dutch_roll_response: Option<DutchRollResponse>,
     /// The tables of the fitted records, in order.
@@ -934,9 +947,11 @@ fn response(
     aircraft: &Aircraft,
     input: Option<&str>,
     gust: Option<LateralGust>,
-) -> (ResponseRun, Option<Trajectory>) {
+    members: Option<&[LinearDerivatives]>,
+    seed: u64,
+) -> (ResponseRun, Option<Trajectory>, Option<TrajectoryBand>) {
     let mut disturbance = String::new();
-    let attempt = || -> Result<(SimulationSummary, Trajectory)> {
+    let attempt = || -> Result<(SimulationSummary, Trajectory, Scenario)> {
         let mut scenario = Scenario::new(aircraft.clone());
         scenario.start_from_trim = true;
         scenario.options.duration = RESPONSE_DURATION_S;
@@ -953,7 +968,7 @@ fn response(
         }
         let result = scenario.run()?;
         let summary = simulation_report(&scenario, &result)?;
-        Ok((summary, result.trajectory))
+        Ok((summary, result.trajectory, scenario))
     };
     if let Some(spec) = input {
         disturbance = format!("input {spec}");
@@ -962,15 +977,30 @@ fn response(
         disturbance = "lateral 1 − cos gust, 3 m/s peak, 2 s, from t = 1 s".to_string();
     }
     match attempt() {
-        Ok((summary, trajectory)) => (
-            ResponseRun {
-                disturbance,
-                summary: Some(summary),
-                failure: None,
-                departure: departure(&trajectory),
-            },
-            Some(thinned(trajectory, RESPONSE_ROWS)),
-        ),
+        Ok((summary, trajectory, scenario)) => {
+            let departure = departure(&trajectory);
+            let thin = thinned(trajectory, RESPONSE_ROWS);
+            // A band that cannot be drawn leaves the nominal response as it is.
+            let band = members.and_then(|m| {
+                trajectory_band(aircraft, &thin, m, seed, |member, sink| {
+                    scenario.run_streaming(member, sink).map(|end| MemberEnd {
+                        departed: end.departure.is_some(),
+                        stopped: end.stop.is_some(),
+                    })
+                })
+                .ok()
+            });
+            (
+                ResponseRun {
+                    disturbance,
+                    summary: Some(summary),
+                    failure: None,
+                    departure,
+                },
+                Some(thin),
+                band,
+            )
+        }
         Err(e) => (
             ResponseRun {
                 disturbance,
@@ -978,6 +1008,7 @@ fn response(
                 failure: Some(e.to_string()),
                 departure: None,
             },
+            None,
             None,
         ),
     }
@@ -1008,6 +1039,16 @@ pub fn stability_report(
     let mut modes = modes_report(aircraft, &options.modes)?;
     modes.uncertainty = modes_uncertainty(aircraft, &options.modes, &options.uncertainty)?;
     warnings.extend(&modes.warnings);
+    // The draws of --samples, shared by the Bode and response bands (the modes' Monte Carlo
+    // draws the same ones from the same seed).
+    let members = match options.uncertainty.samples {
+        Some(n) => Some(sample_derivative_sets(
+            aircraft,
+            n,
+            options.uncertainty.seed,
+        )?),
+        None => None,
+    };
     progress("frequency responses");
     let mut bode = Vec::new();
     for (input, output) in REPORT_CHANNELS {
@@ -1019,24 +1060,51 @@ pub fn stability_report(
             omega_max_rad_s: None,
         };
         match bode_report(aircraft, &o) {
-            Ok(b) => bode.push(BodeChannel {
-                resonant_peak: resonant_peak(&b.response),
-                document: b,
-            }),
+            Ok(mut b) => {
+                if let Some(m) = &members {
+                    let target = TrimTarget::level(aircraft);
+                    let seed = options.uncertainty.seed;
+                    match frequency_band(aircraft, &target, input, output, &b.response, m, seed) {
+                        Ok(band) => b.band = Some(band),
+                        Err(e) => notes.push(format!("Bode {input} → {output}: no band: {e}")),
+                    }
+                }
+                bode.push(BodeChannel {
+                    resonant_peak: resonant_peak(&b.response),
+                    document: b,
+                })
+            }
             Err(e) => notes.push(format!("Bode {input} → {output} left out: {e}")),
         }
     }
     progress("3-2-1-1 responses");
     let mut responses = Vec::new();
     let mut response_trajectories = Vec::new();
+    let mut response_bands = Vec::new();
+    let response_members = match &members {
+        Some(m) if m.len() > REPORT_RESPONSE_SAMPLES => {
+            notes.push(format!(
+                "the responses' bands use the first {REPORT_RESPONSE_SAMPLES} of the {} samples (the modes and Bode bands use all)",
+                m.len()
+            ));
+            Some(&m[..REPORT_RESPONSE_SAMPLES])
+        }
+        Some(m) => Some(&m[..]),
+        None => None,
+    };
+    let seed = options.uncertainty.seed;
     for (surface, amplitude, unit, start) in MANOEUVRES {
         let spec = format!("{surface}:3211:{amplitude}:{unit}:{start}");
-        let (run, trajectory) = response(aircraft, Some(&spec), None);
+        let (run, trajectory, band) = response(aircraft, Some(&spec), None, response_members, seed);
         responses.push(run);
         response_trajectories.push(trajectory);
+        response_bands.push(band);
     }
     progress("lateral gust");
-    let (gust, gust_trajectory) = response(aircraft, None, Some(REPORT_GUST));
+    let (gust, gust_trajectory, gust_band) =
+        response(aircraft, None, Some(REPORT_GUST), response_members, seed);
+    response_bands.push(gust_band);
+    response_bands.retain(|_| members.is_some());
     for run in responses.iter().chain(std::iter::once(&gust)) {
         notes.extend(run.flags());
         if let Some(s) = &run.summary {
@@ -1133,6 +1201,7 @@ pub fn stability_report(
         },
         response_trajectories,
         gust_trajectory,
+        response_bands,
         dutch_roll_response,
         mode_outline: Outline::generic(
             aircraft.reference.span,
