@@ -157,7 +157,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
     use commands::*;
     let allowed: &[&str] = match command {
         "modes" => &["plot"],
-        "oscillate" => &["write_aero"],
+        "oscillate" | "fit_forced" | "fit_static" => &["write_aero"],
         "simulate" => &["output", "plot"],
         "derivatives" => &["write_aero", "loading", "plot"],
         "report" | "export_avl" | "state_space" | "import_vspaero" | "export_jsbsim" => &["output"],
@@ -257,8 +257,32 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             },
         ),
         "oscillate" => typed(request, oscillate::run, none),
+        // `write_aero=` writes the base aircraft (`aircraft=`) with the fitted derivatives
+        // and their standard errors (`--write-aero`).
+        "fit_forced" if outputs.contains_key("write_aero") => typed(
+            request,
+            fit_forced::fitted_aircraft,
+            |r: &fit_forced::FitForcedRequest, o, out| {
+                out.files.insert("aircraft.toml".into(), o.file.toml.clone());
+                if let Some(path) = outputs.get("write_aero") {
+                    write_text(path, &r.files(), &o.file.toml, out)?;
+                }
+                Ok(())
+            },
+        ),
         "fit_forced" => typed(request, fit_forced::run, none),
         "fit_free" => typed(request, fit_free::run, none),
+        "fit_static" if outputs.contains_key("write_aero") => typed(
+            request,
+            fit_static::fitted_aircraft,
+            |r: &fit_static::FitStaticRequest, o, out| {
+                out.files.insert("aircraft.toml".into(), o.file.toml.clone());
+                if let Some(path) = outputs.get("write_aero") {
+                    write_text(path, &r.files(), &o.file.toml, out)?;
+                }
+                Ok(())
+            },
+        ),
         "fit_static" => typed(request, fit_static::run, none),
         "report" => typed(
             request,

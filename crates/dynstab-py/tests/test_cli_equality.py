@@ -134,3 +134,22 @@ def test_export_files_equal_the_files_the_cli_writes(tmp_path):
     py_avl = tmp_path / "py.avl"
     dynstab.export_avl("uav", output=py_avl)
     assert py_avl.read_text() == avl.read_text()
+
+
+def test_the_uncertainty_keywords_are_the_cli_flags(tmp_path):
+    """`samples=`/`seed=` (modes, bode) and `fit_forced(aircraft=, write_aero=)` as the CLI's
+    `--samples/--seed` and `--aircraft/--write-aero` (docs/uncertainty.md)."""
+    base = (EXAMPLES / "navion.toml").read_text()
+    plane = tmp_path / "plane.toml"
+    plane.write_text(base + "\n[aero.uncertainty]\nCn_r = 0.02\nCm_q = 1.0\n")
+    p = str(plane)
+    assert dynstab.modes(p, samples=50, seed=2).to_dict() == cli_json("modes", p, "--samples", "50", "--seed", "2", "--json")
+    band = dynstab.bode(p, from_="rudder", to="beta", points=30, samples=20).to_dict()
+    assert band == cli_json("bode", p, "--from", "rudder", "--to", "beta", "--points", "30", "--samples", "20", "--json")
+    out_py, out_cli = tmp_path / "py.toml", tmp_path / "cli.toml"
+    record = f"{DATA}/forced-pitch.csv"
+    dynstab.fit_forced(record, axis="pitch", aircraft="navion", write_aero=out_py)
+    code, _, err = cli("fit", "forced", record, "--axis", "pitch", "--aircraft", "navion", "--write-aero", str(out_cli))
+    assert code == 0, err
+    assert out_py.read_text() == out_cli.read_text()
+    assert "[aero.uncertainty]" in out_py.read_text()
