@@ -263,7 +263,8 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             request,
             fit_forced::fitted_aircraft,
             |r: &fit_forced::FitForcedRequest, o, out| {
-                out.files.insert("aircraft.toml".into(), o.file.toml.clone());
+                out.files
+                    .insert("aircraft.toml".into(), o.file.toml.clone());
                 if let Some(path) = outputs.get("write_aero") {
                     write_text(path, &r.files(), &o.file.toml, out)?;
                 }
@@ -276,7 +277,8 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             request,
             fit_static::fitted_aircraft,
             |r: &fit_static::FitStaticRequest, o, out| {
-                out.files.insert("aircraft.toml".into(), o.file.toml.clone());
+                out.files
+                    .insert("aircraft.toml".into(), o.file.toml.clone());
                 if let Some(path) = outputs.get("write_aero") {
                     write_text(path, &r.files(), &o.file.toml, out)?;
                 }

@@ -1291,7 +1291,7 @@ mod tests {
     fn a_failing_run_is_a_flagged_result_not_an_error() {
         // A 3-2-1-1 of 60° of elevator: the aircraft leaves every range the simulator accepts.
         let ac = Aircraft::load_named_or_file("navion").unwrap();
-        let (run, trajectory) = response(&ac, Some("elevator:3211:60:1:1"), None);
+        let (run, trajectory, _) = response(&ac, Some("elevator:3211:60:1:1"), None, None, 0);
         let flags = run.flags();
         assert!(!flags.is_empty());
         assert!(
@@ -1305,7 +1305,7 @@ mod tests {
             None => assert!(run.departure.as_ref().unwrap().starts_with("departed: ")),
         }
         // A good run has no flag and a summary.
-        let (run, trajectory) = response(&ac, Some("elevator:3211:1:1:1"), None);
+        let (run, trajectory, _) = response(&ac, Some("elevator:3211:1:1:1"), None, None, 0);
         assert!(run.flags().is_empty() && run.summary.is_some() && trajectory.is_some());
     }
 
