@@ -139,19 +139,19 @@ fn the_estimate_shrinks_at_its_observed_order_under_refinement() {
     let g = plate(8.0, 16, 32);
     let (_, coarse) = estimated(&g, 4.0);
     let (_, fine) = estimated(&refined(&g), 4.0);
-    for name in ["CL_alpha"] {
-        let (a, b) = (estimate_of(&coarse, name), estimate_of(&fine, name));
-        let p = b.order.expect("observed order");
-        // Halving h divides the error by 2^p: the two estimates' ratio gives the order back
-        // to within 0.5.
-        let shrink = (a.magnitude() / b.magnitude()).log2();
-        println!(
-            "{name}: orders {:?} {:?}, shrink 2^{shrink:.3}",
-            a.order, b.order
-        );
-        assert!(
-            (shrink - p).abs() < 0.5,
-            "{name}: estimate shrank by 2^{shrink:.3}, order {p:.3}"
-        );
-    }
+    // CL_alpha: the one derivative in the asymptotic range on both lattices (measured).
+    let name = "CL_alpha";
+    let (a, b) = (estimate_of(&coarse, name), estimate_of(&fine, name));
+    let p = b.order.expect("observed order");
+    // Halving h divides the error by 2^p: the two estimates' ratio gives the order back
+    // to within 0.5.
+    let shrink = (a.magnitude() / b.magnitude()).log2();
+    println!(
+        "{name}: orders {:?} {:?}, shrink 2^{shrink:.3}",
+        a.order, b.order
+    );
+    assert!(
+        (shrink - p).abs() < 0.5,
+        "{name}: estimate shrank by 2^{shrink:.3}, order {p:.3}"
+    );
 }

@@ -216,10 +216,10 @@ fn level_probabilities_match_a_count_of_the_same_samples() {
             }
         }
         assert_eq!(p.samples, present, "{}", p.mode);
-        for k in 0..4 {
+        for (k, count) in counts.iter().enumerate() {
             assert_eq!(
                 p.probabilities[k],
-                counts[k] as f64 / present as f64,
+                *count as f64 / present as f64,
                 "{} L{}",
                 p.mode,
                 k + 1
