@@ -89,7 +89,7 @@ pub fn linear_derivative_errors(
 }
 
 /// The uncertainty of an aircraft whose `[aero]` comes from the lattice: the standard error of
-/// each derivative := |its discretisation error| ([`linear_derivative_errors`]). This is a bias
+/// each derivative := |its discretisation error| (`linear_derivative_errors`). This is a bias
 /// estimate used as a standard error: the lattice's error at one resolution is one number, not
 /// a random variable; read as σ it gives the propagation a spread of the size of that bias
 /// (docs/vlm.md, "Discretisation error"). Derivatives with a zero estimate are left exact.

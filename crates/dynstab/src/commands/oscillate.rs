@@ -1118,6 +1118,14 @@ pub fn unsteady_aircraft_with_progress(
         )));
     };
     split.apply(model);
+    // The fits' standard errors, split as the derivatives are and rescaled with them (a
+    // correlation is unchanged by scaling); they replace the base aircraft's for these keys.
+    let mut fitted = split_uncertainty(&split.standard_errors, template.alpha0)?;
+    for (name, sigma) in fitted.standard_errors.iter_mut() {
+        *sigma *= scale.factor(name).abs();
+    }
+    aircraft.uncertainty = aircraft.uncertainty.merged(&fitted);
+    aircraft.uncertainty.validate("oscillate --write-aero")?;
     aircraft.validate()?;
     let header = format!(
         "# Written by `dynstab oscillate {} --write-aero`: [aero] alpha, q, alphadot, beta, p, r and betadot \
@@ -1258,25 +1266,32 @@ impl ReferenceScale {
     /// scales by S_g/S_a, Cm by S_g c_g/(S_a c_a), Cl and Cn by S_g b_g/(S_a b_a); a rate
     /// derivative also by c_g/c_a (q̂, α̇̂) or b_g/b_a (p̂, r̂, β̇̂), the rate's own reference
     /// length. A note says what was done.
+    /// The factor [`Self::apply`] multiplies derivative `name` by (1 when the references are
+    /// one shape).
+    fn factor(&self, name: &str) -> f64 {
+        let (Some([s, c, b]), Some((coefficient, variable))) = (self.factors, name.split_once('_'))
+        else {
+            return 1.0;
+        };
+        let coefficient_factor = match coefficient {
+            "Cm" => s * c,
+            "Cl" | "Cn" => s * b,
+            _ => s,
+        };
+        let rate_factor = match variable {
+            "q" | "alphadot" => c,
+            "p" | "r" | "betadot" => b,
+            _ => 1.0,
+        };
+        coefficient_factor * rate_factor
+    }
+
     fn apply(&self, split: &mut UnsteadyDerivatives) {
         let Some([s, c, b]) = self.factors else {
             return;
         };
         for (name, v) in split.derivatives.iter_mut() {
-            let Some((coefficient, variable)) = name.split_once('_') else {
-                continue;
-            };
-            let coefficient_factor = match coefficient {
-                "Cm" => s * c,
-                "Cl" | "Cn" => s * b,
-                _ => s,
-            };
-            let rate_factor = match variable {
-                "q" | "alphadot" => c,
-                "p" | "r" | "betadot" => b,
-                _ => 1.0,
-            };
-            *v *= coefficient_factor * rate_factor;
+            *v *= self.factor(name);
         }
         split.notes.push(format!(
             "the base aircraft's reference differs from the geometry's (S, c, b ratios geometry/aircraft \

@@ -700,6 +700,9 @@ pub struct UnsteadyDerivatives {
     pub derivatives: BTreeMap<String, f64>,
     /// The five runs: axis → (coefficient → (in-phase, out-of-phase)).
     pub runs: BTreeMap<String, BTreeMap<String, (f64, f64)>>,
+    /// Their least-squares standard errors: axis → (coefficient → (σ in-phase, σ
+    /// out-of-phase)), the fit's errors over the fitted cycles (not discretisation errors).
+    pub standard_errors: BTreeMap<String, BTreeMap<String, (f64, f64)>>,
     /// Remarks (incompressible, how the split was made).
     pub notes: Vec<String>,
 }
@@ -775,7 +778,15 @@ impl UnsteadyDerivatives {
             })
             .max_by(|a, b| a.0.total_cmp(&b.0));
         let mut runs = BTreeMap::new();
+        let mut standard_errors = BTreeMap::new();
         for (axis, f) in axes.iter().zip(&fits) {
+            let e: BTreeMap<String, (f64, f64)> = f
+                .fit
+                .coefficients
+                .iter()
+                .map(|(n, c)| (n.clone(), (c.stderr_in_phase, c.stderr_out_of_phase)))
+                .collect();
+            standard_errors.insert(axis.name().to_string(), e);
             let m: BTreeMap<String, (f64, f64)> = f
                 .fit
                 .coefficients
@@ -824,6 +835,7 @@ impl UnsteadyDerivatives {
             alpha0_deg: template.alpha0.to_degrees(),
             derivatives: d,
             runs,
+            standard_errors,
             notes,
         })
     }

@@ -342,7 +342,8 @@ type CorrelationRows = BTreeMap<String, Spanned<BTreeMap<String, Spanned<toml::V
 
 /// 1-based line of a byte offset.
 fn line_at(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
+    // Bytes, not a slice: any offset is safe (a '\n' byte is never inside a UTF-8 character).
+    text.bytes().take(offset).filter(|&b| b == b'\n').count() + 1
 }
 
 /// `[aero.uncertainty]` and `[aero.correlation]` (docs/aircraft-format.md), every entry

@@ -1,4 +1,4 @@
-//! Propagation of the derivatives' uncertainty ([`DerivativeUncertainty`]) into the modes:
+//! Propagation of the derivatives' uncertainty ([`crate::aero::DerivativeUncertainty`]) into the modes:
 //! first order from eigenvalue sensitivities, and Monte Carlo over the derivatives.
 //!
 //! **First order.** For a mode's eigenvalue λ with right eigenvector v and left eigenvector w
@@ -12,7 +12,7 @@
 //! λ by the chain rule; a quantity q with gradient g has variance gᵀΣg, and derivative i's
 //! share of it is gᵢ(Σg)ᵢ/gᵀΣg (the shares add to 1; with correlations one can be negative).
 //!
-//! **Monte Carlo.** `N` derivative sets drawn from N(nominal, Σ) by [`DerivativeUncertainty::sample`]
+//! **Monte Carlo.** `N` derivative sets drawn from N(nominal, Σ) by [`crate::aero::DerivativeUncertainty::sample`]
 //! (seeded; the same seed gives the same samples on any machine and thread count), each
 //! trimmed, linearized and analysed as the nominal is; each mode's quantities are collected
 //! over the samples in which the mode has the nominal's form (a Dutch roll that turns into two

@@ -146,6 +146,21 @@ fn write_aero_refers_its_derivatives_to_the_base_reference_and_honours_pivot_and
             d[name]
         );
     }
+    // The fits' standard errors come along, split and rescaled as the values: σ(CL_alpha) is
+    // the plunge fit's in-phase σ × S ratio; σ(Cm_q) = √(σ_pitch,out² + σ_plunge,out²)·S c c
+    // (Cm_q = pitch − plunge out-of-phase, two independent fits).
+    let u = &w.aircraft.uncertainty;
+    let e = &w.document.standard_errors;
+    let (pl, pi) = (e["plunge"]["CL"], e["pitch"]["Cm"]);
+    assert!((u.sigma("CL_alpha") - pl.0 * s).abs() <= 1e-12 * pl.0 * s);
+    let cm_q = pi.1.hypot(e["plunge"]["Cm"].1) * s * c * c;
+    assert!(
+        (u.sigma("Cm_q") - cm_q).abs() <= 1e-12 * cm_q,
+        "{} vs {cm_q}",
+        u.sigma("Cm_q")
+    );
+    assert!(u.sigma("Cm_q") > 0.0);
+    assert!(u.source.as_deref().unwrap_or("").contains("oscillate"));
     let notes = w.document.notes.join("\n");
     assert!(notes.contains("the derivatives are rescaled"), "{notes}");
     assert!(
