@@ -1,30 +1,21 @@
-"""Every computation releases the GIL: two threads on two cores run lattice analyses in
-parallel."""
+"""Calls from several threads at once are safe and give the documents one thread gives (every
+computation releases the GIL, so they run in parallel; the speed-up is measured by
+tools/bench/python_threads.py, not asserted here: timings belong in benchmarks)."""
 
-import os
-import time
 from concurrent.futures import ThreadPoolExecutor
 
-import pytest
-
 import dynstab
+from conftest import without_timings
 
 
-def batch(n):
+def one_analysis(alpha):
     # One lattice thread per call, so the threads (not the lattice) use the cores.
-    for _ in range(n):
-        dynstab.derivatives("transport", alpha=2, threads=1)
+    return without_timings(dynstab.derivatives("transport", alpha=alpha, threads=1).to_dict())
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs two cores")
-def test_two_threads_run_a_batch_of_lattice_analyses_at_least_1_6_times_faster():
-    batch(1)  # warm up
-    n = 24
-    start = time.perf_counter()
-    batch(2 * n)
-    one = time.perf_counter() - start
-    start = time.perf_counter()
+def test_two_threads_give_the_documents_of_one():
+    alphas = [0.0, 1.0, 2.0, 3.0] * 3
+    serial = [one_analysis(a) for a in alphas]
     with ThreadPoolExecutor(max_workers=2) as pool:
-        list(pool.map(batch, [n, n]))
-    two = time.perf_counter() - start
-    assert one / two >= 1.6, f"one thread {one:.2f} s, two threads {two:.2f} s: speed-up {one / two:.2f}"
+        parallel = list(pool.map(one_analysis, alphas))
+    assert parallel == serial
