@@ -814,18 +814,22 @@ fn replaced_uncertainty(
     u
 }
 
-/// `fit forced --write-aero`: the fit (as [`run`] makes it) and the base aircraft with the
-/// fitted derivatives.
+/// A fit (`fit forced`, `fit static`) with the base aircraft it was written into
+/// (`--write-aero`): printed as the fit, then what was written to which key.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ForcedAircraft {
-    /// The fit, printed as `fit forced` prints it.
-    pub fit: FitForcedOutcome,
+pub struct WithAircraft<F> {
+    /// The fit, printed as its command prints it.
+    pub fit: F,
     /// The aircraft written.
     pub file: FittedAircraft,
 }
 
-impl CommandOutput for ForcedAircraft {
-    /// The fit's document (`fit forced --json`).
+/// `fit forced --write-aero`: the fit (as [`run`] makes it) and the base aircraft with the
+/// fitted derivatives.
+pub type ForcedAircraft = WithAircraft<FitForcedOutcome>;
+
+impl<F: CommandOutput> CommandOutput for WithAircraft<F> {
+    /// The fit's document (its command's `--json`).
     fn json(&self) -> Result<serde_json::Value> {
         self.fit.json()
     }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::CommandOutput;
-use super::fit_forced::{FittedAircraft, Mapped, load_base, write_into_base, written_text};
+use super::fit_forced::{Mapped, WithAircraft, load_base, write_into_base};
 use super::record::RecordSource;
 
 use crate::error::{Error, Result};
@@ -195,34 +195,7 @@ pub fn run(request: &FitStaticRequest) -> Result<StaticFit> {
 
 /// `fit static --write-aero`: the fit (as [`run`] makes it) and the base aircraft with the
 /// sideslip derivatives.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StaticAircraft {
-    /// The fit, printed as `fit static` prints it.
-    pub fit: StaticFit,
-    /// The aircraft written.
-    pub file: FittedAircraft,
-}
-
-impl CommandOutput for StaticAircraft {
-    /// The fit's document (`fit static --json`).
-    fn json(&self) -> Result<serde_json::Value> {
-        self.fit.json()
-    }
-
-    /// The fit's table, then what was written to which key.
-    fn text(&self) -> String {
-        let mut s = self.fit.text();
-        s.push_str(&written_text(&self.file));
-        s
-    }
-
-    /// The fit's notes, then the file's.
-    fn notes(&self) -> Vec<String> {
-        let mut n = self.fit.notes();
-        n.extend(self.file.notes.iter().cloned());
-        n
-    }
-}
+pub type StaticAircraft = WithAircraft<StaticFit>;
 
 /// Runs `fit static --write-aero`: the slopes per rad of CY, Cl and Cn in the linear region
 /// become `CY_beta`, `Cl_beta`, `Cn_beta` of the base aircraft (minus the slope for a ψ sweep:
