@@ -70,6 +70,7 @@ pub mod estimate;
 pub mod files;
 pub mod flying_qualities;
 pub mod geometry;
+pub mod identify;
 pub mod io;
 pub mod limits;
 pub mod linear;

@@ -10,6 +10,7 @@ pub mod ensemble;
 pub mod equations;
 pub mod inputs;
 pub mod integrate;
+pub mod measurement;
 pub mod rigid_body;
 pub mod simulate;
 pub mod state;
