@@ -505,3 +505,58 @@ impl Identification {
         d
     }
 }
+
+/// Standard deviation below which a control counts as not moving, rad (0.01°).
+pub const MIN_CONTROL_EXCITATION: f64 = 1.7e-4;
+
+/// The control a control derivative multiplies (`_de`, `_da`, `_dr` suffix), as a record
+/// channel name.
+pub fn control_of(name: &str) -> Option<&'static str> {
+    if name.ends_with("_de") {
+        Some("elevator")
+    } else if name.ends_with("_da") {
+        Some("aileron")
+    } else if name.ends_with("_dr") {
+        Some("rudder")
+    } else {
+        None
+    }
+}
+
+/// Refuses a structure whose free control derivatives multiply a control the record does not
+/// move (standard deviation under [`MIN_CONTROL_EXCITATION`]): nothing in the record
+/// determines them. The error names every such parameter.
+pub fn check_excitation(record: &FlightRecord, structure: &ModelStructure) -> Result<()> {
+    let mut dead: Vec<(&str, &str)> = Vec::new();
+    for name in &structure.free {
+        let Some(control) = control_of(name) else {
+            continue;
+        };
+        let Some(values) = record.channel(control) else {
+            continue;
+        };
+        let n = values.len().max(1) as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let sd = (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt();
+        if sd < MIN_CONTROL_EXCITATION {
+            dead.push((name, control));
+        }
+    }
+    if dead.is_empty() {
+        return Ok(());
+    }
+    let list: Vec<String> = dead
+        .iter()
+        .map(|(n, c)| format!("{n} (the {c} does not move)"))
+        .collect();
+    Err(Error::parse(
+        &record.source,
+        None,
+        Some(dead[0].1),
+        format!(
+            "no excitation: {} cannot be identified from this record; fix them (--fix NAME=VALUE, \
+             or leave them out of --free) or fly an input on that control",
+            list.join(", ")
+        ),
+    ))
+}
