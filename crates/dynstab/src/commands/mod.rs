@@ -23,6 +23,7 @@
 //! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
 //! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
 //! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
+//! | `identify` | [`identify::IdentifyRequest`] | [`identify::IdentifyOutcome`] (document: [`identify::IdentifyDocument`]) |
 //! | `oscillate` | [`oscillate::OscillateRequest`] | [`oscillate::OscillateOutcome`] (`--write-aero`: [`oscillate::unsteady_aircraft`]) |
 //! | `export jsbsim` | [`export_jsbsim::ExportJsbsimRequest`] | [`export_jsbsim::ExportJsbsimOutcome`] |
 //! | `export avl` | [`export_avl::ExportAvlRequest`] | [`export_avl::ExportAvlOutcome`] |
@@ -65,6 +66,7 @@ pub mod fit_forced;
 pub mod fit_free;
 pub mod fit_static;
 pub mod geometry;
+pub mod identify;
 pub mod import_vspaero;
 pub mod input;
 pub mod model;

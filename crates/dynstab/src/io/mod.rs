@@ -32,6 +32,7 @@ pub mod builtin_geometry;
 pub mod cfd_record;
 pub mod column_map;
 pub mod csv_out;
+pub mod flight_record;
 pub mod fluent;
 pub mod geometry_toml;
 pub mod history_csv;

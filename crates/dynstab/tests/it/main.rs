@@ -4,6 +4,7 @@
 //!
 //! Run one file's tests with a filter: `cargo test --release -p dynstab --test it vlm_theory::`.
 
+mod identify_output_error;
 mod avl_support;
 mod f16_support;
 // Shared with the CLI's fit tests (its tests/it/main.rs), which alone write CSV records.

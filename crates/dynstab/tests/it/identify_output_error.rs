@@ -1,0 +1,154 @@
+//! Output error (`identify::output_error`) on records simulated from a built-in aircraft with
+//! known derivatives: it recovers them, and its Cramér–Rao bounds are honest (the truth lies
+//! within two standard errors for about 95 % of parameters over Monte Carlo records).
+
+use dynstab::aero::LinearDerivatives;
+use dynstab::aircraft::Aircraft;
+use dynstab::dynamics::{Channel, RigidBody, TabulatedInput};
+use dynstab::identify::output_error::{OutputErrorOptions, identify};
+use dynstab::identify::{Axes, FlightRecord, ModelStructure};
+use dynstab::scenario::Scenario;
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::SeedableRng;
+use rand_distr::{Distribution, Normal};
+
+/// The Navion (Nelson's derivatives: the truth of every test here).
+pub fn navion() -> Aircraft {
+    Aircraft::load_named_or_file("navion").unwrap()
+}
+
+/// Sum of sines at distinct harmonics of 1/period, peak about `amplitude` rad.
+pub fn multisine(channel: Channel, harmonics: &[usize], amplitude: f64, period: f64, dt: f64, n: usize) -> TabulatedInput {
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    let a = amplitude / (harmonics.len() as f64).sqrt();
+    let values = times
+        .iter()
+        .map(|t| {
+            harmonics
+                .iter()
+                .enumerate()
+                .map(|(j, &k)| {
+                    let phase = -std::f64::consts::PI * (j * j) as f64 / harmonics.len() as f64;
+                    a * (2.0 * std::f64::consts::PI * k as f64 * t / period + phase).sin()
+                })
+                .sum()
+        })
+        .collect();
+    TabulatedInput {
+        channel,
+        times,
+        values,
+    }
+}
+
+/// A noise-free record of the Navion flown from trim for `duration` s at 50 Hz under
+/// interleaved multisines on the three surfaces (2–3° peaks, 0.1–1.5 Hz).
+pub fn navion_record(duration: f64) -> (FlightRecord, Aircraft) {
+    let aircraft = navion();
+    let dt = 0.02;
+    let n = (duration / dt).round() as usize + 1;
+    let period = duration;
+    let band: Vec<usize> = (2..=((1.5 * period) as usize)).collect();
+    let of = |j: usize| -> Vec<usize> { band.iter().copied().skip(j).step_by(3).collect() };
+    let mut scenario = Scenario::new(aircraft.clone());
+    scenario.start_from_trim = true;
+    scenario.options.duration = duration;
+    scenario.options.dt = dt;
+    let deg = std::f64::consts::PI / 180.0;
+    scenario.schedule.tables = vec![
+        multisine(Channel::Elevator, &of(0), 2.0 * deg, period, dt, n),
+        multisine(Channel::Aileron, &of(1), 3.0 * deg, period, dt, n),
+        multisine(Channel::Rudder, &of(2), 3.0 * deg, period, dt, n),
+    ];
+    let run = scenario.run().unwrap();
+    let trim = run.trim.unwrap();
+    let derivatives = *aircraft.aero.linear().unwrap();
+    let body = RigidBody::new(&aircraft, derivatives, trim.thrust);
+    let record = FlightRecord::from_samples(&body, &run.trajectory.samples);
+    (record, aircraft)
+}
+
+/// Standard deviations of the sensor noise, SI (docs/simulate.md's defaults).
+pub const NOISE: [(&str, f64); 11] = [
+    ("airspeed", 0.3),
+    ("alpha", 0.0035),
+    ("beta", 0.0035),
+    ("p", 0.005),
+    ("q", 0.005),
+    ("r", 0.005),
+    ("phi", 0.0035),
+    ("theta", 0.0035),
+    ("ax", 0.05),
+    ("ay", 0.05),
+    ("az", 0.05),
+];
+
+/// `record` with seeded Gaussian noise of `scale` × [`NOISE`] on the measured channels.
+pub fn noisy(record: &FlightRecord, scale: f64, seed: u64) -> FlightRecord {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = record.clone();
+    for (name, sigma) in NOISE {
+        let normal = Normal::new(0.0, sigma * scale).unwrap();
+        for v in out.channel_mut(name).unwrap() {
+            *v += normal.sample(&mut rng);
+        }
+    }
+    out
+}
+
+/// The truth scaled by `factor` on every free derivative: a start value far from the answer.
+fn perturbed(truth: &LinearDerivatives, free: &[String], factor: f64) -> LinearDerivatives {
+    let mut d = *truth;
+    for name in free {
+        let slot = d.get_mut(name).unwrap();
+        *slot = if *slot == 0.0 { 0.05 } else { *slot * factor };
+    }
+    d
+}
+
+#[test]
+fn output_error_recovers_the_navion_from_a_noise_free_record() {
+    let (record, aircraft) = navion_record(30.0);
+    let truth = *aircraft.aero.linear().unwrap();
+    let structure = ModelStructure::default_for(truth, Axes::Both);
+    let start = perturbed(&truth, &structure.free, 1.3);
+    // Noise-free: the only residual is the sensitivities' rounding, so R's floor rules; a
+    // tiny noise keeps the weights meaningful.
+    let record = noisy(&record, 1e-3, 1);
+    let id = identify(&record, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
+    for e in id.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+        let t = truth.get(&e.name).unwrap();
+        assert!(
+            (e.value - t).abs() < 5e-5 + 1e-4 * t.abs(),
+            "{}: {} vs truth {t} (se {})",
+            e.name,
+            e.value,
+            e.standard_error
+        );
+    }
+    assert!(id.iterations < 30, "{} iterations", id.iterations);
+}
+
+#[test]
+fn output_error_bounds_are_honest_over_monte_carlo_records() {
+    let (record, aircraft) = navion_record(20.0);
+    let truth = *aircraft.aero.linear().unwrap();
+    let structure = ModelStructure::default_for(truth, Axes::Longitudinal);
+    let start = perturbed(&truth, &structure.free, 1.2);
+    let seeds = 50;
+    let (mut inside, mut total) = (0, 0);
+    for seed in 0..seeds {
+        let r = noisy(&record, 1.0, 100 + seed);
+        let id = identify(&r, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
+        for e in id.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+            let t = truth.get(&e.name).unwrap();
+            total += 1;
+            if (e.value - t).abs() <= 2.0 * e.standard_error {
+                inside += 1;
+            }
+        }
+    }
+    let fraction = inside as f64 / total as f64;
+    eprintln!("output error: {inside} of {total} within 2 standard errors ({fraction:.3})");
+    assert!(fraction > 0.88 && fraction <= 1.0, "{fraction}");
+}
