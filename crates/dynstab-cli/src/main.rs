@@ -12,6 +12,7 @@ mod dutch_roll;
 mod export;
 mod fit;
 mod geometry;
+mod identify;
 mod import;
 mod list;
 mod modes;
@@ -63,6 +64,8 @@ enum Command {
     /// One self-contained HTML stability report: derivatives, trim, modes and levels, s-plane,
     /// Bode, responses, Dutch roll, record fits.
     Report(report::ReportArgs),
+    /// Flight-test system identification: derivatives with standard errors from a flight record.
+    Identify(identify::IdentifyArgs),
     /// Forced oscillation in the unsteady vortex lattice: dynamic derivatives from geometry.
     Oscillate(oscillate::OscillateArgs),
     /// Design study over geometry, mass, flight and derivatives: grid, Latin hypercube or
@@ -128,6 +131,7 @@ fn main() {
         Command::Export(args) => export::run(args),
         Command::Import(args) => import::run(args),
         Command::Report(args) => report::run(args),
+        Command::Identify(args) => identify::run(args),
         Command::Oscillate(args) => oscillate::run(args),
         Command::Study(args) => study::run(args),
     });

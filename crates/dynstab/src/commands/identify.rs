@@ -568,3 +568,29 @@ fn mode_line(m: &Mode) -> String {
         ),
     }
 }
+
+impl IdentifyOutcome {
+    /// Measured against identified responses, one panel per output (`--plot`).
+    pub fn fit_figure(&self) -> crate::report::figure::Figure {
+        let curves: Vec<crate::report::figures::FitCurve<'_>> = self
+            .identification
+            .responses
+            .iter()
+            .map(|r| crate::report::figures::FitCurve {
+                output: &r.output,
+                unit: &r.unit,
+                measured: &r.measured,
+                model: &r.model,
+            })
+            .collect();
+        crate::report::figures::identification_fit(
+            &format!(
+                "{}: {} identification, measured and identified",
+                self.document.aircraft,
+                method_name(self.document.method)
+            ),
+            &self.record.t,
+            &curves,
+        )
+    }
+}

@@ -487,6 +487,23 @@ pub struct Identification {
     pub iterations: usize,
     /// Parameters the data cannot separate or determine, and other cautions.
     pub warnings: Vec<String>,
+    /// The measured and the identified model's time histories of every fitted output, in
+    /// [`Identification::fits`]' order (for plots and reports; not in the JSON document).
+    #[serde(skip)]
+    pub responses: Vec<Response>,
+}
+
+/// One output's measured and model time histories.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Response {
+    /// The output (as in [`OutputFit::output`]).
+    pub output: String,
+    /// Its unit.
+    pub unit: String,
+    /// Measured, at the record's samples.
+    pub measured: Vec<f64>,
+    /// The identified model's.
+    pub model: Vec<f64>,
 }
 
 impl Identification {

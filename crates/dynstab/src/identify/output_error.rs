@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use super::statistics::{correlation, output_fit, separation_warnings};
 use super::{
     FlightRecord, Identification, Method, ModelStructure, OutputFit, ParameterEstimate,
-    check_excitation, channel_unit,
+    Response, check_excitation, channel_unit,
 };
 use crate::aero::{Controls, LinearDerivatives};
 use crate::aircraft::Aircraft;
@@ -578,7 +578,7 @@ pub fn identify(
         }
     }
     let cov = covariance(&problem, &s, &v, &r)?;
-    Ok(result(&problem, &theta, &cov, &v, iterations, converged))
+    Ok(result(&problem, &theta, &cov, &y, iterations, converged))
 }
 
 /// M⁻¹ at the current point (the Cramér–Rao bounds' covariance).
@@ -627,7 +627,7 @@ fn result(
     problem: &Problem,
     theta: &[f64],
     cov: &DMatrix<f64>,
-    v: &Outputs,
+    y: &Outputs,
     iterations: usize,
     converged: bool,
 ) -> Identification {
@@ -642,14 +642,22 @@ fn result(
         })
         .collect();
     let correlation = correlation(cov);
-    let fits: Vec<OutputFit> = problem
+    let responses: Vec<Response> = problem
         .outputs
         .iter()
         .enumerate()
-        .map(|(k, o)| {
-            let z: Vec<f64> = problem.z.column(k).iter().copied().collect();
-            let vk: Vec<f64> = v.column(k).iter().copied().collect();
-            output_fit(o.name(), channel_unit(o.name()), &z, &vk)
+        .map(|(k, o)| Response {
+            output: o.name().to_string(),
+            unit: channel_unit(o.name()).to_string(),
+            measured: problem.z.column(k).iter().copied().collect(),
+            model: y.column(k).iter().copied().collect(),
+        })
+        .collect();
+    let fits: Vec<OutputFit> = responses
+        .iter()
+        .map(|r| {
+            let v: Vec<f64> = r.measured.iter().zip(&r.model).map(|(z, y)| z - y).collect();
+            output_fit(&r.output, &r.unit, &r.measured, &v)
         })
         .collect();
     let mut warnings = separation_warnings(&estimates, &correlation);
@@ -669,5 +677,6 @@ fn result(
         fits,
         iterations,
         warnings,
+        responses,
     }
 }

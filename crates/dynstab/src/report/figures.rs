@@ -649,3 +649,37 @@ mod tests {
         assert_eq!(fig.panels[1].series[0].y[1], (-0.2f64).to_degrees());
     }
 }
+
+/// One output of an identification: measured and identified model time histories (SI; rad and
+/// rad/s are drawn in degrees).
+#[derive(Debug, Clone, Copy)]
+pub struct FitCurve<'a> {
+    /// The output's name (`alpha`, `q`, `Cm`, ...).
+    pub output: &'a str,
+    /// Its unit.
+    pub unit: &'a str,
+    /// Measured values at `t`.
+    pub measured: &'a [f64],
+    /// The identified model's values at `t`.
+    pub model: &'a [f64],
+}
+
+/// Measured against identified responses, one panel per output (`identify --plot`,
+/// `report --flight`): the match a flight-test engineer checks before trusting the numbers.
+pub fn identification_fit(title: &str, t: &[f64], curves: &[FitCurve<'_>]) -> Figure {
+    let panels = curves
+        .iter()
+        .map(|c| {
+            let (scale, unit) = match c.unit {
+                "rad" => (180.0 / PI, "deg".to_string()),
+                "rad/s" => (180.0 / PI, "deg/s".to_string()),
+                u => (1.0, u.to_string()),
+            };
+            let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect::<Vec<f64>>();
+            Panel::new(c.output.to_string(), "t (s)", format!("{} ({unit})", c.output))
+                .with(Series::line("measured", t.to_vec(), scaled(c.measured)))
+                .with(Series::line("identified model", t.to_vec(), scaled(c.model)))
+        })
+        .collect();
+    Figure::new(title.to_string(), panels, 2)
+}
