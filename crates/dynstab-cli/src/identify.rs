@@ -129,7 +129,6 @@ impl IdentifyArgs {
             },
             biases: self.biases,
             max_iterations: self.max_iterations,
-            write_aero: self.write_aero.clone(),
         }
     }
 }

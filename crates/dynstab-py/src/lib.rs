@@ -157,7 +157,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
     use commands::*;
     let allowed: &[&str] = match command {
         "modes" => &["plot"],
-        "oscillate" | "fit_forced" | "fit_static" => &["write_aero"],
+        "oscillate" | "fit_forced" | "fit_static" | "identify" => &["write_aero"],
         "simulate" => &["output", "plot"],
         "derivatives" => &["write_aero", "loading", "plot"],
         "report" | "export_avl" | "state_space" | "import_vspaero" | "export_jsbsim" => &["output"],
@@ -286,6 +286,19 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
             },
         ),
         "fit_static" => typed(request, fit_static::run, none),
+        // `write_aero=` writes the aircraft with the identified derivatives and their
+        // standard errors and correlations (`--write-aero`).
+        "identify" => typed(
+            request,
+            identify::run,
+            |r: &identify::IdentifyRequest, o, out| {
+                out.files.insert("aircraft.toml".into(), o.toml.clone());
+                if let Some(path) = outputs.get("write_aero") {
+                    write_text(path, &r.files(), &o.toml, out)?;
+                }
+                Ok(())
+            },
+        ),
         "report" => typed(
             request,
             |r: &report::ReportRequest| report::run(r, &mut |_| {}),
@@ -402,6 +415,7 @@ fn default_request(command: &str) -> dynstab::Result<Value> {
         "fit_forced" => of::<fit_forced::FitForcedRequest>(),
         "fit_free" => of::<fit_free::FitFreeRequest>(),
         "fit_static" => of::<fit_static::FitStaticRequest>(),
+        "identify" => of::<identify::IdentifyRequest>(),
         "report" => of::<report::ReportRequest>(),
         "export_jsbsim" => of::<export_jsbsim::ExportJsbsimRequest>(),
         "export_avl" => of::<export_avl::ExportAvlRequest>(),
@@ -435,6 +449,7 @@ const COMMANDS: &[&str] = &[
     "fit_forced",
     "fit_free",
     "fit_static",
+    "identify",
     "report",
     "export_jsbsim",
     "export_avl",

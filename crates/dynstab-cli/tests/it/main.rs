@@ -28,6 +28,7 @@ mod geometry_cli;
 mod geometry_views_cli;
 mod guards_fit_cli;
 mod hardening_files;
+mod identify_cli;
 mod hardening_fit;
 mod hardening_messages;
 mod hardening_validity;

@@ -64,7 +64,7 @@ __all__ = [
     "DerivativesResult", "ReportResult", "StudyResult", "run", "study", "defaults", "builtins", "conventions",
     "load_aircraft", "load_geometry", "aircraft_from_geometry", "COMMANDS",
     "trim", "modes", "bode", "simulate", "sweep", "dutch_roll", "derivatives", "geometry", "oscillate",
-    "fit_forced", "fit_free", "fit_static", "report", "export_jsbsim", "export_avl",
+    "fit_forced", "fit_free", "fit_static", "identify", "report", "export_jsbsim", "export_avl",
     "state_space", "import_vspaero",
 ]
 
@@ -80,6 +80,7 @@ POSITIONAL: Dict[str, str] = {
     "export_jsbsim": "aircraft", "state_space": "aircraft", "derivatives": "geometry",
     "geometry": "geometry", "oscillate": "geometry", "export_avl": "geometry", "fit_forced": "data",
     "fit_free": "wind_on", "fit_static": "sweep", "import_vspaero": "file",
+    "identify": "flight",
 }
 
 # The flags that name output files, per command (written by the library, atomically, never
@@ -88,7 +89,7 @@ OUTPUTS: Dict[str, Tuple[str, ...]] = {
     "modes": ("plot",), "oscillate": ("write_aero",), "simulate": ("output", "plot"), "derivatives": ("write_aero", "loading", "plot"),
     "report": ("output",), "export_avl": ("output", "mass"), "state_space": ("output",),
     "import_vspaero": ("output",), "export_jsbsim": ("output",),
-    "fit_forced": ("write_aero",), "fit_static": ("write_aero",),
+    "fit_forced": ("write_aero",), "fit_static": ("write_aero",), "identify": ("write_aero",),
 }
 
 
@@ -240,6 +241,7 @@ geometry = _command("geometry", "The summary of a geometry (per surface span, ar
 oscillate = _command("oscillate", "Forced simple-harmonic oscillation in the unsteady vortex lattice: in-phase and out-of-phase derivatives.")
 fit_forced = _command("fit_forced", "Derivatives from a forced-oscillation record (a path or a mapping of column -> 1-D array).")
 fit_free = _command("fit_free", "Yaw damping and stiffness from free-oscillation records (wind on, wind off; paths or mappings).")
+identify = _command("identify", "Flight-test system identification: derivatives with standard errors (estimates: name -> value, standard_error) from a flight record (a path or a mapping of column -> 1-D array) and aircraft=; write_aero= writes the identified aircraft.")
 fit_static = _command("fit_static", "Static derivatives from an angle sweep (a path or a mapping of column -> 1-D array).")
 report = _command("report", "The whole stability report: its JSON (to_dict()) and the self-contained HTML page (.html); output= writes it.")
 export_jsbsim = _command("export_jsbsim", "A JSBSim aircraft, trim and 3-2-1-1 script (English units): the files in .files; output= writes them.")

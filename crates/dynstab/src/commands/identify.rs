@@ -73,9 +73,6 @@ pub struct IdentifyRequest {
     pub biases: bool,
     /// Most output-error iterations (default 30).
     pub max_iterations: Option<usize>,
-    /// Write the aircraft file with the identified derivatives (and their standard errors and
-    /// correlations as `[aero.uncertainty]`) here.
-    pub write_aero: Option<PathBuf>,
 }
 
 impl Default for IdentifyRequest {
@@ -94,7 +91,6 @@ impl Default for IdentifyRequest {
             start: Start::EquationError,
             biases: false,
             max_iterations: None,
-            write_aero: None,
         }
     }
 }
@@ -167,7 +163,8 @@ pub struct IdentifyOutcome {
     pub record: FlightRecord,
     /// The aircraft with the identified derivatives (and their uncertainty).
     pub identified: Aircraft,
-    /// The identified aircraft file (`--write-aero`).
+    /// The identified aircraft file (`--write-aero`: the aircraft with the identified
+    /// derivatives, their standard errors and correlations as `[aero.uncertainty]`).
     pub toml: String,
 }
 
