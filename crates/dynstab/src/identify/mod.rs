@@ -19,6 +19,10 @@
 //! (start values and the values of fixed parameters) through a [`ModelStructure`], and gives an
 //! [`Identification`].
 
+pub mod coefficients;
+pub mod compatibility;
+pub mod equation_error;
+pub mod frequency;
 pub mod statistics;
 
 use serde::{Deserialize, Serialize};
