@@ -110,7 +110,7 @@ fn output_error_recovers_the_navion_from_a_designed_and_simulated_flight() {
     assert!((rms / 5.24e-3 - 1.0).abs() < 0.15, "q residual rms {rms}");
     // The identified Navion's modes are there, with its short period.
     let modes = doc["modes"].as_array().unwrap();
-    assert!(modes.iter().any(|m| m["name"] == "short period"), "{modes:?}");
+    assert!(modes.iter().any(|m| m["name"] == "short_period"), "{modes:?}");
 }
 
 #[test]
@@ -183,7 +183,7 @@ fn write_aero_gives_an_aircraft_with_the_bounds_that_modes_reads() {
         .iter()
         .filter_map(|m| m["name"].as_str())
         .collect();
-    assert!(names.contains(&"short period"), "{names:?}");
+    assert!(names.contains(&"short_period"), "{names:?}");
     assert!(modes["uncertainty"].is_object(), "{}", modes["uncertainty"]);
 }
 

@@ -21,7 +21,8 @@ use crate::identify::compatibility::{self, Compatibility, CompatibilityOptions};
 use crate::identify::frequency::FrequencyOptions;
 use crate::identify::output_error::OutputErrorOptions;
 use crate::identify::{
-    Axes, FlightRecord, Identification, Method, ModelStructure, OutputFit, equation_error,
+    Axes, FlightRecord, Identification, Method, ModelStructure, OutputFit, ParameterEstimate,
+    equation_error,
     frequency, output_error,
 };
 use crate::io::flight_record::{from_table, parse_column};
@@ -119,8 +120,32 @@ pub struct RecordSummary {
     pub dt_s: f64,
 }
 
+/// The data-compatibility step as the document gives it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CompatibilitySummary {
+    /// The sensor biases (rad, rad/s, m/s², m/s) and scale factors (1), with Cramér–Rao bounds.
+    pub estimates: Vec<ParameterEstimate>,
+    /// Fit of the reconstructed air data and attitude.
+    pub fits: Vec<OutputFit>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Cautions.
+    pub warnings: Vec<String>,
+}
+
+impl From<&Compatibility> for CompatibilitySummary {
+    fn from(c: &Compatibility) -> Self {
+        CompatibilitySummary {
+            estimates: c.estimates.clone(),
+            fits: c.fits.clone(),
+            iterations: c.iterations,
+            warnings: c.warnings.clone(),
+        }
+    }
+}
+
 /// The result of `dynstab identify` (`--json`).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct IdentifyDocument {
     /// The aircraft's name.
     pub aircraft: String,
@@ -141,7 +166,7 @@ pub struct IdentifyDocument {
     /// Iterations.
     pub iterations: usize,
     /// The data-compatibility step's sensor biases and scale factors, when it ran.
-    pub compatibility: Option<Compatibility>,
+    pub compatibility: Option<CompatibilitySummary>,
     /// The identified model's modes at the aircraft's condition.
     pub modes: Vec<Mode>,
     /// Their MIL-F-8785C levels, when the aircraft file names its class and category.
@@ -250,7 +275,7 @@ fn parse_fix(spec: &str) -> Result<(&str, f64)> {
 
 /// Runs `dynstab identify`.
 pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
-    if request.flight.is_empty() {
+    if request.flight.is_missing() {
         return Err(Error::Request("identify needs a flight record".into()));
     }
     let loaded = request.aircraft.load()?;
@@ -298,6 +323,22 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
         )?,
         Method::OutputError => output_error_run(request, &record, &aircraft, &structure, &mut notes)?,
     };
+    let mut identification = identification;
+    if identification.responses.is_empty() {
+        // The linear methods fit coefficients; what a user checks is the identified model
+        // flown with the record's inputs against the measured outputs.
+        match output_error::model_responses(
+            &record,
+            &aircraft,
+            &structure,
+            &identification.derivatives(&structure.a_priori),
+        ) {
+            Ok(r) => identification.responses = r,
+            Err(e) => notes.push(format!(
+                "the identified model could not be flown with the record's inputs: {e}"
+            )),
+        }
+    }
     let identified = identified_aircraft(&aircraft, &structure.a_priori, &identification, &record.source)?;
     let report = super::modes::modes_report(&identified, &super::modes::ModesOptions::default());
     let (modes, flying_qualities) = match report {
@@ -335,7 +376,7 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
         correlation: identification.correlation.clone(),
         fits: identification.fits.clone(),
         iterations: identification.iterations,
-        compatibility,
+        compatibility: compatibility.as_ref().map(CompatibilitySummary::from),
         modes,
         flying_qualities,
         warnings: identification.warnings.clone(),

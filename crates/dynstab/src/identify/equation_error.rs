@@ -381,5 +381,6 @@ pub(crate) fn assemble(
         fits,
         iterations: 1,
         warnings,
+        responses: Vec::new(),
     }
 }

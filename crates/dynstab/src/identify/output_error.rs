@@ -362,6 +362,20 @@ impl<'a> Problem<'a> {
             .collect()
     }
 
+    /// The measured and model time histories of every output.
+    fn responses(&self, y: &Outputs) -> Vec<Response> {
+        self.outputs
+            .iter()
+            .enumerate()
+            .map(|(k, o)| Response {
+                output: o.name().to_string(),
+                unit: channel_unit(o.name()).to_string(),
+                measured: self.z.column(k).iter().copied().collect(),
+                model: y.column(k).iter().copied().collect(),
+            })
+            .collect()
+    }
+
     /// A finite-difference step for parameter `j` at value `value`.
     fn step(&self, j: usize, value: f64) -> f64 {
         let scale = match &self.parameters[j] {
@@ -498,6 +512,27 @@ fn damped_step(m: &DMatrix<f64>, g: &DVector<f64>, lambda: f64) -> Option<DVecto
     let b = DVector::from_fn(np, |i, _| g[i] / d[i]);
     let x = a.cholesky()?.solve(&b);
     Some(DVector::from_fn(np, |i, _| x[i] / d[i]))
+}
+
+/// The model with `derivatives` flown with the record's inputs from its initial state (a
+/// straight-line fit to the first samples), against the measured outputs of `structure`'s axes:
+/// how any method's result is checked in the time domain.
+pub fn model_responses(
+    record: &FlightRecord,
+    aircraft: &Aircraft,
+    structure: &ModelStructure,
+    derivatives: &LinearDerivatives,
+) -> Result<Vec<Response>> {
+    record.validate()?;
+    let options = OutputErrorOptions {
+        estimate_initial_state: false,
+        ..OutputErrorOptions::default()
+    };
+    let problem = Problem::new(record, aircraft, structure, derivatives, &options)?;
+    let y = problem.simulate(&problem.start).ok_or_else(|| {
+        Error::Numerical("the model diverges when flown with the record's inputs".into())
+    })?;
+    Ok(problem.responses(&y))
 }
 
 /// Identifies the free derivatives of `structure` from `record` by output error, starting from
@@ -642,17 +677,7 @@ fn result(
         })
         .collect();
     let correlation = correlation(cov);
-    let responses: Vec<Response> = problem
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(k, o)| Response {
-            output: o.name().to_string(),
-            unit: channel_unit(o.name()).to_string(),
-            measured: problem.z.column(k).iter().copied().collect(),
-            model: y.column(k).iter().copied().collect(),
-        })
-        .collect();
+    let responses = problem.responses(y);
     let fits: Vec<OutputFit> = responses
         .iter()
         .map(|r| {

@@ -71,7 +71,8 @@ pub fn correlation(covariance: &DMatrix<f64>) -> Vec<Vec<f64>> {
                 .map(|j| {
                     let d = (covariance[(i, i)] * covariance[(j, j)]).sqrt();
                     if d > 0.0 {
-                        covariance[(i, j)] / d
+                        // Rounding can put a near-±1 correlation just outside [−1, 1].
+                        (covariance[(i, j)] / d).clamp(-1.0, 1.0)
                     } else {
                         0.0
                     }
