@@ -20,9 +20,10 @@
 //! ṗ, q̇, ṙ and α̇, β̇ are differentiated by [`smoothed_derivative`]: a local polynomial
 //! least-squares fit (Savitzky & Golay, Anal. Chem. 36, 1964) of degree
 //! [`SMOOTHING_DEGREE`] over 2·[`SMOOTHING_HALF_WIDTH`] + 1 samples, evaluated at the sample
-//! (windows shifted inside the record at its ends). Degree 4 keeps the gain error at the
-//! frequencies of rigid-body motion small (below 2·10⁻⁴ for ωΔt ≤ 0.13, e.g. 1 Hz at 50 Hz)
-//! while averaging white measurement noise over nine samples.
+//! (windows shifted inside the record at its ends). Degree 6 over 11 samples keeps the gain
+//! error at the frequencies of rigid-body motion small (3·10⁻⁷ at ωΔt = 0.13, 5·10⁻⁵ at
+//! ωΔt = 0.24: 1 and 1.9 Hz at 50 Hz) while passing white noise with a gain of 0.45/Δt
+//! (a central difference: 0.71/Δt).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -32,10 +33,10 @@ use crate::error::{Error, Result};
 use crate::trim::{TrimTarget, trim};
 
 /// Degree of the local polynomial of [`smoothed_derivative`].
-pub const SMOOTHING_DEGREE: usize = 4;
+pub const SMOOTHING_DEGREE: usize = 6;
 
 /// Half-width of the window of [`smoothed_derivative`], samples (the window has 2m + 1).
-pub const SMOOTHING_HALF_WIDTH: usize = 4;
+pub const SMOOTHING_HALF_WIDTH: usize = 5;
 
 /// Time derivative of uniformly sampled `x` (interval `dt`, s) by a local polynomial fit of
 /// degree [`SMOOTHING_DEGREE`] over 2·[`SMOOTHING_HALF_WIDTH`] + 1 samples (Savitzky–Golay);
@@ -55,7 +56,11 @@ pub fn smoothed_derivative(x: &[f64], dt: f64) -> Vec<f64> {
             // Window start, shifted inside the record; the sample's position in it.
             let start = i.saturating_sub(m).min(n - width);
             let w = &weights[i - start];
-            w.iter().zip(&x[start..start + width]).map(|(a, b)| a * b).sum::<f64>() / dt
+            w.iter()
+                .zip(&x[start..start + width])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                / dt
         })
         .collect()
 }
@@ -344,7 +349,7 @@ mod tests {
         let d = smoothed_derivative(&x, dt);
         for (i, di) in d.iter().enumerate().skip(10).take(480) {
             let exact = w * (w * i as f64 * dt).cos();
-            assert!((di - exact).abs() < 2e-4 * w, "{i}: {di} vs {exact}");
+            assert!((di - exact).abs() < 1e-5 * w, "{i}: {di} vs {exact}");
         }
     }
 

@@ -142,7 +142,9 @@ fn simulate(record: &FlightRecord, theta: &Theta, g: f64) -> Vec<[f64; 6]> {
             psi,
         ]
     };
-    let mut x = [theta[11], theta[12], theta[13], theta[14], theta[15], theta[16]];
+    let mut x = [
+        theta[11], theta[12], theta[13], theta[14], theta[15], theta[16],
+    ];
     let mut out = Vec::with_capacity(n);
     out.push(output(&x));
     let add = |x: &[f64; 6], k: &[f64; 6], h: f64| std::array::from_fn(|j| x[j] + h * k[j]);
@@ -276,7 +278,11 @@ pub fn reconstruct(record: &FlightRecord, options: &CompatibilityOptions) -> Res
             .collect();
         info = DMatrix::from_fn(np, np, |a, b| {
             (0..n)
-                .map(|i| (0..6).map(|k| sens[a][i][k] * sens[b][i][k] / r[k]).sum::<f64>())
+                .map(|i| {
+                    (0..6)
+                        .map(|k| sens[a][i][k] * sens[b][i][k] / r[k])
+                        .sum::<f64>()
+                })
                 .sum()
         });
         let grad = DVector::from_fn(np, |a, _| {
@@ -313,7 +319,9 @@ pub fn reconstruct(record: &FlightRecord, options: &CompatibilityOptions) -> Res
         // Converged when the step is small against the parameters' standard errors.
         let inverse = invert_scaled(&info);
         let small = (0..np).all(|a| {
-            let var = inverse.as_ref().map_or(f64::INFINITY, |m| m[(a, a)].max(0.0));
+            let var = inverse
+                .as_ref()
+                .map_or(f64::INFINITY, |m| m[(a, a)].max(0.0));
             (scale * delta[a]).abs() <= 1e-3 * var.sqrt()
         });
         if !accepted || small {
@@ -381,7 +389,9 @@ fn solve_scaled(m: &DMatrix<f64>, g: &DVector<f64>) -> Option<DVector<f64>> {
 /// M⁻¹ by Cholesky of the Jacobi-scaled matrix.
 fn invert_scaled(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let n = m.nrows();
-    let d: Vec<f64> = (0..n).map(|i| m[(i, i)].max(f64::MIN_POSITIVE).sqrt()).collect();
+    let d: Vec<f64> = (0..n)
+        .map(|i| m[(i, i)].max(f64::MIN_POSITIVE).sqrt())
+        .collect();
     let scaled = DMatrix::from_fn(n, n, |i, j| m[(i, j)] / (d[i] * d[j]));
     let inv = scaled.cholesky()?.inverse();
     Some(DMatrix::from_fn(n, n, |i, j| inv[(i, j)] / (d[i] * d[j])))
@@ -397,8 +407,12 @@ fn corrected(record: &FlightRecord, theta: &Theta) -> FlightRecord {
     shift(&mut c.ax, theta[3]);
     shift(&mut c.ay, theta[4]);
     shift(&mut c.az, theta[5]);
-    c.alpha.iter_mut().for_each(|a| *a = (*a - theta[7]) / (1.0 + theta[6]));
-    c.beta.iter_mut().for_each(|b| *b = (*b - theta[9]) / (1.0 + theta[8]));
+    c.alpha
+        .iter_mut()
+        .for_each(|a| *a = (*a - theta[7]) / (1.0 + theta[6]));
+    c.beta
+        .iter_mut()
+        .for_each(|b| *b = (*b - theta[9]) / (1.0 + theta[8]));
     shift(&mut c.airspeed, theta[10]);
     c
 }

@@ -17,7 +17,10 @@
 //!   R̂_vv(k) = (1/N) Σ_i v(i) v(i + k),
 //! with the lags truncated at [`lag_limit`]: where the residual autocorrelation has stayed
 //! inside the ±2/√N band of white noise for [`QUIET_LAGS`] consecutive lags (the estimate
-//! beyond is noise, and summing it only adds variance). [`Covariance::Ordinary`] gives the
+//! beyond is noise, and summing it only adds variance), tapered by the Bartlett weights
+//! 1 − k/(K + 1) (Newey & West, Econometrica 55, 1987) so that the truncated sum stays
+//! positive semidefinite (an untapered truncation can give negative variances when the
+//! residuals are differentiated noise). [`Covariance::Ordinary`] gives the
 //! uncorrected s²(XᵀX)⁻¹, s² = vᵀv/(N − n).
 
 use nalgebra::{DMatrix, DVector};
@@ -234,7 +237,10 @@ fn coloured_covariance(x: &DMatrix<f64>, ls: &LeastSquares) -> DMatrix<f64> {
     let (n, p) = x.shape();
     let lags = lag_limit(v);
     let r: Vec<f64> = (0..=lags)
-        .map(|k| (k..n).map(|i| v[i] * v[i - k]).sum::<f64>() / n as f64)
+        .map(|k| {
+            let taper = 1.0 - k as f64 / (lags as f64 + 1.0);
+            taper * (k..n).map(|i| v[i] * v[i - k]).sum::<f64>() / n as f64
+        })
         .collect();
     // R̂X column by column (Toeplitz product, O(N·lags) per column).
     let mut rx = DMatrix::zeros(n, p);

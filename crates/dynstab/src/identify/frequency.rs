@@ -34,7 +34,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::coefficients::{MeasuredCoefficients, measured_coefficients, regressor_of, smoothed_derivative};
+use super::coefficients::{
+    MeasuredCoefficients, measured_coefficients, regressor_of, smoothed_derivative,
+};
 use super::equation_error::{
     assemble, coefficients_of, derivatives_of, in_model, least_squares, model_warnings,
 };
@@ -68,7 +70,12 @@ impl Default for FrequencyOptions {
 /// The frequencies (rad/s) of `options` for a record of duration `duration` and interval
 /// `dt`; errors for an invalid band, a band above the Nyquist frequency or a record too short
 /// for its low edge.
-pub fn frequencies(options: &FrequencyOptions, duration: f64, dt: f64, source: &str) -> Result<Vec<f64>> {
+pub fn frequencies(
+    options: &FrequencyOptions,
+    duration: f64,
+    dt: f64,
+    source: &str,
+) -> Result<Vec<f64>> {
     let [lo, hi] = options.band_hz;
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi) {
         return Err(Error::Request(format!(
@@ -112,7 +119,10 @@ pub fn frequencies(options: &FrequencyOptions, duration: f64, dt: f64, source: &
             (0..=count).map(|k| lo + k as f64 * df).collect()
         }
     };
-    Ok(hz.into_iter().map(|f| 2.0 * std::f64::consts::PI * f).collect())
+    Ok(hz
+        .into_iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect())
 }
 
 /// Finite Fourier transforms at a fixed grid of frequencies, by the trapezoidal rule.
@@ -209,11 +219,10 @@ impl Spectra<'_> {
                 let s: Vec<f64> = r.airspeed.iter().map(|v| b / (2.0 * v)).collect();
                 self.transform.of_scaled_derivative(&s, &r.beta, self.dt)
             }
-            Some(name) => self
-                .measured
-                .regressors
-                .get(name)
-                .map_or_else(|| vec![(0.0, 0.0); self.transform.omega.len()], |x| self.transform.of(x)),
+            Some(name) => self.measured.regressors.get(name).map_or_else(
+                || vec![(0.0, 0.0); self.transform.omega.len()],
+                |x| self.transform.of(x),
+            ),
         }
     }
 
@@ -228,13 +237,31 @@ impl Spectra<'_> {
         );
         let r = self.record;
         let (k, length, x): (usize, f64, Vec<f64>) = match name {
-            "Cl" => (0, b, r.p.iter().zip(&r.r).map(|(p, rr)| mp.Ixx * p - mp.Ixz * rr).collect()),
+            "Cl" => (
+                0,
+                b,
+                r.p.iter()
+                    .zip(&r.r)
+                    .map(|(p, rr)| mp.Ixx * p - mp.Ixz * rr)
+                    .collect(),
+            ),
             "Cm" => (1, c, r.q.iter().map(|q| mp.Iyy * q).collect()),
-            "Cn" => (2, b, r.r.iter().zip(&r.p).map(|(rr, p)| mp.Izz * rr - mp.Ixz * p).collect()),
+            "Cn" => (
+                2,
+                b,
+                r.r.iter()
+                    .zip(&r.p)
+                    .map(|(rr, p)| mp.Izz * rr - mp.Ixz * p)
+                    .collect(),
+            ),
             // Invariant: the other names are force coefficients `coefficient` knows.
             _ => return self.transform.of(m.coefficient(name).unwrap_or(&[])),
         };
-        let s: Vec<f64> = m.dynamic_pressure.iter().map(|q| 1.0 / (q * area * length)).collect();
+        let s: Vec<f64> = m
+            .dynamic_pressure
+            .iter()
+            .map(|q| 1.0 / (q * area * length))
+            .collect();
         let coupling = self.transform.of(&m.moment_coupling[k]);
         let acceleration = self.transform.of_scaled_derivative(&s, &x, self.dt);
         coupling
@@ -410,7 +437,10 @@ mod tests {
         // Both sides are trapezoidal sums: they differ by the Euler–Maclaurin end terms
         // (Δt²/12)·|f'| at each end, f = s ẋ e^{−iωt}: about 1e-4 at ω = 3 here.
         for k in 0..2 {
-            assert!((a[k].0 - b[k].0).abs() < 3e-4 && (a[k].1 - b[k].1).abs() < 3e-4, "{a:?} {b:?}");
+            assert!(
+                (a[k].0 - b[k].0).abs() < 3e-4 && (a[k].1 - b[k].1).abs() < 3e-4,
+                "{a:?} {b:?}"
+            );
         }
     }
 }

@@ -70,11 +70,7 @@ pub fn correlation(covariance: &DMatrix<f64>) -> Vec<Vec<f64>> {
             (0..n)
                 .map(|j| {
                     let d = (covariance[(i, i)] * covariance[(j, j)]).sqrt();
-                    if d > 0.0 {
-                        covariance[(i, j)] / d
-                    } else {
-                        0.0
-                    }
+                    if d > 0.0 { covariance[(i, j)] / d } else { 0.0 }
                 })
                 .collect()
         })
@@ -84,7 +80,10 @@ pub fn correlation(covariance: &DMatrix<f64>) -> Vec<Vec<f64>> {
 /// Warnings for estimates the data do not determine: pairs correlated beyond
 /// [`MAX_PAIR_CORRELATION`] and estimates whose standard error exceeds [`MAX_RELATIVE_ERROR`]
 /// of their magnitude.
-pub fn separation_warnings(estimates: &[ParameterEstimate], correlation: &[Vec<f64>]) -> Vec<String> {
+pub fn separation_warnings(
+    estimates: &[ParameterEstimate],
+    correlation: &[Vec<f64>],
+) -> Vec<String> {
     let mut out = Vec::new();
     for i in 0..estimates.len() {
         for j in i + 1..estimates.len() {

@@ -10,6 +10,7 @@ mod f16_support;
 #[allow(dead_code, reason = "write_csv is for the CLI's fit tests")]
 mod fit_support;
 mod harmonic_support;
+mod identify_support;
 mod uvlm_support;
 
 mod aero_tabular;
@@ -35,6 +36,9 @@ mod harmonic_finite_wing;
 mod harmonic_limits;
 mod harmonic_theodorsen;
 mod harmonic_time_marching;
+mod identify_compatibility;
+mod identify_equation_error;
+mod identify_frequency;
 mod interop_read;
 mod lattice_error_estimate;
 mod linear_disturbances;
