@@ -70,7 +70,9 @@ fn flight() -> &'static (tempfile::TempDir, String) {
 fn estimate(doc: &Value, name: &str) -> (f64, f64) {
     let e = &doc["estimates"][name];
     (
-        e["value"].as_f64().unwrap_or_else(|| panic!("{name}: {doc}")),
+        e["value"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name}: {doc}")),
         e["standard_error"].as_f64().unwrap(),
     )
 }
@@ -110,7 +112,10 @@ fn output_error_recovers_the_navion_from_a_designed_and_simulated_flight() {
     assert!((rms / 5.24e-3 - 1.0).abs() < 0.15, "q residual rms {rms}");
     // The identified Navion's modes are there, with its short period.
     let modes = doc["modes"].as_array().unwrap();
-    assert!(modes.iter().any(|m| m["name"] == "short_period"), "{modes:?}");
+    assert!(
+        modes.iter().any(|m| m["name"] == "short_period"),
+        "{modes:?}"
+    );
 }
 
 #[test]
@@ -265,13 +270,25 @@ fn bad_records_are_refused_with_the_problem_named() {
             row[aileron] = "0".into();
         }),
     );
-    id(&f, &[], &["no excitation", "Cl_da", "aileron does not move"]);
+    id(
+        &f,
+        &[],
+        &["no excitation", "Cl_da", "aileron does not move"],
+    );
     // A record too short for the band's low edge.
     let short: String = text.lines().take(201).map(|l| format!("{l}\n")).collect();
     let f = bad("short.csv", short);
-    id(&f, &["--method", "frequency", "--band", "0.1,2"], &["short.csv"]);
+    id(
+        &f,
+        &["--method", "frequency", "--band", "0.1,2"],
+        &["short.csv"],
+    );
     // Options that contradict or name nothing.
     id(flight, &["--free", "Cm_alfa"], &["Cm_alfa"]);
     id(flight, &["--band", "0.1,2"], &["--band"]);
-    id(flight, &["--free", "Cm_alpha", "--fix", "Cm_alpha=-0.5"], &["both --free and --fix"]);
+    id(
+        flight,
+        &["--free", "Cm_alpha", "--fix", "Cm_alpha=-0.5"],
+        &["both --free and --fix"],
+    );
 }

@@ -22,8 +22,7 @@ use crate::identify::frequency::FrequencyOptions;
 use crate::identify::output_error::OutputErrorOptions;
 use crate::identify::{
     Axes, FlightRecord, Identification, Method, ModelStructure, OutputFit, ParameterEstimate,
-    equation_error,
-    frequency, output_error,
+    equation_error, frequency, output_error,
 };
 use crate::io::flight_record::{from_table, parse_column};
 use crate::linear::Mode;
@@ -227,7 +226,9 @@ impl IdentifyRequest {
         for spec in &self.fix {
             let (name, value) = parse_fix(spec)?;
             let slot = a_priori.get_mut(name).ok_or_else(|| {
-                Error::Request(format!("--fix '{spec}': '{name}' is not an [aero] derivative"))
+                Error::Request(format!(
+                    "--fix '{spec}': '{name}' is not an [aero] derivative"
+                ))
             })?;
             *slot = value;
         }
@@ -235,7 +236,12 @@ impl IdentifyRequest {
         if !self.free.is_empty() {
             structure.free = self.free.clone();
         }
-        let fixed: Vec<&str> = self.fix.iter().filter_map(|s| parse_fix(s).ok()).map(|f| f.0).collect();
+        let fixed: Vec<&str> = self
+            .fix
+            .iter()
+            .filter_map(|s| parse_fix(s).ok())
+            .map(|f| f.0)
+            .collect();
         if let Some(both) = structure.free.iter().find(|n| fixed.contains(&n.as_str())) {
             if self.free.is_empty() {
                 structure.free.retain(|n| !fixed.contains(&n.as_str()));
@@ -264,7 +270,11 @@ impl IdentifyRequest {
 
 /// `NAME=VALUE`.
 fn parse_fix(spec: &str) -> Result<(&str, f64)> {
-    let bad = || Error::Request(format!("--fix '{spec}': expected NAME=VALUE, e.g. Cm_alphadot=-4.4"));
+    let bad = || {
+        Error::Request(format!(
+            "--fix '{spec}': expected NAME=VALUE, e.g. Cm_alphadot=-4.4"
+        ))
+    };
     let (name, value) = spec.split_once('=').ok_or_else(bad)?;
     let value: f64 = value.trim().parse().map_err(|_| bad())?;
     if !value.is_finite() {
@@ -284,7 +294,9 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
     let structure = request.structure(&aircraft)?;
     let record = request.read_record()?;
     if request.method != Method::Frequency && !request.band.is_empty() {
-        return Err(Error::Request("--band is an option of --method frequency".into()));
+        return Err(Error::Request(
+            "--band is an option of --method frequency".into(),
+        ));
     }
     let (record, compatibility) = if request.compatibility {
         let c = compatibility::reconstruct(
@@ -321,7 +333,9 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
                 ..FrequencyOptions::default()
             },
         )?,
-        Method::OutputError => output_error_run(request, &record, &aircraft, &structure, &mut notes)?,
+        Method::OutputError => {
+            output_error_run(request, &record, &aircraft, &structure, &mut notes)?
+        }
     };
     let mut identification = identification;
     if identification.responses.is_empty() {
@@ -339,12 +353,19 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
             )),
         }
     }
-    let identified = identified_aircraft(&aircraft, &structure.a_priori, &identification, &record.source)?;
+    let identified = identified_aircraft(
+        &aircraft,
+        &structure.a_priori,
+        &identification,
+        &record.source,
+    )?;
     let report = super::modes::modes_report(&identified, &super::modes::ModesOptions::default());
     let (modes, flying_qualities) = match report {
         Ok(r) => (r.modes, r.flying_qualities),
         Err(e) => {
-            notes.push(format!("the identified model's modes could not be computed: {e}"));
+            notes.push(format!(
+                "the identified model's modes could not be computed: {e}"
+            ));
             (Vec::new(), None)
         }
     };
@@ -372,7 +393,11 @@ pub fn run(request: &IdentifyRequest) -> Result<IdentifyOutcome> {
                 )
             })
             .collect(),
-        parameters: identification.estimates.iter().map(|e| e.name.clone()).collect(),
+        parameters: identification
+            .estimates
+            .iter()
+            .map(|e| e.name.clone())
+            .collect(),
         correlation: identification.correlation.clone(),
         fits: identification.fits.clone(),
         iterations: identification.iterations,

@@ -22,8 +22,8 @@ use rayon::prelude::*;
 
 use super::statistics::{correlation, output_fit, separation_warnings};
 use super::{
-    FlightRecord, Identification, Method, ModelStructure, OutputFit, ParameterEstimate,
-    Response, check_excitation, channel_unit,
+    FlightRecord, Identification, Method, ModelStructure, OutputFit, ParameterEstimate, Response,
+    channel_unit, check_excitation,
 };
 use crate::aero::{Controls, LinearDerivatives};
 use crate::aircraft::Aircraft;
@@ -326,7 +326,12 @@ impl<'a> Problem<'a> {
     }
 
     /// The model's outputs in state `x` at sample `i`.
-    fn outputs_at(&self, body: &RigidBody<LinearDerivatives>, x: &EulerVector, i: usize) -> Vec<f64> {
+    fn outputs_at(
+        &self,
+        body: &RigidBody<LinearDerivatives>,
+        x: &EulerVector,
+        i: usize,
+    ) -> Vec<f64> {
         let state = State::from_vector(&self.with_measured(x, &self.measured[i]));
         let air = body.air_data([state.u, state.v, state.w], state.altitude);
         let controls = self.controls(i, 0.0);
@@ -623,9 +628,9 @@ fn covariance(problem: &Problem, s: &[Outputs], v: &Outputs, r: &[f64]) -> Resul
     let np = m.nrows();
     let d: Vec<f64> = (0..np).map(|i| m[(i, i)].sqrt()).collect();
     let a = DMatrix::from_fn(np, np, |i, j| m[(i, j)] / (d[i] * d[j]));
-    let inv = a
-        .try_inverse()
-        .ok_or_else(|| Error::Numerical("output error: the information matrix is singular".into()))?;
+    let inv = a.try_inverse().ok_or_else(|| {
+        Error::Numerical("output error: the information matrix is singular".into())
+    })?;
     Ok(DMatrix::from_fn(np, np, |i, j| inv[(i, j)] / (d[i] * d[j])))
 }
 
@@ -681,7 +686,12 @@ fn result(
     let fits: Vec<OutputFit> = responses
         .iter()
         .map(|r| {
-            let v: Vec<f64> = r.measured.iter().zip(&r.model).map(|(z, y)| z - y).collect();
+            let v: Vec<f64> = r
+                .measured
+                .iter()
+                .zip(&r.model)
+                .map(|(z, y)| z - y)
+                .collect();
             output_fit(&r.output, &r.unit, &r.measured, &v)
         })
         .collect();

@@ -85,7 +85,10 @@ pub fn correlation(covariance: &DMatrix<f64>) -> Vec<Vec<f64>> {
 /// Warnings for estimates the data do not determine: pairs correlated beyond
 /// [`MAX_PAIR_CORRELATION`] and estimates whose standard error exceeds [`MAX_RELATIVE_ERROR`]
 /// of their magnitude.
-pub fn separation_warnings(estimates: &[ParameterEstimate], correlation: &[Vec<f64>]) -> Vec<String> {
+pub fn separation_warnings(
+    estimates: &[ParameterEstimate],
+    correlation: &[Vec<f64>],
+) -> Vec<String> {
     let mut out = Vec::new();
     for i in 0..estimates.len() {
         for j in i + 1..estimates.len() {

@@ -47,7 +47,9 @@ pub fn parse_column(spec: &str) -> Result<FlightColumn> {
         None => (false, source),
     };
     if source.is_empty() {
-        return Err(Error::Request(format!("--column '{spec}': no source column")));
+        return Err(Error::Request(format!(
+            "--column '{spec}': no source column"
+        )));
     }
     Ok(FlightColumn {
         target: target.to_string(),
@@ -60,7 +62,16 @@ pub fn parse_column(spec: &str) -> Result<FlightColumn> {
 fn is_angular(channel: &str) -> bool {
     matches!(
         channel,
-        "alpha" | "beta" | "phi" | "theta" | "psi" | "p" | "q" | "r" | "elevator" | "aileron"
+        "alpha"
+            | "beta"
+            | "phi"
+            | "theta"
+            | "psi"
+            | "p"
+            | "q"
+            | "r"
+            | "elevator"
+            | "aileron"
             | "rudder"
     )
 }
@@ -68,7 +79,11 @@ fn is_angular(channel: &str) -> bool {
 /// The flight record a table holds, with `columns` mapping foreign names and `angles` the unit
 /// of angles and rates. A missing channel is an error naming it and the columns there are; the
 /// record is validated ([`FlightRecord::validate`]: lengths, finite values, regular time).
-pub fn from_table(table: &Table, columns: &[FlightColumn], angles: AngleUnit) -> Result<FlightRecord> {
+pub fn from_table(
+    table: &Table,
+    columns: &[FlightColumn],
+    angles: AngleUnit,
+) -> Result<FlightRecord> {
     for (i, c) in columns.iter().enumerate() {
         if columns[..i].iter().any(|d| d.target == c.target) {
             return Err(Error::Request(format!(
@@ -95,7 +110,11 @@ pub fn from_table(table: &Table, columns: &[FlightColumn], angles: AngleUnit) ->
             }
             None => return None,
         };
-        let scale = if is_angular(channel) { angles.radians() } else { 1.0 };
+        let scale = if is_angular(channel) {
+            angles.radians()
+        } else {
+            1.0
+        };
         Some(Ok(values.iter().map(|v| sign * scale * v).collect()))
     };
     let require = |channel: &str| -> Result<Vec<f64>> {
@@ -149,7 +168,17 @@ mod tests {
             columns: names
                 .iter()
                 .enumerate()
-                .map(|(j, _)| (0..rows).map(|i| if j == 0 { i as f64 * 0.02 } else { 1.0 + i as f64 * 1e-3 }).collect())
+                .map(|(j, _)| {
+                    (0..rows)
+                        .map(|i| {
+                            if j == 0 {
+                                i as f64 * 0.02
+                            } else {
+                                1.0 + i as f64 * 1e-3
+                            }
+                        })
+                        .collect()
+                })
                 .collect(),
         }
     }
@@ -158,7 +187,10 @@ mod tests {
     fn a_missing_channel_is_named_with_the_columns_there_are() {
         let t = table(&["t", "airspeed"], 30);
         let e = from_table(&t, &[], AngleUnit::Rad).unwrap_err().to_string();
-        assert!(e.contains("flight.csv") && e.contains("missing column 'alpha'"), "{e}");
+        assert!(
+            e.contains("flight.csv") && e.contains("missing column 'alpha'"),
+            "{e}"
+        );
         assert!(e.contains("the file has t, airspeed"), "{e}");
     }
 
@@ -172,6 +204,11 @@ mod tests {
         assert!((r.alpha[0] + 1f64.to_radians()).abs() < 1e-15);
         // Not an angle: airspeed is not converted.
         assert_eq!(r.airspeed[0], 1.0);
-        assert!(parse_column("alfa=AOA").unwrap_err().to_string().contains("unknown target"));
+        assert!(
+            parse_column("alfa=AOA")
+                .unwrap_err()
+                .to_string()
+                .contains("unknown target")
+        );
     }
 }

@@ -676,9 +676,17 @@ pub fn identification_fit(title: &str, t: &[f64], curves: &[FitCurve<'_>]) -> Fi
                 u => (1.0, u.to_string()),
             };
             let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect::<Vec<f64>>();
-            Panel::new(c.output.to_string(), "t (s)", format!("{} ({unit})", c.output))
-                .with(Series::line("measured", t.to_vec(), scaled(c.measured)))
-                .with(Series::line("identified model", t.to_vec(), scaled(c.model)))
+            Panel::new(
+                c.output.to_string(),
+                "t (s)",
+                format!("{} ({unit})", c.output),
+            )
+            .with(Series::line("measured", t.to_vec(), scaled(c.measured)))
+            .with(Series::line(
+                "identified model",
+                t.to_vec(),
+                scaled(c.model),
+            ))
         })
         .collect();
     Figure::new(title.to_string(), panels, 2)

@@ -18,7 +18,14 @@ pub fn navion() -> Aircraft {
 }
 
 /// Sum of sines at distinct harmonics of 1/period, peak about `amplitude` rad.
-pub fn multisine(channel: Channel, harmonics: &[usize], amplitude: f64, period: f64, dt: f64, n: usize) -> TabulatedInput {
+pub fn multisine(
+    channel: Channel,
+    harmonics: &[usize],
+    amplitude: f64,
+    period: f64,
+    dt: f64,
+    n: usize,
+) -> TabulatedInput {
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let a = amplitude / (harmonics.len() as f64).sqrt();
     let values = times
@@ -115,8 +122,19 @@ fn output_error_recovers_the_navion_from_a_noise_free_record() {
     // Noise-free: the only residual is the sensitivities' rounding, so R's floor rules; a
     // tiny noise keeps the weights meaningful.
     let record = noisy(&record, 1e-3, 1);
-    let id = identify(&record, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
-    for e in id.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+    let id = identify(
+        &record,
+        &aircraft,
+        &structure,
+        &start,
+        &OutputErrorOptions::default(),
+    )
+    .unwrap();
+    for e in id
+        .estimates
+        .iter()
+        .filter(|e| !e.name.starts_with("initial_"))
+    {
         let t = truth.get(&e.name).unwrap();
         assert!(
             (e.value - t).abs() < 5e-5 + 1e-4 * t.abs(),
@@ -139,8 +157,19 @@ fn output_error_bounds_are_honest_over_monte_carlo_records() {
     let (mut inside, mut total) = (0, 0);
     for seed in 0..seeds {
         let r = noisy(&record, 1.0, 100 + seed);
-        let id = identify(&r, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
-        for e in id.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+        let id = identify(
+            &r,
+            &aircraft,
+            &structure,
+            &start,
+            &OutputErrorOptions::default(),
+        )
+        .unwrap();
+        for e in id
+            .estimates
+            .iter()
+            .filter(|e| !e.name.starts_with("initial_"))
+        {
             let t = truth.get(&e.name).unwrap();
             total += 1;
             if (e.value - t).abs() <= 2.0 * e.standard_error {

@@ -4,13 +4,14 @@
 //!
 //! Run one file's tests with a filter: `cargo test --release -p dynstab --test it vlm_theory::`.
 
-mod identify_output_error;
 mod avl_support;
 mod f16_support;
+mod identify_output_error;
 // Shared with the CLI's fit tests (its tests/it/main.rs), which alone write CSV records.
 #[allow(dead_code, reason = "write_csv is for the CLI's fit tests")]
 mod fit_support;
 mod harmonic_support;
+mod identify_support;
 mod uvlm_support;
 
 mod aero_tabular;
@@ -36,6 +37,9 @@ mod harmonic_finite_wing;
 mod harmonic_limits;
 mod harmonic_theodorsen;
 mod harmonic_time_marching;
+mod identify_compatibility;
+mod identify_equation_error;
+mod identify_frequency;
 mod interop_read;
 mod lattice_error_estimate;
 mod linear_disturbances;
