@@ -181,3 +181,47 @@ fn output_error_bounds_are_honest_over_monte_carlo_records() {
     eprintln!("output error: {inside} of {total} within 2 standard errors ({fraction:.3})");
     assert!(fraction > 0.88 && fraction <= 1.0, "{fraction}");
 }
+
+#[test]
+fn at_three_times_the_noise_output_error_stays_honest_while_equation_error_is_biased() {
+    use dynstab::identify::equation_error::{Covariance, identify_with};
+    let (record, aircraft) = navion_record(20.0);
+    let truth = *aircraft.aero.linear().unwrap();
+    let structure = ModelStructure::default_for(truth, Axes::Longitudinal);
+    let start = perturbed(&truth, &structure.free, 1.2);
+    let seeds = 12;
+    let (mut inside, mut total) = (0, 0);
+    let mut ee_cl_alpha = Vec::new();
+    let mut ee_se = Vec::new();
+    for seed in 0..seeds {
+        let r = noisy(&record, 3.0, 500 + seed);
+        let oe = identify(&r, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
+        for e in oe.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+            total += 1;
+            if (e.value - truth.get(&e.name).unwrap()).abs() <= 2.0 * e.standard_error {
+                inside += 1;
+            }
+        }
+        let ee = identify_with(&r, &aircraft, &structure, Covariance::Ordinary).unwrap();
+        let e = ee.estimate("CL_alpha").unwrap();
+        ee_cl_alpha.push(e.value);
+        ee_se.push(e.standard_error);
+    }
+    let fraction = inside as f64 / total as f64;
+    let n = ee_cl_alpha.len() as f64;
+    let mean = ee_cl_alpha.iter().sum::<f64>() / n;
+    let sd = (ee_cl_alpha.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let se = ee_se.iter().sum::<f64>() / n;
+    eprintln!(
+        "3x noise: output error {inside}/{total} within 2σ ({fraction:.3}); naive equation error \
+         CL_alpha mean {mean:.4} (truth 4.44), spread {sd:.4}, its own standard error {se:.4}"
+    );
+    // Output error's bounds still cover the truth (Cramér–Rao with the noise estimated).
+    assert!(fraction > 0.85, "{fraction}");
+    // Equation error with noisy α in its regressors is attenuated toward zero (errors in
+    // variables): its mean misses the truth by many times both the spread of the mean and its
+    // own stated standard error.
+    assert!(mean < 4.44, "{mean}");
+    assert!(4.44 - mean > 5.0 * sd / n.sqrt(), "{mean} ± {sd}");
+    assert!(4.44 - mean > 3.0 * se, "bias {} against its standard error {se}", 4.44 - mean);
+}
