@@ -19,6 +19,7 @@
 //! (start values and the values of fixed parameters) through a [`ModelStructure`], and gives an
 //! [`Identification`].
 
+pub mod multisine;
 pub mod statistics;
 
 use serde::{Deserialize, Serialize};
