@@ -8,6 +8,7 @@ mod bode;
 mod conventions;
 mod deprecated;
 mod derivatives;
+mod design_input;
 mod dutch_roll;
 mod export;
 mod fit;
@@ -56,6 +57,9 @@ enum Command {
     DutchRoll(dutch_roll::DutchRollArgs),
     /// Estimate derivatives from forced/free-oscillation records and static sweeps.
     Fit(fit::FitArgs),
+    /// Orthogonal phase-optimised multisine inputs for flight-test identification (CSV for
+    /// simulate --inputs-csv).
+    DesignInput(design_input::DesignInputArgs),
     /// Export an aircraft to JSBSim, AVL or a state-space model (JSON, CSV, MATLAB/Octave).
     Export(export::ExportArgs),
     /// Import another program's output (VSPAERO .stab → aircraft TOML).
@@ -125,6 +129,7 @@ fn main() {
         Command::Bode(args) => bode::run(args),
         Command::DutchRoll(args) => dutch_roll::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::DesignInput(args) => design_input::run(args),
         Command::Export(args) => export::run(args),
         Command::Import(args) => import::run(args),
         Command::Report(args) => report::run(args),

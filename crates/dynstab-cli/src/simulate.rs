@@ -84,6 +84,7 @@ impl RunArgs {
 
 /// Simulate the 6-DOF response to control inputs and wind.
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("seeded").args(["samples", "sensor_noise"]).multiple(true)))]
 pub struct SimulateArgs {
     #[command(flatten)]
     run: RunArgs,
@@ -105,8 +106,16 @@ pub struct SimulateArgs {
     /// report the 5/50/95 % band of the time history (JSON `band`, shaded in --plot).
     #[arg(long, value_name = "N")]
     samples: Option<usize>,
-    /// Seed of the --samples draws (the same seed gives the same band).
-    #[arg(long, default_value_t = 0, requires = "samples")]
+    /// Write the measured flight record instead of the state history to -o: the columns
+    /// `dynstab identify` reads (t, airspeed, alpha, beta, p, q, r, phi, theta, psi, ax, ay, az,
+    /// elevator, aileron, rudder, thrust, altitude; SI, rad) with Gaussian sensor noise. SPEC
+    /// is a number k (k × the default instrumentation noise; 0 for ideal sensors) or
+    /// NAME=SIGMA,... in SI (rad, rad/s, m/s², m/s). See docs/simulate.md, "Sensor noise".
+    #[arg(long, value_name = "SPEC", conflicts_with = "samples")]
+    sensor_noise: Option<String>,
+    /// Seed of the --samples draws and of the --sensor-noise noise (the same seed gives the
+    /// same band, the same record).
+    #[arg(long, default_value_t = 0, requires = "seeded")]
     seed: u64,
 }
 
@@ -119,6 +128,7 @@ impl SimulateArgs {
         SimulateRequest {
             run,
             output_dt: self.output_dt,
+            sensor_noise: self.sensor_noise.clone(),
         }
     }
 }
@@ -148,7 +158,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     spinner.finish_and_clear();
     let outcome = outcome?;
     if let Some(path) = &args.output {
-        csv_out::write_trajectory(path, &inputs, &outcome.written)?;
+        outcome.write_csv(path, &inputs)?;
     }
     if let Some(path) = &args.plot {
         outcome.figure().save_unless_input(path, &inputs)?;

@@ -188,7 +188,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
                 });
                 let inputs = r.run.files();
                 if let Some(path) = outputs.get("output") {
-                    dynstab::io::csv_out::write_trajectory(path, &paths(&inputs), &o.written)?;
+                    o.write_csv(path, &paths(&inputs))?;
                     out.written.push(path.display().to_string());
                 }
                 if let Some(path) = outputs.get("plot") {
@@ -273,6 +273,7 @@ fn dispatch(command: &str, request: Value, outputs: &Outputs) -> dynstab::Result
         ),
         "fit_forced" => typed(request, fit_forced::run, none),
         "fit_free" => typed(request, fit_free::run, none),
+        "design_input" => typed(request, design_input::run, none),
         "fit_static" if outputs.contains_key("write_aero") => typed(
             request,
             fit_static::fitted_aircraft,
@@ -401,6 +402,7 @@ fn default_request(command: &str) -> dynstab::Result<Value> {
         "oscillate" => of::<oscillate::OscillateRequest>(),
         "fit_forced" => of::<fit_forced::FitForcedRequest>(),
         "fit_free" => of::<fit_free::FitFreeRequest>(),
+        "design_input" => of::<design_input::DesignInputRequest>(),
         "fit_static" => of::<fit_static::FitStaticRequest>(),
         "report" => of::<report::ReportRequest>(),
         "export_jsbsim" => of::<export_jsbsim::ExportJsbsimRequest>(),
@@ -434,6 +436,7 @@ const COMMANDS: &[&str] = &[
     "oscillate",
     "fit_forced",
     "fit_free",
+    "design_input",
     "fit_static",
     "report",
     "export_jsbsim",

@@ -67,7 +67,7 @@ def test_unknown_options_wrong_types_and_non_finite_numbers_are_errors():
 
 HOSTILE = [None, -1, 0, 1e308, -1e308, "", "x", "0,0,0", [], [""], {}, True, 10**30]
 FAST = ["trim", "modes", "bode", "dutch_roll", "state_space", "export_jsbsim", "fit_forced", "fit_static", "fit_free",
-        "import_vspaero", "export_avl"]
+        "import_vspaero", "export_avl", "design_input"]
 
 
 @pytest.mark.parametrize("command", FAST)
@@ -75,7 +75,8 @@ def test_no_option_value_makes_anything_but_a_result_or_a_dynstab_error(command)
     base = {"trim": "navion", "modes": "navion", "bode": "navion", "dutch_roll": "navion", "state_space": "navion",
             "export_jsbsim": "navion", "fit_forced": str(EXAMPLES / "data" / "forced-pitch.csv"),
             "fit_static": str(EXAMPLES / "data" / "static-beta.csv"),
-            "fit_free": str(EXAMPLES / "data" / "free-wind-on.csv"), "import_vspaero": "x.stab", "export_avl": "uav"}[command]
+            "fit_free": str(EXAMPLES / "data" / "free-wind-on.csv"), "import_vspaero": "x.stab", "export_avl": "uav",
+            "design_input": ["elevator"]}[command]
     positional = dynstab.POSITIONAL[command]
     outcomes = {"ok": 0, "error": 0}
     for key in dynstab.defaults(command):

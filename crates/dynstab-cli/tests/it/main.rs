@@ -17,6 +17,7 @@ mod avl_run_cli;
 mod bands_cli;
 mod cg_cli;
 mod cli_simulate;
+mod design_input_cli;
 mod command_output_files;
 mod command_output_fits;
 mod command_output_flight;

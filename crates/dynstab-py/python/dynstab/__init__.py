@@ -65,7 +65,7 @@ __all__ = [
     "load_aircraft", "load_geometry", "aircraft_from_geometry", "COMMANDS",
     "trim", "modes", "bode", "simulate", "sweep", "dutch_roll", "derivatives", "geometry", "oscillate",
     "fit_forced", "fit_free", "fit_static", "report", "export_jsbsim", "export_avl",
-    "state_space", "import_vspaero",
+    "state_space", "import_vspaero", "design_input",
 ]
 
 COMMANDS: Tuple[str, ...] = tuple(_native.COMMANDS)
@@ -80,6 +80,7 @@ POSITIONAL: Dict[str, str] = {
     "export_jsbsim": "aircraft", "state_space": "aircraft", "derivatives": "geometry",
     "geometry": "geometry", "oscillate": "geometry", "export_avl": "geometry", "fit_forced": "data",
     "fit_free": "wind_on", "fit_static": "sweep", "import_vspaero": "file",
+    "design_input": "controls",
 }
 
 # The flags that name output files, per command (written by the library, atomically, never
@@ -216,6 +217,7 @@ def _command(command: str, doc: str):
     call.__signature__ = _signature(command)
     cli = "dynstab " + {"dutch_roll": "dutch-roll", "fit_forced": "fit forced",
                         "fit_free": "fit free", "fit_static": "fit static",
+                        "design_input": "design-input",
                         "export_jsbsim": "export jsbsim", "export_avl": "export avl",
                         "state_space": "export state-space",
                         "import_vspaero": "import vspaero"}.get(command, command)
@@ -240,6 +242,7 @@ geometry = _command("geometry", "The summary of a geometry (per surface span, ar
 oscillate = _command("oscillate", "Forced simple-harmonic oscillation in the unsteady vortex lattice: in-phase and out-of-phase derivatives.")
 fit_forced = _command("fit_forced", "Derivatives from a forced-oscillation record (a path or a mapping of column -> 1-D array).")
 fit_free = _command("fit_free", "Yaw damping and stiffness from free-oscillation records (wind on, wind off; paths or mappings).")
+design_input = _command("design_input", "Orthogonal phase-optimised multisine inputs (Morelli 2003) for flight-test identification; output= writes the simulate inputs CSV (degrees).")
 fit_static = _command("fit_static", "Static derivatives from an angle sweep (a path or a mapping of column -> 1-D array).")
 report = _command("report", "The whole stability report: its JSON (to_dict()) and the self-contained HTML page (.html); output= writes it.")
 export_jsbsim = _command("export_jsbsim", "A JSBSim aircraft, trim and 3-2-1-1 script (English units): the files in .files; output= writes them.")

@@ -22,6 +22,7 @@
 //! | `report` | [`report::ReportRequest`] | [`report::StabilityReportRun`] (HTML: `report::html`) |
 //! | `fit forced` | [`fit_forced::FitForcedRequest`] | [`fit_forced::FitForcedOutcome`] |
 //! | `fit free` | [`fit_free::FitFreeRequest`] | [`crate::estimate::free::FreeOscillationResult`] |
+//! | `design-input` | [`design_input::DesignInputRequest`] | [`design_input::DesignInputOutcome`] |
 //! | `fit static` | [`fit_static::FitStaticRequest`] | [`crate::estimate::static_sweep::StaticFit`] |
 //! | `oscillate` | [`oscillate::OscillateRequest`] | [`oscillate::OscillateOutcome`] (`--write-aero`: [`oscillate::unsteady_aircraft`]) |
 //! | `export jsbsim` | [`export_jsbsim::ExportJsbsimRequest`] | [`export_jsbsim::ExportJsbsimOutcome`] |
@@ -58,6 +59,7 @@
 
 pub mod bode;
 pub mod derivatives;
+pub mod design_input;
 pub mod dutch_roll;
 pub mod export_avl;
 pub mod export_jsbsim;

@@ -19,7 +19,10 @@ use crate::dynamics::{
     Attitude, CombinedWind, DegreesOfFreedom, Departure, InputSignal, Integrator, Sample, Stop,
     TabulatedInput, Trajectory,
 };
+use crate::aircraft::{Propulsion, Thrust};
+use crate::dynamics::RigidBody;
 use crate::error::{Error, Result, ResultExt};
+use crate::identify::{CHANNELS, FlightRecord, OPTIONAL_CHANNELS, channel_unit};
 use crate::io::scenario_toml::ScenarioFile;
 use crate::io::wind_spec::parse_wind;
 use crate::limits::Estimate;
@@ -265,6 +268,137 @@ pub struct SimulateRequest {
     /// Interval of the rows kept in [`SimulateOutcome::written`] (the CSV and the plot), s
     /// (default: every step). The summary's peaks are over every step.
     pub output_dt: Option<f64>,
+    /// Write the measured flight record instead of the state history (docs/simulate.md,
+    /// "Sensor noise"): a number k (k × [`DEFAULT_SENSOR_NOISE`]; 0 for ideal sensors) or
+    /// `NAME=SIGMA,...` in SI (rad, rad/s, m/s², m/s; unnamed channels noise-free). The noise
+    /// is drawn from `seed`.
+    pub sensor_noise: Option<String>,
+}
+
+/// The channels of the flight record that sensor noise reaches, in the order the noise is
+/// drawn (the controls, thrust, altitude and time are recorded noise-free).
+pub const NOISY_CHANNELS: [&str; 12] = [
+    "airspeed", "alpha", "beta", "p", "q", "r", "phi", "theta", "psi", "ax", "ay", "az",
+];
+
+/// The standard deviations of `--sensor-noise 1`, SI (m/s, rad, rad/s, m/s²), in
+/// [`NOISY_CHANNELS`]' order: airspeed 0.3 m/s; α, β 0.2°; p, q, r 0.3 °/s; φ, θ, ψ 0.2°;
+/// ax, ay, az 0.05 m/s² (typical of flight-test instrumentation; docs/simulate.md).
+pub const DEFAULT_SENSOR_NOISE: [f64; 12] = [
+    0.3,
+    0.2 * std::f64::consts::PI / 180.0,
+    0.2 * std::f64::consts::PI / 180.0,
+    0.3 * std::f64::consts::PI / 180.0,
+    0.3 * std::f64::consts::PI / 180.0,
+    0.3 * std::f64::consts::PI / 180.0,
+    0.2 * std::f64::consts::PI / 180.0,
+    0.2 * std::f64::consts::PI / 180.0,
+    0.2 * std::f64::consts::PI / 180.0,
+    0.05,
+    0.05,
+    0.05,
+];
+
+/// The standard deviation of each of [`NOISY_CHANNELS`] a `--sensor-noise` SPEC gives: a
+/// number k ≥ 0 scales [`DEFAULT_SENSOR_NOISE`], `NAME=SIGMA,...` names channels (SI, ≥ 0,
+/// each once; the others noise-free).
+pub fn parse_sensor_noise(spec: &str) -> Result<[f64; 12]> {
+    let spec = spec.trim();
+    let bad_sigma = |what: &str, v: f64| {
+        Error::Request(format!(
+            "--sensor-noise: {what} must be a finite number ≥ 0, got {v}"
+        ))
+    };
+    if let Ok(k) = spec.parse::<f64>() {
+        if !(k.is_finite() && k >= 0.0) {
+            return Err(bad_sigma("the scale of the default noise", k));
+        }
+        return Ok(DEFAULT_SENSOR_NOISE.map(|s| s * k));
+    }
+    let mut sigmas = [0.0; 12];
+    let mut named = [false; 12];
+    for part in spec.split(',') {
+        let Some((name, value)) = part.split_once('=') else {
+            return Err(Error::Request(format!(
+                "--sensor-noise: '{part}' is neither a number (a scale of the default noise)                  nor NAME=SIGMA (e.g. alpha=0.0035,q=0.005)"
+            )));
+        };
+        let name = name.trim();
+        let Some(i) = NOISY_CHANNELS.iter().position(|c| *c == name) else {
+            return Err(Error::Request(format!(
+                "--sensor-noise: unknown channel '{name}' (noise goes on {}; controls, thrust,                  altitude and t are recorded noise-free)",
+                NOISY_CHANNELS.join(", ")
+            )));
+        };
+        let sigma: f64 = value.trim().parse().map_err(|_| {
+            Error::Request(format!(
+                "--sensor-noise: {name}={value}: the standard deviation is not a number"
+            ))
+        })?;
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            return Err(bad_sigma(&format!("the standard deviation of {name}"), sigma));
+        }
+        if named[i] {
+            return Err(Error::Request(format!(
+                "--sensor-noise: {name} is named twice"
+            )));
+        }
+        named[i] = true;
+        sigmas[i] = sigma;
+    }
+    Ok(sigmas)
+}
+
+/// Adds Gaussian noise of standard deviation `sigmas` ([`NOISY_CHANNELS`]' order) to a
+/// record, drawn from ChaCha8 seeded by `seed`, channel by channel in that order: the same
+/// seed gives the same record.
+pub fn add_sensor_noise(record: &mut FlightRecord, sigmas: &[f64; 12], seed: u64) {
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for (name, sigma) in NOISY_CHANNELS.iter().zip(sigmas) {
+        if let Some(values) = record.channel_mut(name) {
+            for v in values.iter_mut() {
+                let z: f64 = StandardNormal.sample(&mut rng);
+                *v += sigma * z;
+            }
+        }
+    }
+}
+
+/// The flight record as CSV: the columns of [`crate::identify::CHANNELS`], then `thrust` and
+/// `altitude` when present (SI, rad), every value to 13 significant digits (`{:.12e}`).
+pub fn flight_record_csv(record: &FlightRecord) -> String {
+    let (names, _, values) = record_columns(record);
+    let mut s = names.join(",");
+    s.push('\n');
+    for row in values.chunks(names.len().max(1)) {
+        let cells: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// The record's columns: names, units and the values row-major.
+fn record_columns(record: &FlightRecord) -> (Vec<String>, Vec<String>, Vec<f64>) {
+    let names: Vec<&str> = CHANNELS
+        .iter()
+        .chain(&OPTIONAL_CHANNELS)
+        .copied()
+        .filter(|n| record.channel(n).is_some())
+        .collect();
+    let columns: Vec<&[f64]> = names.iter().filter_map(|n| record.channel(n)).collect();
+    let mut values = Vec::with_capacity(record.len() * names.len());
+    for i in 0..record.len() {
+        values.extend(columns.iter().map(|c| c.get(i).copied().unwrap_or(f64::NAN)));
+    }
+    (
+        names.iter().map(|n| n.to_string()).collect(),
+        names.iter().map(|n| channel_unit(n).to_string()).collect(),
+        values,
+    )
 }
 
 /// A simulation: the rows to write and the summary document.
@@ -287,6 +421,11 @@ pub struct SimulateOutcome {
     /// The percentile band over samples of the derivatives' uncertainty (`samples`), on the
     /// written rows' times.
     pub band: Option<TrajectoryBand>,
+    /// With `sensor_noise`: the measured flight record of the written rows (what the CSV
+    /// holds then) and the standard deviations of its noise ([`NOISY_CHANNELS`]' order).
+    pub record: Option<(FlightRecord, [f64; 12])>,
+    /// The seed of the request (of the band's draws and of the sensor noise).
+    pub seed: u64,
 }
 
 impl SimulateOutcome {
@@ -386,8 +525,22 @@ impl SimulateOutcome {
         (names, units, values)
     }
 
-    /// [`SimulateOutcome::columns`] without the CSV's rounding: every value as computed.
+    /// Writes the CSV `simulate -o` writes: the measured flight record with `sensor_noise`
+    /// ([`flight_record_csv`]), the state history otherwise; atomically, never over one of
+    /// `inputs`.
+    pub fn write_csv(&self, path: &Path, inputs: &[&Path]) -> Result<()> {
+        match &self.record {
+            Some((record, _)) => crate::files::write_text(path, inputs, &flight_record_csv(record)),
+            None => crate::io::csv_out::write_trajectory(path, inputs, &self.written),
+        }
+    }
+
+    /// [`SimulateOutcome::columns`] without the CSV's rounding: every value as computed (the
+    /// flight record's columns with `sensor_noise`).
     pub fn columns_unrounded(&self) -> (Vec<String>, Vec<String>, Vec<f64>) {
+        if let Some((record, _)) = &self.record {
+            return record_columns(record);
+        }
         let names = crate::io::trajectory::HEADER
             .split(',')
             .map(String::from)
@@ -415,6 +568,14 @@ impl CommandOutput for SimulateOutcome {
         if let (Some(band), Some(map)) = (&self.band, value.as_object_mut()) {
             map.insert("band".into(), json_value(band)?);
         }
+        if let (Some((_, sigmas)), Some(map)) = (&self.record, value.as_object_mut()) {
+            let noise: serde_json::Map<String, serde_json::Value> = NOISY_CHANNELS
+                .iter()
+                .zip(sigmas)
+                .map(|(n, s)| (n.to_string(), serde_json::json!(s)))
+                .collect();
+            map.insert("sensor_noise".into(), serde_json::Value::Object(noise));
+        }
         Ok(value)
     }
 
@@ -423,12 +584,32 @@ impl CommandOutput for SimulateOutcome {
     }
 
     fn notes(&self) -> Vec<String> {
-        self.loaded
+        let mut notes: Vec<String> = self
+            .loaded
             .notes
             .iter()
             .chain(&self.notes)
             .cloned()
-            .collect()
+            .collect();
+        if let Some((_, sigmas)) = &self.record {
+            let named: Vec<String> = NOISY_CHANNELS
+                .iter()
+                .zip(sigmas)
+                .filter(|(_, s)| **s > 0.0)
+                .map(|(n, s)| format!("{n} {s:.3e} {}", channel_unit(n)))
+                .collect();
+            notes.push(format!(
+                "--sensor-noise: the CSV holds the measured flight record ({}), noise σ: {}                  (seed {})",
+                CHANNELS.join(","),
+                if named.is_empty() {
+                    "none (ideal sensors)".to_string()
+                } else {
+                    named.join(", ")
+                },
+                self.seed
+            ));
+        }
+        notes
     }
 
     fn warnings(&self) -> Vec<String> {
@@ -439,6 +620,15 @@ impl CommandOutput for SimulateOutcome {
 /// The run's scenario, checked against the caps: the first stage of [`run`], for a caller that
 /// checks its output files before the run starts.
 pub fn prepare(request: &SimulateRequest) -> Result<PreparedRun> {
+    if let Some(spec) = &request.sensor_noise {
+        parse_sensor_noise(spec)?;
+        if request.run.samples.is_some() {
+            return Err(Error::Request(
+                "--sensor-noise (a measured flight record of one run) and --samples (a band                  over many runs) cannot be combined"
+                    .into(),
+            ));
+        }
+    }
     if let Some(dt) = request.output_dt
         && !(dt.is_finite() && dt > 0.0)
     {
@@ -525,6 +715,15 @@ pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<
         Some(n) => Some(run_band(&scenario, &written, n, request.run.seed)?),
         None => None,
     };
+    let record = match &request.sensor_noise {
+        Some(spec) => {
+            let sigmas = parse_sensor_noise(spec)?;
+            let mut record = measured_record(&scenario, &result, &written, request.output_dt);
+            add_sensor_noise(&mut record, &sigmas, request.run.seed);
+            Some((record, sigmas))
+        }
+        None => None,
+    };
     let result = RunResult {
         trajectory: written.clone(),
         ..result
@@ -537,6 +736,8 @@ pub fn run_prepared(request: &SimulateRequest, prepared: PreparedRun) -> Result<
         summary,
         notes,
         band,
+        record,
+        seed: request.run.seed,
     })
 }
 
@@ -557,6 +758,34 @@ fn run_band(
         })
     })
     .context_with(|| format!("the band of '{}' over its uncertainty", ac.name))
+}
+
+/// The ideal-sensor record of the written rows ([`FlightRecord::from_samples`]) on the body
+/// the run flew: its base thrust is the trim's (simple propulsion from trim), the constant
+/// thrust, or zero with an engine model, as `Scenario::run_streaming` builds it. With
+/// `output_dt`, a last row off the output grid (kept for the summary) is left out, so the
+/// record's sampling is regular.
+fn measured_record(
+    scenario: &Scenario,
+    result: &RunResult,
+    written: &Trajectory,
+    output_dt: Option<f64>,
+) -> FlightRecord {
+    let ac = &scenario.aircraft;
+    let base_thrust = match (&result.trim, &ac.propulsion) {
+        (_, Propulsion::Model(_)) => 0.0,
+        (Some(t), Propulsion::Simple(_)) => t.thrust,
+        (None, Propulsion::Simple(Thrust::Constant(thrust))) => *thrust,
+        (None, Propulsion::Simple(Thrust::Trim)) => 0.0,
+    };
+    let body = RigidBody::new(ac, ac.aero.clone(), base_thrust);
+    let mut samples: &[Sample] = &written.samples;
+    if let (Some(dt), [.., a, b]) = (output_dt, samples)
+        && ((b.t - a.t) - dt).abs() > crate::identify::MAX_STEP_IRREGULARITY * dt
+    {
+        samples = &samples[..samples.len() - 1];
+    }
+    FlightRecord::from_samples(&body, samples)
 }
 
 /// Runs `dynstab simulate`.

@@ -13,6 +13,7 @@
 //! | [`scenario_toml`] | the simulation scenario TOML |
 //! | [`table`] | numeric CSV records (time histories, sweeps) |
 //! | [`inputs_csv`] | control time series CSV |
+//! | [`multisine_csv`] | a designed multisine input as control time series CSV |
 //! | [`trajectory`] | simulated trajectory CSV |
 //! | [`su2`] | SU2 `history.csv` and configuration (motion) |
 //! | [`fluent`] | ANSYS Fluent report files `.out` |
@@ -37,6 +38,7 @@ pub mod geometry_toml;
 pub mod history_csv;
 pub mod inputs_csv;
 pub mod jsbsim;
+pub mod multisine_csv;
 pub mod scenario_toml;
 pub mod state_space;
 pub mod study_table;

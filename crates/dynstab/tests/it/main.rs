@@ -28,6 +28,7 @@ mod fit_records_in_memory;
 mod fit_static;
 mod fuzz_regressions;
 mod geometry_input;
+mod identify_multisine;
 mod geometry_summary;
 mod geometry_transform;
 mod harmonic_estimate;

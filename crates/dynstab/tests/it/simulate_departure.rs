@@ -82,6 +82,7 @@ fn simulate_starts_from_trim_unless_told_not_to() {
     let req = SimulateRequest {
         run: request("seed2-fighter", &["elevator:3211:6:1"], 20.0),
         output_dt: Some(0.05),
+        sensor_noise: None,
     };
     let out = simulate::run(&req).unwrap();
     let s = &out.summary;
@@ -152,6 +153,7 @@ fn the_attitude_is_a_quaternion_unless_asked_and_lateral_runs_use_euler() {
     let out = simulate::run(&SimulateRequest {
         run: request("navion", &["aileron:doublet:2:1"], 2.0),
         output_dt: None,
+        sensor_noise: None,
     })
     .unwrap();
     assert_eq!(out.summary.attitude, "quaternion");
@@ -160,6 +162,7 @@ fn the_attitude_is_a_quaternion_unless_asked_and_lateral_runs_use_euler() {
     let out = simulate::run(&SimulateRequest {
         run: lateral.clone(),
         output_dt: None,
+        sensor_noise: None,
     })
     .unwrap();
     assert_eq!(out.summary.attitude, "euler");
@@ -167,6 +170,7 @@ fn the_attitude_is_a_quaternion_unless_asked_and_lateral_runs_use_euler() {
     let e = simulate::run(&SimulateRequest {
         run: lateral,
         output_dt: None,
+        sensor_noise: None,
     })
     .unwrap_err()
     .to_string();
@@ -186,11 +190,13 @@ fn a_decimated_run_keeps_only_its_rows_and_its_peaks_are_over_every_step() {
     let every = simulate::run(&SimulateRequest {
         run: run.clone(),
         output_dt: None,
+        sensor_noise: None,
     })
     .unwrap();
     let thin = simulate::run(&SimulateRequest {
         run,
         output_dt: Some(10.0),
+        sensor_noise: None,
     })
     .unwrap();
     // 20,001 steps, 21 rows kept (0, 10, …, 200 s), and only those are held.
@@ -219,6 +225,7 @@ fn a_decimated_run_keeps_only_its_rows_and_its_peaks_are_over_every_step() {
     let e = simulate::prepare(&SimulateRequest {
         run: request("navion", &[], 1.0),
         output_dt: Some(0.0),
+        sensor_noise: None,
     })
     .unwrap_err()
     .to_string();
