@@ -157,6 +157,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let outcome = simulate::run_prepared(&request, prepared);
     spinner.finish_and_clear();
     let outcome = outcome?;
+    print_notes(&outcome.sensor_noise_note().into_iter().collect::<Vec<_>>());
     if let Some(path) = &args.output {
         outcome.write_csv(path, &inputs)?;
     }

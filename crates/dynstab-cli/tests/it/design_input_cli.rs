@@ -88,9 +88,15 @@ fn a_designed_input_flies_and_gives_a_noisy_record_of_the_requested_noise() {
     let noisy = fly("1", "7", "noisy.csv");
     let ideal = fly("0", "7", "ideal.csv");
     let again = fly("1", "7", "again.csv");
-    assert_eq!(std::fs::read(&noisy).unwrap(), std::fs::read(&again).unwrap());
+    assert_eq!(
+        std::fs::read(&noisy).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
     let other = fly("1", "8", "other.csv");
-    assert_ne!(std::fs::read(&noisy).unwrap(), std::fs::read(&other).unwrap());
+    assert_ne!(
+        std::fs::read(&noisy).unwrap(),
+        std::fs::read(&other).unwrap()
+    );
 
     let (h, n) = read_csv(&noisy);
     let (hi, i) = read_csv(&ideal);
@@ -112,7 +118,10 @@ fn a_designed_input_flies_and_gives_a_noisy_record_of_the_requested_noise() {
             .collect();
         let s = sd(&noise);
         // 1001 samples: the sample sd is within ±2.2 % (1σ) of σ, so 10 % is 4.5σ.
-        assert!((s / sigma - 1.0).abs() < 0.1, "{name}: sd {s} for σ {sigma}");
+        assert!(
+            (s / sigma - 1.0).abs() < 0.1,
+            "{name}: sd {s} for σ {sigma}"
+        );
     }
     for name in ["elevator", "thrust", "altitude", "t"] {
         assert_eq!(column(&h, &n, name), column(&hi, &i, name), "{name}");
@@ -133,9 +142,17 @@ fn a_designed_input_flies_and_gives_a_noisy_record_of_the_requested_noise() {
     let g = 9.80665;
     let theta = column(&hi, &i, "theta")[0];
     let [ax, ay, az] = ["ax", "ay", "az"].map(|c| column(&hi, &i, c)[0]);
-    assert!((ax - g * theta.sin()).abs() < 1e-6 * g, "{ax} {}", g * theta.sin());
+    assert!(
+        (ax - g * theta.sin()).abs() < 1e-6 * g,
+        "{ax} {}",
+        g * theta.sin()
+    );
     assert!(ay.abs() < 1e-6 * g, "{ay}");
-    assert!((az + g * theta.cos()).abs() < 1e-6 * g, "{az} {}", -g * theta.cos());
+    assert!(
+        (az + g * theta.cos()).abs() < 1e-6 * g,
+        "{az} {}",
+        -g * theta.cos()
+    );
 }
 
 #[test]
@@ -185,39 +202,81 @@ fn bad_requests_are_refused_naming_the_problem() {
         &["simulate", "navion", "--sensor-noise", "elevator=0.1"],
         &["unknown channel 'elevator'", "noise-free"],
     );
-    fails(&["simulate", "navion", "--sensor-noise", "nan"], &["--sensor-noise"]);
+    fails(
+        &["simulate", "navion", "--sensor-noise", "nan"],
+        &["--sensor-noise"],
+    );
     // With --samples, and in sweep: usage errors (exit 2).
     let (code, _, err) = run(&[
-        "simulate", "navion", "--samples", "5", "--sensor-noise", "1",
+        "simulate",
+        "navion",
+        "--samples",
+        "5",
+        "--sensor-noise",
+        "1",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--sensor-noise") && err.contains("--samples"), "{err}");
+    assert!(
+        err.contains("--sensor-noise") && err.contains("--samples"),
+        "{err}"
+    );
     let (code, _, err) = run(&[
-        "sweep", "navion", "--param", "Cm_q=-10,-9", "--sensor-noise", "1",
+        "sweep",
+        "navion",
+        "--param",
+        "Cm_q=-10,-9",
+        "--sensor-noise",
+        "1",
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--sensor-noise"), "{err}");
     let base = [
-        "design-input", "--controls", "elevator,aileron", "--band", "0.1,2", "--period", "20",
+        "design-input",
+        "--controls",
+        "elevator,aileron",
+        "--band",
+        "0.1,2",
+        "--period",
+        "20",
     ];
     let with = |extra: &[&'static str]| {
         let mut a = base.to_vec();
         a.extend_from_slice(extra);
         a
     };
-    fails(&with(&["--amplitude", "2"]), &["1 amplitudes for 2 controls"]);
-    fails(&with(&["--amplitude", "2,2", "--dt", "0.2"]), &["too coarse", "0.125000 s"]);
+    fails(
+        &with(&["--amplitude", "2"]),
+        &["1 amplitudes for 2 controls"],
+    );
+    fails(
+        &with(&["--amplitude", "2,2", "--dt", "0.2"]),
+        &["too coarse", "0.125000 s"],
+    );
     fails(
         &[
-            "design-input", "--controls", "elevator,flap", "--band", "0.1,2", "--period", "20",
-            "--amplitude", "2,2",
+            "design-input",
+            "--controls",
+            "elevator,flap",
+            "--band",
+            "0.1,2",
+            "--period",
+            "20",
+            "--amplitude",
+            "2,2",
         ],
         &["unknown control 'flap'"],
     );
     fails(
         &[
-            "design-input", "--controls", "elevator", "--band", "0.1,0.2", "--period", "5",
-            "--amplitude", "2",
+            "design-input",
+            "--controls",
+            "elevator",
+            "--band",
+            "0.1,0.2",
+            "--period",
+            "5",
+            "--amplitude",
+            "2",
         ],
         &["holds 1 harmonics", "period at least 10.000000 s"],
     );

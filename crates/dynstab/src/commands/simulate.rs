@@ -10,6 +10,8 @@ use serde::{Deserialize, Serialize};
 use super::input::{AircraftInput, LoadedAircraft};
 use super::{CommandOutput, LimitsRequest, json_value};
 use crate::aircraft::Aircraft;
+use crate::aircraft::{Propulsion, Thrust};
+use crate::dynamics::RigidBody;
 use crate::dynamics::ensemble::{
     BAND_CHANNELS, MemberEnd, TrajectoryBand, check_band_request, sample_derivative_sets,
     trajectory_band,
@@ -19,8 +21,6 @@ use crate::dynamics::{
     Attitude, CombinedWind, DegreesOfFreedom, Departure, InputSignal, Integrator, Sample, Stop,
     TabulatedInput, Trajectory,
 };
-use crate::aircraft::{Propulsion, Thrust};
-use crate::dynamics::RigidBody;
 use crate::error::{Error, Result, ResultExt};
 use crate::identify::{CHANNELS, FlightRecord, OPTIONAL_CHANNELS, channel_unit};
 use crate::io::scenario_toml::ScenarioFile;
@@ -336,7 +336,10 @@ pub fn parse_sensor_noise(spec: &str) -> Result<[f64; 12]> {
             ))
         })?;
         if !(sigma.is_finite() && sigma >= 0.0) {
-            return Err(bad_sigma(&format!("the standard deviation of {name}"), sigma));
+            return Err(bad_sigma(
+                &format!("the standard deviation of {name}"),
+                sigma,
+            ));
         }
         if named[i] {
             return Err(Error::Request(format!(
@@ -392,7 +395,11 @@ fn record_columns(record: &FlightRecord) -> (Vec<String>, Vec<String>, Vec<f64>)
     let columns: Vec<&[f64]> = names.iter().filter_map(|n| record.channel(n)).collect();
     let mut values = Vec::with_capacity(record.len() * names.len());
     for i in 0..record.len() {
-        values.extend(columns.iter().map(|c| c.get(i).copied().unwrap_or(f64::NAN)));
+        values.extend(
+            columns
+                .iter()
+                .map(|c| c.get(i).copied().unwrap_or(f64::NAN)),
+        );
     }
     (
         names.iter().map(|n| n.to_string()).collect(),
@@ -525,6 +532,29 @@ impl SimulateOutcome {
         (names, units, values)
     }
 
+    /// The note on the measured flight record the CSV holds with `sensor_noise` (its columns
+    /// and noise), `None` without it.
+    pub fn sensor_noise_note(&self) -> Option<String> {
+        let (_, sigmas) = self.record.as_ref()?;
+        let named: Vec<String> = NOISY_CHANNELS
+            .iter()
+            .zip(sigmas)
+            .filter(|(_, s)| **s > 0.0)
+            .map(|(n, s)| format!("{n} {s:.3e} {}", channel_unit(n)))
+            .collect();
+        Some(format!(
+            "--sensor-noise: the CSV holds the measured flight record ({}), noise σ: {} \
+             (seed {})",
+            CHANNELS.join(","),
+            if named.is_empty() {
+                "none (ideal sensors)".to_string()
+            } else {
+                named.join(", ")
+            },
+            self.seed
+        ))
+    }
+
     /// Writes the CSV `simulate -o` writes: the measured flight record with `sensor_noise`
     /// ([`flight_record_csv`]), the state history otherwise; atomically, never over one of
     /// `inputs`.
@@ -591,24 +621,7 @@ impl CommandOutput for SimulateOutcome {
             .chain(&self.notes)
             .cloned()
             .collect();
-        if let Some((_, sigmas)) = &self.record {
-            let named: Vec<String> = NOISY_CHANNELS
-                .iter()
-                .zip(sigmas)
-                .filter(|(_, s)| **s > 0.0)
-                .map(|(n, s)| format!("{n} {s:.3e} {}", channel_unit(n)))
-                .collect();
-            notes.push(format!(
-                "--sensor-noise: the CSV holds the measured flight record ({}), noise σ: {}                  (seed {})",
-                CHANNELS.join(","),
-                if named.is_empty() {
-                    "none (ideal sensors)".to_string()
-                } else {
-                    named.join(", ")
-                },
-                self.seed
-            ));
-        }
+        notes.extend(self.sensor_noise_note());
         notes
     }
 

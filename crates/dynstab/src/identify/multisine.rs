@@ -511,11 +511,8 @@ impl UnitSignal {
                 for step in [delta, -delta] {
                     let p = phases[j] + step;
                     let (ds, dc) = (p.cos() - phases[j].cos(), p.sin() - phases[j].sin());
-                    for (((t, u), s), c) in trial
-                        .iter_mut()
-                        .zip(&u)
-                        .zip(&self.sin[j])
-                        .zip(&self.cos[j])
+                    for (((t, u), s), c) in
+                        trial.iter_mut().zip(&u).zip(&self.sin[j]).zip(&self.cos[j])
                     {
                         *t = u + s * ds + c * dc;
                     }

@@ -51,17 +51,29 @@ fn each_control_of_many_harmonics_has_a_peak_factor_under_1_1() {
         );
         // Independently: RPF of the signal sampled densely, (max − min)/(2√2 rms).
         let n = 200_000;
-        let u: Vec<f64> = (0..n).map(|i| c.value(d.period * i as f64 / n as f64)).collect();
-        let (lo, hi) = u.iter().fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+        let u: Vec<f64> = (0..n)
+            .map(|i| c.value(d.period * i as f64 / n as f64))
+            .collect();
+        let (lo, hi) = u
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
         let rms = (u.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
         let rpf = (hi - lo) / (2.0 * 2f64.sqrt() * rms);
-        assert!((rpf - c.relative_peak_factor).abs() < 2e-6, "{rpf} {}", c.relative_peak_factor);
+        assert!(
+            (rpf - c.relative_peak_factor).abs() < 2e-6,
+            "{rpf} {}",
+            c.relative_peak_factor
+        );
         assert!((rms - c.rms).abs() < 1e-9 * c.rms, "{rms} {}", c.rms);
     }
     // Five harmonics on one control (1–5 × 0.2 Hz) also meets it.
     let one = design(&[Channel::Rudder], [0.2, 1.0], 5.0, &[0.05]).unwrap();
     assert_eq!(one.controls[0].harmonics.len(), 5);
-    assert!(one.controls[0].relative_peak_factor < 1.1, "{}", one.controls[0].relative_peak_factor);
+    assert!(
+        one.controls[0].relative_peak_factor < 1.1,
+        "{}",
+        one.controls[0].relative_peak_factor
+    );
 }
 
 #[test]
@@ -91,10 +103,19 @@ fn the_spectrum_is_only_at_the_assigned_harmonics_inside_the_band() {
             .filter(|(k, _)| !c.harmonics.contains(k))
             .map(|(_, p)| p)
             .sum();
-        assert!(outside / total < 1e-20, "{}: {:e}", c.control.name(), outside / total);
+        assert!(
+            outside / total < 1e-20,
+            "{}: {:e}",
+            c.control.name(),
+            outside / total
+        );
         // A flat spectrum: every assigned harmonic has the same power.
         let p0 = power[c.harmonics[0]];
-        assert!(c.harmonics.iter().all(|&k| (power[k] - p0).abs() < 1e-9 * p0));
+        assert!(
+            c.harmonics
+                .iter()
+                .all(|&k| (power[k] - p0).abs() < 1e-9 * p0)
+        );
         for &k in &c.harmonics {
             let f = k as f64 / d.period;
             assert!((0.1 - 1e-12..=2.0 + 1e-12).contains(&f), "{f}");
@@ -135,31 +156,61 @@ fn refused(result: dynstab::Result<MultisineDesign>, needles: &[&str]) {
 #[test]
 fn a_bad_design_is_refused_naming_the_problem() {
     let a = [0.03];
-    refused(design(&[Channel::Elevator], [0.1, 2.0], 0.0, &a), &["--period", "positive"]);
-    refused(design(&[Channel::Elevator], [0.1, 2.0], f64::NAN, &a), &["--period"]);
-    refused(design(&[Channel::Elevator], [2.0, 0.1], 20.0, &a), &["--band", "F_LO < F_HI"]);
-    refused(design(&[Channel::Elevator], [-0.1, 2.0], 20.0, &a), &["--band", "0 ≤ F_LO"]);
+    refused(
+        design(&[Channel::Elevator], [0.1, 2.0], 0.0, &a),
+        &["--period", "positive"],
+    );
+    refused(
+        design(&[Channel::Elevator], [0.1, 2.0], f64::NAN, &a),
+        &["--period"],
+    );
+    refused(
+        design(&[Channel::Elevator], [2.0, 0.1], 20.0, &a),
+        &["--band", "F_LO < F_HI"],
+    );
+    refused(
+        design(&[Channel::Elevator], [-0.1, 2.0], 20.0, &a),
+        &["--band", "0 ≤ F_LO"],
+    );
     // 0.1–0.3 Hz at T = 10 s: k = 1, 2, 3; three controls need 6. The count rises where
     // k/T reaches 0.3 Hz, T = k/0.3: at k = 7 (23.3 s) the band holds k = 3 … 7, five; at
     // k = 8 (26.7 s) it holds 3 … 8, six.
     refused(
         design(&SURFACES, [0.1, 0.3], 10.0, &[0.03; 3]),
-        &["holds 3 harmonics", "at least 6", "period at least 26.666667 s"],
+        &[
+            "holds 3 harmonics",
+            "at least 6",
+            "period at least 26.666667 s",
+        ],
     );
     refused(
         design(&SURFACES, [0.1, 2.0], 20.0, &[0.03; 2]),
         &["2 amplitudes for 3 controls"],
     );
     refused(
-        design(&[Channel::Elevator, Channel::Elevator], [0.1, 2.0], 20.0, &[0.03; 2]),
+        design(
+            &[Channel::Elevator, Channel::Elevator],
+            [0.1, 2.0],
+            20.0,
+            &[0.03; 2],
+        ),
         &["elevator is named twice"],
     );
-    refused(design(&[Channel::Throttle], [0.1, 2.0], 20.0, &a), &["throttle", "surfaces"]);
-    refused(design(&[Channel::Rudder], [0.1, 2.0], 20.0, &[-1.0]), &["rudder's amplitude"]);
+    refused(
+        design(&[Channel::Throttle], [0.1, 2.0], 20.0, &a),
+        &["throttle", "surfaces"],
+    );
+    refused(
+        design(&[Channel::Rudder], [0.1, 2.0], 20.0, &[-1.0]),
+        &["rudder's amplitude"],
+    );
     // dt: 2 Hz needs dt ≤ 1/(4·2) = 0.125 s.
     let d = design(&[Channel::Elevator], [0.1, 2.0], 20.0, &a).unwrap();
     let e = d.sample(0.2, 1).unwrap_err().to_string();
-    assert!(e.contains("too coarse") && e.contains("at most 0.125000 s"), "{e}");
+    assert!(
+        e.contains("too coarse") && e.contains("at most 0.125000 s"),
+        "{e}"
+    );
     let e = d.sample(0.03, 1).unwrap_err().to_string();
     assert!(e.contains("does not divide the period"), "{e}");
     assert!(d.sample(0.125, 1).is_ok());
