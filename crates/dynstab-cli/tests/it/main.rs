@@ -21,6 +21,7 @@ mod command_output_files;
 mod command_output_fits;
 mod command_output_flight;
 mod commands_from_json;
+mod design_input_cli;
 mod diagnostics_stderr;
 mod error_estimate_cli;
 mod fit_cli;

@@ -23,6 +23,7 @@ pub mod coefficients;
 pub mod compatibility;
 pub mod equation_error;
 pub mod frequency;
+pub mod multisine;
 pub mod output_error;
 pub mod statistics;
 

@@ -40,6 +40,7 @@ mod harmonic_time_marching;
 mod identify_compatibility;
 mod identify_equation_error;
 mod identify_frequency;
+mod identify_multisine;
 mod interop_read;
 mod lattice_error_estimate;
 mod linear_disturbances;
