@@ -25,6 +25,10 @@ pub struct ReportArgs {
     /// Unit of the records' angle columns.
     #[arg(long, value_enum, default_value = "deg")]
     pub record_angles: UnitArg,
+    /// Flight-test record (dynstab identify's CSV): adds the identification by output error,
+    /// measured against identified responses, residuals and the estimates with their bounds.
+    #[arg(long, value_name = "FLIGHT.csv")]
+    pub flight: Option<PathBuf>,
     /// Output HTML file.
     #[arg(short = 'o', long = "output", default_value = "report.html")]
     pub output: PathBuf,
@@ -40,6 +44,7 @@ impl ReportArgs {
             grading: self.grading.request(),
             record: self.records.clone(),
             record_angles: self.record_angles.into(),
+            flight: self.flight.clone(),
             uncertainty: self.samples.request(),
         }
     }

@@ -292,3 +292,34 @@ fn bad_records_are_refused_with_the_problem_named() {
         &["both --free and --fix"],
     );
 }
+
+#[test]
+fn report_flight_adds_the_identification_with_its_bounds_and_figures() {
+    let (dir, flight) = flight();
+    let page = dir.path().join("report.html");
+    let (code, out, err) = cli_support::run(&[
+        "report",
+        "navion",
+        "--flight",
+        flight,
+        "-o",
+        path_str(&page),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let html = std::fs::read_to_string(&page).unwrap();
+    let start = html.find("<section id=\"flight\">").expect("flight section");
+    let section = &html[start..start + html[start..].find("</section>").unwrap()];
+    for name in ["Cm_alpha", "Cl_p", "Cn_r"] {
+        assert!(
+            section.contains(&format!("data-estimate=\"{name}\"")),
+            "{name} not in the estimates table"
+        );
+    }
+    assert!(section.contains("flight-fit") && section.contains("flight-residuals"));
+    // The page's JSON carries the same document `identify --json` gives.
+    let json_start = html.find("id=\"dynstab-data\">").unwrap() + "id=\"dynstab-data\">".len();
+    let json_end = json_start + html[json_start..].find("</script>").unwrap();
+    let data: Value = serde_json::from_str(&html[json_start..json_end].replace("<\\/", "</")).unwrap();
+    let direct = json(&["identify", flight, "--aircraft", "navion", "--json"]);
+    assert_eq!(data["flight"]["estimates"], direct["estimates"]);
+}

@@ -144,7 +144,7 @@ impl From<&Compatibility> for CompatibilitySummary {
 }
 
 /// The result of `dynstab identify` (`--json`).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IdentifyDocument {
     /// The aircraft's name.
     pub aircraft: String,
@@ -633,6 +633,42 @@ fn mode_line(m: &Mode) -> String {
 }
 
 impl IdentifyOutcome {
+    /// The residuals (measured − identified), one panel per output.
+    pub fn residual_figure(&self) -> crate::report::figure::Figure {
+        let residuals: Vec<(String, String, Vec<f64>)> = self
+            .identification
+            .responses
+            .iter()
+            .map(|r| {
+                let v = r.measured.iter().zip(&r.model).map(|(z, y)| z - y).collect();
+                (r.output.clone(), r.unit.clone(), v)
+            })
+            .collect();
+        let zeros = vec![0.0; self.record.len()];
+        let curves: Vec<crate::report::figures::FitCurve<'_>> = residuals
+            .iter()
+            .map(|(o, u, v)| crate::report::figures::FitCurve {
+                output: o,
+                unit: u,
+                measured: v,
+                model: &zeros,
+            })
+            .collect();
+        let mut fig = crate::report::figures::identification_fit(
+            &format!("{}: residuals", self.document.aircraft),
+            &self.record.t,
+            &curves,
+        );
+        for panel in &mut fig.panels {
+            // The second series is the zero line: residuals, not a model.
+            panel.series.truncate(1);
+            if let Some(s) = panel.series.first_mut() {
+                s.label = "measured − identified".into();
+            }
+        }
+        fig
+    }
+
     /// Measured against identified responses, one panel per output (`--plot`).
     pub fn fit_figure(&self) -> crate::report::figure::Figure {
         let curves: Vec<crate::report::figures::FitCurve<'_>> = self

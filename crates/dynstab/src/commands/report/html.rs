@@ -30,7 +30,7 @@ use crate::report::three_view::{ThreeView, ThreeViewOptions};
 use crate::report::{figures, span_loading, time_history, view3d};
 
 /// The sections of the page: (id, title), in order.
-pub const SECTIONS: [(&str, &str); 13] = [
+pub const SECTIONS: [(&str, &str); 14] = [
     ("geometry", "Geometry"),
     ("aircraft", "Aircraft and condition"),
     ("derivatives", "Derivatives"),
@@ -42,6 +42,7 @@ pub const SECTIONS: [(&str, &str); 13] = [
     ("gust", "Lateral gust"),
     ("dutch-roll", "Dutch roll under a crosswind step"),
     ("records", "Records"),
+    ("flight", "Flight-test identification"),
     ("conventions", "Conventions"),
     ("data", "Data (JSON)"),
 ];
@@ -830,6 +831,7 @@ pub fn stability_report_html(run: &StabilityReportRun) -> Result<String> {
     html.push_str("</section>\n");
 
     records_section(&mut html, run)?;
+    flight_section(&mut html, run)?;
 
     open_section(&mut html, "conventions");
     html.push_str(&markdown::to_html(CONVENTIONS));
@@ -923,6 +925,68 @@ fn summary_caption(s: &SimulationSummary) -> String {
         num(s.final_airspeed_m_s),
         num(s.final_altitude_m)
     )
+}
+
+/// The identification of `--flight`: the estimates with their bounds, the fits, measured
+/// against identified responses and the residuals.
+fn flight_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {
+    open_section(html, "flight");
+    let Some(outcome) = &run.flight else {
+        html.push_str("<p>No flight record given (<code>--flight flight.csv</code> adds the identification of the derivatives from it: docs/identify.md).</p>\n</section>\n");
+        return Ok(());
+    };
+    let d = &outcome.document;
+    let _ = writeln!(
+        html,
+        "<p>{} from <code>{}</code>: {} samples over {} s, {} iterations. Standard errors are Cramér–Rao bounds (output error) or least-squares errors (equation error).</p>",
+        escape(super::super::identify::method_name(d.method)),
+        escape(&d.record.source),
+        d.record.samples,
+        num(d.record.duration_s),
+        d.iterations
+    );
+    html.push_str("<table class=\"estimates\">\n<tr><th>parameter</th><th>estimate</th><th>std error</th><th>start</th></tr>\n");
+    for name in &d.parameters {
+        let e = &d.estimates[name];
+        let _ = writeln!(
+            html,
+            "<tr data-estimate=\"{0}\"><td>{0}</td><td class=\"num\">{1}</td><td class=\"num\">{2}</td><td class=\"num\">{3}</td></tr>",
+            escape(name),
+            num(e.value),
+            num(e.standard_error),
+            num(e.a_priori)
+        );
+    }
+    html.push_str("</table>\n<table class=\"fits\">\n<tr><th>output</th><th>R²</th><th>residual rms</th><th>unit</th><th>whiteness</th></tr>\n");
+    for f in &d.fits {
+        let _ = writeln!(
+            html,
+            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td></tr>",
+            escape(&f.output),
+            num(f.r_squared),
+            num(f.residual_rms),
+            escape(&f.unit),
+            num(f.whiteness)
+        );
+    }
+    html.push_str("</table>\n");
+    for w in &d.warnings {
+        let _ = writeln!(html, "<p class=\"flag\">{}</p>", escape(w));
+    }
+    push_figure(
+        html,
+        "flight-fit",
+        &outcome.fit_figure(),
+        "Measured (record) and identified model flown with the record's inputs.",
+    )?;
+    push_figure(
+        html,
+        "flight-residuals",
+        &outcome.residual_figure(),
+        "Residuals: measured minus identified model.",
+    )?;
+    html.push_str("</section>\n");
+    Ok(())
 }
 
 fn records_section(html: &mut String, run: &StabilityReportRun) -> Result<()> {

@@ -341,6 +341,9 @@ pub struct StabilityReport {
     pub dutch_roll: Option<DutchRollReport>,
     /// The fitted records.
     pub records: Vec<RecordFit>,
+    /// The identification from the flight record (`--flight`), when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flight: Option<super::identify::IdentifyDocument>,
     /// Every validity warning of every section (docs/validity.md), each once, in the order
     /// found: the aircraft's, trim's, the modes', the responses' and the Dutch roll's.
     #[serde(skip_serializing_if = "Warnings::is_empty")]
@@ -374,6 +377,8 @@ pub struct StabilityReportRun {
     /// For a geometry input: what the page's geometry section draws (`None` for an aircraft
     /// file or a built-in aircraft, which have no geometry).
     pub geometry: Option<GeometryViews>,
+    /// The identification of `--flight` with its time histories (`None` without one).
+    pub flight: Option<super::identify::IdentifyOutcome>,
     /// The outline the mode-shape animations move: the geometry's lattice for a geometry
     /// input ([`run`] sets it), a generic one from the span and chord otherwise.
     pub mode_outline: Outline,
@@ -434,6 +439,10 @@ pub struct ReportRequest {
     pub record: Vec<PathBuf>,
     /// Unit of the records' angle columns.
     pub record_angles: AngleUnit,
+    /// Flight-test record to identify the aircraft's derivatives from (`dynstab identify`'s
+    /// record, output error with its defaults): the page adds measured against identified
+    /// responses, residuals and the estimates with their bounds.
+    pub flight: Option<PathBuf>,
     /// Monte Carlo over the derivatives' standard errors (`samples`, `seed`).
     #[serde(flatten)]
     pub uncertainty: UncertaintyOptions,
@@ -446,6 +455,7 @@ impl Default for ReportRequest {
             grading: ModesOptions::default(),
             record: Vec::new(),
             record_angles: AngleUnit::Deg,
+            flight: None,
             uncertainty: UncertaintyOptions::default(),
         }
     }
@@ -456,6 +466,7 @@ impl ReportRequest {
     pub fn files(&self) -> Vec<PathBuf> {
         let mut files = self.aircraft.files();
         files.extend(self.record.iter().cloned());
+        files.extend(self.flight.iter().cloned());
         files
     }
 }
@@ -567,6 +578,16 @@ pub fn run(request: &ReportRequest, progress: &mut dyn FnMut(&str)) -> Result<Re
             run.mode_outline = Outline::from_lattice(&v.lattice, v.length_unit_m, cg_m);
         }
         run.geometry = views;
+    }
+    if let Some(flight) = &request.flight {
+        let identified = super::identify::run(&super::identify::IdentifyRequest {
+            flight: flight.clone().into(),
+            aircraft: request.aircraft.clone(),
+            ..super::identify::IdentifyRequest::default()
+        })
+        .context_with(|| format!("identifying from the flight record '{}'", flight.display()))?;
+        run.report.flight = Some(identified.document.clone());
+        run.flight = Some(identified);
     }
     Ok(ReportOutcome { loaded, run })
 }
@@ -1194,6 +1215,7 @@ pub fn stability_report(
             gust,
             dutch_roll,
             records,
+            flight: None,
             warnings,
             notes,
             units: "SI and radians throughout (each sub-document states its own units); \
@@ -1210,6 +1232,7 @@ pub fn stability_report(
         ),
         record_tables,
         record_angles: options.records.iter().map(|r| r.angles).collect(),
+        flight: None,
         geometry: None,
     })
 }
