@@ -307,7 +307,9 @@ fn report_flight_adds_the_identification_with_its_bounds_and_figures() {
     ]);
     assert_eq!(code, 0, "{out}{err}");
     let html = std::fs::read_to_string(&page).unwrap();
-    let start = html.find("<section id=\"flight\">").expect("flight section");
+    let start = html
+        .find("<section id=\"flight\">")
+        .expect("flight section");
     let section = &html[start..start + html[start..].find("</section>").unwrap()];
     for name in ["Cm_alpha", "Cl_p", "Cn_r"] {
         assert!(
@@ -319,7 +321,8 @@ fn report_flight_adds_the_identification_with_its_bounds_and_figures() {
     // The page's JSON carries the same document `identify --json` gives.
     let json_start = html.find("id=\"dynstab-data\">").unwrap() + "id=\"dynstab-data\">".len();
     let json_end = json_start + html[json_start..].find("</script>").unwrap();
-    let data: Value = serde_json::from_str(&html[json_start..json_end].replace("<\\/", "</")).unwrap();
+    let data: Value =
+        serde_json::from_str(&html[json_start..json_end].replace("<\\/", "</")).unwrap();
     let direct = json(&["identify", flight, "--aircraft", "navion", "--json"]);
     assert_eq!(data["flight"]["estimates"], direct["estimates"]);
 }

@@ -640,7 +640,12 @@ impl IdentifyOutcome {
             .responses
             .iter()
             .map(|r| {
-                let v = r.measured.iter().zip(&r.model).map(|(z, y)| z - y).collect();
+                let v = r
+                    .measured
+                    .iter()
+                    .zip(&r.model)
+                    .map(|(z, y)| z - y)
+                    .collect();
                 (r.output.clone(), r.unit.clone(), v)
             })
             .collect();

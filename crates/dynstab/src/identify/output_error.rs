@@ -28,11 +28,8 @@ use super::{
 use crate::aero::{Controls, LinearDerivatives};
 use crate::aircraft::Aircraft;
 use crate::dynamics::equations::euler_derivative_with_engine;
-use crate::dynamics::integrate::rk4_step;
-use crate::dynamics::measurement::specific_force;
-use crate::dynamics::rigid_body::EngineStates;
 use crate::dynamics::state::{EulerVector, index};
-use crate::dynamics::{RigidBody, Sample, State};
+use crate::dynamics::RigidBody;
 use crate::error::{Error, Result};
 
 /// Options of output error.
@@ -293,29 +290,34 @@ impl<'a> Problem<'a> {
         let h = self.record.dt();
         let v0 = body.reference_speed;
         let mut y = DMatrix::zeros(n, self.outputs.len());
-        for i in 0..n {
-            let row = self.outputs_at(&body, &x, i);
-            for (k, value) in row.into_iter().enumerate() {
-                y[(i, k)] = value + biases[k];
+        // The state derivative at the stage's point, with the measured (not integrated)
+        // components in place and their derivatives zeroed.
+        let f = |i: usize, w: f64, s: &EulerVector| -> (EulerVector, EulerVector) {
+            let state = self.with_measured(s, &self.measured_at(i, w));
+            let controls = self.controls(i, w);
+            let (full, _) =
+                euler_derivative_with_engine(&body, &state, &[], &controls, [0.0; 3], &mut []);
+            let mut dx = full;
+            for k in 0..12 {
+                if !self.integrated[k] {
+                    dx[k] = 0.0;
+                }
             }
+            (full, dx)
+        };
+        for i in 0..n {
+            // RK4's first stage is the derivative at the sample: it gives the accelerations
+            // the accelerometer outputs need, so the sample costs no extra evaluation.
+            let (full, k1) = f(i, 0.0, &x);
+            let xs = self.with_measured(&x, &self.measured[i]);
+            self.write_outputs(&body, &xs, &full, &biases, &mut y, i);
             if i + 1 == n {
                 break;
             }
-            let f = |t: f64, s: &EulerVector| -> EulerVector {
-                let w = (t / h).clamp(0.0, 1.0);
-                let m = self.measured_at(i, w);
-                let state = self.with_measured(s, &m);
-                let controls = self.controls(i, w);
-                let (mut dx, _) =
-                    euler_derivative_with_engine(&body, &state, &[], &controls, [0.0; 3], &mut []);
-                for k in 0..12 {
-                    if !self.integrated[k] {
-                        dx[k] = 0.0;
-                    }
-                }
-                dx
-            };
-            x = rk4_step(&f, 0.0, &x, h);
+            let k2 = f(i, 0.5, &(x + k1 * (0.5 * h))).1;
+            let k3 = f(i, 0.5, &(x + k2 * (0.5 * h))).1;
+            let k4 = f(i, 1.0, &(x + k3 * h)).1;
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
             x = self.with_measured(&x, &self.measured[i + 1]);
             let speed = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
             if !x.iter().all(|v| v.is_finite()) || speed < 0.05 * v0 || speed > 20.0 * v0 {
@@ -325,46 +327,41 @@ impl<'a> Problem<'a> {
         Some(y)
     }
 
-    /// The model's outputs in state `x` at sample `i`.
-    fn outputs_at(
+    /// Writes row `i` of `y`: the model's outputs in state `x` (measured components in place)
+    /// whose derivative is `dx`, plus the output biases. The specific force is the body
+    /// acceleration less the inertial and gravity terms (as in
+    /// [`crate::dynamics::measurement::specific_force`]).
+    fn write_outputs(
         &self,
         body: &RigidBody<LinearDerivatives>,
         x: &EulerVector,
+        dx: &EulerVector,
+        biases: &[f64],
+        y: &mut Outputs,
         i: usize,
-    ) -> Vec<f64> {
-        let state = State::from_vector(&self.with_measured(x, &self.measured[i]));
-        let air = body.air_data([state.u, state.v, state.w], state.altitude);
-        let controls = self.controls(i, 0.0);
-        let sample = Sample {
-            t: self.record.t[i],
-            state,
-            air,
-            controls,
-            thrust: 0.0,
-            engine: EngineStates::default(),
-        };
-        let mut force = None;
-        self.outputs
-            .iter()
-            .map(|o| match o {
+    ) {
+        let (u, v, w) = (x[index::U], x[index::V], x[index::W]);
+        let (p, q, r) = (x[index::P], x[index::Q], x[index::R]);
+        let air = body.air_data([u, v, w], x[index::ALTITUDE]);
+        let (sp, cp) = x[index::PHI].sin_cos();
+        let (st, ct) = x[index::THETA].sin_cos();
+        let g = body.gravity_from_euler(sp, cp, st, ct);
+        for (k, o) in self.outputs.iter().enumerate() {
+            let value = match o {
                 Output::Airspeed => air.airspeed,
                 Output::Alpha => air.alpha,
                 Output::Beta => air.beta,
-                Output::P => state.p,
-                Output::Q => state.q,
-                Output::R => state.r,
-                Output::Phi => state.phi,
-                Output::Theta => state.theta,
-                Output::Ax | Output::Ay | Output::Az => {
-                    let f = *force.get_or_insert_with(|| specific_force(body, &sample));
-                    match o {
-                        Output::Ax => f[0],
-                        Output::Ay => f[1],
-                        _ => f[2],
-                    }
-                }
-            })
-            .collect()
+                Output::P => p,
+                Output::Q => q,
+                Output::R => r,
+                Output::Phi => x[index::PHI],
+                Output::Theta => x[index::THETA],
+                Output::Ax => dx[index::U] - (r * v - q * w) - g[0],
+                Output::Ay => dx[index::V] - (p * w - r * u) - g[1],
+                Output::Az => dx[index::W] - (q * u - p * v) - g[2],
+            };
+            y[(i, k)] = value + biases[k];
+        }
     }
 
     /// The measured and model time histories of every output.

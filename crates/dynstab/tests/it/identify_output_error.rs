@@ -195,8 +195,19 @@ fn at_three_times_the_noise_output_error_stays_honest_while_equation_error_is_bi
     let mut ee_se = Vec::new();
     for seed in 0..seeds {
         let r = noisy(&record, 3.0, 500 + seed);
-        let oe = identify(&r, &aircraft, &structure, &start, &OutputErrorOptions::default()).unwrap();
-        for e in oe.estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
+        let oe = identify(
+            &r,
+            &aircraft,
+            &structure,
+            &start,
+            &OutputErrorOptions::default(),
+        )
+        .unwrap();
+        for e in oe
+            .estimates
+            .iter()
+            .filter(|e| !e.name.starts_with("initial_"))
+        {
             total += 1;
             if (e.value - truth.get(&e.name).unwrap()).abs() <= 2.0 * e.standard_error {
                 inside += 1;
@@ -223,5 +234,9 @@ fn at_three_times_the_noise_output_error_stays_honest_while_equation_error_is_bi
     // own stated standard error.
     assert!(mean < 4.44, "{mean}");
     assert!(4.44 - mean > 5.0 * sd / n.sqrt(), "{mean} ± {sd}");
-    assert!(4.44 - mean > 3.0 * se, "bias {} against its standard error {se}", 4.44 - mean);
+    assert!(
+        4.44 - mean > 3.0 * se,
+        "bias {} against its standard error {se}",
+        4.44 - mean
+    );
 }
