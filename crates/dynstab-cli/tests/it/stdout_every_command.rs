@@ -58,6 +58,18 @@ fn commands() -> Vec<Vec<String>> {
             "--angle".into(),
             "beta".into(),
         ],
+        "design-input --controls elevator,aileron --band 0.2,2 --period 10 --amplitude 2,2"
+            .split(' ')
+            .map(String::from)
+            .collect(),
+        vec![
+            "identify".into(),
+            i("flight_navion.csv"),
+            "--aircraft".into(),
+            "navion".into(),
+            "--axes".into(),
+            "longitudinal".into(),
+        ],
         vec![
             "fit".into(),
             "free".into(),

@@ -106,7 +106,8 @@ pub fn separation_warnings(
             }
         }
     }
-    for e in estimates {
+    // Initial states are nuisance parameters: a poorly determined one costs nothing.
+    for e in estimates.iter().filter(|e| !e.name.starts_with("initial_")) {
         let scale = e.value.abs().max(NEGLIGIBLE_VALUE);
         if e.standard_error > MAX_RELATIVE_ERROR * scale {
             out.push(format!(
