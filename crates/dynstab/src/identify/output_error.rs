@@ -27,9 +27,9 @@ use super::{
 };
 use crate::aero::{Controls, LinearDerivatives};
 use crate::aircraft::Aircraft;
+use crate::dynamics::RigidBody;
 use crate::dynamics::equations::euler_derivative_with_engine;
 use crate::dynamics::state::{EulerVector, index};
-use crate::dynamics::RigidBody;
 use crate::error::{Error, Result};
 
 /// Options of output error.
