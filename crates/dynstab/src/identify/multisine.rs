@@ -10,11 +10,14 @@
 //!   period), and the effect of each control can be told apart in the response.
 //! - Each control's signal is u(t) = Σ a sin(2πkt/T + φ_k) with equal amplitudes (a flat power
 //!   spectrum over its harmonics).
-//! - The phases start from Schroeder's (and a few other deterministic starts), are improved by
-//!   iterative clipping (Van der Ouderaa, Schoukens & Renneboog 1988) and then by a coordinate
-//!   search, minimising the relative peak factor
-//!   RPF = (max u − min u) / (2√2 · rms u) (1 for a single sine): the most excitation energy for
-//!   a given range of deflection.
+//! - The phases minimise the relative peak factor RPF = (max u − min u) / (2√2 · rms u) (1 for
+//!   a single sine): the most excitation energy for a given range of deflection. From
+//!   Schroeder's, Newman's (each also after iterative clipping, Van der Ouderaa, Schoukens &
+//!   Renneboog 1988) and seeded pseudo-random starts, the L_p norm of u − c over a fine time
+//!   grid is minimised by L-BFGS for p = 4, 8 … 128 in turn (the continuation of Guillaume,
+//!   Schoukens, Pintelon & Kollár 1991, "Crest-factor minimization using nonlinear Chebyshev
+//!   approximation methods", IEEE Trans. Instrum. Meas. 40(6)), the best few finished by a
+//!   coordinate search on the range itself.
 //! - Each signal is shifted in time (φ_k += k·θ0) to start at a zero crossing with the
 //!   smallest slope, so the input leaves the trim smoothly and, being periodic, returns to it at
 //!   every period's end; then its amplitudes are scaled so that its peak |u| is the requested
@@ -45,14 +48,51 @@ const GRID_PER_HARMONIC_PERIOD: usize = 32;
 /// Fewest points of the optimisation grid.
 const MIN_GRID: usize = 512;
 
+/// Points of the screening grid per period of the highest harmonic: the many starts of the
+/// L_p continuation run their low exponents here, a quarter of the fine grid's cost.
+const COARSE_GRID_PER_HARMONIC_PERIOD: usize = 8;
+
+/// Fewest points of the screening grid.
+const MIN_COARSE_GRID: usize = 128;
+
 /// Iterations of the clipping stage from each start.
 const CLIPPING_ITERATIONS: usize = 150;
 
 /// Clipping level: the fraction of the half-range kept at each clipping iteration.
 const CLIPPING_LEVEL: f64 = 0.9;
 
-/// Deterministic starts besides Schroeder's and Newman's (seeded pseudo-random phases).
-const RANDOM_STARTS: u64 = 6;
+/// The work of the random starts' screening, in harmonics × coarse grid points per start:
+/// the starts are this over K·N, between [`MIN_RANDOM_STARTS`] and [`MAX_RANDOM_STARTS`]. A sparse
+/// set of harmonics (every third, as the round-robin deals them) has many local minima of the
+/// peak factor, and it takes of the order of a hundred starts to find one under 1.1.
+const SCREENING_WORK: usize = 480_000;
+
+/// Fewest seeded pseudo-random starts.
+const MIN_RANDOM_STARTS: usize = 8;
+
+/// Most seeded pseudo-random starts.
+const MAX_RANDOM_STARTS: usize = 128;
+
+/// The screened starts that go on to the fine grid and the sharp exponents.
+const FINALISTS: usize = 6;
+
+/// The exponents p of the L_p continuation (Guillaume, Schoukens, Pintelon & Kollár 1991):
+/// ‖u‖_p tends to max |u| as p grows, and each stage starts from the previous one's optimum,
+/// where the sharper norm has no new local minimum nearby.
+/// The first four screen the starts on the coarse grid, the last two finish on the fine one.
+const LP_EXPONENTS: [i32; 6] = [4, 8, 16, 32, 64, 128];
+
+/// The exponents of [`LP_EXPONENTS`] run on the coarse grid.
+const SCREENING_EXPONENTS: usize = 4;
+
+/// Largest number of quasi-Newton iterations at each exponent.
+const LP_ITERATIONS: usize = 80;
+
+/// Pairs (step, gradient change) the L-BFGS direction remembers (Nocedal 1980).
+const LBFGS_MEMORY: usize = 6;
+
+/// Largest phase change of a steepest-descent step (the first, and after a reset), rad.
+const FIRST_STEP: f64 = 0.1;
 
 /// A design: one multisine per control, all of period [`MultisineDesign::period`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -331,8 +371,13 @@ fn design_one(
     period: f64,
     amplitude: f64,
 ) -> ControlMultisine {
-    let unit = UnitSignal::new(&harmonics);
-    let phases = unit.optimise();
+    let unit = UnitSignal::new(&harmonics, GRID_PER_HARMONIC_PERIOD, MIN_GRID);
+    let coarse = UnitSignal::new(
+        &harmonics,
+        COARSE_GRID_PER_HARMONIC_PERIOD,
+        MIN_COARSE_GRID,
+    );
+    let phases = unit.optimise(&coarse);
     let phases = unit.start_at_zero(&phases);
     let (min, max) = unit.extremes(&phases);
     let peak_unit = max.max(-min);
@@ -364,9 +409,11 @@ struct UnitSignal {
 }
 
 impl UnitSignal {
-    fn new(harmonics: &[usize]) -> UnitSignal {
+    /// The signal on a grid of `per_period` points per period of the highest harmonic, at
+    /// least `min_points`.
+    fn new(harmonics: &[usize], per_period: usize, min_points: usize) -> UnitSignal {
         let k_max = harmonics.iter().copied().max().unwrap_or(1);
-        let n = (GRID_PER_HARMONIC_PERIOD * k_max).max(MIN_GRID);
+        let n = (per_period * k_max).max(min_points);
         let theta: Vec<f64> = (0..n).map(|i| 2.0 * PI * i as f64 / n as f64).collect();
         let harmonics: Vec<f64> = harmonics.iter().map(|&k| k as f64).collect();
         let sin = harmonics
@@ -410,16 +457,23 @@ impl UnitSignal {
     }
 
     /// The best phases of every start: Schroeder's φ_i = −πi(i−1)/K (Schroeder 1970, the
-    /// classic flat-spectrum start), Newman's φ_i = π(i−1)²/K, and [`RANDOM_STARTS`] seeded
-    /// draws; each improved by clipping then by a coordinate search.
-    fn optimise(&self) -> Vec<f64> {
+    /// classic flat-spectrum start) and Newman's φ_i = π(i−1)²/K, each as is and improved by
+    /// iterative clipping, and seeded pseudo-random draws (their number set by
+    /// [`SCREENING_WORK`]). Every start runs the low exponents of the L_p continuation on the
+    /// `coarse` grid; the [`FINALISTS`] of smallest range go on to the sharp exponents on the
+    /// fine grid and a coordinate search on the range; the best range wins.
+    fn optimise(&self, coarse: &UnitSignal) -> Vec<f64> {
         let k = self.harmonics.len();
         let kf = k as f64;
-        let mut starts: Vec<Vec<f64>> = vec![
-            (0..k)
-                .map(|i| -PI * (i as f64) * (i as f64 + 1.0) / kf)
-                .collect(),
-            (0..k).map(|i| PI * (i as f64).powi(2) / kf).collect(),
+        let schroeder: Vec<f64> = (0..k)
+            .map(|i| -PI * (i as f64) * (i as f64 + 1.0) / kf)
+            .collect();
+        let newman: Vec<f64> = (0..k).map(|i| PI * (i as f64).powi(2) / kf).collect();
+        let mut starts = vec![
+            self.clip(schroeder.clone()),
+            self.clip(newman.clone()),
+            schroeder,
+            newman,
         ];
         // SplitMix64 (Steele, Lea & Flood 2014) from a fixed seed: the design is deterministic.
         let mut state: u64 = 2003;
@@ -430,7 +484,8 @@ impl UnitSignal {
             z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
             z ^ (z >> 31)
         };
-        let random_starts = if k <= 60 { RANDOM_STARTS } else { 0 };
+        let random_starts = (SCREENING_WORK / (k * coarse.theta.len()).max(1))
+            .clamp(MIN_RANDOM_STARTS, MAX_RANDOM_STARTS);
         for _ in 0..random_starts {
             starts.push(
                 (0..k)
@@ -438,15 +493,24 @@ impl UnitSignal {
                     .collect(),
             );
         }
+        let mut screened: Vec<(f64, Vec<f64>)> = starts
+            .into_iter()
+            .map(|start| {
+                let x = coarse.lp_continuation(start, &LP_EXPONENTS[..SCREENING_EXPONENTS]);
+                (Self::range(&self.on_grid(&x)), x)
+            })
+            .collect();
+        // A stable sort on the range: ties keep the starts' order, deterministically.
+        screened.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<(f64, Vec<f64>)> = None;
-        for start in starts {
-            let clipped = self.clip(start);
-            let (range, phases) = self.coordinate_search(clipped);
+        for (_, start) in screened.into_iter().take(FINALISTS) {
+            let sharp = self.lp_continuation(start, &LP_EXPONENTS[SCREENING_EXPONENTS..]);
+            let (range, phases) = self.coordinate_search(sharp);
             if best.as_ref().is_none_or(|(b, _)| range < *b) {
                 best = Some((range, phases));
             }
         }
-        // At least the two fixed starts ran.
+        // At least the four fixed starts ran.
         best.map(|(_, p)| p).unwrap_or_default()
     }
 
@@ -493,6 +557,152 @@ impl UnitSignal {
             }
         }
         best.1
+    }
+
+    /// The L_p continuation (Guillaume et al. 1991): log ‖u‖_p on the grid minimised over the
+    /// phases for each p of [`LP_EXPONENTS`] in turn, each from the previous optimum. Unlike
+    /// the range, ‖u‖_p is smooth in the phases, so a quasi-Newton method moves all of them at
+    /// once; at p = 128 it is within (N)^(1/128) − 1 of max |u| and the range search finishes.
+    ///
+    /// The norm is of u − c with an offset c optimised too (the last unknown): min over c of
+    /// max |u − c| is half the range max u − min u, which the peak factor measures.
+    fn lp_continuation(&self, phases: Vec<f64>, exponents: &[i32]) -> Vec<f64> {
+        let k = phases.len();
+        let mut x = phases;
+        x.push(0.0);
+        for &p in exponents {
+            x = self.minimise_lp(x, p);
+        }
+        x.truncate(k);
+        x
+    }
+
+    /// log ‖v‖_p of v = u − c, x = (φ_1 … φ_K, c), and its gradient in x. With
+    /// r = v/max|v| (so r^p neither overflows nor underflows to all zeros),
+    /// ∂ log ‖v‖_p/∂φ_j = Σ r^(p−1) cos(k_j θ + φ_j) / (max|v| Σ r^p), from
+    /// ∂‖v‖_p^p/∂φ_j = p Σ v^(p−1) cos(k_j θ + φ_j), and ∂/∂c = −Σ r^(p−1) / (max|v| Σ r^p).
+    /// `p` is even, so v^p = |v|^p.
+    fn log_lp(&self, x: &[f64], p: i32, grad: &mut [f64]) -> f64 {
+        let (phases, offset) = x.split_at(x.len() - 1);
+        let mut u = self.on_grid(phases);
+        u.iter_mut().for_each(|v| *v -= offset[0]);
+        let m = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if m == 0.0 {
+            // Only a degenerate (empty) signal is zero everywhere: nothing to improve.
+            grad.iter_mut().for_each(|g| *g = 0.0);
+            return f64::NEG_INFINITY;
+        }
+        let mut sum = 0.0;
+        let w: Vec<f64> = u
+            .iter()
+            .map(|v| {
+                let r = v / m;
+                let r1 = r.powi(p - 1);
+                sum += r1 * r;
+                r1
+            })
+            .collect();
+        for (((g, s), c), ph) in grad.iter_mut().zip(&self.sin).zip(&self.cos).zip(phases) {
+            let (sp, cp) = ph.sin_cos();
+            let d: f64 = w
+                .iter()
+                .zip(s.iter().zip(c))
+                .map(|(w, (s, c))| w * (c * cp - s * sp))
+                .sum();
+            *g = d / (m * sum);
+        }
+        grad[phases.len()] = -w.iter().sum::<f64>() / (m * sum);
+        m.ln() + sum.ln() / f64::from(p)
+    }
+
+    /// L-BFGS (Nocedal 1980) with a backtracking Armijo line search on log ‖u‖_p, at most
+    /// [`LP_ITERATIONS`] iterations; stops when a step no longer lowers it by 1e-12 relative.
+    fn minimise_lp(&self, mut x: Vec<f64>, p: i32) -> Vec<f64> {
+        let k = x.len();
+        let mut g = vec![0.0; k];
+        let mut f = self.log_lp(&x, p, &mut g);
+        let mut memory: Vec<(Vec<f64>, Vec<f64>, f64)> = Vec::new();
+        let mut g_new = vec![0.0; k];
+        for _ in 0..LP_ITERATIONS {
+            let mut d = Self::lbfgs_direction(&g, &memory);
+            let mut slope: f64 = d.iter().zip(&g).map(|(d, g)| d * g).sum();
+            if memory.is_empty() || slope >= 0.0 {
+                // Steepest descent, scaled to move the phases by at most FIRST_STEP.
+                memory.clear();
+                let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if gmax == 0.0 {
+                    break;
+                }
+                d = g.iter().map(|v| -v * FIRST_STEP / gmax).collect();
+                slope = d.iter().zip(&g).map(|(d, g)| d * g).sum();
+            }
+            let Some((step, x_new, f_new)) = self.line_search(&x, &d, f, slope, p, &mut g_new)
+            else {
+                break;
+            };
+            let s: Vec<f64> = d.iter().map(|d| step * d).collect();
+            let y: Vec<f64> = g_new.iter().zip(&g).map(|(a, b)| a - b).collect();
+            let sy: f64 = s.iter().zip(&y).map(|(s, y)| s * y).sum();
+            if sy > 1e-300 {
+                if memory.len() == LBFGS_MEMORY {
+                    memory.remove(0);
+                }
+                memory.push((s, y, 1.0 / sy));
+            }
+            let done = f - f_new <= 1e-12 * f.abs().max(1.0);
+            x = x_new;
+            f = f_new;
+            std::mem::swap(&mut g, &mut g_new);
+            if done {
+                break;
+            }
+        }
+        x
+    }
+
+    /// The L-BFGS two-loop recursion: −H·g from the remembered pairs (s, y, 1/sᵀy), with the
+    /// initial H = (sᵀy/yᵀy)·I of the newest pair.
+    fn lbfgs_direction(g: &[f64], memory: &[(Vec<f64>, Vec<f64>, f64)]) -> Vec<f64> {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+        let mut q: Vec<f64> = g.iter().map(|v| -v).collect();
+        let mut alpha = vec![0.0; memory.len()];
+        for (i, (s, y, rho)) in memory.iter().enumerate().rev() {
+            alpha[i] = rho * dot(s, &q);
+            q.iter_mut().zip(y).for_each(|(q, y)| *q -= alpha[i] * y);
+        }
+        if let Some((_, y, rho)) = memory.last() {
+            let gamma = 1.0 / (rho * dot(y, y));
+            q.iter_mut().for_each(|q| *q *= gamma);
+        }
+        for (i, (s, y, rho)) in memory.iter().enumerate() {
+            let beta = rho * dot(y, &q);
+            q.iter_mut().zip(s).for_each(|(q, s)| *q += (alpha[i] - beta) * s);
+        }
+        q
+    }
+
+    /// Backtracking from the full step: the first of 1, ½, ¼ … (30 halvings) that lowers f
+    /// by at least 1e-4 of the slope's promise (Armijo). The step, the point, its f (and its
+    /// gradient in `g`); `None` when none does.
+    fn line_search(
+        &self,
+        x: &[f64],
+        d: &[f64],
+        f: f64,
+        slope: f64,
+        p: i32,
+        g: &mut [f64],
+    ) -> Option<(f64, Vec<f64>, f64)> {
+        let mut step = 1.0;
+        for _ in 0..30 {
+            let trial: Vec<f64> = x.iter().zip(d).map(|(x, d)| x + step * d).collect();
+            let f_trial = self.log_lp(&trial, p, g);
+            if f_trial <= f + 1e-4 * step * slope {
+                return Some((step, trial, f_trial));
+            }
+            step *= 0.5;
+        }
+        None
     }
 
     /// Coordinate search on the grid's range max − min: each phase in turn moved by ±δ while

@@ -76,6 +76,62 @@ fn each_control_of_many_harmonics_has_a_peak_factor_under_1_1() {
     );
 }
 
+/// RPF of a signal measured independently on a dense grid of one period:
+/// (max − min)/(2√2 rms).
+fn dense_rpf(d: &MultisineDesign, c: usize) -> f64 {
+    let n = 100_000;
+    let u: Vec<f64> = (0..n)
+        .map(|i| d.controls[c].value(d.period * i as f64 / n as f64))
+        .collect();
+    let (lo, hi) = u
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+    let rms = (u.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+    (hi - lo) / (2.0 * 2f64.sqrt() * rms)
+}
+
+#[test]
+fn the_peak_factor_is_under_1_1_from_5_to_40_harmonics_per_control() {
+    // T = 10 s, band 0.1 … 0.3·n Hz: k = 1 … 3n dealt to 3 controls, n harmonics each; and
+    // one control with all of k = 1 … 40 (0.05–2 Hz at T = 20 s).
+    let mut cases: Vec<(Vec<Channel>, [f64; 2], f64, usize)> = [5, 8, 13, 20]
+        .iter()
+        .map(|&n| (SURFACES.to_vec(), [0.1, 0.3 * n as f64], 10.0, n))
+        .collect();
+    cases.push((vec![Channel::Elevator], [0.05, 2.0], 20.0, 40));
+    for (controls, band, period, n) in cases {
+        let started = std::time::Instant::now();
+        let d = design(&controls, band, period, &vec![0.05; controls.len()]).unwrap();
+        let seconds = started.elapsed().as_secs_f64();
+        for (i, c) in d.controls.iter().enumerate() {
+            assert_eq!(c.harmonics.len(), n, "{:?}", c.harmonics);
+            let rpf = dense_rpf(&d, i);
+            // The dense grid reaches each peak to (π·k_max/1e5)²/2 ≈ 7e-6 relative at
+            // k_max = 60, and never beyond it.
+            assert!(
+                rpf <= c.relative_peak_factor * (1.0 + 1e-12)
+                    && rpf > c.relative_peak_factor * (1.0 - 2e-5),
+                "{n} harmonics, {}: {rpf} vs {}",
+                c.control.name(),
+                c.relative_peak_factor
+            );
+            println!(
+                "{n} harmonics per control, {}: RPF {rpf:.4} (design of {} control(s) {seconds:.3} s)",
+                c.control.name(),
+                d.controls.len()
+            );
+        }
+        for c in &d.controls {
+            assert!(
+                c.relative_peak_factor < 1.1,
+                "{n} harmonics, {}: RPF {}",
+                c.control.name(),
+                c.relative_peak_factor
+            );
+        }
+    }
+}
+
 #[test]
 fn the_spectrum_is_only_at_the_assigned_harmonics_inside_the_band() {
     let d = three_controls();
