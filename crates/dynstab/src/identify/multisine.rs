@@ -372,11 +372,7 @@ fn design_one(
     amplitude: f64,
 ) -> ControlMultisine {
     let unit = UnitSignal::new(&harmonics, GRID_PER_HARMONIC_PERIOD, MIN_GRID);
-    let coarse = UnitSignal::new(
-        &harmonics,
-        COARSE_GRID_PER_HARMONIC_PERIOD,
-        MIN_COARSE_GRID,
-    );
+    let coarse = UnitSignal::new(&harmonics, COARSE_GRID_PER_HARMONIC_PERIOD, MIN_COARSE_GRID);
     let phases = unit.optimise(&coarse);
     let phases = unit.start_at_zero(&phases);
     let (min, max) = unit.extremes(&phases);
@@ -676,7 +672,9 @@ impl UnitSignal {
         }
         for (i, (s, y, rho)) in memory.iter().enumerate() {
             let beta = rho * dot(y, &q);
-            q.iter_mut().zip(s).for_each(|(q, s)| *q += (alpha[i] - beta) * s);
+            q.iter_mut()
+                .zip(s)
+                .for_each(|(q, s)| *q += (alpha[i] - beta) * s);
         }
         q
     }
