@@ -715,19 +715,17 @@ impl UnitSignal {
         while delta > 1e-4 && sweeps < 400 {
             sweeps += 1;
             let mut improved = false;
-            for j in 0..phases.len() {
+            for ((phase, sin), cos) in phases.iter_mut().zip(&self.sin).zip(&self.cos) {
                 for step in [delta, -delta] {
-                    let p = phases[j] + step;
-                    let (ds, dc) = (p.cos() - phases[j].cos(), p.sin() - phases[j].sin());
-                    for (((t, u), s), c) in
-                        trial.iter_mut().zip(&u).zip(&self.sin[j]).zip(&self.cos[j])
-                    {
+                    let p = *phase + step;
+                    let (ds, dc) = (p.cos() - phase.cos(), p.sin() - phase.sin());
+                    for (((t, u), s), c) in trial.iter_mut().zip(&u).zip(sin).zip(cos) {
                         *t = u + s * ds + c * dc;
                     }
                     let r = Self::range(&trial);
                     if r < range * (1.0 - 1e-12) {
                         range = r;
-                        phases[j] = p;
+                        *phase = p;
                         std::mem::swap(&mut u, &mut trial);
                         improved = true;
                         break;
