@@ -13,6 +13,8 @@ from conftest import EXAMPLES, INTEROP, cli, cli_json, without_timings
 E = str(EXAMPLES)
 UAV, UAV_MASS = f"{E}/uav.avl", f"{E}/uav.mass"
 DATA = f"{E}/data"
+# A 4 s Navion flight record (design-input + simulate --sensor-noise; the CLI's test input).
+FLIGHT = str(Path(__file__).resolve().parents[2] / "dynstab-cli/tests/snapshots/inputs/flight_navion.csv")
 
 # (CLI words, function, positional, keyword arguments): the same run twice.
 CASES = [
@@ -45,6 +47,12 @@ CASES = [
      dict(wind_off=f"{DATA}/free-wind-off.csv", inertia=0.05, speed=15, density=1.225, area=0.48, span=2.0)),
     (["fit", "static", f"{DATA}/static-beta.csv", "--angle", "beta"], dynstab.fit_static, f"{DATA}/static-beta.csv",
      dict(angle="beta")),
+    (["identify", FLIGHT, "--aircraft", "navion", "--axes", "longitudinal"], dynstab.identify, FLIGHT,
+     dict(aircraft="navion", axes="longitudinal")),
+    (["identify", FLIGHT, "--aircraft", "navion", "--method", "frequency", "--band", "0.5,3"], dynstab.identify, FLIGHT,
+     dict(aircraft="navion", method="frequency", band=[0.5, 3])),
+    (["design-input", "--controls", "elevator,rudder", "--band", "0.2,2", "--period", "10", "--amplitude", "2,3"],
+     dynstab.design_input, ["elevator", "rudder"], dict(band=[0.2, 2], period=10, amplitude=[2, 3])),
     (["oscillate", "uav", "--axis", "pitch", "--amplitude", "1", "--reduced-frequency", "0.2", "--cycles", "2",
       "--steps-per-cycle", "24", "--speed", "20"], dynstab.oscillate, "uav",
      dict(axis="pitch", amplitude=1, reduced_frequency=[0.2], cycles=2, steps_per_cycle=24, speed=20)),

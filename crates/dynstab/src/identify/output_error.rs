@@ -504,7 +504,7 @@ fn cost(v: &Outputs, r: &[f64]) -> f64 {
 fn damped_step(m: &DMatrix<f64>, g: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
     let np = m.nrows();
     let d: Vec<f64> = (0..np).map(|i| m[(i, i)].sqrt()).collect();
-    if d.iter().any(|x| !(*x > 0.0)) {
+    if d.iter().any(|x| x.is_nan() || *x <= 0.0) {
         return None;
     }
     let mut a = DMatrix::from_fn(np, np, |i, j| m[(i, j)] / (d[i] * d[j]));
@@ -634,7 +634,7 @@ fn covariance(problem: &Problem, s: &[Outputs], v: &Outputs, r: &[f64]) -> Resul
 /// Refuses parameters no output is sensitive to (a zero diagonal of M).
 fn check_sensitivity(problem: &Problem, m: &DMatrix<f64>) -> Result<()> {
     let dead: Vec<String> = (0..m.nrows())
-        .filter(|&j| !(m[(j, j)] > 0.0) || !m[(j, j)].is_finite())
+        .filter(|&j| m[(j, j)].is_nan() || m[(j, j)] <= 0.0 || !m[(j, j)].is_finite())
         .map(|j| problem.name(j))
         .collect();
     if dead.is_empty() {
