@@ -4,11 +4,11 @@
 //! Identification*, AIAA 2006, ch. 6).
 //!
 //! The stages:
-//! 1. [`Problem::new`]: the outputs compared (V, α, q, θ, ax, az for the longitudinal axes;
+//! 1. `Problem::new`: the outputs compared (V, α, q, θ, ax, az for the longitudinal axes;
 //!    β, p, r, φ, ay for the lateral), the states integrated (the others are the measured
 //!    ones, fed in as inputs: the decoupled axes of Klein & Morelli §6.2), the parameters
 //!    (free derivatives, optionally initial states and output biases).
-//! 2. [`Problem::simulate`]: the equations of motion of [`crate::dynamics`] flown by RK4 at the
+//! 2. `Problem::simulate`: the equations of motion of [`crate::dynamics`] flown by RK4 at the
 //!    record's interval with the measured deflections and thrust (linearly interpolated).
 //! 3. Sensitivities ∂y/∂θ by forward differences, one simulation per parameter, in parallel.
 //! 4. Levenberg–Marquardt on the cost J = ½ Σᵢ vᵢᵀ R⁻¹ vᵢ (v = z − y), with the measurement

@@ -85,7 +85,7 @@ pub fn from_table(
     angles: AngleUnit,
 ) -> Result<FlightRecord> {
     for (i, c) in columns.iter().enumerate() {
-        if columns[..i].iter().any(|d| d.target == c.target) {
+        if columns.iter().take(i).any(|d| d.target == c.target) {
             return Err(Error::Request(format!(
                 "--column: '{}' is mapped twice",
                 c.target
