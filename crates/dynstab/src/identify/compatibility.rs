@@ -20,13 +20,22 @@
 //!
 //! Estimation: output error, Gauss–Newton on J = ½ Σ vᵀR⁻¹v with the noise covariance R
 //! (diagonal) re-estimated from the residuals before each step (relaxation, Klein & Morelli
-//! §6.2); RK4 at the record's interval with the measured inputs interpolated linearly at the
-//! half step; output sensitivities by central finite differences. Standard errors are the
-//! Cramér–Rao bounds √diag M⁻¹, M = Σ Sᵀ R⁻¹ S (Klein & Morelli eq. 6.26), which are optimistic
-//! by the factor Klein & Morelli §6.3 discuss when the residuals are coloured.
+//! §6.2); RK4 at the record's interval with the measured inputs interpolated at the half step
+//! by the cubic through the four nearest samples (a linear midpoint's −Δt²ü/8 error biased the
+//! scale factors of a noise-free record); output sensitivities by central finite differences. Standard errors are the
+//! Cramér–Rao bounds corrected for coloured residuals (Morelli & Klein, NASA CR-194893, 1994;
+//! Klein & Morelli §6.3): M⁻¹ [Σ_i Σ_j S(i)ᵀ R⁻¹ R̂vv(i − j) R⁻¹ S(j)] M⁻¹,
+//! M = Σ Sᵀ R⁻¹ S (Klein & Morelli eq. 6.26). The plain M⁻¹ assumes white residuals, but the
+//! noise of the measured rates and specific forces is integrated by the kinematics into the
+//! outputs, so the residuals wander (a random walk) and M⁻¹ understates the errors many times.
+//! The correction sees that wander only where it stands above the output noise in the
+//! residuals' autocorrelation: the mean of the rates' noise over the record, which shifts the
+//! rate biases by about σ_rate/√N, sits under the white-noise band of a short record and is
+//! not in the bounds. With noisy rates, read the rate biases' errors as at least σ_rate/√N.
 
 use nalgebra::{DMatrix, DVector};
 
+use super::equation_error::coloured_middle;
 use super::statistics::{correlation, output_fit, separation_warnings};
 use super::{FlightRecord, OutputFit, ParameterEstimate};
 use crate::atmosphere::G0;
@@ -150,7 +159,7 @@ fn simulate(record: &FlightRecord, theta: &Theta, g: f64) -> Vec<[f64; 6]> {
     let add = |x: &[f64; 6], k: &[f64; 6], h: f64| std::array::from_fn(|j| x[j] + h * k[j]);
     for i in 0..n - 1 {
         let (u0, u1) = (input(i), input(i + 1));
-        let um: [f64; 6] = std::array::from_fn(|j| 0.5 * (u0[j] + u1[j]));
+        let um = midpoint(i, n, &input);
         let k1 = rates(&x, &u0);
         let k2 = rates(&add(&x, &k1, 0.5 * dt), &um);
         let k3 = rates(&add(&x, &k2, 0.5 * dt), &um);
@@ -159,6 +168,28 @@ fn simulate(record: &FlightRecord, theta: &Theta, g: f64) -> Vec<[f64; 6]> {
         out.push(output(&x));
     }
     out
+}
+
+/// The inputs half-way between samples i and i + 1 by the cubic through the four nearest
+/// samples, u(i + ½) = (−u(i−1) + 9u(i) + 9u(i+1) − u(i+2))/16 (the quadratic through three at
+/// the record's ends): error O(Δt⁴). A linear midpoint, (u(i) + u(i+1))/2, is off by
+/// −Δt²ü/8, which RK4 weights by 2/3 at every step: at 50 Hz a systematic rate error that
+/// biased the scale factors by a tenth of their noise-free bounds' worth of signal.
+fn midpoint(i: usize, n: usize, input: &dyn Fn(usize) -> [f64; 6]) -> [f64; 6] {
+    let (u0, u1) = (input(i), input(i + 1));
+    if n < 3 {
+        return std::array::from_fn(|j| 0.5 * (u0[j] + u1[j]));
+    }
+    if i == 0 {
+        let u2 = input(2);
+        return std::array::from_fn(|j| (3.0 * u0[j] + 6.0 * u1[j] - u2[j]) / 8.0);
+    }
+    let um1 = input(i - 1);
+    if i + 2 >= n {
+        return std::array::from_fn(|j| (-um1[j] + 6.0 * u0[j] + 3.0 * u1[j]) / 8.0);
+    }
+    let u2 = input(i + 2);
+    std::array::from_fn(|j| (-um1[j] + 9.0 * u0[j] + 9.0 * u1[j] - u2[j]) / 16.0)
 }
 
 /// Measured outputs of the record per sample.
@@ -255,36 +286,15 @@ pub fn reconstruct(record: &FlightRecord, options: &CompatibilityOptions) -> Res
     let np = free.len();
     let mut theta = start(record);
     let mut v = residuals(record, &simulate(record, &theta, g));
-    let mut info = DMatrix::zeros(np, np);
+    let mut info: DMatrix<f64>;
     let mut iterations = 0;
     let mut converged = false;
     let mut warnings = Vec::new();
     while iterations < options.max_iterations {
         iterations += 1;
         let r = noise_variances(&v);
-        // Sensitivities ∂y/∂θ_j by central differences.
-        let sens: Vec<Vec<[f64; 6]>> = free
-            .iter()
-            .map(|&j| {
-                let h = step(j);
-                let (mut a, mut b) = (theta, theta);
-                a[j] += h;
-                b[j] -= h;
-                let (ya, yb) = (simulate(record, &a, g), simulate(record, &b, g));
-                (0..n)
-                    .map(|i| std::array::from_fn(|k| (ya[i][k] - yb[i][k]) / (2.0 * h)))
-                    .collect()
-            })
-            .collect();
-        info = DMatrix::from_fn(np, np, |a, b| {
-            (0..n)
-                .map(|i| {
-                    (0..6)
-                        .map(|k| sens[a][i][k] * sens[b][i][k] / r[k])
-                        .sum::<f64>()
-                })
-                .sum()
-        });
+        let sens = sensitivities(record, &theta, &free, g);
+        info = information(&sens, &r);
         let grad = DVector::from_fn(np, |a, _| {
             (0..n)
                 .map(|i| (0..6).map(|k| sens[a][i][k] * v[i][k] / r[k]).sum::<f64>())
@@ -335,9 +345,11 @@ pub fn reconstruct(record: &FlightRecord, options: &CompatibilityOptions) -> Res
             options.max_iterations
         ));
     }
-    // Cramér–Rao bounds from the information of the last step (the noise estimate has
-    // settled at convergence).
-    let covariance = invert_scaled(&info).ok_or_else(|| {
+    // Bounds at the estimate: sensitivities, noise and residuals of the final parameters.
+    let r = noise_variances(&v);
+    let sens = sensitivities(record, &theta, &free, g);
+    info = information(&sens, &r);
+    let covariance = coloured_bounds(&info, &sens, &v, &r).ok_or_else(|| {
         Error::Numerical("compatibility: the information matrix is singular".into())
     })?;
     let all_names: Vec<&str> = PARAMETERS.iter().chain(&INITIAL_STATE).copied().collect();
@@ -370,6 +382,70 @@ pub fn reconstruct(record: &FlightRecord, options: &CompatibilityOptions) -> Res
         iterations,
         warnings,
     })
+}
+
+/// Output sensitivities ∂y/∂θ_j of the free parameters by central differences, per free
+/// parameter and sample.
+fn sensitivities(
+    record: &FlightRecord,
+    theta: &Theta,
+    free: &[usize],
+    g: f64,
+) -> Vec<Vec<[f64; 6]>> {
+    free.iter()
+        .map(|&j| {
+            let h = step(j);
+            let (mut a, mut b) = (*theta, *theta);
+            a[j] += h;
+            b[j] -= h;
+            let (ya, yb) = (simulate(record, &a, g), simulate(record, &b, g));
+            ya.iter()
+                .zip(&yb)
+                .map(|(ya, yb)| std::array::from_fn(|k| (ya[k] - yb[k]) / (2.0 * h)))
+                .collect()
+        })
+        .collect()
+}
+
+/// The Fisher information M = Σ_i S(i)ᵀ R⁻¹ S(i) (Klein & Morelli eq. 6.26), R diagonal.
+fn information(sens: &[Vec<[f64; 6]>], r: &[f64; 6]) -> DMatrix<f64> {
+    let np = sens.len();
+    let n = sens.first().map_or(0, Vec::len);
+    DMatrix::from_fn(np, np, |a, b| {
+        (0..n)
+            .map(|i| {
+                (0..6)
+                    .map(|k| sens[a][i][k] * sens[b][i][k] / r[k])
+                    .sum::<f64>()
+            })
+            .sum()
+    })
+}
+
+/// The Cramér–Rao bounds corrected for coloured residuals (Morelli & Klein, NASA CR-194893,
+/// 1994; Klein & Morelli §6.3): Cov = M⁻¹ [Σ_i Σ_j S(i)ᵀ R⁻¹ R̂vv(i − j) R⁻¹ S(j)] M⁻¹ with
+/// R̂vv the residual autocorrelation, one output at a time (diagonal), lag-truncated and
+/// Bartlett-tapered as the equation error's ([`coloured_middle`]). With white residuals the
+/// middle is M and this is M⁻¹; here the residuals carry the rate and accelerometer noise
+/// integrated through the kinematics (a random walk in the attitude and air data that the
+/// white-noise bound M⁻¹ ignores), so M⁻¹ alone is optimistic by a large factor.
+fn coloured_bounds(
+    info: &DMatrix<f64>,
+    sens: &[Vec<[f64; 6]>],
+    v: &[[f64; 6]],
+    r: &[f64; 6],
+) -> Option<DMatrix<f64>> {
+    let inverse = invert_scaled(info)?;
+    let np = sens.len();
+    let n = v.len();
+    let mut middle = DMatrix::zeros(np, np);
+    for (k, rk) in r.iter().enumerate() {
+        // R⁻¹S for output k, and its residuals.
+        let s = DMatrix::from_fn(n, np, |i, a| sens[a][i][k] / rk);
+        let vk: Vec<f64> = v.iter().map(|x| x[k]).collect();
+        middle += coloured_middle(&s, &vk);
+    }
+    Some(&inverse * middle * &inverse)
 }
 
 /// ½ Σ vᵀR⁻¹v.

@@ -17,7 +17,8 @@
 //!   R̂_vv(k) = (1/N) Σ_i v(i) v(i + k),
 //! with the lags truncated at [`lag_limit`]: where the residual autocorrelation has stayed
 //! inside the ±2/√N band of white noise for [`QUIET_LAGS`] consecutive lags (the estimate
-//! beyond is noise, and summing it only adds variance), tapered by the Bartlett weights
+//! beyond is noise, and summing it only adds variance), and at most N·[`MAX_LAG_FRACTION`],
+//! tapered by the Bartlett weights
 //! 1 − k/(K + 1) (Newey & West, Econometrica 55, 1987) so that the truncated sum stays
 //! positive semidefinite (an untapered truncation can give negative variances when the
 //! residuals are differentiated noise). [`Covariance::Ordinary`] gives the
@@ -206,17 +207,26 @@ pub(crate) fn least_squares(
     })
 }
 
+/// Largest lag of the residual autocorrelation sum, as a fraction of the record's samples.
+/// Each autocorrelation estimate has a standard error of about 1/√N whatever its lag, so the
+/// tapered sum's variance grows as K/N while the truncation bias falls as 1/K (Newey & West
+/// 1987: K must grow more slowly than N); beyond N/10 an estimate rests on so few
+/// independent products that it adds noise, not information (Box & Jenkins advise lags well
+/// under N/4). The cap also bounds the cost at O(N²/10) per equation instead of O(N²).
+pub const MAX_LAG_FRACTION: f64 = 0.1;
+
 /// The last lag of the residual autocorrelation sum: where |ρ(k)| has stayed under 2/√N for
-/// [`QUIET_LAGS`] consecutive lags (at most N − 1).
+/// [`QUIET_LAGS`] consecutive lags, at most N·[`MAX_LAG_FRACTION`].
 pub fn lag_limit(residuals: &[f64]) -> usize {
     let n = residuals.len();
     let r0: f64 = residuals.iter().map(|v| v * v).sum();
     if n < 2 || r0 == 0.0 {
         return 0;
     }
+    let cap = ((n as f64 * MAX_LAG_FRACTION) as usize).max(1);
     let band = 2.0 / (n as f64).sqrt();
     let mut quiet = 0;
-    for k in 1..n {
+    for k in 1..=cap.min(n - 1) {
         let rk: f64 = (k..n).map(|i| residuals[i] * residuals[i - k]).sum();
         if (rk / r0).abs() < band {
             quiet += 1;
@@ -227,36 +237,45 @@ pub fn lag_limit(residuals: &[f64]) -> usize {
             quiet = 0;
         }
     }
-    n - 1
+    cap.min(n - 1)
 }
 
-/// Morelli's covariance (XᵀX)⁻¹ Xᵀ R̂ X (XᵀX)⁻¹ with R̂ the Toeplitz matrix of the residual
-/// autocorrelation up to [`lag_limit`].
-fn coloured_covariance(x: &DMatrix<f64>, ls: &LeastSquares) -> DMatrix<f64> {
-    let v = ls.residuals.as_slice();
+/// Xᵀ R̂ X, R̂ the N×N Toeplitz matrix of the residuals' autocorrelation
+/// R̂(k) = (1/N) Σ_i v(i) v(i + k) up to [`lag_limit`], Bartlett-tapered by 1 − k/(K + 1):
+/// the middle of Morelli's sandwich covariance, shared by the equation-error and the
+/// compatibility bounds. R̂X is formed column by column (O(N·K) each: R̂ is banded), then
+/// Xᵀ(R̂X) in O(N·p²): O(N·K·p + N·p²) in all, never the O(N²·p²) double sum.
+pub(crate) fn coloured_middle(x: &DMatrix<f64>, residuals: &[f64]) -> DMatrix<f64> {
+    let v = residuals;
     let (n, p) = x.shape();
-    let lags = lag_limit(v);
+    let lags = lag_limit(v).min(n.saturating_sub(1));
     let r: Vec<f64> = (0..=lags)
         .map(|k| {
             let taper = 1.0 - k as f64 / (lags as f64 + 1.0);
             taper * (k..n).map(|i| v[i] * v[i - k]).sum::<f64>() / n as f64
         })
         .collect();
-    // R̂X column by column (Toeplitz product, O(N·lags) per column).
     let mut rx = DMatrix::zeros(n, p);
     for j in 0..p {
         let col = x.column(j);
+        let mut out = rx.column_mut(j);
         for i in 0..n {
-            let lo = i.saturating_sub(lags);
-            let hi = (i + lags).min(n - 1);
-            let mut s = 0.0;
-            for l in lo..=hi {
-                s += r[i.abs_diff(l)] * col[l];
+            out[i] = r[0] * col[i];
+        }
+        for (k, rk) in r.iter().enumerate().skip(1) {
+            for i in k..n {
+                // R̂ is symmetric: lag k couples i and i − k both ways.
+                out[i] += rk * col[i - k];
+                out[i - k] += rk * col[i];
             }
-            rx[(i, j)] = s;
         }
     }
-    let middle = x.transpose() * rx;
+    x.transpose() * rx
+}
+
+/// Morelli's covariance (XᵀX)⁻¹ Xᵀ R̂ X (XᵀX)⁻¹ ([`coloured_middle`]).
+fn coloured_covariance(x: &DMatrix<f64>, ls: &LeastSquares) -> DMatrix<f64> {
+    let middle = coloured_middle(x, ls.residuals.as_slice());
     &ls.inverse * middle * &ls.inverse
 }
 

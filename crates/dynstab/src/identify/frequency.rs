@@ -4,12 +4,22 @@
 //! complex least squares.
 //!
 //! Transforms: x̃(ω) = ∫₀ᵀ x(t) e^{−iωt} dt by the trapezoidal rule on the samples (t from the
-//! record's start). On the default grid — the harmonics ω_k = 2πk/T of the record length T
-//! inside the band — the transform of a constant is exactly zero, so intercepts, trim values and
-//! constant sensor biases drop out; slow drifts are attenuated as 1/ω (Morelli, "High accuracy
-//! evaluation of the finite Fourier transform using sampled data", NASA TM-110340, 1997,
-//! discusses the transform's accuracy; at the rigid-body frequencies of a record sampled at
-//! 25 Hz or more the trapezoidal sum is accurate to well below the noise).
+//! record's start), of every signal with its least-squares straight line removed (below).
+//! Morelli, "High accuracy evaluation of the finite Fourier transform using sampled data", NASA
+//! TM-110340, 1997, discusses the transform's accuracy; at the rigid-body frequencies of a
+//! record sampled at 25 Hz or more the trapezoidal sum is accurate to well below the noise.
+//!
+//! Drift: a constant transforms to zero on the harmonics ω_k = 2πk/T of the record length T,
+//! but a ramp b·t does not: its finite transform is i·b·T/ω at every harmonic, a 1/ω leakage
+//! into the whole band, so a slow sensor drift (a vane, a gyro warming up) moves the estimates
+//! by several standard errors. Every time-domain signal that enters the equations — each
+//! coefficient and each regressor — therefore has its least-squares line a + b(t − t̄)
+//! (trapezoid-weighted, over the record) removed before it is transformed. This is one linear
+//! projection P applied to every signal, and a linear relation z = Σθ_j x_j gives
+//! Pz = Σθ_j Px_j, so the parameters are unchanged while constants and linear drifts drop out
+//! exactly, on any grid (not only the harmonics). Signals transformed by parts (below) have
+//! the line of the differentiated signal itself removed, its moments ∫y dt and ∫y(t − t̄) dt
+//! taken by parts too, so the same projection applies to them.
 //!
 //! What is transformed: the force coefficients CL, CD, CY and the regressors of
 //! [`super::coefficients`] as computed in the time domain; the moment coefficients as their
@@ -26,11 +36,12 @@
 //! The residuals at frequencies 1/T apart are nearly independent, so the default resolution
 //! is 1/T; a finer grid gives correlated residuals and optimistic standard errors.
 //!
-//! Intercepts (CL0, CD0, Cm0) have no transform at nonzero frequency: free ones are held at
-//! their a-priori values, left out of the estimates, and named in a warning.
+//! Intercepts (CL0, CD0, Cm0) have no transform once the line is removed: free ones are held
+//! at their a-priori values, left out of the estimates, and named in a warning.
 //!
-//! Fits ([`OutputFit`]) are of the transformed equations (real and imaginary parts stacked;
-//! unit s, the unit of a transformed coefficient); their whiteness has no meaning there.
+//! Fits ([`OutputFit`]) are of the transformed equations (real and imaginary parts stacked),
+//! as the Fourier coefficients x̃/T, which have the unit of the coefficient: 1; their
+//! whiteness has no meaning there.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -125,25 +136,36 @@ pub fn frequencies(
         .collect())
 }
 
-/// Finite Fourier transforms at a fixed grid of frequencies, by the trapezoidal rule.
+/// Finite Fourier transforms at a fixed grid of frequencies, by the trapezoidal rule, of
+/// signals with their least-squares straight line removed (module documentation, "Drift").
 struct Transform {
     omega: Vec<f64>,
     /// cos ωt_i and −sin ωt_i times the trapezoid weights, per frequency.
     weights: Vec<(Vec<f64>, Vec<f64>)>,
     /// e^{−iωT}, per frequency.
     end: Vec<(f64, f64)>,
+    /// The trapezoid weights h_i, s (the inner product of the straight-line fit).
+    trapezoid: Vec<f64>,
+    /// t_i − t̄ with t̄ = Σh t/Σh, s (the line's slope regressor, orthogonal to 1).
+    centred: Vec<f64>,
+    /// Σh and Σh(t − t̄)².
+    moments: (f64, f64),
+    /// The raw transforms of 1 and of t − t̄: what a removed line a + b(t − t̄) takes away.
+    line: (Vec<(f64, f64)>, Vec<(f64, f64)>),
 }
 
 impl Transform {
     fn new(omega: Vec<f64>, n: usize, dt: f64) -> Transform {
+        let trapezoid: Vec<f64> = (0..n)
+            .map(|i| if i == 0 || i == n - 1 { 0.5 * dt } else { dt })
+            .collect();
         let weights = omega
             .iter()
             .map(|w| {
                 (0..n)
                     .map(|i| {
-                        let h = if i == 0 || i == n - 1 { 0.5 * dt } else { dt };
                         let (s, c) = (w * i as f64 * dt).sin_cos();
-                        (h * c, -h * s)
+                        (trapezoid[i] * c, -trapezoid[i] * s)
                     })
                     .unzip()
             })
@@ -156,15 +178,33 @@ impl Transform {
                 (c, -s)
             })
             .collect();
-        Transform {
+        let h_sum: f64 = trapezoid.iter().sum();
+        let t_mean = trapezoid
+            .iter()
+            .enumerate()
+            .map(|(i, h)| h * i as f64 * dt)
+            .sum::<f64>()
+            / h_sum;
+        let centred: Vec<f64> = (0..n).map(|i| i as f64 * dt - t_mean).collect();
+        let t_var: f64 = trapezoid.iter().zip(&centred).map(|(h, t)| h * t * t).sum();
+        let mut transform = Transform {
             omega,
             weights,
             end,
-        }
+            trapezoid,
+            centred,
+            moments: (h_sum, t_var),
+            line: (Vec::new(), Vec::new()),
+        };
+        transform.line = (
+            transform.raw(&vec![1.0; n]),
+            transform.raw(&transform.centred),
+        );
+        transform
     }
 
-    /// x̃ at every frequency, (re, im).
-    fn of(&self, x: &[f64]) -> Vec<(f64, f64)> {
+    /// x̃ at every frequency, (re, im), of the samples as they are.
+    fn raw(&self, x: &[f64]) -> Vec<(f64, f64)> {
         self.weights
             .iter()
             .map(|(c, s)| {
@@ -175,14 +215,46 @@ impl Transform {
             .collect()
     }
 
-    /// FT(s ẋ) = iω FT(s x) + [s x e^{−iωt}]₀ᵀ − FT(ṡ x), without differentiating x.
+    /// The transform of y − a − b(t − t̄) from y's raw transform and its moments
+    /// ∫y dt, ∫y (t − t̄) dt: a = ∫y/∫1, b = ∫y(t − t̄)/∫(t − t̄)² (the least-squares line in
+    /// the trapezoid inner product).
+    fn detrended(&self, raw: Vec<(f64, f64)>, m0: f64, m1: f64) -> Vec<(f64, f64)> {
+        let (a, b) = (m0 / self.moments.0, m1 / self.moments.1);
+        raw.into_iter()
+            .zip(self.line.0.iter().zip(&self.line.1))
+            .map(|(y, (one, t))| (y.0 - a * one.0 - b * t.0, y.1 - a * one.1 - b * t.1))
+            .collect()
+    }
+
+    /// The trapezoidal integrals ∫x dt and ∫x (t − t̄) dt.
+    fn moments_of(&self, x: &[f64]) -> (f64, f64) {
+        self.trapezoid
+            .iter()
+            .zip(&self.centred)
+            .zip(x)
+            .fold((0.0, 0.0), |(m0, m1), ((h, t), x)| {
+                (m0 + h * x, m1 + h * t * x)
+            })
+    }
+
+    /// The transform of x with its least-squares straight line removed, (re, im).
+    fn of(&self, x: &[f64]) -> Vec<(f64, f64)> {
+        let (m0, m1) = self.moments_of(x);
+        self.detrended(self.raw(x), m0, m1)
+    }
+
+    /// The transform of y = s ẋ with its least-squares straight line removed, without
+    /// differentiating x: by parts, FT(s ẋ) = iω FT(s x) + [s x e^{−iωt}]₀ᵀ − FT(ṡ x), and the
+    /// line's moments likewise, ∫y = [s x]₀ᵀ − ∫ṡ x, ∫y(t − t̄) = [(t − t̄) s x]₀ᵀ −
+    /// ∫(s + (t − t̄) ṡ) x (the ω = 0 values of the same identity, so the line removed is
+    /// that of the y whose transform this is).
     fn of_scaled_derivative(&self, s: &[f64], x: &[f64], dt: f64) -> Vec<(f64, f64)> {
         let sx: Vec<f64> = s.iter().zip(x).map(|(a, b)| a * b).collect();
         let sdot = smoothed_derivative(s, dt);
         let sdx: Vec<f64> = sdot.iter().zip(x).map(|(a, b)| a * b).collect();
-        let (a, b) = (self.of(&sx), self.of(&sdx));
+        let (a, b) = (self.raw(&sx), self.raw(&sdx));
         let (first, last) = (sx[0], sx[sx.len() - 1]);
-        (0..self.omega.len())
+        let raw = (0..self.omega.len())
             .map(|k| {
                 let w = self.omega[k];
                 let (ec, es) = self.end[k];
@@ -191,7 +263,13 @@ impl Transform {
                     w * a[k].0 + last * es - b[k].1,
                 )
             })
-            .collect()
+            .collect();
+        let (t0, t1) = (self.centred[0], self.centred[self.centred.len() - 1]);
+        let (sdx0, sdx1) = self.moments_of(&sdx);
+        let (sx0, _) = self.moments_of(&sx);
+        let m0 = last - first - sdx0;
+        let m1 = t1 * last - t0 * first - sx0 - sdx1;
+        self.detrended(raw, m0, m1)
     }
 }
 
@@ -210,6 +288,7 @@ impl Spectra<'_> {
         let (b, c) = (self.aircraft.reference.span, self.aircraft.reference.chord);
         let r = self.record;
         match suffix {
+            // Zero: the constant is its own straight line.
             None => self.transform.of(&vec![1.0; r.len()]),
             Some("alphadot") => {
                 let s: Vec<f64> = r.airspeed.iter().map(|v| c / (2.0 * v)).collect();
@@ -346,11 +425,18 @@ pub fn identify(
         let ls = least_squares(&x, &zs, &names, &format!("frequency domain, {coefficient}"))?;
         let s2 = ls.residuals.norm_squared() / (m - free.len()) as f64;
         let cov = &ls.inverse * s2;
+        // Fourier coefficients x̃/T: dimensionless, like the coefficient (x̃ is in s).
+        let duration = record.duration();
         let measured_stacked: Vec<f64> = {
             let c = spectra.coefficient(coefficient);
-            c.iter().map(|v| v.0).chain(c.iter().map(|v| v.1)).collect()
+            c.iter()
+                .map(|v| v.0)
+                .chain(c.iter().map(|v| v.1))
+                .map(|v| v / duration)
+                .collect()
         };
-        let fit = output_fit(coefficient, "s", &measured_stacked, ls.residuals.as_slice());
+        let residuals: Vec<f64> = ls.residuals.iter().map(|v| v / duration).collect();
+        let fit = output_fit(coefficient, "1", &measured_stacked, &residuals);
         results.push((free.iter().map(|f| f.0).collect(), ls.theta, cov, fit));
     }
     Ok(assemble(Method::Frequency, structure, results, warnings))
@@ -413,11 +499,33 @@ mod tests {
         let w0 = 2.0 * std::f64::consts::PI * 0.5;
         let t = Transform::new(vec![w0], n, dt);
         let x: Vec<f64> = (0..n).map(|i| (w0 * i as f64 * dt).sin()).collect();
-        let f = t.of(&x)[0];
+        let f = t.raw(&x)[0];
         assert!(f.0.abs() < 1e-12 && (f.1 + 5.0).abs() < 1e-12, "{f:?}");
         // And a constant transforms to zero there.
-        let c = t.of(&vec![3.0; n])[0];
+        let c = t.raw(&vec![3.0; n])[0];
         assert!(c.0.abs() < 1e-12 && c.1.abs() < 1e-12, "{c:?}");
+    }
+
+    #[test]
+    fn a_straight_line_is_removed_and_the_rest_kept_on_any_grid() {
+        // Off the harmonics (0.37 Hz over 10 s) a ramp leaks into the raw transform; the
+        // detrended transform of sin + a + bt is that of sin with its own line removed, and
+        // the line alone transforms to zero.
+        let (dt, n) = (0.01, 1001);
+        let w = 2.0 * std::f64::consts::PI * 0.37;
+        let t = Transform::new(vec![w, 3.0], n, dt);
+        let ts: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+        let line: Vec<f64> = ts.iter().map(|t| 0.3 - 0.05 * t).collect();
+        let raw = t.raw(&line)[0];
+        assert!(raw.0.hypot(raw.1) > 0.1, "{raw:?}");
+        for f in t.of(&line) {
+            assert!(f.0.abs() < 1e-12 && f.1.abs() < 1e-12, "{f:?}");
+        }
+        let sine: Vec<f64> = ts.iter().map(|t| (w * t).sin()).collect();
+        let sum: Vec<f64> = sine.iter().zip(&line).map(|(a, b)| a + b).collect();
+        for (a, b) in t.of(&sum).iter().zip(&t.of(&sine)) {
+            assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12);
+        }
     }
 
     #[test]

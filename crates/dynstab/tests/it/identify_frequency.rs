@@ -16,6 +16,7 @@ fn a_bias_and_a_drift_on_alpha_leave_the_frequency_domain_estimates_inside_their
     let s = structure(&ac);
     let t = truth(&ac);
     let unbiased = identify(&r, &ac, &s, &FrequencyOptions::default()).unwrap();
+    let unbiased_ee = equation_error::identify(&r, &ac, &s).unwrap();
     // 0.5° vane bias and 0.25° drift over the record.
     let t0 = r.t[0];
     let times = r.t.clone();
@@ -38,11 +39,14 @@ fn a_bias_and_a_drift_on_alpha_leave_the_frequency_domain_estimates_inside_their
             (e.value - truth) / e.standard_error
         );
         assert!((f.value - truth).abs() < 3.0 * f.standard_error, "{name}");
-        // The bias drops out exactly; the drift leaks as 1/ω: a small part of the bound.
+        // The bias and the drift drop out with each signal's straight line (module
+        // documentation); what is left is the second-order change of the α rotation in CL, CD.
         let u = unbiased.estimate(name).unwrap();
+        let u_ee = unbiased_ee.estimate(name).unwrap();
         println!(
-            "  shift by the bias and drift: {:.2} σ",
-            (f.value - u.value) / f.standard_error
+            "  shift by the bias and drift: frequency {:.2} σ, equation error {:.2} σ",
+            (f.value - u.value) / f.standard_error,
+            (e.value - u_ee.value) / e.standard_error
         );
         assert!((f.value - u.value).abs() < 0.5 * f.standard_error, "{name}");
     }
@@ -54,6 +58,12 @@ fn a_bias_and_a_drift_on_alpha_leave_the_frequency_domain_estimates_inside_their
         cl0.value, cl0.standard_error
     );
     assert!((cl0.value - t.CL0).abs() > 10.0 * cl0.standard_error);
+    // And the drift, a regressor the time-domain model lacks, moves its CL_alpha.
+    let (e, u) = (
+        ee.estimate("CL_alpha").unwrap(),
+        unbiased_ee.estimate("CL_alpha").unwrap(),
+    );
+    assert!((e.value - u.value).abs() > e.standard_error, "{e:?} {u:?}");
 }
 
 #[test]
