@@ -365,12 +365,16 @@ pub fn identify_with(
     ))
 }
 
+/// One equation's result for [`assemble`]: the free parameters' indices in the structure,
+/// their estimates, their covariance and the equation's fit.
+pub(crate) type EquationFit = (Vec<usize>, DVector<f64>, DMatrix<f64>, OutputFit);
+
 /// The [`Identification`] of per-equation results: estimates in the structure's order, the
 /// block-diagonal correlation, the fits and the separation warnings after `warnings`.
 pub(crate) fn assemble(
     method: Method,
     structure: &ModelStructure,
-    results: Vec<(Vec<usize>, DVector<f64>, DMatrix<f64>, OutputFit)>,
+    results: Vec<EquationFit>,
     mut warnings: Vec<String>,
 ) -> Identification {
     // Positions of the estimated parameters in the structure's order.

@@ -39,9 +39,9 @@
 //! Intercepts (CL0, CD0, Cm0) have no transform once the line is removed: free ones are held
 //! at their a-priori values, left out of the estimates, and named in a warning.
 //!
-//! Fits ([`OutputFit`]) are of the transformed equations (real and imaginary parts stacked),
-//! as the Fourier coefficients x̃/T, which have the unit of the coefficient: 1; their
-//! whiteness has no meaning there.
+//! Fits ([`super::OutputFit`]) are of the transformed equations (real and imaginary parts
+//! stacked), as the Fourier coefficients x̃/T, which have the unit of the coefficient: 1;
+//! their whiteness has no meaning there.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -136,6 +136,9 @@ pub fn frequencies(
         .collect())
 }
 
+/// A transform at every frequency of the grid, (re, im).
+type Spectrum = Vec<(f64, f64)>;
+
 /// Finite Fourier transforms at a fixed grid of frequencies, by the trapezoidal rule, of
 /// signals with their least-squares straight line removed (module documentation, "Drift").
 struct Transform {
@@ -151,7 +154,7 @@ struct Transform {
     /// Σh and Σh(t − t̄)².
     moments: (f64, f64),
     /// The raw transforms of 1 and of t − t̄: what a removed line a + b(t − t̄) takes away.
-    line: (Vec<(f64, f64)>, Vec<(f64, f64)>),
+    line: (Spectrum, Spectrum),
 }
 
 impl Transform {
