@@ -113,6 +113,47 @@ fn perturbed(truth: &LinearDerivatives, free: &[String], factor: f64) -> LinearD
     d
 }
 
+/// Output error with the default options.
+fn output_error(
+    record: &FlightRecord,
+    aircraft: &Aircraft,
+    structure: &ModelStructure,
+    start: &LinearDerivatives,
+) -> dynstab::identify::Identification {
+    identify(
+        record,
+        aircraft,
+        structure,
+        start,
+        &OutputErrorOptions::default(),
+    )
+    .unwrap()
+}
+
+/// The derivative estimates (not the initial states) with their truth.
+fn against_truth<'a>(
+    id: &'a dynstab::identify::Identification,
+    truth: &'a LinearDerivatives,
+) -> impl Iterator<Item = (&'a dynstab::identify::ParameterEstimate, f64)> + 'a {
+    id.estimates
+        .iter()
+        .filter(|e| !e.name.starts_with("initial_"))
+        .map(|e| (e, truth.get(&e.name).unwrap()))
+}
+
+/// (estimates within two standard errors of the truth, estimates) of one identification.
+fn within_two_sigma(
+    id: &dynstab::identify::Identification,
+    truth: &LinearDerivatives,
+) -> (usize, usize) {
+    against_truth(id, truth).fold((0, 0), |(inside, total), (e, t)| {
+        (
+            inside + usize::from((e.value - t).abs() <= 2.0 * e.standard_error),
+            total + 1,
+        )
+    })
+}
+
 #[test]
 fn output_error_recovers_the_navion_from_a_noise_free_record() {
     let (record, aircraft) = navion_record(30.0);
@@ -122,20 +163,8 @@ fn output_error_recovers_the_navion_from_a_noise_free_record() {
     // Noise-free: the only residual is the sensitivities' rounding, so R's floor rules; a
     // tiny noise keeps the weights meaningful.
     let record = noisy(&record, 1e-3, 1);
-    let id = identify(
-        &record,
-        &aircraft,
-        &structure,
-        &start,
-        &OutputErrorOptions::default(),
-    )
-    .unwrap();
-    for e in id
-        .estimates
-        .iter()
-        .filter(|e| !e.name.starts_with("initial_"))
-    {
-        let t = truth.get(&e.name).unwrap();
+    let id = output_error(&record, &aircraft, &structure, &start);
+    for (e, t) in against_truth(&id, &truth) {
         assert!(
             (e.value - t).abs() < 5e-5 + 1e-4 * t.abs(),
             "{}: {} vs truth {t} (se {})",
@@ -157,25 +186,9 @@ fn output_error_bounds_are_honest_over_monte_carlo_records() {
     let (mut inside, mut total) = (0, 0);
     for seed in 0..seeds {
         let r = noisy(&record, 1.0, 100 + seed);
-        let id = identify(
-            &r,
-            &aircraft,
-            &structure,
-            &start,
-            &OutputErrorOptions::default(),
-        )
-        .unwrap();
-        for e in id
-            .estimates
-            .iter()
-            .filter(|e| !e.name.starts_with("initial_"))
-        {
-            let t = truth.get(&e.name).unwrap();
-            total += 1;
-            if (e.value - t).abs() <= 2.0 * e.standard_error {
-                inside += 1;
-            }
-        }
+        let (i, n) = within_two_sigma(&output_error(&r, &aircraft, &structure, &start), &truth);
+        inside += i;
+        total += n;
     }
     let fraction = inside as f64 / total as f64;
     eprintln!("output error: {inside} of {total} within 2 standard errors ({fraction:.3})");
@@ -195,24 +208,9 @@ fn at_three_times_the_noise_output_error_stays_honest_while_equation_error_is_bi
     let mut ee_se = Vec::new();
     for seed in 0..seeds {
         let r = noisy(&record, 3.0, 500 + seed);
-        let oe = identify(
-            &r,
-            &aircraft,
-            &structure,
-            &start,
-            &OutputErrorOptions::default(),
-        )
-        .unwrap();
-        for e in oe
-            .estimates
-            .iter()
-            .filter(|e| !e.name.starts_with("initial_"))
-        {
-            total += 1;
-            if (e.value - truth.get(&e.name).unwrap()).abs() <= 2.0 * e.standard_error {
-                inside += 1;
-            }
-        }
+        let (i, n) = within_two_sigma(&output_error(&r, &aircraft, &structure, &start), &truth);
+        inside += i;
+        total += n;
         let ee = identify_with(&r, &aircraft, &structure, Covariance::Ordinary).unwrap();
         let e = ee.estimate("CL_alpha").unwrap();
         ee_cl_alpha.push(e.value);
