@@ -8,6 +8,7 @@
 use std::sync::OnceLock;
 
 use dynstab::aircraft::Aircraft;
+use dynstab::commands::simulate::{DEFAULT_SENSOR_NOISE, add_sensor_noise};
 use dynstab::dynamics::{Channel, RigidBody, TabulatedInput};
 use dynstab::identify::frequency::FrequencyOptions;
 use dynstab::identify::output_error::OutputErrorOptions;
@@ -15,9 +16,6 @@ use dynstab::identify::{
     Axes, FlightRecord, ModelStructure, equation_error, frequency, multisine, output_error,
 };
 use dynstab::scenario::Scenario;
-use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::SeedableRng;
-use rand_distr::{Distribution, Normal};
 
 const DURATION: f64 = 40.0;
 const DT: f64 = 0.02;
@@ -58,25 +56,7 @@ fn case() -> &'static (Aircraft, FlightRecord, ModelStructure) {
         let truth = *aircraft.aero.linear().unwrap();
         let body = RigidBody::new(&aircraft, truth, run.trim.unwrap().thrust);
         let mut record = FlightRecord::from_samples(&body, &run.trajectory.samples);
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        for (name, sigma) in [
-            ("airspeed", 0.3),
-            ("alpha", 0.0035),
-            ("beta", 0.0035),
-            ("p", 0.005),
-            ("q", 0.005),
-            ("r", 0.005),
-            ("phi", 0.0035),
-            ("theta", 0.0035),
-            ("ax", 0.05),
-            ("ay", 0.05),
-            ("az", 0.05),
-        ] {
-            let normal = Normal::new(0.0, sigma).unwrap();
-            for v in record.channel_mut(name).unwrap() {
-                *v += normal.sample(&mut rng);
-            }
-        }
+        add_sensor_noise(&mut record, &DEFAULT_SENSOR_NOISE, 1);
         let mut structure = ModelStructure::default_for(truth, Axes::Both);
         structure.free.retain(|n| n != "CY_da");
         assert_eq!(structure.free.len(), 24);

@@ -4,13 +4,11 @@
 
 use dynstab::aero::LinearDerivatives;
 use dynstab::aircraft::Aircraft;
+use dynstab::commands::simulate::{DEFAULT_SENSOR_NOISE, add_sensor_noise};
 use dynstab::dynamics::{Channel, RigidBody, TabulatedInput};
 use dynstab::identify::output_error::{OutputErrorOptions, identify};
 use dynstab::identify::{Axes, FlightRecord, ModelStructure};
 use dynstab::scenario::Scenario;
-use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::SeedableRng;
-use rand_distr::{Distribution, Normal};
 
 /// The Navion (Nelson's derivatives: the truth of every test here).
 pub fn navion() -> Aircraft {
@@ -75,31 +73,11 @@ pub fn navion_record(duration: f64) -> (FlightRecord, Aircraft) {
     (record, aircraft)
 }
 
-/// Standard deviations of the sensor noise, SI (docs/simulate.md's defaults).
-pub const NOISE: [(&str, f64); 11] = [
-    ("airspeed", 0.3),
-    ("alpha", 0.0035),
-    ("beta", 0.0035),
-    ("p", 0.005),
-    ("q", 0.005),
-    ("r", 0.005),
-    ("phi", 0.0035),
-    ("theta", 0.0035),
-    ("ax", 0.05),
-    ("ay", 0.05),
-    ("az", 0.05),
-];
-
-/// `record` with seeded Gaussian noise of `scale` × [`NOISE`] on the measured channels.
+/// `record` with seeded Gaussian noise of `scale` × `simulate --sensor-noise 1`'s standard
+/// deviations on the measured channels (the same draws as `simulate --sensor-noise`).
 pub fn noisy(record: &FlightRecord, scale: f64, seed: u64) -> FlightRecord {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = record.clone();
-    for (name, sigma) in NOISE {
-        let normal = Normal::new(0.0, sigma * scale).unwrap();
-        for v in out.channel_mut(name).unwrap() {
-            *v += normal.sample(&mut rng);
-        }
-    }
+    add_sensor_noise(&mut out, &DEFAULT_SENSOR_NOISE.map(|s| s * scale), seed);
     out
 }
 
